@@ -1,0 +1,46 @@
+# rattle: on-vehicle gear rattle severity from pinion speed (fixed-point core + host tools).
+# Dependency direction: lib <- (port, host-sim, tools, tests). Nothing depends on port or host-sim.
+cmake_minimum_required(VERSION 3.20)
+project(rattle VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RATTLE_HOST "Build host-only parts (reference, tools, simulator, daemon, tests)" ON)
+option(RATTLE_TESTS "Build the test suite" ON)
+option(RATTLE_BENCH "Build benchmarks" ON)
+option(RATTLE_COVERAGE "Instrument for coverage (gcov)" OFF)
+option(RATTLE_SANITIZE "Build with ASan + UBSan, no recovery" OFF)
+option(RATTLE_FUZZ "Build libFuzzer targets (clang only)" OFF)
+
+include(cmake/warnings.cmake)
+
+if(RATTLE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(RATTLE_COVERAGE)
+  add_compile_options(--coverage -O0)
+  add_link_options(--coverage)
+endif()
+
+add_subdirectory(lib)
+
+if(RATTLE_HOST)
+  enable_testing()
+  foreach(part lib/ref tools host-sim port/posix)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+      add_subdirectory(${part})
+    endif()
+  endforeach()
+  if(RATTLE_TESTS)
+    add_subdirectory(tests)
+  endif()
+endif()
+
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/port/cortex-m/CMakeLists.txt)
+  enable_testing()
+  add_subdirectory(port/cortex-m)
+endif()

@@ -1,0 +1,95 @@
+/* rattle fixed-point types and math. Pure integer arithmetic, no state, no libm.
+ *
+ * Naming carries the format: rattle_q16_* works on Q15.16, rattle_q31_* on Q0.31, *_uq(x, frac)
+ * takes an unsigned value with `frac` fractional bits. Every function documents its domain, its
+ * resolution and what it does on overflow (all saturate unless stated; none wraps silently).
+ * Error budgets, measured against the double reference, are in docs/fixed-point.md. */
+#ifndef RATTLE_FIX_H
+#define RATTLE_FIX_H
+
+#include <stdint.h>
+
+#include "rattle/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef int32_t rattle_q16_t;    /* Q15.16: [-32768, 32768), LSB 2^-16 = 1.53e-5 */
+typedef int32_t rattle_q31_t;    /* Q0.31: [-1, 1), LSB 2^-31 = 4.66e-10 */
+typedef int32_t rattle_q30_t;    /* Q1.30: [-2, 2), LSB 2^-30 = 9.31e-10 */
+typedef int32_t rattle_log2_t;   /* base-2 logarithm in Q7.24: [-128, 128), LSB 2^-24 = 5.96e-8 */
+typedef uint32_t rattle_angle_t; /* phase as a fraction of one turn: 2^32 LSB = 2 pi rad */
+
+#define RATTLE_Q16_ONE ((rattle_q16_t)0x00010000)
+#define RATTLE_Q16_MAX ((rattle_q16_t)INT32_MAX)
+#define RATTLE_Q16_MIN ((rattle_q16_t)INT32_MIN)
+#define RATTLE_Q30_ONE ((rattle_q30_t)0x40000000)
+#define RATTLE_Q31_MAX ((rattle_q31_t)INT32_MAX)
+#define RATTLE_LOG2_ONE ((rattle_log2_t)0x01000000)
+#define RATTLE_ANGLE_HALF ((rattle_angle_t)0x80000000u)
+
+/* Saturate a 64-bit value to int32. */
+int32_t rattle_sat32(int64_t x);
+
+/* x * 2^-sh rounded to nearest (ties away from zero), sh 0..62; exact for sh = 0. */
+int64_t rattle_rshift_round(int64_t x, unsigned sh);
+
+/* Q15.16 a + b, saturating at RATTLE_Q16_MIN / RATTLE_Q16_MAX. */
+rattle_q16_t rattle_q16_add_sat(rattle_q16_t a, rattle_q16_t b);
+
+/* Q15.16 a - b, saturating. */
+rattle_q16_t rattle_q16_sub_sat(rattle_q16_t a, rattle_q16_t b);
+
+/* Q15.16 a * b rounded to nearest, saturating. Error <= 0.5 LSB. */
+rattle_q16_t rattle_q16_mul(rattle_q16_t a, rattle_q16_t b);
+
+/* Q0.31 a * b rounded to nearest; (-1) * (-1) saturates to RATTLE_Q31_MAX. Error <= 0.5 LSB. */
+rattle_q31_t rattle_q31_mul(rattle_q31_t a, rattle_q31_t b);
+
+/* Q1.30 a * b rounded to nearest, saturating. Error <= 0.5 LSB. */
+rattle_q30_t rattle_q30_mul(rattle_q30_t a, rattle_q30_t b);
+
+/* Division: *out = round(num / den * 2^frac), frac 0..62, saturated to int32.
+ * Returns RATTLE_ERR_DIV0 if den == 0 (*out = 0), RATTLE_ERR_OVERFLOW if saturated, else OK.
+ * Error <= 0.5 LSB when not saturated. */
+rattle_err_t rattle_div_q(int64_t num, int64_t den, unsigned frac, int32_t *out);
+
+/* Unsigned 64-bit division with rounding: round(num * 2^frac / den), frac 0..63, saturated to
+ * uint64. Returns RATTLE_ERR_DIV0 / RATTLE_ERR_OVERFLOW / OK as rattle_div_q. */
+rattle_err_t rattle_udiv_q64(uint64_t num, uint64_t den, unsigned frac, uint64_t *out);
+
+/* floor(sqrt(x)) for any 64-bit x; exact. Bounded loop (32 iterations). */
+uint32_t rattle_isqrt64(uint64_t x);
+
+/* sqrt of an unsigned value with `frac` fractional bits (frac 0..32), returned with the same
+ * number of fractional bits, rounded to nearest. Error <= 0.5 LSB + 2^-32 relative. */
+uint32_t rattle_sqrt_uq(uint32_t x, unsigned frac);
+
+/* log2 of x * 2^-frac for x > 0 (x any uint64, frac 0..63), in Q7.24.
+ * Error <= 4 LSB (2.4e-7). Returns RATTLE_ERR_DOMAIN for x == 0 (*out = INT32_MIN). */
+rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out);
+
+/* 2^y as an unsigned value with `frac` fractional bits (frac 0..63), y in Q7.24.
+ * Relative error <= 2.4e-7 (plus 0.5 LSB of the output). Saturates to UINT64_MAX with
+ * RATTLE_ERR_OVERFLOW when the result does not fit; results below 0.5 LSB give 0 and OK. */
+rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out);
+
+/* e^x for x <= 0 in Q15.16 (x > 0 is clamped to 0 and returns RATTLE_ERR_DOMAIN), result in Q1.30
+ * (e^0 = RATTLE_Q30_ONE). Absolute error <= 4 LSB of Q1.30. */
+rattle_err_t rattle_exp_neg_q16(rattle_q16_t x, rattle_q30_t *out);
+
+/* sin and cos of a phase (full turn = 2^32), in Q0.31, saturated to [-RATTLE_Q31_MAX, MAX].
+ * Absolute error <= 2^-24. Either output pointer may be NULL. */
+void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c);
+
+/* asin(x) for x in Q1.30 within [-1, 1], as a phase (full turn = 2^32) in [-1/4, 1/4] turn,
+ * two's complement. |x| > 1 returns RATTLE_ERR_DOMAIN with the result clamped to +-1/4 turn.
+ * Absolute error <= 2^-22 turn (1.5e-6 rad) for |x| <= 0.9999. */
+rattle_err_t rattle_asin_q30(rattle_q30_t x, int32_t *phase);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_FIX_H */

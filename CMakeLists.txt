@@ -30,7 +30,7 @@ add_subdirectory(lib)
 
 if(RATTLE_HOST)
   enable_testing()
-  foreach(part lib/ref tools host-sim port/posix)
+  foreach(part lib/ref lib/conf tools host-sim port/posix)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
       add_subdirectory(${part})
     endif()

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh machine: installs dependencies, builds every preset that has
+# tests, runs them. Exits non-zero on any failure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/deps.sh
+fail=0
+run() { echo "=== $*"; "$@" || { echo "FAILED: $*"; fail=1; }; }
+for p in host sanitize; do
+  run cmake --preset "$p" >/dev/null
+  run cmake --build --preset "$p"
+  run ctest --preset "$p"
+done
+if [ -f port/cortex-m/CMakeLists.txt ]; then
+  run cmake --preset cortex-m4 >/dev/null
+  run cmake --build --preset cortex-m4
+  run ctest --preset cortex-m4
+fi
+for extra in scripts/check-*.sh; do
+  [ -x "$extra" ] && run "$extra"
+done
+[ "$fail" -eq 0 ] && echo "ALL TEST STAGES PASSED" || echo "SOME TEST STAGES FAILED"
+exit "$fail"

@@ -1,0 +1,53 @@
+# Bare-metal Cortex-M4 port for QEMU mps2-an386: ECU image, on-target tests (ctest label
+# `target`), and the size/stack/instruction reports (target `report`).
+# Only added when cross-compiling (CMAKE_SYSTEM_NAME Generic, preset cortex-m4).
+set(CM_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(CM_GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
+file(MAKE_DIRECTORY ${CM_GEN})
+
+find_program(RATTLE_QEMU_ARM qemu-system-arm REQUIRED)
+# Host C compiler for the build-time generators (vectors, replay tables): they link the HOST build
+# of the same lib sources, which is what "bit-exact against the host" compares with.
+find_program(RATTLE_HOST_CC NAMES cc gcc clang REQUIRED)
+set(RATTLE_QEMU_CMD ${RATTLE_QEMU_ARM} -M mps2-an386 -nographic -monitor none -serial none
+    -semihosting-config enable=on,target=native -kernel)
+
+# --- board support: startup, vector table, semihosting ----------------------------------------
+add_library(rattle_cm_board STATIC target/startup.c target/semihost.c)
+target_include_directories(rattle_cm_board PUBLIC ${CM_DIR}/target)
+target_compile_options(rattle_cm_board PRIVATE -ffreestanding)
+rattle_warnings(rattle_cm_board)
+
+# rattle_cm_image(<name> SOURCES ... [LIBS ...] [DEFS ...]): one QEMU-runnable ELF with a map file.
+function(rattle_cm_image name)
+  cmake_parse_arguments(IMG "" "" "SOURCES;LIBS;DEFS;INCLUDES" ${ARGN})
+  add_executable(${name} ${IMG_SOURCES})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf")
+  target_link_libraries(${name} PRIVATE ${IMG_LIBS} rattle_cm_board)
+  target_include_directories(${name} PRIVATE ${CM_DIR} ${CM_DIR}/test ${CM_DIR}/app ${IMG_INCLUDES})
+  target_compile_definitions(${name} PRIVATE ${IMG_DEFS})
+  target_link_options(${name} PRIVATE -T${CM_DIR}/target/mps2-an386.ld -nostartfiles
+    -Wl,--gc-sections -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map -Wl,--print-memory-usage)
+  set_target_properties(${name} PROPERTIES LINK_DEPENDS ${CM_DIR}/target/mps2-an386.ld)
+  rattle_warnings(${name})
+endfunction()
+
+# rattle_cm_test(<name> <image> [WILL_FAIL]): run an image under QEMU as a ctest.
+function(rattle_cm_test name image)
+  add_test(NAME ${name} COMMAND ${RATTLE_QEMU_CMD} $<TARGET_FILE:${image}>)
+  set_tests_properties(${name} PROPERTIES LABELS target TIMEOUT 300)
+  if("WILL_FAIL" IN_LIST ARGN)
+    set_tests_properties(${name} PROPERTIES WILL_FAIL TRUE)
+  endif()
+endfunction()
+
+set(TT_SOURCES test/target_test.c test/tt_out_semihost.c)
+
+# --- runner self-tests: a pass, a deliberate failed check, a deliberate fault -----------------
+foreach(mode 0 1 2)
+  rattle_cm_image(cm_selftest_${mode} SOURCES test/test_runner_selftest.c ${TT_SOURCES}
+    DEFS RATTLE_SELFTEST_FAIL=${mode})
+endforeach()
+rattle_cm_test(target.runner.pass cm_selftest_0)
+rattle_cm_test(target.runner.failed_check_fails cm_selftest_1 WILL_FAIL)
+rattle_cm_test(target.runner.fault_fails cm_selftest_2 WILL_FAIL)

@@ -1,0 +1,12 @@
+/* Cortex-M4 startup interface shared by the image and the on-target tests. */
+#ifndef RATTLE_PORT_STARTUP_H
+#define RATTLE_PORT_STARTUP_H
+
+/* Exit status of a run that ended in a fault handler (distinct from test failures, which exit 1).
+ */
+#define RATTLE_EXIT_FAULT 3u
+
+/* Reset entry point (the ELF entry): initialises .data/.bss and calls main(). */
+void rattle_reset_handler(void);
+
+#endif /* RATTLE_PORT_STARTUP_H */

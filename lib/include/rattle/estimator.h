@@ -1,0 +1,174 @@
+/* rattle streaming order-tracking estimator: mean pinion speed omega_m and the amplitude
+ * delta_omega of the engine-order component n_o, from a stream of pinion speed samples.
+ *
+ * Algorithm (docs/estimator.md): a phase accumulator (rattle_angle_t, 2^32 = one excitation
+ * period) advances each sample by n_o * omega_pred / fs, where omega_pred is the mean speed
+ * predicted from the last two excitation periods (so the fluctuation itself does not modulate the
+ * phase, and a drifting idle speed is followed). Each wrap of the phase closes a block of one
+ * excitation period; the block's samples, minus a predicted linear baseline, are fitted by least
+ * squares to a0 + a cos(phase) + b sin(phase), exact for a non-integer number of samples per
+ * period. The first settle_periods blocks after a reset only lock the tracker; then avg_periods
+ * block amplitudes sqrt(a^2 + b^2) are averaged into one output.
+ *
+ * Fixed point only, no heap, no static state: the caller owns rattle_est_t. Not re-entrant per
+ * object (one writer); distinct objects are independent. */
+#ifndef RATTLE_ESTIMATOR_H
+#define RATTLE_ESTIMATOR_H
+
+#include <stdint.h>
+
+#include "rattle/error.h"
+#include "rattle/fix.h"
+#include "rattle/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A sample value meaning "this sample is missing" (e.g. 0xFFFF on the bus). */
+#define RATTLE_SAMPLE_MISSING ((rattle_q16_t)INT32_MIN)
+
+/* Lowest configurable speed_min, rad/s Q16.16 (1 rad/s): bounds one excitation period to
+ * < 65536 samples at every configurable rate and order. */
+#define RATTLE_EST_SPEED_MIN_LOW ((rattle_q16_t)0x00010000)
+/* Highest configurable speed_max, rad/s Q16.16 (1000 rad/s). */
+#define RATTLE_EST_SPEED_MAX_HIGH ((rattle_q16_t)(1000 * 65536))
+/* Fewest samples per excitation period at speed_max: n_o * speed_max / (2 pi) <= fs / 4. */
+#define RATTLE_EST_MIN_SAMPLES_PER_PERIOD 4u
+
+/* Estimator state as reported by rattle_est_get(); values are stable (they travel on the bus). */
+typedef enum rattle_est_state {
+    RATTLE_EST_SETTLING = 0,   /* no valid output yet since init or rattle_est_reset() */
+    RATTLE_EST_VALID = 1,      /* omega_m / delta_omega / quality are valid */
+    RATTLE_EST_GAP = 2,        /* a gap (missing samples) reset the estimator; settling again */
+    RATTLE_EST_IMPLAUSIBLE = 3 /* an implausible sample reset the estimator; settling again */
+} rattle_est_state_t;
+
+/* Why the last reset happened (est->last_fault, out.last_fault). */
+typedef enum rattle_est_fault {
+    RATTLE_EST_FAULT_NONE = 0,    /* no fault since init */
+    RATTLE_EST_FAULT_MISSING = 1, /* RATTLE_SAMPLE_MISSING in the stream */
+    RATTLE_EST_FAULT_GAP = 2,     /* rattle_est_gap() called */
+    RATTLE_EST_FAULT_LOW = 3,     /* sample < speed_min */
+    RATTLE_EST_FAULT_HIGH = 4,    /* sample > speed_max */
+    RATTLE_EST_FAULT_STEP = 5     /* |sample - previous sample| > step_max */
+} rattle_est_fault_t;
+
+/* Event counters since init; each saturates at UINT32_MAX. */
+typedef struct rattle_est_counters {
+    uint32_t samples;    /* samples accepted (plausible) */
+    uint32_t missing;    /* samples missing: RATTLE_SAMPLE_MISSING plus rattle_est_gap() counts */
+    uint32_t gap_events; /* gap events (a run of missing samples, or one rattle_est_gap() call) */
+    uint32_t low;        /* samples rejected below speed_min */
+    uint32_t high;       /* samples rejected above speed_max */
+    uint32_t step;       /* samples rejected for a step > step_max */
+    uint32_t resets;     /* resets of the tracker (faults plus rattle_est_reset()) */
+    uint32_t outputs;    /* averaged outputs produced (sequence number of the current output) */
+} rattle_est_counters_t;
+
+/* Output of rattle_est_get(). Values are 0 unless state == RATTLE_EST_VALID. */
+typedef struct rattle_est_out {
+    rattle_q16_t omega_m;     /* mean pinion speed over the averaging window, rad/s Q16.16 */
+    rattle_q16_t delta_omega; /* amplitude of the order-n_o component, rad/s Q16.16, >= 0 */
+    uint16_t quality;         /* Q0.16 in [0, 65535]: order-component power over the variance of
+                                 the samples about the block mean, averaged over the window;
+                                 65535 = pure sinusoid, ~2/N for noise only (N samples/period) */
+    uint8_t state;            /* rattle_est_state_t */
+    uint8_t last_fault;       /* rattle_est_fault_t of the last fault reset */
+    uint32_t periods;         /* complete excitation periods since the last reset */
+    rattle_est_counters_t counters;
+} rattle_est_out_t;
+
+/* Estimator state; caller-allocated, opaque in use (read only through rattle_est_get()).
+ * Units noted per field; "angle" = rattle_angle_t, 2^32 per excitation period. */
+typedef struct rattle_est {
+    /* configuration, derived at init */
+    uint64_t k_phase;       /* angle per sample per rad/s, Q.13 (dphi = omega_q16 * k >> 29) */
+    rattle_q16_t speed_min; /* rad/s Q16.16 */
+    uint32_t speed_span;    /* speed_max - speed_min, rad/s Q16.16 */
+    uint32_t step_max;      /* rad/s Q16.16 */
+    uint8_t avg_periods;    /* 1..64 */
+    uint8_t settle_periods; /* 1..64 */
+    uint8_t state;          /* rattle_est_state_t */
+    uint8_t last_fault;     /* rattle_est_fault_t */
+    /* current block (one excitation period) */
+    int64_t sum_x;     /* sum of x = sample - baseline, Q16.16 */
+    int64_t sum_xc;    /* sum of x * cos(phase), Q16.16 * Q1.15 */
+    int64_t sum_xs;    /* sum of x * sin(phase), Q16.16 * Q1.15 */
+    uint64_t sum_xx;   /* sum of x^2 >> 6, (rad/s)^2 Q.26 */
+    int64_t base;      /* baseline at the next sample, rad/s Q16.48 */
+    int64_t base_step; /* baseline change per sample, rad/s Q16.48 */
+    int64_t base0;     /* baseline at the block's first sample, rad/s Q16.48 */
+    uint32_t phase;    /* angle of the last sample */
+    uint32_t dphi;     /* angle per sample in this block */
+    uint32_t phase0;   /* angle of the block's first sample */
+    uint32_t n;        /* samples in this block */
+    rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
+    uint8_t has_prev;  /* 0 after a reset: the next sample starts a new tracker */
+    uint8_t blocks;    /* complete blocks since reset, saturating at 255 */
+    uint8_t win_count; /* blocks in the current averaging window */
+    uint8_t pad0;
+    /* tracker: the last two block means */
+    rattle_q16_t mean1; /* mean of the last block, rad/s Q16.16 */
+    rattle_q16_t mean2; /* mean of the block before, rad/s Q16.16 */
+    uint32_t n1;        /* samples in the last block */
+    uint32_t n2;        /* samples in the block before */
+    uint32_t periods;   /* complete periods since reset (saturating) */
+    /* averaging window */
+    int64_t win_amp;      /* sum of block amplitudes, rad/s Q16.16 */
+    int64_t win_mean;     /* sum of block means, rad/s Q16.16 */
+    uint32_t win_quality; /* sum of block qualities, Q0.16 */
+    /* published output */
+    rattle_q16_t out_omega;       /* rad/s Q16.16 */
+    rattle_q16_t out_delta_omega; /* rad/s Q16.16 */
+    uint16_t out_quality;         /* Q0.16 */
+    uint16_t pad1;
+    rattle_est_counters_t counters;
+} rattle_est_t;
+
+/* Check an estimator configuration. Returns RATTLE_OK, RATTLE_ERR_NULL, or the first failing
+ * field in *diag (diag may be NULL only when cfg is NULL-checked by the caller; it is required):
+ *   sample_rate_hz  500 .. 5000                     (RATTLE_FIELD_SAMPLE_RATE)
+ *   cylinders       1 .. 16                         (RATTLE_FIELD_CYLINDERS)
+ *   strokes         2 or 4 (else ERR_INCONSISTENT)  (RATTLE_FIELD_STROKES)
+ *   speed_min       RATTLE_EST_SPEED_MIN_LOW .. speed_max - 1 LSB    (RATTLE_FIELD_SPEED_MIN)
+ *   speed_max       .. RATTLE_EST_SPEED_MAX_HIGH, and n_o * speed_max / (2 pi) <= fs / 4
+ *                   (else ERR_INCONSISTENT)        (RATTLE_FIELD_SPEED_MAX)
+ *   step_max        1 LSB .. speed_max - speed_min  (RATTLE_FIELD_SPEED_STEP)
+ *   avg_periods     1 .. 64                         (RATTLE_FIELD_AVERAGING)
+ *   settle_periods  1 .. 64                         (RATTLE_FIELD_SETTLE)
+ * n_o = 2 * cylinders / strokes may be a half order (0.5 .. 16). */
+rattle_err_t rattle_est_check(const rattle_est_config_t *cfg, rattle_diag_t *diag);
+
+/* Check cfg and initialize est (state SETTLING, counters 0). On error est is zeroed and every
+ * later call on it returns RATTLE_ERR_STATE. */
+rattle_err_t rattle_est_init(rattle_est_t *est, const rattle_est_config_t *cfg,
+                             rattle_diag_t *diag);
+
+/* Feed n consecutive samples (rad/s Q16.16; RATTLE_SAMPLE_MISSING marks a missing sample).
+ * The per-sample hot path. A missing or implausible sample is counted, resets the tracker and
+ * starts settling again (state GAP or IMPLAUSIBLE). Returns RATTLE_OK, RATTLE_ERR_NULL
+ * (est NULL, or samples NULL with n > 0) or RATTLE_ERR_STATE (est not initialized). */
+rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uint32_t n);
+
+/* Report n_missing samples lost (e.g. a lost CAN frame): counted as one gap event, resets the
+ * tracker (state GAP). n_missing == 0 does nothing. Returns RATTLE_OK, ERR_NULL or ERR_STATE. */
+rattle_err_t rattle_est_gap(rattle_est_t *est, uint32_t n_missing);
+
+/* Restart settling without a fault (e.g. on a change of transmission state); counted in resets.
+ * Returns RATTLE_OK, ERR_NULL or ERR_STATE. */
+rattle_err_t rattle_est_reset(rattle_est_t *est);
+
+/* Copy the current output. Returns RATTLE_OK when out->state == RATTLE_EST_VALID,
+ * RATTLE_ERR_NOT_READY otherwise (out is still filled: values 0, state, counters),
+ * RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
+rattle_err_t rattle_est_get(const rattle_est_t *est, rattle_est_out_t *out);
+
+/* Excitation order n_o of cfg in half orders (2 * n_o = 4 * cylinders / strokes), 0 if invalid. */
+uint32_t rattle_est_half_order(const rattle_est_config_t *cfg);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_ESTIMATOR_H */

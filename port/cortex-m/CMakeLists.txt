@@ -51,3 +51,55 @@ endforeach()
 rattle_cm_test(target.runner.pass cm_selftest_0)
 rattle_cm_test(target.runner.failed_check_fails cm_selftest_1 WILL_FAIL)
 rattle_cm_test(target.runner.fault_fails cm_selftest_2 WILL_FAIL)
+
+# --- host-built generators -----------------------------------------------------------------------
+# The lib sources, compiled by the HOST cc into each generator (no dependency on a host build dir).
+file(GLOB CM_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/*.c)
+set(CM_HOST_CFLAGS -std=c11 -O2 -Wall -Wextra -Wconversion -Wsign-conversion -Werror
+    -I${PROJECT_SOURCE_DIR}/lib/include)
+
+# cm_lib_has(<out> <symbol>...): TRUE if lib/src defines every symbol (a parallel team fills lib
+# in over time; parts of the on-target suite appear as the functions they test do).
+function(cm_lib_has out)
+  set(all "")
+  foreach(f ${CM_LIB_SOURCES})
+    file(READ ${f} txt)
+    string(APPEND all "${txt}")
+  endforeach()
+  foreach(sym ${ARGN})
+    if(NOT all MATCHES "\n[a-z_0-9 \t*]*[ *]${sym}\\(")
+      set(${out} FALSE PARENT_SCOPE)
+      return()
+    endif()
+  endforeach()
+  set(${out} TRUE PARENT_SCOPE)
+endfunction()
+
+# cm_host_tool(<name> <sources>...): build a host executable from the given sources + lib sources.
+function(cm_host_tool name)
+  set(exe ${CM_GEN}/${name})
+  add_custom_command(OUTPUT ${exe}
+    COMMAND ${RATTLE_HOST_CC} ${CM_HOST_CFLAGS} ${ARGN} ${CM_LIB_SOURCES} -o ${exe}
+    DEPENDS ${ARGN} ${CM_LIB_SOURCES}
+    COMMENT "Host cc: ${name} (links the host build of lib)" VERBATIM)
+endfunction()
+
+# --- bit-exact fixed-point vectors ---------------------------------------------------------------
+set(FV_PER_FN 600 CACHE STRING "random vectors per fixed-point function in the bit-exact test")
+cm_lib_has(CM_HAVE_FIX rattle_sat32 rattle_rshift_round rattle_q16_add_sat rattle_q16_sub_sat
+  rattle_q16_mul rattle_q31_mul rattle_q30_mul rattle_div_q rattle_udiv_q64 rattle_isqrt64
+  rattle_sqrt_uq rattle_log2_uq rattle_exp2_uq rattle_exp_neg_q16 rattle_sincos_q31 rattle_asin_q30)
+if(CM_HAVE_FIX)
+  cm_host_tool(fix_vectors_gen -I${CM_DIR}/vectors ${CM_DIR}/vectors/fix_vectors_gen.c
+    ${CM_DIR}/vectors/fix_eval.c)
+  add_custom_command(OUTPUT ${CM_GEN}/fix_vectors.c
+    COMMAND ${CM_GEN}/fix_vectors_gen ${FV_PER_FN} ${CM_GEN}/fix_vectors.c
+    DEPENDS ${CM_GEN}/fix_vectors_gen
+    COMMENT "Recording fixed-point vectors with the host build of lib" VERBATIM)
+  rattle_cm_image(cm_test_fix_bitexact
+    SOURCES test/test_fix_bitexact.c vectors/fix_eval.c ${CM_GEN}/fix_vectors.c ${TT_SOURCES}
+    LIBS rattle INCLUDES ${CM_DIR}/vectors)
+  rattle_cm_test(target.fix.bitexact cm_test_fix_bitexact)
+else()
+  message(STATUS "port/cortex-m: lib/src lacks some fix.h functions; fix bit-exact test skipped")
+endif()

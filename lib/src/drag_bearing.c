@@ -1,17 +1,17 @@
-/* Palmgren bearing torque (Eq. 1): T_bf = T_0 + T_1, evaluated in the log2
- * domain. */
+/* Palmgren bearing torque (Eq. 1): T_bf = T_0 + T_1, evaluated in the log2 domain. */
 #include "drag_internal.h"
 
 #include <stddef.h>
 
-/* log2 constants in Q24 (docs/drag.md derives them; computed in double and
- * rounded). With f0 in 1e-3, dm in um, speed in rad/s and nu in mm^2/s: log2
- * T_0 [N m] = K_HI + log2 f0 + (2/3) (log2 nu + log2 w) + 3 log2 dm     (nu n
- * >= 2000) log2 T_0 [N m] = K_LO + log2 f0 + 3 log2 dm (nu n < 2000) K_HI =
- * log2(1e-10) - 10 log2(1000) + (2/3) log2(60 / (2 pi)), K_LO = log2(160e-10) -
- * 10 log2(1000). */
-#define K_HI_Q24      ((int64_t)-2192897237)
-#define K_LO_Q24      ((int64_t)-2106466638)
+/* log2 constants in Q24 (computed in double and rounded; docs/drag.md derives them).
+ * With f0 in 1e-3, dm in um, speed w in rad/s and nu in mm^2/s, T_0 in N m:
+ *   nu n >= 2000: log2 T_0 = K_HI + log2 f0 + (2/3) (log2 nu + log2 w) + 3 log2 dm
+ *   nu n <  2000: log2 T_0 = K_LO + log2 f0 + 3 log2 dm
+ *   K_HI = log2(1e-10) - 4 log2(1000) + (2/3) log2(60 / (2 pi))
+ *   K_LO = log2(160e-10) - 4 log2(1000)
+ * (1e-7 N mm = 1e-10 N m; f0 carries 1e-3, dm^3 carries 1e-9 to mm^3.) */
+#define K_HI_Q24      ((int64_t)-1189708543)
+#define K_LO_Q24      ((int64_t)-1103277945)
 #define LOG2_2000_Q24 ((int64_t)183975332) /* log2(2000) */
 #define LOG2_RPM_Q24  ((int64_t)54616456)  /* log2(60 / (2 pi)): rad/s to rpm */
 

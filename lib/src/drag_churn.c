@@ -1,17 +1,16 @@
 /* Churning torque (Eq. 2-3) as one power law in the log2 domain:
  *   T_ch = 0.68 rho S_m (h/d)^0.45 (V0/d^3)^0.1 g^0.6 w^0.59 r^1.98 nu^0.21
- * (0.5 * 1.36 = 0.68; Re^-0.21 Fr^-0.6 contribute w^-1.41 r^-1.02 nu^0.21
- * g^0.6). All exponents are multiples of 0.01, so the sum is formed exactly in
- * units of 0.01 * Q24 and divided by 100 once. */
+ * (0.5 * 1.36 = 0.68; Re^-0.21 Fr^-0.6 contribute w^-1.41 r^-1.02 nu^0.21 g^0.6). All exponents
+ * are multiples of 0.01, so the sum is formed exactly in units of 0.01 * Q24 and divided by 100
+ * once, with rounding. */
 #include "drag_internal.h"
 
 #include <stddef.h>
 
-/* 100 * [log2(0.68) - log2(1e3) - log2(1e6) - 1.98 log2(1e6) + 0.1 log2(1e9) -
- * 0.21 log2(1e6)
- *        + 0.6 log2(9.80665)] in Q24: density 1e-3 kg/m^3, area mm^2, radius
- * um, V0/d^3 with V0 in mm^3 and d in um, nu from mm^2/s to m^2/s, standard
- * gravity. */
+/* 100 * [log2(0.68) - log2(1e3) - log2(1e6) - 1.98 log2(1e6) + 0.1 log2(1e9)
+ *        - 0.21 log2(1e6) + 0.6 log2(9.80665)] in Q24:
+ * density in 1e-3 kg/m^3, area in mm^2, radius in um, V0/d^3 with V0 in mm^3 and d in um,
+ * nu from mm^2/s to m^2/s, standard gravity. */
 #define C100_Q24 ((int64_t)-115994131181)
 
 rattle_err_t rattle_drag_churn(const rattle_drag_params_t *p, rattle_log2_t log2_nu,

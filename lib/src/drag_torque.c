@@ -1,5 +1,4 @@
-/* Total drag torque on a wheel gear, and the caller-owned re-evaluation cache.
- */
+/* Total drag torque on a wheel gear, and the caller-owned re-evaluation cache. */
 #include "drag_internal.h"
 
 #include <stddef.h>
@@ -29,8 +28,7 @@ rattle_err_t rattle_drag_torque(const rattle_drag_params_t *p, const rattle_oil_
         return RATTLE_ERR_ABOVE_MAX;
     }
     if (p->mode == (uint8_t)RATTLE_DRAG_CONSTANT) {
-        /* 1e-6 N m to UQ4.28; t_const <= 5e6 so the product fits 64 bits, the
-         * result 32 bits. */
+        /* 1e-6 N m to UQ4.28; t_const <= 5e6: the product fits 64 bits, the result 32. */
         out->total = (rattle_torque_t)(((uint64_t)p->t_const * ((uint64_t)1 << RATTLE_TORQUE_FRAC) +
                                         500000u) /
                                        1000000u);

@@ -1,8 +1,7 @@
-/* Oil kinematic viscosity against temperature: two-point Walther / ASTM D341
- * line in the log2 domain. log10 log10 Z = A - B log10 T is the same straight
- * line as log2 log2 Z = A' - B log2 T (both axes only scale and shift), so the
- * line through the 40 and 100 degC points is interpolated directly in Q7.24
- * log2 coordinates. Z = nu + 0.7, nu in mm^2/s. */
+/* Oil kinematic viscosity against temperature: two-point Walther / ASTM D341 line in the log2
+ * domain. log10 log10 Z = A - B log10 T is the same straight line as log2 log2 Z = A' - B log2 T
+ * (both axes only scale and shift), so the line through the 40 and 100 degC points is
+ * interpolated directly in Q7.24 log2 coordinates. Z = nu + 0.7, nu in mm^2/s. */
 #include "rattle/drag.h"
 
 #include <stddef.h>
@@ -50,8 +49,7 @@ rattle_err_t rattle_oil_check(const rattle_oil_params_t *oil, rattle_diag_t *dia
     return oil_fail(diag, RATTLE_FIELD_NONE, RATTLE_OK);
 }
 
-/* log2(log2(Z)) for Z = nu + 0.7, nu in 1e-3 mm^2/s (>= 1000, so Z >= 1.7 and
- * log2 Z > 0.76). */
+/* log2(log2(Z)) for Z = nu + 0.7, nu in 1e-3 mm^2/s (>= 1000, so Z >= 1.7, log2 Z > 0.76). */
 static rattle_err_t walther_y(uint32_t nu_milli, int64_t *y)
 {
     rattle_log2_t lz_raw;
@@ -97,8 +95,7 @@ rattle_err_t rattle_oil_log2_viscosity(const rattle_oil_params_t *oil, rattle_q1
     if (err != RATTLE_OK) {
         return err;
     }
-    /* y = y40 + (y100 - y40) (x - x40) / (x100 - x40); |num| < 2^30 * 2^26: fits
-     * int64. */
+    /* y = y40 + (y100 - y40) (x - x40) / (x100 - x40); |num| < 2^30 * 2^26 fits int64. */
     int32_t dy;
     err = rattle_div_q((y100 - y40) * ((int64_t)x - X40_Q24), DX_Q24, 0u, &dy);
     if (err != RATTLE_OK) {

@@ -1,0 +1,141 @@
+/* sin/cos by a 1024-entry sine table (fix_tables.c) with a Taylor correction, and asin by
+ * CORDIC vectoring. Integer only. Costs (x86-64, see tests/bench): rattle_sincos_q31 ~ 50
+ * instructions, rattle_sincos_fast_q31 ~ 25, rattle_asin_q30 ~ 400 (one isqrt64 + 31 CORDIC
+ * steps). */
+#include "rattle/fix.h"
+
+#include <stddef.h>
+
+#include "fix_tables.h"
+
+/* Table index step: 2^32 / 1024 phase units. */
+#define SIN_SHIFT 22u
+
+/* Quarter turn as a signed phase. */
+#define QUARTER_TURN ((int32_t)0x40000000)
+
+/* Arithmetic right shift (floor division by 2^s) of int64, s 0..63, portable. */
+static int64_t asr64(int64_t v, unsigned s)
+{
+    int64_t r;
+    if (s == 0u) {
+        r = v;
+    } else if (v >= 0) {
+        r = (int64_t)((uint64_t)v >> s);
+    } else {
+        r = -(int64_t)((uint64_t)(-(v + 1)) >> s) - 1;
+    }
+    return r;
+}
+
+/* Q31 product a * b rounded (half up), as int64 (no saturation needed by the callers). */
+static int64_t mul31(int64_t a, int64_t b)
+{
+    return asr64((a * b) + ((int64_t)1 << 30), 31u);
+}
+
+static int32_t clamp_q31(int64_t v)
+{
+    int32_t r;
+    if (v > (int64_t)RATTLE_Q31_MAX) {
+        r = RATTLE_Q31_MAX;
+    } else if (v < -(int64_t)RATTLE_Q31_MAX) {
+        r = -RATTLE_Q31_MAX;
+    } else {
+        r = (int32_t)v;
+    }
+    return r;
+}
+
+/* round(sqrt(n)) for n <= 2^60. */
+static uint32_t isqrt_round(uint64_t n)
+{
+    const uint32_t s = rattle_isqrt64(n);
+    return ((n - ((uint64_t)s * s)) > (uint64_t)s) ? (s + 1u) : s;
+}
+
+/* Split a phase into the nearest table index k (0..1023) and the offset d = phase - k 2^22 in
+ * radians, Q0.31, |d| <= pi/1024. */
+static void split_phase(rattle_angle_t phase, uint32_t *k, int64_t *d_rad)
+{
+    const uint32_t kr = (phase + (1u << (SIN_SHIFT - 1u))) >> SIN_SHIFT; /* wraps mod 2^32 */
+    const uint32_t du = phase - (kr << SIN_SHIFT); /* two's complement offset, |d| <= 2^21 */
+    const int64_t d = (du < 0x80000000u) ? (int64_t)du : -(int64_t)(0u - du);
+    *k = kr & (RATTLE_FIX_SIN_N - 1u);
+    /* d turns * 2^-32 * 2 pi rad, in Q31: d * pi (Q29) / 2^29 */
+    *d_rad = asr64((d * RATTLE_FIX_PI_Q29) + ((int64_t)1 << 28), 29u);
+}
+
+void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
+{
+    uint32_t k;
+    int64_t d;
+    split_phase(phase, &k, &d);
+    const int64_t sa = rattle_fix_sin_q31[k];
+    const int64_t ca = rattle_fix_sin_q31[(k + (RATTLE_FIX_SIN_N / 4u)) & (RATTLE_FIX_SIN_N - 1u)];
+    /* sin(a + d) = sa cos d + ca sin d; 1 - cos d = d^2/2 (error d^4/24 < 4e-12),
+     * sin d = d - d^3/6 (error d^5/120 < 3e-15). */
+    const int64_t d2 = mul31(d, d);
+    const int64_t omc = asr64(d2 + 1, 1u);                           /* 1 - cos d */
+    const int64_t sd = d - mul31(mul31(d, d2), RATTLE_FIX_INV6_Q31); /* sin d */
+    if (s != NULL) {
+        *s = clamp_q31(sa - mul31(sa, omc) + mul31(ca, sd));
+    }
+    if (c != NULL) {
+        *c = clamp_q31(ca - mul31(ca, omc) - mul31(sa, sd));
+    }
+}
+
+void rattle_sincos_fast_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
+{
+    uint32_t k;
+    int64_t d;
+    split_phase(phase, &k, &d);
+    const int64_t sa = rattle_fix_sin_q31[k];
+    const int64_t ca = rattle_fix_sin_q31[(k + (RATTLE_FIX_SIN_N / 4u)) & (RATTLE_FIX_SIN_N - 1u)];
+    /* first order: sin(a + d) ~ sa + ca d, cos(a + d) ~ ca - sa d; error <= d^2/2 < 4.8e-6 */
+    if (s != NULL) {
+        *s = clamp_q31(sa + mul31(ca, d));
+    }
+    if (c != NULL) {
+        *c = clamp_q31(ca - mul31(sa, d));
+    }
+}
+
+rattle_err_t rattle_asin_q30(rattle_q30_t x, int32_t *phase)
+{
+    rattle_err_t err = RATTLE_OK;
+    if (phase == NULL) {
+        err = RATTLE_ERR_NULL;
+    } else if ((x > RATTLE_Q30_ONE) || (x < -RATTLE_Q30_ONE)) {
+        *phase = (x > 0) ? QUARTER_TURN : -QUARTER_TURN;
+        err = RATTLE_ERR_DOMAIN;
+    } else {
+        /* asin x = atan2(x, sqrt(1 - x^2)); 1 - x^2 is exact in Q60 and its root is rounded to
+         * Q30. Both legs are then scaled to Q50 so the CORDIC shifts lose nothing relevant;
+         * the vector grows by 1.647 per run, |v| < 2^52 fits int64. */
+        const uint64_t one_m = ((uint64_t)1u << 60) - (uint64_t)((int64_t)x * x);
+        const uint32_t root = isqrt_round(one_m);
+        int64_t vx = (int64_t)root * ((int64_t)1 << 20);
+        int64_t vy = (int64_t)x * ((int64_t)1 << 20);
+        uint32_t z = 0u; /* accumulated angle, turns * 2^32, two's complement */
+        for (unsigned i = 0u; i < RATTLE_FIX_ATAN_N; i++) {
+            const int64_t sx = asr64(vx, i);
+            const int64_t sy = asr64(vy, i);
+            if (vy > 0) {
+                vx += sy;
+                vy -= sx;
+                z += rattle_fix_atan_turn32[i];
+            } else if (vy < 0) {
+                vx -= sy;
+                vy += sx;
+                z -= rattle_fix_atan_turn32[i];
+            } else {
+                /* on the axis: done, the remaining steps change nothing */
+            }
+        }
+        /* z is within [-2^30, 2^30] as a two's complement value */
+        *phase = (z < 0x80000000u) ? (int32_t)z : -(int32_t)(0u - z);
+    }
+    return err;
+}

@@ -75,12 +75,15 @@ function(cm_lib_has out)
   set(${out} TRUE PARENT_SCOPE)
 endfunction()
 
-# cm_host_tool(<name> <sources>...): build a host executable from the given sources + lib sources.
+# cm_host_tool(<name> INCLUDES <dirs>... SOURCES <files>...): a host executable built from the
+# given sources plus the lib sources.
 function(cm_host_tool name)
+  cmake_parse_arguments(HT "" "" "INCLUDES;SOURCES" ${ARGN})
   set(exe ${CM_GEN}/${name})
+  list(TRANSFORM HT_INCLUDES PREPEND -I)
   add_custom_command(OUTPUT ${exe}
-    COMMAND ${RATTLE_HOST_CC} ${CM_HOST_CFLAGS} ${ARGN} ${CM_LIB_SOURCES} -o ${exe}
-    DEPENDS ${ARGN} ${CM_LIB_SOURCES}
+    COMMAND ${RATTLE_HOST_CC} ${CM_HOST_CFLAGS} ${HT_INCLUDES} ${HT_SOURCES} ${CM_LIB_SOURCES} -o ${exe}
+    DEPENDS ${HT_SOURCES} ${CM_LIB_SOURCES}
     COMMENT "Host cc: ${name} (links the host build of lib)" VERBATIM)
 endfunction()
 
@@ -90,8 +93,8 @@ cm_lib_has(CM_HAVE_FIX rattle_sat32 rattle_rshift_round rattle_q16_add_sat rattl
   rattle_q16_mul rattle_q31_mul rattle_q30_mul rattle_div_q rattle_udiv_q64 rattle_isqrt64
   rattle_sqrt_uq rattle_log2_uq rattle_exp2_uq rattle_exp_neg_q16 rattle_sincos_q31 rattle_asin_q30)
 if(CM_HAVE_FIX)
-  cm_host_tool(fix_vectors_gen -I${CM_DIR}/vectors ${CM_DIR}/vectors/fix_vectors_gen.c
-    ${CM_DIR}/vectors/fix_eval.c)
+  cm_host_tool(fix_vectors_gen INCLUDES ${CM_DIR}/vectors
+    SOURCES ${CM_DIR}/vectors/fix_vectors_gen.c ${CM_DIR}/vectors/fix_eval.c)
   add_custom_command(OUTPUT ${CM_GEN}/fix_vectors.c
     COMMAND ${CM_GEN}/fix_vectors_gen ${FV_PER_FN} ${CM_GEN}/fix_vectors.c
     DEPENDS ${CM_GEN}/fix_vectors_gen
@@ -103,3 +106,11 @@ if(CM_HAVE_FIX)
 else()
   message(STATUS "port/cortex-m: lib/src lacks some fix.h functions; fix bit-exact test skipped")
 endif()
+
+# --- CAN HAL: the lock-free receive ring ---------------------------------------------------------
+add_library(rattle_cm_can STATIC can_ring.c)
+target_include_directories(rattle_cm_can PUBLIC ${CM_DIR})
+target_link_libraries(rattle_cm_can PUBLIC rattle)
+rattle_warnings(rattle_cm_can)
+rattle_cm_image(cm_test_can_ring SOURCES test/test_can_ring.c ${TT_SOURCES} LIBS rattle_cm_can)
+rattle_cm_test(target.can.ring cm_test_can_ring)

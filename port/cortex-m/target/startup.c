@@ -67,6 +67,11 @@ static void unexpected_handler(void)
     fault("unexpected interrupt");
 }
 
+/* Weak hooks a board or test overrides (a real ECU adds its CAN RX interrupt handler to the
+ * external-interrupt part of the table, see docs/porting.md). */
+void rattle_pendsv_handler(void) __attribute__((weak, alias("unexpected_handler")));
+void rattle_systick_handler(void) __attribute__((weak, alias("unexpected_handler")));
+
 typedef void (*rattle_vector_t)(void);
 
 /* Cortex-M4 core exceptions, then the first 32 external interrupts of the MPS2 AN386
@@ -86,7 +91,7 @@ __attribute__((section(".isr_vector"), used)) static const rattle_vector_t vecto
     unexpected_handler, /* SVCall */
     unexpected_handler, /* DebugMonitor */
     unexpected_handler, /* reserved */
-    unexpected_handler, /* PendSV */
-    unexpected_handler, /* SysTick */
+    rattle_pendsv_handler,
+    rattle_systick_handler,
     [16 ... 47] = unexpected_handler,
 };

@@ -91,7 +91,8 @@ endfunction()
 set(FV_PER_FN 600 CACHE STRING "random vectors per fixed-point function in the bit-exact test")
 cm_lib_has(CM_HAVE_FIX rattle_sat32 rattle_rshift_round rattle_q16_add_sat rattle_q16_sub_sat
   rattle_q16_mul rattle_q31_mul rattle_q30_mul rattle_div_q rattle_udiv_q64 rattle_isqrt64
-  rattle_sqrt_uq rattle_log2_uq rattle_exp2_uq rattle_exp_neg_q16 rattle_sincos_q31 rattle_asin_q30)
+  rattle_sqrt_uq rattle_log2_uq rattle_exp2_uq rattle_exp_neg_q16 rattle_sincos_q31 rattle_asin_q30
+  rattle_sincos_fast_q31)
 if(CM_HAVE_FIX)
   cm_host_tool(fix_vectors_gen INCLUDES ${CM_DIR}/vectors
     SOURCES ${CM_DIR}/vectors/fix_vectors_gen.c ${CM_DIR}/vectors/fix_eval.c)

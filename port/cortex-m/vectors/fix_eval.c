@@ -87,6 +87,11 @@ void fv_eval(const fv_in_t *in, fv_out_t *out)
         out->r0 = bits_i32(s);
         out->r1 = bits_i32(c);
         break;
+    case FV_SINCOS_FAST_Q31:
+        rattle_sincos_fast_q31((rattle_angle_t)in->a, &s, &c);
+        out->r0 = bits_i32(s);
+        out->r1 = bits_i32(c);
+        break;
     case FV_ASIN_Q30:
         out->err = rattle_asin_q30(as_i32(in->a), &r32);
         out->r0 = bits_i32(r32);
@@ -101,8 +106,8 @@ void fv_eval(const fv_in_t *in, fv_out_t *out)
 const char *fv_fn_name(uint8_t fn)
 {
     static const char *const names[FV_FN_COUNT] = {
-        "sat32",   "rshift_round", "q16_add_sat", "q16_sub_sat", "q16_mul", "q31_mul",
-        "q30_mul", "div_q",        "udiv_q64",    "isqrt64",     "sqrt_uq", "log2_uq",
-        "exp2_uq", "exp_neg_q16",  "sincos_q31",  "asin_q30"};
+        "sat32",   "rshift_round", "q16_add_sat", "q16_sub_sat", "q16_mul",        "q31_mul",
+        "q30_mul", "div_q",        "udiv_q64",    "isqrt64",     "sqrt_uq",        "log2_uq",
+        "exp2_uq", "exp_neg_q16",  "sincos_q31",  "asin_q30",    "sincos_fast_q31"};
     return (fn < (uint8_t)FV_FN_COUNT) ? names[fn] : "?";
 }

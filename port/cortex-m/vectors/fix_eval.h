@@ -9,22 +9,23 @@
 
 /* Functions of lib/include/rattle/fix.h under test. */
 typedef enum fv_fn {
-    FV_SAT32 = 0,    /* a: int64 x */
-    FV_RSHIFT_ROUND, /* a: int64 x, k: sh */
-    FV_Q16_ADD_SAT,  /* a, b: Q15.16 */
-    FV_Q16_SUB_SAT,  /* a, b: Q15.16 */
-    FV_Q16_MUL,      /* a, b: Q15.16 */
-    FV_Q31_MUL,      /* a, b: Q0.31 */
-    FV_Q30_MUL,      /* a, b: Q1.30 */
-    FV_DIV_Q,        /* a: int64 num, b: int64 den, k: frac */
-    FV_UDIV_Q64,     /* a: uint64 num, b: uint64 den, k: frac */
-    FV_ISQRT64,      /* a: uint64 x */
-    FV_SQRT_UQ,      /* a: uint32 x, k: frac */
-    FV_LOG2_UQ,      /* a: uint64 x, k: frac */
-    FV_EXP2_UQ,      /* a: Q7.24 y, k: frac */
-    FV_EXP_NEG_Q16,  /* a: Q15.16 x */
-    FV_SINCOS_Q31,   /* a: phase */
-    FV_ASIN_Q30,     /* a: Q1.30 x */
+    FV_SAT32 = 0,       /* a: int64 x */
+    FV_RSHIFT_ROUND,    /* a: int64 x, k: sh */
+    FV_Q16_ADD_SAT,     /* a, b: Q15.16 */
+    FV_Q16_SUB_SAT,     /* a, b: Q15.16 */
+    FV_Q16_MUL,         /* a, b: Q15.16 */
+    FV_Q31_MUL,         /* a, b: Q0.31 */
+    FV_Q30_MUL,         /* a, b: Q1.30 */
+    FV_DIV_Q,           /* a: int64 num, b: int64 den, k: frac */
+    FV_UDIV_Q64,        /* a: uint64 num, b: uint64 den, k: frac */
+    FV_ISQRT64,         /* a: uint64 x */
+    FV_SQRT_UQ,         /* a: uint32 x, k: frac */
+    FV_LOG2_UQ,         /* a: uint64 x, k: frac */
+    FV_EXP2_UQ,         /* a: Q7.24 y, k: frac */
+    FV_EXP_NEG_Q16,     /* a: Q15.16 x */
+    FV_SINCOS_Q31,      /* a: phase */
+    FV_ASIN_Q30,        /* a: Q1.30 x */
+    FV_SINCOS_FAST_Q31, /* a: phase */
     FV_FN_COUNT
 } fv_fn_t;
 

@@ -108,12 +108,15 @@ int main(int argc, char **argv)
         const uint64_t xneg = (i % 40u == 0u) ? sx32(rnd_mag(31u)) : (uint64_t)0 - rnd_mag(31u);
         emit(FV_EXP_NEG_Q16, sx32(xneg), 0u, 0u);
         emit(FV_SINCOS_Q31, rnd() & 0xFFFFFFFFu, 0u, 0u);
+        emit(FV_SINCOS_FAST_Q31, rnd() & 0xFFFFFFFFu, 0u, 0u);
         const uint64_t xs = (i % 40u == 0u) ? rnd_signed(32u) : rnd_signed(31u);
         emit(FV_ASIN_Q30, sx32(xs), 0u, 0u);
     }
     for (uint64_t q = 0; q < 16u; q++) { /* sin/cos at the quadrant and octant boundaries */
         emit(FV_SINCOS_Q31, q << 28, 0u, 0u);
         emit(FV_SINCOS_Q31, (q << 28) - 1u, 0u, 0u);
+        emit(FV_SINCOS_FAST_Q31, q << 28, 0u, 0u);
+        emit(FV_SINCOS_FAST_Q31, (q << 28) - 1u, 0u, 0u);
     }
     emit(FV_ASIN_Q30, 0x40000000u, 0u, 0u);
     emit(FV_ASIN_Q30, sx32(0xC0000000u), 0u, 0u);

@@ -134,8 +134,17 @@ rattle_err_t rattle_asin_q30(rattle_q30_t x, int32_t *phase)
                 /* on the axis: done, the remaining steps change nothing */
             }
         }
-        /* z is within [-2^30, 2^30] as a two's complement value */
-        *phase = (z < 0x80000000u) ? (int32_t)z : -(int32_t)(0u - z);
+        /* z is within a few LSB of [-2^30, 2^30] (two's complement); CORDIC may overshoot
+         * +-1/4 turn by its residual, so clamp to the documented range. */
+        int32_t zs = (z < 0x80000000u) ? (int32_t)z : -(int32_t)(0u - z);
+        if (zs > QUARTER_TURN) {
+            zs = QUARTER_TURN;
+        } else if (zs < -QUARTER_TURN) {
+            zs = -QUARTER_TURN;
+        } else {
+            /* in range */
+        }
+        *phase = zs;
     }
     return err;
 }

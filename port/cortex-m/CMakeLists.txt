@@ -115,3 +115,34 @@ target_link_libraries(rattle_cm_can PUBLIC rattle)
 rattle_warnings(rattle_cm_can)
 rattle_cm_image(cm_test_can_ring SOURCES test/test_can_ring.c ${TT_SOURCES} LIBS rattle_cm_can)
 rattle_cm_test(target.can.ring cm_test_can_ring)
+
+# --- benchmark image (instruction counts, state sizes, measured stack); run by `report` -------
+cm_lib_has(CM_HAVE_EST rattle_est_init rattle_est_push rattle_est_get)
+if(CM_HAVE_EST)
+  rattle_cm_image(cm_bench SOURCES bench/bench_main.c bench/bench_signal.c target/bench_mark.c
+    LIBS rattle INCLUDES ${CM_DIR}/bench)
+endif()
+
+# --- analysis build of lib: same sources and flags as `rattle`, plus the call graph ------------
+add_library(cm_lib_callgraph OBJECT ${CM_LIB_SOURCES})
+target_include_directories(cm_lib_callgraph PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
+target_compile_options(cm_lib_callgraph PRIVATE -ffreestanding -fno-builtin -fstack-usage
+  -fcallgraph-info=su)
+rattle_warnings(cm_lib_callgraph)
+
+rattle_cm_image(cm_lib_whole SOURCES target/lib_whole_main.c)
+target_link_options(cm_lib_whole PRIVATE -Wl,--no-gc-sections)
+target_link_libraries(cm_lib_whole PRIVATE -Wl,--whole-archive rattle -Wl,--no-whole-archive)
+
+# --- checks that fail the build's tests: purity of lib ------------------------------------------
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME target.lib.purity COMMAND ${Python3_EXECUTABLE} ${CM_DIR}/tools/lib_report.py
+  --lib $<TARGET_FILE:rattle> --tool-prefix arm-none-eabi-)
+set_tests_properties(target.lib.purity PROPERTIES LABELS target)
+# the call graph must be bounded: no recursion, no dynamic frame, no indirect call
+add_test(NAME target.lib.stack_bounded COMMAND sh -c "${Python3_EXECUTABLE} ${CM_DIR}/tools/stack_depth.py --image $<TARGET_FILE:cm_lib_whole> --objdump arm-none-eabi-objdump $(find ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/cm_lib_callgraph.dir -name '*.ci')")
+set_tests_properties(target.lib.stack_bounded PROPERTIES LABELS target)
+
+# --- `report`: everything of report.sh ---------------------------------------------------------
+add_custom_target(report COMMAND ${CM_DIR}/report.sh ${CMAKE_BINARY_DIR}
+  DEPENDS rattle cm_lib_callgraph cm_lib_whole USES_TERMINAL VERBATIM)

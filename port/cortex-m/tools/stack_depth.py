@@ -122,7 +122,8 @@ def main():
             if d[0] > best[0]:
                 best = d
         onpath.discard(fn)
-        memo[fn] = (own + best[0], [f"{fn}({own})"] + best[1])
+        short = fn.rsplit("/", 1)[-1]  # static functions are titled "path/file.c:name"
+        memo[fn] = (own + best[0], [f"{short}({own})"] + best[1])
         return memo[fn]
 
     public = sorted(n for n in frames if n.startswith("rattle_"))

@@ -1,0 +1,210 @@
+/* Per-block (once per excitation period) part of the estimator: the least-squares fit of one
+ * period's samples to a0 + a cos(phase) + b sin(phase), and the exact integer helpers it needs.
+ *
+ * The normal equations need sums of cos, sin, cos 2phi and sin 2phi over the block's phases
+ * phi_k = phi_0 + k dphi, k = 0 .. n-1. They are geometric series with closed forms:
+ *   sum e^{i phi_k}  = e^{i (phi_0 + (n-1) dphi / 2)} sin(n dphi / 2) / sin(dphi / 2)
+ *   sum e^{i 2phi_k} = e^{i (2 phi_0 + (n-1) dphi)}  sin(n dphi) / sin(dphi)
+ * so the hot path accumulates only the data sums (x, x cos, x sin, x^2). */
+#include "estimator_internal.h"
+
+#define Q30_ONE ((int64_t)1 << 30)
+
+/* a / b rounded to nearest, ties away from zero; b > 0; |a| < 2^62. */
+static int64_t div_round(int64_t a, int64_t b)
+{
+    return (a >= 0) ? (a + b / 2) / b : -((-a + b / 2) / b);
+}
+
+/* a * 2^-sh rounded to nearest, ties away from zero, without relying on signed shifts. */
+static int64_t shr_round(int64_t a, unsigned sh)
+{
+    const int64_t half = (int64_t)1 << (sh - 1u);
+    const uint64_t mag = (a >= 0) ? (uint64_t)a : (uint64_t)(-a);
+    const int64_t r = (int64_t)((mag + (uint64_t)half) >> sh);
+    return (a >= 0) ? r : -r;
+}
+
+static int64_t clamp64(int64_t v, int64_t lim)
+{
+    if (v > lim) {
+        return lim;
+    }
+    if (v < -lim) {
+        return -lim;
+    }
+    return v;
+}
+
+static int32_t sat32(int64_t v)
+{
+    if (v > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (v < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (int32_t)v;
+}
+
+/* Taylor coefficients in Q30 for x in [0, pi/4]; truncation error < 2e-10. */
+#define S3       (-178956971) /* -1/6 */
+#define S5       (8947849)    /* 1/120 */
+#define S7       (-213044)    /* -1/5040 */
+#define S9       (2959)       /* 1/362880 */
+#define C2       (-536870912) /* -1/2 */
+#define C4       (44739243)   /* 1/24 */
+#define C6       (-1491308)   /* -1/720 */
+#define C8       (26630)      /* 1/40320 */
+#define C10      (-296)       /* -1/3628800 */
+#define PI_2_Q30 1686629713   /* pi/2 in Q30 */
+
+static int64_t mul30(int64_t a, int64_t b)
+{
+    return shr_round(a * b, 30u);
+}
+
+void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c)
+{
+    const uint32_t quadrant = angle >> 30;
+    uint32_t r = angle & 0x3FFFFFFFu;
+    const int mirror = r > 0x20000000u;
+    if (mirror) {
+        r = 0x40000000u - r;
+    }
+    /* r <= 2^29 (1/8 turn) -> x = r * 2 pi / 2^32 rad = r * (pi/2) / 2^30, in Q30 */
+    const int64_t x = shr_round((int64_t)r * PI_2_Q30, 30u);
+    const int64_t x2 = mul30(x, x);
+    const int64_t sp =
+        mul30(x, Q30_ONE + mul30(x2, S3 + mul30(x2, S5 + mul30(x2, S7 + mul30(x2, S9)))));
+    const int64_t cp =
+        Q30_ONE + mul30(x2, C2 + mul30(x2, C4 + mul30(x2, C6 + mul30(x2, C8 + mul30(x2, C10)))));
+    const int64_t sr = mirror ? cp : sp;
+    const int64_t cr = mirror ? sp : cp;
+    int64_t so;
+    int64_t co;
+    switch (quadrant) {
+    case 0u:
+        so = sr;
+        co = cr;
+        break;
+    case 1u:
+        so = cr;
+        co = -sr;
+        break;
+    case 2u:
+        so = -sr;
+        co = -cr;
+        break;
+    default:
+        so = -cr;
+        co = sr;
+        break;
+    }
+    if (s) {
+        *s = so;
+    }
+    if (c) {
+        *c = co;
+    }
+}
+
+uint32_t rattle_est_isqrt64(uint64_t x)
+{
+    uint64_t res = 0;
+    uint64_t bit = (uint64_t)1 << 62;
+    for (unsigned i = 0; i < 32u; i++) {
+        if (x >= res + bit) {
+            x -= res + bit;
+            res = (res >> 1) + bit;
+        } else {
+            res >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (uint32_t)res;
+}
+
+/* sin(a(n)) / sin(a(1)) in Q30, for the geometric sums; 0 on failure. */
+static int ratio_q30(uint32_t num_angle, uint32_t den_angle, int64_t *out)
+{
+    int64_t sn;
+    int64_t sd;
+    rattle_est_sincos_q30(num_angle, &sn, (int64_t *)0);
+    rattle_est_sincos_q30(den_angle, &sd, (int64_t *)0);
+    if (sd <= 0) {
+        return 0;
+    }
+    const int64_t r = div_round(sn * Q30_ONE, sd);
+    /* a block spans one period, so |ratio| < ~2; anything larger is not a period block */
+    if (r > 4 * Q30_ONE || r < -4 * Q30_ONE) {
+        return 0;
+    }
+    *out = r;
+    return 1;
+}
+
+int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
+                         uint16_t *quality)
+{
+    const uint32_t nu = blk->n;
+    if (nu < RATTLE_EST_MIN_SAMPLES_PER_PERIOD || blk->dphi == 0u) {
+        return 0;
+    }
+    const int64_t n = (int64_t)nu;
+    const uint64_t ndphi = (uint64_t)nu * blk->dphi;
+    const uint64_t spanphi = (uint64_t)(nu - 1u) * blk->dphi;
+    int64_t d1;
+    int64_t d2;
+    if (!ratio_q30((uint32_t)(ndphi >> 1), blk->dphi >> 1, &d1) ||
+        !ratio_q30((uint32_t)ndphi, blk->dphi, &d2)) {
+        return 0;
+    }
+    int64_t s1;
+    int64_t c1;
+    int64_t s2;
+    int64_t c2;
+    rattle_est_sincos_q30(blk->phase0 + (uint32_t)(spanphi >> 1), &s1, &c1);
+    rattle_est_sincos_q30(2u * blk->phase0 + (uint32_t)spanphi, &s2, &c2);
+    const int64_t nq = n * Q30_ONE;
+    /* mean of cos, sin, cos 2phi, sin 2phi over the block, Q30 */
+    const int64_t mc = div_round(c1 * d1, nq);
+    const int64_t ms = div_round(s1 * d1, nq);
+    const int64_t mc2 = div_round(c2 * d2, nq);
+    const int64_t ms2 = div_round(s2 * d2, nq);
+    /* normal matrix after eliminating a0 (Q30): cov of (cos, sin) */
+    const int64_t a11 = shr_round(Q30_ONE + mc2, 1u) - mul30(mc, mc);
+    const int64_t a22 = shr_round(Q30_ONE - mc2, 1u) - mul30(ms, ms);
+    const int64_t a12 = shr_round(ms2, 1u) - mul30(mc, ms);
+    const int64_t det = mul30(a11, a22) - mul30(a12, a12);
+    if (det < Q30_ONE / 16) {
+        return 0;
+    }
+    /* right-hand side: cov of (x, cos), (x, sin), Q20 rad/s */
+    const int64_t xm = div_round(blk->sum_x, n); /* Q16 */
+    const int64_t r1 = div_round(blk->sum_xc, n * 2048) - shr_round(mc * xm, 26u);
+    const int64_t r2 = div_round(blk->sum_xs, n * 2048) - shr_round(ms * xm, 26u);
+    const int64_t lim = (int64_t)1 << 30; /* 1024 rad/s in Q20 */
+    const int64_t ca =
+        clamp64(div_round(a22 * clamp64(r1, lim) - a12 * clamp64(r2, lim), det), lim);
+    const int64_t cb =
+        clamp64(div_round(a11 * clamp64(r2, lim) - a12 * clamp64(r1, lim), det), lim);
+    const uint64_t pow2 = (uint64_t)(ca * ca) + (uint64_t)(cb * cb); /* Q40 */
+    const int64_t amp20 = (int64_t)rattle_est_isqrt64(pow2);
+    const int64_t a0 = xm - shr_round(mc * ca + ms * cb, 34u); /* Q16 */
+    const int64_t base_mid =
+        shr_round(blk->base0 + shr_round(blk->base_step * (n - 1), 1u), 32u); /* Q16 */
+    *mean = sat32(base_mid + a0);
+    *amp = sat32(shr_round(amp20, 4u));
+    /* quality: order power (a^2 + b^2) / 2 over the variance about the mean, both Q26 */
+    const int64_t var = div_round((int64_t)blk->sum_xx, n) - shr_round(xm * xm, 6u);
+    const int64_t p = (int64_t)(pow2 >> 15u);
+    if (var <= 0) {
+        *quality = 0u;
+    } else if (p >= var) {
+        *quality = UINT16_MAX;
+    } else {
+        *quality = (uint16_t)((p * 65536) / var);
+    }
+    return 1;
+}

@@ -1,0 +1,48 @@
+/* Private to the estimator sources (lib/src/estimator_*.c) and its unit tests. */
+#ifndef RATTLE_ESTIMATOR_INTERNAL_H
+#define RATTLE_ESTIMATOR_INTERNAL_H
+
+#include <stdint.h>
+
+#include "rattle/estimator.h"
+
+/* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn, indexed by the top 11 phase bits. */
+#define RATTLE_EST_TABLE_BITS  11u
+#define RATTLE_EST_TABLE_BINS  (1u << RATTLE_EST_TABLE_BITS)
+#define RATTLE_EST_TABLE_COS   (RATTLE_EST_TABLE_BINS / 4u)
+#define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS + RATTLE_EST_TABLE_COS)
+#define RATTLE_EST_TABLE_SHIFT (32u - RATTLE_EST_TABLE_BITS)
+
+/* Baseline format: rad/s with 48 fractional bits (Q16.48 in int64). */
+#define RATTLE_EST_BASE_FRAC 48u
+/* k_phase format: angle per sample per rad/s with 13 fractional bits. */
+#define RATTLE_EST_K_FRAC 13u
+
+/* sin(2 pi (i + 0.5) / 2048) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1. */
+extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
+
+/* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only. */
+void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c);
+
+/* floor(sqrt(x)), exact, 32 iterations. */
+uint32_t rattle_est_isqrt64(uint64_t x);
+
+/* One excitation period's sums, as accumulated by the hot path. */
+typedef struct rattle_est_block {
+    uint32_t n;        /* samples, >= 1 */
+    uint32_t phase0;   /* angle of the first sample */
+    uint32_t dphi;     /* angle per sample */
+    int64_t sum_x;     /* Q16.16 */
+    int64_t sum_xc;    /* Q16.16 * Q1.15 */
+    int64_t sum_xs;    /* Q16.16 * Q1.15 */
+    uint64_t sum_xx;   /* Q.26 */
+    int64_t base0;     /* baseline at the first sample, Q16.48 */
+    int64_t base_step; /* baseline change per sample, Q16.48 */
+} rattle_est_block_t;
+
+/* Least-squares fit of one block: mean (rad/s Q16.16), amplitude (rad/s Q16.16, >= 0) and
+ * quality (Q0.16). Returns 0 when the block is too short or ill-conditioned (outputs untouched). */
+int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
+                         uint16_t *quality);
+
+#endif /* RATTLE_ESTIMATOR_INTERNAL_H */

@@ -1,0 +1,21 @@
+# Host-only loader of the gearbox description INI (inih). Never part of an ECU build.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+add_library(rattle_conf STATIC gearbox_load.c gearbox_keys.c gearbox_convert.c)
+add_library(rattle::conf ALIAS rattle_conf)
+target_include_directories(rattle_conf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rattle_conf PUBLIC rattle PRIVATE PkgConfig::INIH m)
+if(TARGET rattle_ref)
+  target_link_libraries(rattle_conf PUBLIC rattle_ref)
+endif()
+# The gear and estimator checks are other parts' work in progress: use them once their headers
+# exist (remove these guards when both have landed).
+file(GLOB RATTLE_CONF_GEAR_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/gear*.c)
+if(RATTLE_CONF_GEAR_SRC)
+  target_compile_definitions(rattle_conf PRIVATE RATTLE_CONF_HAVE_GEAR=1)
+endif()
+file(GLOB RATTLE_CONF_EST_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/estimator_check.c)
+if(RATTLE_CONF_EST_SRC)
+  target_compile_definitions(rattle_conf PRIVATE RATTLE_CONF_HAVE_EST=1)
+endif()
+rattle_warnings(rattle_conf)

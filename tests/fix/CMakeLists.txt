@@ -13,7 +13,7 @@ rattle_warnings(test_fix_unit)
 add_test(NAME fix_unit COMMAND test_fix_unit)
 set_tests_properties(fix_unit PROPERTIES LABELS unit)
 
-if(TARGET rattle_ref AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_fix_accuracy.c)
+if(TARGET rattle_ref)
   add_executable(test_fix_accuracy test_fix_accuracy.c)
   target_link_libraries(test_fix_accuracy PRIVATE rattle rattle_ref m)
   rattle_warnings(test_fix_accuracy)

@@ -1,0 +1,114 @@
+/* 0x3C0 + i RattleStatus_i: rattle severity of one gear pair. */
+#include "codec_layout.h"
+
+static const rattle_codec_sig_t sig_flag = RATTLE_L_RATTLE_STATUS_RATTLE_FLAG;
+static const rattle_codec_sig_t sig_class = RATTLE_L_RATTLE_STATUS_IMPACT_CLASS;
+static const rattle_codec_sig_t sig_valid = RATTLE_L_RATTLE_STATUS_STATUS_VALID;
+
+/* The numeric fields in saturation-bit order, with their validity bit. */
+#define RS_NUM 4u
+static const rattle_codec_sig_t sig_num[RS_NUM] = {
+    RATTLE_L_RATTLE_STATUS_RMS_LEVEL, RATTLE_L_RATTLE_STATUS_INDEX, RATTLE_L_RATTLE_STATUS_LEVEL_DB,
+    RATTLE_L_RATTLE_STATUS_VD};
+static const uint8_t valid_bit[RS_NUM] = {RATTLE_CODEC_RS_VALID_RMS, RATTLE_CODEC_RS_VALID_INDEX,
+                                          RATTLE_CODEC_RS_VALID_DB, RATTLE_CODEC_RS_VALID_VD};
+
+static rattle_q16_t *field(rattle_msg_rattle_status_t *m, unsigned i)
+{
+    switch (i) {
+    case 0u:
+        return &m->rms_level;
+    case 1u:
+        return &m->index;
+    case 2u:
+        return &m->level_db;
+    default:
+        return &m->v_d;
+    }
+}
+
+rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t *m, uint8_t counter,
+                                               rattle_can_frame_t *frame, uint32_t *sat)
+{
+    if (m == NULL || frame == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    if (sat != NULL) {
+        *sat = 0u;
+    }
+    bool status_valid = (m->valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u;
+    if (counter > 15u || m->pair >= RATTLE_CODEC_PAIRS ||
+        (status_valid && m->impact_class > (uint8_t)RATTLE_CODEC_IMPACT_DOUBLE)) {
+        frame->len = 0u;
+        return RATTLE_ERR_ABOVE_MAX;
+    }
+    rattle_codec_slot_t slot =
+        (rattle_codec_slot_t)((unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + m->pair);
+    rattle_msg_rattle_status_t v = *m; /* non-const copy for field() */
+    uint32_t s = 0u;
+    rattle_codec_frame_begin(frame, slot);
+    rattle_codec_put(frame->data, &sig_valid, status_valid ? 1 : 0);
+    rattle_codec_put(frame->data, &sig_flag, (status_valid && m->rattle) ? 1 : 0);
+    rattle_codec_put(frame->data, &sig_class,
+                     status_valid ? (int32_t)m->impact_class : (int32_t)RATTLE_CODEC_IMPACT_NA);
+    for (unsigned i = 0; i < RS_NUM; i++) {
+        int32_t raw = (m->valid & valid_bit[i]) != 0u
+                          ? rattle_codec_q16_to_raw(*field(&v, i), &sig_num[i], &s, 1u << i)
+                          : sig_num[i].na;
+        rattle_codec_put(frame->data, &sig_num[i], raw);
+    }
+    rattle_err_t e = rattle_codec_frame_end(frame, slot, counter);
+    if (sat != NULL) {
+        *sat = s;
+    }
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    return s != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
+}
+
+rattle_err_t rattle_codec_decode_rattle_status(const rattle_can_frame_t *frame,
+                                               rattle_msg_rattle_status_t *m, uint8_t *counter)
+{
+    if (frame == NULL || m == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    rattle_msg_rattle_status_t out = {0};
+    *m = out;
+    rattle_codec_slot_t slot;
+    rattle_err_t e = rattle_codec_slot_of(frame->id, &slot);
+    if (e != RATTLE_OK || slot < RATTLE_CODEC_SLOT_RATTLE_STATUS_0) {
+        return RATTLE_ERR_UNKNOWN_ID;
+    }
+    e = rattle_codec_frame_check(frame, slot);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    if (counter != NULL) {
+        *counter = (uint8_t)(frame->data[1] & 0x0Fu);
+    }
+    out.pair = (uint8_t)((unsigned)slot - (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0);
+    if (rattle_codec_get(frame->data, &sig_valid) != 0) {
+        int32_t cls = rattle_codec_get(frame->data, &sig_class);
+        if (cls > (int32_t)RATTLE_CODEC_IMPACT_DOUBLE) {
+            return RATTLE_ERR_ABOVE_MAX; /* a valid status must carry a class */
+        }
+        out.valid |= RATTLE_CODEC_RS_VALID_STATUS;
+        out.impact_class = (uint8_t)cls;
+        out.rattle = rattle_codec_get(frame->data, &sig_flag) != 0;
+    }
+    for (unsigned i = 0; i < RS_NUM; i++) {
+        int32_t raw = rattle_codec_get(frame->data, &sig_num[i]);
+        if (raw == sig_num[i].na) {
+            continue;
+        }
+        e = rattle_codec_range(raw, &sig_num[i]);
+        if (e != RATTLE_OK) {
+            return e;
+        }
+        *field(&out, i) = rattle_codec_raw_to_q16(raw, &sig_num[i]);
+        out.valid |= valid_bit[i];
+    }
+    *m = out;
+    return RATTLE_OK;
+}

@@ -21,6 +21,12 @@ if(RATTLE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
+if(RATTLE_FUZZ)
+  # Coverage feedback and sanitizers for every object; only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(RATTLE_COVERAGE)
   add_compile_options(--coverage -O0)
   add_link_options(--coverage)

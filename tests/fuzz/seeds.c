@@ -1,0 +1,131 @@
+/* Seed corpora for the fuzz targets, built with the library's own encoders (the same valid
+ * inputs the unit tests use). Usage: fuzz_seeds OUTDIR -> OUTDIR/{codec,estimator}/seed_N. */
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rattle/codec.h"
+#include "rattle/estimator.h"
+
+static int write_file(const char *dir, const char *sub, int n, const uint8_t *buf, size_t len)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s/seed_%03d", dir, sub, n);
+    FILE *f = fopen(path, "wb");
+    if (f == NULL) {
+        perror(path);
+        return 1;
+    }
+    size_t w = fwrite(buf, 1, len, f);
+    fclose(f);
+    return w == len ? 0 : 1;
+}
+
+static size_t put_frame(uint8_t *p, const rattle_can_frame_t *f)
+{
+    p[0] = (uint8_t)(f->id & 0xFFu);
+    p[1] = (uint8_t)(f->id >> 8);
+    p[2] = f->len;
+    memcpy(&p[3], f->data, 8);
+    return 11u;
+}
+
+static int codec_seeds(const char *dir)
+{
+    uint8_t buf[11 * 64];
+    int n = 0, rc = 0;
+    /* A stream of pinion speed frames with consecutive counters, with a gearbox state. */
+    size_t len = 0;
+    for (unsigned k = 0; k < 40u; k++) {
+        rattle_msg_pinion_speed_t ps = {(uint8_t)k, {0, 0, 0}};
+        for (unsigned i = 0; i < 3u; i++) {
+            ps.speed[i] = (rattle_q16_t)((84 + (int)((k * 3u + i) % 13u)) * 65536);
+        }
+        rattle_can_frame_t f;
+        (void)rattle_codec_encode_pinion_speed(&ps, &f, NULL);
+        len += put_frame(&buf[len], &f);
+        if (k % 10u == 0u) {
+            rattle_msg_gearbox_state_t gs = {70 * 65536, true, RATTLE_CODEC_TRANS_NEUTRAL, true, true};
+            (void)rattle_codec_encode_gearbox_state(&gs, (uint8_t)(k / 10u), &f, NULL);
+            len += put_frame(&buf[len], &f);
+        }
+    }
+    rc |= write_file(dir, "codec", n++, buf, len);
+    /* One frame of every status message. */
+    for (uint8_t p = 0; p < 8u; p++) {
+        rattle_msg_rattle_status_t rs = {p, RATTLE_CODEC_RS_VALID_ALL, true, 2, 120 * 65536,
+                                         65536, 0, 65536 / 4};
+        rattle_can_frame_t f;
+        (void)rattle_codec_encode_rattle_status(&rs, p, &f, NULL);
+        rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
+    }
+    rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 84 * 65536, 12 * 65536,
+                                        60000, 30};
+    rattle_can_frame_t f;
+    (void)rattle_codec_encode_estimator_status(&es, 3, &f, NULL);
+    rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
+    rattle_msg_diagnostics_t dg = {1, 2, 3, 4, 5, 6, 7};
+    (void)rattle_codec_encode_diagnostics(&dg, 4, &f, NULL);
+    rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
+    return rc;
+}
+
+static void put32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+static int estimator_seeds(const char *dir)
+{
+    static uint8_t buf[16 + 5 * 3000];
+    int rc = 0;
+    /* Table 1: 1 kHz, 6 cylinders, 4 strokes, 10..400 rad/s, step 50 rad/s, 8/4 periods;
+     * then a 40 Hz sinusoid of 12.57 rad/s around 83.78 rad/s (integer triangle approximation
+     * of a sine keeps this file free of libm). */
+    for (int variant = 0; variant < 3; variant++) {
+        memset(buf, 0, sizeof buf);
+        buf[0] = (uint8_t)(1000 & 0xFF);
+        buf[1] = (uint8_t)(1000 >> 8);
+        buf[2] = 6;
+        buf[3] = 4;
+        put32(&buf[4], 10u * 65536u);
+        put32(&buf[8], 400u * 65536u);
+        buf[12] = 50;
+        buf[13] = 0;
+        buf[14] = 8;
+        buf[15] = 4;
+        size_t len = 16;
+        for (int k = 0; k < 3000; k++) {
+            int ph = k % 25; /* 25 samples per period */
+            int tri = ph < 13 ? ph * 2 - 12 : 38 - ph * 2; /* -12..12 */
+            int32_t v = 84 * 65536 + tri * 65536;
+            uint8_t op = (uint8_t)(2 * (k % 50));                      /* even: raw sample */
+            if (variant == 1 && k == 1500) {
+                op = 0xF0; /* gap */
+            }
+            if (variant == 2 && k % 200 == 199) {
+                op = 0xF2; /* get */
+            }
+            buf[len] = op;
+            put32(&buf[len + 1], (uint32_t)v);
+            len += 5;
+        }
+        char name[32];
+        snprintf(name, sizeof name, "estimator");
+        rc |= write_file(dir, name, variant, buf, len);
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: %s OUTDIR (with OUTDIR/codec and OUTDIR/estimator present)\n",
+                argv[0]);
+        return 2;
+    }
+    return codec_seeds(argv[1]) | estimator_seeds(argv[1]);
+}

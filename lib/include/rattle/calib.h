@@ -1,0 +1,64 @@
+/* rattle calibration image: a const, CRC-32-protected set of every gear pair's coefficients, the
+ * oil and the estimator configuration, as emitted by the host tool `rattle-calib` (double
+ * precision) and verified on target before use.
+ *
+ * The CRC is CRC-32/ISO-HDLC (the zlib/Ethernet CRC: reflected polynomial 0xEDB88320, init and
+ * xorout 0xFFFFFFFF; check value of "123456789" = 0xCBF43926) over a defined serialization,
+ * never over raw struct memory: every field in declaration order (rattle_calib_t, then for each
+ * of the n_pairs pairs every field of rattle_gear_coef_t with its rattle_drag_params_t), each
+ * integer little-endian in its declared width; reserved fields and pairs >= n_pairs are not
+ * included. rattle_calib_crc() computes it; docs/physics.md lists the byte layout. */
+#ifndef RATTLE_CALIB_H
+#define RATTLE_CALIB_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rattle/error.h"
+#include "rattle/gear.h"
+#include "rattle/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RATTLE_CALIB_MAGIC     0x42494C43u /* "CLIB" little-endian */
+#define RATTLE_CALIB_VERSION   1u
+#define RATTLE_CALIB_MAX_PAIRS 8u
+
+/* The calibration image. */
+typedef struct rattle_calib {
+    uint32_t magic;                                  /* RATTLE_CALIB_MAGIC */
+    uint16_t version;                                /* RATTLE_CALIB_VERSION */
+    uint8_t n_pairs;                                 /* 1 .. RATTLE_CALIB_MAX_PAIRS */
+    uint8_t reserved;                                /* 0 (not covered by the CRC) */
+    rattle_est_config_t est;                         /* estimator (engine + sensor) */
+    rattle_oil_params_t oil;                         /* oil for the drag model */
+    rattle_gear_coef_t pair[RATTLE_CALIB_MAX_PAIRS]; /* coefficients, n_pairs used */
+    uint32_t crc;                                    /* rattle_calib_crc() of the above */
+} rattle_calib_t;
+
+/* CRC-32/ISO-HDLC of n bytes continuing from crc (start with 0; the function applies init and
+ * xorout itself, so crc32(crc32(0, a), b) = crc32(0, a || b)). Bitwise, table-free. */
+uint32_t rattle_crc32(uint32_t crc, const uint8_t *data, size_t n);
+
+/* CRC of the calibration's serialization (n_pairs clamped to RATTLE_CALIB_MAX_PAIRS for the
+ * computation). calib must not be NULL. */
+uint32_t rattle_calib_crc(const rattle_calib_t *calib);
+
+/* Verify a calibration before use: magic, version, n_pairs 1 .. 8, CRC, then every pair's
+ * coefficient consistency (drag parameters via rattle_drag_check, models in their enums, rms_ref
+ * > 0, omega_n > 0). Returns RATTLE_OK, RATTLE_ERR_NULL, RATTLE_ERR_VERSION (magic or version),
+ * RATTLE_ERR_CRC, or a field error; *diag (may be NULL) names RATTLE_FIELD_CALIBRATION (or the
+ * pair's field) and diag->index the pair. */
+rattle_err_t rattle_calib_verify(const rattle_calib_t *calib, rattle_diag_t *diag);
+
+/* Set magic, version and crc of a calibration being built (host tool or on-target init).
+ * Returns RATTLE_ERR_NULL or RATTLE_ERR_CAPACITY (n_pairs 0 or > 8), else RATTLE_OK. */
+rattle_err_t rattle_calib_seal(rattle_calib_t *calib);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_CALIB_H */

@@ -1,0 +1,93 @@
+/* rattle impact model: the rattle flag (Eq. 8), the impact speed v_d and the impact class.
+ *
+ * Tangential quantities at the mesh: V = r_bp dw (pinion speed amplitude), Omega = n_o omega_m,
+ * A = V Omega (pinion deceleration amplitude), a_w = r_bw T_drag / I_w (drag deceleration of the
+ * free wheel). Rattle iff A > a_w. Two dimensionless numbers fix the free flight (docs/physics.md):
+ *   rho = a_w / A = sin(phi_s) (eps = 1 - rho is carried separately for accuracy near the
+ *   threshold), beta = 2 b Omega / V (the backlash 2b in units of V / Omega).
+ * With psi = Omega t - phi_s, the wheel's lead over the pinion in units of V / Omega is
+ *   d(psi) = c (psi - sin psi) - rho (psi^2/2 - 1 + cos psi),  c = cos(phi_s),
+ * and the relative speed (wheel - pinion) in units of V is u = d'(psi).
+ *   double-sided: d reaches beta first (coast flank hit), v_d = V u there;
+ *   single-sided: d returns to 0 first (drive flank hit), v_d = -V u there.
+ * Paper model (Eq. 19, triangle reading): v_d = sqrt(4 b (A - a_w)) = V sqrt(2 beta eps); its
+ * class is still taken from the kinematics.
+ *
+ * The kinematic solver (impact_kinematic.c) is closed-form in the number of excitation cycles and
+ * uses bracketed Newton iterations (at most RATTLE_IMPACT_MAX_ITER per root) in int64 Q24.39. */
+#ifndef RATTLE_IMPACT_H
+#define RATTLE_IMPACT_H
+
+#include <stdint.h>
+
+#include "rattle/error.h"
+#include "rattle/fix.h"
+#include "rattle/gear.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Impact class; values are stable (they travel on the bus). */
+typedef enum rattle_impact_class {
+    RATTLE_IMPACT_NONE = 0,   /* no rattle: A <= a_w, the wheel follows the pinion */
+    RATTLE_IMPACT_SINGLE = 1, /* single-sided: the pinion catches the wheel on the drive flank */
+    RATTLE_IMPACT_DOUBLE =
+        2 /* double-sided: the wheel crosses the backlash, hits the coast flank */
+} rattle_impact_class_t;
+
+/* Largest Newton/bisection iterations per root; a root not met within it gives
+ * RATTLE_ERR_NO_CONVERGE. */
+#define RATTLE_IMPACT_MAX_ITER 48u
+/* Smallest rho (a_w / A) the kinematic solver accepts, 2^-26 = 1.5e-8 (RATTLE_ERR_DOMAIN below). */
+#define RATTLE_IMPACT_RHO_MIN_Q62 ((uint64_t)1 << 36)
+/* Largest beta accepted, 2^23 (larger values saturate: the case is then single-sided). */
+#define RATTLE_IMPACT_BETA_MAX_Q40 ((uint64_t)1 << 63)
+
+/* Result of the dimensionless kinematic solver. */
+typedef struct rattle_impact_nd {
+    uint8_t klass;        /* rattle_impact_class_t (SINGLE or DOUBLE) */
+    uint8_t regime;       /* 1: one excursion (no maximum of the lead on the falling pinion
+                             half-cycles); 2: several cycles (docs/physics.md) */
+    uint16_t iterations;  /* Newton/bisection iterations used, all roots */
+    uint32_t cycle;       /* excitation cycle of the impact after separation (0 = first) */
+    rattle_log2_t log2_u; /* log2(v_d / V), Q7.24 */
+} rattle_impact_nd_t;
+
+/* Dimensionless free-flight solve. eps_q62 = 1 - rho in UQ2.62 (0 < eps < 1, rho >= 2^-26),
+ * beta_q40 = beta in UQ24.40 (> 0; values >= 2^23 are treated as 2^23). Returns RATTLE_OK,
+ * RATTLE_ERR_NULL, RATTLE_ERR_DOMAIN (eps or beta out of domain, out zeroed) or
+ * RATTLE_ERR_NO_CONVERGE (out zeroed). */
+rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_impact_nd_t *out);
+
+/* Inputs of one impact evaluation, all UQ32.32. */
+typedef struct rattle_impact_in {
+    rattle_uq32_t v_amp;        /* V = r_bp dw, m/s */
+    rattle_uq32_t omega;        /* Omega = n_o omega_m, rad/s */
+    rattle_uq32_t a_w;          /* drag deceleration r_bw T_drag / I_w, m/s^2 */
+    rattle_uq32_t backlash_q64; /* b in m, UQ0.64 (rattle_gear_coef_t.backlash_q64) */
+} rattle_impact_in_t;
+
+/* Result of one impact evaluation. */
+typedef struct rattle_impact {
+    uint8_t rattle; /* 1 iff A > a_w (Eq. 8) */
+    uint8_t klass;  /* rattle_impact_class_t */
+    uint8_t regime; /* as rattle_impact_nd_t (0 without rattle) */
+    uint8_t reserved;
+    uint32_t cycle;         /* as rattle_impact_nd_t */
+    rattle_uq32_t a_pinion; /* A = V Omega, m/s^2, UQ32.32 (saturated) */
+    rattle_uq32_t v_d;      /* impact speed, m/s, UQ32.32 (0 without rattle) */
+    rattle_log2_t log2_v_d; /* log2(v_d / (m/s)), Q7.24 (INT32_MIN without rattle) */
+} rattle_impact_t;
+
+/* Evaluate the flag, the class and v_d by `model` (rattle_impact_model_t). Returns RATTLE_OK,
+ * RATTLE_ERR_NULL, RATTLE_ERR_ABOVE_MAX (model), RATTLE_ERR_OVERFLOW (A does not fit UQ32.32),
+ * or the solver's error; on error out->v_d = 0, out->klass = NONE and only out->rattle is
+ * meaningful if the flag itself was computed (A fitted). */
+rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_IMPACT_H */

@@ -1,0 +1,110 @@
+/* rattle monitor: one streaming estimator feeding every gear pair of a gearbox.
+ *
+ * The caller owns the monitor and an array of rattle_pair_t (one per gear pair). Samples go to
+ * the estimator (rattle_monitor_push, the per-sample path); oil temperature and transmission
+ * state are set when they arrive; rattle_monitor_update() computes one rattle_report_t per pair
+ * (typically every 100 ms). No heap, no static state; one writer per monitor.
+ *
+ *   rattle_monitor_t mon; rattle_pair_t pairs[5]; rattle_report_t rep[5]; rattle_diag_t d;
+ *   rattle_monitor_config_t cfg = { .est = est_cfg, .oil = oil, .params = gear_params,
+ *                                   .calib = NULL };
+ *   if (rattle_monitor_init(&mon, &cfg, pairs, 5, &d) != RATTLE_OK) { report d.field, d.why }
+ *   rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL);
+ *   rattle_monitor_set_oil(&mon, 70 << 16, 1);
+ *   rattle_monitor_push(&mon, samples, 3);            // per CAN frame
+ *   rattle_monitor_update(&mon, rep, 5);              // every 100 ms
+ */
+#ifndef RATTLE_MONITOR_H
+#define RATTLE_MONITOR_H
+
+#include <stdint.h>
+
+#include "rattle/calib.h"
+#include "rattle/drag.h"
+#include "rattle/error.h"
+#include "rattle/estimator.h"
+#include "rattle/fix.h"
+#include "rattle/gear.h"
+#include "rattle/params.h"
+#include "rattle/report.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Transmission state as on the bus (GearboxState); values are stable. */
+typedef enum rattle_trans_state {
+    RATTLE_TRANS_NEUTRAL = 0,  /* idle in neutral: the free gears can rattle */
+    RATTLE_TRANS_IN_GEAR = 1,  /* a gear engaged: the other pairs can still rattle */
+    RATTLE_TRANS_SHIFTING = 2, /* transient: no estimate */
+    RATTLE_TRANS_INVALID = 3   /* signal invalid: no estimate */
+} rattle_trans_state_t;
+
+/* Monitor configuration: exactly one of params / calib is non-NULL. */
+typedef struct rattle_monitor_config {
+    rattle_est_config_t est;            /* estimator (ignored when calib is given) */
+    rattle_oil_params_t oil;            /* oil (ignored when calib is given) */
+    const rattle_gear_params_t *params; /* n_pairs parameter sets (fixed-point init), or NULL */
+    const rattle_calib_t *calib;        /* verified calibration image, or NULL */
+} rattle_monitor_config_t;
+
+/* Per-pair state, caller-allocated (one per gear pair). */
+typedef struct rattle_pair {
+    rattle_gear_coef_t coef;  /* coefficients (from params or the calibration) */
+    rattle_drag_cache_t drag; /* drag re-evaluation cache */
+    uint32_t updates;         /* reports computed (saturating) */
+    uint32_t invalid;         /* reports with any value invalid (saturating) */
+    uint32_t errors;          /* reports with err != RATTLE_OK (saturating) */
+} rattle_pair_t;
+
+/* The monitor. */
+typedef struct rattle_monitor {
+    rattle_est_t est;        /* the estimator */
+    rattle_oil_params_t oil; /* oil of the gearbox */
+    rattle_pair_t *pairs;    /* caller array */
+    uint8_t n_pairs;         /* 1 .. RATTLE_CALIB_MAX_PAIRS */
+    uint8_t trans_state;     /* rattle_trans_state_t (INVALID until set) */
+    uint8_t oil_valid;       /* 1 once a valid temperature was set */
+    uint8_t initialized;     /* 1 after a successful init */
+    rattle_q16_t oil_temp;   /* degC Q15.16 */
+    uint32_t half_order;     /* 2 n_o */
+    uint32_t state_changes;  /* transmission state changes (saturating) */
+} rattle_monitor_t;
+
+/* Initialize from cfg: checks the estimator config, the oil (model-mode pairs only need it, but
+ * it is always checked when params are given) and each pair (rattle_gear_check, diag->index =
+ * pair), or verifies the calibration. n_pairs 1 .. 8 (RATTLE_FIELD_PAIR_COUNT, ERR_CAPACITY;
+ * also if it differs from calib->n_pairs). On error the monitor is unusable (later calls
+ * return RATTLE_ERR_STATE). */
+rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_config_t *cfg,
+                                 rattle_pair_t *pairs, uint8_t n_pairs, rattle_diag_t *diag);
+
+/* Forward n samples (rad/s Q15.16, RATTLE_SAMPLE_MISSING allowed) to the estimator. */
+rattle_err_t rattle_monitor_push(rattle_monitor_t *mon, const rattle_q16_t *samples, uint32_t n);
+
+/* Report n_missing lost samples to the estimator (a gap). */
+rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing);
+
+/* Oil temperature in degC Q15.16; valid = 0 marks it invalid (drag-model pairs then report
+ * RATTLE_REPORT_S_OIL). A valid temperature outside -20 .. 120 degC is stored and reported
+ * invalid by the drag (RATTLE_ERR_BELOW_MIN / ABOVE_MAX in the report). */
+rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon, rattle_q16_t temp_c_q16, uint8_t valid);
+
+/* Transmission state (rattle_trans_state_t; values > 3 are stored as INVALID and return
+ * RATTLE_ERR_ABOVE_MAX). A change into or out of SHIFTING / INVALID restarts the estimator's
+ * settling (rattle_est_reset). */
+rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon, uint8_t trans_state);
+
+/* Compute the reports of the first n pairs (n <= n_pairs, else RATTLE_ERR_CAPACITY) into
+ * reports[0 .. n-1]. Returns RATTLE_OK if every report is fully valid, RATTLE_ERR_NOT_READY if
+ * the estimator is not valid, else the first report's error; reports are always written. */
+rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *reports, uint8_t n);
+
+/* The estimator's current output (for the EstimatorStatus frame). */
+rattle_err_t rattle_monitor_est(const rattle_monitor_t *mon, rattle_est_out_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_MONITOR_H */

@@ -67,13 +67,13 @@ static const conf_key_t conf_pair_keys[RATTLE_CONF_PAIR_KEYS] = {
     PK("rb_wheel", RATTLE_CONF_K_RB_WHEEL, rb_wheel, CONF_T_REAL, 0, "m, 0.01 .. 0.15",
        RATTLE_FIELD_RB_WHEEL),
     PK("teeth_pinion", RATTLE_CONF_K_TEETH_PINION, teeth_pinion, CONF_T_REAL, 0,
-       "whole number, 6 .. 300", RATTLE_FIELD_TEETH),
+       "whole number, 6 .. 400", RATTLE_FIELD_TEETH),
     PK("teeth_wheel", RATTLE_CONF_K_TEETH_WHEEL, teeth_wheel, CONF_T_REAL, 0,
-       "whole number, 6 .. 300", RATTLE_FIELD_TEETH),
-    PK("module", RATTLE_CONF_K_MODULE, module, CONF_T_REAL, 0, "m, 5e-4 .. 0.02",
+       "whole number, 6 .. 400", RATTLE_FIELD_TEETH),
+    PK("module", RATTLE_CONF_K_MODULE, module, CONF_T_REAL, 0, "m, 2.5e-4 .. 0.05",
        RATTLE_FIELD_MODULE),
     PK("pressure_angle", RATTLE_CONF_K_PRESSURE_ANGLE, pressure_angle, CONF_T_REAL, 0,
-       "degrees, 10 .. 35", RATTLE_FIELD_PRESSURE_ANGLE),
+       "degrees, 14 .. 25", RATTLE_FIELD_PRESSURE_ANGLE),
     PK("pinion_ratio", RATTLE_CONF_K_PINION_RATIO, pinion_ratio, CONF_T_REAL, 0, "1, 0.1 .. 10",
        RATTLE_FIELD_PINION_RATIO),
     PK("rms_ref", RATTLE_CONF_K_RMS_REF, rms_ref, CONF_T_REAL, 1, "m/s^2, 0.001 .. 4e6",
@@ -243,23 +243,23 @@ rattle_err_t conf_pair_finish(const rattle_conf_gearbox_t *g, rattle_conf_pair_t
                          "teeth_pinion, teeth_wheel, module, pressure_angle");
     }
     if (teeth == 4) {
-        if (!whole_in(p->teeth_pinion, 6.0, 300.0)) {
+        if (!whole_in(p->teeth_pinion, 6.0, 400.0)) {
             return pair_fail(g, p, ln[RATTLE_CONF_K_TEETH_PINION], RATTLE_ERR_PARSE, msg, msglen,
-                             "teeth_pinion", "must be a whole number in 6 .. 300");
+                             "teeth_pinion", "must be a whole number in 6 .. 400");
         }
-        if (!whole_in(p->teeth_wheel, 6.0, 300.0)) {
+        if (!whole_in(p->teeth_wheel, 6.0, 400.0)) {
             return pair_fail(g, p, ln[RATTLE_CONF_K_TEETH_WHEEL], RATTLE_ERR_PARSE, msg, msglen,
-                             "teeth_wheel", "must be a whole number in 6 .. 300");
+                             "teeth_wheel", "must be a whole number in 6 .. 400");
         }
-        if (!(p->module >= 5e-4 && p->module <= 0.02)) {
+        if (!(p->module >= 2.5e-4 && p->module <= 0.05)) {
             return pair_fail(g, p, ln[RATTLE_CONF_K_MODULE],
-                             p->module < 5e-4 ? RATTLE_ERR_BELOW_MIN : RATTLE_ERR_ABOVE_MAX, msg,
-                             msglen, "module", "outside 5e-4 .. 0.02 m (module in metres)");
+                             p->module < 2.5e-4 ? RATTLE_ERR_BELOW_MIN : RATTLE_ERR_ABOVE_MAX, msg,
+                             msglen, "module", "outside 2.5e-4 .. 0.05 m (module in metres)");
         }
-        if (!(p->pressure_angle >= 10.0 && p->pressure_angle <= 35.0)) {
+        if (!(p->pressure_angle >= 14.0 && p->pressure_angle <= 25.0)) {
             return pair_fail(g, p, ln[RATTLE_CONF_K_PRESSURE_ANGLE],
-                             p->pressure_angle < 10.0 ? RATTLE_ERR_BELOW_MIN : RATTLE_ERR_ABOVE_MAX,
-                             msg, msglen, "pressure_angle", "outside 10 .. 35 degrees");
+                             p->pressure_angle < 14.0 ? RATTLE_ERR_BELOW_MIN : RATTLE_ERR_ABOVE_MAX,
+                             msg, msglen, "pressure_angle", "outside 14 .. 25 degrees");
         }
         double c = cos(p->pressure_angle * 3.14159265358979323846 / 180.0);
         p->rb_pinion = 0.5 * p->module * p->teeth_pinion * c;

@@ -1,0 +1,141 @@
+/* The design report: one block per gear pair, in engineering units. */
+#include <math.h>
+
+#include "calib_tool.h"
+#include "rattle/drag.h"
+
+#define CALIB_PI 3.14159265358979323846
+
+static const char *class_name(int k)
+{
+    return k == 2 ? "double-sided" : (k == 1 ? "single-sided" : "none");
+}
+
+static void report_drag_fixed(FILE *f, const calib_job_t *job, unsigned i, const calib_eval_t *e)
+{
+    rattle_drag_out_t fx;
+    rattle_q16_t w = (rattle_q16_t)nearbyint(e->omega_w * 65536.0);
+    rattle_q16_t t = (rattle_q16_t)nearbyint(job->op.oil_temp * 65536.0);
+    rattle_err_t err = rattle_drag_torque(&job->params[i].drag, &job->oil, w, t, &fx);
+    if (err != RATTLE_OK) {
+        fprintf(f, "  fixed-point drag  rattle_drag_torque: %s\n", rattle_err_str(err));
+        return;
+    }
+    double tf = ldexp((double)fx.total, -(int)RATTLE_TORQUE_FRAC);
+    fprintf(f,
+            "  fixed-point drag  T_drag %.4f mN m from lib (rattle_drag_torque), %+.1e relative\n",
+            tf * 1e3, (tf - e->drag.total) / e->drag.total);
+}
+
+static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
+{
+    const rattle_conf_pair_t *cp = &job->conf->pairs[i];
+    const calib_pair_si_t *p = &job->si[i];
+    calib_eval_t e;
+    calib_evaluate(p, &job->op, &e);
+    const calib_coef_t *k = &e.coef;
+    fprintf(f, "\n== pair %s ", cp->name);
+    if (cp->teeth_pinion > 0.0) {
+        fprintf(f, "(%g/%g teeth, module %g mm, %g deg)", cp->teeth_pinion, cp->teeth_wheel,
+                cp->module * 1e3, cp->pressure_angle);
+    }
+    fprintf(f, "  impact model %s, RMS model %s, drag %s\n",
+            p->impact_model == (int)RATTLE_IMPACT_KINEMATIC ? "kinematic" : "paper",
+            p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "approx",
+            p->drag.mode == (int)RATTLE_DRAG_CONSTANT ? "constant" : "model");
+    fprintf(f,
+            "  parameters        I_w %.4g kg m^2, k_g %.4g N/m, zeta %.4g, b %.4g um, "
+            "r_bp %.3f mm, r_bw %.3f mm\n",
+            p->inertia_w, p->stiffness, p->zeta, p->half_backlash * 1e6, p->rb_pinion * 1e3,
+            p->rb_wheel * 1e3);
+    fprintf(f,
+            "  mesh              omega_n %.1f rad/s (%.1f Hz), omega_d %.1f rad/s, "
+            "c_g %.2f N s/m\n",
+            k->omega_n, k->omega_n / (2.0 * CALIB_PI), k->omega_d, k->c_g);
+    fprintf(f,
+            "  RMS factor        g(zeta) paper %.6f, exact integral %.6f (exact/paper %+.2f %%)\n",
+            k->g_approx, k->g_exact, 100.0 * (k->g_exact / k->g_approx - 1.0));
+    fprintf(f,
+            "  Eq. 19            C19 = omega_n g sqrt(2) = %.1f 1/s (%s g; with the other g: "
+            "%.1f)   RMS = k_d C19 sqrt(b)\n",
+            k->c19, p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "paper",
+            p->rms_model == (int)RATTLE_RMS_EXACT ? k->c19_approx : k->c19_exact);
+    fprintf(f,
+            "  operating point   pinion %.2f rad/s (%.0f rpm), wheel %.2f rad/s, "
+            "dw_p %.3f rad/s, Omega %.1f rad/s (%.1f Hz)\n",
+            e.omega_p, e.omega_p * 60.0 / (2.0 * CALIB_PI), e.omega_w,
+            job->op.delta * p->pinion_ratio, e.big_omega, e.big_omega / (2.0 * CALIB_PI));
+    if (p->drag.mode == (int)RATTLE_DRAG_CONSTANT) {
+        fprintf(f, "  drag              constant T_drag %.4f mN m\n", e.drag.total * 1e3);
+    } else {
+        fprintf(f, "  oil               %.1f degC: nu %.3f mm^2/s\n", job->op.oil_temp, e.drag.nu);
+        fprintf(f,
+                "  drag              T_bf %.4f mN m (T_0 %.4f + T_1 %.4f; nu n %.0f %s 2000)"
+                " + T_ch %.4f mN m = T_drag %.4f mN m\n",
+                e.drag.bearing * 1e3, e.drag.t0 * 1e3, e.drag.t1 * 1e3, e.drag.nu_n,
+                e.drag.nu_n >= 2000.0 ? ">=" : "<", e.drag.churn * 1e3, e.drag.total * 1e3);
+        fprintf(f, "  churning          Re %.4g, Fr %.4g, C_m %.4g; bearing/churning %.2f\n",
+                e.drag.re, e.drag.fr, e.drag.cm,
+                e.drag.churn > 0.0 ? e.drag.bearing / e.drag.churn : (double)INFINITY);
+    }
+    report_drag_fixed(f, job, i, &e);
+    fprintf(f,
+            "  Eq. 8 threshold   theta_ddot_crit = r_bw T_drag / (r_bp I_w) = %.3f rad/s^2; "
+            "pinion dw_p Omega = %.1f rad/s^2 -> %s",
+            e.crit, e.pinion_decel, e.rattle ? "RATTLE" : "no rattle");
+    if (e.crit > 0.0) {
+        fprintf(f, " (%.1f x threshold)", e.pinion_decel / e.crit);
+    }
+    fprintf(f, "\n                    a_w = %.4f m/s^2 against A = r_bp dw_p Omega = %.3f m/s^2\n",
+            e.a_w, e.a_pinion);
+    if (e.rattle) {
+        double rms_p = e.v_d_paper * k->omega_n * k->g;
+        double rms_k = e.v_d_kinematic * k->omega_n * k->g;
+        fprintf(f, "  impact            class %s; v_d paper %.5f m/s, kinematic %.5f m/s%s\n",
+                class_name(e.klass), e.v_d_paper, e.v_d_kinematic, e.ok ? "" : " (NOT CONVERGED)");
+        fprintf(f,
+                "  RMS acceleration  paper %.1f m/s^2, kinematic %.1f m/s^2; selected (%s) "
+                "%.1f m/s^2 = index %.3f = %+.2f dB re %.4g m/s^2\n",
+                rms_p, rms_k,
+                p->impact_model == (int)RATTLE_IMPACT_KINEMATIC ? "kinematic" : "paper", e.rms,
+                e.rms / p->rms_ref, 20.0 * log10(e.rms / p->rms_ref), p->rms_ref);
+    } else {
+        fprintf(f, "  impact            none: the wheel follows the pinion (RMS 0)\n");
+    }
+    calib_sens_t s[CALIB_S_COUNT];
+    calib_sensitivities(p, &job->op, 1e-3, s);
+    fprintf(f,
+            "  sensitivity d ln RMS / d ln p at this point (Eq. 19: analytic at fixed k_d;\n"
+            "  paper, kinematic: central differences +-0.1 %% through drag, threshold and v_d)\n");
+    fprintf(f, "      %-6s %9s %9s %10s\n", "p", "Eq. 19", "paper", "kinematic");
+    for (int j = 0; j < (int)CALIB_S_COUNT; j++) {
+        char eq[16];
+        if (s[j].has_eq19) {
+            snprintf(eq, sizeof(eq), "%+.4f", s[j].eq19);
+        } else {
+            snprintf(eq, sizeof(eq), "-");
+        }
+        fprintf(f, "      %-6s %9s %+9.4f %+10.4f\n", s[j].name, eq, s[j].paper, s[j].kinematic);
+    }
+}
+
+void calib_report(FILE *f, const calib_job_t *job)
+{
+    const rattle_conf_gearbox_t *g = job->conf;
+    fprintf(f, "rattle-calib design report: %s  (%s)\n", g->name, g->path);
+    fprintf(f,
+            "engine  %u cylinders, %u-stroke: excitation order n_o = %g; idle %.2f rad/s "
+            "(%.0f rpm) +- %.2f rad/s\n",
+            g->cylinders, g->strokes, job->op.order, job->op.shaft_speed,
+            job->op.shaft_speed * 60.0 / (2.0 * CALIB_PI), job->op.delta);
+    fprintf(f, "oil     nu40 %.2f mm^2/s, nu100 %.2f mm^2/s, %.0f kg/m^3; report at %.1f degC\n",
+            g->nu40 * 1e6, g->nu100 * 1e6, g->density, job->op.oil_temp);
+    fprintf(f,
+            "sensor  %.0f Hz, plausible %.1f .. %.1f rad/s, step <= %.2f rad/s; average %u, "
+            "settle %u periods\n",
+            g->sample_rate, g->speed_min, g->speed_max, g->speed_step_max, g->avg_periods,
+            g->settle_periods);
+    for (unsigned i = 0u; i < g->n_pairs; i++) {
+        report_pair(f, job, i);
+    }
+}

@@ -1,0 +1,162 @@
+/* rattle-calib: design report of every gear pair of a gearbox file, and const calibration
+ * emitter. Double precision, host only.
+ *
+ *   rattle-calib [--oil-temp DEGC] [--speed RAD_S] [--delta RAD_S] GEARBOX.ini
+ *   rattle-calib --emit-c OUT.c [--symbol NAME] GEARBOX.ini
+ *
+ * Exit status: 0 success, 1 the gearbox file is invalid (message on stderr names file, line,
+ * section, key and reason), 2 usage error, 3 the output file cannot be written. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "calib_tool.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: rattle-calib [--oil-temp DEGC] [--speed RAD_S] [--delta RAD_S] "
+               "GEARBOX.ini\n"
+               "       rattle-calib --emit-c OUT.c [--symbol NAME] GEARBOX.ini\n"
+               "Prints the design report of every gear pair (coefficients, drag, Eq. 8\n"
+               "threshold, impact, sensitivities) or writes a CRC-protected const calibration\n"
+               "as C source. --oil-temp/--speed/--delta override the file's operating point\n"
+               "([oil] temp, [engine] idle_speed and idle_delta).\n");
+}
+
+static int parse_num(const char *opt, const char *s, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno != 0 || !isfinite(v)) {
+        fprintf(stderr, "rattle-calib: %s: '%s' is not a number\n", opt, s);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+static int valid_symbol(const char *s)
+{
+    if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || *s == '_')) {
+        return 0;
+    }
+    for (; *s != '\0'; s++) {
+        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
+              *s == '_')) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+int main(int argc, char **argv)
+{
+    const char *emit = NULL;
+    const char *symbol = "rattle_calib";
+    const char *path = NULL;
+    double temp = (double)NAN;
+    double speed = (double)NAN;
+    double delta = (double)NAN;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has_arg = (i + 1 < argc);
+        if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+            usage(stdout);
+            return 0;
+        } else if (strcmp(a, "--emit-c") == 0 && has_arg) {
+            emit = argv[++i];
+        } else if (strcmp(a, "--symbol") == 0 && has_arg) {
+            symbol = argv[++i];
+        } else if (strcmp(a, "--oil-temp") == 0 && has_arg) {
+            if (!parse_num(a, argv[++i], &temp)) {
+                return 2;
+            }
+        } else if (strcmp(a, "--speed") == 0 && has_arg) {
+            if (!parse_num(a, argv[++i], &speed)) {
+                return 2;
+            }
+        } else if (strcmp(a, "--delta") == 0 && has_arg) {
+            if (!parse_num(a, argv[++i], &delta)) {
+                return 2;
+            }
+        } else if (a[0] == '-' && a[1] != '\0') {
+            fprintf(stderr, "rattle-calib: unknown option or missing argument: %s\n", a);
+            usage(stderr);
+            return 2;
+        } else if (path == NULL) {
+            path = a;
+        } else {
+            fprintf(stderr, "rattle-calib: one gearbox file only (got '%s' and '%s')\n", path, a);
+            return 2;
+        }
+    }
+    if (path == NULL) {
+        usage(stderr);
+        return 2;
+    }
+    if (!valid_symbol(symbol)) {
+        fprintf(stderr, "rattle-calib: --symbol: '%s' is not a C identifier\n", symbol);
+        return 2;
+    }
+    static rattle_conf_gearbox_t conf;
+    char err[512];
+    rattle_err_t e = rattle_conf_load(path, &conf, err, sizeof(err));
+    if (e != RATTLE_OK) {
+        fprintf(stderr, "rattle-calib: %s (%s)\n", err, rattle_err_str(e));
+        return 1;
+    }
+    static calib_job_t job;
+    job.conf = &conf;
+    rattle_diag_t diag;
+    for (unsigned i = 0u; i < conf.n_pairs; i++) {
+        e = rattle_conf_to_params(&conf, (uint8_t)i, &job.params[i], &diag);
+        if (e != RATTLE_OK) {
+            fprintf(stderr, "rattle-calib: %s\n",
+                    rattle_conf_diag_str(&conf, &diag, err, sizeof(err)));
+            return 1;
+        }
+        calib_pair_from_params(&job.params[i], &job.si[i]);
+    }
+    e = rattle_conf_to_est_config(&conf, &job.est, &diag);
+    if (e == RATTLE_OK) {
+        e = rattle_conf_to_oil(&conf, &job.oil, &diag);
+    }
+    if (e != RATTLE_OK) {
+        fprintf(stderr, "rattle-calib: %s\n", rattle_conf_diag_str(&conf, &diag, err, sizeof(err)));
+        return 1;
+    }
+    job.op.shaft_speed = isnan(speed) ? conf.idle_speed : speed;
+    job.op.delta = isnan(delta) ? conf.idle_delta : delta;
+    job.op.order = 2.0 * (double)conf.cylinders / (double)conf.strokes;
+    job.op.oil_temp = isnan(temp) ? conf.oil_temp : temp;
+    rattle_ref_oil_from_params(&job.oil, &job.op.oil);
+    if (!(job.op.shaft_speed > 0.0 && job.op.shaft_speed <= 2000.0) ||
+        !(job.op.delta >= 0.0 && job.op.delta < job.op.shaft_speed) ||
+        !(job.op.oil_temp >= -20.0 && job.op.oil_temp <= 120.0)) {
+        fprintf(stderr, "rattle-calib: operating point outside the envelope (speed 0 .. 2000 "
+                        "rad/s, 0 <= delta < speed, oil -20 .. 120 degC)\n");
+        return 2;
+    }
+    if (emit == NULL) {
+        calib_report(stdout, &job);
+        return 0;
+    }
+    static rattle_calib_t cal;
+    calib_build(&job, &cal);
+    FILE *f = fopen(emit, "w");
+    if (f == NULL) {
+        fprintf(stderr, "rattle-calib: %s: cannot write: %s\n", emit, strerror(errno));
+        return 3;
+    }
+    int rc = calib_emit_c(f, &job, &cal, symbol);
+    if (fclose(f) != 0 || rc != 0) {
+        fprintf(stderr, "rattle-calib: %s: write failed\n", emit);
+        return 3;
+    }
+    printf("rattle-calib: wrote %s (%u gear pairs, CRC-32 0x%08X)\n", emit, (unsigned)cal.n_pairs,
+           (unsigned)cal.crc);
+    return 0;
+}

@@ -1,0 +1,44 @@
+# rattle-sim: the plant simulator (double precision, host only). Uses lib (codec, monitor),
+# lib/ref (drag reference) and lib/conf (gearbox INI); nothing depends on host-sim.
+find_library(RATTLE_SIM_INIH inih REQUIRED)
+find_program(RATTLE_SIM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT RATTLE_SIM_PYTHON)
+  find_program(RATTLE_SIM_PYTHON NAMES python3)
+endif()
+
+set(RATTLE_SIM_CORE
+  lin2.c drive.c pair.c truth.c predict.c driveline.c sensor.c scenario.c bus_out.c
+  plant_setup.c sim_drv.c lib_models.c run.c sweep.c validate.c bench.c)
+add_library(rattle_sim_core STATIC ${RATTLE_SIM_CORE})
+target_include_directories(rattle_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rattle_sim_core PUBLIC rattle ${RATTLE_SIM_INIH} m)
+target_compile_definitions(rattle_sim_core PUBLIC _GNU_SOURCE
+  RATTLE_SIM_PYTHON="${RATTLE_SIM_PYTHON}"
+  RATTLE_SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_fig9.py"
+  RATTLE_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+if(TARGET rattle_ref)
+  target_link_libraries(rattle_sim_core PUBLIC rattle_ref)
+  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_REF=1)
+endif()
+if(TARGET rattle_conf)
+  target_link_libraries(rattle_sim_core PUBLIC rattle_conf)
+  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_CONF=1)
+endif()
+# The codec and the monitor are part of lib once their owners have landed them.
+file(GLOB RATTLE_SIM_CODEC_SRC ${PROJECT_SOURCE_DIR}/lib/src/codec*.c)
+if(RATTLE_SIM_CODEC_SRC)
+  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_CODEC=1)
+endif()
+file(GLOB RATTLE_SIM_MONITOR_SRC ${PROJECT_SOURCE_DIR}/lib/src/monitor*.c)
+if(RATTLE_SIM_MONITOR_SRC AND EXISTS ${PROJECT_SOURCE_DIR}/lib/include/rattle/monitor.h)
+  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_MONITOR=1)
+endif()
+rattle_warnings(rattle_sim_core)
+# The simulator is a numerical tool: always optimised (bench and sweeps), except for coverage.
+if(NOT RATTLE_COVERAGE)
+  target_compile_options(rattle_sim_core PRIVATE -O2)
+endif()
+
+add_executable(rattle-sim main.c)
+target_link_libraries(rattle-sim PRIVATE rattle_sim_core)
+rattle_warnings(rattle-sim)

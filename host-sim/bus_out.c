@@ -1,0 +1,250 @@
+/* Bus output of rattle-sim: codec -> candump -L log and/or SocketCAN (see bus_out.h). */
+#include "bus_out.h"
+
+#include <errno.h>
+#include <math.h>
+#include <net/if.h>
+#include <poll.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/raw.h>
+
+#if RATTLE_SIM_HAVE_CODEC
+#include "rattle/codec.h"
+#endif
+
+struct sim_bus {
+    FILE *log;
+    char iface[IFNAMSIZ];
+    int fd;
+    bool realtime;
+    double t0_epoch;
+    struct timespec start; /* monotonic time of plant time 0 (real-time pacing) */
+    uint8_t speed_seq;     /* 8-bit PinionSpeed sequence */
+    uint8_t state_counter; /* GearboxState alive counter */
+    sim_bus_stats_t st;
+};
+
+sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realtime, double t0_epoch,
+                        char *err, size_t errlen)
+{
+#if !RATTLE_SIM_HAVE_CODEC
+    (void)log_path;
+    (void)can_iface;
+    (void)realtime;
+    (void)t0_epoch;
+    snprintf(err, errlen, "bus output: rattle-sim was built without the lib codec");
+    return NULL;
+#else
+    sim_bus_t *b = calloc(1, sizeof *b);
+    if (b == NULL) {
+        snprintf(err, errlen, "bus output: out of memory");
+        return NULL;
+    }
+    b->fd = -1;
+    b->realtime = realtime;
+    b->t0_epoch = t0_epoch;
+    snprintf(b->iface, sizeof b->iface, "%s", can_iface != NULL ? can_iface : "vcan0");
+    if (can_iface != NULL) {
+        if (strlen(can_iface) >= IFNAMSIZ) {
+            snprintf(err, errlen, "--can %s: interface name too long", can_iface);
+            free(b);
+            return NULL;
+        }
+        b->fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+        if (b->fd < 0) {
+            int e = errno;
+            snprintf(err, errlen, "--can %s: socket(PF_CAN, SOCK_RAW, CAN_RAW): %s%s", can_iface,
+                     strerror(e),
+                     e == EAFNOSUPPORT ? " (this kernel has no CAN support; use the log "
+                                         "output, or run inside the QEMU harness tests/vm)"
+                                       : "");
+            free(b);
+            return NULL;
+        }
+        struct ifreq ifr;
+        memset(&ifr, 0, sizeof ifr);
+        snprintf(ifr.ifr_name, sizeof ifr.ifr_name, "%s", can_iface);
+        if (ioctl(b->fd, SIOCGIFINDEX, &ifr) < 0) {
+            snprintf(err, errlen, "--can %s: no such interface: %s", can_iface, strerror(errno));
+            close(b->fd);
+            free(b);
+            return NULL;
+        }
+        struct sockaddr_can addr;
+        memset(&addr, 0, sizeof addr);
+        addr.can_family = AF_CAN;
+        addr.can_ifindex = ifr.ifr_ifindex;
+        if (bind(b->fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
+            snprintf(err, errlen, "--can %s: bind: %s", can_iface, strerror(errno));
+            close(b->fd);
+            free(b);
+            return NULL;
+        }
+    }
+    if (log_path != NULL) {
+        b->log = fopen(log_path, "w");
+        if (b->log == NULL) {
+            snprintf(err, errlen, "%s: cannot create: %s", log_path, strerror(errno));
+            if (b->fd >= 0) {
+                close(b->fd);
+            }
+            free(b);
+            return NULL;
+        }
+    }
+    clock_gettime(CLOCK_MONOTONIC, &b->start);
+    return b;
+#endif
+}
+
+#if RATTLE_SIM_HAVE_CODEC
+static void pace(const sim_bus_t *b, double t)
+{
+    if (!b->realtime || b->fd < 0) {
+        return;
+    }
+    struct timespec due = b->start;
+    double whole = floor(t);
+    due.tv_sec += (time_t)whole;
+    due.tv_nsec += (long)((t - whole) * 1e9);
+    if (due.tv_nsec >= 1000000000L) {
+        due.tv_sec += 1;
+        due.tv_nsec -= 1000000000L;
+    }
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &due, NULL) == EINTR) {
+    }
+}
+
+static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err, size_t errlen)
+{
+    if (b->log != NULL) {
+        double ts = b->t0_epoch + t;
+        fprintf(b->log, "(%.6f) %s %03X#", ts, b->iface, (unsigned)f->id);
+        for (unsigned i = 0; i < f->len; ++i) {
+            fprintf(b->log, "%02X", f->data[i]);
+        }
+        fputc('\n', b->log);
+    }
+    if (b->fd >= 0) {
+        pace(b, t);
+        struct can_frame cf;
+        memset(&cf, 0, sizeof cf);
+        cf.can_id = f->id & CAN_SFF_MASK;
+        cf.can_dlc = f->len;
+        memcpy(cf.data, f->data, f->len);
+        for (;;) {
+            ssize_t n = write(b->fd, &cf, sizeof cf);
+            if (n == (ssize_t)sizeof cf) {
+                break;
+            }
+            if (n < 0 && errno == ENOBUFS) {
+                /* transmit queue full: wait until the socket is writable (never spin) */
+                struct pollfd p = {b->fd, POLLOUT, 0};
+                b->st.enobufs_waits++;
+                if (poll(&p, 1, 1000) < 0 && errno != EINTR) {
+                    snprintf(err, errlen, "CAN poll: %s", strerror(errno));
+                    return false;
+                }
+                if (p.revents == 0) {
+                    /* the socket stayed full for 1 s: sleep briefly and retry */
+                    struct timespec ms = {0, 1000000L};
+                    nanosleep(&ms, NULL);
+                }
+                continue;
+            }
+            if (n < 0 && errno == EINTR) {
+                continue;
+            }
+            snprintf(err, errlen, "CAN write: %s", n < 0 ? strerror(errno) : "short write");
+            return false;
+        }
+    }
+    b->st.frames++;
+    return true;
+}
+#endif
+
+bool sim_bus_pinion_speed(sim_bus_t *b, double t, const double speed[3], const bool valid[3],
+                          char *err, size_t errlen)
+{
+#if RATTLE_SIM_HAVE_CODEC
+    rattle_msg_pinion_speed_t m;
+    m.seq = b->speed_seq++;
+    for (unsigned i = 0; i < 3; ++i) {
+        double q = speed[i] * 65536.0;
+        if (!valid[i]) {
+            m.speed[i] = RATTLE_SAMPLE_MISSING;
+        } else {
+            m.speed[i] = q >= 2147483647.0 ? INT32_MAX : (rattle_q16_t)llround(q);
+        }
+    }
+    rattle_can_frame_t f;
+    uint32_t sat = 0;
+    rattle_err_t e = rattle_codec_encode_pinion_speed(&m, &f, &sat);
+    if (e == RATTLE_ERR_OVERFLOW) {
+        b->st.saturated++;
+    } else if (e != RATTLE_OK) {
+        snprintf(err, errlen, "PinionSpeed encode: %s", rattle_err_str(e));
+        return false;
+    }
+    return emit(b, t, &f, err, errlen);
+#else
+    (void)b, (void)t, (void)speed, (void)valid;
+    snprintf(err, errlen, "no codec");
+    return false;
+#endif
+}
+
+bool sim_bus_gearbox_state(sim_bus_t *b, double t, double oil_c, bool oil_valid, int trans,
+                           bool clutch, bool idle, char *err, size_t errlen)
+{
+#if RATTLE_SIM_HAVE_CODEC
+    rattle_msg_gearbox_state_t m;
+    m.oil_temp = (rattle_q16_t)llround(oil_c * 65536.0);
+    m.oil_temp_valid = oil_valid;
+    m.trans_state = (uint8_t)trans;
+    m.clutch_engaged = clutch;
+    m.idle = idle;
+    rattle_can_frame_t f;
+    uint32_t sat = 0;
+    rattle_err_t e = rattle_codec_encode_gearbox_state(&m, b->state_counter, &f, &sat);
+    b->state_counter = (uint8_t)((b->state_counter + 1u) & 0x0Fu);
+    if (e == RATTLE_ERR_OVERFLOW) {
+        b->st.saturated++;
+    } else if (e != RATTLE_OK) {
+        snprintf(err, errlen, "GearboxState encode: %s", rattle_err_str(e));
+        return false;
+    }
+    return emit(b, t, &f, err, errlen);
+#else
+    (void)b, (void)t, (void)oil_c, (void)oil_valid, (void)trans, (void)clutch, (void)idle;
+    snprintf(err, errlen, "no codec");
+    return false;
+#endif
+}
+
+void sim_bus_close(sim_bus_t *b, sim_bus_stats_t *stats)
+{
+    if (b == NULL) {
+        return;
+    }
+    if (stats != NULL) {
+        *stats = b->st;
+    }
+    if (b->log != NULL) {
+        fclose(b->log);
+    }
+    if (b->fd >= 0) {
+        close(b->fd);
+    }
+    free(b);
+}

@@ -1,0 +1,78 @@
+/* Prescribed shaft speed (see drive.h). */
+#include "drive.h"
+
+#include <math.h>
+
+double sim_drive_speed(const sim_drive_t *d, double t)
+{
+    if (d->prof_t != NULL) {
+        size_t i = sim_drive_piece(d, t, 0);
+        if (t <= d->prof_t[0]) {
+            return d->prof_w[0];
+        }
+        if (t >= d->prof_t[d->prof_n - 1]) {
+            return d->prof_w[d->prof_n - 1];
+        }
+        double f = (t - d->prof_t[i]) / (d->prof_t[i + 1] - d->prof_t[i]);
+        return d->prof_w[i] + f * (d->prof_w[i + 1] - d->prof_w[i]);
+    }
+    double w = d->omega_m;
+    for (unsigned k = 0; k < d->n; ++k) {
+        w += d->amp[k] * cos(d->order[k] * d->omega_m * t + d->phase[k]);
+    }
+    return w;
+}
+
+double sim_drive_accel(const sim_drive_t *d, double t)
+{
+    if (d->prof_t != NULL) {
+        return sim_drive_piece_accel(d, sim_drive_piece(d, t, 0), t);
+    }
+    double a = 0.0;
+    for (unsigned k = 0; k < d->n; ++k) {
+        double w = d->order[k] * d->omega_m;
+        a -= d->amp[k] * w * sin(w * t + d->phase[k]);
+    }
+    return a;
+}
+
+size_t sim_drive_piece(const sim_drive_t *d, double t, size_t hint)
+{
+    if (d->prof_t == NULL || d->prof_n < 2) {
+        return 0;
+    }
+    size_t last = d->prof_n - 2;
+    size_t i = hint <= last ? hint : 0;
+    if (d->prof_t[i] > t) {
+        i = 0;
+    }
+    while (i < last && d->prof_t[i + 1] <= t) {
+        ++i;
+    }
+    return i;
+}
+
+double sim_drive_piece_accel(const sim_drive_t *d, size_t i, double t)
+{
+    if (d->prof_t == NULL || t < d->prof_t[0] || t >= d->prof_t[d->prof_n - 1]) {
+        return 0.0;
+    }
+    return (d->prof_w[i + 1] - d->prof_w[i]) / (d->prof_t[i + 1] - d->prof_t[i]);
+}
+
+double sim_drive_piece_end(const sim_drive_t *d, size_t i, double t)
+{
+    if (d->prof_t == NULL || t >= d->prof_t[d->prof_n - 1]) {
+        return HUGE_VAL;
+    }
+    if (t < d->prof_t[0]) {
+        return d->prof_t[0];
+    }
+    return d->prof_t[i + 1];
+}
+
+double sim_drive_excitation(const sim_drive_t *d)
+{
+    double order = d->n > 0 ? d->order[0] : 1.0;
+    return order * d->omega_m;
+}

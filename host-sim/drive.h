@@ -1,0 +1,45 @@
+/* Prescribed speed of the measured (counter) shaft: a sum of engine orders, or a speed profile.
+ *
+ *   orders:  w_s(t) = omega_m + sum_k dw_k cos(order_k omega_m t + phase_k)
+ *   profile: w_s(t) piecewise linear through (t_i, w_i), constant outside the table.
+ *
+ * A gear pair's pinion turns at pinion_ratio * w_s(t). Host only, double precision. */
+#ifndef RATTLE_SIM_DRIVE_H
+#define RATTLE_SIM_DRIVE_H
+
+#include <stddef.h>
+
+#include "lin2.h"
+
+typedef struct sim_drive {
+    double omega_m;               /* mean shaft speed, rad/s, > 0 */
+    unsigned n;                   /* number of orders, 0 .. SIM_MAX_ORDERS */
+    double order[SIM_MAX_ORDERS]; /* engine order (multiple of omega_m), > 0 */
+    double amp[SIM_MAX_ORDERS];   /* speed amplitude dw_k, rad/s, >= 0 */
+    double phase[SIM_MAX_ORDERS]; /* phase at t = 0, rad */
+    const double *prof_t;         /* profile times, s, strictly increasing; NULL: orders */
+    const double *prof_w;         /* profile speeds, rad/s */
+    size_t prof_n;                /* profile length, >= 2 when used */
+} sim_drive_t;
+
+/* Shaft speed w_s(t), rad/s. */
+double sim_drive_speed(const sim_drive_t *d, double t);
+
+/* Shaft acceleration dw_s/dt at t, rad/s^2. */
+double sim_drive_accel(const sim_drive_t *d, double t);
+
+/* Index i of the profile piece [t_i, t_{i+1}) holding t (0 .. prof_n - 2); 0 without profile. */
+size_t sim_drive_piece(const sim_drive_t *d, double t, size_t hint);
+
+/* Constant shaft acceleration of profile piece i, rad/s^2 (0 outside the table). */
+double sim_drive_piece_accel(const sim_drive_t *d, size_t i, double t);
+
+/* End time of the profile piece holding t (infinity after the last breakpoint or without profile).
+ */
+double sim_drive_piece_end(const sim_drive_t *d, size_t i, double t);
+
+/* Fundamental excitation frequency, rad/s: order[0] * omega_m (orders) or omega_m * order[0] with
+ * the profile's mean speed stored in omega_m by the caller. */
+double sim_drive_excitation(const sim_drive_t *d);
+
+#endif /* RATTLE_SIM_DRIVE_H */

@@ -1,0 +1,195 @@
+/* Closed-form linear second-order segment: homogeneous + particular solution (see lin2.h). */
+#include "lin2.h"
+
+#include <complex.h>
+#include <math.h>
+
+enum { KIND_OSC = 0, KIND_DAMPED_FREE = 1, KIND_FREE = 2 };
+
+/* Particular solution (constant and sinusoids) and its two derivatives at time t. */
+static sim_y3_t particular(const sim_lin2_t *s, double t)
+{
+    double tau = t - s->t0;
+    sim_y3_t r = {0.0, 0.0, 0.0};
+    if (s->kind == KIND_OSC) {
+        r.y = s->yc;
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        r.v = s->c0 / (2.0 * s->alpha);
+        r.y = r.v * tau;
+    } else {
+        r.a = s->c0;
+        r.v = s->c0 * tau;
+        r.y = 0.5 * s->c0 * tau * tau;
+    }
+    for (unsigned k = 0; k < s->n; ++k) {
+        double th = s->omega[k] * t + s->phase[k];
+        double sn = sin(th), cs = cos(th);
+        double w = s->omega[k];
+        double yk = s->P[k] * sn + s->Q[k] * cs;
+        r.y += yk;
+        r.v += w * (s->P[k] * cs - s->Q[k] * sn);
+        r.a -= w * w * yk;
+    }
+    return r;
+}
+
+bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha, double kappa,
+                   const sim_forcing_t *f)
+{
+    if (!(alpha >= 0.0) || !(kappa >= 0.0) || f->n > SIM_MAX_ORDERS) {
+        return false;
+    }
+    s->t0 = t0;
+    s->alpha = alpha;
+    s->kappa = kappa;
+    s->c0 = f->c0;
+    s->n = f->n;
+    s->yc = 0.0;
+    s->wd = 0.0;
+    if (kappa > 0.0) {
+        if (alpha * alpha >= kappa) {
+            return false; /* overdamped or critical: not a mesh regime */
+        }
+        s->kind = KIND_OSC;
+        s->wd = sqrt(kappa - alpha * alpha);
+        s->yc = f->c0 / kappa;
+    } else if (alpha > 0.0) {
+        s->kind = KIND_DAMPED_FREE;
+    } else {
+        s->kind = KIND_FREE;
+    }
+    s->p2max = (s->kind == KIND_FREE) ? fabs(f->c0) : 0.0;
+    for (unsigned k = 0; k < f->n; ++k) {
+        double w = f->omega[k];
+        double re = kappa - w * w, im = 2.0 * alpha * w;
+        double d = re * re + im * im;
+        if (!(w > 0.0) || !(d > 0.0)) {
+            return false;
+        }
+        s->omega[k] = w;
+        s->phase[k] = f->phase[k];
+        s->P[k] = f->amp[k] * re / d;
+        s->Q[k] = -f->amp[k] * im / d;
+        s->p2max += w * w * hypot(s->P[k], s->Q[k]);
+    }
+    sim_y3_t p = particular(s, t0);
+    double h0 = y0 - p.y, h1 = v0 - p.v;
+    if (s->kind == KIND_OSC) {
+        s->hA = h0;
+        s->hB = (h1 + alpha * h0) / s->wd;
+        double a1 = -alpha * s->hA + s->wd * s->hB, b1 = -alpha * s->hB - s->wd * s->hA;
+        double a2 = -alpha * a1 + s->wd * b1, b2 = -alpha * b1 - s->wd * a1;
+        s->h2max0 = hypot(a2, b2);
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        s->hB = -h1 / (2.0 * alpha);
+        s->hA = h0 - s->hB;
+        s->h2max0 = 4.0 * alpha * alpha * fabs(s->hB);
+    } else {
+        s->hA = h0;
+        s->hB = h1;
+        s->h2max0 = 0.0;
+    }
+    return true;
+}
+
+sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t)
+{
+    sim_y3_t r = particular(s, t);
+    double tau = t - s->t0;
+    if (s->kind == KIND_OSC) {
+        double e = exp(-s->alpha * tau);
+        double cs = cos(s->wd * tau), sn = sin(s->wd * tau);
+        double h = e * (s->hA * cs + s->hB * sn);
+        double hv = e * ((-s->alpha * s->hA + s->wd * s->hB) * cs +
+                         (-s->alpha * s->hB - s->wd * s->hA) * sn);
+        r.y += h;
+        r.v += hv;
+        r.a += -2.0 * s->alpha * hv - s->kappa * h;
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        double e = exp(-2.0 * s->alpha * tau);
+        r.y += s->hA + s->hB * e;
+        r.v += -2.0 * s->alpha * s->hB * e;
+        r.a += 4.0 * s->alpha * s->alpha * s->hB * e;
+    } else {
+        r.y += s->hA + s->hB * tau;
+        r.v += s->hB;
+    }
+    return r;
+}
+
+double sim_lin2_accel_bound(const sim_lin2_t *s, double t)
+{
+    double tau = t - s->t0;
+    if (tau < 0.0) {
+        tau = 0.0;
+    }
+    double decay = 0.0;
+    if (s->kind == KIND_OSC) {
+        decay = exp(-s->alpha * tau);
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        decay = exp(-2.0 * s->alpha * tau);
+    }
+    return s->h2max0 * decay + s->p2max;
+}
+
+/* integral over [a, b] of e^(mu tau) d tau, given ea = e^(mu a), eb = e^(mu b), d = b - a */
+static double complex int_exp(double complex mu, double complex ea, double complex eb, double d)
+{
+    double complex x = mu * d;
+    if (cabs(x) < 1e-3) {
+        return ea * d * (1.0 + x / 2.0 + x * x / 6.0 + x * x * x / 24.0 + x * x * x * x / 120.0);
+    }
+    return (eb - ea) / mu;
+}
+
+double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc)
+{
+    /* f(tau) = sum_j Re(c_j e^(l_j tau)), tau = t - t0 */
+    double complex c[SIM_MAX_ORDERS + 3], l[SIM_MAX_ORDERS + 3];
+    unsigned n = 0;
+    double cst = wc;
+    if (s->kind == KIND_OSC) {
+        cst += wy * s->yc;
+        l[n] = -s->alpha + CMPLX(0.0, 1.0) * s->wd;
+        c[n] = (wv * l[n] + wy) * (s->hA - CMPLX(0.0, 1.0) * s->hB);
+        ++n;
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        cst += wv * s->c0 / (2.0 * s->alpha) + wy * s->hA;
+        l[n] = -2.0 * s->alpha;
+        c[n] = (wv * l[n] + wy) * s->hB;
+        ++n;
+        if (wy != 0.0) { /* y contains the ramp c0/(2 alpha) tau */
+            return NAN;
+        }
+    } else {
+        if (wy != 0.0 || wv != 0.0) {
+            return NAN; /* polynomial terms: not needed by the simulator */
+        }
+    }
+    for (unsigned k = 0; k < s->n; ++k) {
+        double w = s->omega[k];
+        l[n] = CMPLX(0.0, 1.0) * w;
+        c[n] = (wv * l[n] + wy) * (s->Q[k] - CMPLX(0.0, 1.0) * s->P[k]) *
+               cexp(CMPLX(0.0, 1.0) * (w * s->t0 + s->phase[k]));
+        ++n;
+    }
+    l[n] = 0.0;
+    c[n] = cst;
+    ++n;
+    double ta = a - s->t0, tb = b - s->t0, d = b - a;
+    double complex ea[SIM_MAX_ORDERS + 3], eb[SIM_MAX_ORDERS + 3];
+    for (unsigned j = 0; j < n; ++j) {
+        ea[j] = cexp(l[j] * ta);
+        eb[j] = cexp(l[j] * tb);
+    }
+    double sum = 0.0;
+    for (unsigned j = 0; j < n; ++j) {
+        for (unsigned k = j; k < n; ++k) { /* the (j, k) and (k, j) terms are equal */
+            double complex i1 = int_exp(l[j] + l[k], ea[j] * ea[k], eb[j] * eb[k], d);
+            double complex i2 =
+                int_exp(l[j] + conj(l[k]), ea[j] * conj(ea[k]), eb[j] * conj(eb[k]), d);
+            sum += (k == j ? 0.5 : 1.0) * creal(c[j] * c[k] * i1 + c[j] * conj(c[k]) * i2);
+        }
+    }
+    return sum;
+}

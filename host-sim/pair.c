@@ -1,0 +1,322 @@
+/* Event-driven, piecewise-analytic integrator of one gear pair (see pair.h). */
+#include "pair.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#define PI 3.14159265358979323846
+
+void sim_num_defaults(sim_num_t *num, const sim_pair_cfg_t *cfg, const sim_drive_t *drive)
+{
+    double wn = cfg->rb_wheel * sqrt(cfg->stiffness / cfg->inertia_w);
+    double wd = wn * sqrt(1.0 - cfg->zeta * cfg->zeta);
+    double wex = sim_drive_excitation(drive);
+    if (!(num->tol_t > 0.0)) {
+        num->tol_t = 1e-11;
+    }
+    if (!(num->dt_min > 0.0)) {
+        num->dt_min = 1e-3 / wn;
+    }
+    if (!(num->drag_dt > 0.0)) {
+        num->drag_dt = wex > 0.0 ? 2.0 * PI / wex / 200.0 : 1e-4;
+    }
+    if (!(num->quad_len > 0.0)) {
+        num->quad_len = PI / (4.0 * wd);
+    }
+}
+
+static bool bad(char *err, size_t errlen, const char *field, const char *why)
+{
+    if (err != NULL && errlen > 0) {
+        snprintf(err, errlen, "%s: %s", field, why);
+    }
+    return false;
+}
+
+bool sim_pair_cfg_check(const sim_pair_cfg_t *c, char *err, size_t errlen)
+{
+    if (!(c->inertia_w > 0.0 && isfinite(c->inertia_w))) {
+        return bad(err, errlen, "inertia_w", "must be > 0 kg m^2");
+    }
+    if (!(c->stiffness > 0.0 && isfinite(c->stiffness))) {
+        return bad(err, errlen, "stiffness", "must be > 0 N/m");
+    }
+    if (!(c->zeta >= 0.0 && c->zeta < 1.0)) {
+        return bad(err, errlen, "zeta", "must be in [0, 1)");
+    }
+    if (!(c->half_backlash > 0.0 && c->half_backlash < 0.01)) {
+        return bad(err, errlen, "half_backlash", "must be in (0, 0.01) m");
+    }
+    if (!(c->rb_pinion > 0.0 && c->rb_pinion < 10.0)) {
+        return bad(err, errlen, "rb_pinion", "must be in (0, 10) m");
+    }
+    if (!(c->rb_wheel > 0.0 && c->rb_wheel < 10.0)) {
+        return bad(err, errlen, "rb_wheel", "must be in (0, 10) m");
+    }
+    if (!(c->pinion_ratio > 0.0 && isfinite(c->pinion_ratio))) {
+        return bad(err, errlen, "pinion_ratio", "must be > 0");
+    }
+    if (c->drag == NULL && !(c->drag_torque >= 0.0 && isfinite(c->drag_torque))) {
+        return bad(err, errlen, "drag_torque", "must be >= 0 N m");
+    }
+    return true;
+}
+
+double sim_pair_pinion_v(const sim_pair_t *p, double t)
+{
+    return p->up_gain * sim_drive_speed(p->drive, t);
+}
+
+/* Solve the closed form from state (xi, xi_dot) at t0 in the current mode. */
+static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
+{
+    const sim_drive_t *d = p->drive;
+    sim_forcing_t f;
+    double torque = p->cfg.drag_torque;
+    if (p->cfg.drag != NULL) {
+        double omega_w = (sim_pair_pinion_v(p, t0) - xi_dot) / p->cfg.rb_wheel;
+        torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
+    }
+    p->a_w = p->cfg.rb_wheel * torque / p->cfg.inertia_w;
+    p->piece = sim_drive_piece(d, t0, p->piece);
+    f.c0 = p->a_w + p->up_gain * sim_drive_piece_accel(d, p->piece, t0);
+    f.n = 0;
+    if (d->prof_t == NULL) {
+        f.n = d->n;
+        for (unsigned k = 0; k < d->n; ++k) {
+            double w = d->order[k] * d->omega_m;
+            f.omega[k] = w;
+            f.phase[k] = d->phase[k];
+            f.amp[k] = -p->up_gain * d->amp[k] * w;
+        }
+    }
+    double alpha = (p->mode != SIM_FREE || p->cfg.damping_always) ? p->alpha : 0.0;
+    double kappa = p->mode != SIM_FREE ? p->wn * p->wn : 0.0;
+    double y0 = xi - (double)p->mode * p->cfg.half_backlash;
+    if (!sim_lin2_init(&p->seg, t0, y0, xi_dot, alpha, kappa, &f)) {
+        return false;
+    }
+    p->seg_limit = sim_drive_piece_end(d, p->piece, t0);
+    if (p->cfg.drag != NULL && t0 + p->num.drag_dt < p->seg_limit) {
+        p->seg_limit = t0 + p->num.drag_dt;
+    }
+    p->search_t = t0;
+    return true;
+}
+
+bool sim_pair_init_state(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_drive_t *drive,
+                         const sim_num_t *num, double t0, double xi, double xi_dot, int mode)
+{
+    if (!sim_pair_cfg_check(cfg, NULL, 0)) {
+        return false;
+    }
+    p->cfg = *cfg;
+    p->drive = drive;
+    if (num != NULL) {
+        p->num = *num;
+    } else {
+        p->num = (sim_num_t){0.0, 0.0, 0.0, 0.0};
+    }
+    sim_num_defaults(&p->num, cfg, drive);
+    p->m_e = cfg->inertia_w / (cfg->rb_wheel * cfg->rb_wheel);
+    p->wn = sqrt(cfg->stiffness / p->m_e);
+    p->wd = p->wn * sqrt(1.0 - cfg->zeta * cfg->zeta);
+    p->alpha = cfg->zeta * p->wn;
+    p->up_gain = cfg->rb_pinion * cfg->pinion_ratio;
+    p->mode = mode;
+    p->piece = 0;
+    p->n_eval = 0;
+    p->on_interval = NULL;
+    p->on_interval_ctx = NULL;
+    return build_seg(p, t0, xi, xi_dot);
+}
+
+bool sim_pair_init(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_drive_t *drive,
+                   const sim_num_t *num, double t0)
+{
+    if (!sim_pair_cfg_check(cfg, NULL, 0)) {
+        return false;
+    }
+    double torque = cfg->drag_torque;
+    if (cfg->drag != NULL) {
+        double omega_w =
+            cfg->rb_pinion * cfg->pinion_ratio * sim_drive_speed(drive, t0) / cfg->rb_wheel;
+        torque = cfg->drag(cfg->drag_ctx, omega_w);
+    }
+    /* static deflection: k (xi - b) = m_e a_w, i.e. xi = b + a_w / omega_n^2 */
+    double a_w = cfg->rb_wheel * torque / cfg->inertia_w;
+    double wn2 = cfg->stiffness * cfg->rb_wheel * cfg->rb_wheel / cfg->inertia_w;
+    return sim_pair_init_state(p, cfg, drive, num, t0, cfg->half_backlash + a_w / wn2, 0.0,
+                               SIM_DRIVE);
+}
+
+sim_pair_state_t sim_pair_eval(const sim_pair_t *p, double t)
+{
+    sim_y3_t y = sim_lin2_eval(&p->seg, t);
+    sim_pair_state_t s;
+    double fm = 2.0 * p->seg.alpha * y.v + p->seg.kappa * y.y; /* mesh force / m_e */
+    s.xi = y.y + (double)p->mode * p->cfg.half_backlash;
+    s.xi_dot = y.v;
+    s.acc_w = fm - p->a_w;
+    s.force = p->m_e * fm;
+    double vp = sim_pair_pinion_v(p, t);
+    s.omega_p = vp / p->cfg.rb_pinion;
+    s.omega_w = (vp - y.v) / p->cfg.rb_wheel;
+    s.mode = p->mode;
+    return s;
+}
+
+/* Guard values (distance to the next boundary, positive inside the current mode). */
+typedef struct guard2 {
+    unsigned n;
+    double g[2], dg[2];
+    int flank[2]; /* which contact a zero crossing enters (free flight) */
+} guard2_t;
+
+static guard2_t guards(const sim_pair_t *p, sim_y3_t y)
+{
+    guard2_t g;
+    double b = p->cfg.half_backlash;
+    if (p->mode == SIM_FREE) {
+        g.n = 2;
+        g.g[0] = b - y.y;
+        g.dg[0] = -y.v;
+        g.flank[0] = SIM_DRIVE;
+        g.g[1] = y.y + b;
+        g.dg[1] = y.v;
+        g.flank[1] = SIM_COAST;
+    } else {
+        g.n = 1;
+        double s = (double)p->mode;
+        g.g[0] = s * y.y;
+        g.dg[0] = s * y.v;
+        g.flank[0] = p->mode;
+        g.g[1] = 0.0;
+        g.dg[1] = 0.0;
+        g.flank[1] = 0;
+    }
+    return g;
+}
+
+/* Largest step over which g cannot reach zero given |g''| <= g2max. */
+static double safe_step(double g, double dg, double g2max)
+{
+    if (g < 0.0) {
+        g = 0.0;
+    }
+    if (g2max > 0.0) {
+        return (dg + sqrt(dg * dg + 2.0 * g2max * g)) / g2max;
+    }
+    return dg < 0.0 ? g / -dg : HUGE_VAL;
+}
+
+static double guard_at(const sim_pair_t *p, double t, unsigned which, double *dg)
+{
+    sim_y3_t y = sim_lin2_eval(&p->seg, t);
+    guard2_t g = guards(p, y);
+    *dg = g.dg[which];
+    return g.g[which];
+}
+
+/* Root of guard `which` in [a, b] with g(a) > 0 >= g(b): safeguarded Newton. */
+static double find_root(sim_pair_t *p, unsigned which, double a, double b)
+{
+    double dga, dgb;
+    double ga = guard_at(p, a, which, &dga);
+    double gb = guard_at(p, b, which, &dgb);
+    double t = (fabs(ga) < fabs(gb)) ? a : b;
+    double g = (t == a) ? ga : gb, dg = (t == a) ? dga : dgb;
+    for (int it = 0; it < 100; ++it) {
+        if (dg != 0.0 && fabs(g / dg) < p->num.tol_t) {
+            break; /* the Newton estimate says t is within tol_t of the root */
+        }
+        double tn = (dg != 0.0) ? t - g / dg : 0.5 * (a + b);
+        if (!(tn > a && tn < b)) {
+            tn = 0.5 * (a + b);
+        }
+        double step = fabs(tn - t);
+        t = tn;
+        g = guard_at(p, t, which, &dg);
+        p->n_eval++;
+        if (g > 0.0) {
+            a = t;
+        } else {
+            b = t;
+        }
+        if (step < p->num.tol_t || b - a < p->num.tol_t || g == 0.0) {
+            break;
+        }
+    }
+    return t;
+}
+
+static void report(sim_pair_t *p, double ta, double tb)
+{
+    if (p->on_interval != NULL && tb > ta) {
+        p->on_interval(p->on_interval_ctx, p, ta, tb);
+    }
+}
+
+void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
+{
+    ev->kind = SIM_EV_NONE;
+    ev->flank = 0;
+    ev->v_d = 0.0;
+    double t_rep = p->search_t; /* start of the not yet reported interval */
+    for (;;) {
+        double tend = p->seg_limit < t_limit ? p->seg_limit : t_limit;
+        double t = p->search_t;
+        sim_y3_t y = sim_lin2_eval(&p->seg, t);
+        p->n_eval++;
+        while (t < tend) {
+            guard2_t g = guards(p, y);
+            double g2 = sim_lin2_accel_bound(&p->seg, t);
+            double dt = HUGE_VAL;
+            for (unsigned i = 0; i < g.n; ++i) {
+                double s = safe_step(g.g[i], g.dg[i], g2);
+                dt = s < dt ? s : dt;
+            }
+            if (dt < p->num.dt_min) {
+                dt = p->num.dt_min;
+            }
+            double t1 = (t + dt < tend) ? t + dt : tend;
+            sim_y3_t y1 = sim_lin2_eval(&p->seg, t1);
+            p->n_eval++;
+            guard2_t g1 = guards(p, y1);
+            for (unsigned i = 0; i < g1.n; ++i) {
+                if (g1.g[i] <= 0.0) {
+                    double te = find_root(p, i, t, t1);
+                    sim_pair_state_t s = sim_pair_eval(p, te);
+                    report(p, t_rep, te);
+                    ev->t = te;
+                    if (p->mode == SIM_FREE) {
+                        ev->kind = SIM_EV_IMPACT;
+                        ev->flank = g1.flank[i];
+                        ev->v_d = fabs(s.xi_dot);
+                        p->mode = g1.flank[i];
+                    } else {
+                        ev->kind = SIM_EV_EXIT;
+                        ev->flank = p->mode;
+                        p->mode = SIM_FREE;
+                    }
+                    /* the boundary is met exactly: xi = +-b */
+                    double xb = (double)g1.flank[i] * p->cfg.half_backlash;
+                    (void)build_seg(p, te, xb, s.xi_dot);
+                    return;
+                }
+            }
+            t = t1;
+            y = y1;
+        }
+        p->search_t = tend;
+        if (tend >= t_limit) {
+            report(p, t_rep, t_limit);
+            return;
+        }
+        /* refresh the closed form (drag update or profile breakpoint); state carried over */
+        sim_pair_state_t s = sim_pair_eval(p, tend);
+        report(p, t_rep, tend);
+        t_rep = tend;
+        (void)build_seg(p, tend, s.xi, s.xi_dot);
+    }
+}

@@ -1,0 +1,136 @@
+/* Scenario + gearbox file -> simulator configuration (see plant_setup.h). */
+#include "plant_setup.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+double sim_drag_model(const void *ctx, double omega_w)
+{
+#if RATTLE_SIM_HAVE_REF
+    const sim_drag_ctx_t *c = ctx;
+    rattle_ref_drag_out_t out;
+    rattle_ref_drag_torque(&c->drag, &c->oil, fabs(omega_w), c->temp_c, &out);
+    return omega_w >= 0.0 ? out.total : -out.total;
+#else
+    (void)ctx;
+    (void)omega_w;
+    return NAN;
+#endif
+}
+
+double sim_plant_drag(const sim_plant_t *pl, unsigned i, double omega_w)
+{
+    const sim_pair_cfg_t *c = &pl->cfg[i];
+    return c->drag != NULL ? c->drag(c->drag_ctx, omega_w) : c->drag_torque;
+}
+
+bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
+{
+#if RATTLE_SIM_HAVE_CONF
+    const sim_scenario_t *sc = &pl->sc;
+    const rattle_conf_gearbox_t *gb = &pl->gb;
+    pl->n_pairs = gb->n_pairs;
+    pl->cylinders = gb->cylinders;
+    pl->strokes = gb->strokes;
+    pl->oil_temp = isnan(sc->oil_temp) ? gb->oil_temp : sc->oil_temp;
+    pl->sample_rate = isnan(sc->rate) ? gb->sample_rate : sc->rate;
+    pl->drive = sc->drive;
+    if (!sc->omega_m_set) {
+        pl->drive.omega_m = gb->idle_speed;
+    }
+    if (!sc->orders_set) {
+        pl->drive.n = 1;
+        pl->drive.order[0] = 2.0 * (double)gb->cylinders / (double)gb->strokes;
+        pl->drive.amp[0] = gb->idle_delta;
+        pl->drive.phase[0] = 0.0;
+    }
+    if (sc->prof_t != NULL) {
+        pl->drive.prof_t = sc->prof_t;
+        pl->drive.prof_w = sc->prof_w;
+        pl->drive.prof_n = sc->prof_n;
+        if (!sc->omega_m_set) {
+            double s = 0.0;
+            for (size_t i = 0; i < sc->prof_n; ++i) {
+                s += sc->prof_w[i];
+            }
+            pl->drive.omega_m = s / (double)sc->prof_n;
+        }
+    }
+    pl->num = (sim_num_t){sc->tol_t, sc->dt_min, sc->drag_dt, 0.0};
+    for (unsigned i = 0; i < gb->n_pairs; ++i) {
+        const rattle_conf_pair_t *p = &gb->pairs[i];
+        sim_pair_cfg_t *c = &pl->cfg[i];
+        snprintf(pl->names[i], sizeof pl->names[i], "%s", p->name);
+        memset(c, 0, sizeof *c);
+        c->inertia_w = p->inertia_w;
+        c->stiffness = p->stiffness;
+        c->zeta = p->zeta;
+        c->half_backlash = p->half_backlash;
+        c->rb_pinion = p->rb_pinion;
+        c->rb_wheel = p->rb_wheel;
+        c->pinion_ratio = p->pinion_ratio;
+        c->damping_always = sc->damping_always;
+        pl->inertia_p[i] = p->inertia_p;
+        pl->rms_ref[i] = p->rms_ref;
+        sim_drag_ctx_t *d = &pl->drag[i];
+        d->temp_c = pl->oil_temp;
+        if (sc->drag == SIM_DRAG_CONSTANT) {
+            c->drag_torque = sc->drag_torque;
+        } else if (p->drag_mode == RATTLE_DRAG_CONSTANT) {
+            c->drag_torque = p->drag_torque;
+        } else {
+#if RATTLE_SIM_HAVE_REF
+            d->drag.mode = p->drag_mode;
+            d->drag.t_const = p->drag_torque;
+            d->drag.f0 = p->bearing_f0;
+            d->drag.dm = p->bearing_dm;
+            d->drag.t1 = p->bearing_t1;
+            d->drag.density = gb->density;
+            d->drag.area = p->churn_area;
+            d->drag.depth = p->churn_depth;
+            d->drag.diameter = p->churn_diameter;
+            d->drag.volume = p->oil_volume;
+            d->drag.radius = p->churn_radius;
+            d->oil.nu40 = gb->nu40 * 1e6; /* m^2/s -> mm^2/s */
+            d->oil.nu100 = gb->nu100 * 1e6;
+            c->drag = sim_drag_model;
+            c->drag_ctx = d;
+#else
+            snprintf(err, errlen, "%s: [pair %s] drag: model drag needs lib/ref (not built)",
+                     gb->path, p->name);
+            return false;
+#endif
+        }
+        char why[200];
+        if (!sim_pair_cfg_check(c, why, sizeof why)) {
+            snprintf(err, errlen, "%s: [pair %s] %s", gb->path, p->name, why);
+            return false;
+        }
+    }
+    return true;
+#else
+    (void)pl;
+    snprintf(err, errlen, "rattle-sim was built without lib/conf (rattle_conf)");
+    return false;
+#endif
+}
+
+bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_t errlen)
+{
+    memset(pl, 0, sizeof *pl);
+    if (!sim_scenario_load(scenario_path, &pl->sc, err, errlen)) {
+        return false;
+    }
+#if RATTLE_SIM_HAVE_CONF
+    if (rattle_conf_load(pl->sc.gearbox, &pl->gb, err, errlen) != RATTLE_OK) {
+        return false;
+    }
+#endif
+    return sim_plant_apply(pl, err, errlen);
+}
+
+void sim_plant_free(sim_plant_t *pl)
+{
+    sim_scenario_free(&pl->sc);
+}

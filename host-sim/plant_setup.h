@@ -1,0 +1,63 @@
+/* A complete plant: the scenario, the gearbox file (lib/conf) and the per-pair simulator
+ * configuration derived from them, including the Eq. 1-3 drag of lib/ref. */
+#ifndef RATTLE_SIM_PLANT_SETUP_H
+#define RATTLE_SIM_PLANT_SETUP_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "pair.h"
+#include "scenario.h"
+
+#if RATTLE_SIM_HAVE_CONF
+#include "rattle_conf/gearbox.h"
+#endif
+#if RATTLE_SIM_HAVE_REF
+#include "rattle_ref/ref_drag.h"
+#endif
+
+#define SIM_MAX_PAIRS 8
+
+/* Context of the speed-dependent drag of one wheel. */
+typedef struct sim_drag_ctx {
+#if RATTLE_SIM_HAVE_REF
+    rattle_ref_drag_t drag;
+    rattle_ref_oil_t oil;
+#endif
+    double temp_c; /* oil temperature, degC */
+} sim_drag_ctx_t;
+
+typedef struct sim_plant {
+    sim_scenario_t sc;
+#if RATTLE_SIM_HAVE_CONF
+    rattle_conf_gearbox_t gb;
+#endif
+    unsigned n_pairs;
+    char names[SIM_MAX_PAIRS][32];
+    sim_pair_cfg_t cfg[SIM_MAX_PAIRS];
+    sim_drag_ctx_t drag[SIM_MAX_PAIRS];
+    double inertia_p[SIM_MAX_PAIRS]; /* kg m^2 */
+    double rms_ref[SIM_MAX_PAIRS];   /* m/s^2 */
+    sim_drive_t drive;
+    sim_num_t num;   /* from the scenario (0 = default) */
+    double oil_temp; /* degC */
+    unsigned cylinders, strokes;
+    double sample_rate; /* Hz */
+} sim_plant_t;
+
+/* Load a scenario and its gearbox. err receives "file:line: [section] key: reason". */
+bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_t errlen);
+
+/* Re-derive the drive and the pair configurations after pl->sc was changed (e.g. oil_temp,
+ * omega_m, amplitude in the validation grid). */
+bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen);
+
+/* Drag torque of pair i at wheel speed omega_w (rad/s), N m. */
+double sim_plant_drag(const sim_plant_t *pl, unsigned i, double omega_w);
+
+void sim_plant_free(sim_plant_t *pl);
+
+/* Drag callback for sim_pair_cfg_t (ctx = sim_drag_ctx_t). */
+double sim_drag_model(const void *ctx, double omega_w);
+
+#endif /* RATTLE_SIM_PLANT_SETUP_H */

@@ -1,0 +1,198 @@
+/* rattle-sim sweep: the paper's Fig. 9 parameter sweeps (docs/simulation.md).
+ *
+ * b, k_g and I_w at 1/3 .. 5/3 of Table 1 and zeta 0.02 .. 0.10, one at a time; every RMS is
+ * normalised to the Table 1 case. Columns of DIR/fig9.csv:
+ *   rms_sim       first-impact-window RMS of the simulation (truth.h), m/s^2
+ *   rms_sim_norm  rms_sim / rms_sim(Table 1)
+ *   rms_eq19_norm Eq. 19 with k_d constant: C19 sqrt(b) / (C19 sqrt(b))_Table1,
+ *                 C19 = omega_n g(zeta) sqrt(2)
+ *   rms_kin_norm  exact free-flight kinematics v_d omega_n g(zeta), normalised (lib_models.h)
+ * DIR/fig9_detail.csv adds the impact speeds, the regime and the triangle reading of Eq. 19. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include "commands.h"
+#include "lib_models.h"
+#include "plant_setup.h"
+#include "predict.h"
+#include "sim_drv.h"
+#include "sweep.h"
+
+static const char *const param_names[4] = {"backlash", "stiffness", "inertia", "damping"};
+
+void sim_sweep_case(const sim_pair_cfg_t *base, int param, unsigned idx, sim_pair_cfg_t *out,
+                    double *factor, double *value)
+{
+    *out = *base;
+    if (param == 3) {
+        double z = 0.02 * (double)(idx + 1);
+        out->zeta = z;
+        *factor = z / base->zeta;
+        *value = z;
+        return;
+    }
+    double f = (double)(idx + 1) / 3.0;
+    *factor = f;
+    if (param == 0) {
+        out->half_backlash = base->half_backlash * f;
+        *value = out->half_backlash;
+    } else if (param == 1) {
+        out->stiffness = base->stiffness * f;
+        *value = out->stiffness;
+    } else {
+        out->inertia_w = base->inertia_w * f;
+        *value = out->inertia_w;
+    }
+}
+
+double sim_eq19_coeff(const sim_pair_cfg_t *c)
+{
+    double wn = c->rb_wheel * sqrt(c->stiffness / c->inertia_w);
+    return wn * sim_g_zeta(c->zeta) * sqrt(2.0) * sqrt(c->half_backlash);
+}
+
+static bool make_dir(const char *dir)
+{
+    return mkdir(dir, 0777) == 0 || errno == EEXIST;
+}
+
+int sim_cmd_sweep(int argc, char **argv)
+{
+    const char *out = NULL, *scen = sim_default_scenario();
+    bool plot = true;
+    for (int i = 0; i < argc; ++i) {
+        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            out = argv[++i];
+        } else if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
+            scen = argv[++i];
+        } else if (strcmp(argv[i], "--no-plot") == 0) {
+            plot = false;
+        } else {
+            fprintf(stderr, "rattle-sim sweep: unexpected argument '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    if (out == NULL) {
+        fprintf(stderr, "usage: rattle-sim sweep --out DIR [--scenario FILE] [--no-plot]\n");
+        return 2;
+    }
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    if (pl == NULL) {
+        return 1;
+    }
+    if (!sim_plant_load(scen, pl, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        free(pl);
+        return 2;
+    }
+    if (!make_dir(out)) {
+        fprintf(stderr, "rattle-sim: cannot create %s: %s\n", out, strerror(errno));
+        sim_plant_free(pl);
+        free(pl);
+        return 1;
+    }
+    int rc = sim_sweep_write(pl, out, stdout, err, sizeof err);
+    if (rc != 0) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+    }
+    if (rc == 0 && plot) {
+        char cmd[4096];
+        snprintf(cmd, sizeof cmd, "'%s' '%s' '%s/fig9.csv' '%s'", RATTLE_SIM_PYTHON,
+                 RATTLE_SIM_PLOT_SCRIPT, out, out);
+        int st = system(cmd);
+        if (st != 0) {
+            fprintf(stderr, "rattle-sim: plotting failed (%s)\n", cmd);
+            rc = 1;
+        }
+    }
+    sim_plant_free(pl);
+    free(pl);
+    return rc;
+}
+
+int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *err, size_t errlen)
+{
+    const sim_pair_cfg_t *base = &pl->cfg[0];
+    double W = sim_drive_excitation(&pl->drive);
+    double dw = pl->drive.n > 0 ? pl->drive.amp[0] : 0.0;
+    double ww = base->rb_pinion * base->pinion_ratio * pl->drive.omega_m / base->rb_wheel;
+    double T = sim_plant_drag(pl, 0, ww);
+    char path[SIM_PATH_LEN + 64];
+    snprintf(path, sizeof path, "%s/fig9.csv", out);
+    FILE *f = fopen(path, "w");
+    snprintf(path, sizeof path, "%s/fig9_detail.csv", out);
+    FILE *fd = fopen(path, "w");
+    if (f == NULL || fd == NULL) {
+        snprintf(err, errlen, "%s: cannot create", path);
+        if (f) {
+            fclose(f);
+        }
+        if (fd) {
+            fclose(fd);
+        }
+        return 1;
+    }
+    fprintf(f, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm\n");
+    fprintf(fd, "param,factor,value,rms_sim,rms_kin,rms_eq19_tri,vd_sim,vd_kin,vd_eq19_tri,"
+                "regime_sim,class_kin,stable,rms_cv,rms_eq19_tri_norm,rms_overall\n");
+    sim_truth_t tb;
+    sim_pred_out_t pb;
+    if (!sim_drv_run_pair(pl, base, &pl->num, &tb) ||
+        !sim_lib_rms(base, dw, W, T, &pb, err, errlen)) {
+        fclose(f);
+        fclose(fd);
+        snprintf(err, errlen, "Table 1 case failed");
+        return 1;
+    }
+    double e19_base = sim_eq19_coeff(base);
+    if (report != NULL) {
+        fprintf(report,
+                "Fig. 9 sweeps: %s, omega_m %.4g rad/s, dw %.4g rad/s, Omega %.4g rad/s, drag "
+                "%.4g N m at %.4g degC; kinematic model: %s\n",
+                pl->names[0], pl->drive.omega_m, dw, W, T, pl->oil_temp, sim_lib_models_source());
+        fprintf(report, "%-9s %7s %10s %10s %8s %8s %8s  %s\n", "param", "factor", "value",
+                "rms_sim", "sim", "eq19", "kin", "regime");
+    }
+    for (int p = 0; p < 4; ++p) {
+        for (unsigned i = 0; i < 5; ++i) {
+            sim_pair_cfg_t c;
+            double factor, value;
+            sim_sweep_case(base, p, i, &c, &factor, &value);
+            sim_truth_t tr;
+            sim_pred_out_t po;
+            if (!sim_drv_run_pair(pl, &c, &pl->num, &tr) ||
+                !sim_lib_rms(&c, dw, W, T, &po, err, errlen)) {
+                fclose(f);
+                fclose(fd);
+                snprintf(err, errlen, "case %s x %g failed", param_names[p], factor);
+                return 1;
+            }
+            double sn = tr.rms_first / tb.rms_first;
+            double en = sim_eq19_coeff(&c) / e19_base;
+            double kn = po.rms_kin / pb.rms_kin;
+            fprintf(f, "%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", param_names[p], factor, value,
+                    tr.rms_first, sn, en, kn);
+            const char *reg = tr.regime == SIM_CLASS_DOUBLE
+                                  ? "double"
+                                  : (tr.regime == SIM_CLASS_SINGLE ? "single" : "none");
+            fprintf(fd, "%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,%d,%.4g,%.6g,%.6g\n",
+                    param_names[p], factor, value, tr.rms_first, po.rms_kin, po.rms_eq19,
+                    tr.vd_mean, po.vd_kin, po.vd_eq19, reg, po.cls, tr.stable ? 1 : 0, tr.rms_cv,
+                    po.rms_eq19 / pb.rms_eq19, tr.rms_overall);
+            if (report != NULL) {
+                fprintf(report, "%-9s %7.4f %10.4g %10.5g %8.4f %8.4f %8.4f  %s%s\n",
+                        param_names[p], factor, value, tr.rms_first, sn, en, kn, reg,
+                        tr.stable ? "" : " (unsteady)");
+            }
+        }
+    }
+    fclose(f);
+    fclose(fd);
+    return 0;
+}

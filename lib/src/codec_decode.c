@@ -9,6 +9,16 @@ static void clear_msg(rattle_codec_msg_t *out)
     out->e2e = RATTLE_E2E_P2_NO_NEW_DATA;
 }
 
+/* The cleared message of a slot, as its decoder leaves it on error (speeds: missing). */
+static void clear_slot(rattle_codec_msg_t *out)
+{
+    if (out->slot == RATTLE_CODEC_SLOT_PINION_SPEED) {
+        for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
+            out->u.pinion_speed.speed[i] = RATTLE_SAMPLE_MISSING;
+        }
+    }
+}
+
 static rattle_err_t decode_slot(const rattle_can_frame_t *frame, rattle_codec_msg_t *out)
 {
     switch (out->slot) {
@@ -38,6 +48,7 @@ rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx, const rattle_can_frame_t
         return e;
     }
     out->slot = slot;
+    clear_slot(out);
     const rattle_e2e_p2_config_t *cfg = rattle_codec_e2e_config(slot);
     if (frame->len != cfg->data_length) {
         return RATTLE_ERR_LENGTH;

@@ -154,6 +154,13 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     const int64_t n = (int64_t)nu;
     const uint64_t ndphi = (uint64_t)nu * blk->dphi;
     const uint64_t spanphi = (uint64_t)(nu - 1u) * blk->dphi;
+    /* half-angle terms: sN, cN of n dphi / 2 and sh, ch of dphi / 2 (Q30) */
+    int64_t sn_h;
+    int64_t cn_h;
+    int64_t s_h;
+    int64_t c_h;
+    rattle_est_sincos_q30((uint32_t)(ndphi >> 1), &sn_h, &cn_h);
+    rattle_est_sincos_q30(blk->dphi >> 1, &s_h, &c_h);
     int64_t d1;
     int64_t d2;
     if (!ratio_q30((uint32_t)(ndphi >> 1), blk->dphi >> 1, &d1) ||
@@ -167,23 +174,40 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     rattle_est_sincos_q30(blk->phase0 + (uint32_t)(spanphi >> 1), &s1, &c1);
     rattle_est_sincos_q30(2u * blk->phase0 + (uint32_t)spanphi, &s2, &c2);
     const int64_t nq = n * Q30_ONE;
-    /* mean of cos, sin, cos 2phi, sin 2phi over the block, Q30 */
+    /* means over the block of cos, sin, cos 2phi, sin 2phi (Q30) */
     const int64_t mc = div_round(c1 * d1, nq);
     const int64_t ms = div_round(s1 * d1, nq);
     const int64_t mc2 = div_round(c2 * d2, nq);
     const int64_t ms2 = div_round(s2 * d2, nq);
-    /* normal matrix after eliminating a0 (Q30): cov of (cos, sin) */
-    const int64_t a11 = shr_round(Q30_ONE + mc2, 1u) - mul30(mc, mc);
-    const int64_t a22 = shr_round(Q30_ONE - mc2, 1u) - mul30(ms, ms);
-    const int64_t a12 = shr_round(ms2, 1u) - mul30(mc, ms);
-    const int64_t det = mul30(a11, a22) - mul30(a12, a12);
-    if (det < Q30_ONE / 16) {
+    /* ramp u_k = (k - (n-1)/2) / n: sum_k u_k e^{i phi_k} / n = i e^{i psi1} S / n^2 with
+     * S = sum_j j sin(j dphi) = -D1'(dphi) = (sN ch - n cN sh) / (2 sh^2)   (Q30) */
+    const int64_t q = n * s_h; /* n sin(dphi/2), ~pi for one period */
+    const int64_t q2 = mul30(q, q);
+    if (q2 <= 0) {
         return 0;
     }
-    /* right-hand side: cov of (x, cos), (x, sin), Q20 rad/s */
+    const int64_t snum = shr_round(sn_h * c_h - q * cn_h, 31u);
+    const int64_t sn2 = div_round(snum * Q30_ONE, q2);               /* S / n^2 */
+    const int64_t mu_c = -mul30(s1, sn2);                            /* mean of u cos */
+    const int64_t mu_s = mul30(c1, sn2);                             /* mean of u sin */
+    const int64_t uu = div_round((n * n - 1) * Q30_ONE, 12 * n * n); /* mean of u^2 */
+    /* normal matrix after eliminating a0 and the ramp (Q30) */
+    const int64_t a11 = shr_round(Q30_ONE + mc2, 1u) - mul30(mc, mc) - div_round(mu_c * mu_c, uu);
+    const int64_t a22 = shr_round(Q30_ONE - mc2, 1u) - mul30(ms, ms) - div_round(mu_s * mu_s, uu);
+    const int64_t a12 = shr_round(ms2, 1u) - mul30(mc, ms) - div_round(mu_c * mu_s, uu);
+    const int64_t det = mul30(a11, a22) - mul30(a12, a12);
+    if (det < Q30_ONE / 64) {
+        return 0;
+    }
+    /* right-hand side (Q20 rad/s): covariances of x with cos and sin after mean and ramp */
     const int64_t xm = div_round(blk->sum_x, n); /* Q16 */
-    const int64_t r1 = div_round(blk->sum_xc, n * 2048) - shr_round(mc * xm, 26u);
-    const int64_t r2 = div_round(blk->sum_xs, n * 2048) - shr_round(ms * xm, 26u);
+    /* sum k x_k = n X - sum of running sums; sum u x / n = (2 sum k x - (n-1) X) / (2 n^2) */
+    const int64_t skx = n * blk->sum_x - blk->sum_px;
+    const int64_t xu = div_round(2 * skx - (n - 1) * blk->sum_x, 2 * n * n); /* Q16 */
+    const int64_t r1 =
+        div_round(blk->sum_xc, n * 2048) - shr_round(mc * xm, 26u) - div_round(mu_c * xu * 16, uu);
+    const int64_t r2 =
+        div_round(blk->sum_xs, n * 2048) - shr_round(ms * xm, 26u) - div_round(mu_s * xu * 16, uu);
     const int64_t lim = (int64_t)1 << 30; /* 1024 rad/s in Q20 */
     const int64_t ca =
         clamp64(div_round(a22 * clamp64(r1, lim) - a12 * clamp64(r2, lim), det), lim);
@@ -192,12 +216,17 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     const uint64_t pow2 = (uint64_t)(ca * ca) + (uint64_t)(cb * cb); /* Q40 */
     const int64_t amp20 = (int64_t)rattle_est_isqrt64(pow2);
     const int64_t a0 = xm - shr_round(mc * ca + ms * cb, 34u); /* Q16 */
+    /* ramp coefficient a1 (Q16, rad/s across the block) */
+    const int64_t a1 =
+        clamp64(div_round((xu * 16 - shr_round(mu_c * ca + mu_s * cb, 30u)) * Q30_ONE, uu * 16),
+                (int64_t)1 << 28);
     const int64_t base_mid =
         shr_round(blk->base0 + shr_round(blk->base_step * (n - 1), 1u), 32u); /* Q16 */
     *mean = sat32(base_mid + a0);
     *amp = sat32(shr_round(amp20, 4u));
-    /* quality: order power (a^2 + b^2) / 2 over the variance about the mean, both Q26 */
-    const int64_t var = div_round((int64_t)blk->sum_xx, n) - shr_round(xm * xm, 6u);
+    /* quality: order power (a^2 + b^2) / 2 over the variance about mean and ramp, Q26 */
+    const int64_t var = div_round((int64_t)blk->sum_xx, n) - shr_round(xm * xm, 6u) -
+                        shr_round(mul30(a1, uu) * a1, 6u);
     const int64_t p = (int64_t)(pow2 >> 15u);
     if (var <= 0) {
         *quality = 0u;

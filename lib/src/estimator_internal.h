@@ -36,6 +36,7 @@ typedef struct rattle_est_block {
     int64_t sum_xc;    /* Q16.16 * Q1.15 */
     int64_t sum_xs;    /* Q16.16 * Q1.15 */
     uint64_t sum_xx;   /* Q.26 */
+    int64_t sum_px;    /* sum of the running sum_x after each sample, Q16.16 */
     int64_t base0;     /* baseline at the first sample, Q16.48 */
     int64_t base_step; /* baseline change per sample, Q16.48 */
 } rattle_est_block_t;

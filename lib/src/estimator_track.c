@@ -23,6 +23,7 @@ static void clear_block(rattle_est_t *e)
     e->sum_xc = 0;
     e->sum_xs = 0;
     e->sum_xx = 0;
+    e->sum_px = 0;
     e->n = 0u;
 }
 
@@ -144,7 +145,7 @@ static void predict(rattle_est_t *e)
 static void block_end(rattle_est_t *e)
 {
     const rattle_est_block_t blk = {e->n,      e->phase0, e->dphi,  e->sum_x,    e->sum_xc,
-                                    e->sum_xs, e->sum_xx, e->base0, e->base_step};
+                                    e->sum_xs, e->sum_xx, e->sum_px, e->base0, e->base_step};
     rattle_q16_t mean = e->mean1;
     rattle_q16_t amp = 0;
     uint16_t quality = 0u;
@@ -189,6 +190,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     int64_t sxc = e->sum_xc;
     int64_t sxs = e->sum_xs;
     uint64_t sxx = e->sum_xx;
+    int64_t spx = e->sum_px;
     int64_t base = e->base;
     int64_t dbase = e->base_step;
     uint32_t ph = e->phase;
@@ -212,6 +214,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             e->sum_xc = sxc;
             e->sum_xs = sxs;
             e->sum_xx = sxx;
+            e->sum_px = spx;
             e->n = cnt;
             block_end(e);
             e->phase0 = next;
@@ -219,6 +222,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             sxc = 0;
             sxs = 0;
             sxx = 0;
+            spx = 0;
             cnt = 0u;
             base = e->base;
             dbase = e->base_step;
@@ -232,6 +236,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         const int32_t sn = tab[bin];
         const int32_t cs = tab[bin + RATTLE_EST_TABLE_COS];
         sx += x;
+        spx += sx;
         sxc += (int64_t)x * cs;
         sxs += (int64_t)x * sn;
         sxx += (uint64_t)((int64_t)x * x) >> 6;
@@ -241,6 +246,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     e->sum_xc = sxc;
     e->sum_xs = sxs;
     e->sum_xx = sxx;
+    e->sum_px = spx;
     e->base = base;
     e->phase = ph;
     e->n = cnt;

@@ -21,19 +21,6 @@ static unsigned msb64(uint64_t x)
     return p;
 }
 
-/* Arithmetic right shift of a signed 64-bit value (floor division by 2^s), without relying on
- * implementation-defined behaviour. s 1..63. */
-static int64_t asr64(int64_t v, unsigned s)
-{
-    int64_t r;
-    if (v >= 0) {
-        r = (int64_t)((uint64_t)v >> s);
-    } else {
-        r = -(int64_t)((uint64_t)(-(v + 1)) >> s) - 1;
-    }
-    return r;
-}
-
 rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
 {
     rattle_err_t err = RATTLE_OK;
@@ -54,16 +41,16 @@ rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
         /* y = m * inv_i - 1, |y| < 2^-6, in Q36 (|y36| < 2^31) */
         const uint64_t prod = (uint64_t)m * rattle_fix_log2_inv_q31[i]; /* Q62 */
         const int64_t y62 = (int64_t)prod - ((int64_t)1 << 62);
-        const int64_t y36 = asr64(y62 + ((int64_t)1 << 25), 26u);
+        const int64_t y36 = rattle_asr64(y62 + ((int64_t)1 << 25), 26u);
         /* log2(1 + y) = y (c1 + y (c2 + y (c3 + y c4))), coefficients Q30, result Q30 */
         int64_t t = RATTLE_FIX_LOG2_C4_Q30;
-        t = RATTLE_FIX_LOG2_C3_Q30 + asr64(t * y36 + ((int64_t)1 << 35), 36u);
-        t = RATTLE_FIX_LOG2_C2_Q30 + asr64(t * y36 + ((int64_t)1 << 35), 36u);
-        t = RATTLE_FIX_LOG2_C1_Q30 + asr64(t * y36 + ((int64_t)1 << 35), 36u);
-        const int64_t poly = asr64(t * y36 + ((int64_t)1 << 35), 36u); /* Q30 */
+        t = RATTLE_FIX_LOG2_C3_Q30 + rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u);
+        t = RATTLE_FIX_LOG2_C2_Q30 + rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u);
+        t = RATTLE_FIX_LOG2_C1_Q30 + rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u);
+        const int64_t poly = rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u); /* Q30 */
         const int64_t frac_q30 = (int64_t)rattle_fix_log2_nlog_q30[i] + poly;
         const int64_t ipart = (int64_t)p - (int64_t)frac; /* -63..63 */
-        *out = (rattle_log2_t)((ipart * ((int64_t)1 << 24)) + asr64(frac_q30 + 32, 6u));
+        *out = (rattle_log2_t)((ipart * ((int64_t)1 << 24)) + rattle_asr64(frac_q30 + 32, 6u));
     }
     return err;
 }

@@ -1,15 +1,23 @@
-/* Integer square roots (exact, bounded loops). Cost: rattle_isqrt64 is 32 shift-subtract steps
- * (about 200 x86-64 instructions, no multiply or divide); rattle_sqrt_uq adds one multiply. */
+/* Integer square roots (exact, bounded loops: at most 32 shift-subtract steps, no multiply or
+ * divide; rattle_sqrt_uq adds one multiply). Measured costs: docs/fixed-point.md. */
 #include "rattle/fix.h"
 
 uint32_t rattle_isqrt64(uint64_t x)
 {
     uint64_t rem = x;
     uint64_t root = 0u;
-    uint64_t bit = (uint64_t)1u << 62;
-    /* Classic digit-by-digit method: after step i, root holds the top i bits of the result,
-     * scaled. 32 steps, one per result bit. */
-    for (unsigned i = 0u; i < 32u; i++) {
+    /* Start at the highest power of 4 <= x (bounded binary search, 5 steps), so that small
+     * arguments take fewer steps: ceil(bits(x) / 2) steps, at most 32. */
+    unsigned p = 0u; /* even bit position of the start bit */
+    for (unsigned s = 32u; s > 1u; s >>= 1) {
+        if ((x >> (p + s)) != 0u) {
+            p += s;
+        }
+    }
+    uint64_t bit = (uint64_t)1u << p;
+    const unsigned steps = (p / 2u) + 1u;
+    /* Classic digit-by-digit method: one result bit per step. */
+    for (unsigned i = 0u; i < steps; i++) {
         const uint64_t trial = root + bit;
         if (rem >= trial) {
             rem -= trial;

@@ -1,7 +1,6 @@
-/* sin/cos by a 1024-entry sine table (fix_tables.c) with a Taylor correction, and asin by
- * CORDIC vectoring. Integer only. Costs (x86-64, see tests/bench): rattle_sincos_q31 ~ 50
- * instructions, rattle_sincos_fast_q31 ~ 25, rattle_asin_q30 ~ 400 (one isqrt64 + 31 CORDIC
- * steps). */
+/* sin/cos by a 1024-entry sine table (fix_tables.c) with a Taylor correction (precise) or a
+ * linear interpolation (fast), and asin by CORDIC vectoring. Integer only. Measured costs:
+ * docs/fixed-point.md (tests/bench, callgrind). */
 #include "rattle/fix.h"
 
 #include <stddef.h>
@@ -14,24 +13,10 @@
 /* Quarter turn as a signed phase. */
 #define QUARTER_TURN ((int32_t)0x40000000)
 
-/* Arithmetic right shift (floor division by 2^s) of int64, s 0..63, portable. */
-static int64_t asr64(int64_t v, unsigned s)
-{
-    int64_t r;
-    if (s == 0u) {
-        r = v;
-    } else if (v >= 0) {
-        r = (int64_t)((uint64_t)v >> s);
-    } else {
-        r = -(int64_t)((uint64_t)(-(v + 1)) >> s) - 1;
-    }
-    return r;
-}
-
 /* Q31 product a * b rounded (half up), as int64 (no saturation needed by the callers). */
 static int64_t mul31(int64_t a, int64_t b)
 {
-    return asr64((a * b) + ((int64_t)1 << 30), 31u);
+    return rattle_asr64((a * b) + ((int64_t)1 << 30), 31u);
 }
 
 static int32_t clamp_q31(int64_t v)
@@ -63,7 +48,7 @@ static void split_phase(rattle_angle_t phase, uint32_t *k, int64_t *d_rad)
     const int64_t d = (du < 0x80000000u) ? (int64_t)du : -(int64_t)(0u - du);
     *k = kr & (RATTLE_FIX_SIN_N - 1u);
     /* d turns * 2^-32 * 2 pi rad, in Q31: d * pi (Q29) / 2^29 */
-    *d_rad = asr64((d * RATTLE_FIX_PI_Q29) + ((int64_t)1 << 28), 29u);
+    *d_rad = rattle_asr64((d * RATTLE_FIX_PI_Q29) + ((int64_t)1 << 28), 29u);
 }
 
 void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
@@ -76,7 +61,7 @@ void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
     /* sin(a + d) = sa cos d + ca sin d; 1 - cos d = d^2/2 (error d^4/24 < 4e-12),
      * sin d = d - d^3/6 (error d^5/120 < 3e-15). */
     const int64_t d2 = mul31(d, d);
-    const int64_t omc = asr64(d2 + 1, 1u);                           /* 1 - cos d */
+    const int64_t omc = rattle_asr64(d2 + 1, 1u);                           /* 1 - cos d */
     const int64_t sd = d - mul31(mul31(d, d2), RATTLE_FIX_INV6_Q31); /* sin d */
     if (s != NULL) {
         *s = clamp_q31(sa - mul31(sa, omc) + mul31(ca, sd));
@@ -88,17 +73,22 @@ void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
 
 void rattle_sincos_fast_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
 {
-    uint32_t k;
-    int64_t d;
-    split_phase(phase, &k, &d);
-    const int64_t sa = rattle_fix_sin_q31[k];
-    const int64_t ca = rattle_fix_sin_q31[(k + (RATTLE_FIX_SIN_N / 4u)) & (RATTLE_FIX_SIN_N - 1u)];
-    /* first order: sin(a + d) ~ sa + ca d, cos(a + d) ~ ca - sa d; error <= d^2/2 < 4.8e-6 */
+    const uint32_t mask = RATTLE_FIX_SIN_N - 1u;
+    const uint32_t k = phase >> SIN_SHIFT;                            /* 0..1023 */
+    const int64_t f = (int64_t)(phase & ((1u << SIN_SHIFT) - 1u)); /* fraction, Q0.22 */
+    const uint32_t kc = (k + (RATTLE_FIX_SIN_N / 4u)) & mask;
+    const int64_t s0 = rattle_fix_sin_q31[k];
+    const int64_t s1 = rattle_fix_sin_q31[(k + 1u) & mask];
+    const int64_t c0 = rattle_fix_sin_q31[kc];
+    const int64_t c1 = rattle_fix_sin_q31[(kc + 1u) & mask];
+    /* s0 + (s1 - s0) f, rounded; a convex combination of two table entries, so always within
+     * [-RATTLE_Q31_MAX, RATTLE_Q31_MAX]. */
+    const int64_t half = (int64_t)1 << (SIN_SHIFT - 1u);
     if (s != NULL) {
-        *s = clamp_q31(sa + mul31(ca, d));
+        *s = (rattle_q31_t)(s0 + rattle_asr64(((s1 - s0) * f) + half, SIN_SHIFT));
     }
     if (c != NULL) {
-        *c = clamp_q31(ca - mul31(sa, d));
+        *c = (rattle_q31_t)(c0 + rattle_asr64(((c1 - c0) * f) + half, SIN_SHIFT));
     }
 }
 
@@ -120,8 +110,8 @@ rattle_err_t rattle_asin_q30(rattle_q30_t x, int32_t *phase)
         int64_t vy = (int64_t)x * ((int64_t)1 << 20);
         uint32_t z = 0u; /* accumulated angle, turns * 2^32, two's complement */
         for (unsigned i = 0u; i < RATTLE_FIX_ATAN_N; i++) {
-            const int64_t sx = asr64(vx, i);
-            const int64_t sy = asr64(vy, i);
+            const int64_t sx = rattle_asr64(vx, i);
+            const int64_t sy = rattle_asr64(vy, i);
             if (vy > 0) {
                 vx += sy;
                 vy -= sx;

@@ -221,6 +221,14 @@ rattle_err_t rattle_codec_rx_init(rattle_codec_rx_t *rx);
 rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx, const rattle_can_frame_t *frame,
                                  rattle_codec_msg_t *out);
 
+/* ---- Helpers ------------------------------------------------------------------------------ */
+/* RMS acceleration rms = x * 2^-frac m/s^2 (x any uint64, frac 0..63) as the RmsLevel signal:
+ * 20 log10(rms / 1e-6 m/s^2), dB Q15.16. Error <= 3e-6 dB + 0.5 LSB (1.1e-5 dB). Levels below 0 dB
+ * are returned as computed (the encoder saturates them to 0). x == 0 returns RATTLE_ERR_DOMAIN with
+ * *level = 0 (the wire floor, read as "RMS <= 1 um/s^2"); frac > 63 returns RATTLE_ERR_ABOVE_MAX.
+ */
+rattle_err_t rattle_codec_rms_level(uint64_t x, unsigned frac, rattle_q16_t *level);
+
 /* ---- Contract metadata (from the DBC) ----------------------------------------------------- */
 /* Slot of a CAN ID; RATTLE_ERR_UNKNOWN_ID if the ID is not in the contract. */
 rattle_err_t rattle_codec_slot_of(uint32_t id, rattle_codec_slot_t *slot);

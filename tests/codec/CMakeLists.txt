@@ -1,0 +1,27 @@
+# Bus codec (lib/src/e2e_*.c, lib/src/codec_*.c): CRC vectors, the E2E Profile 2 receiver state
+# machine, round-trip property tests of every message, every error path, and a check that the
+# generated layout header still matches can-dbc/rattle.dbc.
+if(TARGET cmocka::cmocka)
+  set(RATTLE_CMOCKA cmocka::cmocka)
+else()
+  set(RATTLE_CMOCKA cmocka)
+endif()
+
+foreach(t test_codec_e2e test_codec_roundtrip test_codec_errors)
+  add_executable(${t} ${t}.c)
+  target_link_libraries(${t} PRIVATE rattle ${RATTLE_CMOCKA} m)
+  rattle_warnings(${t})
+  string(REPLACE "test_" "" name ${t})
+  add_test(NAME ${name} COMMAND ${t})
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endforeach()
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(RATTLE_PY ${Python3_EXECUTABLE})
+else()
+  set(RATTLE_PY python3) # fails (not skips) at test time if missing
+endif()
+add_test(NAME dbcgen_up_to_date
+         COMMAND ${RATTLE_PY} ${PROJECT_SOURCE_DIR}/tools/dbcgen/dbcgen.py --check)
+set_tests_properties(dbcgen_up_to_date PROPERTIES LABELS unit)

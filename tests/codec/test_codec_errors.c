@@ -1,0 +1,352 @@
+/* Every error path of the codec: NULL arguments, unknown IDs, wrong lengths, CRC errors, E2E
+ * sequence errors, out-of-range values on decode, unrepresentable values on encode, and the
+ * contract metadata accessors. Each malformed frame must yield an error and a zeroed message. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "rattle/codec.h"
+
+static void good_gearbox(uint8_t counter, rattle_can_frame_t *f)
+{
+    rattle_msg_gearbox_state_t m = {25 * 65536, true, RATTLE_CODEC_TRANS_NEUTRAL, true, true};
+    assert_int_equal(rattle_codec_encode_gearbox_state(&m, counter, f, NULL), RATTLE_OK);
+}
+
+/* overwrite bits [start, start+len) with raw and re-protect so only the range is wrong */
+static void poke(rattle_can_frame_t *f, rattle_codec_slot_t slot, unsigned start, unsigned len,
+                 uint32_t raw)
+{
+    for (unsigned i = 0; i < len; i++) {
+        unsigned b = start + i;
+        f->data[b / 8] =
+            (uint8_t)((f->data[b / 8] & ~(1u << (b % 8))) | (((raw >> i) & 1u) << (b % 8)));
+    }
+    assert_int_equal(
+        rattle_e2e_p2_protect(rattle_codec_e2e_config(slot), f->data[1] & 15u, f->data, 8),
+        RATTLE_OK);
+}
+
+static void test_null_args(void **state)
+{
+    (void)state;
+    rattle_can_frame_t f;
+    rattle_codec_msg_t m;
+    rattle_msg_pinion_speed_t ps = {0};
+    rattle_msg_gearbox_state_t gs = {0};
+    rattle_msg_rattle_status_t rs = {0};
+    rattle_msg_estimator_status_t es = {0};
+    rattle_msg_diagnostics_t dg = {0};
+    good_gearbox(0, &f);
+    assert_int_equal(rattle_codec_encode_pinion_speed(NULL, &f, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_pinion_speed(&ps, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_gearbox_state(NULL, 0, &f, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 0, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_rattle_status(NULL, 0, &f, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_estimator_status(NULL, 0, &f, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_diagnostics(NULL, 0, &f, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_encode_diagnostics(&dg, 0, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_pinion_speed(NULL, &ps), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_pinion_speed(&f, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_gearbox_state(NULL, &gs, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_gearbox_state(&f, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_rattle_status(NULL, &rs, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_rattle_status(&f, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_estimator_status(NULL, &es, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_estimator_status(&f, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_diagnostics(NULL, &dg, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode_diagnostics(&f, NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode(NULL, NULL, &m), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_decode(NULL, &f, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_rx_init(NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_codec_slot_of(0x0C0, NULL), RATTLE_ERR_NULL);
+}
+
+static void test_unknown_ids(void **state)
+{
+    (void)state;
+    rattle_codec_rx_t rx;
+    assert_int_equal(rattle_codec_rx_init(&rx), RATTLE_OK);
+    unsigned known = 0;
+    for (uint32_t id = 0; id <= 0x800; id++) {
+        rattle_can_frame_t f;
+        good_gearbox(0, &f);
+        f.id = id;
+        rattle_codec_msg_t m;
+        rattle_err_t e = rattle_codec_decode(&rx, &f, &m);
+        bool contract = id == 0x0C0 || id == 0x0C1 || id == 0x3B0 || id == 0x3B1 ||
+                        (id >= 0x3C0 && id <= 0x3C7);
+        if (contract) {
+            known++;
+            /* a GearboxState payload under another contract ID fails its CRC (data IDs differ) */
+            assert_int_equal(e, id == 0x0C1 ? RATTLE_OK : RATTLE_ERR_CRC);
+        } else {
+            assert_int_equal(e, RATTLE_ERR_UNKNOWN_ID);
+            assert_int_equal(m.slot, RATTLE_CODEC_SLOT_COUNT);
+        }
+    }
+    assert_int_equal(known, 12);
+    /* per-message decoders check the ID too */
+    rattle_can_frame_t f;
+    good_gearbox(0, &f);
+    rattle_msg_pinion_speed_t ps;
+    rattle_msg_rattle_status_t rs;
+    rattle_msg_estimator_status_t es;
+    rattle_msg_diagnostics_t dg;
+    assert_int_equal(rattle_codec_decode_pinion_speed(&f, &ps), RATTLE_ERR_UNKNOWN_ID);
+    assert_int_equal(ps.speed[0], RATTLE_SAMPLE_MISSING);
+    assert_int_equal(rattle_codec_decode_rattle_status(&f, &rs, NULL), RATTLE_ERR_UNKNOWN_ID);
+    assert_int_equal(rattle_codec_decode_estimator_status(&f, &es, NULL), RATTLE_ERR_UNKNOWN_ID);
+    assert_int_equal(rattle_codec_decode_diagnostics(&f, &dg, NULL), RATTLE_ERR_UNKNOWN_ID);
+    f.id = 0x7C0; /* 0x3C0 | flag-like bit: not a RattleStatus */
+    assert_int_equal(rattle_codec_decode_rattle_status(&f, &rs, NULL), RATTLE_ERR_UNKNOWN_ID);
+    rattle_msg_gearbox_state_t gs;
+    f.id = 0x0C0;
+    assert_int_equal(rattle_codec_decode_gearbox_state(&f, &gs, NULL), RATTLE_ERR_UNKNOWN_ID);
+    assert_false(gs.oil_temp_valid);
+}
+
+static void test_lengths(void **state)
+{
+    (void)state;
+    rattle_codec_rx_t rx;
+    assert_int_equal(rattle_codec_rx_init(&rx), RATTLE_OK);
+    for (uint8_t len = 0; len <= 9; len++) {
+        if (len == 8) {
+            continue;
+        }
+        rattle_can_frame_t f;
+        good_gearbox(0, &f);
+        f.len = len;
+        rattle_codec_msg_t m;
+        assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_ERR_LENGTH);
+        assert_int_equal(m.slot, RATTLE_CODEC_SLOT_GEARBOX_STATE);
+        rattle_msg_gearbox_state_t gs;
+        assert_int_equal(rattle_codec_decode_gearbox_state(&f, &gs, NULL), RATTLE_ERR_LENGTH);
+    }
+    /* the E2E receiver never saw those frames */
+    assert_true(rx.e2e[RATTLE_CODEC_SLOT_GEARBOX_STATE].waiting);
+}
+
+static void test_crc_errors(void **state)
+{
+    (void)state;
+    rattle_codec_rx_t rx;
+    assert_int_equal(rattle_codec_rx_init(&rx), RATTLE_OK);
+    rattle_can_frame_t good;
+    good_gearbox(3, &good);
+    for (unsigned bit = 0; bit < 64; bit++) {
+        rattle_can_frame_t f = good;
+        f.data[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+        rattle_codec_msg_t m;
+        assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_ERR_CRC);
+        assert_int_equal(m.e2e, RATTLE_E2E_P2_WRONG_CRC);
+        assert_false(m.u.gearbox_state.oil_temp_valid);
+        assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_CRC);
+        rattle_msg_gearbox_state_t gs;
+        assert_int_equal(rattle_codec_decode_gearbox_state(&f, &gs, NULL), RATTLE_ERR_CRC);
+    }
+    rattle_codec_msg_t m;
+    assert_int_equal(rattle_codec_decode(&rx, &good, &m), RATTLE_OK);
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_INITIAL);
+}
+
+static void test_sequence_errors(void **state)
+{
+    (void)state;
+    rattle_codec_rx_t rx;
+    assert_int_equal(rattle_codec_rx_init(&rx), RATTLE_OK);
+    rattle_can_frame_t f;
+    rattle_codec_msg_t m;
+    good_gearbox(0, &f);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_INITIAL);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_ERR_SEQUENCE); /* repeated */
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_REPEATED);
+    assert_false(m.u.gearbox_state.oil_temp_valid);
+    good_gearbox(1, &f);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_OK);
+    good_gearbox(3, &f); /* GearboxState tolerates a jump of 2 (E2EMaxDeltaCounter) */
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_OK_SOME_LOST);
+    assert_int_equal(m.lost, 1);
+    good_gearbox(6, &f);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_ERR_SEQUENCE);
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_WRONG_SEQUENCE);
+    good_gearbox(7, &f);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
+    /* PinionSpeed tolerates a jump of 4; the receivers of other messages are independent */
+    rattle_msg_pinion_speed_t ps = {0x10, {65536, 65536, 65536}};
+    assert_int_equal(rattle_codec_encode_pinion_speed(&ps, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
+    ps.seq = 0x14;
+    assert_int_equal(rattle_codec_encode_pinion_speed(&ps, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
+    assert_int_equal(m.lost, 3);
+    ps.seq = 0x19;
+    assert_int_equal(rattle_codec_encode_pinion_speed(&ps, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_ERR_SEQUENCE);
+    assert_int_equal(m.u.pinion_speed.speed[0], RATTLE_SAMPLE_MISSING);
+}
+
+static void test_decode_range_errors(void **state)
+{
+    (void)state;
+    rattle_can_frame_t f;
+    rattle_codec_msg_t m;
+    /* oil temperature 150.1 degC and -40.1 degC */
+    good_gearbox(0, &f);
+    poke(&f, RATTLE_CODEC_SLOT_GEARBOX_STATE, 16, 16, 1501);
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
+    assert_false(m.u.gearbox_state.oil_temp_valid);
+    poke(&f, RATTLE_CODEC_SLOT_GEARBOX_STATE, 16, 16, (uint32_t)(65536 - 401));
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_BELOW_MIN);
+    /* estimator state 4..15, quality 251..254 */
+    rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 80 * 65536, 65536, 65536, 1};
+    for (uint32_t st = 4; st < 16; st++) {
+        assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, NULL), RATTLE_OK);
+        poke(&f, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, 12, 4, st);
+        assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
+        assert_int_equal(m.u.estimator_status.valid, 0);
+    }
+    for (uint32_t q = 251; q < 255; q++) {
+        assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, NULL), RATTLE_OK);
+        poke(&f, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, 48, 8, q);
+        assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
+    }
+    /* a valid rattle status must carry a class 0..2 */
+    rattle_msg_rattle_status_t rs = {4, RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0};
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, NULL), RATTLE_OK);
+    poke(&f, RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 4, 13, 2, 3);
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(m.u.rattle_status.valid, 0);
+    /* ... but an invalid status may (and does) carry class 3 */
+    rs.valid = 0;
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_OK);
+    assert_int_equal(m.u.rattle_status.valid, 0);
+    assert_false(m.u.rattle_status.rattle);
+    /* the range error comes after the E2E check: the receiver advanced (frame was received) */
+    rattle_codec_rx_t rx;
+    assert_int_equal(rattle_codec_rx_init(&rx), RATTLE_OK);
+    good_gearbox(5, &f);
+    poke(&f, RATTLE_CODEC_SLOT_GEARBOX_STATE, 16, 16, 2000);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_INITIAL);
+    good_gearbox(6, &f);
+    assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
+    assert_int_equal(m.e2e, RATTLE_E2E_P2_OK);
+}
+
+static void test_encode_unrepresentable(void **state)
+{
+    (void)state;
+    rattle_can_frame_t f;
+    uint32_t sat = 77;
+    rattle_msg_gearbox_state_t gs = {0, true, 4, false, false};
+    assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 0, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(f.len, 0);
+    assert_int_equal(sat, 0);
+    gs.trans_state = 3;
+    assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 16, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(f.len, 0);
+    rattle_msg_rattle_status_t rs = {8, RATTLE_CODEC_RS_VALID_ALL, false, 0, 0, 0, 0, 0};
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(f.len, 0);
+    rs.pair = 7;
+    rs.impact_class = 3;
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    rs.valid = 0; /* class is ignored when the status is not valid */
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_OK);
+    assert_int_equal(f.id, 0x3C7);
+    rs.impact_class = 0;
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 16, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    rattle_msg_estimator_status_t es = {4, 0, 0, 0, 0, 0};
+    assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(f.len, 0);
+    es.state = 0;
+    assert_int_equal(rattle_codec_encode_estimator_status(&es, 16, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    rattle_msg_diagnostics_t dg = {0};
+    assert_int_equal(rattle_codec_encode_diagnostics(&dg, 16, &f, &sat), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(f.len, 0);
+}
+
+static void test_saturation_reported(void **state)
+{
+    (void)state;
+    rattle_can_frame_t f;
+    uint32_t sat;
+    rattle_msg_pinion_speed_t ps = {0, {-65536, 700 * 65536, 100 * 65536}};
+    assert_int_equal(rattle_codec_encode_pinion_speed(&ps, &f, &sat), RATTLE_ERR_OVERFLOW);
+    assert_int_equal(sat, 3u);
+    assert_int_equal(f.len, 8); /* the frame is complete and protected */
+    rattle_codec_msg_t m;
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_OK);
+    assert_int_equal(m.u.pinion_speed.speed[0], 0);
+    assert_int_equal(m.u.pinion_speed.speed[1], 42948362); /* round(65534 * 65536 / 100) */
+    rattle_msg_gearbox_state_t gs = {200 * 65536, true, 0, false, false};
+    assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
+    assert_int_equal(sat, 1u);
+    gs.oil_temp_valid = false; /* the value of an invalid field is not looked at */
+    assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 0, &f, &sat), RATTLE_OK);
+    assert_int_equal(sat, 0u);
+    rattle_msg_rattle_status_t rs = {
+        0, RATTLE_CODEC_RS_VALID_ALL, true, 2, -65536, 100 * 65536, -300 * 65536, 30 * 65536};
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
+    assert_int_equal(sat, 0xFu);
+    rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 0, -65536, 2 * 65536, 0};
+    assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
+    assert_int_equal(sat, 6u);
+    assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, NULL), RATTLE_ERR_OVERFLOW);
+}
+
+static void test_metadata(void **state)
+{
+    (void)state;
+    const uint32_t ids[RATTLE_CODEC_SLOT_COUNT] = {0x0C0, 0x0C1, 0x3B0, 0x3B1, 0x3C0, 0x3C1,
+                                                   0x3C2, 0x3C3, 0x3C4, 0x3C5, 0x3C6, 0x3C7};
+    const uint16_t cyc[RATTLE_CODEC_SLOT_COUNT] = {3,   100, 100, 1000, 100, 100,
+                                                   100, 100, 100, 100,  100, 100};
+    for (unsigned s = 0; s < RATTLE_CODEC_SLOT_COUNT; s++) {
+        rattle_codec_slot_t got;
+        assert_int_equal(rattle_codec_id_of((rattle_codec_slot_t)s), ids[s]);
+        assert_int_equal(rattle_codec_cycle_ms((rattle_codec_slot_t)s), cyc[s]);
+        assert_int_equal(rattle_codec_slot_of(ids[s], &got), RATTLE_OK);
+        assert_int_equal(got, s);
+    }
+    assert_string_equal(rattle_codec_name(RATTLE_CODEC_SLOT_PINION_SPEED), "PinionSpeed");
+    assert_string_equal(
+        rattle_codec_name((rattle_codec_slot_t)(RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 3)),
+        "RattleStatus_3");
+    assert_string_equal(rattle_codec_name(RATTLE_CODEC_SLOT_COUNT), "?");
+    assert_int_equal(rattle_codec_id_of(RATTLE_CODEC_SLOT_COUNT), 0xFFFFFFFFu);
+    assert_int_equal(rattle_codec_cycle_ms(RATTLE_CODEC_SLOT_COUNT), 0);
+    assert_null(rattle_codec_e2e_config(RATTLE_CODEC_SLOT_COUNT));
+    rattle_codec_rx_t rx;
+    assert_int_equal(rattle_codec_rx_init(&rx), RATTLE_OK);
+    assert_int_equal(rx.e2e[RATTLE_CODEC_SLOT_PINION_SPEED].max_delta, 4);
+    assert_int_equal(rx.e2e[RATTLE_CODEC_SLOT_DIAGNOSTICS].max_delta, 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_null_args),
+        cmocka_unit_test(test_unknown_ids),
+        cmocka_unit_test(test_lengths),
+        cmocka_unit_test(test_crc_errors),
+        cmocka_unit_test(test_sequence_errors),
+        cmocka_unit_test(test_decode_range_errors),
+        cmocka_unit_test(test_encode_unrepresentable),
+        cmocka_unit_test(test_saturation_reported),
+        cmocka_unit_test(test_metadata),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -153,7 +153,11 @@ class _Parser:
         return name
 
     def string(self):
-        return self.next("str")[1:-1]
+        s = self.next("str")[1:-1]
+        if ";" in s:
+            # valid DBC, but some parsers (candied 2.2) split statements on ';' inside strings
+            raise DbcError(f"line {self.line()}: keep ';' out of strings (portability)")
+        return s
 
     def integer(self):
         v = self.next("num")

@@ -75,14 +75,15 @@ function(cm_lib_has out)
   set(${out} TRUE PARENT_SCOPE)
 endfunction()
 
-# cm_host_tool(<name> INCLUDES <dirs>... SOURCES <files>...): a host executable built from the
-# given sources plus the lib sources.
+# cm_host_tool(<name> INCLUDES <dirs>... SOURCES <files>... LIBS <-l...>): a host executable
+# built from the given sources plus the lib sources.
 function(cm_host_tool name)
-  cmake_parse_arguments(HT "" "" "INCLUDES;SOURCES" ${ARGN})
+  cmake_parse_arguments(HT "" "" "INCLUDES;SOURCES;LIBS" ${ARGN})
   set(exe ${CM_GEN}/${name})
   list(TRANSFORM HT_INCLUDES PREPEND -I)
   add_custom_command(OUTPUT ${exe}
-    COMMAND ${RATTLE_HOST_CC} ${CM_HOST_CFLAGS} ${HT_INCLUDES} ${HT_SOURCES} ${CM_LIB_SOURCES} -o ${exe}
+    COMMAND ${RATTLE_HOST_CC} ${CM_HOST_CFLAGS} ${HT_INCLUDES} ${HT_SOURCES} ${CM_LIB_SOURCES}
+      ${HT_LIBS} -o ${exe}
     DEPENDS ${HT_SOURCES} ${CM_LIB_SOURCES}
     COMMENT "Host cc: ${name} (links the host build of lib)" VERBATIM)
 endfunction()
@@ -146,3 +147,52 @@ set_tests_properties(target.lib.stack_bounded PROPERTIES LABELS target)
 # --- `report`: everything of report.sh ---------------------------------------------------------
 add_custom_target(report COMMAND ${CM_DIR}/report.sh ${CMAKE_BINARY_DIR}
   DEPENDS rattle cm_lib_callgraph cm_lib_whole USES_TERMINAL VERBATIM)
+
+# --- the ECU application and the replay test ----------------------------------------------------
+# app/ is target-independent: the host generator compiles the very same files.
+set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c ${CM_DIR}/app/ecu_status.c)
+file(GLOB CM_CONF_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/conf/*.c)
+# host library for the INI loader, asked of the host cc (find_library searches the target here)
+execute_process(COMMAND ${RATTLE_HOST_CC} -print-file-name=libinih.so OUTPUT_VARIABLE CM_INIH
+  OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT IS_ABSOLUTE "${CM_INIH}")
+  set(CM_INIH "")
+endif()
+cm_lib_has(CM_HAVE_APP rattle_monitor_init rattle_monitor_update rattle_monitor_est
+  rattle_calib_verify rattle_calib_seal rattle_gear_coef_init rattle_codec_decode
+  rattle_codec_encode_rattle_status)
+if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
+  cm_host_tool(replay_gen
+    INCLUDES ${CM_DIR} ${CM_DIR}/app ${CM_DIR}/replay ${PROJECT_SOURCE_DIR}/lib/conf/include
+    SOURCES ${CM_DIR}/replay/replay_gen.c ${CM_DIR}/replay/calib_emit.c ${CM_APP_SOURCES}
+      ${CM_CONF_SOURCES} LIBS -linih -lm)
+  cm_host_tool(log_gen SOURCES ${CM_DIR}/replay/log_gen.c LIBS -lm)
+  add_custom_command(OUTPUT ${CM_GEN}/faults.log
+    COMMAND ${CM_GEN}/log_gen ${CM_GEN}/faults.log 8
+    DEPENDS ${CM_GEN}/log_gen COMMENT "Writing the bus-fault log with the host codec" VERBATIM)
+
+  add_library(rattle_cm_app STATIC ${CM_APP_SOURCES})
+  target_include_directories(rattle_cm_app PUBLIC ${CM_DIR}/app)
+  target_link_libraries(rattle_cm_app PUBLIC rattle rattle_cm_can)
+  rattle_warnings(rattle_cm_app)
+
+  # cm_replay(<name> <log>): tables from the log + the ECU image that replays and checks them.
+  function(cm_replay name log)
+    set(tab ${CM_GEN}/replay_${name}.c)
+    add_custom_command(OUTPUT ${tab}
+      COMMAND ${CM_GEN}/replay_gen ${PROJECT_SOURCE_DIR}/examples/table1.ini ${log} ${tab}
+      DEPENDS ${CM_GEN}/replay_gen ${log} ${PROJECT_SOURCE_DIR}/examples/table1.ini
+      COMMENT "Replay tables for ${name}: host build of the ECU application" VERBATIM)
+    rattle_cm_image(cm_ecu_${name}
+      SOURCES target/ecu_main.c target/replay_hal.c ${tab}
+      LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay)
+    rattle_cm_test(target.replay.${name} cm_ecu_${name})
+  endfunction()
+  cm_replay(sim ${CM_DIR}/replay/idle_table1.log)
+  cm_replay(faults ${CM_GEN}/faults.log)
+  # the ECU image of record (sizes in the report): the rattle-sim replay
+  add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_ecu_sim>
+    ${CMAKE_CURRENT_BINARY_DIR}/cm_ecu.elf DEPENDS cm_ecu_sim VERBATIM)
+else()
+  message(STATUS "port/cortex-m: monitor/calib/codec/conf not complete yet; ECU image skipped")
+endif()

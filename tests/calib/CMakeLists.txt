@@ -1,0 +1,66 @@
+# rattle-calib and the gearbox INI loader: every bad-file error kind (one file each under bad/),
+# the report of the shipped examples, and the emitted calibration C (compiles, verifies its CRC,
+# rejects a corrupted byte, agrees with the fixed-point init of the same parameters).
+if(NOT TARGET rattle-calib)
+  return()
+endif()
+
+file(GLOB RATTLE_CALIB_BAD CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bad/*.ini)
+foreach(ini ${RATTLE_CALIB_BAD})
+  get_filename_component(kind ${ini} NAME_WE)
+  add_test(NAME calib_bad_${kind}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:rattle-calib> -DINI=${ini}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bad.cmake)
+  set_tests_properties(calib_bad_${kind} PROPERTIES LABELS unit)
+endforeach()
+
+add_test(NAME calib_missing_file COMMAND rattle-calib ${CMAKE_CURRENT_SOURCE_DIR}/bad/no-such-file.ini)
+set_tests_properties(calib_missing_file PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME calib_usage COMMAND rattle-calib --no-such-option)
+set_tests_properties(calib_usage PROPERTIES LABELS unit WILL_FAIL TRUE)
+
+# The shipped examples load and report (content is checked by the emit test below).
+foreach(ex table1 five-speed)
+  add_test(NAME calib_report_${ex} COMMAND rattle-calib ${PROJECT_SOURCE_DIR}/examples/${ex}.ini)
+  set_tests_properties(calib_report_${ex} PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "Eq. 8 threshold.*sensitivity")
+endforeach()
+
+# Loader unit test (no tool involved).
+if(TARGET cmocka::cmocka)
+  set(RATTLE_CMOCKA cmocka::cmocka)
+else()
+  set(RATTLE_CMOCKA cmocka)
+endif()
+add_executable(test_conf_load test_conf_load.c)
+target_link_libraries(test_conf_load PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
+target_compile_definitions(test_conf_load PRIVATE
+  RATTLE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+rattle_warnings(test_conf_load)
+add_test(NAME conf_load COMMAND test_conf_load)
+set_tests_properties(conf_load PROPERTIES LABELS unit)
+
+# Emitted calibration: needs the library's calibration verifier and gear init (physics part).
+file(GLOB RATTLE_CALIB_LIB CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/calib*.c)
+file(GLOB RATTLE_GEAR_LIB CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/gear*.c)
+if(RATTLE_CALIB_LIB AND RATTLE_GEAR_LIB)
+  set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  set(gen_sources)
+  foreach(ex table1 five-speed)
+    string(REPLACE "-" "_" sym "calib_${ex}")
+    add_custom_command(OUTPUT ${gen_dir}/${sym}.c
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+      COMMAND rattle-calib --emit-c ${gen_dir}/${sym}.c --symbol ${sym}
+              ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
+      DEPENDS rattle-calib ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
+      COMMENT "rattle-calib --emit-c ${ex}.ini")
+    list(APPEND gen_sources ${gen_dir}/${sym}.c)
+  endforeach()
+  add_executable(test_calib_emit test_calib_emit.c ${gen_sources})
+  target_link_libraries(test_calib_emit PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
+  target_compile_definitions(test_calib_emit PRIVATE
+    RATTLE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  rattle_warnings(test_calib_emit)
+  add_test(NAME calib_emit COMMAND test_calib_emit)
+  set_tests_properties(calib_emit PROPERTIES LABELS "unit;accuracy")
+endif()

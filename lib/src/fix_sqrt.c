@@ -6,18 +6,10 @@ uint32_t rattle_isqrt64(uint64_t x)
 {
     uint64_t rem = x;
     uint64_t root = 0u;
-    /* Start at the highest power of 4 <= x (bounded binary search, 5 steps), so that small
-     * arguments take fewer steps: ceil(bits(x) / 2) steps, at most 32. */
-    unsigned p = 0u; /* even bit position of the start bit */
-    for (unsigned s = 32u; s > 1u; s >>= 1) {
-        if ((x >> (p + s)) != 0u) {
-            p += s;
-        }
-    }
-    uint64_t bit = (uint64_t)1u << p;
-    const unsigned steps = (p / 2u) + 1u;
-    /* Classic digit-by-digit method: one result bit per step. */
-    for (unsigned i = 0u; i < steps; i++) {
+    uint64_t bit = (uint64_t)1u << 62;
+    /* Classic digit-by-digit method: one result bit per step, 32 steps (a fixed count, which
+     * compilers unroll; skipping leading zero pairs was measured slower on full-width input). */
+    for (unsigned i = 0u; i < 32u; i++) {
         const uint64_t trial = root + bit;
         if (rem >= trial) {
             rem -= trial;

@@ -61,7 +61,7 @@ void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
     /* sin(a + d) = sa cos d + ca sin d; 1 - cos d = d^2/2 (error d^4/24 < 4e-12),
      * sin d = d - d^3/6 (error d^5/120 < 3e-15). */
     const int64_t d2 = mul31(d, d);
-    const int64_t omc = rattle_asr64(d2 + 1, 1u);                           /* 1 - cos d */
+    const int64_t omc = rattle_asr64(d2 + 1, 1u);                    /* 1 - cos d */
     const int64_t sd = d - mul31(mul31(d, d2), RATTLE_FIX_INV6_Q31); /* sin d */
     if (s != NULL) {
         *s = clamp_q31(sa - mul31(sa, omc) + mul31(ca, sd));
@@ -74,7 +74,7 @@ void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
 void rattle_sincos_fast_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
 {
     const uint32_t mask = RATTLE_FIX_SIN_N - 1u;
-    const uint32_t k = phase >> SIN_SHIFT;                            /* 0..1023 */
+    const uint32_t k = phase >> SIN_SHIFT;                         /* 0..1023 */
     const int64_t f = (int64_t)(phase & ((1u << SIN_SHIFT) - 1u)); /* fraction, Q0.22 */
     const uint32_t kc = (k + (RATTLE_FIX_SIN_N / 4u)) & mask;
     const int64_t s0 = rattle_fix_sin_q31[k];

@@ -21,13 +21,28 @@ typedef int32_t rattle_q30_t;    /* Q1.30: [-2, 2), LSB 2^-30 = 9.31e-10 */
 typedef int32_t rattle_log2_t;   /* base-2 logarithm in Q7.24: [-128, 128), LSB 2^-24 = 5.96e-8 */
 typedef uint32_t rattle_angle_t; /* phase as a fraction of one turn: 2^32 LSB = 2 pi rad */
 
-#define RATTLE_Q16_ONE ((rattle_q16_t)0x00010000)
-#define RATTLE_Q16_MAX ((rattle_q16_t)INT32_MAX)
-#define RATTLE_Q16_MIN ((rattle_q16_t)INT32_MIN)
-#define RATTLE_Q30_ONE ((rattle_q30_t)0x40000000)
-#define RATTLE_Q31_MAX ((rattle_q31_t)INT32_MAX)
-#define RATTLE_LOG2_ONE ((rattle_log2_t)0x01000000)
+#define RATTLE_Q16_ONE    ((rattle_q16_t)0x00010000)
+#define RATTLE_Q16_MAX    ((rattle_q16_t)INT32_MAX)
+#define RATTLE_Q16_MIN    ((rattle_q16_t)INT32_MIN)
+#define RATTLE_Q30_ONE    ((rattle_q30_t)0x40000000)
+#define RATTLE_Q31_MAX    ((rattle_q31_t)INT32_MAX)
+#define RATTLE_LOG2_ONE   ((rattle_log2_t)0x01000000)
 #define RATTLE_ANGLE_HALF ((rattle_angle_t)0x80000000u)
+
+/* Arithmetic right shift: floor(v / 2^s), s 0..63 (0..31 for the 32-bit form). The one place
+ * in rattle where a negative signed value is shifted right: C leaves this implementation-
+ * defined, and every supported compiler (gcc, clang, arm-none-eabi-gcc) documents it as an
+ * arithmetic (sign-extending) shift; one instruction. MISRA deviation DEV-001
+ * (docs/misra-deviations.md). */
+static inline int64_t rattle_asr64(int64_t v, unsigned s)
+{
+    return v >> s; /* DEV-001 */
+}
+
+static inline int32_t rattle_asr32(int32_t v, unsigned s)
+{
+    return v >> s; /* DEV-001 */
+}
 
 /* Saturate a 64-bit value to int32. */
 int32_t rattle_sat32(int64_t x);
@@ -94,8 +109,9 @@ rattle_err_t rattle_exp_neg_q16(rattle_q16_t x, rattle_q30_t *out);
  * shared with rattle_sincos_fast_q31) plus a 3rd-order Taylor correction: 6 multiplies. */
 void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c);
 
-/* Fast sin and cos for per-sample use: same table, first-order correction only (2 multiplies).
- * Same range and saturation as rattle_sincos_q31. Absolute error <= 2^-17 (7.6e-6).
+/* Fast sin and cos for per-sample use: linear interpolation in the same 1024-entry table
+ * (2 multiplies, no branch). Output within [-RATTLE_Q31_MAX, RATTLE_Q31_MAX] by construction.
+ * Absolute error <= 2^-17 (7.6e-6; interpolation error (2 pi / 1024)^2 / 8 = 4.7e-6).
  * Either output pointer may be NULL. */
 void rattle_sincos_fast_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c);
 

@@ -22,6 +22,7 @@ static void clear_block(rattle_ref_est_t *e)
 {
     e->sx = e->sxc = e->sxs = e->sxx = 0.0;
     e->sc = e->ss = e->sc2 = e->ss2 = 0.0;
+    e->skx = e->skc = e->sks = 0.0;
     e->n = 0u;
 }
 
@@ -87,34 +88,48 @@ static int fit_block(const rattle_ref_est_t *e, double *mean, double *amp, doubl
     const double ms = e->ss / n;
     const double mc2 = e->sc2 / n;
     const double ms2 = e->ss2 / n;
-    const double a11 = (1.0 + mc2) / 2.0 - mc * mc;
-    const double a22 = (1.0 - mc2) / 2.0 - ms * ms;
-    const double a12 = ms2 / 2.0 - mc * ms;
+    /* ramp u_k = (k - (n-1)/2) / n: means of u cos, u sin, u^2, u x */
+    const double h = (n - 1.0) / 2.0;
+    const double mu_c = (e->skc - h * e->sc) / (n * n);
+    const double mu_s = (e->sks - h * e->ss) / (n * n);
+    const double uu = (n * n - 1.0) / (12.0 * n * n);
+    const double a11 = (1.0 + mc2) / 2.0 - mc * mc - mu_c * mu_c / uu;
+    const double a22 = (1.0 - mc2) / 2.0 - ms * ms - mu_s * mu_s / uu;
+    const double a12 = ms2 / 2.0 - mc * ms - mu_c * mu_s / uu;
     const double det = a11 * a22 - a12 * a12;
-    if (det < 1.0 / 16.0) {
+    if (det < 1.0 / 64.0) {
         return 0;
     }
     const double xm = e->sx / n;
-    const double r1 = e->sxc / n - mc * xm;
-    const double r2 = e->sxs / n - ms * xm;
+    const double xu = (e->skx - h * e->sx) / (n * n);
+    const double h1 = e->sxc / n - mc * xm;
+    const double h2 = e->sxs / n - ms * xm;
+    const double r1 = h1 - mu_c * xu / uu;
+    const double r2 = h2 - mu_s * xu / uu;
     const double a = (a22 * r1 - a12 * r2) / det;
     const double b = (a11 * r2 - a12 * r1) / det;
     const double a0 = xm - mc * a - ms * b;
+    const double a1 = (xu - mu_c * a - mu_s * b) / uu;
     const double base_mid = e->base0_ref + e->base_step * (n - 1.0) / 2.0;
     *mean = base_mid + a0;
     *amp = sqrt(a * a + b * b);
     const double var = e->sxx / n - xm * xm;
+    const double fitted = a * h1 + b * h2 + a1 * xu;
+    const double rss = (var > fitted) ? var - fitted : 0.0;
     const double p = (a * a + b * b) / 2.0;
-    *quality = (var <= 0.0) ? 0.0 : ((p >= var) ? 1.0 : p / var);
+    *quality = (p + rss <= 0.0) ? 0.0 : p / (p + rss);
     return 1;
 }
 
 static void predict(rattle_ref_est_t *e)
 {
-    double slope = 0.0;
     if (e->blocks >= 3u) {
-        slope = (e->mean1 - e->mean2) * 2.0 / ((double)e->n1 + (double)e->n2);
+        const double raw = (e->mean1 - e->mean2) * 2.0 / ((double)e->n1 + (double)e->n2);
+        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 4.0;
+    } else {
+        e->slope = 0.0;
     }
+    double slope = e->slope;
     double pred = e->mean1 + slope * (double)e->n1;
     pred = (pred < e->speed_min) ? e->speed_min : ((pred > e->speed_max) ? e->speed_max : pred);
     e->dphi = dphi_of(e, pred);
@@ -176,6 +191,9 @@ static void accumulate(rattle_ref_est_t *e, double w)
     const double c = cos(phi);
     const double s = sin(phi);
     e->sx += x;
+    e->skx += (double)e->n * x;
+    e->skc += (double)e->n * c;
+    e->sks += (double)e->n * s;
     e->sxc += x * c;
     e->sxs += x * s;
     e->sxx += x * x;

@@ -181,8 +181,9 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     const int64_t ms2 = div_round(s2 * d2, nq);
     /* ramp u_k = (k - (n-1)/2) / n: sum_k u_k e^{i phi_k} / n = i e^{i psi1} S / n^2 with
      * S = sum_j j sin(j dphi) = -D1'(dphi) = (sN ch - n cN sh) / (2 sh^2)   (Q30) */
-    const int64_t q = n * s_h; /* n sin(dphi/2), ~pi for one period */
-    const int64_t q2 = mul30(q, q);
+    const int64_t q = n * s_h;            /* n sin(dphi/2), ~pi for one period */
+    const int64_t q28 = shr_round(q, 2u); /* Q28 so that its square fits */
+    const int64_t q2 = shr_round(q28 * q28, 26u);
     if (q2 <= 0) {
         return 0;
     }
@@ -203,11 +204,11 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     const int64_t xm = div_round(blk->sum_x, n); /* Q16 */
     /* sum k x_k = n X - sum of running sums; sum u x / n = (2 sum k x - (n-1) X) / (2 n^2) */
     const int64_t skx = n * blk->sum_x - blk->sum_px;
-    const int64_t xu = div_round(2 * skx - (n - 1) * blk->sum_x, 2 * n * n); /* Q16 */
-    const int64_t r1 =
-        div_round(blk->sum_xc, n * 2048) - shr_round(mc * xm, 26u) - div_round(mu_c * xu * 16, uu);
-    const int64_t r2 =
-        div_round(blk->sum_xs, n * 2048) - shr_round(ms * xm, 26u) - div_round(mu_s * xu * 16, uu);
+    const int64_t xu = div_round(2 * skx - (n - 1) * blk->sum_x, 2 * n * n);       /* Q16 */
+    const int64_t h1 = div_round(blk->sum_xc, n * 2048) - shr_round(mc * xm, 26u); /* cov(x,c) */
+    const int64_t h2 = div_round(blk->sum_xs, n * 2048) - shr_round(ms * xm, 26u); /* cov(x,s) */
+    const int64_t r1 = h1 - div_round(mu_c * xu * 16, uu);
+    const int64_t r2 = h2 - div_round(mu_s * xu * 16, uu);
     const int64_t lim = (int64_t)1 << 30; /* 1024 rad/s in Q20 */
     const int64_t ca =
         clamp64(div_round(a22 * clamp64(r1, lim) - a12 * clamp64(r2, lim), det), lim);
@@ -224,16 +225,20 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
         shr_round(blk->base0 + shr_round(blk->base_step * (n - 1), 1u), 32u); /* Q16 */
     *mean = sat32(base_mid + a0);
     *amp = sat32(shr_round(amp20, 4u));
-    /* quality: order power (a^2 + b^2) / 2 over the variance about mean and ramp, Q26 */
-    const int64_t var = div_round((int64_t)blk->sum_xx, n) - shr_round(xm * xm, 6u) -
-                        shr_round(mul30(a1, uu) * a1, 6u);
+    /* quality: order power p = (a^2 + b^2) / 2 over p + residual power of the fit (Q26);
+     * residual = var(x) - (a cov(x,c) + b cov(x,s) + a1 cov(x,u)) */
+    const int64_t var = div_round((int64_t)blk->sum_xx, n) - shr_round(xm * xm, 6u);
+    const int64_t fitted =
+        shr_round(ca * clamp64(h1, lim) + cb * clamp64(h2, lim) + a1 * xu * 256, 14u);
+    const int64_t rss = (var > fitted) ? var - fitted : 0;
     const int64_t p = (int64_t)(pow2 >> 15u);
-    if (var <= 0) {
+    if (p + rss <= 0) {
         *quality = 0u;
-    } else if (p >= var) {
+    } else if (rss == 0) {
         *quality = UINT16_MAX;
     } else {
-        *quality = (uint16_t)((p * 65536) / var);
+        const int64_t qv = (p * 65536) / (p + rss);
+        *quality = (uint16_t)(qv > UINT16_MAX ? UINT16_MAX : qv);
     }
     return 1;
 }

@@ -119,12 +119,17 @@ static void predict(rattle_est_t *e)
 {
     const int64_t lo = (int64_t)e->speed_min * BASE_ONE;
     const int64_t hi = ((int64_t)e->speed_min + (int64_t)e->speed_span) * BASE_ONE;
-    int64_t slope = 0; /* Q16.48 per sample */
-    /* block 1 ran on the first sample's speed; extrapolate only from tracked blocks */
+    /* slope between the last two block centres, smoothed (gain 1/4): extrapolating the raw
+     * difference would amplify alternating tracking errors (loop unstable for large dw/omega).
+     * Block 1 ran on the first sample's speed, so slopes start from block 3. */
     if (e->blocks >= 3u) {
-        slope = ((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE) /
-                ((int64_t)e->n1 + (int64_t)e->n2);
+        const int64_t raw = ((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE) /
+                            ((int64_t)e->n1 + (int64_t)e->n2);
+        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 4;
+    } else {
+        e->slope = 0;
     }
+    int64_t slope = e->slope; /* Q16.48 per sample */
     int64_t pred = (int64_t)e->mean1 * BASE_ONE + slope * (int64_t)e->n1;
     pred = (pred < lo) ? lo : ((pred > hi) ? hi : pred);
     e->dphi = dphi_of(e, (rattle_q16_t)(pred / BASE_ONE));
@@ -144,7 +149,7 @@ static void predict(rattle_est_t *e)
 /* The phase wrapped: close the block (e->sum_*, e->n), update tracker and output. */
 static void block_end(rattle_est_t *e)
 {
-    const rattle_est_block_t blk = {e->n,      e->phase0, e->dphi,  e->sum_x,    e->sum_xc,
+    const rattle_est_block_t blk = {e->n,      e->phase0, e->dphi,   e->sum_x, e->sum_xc,
                                     e->sum_xs, e->sum_xx, e->sum_px, e->base0, e->base_step};
     rattle_q16_t mean = e->mean1;
     rattle_q16_t amp = 0;

@@ -6,9 +6,10 @@
  * predicted from the last two excitation periods (so the fluctuation itself does not modulate the
  * phase, and a drifting idle speed is followed). Each wrap of the phase closes a block of one
  * excitation period; the block's samples, minus a predicted linear baseline, are fitted by least
- * squares to a0 + a cos(phase) + b sin(phase), exact for a non-integer number of samples per
- * period. The first settle_periods blocks after a reset only lock the tracker; then avg_periods
- * block amplitudes sqrt(a^2 + b^2) are averaged into one output.
+ * squares to a0 + a1 t + a cos(phase) + b sin(phase) (the ramp term absorbs any drift the
+ * prediction missed), exact for a non-integer number of samples per period. The first
+ * settle_periods blocks after a reset only lock the tracker; then avg_periods block amplitudes
+ * sqrt(a^2 + b^2) are averaged into one output.
  *
  * Fixed point only, no heap, no static state: the caller owns rattle_est_t. Not re-entrant per
  * object (one writer); distinct objects are independent. */
@@ -96,6 +97,7 @@ typedef struct rattle_est {
     int64_t sum_xc;    /* sum of x * cos(phase), Q16.16 * Q1.15 */
     int64_t sum_xs;    /* sum of x * sin(phase), Q16.16 * Q1.15 */
     uint64_t sum_xx;   /* sum of x^2 >> 6, (rad/s)^2 Q.26 */
+    int64_t sum_px;    /* sum over the block of the running sum_x (gives sum k x_k), Q16.16 */
     int64_t base;      /* baseline at the next sample, rad/s Q16.48 */
     int64_t base_step; /* baseline change per sample, rad/s Q16.48 */
     int64_t base0;     /* baseline at the block's first sample, rad/s Q16.48 */
@@ -114,6 +116,7 @@ typedef struct rattle_est {
     uint32_t n1;        /* samples in the last block */
     uint32_t n2;        /* samples in the block before */
     uint32_t periods;   /* complete periods since reset (saturating) */
+    int64_t slope;      /* smoothed mean-speed slope, rad/s per sample Q16.48 */
     /* averaging window */
     int64_t win_amp;      /* sum of block amplitudes, rad/s Q16.16 */
     int64_t win_mean;     /* sum of block means, rad/s Q16.16 */

@@ -27,14 +27,16 @@ typedef struct rattle_ref_est {
     uint8_t initialized;
     /* block sums: data and basis */
     double sx, sxc, sxs, sxx, sc, ss, sc2, ss2;
-    double base;      /* baseline at the next sample, rad/s */
-    double base0_ref; /* baseline at the block's first sample, rad/s */
-    double base_step; /* per sample, rad/s */
+    double skx, skc, sks; /* sums of k x_k, k cos, k sin; k = 0 .. n-1 within the block */
+    double base;          /* baseline at the next sample, rad/s */
+    double base0_ref;     /* baseline at the block's first sample, rad/s */
+    double base_step;     /* per sample, rad/s */
     uint32_t phase, dphi, phase0, n;
     double prev;
     unsigned blocks, win_count;
     double mean1, mean2;
     uint32_t n1, n2, periods;
+    double slope; /* smoothed mean-speed slope, rad/s per sample */
     double win_amp, win_mean, win_quality;
     double out_omega, out_delta_omega, out_quality;
     rattle_est_counters_t counters;

@@ -1,0 +1,704 @@
+/* rattlemon: the SocketCAN daemon. Reads PinionSpeed and GearboxState from a CAN interface,
+ * runs the rattle monitor, publishes RattleStatus_i / EstimatorStatus every 100 ms and
+ * Diagnostics every 1000 ms. Or, with --replay, the same on a candump -L log, offline.
+ * Usage: rattlemon --help; manual: port/posix/rattlemon.1; docs/daemon.md. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <getopt.h>
+#include <inttypes.h>
+#include <net/if.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <sys/signalfd.h>
+#include <sys/timerfd.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+
+#include "can_socket.h"
+#include "rmon_app.h"
+#include "rmon_log.h"
+#include "rmon_out.h"
+#include "rmon_replay.h"
+
+#define RMON_VERSION  "0.1.0"
+#define RX_BATCH      256u /* frames read per wake-up at most (keeps the cycle on time) */
+#define TXQ_LEN       64u  /* transmit queue for ENOBUFS back-pressure */
+#define REOPEN_MIN_MS 100u
+#define REOPEN_MAX_MS 2000u
+
+static const char k_usage[] =
+    "Usage: rattlemon -i IFACE -c GEARBOX.ini [options]\n"
+    "       rattlemon -r LOG -c GEARBOX.ini [options]\n"
+    "\n"
+    "Gear rattle monitor on SocketCAN. Reads PinionSpeed (0x0C0) and GearboxState (0x0C1)\n"
+    "from IFACE, estimates the rattle severity of every gear pair of GEARBOX.ini and publishes\n"
+    "RattleStatus_i (0x3C0+i) and EstimatorStatus (0x3B0) every 100 ms and Diagnostics (0x3B1)\n"
+    "every 1000 ms (can-dbc/rattle.dbc). Every rejected frame is counted by reason; SIGINT or\n"
+    "SIGTERM ends it with a summary of all counters on stderr.\n"
+    "\n"
+    "Options:\n"
+    "  -i, --interface IFACE    CAN interface (e.g. vcan0)\n"
+    "  -c, --config FILE        gearbox description (INI, docs/gearbox-ini.md)\n"
+    "  -r, --replay LOG         offline: read frames from a candump -L log instead of IFACE\n"
+    "  -w, --write LOG          write the status frames sent as a candump -L log\n"
+    "      --json               one JSON object per status update on stdout (docs/daemon.md)\n"
+    "      --text               a readable status block per update on stdout\n"
+    "      --log FILE           event log (link changes, rejected frames, rate limited)\n"
+    "      --on-update          also publish as soon as the estimator has a new output\n"
+    "      --speed-timeout MS   PinionSpeed older than MS is stale (default 50)\n"
+    "      --state-timeout MS   GearboxState older than MS is stale (default 500)\n"
+    "      --duration SEC       stop after SEC seconds (as if SIGTERM)\n"
+    "      --rcvbuf BYTES       socket receive buffer (default 4194304)\n"
+    "  -q, --quiet              no summary on exit\n"
+    "  -h, --help               this text\n"
+    "  -V, --version            version\n"
+    "\n"
+    "Exit status: 0 on a clean stop, 1 on a runtime error, 2 on a usage or configuration\n"
+    "error, 3 if this kernel has no SocketCAN.\n";
+
+typedef struct opts {
+    const char *iface;
+    const char *config;
+    const char *replay;
+    const char *write_log;
+    const char *log;
+    bool json;
+    bool text;
+    bool on_update;
+    bool quiet;
+    double duration_s;
+    int rcvbuf;
+    rmon_app_options_t app;
+} opts_t;
+
+typedef struct txq {
+    rattle_can_frame_t f[TXQ_LEN];
+    unsigned head, n;
+} txq_t;
+
+typedef struct daemon {
+    opts_t o;
+    rmon_app_t *app;
+    rmon_can_sock_t sock;
+    rmon_log_t log;
+    FILE *wlog;
+    txq_t txq;
+    bool link_down;
+    bool gone;
+    uint64_t next_reopen_ns;
+    unsigned reopen_ms;
+} daemon_t;
+
+static uint64_t mono_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static uint64_t real_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static int parse_num(const char *s, double lo, double hi, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi)) {
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+static int parse_args(int argc, char **argv, opts_t *o)
+{
+    enum { O_JSON = 256, O_TEXT, O_LOG, O_ON_UPDATE, O_SPEED_TO, O_STATE_TO, O_DURATION, O_RCVBUF };
+    static const struct option lo[] = {
+        {"interface", required_argument, NULL, 'i'},
+        {"config", required_argument, NULL, 'c'},
+        {"replay", required_argument, NULL, 'r'},
+        {"write", required_argument, NULL, 'w'},
+        {"json", no_argument, NULL, O_JSON},
+        {"text", no_argument, NULL, O_TEXT},
+        {"log", required_argument, NULL, O_LOG},
+        {"on-update", no_argument, NULL, O_ON_UPDATE},
+        {"speed-timeout", required_argument, NULL, O_SPEED_TO},
+        {"state-timeout", required_argument, NULL, O_STATE_TO},
+        {"duration", required_argument, NULL, O_DURATION},
+        {"rcvbuf", required_argument, NULL, O_RCVBUF},
+        {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    memset(o, 0, sizeof(*o));
+    o->rcvbuf = 4 * 1024 * 1024;
+    rmon_app_default_options(&o->app);
+    int c;
+    double v;
+    while ((c = getopt_long(argc, argv, "i:c:r:w:qhV", lo, NULL)) != -1) {
+        switch (c) {
+        case 'i':
+            o->iface = optarg;
+            break;
+        case 'c':
+            o->config = optarg;
+            break;
+        case 'r':
+            o->replay = optarg;
+            break;
+        case 'w':
+            o->write_log = optarg;
+            break;
+        case O_JSON:
+            o->json = true;
+            break;
+        case O_TEXT:
+            o->text = true;
+            break;
+        case O_LOG:
+            o->log = optarg;
+            break;
+        case O_ON_UPDATE:
+            o->on_update = true;
+            break;
+        case O_SPEED_TO:
+        case O_STATE_TO:
+            if (parse_num(optarg, 1.0, 600000.0, &v) != 0) {
+                fprintf(stderr, "rattlemon: --%s: '%s' is not a time 1 .. 600000 ms\n",
+                        c == O_SPEED_TO ? "speed-timeout" : "state-timeout", optarg);
+                return -1;
+            }
+            if (c == O_SPEED_TO) {
+                o->app.speed_timeout_ns = (uint64_t)(v * 1e6);
+            } else {
+                o->app.state_timeout_ns = (uint64_t)(v * 1e6);
+            }
+            break;
+        case O_DURATION:
+            if (parse_num(optarg, 0.001, 1e7, &o->duration_s) != 0) {
+                fprintf(stderr, "rattlemon: --duration: '%s' is not a time in seconds\n", optarg);
+                return -1;
+            }
+            break;
+        case O_RCVBUF:
+            if (parse_num(optarg, 0.0, 1073741824.0, &v) != 0) {
+                fprintf(stderr, "rattlemon: --rcvbuf: '%s' is not a size 0 .. 1 GiB\n", optarg);
+                return -1;
+            }
+            o->rcvbuf = (int)v;
+            break;
+        case 'q':
+            o->quiet = true;
+            break;
+        case 'h':
+            fputs(k_usage, stdout);
+            exit(0);
+        case 'V':
+            printf("rattlemon %s\n", RMON_VERSION);
+            exit(0);
+        default:
+            fputs(k_usage, stderr);
+            return -1;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "rattlemon: unexpected argument '%s'\n", argv[optind]);
+        return -1;
+    }
+    if (o->config == NULL) {
+        fprintf(stderr, "rattlemon: -c GEARBOX.ini is required (see --help)\n");
+        return -1;
+    }
+    if ((o->iface == NULL) == (o->replay == NULL)) {
+        fprintf(stderr, "rattlemon: give exactly one of -i IFACE and -r LOG (see --help)\n");
+        return -1;
+    }
+    if (o->iface != NULL && strlen(o->iface) >= RMON_CAN_IFNAME_MAX) {
+        fprintf(stderr, "rattlemon: interface name '%s' is too long\n", o->iface);
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- output of one status update ------------------------------------------------------- */
+static void write_frame_log(daemon_t *d, const rattle_can_frame_t *f, uint64_t t_real_ns)
+{
+    if (d->wlog == NULL) {
+        return;
+    }
+    const char *ifn = d->o.iface != NULL ? d->o.iface : "replay";
+    rmon_replay_write(d->wlog, t_real_ns, ifn, f);
+}
+
+static void print_status(daemon_t *d, const rmon_status_t *st_in)
+{
+    rmon_status_t st = *st_in;
+    if (d->o.replay == NULL) {
+        st.t_ns = real_ns(); /* live: wall-clock time of the update (the logic runs monotonic) */
+    }
+    if (d->o.json) {
+        rmon_json_status(stdout, &st, d->app);
+    }
+    if (d->o.text) {
+        rmon_text_status(stdout, &st, d->app);
+    }
+    if (d->o.json || d->o.text) {
+        fflush(stdout);
+    }
+}
+
+/* ---- transmit with back-pressure ------------------------------------------------------- */
+static void tx_flush(daemon_t *d)
+{
+    while (d->txq.n > 0u && d->sock.fd >= 0) {
+        const rattle_can_frame_t *f = &d->txq.f[d->txq.head];
+        int rc = rmon_can_send(&d->sock, f);
+        if (rc == -ENOBUFS || rc == -EAGAIN) {
+            return; /* poll for POLLOUT */
+        }
+        if (rc == 0) {
+            d->app->c.tx_frames++;
+            write_frame_log(d, f, real_ns());
+        } else {
+            d->app->c.tx_errors++;
+            if (rc == -ENETDOWN && !d->link_down) {
+                d->link_down = true;
+                d->app->c.link_down++;
+                rmon_log(&d->log, "link", "%s is down (send: ENETDOWN)", d->o.iface);
+            }
+        }
+        d->txq.head = (d->txq.head + 1u) % TXQ_LEN;
+        d->txq.n--;
+    }
+}
+
+static void tx_frames(daemon_t *d, const rattle_can_frame_t *f, unsigned n)
+{
+    for (unsigned i = 0; i < n; i++) {
+        if (d->sock.fd < 0) {
+            d->app->c.tx_errors++; /* interface gone: nothing to send on */
+            continue;
+        }
+        if (d->txq.n == TXQ_LEN) { /* queue full: drop the oldest, count it */
+            d->txq.head = (d->txq.head + 1u) % TXQ_LEN;
+            d->txq.n--;
+            d->app->c.tx_errors++;
+        }
+        d->txq.f[(d->txq.head + d->txq.n) % TXQ_LEN] = f[i];
+        d->txq.n++;
+    }
+    tx_flush(d);
+}
+
+static void publish(daemon_t *d, uint64_t t_ns)
+{
+    rattle_can_frame_t out[RMON_TX_MAX];
+    rmon_status_t st;
+    unsigned n = rmon_app_tick(d->app, t_ns, out, &st);
+    tx_frames(d, out, n);
+    print_status(d, &st);
+}
+
+/* ---- receive ----------------------------------------------------------------------------- */
+static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_meta_t *m)
+{
+    rmon_app_t *app = d->app;
+    if (m->new_drops != 0u) {
+        app->c.kernel_drops += m->new_drops;
+        rmon_log(&d->log, "drop", "kernel dropped %u frames (receive queue full)",
+                 (unsigned)m->new_drops);
+    }
+    switch (m->kind) {
+    case RMON_CAN_RX_FRAME: {
+        /* Kernel receive time, moved to the monotonic clock the logic runs on (so a late
+         * read does not look like a late frame). */
+        uint64_t now = mono_ns();
+        uint64_t t = now;
+        if (m->t_ns != 0u) {
+            uint64_t off = real_ns() - now;
+            t = m->t_ns > off ? m->t_ns - off : now;
+            t = t > now ? now : t;
+        }
+        rmon_counters_t before = app->c;
+        rmon_app_on_frame(app, f, t);
+        if (app->c.rx_used == before.rx_used) {
+            rmon_log_reject(&d->log, &before, &app->c, f);
+        }
+        break;
+    }
+    case RMON_CAN_RX_ERROR:
+        rmon_app_on_error_frame(app, m->err_class);
+        rmon_log(&d->log, "errframe", "error frame class 0x%03" PRIx32, m->err_class);
+        break;
+    case RMON_CAN_RX_BADLEN:
+        app->c.rx_frames++;
+        app->c.rej_length++;
+        rmon_log(&d->log, "reject", "read of a wrong size");
+        break;
+    case RMON_CAN_RX_OTHER:
+    default:
+        app->c.rx_frames++;
+        app->c.rej_unknown_id++;
+        rmon_log(&d->log, "reject", "extended or remote frame");
+        break;
+    }
+    if (d->link_down) {
+        d->link_down = false;
+        rmon_log(&d->log, "link", "%s is up again (frames arrive)", d->o.iface);
+    }
+}
+
+static void sock_gone(daemon_t *d)
+{
+    rmon_can_close(&d->sock);
+    if (!d->gone) {
+        d->gone = true;
+        d->app->c.link_gone++;
+        rmon_log(&d->log, "link", "%s was removed (ENODEV): waiting for it to return", d->o.iface);
+    }
+    d->txq.n = 0;
+    d->reopen_ms = REOPEN_MIN_MS;
+    d->next_reopen_ns = mono_ns() + (uint64_t)d->reopen_ms * 1000000u;
+}
+
+static void rx_drain(daemon_t *d)
+{
+    for (unsigned i = 0; i < RX_BATCH && d->sock.fd >= 0; i++) {
+        rattle_can_frame_t f;
+        rmon_can_rx_meta_t m;
+        int rc = rmon_can_recv(&d->sock, &f, &m);
+        if (rc == 0) {
+            return;
+        }
+        if (rc > 0) {
+            on_rx(d, &f, &m);
+            if (d->o.on_update && rmon_app_has_new_output(d->app)) {
+                publish(d, mono_ns());
+            }
+            continue;
+        }
+        if (rc == -ENETDOWN) {
+            if (!d->link_down) {
+                d->link_down = true;
+                d->app->c.link_down++;
+                rmon_log(&d->log, "link", "%s is down (ENETDOWN): socket kept", d->o.iface);
+            }
+            continue;
+        }
+        if (rc == -ENODEV) {
+            sock_gone(d);
+            return;
+        }
+        rmon_log(&d->log, "error", "recv: %s", strerror(-rc));
+        return;
+    }
+}
+
+/* IFF_UP of the interface (for logging the link coming back while no frame arrives). */
+static bool iface_up(const daemon_t *d)
+{
+    struct ifreq ifr;
+    memset(&ifr, 0, sizeof(ifr));
+    snprintf(ifr.ifr_name, sizeof(ifr.ifr_name), "%s", d->o.iface);
+    if (d->sock.fd < 0 || ioctl(d->sock.fd, SIOCGIFFLAGS, &ifr) != 0) {
+        return false;
+    }
+    return (ifr.ifr_flags & IFF_UP) != 0;
+}
+
+static void try_reopen(daemon_t *d, uint64_t now)
+{
+    if (!d->gone || now < d->next_reopen_ns) {
+        return;
+    }
+    if (rmon_can_iface_exists(d->o.iface)) {
+        int rc = rmon_can_reopen(&d->sock);
+        if (rc == 0) {
+            d->gone = false;
+            d->link_down = !iface_up(d);
+            d->app->c.reopened++;
+            rmon_log(&d->log, "link", "%s is back: socket re-created%s", d->o.iface,
+                     d->link_down ? " (interface still down)" : "");
+            return;
+        }
+        rmon_log(&d->log, "link", "re-creating the socket on %s failed: %s", d->o.iface,
+                 strerror(-rc));
+    }
+    d->reopen_ms = d->reopen_ms * 2u > REOPEN_MAX_MS ? REOPEN_MAX_MS : d->reopen_ms * 2u;
+    d->next_reopen_ns = now + (uint64_t)d->reopen_ms * 1000000u;
+}
+
+/* ---- live loop --------------------------------------------------------------------------- */
+static int run_live(daemon_t *d)
+{
+    rmon_can_config_t cc;
+    memset(&cc, 0, sizeof(cc));
+    snprintf(cc.ifname, sizeof(cc.ifname), "%s", d->o.iface);
+    /* The contract's input block 0x0C0..0x0CF: IDs in it that the contract does not define are
+     * counted as unknown; traffic outside it belongs to other nodes and is filtered by the
+     * kernel. */
+    cc.filters[0].id = RATTLE_CAN_ID_PINION_SPEED & 0x7F0u;
+    cc.filters[0].mask = 0x7F0u;
+    cc.n_filters = 1;
+    cc.err_mask = CAN_ERR_MASK;
+    cc.rcvbuf_bytes = d->o.rcvbuf;
+    int rc = rmon_can_open(&d->sock, &cc);
+    if (rc == -EAFNOSUPPORT || rc == -EPROTONOSUPPORT) {
+        fprintf(stderr,
+                "rattlemon: this kernel has no SocketCAN (socket(PF_CAN): %s); "
+                "see tests/vm/canvm.sh for a VM with one\n",
+                strerror(-rc));
+        return 3;
+    }
+    if (rc == -ENODEV) {
+        fprintf(stderr, "rattlemon: interface %s does not exist yet: waiting for it\n", d->o.iface);
+        d->sock.cfg = cc;
+        d->sock.fd = -1;
+        d->gone = true;
+        d->reopen_ms = REOPEN_MIN_MS;
+        d->next_reopen_ns = mono_ns();
+    } else if (rc != 0) {
+        fprintf(stderr, "rattlemon: cannot open CAN socket on %s: %s\n", d->o.iface, strerror(-rc));
+        return 1;
+    }
+
+    sigset_t mask;
+    sigemptyset(&mask);
+    sigaddset(&mask, SIGINT);
+    sigaddset(&mask, SIGTERM);
+    sigprocmask(SIG_BLOCK, &mask, NULL);
+    signal(SIGPIPE, SIG_IGN);
+    int sfd = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
+    int tfd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+    if (sfd < 0 || tfd < 0) {
+        fprintf(stderr, "rattlemon: signalfd/timerfd: %s\n", strerror(errno));
+        return 1;
+    }
+    struct itimerspec its;
+    memset(&its, 0, sizeof(its));
+    its.it_interval.tv_nsec = (long)RMON_STATUS_PERIOD_NS;
+    its.it_value.tv_nsec = (long)RMON_STATUS_PERIOD_NS;
+    timerfd_settime(tfd, 0, &its, NULL);
+
+    const uint64_t t_start = mono_ns();
+    const uint64_t t_end =
+        d->o.duration_s > 0.0 ? t_start + (uint64_t)(d->o.duration_s * 1e9) : UINT64_MAX;
+    unsigned diag_div = 0;
+    int exit_code = 0;
+    rmon_log(&d->log, "start", "rattlemon %s on %s, %u gear pair(s)", RMON_VERSION, d->o.iface,
+             (unsigned)d->app->n_pairs);
+    for (;;) {
+        struct pollfd p[3];
+        p[0].fd = sfd;
+        p[0].events = POLLIN;
+        p[1].fd = tfd;
+        p[1].events = POLLIN;
+        p[2].fd = d->sock.fd; /* -1 while the interface is gone: ignored by poll */
+        p[2].events = (short)(POLLIN | (d->txq.n > 0u ? POLLOUT : 0));
+        p[0].revents = p[1].revents = p[2].revents = 0;
+        int n = poll(p, 3, -1);
+        if (n < 0) {
+            if (errno == EINTR) {
+                continue;
+            }
+            fprintf(stderr, "rattlemon: poll: %s\n", strerror(errno));
+            exit_code = 1;
+            break;
+        }
+        if ((p[0].revents & POLLIN) != 0) {
+            struct signalfd_siginfo si;
+            if (read(sfd, &si, sizeof(si)) == (ssize_t)sizeof(si)) {
+                rmon_log(&d->log, "stop", "signal %u", (unsigned)si.ssi_signo);
+            }
+            break;
+        }
+        if (d->sock.fd >= 0 && (p[2].revents & (POLLIN | POLLERR)) != 0) {
+            rx_drain(d);
+        }
+        if (d->sock.fd >= 0 && (p[2].revents & POLLOUT) != 0) {
+            tx_flush(d);
+        }
+        if ((p[1].revents & POLLIN) != 0) {
+            uint64_t exp = 0;
+            if (read(tfd, &exp, sizeof(exp)) != (ssize_t)sizeof(exp)) {
+                continue;
+            }
+            if (exp > 1u) {
+                d->app->c.tick_overruns += exp - 1u;
+            }
+            uint64_t now = mono_ns();
+            try_reopen(d, now);
+            if (d->link_down && !d->gone && iface_up(d)) {
+                d->link_down = false;
+                rmon_log(&d->log, "link", "%s is up again", d->o.iface);
+            }
+            rx_drain(d); /* publish what has arrived, not an older picture */
+            publish(d, now);
+            if (++diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
+                diag_div = 0;
+                rattle_can_frame_t df;
+                unsigned nd = rmon_app_diag(d->app, &df);
+                tx_frames(d, &df, nd);
+            }
+            if (now >= t_end) {
+                rmon_log(&d->log, "stop", "duration reached");
+                break;
+            }
+        }
+    }
+    rmon_can_close(&d->sock);
+    close(sfd);
+    close(tfd);
+    return exit_code;
+}
+
+/* ---- replay (offline) -------------------------------------------------------------------- */
+static int run_replay(daemon_t *d)
+{
+    rmon_replay_t rp;
+    char err[256];
+    if (rmon_replay_open(&rp, d->o.replay, err, sizeof(err)) != 0) {
+        fprintf(stderr, "rattlemon: %s\n", err);
+        return 2;
+    }
+    uint64_t next_tick = 0;
+    unsigned diag_div = 0;
+    bool started = false;
+    uint64_t t_last = 0;
+    for (;;) {
+        rmon_replay_rec_t r;
+        int rc = rmon_replay_next(&rp, &r, err, sizeof(err));
+        if (rc < 0) {
+            /* A malformed line is a malformed frame: counted, never fatal. */
+            d->app->c.rx_frames++;
+            d->app->c.rej_length++;
+            rmon_log(&d->log, "reject", "%s", err);
+            continue;
+        }
+        if (rc == 0) {
+            break;
+        }
+        if (!started) {
+            started = true;
+            next_tick = r.t_ns + RMON_STATUS_PERIOD_NS;
+        }
+        if (r.t_ns < t_last) {
+            r.t_ns = t_last; /* logs are in time order; never step the logic back in time */
+        }
+        t_last = r.t_ns;
+        while (r.t_ns >= next_tick) {
+            rmon_app_check_stale(d->app, next_tick);
+            rattle_can_frame_t out[RMON_TX_MAX];
+            rmon_status_t st;
+            unsigned n = rmon_app_tick(d->app, next_tick, out, &st);
+            for (unsigned i = 0; i < n; i++) {
+                d->app->c.tx_frames++;
+                write_frame_log(d, &out[i], next_tick);
+            }
+            print_status(d, &st);
+            if (++diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
+                diag_div = 0;
+                rattle_can_frame_t df;
+                if (rmon_app_diag(d->app, &df) != 0u) {
+                    d->app->c.tx_frames++;
+                    write_frame_log(d, &df, next_tick);
+                }
+            }
+            next_tick += RMON_STATUS_PERIOD_NS;
+        }
+        rmon_can_rx_meta_t m;
+        memset(&m, 0, sizeof(m));
+        m.kind = r.kind;
+        m.err_class = r.err_class;
+        if (r.kind == RMON_CAN_RX_FRAME) {
+            rmon_counters_t before = d->app->c;
+            rmon_app_on_frame(d->app, &r.frame, r.t_ns);
+            if (d->app->c.rx_used == before.rx_used) {
+                rmon_log_reject(&d->log, &before, &d->app->c, &r.frame);
+            }
+            if (d->o.on_update && rmon_app_has_new_output(d->app)) {
+                rattle_can_frame_t out[RMON_TX_MAX];
+                rmon_status_t st;
+                unsigned n = rmon_app_tick(d->app, r.t_ns, out, &st);
+                for (unsigned i = 0; i < n; i++) {
+                    d->app->c.tx_frames++;
+                    write_frame_log(d, &out[i], r.t_ns);
+                }
+                print_status(d, &st);
+            }
+        } else if (r.kind == RMON_CAN_RX_ERROR) {
+            rmon_app_on_error_frame(d->app, r.err_class);
+        } else {
+            d->app->c.rx_frames++;
+            if (r.kind == RMON_CAN_RX_BADLEN) {
+                d->app->c.rej_length++;
+            } else {
+                d->app->c.rej_unknown_id++;
+            }
+        }
+    }
+    rmon_replay_close(&rp);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    static daemon_t d; /* large (monitor state): not on the stack */
+    static rmon_app_t app;
+    static rattle_conf_gearbox_t conf;
+    if (parse_args(argc, argv, &d.o) != 0) {
+        return 2;
+    }
+    char err[512];
+    rattle_err_t e = rattle_conf_load(d.o.config, &conf, err, sizeof(err));
+    if (e != RATTLE_OK) {
+        fprintf(stderr, "rattlemon: %s\n", err);
+        return 2;
+    }
+    if (rmon_app_init(&app, &conf, &d.o.app, err, sizeof(err)) != 0) {
+        fprintf(stderr, "rattlemon: %s\n", err);
+        return 2;
+    }
+    d.app = &app;
+    d.sock.fd = -1;
+    if (rmon_log_open(&d.log, d.o.log, err, sizeof(err)) != 0) {
+        fprintf(stderr, "rattlemon: %s\n", err);
+        return 2;
+    }
+    if (d.o.write_log != NULL) {
+        d.wlog = fopen(d.o.write_log, "w");
+        if (d.wlog == NULL) {
+            fprintf(stderr, "rattlemon: cannot write %s: %s\n", d.o.write_log, strerror(errno));
+            return 2;
+        }
+        setvbuf(d.wlog, NULL, _IOLBF, 0);
+    }
+    int rc = d.o.replay != NULL ? run_replay(&d) : run_live(&d);
+    if (d.wlog != NULL) {
+        fclose(d.wlog);
+    }
+    if (!d.o.quiet) {
+        rmon_text_summary(stderr, &app.c);
+    }
+    if (d.o.json) {
+        rmon_json_summary(stdout, &app.c);
+        fflush(stdout);
+    }
+    rmon_log_summary(&d.log, &app.c);
+    rmon_log_close(&d.log);
+    return rc;
+}

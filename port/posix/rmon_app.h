@@ -1,0 +1,140 @@
+/* rattlemon application logic: frames in, status frames out. No sockets, no clocks, no I/O.
+ *
+ * The daemon (rattlemon.c) and the replay mode feed every received frame to rmon_app_on_frame()
+ * with its time, and call rmon_app_tick() at the status cycle (100 ms) and rmon_app_diag() at the
+ * diagnostics cycle (1000 ms). A fuzz target can drive rmon_app_on_frame() with arbitrary bytes.
+ *
+ * Fault semantics (docs/daemon.md): every frame that is not used is counted under exactly one
+ * reason and never aborts anything; an input that was not refreshed within its timeout makes the
+ * status invalid (stale) and no value derived from it is published as valid. */
+#ifndef RMON_APP_H
+#define RMON_APP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "rattle/can.h"
+#include "rattle/codec.h"
+#include "rattle/monitor.h"
+#include "rattle_conf/gearbox.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RMON_STATUS_PERIOD_NS 100000000ull  /* RattleStatus / EstimatorStatus cycle, 100 ms */
+#define RMON_DIAG_PERIOD_NS   1000000000ull /* Diagnostics cycle, 1000 ms */
+#define RMON_TX_MAX           (RATTLE_CODEC_PAIRS + 2u) /* frames one tick can produce */
+
+/* Every counter of the daemon. All count events since start; none wraps in practice (64 bit). */
+typedef struct rmon_counters {
+    /* received */
+    uint64_t rx_frames;  /* everything read: data, error and malformed frames */
+    uint64_t rx_used;    /* frames that passed every check and were used */
+    uint64_t rx_speed;   /* PinionSpeed frames used */
+    uint64_t rx_state;   /* GearboxState frames used */
+    uint64_t rx_foreign; /* frames outside the input block 0x0C0..0x0CF (replay only: the
+                            live kernel filter drops them); ignored, not faults */
+    /* rejected, one reason per frame */
+    uint64_t rej_length;     /* wrong length (DLC != 8, or a read of a wrong size) */
+    uint64_t rej_unknown_id; /* ID not an input of the bus contract (or an extended/remote frame) */
+    uint64_t rej_crc;        /* E2E CRC mismatch */
+    uint64_t rej_sequence;   /* E2E counter repeated or out of sequence */
+    uint64_t rej_range;      /* a signal outside its DBC range */
+    /* input quality */
+    uint64_t lost_frames;     /* PinionSpeed frames lost per the E2E counter (OK_SOME_LOST) */
+    uint64_t gaps;            /* gap events reported to the estimator */
+    uint64_t missing_samples; /* speed samples 0xFFFF (missing) in used frames */
+    uint64_t stale_speed;     /* PinionSpeed timeouts (transitions to stale) */
+    uint64_t stale_state;     /* GearboxState timeouts (transitions to stale) */
+    /* bus and link (filled by the daemon loop) */
+    uint64_t err_frames;    /* error frames received */
+    uint64_t err_busoff;    /* ... with CAN_ERR_BUSOFF */
+    uint64_t err_ctrl;      /* ... with CAN_ERR_CRTL (controller problems, e.g. RX overflow) */
+    uint64_t err_restarted; /* ... with CAN_ERR_RESTARTED */
+    uint64_t err_other;     /* ... with any other class bit only */
+    uint64_t kernel_drops;  /* frames the kernel dropped on our receive queue (SO_RXQ_OVFL) */
+    uint64_t link_down;     /* ENETDOWN events (interface set down) */
+    uint64_t link_gone;     /* ENODEV events (interface removed) */
+    uint64_t reopened;      /* sockets re-created after the interface came back */
+    /* transmitted */
+    uint64_t tx_frames;     /* status frames sent */
+    uint64_t tx_errors;     /* status frames that could not be sent (dropped, counted) */
+    uint64_t ticks;         /* status updates computed */
+    uint64_t tick_overruns; /* status cycles missed (the loop was late by >= one cycle) */
+} rmon_counters_t;
+
+/* Options of the application logic (command line). */
+typedef struct rmon_app_options {
+    uint64_t speed_timeout_ns; /* PinionSpeed older than this -> stale (default 50 ms) */
+    uint64_t state_timeout_ns; /* GearboxState older than this -> stale (default 500 ms) */
+} rmon_app_options_t;
+
+/* One status update, as published: the values decoded back from the frames that were sent,
+ * so what is printed is exactly what is on the bus. */
+typedef struct rmon_status {
+    uint64_t seq;                       /* update number, 1.. */
+    uint64_t t_ns;                      /* time of the update (the daemon's clock) */
+    bool speed_stale;                   /* no usable PinionSpeed within the timeout */
+    bool state_stale;                   /* no usable GearboxState within the timeout */
+    rattle_msg_gearbox_state_t gearbox; /* last usable GearboxState (oil_temp_valid false and
+                                           trans_state INVALID when stale or never received) */
+    rattle_msg_estimator_status_t est;  /* as sent (0x3B0) */
+    uint8_t n_pairs;
+    rattle_msg_rattle_status_t pairs[RATTLE_CODEC_PAIRS]; /* as sent (0x3C0 + i) */
+} rmon_status_t;
+
+/* Application state; caller-allocated. */
+typedef struct rmon_app {
+    rmon_app_options_t opt;
+    uint8_t n_pairs;
+    char pair_name[RATTLE_CODEC_PAIRS][RATTLE_CONF_NAME_LEN];
+    rattle_monitor_t mon;
+    rattle_pair_t pairs[RATTLE_CODEC_PAIRS];
+    rattle_codec_rx_t rx;
+    uint32_t samples_per_frame; /* RATTLE_CODEC_SPEED_SAMPLES */
+    /* input freshness */
+    bool have_speed, have_state;
+    bool speed_stale, state_stale;
+    uint64_t t_speed_ns, t_state_ns; /* time of the last usable frame */
+    rattle_msg_gearbox_state_t gearbox;
+    /* output */
+    uint8_t tx_counter[RATTLE_CODEC_SLOT_COUNT]; /* E2E alive counter per transmitted message */
+    uint32_t last_outputs;                       /* estimator output sequence at the last tick */
+    rmon_status_t last;                          /* last published update */
+    rmon_counters_t c;
+} rmon_app_t;
+
+/* Defaults for options. */
+void rmon_app_default_options(rmon_app_options_t *opt);
+
+/* Build the monitor from a loaded gearbox description. Returns 0, or -1 with a message in err
+ * ("path:line: [section] key: reason") when a value is rejected by the library. */
+int rmon_app_init(rmon_app_t *app, const rattle_conf_gearbox_t *conf, const rmon_app_options_t *opt,
+                  char *err, size_t errlen);
+
+/* Handle one received data frame (any id, any len 0..8) at time t_ns. Never fails: a frame that
+ * is not used is counted in exactly one rej_* counter. */
+void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_t t_ns);
+
+/* Count a received error frame by class (CAN_ERR_* bits of its identifier). */
+void rmon_app_on_error_frame(rmon_app_t *app, uint32_t err_class);
+
+/* Check input freshness at t_ns (stale transitions are counted here and in rmon_app_tick). */
+void rmon_app_check_stale(rmon_app_t *app, uint64_t t_ns);
+
+/* Status cycle: update the monitor, encode EstimatorStatus and one RattleStatus per pair into
+ * out[] (capacity RMON_TX_MAX), fill *st with the published values. Returns the frame count. */
+unsigned rmon_app_tick(rmon_app_t *app, uint64_t t_ns, rattle_can_frame_t *out, rmon_status_t *st);
+
+/* Diagnostics cycle: encode the Diagnostics frame into *out. Returns 1 (frames produced). */
+unsigned rmon_app_diag(rmon_app_t *app, rattle_can_frame_t *out);
+
+/* true when the estimator produced a new output since the last tick (for --on-update). */
+bool rmon_app_has_new_output(const rmon_app_t *app);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RMON_APP_H */

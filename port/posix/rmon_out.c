@@ -1,0 +1,236 @@
+/* rattlemon output formatting (see rmon_out.h). Host code: double is used for printing only. */
+#include "rmon_out.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+#define C(field, what)                                                                             \
+    {                                                                                              \
+#field, offsetof(rmon_counters_t, field), what                                             \
+    }
+static const rmon_counter_desc_t k_counters[] = {
+    C(rx_frames, "frames read from the socket (data, error, malformed)"),
+    C(rx_used, "frames used (passed every check)"),
+    C(rx_speed, "PinionSpeed frames used"),
+    C(rx_state, "GearboxState frames used"),
+    C(rx_foreign, "frames outside the input block 0x0C0..0x0CF (ignored)"),
+    C(rej_length, "rejected: wrong length"),
+    C(rej_unknown_id, "rejected: ID not an input of the bus contract"),
+    C(rej_crc, "rejected: E2E CRC error"),
+    C(rej_sequence, "rejected: E2E counter repeated or out of sequence"),
+    C(rej_range, "rejected: signal outside its DBC range"),
+    C(lost_frames, "PinionSpeed frames lost (E2E counter jumped)"),
+    C(gaps, "gap events reported to the estimator"),
+    C(missing_samples, "speed samples marked missing (0xFFFF)"),
+    C(stale_speed, "PinionSpeed timeouts"),
+    C(stale_state, "GearboxState timeouts"),
+    C(err_frames, "error frames received"),
+    C(err_busoff, "error frames: bus off"),
+    C(err_ctrl, "error frames: controller problem"),
+    C(err_restarted, "error frames: controller restarted"),
+    C(err_other, "error frames: other classes"),
+    C(kernel_drops, "frames dropped by the kernel on our queue (SO_RXQ_OVFL)"),
+    C(link_down, "interface went down (ENETDOWN)"),
+    C(link_gone, "interface removed (ENODEV)"),
+    C(reopened, "socket re-created after the interface came back"),
+    C(tx_frames, "status frames sent"),
+    C(tx_errors, "status frames not sent (queue full, link down)"),
+    C(ticks, "status updates"),
+    C(tick_overruns, "status cycles missed"),
+};
+#undef C
+
+const rmon_counter_desc_t *rmon_counter_table(size_t *n)
+{
+    *n = sizeof(k_counters) / sizeof(k_counters[0]);
+    return k_counters;
+}
+
+uint64_t rmon_counter_value(const rmon_counters_t *c, const rmon_counter_desc_t *d)
+{
+    uint64_t v;
+    memcpy(&v, (const unsigned char *)c + d->offset, sizeof(v));
+    return v;
+}
+
+const char *rmon_class_name(uint8_t impact_class)
+{
+    switch (impact_class) {
+    case RATTLE_CODEC_IMPACT_NONE:
+        return "none";
+    case RATTLE_CODEC_IMPACT_SINGLE:
+        return "single";
+    case RATTLE_CODEC_IMPACT_DOUBLE:
+        return "double";
+    default:
+        return "n/a";
+    }
+}
+
+const char *rmon_est_state_name(uint8_t state)
+{
+    switch (state) {
+    case RATTLE_CODEC_EST_SETTLING:
+        return "settling";
+    case RATTLE_CODEC_EST_VALID:
+        return "valid";
+    case RATTLE_CODEC_EST_GAP:
+        return "gap";
+    case RATTLE_CODEC_EST_IMPLAUSIBLE:
+        return "implausible";
+    default:
+        return "?";
+    }
+}
+
+const char *rmon_trans_name(uint8_t trans)
+{
+    switch (trans) {
+    case RATTLE_CODEC_TRANS_NEUTRAL:
+        return "neutral";
+    case RATTLE_CODEC_TRANS_IN_GEAR:
+        return "in_gear";
+    case RATTLE_CODEC_TRANS_SHIFTING:
+        return "shifting";
+    default:
+        return "invalid";
+    }
+}
+
+double rmon_rms_from_level(int32_t level_q16)
+{
+    return 1e-6 * pow(10.0, ((double)level_q16 / 65536.0) / 20.0);
+}
+
+/* A Q15.16 value with 5 decimals (its resolution is 1.5e-5), or null. */
+static void q16(FILE *f, const char *key, int32_t v, int valid)
+{
+    if (valid) {
+        fprintf(f, "\"%s\":%.5f", key, (double)v / 65536.0);
+    } else {
+        fprintf(f, "\"%s\":null", key);
+    }
+}
+
+static const char *tf(int b)
+{
+    return b ? "true" : "false";
+}
+
+void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *e,
+                    const rattle_msg_rattle_status_t *pairs, unsigned n_pairs,
+                    const char (*names)[RATTLE_CONF_NAME_LEN])
+{
+    fprintf(f, "\"est\":{\"state\":\"%s\",\"valid\":%u,", rmon_est_state_name(e->state),
+            (unsigned)e->valid);
+    q16(f, "omega_m", e->omega_m, (e->valid & RATTLE_CODEC_ES_VALID_OMEGA_M) != 0u);
+    fputc(',', f);
+    q16(f, "delta_omega", e->delta_omega, (e->valid & RATTLE_CODEC_ES_VALID_DELTA) != 0u);
+    fputc(',', f);
+    q16(f, "quality", e->quality, (e->valid & RATTLE_CODEC_ES_VALID_QUALITY) != 0u);
+    fprintf(f, ",\"periods\":%u},\"pairs\":[", (unsigned)e->periods);
+    for (unsigned i = 0; i < n_pairs; i++) {
+        const rattle_msg_rattle_status_t *p = &pairs[i];
+        int sv = (p->valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u;
+        int rv = (p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u;
+        fprintf(f, "%s{\"pair\":%u,\"name\":\"%s\",\"valid\":%u,", i ? "," : "", (unsigned)p->pair,
+                names[i], (unsigned)p->valid);
+        if (sv) {
+            fprintf(f, "\"rattle\":%s,\"class\":\"%s\",", tf(p->rattle),
+                    rmon_class_name(p->impact_class));
+        } else {
+            fprintf(f, "\"rattle\":null,\"class\":null,");
+        }
+        q16(f, "rms_level", p->rms_level, rv);
+        if (rv) {
+            fprintf(f, ",\"rms\":%.6g,", rmon_rms_from_level(p->rms_level));
+        } else {
+            fprintf(f, ",\"rms\":null,");
+        }
+        q16(f, "index", p->index, (p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u);
+        fputc(',', f);
+        q16(f, "level_db", p->level_db, (p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u);
+        fputc(',', f);
+        q16(f, "v_d", p->v_d, (p->valid & RATTLE_CODEC_RS_VALID_VD) != 0u);
+        fputc('}', f);
+    }
+    fputs("]", f);
+}
+
+void rmon_json_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
+{
+    const rattle_msg_gearbox_state_t *g = &st->gearbox;
+    fprintf(f, "{\"type\":\"status\",\"seq\":%llu,\"t\":%.6f,", (unsigned long long)st->seq,
+            (double)st->t_ns * 1e-9);
+    fprintf(f, "\"stale\":{\"speed\":%s,\"state\":%s},", tf(st->speed_stale), tf(st->state_stale));
+    fprintf(f, "\"gearbox\":{");
+    q16(f, "oil_temp", g->oil_temp, g->oil_temp_valid);
+    fprintf(f, ",\"trans_state\":\"%s\",\"clutch\":%s,\"idle\":%s},",
+            rmon_trans_name(g->trans_state), tf(g->clutch_engaged), tf(g->idle));
+    rmon_json_wire(f, &st->est, st->pairs, st->n_pairs, app->pair_name);
+    fputs("}\n", f);
+}
+
+void rmon_json_summary(FILE *f, const rmon_counters_t *c)
+{
+    size_t n;
+    const rmon_counter_desc_t *t = rmon_counter_table(&n);
+    fputs("{\"type\":\"summary\",\"counters\":{", f);
+    for (size_t i = 0; i < n; i++) {
+        fprintf(f, "%s\"%s\":%llu", i ? "," : "", t[i].name,
+                (unsigned long long)rmon_counter_value(c, &t[i]));
+    }
+    fputs("}}\n", f);
+}
+
+void rmon_text_summary(FILE *f, const rmon_counters_t *c)
+{
+    size_t n;
+    const rmon_counter_desc_t *t = rmon_counter_table(&n);
+    fputs("rattlemon: counters\n", f);
+    for (size_t i = 0; i < n; i++) {
+        fprintf(f, "  %-16s %12llu  %s\n", t[i].name,
+                (unsigned long long)rmon_counter_value(c, &t[i]), t[i].what);
+    }
+}
+
+void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
+{
+    const rattle_msg_estimator_status_t *e = &st->est;
+    fprintf(f, "t=%9.3f est=%-11s", (double)st->t_ns * 1e-9, rmon_est_state_name(e->state));
+    if ((e->valid & RATTLE_CODEC_ES_VALID_OMEGA_M) != 0u) {
+        fprintf(f, " w_m=%7.2f", (double)e->omega_m / 65536.0);
+    } else {
+        fprintf(f, " w_m=    ---");
+    }
+    if ((e->valid & RATTLE_CODEC_ES_VALID_DELTA) != 0u) {
+        fprintf(f, " dw=%6.2f rad/s", (double)e->delta_omega / 65536.0);
+    } else {
+        fprintf(f, " dw=   --- rad/s");
+    }
+    fprintf(f, "%s%s\n", st->speed_stale ? " [speed stale]" : "",
+            st->state_stale ? " [state stale]" : "");
+    for (unsigned i = 0; i < st->n_pairs; i++) {
+        const rattle_msg_rattle_status_t *p = &st->pairs[i];
+        fprintf(f, "  pair %u %-12s ", (unsigned)p->pair, app->pair_name[i]);
+        if ((p->valid & RATTLE_CODEC_RS_VALID_STATUS) == 0u) {
+            fputs("status invalid\n", f);
+            continue;
+        }
+        fprintf(f, "rattle=%-3s class=%-6s", p->rattle ? "yes" : "no",
+                rmon_class_name(p->impact_class));
+        if ((p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u) {
+            fprintf(f, " RMS=%10.2f m/s^2", rmon_rms_from_level(p->rms_level));
+        } else {
+            fprintf(f, " RMS=       --- m/s^2");
+        }
+        if ((p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u) {
+            fprintf(f, " index=%6.2f", (double)p->index / 65536.0);
+        }
+        if ((p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u) {
+            fprintf(f, " level=%+7.1f dB", (double)p->level_db / 65536.0);
+        }
+        fputc('\n', f);
+    }
+}

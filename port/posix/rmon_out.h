@@ -1,0 +1,59 @@
+/* rattlemon output formatting: JSON status lines, the counter summary, the readable status line.
+ * Values printed are the published (wire) values decoded back; invalid values print as null. */
+#ifndef RMON_OUT_H
+#define RMON_OUT_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#include "rmon_app.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One counter: its name in the summary / JSON and its place in rmon_counters_t. */
+typedef struct rmon_counter_desc {
+    const char *name; /* e.g. "rej_crc" */
+    size_t offset;    /* offsetof(rmon_counters_t, field) */
+    const char *what; /* one-line description */
+} rmon_counter_desc_t;
+
+/* The table of every counter, in summary order; *n gets its length. */
+const rmon_counter_desc_t *rmon_counter_table(size_t *n);
+
+/* Value of counter d in c. */
+uint64_t rmon_counter_value(const rmon_counters_t *c, const rmon_counter_desc_t *d);
+
+/* {"type":"status",...} and a newline (schema: docs/daemon.md). names: n_pairs pair names. */
+void rmon_json_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app);
+
+/* The published part of an update: "est":{...},"pairs":[...] (no braces around). Used by
+ * rattlemon and by tests that decode a candump of its output, so both print identically. */
+void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *est,
+                    const rattle_msg_rattle_status_t *pairs, unsigned n_pairs,
+                    const char (*names)[RATTLE_CONF_NAME_LEN]);
+
+/* {"type":"summary","counters":{...}} and a newline. */
+void rmon_json_summary(FILE *f, const rmon_counters_t *c);
+
+/* The summary as "name value  description" lines. */
+void rmon_text_summary(FILE *f, const rmon_counters_t *c);
+
+/* One human-readable line per pair (severity, class, RMS) for the terminal. */
+void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app);
+
+/* RMS acceleration in m/s^2 from the wire level (dB re 1 um/s^2, Q15.16). */
+double rmon_rms_from_level(int32_t level_q16);
+
+/* Names of enumerations ("double", "valid", ...); never NULL. */
+const char *rmon_class_name(uint8_t impact_class);
+const char *rmon_est_state_name(uint8_t state);
+const char *rmon_trans_name(uint8_t trans);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RMON_OUT_H */

@@ -74,8 +74,12 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
     sim_forcing_t f;
     double torque = p->cfg.drag_torque;
     if (p->cfg.drag != NULL) {
+        /* drag frozen over the piece, evaluated at the wheel speed predicted for its midpoint
+         * (free flight: drag deceleration; contact: the wheel follows the pinion) */
         double omega_w = (sim_pair_pinion_v(p, t0) - xi_dot) / p->cfg.rb_wheel;
-        torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
+        double acc = p->mode == SIM_FREE ? -p->a_w : p->up_gain * sim_drive_accel(d, t0);
+        double w_mid = omega_w + 0.5 * p->num.drag_dt * acc / p->cfg.rb_wheel;
+        torque = p->cfg.drag(p->cfg.drag_ctx, w_mid);
     }
     p->a_w = p->cfg.rb_wheel * torque / p->cfg.inertia_w;
     p->piece = sim_drive_piece(d, t0, p->piece);
@@ -124,6 +128,7 @@ bool sim_pair_init_state(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_dri
     p->alpha = cfg->zeta * p->wn;
     p->up_gain = cfg->rb_pinion * cfg->pinion_ratio;
     p->mode = mode;
+    p->a_w = 0.0;
     p->piece = 0;
     p->n_eval = 0;
     p->on_interval = NULL;

@@ -176,7 +176,7 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
             double sn = tr.rms_first / tb.rms_first;
             double en = sim_eq19_coeff(&c) / e19_base;
             double kn = po.rms_kin / pb.rms_kin;
-            fprintf(f, "%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", param_names[p], factor, value,
+            fprintf(f, "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", param_names[p], factor, value,
                     tr.rms_first, sn, en, kn);
             const char *reg = tr.regime == SIM_CLASS_DOUBLE
                                   ? "double"

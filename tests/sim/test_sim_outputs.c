@@ -1,0 +1,225 @@
+/* Output tests of rattle-sim: the Fig. 9 sweep CSV (structure, and its Eq. 19 column against the
+ * analytic values sqrt(f), 1/sqrt(f), g(zeta)/g(0.06)), the candump -L bus log decoded with the
+ * library codec against the sensor samples, and the --can error path. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "plant_setup.h"
+#include "sweep.h"
+
+#if RATTLE_SIM_HAVE_CODEC
+#include "rattle/codec.h"
+#endif
+
+#define PI 3.14159265358979323846
+
+static char tmpdir[64];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(tmpdir, sizeof tmpdir, "/tmp/rattle_sim_out_XXXXXX");
+    return mkdtemp(tmpdir) != NULL ? 0 : -1;
+}
+
+static double g_paper(double z)
+{
+    return sqrt((1.0 - exp(-2.0 * PI * z)) * (1.0 + 4.0 * pow(z, 4.0)) / (4.0 * PI * z));
+}
+
+static void test_sweep_csv(void **state)
+{
+    (void)state;
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    assert_non_null(pl);
+    if (!sim_plant_load(RATTLE_SIM_TEST_SCENARIO, pl, err, sizeof err)) {
+        fail_msg("%s", err);
+    }
+    pl->sc.duration = 0.4; /* short runs: the structure and the analytic column are tested */
+    pl->sc.settle = 0.15;
+    assert_int_equal(sim_sweep_write(pl, tmpdir, NULL, err, sizeof err), 0);
+    char path[128];
+    snprintf(path, sizeof path, "%s/fig9.csv", tmpdir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line,
+                        "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm\n");
+    static const char *const params[4] = {"backlash", "stiffness", "inertia", "damping"};
+    const sim_pair_cfg_t *c = &pl->cfg[0];
+    double base[4] = {c->half_backlash, c->stiffness, c->inertia_w, 0.06};
+    double worst = 0.0;
+    int rows = 0;
+    for (int p = 0; p < 4; ++p) {
+        for (int i = 0; i < 5; ++i) {
+            assert_non_null(fgets(line, sizeof line, f));
+            char name[32];
+            double fac, val, rs, rsn, e19, kin;
+            assert_int_equal(sscanf(line, "%31[^,],%lf,%lf,%lf,%lf,%lf,%lf", name, &fac, &val, &rs,
+                                    &rsn, &e19, &kin),
+                             7);
+            assert_string_equal(name, params[p]);
+            double expect_fac = p == 3 ? 0.02 * (i + 1) / 0.06 : (i + 1) / 3.0;
+            assert_true(fabs(fac - expect_fac) < 1e-5);
+            double expect_val = p == 3 ? 0.02 * (i + 1) : base[p] * (i + 1) / 3.0;
+            assert_true(fabs(val / expect_val - 1.0) < 1e-5);
+            double f19 = p == 0 || p == 1
+                             ? sqrt(fac)
+                             : (p == 2 ? 1.0 / sqrt(fac) : g_paper(val) / g_paper(0.06));
+            worst = fmax(worst, fabs(e19 - f19));
+            assert_true(rs > 0.0 && isfinite(rs));
+            assert_true(kin > 0.0 && isfinite(kin));
+            if ((p < 3 && i == 2) || (p == 3 && i == 2)) {
+                assert_true(fabs(rsn - 1.0) < 1e-6);
+                assert_true(fabs(kin - 1.0) < 1e-6);
+            }
+            ++rows;
+        }
+    }
+    assert_null(fgets(line, sizeof line, f));
+    fclose(f);
+    printf("fig9.csv: %d rows, max |rms_eq19_norm - analytic| = %.2e\n", rows, worst);
+    assert_true(worst < 1e-7); /* the CSV carries 8 significant digits */
+    sim_plant_free(pl);
+    free(pl);
+}
+
+static int run_sim(const char *args, char *out, size_t outlen)
+{
+    char cmd[1024];
+    snprintf(cmd, sizeof cmd, "'%s' %s 2>&1", RATTLE_SIM_TEST_EXE, args);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    size_t n = fread(out, 1, outlen - 1, p);
+    out[n] = '\0';
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void test_bus_log(void **state)
+{
+    (void)state;
+#if RATTLE_SIM_HAVE_CODEC
+    char args[512], out[8192];
+    snprintf(args, sizeof args, "run '%s' --out '%s/run' --no-trace", RATTLE_SIM_TEST_SCENARIO,
+             tmpdir);
+    int rc = run_sim(args, out, sizeof out);
+    printf("%s", out);
+    assert_int_equal(rc, 0);
+    char path[160];
+    snprintf(path, sizeof path, "%s/run/sensor.csv", tmpdir);
+    FILE *fs = fopen(path, "r");
+    assert_non_null(fs);
+    snprintf(path, sizeof path, "%s/run/bus.log", tmpdir);
+    FILE *fl = fopen(path, "r");
+    assert_non_null(fl);
+    char line[256];
+    assert_non_null(fgets(line, sizeof line, fs)); /* header */
+    unsigned n_speed = 0, n_state = 0, last_seq = 255;
+    double worst = 0.0;
+    while (fgets(line, sizeof line, fl) != NULL) {
+        double ts;
+        char ifc[32], payload[64];
+        unsigned id;
+        assert_int_equal(sscanf(line, "(%lf) %31s %x#%63s", &ts, ifc, &id, payload), 4);
+        assert_string_equal(ifc, "vcan0");
+        assert_int_equal(strlen(payload), 16);
+        rattle_can_frame_t f;
+        f.id = id;
+        f.len = 8;
+        for (int i = 0; i < 8; ++i) {
+            unsigned b;
+            assert_int_equal(sscanf(payload + 2 * i, "%2x", &b), 1);
+            f.data[i] = (uint8_t)b;
+        }
+        if (id == RATTLE_CAN_ID_PINION_SPEED) {
+            rattle_msg_pinion_speed_t m;
+            assert_int_equal(rattle_codec_decode_pinion_speed(&f, &m), RATTLE_OK);
+            assert_int_equal(m.seq, (uint8_t)(last_seq + 1u));
+            last_seq = m.seq;
+            for (int k = 0; k < 3; ++k) {
+                char sl[128];
+                double t, vt, vm;
+                int valid;
+                assert_non_null(fgets(sl, sizeof sl, fs));
+                assert_int_equal(sscanf(sl, "%lf,%lf,%lf,%d", &t, &vt, &vm, &valid), 4);
+                assert_int_equal(valid, 1);
+                worst = fmax(worst, fabs((double)m.speed[k] / 65536.0 - vm));
+            }
+            n_speed++;
+        } else if (id == RATTLE_CAN_ID_GEARBOX_STATE) {
+            rattle_msg_gearbox_state_t m;
+            uint8_t ctr;
+            assert_int_equal(rattle_codec_decode_gearbox_state(&f, &m, &ctr), RATTLE_OK);
+            assert_int_equal(ctr, n_state & 15u);
+            assert_true(m.oil_temp_valid);
+            assert_true(fabs((double)m.oil_temp / 65536.0 - 70.0) < 0.051);
+            assert_int_equal(m.trans_state, RATTLE_CODEC_TRANS_NEUTRAL);
+            n_state++;
+        } else {
+            fail_msg("unexpected frame id %x", id);
+        }
+    }
+    fclose(fl);
+    fclose(fs);
+    printf("bus.log: %u PinionSpeed, %u GearboxState frames; max |decoded - sensor| %.2e rad/s\n",
+           n_speed, n_state, worst);
+    assert_int_equal(n_speed, 333);
+    assert_int_equal(n_state, 10);
+    assert_true(worst < 1e-4);
+#else
+    skip();
+#endif
+}
+
+/* --can on a missing interface (or a kernel without CAN) fails with a clear message. */
+static void test_can_error(void **state)
+{
+    (void)state;
+    char args[512], out[8192];
+    snprintf(args, sizeof args, "run '%s' --out '%s/can' --no-trace --can rattle_nosuch0",
+             RATTLE_SIM_TEST_SCENARIO, tmpdir);
+    int rc = run_sim(args, out, sizeof out);
+    printf("%s", out);
+    assert_int_equal(rc, 1);
+    assert_non_null(strstr(out, "--can rattle_nosuch0"));
+}
+
+static void test_bad_gearbox_named(void **state)
+{
+    (void)state;
+    char path[128], args[512], out[8192];
+    snprintf(path, sizeof path, "%s/bad.ini", tmpdir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "[scenario]\ngearbox = %s\n[drive]\nphase1 = x\n", RATTLE_SIM_TEST_SCENARIO);
+    fclose(f);
+    snprintf(args, sizeof args, "run '%s' --out '%s/bad'", path, tmpdir);
+    int rc = run_sim(args, out, sizeof out);
+    printf("%s", out);
+    assert_int_equal(rc, 2);
+    assert_non_null(strstr(out, "[drive] phase1"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sweep_csv),
+        cmocka_unit_test(test_bus_log),
+        cmocka_unit_test(test_can_error),
+        cmocka_unit_test(test_bad_gearbox_named),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}

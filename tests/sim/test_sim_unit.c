@@ -1,0 +1,361 @@
+/* Unit tests of the plant simulator (host-sim): free flight, contact phase, convergence,
+ * scenario errors, sensor and bus output. Every expected value is computed here from the
+ * closed forms of docs/physics (shared/physics.md), never copied from the simulator's output. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "pair.h"
+#include "predict.h"
+#include "scenario.h"
+#include "sensor.h"
+#include "truth.h"
+
+#define PI 3.14159265358979323846
+
+static sim_pair_cfg_t table1(double drag)
+{
+    sim_pair_cfg_t c;
+    memset(&c, 0, sizeof c);
+    c.inertia_w = 1.16e-3;
+    c.stiffness = 2.4e8;
+    c.zeta = 0.06;
+    c.half_backlash = 50e-6;
+    c.rb_pinion = c.rb_wheel = 0.05 * cos(20.0 * PI / 180.0);
+    c.pinion_ratio = 1.0;
+    c.drag_torque = drag;
+    return c;
+}
+
+static sim_drive_t drive1(double wm, double dw)
+{
+    sim_drive_t d;
+    memset(&d, 0, sizeof d);
+    d.omega_m = wm;
+    d.n = 1;
+    d.order[0] = 3.0;
+    d.amp[0] = dw;
+    return d;
+}
+
+/* Free flight with drag T: angular momentum changes by exactly -T t, kinetic energy by -T dtheta;
+ * without drag both are conserved. */
+static void test_free_flight_momentum_energy(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 2; ++k) {
+        double T = k == 0 ? 0.0 : 0.7;
+        sim_pair_cfg_t c = table1(T);
+        sim_drive_t d = drive1(83.78, 12.57);
+        sim_pair_t p;
+        assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.0, 0.0, 0.02, SIM_FREE));
+        sim_pair_state_t s0 = sim_pair_eval(&p, 0.0);
+        double L0 = c.inertia_w * s0.omega_w, E0 = 0.5 * c.inertia_w * s0.omega_w * s0.omega_w;
+        double max_dl = 0.0, max_de = 0.0;
+        for (int i = 1; i <= 50; ++i) {
+            double t = 2e-5 * i; /* stays inside the backlash: |xi| << b */
+            sim_pair_state_t s = sim_pair_eval(&p, t);
+            assert_true(fabs(s.xi) < c.half_backlash);
+            double L = c.inertia_w * s.omega_w, E = 0.5 * c.inertia_w * s.omega_w * s.omega_w;
+            /* wheel angle travelled: omega_w0 t - (T / I_w) t^2 / 2 */
+            double dth = s0.omega_w * t - 0.5 * T / c.inertia_w * t * t;
+            max_dl = fmax(max_dl, fabs((L - L0) - (-T * t)) / L0);
+            max_de = fmax(max_de, fabs((E - E0) - (-T * dth)) / E0);
+            assert_true(fabs(s.acc_w + c.rb_wheel * T / c.inertia_w) < 1e-9);
+            assert_true(s.force == 0.0);
+        }
+        printf("free flight T=%.1f N m: max rel. momentum error %.2e, energy error %.2e\n", T,
+               max_dl, max_de);
+        assert_true(max_dl < 1e-12);
+        assert_true(max_de < 1e-12);
+    }
+}
+
+/* Lead of the wheel after separation at phase phs (physics.md). */
+static double lead(double V, double W, double aw, double phs, double t)
+{
+    double ts = phs / W, tau = t - ts;
+    return V * cos(phs) * tau - 0.5 * aw * tau * tau - (V / W) * (sin(W * t) - sin(phs));
+}
+
+/* Separation from the drive flank at phi_s = asin(a_w / A): the simulated lead b - xi follows the
+ * closed form d(t) until the coast-flank impact at d = 2b, whose speed matches. */
+static void test_free_flight_kinematics(void **state)
+{
+    (void)state;
+    double T = 2.0;
+    sim_pair_cfg_t c = table1(T);
+    sim_drive_t d = drive1(83.78, 12.57);
+    double V = c.rb_pinion * d.amp[0], W = 3.0 * d.omega_m, A = V * W;
+    double aw = c.rb_wheel * T / c.inertia_w;
+    double phs = asin(aw / A), ts = phs / W;
+    sim_pair_t p;
+    assert_true(sim_pair_init_state(&p, &c, &d, NULL, ts, c.half_backlash, 0.0, SIM_FREE));
+    sim_event_t ev;
+    sim_pair_step(&p, 1.0, &ev);
+    assert_int_equal(ev.kind, SIM_EV_IMPACT);
+    assert_int_equal(ev.flank, SIM_COAST);
+    double max_err = 0.0;
+    for (int i = 1; i < 100; ++i) {
+        double t = ts + (ev.t - ts) * i / 100.0;
+        sim_pair_state_t s = sim_pair_eval(&p, t);
+        (void)s;
+    }
+    /* evaluation after the event uses the new segment: recompute from a fresh run */
+    assert_true(sim_pair_init_state(&p, &c, &d, NULL, ts, c.half_backlash, 0.0, SIM_FREE));
+    for (int i = 1; i < 100; ++i) {
+        double t = ts + (ev.t - ts) * i / 100.0;
+        sim_pair_state_t s = sim_pair_eval(&p, t);
+        double dl = c.half_backlash - s.xi;
+        max_err = fmax(max_err, fabs(dl - lead(V, W, aw, phs, t)));
+    }
+    /* the closed form reaches 2b at the event */
+    double d_ev = lead(V, W, aw, phs, ev.t);
+    double v_rel = V * cos(phs) - aw * (ev.t - ts) - V * cos(W * ev.t);
+    printf("free flight: max |lead - d(t)| %.2e m, d(t_ev) - 2b %.2e m, v_d %.6f vs %.6f m/s\n",
+           max_err, d_ev - 2.0 * c.half_backlash, ev.v_d, v_rel);
+    assert_true(max_err < 1e-15);
+    assert_true(fabs(d_ev - 2.0 * c.half_backlash) < 1e-13);
+    assert_true(fabs(ev.v_d - v_rel) < 1e-9);
+}
+
+/* Contact with constant pinion speed, no drag: y = (v_d / w_d) e^(-zeta w_n tau) sin(w_d tau),
+ * exit after exactly pi / w_d with speed v_d e^(-zeta pi / sqrt(1 - zeta^2)); the window RMS is
+ * v_d w_n g_exact(zeta). */
+static void test_contact_phase_oscillator(void **state)
+{
+    (void)state;
+    sim_pair_cfg_t c = table1(0.0);
+    sim_drive_t d = drive1(83.78, 0.0);
+    double vd = 0.1, wn = c.rb_wheel * sqrt(c.stiffness / c.inertia_w);
+    double z = c.zeta, wd = wn * sqrt(1.0 - z * z);
+    sim_pair_t p;
+    assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.0, c.half_backlash, vd, SIM_DRIVE));
+    double max_err = 0.0;
+    for (int i = 0; i <= 200; ++i) {
+        double tau = PI / wd * i / 200.0;
+        sim_pair_state_t s = sim_pair_eval(&p, tau);
+        double y = vd / wd * exp(-z * wn * tau) * sin(wd * tau);
+        max_err = fmax(max_err, fabs((s.xi - c.half_backlash) - y));
+    }
+    sim_event_t ev;
+    sim_pair_step(&p, 1.0, &ev);
+    assert_int_equal(ev.kind, SIM_EV_EXIT);
+    sim_pair_state_t s = sim_pair_eval(&p, ev.t);
+    double v_exit = -vd * exp(-z * PI / sqrt(1.0 - z * z));
+    printf("contact: max |y - closed form| %.2e m (amplitude %.2e), exit %.3e s vs pi/w_d "
+           "%.3e s, exit speed %.9f vs %.9f\n",
+           max_err, vd / wd, ev.t, PI / wd, s.xi_dot, v_exit);
+    assert_true(max_err < 1e-12 * vd / wd * 1e3);
+    assert_true(fabs(ev.t - PI / wd) < 1e-10);
+    assert_true(fabs(s.xi_dot - v_exit) < 1e-9);
+
+    /* window RMS against an independent Simpson integration of the closed form */
+    sim_run_opts_t o;
+    memset(&o, 0, sizeof o);
+    o.t_end = 2.0 * PI / wd;
+    o.t_steady = 0.0;
+    sim_impact_t *imp = NULL;
+    size_t n = 0;
+    o.impacts_out = &imp;
+    o.n_impacts_out = &n;
+    sim_truth_t tr;
+    /* start just before a contact: free flight at xi = b - 1e-7 approaching at vd */
+    double gap = 1e-7;
+    assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.0, c.half_backlash - gap, vd, SIM_FREE));
+    assert_true(sim_run_pair(&p, &o, &tr));
+    assert_true(n >= 1);
+    double expect = vd * wn * sim_g_zeta_exact(z);
+    printf("contact: window RMS %.6f vs v_d w_n g_exact %.6f m/s^2 (impact at %.3e s, %.3e "
+           "expected)\n",
+           imp[0].rms_win, expect, imp[0].t, gap / vd);
+    assert_true(fabs(imp[0].t - gap / vd) < 1e-12);
+    assert_true(fabs(imp[0].v_d - vd) < 1e-12);
+    assert_true(fabs(imp[0].rms_win / expect - 1.0) < 1e-6);
+    free(imp);
+}
+
+/* The exact integral of the squared acceleration agrees with Gauss-Legendre quadrature. */
+static void test_acc2_integral(void **state)
+{
+    (void)state;
+    sim_pair_cfg_t c = table1(0.3);
+    sim_drive_t d = drive1(83.78, 12.57);
+    d.n = 2;
+    d.order[1] = 6.0;
+    d.amp[1] = 3.0;
+    d.phase[1] = 0.4;
+    sim_pair_t p;
+    double worst = 0.0;
+    for (int k = 0; k < 2; ++k) {
+        c.damping_always = k == 1;
+        assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.01, c.half_backlash, 0.08, SIM_DRIVE));
+        double a = 0.01 + 1e-5, b = a + 3e-4;
+        double ex = sim_acc2_integral(&p, a, b);
+        p.num.quad_len /= 8.0;
+        double gl = sim_acc2_integral_gl(&p, a, b);
+        worst = fmax(worst, fabs(ex / gl - 1.0));
+        assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.01, 0.0, 0.08, SIM_FREE));
+        ex = sim_acc2_integral(&p, a, b);
+        gl = sim_acc2_integral_gl(&p, a, b);
+        worst = fmax(worst, fabs(ex / gl - 1.0));
+    }
+    printf("exact vs Gauss-Legendre integral of acc^2: max rel. difference %.2e\n", worst);
+    assert_true(worst < 1e-10);
+}
+
+static void run_table1(const sim_num_t *num, double drag, sim_drag_fn fn, sim_truth_t *tr)
+{
+    sim_pair_cfg_t c = table1(drag);
+    c.drag = fn;
+    sim_drive_t d = drive1(83.78, 12.57);
+    sim_pair_t p;
+    assert_true(sim_pair_init(&p, &c, &d, num, 0.0));
+    sim_run_opts_t o;
+    memset(&o, 0, sizeof o);
+    o.t_end = 0.6;
+    o.t_steady = 0.2;
+    assert_true(sim_run_pair(&p, &o, tr));
+}
+
+static double lin_drag(const void *ctx, double w)
+{
+    (void)ctx;
+    return 0.8 + 0.004 * w; /* N m: speed-dependent, about 1.2 N m at idle */
+}
+
+/* Tightening the event tolerance, the minimum search step and the drag refresh step changes every
+ * reported RMS by less than 0.1 %. The check needs a periodic (stable) rattle regime: in the
+ * irregular regime at low drag, round-off alone moves the finite-time averages by ~0.5 %
+ * (docs/simulation.md). */
+static void test_convergence(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 2; ++k) {
+        sim_drag_fn fn = k == 0 ? NULL : lin_drag;
+        sim_num_t n1 = {0.0, 0.0, 0.0, 0.0};
+        sim_truth_t a, b;
+        run_table1(&n1, 1.0, fn, &a);
+        sim_num_t n2 = {1e-15, 1e-10, 0.0, 0.0};
+        sim_pair_cfg_t c = table1(1.0);
+        sim_drive_t d = drive1(83.78, 12.57);
+        sim_num_defaults(&n1, &c, &d);
+        n2.drag_dt = n1.drag_dt / 4.0;
+        run_table1(&n2, 1.0, fn, &b);
+        double e1 = fabs(b.rms_first / a.rms_first - 1.0);
+        double e2 = fabs(b.rms_overall / a.rms_overall - 1.0);
+        printf("convergence (%s drag): rms_first %.6g -> %.6g (%.2e), rms_overall %.6g -> %.6g "
+               "(%.2e)\n",
+               fn ? "speed-dependent" : "constant", a.rms_first, b.rms_first, e1, a.rms_overall,
+               b.rms_overall, e2);
+        assert_true(a.periods_impact > 10);
+        assert_true(a.stable && b.stable);
+        assert_true(e1 < 1e-3);
+        assert_true(e2 < 1e-3);
+    }
+}
+
+static void write_file(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+}
+
+/* Bad scenario files get errors naming the section and the key. */
+static void test_bad_scenarios(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *text, *expect;
+    } cases[] = {
+        {"[scenario]\ngearbox = g.ini\n[drive]\nomega_m = abc\n", "[drive] omega_m"},
+        {"[scenario]\ngearbox = g.ini\n[drive]\nomega_m = -5\n", "[drive] omega_m"},
+        {"[scenario]\ngearbox = g.ini\n[plant]\ndamping = sometimes\n", "[plant] damping"},
+        {"[scenario]\ngearbox = g.ini\n[plant]\nfoo = 1\n", "[plant] foo: unknown key"},
+        {"[scenario]\ngearbox = g.ini\n[weird]\nx = 1\n", "[weird] x: unknown section"},
+        {"[scenario]\nduration = 1\n", "[scenario] gearbox: missing"},
+        {"[scenario]\ngearbox = g.ini\nduration = 1\nsettle = 2\n", "[scenario] settle"},
+        {"[scenario]\ngearbox = g.ini\n[drive]\namp2 = 3\n", "[drive] order1: missing"},
+        {"[scenario]\ngearbox = g.ini\n[plant]\ndrag = constant\n", "[plant] drag_torque"},
+        {"[scenario]\ngearbox = g.ini\n[sensor]\nmissing = 1.5\n", "[sensor] missing"},
+        {"[scenario]\ngearbox = g.ini\n[drive]\nmode = driveline\n", "[drive] clutch_stiffness"},
+        {"[scenario]\ngearbox = g.ini\n[sensor]\nidle = yes\n", "[sensor] idle"},
+    };
+    char path[] = "/tmp/rattle_sim_test_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        write_file(path, cases[i].text);
+        sim_scenario_t s;
+        char err[512] = "";
+        bool ok = sim_scenario_load(path, &s, err, sizeof err);
+        printf("  -> %s\n", err);
+        assert_false(ok);
+        assert_non_null(strstr(err, cases[i].expect));
+        assert_non_null(strstr(err, path));
+        sim_scenario_free(&s);
+    }
+    /* a good file loads, with the gearbox resolved next to it */
+    write_file(path, "[scenario]\ngearbox = g.ini\n[drive]\nomega_m = 90\norder1 = 3\namp1 = 5\n");
+    sim_scenario_t s;
+    char err[512] = "";
+    assert_true(sim_scenario_load(path, &s, err, sizeof err));
+    assert_string_equal(s.gearbox, "/tmp/g.ini");
+    assert_true(s.drive.omega_m == 90.0 && s.drive.n == 1 && s.drive.amp[0] == 5.0);
+    sim_scenario_free(&s);
+    unlink(path);
+}
+
+/* Sensor: quantisation to 0.01 rad/s, missing-sample rate, reproducible noise. */
+static void test_sensor(void **state)
+{
+    (void)state;
+    sim_sensor_t s;
+    sim_sensor_init(&s, 1000.0, 0.0, 0.0, 0.01, 7);
+    double v;
+    assert_true(sim_sensor_sample(&s, 83.78449, &v));
+    assert_true(fabs(v - 83.78) < 1e-9);
+    assert_true(sim_sensor_sample(&s, 83.78551, &v));
+    assert_true(fabs(v - 83.79) < 1e-9);
+    sim_sensor_init(&s, 1000.0, 0.5, 0.1, 0.01, 7);
+    double sum = 0.0, sum2 = 0.0;
+    unsigned long n = 0;
+    for (int i = 0; i < 20000; ++i) {
+        if (sim_sensor_sample(&s, 100.0, &v)) {
+            sum += v - 100.0;
+            sum2 += (v - 100.0) * (v - 100.0);
+            ++n;
+        }
+    }
+    double miss = (double)s.n_missing / (double)s.n, sd = sqrt(sum2 / (double)n);
+    printf("sensor: missing fraction %.4f (0.1), noise sd %.4f (0.5), mean %.4f\n", miss, sd,
+           sum / (double)n);
+    assert_true(fabs(miss - 0.1) < 0.01);
+    assert_true(fabs(sd - 0.5) < 0.02);
+    assert_true(fabs(sum / (double)n) < 0.02);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_free_flight_momentum_energy),
+        cmocka_unit_test(test_free_flight_kinematics),
+        cmocka_unit_test(test_contact_phase_oscillator),
+        cmocka_unit_test(test_acc2_integral),
+        cmocka_unit_test(test_convergence),
+        cmocka_unit_test(test_bad_scenarios),
+        cmocka_unit_test(test_sensor),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

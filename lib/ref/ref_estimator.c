@@ -5,8 +5,9 @@
 #include <math.h>
 #include <string.h>
 
-#define TWO_PI 6.283185307179586476925286766559
-#define TURN   4294967296.0 /* 2^32 */
+#define TWO_PI                 6.283185307179586476925286766559
+#define TURN                   4294967296.0 /* 2^32 */
+#define RATTLE_REF_TABLE_SHIFT 21           /* 11-bit phase bins, as lib/src/estimator_table.c */
 
 static void inc_sat(uint32_t *c, uint32_t d)
 {
@@ -125,7 +126,7 @@ static void predict(rattle_ref_est_t *e)
 {
     if (e->blocks >= 3u) {
         const double raw = (e->mean1 - e->mean2) * 2.0 / ((double)e->n1 + (double)e->n2);
-        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 4.0;
+        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 2.0;
     } else {
         e->slope = 0.0;
     }
@@ -187,15 +188,23 @@ static void accumulate(rattle_ref_est_t *e, double w)
 {
     const double x = w - e->base;
     e->base += e->base_step;
+    /* the basis sums (sc, ss, sc2, ss2, skc, sks) use the exact phase, as the fixed-point closed
+     * forms do; the data correlation uses the phase bin centre unless exact_trig is set */
     const double phi = TWO_PI * (double)e->phase / TURN;
+    const double phi_d = e->exact_trig
+                             ? phi
+                             : TWO_PI * ((double)(e->phase >> RATTLE_REF_TABLE_SHIFT) + 0.5) /
+                                   (double)(1u << (32 - RATTLE_REF_TABLE_SHIFT));
     const double c = cos(phi);
     const double s = sin(phi);
+    const double cd = cos(phi_d);
+    const double sd = sin(phi_d);
     e->sx += x;
     e->skx += (double)e->n * x;
     e->skc += (double)e->n * c;
     e->sks += (double)e->n * s;
-    e->sxc += x * c;
-    e->sxs += x * s;
+    e->sxc += x * cd;
+    e->sxs += x * sd;
     e->sxx += x * x;
     e->sc += c;
     e->ss += s;
@@ -254,6 +263,13 @@ static void one_sample(rattle_ref_est_t *e, double w)
     }
     e->phase = next;
     accumulate(e, w);
+}
+
+void rattle_ref_est_set_exact_trig(rattle_ref_est_t *est, int exact)
+{
+    if (est) {
+        est->exact_trig = exact ? 1u : 0u;
+    }
 }
 
 rattle_err_t rattle_ref_est_push(rattle_ref_est_t *est, const double *samples, uint32_t n)

@@ -125,7 +125,7 @@ static void predict(rattle_est_t *e)
     if (e->blocks >= 3u) {
         const int64_t raw = ((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE) /
                             ((int64_t)e->n1 + (int64_t)e->n2);
-        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 4;
+        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 2;
     } else {
         e->slope = 0;
     }

@@ -109,6 +109,22 @@ else()
   message(STATUS "port/cortex-m: lib/src lacks some fix.h functions; fix bit-exact test skipped")
 endif()
 
+# --- bit-exact stateful vectors: estimator stream, drag, oil ------------------------------------
+cm_lib_has(CM_HAVE_LV rattle_est_init rattle_est_push rattle_est_gap rattle_est_get
+  rattle_drag_torque rattle_oil_viscosity)
+if(CM_HAVE_LV)
+  cm_host_tool(lib_vectors_gen INCLUDES ${CM_DIR}/vectors
+    SOURCES ${CM_DIR}/vectors/lib_vectors_gen.c ${CM_DIR}/vectors/lib_eval.c LIBS -lm)
+  add_custom_command(OUTPUT ${CM_GEN}/lib_vectors.c
+    COMMAND ${CM_GEN}/lib_vectors_gen ${CM_GEN}/lib_vectors.c
+    DEPENDS ${CM_GEN}/lib_vectors_gen
+    COMMENT "Recording estimator/drag/oil vectors with the host build of lib" VERBATIM)
+  rattle_cm_image(cm_test_lib_bitexact
+    SOURCES test/test_lib_bitexact.c vectors/lib_eval.c ${CM_GEN}/lib_vectors.c ${TT_SOURCES}
+    LIBS rattle INCLUDES ${CM_DIR}/vectors)
+  rattle_cm_test(target.lib.bitexact cm_test_lib_bitexact)
+endif()
+
 # --- CAN HAL: the lock-free receive ring ---------------------------------------------------------
 add_library(rattle_cm_can STATIC can_ring.c)
 target_include_directories(rattle_cm_can PUBLIC ${CM_DIR})
@@ -140,6 +156,12 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME target.lib.purity COMMAND ${Python3_EXECUTABLE} ${CM_DIR}/tools/lib_report.py
   --lib $<TARGET_FILE:rattle> --tool-prefix arm-none-eabi-)
 set_tests_properties(target.lib.purity PROPERTIES LABELS target)
+# the project's purity script (owner: fixmath) on the ARM archive, when present
+if(EXISTS ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh)
+  add_test(NAME target.lib.purity_script
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh --no-src $<TARGET_FILE:rattle>)
+  set_tests_properties(target.lib.purity_script PROPERTIES LABELS target)
+endif()
 # the call graph must be bounded: no recursion, no dynamic frame, no indirect call
 add_test(NAME target.lib.stack_bounded COMMAND sh -c "${Python3_EXECUTABLE} ${CM_DIR}/tools/stack_depth.py --image $<TARGET_FILE:cm_lib_whole> --objdump arm-none-eabi-objdump $(find ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/cm_lib_callgraph.dir -name '*.ci')")
 set_tests_properties(target.lib.stack_bounded PROPERTIES LABELS target)

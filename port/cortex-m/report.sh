@@ -25,7 +25,7 @@ python3 "$here/tools/lib_report.py" --lib "$B/lib/librattle.a" --tool-prefix "$T
 if [ -x "$root/scripts/check-purity.sh" ]; then
     echo
     echo "## scripts/check-purity.sh on the ARM librattle.a"
-    "$root/scripts/check-purity.sh" "$B/lib/librattle.a" || rc=1
+    "$root/scripts/check-purity.sh" --no-src "$B/lib/librattle.a" || rc=1
 fi
 
 echo

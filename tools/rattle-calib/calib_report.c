@@ -43,60 +43,59 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
             p->impact_model == (int)RATTLE_IMPACT_KINEMATIC ? "kinematic" : "paper",
             p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "approx",
             p->drag.mode == (int)RATTLE_DRAG_CONSTANT ? "constant" : "model");
-    fprintf(f,
-            "  parameters        I_w %.4g kg m^2, k_g %.4g N/m, zeta %.4g, b %.4g um, "
-            "r_bp %.3f mm, r_bw %.3f mm\n",
-            p->inertia_w, p->stiffness, p->zeta, p->half_backlash * 1e6, p->rb_pinion * 1e3,
-            p->rb_wheel * 1e3);
-    fprintf(f,
-            "  mesh              omega_n %.1f rad/s (%.1f Hz), omega_d %.1f rad/s, "
-            "c_g %.2f N s/m\n",
-            k->omega_n, k->omega_n / (2.0 * CALIB_PI), k->omega_d, k->c_g);
-    fprintf(f,
-            "  RMS factor        g(zeta) paper %.6f, exact integral %.6f (exact/paper %+.2f %%)\n",
+    const char *ind = "                    "; /* continuation indent */
+    fprintf(f, "  parameters        I_w %.4g kg m^2, k_g %.4g N/m, zeta %.4g, b %.4g um\n",
+            p->inertia_w, p->stiffness, p->zeta, p->half_backlash * 1e6);
+    fprintf(f, "%sr_bp %.3f mm, r_bw %.3f mm, pinion ratio %.6f\n", ind, p->rb_pinion * 1e3,
+            p->rb_wheel * 1e3, p->pinion_ratio);
+    fprintf(f, "  mesh              omega_n %.1f rad/s (%.1f Hz), omega_d %.1f rad/s\n", k->omega_n,
+            k->omega_n / (2.0 * CALIB_PI), k->omega_d);
+    fprintf(f, "%sc_g %.2f N s/m\n", ind, k->c_g);
+    fprintf(f, "  RMS factor        g(zeta) paper %.6f, exact integral %.6f (%+.2f %%)\n",
             k->g_approx, k->g_exact, 100.0 * (k->g_exact / k->g_approx - 1.0));
-    fprintf(f,
-            "  Eq. 19            C19 = omega_n g sqrt(2) = %.1f 1/s (%s g; with the other g: "
-            "%.1f)   RMS = k_d C19 sqrt(b)\n",
-            k->c19, p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "paper",
-            p->rms_model == (int)RATTLE_RMS_EXACT ? k->c19_approx : k->c19_exact);
-    fprintf(f,
-            "  operating point   pinion %.2f rad/s (%.0f rpm), wheel %.2f rad/s, "
-            "dw_p %.3f rad/s, Omega %.1f rad/s (%.1f Hz)\n",
-            e.omega_p, e.omega_p * 60.0 / (2.0 * CALIB_PI), e.omega_w,
+    fprintf(f, "  Eq. 19            C19 = omega_n g sqrt(2) = %.1f 1/s with the %s g\n", k->c19,
+            p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "paper's");
+    fprintf(f, "%s(%.1f 1/s with the %s); RMS = k_d C19 sqrt(b)\n", ind,
+            p->rms_model == (int)RATTLE_RMS_EXACT ? k->c19_approx : k->c19_exact,
+            p->rms_model == (int)RATTLE_RMS_EXACT ? "paper's g" : "exact integral");
+    fprintf(f, "  operating point   pinion %.2f rad/s (%.0f rpm), wheel %.2f rad/s\n", e.omega_p,
+            e.omega_p * 60.0 / (2.0 * CALIB_PI), e.omega_w);
+    fprintf(f, "%sdw_p %.3f rad/s at Omega %.1f rad/s (%.1f Hz)\n", ind,
             job->op.delta * p->pinion_ratio, e.big_omega, e.big_omega / (2.0 * CALIB_PI));
     if (p->drag.mode == (int)RATTLE_DRAG_CONSTANT) {
         fprintf(f, "  drag              constant T_drag %.4f mN m\n", e.drag.total * 1e3);
     } else {
         fprintf(f, "  oil               %.1f degC: nu %.3f mm^2/s\n", job->op.oil_temp, e.drag.nu);
         fprintf(f,
-                "  drag              T_bf %.4f mN m (T_0 %.4f + T_1 %.4f; nu n %.0f %s 2000)"
-                " + T_ch %.4f mN m = T_drag %.4f mN m\n",
+                "  drag              T_bf %8.4f mN m  (T_0 %.4f + T_1 %.4f; nu n %.0f %s 2000)\n",
                 e.drag.bearing * 1e3, e.drag.t0 * 1e3, e.drag.t1 * 1e3, e.drag.nu_n,
-                e.drag.nu_n >= 2000.0 ? ">=" : "<", e.drag.churn * 1e3, e.drag.total * 1e3);
-        fprintf(f, "  churning          Re %.4g, Fr %.4g, C_m %.4g; bearing/churning %.2f\n",
-                e.drag.re, e.drag.fr, e.drag.cm,
+                e.drag.nu_n >= 2000.0 ? ">=" : "<");
+        fprintf(f, "%sT_ch %8.4f mN m  (Re %.4g, Fr %.4g, C_m %.4g)\n", ind, e.drag.churn * 1e3,
+                e.drag.re, e.drag.fr, e.drag.cm);
+        fprintf(f, "%sT_drag %6.4f mN m  (bearing/churning %.2f)\n", ind, e.drag.total * 1e3,
                 e.drag.churn > 0.0 ? e.drag.bearing / e.drag.churn : (double)INFINITY);
+        if (e.drag.re > 6000.0) {
+            fprintf(f, "%snote: Re > 6000 is beyond the low-speed range of Eq. 3\n", ind);
+            fprintf(f, "%s(Changenet and Velex); the paper's form is used\n", ind);
+        }
     }
     report_drag_fixed(f, job, i, &e);
-    fprintf(f,
-            "  Eq. 8 threshold   theta_ddot_crit = r_bw T_drag / (r_bp I_w) = %.3f rad/s^2; "
-            "pinion dw_p Omega = %.1f rad/s^2 -> %s",
-            e.crit, e.pinion_decel, e.rattle ? "RATTLE" : "no rattle");
+    fprintf(f, "  Eq. 8 threshold   theta_ddot_crit = r_bw T_drag / (r_bp I_w) = %.3f rad/s^2\n",
+            e.crit);
+    fprintf(f, "%spinion dw_p Omega = %.1f rad/s^2 -> %s", ind, e.pinion_decel,
+            e.rattle ? "RATTLE" : "no rattle");
     if (e.crit > 0.0) {
         fprintf(f, " (%.1f x threshold)", e.pinion_decel / e.crit);
     }
-    fprintf(f, "\n                    a_w = %.4f m/s^2 against A = r_bp dw_p Omega = %.3f m/s^2\n",
+    fprintf(f, "\n%s(at the mesh: a_w %.4f m/s^2 against A = r_bp dw_p Omega %.3f m/s^2)\n", ind,
             e.a_w, e.a_pinion);
     if (e.rattle) {
         double rms_p = e.v_d_paper * k->omega_n * k->g;
         double rms_k = e.v_d_kinematic * k->omega_n * k->g;
-        fprintf(f, "  impact            class %s; v_d paper %.5f m/s, kinematic %.5f m/s%s\n",
+        fprintf(f, "  impact            %s; v_d paper %.5f m/s, kinematic %.5f m/s%s\n",
                 class_name(e.klass), e.v_d_paper, e.v_d_kinematic, e.ok ? "" : " (NOT CONVERGED)");
-        fprintf(f,
-                "  RMS acceleration  paper %.1f m/s^2, kinematic %.1f m/s^2; selected (%s) "
-                "%.1f m/s^2 = index %.3f = %+.2f dB re %.4g m/s^2\n",
-                rms_p, rms_k,
+        fprintf(f, "  RMS acceleration  paper %.1f m/s^2, kinematic %.1f m/s^2\n", rms_p, rms_k);
+        fprintf(f, "%sselected (%s): %.1f m/s^2, index %.3f, %+.2f dB re %.4g m/s^2\n", ind,
                 p->impact_model == (int)RATTLE_IMPACT_KINEMATIC ? "kinematic" : "paper", e.rms,
                 e.rms / p->rms_ref, 20.0 * log10(e.rms / p->rms_ref), p->rms_ref);
     } else {

@@ -25,3 +25,15 @@ endif()
 add_test(NAME dbcgen_up_to_date
          COMMAND ${RATTLE_PY} ${PROJECT_SOURCE_DIR}/tools/dbcgen/dbcgen.py --check)
 set_tests_properties(dbcgen_up_to_date PROPERTIES LABELS unit)
+
+# tools/canlog (host helper library): unit tests, and can-utils' log2long reading our output.
+if(TARGET rattle_canlog)
+  add_executable(test_canlog test_canlog.c)
+  target_link_libraries(test_canlog PRIVATE rattle_canlog ${RATTLE_CMOCKA})
+  rattle_warnings(test_canlog)
+  add_test(NAME canlog COMMAND test_canlog)
+  add_test(NAME canlog_log2long
+           COMMAND ${RATTLE_PY} ${CMAKE_CURRENT_SOURCE_DIR}/canlog_log2long.py
+                   $<TARGET_FILE:test_canlog> ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(canlog canlog_log2long PROPERTIES LABELS unit)
+endif()

@@ -125,6 +125,14 @@ if(CM_HAVE_LV)
   rattle_cm_test(target.lib.bitexact cm_test_lib_bitexact)
 endif()
 
+# --- unit checks on the target against independent references ---------------------------------
+cm_lib_has(CM_HAVE_UNIT rattle_crc8h2f rattle_crc8_j1850 rattle_isqrt64 rattle_q16_mul
+  rattle_sincos_q31 rattle_codec_encode_pinion_speed rattle_codec_decode rattle_codec_rx_init)
+if(CM_HAVE_UNIT)
+  rattle_cm_image(cm_test_unit SOURCES test/test_unit_target.c ${TT_SOURCES} LIBS rattle)
+  rattle_cm_test(target.unit cm_test_unit)
+endif()
+
 # --- CAN HAL: the lock-free receive ring ---------------------------------------------------------
 add_library(rattle_cm_can STATIC can_ring.c)
 target_include_directories(rattle_cm_can PUBLIC ${CM_DIR})

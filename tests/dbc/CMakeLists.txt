@@ -13,3 +13,16 @@ add_test(NAME dbc_candied_crosscheck
          COMMAND ${RATTLE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.js
                  ${PROJECT_SOURCE_DIR}/can-dbc/rattle.dbc $<TARGET_FILE:dbc_frames> 2000)
 set_tests_properties(dbc_candied_crosscheck PROPERTIES LABELS unit)
+
+# The strict DBC checker (tools/dbcgen/dbc.py) accepts rattle.dbc and rejects broken variants.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(RATTLE_DBC_PY ${Python3_EXECUTABLE})
+else()
+  set(RATTLE_DBC_PY python3)
+endif()
+add_test(NAME dbc_parser_strict COMMAND ${RATTLE_DBC_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_dbc_parser.py)
+# Worst-case bit-stuffed bus load at 500 kbit/s (docs/bus.md) must stay within the 15 % goal.
+add_test(NAME dbc_busload_15pct
+         COMMAND ${RATTLE_DBC_PY} ${PROJECT_SOURCE_DIR}/tools/dbcgen/busload.py --max-load 15)
+set_tests_properties(dbc_parser_strict dbc_busload_15pct PROPERTIES LABELS unit)

@@ -27,6 +27,28 @@ typedef uint64_t rattle_uq32_t;
 #define RATTLE_UQ32_FRAC 32u
 #define RATTLE_UQ32_ONE  ((rattle_uq32_t)1 << 32)
 
+/* Documented ranges of rattle_gear_params_t (inclusive), checked by rattle_gear_check(). */
+#define RATTLE_GEAR_INERTIA_MIN   100000u   /* I_w, 1e-9 kg m^2 (1e-4 kg m^2) */
+#define RATTLE_GEAR_INERTIA_MAX   10000000u /* (1e-2 kg m^2) */
+#define RATTLE_GEAR_STIFFNESS_MIN 50000000u /* k_g, N/m */
+#define RATTLE_GEAR_STIFFNESS_MAX 1000000000u
+#define RATTLE_GEAR_ZETA_MIN      10000u  /* zeta, 1e-6 (0.01) */
+#define RATTLE_GEAR_ZETA_MAX      200000u /* (0.2) */
+#define RATTLE_GEAR_BACKLASH_MIN  5000u   /* b, 1e-9 m (5 um) */
+#define RATTLE_GEAR_BACKLASH_MAX  300000u /* (300 um) */
+#define RATTLE_GEAR_RB_MIN        10000u  /* r_bp, r_bw, 1e-6 m (10 mm) */
+#define RATTLE_GEAR_RB_MAX        150000u /* (150 mm) */
+#define RATTLE_GEAR_RATIO_MIN     6553u   /* pinion_ratio UQ16.16 (0.09999) */
+#define RATTLE_GEAR_RATIO_MAX     655360u /* (10) */
+#define RATTLE_GEAR_RMS_REF_MIN   1u      /* RMS_ref, 1e-3 m/s^2 */
+#define RATTLE_GEAR_RMS_REF_MAX   4000000000u
+#define RATTLE_GEAR_TEETH_MIN     6u
+#define RATTLE_GEAR_TEETH_MAX     400u
+#define RATTLE_GEAR_MODULE_MIN    250u /* module, 1e-6 m */
+#define RATTLE_GEAR_MODULE_MAX    50000u
+#define RATTLE_GEAR_ALPHA_MIN     244346u /* pressure angle, 1e-6 rad (14 deg) */
+#define RATTLE_GEAR_ALPHA_MAX     436332u /* (25 deg) */
+
 /* Coefficients of one gear pair: everything a per-pair update needs (the parameters it uses are
  * copied in, so a calibration image of coefficients is self-contained). */
 typedef struct rattle_gear_coef {

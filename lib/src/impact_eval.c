@@ -1,0 +1,86 @@
+/* One impact evaluation: Eq. 8 flag, class, v_d by the selected model, from SI inputs. */
+#include <stddef.h>
+
+#include "rattle/impact.h"
+#include "rattle/params.h"
+#include "wide.h"
+
+static void impact_zero(rattle_impact_t *out)
+{
+    out->rattle = 0u;
+    out->klass = (uint8_t)RATTLE_IMPACT_NONE;
+    out->regime = 0u;
+    out->reserved = 0u;
+    out->cycle = 0u;
+    out->a_pinion = 0u;
+    out->v_d = 0u;
+    out->log2_v_d = INT32_MIN;
+}
+
+rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out)
+{
+    if (out == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    impact_zero(out);
+    if (in == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    if (model > (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+        return RATTLE_ERR_ABOVE_MAX;
+    }
+    uint64_t a = rattle_mulshr_u64(in->v_amp, in->omega, 32u);
+    out->a_pinion = a;
+    if (a == UINT64_MAX) {
+        return RATTLE_ERR_OVERFLOW;
+    }
+    if (a <= in->a_w) {
+        return RATTLE_OK; /* no rattle: the wheel follows the pinion */
+    }
+    out->rattle = 1u;
+    uint64_t diff = a - in->a_w;
+    rattle_u128_t n;
+    n.hi = 0u;
+    n.lo = diff;
+    uint64_t eps = rattle_u128_div_round(rattle_u128_shl(n, 62u), a);
+    /* beta = 2 b Omega / V in UQ24.40: (b_q64 Omega_q32) 2^-23 / V_q32 */
+    rattle_u128_t bo = rattle_u128_mul(in->backlash_q64, in->omega);
+    rattle_u128_t bn;
+    bn.hi = bo.hi >> 23;
+    bn.lo = (bo.lo >> 23) | (bo.hi << 41);
+    uint64_t beta = rattle_u128_div_round(bn, in->v_amp); /* saturates for beta >= 2^24 */
+    if (eps == 0u) {
+        eps = 1u; /* A - a_w below 2^-62 A: the smallest representable excess */
+    }
+    rattle_impact_nd_t nd;
+    rattle_err_t err = rattle_impact_solve_nd(eps, beta, &nd);
+    if (err != RATTLE_OK) {
+        return err;
+    }
+    out->klass = nd.klass;
+    out->regime = nd.regime;
+    out->cycle = nd.cycle;
+    rattle_log2_t lv;
+    if (model == (uint8_t)RATTLE_IMPACT_PAPER) {
+        rattle_log2_t ld;
+        (void)rattle_log2_uq(diff, 32u, &ld);
+        rattle_log2_t l4b = INT32_MIN;
+        (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
+        lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
+    } else {
+        rattle_log2_t lV;
+        (void)rattle_log2_uq(in->v_amp, 32u, &lV);
+        lv = lV + nd.log2_u;
+    }
+    out->log2_v_d = lv;
+    uint64_t v = 0u;
+    err = rattle_exp2_uq(lv, 32u, &v);
+    out->v_d = v;
+    if (err != RATTLE_OK) {
+        out->klass = (uint8_t)RATTLE_IMPACT_NONE;
+        out->v_d = 0u;
+        out->log2_v_d = INT32_MIN;
+        return err;
+    }
+    return RATTLE_OK;
+}

@@ -1,0 +1,217 @@
+/* The monitor: one estimator, N gear pairs in caller storage, one report per pair. */
+#include "rattle/monitor.h"
+
+#include <stddef.h>
+
+static rattle_err_t fail(rattle_diag_t *diag, rattle_field_t f, rattle_err_t why, unsigned i)
+{
+    if (diag != NULL) {
+        diag->field = f;
+        diag->why = why;
+        diag->index = (uint8_t)i;
+    }
+    return why;
+}
+
+static void mon_zero(rattle_monitor_t *mon)
+{
+    rattle_monitor_t z = {0};
+    *mon = z;
+    mon->trans_state = (uint8_t)RATTLE_TRANS_INVALID;
+}
+
+static void pair_start(rattle_pair_t *p)
+{
+    (void)rattle_drag_cache_init(&p->drag, RATTLE_DRAG_CACHE_SPEED_STEP,
+                                 RATTLE_DRAG_CACHE_TEMP_STEP);
+    p->updates = 0u;
+    p->invalid = 0u;
+    p->errors = 0u;
+}
+
+rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_config_t *cfg,
+                                 rattle_pair_t *pairs, uint8_t n_pairs, rattle_diag_t *diag)
+{
+    if (mon == NULL || cfg == NULL || pairs == NULL) {
+        if (mon != NULL) {
+            mon_zero(mon);
+        }
+        return fail(diag, RATTLE_FIELD_NONE, RATTLE_ERR_NULL, 0u);
+    }
+    mon_zero(mon);
+    if (n_pairs == 0u || n_pairs > RATTLE_CALIB_MAX_PAIRS) {
+        return fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
+    }
+    if ((cfg->params == NULL) == (cfg->calib == NULL)) {
+        return fail(diag, RATTLE_FIELD_CALIBRATION, RATTLE_ERR_INCONSISTENT, 0u);
+    }
+    rattle_err_t e;
+    const rattle_est_config_t *est = &cfg->est;
+    if (cfg->calib != NULL) {
+        e = rattle_calib_verify(cfg->calib, diag);
+        if (e != RATTLE_OK) {
+            return e;
+        }
+        if (cfg->calib->n_pairs != n_pairs) {
+            return fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
+        }
+        est = &cfg->calib->est;
+        mon->oil = cfg->calib->oil;
+        for (unsigned i = 0u; i < n_pairs; i++) {
+            pairs[i].coef = cfg->calib->pair[i];
+        }
+    } else {
+        int model = 0;
+        for (unsigned i = 0u; i < n_pairs; i++) {
+            e = rattle_gear_coef_init(&cfg->params[i], &pairs[i].coef, diag);
+            if (e != RATTLE_OK) {
+                if (diag != NULL) {
+                    diag->index = (uint8_t)i;
+                }
+                return e;
+            }
+            model |= (cfg->params[i].drag.mode == (uint8_t)RATTLE_DRAG_MODEL);
+        }
+        if (model) {
+            rattle_diag_t dd;
+            e = rattle_oil_check(&cfg->oil, &dd);
+            if (e != RATTLE_OK) {
+                return fail(diag, dd.field, dd.why, 0u);
+            }
+        }
+        mon->oil = cfg->oil;
+    }
+    rattle_diag_t de = {RATTLE_FIELD_NONE, RATTLE_OK, 0u};
+    e = rattle_est_init(&mon->est, est, &de);
+    if (e != RATTLE_OK) {
+        return fail(diag, de.field, de.why, 0u);
+    }
+    for (unsigned i = 0u; i < n_pairs; i++) {
+        pair_start(&pairs[i]);
+    }
+    mon->pairs = pairs;
+    mon->n_pairs = n_pairs;
+    mon->half_order = rattle_est_half_order(est);
+    mon->initialized = 1u;
+    return fail(diag, RATTLE_FIELD_NONE, RATTLE_OK, 0u);
+}
+
+static rattle_err_t usable(const rattle_monitor_t *mon)
+{
+    if (mon == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    return (mon->initialized != 0u) ? RATTLE_OK : RATTLE_ERR_STATE;
+}
+
+rattle_err_t rattle_monitor_push(rattle_monitor_t *mon, const rattle_q16_t *samples, uint32_t n)
+{
+    rattle_err_t e = usable(mon);
+    return (e != RATTLE_OK) ? e : rattle_est_push(&mon->est, samples, n);
+}
+
+rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing)
+{
+    rattle_err_t e = usable(mon);
+    return (e != RATTLE_OK) ? e : rattle_est_gap(&mon->est, n_missing);
+}
+
+rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon, rattle_q16_t temp_c_q16, uint8_t valid)
+{
+    rattle_err_t e = usable(mon);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    mon->oil_temp = valid ? temp_c_q16 : 0;
+    mon->oil_valid = valid ? 1u : 0u;
+    return RATTLE_OK;
+}
+
+static int state_ok(uint8_t s)
+{
+    return s == (uint8_t)RATTLE_TRANS_NEUTRAL || s == (uint8_t)RATTLE_TRANS_IN_GEAR;
+}
+
+rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon, uint8_t trans_state)
+{
+    rattle_err_t e = usable(mon);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    rattle_err_t ret = RATTLE_OK;
+    if (trans_state > (uint8_t)RATTLE_TRANS_INVALID) {
+        trans_state = (uint8_t)RATTLE_TRANS_INVALID;
+        ret = RATTLE_ERR_ABOVE_MAX;
+    }
+    if (trans_state != mon->trans_state) {
+        if (state_ok(trans_state) != state_ok(mon->trans_state)) {
+            (void)rattle_est_reset(&mon->est);
+        }
+        if (mon->state_changes != UINT32_MAX) {
+            mon->state_changes++;
+        }
+        mon->trans_state = trans_state;
+    }
+    return ret;
+}
+
+static void inc(uint32_t *c)
+{
+    if (*c != UINT32_MAX) {
+        (*c)++;
+    }
+}
+
+rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *reports, uint8_t n)
+{
+    rattle_err_t e = usable(mon);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    if (reports == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    if (n > mon->n_pairs) {
+        return RATTLE_ERR_CAPACITY;
+    }
+    rattle_est_out_t eo;
+    rattle_err_t ee = rattle_est_get(&mon->est, &eo);
+    rattle_report_in_t in;
+    in.omega_m = eo.omega_m;
+    in.delta_omega = eo.delta_omega;
+    in.half_order = mon->half_order;
+    in.oil_temp = mon->oil_temp;
+    in.speed_valid = (ee == RATTLE_OK && eo.state == (uint8_t)RATTLE_EST_VALID) ? 1u : 0u;
+    in.oil_valid = mon->oil_valid;
+    in.state_ok = (uint8_t)state_ok(mon->trans_state);
+    in.reserved = 0u;
+    rattle_err_t ret = RATTLE_OK;
+    for (unsigned i = 0u; i < n; i++) {
+        rattle_pair_t *p = &mon->pairs[i];
+        rattle_err_t r = rattle_report_update(&p->coef, &mon->oil, &p->drag, &in, &reports[i]);
+        reports[i].pair = (uint8_t)i;
+        inc(&p->updates);
+        if (r != RATTLE_OK) {
+            inc(&p->errors);
+        }
+        uint32_t need = RATTLE_REPORT_V_SPEED | RATTLE_REPORT_V_DRAG | RATTLE_REPORT_V_FLAG |
+                        RATTLE_REPORT_V_CLASS | RATTLE_REPORT_V_VD | RATTLE_REPORT_V_RMS |
+                        RATTLE_REPORT_V_INDEX;
+        if ((reports[i].valid & need) != need) {
+            inc(&p->invalid);
+        }
+        if (ret == RATTLE_OK && r != RATTLE_OK) {
+            ret = r;
+        }
+    }
+    if (!in.speed_valid) {
+        ret = RATTLE_ERR_NOT_READY;
+    }
+    return ret;
+}
+
+rattle_err_t rattle_monitor_est(const rattle_monitor_t *mon, rattle_est_out_t *out)
+{
+    rattle_err_t e = usable(mon);
+    return (e != RATTLE_OK) ? e : rattle_est_get(&mon->est, out);
+}

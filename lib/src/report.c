@@ -1,0 +1,173 @@
+/* One full per-pair update: speeds, drag, Eq. 8 flag, impact class, v_d, RMS, index, dB. */
+#include "rattle/report.h"
+
+#include <stddef.h>
+
+#include "wide.h"
+
+/* 20 log10(2) in Q8.24: dB per unit of log2 */
+#define DB_PER_LOG2_Q24 ((int64_t)101008905)
+
+static void report_zero(rattle_report_t *r)
+{
+    rattle_report_t z = {0};
+    *r = z;
+    r->err = RATTLE_OK;
+    r->log2_rms = INT32_MIN;
+}
+
+static rattle_err_t first(rattle_err_t have, rattle_err_t e)
+{
+    return (have != RATTLE_OK) ? have : e;
+}
+
+rattle_err_t rattle_report_severity(const rattle_gear_coef_t *coef, rattle_log2_t log2_v_d,
+                                    rattle_report_t *rep)
+{
+    if (coef == NULL || rep == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    rep->valid &= ~(RATTLE_REPORT_V_RMS | RATTLE_REPORT_V_INDEX | RATTLE_REPORT_V_DB);
+    rep->rms = 0u;
+    rep->index = 0u;
+    rep->level_db = 0;
+    rep->log2_rms = INT32_MIN;
+    int64_t l = (int64_t)log2_v_d + coef->log2_omega_n_g;
+    if (l >= ((int64_t)32 << 24)) {
+        rep->rms = UINT64_MAX;
+        rep->status |= RATTLE_REPORT_S_SATURATED;
+        return RATTLE_ERR_OVERFLOW;
+    }
+    if (l < (-((int64_t)64 << 24))) {
+        l = -((int64_t)64 << 24); /* below 5e-20 m/s^2: rms is 0 in UQ32.32, the log2 stays exact */
+    }
+    rep->log2_rms = (rattle_log2_t)l;
+    uint64_t rms = 0u;
+    rattle_err_t err = rattle_exp2_uq(rep->log2_rms, 32u, &rms);
+    if (err != RATTLE_OK) {
+        rep->status |= RATTLE_REPORT_S_SATURATED;
+        return err;
+    }
+    rep->rms = rms;
+    rep->valid |= RATTLE_REPORT_V_RMS;
+    int64_t rel = l - coef->log2_rms_ref; /* log2(rms / rms_ref) */
+    uint64_t idx = 0u;
+    if (rel >= ((int64_t)16 << 24)) {
+        rep->index = UINT32_MAX;
+        rep->status |= RATTLE_REPORT_S_SATURATED;
+    } else {
+        (void)rattle_exp2_uq((rattle_log2_t)rel, 16u, &idx);
+        if (idx > UINT32_MAX) {
+            rep->index = UINT32_MAX;
+            rep->status |= RATTLE_REPORT_S_SATURATED;
+        } else {
+            rep->index = (uint32_t)idx;
+            rep->valid |= RATTLE_REPORT_V_INDEX;
+        }
+    }
+    /* dB = 20 log10(2) * rel: Q7.24 * Q8.24 -> Q16.16 */
+    rep->level_db = rattle_sat32(rattle_rshift_round(rel * DB_PER_LOG2_Q24, 32u));
+    rep->valid |= RATTLE_REPORT_V_DB;
+    return RATTLE_OK;
+}
+
+static rattle_q16_t scale_q16(rattle_q16_t x, uint32_t k, unsigned frac)
+{
+    return rattle_sat32(rattle_rshift_round((int64_t)x * (int64_t)k, frac));
+}
+
+rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_oil_params_t *oil,
+                                  rattle_drag_cache_t *cache, const rattle_report_in_t *in,
+                                  rattle_report_t *rep)
+{
+    if (rep == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    report_zero(rep);
+    if (coef == NULL || in == NULL) {
+        rep->status |= RATTLE_REPORT_S_COEF;
+        rep->err = RATTLE_ERR_NULL;
+        return rep->err;
+    }
+    rattle_err_t err = RATTLE_OK;
+    if (!in->speed_valid || in->omega_m < 0 || in->delta_omega < 0) {
+        rep->status |= RATTLE_REPORT_S_EST_NOT_VALID;
+        err = RATTLE_ERR_NOT_READY;
+    }
+    if (!in->state_ok) {
+        rep->status |= RATTLE_REPORT_S_STATE;
+        err = first(err, RATTLE_ERR_STATE);
+    }
+    if (err != RATTLE_OK) {
+        rep->err = err;
+        return err;
+    }
+    rep->omega_pinion = scale_q16(in->omega_m, coef->pinion_ratio, 16u);
+    rep->delta_omega_pinion = scale_q16(in->delta_omega, coef->pinion_ratio, 16u);
+    rep->omega_wheel = scale_q16(rep->omega_pinion, coef->wheel_per_pinion, 24u);
+    rep->valid |= RATTLE_REPORT_V_SPEED;
+
+    /* drag */
+    if (coef->drag.mode == (uint8_t)RATTLE_DRAG_MODEL && !in->oil_valid) {
+        rep->status |= RATTLE_REPORT_S_OIL;
+        rep->err = RATTLE_ERR_NOT_READY;
+        return rep->err;
+    }
+    if (rep->omega_wheel > RATTLE_DRAG_SPEED_MAX) {
+        rep->status |= RATTLE_REPORT_S_SPEED_RANGE;
+        rep->err = RATTLE_ERR_ABOVE_MAX;
+        return rep->err;
+    }
+    rattle_drag_out_t dr;
+    if (cache != NULL) {
+        err =
+            rattle_drag_torque_cached(&coef->drag, oil, cache, rep->omega_wheel, in->oil_temp, &dr);
+    } else {
+        err = rattle_drag_torque(&coef->drag, oil, rep->omega_wheel, in->oil_temp, &dr);
+    }
+    if (err != RATTLE_OK) {
+        rep->status |= RATTLE_REPORT_S_DRAG_ERR;
+        rep->err = err;
+        return err;
+    }
+    rep->t_drag = dr.total;
+    rep->a_w = rattle_mulshr_u64(dr.total, coef->aw_per_torque, RATTLE_TORQUE_FRAC);
+    rep->valid |= RATTLE_REPORT_V_DRAG;
+
+    /* Eq. 8, impact */
+    rattle_impact_in_t ii;
+    ii.v_amp = rattle_mulshr_u64((uint64_t)rep->delta_omega_pinion, coef->rb_pinion_m, 16u);
+    ii.omega = ((uint64_t)(uint32_t)in->omega_m * in->half_order) << 15;
+    ii.a_w = rep->a_w;
+    ii.backlash_q64 = coef->backlash_q64;
+    rattle_impact_t im;
+    err = rattle_impact_eval(&ii, coef->impact_model, &im);
+    rep->a_pinion = im.a_pinion;
+    if (err == RATTLE_ERR_OVERFLOW || err == RATTLE_ERR_ABOVE_MAX || err == RATTLE_ERR_NULL) {
+        rep->status |= RATTLE_REPORT_S_IMPACT_ERR;
+        rep->a_pinion = 0u;
+        rep->err = err;
+        return err;
+    }
+    rep->rattle = im.rattle;
+    rep->valid |= RATTLE_REPORT_V_FLAG;
+    if (err != RATTLE_OK) {
+        rep->status |= RATTLE_REPORT_S_IMPACT_ERR;
+        rep->err = err;
+        return err;
+    }
+    rep->impact_class = im.klass;
+    rep->regime = im.regime;
+    rep->cycle = im.cycle;
+    rep->valid |= RATTLE_REPORT_V_CLASS;
+    if (!im.rattle) {
+        rep->status |= RATTLE_REPORT_S_NO_RATTLE;
+        rep->valid |= RATTLE_REPORT_V_VD | RATTLE_REPORT_V_RMS | RATTLE_REPORT_V_INDEX;
+        return RATTLE_OK;
+    }
+    rep->v_d = im.v_d;
+    rep->valid |= RATTLE_REPORT_V_VD;
+    err = rattle_report_severity(coef, im.log2_v_d, rep);
+    rep->err = err;
+    return err;
+}

@@ -1,0 +1,174 @@
+/* Internal 128-bit helpers for the physics modules (see wide.h). */
+#include "wide.h"
+
+rattle_u128_t rattle_u128_mul(uint64_t a, uint64_t b)
+{
+    rattle_u128_t r;
+#if defined(__SIZEOF_INT128__)
+    unsigned __int128 p = (unsigned __int128)a * b;
+    r.hi = (uint64_t)(p >> 64);
+    r.lo = (uint64_t)p;
+#else
+    uint64_t a0 = a & 0xFFFFFFFFu;
+    uint64_t a1 = a >> 32;
+    uint64_t b0 = b & 0xFFFFFFFFu;
+    uint64_t b1 = b >> 32;
+    uint64_t p00 = a0 * b0;
+    uint64_t p01 = a0 * b1;
+    uint64_t p10 = a1 * b0;
+    uint64_t p11 = a1 * b1;
+    uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFu) + (p10 & 0xFFFFFFFFu);
+    r.lo = (mid << 32) | (p00 & 0xFFFFFFFFu);
+    r.hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+#endif
+    return r;
+}
+
+rattle_u128_t rattle_u128_shl(rattle_u128_t x, unsigned s)
+{
+    rattle_u128_t r;
+    if (s == 0u) {
+        return x;
+    }
+    if (s >= 128u) {
+        r.hi = 0u;
+        r.lo = 0u;
+    } else if (s >= 64u) {
+        r.hi = x.lo << (s - 64u);
+        r.lo = 0u;
+    } else {
+        r.hi = (x.hi << s) | (x.lo >> (64u - s));
+        r.lo = x.lo << s;
+    }
+    return r;
+}
+
+uint64_t rattle_u128_shr_sat(rattle_u128_t x, unsigned s)
+{
+    if (s == 0u) {
+        return (x.hi != 0u) ? UINT64_MAX : x.lo;
+    }
+    if (s >= 128u) {
+        return 0u;
+    }
+    /* add 2^(s-1) for rounding */
+    rattle_u128_t h;
+    if (s - 1u >= 64u) {
+        h.hi = (uint64_t)1 << (s - 1u - 64u);
+        h.lo = 0u;
+    } else {
+        h.hi = 0u;
+        h.lo = (uint64_t)1 << (s - 1u);
+    }
+    uint64_t lo = x.lo + h.lo;
+    uint64_t hi = x.hi + h.hi + ((lo < x.lo) ? 1u : 0u);
+    if (hi < x.hi) {
+        return UINT64_MAX; /* carry out of 128 bits */
+    }
+    if (s >= 64u) {
+        return hi >> (s - 64u);
+    }
+    if ((hi >> s) != 0u) {
+        return UINT64_MAX;
+    }
+    return (hi << (64u - s)) | (lo >> s);
+}
+
+uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d)
+{
+    if (d == 0u) {
+        return UINT64_MAX;
+    }
+    /* n + floor(d / 2) for rounding */
+    uint64_t half = d >> 1;
+    uint64_t lo = n.lo + half;
+    uint64_t hi = n.hi + ((lo < n.lo) ? 1u : 0u);
+    if (hi < n.hi || hi >= d) {
+        return UINT64_MAX; /* quotient does not fit 64 bits */
+    }
+    /* hi < d: the quotient fits; restoring division over the 64 low bits */
+    uint64_t rem = hi;
+    uint64_t q = 0u;
+    for (unsigned i = 0u; i < 64u; i++) {
+        uint64_t top = rem >> 63;
+        rem = (rem << 1) | (lo >> 63);
+        lo <<= 1;
+        q <<= 1;
+        if (top != 0u || rem >= d) {
+            rem -= d;
+            q |= 1u;
+        }
+    }
+    return q;
+}
+
+uint64_t rattle_u128_isqrt(rattle_u128_t x)
+{
+    /* bitwise: result bit by bit from the top, comparing (r + bit)^2 <= x */
+    uint64_t r = 0u;
+    for (unsigned i = 0u; i < 64u; i++) {
+        uint64_t cand = r | ((uint64_t)1 << (63u - i));
+        rattle_u128_t sq = rattle_u128_mul(cand, cand);
+        if (sq.hi < x.hi || (sq.hi == x.hi && sq.lo <= x.lo)) {
+            r = cand;
+        }
+    }
+    return r;
+}
+
+uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh)
+{
+#if defined(__SIZEOF_INT128__)
+    unsigned __int128 p = (unsigned __int128)a * b;
+    if (sh == 0u) {
+        return (p >> 64) ? UINT64_MAX : (uint64_t)p;
+    }
+    if (sh >= 128u) {
+        return 0u;
+    }
+    unsigned __int128 r = (p >> sh) + ((p >> (sh - 1u)) & 1u);
+    return (r >> 64) ? UINT64_MAX : (uint64_t)r;
+#else
+    return rattle_u128_shr_sat(rattle_u128_mul(a, b), sh);
+#endif
+}
+
+int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh)
+{
+    int neg = (a < 0) != (b < 0);
+    uint64_t ua = (a < 0) ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
+    uint64_t ub = (b < 0) ? (uint64_t)0 - (uint64_t)b : (uint64_t)b;
+    uint64_t m = rattle_mulshr_u64(ua, ub, sh);
+    if (m > (uint64_t)INT64_MAX) {
+        m = (uint64_t)INT64_MAX;
+    }
+    return neg ? -(int64_t)m : (int64_t)m;
+}
+
+int64_t rattle_divshl_s64(int64_t a, int64_t b, unsigned sh)
+{
+    int neg = (a < 0) != (b < 0);
+    uint64_t ua = (a < 0) ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
+    uint64_t ub = (b < 0) ? (uint64_t)0 - (uint64_t)b : (uint64_t)b;
+    uint64_t q;
+    if (ub == 0u) {
+        q = (uint64_t)INT64_MAX;
+    } else if (sh < 63u && (ua >> (62u - sh)) == 0u) {
+        uint64_t n = ua << sh;
+        q = (n + (ub >> 1)) / ub;
+    } else {
+        rattle_u128_t n;
+        n.hi = 0u;
+        n.lo = ua;
+        q = rattle_u128_div_round(rattle_u128_shl(n, sh), ub);
+    }
+    if (q > (uint64_t)INT64_MAX) {
+        q = (uint64_t)INT64_MAX;
+    }
+    return neg ? -(int64_t)q : (int64_t)q;
+}
+
+uint64_t rattle_muldiv_u64(uint64_t a, uint64_t b, uint64_t d)
+{
+    return rattle_u128_div_round(rattle_u128_mul(a, b), d);
+}

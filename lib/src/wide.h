@@ -1,0 +1,43 @@
+/* Internal: 128-bit intermediates for the physics modules (gear, impact, report). Not public.
+ * Portable C11 (32-bit limbs); on compilers with unsigned __int128 the multiplications use it. */
+#ifndef RATTLE_WIDE_H
+#define RATTLE_WIDE_H
+
+#include <stdint.h>
+
+/* Unsigned 128-bit value hi * 2^64 + lo. */
+typedef struct rattle_u128 {
+    uint64_t hi;
+    uint64_t lo;
+} rattle_u128_t;
+
+/* Full product a * b. */
+rattle_u128_t rattle_u128_mul(uint64_t a, uint64_t b);
+
+/* x * 2^s (s 0..127), bits shifted out are lost. */
+rattle_u128_t rattle_u128_shl(rattle_u128_t x, unsigned s);
+
+/* round(x * 2^-s) (s 0..127, ties up), saturated to UINT64_MAX. */
+uint64_t rattle_u128_shr_sat(rattle_u128_t x, unsigned s);
+
+/* round(n / d) (ties up), saturated to UINT64_MAX; d == 0 gives UINT64_MAX. Bitwise long
+ * division: at most 128 steps (initialisation paths and slow fallbacks only). */
+uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d);
+
+/* floor(sqrt(x)) for any 128-bit x (64 steps). */
+uint64_t rattle_u128_isqrt(rattle_u128_t x);
+
+/* round(a * b * 2^-sh) (sh 0..127), saturated to UINT64_MAX. */
+uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh);
+
+/* round(a * b * 2^-sh) (sh 1..127, ties away from zero), saturated to INT64_MIN+1..INT64_MAX. */
+int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh);
+
+/* round(a * 2^sh / b) for signed a, b (b != 0, sh 0..63), saturated; b == 0 saturates by the
+ * sign of a. Uses one 64-bit division when a * 2^sh fits 63 bits, else the bitwise path. */
+int64_t rattle_divshl_s64(int64_t a, int64_t b, unsigned sh);
+
+/* round(a * b / d) (d != 0), saturated to UINT64_MAX. */
+uint64_t rattle_muldiv_u64(uint64_t a, uint64_t b, uint64_t d);
+
+#endif /* RATTLE_WIDE_H */

@@ -28,7 +28,7 @@ for t in $targets; do
   mkdir -p "build/fuzz/artifacts/$name"
   if [ -n "${FUZZ_RUNS:-}" ]; then limit=(-runs="$FUZZ_RUNS"); else limit=(-max_total_time="$secs"); fi
   echo "=== fuzz $t (${FUZZ_RUNS:+$FUZZ_RUNS runs}${FUZZ_RUNS:-$secs s})"
-  if "$bin/$t" "${limit[@]}" -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
+  if "$bin/$t" "${limit[@]}" -max_len="${FUZZ_MAXLEN:-1024}" -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
        -artifact_prefix="build/fuzz/artifacts/$name/" "$work/$name" >"$log" 2>&1; then
     execs=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}')
     cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1)

@@ -40,6 +40,14 @@ rattle_warnings(test_conf_load)
 add_test(NAME conf_load COMMAND test_conf_load)
 set_tests_properties(conf_load PROPERTIES LABELS unit)
 
+# rattle-calib's design model against its formulas and a numerical integral.
+add_executable(test_calib_model test_calib_model.c ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_model.c)
+target_include_directories(test_calib_model PRIVATE ${PROJECT_SOURCE_DIR}/tools/rattle-calib)
+target_link_libraries(test_calib_model PRIVATE rattle_ref rattle ${RATTLE_CMOCKA} m)
+rattle_warnings(test_calib_model)
+add_test(NAME calib_model COMMAND test_calib_model)
+set_tests_properties(calib_model PROPERTIES LABELS unit)
+
 # Emitted calibration: needs the library's calibration verifier and gear init (physics part).
 file(GLOB RATTLE_CALIB_LIB CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/calib*.c)
 file(GLOB RATTLE_GEAR_LIB CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/gear*.c)

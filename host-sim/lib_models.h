@@ -1,22 +1,44 @@
-/* The analytic models the simulation is compared with, as computed by the rattle library
- * (fixed point, lib/include/rattle/impact.h, gear.h, monitor.h) when those parts are built, or
- * else by the simulator's double-precision transcription (predict.h). sim_lib_models_source()
- * says which one is in use; docs/simulation.md records it with every table. */
+/* The analytic models the simulation is compared with, as computed by the rattle library in
+ * fixed point (gear.h coefficients + report.h per-pair update, and the whole monitor with its
+ * estimator) when those parts are built, or else by the simulator's double-precision
+ * transcription (predict.h). sim_lib_models_source() says which one is in use. */
 #ifndef RATTLE_SIM_LIB_MODELS_H
 #define RATTLE_SIM_LIB_MODELS_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "pair.h"
+#include "plant_setup.h"
 #include "predict.h"
 
-/* RMS of the paper's model (Eq. 19 triangle reading) and of the exact-kinematics model for one
- * pair at pinion amplitude dw (rad/s), excitation frequency W (rad/s) and drag torque T (N m).
- * Returns false if the library rejected the parameters (message in err). */
-bool sim_lib_rms(const sim_pair_cfg_t *cfg, double dw, double W, double drag_torque,
-                 sim_pred_out_t *out, char *err, unsigned long errlen);
+/* One model evaluation of pair `pair` of pl with cfg's mechanical parameters (I_w, k_g, zeta, b
+ * override the gearbox file), at shaft speed omega_m, order amplitude dw (rad/s) and the plant's
+ * oil temperature. model: 0 paper (Eq. 19 triangle reading), 1 kinematic. */
+typedef struct sim_lib_eval {
+    bool rattle;
+    int cls;       /* 0 none, 1 single, 2 double */
+    double v_d;    /* m/s */
+    double rms;    /* m/s^2 (0 without rattle) */
+    double t_drag; /* N m */
+} sim_lib_eval_t;
 
-/* "lib fixed-point (impact.h)" or "host-sim double (predict.c)". */
+bool sim_lib_eval(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cfg, double omega_m,
+                  double dw, int model, sim_lib_eval_t *out, char *err, size_t errlen);
+
+/* "lib fixed-point (gear.h + report.h)" or "host-sim double (predict.c)". */
 const char *sim_lib_models_source(void);
+
+/* True if the library's monitor (estimator + reports) is available for `validate`. */
+bool sim_lib_have_monitor(void);
+
+/* Run the library monitor on a stream of samples (rad/s, NAN = missing) at the plant's sensor
+ * rate, for pair `pair` with cfg's parameters, with two report pairs: [0] paper, [1] kinematic.
+ * The reports are taken at the end of the stream. est_dw / est_wm receive the estimator's
+ * omega_m and delta_omega. Returns false with a message if the monitor is not ready or
+ * rejected the configuration. */
+bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cfg,
+                         const double *samples, size_t n, sim_lib_eval_t out[2], double *est_wm,
+                         double *est_dw, char *err, size_t errlen);
 
 #endif /* RATTLE_SIM_LIB_MODELS_H */

@@ -70,7 +70,7 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
         s->phase[k] = f->phase[k];
         s->P[k] = f->amp[k] * re / d;
         s->Q[k] = -f->amp[k] * im / d;
-        s->p2max += w * w * hypot(s->P[k], s->Q[k]);
+        s->p2max += w * w * sqrt(s->P[k] * s->P[k] + s->Q[k] * s->Q[k]);
     }
     sim_y3_t p = particular(s, t0);
     double h0 = y0 - p.y, h1 = v0 - p.v;
@@ -79,7 +79,7 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
         s->hB = (h1 + alpha * h0) / s->wd;
         double a1 = -alpha * s->hA + s->wd * s->hB, b1 = -alpha * s->hB - s->wd * s->hA;
         double a2 = -alpha * a1 + s->wd * b1, b2 = -alpha * b1 - s->wd * a1;
-        s->h2max0 = hypot(a2, b2);
+        s->h2max0 = sqrt(a2 * a2 + b2 * b2);
     } else if (s->kind == KIND_DAMPED_FREE) {
         s->hB = -h1 / (2.0 * alpha);
         s->hA = h0 - s->hB;

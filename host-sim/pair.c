@@ -18,7 +18,10 @@ void sim_num_defaults(sim_num_t *num, const sim_pair_cfg_t *cfg, const sim_drive
         num->dt_min = 1e-3 / wn;
     }
     if (!(num->drag_dt > 0.0)) {
-        num->drag_dt = wex > 0.0 ? 2.0 * PI / wex / 200.0 : 1e-4;
+        num->drag_dt = wex > 0.0 ? 2.0 * PI / wex / 20.0 : 1e-3;
+    }
+    if (!(num->drag_tol > 0.0)) {
+        num->drag_tol = 1e-3;
     }
     if (!(num->quad_len > 0.0)) {
         num->quad_len = PI / (4.0 * wd);
@@ -73,12 +76,26 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
     const sim_drive_t *d = p->drive;
     sim_forcing_t f;
     double torque = p->cfg.drag_torque;
+    double piece_dt = p->num.drag_dt;
     if (p->cfg.drag != NULL) {
         /* drag frozen over the piece, evaluated at the wheel speed predicted for its midpoint
-         * (free flight: drag deceleration; contact: the wheel follows the pinion) */
+         * (free flight: drag deceleration; contact: the wheel follows the pinion). The piece
+         * lasts until the drag may have changed by drag_tol (relative), at most drag_dt. */
         double omega_w = (sim_pair_pinion_v(p, t0) - xi_dot) / p->cfg.rb_wheel;
         double acc = p->mode == SIM_FREE ? -p->a_w : p->up_gain * sim_drive_accel(d, t0);
-        double w_mid = omega_w + 0.5 * p->num.drag_dt * acc / p->cfg.rb_wheel;
+        double acc_max = p->mode == SIM_FREE ? p->a_w : p->up_gain * p->drive_acc_max;
+        double wdot = fabs(acc_max) / p->cfg.rb_wheel;
+        double t_a = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5);
+        double t_b = p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5);
+        double rate = fabs(t_a - t_b) * wdot; /* bound of |dT/dt|, N m/s */
+        double tq0 = fabs(0.5 * (t_a + t_b));
+        if (rate * piece_dt > p->num.drag_tol * tq0) {
+            piece_dt = p->num.drag_tol * tq0 / rate;
+        }
+        if (piece_dt < 1e-3 * p->num.drag_dt) {
+            piece_dt = 1e-3 * p->num.drag_dt;
+        }
+        double w_mid = omega_w + 0.5 * piece_dt * acc / p->cfg.rb_wheel;
         torque = p->cfg.drag(p->cfg.drag_ctx, w_mid);
     }
     p->a_w = p->cfg.rb_wheel * torque / p->cfg.inertia_w;
@@ -101,8 +118,8 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
         return false;
     }
     p->seg_limit = sim_drive_piece_end(d, p->piece, t0);
-    if (p->cfg.drag != NULL && t0 + p->num.drag_dt < p->seg_limit) {
-        p->seg_limit = t0 + p->num.drag_dt;
+    if (p->cfg.drag != NULL && t0 + piece_dt < p->seg_limit) {
+        p->seg_limit = t0 + piece_dt;
     }
     p->search_t = t0;
     return true;
@@ -119,7 +136,7 @@ bool sim_pair_init_state(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_dri
     if (num != NULL) {
         p->num = *num;
     } else {
-        p->num = (sim_num_t){0.0, 0.0, 0.0, 0.0};
+        p->num = (sim_num_t){0.0, 0.0, 0.0, 0.0, 0.0};
     }
     sim_num_defaults(&p->num, cfg, drive);
     p->m_e = cfg->inertia_w / (cfg->rb_wheel * cfg->rb_wheel);
@@ -127,6 +144,17 @@ bool sim_pair_init_state(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_dri
     p->wd = p->wn * sqrt(1.0 - cfg->zeta * cfg->zeta);
     p->alpha = cfg->zeta * p->wn;
     p->up_gain = cfg->rb_pinion * cfg->pinion_ratio;
+    p->drive_acc_max = 0.0;
+    for (unsigned k = 0; k < drive->n; ++k) {
+        p->drive_acc_max += drive->amp[k] * drive->order[k] * drive->omega_m;
+    }
+    if (drive->prof_t != NULL) {
+        p->drive_acc_max = 0.0;
+        for (size_t i = 0; i + 1 < drive->prof_n; ++i) {
+            double a = fabs(sim_drive_piece_accel(drive, i, drive->prof_t[i]));
+            p->drive_acc_max = a > p->drive_acc_max ? a : p->drive_acc_max;
+        }
+    }
     p->mode = mode;
     p->a_w = 0.0;
     p->piece = 0;

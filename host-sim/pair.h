@@ -40,10 +40,11 @@ typedef struct sim_pair_cfg {
 
 /* Numerical settings. */
 typedef struct sim_num {
-    double tol_t;   /* event time tolerance, s (default 1e-11) */
-    double dt_min;  /* smallest search step, s (default 1e-3 / omega_n) */
-    double drag_dt; /* refresh step for speed-dependent drag, s (default 1/200 excitation period) */
+    double tol_t;    /* event time tolerance, s (default 1e-11) */
+    double dt_min;   /* smallest search step, s (default 1e-3 / omega_n) */
+    double drag_dt;  /* longest piece with frozen speed-dependent drag, s (default 1/20 period) */
     double quad_len; /* quadrature piece length in contact, s (default pi / (4 omega_d)) */
+    double drag_tol; /* relative drag change bound that ends a piece (default 1e-3) */
 } sim_num_t;
 
 enum { SIM_FREE = 0, SIM_DRIVE = 1, SIM_COAST = -1 };
@@ -83,6 +84,7 @@ typedef struct sim_pair {
     sim_num_t num;
     double wn, wd, alpha, m_e; /* omega_n, omega_d (rad/s), zeta omega_n (1/s), I_w/r_bw^2 (kg) */
     double up_gain;            /* r_bp * pinion_ratio, m/rad */
+    double drive_acc_max;      /* bound of |dw_s/dt|, rad/s^2 */
     int mode;
     double a_w;           /* drag deceleration of the current piece, m/s^2 */
     sim_lin2_t seg;       /* current closed form (coordinate y = xi - mode b) */

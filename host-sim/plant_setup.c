@@ -7,6 +7,22 @@
 
 double sim_drag_model(const void *ctx, double omega_w)
 {
+    const sim_drag_ctx_t *c = ctx;
+    double w = fabs(omega_w);
+    if (c->tab_step > 0.0) {
+        double x = w / c->tab_step;
+        if (x < (double)(SIM_DRAG_TAB - 1)) {
+            size_t i = (size_t)x;
+            double f = x - (double)i;
+            double t = c->tab[i] + f * (c->tab[i + 1] - c->tab[i]);
+            return omega_w >= 0.0 ? t : -t;
+        }
+    }
+    return sim_drag_model_direct(ctx, omega_w);
+}
+
+double sim_drag_model_direct(const void *ctx, double omega_w)
+{
 #if RATTLE_SIM_HAVE_REF
     const sim_drag_ctx_t *c = ctx;
     rattle_ref_drag_out_t out;
@@ -57,7 +73,7 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             pl->drive.omega_m = s / (double)sc->prof_n;
         }
     }
-    pl->num = (sim_num_t){sc->tol_t, sc->dt_min, sc->drag_dt, 0.0};
+    pl->num = (sim_num_t){sc->tol_t, sc->dt_min, sc->drag_dt, 0.0, 0.0};
     for (unsigned i = 0; i < gb->n_pairs; ++i) {
         const rattle_conf_pair_t *p = &gb->pairs[i];
         sim_pair_cfg_t *c = &pl->cfg[i];
@@ -96,6 +112,16 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             d->oil.nu100 = gb->nu100 * 1e6;
             c->drag = sim_drag_model;
             c->drag_ctx = d;
+            /* table up to 3x the largest nominal wheel speed */
+            double wmax = pl->drive.omega_m;
+            for (unsigned k = 0; k < pl->drive.n; ++k) {
+                wmax += pl->drive.amp[k];
+            }
+            wmax *= 3.0 * p->rb_pinion * p->pinion_ratio / p->rb_wheel;
+            d->tab_step = wmax / (double)(SIM_DRAG_TAB - 1);
+            for (unsigned k = 0; k < SIM_DRAG_TAB; ++k) {
+                d->tab[k] = sim_drag_model_direct(d, d->tab_step * (double)k);
+            }
 #else
             snprintf(err, errlen, "%s: [pair %s] drag: model drag needs lib/ref (not built)",
                      gb->path, p->name);

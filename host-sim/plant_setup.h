@@ -18,8 +18,13 @@
 
 #define SIM_MAX_PAIRS 8
 
-/* Context of the speed-dependent drag of one wheel. */
+#define SIM_DRAG_TAB 4096 /* drag table points (linear interpolation in wheel speed) */
+
+/* Context of the speed-dependent drag of one wheel: the lib/ref model, tabulated once per
+ * plant over 0 .. tab_max rad/s (interpolation error < 1e-7 relative; beyond: direct call). */
 typedef struct sim_drag_ctx {
+    double tab[SIM_DRAG_TAB]; /* N m at i * tab_step */
+    double tab_step;          /* rad/s, 0: no table */
 #if RATTLE_SIM_HAVE_REF
     rattle_ref_drag_t drag;
     rattle_ref_oil_t oil;
@@ -57,7 +62,10 @@ double sim_plant_drag(const sim_plant_t *pl, unsigned i, double omega_w);
 
 void sim_plant_free(sim_plant_t *pl);
 
-/* Drag callback for sim_pair_cfg_t (ctx = sim_drag_ctx_t). */
+/* Drag callback for sim_pair_cfg_t (ctx = sim_drag_ctx_t): table lookup. */
 double sim_drag_model(const void *ctx, double omega_w);
+
+/* The same evaluated directly by lib/ref (no table). */
+double sim_drag_model_direct(const void *ctx, double omega_w);
 
 #endif /* RATTLE_SIM_PLANT_SETUP_H */

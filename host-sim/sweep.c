@@ -139,15 +139,28 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
         return 1;
     }
     fprintf(f, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm\n");
-    fprintf(fd, "param,factor,value,rms_sim,rms_kin,rms_eq19_tri,vd_sim,vd_kin,vd_eq19_tri,"
-                "regime_sim,class_kin,stable,rms_cv,rms_eq19_tri_norm,rms_overall\n");
+    fprintf(
+        fd,
+        "param,factor,value,rms_sim,rms_kin,rms_eq19_tri,vd_sim,vd_kin,vd_eq19_tri,"
+        "regime_sim,class_kin,stable,rms_cv,rms_eq19_tri_norm,rms_overall,rms_kin_lib,vd_kin_lib,"
+        "class_kin_lib\n");
     sim_truth_t tb;
     sim_pred_out_t pb;
+    sim_lib_eval_t lb;
+    sim_pred_in_t pin = {base->inertia_w,
+                         base->stiffness,
+                         base->zeta,
+                         base->half_backlash,
+                         base->rb_pinion,
+                         base->rb_wheel,
+                         T,
+                         dw * base->pinion_ratio,
+                         W};
+    sim_predict(&pin, &pb);
     if (!sim_drv_run_pair(pl, base, &pl->num, &tb) ||
-        !sim_lib_rms(base, dw, W, T, &pb, err, errlen)) {
+        !sim_lib_eval(pl, 0, base, pl->drive.omega_m, dw, 1, &lb, err, errlen)) {
         fclose(f);
         fclose(fd);
-        snprintf(err, errlen, "Table 1 case failed");
         return 1;
     }
     double e19_base = sim_eq19_coeff(base);
@@ -166,25 +179,31 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
             sim_sweep_case(base, p, i, &c, &factor, &value);
             sim_truth_t tr;
             sim_pred_out_t po;
+            sim_lib_eval_t lk;
+            sim_pred_in_t in = {
+                c.inertia_w, c.stiffness,         c.zeta, c.half_backlash, c.rb_pinion, c.rb_wheel,
+                T,           dw * c.pinion_ratio, W};
+            sim_predict(&in, &po);
             if (!sim_drv_run_pair(pl, &c, &pl->num, &tr) ||
-                !sim_lib_rms(&c, dw, W, T, &po, err, errlen)) {
+                !sim_lib_eval(pl, 0, &c, pl->drive.omega_m, dw, 1, &lk, err, errlen)) {
                 fclose(f);
                 fclose(fd);
-                snprintf(err, errlen, "case %s x %g failed", param_names[p], factor);
                 return 1;
             }
             double sn = tr.rms_first / tb.rms_first;
             double en = sim_eq19_coeff(&c) / e19_base;
-            double kn = po.rms_kin / pb.rms_kin;
+            double kn = lk.rms / lb.rms;
             fprintf(f, "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", param_names[p], factor, value,
                     tr.rms_first, sn, en, kn);
             const char *reg = tr.regime == SIM_CLASS_DOUBLE
                                   ? "double"
                                   : (tr.regime == SIM_CLASS_SINGLE ? "single" : "none");
-            fprintf(fd, "%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,%d,%.4g,%.6g,%.6g\n",
+            fprintf(fd,
+                    "%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,%d,%.4g,%.6g,%.6g,%.6g,%.6g,"
+                    "%d\n",
                     param_names[p], factor, value, tr.rms_first, po.rms_kin, po.rms_eq19,
                     tr.vd_mean, po.vd_kin, po.vd_eq19, reg, po.cls, tr.stable ? 1 : 0, tr.rms_cv,
-                    po.rms_eq19 / pb.rms_eq19, tr.rms_overall);
+                    po.rms_eq19 / pb.rms_eq19, tr.rms_overall, lk.rms, lk.v_d, lk.cls);
             if (report != NULL) {
                 fprintf(report, "%-9s %7.4f %10.4g %10.5g %8.4f %8.4f %8.4f  %s%s\n",
                         param_names[p], factor, value, tr.rms_first, sn, en, kn, reg,

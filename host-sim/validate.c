@@ -1,12 +1,300 @@
-/* rattle-sim validate: the library's estimate against the simulated truth (docs/simulation.md). */
+/* rattle-sim validate: the library's estimate against the simulated truth.
+ *
+ * Over a grid of operating points (omega_m 60 .. 150 rad/s, dw 2 .. 25 rad/s, oil 20 .. 90 degC)
+ * and gear variants (Table 1, and b, k_g, I_w at 2/3 and 4/3), the plant is simulated
+ * (kinematic drive, truth = first-impact-window RMS, truth.h), its sampled shaft speed (sensor
+ * model of the scenario: rate, quantisation, noise) is fed to the library monitor (estimator +
+ * per-pair reports) with two pairs: the paper's impact model and the kinematic one. The relative
+ * RMS error of each against the truth is written to DIR/validate.csv, and its distribution over
+ * the cases with a stable rattle regime to DIR/validate_summary.txt (and stdout). */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 
 #include "commands.h"
+#include "lib_models.h"
+#include "plant_setup.h"
+#include "sensor.h"
+#include "sim_drv.h"
+
+typedef struct vcase {
+    const char *variant;
+    double wm, dw, oil;
+    int regime;
+    bool stable;
+    double rms_sim, vd_sim, est_wm, est_dw;
+    double rms[2]; /* paper, kinematic (through the estimator) */
+    double direct; /* kinematic at the true omega_m, dw (no estimator) */
+    int cls_lib;
+    bool lib_ok;
+    double err[2], err_direct;
+} vcase_t;
+
+static int cmp_dbl(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double pct(double *v, size_t n, double p)
+{
+    if (n == 0) {
+        return NAN;
+    }
+    qsort(v, n, sizeof *v, cmp_dbl);
+    size_t i = (size_t)ceil(p * (double)n) - 1;
+    return v[i < n ? i : n - 1];
+}
+
+static void summary(FILE *f, const vcase_t *c, size_t n, const char *title, int regime_filter)
+{
+    double *e[3];
+    size_t m = 0, within[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) {
+        e[k] = malloc(n * sizeof(double));
+    }
+    if (e[0] == NULL || e[1] == NULL || e[2] == NULL) {
+        return;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        if (!c[i].lib_ok || !c[i].stable || c[i].regime == 0 ||
+            (regime_filter && c[i].regime != regime_filter)) {
+            continue;
+        }
+        double v[3] = {fabs(c[i].err[0]), fabs(c[i].err[1]), fabs(c[i].err_direct)};
+        for (int k = 0; k < 3; ++k) {
+            e[k][m] = v[k];
+            within[k] += v[k] <= 0.10;
+        }
+        ++m;
+    }
+    fprintf(f, "%s: %zu cases\n", title, m);
+    static const char *const names[3] = {"paper (Eq. 19), via estimator ",
+                                         "kinematic, via estimator      ",
+                                         "kinematic, true omega_m and dw"};
+    fprintf(f, "  %-30s %8s %8s %8s %8s %8s  %s\n", "model |RMS/RMS_sim - 1|", "median", "p90",
+            "p99", "max", "mean", "within 10 %");
+    for (int k = 0; k < 3 && m > 0; ++k) {
+        double mean = 0.0;
+        for (size_t i = 0; i < m; ++i) {
+            mean += e[k][i];
+        }
+        mean /= (double)m;
+        double med = pct(e[k], m, 0.5), p90 = pct(e[k], m, 0.9), p99 = pct(e[k], m, 0.99);
+        double mx = pct(e[k], m, 1.0);
+        fprintf(f, "  %-30s %7.2f%% %7.2f%% %7.2f%% %7.2f%% %7.2f%%  %zu/%zu (%.1f %%)\n", names[k],
+                100 * med, 100 * p90, 100 * p99, 100 * mx, 100 * mean, within[k], m,
+                100.0 * (double)within[k] / (double)m);
+    }
+    for (int k = 0; k < 3; ++k) {
+        free(e[k]);
+    }
+}
 
 int sim_cmd_validate(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "rattle-sim validate: not available yet\n");
-    return 1;
+    const char *out = NULL, *scen = sim_default_scenario();
+    bool quick = false;
+    for (int i = 0; i < argc; ++i) {
+        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            out = argv[++i];
+        } else if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
+            scen = argv[++i];
+        } else if (strcmp(argv[i], "--quick") == 0) {
+            quick = true;
+        } else {
+            fprintf(stderr, "rattle-sim validate: unexpected argument '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    if (out == NULL) {
+        fprintf(stderr, "usage: rattle-sim validate --out DIR [--scenario FILE] [--quick]\n");
+        return 2;
+    }
+    if (!sim_lib_have_monitor()) {
+        fprintf(stderr, "rattle-sim validate: the library monitor is not built\n");
+        return 1;
+    }
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    if (pl == NULL) {
+        return 1;
+    }
+    if (!sim_plant_load(scen, pl, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        free(pl);
+        return 2;
+    }
+    if (mkdir(out, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "rattle-sim: cannot create %s\n", out);
+        sim_plant_free(pl);
+        free(pl);
+        return 1;
+    }
+    static const double wm_full[] = {60.0, 83.78, 105.0, 127.5, 150.0};
+    static const double dw_full[] = {2.0, 5.0, 8.0, 12.57, 18.0, 25.0};
+    static const double oil_full[] = {20.0, 45.0, 70.0, 90.0};
+    static const double wm_q[] = {60.0, 83.78, 150.0};
+    static const double dw_q[] = {5.0, 12.57, 25.0};
+    static const double oil_q[] = {20.0, 70.0};
+    const double *wms = quick ? wm_q : wm_full, *dws = quick ? dw_q : dw_full;
+    const double *oils = quick ? oil_q : oil_full;
+    size_t nwm = quick ? 3 : 5, ndw = quick ? 3 : 6, noil = quick ? 2 : 4;
+    static const char *const vnames[7] = {"table1", "b*2/3", "b*4/3", "k*2/3",
+                                          "k*4/3",  "I*2/3", "I*4/3"};
+    unsigned nvar = quick ? 3 : 7;
+    size_t ncases = nwm * ndw * noil * nvar, nc = 0;
+    vcase_t *cs = calloc(ncases, sizeof *cs);
+    const double duration = 1.5, settle = 0.5;
+    size_t nsamp = (size_t)(duration * pl->sample_rate);
+    double *samples = malloc(nsamp * sizeof *samples);
+    char path[SIM_PATH_LEN + 64];
+    snprintf(path, sizeof path, "%s/validate.csv", out);
+    FILE *f = fopen(path, "w");
+    if (cs == NULL || samples == NULL || f == NULL) {
+        fprintf(stderr, "rattle-sim: cannot create %s\n", path);
+        free(cs);
+        free(samples);
+        sim_plant_free(pl);
+        free(pl);
+        return 1;
+    }
+    fprintf(f, "variant,omega_m,dw,oil,regime_sim,stable,rms_sim,vd_sim,est_omega_m,est_dw,"
+               "class_lib,rms_paper,rms_kin,err_paper,err_kin,rms_kin_direct,err_kin_direct\n");
+    pl->sc.duration = duration;
+    pl->sc.settle = settle;
+    unsigned long n_fail = 0;
+    for (size_t io = 0; io < noil; ++io) {
+        for (size_t iw = 0; iw < nwm; ++iw) {
+            for (size_t id = 0; id < ndw; ++id) {
+                pl->sc.oil_temp = oils[io];
+                pl->sc.drive.omega_m = wms[iw];
+                pl->sc.drive.amp[0] = dws[id];
+                pl->sc.omega_m_set = pl->sc.orders_set = true;
+                if (!sim_plant_apply(pl, err, sizeof err)) {
+                    fprintf(stderr, "rattle-sim: %s\n", err);
+                    continue;
+                }
+                sim_sensor_t sen;
+                sim_sensor_init(&sen, pl->sample_rate, pl->sc.noise, pl->sc.missing, pl->sc.quantum,
+                                pl->sc.seed + nc);
+                for (size_t k = 0; k < nsamp; ++k) {
+                    double v;
+                    double t = (double)k / pl->sample_rate;
+                    samples[k] = sim_sensor_sample(&sen, sim_drive_speed(&pl->drive, t), &v)
+                                     ? v
+                                     : (double)NAN;
+                }
+                for (unsigned iv = 0; iv < nvar; ++iv) {
+                    sim_pair_cfg_t c = pl->cfg[0];
+                    double fv = (iv % 2 == 1) ? 2.0 / 3.0 : 4.0 / 3.0;
+                    if (iv == 1 || iv == 2) {
+                        c.half_backlash *= fv;
+                    } else if (iv == 3 || iv == 4) {
+                        c.stiffness *= fv;
+                    } else if (iv == 5 || iv == 6) {
+                        c.inertia_w *= fv;
+                    }
+                    vcase_t *v = &cs[nc++];
+                    v->variant = vnames[iv];
+                    v->wm = wms[iw];
+                    v->dw = dws[id];
+                    v->oil = oils[io];
+                    sim_truth_t tr;
+                    if (!sim_drv_run_pair(pl, &c, &pl->num, &tr)) {
+                        continue;
+                    }
+                    v->regime = tr.regime;
+                    v->stable = tr.stable;
+                    v->rms_sim = tr.rms_first;
+                    v->vd_sim = tr.vd_mean;
+                    sim_lib_eval_t le[2], ld;
+                    v->lib_ok = sim_lib_monitor_run(pl, 0, &c, samples, nsamp, le, &v->est_wm,
+                                                    &v->est_dw, err, sizeof err) &&
+                                sim_lib_eval(pl, 0, &c, wms[iw], dws[id], 1, &ld, err, sizeof err);
+                    if (!v->lib_ok) {
+                        n_fail++;
+                        fprintf(stderr, "case %s wm %.4g dw %.4g oil %.0f: %s\n", v->variant, v->wm,
+                                v->dw, v->oil, err);
+                        continue;
+                    }
+                    v->cls_lib = le[1].cls;
+                    for (int m = 0; m < 2; ++m) {
+                        v->rms[m] = isnan(le[m].rms) ? 0.0 : le[m].rms;
+                        v->err[m] = v->rms_sim > 0.0 ? v->rms[m] / v->rms_sim - 1.0 : (double)NAN;
+                    }
+                    v->direct = isnan(ld.rms) ? 0.0 : ld.rms;
+                    v->err_direct = v->rms_sim > 0.0 ? v->direct / v->rms_sim - 1.0 : (double)NAN;
+                    fprintf(f,
+                            "%s,%.4g,%.4g,%.0f,%d,%d,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.5f,%.5f,"
+                            "%.6g,%.5f\n",
+                            v->variant, v->wm, v->dw, v->oil, v->regime, v->stable ? 1 : 0,
+                            v->rms_sim, v->vd_sim, v->est_wm, v->est_dw, v->cls_lib, v->rms[0],
+                            v->rms[1], v->err[0], v->err[1], v->direct, v->err_direct);
+                }
+            }
+        }
+    }
+    fclose(f);
+    snprintf(path, sizeof path, "%s/validate_summary.txt", out);
+    FILE *fs = fopen(path, "w");
+    FILE *dst[2] = {stdout, fs};
+    unsigned long n_rattle = 0, n_stable = 0, flag_mismatch = 0, cls_mismatch = 0;
+    for (size_t i = 0; i < nc; ++i) {
+        if (!cs[i].lib_ok) {
+            continue;
+        }
+        n_rattle += cs[i].regime != 0;
+        n_stable += cs[i].regime != 0 && cs[i].stable;
+        flag_mismatch += (cs[i].regime != 0) != (cs[i].cls_lib > 0);
+        cls_mismatch += cs[i].regime != 0 && cs[i].stable && cs[i].cls_lib != cs[i].regime;
+    }
+    for (int d = 0; d < 2; ++d) {
+        FILE *o = dst[d];
+        if (o == NULL) {
+            continue;
+        }
+        fprintf(o,
+                "validate: %zu cases (%s grid), %lu library failures; models: %s; sensor %.0f Hz, "
+                "quantum %.3g rad/s, noise %.3g rad/s; sim %.2g s, steady from %.2g s\n",
+                nc, quick ? "quick" : "full", n_fail, sim_lib_models_source(), pl->sample_rate,
+                pl->sc.quantum, pl->sc.noise, duration, settle);
+        fprintf(o,
+                "simulated rattle in %lu cases, stable regime in %lu; rattle flag mismatches "
+                "(sim vs lib kinematic) %lu; class mismatches in stable cases %lu\n",
+                n_rattle, n_stable, flag_mismatch, cls_mismatch);
+        summary(o, cs, nc, "stable rattle, all", 0);
+        summary(o, cs, nc, "stable rattle, single-sided", 1);
+        summary(o, cs, nc, "stable rattle, double-sided", 2);
+        /* where the kinematic model misses by more than 10 % */
+        unsigned long shown = 0, total = 0;
+        for (size_t i = 0; i < nc; ++i) {
+            const vcase_t *v = &cs[i];
+            if (v->lib_ok && v->stable && v->regime != 0 && fabs(v->err[1]) > 0.10) {
+                if (shown < 25) {
+                    fprintf(o,
+                            "  kinematic > 10 %%: %-7s wm %6.2f dw %5.2f oil %3.0f %s-sided: sim "
+                            "%.4g, kin %.4g (%+.1f %%), direct %+.1f %%, paper %+.1f %%\n",
+                            v->variant, v->wm, v->dw, v->oil, v->regime == 1 ? "single" : "double",
+                            v->rms_sim, v->rms[1], 100 * v->err[1], 100 * v->err_direct,
+                            100 * v->err[0]);
+                    shown++;
+                }
+                total++;
+            }
+        }
+        fprintf(o, "kinematic model outside 10 %% in %lu stable cases (%lu listed)\n", total,
+                shown);
+    }
+    if (fs != NULL) {
+        fclose(fs);
+    }
+    free(cs);
+    free(samples);
+    sim_plant_free(pl);
+    free(pl);
+    return 0;
 }

@@ -241,14 +241,15 @@ static void test_convergence(void **state)
     (void)state;
     for (int k = 0; k < 2; ++k) {
         sim_drag_fn fn = k == 0 ? NULL : lin_drag;
-        sim_num_t n1 = {0.0, 0.0, 0.0, 0.0};
+        sim_num_t n1 = {0.0, 0.0, 0.0, 0.0, 0.0};
         sim_truth_t a, b;
         run_table1(&n1, 1.0, fn, &a);
-        sim_num_t n2 = {1e-15, 1e-10, 0.0, 0.0};
+        sim_num_t n2 = {1e-15, 1e-10, 0.0, 0.0, 0.0};
         sim_pair_cfg_t c = table1(1.0);
         sim_drive_t d = drive1(83.78, 12.57);
         sim_num_defaults(&n1, &c, &d);
         n2.drag_dt = n1.drag_dt / 4.0;
+        n2.drag_tol = n1.drag_tol / 16.0;
         run_table1(&n2, 1.0, fn, &b);
         double e1 = fabs(b.rms_first / a.rms_first - 1.0);
         double e2 = fabs(b.rms_overall / a.rms_overall - 1.0);

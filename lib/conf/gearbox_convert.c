@@ -6,12 +6,8 @@
 #include <string.h>
 
 #include "rattle/drag.h"
-#ifdef RATTLE_CONF_HAVE_GEAR
-#include "rattle/gear.h"
-#endif
-#ifdef RATTLE_CONF_HAVE_EST
 #include "rattle/estimator.h"
-#endif
+#include "rattle/gear.h"
 
 static rattle_err_t conv_fail(rattle_diag_t *diag, rattle_field_t f, rattle_err_t why,
                               uint8_t index)
@@ -124,15 +120,13 @@ rattle_err_t rattle_conf_to_params(const rattle_conf_gearbox_t *conf, uint8_t pa
         }
         return e;
     }
-#ifdef RATTLE_CONF_HAVE_GEAR
-    e = rattle_gear_check(out, diag);
+    e = rattle_gear_check(out, diag); /* the library's own ranges for the gear pair */
     if (e != RATTLE_OK) {
         if (diag != NULL) {
             diag->index = pair;
         }
         return e;
     }
-#endif
     return conv_fail(diag, RATTLE_FIELD_NONE, RATTLE_OK, pair);
 }
 
@@ -221,11 +215,7 @@ rattle_err_t rattle_conf_to_est_config(const rattle_conf_gearbox_t *conf, rattle
                          0u);
     }
     out->settle_periods = (uint8_t)conf->settle_periods;
-#ifdef RATTLE_CONF_HAVE_EST
-    return rattle_est_check(out, diag);
-#else
-    return conv_fail(diag, RATTLE_FIELD_NONE, RATTLE_OK, 0u);
-#endif
+    return rattle_est_check(out, diag); /* the estimator's own checks (e.g. Nyquist) */
 }
 
 static const char *why_text(rattle_err_t why)

@@ -48,27 +48,23 @@ rattle_warnings(test_calib_model)
 add_test(NAME calib_model COMMAND test_calib_model)
 set_tests_properties(calib_model PROPERTIES LABELS unit)
 
-# Emitted calibration: needs the library's calibration verifier and gear init (physics part).
-file(GLOB RATTLE_CALIB_LIB CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/calib*.c)
-file(GLOB RATTLE_GEAR_LIB CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/gear*.c)
-if(RATTLE_CALIB_LIB AND RATTLE_GEAR_LIB)
-  set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  set(gen_sources)
-  foreach(ex table1 five-speed)
-    string(REPLACE "-" "_" sym "calib_${ex}")
-    add_custom_command(OUTPUT ${gen_dir}/${sym}.c
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
-      COMMAND rattle-calib --emit-c ${gen_dir}/${sym}.c --symbol ${sym}
-              ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
-      DEPENDS rattle-calib ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
-      COMMENT "rattle-calib --emit-c ${ex}.ini")
-    list(APPEND gen_sources ${gen_dir}/${sym}.c)
-  endforeach()
-  add_executable(test_calib_emit test_calib_emit.c ${gen_sources})
-  target_link_libraries(test_calib_emit PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
-  target_compile_definitions(test_calib_emit PRIVATE
-    RATTLE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  rattle_warnings(test_calib_emit)
-  add_test(NAME calib_emit COMMAND test_calib_emit)
-  set_tests_properties(calib_emit PROPERTIES LABELS "unit;accuracy")
-endif()
+# Emitted calibration, generated at build time from the examples and verified by the library.
+set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(gen_sources)
+foreach(ex table1 five-speed)
+  string(REPLACE "-" "_" sym "calib_${ex}")
+  add_custom_command(OUTPUT ${gen_dir}/${sym}.c
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
+    COMMAND rattle-calib --emit-c ${gen_dir}/${sym}.c --symbol ${sym}
+            ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
+    DEPENDS rattle-calib ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
+    COMMENT "rattle-calib --emit-c ${ex}.ini")
+  list(APPEND gen_sources ${gen_dir}/${sym}.c)
+endforeach()
+add_executable(test_calib_emit test_calib_emit.c ${gen_sources})
+target_link_libraries(test_calib_emit PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
+target_compile_definitions(test_calib_emit PRIVATE
+  RATTLE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+rattle_warnings(test_calib_emit)
+add_test(NAME calib_emit COMMAND test_calib_emit)
+set_tests_properties(calib_emit PROPERTIES LABELS "unit;accuracy")

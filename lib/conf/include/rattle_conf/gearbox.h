@@ -119,13 +119,12 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
                               size_t errlen);
 
 /* Pair `pair` (0-based) as library parameters (SI to integer sub-units, rounded to nearest),
- * checked by the library (rattle_drag_check, and the gear check of rattle/gear.h when built
- * with it). Values that do not fit the integer field get RATTLE_ERR_BELOW_MIN / ABOVE_MAX for
- * their field. diag->index = pair. */
+ * checked by the library (rattle_gear_check, rattle_drag_check). Values that do not fit the
+ * integer field get RATTLE_ERR_BELOW_MIN / ABOVE_MAX for their field. diag->index = pair. */
 rattle_err_t rattle_conf_to_params(const rattle_conf_gearbox_t *conf, uint8_t pair,
                                    rattle_gear_params_t *out, rattle_diag_t *diag);
 
-/* Engine and sensor as the estimator's configuration, range-checked (ranges of params.h). */
+/* Engine and sensor as the estimator's configuration, checked by rattle_est_check. */
 rattle_err_t rattle_conf_to_est_config(const rattle_conf_gearbox_t *conf, rattle_est_config_t *out,
                                        rattle_diag_t *diag);
 

@@ -7,6 +7,7 @@
  *   sum e^{i 2phi_k} = e^{i (2 phi_0 + (n-1) dphi)}  sin(n dphi) / sin(dphi)
  * so the hot path accumulates only the data sums (x, x cos, x sin, x^2). */
 #include "estimator_internal.h"
+#include "rattle/fix.h"
 
 #define Q30_ONE ((int64_t)1 << 30)
 
@@ -109,41 +110,6 @@ void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c)
     }
 }
 
-uint32_t rattle_est_isqrt64(uint64_t x)
-{
-    uint64_t res = 0;
-    uint64_t bit = (uint64_t)1 << 62;
-    for (unsigned i = 0; i < 32u; i++) {
-        if (x >= res + bit) {
-            x -= res + bit;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
-        }
-        bit >>= 2;
-    }
-    return (uint32_t)res;
-}
-
-/* sin(a(n)) / sin(a(1)) in Q30, for the geometric sums; 0 on failure. */
-static int ratio_q30(uint32_t num_angle, uint32_t den_angle, int64_t *out)
-{
-    int64_t sn;
-    int64_t sd;
-    rattle_est_sincos_q30(num_angle, &sn, (int64_t *)0);
-    rattle_est_sincos_q30(den_angle, &sd, (int64_t *)0);
-    if (sd <= 0) {
-        return 0;
-    }
-    const int64_t r = div_round(sn * Q30_ONE, sd);
-    /* a block spans one period, so |ratio| < ~2; anything larger is not a period block */
-    if (r > 4 * Q30_ONE || r < -4 * Q30_ONE) {
-        return 0;
-    }
-    *out = r;
-    return 1;
-}
-
 int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
                          uint16_t *quality)
 {
@@ -161,18 +127,23 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     int64_t c_h;
     rattle_est_sincos_q30((uint32_t)(ndphi >> 1), &sn_h, &cn_h);
     rattle_est_sincos_q30(blk->dphi >> 1, &s_h, &c_h);
-    int64_t d1;
-    int64_t d2;
-    if (!ratio_q30((uint32_t)(ndphi >> 1), blk->dphi >> 1, &d1) ||
-        !ratio_q30((uint32_t)ndphi, blk->dphi, &d2)) {
+    /* dphi <= 1/4 turn (rattle_est_check), so sh > 0 and ch >= cos(pi/4) */
+    if (s_h <= 0 || c_h <= 0) {
         return 0;
     }
+    /* D1 = sin(n dphi/2) / sin(dphi/2);  D2 = sin(n dphi) / sin(dphi) = D1 cN / ch */
+    const int64_t d1 = div_round(sn_h * Q30_ONE, s_h);
+    /* a block spans one period, so |D1| < ~2; anything larger is not a period block */
+    if (d1 > 4 * Q30_ONE || d1 < -4 * Q30_ONE) {
+        return 0;
+    }
+    const int64_t d2 = div_round(d1 * cn_h, c_h);
+    /* centre phase psi1 = phi_0 + (n-1) dphi / 2; the 2 phi sums are centred on 2 psi1 */
     int64_t s1;
     int64_t c1;
-    int64_t s2;
-    int64_t c2;
     rattle_est_sincos_q30(blk->phase0 + (uint32_t)(spanphi >> 1), &s1, &c1);
-    rattle_est_sincos_q30(2u * blk->phase0 + (uint32_t)spanphi, &s2, &c2);
+    const int64_t s2 = 2 * mul30(s1, c1);
+    const int64_t c2 = mul30(c1, c1) - mul30(s1, s1);
     const int64_t nq = n * Q30_ONE;
     /* means over the block of cos, sin, cos 2phi, sin 2phi (Q30) */
     const int64_t mc = div_round(c1 * d1, nq);
@@ -215,7 +186,7 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     const int64_t cb =
         clamp64(div_round(a11 * clamp64(r2, lim) - a12 * clamp64(r1, lim), det), lim);
     const uint64_t pow2 = (uint64_t)(ca * ca) + (uint64_t)(cb * cb); /* Q40 */
-    const int64_t amp20 = (int64_t)rattle_est_isqrt64(pow2);
+    const int64_t amp20 = (int64_t)rattle_isqrt64(pow2);
     const int64_t a0 = xm - shr_round(mc * ca + ms * cb, 34u); /* Q16 */
     /* ramp coefficient a1 (Q16, rad/s across the block) */
     const int64_t a1 =

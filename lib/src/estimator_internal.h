@@ -24,9 +24,6 @@ extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
 /* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only. */
 void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c);
 
-/* floor(sqrt(x)), exact, 32 iterations. */
-uint32_t rattle_est_isqrt64(uint64_t x);
-
 /* One excitation period's sums, as accumulated by the hot path. */
 typedef struct rattle_est_block {
     uint32_t n;        /* samples, >= 1 */

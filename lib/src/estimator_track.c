@@ -200,11 +200,13 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     int64_t dbase = e->base_step;
     uint32_t ph = e->phase;
     uint32_t dphi = e->dphi;
-    uint32_t cnt = e->n;
+    uint32_t cnt0 = e->n;              /* samples of the current block before this call */
+    const rattle_q16_t *blk_start = s; /* the block's first sample in this call */
     rattle_q16_t prev = e->prev;
-    uint32_t i;
-    for (i = 0u; i < n; i++) {
-        const rattle_q16_t w = s[i];
+    const rattle_q16_t *p = s;
+    const rattle_q16_t *const end = s + n;
+    for (; p != end; p++) {
+        const rattle_q16_t w = *p;
         if ((uint32_t)w - lo > span) {
             break; /* missing, low or high */
         }
@@ -220,7 +222,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             e->sum_xs = sxs;
             e->sum_xx = sxx;
             e->sum_px = spx;
-            e->n = cnt;
+            e->n = cnt0 + (uint32_t)(p - blk_start);
             block_end(e);
             e->phase0 = next;
             sx = 0;
@@ -228,7 +230,8 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             sxs = 0;
             sxx = 0;
             spx = 0;
-            cnt = 0u;
+            cnt0 = 0u;
+            blk_start = p;
             base = e->base;
             dbase = e->base_step;
             dphi = e->dphi;
@@ -245,7 +248,6 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         sxc += (int64_t)x * cs;
         sxs += (int64_t)x * sn;
         sxx += (uint64_t)((int64_t)x * x) >> 6;
-        cnt++;
     }
     e->sum_x = sx;
     e->sum_xc = sxc;
@@ -254,10 +256,11 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     e->sum_px = spx;
     e->base = base;
     e->phase = ph;
-    e->n = cnt;
+    e->n = cnt0 + (uint32_t)(p - blk_start);
     e->prev = prev;
-    inc_sat(&e->counters.samples, i);
-    return i;
+    const uint32_t used = (uint32_t)(p - s);
+    inc_sat(&e->counters.samples, used);
+    return used;
 }
 
 rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uint32_t n)

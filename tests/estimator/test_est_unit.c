@@ -1,6 +1,6 @@
 /* Estimator unit tests: every configuration field's documented error, the API's NULL/state
  * errors, every bad sample kind's status and counter, gap -> resettle, and the private tables
- * and helpers (sine table entries, per-block sincos, isqrt). */
+ * and helpers (sine table entries, per-block sincos). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -387,41 +387,15 @@ static void test_block_sincos(void **state)
     assert_true(worst <= 4e-9);
 }
 
-static void test_isqrt(void **state)
-{
-    (void)state;
-    const uint64_t edge[] = {0u, 1u, 2u, 3u, 4u, UINT64_MAX, (uint64_t)UINT32_MAX * UINT32_MAX};
-    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++) {
-        const uint64_t r = rattle_est_isqrt64(edge[i]);
-        assert_true(r * r <= edge[i]);
-        assert_true(r == UINT32_MAX || (r + 1u) * (r + 1u) > edge[i]);
-    }
-    est_rng_t g = {42u};
-    for (uint32_t k = 0u; k < 100000u; k++) {
-        (void)est_urand(&g);
-        const uint64_t x = g.s >> (k % 40u);
-        const uint64_t r = rattle_est_isqrt64(x);
-        assert_true(r * r <= x);
-        assert_true(r == UINT32_MAX || (r + 1u) * (r + 1u) > x);
-    }
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_config_fields),
-        cmocka_unit_test(test_half_order),
-        cmocka_unit_test(test_null_args),
-        cmocka_unit_test(test_settle_then_valid),
-        cmocka_unit_test(test_missing_sample),
-        cmocka_unit_test(test_gap_call),
-        cmocka_unit_test(test_implausible),
-        cmocka_unit_test(test_step_limit_exact),
-        cmocka_unit_test(test_faults_while_reset),
-        cmocka_unit_test(test_reset),
-        cmocka_unit_test(test_sine_table),
-        cmocka_unit_test(test_block_sincos),
-        cmocka_unit_test(test_isqrt),
+        cmocka_unit_test(test_config_fields),      cmocka_unit_test(test_half_order),
+        cmocka_unit_test(test_null_args),          cmocka_unit_test(test_settle_then_valid),
+        cmocka_unit_test(test_missing_sample),     cmocka_unit_test(test_gap_call),
+        cmocka_unit_test(test_implausible),        cmocka_unit_test(test_step_limit_exact),
+        cmocka_unit_test(test_faults_while_reset), cmocka_unit_test(test_reset),
+        cmocka_unit_test(test_sine_table),         cmocka_unit_test(test_block_sincos),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

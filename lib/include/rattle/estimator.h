@@ -92,31 +92,33 @@ typedef struct rattle_est {
     uint8_t settle_periods; /* 1..64 */
     uint8_t state;          /* rattle_est_state_t */
     uint8_t last_fault;     /* rattle_est_fault_t */
-    /* current block (one excitation period) */
+    /* current block (one excitation period). The 64-bit sums are interleaved with 32-bit
+     * fields on purpose: adjacent sums invite compilers to pack them into vector registers,
+     * which costs the hot loop more than it saves. */
     int64_t sum_x;     /* sum of x = sample - baseline, Q16.16 */
-    int64_t sum_xc;    /* sum of x * cos(phase), Q16.16 * Q1.15 */
-    int64_t sum_xs;    /* sum of x * sin(phase), Q16.16 * Q1.15 */
-    uint64_t sum_xx;   /* sum of x^2 >> 6, (rad/s)^2 Q.26 */
-    int64_t sum_px;    /* sum over the block of the running sum_x (gives sum k x_k), Q16.16 */
-    int64_t base;      /* baseline at the next sample, rad/s Q16.48 */
-    int64_t base_step; /* baseline change per sample, rad/s Q16.48 */
-    int64_t base0;     /* baseline at the block's first sample, rad/s Q16.48 */
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
+    int64_t sum_xc;    /* sum of x * cos(phase), Q16.16 * Q1.15 */
     uint32_t phase0;   /* angle of the block's first sample */
     uint32_t n;        /* samples in this block */
+    int64_t sum_xs;    /* sum of x * sin(phase), Q16.16 * Q1.15 */
     rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
     uint8_t has_prev;  /* 0 after a reset: the next sample starts a new tracker */
     uint8_t blocks;    /* complete blocks since reset, saturating at 255 */
     uint8_t win_count; /* blocks in the current averaging window */
     uint8_t pad0;
-    /* tracker: the last two block means */
-    rattle_q16_t mean1; /* mean of the last block, rad/s Q16.16 */
-    rattle_q16_t mean2; /* mean of the block before, rad/s Q16.16 */
+    uint64_t sum_xx;    /* sum of x^2 >> 6, (rad/s)^2 Q.26 */
+    rattle_q16_t mean1; /* tracker: mean of the last block, rad/s Q16.16 */
+    rattle_q16_t mean2; /* tracker: mean of the block before, rad/s Q16.16 */
+    int64_t sum_px;     /* sum over the block of the running sum_x (gives sum k x_k), Q16.16 */
     uint32_t n1;        /* samples in the last block */
     uint32_t n2;        /* samples in the block before */
+    int64_t base;       /* baseline at the next sample, rad/s Q16.48 */
     uint32_t periods;   /* complete periods since reset (saturating) */
-    int64_t slope;      /* smoothed mean-speed slope, rad/s per sample Q16.48 */
+    uint32_t pad2;
+    int64_t base_step; /* baseline change per sample, rad/s Q16.48 */
+    int64_t base0;     /* baseline at the block's first sample, rad/s Q16.48 */
+    int64_t slope;     /* smoothed mean-speed slope, rad/s per sample Q16.48 */
     /* averaging window */
     int64_t win_amp;      /* sum of block amplitudes, rad/s Q16.16 */
     int64_t win_mean;     /* sum of block means, rad/s Q16.16 */
@@ -130,7 +132,7 @@ typedef struct rattle_est {
 } rattle_est_t;
 
 /* Check an estimator configuration. Returns RATTLE_OK, RATTLE_ERR_NULL, or the first failing
- * field in *diag (diag may be NULL only when cfg is NULL-checked by the caller; it is required):
+ * field in *diag (diag may be NULL):
  *   sample_rate_hz  500 .. 5000                     (RATTLE_FIELD_SAMPLE_RATE)
  *   cylinders       1 .. 16                         (RATTLE_FIELD_CYLINDERS)
  *   strokes         2 or 4 (else ERR_INCONSISTENT)  (RATTLE_FIELD_STROKES)

@@ -113,7 +113,10 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
         rep->err = RATTLE_ERR_NOT_READY;
         return rep->err;
     }
-    if (rep->omega_wheel > RATTLE_DRAG_SPEED_MAX) {
+    int constant = coef->drag.mode == (uint8_t)RATTLE_DRAG_CONSTANT;
+    /* constant drag does not depend on speed: the drag envelope does not apply */
+    rattle_q16_t w_drag = constant ? 0 : rep->omega_wheel;
+    if (!constant && rep->omega_wheel > RATTLE_DRAG_SPEED_MAX) {
         rep->status |= RATTLE_REPORT_S_SPEED_RANGE;
         rep->err = RATTLE_ERR_ABOVE_MAX;
         return rep->err;
@@ -123,7 +126,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
         err =
             rattle_drag_torque_cached(&coef->drag, oil, cache, rep->omega_wheel, in->oil_temp, &dr);
     } else {
-        err = rattle_drag_torque(&coef->drag, oil, rep->omega_wheel, in->oil_temp, &dr);
+        err = rattle_drag_torque(&coef->drag, oil, w_drag, in->oil_temp, &dr);
     }
     if (err != RATTLE_OK) {
         rep->status |= RATTLE_REPORT_S_DRAG_ERR;

@@ -1,0 +1,18 @@
+# Physics accuracy (owner: physics): the fixed-point gear coefficients, impact model and per-pair
+# report against the double reference (lib/ref), >= 100 000 random cases over the documented
+# envelope, plus the reference's own validation (brute-force free flight, numeric RMS integral).
+# Prints max and p99 of every quantity and fails when a budget is exceeded.
+if(NOT TARGET rattle_ref)
+  return()
+endif()
+add_executable(test_physics_accuracy test_physics_accuracy.c)
+target_link_libraries(test_physics_accuracy PRIVATE rattle rattle_ref m)
+rattle_warnings(test_physics_accuracy)
+add_test(NAME physics_accuracy COMMAND test_physics_accuracy)
+set_tests_properties(physics_accuracy PROPERTIES LABELS accuracy TIMEOUT 120)
+
+add_executable(test_impact_nd_accuracy test_impact_nd_accuracy.c)
+target_link_libraries(test_impact_nd_accuracy PRIVATE rattle rattle_ref m)
+rattle_warnings(test_impact_nd_accuracy)
+add_test(NAME impact_nd_accuracy COMMAND test_impact_nd_accuracy)
+set_tests_properties(impact_nd_accuracy PROPERTIES LABELS accuracy TIMEOUT 120)

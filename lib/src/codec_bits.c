@@ -20,10 +20,10 @@ int32_t rattle_codec_get(const uint8_t *data, const rattle_codec_sig_t *s)
     uint32_t v = 0u;
     for (unsigned i = 0; i < s->len; i++) {
         unsigned bit = (unsigned)s->start + i;
-        v |= (uint32_t)((data[bit >> 3] >> (bit & 7u)) & 1u) << i;
+        v |= (((uint32_t)data[bit >> 3] >> (bit & 7u)) & 1u) << i;
     }
     if (s->is_signed && s->len < 32u && ((v >> (s->len - 1u)) & 1u) != 0u) {
-        return (int32_t)v - (int32_t)(1u << (s->len - 1u)) * 2; /* sign-extend */
+        return (int32_t)((int64_t)v - ((int64_t)1 << s->len)); /* sign-extend */
     }
     return (int32_t)v;
 }

@@ -61,7 +61,10 @@ foreach(ex table1 five-speed)
     COMMENT "rattle-calib --emit-c ${ex}.ini")
   list(APPEND gen_sources ${gen_dir}/${sym}.c)
 endforeach()
-add_executable(test_calib_emit test_calib_emit.c ${gen_sources})
+add_executable(test_calib_emit test_calib_emit.c ${gen_sources}
+  ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_emit.c
+  ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_model.c)
+target_include_directories(test_calib_emit PRIVATE ${PROJECT_SOURCE_DIR}/tools/rattle-calib)
 target_link_libraries(test_calib_emit PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
 target_compile_definitions(test_calib_emit PRIVATE
   RATTLE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

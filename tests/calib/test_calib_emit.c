@@ -3,18 +3,22 @@
  * library's CRC equals the tool's independent serializer, every corrupted byte of a covered
  * field fails verification, and each pair's coefficients agree with the fixed-point init
  * (rattle_gear_coef_init) of the same INI parameters within the documented tolerance
- * (docs/gearbox-ini.md: 1e-4 relative for wide values, 1e-5 for g and ratios, 64 LSB for
- * Q7.24 logarithms). Prints the largest differences. */
+ * (docs/gearbox-ini.md: wide UQ32.32 / UQ0.64 values within 2 LSB + 1e-9 relative; the UQ2.30
+ * and UQ8.24 factors and the Q7.24 logarithms within 2 LSB), both at the shipped examples and for
+ * random gear pairs over the whole parameter envelope (the tool's calib_build() against
+ * rattle_gear_coef_init()). Prints the largest differences. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
 
+#include "calib_tool.h"
 #include "rattle/calib.h"
 #include "rattle/gear.h"
 #include "rattle_conf/gearbox.h"
@@ -103,6 +107,12 @@ static double rel(double a, double b)
     return (b == 0.0) ? fabs(a) : fabs(a - b) / fabs(b);
 }
 
+/* Difference of a wide value in units of its tolerance (2 LSB + 1e-9 relative): <= 1 passes. */
+static double wide_excess(double emitted, double fixed)
+{
+    return fabs(emitted - fixed) / (2.0 + 1e-9 * fabs(emitted));
+}
+
 static void agree(const char *ini, const rattle_calib_t *cal)
 {
     static rattle_conf_gearbox_t conf;
@@ -141,7 +151,7 @@ static void agree(const char *ini, const rattle_calib_t *cal)
         for (int k = 0; k < 8; k++) {
             double r = rel(w[k][1], w[k][0]);
             wide = r > wide ? r : wide;
-            if (r > 1e-4) {
+            if (wide_excess(w[k][0], w[k][1]) > 1.0) {
                 fail_msg("%s pair %u wide coefficient %d: fixed %.9g vs double %.9g", ini, i, k,
                          w[k][1], w[k][0]);
             }
@@ -152,9 +162,9 @@ static void agree(const char *ini, const rattle_calib_t *cal)
             {(double)h->wheel_per_pinion, (double)fx.wheel_per_pinion},
         };
         for (int k = 0; k < 3; k++) {
-            double r = rel(n[k][1], n[k][0]);
+            double r = fabs(n[k][1] - n[k][0]); /* LSB */
             narrow = r > narrow ? r : narrow;
-            if (r > 1e-5) {
+            if (r > 2.0) {
                 fail_msg("%s pair %u factor %d: fixed %.9g vs double %.9g", ini, i, k, n[k][1],
                          n[k][0]);
             }
@@ -167,13 +177,13 @@ static void agree(const char *ini, const rattle_calib_t *cal)
         for (int k = 0; k < 3; k++) {
             double dl = fabs((double)l[k][0] - (double)l[k][1]);
             lsb = dl > lsb ? dl : lsb;
-            if (dl > 64.0) {
+            if (dl > 2.0) {
                 fail_msg("%s pair %u log2 %d: fixed %d vs double %d", ini, i, k, l[k][1], l[k][0]);
             }
         }
     }
-    print_message("%s: max relative difference emitted vs fixed-point init: wide %.2e, "
-                  "factors %.2e; log2 %.0f LSB\n",
+    print_message("%s: emitted vs fixed-point init: wide coefficients max rel %.2e; "
+                  "factors %.0f LSB; log2 %.0f LSB\n",
                   ini, wide, narrow, lsb);
 }
 
@@ -184,12 +194,126 @@ static void test_agrees_with_fixed_point_init(void **state)
     agree(RATTLE_EXAMPLES_DIR "/five-speed.ini", &calib_five_speed);
 }
 
+static uint64_t rng = 0x2545F4914F6CDD1Dull;
+
+static double urand(void)
+{
+    rng ^= rng << 13;
+    rng ^= rng >> 7;
+    rng ^= rng << 17;
+    return (double)(rng >> 11) * 0x1.0p-53;
+}
+
+static uint32_t logu(double lo, double hi)
+{
+    return (uint32_t)lround(exp(log(lo) + (log(hi) - log(lo)) * urand()));
+}
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a;
+    double y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+#define N_RANDOM 20000
+
+static void test_random_pairs_agree(void **state)
+{
+    (void)state;
+    static double wide[N_RANDOM];
+    static double narrow[N_RANDOM];
+    static double lsb[N_RANDOM];
+    static rattle_conf_gearbox_t conf;
+    static calib_job_t job;
+    static rattle_calib_t cal;
+    memset(&conf, 0, sizeof(conf));
+    conf.n_pairs = 1;
+    job.conf = &conf;
+    size_t n = 0;
+    for (int i = 0; i < N_RANDOM; i++) {
+        rattle_gear_params_t p;
+        memset(&p, 0, sizeof(p));
+        p.inertia_w = logu(100000.0, 10000000.0);
+        p.stiffness = logu(5e7, 1e9);
+        p.zeta = logu(10000.0, 200000.0);
+        p.half_backlash = logu(5000.0, 300000.0);
+        p.rb_pinion = logu(10000.0, 150000.0);
+        p.rb_wheel = logu(10000.0, 150000.0);
+        p.pinion_ratio = logu(6554.0, 655360.0);
+        p.rms_ref = logu(1.0, 4e9);
+        p.impact_model = (uint8_t)(urand() < 0.5);
+        p.rms_model = (uint8_t)(urand() < 0.5);
+        p.drag.mode = RATTLE_DRAG_CONSTANT;
+        p.drag.t_const = logu(1000.0, 5000000.0);
+        rattle_gear_coef_t fx;
+        rattle_diag_t d;
+        assert_int_equal(rattle_gear_coef_init(&p, &fx, &d), RATTLE_OK);
+        job.params[0] = p;
+        calib_pair_from_params(&p, &job.si[0]);
+        calib_build(&job, &cal);
+        const rattle_gear_coef_t *h = &cal.pair[0];
+        const double w[8][2] = {
+            {(double)h->omega_n, (double)fx.omega_n},
+            {(double)h->omega_d, (double)fx.omega_d},
+            {(double)h->c_g, (double)fx.c_g},
+            {(double)h->c19, (double)fx.c19},
+            {(double)h->aw_per_torque, (double)fx.aw_per_torque},
+            {(double)h->crit_per_torque, (double)fx.crit_per_torque},
+            {(double)h->rb_pinion_m, (double)fx.rb_pinion_m},
+            {(double)h->backlash_q64, (double)fx.backlash_q64},
+        };
+        double mw = 0.0;
+        for (int k = 0; k < 8; k++) {
+            double r = rel(w[k][1], w[k][0]);
+            mw = r > mw ? r : mw;
+            if (wide_excess(w[k][0], w[k][1]) > 1.0) {
+                fail_msg("random pair %d wide coefficient %d: fixed %.17g vs double %.17g", i, k,
+                         w[k][1], w[k][0]);
+            }
+        }
+        const double f[3][2] = {
+            {(double)h->g_approx, (double)fx.g_approx},
+            {(double)h->g_exact, (double)fx.g_exact},
+            {(double)h->wheel_per_pinion, (double)fx.wheel_per_pinion},
+        };
+        double mf = 0.0;
+        for (int k = 0; k < 3; k++) {
+            double r = fabs(f[k][1] - f[k][0]); /* LSB */
+            mf = r > mf ? r : mf;
+        }
+        double ml = fabs((double)h->log2_omega_n_g - (double)fx.log2_omega_n_g);
+        double l2 = fabs((double)h->log2_rms_ref - (double)fx.log2_rms_ref);
+        double l3 = fabs((double)h->log2_4b - (double)fx.log2_4b);
+        ml = l2 > ml ? l2 : ml;
+        ml = l3 > ml ? l3 : ml;
+        wide[n] = mw;
+        narrow[n] = mf;
+        lsb[n] = ml;
+        n++;
+        assert_int_equal(h->rb_pinion, fx.rb_pinion);
+        assert_memory_equal(&h->drag, &fx.drag, sizeof(h->drag));
+    }
+    qsort(wide, n, sizeof(double), cmp);
+    qsort(narrow, n, sizeof(double), cmp);
+    qsort(lsb, n, sizeof(double), cmp);
+    size_t i99 = (size_t)((double)(n - 1) * 0.99);
+    print_message("%zu random pairs, emitted (double) vs fixed-point init:\n"
+                  "  wide coefficients rel: p99 %.2e max %.2e (tolerance 2 LSB + 1e-9)\n"
+                  "  g factors, ratio LSB:  p99 %.0f max %.0f (tolerance 2)\n"
+                  "  Q7.24 logarithms LSB:  p99 %.0f max %.0f (tolerance 2)\n",
+                  n, wide[i99], wide[n - 1], narrow[i99], narrow[n - 1], lsb[i99], lsb[n - 1]);
+    assert_true(narrow[n - 1] <= 2.0);
+    assert_true(lsb[n - 1] <= 2.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_verify),
         cmocka_unit_test(test_corrupted_bytes_fail),
         cmocka_unit_test(test_agrees_with_fixed_point_init),
+        cmocka_unit_test(test_random_pairs_agree),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -16,7 +16,7 @@ int32_t rattle_sat32(int64_t x)
     if (x > (int64_t)INT32_MAX) {
         r = INT32_MAX;
     } else if (x < (int64_t)INT32_MIN) {
-        r = INT32_MIN;
+        r = (int32_t)INT32_MIN;
     } else {
         r = (int32_t)x;
     }
@@ -35,7 +35,10 @@ int64_t rattle_rshift_round(int64_t x, unsigned sh)
          * |x| <= 2^63 and |x| + 2^(sh-1) < 2^64. */
         const bool neg = (x < 0);
         const uint64_t mag = neg ? (0u - (uint64_t)x) : (uint64_t)x;
-        const uint64_t q = (mag + ((uint64_t)1u << (sh - 1u))) >> sh; /* <= 2^63 >> 1 + 1 */
+        const unsigned sm1 = sh - 1u;
+        const uint64_t half = (uint64_t)1u << sm1;
+        const uint64_t sum = mag + half;
+        const uint64_t q = sum >> sh; /* <= 2^62 + 1 */
         r = neg ? -(int64_t)q : (int64_t)q;
     }
     return r;
@@ -45,7 +48,9 @@ int64_t rattle_rshift_round(int64_t x, unsigned sh)
  * products of two int32): no overflow since |p| + 2^(sh-1) < 2^63. */
 static int64_t round_shift_prod(int64_t p, unsigned sh)
 {
-    const int64_t bias = ((int64_t)1 << (sh - 1u)) - ((p < 0) ? 1 : 0);
+    const unsigned sm1 = sh - 1u;
+    const uint64_t half = (uint64_t)1u << sm1; /* <= 2^61 */
+    const int64_t bias = (int64_t)half - ((p < 0) ? 1 : 0);
     return rattle_asr64(p + bias, sh);
 }
 
@@ -80,13 +85,13 @@ static bool udiv_round(uint64_t n, uint64_t d, unsigned frac, uint64_t limit, ui
 {
     const uint64_t q0 = n / d;
     uint64_t r = n % d;
-    uint64_t f = 0u;
-    uint64_t res;
     bool ok = true;
 
     if (q0 > (limit >> frac)) {
         ok = false;
     } else {
+        uint64_t f = 0u;
+        uint64_t res;
         if (frac == 0u) {
             /* nothing to add: r is the rounding remainder */
         } else if (r <= (UINT64_MAX >> frac)) {

@@ -36,21 +36,30 @@ rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
         const unsigned p = msb64(x);
         /* m: x normalised to Q1.31 in [1, 2), truncated to 32 significant bits (relative error
          * < 2^-31, i.e. < 0.012 LSB of Q7.24). */
-        const uint32_t m = (p >= 31u) ? (uint32_t)(x >> (p - 31u)) : (uint32_t)(x << (31u - p));
+        uint64_t xn;
+        if (p >= 31u) {
+            const unsigned down = p - 31u;
+            xn = x >> down;
+        } else {
+            const unsigned up = 31u - p;
+            xn = x << up;
+        }
+        const uint32_t m = (uint32_t)xn;
         const uint32_t i = (m >> 25) & (RATTLE_FIX_LOG2_N - 1u); /* segment [1 + i/64, ...) */
         /* y = m * inv_i - 1, |y| < 2^-6, in Q36 (|y36| < 2^31) */
         const uint64_t prod = (uint64_t)m * rattle_fix_log2_inv_q31[i]; /* Q62 */
-        const int64_t y62 = (int64_t)prod - ((int64_t)1 << 62);
-        const int64_t y36 = rattle_asr64(y62 + ((int64_t)1 << 25), 26u);
+        const int64_t y62 = (int64_t)prod - 0x4000000000000000LL;       /* - 2^62 */
+        const int64_t y36 = rattle_asr64(y62 + 0x2000000LL, 26u);       /* rounded */
         /* log2(1 + y) = y (c1 + y (c2 + y (c3 + y c4))), coefficients Q30, result Q30 */
         int64_t t = RATTLE_FIX_LOG2_C4_Q30;
-        t = RATTLE_FIX_LOG2_C3_Q30 + rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u);
-        t = RATTLE_FIX_LOG2_C2_Q30 + rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u);
-        t = RATTLE_FIX_LOG2_C1_Q30 + rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u);
-        const int64_t poly = rattle_asr64(t * y36 + ((int64_t)1 << 35), 36u); /* Q30 */
+        t = RATTLE_FIX_LOG2_C3_Q30 + rattle_asr64((t * y36) + 0x800000000LL, 36u);
+        t = RATTLE_FIX_LOG2_C2_Q30 + rattle_asr64((t * y36) + 0x800000000LL, 36u);
+        t = RATTLE_FIX_LOG2_C1_Q30 + rattle_asr64((t * y36) + 0x800000000LL, 36u);
+        const int64_t poly = rattle_asr64((t * y36) + 0x800000000LL, 36u); /* Q30 */
         const int64_t frac_q30 = (int64_t)rattle_fix_log2_nlog_q30[i] + poly;
         const int64_t ipart = (int64_t)p - (int64_t)frac; /* -63..63 */
-        *out = (rattle_log2_t)((ipart * ((int64_t)1 << 24)) + rattle_asr64(frac_q30 + 32, 6u));
+        const int64_t frac_q24 = rattle_asr64(frac_q30 + 32, 6u);
+        *out = (rattle_log2_t)((ipart * 0x1000000LL) + frac_q24);
     }
     return err;
 }
@@ -58,17 +67,18 @@ rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
 /* 2^g for g in [0, 1) given in Q0.32, as a Q1.31 mantissa in [2^31, 2^32). */
 static uint32_t exp2_frac_q31(uint32_t g)
 {
-    const uint32_t i = g >> 26;                           /* segment i/64 */
-    const uint64_t r = (uint64_t)(g & ((1u << 26) - 1u)); /* Q0.32, < 2^-6 */
+    const uint32_t i = (g >> 26) & (RATTLE_FIX_EXP2_N - 1u); /* segment i/64 */
+    const uint32_t r32 = g & 0x03FFFFFFu;                    /* Q0.32, < 2^-6 */
+    const uint64_t r = r32;
     /* 2^r - 1 in Q0.32 by Horner, all terms non-negative */
     uint64_t t = RATTLE_FIX_EXP2_A4_Q32;
-    t = RATTLE_FIX_EXP2_A3_Q32 + ((t * r + 0x80000000u) >> 32);
-    t = RATTLE_FIX_EXP2_A2_Q32 + ((t * r + 0x80000000u) >> 32);
-    t = RATTLE_FIX_EXP2_A1_Q32 + ((t * r + 0x80000000u) >> 32);
-    const uint64_t q = (t * r + 0x80000000u) >> 32; /* 2^r - 1, Q0.32, < 0.011 */
+    t = RATTLE_FIX_EXP2_A3_Q32 + (((t * r) + 0x80000000u) >> 32);
+    t = RATTLE_FIX_EXP2_A2_Q32 + (((t * r) + 0x80000000u) >> 32);
+    t = RATTLE_FIX_EXP2_A1_Q32 + (((t * r) + 0x80000000u) >> 32);
+    const uint64_t q = ((t * r) + 0x80000000u) >> 32; /* 2^r - 1, Q0.32, < 0.011 */
     const uint64_t base = rattle_fix_exp2_q31[i];
     /* base * 2^r = base + base * (2^r - 1); < 2^32 since 2^g < 2 - 2^-25 */
-    return (uint32_t)(base + ((base * q + 0x80000000u) >> 32));
+    return (uint32_t)(base + (((base * q) + 0x80000000u) >> 32));
 }
 
 rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out)
@@ -93,7 +103,10 @@ rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out)
             *out = (uint64_t)m << (unsigned)s;
         } else if (s >= -32) {
             const unsigned sh = (unsigned)(-s);
-            *out = ((uint64_t)m + ((uint64_t)1u << (sh - 1u))) >> sh;
+            const unsigned sm1 = sh - 1u;
+            const uint64_t half = (uint64_t)1u << sm1;
+            const uint64_t sum = (uint64_t)m + half;
+            *out = sum >> sh;
         } else {
             *out = 0u; /* below 0.5 LSB */
         }
@@ -119,12 +132,16 @@ rattle_err_t rattle_exp_neg_q16(rattle_q16_t x, rattle_q30_t *out)
         const uint32_t f = (uint32_t)u;         /* fraction of u, Q0.32 */
         uint64_t q30;
         if (f == 0u) {
-            q30 = (n <= 30u) ? ((uint64_t)1u << (30u - n)) : 0u;
+            const unsigned e = 30u - n; /* only used when n <= 30 */
+            q30 = (n <= 30u) ? ((uint64_t)1u << e) : 0u;
         } else {
             /* 2^-(n + f) = 2^-(n+1) 2^(1-f); m = 2^(1-f) in Q1.31; Q1.30 result = m 2^-(n+2) */
             const uint64_t m = exp2_frac_q31(0u - f);
             const unsigned sh = n + 2u; /* 2..33 */
-            q30 = (m + ((uint64_t)1u << (sh - 1u))) >> sh;
+            const unsigned sm1 = sh - 1u;
+            const uint64_t half = (uint64_t)1u << sm1;
+            const uint64_t sum = m + half;
+            q30 = sum >> sh;
         }
         *out = (rattle_q30_t)q30;
     }

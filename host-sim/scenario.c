@@ -73,9 +73,9 @@ typedef struct numkey {
 static const numkey_t numkeys[] = {
     {"scenario", "duration", OFF(duration), 1e-3, 3600.0},
     {"scenario", "settle", OFF(settle), 0.0, 3600.0},
-    {"drive", "clutch_stiffness", OFF(clutch_k), 1.0, 1e7},
-    {"drive", "clutch_damping", OFF(clutch_c), 0.0, 1e4},
-    {"drive", "inertia_shaft", OFF(inertia_shaft), 1e-6, 10.0},
+    {"drive", "clutch_stiffness", OFF(clutch_k), 1.0, 1e12},
+    {"drive", "clutch_damping", OFF(clutch_c), 0.0, 1e7},
+    {"drive", "inertia_shaft", OFF(inertia_shaft), 1e-6, 1e4},
     {"plant", "drag_torque", OFF(drag_torque), 0.0, 100.0},
     {"plant", "oil_temp", OFF(oil_temp), -40.0, 150.0},
     {"plant", "tol_t", OFF(tol_t), 1e-16, 1e-6},

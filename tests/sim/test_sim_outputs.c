@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "plant_setup.h"
+#include "sim_drv.h"
 #include "sweep.h"
 
 #if RATTLE_SIM_HAVE_CODEC
@@ -213,6 +214,53 @@ static void test_bad_gearbox_named(void **state)
     assert_non_null(strstr(out, "[drive] phase1"));
 }
 
+/* Driveline drive with a very stiff, damped clutch and a very heavy shaft: the pinion follows
+ * the flywheel, so the RK4 driveline plant must reproduce the event-driven kinematic truth. */
+static void test_driveline_stiff_equals_kinematic(void **state)
+{
+    (void)state;
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    assert_non_null(pl);
+    if (!sim_plant_load(RATTLE_SIM_TEST_SCENARIO, pl, err, sizeof err)) {
+        fail_msg("%s", err);
+    }
+    pl->sc.duration = 0.6;
+    pl->sc.settle = 0.2;
+    pl->sc.trace_rate = 0.0;
+    /* a robustly periodic regime (1 N m drag): at the file's low drag the bounce sequence is
+     * sensitive to any perturbation, e.g. the clutch mode (docs/simulation.md) */
+    pl->sc.drag = SIM_DRAG_CONSTANT;
+    pl->sc.drag_torque = 1.0;
+    assert_true(sim_plant_apply(pl, err, sizeof err));
+    sim_truth_t kin;
+    assert_true(sim_drv_run_pair(pl, &pl->cfg[0], &pl->num, &kin));
+    pl->sc.drive_mode = SIM_DRIVE_DRIVELINE;
+    pl->sc.clutch_k = 1e9;
+    pl->sc.clutch_c = 2e4; /* about 0.3 of critical: the start transient dies out */
+    pl->sc.inertia_shaft = 1.0;
+    sim_drv_result_t res[SIM_MAX_PAIRS];
+    sim_shaft_trace_t sh = {0.0, NULL, 0};
+    if (!sim_drv_run(pl, NULL, &sh, res, err, sizeof err)) {
+        fail_msg("%s", err);
+    }
+    double e = res[0].truth.rms_first / kin.rms_first - 1.0;
+    double wmax = 0.0;
+    for (size_t i = 0; i < sh.n; ++i) {
+        wmax = fmax(wmax, fabs(sh.w[i] - sim_drive_speed(&pl->drive, sh.dt * (double)i)));
+    }
+    printf("driveline (stiff clutch): rms_first %.6g vs kinematic %.6g (%+.2e), max |w_s - "
+           "w_flywheel| %.2e rad/s, %lu vs %lu impacts\n",
+           res[0].truth.rms_first, kin.rms_first, e, wmax, res[0].truth.n_impacts, kin.n_impacts);
+    assert_true(kin.stable && res[0].truth.stable);
+    assert_true(fabs(e) < 1e-3);
+    assert_true(wmax < 0.01);
+    free(res[0].impacts);
+    sim_shaft_free(&sh);
+    sim_plant_free(pl);
+    free(pl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -220,6 +268,7 @@ int main(void)
         cmocka_unit_test(test_bus_log),
         cmocka_unit_test(test_can_error),
         cmocka_unit_test(test_bad_gearbox_named),
+        cmocka_unit_test(test_driveline_stiff_equals_kinematic),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -347,6 +347,44 @@ static void test_sensor(void **state)
     assert_true(fabs(sum / (double)n) < 0.02);
 }
 
+/* A speed profile sampled from the sinusoidal drive (piecewise linear, 20 us steps) gives the
+ * same truth as the closed-form sinusoidal drive. */
+static void test_profile_drive(void **state)
+{
+    (void)state;
+    sim_truth_t a, b;
+    sim_num_t num = {0.0, 0.0, 0.0, 0.0, 0.0};
+    run_table1(&num, 1.0, NULL, &a);
+    size_t n = 30001;
+    double *t = malloc(n * sizeof *t), *w = malloc(n * sizeof *w);
+    assert_non_null(t);
+    assert_non_null(w);
+    for (size_t i = 0; i < n; ++i) {
+        t[i] = 20e-6 * (double)i;
+        w[i] = 83.78 + 12.57 * cos(3.0 * 83.78 * t[i]);
+    }
+    sim_drive_t d = drive1(83.78, 12.57);
+    d.prof_t = t;
+    d.prof_w = w;
+    d.prof_n = n;
+    sim_pair_cfg_t c = table1(1.0);
+    sim_pair_t p;
+    assert_true(sim_pair_init(&p, &c, &d, NULL, 0.0));
+    sim_run_opts_t o;
+    memset(&o, 0, sizeof o);
+    o.t_end = 0.6;
+    o.t_steady = 0.2;
+    assert_true(sim_run_pair(&p, &o, &b));
+    double e = b.rms_first / a.rms_first - 1.0, ev = b.vd_mean / a.vd_mean - 1.0;
+    printf("profile drive: rms_first %.6g vs sinusoid %.6g (%+.2e), v_d %+.2e\n", b.rms_first,
+           a.rms_first, e, ev);
+    assert_true(a.stable && b.stable);
+    assert_true(fabs(e) < 1e-3);
+    assert_true(fabs(ev) < 1e-3);
+    free(t);
+    free(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -357,6 +395,7 @@ int main(void)
         cmocka_unit_test(test_convergence),
         cmocka_unit_test(test_bad_scenarios),
         cmocka_unit_test(test_sensor),
+        cmocka_unit_test(test_profile_drive),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

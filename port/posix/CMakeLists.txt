@@ -4,8 +4,8 @@
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
   return()
 endif()
-if(NOT TARGET rattle_conf)
-  message(STATUS "port/posix: rattle_conf (lib/conf) not available, rattlemon not built")
+if(NOT TARGET rattle_conf OR NOT TARGET rattle_canlog)
+  message(STATUS "port/posix: rattle_conf (lib/conf) or rattle_canlog (tools/canlog) not available, rattlemon not built")
   return()
 endif()
 
@@ -18,7 +18,7 @@ endif()
 
 add_library(rattlemon_app STATIC rmon_app.c rmon_out.c rmon_replay.c)
 target_include_directories(rattlemon_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rattlemon_app PUBLIC rattle rattle_conf PRIVATE m)
+target_link_libraries(rattlemon_app PUBLIC rattle rattle_conf rattle_canlog PRIVATE m)
 target_compile_definitions(rattlemon_app PRIVATE _GNU_SOURCE)
 rattle_warnings(rattlemon_app)
 

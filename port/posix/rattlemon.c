@@ -32,7 +32,7 @@
 #define RX_BATCH      256u /* frames read per wake-up at most (keeps the cycle on time) */
 #define TXQ_LEN       64u  /* transmit queue for ENOBUFS back-pressure */
 #define REOPEN_MIN_MS 100u
-#define REOPEN_MAX_MS 2000u
+#define REOPEN_MAX_MS 1000u
 
 static const char k_usage[] =
     "Usage: rattlemon -i IFACE -c GEARBOX.ini [options]\n"
@@ -91,7 +91,8 @@ typedef struct daemon {
     rmon_log_t log;
     FILE *wlog;
     txq_t txq;
-    bool link_down;
+    bool link_down;    /* ENETDOWN seen and confirmed (counted) */
+    bool down_pending; /* ENETDOWN seen, not yet classified: a removal also starts with it */
     bool gone;
     uint64_t next_reopen_ns;
     unsigned reopen_ms;
@@ -261,6 +262,29 @@ static void print_status(daemon_t *d, const rmon_status_t *st_in)
     }
 }
 
+/* ENETDOWN: the interface went down, or is being removed (the kernel closes it first, then
+ * unregisters it). Classified at the next cycle, so a removal counts only as link_gone. */
+static void note_down(daemon_t *d)
+{
+    if (!d->link_down) {
+        d->down_pending = true;
+    }
+}
+
+static void classify_down(daemon_t *d)
+{
+    if (!d->down_pending) {
+        return;
+    }
+    d->down_pending = false;
+    if (d->gone || !rmon_can_iface_exists(d->o.iface)) {
+        return; /* a removal: ENODEV follows (or has been seen) */
+    }
+    d->link_down = true;
+    d->app->c.link_down++;
+    rmon_log(&d->log, "link", "%s is down (ENETDOWN): socket kept, waiting", d->o.iface);
+}
+
 /* ---- transmit with back-pressure ------------------------------------------------------- */
 static void tx_flush(daemon_t *d)
 {
@@ -275,10 +299,8 @@ static void tx_flush(daemon_t *d)
             write_frame_log(d, f, real_ns());
         } else {
             d->app->c.tx_errors++;
-            if (rc == -ENETDOWN && !d->link_down) {
-                d->link_down = true;
-                d->app->c.link_down++;
-                rmon_log(&d->log, "link", "%s is down (send: ENETDOWN)", d->o.iface);
+            if (rc == -ENETDOWN) {
+                note_down(d);
             }
         }
         d->txq.head = (d->txq.head + 1u) % TXQ_LEN;
@@ -360,11 +382,18 @@ static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_me
         d->link_down = false;
         rmon_log(&d->log, "link", "%s is up again (frames arrive)", d->o.iface);
     }
+    if (d->down_pending) { /* went down and is up again within one cycle */
+        d->down_pending = false;
+        d->app->c.link_down++;
+        rmon_log(&d->log, "link", "%s went down and is up again", d->o.iface);
+    }
 }
 
 static void sock_gone(daemon_t *d)
 {
     rmon_can_close(&d->sock);
+    d->down_pending = false;
+    d->link_down = false;
     if (!d->gone) {
         d->gone = true;
         d->app->c.link_gone++;
@@ -392,11 +421,7 @@ static void rx_drain(daemon_t *d)
             continue;
         }
         if (rc == -ENETDOWN) {
-            if (!d->link_down) {
-                d->link_down = true;
-                d->app->c.link_down++;
-                rmon_log(&d->log, "link", "%s is down (ENETDOWN): socket kept", d->o.iface);
-            }
+            note_down(d);
             continue;
         }
         if (rc == -ENODEV) {
@@ -541,6 +566,8 @@ static int run_live(daemon_t *d)
                 d->app->c.tick_overruns += exp - 1u;
             }
             uint64_t now = mono_ns();
+            rx_drain(d); /* an ENODEV may be queued behind the ENETDOWN */
+            classify_down(d);
             try_reopen(d, now);
             if (d->link_down && !d->gone && iface_up(d)) {
                 d->link_down = false;

@@ -3,11 +3,12 @@
 
 #include <ctype.h>
 #include <errno.h>
-#include <inttypes.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <linux/can.h>
+
+#include "canlog.h"
 
 #define LINE_MAX_LEN 512u
 
@@ -31,102 +32,26 @@ void rmon_replay_close(rmon_replay_t *rp)
     rp->f = NULL;
 }
 
-static int hexval(int c)
+/* Classify what the canlog parser refuses: an error frame (8-digit ID with CAN_ERR_FLAG), a
+ * remote or CAN FD frame (kept and counted, not a parse error), or really malformed (-1). */
+static int classify_other(const char *p, rmon_replay_rec_t *rec)
 {
-    if (c >= '0' && c <= '9') {
-        return c - '0';
-    }
-    c = tolower(c);
-    if (c >= 'a' && c <= 'f') {
-        return c - 'a' + 10;
-    }
-    return -1;
-}
-
-/* "(sec.usec)" -> ns; returns the position after ')' or NULL. */
-static const char *parse_time(const char *p, uint64_t *t_ns)
-{
-    if (*p != '(') {
-        return NULL;
-    }
-    p++;
-    uint64_t sec = 0, frac = 0;
-    unsigned nd = 0, nf = 0;
-    while (isdigit((unsigned char)*p) && nd < 12u) {
-        sec = sec * 10u + (uint64_t)(*p - '0');
-        p++;
-        nd++;
-    }
-    if (nd == 0u || *p != '.') {
-        return NULL;
-    }
-    p++;
-    while (isdigit((unsigned char)*p) && nf < 9u) {
-        frac = frac * 10u + (uint64_t)(*p - '0');
-        p++;
-        nf++;
-    }
-    if (nf == 0u || *p != ')') {
-        return NULL;
-    }
-    for (unsigned i = nf; i < 9u; i++) {
-        frac *= 10u;
-    }
-    *t_ns = sec * 1000000000u + frac;
-    return p + 1;
-}
-
-static int parse_frame(const char *p, rmon_replay_rec_t *rec)
-{
-    uint32_t id = 0;
-    unsigned nid = 0;
-    int h;
-    while ((h = hexval((unsigned char)*p)) >= 0 && nid < 9u) {
-        id = (id << 4) | (uint32_t)h;
-        p++;
-        nid++;
-    }
-    if ((nid != 3u && nid != 8u) || *p != '#') {
+    char *end = NULL;
+    unsigned long id = strtoul(p, &end, 16);
+    if (end == NULL || *end != '#') {
         return -1;
     }
-    p++;
-    if (nid == 8u) {
-        if ((id & CAN_ERR_FLAG) != 0u) {
-            rec->kind = RMON_CAN_RX_ERROR;
-            rec->err_class = id & CAN_ERR_MASK;
-        } else {
-            rec->kind = RMON_CAN_RX_OTHER; /* extended frame */
-        }
+    size_t nid = (size_t)(end - p);
+    if (nid == 8u && (id & CAN_ERR_FLAG) != 0u) {
+        rec->kind = RMON_CAN_RX_ERROR;
+        rec->err_class = (uint32_t)id & CAN_ERR_MASK;
         return 0;
     }
-    if (*p == '#' || *p == 'R' || *p == 'r') {
+    if ((nid == 3u || nid == 8u) && (end[1] == '#' || end[1] == 'R' || end[1] == 'r')) {
         rec->kind = RMON_CAN_RX_OTHER; /* CAN FD or remote frame */
         return 0;
     }
-    unsigned len = 0;
-    uint8_t data[64];
-    while (*p != '\0' && *p != '_' && !isspace((unsigned char)*p)) {
-        if (*p == '.') { /* optional separators "11.22.33" */
-            p++;
-            continue;
-        }
-        int hi = hexval((unsigned char)p[0]);
-        int lo = hi >= 0 ? hexval((unsigned char)p[1]) : -1;
-        if (lo < 0 || len >= sizeof(data)) {
-            return -1;
-        }
-        data[len++] = (uint8_t)((hi << 4) | lo);
-        p += 2;
-    }
-    if (len > CAN_MAX_DLEN) {
-        rec->kind = RMON_CAN_RX_BADLEN;
-        return 0;
-    }
-    rec->kind = RMON_CAN_RX_FRAME;
-    rec->frame.id = id;
-    rec->frame.len = (uint8_t)len;
-    memcpy(rec->frame.data, data, len);
-    return 0;
+    return -1;
 }
 
 int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_t errlen)
@@ -153,23 +78,31 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
             continue;
         }
         memset(rec, 0, sizeof(*rec));
-        p = parse_time(p, &rec->t_ns);
-        if (p == NULL || !isspace((unsigned char)*p)) {
-            snprintf(err, errlen, "%s:%u: expected \"(seconds.fraction) iface frame\"", rp->path,
+        rattle_canlog_rec_t lr;
+        rattle_err_t e = rattle_canlog_parse(p, &lr);
+        if (e == RATTLE_OK) {
+            rec->t_ns = (uint64_t)lr.sec * 1000000000u + (uint64_t)lr.usec * 1000u;
+            rec->frame = lr.frame;
+            rec->kind = lr.extended ? RMON_CAN_RX_OTHER : RMON_CAN_RX_FRAME;
+            return 1;
+        }
+        /* Not a classic data frame: find the time stamp and the frame text ourselves. */
+        unsigned long long sec = 0, usec = 0;
+        int off = 0;
+        char ifn[32];
+        if (sscanf(p, "(%llu.%llu) %31s %n", &sec, &usec, ifn, &off) < 3 || off <= 0) {
+            snprintf(err, errlen, "%s:%u: expected \"(seconds.micro) iface frame\"", rp->path,
                      rp->line);
             return -1;
         }
-        while (isspace((unsigned char)*p)) {
-            p++;
+        rec->t_ns = (uint64_t)sec * 1000000000u + (uint64_t)usec * 1000u;
+        if (e == RATTLE_ERR_LENGTH) {
+            rec->kind = RMON_CAN_RX_BADLEN;
+            return 1;
         }
-        while (*p != '\0' && !isspace((unsigned char)*p)) {
-            p++; /* interface name */
-        }
-        while (isspace((unsigned char)*p)) {
-            p++;
-        }
-        if (parse_frame(p, rec) != 0) {
-            snprintf(err, errlen, "%s:%u: malformed frame", rp->path, rp->line);
+        if (classify_other(p + off, rec) != 0) {
+            snprintf(err, errlen, "%s:%u: malformed frame (%s)", rp->path, rp->line,
+                     rattle_err_str(e));
             return -1;
         }
         return 1;
@@ -178,10 +111,14 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
 
 void rmon_replay_write(FILE *f, uint64_t t_ns, const char *ifname, const rattle_can_frame_t *fr)
 {
-    fprintf(f, "(%" PRIu64 ".%06" PRIu64 ") %s %03" PRIX32 "#", t_ns / 1000000000u,
-            (t_ns % 1000000000u) / 1000u, ifname, fr->id);
-    for (unsigned i = 0; i < fr->len && i < RATTLE_CAN_MAX_LEN; i++) {
-        fprintf(f, "%02X", fr->data[i]);
+    rattle_canlog_rec_t r;
+    memset(&r, 0, sizeof(r));
+    r.sec = (int64_t)(t_ns / 1000000000u);
+    r.usec = (uint32_t)((t_ns % 1000000000u) / 1000u);
+    snprintf(r.iface, sizeof(r.iface), "%s", ifname);
+    r.frame = *fr;
+    char line[RATTLE_CANLOG_LINE_MAX];
+    if (rattle_canlog_format(&r, line, sizeof(line)) > 0) {
+        fputs(line, f);
     }
-    fputc('\n', f);
 }

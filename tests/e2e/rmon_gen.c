@@ -25,6 +25,7 @@
 #include <inttypes.h>
 #include <math.h>
 #include <poll.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,6 +35,7 @@
 #include <unistd.h>
 
 #include <linux/can.h>
+#include <linux/can/error.h>
 #include <linux/can/raw.h>
 
 #include "can_socket.h"
@@ -51,7 +53,8 @@ typedef enum {
     F_UNKNOWN,
     F_RANGE,
     F_MISSING,
-    F_PAUSE
+    F_PAUSE,
+    F_ERRFRAME
 } kind_t;
 
 typedef struct fault {
@@ -64,7 +67,10 @@ typedef struct fault {
 typedef struct expect {
     uint64_t rej_crc, rej_sequence, rej_length, rej_unknown_id, rej_range;
     uint64_t lost_frames, gaps, missing_samples, pauses;
+    uint64_t err_frames;
     uint64_t sent_speed, sent_state, sent_total, late;
+    uint64_t unsent_down, unsent_gone, reopened;
+    uint64_t max_late_ns; /* worst lateness against the schedule */
 } expect_t;
 
 typedef struct gen {
@@ -80,7 +86,23 @@ typedef struct gen {
     fault_t faults[MAX_FAULTS];
     unsigned n_faults;
     expect_t x;
+    bool gone; /* interface removed: wait for SIGUSR1, then re-open */
 } gen_t;
+
+static volatile sig_atomic_t g_resume;
+static volatile sig_atomic_t g_stop;
+
+static void on_stop(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void on_usr1(int sig)
+{
+    (void)sig;
+    g_resume = 1;
+}
 
 static uint64_t mono_ns(void)
 {
@@ -97,14 +119,29 @@ static void sleep_until(uint64_t t_ns)
     }
 }
 
-/* Send with back-pressure: on ENOBUFS wait for POLLOUT (never spin). */
+/* Send with back-pressure: on ENOBUFS wait for POLLOUT (never spin). A frame that cannot be
+ * sent (link down, interface removed) is counted and reported as not sent. */
 static int send_frame(gen_t *g, const rattle_can_frame_t *f)
 {
+    if (g->gone) {
+        g->x.unsent_gone++;
+        return -ENODEV;
+    }
     for (int tries = 0; tries < 1000; tries++) {
         int rc = rmon_can_send(&g->s, f);
         if (rc == 0) {
             g->x.sent_total++;
             return 0;
+        }
+        if (rc == -ENETDOWN) {
+            g->x.unsent_down++;
+            return rc;
+        }
+        if (rc == -ENODEV || rc == -ENXIO) {
+            g->gone = true;
+            rmon_can_close(&g->s);
+            g->x.unsent_gone++;
+            return rc;
         }
         if (rc != -ENOBUFS && rc != -EAGAIN) {
             return rc;
@@ -140,13 +177,13 @@ static void send_speed(gen_t *g)
 {
     rattle_can_frame_t f;
     make_speed(g, &f);
+    g->sample += RATTLE_CODEC_SPEED_SAMPLES;
     if (send_frame(g, &f) == 0) {
         g->x.sent_speed++;
+        g->last_speed = f;
+        g->have_last = true;
+        g->speed_seq++; /* the sequence counts frames on the bus: an outage is not a loss */
     }
-    g->last_speed = f;
-    g->have_last = true;
-    g->speed_seq++;
-    g->sample += RATTLE_CODEC_SPEED_SAMPLES;
 }
 
 static void make_state(gen_t *g, rattle_can_frame_t *f, double oil)
@@ -159,7 +196,6 @@ static void make_state(gen_t *g, rattle_can_frame_t *f, double oil)
     m.clutch_engaged = true;
     m.idle = true;
     (void)rattle_codec_encode_gearbox_state(&m, g->state_ctr, f, NULL);
-    g->state_ctr = (uint8_t)((g->state_ctr + 1u) % 16u);
 }
 
 static void send_state(gen_t *g)
@@ -168,6 +204,7 @@ static void send_state(gen_t *g)
     make_state(g, &f, g->oil);
     if (send_frame(g, &f) == 0) {
         g->x.sent_state++;
+        g->state_ctr = (uint8_t)((g->state_ctr + 1u) % 16u);
     }
 }
 
@@ -226,6 +263,7 @@ static uint64_t inject(gen_t *g, fault_t *ft)
                                     f.data, f.len);
         if (send_frame(g, &f) == 0) {
             g->x.rej_range++;
+            g->state_ctr = (uint8_t)((ctr + 1u) % 16u); /* the counter was valid: consumed */
         }
         break;
     }
@@ -235,6 +273,19 @@ static uint64_t inject(gen_t *g, fault_t *ft)
     case F_PAUSE:
         g->x.pauses++;
         return (uint64_t)ft->arg * 1000000u;
+    case F_ERRFRAME: {
+        /* An error frame as a controller reports it (CAN_ERR_CRTL, RX buffer overflow). */
+        struct can_frame ef;
+        memset(&ef, 0, sizeof(ef));
+        ef.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
+        ef.len = CAN_ERR_DLC;
+        ef.data[1] = CAN_ERR_CRTL_RX_OVERFLOW;
+        if (!g->gone && write(g->s.fd, &ef, sizeof(ef)) == (ssize_t)sizeof(ef)) {
+            g->x.err_frames++;
+            g->x.sent_total++;
+        }
+        break;
+    }
     }
     return 0;
 }
@@ -252,10 +303,11 @@ static int parse_fault(const char *spec, fault_t *ft)
         const char *name;
         kind_t k;
         unsigned lo, hi; /* argument range (0, 0: none) */
-    } tab[] = {
-        {"crc", F_CRC, 0, 0},     {"repeat", F_REPEAT, 0, 0},   {"lost", F_LOST, 1, 3},
-        {"jump", F_JUMP, 4, 14},  {"length", F_LENGTH, 0, 0},   {"unknown", F_UNKNOWN, 0, 0},
-        {"range", F_RANGE, 0, 0}, {"missing", F_MISSING, 0, 0}, {"pause", F_PAUSE, 1, 600000}};
+    } tab[] = {{"crc", F_CRC, 0, 0},          {"repeat", F_REPEAT, 0, 0},
+               {"lost", F_LOST, 1, 3},        {"jump", F_JUMP, 4, 14},
+               {"length", F_LENGTH, 0, 0},    {"unknown", F_UNKNOWN, 0, 0},
+               {"range", F_RANGE, 0, 0},      {"missing", F_MISSING, 0, 0},
+               {"pause", F_PAUSE, 1, 600000}, {"errframe", F_ERRFRAME, 0, 0}};
     for (unsigned i = 0; i < sizeof(tab) / sizeof(tab[0]); i++) {
         if (strcmp(kind, tab[i].name) == 0) {
             if (tab[i].hi != 0u && (n < 3 || arg < tab[i].lo || arg > tab[i].hi)) {
@@ -278,11 +330,14 @@ static void print_expect(const gen_t *g, FILE *f)
             "{\"type\":\"expect\",\"rej_crc\":%" PRIu64 ",\"rej_sequence\":%" PRIu64
             ",\"rej_length\":%" PRIu64 ",\"rej_unknown_id\":%" PRIu64 ",\"rej_range\":%" PRIu64
             ",\"lost_frames\":%" PRIu64 ",\"gaps\":%" PRIu64 ",\"missing_samples\":%" PRIu64
-            ",\"pauses\":%" PRIu64 ",\"sent_speed\":%" PRIu64 ",\"sent_state\":%" PRIu64
-            ",\"sent_total\":%" PRIu64 ",\"late\":%" PRIu64 "}\n",
+            ",\"pauses\":%" PRIu64 ",\"err_frames\":%" PRIu64 ",\"sent_speed\":%" PRIu64
+            ",\"sent_state\":%" PRIu64 ",\"sent_total\":%" PRIu64 ",\"late\":%" PRIu64
+            ",\"unsent_down\":%" PRIu64 ",\"unsent_gone\":%" PRIu64 ",\"reopened\":%" PRIu64
+            ",\"max_late_ms\":%.1f}\n",
             x->rej_crc, x->rej_sequence, x->rej_length, x->rej_unknown_id, x->rej_range,
-            x->lost_frames, x->gaps, x->missing_samples, x->pauses, x->sent_speed, x->sent_state,
-            x->sent_total, x->late);
+            x->lost_frames, x->gaps, x->missing_samples, x->pauses, x->err_frames, x->sent_speed,
+            x->sent_state, x->sent_total, x->late, x->unsent_down, x->unsent_gone, x->reopened,
+            (double)x->max_late_ns * 1e-6);
 }
 
 /* ---- latency listener ----------------------------------------------------------------------- */
@@ -354,7 +409,9 @@ static void lat_report(lat_t *l)
 
 static const char k_usage[] =
     "Usage: rmon-gen -i IFACE [--duration S] [--omega W] [--delta D] [--order N] [--fs HZ]\n"
-    "                [--oil C] [--fault T:KIND[:ARG]]... [--fast N] [--latency]\n";
+    "                [--oil C] [--fault T:KIND[:ARG]]... [--done-file F] [--fast N] [--latency]\n"
+    "SIGINT/SIGTERM stop it (the expected counters are printed); --done-file F is created once\n"
+    "every scripted fault has been sent (after a pause: once sending has resumed).\n";
 
 int main(int argc, char **argv)
 {
@@ -362,13 +419,14 @@ int main(int argc, char **argv)
     const char *ifname = NULL;
     long fast = 0;
     bool latency = false;
+    const char *done_file = NULL;
     g.omega = 83.78;
     g.delta = 12.57;
     g.order = 3.0;
     g.fs = 1000.0;
     g.oil = 70.0;
     g.duration = 5.0;
-    enum { O_DUR = 256, O_OMEGA, O_DELTA, O_ORDER, O_FS, O_OIL, O_FAULT, O_FAST, O_LAT };
+    enum { O_DUR = 256, O_OMEGA, O_DELTA, O_ORDER, O_FS, O_OIL, O_FAULT, O_FAST, O_LAT, O_DONE };
     static const struct option lo[] = {{"interface", required_argument, NULL, 'i'},
                                        {"duration", required_argument, NULL, O_DUR},
                                        {"omega", required_argument, NULL, O_OMEGA},
@@ -379,6 +437,7 @@ int main(int argc, char **argv)
                                        {"fault", required_argument, NULL, O_FAULT},
                                        {"fast", required_argument, NULL, O_FAST},
                                        {"latency", no_argument, NULL, O_LAT},
+                                       {"done-file", required_argument, NULL, O_DONE},
                                        {"help", no_argument, NULL, 'h'},
                                        {NULL, 0, NULL, 0}};
     int c;
@@ -417,6 +476,9 @@ int main(int argc, char **argv)
             break;
         case O_LAT:
             latency = true;
+            break;
+        case O_DONE:
+            done_file = optarg;
             break;
         case 'h':
             fputs(k_usage, stdout);
@@ -469,11 +531,38 @@ int main(int argc, char **argv)
     const uint64_t t0 = mono_ns();
     uint64_t next = t0, next_state = t0;
     const uint64_t t_end = t0 + (uint64_t)(g.duration * 1e9);
-    while (next < t_end) {
+    signal(SIGUSR1, on_usr1);
+    signal(SIGTERM, on_stop);
+    signal(SIGINT, on_stop);
+    bool done_written = false;
+    while (next < t_end && !g_stop) {
+        if (done_file != NULL && !done_written) {
+            bool all = true;
+            for (unsigned i = 0; i < g.n_faults; i++) {
+                all = all && g.faults[i].done;
+            }
+            if (all) { /* every scripted fault is on the bus: the test may stop the receiver */
+                FILE *df = fopen(done_file, "w");
+                if (df != NULL) {
+                    fclose(df);
+                }
+                done_written = true;
+            }
+        }
         sleep_until(next);
+        if (g.gone && g_resume) { /* the test re-created the interface and says go on */
+            if (rmon_can_reopen(&g.s) == 0) {
+                g.gone = false;
+                g.x.reopened++;
+                g_resume = 0;
+            }
+        }
         uint64_t now = mono_ns();
         if (now > next + 10000000u) {
             g.x.late++; /* more than 10 ms behind schedule (a descheduled VM) */
+        }
+        if (now > next && now - next > g.x.max_late_ns) {
+            g.x.max_late_ns = now - next;
         }
         double t = (double)(next - t0) * 1e-9;
         uint64_t pause = 0;

@@ -1,0 +1,151 @@
+/* CRC-32 and the calibration image: check value, serialization independent of padding,
+ * every single-bit flip of a covered field rejected, header errors. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "rattle/calib.h"
+#include "table1.h"
+
+static void test_crc_check_value(void **state)
+{
+    (void)state;
+    const uint8_t msg[] = "123456789";
+    assert_int_equal(rattle_crc32(0u, msg, 9u), 0xCBF43926u);
+    /* continuation */
+    uint32_t c = rattle_crc32(0u, msg, 4u);
+    assert_int_equal(rattle_crc32(c, msg + 4, 5u), 0xCBF43926u);
+    assert_int_equal(rattle_crc32(0u, NULL, 0u), 0u);
+}
+
+static void est_cfg(rattle_est_config_t *e)
+{
+    memset(e, 0, sizeof(*e));
+    e->sample_rate_hz = 1000u;
+    e->cylinders = 6u;
+    e->strokes = 4u;
+    e->speed_min = 20 << 16;
+    e->speed_max = 400 << 16;
+    e->step_max = 20 << 16;
+    e->avg_periods = 8u;
+    e->settle_periods = 4u;
+}
+
+static void build(rattle_calib_t *k, unsigned char fill)
+{
+    memset(k, fill, sizeof(*k)); /* padding and unused pairs hold garbage */
+    k->reserved = 0u;
+    k->n_pairs = 2u;
+    est_cfg(&k->est);
+    k->oil.nu40 = 100000u;
+    k->oil.nu100 = 14000u;
+    rattle_gear_params_t p;
+    rattle_diag_t d;
+    table1_params(&p);
+    assert_int_equal(rattle_gear_coef_init(&p, &k->pair[0], &d), RATTLE_OK);
+    p.half_backlash = 80000u;
+    p.rms_model = 1u;
+    assert_int_equal(rattle_gear_coef_init(&p, &k->pair[1], &d), RATTLE_OK);
+    assert_int_equal(rattle_calib_seal(k), RATTLE_OK);
+}
+
+static void test_seal_verify_and_padding(void **state)
+{
+    (void)state;
+    rattle_calib_t a;
+    rattle_calib_t b;
+    build(&a, 0x00);
+    build(&b, 0xFF);
+    rattle_diag_t d;
+    assert_int_equal(rattle_calib_verify(&a, &d), RATTLE_OK);
+    assert_int_equal(rattle_calib_verify(&b, &d), RATTLE_OK);
+    assert_int_equal(a.crc, b.crc); /* padding and unused pairs are not serialized */
+    /* the reserved byte is not covered */
+    a.reserved = 7u;
+    assert_int_equal(rattle_calib_verify(&a, &d), RATTLE_OK);
+}
+
+/* Flip every bit of every covered field of pair 1 and of the header: each is rejected */
+static void flip_and_expect(rattle_calib_t *k, void *field, size_t size)
+{
+    unsigned char *f = (unsigned char *)field;
+    rattle_diag_t d;
+    for (size_t byte = 0; byte < size; byte++) {
+        for (unsigned bit = 0; bit < 8u; bit++) {
+            f[byte] ^= (unsigned char)(1u << bit);
+            rattle_err_t e = rattle_calib_verify(k, &d);
+            assert_true(e == RATTLE_ERR_CRC || e == RATTLE_ERR_VERSION || e == RATTLE_ERR_CAPACITY);
+            if (e == RATTLE_ERR_CRC) {
+                assert_int_equal(d.field, RATTLE_FIELD_CALIBRATION);
+            }
+            f[byte] ^= (unsigned char)(1u << bit);
+        }
+    }
+    assert_int_equal(rattle_calib_verify(k, &d), RATTLE_OK);
+}
+
+static void test_every_flipped_bit_rejected(void **state)
+{
+    (void)state;
+    rattle_calib_t k;
+    build(&k, 0x00);
+    rattle_gear_coef_t *c = &k.pair[1];
+    flip_and_expect(&k, &c->rb_pinion, sizeof(c->rb_pinion));
+    flip_and_expect(&k, &c->half_backlash, sizeof(c->half_backlash));
+    flip_and_expect(&k, &c->impact_model, sizeof(c->impact_model));
+    flip_and_expect(&k, &c->drag.t_const, sizeof(c->drag.t_const));
+    flip_and_expect(&k, &c->drag.radius, sizeof(c->drag.radius));
+    flip_and_expect(&k, &c->omega_n, sizeof(c->omega_n));
+    flip_and_expect(&k, &c->c19, sizeof(c->c19));
+    flip_and_expect(&k, &c->backlash_q64, sizeof(c->backlash_q64));
+    flip_and_expect(&k, &c->log2_4b, sizeof(c->log2_4b));
+    flip_and_expect(&k, &k.est.sample_rate_hz, sizeof(k.est.sample_rate_hz));
+    flip_and_expect(&k, &k.est.speed_max, sizeof(k.est.speed_max));
+    flip_and_expect(&k, &k.oil.nu100, sizeof(k.oil.nu100));
+    flip_and_expect(&k, &k.crc, sizeof(k.crc));
+    flip_and_expect(&k, &k.n_pairs, sizeof(k.n_pairs));
+    flip_and_expect(&k, &k.magic, sizeof(k.magic));
+}
+
+static void test_header_and_content_errors(void **state)
+{
+    (void)state;
+    rattle_calib_t k;
+    rattle_diag_t d;
+    build(&k, 0x00);
+    k.version = 2u;
+    assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_ERR_VERSION);
+    build(&k, 0x00);
+    k.n_pairs = 9u;
+    assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_ERR_CAPACITY);
+    assert_int_equal(d.field, RATTLE_FIELD_PAIR_COUNT);
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_ERR_CAPACITY);
+    /* a sealed but inconsistent pair (bad model) is still refused, naming the pair */
+    build(&k, 0x00);
+    k.pair[1].rms_model = 3u;
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(d.field, RATTLE_FIELD_RMS_MODEL);
+    assert_int_equal(d.index, 1);
+    /* a sealed image with a bad estimator config */
+    build(&k, 0x00);
+    k.est.sample_rate_hz = 100u;
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_SAMPLE_RATE);
+    assert_int_equal(rattle_calib_verify(NULL, &d), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_calib_seal(NULL), RATTLE_ERR_NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_crc_check_value),
+        cmocka_unit_test(test_seal_verify_and_padding),
+        cmocka_unit_test(test_every_flipped_bit_rejected),
+        cmocka_unit_test(test_header_and_content_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,156 @@
+/* Impact model: classes and v_d against analytic limits of the free flight (computed here, not
+ * from the library), the paper model's closed form, domain errors. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "rattle/impact.h"
+
+static uint64_t q62(double x)
+{
+    return (uint64_t)llround(ldexp(x, 62));
+}
+
+static uint64_t q40(double x)
+{
+    return (uint64_t)llround(ldexp(x, 40));
+}
+
+static double u_of(const rattle_impact_nd_t *o)
+{
+    return exp2((double)o->log2_u / 16777216.0);
+}
+
+/* Near the threshold (rho -> 1, eps small): with delta = sqrt(2 eps), the lead is
+ * d ~ delta^4 (x^3 - x^4/4) / 6 with psi = delta x: maximum 9 delta^4 / 8 at x = 3, return at
+ * x = 4 with speed 8 delta^3 / 3 (single-sided when beta is larger than the maximum). */
+static void test_single_sided_near_threshold(void **state)
+{
+    (void)state;
+    const double eps_list[] = {1e-3, 1e-4, 1e-6};
+    for (size_t i = 0; i < 3; i++) {
+        double eps = eps_list[i];
+        double delta = sqrt(2.0 * eps);
+        rattle_impact_nd_t o;
+        assert_int_equal(rattle_impact_solve_nd(q62(eps), q40(1.0), &o), RATTLE_OK);
+        assert_int_equal(o.klass, RATTLE_IMPACT_SINGLE);
+        assert_int_equal(o.regime, 1);
+        double want = 8.0 * delta * delta * delta / 3.0;
+        /* next order is O(delta) relative */
+        assert_true(fabs(u_of(&o) / want - 1.0) < 2.0 * delta);
+    }
+}
+
+/* Same limit, double-sided: beta below 9 delta^4 / 8 */
+static void test_double_sided_near_threshold(void **state)
+{
+    (void)state;
+    double eps = 1e-4;
+    double delta = sqrt(2.0 * eps);
+    double dmax = 9.0 * pow(delta, 4) / 8.0;
+    rattle_impact_nd_t o;
+    assert_int_equal(rattle_impact_solve_nd(q62(eps), q40(0.5 * dmax), &o), RATTLE_OK);
+    assert_int_equal(o.klass, RATTLE_IMPACT_DOUBLE);
+    assert_int_equal(rattle_impact_solve_nd(q62(eps), q40(1.1 * dmax), &o), RATTLE_OK);
+    assert_int_equal(o.klass, RATTLE_IMPACT_SINGLE);
+}
+
+/* Small backlash, weak drag (rho -> 0): d ~ c psi^3 / 6 reaches beta at psi = (6 beta / c)^(1/3)
+ * with speed c psi^2 / 2. */
+static void test_double_sided_small_backlash(void **state)
+{
+    (void)state;
+    double rho = 1e-3;
+    double beta = 1e-6;
+    double c = sqrt(1.0 - rho * rho);
+    rattle_impact_nd_t o;
+    assert_int_equal(rattle_impact_solve_nd(q62(1.0 - rho), q40(beta), &o), RATTLE_OK);
+    assert_int_equal(o.klass, RATTLE_IMPACT_DOUBLE);
+    assert_int_equal(o.cycle, 0u);
+    double psi = cbrt(6.0 * beta / c);
+    double want = c * psi * psi / 2.0;
+    assert_true(fabs(u_of(&o) / want - 1.0) < 0.01);
+}
+
+/* A backlash far larger than any lead: single-sided after several cycles; the impact speed is
+ * bounded by the envelope: |u| <= 1 + rho + ... and the cycle count is about
+ * (1 + c) / (2 pi rho). */
+static void test_single_sided_many_cycles(void **state)
+{
+    (void)state;
+    double rho = 0.01;
+    rattle_impact_nd_t o;
+    assert_int_equal(rattle_impact_solve_nd(q62(1.0 - rho), q40(1e6), &o), RATTLE_OK);
+    assert_int_equal(o.klass, RATTLE_IMPACT_SINGLE);
+    assert_int_equal(o.regime, 2);
+    double c = sqrt(1.0 - rho * rho);
+    double cycles = (1.0 + c) / (2.0 * 3.14159265358979 * rho);
+    assert_true(fabs((double)o.cycle - cycles) < 3.0);
+    assert_true(u_of(&o) > 0.0 && u_of(&o) < 2.1);
+}
+
+static void test_domain(void **state)
+{
+    (void)state;
+    rattle_impact_nd_t o;
+    assert_int_equal(rattle_impact_solve_nd(0u, q40(1.0), &o), RATTLE_ERR_DOMAIN);
+    assert_int_equal(o.klass, RATTLE_IMPACT_NONE);
+    assert_int_equal(rattle_impact_solve_nd(q62(1.0), q40(1.0), &o), RATTLE_ERR_DOMAIN);
+    assert_int_equal(rattle_impact_solve_nd(q62(0.5), 0u, &o), RATTLE_ERR_DOMAIN);
+    assert_int_equal(rattle_impact_solve_nd(q62(0.5), q40(1.0), NULL), RATTLE_ERR_NULL);
+}
+
+static uint64_t uq32(double x)
+{
+    return (uint64_t)llround(ldexp(x, 32));
+}
+
+/* Eq. 8 flag and the paper model v_d = sqrt(4 b (A - a_w)) */
+static void test_eval_flag_and_paper(void **state)
+{
+    (void)state;
+    rattle_impact_in_t in;
+    double v = 0.59;
+    double om = 251.3;
+    double b = 50e-6;
+    in.v_amp = uq32(v);
+    in.omega = uq32(om);
+    in.backlash_q64 = (uint64_t)llround(ldexp(b, 64));
+    rattle_impact_t out;
+    /* a_w above A: no rattle */
+    in.a_w = uq32(v * om * 1.01);
+    assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_PAPER, &out), RATTLE_OK);
+    assert_int_equal(out.rattle, 0);
+    assert_int_equal(out.klass, RATTLE_IMPACT_NONE);
+    assert_true(out.v_d == 0u);
+    /* a_w at 10 % of A */
+    double aw = 0.1 * v * om;
+    in.a_w = uq32(aw);
+    assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_PAPER, &out), RATTLE_OK);
+    assert_int_equal(out.rattle, 1);
+    double want = sqrt(4.0 * b * (v * om - aw));
+    assert_true(fabs(ldexp((double)out.v_d, -32) / want - 1.0) < 1e-5);
+    /* model outside the enum */
+    assert_int_equal(rattle_impact_eval(&in, 2u, &out), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(rattle_impact_eval(NULL, 0u, &out), RATTLE_ERR_NULL);
+    /* no pinion fluctuation: no rattle */
+    in.v_amp = 0u;
+    assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_KINEMATIC, &out), RATTLE_OK);
+    assert_int_equal(out.rattle, 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_single_sided_near_threshold),
+        cmocka_unit_test(test_double_sided_near_threshold),
+        cmocka_unit_test(test_double_sided_small_backlash),
+        cmocka_unit_test(test_single_sided_many_cycles),
+        cmocka_unit_test(test_domain),
+        cmocka_unit_test(test_eval_flag_and_paper),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,237 @@
+/* The monitor end to end: configuration errors (field, reason, pair index), calls on an unusable
+ * monitor, reports before settling, with a synthetic idle speed signal through the real
+ * estimator, state changes, and the calibration path giving the same reports as the params path. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "rattle/monitor.h"
+#include "rattle_ref/ref_report.h"
+#include "table1.h"
+
+#define PI 3.14159265358979323846
+
+static void est_cfg(rattle_est_config_t *e)
+{
+    memset(e, 0, sizeof(*e));
+    e->sample_rate_hz = 1000u;
+    e->cylinders = 6u;
+    e->strokes = 4u;
+    e->speed_min = 20 << 16;
+    e->speed_max = 400 << 16;
+    e->step_max = 20 << 16;
+    e->avg_periods = 8u;
+    e->settle_periods = 4u;
+}
+
+static rattle_gear_params_t g_params[2];
+
+static void cfg_two(rattle_monitor_config_t *cfg)
+{
+    memset(cfg, 0, sizeof(*cfg));
+    est_cfg(&cfg->est);
+    cfg->oil.nu40 = 100000u;
+    cfg->oil.nu100 = 14000u;
+    table1_params(&g_params[0]);
+    table1_params(&g_params[1]);
+    g_params[1].half_backlash = 120000u;
+    g_params[1].impact_model = 0u;
+    g_params[1].rms_model = 1u;
+    g_params[1].pinion_ratio = 98304u; /* 1.5 */
+    cfg->params = g_params;
+    cfg->calib = NULL;
+}
+
+/* omega = wm + dw cos(3 theta), theta the integrated mean speed; n samples from sample k0 */
+static void push_idle(rattle_monitor_t *mon, unsigned n)
+{
+    static double theta = 0.0;
+    const double wm = 83.78;
+    const double dw = 12.57;
+    for (unsigned i = 0; i < n; i++) {
+        rattle_q16_t s = (rattle_q16_t)lround((wm + dw * cos(3.0 * theta)) * 65536.0);
+        assert_int_equal(rattle_monitor_push(mon, &s, 1u), RATTLE_OK);
+        theta += wm / 1000.0;
+        if (theta > 2.0 * PI) {
+            theta -= 2.0 * PI;
+        }
+    }
+}
+
+static void test_init_errors(void **state)
+{
+    (void)state;
+    rattle_monitor_t mon;
+    rattle_pair_t pairs[2];
+    rattle_monitor_config_t cfg;
+    rattle_diag_t d;
+    cfg_two(&cfg);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 0u, &d), RATTLE_ERR_CAPACITY);
+    assert_int_equal(d.field, RATTLE_FIELD_PAIR_COUNT);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 9u, &d), RATTLE_ERR_CAPACITY);
+    assert_int_equal(rattle_monitor_init(&mon, NULL, pairs, 2u, &d), RATTLE_ERR_NULL);
+    cfg.params = NULL;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_INCONSISTENT);
+    assert_int_equal(d.field, RATTLE_FIELD_CALIBRATION);
+    cfg_two(&cfg);
+    g_params[1].zeta = 5u;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_ZETA);
+    assert_int_equal(d.index, 1);
+    cfg_two(&cfg);
+    cfg.est.sample_rate_hz = 6000u;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(d.field, RATTLE_FIELD_SAMPLE_RATE);
+    /* a model-drag pair makes the oil mandatory */
+    cfg_two(&cfg);
+    g_params[0].drag.mode = 1u;
+    g_params[0].drag.f0 = 2000u;
+    g_params[0].drag.dm = 40000u;
+    g_params[0].drag.density = 870000u;
+    g_params[0].drag.area = 3000u;
+    g_params[0].drag.depth = 30000u;
+    g_params[0].drag.diameter = 100000u;
+    g_params[0].drag.volume = 1000000000u;
+    g_params[0].drag.radius = 50000u;
+    cfg.oil.nu40 = 1u;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_OIL_NU40);
+    /* the failed monitor refuses every call */
+    rattle_report_t rep[2];
+    rattle_q16_t s = 80 << 16;
+    assert_int_equal(rattle_monitor_push(&mon, &s, 1u), RATTLE_ERR_STATE);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_STATE);
+    assert_int_equal(rattle_monitor_set_oil(&mon, 0, 1u), RATTLE_ERR_STATE);
+    assert_int_equal(rattle_monitor_set_state(&mon, 0u), RATTLE_ERR_STATE);
+    assert_int_equal(rattle_monitor_gap(&mon, 3u), RATTLE_ERR_STATE);
+}
+
+static void check_against_ref(const rattle_monitor_t *mon, const rattle_report_t *rep, unsigned i)
+{
+    rattle_est_out_t eo;
+    assert_int_equal(rattle_monitor_est(mon, &eo), RATTLE_OK);
+    rattle_ref_gear_t g;
+    rattle_ref_gear_from_params(&g_params[i], &g);
+    rattle_ref_report_in_t ri = {(double)eo.omega_m / 65536.0, (double)eo.delta_omega / 65536.0,
+                                 3.0, 70.0};
+    rattle_ref_report_t rr;
+    rattle_ref_report_update(&g, NULL, &ri, &rr);
+    assert_int_equal(rep->rattle, rr.rattle);
+    assert_int_equal(rep->impact_class, rr.klass);
+    assert_true(fabs(ldexp((double)rep->v_d, -32) / rr.v_d - 1.0) < 1e-4);
+    assert_true(fabs(ldexp((double)rep->rms, -32) / rr.rms - 1.0) < 1e-4);
+}
+
+static void test_end_to_end(void **state)
+{
+    (void)state;
+    rattle_monitor_t mon;
+    rattle_pair_t pairs[2];
+    rattle_monitor_config_t cfg;
+    rattle_diag_t d;
+    rattle_report_t rep[2];
+    cfg_two(&cfg);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_OK);
+    /* transmission state unset: nothing valid */
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
+    assert_int_equal(rep[0].valid, 0u);
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL), RATTLE_OK);
+    assert_int_equal(rattle_monitor_set_oil(&mon, 70 << 16, 1u), RATTLE_OK);
+    push_idle(&mon, 100u);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
+    assert_int_equal(rep[1].valid, 0u);
+    assert_true(rep[1].status & RATTLE_REPORT_S_EST_NOT_VALID);
+    push_idle(&mon, 2000u);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_OK);
+    for (unsigned i = 0; i < 2; i++) {
+        assert_int_equal(rep[i].pair, i);
+        assert_int_equal(rep[i].valid, RATTLE_REPORT_V_ALL);
+        check_against_ref(&mon, &rep[i], i);
+    }
+    /* pair 1 runs 1.5 times faster than the measured shaft */
+    assert_true(fabs((double)rep[1].omega_pinion / (double)rep[0].omega_pinion - 1.5) < 1e-4);
+    rattle_est_out_t eo;
+    assert_int_equal(rattle_monitor_est(&mon, &eo), RATTLE_OK);
+    assert_true(fabs((double)eo.delta_omega / 65536.0 / 12.57 - 1.0) < 0.02);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 3u), RATTLE_ERR_CAPACITY);
+    assert_int_equal(rattle_monitor_update(&mon, NULL, 1u), RATTLE_ERR_NULL);
+    /* shifting: nothing valid, and the estimator settles again afterwards */
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_SHIFTING), RATTLE_OK);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
+    assert_int_equal(rep[0].valid, 0u);
+    assert_true(rep[0].status & RATTLE_REPORT_S_STATE);
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_IN_GEAR), RATTLE_OK);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
+    assert_true(rep[0].status & RATTLE_REPORT_S_EST_NOT_VALID);
+    push_idle(&mon, 2000u);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_OK);
+    /* a gap resets the estimator */
+    assert_int_equal(rattle_monitor_gap(&mon, 3u), RATTLE_OK);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
+    assert_int_equal(rep[0].valid, 0u);
+    /* an out-of-range state is stored as invalid */
+    assert_int_equal(rattle_monitor_set_state(&mon, 7u), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(mon.trans_state, RATTLE_TRANS_INVALID);
+    assert_true(pairs[0].updates >= 5u && pairs[0].invalid >= 4u);
+}
+
+static void test_calib_path_same_reports(void **state)
+{
+    (void)state;
+    static rattle_calib_t k;
+    rattle_monitor_config_t cfg;
+    cfg_two(&cfg);
+    memset(&k, 0, sizeof(k));
+    k.n_pairs = 2u;
+    k.est = cfg.est;
+    k.oil = cfg.oil;
+    rattle_diag_t d;
+    for (unsigned i = 0; i < 2; i++) {
+        assert_int_equal(rattle_gear_coef_init(&g_params[i], &k.pair[i], &d), RATTLE_OK);
+    }
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    rattle_monitor_t ma;
+    rattle_monitor_t mb;
+    rattle_pair_t pa[2];
+    rattle_pair_t pb[2];
+    assert_int_equal(rattle_monitor_init(&ma, &cfg, pa, 2u, &d), RATTLE_OK);
+    rattle_monitor_config_t cc;
+    memset(&cc, 0, sizeof(cc));
+    cc.calib = &k;
+    assert_int_equal(rattle_monitor_init(&mb, &cc, pb, 1u, &d), RATTLE_ERR_CAPACITY);
+    assert_int_equal(rattle_monitor_init(&mb, &cc, pb, 2u, &d), RATTLE_OK);
+    rattle_monitor_t *m[2] = {&ma, &mb};
+    for (int j = 0; j < 2; j++) {
+        assert_int_equal(rattle_monitor_set_state(m[j], RATTLE_TRANS_NEUTRAL), RATTLE_OK);
+    }
+    for (unsigned i = 0; i < 2500u; i++) {
+        double t = (double)i / 1000.0;
+        rattle_q16_t s = (rattle_q16_t)lround((90.0 + 8.0 * cos(3.0 * 90.0 * t)) * 65536.0);
+        assert_int_equal(rattle_monitor_push(&ma, &s, 1u), RATTLE_OK);
+        assert_int_equal(rattle_monitor_push(&mb, &s, 1u), RATTLE_OK);
+    }
+    rattle_report_t ra[2];
+    rattle_report_t rb[2];
+    assert_int_equal(rattle_monitor_update(&ma, ra, 2u), RATTLE_OK);
+    assert_int_equal(rattle_monitor_update(&mb, rb, 2u), RATTLE_OK);
+    for (unsigned i = 0; i < 2; i++) {
+        assert_int_equal(ra[i].valid, rb[i].valid);
+        assert_true(ra[i].rms == rb[i].rms && ra[i].v_d == rb[i].v_d);
+    }
+    /* a corrupted image is refused */
+    k.pair[0].omega_n ^= 1u;
+    assert_int_equal(rattle_monitor_init(&mb, &cc, pb, 2u, &d), RATTLE_ERR_CRC);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_errors),
+        cmocka_unit_test(test_end_to_end),
+        cmocka_unit_test(test_calib_path_same_reports),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

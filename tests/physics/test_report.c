@@ -1,0 +1,163 @@
+/* Per-pair report: validity bits when inputs are invalid, no-rattle reporting, severity values
+ * against the formulas evaluated here (RMS = v_d omega_n g, index, dB). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "rattle/report.h"
+#include "table1.h"
+
+static void in_table1(rattle_report_in_t *in)
+{
+    memset(in, 0, sizeof(*in));
+    in->omega_m = (rattle_q16_t)lround(83.78 * 65536.0);
+    in->delta_omega = (rattle_q16_t)lround(12.57 * 65536.0);
+    in->half_order = 6u;
+    in->oil_temp = 70 << 16;
+    in->speed_valid = 1u;
+    in->oil_valid = 1u;
+    in->state_ok = 1u;
+}
+
+static void coef_table1(rattle_gear_coef_t *c, uint8_t model)
+{
+    rattle_gear_params_t p;
+    table1_params(&p);
+    p.impact_model = model;
+    rattle_diag_t d;
+    assert_int_equal(rattle_gear_coef_init(&p, c, &d), RATTLE_OK);
+}
+
+static void test_invalid_inputs_give_nothing_valid(void **state)
+{
+    (void)state;
+    rattle_gear_coef_t c;
+    coef_table1(&c, 1u);
+    rattle_report_in_t in;
+    rattle_report_t r;
+    in_table1(&in);
+    in.speed_valid = 0u;
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_ERR_NOT_READY);
+    assert_int_equal(r.valid, 0u);
+    assert_true(r.status & RATTLE_REPORT_S_EST_NOT_VALID);
+    assert_true(r.rms == 0u && r.v_d == 0u && r.rattle == 0u);
+    in_table1(&in);
+    in.state_ok = 0u;
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_ERR_STATE);
+    assert_int_equal(r.valid, 0u);
+    assert_true(r.status & RATTLE_REPORT_S_STATE);
+    in_table1(&in);
+    in.delta_omega = -1;
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_ERR_NOT_READY);
+    assert_int_equal(r.valid, 0u);
+    assert_int_equal(rattle_report_update(NULL, NULL, NULL, &in, &r), RATTLE_ERR_NULL);
+    assert_true(r.status & RATTLE_REPORT_S_COEF);
+    assert_int_equal(r.valid, 0u);
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, NULL), RATTLE_ERR_NULL);
+}
+
+static void test_drag_model_needs_oil(void **state)
+{
+    (void)state;
+    rattle_gear_params_t p;
+    table1_params(&p);
+    p.drag.mode = 1u;
+    p.drag.f0 = 2000u;
+    p.drag.dm = 40000u;
+    p.drag.t1 = 0u;
+    p.drag.density = 870000u;
+    p.drag.area = 3000u;
+    p.drag.depth = 30000u;
+    p.drag.diameter = 100000u;
+    p.drag.volume = 1000000000u;
+    p.drag.radius = 50000u;
+    rattle_gear_coef_t c;
+    rattle_diag_t d;
+    assert_int_equal(rattle_gear_coef_init(&p, &c, &d), RATTLE_OK);
+    rattle_oil_params_t oil = {100000u, 14000u};
+    rattle_report_in_t in;
+    rattle_report_t r;
+    in_table1(&in);
+    in.oil_valid = 0u;
+    assert_int_equal(rattle_report_update(&c, &oil, NULL, &in, &r), RATTLE_ERR_NOT_READY);
+    assert_int_equal(r.valid, RATTLE_REPORT_V_SPEED);
+    assert_true(r.status & RATTLE_REPORT_S_OIL);
+    assert_true(r.t_drag == 0u && r.rms == 0u);
+    /* a temperature outside the drag envelope: the drag error, nothing downstream valid */
+    in_table1(&in);
+    in.oil_temp = 130 << 16;
+    assert_int_equal(rattle_report_update(&c, &oil, NULL, &in, &r), RATTLE_ERR_ABOVE_MAX);
+    assert_true(r.status & RATTLE_REPORT_S_DRAG_ERR);
+    assert_int_equal(r.valid & ~RATTLE_REPORT_V_SPEED, 0u);
+    /* valid oil: a full report */
+    in_table1(&in);
+    assert_int_equal(rattle_report_update(&c, &oil, NULL, &in, &r), RATTLE_OK);
+    assert_true(r.valid & RATTLE_REPORT_V_DRAG);
+    assert_true(r.t_drag > 0u);
+}
+
+static void test_no_rattle(void **state)
+{
+    (void)state;
+    rattle_gear_coef_t c;
+    coef_table1(&c, 1u);
+    rattle_report_in_t in;
+    rattle_report_t r;
+    in_table1(&in);
+    in.delta_omega = (rattle_q16_t)lround(0.01 * 65536.0); /* A = 0.12 m/s^2 < a_w = 2.03 */
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
+    assert_int_equal(r.rattle, 0);
+    assert_int_equal(r.impact_class, RATTLE_IMPACT_NONE);
+    assert_true(r.status & RATTLE_REPORT_S_NO_RATTLE);
+    assert_true(r.valid & RATTLE_REPORT_V_FLAG);
+    assert_true(r.valid & RATTLE_REPORT_V_RMS);
+    assert_false(r.valid & RATTLE_REPORT_V_DB); /* no level of a zero RMS */
+    assert_true(r.rms == 0u && r.v_d == 0u && r.index == 0u);
+}
+
+static void test_severity_values(void **state)
+{
+    (void)state;
+    for (uint8_t model = 0u; model <= 1u; model++) {
+        rattle_gear_coef_t c;
+        coef_table1(&c, model);
+        rattle_report_in_t in;
+        rattle_report_t r;
+        in_table1(&in);
+        assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
+        assert_int_equal(r.valid, RATTLE_REPORT_V_ALL);
+        assert_int_equal(r.rattle, 1);
+        /* Table 1 with 0.05 N m: the wheel crosses the backlash (double-sided) */
+        assert_int_equal(r.impact_class, RATTLE_IMPACT_DOUBLE);
+        double wm = (double)in.omega_m / 65536.0;
+        double dw = (double)in.delta_omega / 65536.0;
+        double a = 0.046985 * dw * 3.0 * wm;
+        double aw = 0.046985 * 0.05 / 1.16e-3;
+        assert_true(fabs(ldexp((double)r.a_pinion, -32) / a - 1.0) < 1e-6);
+        assert_true(fabs(ldexp((double)r.a_w, -32) / aw - 1.0) < 1e-6);
+        double vd = ldexp((double)r.v_d, -32);
+        if (model == 0u) {
+            assert_true(fabs(vd / sqrt(4.0 * 50e-6 * (a - aw)) - 1.0) < 1e-5);
+        }
+        double wn = ldexp((double)c.omega_n, -32);
+        double g = ldexp((double)c.g_approx, -30);
+        double rms = ldexp((double)r.rms, -32);
+        assert_true(fabs(rms / (vd * wn * g) - 1.0) < 1e-5);
+        assert_true(fabs((double)r.index / 65536.0 - rms / 1000.0) < 2e-4 * rms / 1000.0 + 1e-4);
+        assert_true(fabs((double)r.level_db / 65536.0 - 20.0 * log10(rms / 1000.0)) < 1e-3);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_invalid_inputs_give_nothing_valid),
+        cmocka_unit_test(test_drag_model_needs_oil),
+        cmocka_unit_test(test_no_rattle),
+        cmocka_unit_test(test_severity_values),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

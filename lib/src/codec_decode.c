@@ -23,15 +23,17 @@ static rattle_err_t decode_slot(const rattle_can_frame_t *frame, rattle_codec_ms
 {
     switch (out->slot) {
     case RATTLE_CODEC_SLOT_PINION_SPEED:
-        return rattle_codec_decode_pinion_speed(frame, &out->u.pinion_speed);
+        return rattle_codec_unpack_pinion_speed(frame, &out->u.pinion_speed);
     case RATTLE_CODEC_SLOT_GEARBOX_STATE:
-        return rattle_codec_decode_gearbox_state(frame, &out->u.gearbox_state, NULL);
+        return rattle_codec_unpack_gearbox_state(frame, &out->u.gearbox_state);
     case RATTLE_CODEC_SLOT_ESTIMATOR_STATUS:
-        return rattle_codec_decode_estimator_status(frame, &out->u.estimator_status, NULL);
+        return rattle_codec_unpack_estimator_status(frame, &out->u.estimator_status);
     case RATTLE_CODEC_SLOT_DIAGNOSTICS:
-        return rattle_codec_decode_diagnostics(frame, &out->u.diagnostics, NULL);
+        return rattle_codec_unpack_diagnostics(frame, &out->u.diagnostics);
     default:
-        return rattle_codec_decode_rattle_status(frame, &out->u.rattle_status, NULL);
+        return rattle_codec_unpack_rattle_status(
+            frame, (uint8_t)((unsigned)out->slot - (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0),
+            &out->u.rattle_status);
     }
 }
 

@@ -65,6 +65,13 @@ rattle_err_t rattle_codec_decode_diagnostics(const rattle_can_frame_t *frame,
     if (counter != NULL) {
         *counter = (uint8_t)(frame->data[1] & 0x0Fu);
     }
+    return rattle_codec_unpack_diagnostics(frame, m);
+}
+
+rattle_err_t rattle_codec_unpack_diagnostics(const rattle_can_frame_t *frame,
+                                             rattle_msg_diagnostics_t *m)
+{
+    rattle_msg_diagnostics_t out = {0};
     for (unsigned i = 0; i < DG_NUM; i++) {
         *field(&out, i) = (uint32_t)rattle_codec_get(frame->data, &sig_cnt[i]);
     }

@@ -74,6 +74,15 @@ rattle_err_t rattle_codec_decode_estimator_status(const rattle_can_frame_t *fram
     if (counter != NULL) {
         *counter = (uint8_t)(frame->data[1] & 0x0Fu);
     }
+    return rattle_codec_unpack_estimator_status(frame, m);
+}
+
+rattle_err_t rattle_codec_unpack_estimator_status(const rattle_can_frame_t *frame,
+                                                  rattle_msg_estimator_status_t *m)
+{
+    rattle_msg_estimator_status_t out = {0};
+    *m = out;
+    rattle_err_t e;
     int32_t st = rattle_codec_get(frame->data, &sig_state);
     e = rattle_codec_range(st, &sig_state);
     if (e != RATTLE_OK) {

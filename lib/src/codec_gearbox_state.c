@@ -37,17 +37,22 @@ rattle_err_t rattle_codec_encode_gearbox_state(const rattle_msg_gearbox_state_t 
     return s != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }
 
+static void clear(rattle_msg_gearbox_state_t *m)
+{
+    m->oil_temp = 0;
+    m->oil_temp_valid = false;
+    m->trans_state = RATTLE_CODEC_TRANS_INVALID;
+    m->clutch_engaged = false;
+    m->idle = false;
+}
+
 rattle_err_t rattle_codec_decode_gearbox_state(const rattle_can_frame_t *frame,
                                                rattle_msg_gearbox_state_t *m, uint8_t *counter)
 {
     if (frame == NULL || m == NULL) {
         return RATTLE_ERR_NULL;
     }
-    m->oil_temp = 0;
-    m->oil_temp_valid = false;
-    m->trans_state = RATTLE_CODEC_TRANS_INVALID;
-    m->clutch_engaged = false;
-    m->idle = false;
+    clear(m);
     rattle_err_t e = rattle_codec_frame_check(frame, RATTLE_CODEC_SLOT_GEARBOX_STATE);
     if (e != RATTLE_OK) {
         return e;
@@ -55,6 +60,14 @@ rattle_err_t rattle_codec_decode_gearbox_state(const rattle_can_frame_t *frame,
     if (counter != NULL) {
         *counter = (uint8_t)(frame->data[1] & 0x0Fu);
     }
+    return rattle_codec_unpack_gearbox_state(frame, m);
+}
+
+rattle_err_t rattle_codec_unpack_gearbox_state(const rattle_can_frame_t *frame,
+                                               rattle_msg_gearbox_state_t *m)
+{
+    clear(m);
+    rattle_err_t e;
     int32_t raw = rattle_codec_get(frame->data, &sig_oil);
     bool valid = raw != sig_oil.na;
     if (valid) {

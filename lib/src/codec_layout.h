@@ -55,6 +55,17 @@ rattle_err_t rattle_codec_frame_end(rattle_can_frame_t *frame, rattle_codec_slot
 /* Check a received frame against a slot: ID (RATTLE_ERR_UNKNOWN_ID), length
  * (RATTLE_ERR_LENGTH) and CRC (RATTLE_ERR_CRC). */
 rattle_err_t rattle_codec_frame_check(const rattle_can_frame_t *frame, rattle_codec_slot_t slot);
+/* Unpack a frame already checked (ID, length, E2E) into its message: range checks only. */
+rattle_err_t rattle_codec_unpack_pinion_speed(const rattle_can_frame_t *frame,
+                                              rattle_msg_pinion_speed_t *m);
+rattle_err_t rattle_codec_unpack_gearbox_state(const rattle_can_frame_t *frame,
+                                               rattle_msg_gearbox_state_t *m);
+rattle_err_t rattle_codec_unpack_rattle_status(const rattle_can_frame_t *frame, uint8_t pair,
+                                               rattle_msg_rattle_status_t *m);
+rattle_err_t rattle_codec_unpack_estimator_status(const rattle_can_frame_t *frame,
+                                                  rattle_msg_estimator_status_t *m);
+rattle_err_t rattle_codec_unpack_diagnostics(const rattle_can_frame_t *frame,
+                                             rattle_msg_diagnostics_t *m);
 
 // clang-format off
 /* PinionSpeed 0x0C0, cycle 3 ms */

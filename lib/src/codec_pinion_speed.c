@@ -50,6 +50,14 @@ rattle_err_t rattle_codec_decode_pinion_speed(const rattle_can_frame_t *frame,
     if (e != RATTLE_OK) {
         return e;
     }
+    return rattle_codec_unpack_pinion_speed(frame, m);
+}
+
+rattle_err_t rattle_codec_unpack_pinion_speed(const rattle_can_frame_t *frame,
+                                              rattle_msg_pinion_speed_t *m)
+{
+    clear(m);
+    rattle_err_t e;
     rattle_msg_pinion_speed_t out;
     out.seq = (uint8_t)((rattle_codec_get(frame->data, &sig_seq) << 4) | (frame->data[1] & 0x0F));
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {

@@ -87,7 +87,17 @@ rattle_err_t rattle_codec_decode_rattle_status(const rattle_can_frame_t *frame,
     if (counter != NULL) {
         *counter = (uint8_t)(frame->data[1] & 0x0Fu);
     }
-    out.pair = (uint8_t)((unsigned)slot - (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0);
+    return rattle_codec_unpack_rattle_status(
+        frame, (uint8_t)((unsigned)slot - (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0), m);
+}
+
+rattle_err_t rattle_codec_unpack_rattle_status(const rattle_can_frame_t *frame, uint8_t pair,
+                                               rattle_msg_rattle_status_t *m)
+{
+    rattle_msg_rattle_status_t out = {0};
+    *m = out;
+    rattle_err_t e;
+    out.pair = pair;
     if (rattle_codec_get(frame->data, &sig_valid) != 0) {
         int32_t cls = rattle_codec_get(frame->data, &sig_class);
         if (cls > (int32_t)RATTLE_CODEC_IMPACT_DOUBLE) {

@@ -37,3 +37,10 @@ if(TARGET rattle_canlog)
                    $<TARGET_FILE:test_canlog> ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(canlog canlog_log2long PROPERTIES LABELS unit)
 endif()
+
+# Benchmark: figures only, never a timing pass/fail (label bench).
+add_executable(bench_codec bench_codec.c)
+target_link_libraries(bench_codec PRIVATE rattle)
+rattle_warnings(bench_codec)
+add_test(NAME codec_bench COMMAND bench_codec)
+set_tests_properties(codec_bench PROPERTIES LABELS bench)

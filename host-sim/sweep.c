@@ -102,6 +102,7 @@ int sim_cmd_sweep(int argc, char **argv)
         fprintf(stderr, "rattle-sim: %s\n", err);
     }
     if (rc == 0 && plot) {
+        fflush(stdout);
         char cmd[4096];
         snprintf(cmd, sizeof cmd, "'%s' '%s' '%s/fig9.csv' '%s'", RATTLE_SIM_PYTHON,
                  RATTLE_SIM_PLOT_SCRIPT, out, out);
@@ -172,6 +173,7 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
         fprintf(report, "%-9s %7s %10s %10s %8s %8s %8s  %s\n", "param", "factor", "value",
                 "rms_sim", "sim", "eq19", "kin", "regime");
     }
+    double lx[5], ly[3][5]; /* log factor, log norms (sim, eq19, kin) of the backlash rows */
     for (int p = 0; p < 4; ++p) {
         for (unsigned i = 0; i < 5; ++i) {
             sim_pair_cfg_t c;
@@ -193,6 +195,12 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
             double sn = tr.rms_first / tb.rms_first;
             double en = sim_eq19_coeff(&c) / e19_base;
             double kn = lk.rms / lb.rms;
+            if (p == 0) {
+                lx[i] = log(factor);
+                ly[0][i] = log(sn);
+                ly[1][i] = log(en);
+                ly[2][i] = log(kn);
+            }
             fprintf(f, "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", param_names[p], factor, value,
                     tr.rms_first, sn, en, kn);
             const char *reg = tr.regime == SIM_CLASS_DOUBLE
@@ -213,5 +221,25 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
     }
     fclose(f);
     fclose(fd);
+    if (report != NULL) {
+        /* least-squares exponent of RMS ~ b^n over the five backlash cases */
+        double n[3];
+        for (int k = 0; k < 3; ++k) {
+            double mx = 0.0, my = 0.0, sxy = 0.0, sxx = 0.0;
+            for (int i = 0; i < 5; ++i) {
+                mx += lx[i] / 5.0;
+                my += ly[k][i] / 5.0;
+            }
+            for (int i = 0; i < 5; ++i) {
+                sxy += (lx[i] - mx) * (ly[k][i] - my);
+                sxx += (lx[i] - mx) * (lx[i] - mx);
+            }
+            n[k] = sxy / sxx;
+        }
+        fprintf(report,
+                "backlash exponent n of RMS ~ b^n (log-log fit, b/3 .. 5b/3): simulation %.3f, "
+                "Eq. 19 %.3f, kinematic %.3f\n",
+                n[0], n[1], n[2]);
+    }
     return 0;
 }

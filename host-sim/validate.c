@@ -94,6 +94,35 @@ static void summary(FILE *f, const vcase_t *c, size_t n, const char *title, int 
     }
 }
 
+/* Kinematic-model error of the stable rattle cases grouped by one grid coordinate. */
+static void by_group(FILE *f, const vcase_t *c, size_t n, const char *name, int which,
+                     const double *vals, size_t nv)
+{
+    double *e = malloc(n * sizeof *e);
+    if (e == NULL) {
+        return;
+    }
+    fprintf(f, "kinematic |error| by %s:", name);
+    for (size_t j = 0; j < nv; ++j) {
+        size_t m = 0, within = 0;
+        for (size_t i = 0; i < n; ++i) {
+            double x = which == 0 ? c[i].wm : (which == 1 ? c[i].dw : c[i].oil);
+            if (!c[i].lib_ok || !c[i].stable || c[i].regime == 0 || x != vals[j]) {
+                continue;
+            }
+            e[m++] = fabs(c[i].err[1]);
+            within += fabs(c[i].err[1]) <= 0.10;
+        }
+        if (m > 0) {
+            double med = pct(e, m, 0.5), mx = pct(e, m, 1.0);
+            fprintf(f, "  %g: median %.1f%% max %.1f%% (%zu/%zu within 10%%)", vals[j], 100 * med,
+                    100 * mx, within, m);
+        }
+    }
+    fprintf(f, "\n");
+    free(e);
+}
+
 int sim_cmd_validate(int argc, char **argv)
 {
     const char *out = NULL, *scen = sim_default_scenario();
@@ -269,6 +298,30 @@ int sim_cmd_validate(int argc, char **argv)
         summary(o, cs, nc, "stable rattle, all", 0);
         summary(o, cs, nc, "stable rattle, single-sided", 1);
         summary(o, cs, nc, "stable rattle, double-sided", 2);
+        by_group(o, cs, nc, "omega_m (rad/s)", 0, wms, nwm);
+        by_group(o, cs, nc, "dw (rad/s)", 1, dws, ndw);
+        by_group(o, cs, nc, "oil (degC)", 2, oils, noil);
+        {
+            unsigned long unst = 0;
+            for (size_t i = 0; i < nc; ++i) {
+                unst += cs[i].lib_ok && cs[i].regime != 0 && !cs[i].stable;
+            }
+            double *e = malloc(nc * sizeof *e);
+            size_t m = 0, within = 0;
+            for (size_t i = 0; e != NULL && i < nc; ++i) {
+                if (cs[i].lib_ok && cs[i].regime != 0 && !cs[i].stable) {
+                    e[m++] = fabs(cs[i].err[1]);
+                    within += fabs(cs[i].err[1]) <= 0.10;
+                }
+            }
+            if (m > 0) {
+                fprintf(o,
+                        "unsteady rattle (class changes or cv(v_d) >= 5 %%): %lu cases, kinematic "
+                        "|error| median %.1f%%, max %.1f%%, %zu within 10%%\n",
+                        unst, 100 * pct(e, m, 0.5), 100 * pct(e, m, 1.0), within);
+            }
+            free(e);
+        }
         /* where the kinematic model misses by more than 10 % */
         unsigned long shown = 0, total = 0;
         for (size_t i = 0; i < nc; ++i) {

@@ -49,5 +49,9 @@ int main(void)
            (t1 - t0) / N, N / (t1 - t0) * 1e3);
     printf("encode RattleStatus (4 scaled fields + E2E P2 protect): %.1f ns/frame\n",
            (t3 - t2) / N);
+    printf("sizes: rattle_can_frame_t %zu B, rattle_e2e_p2_rx_t %zu B, rattle_codec_rx_t %zu B "
+           "(all 12 receivers), rattle_codec_msg_t %zu B\n",
+           sizeof(rattle_can_frame_t), sizeof(rattle_e2e_p2_rx_t), sizeof(rattle_codec_rx_t),
+           sizeof(rattle_codec_msg_t));
     return sink == 42 ? 1 : 0;
 }

@@ -141,13 +141,6 @@ rattle_warnings(rattle_cm_can)
 rattle_cm_image(cm_test_can_ring SOURCES test/test_can_ring.c ${TT_SOURCES} LIBS rattle_cm_can)
 rattle_cm_test(target.can.ring cm_test_can_ring)
 
-# --- benchmark image (instruction counts, state sizes, measured stack); run by `report` -------
-cm_lib_has(CM_HAVE_EST rattle_est_init rattle_est_push rattle_est_get)
-if(CM_HAVE_EST)
-  rattle_cm_image(cm_bench SOURCES bench/bench_main.c bench/bench_signal.c target/bench_mark.c
-    LIBS rattle INCLUDES ${CM_DIR}/bench)
-endif()
-
 # --- analysis build of lib: same sources and flags as `rattle`, plus the call graph ------------
 add_library(cm_lib_callgraph OBJECT ${CM_LIB_SOURCES})
 target_include_directories(cm_lib_callgraph PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
@@ -217,6 +210,10 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
       SOURCES target/ecu_main.c target/replay_hal.c ${tab}
       LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay)
     rattle_cm_test(target.replay.${name} cm_ecu_${name})
+    # the same image printing every status frame as a candump -L line (for docs and diffing)
+    rattle_cm_image(cm_ecu_${name}_print
+      SOURCES target/ecu_main.c target/replay_hal.c ${tab}
+      LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay DEFS RATTLE_ECU_PRINT=1)
   endfunction()
   cm_replay(sim ${CM_DIR}/replay/idle_table1.log)
   cm_replay(faults ${CM_GEN}/faults.log)
@@ -225,4 +222,15 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
     ${CMAKE_CURRENT_BINARY_DIR}/cm_ecu.elf DEPENDS cm_ecu_sim VERBATIM)
 else()
   message(STATUS "port/cortex-m: monitor/calib/codec/conf not complete yet; ECU image skipped")
+endif()
+
+# --- benchmark image (instruction counts, state sizes, measured stack); run by `report` -------
+cm_lib_has(CM_HAVE_EST rattle_est_init rattle_est_push rattle_est_get rattle_codec_decode)
+if(CM_HAVE_EST)
+  rattle_cm_image(cm_bench SOURCES bench/bench_main.c bench/bench_signal.c target/bench_mark.c
+    LIBS rattle INCLUDES ${CM_DIR}/bench)
+  if(TARGET rattle_cm_app)
+    target_link_libraries(cm_bench PRIVATE rattle_cm_app)
+    target_compile_definitions(cm_bench PRIVATE RATTLE_CM_HAVE_MONITOR=1)
+  endif()
 endif()

@@ -6,8 +6,17 @@
 
 #include "bench_mark.h"
 #include "bench_signal.h"
+#include "rattle/codec.h"
 #include "rattle/estimator.h"
 #include "semihost.h"
+
+#ifndef RATTLE_CM_HAVE_MONITOR
+#define RATTLE_CM_HAVE_MONITOR 0 /* 1 once lib has the monitor (set by CMakeLists.txt) */
+#endif
+#if RATTLE_CM_HAVE_MONITOR
+#include "ecu_app.h"
+#include "rattle/monitor.h"
+#endif
 
 int main(void);
 
@@ -77,11 +86,117 @@ static const rattle_est_config_t est_cfg = {
     .settle_periods = 2u,
 };
 
+#if RATTLE_CM_HAVE_MONITOR
+/* The paper's Table 1 pair with the drag of examples/table1.ini (units of params.h). */
+static const rattle_gear_params_t table1 = {
+    .inertia_w = 1160000u,
+    .stiffness = 240000000u,
+    .zeta = 60000u,
+    .half_backlash = 50000u,
+    .rb_pinion = 46985u,
+    .rb_wheel = 46985u,
+    .pinion_ratio = 65536u,
+    .rms_ref = 1000000u,
+    .impact_model = RATTLE_IMPACT_PAPER,
+    .rms_model = RATTLE_RMS_APPROX,
+    .drag = {.mode = RATTLE_DRAG_MODEL,
+             .f0 = 2000u,
+             .dm = 46000u,
+             .t1 = 110u,
+             .density = 870000u,
+             .area = 6300u,
+             .depth = 30000u,
+             .diameter = 100000u,
+             .volume = 1500000u,
+             .radius = 50000u},
+};
+static rattle_gear_params_t params8[RATTLE_CALIB_MAX_PAIRS];
+static rattle_monitor_t mon;
+static rattle_pair_t pairs[RATTLE_CALIB_MAX_PAIRS];
+static rattle_report_t reports[RATTLE_CALIB_MAX_PAIRS];
+
+static int bench_monitor(bench_signal_t *sig)
+{
+    rattle_diag_t diag;
+    for (unsigned p = 0; p < RATTLE_CALIB_MAX_PAIRS; p++) {
+        params8[p] = table1;
+    }
+    const rattle_monitor_config_t cfg = {.est = est_cfg,
+                                         .oil = {.nu40 = 100000u, .nu100 = 15000u},
+                                         .params = params8,
+                                         .calib = NULL};
+    if (rattle_monitor_init(&mon, &cfg, pairs, RATTLE_CALIB_MAX_PAIRS, &diag) != RATTLE_OK) {
+        rattle_semihost_puts("monitor config rejected\n");
+        return 1;
+    }
+    (void)rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL);
+    (void)rattle_monitor_set_oil(&mon, 70 << 16, 1u);
+    for (int i = 0; i < 600; i++) {
+        const rattle_q16_t x = bench_signal_next(sig);
+        (void)rattle_monitor_push(&mon, &x, 1u);
+    }
+    phase(5, "rattle_monitor_push, 1 sample per call");
+    for (int i = 0; i < 1000; i++) {
+        const rattle_q16_t x = bench_signal_next(sig);
+        rattle_mark_start();
+        (void)rattle_monitor_push(&mon, &x, 1u);
+        rattle_mark_stop();
+    }
+    phase(6, "rattle_monitor_update, 1 pair (full update)");
+    const uintptr_t sp0 = current_sp();
+    const uintptr_t painted = stack_paint();
+    rattle_err_t e = RATTLE_OK;
+    for (int i = 0; i < 20; i++) {
+        for (int k = 0; k < 100; k++) { /* 100 ms of samples between updates */
+            const rattle_q16_t x = bench_signal_next(sig);
+            (void)rattle_monitor_push(&mon, &x, 1u);
+        }
+        rattle_mark_start();
+        e = rattle_monitor_update(&mon, reports, 1u);
+        rattle_mark_stop();
+    }
+    figure("stack of rattle_monitor_update (measured, incl. call)", stack_used(painted, sp0), "B");
+    figure("rattle_monitor_update result (0 = RATTLE_OK)", (uint64_t)(uint32_t)-e, "");
+    figure("report valid bits of pair 0", reports[0].valid, "");
+    phase(7, "rattle_monitor_update, 8 pairs");
+    for (int i = 0; i < 10; i++) {
+        rattle_mark_start();
+        (void)rattle_monitor_update(&mon, reports, RATTLE_CALIB_MAX_PAIRS);
+        rattle_mark_stop();
+    }
+    return 0;
+}
+#endif
+
+static void bench_codec(void)
+{
+    rattle_codec_rx_t rx;
+    (void)rattle_codec_rx_init(&rx);
+    phase(4, "rattle_codec_decode, 1 PinionSpeed frame (E2E check + 3 samples)");
+    for (unsigned i = 0; i < 50u; i++) {
+        const rattle_msg_pinion_speed_t m = {.seq = (uint8_t)i,
+                                             .speed = {80 << 16, 81 << 16, 82 << 16}};
+        rattle_can_frame_t f;
+        (void)rattle_codec_encode_pinion_speed(&m, &f, NULL);
+        rattle_codec_msg_t msg;
+        rattle_mark_start();
+        (void)rattle_codec_decode(&rx, &f, &msg);
+        rattle_mark_stop();
+    }
+}
+
 int main(void)
 {
     bench_signal_t sig;
     rattle_diag_t diag;
     figure("sizeof(rattle_est_t)", sizeof(rattle_est_t), "B");
+#if RATTLE_CM_HAVE_MONITOR
+    figure("sizeof(rattle_pair_t)", sizeof(rattle_pair_t), "B");
+    figure("sizeof(rattle_monitor_t)", sizeof(rattle_monitor_t), "B");
+    figure("sizeof(rattle_report_t)", sizeof(rattle_report_t), "B");
+    figure("sizeof(rattle_ecu_t) (whole application, 8 pairs)", sizeof(rattle_ecu_t), "B");
+#endif
+    figure("sizeof(rattle_codec_rx_t)", sizeof(rattle_codec_rx_t), "B");
 
     /* phase 0: empty windows (the fixed cost of the markers, subtracted by insn_count.py) */
     rattle_semihost_puts("phase 0 empty window\n");
@@ -132,6 +247,12 @@ int main(void)
     }
     figure("estimator omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
     figure("estimator delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
+    bench_codec();
+#if RATTLE_CM_HAVE_MONITOR
+    if (bench_monitor(&sig) != 0) {
+        return 1;
+    }
+#endif
     rattle_mark_phase();
     return 0;
 }

@@ -231,6 +231,20 @@ int main(void)
                n_fail_settle, SETTLE + AVG + 2u);
         fail = 1;
     }
+    free(fx_err.v);
+    free(rf_err.v);
+    free(settle_cyc.v);
+    free(settle_per.v);
+    free(outside.v);
+    for (size_t k = 0; k < 6u; k++) {
+        free(settle_by_engine[k].v);
+        if (k < 5u) {
+            free(by_dw[k].v);
+        }
+        if (k < 4u) {
+            free(by_drift[k].v);
+        }
+    }
     printf("%s\n", fail ? "FAILED" : "PASSED");
     return fail;
 }

@@ -68,6 +68,8 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
         }
         s->omega[k] = w;
         s->phase[k] = f->phase[k];
+        s->ph_re[k] = cos(w * t0 + f->phase[k]);
+        s->ph_im[k] = sin(w * t0 + f->phase[k]);
         s->P[k] = f->amp[k] * re / d;
         s->Q[k] = -f->amp[k] * im / d;
         s->p2max += w * w * sqrt(s->P[k] * s->P[k] + s->Q[k] * s->Q[k]);
@@ -136,7 +138,7 @@ double sim_lin2_accel_bound(const sim_lin2_t *s, double t)
 static double complex int_exp(double complex mu, double complex ea, double complex eb, double d)
 {
     double complex x = mu * d;
-    if (cabs(x) < 1e-3) {
+    if (fabs(creal(x)) + fabs(cimag(x)) < 1e-3) {
         return ea * d * (1.0 + x / 2.0 + x * x / 6.0 + x * x * x / 24.0 + x * x * x * x / 120.0);
     }
     return (eb - ea) / mu;
@@ -170,7 +172,7 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
         double w = s->omega[k];
         l[n] = CMPLX(0.0, 1.0) * w;
         c[n] = (wv * l[n] + wy) * (s->Q[k] - CMPLX(0.0, 1.0) * s->P[k]) *
-               cexp(CMPLX(0.0, 1.0) * (w * s->t0 + s->phase[k]));
+               CMPLX(s->ph_re[k], s->ph_im[k]);
         ++n;
     }
     l[n] = 0.0;

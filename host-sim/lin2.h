@@ -38,6 +38,8 @@ typedef struct sim_lin2 {
     double Q[SIM_MAX_ORDERS];     /* particular cos coefficient */
     double omega[SIM_MAX_ORDERS]; /* W_k, rad/s */
     double phase[SIM_MAX_ORDERS]; /* phi_k, rad */
+    double ph_re[SIM_MAX_ORDERS]; /* cos(W_k t0 + phi_k) (for the exact integral) */
+    double ph_im[SIM_MAX_ORDERS]; /* sin(W_k t0 + phi_k) */
     double h2max0;                /* bound of |h''| at t0 (decays for t > t0) */
     double p2max;                 /* bound of |y_p''| for all t */
 } sim_lin2_t;

@@ -89,8 +89,9 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
         double t_b = p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5);
         double rate = fabs(t_a - t_b) * wdot; /* bound of |dT/dt|, N m/s */
         double tq0 = fabs(0.5 * (t_a + t_b));
-        if (rate * piece_dt > p->num.drag_tol * tq0) {
-            piece_dt = p->num.drag_tol * tq0 / rate;
+        double tol = p->num.drag_tol;
+        if (rate * piece_dt > tol * tq0) {
+            piece_dt = tol * tq0 / rate;
         }
         if (piece_dt < 1e-3 * p->num.drag_dt) {
             piece_dt = 1e-3 * p->num.drag_dt;

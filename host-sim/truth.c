@@ -63,10 +63,18 @@ typedef struct acc {
 static void on_interval(void *ctx, const sim_pair_t *p, double ta, double tb)
 {
     acc_t *a = ctx;
+    double full = -1.0; /* integral over the whole interval, computed once when needed */
     for (unsigned i = 0; i < a->n_win;) {
         window_t *w = &a->win[i];
         double lo = ta > w->t0 ? ta : w->t0, hi = tb < w->t1 ? tb : w->t1;
-        w->sum += sim_acc2_integral(p, lo, hi);
+        if (lo == ta && hi == tb) {
+            if (full < 0.0) {
+                full = sim_acc2_integral(p, ta, tb);
+            }
+            w->sum += full;
+        } else {
+            w->sum += sim_acc2_integral(p, lo, hi);
+        }
         if (w->t1 <= tb) {
             a->imp[w->impact].rms_win = sqrt(w->sum / (w->t1 - w->t0));
             a->win[i] = a->win[--a->n_win];
@@ -75,7 +83,11 @@ static void on_interval(void *ctx, const sim_pair_t *p, double ta, double tb)
         }
     }
     double lo = ta > a->o->t_steady ? ta : a->o->t_steady;
-    a->overall += sim_acc2_integral(p, lo, tb);
+    if (lo == ta && full >= 0.0) {
+        a->overall += full;
+    } else {
+        a->overall += sim_acc2_integral(p, lo, tb);
+    }
     if (a->o->sample != NULL) {
         while (a->next_sample <= tb) {
             if (a->next_sample >= ta) {

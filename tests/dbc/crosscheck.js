@@ -130,6 +130,31 @@ for (const line of out.slice(1)) {
     }
   }
 }
+// decode_log.js (candump -L log -> JSON through the DBC) must agree with the C side as well.
+{
+  const os = require('os');
+  const recs = out.slice(1).map((l) => JSON.parse(l));
+  const log = path.join(fs.mkdtempSync(path.join(os.tmpdir(), 'rattle-dbc-')), 'frames.log');
+  fs.writeFileSync(log, recs.map((r, i) => `(${1700000000 + i}.000000) vcan0 ` +
+    r.id.toString(16).toUpperCase().padStart(3, '0') + '#' +
+    r.data.map((b) => b.toString(16).toUpperCase().padStart(2, '0')).join('') + '\n').join(''));
+  const dec = execFileSync(process.execPath, [path.join(__dirname, 'decode_log.js'), dbcPath, log],
+                           { maxBuffer: 1 << 30 }).toString().trim().split('\n').map((l) => JSON.parse(l));
+  if (dec.length !== recs.length) fail(`decode_log.js printed ${dec.length} frames of ${recs.length}`);
+  let logChecked = 0;
+  for (let i = 0; i < Math.min(dec.length, recs.length); i++) {
+    const d = dec[i], r = recs[i];
+    if (d.unknown || !d.crc_ok || d.id !== r.id) { fail(`decode_log.js frame ${i}: ${JSON.stringify(d)}`); continue; }
+    for (const [name, exp] of Object.entries(r.sig)) {
+      const got = d.signals[name];
+      logChecked++;
+      if (exp === null ? got !== null : (got === null || Math.abs(got - exp.v) * 65536 > 0.5 + 1e-6))
+        fail(`decode_log.js ${d.name}.${name}: ${got} vs C ${exp === null ? 'not available' : exp.v}`);
+    }
+  }
+  fs.rmSync(path.dirname(log), { recursive: true });
+  console.log(`decode_log.js: ${dec.length} candump -L lines, ${logChecked} signal values agree with the C side`);
+}
 console.log(`candied ${version}: ${frames} frames of ${byId.size} messages, ${compared} signal values ` +
             `compared (${naChecked} not-available codes, ${satChecked} saturated inputs)`);
 console.log(`max |candied - C decoder| = ${maxDec.toFixed(3)} Q16 LSB, ` +

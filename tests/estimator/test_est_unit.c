@@ -358,6 +358,72 @@ static void test_reset(void **state)
     expect_valid_near(&e, g.dw);
 }
 
+static void test_quality_noise_only(void **state)
+{
+    (void)state;
+    /* no order component, white noise of 0.5 rad/s: the fit finds only noise, quality low */
+    rattle_est_t e;
+    const rattle_est_config_t c = good_cfg();
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    est_signal_t g = paper_signal();
+    g.dw = 0.0;
+    g.noise = 0.5;
+    assert_true(feed_until_valid(&e, &g, 1000u) > 0u);
+    rattle_est_out_t o;
+    assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
+    print_message("noise only: delta_omega %.4f rad/s, quality %.4f\n", o.delta_omega / 65536.0,
+                  o.quality / 65536.0);
+    assert_true(o.quality < 65536u / 4u);
+    assert_true(o.delta_omega < Q16(0.5));
+    /* and the paper's signal is near 1 */
+    rattle_est_t e2;
+    assert_int_equal(rattle_est_init(&e2, &c, NULL), RATTLE_OK);
+    est_signal_t g2 = paper_signal();
+    assert_true(feed_until_valid(&e2, &g2, 1000u) > 0u);
+    assert_int_equal(rattle_est_get(&e2, &o), RATTLE_OK);
+    assert_true(o.quality > 65000u);
+}
+
+/* Garbage that passes the plausibility checks (uniform over the whole speed range, step_max =
+ * the whole span): no undefined behaviour (the sanitize preset runs this), outputs stay in range.
+ */
+static void test_random_in_range(void **state)
+{
+    (void)state;
+    rattle_est_t e;
+    rattle_est_config_t c = good_cfg();
+    c.sample_rate_hz = 5000u;
+    c.cylinders = 1u;
+    c.strokes = 4u; /* half order: the longest periods */
+    c.speed_min = Q16(1.0);
+    c.speed_max = Q16(1000.0);
+    c.step_max = c.speed_max - c.speed_min;
+    c.avg_periods = 1u;
+    c.settle_periods = 1u;
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    est_rng_t r = {7u};
+    uint32_t valid = 0u;
+    for (uint32_t k = 0u; k < 400000u; k++) {
+        const double u = est_urand(&r);
+        /* mostly slow samples (long periods), sometimes anywhere in the range */
+        const double w = (k % 1000u < 900u) ? 1.0 + 20.0 * u : 1.0 + 999.0 * u;
+        const rattle_q16_t s = est_to_q16(w);
+        assert_int_equal(rattle_est_push(&e, &s, 1u), RATTLE_OK);
+        rattle_est_out_t o;
+        if (rattle_est_get(&e, &o) == RATTLE_OK) {
+            valid++;
+            assert_true(o.omega_m >= 0 && o.omega_m <= Q16(1100.0));
+            assert_true(o.delta_omega >= 0 && o.delta_omega <= Q16(1024.0));
+        }
+    }
+    rattle_est_out_t o;
+    (void)rattle_est_get(&e, &o);
+    print_message("random in-range input: %u valid polls, %u outputs, %u resets\n", valid,
+                  o.counters.outputs, o.counters.resets);
+    assert_int_equal(o.counters.samples, 400000u);
+    assert_true(o.counters.outputs > 0u);
+}
+
 static void test_sine_table(void **state)
 {
     (void)state;
@@ -395,6 +461,7 @@ int main(void)
         cmocka_unit_test(test_missing_sample),     cmocka_unit_test(test_gap_call),
         cmocka_unit_test(test_implausible),        cmocka_unit_test(test_step_limit_exact),
         cmocka_unit_test(test_faults_while_reset), cmocka_unit_test(test_reset),
+        cmocka_unit_test(test_quality_noise_only), cmocka_unit_test(test_random_in_range),
         cmocka_unit_test(test_sine_table),         cmocka_unit_test(test_block_sincos),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -31,30 +31,18 @@ static const char *class_name(int c)
 
 /* Sensor samples and bus frames of the measured shaft speed (kinematic: the prescribed drive). */
 static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, const char *can,
-                    bool realtime, const sim_shaft_trace_t *shaft)
+                    sim_bus_t *bus, const sim_shaft_trace_t *shaft)
 {
     char path[SIM_PATH_LEN + 64], err[512];
+    (void)can;
     snprintf(path, sizeof path, "%s/sensor.csv", out);
     FILE *sf = fopen(path, "w");
     if (sf == NULL) {
         fprintf(stderr, "%s: cannot create\n", path);
+        sim_bus_close(bus, NULL);
         return 1;
     }
     fprintf(sf, "t,speed_true,speed_meas,valid\n");
-    char logpath[SIM_PATH_LEN + 64];
-    if (log == NULL) {
-        snprintf(logpath, sizeof logpath, "%s/bus.log", out);
-        log = logpath;
-    }
-    sim_bus_t *bus = sim_bus_open(log, can, realtime, 1700000000.0, err, sizeof err);
-    if (bus == NULL) {
-        fprintf(stderr, "rattle-sim: %s\n", err);
-        if (can != NULL) {
-            fclose(sf);
-            return 1;
-        }
-        fprintf(stderr, "rattle-sim: continuing without bus output\n");
-    }
     const sim_scenario_t *sc = &pl->sc;
     sim_sensor_t sen;
     sim_sensor_init(&sen, pl->sample_rate, sc->noise, sc->missing, sc->quantum, sc->seed);
@@ -149,11 +137,28 @@ int sim_cmd_run(int argc, char **argv)
         free(pl);
         return 1;
     }
+    /* open the bus first: a missing CAN interface fails before any work is done */
+    char logpath[SIM_PATH_LEN + 64];
+    if (log == NULL) {
+        snprintf(logpath, sizeof logpath, "%s/bus.log", out);
+        log = logpath;
+    }
+    sim_bus_t *bus = sim_bus_open(log, can, realtime, 1700000000.0, err, sizeof err);
+    if (bus == NULL) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        if (can != NULL) {
+            sim_plant_free(pl);
+            free(pl);
+            return 1;
+        }
+        fprintf(stderr, "rattle-sim: continuing without bus output\n");
+    }
     char path[SIM_PATH_LEN + 64];
     snprintf(path, sizeof path, "%s/truth.csv", out);
     FILE *tf = fopen(path, "w");
     if (tf == NULL) {
         fprintf(stderr, "%s: cannot create\n", path);
+        sim_bus_close(bus, NULL);
         sim_plant_free(pl);
         free(pl);
         return 1;
@@ -210,8 +215,10 @@ int sim_cmd_run(int argc, char **argv)
     }
     fclose(tf);
     if (rc == 0) {
-        rc = emit_bus(pl, out, log, can, realtime,
+        rc = emit_bus(pl, out, log, can, bus,
                       pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? &shaft : NULL);
+    } else {
+        sim_bus_close(bus, NULL);
     }
     sim_shaft_free(&shaft);
     sim_plant_free(pl);

@@ -69,16 +69,21 @@ typedef struct rattle_oil_params {
     uint32_t nu100; /* kinematic viscosity at 100 degC, 1e-3 mm^2/s: 1000 .. nu40 - 1 */
 } rattle_oil_params_t;
 
-/* Engine excitation and the speed sensor, for the streaming estimator. */
+/* Engine excitation and the speed sensor, for the streaming estimator (rattle/estimator.h;
+ * rattle_est_check() gives the field and reason of the first violated range). */
 typedef struct rattle_est_config {
     uint16_t sample_rate_hz; /* pinion speed sample rate: 500 .. 5000 Hz */
     uint8_t cylinders;       /* engine cylinders: 1 .. 16 */
-    uint8_t strokes;         /* 2 or 4; excitation order n_o = 2 * cylinders / strokes (1..16) */
-    rattle_q16_t speed_min;  /* lowest plausible sample, rad/s: 0 .. speed_max */
-    rattle_q16_t speed_max;  /* highest plausible sample, rad/s: speed_min+1 .. 1000 */
-    rattle_q16_t step_max;   /* largest plausible change between samples, rad/s: > 0 */
-    uint8_t avg_periods;     /* excitation periods averaged in the output: 1 .. 64 */
-    uint8_t settle_periods;  /* periods of clean input before outputs are valid: 1 .. 64 */
+    uint8_t strokes;         /* 2 or 4; excitation order n_o = 2 * cylinders / strokes:
+                                0.5 .. 16 in half orders */
+    rattle_q16_t speed_min;  /* lowest plausible sample, rad/s Q16.16: 1 .. speed_max - 1 LSB */
+    rattle_q16_t speed_max;  /* highest plausible sample, rad/s Q16.16: .. 1000, and at most
+                                2 pi fs / (4 n_o) (>= 4 samples per excitation period) */
+    rattle_q16_t step_max;   /* largest plausible change between consecutive samples, rad/s
+                                Q16.16: 1 LSB .. speed_max - speed_min */
+    uint8_t avg_periods;     /* excitation periods averaged in one output: 1 .. 64 */
+    uint8_t settle_periods;  /* periods after a reset that only lock the tracker: 1 .. 64
+                                (4 recommended; outputs are valid after settle + avg periods) */
 } rattle_est_config_t;
 
 #ifdef __cplusplus

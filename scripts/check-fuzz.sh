@@ -26,9 +26,12 @@ for t in $targets; do
   name=${t#fuzz_}
   log=build/fuzz/$t.log
   mkdir -p "build/fuzz/artifacts/$name"
+  case "$name" in  # long enough for the seeds of each target
+    calib) maxlen=2048 ;; estimator|ini) maxlen=4096 ;; rattlemon) maxlen=4800 ;; *) maxlen=1024 ;;
+  esac
   if [ -n "${FUZZ_RUNS:-}" ]; then limit=(-runs="$FUZZ_RUNS"); else limit=(-max_total_time="$secs"); fi
   echo "=== fuzz $t (${FUZZ_RUNS:+$FUZZ_RUNS runs}${FUZZ_RUNS:-$secs s})"
-  if "$bin/$t" "${limit[@]}" -max_len="${FUZZ_MAXLEN:-1024}" -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
+  if "$bin/$t" "${limit[@]}" -max_len="${FUZZ_MAXLEN:-$maxlen}" -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
        -artifact_prefix="build/fuzz/artifacts/$name/" "$work/$name" >"$log" 2>&1; then
     execs=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}')
     cov=$(grep -oE 'cov: [0-9]+' "$log" | tail -1)

@@ -53,7 +53,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (op < 0xF0u) {
             /* mostly plausible samples: map into the configured range */
             uint32_t span = (uint32_t)(cfg.speed_max - cfg.speed_min);
-            buf[nbuf++] = (op & 1u) ? v : (rattle_q16_t)(cfg.speed_min + (int32_t)((uint32_t)v % (span + 1u)));
+            buf[nbuf++] =
+                (op & 1u) ? v
+                          : (rattle_q16_t)(cfg.speed_min + (int32_t)((uint32_t)v % (span + 1u)));
             if (nbuf == 64u) {
                 (void)rattle_est_push(&est, buf, (uint32_t)nbuf);
                 nbuf = 0;

@@ -1,11 +1,14 @@
 /* Seed corpora for the fuzz targets, built with the library's own encoders (the same valid
- * inputs the unit tests use). Usage: fuzz_seeds OUTDIR -> OUTDIR/{codec,estimator}/seed_N. */
+ * inputs the unit tests use). Usage: fuzz_seeds OUTDIR ->
+ * OUTDIR/{codec,estimator,calib,rattlemon}/seed_N. */
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "rattle/codec.h"
+#include "rattle/calib.h"
 #include "rattle/estimator.h"
+#include "rattle/gear.h"
 
 static int write_file(const char *dir, const char *sub, int n, const uint8_t *buf, size_t len)
 {
@@ -45,7 +48,8 @@ static int codec_seeds(const char *dir)
         (void)rattle_codec_encode_pinion_speed(&ps, &f, NULL);
         len += put_frame(&buf[len], &f);
         if (k % 10u == 0u) {
-            rattle_msg_gearbox_state_t gs = {70 * 65536, true, RATTLE_CODEC_TRANS_NEUTRAL, true, true};
+            rattle_msg_gearbox_state_t gs = {70 * 65536, true, RATTLE_CODEC_TRANS_NEUTRAL, true,
+                                             true};
             (void)rattle_codec_encode_gearbox_state(&gs, (uint8_t)(k / 10u), &f, NULL);
             len += put_frame(&buf[len], &f);
         }
@@ -53,14 +57,14 @@ static int codec_seeds(const char *dir)
     rc |= write_file(dir, "codec", n++, buf, len);
     /* One frame of every status message. */
     for (uint8_t p = 0; p < 8u; p++) {
-        rattle_msg_rattle_status_t rs = {p, RATTLE_CODEC_RS_VALID_ALL, true, 2, 120 * 65536,
-                                         65536, 0, 65536 / 4};
+        rattle_msg_rattle_status_t rs = {
+            p, RATTLE_CODEC_RS_VALID_ALL, true, 2, 120 * 65536, 65536, 0, 65536 / 4};
         rattle_can_frame_t f;
         (void)rattle_codec_encode_rattle_status(&rs, p, &f, NULL);
         rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
     }
-    rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 84 * 65536, 12 * 65536,
-                                        60000, 30};
+    rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 84 * 65536, 12 * 65536, 60000,
+                                        30};
     rattle_can_frame_t f;
     (void)rattle_codec_encode_estimator_status(&es, 3, &f, NULL);
     rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
@@ -80,7 +84,7 @@ static void put32(uint8_t *p, uint32_t v)
 
 static int estimator_seeds(const char *dir)
 {
-    static uint8_t buf[16 + 5 * 3000];
+    static uint8_t buf[16 + 5 * 800];
     int rc = 0;
     /* Table 1: 1 kHz, 6 cylinders, 4 strokes, 10..400 rad/s, step 50 rad/s, 8/4 periods;
      * then a 40 Hz sinusoid of 12.57 rad/s around 83.78 rad/s (integer triangle approximation
@@ -98,15 +102,15 @@ static int estimator_seeds(const char *dir)
         buf[14] = 8;
         buf[15] = 4;
         size_t len = 16;
-        for (int k = 0; k < 3000; k++) {
-            int ph = k % 25; /* 25 samples per period */
+        for (int k = 0; k < 800; k++) {
+            int ph = k % 25;                               /* 25 samples per period */
             int tri = ph < 13 ? ph * 2 - 12 : 38 - ph * 2; /* -12..12 */
             int32_t v = 84 * 65536 + tri * 65536;
-            uint8_t op = (uint8_t)(2 * (k % 50));                      /* even: raw sample */
-            if (variant == 1 && k == 1500) {
+            uint8_t op = (uint8_t)(2 * (k % 50)); /* even: raw sample */
+            if (variant == 1 && k == 400) {
                 op = 0xF0; /* gap */
             }
-            if (variant == 2 && k % 200 == 199) {
+            if (variant == 2 && k % 100 == 99) {
                 op = 0xF2; /* get */
             }
             buf[len] = op;
@@ -120,12 +124,96 @@ static int estimator_seeds(const char *dir)
     return rc;
 }
 
+/* Calibration seeds: the paper's Table 1 pair (constant drag 0.02 N m) initialised by the
+ * library and sealed, once as a 1-pair and once as a 3-pair image; first byte 0 = no re-seal. */
+static int calib_seeds(const char *dir)
+{
+    rattle_gear_params_t p;
+    memset(&p, 0, sizeof p);
+    p.inertia_w = 1160000u;   /* 1.16e-3 kg m^2 */
+    p.stiffness = 240000000u; /* 2.4e8 N/m */
+    p.zeta = 60000u;          /* 0.06 */
+    p.half_backlash = 50000u; /* 50 um */
+    p.rb_pinion = 46985u;     /* 46.985 mm */
+    p.rb_wheel = 46985u;
+    p.pinion_ratio = 65536u; /* 1 */
+    p.rms_ref = 1000000u;    /* 1000 m/s^2 */
+    p.impact_model = RATTLE_IMPACT_KINEMATIC;
+    p.rms_model = RATTLE_RMS_EXACT;
+    p.drag.mode = RATTLE_DRAG_CONSTANT;
+    p.drag.t_const = 20000u; /* 0.02 N m */
+    static rattle_calib_t c;
+    static uint8_t buf[1 + sizeof(rattle_calib_t)];
+    int rc = 0;
+    for (int n = 1; n <= 3; n += 2) {
+        memset(&c, 0, sizeof c);
+        c.n_pairs = (uint8_t)n;
+        c.est.sample_rate_hz = 1000;
+        c.est.cylinders = 6;
+        c.est.strokes = 4;
+        c.est.speed_min = 10 * 65536;
+        c.est.speed_max = 400 * 65536;
+        c.est.step_max = 50 * 65536;
+        c.est.avg_periods = 8;
+        c.est.settle_periods = 4;
+        c.oil.nu40 = 68000u;
+        c.oil.nu100 = 8800u;
+        rattle_diag_t d;
+        for (int i = 0; i < n; i++) {
+            if (rattle_gear_coef_init(&p, &c.pair[i], &d) != RATTLE_OK) {
+                fprintf(stderr, "seeds: coef init failed (%s)\n", rattle_err_str(d.why));
+                return 1;
+            }
+        }
+        if (rattle_calib_seal(&c) != RATTLE_OK || rattle_calib_verify(&c, &d) != RATTLE_OK) {
+            fprintf(stderr, "seeds: calibration does not verify\n");
+            return 1;
+        }
+        buf[0] = 0;
+        memcpy(&buf[1], &c, sizeof c);
+        rc |= write_file(dir, "calib", n, buf, sizeof buf);
+    }
+    return rc;
+}
+
+/* rattlemon seeds: the codec stream of codec_seeds as {dt_ms, id, len, data} records. */
+static int rattlemon_seeds(const char *dir)
+{
+    static uint8_t buf[12 * 400];
+    size_t len = 0;
+    for (unsigned k = 0; k < 390u; k++) {
+        rattle_can_frame_t f;
+        if (k % 33u == 0u) {
+            rattle_msg_gearbox_state_t gs = {70 * 65536, true, RATTLE_CODEC_TRANS_NEUTRAL, true,
+                                             true};
+            (void)rattle_codec_encode_gearbox_state(&gs, (uint8_t)((k / 33u) & 15u), &f, NULL);
+            buf[len] = 0;
+        } else {
+            rattle_msg_pinion_speed_t ps = {(uint8_t)k, {0, 0, 0}};
+            for (unsigned i = 0; i < 3u; i++) {
+                unsigned ph = (k * 3u + i) % 25u;
+                int tri = ph < 13u ? (int)ph * 2 - 12 : 38 - (int)ph * 2;
+                ps.speed[i] = (rattle_q16_t)(84 * 65536 + tri * 65536);
+            }
+            (void)rattle_codec_encode_pinion_speed(&ps, &f, NULL);
+            buf[len] = 3;
+        }
+        buf[len + 1] = (uint8_t)(f.id & 0xFFu);
+        buf[len + 2] = (uint8_t)(f.id >> 8);
+        buf[len + 3] = f.len;
+        memcpy(&buf[len + 4], f.data, 8);
+        len += 12u;
+    }
+    return write_file(dir, "rattlemon", 0, buf, len);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
-        fprintf(stderr, "usage: %s OUTDIR (with OUTDIR/codec and OUTDIR/estimator present)\n",
-                argv[0]);
+        fprintf(stderr, "usage: %s OUTDIR (with its sub-folders present)\n", argv[0]);
         return 2;
     }
-    return codec_seeds(argv[1]) | estimator_seeds(argv[1]);
+    int rc = codec_seeds(argv[1]) | estimator_seeds(argv[1]);
+    rc |= calib_seeds(argv[1]) | rattlemon_seeds(argv[1]);
+    return rc;
 }

@@ -381,6 +381,9 @@ static void test_quality_noise_only(void **state)
     est_signal_t g2 = paper_signal();
     assert_true(feed_until_valid(&e2, &g2, 1000u) > 0u);
     assert_int_equal(rattle_est_get(&e2, &o), RATTLE_OK);
+    print_message("paper's signal (12.57 rad/s at order 3, 0.01 rad/s quantization): quality "
+                  "%.4f\n",
+                  o.quality / 65536.0);
     assert_true(o.quality > 65000u);
 }
 

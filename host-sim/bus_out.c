@@ -28,6 +28,7 @@ struct sim_bus {
     bool realtime;
     double t0_epoch;
     struct timespec start; /* monotonic time of plant time 0 (real-time pacing) */
+    bool started;          /* start is set at the first paced frame */
     uint8_t speed_seq;     /* 8-bit PinionSpeed sequence */
     uint8_t state_counter; /* GearboxState alive counter */
     sim_bus_stats_t st;
@@ -101,16 +102,24 @@ sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realti
             return NULL;
         }
     }
-    clock_gettime(CLOCK_MONOTONIC, &b->start);
+    b->started = false;
     return b;
 #endif
 }
 
 #if RATTLE_SIM_HAVE_CODEC
-static void pace(const sim_bus_t *b, double t)
+static void pace(sim_bus_t *b, double t)
 {
     if (!b->realtime || b->fd < 0) {
         return;
+    }
+    if (!b->started) { /* plant time t is "now": pacing starts with the first frame */
+        struct timespec now;
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        double s = (double)now.tv_sec + 1e-9 * (double)now.tv_nsec - t;
+        b->start.tv_sec = (time_t)floor(s);
+        b->start.tv_nsec = (long)((s - floor(s)) * 1e9);
+        b->started = true;
     }
     struct timespec due = b->start;
     double whole = floor(t);

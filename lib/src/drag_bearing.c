@@ -41,6 +41,51 @@ rattle_err_t rattle_drag_exp2_torque(int64_t y, rattle_torque_t *t)
     return RATTLE_OK;
 }
 
+rattle_err_t rattle_drag_prep_bearing(const rattle_drag_params_t *p, rattle_drag_prep_t *prep)
+{
+    rattle_log2_t lf0 = 0;
+    rattle_log2_t ldm = 0;
+    rattle_err_t err = rattle_log2_uq(p->f0, 0u, &lf0);
+    if (err == RATTLE_OK) {
+        err = rattle_log2_uq(p->dm, 0u, &ldm);
+    }
+    if (err != RATTLE_OK) {
+        return err; /* f0 or dm == 0: rejected by rattle_drag_check */
+    }
+    int64_t base = (int64_t)lf0 + 3 * (int64_t)ldm;
+    prep->bear_hi = K_HI_Q24 + base;
+    prep->bear_lo = K_LO_Q24 + base;
+    /* T_1 in 1e-6 N m (<= 1 N m by rattle_drag_check) to UQ4.28: t1 * 2^28 / 1e6. */
+    prep->t1 = (rattle_torque_t)(((uint64_t)p->t1 * ((uint64_t)1 << RATTLE_TORQUE_FRAC) + 500000u) /
+                                 1000000u);
+    return RATTLE_OK;
+}
+
+rattle_err_t rattle_drag_eval_bearing(const rattle_drag_prep_t *prep, rattle_log2_t log2_nu,
+                                      rattle_q16_t speed, rattle_log2_t lw, rattle_torque_t *t_bf)
+{
+    int64_t y = prep->bear_lo;
+    if (speed > 0) {
+        int64_t lnun = (int64_t)log2_nu + (int64_t)lw + LOG2_RPM_Q24; /* log2(nu n) */
+        if (lnun >= LOG2_2000_Q24) {
+            y = prep->bear_hi + rattle_drag_div_round(2 * ((int64_t)log2_nu + (int64_t)lw), 3);
+        }
+    }
+    rattle_torque_t t0;
+    rattle_err_t err = rattle_drag_exp2_torque(y, &t0);
+    if (err != RATTLE_OK) {
+        *t_bf = UINT32_MAX;
+        return err;
+    }
+    uint64_t sum = (uint64_t)t0 + prep->t1;
+    if (sum > UINT32_MAX) {
+        *t_bf = UINT32_MAX;
+        return RATTLE_ERR_OVERFLOW;
+    }
+    *t_bf = (rattle_torque_t)sum;
+    return RATTLE_OK;
+}
+
 rattle_err_t rattle_drag_bearing(const rattle_drag_params_t *p, rattle_log2_t log2_nu,
                                  rattle_q16_t speed, rattle_torque_t *t_bf)
 {
@@ -57,42 +102,14 @@ rattle_err_t rattle_drag_bearing(const rattle_drag_params_t *p, rattle_log2_t lo
     if (speed > RATTLE_DRAG_SPEED_MAX) {
         return RATTLE_ERR_ABOVE_MAX;
     }
-    rattle_log2_t lf0 = 0;
-    rattle_log2_t ldm = 0;
-    rattle_err_t err = rattle_log2_uq(p->f0, 0u, &lf0);
-    if (err == RATTLE_OK) {
-        err = rattle_log2_uq(p->dm, 0u, &ldm);
-    }
-    if (err != RATTLE_OK) {
-        return err; /* f0 or dm == 0: rejected by rattle_drag_check */
-    }
-    int64_t y = K_LO_Q24 + (int64_t)lf0 + 3 * (int64_t)ldm;
-    if (speed > 0) {
-        rattle_log2_t lw;
+    rattle_drag_prep_t prep;
+    rattle_err_t err = rattle_drag_prep_bearing(p, &prep);
+    rattle_log2_t lw = 0;
+    if (err == RATTLE_OK && speed > 0) {
         err = rattle_log2_uq((uint64_t)speed, 16u, &lw);
-        if (err != RATTLE_OK) {
-            return err;
-        }
-        int64_t lnun = (int64_t)log2_nu + (int64_t)lw + LOG2_RPM_Q24; /* log2(nu n) */
-        if (lnun >= LOG2_2000_Q24) {
-            y = K_HI_Q24 + (int64_t)lf0 + 3 * (int64_t)ldm +
-                rattle_drag_div_round(2 * ((int64_t)log2_nu + (int64_t)lw), 3);
-        }
     }
-    rattle_torque_t t0;
-    err = rattle_drag_exp2_torque(y, &t0);
     if (err != RATTLE_OK) {
-        *t_bf = UINT32_MAX;
         return err;
     }
-    /* T_1 in 1e-6 N m (<= 1 N m by rattle_drag_check) to UQ4.28: t1 * 2^28 / 1e6.
-     */
-    uint64_t t1 = ((uint64_t)p->t1 * ((uint64_t)1 << RATTLE_TORQUE_FRAC) + 500000u) / 1000000u;
-    uint64_t sum = (uint64_t)t0 + t1;
-    if (sum > UINT32_MAX) {
-        *t_bf = UINT32_MAX;
-        return RATTLE_ERR_OVERFLOW;
-    }
-    *t_bf = (rattle_torque_t)sum;
-    return RATTLE_OK;
+    return rattle_drag_eval_bearing(&prep, log2_nu, speed, lw, t_bf);
 }

@@ -1,4 +1,4 @@
-/* Internal helpers shared by lib/src/drag_*.c (not a public header). */
+/* Internal helpers shared by lib/src/drag_*.c and oil_viscosity.c (not a public header). */
 #ifndef RATTLE_DRAG_INTERNAL_H
 #define RATTLE_DRAG_INTERNAL_H
 
@@ -10,5 +10,22 @@ rattle_err_t rattle_drag_exp2_torque(int64_t y, rattle_torque_t *t);
 
 /* round(num / den) for den > 0, ties away from zero. */
 int64_t rattle_drag_div_round(int64_t num, int64_t den);
+
+/* Parameter-only parts of the prepared drag (parameters already checked). */
+rattle_err_t rattle_drag_prep_bearing(const rattle_drag_params_t *p, rattle_drag_prep_t *prep);
+rattle_err_t rattle_drag_prep_churn(const rattle_drag_params_t *p, rattle_drag_prep_t *prep);
+/* Walther line of a checked oil: y40 = log2 log2 Z(40 degC) in Q24, slope in Q32 per Q24 unit of
+ * log2 T_K. */
+rattle_err_t rattle_drag_walther_line(const rattle_oil_params_t *oil, int32_t *y40,
+                                      int64_t *slope_q32);
+/* log2 nu (Q7.24) on that line at temp_c (checked against the envelope). */
+rattle_err_t rattle_drag_walther_eval(int32_t y40, int64_t slope_q32, rattle_q16_t temp_c,
+                                      rattle_log2_t *log2_nu);
+/* Speed-dependent parts (speed already checked, 0 .. RATTLE_DRAG_SPEED_MAX; lw = log2 speed,
+ * unused when speed == 0). */
+rattle_err_t rattle_drag_eval_bearing(const rattle_drag_prep_t *prep, rattle_log2_t log2_nu,
+                                      rattle_q16_t speed, rattle_log2_t lw, rattle_torque_t *t_bf);
+rattle_err_t rattle_drag_eval_churn(const rattle_drag_prep_t *prep, rattle_log2_t log2_nu,
+                                    rattle_q16_t speed, rattle_log2_t lw, rattle_torque_t *t_ch);
 
 #endif

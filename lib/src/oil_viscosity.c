@@ -2,7 +2,7 @@
  * domain. log10 log10 Z = A - B log10 T is the same straight line as log2 log2 Z = A' - B log2 T
  * (both axes only scale and shift), so the line through the 40 and 100 degC points is
  * interpolated directly in Q7.24 log2 coordinates. Z = nu + 0.7, nu in mm^2/s. */
-#include "rattle/drag.h"
+#include "drag_internal.h"
 
 #include <stddef.h>
 
@@ -64,44 +64,43 @@ static rattle_err_t walther_y(uint32_t nu_milli, int64_t *y)
     return err;
 }
 
-rattle_err_t rattle_oil_log2_viscosity(const rattle_oil_params_t *oil, rattle_q16_t temp_c,
-                                       rattle_log2_t *log2_nu)
+rattle_err_t rattle_drag_walther_line(const rattle_oil_params_t *oil, int32_t *y40,
+                                      int64_t *slope_q32)
 {
-    if (log2_nu == NULL) {
-        return RATTLE_ERR_NULL;
+    int64_t a = 0;
+    int64_t b = 0;
+    rattle_err_t err = walther_y(oil->nu40, &a);
+    if (err == RATTLE_OK) {
+        err = walther_y(oil->nu100, &b);
     }
-    *log2_nu = INT32_MIN;
-    rattle_err_t err = rattle_oil_check(oil, NULL);
     if (err != RATTLE_OK) {
         return err;
     }
+    /* |y100 - y40| < 2^28 (Q24 of < 16), times 2^32: < 2^60, fits int64 */
+    *y40 = (int32_t)a;
+    *slope_q32 = rattle_drag_div_round((b - a) * ((int64_t)1 << 32), DX_Q24);
+    return RATTLE_OK;
+}
+
+rattle_err_t rattle_drag_walther_eval(int32_t y40, int64_t slope_q32, rattle_q16_t temp_c,
+                                      rattle_log2_t *log2_nu)
+{
+    *log2_nu = INT32_MIN;
     if (temp_c < RATTLE_OIL_TEMP_MIN) {
         return RATTLE_ERR_BELOW_MIN;
     }
     if (temp_c > RATTLE_OIL_TEMP_MAX) {
         return RATTLE_ERR_ABOVE_MAX;
     }
-    int64_t y40 = 0;
-    int64_t y100 = 0;
-    err = walther_y(oil->nu40, &y40);
-    if (err == RATTLE_OK) {
-        err = walther_y(oil->nu100, &y100);
-    }
-    rattle_log2_t x = 0;
-    if (err == RATTLE_OK) {
-        /* T_K in Q16.16 is 253.15 .. 393.15 K: positive. */
-        err = rattle_log2_uq((uint64_t)((int64_t)temp_c + KELVIN_Q16), 16u, &x);
-    }
+    /* T_K in Q16.16 is 253.15 .. 393.15 K: positive. */
+    rattle_log2_t x;
+    rattle_err_t err = rattle_log2_uq((uint64_t)((int64_t)temp_c + KELVIN_Q16), 16u, &x);
     if (err != RATTLE_OK) {
         return err;
     }
-    /* y = y40 + (y100 - y40) (x - x40) / (x100 - x40); |num| < 2^30 * 2^26 fits int64. */
-    int32_t dy;
-    err = rattle_div_q((y100 - y40) * ((int64_t)x - X40_Q24), DX_Q24, 0u, &dy);
-    if (err != RATTLE_OK) {
-        return err;
-    }
-    int64_t y = y40 + (int64_t)dy; /* log2 log2 Z, Q24; |y| < 2^5 * 2^24 */
+    /* y = y40 + slope (x - x40); |x - x40| < 2^23, |slope| < 2^36 (Q32 of < 16): fits int64 */
+    int64_t y =
+        (int64_t)y40 + rattle_drag_div_round(slope_q32 * ((int64_t)x - X40_Q24), (int64_t)1 << 32);
     if (y >= (int64_t)7 << 24) {
         return RATTLE_ERR_OVERFLOW; /* log2 Z >= 128 */
     }
@@ -126,13 +125,31 @@ rattle_err_t rattle_oil_log2_viscosity(const rattle_oil_params_t *oil, rattle_q1
     if (z <= Z_OFFSET_Q32) {
         return RATTLE_ERR_DOMAIN; /* cannot happen for Z > 1; kept as a guard */
     }
-    rattle_log2_t ln;
-    err = rattle_log2_uq(z - Z_OFFSET_Q32, 32u, &ln);
+    return rattle_log2_uq(z - Z_OFFSET_Q32, 32u, log2_nu);
+}
+
+rattle_err_t rattle_oil_log2_viscosity(const rattle_oil_params_t *oil, rattle_q16_t temp_c,
+                                       rattle_log2_t *log2_nu)
+{
+    if (log2_nu == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    *log2_nu = INT32_MIN;
+    rattle_err_t err = rattle_oil_check(oil, NULL);
     if (err != RATTLE_OK) {
         return err;
     }
-    *log2_nu = ln;
-    return RATTLE_OK;
+    int32_t y40;
+    int64_t slope;
+    err = rattle_drag_walther_line(oil, &y40, &slope);
+    if (err != RATTLE_OK) {
+        return err;
+    }
+    err = rattle_drag_walther_eval(y40, slope, temp_c, log2_nu);
+    if (err != RATTLE_OK) {
+        *log2_nu = INT32_MIN;
+    }
+    return err;
 }
 
 rattle_err_t rattle_oil_viscosity(const rattle_oil_params_t *oil, rattle_q16_t temp_c,

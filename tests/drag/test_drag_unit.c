@@ -310,6 +310,80 @@ static void test_cache(void **state)
     assert_int_equal(c.evaluations, 2u);
 }
 
+static void test_prepare(void **state)
+{
+    (void)state;
+    rattle_drag_params_t p = table1_drag();
+    rattle_drag_prep_t prep;
+    rattle_diag_t d;
+    rattle_drag_out_t a;
+    rattle_drag_out_t b;
+    assert_int_equal(rattle_drag_prepare(&p, &table1_oil, &prep, &d), RATTLE_OK);
+    /* prepared evaluation equals the one-shot evaluation, bit for bit */
+    const double speeds[5] = {0.0, 0.01, 10.0, 83.78, 2000.0};
+    for (int i = 0; i < 5; i++) {
+        for (int t = -20; t <= 120; t += 35) {
+            assert_int_equal(rattle_drag_torque_prep(&prep, Q16(speeds[i]), Q16(t), &a), RATTLE_OK);
+            assert_int_equal(rattle_drag_torque(&p, &table1_oil, Q16(speeds[i]), Q16(t), &b),
+                             RATTLE_OK);
+            assert_int_equal(a.total, b.total);
+            assert_int_equal(a.bearing, b.bearing);
+            assert_int_equal(a.churn, b.churn);
+        }
+    }
+    /* envelope errors as the one-shot function */
+    assert_int_equal(rattle_drag_torque_prep(&prep, -1, Q16(70), &a), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(rattle_drag_torque_prep(&prep, Q16(80), Q16(121), &a), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(a.total, 0u);
+    /* a failed preparation names the field and leaves prep unusable */
+    p.f0 = 1u;
+    assert_int_equal(rattle_drag_prepare(&p, &table1_oil, &prep, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_BEARING_F0);
+    assert_int_equal(rattle_drag_torque_prep(&prep, Q16(80), Q16(70), &a), RATTLE_ERR_STATE);
+    p = table1_drag();
+    rattle_oil_params_t bad = {.nu40 = 1000u, .nu100 = 500u};
+    assert_int_equal(rattle_drag_prepare(&p, &bad, &prep, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_OIL_NU40);
+    assert_int_equal(rattle_drag_prepare(&p, NULL, &prep, &d), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_drag_prepare(&p, &table1_oil, NULL, &d), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_drag_torque_prep(NULL, 0, 0, &a), RATTLE_ERR_NULL);
+    /* constant mode needs no oil */
+    rattle_drag_params_t c = {.mode = RATTLE_DRAG_CONSTANT, .t_const = 20000u};
+    assert_int_equal(rattle_drag_prepare(&c, NULL, &prep, &d), RATTLE_OK);
+    assert_int_equal(rattle_drag_torque_prep(&prep, Q16(80), Q16(300), &a), RATTLE_OK);
+    assert_true(fabs(torque_nm(a.total) - 0.02) <= ldexp(1.0, -28));
+}
+
+static void test_cache_prepares_once(void **state)
+{
+    (void)state;
+    rattle_drag_params_t p = table1_drag();
+    rattle_drag_cache_t c;
+    rattle_drag_out_t o;
+    assert_int_equal(rattle_drag_cache_init(&c, 0, 0), RATTLE_OK);
+    /* bad parameters at the first call: error, retried (not cached) */
+    p.dm = 1u;
+    assert_int_equal(rattle_drag_torque_cached(&p, &table1_oil, &c, Q16(80), Q16(70), &o),
+                     RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(c.prepared, 0u);
+    p = table1_drag();
+    assert_int_equal(rattle_drag_torque_cached(&p, &table1_oil, &c, Q16(80), Q16(70), &o),
+                     RATTLE_OK);
+    assert_int_equal(c.prepared, 1u);
+    /* documented contract: parameters are read at preparation only */
+    rattle_drag_out_t fresh;
+    assert_int_equal(rattle_drag_torque(&p, &table1_oil, Q16(81), Q16(70), &fresh), RATTLE_OK);
+    p.f0 = 10000u;
+    assert_int_equal(rattle_drag_torque_cached(&p, &table1_oil, &c, Q16(81), Q16(70), &o),
+                     RATTLE_OK);
+    assert_int_equal(o.total, fresh.total);
+    /* re-initialising the cache takes the new parameters */
+    assert_int_equal(rattle_drag_cache_init(&c, 0, 0), RATTLE_OK);
+    assert_int_equal(rattle_drag_torque_cached(&p, &table1_oil, &c, Q16(81), Q16(70), &o),
+                     RATTLE_OK);
+    assert_true(o.bearing > fresh.bearing);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -322,6 +396,8 @@ int main(void)
         cmocka_unit_test(test_constant_mode),
         cmocka_unit_test(test_table1_fig8a_magnitudes),
         cmocka_unit_test(test_cache),
+        cmocka_unit_test(test_prepare),
+        cmocka_unit_test(test_cache_prepares_once),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

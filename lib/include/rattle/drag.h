@@ -88,7 +88,8 @@ rattle_err_t rattle_drag_churn(const rattle_drag_params_t *p, rattle_log2_t log2
 
 /* Drag torque on the wheel at wheel speed `speed` (rad/s Q15.16, 0 .. 2000) and oil temperature
  * temp_c (degC Q15.16, -20 .. 120). In RATTLE_DRAG_CONSTANT mode oil and temp_c are not used
- * (oil may be NULL) and out->total = t_const. Checks p (and oil in model mode) every call.
+ * (oil may be NULL) and out->total = t_const. Checks and prepares p (and oil in model mode)
+ * every call: rattle_drag_prepare + rattle_drag_torque_prep.
  * Returns: RATTLE_ERR_NULL; the check error of p or oil; RATTLE_ERR_BELOW_MIN / ABOVE_MAX for
  * speed or temp_c outside the envelope (out all 0); RATTLE_ERR_OVERFLOW if a torque reaches
  * 16 N m (that value saturated to UINT32_MAX: not a valid result); else RATTLE_OK.
@@ -97,9 +98,38 @@ rattle_err_t rattle_drag_churn(const rattle_drag_params_t *p, rattle_log2_t log2
 rattle_err_t rattle_drag_torque(const rattle_drag_params_t *p, const rattle_oil_params_t *oil,
                                 rattle_q16_t speed, rattle_q16_t temp_c, rattle_drag_out_t *out);
 
+/* Drag parameters and oil prepared for repeated evaluation: every term that depends on the
+ * parameters only, folded in the log2 domain (Q24), so that one evaluation costs 3 log2 and 4
+ * exp2 instead of 16 log2 and 4 exp2 (docs/drag.md). Filled by rattle_drag_prepare(); fields
+ * are internal (stable across calls, not part of the configuration). */
+typedef struct rattle_drag_prep {
+    int64_t bear_hi;         /* log2 T_0 constant term, nu n >= 2000 branch, Q24 */
+    int64_t bear_lo;         /* log2 T_0, nu n < 2000 branch, Q24 */
+    int64_t churn100;        /* 100 x log2 of the parameter part of T_ch, Q24 */
+    int64_t slope_q32;       /* Walther line slope d(log2 log2 Z) / d(log2 T_K), Q32 */
+    int32_t y40;             /* log2 log2 Z at 40 degC, Q24 */
+    rattle_torque_t t1;      /* T_1, UQ4.28 N m */
+    rattle_torque_t t_const; /* constant mode torque, UQ4.28 N m */
+    uint8_t mode;            /* rattle_drag_mode_t, 0xFF while not prepared */
+    uint8_t churn_on;        /* 0 when depth == 0 */
+} rattle_drag_prep_t;
+
+/* Check p (and oil in model mode; oil may be NULL in constant mode) and prepare them. Errors as
+ * rattle_drag_check / rattle_oil_check, with *diag (may be NULL) naming the field; on error
+ * prep is marked unusable (rattle_drag_torque_prep returns RATTLE_ERR_STATE). */
+rattle_err_t rattle_drag_prepare(const rattle_drag_params_t *p, const rattle_oil_params_t *oil,
+                                 rattle_drag_prep_t *prep, rattle_diag_t *diag);
+
+/* rattle_drag_torque() from prepared parameters: same results, same envelope errors;
+ * RATTLE_ERR_STATE if prep was not successfully prepared. */
+rattle_err_t rattle_drag_torque_prep(const rattle_drag_prep_t *prep, rattle_q16_t speed,
+                                     rattle_q16_t temp_c, rattle_drag_out_t *out);
+
 /* Caller-owned cache: re-evaluates the drag only when speed or temperature moved by more than a
- * step since the cached evaluation. Parameters must not change while a cache is in use (call
- * rattle_drag_cache_init again after a change). An error result is never reused. */
+ * step since the cached evaluation, from parameters prepared at the first evaluation after
+ * rattle_drag_cache_init. p and oil are therefore read (and checked) only then: they must not
+ * change while a cache is in use (call rattle_drag_cache_init again after a change). An error
+ * result is never reused; a preparation error is retried at the next call. */
 typedef struct rattle_drag_cache {
     rattle_q16_t speed_step; /* re-evaluate when |speed - speed_at| > speed_step (rad/s Q15.16) */
     rattle_q16_t temp_step;  /* re-evaluate when |temp - temp_at| > temp_step (degC Q15.16) */
@@ -108,6 +138,8 @@ typedef struct rattle_drag_cache {
     rattle_drag_out_t out;   /* cached result */
     uint32_t evaluations;    /* number of real evaluations (wraps) */
     uint8_t valid;           /* 1 if out holds a RATTLE_OK result */
+    uint8_t prepared;        /* 1 once prep holds the prepared parameters */
+    rattle_drag_prep_t prep; /* prepared parameters (rattle_drag_prepare) */
 } rattle_drag_cache_t;
 
 /* Default steps: 1/16 rad/s and 1/16 degC. The torque varies at most as w^(2/3) and as

@@ -3,13 +3,13 @@
  *
  * Algorithm (docs/estimator.md): a phase accumulator (rattle_angle_t, 2^32 = one excitation
  * period) advances each sample by n_o * omega_pred / fs, where omega_pred is the mean speed
- * predicted from the last two excitation periods (so the fluctuation itself does not modulate the
- * phase, and a drifting idle speed is followed). Each wrap of the phase closes a block of one
- * excitation period; the block's samples, minus a predicted linear baseline, are fitted by least
- * squares to a0 + a1 t + a cos(phase) + b sin(phase) (the ramp term absorbs any drift the
- * prediction missed), exact for a non-integer number of samples per period. The first
- * settle_periods blocks after a reset only lock the tracker; then avg_periods block amplitudes
- * sqrt(a^2 + b^2) are averaged into one output.
+ * predicted from the last block mean and a smoothed slope between block means (so the
+ * fluctuation itself does not modulate the phase, and a drifting idle speed is followed). Each wrap
+ * of the phase closes a block of one excitation period; the block's samples, minus a predicted
+ * linear baseline, are fitted by least squares to a0 + a1 t + a cos(phase) + b sin(phase) (the ramp
+ * term absorbs any drift the prediction missed), exact for a non-integer number of samples per
+ * period. The first settle_periods blocks after a reset only lock the tracker; then avg_periods
+ * block amplitudes sqrt(a^2 + b^2) are averaged into one output.
  *
  * Fixed point only, no heap, no static state: the caller owns rattle_est_t. Not re-entrant per
  * object (one writer); distinct objects are independent. */
@@ -63,7 +63,8 @@ typedef struct rattle_est_counters {
     uint32_t low;        /* samples rejected below speed_min */
     uint32_t high;       /* samples rejected above speed_max */
     uint32_t step;       /* samples rejected for a step > step_max */
-    uint32_t resets;     /* resets of the tracker (faults plus rattle_est_reset()) */
+    uint32_t resets;     /* restarts of a running tracker by a fault, plus rattle_est_reset()
+                            calls (further bad samples before the next good one: no count) */
     uint32_t outputs;    /* averaged outputs produced (sequence number of the current output) */
 } rattle_est_counters_t;
 
@@ -71,9 +72,10 @@ typedef struct rattle_est_counters {
 typedef struct rattle_est_out {
     rattle_q16_t omega_m;     /* mean pinion speed over the averaging window, rad/s Q16.16 */
     rattle_q16_t delta_omega; /* amplitude of the order-n_o component, rad/s Q16.16, >= 0 */
-    uint16_t quality;         /* Q0.16 in [0, 65535]: order-component power over the variance of
-                                 the samples about the block mean, averaged over the window;
-                                 65535 = pure sinusoid, ~2/N for noise only (N samples/period) */
+    uint16_t quality;         /* Q0.16 in [0, 65535]: per period p / (p + r), p the power of the
+                                 fitted order component, r the residual power of the fit; mean
+                                 over the window. ~65535 for a clean order component, ~2/N for
+                                 noise only (N samples per period) */
     uint8_t state;            /* rattle_est_state_t */
     uint8_t last_fault;       /* rattle_est_fault_t of the last fault reset */
     uint32_t periods;         /* complete excitation periods since the last reset */

@@ -17,19 +17,20 @@
 
 #include "wide.h"
 
-#define KQ            39u
-#define KQ_ONE        ((int64_t)1 << KQ)
-#define KQ_HALF       ((int64_t)1 << (KQ - 1u))
-#define KQ_PI         ((int64_t)1727108826179)
-#define KQ_2PI        ((int64_t)3454217652358)
-#define KQ_PIH        ((int64_t)863554413089)
-#define KQ_INV2PI_Q64 ((uint64_t)2935890503282001226u)
-#define KQ_TOL        ((int64_t)128)            /* 2.3e-10: Newton step accepted as converged */
-#define KQ_GTOL       ((int64_t)4)              /* |f - target| at the rounding floor: converged */
-#define KQ_SPLIT      ((int64_t)3 << (KQ - 1u)) /* y <= 1.5: series */
-#define KQ_C_SERIES   ((int64_t)1 << (KQ - 2u)) /* c < 0.25: series for every y in the brackets */
-#define KQ_BIG        ((int64_t)1 << 62)
-#define KQ_KMAX       2000000 /* largest cycle index (2 pi K < 2^24 rad, the kq range) */
+#define KQ             39u
+#define KQ_ONE         ((int64_t)1 << KQ)
+#define KQ_HALF        ((int64_t)1 << (KQ - 1u))
+#define KQ_PI          ((int64_t)1727108826179)
+#define KQ_2PI         ((int64_t)3454217652358)
+#define KQ_PIH         ((int64_t)863554413089)
+#define KQ_INV2PI_Q64  ((uint64_t)2935890503282001226u)
+#define KQ_TOL         ((int64_t)128)            /* 2.3e-10: Newton step accepted as converged */
+#define KQ_NEWTON_DONE ((int64_t)1 << 19)        /* 9.5e-7: last Newton step, result corrected */
+#define KQ_GTOL        ((int64_t)4)              /* |f - target| at the rounding floor: converged */
+#define KQ_SPLIT       ((int64_t)3 << (KQ - 1u)) /* y <= 1.5: series */
+#define KQ_C_SERIES    ((int64_t)1 << (KQ - 2u)) /* c < 0.25: series for every y in the brackets */
+#define KQ_BIG         ((int64_t)1 << 62)
+#define KQ_KMAX        2000000 /* largest cycle index (2 pi K < 2^24 rad, the kq range) */
 
 /* (-1)^m / (2m + 4)! and (-1)^m / (2m + 5)!, m = 0 .. 7, in Q60 (the series for y <= 2 is
  * truncated below 3e-14) */
@@ -119,12 +120,12 @@ static void kq_sincos(int64_t psi, int64_t *s, int64_t *c)
     int64_t rem = (int64_t)(f & (((uint64_t)1 << 62) - 1u)) - ((int64_t)1 << 61);
     int64_t r = rattle_mulshr_s64(rem, TWO_PI60_S, 64u); /* rad, Q60 */
     int64_t r2 = rattle_mulshr_s64(r, r, 60u);
-    int64_t ps = kq_sin60[8];
-    for (int i = 7; i >= 0; i--) {
+    int64_t ps = kq_sin60[6];
+    for (int i = 5; i >= 0; i--) {
         ps = rattle_mulshr_s64(ps, r2, 60u) + kq_sin60[i];
     }
-    int64_t pc = kq_cos60[9];
-    for (int i = 8; i >= 0; i--) {
+    int64_t pc = kq_cos60[7];
+    for (int i = 6; i >= 0; i--) {
         pc = rattle_mulshr_s64(pc, r2, 60u) + kq_cos60[i];
     }
     int64_t sv = rattle_rshift_round(rattle_mulshr_s64(ps, r, 60u), 60u - KQ);
@@ -236,6 +237,20 @@ static rattle_err_t ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir,
         int64_t xn = x;
         if (fp != 0) {
             xn = x - kdiv(g, fp);
+        }
+        if (xn > lo && xn < hi && kabs(xn - x) <= KQ_NEWTON_DONE) {
+            /* a Newton step below 2^-20: the root is at xn to ~1e-12; values by one Taylor term */
+            int64_t dx = xn - x;
+            *root = xn;
+            *at = v;
+            if (what == 0) {
+                at->d = target;
+                at->u = v.u + kmul(v.up, dx);
+            } else {
+                at->d = v.d + kmul(v.u, dx);
+                at->u = 0;
+            }
+            return RATTLE_OK;
         }
         if (!(xn > lo && xn < hi)) {
             xn = lo + (hi - lo) / 2;
@@ -356,6 +371,22 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
             ksat = 0;
         }
     }
+    kval_t v;
+    int64_t p;
+    /* the common case first: d increases on [0, pi - phi_s] (u > 0 there in regime II), so if it
+     * reaches beta there, that is the first crossing (double-sided, first cycle) */
+    int64_t pe = KQ_PI - phis;
+    keval(k, pe, &v);
+    if (v.d >= beta) {
+        out->klass = (uint8_t)RATTLE_IMPACT_DOUBLE;
+        err = ksolve(k, 0, 0, pe, +1, beta, kq_exp2((kq_log2(6 * beta) - kq_log2(c)) / 3), &p, &v);
+        if (err != RATTLE_OK) {
+            return err;
+        }
+        *psi = p;
+        out->log2_u = kq_log2(v.u);
+        return RATTLE_OK;
+    }
     /* envelope maximum (1 + rho)^2 / (2 rho) */
     int64_t menv = kdiv_rho(k, kmul(KQ_ONE + r, KQ_ONE + r)) / 2;
     int64_t ks = 0;
@@ -391,8 +422,6 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
             ks = 0;
         }
     }
-    kval_t v;
-    int64_t p;
     if (ks > 0) {
         int64_t plo = 0;
         for (int guard = 0; guard < 2 && ks > 1; guard++) {
@@ -477,11 +506,6 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
     uint64_t c62 = rattle_u128_isqrt(rattle_u128_shl(w, 62u));
     k.c62 = (int64_t)c62;
     k.c = rattle_rshift_round(k.c62, 62u - KQ);
-    rattle_log2_t le;
-    rattle_log2_t l2;
-    (void)rattle_log2_uq(eps_q62, 62u, &le);
-    (void)rattle_log2_uq(two_m_eps, 62u, &l2);
-    rattle_log2_t log2c = (le + l2) / 2;
     /* phi_s = atan2(rho, c) */
     int64_t phis = (k.rho <= k.c) ? kq_asin(k.rho) : KQ_PIH - kq_asin(k.c);
     int64_t beta = (int64_t)(beta_q40 >> 1);
@@ -499,6 +523,11 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
             k.inv_c3 = kdiv(k.inv_c2, k.c);
             k.inv_c4 = kdiv(k.inv_c3, k.c);
         }
+        rattle_log2_t le;
+        rattle_log2_t l2;
+        (void)rattle_log2_uq(eps_q62, 62u, &le);
+        (void)rattle_log2_uq(two_m_eps, 62u, &l2);
+        rattle_log2_t log2c = (le + l2) / 2;
         rattle_log2_t lb;
         (void)rattle_log2_uq(beta_q40, 40u, &lb);
         int64_t bs = kq_exp2(lb - 4 * log2c);

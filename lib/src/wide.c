@@ -86,6 +86,9 @@ uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d)
     if (hi < n.hi || hi >= d) {
         return UINT64_MAX; /* quotient does not fit 64 bits */
     }
+#if defined(__SIZEOF_INT128__)
+    return (uint64_t)((((unsigned __int128)hi << 64) | lo) / d);
+#else
     /* hi < d: the quotient fits; restoring division over the 64 low bits */
     uint64_t rem = hi;
     uint64_t q = 0u;
@@ -100,10 +103,29 @@ uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d)
         }
     }
     return q;
+#endif
 }
 
 uint64_t rattle_u128_isqrt(rattle_u128_t x)
 {
+#if defined(__SIZEOF_INT128__)
+    unsigned __int128 n = ((unsigned __int128)x.hi << 64) | x.lo;
+    if (n == 0u) {
+        return 0u;
+    }
+    /* Newton from above: y0 = 2^ceil(bits/2) >= sqrt(n); at most 70 steps, typically 7 */
+    unsigned bits = (x.hi != 0u) ? 128u - (unsigned)__builtin_clzll(x.hi)
+                                 : 64u - (unsigned)__builtin_clzll(x.lo);
+    unsigned __int128 y = (unsigned __int128)1 << ((bits + 1u) / 2u);
+    for (unsigned i = 0u; i < 70u; i++) {
+        unsigned __int128 z = (y + n / y) >> 1;
+        if (z >= y) {
+            break;
+        }
+        y = z;
+    }
+    return (y >> 64) ? UINT64_MAX : (uint64_t)y;
+#else
     /* bitwise: result bit by bit from the top, comparing (r + bit)^2 <= x */
     uint64_t r = 0u;
     for (unsigned i = 0u; i < 64u; i++) {
@@ -114,6 +136,7 @@ uint64_t rattle_u128_isqrt(rattle_u128_t x)
         }
     }
     return r;
+#endif
 }
 
 uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh)
@@ -133,6 +156,7 @@ uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh)
 #endif
 }
 
+#if !defined(__SIZEOF_INT128__)
 int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh)
 {
     int neg = (a < 0) != (b < 0);
@@ -144,6 +168,7 @@ int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh)
     }
     return neg ? -(int64_t)m : (int64_t)m;
 }
+#endif
 
 int64_t rattle_divshl_s64(int64_t a, int64_t b, unsigned sh)
 {
@@ -157,10 +182,16 @@ int64_t rattle_divshl_s64(int64_t a, int64_t b, unsigned sh)
         uint64_t n = ua << sh;
         q = (n + (ub >> 1)) / ub;
     } else {
+#if defined(__SIZEOF_INT128__)
+        unsigned __int128 n = ((unsigned __int128)ua << sh) + (ub >> 1);
+        unsigned __int128 qq = n / ub;
+        q = (qq >> 63) ? (uint64_t)INT64_MAX : (uint64_t)qq;
+#else
         rattle_u128_t n;
         n.hi = 0u;
         n.lo = ua;
         q = rattle_u128_div_round(rattle_u128_shl(n, sh), ub);
+#endif
     }
     if (q > (uint64_t)INT64_MAX) {
         q = (uint64_t)INT64_MAX;

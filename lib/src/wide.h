@@ -30,8 +30,23 @@ uint64_t rattle_u128_isqrt(rattle_u128_t x);
 /* round(a * b * 2^-sh) (sh 0..127), saturated to UINT64_MAX. */
 uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh);
 
-/* round(a * b * 2^-sh) (sh 1..127, ties away from zero), saturated to INT64_MIN+1..INT64_MAX. */
+/* round(a * b * 2^-sh) (sh 1..126, ties away from zero), saturated to INT64_MIN+1..INT64_MAX.
+ * The hot path of the kinematic solver: inline where the compiler has a 128-bit type (same
+ * results as the portable 32-bit-limb version in wide.c). */
+#if defined(__SIZEOF_INT128__)
+static inline int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh)
+{
+    __int128 p = (__int128)a * b;
+    unsigned __int128 m = (p < 0) ? (unsigned __int128)(-p) : (unsigned __int128)p;
+    m = (m + ((unsigned __int128)1 << (sh - 1u))) >> sh;
+    if (m > (unsigned __int128)INT64_MAX) {
+        m = (unsigned __int128)INT64_MAX;
+    }
+    return (p < 0) ? -(int64_t)m : (int64_t)m;
+}
+#else
 int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh);
+#endif
 
 /* round(a * 2^sh / b) for signed a, b (b != 0, sh 0..63), saturated; b == 0 saturates by the
  * sign of a. Uses one 64-bit division when a * 2^sh fits 63 bits, else the bitwise path. */

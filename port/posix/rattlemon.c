@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
+#include <sys/resource.h>
 #include <sys/signalfd.h>
 #include <sys/timerfd.h>
 #include <time.h>
@@ -714,15 +715,22 @@ int main(int argc, char **argv)
         }
         setvbuf(d.wlog, NULL, _IOLBF, 0);
     }
+    const uint64_t t0 = mono_ns();
     int rc = d.o.replay != NULL ? run_replay(&d) : run_live(&d);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    rmon_usage_t use;
+    use.wall_s = (double)(mono_ns() - t0) * 1e-9;
+    use.cpu_user_s = (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6;
+    use.cpu_sys_s = (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
     if (d.wlog != NULL) {
         fclose(d.wlog);
     }
     if (!d.o.quiet) {
-        rmon_text_summary(stderr, &app.c);
+        rmon_text_summary(stderr, &app.c, &use);
     }
     if (d.o.json) {
-        rmon_json_summary(stdout, &app.c);
+        rmon_json_summary(stdout, &app.c, &use);
         fflush(stdout);
     }
     rmon_log_summary(&d.log, &app.c);

@@ -172,7 +172,7 @@ void rmon_json_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
     fputs("}\n", f);
 }
 
-void rmon_json_summary(FILE *f, const rmon_counters_t *c)
+void rmon_json_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *use)
 {
     size_t n;
     const rmon_counter_desc_t *t = rmon_counter_table(&n);
@@ -181,10 +181,15 @@ void rmon_json_summary(FILE *f, const rmon_counters_t *c)
         fprintf(f, "%s\"%s\":%llu", i ? "," : "", t[i].name,
                 (unsigned long long)rmon_counter_value(c, &t[i]));
     }
-    fputs("}}\n", f);
+    fputc('}', f);
+    if (use != NULL) {
+        fprintf(f, ",\"usage\":{\"wall_s\":%.3f,\"cpu_user_s\":%.3f,\"cpu_sys_s\":%.3f}",
+                use->wall_s, use->cpu_user_s, use->cpu_sys_s);
+    }
+    fputs("}\n", f);
 }
 
-void rmon_text_summary(FILE *f, const rmon_counters_t *c)
+void rmon_text_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *use)
 {
     size_t n;
     const rmon_counter_desc_t *t = rmon_counter_table(&n);
@@ -192,6 +197,11 @@ void rmon_text_summary(FILE *f, const rmon_counters_t *c)
     for (size_t i = 0; i < n; i++) {
         fprintf(f, "  %-16s %12llu  %s\n", t[i].name,
                 (unsigned long long)rmon_counter_value(c, &t[i]), t[i].what);
+    }
+    if (use != NULL && use->wall_s > 0.0) {
+        double cpu = use->cpu_user_s + use->cpu_sys_s;
+        fprintf(f, "  %.3f s elapsed, CPU %.3f s user + %.3f s system = %.2f %% of one core\n",
+                use->wall_s, use->cpu_user_s, use->cpu_sys_s, 100.0 * cpu / use->wall_s);
     }
 }
 

@@ -20,6 +20,13 @@ typedef struct rmon_counter_desc {
     const char *what; /* one-line description */
 } rmon_counter_desc_t;
 
+/* Resources used by the run (getrusage, CLOCK_MONOTONIC). */
+typedef struct rmon_usage {
+    double wall_s;     /* elapsed time of the run, s */
+    double cpu_user_s; /* user CPU time, s */
+    double cpu_sys_s;  /* system CPU time, s */
+} rmon_usage_t;
+
 /* The table of every counter, in summary order; *n gets its length. */
 const rmon_counter_desc_t *rmon_counter_table(size_t *n);
 
@@ -35,11 +42,11 @@ void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *est,
                     const rattle_msg_rattle_status_t *pairs, unsigned n_pairs,
                     const char (*names)[RATTLE_CONF_NAME_LEN]);
 
-/* {"type":"summary","counters":{...}} and a newline. */
-void rmon_json_summary(FILE *f, const rmon_counters_t *c);
+/* {"type":"summary","counters":{...},"usage":{...}} and a newline (use may be NULL). */
+void rmon_json_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *use);
 
-/* The summary as "name value  description" lines. */
-void rmon_text_summary(FILE *f, const rmon_counters_t *c);
+/* The summary as "name value  description" lines, then the resources (use may be NULL). */
+void rmon_text_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *use);
 
 /* One human-readable line per pair (severity, class, RMS) for the terminal. */
 void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app);

@@ -13,3 +13,25 @@ rattle_warnings(rmon-gen)
 add_executable(rmon-decode rmon_decode.c)
 target_link_libraries(rmon-decode PRIVATE rattlemon_app)
 rattle_warnings(rmon-decode)
+
+find_package(Python3 COMPONENTS Interpreter)
+set(RMON_PY ${Python3_EXECUTABLE})
+if(NOT RMON_PY)
+  set(RMON_PY python3) # not found: the checks fail with "Could not find executable"
+endif()
+set(RMON_E2E_OUT ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+add_test(NAME e2e_vm_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vm.sh ${CMAKE_BINARY_DIR} ${RMON_E2E_OUT})
+set_tests_properties(e2e_vm_run PROPERTIES LABELS e2e FIXTURES_SETUP rmon_e2e TIMEOUT 900)
+foreach(check faults link nominal interop)
+  add_test(NAME e2e_${check}
+           COMMAND ${RMON_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_e2e.py ${check} ${RMON_E2E_OUT}
+                   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(e2e_${check} PROPERTIES LABELS e2e FIXTURES_REQUIRED rmon_e2e)
+endforeach()
+
+# Benchmarks (label bench, never pass/fail on timing): frames/s, latency p50/p99, CPU use.
+add_test(NAME e2e_bench
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vm.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/bench bench.sh)
+set_tests_properties(e2e_bench PROPERTIES LABELS bench TIMEOUT 900)

@@ -536,6 +536,7 @@ int main(int argc, char **argv)
     signal(SIGINT, on_stop);
     bool done_written = false;
     while (next < t_end && !g_stop) {
+        sleep_until(next);
         if (done_file != NULL && !done_written) {
             bool all = true;
             for (unsigned i = 0; i < g.n_faults; i++) {
@@ -549,7 +550,6 @@ int main(int argc, char **argv)
                 done_written = true;
             }
         }
-        sleep_until(next);
         if (g.gone && g_resume) { /* the test re-created the interface and says go on */
             if (rmon_can_reopen(&g.s) == 0) {
                 g.gone = false;

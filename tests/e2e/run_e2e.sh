@@ -99,8 +99,10 @@ phase_link() {
 
 phase_nominal() {
   d=$out/nominal; mkdir -p "$d"; log "phase C: nominal (rattle-sim), interop (candump, canplayer)"
-  # The whole bus (input and output), with a large buffer (as root) so nothing is dropped.
-  candump -L -r 33554432 "$ifc" >"$d/bus.candump" 2>/dev/null &
+  # The whole bus (input and output), with a large buffer (as root) so nothing is dropped, into
+  # local scratch (candump writes every frame at once: a 9p share is too slow for that).
+  local scratch; scratch=$(mktemp -d)
+  candump -L -d -r 33554432 "$ifc" >"$scratch/bus.candump" 2>"$d/candump.err" &
   local cpid=$!
   start_mon "$d" -w "$d/tx.log" || return 1
   if [ -x "$sim" ]; then
@@ -114,6 +116,7 @@ phase_nominal() {
   sleep 0.5
   stop_mon INT
   sleep 0.2; kill "$cpid" 2>/dev/null; wait "$cpid" 2>/dev/null
+  cp "$scratch/bus.candump" "$d/bus.candump"; rm -rf "$scratch"
   [ -s "$d/sim.log" ] || grep -E ' 0C[01]#' "$d/bus.candump" >"$d/sim.log"
   # canplayer replays the simulator's log on the bus; a second rattlemon listens.
   d=$out/player; mkdir -p "$d"

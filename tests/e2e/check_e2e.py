@@ -1,0 +1,323 @@
+#!/usr/bin/env python3
+"""Checks of the rattlemon end-to-end run (artifacts written by run_e2e.sh inside the VM).
+
+  check_e2e.py faults|link|nominal|interop OUT_DIR BUILD_DIR SRC_DIR
+
+Every check prints what it compared and its numbers; any mismatch fails (exit 1). The expected
+fault counts come from the injectors (rmon-gen's "expect" line, the shell's shell.json), never
+from rattlemon's own output.
+"""
+import json
+import os
+import subprocess
+import sys
+
+FAILS = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        FAILS.append(what)
+
+
+def lines(path, typ=None):
+    out = []
+    with open(path) as f:
+        for ln in f:
+            ln = ln.strip()
+            if not ln.startswith('{'):
+                continue
+            o = json.loads(ln)
+            if typ is None or o.get('type') == typ:
+                out.append(o)
+    return out
+
+
+def summary(d):
+    s = lines(os.path.join(d, 'rattlemon.json'), 'summary')
+    check(len(s) == 1, f'{d}: rattlemon printed its summary (clean exit)')
+    rc = open(os.path.join(d, 'rattlemon.rc')).read().strip()
+    check(rc == '0', f'{d}: rattlemon exit status {rc} (0 = clean stop on the signal, still running)')
+    return s[0]['counters'] if s else {}
+
+
+def statuses(d):
+    return lines(os.path.join(d, 'rattlemon.json'), 'status')
+
+
+def expect_eq(c, name, want, where):
+    got = c.get(name)
+    check(got == want, f'{where}: {name} = {got}, injected {want}')
+
+
+def validity_invariants(st, where):
+    """No value is presented as valid when its inputs are not."""
+    bad = 0
+    for s in st:
+        est, pairs = s['est'], s['pairs']
+        stale = s['stale']['speed'] or s['stale']['state']
+        any_valid = est['valid'] != 0 or any(p['valid'] != 0 for p in pairs)
+        if stale and any_valid:
+            bad += 1
+        if est['state'] != 'valid' and any_valid:
+            bad += 1
+        for bit, k in ((1, 'omega_m'), (2, 'delta_omega'), (4, 'quality')):
+            if ((est['valid'] & bit) != 0) != (est[k] is not None):
+                bad += 1
+        for p in pairs:
+            if (p['valid'] & 1) == 0 and (p['rattle'] is not None or p['class'] is not None):
+                bad += 1
+            for bit, k in ((2, 'rms_level'), (4, 'index'), (8, 'level_db'), (16, 'v_d')):
+                if ((p['valid'] & bit) != 0) != (p[k] is not None):
+                    bad += 1
+    check(bad == 0, f'{where}: {len(st)} status updates, {bad} with a value valid while its '
+          'input was stale / the estimator not valid / its bit clear')
+
+
+def reference(build, src, out):
+    """Offline (replay) result of the same library on the simulator's log: the reference."""
+    ref = os.path.join(out, 'nominal', 'offline.json')
+    mon = os.path.join(build, 'port', 'posix', 'rattlemon')
+    with open(ref, 'w') as f:
+        subprocess.run([mon, '-r', os.path.join(out, 'nominal', 'sim.log'), '-c',
+                        os.path.join(src, 'examples', 'table1.ini'), '--json', '-q'],
+                       stdout=f, check=True)
+    return lines(ref, 'status')
+
+
+def valid_values(st):
+    """Sequence of distinct published valid values (estimator + every pair), in order."""
+    seq = []
+    for s in st:
+        if s['est']['valid'] != 7 or any(p['valid'] == 0 for p in s['pairs']):
+            continue
+        # 'periods' counts excitation periods (25 ms): it depends on where the 100 ms cycle
+        # samples the estimator, not on the estimate; everything else must be identical.
+        est = {k: v for k, v in s['est'].items() if k != 'periods'}
+        key = json.dumps({'est': est, 'pairs': s['pairs']}, sort_keys=True)
+        if not seq or seq[-1] != key:
+            seq.append(key)
+    return seq
+
+
+def steady(st):
+    v = [s['pairs'][0]['rms_level'] for s in st if s['pairs'] and s['pairs'][0]['valid'] & 2]
+    v.sort()
+    return v[len(v) // 2] if v else None, len(v)
+
+
+def value_bounds(st, ref_level, tol_db, where):
+    """Every valid value is within tolerance of the offline reference (no garbage as valid)."""
+    n, worst_w, worst_l = 0, 0.0, 0.0
+    for s in st:
+        e = s['est']
+        if e['valid'] & 1:
+            worst_w = max(worst_w, abs(e['omega_m'] - 83.78))
+        for p in s['pairs']:
+            if p['valid'] & 2:
+                n += 1
+                worst_l = max(worst_l, abs(p['rms_level'] - ref_level))
+    check(worst_w <= 0.05, f'{where}: valid omega_m within {worst_w:.3f} rad/s of the '
+          'generated 83.78 rad/s (limit 0.05)')
+    check(n > 0 and worst_l <= tol_db, f'{where}: {n} valid rms_level values, worst '
+          f'{worst_l:.4f} dB from the offline reference {ref_level} dB (limit {tol_db} dB)')
+
+
+def crc8h2f(data):
+    crc = 0xFF
+    for b in data:
+        crc ^= b
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x2F) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+
+def data_ids(src, msg_id):
+    """DataIDList of a message, from its comment in the DBC (independent of the C tables)."""
+    for ln in open(os.path.join(src, 'can-dbc', 'rattle.dbc')):
+        if ln.startswith(f'CM_ BO_ {msg_id} ') and 'DataIDList:' in ln:
+            part = ln.split('DataIDList:')[1].split('(')[0]
+            return [int(x, 16) for x in part.replace(' ', '').split(',') if x]
+    raise SystemExit(f'no DataIDList for {msg_id} in the DBC')
+
+
+def faults(out, build, src):
+    d = os.path.join(out, 'faults')
+    c = summary(d)
+    g = lines(os.path.join(d, 'gen.json'), 'expect')[0]
+    sh = lines(os.path.join(d, 'shell.json'), 'shell')[0]
+    ids = data_ids(src, 192)
+    for fr in sh['crc_frames']:
+        b = bytes.fromhex(fr.split('#')[1])
+        good = crc8h2f(b[1:] + bytes([ids[b[1] & 15]]))
+        check(good != b[0], f'shell frame {fr}: CRC byte {b[0]:#04x}, CRC8H2F gives {good:#04x} '
+              '(a CRC fault)')
+    where = 'faults'
+    expect_eq(c, 'rej_crc', g['rej_crc'] + sh['rej_crc'], where)
+    expect_eq(c, 'rej_sequence', g['rej_sequence'], where)
+    expect_eq(c, 'rej_length', g['rej_length'] + sh['rej_length'], where)
+    expect_eq(c, 'rej_unknown_id', g['rej_unknown_id'] + sh['rej_unknown_id'], where)
+    expect_eq(c, 'rej_range', g['rej_range'], where)
+    expect_eq(c, 'lost_frames', g['lost_frames'], where)
+    expect_eq(c, 'gaps', g['gaps'], where)
+    expect_eq(c, 'missing_samples', g['missing_samples'], where)
+    expect_eq(c, 'err_frames', g['err_frames'], where)
+    expect_eq(c, 'err_ctrl', g['err_frames'], where)
+    # pause 1800 ms: PinionSpeed stale (1000 ms); pause 3500 ms: both (GearboxState 2500 ms)
+    expect_eq(c, 'stale_speed', 2, where)
+    expect_eq(c, 'stale_state', 1, where)
+    for k in ('kernel_drops', 'rx_foreign', 'link_down', 'link_gone', 'reopened'):
+        expect_eq(c, k, 0, where)
+    print(f'     generator: {g["sent_speed"]} PinionSpeed sent, worst lateness '
+          f'{g.get("max_late_ms")} ms; foreign frames (must not count) {sh["foreign"]}')
+    st = statuses(d)
+    validity_invariants(st, where)
+    seqs = [s['seq'] for s in st]
+    check(seqs == list(range(1, len(seqs) + 1)) and c.get('ticks') == len(seqs),
+          f'{where}: {len(seqs)} consecutive status updates (published through every fault)')
+    ref = reference(build, src, out)
+    lvl, _ = steady(ref)
+    value_bounds(st, lvl, 0.0625, where)
+    check(any(s['est']['valid'] == 7 for s in st[-5:]),
+          f'{where}: valid again at the end (after the last fault)')
+
+
+def link(out, build, src):
+    d = os.path.join(out, 'link')
+    c = summary(d)
+    g = lines(os.path.join(d, 'gen.json'), 'expect')[0]
+    where = 'link'
+    expect_eq(c, 'link_down', 1, where)
+    expect_eq(c, 'link_gone', 1, where)
+    expect_eq(c, 'reopened', 1, where)
+    for k in ('rej_crc', 'rej_sequence', 'rej_length', 'rej_unknown_id', 'rej_range',
+              'kernel_drops'):
+        expect_eq(c, k, 0, where)
+    # down 3 s and removed 3 s: both inputs time out (1000 / 2500 ms) once per outage
+    expect_eq(c, 'stale_speed', 2, where)
+    expect_eq(c, 'stale_state', 2, where)
+    # Frames in flight when the link changes are dropped by the kernel (enqueue_to_backlog of a
+    # device that is no longer running); rattlemon must see them as lost frames (E2E counter
+    # jump), at most one gap per link event.
+    check(c.get('gaps', 99) <= 2 and c.get('lost_frames', 99) <= 3 * c.get('gaps', 0),
+          f'{where}: frames lost in flight at the 2 link events: {c.get("lost_frames")} in '
+          f'{c.get("gaps")} gap(s), all counted as lost_frames')
+    check(g['reopened'] == 1, f'{where}: the generator re-opened its socket too')
+    st = statuses(d)
+    validity_invariants(st, where)
+    check(st and st[-1]['est']['valid'] == 7 and all(p['valid'] == 31 for p in st[-1]['pairs']),
+          f'{where}: valid again after the interface came back')
+    print(f'     tx_errors (status frames that could not be sent while down/removed) '
+          f'{c.get("tx_errors")}')
+
+
+def nominal(out, build, src):
+    d = os.path.join(out, 'nominal')
+    c = summary(d)
+    source = open(os.path.join(d, 'source')).read().strip()
+    n_speed = sum(1 for ln in open(os.path.join(d, 'sim.log')) if ' 0C0#' in ln)
+    where = f'nominal ({source})'
+    check(c.get('rx_speed') == n_speed, f'{where}: {c.get("rx_speed")} PinionSpeed used of '
+          f'{n_speed} in the simulator log')
+    for k in ('rej_crc', 'rej_sequence', 'rej_length', 'rej_unknown_id', 'rej_range',
+              'lost_frames', 'kernel_drops'):
+        expect_eq(c, k, 0, where)
+    live = statuses(d)
+    validity_invariants(live, where)
+    ref = reference(build, src, out)
+    lref, nref = steady(ref)
+    llive, nlive = steady(live)
+    # Tolerance: the live run and the replay feed the same frames to the same library, so the
+    # published values are identical; the only difference is where the 100 ms cycle samples the
+    # estimator's outputs. Documented tolerance: 1 wire LSB of RmsLevel (0.0625 dB).
+    check(llive is not None and lref is not None and abs(llive - lref) <= 0.0625,
+          f'{where}: steady rms_level live {llive} dB ({nlive} updates) vs offline replay '
+          f'{lref} dB ({nref} updates), tolerance 0.0625 dB')
+    sl, so = valid_values(live), valid_values(ref)
+    ok = all(v in so for v in sl)
+    check(ok and len(sl) > 0, f'{where}: every distinct valid update published live '
+          f'({len(sl)}) is one the offline replay published ({len(so)})')
+    p = os.path.join(out, 'player')
+    pc = summary(p)
+    check(pc.get('rx_speed') == n_speed, f'canplayer: rattlemon used {pc.get("rx_speed")} of '
+          f'{n_speed} PinionSpeed replayed')
+    pl = statuses(p)
+    validity_invariants(pl, 'canplayer')
+    lpl, npl = steady(pl)
+    check(lpl is not None and abs(lpl - llive) <= 0.0625,
+          f'canplayer replay of the simulator log: steady rms_level {lpl} dB ({npl} updates) '
+          f'vs live {llive} dB')
+    sp = valid_values(pl)
+    check(all(v in so for v in sp) and len(sp) > 0,
+          f'canplayer: every distinct valid update ({len(sp)}) equals one of the live/offline '
+          'results')
+    print('     steady state (offline): ' + json.dumps(ref[-1]['pairs'][0]))
+
+
+def interop(out, build, src):
+    d = os.path.join(out, 'nominal')
+    live = statuses(d)
+    dec = os.path.join(build, 'tests', 'e2e', 'rmon-decode')
+    ini = os.path.join(src, 'examples', 'table1.ini')
+    r = subprocess.run([dec, '-c', ini, os.path.join(d, 'bus.candump')], capture_output=True,
+                       text=True, check=True)
+    objs = [json.loads(x) for x in r.stdout.splitlines() if x.startswith('{')]
+    decoded = [o for o in objs if o['type'] == 'decoded']
+    summ = [o for o in objs if o['type'] == 'decode_summary'][0]
+    check(summ['e2e_errors'] == 0 and summ['incomplete'] == 0,
+          f'candump of rattlemon output: {summ["frames"]} frames, E2E errors '
+          f'{summ["e2e_errors"]}, incomplete updates {summ["incomplete"]}')
+    check(len(decoded) == len(live), f'candump: {len(decoded)} updates on the bus, rattlemon '
+          f'printed {len(live)}')
+    same = sum(1 for a, b in zip(decoded, live)
+               if a['est'] == b['est'] and a['pairs'] == b['pairs'])
+    check(same == len(live) and len(live) > 0, f'codec decode of the candump equals what '
+          f'rattlemon printed in {same} of {len(live)} updates')
+    js = os.path.join(src, 'tests', 'e2e', 'candied_decode.js')
+    r = subprocess.run(['node', js, os.path.join(src, 'can-dbc', 'rattle.dbc'),
+                        os.path.join(d, 'bus.candump'), str(len(live[0]['pairs']))],
+                       capture_output=True, text=True)
+    check(r.returncode == 0, f'candied (npm DBC parser) decoded the candump: {r.stderr.strip()}')
+    cd = [json.loads(x) for x in r.stdout.splitlines() if x.startswith('{')]
+    check(len(cd) == len(live), f'candied: {len(cd)} updates, rattlemon printed {len(live)}')
+    worst = 0.0
+    bad = 0
+    for a, b in zip(cd, live):
+        for k in ('omega_m', 'delta_omega', 'quality'):
+            x, y = a['est'][k], b['est'][k]
+            if (x is None) != (y is None):
+                bad += 1
+            elif x is not None:
+                worst = max(worst, abs(x - y))
+        if a['est']['state'] != b['est']['state']:
+            bad += 1
+        for pa, pb in zip(a['pairs'], b['pairs']):
+            for k in ('rattle', 'class'):
+                if pa[k] != pb[k]:
+                    bad += 1
+            for k in ('rms_level', 'index', 'level_db', 'v_d'):
+                x, y = pa[k], pb[k]
+                if (x is None) != (y is None):
+                    bad += 1
+                elif x is not None:
+                    worst = max(worst, abs(x - y))
+    # rattlemon prints the Q16 decode with 5 decimals: |candied - printed| <= 0.5 Q16 LSB +
+    # 0.5e-5 rounding < 2e-5
+    check(bad == 0 and worst < 2e-5, f'candied decode vs rattlemon output: {bad} mismatches, '
+          f'max |difference| {worst:.2e} (limit 2e-5)')
+
+
+def main():
+    what, out, build, src = sys.argv[1:5]
+    rc_file = os.path.join(out, 'run.rc')
+    if not os.path.exists(rc_file):
+        print(f'FAIL the VM run left no results in {out} (see the e2e_vm_run test output)')
+        return 1
+    {'faults': faults, 'link': link, 'nominal': nominal, 'interop': interop}[what](out, build, src)
+    print(f'{what}: {len(FAILS)} failure(s)')
+    return 1 if FAILS else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -335,6 +335,75 @@ static void test_metadata(void **state)
     assert_int_equal(rx.e2e[RATTLE_CODEC_SLOT_DIAGNOSTICS].max_delta, 2);
 }
 
+/* The per-message decoders on good frames: counter out-parameter, and a CRC error each. */
+static void test_per_message_decoders(void **state)
+{
+    (void)state;
+    rattle_can_frame_t f;
+    uint8_t ctr = 99;
+    rattle_msg_gearbox_state_t gs;
+    good_gearbox(9, &f);
+    assert_int_equal(rattle_codec_decode_gearbox_state(&f, &gs, &ctr), RATTLE_OK);
+    assert_int_equal(ctr, 9);
+    assert_true(gs.oil_temp_valid && gs.clutch_engaged && gs.idle);
+    rattle_msg_rattle_status_t rs = {6, RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0};
+    rattle_msg_rattle_status_t rso;
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 10, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode_rattle_status(&f, &rso, &ctr), RATTLE_OK);
+    assert_int_equal(ctr, 10);
+    assert_int_equal(rso.pair, 6);
+    assert_int_equal(rso.impact_class, 1);
+    f.data[3] ^= 0x10u;
+    assert_int_equal(rattle_codec_decode_rattle_status(&f, &rso, &ctr), RATTLE_ERR_CRC);
+    assert_int_equal(rso.valid, 0);
+    rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 65536, 65536, 32768, 3};
+    rattle_msg_estimator_status_t eso;
+    assert_int_equal(rattle_codec_encode_estimator_status(&es, 11, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode_estimator_status(&f, &eso, &ctr), RATTLE_OK);
+    assert_int_equal(ctr, 11);
+    assert_int_equal(eso.periods, 3);
+    f.data[7] ^= 0x01u;
+    assert_int_equal(rattle_codec_decode_estimator_status(&f, &eso, &ctr), RATTLE_ERR_CRC);
+    rattle_msg_diagnostics_t dg = {1, 2, 3, 4, 5, 6, 7};
+    rattle_msg_diagnostics_t dgo;
+    assert_int_equal(rattle_codec_encode_diagnostics(&dg, 12, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode_diagnostics(&f, &dgo, &ctr), RATTLE_OK);
+    assert_int_equal(ctr, 12);
+    assert_int_equal(dgo.stale, 7);
+    assert_int_equal(dgo.rej_range, 5);
+    f.data[2] ^= 0x80u;
+    assert_int_equal(rattle_codec_decode_diagnostics(&f, &dgo, &ctr), RATTLE_ERR_CRC);
+    assert_int_equal(dgo.rej_length, 0);
+    f.len = 7;
+    assert_int_equal(rattle_codec_decode_diagnostics(&f, &dgo, NULL), RATTLE_ERR_LENGTH);
+    rattle_msg_pinion_speed_t ps = {0x42, {65536, RATTLE_SAMPLE_MISSING, 0}};
+    rattle_msg_pinion_speed_t pso;
+    assert_int_equal(rattle_codec_encode_pinion_speed(&ps, &f, NULL), RATTLE_OK);
+    assert_int_equal(rattle_codec_decode_pinion_speed(&f, &pso), RATTLE_OK);
+    assert_int_equal(pso.seq, 0x42);
+    assert_int_equal(pso.speed[1], RATTLE_SAMPLE_MISSING);
+    f.data[4] ^= 0x01u;
+    assert_int_equal(rattle_codec_decode_pinion_speed(&f, &pso), RATTLE_ERR_CRC);
+    assert_int_equal(pso.speed[0], RATTLE_SAMPLE_MISSING);
+    /* E2E helpers on bad arguments */
+    const rattle_e2e_p2_config_t *c = rattle_codec_e2e_config(RATTLE_CODEC_SLOT_DIAGNOSTICS);
+    assert_int_equal(rattle_e2e_p2_crc(NULL, f.data, 8), 0);
+    assert_int_equal(rattle_e2e_p2_crc(c, NULL, 8), 0);
+    assert_int_equal(rattle_e2e_p2_crc(c, f.data, 1), 0);
+    const rattle_e2e_p2_status_t all[] = {RATTLE_E2E_P2_OK,
+                                          RATTLE_E2E_P2_NO_NEW_DATA,
+                                          RATTLE_E2E_P2_WRONG_CRC,
+                                          RATTLE_E2E_P2_INITIAL,
+                                          RATTLE_E2E_P2_REPEATED,
+                                          RATTLE_E2E_P2_OK_SOME_LOST,
+                                          RATTLE_E2E_P2_WRONG_SEQUENCE};
+    const char *names[] = {"OK",       "NO_NEW_DATA",  "WRONG_CRC",     "INITIAL",
+                           "REPEATED", "OK_SOME_LOST", "WRONG_SEQUENCE"};
+    for (unsigned i = 0; i < 7; i++) {
+        assert_string_equal(rattle_e2e_p2_status_str(all[i]), names[i]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -347,6 +416,7 @@ int main(void)
         cmocka_unit_test(test_encode_unrepresentable),
         cmocka_unit_test(test_saturation_reported),
         cmocka_unit_test(test_metadata),
+        cmocka_unit_test(test_per_message_decoders),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -161,6 +161,7 @@ console.log(`max |candied - C decoder| = ${maxDec.toFixed(3)} Q16 LSB, ` +
             `max |candied - C encoder input| = ${maxEnc.toFixed(3)} wire LSB`);
 if (failures) {
   console.error(`crosscheck: ${failures} disagreements`);
-  process.exit(1);
+  process.exitCode = 1; // not process.exit(): it would cut piped output short
+} else {
+  console.log('crosscheck: C codec and candied agree on every signal');
 }
-console.log('crosscheck: C codec and candied agree on every signal');

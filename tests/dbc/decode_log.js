@@ -63,4 +63,4 @@ for (const line of fs.readFileSync(logPath, 'utf8').split('\n')) {
   }
   console.log(JSON.stringify(out));
 }
-process.exit(bad ? 1 : 0);
+process.exitCode = bad ? 1 : 0; // not process.exit(): it would cut piped stdout short

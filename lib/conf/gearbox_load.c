@@ -150,6 +150,16 @@ static char *conf_reader(char *str, int num, void *stream)
         str[0] = '\0';
         return str;
     }
+    /* Leading blanks are indentation, not inih's multi-line continuation (which would silently
+     * glue an indented key onto the previous one): drop them. */
+    size_t lead = 0u;
+    while (str[lead] == ' ' || str[lead] == '\t') {
+        lead++;
+    }
+    if (lead > 0u) {
+        memmove(str, str + lead, n - lead + 1u);
+        n -= lead;
+    }
     char tmp[512];
     size_t copy = n < sizeof(tmp) - 1u ? n : sizeof(tmp) - 1u;
     memcpy(tmp, str, copy);

@@ -26,6 +26,20 @@ foreach(ex table1 five-speed)
                        PASS_REGULAR_EXPRESSION "Eq. 8 threshold.*sensitivity")
 endforeach()
 
+# Command-line overrides of the operating point reach the report; an unwritable output fails.
+add_test(NAME calib_override
+         COMMAND rattle-calib --oil-temp 20 --speed 100 --delta 5 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_override PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "idle 100.00 rad/s .. 5.00 rad/s.*report at 20.0 degC.*20.0 degC: nu")
+add_test(NAME calib_override_bad COMMAND rattle-calib --oil-temp 200 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_override_bad PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME calib_emit_unwritable
+         COMMAND rattle-calib --emit-c /nonexistent-dir/x.c ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_emit_unwritable PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME calib_bad_symbol
+         COMMAND rattle-calib --emit-c x.c --symbol 9bad ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_bad_symbol PROPERTIES LABELS unit WILL_FAIL TRUE)
+
 # Loader unit test (no tool involved).
 if(TARGET cmocka::cmocka)
   set(RATTLE_CMOCKA cmocka::cmocka)

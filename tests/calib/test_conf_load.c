@@ -1,5 +1,7 @@
 /* rattle_conf loader: the shipped examples load with the values written in them, defaults apply,
  * conversions produce the library's units, and diagnostics name file, line, section and key. */
+#define _POSIX_C_SOURCE 200809L
+
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -9,6 +11,8 @@
 #include <string.h>
 
 #include <cmocka.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include "rattle_conf/gearbox.h"
 
@@ -136,6 +140,39 @@ static void test_null_and_io(void **state)
     assert_int_equal(rattle_conf_to_est_config(NULL, NULL, &d), RATTLE_ERR_NULL);
 }
 
+/* Indentation, CRLF line ends and a UTF-8 BOM are accepted; an indented line is a key of its
+ * own (never glued onto the previous key as an inih continuation). */
+static void test_indent_crlf_bom(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/rattle_conf_test_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    assert_non_null(f);
+    FILE *src = fopen(RATTLE_EXAMPLES_DIR "/table1.ini", "r");
+    assert_non_null(src);
+    fputs("\xEF\xBB\xBF", f);
+    char line[256];
+    while (fgets(line, sizeof(line), src) != NULL) {
+        size_t n = strlen(line);
+        if (n > 0 && line[n - 1] == '\n') {
+            line[n - 1] = '\0';
+        }
+        fprintf(f, "   %s\r\n", line);
+    }
+    fclose(src);
+    fclose(f);
+    char err[256];
+    rattle_err_t e = rattle_conf_load(path, &conf, err, sizeof(err));
+    remove(path);
+    if (e != RATTLE_OK) {
+        fail_msg("%s", err);
+    }
+    assert_string_equal(conf.name, "paper-table-1");
+    assert_true(conf.pairs[0].zeta == 0.06);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -143,6 +180,7 @@ int main(void)
         cmocka_unit_test(test_five_speed_defaults),
         cmocka_unit_test(test_diag_names_line_and_key),
         cmocka_unit_test(test_null_and_io),
+        cmocka_unit_test(test_indent_crlf_bom),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -77,7 +77,9 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
     for (unsigned i = 0; i < gb->n_pairs; ++i) {
         const rattle_conf_pair_t *p = &gb->pairs[i];
         sim_pair_cfg_t *c = &pl->cfg[i];
-        snprintf(pl->names[i], sizeof pl->names[i], "%s", p->name);
+        _Static_assert(sizeof pl->names[i] == sizeof p->name, "pair name sizes");
+        memcpy(pl->names[i], p->name, sizeof pl->names[i]);
+        pl->names[i][sizeof pl->names[i] - 1] = '\0';
         memset(c, 0, sizeof *c);
         c->inertia_w = p->inertia_w;
         c->stiffness = p->stiffness;

@@ -30,7 +30,7 @@ endforeach()
 add_test(NAME calib_override
          COMMAND rattle-calib --oil-temp 20 --speed 100 --delta 5 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_override PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "idle 100.00 rad/s .. 5.00 rad/s.*report at 20.0 degC.*20.0 degC: nu")
+  PASS_REGULAR_EXPRESSION "idle 100.00 rad/s.*[+]- 5.00 rad/s.*report at 20.0 degC.*20.0 degC: nu")
 add_test(NAME calib_override_bad COMMAND rattle-calib --oil-temp 200 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_override_bad PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME calib_emit_unwritable

@@ -1,0 +1,5 @@
+add_executable(test_error test_error.c)
+target_link_libraries(test_error PRIVATE rattle cmocka)
+rattle_warnings(test_error)
+add_test(NAME error_names COMMAND test_error)
+set_tests_properties(error_names PROPERTIES LABELS unit)

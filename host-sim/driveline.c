@@ -123,7 +123,7 @@ static bool add_impact(pacc_t *a, double t, int flank, double vd, double win)
         a->imp = p;
         a->cap = cap;
     }
-    a->imp[a->n] = (sim_impact_t){t, flank, vd, NAN};
+    a->imp[a->n] = (sim_impact_t){t, flank, vd, (double)NAN};
     if (a->nw < MAX_WIN) {
         a->w0[a->nw] = t;
         a->w1[a->nw] = t + win;

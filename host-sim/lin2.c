@@ -134,6 +134,19 @@ double sim_lin2_accel_bound(const sim_lin2_t *s, double t)
     return s->h2max0 * decay + s->p2max;
 }
 
+/* re + i im without CMPLX (missing for clang with glibc) or the float constant I (C11 6.2.5:
+ * a complex number has the layout of an array of its two parts) */
+static double complex cplx(double re, double im)
+{
+    union {
+        double complex z;
+        double d[2];
+    } u;
+    u.d[0] = re;
+    u.d[1] = im;
+    return u.z;
+}
+
 /* integral over [a, b] of e^(mu tau) d tau, given ea = e^(mu a), eb = e^(mu b), d = b - a */
 static double complex int_exp(double complex mu, double complex ea, double complex eb, double d)
 {
@@ -152,8 +165,8 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
     double cst = wc;
     if (s->kind == KIND_OSC) {
         cst += wy * s->yc;
-        l[n] = -s->alpha + CMPLX(0.0, 1.0) * s->wd;
-        c[n] = (wv * l[n] + wy) * (s->hA - CMPLX(0.0, 1.0) * s->hB);
+        l[n] = -s->alpha + cplx(0.0, 1.0) * s->wd;
+        c[n] = (wv * l[n] + wy) * (s->hA - cplx(0.0, 1.0) * s->hB);
         ++n;
     } else if (s->kind == KIND_DAMPED_FREE) {
         cst += wv * s->c0 / (2.0 * s->alpha) + wy * s->hA;
@@ -161,18 +174,18 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
         c[n] = (wv * l[n] + wy) * s->hB;
         ++n;
         if (wy != 0.0) { /* y contains the ramp c0/(2 alpha) tau */
-            return NAN;
+            return (double)NAN;
         }
     } else {
         if (wy != 0.0 || wv != 0.0) {
-            return NAN; /* polynomial terms: not needed by the simulator */
+            return (double)NAN; /* polynomial terms: not needed by the simulator */
         }
     }
     for (unsigned k = 0; k < s->n; ++k) {
         double w = s->omega[k];
-        l[n] = CMPLX(0.0, 1.0) * w;
-        c[n] = (wv * l[n] + wy) * (s->Q[k] - CMPLX(0.0, 1.0) * s->P[k]) *
-               CMPLX(s->ph_re[k], s->ph_im[k]);
+        l[n] = cplx(0.0, 1.0) * w;
+        c[n] = (wv * l[n] + wy) * (s->Q[k] - cplx(0.0, 1.0) * s->P[k]) *
+               cplx(s->ph_re[k], s->ph_im[k]);
         ++n;
     }
     l[n] = 0.0;

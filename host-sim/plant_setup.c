@@ -31,7 +31,7 @@ double sim_drag_model_direct(const void *ctx, double omega_w)
 #else
     (void)ctx;
     (void)omega_w;
-    return NAN;
+    return (double)NAN;
 #endif
 }
 

@@ -9,7 +9,7 @@
 double sim_shaft_speed(const sim_shaft_trace_t *s, double t)
 {
     if (s->n == 0) {
-        return NAN;
+        return (double)NAN;
     }
     double x = t / s->dt;
     if (x <= 0.0) {

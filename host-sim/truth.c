@@ -115,7 +115,7 @@ static void add_impact(acc_t *a, const sim_pair_t *p, const sim_event_t *ev)
     im->t = ev->t;
     im->flank = ev->flank;
     im->v_d = ev->v_d;
-    im->rms_win = NAN;
+    im->rms_win = (double)NAN;
     if (a->n_win < MAX_WINDOWS) {
         window_t *w = &a->win[a->n_win++];
         w->t0 = ev->t;

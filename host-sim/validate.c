@@ -42,7 +42,7 @@ static int cmp_dbl(const void *a, const void *b)
 static double pct(double *v, size_t n, double p)
 {
     if (n == 0) {
-        return NAN;
+        return (double)NAN;
     }
     qsort(v, n, sizeof *v, cmp_dbl);
     size_t i = (size_t)ceil(p * (double)n) - 1;

@@ -1,7 +1,8 @@
 /* rattle-sim validate: the library's estimate against the simulated truth.
  *
  * Over a grid of operating points (omega_m 60 .. 150 rad/s, dw 2 .. 25 rad/s, oil 20 .. 90 degC)
- * and gear variants (Table 1, and b, k_g, I_w at 2/3 and 4/3), the plant is simulated
+ * and gear variants (Table 1; b, k_g, I_w at 2/3 and 4/3; and a constant drag of 1.5 and 3 N m
+ * instead of the file's Eq. 1-3 drag, for single-sided and threshold cases), the plant is simulated
  * (kinematic drive, truth = first-impact-window RMS, truth.h), its sampled shaft speed (sensor
  * model of the scenario: rate, quantisation, noise) is fed to the library monitor (estimator +
  * per-pair reports) with two pairs: the paper's impact model and the kinematic one. The relative
@@ -172,9 +173,9 @@ int sim_cmd_validate(int argc, char **argv)
     const double *wms = quick ? wm_q : wm_full, *dws = quick ? dw_q : dw_full;
     const double *oils = quick ? oil_q : oil_full;
     size_t nwm = quick ? 3 : 5, ndw = quick ? 3 : 6, noil = quick ? 2 : 4;
-    static const char *const vnames[7] = {"table1", "b*2/3", "b*4/3", "k*2/3",
-                                          "k*4/3",  "I*2/3", "I*4/3"};
-    unsigned nvar = quick ? 3 : 7;
+    static const char *const vnames[9] = {"table1", "b*2/3", "b*4/3",   "k*2/3", "k*4/3",
+                                          "I*2/3",  "I*4/3", "T=1.5Nm", "T=3Nm"};
+    unsigned nvar = quick ? 3 : 9;
     size_t ncases = nwm * ndw * noil * nvar, nc = 0;
     vcase_t *cs = calloc(ncases, sizeof *cs);
     const double duration = 1.5, settle = 0.5;
@@ -218,7 +219,15 @@ int sim_cmd_validate(int argc, char **argv)
                                      : (double)NAN;
                 }
                 for (unsigned iv = 0; iv < nvar; ++iv) {
+                    if (iv >= 7 && io > 0) {
+                        continue; /* constant drag: the oil temperature does not matter */
+                    }
                     sim_pair_cfg_t c = pl->cfg[0];
+                    if (iv >= 7) { /* higher constant drag: single-sided and threshold cases */
+                        c.drag = NULL;
+                        c.drag_ctx = NULL;
+                        c.drag_torque = iv == 7 ? 1.5 : 3.0;
+                    }
                     double fv = (iv % 2 == 1) ? 2.0 / 3.0 : 4.0 / 3.0;
                     if (iv == 1 || iv == 2) {
                         c.half_backlash *= fv;

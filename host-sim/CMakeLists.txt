@@ -38,6 +38,11 @@ rattle_warnings(rattle_sim_core)
 if(NOT RATTLE_COVERAGE)
   target_compile_options(rattle_sim_core PRIVATE -O2)
 endif()
+# The exact acceleration integral multiplies and divides complex numbers that are never infinite
+# or NaN: skip the C99 Annex G special-case library calls there.
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(lin2.c PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
+endif()
 
 add_executable(rattle-sim main.c)
 target_link_libraries(rattle-sim PRIVATE rattle_sim_core)

@@ -154,7 +154,8 @@ static double complex int_exp(double complex mu, double complex ea, double compl
     if (fabs(creal(x)) + fabs(cimag(x)) < 1e-3) {
         return ea * d * (1.0 + x / 2.0 + x * x / 6.0 + x * x * x / 24.0 + x * x * x * x / 120.0);
     }
-    return (eb - ea) / mu;
+    double m2 = creal(mu) * creal(mu) + cimag(mu) * cimag(mu); /* no __divdc3 call */
+    return (eb - ea) * conj(mu) / m2;
 }
 
 double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc)
@@ -194,8 +195,12 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
     double ta = a - s->t0, tb = b - s->t0, d = b - a;
     double complex ea[SIM_MAX_ORDERS + 3], eb[SIM_MAX_ORDERS + 3];
     for (unsigned j = 0; j < n; ++j) {
-        ea[j] = cexp(l[j] * ta);
-        eb[j] = cexp(l[j] * tb);
+        if (creal(l[j]) == 0.0 && cimag(l[j]) == 0.0) {
+            ea[j] = eb[j] = 1.0;
+        } else {
+            ea[j] = cexp(l[j] * ta);
+            eb[j] = cexp(l[j] * tb);
+        }
     }
     double sum = 0.0;
     for (unsigned j = 0; j < n; ++j) {

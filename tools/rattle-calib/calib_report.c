@@ -137,4 +137,20 @@ void calib_report(FILE *f, const calib_job_t *job)
     for (unsigned i = 0u; i < g->n_pairs; i++) {
         report_pair(f, job, i);
     }
+    fprintf(f, "\n== summary at %.2f rad/s +- %.2f rad/s, oil %.1f degC\n", job->op.shaft_speed,
+            job->op.delta, job->op.oil_temp);
+    fprintf(f, "  %-12s %10s %10s %10s %7s %13s %10s %8s\n", "pair", "C19 1/s", "T_drag mNm",
+            "crit r/s^2", "x crit", "class", "RMS m/s^2", "dB");
+    for (unsigned i = 0u; i < g->n_pairs; i++) {
+        calib_eval_t e;
+        calib_evaluate(&job->si[i], &job->op, &e);
+        double ratio = e.crit > 0.0 ? e.pinion_decel / e.crit : 0.0;
+        fprintf(f, "  %-12s %10.1f %10.4f %10.3f %7.1f %13s %10.1f", g->pairs[i].name, e.coef.c19,
+                e.drag.total * 1e3, e.crit, ratio, class_name(e.rattle ? e.klass : 0), e.rms);
+        if (e.rms > 0.0) {
+            fprintf(f, " %+8.2f\n", 20.0 * log10(e.rms / job->si[i].rms_ref));
+        } else {
+            fprintf(f, " %8s\n", "-");
+        }
+    }
 }

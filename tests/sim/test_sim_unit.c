@@ -79,6 +79,36 @@ static void test_free_flight_momentum_energy(void **state)
     }
 }
 
+/* Unconditional damping (the paper's Eq. 4 as printed): in free flight at constant pinion speed and
+ * no drag, xi' = v0 e^(-2 alpha tau) and xi = xi0 + v0 (1 - e^(-2 alpha tau)) / (2 alpha). */
+static void test_free_flight_damping_always(void **state)
+{
+    (void)state;
+    sim_pair_cfg_t c = table1(0.0);
+    c.damping_always = true;
+    sim_drive_t d = drive1(83.78, 0.0);
+    double wn = c.rb_wheel * sqrt(c.stiffness / c.inertia_w), al = c.zeta * wn, v0 = 0.05;
+    sim_pair_t p;
+    assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.0, -0.5 * c.half_backlash, v0, SIM_FREE));
+    double worst = 0.0;
+    for (int i = 0; i <= 50; ++i) {
+        double tau = 2e-4 * i;
+        sim_pair_state_t s = sim_pair_eval(&p, tau);
+        double e = exp(-2.0 * al * tau);
+        double xi = -0.5 * c.half_backlash + v0 * (1.0 - e) / (2.0 * al);
+        worst = fmax(worst, fabs(s.xi - xi) / c.half_backlash + fabs(s.xi_dot - v0 * e) / v0);
+        assert_true(fabs(s.force - 2.0 * al * c.inertia_w / (c.rb_wheel * c.rb_wheel) * s.xi_dot) <
+                    1e-9);
+    }
+    /* the relative speed decays before the drive flank is reached: no impact */
+    sim_event_t ev;
+    sim_pair_step(&p, 0.01, &ev);
+    printf("damping always: max relative error %.2e, final xi %.3e m (limit %.3e m), event %d\n",
+           worst, sim_pair_eval(&p, 0.01).xi, -0.5 * c.half_backlash + v0 / (2.0 * al), ev.kind);
+    assert_true(worst < 1e-9);
+    assert_int_equal(ev.kind, SIM_EV_NONE);
+}
+
 /* Lead of the wheel after separation at phase phs (physics.md). */
 static double lead(double V, double W, double aw, double phs, double t)
 {
@@ -389,6 +419,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_free_flight_momentum_energy),
+        cmocka_unit_test(test_free_flight_damping_always),
         cmocka_unit_test(test_free_flight_kinematics),
         cmocka_unit_test(test_contact_phase_oscillator),
         cmocka_unit_test(test_acc2_integral),

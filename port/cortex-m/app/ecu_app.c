@@ -46,8 +46,6 @@ rattle_err_t rattle_ecu_init(rattle_ecu_t *ecu, const rattle_calib_t *calib,
         return e;
     }
     ecu->n_pairs = calib->n_pairs;
-    ecu->speed_stale = true;
-    ecu->state_stale = true;
     ecu->send = send;
     ecu->send_ctx = send_ctx;
     return RATTLE_OK;
@@ -74,19 +72,32 @@ static void count_reject(rattle_ecu_t *ecu, rattle_err_t e)
     }
 }
 
-static void use_speed(rattle_ecu_t *ecu, const rattle_msg_pinion_speed_t *m, uint32_t t_us)
+/* An input silent past its timeout is stale: counted once, and nothing derived from it stays
+ * valid (the estimator re-settles; oil and transmission state become invalid). */
+static void check_stale(rattle_ecu_t *ecu, uint32_t t_us)
 {
-    uint32_t lost = 0u;
-    if (ecu->have_speed) {
-        lost = (uint8_t)(m->seq - ecu->last_seq - 1u); /* 8-bit frame sequence */
-        if (lost == 0u && ecu->speed_stale) {
-            lost = 256u; /* timed out and the sequence wrapped onto itself: at least a lap */
-        }
+    if (ecu->have_speed && !ecu->speed_stale && at_or_after(t_us, ecu->t_speed) &&
+        (uint32_t)(t_us - ecu->t_speed) > RATTLE_ECU_SPEED_TIMEOUT_US) {
+        ecu->speed_stale = true;
+        inc(&ecu->c.stale);
+        (void)rattle_monitor_gap(&ecu->mon, 1u); /* the sample stream is broken */
     }
-    if (lost > 0u) {
-        add(&ecu->c.lost_frames, lost);
+    if (ecu->have_state && !ecu->state_stale && at_or_after(t_us, ecu->t_state) &&
+        (uint32_t)(t_us - ecu->t_state) > RATTLE_ECU_STATE_TIMEOUT_US) {
+        ecu->state_stale = true;
+        inc(&ecu->c.stale);
+        (void)rattle_monitor_set_oil(&ecu->mon, 0, 0u);
+        (void)rattle_monitor_set_state(&ecu->mon, (uint8_t)RATTLE_TRANS_INVALID);
+    }
+}
+
+static void use_speed(rattle_ecu_t *ecu, const rattle_codec_msg_t *msg, uint32_t t_us)
+{
+    const rattle_msg_pinion_speed_t *m = &msg->u.pinion_speed;
+    if (msg->e2e == RATTLE_E2E_P2_OK_SOME_LOST && msg->lost > 0u) {
+        add(&ecu->c.lost_frames, msg->lost);
         inc(&ecu->c.gaps);
-        (void)rattle_monitor_gap(&ecu->mon, lost * RATTLE_CODEC_SPEED_SAMPLES);
+        (void)rattle_monitor_gap(&ecu->mon, (uint32_t)msg->lost * RATTLE_CODEC_SPEED_SAMPLES);
     }
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
         if (m->speed[i] == RATTLE_SAMPLE_MISSING) {
@@ -94,7 +105,6 @@ static void use_speed(rattle_ecu_t *ecu, const rattle_msg_pinion_speed_t *m, uin
         }
     }
     (void)rattle_monitor_push(&ecu->mon, m->speed, RATTLE_CODEC_SPEED_SAMPLES);
-    ecu->last_seq = m->seq;
     ecu->have_speed = true;
     ecu->speed_stale = false;
     ecu->t_speed = t_us;
@@ -102,8 +112,8 @@ static void use_speed(rattle_ecu_t *ecu, const rattle_msg_pinion_speed_t *m, uin
 
 static void use_state(rattle_ecu_t *ecu, const rattle_msg_gearbox_state_t *m, uint32_t t_us)
 {
-    (void)rattle_monitor_set_state(&ecu->mon, m->trans_state);
     (void)rattle_monitor_set_oil(&ecu->mon, m->oil_temp, m->oil_temp_valid ? 1u : 0u);
+    (void)rattle_monitor_set_state(&ecu->mon, m->trans_state);
     ecu->have_state = true;
     ecu->state_stale = false;
     ecu->t_state = t_us;
@@ -111,6 +121,10 @@ static void use_state(rattle_ecu_t *ecu, const rattle_msg_gearbox_state_t *m, ui
 
 void rattle_ecu_on_frame(rattle_ecu_t *ecu, const rattle_can_frame_t *frame, uint32_t t_us)
 {
+    if ((frame->id & RATTLE_ECU_INPUT_MASK) != RATTLE_ECU_INPUT_BLOCK || frame->id > 0x7FFu) {
+        inc(&ecu->c.rx_foreign); /* another node's traffic: a hardware filter drops it */
+        return;
+    }
     if (!ecu->started) {
         ecu->started = true;
         ecu->next_status = t_us + RATTLE_ECU_STATUS_PERIOD_US;
@@ -118,52 +132,87 @@ void rattle_ecu_on_frame(rattle_ecu_t *ecu, const rattle_can_frame_t *frame, uin
     }
     rattle_ecu_run(ecu, t_us);
     inc(&ecu->c.rx_frames);
+    check_stale(ecu, t_us); /* a frame that revives a stale input still counts the gap */
     rattle_codec_msg_t msg;
-    const rattle_err_t e = rattle_codec_decode(&ecu->rx, frame, &msg);
+    rattle_err_t e = rattle_codec_decode(&ecu->rx, frame, &msg);
+    if (e == RATTLE_OK && msg.slot != RATTLE_CODEC_SLOT_PINION_SPEED &&
+        msg.slot != RATTLE_CODEC_SLOT_GEARBOX_STATE) {
+        e = RATTLE_ERR_UNKNOWN_ID; /* a frame of the contract, but not one of our inputs */
+    }
     if (e != RATTLE_OK) {
         count_reject(ecu, e);
-        return;
-    }
-    if (msg.slot == RATTLE_CODEC_SLOT_PINION_SPEED) {
-        use_speed(ecu, &msg.u.pinion_speed, t_us);
-    } else if (msg.slot == RATTLE_CODEC_SLOT_GEARBOX_STATE) {
-        use_state(ecu, &msg.u.gearbox_state, t_us);
-    } else {
-        inc(&ecu->c.rej_unknown_id); /* a valid frame of the contract, but one of our outputs */
+        if (msg.slot == RATTLE_CODEC_SLOT_PINION_SPEED && msg.e2e == RATTLE_E2E_P2_WRONG_SEQUENCE) {
+            inc(&ecu->c.gaps); /* unknown number of frames lost: the stream is broken */
+            (void)rattle_monitor_gap(&ecu->mon, RATTLE_CODEC_SPEED_SAMPLES);
+        }
         return;
     }
     inc(&ecu->c.rx_used);
+    if (msg.slot == RATTLE_CODEC_SLOT_PINION_SPEED) {
+        use_speed(ecu, &msg, t_us);
+    } else {
+        use_state(ecu, &msg.u.gearbox_state, t_us);
+    }
 }
 
-static void send_frame(rattle_ecu_t *ecu, rattle_err_t enc, const rattle_can_frame_t *f,
-                       rattle_codec_slot_t slot)
+/* E2E alive counter for the next frame of a slot (advances on every attempt). */
+static uint8_t next_counter(rattle_ecu_t *ecu, rattle_codec_slot_t slot)
 {
-    /* RATTLE_ERR_OVERFLOW: a value saturated, the frame is complete and protected */
-    if ((enc == RATTLE_OK || enc == RATTLE_ERR_OVERFLOW) &&
-        ecu->send(ecu->send_ctx, f) == RATTLE_OK) {
+    const uint8_t c = ecu->tx_counter[slot];
+    ecu->tx_counter[slot] = (uint8_t)((c + 1u) % RATTLE_E2E_P2_COUNTER_MOD);
+    return c;
+}
+
+static void send_frame(rattle_ecu_t *ecu, rattle_err_t enc, const rattle_can_frame_t *f)
+{
+    if (enc == RATTLE_OK && f->len != 0u && ecu->send(ecu->send_ctx, f) == RATTLE_OK) {
         inc(&ecu->c.tx_frames);
     } else {
         inc(&ecu->c.tx_errors);
     }
-    ecu->tx_counter[slot] = (uint8_t)((ecu->tx_counter[slot] + 1u) & 0xFu);
 }
 
-static void check_stale(rattle_ecu_t *ecu, uint32_t t_us)
+/* Saturation bit n of an encode -> the validity bit it clears: a saturated value is not
+ * representable, so it travels as "not available", never as a clamped number flagged valid. */
+static const uint8_t rs_sat_valid[4] = {RATTLE_CODEC_RS_VALID_RMS, RATTLE_CODEC_RS_VALID_INDEX,
+                                        RATTLE_CODEC_RS_VALID_DB, RATTLE_CODEC_RS_VALID_VD};
+static const uint8_t es_sat_valid[3] = {RATTLE_CODEC_ES_VALID_OMEGA_M, RATTLE_CODEC_ES_VALID_DELTA,
+                                        RATTLE_CODEC_ES_VALID_QUALITY};
+
+static rattle_err_t encode_rs(rattle_ecu_t *ecu, rattle_msg_rattle_status_t *m,
+                              rattle_can_frame_t *f)
 {
-    const bool speed_old =
-        !ecu->have_speed || (uint32_t)(t_us - ecu->t_speed) > RATTLE_ECU_SPEED_TIMEOUT_US;
-    if (speed_old && !ecu->speed_stale) {
-        inc(&ecu->c.stale);
+    const rattle_codec_slot_t slot =
+        (rattle_codec_slot_t)((unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + m->pair);
+    const uint8_t ctr = next_counter(ecu, slot);
+    uint32_t sat = 0u;
+    rattle_err_t e = rattle_codec_encode_rattle_status(m, ctr, f, &sat);
+    if (e == RATTLE_ERR_OVERFLOW && sat != 0u) {
+        for (unsigned b = 0; b < 4u; b++) {
+            if ((sat & (1u << b)) != 0u) {
+                m->valid = (uint8_t)(m->valid & ~rs_sat_valid[b]);
+            }
+        }
+        e = rattle_codec_encode_rattle_status(m, ctr, f, &sat);
     }
-    ecu->speed_stale = speed_old;
-    const bool state_old =
-        !ecu->have_state || (uint32_t)(t_us - ecu->t_state) > RATTLE_ECU_STATE_TIMEOUT_US;
-    if (state_old && !ecu->state_stale) {
-        inc(&ecu->c.stale);
-        (void)rattle_monitor_set_state(&ecu->mon, (uint8_t)RATTLE_TRANS_INVALID);
-        (void)rattle_monitor_set_oil(&ecu->mon, 0, 0u);
+    return e;
+}
+
+static rattle_err_t encode_es(rattle_ecu_t *ecu, rattle_msg_estimator_status_t *m,
+                              rattle_can_frame_t *f)
+{
+    const uint8_t ctr = next_counter(ecu, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS);
+    uint32_t sat = 0u;
+    rattle_err_t e = rattle_codec_encode_estimator_status(m, ctr, f, &sat);
+    if (e == RATTLE_ERR_OVERFLOW && sat != 0u) {
+        for (unsigned b = 0; b < 3u; b++) {
+            if ((sat & (1u << b)) != 0u) {
+                m->valid = (uint8_t)(m->valid & ~es_sat_valid[b]);
+            }
+        }
+        e = rattle_codec_encode_estimator_status(m, ctr, f, &sat);
     }
-    ecu->state_stale = state_old;
+    return e;
 }
 
 static void status_task(rattle_ecu_t *ecu, uint32_t t_us)
@@ -173,19 +222,16 @@ static void status_task(rattle_ecu_t *ecu, uint32_t t_us)
     (void)rattle_monitor_update(&ecu->mon, ecu->reports, ecu->n_pairs);
     rattle_est_out_t out;
     (void)rattle_monitor_est(&ecu->mon, &out);
-    const bool fresh = !ecu->speed_stale && !ecu->state_stale;
+    const bool speed_fresh = ecu->have_speed && !ecu->speed_stale;
+    const bool fresh = speed_fresh && ecu->have_state && !ecu->state_stale;
     rattle_can_frame_t f;
     rattle_msg_estimator_status_t es;
-    rattle_ecu_est_msg(&out, !ecu->speed_stale, &es);
-    rattle_codec_slot_t slot = RATTLE_CODEC_SLOT_ESTIMATOR_STATUS;
-    send_frame(ecu, rattle_codec_encode_estimator_status(&es, ecu->tx_counter[slot], &f, NULL), &f,
-               slot);
+    rattle_ecu_est_msg(&out, speed_fresh, &es);
+    send_frame(ecu, encode_es(ecu, &es, &f), &f);
     for (uint8_t p = 0; p < ecu->n_pairs; p++) {
         rattle_msg_rattle_status_t rs;
         rattle_ecu_rattle_msg(&ecu->reports[p], p, fresh, &rs);
-        slot = (rattle_codec_slot_t)((unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + p);
-        send_frame(ecu, rattle_codec_encode_rattle_status(&rs, ecu->tx_counter[slot], &f, NULL), &f,
-                   slot);
+        send_frame(ecu, encode_rs(ecu, &rs, &f), &f);
     }
 }
 
@@ -199,8 +245,8 @@ static void diag_task(rattle_ecu_t *ecu)
                                         .gaps = ecu->c.gaps,
                                         .stale = ecu->c.stale};
     rattle_can_frame_t f;
-    const rattle_codec_slot_t slot = RATTLE_CODEC_SLOT_DIAGNOSTICS;
-    send_frame(ecu, rattle_codec_encode_diagnostics(&d, ecu->tx_counter[slot], &f, NULL), &f, slot);
+    const uint8_t ctr = next_counter(ecu, RATTLE_CODEC_SLOT_DIAGNOSTICS);
+    send_frame(ecu, rattle_codec_encode_diagnostics(&d, ctr, &f, NULL), &f);
 }
 
 void rattle_ecu_run(rattle_ecu_t *ecu, uint32_t now_us)
@@ -212,12 +258,13 @@ void rattle_ecu_run(rattle_ecu_t *ecu, uint32_t now_us)
      * (100 s without a call) skips the missed runs instead of replaying them. */
     for (unsigned k = 0; k < 1000u && at_or_after(now_us, ecu->next_status); k++) {
         const uint32_t t = ecu->next_status;
+        ecu->t_task = t;
         status_task(ecu, t);
-        ecu->next_status = t + RATTLE_ECU_STATUS_PERIOD_US;
         if (at_or_after(t, ecu->next_diag)) {
             diag_task(ecu);
             ecu->next_diag += RATTLE_ECU_DIAG_PERIOD_US;
         }
+        ecu->next_status = t + RATTLE_ECU_STATUS_PERIOD_US;
     }
     if (at_or_after(now_us, ecu->next_status)) {
         ecu->next_status = now_us + RATTLE_ECU_STATUS_PERIOD_US;

@@ -9,9 +9,10 @@
  *   - rattle_ecu_run(now): the 10 Hz status task (monitor update, EstimatorStatus and one
  *     RattleStatus per pair) and the 1 Hz Diagnostics task, each run once per period boundary
  *     passed, on a schedule anchored at the first received frame.
- * Semantics follow the host daemon's (port/posix/rmon_app.h): every frame not used is counted
- * under exactly one reason; an input not refreshed within its timeout is stale and nothing
- * derived from it is sent as valid. */
+ * Semantics are the host daemon's (port/posix/rmon_app.c, rattlemon --replay), so that both send
+ * the same frames for the same input (tested: target.replay.daemon): every frame of the input
+ * block that is not used is counted under exactly one reason; an input not refreshed within its
+ * timeout is stale and nothing derived from it is sent as valid until it is fresh again. */
 #ifndef RATTLE_ECU_APP_H
 #define RATTLE_ECU_APP_H
 
@@ -32,23 +33,28 @@ extern "C" {
 #define RATTLE_ECU_SPEED_TIMEOUT_US 50000u   /* PinionSpeed older than this: stale */
 #define RATTLE_ECU_STATE_TIMEOUT_US 500000u  /* GearboxState older than this: stale */
 #define RATTLE_ECU_TX_MAX           (RATTLE_CODEC_PAIRS + 2u) /* frames one task run can send */
+/* The contract's input block 0x0C0 .. 0x0CF: frames outside it are other nodes' traffic (a
+ * hardware acceptance filter drops them; rattle_ecu_on_frame ignores them too). */
+#define RATTLE_ECU_INPUT_BLOCK 0x0C0u
+#define RATTLE_ECU_INPUT_MASK  0x7F0u
 
 /* Sends one frame; returns RATTLE_OK or an error (counted in tx_errors, frame dropped). */
 typedef rattle_err_t (*rattle_ecu_send_fn)(void *ctx, const rattle_can_frame_t *frame);
 
 /* Event counters since init; each saturates at UINT32_MAX. */
 typedef struct rattle_ecu_counters {
-    uint32_t rx_frames;       /* frames handed to rattle_ecu_on_frame() */
+    uint32_t rx_foreign;      /* frames outside the input block, ignored */
+    uint32_t rx_frames;       /* frames of the input block handed to rattle_ecu_on_frame() */
     uint32_t rx_used;         /* frames used */
     uint32_t rej_length;      /* rejected: length != 8 */
     uint32_t rej_unknown_id;  /* rejected: not an input of the bus contract */
     uint32_t rej_crc;         /* rejected: E2E CRC */
     uint32_t rej_sequence;    /* rejected: E2E repeated / wrong sequence */
     uint32_t rej_range;       /* rejected: a signal outside its DBC range */
-    uint32_t lost_frames;     /* PinionSpeed frames lost per the 8-bit frame sequence */
+    uint32_t lost_frames;     /* PinionSpeed frames lost per the E2E counter (OK_SOME_LOST) */
     uint32_t gaps;            /* gap events reported to the estimator */
     uint32_t missing_samples; /* 0xFFFF samples in used frames */
-    uint32_t stale;           /* transitions of an input to stale (speed or state) */
+    uint32_t stale;           /* transitions of an input to stale (speed plus state) */
     uint32_t tx_frames;       /* frames sent */
     uint32_t tx_errors;       /* frames the HAL refused (dropped) */
     uint32_t status_runs;     /* 10 Hz task runs */
@@ -70,6 +76,7 @@ typedef struct rattle_ecu {
     uint8_t last_seq;     /* 8-bit frame sequence of the last used PinionSpeed */
     uint32_t t_speed;     /* us, last used PinionSpeed */
     uint32_t t_state;     /* us, last used GearboxState */
+    uint32_t t_task;      /* us, scheduled time of the task running now (for the send hook) */
     uint32_t next_status; /* us, next 10 Hz task */
     uint32_t next_diag;   /* us, next 1 Hz task */
     rattle_ecu_counters_t c;

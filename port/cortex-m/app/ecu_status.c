@@ -5,7 +5,7 @@
 
 static rattle_q16_t uq32_to_q16(rattle_uq32_t v)
 {
-    const uint64_t q16 = (v >> 16) + ((v >> 15) & 1u); /* rounded */
+    const uint64_t q16 = (v + ((uint64_t)1 << 15)) >> 16; /* rounded */
     return q16 > (uint64_t)INT32_MAX ? RATTLE_Q16_MAX : (rattle_q16_t)q16;
 }
 
@@ -19,7 +19,8 @@ void rattle_ecu_rattle_msg(const rattle_report_t *rep, uint8_t pair, bool inputs
         return; /* every value "not available" */
     }
     const uint32_t v = rep->valid;
-    if ((v & RATTLE_REPORT_V_FLAG) != 0u && (v & RATTLE_REPORT_V_CLASS) != 0u) {
+    if ((v & RATTLE_REPORT_V_FLAG) != 0u && (v & RATTLE_REPORT_V_CLASS) != 0u &&
+        rep->impact_class <= (uint8_t)RATTLE_CODEC_IMPACT_DOUBLE) {
         m->valid |= RATTLE_CODEC_RS_VALID_STATUS;
         m->rattle = rep->rattle != 0u;
         m->impact_class = rep->impact_class;

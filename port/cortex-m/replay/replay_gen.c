@@ -2,12 +2,13 @@
  * tables and records the status frames the HOST build of the ECU application (app/ecu_app.c,
  * the very source the image runs) sends for it.
  *
- * usage: replay_gen <gearbox.ini> <log> <out.c> [max_frames]
+ * usage: replay_gen <gearbox.ini> <log> <out.c> [--write SENT.log]
+ * --write also writes the frames sent as a candump -L log with the task times, in the format of
+ * `rattlemon --replay LOG --write SENT.log`, so the two can be compared line by line.
  * Log lines: "(1700000000.123456) can0 0C0#0011223344556677"; classic data frames only (an
  * extended, remote or FD line is an error, as is anything else that does not parse). */
 #include <inttypes.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "calib_emit.h"
@@ -17,7 +18,9 @@
 enum { MAX_FRAMES = 200000, MAX_OUT = 200000 };
 
 static rattle_can_frame_t out_frames[MAX_OUT];
+static uint32_t out_t_us[MAX_OUT];
 static uint32_t n_out;
+static rattle_ecu_t ecu;
 
 static rattle_err_t capture(void *ctx, const rattle_can_frame_t *frame)
 {
@@ -25,6 +28,7 @@ static rattle_err_t capture(void *ctx, const rattle_can_frame_t *frame)
     if (n_out >= MAX_OUT) {
         return RATTLE_ERR_CAPACITY;
     }
+    out_t_us[n_out] = ecu.t_task;
     out_frames[n_out++] = *frame;
     return RATTLE_OK;
 }
@@ -95,15 +99,15 @@ static void emit_frame(FILE *f, const rattle_can_frame_t *fr)
 
 static replay_frame_t in_frames[MAX_FRAMES];
 static rattle_calib_t calib;
-static rattle_ecu_t ecu;
 
 int main(int argc, char **argv)
 {
-    if (argc != 4 && argc != 5) {
-        fprintf(stderr, "usage: %s <gearbox.ini> <candump -L log> <out.c> [max_frames]\n", argv[0]);
+    if (!(argc == 4 || (argc == 6 && strcmp(argv[4], "--write") == 0))) {
+        fprintf(stderr, "usage: %s <gearbox.ini> <candump -L log> <out.c> [--write SENT.log]\n",
+                argv[0]);
         return 2;
     }
-    const unsigned long max = argc == 5 ? strtoul(argv[4], NULL, 10) : MAX_FRAMES;
+    const char *write_path = argc == 6 ? argv[5] : NULL;
     if (calib_from_ini(argv[1], &calib) != 0) {
         return 1;
     }
@@ -116,7 +120,7 @@ int main(int argc, char **argv)
     uint32_t n_in = 0;
     uint64_t t0 = 0;
     unsigned long lineno = 0;
-    while (fgets(line, sizeof line, in) != NULL && n_in < max && n_in < MAX_FRAMES) {
+    while (fgets(line, sizeof line, in) != NULL && n_in < MAX_FRAMES) {
         lineno++;
         if (line[0] == '\n' || line[0] == '#') {
             continue;
@@ -181,6 +185,25 @@ int main(int argc, char **argv)
     fprintf(out, "};\nconst uint32_t replay_expected_count = %" PRIu32 "u;\n", n_out);
     if (fclose(out) != 0) {
         return 1;
+    }
+    if (write_path != NULL) {
+        FILE *w = fopen(write_path, "w");
+        if (w == NULL) {
+            fprintf(stderr, "%s: cannot write %s\n", argv[0], write_path);
+            return 1;
+        }
+        for (uint32_t i = 0; i < n_out; i++) {
+            const uint64_t t = t0 + out_t_us[i]; /* absolute, like the recording */
+            fprintf(w, "(%" PRIu64 ".%06" PRIu64 ") replay %03" PRIX32 "#", t / 1000000u,
+                    t % 1000000u, out_frames[i].id);
+            for (unsigned k = 0; k < out_frames[i].len; k++) {
+                fprintf(w, "%02X", out_frames[i].data[k]);
+            }
+            fprintf(w, "\n");
+        }
+        if (fclose(w) != 0) {
+            return 1;
+        }
     }
     printf("replay_gen: %s: %" PRIu32 " frames in, %" PRIu32 " status frames out (%" PRIu32
            " used, %" PRIu32 " rejected)\n",

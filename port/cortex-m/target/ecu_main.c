@@ -127,7 +127,8 @@ int main(void)
         rattle_ecu_run(&ecu, hal.now_us(hal.ctx));
     }
 
-    line("frames replayed: ", ecu.c.rx_frames);
+    line("frames of the input block: ", ecu.c.rx_frames);
+    line("foreign frames ignored: ", ecu.c.rx_foreign);
     line("frames used: ", ecu.c.rx_used);
     line("rejected, length: ", ecu.c.rej_length);
     line("  unknown id: ", ecu.c.rej_unknown_id);

@@ -37,17 +37,6 @@ static int64_t clamp64(int64_t v, int64_t lim)
     return v;
 }
 
-static int32_t sat32(int64_t v)
-{
-    if (v > INT32_MAX) {
-        return INT32_MAX;
-    }
-    if (v < INT32_MIN) {
-        return INT32_MIN;
-    }
-    return (int32_t)v;
-}
-
 /* Taylor coefficients in Q30 for x in [0, pi/4]; truncation error < 2e-10. */
 #define S3       (-178956971) /* -1/6 */
 #define S5       (8947849)    /* 1/120 */
@@ -102,22 +91,30 @@ void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c)
         co = sr;
         break;
     }
-    if (s) {
-        *s = so;
-    }
-    if (c) {
-        *c = co;
-    }
+    *s = so;
+    *c = co;
 }
 
 int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
                          uint16_t *quality)
 {
     const uint32_t nu = blk->n;
-    if (nu < RATTLE_EST_MIN_SAMPLES_PER_PERIOD || blk->dphi == 0u) {
+    if (nu < RATTLE_EST_MIN_SAMPLES_PER_PERIOD || nu > UINT16_MAX || blk->dphi == 0u) {
         return 0;
     }
     const int64_t n = (int64_t)nu;
+    /* Inputs held to the bounds the hot path guarantees (|x| < 2^26, baseline in [0, 1000 rad/s],
+     * n < 2^16), so that no intermediate below can overflow whatever the caller passes. */
+    const int64_t lim_x = n * ((int64_t)1 << 26);
+    const int64_t sum_x = clamp64(blk->sum_x, lim_x);
+    const int64_t sum_px = clamp64(blk->sum_px, n * lim_x);
+    const int64_t sum_xc = clamp64(blk->sum_xc, lim_x * 32768);
+    const int64_t sum_xs = clamp64(blk->sum_xs, lim_x * 32768);
+    const uint64_t xx_max = (uint64_t)n << 46;
+    const int64_t sum_xx = (int64_t)((blk->sum_xx > xx_max) ? xx_max : blk->sum_xx);
+    const int64_t base_lim = (int64_t)1 << 58;
+    const int64_t base0 = clamp64(blk->base0, base_lim);
+    const int64_t base_step = clamp64(blk->base_step, base_lim / n);
     const uint64_t ndphi = (uint64_t)nu * blk->dphi;
     const uint64_t spanphi = (uint64_t)(nu - 1u) * blk->dphi;
     /* half-angle terms: sN, cN of n dphi / 2 and sh, ch of dphi / 2 (Q30) */
@@ -159,7 +156,8 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
         return 0;
     }
     const int64_t snum = shr_round(sn_h * c_h - q * cn_h, 31u);
-    const int64_t sn2 = div_round(snum * Q30_ONE, q2);               /* S / n^2 */
+    /* S / n^2; |S| <= sum |j| <= n^2 / 4: the clamp only bounds the rounding noise of a tiny q2 */
+    const int64_t sn2 = clamp64(div_round(snum * Q30_ONE, q2), Q30_ONE);
     const int64_t mu_c = -mul30(s1, sn2);                            /* mean of u cos */
     const int64_t mu_s = mul30(c1, sn2);                             /* mean of u sin */
     const int64_t uu = div_round((n * n - 1) * Q30_ONE, 12 * n * n); /* mean of u^2 */
@@ -172,12 +170,13 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
         return 0;
     }
     /* right-hand side (Q20 rad/s): covariances of x with cos and sin after mean and ramp */
-    const int64_t xm = div_round(blk->sum_x, n); /* Q16 */
+    const int64_t xm = div_round(sum_x, n); /* Q16 */
     /* sum k x_k = n X - sum of running sums; sum u x / n = (2 sum k x - (n-1) X) / (2 n^2) */
-    const int64_t skx = n * blk->sum_x - blk->sum_px;
-    const int64_t xu = div_round(2 * skx - (n - 1) * blk->sum_x, 2 * n * n);       /* Q16 */
-    const int64_t h1 = div_round(blk->sum_xc, n * 2048) - shr_round(mc * xm, 26u); /* cov(x,c) */
-    const int64_t h2 = div_round(blk->sum_xs, n * 2048) - shr_round(ms * xm, 26u); /* cov(x,s) */
+    const int64_t skx = n * sum_x - sum_px;
+    const int64_t xu =
+        clamp64(div_round(2 * skx - (n - 1) * sum_x, 2 * n * n), (int64_t)1 << 26); /* Q16 */
+    const int64_t h1 = div_round(sum_xc, n * 2048) - shr_round(mc * xm, 26u);       /* cov(x,c) */
+    const int64_t h2 = div_round(sum_xs, n * 2048) - shr_round(ms * xm, 26u);       /* cov(x,s) */
     const int64_t r1 = h1 - div_round(mu_c * xu * 16, uu);
     const int64_t r2 = h2 - div_round(mu_s * xu * 16, uu);
     const int64_t lim = (int64_t)1 << 30; /* 1024 rad/s in Q20 */
@@ -192,13 +191,13 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     const int64_t a1 =
         clamp64(div_round((xu * 16 - shr_round(mu_c * ca + mu_s * cb, 30u)) * Q30_ONE, uu * 16),
                 (int64_t)1 << 28);
-    const int64_t base_mid =
-        shr_round(blk->base0 + shr_round(blk->base_step * (n - 1), 1u), 32u); /* Q16 */
-    *mean = sat32(base_mid + a0);
-    *amp = sat32(shr_round(amp20, 4u));
+    const int64_t base_mid = shr_round(base0 + shr_round(base_step * (n - 1), 1u), 32u); /* Q16 */
+    /* |base_mid| < 2^27 and |a0| < 2^28 by the input bounds, amp20 < 2^31: both fit int32 */
+    *mean = (rattle_q16_t)(base_mid + a0);
+    *amp = (rattle_q16_t)shr_round(amp20, 4u);
     /* quality: order power p = (a^2 + b^2) / 2 over p + residual power of the fit (Q26);
      * residual = var(x) - (a cov(x,c) + b cov(x,s) + a1 cov(x,u)) */
-    const int64_t var = div_round((int64_t)blk->sum_xx, n) - shr_round(xm * xm, 6u);
+    const int64_t var = div_round(sum_xx, n) - shr_round(xm * xm, 6u);
     const int64_t fitted =
         shr_round(ca * clamp64(h1, lim) + cb * clamp64(h2, lim) + a1 * xu * 256, 14u);
     const int64_t rss = (var > fitted) ? var - fitted : 0;
@@ -208,8 +207,7 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     } else if (rss == 0) {
         *quality = UINT16_MAX;
     } else {
-        const int64_t qv = (p * 65536) / (p + rss);
-        *quality = (uint16_t)(qv > UINT16_MAX ? UINT16_MAX : qv);
+        *quality = (uint16_t)((p * 65536) / (p + rss)); /* < 65536 since rss > 0 */
     }
     return 1;
 }

@@ -21,7 +21,8 @@
 /* sin(2 pi (i + 0.5) / 2048) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1. */
 extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
 
-/* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only. */
+/* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only;
+ * both pointers are required. */
 void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c);
 
 /* One excitation period's sums, as accumulated by the hot path. */

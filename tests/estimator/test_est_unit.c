@@ -427,6 +427,135 @@ static void test_random_in_range(void **state)
     assert_true(o.counters.outputs > 0u);
 }
 
+/* rattle_est_fit_block() refuses blocks that are not one excitation period, and saturates
+ * instead of overflowing on absurd sums (white-box: the hot path never builds such blocks). */
+static void test_fit_guards(void **state)
+{
+    (void)state;
+    rattle_q16_t mean = 123;
+    rattle_q16_t amp = 456;
+    uint16_t q = 789u;
+    rattle_est_block_t b;
+    memset(&b, 0, sizeof b);
+    b.n = 3u; /* too short */
+    b.dphi = 0x50000000u;
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    b.n = 25u;
+    b.dphi = 0u; /* no phase advance */
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    b.n = 4u;
+    b.dphi = 0x90000000u; /* more than half a turn per sample */
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    b.n = 25u;
+    b.dphi = 1000u; /* 25 samples far shorter than one period */
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    b.n = 4u;
+    b.dphi = 1u; /* sin(dphi / 2) rounds to 0 */
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    b.n = 25u;
+    b.dphi = 245700000u; /* 1.43 turns: on a negative lobe of sin(n x) / sin(x) */
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    b.n = 4u;
+    b.dphi = 66u; /* 4 samples, almost no phase: degenerate */
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    b.n = 4u;
+    b.dphi = 0x10000000u; /* 4 samples over a quarter period: ill-conditioned */
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    assert_int_equal(mean, 123);
+    assert_int_equal(amp, 456);
+    assert_int_equal(q, 789u);
+    /* a valid period, all sums zero: amplitude 0, quality 0 */
+    b.n = 25u;
+    b.dphi = (uint32_t)(4294967296.0 / 24.6);
+    b.phase0 = 1000u;
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
+    assert_int_equal(amp, 0);
+    assert_int_equal(q, 0u);
+    assert_int_equal(mean, 0);
+    /* absurd sums: inputs held to the hot path's bounds, outputs bounded, no overflow (the
+     * sanitize preset runs this) */
+    b.sum_xc = (int64_t)1 << 56;
+    b.sum_xs = -((int64_t)1 << 56);
+    b.sum_x = 25 * ((int64_t)1 << 31);
+    b.base0 = (int64_t)1 << 62;
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
+    assert_true(mean > Q16(1000.0) && mean < Q16(4096.0));
+    assert_true(amp > Q16(1000.0) && amp <= Q16(1449.0)); /* a, b clamped at 1024 rad/s */
+    b.sum_xc = -((int64_t)1 << 56);
+    b.sum_xs = (int64_t)1 << 56;
+    b.sum_x = -25 * ((int64_t)1 << 31);
+    b.base0 = -((int64_t)1 << 62);
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
+    assert_true(mean < Q16(-1000.0) && mean > Q16(-4096.0));
+    assert_true(amp > Q16(1000.0) && amp <= Q16(1449.0));
+    /* inconsistent running sums and a huge block count */
+    b.sum_px = INT64_MAX;
+    b.sum_xx = UINT64_MAX;
+    b.base_step = INT64_MIN + 1;
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
+    b.n = 70000u;
+    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+}
+
+static void test_counters_saturate(void **state)
+{
+    (void)state;
+    rattle_est_t e;
+    const rattle_est_config_t c = good_cfg();
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    e.counters.missing = UINT32_MAX - 2u; /* white-box: as after a very long run */
+    assert_int_equal(rattle_est_gap(&e, 5u), RATTLE_OK);
+    rattle_est_out_t o;
+    (void)rattle_est_get(&e, &o);
+    assert_int_equal(o.counters.missing, UINT32_MAX);
+    assert_int_equal(o.counters.gap_events, 1u);
+    /* a bad configuration with no diag still returns its error */
+    rattle_est_config_t bad = good_cfg();
+    bad.avg_periods = 0u;
+    assert_int_equal(rattle_est_check(&bad, NULL), RATTLE_ERR_BELOW_MIN);
+    bad = good_cfg();
+    bad.cylinders = 17u;
+    assert_int_equal(rattle_est_half_order(&bad), 0u);
+    bad.cylinders = 0u;
+    assert_int_equal(rattle_est_half_order(&bad), 0u);
+}
+
+/* A long run: the block counter saturates (255), outputs keep coming and stay accurate. */
+static void test_long_run(void **state)
+{
+    (void)state;
+    rattle_est_t e;
+    const rattle_est_config_t c = good_cfg();
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    est_signal_t g = paper_signal();
+    feed(&e, &g, 20000u); /* 20 s, ~800 periods */
+    rattle_est_out_t o;
+    assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
+    assert_true(o.periods > 700u);
+    assert_true(o.counters.outputs > 150u);
+    expect_valid_near(&e, g.dw);
+}
+
+/* Mean speed just above speed_min and falling: the prediction is held at speed_min, samples
+ * below it are rejected as LOW. */
+static void test_near_speed_min(void **state)
+{
+    (void)state;
+    rattle_est_t e;
+    rattle_est_config_t c = good_cfg();
+    c.speed_min = Q16(80.0);
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    est_signal_t g = paper_signal();
+    g.w0 = 83.0;
+    g.dw = 0.5;
+    g.drift = -5.0;
+    feed(&e, &g, 2000u);
+    rattle_est_out_t o;
+    (void)rattle_est_get(&e, &o);
+    assert_true(o.counters.low > 0u);
+    assert_int_equal(o.last_fault, RATTLE_EST_FAULT_LOW);
+}
+
 static void test_sine_table(void **state)
 {
     (void)state;
@@ -465,6 +594,8 @@ int main(void)
         cmocka_unit_test(test_implausible),        cmocka_unit_test(test_step_limit_exact),
         cmocka_unit_test(test_faults_while_reset), cmocka_unit_test(test_reset),
         cmocka_unit_test(test_quality_noise_only), cmocka_unit_test(test_random_in_range),
+        cmocka_unit_test(test_fit_guards),         cmocka_unit_test(test_counters_saturate),
+        cmocka_unit_test(test_long_run),           cmocka_unit_test(test_near_speed_min),
         cmocka_unit_test(test_sine_table),         cmocka_unit_test(test_block_sincos),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

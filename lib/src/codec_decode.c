@@ -9,13 +9,18 @@ static void clear_msg(rattle_codec_msg_t *out)
     out->e2e = RATTLE_E2E_P2_NO_NEW_DATA;
 }
 
-/* The cleared message of a slot, as its decoder leaves it on error (speeds: missing). */
+/* The cleared message of a slot, as its decoder leaves it on error (speeds missing,
+ * transmission state invalid, every validity flag false). */
 static void clear_slot(rattle_codec_msg_t *out)
 {
     if (out->slot == RATTLE_CODEC_SLOT_PINION_SPEED) {
         for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
             out->u.pinion_speed.speed[i] = RATTLE_SAMPLE_MISSING;
         }
+    } else if (out->slot == RATTLE_CODEC_SLOT_GEARBOX_STATE) {
+        out->u.gearbox_state.trans_state = (uint8_t)RATTLE_CODEC_TRANS_INVALID;
+    } else {
+        /* all-zero is the cleared state of the other messages */
     }
 }
 

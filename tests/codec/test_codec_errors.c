@@ -170,6 +170,7 @@ static void test_sequence_errors(void **state)
     assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_ERR_SEQUENCE); /* repeated */
     assert_int_equal(m.e2e, RATTLE_E2E_P2_REPEATED);
     assert_false(m.u.gearbox_state.oil_temp_valid);
+    assert_int_equal(m.u.gearbox_state.trans_state, RATTLE_CODEC_TRANS_INVALID);
     good_gearbox(1, &f);
     assert_int_equal(rattle_codec_decode(&rx, &f, &m), RATTLE_OK);
     assert_int_equal(m.e2e, RATTLE_E2E_P2_OK);

@@ -173,8 +173,8 @@ rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m, 
 
 /* Decoders: check the ID (RATTLE_ERR_UNKNOWN_ID), the length (RATTLE_ERR_LENGTH), the E2E CRC
  * (RATTLE_ERR_CRC) and every range (RATTLE_ERR_BELOW_MIN / RATTLE_ERR_ABOVE_MAX). On error *m
- * is zeroed (all validity false, speeds RATTLE_SAMPLE_MISSING). *counter (may be NULL) gets the
- * alive counter. */
+ * is cleared: zero, every validity flag false, speeds RATTLE_SAMPLE_MISSING, trans_state
+ * RATTLE_CODEC_TRANS_INVALID. *counter (may be NULL) gets the alive counter. */
 rattle_err_t rattle_codec_decode_pinion_speed(const rattle_can_frame_t *frame,
                                               rattle_msg_pinion_speed_t *m);
 rattle_err_t rattle_codec_decode_gearbox_state(const rattle_can_frame_t *frame,
@@ -216,7 +216,7 @@ rattle_err_t rattle_codec_rx_init(rattle_codec_rx_t *rx);
  * (RATTLE_ERR_LENGTH), E2E check against rx (RATTLE_ERR_CRC; REPEATED or WRONG_SEQUENCE ->
  * RATTLE_ERR_SEQUENCE), then the message decoder (range errors). rx == NULL checks the CRC only
  * (out->e2e = OK when it matches). RATTLE_OK means out->u holds a usable message
- * (out->e2e is OK, OK_SOME_LOST or INITIAL). On any error out->u is zeroed as by the message
+ * (out->e2e is OK, OK_SOME_LOST or INITIAL). On any error out->u is cleared as by the message
  * decoder; out->slot / e2e / counter are filled as far as the checks got. */
 rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx, const rattle_can_frame_t *frame,
                                  rattle_codec_msg_t *out);

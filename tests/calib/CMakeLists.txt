@@ -65,13 +65,14 @@ set_tests_properties(calib_model PROPERTIES LABELS unit)
 # Emitted calibration, generated at build time from the examples and verified by the library.
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(gen_sources)
-foreach(ex table1 five-speed)
+foreach(ini ${PROJECT_SOURCE_DIR}/examples/table1.ini ${PROJECT_SOURCE_DIR}/examples/five-speed.ini
+    ${CMAKE_CURRENT_SOURCE_DIR}/hostile-names.ini)
+  get_filename_component(ex ${ini} NAME_WE)
   string(REPLACE "-" "_" sym "calib_${ex}")
   add_custom_command(OUTPUT ${gen_dir}/${sym}.c
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}
-    COMMAND rattle-calib --emit-c ${gen_dir}/${sym}.c --symbol ${sym}
-            ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
-    DEPENDS rattle-calib ${PROJECT_SOURCE_DIR}/examples/${ex}.ini
+    COMMAND rattle-calib --emit-c ${gen_dir}/${sym}.c --symbol ${sym} ${ini}
+    DEPENDS rattle-calib ${ini}
     COMMENT "rattle-calib --emit-c ${ex}.ini")
   list(APPEND gen_sources ${gen_dir}/${sym}.c)
 endforeach()

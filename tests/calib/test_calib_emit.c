@@ -25,6 +25,7 @@
 
 extern const rattle_calib_t calib_table1;
 extern const rattle_calib_t calib_five_speed;
+extern const rattle_calib_t calib_hostile_names;
 
 static void verify_ok(const rattle_calib_t *c)
 {
@@ -38,6 +39,7 @@ static void test_verify(void **state)
     (void)state;
     verify_ok(&calib_table1);
     verify_ok(&calib_five_speed);
+    verify_ok(&calib_hostile_names); /* names with a comment terminator and quotes */
     assert_int_equal(calib_table1.n_pairs, 1);
     assert_int_equal(calib_five_speed.n_pairs, 5);
 }

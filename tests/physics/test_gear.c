@@ -129,6 +129,13 @@ static void test_table1_coefficients(void **state)
     assert_true(fabs(ldexp((double)c.c19, -32) / (wn * g * sqrt(2.0)) - 1.0) < 1e-9);
     assert_true(fabs(ldexp((double)c.aw_per_torque, -32) / (rb / 1.16e-3) - 1.0) < 1e-9);
     assert_true(fabs(ldexp((double)c.crit_per_torque, -32) / (1.0 / 1.16e-3) - 1.0) < 1e-9);
+    print_message("Table 1: omega_n %.4f rad/s, omega_d %.4f rad/s, c_g %.4f N s/m, g_approx %.6f, "
+                  "g_exact %.6f, C19 %.3f 1/s, r_bw/I_w %.4f 1/(kg m), theta_crit/T %.3f "
+                  "1/(kg m^2)\n",
+                  ldexp((double)c.omega_n, -32), ldexp((double)c.omega_d, -32),
+                  ldexp((double)c.c_g, -32), ldexp((double)c.g_approx, -30),
+                  ldexp((double)c.g_exact, -30), ldexp((double)c.c19, -32),
+                  ldexp((double)c.aw_per_torque, -32), ldexp((double)c.crit_per_torque, -32));
     /* omega_n about 21 400 rad/s (physics.md) */
     assert_true(wn > 21300.0 && wn < 21450.0);
     /* the exact factor is above the approximation at zeta = 0.06 */

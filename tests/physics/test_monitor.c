@@ -64,6 +64,10 @@ static void push_idle(rattle_monitor_t *mon, unsigned n)
 static void test_init_errors(void **state)
 {
     (void)state;
+    print_message("sizes: rattle_gear_coef_t %zu, rattle_pair_t %zu, rattle_report_t %zu, "
+                  "rattle_calib_t %zu, rattle_monitor_t %zu bytes\n",
+                  sizeof(rattle_gear_coef_t), sizeof(rattle_pair_t), sizeof(rattle_report_t),
+                  sizeof(rattle_calib_t), sizeof(rattle_monitor_t));
     rattle_monitor_t mon;
     rattle_pair_t pairs[2];
     rattle_monitor_config_t cfg;

@@ -148,6 +148,11 @@ static void test_severity_values(void **state)
         assert_true(fabs(rms / (vd * wn * g) - 1.0) < 1e-5);
         assert_true(fabs((double)r.index / 65536.0 - rms / 1000.0) < 2e-4 * rms / 1000.0 + 1e-4);
         assert_true(fabs((double)r.level_db / 65536.0 - 20.0 * log10(rms / 1000.0)) < 1e-3);
+        print_message("Table 1, T_drag 0.05 N m, %s model: A %.4f m/s^2, a_w %.4f m/s^2, class %u, "
+                      "v_d %.6f m/s, RMS %.2f m/s^2, index %.4f, %.3f dB re 1000 m/s^2\n",
+                      model ? "kinematic" : "paper", ldexp((double)r.a_pinion, -32),
+                      ldexp((double)r.a_w, -32), r.impact_class, vd, rms, (double)r.index / 65536.0,
+                      (double)r.level_db / 65536.0);
     }
 }
 

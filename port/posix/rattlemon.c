@@ -52,6 +52,8 @@ static const char k_usage[] =
     "  -w, --write LOG          write the status frames sent as a candump -L log\n"
     "      --json               one JSON object per status update on stdout (docs/daemon.md)\n"
     "      --text               a readable status block per update on stdout\n"
+    "      --readout[=auto|tty|lines]  live readout per gear pair: redrawn in place on a\n"
+    "                           terminal, or one block per second (auto: by isatty)\n"
     "      --log FILE           event log (link changes, rejected frames, rate limited)\n"
     "      --on-update          also publish as soon as the estimator has a new output\n"
     "      --speed-timeout MS   PinionSpeed older than MS is stale (default 50)\n"
@@ -73,6 +75,7 @@ typedef struct opts {
     const char *log;
     bool json;
     bool text;
+    int readout; /* 0 off, 1 redraw in place (terminal), 2 one block per second (logs, CI) */
     bool on_update;
     bool quiet;
     double duration_s;
@@ -127,7 +130,17 @@ static int parse_num(const char *s, double lo, double hi, double *out)
 
 static int parse_args(int argc, char **argv, opts_t *o)
 {
-    enum { O_JSON = 256, O_TEXT, O_LOG, O_ON_UPDATE, O_SPEED_TO, O_STATE_TO, O_DURATION, O_RCVBUF };
+    enum {
+        O_JSON = 256,
+        O_TEXT,
+        O_LOG,
+        O_ON_UPDATE,
+        O_SPEED_TO,
+        O_STATE_TO,
+        O_DURATION,
+        O_RCVBUF,
+        O_READOUT
+    };
     static const struct option lo[] = {
         {"interface", required_argument, NULL, 'i'},
         {"config", required_argument, NULL, 'c'},
@@ -141,6 +154,7 @@ static int parse_args(int argc, char **argv, opts_t *o)
         {"state-timeout", required_argument, NULL, O_STATE_TO},
         {"duration", required_argument, NULL, O_DURATION},
         {"rcvbuf", required_argument, NULL, O_RCVBUF},
+        {"readout", optional_argument, NULL, O_READOUT},
         {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},
         {"version", no_argument, NULL, 'V'},
@@ -203,6 +217,18 @@ static int parse_args(int argc, char **argv, opts_t *o)
             }
             o->rcvbuf = (int)v;
             break;
+        case O_READOUT:
+            if (optarg == NULL || strcmp(optarg, "auto") == 0) {
+                o->readout = isatty(STDOUT_FILENO) ? 1 : 2;
+            } else if (strcmp(optarg, "tty") == 0) {
+                o->readout = 1;
+            } else if (strcmp(optarg, "lines") == 0) {
+                o->readout = 2;
+            } else {
+                fprintf(stderr, "rattlemon: --readout=%s: use auto, tty or lines\n", optarg);
+                return -1;
+            }
+            break;
         case 'q':
             o->quiet = true;
             break;
@@ -258,7 +284,16 @@ static void print_status(daemon_t *d, const rmon_status_t *st_in)
     if (d->o.text) {
         rmon_text_status(stdout, &st, d->app);
     }
-    if (d->o.json || d->o.text) {
+    if (d->o.readout == 1) {
+        static unsigned prev_lines;
+        if (prev_lines != 0u) {
+            printf("\033[%uA", prev_lines); /* back to the top of the previous readout */
+        }
+        prev_lines = rmon_readout(stdout, &st, d->app, true);
+    } else if (d->o.readout == 2 && st.seq % 10u == 1u) {
+        (void)rmon_readout(stdout, &st, d->app, false);
+    }
+    if (d->o.json || d->o.text || d->o.readout != 0) {
         fflush(stdout);
     }
 }
@@ -337,7 +372,10 @@ static void publish(daemon_t *d, uint64_t t_ns)
 }
 
 /* ---- receive ----------------------------------------------------------------------------- */
-static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_meta_t *m)
+/* now: CLOCK_MONOTONIC, off: CLOCK_REALTIME - CLOCK_MONOTONIC, both read once per batch (a
+ * clock read is a system call on some virtual machines). */
+static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_meta_t *m,
+                  uint64_t now, uint64_t off)
 {
     rmon_app_t *app = d->app;
     if (m->new_drops != 0u) {
@@ -349,10 +387,8 @@ static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_me
     case RMON_CAN_RX_FRAME: {
         /* Kernel receive time, moved to the monotonic clock the logic runs on (so a late
          * read does not look like a late frame). */
-        uint64_t now = mono_ns();
         uint64_t t = now;
         if (m->t_ns != 0u) {
-            uint64_t off = real_ns() - now;
             t = m->t_ns > off ? m->t_ns - off : now;
             t = t > now ? now : t;
         }
@@ -407,6 +443,8 @@ static void sock_gone(daemon_t *d)
 
 static void rx_drain(daemon_t *d)
 {
+    const uint64_t now = mono_ns();
+    const uint64_t off = real_ns() - now;
     for (unsigned i = 0; i < RX_BATCH && d->sock.fd >= 0; i++) {
         rattle_can_frame_t f;
         rmon_can_rx_meta_t m;
@@ -415,7 +453,7 @@ static void rx_drain(daemon_t *d)
             return;
         }
         if (rc > 0) {
-            on_rx(d, &f, &m);
+            on_rx(d, &f, &m, now, off);
             if (d->o.on_update && rmon_app_has_new_output(d->app)) {
                 publish(d, mono_ns());
             }

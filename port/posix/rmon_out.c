@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
+#include <time.h>
 
 #define C(field, what)                                                                             \
     {                                                                                              \
@@ -243,4 +244,53 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
         }
         fputc('\n', f);
     }
+}
+
+unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, bool clear_eol)
+{
+    const char *eol = clear_eol ? "\033[K\n" : "\n";
+    const rattle_msg_estimator_status_t *e = &st->est;
+    time_t t = (time_t)(st->t_ns / 1000000000u);
+    struct tm tm;
+    char hms[16];
+    gmtime_r(&t, &tm);
+    strftime(hms, sizeof(hms), "%H:%M:%S", &tm);
+    fprintf(f, "%s  #%-5llu estimator %-11s", hms, (unsigned long long)st->seq,
+            rmon_est_state_name(e->state));
+    if ((e->valid & RATTLE_CODEC_ES_VALID_ALL) == RATTLE_CODEC_ES_VALID_ALL) {
+        fprintf(f, " w_m %6.2f rad/s  dw %5.2f rad/s  q %.2f", (double)e->omega_m / 65536.0,
+                (double)e->delta_omega / 65536.0, (double)e->quality / 65536.0);
+    } else {
+        fputs(" (no valid estimate yet)", f);
+    }
+    if (st->speed_stale || st->state_stale) {
+        fputs(st->speed_stale ? "  [speed input stale]" : "  [state input stale]", f);
+    }
+    fputs(eol, f);
+    for (unsigned i = 0; i < st->n_pairs; i++) {
+        const rattle_msg_rattle_status_t *p = &st->pairs[i];
+        fprintf(f, "  %u %-14s", (unsigned)p->pair, app->pair_name[i]);
+        if ((p->valid & RATTLE_CODEC_RS_VALID_STATUS) == 0u) {
+            fprintf(f, "severity  ---        class ---     RMS      ---      m/s^2%s", eol);
+            continue;
+        }
+        if ((p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u) {
+            fprintf(f, "severity %6.2f x ref", (double)p->index / 65536.0);
+        } else {
+            fputs("severity    ---      ", f);
+        }
+        if ((p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u) {
+            fprintf(f, " %+6.1f dB", (double)p->level_db / 65536.0);
+        } else {
+            fputs("    --- dB", f);
+        }
+        fprintf(f, "  class %-6s", p->rattle ? rmon_class_name(p->impact_class) : "none");
+        if ((p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u) {
+            fprintf(f, "  RMS %9.1f m/s^2", rmon_rms_from_level(p->rms_level));
+        } else {
+            fputs("  RMS       --- m/s^2", f);
+        }
+        fputs(eol, f);
+    }
+    return 1u + st->n_pairs;
 }

@@ -3,6 +3,7 @@
 #ifndef RMON_OUT_H
 #define RMON_OUT_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -50,6 +51,10 @@ void rmon_text_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *us
 
 /* One human-readable line per pair (severity, class, RMS) for the terminal. */
 void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app);
+
+/* Live readout: one header line and one line per pair (severity index and level, class, RMS);
+ * clear_eol appends "erase to end of line" for redrawing in place. Returns the lines written. */
+unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, bool clear_eol);
 
 /* RMS acceleration in m/s^2 from the wire level (dB re 1 um/s^2, Q15.16). */
 double rmon_rms_from_level(int32_t level_q16);

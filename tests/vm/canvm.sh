@@ -256,7 +256,7 @@ rc=0
 timeout --foreground -k 5 "$timeout_s" qemu-system-x86_64 "${accel[@]}" -m "$mem" -smp "$smp" \
   -display none -monitor none -no-reboot -nodefaults \
   -kernel "$kdir/vmlinuz" -initrd "$initrd" \
-  -append "console=ttyS0 quiet panic=-1 rattle.ctl=$ctl rattle.iface=$iface rattle.nrw=${#rw_dirs[@]}" \
+  -append "console=ttyS0 quiet panic=-1 tsc=reliable clocksource=tsc rattle.ctl=$ctl rattle.iface=$iface rattle.nrw=${#rw_dirs[@]}" \
   -serial "file:$ctl/console.log" -device virtio-serial-pci,id=vs \
   -chardev "file,id=cout,path=$ctl/out" -device virtserialport,bus=vs.0,chardev=cout,name=out \
   -chardev "file,id=cerr,path=$ctl/err" -device virtserialport,bus=vs.0,chardev=cerr,name=err \

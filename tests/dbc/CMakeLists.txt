@@ -23,6 +23,8 @@ else()
 endif()
 add_test(NAME dbc_parser_strict COMMAND ${RATTLE_DBC_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_dbc_parser.py)
 # Worst-case bit-stuffed bus load at 500 kbit/s (docs/bus.md) must stay within the 15 % goal.
+# Also: the exact stuffed length of real codec frames never exceeds the worst-case formula.
 add_test(NAME dbc_busload_15pct
-         COMMAND ${RATTLE_DBC_PY} ${PROJECT_SOURCE_DIR}/tools/dbcgen/busload.py --max-load 15)
+         COMMAND ${RATTLE_DBC_PY} ${PROJECT_SOURCE_DIR}/tools/dbcgen/busload.py --max-load 15
+                 --frames $<TARGET_FILE:dbc_frames>)
 set_tests_properties(dbc_parser_strict dbc_busload_15pct PROPERTIES LABELS unit)

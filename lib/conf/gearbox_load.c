@@ -351,6 +351,11 @@ static rattle_err_t conf_finish(conf_parse_t *cp)
             }
         }
     }
+    if (floor(g->sample_rate) != g->sample_rate) {
+        conf_fail(cp, RATTLE_ERR_PARSE, g->line[CONF_G_SAMPLE_RATE],
+                  "[sensor] sample_rate: '%g' is not a whole number of Hz", g->sample_rate);
+        return cp->err;
+    }
     if (!(g->idle_speed > 0.0 && g->idle_speed <= 1000.0)) {
         conf_fail(cp, g->idle_speed > 0.0 ? RATTLE_ERR_ABOVE_MAX : RATTLE_ERR_BELOW_MIN,
                   g->line[CONF_G_IDLE_SPEED], "[engine] idle_speed: outside 0 .. 1000 rad/s");

@@ -1,0 +1,229 @@
+#!/usr/bin/env bash
+# Static analysis gate (issue 6) over lib/:
+#   1. cppcheck 2.x with the MISRA C:2012 addon (+ warning/style/performance/portability) over
+#      lib/src and lib/include;
+#   2. clang-tidy with the check set in .clang-tidy over lib/src, lib/ref and lib/conf.
+# Findings are accepted only if they are
+#   - a documented deviation: docs/misra-deviations.md, block ```suppressions``` (tool, id,
+#     path glob, deviation ID), or an in-code suppression (`cppcheck-suppress ... ; DEV-nnn`,
+#     `NOLINT(check) DEV-nnn`) whose ID is documented there; or
+#   - an open finding listed in the ```baseline``` block of docs/misra-deviations.md (exact tool
+#     output; compared per file and finding id, so line shifts do not matter).
+# The script fails on any NEW finding (count per file+id above the baseline), on an in-code
+# suppression naming no documented ID, and on tool errors.
+# Usage: scripts/check-static.sh [--update-baseline] [--only cppcheck|tidy]
+#   --update-baseline  rewrite the baseline block with the current findings (after review!)
+# Build dir for the compile database: $RATTLE_STATIC_BUILD (default build/static).
+set -uo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root"
+doc=docs/misra-deviations.md
+update=0
+only=""
+while [ $# -gt 0 ]; do
+    case "$1" in
+    --update-baseline) update=1 ;;
+    --only) only="$2"; shift ;;
+    *) echo "usage: $0 [--update-baseline] [--only cppcheck|tidy]" >&2; exit 2 ;;
+    esac
+    shift
+done
+out="${RATTLE_STATIC_BUILD:-build/static}"
+mkdir -p "$out/cppcheck" # cppcheck's incremental cache (unchanged files are not re-analysed)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+: >"$tmp/cppcheck.txt"
+: >"$tmp/tidy.txt"
+
+if [ "$only" != "tidy" ]; then
+    command -v cppcheck >/dev/null || { echo "check-static: cppcheck not installed" >&2; exit 2; }
+    echo "== cppcheck $(cppcheck --version | sed 's/Cppcheck //') + MISRA C:2012 addon over lib/src lib/include"
+    # Rule texts are not redistributable; without them the addon reports rule numbers only.
+    rules=()
+    [ -n "${MISRA_RULE_TEXTS:-}" ] && rules=(--rule-texts="$MISRA_RULE_TEXTS")
+    if [ ${#rules[@]} -gt 0 ]; then
+        printf '{"script": "misra.py", "args": ["--rule-texts=%s"]}\n' "$MISRA_RULE_TEXTS" >"$tmp/misra.json"
+        addon="$tmp/misra.json"
+    else
+        addon=misra
+    fi
+    if ! cppcheck --addon="$addon" --std=c11 --language=c --enable=warning,style,performance,portability \
+        --inline-suppr --cppcheck-build-dir="$out/cppcheck" -I lib/include -I lib/src \
+        --template='{file}:{line}:{column}: {severity}: {id}: {message}' -q \
+        lib/src lib/include >"$tmp/cppcheck.txt" 2>&1; then
+        echo "check-static: cppcheck failed to run" >&2
+        cat "$tmp/cppcheck.txt" >&2
+        exit 2
+    fi
+    if grep -qE 'Bailing out|[Ii]nternal error|Traceback' "$tmp/cppcheck.txt"; then
+        echo "check-static: cppcheck or its MISRA addon crashed; output:" >&2
+        grep -E 'Bailing out|[Ii]nternal error|Traceback|Error' "$tmp/cppcheck.txt" | head -5 >&2
+        exit 2
+    fi
+    grep -c . "$tmp/cppcheck.txt" | sed 's/^/   raw findings: /'
+fi
+
+if [ "$only" != "cppcheck" ]; then
+    command -v clang-tidy >/dev/null || { echo "check-static: clang-tidy not installed" >&2; exit 2; }
+    echo "== $(clang-tidy --version | grep -i version | head -1 | sed 's/^ *//') (.clang-tidy) over lib/"
+    if ! cmake -S . -B "$out" -DRATTLE_TESTS=OFF -DRATTLE_BENCH=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+        >"$tmp/cmake.log" 2>&1; then
+        echo "check-static: cmake configure of $out failed (needed for compile_commands.json)" >&2
+        tail -20 "$tmp/cmake.log" >&2
+        exit 2
+    fi
+    mapfile -t srcs < <(find lib/src lib/ref lib/conf -name '*.c' 2>/dev/null | sort)
+    for f in "${srcs[@]}"; do
+        clang-tidy -p "$out" --quiet "$f" >>"$tmp/tidy.txt" 2>/dev/null
+    done
+    grep -cE ': (warning|error): ' "$tmp/tidy.txt" | sed 's/^/   raw findings: /'
+fi
+
+python3 - "$root" "$doc" "$tmp/cppcheck.txt" "$tmp/tidy.txt" "$update" "$only" <<'PY'
+import fnmatch, os, re, subprocess, sys
+root, doc, cpp_path, tidy_path, update, only = sys.argv[1:7]
+update = update == "1"
+os.chdir(root)
+text = open(doc).read() if os.path.exists(doc) else ""
+
+def block(name):
+    m = re.search(r"```" + name + r"\n(.*?)```", text, re.S)
+    return m.group(1).splitlines() if m else []
+
+dev_ids = set(re.findall(r"^###\s+((?:DEV|FP)-\d{3})\b", text, re.M))
+supp = []  # (tool, id, glob, devid)
+for ln in block("suppressions"):
+    ln = ln.strip()
+    if not ln or ln.startswith("#"):
+        continue
+    parts = ln.split()
+    if len(parts) != 4 or parts[0] not in ("cppcheck", "tidy"):
+        print("check-static: bad suppressions line in %s: %s" % (doc, ln)); sys.exit(2)
+    if parts[3] not in dev_ids:
+        print("check-static: suppression names undocumented ID %s: %s" % (parts[3], ln)); sys.exit(1)
+    supp.append(tuple(parts))
+
+def rel(p):
+    p = p.strip()
+    return os.path.relpath(p, root) if os.path.isabs(p) else os.path.normpath(p)
+
+findings = []  # (tool, file, id, line text)
+cpp_re = re.compile(r"^(.+?):(\d+):(\d+): (\w+): ([\w.\-]+): (.*)$")
+if only != "tidy":
+    for ln in open(cpp_path):
+        ln = ln.rstrip("\n")
+        m = cpp_re.match(ln)
+        if not m:
+            if ln.strip() and not ln.startswith(("^", " ")):
+                findings.append(("cppcheck", "?", "unparsed", ln))
+            continue
+        f, fid = rel(m.group(1)), m.group(5)
+        findings.append(("cppcheck", f, fid, "%s:%s:%s: %s: %s: %s" % (f, m.group(2), m.group(3), m.group(4), fid, m.group(6))))
+if only != "cppcheck":
+    lines = open(tidy_path).read().splitlines()
+    w_re = re.compile(r"^(/.+?|lib/.+?):(\d+):(\d+): (warning|error): (.*)$")
+    tag_re = re.compile(r"\[([\w.\-,]+)\]\s*$")
+    seen = set()
+    for i, ln in enumerate(lines):
+        m = w_re.match(ln)
+        if not m:
+            continue
+        tag = tag_re.search(ln)
+        j = i + 1
+        while tag is None and j < len(lines) and not w_re.match(lines[j]):
+            tag = tag_re.search(lines[j]); j += 1
+        cid = tag.group(1) if tag else "unknown"
+        f = rel(m.group(1))
+        msg = tag_re.sub("", m.group(5)).strip()
+        key = (f, m.group(2), m.group(3), cid)
+        if key in seen:  # headers are reported once per including file
+            continue
+        seen.add(key)
+        findings.append(("tidy", f, cid, "%s:%s:%s: %s: %s [%s]" % (f, m.group(2), m.group(3), m.group(4), msg, cid)))
+
+def deviated(t, f, fid):
+    for tool, sid, glob, dev in supp:
+        if tool == t and fnmatch.fnmatch(fid, sid) and fnmatch.fnmatch(f, glob):
+            return dev
+    return None
+
+kept, devcount = [], {}
+for t, f, fid, ln in findings:
+    d = deviated(t, f, fid)
+    if d:
+        devcount[d] = devcount.get(d, 0) + 1
+    else:
+        kept.append((t, f, fid, ln))
+
+# In-code suppressions must name a documented ID.
+bad_inline = []
+src = subprocess.run(["git", "ls-files", "lib"], capture_output=True, text=True).stdout.split()
+src += [p for p in subprocess.run(["git", "ls-files", "--others", "--exclude-standard", "lib"],
+                                  capture_output=True, text=True).stdout.split()]
+for p in sorted(set(src)):
+    if not p.endswith((".c", ".h")) or not os.path.exists(p):
+        continue
+    for n, ln in enumerate(open(p, errors="replace"), 1):
+        if "cppcheck-suppress" in ln or "NOLINT" in ln:
+            ids = re.findall(r"\b((?:DEV|FP)-\d{3})\b", ln)
+            if not ids or any(i not in dev_ids for i in ids):
+                bad_inline.append("%s:%d: %s" % (p, n, ln.strip()))
+
+base = {}
+base_lines = [l for l in block("baseline") if l.strip()]
+for ln in base_lines:
+    t = "tidy" if ln.rstrip().endswith("]") and re.search(r"\[[\w.\-,]+\]$", ln.rstrip()) else "cppcheck"
+    m = cpp_re.match(ln)
+    if t == "cppcheck" and m:
+        k = (t, m.group(1), m.group(5))
+    else:
+        m2 = re.match(r"^(.+?):\d+:\d+: \w+: .*\[([\w.\-,]+)\]$", ln.rstrip())
+        if not m2:
+            continue
+        k = ("tidy", m2.group(1), m2.group(2))
+    base[k] = base.get(k, 0) + 1
+
+cur = {}
+for t, f, fid, ln in kept:
+    cur.setdefault((t, f, fid), []).append(ln)
+
+if update:
+    new_block = "\n".join(sorted(ln for _, _, _, ln in kept)) + "\n"
+    if re.search(r"```baseline\n.*?```", text, re.S):
+        text2 = re.sub(r"```baseline\n.*?```", lambda _: "```baseline\n" + new_block + "```", text, flags=re.S)
+    else:
+        text2 = text + "\n```baseline\n" + new_block + "```\n"
+    open(doc, "w").write(text2)
+    print("check-static: baseline rewritten with %d open findings" % len(kept))
+    sys.exit(0)
+
+new = []
+for k, lns in sorted(cur.items()):
+    if len(lns) > base.get(k, 0):
+        new.append((k, len(lns), base.get(k, 0), lns))
+fixed = [(k, n) for k, n in sorted(base.items()) if len(cur.get(k, [])) < n]
+
+print("check-static: %d findings: %d under documented deviations (%s), %d open (baseline %d)" % (
+    len(findings), sum(devcount.values()),
+    ", ".join("%s x%d" % (d, n) for d, n in sorted(devcount.items())) or "none",
+    len(kept), len(base_lines)))
+rc = 0
+if bad_inline:
+    rc = 1
+    print("check-static: in-code suppressions without a documented DEV/FP ID:")
+    for b in bad_inline:
+        print("  " + b)
+if new:
+    rc = 1
+    print("check-static: NEW findings (not a documented deviation, not in the baseline):")
+    for (t, f, fid), n, b, lns in new:
+        print("  %s %s %s: %d now, %d in baseline" % (t, f, fid, n, b))
+        for l in lns:
+            print("    " + l)
+if fixed:
+    print("check-static: baseline entries now fixed (shrink the baseline with --update-baseline):")
+    for (t, f, fid), n in fixed:
+        print("  %s %s %s: baseline %d, now %d" % (t, f, fid, n, len(cur.get((t, f, fid), []))))
+print("check-static: %s" % ("FAILED" if rc else "PASSED"))
+sys.exit(rc)
+PY

@@ -12,14 +12,16 @@ static sim_y3_t particular(const sim_lin2_t *s, double t)
     double tau = t - s->t0;
     sim_y3_t r = {0.0, 0.0, 0.0};
     if (s->kind == KIND_OSC) {
-        r.y = s->yc;
+        r.y = s->yc + s->yr * tau;
+        r.v = s->yr;
     } else if (s->kind == KIND_DAMPED_FREE) {
-        r.v = s->c0 / (2.0 * s->alpha);
-        r.y = r.v * tau;
+        r.y = (s->pa + s->pb * tau) * tau;
+        r.v = s->pa + 2.0 * s->pb * tau;
+        r.a = 2.0 * s->pb;
     } else {
-        r.a = s->c0;
-        r.v = s->c0 * tau;
-        r.y = 0.5 * s->c0 * tau * tau;
+        r.a = s->c0 + s->c1 * tau;
+        r.v = (s->c0 + 0.5 * s->c1 * tau) * tau;
+        r.y = (0.5 * s->c0 + s->c1 * tau / 6.0) * tau * tau;
     }
     for (unsigned k = 0; k < s->n; ++k) {
         double th = s->omega[k] * t + s->phase[k];
@@ -43,22 +45,34 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
     s->alpha = alpha;
     s->kappa = kappa;
     s->c0 = f->c0;
+    s->c1 = f->c1;
+    s->tau_max = f->tau_max;
     s->n = f->n;
-    s->yc = 0.0;
+    s->yc = s->yr = s->pa = s->pb = 0.0;
     s->wd = 0.0;
+    if (f->c1 != 0.0 && !(f->tau_max < HUGE_VAL)) {
+        return false; /* a ramp needs a finite validity for the acceleration bound */
+    }
     if (kappa > 0.0) {
         if (alpha * alpha >= kappa) {
             return false; /* overdamped or critical: not a mesh regime */
         }
         s->kind = KIND_OSC;
         s->wd = sqrt(kappa - alpha * alpha);
-        s->yc = f->c0 / kappa;
+        s->yr = f->c1 / kappa;
+        s->yc = f->c0 / kappa - 2.0 * alpha * f->c1 / (kappa * kappa);
     } else if (alpha > 0.0) {
         s->kind = KIND_DAMPED_FREE;
+        s->pb = f->c1 / (4.0 * alpha);
+        s->pa = (f->c0 - 2.0 * s->pb) / (2.0 * alpha);
     } else {
         s->kind = KIND_FREE;
     }
-    s->p2max = (s->kind == KIND_FREE) ? fabs(f->c0) : 0.0;
+    if (s->kind == KIND_FREE) {
+        s->p2max = fabs(f->c0) + (f->c1 != 0.0 ? fabs(f->c1) * f->tau_max : 0.0);
+    } else {
+        s->p2max = 2.0 * fabs(s->pb);
+    }
     for (unsigned k = 0; k < f->n; ++k) {
         double w = f->omega[k];
         double re = kappa - w * w, im = 2.0 * alpha * w;
@@ -158,29 +172,48 @@ static double complex int_exp(double complex mu, double complex ea, double compl
     return (eb - ea) * conj(mu) / m2;
 }
 
-double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc)
+/* integral over [a, b] of tau e^(mu tau) d tau (a = ta, b = tb), given ea, eb as int_exp */
+static double complex int_texp(double complex mu, double complex ea, double complex eb, double ta,
+                               double tb)
 {
-    /* f(tau) = sum_j Re(c_j e^(l_j tau)), tau = t - t0 */
-    double complex c[SIM_MAX_ORDERS + 3], l[SIM_MAX_ORDERS + 3];
+    double d = tb - ta;
+    double complex x = mu * d;
+    if (fabs(creal(x)) + fabs(cimag(x)) < 1e-3) {
+        double complex s0 =
+            d * (1.0 + x / 2.0 + x * x / 6.0 + x * x * x / 24.0 + x * x * x * x / 120.0);
+        double complex s1 =
+            d * d * (0.5 + x / 3.0 + x * x / 8.0 + x * x * x / 30.0 + x * x * x * x / 144.0);
+        return ea * (ta * s0 + s1);
+    }
+    double m2 = creal(mu) * creal(mu) + cimag(mu) * cimag(mu);
+    double complex inv = conj(mu) / m2; /* 1 / mu */
+    return eb * (tb * inv - inv * inv) - ea * (ta * inv - inv * inv);
+}
+
+double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc,
+                       double wr)
+{
+    /* f(tau) = sum_j Re(c_j e^(l_j tau)) + p0 + p1 tau, tau = t - t0 */
+    double complex c[SIM_MAX_ORDERS + 2], l[SIM_MAX_ORDERS + 2];
     unsigned n = 0;
-    double cst = wc;
+    double p0 = wc, p1 = wr;
     if (s->kind == KIND_OSC) {
-        cst += wy * s->yc;
+        p0 += wy * s->yc + wv * s->yr;
+        p1 += wy * s->yr;
         l[n] = -s->alpha + cplx(0.0, 1.0) * s->wd;
         c[n] = (wv * l[n] + wy) * (s->hA - cplx(0.0, 1.0) * s->hB);
         ++n;
     } else if (s->kind == KIND_DAMPED_FREE) {
-        cst += wv * s->c0 / (2.0 * s->alpha) + wy * s->hA;
-        l[n] = -2.0 * s->alpha;
-        c[n] = (wv * l[n] + wy) * s->hB;
-        ++n;
-        if (wy != 0.0) { /* y contains the ramp c0/(2 alpha) tau */
+        if (wy != 0.0) { /* y contains polynomial terms */
             return (double)NAN;
         }
-    } else {
-        if (wy != 0.0 || wv != 0.0) {
-            return (double)NAN; /* polynomial terms: not needed by the simulator */
-        }
+        p0 += wv * s->pa;
+        p1 += 2.0 * wv * s->pb;
+        l[n] = -2.0 * s->alpha;
+        c[n] = wv * l[n] * s->hB;
+        ++n;
+    } else if (wy != 0.0 || wv != 0.0) {
+        return (double)NAN; /* polynomial terms: not needed by the simulator */
     }
     for (unsigned k = 0; k < s->n; ++k) {
         double w = s->omega[k];
@@ -189,21 +222,23 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
                cplx(s->ph_re[k], s->ph_im[k]);
         ++n;
     }
-    l[n] = 0.0;
-    c[n] = cst;
-    ++n;
     double ta = a - s->t0, tb = b - s->t0, d = b - a;
-    double complex ea[SIM_MAX_ORDERS + 3], eb[SIM_MAX_ORDERS + 3];
+    double complex ea[SIM_MAX_ORDERS + 2], eb[SIM_MAX_ORDERS + 2];
     for (unsigned j = 0; j < n; ++j) {
-        if (creal(l[j]) == 0.0 && cimag(l[j]) == 0.0) {
-            ea[j] = eb[j] = 1.0;
-        } else {
-            ea[j] = cexp(l[j] * ta);
-            eb[j] = cexp(l[j] * tb);
-        }
+        ea[j] = cexp(l[j] * ta);
+        eb[j] = cexp(l[j] * tb);
     }
-    double sum = 0.0;
+    /* polynomial part squared */
+    double sum =
+        p0 * p0 * d + p0 * p1 * (tb * tb - ta * ta) + p1 * p1 * (tb * tb * tb - ta * ta * ta) / 3.0;
     for (unsigned j = 0; j < n; ++j) {
+        /* cross terms with the polynomial */
+        double complex i0 = int_exp(l[j], ea[j], eb[j], d);
+        double complex cr = p0 * i0;
+        if (p1 != 0.0) {
+            cr += p1 * int_texp(l[j], ea[j], eb[j], ta, tb);
+        }
+        sum += 2.0 * creal(c[j] * cr);
         for (unsigned k = j; k < n; ++k) { /* the (j, k) and (k, j) terms are equal */
             double complex i1 = int_exp(l[j] + l[k], ea[j] * ea[k], eb[j] * eb[k], d);
             double complex i2 =

@@ -1,6 +1,6 @@
 /* Closed-form solution of one linear second-order segment with constant coefficients:
  *
- *     y'' + 2 alpha y' + kappa y = c0 + sum_k F_k sin(W_k t + phi_k)
+ *     y'' + 2 alpha y' + kappa y = c0 + c1 (t - t0) + sum_k F_k sin(W_k t + phi_k)
  *
  * with initial values y(t0) = y0, y'(t0) = v0. Three regimes are supported: underdamped oscillator
  * (kappa > 0, alpha^2 < kappa), damped free motion (kappa = 0, alpha > 0) and undamped free motion
@@ -17,6 +17,8 @@
 /* Right-hand side of the segment equation. */
 typedef struct sim_forcing {
     double c0;                    /* constant term, units of y / s^2 */
+    double c1;                    /* ramp term c1 (t - t0), units of y / s^3 (0: none) */
+    double tau_max;               /* the segment is used for t - t0 <= tau_max (bounds c1 t) */
     unsigned n;                   /* number of sinusoids, 0 .. SIM_MAX_ORDERS */
     double amp[SIM_MAX_ORDERS];   /* F_k, units of y / s^2 */
     double omega[SIM_MAX_ORDERS]; /* W_k, rad/s, > 0 */
@@ -31,8 +33,10 @@ typedef struct sim_lin2 {
     double wd;                    /* damped frequency sqrt(kappa - alpha^2), rad/s (0 if kappa=0) */
     int kind;                     /* 0 oscillator, 1 damped free, 2 undamped free */
     double hA, hB;                /* homogeneous coefficients (meaning depends on kind) */
-    double c0;                    /* constant forcing */
-    double yc;                    /* constant particular c0/kappa (oscillator) */
+    double c0, c1;                /* constant and ramp forcing */
+    double tau_max;               /* validity of the ramp bound */
+    double yc, yr;                /* oscillator particular yc + yr tau */
+    double pa, pb;                /* damped free particular pa tau + pb tau^2 */
     unsigned n;                   /* sinusoid count */
     double P[SIM_MAX_ORDERS];     /* particular sin coefficient */
     double Q[SIM_MAX_ORDERS];     /* particular cos coefficient */
@@ -60,8 +64,11 @@ sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t);
 /* Upper bound of |y''| valid for every time >= t (t >= t0). */
 double sim_lin2_accel_bound(const sim_lin2_t *s, double t);
 
-/* Exact integral over [a, b] of (wv y' + wy y + wc)^2 (e.g. the squared wheel acceleration
- * 2 alpha y' + kappa y - a_w), from the complex-exponential form of the closed solution. */
-double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc);
+/* Exact integral over [a, b] of (wv y' + wy y + wc + wr (t - t0))^2 (e.g. the squared wheel
+ * acceleration 2 alpha y' + kappa y - a_w(t)), from the complex-exponential form of the closed
+ * solution. NAN for the combinations the simulator never needs (wy != 0 without stiffness, or
+ * wv, wy != 0 without damping). */
+double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc,
+                       double wr);
 
 #endif /* RATTLE_SIM_LIN2_H */

@@ -75,33 +75,36 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
 {
     const sim_drive_t *d = p->drive;
     sim_forcing_t f;
-    double torque = p->cfg.drag_torque;
+    double torque = p->cfg.drag_torque, slope = 0.0; /* N m, N m/s */
     double piece_dt = p->num.drag_dt;
     if (p->cfg.drag != NULL) {
-        /* drag frozen over the piece, evaluated at the wheel speed predicted for its midpoint
-         * (free flight: drag deceleration; contact: the wheel follows the pinion). The piece
-         * lasts until the drag may have changed by drag_tol (relative), at most drag_dt. */
-        double omega_w = (sim_pair_pinion_v(p, t0) - xi_dot) / p->cfg.rb_wheel;
-        double acc = p->mode == SIM_FREE ? -p->a_w : p->up_gain * sim_drive_accel(d, t0);
-        double acc_max = p->mode == SIM_FREE ? p->a_w : p->up_gain * p->drive_acc_max;
-        double wdot = fabs(acc_max) / p->cfg.rb_wheel;
-        double t_a = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5);
-        double t_b = p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5);
-        double rate = fabs(t_a - t_b) * wdot; /* bound of |dT/dt|, N m/s */
-        double tq0 = fabs(0.5 * (t_a + t_b));
-        double tol = p->num.drag_tol;
-        if (rate * piece_dt > tol * tq0) {
-            piece_dt = tol * tq0 / rate;
+        /* speed-dependent drag, linear in time over the piece: T(t) = T0 + T' w_w' (t - t0),
+         * with the wheel's acceleration w_w' of the phase (free flight: the drag deceleration;
+         * contact: the wheel follows the pinion). In contact the piece ends when the neglected
+         * curvature (the pinion's jerk) may have moved the drag by drag_tol (relative). */
+        double rb = p->cfg.rb_wheel;
+        double omega_w = (sim_pair_pinion_v(p, t0) - xi_dot) / rb;
+        torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
+        double dtdw = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5) -
+                      p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5); /* N m per rad/s */
+        double wdot = p->mode == SIM_FREE ? -torque / p->cfg.inertia_w
+                                          : p->up_gain * sim_drive_accel(d, t0) / rb;
+        slope = dtdw * wdot;
+        if (p->mode != SIM_FREE && dtdw != 0.0) {
+            double jerk = p->up_gain * p->drive_jerk_max / rb; /* bound of |w_w''|, rad/s^3 */
+            double lim = sqrt(2.0 * p->num.drag_tol * fabs(torque) / (fabs(dtdw) * jerk));
+            piece_dt = lim < piece_dt ? lim : piece_dt;
         }
         if (piece_dt < 1e-3 * p->num.drag_dt) {
             piece_dt = 1e-3 * p->num.drag_dt;
         }
-        double w_mid = omega_w + 0.5 * piece_dt * acc / p->cfg.rb_wheel;
-        torque = p->cfg.drag(p->cfg.drag_ctx, w_mid);
     }
     p->a_w = p->cfg.rb_wheel * torque / p->cfg.inertia_w;
+    p->a_w1 = p->cfg.rb_wheel * slope / p->cfg.inertia_w;
     p->piece = sim_drive_piece(d, t0, p->piece);
     f.c0 = p->a_w + p->up_gain * sim_drive_piece_accel(d, p->piece, t0);
+    f.c1 = p->a_w1;
+    f.tau_max = piece_dt;
     f.n = 0;
     if (d->prof_t == NULL) {
         f.n = d->n;
@@ -145,19 +148,17 @@ bool sim_pair_init_state(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_dri
     p->wd = p->wn * sqrt(1.0 - cfg->zeta * cfg->zeta);
     p->alpha = cfg->zeta * p->wn;
     p->up_gain = cfg->rb_pinion * cfg->pinion_ratio;
-    p->drive_acc_max = 0.0;
+    p->drive_jerk_max = 0.0;
     for (unsigned k = 0; k < drive->n; ++k) {
-        p->drive_acc_max += drive->amp[k] * drive->order[k] * drive->omega_m;
+        double w = drive->order[k] * drive->omega_m;
+        p->drive_jerk_max += drive->amp[k] * w * w;
     }
     if (drive->prof_t != NULL) {
-        p->drive_acc_max = 0.0;
-        for (size_t i = 0; i + 1 < drive->prof_n; ++i) {
-            double a = fabs(sim_drive_piece_accel(drive, i, drive->prof_t[i]));
-            p->drive_acc_max = a > p->drive_acc_max ? a : p->drive_acc_max;
-        }
+        p->drive_jerk_max = 0.0; /* constant acceleration per piece; pieces end at breakpoints */
     }
     p->mode = mode;
     p->a_w = 0.0;
+    p->a_w1 = 0.0;
     p->piece = 0;
     p->n_eval = 0;
     p->on_interval = NULL;
@@ -191,7 +192,7 @@ sim_pair_state_t sim_pair_eval(const sim_pair_t *p, double t)
     double fm = 2.0 * p->seg.alpha * y.v + p->seg.kappa * y.y; /* mesh force / m_e */
     s.xi = y.y + (double)p->mode * p->cfg.half_backlash;
     s.xi_dot = y.v;
-    s.acc_w = fm - p->a_w;
+    s.acc_w = fm - (p->a_w + p->a_w1 * (t - p->seg.t0));
     s.force = p->m_e * fm;
     double vp = sim_pair_pinion_v(p, t);
     s.omega_p = vp / p->cfg.rb_pinion;

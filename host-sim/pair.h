@@ -9,8 +9,8 @@
  * where u_p'' is the pinion's tangential acceleration. Each piece is solved in closed form
  * (lin2.h); contact entry and exit |xi| = b are located by guaranteed-safe stepping (a quadratic
  * lower bound from the closed form's acceleration bound) and a safeguarded Newton root finder.
- * Speed-dependent drag or a profile drive re-solve the piece at a fixed refresh step / at every
- * profile breakpoint with the state carried over exactly. */
+ * Speed-dependent drag enters each piece linear in time (exact ramp forcing); pieces end at
+ * drag refreshes and profile breakpoints, with the state carried over exactly. */
 #ifndef RATTLE_SIM_PAIR_H
 #define RATTLE_SIM_PAIR_H
 
@@ -44,7 +44,7 @@ typedef struct sim_num {
     double dt_min;   /* smallest search step, s (default 1e-3 / omega_n) */
     double drag_dt;  /* longest piece with frozen speed-dependent drag, s (default 1/20 period) */
     double quad_len; /* quadrature piece length in contact, s (default pi / (4 omega_d)) */
-    double drag_tol; /* relative drag change bound that ends a piece (default 1e-3) */
+    double drag_tol; /* relative drag error of the linear-in-time piece in contact (1e-3) */
 } sim_num_t;
 
 enum { SIM_FREE = 0, SIM_DRIVE = 1, SIM_COAST = -1 };
@@ -84,9 +84,10 @@ typedef struct sim_pair {
     sim_num_t num;
     double wn, wd, alpha, m_e; /* omega_n, omega_d (rad/s), zeta omega_n (1/s), I_w/r_bw^2 (kg) */
     double up_gain;            /* r_bp * pinion_ratio, m/rad */
-    double drive_acc_max;      /* bound of |dw_s/dt|, rad/s^2 */
+    double drive_jerk_max;     /* bound of |d^2 w_s/dt^2|, rad/s^3 */
     int mode;
-    double a_w;           /* drag deceleration of the current piece, m/s^2 */
+    double a_w;           /* drag deceleration at the start of the current piece, m/s^2 */
+    double a_w1;          /* its rate of change over the piece, m/s^3 */
     sim_lin2_t seg;       /* current closed form (coordinate y = xi - mode b) */
     double seg_limit;     /* time at which the closed form must be refreshed */
     double search_t;      /* no event in [seg.t0, search_t] */

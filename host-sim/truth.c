@@ -17,16 +17,13 @@ double sim_acc2_integral(const sim_pair_t *p, double a, double b)
     if (!(b > a)) {
         return 0.0;
     }
-    return sim_lin2_int_sq(&p->seg, a, b, 2.0 * p->seg.alpha, p->seg.kappa, -p->a_w);
+    return sim_lin2_int_sq(&p->seg, a, b, 2.0 * p->seg.alpha, p->seg.kappa, -p->a_w, -p->a_w1);
 }
 
 double sim_acc2_integral_gl(const sim_pair_t *p, double a, double b)
 {
     if (!(b > a)) {
         return 0.0;
-    }
-    if (p->seg.alpha == 0.0 && p->seg.kappa == 0.0) {
-        return p->a_w * p->a_w * (b - a); /* free flight: constant deceleration */
     }
     double len = p->num.quad_len;
     unsigned long n = (unsigned long)ceil((b - a) / len);

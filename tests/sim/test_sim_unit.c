@@ -213,7 +213,10 @@ static void test_contact_phase_oscillator(void **state)
     free(imp);
 }
 
-/* The exact integral of the squared acceleration agrees with Gauss-Legendre quadrature. */
+static double lin_drag(const void *ctx, double w);
+
+/* The exact integral of the squared acceleration agrees with Gauss-Legendre quadrature, also with
+ * the linear-in-time drag of a speed-dependent drag piece. */
 static void test_acc2_integral(void **state)
 {
     (void)state;
@@ -225,15 +228,18 @@ static void test_acc2_integral(void **state)
     d.phase[1] = 0.4;
     sim_pair_t p;
     double worst = 0.0;
-    for (int k = 0; k < 2; ++k) {
-        c.damping_always = k == 1;
+    for (int k = 0; k < 4; ++k) { /* contact / free, damping in contact or always, drag ramp */
+        c.damping_always = (k & 1) != 0;
+        c.drag = k >= 2 ? lin_drag : NULL;
         assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.01, c.half_backlash, 0.08, SIM_DRIVE));
+        assert_true((k >= 2) == (p.a_w1 != 0.0));
         double a = 0.01 + 1e-5, b = a + 3e-4;
         double ex = sim_acc2_integral(&p, a, b);
         p.num.quad_len /= 8.0;
         double gl = sim_acc2_integral_gl(&p, a, b);
         worst = fmax(worst, fabs(ex / gl - 1.0));
         assert_true(sim_pair_init_state(&p, &c, &d, NULL, 0.01, 0.0, 0.08, SIM_FREE));
+        assert_true((k >= 2) == (p.a_w1 != 0.0));
         ex = sim_acc2_integral(&p, a, b);
         gl = sim_acc2_integral_gl(&p, a, b);
         worst = fmax(worst, fabs(ex / gl - 1.0));

@@ -122,6 +122,11 @@ static int fit_block(const rattle_ref_est_t *e, double *mean, double *amp, doubl
     return 1;
 }
 
+static double clamp_mag(double v, double lim)
+{
+    return (v > lim) ? lim : ((v < -lim) ? -lim : v);
+}
+
 static void predict(rattle_ref_est_t *e)
 {
     if (e->blocks >= 3u) {
@@ -130,11 +135,14 @@ static void predict(rattle_ref_est_t *e)
     } else {
         e->slope = 0.0;
     }
+    const double span = e->speed_max - e->speed_min;
+    e->slope = clamp_mag(e->slope, span / (double)(e->n1 > 0u ? e->n1 : 1u));
     double slope = e->slope;
     double pred = e->mean1 + slope * (double)e->n1;
     pred = (pred < e->speed_min) ? e->speed_min : ((pred > e->speed_max) ? e->speed_max : pred);
     e->dphi = dphi_of(e, pred);
     const double n_next = floor((TURN + (double)(e->dphi / 2u)) / (double)e->dphi);
+    slope = clamp_mag(slope, span / n_next);
     double base0 = pred - slope * (n_next - 1.0) / 2.0;
     const double base_end = base0 + slope * n_next;
     if (base0 < 0.0 || base0 > e->speed_max || base_end < 0.0 || base_end > e->speed_max) {

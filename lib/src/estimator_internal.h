@@ -44,4 +44,17 @@ typedef struct rattle_est_block {
 int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
                          uint16_t *quality);
 
+/* Shared by the hot path (estimator_track.c) and the per-period update (estimator_period.c). */
+/* *c += d, saturating at UINT32_MAX. */
+void rattle_est_count(uint32_t *c, uint32_t d);
+/* Angle per sample at mean speed omega (rad/s Q16.16, within the configured speed range). */
+uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
+/* Zero the current block's sums and sample count. */
+void rattle_est_clear_block(rattle_est_t *e);
+/* Zero the averaging window. */
+void rattle_est_clear_window(rattle_est_t *e);
+/* The phase wrapped: fit the closed block (e->sum_*, e->n), update the tracker, the next block's
+ * phase increment and baseline, and the averaged output. Clears the block sums. */
+void rattle_est_period_end(rattle_est_t *e);
+
 #endif /* RATTLE_ESTIMATOR_INTERNAL_H */

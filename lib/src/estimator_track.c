@@ -1,51 +1,20 @@
 /* Streaming part of the estimator: the per-sample hot path (plausibility, phase accumulator,
- * demodulation), the per-period tracker update, faults and the averaged output. */
+ * demodulation), faults and resets, and the API; the per-period update is estimator_period.c. */
 #include "estimator_internal.h"
 
-#define BASE_ONE   ((int64_t)1 << 32) /* Q16.16 -> Q16.48 */
-#define BLOCKS_SAT 255u
-
-static void inc_sat(uint32_t *c, uint32_t d)
-{
-    *c = (*c > UINT32_MAX - d) ? UINT32_MAX : *c + d;
-}
-
-/* angle per sample for a mean speed omega (rad/s Q16.16, 1 .. 1000 rad/s) */
-static uint32_t dphi_of(const rattle_est_t *e, rattle_q16_t omega)
-{
-    const uint64_t d = ((uint64_t)(uint32_t)omega * e->k_phase + ((uint64_t)1 << 28)) >> 29;
-    return (uint32_t)d;
-}
-
-static void clear_block(rattle_est_t *e)
-{
-    e->sum_x = 0;
-    e->sum_xc = 0;
-    e->sum_xs = 0;
-    e->sum_xx = 0;
-    e->sum_px = 0;
-    e->n = 0u;
-}
-
-static void clear_window(rattle_est_t *e)
-{
-    e->win_amp = 0;
-    e->win_mean = 0;
-    e->win_quality = 0u;
-    e->win_count = 0u;
-}
+#define BASE_ONE ((int64_t)1 << 32) /* Q16.16 -> Q16.48 */
 
 /* Stop tracking; the next plausible sample starts a new tracker. */
 static void restart(rattle_est_t *e, rattle_est_state_t state)
 {
     if (e->has_prev) {
-        inc_sat(&e->counters.resets, 1u);
+        rattle_est_count(&e->counters.resets, 1u);
     }
     e->has_prev = 0u;
     e->blocks = 0u;
     e->periods = 0u;
-    clear_block(e);
-    clear_window(e);
+    rattle_est_clear_block(e);
+    rattle_est_clear_window(e);
     e->out_omega = 0;
     e->out_delta_omega = 0;
     e->out_quality = 0u;
@@ -64,20 +33,20 @@ static void fault(rattle_est_t *e, rattle_est_fault_t why)
 static void bad_sample(rattle_est_t *e, rattle_q16_t w)
 {
     if (w == RATTLE_SAMPLE_MISSING) {
-        inc_sat(&e->counters.missing, 1u);
+        rattle_est_count(&e->counters.missing, 1u);
         /* a run of missing samples is one gap event */
         if (!(e->last_fault == (uint8_t)RATTLE_EST_FAULT_MISSING && !e->has_prev)) {
-            inc_sat(&e->counters.gap_events, 1u);
+            rattle_est_count(&e->counters.gap_events, 1u);
         }
         fault(e, RATTLE_EST_FAULT_MISSING);
     } else if (w < e->speed_min) {
-        inc_sat(&e->counters.low, 1u);
+        rattle_est_count(&e->counters.low, 1u);
         fault(e, RATTLE_EST_FAULT_LOW);
     } else if ((uint32_t)(w - e->speed_min) > e->speed_span) {
-        inc_sat(&e->counters.high, 1u);
+        rattle_est_count(&e->counters.high, 1u);
         fault(e, RATTLE_EST_FAULT_HIGH);
     } else {
-        inc_sat(&e->counters.step, 1u);
+        rattle_est_count(&e->counters.step, 1u);
         fault(e, RATTLE_EST_FAULT_STEP);
     }
 }
@@ -91,95 +60,15 @@ static void start(rattle_est_t *e, rattle_q16_t w)
     e->mean2 = w;
     e->n1 = 0u;
     e->n2 = 0u;
-    e->dphi = dphi_of(e, w);
+    e->dphi = rattle_est_dphi(e, w);
     e->phase = 0u;
     e->phase0 = 0u;
     e->base0 = (int64_t)w * BASE_ONE;
     e->base = e->base0;
     e->base_step = 0;
-    clear_block(e);
+    rattle_est_clear_block(e);
     e->n = 1u; /* this sample: x = 0, adds nothing to the sums */
-    inc_sat(&e->counters.samples, 1u);
-}
-
-static void publish(rattle_est_t *e)
-{
-    const int64_t k = (int64_t)e->win_count;
-    e->out_omega = (rattle_q16_t)((e->win_mean + k / 2) / k);
-    e->out_delta_omega = (rattle_q16_t)((e->win_amp + k / 2) / k);
-    e->out_quality = (uint16_t)((e->win_quality + (uint32_t)k / 2u) / (uint32_t)k);
-    e->state = (uint8_t)RATTLE_EST_VALID;
-    inc_sat(&e->counters.outputs, 1u);
-    clear_window(e);
-}
-
-/* Predict the next period's mean speed and slope from the last two block means, and set the
- * next block's phase increment and baseline. */
-static void predict(rattle_est_t *e)
-{
-    const int64_t lo = (int64_t)e->speed_min * BASE_ONE;
-    const int64_t hi = ((int64_t)e->speed_min + (int64_t)e->speed_span) * BASE_ONE;
-    /* slope between the last two block centres, smoothed (gain 1/4): extrapolating the raw
-     * difference would amplify alternating tracking errors (loop unstable for large dw/omega).
-     * Block 1 ran on the first sample's speed, so slopes start from block 3. */
-    if (e->blocks >= 3u) {
-        const int64_t raw = ((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE) /
-                            ((int64_t)e->n1 + (int64_t)e->n2);
-        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 2;
-    } else {
-        e->slope = 0;
-    }
-    int64_t slope = e->slope; /* Q16.48 per sample */
-    int64_t pred = (int64_t)e->mean1 * BASE_ONE + slope * (int64_t)e->n1;
-    pred = (pred < lo) ? lo : ((pred > hi) ? hi : pred);
-    e->dphi = dphi_of(e, (rattle_q16_t)(pred / BASE_ONE));
-    const int64_t n_next = (int64_t)((((uint64_t)1 << 32) + e->dphi / 2u) / e->dphi);
-    int64_t base0 = pred - slope * (n_next - 1) / 2;
-    const int64_t base_end = base0 + slope * n_next;
-    /* keep the baseline inside [0, speed_max] so that |x| < 2^26 in the hot path */
-    if (base0 < 0 || base0 > hi || base_end < 0 || base_end > hi) {
-        slope = 0;
-        base0 = pred;
-    }
-    e->base0 = base0;
-    e->base = base0;
-    e->base_step = slope;
-}
-
-/* The phase wrapped: close the block (e->sum_*, e->n), update tracker and output. */
-static void block_end(rattle_est_t *e)
-{
-    const rattle_est_block_t blk = {e->n,      e->phase0, e->dphi,   e->sum_x, e->sum_xc,
-                                    e->sum_xs, e->sum_xx, e->sum_px, e->base0, e->base_step};
-    rattle_q16_t mean = e->mean1;
-    rattle_q16_t amp = 0;
-    uint16_t quality = 0u;
-    const int ok = rattle_est_fit_block(&blk, &mean, &amp, &quality);
-    e->mean2 = e->mean1;
-    e->n2 = e->n1;
-    e->mean1 = mean;
-    e->n1 = e->n;
-    if (e->periods < UINT32_MAX) {
-        e->periods++;
-    }
-    if (!ok) {
-        /* cannot happen for a configuration that passed rattle_est_check(); settle again */
-        e->blocks = 0u;
-        clear_window(e);
-    } else if (e->blocks < BLOCKS_SAT) {
-        e->blocks++;
-    }
-    predict(e);
-    clear_block(e);
-    if (ok && e->blocks > e->settle_periods) {
-        e->win_amp += amp;
-        e->win_mean += mean;
-        e->win_quality += quality;
-        e->win_count++;
-        if (e->win_count >= e->avg_periods) {
-            publish(e);
-        }
-    }
+    rattle_est_count(&e->counters.samples, 1u);
 }
 
 /* The hot path: consume samples while they are plausible. Returns how many were consumed; the
@@ -223,7 +112,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             e->sum_xx = sxx;
             e->sum_px = spx;
             e->n = cnt0 + (uint32_t)(p - blk_start);
-            block_end(e);
+            rattle_est_period_end(e);
             e->phase0 = next;
             sx = 0;
             sxc = 0;
@@ -259,7 +148,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     e->n = cnt0 + (uint32_t)(p - blk_start);
     e->prev = prev;
     const uint32_t used = (uint32_t)(p - s);
-    inc_sat(&e->counters.samples, used);
+    rattle_est_count(&e->counters.samples, used);
     return used;
 }
 
@@ -303,8 +192,8 @@ rattle_err_t rattle_est_gap(rattle_est_t *est, uint32_t n_missing)
     if (n_missing == 0u) {
         return RATTLE_OK;
     }
-    inc_sat(&est->counters.missing, n_missing);
-    inc_sat(&est->counters.gap_events, 1u);
+    rattle_est_count(&est->counters.missing, n_missing);
+    rattle_est_count(&est->counters.gap_events, 1u);
     fault(est, RATTLE_EST_FAULT_GAP);
     return RATTLE_OK;
 }
@@ -317,7 +206,7 @@ rattle_err_t rattle_est_reset(rattle_est_t *est)
     if (est->k_phase == 0u) {
         return RATTLE_ERR_STATE;
     }
-    inc_sat(&est->counters.resets, est->has_prev ? 0u : 1u);
+    rattle_est_count(&est->counters.resets, est->has_prev ? 0u : 1u);
     restart(est, RATTLE_EST_SETTLING);
     return RATTLE_OK;
 }

@@ -6,7 +6,7 @@
 /* rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] */
 int sim_cmd_run(int argc, char **argv);
 
-/* rattle-sim sweep --out DIR [--scenario FILE] [--no-plot] */
+/* rattle-sim sweep --out DIR [--scenario FILE] [--duration S (3)] [--no-plot] */
 int sim_cmd_sweep(int argc, char **argv);
 
 /* rattle-sim validate --out DIR [--scenario FILE] [--quick] */

@@ -1,7 +1,7 @@
 /* rattle-sim: plant simulator of the idling gearbox (see docs/simulation.md).
  *
  *   rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--no-trace]
- *   rattle-sim sweep --out DIR [--scenario FILE] [--no-plot]
+ *   rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]
  *   rattle-sim validate --out DIR [--scenario FILE] [--quick]
  *   rattle-sim bench [--scenario FILE] */
 #include <stdio.h>

@@ -65,6 +65,7 @@ int sim_cmd_sweep(int argc, char **argv)
 {
     const char *out = NULL, *scen = sim_default_scenario();
     bool plot = true;
+    double duration = 3.0;
     for (int i = 0; i < argc; ++i) {
         if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
             out = argv[++i];
@@ -72,13 +73,21 @@ int sim_cmd_sweep(int argc, char **argv)
             scen = argv[++i];
         } else if (strcmp(argv[i], "--no-plot") == 0) {
             plot = false;
+        } else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
+            char *end;
+            duration = strtod(argv[++i], &end);
+            if (*end != '\0' || !(duration > 0.0 && duration <= 3600.0)) {
+                fprintf(stderr, "rattle-sim sweep: --duration: seconds in (0, 3600] expected\n");
+                return 2;
+            }
         } else {
             fprintf(stderr, "rattle-sim sweep: unexpected argument '%s'\n", argv[i]);
             return 2;
         }
     }
     if (out == NULL) {
-        fprintf(stderr, "usage: rattle-sim sweep --out DIR [--scenario FILE] [--no-plot]\n");
+        fprintf(stderr, "usage: rattle-sim sweep --out DIR [--scenario FILE] [--duration S] "
+                        "[--no-plot]\n");
         return 2;
     }
     sim_plant_t *pl = calloc(1, sizeof *pl);
@@ -97,6 +106,15 @@ int sim_cmd_sweep(int argc, char **argv)
         free(pl);
         return 1;
     }
+    if (!(pl->sc.settle < duration)) {
+        fprintf(stderr,
+                "rattle-sim sweep: --duration %g s must exceed the scenario's settle %g s\n",
+                duration, pl->sc.settle);
+        sim_plant_free(pl);
+        free(pl);
+        return 2;
+    }
+    pl->sc.duration = duration; /* long runs: the irregular regimes need many periods */
     int rc = sim_sweep_write(pl, out, stdout, err, sizeof err);
     if (rc != 0) {
         fprintf(stderr, "rattle-sim: %s\n", err);
@@ -168,10 +186,12 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
     if (report != NULL) {
         fprintf(report,
                 "Fig. 9 sweeps: %s, omega_m %.4g rad/s, dw %.4g rad/s, Omega %.4g rad/s, drag "
-                "%.4g N m at %.4g degC; kinematic model: %s\n",
-                pl->names[0], pl->drive.omega_m, dw, W, T, pl->oil_temp, sim_lib_models_source());
-        fprintf(report, "%-9s %7s %10s %10s %8s %8s %8s  %s\n", "param", "factor", "value",
-                "rms_sim", "sim", "eq19", "kin", "regime");
+                "%.4g N m at %.4g degC, %.3g s per case (steady from %.3g s); kinematic model: "
+                "%s\n",
+                pl->names[0], pl->drive.omega_m, dw, W, T, pl->oil_temp, pl->sc.duration,
+                pl->sc.settle, sim_lib_models_source());
+        fprintf(report, "%-9s %7s %10s %10s %6s %8s %8s %8s  %s\n", "param", "factor", "value",
+                "rms_sim", "sem", "sim", "eq19", "kin", "regime");
     }
     double lx[5], ly[3][5]; /* log factor, log norms (sim, eq19, kin) of the backlash rows */
     for (int p = 0; p < 4; ++p) {
@@ -213,8 +233,12 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                     tr.vd_mean, po.vd_kin, po.vd_eq19, reg, po.cls, tr.stable ? 1 : 0, tr.rms_cv,
                     po.rms_eq19 / pb.rms_eq19, tr.rms_overall, lk.rms, lk.v_d, lk.cls);
             if (report != NULL) {
-                fprintf(report, "%-9s %7.4f %10.4g %10.5g %8.4f %8.4f %8.4f  %s%s\n",
-                        param_names[p], factor, value, tr.rms_first, sn, en, kn, reg,
+                /* standard error of the period mean (periods taken as independent) */
+                double sem = tr.periods_impact > 1
+                                 ? 100.0 * tr.rms_cv / sqrt((double)tr.periods_impact)
+                                 : 0.0;
+                fprintf(report, "%-9s %7.4f %10.4g %10.5g %5.2f%% %8.4f %8.4f %8.4f  %s%s\n",
+                        param_names[p], factor, value, tr.rms_first, sem, sn, en, kn, reg,
                         tr.stable ? "" : " (unsteady)");
             }
         }

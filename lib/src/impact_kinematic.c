@@ -235,7 +235,15 @@ static rattle_err_t ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir,
             hi = x;
         }
         int64_t xn = x;
-        if (fp != 0) {
+        if (what == 0) {
+            /* Halley step for d = target (d' = u, d'' = up are at hand): cubic convergence */
+            int64_t den = 2 * kmul(fp, fp) - kmul(g, v.up);
+            if (den != 0 && (den > 0) == (kmul(fp, fp) > 0)) {
+                xn = x - kdiv(2 * kmul(g, fp), den);
+            } else if (fp != 0) {
+                xn = x - kdiv(g, fp);
+            }
+        } else if (fp != 0) {
             xn = x - kdiv(g, fp);
         }
         if (xn > lo && xn < hi && kabs(xn - x) <= KQ_NEWTON_DONE) {
@@ -297,6 +305,34 @@ static int64_t kq_exp2(rattle_log2_t l)
     }
     (void)rattle_exp2_uq(l, KQ, &r);
     return (int64_t)r;
+}
+
+/* (-1)^n / (2n + 1), n = 0 .. 8, kq: atan series on |t| <= tan(pi/8) (truncation < 2e-8) */
+static const int64_t kq_atan[9] = {
+    549755813888, -183251937963, 109951162778, -78536544841, 61083979321,
+    -49977801263, 42288908761,   -36650387593, 32338577288,
+};
+#define KQ_PI4    ((int64_t)431777206545)
+#define KQ_TANPI8 ((int64_t)227716314106)
+
+/* atan2(y, x) for y, x >= 0 (not both 0), kq rad in [0, pi/2]; absolute error < 1e-7 (enough:
+ * the separation phase only positions brackets and counts cycles; d and u use rho and c). */
+static int64_t kq_atan2_pos(int64_t y, int64_t x)
+{
+    int swap = y > x;
+    int64_t t = swap ? kdiv(x, y) : kdiv(y, x); /* [0, 1] */
+    int64_t base = 0;
+    if (t > KQ_TANPI8) {
+        t = kdiv(t - KQ_ONE, t + KQ_ONE); /* atan t = pi/4 + atan((t - 1)/(t + 1)) */
+        base = KQ_PI4;
+    }
+    int64_t t2 = kmul(t, t);
+    int64_t acc = kq_atan[8];
+    for (int i = 7; i >= 0; i--) {
+        acc = kmul(acc, t2) + kq_atan[i];
+    }
+    int64_t a = base + kmul(acc, t);
+    return swap ? KQ_PIH - a : a;
 }
 
 /* phase of asin(x) for 0 <= x <= 1 (kq), in rad kq. */
@@ -507,7 +543,7 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
     k.c62 = (int64_t)c62;
     k.c = rattle_rshift_round(k.c62, 62u - KQ);
     /* phi_s = atan2(rho, c) */
-    int64_t phis = (k.rho <= k.c) ? kq_asin(k.rho) : KQ_PIH - kq_asin(k.c);
+    int64_t phis = kq_atan2_pos(k.rho, k.c);
     int64_t beta = (int64_t)(beta_q40 >> 1);
     int64_t psi = 0;
     rattle_err_t err;

@@ -86,6 +86,13 @@ function(cm_host_tool name)
       ${HT_LIBS} -o ${exe}
     DEPENDS ${HT_SOURCES} ${CM_LIB_SOURCES}
     COMMENT "Host cc: ${name} (links the host build of lib)" VERBATIM)
+  # one target drives the rule: outputs used by several targets must not be built in parallel
+  add_custom_target(cm_tool_${name} DEPENDS ${exe})
+endfunction()
+
+# cm_generated(<target> <file>): a target that drives the rule producing <file>.
+function(cm_generated target file)
+  add_custom_target(${target} DEPENDS ${file})
 endfunction()
 
 # --- bit-exact fixed-point vectors ---------------------------------------------------------------
@@ -101,9 +108,12 @@ if(CM_HAVE_FIX)
     COMMAND ${CM_GEN}/fix_vectors_gen ${FV_PER_FN} ${CM_GEN}/fix_vectors.c
     DEPENDS ${CM_GEN}/fix_vectors_gen
     COMMENT "Recording fixed-point vectors with the host build of lib" VERBATIM)
+  cm_generated(cm_gen_fix_vectors ${CM_GEN}/fix_vectors.c)
+  add_dependencies(cm_gen_fix_vectors cm_tool_fix_vectors_gen)
   rattle_cm_image(cm_test_fix_bitexact
     SOURCES test/test_fix_bitexact.c vectors/fix_eval.c ${CM_GEN}/fix_vectors.c ${TT_SOURCES}
     LIBS rattle INCLUDES ${CM_DIR}/vectors)
+  add_dependencies(cm_test_fix_bitexact cm_gen_fix_vectors)
   rattle_cm_test(target.fix.bitexact cm_test_fix_bitexact)
 else()
   message(STATUS "port/cortex-m: lib/src lacks some fix.h functions; fix bit-exact test skipped")
@@ -119,9 +129,12 @@ if(CM_HAVE_LV)
     COMMAND ${CM_GEN}/lib_vectors_gen ${CM_GEN}/lib_vectors.c
     DEPENDS ${CM_GEN}/lib_vectors_gen
     COMMENT "Recording estimator/drag/oil vectors with the host build of lib" VERBATIM)
+  cm_generated(cm_gen_lib_vectors ${CM_GEN}/lib_vectors.c)
+  add_dependencies(cm_gen_lib_vectors cm_tool_lib_vectors_gen)
   rattle_cm_image(cm_test_lib_bitexact
     SOURCES test/test_lib_bitexact.c vectors/lib_eval.c ${CM_GEN}/lib_vectors.c ${TT_SOURCES}
     LIBS rattle INCLUDES ${CM_DIR}/vectors)
+  add_dependencies(cm_test_lib_bitexact cm_gen_lib_vectors)
   rattle_cm_test(target.lib.bitexact cm_test_lib_bitexact)
 endif()
 
@@ -193,6 +206,8 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
   add_custom_command(OUTPUT ${CM_GEN}/faults.log
     COMMAND ${CM_GEN}/log_gen ${CM_GEN}/faults.log 8
     DEPENDS ${CM_GEN}/log_gen COMMENT "Writing the bus-fault log with the host codec" VERBATIM)
+  cm_generated(cm_gen_faults_log ${CM_GEN}/faults.log)
+  add_dependencies(cm_gen_faults_log cm_tool_log_gen)
 
   add_library(rattle_cm_app STATIC ${CM_APP_SOURCES})
   target_include_directories(rattle_cm_app PUBLIC ${CM_DIR}/app)
@@ -206,6 +221,8 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
       COMMAND ${CM_GEN}/replay_gen ${PROJECT_SOURCE_DIR}/examples/table1.ini ${log} ${tab}
       DEPENDS ${CM_GEN}/replay_gen ${log} ${PROJECT_SOURCE_DIR}/examples/table1.ini
       COMMENT "Replay tables for ${name}: host build of the ECU application" VERBATIM)
+    cm_generated(cm_gen_replay_${name} ${tab})
+    add_dependencies(cm_gen_replay_${name} cm_tool_replay_gen cm_gen_faults_log)
     rattle_cm_image(cm_ecu_${name}
       SOURCES target/ecu_main.c target/replay_hal.c ${tab}
       LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay)
@@ -214,8 +231,14 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
     rattle_cm_image(cm_ecu_${name}_print
       SOURCES target/ecu_main.c target/replay_hal.c ${tab}
       LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay DEFS RATTLE_ECU_PRINT=1)
+    add_dependencies(cm_ecu_${name} cm_gen_replay_${name})
+    add_dependencies(cm_ecu_${name}_print cm_gen_replay_${name})
   endfunction()
   cm_replay(sim ${CM_DIR}/replay/idle_table1.log)
+  rattle_cm_image(cm_test_calib SOURCES test/test_calib_target.c ${CM_GEN}/replay_sim.c
+    ${TT_SOURCES} LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay)
+  add_dependencies(cm_test_calib cm_gen_replay_sim)
+  rattle_cm_test(target.calib cm_test_calib)
   cm_replay(faults ${CM_GEN}/faults.log)
   # the ECU image of record (sizes in the report): the rattle-sim replay
   add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_ecu_sim>

@@ -1,6 +1,7 @@
 /* Linker script for QEMU's mps2-an386 (Arm MPS2 FPGA board, AN386 image: Cortex-M4).
  * Memory map as QEMU 7.2 models it (`info mtree -f` in the QEMU monitor, see docs/target.md):
- *   0x00000000  4 MiB  ZBT SSRAM1  -> used as FLASH here (code, const data, .data load image)
+ *   0x00000000  4 MiB  ZBT SSRAM1  -> used as FLASH here (code, const data, .data load image);
+ *                      its last 64 KiB are the CALIB region (the calibration image)
  *   0x20000000  4 MiB  ZBT SSRAM2/3 -> RAM (.data, .bss, stack)
  * On a real MCU only the two region lengths change; keep FLASH read-only in spirit: nothing in
  * the image writes to it. Sizes are deliberately the real part's, not QEMU's, when porting. */
@@ -8,7 +9,8 @@ ENTRY(rattle_reset_handler)
 
 MEMORY
 {
-  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M - 64K
+  CALIB (r)   : ORIGIN = 0x003F0000, LENGTH = 64K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
@@ -40,6 +42,17 @@ SECTIONS
     *(.ARM.exidx* .gnu.linkonce.armexidx.*)
     __exidx_end = .;
   } > FLASH
+
+  /* The calibration image (const rattle_calib_t in section .rattle_calib) at a fixed address,
+   * so that a calibration can be flashed without relinking the code: extract it with
+   * `arm-none-eabi-objcopy -O binary -j .rattle_calib image.elf calib.bin`. The code verifies
+   * it with rattle_calib_verify() (magic, version, CRC-32, consistency) before use. */
+  .rattle_calib : ALIGN(8)
+  {
+    __rattle_calib_start__ = .;
+    KEEP(*(.rattle_calib))
+    __rattle_calib_end__ = .;
+  } > CALIB
 
   .data : ALIGN(4)
   {

@@ -1,0 +1,148 @@
+/* The calibration image in flash, on the target: rattle_calib_verify() accepts the image the
+ * build placed in the CALIB region, and rejects a copy with a flipped bit in any CRC-covered
+ * byte, a wrong magic or version; the ECU application refuses to start on a rejected
+ * image. CRC-32 against its published check value. */
+#include <stdint.h>
+#include <string.h>
+
+#include "ecu_app.h"
+#include "rattle/calib.h"
+#include "replay_table.h"
+#include "target_test.h"
+
+int main(void);
+
+extern const uint8_t __rattle_calib_start__[];
+
+static rattle_calib_t copy; /* RAM copy to corrupt */
+static rattle_ecu_t ecu;
+
+static rattle_err_t no_send(void *ctx, const rattle_can_frame_t *frame)
+{
+    (void)ctx;
+    (void)frame;
+    return RATTLE_OK;
+}
+
+static void test_crc32_check_value(void)
+{
+    static const uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+    TT_EQ_U(rattle_crc32(0u, check, sizeof check), 0xCBF43926u);
+    /* chaining: crc(a || b) = crc(crc(a), b) */
+    TT_EQ_U(rattle_crc32(rattle_crc32(0u, check, 4u), check + 4, 5u), 0xCBF43926u);
+}
+
+static void test_image_in_flash_verifies(void)
+{
+    rattle_diag_t d;
+    TT_CHECK((const void *)&replay_calib == (const void *)__rattle_calib_start__);
+    TT_EQ((uintptr_t)&replay_calib, 0x003F0000u); /* the CALIB region of the linker script */
+    TT_EQ(rattle_calib_verify(&replay_calib, &d), RATTLE_OK);
+    TT_EQ(rattle_ecu_init(&ecu, &replay_calib, no_send, NULL, &d), RATTLE_OK);
+}
+
+/* The CRC-covered fields (rattle/calib.h: every field in declaration order, reserved fields
+ * excluded), as byte ranges of the struct: padding and reserved bytes are not data. */
+typedef struct span {
+    size_t off;
+    size_t len;
+} span_t;
+
+#define F(type, base, field)                                                                       \
+    {                                                                                              \
+        (base) + offsetof(type, field), sizeof(((type *)0)->field)                                 \
+    }
+#define CAL(field) F(rattle_calib_t, 0u, field)
+#define EST(field) F(rattle_est_config_t, offsetof(rattle_calib_t, est), field)
+#define OIL(field) F(rattle_oil_params_t, offsetof(rattle_calib_t, oil), field)
+#define P0         offsetof(rattle_calib_t, pair)
+#define CO(field)  F(rattle_gear_coef_t, P0, field)
+#define DR(field)  F(rattle_drag_params_t, P0 + offsetof(rattle_gear_coef_t, drag), field)
+
+static const span_t covered[] = {CAL(magic),
+                                 CAL(version),
+                                 CAL(n_pairs),
+                                 EST(sample_rate_hz),
+                                 EST(cylinders),
+                                 EST(strokes),
+                                 EST(speed_min),
+                                 EST(speed_max),
+                                 EST(step_max),
+                                 EST(avg_periods),
+                                 EST(settle_periods),
+                                 OIL(nu40),
+                                 OIL(nu100),
+                                 CO(rb_pinion),
+                                 CO(rb_wheel),
+                                 CO(half_backlash),
+                                 CO(pinion_ratio),
+                                 CO(rms_ref),
+                                 CO(impact_model),
+                                 CO(rms_model),
+                                 DR(mode),
+                                 DR(t_const),
+                                 DR(f0),
+                                 DR(dm),
+                                 DR(t1),
+                                 DR(density),
+                                 DR(area),
+                                 DR(depth),
+                                 DR(diameter),
+                                 DR(volume),
+                                 DR(radius),
+                                 CO(omega_n),
+                                 CO(omega_d),
+                                 CO(c_g),
+                                 CO(g_approx),
+                                 CO(g_exact),
+                                 CO(c19),
+                                 CO(aw_per_torque),
+                                 CO(crit_per_torque),
+                                 CO(rb_pinion_m),
+                                 CO(backlash_q64),
+                                 CO(wheel_per_pinion),
+                                 CO(log2_omega_n_g),
+                                 CO(log2_rms_ref),
+                                 CO(log2_4b),
+                                 CAL(crc)};
+
+static void test_corruption_rejected(void)
+{
+    rattle_diag_t d;
+    uint32_t accepted = 0u;
+    uint32_t tried = 0u;
+    for (size_t k = 0; k < sizeof covered / sizeof covered[0]; k++) {
+        for (size_t i = covered[k].off; i < covered[k].off + covered[k].len; i++) {
+            for (unsigned bit = 0; bit < 8u; bit += 7u) { /* lowest and highest bit */
+                memcpy(&copy, &replay_calib, sizeof copy);
+                ((uint8_t *)&copy)[i] ^= (uint8_t)(1u << bit);
+                tried++;
+                accepted += (rattle_calib_verify(&copy, &d) == RATTLE_OK) ? 1u : 0u;
+            }
+        }
+    }
+    tt_note("single-bit corruptions of covered bytes tried", (int64_t)tried);
+    TT_EQ(accepted, 0);
+    memcpy(&copy, &replay_calib, sizeof copy);
+    copy.crc ^= 0x80000000u;
+    TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_ERR_CRC);
+    TT_EQ(rattle_ecu_init(&ecu, &copy, no_send, NULL, &d), RATTLE_ERR_CRC);
+    memcpy(&copy, &replay_calib, sizeof copy);
+    copy.magic = 0u;
+    TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_ERR_VERSION);
+    memcpy(&copy, &replay_calib, sizeof copy);
+    copy.version = (uint16_t)(RATTLE_CALIB_VERSION + 1u);
+    TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_ERR_VERSION);
+    memcpy(&copy, &replay_calib, sizeof copy);
+    copy.reserved ^= 0xFFu; /* documented as not covered: still accepted */
+    TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_OK);
+}
+
+static const tt_case_t cases[] = {TT_CASE(test_crc32_check_value),
+                                  TT_CASE(test_image_in_flash_verifies),
+                                  TT_CASE(test_corruption_rejected)};
+
+int main(void)
+{
+    return tt_run("calibration", cases, sizeof cases / sizeof cases[0]);
+}

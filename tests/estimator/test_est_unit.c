@@ -556,6 +556,50 @@ static void test_near_speed_min(void **state)
     assert_int_equal(o.last_fault, RATTLE_EST_FAULT_LOW);
 }
 
+/* White-box: the per-period update bounds the slope by the speed span, keeps the prediction in
+ * [speed_min, speed_max] and the baseline in [0, speed_max], whatever the block means were. */
+static void test_period_guards(void **state)
+{
+    (void)state;
+    rattle_est_t e;
+    rattle_est_config_t c = good_cfg();
+    c.step_max = c.speed_max - c.speed_min;
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    const rattle_q16_t s0 = Q16(100.0);
+    assert_int_equal(rattle_est_push(&e, &s0, 1u), RATTLE_OK);
+    const int64_t hi48 = (int64_t)c.speed_max * ((int64_t)1 << 32);
+    const struct {
+        double m1, m2;
+        uint32_t n1, n2;
+        uint32_t periods;
+    } cases[] = {
+        {399.0, 21.0, 4u, 4u, 7u},              /* jump up: slope clamped, prediction at max */
+        {21.0, 399.0, 4u, 4u, 7u},              /* jump down: prediction at min */
+        {200.0, 150.0, 0u, 60000u, UINT32_MAX}, /* n1 = 0 guard, periods saturate */
+        {390.0, 380.0, 30u, 30u, 7u},           /* baseline would leave [0, speed_max] */
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        e.blocks = 5u;
+        e.mean1 = Q16(cases[k].m1);
+        e.mean2 = Q16(cases[k].m2);
+        e.n1 = cases[k].n1;
+        e.n2 = cases[k].n2;
+        e.periods = cases[k].periods;
+        e.slope = (k == 3u) ? hi48 / 8 : 0; /* steep slope carried over */
+        /* one clean period of zero sums at the current increment: the fit succeeds */
+        e.phase0 = 0u;
+        e.n = (uint32_t)(4294967296.0 / (double)e.dphi);
+        rattle_est_period_end(&e);
+        assert_true(e.dphi > 0u && e.dphi <= 0x40000000u);
+        assert_true(e.base0 >= 0 && e.base0 <= hi48);
+        assert_true(e.base0 + e.base_step * 200 >= 0 && e.base0 + e.base_step * 200 <= hi48);
+        assert_true(e.slope <= hi48 && e.slope >= -hi48);
+        assert_int_equal(e.blocks, 6u);
+        assert_int_equal(e.n, 0u);
+    }
+    assert_int_equal(e.periods, 8u);
+}
+
 static void test_sine_table(void **state)
 {
     (void)state;
@@ -596,7 +640,8 @@ int main(void)
         cmocka_unit_test(test_quality_noise_only), cmocka_unit_test(test_random_in_range),
         cmocka_unit_test(test_fit_guards),         cmocka_unit_test(test_counters_saturate),
         cmocka_unit_test(test_long_run),           cmocka_unit_test(test_near_speed_min),
-        cmocka_unit_test(test_sine_table),         cmocka_unit_test(test_block_sincos),
+        cmocka_unit_test(test_period_guards),      cmocka_unit_test(test_sine_table),
+        cmocka_unit_test(test_block_sincos),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -66,20 +66,22 @@ if [ "$do_obj" -eq 1 ]; then
             echo "check-purity: neither nm nor arm-none-eabi-nm reads any symbol from $f" >&2
             exit 2
         fi
-        # nm -P -A: "archive[member]: symbol type value size" (or "file: symbol type ...")
-        while read -r where sym type _rest; do
-            [ -z "${sym:-}" ] && continue
-            cat=""
-            if [[ "$sym" =~ $heap ]]; then cat="heap"
-            elif [[ "$sym" =~ $aeabi_float ]] || [[ "$sym" =~ $softfloat ]]; then cat="float"
-            elif [[ "$sym" =~ $libm ]]; then cat="libm"
-            elif [[ "$sym" =~ $stdio ]]; then cat="stdio"
-            elif [[ "$sym" =~ $os ]]; then cat="os"
-            fi
-            if [ -n "$cat" ]; then
-                finding "${where%:} $sym [$type] ($cat)"
-            fi
-        done <<<"$syms"
+        # nm -P -A: "archive[member]: symbol type value size" (or "file: symbol type ..."); one
+        # awk pass classifies every symbol (ERE, same patterns as above).
+        hits=$(printf '%s\n' "$syms" | awk -v heap="$heap" -v af="$aeabi_float" -v sf="$softfloat" \
+            -v libm="$libm" -v stdio="$stdio" -v os="$os" '
+            NF >= 3 {
+                where = $1; sub(/:$/, "", where); sym = $2; type = $3; cat = ""
+                if (sym ~ heap) cat = "heap"
+                else if (sym ~ af || sym ~ sf) cat = "float"
+                else if (sym ~ libm) cat = "libm"
+                else if (sym ~ stdio) cat = "stdio"
+                else if (sym ~ os) cat = "os"
+                if (cat != "") printf "%s %s [%s] (%s)\n", where, sym, type, cat
+            }')
+        if [ -n "$hits" ]; then
+            while IFS= read -r h; do finding "$h"; done <<<"$hits"
+        fi
         echo "check-purity: scanned $(printf '%s\n' "$syms" | grep -c . ) symbols in $f"
     done
 fi

@@ -15,6 +15,7 @@
 #include <cmocka.h>
 
 #include "plant_setup.h"
+#include "driveline.h"
 #include "sim_drv.h"
 #include "sweep.h"
 
@@ -261,6 +262,45 @@ static void test_driveline_stiff_equals_kinematic(void **state)
     free(pl);
 }
 
+/* Independent cross-check of the closed forms: a fixed-step RK4 with event location (200 steps
+ * per natural period) on the same kinematic plant gives the same truth. */
+static void test_rk4_cross_check(void **state)
+{
+    (void)state;
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    assert_non_null(pl);
+    if (!sim_plant_load(RATTLE_SIM_TEST_SCENARIO, pl, err, sizeof err)) {
+        fail_msg("%s", err);
+    }
+    pl->sc.duration = 0.5;
+    pl->sc.settle = 0.2;
+    pl->sc.trace_rate = 0.0;
+    sim_truth_t ev;
+    assert_true(sim_drv_run_pair(pl, &pl->cfg[0], &pl->num, &ev));
+    sim_rk4_opts_t o;
+    memset(&o, 0, sizeof o);
+    o.kinematic = true;
+    o.locate_events = true;
+    o.steps_per_tn = 200.0;
+    sim_drv_result_t res[SIM_MAX_PAIRS];
+    if (!sim_rk4_run(pl, &o, NULL, NULL, res, err, sizeof err)) {
+        fail_msg("%s", err);
+    }
+    double e1 = res[0].truth.rms_first / ev.rms_first - 1.0;
+    double e2 = res[0].truth.rms_overall / ev.rms_overall - 1.0;
+    printf("RK4 cross-check: rms_first %.7g vs %.7g (%+.2e), rms_overall %.7g vs %.7g (%+.2e), "
+           "%lu vs %lu impacts\n",
+           res[0].truth.rms_first, ev.rms_first, e1, res[0].truth.rms_overall, ev.rms_overall, e2,
+           res[0].truth.n_impacts, ev.n_impacts);
+    assert_true(ev.stable);
+    assert_true(fabs(e1) < 1e-3 && fabs(e2) < 1e-3);
+    assert_int_equal(res[0].truth.n_impacts, ev.n_impacts);
+    free(res[0].impacts);
+    sim_plant_free(pl);
+    free(pl);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -269,6 +309,7 @@ int main(void)
         cmocka_unit_test(test_can_error),
         cmocka_unit_test(test_bad_gearbox_named),
         cmocka_unit_test(test_driveline_stiff_equals_kinematic),
+        cmocka_unit_test(test_rk4_cross_check),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

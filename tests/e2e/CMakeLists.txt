@@ -14,6 +14,13 @@ add_executable(rmon-decode rmon_decode.c)
 target_link_libraries(rmon-decode PRIVATE rattlemon_app)
 rattle_warnings(rmon-decode)
 
+# rattlemon's frame handling without a socket (label unit: runs everywhere, also in coverage).
+add_executable(test_rmon_app test_rmon_app.c)
+target_link_libraries(test_rmon_app PRIVATE rattlemon_app m)
+rattle_warnings(test_rmon_app)
+add_test(NAME rmon_app_faults COMMAND test_rmon_app ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(rmon_app_faults PROPERTIES LABELS unit)
+
 find_package(Python3 COMPONENTS Interpreter)
 set(RMON_PY ${Python3_EXECUTABLE})
 if(NOT RMON_PY)
@@ -35,3 +42,7 @@ add_test(NAME e2e_bench
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vm.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/bench bench.sh)
 set_tests_properties(e2e_bench PROPERTIES LABELS bench TIMEOUT 900)
+add_test(NAME rattlemon_replay_bench
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_replay.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/bench-replay)
+set_tests_properties(rattlemon_replay_bench PROPERTIES LABELS bench TIMEOUT 600)

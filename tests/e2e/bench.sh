@@ -16,7 +16,7 @@ pick() { for f in "$@"; do [ -x "$f" ] && { echo "$f"; return; }; done; echo "$1
 mon=$(pick "$build/port/posix/rattlemon" "$build/posix/rattlemon")
 gen=$build/tests/e2e/rmon-gen
 mkdir -p "$out"
-N=${RMON_BENCH_FRAMES:-100000}
+N=${RATTLE_BENCH_FRAMES:-100000}
 where=${RATTLE_CANVM:-host}
 
 sum() { jq -c 'select(.type=="summary")' "$1"; }
@@ -54,12 +54,28 @@ s=$(sum "$out/cpu.json")
 pct=$(echo "$s" | jq '100 * (.usage.cpu_user_s + .usage.cpu_sys_s) / .usage.wall_s')
 wall=$(echo "$s" | jq '.usage.wall_s')
 
+# 4 the same frame handling without a bus, for the emulation factor: rattlemon --replay of a
+# rattle-sim log (compare with bench_replay.sh on the host)
+sim=$build/host-sim/rattle-sim
+rfps=n/a
+if [ -x "$sim" ]; then
+  sed "s|^gearbox = .*|gearbox = $src/examples/table1.ini|; s|^duration = .*|duration = 60|" \
+    "$src/tests/e2e/scenarios/table1-e2e.ini" >"$out/replay.ini"
+  "$sim" run "$out/replay.ini" --out "$out/sim" --log "$out/replay.log" --no-trace >/dev/null
+  "$mon" -r "$out/replay.log" -c "$ini" --json -q >"$out/replay.json"
+  rn=$(wc -l <"$out/replay.log")
+  rcpu=$(jq 'select(.type=="summary") | .usage.cpu_user_s + .usage.cpu_sys_s' "$out/replay.json")
+  rfps=$(awk -v n="$rn" -v c="$rcpu" 'BEGIN{printf "%.0f", n / c}')
+fi
+
 cat <<REPORT | tee "$out/bench.txt"
 rattlemon benchmarks ($where, kernel $(uname -r), $(nproc) CPU)
   throughput : $rx frames processed in $cpu s of CPU = $fps frames per CPU-second
                (offered $offered frames/s by rmon-gen --fast $N; $sent sent; kernel drops $drops)
   latency    : PinionSpeed -> EstimatorStatus (--on-update): $lat
   CPU        : $(printf '%.2f' "$pct") % of one core at the nominal rate (343 frames/s in, 20 frames/s out) over $wall s
+  replay     : $rfps frames per CPU-second without a bus (same machine; host figure: bench_replay.sh)
+  load       : $(cut -d' ' -f1-3 /proc/loadavg) (load average where this ran; an emulated VM on a busy host inflates every figure)
 REPORT
 jq -n --argjson fps "$fps" --argjson rx "$rx" --argjson drops "$drops" --argjson lat "$lat" \
   --argjson pct "$pct" --arg where "$where" \

@@ -150,23 +150,28 @@ static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err,
         cf.can_id = f->id & CAN_SFF_MASK;
         cf.can_dlc = f->len;
         memcpy(cf.data, f->data, f->len);
+        unsigned retries = 0;
         for (;;) {
             ssize_t n = write(b->fd, &cf, sizeof cf);
             if (n == (ssize_t)sizeof cf) {
                 break;
             }
             if (n < 0 && errno == ENOBUFS) {
-                /* transmit queue full: wait until the socket is writable (never spin) */
+                /* transmit queue full: wait until the socket is writable. POLLOUT reflects the
+                 * socket buffer, not the device queue that overflowed, so it may be ready at
+                 * once: then back off 1, 2, 4 .. 64 ms before the next attempt (never spin). */
                 struct pollfd p = {b->fd, POLLOUT, 0};
                 b->st.enobufs_waits++;
                 if (poll(&p, 1, 1000) < 0 && errno != EINTR) {
                     snprintf(err, errlen, "CAN poll: %s", strerror(errno));
                     return false;
                 }
-                if (p.revents == 0) {
-                    /* the socket stayed full for 1 s: sleep briefly and retry */
-                    struct timespec ms = {0, 1000000L};
-                    nanosleep(&ms, NULL);
+                long ms = 1L << (retries < 6 ? retries : 6);
+                struct timespec ts = {0, ms * 1000000L};
+                nanosleep(&ts, NULL);
+                if (++retries > 200) {
+                    snprintf(err, errlen, "CAN write: transmit queue full for > 10 s (ENOBUFS)");
+                    return false;
                 }
                 continue;
             }

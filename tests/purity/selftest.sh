@@ -52,7 +52,7 @@ else
     echo "note: arm-none-eabi-gcc not installed; ARM soft-float case skipped"
 fi
 # The host compiler's soft-float helpers (x86 long double is hardware; use __float128 if any).
-printf 'int f(int a){ return (int)((__float128)a * 3); }\n' >"$tmp/f128.c"
+printf '__float128 f(__float128 a, __float128 b);\n__float128 f(__float128 a, __float128 b) { return a * b; }\n' >"$tmp/f128.c"
 if "$cc" -O2 -c "$tmp/f128.c" -o "$tmp/f128.o" 2>/dev/null; then
     expect_fail "host __float128 object" '__(mul|float)[a-z0-9]+ .*\(float\)' --no-src "$tmp/f128.o"
 fi

@@ -215,6 +215,11 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
     } else if (wy != 0.0 || wv != 0.0) {
         return (double)NAN; /* polynomial terms: not needed by the simulator */
     }
+    if (wv == 0.0 && wy == 0.0) { /* the integrand is the polynomial alone */
+        double ta = a - s->t0, tb = b - s->t0;
+        return p0 * p0 * (b - a) + p0 * p1 * (tb * tb - ta * ta) +
+               p1 * p1 * (tb * tb * tb - ta * ta * ta) / 3.0;
+    }
     for (unsigned k = 0; k < s->n; ++k) {
         double w = s->omega[k];
         l[n] = cplx(0.0, 1.0) * w;

@@ -234,15 +234,27 @@ static guard2_t guards(const sim_pair_t *p, sim_y3_t y)
 }
 
 /* Largest step over which g cannot reach zero given |g''| <= g2max. */
+/* Step over which an undetected zero crossing of g is impossible, given |g''| <= g2max:
+ *  - the quadratic lower bound g + g' s - g2max s^2 / 2 stays positive up to s_q;
+ *  - while g is falling, g' stays negative for s < |g'| / g2max, so g is monotonic there: a step
+ *    of that length either keeps g > 0 (no crossing inside) or brackets exactly one crossing.
+ *    It is used up to 1.5 times the Newton estimate g / |g'| of the crossing, which then lands
+ *    just past it instead of creeping up from one side. */
 static double safe_step(double g, double dg, double g2max)
 {
     if (g < 0.0) {
         g = 0.0;
     }
-    if (g2max > 0.0) {
-        return (dg + sqrt(dg * dg + 2.0 * g2max * g)) / g2max;
+    if (!(g2max > 0.0)) {
+        return dg < 0.0 ? 1.5 * g / -dg : HUGE_VAL;
     }
-    return dg < 0.0 ? g / -dg : HUGE_VAL;
+    double sq = (dg + sqrt(dg * dg + 2.0 * g2max * g)) / g2max;
+    if (dg < 0.0) {
+        double mono = 0.9 * -dg / g2max, newton = 1.5 * g / -dg;
+        double sm = mono < newton ? mono : newton;
+        return sm > sq ? sm : sq;
+    }
+    return sq;
 }
 
 static double guard_at(const sim_pair_t *p, double t, unsigned which, double *dg)
@@ -253,12 +265,11 @@ static double guard_at(const sim_pair_t *p, double t, unsigned which, double *dg
     return g.g[which];
 }
 
-/* Root of guard `which` in [a, b] with g(a) > 0 >= g(b): safeguarded Newton. */
-static double find_root(sim_pair_t *p, unsigned which, double a, double b)
+/* Root of guard `which` in [a, b] with g(a) > 0 >= g(b) (values and slopes given): safeguarded
+ * Newton. */
+static double find_root(sim_pair_t *p, unsigned which, double a, double ga, double dga, double b,
+                        double gb, double dgb)
 {
-    double dga, dgb;
-    double ga = guard_at(p, a, which, &dga);
-    double gb = guard_at(p, b, which, &dgb);
     double t = (fabs(ga) < fabs(gb)) ? a : b;
     double g = (t == a) ? ga : gb, dg = (t == a) ? dga : dgb;
     for (int it = 0; it < 100; ++it) {
@@ -320,7 +331,8 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             guard2_t g1 = guards(p, y1);
             for (unsigned i = 0; i < g1.n; ++i) {
                 if (g1.g[i] <= 0.0) {
-                    double te = find_root(p, i, t, t1);
+                    guard2_t g0 = guards(p, y); /* guard values at the bracket's start */
+                    double te = find_root(p, i, t, g0.g[i], g0.dg[i], t1, g1.g[i], g1.dg[i]);
                     sim_pair_state_t s = sim_pair_eval(p, te);
                     report(p, t_rep, te);
                     ev->t = te;

@@ -51,7 +51,8 @@ typedef struct kctx {
     int64_t inv_c2; /* 1/c^2, 1/c^3, 1/c^4 (regime I trig path only, c >= 0.25) */
     int64_t inv_c3;
     int64_t inv_c4;
-    int scaled; /* 1: regime I variables */
+    int scaled;       /* 1: regime I variables */
+    rattle_err_t err; /* sticky: first root that did not converge (later steps run on, bounded) */
     uint16_t iters;
 } kctx_t;
 
@@ -217,8 +218,8 @@ static void keval(kctx_t *k, int64_t p, kval_t *v)
 
 /* Root of f = target on [lo, hi] (f = d with derivative u if what == 0, f = u with derivative
  * up if what == 1); dir = +1 if f - target < 0 at lo, -1 if > 0. *at = values at the root. */
-static rattle_err_t ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir, int64_t target,
-                           int64_t x, int64_t *root, kval_t *at)
+static void ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir, int64_t target, int64_t x,
+                   int64_t *root, kval_t *at)
 {
     if (!(x > lo && x < hi)) {
         x = lo + (hi - lo) / 2;
@@ -258,7 +259,7 @@ static rattle_err_t ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir,
                 at->d = v.d + kmul(v.u, dx);
                 at->u = 0;
             }
-            return RATTLE_OK;
+            return;
         }
         if (!(xn > lo && xn < hi)) {
             xn = lo + (hi - lo) / 2;
@@ -266,26 +267,26 @@ static rattle_err_t ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir,
         if (kabs(xn - x) <= KQ_TOL || hi - lo <= KQ_TOL || kabs(g) <= KQ_GTOL) {
             *root = x;
             *at = v;
-            return RATTLE_OK;
+            return;
         }
         x = xn;
     }
-    return RATTLE_ERR_NO_CONVERGE;
+    k->err = RATTLE_ERR_NO_CONVERGE;
+    *root = x;
+    at->d = 0;
+    at->u = 0;
+    at->up = 0;
 }
 
 /* k-th maximum of the lead on the falling half-cycles (regime II): u = 0, u decreasing, on
  * psi in [2 pi k - pi - phi_s, 2 pi k - phi_s]. */
-static rattle_err_t kmax_k(kctx_t *k, int64_t phis, int64_t kk, int64_t *psi, int64_t *m)
+static void kmax_k(kctx_t *k, int64_t phis, int64_t kk, int64_t *psi, int64_t *m)
 {
-    int64_t lo = KQ_2PI * kk - KQ_PI - phis;
+    int64_t lo = KQ_2PI * kk - KQ_PI - phis; /* >= pi/2 for k >= 1 (phi_s <= pi/2) */
     int64_t hi = KQ_2PI * kk - phis;
-    if (lo < 0) {
-        lo = 0;
-    }
     kval_t v;
-    rattle_err_t err = ksolve(k, 1, lo, hi, -1, 0, lo + (hi - lo) / 2, psi, &v);
+    ksolve(k, 1, lo, hi, -1, 0, lo + (hi - lo) / 2, psi, &v);
     *m = v.d;
-    return err;
 }
 
 /* log2 of |v| (kq) in Q7.24. */
@@ -350,7 +351,6 @@ static int64_t kq_asin(int64_t x)
 /* Regime I: one excursion, scaled variables. bs = beta / c^4 (kq, saturated). */
 static rattle_err_t regime1(kctx_t *k, int64_t bs, rattle_impact_nd_t *out, int64_t *psi)
 {
-    rattle_err_t err;
     int64_t lo = kdiv(2 * KQ_ONE, k->rho);
     int64_t hi = kdiv(KQ_ONE + k->c, kmul(k->c, k->rho));
     int64_t b494 = kdiv(KQ_4_94, k->rho);
@@ -359,15 +359,12 @@ static rattle_err_t regime1(kctx_t *k, int64_t bs, rattle_impact_nd_t *out, int6
     }
     kval_t v;
     int64_t xm;
-    err = ksolve(k, 1, lo, hi, -1, 0, kdiv(3 * KQ_ONE, k->rho), &xm, &v);
-    if (err != RATTLE_OK) {
-        return err;
-    }
+    ksolve(k, 1, lo, hi, -1, 0, kdiv(3 * KQ_ONE, k->rho), &xm, &v);
     int64_t x;
     if (v.d >= bs) {
         out->klass = (uint8_t)RATTLE_IMPACT_DOUBLE;
         int64_t x0 = kq_exp2(kq_log2(6 * bs) / 3);
-        err = ksolve(k, 0, 0, xm, +1, bs, x0, &x, &v);
+        ksolve(k, 0, 0, xm, +1, bs, x0, &x, &v);
     } else {
         out->klass = (uint8_t)RATTLE_IMPACT_SINGLE;
         int64_t xr = kdiv(KQ_5_53, k->rho);
@@ -376,21 +373,17 @@ static rattle_err_t regime1(kctx_t *k, int64_t bs, rattle_impact_nd_t *out, int6
             int64_t disc = kmul(k->c, k->c) + 2 * kmul(r, 2 * KQ_ONE + r);
             xr = kdiv(kdiv(k->c + kq_sqrt(disc), r), k->c);
         }
-        err = ksolve(k, 0, xm, xr, -1, 0, kdiv(4 * KQ_ONE, k->rho), &x, &v);
-    }
-    if (err != RATTLE_OK) {
-        return err;
+        ksolve(k, 0, xm, xr, -1, 0, kdiv(4 * KQ_ONE, k->rho), &x, &v);
     }
     *psi = kmul(k->c, x);
     out->log2_u = kq_log2(v.u);
-    return RATTLE_OK;
+    return k->err;
 }
 
 /* Regime II: several cycles, unscaled psi. */
 static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact_nd_t *out,
                             int64_t *psi)
 {
-    rattle_err_t err;
     int64_t r = k->rho;
     int64_t c = k->c;
     /* K = number of maxima: largest k with 2 pi k < h_end = phi_s + (1 + c)/rho + pi */
@@ -398,10 +391,7 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
     int ksat = 1;
     if (r >= ((int64_t)1 << (KQ - 22))) {
         int64_t hend = phis + kdiv_rho(k, KQ_ONE + c) + KQ_PI;
-        int64_t n = hend / KQ_2PI;
-        if (hend % KQ_2PI == 0) {
-            n--;
-        }
+        int64_t n = (hend - 1) / KQ_2PI; /* largest k with 2 pi k < h_end */
         if (n < KQ_KMAX) {
             kmax = (n < 1) ? 1 : n;
             ksat = 0;
@@ -415,13 +405,10 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
     keval(k, pe, &v);
     if (v.d >= beta) {
         out->klass = (uint8_t)RATTLE_IMPACT_DOUBLE;
-        err = ksolve(k, 0, 0, pe, +1, beta, kq_exp2((kq_log2(6 * beta) - kq_log2(c)) / 3), &p, &v);
-        if (err != RATTLE_OK) {
-            return err;
-        }
+        ksolve(k, 0, 0, pe, +1, beta, kq_exp2((kq_log2(6 * beta) - kq_log2(c)) / 3), &p, &v);
         *psi = p;
         out->log2_u = kq_log2(v.u);
-        return RATTLE_OK;
+        return k->err;
     }
     /* envelope maximum (1 + rho)^2 / (2 rho) */
     int64_t menv = kdiv_rho(k, kmul(KQ_ONE + r, KQ_ONE + r)) / 2;
@@ -443,16 +430,10 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
         if (ks > kmax) {
             ks = kmax;
         }
-        err = kmax_k(k, phis, ks, &pks, &mks);
-        if (err != RATTLE_OK) {
-            return err;
-        }
+        kmax_k(k, phis, ks, &pks, &mks);
         if (mks < beta && ks + 1 <= kmax) {
             ks++;
-            err = kmax_k(k, phis, ks, &pks, &mks);
-            if (err != RATTLE_OK) {
-                return err;
-            }
+            kmax_k(k, phis, ks, &pks, &mks);
         }
         if (mks < beta) {
             ks = 0;
@@ -462,10 +443,7 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
         int64_t plo = 0;
         for (int guard = 0; guard < 2 && ks > 1; guard++) {
             int64_t m;
-            err = kmax_k(k, phis, ks - 1, &plo, &m);
-            if (err != RATTLE_OK) {
-                return err;
-            }
+            kmax_k(k, phis, ks - 1, &plo, &m);
             if (m >= beta) {
                 ks--;
                 pks = plo;
@@ -483,7 +461,7 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
             /* d ~ c psi^3 / 6 near separation */
             p0 = kq_exp2((kq_log2(6 * beta) - kq_log2(c)) / 3);
         }
-        err = ksolve(k, 0, plo, pks, +1, beta, p0, &p, &v);
+        ksolve(k, 0, plo, pks, +1, beta, p0, &p, &v);
     } else {
         if (ksat) {
             return RATTLE_ERR_NO_CONVERGE; /* more cycles than the kq range holds */
@@ -491,20 +469,14 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
         out->klass = (uint8_t)RATTLE_IMPACT_SINGLE;
         int64_t pk;
         int64_t m;
-        err = kmax_k(k, phis, kmax, &pk, &m);
-        if (err != RATTLE_OK) {
-            return err;
-        }
+        kmax_k(k, phis, kmax, &pk, &m);
         int64_t phi = kdiv_rho(k, c + kq_sqrt(kmul(c, c) + 2 * kmul(r, 2 * KQ_ONE + r)));
         int64_t p0 = kdiv_rho(k, c + kq_sqrt(kmul(c, c) + 2 * kmul(r, r)));
-        err = ksolve(k, 0, pk, phi, -1, 0, p0, &p, &v);
-    }
-    if (err != RATTLE_OK) {
-        return err;
+        ksolve(k, 0, pk, phi, -1, 0, p0, &p, &v);
     }
     *psi = p;
     out->log2_u = kq_log2(v.u);
-    return RATTLE_OK;
+    return k->err;
 }
 
 static void nd_zero(rattle_impact_nd_t *out)
@@ -531,6 +503,7 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
     }
     kctx_t k;
     k.iters = 0u;
+    k.err = RATTLE_OK;
     k.rho62 = (int64_t)(one62 - eps_q62);
     k.rho = rattle_rshift_round(k.rho62, 62u - KQ);
     /* c^2 = eps (2 - eps), Q62; c and log2 c with full relative accuracy */

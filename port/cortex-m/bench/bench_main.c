@@ -115,6 +115,67 @@ static rattle_monitor_t mon;
 static rattle_pair_t pairs[RATTLE_CALIB_MAX_PAIRS];
 static rattle_report_t reports[RATTLE_CALIB_MAX_PAIRS];
 
+static rattle_calib_t calib;
+static rattle_ecu_t ecu;
+
+static rattle_err_t drop_frame(void *ctx, const rattle_can_frame_t *frame)
+{
+    (void)ctx;
+    (void)frame;
+    return RATTLE_OK;
+}
+
+/* The whole application per received frame: decode + E2E + 3 samples into the estimator, and,
+ * on every 33rd or 34th frame, the 10 Hz status task (1 pair) run before it. */
+static int bench_ecu(bench_signal_t *sig)
+{
+    rattle_diag_t diag;
+    calib.n_pairs = 1u;
+    calib.est = est_cfg;
+    calib.oil.nu40 = 100000u;
+    calib.oil.nu100 = 15000u;
+    if (rattle_gear_coef_init(&table1, &calib.pair[0], &diag) != RATTLE_OK ||
+        rattle_calib_seal(&calib) != RATTLE_OK ||
+        rattle_ecu_init(&ecu, &calib, drop_frame, NULL, &diag) != RATTLE_OK) {
+        rattle_semihost_puts("ECU calibration rejected\n");
+        return 1;
+    }
+    uint32_t t_us = 0u;
+    uint8_t seq = 0u;
+    const rattle_msg_gearbox_state_t gs = {.oil_temp = 70 << 16,
+                                           .oil_temp_valid = true,
+                                           .trans_state = RATTLE_CODEC_TRANS_NEUTRAL,
+                                           .clutch_engaged = true,
+                                           .idle = true};
+    uint8_t gs_counter = 0u;
+    for (int i = 0; i < 600; i++) {
+        rattle_can_frame_t f;
+        if (i % 33 == 0) {
+            (void)rattle_codec_encode_gearbox_state(&gs, gs_counter, &f, NULL);
+            gs_counter = (uint8_t)((gs_counter + 1u) & 15u);
+            rattle_ecu_on_frame(&ecu, &f, t_us);
+        }
+        rattle_msg_pinion_speed_t m = {.seq = seq++};
+        for (int k = 0; k < 3; k++) {
+            m.speed[k] = bench_signal_next(sig);
+        }
+        (void)rattle_codec_encode_pinion_speed(&m, &f, NULL);
+        t_us += 3000u;
+        if (i == 300) {
+            phase(8, "rattle_ecu_on_frame, 1 PinionSpeed frame (+ 10 Hz task when due)");
+        }
+        if (i >= 300) {
+            rattle_mark_start();
+        }
+        rattle_ecu_on_frame(&ecu, &f, t_us);
+        if (i >= 300) {
+            rattle_mark_stop();
+        }
+    }
+    figure("ECU status frames sent in the bench", ecu.c.tx_frames, "");
+    return 0;
+}
+
 static int bench_monitor(bench_signal_t *sig)
 {
     rattle_diag_t diag;
@@ -164,7 +225,7 @@ static int bench_monitor(bench_signal_t *sig)
         (void)rattle_monitor_update(&mon, reports, RATTLE_CALIB_MAX_PAIRS);
         rattle_mark_stop();
     }
-    return 0;
+    return bench_ecu(sig);
 }
 #endif
 

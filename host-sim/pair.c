@@ -204,7 +204,7 @@ sim_pair_state_t sim_pair_eval(const sim_pair_t *p, double t)
 /* Guard values (distance to the next boundary, positive inside the current mode). */
 typedef struct guard2 {
     unsigned n;
-    double g[2], dg[2];
+    double g[2], dg[2], ddg[2];
     int flank[2]; /* which contact a zero crossing enters (free flight) */
 } guard2_t;
 
@@ -216,18 +216,22 @@ static guard2_t guards(const sim_pair_t *p, sim_y3_t y)
         g.n = 2;
         g.g[0] = b - y.y;
         g.dg[0] = -y.v;
+        g.ddg[0] = -y.a;
         g.flank[0] = SIM_DRIVE;
         g.g[1] = y.y + b;
         g.dg[1] = y.v;
+        g.ddg[1] = y.a;
         g.flank[1] = SIM_COAST;
     } else {
         g.n = 1;
         double s = (double)p->mode;
         g.g[0] = s * y.y;
         g.dg[0] = s * y.v;
+        g.ddg[0] = s * y.a;
         g.flank[0] = p->mode;
         g.g[1] = 0.0;
         g.dg[1] = 0.0;
+        g.ddg[1] = 0.0;
         g.flank[1] = 0;
     }
     return g;
@@ -257,32 +261,41 @@ static double safe_step(double g, double dg, double g2max)
     return sq;
 }
 
-static double guard_at(const sim_pair_t *p, double t, unsigned which, double *dg)
+static double guard_at(const sim_pair_t *p, double t, unsigned which, double *dg, double *ddg)
 {
     sim_y3_t y = sim_lin2_eval(&p->seg, t);
     guard2_t g = guards(p, y);
     *dg = g.dg[which];
+    *ddg = g.ddg[which];
     return g.g[which];
 }
 
 /* Root of guard `which` in [a, b] with g(a) > 0 >= g(b) (values and slopes given): safeguarded
  * Newton. */
-static double find_root(sim_pair_t *p, unsigned which, double a, double ga, double dga, double b,
-                        double gb, double dgb)
+static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, double a,
+                        const guard2_t *gb_, double b)
 {
-    double t = (fabs(ga) < fabs(gb)) ? a : b;
-    double g = (t == a) ? ga : gb, dg = (t == a) ? dga : dgb;
+    bool left = fabs(ga_->g[which]) < fabs(gb_->g[which]);
+    double t = left ? a : b;
+    const guard2_t *g0 = left ? ga_ : gb_;
+    double g = g0->g[which], dg = g0->dg[which], ddg = g0->ddg[which];
     for (int it = 0; it < 100; ++it) {
         if (dg != 0.0 && fabs(g / dg) < p->num.tol_t) {
             break; /* the Newton estimate says t is within tol_t of the root */
         }
         double tn = (dg != 0.0) ? t - g / dg : 0.5 * (a + b);
-        if (!(tn > a && tn < b)) {
+        bool newton = tn > a && tn < b;
+        if (!newton) {
             tn = 0.5 * (a + b);
         }
         double step = fabs(tn - t);
+        /* Newton's error after this step is about |g''| / (2 |g'|) step^2: if that is well below
+         * the tolerance, tn is the root without a further evaluation */
+        if (newton && dg != 0.0 && fabs(ddg) * step * step < 0.2 * fabs(dg) * p->num.tol_t) {
+            return tn;
+        }
         t = tn;
-        g = guard_at(p, t, which, &dg);
+        g = guard_at(p, t, which, &dg, &ddg);
         p->n_eval++;
         if (g > 0.0) {
             a = t;
@@ -332,7 +345,7 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             for (unsigned i = 0; i < g1.n; ++i) {
                 if (g1.g[i] <= 0.0) {
                     guard2_t g0 = guards(p, y); /* guard values at the bracket's start */
-                    double te = find_root(p, i, t, g0.g[i], g0.dg[i], t1, g1.g[i], g1.dg[i]);
+                    double te = find_root(p, i, &g0, t, &g1, t1);
                     sim_pair_state_t s = sim_pair_eval(p, te);
                     report(p, t_rep, te);
                     ev->t = te;

@@ -130,19 +130,14 @@ rattle_err_t rattle_exp_neg_q16(rattle_q16_t x, rattle_q30_t *out)
         const uint64_t u = (((uint64_t)t * RATTLE_FIX_LOG2E_Q31) + 0x4000u) >> 15;
         const unsigned n = (unsigned)(u >> 32); /* 0..31 */
         const uint32_t f = (uint32_t)u;         /* fraction of u, Q0.32 */
-        uint64_t q30;
-        if (f == 0u) {
-            const unsigned e = 30u - n; /* only used when n <= 30 */
-            q30 = (n <= 30u) ? ((uint64_t)1u << e) : 0u;
-        } else {
-            /* 2^-(n + f) = 2^-(n+1) 2^(1-f); m = 2^(1-f) in Q1.31; Q1.30 result = m 2^-(n+2) */
-            const uint64_t m = exp2_frac_q31(0u - f);
-            const unsigned sh = n + 2u; /* 2..33 */
-            const unsigned sm1 = sh - 1u;
-            const uint64_t half = (uint64_t)1u << sm1;
-            const uint64_t sum = m + half;
-            q30 = sum >> sh;
-        }
+        /* 2^-(n + f) = 2^-(n+1) 2^(1-f); m = 2^(1-f) in Q1.31 (2^32 = 2.0 when f = 0, which
+         * happens only for x = 0); the Q1.30 result is m 2^-(n+2), rounded. */
+        const uint64_t m = (f == 0u) ? 0x100000000ULL : (uint64_t)exp2_frac_q31(0u - f);
+        const unsigned sh = n + 2u; /* 2..33 */
+        const unsigned sm1 = sh - 1u;
+        const uint64_t half = (uint64_t)1u << sm1;
+        const uint64_t sum = m + half;
+        const uint64_t q30 = sum >> sh;
         *out = (rattle_q30_t)q30;
     }
     return err;

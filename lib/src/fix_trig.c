@@ -21,17 +21,13 @@ static int64_t mul31(int64_t a, int64_t b)
     return rattle_asr64((a * b) + 0x40000000LL, 31u);
 }
 
-static int32_t clamp_q31(int64_t v)
+/* The Taylor-corrected result as Q0.31. No clamp is needed: at the four table entries whose
+ * value is +-1 (saturated to +-RATTLE_Q31_MAX) the other leg is exactly 0, so the result is
+ * sa (1 - omc) with |sa| <= MAX; elsewhere |sin| <= cos(pi/1024) = 1 - 4.7e-6, i.e. 1e4 LSB
+ * below MAX, far more than the error (< 3 LSB, tests/fix accuracy). */
+static int32_t to_q31(int64_t v)
 {
-    int32_t r;
-    if (v > (int64_t)RATTLE_Q31_MAX) {
-        r = RATTLE_Q31_MAX;
-    } else if (v < -(int64_t)RATTLE_Q31_MAX) {
-        r = -RATTLE_Q31_MAX;
-    } else {
-        r = (int32_t)v;
-    }
-    return r;
+    return (int32_t)v;
 }
 
 /* round(sqrt(n)) for n <= 2^60. */
@@ -73,10 +69,10 @@ void rattle_sincos_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t *c)
     const int64_t omc = rattle_asr64(d2 + 1, 1u);                    /* 1 - cos d */
     const int64_t sd = d - mul31(mul31(d, d2), RATTLE_FIX_INV6_Q31); /* sin d */
     if (s != NULL) {
-        *s = clamp_q31(sa - mul31(sa, omc) + mul31(ca, sd));
+        *s = to_q31(sa - mul31(sa, omc) + mul31(ca, sd));
     }
     if (c != NULL) {
-        *c = clamp_q31(ca - mul31(ca, omc) - mul31(sa, sd));
+        *c = to_q31(ca - mul31(ca, omc) - mul31(sa, sd));
     }
 }
 

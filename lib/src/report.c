@@ -43,27 +43,20 @@ rattle_err_t rattle_report_severity(const rattle_gear_coef_t *coef, rattle_log2_
     }
     rep->log2_rms = (rattle_log2_t)l;
     uint64_t rms = 0u;
-    rattle_err_t err = rattle_exp2_uq(rep->log2_rms, 32u, &rms);
-    if (err != RATTLE_OK) {
-        rep->status |= RATTLE_REPORT_S_SATURATED;
-        return err;
-    }
+    (void)rattle_exp2_uq(rep->log2_rms, 32u, &rms); /* l < 32: fits UQ32.32 */
     rep->rms = rms;
     rep->valid |= RATTLE_REPORT_V_RMS;
     int64_t rel = l - coef->log2_rms_ref; /* log2(rms / rms_ref) */
-    uint64_t idx = 0u;
-    if (rel >= ((int64_t)16 << 24)) {
-        rep->index = UINT32_MAX;
+    uint64_t idx = UINT64_MAX;
+    if (rel < ((int64_t)16 << 24)) {
+        (void)rattle_exp2_uq((rattle_log2_t)rel, 16u, &idx);
+    }
+    if (idx > UINT32_MAX) {
+        rep->index = UINT32_MAX; /* >= 65536: not a valid value */
         rep->status |= RATTLE_REPORT_S_SATURATED;
     } else {
-        (void)rattle_exp2_uq((rattle_log2_t)rel, 16u, &idx);
-        if (idx > UINT32_MAX) {
-            rep->index = UINT32_MAX;
-            rep->status |= RATTLE_REPORT_S_SATURATED;
-        } else {
-            rep->index = (uint32_t)idx;
-            rep->valid |= RATTLE_REPORT_V_INDEX;
-        }
+        rep->index = (uint32_t)idx;
+        rep->valid |= RATTLE_REPORT_V_INDEX;
     }
     /* dB = 20 log10(2) * rel: Q7.24 * Q8.24 -> Q16.16 */
     rep->level_db = rattle_sat32(rattle_rshift_round(rel * DB_PER_LOG2_Q24, 32u));
@@ -145,16 +138,13 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     ii.backlash_q64 = coef->backlash_q64;
     rattle_impact_t im;
     err = rattle_impact_eval(&ii, coef->impact_model, &im);
+    /* A < 2^32 m/s^2 always here (|dw_p| < 32768 rad/s, r_bp <= 0.15 m, Omega < 2^19 rad/s), so
+     * the flag is computed whatever the solver says; only an overflow of A would void it. */
     rep->a_pinion = im.a_pinion;
-    if (err == RATTLE_ERR_OVERFLOW || err == RATTLE_ERR_ABOVE_MAX || err == RATTLE_ERR_NULL) {
-        rep->status |= RATTLE_REPORT_S_IMPACT_ERR;
-        rep->a_pinion = 0u;
-        rep->err = err;
-        return err;
-    }
     rep->rattle = im.rattle;
     rep->valid |= RATTLE_REPORT_V_FLAG;
     if (err != RATTLE_OK) {
+        rep->valid &= (err == RATTLE_ERR_OVERFLOW) ? ~RATTLE_REPORT_V_FLAG : ~0u;
         rep->status |= RATTLE_REPORT_S_IMPACT_ERR;
         rep->err = err;
         return err;

@@ -139,6 +139,81 @@ static void test_header_and_content_errors(void **state)
     assert_int_equal(rattle_calib_seal(NULL), RATTLE_ERR_NULL);
 }
 
+/* every content check of a sealed image names its field and pair */
+static void test_content_checks(void **state)
+{
+    (void)state;
+    static const struct {
+        size_t off;
+        int width;
+        uint64_t value;
+        rattle_field_t field;
+        rattle_err_t why;
+    } cases[] = {
+        {offsetof(rattle_gear_coef_t, impact_model), 1, 2u, RATTLE_FIELD_IMPACT_MODEL,
+         RATTLE_ERR_ABOVE_MAX},
+        {offsetof(rattle_gear_coef_t, rms_ref), 4, 0u, RATTLE_FIELD_RMS_REF, RATTLE_ERR_BELOW_MIN},
+        {offsetof(rattle_gear_coef_t, rb_pinion), 4, 9999u, RATTLE_FIELD_RB_PINION,
+         RATTLE_ERR_BELOW_MIN},
+        {offsetof(rattle_gear_coef_t, rb_pinion), 4, 150001u, RATTLE_FIELD_RB_PINION,
+         RATTLE_ERR_ABOVE_MAX},
+        {offsetof(rattle_gear_coef_t, rb_wheel), 4, 9999u, RATTLE_FIELD_RB_WHEEL,
+         RATTLE_ERR_BELOW_MIN},
+        {offsetof(rattle_gear_coef_t, rb_wheel), 4, 150001u, RATTLE_FIELD_RB_WHEEL,
+         RATTLE_ERR_ABOVE_MAX},
+        {offsetof(rattle_gear_coef_t, pinion_ratio), 4, 6552u, RATTLE_FIELD_PINION_RATIO,
+         RATTLE_ERR_BELOW_MIN},
+        {offsetof(rattle_gear_coef_t, pinion_ratio), 4, 655361u, RATTLE_FIELD_PINION_RATIO,
+         RATTLE_ERR_ABOVE_MAX},
+        {offsetof(rattle_gear_coef_t, omega_n), 8, 0u, RATTLE_FIELD_CALIBRATION,
+         RATTLE_ERR_INCONSISTENT},
+        {offsetof(rattle_gear_coef_t, wheel_per_pinion), 4, 0u, RATTLE_FIELD_CALIBRATION,
+         RATTLE_ERR_INCONSISTENT},
+        {offsetof(rattle_gear_coef_t, drag) + offsetof(rattle_drag_params_t, t_const), 4, 10u,
+         RATTLE_FIELD_DRAG_CONST, RATTLE_ERR_BELOW_MIN},
+    };
+    for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+        rattle_calib_t k;
+        build(&k, 0x00);
+        unsigned char *base = (unsigned char *)&k.pair[1];
+        if (cases[i].width == 1) {
+            uint8_t v = (uint8_t)cases[i].value;
+            memcpy(base + cases[i].off, &v, 1);
+        } else if (cases[i].width == 4) {
+            uint32_t v = (uint32_t)cases[i].value;
+            memcpy(base + cases[i].off, &v, 4);
+        } else {
+            memcpy(base + cases[i].off, &cases[i].value, 8);
+        }
+        assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+        rattle_diag_t d;
+        assert_int_equal(rattle_calib_verify(&k, &d), cases[i].why);
+        assert_int_equal(d.field, cases[i].field);
+        assert_int_equal(d.index, 1);
+    }
+    /* a model-drag pair makes the oil part of the check */
+    rattle_calib_t k;
+    build(&k, 0x00);
+    rattle_drag_params_t *dp = &k.pair[0].drag;
+    dp->mode = 1u;
+    dp->f0 = 2000u;
+    dp->dm = 40000u;
+    dp->density = 870000u;
+    dp->area = 3000u;
+    dp->depth = 30000u;
+    dp->diameter = 100000u;
+    dp->volume = 1000000000u;
+    dp->radius = 50000u;
+    k.oil.nu40 = 1u;
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    rattle_diag_t d;
+    assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_OIL_NU40);
+    k.oil.nu40 = 100000u;
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -146,6 +221,7 @@ int main(void)
         cmocka_unit_test(test_seal_verify_and_padding),
         cmocka_unit_test(test_every_flipped_bit_rejected),
         cmocka_unit_test(test_header_and_content_errors),
+        cmocka_unit_test(test_content_checks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

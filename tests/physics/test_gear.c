@@ -150,6 +150,8 @@ static void test_g_range(void **state)
     assert_int_equal(g, 0u);
     assert_int_equal(rattle_gear_g_exact(RATTLE_GEAR_ZETA_MAX + 1u, &g), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(rattle_gear_g_exact(RATTLE_GEAR_ZETA_MAX, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_gear_g_approx(RATTLE_GEAR_ZETA_MAX, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_gear_g_approx(RATTLE_GEAR_ZETA_MAX + 1u, &g), RATTLE_ERR_ABOVE_MAX);
     /* zeta -> 0: both tend to sqrt(1/2) */
     assert_int_equal(rattle_gear_g_exact(RATTLE_GEAR_ZETA_MIN, &g), RATTLE_OK);
     assert_true(fabs(ldexp((double)g, -30) - sqrt(0.5)) < 0.02);

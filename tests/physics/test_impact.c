@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "rattle/impact.h"
@@ -142,6 +143,55 @@ static void test_eval_flag_and_paper(void **state)
     assert_int_equal(out.rattle, 0);
 }
 
+static void test_eval_edges(void **state)
+{
+    (void)state;
+    rattle_impact_in_t in;
+    memset(&in, 0, sizeof(in));
+    rattle_impact_t out;
+    assert_int_equal(rattle_impact_eval(&in, 0u, NULL), RATTLE_ERR_NULL);
+    /* A = V Omega beyond UQ32.32 */
+    in.v_amp = (uint64_t)1 << 63;
+    in.omega = (uint64_t)1 << 40;
+    in.a_w = 0u;
+    in.backlash_q64 = (uint64_t)1 << 50;
+    assert_int_equal(rattle_impact_eval(&in, 1u, &out), RATTLE_ERR_OVERFLOW);
+    assert_int_equal(out.rattle, 0);
+    /* no drag at all: rho = 0 is outside the solver's domain; the flag is set */
+    in.v_amp = uq32(1.0);
+    in.omega = uq32(100.0);
+    assert_int_equal(rattle_impact_eval(&in, 1u, &out), RATTLE_ERR_DOMAIN);
+    assert_int_equal(out.rattle, 1);
+    assert_int_equal(out.klass, RATTLE_IMPACT_NONE);
+    assert_true(out.v_d == 0u);
+    /* an excess A - a_w of 1 LSB on A > 2^31 m/s^2: eps rounds to 0 and is taken as 2^-62 */
+    in.v_amp = ((uint64_t)1 << 47) + ((uint64_t)1 << 40);
+    in.omega = (uint64_t)1 << 48;
+    uint64_t a = ((uint64_t)1 << 63) + ((uint64_t)1 << 56);
+    in.a_w = a - 1u;
+    rattle_err_t e = rattle_impact_eval(&in, 1u, &out);
+    assert_int_equal(out.rattle, 1);
+    assert_true(e == RATTLE_OK || e == RATTLE_ERR_NO_CONVERGE);
+}
+
+static void test_solver_limits(void **state)
+{
+    (void)state;
+    rattle_impact_nd_t o;
+    /* beta beyond 2^23 is taken as 2^23 */
+    assert_int_equal(rattle_impact_solve_nd(q62(0.5), UINT64_MAX, &o), RATTLE_OK);
+    rattle_impact_nd_t o2;
+    assert_int_equal(rattle_impact_solve_nd(q62(0.5), (uint64_t)1 << 63, &o2), RATTLE_OK);
+    assert_int_equal(o.log2_u, o2.log2_u);
+    assert_int_equal(o.klass, RATTLE_IMPACT_SINGLE);
+    /* rho = 1e-7 and a backlash beyond every maximum: the return would come after more cycles
+     * than the kq range holds (about 5e5 turns of free flight) */
+    assert_int_equal(rattle_impact_solve_nd(q62(1.0 - 1e-7), (uint64_t)1 << 63, &o),
+                     RATTLE_ERR_NO_CONVERGE);
+    assert_int_equal(o.klass, RATTLE_IMPACT_NONE);
+    assert_int_equal(o.log2_u, INT32_MIN);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -151,6 +201,8 @@ int main(void)
         cmocka_unit_test(test_single_sided_many_cycles),
         cmocka_unit_test(test_domain),
         cmocka_unit_test(test_eval_flag_and_paper),
+        cmocka_unit_test(test_eval_edges),
+        cmocka_unit_test(test_solver_limits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

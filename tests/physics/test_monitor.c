@@ -111,6 +111,10 @@ static void test_init_errors(void **state)
     assert_int_equal(rattle_monitor_set_oil(&mon, 0, 1u), RATTLE_ERR_STATE);
     assert_int_equal(rattle_monitor_set_state(&mon, 0u), RATTLE_ERR_STATE);
     assert_int_equal(rattle_monitor_gap(&mon, 3u), RATTLE_ERR_STATE);
+    rattle_est_out_t eo;
+    assert_int_equal(rattle_monitor_est(&mon, &eo), RATTLE_ERR_STATE);
+    assert_int_equal(rattle_monitor_push(NULL, &s, 1u), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, NULL, 2u, &d), RATTLE_ERR_NULL);
 }
 
 static void check_against_ref(const rattle_monitor_t *mon, const rattle_report_t *rep, unsigned i)

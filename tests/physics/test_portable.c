@@ -40,6 +40,24 @@
 #include "../../lib/src/wide.c"
 #undef rattle_impact_solve_nd
 #undef rattle_gear_coef_init
+#undef rattle_u128_mul
+#undef rattle_u128_shl
+#undef rattle_u128_shr_sat
+#undef rattle_u128_div_round
+#undef rattle_u128_isqrt
+#undef rattle_mulshr_u64
+#undef rattle_divshl_s64
+#undef rattle_muldiv_u64
+
+/* the library's own (host) 128-bit helpers (lib/src/wide.h, compiled with __int128) */
+rattle_u128_t rattle_u128_mul(uint64_t a, uint64_t b);
+rattle_u128_t rattle_u128_shl(rattle_u128_t x, unsigned s);
+uint64_t rattle_u128_shr_sat(rattle_u128_t x, unsigned s);
+uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d);
+uint64_t rattle_u128_isqrt(rattle_u128_t x);
+uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh);
+int64_t rattle_divshl_s64(int64_t a, int64_t b, unsigned sh);
+uint64_t rattle_muldiv_u64(uint64_t a, uint64_t b, uint64_t d);
 
 /* the library's own (host, __int128) entry points */
 rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_impact_nd_t *out);
@@ -109,11 +127,77 @@ static void test_coef_bit_identical(void **state)
     }
 }
 
+static rattle_u128_t w(uint64_t hi, uint64_t lo)
+{
+    rattle_u128_t r;
+    r.hi = hi;
+    r.lo = lo;
+    return r;
+}
+
+/* edge cases of every 128-bit helper, both paths, against the expected values */
+static void test_wide_edges(void **state)
+{
+    (void)state;
+    const uint64_t M = UINT64_MAX;
+    rattle_u128_t x = w(0x0123456789ABCDEFu, 0xFEDCBA9876543210u);
+    for (int path = 0; path < 2; path++) {
+        rattle_u128_t (*shl)(rattle_u128_t, unsigned) = path ? portable_u128_shl : rattle_u128_shl;
+        uint64_t (*shr)(rattle_u128_t, unsigned) =
+            path ? portable_u128_shr_sat : rattle_u128_shr_sat;
+        uint64_t (*dv)(rattle_u128_t, uint64_t) =
+            path ? portable_u128_div_round : rattle_u128_div_round;
+        uint64_t (*sq)(rattle_u128_t) = path ? portable_u128_isqrt : rattle_u128_isqrt;
+        uint64_t (*mu)(uint64_t, uint64_t, unsigned) =
+            path ? portable_mulshr_u64 : rattle_mulshr_u64;
+        int64_t (*ds)(int64_t, int64_t, unsigned) = path ? portable_divshl_s64 : rattle_divshl_s64;
+        rattle_u128_t (*mul)(uint64_t, uint64_t) = path ? portable_u128_mul : rattle_u128_mul;
+        rattle_u128_t y = shl(x, 0u);
+        assert_true(y.hi == x.hi && y.lo == x.lo);
+        y = shl(x, 128u);
+        assert_true(y.hi == 0u && y.lo == 0u);
+        y = shl(x, 70u);
+        assert_true(y.hi == (x.lo << 6) && y.lo == 0u);
+        assert_true(shr(w(1u, 5u), 0u) == M);
+        assert_true(shr(w(0u, 5u), 0u) == 5u);
+        assert_true(shr(x, 128u) == 0u);
+        assert_true(shr(w(1u << 10, 0u), 74u) == 1u); /* 2^74 >> 74 */
+        assert_true(shr(w(M, M), 1u) == M);           /* carry out of 128 bits */
+        assert_true(shr(w(4u, 0u), 1u) == M);         /* does not fit 64 bits */
+        assert_true(shr(w(0u, 3u), 1u) == 2u);        /* 1.5 rounds up */
+        assert_true(dv(x, 0u) == M);
+        assert_true(dv(w(7u, 0u), 7u) == M);   /* quotient >= 2^64 */
+        assert_true(dv(w(0u, 10u), 4u) == 3u); /* 2.5 rounds up */
+        assert_true(dv(w(1u, 0u), 3u) == 6148914691236517205u);
+        assert_true(sq(w(0u, 0u)) == 0u);
+        assert_true(sq(w((uint64_t)1 << 62, 0u)) == ((uint64_t)1 << 63));
+        assert_true(sq(w(M, M)) == M);
+        assert_true(sq(w(0u, 99u)) == 9u);
+        assert_true(mu(M, M, 0u) == M);
+        assert_true(mu(3u, 5u, 0u) == 15u);
+        assert_true(mu(M, M, 128u) == 0u);
+        assert_true(mu(M, M, 64u) == M - 1u);
+        assert_true(ds(5, 0, 3u) == INT64_MAX);
+        assert_true(ds(-5, 0, 3u) == -INT64_MAX);
+        assert_true(ds(INT64_MAX, 1, 40u) == INT64_MAX); /* saturates */
+        assert_true(ds(-3, 2, 0u) == -2);                /* -1.5 rounds away from zero */
+        assert_true(ds((int64_t)1 << 40, 3, 22u) ==
+                    1537228672809129301); /* 2^62 / 3, 128-bit path */
+        rattle_u128_t p = mul(M, M);
+        assert_true(p.hi == M - 1u && p.lo == 1u);
+    }
+    assert_true(portable_muldiv_u64(6u, 7u, 4u) == rattle_muldiv_u64(6u, 7u, 4u));
+    assert_true(portable_mulshr_s64(INT64_MAX, INT64_MAX, 1u) == INT64_MAX);
+    assert_true(portable_mulshr_s64(-INT64_MAX, INT64_MAX, 1u) == -INT64_MAX);
+    assert_true(portable_mulshr_s64(-3, 1, 1u) == -2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_solver_bit_identical),
         cmocka_unit_test(test_coef_bit_identical),
+        cmocka_unit_test(test_wide_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -156,6 +156,92 @@ static void test_severity_values(void **state)
     }
 }
 
+static void test_severity_edges(void **state)
+{
+    (void)state;
+    rattle_gear_coef_t c;
+    coef_table1(&c, 1u);
+    rattle_report_t r;
+    memset(&r, 0, sizeof(r));
+    assert_int_equal(rattle_report_severity(NULL, 0, &r), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_report_severity(&c, 0, NULL), RATTLE_ERR_NULL);
+    /* v_d = 2^30 m/s: RMS beyond UQ32.32 */
+    assert_int_equal(rattle_report_severity(&c, 30 << 24, &r), RATTLE_ERR_OVERFLOW);
+    assert_false(r.valid & RATTLE_REPORT_V_RMS);
+    assert_true(r.status & RATTLE_REPORT_S_SATURATED);
+    /* v_d = 2^-100 m/s: RMS 0 in UQ32.32, log2 clamped at -64 */
+    memset(&r, 0, sizeof(r));
+    assert_int_equal(rattle_report_severity(&c, -(100 << 24), &r), RATTLE_OK);
+    assert_true(r.rms == 0u);
+    assert_int_equal(r.log2_rms, -(64 << 24));
+    assert_true(r.valid & RATTLE_REPORT_V_RMS);
+}
+
+static void test_index_saturates_invalid(void **state)
+{
+    (void)state;
+    rattle_gear_params_t p;
+    table1_params(&p);
+    p.rms_ref = 1u; /* 1e-3 m/s^2: index 1.6e6 does not fit UQ16.16 */
+    rattle_gear_coef_t c;
+    rattle_diag_t d;
+    assert_int_equal(rattle_gear_coef_init(&p, &c, &d), RATTLE_OK);
+    rattle_report_in_t in;
+    rattle_report_t r;
+    in_table1(&in);
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
+    assert_true(r.valid & RATTLE_REPORT_V_RMS);
+    assert_false(r.valid & RATTLE_REPORT_V_INDEX);
+    assert_true(r.status & RATTLE_REPORT_S_SATURATED);
+    assert_true(r.valid & RATTLE_REPORT_V_DB); /* the level itself is exact: 124 dB */
+    assert_true(fabs((double)r.level_db / 65536.0 - 124.1) < 0.1);
+}
+
+static void test_speed_range_and_solver_domain(void **state)
+{
+    (void)state;
+    rattle_gear_params_t p;
+    table1_params(&p);
+    p.drag.mode = 1u;
+    p.drag.f0 = 2000u;
+    p.drag.dm = 40000u;
+    p.drag.density = 870000u;
+    p.drag.area = 3000u;
+    p.drag.depth = 30000u;
+    p.drag.diameter = 100000u;
+    p.drag.volume = 1000000000u;
+    p.drag.radius = 50000u;
+    p.pinion_ratio = 655360u; /* 10: wheel at 2500 rad/s, beyond the drag model's envelope */
+    rattle_gear_coef_t c;
+    rattle_diag_t d;
+    assert_int_equal(rattle_gear_coef_init(&p, &c, &d), RATTLE_OK);
+    rattle_oil_params_t oil = {100000u, 14000u};
+    rattle_report_in_t in;
+    rattle_report_t r;
+    in_table1(&in);
+    in.omega_m = 250 << 16;
+    assert_int_equal(rattle_report_update(&c, &oil, NULL, &in, &r), RATTLE_ERR_ABOVE_MAX);
+    assert_true(r.status & RATTLE_REPORT_S_SPEED_RANGE);
+    assert_int_equal(r.valid, RATTLE_REPORT_V_SPEED);
+    /* constant drag, a huge fluctuation: rho = a_w / A below 2^-26, the solver refuses; the
+     * flag stays valid, nothing after it */
+    table1_params(&p);
+    p.rb_wheel = 10000u;
+    p.inertia_w = 10000000u;
+    p.drag.t_const = 1000u;
+    p.rb_pinion = 150000u;
+    assert_int_equal(rattle_gear_coef_init(&p, &c, &d), RATTLE_OK);
+    in_table1(&in);
+    in.omega_m = 1000 << 16;
+    in.delta_omega = 900 << 16;
+    in.half_order = 32u;
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_ERR_DOMAIN);
+    assert_true(r.status & RATTLE_REPORT_S_IMPACT_ERR);
+    assert_true(r.valid & RATTLE_REPORT_V_FLAG);
+    assert_int_equal(r.rattle, 1);
+    assert_false(r.valid & (RATTLE_REPORT_V_CLASS | RATTLE_REPORT_V_VD | RATTLE_REPORT_V_RMS));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -163,6 +249,9 @@ int main(void)
         cmocka_unit_test(test_drag_model_needs_oil),
         cmocka_unit_test(test_no_rattle),
         cmocka_unit_test(test_severity_values),
+        cmocka_unit_test(test_severity_edges),
+        cmocka_unit_test(test_index_saturates_invalid),
+        cmocka_unit_test(test_speed_range_and_solver_domain),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

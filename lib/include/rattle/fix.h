@@ -85,8 +85,8 @@ uint32_t rattle_isqrt64(uint64_t x);
 
 /* sqrt of an unsigned value with `frac` fractional bits (frac 0..32), returned with the same
  * number of fractional bits, rounded to nearest. Error <= 0.5 LSB (exact rounding). Never
- * overflows. frac > 32 is outside the contract and returns 0 (frac is a constant at every call
- * site; the unit tests cover each constant used). */
+ * overflows. frac > 32 is outside the contract and returns 0 (frac is meant to be a constant
+ * at each call site; there is no error channel so the hot path stays a plain value). */
 uint32_t rattle_sqrt_uq(uint32_t x, unsigned frac);
 
 /* log2 of x * 2^-frac for x > 0 (x any uint64, frac 0..63), in Q7.24 (result in [-63, 64)).

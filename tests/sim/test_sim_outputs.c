@@ -34,6 +34,14 @@ static int setup(void **state)
     return mkdtemp(tmpdir) != NULL ? 0 : -1;
 }
 
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
 static double g_paper(double z)
 {
     return sqrt((1.0 - exp(-2.0 * PI * z)) * (1.0 + 4.0 * pow(z, 4.0)) / (4.0 * PI * z));
@@ -311,5 +319,5 @@ int main(void)
         cmocka_unit_test(test_driveline_stiff_equals_kinematic),
         cmocka_unit_test(test_rk4_cross_check),
     };
-    return cmocka_run_group_tests(tests, setup, NULL);
+    return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -32,11 +32,20 @@ echo
 echo "## Images (arm-none-eabi-size, bytes; .stack is the reserved main stack)"
 for elf in "$P"/cm_*.elf; do
     ${T}size -A "$elf" | awk -v n="$(basename "$elf")" '
-        $1 ~ /^\.(isr_vector|text|rodata|data|bss|stack)$/ { s[$1] = $2 }
-        END { printf "%-28s flash %7d (text %6d, rodata %7d, data %4d)  RAM %6d (data %4d, bss %5d, stack %5d)\n",
-              n, s[".isr_vector"] + s[".text"] + s[".rodata"] + s[".data"], s[".isr_vector"] + s[".text"],
-              s[".rodata"], s[".data"], s[".data"] + s[".bss"] + s[".stack"], s[".data"], s[".bss"], s[".stack"] }'
+        $1 ~ /^\.(isr_vector|text|rodata|rattle_calib|data|bss|stack)$/ { s[$1] = $2 }
+        END { printf "%-26s flash %7d (text %6d, rodata %7d, calib %5d, data %3d)  RAM %6d (data %3d, bss %5d, stack %5d)\n",
+              n, s[".isr_vector"] + s[".text"] + s[".rodata"] + s[".rattle_calib"] + s[".data"],
+              s[".isr_vector"] + s[".text"], s[".rodata"], s[".rattle_calib"], s[".data"],
+              s[".data"] + s[".bss"] + s[".stack"], s[".data"], s[".bss"], s[".stack"] }'
 done
+if [ -n "$image" ]; then
+    # the replay recording and its expected frames are test data, not part of an ECU
+    rec=$(${T}nm -S -t d --defined-only "$image" |
+        awk '$4 ~ /^replay_(input|expected|name)$/ { s += $2 } END { print s + 0 }')
+    total=$(${T}size -A "$image" | awk '$1 ~ /^\.(isr_vector|text|rodata|rattle_calib|data)$/ { s += $2 } END { print s }')
+    echo "cm_ecu.elf without the replay recording and its expected frames ($rec B of test data):" \
+        "flash $((total - rec)) B"
+fi
 
 echo
 echo "## Stack (static: -fstack-usage frames over the -fcallgraph-info call graph of lib)"

@@ -19,6 +19,19 @@ RATTLE_STACK_SIZE = DEFINED(RATTLE_STACK_SIZE) ? RATTLE_STACK_SIZE : 0x4000;
 
 SECTIONS
 {
+  /* The calibration image (const rattle_calib_t in section .rattle_calib) at a fixed address,
+   * so that a calibration can be flashed without relinking the code: extract it with
+   * `arm-none-eabi-objcopy -O binary -j .rattle_calib image.elf calib.bin`. The code verifies
+   * it with rattle_calib_verify() (magic, version, CRC-32, consistency) before use. Listed first
+   * so that its input sections are matched before the generic .rodata.* pattern. */
+  .rattle_calib : ALIGN(8)
+  {
+    __rattle_calib_start__ = .;
+    KEEP(*(.rattle_calib))
+    KEEP(*(.rodata.rattle_calib)) /* `rattle-calib --emit-c F.c --symbol rattle_calib`, -fdata-sections */
+    __rattle_calib_end__ = .;
+  } > CALIB
+
   .isr_vector : ALIGN(4)
   {
     KEEP(*(.isr_vector))
@@ -42,17 +55,6 @@ SECTIONS
     *(.ARM.exidx* .gnu.linkonce.armexidx.*)
     __exidx_end = .;
   } > FLASH
-
-  /* The calibration image (const rattle_calib_t in section .rattle_calib) at a fixed address,
-   * so that a calibration can be flashed without relinking the code: extract it with
-   * `arm-none-eabi-objcopy -O binary -j .rattle_calib image.elf calib.bin`. The code verifies
-   * it with rattle_calib_verify() (magic, version, CRC-32, consistency) before use. */
-  .rattle_calib : ALIGN(8)
-  {
-    __rattle_calib_start__ = .;
-    KEEP(*(.rattle_calib))
-    __rattle_calib_end__ = .;
-  } > CALIB
 
   .data : ALIGN(4)
   {

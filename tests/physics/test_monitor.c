@@ -234,12 +234,93 @@ static void test_calib_path_same_reports(void **state)
     assert_int_equal(rattle_monitor_init(&mb, &cc, pb, 2u, &d), RATTLE_ERR_CRC);
 }
 
+/* every error reported without a diag pointer, and the remaining argument combinations */
+static void test_errors_without_diag(void **state)
+{
+    (void)state;
+    rattle_monitor_t mon;
+    rattle_pair_t pairs[2];
+    rattle_monitor_config_t cfg;
+    cfg_two(&cfg);
+    assert_int_equal(rattle_monitor_init(NULL, &cfg, pairs, 2u, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 0u, NULL), RATTLE_ERR_CAPACITY);
+    g_params[0].stiffness = 1u;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, NULL), RATTLE_ERR_BELOW_MIN);
+    cfg_two(&cfg);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, NULL), RATTLE_OK);
+    /* oil: invalid, then valid; state: same state twice, then ok -> ok (no reset) */
+    assert_int_equal(rattle_monitor_set_oil(&mon, 80 << 16, 0u), RATTLE_OK);
+    assert_int_equal(mon.oil_valid, 0);
+    assert_int_equal(mon.oil_temp, 0);
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL), RATTLE_OK);
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL), RATTLE_OK);
+    assert_int_equal(mon.state_changes, 1u);
+    push_idle(&mon, 2000u);
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_IN_GEAR), RATTLE_OK);
+    rattle_report_t rep[2];
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_OK); /* no reset: still valid */
+    mon.state_changes = UINT32_MAX;
+    pairs[0].updates = UINT32_MAX;
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL), RATTLE_OK);
+    assert_int_equal(mon.state_changes, UINT32_MAX);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 1u), RATTLE_OK);
+    assert_int_equal(pairs[0].updates, UINT32_MAX);
+    /* the calibration path without diag, and with a corrupted image */
+    static rattle_calib_t k;
+    memset(&k, 0, sizeof(k));
+    k.n_pairs = 1u;
+    k.est = cfg.est;
+    assert_int_equal(rattle_gear_coef_init(&g_params[0], &k.pair[0], NULL), RATTLE_OK);
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    rattle_monitor_config_t cc;
+    memset(&cc, 0, sizeof(cc));
+    cc.calib = &k;
+    assert_int_equal(rattle_monitor_init(&mon, &cc, pairs, 1u, NULL), RATTLE_OK);
+    k.crc ^= 1u;
+    assert_int_equal(rattle_monitor_init(&mon, &cc, pairs, 1u, NULL), RATTLE_ERR_CRC);
+    assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_CRC);
+    k.crc ^= 1u;
+    k.pair[0].omega_n = 0u;
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_INCONSISTENT);
+    k.pair[0].omega_n = 1u;
+    k.pair[0].backlash_q64 = 0u;
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
+    assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_INCONSISTENT);
+    k.n_pairs = 0u;
+    assert_int_equal(rattle_calib_seal(&k), RATTLE_ERR_CAPACITY);
+    /* gear checks without diag */
+    rattle_gear_params_t p;
+    table1_params(&p);
+    p.zeta = 1u;
+    assert_int_equal(rattle_gear_check(&p, NULL), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(rattle_gear_check(NULL, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_gear_coef_init(&p, NULL, NULL), RATTLE_ERR_NULL);
+    table1_params(&p);
+    p.drag.mode = 5u;
+    assert_int_equal(rattle_gear_check(&p, NULL), RATTLE_ERR_ABOVE_MAX);
+    uint32_t rb;
+    assert_int_equal(rattle_gear_base_radius(1u, 4000u, 349066u, &rb, NULL), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(rattle_gear_base_radius(25u, 4000u, 349066u, &rb, NULL), RATTLE_OK);
+    /* report: in NULL, negative mean speed */
+    rattle_report_t r;
+    assert_int_equal(rattle_report_update(&pairs[0].coef, NULL, NULL, NULL, &r), RATTLE_ERR_NULL);
+    rattle_report_in_t in;
+    memset(&in, 0, sizeof(in));
+    in.omega_m = -1;
+    in.speed_valid = 1u;
+    in.state_ok = 1u;
+    assert_int_equal(rattle_report_update(&pairs[0].coef, NULL, NULL, &in, &r),
+                     RATTLE_ERR_NOT_READY);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_end_to_end),
         cmocka_unit_test(test_calib_path_same_reports),
+        cmocka_unit_test(test_errors_without_diag),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,7 +15,7 @@ static void usage(FILE *f)
             "usage:\n"
             "  rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] "
             "[--no-trace]\n"
-            "  rattle-sim sweep --out DIR [--scenario FILE] [--no-plot]\n"
+            "  rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]\n"
             "  rattle-sim validate --out DIR [--scenario FILE] [--quick]\n"
             "  rattle-sim bench [--scenario FILE]\n"
             "default scenario: %s\n",

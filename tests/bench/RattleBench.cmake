@@ -21,7 +21,6 @@
 include_guard(GLOBAL)
 
 find_program(RATTLE_VALGRIND valgrind)
-set(RATTLE_BENCH_RUNNER ${CMAKE_CURRENT_LIST_DIR}/callgrind_bench.sh)
 
 if(NOT TARGET rattle_bench_support)
   add_library(rattle_bench_support STATIC ${CMAKE_CURRENT_LIST_DIR}/bench_support.c)
@@ -50,8 +49,10 @@ function(rattle_add_callgrind_bench name driver pattern calls)
     list(GET RB_BASELINE 1 bcalls)
     set(base_args --base ${bpat} --base-calls ${bcalls})
   endif()
+  # The runner is found relative to this file, whatever directory includes it first.
+  set(runner ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/callgrind_bench.sh)
   add_test(NAME bench.${name}
-    COMMAND ${RATTLE_BENCH_RUNNER} --valgrind ${RATTLE_VALGRIND} --name ${name}
+    COMMAND ${runner} --valgrind ${RATTLE_VALGRIND} --name ${name}
             --fn ${pattern} --calls ${calls} ${base_args}
             --build-type "${CMAKE_BUILD_TYPE}" -- $<TARGET_FILE:${driver}> ${RB_ARGS})
   set_tests_properties(bench.${name} PROPERTIES LABELS bench)

@@ -7,7 +7,7 @@
 
 #define TWO_PI                 6.283185307179586476925286766559
 #define TURN                   4294967296.0 /* 2^32 */
-#define RATTLE_REF_TABLE_SHIFT 21           /* 11-bit phase bins, as lib/src/estimator_table.c */
+#define RATTLE_REF_TABLE_SHIFT 20 /* 12-bit phase bins, as lib/src/estimator_table.c */
 
 static void inc_sat(uint32_t *c, uint32_t d)
 {

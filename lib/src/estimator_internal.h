@@ -6,8 +6,8 @@
 
 #include "rattle/estimator.h"
 
-/* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn, indexed by the top 11 phase bits. */
-#define RATTLE_EST_TABLE_BITS  11u
+/* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn, indexed by the top 12 phase bits. */
+#define RATTLE_EST_TABLE_BITS  12u
 #define RATTLE_EST_TABLE_BINS  (1u << RATTLE_EST_TABLE_BITS)
 #define RATTLE_EST_TABLE_COS   (RATTLE_EST_TABLE_BINS / 4u)
 #define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS + RATTLE_EST_TABLE_COS)
@@ -18,7 +18,7 @@
 /* k_phase format: angle per sample per rad/s with 13 fractional bits. */
 #define RATTLE_EST_K_FRAC 13u
 
-/* sin(2 pi (i + 0.5) / 2048) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1. */
+/* sin(2 pi (i + 0.5) / 4096) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1. */
 extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
 
 /* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only;

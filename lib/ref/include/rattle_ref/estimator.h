@@ -1,6 +1,6 @@
 /* Double-precision twin of the fixed-point estimator (rattle/estimator.h): the same algorithm
  * (same uint32 phase accumulator, tracker, least-squares fit per period, averaging, faults) with
- * double arithmetic and direct sums instead of closed forms. Demodulation uses the same 11-bit
+ * double arithmetic and direct sums instead of closed forms. Demodulation uses the same 12-bit
  * phase bins as the fixed-point table by default (exact trigonometry on request).
  * Host only; used as the reference in tests/estimator and the baseline in tests/bench-estimator. */
 #ifndef RATTLE_REF_ESTIMATOR_H
@@ -26,7 +26,7 @@ typedef struct rattle_ref_est {
     uint8_t last_fault; /* rattle_est_fault_t */
     uint8_t has_prev;
     uint8_t initialized;
-    uint8_t exact_trig; /* 0: demodulate at the 11-bit phase bin centre, as the fixed-point
+    uint8_t exact_trig; /* 0: demodulate at the 12-bit phase bin centre, as the fixed-point
                            table does (the default); 1: exact cos/sin of the 32-bit phase */
     /* block sums: data and basis */
     double sx, sxc, sxs, sxx, sc, ss, sc2, ss2;
@@ -61,7 +61,7 @@ rattle_err_t rattle_ref_est_init(rattle_ref_est_t *est, const rattle_est_config_
                                  rattle_diag_t *diag);
 
 /* Choose the demodulation phase: exact != 0 uses cos/sin of the full 32-bit phase instead of
- * the fixed-point table's 11-bit bin centres (to measure what the table costs). */
+ * the fixed-point table's 12-bit bin centres (to measure what the table costs). */
 void rattle_ref_est_set_exact_trig(rattle_ref_est_t *est, int exact);
 
 /* Feed n samples in rad/s; a NaN marks a missing sample (RATTLE_SAMPLE_MISSING). */

@@ -29,7 +29,9 @@ endif()
 set(RMON_E2E_OUT ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
 add_test(NAME e2e_vm_run
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vm.sh ${CMAKE_BINARY_DIR} ${RMON_E2E_OUT})
-set_tests_properties(e2e_vm_run PROPERTIES LABELS e2e FIXTURES_SETUP rmon_e2e TIMEOUT 900)
+# RESOURCE_LOCK: on a host with CAN both use the real vcan0 (the link tests delete it).
+set_tests_properties(e2e_vm_run PROPERTIES LABELS e2e FIXTURES_SETUP rmon_e2e TIMEOUT 900
+                     RESOURCE_LOCK rattle_vcan0)
 foreach(check faults link nominal interop)
   add_test(NAME e2e_${check}
            COMMAND ${RMON_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_e2e.py ${check} ${RMON_E2E_OUT}
@@ -41,7 +43,7 @@ endforeach()
 add_test(NAME e2e_bench
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vm.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/bench bench.sh)
-set_tests_properties(e2e_bench PROPERTIES LABELS bench TIMEOUT 900)
+set_tests_properties(e2e_bench PROPERTIES LABELS bench TIMEOUT 900 RESOURCE_LOCK rattle_vcan0)
 add_test(NAME rattlemon_replay_bench
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_replay.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/bench-replay)

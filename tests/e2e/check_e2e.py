@@ -142,6 +142,56 @@ def data_ids(src, msg_id):
     raise SystemExit(f'no DataIDList for {msg_id} in the DBC')
 
 
+def max_delta(src, msg_id):
+    for ln in open(os.path.join(src, 'can-dbc', 'rattle.dbc')):
+        if ln.startswith(f'BA_ "E2EMaxDeltaCounter" BO_ {msg_id} '):
+            return int(ln.split()[-1].rstrip(';'))
+    raise SystemExit(f'no E2EMaxDeltaCounter for {msg_id} in the DBC')
+
+
+def e2e_model(src, candump):
+    """An independent AUTOSAR E2E P2 receiver over the frames a candump was delivered: what
+    rattlemon, fed the same frames, must have counted."""
+    exp = {'rx_speed': 0, 'rx_state': 0, 'rej_sequence': 0, 'rej_crc': 0, 'lost_frames': 0,
+           'gaps': 0}
+    cfg = {0x0C0: (data_ids(src, 192), max_delta(src, 192)),
+           0x0C1: (data_ids(src, 193), max_delta(src, 193))}
+    last = {}
+    for ln in open(candump):
+        parts = ln.split()
+        if len(parts) < 3 or '#' not in parts[2]:
+            continue
+        ids, data = parts[2].split('#')
+        fid = int(ids, 16)
+        if fid not in cfg:
+            continue
+        b = bytes.fromhex(data)
+        dl, md = cfg[fid]
+        if len(b) != 8 or crc8h2f(b[1:] + bytes([dl[b[1] & 15]])) != b[0]:
+            exp['rej_crc'] += 1
+            continue
+        c = b[1] & 15
+        if fid not in last:
+            status = 'initial'
+        else:
+            delta = (c - last[fid]) % 16
+            status = ('repeated' if delta == 0 else 'ok' if delta == 1 else
+                      'lost' if delta <= md else 'wrong')
+            if status == 'lost' and fid == 0x0C0:
+                exp['lost_frames'] += delta - 1
+                exp['gaps'] += 1
+        if status in ('repeated', 'wrong'):
+            exp['rej_sequence'] += 1
+            if status == 'wrong':
+                last[fid] = c
+                if fid == 0x0C0:
+                    exp['gaps'] += 1
+            continue
+        last[fid] = c
+        exp['rx_speed' if fid == 0x0C0 else 'rx_state'] += 1
+    return exp
+
+
 def faults(out, build, src):
     d = os.path.join(out, 'faults')
     c = summary(d)
@@ -191,23 +241,46 @@ def link(out, build, src):
     expect_eq(c, 'link_down', 1, where)
     expect_eq(c, 'link_gone', 1, where)
     expect_eq(c, 'reopened', 1, where)
-    for k in ('rej_crc', 'rej_sequence', 'rej_length', 'rej_unknown_id', 'rej_range',
-              'kernel_drops'):
+    for k in ('rej_length', 'rej_unknown_id', 'rej_range', 'kernel_drops'):
         expect_eq(c, k, 0, where)
-    # down 3 s and removed 3 s: both inputs time out (1000 / 2500 ms) once per outage
-    expect_eq(c, 'stale_speed', 2, where)
-    expect_eq(c, 'stale_state', 2, where)
-    # Frames in flight when the link changes are dropped by the kernel (enqueue_to_backlog of a
-    # device that is no longer running); rattlemon must see them as lost frames (E2E counter
-    # jump), at most one gap per link event.
-    check(c.get('gaps', 99) <= 2 and c.get('lost_frames', 99) <= 3 * c.get('gaps', 0),
-          f'{where}: frames lost in flight at the 2 link events: {c.get("lost_frames")} in '
-          f'{c.get("gaps")} gap(s), all counted as lost_frames')
+    # down 3 s and removed 3 s: both inputs time out (1000 / 2500 ms) once per outage. The
+    # generator stops first, then rattlemon: in a slow VM that can take longer than a timeout,
+    # so the end of the input may also be stale: from the recording's last frame and rattlemon's
+    # stop time (cycle 100 ms: between timeout and timeout + 150 ms either count is right).
+    import datetime
+    stop = None
+    for ln in open(os.path.join(d, 'rattlemon.log')):
+        if ' stop ' in ln:
+            stop = datetime.datetime.strptime(ln.split()[0], '%Y-%m-%dT%H:%M:%S.%fZ').replace(
+                tzinfo=datetime.timezone.utc).timestamp()
+    last = {}
+    for ln in open(os.path.join(d, 'bus.candump')):
+        p = ln.split()
+        if len(p) >= 3:
+            last[p[2][:3]] = float(p[0].strip('()'))
+    for name, fid, to in (('stale_speed', '0C0', 1.0), ('stale_state', '0C1', 2.5)):
+        gap = stop - last.get(fid, stop) if stop else 0.0
+        allowed = [2] if gap < to else [3] if gap > to + 0.15 else [2, 3]
+        check(c.get(name) in allowed, f'{where}: {name} = {c.get(name)}, injected 2 outages '
+              f'(+1 if the input ended more than {to} s before rattlemon stopped: '
+              f'{gap:.2f} s) -> {allowed}')
+    # Frames that were in flight while the link changed can be dropped by the kernel after the
+    # sender's send() succeeded (a frame echoed after the device stopped running is dropped in
+    # enqueue_to_backlog), so the generator cannot know them: candump, another receiver on the
+    # same bus, recorded what was delivered, and an independent E2E receiver over that recording
+    # gives the counts rattlemon must have.
+    exp = e2e_model(src, os.path.join(d, 'bus.candump'))
+    for k in ('rx_speed', 'rx_state', 'rej_sequence', 'rej_crc', 'lost_frames', 'gaps'):
+        expect_eq(c, k, exp[k], where + ' (E2E model over candump)')
     check(g['reopened'] == 1, f'{where}: the generator re-opened its socket too')
     st = statuses(d)
     validity_invariants(st, where)
-    check(st and st[-1]['est']['valid'] == 7 and all(p['valid'] == 31 for p in st[-1]['pairs']),
-          f'{where}: valid again after the interface came back')
+    add = float([ln.split()[1] for ln in open(os.path.join(d, 'events'))
+                 if ln.startswith('add ')][0])
+    after = [s for s in st if s['t'] > add and s['est']['valid'] == 7 and
+             all(p['valid'] == 31 for p in s['pairs'])]
+    check(len(after) > 0, f'{where}: valid again after the interface came back '
+          f'({len(after)} fully valid updates after the re-creation)')
     print(f'     tx_errors (status frames that could not be sent while down/removed) '
           f'{c.get("tx_errors")}')
 

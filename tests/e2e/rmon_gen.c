@@ -407,11 +407,80 @@ static void lat_report(lat_t *l)
            l->n, l->v[i50], l->v[i99], l->v[l->n - 1u]);
 }
 
+/* ---- recorder: what a receiver on the bus was delivered, across link changes ---------------- */
+/* Unlike candump it survives ENETDOWN (keeps reading) and ENODEV (re-opens once the interface
+ * exists again, polled every 20 ms), so one recording covers a whole link test. */
+static int record(const char *ifname, const char *path)
+{
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        return 1;
+    }
+    rmon_can_config_t c;
+    memset(&c, 0, sizeof(c));
+    snprintf(c.ifname, sizeof(c.ifname), "%s", ifname);
+    c.filters[0].id = RATTLE_CAN_ID_PINION_SPEED & 0x7F0u;
+    c.filters[0].mask = 0x7F0u;
+    c.n_filters = 1;
+    c.rcvbuf_bytes = 1 << 25;
+    rmon_can_sock_t s;
+    if (rmon_can_open(&s, &c) != 0) {
+        fclose(f);
+        return 1;
+    }
+    signal(SIGTERM, on_stop);
+    signal(SIGINT, on_stop);
+    uint64_t drops = 0;
+    while (!g_stop) {
+        if (s.fd < 0) {
+            usleep(20000);
+            if (rmon_can_iface_exists(ifname) && rmon_can_reopen(&s) == 0) {
+                fprintf(stderr, "rmon-gen: recorder re-opened %s\n", ifname);
+            }
+            continue;
+        }
+        struct pollfd p = {.fd = s.fd, .events = POLLIN};
+        if (poll(&p, 1, 100) <= 0) {
+            continue;
+        }
+        for (;;) {
+            rattle_can_frame_t fr;
+            rmon_can_rx_meta_t m;
+            int rc = rmon_can_recv(&s, &fr, &m);
+            if (rc == 0) {
+                break;
+            }
+            if (rc == -ENODEV) {
+                rmon_can_close(&s);
+                break;
+            }
+            if (rc < 0) {
+                continue; /* ENETDOWN: the socket stays bound */
+            }
+            drops += m.new_drops;
+            if (m.kind != RMON_CAN_RX_FRAME) {
+                continue;
+            }
+            fprintf(f, "(%" PRIu64 ".%06" PRIu64 ") %s %03" PRIX32 "#", m.t_ns / 1000000000u,
+                    (m.t_ns % 1000000000u) / 1000u, ifname, fr.id);
+            for (unsigned i = 0; i < fr.len; i++) {
+                fprintf(f, "%02X", fr.data[i]);
+            }
+            fputc('\n', f);
+        }
+    }
+    fprintf(stderr, "rmon-gen: recorder: %" PRIu64 " frames dropped by the kernel\n",
+            drops + s.drops_total);
+    fclose(f);
+    return drops + s.drops_total == 0u ? 0 : 1;
+}
+
 static const char k_usage[] =
     "Usage: rmon-gen -i IFACE [--duration S] [--omega W] [--delta D] [--order N] [--fs HZ]\n"
     "                [--oil C] [--fault T:KIND[:ARG]]... [--done-file F] [--fast N] [--latency]\n"
     "SIGINT/SIGTERM stop it (the expected counters are printed); --done-file F is created once\n"
-    "every scripted fault has been sent (after a pause: once sending has resumed).\n";
+    "every scripted fault has been sent (after a pause: once sending has resumed).\n"
+    "       rmon-gen -i IFACE --record FILE   (record 0x0C0..0x0CF across link changes)\n";
 
 int main(int argc, char **argv)
 {
@@ -420,13 +489,26 @@ int main(int argc, char **argv)
     long fast = 0;
     bool latency = false;
     const char *done_file = NULL;
+    const char *record_file = NULL;
     g.omega = 83.78;
     g.delta = 12.57;
     g.order = 3.0;
     g.fs = 1000.0;
     g.oil = 70.0;
     g.duration = 5.0;
-    enum { O_DUR = 256, O_OMEGA, O_DELTA, O_ORDER, O_FS, O_OIL, O_FAULT, O_FAST, O_LAT, O_DONE };
+    enum {
+        O_DUR = 256,
+        O_OMEGA,
+        O_DELTA,
+        O_ORDER,
+        O_FS,
+        O_OIL,
+        O_FAULT,
+        O_FAST,
+        O_LAT,
+        O_DONE,
+        O_REC
+    };
     static const struct option lo[] = {{"interface", required_argument, NULL, 'i'},
                                        {"duration", required_argument, NULL, O_DUR},
                                        {"omega", required_argument, NULL, O_OMEGA},
@@ -438,6 +520,7 @@ int main(int argc, char **argv)
                                        {"fast", required_argument, NULL, O_FAST},
                                        {"latency", no_argument, NULL, O_LAT},
                                        {"done-file", required_argument, NULL, O_DONE},
+                                       {"record", required_argument, NULL, O_REC},
                                        {"help", no_argument, NULL, 'h'},
                                        {NULL, 0, NULL, 0}};
     int c;
@@ -480,6 +563,9 @@ int main(int argc, char **argv)
         case O_DONE:
             done_file = optarg;
             break;
+        case O_REC:
+            record_file = optarg;
+            break;
         case 'h':
             fputs(k_usage, stdout);
             return 0;
@@ -491,6 +577,9 @@ int main(int argc, char **argv)
     if (ifname == NULL) {
         fputs(k_usage, stderr);
         return 2;
+    }
+    if (record_file != NULL) {
+        return record(ifname, record_file);
     }
     rmon_can_config_t cc;
     memset(&cc, 0, sizeof(cc));

@@ -80,6 +80,14 @@ EOF
 
 phase_link() {
   d=$out/link; mkdir -p "$d"; log "phase B: link down/up, delete/re-create"
+  # A second receiver records what was delivered on vcan0 (frames echoed while a link changes
+  # can be dropped by the kernel after send() succeeded): check_e2e.py runs its own E2E receiver
+  # over the recording to know what rattlemon must have counted. candump ends on ENETDOWN, so
+  # the recorder is rmon-gen --record, which keeps reading and re-opens like rattlemon.
+  local scratch; scratch=$(mktemp -d)
+  "$gen" -i "$ifc" --record "$scratch/bus.candump" 2>"$d/record.err" &
+  local c1=$!
+  sleep 1 # the recorder is bound before the first frame (exec is slow in an emulated VM)
   start_mon "$d" || return 1
   "$gen" -i "$ifc" --duration 120 >"$d/gen.json" 2>"$d/gen.err" &
   local gpid=$!
@@ -88,13 +96,17 @@ phase_link() {
   sleep 3; ip link del dev "$ifc"; echo "del $(date +%s.%N)" >>"$d/events"
   sleep 3; ip link add dev "$ifc" type vcan && ip link set dev "$ifc" up
   echo "add $(date +%s.%N)" >>"$d/events"
+  sleep 1
   local ok=0
   for _ in $(seq 50); do grep -q 'socket re-created' "$d/rattlemon.log" && { ok=1; break; }; sleep 0.1; done
   [ "$ok" -eq 1 ] || { log "rattlemon did not re-create its socket within 5 s"; fail=1; }
   kill -USR1 "$gpid" # the generator re-opens now: every frame it sends reaches the new socket
   sleep 4 # traffic again: the estimator settles and the status is valid again
-  stop_mon TERM
   kill -TERM "$gpid"; wait "$gpid"
+  sleep 0.3 # rattlemon reads what is queued; far below the 1000 ms timeout
+  stop_mon TERM
+  kill -TERM "$c1"; wait "$c1" || { log "the recorder saw kernel drops"; fail=1; }
+  cp "$scratch/bus.candump" "$d/bus.candump"; rm -rf "$scratch"
 }
 
 phase_nominal() {

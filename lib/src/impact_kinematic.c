@@ -421,6 +421,7 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
         if (sb > r) {
             int64_t lb = kq_sqrt(KQ_ONE - kmul(sb, sb));
             int64_t psia = kdiv_rho(k, c - lb);
+            psia = (psia > KQ_BIG) ? KQ_BIG : psia; /* beyond any cycle count: clamped below */
             int64_t ha = phis + psia + (KQ_PIH - kq_asin(lb));
             ks = ha / KQ_2PI + ((ha % KQ_2PI != 0) ? 1 : 0);
             if (ks < 1) {
@@ -521,7 +522,7 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
     int64_t psi = 0;
     rattle_err_t err;
     int64_t inv = (k.c > 0) ? kdiv(KQ_ONE + k.c, k.rho) : KQ_BIG;
-    if (k.c > 0 && phis + inv < KQ_PI) {
+    if (k.c > 0 && inv < KQ_PI - phis) { /* inv saturates for tiny rho: no sum */
         out->regime = 1u;
         k.scaled = 1;
         k.inv_c2 = 0;

@@ -614,8 +614,10 @@ static int run_live(daemon_t *d)
             }
             rx_drain(d); /* publish what has arrived, not an older picture */
             publish(d, now);
-            if (++diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
-                diag_div = 0;
+            /* count timer periods, not wake-ups: a late loop must not stretch the 1 s cycle */
+            diag_div += (unsigned)(exp > 10u ? 10u : exp);
+            if (diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
+                diag_div -= (unsigned)(RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS);
                 rattle_can_frame_t df;
                 unsigned nd = rmon_app_diag(d->app, &df);
                 tx_frames(d, &df, nd);

@@ -347,6 +347,18 @@ def interop(out, build, src):
                if a['est'] == b['est'] and a['pairs'] == b['pairs'])
     check(same == len(live) and len(live) > 0, f'codec decode of the candump equals what '
           f'rattlemon printed in {same} of {len(live)} updates')
+    # cycle times on the bus (GenMsgCycleTime): median spacing of each message in the candump
+    times = {}
+    for ln in open(os.path.join(d, 'bus.candump')):
+        p = ln.split()
+        if len(p) >= 3 and p[2][:3] in ('3B0', '3B1', '3C0'):
+            times.setdefault(p[2][:3], []).append(float(p[0].strip('()')))
+    for fid, want in (('3B0', 0.1), ('3C0', 0.1), ('3B1', 1.0)):
+        t = times.get(fid, [])
+        dt = sorted(b - a for a, b in zip(t, t[1:]))
+        med = dt[len(dt) // 2] if dt else 0.0
+        check(abs(med - want) <= 0.005, f'cycle of 0x{fid} on the bus: median {med * 1000:.1f} ms '
+              f'over {len(dt)} intervals (DBC {want * 1000:.0f} ms, limit 5 ms)')
     js = os.path.join(src, 'tests', 'e2e', 'candied_decode.js')
     r = subprocess.run(['node', js, os.path.join(src, 'can-dbc', 'rattle.dbc'),
                         os.path.join(d, 'bus.candump'), str(len(live[0]['pairs']))],

@@ -14,7 +14,8 @@
  * class is still taken from the kinematics.
  *
  * The kinematic solver (impact_kinematic.c) is closed-form in the number of excitation cycles and
- * uses bracketed Newton iterations (at most RATTLE_IMPACT_MAX_ITER per root) in int64 Q24.39. */
+ * uses Newton (Halley for the lead) iterations safeguarded by bisection (at most
+ * RATTLE_IMPACT_MAX_ITER per root) in int64 Q24.39. */
 #ifndef RATTLE_IMPACT_H
 #define RATTLE_IMPACT_H
 

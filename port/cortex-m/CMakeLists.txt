@@ -257,3 +257,18 @@ if(CM_HAVE_EST)
     target_compile_definitions(cm_bench PRIVATE RATTLE_CM_HAVE_MONITOR=1)
   endif()
 endif()
+
+# --- the same benchmark with lib at -O2 (the preset builds MinSizeRel, -Os): speed vs size -----
+if(CM_HAVE_EST AND TARGET rattle_cm_app)
+  add_library(cm_lib_o2 STATIC ${CM_LIB_SOURCES})
+  target_include_directories(cm_lib_o2 PUBLIC ${PROJECT_SOURCE_DIR}/lib/include)
+  target_compile_options(cm_lib_o2 PRIVATE -ffreestanding -fno-builtin -O2)
+  rattle_warnings(cm_lib_o2)
+  add_library(cm_app_o2 STATIC ${CM_APP_SOURCES} ${CM_DIR}/can_ring.c)
+  target_include_directories(cm_app_o2 PUBLIC ${CM_DIR} ${CM_DIR}/app)
+  target_compile_options(cm_app_o2 PRIVATE -O2)
+  target_link_libraries(cm_app_o2 PUBLIC cm_lib_o2)
+  rattle_warnings(cm_app_o2)
+  rattle_cm_image(cm_bench_o2 SOURCES bench/bench_main.c bench/bench_signal.c target/bench_mark.c
+    LIBS cm_app_o2 INCLUDES ${CM_DIR}/bench DEFS RATTLE_CM_HAVE_MONITOR=1)
+endif()

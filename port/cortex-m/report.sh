@@ -62,4 +62,10 @@ if [ -f "$P/cm_bench.elf" ]; then
     echo "## Thumb-2 instructions per call (QEMU -singlestep -d exec trace, exact count)"
     python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench.elf" || rc=1
 fi
+if [ -f "$P/cm_bench_o2.elf" ]; then
+    echo
+    echo "## The same with lib and the application at -O2 (cm_bench_o2.elf; the build is -Os)"
+    python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench_o2.elf" || rc=1
+    ${T}size -A "$P/cm_bench_o2.elf" | awk '$1 == ".text" { print "cm_bench_o2.elf .text " $2 " B" }'
+fi
 exit "$rc"

@@ -14,6 +14,7 @@ output lines "phase <n> <name>".
 usage: insn_count.py --qemu QEMU --nm NM IMAGE.elf
 """
 import argparse
+import bisect
 import os
 import re
 import subprocess
@@ -28,11 +29,15 @@ def main():
     ap.add_argument("image")
     a = ap.parse_args()
     addr = {}
-    for line in subprocess.run([a.nm, a.image], check=True, capture_output=True,
+    funcs = []  # (address, name) of every function, for the per-function breakdown
+    for line in subprocess.run([a.nm, "-n", a.image], check=True, capture_output=True,
                                text=True).stdout.splitlines():
         p = line.split()
         if len(p) == 3 and p[2] in ("rattle_mark_start", "rattle_mark_stop", "rattle_mark_phase"):
             addr[p[2]] = int(p[0], 16) & ~1
+        if len(p) == 3 and p[1] in "Tt":
+            funcs.append((int(p[0], 16) & ~1, p[2]))
+    f_addr = [f[0] for f in funcs]
     if len(addr) != 3:
         print("insn_count: marker functions not found in " + a.image)
         return 1
@@ -51,6 +56,7 @@ def main():
         start, stop, phase_pc = addr["rattle_mark_start"], addr["rattle_mark_stop"], \
             addr["rattle_mark_phase"]
         phases = [[]]
+        per_fn = [{}]
         counting, n = False, 0
         pc_re = re.compile(r"^Trace \d+: 0x[0-9a-f]+ \[[0-9a-f]+/([0-9a-f]+)/")
         with open(log) as fh:
@@ -66,8 +72,12 @@ def main():
                     counting = False
                 elif pc == phase_pc:
                     phases.append([])
+                    per_fn.append({})
                 if counting:
                     n += 1
+                    i = bisect.bisect_right(f_addr, pc) - 1
+                    fn = funcs[i][1] if i >= 0 else "?"
+                    per_fn[-1][fn] = per_fn[-1].get(fn, 0) + 1
     if not phases[0]:
         print("insn_count: no baseline windows")
         return 1
@@ -80,6 +90,14 @@ def main():
         w = [x - base for x in w]
         name = names.get(str(i), f"phase {i}")
         print(f"{name:44s} {len(w):6d} {min(w):6d} {sum(w) / len(w):8.1f} {max(w):6d}")
+    print("\nwhere the instructions go (share of all instructions of the phase, top 5 functions)")
+    for i, w in enumerate(phases):
+        if not w or i == 0:
+            continue
+        tot = sum(per_fn[i].values())
+        top = sorted(per_fn[i].items(), key=lambda kv: -kv[1])[:5]
+        name = names.get(str(i), f"phase {i}")
+        print(f"  {name}: " + ", ".join(f"{fn} {100.0 * c / tot:.0f}%" for fn, c in top))
     return 0
 
 

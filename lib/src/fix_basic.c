@@ -31,15 +31,20 @@ int64_t rattle_rshift_round(int64_t x, unsigned sh)
     } else if (sh >= 64u) {
         r = 0; /* |x| / 2^64 < 0.5 */
     } else {
-        /* Work on the magnitude so that rounding is symmetric and nothing overflows:
-         * |x| <= 2^63 and |x| + 2^(sh-1) < 2^64. */
-        const bool neg = (x < 0);
-        const uint64_t mag = neg ? (0u - (uint64_t)x) : (uint64_t)x;
+        /* floor quotient and its non-negative remainder (the low sh bits); round up when the
+         * remainder exceeds half, or equals it for x >= 0 (ties away from zero: for x < 0 the
+         * floor already is the value away from zero). q + 1 cannot overflow for sh >= 1. */
+        const int64_t q = rattle_asr64(x, sh);
+        const unsigned keep = 64u - sh;
+        const uint64_t mask = UINT64_MAX >> keep;
+        const uint64_t rem = (uint64_t)x & mask;
         const unsigned sm1 = sh - 1u;
         const uint64_t half = (uint64_t)1u << sm1;
-        const uint64_t sum = mag + half;
-        const uint64_t q = sum >> sh; /* <= 2^62 + 1 */
-        r = neg ? -(int64_t)q : (int64_t)q;
+        const bool up = (rem > half) || ((rem == half) && (x >= 0));
+        r = q;
+        if (up) {
+            r = q + 1;
+        }
     }
     return r;
 }

@@ -36,13 +36,13 @@ typedef uint32_t rattle_angle_t; /* phase as a fraction of one turn: 2^32 LSB = 
  * (docs/misra-deviations.md). */
 static inline int64_t rattle_asr64(int64_t v, unsigned s)
 {
-    /* cppcheck-suppress [misra-c2012-10.1, shiftNegativeLHS] ; DEV-001 */
+    /* cppcheck-suppress [misra-c2012-10.1, shiftNegativeLHS, shiftTooManyBitsSigned] ; DEV-001 */
     return v >> s;
 }
 
 static inline int32_t rattle_asr32(int32_t v, unsigned s)
 {
-    /* cppcheck-suppress [misra-c2012-10.1, shiftNegativeLHS] ; DEV-001 */
+    /* cppcheck-suppress [misra-c2012-10.1, shiftNegativeLHS, shiftTooManyBitsSigned] ; DEV-001 */
     return v >> s;
 }
 

@@ -7,7 +7,7 @@
 
 #define TWO_PI                 6.283185307179586476925286766559
 #define TURN                   4294967296.0 /* 2^32 */
-#define RATTLE_REF_TABLE_SHIFT 20 /* 12-bit phase bins, as lib/src/estimator_table.c */
+#define RATTLE_REF_TABLE_SHIFT 20           /* 12-bit phase bins, as lib/src/estimator_table.c */
 
 static void inc_sat(uint32_t *c, uint32_t d)
 {
@@ -118,7 +118,8 @@ static int fit_block(const rattle_ref_est_t *e, double *mean, double *amp, doubl
     const double fitted = a * h1 + b * h2 + a1 * xu;
     const double rss = (var > fitted) ? var - fitted : 0.0;
     const double p = (a * a + b * b) / 2.0;
-    *quality = (p + rss <= 0.0) ? 0.0 : p / (p + rss);
+    /* below one LSB of the fixed-point power format (Q.26, (rad/s)^2): no measurable signal */
+    *quality = (p + rss < 0x1p-26) ? 0.0 : p / (p + rss);
     return 1;
 }
 

@@ -181,8 +181,8 @@ add_test(NAME target.lib.stack_bounded COMMAND sh -c "${Python3_EXECUTABLE} ${CM
 set_tests_properties(target.lib.stack_bounded PROPERTIES LABELS target)
 
 # --- `report`: everything of report.sh ---------------------------------------------------------
-add_custom_target(report COMMAND ${CM_DIR}/report.sh ${CMAKE_BINARY_DIR}
-  DEPENDS rattle cm_lib_callgraph cm_lib_whole USES_TERMINAL VERBATIM)
+add_custom_target(report COMMAND ${CM_DIR}/report.sh ${CMAKE_BINARY_DIR} USES_TERMINAL VERBATIM)
+add_dependencies(report rattle cm_lib_callgraph cm_lib_whole)
 
 # --- the ECU application and the replay test ----------------------------------------------------
 # app/ is target-independent: the host generator compiles the very same files.
@@ -272,3 +272,10 @@ if(CM_HAVE_EST AND TARGET rattle_cm_app)
   rattle_cm_image(cm_bench_o2 SOURCES bench/bench_main.c bench/bench_signal.c target/bench_mark.c
     LIBS cm_app_o2 INCLUDES ${CM_DIR}/bench DEFS RATTLE_CM_HAVE_MONITOR=1)
 endif()
+
+# `report` reads every image: build them first (those that exist in this configuration)
+foreach(t cm_bench cm_bench_o2 cm_ecu)
+  if(TARGET ${t})
+    add_dependencies(report ${t})
+  endif()
+endforeach()

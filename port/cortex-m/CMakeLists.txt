@@ -214,12 +214,17 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
   target_link_libraries(rattle_cm_app PUBLIC rattle rattle_cm_can)
   rattle_warnings(rattle_cm_app)
 
-  # cm_replay(<name> <log>): tables from the log + the ECU image that replays and checks them.
+  # cm_replay(<name> <log> [<gearbox.ini>]): tables from the log + the ECU image that replays
+  # and checks them (gearbox default: examples/table1.ini).
   function(cm_replay name log)
+    set(ini ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+    if(ARGC GREATER 2)
+      set(ini ${ARGV2})
+    endif()
     set(tab ${CM_GEN}/replay_${name}.c)
     add_custom_command(OUTPUT ${tab}
-      COMMAND ${CM_GEN}/replay_gen ${PROJECT_SOURCE_DIR}/examples/table1.ini ${log} ${tab}
-      DEPENDS ${CM_GEN}/replay_gen ${log} ${PROJECT_SOURCE_DIR}/examples/table1.ini
+      COMMAND ${CM_GEN}/replay_gen ${ini} ${log} ${tab}
+      DEPENDS ${CM_GEN}/replay_gen ${log} ${ini}
       COMMENT "Replay tables for ${name}: host build of the ECU application" VERBATIM)
     cm_generated(cm_gen_replay_${name} ${tab})
     add_dependencies(cm_gen_replay_${name} cm_tool_replay_gen cm_gen_faults_log)
@@ -240,6 +245,7 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
   add_dependencies(cm_test_calib cm_gen_replay_sim)
   rattle_cm_test(target.calib cm_test_calib)
   cm_replay(faults ${CM_GEN}/faults.log)
+  cm_replay(five ${CM_DIR}/replay/idle_five_speed.log ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
   # the ECU image of record (sizes in the report): the rattle-sim replay
   add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_ecu_sim>
     ${CMAKE_CURRENT_BINARY_DIR}/cm_ecu.elf DEPENDS cm_ecu_sim VERBATIM)

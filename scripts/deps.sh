@@ -14,6 +14,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -q
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
+# Node.js and npm: machines of this kind ship Node.js 20 with its own npm (a nodesource build that
+# conflicts with Debian's npm package); install Debian's only where there is none.
+if ! command -v npm >/dev/null 2>&1 || ! command -v node >/dev/null 2>&1; then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends nodejs npm
+fi
 # npm packages for the third-party DBC cross-check (candied), pinned in tests/dbc/package.json.
 if [ -f "$here/../tests/dbc/package.json" ] && [ ! -d "$here/../tests/dbc/node_modules/candied" ]; then
   (cd "$here/../tests/dbc" && npm ci --no-audit --no-fund --silent 2>/dev/null || npm install --no-audit --no-fund --silent)

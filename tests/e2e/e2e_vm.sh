@@ -6,4 +6,5 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 build=$1; out=$2; script=${3:-run_e2e.sh}
 rm -rf "$out"; mkdir -p "$out"
-exec "$here/../vm/canvm.sh" --rw "$out" -- "$here/$script" "$build" "$out"
+# The VM is stopped (exit 124, with a message) before ctest's own timeout of 900 s.
+exec "$here/../vm/canvm.sh" --timeout 840 --rw "$out" -- "$here/$script" "$build" "$out"

@@ -321,6 +321,8 @@ unsigned rmon_app_tick(rmon_app_t *app, uint64_t t_ns, rattle_can_frame_t *out, 
     st->t_ns = t_ns;
     st->speed_stale = app->speed_stale || !app->have_speed;
     st->state_stale = app->state_stale || !app->have_state;
+    st->speed_seen = app->have_speed;
+    st->state_seen = app->have_state;
     st->gearbox = app->gearbox;
     if (st->state_stale) {
         st->gearbox.oil_temp_valid = false;

@@ -82,6 +82,8 @@ typedef struct rmon_status {
     rattle_msg_estimator_status_t est;  /* as sent (0x3B0) */
     uint8_t n_pairs;
     rattle_msg_rattle_status_t pairs[RATTLE_CODEC_PAIRS]; /* as sent (0x3C0 + i) */
+    bool speed_seen; /* a usable PinionSpeed was ever received (stale = timed out or never) */
+    bool state_seen; /* a usable GearboxState was ever received */
 } rmon_status_t;
 
 /* Application state; caller-allocated. */

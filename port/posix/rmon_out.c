@@ -263,7 +263,9 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
     } else {
         fputs(" (no valid estimate yet)", f);
     }
-    if (st->speed_stale || st->state_stale) {
+    if (!st->speed_seen || !st->state_seen) {
+        fputs("  [waiting for input]", f);
+    } else if (st->speed_stale || st->state_stale) {
         fputs(st->speed_stale ? "  [speed input stale]" : "  [state input stale]", f);
     }
     fputs(eol, f);

@@ -63,7 +63,15 @@ while [ $# -gt 0 ]; do
   shift
 done
 [ $# -gt 0 ] || [ "$prepare_only" -eq 1 ] || { usage >&2; die "no command given"; }
-[ "${#rw_dirs[@]}" -le 4 ] || die "at most 4 --rw folders"
+# The guest mounts tmpfs over /tmp, /run and /var/tmp: a checkout (and its build tree) living
+# there would be hidden, so share the repository root itself at its own path.
+repo_root=$(cd "$(dirname "$0")/../.." && pwd)
+case "$repo_root/" in
+  /tmp/*|/run/*|/var/tmp/*)
+    have=0; for d in "${rw_dirs[@]}"; do [ "$d" = "$repo_root" ] && have=1; done
+    [ "$have" -eq 1 ] || rw_dirs=("$repo_root" "${rw_dirs[@]}") ;;
+esac
+[ "${#rw_dirs[@]}" -le 5 ] || die "at most 4 --rw folders (plus the repository under a tmpfs path)"
 case "$iface" in *[!A-Za-z0-9_.-]*|"") die "bad interface name '$iface'" ;; esac
 
 # ---------------------------------------------------------------- (a) this kernel has CAN

@@ -14,9 +14,11 @@ static void inc_sat(uint32_t *c, uint32_t d)
     *c = (*c > UINT32_MAX - d) ? UINT32_MAX : *c + d;
 }
 
+/* saturates just below a quarter turn, as rattle_est_dphi() */
 static uint32_t dphi_of(const rattle_ref_est_t *e, double omega)
 {
-    return (uint32_t)llround(omega * e->k_phase);
+    const long long d = llround(omega * e->k_phase);
+    return (d > 0x3FFFFFFFll) ? 0x3FFFFFFFu : (uint32_t)d;
 }
 
 static void clear_block(rattle_ref_est_t *e)

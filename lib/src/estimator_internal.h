@@ -6,20 +6,40 @@
 
 #include "rattle/estimator.h"
 
-/* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn, indexed by the top 12 phase bits. */
+/* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn (the top 12 phase bits), stored for
+ * half a turn (RATTLE_EST_TABLE_LEN entries). Within a quadrant the bin index is the top
+ * RATTLE_EST_TABLE_QBITS bits of the in-quadrant angle, sin = table[bin] and
+ * cos = table[bin + RATTLE_EST_TABLE_COS]; the other quadrants follow by symmetry
+ * (rattle_est_table_sin()). Half a turn rather than a quarter: the cos index is then an address
+ * offset, not one more instruction per sample. */
 #define RATTLE_EST_TABLE_BITS  12u
 #define RATTLE_EST_TABLE_BINS  (1u << RATTLE_EST_TABLE_BITS)
+#define RATTLE_EST_TABLE_QBITS (RATTLE_EST_TABLE_BITS - 2u)
 #define RATTLE_EST_TABLE_COS   (RATTLE_EST_TABLE_BINS / 4u)
-#define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS + RATTLE_EST_TABLE_COS)
+#define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS / 2u)
 #define RATTLE_EST_TABLE_SHIFT (32u - RATTLE_EST_TABLE_BITS)
+
+/* Largest angle per sample (just below a quarter turn), rattle_est_dphi() saturates there. */
+#define RATTLE_EST_DPHI_MAX 0x3FFFFFFFu
 
 /* Baseline format: rad/s with 48 fractional bits (Q16.48 in int64). */
 #define RATTLE_EST_BASE_FRAC 48u
 /* k_phase format: angle per sample per rad/s with 13 fractional bits. */
 #define RATTLE_EST_K_FRAC 13u
 
-/* sin(2 pi (i + 0.5) / 4096) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1. */
+/* sin(2 pi (i + 0.5) / 4096) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1 (half a
+ * turn). cos of in-quadrant bin i is rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS]. */
 extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
+
+/* sin of full-turn bin b (0 .. RATTLE_EST_TABLE_BINS - 1, taken modulo a turn) at its centre,
+ * Q1.15, from the quarter-wave table; cos(b) = rattle_est_table_sin(b + RATTLE_EST_TABLE_COS).
+ * Equal to the hot path's demodulation values (which use quadrant rotation instead). */
+static inline int32_t rattle_est_table_sin(uint32_t b)
+{
+    const uint32_t half = b & (RATTLE_EST_TABLE_LEN - 1u);
+    const int32_t v = rattle_est_sin_q15[half];
+    return (b & RATTLE_EST_TABLE_LEN) ? -v : v;
+}
 
 /* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only;
  * both pointers are required. */

@@ -19,11 +19,13 @@ static int64_t clamp_mag(int64_t v, int64_t lim)
     return (v > lim) ? lim : ((v < -lim) ? -lim : v);
 }
 
-/* angle per sample for a mean speed omega (rad/s Q16.16, 1 .. 1000 rad/s) */
+/* angle per sample for a mean speed omega (rad/s Q16.16, 1 .. 1000 rad/s), below a quarter turn:
+ * rattle_est_check() admits speed_max up to dphi = 2^30 + 0.5 before rounding, and the hot path
+ * needs every step to cross at most one quadrant boundary (4 or more samples per period) */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
 {
     const uint64_t d = ((uint64_t)(uint32_t)omega * e->k_phase + ((uint64_t)1 << 28)) >> 29;
-    return (uint32_t)d;
+    return (d > RATTLE_EST_DPHI_MAX) ? RATTLE_EST_DPHI_MAX : (uint32_t)d;
 }
 
 void rattle_est_clear_block(rattle_est_t *e)

@@ -72,7 +72,14 @@ static void start(rattle_est_t *e, rattle_q16_t w)
 }
 
 /* The hot path: consume samples while they are plausible. Returns how many were consumed; the
- * sample at the returned index (if < n) was rejected and is left to the caller. */
+ * sample at the returned index (if < n) was rejected and is left to the caller.
+ *
+ * The phase runs as a quadrant number and the angle within the quadrant (2^32 per quarter
+ * turn), so the demodulation needs a table of half a turn only (a quarter for sin, cos at a
+ * quarter turn more): in quadrant q the sums hold
+ * e^{-i q pi/2} * sum x e^{i phase}, i.e. sum_xc + i sum_xs is rotated by a quarter turn back at
+ * each quadrant boundary, and after the fourth (the period end) it is the true sum again. The
+ * quadrant test replaces the wrap test, so the loop costs no more than with a full-turn table. */
 static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
 {
     const uint32_t lo = (uint32_t)e->speed_min;
@@ -87,8 +94,10 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     int64_t spx = e->sum_px;
     int64_t base = e->base;
     int64_t dbase = e->base_step;
-    uint32_t ph = e->phase;
-    uint32_t dphi = e->dphi;
+    uint32_t quad = e->phase >> 30;
+    uint32_t th = e->phase << 2; /* angle within the quadrant, 2^32 per quarter turn */
+    /* 0 < dphi < 2^30 (rattle_est_dphi()): a sample crosses at most one quadrant boundary */
+    uint32_t dth = e->dphi << 2;
     uint32_t cnt0 = e->n;              /* samples of the current block before this call */
     const rattle_q16_t *blk_start = s; /* the block's first sample in this call */
     rattle_q16_t prev = e->prev;
@@ -103,33 +112,40 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             break; /* |w - prev| > step_max */
         }
         prev = w;
-        const uint32_t next = ph + dphi;
-        if (next < ph) {
-            /* phase wrapped: this sample opens the next period */
-            e->sum_x = sx;
-            e->sum_xc = sxc;
-            e->sum_xs = sxs;
-            e->sum_xx = sxx;
-            e->sum_px = spx;
-            e->n = cnt0 + (uint32_t)(p - blk_start);
-            rattle_est_period_end(e);
-            e->phase0 = next;
-            sx = 0;
-            sxc = 0;
-            sxs = 0;
-            sxx = 0;
-            spx = 0;
-            cnt0 = 0u;
-            blk_start = p;
-            base = e->base;
-            dbase = e->base_step;
-            dphi = e->dphi;
+        const uint32_t next = th + dth;
+        if (next < th) {
+            /* crossed into the next quadrant: rotate the demodulation sums a quarter turn back */
+            const int64_t t = sxc;
+            sxc = sxs;
+            sxs = -t;
+            quad = (quad + 1u) & 3u;
+            if (quad == 0u) {
+                /* phase wrapped: this sample opens the next period */
+                e->sum_x = sx;
+                e->sum_xc = sxc;
+                e->sum_xs = sxs;
+                e->sum_xx = sxx;
+                e->sum_px = spx;
+                e->n = cnt0 + (uint32_t)(p - blk_start);
+                rattle_est_period_end(e);
+                e->phase0 = next >> 2;
+                sx = 0;
+                sxc = 0;
+                sxs = 0;
+                sxx = 0;
+                spx = 0;
+                cnt0 = 0u;
+                blk_start = p;
+                base = e->base;
+                dbase = e->base_step;
+                dth = e->dphi << 2;
+            }
         }
-        ph = next;
+        th = next;
         /* base >= 0 (predict() keeps it in [0, speed_max]) so the shift is a floor */
         const int32_t x = w - (int32_t)(base >> 32);
         base += dbase;
-        const uint32_t bin = ph >> RATTLE_EST_TABLE_SHIFT;
+        const uint32_t bin = th >> (32u - RATTLE_EST_TABLE_QBITS);
         const int32_t sn = tab[bin];
         const int32_t cs = tab[bin + RATTLE_EST_TABLE_COS];
         sx += x;
@@ -144,7 +160,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     e->sum_xx = sxx;
     e->sum_px = spx;
     e->base = base;
-    e->phase = ph;
+    e->phase = (quad << 30) | (th >> 2);
     e->n = cnt0 + (uint32_t)(p - blk_start);
     e->prev = prev;
     const uint32_t used = (uint32_t)(p - s);

@@ -42,8 +42,8 @@ static void prepare_blocks(void)
             const uint32_t bin = ph >> RATTLE_EST_TABLE_SHIFT;
             k->sum_x += x;
             k->sum_px += k->sum_x;
-            k->sum_xc += (int64_t)x * rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
-            k->sum_xs += (int64_t)x * rattle_est_sin_q15[bin];
+            k->sum_xc += (int64_t)x * rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+            k->sum_xs += (int64_t)x * rattle_est_table_sin(bin);
             k->sum_xx += (uint64_t)((int64_t)x * x) >> 6;
         }
     }

@@ -607,6 +607,13 @@ static void test_sine_table(void **state)
         const double want = round(32767.0 * sin(EST_TWO_PI * (i + 0.5) / RATTLE_EST_TABLE_BINS));
         assert_int_equal(rattle_est_sin_q15[i], (int16_t)want);
     }
+    /* the quarter-wave symmetry gives exactly the rounded sin and cos of every full-turn bin */
+    for (uint32_t b = 0u; b < RATTLE_EST_TABLE_BINS; b++) {
+        const double ph = EST_TWO_PI * (b + 0.5) / RATTLE_EST_TABLE_BINS;
+        assert_int_equal(rattle_est_table_sin(b), (int32_t)round(32767.0 * sin(ph)));
+        assert_int_equal(rattle_est_table_sin(b + RATTLE_EST_TABLE_COS),
+                         (int32_t)round(32767.0 * cos(ph)));
+    }
 }
 
 static void test_block_sincos(void **state)

@@ -10,26 +10,26 @@ extern "C" {
 
 /* Every fallible rattle_ function returns one of these. 0 is success; errors are negative. */
 typedef enum rattle_err {
-    RATTLE_OK = 0,               /* success */
-    RATTLE_ERR_NULL = -1,        /* a required pointer argument was NULL */
-    RATTLE_ERR_BELOW_MIN = -2,   /* a parameter is below its documented minimum */
-    RATTLE_ERR_ABOVE_MAX = -3,   /* a parameter is above its documented maximum */
-    RATTLE_ERR_INCONSISTENT = -4,/* parameters are each in range but contradict each other */
-    RATTLE_ERR_OVERFLOW = -5,    /* a result does not fit its Q format (value saturated) */
-    RATTLE_ERR_DOMAIN = -6,      /* argument outside a math function's domain (e.g. log of 0) */
-    RATTLE_ERR_DIV0 = -7,        /* division by zero */
-    RATTLE_ERR_CRC = -8,         /* CRC mismatch (calibration blob or E2E frame) */
-    RATTLE_ERR_LENGTH = -9,      /* wrong buffer or frame length */
-    RATTLE_ERR_UNKNOWN_ID = -10, /* CAN identifier not in the bus contract */
-    RATTLE_ERR_SEQUENCE = -11,   /* E2E counter repeated or out of sequence */
-    RATTLE_ERR_STALE = -12,      /* input older than its timeout */
-    RATTLE_ERR_NOT_READY = -13,  /* estimator not settled: no valid output yet */
-    RATTLE_ERR_CAPACITY = -14,   /* caller-provided storage too small */
-    RATTLE_ERR_VERSION = -15,    /* calibration or frame layout version not supported */
-    RATTLE_ERR_NO_CONVERGE = -16,/* a bounded iteration ended without meeting its tolerance */
-    RATTLE_ERR_STATE = -17,      /* call not allowed in the object's current state */
-    RATTLE_ERR_IO = -18,         /* host side only: file or socket I/O failed */
-    RATTLE_ERR_PARSE = -19       /* host side only: text input could not be parsed */
+    RATTLE_OK = 0,                /* success */
+    RATTLE_ERR_NULL = -1,         /* a required pointer argument was NULL */
+    RATTLE_ERR_BELOW_MIN = -2,    /* a parameter is below its documented minimum */
+    RATTLE_ERR_ABOVE_MAX = -3,    /* a parameter is above its documented maximum */
+    RATTLE_ERR_INCONSISTENT = -4, /* parameters are each in range but contradict each other */
+    RATTLE_ERR_OVERFLOW = -5,     /* a result does not fit its Q format (value saturated) */
+    RATTLE_ERR_DOMAIN = -6,       /* argument outside a math function's domain (e.g. log of 0) */
+    RATTLE_ERR_DIV0 = -7,         /* division by zero */
+    RATTLE_ERR_CRC = -8,          /* CRC mismatch (calibration blob or E2E frame) */
+    RATTLE_ERR_LENGTH = -9,       /* wrong buffer or frame length */
+    RATTLE_ERR_UNKNOWN_ID = -10,  /* CAN identifier not in the bus contract */
+    RATTLE_ERR_SEQUENCE = -11,    /* E2E counter repeated or out of sequence */
+    RATTLE_ERR_STALE = -12,       /* input older than its timeout */
+    RATTLE_ERR_NOT_READY = -13,   /* estimator not settled: no valid output yet */
+    RATTLE_ERR_CAPACITY = -14,    /* caller-provided storage too small */
+    RATTLE_ERR_VERSION = -15,     /* calibration or frame layout version not supported */
+    RATTLE_ERR_NO_CONVERGE = -16, /* a bounded iteration ended without meeting its tolerance */
+    RATTLE_ERR_STATE = -17,       /* call not allowed in the object's current state */
+    RATTLE_ERR_IO = -18,          /* host side only: file or socket I/O failed */
+    RATTLE_ERR_PARSE = -19        /* host side only: text input could not be parsed */
 } rattle_err_t;
 
 /* Identifies the configuration field a diagnostic refers to. Append new fields at the end of a

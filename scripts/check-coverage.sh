@@ -14,5 +14,6 @@ mkdir -p build/coverage/report
 gcovr --root . --object-directory build/coverage --filter 'lib/src/' --filter 'lib/include/' \
   --exclude-unreachable-branches --exclude-throw-branches \
   --txt build/coverage/report/coverage.txt --html-details build/coverage/report/index.html \
-  --print-summary --fail-under-line "$lines" --fail-under-branch "$branches" \
-  | tee build/coverage/report/summary.txt
+  --print-summary \
+  --fail-under-line "$lines" --fail-under-branch "$branches" \
+  build/coverage | tee build/coverage/report/summary.txt

@@ -17,6 +17,42 @@ static int64_t div_round(int64_t a, int64_t b)
     return (a >= 0) ? (a + b / 2) / b : -((-a + b / 2) / b);
 }
 
+uint64_t rattle_est_udiv(uint64_t num, uint32_t d)
+{
+    if (d > 0xFFFFu) {
+        return num / d;
+    }
+    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
+     * below d < 2^16, so every dividend below fits 32 bits */
+    const uint32_t hi = (uint32_t)(num >> 32);
+    const uint32_t lo = (uint32_t)num;
+    const uint32_t q_hi = hi / d;
+    const uint32_t c1 = ((hi - q_hi * d) << 16) | (lo >> 16);
+    const uint32_t q1 = c1 / d;
+    const uint32_t c2 = ((c1 - q1 * d) << 16) | (lo & 0xFFFFu);
+    const uint32_t q2 = c2 / d;
+    return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
+}
+
+/* a / (d 2^sh) rounded to nearest, ties away from zero (= div_round(a, d << sh)), d <= 65535 for
+ * speed (rattle_est_udiv()), |a| + d 2^(sh-1) < 2^63. Exact, since floor(floor(m / 2^sh) / d) =
+ * floor(m / (d 2^sh)). */
+static int64_t div_round_n(int64_t a, uint32_t d, unsigned sh)
+{
+    const uint64_t mag = ((a >= 0) ? (uint64_t)a : (uint64_t)(-a)) + (((uint64_t)d << sh) >> 1);
+    const int64_t q = (int64_t)rattle_est_udiv(mag >> sh, d);
+    return (a >= 0) ? q : -q;
+}
+
+/* a / (2 n^2) rounded to nearest, ties away from zero (= div_round(a, 2 n^2)); n <= 65535,
+ * |a| < 2^62: floor(floor(floor(m / n) / n) / 2) = floor(m / 2 n^2). */
+static int64_t div_round_nn(int64_t a, uint32_t n)
+{
+    const uint64_t mag = ((a >= 0) ? (uint64_t)a : (uint64_t)(-a)) + (uint64_t)n * n;
+    const int64_t q = (int64_t)(rattle_est_udiv(rattle_est_udiv(mag, n), n) >> 1);
+    return (a >= 0) ? q : -q;
+}
+
 /* a * 2^-sh rounded to nearest, ties away from zero, without relying on signed shifts. */
 static int64_t shr_round(int64_t a, unsigned sh)
 {
@@ -141,12 +177,11 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     rattle_est_sincos_q30(blk->phase0 + (uint32_t)(spanphi >> 1), &s1, &c1);
     const int64_t s2 = 2 * mul30(s1, c1);
     const int64_t c2 = mul30(c1, c1) - mul30(s1, s1);
-    const int64_t nq = n * Q30_ONE;
     /* means over the block of cos, sin, cos 2phi, sin 2phi (Q30) */
-    const int64_t mc = div_round(c1 * d1, nq);
-    const int64_t ms = div_round(s1 * d1, nq);
-    const int64_t mc2 = div_round(c2 * d2, nq);
-    const int64_t ms2 = div_round(s2 * d2, nq);
+    const int64_t mc = div_round_n(c1 * d1, nu, 30u);
+    const int64_t ms = div_round_n(s1 * d1, nu, 30u);
+    const int64_t mc2 = div_round_n(c2 * d2, nu, 30u);
+    const int64_t ms2 = div_round_n(s2 * d2, nu, 30u);
     /* ramp u_k = (k - (n-1)/2) / n: sum_k u_k e^{i phi_k} / n = i e^{i psi1} S / n^2 with
      * S = sum_j j sin(j dphi) = -D1'(dphi) = (sN ch - n cN sh) / (2 sh^2)   (Q30) */
     const int64_t q = n * s_h;            /* n sin(dphi/2), ~pi for one period */
@@ -158,9 +193,13 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     const int64_t snum = shr_round(sn_h * c_h - q * cn_h, 31u);
     /* S / n^2; |S| <= sum |j| <= n^2 / 4: the clamp only bounds the rounding noise of a tiny q2 */
     const int64_t sn2 = clamp64(div_round(snum * Q30_ONE, q2), Q30_ONE);
-    const int64_t mu_c = -mul30(s1, sn2);                            /* mean of u cos */
-    const int64_t mu_s = mul30(c1, sn2);                             /* mean of u sin */
-    const int64_t uu = div_round((n * n - 1) * Q30_ONE, 12 * n * n); /* mean of u^2 */
+    const int64_t mu_c = -mul30(s1, sn2); /* mean of u cos */
+    const int64_t mu_s = mul30(c1, sn2);  /* mean of u sin */
+    /* mean of u^2 = (n^2 - 1) / (12 n^2), rounded: floor(floor(m / n) / n) / 12 = floor(m / 12 n^2)
+     */
+    const int64_t uu = (int64_t)rattle_est_udiv(
+        rattle_est_udiv(rattle_est_udiv((uint64_t)((n * n - 1) * Q30_ONE + 6 * n * n), nu), nu),
+        12u);
     /* normal matrix after eliminating a0 and the ramp (Q30) */
     const int64_t a11 = shr_round(Q30_ONE + mc2, 1u) - mul30(mc, mc) - div_round(mu_c * mu_c, uu);
     const int64_t a22 = shr_round(Q30_ONE - mc2, 1u) - mul30(ms, ms) - div_round(mu_s * mu_s, uu);
@@ -170,13 +209,13 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
         return 0;
     }
     /* right-hand side (Q20 rad/s): covariances of x with cos and sin after mean and ramp */
-    const int64_t xm = div_round(sum_x, n); /* Q16 */
+    const int64_t xm = div_round_n(sum_x, nu, 0u); /* Q16 */
     /* sum k x_k = n X - sum of running sums; sum u x / n = (2 sum k x - (n-1) X) / (2 n^2) */
     const int64_t skx = n * sum_x - sum_px;
     const int64_t xu =
-        clamp64(div_round(2 * skx - (n - 1) * sum_x, 2 * n * n), (int64_t)1 << 26); /* Q16 */
-    const int64_t h1 = div_round(sum_xc, n * 2048) - shr_round(mc * xm, 26u);       /* cov(x,c) */
-    const int64_t h2 = div_round(sum_xs, n * 2048) - shr_round(ms * xm, 26u);       /* cov(x,s) */
+        clamp64(div_round_nn(2 * skx - (n - 1) * sum_x, nu), (int64_t)1 << 26); /* Q16 */
+    const int64_t h1 = div_round_n(sum_xc, nu, 11u) - shr_round(mc * xm, 26u);  /* cov(x,c) */
+    const int64_t h2 = div_round_n(sum_xs, nu, 11u) - shr_round(ms * xm, 26u);  /* cov(x,s) */
     const int64_t r1 = h1 - div_round(mu_c * xu * 16, uu);
     const int64_t r2 = h2 - div_round(mu_s * xu * 16, uu);
     const int64_t lim = (int64_t)1 << 30; /* 1024 rad/s in Q20 */
@@ -197,7 +236,7 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     *amp = (rattle_q16_t)shr_round(amp20, 4u);
     /* quality: order power p = (a^2 + b^2) / 2 over p + residual power of the fit (Q26);
      * residual = var(x) - (a cov(x,c) + b cov(x,s) + a1 cov(x,u)) */
-    const int64_t var = div_round(sum_xx, n) - shr_round(xm * xm, 6u);
+    const int64_t var = div_round_n(sum_xx, nu, 0u) - shr_round(xm * xm, 6u);
     const int64_t fitted =
         shr_round(ca * clamp64(h1, lim) + cb * clamp64(h2, lim) + a1 * xu * 256, 14u);
     const int64_t rss = (var > fitted) ? var - fitted : 0;

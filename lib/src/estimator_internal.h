@@ -64,6 +64,11 @@ typedef struct rattle_est_block {
 int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
                          uint16_t *quality);
 
+/* floor(num / d) for d >= 1, exact. For d <= 65535 (block lengths, the averaging count) it
+ * runs as three 32-bit divisions (one instruction each on a Cortex-M4) instead of the 64-bit
+ * division helper; larger d falls back to the C division. */
+uint64_t rattle_est_udiv(uint64_t num, uint32_t d);
+
 /* Shared by the hot path (estimator_track.c) and the per-period update (estimator_period.c). */
 /* *c += d, saturating at UINT32_MAX. */
 void rattle_est_count(uint32_t *c, uint32_t d);

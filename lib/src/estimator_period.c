@@ -46,11 +46,19 @@ void rattle_est_clear_window(rattle_est_t *e)
     e->win_count = 0u;
 }
 
+/* a / d truncated toward zero, as C's division; d >= 1 (rattle_est_udiv(): no 64-bit division
+ * helper for d <= 65535) */
+static int64_t sdiv(int64_t a, uint32_t d)
+{
+    const int64_t q = (int64_t)rattle_est_udiv((a >= 0) ? (uint64_t)a : (uint64_t)(-a), d);
+    return (a >= 0) ? q : -q;
+}
+
 static void publish(rattle_est_t *e)
 {
     const int64_t k = (int64_t)e->win_count;
-    e->out_omega = (rattle_q16_t)((e->win_mean + k / 2) / k);
-    e->out_delta_omega = (rattle_q16_t)((e->win_amp + k / 2) / k);
+    e->out_omega = (rattle_q16_t)sdiv(e->win_mean + k / 2, e->win_count);
+    e->out_delta_omega = (rattle_q16_t)sdiv(e->win_amp + k / 2, e->win_count);
     e->out_quality = (uint16_t)((e->win_quality + (uint32_t)k / 2u) / (uint32_t)k);
     e->state = (uint8_t)RATTLE_EST_VALID;
     rattle_est_count(&e->counters.outputs, 1u);
@@ -67,8 +75,8 @@ static void predict(rattle_est_t *e)
      * difference would amplify alternating tracking errors (loop unstable for large dw/omega).
      * Block 1 ran on the first sample's speed, so slopes start from block 3. */
     if (e->blocks >= 3u) {
-        const int64_t raw = ((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE) /
-                            ((int64_t)e->n1 + (int64_t)e->n2);
+        const int64_t raw =
+            sdiv(((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE), e->n1 + e->n2);
         e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 2;
     } else {
         e->slope = 0;
@@ -76,13 +84,17 @@ static void predict(rattle_est_t *e)
     /* physical bound: the mean cannot move by more than the speed span within one block (this
      * also keeps every product below far from overflow) */
     const int64_t span = hi - lo;
-    e->slope = clamp_mag(e->slope, span / (int64_t)(e->n1 > 0u ? e->n1 : 1u));
+    e->slope = clamp_mag(e->slope, sdiv(span, e->n1 > 0u ? e->n1 : 1u));
     int64_t slope = e->slope; /* Q16.48 per sample */
     int64_t pred = (int64_t)e->mean1 * BASE_ONE + slope * (int64_t)e->n1;
     pred = (pred < lo) ? lo : ((pred > hi) ? hi : pred);
     e->dphi = rattle_est_dphi(e, (rattle_q16_t)(pred / BASE_ONE));
-    const int64_t n_next = (int64_t)((((uint64_t)1 << 32) + e->dphi / 2u) / e->dphi);
-    slope = clamp_mag(slope, span / n_next);
+    /* round(2^32 / dphi) in 32-bit divisions: 2^32 + dphi/2 = (2^32 - 1) + 1 + dphi/2 */
+    const uint32_t q0 = UINT32_MAX / e->dphi;
+    const uint32_t r0 = UINT32_MAX - q0 * e->dphi; /* < dphi < 2^30: r0 + 1 + dphi/2 fits */
+    const uint32_t n_next32 = q0 + (r0 + 1u + e->dphi / 2u) / e->dphi;
+    const int64_t n_next = (int64_t)n_next32;
+    slope = clamp_mag(slope, sdiv(span, n_next32));
     int64_t base0 = pred - slope * (n_next - 1) / 2;
     const int64_t base_end = base0 + slope * n_next;
     /* keep the baseline inside [0, speed_max] so that |x| < 2^26 in the hot path */

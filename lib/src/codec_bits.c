@@ -1,37 +1,62 @@
-/* Bit packing, scaling and range checks shared by every message codec. */
+/* Bit packing, scaling and range checks shared by every message codec.
+ * Every signal is Intel (little-endian) and lies within the 8 data bytes, so a frame is handled
+ * as one 64-bit little-endian word: a signal is a shift and a mask of it, for any start bit and
+ * length of the layout table, without a loop over bits. */
 #include "codec_layout.h"
+
+/* The 8 data bytes as a little-endian word (byte 0 in bits 0..7), independent of host order. */
+static uint64_t load_le64(const uint8_t *data)
+{
+    uint32_t lo = (uint32_t)data[0] | ((uint32_t)data[1] << 8) | ((uint32_t)data[2] << 16) |
+                  ((uint32_t)data[3] << 24);
+    uint32_t hi = (uint32_t)data[4] | ((uint32_t)data[5] << 8) | ((uint32_t)data[6] << 16) |
+                  ((uint32_t)data[7] << 24);
+    return ((uint64_t)hi << 32) | lo;
+}
+
+static void store_le64(uint8_t *data, uint64_t w)
+{
+    for (unsigned i = 0; i < 8u; i++) {
+        data[i] = (uint8_t)(w >> (8u * i));
+    }
+}
+
+/* Mask of a signal's len (1..32) low bits. */
+static uint32_t len_mask(const rattle_codec_sig_t *s)
+{
+    return s->len >= 32u ? UINT32_MAX : (1u << s->len) - 1u;
+}
 
 void rattle_codec_put(uint8_t *data, const rattle_codec_sig_t *s, int32_t raw)
 {
-    uint32_t v = (uint32_t)raw; /* two's complement for signed signals */
-    for (unsigned i = 0; i < s->len; i++) {
-        unsigned bit = (unsigned)s->start + i;
-        uint8_t mask = (uint8_t)(1u << (bit & 7u));
-        if (((v >> i) & 1u) != 0u) {
-            data[bit >> 3] = (uint8_t)(data[bit >> 3] | mask);
-        } else {
-            data[bit >> 3] = (uint8_t)(data[bit >> 3] & (uint8_t)~mask);
-        }
-    }
+    uint64_t m = (uint64_t)len_mask(s) << s->start;
+    uint64_t v = (uint64_t)(uint32_t)raw << s->start; /* two's complement for signed signals */
+    store_le64(data, (load_le64(data) & ~m) | (v & m));
 }
 
 int32_t rattle_codec_get(const uint8_t *data, const rattle_codec_sig_t *s)
 {
-    uint32_t v = 0u;
-    for (unsigned i = 0; i < s->len; i++) {
-        unsigned bit = (unsigned)s->start + i;
-        v |= (((uint32_t)data[bit >> 3] >> (bit & 7u)) & 1u) << i;
-    }
-    if (s->is_signed && s->len < 32u && ((v >> (s->len - 1u)) & 1u) != 0u) {
-        return (int32_t)((int64_t)v - ((int64_t)1 << s->len)); /* sign-extend */
+    uint32_t v = (uint32_t)(load_le64(data) >> s->start) & len_mask(s);
+    if (s->is_signed && s->len < 32u) {
+        uint32_t sign = 1u << (s->len - 1u);
+        return (int32_t)(v ^ sign) - (int32_t)sign; /* sign-extend; both fit in 31 bits */
     }
     return (int32_t)v;
 }
-
-/* round(n / d) with ties away from zero, d > 0. */
+/* round(n / d) with ties away from zero, d > 0, |n| < 2^63. */
 static int64_t div_round(int64_t n, int64_t d)
 {
-    return n >= 0 ? (n + d / 2) / d : -((-n + d / 2) / d);
+    uint64_t mag = n >= 0 ? (uint64_t)n : (uint64_t)0 - (uint64_t)n;
+    uint64_t half = (uint64_t)d / 2u;
+    uint64_t q;
+    if ((uint64_t)d <= UINT32_MAX && mag <= UINT32_MAX - half) {
+        /* same quotient with the 32-bit divider (no 64-bit division helper); covers every
+         * decode of the current DBC and ordinary encodes */
+        q = (uint32_t)(mag + half) / (uint32_t)d;
+    } else {
+        q = (mag + half) / (uint64_t)d;
+    }
+    return n >= 0 ? (int64_t)q : -(int64_t)q;
 }
 
 int32_t rattle_codec_q16_to_raw(rattle_q16_t v, const rattle_codec_sig_t *s, uint32_t *sat,

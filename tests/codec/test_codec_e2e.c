@@ -78,6 +78,53 @@ static void frame_with_counter(uint8_t counter, uint8_t fill, uint8_t out[8])
     assert_int_equal(rattle_e2e_p2_protect(&cfg, counter, out, 8), RATTLE_OK);
 }
 
+/* Bitwise reference (MSB first, no reflection): the library's table-driven CRCs must equal it for
+ * every running value and every byte (all 256 table entries, each reached from 256 states), and
+ * over the vector strings of platform.md. */
+static uint8_t ref_crc8_bitwise(uint8_t crc, uint8_t poly, const uint8_t *data, size_t len)
+{
+    for (size_t i = 0; i < len; i++) {
+        crc = (uint8_t)(crc ^ data[i]);
+        for (unsigned b = 0; b < 8u; b++) {
+            crc = (crc & 0x80u) != 0u ? (uint8_t)((uint8_t)(crc << 1) ^ poly) : (uint8_t)(crc << 1);
+        }
+    }
+    return crc;
+}
+
+static void test_crc8_table_vs_bitwise(void **state)
+{
+    (void)state;
+    unsigned checked = 0;
+    for (unsigned c = 0; c < 256u; c++) {
+        for (unsigned b = 0; b < 256u; b++) {
+            uint8_t d = (uint8_t)b;
+            assert_int_equal(rattle_crc8h2f_update((uint8_t)c, &d, 1),
+                             ref_crc8_bitwise((uint8_t)c, 0x2Fu, &d, 1));
+            assert_int_equal(rattle_crc8_j1850_update((uint8_t)c, &d, 1),
+                             ref_crc8_bitwise((uint8_t)c, 0x1Du, &d, 1));
+            checked++;
+        }
+    }
+    assert_int_equal(checked, 65536u);
+    const uint8_t check[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+    const uint8_t v1[] = {0x00, 0x00, 0x00, 0x00};
+    const uint8_t v2[] = {0xF2, 0x01, 0x83};
+    const uint8_t v3[] = {0x0F, 0xAA, 0x00, 0x55};
+    const uint8_t v4[] = {0xFF, 0xFF, 0xFF, 0xFF};
+    const uint8_t *vec[] = {check, v1, v2, v3, v4};
+    const size_t len[] = {sizeof check, sizeof v1, sizeof v2, sizeof v3, sizeof v4};
+    for (unsigned i = 0; i < 5u; i++) {
+        assert_int_equal(rattle_crc8h2f(vec[i], len[i]),
+                         ref_crc8_bitwise(0xFFu, 0x2Fu, vec[i], len[i]) ^ 0xFFu);
+        assert_int_equal(rattle_crc8_j1850(vec[i], len[i]),
+                         ref_crc8_bitwise(0xFFu, 0x1Du, vec[i], len[i]) ^ 0xFFu);
+    }
+    /* the reference itself reproduces the catalogue check values */
+    assert_int_equal(ref_crc8_bitwise(0xFFu, 0x2Fu, check, 9) ^ 0xFFu, 0xDF);
+    assert_int_equal(ref_crc8_bitwise(0xFFu, 0x1Du, check, 9) ^ 0xFFu, 0x4B);
+}
+
 static void test_p2_protect_layout(void **state)
 {
     (void)state;
@@ -243,10 +290,15 @@ static void test_contract_data_ids_unique(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_crc8_j1850_vectors), cmocka_unit_test(test_crc8h2f_vectors),
-        cmocka_unit_test(test_p2_protect_layout),  cmocka_unit_test(test_p2_transitions),
-        cmocka_unit_test(test_p2_exhaustive),      cmocka_unit_test(test_p2_single_bit_errors),
-        cmocka_unit_test(test_p2_init_and_names),  cmocka_unit_test(test_contract_data_ids_unique),
+        cmocka_unit_test(test_crc8_j1850_vectors),
+        cmocka_unit_test(test_crc8h2f_vectors),
+        cmocka_unit_test(test_p2_protect_layout),
+        cmocka_unit_test(test_p2_transitions),
+        cmocka_unit_test(test_p2_exhaustive),
+        cmocka_unit_test(test_p2_single_bit_errors),
+        cmocka_unit_test(test_p2_init_and_names),
+        cmocka_unit_test(test_contract_data_ids_unique),
+        cmocka_unit_test(test_crc8_table_vs_bitwise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

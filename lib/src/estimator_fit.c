@@ -19,6 +19,10 @@ static int64_t div_round(int64_t a, int64_t b)
 
 uint64_t rattle_est_udiv(uint64_t num, uint32_t d)
 {
+#if UINTPTR_MAX > 0xFFFFFFFFu
+    /* 64-bit machine: its native division is cheaper still (the result is the same) */
+    return num / d;
+#else
     if (d > 0xFFFFu) {
         return num / d;
     }
@@ -32,6 +36,7 @@ uint64_t rattle_est_udiv(uint64_t num, uint32_t d)
     const uint32_t c2 = ((c1 - q1 * d) << 16) | (lo & 0xFFFFu);
     const uint32_t q2 = c2 / d;
     return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
+#endif
 }
 
 /* a / (d 2^sh) rounded to nearest, ties away from zero (= div_round(a, d << sh)), d <= 65535 for

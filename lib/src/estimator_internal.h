@@ -7,19 +7,21 @@
 #include "rattle/estimator.h"
 
 /* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn (the top 12 phase bits), stored for
- * half a turn (RATTLE_EST_TABLE_LEN entries). Within a quadrant the bin index is the top
- * RATTLE_EST_TABLE_QBITS bits of the in-quadrant angle, sin = table[bin] and
- * cos = table[bin + RATTLE_EST_TABLE_COS]; the other quadrants follow by symmetry
- * (rattle_est_table_sin()). Half a turn rather than a quarter: the cos index is then an address
- * offset, not one more instruction per sample. */
+ * three quarters of a turn (RATTLE_EST_TABLE_LEN entries). Within a half turn the bin index is
+ * the top RATTLE_EST_TABLE_QBITS bits of the in-half-turn angle, sin = table[bin] and
+ * cos = table[bin + RATTLE_EST_TABLE_COS]; the second half turn follows by symmetry
+ * (rattle_est_table_sin()). Measured against a quarter-wave table (4 KiB, sums rotated a quarter
+ * turn per quadrant): 183 instead of 190 Thumb-2 instructions per 1-sample push, the quarter
+ * turn rotation costing register moves in the loop. */
 #define RATTLE_EST_TABLE_BITS  12u
 #define RATTLE_EST_TABLE_BINS  (1u << RATTLE_EST_TABLE_BITS)
-#define RATTLE_EST_TABLE_QBITS (RATTLE_EST_TABLE_BITS - 2u)
+#define RATTLE_EST_TABLE_QBITS (RATTLE_EST_TABLE_BITS - 1u)
 #define RATTLE_EST_TABLE_COS   (RATTLE_EST_TABLE_BINS / 4u)
-#define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS / 2u)
+#define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS / 2u + RATTLE_EST_TABLE_COS)
 #define RATTLE_EST_TABLE_SHIFT (32u - RATTLE_EST_TABLE_BITS)
 
-/* Largest angle per sample (just below a quarter turn), rattle_est_dphi() saturates there. */
+/* Largest angle per sample (just below a quarter turn, so at least 4 samples per period),
+ * rattle_est_dphi() saturates there. */
 #define RATTLE_EST_DPHI_MAX 0x3FFFFFFFu
 
 /* Baseline format: rad/s with 48 fractional bits (Q16.48 in int64). */
@@ -27,8 +29,9 @@
 /* k_phase format: angle per sample per rad/s with 13 fractional bits. */
 #define RATTLE_EST_K_FRAC 13u
 
-/* sin(2 pi (i + 0.5) / 4096) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1 (half a
- * turn). cos of in-quadrant bin i is rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS]. */
+/* sin(2 pi (i + 0.5) / 4096) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1 (three
+ * quarters of a turn). cos of in-half-turn bin i is rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS].
+ */
 extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
 
 /* sin of full-turn bin b (0 .. RATTLE_EST_TABLE_BINS - 1, taken modulo a turn) at its centre,
@@ -36,9 +39,9 @@ extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
  * Equal to the hot path's demodulation values (which use quadrant rotation instead). */
 static inline int32_t rattle_est_table_sin(uint32_t b)
 {
-    const uint32_t half = b & (RATTLE_EST_TABLE_LEN - 1u);
+    const uint32_t half = b & (RATTLE_EST_TABLE_BINS / 2u - 1u);
     const int32_t v = rattle_est_sin_q15[half];
-    return (b & RATTLE_EST_TABLE_LEN) ? -v : v;
+    return (b & (RATTLE_EST_TABLE_BINS / 2u)) ? -v : v;
 }
 
 /* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only;
@@ -64,9 +67,10 @@ typedef struct rattle_est_block {
 int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
                          uint16_t *quality);
 
-/* floor(num / d) for d >= 1, exact. For d <= 65535 (block lengths, the averaging count) it
- * runs as three 32-bit divisions (one instruction each on a Cortex-M4) instead of the 64-bit
- * division helper; larger d falls back to the C division. */
+/* floor(num / d) for d >= 1, exact. On a 32-bit machine with d <= 65535 (block lengths, the
+ * averaging count) it runs as three 32-bit divisions (one instruction each on a Cortex-M4)
+ * instead of the 64-bit division helper; otherwise it is the C division. Checked against the C
+ * division on the target by the bit-exact tests (port/cortex-m). */
 uint64_t rattle_est_udiv(uint64_t num, uint32_t d);
 
 /* Shared by the hot path (estimator_track.c) and the per-period update (estimator_period.c). */

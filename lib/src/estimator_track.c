@@ -74,12 +74,11 @@ static void start(rattle_est_t *e, rattle_q16_t w)
 /* The hot path: consume samples while they are plausible. Returns how many were consumed; the
  * sample at the returned index (if < n) was rejected and is left to the caller.
  *
- * The phase runs as a quadrant number and the angle within the quadrant (2^32 per quarter
- * turn), so the demodulation needs a table of half a turn only (a quarter for sin, cos at a
- * quarter turn more): in quadrant q the sums hold
- * e^{-i q pi/2} * sum x e^{i phase}, i.e. sum_xc + i sum_xs is rotated by a quarter turn back at
- * each quadrant boundary, and after the fourth (the period end) it is the true sum again. The
- * quadrant test replaces the wrap test, so the loop costs no more than with a full-turn table. */
+ * The phase runs as a half-turn bit and the angle within the half turn (2^32 per half turn), so
+ * the demodulation needs a table of three quarters of a turn only (cos at a quarter turn past
+ * sin): in the second half turn the sums hold -sum x e^{i phase}, they are negated at each
+ * half-turn boundary, and after the second (the period end) they are the true sums again. The
+ * half-turn test replaces the wrap test, so the loop costs no more than with a full-turn table. */
 static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
 {
     const uint32_t lo = (uint32_t)e->speed_min;
@@ -94,10 +93,9 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     int64_t spx = e->sum_px;
     int64_t base = e->base;
     int64_t dbase = e->base_step;
-    uint32_t quad = e->phase >> 30;
-    uint32_t th = e->phase << 2; /* angle within the quadrant, 2^32 per quarter turn */
-    /* 0 < dphi < 2^30 (rattle_est_dphi()): a sample crosses at most one quadrant boundary */
-    uint32_t dth = e->dphi << 2;
+    uint32_t half = e->phase >> 31;
+    uint32_t th = e->phase << 1;       /* angle within the half turn, 2^32 per half turn */
+    uint32_t dth = e->dphi << 1;       /* dphi < 2^30 (rattle_est_dphi()): never 0, one crossing */
     uint32_t cnt0 = e->n;              /* samples of the current block before this call */
     const rattle_q16_t *blk_start = s; /* the block's first sample in this call */
     rattle_q16_t prev = e->prev;
@@ -114,12 +112,11 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         prev = w;
         const uint32_t next = th + dth;
         if (next < th) {
-            /* crossed into the next quadrant: rotate the demodulation sums a quarter turn back */
-            const int64_t t = sxc;
-            sxc = sxs;
-            sxs = -t;
-            quad = (quad + 1u) & 3u;
-            if (quad == 0u) {
+            /* crossed into the other half turn: the table's sin and cos change sign */
+            sxc = -sxc;
+            sxs = -sxs;
+            half ^= 1u;
+            if (half == 0u) {
                 /* phase wrapped: this sample opens the next period */
                 e->sum_x = sx;
                 e->sum_xc = sxc;
@@ -128,7 +125,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
                 e->sum_px = spx;
                 e->n = cnt0 + (uint32_t)(p - blk_start);
                 rattle_est_period_end(e);
-                e->phase0 = next >> 2;
+                e->phase0 = next >> 1;
                 sx = 0;
                 sxc = 0;
                 sxs = 0;
@@ -138,7 +135,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
                 blk_start = p;
                 base = e->base;
                 dbase = e->base_step;
-                dth = e->dphi << 2;
+                dth = e->dphi << 1;
             }
         }
         th = next;
@@ -160,7 +157,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     e->sum_xx = sxx;
     e->sum_px = spx;
     e->base = base;
-    e->phase = (quad << 30) | (th >> 2);
+    e->phase = (half << 31) | (th >> 1);
     e->n = cnt0 + (uint32_t)(p - blk_start);
     e->prev = prev;
     const uint32_t used = (uint32_t)(p - s);

@@ -100,11 +100,11 @@ typedef struct rattle_est {
     int64_t sum_x;     /* sum of x = sample - baseline, Q16.16 */
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
-    int64_t sum_xc;    /* sum of x * cos(phase), Q16.16 * Q1.15, rotated (see sum_xs) */
+    int64_t sum_xc;    /* sum of x * cos(phase), Q16.16 * Q1.15 (sign: see sum_xs) */
     uint32_t phase0;   /* angle of the block's first sample */
     uint32_t n;        /* samples in this block */
-    int64_t sum_xs;    /* sum of x * sin(phase), Q16.16 * Q1.15; between samples sum_xc + i sum_xs
-                          is rotated by -q quarter turns, q = quadrant of phase (0 at period end) */
+    int64_t sum_xs;    /* sum of x * sin(phase), Q16.16 * Q1.15; between samples both sums are
+                          negated while phase is in its second half turn */
     rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
     uint8_t has_prev;  /* 0 after a reset: the next sample starts a new tracker */
     uint8_t blocks;    /* complete blocks since reset, saturating at 255 */

@@ -86,7 +86,11 @@ static uint8_t ref_crc8_bitwise(uint8_t crc, uint8_t poly, const uint8_t *data, 
     for (size_t i = 0; i < len; i++) {
         crc = (uint8_t)(crc ^ data[i]);
         for (unsigned b = 0; b < 8u; b++) {
-            crc = (crc & 0x80u) != 0u ? (uint8_t)((uint8_t)(crc << 1) ^ poly) : (uint8_t)(crc << 1);
+            unsigned next = ((unsigned)crc << 1) & 0xFFu;
+            if ((crc & 0x80u) != 0u) {
+                next ^= poly;
+            }
+            crc = (uint8_t)next;
         }
     }
     return crc;

@@ -86,13 +86,14 @@ rattle_err_t rattle_drag_eval_bearing(const rattle_drag_prep_t *prep, rattle_log
     return RATTLE_OK;
 }
 
-rattle_err_t rattle_drag_bearing(const rattle_drag_params_t *p, rattle_log2_t log2_nu,
-                                 rattle_q16_t speed, rattle_torque_t *t_bf)
+rattle_err_t rattle_drag_component_args(const rattle_drag_params_t *p, rattle_q16_t speed,
+                                        rattle_torque_t *out, rattle_log2_t *lw)
 {
-    if (t_bf == NULL) {
+    *lw = 0;
+    if (out == NULL) {
         return RATTLE_ERR_NULL;
     }
-    *t_bf = 0;
+    *out = 0;
     if (p == NULL) {
         return RATTLE_ERR_NULL;
     }
@@ -102,11 +103,17 @@ rattle_err_t rattle_drag_bearing(const rattle_drag_params_t *p, rattle_log2_t lo
     if (speed > RATTLE_DRAG_SPEED_MAX) {
         return RATTLE_ERR_ABOVE_MAX;
     }
+    return speed > 0 ? rattle_log2_uq((uint64_t)speed, 16u, lw) : RATTLE_OK;
+}
+
+rattle_err_t rattle_drag_bearing(const rattle_drag_params_t *p, rattle_log2_t log2_nu,
+                                 rattle_q16_t speed, rattle_torque_t *t_bf)
+{
+    rattle_log2_t lw;
+    rattle_err_t err = rattle_drag_component_args(p, speed, t_bf, &lw);
     rattle_drag_prep_t prep;
-    rattle_err_t err = rattle_drag_prep_bearing(p, &prep);
-    rattle_log2_t lw = 0;
-    if (err == RATTLE_OK && speed > 0) {
-        err = rattle_log2_uq((uint64_t)speed, 16u, &lw);
+    if (err == RATTLE_OK) {
+        err = rattle_drag_prep_bearing(p, &prep);
     }
     if (err != RATTLE_OK) {
         return err;

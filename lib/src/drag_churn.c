@@ -53,24 +53,11 @@ rattle_err_t rattle_drag_eval_churn(const rattle_drag_prep_t *prep, rattle_log2_
 rattle_err_t rattle_drag_churn(const rattle_drag_params_t *p, rattle_log2_t log2_nu,
                                rattle_q16_t speed, rattle_torque_t *t_ch)
 {
-    if (t_ch == NULL) {
-        return RATTLE_ERR_NULL;
-    }
-    *t_ch = 0;
-    if (p == NULL) {
-        return RATTLE_ERR_NULL;
-    }
-    if (speed < 0) {
-        return RATTLE_ERR_BELOW_MIN;
-    }
-    if (speed > RATTLE_DRAG_SPEED_MAX) {
-        return RATTLE_ERR_ABOVE_MAX;
-    }
+    rattle_log2_t lw;
+    rattle_err_t err = rattle_drag_component_args(p, speed, t_ch, &lw);
     rattle_drag_prep_t prep;
-    rattle_err_t err = rattle_drag_prep_churn(p, &prep);
-    rattle_log2_t lw = 0;
-    if (err == RATTLE_OK && speed > 0) {
-        err = rattle_log2_uq((uint64_t)speed, 16u, &lw);
+    if (err == RATTLE_OK) {
+        err = rattle_drag_prep_churn(p, &prep);
     }
     if (err != RATTLE_OK) {
         return err;

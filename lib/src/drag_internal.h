@@ -11,6 +11,11 @@ rattle_err_t rattle_drag_exp2_torque(int64_t y, rattle_torque_t *t);
 /* round(num / den) for den > 0, ties away from zero. */
 int64_t rattle_drag_div_round(int64_t num, int64_t den);
 
+/* Argument checks shared by the component entry points: out != NULL (then *out = 0), p != NULL,
+ * speed 0 .. RATTLE_DRAG_SPEED_MAX; on success *lw = log2(speed) Q7.24 (0 for speed 0). */
+rattle_err_t rattle_drag_component_args(const rattle_drag_params_t *p, rattle_q16_t speed,
+                                        rattle_torque_t *out, rattle_log2_t *lw);
+
 /* Parameter-only parts of the prepared drag (parameters already checked). */
 rattle_err_t rattle_drag_prep_bearing(const rattle_drag_params_t *p, rattle_drag_prep_t *prep);
 rattle_err_t rattle_drag_prep_churn(const rattle_drag_params_t *p, rattle_drag_prep_t *prep);

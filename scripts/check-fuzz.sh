@@ -2,7 +2,8 @@
 # Fuzzing stage: builds the libFuzzer targets (preset `fuzz`, clang 14), builds seed corpora from
 # the library's own encoders and the example/bad gearbox files, runs every target for
 # FUZZ_SECONDS (default 60) and fails on any crash, leak, timeout or sanitizer report.
-# FUZZ_RUNS=N instead runs exactly N executions per target (for the long runs in docs/hardening.md).
+# FUZZ_RUNS=N instead runs exactly N executions per target (for the long runs in docs/hardening.md);
+# FUZZ_TARGETS="codec ini" limits the run to those targets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs=${FUZZ_SECONDS:-60}
@@ -12,6 +13,7 @@ bin=build/fuzz/tests/fuzz
 work=build/fuzz/corpus
 mkdir -p "$work"
 targets=$(cd "$bin" && ls fuzz_* | grep -v '^fuzz_seeds$')
+if [ -n "${FUZZ_TARGETS:-}" ]; then targets=$(for n in $FUZZ_TARGETS; do echo "fuzz_$n"; done); fi
 for t in $targets; do mkdir -p "$work/${t#fuzz_}"; done
 "$bin/fuzz_seeds" "$work"
 # Gearbox INI seeds: the shipped examples and the bad files of the calibration tests.

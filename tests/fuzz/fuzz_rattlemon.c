@@ -1,8 +1,12 @@
 /* libFuzzer target: rattlemon's frame handling (the daemon's application logic without the
- * socket), on the Table 1 gearbox. Input: records {dt_ms, id_lo, id_hi, len, data[8]} (12
- * bytes); the app ticks at its status cycle as time advances. Invariants: no crash; every frame
+ * socket), on the Table 1 gearbox. Input: records {dt, id_lo, id_hi, len, data[8]} (12 bytes);
+ * dt is the time since the previous frame in 0.1 ms (0 .. 25.5 ms), or in 10 ms (0 .. 2.55 s,
+ * for timeouts) when the five unused high bits of id_hi are all set. The app ticks at its status
+ * cycle (100 ms) as time advances; a fine time step keeps the ticks per input (the costly part)
+ * close to a real bus, where a status cycle spans about 30 speed frames. Invariants: no crash; every frame
  * is either used, counted as foreign, or counted in exactly one rejection counter; a published
  * status never marks a value valid while the speed input is stale. */
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -42,7 +46,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint64_t t = 1000000000ull;
     uint64_t next_tick = t;
     for (size_t off = 0; off + 12u <= size; off += 12u) {
-        t += (uint64_t)data[off] * 1000000ull;
+        const bool long_gap = (data[off + 2] & 0xF8u) == 0xF8u;
+        t += (uint64_t)data[off] * (long_gap ? 10000000ull : 100000ull);
         rattle_can_frame_t f;
         f.id = ((uint32_t)data[off + 1] | ((uint32_t)data[off + 2] << 8)) & 0x7FFu;
         f.len = data[off + 3] % 9u;

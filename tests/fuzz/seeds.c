@@ -176,7 +176,8 @@ static int calib_seeds(const char *dir)
     return rc;
 }
 
-/* rattlemon seeds: the codec stream of codec_seeds as {dt_ms, id, len, data} records. */
+/* rattlemon seeds: the codec stream of codec_seeds as {dt, id, len, data} records (dt in 0.1 ms,
+ * see fuzz_rattlemon.c): a speed frame every 3 ms, a gearbox state every 33 frames. */
 static int rattlemon_seeds(const char *dir)
 {
     static uint8_t buf[12 * 400];
@@ -196,7 +197,7 @@ static int rattlemon_seeds(const char *dir)
                 ps.speed[i] = (rattle_q16_t)(84 * 65536 + tri * 65536);
             }
             (void)rattle_codec_encode_pinion_speed(&ps, &f, NULL);
-            buf[len] = 3;
+            buf[len] = 30;
         }
         buf[len + 1] = (uint8_t)(f.id & 0xFFu);
         buf[len + 2] = (uint8_t)(f.id >> 8);

@@ -241,13 +241,13 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
         return buf;
     }
     if (conf == NULL || diag == NULL) {
-        snprintf(buf, len, "(no diagnostic)");
+        (void)snprintf(buf, len, "(no diagnostic)");
         return buf;
     }
     const conf_key_t *k = conf_key_for_field(diag->field);
     const char *fname = rattle_field_str(diag->field);
     if (k == NULL) {
-        snprintf(buf, len, "%s: %s: %s (%s)", conf->path, fname, why_text(diag->why),
+        (void)snprintf(buf, len, "%s: %s: %s (%s)", conf->path, fname, why_text(diag->why),
                  rattle_err_str(diag->why));
         return buf;
     }
@@ -256,7 +256,7 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
     const char *key = k->name;
     if (k->sec == CONF_SEC_PAIR && diag->index < conf->n_pairs) {
         const rattle_conf_pair_t *p = &conf->pairs[diag->index];
-        snprintf(sect, sizeof(sect), "pair %s", p->name);
+        (void)snprintf(sect, sizeof(sect), "pair %s", p->name);
         line = p->line[k->index];
         if (line == 0u &&
             (k->index == RATTLE_CONF_K_RB_PINION || k->index == RATTLE_CONF_K_RB_WHEEL)) {
@@ -268,10 +268,10 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
             line = p->section_line; /* a defaulted key */
         }
     } else {
-        snprintf(sect, sizeof(sect), "%s", conf_section_name(k->sec));
+        (void)snprintf(sect, sizeof(sect), "%s", conf_section_name(k->sec));
         line = conf->line[k->index];
     }
-    snprintf(buf, len, "%s:%u: [%s] %s: %s (%s; allowed: %s)", conf->path, line, sect, key,
+    (void)snprintf(buf, len, "%s:%u: [%s] %s: %s (%s; allowed: %s)", conf->path, line, sect, key,
              why_text(diag->why), rattle_err_str(diag->why), k->unit);
     return buf;
 }

@@ -36,15 +36,15 @@ enum {
     CONF_G_KEYS
 };
 
-typedef struct conf_key {
+typedef struct conf_key { /* members ordered by alignment: no padding holes */
     const char *name;     /* key as written in the file */
+    const char *unit;     /* unit and range, for messages and docs */
+    const char *words[2]; /* CONF_T_ENUM: words for values 0 and 1 */
+    size_t off;           /* offset of the value in the pair / gearbox struct */
     conf_section_t sec;   /* section it belongs to */
     conf_type_t type;     /* how the value is parsed */
     unsigned index;       /* rattle_conf_pair_key_t or CONF_G_* */
-    size_t off;           /* offset of the value in the pair / gearbox struct */
     int required;         /* 1: missing is an error (alternatives are checked separately) */
-    const char *unit;     /* unit and range, for messages and docs */
-    const char *words[2]; /* CONF_T_ENUM: words for values 0 and 1 */
     rattle_field_t field; /* library field the key converts to */
 } conf_key_t;
 

@@ -6,20 +6,23 @@
 #include <stdio.h>
 #include <string.h>
 
-#define PK(key, idx, member, type, req, unit, field)                                               \
+#define PK(key, idx, member, type_, req, unit_, field_)                                            \
     {                                                                                              \
-        key, CONF_SEC_PAIR, type, idx, offsetof(rattle_conf_pair_t, member), req, unit,            \
-            {NULL, NULL}, field                                                                    \
+        .name = (key), .sec = CONF_SEC_PAIR, .type = (type_), .index = (idx),                      \
+        .off = offsetof(rattle_conf_pair_t, member), .required = (req), .unit = (unit_),           \
+        .words = {NULL, NULL}, .field = (field_)                                                   \
     }
-#define PE(key, idx, member, w0, w1, req, field)                                                   \
+#define PE(key, idx, member, w0, w1, req, field_)                                                  \
     {                                                                                              \
-        key, CONF_SEC_PAIR, CONF_T_ENUM, idx, offsetof(rattle_conf_pair_t, member), req, "word",   \
-            {w0, w1}, field                                                                        \
+        .name = (key), .sec = CONF_SEC_PAIR, .type = CONF_T_ENUM, .index = (idx),                  \
+        .off = offsetof(rattle_conf_pair_t, member), .required = (req), .unit = "word",            \
+        .words = {(w0), (w1)}, .field = (field_)                                                   \
     }
-#define GK(sec, key, idx, member, type, req, unit, field)                                          \
+#define GK(sec_, key, idx, member, type_, req, unit_, field_)                                      \
     {                                                                                              \
-        key, sec, type, idx, offsetof(rattle_conf_gearbox_t, member), req, unit, {NULL, NULL},     \
-            field                                                                                  \
+        .name = (key), .sec = (sec_), .type = (type_), .index = (idx),                             \
+        .off = offsetof(rattle_conf_gearbox_t, member), .required = (req), .unit = (unit_),        \
+        .words = {NULL, NULL}, .field = (field_)                                                   \
     }
 
 static const conf_key_t conf_global_keys[CONF_G_KEYS] = {
@@ -210,7 +213,7 @@ static rattle_err_t pair_fail(const rattle_conf_gearbox_t *g, const rattle_conf_
                               const char *key, const char *why)
 {
     if (msg != NULL && msglen > 0u) {
-        snprintf(msg, msglen, "%s:%u: [pair %s] %s: %s", g->path, line, p->name, key, why);
+        (void)snprintf(msg, msglen, "%s:%u: [pair %s] %s: %s", g->path, line, p->name, key, why);
     }
     return err;
 }
@@ -276,8 +279,8 @@ rattle_err_t conf_pair_finish(const rattle_conf_gearbox_t *g, rattle_conf_pair_t
         for (unsigned i = 0u; i < 6u; i++) {
             if (ln[need[i]] == 0u) {
                 char why[96];
-                snprintf(why, sizeof(why), "missing required key (drag = model needs it, %s)",
-                         conf_pair_keys[need[i]].unit);
+                (void)snprintf(why, sizeof(why), "missing required key (drag = model needs it, %s)",
+                               conf_pair_keys[need[i]].unit);
                 return pair_fail(g, p, ln[RATTLE_CONF_K_DRAG], RATTLE_ERR_PARSE, msg, msglen,
                                  conf_pair_keys[need[i]].name, why);
             }

@@ -41,7 +41,7 @@ static void conf_fail(conf_parse_t *cp, rattle_err_t err, unsigned line, const c
         if (n >= 0 && (size_t)n < cp->msglen) {
             va_list ap;
             va_start(ap, fmt);
-            vsnprintf(cp->msg + n, cp->msglen - (size_t)n, fmt, ap);
+            (void)vsnprintf(cp->msg + n, cp->msglen - (size_t)n, fmt, ap);
             va_end(ap);
         }
     }
@@ -217,9 +217,9 @@ static int conf_handler(void *user, const char *section, const char *name, const
     const char *sname = conf_section_name(cp->sec);
     char label[RATTLE_CONF_NAME_LEN + 8];
     if (cp->sec == CONF_SEC_PAIR) {
-        snprintf(label, sizeof(label), "pair %s", cp->out->pairs[cp->pair].name);
+        (void)snprintf(label, sizeof(label), "pair %s", cp->out->pairs[cp->pair].name);
     } else {
-        snprintf(label, sizeof(label), "%s", sname);
+        (void)snprintf(label, sizeof(label), "%s", sname);
     }
     if (k == NULL) {
         conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: unknown key", label, name);
@@ -287,13 +287,13 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
     }
     if (path == NULL || out == NULL) {
         if (err != NULL && errlen > 0u) {
-            snprintf(err, errlen, "rattle_conf_load: NULL argument");
+            (void)snprintf(err, errlen, "rattle_conf_load: NULL argument");
         }
         return RATTLE_ERR_NULL;
     }
     memset(out, 0, sizeof(*out));
     conf_gearbox_defaults(out);
-    snprintf(out->path, sizeof(out->path), "%s", path);
+    (void)snprintf(out->path, sizeof(out->path), "%s", path);
     conf_parse_t cp;
     memset(&cp, 0, sizeof(cp));
     cp.out = out;
@@ -304,13 +304,13 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
     cp.file = fopen(path, "r");
     if (cp.file == NULL) {
         if (err != NULL && errlen > 0u) {
-            snprintf(err, errlen, "%s:0: cannot open: %s", path, strerror(errno));
+            (void)snprintf(err, errlen, "%s:0: cannot open: %s", path, strerror(errno));
         }
         return RATTLE_ERR_IO;
     }
     int rc = ini_parse_stream(conf_reader, &cp, conf_handler, &cp);
     int read_error = ferror(cp.file);
-    fclose(cp.file);
+    (void)fclose(cp.file);
     if (read_error != 0) {
         conf_fail(&cp, RATTLE_ERR_IO, cp.line, "read error");
     }

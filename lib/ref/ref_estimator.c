@@ -18,7 +18,7 @@ static void inc_sat(uint32_t *c, uint32_t d)
 static uint32_t dphi_of(const rattle_ref_est_t *e, double omega)
 {
     const long long d = llround(omega * e->k_phase);
-    return (d > 0x3FFFFFFFll) ? 0x3FFFFFFFu : (uint32_t)d;
+    return (d > 0x3FFFFFFFLL) ? 0x3FFFFFFFu : (uint32_t)d;
 }
 
 static void clear_block(rattle_ref_est_t *e)
@@ -144,7 +144,8 @@ static void predict(rattle_ref_est_t *e)
     double pred = e->mean1 + slope * (double)e->n1;
     pred = (pred < e->speed_min) ? e->speed_min : ((pred > e->speed_max) ? e->speed_max : pred);
     e->dphi = dphi_of(e, pred);
-    const double n_next = floor((TURN + (double)(e->dphi / 2u)) / (double)e->dphi);
+    const uint32_t half_dphi = e->dphi / 2u; /* integer halving, as the fixed-point code */
+    const double n_next = floor((TURN + (double)half_dphi) / (double)e->dphi);
     slope = clamp_mag(slope, span / n_next);
     double base0 = pred - slope * (n_next - 1.0) / 2.0;
     const double base_end = base0 + slope * n_next;

@@ -127,6 +127,140 @@ static int ref_max_k(const nd_ctx_t *k, double phis, long kk, double *psi, doubl
     return ok;
 }
 
+/* Regime I (one excursion of the lead, scaled variables): class, margin, u and psi. */
+static int ref_regime1(nd_ctx_t *k, double rho, double c, double beta, rattle_ref_impact_nd_t *out,
+                       int *iters)
+{
+    int ok = 1;
+    /* Regime I: one excursion; scaled variables. */
+    out->regime = 1;
+    k->scaled = 1;
+    double bs = beta / (c * c * c * c);
+    double lo = 2.0 / rho;
+    double hi = (1.0 + c) / (c * rho);
+    if (4.94 * c / rho <= REF_PI && 4.94 / rho < hi) {
+        hi = 4.94 / rho;
+    }
+    double xm;
+    ok &= ref_solve(k, 1, lo, hi, -1, 0.0, 3.0 / rho, &xm, iters);
+    double dm;
+    double u;
+    double up;
+    ref_eval(k, xm, &dm, &u, &up);
+    out->margin = dm / bs - 1.0;
+    double x;
+    if (dm >= bs) {
+        out->klass = RATTLE_IMPACT_DOUBLE;
+        ok &= ref_solve(k, 0, 0.0, xm, +1, bs, cbrt(6.0 * bs), &x, iters);
+        ref_eval(k, x, &dm, &u, &up);
+        out->u = c * c * c * u;
+    } else {
+        out->klass = RATTLE_IMPACT_SINGLE;
+        double xr = 5.53 / rho;
+        if (5.53 * c / rho > REF_PI) {
+            xr = (c + sqrt(c * c + 2.0 * rho * (2.0 + rho))) / rho / c;
+        }
+        ok &= ref_solve(k, 0, xm, xr, -1, 0.0, 4.0 / rho, &x, iters);
+        ref_eval(k, x, &dm, &u, &up);
+        out->u = -c * c * c * u;
+    }
+    out->psi = c * x;
+    return ok;
+}
+
+/* Regime II (maxima of the lead at phi = 2 pi k - acos(L)): class, margin, u and psi. */
+static int ref_regime2(nd_ctx_t *k, double rho, double c, double phis, double beta,
+                       rattle_ref_impact_nd_t *out, int *iters)
+{
+    int ok = 1;
+    /* Regime II: maxima of the lead at phi = 2 pi k - acos(L), k = 1 .. K. */
+    out->regime = 2;
+    double hend = phis + (1.0 + c) / rho + REF_PI;
+    long kmax = (long)ceil(hend / REF_2PI) - 1;
+    if (kmax < 1) {
+        kmax = 1;
+    }
+    double menv = (1.0 + rho) * (1.0 + rho) / (2.0 * rho);
+    /* margin: the largest maximum is next to the envelope peak (L = 0). */
+    long k0 = (long)floor((phis + c / rho + REF_PI / 2.0) / REF_2PI);
+    double mpk = -1.0;
+    for (long kk = k0; kk <= k0 + 1; kk++) {
+        if (kk >= 1 && kk <= kmax) {
+            double p;
+            double m;
+            ok &= ref_max_k(k, phis, kk, &p, &m, iters);
+            mpk = fmax(mpk, m);
+        }
+    }
+    out->margin = mpk / beta - 1.0;
+    long ks = 0;
+    double pks = 0.0;
+    double mks = 0.0;
+    if (beta <= menv) {
+        double sb = sqrt(2.0 * rho * beta) - rho;
+        ks = 1;
+        if (sb > rho) {
+            double lb = sqrt(fmax(0.0, 1.0 - sb * sb));
+            double psia = (c - lb) / rho;
+            double ha = phis + psia + acos(lb);
+            ks = (long)ceil(ha / REF_2PI);
+            if (ks < 1) {
+                ks = 1;
+            }
+        }
+        if (ks > kmax) {
+            ks = kmax;
+        }
+        ok &= ref_max_k(k, phis, ks, &pks, &mks, iters);
+        if (mks < beta) {
+            if (ks + 1 <= kmax) {
+                ks++;
+                ok &= ref_max_k(k, phis, ks, &pks, &mks, iters);
+            }
+        }
+        if (mks < beta) {
+            ks = 0;
+        }
+    }
+    double p;
+    double d;
+    double u;
+    double up;
+    if (ks > 0) {
+        double plo = 0.0;
+        for (int guard = 0; guard < 2 && ks > 1; guard++) {
+            double m;
+            ok &= ref_max_k(k, phis, ks - 1, &plo, &m, iters);
+            if (m >= beta) {
+                ks--;
+                pks = plo;
+                plo = 0.0;
+            } else {
+                break;
+            }
+        }
+        if (ks == 1) {
+            plo = 0.0;
+        }
+        out->klass = RATTLE_IMPACT_DOUBLE;
+        ok &= ref_solve(k, 0, plo, pks, +1, beta, 0.5 * (plo + pks), &p, iters);
+        ref_eval(k, p, &d, &u, &up);
+        out->u = u;
+    } else {
+        out->klass = RATTLE_IMPACT_SINGLE;
+        double pk;
+        double m;
+        ok &= ref_max_k(k, phis, kmax, &pk, &m, iters);
+        double phi = (c + sqrt(c * c + 2.0 * rho * (2.0 + rho))) / rho;
+        double p0 = (c + sqrt(c * c + 2.0 * rho * rho)) / rho;
+        ok &= ref_solve(k, 0, pk, phi, -1, 0.0, p0, &p, iters);
+        ref_eval(k, p, &d, &u, &up);
+        out->u = -u;
+    }
+    out->psi = p;
+    return ok;
+}
+
 void rattle_ref_impact_solve_nd(double eps, double beta, rattle_ref_impact_nd_t *out)
 {
     memset(out, 0, sizeof(*out));
@@ -137,125 +271,9 @@ void rattle_ref_impact_solve_nd(double eps, double beta, rattle_ref_impact_nd_t 
     int ok = 1;
     int iters = 0;
     if (phis + (1.0 + c) / rho < REF_PI) {
-        /* Regime I: one excursion; scaled variables. */
-        out->regime = 1;
-        k.scaled = 1;
-        double bs = beta / (c * c * c * c);
-        double lo = 2.0 / rho;
-        double hi = (1.0 + c) / (c * rho);
-        if (4.94 * c / rho <= REF_PI && 4.94 / rho < hi) {
-            hi = 4.94 / rho;
-        }
-        double xm;
-        ok &= ref_solve(&k, 1, lo, hi, -1, 0.0, 3.0 / rho, &xm, &iters);
-        double dm;
-        double u;
-        double up;
-        ref_eval(&k, xm, &dm, &u, &up);
-        out->margin = dm / bs - 1.0;
-        double x;
-        if (dm >= bs) {
-            out->klass = RATTLE_IMPACT_DOUBLE;
-            ok &= ref_solve(&k, 0, 0.0, xm, +1, bs, cbrt(6.0 * bs), &x, &iters);
-            ref_eval(&k, x, &dm, &u, &up);
-            out->u = c * c * c * u;
-        } else {
-            out->klass = RATTLE_IMPACT_SINGLE;
-            double xr = 5.53 / rho;
-            if (5.53 * c / rho > REF_PI) {
-                xr = (c + sqrt(c * c + 2.0 * rho * (2.0 + rho))) / rho / c;
-            }
-            ok &= ref_solve(&k, 0, xm, xr, -1, 0.0, 4.0 / rho, &x, &iters);
-            ref_eval(&k, x, &dm, &u, &up);
-            out->u = -c * c * c * u;
-        }
-        out->psi = c * x;
+        ok = ref_regime1(&k, rho, c, beta, out, &iters);
     } else {
-        /* Regime II: maxima of the lead at phi = 2 pi k - acos(L), k = 1 .. K. */
-        out->regime = 2;
-        double hend = phis + (1.0 + c) / rho + REF_PI;
-        long kmax = (long)ceil(hend / REF_2PI) - 1;
-        if (kmax < 1) {
-            kmax = 1;
-        }
-        double menv = (1.0 + rho) * (1.0 + rho) / (2.0 * rho);
-        /* margin: the largest maximum is next to the envelope peak (L = 0). */
-        long k0 = (long)floor((phis + c / rho + REF_PI / 2.0) / REF_2PI);
-        double mpk = -1.0;
-        for (long kk = k0; kk <= k0 + 1; kk++) {
-            if (kk >= 1 && kk <= kmax) {
-                double p;
-                double m;
-                ok &= ref_max_k(&k, phis, kk, &p, &m, &iters);
-                mpk = fmax(mpk, m);
-            }
-        }
-        out->margin = mpk / beta - 1.0;
-        long ks = 0;
-        double pks = 0.0;
-        double mks = 0.0;
-        if (beta <= menv) {
-            double sb = sqrt(2.0 * rho * beta) - rho;
-            ks = 1;
-            if (sb > rho) {
-                double lb = sqrt(fmax(0.0, 1.0 - sb * sb));
-                double psia = (c - lb) / rho;
-                double ha = phis + psia + acos(lb);
-                ks = (long)ceil(ha / REF_2PI);
-                if (ks < 1) {
-                    ks = 1;
-                }
-            }
-            if (ks > kmax) {
-                ks = kmax;
-            }
-            ok &= ref_max_k(&k, phis, ks, &pks, &mks, &iters);
-            if (mks < beta) {
-                if (ks + 1 <= kmax) {
-                    ks++;
-                    ok &= ref_max_k(&k, phis, ks, &pks, &mks, &iters);
-                }
-            }
-            if (mks < beta) {
-                ks = 0;
-            }
-        }
-        double p;
-        double d;
-        double u;
-        double up;
-        if (ks > 0) {
-            double plo = 0.0;
-            for (int guard = 0; guard < 2 && ks > 1; guard++) {
-                double m;
-                ok &= ref_max_k(&k, phis, ks - 1, &plo, &m, &iters);
-                if (m >= beta) {
-                    ks--;
-                    pks = plo;
-                    plo = 0.0;
-                } else {
-                    break;
-                }
-            }
-            if (ks == 1) {
-                plo = 0.0;
-            }
-            out->klass = RATTLE_IMPACT_DOUBLE;
-            ok &= ref_solve(&k, 0, plo, pks, +1, beta, 0.5 * (plo + pks), &p, &iters);
-            ref_eval(&k, p, &d, &u, &up);
-            out->u = u;
-        } else {
-            out->klass = RATTLE_IMPACT_SINGLE;
-            double pk;
-            double m;
-            ok &= ref_max_k(&k, phis, kmax, &pk, &m, &iters);
-            double phi = (c + sqrt(c * c + 2.0 * rho * (2.0 + rho))) / rho;
-            double p0 = (c + sqrt(c * c + 2.0 * rho * rho)) / rho;
-            ok &= ref_solve(&k, 0, pk, phi, -1, 0.0, p0, &p, &iters);
-            ref_eval(&k, p, &d, &u, &up);
-            out->u = -u;
-        }
-        out->psi = p;
+        ok = ref_regime2(&k, rho, c, phis, beta, out, &iters);
     }
     out->cycle = (long)floor((phis + out->psi) / REF_2PI);
     out->iterations = iters;
@@ -274,7 +292,9 @@ void rattle_ref_impact_brute_nd(double eps, double beta, double dpsi, double psi
     double d;
     double u;
     double up;
-    for (double p = dpsi; p <= psi_max; p += dpsi) {
+    const long n_steps = (long)floor(psi_max / dpsi);
+    for (long step = 1; step <= n_steps; step++) {
+        const double p = (double)step * dpsi;
         /* the series form near 0 keeps tiny leads accurate */
         if (p < 1.0) {
             nd_ctx_t ks = {rho, c, 1};

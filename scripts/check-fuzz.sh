@@ -13,8 +13,8 @@ bin=build/fuzz/tests/fuzz
 work=build/fuzz/corpus
 mkdir -p "$work"
 targets=$(cd "$bin" && ls fuzz_* | grep -v '^fuzz_seeds$')
-if [ -n "${FUZZ_TARGETS:-}" ]; then targets=$(for n in $FUZZ_TARGETS; do echo "fuzz_$n"; done); fi
 for t in $targets; do mkdir -p "$work/${t#fuzz_}"; done
+if [ -n "${FUZZ_TARGETS:-}" ]; then targets=$(for n in $FUZZ_TARGETS; do echo "fuzz_$n"; done); fi
 "$bin/fuzz_seeds" "$work"
 # Gearbox INI seeds: the shipped examples and the bad files of the calibration tests.
 if [ -d "$work/ini" ]; then
@@ -32,7 +32,7 @@ for t in $targets; do
     calib) maxlen=2048 ;; estimator|ini) maxlen=4096 ;; rattlemon) maxlen=4800 ;; *) maxlen=1024 ;;
   esac
   if [ -n "${FUZZ_RUNS:-}" ]; then limit=(-runs="$FUZZ_RUNS"); else limit=(-max_total_time="$secs"); fi
-  echo "=== fuzz $t (${FUZZ_RUNS:+$FUZZ_RUNS runs}${FUZZ_RUNS:-$secs s})"
+  echo "=== fuzz $t (${FUZZ_RUNS:+$FUZZ_RUNS runs}${FUZZ_RUNS:+}$([ -z "${FUZZ_RUNS:-}" ] && echo "$secs s"))"
   if "$bin/$t" "${limit[@]}" -max_len="${FUZZ_MAXLEN:-$maxlen}" -timeout=10 -rss_limit_mb=1024 -print_final_stats=1 \
        -artifact_prefix="build/fuzz/artifacts/$name/" "$work/$name" >"$log" 2>&1; then
     execs=$(grep -E '^stat::number_of_executed_units' "$log" | awk '{print $2}')

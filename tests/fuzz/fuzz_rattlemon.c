@@ -3,9 +3,9 @@
  * dt is the time since the previous frame in 0.1 ms (0 .. 25.5 ms), or in 10 ms (0 .. 2.55 s,
  * for timeouts) when the five unused high bits of id_hi are all set. The app ticks at its status
  * cycle (100 ms) as time advances; a fine time step keeps the ticks per input (the costly part)
- * close to a real bus, where a status cycle spans about 30 speed frames. Invariants: no crash; every frame
- * is either used, counted as foreign, or counted in exactly one rejection counter; a published
- * status never marks a value valid while the speed input is stale. */
+ * close to a real bus, where a status cycle spans about 30 speed frames. Invariants: no crash;
+ * every frame is either used, counted as foreign, or counted in exactly one rejection counter; a
+ * published status never marks a value valid while the speed input is stale. */
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>

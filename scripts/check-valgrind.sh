@@ -2,7 +2,8 @@
 # Memory checking: valgrind (memcheck, full leak check, error exit code) over rattle-sim writing a
 # candump -L log of the Table 1 scenario, and over rattlemon processing that log end to end
 # (--replay: the same frame handling, monitor and encoder as a live run, without a socket).
-# The live SocketCAN path of rattlemon runs under valgrind inside the e2e VM (tests/e2e).
+# The live SocketCAN path of rattlemon runs under valgrind in phase D (memcheck) of the e2e VM run
+# (tests/e2e/run_e2e.sh, checked by the e2e_memcheck test of the host preset).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD_DIR:-build/host}

@@ -32,7 +32,15 @@ add_test(NAME e2e_vm_run
 # RESOURCE_LOCK: on a host with CAN both use the real vcan0 (the link tests delete it).
 set_tests_properties(e2e_vm_run PROPERTIES LABELS e2e FIXTURES_SETUP rmon_e2e TIMEOUT 900
                      RESOURCE_LOCK rattle_vcan0)
-foreach(check faults link nominal interop)
+set(RMON_E2E_CHECKS faults link nominal interop)
+# Phase D runs rattlemon under valgrind memcheck: not in ASan builds, which valgrind cannot run
+# (the sanitize preset checks the same run with ASan + UBSan instead).
+if(NOT RATTLE_SANITIZE AND NOT RATTLE_FUZZ)
+  set_tests_properties(e2e_vm_run PROPERTIES
+                       ENVIRONMENT "RATTLE_E2E_PHASES=faults link nominal memcheck")
+  list(APPEND RMON_E2E_CHECKS memcheck)
+endif()
+foreach(check ${RMON_E2E_CHECKS})
   add_test(NAME e2e_${check}
            COMMAND ${RMON_PY} ${CMAKE_CURRENT_SOURCE_DIR}/check_e2e.py ${check} ${RMON_E2E_OUT}
                    ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})

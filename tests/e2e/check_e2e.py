@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks of the rattlemon end-to-end run (artifacts written by run_e2e.sh inside the VM).
 
-  check_e2e.py faults|link|nominal|interop OUT_DIR BUILD_DIR SRC_DIR
+  check_e2e.py faults|link|nominal|interop|memcheck OUT_DIR BUILD_DIR SRC_DIR
 
 Every check prints what it compared and its numbers; any mismatch fails (exit 1). The expected
 fault counts come from the injectors (rmon-gen's "expect" line, the shell's shell.json), never
@@ -393,13 +393,38 @@ def interop(out, build, src):
           f'max |difference| {worst:.2e} (limit 2e-5)')
 
 
+def memcheck(out, build, src):
+    """rattlemon live under valgrind memcheck: no error, no leak, faults counted as injected."""
+    d = os.path.join(out, 'memcheck')
+    c = summary(d)
+    vg = open(os.path.join(d, 'valgrind.txt')).read()
+    errs = [ln for ln in vg.splitlines() if 'ERROR SUMMARY:' in ln]
+    check(len(errs) == 1 and ' 0 errors from 0 contexts' in errs[0],
+          f'memcheck: {errs[0].split("==", 2)[-1].strip() if errs else "no ERROR SUMMARY line"}')
+    check('All heap blocks were freed' in vg or 'definitely lost: 0 bytes' in vg,
+          'memcheck: no leaked heap block (full leak check)')
+    g = lines(os.path.join(d, 'gen.json'), 'expect')[0]
+    where = 'memcheck'
+    for k in ('rej_crc', 'rej_sequence', 'rej_length', 'rej_unknown_id', 'rej_range',
+              'lost_frames', 'gaps', 'missing_samples', 'err_frames'):
+        expect_eq(c, k, g[k], where)
+    expect_eq(c, 'kernel_drops', 0, where)
+    check(c.get('rx_frames') == g['sent_total'],
+          f'{where}: rattlemon received {c.get("rx_frames")} frames, rmon-gen sent {g["sent_total"]}')
+    st = statuses(d)
+    check(len(st) > 0 and any(s['est']['valid'] == 7 for s in st),
+          f'{where}: {len(st)} status updates published, the estimate valid in some')
+    validity_invariants(st, where)
+
+
 def main():
     what, out, build, src = sys.argv[1:5]
     rc_file = os.path.join(out, 'run.rc')
     if not os.path.exists(rc_file):
         print(f'FAIL the VM run left no results in {out} (see the e2e_vm_run test output)')
         return 1
-    {'faults': faults, 'link': link, 'nominal': nominal, 'interop': interop}[what](out, build, src)
+    {'faults': faults, 'link': link, 'nominal': nominal, 'interop': interop,
+     'memcheck': memcheck}[what](out, build, src)
     print(f'{what}: {len(FAILS)} failure(s)')
     return 1 if FAILS else 0
 

@@ -6,10 +6,13 @@
 #   B link     ip link set down/up, ip link del and re-creation while traffic flows
 #   C nominal  rattle-sim (Table 1, real time) -> rattlemon live, candump of the whole bus,
 #              then canplayer replaying rattle-sim's log -> rattlemon again
-# Usage: run_e2e.sh BUILD_DIR OUT_DIR [phase...]   (phases: faults link nominal; default all)
+#   D memcheck rattlemon live under valgrind memcheck (full leak check), fed by rmon-gen with
+#              faults; needs a build without ASan (valgrind cannot run ASan binaries)
+# Usage: run_e2e.sh BUILD_DIR OUT_DIR [phase...]
+#   phases: faults link nominal memcheck; default $RATTLE_E2E_PHASES, else faults link nominal
 set -uo pipefail
 build=$(cd "$1" && pwd); out=$2; shift 2
-phases=${*:-faults link nominal}
+phases=${*:-${RATTLE_E2E_PHASES:-faults link nominal}}
 src=$(cd "$(dirname "$0")/../.." && pwd)
 ifc=${RATTLE_CAN_IFACE:-vcan0}
 ini=$src/examples/table1.ini
@@ -28,12 +31,14 @@ for t in "$mon" "$gen" candump cansend cangen canplayer ip; do
   command -v "$t" >/dev/null || [ -x "$t" ] || { log "missing $t"; exit 2; }
 done
 
-start_mon() { # dir extra-args... ; sets mpid
+start_mon() { # dir extra-args... ; sets mpid. MON_WRAP: command prefix (valgrind), MON_WAIT: s
   local d=$1; shift
-  "$mon" -i "$ifc" -c "$ini" --json --log "$d/rattlemon.log" $TO --rcvbuf 33554432 "$@" \
+  ${MON_WRAP:-} "$mon" -i "$ifc" -c "$ini" --json --log "$d/rattlemon.log" $TO --rcvbuf 33554432 "$@" \
     >"$d/rattlemon.json" 2>"$d/rattlemon.err" &
   mpid=$!
-  for _ in $(seq 50); do grep -q ' start ' "$d/rattlemon.log" 2>/dev/null && return 0; sleep 0.1; done
+  for _ in $(seq $(( ${MON_WAIT:-5} * 10 ))); do
+    grep -q ' start ' "$d/rattlemon.log" 2>/dev/null && return 0; sleep 0.1
+  done
   log "rattlemon did not start"; cat "$d/rattlemon.err" >&2; return 1
 }
 stop_mon() { # signal
@@ -139,11 +144,42 @@ phase_nominal() {
   stop_mon INT
 }
 
+phase_memcheck() {
+  d=$out/memcheck; mkdir -p "$d"; log "phase D: rattlemon live under valgrind memcheck"
+  command -v valgrind >/dev/null || { log "missing valgrind"; return 1; }
+  if nm "$mon" 2>/dev/null | grep -q '__asan_init'; then
+    log "$mon is built with ASan: valgrind cannot run it (use a build without sanitizers)"; return 1
+  fi
+  # Same options as scripts/check-valgrind.sh; the exit status 99 marks a memcheck error or leak.
+  MON_WRAP="valgrind --error-exitcode=99 --leak-check=full --show-leak-kinds=all
+    --errors-for-leak-kinds=all --vgdb=no --log-file=$d/valgrind.txt" MON_WAIT=60 \
+    start_mon "$d" --speed-timeout 60000 --state-timeout 60000 || return 1
+  # Every fault kind of phase A once (counts in gen.json) and a pause. The timeouts are 60 s: a
+  # rattlemon that lags seconds behind the bus under valgrind must not see its input as stale.
+  "$gen" -i "$ifc" --duration 60 --done-file "$d/gen.done" \
+    --fault 1.0:crc --fault 1.3:repeat --fault 1.6:lost:2 --fault 1.9:jump:6 \
+    --fault 2.2:length --fault 2.5:unknown --fault 2.8:range --fault 3.1:missing \
+    --fault 3.4:errframe --fault 4.0:pause:1800 >"$d/gen.json" 2>"$d/gen.err" &
+  local gpid=$!
+  wait_file "$d/gen.done" 60 || fail=1
+  kill -TERM "$gpid"; wait "$gpid"
+  # Under valgrind in an emulated VM rattlemon handles only ~50 frames/s: it drains its socket
+  # queue long after the generator stops. Wait until it is idle (under 30 % of a CPU for 1 s).
+  local hz prev now; hz=$(getconf CLK_TCK)
+  prev=$(awk '{print $14 + $15}' "/proc/$mpid/stat")
+  for _ in $(seq 120); do
+    sleep 1; now=$(awk '{print $14 + $15}' "/proc/$mpid/stat")
+    [ $(( now - prev )) -lt $(( hz * 3 / 10 )) ] && break; prev=$now
+  done
+  stop_mon INT
+}
+
 for p in $phases; do
   case "$p" in
     faults) phase_faults || fail=1 ;;
     link) phase_link || fail=1 ;;
     nominal) phase_nominal || fail=1 ;;
+    memcheck) phase_memcheck || fail=1 ;;
     *) log "unknown phase $p"; fail=1 ;;
   esac
 done

@@ -248,7 +248,7 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
     const char *fname = rattle_field_str(diag->field);
     if (k == NULL) {
         (void)snprintf(buf, len, "%s: %s: %s (%s)", conf->path, fname, why_text(diag->why),
-                 rattle_err_str(diag->why));
+                       rattle_err_str(diag->why));
         return buf;
     }
     unsigned line;
@@ -272,6 +272,6 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
         line = conf->line[k->index];
     }
     (void)snprintf(buf, len, "%s:%u: [%s] %s: %s (%s; allowed: %s)", conf->path, line, sect, key,
-             why_text(diag->why), rattle_err_str(diag->why), k->unit);
+                   why_text(diag->why), rattle_err_str(diag->why), k->unit);
     return buf;
 }

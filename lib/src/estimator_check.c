@@ -1,17 +1,19 @@
 /* Estimator configuration: range checks (one diagnostic per field) and initialization. */
 #include "estimator_internal.h"
 
+#include <stddef.h>
+
 #define SAMPLE_RATE_MIN 500u
 #define SAMPLE_RATE_MAX 5000u
 #define CYLINDERS_MAX   16u
 #define PERIODS_MAX     64u
 /* round(2^44 / (2 pi)) = 2^31 / (2 pi) in Q13: angle per sample per rad/s per half order, times fs
  */
-#define K_NUM_Q13 2799883368761ull
+#define K_NUM_Q13 2799883368761ULL
 
-static rattle_err_t fail(rattle_diag_t *diag, rattle_field_t field, rattle_err_t why)
+static rattle_err_t est_check_fail(rattle_diag_t *diag, rattle_field_t field, rattle_err_t why)
 {
-    if (diag) {
+    if (diag != NULL) {
         diag->field = field;
         diag->why = why;
         diag->index = 0u;
@@ -21,8 +23,8 @@ static rattle_err_t fail(rattle_diag_t *diag, rattle_field_t field, rattle_err_t
 
 uint32_t rattle_est_half_order(const rattle_est_config_t *cfg)
 {
-    if (!cfg || cfg->cylinders < 1u || cfg->cylinders > CYLINDERS_MAX ||
-        (cfg->strokes != 2u && cfg->strokes != 4u)) {
+    if ((cfg == NULL) || (cfg->cylinders < 1u) || (cfg->cylinders > CYLINDERS_MAX) ||
+        ((cfg->strokes != 2u) && (cfg->strokes != 4u))) {
         return 0u;
     }
     return 4u * cfg->cylinders / cfg->strokes;
@@ -32,73 +34,73 @@ uint32_t rattle_est_half_order(const rattle_est_config_t *cfg)
 static uint64_t k_phase(const rattle_est_config_t *cfg)
 {
     const uint64_t num = K_NUM_Q13 * rattle_est_half_order(cfg);
-    return (num + cfg->sample_rate_hz / 2u) / cfg->sample_rate_hz;
+    return (num + (cfg->sample_rate_hz / 2u)) / cfg->sample_rate_hz;
 }
 
 rattle_err_t rattle_est_check(const rattle_est_config_t *cfg, rattle_diag_t *diag)
 {
-    if (diag) {
+    if (diag != NULL) {
         diag->field = RATTLE_FIELD_NONE;
         diag->why = RATTLE_OK;
         diag->index = 0u;
     }
-    if (!cfg) {
+    if (cfg == NULL) {
         return RATTLE_ERR_NULL;
     }
     if (cfg->sample_rate_hz < SAMPLE_RATE_MIN) {
-        return fail(diag, RATTLE_FIELD_SAMPLE_RATE, RATTLE_ERR_BELOW_MIN);
+        return est_check_fail(diag, RATTLE_FIELD_SAMPLE_RATE, RATTLE_ERR_BELOW_MIN);
     }
     if (cfg->sample_rate_hz > SAMPLE_RATE_MAX) {
-        return fail(diag, RATTLE_FIELD_SAMPLE_RATE, RATTLE_ERR_ABOVE_MAX);
+        return est_check_fail(diag, RATTLE_FIELD_SAMPLE_RATE, RATTLE_ERR_ABOVE_MAX);
     }
     if (cfg->cylinders < 1u) {
-        return fail(diag, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_BELOW_MIN);
+        return est_check_fail(diag, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_BELOW_MIN);
     }
     if (cfg->cylinders > CYLINDERS_MAX) {
-        return fail(diag, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_ABOVE_MAX);
+        return est_check_fail(diag, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_ABOVE_MAX);
     }
-    if (cfg->strokes != 2u && cfg->strokes != 4u) {
-        return fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT);
+    if ((cfg->strokes != 2u) && (cfg->strokes != 4u)) {
+        return est_check_fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT);
     }
     if (cfg->speed_min < RATTLE_EST_SPEED_MIN_LOW) {
-        return fail(diag, RATTLE_FIELD_SPEED_MIN, RATTLE_ERR_BELOW_MIN);
+        return est_check_fail(diag, RATTLE_FIELD_SPEED_MIN, RATTLE_ERR_BELOW_MIN);
     }
     if (cfg->speed_max > RATTLE_EST_SPEED_MAX_HIGH) {
-        return fail(diag, RATTLE_FIELD_SPEED_MAX, RATTLE_ERR_ABOVE_MAX);
+        return est_check_fail(diag, RATTLE_FIELD_SPEED_MAX, RATTLE_ERR_ABOVE_MAX);
     }
     if (cfg->speed_min >= cfg->speed_max) {
-        return fail(diag, RATTLE_FIELD_SPEED_MIN, RATTLE_ERR_ABOVE_MAX);
+        return est_check_fail(diag, RATTLE_FIELD_SPEED_MIN, RATTLE_ERR_ABOVE_MAX);
     }
     /* at speed_max one period must hold >= 4 samples: dphi(speed_max) <= 2^32 / 4 */
     const uint64_t dphi_max =
         ((uint64_t)cfg->speed_max * k_phase(cfg)) >> (16u + RATTLE_EST_K_FRAC);
     if (dphi_max > ((uint64_t)1 << 32) / RATTLE_EST_MIN_SAMPLES_PER_PERIOD) {
-        return fail(diag, RATTLE_FIELD_SPEED_MAX, RATTLE_ERR_INCONSISTENT);
+        return est_check_fail(diag, RATTLE_FIELD_SPEED_MAX, RATTLE_ERR_INCONSISTENT);
     }
     if (cfg->step_max < 1) {
-        return fail(diag, RATTLE_FIELD_SPEED_STEP, RATTLE_ERR_BELOW_MIN);
+        return est_check_fail(diag, RATTLE_FIELD_SPEED_STEP, RATTLE_ERR_BELOW_MIN);
     }
-    if (cfg->step_max > cfg->speed_max - cfg->speed_min) {
-        return fail(diag, RATTLE_FIELD_SPEED_STEP, RATTLE_ERR_ABOVE_MAX);
+    if (cfg->step_max > (cfg->speed_max - cfg->speed_min)) {
+        return est_check_fail(diag, RATTLE_FIELD_SPEED_STEP, RATTLE_ERR_ABOVE_MAX);
     }
     if (cfg->avg_periods < 1u) {
-        return fail(diag, RATTLE_FIELD_AVERAGING, RATTLE_ERR_BELOW_MIN);
+        return est_check_fail(diag, RATTLE_FIELD_AVERAGING, RATTLE_ERR_BELOW_MIN);
     }
     if (cfg->avg_periods > PERIODS_MAX) {
-        return fail(diag, RATTLE_FIELD_AVERAGING, RATTLE_ERR_ABOVE_MAX);
+        return est_check_fail(diag, RATTLE_FIELD_AVERAGING, RATTLE_ERR_ABOVE_MAX);
     }
     if (cfg->settle_periods < 1u) {
-        return fail(diag, RATTLE_FIELD_SETTLE, RATTLE_ERR_BELOW_MIN);
+        return est_check_fail(diag, RATTLE_FIELD_SETTLE, RATTLE_ERR_BELOW_MIN);
     }
     if (cfg->settle_periods > PERIODS_MAX) {
-        return fail(diag, RATTLE_FIELD_SETTLE, RATTLE_ERR_ABOVE_MAX);
+        return est_check_fail(diag, RATTLE_FIELD_SETTLE, RATTLE_ERR_ABOVE_MAX);
     }
     return RATTLE_OK;
 }
 
 rattle_err_t rattle_est_init(rattle_est_t *est, const rattle_est_config_t *cfg, rattle_diag_t *diag)
 {
-    if (!est) {
+    if (est == NULL) {
         return RATTLE_ERR_NULL;
     }
     *est = (rattle_est_t){0};
@@ -108,7 +110,7 @@ rattle_err_t rattle_est_init(rattle_est_t *est, const rattle_est_config_t *cfg, 
     }
     est->k_phase = k_phase(cfg);
     est->speed_min = cfg->speed_min;
-    est->speed_span = (uint32_t)(cfg->speed_max - cfg->speed_min);
+    est->speed_span = (uint32_t)cfg->speed_max - (uint32_t)cfg->speed_min;
     est->step_max = (uint32_t)cfg->step_max;
     est->avg_periods = cfg->avg_periods;
     est->settle_periods = cfg->settle_periods;

@@ -9,17 +9,19 @@
 #include "estimator_internal.h"
 #include "rattle/fix.h"
 
-#define Q30_ONE ((int64_t)1 << 30)
+#include <stdbool.h>
+
+#define Q30_ONE ((int64_t)0x40000000) /* 2^30 */
 
 /* a / b rounded to nearest, ties away from zero; b > 0; |a| < 2^62. */
-static int64_t div_round(int64_t a, int64_t b)
+static int64_t est_fit_div_round(int64_t a, int64_t b)
 {
-    return (a >= 0) ? (a + b / 2) / b : -((-a + b / 2) / b);
+    return (a >= 0) ? ((a + (b / 2)) / b) : -((-a + (b / 2)) / b);
 }
 
 uint64_t rattle_est_udiv(uint64_t num, uint32_t d)
 {
-#if UINTPTR_MAX > 0xFFFFFFFFu
+#if defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu)
     /* 64-bit machine: its native division is cheaper still (the result is the same) */
     return num / d;
 #else
@@ -31,17 +33,17 @@ uint64_t rattle_est_udiv(uint64_t num, uint32_t d)
     const uint32_t hi = (uint32_t)(num >> 32);
     const uint32_t lo = (uint32_t)num;
     const uint32_t q_hi = hi / d;
-    const uint32_t c1 = ((hi - q_hi * d) << 16) | (lo >> 16);
+    const uint32_t c1 = ((hi - (q_hi * d)) << 16) | (lo >> 16);
     const uint32_t q1 = c1 / d;
-    const uint32_t c2 = ((c1 - q1 * d) << 16) | (lo & 0xFFFFu);
+    const uint32_t c2 = ((c1 - (q1 * d)) << 16) | (lo & 0xFFFFu);
     const uint32_t q2 = c2 / d;
     return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
 #endif
 }
 
-/* a / (d 2^sh) rounded to nearest, ties away from zero (= div_round(a, d << sh)), d <= 65535 for
- * speed (rattle_est_udiv()), |a| + d 2^(sh-1) < 2^63. Exact, since floor(floor(m / 2^sh) / d) =
- * floor(m / (d 2^sh)). */
+/* a / (d 2^sh) rounded to nearest, ties away from zero (= est_fit_div_round(a, d << sh)), d <=
+ * 65535 for speed (rattle_est_udiv()), |a| + d 2^(sh-1) < 2^63. Exact, since floor(floor(m / 2^sh)
+ * / d) = floor(m / (d 2^sh)). */
 static int64_t div_round_n(int64_t a, uint32_t d, unsigned sh)
 {
     const uint64_t mag = ((a >= 0) ? (uint64_t)a : (uint64_t)(-a)) + (((uint64_t)d << sh) >> 1);
@@ -49,7 +51,7 @@ static int64_t div_round_n(int64_t a, uint32_t d, unsigned sh)
     return (a >= 0) ? q : -q;
 }
 
-/* a / (2 n^2) rounded to nearest, ties away from zero (= div_round(a, 2 n^2)); n <= 65535,
+/* a / (2 n^2) rounded to nearest, ties away from zero (= est_fit_div_round(a, 2 n^2)); n <= 65535,
  * |a| < 2^62: floor(floor(floor(m / n) / n) / 2) = floor(m / 2 n^2). */
 static int64_t div_round_nn(int64_t a, uint32_t n)
 {
@@ -61,9 +63,11 @@ static int64_t div_round_nn(int64_t a, uint32_t n)
 /* a * 2^-sh rounded to nearest, ties away from zero, without relying on signed shifts. */
 static int64_t shr_round(int64_t a, unsigned sh)
 {
-    const int64_t half = (int64_t)1 << (sh - 1u);
+    const unsigned sh1 = sh - 1u;
+    const uint64_t half = (uint64_t)1u << sh1;
     const uint64_t mag = (a >= 0) ? (uint64_t)a : (uint64_t)(-a);
-    const int64_t r = (int64_t)((mag + (uint64_t)half) >> sh);
+    const uint64_t rm = (mag + half) >> sh;
+    const int64_t r = (int64_t)rm;
     return (a >= 0) ? r : -r;
 }
 
@@ -99,7 +103,7 @@ void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c)
 {
     const uint32_t quadrant = angle >> 30;
     uint32_t r = angle & 0x3FFFFFFFu;
-    const int mirror = r > 0x20000000u;
+    const bool mirror = r > 0x20000000u;
     if (mirror) {
         r = 0x40000000u - r;
     }
@@ -140,24 +144,25 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
                          uint16_t *quality)
 {
     const uint32_t nu = blk->n;
-    if (nu < RATTLE_EST_MIN_SAMPLES_PER_PERIOD || nu > UINT16_MAX || blk->dphi == 0u) {
+    if ((nu < RATTLE_EST_MIN_SAMPLES_PER_PERIOD) || (nu > UINT16_MAX) || (blk->dphi == 0u)) {
         return 0;
     }
     const int64_t n = (int64_t)nu;
     /* Inputs held to the bounds the hot path guarantees (|x| < 2^26, baseline in [0, 1000 rad/s],
      * n < 2^16), so that no intermediate below can overflow whatever the caller passes. */
-    const int64_t lim_x = n * ((int64_t)1 << 26);
+    const int64_t lim_x = n * (int64_t)0x4000000; /* n 2^26 */
     const int64_t sum_x = clamp64(blk->sum_x, lim_x);
     const int64_t sum_px = clamp64(blk->sum_px, n * lim_x);
     const int64_t sum_xc = clamp64(blk->sum_xc, lim_x * 32768);
     const int64_t sum_xs = clamp64(blk->sum_xs, lim_x * 32768);
     const uint64_t xx_max = (uint64_t)n << 46;
     const int64_t sum_xx = (int64_t)((blk->sum_xx > xx_max) ? xx_max : blk->sum_xx);
-    const int64_t base_lim = (int64_t)1 << 58;
+    const int64_t base_lim = (int64_t)0x400000000000000LL; /* 2^58 */
     const int64_t base0 = clamp64(blk->base0, base_lim);
     const int64_t base_step = clamp64(blk->base_step, base_lim / n);
     const uint64_t ndphi = (uint64_t)nu * blk->dphi;
-    const uint64_t spanphi = (uint64_t)(nu - 1u) * blk->dphi;
+    const uint32_t nu_1 = nu - 1u;
+    const uint64_t spanphi = (uint64_t)nu_1 * blk->dphi;
     /* half-angle terms: sN, cN of n dphi / 2 and sh, ch of dphi / 2 (Q30) */
     int64_t sn_h;
     int64_t cn_h;
@@ -166,16 +171,16 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     rattle_est_sincos_q30((uint32_t)(ndphi >> 1), &sn_h, &cn_h);
     rattle_est_sincos_q30(blk->dphi >> 1, &s_h, &c_h);
     /* dphi <= 1/4 turn (rattle_est_check), so sh > 0 and ch >= cos(pi/4) */
-    if (s_h <= 0 || c_h <= 0) {
+    if ((s_h <= 0) || (c_h <= 0)) {
         return 0;
     }
     /* D1 = sin(n dphi/2) / sin(dphi/2);  D2 = sin(n dphi) / sin(dphi) = D1 cN / ch */
-    const int64_t d1 = div_round(sn_h * Q30_ONE, s_h);
+    const int64_t d1 = est_fit_div_round(sn_h * Q30_ONE, s_h);
     /* a block spans one period, so |D1| < ~2; anything larger is not a period block */
-    if (d1 > 4 * Q30_ONE || d1 < -4 * Q30_ONE) {
+    if ((d1 > (4 * Q30_ONE)) || (d1 < (-4 * Q30_ONE))) {
         return 0;
     }
-    const int64_t d2 = div_round(d1 * cn_h, c_h);
+    const int64_t d2 = est_fit_div_round(d1 * cn_h, c_h);
     /* centre phase psi1 = phi_0 + (n-1) dphi / 2; the 2 phi sums are centred on 2 psi1 */
     int64_t s1;
     int64_t c1;
@@ -195,20 +200,22 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     if (q2 <= 0) {
         return 0;
     }
-    const int64_t snum = shr_round(sn_h * c_h - q * cn_h, 31u);
+    const int64_t snum = shr_round((sn_h * c_h) - (q * cn_h), 31u);
     /* S / n^2; |S| <= sum |j| <= n^2 / 4: the clamp only bounds the rounding noise of a tiny q2 */
-    const int64_t sn2 = clamp64(div_round(snum * Q30_ONE, q2), Q30_ONE);
+    const int64_t sn2 = clamp64(est_fit_div_round(snum * Q30_ONE, q2), Q30_ONE);
     const int64_t mu_c = -mul30(s1, sn2); /* mean of u cos */
     const int64_t mu_s = mul30(c1, sn2);  /* mean of u sin */
     /* mean of u^2 = (n^2 - 1) / (12 n^2), rounded: floor(floor(m / n) / n) / 12 = floor(m / 12 n^2)
      */
-    const int64_t uu = (int64_t)rattle_est_udiv(
-        rattle_est_udiv(rattle_est_udiv((uint64_t)((n * n - 1) * Q30_ONE + 6 * n * n), nu), nu),
-        12u);
+    const int64_t uu_m = (((n * n) - 1) * Q30_ONE) + (6 * n * n);
+    const int64_t uu =
+        (int64_t)rattle_est_udiv(rattle_est_udiv(rattle_est_udiv((uint64_t)uu_m, nu), nu), 12u);
     /* normal matrix after eliminating a0 and the ramp (Q30) */
-    const int64_t a11 = shr_round(Q30_ONE + mc2, 1u) - mul30(mc, mc) - div_round(mu_c * mu_c, uu);
-    const int64_t a22 = shr_round(Q30_ONE - mc2, 1u) - mul30(ms, ms) - div_round(mu_s * mu_s, uu);
-    const int64_t a12 = shr_round(ms2, 1u) - mul30(mc, ms) - div_round(mu_c * mu_s, uu);
+    const int64_t a11 =
+        shr_round(Q30_ONE + mc2, 1u) - mul30(mc, mc) - est_fit_div_round(mu_c * mu_c, uu);
+    const int64_t a22 =
+        shr_round(Q30_ONE - mc2, 1u) - mul30(ms, ms) - est_fit_div_round(mu_s * mu_s, uu);
+    const int64_t a12 = shr_round(ms2, 1u) - mul30(mc, ms) - est_fit_div_round(mu_c * mu_s, uu);
     const int64_t det = mul30(a11, a22) - mul30(a12, a12);
     if (det < Q30_ONE / 64) {
         return 0;
@@ -216,26 +223,31 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
     /* right-hand side (Q20 rad/s): covariances of x with cos and sin after mean and ramp */
     const int64_t xm = div_round_n(sum_x, nu, 0u); /* Q16 */
     /* sum k x_k = n X - sum of running sums; sum u x / n = (2 sum k x - (n-1) X) / (2 n^2) */
-    const int64_t skx = n * sum_x - sum_px;
-    const int64_t xu =
-        clamp64(div_round_nn(2 * skx - (n - 1) * sum_x, nu), (int64_t)1 << 26); /* Q16 */
-    const int64_t h1 = div_round_n(sum_xc, nu, 11u) - shr_round(mc * xm, 26u);  /* cov(x,c) */
-    const int64_t h2 = div_round_n(sum_xs, nu, 11u) - shr_round(ms * xm, 26u);  /* cov(x,s) */
-    const int64_t r1 = h1 - div_round(mu_c * xu * 16, uu);
-    const int64_t r2 = h2 - div_round(mu_s * xu * 16, uu);
-    const int64_t lim = (int64_t)1 << 30; /* 1024 rad/s in Q20 */
+    const int64_t skx = (n * sum_x) - sum_px;
+    /* Q16, clamped to 2^26 */
+    const int64_t xu = clamp64(div_round_nn((2 * skx) - ((n - 1) * sum_x), nu), (int64_t)0x4000000);
+    const int64_t h1 = div_round_n(sum_xc, nu, 11u) - shr_round(mc * xm, 26u); /* cov(x,c) */
+    const int64_t h2 = div_round_n(sum_xs, nu, 11u) - shr_round(ms * xm, 26u); /* cov(x,s) */
+    const int64_t r1 = h1 - est_fit_div_round(mu_c * xu * 16, uu);
+    const int64_t r2 = h2 - est_fit_div_round(mu_s * xu * 16, uu);
+    const int64_t lim = (int64_t)0x40000000; /* 2^30: 1024 rad/s in Q20 */
     const int64_t ca =
-        clamp64(div_round(a22 * clamp64(r1, lim) - a12 * clamp64(r2, lim), det), lim);
+        clamp64(est_fit_div_round((a22 * clamp64(r1, lim)) - (a12 * clamp64(r2, lim)), det), lim);
     const int64_t cb =
-        clamp64(div_round(a11 * clamp64(r2, lim) - a12 * clamp64(r1, lim), det), lim);
-    const uint64_t pow2 = (uint64_t)(ca * ca) + (uint64_t)(cb * cb); /* Q40 */
+        clamp64(est_fit_div_round((a11 * clamp64(r2, lim)) - (a12 * clamp64(r1, lim)), det), lim);
+    const int64_t ca2 = ca * ca;
+    const int64_t cb2 = cb * cb;
+    const uint64_t pow2 = (uint64_t)ca2 + (uint64_t)cb2; /* Q40 */
     const int64_t amp20 = (int64_t)rattle_isqrt64(pow2);
-    const int64_t a0 = xm - shr_round(mc * ca + ms * cb, 34u); /* Q16 */
+    const int64_t a0 = xm - shr_round((mc * ca) + (ms * cb), 34u); /* Q16 */
     /* ramp coefficient a1 (Q16, rad/s across the block) */
     const int64_t a1 =
-        clamp64(div_round((xu * 16 - shr_round(mu_c * ca + mu_s * cb, 30u)) * Q30_ONE, uu * 16),
-                (int64_t)1 << 28);
-    const int64_t base_mid = shr_round(base0 + shr_round(base_step * (n - 1), 1u), 32u); /* Q16 */
+        clamp64(est_fit_div_round(((xu * 16) - shr_round((mu_c * ca) + (mu_s * cb), 30u)) * Q30_ONE,
+                                  uu * 16),
+                (int64_t)0x10000000); /* 2^28 */
+    /* baseline at the block centre (Q16.48 -> Q16) */
+    const int64_t base_mid =
+        shr_round(base0 + shr_round(base_step * (n - 1), 1u), RATTLE_EST_BASE_FRAC - 16u);
     /* |base_mid| < 2^27 and |a0| < 2^28 by the input bounds, amp20 < 2^31: both fit int32 */
     *mean = (rattle_q16_t)(base_mid + a0);
     *amp = (rattle_q16_t)shr_round(amp20, 4u);
@@ -243,15 +255,20 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
      * residual = var(x) - (a cov(x,c) + b cov(x,s) + a1 cov(x,u)) */
     const int64_t var = div_round_n(sum_xx, nu, 0u) - shr_round(xm * xm, 6u);
     const int64_t fitted =
-        shr_round(ca * clamp64(h1, lim) + cb * clamp64(h2, lim) + a1 * xu * 256, 14u);
-    const int64_t rss = (var > fitted) ? var - fitted : 0;
-    const int64_t p = (int64_t)(pow2 >> 15u);
-    if (p + rss <= 0) {
+        shr_round((ca * clamp64(h1, lim)) + (cb * clamp64(h2, lim)) + (a1 * xu * 256), 14u);
+    int64_t rss = 0;
+    if (var > fitted) {
+        rss = var - fitted;
+    }
+    const uint64_t pu = pow2 >> 15u;
+    const int64_t p = (int64_t)pu;
+    if ((p + rss) <= 0) {
         *quality = 0u;
     } else if (rss == 0) {
         *quality = UINT16_MAX;
     } else {
-        *quality = (uint16_t)((p * 65536) / (p + rss)); /* < 65536 since rss > 0 */
+        const int64_t qv = (p * 65536) / (p + rss); /* < 65536 since rss > 0 */
+        *quality = (uint16_t)qv;
     }
     return 1;
 }

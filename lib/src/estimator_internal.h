@@ -14,10 +14,10 @@
  * turn per quadrant): 183 instead of 190 Thumb-2 instructions per 1-sample push, the quarter
  * turn rotation costing register moves in the loop. */
 #define RATTLE_EST_TABLE_BITS  12u
-#define RATTLE_EST_TABLE_BINS  (1u << RATTLE_EST_TABLE_BITS)
+#define RATTLE_EST_TABLE_BINS  ((uint32_t)1u << RATTLE_EST_TABLE_BITS)
 #define RATTLE_EST_TABLE_QBITS (RATTLE_EST_TABLE_BITS - 1u)
 #define RATTLE_EST_TABLE_COS   (RATTLE_EST_TABLE_BINS / 4u)
-#define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS / 2u + RATTLE_EST_TABLE_COS)
+#define RATTLE_EST_TABLE_LEN   ((RATTLE_EST_TABLE_BINS / 2u) + RATTLE_EST_TABLE_COS)
 #define RATTLE_EST_TABLE_SHIFT (32u - RATTLE_EST_TABLE_BITS)
 
 /* Largest angle per sample (just below a quarter turn, so at least 4 samples per period),
@@ -39,9 +39,10 @@ extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
  * Equal to the hot path's demodulation values (which use quadrant rotation instead). */
 static inline int32_t rattle_est_table_sin(uint32_t b)
 {
-    const uint32_t half = b & (RATTLE_EST_TABLE_BINS / 2u - 1u);
-    const int32_t v = rattle_est_sin_q15[half];
-    return (b & (RATTLE_EST_TABLE_BINS / 2u)) ? -v : v;
+    /* bit RATTLE_EST_TABLE_QBITS of b is the half turn, the bits below it the in-half-turn bin */
+    const uint32_t half_turn = (uint32_t)1u << RATTLE_EST_TABLE_QBITS;
+    const int32_t v = rattle_est_sin_q15[b & (half_turn - 1u)];
+    return ((b & half_turn) != 0u) ? -v : v;
 }
 
 /* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only;

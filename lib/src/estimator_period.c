@@ -6,12 +6,14 @@
  * registers, 41 instead of 39 instructions per sample). */
 #include "estimator_internal.h"
 
-#define BASE_ONE   ((int64_t)1 << 32) /* Q16.16 -> Q16.48 */
+#include <stdbool.h>
+
+#define BASE_ONE   ((int64_t)0x100000000LL) /* 2^32: Q16.16 -> Q16.48 */
 #define BLOCKS_SAT 255u
 
 void rattle_est_count(uint32_t *c, uint32_t d)
 {
-    *c = (*c > UINT32_MAX - d) ? UINT32_MAX : *c + d;
+    *c = (*c > (UINT32_MAX - d)) ? UINT32_MAX : (*c + d);
 }
 
 static int64_t clamp_mag(int64_t v, int64_t lim)
@@ -24,7 +26,7 @@ static int64_t clamp_mag(int64_t v, int64_t lim)
  * needs every step to cross at most one quadrant boundary (4 or more samples per period) */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
 {
-    const uint64_t d = ((uint64_t)(uint32_t)omega * e->k_phase + ((uint64_t)1 << 28)) >> 29;
+    const uint64_t d = (((uint64_t)(uint32_t)omega * e->k_phase) + ((uint64_t)1u << 28)) >> 29;
     return (d > RATTLE_EST_DPHI_MAX) ? RATTLE_EST_DPHI_MAX : (uint32_t)d;
 }
 
@@ -57,9 +59,9 @@ static int64_t sdiv(int64_t a, uint32_t d)
 static void publish(rattle_est_t *e)
 {
     const int64_t k = (int64_t)e->win_count;
-    e->out_omega = (rattle_q16_t)sdiv(e->win_mean + k / 2, e->win_count);
-    e->out_delta_omega = (rattle_q16_t)sdiv(e->win_amp + k / 2, e->win_count);
-    e->out_quality = (uint16_t)((e->win_quality + (uint32_t)k / 2u) / (uint32_t)k);
+    e->out_omega = (rattle_q16_t)sdiv(e->win_mean + (k / 2), e->win_count);
+    e->out_delta_omega = (rattle_q16_t)sdiv(e->win_amp + (k / 2), e->win_count);
+    e->out_quality = (uint16_t)((e->win_quality + ((uint32_t)k / 2u)) / (uint32_t)k);
     e->state = (uint8_t)RATTLE_EST_VALID;
     rattle_est_count(&e->counters.outputs, 1u);
     rattle_est_clear_window(e);
@@ -77,28 +79,28 @@ static void predict(rattle_est_t *e)
     if (e->blocks >= 3u) {
         const int64_t raw =
             sdiv(((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE), e->n1 + e->n2);
-        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 2;
+        e->slope = (e->blocks == 3u) ? raw : (e->slope + ((raw - e->slope) / 2));
     } else {
         e->slope = 0;
     }
     /* physical bound: the mean cannot move by more than the speed span within one block (this
      * also keeps every product below far from overflow) */
     const int64_t span = hi - lo;
-    e->slope = clamp_mag(e->slope, sdiv(span, e->n1 > 0u ? e->n1 : 1u));
+    e->slope = clamp_mag(e->slope, sdiv(span, (e->n1 > 0u) ? e->n1 : 1u));
     int64_t slope = e->slope; /* Q16.48 per sample */
-    int64_t pred = (int64_t)e->mean1 * BASE_ONE + slope * (int64_t)e->n1;
+    int64_t pred = ((int64_t)e->mean1 * BASE_ONE) + (slope * (int64_t)e->n1);
     pred = (pred < lo) ? lo : ((pred > hi) ? hi : pred);
     e->dphi = rattle_est_dphi(e, (rattle_q16_t)(pred / BASE_ONE));
     /* round(2^32 / dphi) in 32-bit divisions: 2^32 + dphi/2 = (2^32 - 1) + 1 + dphi/2 */
     const uint32_t q0 = UINT32_MAX / e->dphi;
-    const uint32_t r0 = UINT32_MAX - q0 * e->dphi; /* < dphi < 2^30: r0 + 1 + dphi/2 fits */
-    const uint32_t n_next32 = q0 + (r0 + 1u + e->dphi / 2u) / e->dphi;
+    const uint32_t r0 = UINT32_MAX - (q0 * e->dphi); /* < dphi < 2^30: r0 + 1 + dphi/2 fits */
+    const uint32_t n_next32 = q0 + ((r0 + 1u + (e->dphi / 2u)) / e->dphi);
     const int64_t n_next = (int64_t)n_next32;
     slope = clamp_mag(slope, sdiv(span, n_next32));
     int64_t base0 = pred - slope * (n_next - 1) / 2;
-    const int64_t base_end = base0 + slope * n_next;
+    const int64_t base_end = base0 + (slope * n_next);
     /* keep the baseline inside [0, speed_max] so that |x| < 2^26 in the hot path */
-    if (base0 < 0 || base0 > hi || base_end < 0 || base_end > hi) {
+    if ((base0 < 0) || (base0 > hi) || (base_end < 0) || (base_end > hi)) {
         slope = 0;
         base0 = pred;
     }
@@ -115,7 +117,7 @@ void rattle_est_period_end(rattle_est_t *e)
     rattle_q16_t mean = e->mean1;
     rattle_q16_t amp = 0;
     uint16_t quality = 0u;
-    const int ok = rattle_est_fit_block(&blk, &mean, &amp, &quality);
+    const bool ok = rattle_est_fit_block(&blk, &mean, &amp, &quality) != 0;
     e->mean2 = e->mean1;
     e->n2 = e->n1;
     e->mean1 = mean;
@@ -129,10 +131,12 @@ void rattle_est_period_end(rattle_est_t *e)
         rattle_est_clear_window(e);
     } else if (e->blocks < BLOCKS_SAT) {
         e->blocks++;
+    } else {
+        /* nothing: the block count saturates */
     }
     predict(e);
     rattle_est_clear_block(e);
-    if (ok && e->blocks > e->settle_periods) {
+    if (ok && (e->blocks > e->settle_periods)) {
         e->win_amp += amp;
         e->win_mean += mean;
         e->win_quality += quality;

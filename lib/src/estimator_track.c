@@ -2,12 +2,17 @@
  * demodulation), faults and resets, and the API; the per-period update is estimator_period.c. */
 #include "estimator_internal.h"
 
-#define BASE_ONE ((int64_t)1 << 32) /* Q16.16 -> Q16.48 */
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "rattle/fix.h"
+
+#define BASE_ONE ((int64_t)0x100000000LL) /* 2^32: Q16.16 -> Q16.48 */
 
 /* Stop tracking; the next plausible sample starts a new tracker. */
 static void restart(rattle_est_t *e, rattle_est_state_t state)
 {
-    if (e->has_prev) {
+    if (e->has_prev != 0u) {
         rattle_est_count(&e->counters.resets, 1u);
     }
     e->has_prev = 0u;
@@ -24,7 +29,7 @@ static void restart(rattle_est_t *e, rattle_est_state_t state)
 static void fault(rattle_est_t *e, rattle_est_fault_t why)
 {
     e->last_fault = (uint8_t)why;
-    restart(e, (why == RATTLE_EST_FAULT_MISSING || why == RATTLE_EST_FAULT_GAP)
+    restart(e, ((why == RATTLE_EST_FAULT_MISSING) || (why == RATTLE_EST_FAULT_GAP))
                    ? RATTLE_EST_GAP
                    : RATTLE_EST_IMPLAUSIBLE);
 }
@@ -35,14 +40,14 @@ static void bad_sample(rattle_est_t *e, rattle_q16_t w)
     if (w == RATTLE_SAMPLE_MISSING) {
         rattle_est_count(&e->counters.missing, 1u);
         /* a run of missing samples is one gap event */
-        if (!(e->last_fault == (uint8_t)RATTLE_EST_FAULT_MISSING && !e->has_prev)) {
+        if (!((e->last_fault == (uint8_t)RATTLE_EST_FAULT_MISSING) && (e->has_prev == 0u))) {
             rattle_est_count(&e->counters.gap_events, 1u);
         }
         fault(e, RATTLE_EST_FAULT_MISSING);
     } else if (w < e->speed_min) {
         rattle_est_count(&e->counters.low, 1u);
         fault(e, RATTLE_EST_FAULT_LOW);
-    } else if ((uint32_t)(w - e->speed_min) > e->speed_span) {
+    } else if (((uint32_t)w - (uint32_t)e->speed_min) > e->speed_span) {
         rattle_est_count(&e->counters.high, 1u);
         fault(e, RATTLE_EST_FAULT_HIGH);
     } else {
@@ -78,7 +83,10 @@ static void start(rattle_est_t *e, rattle_q16_t w)
  * the demodulation needs a table of three quarters of a turn only (cos at a quarter turn past
  * sin): in the second half turn the sums hold -sum x e^{i phase}, they are negated at each
  * half-turn boundary, and after the second (the period end) they are the true sums again. The
- * half-turn test replaces the wrap test, so the loop costs no more than with a full-turn table. */
+ * half-turn test replaces the wrap test, so the loop costs no more than with a full-turn table.
+ * The samples are indexed (MISRA 18.4) and the block's count kept as cnt0 + i: 166 Thumb-2
+ * instructions per 1-sample push against 183 with the former pointer walk and pointer
+ * differences (port/cortex-m bench, tools/insn_count.py). */
 static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
 {
     const uint32_t lo = (uint32_t)e->speed_min;
@@ -94,20 +102,18 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     int64_t base = e->base;
     int64_t dbase = e->base_step;
     uint32_t half = e->phase >> 31;
-    uint32_t th = e->phase << 1;       /* angle within the half turn, 2^32 per half turn */
-    uint32_t dth = e->dphi << 1;       /* dphi < 2^30 (rattle_est_dphi()): never 0, one crossing */
-    uint32_t cnt0 = e->n;              /* samples of the current block before this call */
-    const rattle_q16_t *blk_start = s; /* the block's first sample in this call */
+    uint32_t th = e->phase << 1; /* angle within the half turn, 2^32 per half turn */
+    uint32_t dth = e->dphi << 1; /* dphi < 2^30 (rattle_est_dphi()): never 0, one crossing */
+    /* samples of the current block = cnt0 + i (mod 2^32): the block's samples before this call,
+     * then 0 - i at the sample i that opens a new block */
+    uint32_t cnt0 = e->n;
     rattle_q16_t prev = e->prev;
-    const rattle_q16_t *p = s;
-    const rattle_q16_t *const end = s + n;
-    for (; p != end; p++) {
-        const rattle_q16_t w = *p;
-        if ((uint32_t)w - lo > span) {
-            break; /* missing, low or high */
-        }
-        if ((uint32_t)(w - prev) + step > step2) {
-            break; /* |w - prev| > step_max */
+    uint32_t i = 0u;
+    for (; i < n; i++) {
+        const rattle_q16_t w = s[i];
+        /* missing, low or high; or |w - prev| > step_max */
+        if ((((uint32_t)w - lo) > span) || ((((uint32_t)w - (uint32_t)prev) + step) > step2)) {
+            break;
         }
         prev = w;
         const uint32_t next = th + dth;
@@ -123,7 +129,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
                 e->sum_xs = sxs;
                 e->sum_xx = sxx;
                 e->sum_px = spx;
-                e->n = cnt0 + (uint32_t)(p - blk_start);
+                e->n = cnt0 + i;
                 rattle_est_period_end(e);
                 e->phase0 = next >> 1;
                 sx = 0;
@@ -131,8 +137,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
                 sxs = 0;
                 sxx = 0;
                 spx = 0;
-                cnt0 = 0u;
-                blk_start = p;
+                cnt0 = 0u - i;
                 base = e->base;
                 dbase = e->base_step;
                 dth = e->dphi << 1;
@@ -140,16 +145,18 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         }
         th = next;
         /* base >= 0 (predict() keeps it in [0, speed_max]) so the shift is a floor */
-        const int32_t x = w - (int32_t)(base >> 32);
+        const int32_t x = w - (int32_t)rattle_asr64(base, RATTLE_EST_BASE_FRAC - 16u);
         base += dbase;
-        const uint32_t bin = th >> (32u - RATTLE_EST_TABLE_QBITS);
+        /* the top RATTLE_EST_TABLE_QBITS bits of th: 32 - QBITS = RATTLE_EST_TABLE_SHIFT + 1 */
+        const uint32_t bin = th >> (RATTLE_EST_TABLE_SHIFT + 1u);
         const int32_t sn = tab[bin];
         const int32_t cs = tab[bin + RATTLE_EST_TABLE_COS];
         sx += x;
         spx += sx;
         sxc += (int64_t)x * cs;
         sxs += (int64_t)x * sn;
-        sxx += (uint64_t)((int64_t)x * x) >> 6;
+        const int64_t xx = (int64_t)x * x;
+        sxx += (uint64_t)xx >> 6;
     }
     e->sum_x = sx;
     e->sum_xc = sxc;
@@ -158,16 +165,15 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     e->sum_px = spx;
     e->base = base;
     e->phase = (half << 31) | (th >> 1);
-    e->n = cnt0 + (uint32_t)(p - blk_start);
+    e->n = cnt0 + i;
     e->prev = prev;
-    const uint32_t used = (uint32_t)(p - s);
-    rattle_est_count(&e->counters.samples, used);
-    return used;
+    rattle_est_count(&e->counters.samples, i);
+    return i;
 }
 
 rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uint32_t n)
 {
-    if (!est || (!samples && n > 0u)) {
+    if ((est == NULL) || ((samples == NULL) && (n > 0u))) {
         return RATTLE_ERR_NULL;
     }
     if (est->k_phase == 0u) {
@@ -176,8 +182,8 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
     uint32_t i = 0u;
     while (i < n) { /* bounded: every pass consumes at least one sample */
         const rattle_q16_t w = samples[i];
-        if (!est->has_prev) {
-            if ((uint32_t)w - (uint32_t)est->speed_min > est->speed_span) {
+        if (est->has_prev == 0u) {
+            if (((uint32_t)w - (uint32_t)est->speed_min) > est->speed_span) {
                 bad_sample(est, w);
             } else {
                 start(est, w);
@@ -185,7 +191,7 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
             i++;
             continue;
         }
-        i += run(est, samples + i, n - i);
+        i += run(est, &samples[i], n - i);
         if (i < n) {
             bad_sample(est, samples[i]);
             i++;
@@ -196,7 +202,7 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
 
 rattle_err_t rattle_est_gap(rattle_est_t *est, uint32_t n_missing)
 {
-    if (!est) {
+    if (est == NULL) {
         return RATTLE_ERR_NULL;
     }
     if (est->k_phase == 0u) {
@@ -213,26 +219,26 @@ rattle_err_t rattle_est_gap(rattle_est_t *est, uint32_t n_missing)
 
 rattle_err_t rattle_est_reset(rattle_est_t *est)
 {
-    if (!est) {
+    if (est == NULL) {
         return RATTLE_ERR_NULL;
     }
     if (est->k_phase == 0u) {
         return RATTLE_ERR_STATE;
     }
-    rattle_est_count(&est->counters.resets, est->has_prev ? 0u : 1u);
+    rattle_est_count(&est->counters.resets, (est->has_prev != 0u) ? 0u : 1u);
     restart(est, RATTLE_EST_SETTLING);
     return RATTLE_OK;
 }
 
 rattle_err_t rattle_est_get(const rattle_est_t *est, rattle_est_out_t *out)
 {
-    if (!est || !out) {
+    if ((est == NULL) || (out == NULL)) {
         return RATTLE_ERR_NULL;
     }
     if (est->k_phase == 0u) {
         return RATTLE_ERR_STATE;
     }
-    const int valid = est->state == (uint8_t)RATTLE_EST_VALID;
+    const bool valid = est->state == (uint8_t)RATTLE_EST_VALID;
     out->omega_m = valid ? est->out_omega : 0;
     out->delta_omega = valid ? est->out_delta_omega : 0;
     out->quality = valid ? est->out_quality : 0u;

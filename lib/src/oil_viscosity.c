@@ -12,8 +12,8 @@
 #define DX_Q24           ((int64_t)4242988)      /* log2(373.15 K) - X40 */
 #define KELVIN_Q16       ((int64_t)17901158)     /* 273.15 K in Q15.16 */
 #define Z_OFFSET_Q32     ((uint64_t)3006477107u) /* 0.7 in UQ32.32 */
-#define LOG2Z_MAX_Q24    ((int64_t)120 << 24)    /* beyond: nu > 2^120 mm^2/s, overflow */
-#define LOG2Z_LINEAR_Q24 ((int64_t)31 << 24)     /* below: subtract 0.7 in UQ32.32 */
+#define LOG2Z_MAX_Q24    ((int64_t)0x78000000) /* 120 in Q24; beyond: nu > 2^120 mm^2/s, overflow */
+#define LOG2Z_LINEAR_Q24 ((int64_t)0x1F000000) /* 31 in Q24; below: subtract 0.7 in UQ32.32 */
 
 #define NU40_MIN  2000u
 #define NU40_MAX  2000000u
@@ -78,7 +78,7 @@ rattle_err_t rattle_drag_walther_line(const rattle_oil_params_t *oil, int32_t *y
     }
     /* |y100 - y40| < 2^28 (Q24 of < 16), times 2^32: < 2^60, fits int64 */
     *y40 = (int32_t)a;
-    *slope_q32 = rattle_drag_div_round((b - a) * ((int64_t)1 << 32), DX_Q24);
+    *slope_q32 = rattle_drag_div_round((b - a) * (int64_t)0x100000000LL, DX_Q24); /* 2^32 */
     return RATTLE_OK;
 }
 
@@ -94,14 +94,15 @@ rattle_err_t rattle_drag_walther_eval(int32_t y40, int64_t slope_q32, rattle_q16
     }
     /* T_K in Q16.16 is 253.15 .. 393.15 K: positive. */
     rattle_log2_t x;
-    rattle_err_t err = rattle_log2_uq((uint64_t)((int64_t)temp_c + KELVIN_Q16), 16u, &x);
+    const int64_t temp_k = (int64_t)temp_c + KELVIN_Q16;
+    rattle_err_t err = rattle_log2_uq((uint64_t)temp_k, 16u, &x);
     if (err != RATTLE_OK) {
         return err;
     }
     /* y = y40 + slope (x - x40); |x - x40| < 2^23, |slope| < 2^36 (Q32 of < 16): fits int64 */
-    int64_t y =
-        (int64_t)y40 + rattle_drag_div_round(slope_q32 * ((int64_t)x - X40_Q24), (int64_t)1 << 32);
-    if (y >= (int64_t)7 << 24) {
+    int64_t y = (int64_t)y40 +
+                rattle_drag_div_round(slope_q32 * ((int64_t)x - X40_Q24), (int64_t)0x100000000LL);
+    if (y >= (int64_t)0x7000000) {  /* 7 in Q24 */
         return RATTLE_ERR_OVERFLOW; /* log2 Z >= 128 */
     }
     uint64_t lz;
@@ -128,6 +129,7 @@ rattle_err_t rattle_drag_walther_eval(int32_t y40, int64_t slope_q32, rattle_q16
     return rattle_log2_uq(z - Z_OFFSET_Q32, 32u, log2_nu);
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 rattle_err_t rattle_oil_log2_viscosity(const rattle_oil_params_t *oil, rattle_q16_t temp_c,
                                        rattle_log2_t *log2_nu)
 {
@@ -164,13 +166,13 @@ rattle_err_t rattle_oil_viscosity(const rattle_oil_params_t *oil, rattle_q16_t t
     if (err != RATTLE_OK) {
         return err;
     }
-    if (ln >= (rattle_log2_t)16 << 24) {
+    if (ln >= (rattle_log2_t)0x10000000) { /* 16 in Q7.24 */
         *nu = UINT32_MAX;
         return RATTLE_ERR_OVERFLOW;
     }
     uint64_t v;
     err = rattle_exp2_uq(ln, RATTLE_VISC_FRAC, &v);
-    if (err != RATTLE_OK || v > UINT32_MAX) {
+    if ((err != RATTLE_OK) || (v > UINT32_MAX)) {
         *nu = UINT32_MAX;
         return RATTLE_ERR_OVERFLOW;
     }

@@ -16,15 +16,16 @@ static uint64_t load_le64(const uint8_t *data)
 
 static void store_le64(uint8_t *data, uint64_t w)
 {
-    for (unsigned i = 0; i < 8u; i++) {
-        data[i] = (uint8_t)(w >> (8u * i));
+    for (unsigned i = 0u; i < 8u; i++) {
+        unsigned sh = 8u * i; /* 0..56 */
+        data[i] = (uint8_t)(w >> sh);
     }
 }
 
 /* Mask of a signal's len (1..32) low bits. */
 static uint32_t len_mask(const rattle_codec_sig_t *s)
 {
-    return s->len >= 32u ? UINT32_MAX : (1u << s->len) - 1u;
+    return (s->len >= 32u) ? UINT32_MAX : (((uint32_t)1u << s->len) - 1u);
 }
 
 void rattle_codec_put(uint8_t *data, const rattle_codec_sig_t *s, int32_t raw)
@@ -37,32 +38,34 @@ void rattle_codec_put(uint8_t *data, const rattle_codec_sig_t *s, int32_t raw)
 int32_t rattle_codec_get(const uint8_t *data, const rattle_codec_sig_t *s)
 {
     uint32_t v = (uint32_t)(load_le64(data) >> s->start) & len_mask(s);
-    if (s->is_signed && s->len < 32u) {
-        uint32_t sign = 1u << (s->len - 1u);
-        return (int32_t)(v ^ sign) - (int32_t)sign; /* sign-extend; both fit in 31 bits */
+    if (s->is_signed && (s->len < 32u)) {
+        uint32_t sign = (uint32_t)1u << (s->len - 1u); /* len 1..31 */
+        uint32_t flipped = v ^ sign;
+        return (int32_t)flipped - (int32_t)sign; /* sign-extend; both fit in 31 bits */
     }
     return (int32_t)v;
 }
 /* round(n / d) with ties away from zero, d > 0, |n| < 2^63. */
-static int64_t div_round(int64_t n, int64_t d)
+static int64_t codec_div_round(int64_t n, int64_t d)
 {
-    uint64_t mag = n >= 0 ? (uint64_t)n : (uint64_t)0 - (uint64_t)n;
+    uint64_t mag = (n >= 0) ? (uint64_t)n : ((uint64_t)0 - (uint64_t)n);
     uint64_t half = (uint64_t)d / 2u;
     uint64_t q;
-    if ((uint64_t)d <= UINT32_MAX && mag <= UINT32_MAX - half) {
+    if (((uint64_t)d <= UINT32_MAX) && (mag <= (UINT32_MAX - half))) {
         /* same quotient with the 32-bit divider (no 64-bit division helper); covers every
          * decode of the current DBC and ordinary encodes */
-        q = (uint32_t)(mag + half) / (uint32_t)d;
+        uint32_t q32 = (uint32_t)(mag + half) / (uint32_t)d;
+        q = q32;
     } else {
         q = (mag + half) / (uint64_t)d;
     }
-    return n >= 0 ? (int64_t)q : -(int64_t)q;
+    return (n >= 0) ? (int64_t)q : -(int64_t)q;
 }
 
 int32_t rattle_codec_q16_to_raw(rattle_q16_t v, const rattle_codec_sig_t *s, uint32_t *sat,
                                 uint32_t bit)
 {
-    int64_t raw = div_round((int64_t)v * s->den, (int64_t)s->num * 65536);
+    int64_t raw = codec_div_round((int64_t)v * s->den, (int64_t)s->num * 65536);
     if (raw < s->raw_min) {
         *sat |= bit;
         return s->raw_min;
@@ -76,7 +79,7 @@ int32_t rattle_codec_q16_to_raw(rattle_q16_t v, const rattle_codec_sig_t *s, uin
 
 rattle_q16_t rattle_codec_raw_to_q16(int32_t raw, const rattle_codec_sig_t *s)
 {
-    int64_t q = div_round((int64_t)raw * s->num * 65536, s->den);
+    int64_t q = codec_div_round((int64_t)raw * s->num * 65536, s->den);
     if (q > INT32_MAX) {
         return INT32_MAX;
     }

@@ -45,7 +45,7 @@ static rattle_err_t decode_slot(const rattle_can_frame_t *frame, rattle_codec_ms
 rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx, const rattle_can_frame_t *frame,
                                  rattle_codec_msg_t *out)
 {
-    if (frame == NULL || out == NULL) {
+    if ((frame == NULL) || (out == NULL)) {
         return RATTLE_ERR_NULL;
     }
     clear_msg(out);
@@ -65,7 +65,7 @@ rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx, const rattle_can_frame_t
         out->e2e = rattle_e2e_p2_check(cfg, &rx->e2e[slot], frame->data, frame->len);
         out->lost = rx->e2e[slot].lost;
     } else {
-        out->e2e = rattle_e2e_p2_crc(cfg, frame->data, frame->len) == frame->data[0]
+        out->e2e = (rattle_e2e_p2_crc(cfg, frame->data, frame->len) == frame->data[0])
                        ? RATTLE_E2E_P2_OK
                        : RATTLE_E2E_P2_WRONG_CRC;
     }

@@ -8,7 +8,7 @@ static const rattle_codec_sig_t sig_cnt[DG_NUM] = {
     RATTLE_L_DIAGNOSTICS_REJ_RANGE,   RATTLE_L_DIAGNOSTICS_GAPS,
     RATTLE_L_DIAGNOSTICS_STALE_EVENTS};
 
-static uint32_t *field(rattle_msg_diagnostics_t *m, unsigned i)
+static uint32_t *dg_field(rattle_msg_diagnostics_t *m, unsigned i)
 {
     switch (i) {
     case 0u:
@@ -31,7 +31,7 @@ static uint32_t *field(rattle_msg_diagnostics_t *m, unsigned i)
 rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m, uint8_t counter,
                                              rattle_can_frame_t *frame, uint32_t *sat)
 {
-    if (m == NULL || frame == NULL) {
+    if ((m == NULL) || (frame == NULL)) {
         return RATTLE_ERR_NULL;
     }
     if (sat != NULL) {
@@ -44,8 +44,9 @@ rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m, 
     rattle_msg_diagnostics_t v = *m;
     rattle_codec_frame_begin(frame, RATTLE_CODEC_SLOT_DIAGNOSTICS);
     for (unsigned i = 0; i < DG_NUM; i++) {
-        uint32_t mask = (1u << sig_cnt[i].len) - 1u;
-        rattle_codec_put(frame->data, &sig_cnt[i], (int32_t)(*field(&v, i) & mask));
+        uint32_t mask = (1u << sig_cnt[i].len) - 1u; /* len 4..8 */
+        uint32_t cnt = *dg_field(&v, i) & mask;
+        rattle_codec_put(frame->data, &sig_cnt[i], (int32_t)cnt);
     }
     return rattle_codec_frame_end(frame, RATTLE_CODEC_SLOT_DIAGNOSTICS, counter);
 }
@@ -53,7 +54,7 @@ rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m, 
 rattle_err_t rattle_codec_decode_diagnostics(const rattle_can_frame_t *frame,
                                              rattle_msg_diagnostics_t *m, uint8_t *counter)
 {
-    if (frame == NULL || m == NULL) {
+    if ((frame == NULL) || (m == NULL)) {
         return RATTLE_ERR_NULL;
     }
     rattle_msg_diagnostics_t out = {0};
@@ -73,7 +74,7 @@ rattle_err_t rattle_codec_unpack_diagnostics(const rattle_can_frame_t *frame,
 {
     rattle_msg_diagnostics_t out = {0};
     for (unsigned i = 0; i < DG_NUM; i++) {
-        *field(&out, i) = (uint32_t)rattle_codec_get(frame->data, &sig_cnt[i]);
+        *dg_field(&out, i) = (uint32_t)rattle_codec_get(frame->data, &sig_cnt[i]);
     }
     *m = out;
     return RATTLE_OK;

@@ -5,13 +5,13 @@ static const rattle_codec_sig_t sig_state = RATTLE_L_ESTIMATOR_STATUS_EST_STATE;
 static const rattle_codec_sig_t sig_periods = RATTLE_L_ESTIMATOR_STATUS_PERIODS;
 
 #define ES_NUM 3u
-static const rattle_codec_sig_t sig_num[ES_NUM] = {RATTLE_L_ESTIMATOR_STATUS_OMEGA_M,
-                                                   RATTLE_L_ESTIMATOR_STATUS_DELTA_OMEGA,
-                                                   RATTLE_L_ESTIMATOR_STATUS_QUALITY};
-static const uint8_t valid_bit[ES_NUM] = {
+static const rattle_codec_sig_t es_sig_num[ES_NUM] = {RATTLE_L_ESTIMATOR_STATUS_OMEGA_M,
+                                                      RATTLE_L_ESTIMATOR_STATUS_DELTA_OMEGA,
+                                                      RATTLE_L_ESTIMATOR_STATUS_QUALITY};
+static const uint8_t es_valid_bit[ES_NUM] = {
     RATTLE_CODEC_ES_VALID_OMEGA_M, RATTLE_CODEC_ES_VALID_DELTA, RATTLE_CODEC_ES_VALID_QUALITY};
 
-static rattle_q16_t *field(rattle_msg_estimator_status_t *m, unsigned i)
+static rattle_q16_t *es_field(rattle_msg_estimator_status_t *m, unsigned i)
 {
     switch (i) {
     case 0u:
@@ -27,13 +27,13 @@ rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_sta
                                                   uint8_t counter, rattle_can_frame_t *frame,
                                                   uint32_t *sat)
 {
-    if (m == NULL || frame == NULL) {
+    if ((m == NULL) || (frame == NULL)) {
         return RATTLE_ERR_NULL;
     }
     if (sat != NULL) {
         *sat = 0u;
     }
-    if (counter > 15u || m->state > (uint8_t)sig_state.raw_max) {
+    if ((counter > 15u) || (m->state > (uint8_t)sig_state.raw_max)) {
         frame->len = 0u;
         return RATTLE_ERR_ABOVE_MAX;
     }
@@ -43,10 +43,10 @@ rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_sta
     rattle_codec_put(frame->data, &sig_state, (int32_t)m->state);
     rattle_codec_put(frame->data, &sig_periods, (int32_t)m->periods);
     for (unsigned i = 0; i < ES_NUM; i++) {
-        int32_t raw = (m->valid & valid_bit[i]) != 0u
-                          ? rattle_codec_q16_to_raw(*field(&v, i), &sig_num[i], &s, 1u << i)
-                          : sig_num[i].na;
-        rattle_codec_put(frame->data, &sig_num[i], raw);
+        int32_t raw = ((m->valid & es_valid_bit[i]) != 0u)
+                          ? rattle_codec_q16_to_raw(*es_field(&v, i), &es_sig_num[i], &s, 1u << i)
+                          : es_sig_num[i].na;
+        rattle_codec_put(frame->data, &es_sig_num[i], raw);
     }
     rattle_err_t e = rattle_codec_frame_end(frame, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, counter);
     if (sat != NULL) {
@@ -55,14 +55,14 @@ rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_sta
     if (e != RATTLE_OK) {
         return e;
     }
-    return s != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
+    return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }
 
 rattle_err_t rattle_codec_decode_estimator_status(const rattle_can_frame_t *frame,
                                                   rattle_msg_estimator_status_t *m,
                                                   uint8_t *counter)
 {
-    if (frame == NULL || m == NULL) {
+    if ((frame == NULL) || (m == NULL)) {
         return RATTLE_ERR_NULL;
     }
     rattle_msg_estimator_status_t out = {0};
@@ -91,16 +91,16 @@ rattle_err_t rattle_codec_unpack_estimator_status(const rattle_can_frame_t *fram
     out.state = (uint8_t)st;
     out.periods = (uint8_t)rattle_codec_get(frame->data, &sig_periods);
     for (unsigned i = 0; i < ES_NUM; i++) {
-        int32_t raw = rattle_codec_get(frame->data, &sig_num[i]);
-        if (raw == sig_num[i].na) {
+        int32_t raw = rattle_codec_get(frame->data, &es_sig_num[i]);
+        if (raw == es_sig_num[i].na) {
             continue;
         }
-        e = rattle_codec_range(raw, &sig_num[i]);
+        e = rattle_codec_range(raw, &es_sig_num[i]);
         if (e != RATTLE_OK) {
             return e;
         }
-        *field(&out, i) = rattle_codec_raw_to_q16(raw, &sig_num[i]);
-        out.valid |= valid_bit[i];
+        *es_field(&out, i) = rattle_codec_raw_to_q16(raw, &es_sig_num[i]);
+        out.valid |= es_valid_bit[i];
     }
     *m = out;
     return RATTLE_OK;

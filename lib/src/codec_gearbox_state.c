@@ -9,14 +9,14 @@ static const rattle_codec_sig_t sig_oil = RATTLE_L_GEARBOX_STATE_OIL_TEMP;
 rattle_err_t rattle_codec_encode_gearbox_state(const rattle_msg_gearbox_state_t *m, uint8_t counter,
                                                rattle_can_frame_t *frame, uint32_t *sat)
 {
-    if (m == NULL || frame == NULL) {
+    if ((m == NULL) || (frame == NULL)) {
         return RATTLE_ERR_NULL;
     }
     uint32_t s = 0u;
     if (sat != NULL) {
         *sat = 0u;
     }
-    if (counter > 15u || m->trans_state > (uint8_t)sig_trans.raw_max) {
+    if ((counter > 15u) || (m->trans_state > (uint8_t)sig_trans.raw_max)) {
         frame->len = 0u;
         return RATTLE_ERR_ABOVE_MAX;
     }
@@ -34,10 +34,10 @@ rattle_err_t rattle_codec_encode_gearbox_state(const rattle_msg_gearbox_state_t 
     if (e != RATTLE_OK) {
         return e;
     }
-    return s != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
+    return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }
 
-static void clear(rattle_msg_gearbox_state_t *m)
+static void gs_clear(rattle_msg_gearbox_state_t *m)
 {
     m->oil_temp = 0;
     m->oil_temp_valid = false;
@@ -49,10 +49,10 @@ static void clear(rattle_msg_gearbox_state_t *m)
 rattle_err_t rattle_codec_decode_gearbox_state(const rattle_can_frame_t *frame,
                                                rattle_msg_gearbox_state_t *m, uint8_t *counter)
 {
-    if (frame == NULL || m == NULL) {
+    if ((frame == NULL) || (m == NULL)) {
         return RATTLE_ERR_NULL;
     }
-    clear(m);
+    gs_clear(m);
     rattle_err_t e = rattle_codec_frame_check(frame, RATTLE_CODEC_SLOT_GEARBOX_STATE);
     if (e != RATTLE_OK) {
         return e;
@@ -66,12 +66,11 @@ rattle_err_t rattle_codec_decode_gearbox_state(const rattle_can_frame_t *frame,
 rattle_err_t rattle_codec_unpack_gearbox_state(const rattle_can_frame_t *frame,
                                                rattle_msg_gearbox_state_t *m)
 {
-    clear(m);
-    rattle_err_t e;
+    gs_clear(m);
     int32_t raw = rattle_codec_get(frame->data, &sig_oil);
-    bool valid = raw != sig_oil.na;
+    bool valid = (raw != sig_oil.na);
     if (valid) {
-        e = rattle_codec_range(raw, &sig_oil);
+        rattle_err_t e = rattle_codec_range(raw, &sig_oil);
         if (e != RATTLE_OK) {
             return e;
         }

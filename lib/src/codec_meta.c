@@ -25,28 +25,29 @@ rattle_err_t rattle_codec_slot_of(uint32_t id, rattle_codec_slot_t *slot)
     return RATTLE_ERR_UNKNOWN_ID;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 uint32_t rattle_codec_id_of(rattle_codec_slot_t slot)
 {
     const rattle_codec_slot_info_t *si = rattle_codec_slot_info(slot);
-    return si != NULL ? si->id : 0xFFFFFFFFu;
+    return (si != NULL) ? si->id : 0xFFFFFFFFu;
 }
 
 uint16_t rattle_codec_cycle_ms(rattle_codec_slot_t slot)
 {
     const rattle_codec_slot_info_t *si = rattle_codec_slot_info(slot);
-    return si != NULL ? si->cycle_ms : 0u;
+    return (si != NULL) ? si->cycle_ms : 0u;
 }
 
 const rattle_e2e_p2_config_t *rattle_codec_e2e_config(rattle_codec_slot_t slot)
 {
     const rattle_codec_slot_info_t *si = rattle_codec_slot_info(slot);
-    return si != NULL ? &si->e2e : NULL;
+    return (si != NULL) ? &si->e2e : NULL;
 }
 
 const char *rattle_codec_name(rattle_codec_slot_t slot)
 {
     const rattle_codec_slot_info_t *si = rattle_codec_slot_info(slot);
-    return si != NULL ? si->name : "?";
+    return (si != NULL) ? si->name : "?";
 }
 
 rattle_err_t rattle_codec_rx_init(rattle_codec_rx_t *rx)
@@ -86,7 +87,7 @@ rattle_err_t rattle_codec_frame_end(rattle_can_frame_t *frame, rattle_codec_slot
 rattle_err_t rattle_codec_frame_check(const rattle_can_frame_t *frame, rattle_codec_slot_t slot)
 {
     const rattle_codec_slot_info_t *si = rattle_codec_slot_info(slot);
-    if (si == NULL || frame->id != si->id) {
+    if ((si == NULL) || (frame->id != si->id)) {
         return RATTLE_ERR_UNKNOWN_ID;
     }
     if (frame->len != si->e2e.data_length) {

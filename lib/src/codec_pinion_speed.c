@@ -8,14 +8,14 @@ static const rattle_codec_sig_t sig_speed[RATTLE_CODEC_SPEED_SAMPLES] = {
 rattle_err_t rattle_codec_encode_pinion_speed(const rattle_msg_pinion_speed_t *m,
                                               rattle_can_frame_t *frame, uint32_t *sat)
 {
-    if (m == NULL || frame == NULL) {
+    if ((m == NULL) || (frame == NULL)) {
         return RATTLE_ERR_NULL;
     }
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, RATTLE_CODEC_SLOT_PINION_SPEED);
     rattle_codec_put(frame->data, &sig_seq, (int32_t)(m->seq >> 4));
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
-        int32_t raw = m->speed[i] == RATTLE_SAMPLE_MISSING
+        int32_t raw = (m->speed[i] == RATTLE_SAMPLE_MISSING)
                           ? sig_speed[i].na
                           : rattle_codec_q16_to_raw(m->speed[i], &sig_speed[i], &s, 1u << i);
         rattle_codec_put(frame->data, &sig_speed[i], raw);
@@ -28,10 +28,10 @@ rattle_err_t rattle_codec_encode_pinion_speed(const rattle_msg_pinion_speed_t *m
     if (e != RATTLE_OK) {
         return e;
     }
-    return s != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
+    return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }
 
-static void clear(rattle_msg_pinion_speed_t *m)
+static void ps_clear(rattle_msg_pinion_speed_t *m)
 {
     m->seq = 0u;
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
@@ -42,10 +42,10 @@ static void clear(rattle_msg_pinion_speed_t *m)
 rattle_err_t rattle_codec_decode_pinion_speed(const rattle_can_frame_t *frame,
                                               rattle_msg_pinion_speed_t *m)
 {
-    if (frame == NULL || m == NULL) {
+    if ((frame == NULL) || (m == NULL)) {
         return RATTLE_ERR_NULL;
     }
-    clear(m);
+    ps_clear(m);
     rattle_err_t e = rattle_codec_frame_check(frame, RATTLE_CODEC_SLOT_PINION_SPEED);
     if (e != RATTLE_OK) {
         return e;
@@ -56,10 +56,11 @@ rattle_err_t rattle_codec_decode_pinion_speed(const rattle_can_frame_t *frame,
 rattle_err_t rattle_codec_unpack_pinion_speed(const rattle_can_frame_t *frame,
                                               rattle_msg_pinion_speed_t *m)
 {
-    clear(m);
+    ps_clear(m);
     rattle_err_t e;
     rattle_msg_pinion_speed_t out;
-    out.seq = (uint8_t)((rattle_codec_get(frame->data, &sig_seq) << 4) | (frame->data[1] & 0x0F));
+    uint32_t seq_hi = (uint32_t)rattle_codec_get(frame->data, &sig_seq); /* 0..15 */
+    out.seq = (uint8_t)((seq_hi << 4) | ((uint32_t)frame->data[1] & 0x0Fu));
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
         int32_t raw = rattle_codec_get(frame->data, &sig_speed[i]);
         if (raw == sig_speed[i].na) {

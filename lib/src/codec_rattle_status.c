@@ -7,13 +7,13 @@ static const rattle_codec_sig_t sig_valid = RATTLE_L_RATTLE_STATUS_STATUS_VALID;
 
 /* The numeric fields in saturation-bit order, with their validity bit. */
 #define RS_NUM 4u
-static const rattle_codec_sig_t sig_num[RS_NUM] = {
+static const rattle_codec_sig_t rs_sig_num[RS_NUM] = {
     RATTLE_L_RATTLE_STATUS_RMS_LEVEL, RATTLE_L_RATTLE_STATUS_INDEX, RATTLE_L_RATTLE_STATUS_LEVEL_DB,
     RATTLE_L_RATTLE_STATUS_VD};
-static const uint8_t valid_bit[RS_NUM] = {RATTLE_CODEC_RS_VALID_RMS, RATTLE_CODEC_RS_VALID_INDEX,
-                                          RATTLE_CODEC_RS_VALID_DB, RATTLE_CODEC_RS_VALID_VD};
+static const uint8_t rs_valid_bit[RS_NUM] = {RATTLE_CODEC_RS_VALID_RMS, RATTLE_CODEC_RS_VALID_INDEX,
+                                             RATTLE_CODEC_RS_VALID_DB, RATTLE_CODEC_RS_VALID_VD};
 
-static rattle_q16_t *field(rattle_msg_rattle_status_t *m, unsigned i)
+static rattle_q16_t *rs_field(rattle_msg_rattle_status_t *m, unsigned i)
 {
     switch (i) {
     case 0u:
@@ -30,21 +30,21 @@ static rattle_q16_t *field(rattle_msg_rattle_status_t *m, unsigned i)
 rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t *m, uint8_t counter,
                                                rattle_can_frame_t *frame, uint32_t *sat)
 {
-    if (m == NULL || frame == NULL) {
+    if ((m == NULL) || (frame == NULL)) {
         return RATTLE_ERR_NULL;
     }
     if (sat != NULL) {
         *sat = 0u;
     }
     bool status_valid = (m->valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u;
-    if (counter > 15u || m->pair >= RATTLE_CODEC_PAIRS ||
-        (status_valid && m->impact_class > (uint8_t)RATTLE_CODEC_IMPACT_DOUBLE)) {
+    if ((counter > 15u) || (m->pair >= RATTLE_CODEC_PAIRS) ||
+        (status_valid && (m->impact_class > (uint8_t)RATTLE_CODEC_IMPACT_DOUBLE))) {
         frame->len = 0u;
         return RATTLE_ERR_ABOVE_MAX;
     }
-    rattle_codec_slot_t slot =
-        (rattle_codec_slot_t)((unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + m->pair);
-    rattle_msg_rattle_status_t v = *m; /* non-const copy for field() */
+    unsigned slot_n = (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + m->pair;
+    rattle_codec_slot_t slot = (rattle_codec_slot_t)slot_n;
+    rattle_msg_rattle_status_t v = *m; /* non-const copy for rs_field() */
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, slot);
     rattle_codec_put(frame->data, &sig_valid, status_valid ? 1 : 0);
@@ -52,10 +52,10 @@ rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t 
     rattle_codec_put(frame->data, &sig_class,
                      status_valid ? (int32_t)m->impact_class : (int32_t)RATTLE_CODEC_IMPACT_NA);
     for (unsigned i = 0; i < RS_NUM; i++) {
-        int32_t raw = (m->valid & valid_bit[i]) != 0u
-                          ? rattle_codec_q16_to_raw(*field(&v, i), &sig_num[i], &s, 1u << i)
-                          : sig_num[i].na;
-        rattle_codec_put(frame->data, &sig_num[i], raw);
+        int32_t raw = ((m->valid & rs_valid_bit[i]) != 0u)
+                          ? rattle_codec_q16_to_raw(*rs_field(&v, i), &rs_sig_num[i], &s, 1u << i)
+                          : rs_sig_num[i].na;
+        rattle_codec_put(frame->data, &rs_sig_num[i], raw);
     }
     rattle_err_t e = rattle_codec_frame_end(frame, slot, counter);
     if (sat != NULL) {
@@ -64,20 +64,20 @@ rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t 
     if (e != RATTLE_OK) {
         return e;
     }
-    return s != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
+    return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }
 
 rattle_err_t rattle_codec_decode_rattle_status(const rattle_can_frame_t *frame,
                                                rattle_msg_rattle_status_t *m, uint8_t *counter)
 {
-    if (frame == NULL || m == NULL) {
+    if ((frame == NULL) || (m == NULL)) {
         return RATTLE_ERR_NULL;
     }
     rattle_msg_rattle_status_t out = {0};
     *m = out;
     rattle_codec_slot_t slot;
     rattle_err_t e = rattle_codec_slot_of(frame->id, &slot);
-    if (e != RATTLE_OK || slot < RATTLE_CODEC_SLOT_RATTLE_STATUS_0) {
+    if ((e != RATTLE_OK) || (slot < RATTLE_CODEC_SLOT_RATTLE_STATUS_0)) {
         return RATTLE_ERR_UNKNOWN_ID;
     }
     e = rattle_codec_frame_check(frame, slot);
@@ -108,16 +108,16 @@ rattle_err_t rattle_codec_unpack_rattle_status(const rattle_can_frame_t *frame, 
         out.rattle = rattle_codec_get(frame->data, &sig_flag) != 0;
     }
     for (unsigned i = 0; i < RS_NUM; i++) {
-        int32_t raw = rattle_codec_get(frame->data, &sig_num[i]);
-        if (raw == sig_num[i].na) {
+        int32_t raw = rattle_codec_get(frame->data, &rs_sig_num[i]);
+        if (raw == rs_sig_num[i].na) {
             continue;
         }
-        e = rattle_codec_range(raw, &sig_num[i]);
+        e = rattle_codec_range(raw, &rs_sig_num[i]);
         if (e != RATTLE_OK) {
             return e;
         }
-        *field(&out, i) = rattle_codec_raw_to_q16(raw, &sig_num[i]);
-        out.valid |= valid_bit[i];
+        *rs_field(&out, i) = rattle_codec_raw_to_q16(raw, &rs_sig_num[i]);
+        out.valid |= rs_valid_bit[i];
     }
     *m = out;
     return RATTLE_OK;

@@ -5,7 +5,7 @@
 
 uint8_t rattle_e2e_p2_crc(const rattle_e2e_p2_config_t *cfg, const uint8_t *data, uint8_t len)
 {
-    if (cfg == NULL || data == NULL || len < P2_MIN_LEN) {
+    if ((cfg == NULL) || (data == NULL) || (len < P2_MIN_LEN)) {
         return 0u;
     }
     uint8_t counter = (uint8_t)(data[1] & 0x0Fu);
@@ -36,10 +36,10 @@ rattle_err_t rattle_e2e_p2_rx_init(rattle_e2e_p2_rx_t *rx, uint8_t max_delta)
 rattle_err_t rattle_e2e_p2_protect(const rattle_e2e_p2_config_t *cfg, uint8_t counter,
                                    uint8_t *data, uint8_t len)
 {
-    if (cfg == NULL || data == NULL) {
+    if ((cfg == NULL) || (data == NULL)) {
         return RATTLE_ERR_NULL;
     }
-    if (len != cfg->data_length || len < P2_MIN_LEN || len > 8u) {
+    if ((len != cfg->data_length) || (len < P2_MIN_LEN) || (len > 8u)) {
         return RATTLE_ERR_LENGTH;
     }
     if (counter > 15u) {
@@ -53,7 +53,7 @@ rattle_err_t rattle_e2e_p2_protect(const rattle_e2e_p2_config_t *cfg, uint8_t co
 rattle_e2e_p2_status_t rattle_e2e_p2_check(const rattle_e2e_p2_config_t *cfg,
                                            rattle_e2e_p2_rx_t *rx, const uint8_t *data, uint8_t len)
 {
-    if (cfg == NULL || rx == NULL) {
+    if ((cfg == NULL) || (rx == NULL)) {
         return RATTLE_E2E_P2_WRONG_CRC;
     }
     rx->lost = 0u;
@@ -61,8 +61,8 @@ rattle_e2e_p2_status_t rattle_e2e_p2_check(const rattle_e2e_p2_config_t *cfg,
         rx->status = RATTLE_E2E_P2_NO_NEW_DATA;
         return rx->status;
     }
-    if (len != cfg->data_length || len < P2_MIN_LEN || len > 8u ||
-        rattle_e2e_p2_crc(cfg, data, len) != data[0]) {
+    if ((len != cfg->data_length) || (len < P2_MIN_LEN) || (len > 8u) ||
+        (rattle_e2e_p2_crc(cfg, data, len) != data[0])) {
         rx->status = RATTLE_E2E_P2_WRONG_CRC;
         return rx->status;
     }
@@ -94,8 +94,8 @@ rattle_e2e_p2_status_t rattle_e2e_p2_check(const rattle_e2e_p2_config_t *cfg,
 
 bool rattle_e2e_p2_usable(rattle_e2e_p2_status_t st)
 {
-    return st == RATTLE_E2E_P2_OK || st == RATTLE_E2E_P2_OK_SOME_LOST ||
-           st == RATTLE_E2E_P2_INITIAL;
+    return (st == RATTLE_E2E_P2_OK) || (st == RATTLE_E2E_P2_OK_SOME_LOST) ||
+           (st == RATTLE_E2E_P2_INITIAL);
 }
 
 rattle_err_t rattle_e2e_p2_err(rattle_e2e_p2_status_t st)

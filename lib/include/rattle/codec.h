@@ -199,12 +199,15 @@ typedef struct rattle_codec_msg {
     uint8_t counter;            /* E2E alive counter 0..15 */
     rattle_e2e_p2_status_t e2e; /* E2E receiver status of this frame */
     uint8_t lost;               /* frames lost just before this one per the E2E counter */
+    /* tagged by slot: only the member of that message is written or read */
+    /* cppcheck-suppress misra-c2012-19.2 ; DEV-011 */
     union {
         rattle_msg_pinion_speed_t pinion_speed;
         rattle_msg_gearbox_state_t gearbox_state;
         rattle_msg_rattle_status_t rattle_status;
         rattle_msg_estimator_status_t estimator_status;
         rattle_msg_diagnostics_t diagnostics;
+        /* cppcheck-suppress misra-c2012-19.2 ; DEV-011 */
     } u;
 } rattle_codec_msg_t;
 

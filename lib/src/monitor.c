@@ -1,9 +1,10 @@
 /* The monitor: one estimator, N gear pairs in caller storage, one report per pair. */
 #include "rattle/monitor.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
-static rattle_err_t fail(rattle_diag_t *diag, rattle_field_t f, rattle_err_t why, unsigned i)
+static rattle_err_t mon_fail(rattle_diag_t *diag, rattle_field_t f, rattle_err_t why, unsigned i)
 {
     if (diag != NULL) {
         diag->field = f;
@@ -32,18 +33,18 @@ static void pair_start(rattle_pair_t *p)
 rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_config_t *cfg,
                                  rattle_pair_t *pairs, uint8_t n_pairs, rattle_diag_t *diag)
 {
-    if (mon == NULL || cfg == NULL || pairs == NULL) {
+    if ((mon == NULL) || (cfg == NULL) || (pairs == NULL)) {
         if (mon != NULL) {
             mon_zero(mon);
         }
-        return fail(diag, RATTLE_FIELD_NONE, RATTLE_ERR_NULL, 0u);
+        return mon_fail(diag, RATTLE_FIELD_NONE, RATTLE_ERR_NULL, 0u);
     }
     mon_zero(mon);
-    if (n_pairs == 0u || n_pairs > RATTLE_CALIB_MAX_PAIRS) {
-        return fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
+    if ((n_pairs == 0u) || (n_pairs > RATTLE_CALIB_MAX_PAIRS)) {
+        return mon_fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
     }
     if ((cfg->params == NULL) == (cfg->calib == NULL)) {
-        return fail(diag, RATTLE_FIELD_CALIBRATION, RATTLE_ERR_INCONSISTENT, 0u);
+        return mon_fail(diag, RATTLE_FIELD_CALIBRATION, RATTLE_ERR_INCONSISTENT, 0u);
     }
     rattle_err_t e;
     const rattle_est_config_t *est = &cfg->est;
@@ -53,7 +54,7 @@ rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_con
             return e;
         }
         if (cfg->calib->n_pairs != n_pairs) {
-            return fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
+            return mon_fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
         }
         est = &cfg->calib->est;
         mon->oil = cfg->calib->oil;
@@ -61,7 +62,7 @@ rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_con
             pairs[i].coef = cfg->calib->pair[i];
         }
     } else {
-        int model = 0;
+        bool model = false;
         for (unsigned i = 0u; i < n_pairs; i++) {
             e = rattle_gear_coef_init(&cfg->params[i], &pairs[i].coef, diag);
             if (e != RATTLE_OK) {
@@ -70,13 +71,15 @@ rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_con
                 }
                 return e;
             }
-            model |= (cfg->params[i].drag.mode == (uint8_t)RATTLE_DRAG_MODEL);
+            if (cfg->params[i].drag.mode == (uint8_t)RATTLE_DRAG_MODEL) {
+                model = true;
+            }
         }
         if (model) {
             rattle_diag_t dd;
             e = rattle_oil_check(&cfg->oil, &dd);
             if (e != RATTLE_OK) {
-                return fail(diag, dd.field, dd.why, 0u);
+                return mon_fail(diag, dd.field, dd.why, 0u);
             }
         }
         mon->oil = cfg->oil;
@@ -84,7 +87,7 @@ rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_con
     rattle_diag_t de = {RATTLE_FIELD_NONE, RATTLE_OK, 0u};
     e = rattle_est_init(&mon->est, est, &de);
     if (e != RATTLE_OK) {
-        return fail(diag, de.field, de.why, 0u);
+        return mon_fail(diag, de.field, de.why, 0u);
     }
     for (unsigned i = 0u; i < n_pairs; i++) {
         pair_start(&pairs[i]);
@@ -93,7 +96,7 @@ rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_con
     mon->n_pairs = n_pairs;
     mon->half_order = rattle_est_half_order(est);
     mon->initialized = 1u;
-    return fail(diag, RATTLE_FIELD_NONE, RATTLE_OK, 0u);
+    return mon_fail(diag, RATTLE_FIELD_NONE, RATTLE_OK, 0u);
 }
 
 static rattle_err_t usable(const rattle_monitor_t *mon)
@@ -129,7 +132,7 @@ rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon, rattle_q16_t temp_c_q
 
 static int state_ok(uint8_t s)
 {
-    return s == (uint8_t)RATTLE_TRANS_NEUTRAL || s == (uint8_t)RATTLE_TRANS_IN_GEAR;
+    return (s == (uint8_t)RATTLE_TRANS_NEUTRAL) || (s == (uint8_t)RATTLE_TRANS_IN_GEAR);
 }
 
 rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon, uint8_t trans_state)
@@ -139,18 +142,19 @@ rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon, uint8_t trans_state
         return e;
     }
     rattle_err_t ret = RATTLE_OK;
-    if (trans_state > (uint8_t)RATTLE_TRANS_INVALID) {
-        trans_state = (uint8_t)RATTLE_TRANS_INVALID;
+    uint8_t st = trans_state;
+    if (st > (uint8_t)RATTLE_TRANS_INVALID) {
+        st = (uint8_t)RATTLE_TRANS_INVALID;
         ret = RATTLE_ERR_ABOVE_MAX;
     }
-    if (trans_state != mon->trans_state) {
-        if (state_ok(trans_state) != state_ok(mon->trans_state)) {
+    if (st != mon->trans_state) {
+        if (state_ok(st) != state_ok(mon->trans_state)) {
             (void)rattle_est_reset(&mon->est);
         }
         if (mon->state_changes != UINT32_MAX) {
             mon->state_changes++;
         }
-        mon->trans_state = trans_state;
+        mon->trans_state = st;
     }
     return ret;
 }
@@ -181,7 +185,7 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
     in.delta_omega = eo.delta_omega;
     in.half_order = mon->half_order;
     in.oil_temp = mon->oil_temp;
-    in.speed_valid = (ee == RATTLE_OK && eo.state == (uint8_t)RATTLE_EST_VALID) ? 1u : 0u;
+    in.speed_valid = ((ee == RATTLE_OK) && (eo.state == (uint8_t)RATTLE_EST_VALID)) ? 1u : 0u;
     in.oil_valid = mon->oil_valid;
     in.state_ok = (uint8_t)state_ok(mon->trans_state);
     in.reserved = 0u;
@@ -200,7 +204,7 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
         if ((reports[i].valid & need) != need) {
             inc(&p->invalid);
         }
-        if (ret == RATTLE_OK && r != RATTLE_OK) {
+        if ((ret == RATTLE_OK) && (r != RATTLE_OK)) {
             ret = r;
         }
     }

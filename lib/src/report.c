@@ -1,6 +1,7 @@
 /* One full per-pair update: speeds, drag, Eq. 8 flag, impact class, v_d, RMS, index, dB. */
 #include "rattle/report.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "wide.h"
@@ -21,10 +22,11 @@ static rattle_err_t first(rattle_err_t have, rattle_err_t e)
     return (have != RATTLE_OK) ? have : e;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 rattle_err_t rattle_report_severity(const rattle_gear_coef_t *coef, rattle_log2_t log2_v_d,
                                     rattle_report_t *rep)
 {
-    if (coef == NULL || rep == NULL) {
+    if ((coef == NULL) || (rep == NULL)) {
         return RATTLE_ERR_NULL;
     }
     rep->valid &= ~(RATTLE_REPORT_V_RMS | RATTLE_REPORT_V_INDEX | RATTLE_REPORT_V_DB);
@@ -33,13 +35,14 @@ rattle_err_t rattle_report_severity(const rattle_gear_coef_t *coef, rattle_log2_
     rep->level_db = 0;
     rep->log2_rms = INT32_MIN;
     int64_t l = (int64_t)log2_v_d + coef->log2_omega_n_g;
-    if (l >= ((int64_t)32 << 24)) {
+    if (l >= ((int64_t)32 * RATTLE_LOG2_ONE)) {
         rep->rms = UINT64_MAX;
         rep->status |= RATTLE_REPORT_S_SATURATED;
         return RATTLE_ERR_OVERFLOW;
     }
-    if (l < (-((int64_t)64 << 24))) {
-        l = -((int64_t)64 << 24); /* below 5e-20 m/s^2: rms is 0 in UQ32.32, the log2 stays exact */
+    if (l < -((int64_t)64 * RATTLE_LOG2_ONE)) {
+        /* below 5e-20 m/s^2: rms is 0 in UQ32.32, the log2 stays exact */
+        l = -((int64_t)64 * RATTLE_LOG2_ONE);
     }
     rep->log2_rms = (rattle_log2_t)l;
     uint64_t rms = 0u;
@@ -48,7 +51,7 @@ rattle_err_t rattle_report_severity(const rattle_gear_coef_t *coef, rattle_log2_
     rep->valid |= RATTLE_REPORT_V_RMS;
     int64_t rel = l - coef->log2_rms_ref; /* log2(rms / rms_ref) */
     uint64_t idx = UINT64_MAX;
-    if (rel < ((int64_t)16 << 24)) {
+    if (rel < ((int64_t)16 * RATTLE_LOG2_ONE)) {
         (void)rattle_exp2_uq((rattle_log2_t)rel, 16u, &idx);
     }
     if (idx > UINT32_MAX) {
@@ -77,13 +80,13 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
         return RATTLE_ERR_NULL;
     }
     report_zero(rep);
-    if (coef == NULL || in == NULL) {
+    if ((coef == NULL) || (in == NULL)) {
         rep->status |= RATTLE_REPORT_S_COEF;
         rep->err = RATTLE_ERR_NULL;
         return rep->err;
     }
     rattle_err_t err = RATTLE_OK;
-    if (!in->speed_valid || in->omega_m < 0 || in->delta_omega < 0) {
+    if (!in->speed_valid || (in->omega_m < 0) || (in->delta_omega < 0)) {
         rep->status |= RATTLE_REPORT_S_EST_NOT_VALID;
         err = RATTLE_ERR_NOT_READY;
     }
@@ -101,15 +104,15 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     rep->valid |= RATTLE_REPORT_V_SPEED;
 
     /* drag */
-    if (coef->drag.mode == (uint8_t)RATTLE_DRAG_MODEL && !in->oil_valid) {
+    if ((coef->drag.mode == (uint8_t)RATTLE_DRAG_MODEL) && !in->oil_valid) {
         rep->status |= RATTLE_REPORT_S_OIL;
         rep->err = RATTLE_ERR_NOT_READY;
         return rep->err;
     }
-    int constant = coef->drag.mode == (uint8_t)RATTLE_DRAG_CONSTANT;
+    bool constant = (coef->drag.mode == (uint8_t)RATTLE_DRAG_CONSTANT);
     /* constant drag does not depend on speed: the drag envelope does not apply */
     rattle_q16_t w_drag = constant ? 0 : rep->omega_wheel;
-    if (!constant && rep->omega_wheel > RATTLE_DRAG_SPEED_MAX) {
+    if (!constant && (rep->omega_wheel > RATTLE_DRAG_SPEED_MAX)) {
         rep->status |= RATTLE_REPORT_S_SPEED_RANGE;
         rep->err = RATTLE_ERR_ABOVE_MAX;
         return rep->err;

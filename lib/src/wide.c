@@ -1,6 +1,8 @@
 /* Internal 128-bit helpers for the physics modules (see wide.h). */
 #include "wide.h"
 
+#include <stdbool.h>
+
 rattle_u128_t rattle_u128_mul(uint64_t a, uint64_t b)
 {
     rattle_u128_t r;
@@ -43,6 +45,7 @@ rattle_u128_t rattle_u128_shl(rattle_u128_t x, unsigned s)
     return r;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-010 */
 uint64_t rattle_u128_shr_sat(rattle_u128_t x, unsigned s)
 {
     if (s == 0u) {
@@ -53,12 +56,14 @@ uint64_t rattle_u128_shr_sat(rattle_u128_t x, unsigned s)
     }
     /* add 2^(s-1) for rounding */
     rattle_u128_t h;
-    if (s - 1u >= 64u) {
-        h.hi = (uint64_t)1 << (s - 1u - 64u);
+    unsigned r = s - 1u; /* 0..126 */
+    if (r >= 64u) {
+        unsigned rh = r - 64u;
+        h.hi = (uint64_t)1 << rh;
         h.lo = 0u;
     } else {
         h.hi = 0u;
-        h.lo = (uint64_t)1 << (s - 1u);
+        h.lo = (uint64_t)1 << r;
     }
     uint64_t lo = x.lo + h.lo;
     uint64_t hi = x.hi + h.hi + ((lo < x.lo) ? 1u : 0u);
@@ -66,12 +71,14 @@ uint64_t rattle_u128_shr_sat(rattle_u128_t x, unsigned s)
         return UINT64_MAX; /* carry out of 128 bits */
     }
     if (s >= 64u) {
-        return hi >> (s - 64u);
+        unsigned sh = s - 64u;
+        return hi >> sh;
     }
     if ((hi >> s) != 0u) {
         return UINT64_MAX;
     }
-    return (hi << (64u - s)) | (lo >> s);
+    unsigned sl = 64u - s; /* 1..63 */
+    return (hi << sl) | (lo >> s);
 }
 
 uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d)
@@ -83,7 +90,7 @@ uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d)
     uint64_t half = d >> 1;
     uint64_t lo = n.lo + half;
     uint64_t hi = n.hi + ((lo < n.lo) ? 1u : 0u);
-    if (hi < n.hi || hi >= d) {
+    if ((hi < n.hi) || (hi >= d)) {
         return UINT64_MAX; /* quotient does not fit 64 bits */
     }
 #if defined(__SIZEOF_INT128__)
@@ -97,7 +104,7 @@ uint64_t rattle_u128_div_round(rattle_u128_t n, uint64_t d)
         rem = (rem << 1) | (lo >> 63);
         lo <<= 1;
         q <<= 1;
-        if (top != 0u || rem >= d) {
+        if ((top != 0u) || (rem >= d)) {
             rem -= d;
             q |= 1u;
         }
@@ -114,11 +121,11 @@ uint64_t rattle_u128_isqrt(rattle_u128_t x)
         return 0u;
     }
     /* Newton from above: y0 = 2^ceil(bits/2) >= sqrt(n); at most 70 steps, typically 7 */
-    unsigned bits = (x.hi != 0u) ? 128u - (unsigned)__builtin_clzll(x.hi)
-                                 : 64u - (unsigned)__builtin_clzll(x.lo);
+    unsigned bits = (x.hi != 0u) ? (128u - (unsigned)__builtin_clzll(x.hi))
+                                 : (64u - (unsigned)__builtin_clzll(x.lo));
     unsigned __int128 y = (unsigned __int128)1 << ((bits + 1u) / 2u);
     for (unsigned i = 0u; i < 70u; i++) {
-        unsigned __int128 z = (y + n / y) >> 1;
+        unsigned __int128 z = (y + (n / y)) >> 1;
         if (z >= y) {
             break;
         }
@@ -129,9 +136,10 @@ uint64_t rattle_u128_isqrt(rattle_u128_t x)
     /* bitwise: result bit by bit from the top, comparing (r + bit)^2 <= x */
     uint64_t r = 0u;
     for (unsigned i = 0u; i < 64u; i++) {
-        uint64_t cand = r | ((uint64_t)1 << (63u - i));
+        unsigned sh = 63u - i;
+        uint64_t cand = r | ((uint64_t)1 << sh);
         rattle_u128_t sq = rattle_u128_mul(cand, cand);
-        if (sq.hi < x.hi || (sq.hi == x.hi && sq.lo <= x.lo)) {
+        if ((sq.hi < x.hi) || ((sq.hi == x.hi) && (sq.lo <= x.lo))) {
             r = cand;
         }
     }
@@ -159,7 +167,7 @@ uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh)
 #if !defined(__SIZEOF_INT128__)
 int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh)
 {
-    int neg = (a < 0) != (b < 0);
+    bool neg = ((a < 0) != (b < 0));
     uint64_t ua = (a < 0) ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
     uint64_t ub = (b < 0) ? (uint64_t)0 - (uint64_t)b : (uint64_t)b;
     uint64_t m = rattle_mulshr_u64(ua, ub, sh);
@@ -172,13 +180,14 @@ int64_t rattle_mulshr_s64(int64_t a, int64_t b, unsigned sh)
 
 int64_t rattle_divshl_s64(int64_t a, int64_t b, unsigned sh)
 {
-    int neg = (a < 0) != (b < 0);
+    bool neg = ((a < 0) != (b < 0));
     uint64_t ua = (a < 0) ? (uint64_t)0 - (uint64_t)a : (uint64_t)a;
     uint64_t ub = (b < 0) ? (uint64_t)0 - (uint64_t)b : (uint64_t)b;
     uint64_t q;
+    unsigned room = 62u - sh; /* used only for sh < 63 (the && below) */
     if (ub == 0u) {
         q = (uint64_t)INT64_MAX;
-    } else if (sh < 63u && (ua >> (62u - sh)) == 0u) {
+    } else if ((sh < 63u) && ((ua >> room) == 0u)) {
         uint64_t n = ua << sh;
         q = (n + (ub >> 1)) / ub;
     } else {

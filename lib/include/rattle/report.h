@@ -41,10 +41,10 @@ extern "C" {
 #define RATTLE_REPORT_S_DRAG_ERR      (1u << 4) /* drag evaluation failed (see err) */
 #define RATTLE_REPORT_S_IMPACT_ERR    (1u << 5) /* impact solver failed (see err) */
 #define RATTLE_REPORT_S_SATURATED                                                                  \
-    (1u << 6)                               /* a value saturated its format (still exact           \
-                                               as a bound: index only) */
-#define RATTLE_REPORT_S_NO_RATTLE (1u << 7) /* valid, A <= a_w: v_d = RMS = 0, no dB */
-#define RATTLE_REPORT_S_COEF      (1u << 8) /* pair coefficients missing or corrupt */
+    (1u << 6)                                         /* a value saturated its format (still exact \
+                                                         as a bound: index only) */
+#define RATTLE_REPORT_S_NO_RATTLE (1u << 7)           /* valid, A <= a_w: v_d = RMS = 0, no dB */
+#define RATTLE_REPORT_S_COEF      ((uint32_t)1u << 8) /* pair coefficients missing or corrupt */
 
 /* One gear pair's severity report. */
 typedef struct rattle_report {

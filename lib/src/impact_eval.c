@@ -64,7 +64,7 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
     if (model == (uint8_t)RATTLE_IMPACT_PAPER) {
         rattle_log2_t ld;
         (void)rattle_log2_uq(diff, 32u, &ld);
-        rattle_log2_t l4b = INT32_MIN;
+        rattle_log2_t l4b = (rattle_log2_t)INT32_MIN;
         (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
         lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
     } else {

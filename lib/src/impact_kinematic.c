@@ -13,35 +13,34 @@
  * RATTLE_IMPACT_MAX_ITER at most. Arithmetic: int64 Q24.39 ("kq"), 128-bit products. */
 #include "rattle/impact.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "wide.h"
 
-#define KQ             39u
-#define KQ_ONE         ((int64_t)1 << KQ)
-#define KQ_HALF        ((int64_t)1 << (KQ - 1u))
-#define KQ_PI          ((int64_t)1727108826179)
-#define KQ_2PI         ((int64_t)3454217652358)
-#define KQ_PIH         ((int64_t)863554413089)
-#define KQ_INV2PI_Q64  ((uint64_t)2935890503282001226u)
-#define KQ_TOL         ((int64_t)128)            /* 2.3e-10: Newton step accepted as converged */
-#define KQ_NEWTON_DONE ((int64_t)1 << 19)        /* 9.5e-7: last Newton step, result corrected */
-#define KQ_GTOL        ((int64_t)4)              /* |f - target| at the rounding floor: converged */
-#define KQ_SPLIT       ((int64_t)3 << (KQ - 1u)) /* y <= 1.5: series */
-#define KQ_C_SERIES    ((int64_t)1 << (KQ - 2u)) /* c < 0.25: series for every y in the brackets */
-#define KQ_BIG         ((int64_t)1 << 62)
-#define KQ_KMAX        2000000 /* largest cycle index (2 pi K < 2^24 rad, the kq range) */
+#define KQ            39u
+#define KQ_ONE        ((int64_t)549755813888) /* 2^39 = 1 */
+#define KQ_HALF       ((int64_t)274877906944) /* 2^38 = 1/2 */
+#define KQ_PI         ((int64_t)1727108826179)
+#define KQ_2PI        ((int64_t)3454217652358)
+#define KQ_PIH        ((int64_t)863554413089)
+#define KQ_INV2PI_Q64 ((uint64_t)2935890503282001226u)
+/* 2.3e-10: Newton step accepted as converged */
+#define KQ_TOL ((int64_t)128)
+/* 2^19 = 9.5e-7: last Newton step, result corrected */
+#define KQ_NEWTON_DONE ((int64_t)524288)
+/* |f - target| at the rounding floor: converged */
+#define KQ_GTOL ((int64_t)4)
+/* 1.5 = 3 * 2^38: y <= 1.5: series */
+#define KQ_SPLIT ((int64_t)824633720832)
+/* 0.25 = 2^37: c < 0.25: series for every y in the brackets */
+#define KQ_C_SERIES ((int64_t)137438953472)
+/* 2^23 = 2^62 in kq: saturation value */
+#define KQ_BIG ((int64_t)4611686018427387904)
+/* largest cycle index (2 pi K < 2^24 rad, the kq range) */
+#define KQ_KMAX 2000000
 
-/* (-1)^m / (2m + 4)! and (-1)^m / (2m + 5)!, m = 0 .. 7, in Q60 (the series for y <= 2 is
- * truncated below 3e-14) */
-#define KQ_NSER 8
-static const int64_t kq_dm60[KQ_NSER] = {
-    48038396025285291, -1601279867509510, 28594283348384, -317714259426,
-    2406926208,        -13224869,         55104,          -180,
-};
-static const int64_t kq_em60[KQ_NSER] = {
-    9607679205057058, -228754266787073, 3177142594265, -28883114493, 185148170, -881658, 3241, -9,
-};
+#define KQ_NSER 8 /* terms of the regime I series (kq_poly) */
 
 typedef struct kctx {
     int64_t rho;   /* kq */
@@ -83,43 +82,44 @@ static int64_t kdiv_rho(const kctx_t *k, int64_t a)
     return rattle_divshl_s64(a, k->rho62, 62u);
 }
 
-/* (-1)^n / (2n+1)! and (-1)^n / (2n)!, Q60: Taylor series of sin and cos on |r| <= pi/4
- * (truncation below 1e-19) */
-static const int64_t kq_sin60[9] = {
-    1152921504606846976,
-    -192153584101141163,
-    9607679205057058,
-    -228754266787073,
-    3177142594265,
-    -28883114493,
-    185148170,
-    -881658,
-    3241,
-};
-static const int64_t kq_cos60[10] = {
-    1152921504606846976,
-    -576460752303423488,
-    48038396025285291,
-    -1601279867509510,
-    28594283348384,
-    -317714259426,
-    2406926208,
-    -13224869,
-    55104,
-    -180,
-};
 #define TWO_PI60_S ((int64_t)7244019458077122842)
 
 /* sin and cos of psi >= 0 (kq), to ~1e-18 before the final rounding to kq. The phase is reduced
  * exactly in turns (128-bit product with 1/(2 pi) in Q64), then to |r| <= pi/4 and a quadrant. */
 static void kq_sincos(int64_t psi, int64_t *s, int64_t *c)
 {
+    /* (-1)^n / (2n+1)! and (-1)^n / (2n)!, Q60: Taylor series of sin and cos on |r| <= pi/4
+     * (truncation below 1e-19) */
+    static const int64_t kq_sin60[9] = {
+        1152921504606846976,
+        -192153584101141163,
+        9607679205057058,
+        -228754266787073,
+        3177142594265,
+        -28883114493,
+        185148170,
+        -881658,
+        3241,
+    };
+    static const int64_t kq_cos60[10] = {
+        1152921504606846976,
+        -576460752303423488,
+        48038396025285291,
+        -1601279867509510,
+        28594283348384,
+        -317714259426,
+        2406926208,
+        -13224869,
+        55104,
+        -180,
+    };
     rattle_u128_t t = rattle_u128_mul((uint64_t)psi, KQ_INV2PI_Q64);
     uint64_t frac = (t.hi << (64u - KQ)) | (t.lo >> KQ); /* fraction of a turn, UQ0.64 */
     uint64_t f = frac + ((uint64_t)1 << 61);
     unsigned quad = (unsigned)(f >> 62);
-    int64_t rem = (int64_t)(f & (((uint64_t)1 << 62) - 1u)) - ((int64_t)1 << 61);
-    int64_t r = rattle_mulshr_s64(rem, TWO_PI60_S, 64u); /* rad, Q60 */
+    uint64_t fr = f & (((uint64_t)1 << 62) - 1u);
+    int64_t rem = (int64_t)fr - (int64_t)2305843009213693952; /* - 2^61 */
+    int64_t r = rattle_mulshr_s64(rem, TWO_PI60_S, 64u);      /* rad, Q60 */
     int64_t r2 = rattle_mulshr_s64(r, r, 60u);
     int64_t ps = kq_sin60[6];
     for (int i = 5; i >= 0; i--) {
@@ -175,16 +175,26 @@ static int64_t kq_poly(const int64_t *coef, int64_t z60)
 
 static void keval(kctx_t *k, int64_t p, kval_t *v)
 {
+    /* (-1)^m / (2m + 4)! and (-1)^m / (2m + 5)!, m = 0 .. 7, in Q60 (the series for y <= 2 is
+     * truncated below 3e-14) */
+    static const int64_t kq_dm60[KQ_NSER] = {
+        48038396025285291, -1601279867509510, 28594283348384, -317714259426,
+        2406926208,        -13224869,         55104,          -180,
+    };
+    static const int64_t kq_em60[KQ_NSER] = {
+        9607679205057058, -228754266787073, 3177142594265, -28883114493,
+        185148170,        -881658,          3241,          -9,
+    };
     k->iters++;
-    if (k->scaled) {
+    if (k->scaled != 0) {
         int64_t y = kmul(k->c, p);
         int64_t z = kmul(y, y);
-        if (y <= KQ_SPLIT || k->c < KQ_C_SERIES) {
-            int64_t z60 = rattle_mulshr_s64(y, y, 2u * KQ - 60u);
+        if ((y <= KQ_SPLIT) || (k->c < KQ_C_SERIES)) {
+            int64_t z60 = rattle_mulshr_s64(y, y, (2u * KQ) - 60u);
             int64_t dm = kq_poly(kq_dm60, z60);
             int64_t em = kq_poly(kq_em60, z60);
             int64_t cm = KQ_HALF - kmul(z, dm);
-            int64_t sm = KQ_ONE / 6 - kmul(z, em);
+            int64_t sm = (KQ_ONE / 6) - kmul(z, em);
             int64_t rx = kmul(k->rho, p);
             int64_t x2 = kmul(p, p);
             v->u = kmul(x2, cm - kmul(rx, sm));
@@ -196,7 +206,7 @@ static void keval(kctx_t *k, int64_t p, kval_t *v)
             kq_sincos(y, &s, &co);
             int64_t omc = KQ_ONE - co;
             int64_t pms = y - s;
-            int64_t dd = z / 2 - KQ_ONE + co;
+            int64_t dd = (z / 2) - KQ_ONE + co;
             v->u = kmul(kmul(k->c, omc) - kmul(k->rho, pms), k->inv_c3);
             v->d = kmul(kmul(k->c, pms) - kmul(k->rho, dd), k->inv_c4);
             v->up = kmul(kmul(k->c, s) - kmul(k->rho, omc), k->inv_c2);
@@ -210,7 +220,7 @@ static void keval(kctx_t *k, int64_t p, kval_t *v)
         int64_t l = k->c - rattle_mulshr_s64(k->rho62, p, 62u);
         v->u = l - cosphi;
         /* psi (c + L) / 2 = psi (2c - rho psi) / 2 with the bracket in Q60 (d ~ 1e6 at most) */
-        int64_t t60 = 2 * (k->c62 >> 2) - rattle_mulshr_s64(k->rho62, p, 41u);
+        int64_t t60 = (2 * rattle_asr64(k->c62, 2u)) - rattle_mulshr_s64(k->rho62, p, 41u);
         v->d = rattle_mulshr_s64(p, t60, 61u) + k->rho - sinphi;
         v->up = sinphi - k->rho;
     }
@@ -218,11 +228,14 @@ static void keval(kctx_t *k, int64_t p, kval_t *v)
 
 /* Root of f = target on [lo, hi] (f = d with derivative u if what == 0, f = u with derivative
  * up if what == 1); dir = +1 if f - target < 0 at lo, -1 if > 0. *at = values at the root. */
-static void ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir, int64_t target, int64_t x,
-                   int64_t *root, kval_t *at)
+static void ksolve(kctx_t *k, int what, int64_t lo0, int64_t hi0, int dir, int64_t target,
+                   int64_t x0, int64_t *root, kval_t *at)
 {
-    if (!(x > lo && x < hi)) {
-        x = lo + (hi - lo) / 2;
+    int64_t lo = lo0;
+    int64_t hi = hi0;
+    int64_t x = x0;
+    if (!((x > lo) && (x < hi))) {
+        x = lo + ((hi - lo) / 2);
     }
     for (unsigned it = 0u; it < RATTLE_IMPACT_MAX_ITER; it++) {
         kval_t v;
@@ -238,16 +251,20 @@ static void ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir, int64_t
         int64_t xn = x;
         if (what == 0) {
             /* Halley step for d = target (d' = u, d'' = up are at hand): cubic convergence */
-            int64_t den = 2 * kmul(fp, fp) - kmul(g, v.up);
-            if (den != 0 && (den > 0) == (kmul(fp, fp) > 0)) {
+            int64_t den = (2 * kmul(fp, fp)) - kmul(g, v.up);
+            if ((den != 0) && ((den > 0) == (kmul(fp, fp) > 0))) {
                 xn = x - kdiv(2 * kmul(g, fp), den);
             } else if (fp != 0) {
                 xn = x - kdiv(g, fp);
+            } else {
+                /* nothing: fp == 0, no step; the bisection below moves x */
             }
         } else if (fp != 0) {
             xn = x - kdiv(g, fp);
+        } else {
+            /* nothing: fp == 0, no step; the bisection below moves x */
         }
-        if (xn > lo && xn < hi && kabs(xn - x) <= KQ_NEWTON_DONE) {
+        if ((xn > lo) && (xn < hi) && (kabs(xn - x) <= KQ_NEWTON_DONE)) {
             /* a Newton step below 2^-20: the root is at xn to ~1e-12; values by one Taylor term */
             int64_t dx = xn - x;
             *root = xn;
@@ -261,10 +278,10 @@ static void ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir, int64_t
             }
             return;
         }
-        if (!(xn > lo && xn < hi)) {
-            xn = lo + (hi - lo) / 2;
+        if (!((xn > lo) && (xn < hi))) {
+            xn = lo + ((hi - lo) / 2);
         }
-        if (kabs(xn - x) <= KQ_TOL || hi - lo <= KQ_TOL || kabs(g) <= KQ_GTOL) {
+        if ((kabs(xn - x) <= KQ_TOL) || ((hi - lo) <= KQ_TOL) || (kabs(g) <= KQ_GTOL)) {
             *root = x;
             *at = v;
             return;
@@ -282,17 +299,17 @@ static void ksolve(kctx_t *k, int what, int64_t lo, int64_t hi, int dir, int64_t
  * psi in [2 pi k - pi - phi_s, 2 pi k - phi_s]. */
 static void kmax_k(kctx_t *k, int64_t phis, int64_t kk, int64_t *psi, int64_t *m)
 {
-    int64_t lo = KQ_2PI * kk - KQ_PI - phis; /* >= pi/2 for k >= 1 (phi_s <= pi/2) */
-    int64_t hi = KQ_2PI * kk - phis;
+    int64_t lo = (KQ_2PI * kk) - KQ_PI - phis; /* >= pi/2 for k >= 1 (phi_s <= pi/2) */
+    int64_t hi = (KQ_2PI * kk) - phis;
     kval_t v;
-    ksolve(k, 1, lo, hi, -1, 0, lo + (hi - lo) / 2, psi, &v);
+    ksolve(k, 1, lo, hi, -1, 0, lo + ((hi - lo) / 2), psi, &v);
     *m = v.d;
 }
 
 /* log2 of |v| (kq) in Q7.24. */
 static rattle_log2_t kq_log2(int64_t v)
 {
-    rattle_log2_t l = INT32_MIN;
+    rattle_log2_t l = (rattle_log2_t)INT32_MIN;
     (void)rattle_log2_uq((uint64_t)kabs(v), KQ, &l);
     return l;
 }
@@ -301,18 +318,13 @@ static rattle_log2_t kq_log2(int64_t v)
 static int64_t kq_exp2(rattle_log2_t l)
 {
     uint64_t r = 0u;
-    if (l >= (rattle_log2_t)(23 << 24)) {
+    if (l >= (rattle_log2_t)0x17000000) { /* 23.0 in Q7.24 */
         return KQ_BIG;
     }
     (void)rattle_exp2_uq(l, KQ, &r);
     return (int64_t)r;
 }
 
-/* (-1)^n / (2n + 1), n = 0 .. 8, kq: atan series on |t| <= tan(pi/8) (truncation < 2e-8) */
-static const int64_t kq_atan[9] = {
-    549755813888, -183251937963, 109951162778, -78536544841, 61083979321,
-    -49977801263, 42288908761,   -36650387593, 32338577288,
-};
 #define KQ_PI4    ((int64_t)431777206545)
 #define KQ_TANPI8 ((int64_t)227716314106)
 
@@ -320,7 +332,12 @@ static const int64_t kq_atan[9] = {
  * the separation phase only positions brackets and counts cycles; d and u use rho and c). */
 static int64_t kq_atan2_pos(int64_t y, int64_t x)
 {
-    int swap = y > x;
+    /* (-1)^n / (2n + 1), n = 0 .. 8, kq: atan series on |t| <= tan(pi/8) (truncation < 2e-8) */
+    static const int64_t kq_atan[9] = {
+        549755813888, -183251937963, 109951162778, -78536544841, 61083979321,
+        -49977801263, 42288908761,   -36650387593, 32338577288,
+    };
+    bool swap = (y > x);
     int64_t t = swap ? kdiv(x, y) : kdiv(y, x); /* [0, 1] */
     int64_t base = 0;
     if (t > KQ_TANPI8) {
@@ -333,7 +350,7 @@ static int64_t kq_atan2_pos(int64_t y, int64_t x)
         acc = kmul(acc, t2) + kq_atan[i];
     }
     int64_t a = base + kmul(acc, t);
-    return swap ? KQ_PIH - a : a;
+    return swap ? (KQ_PIH - a) : a;
 }
 
 /* phase of asin(x) for 0 <= x <= 1 (kq), in rad kq. */
@@ -354,7 +371,7 @@ static rattle_err_t regime1(kctx_t *k, int64_t bs, rattle_impact_nd_t *out, int6
     int64_t lo = kdiv(2 * KQ_ONE, k->rho);
     int64_t hi = kdiv(KQ_ONE + k->c, kmul(k->c, k->rho));
     int64_t b494 = kdiv(KQ_4_94, k->rho);
-    if (kmul(b494, k->c) <= KQ_PI && b494 < hi) {
+    if ((kmul(b494, k->c) <= KQ_PI) && (b494 < hi)) {
         hi = b494;
     }
     kval_t v;
@@ -370,7 +387,7 @@ static rattle_err_t regime1(kctx_t *k, int64_t bs, rattle_impact_nd_t *out, int6
         int64_t xr = kdiv(KQ_5_53, k->rho);
         if (kmul(xr, k->c) > KQ_PI) {
             int64_t r = k->rho;
-            int64_t disc = kmul(k->c, k->c) + 2 * kmul(r, 2 * KQ_ONE + r);
+            int64_t disc = kmul(k->c, k->c) + (2 * kmul(r, (2 * KQ_ONE) + r));
             xr = kdiv(kdiv(k->c + kq_sqrt(disc), r), k->c);
         }
         ksolve(k, 0, xm, xr, -1, 0, kdiv(4 * KQ_ONE, k->rho), &x, &v);
@@ -380,23 +397,31 @@ static rattle_err_t regime1(kctx_t *k, int64_t bs, rattle_impact_nd_t *out, int6
     return k->err;
 }
 
+/* Regime II: K = number of maxima, the largest k with 2 pi k < h_end = phi_s + (1 + c)/rho + pi.
+ * Returns 1 (and *kmax = KQ_KMAX) if K is beyond the kq range, else 0. */
+static int kq_cycle_count(const kctx_t *k, int64_t phis, int64_t *kmax)
+{
+    int ksat = 1;
+    *kmax = KQ_KMAX;
+    if (k->rho >= (int64_t)131072) { /* 2^17 = 2^-22 in kq */
+        int64_t hend = phis + kdiv_rho(k, KQ_ONE + k->c) + KQ_PI;
+        int64_t n = (hend - 1) / KQ_2PI; /* largest k with 2 pi k < h_end */
+        if (n < KQ_KMAX) {
+            *kmax = (n < 1) ? 1 : n;
+            ksat = 0;
+        }
+    }
+    return ksat;
+}
+
 /* Regime II: several cycles, unscaled psi. */
 static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact_nd_t *out,
                             int64_t *psi)
 {
     int64_t r = k->rho;
     int64_t c = k->c;
-    /* K = number of maxima: largest k with 2 pi k < h_end = phi_s + (1 + c)/rho + pi */
-    int64_t kmax = KQ_KMAX;
-    int ksat = 1;
-    if (r >= ((int64_t)1 << (KQ - 22))) {
-        int64_t hend = phis + kdiv_rho(k, KQ_ONE + c) + KQ_PI;
-        int64_t n = (hend - 1) / KQ_2PI; /* largest k with 2 pi k < h_end */
-        if (n < KQ_KMAX) {
-            kmax = (n < 1) ? 1 : n;
-            ksat = 0;
-        }
-    }
+    int64_t kmax;
+    int ksat = kq_cycle_count(k, phis, &kmax);
     kval_t v;
     int64_t p;
     /* the common case first: d increases on [0, pi - phi_s] (u > 0 there in regime II), so if it
@@ -423,7 +448,7 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
             int64_t psia = kdiv_rho(k, c - lb);
             psia = (psia > KQ_BIG) ? KQ_BIG : psia; /* beyond any cycle count: clamped below */
             int64_t ha = phis + psia + (KQ_PIH - kq_asin(lb));
-            ks = ha / KQ_2PI + ((ha % KQ_2PI != 0) ? 1 : 0);
+            ks = (ha / KQ_2PI) + (((ha % KQ_2PI) != 0) ? 1 : 0);
             if (ks < 1) {
                 ks = 1;
             }
@@ -432,7 +457,7 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
             ks = kmax;
         }
         kmax_k(k, phis, ks, &pks, &mks);
-        if (mks < beta && ks + 1 <= kmax) {
+        if ((mks < beta) && ((ks + 1) <= kmax)) {
             ks++;
             kmax_k(k, phis, ks, &pks, &mks);
         }
@@ -442,7 +467,7 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
     }
     if (ks > 0) {
         int64_t plo = 0;
-        for (int guard = 0; guard < 2 && ks > 1; guard++) {
+        for (int guard = 0; (guard < 2) && (ks > 1); guard++) {
             int64_t m;
             kmax_k(k, phis, ks - 1, &plo, &m);
             if (m >= beta) {
@@ -457,22 +482,22 @@ static rattle_err_t regime2(kctx_t *k, int64_t phis, int64_t beta, rattle_impact
             plo = 0;
         }
         out->klass = (uint8_t)RATTLE_IMPACT_DOUBLE;
-        int64_t p0 = plo + (pks - plo) / 2;
+        int64_t p0 = plo + ((pks - plo) / 2);
         if (ks == 1) {
             /* d ~ c psi^3 / 6 near separation */
             p0 = kq_exp2((kq_log2(6 * beta) - kq_log2(c)) / 3);
         }
         ksolve(k, 0, plo, pks, +1, beta, p0, &p, &v);
     } else {
-        if (ksat) {
+        if (ksat != 0) {
             return RATTLE_ERR_NO_CONVERGE; /* more cycles than the kq range holds */
         }
         out->klass = (uint8_t)RATTLE_IMPACT_SINGLE;
         int64_t pk;
         int64_t m;
         kmax_k(k, phis, kmax, &pk, &m);
-        int64_t phi = kdiv_rho(k, c + kq_sqrt(kmul(c, c) + 2 * kmul(r, 2 * KQ_ONE + r)));
-        int64_t p0 = kdiv_rho(k, c + kq_sqrt(kmul(c, c) + 2 * kmul(r, r)));
+        int64_t phi = kdiv_rho(k, c + kq_sqrt(kmul(c, c) + (2 * kmul(r, (2 * KQ_ONE) + r))));
+        int64_t p0 = kdiv_rho(k, c + kq_sqrt(kmul(c, c) + (2 * kmul(r, r))));
         ksolve(k, 0, pk, phi, -1, 0, p0, &p, &v);
     }
     *psi = p;
@@ -496,19 +521,24 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
     }
     nd_zero(out);
     const uint64_t one62 = (uint64_t)1 << 62;
-    if (eps_q62 == 0u || eps_q62 > one62 - RATTLE_IMPACT_RHO_MIN_Q62 || beta_q40 == 0u) {
+    if ((eps_q62 == 0u) || (eps_q62 > (one62 - RATTLE_IMPACT_RHO_MIN_Q62)) || (beta_q40 == 0u)) {
         return RATTLE_ERR_DOMAIN;
     }
-    if (beta_q40 > RATTLE_IMPACT_BETA_MAX_Q40) {
-        beta_q40 = RATTLE_IMPACT_BETA_MAX_Q40;
+    uint64_t beta40 = beta_q40;
+    if (beta40 > RATTLE_IMPACT_BETA_MAX_Q40) {
+        beta40 = RATTLE_IMPACT_BETA_MAX_Q40;
     }
     kctx_t k;
     k.iters = 0u;
     k.err = RATTLE_OK;
-    k.rho62 = (int64_t)(one62 - eps_q62);
+    k.scaled = 0;
+    k.inv_c2 = 0;
+    k.inv_c3 = 0;
+    k.inv_c4 = 0;
+    k.rho62 = (int64_t)one62 - (int64_t)eps_q62;
     k.rho = rattle_rshift_round(k.rho62, 62u - KQ);
     /* c^2 = eps (2 - eps), Q62; c and log2 c with full relative accuracy */
-    uint64_t two_m_eps = 2u * one62 - eps_q62;
+    uint64_t two_m_eps = (2u * one62) - eps_q62;
     uint64_t c2_62 = rattle_mulshr_u64(eps_q62, two_m_eps, 62u);
     rattle_u128_t w;
     w.hi = 0u;
@@ -518,16 +548,14 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
     k.c = rattle_rshift_round(k.c62, 62u - KQ);
     /* phi_s = atan2(rho, c) */
     int64_t phis = kq_atan2_pos(k.rho, k.c);
-    int64_t beta = (int64_t)(beta_q40 >> 1);
+    uint64_t beta_half = beta40 >> 1; /* beta in Q39 (kq) */
+    int64_t beta = (int64_t)beta_half;
     int64_t psi = 0;
     rattle_err_t err;
     int64_t inv = (k.c > 0) ? kdiv(KQ_ONE + k.c, k.rho) : KQ_BIG;
-    if (k.c > 0 && inv < KQ_PI - phis) { /* inv saturates for tiny rho: no sum */
+    if ((k.c > 0) && (inv < (KQ_PI - phis))) { /* inv saturates for tiny rho: no sum */
         out->regime = 1u;
         k.scaled = 1;
-        k.inv_c2 = 0;
-        k.inv_c3 = 0;
-        k.inv_c4 = 0;
         if (k.c >= KQ_C_SERIES) {
             k.inv_c2 = kdiv(KQ_ONE, kmul(k.c, k.c));
             k.inv_c3 = kdiv(k.inv_c2, k.c);
@@ -539,15 +567,14 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
         (void)rattle_log2_uq(two_m_eps, 62u, &l2);
         rattle_log2_t log2c = (le + l2) / 2;
         rattle_log2_t lb;
-        (void)rattle_log2_uq(beta_q40, 40u, &lb);
-        int64_t bs = kq_exp2(lb - 4 * log2c);
+        (void)rattle_log2_uq(beta40, 40u, &lb);
+        int64_t bs = kq_exp2(lb - (4 * log2c));
         err = regime1(&k, bs, out, &psi);
         if (err == RATTLE_OK) {
             out->log2_u += 3 * log2c;
         }
     } else {
         out->regime = 2u;
-        k.scaled = 0;
         err = regime2(&k, phis, beta, out, &psi);
     }
     out->iterations = k.iters;

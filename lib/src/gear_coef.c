@@ -25,7 +25,7 @@ static rattle_u128_t u128(uint64_t x)
 
 static rattle_log2_t log2_or_min(uint64_t x, unsigned frac)
 {
-    rattle_log2_t l = INT32_MIN;
+    rattle_log2_t l = (rattle_log2_t)INT32_MIN;
     (void)rattle_log2_uq(x, frac, &l);
     return l;
 }
@@ -67,16 +67,17 @@ rattle_err_t rattle_gear_coef_init(const rattle_gear_params_t *p, rattle_gear_co
     uint64_t ki = (uint64_t)p->stiffness * p->inertia_w * 1000u;
     uint64_t sq32 = rattle_u128_isqrt(rattle_u128_shl(u128(ki), 64u));
     uint64_t two_zeta_sq = rattle_mulshr_u64(sq32, z60, 59u);
-    c->c_g = (two_zeta_sq + p->rb_wheel / 2u) / p->rb_wheel;
+    c->c_g = (two_zeta_sq + (p->rb_wheel / 2u)) / p->rb_wheel;
     uint64_t ga = rattle_gear_g_approx60(z60);
     uint64_t ge = rattle_gear_g_exact60(z60);
-    c->g_approx = (uint32_t)((ga + (1u << 29)) >> 30);
-    c->g_exact = (uint32_t)((ge + (1u << 29)) >> 30);
+    c->g_approx = (uint32_t)((ga + ((uint64_t)1 << 29)) >> 30);
+    c->g_exact = (uint32_t)((ge + ((uint64_t)1 << 29)) >> 30);
     uint64_t g = (p->rms_model == (uint8_t)RATTLE_RMS_EXACT) ? ge : ga;
     uint64_t wg = rattle_mulshr_u64(c->omega_n, g, 60u);
     c->c19 = rattle_mulshr_u64(wg, SQRT2_60, 60u);
     /* r_bw / I_w = 1000 r_bw(um) / I_n */
-    c->aw_per_torque = (((uint64_t)p->rb_wheel * 1000u << 32) + p->inertia_w / 2u) / p->inertia_w;
+    c->aw_per_torque =
+        ((((uint64_t)p->rb_wheel * 1000u) << 32) + (p->inertia_w / 2u)) / p->inertia_w;
     /* r_bw / (r_bp I_w) = 1e9 r_bw / (r_bp I_n) */
     c->crit_per_torque = rattle_u128_div_round(
         rattle_u128_mul((uint64_t)p->rb_wheel * 1000000000u, (uint64_t)1 << 32),
@@ -85,7 +86,7 @@ rattle_err_t rattle_gear_coef_init(const rattle_gear_params_t *p, rattle_gear_co
     c->backlash_q64 =
         rattle_u128_div_round(rattle_u128_shl(u128(p->half_backlash), 64u), 1000000000u);
     c->wheel_per_pinion =
-        (uint32_t)((((uint64_t)p->rb_pinion << 24) + p->rb_wheel / 2u) / p->rb_wheel);
+        (uint32_t)((((uint64_t)p->rb_pinion << 24) + (p->rb_wheel / 2u)) / p->rb_wheel);
     c->log2_omega_n_g = log2_or_min(wg, 32u);
     c->log2_rms_ref = log2_or_min(rattle_muldiv_u64(p->rms_ref, (uint64_t)1 << 40, 1000u), 40u);
     c->log2_4b = log2_or_min(c->backlash_q64, 62u);

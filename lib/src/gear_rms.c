@@ -42,7 +42,7 @@ static uint64_t expm1neg60(uint64_t x)
     int64_t sum = 0;
     for (unsigned n = 1u; n <= 30u; n++) {
         sum += ((n & 1u) != 0u) ? (int64_t)term : -(int64_t)term;
-        term = mul60(term, x) / (uint64_t)(n + 1u);
+        term = mul60(term, x) / ((uint64_t)n + 1u);
     }
     return (sum < 0) ? 0u : (uint64_t)sum;
 }
@@ -56,7 +56,7 @@ uint64_t rattle_gear_g_approx60(uint64_t z)
 {
     uint64_t z2 = mul60(z, z);
     uint64_t e = expm1neg60(mul60(TWO_PI60, z));
-    uint64_t num = mul60(e, ONE60 + 4u * mul60(z2, z2));
+    uint64_t num = mul60(e, ONE60 + (4u * mul60(z2, z2)));
     uint64_t den = mul60(FOUR_PI60, z);
     return rattle_gear_sqrt60(div60(num, den));
 }
@@ -66,13 +66,13 @@ uint64_t rattle_gear_g_exact60(uint64_t z)
     uint64_t z2 = mul60(z, z);
     uint64_t s1 = rattle_gear_sqrt60(ONE60 - z2);
     uint64_t p = 2u * div60(z, s1);
-    uint64_t a = div60(ONE60 - 2u * z2, s1);
+    uint64_t a = div60(ONE60 - (2u * z2), s1);
     uint64_t e = expm1neg60(mul60(p, PI60));
     uint64_t p2 = mul60(p, p);
-    uint64_t q = p2 + 4u * ONE60;
+    uint64_t q = p2 + (4u * ONE60);
     uint64_t t = div60(e, mul60(p, q));
     uint64_t iss = 2u * t;
-    uint64_t icc = mul60(t, p2 + 2u * ONE60);
+    uint64_t icc = mul60(t, p2 + (2u * ONE60));
     uint64_t isc = div60(e, q);
     uint64_t sum = mul60(mul60(a, a), iss) + mul60(4u * z2, icc) + mul60(mul60(4u * a, z), isc);
     return rattle_gear_sqrt60(div60(sum, PI60));
@@ -99,7 +99,8 @@ rattle_err_t rattle_gear_g_approx(uint32_t zeta_u, uint32_t *g)
     if (err != RATTLE_OK) {
         return err;
     }
-    *g = (uint32_t)((rattle_gear_g_approx60(rattle_gear_zeta60(zeta_u)) + (1u << 29)) >> 30);
+    *g = (uint32_t)((rattle_gear_g_approx60(rattle_gear_zeta60(zeta_u)) + ((uint64_t)1 << 29)) >>
+                    30);
     return RATTLE_OK;
 }
 
@@ -113,6 +114,7 @@ rattle_err_t rattle_gear_g_exact(uint32_t zeta_u, uint32_t *g)
     if (err != RATTLE_OK) {
         return err;
     }
-    *g = (uint32_t)((rattle_gear_g_exact60(rattle_gear_zeta60(zeta_u)) + (1u << 29)) >> 30);
+    *g =
+        (uint32_t)((rattle_gear_g_exact60(rattle_gear_zeta60(zeta_u)) + ((uint64_t)1 << 29)) >> 30);
     return RATTLE_OK;
 }

@@ -12,28 +12,30 @@
  * (1e-7 N mm = 1e-10 N m; f0 carries 1e-3, dm^3 carries 1e-9 to mm^3.) */
 #define K_HI_Q24      ((int64_t)-1189708543)
 #define K_LO_Q24      ((int64_t)-1103277945)
-#define LOG2_2000_Q24 ((int64_t)183975332) /* log2(2000) */
-#define LOG2_RPM_Q24  ((int64_t)54616456)  /* log2(60 / (2 pi)): rad/s to rpm */
+#define LOG2_2000_Q24 ((int64_t)183975332)   /* log2(2000) */
+#define LOG2_RPM_Q24  ((int64_t)54616456)    /* log2(60 / (2 pi)): rad/s to rpm */
+#define Y_ZERO_Q24    ((int64_t)-2147483648) /* -128 * 2^24: 2^y below the UQ4.28 LSB */
+#define Y_OVER_Q24    ((int64_t)67108864)    /* 4 * 2^24: 2^y >= 16 N m */
 
 int64_t rattle_drag_div_round(int64_t num, int64_t den)
 {
     int64_t half = den / 2;
-    return (num >= 0) ? (num + half) / den : -((-num + half) / den);
+    return (num >= 0) ? ((num + half) / den) : -((-num + half) / den);
 }
 
 rattle_err_t rattle_drag_exp2_torque(int64_t y, rattle_torque_t *t)
 {
-    if (y <= -((int64_t)128 << 24)) {
+    if (y <= Y_ZERO_Q24) {
         *t = 0;
         return RATTLE_OK;
     }
-    if (y >= ((int64_t)4 << 24)) { /* >= 16 N m */
+    if (y >= Y_OVER_Q24) {
         *t = UINT32_MAX;
         return RATTLE_ERR_OVERFLOW;
     }
     uint64_t v;
     rattle_err_t err = rattle_exp2_uq((rattle_log2_t)y, RATTLE_TORQUE_FRAC, &v);
-    if (err != RATTLE_OK || v > UINT32_MAX) {
+    if ((err != RATTLE_OK) || (v > UINT32_MAX)) {
         *t = UINT32_MAX;
         return RATTLE_ERR_OVERFLOW;
     }
@@ -52,12 +54,13 @@ rattle_err_t rattle_drag_prep_bearing(const rattle_drag_params_t *p, rattle_drag
     if (err != RATTLE_OK) {
         return err; /* f0 or dm == 0: rejected by rattle_drag_check */
     }
-    int64_t base = (int64_t)lf0 + 3 * (int64_t)ldm;
+    int64_t base = (int64_t)lf0 + (3 * (int64_t)ldm);
     prep->bear_hi = K_HI_Q24 + base;
     prep->bear_lo = K_LO_Q24 + base;
     /* T_1 in 1e-6 N m (<= 1 N m by rattle_drag_check) to UQ4.28: t1 * 2^28 / 1e6. */
-    prep->t1 = (rattle_torque_t)(((uint64_t)p->t1 * ((uint64_t)1 << RATTLE_TORQUE_FRAC) + 500000u) /
-                                 1000000u);
+    prep->t1 =
+        (rattle_torque_t)((((uint64_t)p->t1 * ((uint64_t)1 << RATTLE_TORQUE_FRAC)) + 500000u) /
+                          1000000u);
     return RATTLE_OK;
 }
 
@@ -103,7 +106,7 @@ rattle_err_t rattle_drag_component_args(const rattle_drag_params_t *p, rattle_q1
     if (speed > RATTLE_DRAG_SPEED_MAX) {
         return RATTLE_ERR_ABOVE_MAX;
     }
-    return speed > 0 ? rattle_log2_uq((uint64_t)speed, 16u, lw) : RATTLE_OK;
+    return (speed > 0) ? rattle_log2_uq((uint64_t)speed, 16u, lw) : RATTLE_OK;
 }
 
 rattle_err_t rattle_drag_bearing(const rattle_drag_params_t *p, rattle_log2_t log2_nu,

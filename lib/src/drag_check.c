@@ -9,30 +9,29 @@ typedef struct drag_range {
     uint32_t max;
 } drag_range_t;
 
-static const drag_range_t drag_ranges[9] = {
-    {RATTLE_FIELD_BEARING_F0, 500u, 20000u},
-    {RATTLE_FIELD_BEARING_DM, 5000u, 200000u},
-    {RATTLE_FIELD_BEARING_T1, 0u, 1000000u},
-    {RATTLE_FIELD_CHURN_DENSITY, 600000u, 1200000u},
-    {RATTLE_FIELD_CHURN_AREA, 10u, 200000u},
-    {RATTLE_FIELD_CHURN_DEPTH, 0u, 300000u},
-    {RATTLE_FIELD_CHURN_DIAMETER, 10000u, 400000u},
-    {RATTLE_FIELD_CHURN_VOLUME, 10000u, 2000000000u},
-    {RATTLE_FIELD_CHURN_RADIUS, 5000u, 200000u},
-};
-
 static rattle_err_t drag_fail(rattle_diag_t *diag, rattle_field_t field, rattle_err_t why)
 {
     if (diag != NULL) {
         diag->field = field;
         diag->why = why;
-        diag->index = 0;
+        diag->index = 0u;
     }
     return why;
 }
 
 rattle_err_t rattle_drag_check(const rattle_drag_params_t *p, rattle_diag_t *diag)
 {
+    static const drag_range_t drag_ranges[9] = {
+        {RATTLE_FIELD_BEARING_F0, 500u, 20000u},
+        {RATTLE_FIELD_BEARING_DM, 5000u, 200000u},
+        {RATTLE_FIELD_BEARING_T1, 0u, 1000000u},
+        {RATTLE_FIELD_CHURN_DENSITY, 600000u, 1200000u},
+        {RATTLE_FIELD_CHURN_AREA, 10u, 200000u},
+        {RATTLE_FIELD_CHURN_DEPTH, 0u, 300000u},
+        {RATTLE_FIELD_CHURN_DIAMETER, 10000u, 400000u},
+        {RATTLE_FIELD_CHURN_VOLUME, 10000u, 2000000000u},
+        {RATTLE_FIELD_CHURN_RADIUS, 5000u, 200000u},
+    };
     if (p == NULL) {
         return drag_fail(diag, RATTLE_FIELD_NONE, RATTLE_ERR_NULL);
     }

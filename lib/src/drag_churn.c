@@ -15,7 +15,7 @@
 
 rattle_err_t rattle_drag_prep_churn(const rattle_drag_params_t *p, rattle_drag_prep_t *prep)
 {
-    prep->churn_on = (uint8_t)(p->depth != 0u);
+    prep->churn_on = (p->depth != 0u) ? 1u : 0u;
     prep->churn100 = 0;
     if (p->depth == 0u) {
         return RATTLE_OK; /* no immersion, no churning */
@@ -24,17 +24,17 @@ rattle_err_t rattle_drag_prep_churn(const rattle_drag_params_t *p, rattle_drag_p
     rattle_log2_t l[5] = {0, 0, 0, 0, 0};
     rattle_log2_t ld = 0;
     rattle_err_t err = rattle_log2_uq(p->diameter, 0u, &ld);
-    for (unsigned i = 0u; i < 5u && err == RATTLE_OK; i++) {
+    for (unsigned i = 0u; (i < 5u) && (err == RATTLE_OK); i++) {
         err = rattle_log2_uq(in[i], 0u, &l[i]);
     }
     if (err != RATTLE_OK) {
         return err; /* a zero parameter: rejected by rattle_drag_check */
     }
     int64_t s = C100_Q24;
-    s += 100 * ((int64_t)l[0] + (int64_t)l[1]);  /* rho S_m */
-    s += 198 * (int64_t)l[2];                    /* r^1.98 */
-    s += 45 * ((int64_t)l[3] - (int64_t)ld);     /* (h/d)^0.45 */
-    s += 10 * ((int64_t)l[4] - 3 * (int64_t)ld); /* (V0/d^3)^0.1 */
+    s += 100 * ((int64_t)l[0] + (int64_t)l[1]);    /* rho S_m */
+    s += 198 * (int64_t)l[2];                      /* r^1.98 */
+    s += 45 * ((int64_t)l[3] - (int64_t)ld);       /* (h/d)^0.45 */
+    s += 10 * ((int64_t)l[4] - (3 * (int64_t)ld)); /* (V0/d^3)^0.1 */
     prep->churn100 = s;
     return RATTLE_OK;
 }
@@ -42,11 +42,11 @@ rattle_err_t rattle_drag_prep_churn(const rattle_drag_params_t *p, rattle_drag_p
 rattle_err_t rattle_drag_eval_churn(const rattle_drag_prep_t *prep, rattle_log2_t log2_nu,
                                     rattle_q16_t speed, rattle_log2_t lw, rattle_torque_t *t_ch)
 {
-    if (speed == 0 || prep->churn_on == 0u) {
+    if ((speed == 0) || (prep->churn_on == 0u)) {
         *t_ch = 0u; /* T_ch ~ w^0.59 -> 0; no immersion, no churning */
         return RATTLE_OK;
     }
-    int64_t s = prep->churn100 + 59 * (int64_t)lw /* w^0.59 */ + 21 * (int64_t)log2_nu;
+    int64_t s = prep->churn100 + (59 * (int64_t)lw) /* w^0.59 */ + (21 * (int64_t)log2_nu);
     return rattle_drag_exp2_torque(rattle_drag_div_round(s, 100), t_ch);
 }
 

@@ -2,6 +2,7 @@
  * the caller-owned re-evaluation cache. */
 #include "drag_internal.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
 static void drag_zero(rattle_drag_out_t *out)
@@ -33,7 +34,7 @@ rattle_err_t rattle_drag_prepare(const rattle_drag_params_t *p, const rattle_oil
     if (p->mode == (uint8_t)RATTLE_DRAG_CONSTANT) {
         /* 1e-6 N m to UQ4.28; t_const <= 5e6: the product fits 64 bits, the result 32. */
         prep->t_const =
-            (rattle_torque_t)(((uint64_t)p->t_const * ((uint64_t)1 << RATTLE_TORQUE_FRAC) +
+            (rattle_torque_t)((((uint64_t)p->t_const * ((uint64_t)1 << RATTLE_TORQUE_FRAC)) +
                                500000u) /
                               1000000u);
         prep->mode = (uint8_t)RATTLE_DRAG_CONSTANT;
@@ -66,7 +67,8 @@ rattle_err_t rattle_drag_torque_prep(const rattle_drag_prep_t *prep, rattle_q16_
     if (prep == NULL) {
         return RATTLE_ERR_NULL;
     }
-    if (prep->mode != (uint8_t)RATTLE_DRAG_CONSTANT && prep->mode != (uint8_t)RATTLE_DRAG_MODEL) {
+    if ((prep->mode != (uint8_t)RATTLE_DRAG_CONSTANT) &&
+        (prep->mode != (uint8_t)RATTLE_DRAG_MODEL)) {
         return RATTLE_ERR_STATE;
     }
     if (speed < 0) {
@@ -82,7 +84,7 @@ rattle_err_t rattle_drag_torque_prep(const rattle_drag_prep_t *prep, rattle_q16_
     rattle_log2_t lnu;
     rattle_err_t err = rattle_drag_walther_eval(prep->y40, prep->slope_q32, temp_c, &lnu);
     rattle_log2_t lw = 0;
-    if (err == RATTLE_OK && speed > 0) {
+    if ((err == RATTLE_OK) && (speed > 0)) {
         err = rattle_log2_uq((uint64_t)speed, 16u, &lw);
     }
     if (err != RATTLE_OK) {
@@ -126,7 +128,7 @@ rattle_err_t rattle_drag_cache_init(rattle_drag_cache_t *cache, rattle_q16_t spe
     if (cache == NULL) {
         return RATTLE_ERR_NULL;
     }
-    if (speed_step < 0 || temp_step < 0) {
+    if ((speed_step < 0) || (temp_step < 0)) {
         return RATTLE_ERR_BELOW_MIN;
     }
     cache->speed_step = speed_step;
@@ -142,7 +144,7 @@ rattle_err_t rattle_drag_cache_init(rattle_drag_cache_t *cache, rattle_q16_t spe
 }
 
 /* |a - b| <= step without overflow (a, b any int32, step >= 0). */
-static int within(rattle_q16_t a, rattle_q16_t b, rattle_q16_t step)
+static bool within(rattle_q16_t a, rattle_q16_t b, rattle_q16_t step)
 {
     int64_t d = (int64_t)a - (int64_t)b;
     if (d < 0) {
@@ -156,13 +158,13 @@ rattle_err_t rattle_drag_torque_cached(const rattle_drag_params_t *p,
                                        rattle_q16_t speed, rattle_q16_t temp_c,
                                        rattle_drag_out_t *out)
 {
-    if (cache == NULL || out == NULL) {
+    if ((cache == NULL) || (out == NULL)) {
         if (out != NULL) {
             drag_zero(out);
         }
         return RATTLE_ERR_NULL;
     }
-    if (cache->valid != 0u && within(speed, cache->speed_at, cache->speed_step) &&
+    if ((cache->valid != 0u) && within(speed, cache->speed_at, cache->speed_step) &&
         within(temp_c, cache->temp_at, cache->temp_step)) {
         *out = cache->out;
         return RATTLE_OK;
@@ -170,7 +172,7 @@ rattle_err_t rattle_drag_torque_cached(const rattle_drag_params_t *p,
     rattle_err_t err = RATTLE_OK;
     if (cache->prepared == 0u) {
         err = rattle_drag_prepare(p, oil, &cache->prep, NULL);
-        cache->prepared = (uint8_t)(err == RATTLE_OK);
+        cache->prepared = (err == RATTLE_OK) ? 1u : 0u;
     }
     if (err == RATTLE_OK) {
         err = rattle_drag_torque_prep(&cache->prep, speed, temp_c, out);

@@ -34,9 +34,9 @@ def sig_init(sig):
     if f <= 0 or f.numerator > 1000 or f.denominator > 1000:
         raise dbc.DbcError(f"{sig.name}: factor {sig.factor_text} must be a positive ratio of small integers")
     na = dbc.na_code(sig)
-    return ("{%du, %du, %s, %d, %d, %d, %d, %s, %s}" % (
-        sig.start, sig.length, "true" if sig.signed else "false", f.numerator, f.denominator,
-        sig.raw_min, sig.raw_max, str(na) if na is not None else "0",
+    return ("{%d, %d, %d, %d, %s, %du, %du, %s, %s}" % (
+        f.numerator, f.denominator, sig.raw_min, sig.raw_max, str(na) if na is not None else "0",
+        sig.start, sig.length, "true" if sig.signed else "false",
         "true" if na is not None else "false"))
 
 
@@ -64,24 +64,24 @@ def generate(db, dbc_rel):
     w("")
     w("/* One signal: Intel bit position, physical = raw * num / den (offset 0), DBC [min|max] in raw")
     w(" * units, and the not-available code (VAL_ Missing / Invalid / NotAvailable) if any. */")
-    w("typedef struct rattle_codec_sig {")
-    w("    uint8_t start;   /* first (least significant) bit, 0..63 */")
-    w("    uint8_t len;     /* bits, 1..32 */")
-    w("    bool is_signed;  /* two's complement */")
+    w("typedef struct rattle_codec_sig { /* widest members first: no padding */")
     w("    int32_t num;     /* factor numerator */")
     w("    int32_t den;     /* factor denominator */")
     w("    int32_t raw_min; /* DBC minimum / factor */")
     w("    int32_t raw_max; /* DBC maximum / factor */")
     w("    int32_t na;      /* not-available raw code (valid if has_na) */")
+    w("    uint8_t start;   /* first (least significant) bit, 0..63 */")
+    w("    uint8_t len;     /* bits, 1..32 */")
+    w("    bool is_signed;  /* two's complement */")
     w("    bool has_na;")
     w("} rattle_codec_sig_t;")
     w("")
     w("/* One message: ID, GenMsgCycleTime, E2EMaxDeltaCounter, name, E2E Profile 2 data-ID list. */")
-    w("typedef struct rattle_codec_slot_info {")
+    w("typedef struct rattle_codec_slot_info { /* widest members first: no padding */")
+    w("    const char *name;")
     w("    uint32_t id;")
     w("    uint16_t cycle_ms;")
     w("    uint8_t max_delta;")
-    w("    const char *name;")
     w("    rattle_e2e_p2_config_t e2e;")
     w("} rattle_codec_slot_info_t;")
     w("")
@@ -135,8 +135,8 @@ def generate(db, dbc_rel):
         ids = dbc.data_id_list(db, m)
         cyc = db.attr(m, "GenMsgCycleTime")
         md = db.attr(m, "E2EMaxDeltaCounter")
-        slot_rows.append("    {%du, %du, %du, \"%s\", {{%s}, 8u}}" % (
-            m.frame_id, cyc, md, name, ", ".join(f"0x{x:02X}u" for x in ids)))
+        slot_rows.append("    {\"%s\", %du, %du, %du, {{%s}, 8u}}" % (
+            name, m.frame_id, cyc, md, ", ".join(f"0x{x:02X}u" for x in ids)))
         if name.startswith("RattleStatus_"):
             idx = int(name.split("_")[1])
             if m.frame_id != 0x3C0 + idx:
@@ -157,7 +157,7 @@ def generate(db, dbc_rel):
         for s in m.signals:
             w(f"#define {pre}_{macro(s.name)} {sig_init(s)}")
         w("")
-    w("/* Every slot in rattle_codec_slot_t order: {id, cycle_ms, max_delta, name, {data IDs, len}} */")
+    w("/* Every slot in rattle_codec_slot_t order: {name, id, cycle_ms, max_delta, {data IDs, len}} */")
     w("#define RATTLE_L_SLOTS \\")
     w("    { \\")
     w(", \\\n".join(slot_rows) + " \\")

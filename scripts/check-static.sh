@@ -3,28 +3,23 @@
 #   1. cppcheck 2.x with the MISRA C:2012 addon (+ warning/style/performance/portability) over
 #      lib/src and lib/include;
 #   2. clang-tidy with the check set in .clang-tidy over lib/src, lib/ref and lib/conf.
-# Findings are accepted only if they are
-#   - a documented deviation: docs/misra-deviations.md, block ```suppressions``` (tool, id,
-#     path glob, deviation ID), or an in-code suppression (`cppcheck-suppress ... ; DEV-nnn`,
-#     `NOLINT(check) DEV-nnn`) whose ID is documented there; or
-#   - an open finding listed in the ```baseline``` block of docs/misra-deviations.md (exact tool
-#     output; compared per file and finding id, so line shifts do not matter).
-# The script fails on any NEW finding (count per file+id above the baseline), on an in-code
-# suppression naming no documented ID, and on tool errors.
-# Usage: scripts/check-static.sh [--update-baseline] [--only cppcheck|tidy]
-#   --update-baseline  rewrite the baseline block with the current findings (after review!)
+# A finding is accepted only if it is a documented deviation: docs/misra-deviations.md, block
+# ```suppressions``` (tool, id, path glob, deviation ID), or an in-code suppression
+# (`cppcheck-suppress ... ; DEV-nnn`, `NOLINT(check) DEV-nnn`) whose ID is documented there.
+# The script fails on any other finding, on an in-code suppression naming no documented ID, on
+# tool errors, and if either tool misses the known findings of its self-test (a tool that
+# silently analyses nothing must not pass).
+# Usage: scripts/check-static.sh [--only cppcheck|tidy]
 # Build dir for the compile database: $RATTLE_STATIC_BUILD (default build/static).
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
 doc=docs/misra-deviations.md
-update=0
 only=""
 while [ $# -gt 0 ]; do
     case "$1" in
-    --update-baseline) update=1 ;;
     --only) only="$2"; shift ;;
-    *) echo "usage: $0 [--update-baseline] [--only cppcheck|tidy]" >&2; exit 2 ;;
+    *) echo "usage: $0 [--only cppcheck|tidy]" >&2; exit 2 ;;
     esac
     shift
 done
@@ -34,6 +29,13 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 : >"$tmp/cppcheck.txt"
 : >"$tmp/tidy.txt"
+# Self-test input: known findings for each tool (MISRA 12.1 and 17.8; clang-tidy
+# readability-braces-around-statements). Each tool must report them, or the gate fails instead
+# of passing on a tool that analysed nothing.
+mkdir -p "$tmp/selftest"
+printf '%s\n' 'unsigned rattle_selftest(unsigned a, unsigned b);' \
+    'unsigned rattle_selftest(unsigned a, unsigned b)' '{' '    if (a > b)' '        a = b;' \
+    '    return a + b * 2u;' '}' >"$tmp/selftest/bad.c"
 
 if [ "$only" != "tidy" ]; then
     command -v cppcheck >/dev/null || { echo "check-static: cppcheck not installed" >&2; exit 2; }
@@ -47,6 +49,16 @@ if [ "$only" != "tidy" ]; then
     else
         addon=misra
     fi
+    selftest=$(cppcheck --addon="$addon" --std=c11 --language=c -q \
+        --template='{id}' "$tmp/selftest/bad.c" 2>&1)
+    for id in misra-c2012-12.1 misra-c2012-17.8; do
+        grep -qx "$id" <<<"$selftest" || {
+            echo "check-static: self-test: cppcheck did not report $id on a known bad input" >&2
+            echo "$selftest" >&2
+            exit 2
+        }
+    done
+    echo "   self-test: cppcheck reports the known 12.1 and 17.8 findings"
     if ! cppcheck --addon="$addon" --std=c11 --language=c --enable=warning,style,performance,portability \
         --inline-suppr --cppcheck-build-dir="$out/cppcheck" -I lib/include -I lib/src \
         --template='{file}:{line}:{column}: {severity}: {id}: {message}' -q \
@@ -72,6 +84,12 @@ if [ "$only" != "cppcheck" ]; then
         tail -20 "$tmp/cmake.log" >&2
         exit 2
     fi
+    if ! clang-tidy --config-file=.clang-tidy --quiet "$tmp/selftest/bad.c" -- -std=c11 2>/dev/null |
+        grep -q 'readability-braces-around-statements'; then
+        echo "check-static: self-test: clang-tidy did not report a known finding" >&2
+        exit 2
+    fi
+    echo "   self-test: clang-tidy reports the known readability-braces-around-statements finding"
     mapfile -t srcs < <(find lib/src lib/ref lib/conf -name '*.c' 2>/dev/null | sort)
     for f in "${srcs[@]}"; do
         clang-tidy -p "$out" --quiet "$f" >>"$tmp/tidy.txt" 2>/dev/null
@@ -79,10 +97,9 @@ if [ "$only" != "cppcheck" ]; then
     grep -cE ': (warning|error): ' "$tmp/tidy.txt" | sed 's/^/   raw findings: /'
 fi
 
-python3 - "$root" "$doc" "$tmp/cppcheck.txt" "$tmp/tidy.txt" "$update" "$only" <<'PY'
+python3 - "$root" "$doc" "$tmp/cppcheck.txt" "$tmp/tidy.txt" "$only" <<'PY'
 import fnmatch, os, re, subprocess, sys
-root, doc, cpp_path, tidy_path, update, only = sys.argv[1:7]
-update = update == "1"
+root, doc, cpp_path, tidy_path, only = sys.argv[1:6]
 os.chdir(root)
 text = open(doc).read() if os.path.exists(doc) else ""
 
@@ -157,6 +174,7 @@ for t, f, fid, ln in findings:
 
 # In-code suppressions must name a documented ID.
 bad_inline = []
+inline_count = {}
 src = subprocess.run(["git", "ls-files", "lib"], capture_output=True, text=True).stdout.split()
 src += [p for p in subprocess.run(["git", "ls-files", "--others", "--exclude-standard", "lib"],
                                   capture_output=True, text=True).stdout.split()]
@@ -168,62 +186,31 @@ for p in sorted(set(src)):
             ids = re.findall(r"\b((?:DEV|FP)-\d{3})\b", ln)
             if not ids or any(i not in dev_ids for i in ids):
                 bad_inline.append("%s:%d: %s" % (p, n, ln.strip()))
+            for i in ids:
+                inline_count[i] = inline_count.get(i, 0) + 1
 
-base = {}
-base_lines = [l for l in block("baseline") if l.strip()]
-for ln in base_lines:
-    t = "tidy" if ln.rstrip().endswith("]") and re.search(r"\[[\w.\-,]+\]$", ln.rstrip()) else "cppcheck"
-    m = cpp_re.match(ln)
-    if t == "cppcheck" and m:
-        k = (t, m.group(1), m.group(5))
-    else:
-        m2 = re.match(r"^(.+?):\d+:\d+: \w+: .*\[([\w.\-,]+)\]$", ln.rstrip())
-        if not m2:
-            continue
-        k = ("tidy", m2.group(1), m2.group(2))
-    base[k] = base.get(k, 0) + 1
+if re.search(r"```baseline\n", text):
+    print("check-static: %s has a baseline block: open findings are not accepted any more" % doc)
+    sys.exit(1)
 
-cur = {}
-for t, f, fid, ln in kept:
-    cur.setdefault((t, f, fid), []).append(ln)
-
-if update:
-    new_block = "\n".join(sorted(ln for _, _, _, ln in kept)) + "\n"
-    if re.search(r"```baseline\n.*?```", text, re.S):
-        text2 = re.sub(r"```baseline\n.*?```", lambda _: "```baseline\n" + new_block + "```", text, flags=re.S)
-    else:
-        text2 = text + "\n```baseline\n" + new_block + "```\n"
-    open(doc, "w").write(text2)
-    print("check-static: baseline rewritten with %d open findings" % len(kept))
-    sys.exit(0)
-
-new = []
-for k, lns in sorted(cur.items()):
-    if len(lns) > base.get(k, 0):
-        new.append((k, len(lns), base.get(k, 0), lns))
-fixed = [(k, n) for k, n in sorted(base.items()) if len(cur.get(k, [])) < n]
-
-print("check-static: %d findings: %d under documented deviations (%s), %d open (baseline %d)" % (
+print("check-static: %d findings: %d under documented deviations (%s), %d open" % (
     len(findings), sum(devcount.values()),
-    ", ".join("%s x%d" % (d, n) for d, n in sorted(devcount.items())) or "none",
-    len(kept), len(base_lines)))
+    ", ".join("%s x%d" % (d, n) for d, n in sorted(devcount.items())) or "none", len(kept)))
+print("check-static: %d in-code suppressions naming a deviation (%s)" % (
+    sum(inline_count.values()),
+    ", ".join("%s x%d" % (d, n) for d, n in sorted(inline_count.items())) or "none"))
 rc = 0
 if bad_inline:
     rc = 1
     print("check-static: in-code suppressions without a documented DEV/FP ID:")
     for b in bad_inline:
         print("  " + b)
-if new:
+if kept:
     rc = 1
-    print("check-static: NEW findings (not a documented deviation, not in the baseline):")
-    for (t, f, fid), n, b, lns in new:
-        print("  %s %s %s: %d now, %d in baseline" % (t, f, fid, n, b))
-        for l in lns:
-            print("    " + l)
-if fixed:
-    print("check-static: baseline entries now fixed (shrink the baseline with --update-baseline):")
-    for (t, f, fid), n in fixed:
-        print("  %s %s %s: baseline %d, now %d" % (t, f, fid, n, len(cur.get((t, f, fid), []))))
+    print("check-static: findings that are not a documented deviation (fix them, or document a")
+    print("deviation in %s and name its ID in the suppression):" % doc)
+    for _, _, _, ln in kept:
+        print("  " + ln)
 print("check-static: %s" % ("FAILED" if rc else "PASSED"))
 sys.exit(rc)
 PY

@@ -261,13 +261,24 @@ static int ref_regime2(nd_ctx_t *k, double rho, double c, double phis, double be
     return ok;
 }
 
-void rattle_ref_impact_solve_nd(double eps, double beta, rattle_ref_impact_nd_t *out)
+/* Common start of the solvers: clears out; rho = 1 - eps, c = sqrt(eps (2 - eps)), the phase
+ * phis = atan2(rho, c) of the separation point. */
+static nd_ctx_t nd_setup(double eps, rattle_ref_impact_nd_t *out, double *phis)
 {
     memset(out, 0, sizeof(*out));
-    double rho = 1.0 - eps;
-    double c = sqrt(eps * (2.0 - eps));
-    double phis = atan2(rho, c);
+    const double rho = 1.0 - eps;
+    const double c = sqrt(eps * (2.0 - eps));
+    *phis = atan2(rho, c);
     nd_ctx_t k = {rho, c, 0};
+    return k;
+}
+
+void rattle_ref_impact_solve_nd(double eps, double beta, rattle_ref_impact_nd_t *out)
+{
+    double phis;
+    nd_ctx_t k = nd_setup(eps, out, &phis);
+    const double rho = k.rho;
+    const double c = k.c;
     int ok = 1;
     int iters = 0;
     if (phis + (1.0 + c) / rho < REF_PI) {
@@ -283,11 +294,10 @@ void rattle_ref_impact_solve_nd(double eps, double beta, rattle_ref_impact_nd_t 
 void rattle_ref_impact_brute_nd(double eps, double beta, double dpsi, double psi_max,
                                 rattle_ref_impact_nd_t *out)
 {
-    memset(out, 0, sizeof(*out));
-    double rho = 1.0 - eps;
-    double c = sqrt(eps * (2.0 - eps));
-    double phis = atan2(rho, c);
-    nd_ctx_t k = {rho, c, 0};
+    double phis;
+    nd_ctx_t k = nd_setup(eps, out, &phis);
+    const double rho = k.rho;
+    const double c = k.c;
     double prev = 0.0;
     double d;
     double u;

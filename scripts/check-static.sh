@@ -24,7 +24,8 @@ while [ $# -gt 0 ]; do
     shift
 done
 out="${RATTLE_STATIC_BUILD:-build/static}"
-mkdir -p "$out/cppcheck" # cppcheck's incremental cache (unchanged files are not re-analysed)
+# No persistent cppcheck cache: with --cppcheck-build-dir kept between runs, the MISRA addon
+# mixed stale per-file data of a changed header with the new (false 5.6/5.7/8.5 findings).
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 : >"$tmp/cppcheck.txt"
@@ -32,7 +33,7 @@ trap 'rm -rf "$tmp"' EXIT
 # Self-test input: known findings for each tool (MISRA 12.1 and 17.8; clang-tidy
 # readability-braces-around-statements). Each tool must report them, or the gate fails instead
 # of passing on a tool that analysed nothing.
-mkdir -p "$tmp/selftest"
+mkdir -p "$tmp/selftest" "$tmp/cppcheck-build"
 printf '%s\n' 'unsigned rattle_selftest(unsigned a, unsigned b);' \
     'unsigned rattle_selftest(unsigned a, unsigned b)' '{' '    if (a > b)' '        a = b;' \
     '    return a + b * 2u;' '}' >"$tmp/selftest/bad.c"
@@ -60,7 +61,7 @@ if [ "$only" != "tidy" ]; then
     done
     echo "   self-test: cppcheck reports the known 12.1 and 17.8 findings"
     if ! cppcheck --addon="$addon" --std=c11 --language=c --enable=warning,style,performance,portability \
-        --inline-suppr --cppcheck-build-dir="$out/cppcheck" -I lib/include -I lib/src \
+        --inline-suppr --cppcheck-build-dir="$tmp/cppcheck-build" -I lib/include -I lib/src \
         --template='{file}:{line}:{column}: {severity}: {id}: {message}' -q \
         lib/src lib/include >"$tmp/cppcheck.txt" 2>&1; then
         echo "check-static: cppcheck failed to run" >&2

@@ -186,7 +186,7 @@ static void block_end(rattle_ref_est_t *e)
         e->win_count++;
         if (e->win_count >= e->avg_periods) {
             const double k = (double)e->win_count;
-            e->out_omega = e->win_mean / k;
+            e->out_omega = fmin(fmax(e->win_mean / k, e->speed_min), e->speed_max);
             e->out_delta_omega = e->win_amp / k;
             e->out_quality = e->win_quality / k;
             e->state = (uint8_t)RATTLE_EST_VALID;

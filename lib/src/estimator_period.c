@@ -59,7 +59,13 @@ static int64_t sdiv(int64_t a, uint32_t d)
 static void publish(rattle_est_t *e)
 {
     const int64_t k = (int64_t)e->win_count;
-    e->out_omega = (rattle_q16_t)sdiv(e->win_mean + (k / 2), e->win_count);
+    /* The fitted mean of plausible samples can leave the plausible range by rounding (found by
+     * fuzz_estimator: speed_min - 1 LSB on a 2 rad/s span); the output is held inside it. */
+    const int64_t lo = (int64_t)e->speed_min;
+    const int64_t hi = lo + (int64_t)e->speed_span;
+    int64_t omega = sdiv(e->win_mean + (k / 2), e->win_count);
+    omega = (omega < lo) ? lo : ((omega > hi) ? hi : omega);
+    e->out_omega = (rattle_q16_t)omega;
     e->out_delta_omega = (rattle_q16_t)sdiv(e->win_amp + (k / 2), e->win_count);
     e->out_quality = (uint16_t)((e->win_quality + ((uint32_t)k / 2u)) / (uint32_t)k);
     e->state = (uint8_t)RATTLE_EST_VALID;

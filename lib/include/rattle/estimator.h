@@ -70,7 +70,8 @@ typedef struct rattle_est_counters {
 
 /* Output of rattle_est_get(). Values are 0 unless state == RATTLE_EST_VALID. */
 typedef struct rattle_est_out {
-    rattle_q16_t omega_m;     /* mean pinion speed over the averaging window, rad/s Q16.16 */
+    rattle_q16_t omega_m;     /* mean pinion speed over the averaging window, rad/s Q16.16,
+                                 within [speed_min, speed_max] of the configuration */
     rattle_q16_t delta_omega; /* amplitude of the order-n_o component, rad/s Q16.16, >= 0 */
     uint16_t quality;         /* Q0.16 in [0, 65535]: per period p / (p + r), p the power of the
                                  fitted order component, r the residual power of the fit; mean

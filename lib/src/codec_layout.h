@@ -10,8 +10,9 @@
 #include "rattle/codec.h"
 
 /* One signal: Intel bit position, physical = raw * num / den (offset 0), DBC [min|max] in raw
- * units, and the not-available code (VAL_ Missing / Invalid / NotAvailable) if any. */
-typedef struct rattle_codec_sig { /* widest members first: no padding */
+ * units, and the not-available code (VAL_ Missing / Invalid / NotAvailable) if any. Widest
+ * members first: no padding. */
+typedef struct rattle_codec_sig {
     int32_t num;     /* factor numerator */
     int32_t den;     /* factor denominator */
     int32_t raw_min; /* DBC minimum / factor */
@@ -23,8 +24,9 @@ typedef struct rattle_codec_sig { /* widest members first: no padding */
     bool has_na;
 } rattle_codec_sig_t;
 
-/* One message: ID, GenMsgCycleTime, E2EMaxDeltaCounter, name, E2E Profile 2 data-ID list. */
-typedef struct rattle_codec_slot_info { /* widest members first: no padding */
+/* One message: ID, GenMsgCycleTime, E2EMaxDeltaCounter, name, E2E Profile 2 data-ID list.
+ * Widest members first: no padding. */
+typedef struct rattle_codec_slot_info {
     const char *name;
     uint32_t id;
     uint16_t cycle_ms;

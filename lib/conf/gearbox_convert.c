@@ -269,7 +269,8 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
         }
     } else {
         (void)snprintf(sect, sizeof(sect), "%s", conf_section_name(k->sec));
-        line = conf->line[k->index];
+        /* a pair key of no loaded pair has no line (k->index is not an index of conf->line) */
+        line = (k->sec == CONF_SEC_PAIR) ? 0u : conf->line[k->index];
     }
     (void)snprintf(buf, len, "%s:%u: [%s] %s: %s (%s; allowed: %s)", conf->path, line, sect, key,
                    why_text(diag->why), rattle_err_str(diag->why), k->unit);

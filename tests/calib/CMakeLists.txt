@@ -54,6 +54,15 @@ rattle_warnings(test_conf_load)
 add_test(NAME conf_load COMMAND test_conf_load)
 set_tests_properties(conf_load PROPERTIES LABELS unit)
 
+# Loader and conversion error paths, diagnostics text (temporary files written by the test;
+# inih's ini_parse_stream wrapped at link time so that one test can make it fail).
+add_executable(test_conf_paths test_conf_paths.c)
+target_link_libraries(test_conf_paths PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
+target_link_options(test_conf_paths PRIVATE -Wl,--wrap=ini_parse_stream)
+rattle_warnings(test_conf_paths)
+add_test(NAME conf_paths COMMAND test_conf_paths)
+set_tests_properties(conf_paths PROPERTIES LABELS unit)
+
 # rattle-calib's design model against its formulas and a numerical integral.
 add_executable(test_calib_model test_calib_model.c ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_model.c)
 target_include_directories(test_calib_model PRIVATE ${PROJECT_SOURCE_DIR}/tools/rattle-calib)

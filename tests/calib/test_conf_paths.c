@@ -568,7 +568,7 @@ static void test_params_conversion(void **state)
     conf.pairs[1].rms_ref = 4.000001e6; /* 4e9 + 1000: fits uint32, above the range */
     expect_params(1, RATTLE_ERR_ABOVE_MAX, RATTLE_FIELD_RMS_REF);
     conf.pairs[1].rms_ref = 1000.0;
-    conf.pairs[1].stiffness = NAN; /* never from the loader; not a value */
+    conf.pairs[1].stiffness = (double)NAN; /* never from the loader; not a value */
     expect_params(1, RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_STIFFNESS);
     conf.pairs[1].stiffness = 2.4e8;
 
@@ -727,7 +727,7 @@ static void test_est_conversion(void **state)
     expect_est(RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_SPEED_MIN);
     conf.speed_min = -1e6; /* below INT32_MIN in Q16.16 */
     expect_est(RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_SPEED_MIN);
-    conf.speed_min = NAN;
+    conf.speed_min = (double)NAN;
     expect_est(RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_SPEED_MIN);
     conf.speed_min = 1e6; /* above INT32_MAX in Q16.16 */
     expect_est(RATTLE_ERR_ABOVE_MAX, RATTLE_FIELD_SPEED_MIN);

@@ -291,13 +291,24 @@ void rattle_ref_impact_solve_nd(double eps, double beta, rattle_ref_impact_nd_t 
     out->ok = ok;
 }
 
+/* Lead d(psi) and its derivatives for the brute-force scan: the series (scaled) form below
+ * psi = 1 keeps tiny leads accurate; d is returned unscaled in both forms. */
+static void brute_lead(const nd_ctx_t *k, double p, double *d, double *u, double *up)
+{
+    if (p < 1.0) {
+        const nd_ctx_t ks = {k->rho, k->c, 1};
+        ref_eval(&ks, p / k->c, d, u, up);
+        *d *= k->c * k->c * k->c * k->c;
+    } else {
+        ref_eval(k, p, d, u, up);
+    }
+}
+
 void rattle_ref_impact_brute_nd(double eps, double beta, double dpsi, double psi_max,
                                 rattle_ref_impact_nd_t *out)
 {
     double phis;
     nd_ctx_t k = nd_setup(eps, out, &phis);
-    const double rho = k.rho;
-    const double c = k.c;
     double prev = 0.0;
     double d;
     double u;
@@ -306,13 +317,7 @@ void rattle_ref_impact_brute_nd(double eps, double beta, double dpsi, double psi
     for (long step = 1; step <= n_steps; step++) {
         const double p = (double)step * dpsi;
         /* the series form near 0 keeps tiny leads accurate */
-        if (p < 1.0) {
-            nd_ctx_t ks = {rho, c, 1};
-            ref_eval(&ks, p / c, &d, &u, &up);
-            d *= c * c * c * c;
-        } else {
-            ref_eval(&k, p, &d, &u, &up);
-        }
+        brute_lead(&k, p, &d, &u, &up);
         int hit = (d >= beta) ? 2 : ((d <= 0.0) ? 1 : 0);
         if (hit) {
             double lo = p - dpsi;
@@ -321,13 +326,7 @@ void rattle_ref_impact_brute_nd(double eps, double beta, double dpsi, double psi
             for (int i = 0; i < 200; i++) {
                 double mid = 0.5 * (lo + hi);
                 double dd;
-                if (mid < 1.0) {
-                    nd_ctx_t ks = {rho, c, 1};
-                    ref_eval(&ks, mid / c, &dd, &u, &up);
-                    dd *= c * c * c * c;
-                } else {
-                    ref_eval(&k, mid, &dd, &u, &up);
-                }
+                brute_lead(&k, mid, &dd, &u, &up);
                 int above = (hit == 2) ? (dd >= target) : (dd <= target);
                 if (above) {
                     hi = mid;

@@ -16,9 +16,14 @@ void rattle_est_count(uint32_t *c, uint32_t d)
     *c = (*c > (UINT32_MAX - d)) ? UINT32_MAX : (*c + d);
 }
 
+static int64_t clamp_range(int64_t v, int64_t lo, int64_t hi)
+{
+    return (v < lo) ? lo : ((v > hi) ? hi : v);
+}
+
 static int64_t clamp_mag(int64_t v, int64_t lim)
 {
-    return (v > lim) ? lim : ((v < -lim) ? -lim : v);
+    return clamp_range(v, -lim, lim);
 }
 
 /* angle per sample for a mean speed omega (rad/s Q16.16, 1 .. 1000 rad/s), below a quarter turn:
@@ -63,9 +68,7 @@ static void publish(rattle_est_t *e)
      * fuzz_estimator: speed_min - 1 LSB on a 2 rad/s span); the output is held inside it. */
     const int64_t lo = (int64_t)e->speed_min;
     const int64_t hi = lo + (int64_t)e->speed_span;
-    int64_t omega = sdiv(e->win_mean + (k / 2), e->win_count);
-    omega = (omega < lo) ? lo : ((omega > hi) ? hi : omega);
-    e->out_omega = (rattle_q16_t)omega;
+    e->out_omega = (rattle_q16_t)clamp_range(sdiv(e->win_mean + (k / 2), e->win_count), lo, hi);
     e->out_delta_omega = (rattle_q16_t)sdiv(e->win_amp + (k / 2), e->win_count);
     e->out_quality = (uint16_t)((e->win_quality + ((uint32_t)k / 2u)) / (uint32_t)k);
     e->state = (uint8_t)RATTLE_EST_VALID;
@@ -95,7 +98,7 @@ static void predict(rattle_est_t *e)
     e->slope = clamp_mag(e->slope, sdiv(span, (e->n1 > 0u) ? e->n1 : 1u));
     int64_t slope = e->slope; /* Q16.48 per sample */
     int64_t pred = ((int64_t)e->mean1 * BASE_ONE) + (slope * (int64_t)e->n1);
-    pred = (pred < lo) ? lo : ((pred > hi) ? hi : pred);
+    pred = clamp_range(pred, lo, hi);
     e->dphi = rattle_est_dphi(e, (rattle_q16_t)(pred / BASE_ONE));
     /* round(2^32 / dphi) in 32-bit divisions: 2^32 + dphi/2 = (2^32 - 1) + 1 + dphi/2 */
     const uint32_t q0 = UINT32_MAX / e->dphi;

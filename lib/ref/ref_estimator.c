@@ -1,5 +1,6 @@
-/* Double-precision twin of lib/src/estimator_*.c: same phase accumulator, tracker, per-period
- * least-squares fit, averaging and fault handling; direct sums, exact trigonometry. */
+/* Double-precision twin of lib/src/estimator_*.c: the same phase accumulator, cycle-mean
+ * tracker, continuous baseline, edge-weighted engine-cycle windows, quality and fault handling
+ * (docs/estimator.md), in double arithmetic. */
 #include "rattle_ref/estimator.h"
 
 #include <math.h>
@@ -23,16 +24,12 @@ static uint32_t dphi_of(const rattle_ref_est_t *e, double omega)
 
 static void clear_block(rattle_ref_est_t *e)
 {
-    e->sx = e->sxc = e->sxs = e->sxx = 0.0;
-    e->sc = e->ss = e->sc2 = e->ss2 = 0.0;
-    e->skx = e->skc = e->sks = 0.0;
-    e->n = 0u;
+    e->n = e->sw = e->sc = e->ss = e->pw = e->pc = e->ps = 0.0;
 }
 
-static void clear_window(rattle_ref_est_t *e)
+static void clear_win(rattle_ref_est_win_t *w)
 {
-    e->win_amp = e->win_mean = e->win_quality = 0.0;
-    e->win_count = 0u;
+    memset(w, 0, sizeof *w);
 }
 
 static void restart(rattle_ref_est_t *e, rattle_est_state_t state)
@@ -44,7 +41,10 @@ static void restart(rattle_ref_est_t *e, rattle_est_state_t state)
     e->blocks = 0u;
     e->periods = 0u;
     clear_block(e);
-    clear_window(e);
+    clear_win(&e->win);
+    clear_win(&e->cyc);
+    e->win_r = 0.0;
+    e->win_cycles = 0u;
     e->out_omega = e->out_delta_omega = e->out_quality = 0.0;
     e->state = (uint8_t)state;
 }
@@ -73,156 +73,272 @@ rattle_err_t rattle_ref_est_init(rattle_ref_est_t *est, const rattle_est_config_
     est->speed_min = (double)cfg->speed_min / 65536.0;
     est->speed_max = (double)cfg->speed_max / 65536.0;
     est->step_max = (double)cfg->step_max / 65536.0;
-    est->avg_periods = cfg->avg_periods;
-    est->settle_periods = cfg->settle_periods;
+    est->cycle_blocks = cfg->cylinders;
+    est->fs = cfg->sample_rate_hz;
+    est->win_cycles_cfg = rattle_est_window_cycles(cfg);
+    est->settle_cycles = rattle_est_settle_cycles(cfg);
     est->state = (uint8_t)RATTLE_EST_SETTLING;
     est->initialized = 1u;
     return RATTLE_OK;
 }
 
-/* Least-squares fit of x = a0 + a cos + b sin over the block. */
-static int fit_block(const rattle_ref_est_t *e, double *mean, double *amp, double *quality)
+static void add_sums(rattle_ref_est_sums_t *s, const rattle_ref_est_sums_t *b, double w)
 {
-    if (e->n < RATTLE_EST_MIN_SAMPLES_PER_PERIOD) {
+    s->n += w * b->n;
+    s->sx += w * b->sx;
+    s->sxc += w * b->sxc;
+    s->sxs += w * b->sxs;
+}
+
+/* Add a closed block (plain sums, rising-edge sums) to a window of nb periods; returns 1 when
+ * the window is complete (its sums in *out), and the block then starts the next one. */
+static int win_add(rattle_ref_est_win_t *w, const rattle_ref_est_sums_t *plain,
+                   const rattle_ref_est_sums_t *edge, unsigned nb, rattle_ref_est_sums_t *out)
+{
+    if (w->blocks == 0u) {
+        memset(&w->acc, 0, sizeof w->acc);
+        add_sums(&w->acc, edge, 1.0);
+        w->blocks = 1u;
         return 0;
     }
-    const double n = (double)e->n;
-    const double mc = e->sc / n;
-    const double ms = e->ss / n;
-    const double mc2 = e->sc2 / n;
-    const double ms2 = e->ss2 / n;
-    /* ramp u_k = (k - (n-1)/2) / n: means of u cos, u sin, u^2, u x */
-    const double h = (n - 1.0) / 2.0;
-    const double mu_c = (e->skc - h * e->sc) / (n * n);
-    const double mu_s = (e->sks - h * e->ss) / (n * n);
-    const double uu = (n * n - 1.0) / (12.0 * n * n);
-    const double a11 = (1.0 + mc2) / 2.0 - mc * mc - mu_c * mu_c / uu;
-    const double a22 = (1.0 - mc2) / 2.0 - ms * ms - mu_s * mu_s / uu;
-    const double a12 = ms2 / 2.0 - mc * ms - mu_c * mu_s / uu;
-    const double det = a11 * a22 - a12 * a12;
-    if (det < 1.0 / 64.0) {
+    if (w->blocks < nb) {
+        add_sums(&w->acc, plain, 1.0);
+        w->blocks++;
         return 0;
     }
-    const double xm = e->sx / n;
-    const double xu = (e->skx - h * e->sx) / (n * n);
-    const double h1 = e->sxc / n - mc * xm;
-    const double h2 = e->sxs / n - ms * xm;
-    const double r1 = h1 - mu_c * xu / uu;
-    const double r2 = h2 - mu_s * xu / uu;
-    const double a = (a22 * r1 - a12 * r2) / det;
-    const double b = (a11 * r2 - a12 * r1) / det;
-    const double a0 = xm - mc * a - ms * b;
-    const double a1 = (xu - mu_c * a - mu_s * b) / uu;
-    const double base_mid = e->base0_ref + e->base_step * (n - 1.0) / 2.0;
-    *mean = base_mid + a0;
-    *amp = sqrt(a * a + b * b);
-    const double var = e->sxx / n - xm * xm;
-    const double fitted = a * h1 + b * h2 + a1 * xu;
-    const double rss = (var > fitted) ? var - fitted : 0.0;
-    const double p = (a * a + b * b) / 2.0;
-    /* below one LSB of the fixed-point power format (Q.26, (rad/s)^2): no measurable signal */
-    *quality = (p + rss < 0x1p-26) ? 0.0 : p / (p + rss);
+    add_sums(&w->acc, plain, 1.0);
+    add_sums(&w->acc, edge, -1.0);
+    *out = w->acc;
+    memset(&w->acc, 0, sizeof w->acc);
+    add_sums(&w->acc, edge, 1.0);
+    w->blocks = 1u;
     return 1;
 }
 
-static double clamp_mag(double v, double lim)
+static double clamp(double v, double lo, double hi)
 {
-    return (v > lim) ? lim : ((v < -lim) ? -lim : v);
+    return (v < lo) ? lo : ((v > hi) ? hi : v);
 }
 
+#define RING RATTLE_EST_RING_LEN
+
+/* ring entry `lag` periods before the newest */
+static unsigned ring_at(const rattle_ref_est_t *e, unsigned lag)
+{
+    return (e->ring_head + 2u * RING - 1u - lag) % RING;
+}
+
+/* The tracker: the smooth mean speed over the last engine cycle, from the ring's last cycle + 1
+ * periods with the same linear edges as the windows (the plain mean of the periods so far until
+ * there are that many), extrapolated through the cycle means L and 2 L periods before
+ * (L = ceil(cyl / 2); a line through one earlier mean while there are not three); from it the
+ * next period's phase increment (mean predicted at its centre) and the continuous baseline
+ * heading for the prediction at its end. */
 static void predict(rattle_ref_est_t *e)
 {
-    if (e->blocks >= 3u) {
-        const double raw = (e->mean1 - e->mean2) * 2.0 / ((double)e->n1 + (double)e->n2);
-        e->slope = (e->blocks == 3u) ? raw : e->slope + (raw - e->slope) / 2.0;
-    } else {
-        e->slope = 0.0;
+    const unsigned cyl = e->cycle_blocks;
+    const unsigned len = cyl + 1u;
+    const unsigned lag_l = (cyl + 1u) / 2u;
+    const int full = e->blocks >= len;
+    const unsigned have = full ? len : e->blocks;
+    double cn = 0.0;
+    double cw = 0.0;
+    double span_n = 0.0; /* samples spanned */
+    for (unsigned k = 0; k < have; k++) {
+        const unsigned i = ring_at(e, k);
+        double wn = e->ring[i].n;
+        double ww = e->ring[i].sw;
+        if (full && k == 0u) { /* newest: falling edge */
+            wn -= e->ring[i].ne;
+            ww -= e->ring[i].swe;
+        } else if (full && k == len - 1u) { /* oldest: rising edge */
+            wn = e->ring[i].ne;
+            ww = e->ring[i].swe;
+        }
+        cn += wn;
+        cw += ww;
+        span_n += e->ring[i].n;
     }
+    const double cm = cw / cn;
+    const double t_now = (double)e->t;        /* samples since reset, at the next sample */
+    const double c_cm = t_now - span_n / 2.0; /* centre of the samples spanned */
     const double span = e->speed_max - e->speed_min;
-    e->slope = clamp_mag(e->slope, span / (double)(e->n1 > 0u ? e->n1 : 1u));
-    double slope = e->slope;
-    double pred = e->mean1 + slope * (double)e->n1;
-    pred = (pred < e->speed_min) ? e->speed_min : ((pred > e->speed_max) ? e->speed_max : pred);
+    const double lim = span / span_n; /* the mean moves by at most the span over the cycle */
+    double s1 = 0.0;                  /* slope, rad/s per sample */
+    double k2 = 0.0;                  /* curvature, rad/s per sample^2 */
+    double c1 = c_cm;
+    if (e->blocks > len) {
+        const unsigned lag = (e->blocks - len < lag_l) ? e->blocks - len : lag_l;
+        const unsigned i = ring_at(e, lag);
+        c1 = e->ring[i].c_cm;
+        if (c_cm > c1) {
+            s1 = clamp((cm - e->ring[i].cm) / (c_cm - c1), -lim, lim);
+        }
+        if (e->blocks > len + 2u * lag_l - 1u && lag == lag_l) {
+            const unsigned j = ring_at(e, 2u * lag_l);
+            const double c2 = e->ring[j].c_cm;
+            if (c1 > c2 && c_cm > c2) {
+                const double s2 = clamp((e->ring[i].cm - e->ring[j].cm) / (c1 - c2), -lim, lim);
+                k2 = (s1 - s2) / (c_cm - c2);
+            }
+        }
+    }
+    const unsigned newest = ring_at(e, 0u);
+    /* a step of the mean inside the output window (estimator_period.c, step_check) */
+    if (e->win.blocks > 0u && e->blocks >= len + 2u) {
+        const double d2 = cm - 2.0 * e->ring[ring_at(e, 1u)].cm + e->ring[ring_at(e, 2u)].cm;
+        const double allowed = 2.0 * (RATTLE_EST_DRIFT_MAX / 65536.0) * e->ring[newest].n / e->fs;
+        if (fabs(d2) > allowed) {
+            const double v = (fabs(d2) - allowed) * cyl * (RATTLE_EST_STEP_GAIN / 1000.0) /
+                             (double)(cyl * e->win_cycles_cfg);
+            const double r = v * v / 2.0;
+            e->win_r = (r > e->win_r) ? r : e->win_r;
+        }
+    }
+    e->ring[newest].cm = cm;
+    e->ring[newest].c_cm = c_cm;
+    const double n_last = e->ring[newest].n;
+    const double t_mid = t_now + n_last / 2.0;
+    /* Newton form through (c1, cm1), (c_cm, cm) and the curvature; the curvature term is held
+     * to the speed span */
+    const double d0 = t_mid - c_cm;
+    const double d1 = t_mid - c1;
+    const double kl = (d0 * d1 > 0.0) ? span / (d0 * d1) : 0.0;
+    const double kc = clamp(k2, -kl, kl);
+    const double pred = clamp(cm + s1 * d0 + kc * d0 * d1, e->speed_min, e->speed_max);
     e->dphi = dphi_of(e, pred);
     const uint32_t half_dphi = e->dphi / 2u; /* integer halving, as the fixed-point code */
     const double n_next = floor((TURN + (double)half_dphi) / (double)e->dphi);
-    slope = clamp_mag(slope, span / n_next);
-    double base0 = pred - slope * (n_next - 1.0) / 2.0;
-    const double base_end = base0 + slope * n_next;
-    if (base0 < 0.0 || base0 > e->speed_max || base_end < 0.0 || base_end > e->speed_max) {
-        slope = 0.0;
-        base0 = pred;
-    }
-    e->base0_ref = base0;
-    e->base = base0;
-    e->base_step = slope;
+    const double t_end = t_now + n_next;
+    const double e0 = t_end - c_cm;
+    const double e1 = t_end - c1;
+    const double kle = (e0 * e1 > 0.0) ? span / (e0 * e1) : 0.0;
+    const double ke = clamp(k2, -kle, kle);
+    const double target = clamp(cm + s1 * e0 + ke * e0 * e1, e->speed_min, e->speed_max);
+    e->base = clamp(e->base, 0.0, e->speed_max);
+    e->base_step = (target - e->base) / n_next;
 }
 
+/* One engine cycle window closed: the second differences of its phasor and mean against the
+ * two cycles before give the non-periodic residual r_c (docs/estimator.md, quality); a steady
+ * drift of phase or speed has none. */
+static void cycle_end(rattle_ref_est_t *e, const rattle_ref_est_sums_t *s)
+{
+    const double a = 2.0 * s->sxc / s->n;
+    const double b = 2.0 * s->sxs / s->n;
+    const double m = s->sx / s->n;
+    if (e->cycles > RATTLE_EST_QUALITY_HISTORY) {
+        const double da = a - 3.0 * e->cyc_a[0] + 3.0 * e->cyc_a[1] - e->cyc_a[2];
+        const double db = b - 3.0 * e->cyc_b[0] + 3.0 * e->cyc_b[1] - e->cyc_b[2];
+        const double d2 = m - 2.0 * e->cyc_m[0] + e->cyc_m[1];
+        const double n = floor(s->n);
+        const double allowed = 2.0 * (RATTLE_EST_DRIFT_MAX / 65536.0) * n / e->fs;
+        const double excess = (fabs(d2) > allowed) ? fabs(d2) - allowed : 0.0;
+        const double r = n * (da * da + db * db) / 80.0 + excess * excess;
+        if (e->win.blocks > 0u && r > e->win_r) {
+            e->win_r = r; /* the window's worst cycle */
+        }
+    }
+    for (unsigned k = RATTLE_EST_QUALITY_HISTORY - 1u; k > 0u; k--) {
+        e->cyc_a[k] = e->cyc_a[k - 1u];
+        e->cyc_b[k] = e->cyc_b[k - 1u];
+        e->cyc_m[k] = e->cyc_m[k - 1u];
+    }
+    e->cyc_a[0] = a;
+    e->cyc_b[0] = b;
+    e->cyc_m[0] = m;
+    if (e->cycles < UINT32_MAX) {
+        e->cycles++;
+    }
+}
+
+static void publish(rattle_ref_est_t *e, const rattle_ref_est_sums_t *s)
+{
+    const double a = 2.0 * s->sxc / s->n;
+    const double b = 2.0 * s->sxs / s->n;
+    const double dw = sqrt(a * a + b * b);
+    /* powers at the fixed-point resolution, (rad/s)^2 in steps of 2^-16: an amplitude below
+     * 0.0055 rad/s has no measurable power, and its window is refused */
+    const double p = floor(dw * dw * 65536.0 / 2.0) / 65536.0;
+    const double r = floor(e->win_r * 65536.0) / 65536.0;
+    const double q = (p + r <= 0.0) ? 0.0 : p / (p + r);
+    e->out_omega = clamp(s->sx / s->n, e->speed_min, e->speed_max);
+    e->out_delta_omega = dw;
+    e->out_quality = q;
+    e->out_a = a;
+    e->out_b = b;
+    if (q >= RATTLE_EST_QUALITY_MIN / 65536.0) {
+        e->state = (uint8_t)RATTLE_EST_VALID;
+    } else {
+        e->state = (uint8_t)RATTLE_EST_UNEXPLAINED;
+        inc_sat(&e->counters.unexplained, 1u);
+    }
+    inc_sat(&e->counters.outputs, 1u);
+    e->win_r = 0.0;
+    e->win_cycles = 0u;
+}
+
+/* The phase wrapped: the closed block's plain and rising-edge sums (weights phase / 2^32 of
+ * each sample, from the running sums in closed form) feed the cycle ring, the one-cycle windows
+ * and the output window; then the tracker predicts the next block. */
 static void block_end(rattle_ref_est_t *e)
 {
-    double mean = e->mean1;
-    double amp = 0.0;
-    double quality = 0.0;
-    const int ok = fit_block(e, &mean, &amp, &quality);
-    e->mean2 = e->mean1;
-    e->n2 = e->n1;
-    e->mean1 = mean;
-    e->n1 = e->n;
+    const unsigned cyl = e->cycle_blocks;
+    const double n = e->n;
+    const double p0 = (double)e->phase0 / TURN;
+    const double d = (double)e->dphi / TURN;
+    const rattle_ref_est_sums_t plain = {n, e->sw, e->sc, e->ss};
+    /* sum k y_k = n S - P */
+    rattle_ref_est_sums_t edge;
+    edge.n = p0 * n + d * n * (n - 1.0) / 2.0;
+    edge.sx = p0 * e->sw + d * (n * e->sw - e->pw);
+    edge.sxc = p0 * e->sc + d * (n * e->sc - e->pc);
+    edge.sxs = p0 * e->ss + d * (n * e->ss - e->ps);
+    e->ring[e->ring_head].n = n;
+    e->ring[e->ring_head].sw = plain.sx;
+    e->ring[e->ring_head].ne = edge.n;
+    e->ring[e->ring_head].swe = edge.sx;
+    e->ring_head = (e->ring_head + 1u) % RING;
     if (e->periods < UINT32_MAX) {
         e->periods++;
     }
-    if (!ok) {
-        e->blocks = 0u;
-        clear_window(e);
-    } else if (e->blocks < 255u) {
+    if (e->blocks < 255u) {
         e->blocks++;
     }
     predict(e);
-    clear_block(e);
-    if (ok && e->blocks > e->settle_periods) {
-        e->win_amp += amp;
-        e->win_mean += mean;
-        e->win_quality += quality;
-        e->win_count++;
-        if (e->win_count >= e->avg_periods) {
-            const double k = (double)e->win_count;
-            e->out_omega = fmin(fmax(e->win_mean / k, e->speed_min), e->speed_max);
-            e->out_delta_omega = e->win_amp / k;
-            e->out_quality = e->win_quality / k;
-            e->state = (uint8_t)RATTLE_EST_VALID;
-            inc_sat(&e->counters.outputs, 1u);
-            clear_window(e);
-        }
+    rattle_ref_est_sums_t done;
+    if (win_add(&e->cyc, &plain, &edge, cyl, &done)) {
+        cycle_end(e, &done);
     }
+    if (e->win.blocks > 0u) {
+        if (win_add(&e->win, &plain, &edge, cyl * e->win_cycles_cfg, &done)) {
+            publish(e, &done);
+        }
+    } else if (e->blocks == e->settle_cycles * cyl + 1u) {
+        (void)win_add(&e->win, &plain, &edge, cyl * e->win_cycles_cfg, &done);
+        e->win_r = 0.0;
+        e->win_cycles = 0u;
+    }
+    clear_block(e);
 }
 
+/* Add sample w to the block sums. */
 static void accumulate(rattle_ref_est_t *e, double w)
 {
     const double x = w - e->base;
-    e->base += e->base_step;
-    /* the basis sums (sc, ss, sc2, ss2, skc, sks) use the exact phase, as the fixed-point closed
-     * forms do; the data correlation uses the phase bin centre unless exact_trig is set */
-    const double phi = TWO_PI * (double)e->phase / TURN;
     const double phi_d = e->exact_trig
-                             ? phi
+                             ? TWO_PI * (double)e->phase / TURN
                              : TWO_PI * ((double)(e->phase >> RATTLE_REF_TABLE_SHIFT) + 0.5) /
                                    (double)(1u << (32 - RATTLE_REF_TABLE_SHIFT));
-    const double c = cos(phi);
-    const double s = sin(phi);
-    const double cd = cos(phi_d);
-    const double sd = sin(phi_d);
-    e->sx += x;
-    e->skx += (double)e->n * x;
-    e->skc += (double)e->n * c;
-    e->sks += (double)e->n * s;
-    e->sxc += x * cd;
-    e->sxs += x * sd;
-    e->sxx += x * x;
-    e->sc += c;
-    e->ss += s;
-    e->sc2 += cos(2.0 * phi);
-    e->ss2 += sin(2.0 * phi);
-    e->n++;
+    e->sw += w;
+    e->sc += x * cos(phi_d);
+    e->ss += x * sin(phi_d);
+    e->pw += e->sw;
+    e->pc += e->sc;
+    e->ps += e->ss;
+    e->n += 1.0;
+    e->base += e->base_step;
+    e->t++;
 }
 
 static void one_sample(rattle_ref_est_t *e, double w)
@@ -249,14 +365,14 @@ static void one_sample(rattle_ref_est_t *e, double w)
     if (!e->has_prev) {
         e->has_prev = 1u;
         e->prev = w;
-        e->mean1 = e->mean2 = w;
-        e->n1 = e->n2 = 0u;
         e->dphi = dphi_of(e, w);
         e->phase = 0u;
         e->phase0 = 0u;
-        e->base0_ref = w;
         e->base = w;
         e->base_step = 0.0;
+        e->t = 0u;
+        e->ring_head = 0u;
+        e->cycles = 0u;
         clear_block(e);
         accumulate(e, w);
         return;
@@ -338,7 +454,8 @@ rattle_err_t rattle_ref_est_get(const rattle_ref_est_t *est, rattle_ref_est_out_
     const int valid = est->state == (uint8_t)RATTLE_EST_VALID;
     out->omega_m = valid ? est->out_omega : 0.0;
     out->delta_omega = valid ? est->out_delta_omega : 0.0;
-    out->quality = valid ? est->out_quality : 0.0;
+    out->quality =
+        (valid || est->state == (uint8_t)RATTLE_EST_UNEXPLAINED) ? est->out_quality : 0.0;
     out->state = est->state;
     out->last_fault = est->last_fault;
     out->periods = est->periods;

@@ -92,7 +92,7 @@ rattle_err_t rattle_codec_unpack_diagnostics(const rattle_can_frame_t *frame,
 #define RATTLE_L_ESTIMATOR_STATUS_ID 0x3B0u
 #define RATTLE_L_ESTIMATOR_STATUS_CRC {1, 1, 0, 255, 0, 0u, 8u, false, false}
 #define RATTLE_L_ESTIMATOR_STATUS_COUNTER {1, 1, 0, 15, 0, 8u, 4u, false, false}
-#define RATTLE_L_ESTIMATOR_STATUS_EST_STATE {1, 1, 0, 3, 0, 12u, 4u, false, false}
+#define RATTLE_L_ESTIMATOR_STATUS_EST_STATE {1, 1, 0, 4, 0, 12u, 4u, false, false}
 #define RATTLE_L_ESTIMATOR_STATUS_OMEGA_M {1, 100, 0, 65534, 65535, 16u, 16u, false, true}
 #define RATTLE_L_ESTIMATOR_STATUS_DELTA_OMEGA {1, 100, 0, 65534, 65535, 32u, 16u, false, true}
 #define RATTLE_L_ESTIMATOR_STATUS_QUALITY {1, 250, 0, 250, 255, 48u, 8u, false, true}

@@ -30,6 +30,28 @@ uint32_t rattle_est_half_order(const rattle_est_config_t *cfg)
     return 4u * cfg->cylinders / cfg->strokes;
 }
 
+uint32_t rattle_est_window_cycles(const rattle_est_config_t *cfg)
+{
+    if ((cfg == NULL) || (cfg->cylinders < 1u) || (cfg->cylinders > CYLINDERS_MAX)) {
+        return 0u;
+    }
+    const uint32_t c = ((uint32_t)cfg->avg_periods + cfg->cylinders - 1u) / cfg->cylinders;
+    return (c < RATTLE_EST_WINDOW_CYCLES_MIN) ? RATTLE_EST_WINDOW_CYCLES_MIN : c;
+}
+
+uint32_t rattle_est_settle_cycles(const rattle_est_config_t *cfg)
+{
+    if ((cfg == NULL) || (cfg->cylinders < 1u) || (cfg->cylinders > CYLINDERS_MAX)) {
+        return 0u;
+    }
+    /* at least RATTLE_EST_SETTLE_PERIODS_MIN periods and RATTLE_EST_SETTLE_CYCLES_MIN cycles */
+    const uint32_t p = (cfg->settle_periods > RATTLE_EST_SETTLE_PERIODS_MIN)
+                           ? (uint32_t)cfg->settle_periods
+                           : RATTLE_EST_SETTLE_PERIODS_MIN;
+    const uint32_t c = (p + cfg->cylinders - 1u) / cfg->cylinders;
+    return (c < RATTLE_EST_SETTLE_CYCLES_MIN) ? RATTLE_EST_SETTLE_CYCLES_MIN : c;
+}
+
 /* angle per sample per rad/s (Q13) for this configuration */
 static uint64_t k_phase(const rattle_est_config_t *cfg)
 {
@@ -112,8 +134,10 @@ rattle_err_t rattle_est_init(rattle_est_t *est, const rattle_est_config_t *cfg, 
     est->speed_min = cfg->speed_min;
     est->speed_span = (uint32_t)cfg->speed_max - (uint32_t)cfg->speed_min;
     est->step_max = (uint32_t)cfg->step_max;
-    est->avg_periods = cfg->avg_periods;
-    est->settle_periods = cfg->settle_periods;
+    est->fs = cfg->sample_rate_hz;
+    est->cyl = cfg->cylinders;
+    est->win_cycles = (uint8_t)rattle_est_window_cycles(cfg);
+    est->settle_cycles = (uint8_t)rattle_est_settle_cycles(cfg);
     est->state = (uint8_t)RATTLE_EST_SETTLING;
     est->last_fault = (uint8_t)RATTLE_EST_FAULT_NONE;
     return RATTLE_OK;

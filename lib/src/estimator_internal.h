@@ -2,6 +2,7 @@
 #ifndef RATTLE_ESTIMATOR_INTERNAL_H
 #define RATTLE_ESTIMATOR_INTERNAL_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "rattle/estimator.h"
@@ -45,28 +46,37 @@ static inline int32_t rattle_est_table_sin(uint32_t b)
     return ((b & half_turn) != 0u) ? -v : v;
 }
 
-/* sin and cos of an angle (2^32 = one turn) in Q2.30; |error| <= 4e-9. Per-block use only;
- * both pointers are required. */
-void rattle_est_sincos_q30(uint32_t angle, int64_t *s, int64_t *c);
+/* Sums of one closed excitation period as the window code needs them: plain (every sample
+ * weight 1) and rising-edge (sample k weighted by its phase / 2^32, 0 .. 1). */
+typedef struct rattle_est_sums {
+    int64_t cnt; /* sum of the weights, samples Q16 */
+    int64_t sw;  /* sum of weight x sample, rad/s Q16.16 x samples */
+    int64_t sc;  /* sum of weight x (sample - baseline) cos, same unit */
+    int64_t ss;  /* sum of weight x (sample - baseline) sin, same unit */
+} rattle_est_sums_t;
 
-/* One excitation period's sums, as accumulated by the hot path. */
-typedef struct rattle_est_block {
-    uint32_t n;        /* samples, >= 1 */
-    uint32_t phase0;   /* angle of the first sample */
-    uint32_t dphi;     /* angle per sample */
-    int64_t sum_x;     /* Q16.16 */
-    int64_t sum_xc;    /* Q16.16 * Q1.15 */
-    int64_t sum_xs;    /* Q16.16 * Q1.15 */
-    uint64_t sum_xx;   /* Q.26 */
-    int64_t sum_px;    /* sum of the running sum_x after each sample, Q16.16 */
-    int64_t base0;     /* baseline at the first sample, Q16.48 */
-    int64_t base_step; /* baseline change per sample, Q16.48 */
-} rattle_est_block_t;
+/* Start window w with a period's rising-edge sums. */
+void rattle_est_win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge);
 
-/* Least-squares fit of one block: mean (rad/s Q16.16), amplitude (rad/s Q16.16, >= 0) and
- * quality (Q0.16). Returns 0 when the block is too short or ill-conditioned (outputs untouched). */
-int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, rattle_q16_t *amp,
-                         uint16_t *quality);
+/* Add a closed period (plain and rising-edge sums) to a window of nb periods (started, or
+ * started by it). Returns true when the window is complete: *out holds its sums, and the period
+ * (its falling edge) has started the next window as its rising edge. */
+bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                        const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out);
+
+/* num / cnt for a window sum num (rad/s Q16.16 x samples) and its weight cnt (samples Q16,
+ * >= 1 sample): rad/s Q16.16, rounded to nearest, clamped to +-2^31. */
+int32_t rattle_est_win_mean(int64_t num, int64_t cnt);
+
+/* A one-cycle window closed: update the quality history (and the output window's worst
+ * cycle). */
+void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc);
+
+/* An output window closed: publish omega_m, delta_omega, quality and the state. */
+void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win);
+
+/* floor(b * a / 2^32) for |b| < 2^62, without a 128-bit product. */
+int64_t rattle_est_mulshr32(int64_t b, uint32_t a);
 
 /* floor(num / d) for d >= 1, exact. On a 32-bit machine with d <= 65535 (block lengths, the
  * averaging count) it runs as three 32-bit divisions (one instruction each on a Cortex-M4)
@@ -74,17 +84,18 @@ int rattle_est_fit_block(const rattle_est_block_t *blk, rattle_q16_t *mean, ratt
  * division on the target by the bit-exact tests (port/cortex-m). */
 uint64_t rattle_est_udiv(uint64_t num, uint32_t d);
 
-/* Shared by the hot path (estimator_track.c) and the per-period update (estimator_period.c). */
+/* Shared by the hot path (estimator_track.c), the per-period update (estimator_period.c) and the
+ * windows (estimator_window.c). */
 /* *c += d, saturating at UINT32_MAX. */
 void rattle_est_count(uint32_t *c, uint32_t d);
 /* Angle per sample at mean speed omega (rad/s Q16.16, within the configured speed range). */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
 /* Zero the current block's sums and sample count. */
 void rattle_est_clear_block(rattle_est_t *e);
-/* Zero the averaging window. */
-void rattle_est_clear_window(rattle_est_t *e);
-/* The phase wrapped: fit the closed block (e->sum_*, e->n), update the tracker, the next block's
- * phase increment and baseline, and the averaged output. Clears the block sums. */
+/* Zero both windows and the quality history of the current window. */
+void rattle_est_clear_windows(rattle_est_t *e);
+/* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed the ring and the windows,
+ * predict the next block's phase increment and baseline slope. Clears the block sums. */
 void rattle_est_period_end(rattle_est_t *e);
 
 #endif /* RATTLE_ESTIMATOR_INTERNAL_H */

@@ -1,15 +1,15 @@
-/* Per-period part of the estimator's streaming side: at each wrap of the excitation phase, fit
- * the closed block (estimator_fit.c), update the tracker (mean, smoothed slope, next phase
- * increment and baseline) and the averaged output; plus the small helpers shared with the hot
- * path. Kept in its own translation unit so that the compiler cannot inline this cold path into
- * the per-sample loop of estimator_track.c (measured: inlined, it made gcc spill loop
- * registers, 41 instead of 39 instructions per sample). */
+/* Per-period part of the estimator's streaming side: at each wrap of the excitation phase, form
+ * the closed period's plain and rising-edge sums, feed the tracker's ring and the windows
+ * (estimator_window.c), and predict the next period (phase increment, baseline slope); plus the
+ * small helpers shared with the hot path. Kept in its own translation unit so that the compiler
+ * cannot inline this cold path into the per-sample loop of estimator_track.c (inlined, it makes
+ * gcc spill loop registers). */
 #include "estimator_internal.h"
 
 #include <stdbool.h>
 
-#define BASE_ONE   ((int64_t)0x100000000LL) /* 2^32: Q16.16 -> Q16.48 */
-#define BLOCKS_SAT 255u
+#define BASE_ONE ((int64_t)0x100000000LL) /* 2^32: Q16.16 -> Q16.48 */
+#define CNT_ONE  ((int64_t)0x10000)       /* one sample in the Q16 weight sums */
 
 void rattle_est_count(uint32_t *c, uint32_t d)
 {
@@ -19,11 +19,6 @@ void rattle_est_count(uint32_t *c, uint32_t d)
 static int64_t clamp_range(int64_t v, int64_t lo, int64_t hi)
 {
     return (v < lo) ? lo : ((v > hi) ? hi : v);
-}
-
-static int64_t clamp_mag(int64_t v, int64_t lim)
-{
-    return clamp_range(v, -lim, lim);
 }
 
 /* angle per sample for a mean speed omega (rad/s Q16.16, 1 .. 1000 rad/s), below a quarter turn:
@@ -37,121 +32,232 @@ uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
 
 void rattle_est_clear_block(rattle_est_t *e)
 {
-    e->sum_x = 0;
-    e->sum_xc = 0;
-    e->sum_xs = 0;
-    e->sum_xx = 0;
-    e->sum_px = 0;
+    e->sum_w = 0;
+    e->run_w = 0;
+    e->sum_c = 0;
+    e->sum_s = 0;
+    e->run_c = 0;
+    e->run_s = 0;
     e->n = 0u;
 }
 
-void rattle_est_clear_window(rattle_est_t *e)
+int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
 {
-    e->win_amp = 0;
-    e->win_mean = 0;
-    e->win_quality = 0u;
-    e->win_count = 0u;
+    /* b = hi 2^32 + lo with lo unsigned: b a / 2^32 = hi a + lo a / 2^32; |hi| < 2^30 */
+    const int64_t hi = rattle_asr64(b, 32u);
+    const uint64_t lo = (uint64_t)b & 0xFFFFFFFFu;
+    return (hi * (int64_t)a) + (int64_t)((lo * a) >> 32);
 }
 
-/* a / d truncated toward zero, as C's division; d >= 1 (rattle_est_udiv(): no 64-bit division
- * helper for d <= 65535) */
+/* a / d truncated toward zero, as C's division; d >= 1 */
 static int64_t sdiv(int64_t a, uint32_t d)
 {
     const int64_t q = (int64_t)rattle_est_udiv((a >= 0) ? (uint64_t)a : (uint64_t)(-a), d);
     return (a >= 0) ? q : -q;
 }
 
-static void publish(rattle_est_t *e)
+/* rising-edge sum of y over the block: sum_k (phase0 + k dphi) / 2^32 y_k, from the plain sum
+ * sum_y and the running sum run_y (sum_k k y_k = n sum_y - run_y) */
+static int64_t edge_sum(const rattle_est_t *e, int64_t sum_y, int64_t run_y)
 {
-    const int64_t k = (int64_t)e->win_count;
-    /* The fitted mean of plausible samples can leave the plausible range by rounding (found by
-     * fuzz_estimator: speed_min - 1 LSB on a 2 rad/s span); the output is held inside it. */
-    const int64_t lo = (int64_t)e->speed_min;
-    const int64_t hi = lo + (int64_t)e->speed_span;
-    e->out_omega = (rattle_q16_t)clamp_range(sdiv(e->win_mean + (k / 2), e->win_count), lo, hi);
-    e->out_delta_omega = (rattle_q16_t)sdiv(e->win_amp + (k / 2), e->win_count);
-    e->out_quality = (uint16_t)((e->win_quality + ((uint32_t)k / 2u)) / (uint32_t)k);
-    e->state = (uint8_t)RATTLE_EST_VALID;
-    rattle_est_count(&e->counters.outputs, 1u);
-    rattle_est_clear_window(e);
+    const int64_t k_y = ((int64_t)e->n * sum_y) - run_y;
+    return rattle_est_mulshr32(sum_y, e->phase0) + rattle_est_mulshr32(k_y, e->dphi);
 }
 
-/* Predict the next period's mean speed and slope from the last two block means, and set the
- * next block's phase increment and baseline. */
+/* ring slot `lag` periods before the newest */
+static uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
+{
+    return ((uint32_t)e->ring_head + (2u * RATTLE_EST_RING_LEN) - 1u - lag) % RATTLE_EST_RING_LEN;
+}
+
+/* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods with the
+ * windows' linear edges, or the plain mean of the periods so far while there are fewer. Returns
+ * the mean (rad/s Q16.16); *span gets the samples spanned. */
+static rattle_q16_t cycle_mean(const rattle_est_t *e, uint32_t *span)
+{
+    const uint32_t len = (uint32_t)e->cyl + 1u;
+    const bool full = e->blocks >= len;
+    const uint32_t have = full ? len : e->blocks;
+    int64_t cnt = 0;
+    int64_t sum = 0;
+    uint32_t sp = 0u;
+    for (uint32_t k = 0u; k < have; k++) {
+        const rattle_est_ring_t *r = &e->ring[ring_at(e, k)];
+        int64_t c = (int64_t)r->n * CNT_ONE;
+        int64_t s = r->sw;
+        if (full && (k == 0u)) { /* newest: falling edge */
+            c -= r->ne;
+            s -= r->swe;
+        } else if (full && (k == (len - 1u))) { /* oldest: rising edge */
+            c = r->ne;
+            s = r->swe;
+        } else {
+            /* a middle period: weight 1 */
+        }
+        cnt += c;
+        sum += s;
+        sp += r->n;
+    }
+    *span = sp;
+    return rattle_est_win_mean(sum, cnt);
+}
+
+/* slope between two cycle means (rad/s Q16.16) dt half samples apart: rad/s per sample Q16.48,
+ * held to +-lim; 0 unless 0 < dt < 2^31 */
+static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt, int64_t lim)
+{
+    if ((dt == 0u) || (dt >= 0x80000000u)) {
+        return 0;
+    }
+    /* Q16.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
+    const int64_t dm = (int64_t)m_new - (int64_t)m_old;
+    return clamp_range(sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
+}
+
+/* The extrapolated mean (Q16.48) at d0 half samples after the cycle centre and d1 after the
+ * earlier centre: cm + s1 d0 + k d0 d1 (Newton form), the curvature term held to the span. */
+static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, uint32_t d1,
+                           int64_t span48)
+{
+    const uint64_t dd = (uint64_t)d0 * d1; /* < 2^46 */
+    int64_t quad = 0;
+    if (dd > 0u) {
+        const int64_t kl = (int64_t)(((uint64_t)span48 * 4u) / dd);
+        const int64_t kc = clamp_range(k2, -kl, kl);
+        /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
+        quad = ((kc * (int64_t)d0) * (int64_t)d1) / 4;
+    }
+    return cm48 + ((s1 * (int64_t)d0) / 2) + quad;
+}
+
+/* A step of the mean speed inside the output window: the tracker's cycle mean, taken after
+ * every period, bends by more than an idle drift can bend it (second difference over three
+ * periods beyond 2 RATTLE_EST_DRIFT_MAX x the period's duration). A step S of the mean moves the
+ * cycle mean by S / cyl per period for one cycle, so the excess gives S; its effect on the
+ * window's amplitude is at most 2 S / (pi P) for a window of P periods, and the residual is set
+ * so that it reaches the firing-order power p when that effect reaches 1 % of the amplitude
+ * (RATTLE_EST_STEP_GAIN; docs/estimator.md, quality). */
+static void step_check(rattle_est_t *e, rattle_q16_t cm)
+{
+    const uint32_t len = (uint32_t)e->cyl + 1u;
+    if ((e->win.blocks == 0u) || (e->blocks < (len + 2u))) {
+        return;
+    }
+    const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
+                       (int64_t)e->ring[ring_at(e, 2u)].cm;
+    const int64_t n = (int64_t)e->ring[ring_at(e, 0u)].n;
+    const int64_t allowed = ((int64_t)2 * RATTLE_EST_DRIFT_MAX * n) / (int64_t)e->fs;
+    const int64_t mag = (d2 >= 0) ? d2 : -d2;
+    if (mag <= allowed) {
+        return;
+    }
+    /* implied amplitude error x amplitude, rad/s Q16.16: 2 cyl excess / (pi P), over the budget
+     * (1/100): cyl excess 200 / (pi P); |excess| < 2^28, P <= 80 */
+    const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
+    const int64_t v = (((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN) / (p_win * 1000);
+    const int64_t vs = (v > ((int64_t)1 << 30)) ? ((int64_t)1 << 30) : v;
+    const int64_t r = (int64_t)(((uint64_t)(vs * vs)) >> 16) / 2;
+    if (r > e->win_r) {
+        e->win_r = r;
+    }
+}
+
+/* Predict the next period: the mean over the last cycle, extrapolated through the cycle means
+ * L and 2 L periods before (L = ceil(cyl / 2); a line through one earlier mean while there are
+ * not three), gives the mean speed at the next period's centre (its phase increment) and at its
+ * end (the baseline heads there, so it stays continuous). */
 static void predict(rattle_est_t *e)
 {
     const int64_t lo = (int64_t)e->speed_min * BASE_ONE;
     const int64_t hi = ((int64_t)e->speed_min + (int64_t)e->speed_span) * BASE_ONE;
-    /* slope between the last two block centres, smoothed (gain 1/2): extrapolating the raw
-     * difference would amplify alternating tracking errors (loop unstable for large dw/omega).
-     * Block 1 ran on the first sample's speed, so slopes start from block 3. */
-    if (e->blocks >= 3u) {
-        const int64_t raw =
-            sdiv(((int64_t)e->mean1 - (int64_t)e->mean2) * (2 * BASE_ONE), e->n1 + e->n2);
-        e->slope = (e->blocks == 3u) ? raw : (e->slope + ((raw - e->slope) / 2));
-    } else {
-        e->slope = 0;
+    const uint32_t len = (uint32_t)e->cyl + 1u;
+    const uint32_t lag_l = len / 2u;
+    uint32_t span_n = 0u;
+    const rattle_q16_t cm = cycle_mean(e, &span_n);
+    step_check(e, cm);
+    /* centres in half samples since the tracker started (wrapping differences) */
+    const uint32_t c0 = (2u * e->t) - span_n;
+    const int64_t lim = sdiv(hi - lo, (span_n > 0u) ? span_n : 1u);
+    int64_t s1 = 0; /* rad/s per sample, Q16.48 */
+    int64_t k2 = 0; /* rad/s per sample^2, Q16.48 */
+    uint32_t c1 = c0;
+    if (e->blocks > len) {
+        const uint32_t lag = ((e->blocks - len) < lag_l) ? (e->blocks - len) : lag_l;
+        const rattle_est_ring_t *r1 = &e->ring[ring_at(e, lag)];
+        c1 = r1->c_cm;
+        s1 = slope_of(cm, r1->cm, c0 - c1, lim);
+        if ((e->blocks >= (len + (2u * lag_l))) && (lag == lag_l)) {
+            const rattle_est_ring_t *r2 = &e->ring[ring_at(e, 2u * lag_l)];
+            const int64_t s2 = slope_of(r1->cm, r2->cm, c1 - r2->c_cm, lim);
+            const uint32_t dt = c0 - r2->c_cm;
+            if ((dt > 0u) && (dt < 0x80000000u)) {
+                k2 = sdiv((s1 - s2) * 2, dt);
+            }
+        }
     }
-    /* physical bound: the mean cannot move by more than the speed span within one block (this
-     * also keeps every product below far from overflow) */
-    const int64_t span = hi - lo;
-    e->slope = clamp_mag(e->slope, sdiv(span, (e->n1 > 0u) ? e->n1 : 1u));
-    int64_t slope = e->slope; /* Q16.48 per sample */
-    int64_t pred = ((int64_t)e->mean1 * BASE_ONE) + (slope * (int64_t)e->n1);
-    pred = clamp_range(pred, lo, hi);
+    rattle_est_ring_t *newest = &e->ring[ring_at(e, 0u)];
+    newest->cm = cm;
+    newest->c_cm = c0;
+    const int64_t cm48 = (int64_t)cm * BASE_ONE;
+    /* the next period's centre: 2 t + n_last half samples */
+    const uint32_t mid = (2u * e->t) + newest->n;
+    const int64_t pred =
+        clamp_range(extrapolate(cm48, s1, k2, mid - c0, mid - c1, hi - lo), lo, hi);
     e->dphi = rattle_est_dphi(e, (rattle_q16_t)(pred / BASE_ONE));
     /* round(2^32 / dphi) in 32-bit divisions: 2^32 + dphi/2 = (2^32 - 1) + 1 + dphi/2 */
     const uint32_t q0 = UINT32_MAX / e->dphi;
     const uint32_t r0 = UINT32_MAX - (q0 * e->dphi); /* < dphi < 2^30: r0 + 1 + dphi/2 fits */
-    const uint32_t n_next32 = q0 + ((r0 + 1u + (e->dphi / 2u)) / e->dphi);
-    const int64_t n_next = (int64_t)n_next32;
-    slope = clamp_mag(slope, sdiv(span, n_next32));
-    int64_t base0 = pred - slope * (n_next - 1) / 2;
-    const int64_t base_end = base0 + (slope * n_next);
+    const uint32_t n_next = q0 + ((r0 + 1u + (e->dphi / 2u)) / e->dphi);
+    const uint32_t end = (2u * e->t) + (2u * n_next);
+    const int64_t target =
+        clamp_range(extrapolate(cm48, s1, k2, end - c0, end - c1, hi - lo), lo, hi);
     /* keep the baseline inside [0, speed_max] so that |x| < 2^26 in the hot path */
-    if ((base0 < 0) || (base0 > hi) || (base_end < 0) || (base_end > hi)) {
-        slope = 0;
-        base0 = pred;
-    }
-    e->base0 = base0;
-    e->base = base0;
-    e->base_step = slope;
+    e->base = clamp_range(e->base, 0, hi);
+    e->base_step = sdiv(target - e->base, n_next);
 }
 
-/* The phase wrapped: close the block (e->sum_*, e->n), update tracker and output. */
+/* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed ring and windows, predict. */
 void rattle_est_period_end(rattle_est_t *e)
 {
-    const rattle_est_block_t blk = {e->n,      e->phase0, e->dphi,   e->sum_x, e->sum_xc,
-                                    e->sum_xs, e->sum_xx, e->sum_px, e->base0, e->base_step};
-    rattle_q16_t mean = e->mean1;
-    rattle_q16_t amp = 0;
-    uint16_t quality = 0u;
-    const bool ok = rattle_est_fit_block(&blk, &mean, &amp, &quality) != 0;
-    e->mean2 = e->mean1;
-    e->n2 = e->n1;
-    e->mean1 = mean;
-    e->n1 = e->n;
-    if (e->periods < UINT32_MAX) {
-        e->periods++;
-    }
-    if (!ok) {
-        /* cannot happen for a configuration that passed rattle_est_check(); settle again */
-        e->blocks = 0u;
-        rattle_est_clear_window(e);
-    } else if (e->blocks < BLOCKS_SAT) {
-        e->blocks++;
-    } else {
-        /* nothing: the block count saturates */
-    }
+    const uint32_t n = e->n;
+    const uint32_t cyl = e->cyl;
+    rattle_est_sums_t plain;
+    plain.cnt = (int64_t)n * CNT_ONE;
+    plain.sw = e->sum_w;
+    plain.sc = e->sum_c;
+    plain.ss = e->sum_s;
+    rattle_est_sums_t edge;
+    /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 */
+    const uint64_t tri = ((uint64_t)n * (uint64_t)(n - 1u)) / 2u; /* n < 2^16: < 2^31 */
+    edge.cnt = rattle_est_mulshr32(plain.cnt, e->phase0) +
+               rattle_est_mulshr32((int64_t)tri * CNT_ONE, e->dphi);
+    edge.sw = edge_sum(e, e->sum_w, e->run_w);
+    edge.sc = edge_sum(e, e->sum_c, e->run_c);
+    edge.ss = edge_sum(e, e->sum_s, e->run_s);
+    rattle_est_ring_t *slot = &e->ring[e->ring_head];
+    slot->n = n;
+    slot->sw = plain.sw;
+    slot->swe = edge.sw;
+    slot->ne = edge.cnt;
+    e->ring_head = (uint8_t)(((uint32_t)e->ring_head + 1u) % RATTLE_EST_RING_LEN);
+    rattle_est_count(&e->periods, 1u);
+    rattle_est_count(&e->blocks, 1u);
     predict(e);
-    rattle_est_clear_block(e);
-    if (ok && (e->blocks > e->settle_periods)) {
-        e->win_amp += amp;
-        e->win_mean += mean;
-        e->win_quality += quality;
-        e->win_count++;
-        if (e->win_count >= e->avg_periods) {
-            publish(e);
-        }
+    rattle_est_sums_t done;
+    if (rattle_est_win_add(&e->cyc, &plain, &edge, cyl, &done)) {
+        rattle_est_cycle_end(e, &done);
     }
+    const uint32_t nb = cyl * (uint32_t)e->win_cycles;
+    if (e->win.blocks > 0u) {
+        if (rattle_est_win_add(&e->win, &plain, &edge, nb, &done)) {
+            rattle_est_publish(e, &done);
+        }
+    } else if (e->blocks == (((uint32_t)e->settle_cycles * cyl) + 1u)) {
+        /* settled: this period is the first window's rising edge */
+        rattle_est_win_start(&e->win, &edge);
+        e->win_r = 0;
+    } else {
+        /* settling */
+    }
+    rattle_est_clear_block(e);
 }

@@ -1,5 +1,6 @@
 /* Streaming part of the estimator: the per-sample hot path (plausibility, phase accumulator,
- * demodulation), faults and resets, and the API; the per-period update is estimator_period.c. */
+ * demodulation), faults and resets, and the API; the per-period update is estimator_period.c,
+ * the windows and the output estimator_window.c. */
 #include "estimator_internal.h"
 
 #include <stdbool.h>
@@ -18,8 +19,9 @@ static void restart(rattle_est_t *e, rattle_est_state_t state)
     e->has_prev = 0u;
     e->blocks = 0u;
     e->periods = 0u;
+    e->cycles = 0u;
     rattle_est_clear_block(e);
-    rattle_est_clear_window(e);
+    rattle_est_clear_windows(e);
     e->out_omega = 0;
     e->out_delta_omega = 0;
     e->out_quality = 0u;
@@ -61,32 +63,33 @@ static void start(rattle_est_t *e, rattle_q16_t w)
 {
     e->has_prev = 1u;
     e->prev = w;
-    e->mean1 = w;
-    e->mean2 = w;
-    e->n1 = 0u;
-    e->n2 = 0u;
     e->dphi = rattle_est_dphi(e, w);
     e->phase = 0u;
     e->phase0 = 0u;
-    e->base0 = (int64_t)w * BASE_ONE;
-    e->base = e->base0;
+    e->base = (int64_t)w * BASE_ONE;
     e->base_step = 0;
+    e->ring_head = 0u;
+    e->cycles = 0u;
     rattle_est_clear_block(e);
-    e->n = 1u; /* this sample: x = 0, adds nothing to the sums */
+    rattle_est_clear_windows(e);
+    /* this sample: x = 0 adds nothing to the demodulation sums */
+    e->sum_w = (int64_t)w;
+    e->run_w = (int64_t)w;
+    e->n = 1u;
+    e->t = 1u;
     rattle_est_count(&e->counters.samples, 1u);
 }
 
 /* The hot path: consume samples while they are plausible. Returns how many were consumed; the
  * sample at the returned index (if < n) was rejected and is left to the caller.
  *
+ * Per sample: the plain sums of w and of y = floor(x cos / 2^15), floor(x sin / 2^15) (x the
+ * sample minus the baseline), and the running sums of each (sum over the block of the sums after
+ * each sample), from which the period end forms the rising-edge weighted sums in closed form.
  * The phase runs as a half-turn bit and the angle within the half turn (2^32 per half turn), so
  * the demodulation needs a table of three quarters of a turn only (cos at a quarter turn past
- * sin): in the second half turn the sums hold -sum x e^{i phase}, they are negated at each
- * half-turn boundary, and after the second (the period end) they are the true sums again. The
- * half-turn test replaces the wrap test, so the loop costs no more than with a full-turn table.
- * The samples are indexed (MISRA 18.4) and the block's count kept as cnt0 + i: 166 Thumb-2
- * instructions per 1-sample push against 183 with the former pointer walk and pointer
- * differences (port/cortex-m bench, tools/insn_count.py). */
+ * sin): in the second half turn the four demodulation sums hold their negated values, negated at
+ * each half-turn boundary; after the second (the period end) they are the true sums again. */
 static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
 {
     const uint32_t lo = (uint32_t)e->speed_min;
@@ -94,19 +97,21 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     const uint32_t step = e->step_max;
     const uint32_t step2 = 2u * step;
     const int16_t *const tab = rattle_est_sin_q15;
-    int64_t sx = e->sum_x;
-    int64_t sxc = e->sum_xc;
-    int64_t sxs = e->sum_xs;
-    uint64_t sxx = e->sum_xx;
-    int64_t spx = e->sum_px;
+    int64_t sw = e->sum_w;
+    int64_t rw = e->run_w;
+    int64_t sc = e->sum_c;
+    int64_t ss = e->sum_s;
+    int64_t rc = e->run_c;
+    int64_t rs = e->run_s;
     int64_t base = e->base;
     int64_t dbase = e->base_step;
     uint32_t half = e->phase >> 31;
     uint32_t th = e->phase << 1; /* angle within the half turn, 2^32 per half turn */
     uint32_t dth = e->dphi << 1; /* dphi < 2^30 (rattle_est_dphi()): never 0, one crossing */
     /* samples of the current block = cnt0 + i (mod 2^32): the block's samples before this call,
-     * then 0 - i at the sample i that opens a new block */
+     * then 0 - i at the sample i that opens a new block; the same for the tracker's clock */
     uint32_t cnt0 = e->n;
+    const uint32_t t0 = e->t;
     rattle_q16_t prev = e->prev;
     uint32_t i = 0u;
     for (; i < n; i++) {
@@ -119,24 +124,30 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         const uint32_t next = th + dth;
         if (next < th) {
             /* crossed into the other half turn: the table's sin and cos change sign */
-            sxc = -sxc;
-            sxs = -sxs;
+            sc = -sc;
+            ss = -ss;
+            rc = -rc;
+            rs = -rs;
             half ^= 1u;
             if (half == 0u) {
                 /* phase wrapped: this sample opens the next period */
-                e->sum_x = sx;
-                e->sum_xc = sxc;
-                e->sum_xs = sxs;
-                e->sum_xx = sxx;
-                e->sum_px = spx;
+                e->sum_w = sw;
+                e->run_w = rw;
+                e->sum_c = sc;
+                e->sum_s = ss;
+                e->run_c = rc;
+                e->run_s = rs;
+                e->base = base;
                 e->n = cnt0 + i;
+                e->t = t0 + i;
                 rattle_est_period_end(e);
                 e->phase0 = next >> 1;
-                sx = 0;
-                sxc = 0;
-                sxs = 0;
-                sxx = 0;
-                spx = 0;
+                sw = 0;
+                rw = 0;
+                sc = 0;
+                ss = 0;
+                rc = 0;
+                rs = 0;
                 cnt0 = 0u - i;
                 base = e->base;
                 dbase = e->base_step;
@@ -144,28 +155,30 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             }
         }
         th = next;
-        /* base >= 0 (predict() keeps it in [0, speed_max]) so the shift is a floor */
+        /* base >= 0 (the tracker keeps it in [0, speed_max]) so the shift is a floor */
         const int32_t x = w - (int32_t)rattle_asr64(base, RATTLE_EST_BASE_FRAC - 16u);
         base += dbase;
         /* the top RATTLE_EST_TABLE_QBITS bits of th: 32 - QBITS = RATTLE_EST_TABLE_SHIFT + 1 */
         const uint32_t bin = th >> (RATTLE_EST_TABLE_SHIFT + 1u);
         const int32_t sn = tab[bin];
         const int32_t cs = tab[bin + RATTLE_EST_TABLE_COS];
-        sx += x;
-        spx += sx;
-        sxc += (int64_t)x * cs;
-        sxs += (int64_t)x * sn;
-        const int64_t xx = (int64_t)x * x;
-        sxx += (uint64_t)xx >> 6;
+        sw += w;
+        rw += sw;
+        sc += rattle_asr64((int64_t)x * cs, 15u);
+        ss += rattle_asr64((int64_t)x * sn, 15u);
+        rc += sc;
+        rs += ss;
     }
-    e->sum_x = sx;
-    e->sum_xc = sxc;
-    e->sum_xs = sxs;
-    e->sum_xx = sxx;
-    e->sum_px = spx;
+    e->sum_w = sw;
+    e->run_w = rw;
+    e->sum_c = sc;
+    e->sum_s = ss;
+    e->run_c = rc;
+    e->run_s = rs;
     e->base = base;
     e->phase = (half << 31) | (th >> 1);
     e->n = cnt0 + i;
+    e->t = t0 + i;
     e->prev = prev;
     rattle_est_count(&e->counters.samples, i);
     return i;
@@ -239,9 +252,10 @@ rattle_err_t rattle_est_get(const rattle_est_t *est, rattle_est_out_t *out)
         return RATTLE_ERR_STATE;
     }
     const bool valid = est->state == (uint8_t)RATTLE_EST_VALID;
+    const bool judged = valid || (est->state == (uint8_t)RATTLE_EST_UNEXPLAINED);
     out->omega_m = valid ? est->out_omega : 0;
     out->delta_omega = valid ? est->out_delta_omega : 0;
-    out->quality = valid ? est->out_quality : 0u;
+    out->quality = judged ? est->out_quality : 0u;
     out->state = est->state;
     out->last_fault = est->last_fault;
     out->periods = est->periods;

@@ -340,13 +340,16 @@ unsigned rmon_app_tick(rmon_app_t *app, uint64_t t_ns, rattle_can_frame_t *out, 
     unsigned n = 0;
     rattle_msg_estimator_status_t es;
     memset(&es, 0, sizeof(es));
-    es.state = eo.state <= RATTLE_CODEC_EST_IMPLAUSIBLE ? eo.state : RATTLE_CODEC_EST_IMPLAUSIBLE;
+    es.state = eo.state <= RATTLE_CODEC_EST_UNEXPLAINED ? eo.state : RATTLE_CODEC_EST_UNEXPLAINED;
     es.periods = eo.periods > 255u ? 255u : (uint8_t)eo.periods;
     if (eo.state == RATTLE_EST_VALID && !st->speed_stale) {
         es.valid = RATTLE_CODEC_ES_VALID_ALL;
         es.omega_m = eo.omega_m;
         es.delta_omega = eo.delta_omega;
         es.quality = (rattle_q16_t)eo.quality; /* Q0.16 in [0, 1) is Q15.16 in [0, 1) */
+    } else if (eo.state == RATTLE_EST_UNEXPLAINED && !st->speed_stale) {
+        es.valid = RATTLE_CODEC_ES_VALID_QUALITY; /* the quality says why */
+        es.quality = (rattle_q16_t)eo.quality;
     }
     if (encode_es(app, &es, &out[n]) != 0u) {
         (void)rattle_codec_decode_estimator_status(&out[n], &st->est, NULL);

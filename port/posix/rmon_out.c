@@ -80,6 +80,8 @@ const char *rmon_est_state_name(uint8_t state)
         return "gap";
     case RATTLE_CODEC_EST_IMPLAUSIBLE:
         return "implausible";
+    case RATTLE_CODEC_EST_UNEXPLAINED:
+        return "unexplained";
     default:
         return "?";
     }

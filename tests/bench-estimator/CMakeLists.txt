@@ -21,4 +21,4 @@ rattle_add_callgrind_bench(est_push_1k_batch bench_est rattle_est_push ${n}
                            BASELINE rattle_ref_est_push ${n} ARGS 1000 1000)
 rattle_add_callgrind_bench(est_push_5k_batch bench_est rattle_est_push ${n}
                            BASELINE rattle_ref_est_push ${n} ARGS 5000 1000)
-rattle_add_callgrind_bench(est_fit_block bench_est rattle_est_fit_block 2000 ARGS fit)
+rattle_add_callgrind_bench(est_period_end bench_est rattle_est_period_end 1000 ARGS 1000 period)

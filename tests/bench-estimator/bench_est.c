@@ -5,73 +5,30 @@
  * 4-stroke), drifting at +-5.24 rad/s^2 (a triangle of period 4 s), quantized to 0.01 rad/s,
  * with noise of 0.5 % of dw. BENCH_SAMPLES samples are prepared first; the per-period fit is
  * included in the count, so the figure is the amortized cost per sample.
- *        bench_est fit   calls rattle_est_fit_block() (the per-period part alone) on
- * BENCH_BLOCKS prepared blocks of 20..29 samples (no baseline). */
+ *        bench_est FS period   feeds the same signal one sample at a time until exactly
+ * BENCH_PERIODS excitation periods have closed, for counting rattle_est_period_end() (the
+ * per-period part alone: edge sums, ring, windows, tracker) per call. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../lib/src/estimator_internal.h"
 #include "bench_support.h"
 #include "rattle/estimator.h"
 #include "rattle_ref/estimator.h"
 
 #define BENCH_SAMPLES 30000u
-#define BENCH_BLOCKS  2000u
+#define BENCH_PERIODS 1000u
 
 static rattle_q16_t q16[BENCH_SAMPLES];
 static double dbl[BENCH_SAMPLES];
-static rattle_est_block_t blocks[BENCH_BLOCKS];
-
-/* one period of 3 rad/s + 0.5 rad/s offset, demodulated exactly as the hot path does */
-static void prepare_blocks(void)
-{
-    for (unsigned b = 0u; b < BENCH_BLOCKS; b++) {
-        rattle_est_block_t *k = &blocks[b];
-        const double len = 20.0 + (double)(b % 10u) + 0.37;
-        k->dphi = (uint32_t)(4294967296.0 / len);
-        k->phase0 = (uint32_t)((double)k->dphi * (double)(b % 7u) / 7.0);
-        k->n = (uint32_t)((4294967296.0 - (double)k->phase0) / (double)k->dphi) + 1u;
-        k->base0 = (int64_t)80 << 48;
-        uint32_t ph = k->phase0;
-        for (uint32_t i = 0u; i < k->n; i++, ph += k->dphi) {
-            const double phi = 6.283185307179586 * (double)ph / 4294967296.0;
-            const int32_t x = (int32_t)lround((3.0 * cos(phi + 0.1 * b) + 0.5) * 65536.0);
-            const uint32_t bin = ph >> RATTLE_EST_TABLE_SHIFT;
-            k->sum_x += x;
-            k->sum_px += k->sum_x;
-            k->sum_xc += (int64_t)x * rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-            k->sum_xs += (int64_t)x * rattle_est_table_sin(bin);
-            k->sum_xx += (uint64_t)((int64_t)x * x) >> 6;
-        }
-    }
-}
-
-static int bench_fit(void)
-{
-    prepare_blocks();
-    uint64_t acc = 0u;
-    for (unsigned b = 0u; b < BENCH_BLOCKS; b++) {
-        rattle_q16_t mean = 0;
-        rattle_q16_t amp = 0;
-        uint16_t q = 0u;
-        acc += (uint64_t)rattle_est_fit_block(&blocks[b], &mean, &amp, &q);
-        acc += (uint32_t)amp;
-    }
-    rattle_bench_sink_u64(acc);
-    printf("bench_est fit: %u blocks of 20..29 samples\n", BENCH_BLOCKS);
-    return 0;
-}
 
 int main(int argc, char **argv)
 {
-    if (argc > 1 && strcmp(argv[1], "fit") == 0) {
-        return bench_fit();
-    }
     const unsigned fs = (argc > 1) ? (unsigned)strtoul(argv[1], NULL, 10) : 1000u;
-    const unsigned chunk = (argc > 2) ? (unsigned)strtoul(argv[2], NULL, 10) : 3u;
+    const int period_mode = (argc > 2) && (strcmp(argv[2], "period") == 0);
+    const unsigned chunk = (argc > 2 && !period_mode) ? (unsigned)strtoul(argv[2], NULL, 10) : 3u;
     if (fs < 500u || fs > 5000u || chunk < 1u || chunk > BENCH_SAMPLES) {
         fprintf(stderr, "usage: bench_est FS(500..5000) CHUNK(1..%u)\n", BENCH_SAMPLES);
         return 2;
@@ -109,14 +66,31 @@ int main(int argc, char **argv)
         fprintf(stderr, "config rejected: %s\n", rattle_field_str(d.field));
         return 1;
     }
+    if (period_mode) {
+        unsigned k = 0u;
+        while (est.periods < BENCH_PERIODS && k < BENCH_SAMPLES) {
+            if (rattle_est_push(&est, &q16[k++], 1u) != RATTLE_OK) {
+                return 1;
+            }
+        }
+        rattle_est_out_t o;
+        (void)rattle_est_get(&est, &o);
+        printf("bench_est fs %u Hz: %u periods in %u samples, %u outputs, dw %.4f rad/s\n", fs,
+               est.periods, k, o.counters.outputs, o.delta_omega / 65536.0);
+        return (est.periods == BENCH_PERIODS && o.counters.resets == 0u) ? 0 : 1;
+    }
     for (unsigned k = 0u; k < BENCH_SAMPLES; k += chunk) {
         const unsigned n = (BENCH_SAMPLES - k < chunk) ? BENCH_SAMPLES - k : chunk;
-        (void)rattle_est_push(&est, &q16[k], n);
+        if (rattle_est_push(&est, &q16[k], n) != RATTLE_OK) {
+            return 1;
+        }
     }
     rattle_bench_phase_end();
     for (unsigned k = 0u; k < BENCH_SAMPLES; k += chunk) {
         const unsigned n = (BENCH_SAMPLES - k < chunk) ? BENCH_SAMPLES - k : chunk;
-        (void)rattle_ref_est_push(&ref, &dbl[k], n);
+        if (rattle_ref_est_push(&ref, &dbl[k], n) != RATTLE_OK) {
+            return 1;
+        }
     }
     rattle_est_out_t o;
     rattle_ref_est_out_t ro;

@@ -209,9 +209,9 @@ static void test_decode_range_errors(void **state)
     assert_false(m.u.gearbox_state.oil_temp_valid);
     poke(&f, RATTLE_CODEC_SLOT_GEARBOX_STATE, 16, 16, (uint32_t)(65536 - 401));
     assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_BELOW_MIN);
-    /* estimator state 4..15, quality 251..254 */
+    /* estimator state 5..15, quality 251..254 */
     rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 80 * 65536, 65536, 65536, 1};
-    for (uint32_t st = 4; st < 16; st++) {
+    for (uint32_t st = 5; st < 16; st++) {
         assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, NULL), RATTLE_OK);
         poke(&f, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, 12, 4, st);
         assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
@@ -269,7 +269,7 @@ static void test_encode_unrepresentable(void **state)
     assert_int_equal(f.id, 0x3C7);
     rs.impact_class = 0;
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 16, &f, &sat), RATTLE_ERR_ABOVE_MAX);
-    rattle_msg_estimator_status_t es = {4, 0, 0, 0, 0, 0};
+    rattle_msg_estimator_status_t es = {5, 0, 0, 0, 0, 0};
     assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, &sat), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(f.len, 0);
     es.state = 0;

@@ -14,7 +14,7 @@ add_test(NAME estimator_unit COMMAND test_est_unit)
 set_tests_properties(estimator_unit PROPERTIES LABELS unit)
 
 if(TARGET rattle_ref)
-  foreach(t vs_ref synthetic)
+  foreach(t vs_ref synthetic orders)
     add_executable(test_est_${t} test_est_${t}.c)
     target_link_libraries(test_est_${t} PRIVATE rattle rattle_ref m)
     # optimized even in Debug builds: these sweep millions of samples through both estimators

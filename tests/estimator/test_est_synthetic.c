@@ -11,7 +11,12 @@
  * dw / omega_m = 0.15). Cases beyond it (the speed swinging below half its mean) are run and
  * printed, not held to the budget.
  * Settling: from the first sample to the first valid output, in engine cycles (one cycle =
- * strokes / 2 revolutions of the measured shaft); it must not exceed settle + avg + 2 periods. */
+ * strokes / 2 revolutions of the measured shaft); inside the envelope it must not exceed
+ * rattle_est_settle_cycles() + rattle_est_window_cycles() cycles + 2 periods (the window's
+ * rising period, and the first period, timed at the first sample's speed, off by up to dw),
+ * unless a window was refused for its quality before. Refused windows inside the envelope are
+ * counted and may be at most 1 per 1000 (the quality gate is conservative; the budget holds for
+ * every published output). */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -70,7 +75,7 @@ int main(void)
     stats_t settle_by_engine[6] = {{0}};
     double worst = -1.0;
     char worst_desc[200] = "";
-    unsigned n_cases = 0u, n_fail_settle = 0u, n_no_output = 0u;
+    unsigned n_cases = 0u, n_fail_settle = 0u, n_no_output = 0u, n_refused = 0u;
     unsigned long long samples = 0u;
     est_rng_t seed = {0x243F6A8885A308D3u};
     for (size_t io = 0; io < sizeof omegas / sizeof omegas[0]; io++) {
@@ -124,6 +129,7 @@ int main(void)
                         g.phi0 = EST_TWO_PI * est_urand(&seed);
                         g.rng.s = seed.s;
                         uint32_t seen_fx = 0u, seen_rf = 0u;
+                        const unsigned refused0 = n_refused;
                         int settled = 0;
                         const unsigned long n = (unsigned long)(DURATION_S * fs);
                         for (unsigned long k = 0u; k < n; k++) {
@@ -134,8 +140,21 @@ int main(void)
                             samples++;
                             rattle_est_out_t o;
                             rattle_ref_est_out_t ro;
-                            if (rattle_est_get(&fx, &o) == RATTLE_OK &&
-                                o.counters.outputs != seen_fx) {
+                            const rattle_err_t got_fx = rattle_est_get(&fx, &o);
+                            if (got_fx != RATTLE_OK && o.counters.outputs != seen_fx) {
+                                /* a window refused for its quality */
+                                seen_fx = o.counters.outputs;
+                                if (inside) {
+                                    n_refused++;
+                                    if (getenv("EST_VERBOSE")) {
+                                        printf("  refused: omega_m %.2f dw %.2f order %.1f fs %u "
+                                               "%s output %u quality %.3f\n",
+                                               w0, dw, order, fs, drifts[ik].name,
+                                               o.counters.outputs, o.quality / 65536.0);
+                                    }
+                                }
+                            }
+                            if (got_fx == RATTLE_OK && o.counters.outputs != seen_fx) {
                                 seen_fx = o.counters.outputs;
                                 const double e = fabs(o.delta_omega / 65536.0 - dw) / dw;
                                 if (!inside) {
@@ -167,8 +186,19 @@ int main(void)
                                     push_stat(&settle_cyc, cycles);
                                     push_stat(&settle_by_engine[ie], cycles);
                                     push_stat(&settle_per, periods);
-                                    if (periods > SETTLE + AVG + 2.0) {
+                                    /* settling + the window's rising period + the window */
+                                    const double bound = (double)((rattle_est_settle_cycles(&cfg) +
+                                                                   rattle_est_window_cycles(&cfg)) *
+                                                                  engines[ie].cyl) +
+                                                         2.0;
+                                    if (inside && periods > bound && n_refused == refused0) {
                                         n_fail_settle++;
+                                        if (getenv("EST_VERBOSE")) {
+                                            printf("  late: omega_m %.2f dw %.2f order %.1f fs %u "
+                                                   "%s: %.2f periods (bound %.1f), %u resets\n",
+                                                   w0, dw, order, fs, drifts[ik].name, periods,
+                                                   bound, o.counters.resets);
+                                        }
                                     }
                                 }
                             }
@@ -180,7 +210,7 @@ int main(void)
                                 }
                             }
                         }
-                        if (!settled) {
+                        if (!settled && inside) {
                             n_no_output++;
                         }
                     }
@@ -226,9 +256,16 @@ int main(void)
         printf("FAIL: an output is off the true amplitude by more than 1 %%\n");
         fail = 1;
     }
+    printf("  windows refused for quality inside the envelope: %u of %zu (allowed 1 per 1000)\n",
+           n_refused, n_out + n_refused);
+    if (n_refused * 1000u > n_out + n_refused) {
+        printf("FAIL: too many clean windows refused\n");
+        fail = 1;
+    }
     if (n_no_output > 0u || n_fail_settle > 0u) {
-        printf("FAIL: %u cases without output, %u settling over %u periods\n", n_no_output,
-               n_fail_settle, SETTLE + AVG + 2u);
+        printf("FAIL: %u cases without output, %u settling over (settle + window) cycles + 1 "
+               "period\n",
+               n_no_output, n_fail_settle);
         fail = 1;
     }
     free(fx_err.v);

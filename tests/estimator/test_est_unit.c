@@ -1,6 +1,7 @@
 /* Estimator unit tests: every configuration field's documented error, the API's NULL/state
- * errors, every bad sample kind's status and counter, gap -> resettle, and the private tables
- * and helpers (sine table entries, per-block sincos). */
+ * errors, every bad sample kind's status and counter, gap -> resettle, the quality gate (state
+ * UNEXPLAINED), and the private tables and helpers (sine table entries, window sums, the 64-bit
+ * helpers, the tracker's guards). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -195,16 +196,45 @@ static void test_settle_then_valid(void **state)
     assert_int_equal(rattle_est_get(&e, &o), RATTLE_ERR_NOT_READY);
     assert_int_equal(o.state, RATTLE_EST_SETTLING);
     est_signal_t g = paper_signal();
-    /* period 2 pi / (3 * 83.78) = 25 ms = 25 samples; valid after 3 + 4 periods */
-    const uint32_t n = feed_until_valid(&e, &g, 1000u);
-    assert_true(n > 6u * 25u && n < 9u * 25u);
+    /* period 2 pi / (3 * 83.78) = 25 ms = 25 samples; settling 3 engine cycles (the minimum),
+     * then one period as the window's rising edge and the 2-cycle window (avg_periods 4 rounded
+     * up to whole cycles, at least 2): valid with the first sample after period 31 */
+    assert_int_equal(rattle_est_settle_cycles(&c), 3u);
+    assert_int_equal(rattle_est_window_cycles(&c), 2u);
+    const uint32_t n = feed_until_valid(&e, &g, 2000u);
+    assert_true(n > 30u * 25u && n < 32u * 25u);
     expect_valid_near(&e, g.dw);
     assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
     assert_int_equal(o.counters.outputs, 1u);
     assert_int_equal(o.counters.samples, n);
     assert_int_equal(o.counters.resets, 0u);
     assert_int_equal(o.last_fault, RATTLE_EST_FAULT_NONE);
-    assert_true(o.periods >= 7u);
+    assert_int_equal(o.periods, 31u);
+    assert_int_equal(o.counters.unexplained, 0u);
+}
+
+/* Window and settling lengths in engine cycles for other configurations. */
+static void test_cycles(void **state)
+{
+    (void)state;
+    rattle_est_config_t c = good_cfg();
+    c.avg_periods = 13u; /* 13 periods of a 6-cylinder: 3 cycles */
+    c.settle_periods = 40u;
+    assert_int_equal(rattle_est_window_cycles(&c), 3u);
+    assert_int_equal(rattle_est_settle_cycles(&c), 7u);
+    c.cylinders = 1u;
+    c.avg_periods = 64u;
+    assert_int_equal(rattle_est_window_cycles(&c), 64u);
+    c.cylinders = 16u;
+    c.avg_periods = 1u;
+    c.settle_periods = 1u;
+    assert_int_equal(rattle_est_window_cycles(&c), RATTLE_EST_WINDOW_CYCLES_MIN);
+    assert_int_equal(rattle_est_settle_cycles(&c), RATTLE_EST_SETTLE_CYCLES_MIN);
+    c.cylinders = 17u;
+    assert_int_equal(rattle_est_window_cycles(&c), 0u);
+    assert_int_equal(rattle_est_settle_cycles(&c), 0u);
+    assert_int_equal(rattle_est_window_cycles(NULL), 0u);
+    assert_int_equal(rattle_est_settle_cycles(NULL), 0u);
 }
 
 /* after a fault the estimator reports `st`, counts it, and becomes valid again by itself */
@@ -218,8 +248,8 @@ static void expect_fault_then_resettle(rattle_est_t *e, est_signal_t *g, rattle_
     assert_int_equal(o.periods, 0u);
     assert_int_equal(o.omega_m, 0);
     assert_int_equal(o.delta_omega, 0);
-    const uint32_t n = feed_until_valid(e, g, 1000u);
-    assert_true(n > 6u * 25u && n < 9u * 25u);
+    const uint32_t n = feed_until_valid(e, g, 2000u);
+    assert_true(n > 30u * 25u && n < 32u * 25u);
     expect_valid_near(e, g->dw);
 }
 
@@ -228,7 +258,7 @@ static void valid_estimator(rattle_est_t *e, est_signal_t *g)
     const rattle_est_config_t c = good_cfg();
     assert_int_equal(rattle_est_init(e, &c, NULL), RATTLE_OK);
     *g = paper_signal();
-    assert_true(feed_until_valid(e, g, 1000u) > 0u);
+    assert_true(feed_until_valid(e, g, 2000u) > 0u);
 }
 
 static void test_missing_sample(void **state)
@@ -353,33 +383,64 @@ static void test_reset(void **state)
     assert_int_equal(rattle_est_get(&e, &o), RATTLE_ERR_NOT_READY);
     assert_int_equal(o.state, RATTLE_EST_SETTLING);
     assert_int_equal(o.counters.resets, 1u);
-    const uint32_t n = feed_until_valid(&e, &g, 1000u);
-    assert_true(n > 6u * 25u && n < 9u * 25u);
+    const uint32_t n = feed_until_valid(&e, &g, 2000u);
+    assert_true(n > 30u * 25u && n < 32u * 25u);
     expect_valid_near(&e, g.dw);
 }
 
-static void test_quality_noise_only(void **state)
+/* Inputs the engine-order model cannot explain are judged, not published: white noise alone
+ * (no order component) and a chirp give windows of quality below RATTLE_EST_QUALITY_MIN, state
+ * UNEXPLAINED (RATTLE_ERR_NOT_READY, values 0 but the quality), counted; the paper's signal
+ * gives quality near 1. */
+static void expect_unexplained(est_signal_t *g)
 {
-    (void)state;
-    /* no order component, white noise of 0.5 rad/s: the fit finds only noise, quality low */
     rattle_est_t e;
     const rattle_est_config_t c = good_cfg();
     assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    uint32_t seen = 0u;
+    uint32_t judged = 0u;
+    for (uint32_t k = 0u; k < 3000u; k++) {
+        feed(&e, g, 1u);
+        rattle_est_out_t o;
+        const rattle_err_t err = rattle_est_get(&e, &o);
+        assert_int_not_equal(err, RATTLE_OK);
+        if (o.counters.outputs != seen) {
+            seen = o.counters.outputs;
+            judged++;
+            assert_int_equal(err, RATTLE_ERR_NOT_READY);
+            assert_int_equal(o.state, RATTLE_EST_UNEXPLAINED);
+            assert_int_equal(o.omega_m, 0);
+            assert_int_equal(o.delta_omega, 0);
+            assert_true(o.quality < RATTLE_EST_QUALITY_MIN);
+            assert_int_equal(o.counters.unexplained, o.counters.outputs);
+            print_message("  window %u: quality %.4f\n", seen, o.quality / 65536.0);
+        }
+    }
+    assert_true(judged >= 5u);
+}
+
+static void test_quality_gate(void **state)
+{
+    (void)state;
     est_signal_t g = paper_signal();
     g.dw = 0.0;
     g.noise = 0.5;
-    assert_true(feed_until_valid(&e, &g, 1000u) > 0u);
-    rattle_est_out_t o;
-    assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
-    print_message("noise only: delta_omega %.4f rad/s, quality %.4f\n", o.delta_omega / 65536.0,
-                  o.quality / 65536.0);
-    assert_true(o.quality < 65536u / 4u);
-    assert_true(o.delta_omega < Q16(0.5));
+    print_message("white noise 0.5 rad/s, no order component:\n");
+    expect_unexplained(&g);
+    g = paper_signal();
+    g.dw = 0.0;
+    g.chirp_amp = 12.57;
+    g.chirp_f0 = 30.0;
+    g.chirp_rate = 10.0;
+    print_message("chirp 30 Hz + 10 Hz/s (the firing order at 40 Hz):\n");
+    expect_unexplained(&g);
     /* and the paper's signal is near 1 */
     rattle_est_t e2;
+    const rattle_est_config_t c = good_cfg();
     assert_int_equal(rattle_est_init(&e2, &c, NULL), RATTLE_OK);
     est_signal_t g2 = paper_signal();
-    assert_true(feed_until_valid(&e2, &g2, 1000u) > 0u);
+    assert_true(feed_until_valid(&e2, &g2, 2000u) > 0u);
+    rattle_est_out_t o;
     assert_int_equal(rattle_est_get(&e2, &o), RATTLE_OK);
     print_message("paper's signal (12.57 rad/s at order 3, 0.01 rad/s quantization): quality "
                   "%.4f\n",
@@ -415,7 +476,7 @@ static void test_random_in_range(void **state)
         rattle_est_out_t o;
         if (rattle_est_get(&e, &o) == RATTLE_OK) {
             valid++;
-            assert_true(o.omega_m >= 0 && o.omega_m <= Q16(1100.0));
+            assert_true(o.omega_m >= c.speed_min && o.omega_m <= c.speed_max);
             assert_true(o.delta_omega >= 0 && o.delta_omega <= Q16(1024.0));
         }
     }
@@ -427,74 +488,41 @@ static void test_random_in_range(void **state)
     assert_true(o.counters.outputs > 0u);
 }
 
-/* rattle_est_fit_block() refuses blocks that are not one excitation period, and saturates
- * instead of overflowing on absurd sums (white-box: the hot path never builds such blocks). */
-static void test_fit_guards(void **state)
+/* The window helpers: the window mean rounds, refuses an empty weight and saturates; the
+ * 64-bit multiply-shift is exact against a 128-bit product; a window's weights add up to the
+ * exact number of samples of its periods (linear edges, partition of unity between windows). */
+static void test_window_helpers(void **state)
 {
     (void)state;
-    rattle_q16_t mean = 123;
-    rattle_q16_t amp = 456;
-    uint16_t q = 789u;
-    rattle_est_block_t b;
-    memset(&b, 0, sizeof b);
-    b.n = 3u; /* too short */
-    b.dphi = 0x50000000u;
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    b.n = 25u;
-    b.dphi = 0u; /* no phase advance */
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    b.n = 4u;
-    b.dphi = 0x90000000u; /* more than half a turn per sample */
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    b.n = 25u;
-    b.dphi = 1000u; /* 25 samples far shorter than one period */
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    b.n = 4u;
-    b.dphi = 1u; /* sin(dphi / 2) rounds to 0 */
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    b.n = 25u;
-    b.dphi = 245700000u; /* 1.43 turns: on a negative lobe of sin(n x) / sin(x) */
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    b.n = 4u;
-    b.dphi = 66u; /* 4 samples, almost no phase: degenerate */
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    b.n = 4u;
-    b.dphi = 0x10000000u; /* 4 samples over a quarter period: ill-conditioned */
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
-    assert_int_equal(mean, 123);
-    assert_int_equal(amp, 456);
-    assert_int_equal(q, 789u);
-    /* a valid period, all sums zero: amplitude 0, quality 0 */
-    b.n = 25u;
-    b.dphi = (uint32_t)(4294967296.0 / 24.6);
-    b.phase0 = 1000u;
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
-    assert_int_equal(amp, 0);
-    assert_int_equal(q, 0u);
-    assert_int_equal(mean, 0);
-    /* absurd sums: inputs held to the hot path's bounds, outputs bounded, no overflow (the
-     * sanitize preset runs this) */
-    b.sum_xc = (int64_t)1 << 56;
-    b.sum_xs = -((int64_t)1 << 56);
-    b.sum_x = 25 * ((int64_t)1 << 31);
-    b.base0 = (int64_t)1 << 62;
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
-    assert_true(mean > Q16(1000.0) && mean < Q16(4096.0));
-    assert_true(amp > Q16(1000.0) && amp <= Q16(1449.0)); /* a, b clamped at 1024 rad/s */
-    b.sum_xc = -((int64_t)1 << 56);
-    b.sum_xs = (int64_t)1 << 56;
-    b.sum_x = -25 * ((int64_t)1 << 31);
-    b.base0 = -((int64_t)1 << 62);
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
-    assert_true(mean < Q16(-1000.0) && mean > Q16(-4096.0));
-    assert_true(amp > Q16(1000.0) && amp <= Q16(1449.0));
-    /* inconsistent running sums and a huge block count */
-    b.sum_px = INT64_MAX;
-    b.sum_xx = UINT64_MAX;
-    b.base_step = INT64_MIN + 1;
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 1);
-    b.n = 70000u;
-    assert_int_equal(rattle_est_fit_block(&b, &mean, &amp, &q), 0);
+    assert_int_equal(rattle_est_win_mean(12345, 0), 0);
+    assert_int_equal(rattle_est_win_mean(12345, -65536), 0);
+    assert_int_equal(rattle_est_win_mean(Q16(83.78) * 100, 100 * 65536), Q16(83.78));
+    assert_int_equal(rattle_est_win_mean(-Q16(2.5) * 7, 7 * 65536), -Q16(2.5));
+    assert_int_equal(rattle_est_win_mean((int64_t)1 << 49, 65536), INT32_MAX);
+    assert_int_equal(rattle_est_win_mean(-((int64_t)1 << 49), 65536), -INT32_MAX);
+    est_rng_t r = {0x12345u};
+    for (uint32_t k = 0u; k < 100000u; k++) {
+        (void)est_urand(&r);
+        const int64_t b = (int64_t)(r.s >> 2) * (((k & 1u) != 0u) ? 1 : -1);
+        (void)est_urand(&r);
+        const uint32_t a = (uint32_t)(r.s >> 32);
+        const __int128 exact = ((__int128)b * a) >> 32;
+        assert_true(rattle_est_mulshr32(b, a) == (int64_t)exact);
+    }
+    /* two periods of 25 and 24 samples through a 1-period window: the window's weight is the
+     * exact sample count between the phase wraps of its two edges */
+    rattle_est_win_t w = {0};
+    rattle_est_sums_t plain = {25 * 65536, 0, 0, 0};
+    rattle_est_sums_t edge = {12 * 65536, 0, 0, 0};
+    rattle_est_sums_t out = {0, 0, 0, 0};
+    assert_false(rattle_est_win_add(&w, &plain, &edge, 1u, &out));
+    assert_int_equal(w.blocks, 1u);
+    plain.cnt = 24 * 65536;
+    edge.cnt = 11 * 65536;
+    assert_true(rattle_est_win_add(&w, &plain, &edge, 1u, &out));
+    assert_int_equal(out.cnt, (12 + 24 - 11) * 65536);
+    assert_int_equal(w.blocks, 1u);
+    assert_int_equal(w.cnt, 11 * 65536);
 }
 
 static void test_counters_saturate(void **state)
@@ -520,7 +548,7 @@ static void test_counters_saturate(void **state)
     assert_int_equal(rattle_est_half_order(&bad), 0u);
 }
 
-/* A long run: the block counter saturates (255), outputs keep coming and stay accurate. */
+/* A long run: outputs keep coming and stay accurate. */
 static void test_long_run(void **state)
 {
     (void)state;
@@ -532,7 +560,8 @@ static void test_long_run(void **state)
     rattle_est_out_t o;
     assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
     assert_true(o.periods > 700u);
-    assert_true(o.counters.outputs > 150u);
+    assert_true(o.counters.outputs > 60u); /* one per 12 periods after 31 */
+    assert_int_equal(o.counters.unexplained, 0u);
     expect_valid_near(&e, g.dw);
 }
 
@@ -556,8 +585,9 @@ static void test_near_speed_min(void **state)
     assert_int_equal(o.last_fault, RATTLE_EST_FAULT_LOW);
 }
 
-/* White-box: the per-period update bounds the slope by the speed span, keeps the prediction in
- * [speed_min, speed_max] and the baseline in [0, speed_max], whatever the block means were. */
+/* White-box: whatever the ring holds (absurd cycle means from a tracker gone wrong), the
+ * per-period update keeps the phase increment below a quarter turn, the baseline in
+ * [0, speed_max] and its slope bounded by the speed span. */
 static void test_period_guards(void **state)
 {
     (void)state;
@@ -568,36 +598,31 @@ static void test_period_guards(void **state)
     const rattle_q16_t s0 = Q16(100.0);
     assert_int_equal(rattle_est_push(&e, &s0, 1u), RATTLE_OK);
     const int64_t hi48 = (int64_t)c.speed_max * ((int64_t)1 << 32);
-    const struct {
-        double m1, m2;
-        uint32_t n1, n2;
-        uint32_t periods;
-    } cases[] = {
-        {399.0, 21.0, 4u, 4u, 7u},              /* jump up: slope clamped, prediction at max */
-        {21.0, 399.0, 4u, 4u, 7u},              /* jump down: prediction at min */
-        {200.0, 150.0, 0u, 60000u, UINT32_MAX}, /* n1 = 0 guard, periods saturate */
-        {390.0, 380.0, 30u, 30u, 7u},           /* baseline would leave [0, speed_max] */
-    };
-    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        e.blocks = 5u;
-        e.mean1 = Q16(cases[k].m1);
-        e.mean2 = Q16(cases[k].m2);
-        e.n1 = cases[k].n1;
-        e.n2 = cases[k].n2;
-        e.periods = cases[k].periods;
-        e.slope = (k == 3u) ? hi48 / 8 : 0; /* steep slope carried over */
-        /* one clean period of zero sums at the current increment: the fit succeeds */
+    const double means[] = {399.0, 21.0, 200.0, 390.0};
+    for (size_t k = 0; k < sizeof means / sizeof means[0]; k++) {
+        /* a full ring of periods at the given mean, the previous cycle mean at the other end */
+        for (uint32_t i = 0u; i <= c.cylinders; i++) {
+            e.ring[i].n = 25u;
+            e.ring[i].sw = (int64_t)Q16(means[k]) * 25;
+            e.ring[i].swe = (int64_t)Q16(means[k]) * 12;
+            e.ring[i].ne = 12 * 65536;
+            e.ring[i].cm = Q16(420.0 - means[k]);
+            e.ring[i].c_cm = e.t * 2u - 300u;
+        }
+        e.blocks = 40u;
+        e.base = (k == 3u) ? hi48 : 0;
         e.phase0 = 0u;
-        e.n = (uint32_t)(4294967296.0 / (double)e.dphi);
+        e.n = 25u;
         rattle_est_period_end(&e);
         assert_true(e.dphi > 0u && e.dphi <= 0x40000000u);
-        assert_true(e.base0 >= 0 && e.base0 <= hi48);
-        assert_true(e.base0 + e.base_step * 200 >= 0 && e.base0 + e.base_step * 200 <= hi48);
-        assert_true(e.slope <= hi48 && e.slope >= -hi48);
-        assert_int_equal(e.blocks, 6u);
+        assert_true(e.base >= 0 && e.base <= hi48);
+        /* the baseline at the end of the next period (round(2^32 / dphi) samples) */
+        const int64_t n_next = (int64_t)((4294967296.0 + e.dphi / 2u) / e.dphi);
+        const int64_t end = e.base + e.base_step * n_next;
+        assert_true(end >= ((int64_t)c.speed_min * ((int64_t)1 << 32)) - ((int64_t)1 << 40));
+        assert_true(end <= hi48);
         assert_int_equal(e.n, 0u);
     }
-    assert_int_equal(e.periods, 8u);
 }
 
 static void test_sine_table(void **state)
@@ -616,39 +641,28 @@ static void test_sine_table(void **state)
     }
 }
 
-static void test_block_sincos(void **state)
-{
-    (void)state;
-    double worst = 0.0;
-    est_rng_t r = {987654321u};
-    for (uint32_t k = 0u; k < 200000u; k++) {
-        const uint32_t a = (k < 64u) ? k * 0x04000000u : (uint32_t)(r.s >> 32);
-        (void)est_urand(&r);
-        int64_t s;
-        int64_t c;
-        rattle_est_sincos_q30(a, &s, &c);
-        const double phi = EST_TWO_PI * (double)a / 4294967296.0;
-        const double es = fabs((double)s / 1073741824.0 - sin(phi));
-        const double ec = fabs((double)c / 1073741824.0 - cos(phi));
-        worst = fmax(worst, fmax(es, ec));
-    }
-    print_message("per-block sincos_q30: max abs error %.3e (bound 4e-9)\n", worst);
-    assert_true(worst <= 4e-9);
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_config_fields),      cmocka_unit_test(test_half_order),
-        cmocka_unit_test(test_null_args),          cmocka_unit_test(test_settle_then_valid),
-        cmocka_unit_test(test_missing_sample),     cmocka_unit_test(test_gap_call),
-        cmocka_unit_test(test_implausible),        cmocka_unit_test(test_step_limit_exact),
-        cmocka_unit_test(test_faults_while_reset), cmocka_unit_test(test_reset),
-        cmocka_unit_test(test_quality_noise_only), cmocka_unit_test(test_random_in_range),
-        cmocka_unit_test(test_fit_guards),         cmocka_unit_test(test_counters_saturate),
-        cmocka_unit_test(test_long_run),           cmocka_unit_test(test_near_speed_min),
-        cmocka_unit_test(test_period_guards),      cmocka_unit_test(test_sine_table),
-        cmocka_unit_test(test_block_sincos),
+        cmocka_unit_test(test_config_fields),
+        cmocka_unit_test(test_half_order),
+        cmocka_unit_test(test_null_args),
+        cmocka_unit_test(test_settle_then_valid),
+        cmocka_unit_test(test_missing_sample),
+        cmocka_unit_test(test_gap_call),
+        cmocka_unit_test(test_implausible),
+        cmocka_unit_test(test_step_limit_exact),
+        cmocka_unit_test(test_faults_while_reset),
+        cmocka_unit_test(test_reset),
+        cmocka_unit_test(test_quality_gate),
+        cmocka_unit_test(test_random_in_range),
+        cmocka_unit_test(test_window_helpers),
+        cmocka_unit_test(test_counters_saturate),
+        cmocka_unit_test(test_cycles),
+        cmocka_unit_test(test_long_run),
+        cmocka_unit_test(test_near_speed_min),
+        cmocka_unit_test(test_period_guards),
+        cmocka_unit_test(test_sine_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -62,6 +62,8 @@ int main(int argc, char **argv)
     stats_t dw_noisy = {0};
     unsigned redraws = 0u;
     unsigned missing_outputs = 0u;
+    unsigned judged = 0u, disagree = 0u;
+    double q_disagree = 0.0;
     unsigned long long samples = 0u;
     double worst_case[6] = {0};
     double worst = -1.0;
@@ -120,11 +122,15 @@ int main(int argc, char **argv)
                 return 1;
             }
             rattle_ref_est_set_exact_trig(&rx, 1);
-            /* generous limit: (settle + 3 * avg + 2) periods at the lowest speed of the case */
+            /* generous limit: settling and 3 windows (in cycles of `cylinders` periods) + 3
+             * periods at the lowest speed of the case */
             const double period = EST_TWO_PI / (g.order * (g.w0 - 25.0));
-            const unsigned long limit =
-                (unsigned long)((cfg.settle_periods + OUTPUTS_PER_CASE * cfg.avg_periods + 3u) *
-                                period * g.fs);
+            const unsigned blocks = (rattle_est_settle_cycles(&cfg) +
+                                     OUTPUTS_PER_CASE * rattle_est_window_cycles(&cfg)) *
+                                        cfg.cylinders +
+                                    3u;
+            const unsigned long limit = (unsigned long)(blocks * period * g.fs);
+            uint8_t fx_st[OUTPUTS_PER_CASE] = {0}, rf_st[OUTPUTS_PER_CASE] = {0};
             double fx_dw[OUTPUTS_PER_CASE] = {0}, rf_dw[OUTPUTS_PER_CASE] = {0};
             double fx_om[OUTPUTS_PER_CASE] = {0}, rf_om[OUTPUTS_PER_CASE] = {0};
             double fx_q[OUTPUTS_PER_CASE] = {0}, rf_q[OUTPUTS_PER_CASE] = {0};
@@ -141,18 +147,21 @@ int main(int argc, char **argv)
                 samples++;
                 rattle_est_out_t of;
                 rattle_ref_est_out_t orf;
-                if (rattle_est_get(&fx, &of) == RATTLE_OK && of.counters.outputs > nf &&
-                    nf < OUTPUTS_PER_CASE) {
+                /* every window output, valid or refused for its quality */
+                (void)rattle_est_get(&fx, &of);
+                if (of.counters.outputs > nf && nf < OUTPUTS_PER_CASE) {
                     fx_dw[nf] = of.delta_omega / 65536.0;
                     fx_om[nf] = of.omega_m / 65536.0;
                     fx_q[nf] = of.quality / 65536.0;
+                    fx_st[nf] = of.state;
                     nf++;
                 }
-                if (rattle_ref_est_get(&rf, &orf) == RATTLE_OK && orf.counters.outputs > nr &&
-                    nr < OUTPUTS_PER_CASE) {
+                (void)rattle_ref_est_get(&rf, &orf);
+                if (orf.counters.outputs > nr && nr < OUTPUTS_PER_CASE) {
                     rf_dw[nr] = orf.delta_omega;
                     rf_om[nr] = orf.omega_m;
                     rf_q[nr] = orf.quality;
+                    rf_st[nr] = orf.state;
                     nr++;
                 }
                 if (rattle_ref_est_get(&rx, &orf) == RATTLE_OK && orf.counters.outputs > nx &&
@@ -165,13 +174,34 @@ int main(int argc, char **argv)
             }
             const unsigned m = nf < nr ? nf : nr;
             for (unsigned k = 0u; k < m; k++) {
+                if (pass == 0) {
+                    push_stat(&q_err, fabs(fx_q[k] - rf_q[k]));
+                    judged++;
+                }
+                if (fx_st[k] != rf_st[k]) {
+                    /* one passed the quality gate, the other did not: a quality at the
+                     * threshold */
+                    if (pass == 0) {
+                        disagree++;
+                        q_disagree = fmax(q_disagree, fabs(fx_q[k] - 0.5));
+                        if (getenv("EST_VERBOSE")) {
+                            printf("  case %u output %u: omega_m %.2f dw %.3f order %.0f fs %.0f "
+                                   "drift %.2f: states %u / %u, quality %.4f / %.4f\n",
+                                   c, k, g.w0, g.dw, g.order, g.fs, g.drift, fx_st[k], rf_st[k],
+                                   fx_q[k], rf_q[k]);
+                        }
+                    }
+                    continue;
+                }
+                if (fx_st[k] != RATTLE_EST_VALID) {
+                    continue;
+                }
                 const double e = fabs(fx_dw[k] - rf_dw[k]) / fmax(rf_dw[k], 1.0);
                 push_stat(dws, e);
                 if (pass) {
                     continue;
                 }
                 push_stat(&om_err, fabs(fx_om[k] - rf_om[k]));
-                push_stat(&q_err, fabs(fx_q[k] - rf_q[k]));
                 if (getenv("EST_VERBOSE") && (fabs(fx_q[k] - rf_q[k]) > 0.01 || e > BUDGET_REL)) {
                     printf(
                         "  case %u output %u: omega_m %.2f dw %.3f order %.0f fs %.0f drift %.2f "
@@ -221,6 +251,9 @@ int main(int argc, char **argv)
     printf("  quality abs. error: p99 %.3e  max %.3e\n", q_p99, q_max);
     printf("  cases with fewer than %u outputs from either: %u\n", OUTPUTS_PER_CASE,
            missing_outputs);
+    printf("  quality gate: %u of %u windows judged differently (all within %.4f of the "
+           "threshold)\n",
+           disagree, judged, q_disagree);
     int fail = 0;
     if (n < (size_t)cases * OUTPUTS_PER_CASE * 9u / 10u || missing_outputs > cases / 100u) {
         printf("FAIL: too few outputs compared\n");
@@ -228,6 +261,10 @@ int main(int argc, char **argv)
     }
     if (dw_p99 > BUDGET_REL || dw_max > BUDGET_REL) {
         printf("FAIL: delta_omega error over budget\n");
+        fail = 1;
+    }
+    if (disagree * 200u > judged || q_disagree > 0.02) {
+        printf("FAIL: the quality gate judges differently away from its threshold\n");
         fail = 1;
     }
     if (om_max > 0.01) {

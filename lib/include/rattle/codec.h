@@ -121,10 +121,11 @@ typedef struct rattle_msg_rattle_status {
 /* ---- 0x3B0 EstimatorStatus --------------------------------------------------------------- */
 /* Estimator state (signal EstState); same meaning as the estimator's own state. */
 typedef enum rattle_codec_est_state {
-    RATTLE_CODEC_EST_SETTLING = 0,   /* not enough clean periods yet */
-    RATTLE_CODEC_EST_VALID = 1,      /* outputs valid */
-    RATTLE_CODEC_EST_GAP = 2,        /* input gap: outputs held invalid */
-    RATTLE_CODEC_EST_IMPLAUSIBLE = 3 /* input implausible: outputs invalid */
+    RATTLE_CODEC_EST_SETTLING = 0,    /* not enough clean periods yet */
+    RATTLE_CODEC_EST_VALID = 1,       /* outputs valid */
+    RATTLE_CODEC_EST_GAP = 2,         /* input gap: outputs held invalid */
+    RATTLE_CODEC_EST_IMPLAUSIBLE = 3, /* input implausible: outputs invalid */
+    RATTLE_CODEC_EST_UNEXPLAINED = 4  /* quality below the gate: outputs invalid, quality sent */
 } rattle_codec_est_state_t;
 
 #define RATTLE_CODEC_ES_VALID_OMEGA_M 0x01u /* omega_m */
@@ -134,7 +135,7 @@ typedef enum rattle_codec_est_state {
 
 /* Saturation bits: 0 omega_m, 1 delta_omega, 2 quality. */
 typedef struct rattle_msg_estimator_status {
-    uint8_t state;            /* rattle_codec_est_state_t 0..3 */
+    uint8_t state;            /* rattle_codec_est_state_t 0..4 */
     uint8_t valid;            /* RATTLE_CODEC_ES_VALID_* bits; clear -> not-available code */
     rattle_q16_t omega_m;     /* mean pinion speed, rad/s Q15.16, 0 .. 655.34, LSB 0.01 */
     rattle_q16_t delta_omega; /* order-n_o speed amplitude, rad/s Q15.16, 0 .. 655.34, LSB 0.01 */

@@ -39,11 +39,39 @@ extern "C" {
 
 /* Estimator state as reported by rattle_est_get(); values are stable (they travel on the bus). */
 typedef enum rattle_est_state {
-    RATTLE_EST_SETTLING = 0,   /* no valid output yet since init or rattle_est_reset() */
-    RATTLE_EST_VALID = 1,      /* omega_m / delta_omega / quality are valid */
-    RATTLE_EST_GAP = 2,        /* a gap (missing samples) reset the estimator; settling again */
-    RATTLE_EST_IMPLAUSIBLE = 3 /* an implausible sample reset the estimator; settling again */
+    RATTLE_EST_SETTLING = 0,    /* no valid output yet since init or rattle_est_reset() */
+    RATTLE_EST_VALID = 1,       /* omega_m / delta_omega / quality are valid */
+    RATTLE_EST_GAP = 2,         /* a gap (missing samples) reset the estimator; settling again */
+    RATTLE_EST_IMPLAUSIBLE = 3, /* an implausible sample reset the estimator; settling again */
+    RATTLE_EST_UNEXPLAINED = 4  /* the last window's quality was below RATTLE_EST_QUALITY_MIN:
+                                   the input is not explained by engine-periodic speed (a chirp,
+                                   a speed step, strong non-periodic content); not valid */
 } rattle_est_state_t;
+
+/* Lowest quality (Q0.16) of a valid output: the non-periodic residual power may be at most
+ * equal to the power of the firing-order component (docs/estimator.md, quality). */
+#define RATTLE_EST_QUALITY_MIN 32768u
+
+/* Largest idle speed drift the estimator follows as drift rather than as unexplained content,
+ * rad/s^2 Q16.16 (5.24 rad/s^2 = 50 rpm/s): a change of the mean speed's slope between cycles
+ * up to twice this (a full reversal) is allowed for in the quality. */
+#define RATTLE_EST_DRIFT_MAX ((rattle_q16_t)343409)
+
+/* Cycles of history behind each cycle's residual (its third difference). Residuals start with
+ * the fifth cycle after a (re)start, so that the first, which holds the tracker's lock-in, is
+ * never part of one. */
+#define RATTLE_EST_QUALITY_HISTORY 3u
+
+/* A step of the mean speed inside an output window refuses the window when its effect on the
+ * amplitude can exceed 1 % (RATTLE_EST_STEP_GAIN / 1000 = 200 / pi, the inverse of 2 / pi x
+ * 1 %; docs/estimator.md). */
+#define RATTLE_EST_STEP_GAIN 63662
+
+/* Most cylinders (= excitation periods per engine cycle) the estimator tracks. */
+#define RATTLE_EST_CYLINDERS_MAX 16u
+/* Periods the tracker remembers: the last cycle + 1 (its mean) and the cycle means up to 16
+ * periods back (its extrapolation). */
+#define RATTLE_EST_RING_LEN (RATTLE_EST_CYLINDERS_MAX + 1u)
 
 /* Why the last reset happened (est->last_fault, out.last_fault). */
 typedef enum rattle_est_fault {
@@ -57,15 +85,16 @@ typedef enum rattle_est_fault {
 
 /* Event counters since init; each saturates at UINT32_MAX. */
 typedef struct rattle_est_counters {
-    uint32_t samples;    /* samples accepted (plausible) */
-    uint32_t missing;    /* samples missing: RATTLE_SAMPLE_MISSING plus rattle_est_gap() counts */
-    uint32_t gap_events; /* gap events (a run of missing samples, or one rattle_est_gap() call) */
-    uint32_t low;        /* samples rejected below speed_min */
-    uint32_t high;       /* samples rejected above speed_max */
-    uint32_t step;       /* samples rejected for a step > step_max */
-    uint32_t resets;     /* restarts of a running tracker by a fault, plus rattle_est_reset()
-                            calls (further bad samples before the next good one: no count) */
-    uint32_t outputs;    /* averaged outputs produced (sequence number of the current output) */
+    uint32_t samples;     /* samples accepted (plausible) */
+    uint32_t missing;     /* samples missing: RATTLE_SAMPLE_MISSING plus rattle_est_gap() counts */
+    uint32_t gap_events;  /* gap events (a run of missing samples, or one rattle_est_gap() call) */
+    uint32_t low;         /* samples rejected below speed_min */
+    uint32_t high;        /* samples rejected above speed_max */
+    uint32_t step;        /* samples rejected for a step > step_max */
+    uint32_t resets;      /* restarts of a running tracker by a fault, plus rattle_est_reset()
+                             calls (further bad samples before the next good one: no count) */
+    uint32_t outputs;     /* window outputs produced, valid or not (sequence number) */
+    uint32_t unexplained; /* window outputs refused for a quality below RATTLE_EST_QUALITY_MIN */
 } rattle_est_counters_t;
 
 /* Output of rattle_est_get(). Values are 0 unless state == RATTLE_EST_VALID. */
@@ -83,6 +112,28 @@ typedef struct rattle_est_out {
     rattle_est_counters_t counters;
 } rattle_est_out_t;
 
+/* A window of excitation periods with linear edges (docs/estimator.md): sums over its samples,
+ * each weighted 0..1 on the rising period, 1 inside, 1..0 on the falling period. */
+typedef struct rattle_est_win {
+    int64_t cnt;     /* sum of the weights, samples Q16 (< 2^39) */
+    int64_t sw;      /* sum of weight x sample, rad/s Q16.16 x samples (< 2^49) */
+    int64_t sc;      /* sum of weight x (sample - baseline) cos(phase), same unit */
+    int64_t ss;      /* sum of weight x (sample - baseline) sin(phase), same unit */
+    uint32_t blocks; /* periods since its rising period, 0 = not started */
+    uint32_t pad;
+} rattle_est_win_t;
+
+/* One closed excitation period in the tracker's ring. */
+typedef struct rattle_est_ring {
+    int64_t sw;      /* sum of its samples, rad/s Q16.16 x samples */
+    int64_t swe;     /* the same with the rising-edge weights */
+    int64_t ne;      /* sum of the rising-edge weights, samples Q16 */
+    uint32_t n;      /* samples */
+    rattle_q16_t cm; /* tracker's cycle mean after this period, rad/s Q16.16 */
+    uint32_t c_cm;   /* its centre, half samples since the tracker started (wrapping) */
+    uint32_t pad;
+} rattle_est_ring_t;
+
 /* Estimator state; caller-allocated, opaque in use (read only through rattle_est_get()).
  * Units noted per field; "angle" = rattle_angle_t, 2^32 per excitation period. */
 typedef struct rattle_est {
@@ -91,47 +142,48 @@ typedef struct rattle_est {
     rattle_q16_t speed_min; /* rad/s Q16.16 */
     uint32_t speed_span;    /* speed_max - speed_min, rad/s Q16.16 */
     uint32_t step_max;      /* rad/s Q16.16 */
-    uint8_t avg_periods;    /* 1..64 */
-    uint8_t settle_periods; /* 1..64 */
+    uint16_t fs;            /* sample rate, Hz: 500..5000 */
+    uint8_t cyl;            /* excitation periods per engine cycle (= cylinders), 1..16 */
+    uint8_t win_cycles;     /* engine cycles per output window, 2..64 */
+    uint8_t settle_cycles;  /* engine cycles before the first window, 3..64 */
     uint8_t state;          /* rattle_est_state_t */
     uint8_t last_fault;     /* rattle_est_fault_t */
-    /* current block (one excitation period). The 64-bit sums are interleaved with 32-bit
-     * fields on purpose: adjacent sums invite compilers to pack them into vector registers,
-     * which costs the hot loop more than it saves. */
-    int64_t sum_x;     /* sum of x = sample - baseline, Q16.16 */
+    uint8_t has_prev;       /* 0 after a reset: the next sample starts a new tracker */
+    uint8_t ring_head;      /* next ring slot, 0 .. RATTLE_EST_RING_LEN - 1 */
+    uint8_t pad0[3];
+    /* current period (block): plain and running sums as accumulated by the hot path. Between
+     * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn. */
+    int64_t sum_w;     /* sum of samples, rad/s Q16.16 (< 2^42) */
+    int64_t run_w;     /* sum over the block of the running sum_w, Q16.16 (< 2^58) */
+    int64_t sum_c;     /* sum of floor(x cos / 2^15), x = sample - baseline, Q16.16 (< 2^42) */
+    int64_t sum_s;     /* sum of floor(x sin / 2^15), Q16.16 */
+    int64_t run_c;     /* sum of the running sum_c (< 2^58) */
+    int64_t run_s;     /* sum of the running sum_s */
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
-    int64_t sum_xc;    /* sum of x * cos(phase), Q16.16 * Q1.15 (sign: see sum_xs) */
     uint32_t phase0;   /* angle of the block's first sample */
     uint32_t n;        /* samples in this block */
-    int64_t sum_xs;    /* sum of x * sin(phase), Q16.16 * Q1.15; between samples both sums are
-                          negated while phase is in its second half turn */
-    rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
-    uint8_t has_prev;  /* 0 after a reset: the next sample starts a new tracker */
-    uint8_t blocks;    /* complete blocks since reset, saturating at 255 */
-    uint8_t win_count; /* blocks in the current averaging window */
-    uint8_t pad0;
-    uint64_t sum_xx;    /* sum of x^2 >> 6, (rad/s)^2 Q.26 */
-    rattle_q16_t mean1; /* tracker: mean of the last block, rad/s Q16.16 */
-    rattle_q16_t mean2; /* tracker: mean of the block before, rad/s Q16.16 */
-    int64_t sum_px;     /* sum over the block of the running sum_x (gives sum k x_k), Q16.16 */
-    uint32_t n1;        /* samples in the last block */
-    uint32_t n2;        /* samples in the block before */
-    int64_t base;       /* baseline at the next sample, rad/s Q16.48 */
-    uint32_t periods;   /* complete periods since reset (saturating) */
-    uint32_t pad2;
+    int64_t base;      /* baseline at the next sample, rad/s Q16.48, in [0, speed_max] */
     int64_t base_step; /* baseline change per sample, rad/s Q16.48 */
-    int64_t base0;     /* baseline at the block's first sample, rad/s Q16.48 */
-    int64_t slope;     /* smoothed mean-speed slope, rad/s per sample Q16.48 */
-    /* averaging window */
-    int64_t win_amp;      /* sum of block amplitudes, rad/s Q16.16 */
-    int64_t win_mean;     /* sum of block means, rad/s Q16.16 */
-    uint32_t win_quality; /* sum of block qualities, Q0.16 */
+    rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
+    uint32_t t;        /* samples since the tracker started (wrapping) */
+    uint32_t blocks;   /* complete blocks since reset, saturating at UINT32_MAX */
+    uint32_t periods;  /* complete periods since reset (saturating) */
+    uint32_t cycles;   /* one-cycle windows completed since reset (saturating) */
+    uint32_t pad1;
+    rattle_est_ring_t ring[RATTLE_EST_RING_LEN]; /* the last periods, newest at ring_head - 1 */
+    rattle_est_win_t cyc;                        /* one-cycle windows (quality) */
+    rattle_est_win_t win;                        /* output windows */
+    /* the last cycles' phasors (a cos + b sin) and means, newest first, rad/s Q16.16 */
+    rattle_q16_t cyc_a[RATTLE_EST_QUALITY_HISTORY];
+    rattle_q16_t cyc_b[RATTLE_EST_QUALITY_HISTORY];
+    rattle_q16_t cyc_m[RATTLE_EST_QUALITY_HISTORY];
+    int64_t win_r; /* worst cycle residual r_c in the window, (rad/s)^2 Q16 */
     /* published output */
     rattle_q16_t out_omega;       /* rad/s Q16.16 */
     rattle_q16_t out_delta_omega; /* rad/s Q16.16 */
     uint16_t out_quality;         /* Q0.16 */
-    uint16_t pad1;
+    uint16_t pad2;
     rattle_est_counters_t counters;
 } rattle_est_t;
 
@@ -172,6 +224,26 @@ rattle_err_t rattle_est_reset(rattle_est_t *est);
  * RATTLE_ERR_NOT_READY otherwise (out is still filled: values 0, state, counters),
  * RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
 rattle_err_t rattle_est_get(const rattle_est_t *est, rattle_est_out_t *out);
+
+/* Fewest engine cycles between a (re)start and the first output window: the tracker needs one
+ * cycle mean and its slope, the quality one cycle phasor and two cycle means before the window. */
+#define RATTLE_EST_SETTLE_CYCLES_MIN 3u
+/* Fewest excitation periods of settling (the tracker's extrapolation needs cyl + 1 + 2 ceil(cyl
+ * / 2) periods; engines of few cylinders have short cycles). */
+#define RATTLE_EST_SETTLE_PERIODS_MIN 8u
+
+/* Fewest engine cycles in an output window (the noise and the window edges average over it). */
+#define RATTLE_EST_WINDOW_CYCLES_MIN 2u
+
+/* Engine cycles per output window of cfg: max(RATTLE_EST_WINDOW_CYCLES_MIN, ceil(avg_periods /
+ * cylinders)), 2 .. 64; 0 if the cylinder count is invalid. One engine cycle = `cylinders`
+ * excitation periods (one crankshaft cycle of 2 revolutions for a 4-stroke, 1 for a 2-stroke). */
+uint32_t rattle_est_window_cycles(const rattle_est_config_t *cfg);
+
+/* Engine cycles of settling after a (re)start of cfg: max(RATTLE_EST_SETTLE_CYCLES_MIN,
+ * ceil(max(settle_periods, RATTLE_EST_SETTLE_PERIODS_MIN) / cylinders)); 0 if the cylinder count
+ * is invalid. */
+uint32_t rattle_est_settle_cycles(const rattle_est_config_t *cfg);
 
 /* Excitation order n_o of cfg in half orders (2 * n_o = 4 * cylinders / strokes), 0 if invalid. */
 uint32_t rattle_est_half_order(const rattle_est_config_t *cfg);

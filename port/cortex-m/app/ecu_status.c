@@ -50,13 +50,16 @@ void rattle_ecu_est_msg(const rattle_est_out_t *out, bool speed_fresh,
 {
     const rattle_msg_estimator_status_t zero = {0};
     *m = zero;
-    m->state = out->state <= (uint8_t)RATTLE_EST_IMPLAUSIBLE ? out->state
-                                                             : (uint8_t)RATTLE_EST_IMPLAUSIBLE;
+    m->state = out->state <= (uint8_t)RATTLE_EST_UNEXPLAINED ? out->state
+                                                             : (uint8_t)RATTLE_EST_UNEXPLAINED;
     m->periods = out->periods > 255u ? 255u : (uint8_t)out->periods;
     if (speed_fresh && out->state == (uint8_t)RATTLE_EST_VALID) {
         m->valid = RATTLE_CODEC_ES_VALID_ALL;
         m->omega_m = out->omega_m;
         m->delta_omega = out->delta_omega;
         m->quality = (rattle_q16_t)out->quality; /* Q0.16 -> Q15.16: same raw value */
+    } else if (speed_fresh && out->state == (uint8_t)RATTLE_EST_UNEXPLAINED) {
+        m->valid = RATTLE_CODEC_ES_VALID_QUALITY; /* the quality says why */
+        m->quality = (rattle_q16_t)out->quality;
     }
 }

@@ -1,8 +1,8 @@
 /* Double-precision twin of the fixed-point estimator (rattle/estimator.h): the same algorithm
- * (same uint32 phase accumulator, tracker, least-squares fit per period, averaging, faults) with
- * double arithmetic and direct sums instead of closed forms. Demodulation uses the same 12-bit
- * phase bins as the fixed-point table by default (exact trigonometry on request).
- * Host only; used as the reference in tests/estimator and the baseline in tests/bench-estimator. */
+ * (same uint32 phase accumulator, cycle-mean tracker, baseline, engine-cycle window fit, quality,
+ * faults) with double arithmetic and direct sums instead of closed forms. Demodulation uses the
+ * same 12-bit phase bins as the fixed-point table by default (exact trigonometry on request). Host
+ * only; used as the reference in tests/estimator and the baseline in tests/bench-estimator. */
 #ifndef RATTLE_REF_ESTIMATOR_H
 #define RATTLE_REF_ESTIMATOR_H
 
@@ -14,34 +14,61 @@
 extern "C" {
 #endif
 
+/* Weighted sums of a window (or of one block, plain or edge-weighted): x = sample - baseline,
+ * c / s = cos / sin of the demodulation phase (12-bit bin centre unless exact_trig). */
+typedef struct rattle_ref_est_sums {
+    double n;        /* sum of the weights (samples) */
+    double sx;       /* sum of weight x sample, rad/s */
+    double sxc, sxs; /* sum of weight x (sample - baseline) cos, sin, rad/s */
+} rattle_ref_est_sums_t;
+
+/* A window of B excitation periods with linear edges: the first period's samples weighted by
+ * the rising phase (0 -> 1), B - 1 periods at weight 1, the period after them falling (1 -> 0);
+ * the falling period of one window is the rising one of the next (docs/estimator.md). */
+typedef struct rattle_ref_est_win {
+    rattle_ref_est_sums_t acc; /* the window being filled */
+    unsigned blocks;           /* periods added since its rising period, 0 = not started */
+} rattle_ref_est_win_t;
+
 /* Reference estimator state (caller-allocated). Units: rad/s, angles as in rattle_est_t. */
 typedef struct rattle_ref_est {
-    double k_phase;   /* angle per sample per rad/s */
-    double speed_min; /* rad/s */
-    double speed_max; /* rad/s */
-    double step_max;  /* rad/s */
-    unsigned avg_periods;
-    unsigned settle_periods;
-    uint8_t state;      /* rattle_est_state_t */
-    uint8_t last_fault; /* rattle_est_fault_t */
+    double k_phase;          /* angle per sample per rad/s */
+    double speed_min;        /* rad/s */
+    double speed_max;        /* rad/s */
+    double step_max;         /* rad/s */
+    unsigned cycle_blocks;   /* excitation periods per engine cycle (= cylinders) */
+    double fs;               /* sample rate, Hz */
+    unsigned win_cycles_cfg; /* engine cycles per output window */
+    unsigned settle_cycles;  /* engine cycles after a reset before the first window */
+    uint8_t state;           /* rattle_est_state_t */
+    uint8_t last_fault;      /* rattle_est_fault_t */
     uint8_t has_prev;
     uint8_t initialized;
     uint8_t exact_trig; /* 0: demodulate at the 12-bit phase bin centre, as the fixed-point
                            table does (the default); 1: exact cos/sin of the 32-bit phase */
-    /* block sums: data and basis */
-    double sx, sxc, sxs, sxx, sc, ss, sc2, ss2;
-    double skx, skc, sks; /* sums of k x_k, k cos, k sin; k = 0 .. n-1 within the block */
-    double base;          /* baseline at the next sample, rad/s */
-    double base0_ref;     /* baseline at the block's first sample, rad/s */
-    double base_step;     /* per sample, rad/s */
-    uint32_t phase, dphi, phase0, n;
+    /* current block: plain sums of w, x cos, x sin and their running sums (sum over k of the
+     * sums after sample k) */
+    double n, sw, sc, ss, pw, pc, ps;
+    double base;      /* baseline at the next sample, rad/s */
+    double base_step; /* per sample, rad/s */
+    uint32_t phase, dphi, phase0;
+    uint32_t t; /* samples since the tracker started */
     double prev;
-    unsigned blocks, win_count;
-    double mean1, mean2;
-    uint32_t n1, n2, periods;
-    double slope; /* smoothed mean-speed slope, rad/s per sample */
-    double win_amp, win_mean, win_quality;
+    unsigned blocks, block_in_cycle, ring_head;
+    uint32_t periods, cycles;
+    struct {
+        double n, sw;    /* samples and sum of samples of a block */
+        double ne, swe;  /* the same with the rising-edge weights */
+        double cm, c_cm; /* cycle mean after that block, its centre (sample index) */
+    } ring[RATTLE_EST_RING_LEN];
+    rattle_ref_est_win_t cyc, win;            /* one-cycle windows (quality), output windows */
+    double cyc_a[RATTLE_EST_QUALITY_HISTORY]; /* the last cycles' phasors and means, newest */
+    double cyc_b[RATTLE_EST_QUALITY_HISTORY]; /* first, rad/s */
+    double cyc_m[RATTLE_EST_QUALITY_HISTORY];
+    double win_r; /* sum of the window's cycle residuals r_c */
+    unsigned win_cycles;
     double out_omega, out_delta_omega, out_quality;
+    double out_a, out_b; /* last window's cos / sin coefficients, rad/s */
     rattle_est_counters_t counters;
 } rattle_ref_est_t;
 

@@ -1,0 +1,181 @@
+/* Windows of the estimator (docs/estimator.md): excitation periods summed into windows with
+ * linear edges (one engine cycle for the quality, whole engine cycles for the output), the
+ * quality from the second differences of consecutive cycles, and the published output. Runs
+ * once per period at most; the integer helpers it needs. */
+#include "estimator_internal.h"
+
+#include <stdbool.h>
+
+#include "rattle/fix.h"
+
+#define Q16_SHIFT  16u
+#define MEAN_SHIFT 12u /* window means: num << 12 over the weight in Q12 (1/4096 sample) */
+#define R_SAT      ((int64_t)0x1000000000000000LL) /* 2^60: residual saturation, (rad/s)^2 Q16 */
+
+uint64_t rattle_est_udiv(uint64_t num, uint32_t d)
+{
+#if defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu)
+    /* 64-bit machine: its native division is cheaper still (the result is the same) */
+    return num / d;
+#else
+    if (d > 0xFFFFu) {
+        return num / d;
+    }
+    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
+     * below d < 2^16, so every dividend below fits 32 bits */
+    const uint32_t hi = (uint32_t)(num >> 32);
+    const uint32_t lo = (uint32_t)num;
+    const uint32_t q_hi = hi / d;
+    const uint32_t c1 = ((hi - (q_hi * d)) << 16) | (lo >> 16);
+    const uint32_t q1 = c1 / d;
+    const uint32_t c2 = ((c1 - (q1 * d)) << 16) | (lo & 0xFFFFu);
+    const uint32_t q2 = c2 / d;
+    return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
+#endif
+}
+
+static void add_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
+{
+    w->cnt += s->cnt;
+    w->sw += s->sw;
+    w->sc += s->sc;
+    w->ss += s->ss;
+}
+
+static void sub_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
+{
+    w->cnt -= s->cnt;
+    w->sw -= s->sw;
+    w->sc -= s->sc;
+    w->ss -= s->ss;
+}
+
+void rattle_est_win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge)
+{
+    w->cnt = 0;
+    w->sw = 0;
+    w->sc = 0;
+    w->ss = 0;
+    add_sums(w, edge);
+    w->blocks = 1u;
+}
+
+bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                        const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out)
+{
+    if (w->blocks == 0u) {
+        rattle_est_win_start(w, edge);
+        return false;
+    }
+    add_sums(w, plain);
+    if (w->blocks < nb) {
+        w->blocks++;
+        return false;
+    }
+    /* the falling period: weight 1 - rising */
+    sub_sums(w, edge);
+    out->cnt = w->cnt;
+    out->sw = w->sw;
+    out->sc = w->sc;
+    out->ss = w->ss;
+    rattle_est_win_start(w, edge);
+    return true;
+}
+
+int32_t rattle_est_win_mean(int64_t num, int64_t cnt)
+{
+    /* |num| < 2^50 (at most 80 periods of < 2^16 samples of |value| < 2^26), cnt >= 2^16 */
+    const int64_t d = rattle_asr64(cnt, Q16_SHIFT - MEAN_SHIFT);
+    if (d <= 0) {
+        return 0;
+    }
+    const uint64_t mag = ((num >= 0) ? (uint64_t)num : (uint64_t)(-num)) << MEAN_SHIFT;
+    const uint64_t q = (mag + ((uint64_t)d / 2u)) / (uint64_t)d;
+    const uint64_t qs = (q > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : q;
+    return (num >= 0) ? (int32_t)qs : -(int32_t)qs;
+}
+
+void rattle_est_clear_windows(rattle_est_t *e)
+{
+    e->cyc = (rattle_est_win_t){0};
+    e->win = (rattle_est_win_t){0};
+    e->win_r = 0;
+}
+
+/* x^2 in Q16 for x in Q16.16 (|x| < 2^31): (x^2) >> 16 */
+static int64_t sq16(int64_t x)
+{
+    return (int64_t)(((uint64_t)(x * x)) >> Q16_SHIFT);
+}
+
+static int64_t add_sat(int64_t a, int64_t b)
+{
+    return ((a + b) > R_SAT) ? R_SAT : (a + b);
+}
+
+void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
+{
+    const rattle_q16_t a = rattle_est_win_mean(2 * cyc->sc, cyc->cnt);
+    const rattle_q16_t b = rattle_est_win_mean(2 * cyc->ss, cyc->cnt);
+    const rattle_q16_t m = rattle_est_win_mean(cyc->sw, cyc->cnt);
+    if (e->cycles > RATTLE_EST_QUALITY_HISTORY) {
+        /* third differences of the phasor (a drift of the tracker's phase that changes smoothly
+         * has none), second difference of the mean beyond what an idle drift can do (a step of
+         * the mean is also caught period by period, estimator_period.c) */
+        const int64_t da = (int64_t)a - (3 * (int64_t)e->cyc_a[0]) + (3 * (int64_t)e->cyc_a[1]) -
+                           (int64_t)e->cyc_a[2];
+        const int64_t db = (int64_t)b - (3 * (int64_t)e->cyc_b[0]) + (3 * (int64_t)e->cyc_b[1]) -
+                           (int64_t)e->cyc_b[2];
+        const int64_t dm = (int64_t)m - (2 * (int64_t)e->cyc_m[0]) + (int64_t)e->cyc_m[1];
+        /* r_c = n |d3 Z|^2 / 80 + (|d2 m| - allowed)^2, (rad/s)^2 Q16; |d| < 2^35, n < 2^23
+         * samples; allowed = 2 RATTLE_EST_DRIFT_MAX x the cycle's duration n / fs */
+        const int64_t e2 = add_sat(sq16(da), sq16(db));
+        const int64_t n = rattle_asr64(cyc->cnt, Q16_SHIFT);
+        const int64_t rz = (e2 > (R_SAT / ((n > 0) ? n : 1))) ? R_SAT : ((e2 * n) / 80);
+        const int64_t allowed = ((int64_t)2 * RATTLE_EST_DRIFT_MAX * n) / (int64_t)e->fs;
+        const int64_t dm_abs = (dm >= 0) ? dm : -dm;
+        const int64_t excess = (dm_abs > allowed) ? (dm_abs - allowed) : 0;
+        const int64_t r = add_sat(rz, sq16(excess));
+        if ((e->win.blocks > 0u) && (r > e->win_r)) {
+            e->win_r = r; /* the window's worst cycle */
+        }
+    }
+    for (uint32_t k = RATTLE_EST_QUALITY_HISTORY - 1u; k > 0u; k--) {
+        e->cyc_a[k] = e->cyc_a[k - 1u];
+        e->cyc_b[k] = e->cyc_b[k - 1u];
+        e->cyc_m[k] = e->cyc_m[k - 1u];
+    }
+    e->cyc_a[0] = a;
+    e->cyc_b[0] = b;
+    e->cyc_m[0] = m;
+    rattle_est_count(&e->cycles, 1u);
+}
+
+void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
+{
+    const int64_t a = rattle_est_win_mean(2 * win->sc, win->cnt);
+    const int64_t b = rattle_est_win_mean(2 * win->ss, win->cnt);
+    /* |a|, |b| <= 2^31 - 1: a^2 + b^2 < 2^63 */
+    const uint32_t dw = rattle_isqrt64((uint64_t)(a * a) + (uint64_t)(b * b));
+    const int64_t p = sq16((int64_t)dw) / 2; /* power of the firing-order term, (rad/s)^2 Q16 */
+    const int64_t r = e->win_r;
+    uint32_t q = 0u;
+    if ((p + r) > 0) {
+        const int64_t qq = (p * 65536) / (p + r);
+        q = (qq > 65535) ? 65535u : (uint32_t)qq;
+    }
+    const int64_t lo = (int64_t)e->speed_min;
+    const int64_t hi = lo + (int64_t)e->speed_span;
+    const int64_t m = rattle_est_win_mean(win->sw, win->cnt);
+    e->out_omega = (rattle_q16_t)((m < lo) ? lo : ((m > hi) ? hi : m));
+    e->out_delta_omega = (rattle_q16_t)((dw > (uint32_t)INT32_MAX) ? (uint32_t)INT32_MAX : dw);
+    e->out_quality = (uint16_t)q;
+    if (q >= RATTLE_EST_QUALITY_MIN) {
+        e->state = (uint8_t)RATTLE_EST_VALID;
+    } else {
+        e->state = (uint8_t)RATTLE_EST_UNEXPLAINED;
+        rattle_est_count(&e->counters.unexplained, 1u);
+    }
+    rattle_est_count(&e->counters.outputs, 1u);
+    e->win_r = 0;
+}

@@ -16,7 +16,7 @@ if(NOT RMON_MONITOR_SRC AND NOT RATTLEMON_ALLOW_STUB)
   return()
 endif()
 
-add_library(rattlemon_app STATIC rmon_app.c rmon_out.c rmon_replay.c)
+add_library(rattlemon_app STATIC rmon_app.c rmon_feed.c rmon_out.c rmon_replay.c)
 target_include_directories(rattlemon_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rattlemon_app PUBLIC rattle rattle_conf rattle_canlog PRIVATE m)
 target_compile_definitions(rattlemon_app PRIVATE _GNU_SOURCE)
@@ -29,3 +29,6 @@ rattle_warnings(rattlemon)
 include(GNUInstallDirs)
 install(TARGETS rattlemon RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES rattlemon.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+
+# rattle-analyze: the same monitor over recorded data (CSV or candump -L log), docs/analyze.md.
+add_subdirectory(analyze)

@@ -25,6 +25,7 @@
 
 #include "can_socket.h"
 #include "rmon_app.h"
+#include "rmon_feed.h"
 #include "rmon_log.h"
 #include "rmon_out.h"
 #include "rmon_replay.h"
@@ -635,6 +636,25 @@ static int run_live(daemon_t *d)
 }
 
 /* ---- replay (offline) -------------------------------------------------------------------- */
+static void replay_frames(void *ctx, const rattle_can_frame_t *f, unsigned n, uint64_t t_ns)
+{
+    for (unsigned i = 0; i < n; i++) {
+        write_frame_log(ctx, &f[i], t_ns);
+    }
+}
+
+static void replay_status(void *ctx, const rmon_status_t *st)
+{
+    print_status(ctx, st);
+}
+
+static void replay_reject(void *ctx, const rmon_counters_t *before, const rmon_counters_t *after,
+                          const rattle_can_frame_t *f)
+{
+    daemon_t *d = ctx;
+    rmon_log_reject(&d->log, before, after, f);
+}
+
 static int run_replay(daemon_t *d)
 {
     rmon_replay_t rp;
@@ -643,81 +663,22 @@ static int run_replay(daemon_t *d)
         fprintf(stderr, "rattlemon: %s\n", err);
         return 2;
     }
-    uint64_t next_tick = 0;
-    unsigned diag_div = 0;
-    bool started = false;
-    uint64_t t_last = 0;
+    const rmon_feed_sink_t sink = {d, replay_frames, replay_status, NULL, replay_reject};
+    rmon_feed_t fd;
+    rmon_feed_init(&fd, d->app, d->o.on_update, &sink);
     for (;;) {
         rmon_replay_rec_t r;
         int rc = rmon_replay_next(&rp, &r, err, sizeof(err));
         if (rc < 0) {
             /* A malformed line is a malformed frame: counted, never fatal. */
-            d->app->c.rx_frames++;
-            d->app->c.rej_length++;
+            rmon_feed_malformed(&fd);
             rmon_log(&d->log, "reject", "%s", err);
             continue;
         }
         if (rc == 0) {
             break;
         }
-        if (!started) {
-            started = true;
-            next_tick = r.t_ns + RMON_STATUS_PERIOD_NS;
-        }
-        if (r.t_ns < t_last) {
-            r.t_ns = t_last; /* logs are in time order; never step the logic back in time */
-        }
-        t_last = r.t_ns;
-        while (r.t_ns >= next_tick) {
-            rmon_app_check_stale(d->app, next_tick);
-            rattle_can_frame_t out[RMON_TX_MAX];
-            rmon_status_t st;
-            unsigned n = rmon_app_tick(d->app, next_tick, out, &st);
-            for (unsigned i = 0; i < n; i++) {
-                d->app->c.tx_frames++;
-                write_frame_log(d, &out[i], next_tick);
-            }
-            print_status(d, &st);
-            if (++diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
-                diag_div = 0;
-                rattle_can_frame_t df;
-                if (rmon_app_diag(d->app, &df) != 0u) {
-                    d->app->c.tx_frames++;
-                    write_frame_log(d, &df, next_tick);
-                }
-            }
-            next_tick += RMON_STATUS_PERIOD_NS;
-        }
-        rmon_can_rx_meta_t m;
-        memset(&m, 0, sizeof(m));
-        m.kind = r.kind;
-        m.err_class = r.err_class;
-        if (r.kind == RMON_CAN_RX_FRAME) {
-            rmon_counters_t before = d->app->c;
-            rmon_app_on_frame(d->app, &r.frame, r.t_ns);
-            if (d->app->c.rx_used == before.rx_used) {
-                rmon_log_reject(&d->log, &before, &d->app->c, &r.frame);
-            }
-            if (d->o.on_update && rmon_app_has_new_output(d->app)) {
-                rattle_can_frame_t out[RMON_TX_MAX];
-                rmon_status_t st;
-                unsigned n = rmon_app_tick(d->app, r.t_ns, out, &st);
-                for (unsigned i = 0; i < n; i++) {
-                    d->app->c.tx_frames++;
-                    write_frame_log(d, &out[i], r.t_ns);
-                }
-                print_status(d, &st);
-            }
-        } else if (r.kind == RMON_CAN_RX_ERROR) {
-            rmon_app_on_error_frame(d->app, r.err_class);
-        } else {
-            d->app->c.rx_frames++;
-            if (r.kind == RMON_CAN_RX_BADLEN) {
-                d->app->c.rej_length++;
-            } else {
-                d->app->c.rej_unknown_id++;
-            }
-        }
+        rmon_feed_record(&fd, &r);
     }
     rmon_replay_close(&rp);
     return 0;

@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""analysis.png of a rattle-analyze run (docs/analyze.md): the speed the monitor received, its
+mean speed and firing-order amplitude, and the severity of every gear pair over time.
+
+Called by rattle-analyze with the output folder (updates.csv, speed.csv) and the labels; exit
+status 3 when this python has no numpy/matplotlib (Debian: python3-matplotlib), 1 on other
+errors. Values that were not available on the bus are empty fields and are not drawn."""
+import argparse
+import csv
+import math
+import sys
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as e:
+    print(f"plot_analysis.py: {sys.executable} cannot import matplotlib ({e}); "
+          "install python3-matplotlib or set RATTLE_PYTHON", file=sys.stderr)
+    sys.exit(3)
+
+
+def read(path):
+    with open(path, newline="") as f:
+        r = csv.reader(f)
+        head = next(r)
+        cols = {h: [] for h in head}
+        for row in r:
+            for h, v in zip(head, row):
+                cols[h].append(v)
+    return cols
+
+
+def num(vals):
+    return [float(v) if v != "" else math.nan for v in vals]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--dir", required=True)
+    ap.add_argument("--png", required=True)
+    ap.add_argument("--gearbox", required=True)
+    ap.add_argument("--input", required=True)
+    ap.add_argument("--pair", action="append", default=[], help="NAME=IMPACT_MODEL")
+    a = ap.parse_args()
+    upd = read(f"{a.dir}/updates.csv")
+    spd = read(f"{a.dir}/speed.csv")
+    t = num(upd["t"])
+    fig, ax = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    models = ", ".join(p.replace("=", ": impact model ") for p in a.pair)
+    fig.suptitle(f"rattle-analyze: gearbox {a.gearbox} ({models})\ninput {a.input}", fontsize=10)
+
+    ax[0].plot(num(spd["t"]), num(spd["speed"]), lw=0.4, color="0.45", label="speed received (bus, 0.01 rad/s)")
+    ax[0].plot(t, num(upd["omega_m"]), lw=1.5, color="C0", label=r"$\omega_m$ estimate")
+    ax[0].set_ylabel("shaft speed (rad/s)")
+    ax[0].legend(loc="upper right", fontsize=8)
+
+    ax[1].plot(t, num(upd["delta_omega"]), lw=1.5, color="C1", label=r"$\Delta\omega$ (firing order)")
+    ax[1].set_ylabel(r"$\Delta\omega$ (rad/s)")
+    ax[1].set_ylim(bottom=0.0)  # from zero: the wire's 0.01 rad/s steps are not structure
+    q = ax[1].twinx()
+    q.plot(t, num(upd["quality"]), lw=0.8, ls="--", color="C2", label="quality")
+    q.set_ylabel("fit quality (1)")
+    q.set_ylim(0.0, 1.05)
+    h1, l1 = ax[1].get_legend_handles_labels()
+    h2, l2 = q.get_legend_handles_labels()
+    ax[1].legend(h1 + h2, l1 + l2, loc="lower right", fontsize=8)
+
+    marks = {"none": "o", "single": "^", "double": "s"}
+    for i, p in enumerate(a.pair):
+        name, model = p.split("=", 1)
+        idx = num(upd[f"{name}_index"])
+        ax[2].plot(t, idx, lw=1.2, color=f"C{i}", label=f"{name} ({model})")
+        cls = upd[f"{name}_class"]
+        for c, m in marks.items():
+            pts = [(tt, v) for tt, v, k in zip(t, idx, cls) if k == c and not math.isnan(v)]
+            if pts:
+                ax[2].plot([x for x, _ in pts], [y for _, y in pts], m, ms=3, color=f"C{i}",
+                           ls="none", label=f"{name}: {c}-sided" if c != "none" else f"{name}: no impact")
+    ax[2].set_ylabel("severity RMS / RMS_ref (x ref)")
+    ax[2].set_ylim(bottom=0.0)
+    ax[2].set_xlabel("time since the first sample or frame (s)")
+    ax[2].legend(loc="upper right", fontsize=8)
+    for x in ax:
+        x.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(a.png, dpi=110, format="png")
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except (OSError, KeyError, ValueError, StopIteration) as e:
+        print(f"plot_analysis.py: {e!r}", file=sys.stderr)
+        sys.exit(1)

@@ -1,0 +1,144 @@
+/* rattle-analyze: updates.csv, speed.csv and the summary statistics (see ran_updates.h). */
+#include "ran_updates.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "rattle/codec.h"
+#include "rmon_out.h"
+
+void ran_updates_init(ran_updates_t *u, FILE *upd, FILE *spd, const rmon_app_t *app,
+                      unsigned rate_hz, uint64_t t0_ns)
+{
+    memset(u, 0, sizeof(*u));
+    u->upd = upd;
+    u->spd = spd;
+    u->app = app;
+    u->rate_hz = rate_hz;
+    u->t0_ns = t0_ns;
+    fputs("t,omega_m,delta_omega,quality,est_state", upd);
+    for (unsigned i = 0; i < app->n_pairs; i++) {
+        const char *nm = app->pair_name[i];
+        fprintf(upd, ",%s_rattle,%s_class,%s_rms,%s_index", nm, nm, nm, nm);
+    }
+    fputc('\n', upd);
+    fputs("t,speed\n", spd);
+}
+
+static double secs(const ran_updates_t *u, uint64_t t_ns)
+{
+    return t_ns >= u->t0_ns ? (double)(t_ns - u->t0_ns) * 1e-9 : -(double)(u->t0_ns - t_ns) * 1e-9;
+}
+
+static void min_max(double v, uint64_t n_before, double *mn, double *mx)
+{
+    if (n_before == 0u || v < *mn) {
+        *mn = v;
+    }
+    if (n_before == 0u || v > *mx) {
+        *mx = v;
+    }
+}
+
+/* ",value" with the given format, or "," when not valid. */
+static void field(FILE *f, const char *fmt, double v, int valid)
+{
+    fputc(',', f);
+    if (valid) {
+        fprintf(f, fmt, v);
+    }
+}
+
+static void est_row(ran_updates_t *u, const rattle_msg_estimator_status_t *e)
+{
+    const int om_v = (e->valid & RATTLE_CODEC_ES_VALID_OMEGA_M) != 0u;
+    const int dw_v = (e->valid & RATTLE_CODEC_ES_VALID_DELTA) != 0u;
+    const int q_v = (e->valid & RATTLE_CODEC_ES_VALID_QUALITY) != 0u;
+    const double om = (double)e->omega_m / 65536.0;
+    const double dw = (double)e->delta_omega / 65536.0;
+    const double q = (double)e->quality / 65536.0;
+    field(u->upd, "%.5f", om, om_v);
+    field(u->upd, "%.5f", dw, dw_v);
+    field(u->upd, "%.5f", q, q_v);
+    fprintf(u->upd, ",%s", rmon_est_state_name(e->state));
+    if (om_v && dw_v) {
+        min_max(om, u->n_est, &u->om_min, &u->om_max);
+        min_max(dw, u->n_est, &u->dw_min, &u->dw_max);
+        u->om_sum += om;
+        u->dw_sum += dw;
+        u->q_sum += q_v ? q : 0.0;
+        u->n_est++;
+    }
+}
+
+static void pair_row(ran_updates_t *u, const rattle_msg_rattle_status_t *p, ran_pair_stats_t *s)
+{
+    const int sv = (p->valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u &&
+                   p->impact_class <= RATTLE_CODEC_IMPACT_DOUBLE;
+    const int rv = (p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u;
+    const int iv = (p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u;
+    const double rms = rmon_rms_from_level(p->rms_level);
+    const double idx = (double)p->index / 65536.0;
+    field(u->upd, "%.0f", p->rattle ? 1.0 : 0.0, sv);
+    fprintf(u->upd, ",%s", sv ? rmon_class_name(p->impact_class) : "");
+    field(u->upd, "%.6g", rms, rv);
+    field(u->upd, "%.2f", idx, iv);
+    if (sv) {
+        s->n_status++;
+        s->n_rattle += p->rattle ? 1u : 0u;
+        s->n_class[p->impact_class]++;
+    }
+    if (rv) {
+        min_max(rms, s->n_rms, &s->rms_min, &s->rms_max);
+        s->rms_sum += rms;
+        s->n_rms++;
+    }
+    if (iv) {
+        s->index_sum += idx;
+        s->n_index++;
+    }
+}
+
+static void on_status(void *ctx, const rmon_status_t *st)
+{
+    ran_updates_t *u = ctx;
+    fprintf(u->upd, "%.6f", secs(u, st->t_ns));
+    est_row(u, &st->est);
+    for (unsigned i = 0; i < u->app->n_pairs; i++) {
+        pair_row(u, &st->pairs[i], &u->pair[i]);
+    }
+    fputc('\n', u->upd);
+    u->n++;
+}
+
+/* A used PinionSpeed frame: its three samples at t - 2/fs, t - 1/fs, t (the frame goes out
+ * with its newest sample). The library decoder gives the values the monitor received. */
+static void on_used(void *ctx, const rattle_can_frame_t *f, uint64_t t_ns)
+{
+    ran_updates_t *u = ctx;
+    rattle_msg_pinion_speed_t m;
+    if (f->id != RATTLE_CAN_ID_PINION_SPEED ||
+        rattle_codec_decode_pinion_speed(f, &m) != RATTLE_OK) {
+        return;
+    }
+    const double t = secs(u, t_ns);
+    for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
+        const double ts = t - (double)(RATTLE_CODEC_SPEED_SAMPLES - 1u - i) / (double)u->rate_hz;
+        fprintf(u->spd, "%.6f,", ts);
+        if (m.speed[i] != RATTLE_SAMPLE_MISSING) {
+            fprintf(u->spd, "%.2f", (double)m.speed[i] / 65536.0);
+        }
+        fputc('\n', u->spd);
+        u->n_samples++;
+    }
+}
+
+rmon_feed_sink_t ran_updates_sink(ran_updates_t *u)
+{
+    rmon_feed_sink_t s;
+    memset(&s, 0, sizeof(s));
+    s.ctx = u;
+    s.status = on_status;
+    s.used = on_used;
+    return s;
+}

@@ -1,0 +1,48 @@
+/* rattle-analyze: the outputs of a run. Every published update (rmon_status_t, the values as
+ * they went out on the bus, decoded back) becomes one row of updates.csv; every PinionSpeed
+ * frame the monitor used gives three rows of speed.csv; both feed the summary statistics.
+ * A value that was not available on the bus is an empty field, never a number. */
+#ifndef RAN_UPDATES_H
+#define RAN_UPDATES_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "rmon_app.h"
+#include "rmon_feed.h"
+
+/* Statistics of one gear pair over the updates where its value was valid. */
+typedef struct ran_pair_stats {
+    uint64_t n_status;                /* updates with a valid rattle flag and class */
+    uint64_t n_rattle;                /* ... of which flagged rattling */
+    uint64_t n_class[3];              /* ... per class none / single / double */
+    uint64_t n_rms;                   /* updates with a valid RMS */
+    double rms_sum, rms_min, rms_max; /* m/s^2 */
+    uint64_t n_index;                 /* updates with a valid index */
+    double index_sum;                 /* x ref */
+} ran_pair_stats_t;
+
+/* Writer and statistics; caller-allocated, ran_updates_init() first. */
+typedef struct ran_updates {
+    FILE *upd;                     /* updates.csv being written */
+    FILE *spd;                     /* speed.csv being written */
+    const rmon_app_t *app;         /* pair names and count */
+    unsigned rate_hz;              /* sample rate of the PinionSpeed samples, Hz */
+    uint64_t t0_ns;                /* log time of the output's t = 0 */
+    uint64_t n;                    /* updates */
+    uint64_t n_est;                /* updates with valid omega_m and delta_omega */
+    double om_sum, om_min, om_max; /* rad/s */
+    double dw_sum, dw_min, dw_max; /* rad/s */
+    double q_sum;                  /* quality, 1 */
+    uint64_t n_samples;            /* speed samples written (missing ones included, empty) */
+    ran_pair_stats_t pair[RATTLE_CODEC_PAIRS];
+} ran_updates_t;
+
+/* Start: write both header lines. */
+void ran_updates_init(ran_updates_t *u, FILE *upd, FILE *spd, const rmon_app_t *app,
+                      unsigned rate_hz, uint64_t t0_ns);
+
+/* The feed's sink that writes through u (ctx = u). */
+rmon_feed_sink_t ran_updates_sink(ran_updates_t *u);
+
+#endif /* RAN_UPDATES_H */

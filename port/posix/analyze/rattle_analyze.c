@@ -1,0 +1,563 @@
+/* rattle-analyze: the rattle monitor over recorded data (docs/analyze.md).
+ *
+ *   rattle-analyze -c GEARBOX.ini --csv FILE [--out DIR]
+ *   rattle-analyze -c GEARBOX.ini --log FILE [--out DIR]
+ *
+ * Both inputs run through rattlemon's own application logic (rmon_app: codec, E2E checks, the
+ * fixed-point monitor) on rattlemon --replay's schedule (rmon_feed): a CSV becomes the bus
+ * frames a sensor would send (ran_source), a candump -L log is read by rattlemon's reader. */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "ran_csv.h"
+#include "ran_source.h"
+#include "ran_updates.h"
+#include "rmon_app.h"
+#include "rmon_feed.h"
+#include "rmon_out.h"
+#include "rmon_replay.h"
+
+#define RAN_VERSION      "0.1.0"
+#define RAN_PATH_MAX     4096u
+#define RAN_REPORT_LINES 10u /* malformed log lines reported one by one, then counted only */
+
+enum {
+    EXIT_INPUT = 1,   /* the input cannot be analysed: nothing written */
+    EXIT_USAGE = 2,   /* usage or configuration error: nothing written */
+    EXIT_DAMAGED = 3, /* log lines that could not be read: outputs complete for the rest */
+    EXIT_NO_PLOT = 4  /* updates.csv etc. written, analysis.png could not be made */
+};
+
+static const char k_usage[] =
+    "Usage: rattle-analyze -c GEARBOX.ini --csv FILE [options]\n"
+    "       rattle-analyze -c GEARBOX.ini --log FILE [options]\n"
+    "\n"
+    "The rattle monitor of rattlemon and the ECU (same codec, E2E checks and fixed-point\n"
+    "monitor) over recorded data: a CSV of the measured shaft speed, or a candump -L log of the\n"
+    "bus. Prints a summary and writes DIR/updates.csv (one row per 100 ms status update),\n"
+    "DIR/speed.csv (the samples the monitor used), DIR/summary.txt and DIR/analysis.png.\n"
+    "\n"
+    "Options:\n"
+    "  -c, --config FILE      gearbox description (INI, docs/gearbox-ini.md)\n"
+    "      --csv FILE         header line with columns t (s) and speed (rad/s), optional\n"
+    "                         oil_temp (degC); a constant, whole-Hz sample rate (its own, the\n"
+    "                         INI's [sensor] sample_rate is replaced); gaps of whole samples are\n"
+    "                         marked missing, other irregular intervals are refused\n"
+    "      --log FILE         candump -L log (vcan0 0C0#..., PinionSpeed and GearboxState)\n"
+    "  -o, --out DIR          output folder (default ./analysis; created if needed)\n"
+    "      --speed-col NAME   CSV: the speed column's name (default speed)\n"
+    "      --oil-temp DEGC    CSV without oil_temp: the oil temperature sent (default: the\n"
+    "                         INI's [oil] temp)\n"
+    "      --state STATE      CSV: transmission state sent, neutral or in_gear (default neutral)\n"
+    "      --no-plot          do not make analysis.png\n"
+    "  -h, --help             this text\n"
+    "  -V, --version          version\n"
+    "\n"
+    "Environment: RATTLE_PYTHON, a python3 with matplotlib for the plot (default: the one\n"
+    "found at build time, /usr/bin/python3 first).\n"
+    "Exit status: 0 done; 1 input that cannot be analysed (file:line and reason, nothing\n"
+    "written); 2 usage or configuration error; 3 a log with lines that could not be read\n"
+    "(counted and named, outputs complete for the rest); 4 outputs written but the plot could\n"
+    "not be made (reason printed).\n";
+
+typedef struct opts {
+    const char *config, *csv, *log, *out, *speed_col;
+    double oil_c;
+    bool oil_given, no_plot;
+    uint8_t trans;
+} opts_t;
+
+static int parse_args(int argc, char **argv, opts_t *o)
+{
+    enum { O_CSV = 256, O_LOG, O_SPEED_COL, O_OIL, O_STATE, O_NO_PLOT };
+    static const struct option lo[] = {
+        {"config", required_argument, NULL, 'c'},
+        {"csv", required_argument, NULL, O_CSV},
+        {"log", required_argument, NULL, O_LOG},
+        {"out", required_argument, NULL, 'o'},
+        {"speed-col", required_argument, NULL, O_SPEED_COL},
+        {"oil-temp", required_argument, NULL, O_OIL},
+        {"state", required_argument, NULL, O_STATE},
+        {"no-plot", no_argument, NULL, O_NO_PLOT},
+        {"help", no_argument, NULL, 'h'},
+        {"version", no_argument, NULL, 'V'},
+        {NULL, 0, NULL, 0},
+    };
+    memset(o, 0, sizeof(*o));
+    o->out = "analysis";
+    o->speed_col = "speed";
+    o->trans = RATTLE_CODEC_TRANS_NEUTRAL;
+    int c;
+    while ((c = getopt_long(argc, argv, "c:o:hV", lo, NULL)) != -1) {
+        char *end = NULL;
+        switch (c) {
+        case 'c':
+            o->config = optarg;
+            break;
+        case O_CSV:
+            o->csv = optarg;
+            break;
+        case O_LOG:
+            o->log = optarg;
+            break;
+        case 'o':
+            o->out = optarg;
+            break;
+        case O_SPEED_COL:
+            o->speed_col = optarg;
+            break;
+        case O_OIL:
+            o->oil_c = strtod(optarg, &end);
+            if (end == optarg || *end != '\0' || !(o->oil_c >= -40.0 && o->oil_c <= 150.0)) {
+                fprintf(stderr, "rattle-analyze: --oil-temp: '%s' is not -40 .. 150 degC\n",
+                        optarg);
+                return -1;
+            }
+            o->oil_given = true;
+            break;
+        case O_STATE:
+            if (strcmp(optarg, "neutral") == 0) {
+                o->trans = RATTLE_CODEC_TRANS_NEUTRAL;
+            } else if (strcmp(optarg, "in_gear") == 0) {
+                o->trans = RATTLE_CODEC_TRANS_IN_GEAR;
+            } else {
+                fprintf(stderr, "rattle-analyze: --state %s: use neutral or in_gear\n", optarg);
+                return -1;
+            }
+            break;
+        case O_NO_PLOT:
+            o->no_plot = true;
+            break;
+        case 'h':
+            fputs(k_usage, stdout);
+            exit(0);
+        case 'V':
+            printf("rattle-analyze %s\n", RAN_VERSION);
+            exit(0);
+        default:
+            fputs(k_usage, stderr);
+            return -1;
+        }
+    }
+    if (optind < argc) {
+        fprintf(stderr, "rattle-analyze: unexpected argument '%s'\n", argv[optind]);
+        return -1;
+    }
+    if (o->config == NULL) {
+        fprintf(stderr, "rattle-analyze: -c GEARBOX.ini is required (see --help)\n");
+        return -1;
+    }
+    if ((o->csv == NULL) == (o->log == NULL)) {
+        fprintf(stderr, "rattle-analyze: give exactly one of --csv FILE and --log FILE\n");
+        return -1;
+    }
+    if (strlen(o->out) > RAN_PATH_MAX - 64u) {
+        fprintf(stderr, "rattle-analyze: --out: path too long\n");
+        return -1;
+    }
+    return 0;
+}
+
+/* ---- output files: written under a temporary name, renamed when complete ------------------ */
+typedef struct outf {
+    char tmp[RAN_PATH_MAX], final[RAN_PATH_MAX];
+    FILE *f;
+} outf_t;
+
+static int out_open(outf_t *o, const char *dir, const char *name)
+{
+    snprintf(o->final, sizeof(o->final), "%s/%s", dir, name);
+    snprintf(o->tmp, sizeof(o->tmp), "%s/.%s.%ld.tmp", dir, name, (long)getpid());
+    o->f = fopen(o->tmp, "w");
+    if (o->f == NULL) {
+        fprintf(stderr, "rattle-analyze: cannot write %s: %s\n", o->tmp, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* Close and rename (commit) or close and remove (discard). Returns 0 or -1 (message). */
+static int out_close(outf_t *o, bool commit)
+{
+    if (o->f == NULL) {
+        return 0;
+    }
+    bool bad = ferror(o->f) != 0;
+    bad = fclose(o->f) != 0 || bad;
+    o->f = NULL;
+    if (commit && bad) {
+        fprintf(stderr, "rattle-analyze: writing %s failed: %s\n", o->tmp, strerror(errno));
+    }
+    if (!commit || bad) {
+        unlink(o->tmp);
+        return bad ? -1 : 0;
+    }
+    if (rename(o->tmp, o->final) != 0) {
+        fprintf(stderr, "rattle-analyze: cannot rename %s to %s: %s\n", o->tmp, o->final,
+                strerror(errno));
+        unlink(o->tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int make_dirs(const char *dir)
+{
+    char p[RAN_PATH_MAX];
+    snprintf(p, sizeof(p), "%s", dir);
+    for (char *s = p + 1; *s != '\0'; s++) {
+        if (*s == '/') {
+            *s = '\0';
+            if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+                return -1;
+            }
+            *s = '/';
+        }
+    }
+    if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+        return -1;
+    }
+    struct stat sb;
+    return stat(p, &sb) == 0 && S_ISDIR(sb.st_mode) ? 0 : -1;
+}
+
+/* ---- the run ------------------------------------------------------------------------------- */
+typedef struct run {
+    opts_t o;
+    rattle_conf_gearbox_t conf;
+    rmon_app_t app;
+    ran_csv_t csv;
+    ran_source_stats_t src;
+    ran_updates_t upd;
+    unsigned log_lines, log_bad, log_back; /* --log: lines read, malformed, time steps back */
+    uint64_t log_t0_ns, log_end_ns;
+} run_t;
+
+static const char *impact_model_name(int m)
+{
+    switch (m) {
+    case RATTLE_IMPACT_PAPER:
+        return "paper";
+    case RATTLE_IMPACT_KINEMATIC:
+        return "kinematic";
+    default:
+        return "unknown";
+    }
+}
+
+/* --log: rattlemon's reader. The first record must be a candump -L line (else this is not such
+ * a log); later malformed lines are counted as rattlemon counts them, and named. */
+static int run_log(run_t *r, rmon_feed_t *fd)
+{
+    rmon_replay_t rp;
+    char err[512];
+    struct stat sb;
+    if (stat(r->o.log, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fprintf(stderr, "rattle-analyze: %s: is a directory, not a candump -L log\n", r->o.log);
+        return -1;
+    }
+    if (rmon_replay_open(&rp, r->o.log, err, sizeof(err)) != 0) {
+        fprintf(stderr, "rattle-analyze: %s\n", err);
+        return -1;
+    }
+    bool any = false;
+    uint64_t t_prev = 0;
+    for (;;) {
+        rmon_replay_rec_t rec;
+        int rc = rmon_replay_next(&rp, &rec, err, sizeof(err));
+        r->log_lines = rp.line;
+        if (rc == 0) {
+            break;
+        }
+        if (rc < 0 && !any) {
+            fprintf(stderr,
+                    "rattle-analyze: %s: not a candump -L log (lines like "
+                    "\"(1700000000.000000) vcan0 0C0#...\")\n",
+                    err);
+            rmon_replay_close(&rp);
+            return -1;
+        }
+        if (rc < 0) {
+            if (++r->log_bad <= RAN_REPORT_LINES) {
+                fprintf(stderr, "rattle-analyze: %s (counted as a malformed frame)\n", err);
+            }
+            rmon_feed_malformed(fd);
+            continue;
+        }
+        if (!any) {
+            r->upd.t0_ns = r->log_t0_ns = rec.t_ns;
+        } else if (rec.t_ns < t_prev && ++r->log_back <= RAN_REPORT_LINES) {
+            fprintf(stderr,
+                    "rattle-analyze: %s:%u: time goes backwards (taken at the previous "
+                    "frame's time, as rattlemon --replay does)\n",
+                    r->o.log, rp.line);
+        }
+        any = true;
+        t_prev = rec.t_ns > t_prev ? rec.t_ns : t_prev;
+        r->log_end_ns = t_prev;
+        rmon_feed_record(fd, &rec);
+    }
+    rmon_replay_close(&rp);
+    if (!any) {
+        fprintf(stderr, "rattle-analyze: %s: empty (no frames)\n", r->o.log);
+        return -1;
+    }
+    if (r->log_bad > RAN_REPORT_LINES || r->log_back > RAN_REPORT_LINES) {
+        fprintf(stderr, "rattle-analyze: %s: %u malformed lines, %u steps back in time in all\n",
+                r->o.log, r->log_bad, r->log_back);
+    }
+    return 0;
+}
+
+static void summary(FILE *f, const run_t *r)
+{
+    const rmon_counters_t *c = &r->app.c;
+    fprintf(f, "rattle-analyze: gearbox %s (%s), %u gear pair(s)\n", r->conf.name, r->conf.path,
+            r->conf.n_pairs);
+    if (r->o.csv != NULL) {
+        const ran_csv_t *v = &r->csv;
+        fprintf(f,
+                "input: %s (CSV): %zu rows, %u Hz, %.6g s; %zu samples missing, %zu gaps (%zu "
+                "samples marked missing), largest jitter %.1f %% of the interval; %zu trailing "
+                "samples not sent (a frame holds 3)\n",
+                r->o.csv, v->n, v->rate_hz, v->span_s, v->n_missing, v->n_gaps, v->n_gap_samp,
+                v->jitter_max * 100.0, r->src.tail_samples);
+        fprintf(f, "  sent as %zu PinionSpeed and %zu GearboxState frames (oil %s, state %s)\n",
+                r->src.speed_frames, r->src.state_frames,
+                v->oil != NULL ? "from the oil_temp column" : "constant",
+                rmon_trans_name(r->o.trans));
+    } else {
+        fprintf(f,
+                "input: %s (candump -L): %u lines, %.6g s; %u malformed, %u steps back in time\n",
+                r->o.log, r->log_lines, (double)(r->log_end_ns - r->log_t0_ns) * 1e-9, r->log_bad,
+                r->log_back);
+    }
+    fprintf(f,
+            "bus: %llu PinionSpeed and %llu GearboxState frames used, %llu other frames ignored; "
+            "rejected: length %llu, unknown id %llu, CRC %llu, sequence %llu, range %llu; lost "
+            "%llu, gaps %llu, missing samples %llu, stale %llu/%llu\n",
+            (unsigned long long)c->rx_speed, (unsigned long long)c->rx_state,
+            (unsigned long long)c->rx_foreign, (unsigned long long)c->rej_length,
+            (unsigned long long)c->rej_unknown_id, (unsigned long long)c->rej_crc,
+            (unsigned long long)c->rej_sequence, (unsigned long long)c->rej_range,
+            (unsigned long long)c->lost_frames, (unsigned long long)c->gaps,
+            (unsigned long long)c->missing_samples, (unsigned long long)c->stale_speed,
+            (unsigned long long)c->stale_state);
+    const ran_updates_t *u = &r->upd;
+    fprintf(f, "estimator: %llu updates, %llu valid", (unsigned long long)u->n,
+            (unsigned long long)u->n_est);
+    if (u->n_est > 0u) {
+        const double n = (double)u->n_est;
+        fprintf(f,
+                "; omega_m %.3f rad/s (%.3f .. %.3f), delta_omega %.3f rad/s (%.3f .. %.3f), "
+                "quality %.3f (means over the valid updates)",
+                u->om_sum / n, u->om_min, u->om_max, u->dw_sum / n, u->dw_min, u->dw_max,
+                u->q_sum / n);
+    }
+    fputc('\n', f);
+    for (unsigned i = 0; i < r->app.n_pairs; i++) {
+        const ran_pair_stats_t *p = &u->pair[i];
+        fprintf(f, "pair %s (impact model %s): ", r->app.pair_name[i],
+                impact_model_name(r->conf.pairs[i].impact_model));
+        if (p->n_status == 0u) {
+            fprintf(f, "no valid update\n");
+            continue;
+        }
+        fprintf(f,
+                "rattle in %llu of %llu valid updates; class double %llu, single %llu, none %llu",
+                (unsigned long long)p->n_rattle, (unsigned long long)p->n_status,
+                (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_DOUBLE],
+                (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_SINGLE],
+                (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_NONE]);
+        if (p->n_rms > 0u && p->n_index > 0u) {
+            fprintf(f, "; RMS %.1f m/s^2 (%.1f .. %.1f), %.3f x ref (means over %llu updates)",
+                    p->rms_sum / (double)p->n_rms, p->rms_min, p->rms_max,
+                    p->index_sum / (double)p->n_index, (unsigned long long)p->n_rms);
+        }
+        fputc('\n', f);
+    }
+}
+
+/* Run the plot script; 0 = analysis.png written. */
+static int plot(const run_t *r)
+{
+    const char *py = getenv("RATTLE_PYTHON");
+    if (py == NULL || *py == '\0') {
+        py = RATTLE_ANALYZE_PYTHON;
+    }
+    char out[RAN_PATH_MAX], final[RAN_PATH_MAX], pairs[RATTLE_CODEC_PAIRS][80];
+    snprintf(out, sizeof(out), "%s/.analysis.png.%ld.tmp", r->o.out, (long)getpid());
+    snprintf(final, sizeof(final), "%s/analysis.png", r->o.out);
+    const char *argv[16 + 2 * RATTLE_CODEC_PAIRS];
+    unsigned n = 0;
+    argv[n++] = py;
+    argv[n++] = RATTLE_ANALYZE_PLOT;
+    argv[n++] = "--dir";
+    argv[n++] = r->o.out;
+    argv[n++] = "--png";
+    argv[n++] = out;
+    argv[n++] = "--gearbox";
+    argv[n++] = r->conf.name;
+    argv[n++] = "--input";
+    argv[n++] = r->o.csv != NULL ? r->o.csv : r->o.log;
+    for (unsigned i = 0; i < r->app.n_pairs; i++) {
+        snprintf(pairs[i], sizeof(pairs[i]), "%s=%s", r->app.pair_name[i],
+                 impact_model_name(r->conf.pairs[i].impact_model));
+        argv[n++] = "--pair";
+        argv[n++] = pairs[i];
+    }
+    argv[n] = NULL;
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid == 0) {
+        execv(py, (char *const *)argv);
+        fprintf(stderr, "rattle-analyze: cannot run %s: %s\n", py, strerror(errno));
+        _exit(127);
+    }
+    int status = 0;
+    if (pid < 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0) {
+        unlink(out);
+        fprintf(stderr,
+                "rattle-analyze: %s not made (%s %s failed, status %d; set RATTLE_PYTHON to a "
+                "python3 with matplotlib, Debian python3-matplotlib); the other outputs are "
+                "complete\n",
+                final, py, RATTLE_ANALYZE_PLOT, WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+        return -1;
+    }
+    if (rename(out, final) != 0) {
+        fprintf(stderr, "rattle-analyze: cannot rename %s: %s\n", out, strerror(errno));
+        unlink(out);
+        return -1;
+    }
+    return 0;
+}
+
+static int analyse(run_t *r)
+{
+    char err[1024];
+    if (rattle_conf_load(r->o.config, &r->conf, err, sizeof(err)) != RATTLE_OK) {
+        fprintf(stderr, "rattle-analyze: %s\n", err);
+        return EXIT_USAGE;
+    }
+    rmon_app_options_t ao;
+    rmon_app_default_options(&ao);
+    unsigned rate = (unsigned)r->conf.sample_rate;
+    if (r->o.csv != NULL) {
+        if (ran_csv_load(r->o.csv, r->o.speed_col, &r->csv, err, sizeof(err)) != 0) {
+            fprintf(stderr, "rattle-analyze: %s\n", err);
+            return EXIT_INPUT;
+        }
+        rate = r->csv.rate_hz;
+        if ((double)rate != r->conf.sample_rate) {
+            printf("rattle-analyze: %s is sampled at %u Hz: the estimator runs at that rate "
+                   "(%s says %g Hz)\n",
+                   r->o.csv, rate, r->o.config, r->conf.sample_rate);
+        }
+        r->conf.sample_rate = (double)rate;
+        /* A PinionSpeed frame every 3 samples: stale only after 4 frames are missing. */
+        uint64_t frame_ns = 3000000000ull / rate;
+        if (4u * frame_ns > ao.speed_timeout_ns) {
+            ao.speed_timeout_ns = 4u * frame_ns;
+        }
+    }
+    if (rmon_app_init(&r->app, &r->conf, &ao, err, sizeof(err)) != 0) {
+        fprintf(stderr, "rattle-analyze: %s\n", err);
+        return EXIT_USAGE;
+    }
+    if (make_dirs(r->o.out) != 0) {
+        fprintf(stderr, "rattle-analyze: cannot create the folder %s: %s\n", r->o.out,
+                strerror(errno));
+        return EXIT_USAGE;
+    }
+    outf_t fu, fs;
+    memset(&fs, 0, sizeof(fs));
+    if (out_open(&fu, r->o.out, "updates.csv") != 0 || out_open(&fs, r->o.out, "speed.csv") != 0) {
+        out_close(&fu, false);
+        return EXIT_USAGE;
+    }
+    ran_updates_init(&r->upd, fu.f, fs.f, &r->app, rate, 0u);
+    const rmon_feed_sink_t sink = ran_updates_sink(&r->upd);
+    rmon_feed_t fd;
+    rmon_feed_init(&fd, &r->app, false, &sink);
+    int rc = 0;
+    if (r->o.csv != NULL) {
+        const ran_source_opts_t so = {r->o.oil_given ? r->o.oil_c : r->conf.oil_temp, r->o.trans};
+        r->upd.t0_ns = 0u;
+        rc = ran_source_feed(&r->csv, &so, &fd, &r->src, err, sizeof(err));
+        if (rc != 0) {
+            fprintf(stderr, "rattle-analyze: %s: %s\n", r->o.csv, err);
+        }
+    } else {
+        rc = run_log(r, &fd);
+    }
+    if (rc == 0 && r->app.c.rx_speed == 0u) {
+        fprintf(stderr,
+                "rattle-analyze: %s: no usable PinionSpeed frame (%llu frames read, %llu "
+                "rejected)\n",
+                r->o.csv != NULL ? r->o.csv : r->o.log, (unsigned long long)r->app.c.rx_frames,
+                (unsigned long long)(r->app.c.rx_frames - r->app.c.rx_used));
+        rc = -1;
+    }
+    if (rc != 0) {
+        out_close(&fu, false);
+        out_close(&fs, false);
+        fprintf(stderr, "rattle-analyze: nothing written\n");
+        return EXIT_INPUT;
+    }
+    int w = out_close(&fu, true);
+    w |= out_close(&fs, true);
+    outf_t fm;
+    if (w == 0 && out_open(&fm, r->o.out, "summary.txt") == 0) {
+        summary(fm.f, r);
+        w |= out_close(&fm, true);
+    } else {
+        w = -1;
+    }
+    if (w != 0) {
+        return EXIT_INPUT;
+    }
+    summary(stdout, r);
+    printf("outputs: %s/updates.csv (%llu rows), %s/speed.csv (%llu samples), %s/summary.txt\n",
+           r->o.out, (unsigned long long)r->upd.n, r->o.out, (unsigned long long)r->upd.n_samples,
+           r->o.out);
+    char png[RAN_PATH_MAX];
+    snprintf(png, sizeof(png), "%s/analysis.png", r->o.out);
+    unlink(png); /* never leave a plot of an earlier run beside these outputs */
+    int status = r->log_bad > 0u || r->log_back > 0u ? EXIT_DAMAGED : 0;
+    if (status == EXIT_DAMAGED) {
+        fprintf(stderr,
+                "rattle-analyze: %s: %u malformed lines and %u steps back in time (named above); "
+                "the outputs are complete for the rest of the log\n",
+                r->o.log, r->log_bad, r->log_back);
+    }
+    if (r->o.no_plot) {
+        printf("plot: not made (--no-plot)\n");
+        return status;
+    }
+    if (plot(r) != 0) {
+        return status != 0 ? status : EXIT_NO_PLOT;
+    }
+    printf("plot: %s\n", png);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    static run_t r; /* large (monitor state, gearbox description): not on the stack */
+    if (parse_args(argc, argv, &r.o) != 0) {
+        return EXIT_USAGE;
+    }
+    int rc = analyse(&r);
+    ran_csv_free(&r.csv);
+    return rc;
+}

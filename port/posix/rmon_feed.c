@@ -1,0 +1,99 @@
+/* rattlemon offline driver (see rmon_feed.h). */
+#include "rmon_feed.h"
+
+#include <string.h>
+
+void rmon_feed_init(rmon_feed_t *fd, rmon_app_t *app, bool on_update, const rmon_feed_sink_t *sink)
+{
+    memset(fd, 0, sizeof(*fd));
+    fd->app = app;
+    fd->on_update = on_update;
+    if (sink != NULL) {
+        fd->sink = *sink;
+    }
+}
+
+/* Frames produced at t_ns: counted as sent, then handed to the sink. */
+static void emit(rmon_feed_t *fd, const rattle_can_frame_t *f, unsigned n, uint64_t t_ns)
+{
+    fd->app->c.tx_frames += n;
+    if (n > 0u && fd->sink.frames != NULL) {
+        fd->sink.frames(fd->sink.ctx, f, n, t_ns);
+    }
+}
+
+static void publish(rmon_feed_t *fd, uint64_t t_ns)
+{
+    rattle_can_frame_t out[RMON_TX_MAX];
+    rmon_status_t st;
+    unsigned n = rmon_app_tick(fd->app, t_ns, out, &st);
+    emit(fd, out, n, t_ns);
+    if (fd->sink.status != NULL) {
+        fd->sink.status(fd->sink.ctx, &st);
+    }
+}
+
+static void run_cycles(rmon_feed_t *fd, uint64_t t_ns)
+{
+    while (t_ns >= fd->next_tick) {
+        rmon_app_check_stale(fd->app, fd->next_tick);
+        publish(fd, fd->next_tick);
+        if (++fd->diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
+            fd->diag_div = 0;
+            rattle_can_frame_t df;
+            unsigned nd = rmon_app_diag(fd->app, &df);
+            emit(fd, &df, nd, fd->next_tick);
+        }
+        fd->next_tick += RMON_STATUS_PERIOD_NS;
+    }
+}
+
+void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
+{
+    uint64_t t = r->t_ns;
+    if (!fd->started) {
+        fd->started = true;
+        fd->next_tick = t + RMON_STATUS_PERIOD_NS;
+    }
+    if (t < fd->t_last) {
+        t = fd->t_last; /* logs are in time order; never step the logic back in time */
+    }
+    fd->t_last = t;
+    run_cycles(fd, t);
+    rmon_app_t *app = fd->app;
+    switch (r->kind) {
+    case RMON_CAN_RX_FRAME: {
+        rmon_counters_t before = app->c;
+        rmon_app_on_frame(app, &r->frame, t);
+        if (app->c.rx_used == before.rx_used) {
+            if (fd->sink.reject != NULL) {
+                fd->sink.reject(fd->sink.ctx, &before, &app->c, &r->frame);
+            }
+        } else if (fd->sink.used != NULL) {
+            fd->sink.used(fd->sink.ctx, &r->frame, t);
+        }
+        if (fd->on_update && rmon_app_has_new_output(app)) {
+            publish(fd, t);
+        }
+        break;
+    }
+    case RMON_CAN_RX_ERROR:
+        rmon_app_on_error_frame(app, r->err_class);
+        break;
+    case RMON_CAN_RX_BADLEN:
+        app->c.rx_frames++;
+        app->c.rej_length++;
+        break;
+    case RMON_CAN_RX_OTHER:
+    default:
+        app->c.rx_frames++;
+        app->c.rej_unknown_id++;
+        break;
+    }
+}
+
+void rmon_feed_malformed(rmon_feed_t *fd)
+{
+    fd->app->c.rx_frames++;
+    fd->app->c.rej_length++;
+}

@@ -1,0 +1,60 @@
+/* rattlemon offline driver: the log-time schedule of rattlemon --replay, shared by rattlemon and
+ * rattle-analyze (one behaviour, one place).
+ *
+ * Records (frames with their log time, in order) go to rmon_app_on_frame(); before each record,
+ * every status cycle (100 ms of log time, the first one 100 ms after the first record) that has
+ * passed is computed with rmon_app_tick(), and every tenth with rmon_app_diag() as well. The
+ * frames a cycle produces and the published update go to the caller's sink. No I/O here. */
+#ifndef RMON_FEED_H
+#define RMON_FEED_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "rmon_app.h"
+#include "rmon_replay.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Where the results go; any callback may be NULL. ctx is passed back unchanged. */
+typedef struct rmon_feed_sink {
+    void *ctx;
+    /* n frames published at log time t_ns (status frames of a cycle, or the Diagnostics frame) */
+    void (*frames)(void *ctx, const rattle_can_frame_t *f, unsigned n, uint64_t t_ns);
+    /* one published update (every status cycle, and with on_update after each new output) */
+    void (*status)(void *ctx, const rmon_status_t *st);
+    /* a data frame that passed every check and was used, at log time t_ns */
+    void (*used)(void *ctx, const rattle_can_frame_t *f, uint64_t t_ns);
+    /* a data frame that was not used; before/after are the counters around it */
+    void (*reject)(void *ctx, const rmon_counters_t *before, const rmon_counters_t *after,
+                   const rattle_can_frame_t *f);
+} rmon_feed_sink_t;
+
+/* Driver state; caller-allocated. */
+typedef struct rmon_feed {
+    rmon_app_t *app;
+    rmon_feed_sink_t sink;
+    bool on_update;     /* also publish as soon as the estimator has a new output */
+    bool started;       /* a record was seen */
+    uint64_t next_tick; /* log time of the next status cycle, ns */
+    uint64_t t_last;    /* log time of the last record, ns (time never steps back) */
+    unsigned diag_div;  /* status cycles since the last Diagnostics frame, 0 .. 9 */
+} rmon_feed_t;
+
+/* Start a run on app (already initialized). sink may be NULL (nothing reported). */
+void rmon_feed_init(rmon_feed_t *fd, rmon_app_t *app, bool on_update, const rmon_feed_sink_t *sink);
+
+/* One record of the log (any kind): runs the cycles due before it, then hands it to the app. A
+ * record older than the previous one is taken at the previous one's time. */
+void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r);
+
+/* A line that is not a frame: counted as a malformed frame (rx_frames, rej_length). */
+void rmon_feed_malformed(rmon_feed_t *fd);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RMON_FEED_H */

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# rattle-analyze on bad input: every case exits non-zero with file (and line) and reason, and
+# writes nothing (or, for a log with unreadable lines, says that the outputs cover the rest).
+# Usage: test_bad_input.sh RATTLE_ANALYZE RATTLE_SIM SOURCE_DIR WORK_DIR
+ANALYZE=$1 SIM=$2 SRC=$3 WORK=$4
+. "$(dirname "$0")/common.sh"
+rm -rf "$WORK" && mkdir -p "$WORK"
+INI=$SRC/examples/table1.ini
+good_rows() { awk 'BEGIN { for (k = 0; k < 400; k++) printf "%.6f,%.2f\n", k / 1000, 83.78 + 12.57 * sin(3 * 83.78 * k / 1000) }'; }
+
+c=$WORK/missing_col.csv; { echo "t,velocity"; good_rows; } >"$c"
+run_expect missing_column 1 "missing_col.csv:1: no column 'speed' in the header" "$WORK/o1" -c "$INI" --csv "$c" && nothing_written missing_column "$WORK/o1"
+
+c=$WORK/text.csv; { echo "t,speed"; good_rows | head -5; echo "0.005,fast"; good_rows | tail -n +7; } >"$c"
+run_expect text_in_number 1 "text.csv:7: column speed: 'fast' is not a number" "$WORK/o2" -c "$INI" --csv "$c" && nothing_written text_in_number "$WORK/o2"
+
+c=$WORK/text_t.csv; { echo "t,speed"; good_rows | head -3; echo "0.0x3,80"; } >"$c"
+run_expect text_in_time 1 "text_t.csv:5: column t: '0.0x3' is not a number" "$WORK/o3" -c "$INI" --csv "$c"
+
+c=$WORK/back.csv; { echo "t,speed"; good_rows | head -10; echo "0.004,83.0"; good_rows | tail -n +12; } >"$c"
+run_expect time_backwards 1 "back.csv:12: time goes backwards \(t = 0.004 s after 0.009 s on line 11\)" "$WORK/o4" -c "$INI" --csv "$c" && nothing_written time_backwards "$WORK/o4"
+
+c=$WORK/same.csv; { echo "t,speed"; good_rows | head -10; good_rows | sed -n 10p; } >"$c"
+run_expect time_repeated 1 "same.csv:12: time does not advance" "$WORK/o5" -c "$INI" --csv "$c"
+
+: >"$WORK/empty.csv"
+run_expect empty_csv 1 "empty.csv: empty file" "$WORK/o6" -c "$INI" --csv "$WORK/empty.csv" && nothing_written empty_csv "$WORK/o6"
+
+echo "t,speed" >"$WORK/header_only.csv"
+run_expect header_only 1 "header_only.csv:1: no data rows" "$WORK/o7" -c "$INI" --csv "$WORK/header_only.csv"
+
+mkdir -p "$WORK/adir"
+run_expect directory_csv 1 "adir: is a directory" "$WORK/o8" -c "$INI" --csv "$WORK/adir" && nothing_written directory_csv "$WORK/o8"
+run_expect directory_log 1 "adir: is a directory" "$WORK/o9" -c "$INI" --log "$WORK/adir" && nothing_written directory_log "$WORK/o9"
+
+head -c 3000 "$ANALYZE" >"$WORK/binary.csv"
+run_expect binary_csv 1 "binary.csv:1: not a text CSV file \(byte 0x" "$WORK/o10" -c "$INI" --csv "$WORK/binary.csv" && nothing_written binary_csv "$WORK/o10"
+{ echo "t,speed"; printf '0.000,83.7\0001\n'; } >"$WORK/nul.csv"
+run_expect nul_in_csv 1 "nul.csv:2: not a text CSV file \(byte 0x00 at column 11\)" "$WORK/o11" -c "$INI" --csv "$WORK/nul.csv"
+
+c=$WORK/fields.csv; { echo "t,speed,oil_temp"; echo "0.000,83.7,70"; echo "0.001,83.8"; } >"$c"
+run_expect field_count 1 "fields.csv:3: 2 fields, the header has 3" "$WORK/o12" -c "$INI" --csv "$c"
+
+c=$WORK/range.csv; { echo "t,speed"; good_rows | head -20; echo "0.020,-3"; } >"$c"
+run_expect speed_range 1 "range.csv:22: column speed: -3 rad/s is outside 0 .. 655.34 rad/s" "$WORK/o13" -c "$INI" --csv "$c"
+
+c=$WORK/jitter.csv; { echo "t,speed"; good_rows | head -50; echo "0.0505,80"; good_rows | tail -n +52; } >"$c"
+run_expect irregular_sampling 1 "jitter.csv:52: sample interval .* irregular sampling is not resampled" "$WORK/o14" -c "$INI" --csv "$c"
+
+c=$WORK/rate.csv; { echo "t,speed"; awk 'BEGIN { for (k = 0; k < 400; k++) printf "%.7f,83\n", k / 1000.5 }'; } >"$c"
+run_expect fractional_rate 1 "rate.csv: sample rate 1000\.4999.* Hz .* is not a whole number of Hz" "$WORK/o15" -c "$INI" --csv "$c"
+
+run_expect csv_as_log 1 "text.csv:1: expected .*: not a candump -L log" "$WORK/o16" -c "$INI" --log "$WORK/text.csv" && nothing_written csv_as_log "$WORK/o16"
+run_expect binary_log 1 "binary.csv:1: .*not a candump -L log" "$WORK/o17" -c "$INI" --log "$WORK/binary.csv" && nothing_written binary_log "$WORK/o17"
+: >"$WORK/empty.log"
+run_expect empty_log 1 "empty.log: empty \(no frames\)" "$WORK/o18" -c "$INI" --log "$WORK/empty.log" && nothing_written empty_log "$WORK/o18"
+echo "(1700000000.000000) vcan0 123#00" >"$WORK/foreign.log"
+run_expect no_speed_frames 1 "foreign.log: no usable PinionSpeed frame" "$WORK/o19" -c "$INI" --log "$WORK/foreign.log" && nothing_written no_speed_frames "$WORK/o19"
+run_expect missing_file 1 "nope.csv: cannot read: No such file" "$WORK/o20" -c "$INI" --csv "$WORK/nope.csv"
+
+# A log damaged in the middle: the bad lines are named and counted, the rest is analysed.
+scen=$(scenario short "$SRC/tests/e2e/scenarios/table1-demo.ini" 2.0)
+"$SIM" run "$scen" --out "$WORK/sim" --no-trace >/dev/null || fail "rattle-sim run"
+awk 'NR == 300 { print "(1700000000.3) vcan0 0C0#zz" } NR == 400 { print "garbage line" } { print }' "$WORK/sim/bus.log" >"$WORK/damaged.log"
+if run_expect damaged_log 3 "damaged.log:300: malformed frame" "$WORK/o21" -c "$INI" --log "$WORK/damaged.log" --no-plot; then
+  grep -q "damaged.log:401: expected" "$WORK/damaged_log.err" && pass "damaged_log: second bad line named" || fail "damaged_log: line 401 not named"
+  grep -q "outputs are complete for the rest of the log" "$WORK/damaged_log.err" && pass "damaged_log: says the outputs cover the rest" || fail "damaged_log: no note on the outputs"
+  grep -q "rejected: length 2," "$WORK/damaged_log.out" && pass "damaged_log: 2 malformed frames counted" || fail "damaged_log: count"
+  [ -s "$WORK/o21/updates.csv" ] && pass "damaged_log: updates.csv written" || fail "damaged_log: no updates.csv"
+fi
+
+# Usage and configuration errors: status 2, nothing written.
+run_expect no_config 2 "-c GEARBOX.ini is required" "$WORK/o22" --csv "$WORK/text.csv"
+run_expect both_inputs 2 "exactly one of --csv FILE and --log FILE" "$WORK/o23" -c "$INI" --csv a --log b
+run_expect bad_ini 2 "no_such.ini" "$WORK/o24" -c "$WORK/no_such.ini" --csv "$WORK/text.csv"
+
+# The plot cannot be made: status 4, the reason, updates.csv complete, no analysis.png.
+c=$WORK/ok.csv; { echo "t,speed"; good_rows; } >"$c"
+if RATTLE_PYTHON=/bin/false run_expect no_python 4 "analysis.png not made .* the other outputs are complete" "$WORK/o25" -c "$INI" --csv "$c"; then
+  [ -s "$WORK/o25/updates.csv" ] && [ ! -e "$WORK/o25/analysis.png" ] && pass "no_python: updates.csv kept, no analysis.png" || fail "no_python: outputs"
+fi
+# No temporary file is left behind anywhere.
+left=$(find "$WORK" -name '.*.tmp' | wc -l)
+[ "$left" -eq 0 ] && pass "no temporary files left" || fail "$left temporary files left"
+finish

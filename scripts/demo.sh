@@ -1,53 +1,97 @@
 #!/usr/bin/env bash
 # Main job, the README's first command: the live demo.
-#   1. installs what the project needs (scripts/deps.sh) and builds rattlemon and rattle-sim
-#      (own build folder build/demo, release, no tests);
+#   1. installs what the project needs (scripts/deps.sh) and builds rattlemon, rattle-sim and
+#      rattle-analyze (own build folder build/demo, release, no tests);
 #   2. gets a real kernel CAN stack: vcan0 on this machine when its kernel has CAN (and we are
 #      root), else a Debian kernel under QEMU with this file system shared (tests/vm/canvm.sh);
 #   3. runs rattle-sim (the paper's Table 1 gearbox at 800 rpm idle, in real time, ~20 s) on vcan0
 #      and rattlemon on the same bus, with a live readout per gear pair (severity, class, RMS),
 #      redrawn in place on a terminal, one block per second otherwise (CI, logs, the VM console);
-#   4. ends with a summary: what rattlemon received, rejected and published, and the final
-#      severity next to the simulator's own (true) figures.
-# Options: --no-deps (skip scripts/deps.sh), --build-only. Environment: RATTLE_DEMO_SECONDS.
+#   4. prints what rattlemon received, rejected and published, and the simulator's own figures;
+#   5. ends with rattle-analyze over the bus log rattle-sim recorded (the same monitor), its plot,
+#      and the estimate next to the simulator's truth (m/s^2 and x ref) with the relative error.
+# Everything it names stays in build/demo/out/ (replaced by the next run).
+# Options: --no-deps (skip scripts/deps.sh), --build-only. Environment: RATTLE_DEMO_SECONDS
+# (simulated and monitored seconds, default 20).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
+secs=${RATTLE_DEMO_SECONDS:-20}
+case "$secs" in ''|*[!0-9]*|0) echo "demo: RATTLE_DEMO_SECONDS=$secs: a whole number of seconds >= 1" >&2; exit 2 ;; esac
 
-inside() { # runs where vcan0 exists: $1 = build folder
-  local build=$1 ifc=${RATTLE_CAN_IFACE:-vcan0} readout=${RATTLE_DEMO_READOUT:-lines}
+inside() { # runs where vcan0 exists: $1 = build folder, $2 = output folder
+  local build=$1 out=$2 ifc=${RATTLE_CAN_IFACE:-vcan0} readout=${RATTLE_DEMO_READOUT:-lines}
   local mon=$build/port/posix/rattlemon sim=$build/host-sim/rattle-sim
-  local tmp; tmp=$(mktemp -d)
-  local scen=$root/tests/e2e/scenarios/table1-demo.ini
-  echo "demo: rattlemon on $ifc ($RATTLE_CANVM), rattle-sim Table 1 at 800 rpm, real time"
+  local scen=$out/scenario.ini
+  # The demo scenario, $secs s long, its gearbox path made absolute (the copy lives in $out).
+  sed -e "s#^duration *=.*#duration = $secs.0        ; s (RATTLE_DEMO_SECONDS)#" \
+      -e "s#^gearbox *=.*#gearbox = $root/examples/table1.ini#" \
+      "$root/tests/e2e/scenarios/table1-demo.ini" >"$scen"
+  echo "demo: rattlemon on $ifc ($RATTLE_CANVM), rattle-sim Table 1 at 800 rpm, real time, $secs s"
   echo "demo: severity = RMS / RMS_ref (x ref) and 20 log10 of it (dB); class: single/double-sided impacts"
   echo
   # Timeouts: 250 ms (default 50 ms) because an emulated VM on a busy host can stall for that long.
-  "$mon" -i "$ifc" -c "$root/examples/table1.ini" --readout="$readout" -q --log "$tmp/mon.log" \
-    --speed-timeout 250 --state-timeout 1000 \
-    --duration "$(( ${RATTLE_DEMO_SECONDS:-20} + 10 ))" &
+  "$mon" -i "$ifc" -c "$root/examples/table1.ini" --readout="$readout" -q --log "$out/rattlemon.log" \
+    --speed-timeout 250 --state-timeout 1000 --duration "$(( secs + 10 ))" &
   local mpid=$!
   sleep 0.5
   local rc=0
-  "$sim" run "$scen" --out "$tmp/sim" --can "$ifc" --realtime --no-trace >"$tmp/sim.out" 2>&1 || rc=$?
+  "$sim" run "$scen" --out "$out/sim" --can "$ifc" --realtime --no-trace >"$out/sim.out" 2>&1 || rc=$?
   sleep 0.3
   kill -INT "$mpid" 2>/dev/null || true
   wait "$mpid" || rc=$?
   echo
   echo "=== summary"
-  val() { sed -n "s/.* summary  *$1 \([0-9]*\)$/\1/p" "$tmp/mon.log"; }
+  val() { sed -n "s/.* summary  *$1 \([0-9]*\)$/\1/p" "$out/rattlemon.log"; }
   echo "rattlemon: $(val rx_frames) frames received, $(val rx_speed) PinionSpeed and $(val rx_state) GearboxState used;"
   echo "  rejected: length $(val rej_length), unknown id $(val rej_unknown_id), CRC $(val rej_crc)," \
        "sequence $(val rej_sequence), range $(val rej_range); lost $(val lost_frames), stale $(val stale_speed)/$(val stale_state)"
   echo "  published: $(val tx_frames) status frames in $(val ticks) updates (RattleStatus + EstimatorStatus every 100 ms, Diagnostics every 1 s)"
   echo "rattle-sim (the plant, ground truth of the simulation):"
-  sed 's/^/  /' "$tmp/sim.out"
-  rm -rf "$tmp"
+  sed 's/^/  /' "$out/sim.out"
   return "$rc"
 }
 
+# rms_ref of [pair NAME] in an INI file.
+rms_ref() { awk -v s="[pair $2]" '$0 == s { p = 1; next } /^\[/ { p = 0 } p && $1 == "rms_ref" { print $3; exit }' "$1"; }
+
+# After the live part: rattle-analyze over the bus log rattle-sim recorded, and estimate vs truth.
+analyze() { # $1 = build folder, $2 = output folder
+  local build=$1 out=$2 ini=$root/examples/table1.ini rc=0
+  echo
+  echo "=== rattle-analyze over the recorded bus log (the same codec, E2E checks and monitor)"
+  "$build/port/posix/analyze/rattle-analyze" -c "$ini" --log "$out/sim/bus.log" --out "$out/analysis" \
+    >"$out/analyze.out" || rc=$?
+  sed 's/^/  /' "$out/analyze.out"
+  [ "$rc" -eq 0 ] || { echo "demo: rattle-analyze exit status $rc" >&2; return "$rc"; }
+  echo
+  echo "=== estimate vs truth (steady state; monitor: mean of the valid updates; truth: rattle-sim rms_first)"
+  local name model est idx ref truth
+  while IFS=, read -r _ name truth _; do
+    model=$(sed -n "s/^pair $name (impact model \([^)]*\)).*/\1/p" "$out/analysis/summary.txt")
+    est=$(sed -n "s/^pair $name .*; RMS \([0-9.]*\) m\/s^2.*/\1/p" "$out/analysis/summary.txt")
+    idx=$(sed -n "s/^pair $name .*, \([0-9.]*\) x ref.*/\1/p" "$out/analysis/summary.txt")
+    ref=$(rms_ref "$ini" "$name")
+    if [ -z "$est" ]; then
+      echo "pair $name (impact model $model): no valid estimate; truth rms_first $truth m/s^2"
+      continue
+    fi
+    awk -v n="$name" -v m="$model" -v e="$est" -v i="$idx" -v t="$truth" -v r="$ref" 'BEGIN {
+      printf "pair %s, impact model %s (RMS_ref %g m/s^2):\n", n, m, r
+      printf "  monitor estimate  %9.1f m/s^2  %6.3f x ref\n", e, i
+      printf "  simulator truth   %9.1f m/s^2  %6.3f x ref\n", t, t / r
+      printf "  relative error    %+8.1f %%\n", 100 * (e - t) / t }'
+  done < <(tail -n +2 "$out/sim/truth.csv")
+  echo
+  echo "outputs (kept): $out/"
+  echo "  bus log $out/sim/bus.log, truth $out/sim/truth.csv, updates $out/analysis/updates.csv"
+  if [ -f "$out/analysis/analysis.png" ]; then
+    echo "plot: $out/analysis/analysis.png"
+  fi
+}
+
 if [ "${1:-}" = "--inside" ]; then
-  inside "$2"
+  inside "$2" "$3"
   exit
 fi
 
@@ -56,17 +100,22 @@ for a in "$@"; do
   case "$a" in
     --no-deps) deps=0 ;;
     --build-only) build_only=1 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "demo: unknown option $a" >&2; exit 2 ;;
   esac
 done
 [ "$deps" -eq 0 ] || ./scripts/deps.sh
 build=$root/build/demo
-echo "demo: building rattlemon and rattle-sim in $build"
+echo "demo: building rattlemon, rattle-sim and rattle-analyze in $build"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRATTLE_TESTS=OFF -DRATTLE_BENCH=OFF >/dev/null
-cmake --build "$build" -j2 --target rattlemon rattle-sim >/dev/null
+cmake --build "$build" -j2 --target rattlemon rattle-sim rattle-analyze >/dev/null
 [ "$build_only" -eq 0 ] || exit 0
 readout=lines
 [ -t 1 ] && readout=tty
 export RATTLE_DEMO_READOUT=$readout
-exec tests/vm/canvm.sh -- "$root/scripts/demo.sh" --inside "$build"
+out=$build/out
+rm -rf "$out" && mkdir -p "$out"
+rc=0
+tests/vm/canvm.sh --rw "$out" -- "$root/scripts/demo.sh" --inside "$build" "$out" || rc=$?
+[ "$rc" -eq 0 ] || { echo "demo: the live run failed (exit status $rc); its files are in $out/" >&2; exit "$rc"; }
+analyze "$build" "$out"

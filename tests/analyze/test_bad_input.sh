@@ -50,6 +50,9 @@ run_expect irregular_sampling 1 "jitter.csv:52: sample interval .* irregular sam
 c=$WORK/rate.csv; { echo "t,speed"; awk 'BEGIN { for (k = 0; k < 400; k++) printf "%.7f,83\n", k / 1000.5 }'; } >"$c"
 run_expect fractional_rate 1 "rate.csv: sample rate 1000\.4999.* Hz .* is not a whole number of Hz" "$WORK/o15" -c "$INI" --csv "$c"
 
+c=$WORK/r250.csv; { echo "t,speed"; awk 'BEGIN { for (k = 0; k < 400; k++) printf "%.6f,83\n", k / 250 }'; } >"$c"
+run_expect rate_too_low 1 "r250.csv: the estimator cannot run at its 250 Hz: .*sample_rate: below the minimum" "$WORK/o15b" -c "$INI" --csv "$c" && nothing_written rate_too_low "$WORK/o15b"
+
 run_expect csv_as_log 1 "text.csv:1: expected .*: not a candump -L log" "$WORK/o16" -c "$INI" --log "$WORK/text.csv" && nothing_written csv_as_log "$WORK/o16"
 run_expect binary_log 1 "binary.csv:1: .*not a candump -L log" "$WORK/o17" -c "$INI" --log "$WORK/binary.csv" && nothing_written binary_log "$WORK/o17"
 : >"$WORK/empty.log"

@@ -162,7 +162,7 @@ static int parse_header(reader_t *r, const char *speed_col, cols_t *c)
 static int number(reader_t *r, const char *s, const char *col, bool missing_ok, double *v)
 {
     if (missing_ok && (*s == '\0' || strcasecmp(s, "nan") == 0)) {
-        *v = NAN;
+        *v = (double)NAN;
         return 0;
     }
     char *end = NULL;
@@ -241,7 +241,7 @@ static int read_rows(reader_t *r, const cols_t *cols, const char *speed_col, ran
         if (c->n == cap && grow(c, &cap, lines) != 0) {
             return fail(r, r->lineno, "out of memory");
         }
-        double t, s, o = NAN;
+        double t = 0.0, s = (double)NAN, o = (double)NAN;
         if (number(r, f[cols->t], "t", false, &t) != 0 ||
             number(r, f[cols->speed], speed_col, true, &s) != 0 ||
             (cols->oil >= 0 && number(r, f[cols->oil], "oil_temp", true, &o) != 0)) {

@@ -109,7 +109,7 @@ int ran_source_feed(const ran_csv_t *csv, const ran_source_opts_t *o, rmon_feed_
     s.oil = o->oil_c;
     for (size_t i = 0; i < csv->n; i++) {
         for (uint32_t k = 0; k < csv->gap[i]; k++) {
-            if (sample(&s, NAN) != 0) {
+            if (sample(&s, (double)NAN) != 0) {
                 return -1;
             }
         }

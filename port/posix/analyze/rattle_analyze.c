@@ -464,6 +464,15 @@ static int analyse(run_t *r)
                    r->o.csv, rate, r->o.config, r->conf.sample_rate);
         }
         r->conf.sample_rate = (double)rate;
+        rattle_est_config_t ec;
+        rattle_diag_t dg;
+        memset(&dg, 0, sizeof(dg));
+        if (rattle_conf_to_est_config(&r->conf, &ec, &dg) != RATTLE_OK) {
+            char b[256];
+            fprintf(stderr, "rattle-analyze: %s: the estimator cannot run at its %u Hz: %s\n",
+                    r->o.csv, rate, rattle_conf_diag_str(&r->conf, &dg, b, sizeof(b)));
+            return EXIT_INPUT;
+        }
         /* A PinionSpeed frame every 3 samples: stale only after 4 frames are missing. */
         uint64_t frame_ns = 3000000000ull / rate;
         if (4u * frame_ns > ao.speed_timeout_ns) {

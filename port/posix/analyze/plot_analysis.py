@@ -36,6 +36,12 @@ def num(vals):
     return [float(v) if v != "" else math.nan for v in vals]
 
 
+def top(vals):
+    """Upper axis limit: 20 % above the largest finite value (1 if there is none)."""
+    finite = [v for v in vals if not math.isnan(v)]
+    return 1.2 * max(finite) if finite and max(finite) > 0 else 1.0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--dir", required=True)
@@ -54,11 +60,12 @@ def main():
     ax[0].plot(num(spd["t"]), num(spd["speed"]), lw=0.4, color="0.45", label="speed received (bus, 0.01 rad/s)")
     ax[0].plot(t, num(upd["omega_m"]), lw=1.5, color="C0", label=r"$\omega_m$ estimate")
     ax[0].set_ylabel("shaft speed (rad/s)")
-    ax[0].legend(loc="upper right", fontsize=8)
+    ax[0].legend(loc="upper right", fontsize=8, framealpha=0.95)
 
-    ax[1].plot(t, num(upd["delta_omega"]), lw=1.5, color="C1", label=r"$\Delta\omega$ (firing order)")
+    dw = num(upd["delta_omega"])
+    ax[1].plot(t, dw, lw=1.5, color="C1", label=r"$\Delta\omega$ (firing order)")
     ax[1].set_ylabel(r"$\Delta\omega$ (rad/s)")
-    ax[1].set_ylim(bottom=0.0)  # from zero: the wire's 0.01 rad/s steps are not structure
+    ax[1].set_ylim(0.0, top(dw))  # from zero: the wire's 0.01 rad/s steps are not structure
     q = ax[1].twinx()
     q.plot(t, num(upd["quality"]), lw=0.8, ls="--", color="C2", label="quality")
     q.set_ylabel("fit quality (1)")
@@ -67,10 +74,12 @@ def main():
     h2, l2 = q.get_legend_handles_labels()
     ax[1].legend(h1 + h2, l1 + l2, loc="lower right", fontsize=8)
 
+    all_idx = []
     marks = {"none": "o", "single": "^", "double": "s"}
     for i, p in enumerate(a.pair):
         name, model = p.split("=", 1)
         idx = num(upd[f"{name}_index"])
+        all_idx += idx
         ax[2].plot(t, idx, lw=1.2, color=f"C{i}", label=f"{name} ({model})")
         cls = upd[f"{name}_class"]
         for c, m in marks.items():
@@ -79,7 +88,7 @@ def main():
                 ax[2].plot([x for x, _ in pts], [y for _, y in pts], m, ms=3, color=f"C{i}",
                            ls="none", label=f"{name}: {c}-sided" if c != "none" else f"{name}: no impact")
     ax[2].set_ylabel("severity RMS / RMS_ref (x ref)")
-    ax[2].set_ylim(bottom=0.0)
+    ax[2].set_ylim(0.0, top(all_idx))
     ax[2].set_xlabel("time since the first sample or frame (s)")
     ax[2].legend(loc="upper right", fontsize=8)
     for x in ax:

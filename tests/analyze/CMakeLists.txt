@@ -14,6 +14,8 @@ foreach(t bad_input figures python_can)
   set(extra)
   if(t STREQUAL "python_can")
     set(extra ${RATTLE_ANALYZE_TEST_PY})
+  elseif(t STREQUAL "figures")
+    set(extra $<TARGET_FILE:rattlemon>)
   endif()
   add_test(NAME analyze_${t}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_${t}.sh ${RAN_ARGS}

@@ -3,8 +3,8 @@
 # generated CSV with a known delta omega go through rattle-analyze; the columns, the estimates
 # against the known values, the class per pair against the simulator's truth, and the CSV and
 # log paths against each other are checked. Every figure checked is printed.
-# Usage: test_figures.sh RATTLE_ANALYZE RATTLE_SIM SOURCE_DIR WORK_DIR
-ANALYZE=$1 SIM=$2 SRC=$3 WORK=$4
+# Usage: test_figures.sh RATTLE_ANALYZE RATTLE_SIM SOURCE_DIR WORK_DIR RATTLEMON
+ANALYZE=$1 SIM=$2 SRC=$3 WORK=$4 RATTLEMON=$5
 . "$(dirname "$0")/common.sh"
 rm -rf "$WORK" && mkdir -p "$WORK"
 # Budgets of issue 10 for the estimator: delta omega within 1 %, omega_m within 0.05 %.
@@ -77,6 +77,17 @@ sed -i -e 's/^omega_m *=.*/omega_m = 88/' -e 's/^order1 *=.*/order1 = 2/' -e 's/
   && pass "five-speed log: status 0" || fail "five-speed log: status $?"
 check_est five-speed "$WORK/f5_log/updates.csv" 88 9
 check_pairs five-speed "$WORK/f5_log/updates.csv" "$WORK/f5/truth.csv" "$SRC/examples/five-speed.ini"
+
+# The same values as the daemon: rattlemon --replay --json of both logs, update by update.
+for run in "t1 table1" "f5 five-speed"; do
+  set -- $run
+  "$RATTLEMON" -r "$WORK/$1/bus.log" -c "$SRC/examples/$2.ini" --json -q >"$WORK/$1.json" || fail "rattlemon --replay $1"
+  if python3 "$(dirname "$0")/same_as_rattlemon.py" "$WORK/$1_log/updates.csv" "$WORK/$1.json" >"$WORK/$1.same"; then
+    pass "$2: $(sed 's/^ok *//' "$WORK/$1.same")"
+  else
+    fail "$2: updates.csv differs from rattlemon --replay"; sed 's/^/     /' "$WORK/$1.same"
+  fi
+done
 
 # 3. A generated CSV at 2000 Hz (not the INI's 1000 Hz): omega_m 90, delta omega 9.0 rad/s at
 #    the firing order 3, oil_temp column, 5 % jitter on every 7th interval, a gap of 25 samples

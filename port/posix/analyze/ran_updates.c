@@ -82,7 +82,7 @@ static void pair_row(ran_updates_t *u, const rattle_msg_rattle_status_t *p, ran_
     field(u->upd, "%.0f", p->rattle ? 1.0 : 0.0, sv);
     fprintf(u->upd, ",%s", sv ? rmon_class_name(p->impact_class) : "");
     field(u->upd, "%.6g", rms, rv);
-    field(u->upd, "%.2f", idx, iv);
+    field(u->upd, "%.5f", idx, iv); /* Q15.16 as decoded (wire LSB 0.01) */
     if (sv) {
         s->n_status++;
         s->n_rattle += p->rattle ? 1u : 0u;

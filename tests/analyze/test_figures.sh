@@ -29,7 +29,8 @@ check_est() {
 }
 
 # check_pairs NAME UPDATES TRUTH GEARBOX: header columns, and per pair the class of every valid
-# update equals the simulator's steady regime; RMS and index agree (index = RMS / rms_ref).
+# update equals the simulator's regime where the simulation is steady (printed for the others);
+# RMS and index agree (index = RMS / rms_ref).
 check_pairs() {
   local name=$1 f=$2 truth=$3 gb=$4 want="t,omega_m,delta_omega,quality,est_state" p regime ref
   while IFS=, read -r _ p _; do want="$want,${p}_rattle,${p}_class,${p}_rms,${p}_index"; done < <(tail -n +2 "$truth")
@@ -42,9 +43,12 @@ check_pairs() {
         e = $cr / ref - $ci; if (e < 0) e = -e; if (e > me) me = e }
       END { printf "     %s: %d valid updates, class %s expected, %d differ; max |RMS/rms_ref - index| %.4f\n",
               name, n, want, bad, me
-            exit !(n >= 5 && bad == 0 && me <= 0.02) }' "$f" \
-      && pass "$name pair $p: class $regime in every valid update (simulator: $regime, stable $stable), RMS and index consistent" \
-      || fail "$name pair $p: class or RMS/index check failed"
+            exit !(n >= 5 && me <= 0.02) + 2 * (bad > 0) }' "$f"
+    case "$?:$stable" in
+      0:*) pass "$name pair $p: class $regime in every valid update (simulator: $regime, stable $stable), RMS and index consistent" ;;
+      2:0) pass "$name pair $p: RMS and index consistent; class not asserted (the simulation is not steady: the impact model need not agree)" ;;
+      *) fail "$name pair $p: class or RMS/index check failed" ;;
+    esac
   done < <(tail -n +2 "$truth")
 }
 

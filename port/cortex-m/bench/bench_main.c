@@ -271,7 +271,7 @@ int main(void)
         return 1;
     }
     bench_signal_init(&sig);
-    for (int i = 0; i < 400; i++) { /* settle to VALID first: not measured */
+    for (int i = 0; i < 1200; i++) { /* settle to VALID first (5.2 cycles): not measured */
         const rattle_q16_t x = bench_signal_next(&sig);
         (void)rattle_est_push(&est, &x, 1u);
     }

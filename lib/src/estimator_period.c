@@ -122,7 +122,9 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
     const uint64_t dd = (uint64_t)d0 * d1; /* < 2^46 */
     int64_t quad = 0;
     if (dd > 0u) {
-        const int64_t kl = (int64_t)(((uint64_t)span48 * 4u) / dd);
+        const uint64_t span4 = (uint64_t)span48 * 4u;
+        const uint64_t klu = span4 / dd;
+        const int64_t kl = (int64_t)klu;
         const int64_t kc = clamp_range(k2, -kl, kl);
         /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
         quad = ((kc * (int64_t)d0) * (int64_t)d1) / 4;
@@ -146,7 +148,7 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
     const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
                        (int64_t)e->ring[ring_at(e, 2u)].cm;
     const int64_t n = (int64_t)e->ring[ring_at(e, 0u)].n;
-    const int64_t allowed = ((int64_t)2 * RATTLE_EST_DRIFT_MAX * n) / (int64_t)e->fs;
+    const int64_t allowed = (((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n) / (int64_t)e->fs;
     const int64_t mag = (d2 >= 0) ? d2 : -d2;
     if (mag <= allowed) {
         return;
@@ -155,8 +157,11 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
      * (1/100): cyl excess 200 / (pi P); |excess| < 2^28, P <= 80 */
     const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
     const int64_t v = (((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN) / (p_win * 1000);
-    const int64_t vs = (v > ((int64_t)1 << 30)) ? ((int64_t)1 << 30) : v;
-    const int64_t r = (int64_t)(((uint64_t)(vs * vs)) >> 16) / 2;
+    const int64_t v_max = (int64_t)0x40000000; /* 2^30 */
+    const int64_t vs = (v > v_max) ? v_max : v;
+    const int64_t vv = vs * vs;
+    const uint64_t vvu = (uint64_t)vv >> 16;
+    const int64_t r = (int64_t)vvu / 2;
     if (r > e->win_r) {
         e->win_r = r;
     }
@@ -228,7 +233,8 @@ void rattle_est_period_end(rattle_est_t *e)
     plain.ss = e->sum_s;
     rattle_est_sums_t edge;
     /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 */
-    const uint64_t tri = ((uint64_t)n * (uint64_t)(n - 1u)) / 2u; /* n < 2^16: < 2^31 */
+    const uint32_t n_1 = n - 1u;
+    const uint64_t tri = ((uint64_t)n * (uint64_t)n_1) / 2u; /* n < 2^16: < 2^31 */
     edge.cnt = rattle_est_mulshr32(plain.cnt, e->phase0) +
                rattle_est_mulshr32((int64_t)tri * CNT_ONE, e->dphi);
     edge.sw = edge_sum(e, e->sum_w, e->run_w);

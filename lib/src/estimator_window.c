@@ -105,7 +105,9 @@ void rattle_est_clear_windows(rattle_est_t *e)
 /* x^2 in Q16 for x in Q16.16 (|x| < 2^31): (x^2) >> 16 */
 static int64_t sq16(int64_t x)
 {
-    return (int64_t)(((uint64_t)(x * x)) >> Q16_SHIFT);
+    const int64_t xx = x * x;
+    const uint64_t sh = (uint64_t)xx >> Q16_SHIFT;
+    return (int64_t)sh;
 }
 
 static int64_t add_sat(int64_t a, int64_t b)
@@ -132,7 +134,7 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
         const int64_t e2 = add_sat(sq16(da), sq16(db));
         const int64_t n = rattle_asr64(cyc->cnt, Q16_SHIFT);
         const int64_t rz = (e2 > (R_SAT / ((n > 0) ? n : 1))) ? R_SAT : ((e2 * n) / 80);
-        const int64_t allowed = ((int64_t)2 * RATTLE_EST_DRIFT_MAX * n) / (int64_t)e->fs;
+        const int64_t allowed = (((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n) / (int64_t)e->fs;
         const int64_t dm_abs = (dm >= 0) ? dm : -dm;
         const int64_t excess = (dm_abs > allowed) ? (dm_abs - allowed) : 0;
         const int64_t r = add_sat(rz, sq16(excess));
@@ -156,7 +158,9 @@ void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
     const int64_t a = rattle_est_win_mean(2 * win->sc, win->cnt);
     const int64_t b = rattle_est_win_mean(2 * win->ss, win->cnt);
     /* |a|, |b| <= 2^31 - 1: a^2 + b^2 < 2^63 */
-    const uint32_t dw = rattle_isqrt64((uint64_t)(a * a) + (uint64_t)(b * b));
+    const int64_t aa = a * a;
+    const int64_t bb = b * b;
+    const uint32_t dw = rattle_isqrt64((uint64_t)aa + (uint64_t)bb);
     const int64_t p = sq16((int64_t)dw) / 2; /* power of the firing-order term, (rad/s)^2 Q16 */
     const int64_t r = e->win_r;
     uint32_t q = 0u;

@@ -30,6 +30,7 @@ uint32_t rattle_est_half_order(const rattle_est_config_t *cfg)
     return 4u * cfg->cylinders / cfg->strokes;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 uint32_t rattle_est_window_cycles(const rattle_est_config_t *cfg)
 {
     if ((cfg == NULL) || (cfg->cylinders < 1u) || (cfg->cylinders > CYLINDERS_MAX)) {
@@ -39,6 +40,7 @@ uint32_t rattle_est_window_cycles(const rattle_est_config_t *cfg)
     return (c < RATTLE_EST_WINDOW_CYCLES_MIN) ? RATTLE_EST_WINDOW_CYCLES_MIN : c;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 uint32_t rattle_est_settle_cycles(const rattle_est_config_t *cfg)
 {
     if ((cfg == NULL) || (cfg->cylinders < 1u) || (cfg->cylinders > CYLINDERS_MAX)) {

@@ -142,8 +142,9 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
 static void step_check(rattle_est_t *e, rattle_q16_t cm)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
-    if ((e->win.blocks == 0u) || (e->blocks < (len + 2u))) {
-        return;
+    const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
+    if ((e->win.blocks == 0u) || (e->blocks < (len + 2u)) || (p_win <= 0) || (e->fs == 0u)) {
+        return; /* no window yet (or not an initialized estimator) */
     }
     const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
                        (int64_t)e->ring[ring_at(e, 2u)].cm;
@@ -155,7 +156,6 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
     }
     /* implied amplitude error x amplitude, rad/s Q16.16: 2 cyl excess / (pi P), over the budget
      * (1/100): cyl excess 200 / (pi P); |excess| < 2^28, P <= 80 */
-    const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
     const int64_t v = (((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN) / (p_win * 1000);
     const int64_t v_max = (int64_t)0x40000000; /* 2^30 */
     const int64_t vs = (v > v_max) ? v_max : v;

@@ -134,9 +134,13 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
         const int64_t e2 = add_sat(sq16(da), sq16(db));
         const int64_t n = rattle_asr64(cyc->cnt, Q16_SHIFT);
         const int64_t rz = (e2 > (R_SAT / ((n > 0) ? n : 1))) ? R_SAT : ((e2 * n) / 80);
-        const int64_t allowed = (((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n) / (int64_t)e->fs;
+        const int64_t fs = (e->fs > 0u) ? (int64_t)e->fs : 1;
+        const int64_t allowed = (((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n) / fs;
         const int64_t dm_abs = (dm >= 0) ? dm : -dm;
-        const int64_t excess = (dm_abs > allowed) ? (dm_abs - allowed) : 0;
+        int64_t excess = 0;
+        if (dm_abs > allowed) {
+            excess = dm_abs - allowed;
+        }
         const int64_t r = add_sat(rz, sq16(excess));
         if ((e->win.blocks > 0u) && (r > e->win_r)) {
             e->win_r = r; /* the window's worst cycle */

@@ -8,7 +8,7 @@ endif()
 
 set(RATTLE_SIM_CORE
   lin2.c drive.c pair.c truth.c predict.c driveline.c sensor.c scenario.c bus_out.c
-  plant_setup.c sim_drv.c lib_models.c run.c sweep.c validate.c bench.c)
+  plant_setup.c sim_drv.c lib_models.c run.c sweep.c validate.c bench.c fidelity.c)
 add_library(rattle_sim_core STATIC ${RATTLE_SIM_CORE})
 target_include_directories(rattle_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rattle_sim_core PUBLIC rattle ${RATTLE_SIM_INIH} m)

@@ -3,6 +3,8 @@
  *   rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--no-trace]
  *   rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]
  *   rattle-sim validate --out DIR [--scenario FILE] [--quick]
+ *   rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] [--csv F]
+ *                       [--min-within10 F] [--max-error F] [--min-class F]
  *   rattle-sim bench [--scenario FILE] */
 #include <stdio.h>
 #include <string.h>
@@ -17,6 +19,8 @@ static void usage(FILE *f)
             "[--no-trace]\n"
             "  rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]\n"
             "  rattle-sim validate --out DIR [--scenario FILE] [--quick]\n"
+            "  rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] "
+            "[--csv FILE] [--min-within10 F] [--max-error F] [--min-class F]\n"
             "  rattle-sim bench [--scenario FILE]\n"
             "default scenario: %s\n",
             sim_default_scenario());
@@ -37,6 +41,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(cmd, "validate") == 0) {
         return sim_cmd_validate(argc - 2, argv + 2);
+    }
+    if (strcmp(cmd, "fidelity") == 0) {
+        return sim_cmd_fidelity(argc - 2, argv + 2);
     }
     if (strcmp(cmd, "bench") == 0) {
         return sim_cmd_bench(argc - 2, argv + 2);

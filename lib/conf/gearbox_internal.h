@@ -39,7 +39,7 @@ enum {
 typedef struct conf_key { /* members ordered by alignment: no padding holes */
     const char *name;     /* key as written in the file */
     const char *unit;     /* unit and range, for messages and docs */
-    const char *words[2]; /* CONF_T_ENUM: words for values 0 and 1 */
+    const char *words[3]; /* CONF_T_ENUM: words for values 0, 1 (and 2, or NULL) */
     size_t off;           /* offset of the value in the pair / gearbox struct */
     conf_section_t sec;   /* section it belongs to */
     conf_type_t type;     /* how the value is parsed */

@@ -10,19 +10,25 @@
     {                                                                                              \
         .name = (key), .sec = CONF_SEC_PAIR, .type = (type_), .index = (idx),                      \
         .off = offsetof(rattle_conf_pair_t, member), .required = (req), .unit = (unit_),           \
-        .words = {NULL, NULL}, .field = (field_)                                                   \
+        .words = {NULL, NULL, NULL}, .field = (field_)                                             \
     }
 #define PE(key, idx, member, w0, w1, req, field_)                                                  \
     {                                                                                              \
         .name = (key), .sec = CONF_SEC_PAIR, .type = CONF_T_ENUM, .index = (idx),                  \
         .off = offsetof(rattle_conf_pair_t, member), .required = (req), .unit = "word",            \
-        .words = {(w0), (w1)}, .field = (field_)                                                   \
+        .words = {(w0), (w1), NULL}, .field = (field_)                                             \
+    }
+#define PE3(key, idx, member, w0, w1, w2, req, field_)                                             \
+    {                                                                                              \
+        .name = (key), .sec = CONF_SEC_PAIR, .type = CONF_T_ENUM, .index = (idx),                  \
+        .off = offsetof(rattle_conf_pair_t, member), .required = (req), .unit = "word",            \
+        .words = {(w0), (w1), (w2)}, .field = (field_)                                             \
     }
 #define GK(sec_, key, idx, member, type_, req, unit_, field_)                                      \
     {                                                                                              \
         .name = (key), .sec = (sec_), .type = (type_), .index = (idx),                             \
         .off = offsetof(rattle_conf_gearbox_t, member), .required = (req), .unit = (unit_),        \
-        .words = {NULL, NULL}, .field = (field_)                                                   \
+        .words = {NULL, NULL, NULL}, .field = (field_)                                             \
     }
 
 static const conf_key_t conf_global_keys[CONF_G_KEYS] = {
@@ -83,8 +89,8 @@ static const conf_key_t conf_pair_keys[RATTLE_CONF_PAIR_KEYS] = {
        RATTLE_FIELD_RMS_REF),
     PK("inertia_p", RATTLE_CONF_K_INERTIA_P, inertia_p, CONF_T_REAL, 0, "kg m^2, > 0",
        RATTLE_FIELD_NONE),
-    PE("impact_model", RATTLE_CONF_K_IMPACT_MODEL, impact_model, "paper", "kinematic", 0,
-       RATTLE_FIELD_IMPACT_MODEL),
+    PE3("impact_model", RATTLE_CONF_K_IMPACT_MODEL, impact_model, "paper", "kinematic", "rebound",
+        0, RATTLE_FIELD_IMPACT_MODEL),
     PE("rms_model", RATTLE_CONF_K_RMS_MODEL, rms_model, "approx", "exact", 0,
        RATTLE_FIELD_RMS_MODEL),
     PE("drag", RATTLE_CONF_K_DRAG, drag_mode, "constant", "model", 1, RATTLE_FIELD_DRAG_MODE),
@@ -203,7 +209,7 @@ void conf_pair_defaults(rattle_conf_pair_t *p)
 {
     memset(p, 0, sizeof(*p));
     p->pinion_ratio = 1.0;
-    p->impact_model = (int)RATTLE_IMPACT_PAPER;
+    p->impact_model = (int)RATTLE_IMPACT_REBOUND;
     p->rms_model = (int)RATTLE_RMS_APPROX;
     p->drag_mode = -1;
 }

@@ -258,10 +258,15 @@ static int conf_handler(void *user, const char *section, const char *name, const
         break;
     case CONF_T_ENUM: {
         int found = -1;
-        for (int i = 0; i < 2; i++) {
-            if (strcmp(value, k->words[i]) == 0) {
+        for (int i = 0; i < 3; i++) {
+            if (k->words[i] != NULL && strcmp(value, k->words[i]) == 0) {
                 found = i;
             }
+        }
+        if (found < 0 && k->words[2] != NULL) {
+            conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: '%s' is not %s, %s or %s", label,
+                      name, value, k->words[0], k->words[1], k->words[2]);
+            return 0;
         }
         if (found < 0) {
             conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: '%s' is not %s or %s", label, name,

@@ -100,7 +100,7 @@ static rattle_err_t calib_fail(rattle_diag_t *diag, rattle_field_t f, rattle_err
 
 static rattle_err_t coef_check(const rattle_gear_coef_t *c, rattle_diag_t *diag, unsigned i)
 {
-    if (c->impact_model > (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+    if (c->impact_model > (uint8_t)RATTLE_IMPACT_REBOUND) {
         return calib_fail(diag, RATTLE_FIELD_IMPACT_MODEL, RATTLE_ERR_ABOVE_MAX, i);
     }
     if (c->rms_model > (uint8_t)RATTLE_RMS_EXACT) {

@@ -65,7 +65,7 @@ rattle_err_t rattle_gear_check(const rattle_gear_params_t *p, rattle_diag_t *dia
                   RATTLE_FIELD_RMS_REF, diag);
     }
     if (e == RATTLE_OK) {
-        e = range(p->impact_model, 0u, (uint32_t)RATTLE_IMPACT_KINEMATIC, RATTLE_FIELD_IMPACT_MODEL,
+        e = range(p->impact_model, 0u, (uint32_t)RATTLE_IMPACT_REBOUND, RATTLE_FIELD_IMPACT_MODEL,
                   diag);
     }
     if (e == RATTLE_OK) {

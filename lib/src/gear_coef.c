@@ -72,7 +72,11 @@ rattle_err_t rattle_gear_coef_init(const rattle_gear_params_t *p, rattle_gear_co
     uint64_t ge = rattle_gear_g_exact60(z60);
     c->g_approx = (uint32_t)((ga + ((uint64_t)1 << 29)) >> 30);
     c->g_exact = (uint32_t)((ge + ((uint64_t)1 << 29)) >> 30);
-    uint64_t g = (p->rms_model == (uint8_t)RATTLE_RMS_EXACT) ? ge : ga;
+    /* the rebound model's window factor is relative to the exact g */
+    uint64_t g = ((p->rms_model == (uint8_t)RATTLE_RMS_EXACT) ||
+                  (p->impact_model == (uint8_t)RATTLE_IMPACT_REBOUND))
+                     ? ge
+                     : ga;
     uint64_t wg = rattle_mulshr_u64(c->omega_n, g, 60u);
     c->c19 = rattle_mulshr_u64(wg, SQRT2_60, 60u);
     /* r_bw / I_w = 1000 r_bw(um) / I_n */

@@ -15,6 +15,9 @@ static void impact_zero(rattle_impact_t *out)
     out->a_pinion = 0u;
     out->v_d = 0u;
     out->log2_v_d = INT32_MIN;
+    out->log2_ratio = 0;
+    out->press = 0;
+    out->side = 0;
 }
 
 rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out)
@@ -26,7 +29,7 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
     if (in == NULL) {
         return RATTLE_ERR_NULL;
     }
-    if (model > (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+    if (model > (uint8_t)RATTLE_IMPACT_REBOUND) {
         return RATTLE_ERR_ABOVE_MAX;
     }
     uint64_t a = rattle_mulshr_u64(in->v_amp, in->omega, 32u);
@@ -71,6 +74,20 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
         rattle_log2_t lV;
         (void)rattle_log2_uq(in->v_amp, 32u, &lV);
         lv = lV + nd.log2_u;
+        if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
+            rattle_impact_rebound_t rb;
+            err = rattle_impact_rebound_lookup(eps, beta, in->zeta_q30, &rb);
+            if (err != RATTLE_OK) {
+                impact_zero(out);
+                out->rattle = 1u;
+                out->a_pinion = a;
+                return err;
+            }
+            lv += rb.log2_ratio;
+            out->log2_ratio = rb.log2_ratio;
+            out->press = rb.press;
+            out->side = rb.side;
+        }
     }
     out->log2_v_d = lv;
     uint64_t v = 0u;
@@ -83,4 +100,18 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
         return err;
     }
     return RATTLE_OK;
+}
+
+const char *rattle_impact_model_name(uint8_t model)
+{
+    if (model == (uint8_t)RATTLE_IMPACT_PAPER) {
+        return "paper";
+    }
+    if (model == (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+        return "kinematic";
+    }
+    if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
+        return "rebound";
+    }
+    return "?";
 }

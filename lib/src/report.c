@@ -139,6 +139,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     ii.omega = ((uint64_t)(uint32_t)in->omega_m * in->half_order) << 15;
     ii.a_w = rep->a_w;
     ii.backlash_q64 = coef->backlash_q64;
+    ii.zeta_q30 = rattle_gear_zeta_q30(coef);
     rattle_impact_t im;
     err = rattle_impact_eval(&ii, coef->impact_model, &im);
     /* A < 2^32 m/s^2 always here (|dw_p| < 32768 rad/s, r_bp <= 0.15 m, Omega < 2^19 rad/s), so
@@ -163,7 +164,20 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     }
     rep->v_d = im.v_d;
     rep->valid |= RATTLE_REPORT_V_VD;
-    err = rattle_report_severity(coef, im.log2_v_d, rep);
+    rattle_log2_t lw = 0;
+    if (coef->impact_model == (uint8_t)RATTLE_IMPACT_REBOUND) {
+        rattle_impact_window_in_t wi;
+        wi.zeta_q30 = ii.zeta_q30;
+        wi.log2_v_d = im.log2_v_d;
+        wi.omega_n = coef->omega_n;
+        wi.a_pinion = im.a_pinion;
+        wi.a_w = ii.a_w;
+        wi.press = im.press;
+        wi.side = im.side;
+        (void)rattle_impact_window(&wi, &lw); /* A > a_w >= 0 and omega_n > 0 here */
+    }
+    /* the window factor enters the severity as an effective impact speed v_d W */
+    err = rattle_report_severity(coef, (rattle_log2_t)((int64_t)im.log2_v_d + lw), rep);
     rep->err = err;
     return err;
 }

@@ -170,6 +170,12 @@ void rmon_json_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
     fprintf(f, ",\"trans_state\":\"%s\",\"clutch\":%s,\"idle\":%s},",
             rmon_trans_name(g->trans_state), tf(g->clutch_engaged), tf(g->idle));
     rmon_json_wire(f, &st->est, st->pairs, st->n_pairs, app->pair_name);
+    fputs(",\"impact_model\":[", f); /* per pair, in the order of "pairs" */
+    for (unsigned i = 0; i < st->n_pairs; i++) {
+        fprintf(f, "%s\"%s\"", i ? "," : "",
+                rattle_impact_model_name(app->pairs[i].coef.impact_model));
+    }
+    fputc(']', f);
     fputs("}\n", f);
 }
 
@@ -242,7 +248,7 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
         if ((p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u) {
             fprintf(f, " level=%+7.1f dB", (double)p->level_db / 65536.0);
         }
-        fputc('\n', f);
+        fprintf(f, " model=%s\n", rattle_impact_model_name(app->pairs[i].coef.impact_model));
     }
 }
 
@@ -292,7 +298,8 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
         } else {
             fputs("  RMS       --- m/s^2", f);
         }
-        fputs(eol, f);
+        fprintf(f, "  (%s model)%s", rattle_impact_model_name(app->pairs[i].coef.impact_model),
+                eol);
     }
     return 1u + st->n_pairs;
 }

@@ -80,7 +80,7 @@ static void test_five_speed_defaults(void **state)
         assert_true(p->churn_radius == 0.5 * p->churn_diameter); /* default */
         assert_true(p->inertia_p == 6.0 * p->inertia_w);         /* default */
         assert_int_equal(p->line[RATTLE_CONF_K_CHURN_RADIUS], 0);
-        assert_int_equal(p->impact_model, RATTLE_IMPACT_KINEMATIC);
+        assert_int_equal(p->impact_model, RATTLE_IMPACT_REBOUND);
         rattle_gear_params_t g;
         rattle_diag_t d;
         assert_int_equal(rattle_conf_to_params(&conf, (uint8_t)i, &g, &d), RATTLE_OK);

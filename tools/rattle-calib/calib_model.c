@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "rattle_ref/ref_impact.h"
+#include "rattle_ref/ref_rebound.h"
 
 #define CALIB_PI 3.14159265358979323846
 
@@ -84,8 +85,20 @@ void calib_evaluate(const calib_pair_si_t *p, const calib_op_t *op, calib_eval_t
     out->ok = kin.ok && pap.ok;
     out->v_d_kinematic = kin.v_d;
     out->v_d_paper = pap.v_d;
-    out->v_d = (p->impact_model == (int)RATTLE_IMPACT_KINEMATIC) ? kin.v_d : pap.v_d;
-    out->rms = out->v_d * out->coef.omega_n * out->coef.g;
+    rattle_ref_rebound_t reb;
+    rattle_ref_rebound_eval(v_amp, out->big_omega, out->a_w, p->half_backlash, p->zeta,
+                            out->coef.omega_n, &reb);
+    out->v_d_rebound = reb.v_d;
+    out->rms_paper = pap.v_d * out->coef.omega_n * out->coef.g;
+    out->rms_kinematic = kin.v_d * out->coef.omega_n * out->coef.g;
+    out->rms_rebound = reb.rms;
+    if (p->impact_model == (int)RATTLE_IMPACT_REBOUND) {
+        out->v_d = reb.v_d;
+        out->rms = reb.rms;
+    } else {
+        out->v_d = (p->impact_model == (int)RATTLE_IMPACT_KINEMATIC) ? kin.v_d : pap.v_d;
+        out->rms = out->v_d * out->coef.omega_n * out->coef.g;
+    }
 }
 
 /* Scale parameter `which` of (p, op) by f. */

@@ -56,6 +56,10 @@ typedef struct calib_eval {
     int klass;            /* rattle_impact_class_t of the kinematics */
     double v_d_paper;     /* m/s */
     double v_d_kinematic; /* m/s */
+    double v_d_rebound;   /* m/s (rebound orbit, lib/ref/ref_rebound.c) */
+    double rms_paper;     /* v_d_paper omega_n g, m/s^2 */
+    double rms_kinematic; /* v_d_kinematic omega_n g, m/s^2 */
+    double rms_rebound;   /* v_d_rebound omega_n g_exact W, m/s^2 (the accurate model) */
     double v_d;           /* of impact_model */
     double rms;           /* v_d omega_n g, m/s^2 */
     int ok;               /* 1 if the kinematic solve converged */

@@ -3,6 +3,7 @@
 
 #include "calib_tool.h"
 #include "rattle/drag.h"
+#include "rattle/impact.h"
 
 #define CALIB_PI 3.14159265358979323846
 
@@ -40,7 +41,7 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
                 cp->module * 1e3, cp->pressure_angle);
     }
     fprintf(f, "  impact model %s, RMS model %s, drag %s\n",
-            p->impact_model == (int)RATTLE_IMPACT_KINEMATIC ? "kinematic" : "paper",
+            rattle_impact_model_name((uint8_t)p->impact_model),
             p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "approx",
             p->drag.mode == (int)RATTLE_DRAG_CONSTANT ? "constant" : "model");
     const char *ind = "                    "; /* continuation indent */
@@ -90,14 +91,24 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
     fprintf(f, "\n%s(at the mesh: a_w %.4f m/s^2 against A = r_bp dw_p Omega %.3f m/s^2)\n", ind,
             e.a_w, e.a_pinion);
     if (e.rattle) {
-        double rms_p = e.v_d_paper * k->omega_n * k->g;
-        double rms_k = e.v_d_kinematic * k->omega_n * k->g;
-        fprintf(f, "  impact            %s; v_d paper %.5f m/s, kinematic %.5f m/s%s\n",
-                class_name(e.klass), e.v_d_paper, e.v_d_kinematic, e.ok ? "" : " (NOT CONVERGED)");
-        fprintf(f, "  RMS acceleration  paper %.1f m/s^2, kinematic %.1f m/s^2\n", rms_p, rms_k);
+        fprintf(
+            f,
+            "  impact            %s; v_d paper %.5f m/s, kinematic %.5f m/s, rebound %.5f m/s%s\n",
+            class_name(e.klass), e.v_d_paper, e.v_d_kinematic, e.v_d_rebound,
+            e.ok ? "" : " (NOT CONVERGED)");
+        fprintf(f,
+                "  RMS acceleration  paper %.1f m/s^2, kinematic %.1f m/s^2, rebound %.1f m/s^2\n",
+                e.rms_paper, e.rms_kinematic, e.rms_rebound);
+        if (e.rms_rebound > 0.0) {
+            fprintf(f,
+                    "%spaper vs rebound (the accurate model, docs/physics.md): %+.1f %%, "
+                    "kinematic vs rebound %+.1f %%\n",
+                    ind, 100.0 * (e.rms_paper / e.rms_rebound - 1.0),
+                    100.0 * (e.rms_kinematic / e.rms_rebound - 1.0));
+        }
         fprintf(f, "%sselected (%s): %.1f m/s^2, index %.3f, %+.2f dB re %.4g m/s^2\n", ind,
-                p->impact_model == (int)RATTLE_IMPACT_KINEMATIC ? "kinematic" : "paper", e.rms,
-                e.rms / p->rms_ref, 20.0 * log10(e.rms / p->rms_ref), p->rms_ref);
+                rattle_impact_model_name((uint8_t)p->impact_model), e.rms, e.rms / p->rms_ref,
+                20.0 * log10(e.rms / p->rms_ref), p->rms_ref);
     } else {
         fprintf(f, "  impact            none: the wheel follows the pinion (RMS 0)\n");
     }

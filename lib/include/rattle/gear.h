@@ -93,6 +93,11 @@ rattle_err_t rattle_gear_check(const rattle_gear_params_t *params, rattle_diag_t
 rattle_err_t rattle_gear_coef_init(const rattle_gear_params_t *params, rattle_gear_coef_t *coef,
                                    rattle_diag_t *diag);
 
+/* zeta of a pair recovered from its coefficients, zeta = c_g (r_bw / I_w) r_bw / (2 omega_n),
+ * UQ2.30 (0.01 .. 0.2 for checked parameters; relative error below 1e-6, limited by the UQ32.32
+ * rounding of c_g). 0 for NULL or omega_n == 0. */
+uint32_t rattle_gear_zeta_q30(const rattle_gear_coef_t *c);
+
 /* The paper's g(zeta) for zeta in 1e-6 units (10000 .. 200000), UQ2.30. Out of range:
  * RATTLE_ERR_BELOW_MIN / ABOVE_MAX with *g = 0. */
 rattle_err_t rattle_gear_g_approx(uint32_t zeta_u, uint32_t *g);

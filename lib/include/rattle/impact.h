@@ -12,6 +12,11 @@
  *   single-sided: d returns to 0 first (drive flank hit), v_d = -V u there.
  * Paper model (Eq. 19, triangle reading): v_d = sqrt(4 b (A - a_w)) = V sqrt(2 beta eps); its
  * class is still taken from the kinematics.
+ * Rebound model: v_d = the kinematic v_d times ratio(rho, beta, zeta) = u_rebound / u_kinematic,
+ * where u_rebound is the mean dominant impact speed of the steady orbit of the impact oscillator
+ * with restitution e(zeta) (docs/physics.md), trilinear in tables generated on the host
+ * (impact_rebound_table.h); the RMS then carries the window factor W of
+ * rattle_impact_window(). The class stays the kinematic one.
  *
  * The kinematic solver (impact_kinematic.c) is closed-form in the number of excitation cycles and
  * uses Newton (Halley for the lead) iterations safeguarded by bisection (at most
@@ -67,6 +72,7 @@ typedef struct rattle_impact_in {
     rattle_uq32_t omega;        /* Omega = n_o omega_m, rad/s */
     rattle_uq32_t a_w;          /* drag deceleration r_bw T_drag / I_w, m/s^2 */
     rattle_uq32_t backlash_q64; /* b in m, UQ0.64 (rattle_gear_coef_t.backlash_q64) */
+    uint32_t zeta_q30;          /* zeta, UQ2.30 (rebound model only; rattle_gear_zeta_q30()) */
 } rattle_impact_in_t;
 
 /* Result of one impact evaluation. */
@@ -75,17 +81,55 @@ typedef struct rattle_impact {
     uint8_t klass;  /* rattle_impact_class_t */
     uint8_t regime; /* as rattle_impact_nd_t (0 without rattle) */
     uint8_t reserved;
-    uint32_t cycle;         /* as rattle_impact_nd_t */
-    rattle_uq32_t a_pinion; /* A = V Omega, m/s^2, UQ32.32 (saturated) */
-    rattle_uq32_t v_d;      /* impact speed, m/s, UQ32.32 (0 without rattle) */
-    rattle_log2_t log2_v_d; /* log2(v_d / (m/s)), Q7.24 (INT32_MIN without rattle) */
+    uint32_t cycle;           /* as rattle_impact_nd_t */
+    rattle_uq32_t a_pinion;   /* A = V Omega, m/s^2, UQ32.32 (saturated) */
+    rattle_uq32_t v_d;        /* impact speed, m/s, UQ32.32 (0 without rattle) */
+    rattle_log2_t log2_v_d;   /* log2(v_d / (m/s)), Q7.24 (INT32_MIN without rattle) */
+    rattle_log2_t log2_ratio; /* rebound model: log2(v_d / v_d kinematic), Q7.24 (else 0) */
+    int16_t press; /* rebound model: F / A pressing into the flank at the impact, Q1.14 (else 0) */
+    int16_t side;  /* rebound model: mean flank sign, Q1.14 (+1 coast, -1 drive; else 0) */
 } rattle_impact_t;
+
+/* Rebound corrections at one point (rattle_impact_rebound_lookup). */
+typedef struct rattle_impact_rebound {
+    rattle_log2_t log2_ratio; /* log2(u_rebound / u_kinematic), Q7.24: about -1.6 .. +2 */
+    int16_t press;            /* F / A at the dominant impact, Q1.14 (-2 .. 2) */
+    int16_t side;             /* mean flank sign, Q1.14 (-1 .. 1) */
+} rattle_impact_rebound_t;
+
+/* Table lookup of the rebound corrections for eps = 1 - rho (UQ2.62, 0 < eps <= 1), beta
+ * (UQ24.40, > 0; clamped to the grid 2^-10 .. 16) and zeta (UQ2.30, clamped to 0.01 .. 0.2).
+ * Returns RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (out zeroed). */
+rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, uint32_t zeta_q30,
+                                          rattle_impact_rebound_t *out);
+
+/* Inputs of the impact window factor. */
+typedef struct rattle_impact_window_in {
+    uint32_t zeta_q30;      /* zeta, UQ2.30 (clamped to 0.01 .. 0.2) */
+    rattle_log2_t log2_v_d; /* log2(v_d / (m/s)), Q7.24 */
+    rattle_uq32_t omega_n;  /* natural frequency, rad/s, UQ32.32 (> 0) */
+    rattle_uq32_t a_pinion; /* A = V Omega, m/s^2, UQ32.32 (> 0) */
+    rattle_uq32_t a_w;      /* drag deceleration, m/s^2, UQ32.32 */
+    int16_t press;          /* F / A, Q1.14 (rattle_impact_t.press) */
+    int16_t side;           /* flank sign, Q1.14 (rattle_impact_t.side) */
+} rattle_impact_window_in_t;
+
+/* log2 W (Q7.24) of the impact window with the forced motion superposed:
+ *   W^2 = 1 + 2 q c1 + q^2 c2 + 2 w c0 + 2 q w c3 + w^2 c4, q = press A / (v_d omega_n),
+ *   w = side a_w / (v_d omega_n) (each clamped to +-8), c_i(zeta) interpolated in Q3.28,
+ *   W^2 in Q4.28 clamped at 2^-20; RMS = v_d omega_n g_exact(zeta) W. Returns RATTLE_OK,
+ *   RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (A or omega_n zero; *log2_w = 0). */
+rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_log2_t *log2_w);
 
 /* Evaluate the flag, the class and v_d by `model` (rattle_impact_model_t). Returns RATTLE_OK,
  * RATTLE_ERR_NULL, RATTLE_ERR_ABOVE_MAX (model), RATTLE_ERR_OVERFLOW (A does not fit UQ32.32),
  * or the solver's error; on error out->v_d = 0, out->klass = NONE and only out->rattle is
  * meaningful if the flag itself was computed (A fitted). */
 rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out);
+
+/* Name of an impact model for readouts and reports: "paper", "kinematic", "rebound", or "?"
+ * for a value outside rattle_impact_model_t. */
+const char *rattle_impact_model_name(uint8_t model);
 
 #ifdef __cplusplus
 }

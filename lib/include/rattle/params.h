@@ -23,8 +23,10 @@ typedef enum rattle_drag_mode {
 
 /* How the impact speed v_d is computed. */
 typedef enum rattle_impact_model {
-    RATTLE_IMPACT_PAPER = 0,    /* Eq. 19 triangle reading: v_d = sqrt(4 b (A - a_w)) */
-    RATTLE_IMPACT_KINEMATIC = 1 /* exact free-flight kinematics (physics.md) */
+    RATTLE_IMPACT_PAPER = 0,     /* Eq. 19 triangle reading: v_d = sqrt(4 b (A - a_w)) */
+    RATTLE_IMPACT_KINEMATIC = 1, /* exact free-flight kinematics (physics.md) */
+    RATTLE_IMPACT_REBOUND = 2    /* kinematics corrected to the steady rebound orbit, impact window
+                                    with the pinion's forced motion (physics.md; the default) */
 } rattle_impact_model_t;
 
 /* How the first-half-period RMS factor is computed from zeta. */

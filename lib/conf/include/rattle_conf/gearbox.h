@@ -71,7 +71,7 @@ typedef struct rattle_conf_pair {
     double pinion_ratio;   /* pinion speed / measured shaft speed (default 1) */
     double rms_ref;        /* RMS_ref, m/s^2 */
     double inertia_p;      /* equivalent pinion inertia I_p, kg m^2 (default 6 I_w; sim only) */
-    int impact_model;      /* rattle_impact_model_t (default paper) */
+    int impact_model;      /* rattle_impact_model_t (default rebound) */
     int rms_model;         /* rattle_rms_model_t (default approx) */
     int drag_mode;         /* rattle_drag_mode_t (required) */
     double drag_torque;    /* constant drag, N m (constant mode) */

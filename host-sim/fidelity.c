@@ -1,0 +1,409 @@
+/* rattle-sim fidelity: the library's severity against the simulated truth over random operating
+ * points of the envelope (docs/physics.md, "Fidelity"). Each point is simulated with the pair
+ * simulator (pair.h, truth.h: kinematic drive of one order, constant drag) and evaluated with the
+ * library through the daemon's per-pair path (rattle_gear_coef_init + rattle_report_update,
+ * lib_models.c) for the rebound model (the default) and the paper model. Points are split over
+ * --jobs forked workers. Prints the error distributions of the RMS, of v_d and of RMS / v_d
+ * separately, the class agreement on steady points, and with --check asserts bounds on the
+ * rebound model. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "lib_models.h"
+#include "plant_setup.h"
+#include "sensor.h"
+#include "truth.h"
+
+#define FID_PI     3.14159265358979323846
+#define FID_MODELS 2 /* [0] rebound (default), [1] paper */
+
+typedef struct fid_point {
+    double b, k, iw, zeta, wm, dw, torque, order;
+} fid_point_t;
+
+typedef struct fid_result {
+    fid_point_t pt;
+    double rms_sim, vd_sim, vd_cv;
+    int cls_sim, stable;
+    double rms[FID_MODELS], vd[FID_MODELS];
+    int cls[FID_MODELS];
+    int ok;
+} fid_result_t;
+
+static double log_uniform(sim_rng_t *r, double lo, double hi)
+{
+    return exp(log(lo) + sim_rng_uniform(r) * (log(hi) - log(lo)));
+}
+
+/* Draw the points: half backlash, k, I_w, drag log-uniform; zeta, omega_m, dw uniform; the order
+ * uniform over 1.5, 2, ..., 6 (the monitor takes half-integer orders); rattling points only
+ * (A > a_w with the pair's base radii). Returns the number of draws rejected as non-rattling. */
+static unsigned long fid_draw(const sim_pair_cfg_t *base, unsigned long seed, unsigned n,
+                              fid_point_t *pts)
+{
+    sim_rng_t r;
+    sim_rng_seed(&r, seed);
+    unsigned long rejected = 0;
+    for (unsigned i = 0; i < n;) {
+        fid_point_t p;
+        p.b = log_uniform(&r, 20e-6, 200e-6);
+        p.k = log_uniform(&r, 5e7, 5e8);
+        p.iw = log_uniform(&r, 0.3e-3, 5e-3);
+        p.zeta = 0.01 + 0.19 * sim_rng_uniform(&r);
+        p.wm = 60.0 + 90.0 * sim_rng_uniform(&r);
+        p.dw = 3.0 + 27.0 * sim_rng_uniform(&r);
+        p.torque = log_uniform(&r, 0.01, 0.3);
+        p.order = 1.5 + 0.5 * floor(10.0 * sim_rng_uniform(&r));
+        double a = base->rb_pinion * base->pinion_ratio * p.dw * p.order * p.wm;
+        double aw = base->rb_wheel * p.torque / p.iw;
+        if (a > aw) {
+            pts[i++] = p;
+        } else {
+            rejected++;
+        }
+    }
+    return rejected;
+}
+
+static void fid_eval(sim_plant_t *pl, const fid_point_t *p, double settle, double periods,
+                     fid_result_t *out)
+{
+    memset(out, 0, sizeof(*out));
+    out->pt = *p;
+    sim_pair_cfg_t c = pl->cfg[0];
+    c.half_backlash = p->b;
+    c.stiffness = p->k;
+    c.inertia_w = p->iw;
+    c.zeta = p->zeta;
+    c.drag = NULL;
+    c.drag_ctx = NULL;
+    c.drag_torque = p->torque;
+    c.damping_always = false;
+    pl->drive.omega_m = p->wm;
+    pl->drive.n = 1;
+    pl->drive.order[0] = p->order;
+    pl->drive.amp[0] = p->dw;
+    pl->drive.phase[0] = 0.0;
+    pl->drive.prof_t = NULL;
+    pl->drive.prof_n = 0;
+    sim_pair_t sp;
+    if (!sim_pair_init(&sp, &c, &pl->drive, NULL, 0.0)) {
+        return;
+    }
+    double T = 2.0 * FID_PI / (p->order * p->wm);
+    sim_run_opts_t o;
+    memset(&o, 0, sizeof o);
+    o.t_steady = settle * T;
+    o.t_end = (settle + periods) * T;
+    sim_truth_t tr;
+    if (!sim_run_pair(&sp, &o, &tr)) {
+        return;
+    }
+    out->rms_sim = tr.rms_first;
+    out->vd_sim = tr.vd_mean;
+    out->vd_cv = tr.vd_cv;
+    out->cls_sim = tr.regime;
+    out->stable = tr.stable;
+    static const int models[FID_MODELS] = {RATTLE_IMPACT_REBOUND, RATTLE_IMPACT_PAPER};
+    char err[256];
+    for (int m = 0; m < FID_MODELS; m++) {
+        sim_lib_eval_t le;
+        if (!sim_lib_eval(pl, 0, &c, p->wm, p->dw, models[m], &le, err, sizeof err)) {
+            fprintf(stderr, "rattle-sim fidelity: %s\n", err);
+            return;
+        }
+        out->rms[m] = le.rms;
+        out->vd[m] = le.v_d;
+        out->cls[m] = le.cls;
+    }
+    out->ok = 1;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a;
+    double y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+typedef struct fid_dist {
+    double median, p90, p99, max, within10, within20;
+} fid_dist_t;
+
+/* Distribution of |e| over n values (sorted in place). */
+static fid_dist_t fid_stats(double *e, unsigned n)
+{
+    fid_dist_t d = {0, 0, 0, 0, 0, 0};
+    if (n == 0) {
+        return d;
+    }
+    unsigned w10 = 0;
+    unsigned w20 = 0;
+    for (unsigned i = 0; i < n; i++) {
+        e[i] = fabs(e[i]);
+        w10 += e[i] <= 0.10;
+        w20 += e[i] <= 0.20;
+    }
+    qsort(e, n, sizeof(double), cmp_double);
+    d.median = e[n / 2];
+    d.p90 = e[(unsigned)(0.90 * (n - 1) + 0.5)];
+    d.p99 = e[(unsigned)(0.99 * (n - 1) + 0.5)];
+    d.max = e[n - 1];
+    d.within10 = (double)w10 / n;
+    d.within20 = (double)w20 / n;
+    return d;
+}
+
+static void fid_print(const char *what, fid_dist_t d)
+{
+    printf("  %-28s median %5.1f %%  p90 %5.1f %%  p99 %5.1f %%  max %5.1f %%  within 10 %% "
+           "%5.1f %%  within 20 %% %5.1f %%\n",
+           what, 100 * d.median, 100 * d.p90, 100 * d.p99, 100 * d.max, 100 * d.within10,
+           100 * d.within20);
+}
+
+static int fid_run_workers(sim_plant_t *pl, const fid_point_t *pts, unsigned n, unsigned jobs,
+                           double settle, double periods, fid_result_t *res)
+{
+    int fds[64][2];
+    pid_t pids[64];
+    for (unsigned j = 0; j < jobs; j++) {
+        if (pipe(fds[j]) != 0) {
+            perror("rattle-sim fidelity: pipe");
+            return 1;
+        }
+        pids[j] = fork();
+        if (pids[j] < 0) {
+            perror("rattle-sim fidelity: fork");
+            return 1;
+        }
+        if (pids[j] == 0) {
+            close(fds[j][0]);
+            for (unsigned i = j; i < n; i += jobs) {
+                fid_result_t r;
+                fid_eval(pl, &pts[i], settle, periods, &r);
+                if (write(fds[j][1], &r, sizeof r) != (ssize_t)sizeof r) {
+                    _exit(1);
+                }
+            }
+            _exit(0);
+        }
+        close(fds[j][1]);
+    }
+    int rc = 0;
+    for (unsigned j = 0; j < jobs; j++) {
+        for (unsigned i = j; i < n; i += jobs) {
+            size_t got = 0;
+            char *dst = (char *)&res[i];
+            while (got < sizeof res[i]) {
+                ssize_t k = read(fds[j][0], dst + got, sizeof res[i] - got);
+                if (k <= 0) {
+                    fprintf(stderr, "rattle-sim fidelity: worker %u stopped early\n", j);
+                    rc = 1;
+                    break;
+                }
+                got += (size_t)k;
+            }
+            if (rc != 0) {
+                break;
+            }
+        }
+        close(fds[j][0]);
+        int st = 0;
+        waitpid(pids[j], &st, 0);
+        if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+            rc = 1;
+        }
+    }
+    return rc;
+}
+
+static bool parse_num(const char *opt, const char *v, double lo, double hi, double *out)
+{
+    char *end;
+    double x = strtod(v, &end);
+    if (*end != '\0' || !(x >= lo && x <= hi)) {
+        fprintf(stderr, "rattle-sim fidelity: %s: a number in [%g, %g] expected, got '%s'\n", opt,
+                lo, hi, v);
+        return false;
+    }
+    *out = x;
+    return true;
+}
+
+int sim_cmd_fidelity(int argc, char **argv)
+{
+    double points = 200, seed = 1, jobs = 2, settle = 10, periods = 20;
+    double min_within10 = -1.0, max_err = -1.0, min_class = -1.0;
+    const char *csv = NULL;
+    for (int i = 0; i < argc; ++i) {
+        const char *a = argv[i];
+        bool ok = true;
+        if (i + 1 >= argc && strncmp(a, "--", 2) == 0) {
+            fprintf(stderr, "rattle-sim fidelity: %s needs a value\n", a);
+            return 2;
+        }
+        if (strcmp(a, "--points") == 0) {
+            ok = parse_num(a, argv[++i], 1, 100000, &points);
+        } else if (strcmp(a, "--seed") == 0) {
+            ok = parse_num(a, argv[++i], 0, 4294967295.0, &seed);
+        } else if (strcmp(a, "--jobs") == 0) {
+            ok = parse_num(a, argv[++i], 1, 64, &jobs);
+        } else if (strcmp(a, "--settle") == 0) {
+            ok = parse_num(a, argv[++i], 1, 100000, &settle);
+        } else if (strcmp(a, "--periods") == 0) {
+            ok = parse_num(a, argv[++i], 1, 100000, &periods);
+        } else if (strcmp(a, "--min-within10") == 0) {
+            ok = parse_num(a, argv[++i], 0, 1, &min_within10);
+        } else if (strcmp(a, "--max-error") == 0) {
+            ok = parse_num(a, argv[++i], 0, 100, &max_err);
+        } else if (strcmp(a, "--min-class") == 0) {
+            ok = parse_num(a, argv[++i], 0, 1, &min_class);
+        } else if (strcmp(a, "--csv") == 0) {
+            csv = argv[++i];
+        } else {
+            fprintf(stderr, "rattle-sim fidelity: unexpected argument '%s'\n", a);
+            return 2;
+        }
+        if (!ok) {
+            return 2;
+        }
+    }
+    if (!sim_lib_have_monitor()) {
+        fprintf(stderr, "rattle-sim fidelity: the library's per-pair path is not built\n");
+        return 2;
+    }
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    if (pl == NULL) {
+        return 1;
+    }
+    if (!sim_plant_load(sim_default_scenario(), pl, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        free(pl);
+        return 2;
+    }
+    unsigned n = (unsigned)points;
+    fid_point_t *pts = calloc(n, sizeof *pts);
+    fid_result_t *res = calloc(n, sizeof *res);
+    double *e = calloc(n, sizeof *e);
+    int rc = (pts == NULL || res == NULL || e == NULL) ? 1 : 0;
+    unsigned long rejected = 0;
+    if (rc == 0) {
+        rejected = fid_draw(&pl->cfg[0], (unsigned long)seed, n, pts);
+        rc = fid_run_workers(pl, pts, n, (unsigned)jobs, settle, periods, res);
+    }
+    if (rc == 0) {
+        printf("fidelity: %u rattling operating points (seed %lu, %lu non-rattling draws "
+               "skipped), %g settling + %g measured excitation periods each, %u jobs\n",
+               n, (unsigned long)seed, rejected, settle, periods, (unsigned)jobs);
+        printf("envelope: b 20-200 um, k_g 5e7-5e8 N/m, I_w 0.3e-3-5e-3 kg m^2 (log-uniform), "
+               "zeta 0.01-0.2, omega_m 60-150 rad/s, dw 3-30 rad/s, constant drag 0.01-0.3 N m "
+               "(log-uniform), order 1.5-6 (steps of 0.5); Table 1 radii\n");
+        printf("library: %s; error = model / simulated - 1 of the first-impact-window RMS\n",
+               sim_lib_models_source());
+        unsigned bad = 0;
+        for (unsigned i = 0; i < n; i++) {
+            bad += !res[i].ok || !(res[i].rms_sim > 0.0);
+        }
+        if (bad > 0) {
+            printf("  %u point(s) without a simulated impact or a library value\n", bad);
+        }
+        static const char *names[FID_MODELS] = {"rebound (default)", "paper"};
+        fid_dist_t rms_d[FID_MODELS];
+        unsigned steady = 0;
+        unsigned agree[FID_MODELS] = {0, 0};
+        for (unsigned i = 0; i < n; i++) {
+            if (res[i].ok && res[i].stable) {
+                steady++;
+                for (int m = 0; m < FID_MODELS; m++) {
+                    agree[m] += res[i].cls[m] == res[i].cls_sim;
+                }
+            }
+        }
+        for (int m = 0; m < FID_MODELS; m++) {
+            printf("%s model:\n", names[m]);
+            char label[64];
+            for (int part = 0; part < 3; part++) {
+                unsigned k = 0;
+                for (unsigned i = 0; i < n; i++) {
+                    const fid_result_t *r = &res[i];
+                    if (!r->ok || !(r->rms_sim > 0.0) || !(r->vd_sim > 0.0) || !(r->vd[m] > 0.0)) {
+                        continue;
+                    }
+                    double x = r->rms[m] / r->rms_sim - 1.0;
+                    if (part == 1) {
+                        x = r->vd[m] / r->vd_sim - 1.0;
+                    } else if (part == 2) {
+                        x = (r->rms[m] / r->vd[m]) / (r->rms_sim / r->vd_sim) - 1.0;
+                    }
+                    e[k++] = x;
+                }
+                snprintf(label, sizeof label, "%s (%u)",
+                         part == 0 ? "RMS" : (part == 1 ? "v_d" : "RMS / v_d"), k);
+                fid_dist_t d = fid_stats(e, k);
+                if (part == 0) {
+                    rms_d[m] = d;
+                }
+                fid_print(label, d);
+            }
+            printf("  class agreement on %u steady points: %u (%.1f %%)\n", steady, agree[m],
+                   steady ? 100.0 * agree[m] / steady : 0.0);
+        }
+        if (csv != NULL) {
+            FILE *f = fopen(csv, "w");
+            if (f == NULL) {
+                fprintf(stderr, "rattle-sim fidelity: cannot create %s\n", csv);
+                rc = 1;
+            } else {
+                fprintf(f, "b,k,iw,zeta,omega_m,dw,drag,order,rms_sim,vd_sim,vd_cv,class_sim,"
+                           "stable,rms_rebound,vd_rebound,class_rebound,rms_paper,vd_paper,"
+                           "class_paper\n");
+                for (unsigned i = 0; i < n; i++) {
+                    const fid_result_t *r = &res[i];
+                    fprintf(f,
+                            "%.6g,%.6g,%.6g,%.5f,%.4f,%.4f,%.5f,%.1f,%.6g,%.6g,%.4f,%d,%d,"
+                            "%.6g,%.6g,%d,%.6g,%.6g,%d\n",
+                            r->pt.b, r->pt.k, r->pt.iw, r->pt.zeta, r->pt.wm, r->pt.dw,
+                            r->pt.torque, r->pt.order, r->rms_sim, r->vd_sim, r->vd_cv, r->cls_sim,
+                            r->stable, r->rms[0], r->vd[0], r->cls[0], r->rms[1], r->vd[1],
+                            r->cls[1]);
+                }
+                fclose(f);
+            }
+        }
+        if (bad > 0 && (min_within10 >= 0 || max_err >= 0)) {
+            printf("FAIL: %u point(s) could not be evaluated\n", bad);
+            rc = 1;
+        }
+        if (min_within10 >= 0 && rms_d[0].within10 < min_within10) {
+            printf("FAIL: rebound within 10 %% on %.1f %% of the points, below %.1f %%\n",
+                   100 * rms_d[0].within10, 100 * min_within10);
+            rc = 1;
+        }
+        if (max_err >= 0 && rms_d[0].max > max_err) {
+            printf("FAIL: rebound largest error %.1f %% above %.1f %%\n", 100 * rms_d[0].max,
+                   100 * max_err);
+            rc = 1;
+        }
+        if (min_class >= 0 && steady > 0 && (double)agree[0] / steady < min_class) {
+            printf("FAIL: rebound class agreement %.1f %% below %.1f %%\n",
+                   100.0 * agree[0] / steady, 100 * min_class);
+            rc = 1;
+        }
+        if (rc == 0 && (min_within10 >= 0 || max_err >= 0 || min_class >= 0)) {
+            printf("PASS\n");
+        }
+    }
+    free(pts);
+    free(res);
+    free(e);
+    sim_plant_free(pl);
+    free(pl);
+    return rc;
+}

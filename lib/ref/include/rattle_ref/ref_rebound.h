@@ -1,0 +1,72 @@
+/* Double-precision rebound model (the physics of RATTLE_IMPACT_REBOUND, docs/physics.md).
+ *
+ * Impact speed: the steady orbit of the impact oscillator x'' = sin(phi) - rho on the backlash
+ * [0, beta] (lead of the wheel in units of V / Omega, phase phi = Omega t, rho = a_w / A,
+ * beta = 2 b Omega / V), each contact replaced by an instantaneous rebound with restitution
+ * e = exp(-pi zeta / sqrt(1 - zeta^2)) (the speed after the damped half-oscillation), sticking on a
+ * flank while the relative acceleration presses the wheel into it. The dominant impact of each
+ * excitation period (largest speed, as rattle-sim's truth) is averaged over the measured periods.
+ *
+ * Window: the RMS of the wheel acceleration over [0, pi/omega_d] after an impact of speed v_d with
+ * the relative acceleration F (pressing the wheel into the flank) and the drag a_w superposed:
+ *   RMS = v_d omega_n g_exact(zeta) W,
+ *   W^2 = 1 + 2 q c1 + q^2 c2 + 2 w c0 + 2 q w c3 + w^2 c4,  q = F / (v_d omega_n),
+ *   w = s a_w / (v_d omega_n) (s = +1 coast flank, -1 drive flank), c_i functions of zeta only.
+ * Host only. */
+#ifndef RATTLE_REF_REBOUND_H
+#define RATTLE_REF_REBOUND_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Result of the dimensionless rebound orbit. */
+typedef struct rattle_ref_rebound_nd {
+    double u;      /* mean dominant impact speed / V */
+    double f;      /* mean relative acceleration pressing into the flank at the dominant impact / A
+                      (sin(phi) - rho on the coast flank, rho - sin(phi) on the drive flank) */
+    double side;   /* mean flank sign of the dominant impacts: +1 coast, -1 drive */
+    double cv;     /* coefficient of variation of the dominant speeds over the measured periods */
+    int klass;     /* rattle_impact_class_t majority of the measured periods (0 none) */
+    long n_impact; /* impacts computed */
+    int ok;        /* 1 if the orbit was followed to the end (no step guard hit) */
+} rattle_ref_rebound_nd_t;
+
+/* Orbit for 0 <= rho < 1, beta > 0, 0 < e < 1: settle periods, then periods measured
+ * (1 .. 100000 each). */
+void rattle_ref_rebound_nd(double rho, double beta, double e, int settle, int periods,
+                           rattle_ref_rebound_nd_t *out);
+
+/* Restitution of the contact e(zeta) = exp(-pi zeta / sqrt(1 - zeta^2)), 0 <= zeta < 1. */
+double rattle_ref_restitution(double zeta);
+
+/* Window coefficients c[0..4] of W^2 above for zeta in (0, 1) (Gauss-Legendre quadrature,
+ * relative error < 1e-12). */
+void rattle_ref_window_coef(double zeta, double c[5]);
+
+/* W for zeta, q and w as above (W^2 clamped at 1e-6: only for |q|, |w| >> 1). */
+double rattle_ref_window_factor(double zeta, double q, double w);
+
+/* Defaults of the orbit used by the table and by rattle_ref_rebound_eval. */
+#define RATTLE_REF_REBOUND_SETTLE  20
+#define RATTLE_REF_REBOUND_PERIODS 60
+
+/* Full double model in SI: V (m/s), Omega (rad/s), a_w (m/s^2), b (m), zeta, omega_n (rad/s).
+ * v_d in m/s, rms in m/s^2 (0 without rattle), klass the kinematic class (rattle/impact.h). */
+typedef struct rattle_ref_rebound {
+    int rattle;
+    int klass;
+    double v_d;
+    double rms;
+    double q; /* F / (v_d omega_n) */
+    double w; /* s a_w / (v_d omega_n) */
+} rattle_ref_rebound_t;
+
+void rattle_ref_rebound_eval(double v_amp, double omega, double a_w, double b, double zeta,
+                             double omega_n, rattle_ref_rebound_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_REF_REBOUND_H */

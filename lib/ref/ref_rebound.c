@@ -1,0 +1,323 @@
+/* Double-precision rebound model: impact-oscillator orbit and impact window (ref_rebound.h). */
+#include "rattle_ref/ref_rebound.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "rattle/impact.h"
+#include "rattle_ref/ref_impact.h"
+
+#define RB_PI       3.14159265358979323846
+#define RB_2PI      (2.0 * RB_PI)
+#define RB_STEP     0.05 /* longest flight step, rad of phase */
+#define RB_STICK    1e-9 /* rebound speed (units of V, relative to 1 + sqrt(beta)) that sticks */
+#define RB_GUARD    4000000L /* impacts + releases per orbit */
+#define RB_GL_PIECE 64       /* quadrature pieces of the window */
+
+/* h - sin h and 1 - cos h - h^2/2 without cancellation. */
+static double rb_s(double h)
+{
+    if (h < 1.0) {
+        double z = h * h;
+        double t = h * z / 6.0;
+        double s = 0.0;
+        for (int n = 0; n < 12; n++) {
+            s += t;
+            t *= -z / (double)((2 * n + 4) * (2 * n + 5));
+        }
+        return s;
+    }
+    return h - sin(h);
+}
+
+static double rb_c(double h)
+{
+    if (h < 1.0) {
+        double z = h * h;
+        double t = -z * z / 24.0;
+        double s = 0.0;
+        for (int n = 0; n < 12; n++) {
+            s += t;
+            t *= -z / (double)((2 * n + 5) * (2 * n + 6));
+        }
+        return s;
+    }
+    return 1.0 - cos(h) - 0.5 * h * h;
+}
+
+typedef struct rb_flight {
+    double x0, u0, p0, rho, beta;
+} rb_flight_t;
+
+static double rb_x(const rb_flight_t *f, double h)
+{
+    double a0 = sin(f->p0) - f->rho;
+    return f->x0 + f->u0 * h + 0.5 * a0 * h * h + cos(f->p0) * rb_s(h) + sin(f->p0) * rb_c(h);
+}
+
+static double rb_u(const rb_flight_t *f, double h)
+{
+    double a0 = sin(f->p0) - f->rho;
+    return f->u0 + a0 * h + cos(f->p0) * (rb_c(h) + 0.5 * h * h) - sin(f->p0) * rb_s(h);
+}
+
+/* Bisection for the crossing of the flank `side` (1 drive x = 0, 2 coast x = beta) in [lo, hi]. */
+static double rb_refine(const rb_flight_t *f, int side, double lo, double hi)
+{
+    for (int i = 0; i < 200 && hi - lo > 1e-15 * (1.0 + hi); i++) {
+        double m = 0.5 * (lo + hi);
+        double x = rb_x(f, m);
+        int out = (side == 1) ? (x <= 0.0) : (x >= f->beta);
+        if (out) {
+            hi = m;
+        } else {
+            lo = m;
+        }
+    }
+    return hi;
+}
+
+/* First h in (0, hmax] where the lead leaves [0, beta]: 0 none, 1 drive, 2 coast. Steps of at most
+ * RB_STEP, shortened to 3 |u| / |a| when the acceleration turns the motion back, and every
+ * extremum of the lead inside a step checked, so no return to a flank is missed. */
+static int rb_next_hit(const rb_flight_t *f, double hmax, double *hit)
+{
+    double h = 0.0;
+    double ua = f->u0;
+    while (h < hmax) {
+        double a = sin(f->p0 + h) - f->rho;
+        double step = RB_STEP;
+        if (ua * a < 0.0) {
+            step = fmax(fmin(step, 3.0 * fabs(ua) / fabs(a)), 1e-14);
+        }
+        double hb = fmin(h + step, hmax);
+        double xb = rb_x(f, hb);
+        double ub = rb_u(f, hb);
+        int side = (xb <= 0.0) ? 1 : ((xb >= f->beta) ? 2 : 0);
+        double hi = hb;
+        if (side == 0 && ua != 0.0 && ((ua > 0.0) != (ub > 0.0))) {
+            double l = h;
+            double r = hb;
+            for (int i = 0; i < 100; i++) {
+                double m = 0.5 * (l + r);
+                if ((rb_u(f, m) > 0.0) == (ua > 0.0)) {
+                    l = m;
+                } else {
+                    r = m;
+                }
+            }
+            double xe = rb_x(f, l);
+            side = (xe <= 0.0) ? 1 : ((xe >= f->beta) ? 2 : 0);
+            hi = l;
+        }
+        if (side != 0) {
+            *hit = rb_refine(f, side, h, hi);
+            return side;
+        }
+        h = hb;
+        ua = ub;
+    }
+    *hit = hmax;
+    return 0;
+}
+
+/* Phase >= phi at which a wheel stuck on the flank (mode +1 drive, -1 coast) separates. */
+static double rb_release(double phi, int mode, double rho)
+{
+    double ps = asin(rho);
+    double base = floor(phi / RB_2PI) * RB_2PI;
+    double a = sin(phi) - rho;
+    if ((mode > 0 && a > 0.0) || (mode < 0 && a < 0.0)) {
+        return phi;
+    }
+    double c = base + ((mode > 0) ? ps : RB_PI - ps);
+    return (c <= phi) ? c + RB_2PI : c;
+}
+
+typedef struct rb_stats {
+    int settle;
+    long kcur;
+    double vmax, fmax_, smax;
+    int flank[2];
+    double s_u, s_u2, s_f, s_side;
+    long n, cls[3];
+} rb_stats_t;
+
+static void rb_close_periods(rb_stats_t *st, long k)
+{
+    for (long kk = st->kcur; kk < k; kk++) {
+        if (kk < st->settle) {
+            /* transient */
+        } else if (kk == st->kcur && st->vmax > 0.0) {
+            st->s_u += st->vmax;
+            st->s_u2 += st->vmax * st->vmax;
+            st->s_f += st->fmax_;
+            st->s_side += st->smax;
+            st->n++;
+            st->cls[(st->flank[0] && st->flank[1]) ? 2 : 1]++;
+        } else {
+            st->cls[0]++;
+        }
+        st->vmax = 0.0;
+        st->flank[0] = 0;
+        st->flank[1] = 0;
+    }
+    st->kcur = k;
+}
+
+void rattle_ref_rebound_nd(double rho, double beta, double e, int settle, int periods,
+                           rattle_ref_rebound_nd_t *out)
+{
+    memset(out, 0, sizeof(*out));
+    rb_stats_t st;
+    memset(&st, 0, sizeof(st));
+    st.settle = settle;
+    const double pend = RB_2PI * (double)(settle + periods);
+    double phi = 0.0;
+    double x = 0.0;
+    double u = 0.0;
+    int mode = 1; /* resting on the drive flank */
+    long guard = 0;
+    while (phi < pend && guard < RB_GUARD) {
+        guard++;
+        if (mode != 0) {
+            phi = rb_release(phi, mode, rho);
+            x = (mode > 0) ? 0.0 : beta;
+            u = 0.0;
+            mode = 0;
+            if (phi >= pend) {
+                break;
+            }
+        }
+        rb_flight_t f = {x, u, phi, rho, beta};
+        double h;
+        int side = rb_next_hit(&f, pend - phi, &h);
+        if (side == 0) {
+            phi = pend;
+            break;
+        }
+        double ui = rb_u(&f, h);
+        phi += h;
+        x = (side == 1) ? 0.0 : beta;
+        double vin = fabs(ui);
+        out->n_impact++;
+        rb_close_periods(&st, (long)floor(phi / RB_2PI));
+        double a = sin(phi) - rho;
+        double press = (side == 2) ? a : -a;
+        if (vin > st.vmax) {
+            st.vmax = vin;
+            st.fmax_ = press;
+            st.smax = (side == 2) ? 1.0 : -1.0;
+        }
+        st.flank[side - 1] = 1;
+        if (press > 0.0 && vin * e < RB_STICK * (1.0 + sqrt(beta))) {
+            mode = (side == 1) ? 1 : -1;
+            continue;
+        }
+        u = -ui * e;
+    }
+    rb_close_periods(&st, (long)floor(pend / RB_2PI));
+    out->ok = guard < RB_GUARD;
+    double n = (double)st.n;
+    if (st.n > 0) {
+        out->u = st.s_u / n;
+        out->f = st.s_f / n;
+        out->side = st.s_side / n;
+        out->cv = (st.n > 1) ? sqrt(fmax(0.0, st.s_u2 / n - out->u * out->u)) / out->u : 0.0;
+    }
+    int best = 0;
+    for (int c = 1; c < 3; c++) {
+        if (st.cls[c] > st.cls[best]) {
+            best = c;
+        }
+    }
+    out->klass = best;
+}
+
+double rattle_ref_restitution(double zeta)
+{
+    return exp(-RB_PI * zeta / sqrt(1.0 - zeta * zeta));
+}
+
+/* Integrands at s = omega_d tau: h1 (homogeneous, per v_d omega_n) and 1 - h2 (step response). */
+static void rb_window_terms(double zeta, double s, double *h1, double *r2)
+{
+    double sq = sqrt(1.0 - zeta * zeta);
+    double ex = exp(-zeta / sq * s);
+    double sn = sin(s);
+    double cs = cos(s);
+    *h1 = ex * ((1.0 - 2.0 * zeta * zeta) / sq * sn + 2.0 * zeta * cs);
+    *r2 = 1.0 - ex * (cs - zeta / sq * sn);
+}
+
+void rattle_ref_window_coef(double zeta, double c[5])
+{
+    static const double gx[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
+                                 0.9061798459386640};
+    static const double gw[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
+                                 0.2369268850560399, 0.2369268850560399};
+    double i00 = 0.0;
+    double i0 = 0.0;
+    double i1 = 0.0;
+    double i2 = 0.0;
+    double i3 = 0.0;
+    const double hw = RB_PI / RB_GL_PIECE;
+    for (int k = 0; k < RB_GL_PIECE; k++) {
+        double mid = ((double)k + 0.5) * hw;
+        for (int j = 0; j < 5; j++) {
+            double h1;
+            double r2;
+            rb_window_terms(zeta, mid + 0.5 * hw * gx[j], &h1, &r2);
+            double wgt = gw[j] * 0.5 * hw / RB_PI;
+            i00 += wgt * h1 * h1;
+            i0 += wgt * h1;
+            i1 += wgt * h1 * r2;
+            i2 += wgt * r2 * r2;
+            i3 += wgt * r2;
+        }
+    }
+    c[0] = i0 / i00;
+    c[1] = i1 / i00;
+    c[2] = i2 / i00;
+    c[3] = i3 / i00;
+    c[4] = 1.0 / i00;
+}
+
+double rattle_ref_window_factor(double zeta, double q, double w)
+{
+    double c[5];
+    rattle_ref_window_coef(zeta, c);
+    double w2 =
+        1.0 + 2.0 * q * c[1] + q * q * c[2] + 2.0 * w * c[0] + 2.0 * q * w * c[3] + w * w * c[4];
+    return sqrt(fmax(w2, 1e-6));
+}
+
+void rattle_ref_rebound_eval(double v_amp, double omega, double a_w, double b, double zeta,
+                             double omega_n, rattle_ref_rebound_t *out)
+{
+    memset(out, 0, sizeof(*out));
+    double a = v_amp * omega;
+    if (!(a > a_w)) {
+        return;
+    }
+    out->rattle = 1;
+    double rho = a_w / a;
+    double beta = 2.0 * b * omega / v_amp;
+    rattle_ref_impact_nd_t kin;
+    rattle_ref_impact_solve_nd(1.0 - rho, beta, &kin);
+    out->klass = kin.klass;
+    rattle_ref_rebound_nd_t nd;
+    rattle_ref_rebound_nd(rho, beta, rattle_ref_restitution(zeta), RATTLE_REF_REBOUND_SETTLE,
+                          RATTLE_REF_REBOUND_PERIODS, &nd);
+    out->v_d = nd.u * v_amp;
+    if (!(out->v_d > 0.0)) {
+        return;
+    }
+    out->q = nd.f * a / (out->v_d * omega_n);
+    out->w = nd.side * a_w / (out->v_d * omega_n);
+    double g = 0.0;
+    double c[5];
+    rattle_ref_window_coef(zeta, c);
+    g = sqrt(1.0 / c[4]);
+    out->rms = out->v_d * omega_n * g * rattle_ref_window_factor(zeta, out->q, out->w);
+}

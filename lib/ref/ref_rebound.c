@@ -310,6 +310,7 @@ void rattle_ref_rebound_eval(double v_amp, double omega, double a_w, double b, d
     rattle_ref_rebound_nd(rho, beta, rattle_ref_restitution(zeta), RATTLE_REF_REBOUND_SETTLE,
                           RATTLE_REF_REBOUND_PERIODS, &nd);
     out->v_d = nd.u * v_amp;
+    out->cv = nd.cv;
     if (!(out->v_d > 0.0)) {
         return;
     }

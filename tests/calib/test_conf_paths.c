@@ -594,7 +594,7 @@ static void test_params_conversion(void **state)
     conf.pairs[1].drag_mode = (int)RATTLE_DRAG_MODEL;
 
     /* enum values outside the library's: the library's gear check; index = pair */
-    conf.pairs[1].impact_model = 2;
+    conf.pairs[1].impact_model = 3;
     expect_params(1, RATTLE_ERR_ABOVE_MAX, RATTLE_FIELD_IMPACT_MODEL);
     conf.pairs[1].impact_model = (int)RATTLE_IMPACT_KINEMATIC;
     conf.pairs[1].rms_model = 2;

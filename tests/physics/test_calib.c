@@ -150,7 +150,7 @@ static void test_content_checks(void **state)
         rattle_field_t field;
         rattle_err_t why;
     } cases[] = {
-        {offsetof(rattle_gear_coef_t, impact_model), 1, 2u, RATTLE_FIELD_IMPACT_MODEL,
+        {offsetof(rattle_gear_coef_t, impact_model), 1, 3u, RATTLE_FIELD_IMPACT_MODEL,
          RATTLE_ERR_ABOVE_MAX},
         {offsetof(rattle_gear_coef_t, rms_ref), 4, 0u, RATTLE_FIELD_RMS_REF, RATTLE_ERR_BELOW_MIN},
         {offsetof(rattle_gear_coef_t, rb_pinion), 4, 9999u, RATTLE_FIELD_RB_PINION,

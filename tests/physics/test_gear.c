@@ -34,7 +34,7 @@ static const field_case_t cases[] = {
     {F32(pinion_ratio), RATTLE_GEAR_RATIO_MIN - 1u, RATTLE_GEAR_RATIO_MAX + 1u, 0,
      RATTLE_FIELD_PINION_RATIO},
     {F32(rms_ref), 0u, RATTLE_GEAR_RMS_REF_MAX + 1u, 0, RATTLE_FIELD_RMS_REF},
-    {F8(impact_model), 0u, 2u, 1, RATTLE_FIELD_IMPACT_MODEL},
+    {F8(impact_model), 0u, 3u, 1, RATTLE_FIELD_IMPACT_MODEL},
     {F8(rms_model), 0u, 2u, 1, RATTLE_FIELD_RMS_MODEL},
 };
 

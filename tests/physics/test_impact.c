@@ -135,7 +135,7 @@ static void test_eval_flag_and_paper(void **state)
     double want = sqrt(4.0 * b * (v * om - aw));
     assert_true(fabs(ldexp((double)out.v_d, -32) / want - 1.0) < 1e-5);
     /* model outside the enum */
-    assert_int_equal(rattle_impact_eval(&in, 2u, &out), RATTLE_ERR_ABOVE_MAX);
+    assert_int_equal(rattle_impact_eval(&in, 3u, &out), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(rattle_impact_eval(NULL, 0u, &out), RATTLE_ERR_NULL);
     /* no pinion fluctuation: no rattle */
     in.v_amp = 0u;

@@ -59,7 +59,8 @@ typedef struct rattle_ref_rebound {
     double v_d;
     double rms;
     double q; /* F / (v_d omega_n) */
-    double w; /* s a_w / (v_d omega_n) */
+    double w;  /* s a_w / (v_d omega_n) */
+    double cv; /* of the orbit (rattle_ref_rebound_nd_t.cv) */
 } rattle_ref_rebound_t;
 
 void rattle_ref_rebound_eval(double v_amp, double omega, double a_w, double b, double zeta,

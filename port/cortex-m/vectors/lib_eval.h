@@ -16,6 +16,8 @@ typedef enum lv_kind {
     LV_EST_GAP,      /* in[0]: missing samples reported; out: the estimator output */
     LV_DRAG,         /* in: wheel speed Q15.16, oil temp Q15.16, param set 0..1; out: drag */
     LV_OIL,          /* in[0]: oil temp Q15.16; out[0] viscosity UQ16.16, out[1] err */
+    LV_REPORT,       /* in: dw Q15.16, omega_m Q15.16, pair seed; out: a per-pair report of a
+                        pair drawn from the seed (every impact model, rebound most often) */
     LV_KIND_COUNT
 } lv_kind_t;
 

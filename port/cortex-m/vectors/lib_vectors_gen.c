@@ -82,6 +82,10 @@ int main(int argc, char **argv)
     for (unsigned i = 0; i < 300u; i++) {
         emit(LV_OIL, q16(-30.0 + 160.0 * urand()), 0u, 0u);
     }
+    for (unsigned i = 0; i < 600u; i++) {
+        emit(LV_REPORT, q16(3.0 + 27.0 * urand()), q16(60.0 + 90.0 * urand()),
+             (uint32_t)(urand() * 4294967295.0));
+    }
     fprintf(out, "};\n\nconst uint32_t lv_record_count = %luu;\n", n_rec);
     return fclose(out) == 0 ? 0 : 1;
 }

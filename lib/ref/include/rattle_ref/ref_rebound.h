@@ -58,7 +58,7 @@ typedef struct rattle_ref_rebound {
     int klass;
     double v_d;
     double rms;
-    double q; /* F / (v_d omega_n) */
+    double q;  /* F / (v_d omega_n) */
     double w;  /* s a_w / (v_d omega_n) */
     double cv; /* of the orbit (rattle_ref_rebound_nd_t.cv) */
 } rattle_ref_rebound_t;

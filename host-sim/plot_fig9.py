@@ -1,8 +1,13 @@
 #!/usr/bin/env python3
-"""Draw the four panels of the paper's Fig. 9 from rattle-sim's fig9.csv.
+"""Draw the paper's Fig. 9 from rattle-sim's fig9.csv.
 
 usage: plot_fig9.py FIG9_CSV OUT_DIR
-Writes OUT_DIR/fig9.png (2 x 2 panels) and OUT_DIR/fig9_<param>.png (one panel each).
+Writes OUT_DIR/fig9.png (2 x 2 normalized panels), OUT_DIR/fig9_<param>.png (one panel each)
+and OUT_DIR/fig9_absolute.png (absolute RMS: simulated, rebound model, paper model).
+Every figure names the operating point and the drag. Simulated points carry error bars of
++-2 standard errors of the period mean (rms_sim_sem); unsteady points (class changes or
+cv(v_d) >= 5 %) are drawn as open red circles. The normalized axes span at least 0.5 .. 1.5 so
+that the simulation's noise (a few per cent) does not look like structure.
 Called by `rattle-sim sweep`; needs python3-matplotlib (Debian)."""
 import csv
 import os
@@ -29,16 +34,59 @@ def load(path):
     return rows
 
 
+def op_text(rows):
+    r = next(iter(rows.values()))[0]
+    return ("omega_m %.2f rad/s, dw %.2f rad/s, order %s, drag %.4g N m at %s degC"
+            % (float(r["omega_m"]), float(r["dw"]), r["order"], float(r["drag"]), r["oil_temp"]))
+
+
+def xs(rows, param):
+    return [float(r["value"]) if param == "damping" else float(r["factor"]) for r in rows]
+
+
+def sim_points(ax, x, y, sem, stable, label):
+    err = [2.0 * s * v for s, v in zip(sem, y)]
+    ax.errorbar(x, y, yerr=err, fmt="k-", capsize=3, label=label + " (+-2 s.e.)")
+    st = [(a, b) for a, b, s in zip(x, y, stable) if s]
+    un = [(a, b) for a, b, s in zip(x, y, stable) if not s]
+    if st:
+        ax.plot([a for a, _ in st], [b for _, b in st], "ko")
+    if un:
+        ax.plot([a for a, _ in un], [b for _, b in un], "o", mfc="none", mec="r", ms=9,
+                label="unsteady (simulation)")
+
+
 def draw(ax, rows, param, title, xlabel):
-    x = [float(r["value"]) if param == "damping" else float(r["factor"]) for r in rows]
-    ax.plot(x, [float(r["rms_sim_norm"]) for r in rows], "ko-", label="simulation (rattle-sim)")
+    x = xs(rows, param)
+    sn = [float(r["rms_sim_norm"]) for r in rows]
+    sim_points(ax, x, sn, [float(r["rms_sim_sem"]) for r in rows],
+               [r["stable"] == "1" for r in rows], "simulation")
     ax.plot(x, [float(r["rms_eq19_norm"]) for r in rows], "b--s", label="Eq. 19 (paper)")
     ax.plot(x, [float(r["rms_kin_norm"]) for r in rows], "r:^", label="exact kinematics")
+    ax.plot(x, [float(r["rms_reb_norm"]) for r in rows], "g-.d", label="rebound (default)")
+    ys = sn + [float(r[k]) for r in rows for k in ("rms_eq19_norm", "rms_kin_norm",
+                                                   "rms_reb_norm")]
+    ax.set_ylim(min(0.5, 0.95 * min(ys)), max(1.5, 1.05 * max(ys)))
     ax.set_title(title)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("RMS / RMS(Table 1)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
+
+
+def draw_abs(ax, rows, param, title, xlabel):
+    x = xs(rows, param)
+    sim = [float(r["rms_sim"]) for r in rows]
+    sim_points(ax, x, sim, [float(r["rms_sim_sem"]) for r in rows],
+               [r["stable"] == "1" for r in rows], "simulation")
+    ax.plot(x, [float(r["rms_reb"]) for r in rows], "g-.d", label="rebound model (default)")
+    ax.plot(x, [float(r["rms_paper"]) for r in rows], "b--s", label="paper model")
+    ax.set_ylim(0.0, 1.1 * max(sim + [float(r["rms_paper"]) for r in rows]))
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("first-impact RMS, m/s^2")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
 
 
 def main():
@@ -51,20 +99,26 @@ def main():
     if missing:
         sys.stderr.write("plot_fig9.py: %s lacks %s\n" % (sys.argv[1], ", ".join(missing)))
         return 1
-    fig, axes = plt.subplots(2, 2, figsize=(10, 8))
-    for ax, (param, title, xlabel) in zip(axes.flat, PANELS):
-        draw(ax, rows[param], param, title, xlabel)
-    fig.suptitle("Normalized first-impact RMS of the wheel acceleration (Fig. 9)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig9.png"), dpi=110)
-    plt.close(fig)
+    op = op_text(rows)
+    for name, fn, what in (("fig9.png", draw, "Normalized"), ("fig9_absolute.png", draw_abs,
+                                                              "Absolute")):
+        fig, axes = plt.subplots(2, 2, figsize=(10, 8.5))
+        for ax, (param, title, xlabel) in zip(axes.flat, PANELS):
+            fn(ax, rows[param], param, title, xlabel)
+        fig.suptitle("%s first-impact RMS of the wheel acceleration (Fig. 9)\n%s" % (what, op),
+                     fontsize=10)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, name), dpi=110)
+        plt.close(fig)
     for param, title, xlabel in PANELS:
-        fig, ax = plt.subplots(figsize=(5, 4))
+        fig, ax = plt.subplots(figsize=(5, 4.4))
         draw(ax, rows[param], param, title, xlabel)
+        fig.suptitle(op, fontsize=7)
         fig.tight_layout()
         fig.savefig(os.path.join(out, "fig9_%s.png" % param), dpi=100)
         plt.close(fig)
-    print("plots: %s/fig9.png and fig9_{backlash,stiffness,inertia,damping}.png" % out)
+    print("plots: %s/fig9.png, fig9_absolute.png and fig9_{backlash,stiffness,inertia,damping}.png"
+          % out)
     return 0
 
 

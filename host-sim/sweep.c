@@ -7,6 +7,11 @@
  *   rms_eq19_norm Eq. 19 with k_d constant: C19 sqrt(b) / (C19 sqrt(b))_Table1,
  *                 C19 = omega_n g(zeta) sqrt(2)
  *   rms_kin_norm  exact free-flight kinematics v_d omega_n g(zeta), normalised (lib_models.h)
+ *   rms_sim_sem   standard error of rms_sim relative to it (period-to-period spread / sqrt(n))
+ *   stable        1 if every steady period had the regime's class and cv(v_d) < 5 % (truth.h)
+ *   rms_reb, rms_reb_norm  the rebound model (the default) through the library, m/s^2 and
+ *                 normalised; rms_paper the paper model (Eq. 19 triangle) through the library
+ *   omega_m, dw, order, drag, oil_temp  the operating point (rad/s, rad/s, 1, N m, degC)
  * DIR/fig9_detail.csv adds the impact speeds, the regime and the triangle reading of Eq. 19. */
 #include <errno.h>
 #include <math.h>
@@ -157,7 +162,8 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
         }
         return 1;
     }
-    fprintf(f, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm\n");
+    fprintf(f, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm,rms_sim_sem,"
+               "stable,rms_reb,rms_reb_norm,rms_paper,omega_m,dw,order,drag,oil_temp\n");
     fprintf(
         fd,
         "param,factor,value,rms_sim,rms_kin,rms_eq19_tri,vd_sim,vd_kin,vd_eq19_tri,"
@@ -166,6 +172,7 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
     sim_truth_t tb;
     sim_pred_out_t pb;
     sim_lib_eval_t lb;
+    sim_lib_eval_t lrb;
     sim_pred_in_t pin = {base->inertia_w,
                          base->stiffness,
                          base->zeta,
@@ -177,7 +184,8 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                          W};
     sim_predict(&pin, &pb);
     if (!sim_drv_run_pair(pl, base, &pl->num, &tb) ||
-        !sim_lib_eval(pl, 0, base, pl->drive.omega_m, dw, 1, &lb, err, errlen)) {
+        !sim_lib_eval(pl, 0, base, pl->drive.omega_m, dw, 1, &lb, err, errlen) ||
+        !sim_lib_eval(pl, 0, base, pl->drive.omega_m, dw, 2, &lrb, err, errlen)) {
         fclose(f);
         fclose(fd);
         return 1;
@@ -202,12 +210,16 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
             sim_truth_t tr;
             sim_pred_out_t po;
             sim_lib_eval_t lk;
+            sim_lib_eval_t lr;
+            sim_lib_eval_t lp;
             sim_pred_in_t in = {
                 c.inertia_w, c.stiffness,         c.zeta, c.half_backlash, c.rb_pinion, c.rb_wheel,
                 T,           dw * c.pinion_ratio, W};
             sim_predict(&in, &po);
             if (!sim_drv_run_pair(pl, &c, &pl->num, &tr) ||
-                !sim_lib_eval(pl, 0, &c, pl->drive.omega_m, dw, 1, &lk, err, errlen)) {
+                !sim_lib_eval(pl, 0, &c, pl->drive.omega_m, dw, 1, &lk, err, errlen) ||
+                !sim_lib_eval(pl, 0, &c, pl->drive.omega_m, dw, 2, &lr, err, errlen) ||
+                !sim_lib_eval(pl, 0, &c, pl->drive.omega_m, dw, 0, &lp, err, errlen)) {
                 fclose(f);
                 fclose(fd);
                 return 1;
@@ -221,8 +233,14 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                 ly[1][i] = log(en);
                 ly[2][i] = log(kn);
             }
-            fprintf(f, "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g\n", param_names[p], factor, value,
-                    tr.rms_first, sn, en, kn);
+            double sem_rel =
+                tr.periods_impact > 1 ? tr.rms_cv / sqrt((double)tr.periods_impact) : 0.0;
+            fprintf(f,
+                    "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.4g,%d,%.8g,%.8g,%.8g,%.6g,%.6g,%.4g,%.6g,"
+                    "%.4g\n",
+                    param_names[p], factor, value, tr.rms_first, sn, en, kn, sem_rel,
+                    tr.stable ? 1 : 0, lr.rms, lr.rms / lrb.rms, lp.rms, pl->drive.omega_m, dw,
+                    W / pl->drive.omega_m, T, pl->oil_temp);
             const char *reg = tr.regime == SIM_CLASS_DOUBLE
                                   ? "double"
                                   : (tr.regime == SIM_CLASS_SINGLE ? "single" : "none");

@@ -65,8 +65,9 @@ static void test_sweep_csv(void **state)
     assert_non_null(f);
     char line[512];
     assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line,
-                        "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm\n");
+    assert_string_equal(line, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm,"
+                              "rms_sim_sem,stable,rms_reb,rms_reb_norm,rms_paper,omega_m,dw,order,"
+                              "drag,oil_temp\n");
     static const char *const params[4] = {"backlash", "stiffness", "inertia", "damping"};
     const sim_pair_cfg_t *c = &pl->cfg[0];
     double base[4] = {c->half_backlash, c->stiffness, c->inertia_w, 0.06};

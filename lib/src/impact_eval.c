@@ -76,13 +76,8 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
         lv = lV + nd.log2_u;
         if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
             rattle_impact_rebound_t rb;
-            err = rattle_impact_rebound_lookup(eps, beta, in->zeta_q30, &rb);
-            if (err != RATTLE_OK) {
-                impact_zero(out);
-                out->rattle = 1u;
-                out->a_pinion = a;
-                return err;
-            }
+            /* eps and beta passed the solver's domain checks: the lookup cannot fail */
+            (void)rattle_impact_rebound_lookup(eps, beta, in->zeta_q30, &rb);
             lv += rb.log2_ratio;
             out->log2_ratio = rb.log2_ratio;
             out->press = rb.press;

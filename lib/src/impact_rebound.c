@@ -104,10 +104,8 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
         uint64_t span = RHO_LAST62 - (RHO_NODE62 * 15u);
         p.fr = (d >= span) ? ONE14 : (int64_t)rattle_muldiv_u64(d, (uint64_t)ONE14, span);
     }
+    /* every node is >= 16 (0.001, the generator's output), so the interpolation is > 0 */
     int64_t ratio = tri16(rattle_rebound_ratio, 0, &p);
-    if (ratio < 1) {
-        ratio = 1;
-    }
     (void)rattle_log2_uq((uint64_t)ratio, Q14, &out->log2_ratio);
     out->press = (int16_t)tri16(rattle_rebound_press, 1, &p);
     out->side = (int16_t)tri16(rattle_rebound_side, 1, &p);

@@ -192,6 +192,90 @@ static void test_solver_limits(void **state)
     assert_int_equal(o.log2_u, INT32_MIN);
 }
 
+/* Rebound lookup: argument and domain errors, clamping at the grid's edges (the result at a point
+ * beyond an edge equals the edge's), and the ratio at small beta (short flights: the rebound
+ * barely changes the kinematic speed). */
+static void test_rebound_lookup_edges(void **state)
+{
+    (void)state;
+    rattle_impact_rebound_t r;
+    const uint32_t z06 = (uint32_t)llround(0.06 * 1073741824.0);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), z06, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_impact_rebound_lookup(0u, q40(0.1), z06, &r), RATTLE_ERR_DOMAIN);
+    assert_int_equal(r.log2_ratio, 0);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), 0u, z06, &r), RATTLE_ERR_DOMAIN);
+    assert_int_equal(rattle_impact_rebound_lookup(((uint64_t)1 << 62) + 1u, q40(0.1), z06, &r),
+                     RATTLE_ERR_DOMAIN);
+    rattle_impact_rebound_t a;
+    rattle_impact_rebound_t b;
+    /* beta below 2^-10 and above 16, zeta below 0.01 and above 0.2: clamped */
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(1e-4), z06, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(ldexp(1.0, -10)), z06, &b),
+                     RATTLE_OK);
+    assert_int_equal(a.log2_ratio, b.log2_ratio);
+    assert_int_equal(a.press, b.press);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(100.0), z06, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(16.0), z06, &b), RATTLE_OK);
+    assert_int_equal(a.log2_ratio, b.log2_ratio);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 0u, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 10737418u, &b), RATTLE_OK);
+    assert_int_equal(a.log2_ratio, b.log2_ratio);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 1073741824u, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 214748365u, &b), RATTLE_OK);
+    assert_int_equal(a.log2_ratio, b.log2_ratio);
+    /* rho beyond the last node (0.99) takes its value; rho = 0 (eps = 1) is the first node */
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.001), q40(0.1), z06, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.01), q40(0.1), z06, &b), RATTLE_OK);
+    assert_int_equal(a.log2_ratio, b.log2_ratio);
+    assert_int_equal(rattle_impact_rebound_lookup((uint64_t)1 << 62, q40(0.1), z06, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.97), q40(0.1), z06, &b), RATTLE_OK);
+    /* short flights at moderate rho: within 5 % of the kinematics, pressing positive (the flight
+     * ends while the pinion still decelerates the wheel into the coast flank), coast side */
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.9), q40(0.01), z06, &a), RATTLE_OK);
+    assert_true(fabs(exp2((double)a.log2_ratio / 16777216.0) - 1.0) < 0.05);
+    assert_true(a.press > 0);
+}
+
+static void test_window_edges(void **state)
+{
+    (void)state;
+    rattle_impact_window_in_t in;
+    memset(&in, 0, sizeof in);
+    rattle_log2_t lw = 7;
+    assert_int_equal(rattle_impact_window(NULL, &lw), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_impact_window(&in, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_impact_window(&in, &lw), RATTLE_ERR_DOMAIN);
+    assert_int_equal(lw, 0);
+    in.zeta_q30 = (uint32_t)llround(0.06 * 1073741824.0);
+    in.omega_n = (uint64_t)20000 << 32;
+    in.a_pinion = (uint64_t)100 << 32;
+    in.log2_v_d = 0; /* 1 m/s */
+    /* no pressing and no drag: W = 1 exactly (log2 0) */
+    assert_int_equal(rattle_impact_window(&in, &lw), RATTLE_OK);
+    assert_int_equal(lw, 0);
+    /* pressing raises W, pulling lowers it */
+    in.press = 16384;
+    in.a_pinion = (uint64_t)2000 << 32; /* q = 0.1 */
+    assert_int_equal(rattle_impact_window(&in, &lw), RATTLE_OK);
+    assert_true(lw > 0);
+    in.press = -16384;
+    assert_int_equal(rattle_impact_window(&in, &lw), RATTLE_OK);
+    assert_true(lw < 0);
+    /* huge q (v_d tiny): clamped to 8, W^2 clamped from below, no overflow */
+    in.log2_v_d = -40 * 16777216;
+    assert_int_equal(rattle_impact_window(&in, &lw), RATTLE_OK);
+    in.press = 16384;
+    in.a_w = (uint64_t)1 << 32;
+    in.side = -16384;
+    assert_int_equal(rattle_impact_window(&in, &lw), RATTLE_OK);
+    assert_true(lw > 0);
+    /* a model name for every value */
+    assert_string_equal(rattle_impact_model_name(RATTLE_IMPACT_PAPER), "paper");
+    assert_string_equal(rattle_impact_model_name(RATTLE_IMPACT_KINEMATIC), "kinematic");
+    assert_string_equal(rattle_impact_model_name(RATTLE_IMPACT_REBOUND), "rebound");
+    assert_string_equal(rattle_impact_model_name(3u), "?");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -203,6 +287,8 @@ int main(void)
         cmocka_unit_test(test_eval_flag_and_paper),
         cmocka_unit_test(test_eval_edges),
         cmocka_unit_test(test_solver_limits),
+        cmocka_unit_test(test_rebound_lookup_edges),
+        cmocka_unit_test(test_window_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

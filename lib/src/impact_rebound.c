@@ -19,6 +19,7 @@
 
 /* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (x >= 0, Q of x and step equal),
  * clamped to the last interval [n - 2, n - 1]. */
+/* (x - k step) < step < 2^49 is required so that the Q14 shift cannot overflow. */
 static void node_pos(int64_t x, int64_t step, unsigned n, unsigned *i, int64_t *f)
 {
     if (x <= 0) {
@@ -96,7 +97,8 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
              &p.fb);
     uint64_t rho = ((uint64_t)1 << 62) - eps_q62;
     if (rho < (RHO_NODE62 * 15u)) {
-        node_pos((int64_t)(rho >> 4), (int64_t)(RHO_NODE62 >> 4), RATTLE_REBOUND_NR, &p.r, &p.fr);
+        /* Q42: the remainder (< 2^38) shifted by 14 stays inside int64 */
+        node_pos((int64_t)(rho >> 20), (int64_t)(RHO_NODE62 >> 20), RATTLE_REBOUND_NR, &p.r, &p.fr);
     } else {
         /* last interval: nodes 15/16 and 0.99 */
         p.r = RATTLE_REBOUND_NR - 2u;

@@ -1,7 +1,7 @@
 # Fidelity (issue 11): the library's severity, through the daemon's per-pair path, against
 # rattle-sim's simulated truth on 400 random rattling operating points of the envelope (fixed
 # seed), for the rebound model (the default) and the paper model (docs/physics.md, "Fidelity").
-# The bounds asserted are what the rebound model achieves (92.8 % within 10 %, max 33.9 %
+# The bounds asserted are what the rebound model achieves (93.2 % within 10 %, max 34.4 %
 # measured), BELOW the issue's target of 95 % within 10 % and never beyond 20 %: the gap is
 # stated in docs/physics.md. About 5 s on 2 cores.
 if(NOT TARGET rattle-sim)

@@ -193,8 +193,7 @@ void rattle_ref_rebound_nd(double rho, double beta, double e, int settle, int pe
         double h;
         int side = rb_next_hit(&f, pend - phi, &h);
         if (side == 0) {
-            phi = pend;
-            break;
+            break; /* no impact before the end */
         }
         double ui = rb_u(&f, h);
         phi += h;

@@ -7,19 +7,22 @@
 #include "wide.h"
 
 #define Q14        14u
-#define ONE14      ((int64_t)1 << Q14)
+#define ONE14      INT64_C(16384) /* 1 in Q14 */
 #define Q28        28u
-#define ONE28      ((int64_t)1 << Q28)
+#define ONE28      INT64_C(268435456)               /* 1 in Q28 */
 #define ZETA_LO30  ((int64_t)10737418)              /* 0.01 in Q30 */
 #define ZETA_DZ30  ((int64_t)20401094)              /* 0.019 in Q30 */
 #define ZETA_DW30  ((int64_t)5368709)               /* 0.005 in Q30 */
-#define RHO_LAST62 ((uint64_t)4565713717569617837u) /* 0.99 in UQ2.62 */
+#define RHO_LAST62 ((uint64_t)4565569158243114025u) /* 0.99 in UQ2.62 */
 #define RHO_NODE62 ((uint64_t)1 << 58)              /* 1/16 */
-#define QW_MAX28   ((int64_t)8 << Q28)              /* |q|, |w| clamp: 8 */
+#define QW_MAX28   INT64_C(2147483648)              /* |q|, |w| clamp: 8 in Q28 */
+#define W2_MIN28   INT64_C(256)                     /* W^2 floor 2^-20 in Q28 */
+#define ONE24      INT64_C(16777216)                /* 1 in Q24 (log2 values) */
+#define RHO_15_62  ((uint64_t)4323455642275676160u) /* 15/16 in UQ2.62 */
 
 /* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (x >= 0, Q of x and step equal),
- * clamped to the last interval [n - 2, n - 1]. */
-/* (x - k step) < step < 2^49 is required so that the Q14 shift cannot overflow. */
+ * clamped to the last interval [n - 2, n - 1]. step < 2^49 so that the remainder times 2^14
+ * cannot overflow. */
 static void node_pos(int64_t x, int64_t step, unsigned n, unsigned *i, int64_t *f)
 {
     if (x <= 0) {
@@ -34,7 +37,7 @@ static void node_pos(int64_t x, int64_t step, unsigned n, unsigned *i, int64_t *
         return;
     }
     *i = (unsigned)k;
-    *f = ((x - (k * step)) << Q14) / step;
+    *f = ((x - (k * step)) * ONE14) / step;
 }
 
 static int64_t lerp14(int64_t a, int64_t b, int64_t f)
@@ -43,8 +46,12 @@ static int64_t lerp14(int64_t a, int64_t b, int64_t f)
 }
 
 typedef struct rb_pos {
-    unsigned z, b, r;
-    int64_t fz, fb, fr;
+    unsigned z;
+    unsigned b;
+    unsigned r;
+    int64_t fz;
+    int64_t fb;
+    int64_t fr;
 } rb_pos_t;
 
 /* Trilinear interpolation of one table (values Q14). */
@@ -93,17 +100,16 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
     rattle_log2_t lb = 0;
     (void)rattle_log2_uq(beta_q40, 40u, &lb);
     /* node b at log2 beta = -10 + b / 2: position 2 (log2 beta + 10) in Q24 */
-    node_pos(2 * ((int64_t)lb + ((int64_t)10 << 24)), (int64_t)1 << 24, RATTLE_REBOUND_NB, &p.b,
-             &p.fb);
+    node_pos(2 * ((int64_t)lb + (10 * ONE24)), ONE24, RATTLE_REBOUND_NB, &p.b, &p.fb);
     uint64_t rho = ((uint64_t)1 << 62) - eps_q62;
-    if (rho < (RHO_NODE62 * 15u)) {
+    if (rho < RHO_15_62) {
         /* Q42: the remainder (< 2^38) shifted by 14 stays inside int64 */
         node_pos((int64_t)(rho >> 20), (int64_t)(RHO_NODE62 >> 20), RATTLE_REBOUND_NR, &p.r, &p.fr);
     } else {
         /* last interval: nodes 15/16 and 0.99 */
         p.r = RATTLE_REBOUND_NR - 2u;
-        uint64_t d = rho - (RHO_NODE62 * 15u);
-        uint64_t span = RHO_LAST62 - (RHO_NODE62 * 15u);
+        uint64_t d = rho - RHO_15_62;
+        uint64_t span = RHO_LAST62 - RHO_15_62;
         p.fr = (d >= span) ? ONE14 : (int64_t)rattle_muldiv_u64(d, (uint64_t)ONE14, span);
     }
     /* every node is >= 16 (0.001, the generator's output), so the interpolation is > 0 */
@@ -126,10 +132,9 @@ static int64_t signed_ratio28(int64_t m, rattle_log2_t l0)
     (void)rattle_log2_uq(mag, Q14, &lm);
     int64_t l = (int64_t)lm + l0;
     int64_t v = QW_MAX28;
-    if (l < ((int64_t)3 << 24)) {
+    if (l < (3 * ONE24)) {
         uint64_t e = 0u;
-        (void)rattle_exp2_uq((rattle_log2_t)((l < -((int64_t)60 << 24)) ? -((int64_t)60 << 24) : l),
-                             Q28, &e);
+        (void)rattle_exp2_uq((rattle_log2_t)((l < (-60 * ONE24)) ? (-60 * ONE24) : l), Q28, &e);
         v = (e > (uint64_t)QW_MAX28) ? QW_MAX28 : (int64_t)e;
     }
     return (m < 0) ? -v : v;
@@ -171,8 +176,8 @@ rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_lo
     }
     int64_t w2 = ONE28 + (2 * mul28(q, c[1])) + mul28(mul28(q, q), c[2]) + (2 * mul28(w, c[0])) +
                  (2 * mul28(mul28(q, w), c[3])) + mul28(mul28(w, w), c[4]);
-    if (w2 < (ONE28 >> 20)) {
-        w2 = ONE28 >> 20;
+    if (w2 < W2_MIN28) {
+        w2 = W2_MIN28;
     }
     rattle_log2_t l2 = 0;
     (void)rattle_log2_uq((uint64_t)w2, Q28, &l2);

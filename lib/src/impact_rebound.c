@@ -15,9 +15,9 @@
 #define ZETA_DW30  ((int64_t)5368709)               /* 0.005 in Q30 */
 #define RHO_LAST62 ((uint64_t)4565569158243114025u) /* 0.99 in UQ2.62 */
 #define RHO_NODE62 ((uint64_t)1 << 58)              /* 1/16 */
-#define QW_MAX28   INT64_C(2147483648)              /* |q|, |w| clamp: 8 in Q28 */
-#define W2_MIN28   INT64_C(256)                     /* W^2 floor 2^-20 in Q28 */
-#define ONE24      INT64_C(16777216)                /* 1 in Q24 (log2 values) */
+#define QW_MAX28   INT64_C(536870912) /* |q|, |w| clamp: 2 in Q28 (products stay below 2^62) */
+#define W2_MIN28   INT64_C(256)       /* W^2 floor 2^-20 in Q28 */
+#define ONE24      INT64_C(16777216)  /* 1 in Q24 (log2 values) */
 #define RHO_15_62  ((uint64_t)4323455642275676160u) /* 15/16 in UQ2.62 */
 
 /* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (x >= 0, Q of x and step equal),
@@ -120,8 +120,7 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
     return RATTLE_OK;
 }
 
-/* +-exp2(l) in Q28 for a Q14 sign/magnitude factor m (|m| > 0) times exp2(l0), clamped to
- * +-QW_MAX28; 0 for m == 0. */
+/* m / 2^14 times exp2(l0) in Q28 for a Q14 factor m, clamped to +-QW_MAX28; 0 for m == 0. */
 static int64_t signed_ratio28(int64_t m, rattle_log2_t l0)
 {
     if (m == 0) {
@@ -132,7 +131,7 @@ static int64_t signed_ratio28(int64_t m, rattle_log2_t l0)
     (void)rattle_log2_uq(mag, Q14, &lm);
     int64_t l = (int64_t)lm + l0;
     int64_t v = QW_MAX28;
-    if (l < (3 * ONE24)) {
+    if (l < ONE24) { /* below 2 */
         uint64_t e = 0u;
         (void)rattle_exp2_uq((rattle_log2_t)((l < (-60 * ONE24)) ? (-60 * ONE24) : l), Q28, &e);
         v = (e > (uint64_t)QW_MAX28) ? QW_MAX28 : (int64_t)e;

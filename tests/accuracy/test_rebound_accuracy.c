@@ -60,6 +60,8 @@ static void pair_params(rattle_gear_params_t *p, double iw, double k, double zet
 int main(void)
 {
     int fail = 0;
+    double qmax = 0.0;
+    double wmax = 0.0;
     acc_stat_t s_zeta;
     acc_stat_t s_w;
     acc_stat_t s_vd;
@@ -161,6 +163,8 @@ int main(void)
         double wn = rb * sqrt(k / iw);
         rattle_ref_rebound_t ref;
         rattle_ref_rebound_eval(v, om, aw, b, zeta, wn, &ref);
+        qmax = fmax(qmax, fabs(ref.q));
+        wmax = fmax(wmax, fabs(ref.w));
         double evd = fabs(vd_fx / ref.v_d - 1.0);
         acc_add(&s_vd, evd);
         acc_add(&s_rms, fabs(rms_fx / ref.rms - 1.0));
@@ -168,6 +172,9 @@ int main(void)
             acc_add(&s_vd_typ, evd);
         }
     }
+    printf("window inputs over the operating points: max |q| %.3f, max |w| %.4f (clamp 2)\n", qmax,
+           wmax);
+    fail |= (qmax >= 2.0) || (wmax >= 2.0);
     fail |= acc_report(&s_zeta);
     fail |= acc_report(&s_w);
     fail |= acc_report(&s_vd);

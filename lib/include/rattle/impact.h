@@ -116,7 +116,7 @@ typedef struct rattle_impact_window_in {
 
 /* log2 W (Q7.24) of the impact window with the forced motion superposed:
  *   W^2 = 1 + 2 q c1 + q^2 c2 + 2 w c0 + 2 q w c3 + w^2 c4, q = press A / (v_d omega_n),
- *   w = side a_w / (v_d omega_n) (each clamped to +-8), c_i(zeta) interpolated in Q3.28,
+ *   w = side a_w / (v_d omega_n) (each clamped to +-2), c_i(zeta) interpolated in Q3.28,
  *   W^2 in Q4.28 clamped at 2^-20; RMS = v_d omega_n g_exact(zeta) W. Returns RATTLE_OK,
  *   RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (A or omega_n zero; *log2_w = 0). */
 rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_log2_t *log2_w);

@@ -14,10 +14,10 @@
 
 #include <stdint.h>
 
-#define RATTLE_REBOUND_NR 17
-#define RATTLE_REBOUND_NB 29
-#define RATTLE_REBOUND_NZ 11
-#define RATTLE_REBOUND_NW 39
+#define RATTLE_REBOUND_NR 17u
+#define RATTLE_REBOUND_NB 29u
+#define RATTLE_REBOUND_NZ 11u
+#define RATTLE_REBOUND_NW 39u
 
 extern const uint16_t rattle_rebound_ratio[RATTLE_REBOUND_NZ][RATTLE_REBOUND_NB][RATTLE_REBOUND_NR];
 extern const int16_t rattle_rebound_press[RATTLE_REBOUND_NZ][RATTLE_REBOUND_NB][RATTLE_REBOUND_NR];

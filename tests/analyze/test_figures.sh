@@ -69,7 +69,7 @@ check_pairs table1 "$WORK/t1_log/updates.csv" "$WORK/t1/truth.csv" "$SRC/example
 env -u RATTLE_PYTHON "$ANALYZE" -c "$SRC/examples/table1.ini" --log "$WORK/t1/bus.log" --out "$WORK/t1_plot" >"$WORK/t1_plot.out" 2>&1 \
   && grep -q "^plot: $WORK/t1_plot/analysis.png" "$WORK/t1_plot.out" && [ "$(head -c 4 "$WORK/t1_plot/analysis.png" | tail -c 3)" = PNG ] \
   && pass "table1: analysis.png made ($(wc -c <"$WORK/t1_plot/analysis.png") bytes)" || fail "table1: plot: $(tail -2 "$WORK/t1_plot.out")"
-grep -q "^pair main (impact model paper): " "$WORK/t1_log.out" && pass "table1: summary names the impact model" || fail "table1: no impact model in the summary"
+grep -q "^pair main (impact model rebound): " "$WORK/t1_log.out" && pass "table1: summary names the impact model" || fail "table1: no impact model in the summary"
 
 # 2. The five-speed gearbox (five pairs, kinematic model) at the idle point of its INI file
 #    (four-cylinder: order 2, omega_m 88, delta omega 9 rad/s, 2000 Hz), 2 s.

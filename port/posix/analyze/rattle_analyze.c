@@ -23,6 +23,7 @@
 #include "rmon_app.h"
 #include "rmon_feed.h"
 #include "rmon_out.h"
+#include "rattle/impact.h"
 #include "rmon_replay.h"
 
 #define RAN_VERSION      "0.1.0"
@@ -241,18 +242,6 @@ typedef struct run {
     uint64_t log_t0_ns, log_end_ns;
 } run_t;
 
-static const char *impact_model_name(int m)
-{
-    switch (m) {
-    case RATTLE_IMPACT_PAPER:
-        return "paper";
-    case RATTLE_IMPACT_KINEMATIC:
-        return "kinematic";
-    default:
-        return "unknown";
-    }
-}
-
 /* --log: rattlemon's reader. The first record must be a candump -L line (else this is not such
  * a log); later malformed lines are counted as rattlemon counts them, and named. */
 static int run_log(run_t *r, rmon_feed_t *fd)
@@ -366,7 +355,7 @@ static void summary(FILE *f, const run_t *r)
     for (unsigned i = 0; i < r->app.n_pairs; i++) {
         const ran_pair_stats_t *p = &u->pair[i];
         fprintf(f, "pair %s (impact model %s): ", r->app.pair_name[i],
-                impact_model_name(r->conf.pairs[i].impact_model));
+                rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model));
         if (p->n_status == 0u) {
             fprintf(f, "no valid update\n");
             continue;
@@ -410,7 +399,7 @@ static int plot(const run_t *r)
     argv[n++] = r->o.csv != NULL ? r->o.csv : r->o.log;
     for (unsigned i = 0; i < r->app.n_pairs; i++) {
         snprintf(pairs[i], sizeof(pairs[i]), "%s=%s", r->app.pair_name[i],
-                 impact_model_name(r->conf.pairs[i].impact_model));
+                 rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model));
         argv[n++] = "--pair";
         argv[n++] = pairs[i];
     }

@@ -16,6 +16,7 @@
 #include <sys/ioctl.h>
 #include <sys/resource.h>
 #include <sys/signalfd.h>
+#include <sys/stat.h>
 #include <sys/timerfd.h>
 #include <time.h>
 #include <unistd.h>
@@ -34,6 +35,8 @@
 #define TXQ_LEN       64u  /* transmit queue for ENOBUFS back-pressure */
 #define REOPEN_MIN_MS 100u
 #define REOPEN_MAX_MS 1000u
+#define JUMP_FWD_NS   10000000000ull /* replay: log time forward by more than 10 s is a jump */
+#define JUMP_BACK_NS  1000000000ull  /* replay: back by more than 1 s is a jump */
 
 static const char k_usage[] =
     "Usage: rattlemon -i IFACE -c GEARBOX.ini [options]\n"
@@ -52,20 +55,21 @@ static const char k_usage[] =
     "  -w, --write LOG          write the status frames sent as a candump -L log\n"
     "      --json               one JSON object per status update on stdout (docs/daemon.md)\n"
     "      --text               a readable status block per update on stdout\n"
+    "                           (--json, --text and --readout exclude each other)\n"
     "      --readout[=auto|tty|lines]  live readout per gear pair: redrawn in place on a\n"
     "                           terminal, or one block per second (auto: by isatty)\n"
     "      --log FILE           event log (link changes, rejected frames, rate limited)\n"
     "      --on-update          also publish as soon as the estimator has a new output\n"
     "      --speed-timeout MS   PinionSpeed older than MS is stale (default 50)\n"
     "      --state-timeout MS   GearboxState older than MS is stale (default 500)\n"
-    "      --duration SEC       stop after SEC seconds (as if SIGTERM)\n"
+    "      --duration SEC       stop after SEC seconds (as if SIGTERM; replay: of log time)\n"
     "      --rcvbuf BYTES       socket receive buffer (default 4194304)\n"
     "  -q, --quiet              no summary on exit\n"
     "  -h, --help               this text\n"
     "  -V, --version            version\n"
     "\n"
-    "Exit status: 0 on a clean stop, 1 on a runtime error, 2 on a usage or configuration\n"
-    "error, 3 if this kernel has no SocketCAN.\n";
+    "Exit status: 0 on a clean stop, 1 on a runtime error (an output that cannot be written),\n"
+    "2 on a usage, configuration or input-log error, 3 if this kernel has no SocketCAN.\n";
 
 typedef struct opts {
     const char *iface;
@@ -100,6 +104,8 @@ typedef struct daemon {
     bool gone;
     uint64_t next_reopen_ns;
     unsigned reopen_ms;
+    bool out_failed; /* an output could not be written: stop, exit 1 */
+    uint64_t t_log;  /* replay: the log time now, ns since the epoch (event log stamps) */
 } daemon_t;
 
 static uint64_t mono_ns(void)
@@ -255,11 +261,98 @@ static int parse_args(int argc, char **argv, opts_t *o)
         fprintf(stderr, "rattlemon: give exactly one of -i IFACE and -r LOG (see --help)\n");
         return -1;
     }
+    if ((o->json ? 1 : 0) + (o->text ? 1 : 0) + (o->readout != 0 ? 1 : 0) > 1) {
+        fprintf(stderr, "rattlemon: --json, --text and --readout all write stdout: give one\n");
+        return -1;
+    }
     if (o->iface != NULL && strlen(o->iface) >= RMON_CAN_IFNAME_MAX) {
         fprintf(stderr, "rattlemon: interface name '%s' is too long\n", o->iface);
         return -1;
     }
     return 0;
+}
+
+/* ---- files: no output over an input, every write checked ------------------------------- */
+/* st_dev/st_ino of path (following links); false if it does not exist. */
+static bool file_id(const char *path, struct stat *st)
+{
+    return path != NULL && strcmp(path, "-") != 0 && stat(path, st) == 0;
+}
+
+static bool same_file(const struct stat *a, const struct stat *b)
+{
+    return a->st_dev == b->st_dev && a->st_ino == b->st_ino;
+}
+
+/* Refuse, before anything is opened for writing, an output that is an input or another output
+ * (also through a symbolic or hard link). Returns 0 or -1 (message on stderr). */
+static int check_outputs(const opts_t *o)
+{
+    const char *in_name[2] = {"-r", "-c"};
+    const char *in[2] = {o->replay, o->config};
+    const char *out_name[2] = {"-w", "--log"};
+    const char *out[2] = {o->write_log, o->log};
+    struct stat so, si;
+    for (unsigned i = 0; i < 2u; i++) {
+        if (!file_id(out[i], &so)) {
+            continue;
+        }
+        for (unsigned j = 0; j < 2u; j++) {
+            if (file_id(in[j], &si) && same_file(&so, &si)) {
+                fprintf(stderr,
+                        "rattlemon: %s %s is the input %s %s: refused (it would be overwritten)\n",
+                        out_name[i], out[i], in_name[j], in[j]);
+                return -1;
+            }
+        }
+        if (i == 0u && file_id(out[1], &si) && same_file(&so, &si)) {
+            fprintf(stderr, "rattlemon: -w %s and --log %s are the same file: refused\n", out[0],
+                    out[1]);
+            return -1;
+        }
+    }
+    if ((o->json || o->text || o->readout != 0) && fstat(STDOUT_FILENO, &so) == 0 &&
+        S_ISREG(so.st_mode)) {
+        for (unsigned j = 0; j < 2u; j++) {
+            if (file_id(in[j], &si) && same_file(&so, &si)) {
+                fprintf(stderr, "rattlemon: stdout is the input %s %s: refused\n", in_name[j],
+                        in[j]);
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+/* f (named what) after writes: on a write error, say so once and stop the run (exit 1). */
+static void check_file(daemon_t *d, FILE *f, const char *what)
+{
+    if (f == NULL || d->out_failed) {
+        return;
+    }
+    errno = 0;
+    if (fflush(f) != 0 || ferror(f) != 0) {
+        fprintf(stderr, "rattlemon: cannot write %s: %s\n", what,
+                errno != 0 ? strerror(errno) : "write error");
+        d->out_failed = true;
+    }
+}
+
+static void check_outputs_written(daemon_t *d)
+{
+    char err[512];
+    if (d->o.json || d->o.text || d->o.readout != 0) {
+        check_file(d, stdout, "stdout");
+    }
+    if (d->wlog != NULL) {
+        char what[300];
+        snprintf(what, sizeof(what), "-w %s", d->o.write_log);
+        check_file(d, d->wlog, what);
+    }
+    if (!d->out_failed && rmon_log_check(&d->log, err, sizeof(err)) != 0) {
+        fprintf(stderr, "rattlemon: %s\n", err);
+        d->out_failed = true;
+    }
 }
 
 /* ---- output of one status update ------------------------------------------------------- */
@@ -293,9 +386,7 @@ static void print_status(daemon_t *d, const rmon_status_t *st_in)
     } else if (d->o.readout == 2 && st.seq % 10u == 1u) {
         (void)rmon_readout(stdout, &st, d->app, false);
     }
-    if (d->o.json || d->o.text || d->o.readout != 0) {
-        fflush(stdout);
-    }
+    check_outputs_written(d);
 }
 
 /* ENETDOWN: the interface went down, or is being removed (the kernel closes it first, then
@@ -395,7 +486,7 @@ static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_me
         rmon_counters_t before = app->c;
         rmon_app_on_frame(app, f, t);
         if (app->c.rx_used == before.rx_used) {
-            rmon_log_reject(&d->log, &before, &app->c, f);
+            rmon_log_reject(&d->log, &before, &app->c, f, NULL);
         }
         break;
     }
@@ -563,6 +654,7 @@ static int run_live(daemon_t *d)
         d->o.duration_s > 0.0 ? t_start + (uint64_t)(d->o.duration_s * 1e9) : UINT64_MAX;
     unsigned diag_div = 0;
     int exit_code = 0;
+    uint64_t due = t_start; /* when the update being handled was due */
     rmon_log(&d->log, "start", "rattlemon %s on %s, %u gear pair(s)", RMON_VERSION, d->o.iface,
              (unsigned)d->app->n_pairs);
     for (;;) {
@@ -605,6 +697,10 @@ static int run_live(daemon_t *d)
                 d->app->c.tick_overruns += exp - 1u;
             }
             uint64_t now = mono_ns();
+            due += exp * RMON_STATUS_PERIOD_NS;
+            if (now > due + RMON_STATUS_PERIOD_NS) {
+                d->app->c.late_updates++;
+            }
             rx_drain(d); /* an ENODEV may be queued behind the ENETDOWN */
             classify_down(d);
             try_reopen(d, now);
@@ -626,6 +722,10 @@ static int run_live(daemon_t *d)
                 rmon_log(&d->log, "stop", "duration reached");
                 break;
             }
+            if (d->out_failed) {
+                exit_code = 1;
+                break;
+            }
         }
     }
     rmon_can_close(&d->sock);
@@ -635,92 +735,166 @@ static int run_live(daemon_t *d)
 }
 
 /* ---- replay (offline) -------------------------------------------------------------------- */
+typedef struct replay_clock {
+    bool started;
+    uint64_t t_first;   /* logic time of the first record */
+    uint64_t t_last;    /* logic time of the last record */
+    uint64_t off;       /* added to the log time after backward jumps */
+    uint64_t next_tick; /* logic time of the next status update */
+    unsigned diag_div;
+} replay_clock_t;
+
+static void replay_emit(daemon_t *d, const rattle_can_frame_t *f, unsigned n, uint64_t t)
+{
+    for (unsigned i = 0; i < n; i++) {
+        d->app->c.tx_frames++;
+        write_frame_log(d, &f[i], t);
+    }
+}
+
+/* Status (and diagnostics) updates due up to logic time t_until (inclusive). */
+static void replay_ticks(daemon_t *d, replay_clock_t *c, uint64_t t_until)
+{
+    while (t_until >= c->next_tick && !d->out_failed) {
+        d->t_log = c->next_tick;
+        rmon_app_check_stale(d->app, c->next_tick);
+        rattle_can_frame_t out[RMON_TX_MAX];
+        rmon_status_t st;
+        unsigned n = rmon_app_tick(d->app, c->next_tick, out, &st);
+        replay_emit(d, out, n, c->next_tick);
+        print_status(d, &st);
+        if (++c->diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
+            c->diag_div = 0;
+            rattle_can_frame_t df;
+            replay_emit(d, &df, rmon_app_diag(d->app, &df), c->next_tick);
+        }
+        c->next_tick += RMON_STATUS_PERIOD_NS;
+    }
+}
+
+/* Log time of a record -> logic time. Time runs forward only: a step back of more than
+ * JUMP_BACK_NS or forward of more than JUMP_FWD_NS (two logs concatenated) is a time jump: the
+ * updates up to the point where every input is stale are published (as live), then the inputs
+ * restart (counted, logged). Work stays bounded whatever the time stamps. */
+static uint64_t replay_time(daemon_t *d, replay_clock_t *c, uint64_t t_log, const char *where)
+{
+    uint64_t t = t_log + c->off;
+    if (!c->started) {
+        c->started = true;
+        c->t_first = c->t_last = t;
+        c->next_tick = t + RMON_STATUS_PERIOD_NS;
+        return t;
+    }
+    if (t + JUMP_BACK_NS < c->t_last) {
+        const uint64_t back = c->t_last - t;
+        c->off += back;
+        t = c->t_last;
+        d->t_log = t;
+        rmon_log(&d->log, "jump", "%s: log time steps back by %.3f s: a gap, inputs restart", where,
+                 (double)back * 1e-9);
+        rmon_app_time_jump(d->app);
+    } else if (t > c->t_last + JUMP_FWD_NS) {
+        uint64_t to = d->app->opt.speed_timeout_ns > d->app->opt.state_timeout_ns
+                          ? d->app->opt.speed_timeout_ns
+                          : d->app->opt.state_timeout_ns;
+        replay_ticks(d, c, c->t_last + to + RMON_STATUS_PERIOD_NS);
+        d->t_log = t;
+        rmon_log(&d->log, "jump", "%s: log time jumps forward by %.3f s: a gap, inputs restart",
+                 where, (double)(t - c->t_last) * 1e-9);
+        rmon_app_time_jump(d->app);
+        c->next_tick = t + RMON_STATUS_PERIOD_NS;
+    } else if (t < c->t_last) {
+        t = c->t_last; /* a small step back (reordered frames): same time */
+    }
+    c->t_last = t;
+    return t;
+}
+
+static void replay_frame(daemon_t *d, const rmon_replay_rec_t *r, uint64_t t, const char *where)
+{
+    rmon_app_t *app = d->app;
+    rmon_counters_t before = app->c;
+    if (r->kind == RMON_CAN_RX_FRAME) {
+        rmon_app_on_frame(app, &r->frame, t);
+        if (app->c.rx_used == before.rx_used && app->c.rx_foreign == before.rx_foreign) {
+            rmon_log_reject(&d->log, &before, &app->c, &r->frame, NULL);
+        }
+        if (d->o.on_update && rmon_app_has_new_output(app)) {
+            rattle_can_frame_t out[RMON_TX_MAX];
+            rmon_status_t st;
+            unsigned n = rmon_app_tick(app, t, out, &st);
+            replay_emit(d, out, n, t);
+            print_status(d, &st);
+        }
+    } else if (r->kind == RMON_CAN_RX_ERROR) {
+        rmon_app_on_error_frame(app, r->err_class);
+        rmon_log(&d->log, "errframe", "%s: error frame class 0x%03" PRIx32, where, r->err_class);
+    } else {
+        app->c.rx_frames++;
+        app->c.rej_unknown_id++; /* not a classic data frame: not an input of the contract */
+        char text[128];
+        snprintf(text, sizeof(text), "unknown id: %s: %s (not a classic CAN data frame)", where,
+                 r->what != NULL ? r->what : "frame");
+        rmon_log_limited(&d->log, "reject", text);
+    }
+}
+
 static int run_replay(daemon_t *d)
 {
     rmon_replay_t rp;
-    char err[256];
+    char err[512];
     if (rmon_replay_open(&rp, d->o.replay, err, sizeof(err)) != 0) {
         fprintf(stderr, "rattlemon: %s\n", err);
         return 2;
     }
-    uint64_t next_tick = 0;
-    unsigned diag_div = 0;
-    bool started = false;
-    uint64_t t_last = 0;
-    for (;;) {
+    rmon_log_set_time(&d->log, &d->t_log);
+    replay_clock_t c;
+    memset(&c, 0, sizeof(c));
+    int rc_exit = 0;
+    const uint64_t dur = d->o.duration_s > 0.0 ? (uint64_t)(d->o.duration_s * 1e9) : UINT64_MAX;
+    while (!d->out_failed) {
         rmon_replay_rec_t r;
         int rc = rmon_replay_next(&rp, &r, err, sizeof(err));
+        if (rc == -2) {
+            fprintf(stderr, "rattlemon: %s\n", err);
+            rmon_log(&d->log, "error", "%s", err);
+            rc_exit = 2;
+            break;
+        }
         if (rc < 0) {
-            /* A malformed line is a malformed frame: counted, never fatal. */
-            d->app->c.rx_frames++;
-            d->app->c.rej_length++;
-            rmon_log(&d->log, "reject", "%s", err);
+            d->app->c.malformed_lines++; /* not a frame: its own counter, never fatal */
+            char text[600];
+            snprintf(text, sizeof(text), "malformed line: %s", err);
+            rmon_log_limited(&d->log, "reject", text);
             continue;
         }
         if (rc == 0) {
+            rmon_log(&d->log, "stop", "end of log %s", d->o.replay);
             break;
         }
-        if (!started) {
-            started = true;
-            next_tick = r.t_ns + RMON_STATUS_PERIOD_NS;
+        char where[300];
+        snprintf(where, sizeof(where), "%s:%u", d->o.replay, rp.line);
+        const bool first = !c.started;
+        uint64_t t = replay_time(d, &c, r.t_ns, where);
+        if (first) {
+            d->t_log = t;
+            rmon_log(&d->log, "start", "rattlemon %s replaying %s, %u gear pair(s)", RMON_VERSION,
+                     d->o.replay, (unsigned)d->app->n_pairs);
         }
-        if (r.t_ns < t_last) {
-            r.t_ns = t_last; /* logs are in time order; never step the logic back in time */
+        if (t - c.t_first >= dur) {
+            d->t_log = t;
+            rmon_log(&d->log, "stop", "duration reached at %s", where);
+            break;
         }
-        t_last = r.t_ns;
-        while (r.t_ns >= next_tick) {
-            rmon_app_check_stale(d->app, next_tick);
-            rattle_can_frame_t out[RMON_TX_MAX];
-            rmon_status_t st;
-            unsigned n = rmon_app_tick(d->app, next_tick, out, &st);
-            for (unsigned i = 0; i < n; i++) {
-                d->app->c.tx_frames++;
-                write_frame_log(d, &out[i], next_tick);
-            }
-            print_status(d, &st);
-            if (++diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
-                diag_div = 0;
-                rattle_can_frame_t df;
-                if (rmon_app_diag(d->app, &df) != 0u) {
-                    d->app->c.tx_frames++;
-                    write_frame_log(d, &df, next_tick);
-                }
-            }
-            next_tick += RMON_STATUS_PERIOD_NS;
-        }
-        rmon_can_rx_meta_t m;
-        memset(&m, 0, sizeof(m));
-        m.kind = r.kind;
-        m.err_class = r.err_class;
-        if (r.kind == RMON_CAN_RX_FRAME) {
-            rmon_counters_t before = d->app->c;
-            rmon_app_on_frame(d->app, &r.frame, r.t_ns);
-            if (d->app->c.rx_used == before.rx_used) {
-                rmon_log_reject(&d->log, &before, &d->app->c, &r.frame);
-            }
-            if (d->o.on_update && rmon_app_has_new_output(d->app)) {
-                rattle_can_frame_t out[RMON_TX_MAX];
-                rmon_status_t st;
-                unsigned n = rmon_app_tick(d->app, r.t_ns, out, &st);
-                for (unsigned i = 0; i < n; i++) {
-                    d->app->c.tx_frames++;
-                    write_frame_log(d, &out[i], r.t_ns);
-                }
-                print_status(d, &st);
-            }
-        } else if (r.kind == RMON_CAN_RX_ERROR) {
-            rmon_app_on_error_frame(d->app, r.err_class);
-        } else {
-            d->app->c.rx_frames++;
-            if (r.kind == RMON_CAN_RX_BADLEN) {
-                d->app->c.rej_length++;
-            } else {
-                d->app->c.rej_unknown_id++;
-            }
-        }
+        replay_ticks(d, &c, t);
+        d->t_log = t;
+        replay_frame(d, &r, t, where);
     }
     rmon_replay_close(&rp);
-    return 0;
+    if (d->out_failed) {
+        return 1;
+    }
+    return rc_exit;
 }
 
 int main(int argc, char **argv)
@@ -743,6 +917,9 @@ int main(int argc, char **argv)
     }
     d.app = &app;
     d.sock.fd = -1;
+    if (check_outputs(&d.o) != 0) {
+        return 2;
+    }
     if (rmon_log_open(&d.log, d.o.log, err, sizeof(err)) != 0) {
         fprintf(stderr, "rattlemon: %s\n", err);
         return 2;
@@ -763,17 +940,25 @@ int main(int argc, char **argv)
     use.wall_s = (double)(mono_ns() - t0) * 1e-9;
     use.cpu_user_s = (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6;
     use.cpu_sys_s = (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
-    if (d.wlog != NULL) {
-        fclose(d.wlog);
+    rmon_app_sync_counters(&app);
+    if (d.o.json && !d.out_failed) {
+        rmon_json_summary(stdout, &app.c, &use);
+    }
+    check_outputs_written(&d);
+    if (d.wlog != NULL && fclose(d.wlog) != 0 && !d.out_failed) {
+        fprintf(stderr, "rattlemon: cannot write -w %s: %s\n", d.o.write_log, strerror(errno));
+        d.out_failed = true;
     }
     if (!d.o.quiet) {
         rmon_text_summary(stderr, &app.c, &use);
     }
-    if (d.o.json) {
-        rmon_json_summary(stdout, &app.c, &use);
-        fflush(stdout);
-    }
     rmon_log_summary(&d.log, &app.c);
-    rmon_log_close(&d.log);
+    if (rmon_log_close(&d.log, err, sizeof(err)) != 0 && !d.out_failed) {
+        fprintf(stderr, "rattlemon: %s\n", err);
+        d.out_failed = true;
+    }
+    if (d.out_failed && rc == 0) {
+        rc = 1;
+    }
     return rc;
 }

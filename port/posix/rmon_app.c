@@ -57,6 +57,13 @@ int rmon_app_init(rmon_app_t *app, const rattle_conf_gearbox_t *conf, const rmon
         snprintf(err, errlen, "codec receiver init: %s", rattle_err_str(e));
         return -1;
     }
+    /* Frame cycle: RATTLE_CODEC_SPEED_SAMPLES samples at the sensor rate (3 ms at 1 kHz). */
+    e = rattle_speed_seq_init(
+        &app->seq, (uint32_t)(RATTLE_CODEC_SPEED_SAMPLES * 1000000u / mc.est.sample_rate_hz));
+    if (e != RATTLE_OK) {
+        snprintf(err, errlen, "PinionSpeed sequence tracker: %s", rattle_err_str(e));
+        return -1;
+    }
     app->gearbox.trans_state = RATTLE_CODEC_TRANS_INVALID;
     return 0;
 }
@@ -113,18 +120,73 @@ void rmon_app_check_stale(rmon_app_t *app, uint64_t t_ns)
     }
 }
 
+void rmon_app_time_jump(rmon_app_t *app)
+{
+    app->c.time_jumps++;
+    app->c.gaps++;
+    rattle_speed_seq_reset(&app->seq);
+    (void)rattle_codec_rx_init(&app->rx); /* GearboxState's E2E counter starts over too */
+    app->prev_missing = false;
+    if (app->have_speed && !app->speed_stale) {
+        speed_goes_stale(app);
+    } else {
+        (void)rattle_monitor_gap(&app->mon, 1u);
+    }
+    if (app->have_state && !app->state_stale) {
+        state_goes_stale(app);
+    }
+}
+
+/* The 8-bit sequence of a CRC-checked PinionSpeed frame. Returns false if the frame must not
+ * be used (repeated, or does not fit the elapsed time: counted as a sequence error). */
+static bool speed_sequence(rmon_app_t *app, uint8_t seq, uint64_t t_ns)
+{
+    uint32_t lost = 0;
+    if (app->seq.have && t_ns - app->t_seq_ns > 1000000000000ull) {
+        rattle_speed_seq_reset(&app->seq); /* beyond the us clock's range: cannot be counted */
+        app->c.seq_resyncs++;
+        app->c.gaps++;
+        (void)rattle_monitor_gap(&app->mon, RATTLE_CODEC_SPEED_SAMPLES);
+    }
+    app->t_seq_ns = t_ns;
+    switch (rattle_speed_seq_check(&app->seq, seq, (uint32_t)(t_ns / 1000u), &lost)) {
+    case RATTLE_SPEED_SEQ_REPEATED:
+    case RATTLE_SPEED_SEQ_WRONG:
+        app->c.rej_sequence++;
+        return false;
+    case RATTLE_SPEED_SEQ_LOST: {
+        app->c.lost_frames += lost;
+        app->c.gaps++;
+        app->prev_missing = false;
+        uint64_t n = (uint64_t)lost * RATTLE_CODEC_SPEED_SAMPLES;
+        (void)rattle_monitor_gap(&app->mon, n > UINT32_MAX ? UINT32_MAX : (uint32_t)n);
+        return true;
+    }
+    case RATTLE_SPEED_SEQ_RESYNC:
+        app->c.seq_resyncs++;
+        app->c.gaps++;
+        app->prev_missing = false;
+        (void)rattle_monitor_gap(&app->mon, RATTLE_CODEC_SPEED_SAMPLES);
+        return true;
+    case RATTLE_SPEED_SEQ_FIRST:
+    case RATTLE_SPEED_SEQ_OK:
+    default:
+        return true;
+    }
+}
+
 static void use_speed(rmon_app_t *app, const rattle_codec_msg_t *m, uint64_t t_ns)
 {
     const rattle_msg_pinion_speed_t *ps = &m->u.pinion_speed;
-    if (m->e2e == RATTLE_E2E_P2_OK_SOME_LOST && m->lost > 0u) {
-        app->c.lost_frames += m->lost;
-        app->c.gaps++;
-        (void)rattle_monitor_gap(&app->mon, (uint32_t)m->lost * RATTLE_CODEC_SPEED_SAMPLES);
-    }
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
-        if (ps->speed[i] == RATTLE_SAMPLE_MISSING) {
+        const bool missing = ps->speed[i] == RATTLE_SAMPLE_MISSING;
+        if (missing) {
             app->c.missing_samples++;
+            if (!app->prev_missing) {
+                app->c.gaps++; /* a run of missing samples is one gap event */
+            }
         }
+        app->prev_missing = missing;
     }
     (void)rattle_monitor_push(&app->mon, ps->speed, RATTLE_CODEC_SPEED_SAMPLES);
     app->have_speed = true;
@@ -161,18 +223,19 @@ void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_
         return;
     }
     rattle_codec_msg_t m;
-    rattle_err_t e = rattle_codec_decode(&app->rx, &f, &m);
+    /* PinionSpeed: CRC only here; its sequence is checked with all 8 bits and the receive time
+     * (the 4-bit E2E counter cannot see 16 lost frames). */
+    const bool speed = f.id == RATTLE_CAN_ID_PINION_SPEED;
+    rattle_err_t e = rattle_codec_decode(speed ? NULL : &app->rx, &f, &m);
     if (e == RATTLE_OK && m.slot != RATTLE_CODEC_SLOT_PINION_SPEED &&
         m.slot != RATTLE_CODEC_SLOT_GEARBOX_STATE) {
         e = RATTLE_ERR_UNKNOWN_ID; /* defensive: the block holds no output of the contract */
     }
     if (e != RATTLE_OK) {
         count_reject(app, e);
-        if (m.slot == RATTLE_CODEC_SLOT_PINION_SPEED && m.e2e == RATTLE_E2E_P2_WRONG_SEQUENCE) {
-            /* Unknown number of frames lost: the sample stream is broken. */
-            app->c.gaps++;
-            (void)rattle_monitor_gap(&app->mon, RATTLE_CODEC_SPEED_SAMPLES);
-        }
+        return;
+    }
+    if (speed && !speed_sequence(app, m.u.pinion_speed.seq, t_ns)) {
         return;
     }
     app->c.rx_used++;
@@ -180,6 +243,16 @@ void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_
         use_speed(app, &m, t_ns);
     } else {
         use_state(app, &m, t_ns);
+    }
+}
+
+void rmon_app_sync_counters(rmon_app_t *app)
+{
+    rattle_est_out_t eo;
+    if (rattle_monitor_est(&app->mon, &eo) == RATTLE_OK) {
+        app->c.speed_low = eo.counters.low;
+        app->c.speed_high = eo.counters.high;
+        app->c.speed_steps = eo.counters.step;
     }
 }
 
@@ -336,6 +409,7 @@ unsigned rmon_app_tick(rmon_app_t *app, uint64_t t_ns, rattle_can_frame_t *out, 
     rattle_est_out_t eo;
     (void)rattle_monitor_est(&app->mon, &eo);
     app->last_outputs = eo.counters.outputs;
+    rmon_app_sync_counters(app);
 
     unsigned n = 0;
     rattle_msg_estimator_status_t es;

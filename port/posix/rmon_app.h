@@ -17,6 +17,7 @@
 #include "rattle/codec.h"
 #include "rattle/monitor.h"
 #include "rattle_conf/gearbox.h"
+#include "rattle/speed_seq.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -42,9 +43,17 @@ typedef struct rmon_counters {
     uint64_t rej_sequence;   /* E2E counter repeated or out of sequence */
     uint64_t rej_range;      /* a signal outside its DBC range */
     /* input quality */
-    uint64_t lost_frames;     /* PinionSpeed frames lost per the E2E counter (OK_SOME_LOST) */
-    uint64_t gaps;            /* gap events reported to the estimator */
+    uint64_t lost_frames;     /* PinionSpeed frames lost, exactly: 8-bit SpeedSeq:Counter
+                                 sequence against the receive time (rattle/speed_seq.h) */
+    uint64_t seq_resyncs;     /* PinionSpeed stream restarts: a silence too long to count
+                                 (> 366 s at 3 ms), a sender restart, or a replay time jump;
+                                 how many frames were lost there is unknown */
+    uint64_t gaps;            /* gap events reported to the estimator: lost frames, resyncs,
+                                 and runs of missing samples */
     uint64_t missing_samples; /* speed samples 0xFFFF (missing) in used frames */
+    uint64_t speed_low;       /* speed samples the estimator refused below speed_min */
+    uint64_t speed_high;      /* ... above speed_max */
+    uint64_t speed_steps;     /* ... for a jump > speed_step_max from the previous sample */
     uint64_t stale_speed;     /* PinionSpeed timeouts (transitions to stale) */
     uint64_t stale_state;     /* GearboxState timeouts (transitions to stale) */
     /* bus and link (filled by the daemon loop) */
@@ -62,6 +71,11 @@ typedef struct rmon_counters {
     uint64_t tx_errors;     /* status frames that could not be sent (dropped, counted) */
     uint64_t ticks;         /* status updates computed */
     uint64_t tick_overruns; /* status cycles missed (the loop was late by >= one cycle) */
+    uint64_t late_updates;  /* status updates published more than one cycle after due */
+    /* replay only */
+    uint64_t malformed_lines; /* log lines that are not a frame (bad hex, missing field,
+                                 > 8 data bytes, bad time stamp): file:line in the event log */
+    uint64_t time_jumps;      /* log time jumped (> 10 s forward, > 1 s back): a gap */
 } rmon_counters_t;
 
 /* Options of the application logic (command line). */
@@ -94,6 +108,9 @@ typedef struct rmon_app {
     rattle_monitor_t mon;
     rattle_pair_t pairs[RATTLE_CODEC_PAIRS];
     rattle_codec_rx_t rx;
+    rattle_speed_seq_t seq;     /* PinionSpeed 8-bit sequence tracker */
+    uint64_t t_seq_ns;          /* receive time of the last frame given to the tracker */
+    bool prev_missing;          /* the last sample received was missing (a gap run is open) */
     uint32_t samples_per_frame; /* RATTLE_CODEC_SPEED_SAMPLES */
     /* input freshness */
     bool have_speed, have_state;
@@ -118,6 +135,13 @@ int rmon_app_init(rmon_app_t *app, const rattle_conf_gearbox_t *conf, const rmon
 /* Handle one received data frame (any id, any len 0..8) at time t_ns. Never fails: a frame that
  * is not used is counted in exactly one rej_* counter. */
 void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_t t_ns);
+
+/* The input stream broke (a replay time jump): count it, make every input stale and restart
+ * the sequence tracker, so nothing is computed across the break. */
+void rmon_app_time_jump(rmon_app_t *app);
+
+/* Copy the estimator's own counters (speed_low/high/steps) into app->c. */
+void rmon_app_sync_counters(rmon_app_t *app);
 
 /* Count a received error frame by class (CAN_ERR_* bits of its identifier). */
 void rmon_app_on_error_frame(rmon_app_t *app, uint32_t err_class);

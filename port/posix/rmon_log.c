@@ -3,6 +3,7 @@
 #include "rmon_log.h"
 
 #include <errno.h>
+#include <stdbool.h>
 #include <stdarg.h>
 #include <string.h>
 #include <time.h>
@@ -21,14 +22,43 @@ int rmon_log_open(rmon_log_t *log, const char *path, char *err, size_t errlen)
         return -1;
     }
     setvbuf(log->f, NULL, _IOLBF, 0);
+    log->path = path;
     return 0;
 }
 
-static void stamp(FILE *f)
+void rmon_log_set_time(rmon_log_t *log, const uint64_t *t_ns)
+{
+    log->t_src = t_ns;
+}
+
+int rmon_log_check(rmon_log_t *log, char *err, size_t errlen)
+{
+    if (log->f == NULL) {
+        return 0;
+    }
+    if (fflush(log->f) != 0 || ferror(log->f) != 0) {
+        snprintf(err, errlen, "cannot write log %s: %s", log->path,
+                 errno != 0 ? strerror(errno) : "write error");
+        return -1;
+    }
+    return 0;
+}
+
+static void now_of(const rmon_log_t *log, struct timespec *ts)
+{
+    if (log->t_src != NULL) {
+        ts->tv_sec = (time_t)(*log->t_src / 1000000000u);
+        ts->tv_nsec = (long)(*log->t_src % 1000000000u);
+    } else {
+        clock_gettime(CLOCK_REALTIME, ts);
+    }
+}
+
+static void stamp(const rmon_log_t *log, FILE *f)
 {
     struct timespec ts;
     struct tm tm;
-    clock_gettime(CLOCK_REALTIME, &ts);
+    now_of(log, &ts);
     gmtime_r(&ts.tv_sec, &tm);
     char buf[32];
     strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%S", &tm);
@@ -40,7 +70,7 @@ void rmon_log(rmon_log_t *log, const char *tag, const char *fmt, ...)
     if (log->f == NULL) {
         return;
     }
-    stamp(log->f);
+    stamp(log, log->f);
     fprintf(log->f, "%-8s ", tag);
     va_list ap;
     va_start(ap, fmt);
@@ -69,14 +99,15 @@ static const char *reject_reason(const rmon_counters_t *b, const rmon_counters_t
     return "not used";
 }
 
-void rmon_log_reject(rmon_log_t *log, const rmon_counters_t *before, const rmon_counters_t *after,
-                     const rattle_can_frame_t *f)
+/* Rate limit: true if one more reject line may be written in this second. */
+static bool reject_window(rmon_log_t *log)
 {
-    if (log->f == NULL) {
-        return;
-    }
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    if (log->t_src != NULL) {
+        now_of(log, &ts);
+    } else {
+        clock_gettime(CLOCK_MONOTONIC, &ts);
+    }
     uint64_t s = (uint64_t)ts.tv_sec;
     if (s != log->window_s) {
         if (log->suppressed != 0u) {
@@ -89,16 +120,33 @@ void rmon_log_reject(rmon_log_t *log, const rmon_counters_t *before, const rmon_
     }
     if (log->in_window >= RMON_LOG_BURST) {
         log->suppressed++;
-        return;
+        return false;
     }
     log->in_window++;
+    return true;
+}
+
+void rmon_log_limited(rmon_log_t *log, const char *tag, const char *text)
+{
+    if (log->f != NULL && reject_window(log)) {
+        rmon_log(log, tag, "%s", text);
+    }
+}
+
+void rmon_log_reject(rmon_log_t *log, const rmon_counters_t *before, const rmon_counters_t *after,
+                     const rattle_can_frame_t *f, const char *what)
+{
+    if (log->f == NULL || !reject_window(log)) {
+        return;
+    }
     char hex[2 * RATTLE_CAN_MAX_LEN + 1];
     unsigned n = f->len <= RATTLE_CAN_MAX_LEN ? f->len : RATTLE_CAN_MAX_LEN;
     for (unsigned i = 0; i < n; i++) {
         snprintf(&hex[2u * i], 3, "%02X", f->data[i]);
     }
     hex[2u * n] = '\0';
-    rmon_log(log, "reject", "%s: %03X#%s", reject_reason(before, after), (unsigned)f->id, hex);
+    rmon_log(log, "reject", "%s%s%s: %03X#%s", reject_reason(before, after),
+             what != NULL ? ", " : "", what != NULL ? what : "", (unsigned)f->id, hex);
 }
 
 void rmon_log_summary(rmon_log_t *log, const rmon_counters_t *c)
@@ -114,10 +162,16 @@ void rmon_log_summary(rmon_log_t *log, const rmon_counters_t *c)
     }
 }
 
-void rmon_log_close(rmon_log_t *log)
+int rmon_log_close(rmon_log_t *log, char *err, size_t errlen)
 {
-    if (log->f != NULL) {
-        fclose(log->f);
-        log->f = NULL;
+    if (log->f == NULL) {
+        return 0;
     }
+    int rc = rmon_log_check(log, err, errlen);
+    if (fclose(log->f) != 0 && rc == 0) {
+        snprintf(err, errlen, "cannot write log %s: %s", log->path, strerror(errno));
+        rc = -1;
+    }
+    log->f = NULL;
+    return rc;
 }

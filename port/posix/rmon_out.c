@@ -21,9 +21,13 @@ static const rmon_counter_desc_t k_counters[] = {
     C(rej_crc, "rejected: E2E CRC error"),
     C(rej_sequence, "rejected: E2E counter repeated or out of sequence"),
     C(rej_range, "rejected: signal outside its DBC range"),
-    C(lost_frames, "PinionSpeed frames lost (E2E counter jumped)"),
-    C(gaps, "gap events reported to the estimator"),
+    C(lost_frames, "PinionSpeed frames lost (8-bit sequence against receive time)"),
+    C(seq_resyncs, "PinionSpeed stream restarts (frames lost there unknown)"),
+    C(gaps, "gap events: lost frames, resyncs, time jumps, runs of missing samples"),
     C(missing_samples, "speed samples marked missing (0xFFFF)"),
+    C(speed_low, "speed samples refused by the estimator: below speed_min"),
+    C(speed_high, "speed samples refused by the estimator: above speed_max"),
+    C(speed_steps, "speed samples refused by the estimator: step > speed_step_max"),
     C(stale_speed, "PinionSpeed timeouts"),
     C(stale_state, "GearboxState timeouts"),
     C(err_frames, "error frames received"),
@@ -39,6 +43,9 @@ static const rmon_counter_desc_t k_counters[] = {
     C(tx_errors, "status frames not sent (queue full, link down)"),
     C(ticks, "status updates"),
     C(tick_overruns, "status cycles missed"),
+    C(late_updates, "status updates published more than one cycle late"),
+    C(malformed_lines, "replay: log lines that are not a frame"),
+    C(time_jumps, "replay: log time jumps (> 10 s forward, > 1 s back)"),
 };
 #undef C
 

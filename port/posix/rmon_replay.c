@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <linux/can.h>
 
@@ -21,6 +22,12 @@ int rmon_replay_open(rmon_replay_t *rp, const char *path, char *err, size_t errl
         snprintf(err, errlen, "cannot read %s: %s", path, strerror(errno));
         return -1;
     }
+    struct stat st;
+    if (fstat(fileno(rp->f), &st) == 0 && S_ISDIR(st.st_mode)) {
+        snprintf(err, errlen, "%s: is a directory (expected a candump -L log file)", path);
+        rmon_replay_close(rp);
+        return -1;
+    }
     return 0;
 }
 
@@ -32,26 +39,76 @@ void rmon_replay_close(rmon_replay_t *rp)
     rp->f = NULL;
 }
 
+#define EXPECTED "expected candump -L lines \"(seconds.micro) iface ID#DATA\""
+
 /* Classify what the canlog parser refuses: an error frame (8-digit ID with CAN_ERR_FLAG), a
- * remote or CAN FD frame (kept and counted, not a parse error), or really malformed (-1). */
-static int classify_other(const char *p, rmon_replay_rec_t *rec)
+ * remote or CAN FD frame (kept, counted and named, not a parse error), or malformed: *why. */
+static int classify_other(const char *p, rmon_replay_rec_t *rec, const char **why)
 {
-    char *end = NULL;
-    unsigned long id = strtoul(p, &end, 16);
-    if (end == NULL || *end != '#') {
+    size_t nid = strspn(p, "0123456789abcdefABCDEF");
+    if (nid == 0u || p[nid] == '\0' || isspace((unsigned char)p[nid])) {
+        *why = "missing frame (expected ID#DATA)";
         return -1;
     }
-    size_t nid = (size_t)(end - p);
+    if (p[nid] != '#') {
+        *why = "bad hex in the CAN ID";
+        return -1;
+    }
+    if (nid != 3u && nid != 8u) {
+        *why = "CAN ID must have 3 or 8 hex digits";
+        return -1;
+    }
+    unsigned long id = strtoul(p, NULL, 16);
     if (nid == 8u && (id & CAN_ERR_FLAG) != 0u) {
         rec->kind = RMON_CAN_RX_ERROR;
         rec->err_class = (uint32_t)id & CAN_ERR_MASK;
         return 0;
     }
-    if ((nid == 3u || nid == 8u) && (end[1] == '#' || end[1] == 'R' || end[1] == 'r')) {
-        rec->kind = RMON_CAN_RX_OTHER; /* CAN FD or remote frame */
+    if (nid == 3u && id > CAN_SFF_MASK) {
+        *why = "11-bit CAN ID above 7FF";
+        return -1;
+    }
+    if (p[nid + 1u] == '#') {
+        rec->kind = RMON_CAN_RX_OTHER;
+        rec->what = "CAN FD frame";
         return 0;
     }
+    if (p[nid + 1u] == 'R' || p[nid + 1u] == 'r') {
+        rec->kind = RMON_CAN_RX_OTHER;
+        rec->what = "remote frame";
+        return 0;
+    }
+    *why = "bad hex in the data (2 hex digits per byte, optionally '.'-separated)";
     return -1;
+}
+
+/* "  vcan0  0C0   [8]  01 02 ..." (candump without -L, with or without a time stamp). */
+static bool looks_plain_candump(const char *p)
+{
+    char ifn[32], id[16];
+    unsigned n = 0;
+    if (*p == '(') {
+        p = strchr(p, ')');
+        if (p == NULL) {
+            return false;
+        }
+        p++;
+    }
+    return sscanf(p, " %31s %15[0-9A-Fa-f] [%u]", ifn, id, &n) == 3;
+}
+
+static void escape_start(const char *p, char *out, size_t outlen)
+{
+    size_t o = 0;
+    for (size_t i = 0; p[i] != '\0' && p[i] != '\n' && i < 24u && o + 5u < outlen; i++) {
+        unsigned char c = (unsigned char)p[i];
+        if (c >= 0x20u && c < 0x7Fu && c != '\\') {
+            out[o++] = (char)c;
+        } else {
+            o += (size_t)snprintf(&out[o], outlen - o, "\\x%02X", c);
+        }
+    }
+    out[o] = '\0';
 }
 
 int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_t errlen)
@@ -59,6 +116,16 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
     char line[LINE_MAX_LEN];
     for (;;) {
         if (fgets(line, sizeof(line), rp->f) == NULL) {
+            if (ferror(rp->f)) {
+                snprintf(err, errlen, "%s:%u: read error: %s", rp->path, rp->line + 1u,
+                         strerror(errno));
+                return -2;
+            }
+            if (rp->records == 0u) {
+                snprintf(err, errlen, "%s: no frames (%s)", rp->path,
+                         rp->line == 0u ? "empty file; " EXPECTED : EXPECTED);
+                return -2;
+            }
             return 0;
         }
         rp->line++;
@@ -68,7 +135,7 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
             while ((c = fgetc(rp->f)) != EOF && c != '\n') {
             }
             snprintf(err, errlen, "%s:%u: line too long", rp->path, rp->line);
-            return -1;
+            return rp->records == 0u ? -2 : -1;
         }
         const char *p = line;
         while (isspace((unsigned char)*p)) {
@@ -78,34 +145,52 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
             continue;
         }
         memset(rec, 0, sizeof(*rec));
-        rattle_canlog_rec_t lr;
-        rattle_err_t e = rattle_canlog_parse(p, &lr);
-        if (e == RATTLE_OK) {
-            rec->t_ns = (uint64_t)lr.sec * 1000000000u + (uint64_t)lr.usec * 1000u;
-            rec->frame = lr.frame;
-            rec->kind = lr.extended ? RMON_CAN_RX_OTHER : RMON_CAN_RX_FRAME;
-            return 1;
-        }
-        /* Not a classic data frame: find the time stamp and the frame text ourselves. */
-        unsigned long long sec = 0, usec = 0;
+        const char *why = NULL;
+        unsigned long long sec = 0;
+        unsigned usec = 0;
         int off = 0;
         char ifn[32];
-        if (sscanf(p, "(%llu.%llu) %31s %n", &sec, &usec, ifn, &off) < 3 || off <= 0) {
-            snprintf(err, errlen, "%s:%u: expected \"(seconds.micro) iface frame\"", rp->path,
-                     rp->line);
-            return -1;
+        if (sscanf(p, "(%llu.%6u) %31s %n", &sec, &usec, ifn, &off) < 3 || off <= 0 ||
+            p[1] == '-' || p[1] == '+') {
+            if (looks_plain_candump(p)) {
+                snprintf(err, errlen,
+                         "%s:%u: plain candump output (candump without -L) cannot be replayed: "
+                         "record with 'candump -L' (%s)",
+                         rp->path, rp->line, EXPECTED);
+                return -2;
+            }
+            why = "missing field or bad time stamp (expected \"(seconds.micro) iface ID#DATA\")";
+        } else if (sec > RMON_REPLAY_SEC_MAX) {
+            snprintf(err, errlen, "%s:%u: time stamp %llu s is past %llu s (year 2106)", rp->path,
+                     rp->line, sec, RMON_REPLAY_SEC_MAX);
+            return -2;
+        } else {
+            rec->t_ns = (uint64_t)sec * 1000000000u + (uint64_t)usec * 1000u;
+            rattle_canlog_rec_t lr;
+            rattle_err_t e = rattle_canlog_parse(p, &lr);
+            if (e == RATTLE_OK) {
+                rec->frame = lr.frame;
+                rec->kind = lr.extended ? RMON_CAN_RX_OTHER : RMON_CAN_RX_FRAME;
+                rec->what = lr.extended ? "extended frame" : NULL;
+                rp->records++;
+                return 1;
+            }
+            if (e == RATTLE_ERR_LENGTH) {
+                why = "more than 8 data bytes";
+            } else if (classify_other(p + off, rec, &why) == 0) {
+                rp->records++;
+                return 1;
+            }
         }
-        rec->t_ns = (uint64_t)sec * 1000000000u + (uint64_t)usec * 1000u;
-        if (e == RATTLE_ERR_LENGTH) {
-            rec->kind = RMON_CAN_RX_BADLEN;
-            return 1;
+        if (rp->records == 0u) {
+            char esc[128];
+            escape_start(p, esc, sizeof(esc));
+            snprintf(err, errlen, "%s:%u: not a candump -L log (starts \"%s\"): %s; %s", rp->path,
+                     rp->line, esc, why, EXPECTED);
+            return -2;
         }
-        if (classify_other(p + off, rec) != 0) {
-            snprintf(err, errlen, "%s:%u: malformed frame (%s)", rp->path, rp->line,
-                     rattle_err_str(e));
-            return -1;
-        }
-        return 1;
+        snprintf(err, errlen, "%s:%u: %s", rp->path, rp->line, why);
+        return -1;
     }
 }
 

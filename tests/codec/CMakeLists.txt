@@ -7,7 +7,7 @@ else()
   set(RATTLE_CMOCKA cmocka)
 endif()
 
-foreach(t test_codec_e2e test_codec_roundtrip test_codec_errors)
+foreach(t test_codec_e2e test_codec_roundtrip test_codec_errors test_speed_seq)
   add_executable(${t} ${t}.c)
   target_link_libraries(${t} PRIVATE rattle ${RATTLE_CMOCKA} m)
   rattle_warnings(${t})

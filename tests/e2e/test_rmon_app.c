@@ -154,9 +154,13 @@ int main(int argc, char **argv)
     s.k += 6;
     run(&app, &s, &t, 30000000u, NULL);
     CHECK(app.c.lost_frames == c0.lost_frames + 2u && app.c.gaps == c0.gaps + 1u, "lost");
-    s.seq = (uint8_t)(s.seq + 8u); /* a jump beyond E2EMaxDeltaCounter */
+    /* a sequence jump the receive time does not back (a restarted sender): the first frame is
+     * rejected, the next one in order from it resyncs the stream (a gap, losses unknown) */
+    s.seq = (uint8_t)(s.seq + 100u);
     run(&app, &s, &t, 30000000u, NULL);
-    CHECK(app.c.rej_sequence == c0.rej_sequence + 2u && app.c.gaps == c0.gaps + 2u, "jump");
+    CHECK(app.c.rej_sequence == c0.rej_sequence + 2u && app.c.gaps == c0.gaps + 2u &&
+              app.c.seq_resyncs == c0.seq_resyncs + 1u && app.c.lost_frames == c0.lost_frames + 2u,
+          "jump");
     CHECK(app.c.rej_crc == c0.rej_crc + 1u && app.c.rej_length == c0.rej_length + 1u &&
               app.c.rej_range == c0.rej_range + 1u && app.c.stale_speed == c0.stale_speed,
           "no other counter moved");

@@ -45,6 +45,12 @@ rattle_err_t rattle_ecu_init(rattle_ecu_t *ecu, const rattle_calib_t *calib,
     if (e != RATTLE_OK) {
         return e;
     }
+    /* frame cycle: RATTLE_CODEC_SPEED_SAMPLES samples at the sensor rate (3 ms at 1 kHz) */
+    e = rattle_speed_seq_init(&ecu->seq, (RATTLE_CODEC_SPEED_SAMPLES * 1000000u) /
+                                             (uint32_t)calib->est.sample_rate_hz);
+    if (e != RATTLE_OK) {
+        return e;
+    }
     ecu->n_pairs = calib->n_pairs;
     ecu->send = send;
     ecu->send_ctx = send_ctx;
@@ -91,18 +97,46 @@ static void check_stale(rattle_ecu_t *ecu, uint32_t t_us)
     }
 }
 
+/* The 8-bit sequence of a CRC-checked PinionSpeed frame; false: do not use it (counted). */
+static bool speed_sequence(rattle_ecu_t *ecu, uint8_t seq, uint32_t t_us)
+{
+    uint32_t lost = 0u;
+    switch (rattle_speed_seq_check(&ecu->seq, seq, t_us, &lost)) {
+    case RATTLE_SPEED_SEQ_REPEATED:
+    case RATTLE_SPEED_SEQ_WRONG:
+        inc(&ecu->c.rej_sequence);
+        return false;
+    case RATTLE_SPEED_SEQ_LOST:
+        add(&ecu->c.lost_frames, lost);
+        inc(&ecu->c.gaps);
+        ecu->prev_missing = false;
+        (void)rattle_monitor_gap(&ecu->mon, (lost > (UINT32_MAX / RATTLE_CODEC_SPEED_SAMPLES))
+                                                ? UINT32_MAX
+                                                : lost * RATTLE_CODEC_SPEED_SAMPLES);
+        return true;
+    case RATTLE_SPEED_SEQ_RESYNC:
+        inc(&ecu->c.seq_resyncs);
+        inc(&ecu->c.gaps);
+        ecu->prev_missing = false;
+        (void)rattle_monitor_gap(&ecu->mon, RATTLE_CODEC_SPEED_SAMPLES);
+        return true;
+    default:
+        return true;
+    }
+}
+
 static void use_speed(rattle_ecu_t *ecu, const rattle_codec_msg_t *msg, uint32_t t_us)
 {
     const rattle_msg_pinion_speed_t *m = &msg->u.pinion_speed;
-    if (msg->e2e == RATTLE_E2E_P2_OK_SOME_LOST && msg->lost > 0u) {
-        add(&ecu->c.lost_frames, msg->lost);
-        inc(&ecu->c.gaps);
-        (void)rattle_monitor_gap(&ecu->mon, (uint32_t)msg->lost * RATTLE_CODEC_SPEED_SAMPLES);
-    }
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
-        if (m->speed[i] == RATTLE_SAMPLE_MISSING) {
+        const bool missing = m->speed[i] == RATTLE_SAMPLE_MISSING;
+        if (missing) {
             inc(&ecu->c.missing_samples);
+            if (!ecu->prev_missing) {
+                inc(&ecu->c.gaps); /* a run of missing samples is one gap event */
+            }
         }
+        ecu->prev_missing = missing;
     }
     (void)rattle_monitor_push(&ecu->mon, m->speed, RATTLE_CODEC_SPEED_SAMPLES);
     ecu->have_speed = true;
@@ -134,17 +168,19 @@ void rattle_ecu_on_frame(rattle_ecu_t *ecu, const rattle_can_frame_t *frame, uin
     inc(&ecu->c.rx_frames);
     check_stale(ecu, t_us); /* a frame that revives a stale input still counts the gap */
     rattle_codec_msg_t msg;
-    rattle_err_t e = rattle_codec_decode(&ecu->rx, frame, &msg);
+    /* PinionSpeed: CRC only here; its sequence is checked with all 8 bits and the receive time
+     * (the 4-bit E2E counter cannot see 16 lost frames). */
+    const bool speed = frame->id == RATTLE_CAN_ID_PINION_SPEED;
+    rattle_err_t e = rattle_codec_decode(speed ? NULL : &ecu->rx, frame, &msg);
     if (e == RATTLE_OK && msg.slot != RATTLE_CODEC_SLOT_PINION_SPEED &&
         msg.slot != RATTLE_CODEC_SLOT_GEARBOX_STATE) {
         e = RATTLE_ERR_UNKNOWN_ID; /* a frame of the contract, but not one of our inputs */
     }
     if (e != RATTLE_OK) {
         count_reject(ecu, e);
-        if (msg.slot == RATTLE_CODEC_SLOT_PINION_SPEED && msg.e2e == RATTLE_E2E_P2_WRONG_SEQUENCE) {
-            inc(&ecu->c.gaps); /* unknown number of frames lost: the stream is broken */
-            (void)rattle_monitor_gap(&ecu->mon, RATTLE_CODEC_SPEED_SAMPLES);
-        }
+        return;
+    }
+    if (speed && !speed_sequence(ecu, msg.u.pinion_speed.seq, t_us)) {
         return;
     }
     inc(&ecu->c.rx_used);

@@ -22,6 +22,7 @@
 #include "rattle/calib.h"
 #include "rattle/can.h"
 #include "rattle/codec.h"
+#include "rattle/speed_seq.h"
 #include "rattle/monitor.h"
 
 #ifdef __cplusplus
@@ -51,8 +52,9 @@ typedef struct rattle_ecu_counters {
     uint32_t rej_crc;         /* rejected: E2E CRC */
     uint32_t rej_sequence;    /* rejected: E2E repeated / wrong sequence */
     uint32_t rej_range;       /* rejected: a signal outside its DBC range */
-    uint32_t lost_frames;     /* PinionSpeed frames lost per the E2E counter (OK_SOME_LOST) */
-    uint32_t gaps;            /* gap events reported to the estimator */
+    uint32_t lost_frames;     /* PinionSpeed frames lost: 8-bit sequence against receive time */
+    uint32_t seq_resyncs;     /* PinionSpeed stream restarts (frames lost there unknown) */
+    uint32_t gaps;            /* gap events: lost frames, resyncs, runs of missing samples */
     uint32_t missing_samples; /* 0xFFFF samples in used frames */
     uint32_t stale;           /* transitions of an input to stale (speed plus state) */
     uint32_t tx_frames;       /* frames sent */
@@ -66,6 +68,8 @@ typedef struct rattle_ecu {
     rattle_pair_t pairs[RATTLE_CALIB_MAX_PAIRS];
     rattle_report_t reports[RATTLE_CALIB_MAX_PAIRS];
     rattle_codec_rx_t rx;
+    rattle_speed_seq_t seq; /* PinionSpeed 8-bit sequence (rattle/speed_seq.h) */
+    bool prev_missing;      /* the last sample received was missing (a gap run is open) */
     uint8_t n_pairs;
     uint8_t tx_counter[RATTLE_CODEC_SLOT_COUNT]; /* E2E alive counter per sent message */
     bool started;         /* a frame was received: the schedule is anchored */

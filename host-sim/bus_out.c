@@ -23,6 +23,7 @@
 
 struct sim_bus {
     FILE *log;
+    char log_path[512]; /* for error messages */
     char iface[IFNAMSIZ];
     int fd;
     bool realtime;
@@ -92,6 +93,7 @@ sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realti
         }
     }
     if (log_path != NULL) {
+        snprintf(b->log_path, sizeof b->log_path, "%s", log_path);
         b->log = fopen(log_path, "w");
         if (b->log == NULL) {
             snprintf(err, errlen, "%s: cannot create: %s", log_path, strerror(errno));
@@ -137,11 +139,16 @@ static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err,
 {
     if (b->log != NULL) {
         double ts = b->t0_epoch + t;
+        errno = 0;
         fprintf(b->log, "(%.6f) %s %03X#", ts, b->iface, (unsigned)f->id);
         for (unsigned i = 0; i < f->len; ++i) {
             fprintf(b->log, "%02X", f->data[i]);
         }
-        fputc('\n', b->log);
+        if (fputc('\n', b->log) == EOF || ferror(b->log) != 0) {
+            snprintf(err, errlen, "cannot write %s: %s", b->log_path,
+                     errno != 0 ? strerror(errno) : "write error");
+            return false;
+        }
     }
     if (b->fd >= 0) {
         pace(b, t);
@@ -246,19 +253,27 @@ bool sim_bus_gearbox_state(sim_bus_t *b, double t, double oil_c, bool oil_valid,
 #endif
 }
 
-void sim_bus_close(sim_bus_t *b, sim_bus_stats_t *stats)
+bool sim_bus_close(sim_bus_t *b, sim_bus_stats_t *stats, char *err, size_t errlen)
 {
     if (b == NULL) {
-        return;
+        return true;
     }
+    bool ok = true;
     if (stats != NULL) {
         *stats = b->st;
     }
     if (b->log != NULL) {
-        fclose(b->log);
+        errno = 0;
+        bool failed = ferror(b->log) != 0;
+        if (fclose(b->log) != 0 || failed) {
+            snprintf(err, errlen, "cannot write %s: %s", b->log_path,
+                     errno != 0 ? strerror(errno) : "write error");
+            ok = false;
+        }
     }
     if (b->fd >= 0) {
         close(b->fd);
     }
     free(b);
+    return ok;
 }

@@ -34,7 +34,8 @@ bool sim_bus_pinion_speed(sim_bus_t *b, double t, const double speed[3], const b
 bool sim_bus_gearbox_state(sim_bus_t *b, double t, double oil_c, bool oil_valid, int trans,
                            bool clutch, bool idle, char *err, size_t errlen);
 
-/* Close everything; stats may be NULL. */
-void sim_bus_close(sim_bus_t *b, sim_bus_stats_t *stats);
+/* Close everything; stats may be NULL. Returns false (err: "cannot write PATH: reason") if the
+ * log could not be written completely. */
+bool sim_bus_close(sim_bus_t *b, sim_bus_stats_t *stats, char *err, size_t errlen);
 
 #endif /* RATTLE_SIM_BUS_OUT_H */

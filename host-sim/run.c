@@ -29,6 +29,22 @@ static const char *class_name(int c)
     return c == SIM_CLASS_DOUBLE ? "double" : (c == SIM_CLASS_SINGLE ? "single" : "none");
 }
 
+/* Close an output file; false (and a message naming it) if any write to it failed. */
+static bool close_out(FILE *f, const char *path)
+{
+    if (f == NULL) {
+        return true;
+    }
+    errno = 0;
+    bool failed = ferror(f) != 0;
+    if (fclose(f) != 0 || failed) {
+        fprintf(stderr, "rattle-sim: cannot write %s: %s\n", path,
+                errno != 0 ? strerror(errno) : "write error");
+        return false;
+    }
+    return true;
+}
+
 /* Sensor samples and bus frames of the measured shaft speed (kinematic: the prescribed drive). */
 static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, const char *can,
                     sim_bus_t *bus, const sim_shaft_trace_t *shaft)
@@ -39,7 +55,7 @@ static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, con
     FILE *sf = fopen(path, "w");
     if (sf == NULL) {
         fprintf(stderr, "%s: cannot create\n", path);
-        sim_bus_close(bus, NULL);
+        sim_bus_close(bus, NULL, err, sizeof err);
         return 1;
     }
     fprintf(sf, "t,speed_true,speed_meas,valid\n");
@@ -80,9 +96,14 @@ static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, con
             }
         }
     }
-    fclose(sf);
+    if (!close_out(sf, path)) {
+        rc = 1;
+    }
     sim_bus_stats_t st = {0, 0, 0};
-    sim_bus_close(bus, &st);
+    if (!sim_bus_close(bus, &st, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        rc = 1;
+    }
     printf("sensor: %lu samples (%lu missing) at %g Hz -> %s/sensor.csv\n", sen.n, sen.n_missing,
            pl->sample_rate, out);
     if (bus != NULL) {
@@ -109,6 +130,10 @@ int sim_cmd_run(int argc, char **argv)
             realtime = false;
         } else if (strcmp(argv[i], "--no-trace") == 0) {
             trace = false;
+        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            printf("usage: rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] "
+                   "[--log FILE] [--no-trace]\n");
+            return 0;
         } else if (argv[i][0] != '-' && scen == NULL) {
             scen = argv[i];
         } else {
@@ -146,7 +171,7 @@ int sim_cmd_run(int argc, char **argv)
     sim_bus_t *bus = sim_bus_open(log, can, realtime, 1700000000.0, err, sizeof err);
     if (bus == NULL) {
         fprintf(stderr, "rattle-sim: %s\n", err);
-        if (can != NULL) {
+        if (can != NULL || log != logpath) { /* an output that was asked for */
             sim_plant_free(pl);
             free(pl);
             return 1;
@@ -158,7 +183,7 @@ int sim_cmd_run(int argc, char **argv)
     FILE *tf = fopen(path, "w");
     if (tf == NULL) {
         fprintf(stderr, "%s: cannot create\n", path);
-        sim_bus_close(bus, NULL);
+        sim_bus_close(bus, NULL, err, sizeof err);
         sim_plant_free(pl);
         free(pl);
         return 1;
@@ -186,8 +211,9 @@ int sim_cmd_run(int argc, char **argv)
         rc = 1;
     }
     for (unsigned i = 0; i < pl->n_pairs; ++i) {
-        if (trf[i] != NULL) {
-            fclose(trf[i]);
+        snprintf(path, sizeof path, "%s/trace_%u.csv", out, i);
+        if (!close_out(trf[i], path)) {
+            rc = 1;
         }
     }
     for (unsigned i = 0; i < pl->n_pairs && rc == 0; ++i) {
@@ -209,16 +235,21 @@ int sim_cmd_run(int argc, char **argv)
                 fprintf(f, "%.9f,%s,%.6g,%.6g\n", im->t, im->flank > 0 ? "drive" : "coast", im->v_d,
                         im->rms_win);
             }
-            fclose(f);
+            if (!close_out(f, path)) {
+                rc = 1;
+            }
         }
         free(res[i].impacts);
     }
-    fclose(tf);
+    snprintf(path, sizeof path, "%s/truth.csv", out);
+    if (!close_out(tf, path)) {
+        rc = 1;
+    }
     if (rc == 0) {
         rc = emit_bus(pl, out, log, can, bus,
                       pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? &shaft : NULL);
     } else {
-        sim_bus_close(bus, NULL);
+        sim_bus_close(bus, NULL, err, sizeof err);
     }
     sim_shaft_free(&shaft);
     sim_plant_free(pl);

@@ -105,6 +105,7 @@ typedef struct daemon {
     uint64_t next_reopen_ns;
     unsigned reopen_ms;
     bool out_failed; /* an output could not be written: stop, exit 1 */
+    int wlog_errno;  /* errno of the first failed write to -w */
     uint64_t t_log;  /* replay: the log time now, ns since the epoch (event log stamps) */
 } daemon_t;
 
@@ -324,16 +325,18 @@ static int check_outputs(const opts_t *o)
     return 0;
 }
 
-/* f (named what) after writes: on a write error, say so once and stop the run (exit 1). */
-static void check_file(daemon_t *d, FILE *f, const char *what)
+/* f (named what) after writes: on a write error, say so once and stop the run (exit 1).
+ * saved: errno of an earlier failed write (0: unknown). */
+static void check_file(daemon_t *d, FILE *f, const char *what, int saved)
 {
     if (f == NULL || d->out_failed) {
         return;
     }
     errno = 0;
     if (fflush(f) != 0 || ferror(f) != 0) {
+        int e = errno != 0 ? errno : saved;
         fprintf(stderr, "rattlemon: cannot write %s: %s\n", what,
-                errno != 0 ? strerror(errno) : "write error");
+                e != 0 ? strerror(e) : "write error");
         d->out_failed = true;
     }
 }
@@ -342,12 +345,12 @@ static void check_outputs_written(daemon_t *d)
 {
     char err[512];
     if (d->o.json || d->o.text || d->o.readout != 0) {
-        check_file(d, stdout, "stdout");
+        check_file(d, stdout, "stdout", 0);
     }
     if (d->wlog != NULL) {
         char what[300];
         snprintf(what, sizeof(what), "-w %s", d->o.write_log);
-        check_file(d, d->wlog, what);
+        check_file(d, d->wlog, what, d->wlog_errno);
     }
     if (!d->out_failed && rmon_log_check(&d->log, err, sizeof(err)) != 0) {
         fprintf(stderr, "rattlemon: %s\n", err);
@@ -362,7 +365,11 @@ static void write_frame_log(daemon_t *d, const rattle_can_frame_t *f, uint64_t t
         return;
     }
     const char *ifn = d->o.iface != NULL ? d->o.iface : "replay";
+    errno = 0;
     rmon_replay_write(d->wlog, t_real_ns, ifn, f);
+    if (ferror(d->wlog) != 0 && d->wlog_errno == 0) {
+        d->wlog_errno = errno != 0 ? errno : EIO;
+    }
 }
 
 static void print_status(daemon_t *d, const rmon_status_t *st_in)

@@ -7,6 +7,7 @@
  * Exit status: 0 success, 1 the gearbox file is invalid (message on stderr names file, line,
  * section, key and reason), 2 usage error, 3 the output file cannot be written. */
 #include <errno.h>
+#include <stdbool.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -142,6 +143,12 @@ int main(int argc, char **argv)
     }
     if (emit == NULL) {
         calib_report(stdout, &job);
+        errno = 0;
+        if (fflush(stdout) != 0 || ferror(stdout) != 0) {
+            fprintf(stderr, "rattle-calib: cannot write the report to stdout: %s\n",
+                    errno != 0 ? strerror(errno) : "write error");
+            return 3;
+        }
         return 0;
     }
     static rattle_calib_t cal;
@@ -152,8 +159,11 @@ int main(int argc, char **argv)
         return 3;
     }
     int rc = calib_emit_c(f, &job, &cal, symbol);
-    if (fclose(f) != 0 || rc != 0) {
-        fprintf(stderr, "rattle-calib: %s: write failed\n", emit);
+    errno = 0;
+    bool failed = ferror(f) != 0;
+    if (fclose(f) != 0 || rc != 0 || failed) {
+        fprintf(stderr, "rattle-calib: %s: write failed: %s\n", emit,
+                errno != 0 ? strerror(errno) : "write error");
         return 3;
     }
     printf("rattle-calib: wrote %s (%u gear pairs, CRC-32 0x%08X)\n", emit, (unsigned)cal.n_pairs,

@@ -3,6 +3,7 @@
  * inih (as packaged) does not pass line numbers to the handler, so the file is fed through a
  * reader that counts lines and recognizes section headers itself; the handler then knows the
  * line of every key. Sections and keys are table-driven (gearbox_keys.c). */
+#define _POSIX_C_SOURCE 200809L /* fileno, fstat */
 #include "gearbox_internal.h"
 
 #include <errno.h>
@@ -12,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef struct conf_parse {
     rattle_conf_gearbox_t *out;
@@ -47,6 +49,23 @@ static void conf_fail(conf_parse_t *cp, rattle_err_t err, unsigned line, const c
     }
 }
 
+/* Copy s into out (size n) with every byte outside printable ASCII as \xNN: file content in a
+ * message never reaches the terminal raw. */
+static const char *esc(const char *s, char *out, size_t n)
+{
+    size_t o = 0u;
+    for (size_t i = 0u; s[i] != '\0' && o + 5u < n; i++) {
+        unsigned char c = (unsigned char)s[i];
+        if (c >= 0x20u && c < 0x7Fu && c != '\\') {
+            out[o++] = (char)c;
+        } else {
+            o += (size_t)snprintf(&out[o], n - o, "\\x%02X", c);
+        }
+    }
+    out[o] = '\0';
+    return out;
+}
+
 static char *trim(char *s)
 {
     while (*s == ' ' || *s == '\t') {
@@ -71,7 +90,9 @@ static void conf_section(conf_parse_t *cp, char *hdr)
     }
     char *rest = trim(end + 1);
     if (*rest != '\0' && *rest != ';' && *rest != '#') {
-        conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "text after section header: '%s'", rest);
+        char e1[160];
+        conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "text after section header: '%s'",
+                  esc(rest, e1, sizeof(e1)));
     }
     *end = '\0';
     char *name = trim(hdr + 1);
@@ -85,8 +106,9 @@ static void conf_section(conf_parse_t *cp, char *hdr)
             return;
         }
         if (strlen(pname) >= RATTLE_CONF_NAME_LEN) {
+            char e1[160];
             conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[pair %s]: name longer than %u characters",
-                      pname, RATTLE_CONF_NAME_LEN - 1u);
+                      esc(pname, e1, sizeof(e1)), RATTLE_CONF_NAME_LEN - 1u);
             cp->sec = CONF_SEC_NONE;
             return;
         }
@@ -116,8 +138,10 @@ static void conf_section(conf_parse_t *cp, char *hdr)
     }
     conf_section_t s = conf_section_find(name);
     if (s == CONF_SEC_NONE) {
+        char e1[160];
         conf_fail(cp, RATTLE_ERR_PARSE, cp->line,
-                  "[%s]: unknown section (expected gearbox, engine, oil, sensor, pair NAME)", name);
+                  "[%s]: unknown section (expected gearbox, engine, oil, sensor, pair NAME)",
+                  esc(name, e1, sizeof(e1)));
         cp->sec = CONF_SEC_NONE;
         return;
     }
@@ -131,25 +155,53 @@ static void conf_section(conf_parse_t *cp, char *hdr)
     cp->sec = s;
 }
 
-/* inih reader: one line per call; counts lines, handles section headers itself. */
+/* One line into str (capacity num >= 2), NUL-terminated, with its '\n'. Returns its length,
+ * or -1 at the end of the file. A control byte (NUL, binary data) or an over-long line is an
+ * error of this line (cp->err): reading stops there. */
+static int read_line(conf_parse_t *cp, char *str, int num)
+{
+    int n = 0;
+    int c = 0;
+    while (n < num - 1 && (c = fgetc(cp->file)) != EOF) {
+        unsigned char b = (unsigned char)c;
+        if (n == 0 && cp->line == 0u && b == 0xEFu) {
+            /* a UTF-8 byte order mark is text too */
+        } else if ((b < 0x20u && b != '\t' && b != '\r' && b != '\n') || b == 0x7Fu) {
+            conf_fail(cp, RATTLE_ERR_PARSE, cp->line + 1u,
+                      "byte 0x%02X (%s) at column %d: not a text file", b,
+                      b == 0u ? "NUL" : "control character", n + 1);
+            return -1;
+        }
+        str[n++] = (char)c;
+        if (c == '\n') {
+            break;
+        }
+    }
+    str[n] = '\0';
+    if (n == 0 && c == EOF) {
+        return -1;
+    }
+    if (n == num - 1 && str[n - 1] != '\n') {
+        conf_fail(cp, RATTLE_ERR_PARSE, cp->line + 1u, "line longer than %d characters", num - 2);
+        return -1;
+    }
+    return n;
+}
+
+/* inih reader: one line per call; counts lines, handles section headers itself. Stops at the
+ * first error (inih as packaged would read on to the end of the file). */
 static char *conf_reader(char *str, int num, void *stream)
 {
     conf_parse_t *cp = stream;
-    if (fgets(str, num, cp->file) == NULL) {
+    if (cp->err != RATTLE_OK) {
+        return NULL;
+    }
+    int len = read_line(cp, str, num);
+    if (len < 0) {
         return NULL;
     }
     cp->line++;
-    size_t n = strlen(str);
-    if (n == (size_t)num - 1u && str[n - 1u] != '\n' && !feof(cp->file)) {
-        conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "line longer than %d characters", num - 2);
-        /* skip the rest of the line so the count stays right */
-        int c;
-        do {
-            c = fgetc(cp->file);
-        } while (c != '\n' && c != EOF);
-        str[0] = '\0';
-        return str;
-    }
+    size_t n = (size_t)len;
     /* Leading blanks are indentation, not inih's multi-line continuation (which would silently
      * glue an indented key onto the previous one): drop them. */
     size_t lead = 0u;
@@ -172,20 +224,53 @@ static char *conf_reader(char *str, int num, void *stream)
     return str;
 }
 
-/* Strict number parsing: the whole value, finite. */
-static int parse_real(const char *v, double *out)
+/* The one number syntax (docs/gearbox-ini.md): [+|-] digits [. digits] [e|E [+|-] digits], at
+ * least one digit before the exponent; magnitude 0 or 1e-300 .. 1e300. No hex, inf, nan,
+ * separators or trailing text. Returns NULL and *out, or a reason. */
+#define REAL_MAG_MIN 1e-300
+#define REAL_MAG_MAX 1e300
+static const char *parse_real(const char *v, double *out)
 {
-    if (*v == '\0') {
-        return 0;
+    const char *p = v;
+    if (*p == '+' || *p == '-') {
+        p++;
     }
-    char *end = NULL;
+    size_t digits = strspn(p, "0123456789");
+    p += digits;
+    if (*p == '.') {
+        size_t frac = strspn(p + 1, "0123456789");
+        digits += frac;
+        p += 1u + frac;
+    }
+    if (digits == 0u) {
+        return *v == '\0' ? "empty value" : "not a decimal number";
+    }
+    if (*p == 'e' || *p == 'E') {
+        const char *q = p + 1;
+        if (*q == '+' || *q == '-') {
+            q++;
+        }
+        size_t ed = strspn(q, "0123456789");
+        if (ed == 0u) {
+            return "exponent without digits";
+        }
+        p = q + ed;
+    }
+    if (*p != '\0') {
+        return (p[0] == 'x' || p[0] == 'X') ? "hexadecimal is not accepted: write a decimal number"
+                                            : "text after the number";
+    }
     errno = 0;
-    double d = strtod(v, &end);
-    if (end == v || *end != '\0' || errno == ERANGE || !isfinite(d)) {
-        return 0;
+    double d = strtod(v, NULL);
+    double m = fabs(d);
+    if (m > REAL_MAG_MAX || !isfinite(d)) {
+        return "magnitude above 1e300";
+    }
+    if (m != 0.0 && m < REAL_MAG_MIN) {
+        return "magnitude below 1e-300 (write 0 for zero)";
     }
     *out = d;
-    return 1;
+    return NULL;
 }
 
 static int parse_uint(const char *v, unsigned *out)
@@ -206,10 +291,12 @@ static int parse_uint(const char *v, unsigned *out)
 static int conf_handler(void *user, const char *section, const char *name, const char *value)
 {
     conf_parse_t *cp = user;
+    char ev[160];  /* escaped value or name for messages */
     (void)section; /* our reader tracks sections; inih's copy is empty */
     if (cp->sec == CONF_SEC_NONE) {
         if (cp->err == RATTLE_OK) {
-            conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "key '%s' outside of any section", name);
+            conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "key '%s' outside of any section",
+                      esc(name, ev, sizeof(ev)));
         }
         return 0;
     }
@@ -222,7 +309,8 @@ static int conf_handler(void *user, const char *section, const char *name, const
         (void)snprintf(label, sizeof(label), "%s", sname);
     }
     if (k == NULL) {
-        conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: unknown key", label, name);
+        conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: unknown key", label,
+                  esc(name, ev, sizeof(ev)));
         return 0;
     }
     unsigned *line = conf_key_line(cp->out, cp->pair, k);
@@ -234,17 +322,19 @@ static int conf_handler(void *user, const char *section, const char *name, const
     *line = cp->line;
     void *dst = conf_key_dst(cp->out, cp->pair, k);
     switch (k->type) {
-    case CONF_T_REAL:
-        if (!parse_real(value, (double *)dst)) {
-            conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: '%s' is not a finite number (%s)",
-                      label, name, value, k->unit);
+    case CONF_T_REAL: {
+        const char *why = parse_real(value, (double *)dst);
+        if (why != NULL) {
+            conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: '%s' is not a number: %s (%s)",
+                      label, name, esc(value, ev, sizeof(ev)), why, k->unit);
             return 0;
         }
         break;
+    }
     case CONF_T_UINT:
         if (!parse_uint(value, (unsigned *)dst)) {
             conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: '%s' is not a non-negative integer",
-                      label, name, value);
+                      label, name, esc(value, ev, sizeof(ev)));
             return 0;
         }
         break;
@@ -265,7 +355,7 @@ static int conf_handler(void *user, const char *section, const char *name, const
         }
         if (found < 0) {
             conf_fail(cp, RATTLE_ERR_PARSE, cp->line, "[%s] %s: '%s' is not %s or %s", label, name,
-                      value, k->words[0], k->words[1]);
+                      esc(value, ev, sizeof(ev)), k->words[0], k->words[1]);
             return 0;
         }
         *(int *)dst = found;
@@ -308,6 +398,19 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
         }
         return RATTLE_ERR_IO;
     }
+    struct stat st;
+    if (fstat(fileno(cp.file), &st) != 0 || !S_ISREG(st.st_mode) ||
+        (long long)st.st_size > (long long)RATTLE_CONF_MAX_BYTES) {
+        if (err != NULL && errlen > 0u) {
+            (void)snprintf(err, errlen, "%s:0: %s", path,
+                           S_ISDIR(st.st_mode) ? "is a directory, not a gearbox file"
+                           : !S_ISREG(st.st_mode)
+                               ? "not a regular file (device, pipe or socket)"
+                               : "larger than 65536 bytes (RATTLE_CONF_MAX_BYTES)");
+        }
+        (void)fclose(cp.file);
+        return S_ISREG(st.st_mode) ? RATTLE_ERR_CAPACITY : RATTLE_ERR_IO;
+    }
     int rc = ini_parse_stream(conf_reader, &cp, conf_handler, &cp);
     int read_error = ferror(cp.file);
     (void)fclose(cp.file);
@@ -332,6 +435,7 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
 static rattle_err_t conf_finish(conf_parse_t *cp)
 {
     rattle_conf_gearbox_t *g = cp->out;
+    double order = 1.0; /* excitation order 2 cylinders / strokes */
     for (int s = 0; s < (int)CONF_SEC_COUNT; s++) {
         if (s == (int)CONF_SEC_NONE || s == (int)CONF_SEC_PAIR) {
             continue;
@@ -367,6 +471,25 @@ static rattle_err_t conf_finish(conf_parse_t *cp)
                   "[engine] idle_delta: outside 0 .. < idle_speed rad/s");
         return cp->err;
     }
+    /* Cross-field checks; a value outside its own range is left to the conversion's message. */
+    if (g->speed_min < g->speed_max &&
+        !(g->idle_speed >= g->speed_min && g->idle_speed <= g->speed_max)) {
+        conf_fail(cp, RATTLE_ERR_INCONSISTENT, g->line[CONF_G_IDLE_SPEED],
+                  "[engine] idle_speed %g rad/s is outside the sensor range [sensor] speed_min "
+                  "%g .. speed_max %g rad/s (rpm typed as rad/s? 1 rpm = 0.10472 rad/s)",
+                  g->idle_speed, g->speed_min, g->speed_max);
+        return cp->err;
+    }
+    order = 2.0 * (double)g->cylinders / (double)(g->strokes != 0u ? g->strokes : 1u);
+    const double per_period = g->sample_rate * 6.283185307179586 / (order * g->idle_speed);
+    if (g->cylinders >= 1u && g->cylinders <= 16u && (g->strokes == 2u || g->strokes == 4u) &&
+        g->sample_rate >= 500.0 && per_period < 4.0) {
+        conf_fail(cp, RATTLE_ERR_INCONSISTENT, g->line[CONF_G_SAMPLE_RATE],
+                  "[sensor] sample_rate %g Hz gives %.2f samples per excitation period at "
+                  "[engine] idle_speed %g rad/s (order %g): at least 4 needed",
+                  g->sample_rate, per_period, g->idle_speed, order);
+        return cp->err;
+    }
     if (!(g->oil_temp >= -20.0 && g->oil_temp <= 120.0)) {
         conf_fail(cp, g->oil_temp >= -20.0 ? RATTLE_ERR_ABOVE_MAX : RATTLE_ERR_BELOW_MIN,
                   g->line[CONF_G_OIL_TEMP], "[oil] temp: outside -20 .. 120 degC");
@@ -391,6 +514,19 @@ static rattle_err_t conf_finish(conf_parse_t *cp)
         rattle_err_t e = conf_pair_finish(g, p, cp->msg, cp->msglen);
         if (e != RATTLE_OK) {
             return e;
+        }
+        /* Drag and inertia together: a constant drag that decelerates the free wheel faster
+         * than the largest pinion acceleration at idle (order * idle_speed^2, the fluctuation
+         * as large as the mean speed) can never let it rattle: a unit slip (N mm, g m^2). */
+        const double a_drag = p->drag_torque / p->inertia_w;
+        const double a_max = order * g->idle_speed * g->idle_speed;
+        if (p->drag_mode == (int)RATTLE_DRAG_CONSTANT && p->inertia_w > 0.0 && a_drag > a_max) {
+            conf_fail(cp, RATTLE_ERR_INCONSISTENT, p->line[RATTLE_CONF_K_DRAG_TORQUE],
+                      "[pair %s] drag_torque %g N m / inertia_w %g kg m^2 = %.4g rad/s^2 exceeds "
+                      "the largest pinion acceleration at idle (%.4g rad/s^2): implausible "
+                      "together (units?)",
+                      p->name, p->drag_torque, p->inertia_w, a_drag, a_max);
+            return cp->err;
         }
     }
     return RATTLE_OK;

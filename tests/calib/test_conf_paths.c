@@ -196,19 +196,32 @@ static void test_real_values(void **state)
     (void)state;
     static const struct {
         const char *value;
-    } bad[] = {{""}, {"abc"}, {"1e999"}, {"-1e999"}, {"0x"}};
+        const char *why;
+    } bad[] = {{"", "empty value"},
+               {"abc", "not a decimal number"},
+               {"1e999", "magnitude above 1e300"},
+               {"-1e999", "magnitude above 1e300"},
+               {"1e-320", "magnitude below 1e-300 (write 0 for zero)"},
+               {"0x", "hexadecimal is not accepted: write a decimal number"},
+               {"0x3E8", "hexadecimal is not accepted: write a decimal number"},
+               {"0x1.8p-5", "hexadecimal is not accepted: write a decimal number"},
+               {"inf", "not a decimal number"},
+               {"nan", "not a decimal number"},
+               {"1e", "exponent without digits"},
+               {"1.5.2", "text after the number"},
+               {".", "not a decimal number"}};
     for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
         char text[1024];
         (void)snprintf(text, sizeof(text),
                        GLOBALS "[pair a]\ninertia_w = 1.16e-3\nstiffness = %s\n", bad[i].value);
-        char want[128];
+        char want[192];
         (void)snprintf(want, sizeof(want),
-                       "[pair a] stiffness: '%s' is not a finite number (N/m, 5e7 .. 1e9)",
-                       bad[i].value);
+                       "[pair a] stiffness: '%s' is not a number: %s (N/m, 5e7 .. 1e9)",
+                       bad[i].value, bad[i].why);
         expect_fail(text, RATTLE_ERR_PARSE, line_of(text, "stiffness"), want);
     }
-    /* hexadecimal floating point is a complete, finite number */
-    load_ok(GLOBALS PAIR_WITH("rb_pinion = 0x1.8p-5\nrb_wheel = 0.048\n" CONST_DRAG));
+    /* the one decimal syntax: sign, fraction without leading digit, exponent */
+    load_ok(GLOBALS PAIR_WITH("rb_pinion = +.046875\nrb_wheel = 4.8E-2\n" CONST_DRAG));
     assert_true(conf.pairs[0].rb_pinion == 0.046875);
 }
 
@@ -320,16 +333,70 @@ static void test_error_buffer(void **state)
 static void test_read_error(void **state)
 {
     (void)state;
-    /* a directory opens for reading but cannot be read: RATTLE_ERR_IO at line 0 */
+    /* a directory, a device: refused before reading (a device like /dev/zero never ends) */
     char dir[] = "/tmp/rattle_conf_dir_XXXXXX";
     assert_non_null(mkdtemp(dir));
     char err[256];
     rattle_err_t e = rattle_conf_load(dir, &conf, err, sizeof(err));
     assert_int_equal(rmdir(dir), 0);
     char want[128];
-    (void)snprintf(want, sizeof(want), "%s:0: read error", dir);
+    (void)snprintf(want, sizeof(want), "%s:0: is a directory, not a gearbox file", dir);
     assert_string_equal(err, want);
     assert_int_equal(e, RATTLE_ERR_IO);
+    assert_int_equal(rattle_conf_load("/dev/zero", &conf, err, sizeof(err)), RATTLE_ERR_IO);
+    assert_string_equal(err, "/dev/zero:0: not a regular file (device, pipe or socket)");
+    /* larger than RATTLE_CONF_MAX_BYTES */
+    static char big[RATTLE_CONF_MAX_BYTES + 64];
+    memset(big, '\n', sizeof(big) - 1u);
+    big[sizeof(big) - 1u] = '\0';
+    assert_int_equal(load_text(big, err, sizeof(err)), RATTLE_ERR_CAPACITY);
+    assert_non_null(strstr(err, ":0: larger than 65536 bytes"));
+}
+
+/* Cross-field checks name both keys; control bytes stop the load at their line; non-printable
+ * bytes are escaped in messages. */
+static void test_cross_field_and_bytes(void **state)
+{
+    (void)state;
+    char err[512];
+    /* 800 rpm typed as rad/s */
+    assert_int_equal(load_text(GEARBOX ENGINE_WITH("idle_speed = 800\n") OIL_WITH("")
+                                   SENSOR PAIR_WITH(RADII CONST_DRAG),
+                               err, sizeof(err)),
+                     RATTLE_ERR_INCONSISTENT);
+    assert_non_null(strstr(err, "[engine] idle_speed 800 rad/s is outside the sensor range "
+                                "[sensor] speed_min 10 .. speed_max 400 rad/s"));
+    /* 8 cylinders, 2 strokes: order 8; at 390 rad/s 500 Hz gives 1.0 samples per period */
+    assert_int_equal(
+        load_text(GEARBOX "[engine]\ncylinders = 8\nstrokes = 2\nidle_speed = 390\n" OIL_WITH(
+                      "") "[sensor]\nsample_rate = 500\nspeed_min = 10\nspeed_max = 400\n"
+                          "speed_step_max = 20\navg_periods = 8\nsettle_periods = 4\n" PAIR_WITH(
+                              RADII CONST_DRAG),
+                  err, sizeof(err)),
+        RATTLE_ERR_INCONSISTENT);
+    assert_non_null(strstr(err, "[sensor] sample_rate 500 Hz gives 1.01 samples per excitation "
+                                "period at [engine] idle_speed 390 rad/s (order 8)"));
+    /* drag in N mm: 500 N m on 1.16e-3 kg m^2 */
+    assert_int_equal(load_text(GLOBALS PAIR_WITH(RADII "drag = constant\ndrag_torque = 500\n"), err,
+                               sizeof(err)),
+                     RATTLE_ERR_INCONSISTENT);
+    assert_non_null(strstr(err, "[pair a] drag_torque 500 N m / inertia_w 0.00116 kg m^2"));
+    /* a NUL byte: reported as such, at its line and column; nothing after it is read */
+    static const char nul_text[] = GEARBOX "[engine]\ncylinders = 4\0\nzzz\n";
+    (void)snprintf(g_path, sizeof(g_path), "/tmp/rattle_conf_paths_XXXXXX");
+    int fd = mkstemp(g_path);
+    assert_true(fd >= 0);
+    assert_int_equal(write(fd, nul_text, sizeof(nul_text) - 1u), (ssize_t)(sizeof(nul_text) - 1u));
+    assert_int_equal(close(fd), 0);
+    assert_int_equal(rattle_conf_load(g_path, &conf, err, sizeof(err)), RATTLE_ERR_PARSE);
+    assert_int_equal(remove(g_path), 0);
+    assert_non_null(strstr(err, ":4: byte 0x00 (NUL) at column 14: not a text file"));
+    /* a control byte */
+    assert_int_equal(load_text(GEARBOX "\x1b[31m\n", err, sizeof(err)), RATTLE_ERR_PARSE);
+    assert_non_null(strstr(err, ":3: byte 0x1B (control character) at column 1"));
+    /* high bytes are escaped in the message */
+    assert_int_equal(load_text(GEARBOX "[caf\xc3\xa9]\n", err, sizeof(err)), RATTLE_ERR_PARSE);
+    assert_non_null(strstr(err, "[caf\\xC3\\xA9]: unknown section"));
 }
 
 static void test_inih_failure(void **state)
@@ -393,9 +460,11 @@ static void test_engine_oil_ranges(void **state)
                        cases[i].engine, cases[i].oil);
         expect_fail(text, cases[i].code, line_of(text, cases[i].key), cases[i].why);
     }
-    /* the bounds themselves are inside */
-    load_ok(GEARBOX ENGINE_WITH("idle_speed = 1000\nidle_delta = 0\n") OIL_WITH("temp = -20\n")
-                SENSOR PAIR_WITH(RADII CONST_DRAG));
+    /* the bounds themselves are inside (idle_speed also inside the sensor range) */
+    load_ok(GEARBOX ENGINE_WITH("idle_speed = 1000\nidle_delta = 0\n") OIL_WITH(
+        "temp = -20\n") "[sensor]\nsample_rate = 5000\nspeed_min = 10\nspeed_max = 1000\n"
+                        "speed_step_max = 20\navg_periods = 8\nsettle_periods = 4\n" PAIR_WITH(
+                            RADII CONST_DRAG));
     assert_true(conf.idle_speed == 1000.0 && conf.idle_delta == 0.0 && conf.oil_temp == -20.0);
     load_ok(GEARBOX ENGINE_WITH("") OIL_WITH("temp = 120\n") SENSOR PAIR_WITH(RADII CONST_DRAG));
     assert_true(conf.oil_temp == 120.0);
@@ -900,14 +969,23 @@ static void test_diag_str(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_section_headers),   cmocka_unit_test(test_line_length),
-        cmocka_unit_test(test_real_values),       cmocka_unit_test(test_uint_values),
-        cmocka_unit_test(test_text_values),       cmocka_unit_test(test_first_error_kept),
-        cmocka_unit_test(test_error_buffer),      cmocka_unit_test(test_read_error),
-        cmocka_unit_test(test_inih_failure),      cmocka_unit_test(test_engine_oil_ranges),
-        cmocka_unit_test(test_geometry),          cmocka_unit_test(test_drag_and_inertia_keys),
-        cmocka_unit_test(test_params_conversion), cmocka_unit_test(test_oil_conversion),
-        cmocka_unit_test(test_est_conversion),    cmocka_unit_test(test_diag_str),
+        cmocka_unit_test(test_section_headers),
+        cmocka_unit_test(test_line_length),
+        cmocka_unit_test(test_real_values),
+        cmocka_unit_test(test_uint_values),
+        cmocka_unit_test(test_text_values),
+        cmocka_unit_test(test_first_error_kept),
+        cmocka_unit_test(test_error_buffer),
+        cmocka_unit_test(test_read_error),
+        cmocka_unit_test(test_inih_failure),
+        cmocka_unit_test(test_engine_oil_ranges),
+        cmocka_unit_test(test_cross_field_and_bytes),
+        cmocka_unit_test(test_geometry),
+        cmocka_unit_test(test_drag_and_inertia_keys),
+        cmocka_unit_test(test_params_conversion),
+        cmocka_unit_test(test_oil_conversion),
+        cmocka_unit_test(test_est_conversion),
+        cmocka_unit_test(test_diag_str),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -21,6 +21,7 @@ extern "C" {
 #define RATTLE_CONF_MAX_PAIRS 8u  /* [pair NAME] sections per file */
 #define RATTLE_CONF_NAME_LEN  32u /* names, including the terminating NUL */
 #define RATTLE_CONF_PATH_LEN  256u
+#define RATTLE_CONF_MAX_BYTES 65536u /* largest gearbox file accepted, bytes (64 KiB) */
 
 /* Keys of one [pair NAME] section (index into rattle_conf_pair_t.line[]). */
 typedef enum rattle_conf_pair_key {

@@ -257,8 +257,10 @@ static const char *parse_real(const char *v, double *out)
         p = q + ed;
     }
     if (*p != '\0') {
-        return (p[0] == 'x' || p[0] == 'X') ? "hexadecimal is not accepted: write a decimal number"
-                                            : "text after the number";
+        const char *h = (*v == '+' || *v == '-') ? v + 1 : v;
+        return (h[0] == '0' && (h[1] == 'x' || h[1] == 'X'))
+                   ? "hexadecimal is not accepted: write a decimal number"
+                   : "text after the number";
     }
     errno = 0;
     double d = strtod(v, NULL);

@@ -126,6 +126,9 @@ static uint64_t real_ns(void)
 static int parse_num(const char *s, double lo, double hi, double *out)
 {
     char *end = NULL;
+    if (s[0] == '\0' || s[strspn(s, "0123456789.eE+-")] != '\0') {
+        return -1; /* decimal only: no hex, inf or nan */
+    }
     errno = 0;
     double v = strtod(s, &end);
     if (errno != 0 || end == s || *end != '\0' || !(v >= lo && v <= hi)) {

@@ -111,7 +111,7 @@ static bool reject_window(rmon_log_t *log)
     uint64_t s = (uint64_t)ts.tv_sec;
     if (s != log->window_s) {
         if (log->suppressed != 0u) {
-            rmon_log(log, "reject", "... %llu more rejected frames not logged",
+            rmon_log(log, "reject", "... %llu more rejected frames or lines not logged",
                      (unsigned long long)log->suppressed);
         }
         log->window_s = s;
@@ -153,6 +153,11 @@ void rmon_log_summary(rmon_log_t *log, const rmon_counters_t *c)
 {
     if (log->f == NULL) {
         return;
+    }
+    if (log->suppressed != 0u) {
+        rmon_log(log, "reject", "... %llu more rejected frames or lines not logged",
+                 (unsigned long long)log->suppressed);
+        log->suppressed = 0;
     }
     size_t n;
     const rmon_counter_desc_t *t = rmon_counter_table(&n);

@@ -2,6 +2,7 @@
 #include "rmon_replay.h"
 
 #include <ctype.h>
+#include <stdbool.h>
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,7 +12,8 @@
 
 #include "canlog.h"
 
-#define LINE_MAX_LEN 512u
+#define LINE_MAX_LEN         512u
+#define RMON_REPLAY_SKIP_MAX 65536ul /* bytes of one over-long line skipped at most */
 
 int rmon_replay_open(rmon_replay_t *rp, const char *path, char *err, size_t errlen)
 {
@@ -28,6 +30,12 @@ int rmon_replay_open(rmon_replay_t *rp, const char *path, char *err, size_t errl
         rmon_replay_close(rp);
         return -1;
     }
+    if (rp->f != stdin && (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode))) {
+        snprintf(err, errlen, "%s: is a device (expected a candump -L log file, or - for stdin)",
+                 path);
+        rmon_replay_close(rp);
+        return -1;
+    }
     return 0;
 }
 
@@ -37,6 +45,35 @@ void rmon_replay_close(rmon_replay_t *rp)
         fclose(rp->f);
     }
     rp->f = NULL;
+}
+
+/* One line (with its '\n') into line: 1 read, 2 read but it holds a NUL byte (the rest of the
+ * line is skipped), 3 as 2 but no line end within RMON_REPLAY_SKIP_MAX bytes, 0 end of file.
+ * *n: bytes stored. */
+static int read_line(rmon_replay_t *rp, char *line, size_t size, size_t *n)
+{
+    bool nul = false;
+    int c = EOF;
+    *n = 0;
+    while (*n + 1u < size && (c = fgetc(rp->f)) != EOF) {
+        if (c == 0) {
+            nul = true;
+            break;
+        }
+        line[(*n)++] = (char)c;
+        if (c == '\n') {
+            break;
+        }
+    }
+    line[*n] = '\0';
+    if (nul) {
+        unsigned long skipped = 0;
+        while (skipped < RMON_REPLAY_SKIP_MAX && (c = fgetc(rp->f)) != EOF && c != '\n') {
+            skipped++;
+        }
+        return skipped >= RMON_REPLAY_SKIP_MAX ? 3 : 2;
+    }
+    return (*n == 0u && c == EOF) ? 0 : 1;
 }
 
 #define EXPECTED "expected candump -L lines \"(seconds.micro) iface ID#DATA\""
@@ -115,7 +152,9 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
 {
     char line[LINE_MAX_LEN];
     for (;;) {
-        if (fgets(line, sizeof(line), rp->f) == NULL) {
+        size_t n = 0;
+        int rl = read_line(rp, line, sizeof(line), &n);
+        if (rl == 0) {
             if (ferror(rp->f)) {
                 snprintf(err, errlen, "%s:%u: read error: %s", rp->path, rp->line + 1u,
                          strerror(errno));
@@ -129,12 +168,25 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
             return 0;
         }
         rp->line++;
-        size_t n = strlen(line);
+        if (rl >= 2) {
+            snprintf(err, errlen, "%s:%u: NUL byte in the line%s: not a text log", rp->path,
+                     rp->line, rl == 3 ? " and no line end within 64 KiB" : "");
+            return (rp->records == 0u || rl == 3) ? -2 : -1;
+        }
         if (n == sizeof(line) - 1u && line[n - 1u] != '\n') {
-            int c;
-            while ((c = fgetc(rp->f)) != EOF && c != '\n') {
+            /* skip the rest of the line, but not forever (a device or binary file) */
+            int c = 0;
+            unsigned long skipped = 0;
+            while (skipped < RMON_REPLAY_SKIP_MAX && (c = fgetc(rp->f)) != EOF && c != '\n') {
+                skipped++;
             }
-            snprintf(err, errlen, "%s:%u: line too long", rp->path, rp->line);
+            if (skipped >= RMON_REPLAY_SKIP_MAX) {
+                snprintf(err, errlen, "%s:%u: line longer than %lu bytes: not a text log", rp->path,
+                         rp->line, (unsigned long)RMON_REPLAY_SKIP_MAX);
+                return -2;
+            }
+            snprintf(err, errlen, "%s:%u: line too long (more than %u characters)", rp->path,
+                     rp->line, LINE_MAX_LEN - 2u);
             return rp->records == 0u ? -2 : -1;
         }
         const char *p = line;
@@ -152,13 +204,6 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
         char ifn[32];
         if (sscanf(p, "(%llu.%6u) %31s %n", &sec, &usec, ifn, &off) < 3 || off <= 0 ||
             p[1] == '-' || p[1] == '+') {
-            if (looks_plain_candump(p)) {
-                snprintf(err, errlen,
-                         "%s:%u: plain candump output (candump without -L) cannot be replayed: "
-                         "record with 'candump -L' (%s)",
-                         rp->path, rp->line, EXPECTED);
-                return -2;
-            }
             why = "missing field or bad time stamp (expected \"(seconds.micro) iface ID#DATA\")";
         } else if (sec > RMON_REPLAY_SEC_MAX) {
             snprintf(err, errlen, "%s:%u: time stamp %llu s is past %llu s (year 2106)", rp->path,
@@ -181,6 +226,13 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
                 rp->records++;
                 return 1;
             }
+        }
+        if (rp->records == 0u && looks_plain_candump(p)) {
+            snprintf(err, errlen,
+                     "%s:%u: plain candump output (candump without -L) cannot be replayed: "
+                     "record with 'candump -L' (%s)",
+                     rp->path, rp->line, EXPECTED);
+            return -2;
         }
         if (rp->records == 0u) {
             char esc[128];

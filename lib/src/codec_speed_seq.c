@@ -106,7 +106,7 @@ rattle_speed_seq_status_t rattle_speed_seq_check(rattle_speed_seq_t *s, uint8_t 
             const uint8_t dc = (uint8_t)(seq - s->cand);
             fits_cand = (dc != 0u) && !ambiguous(s, dtc) && (advance_of(s, dc, dtc) != 0u);
         }
-        if (!fits_cand) {
+        if (!fits_cand && (dt <= ((SEQ_MOD / 2u) * s->cycle_us))) {
             s->have_cand = true;
             s->cand = seq;
             s->t_cand = t_us;

@@ -76,8 +76,11 @@ static void test_repeat_wrong_resync(void **state)
     assert_int_equal(rattle_speed_seq_check(&s, 2u, 1015000u + 256u * 3000u, &lost),
                      RATTLE_SPEED_SEQ_LOST);
     assert_int_equal(lost, 255u);
+    /* a sender that paused 1.8 s and resumed with the next number: resync (losses unknown) */
+    assert_int_equal(rattle_speed_seq_check(&s, 3u, 1015000u + 256u * 3000u + 1800000u, &lost),
+                     RATTLE_SPEED_SEQ_RESYNC);
     /* a silence too long to count (tolerance >= 128 cycles): resync */
-    assert_int_equal(rattle_speed_seq_check(&s, 3u, 1015000u + 400000000u, &lost),
+    assert_int_equal(rattle_speed_seq_check(&s, 4u, 1015000u + 400000000u, &lost),
                      RATTLE_SPEED_SEQ_RESYNC);
     /* reset: first again */
     rattle_speed_seq_reset(&s);

@@ -56,3 +56,11 @@ add_test(NAME rattlemon_replay_bench
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_replay.sh ${CMAKE_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/bench-replay)
 set_tests_properties(rattlemon_replay_bench PROPERTIES LABELS bench TIMEOUT 600)
+
+# Soak of the live path (60 s; the 10-minute run: tests/e2e/soak_vm.sh BUILD OUT 600, figures in
+# docs/hardening.md): 3x the nominal frame rate, random faults of every kind, link down/up and
+# delete/re-create; every counter as injected, RSS and fds flat, no update late.
+add_test(NAME e2e_soak
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_vm.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/soak 60)
+set_tests_properties(e2e_soak PROPERTIES LABELS e2e TIMEOUT 600 RESOURCE_LOCK rattle_vcan0)

@@ -149,11 +149,59 @@ def max_delta(src, msg_id):
     raise SystemExit(f'no E2EMaxDeltaCounter for {msg_id} in the DBC')
 
 
-def e2e_model(src, candump):
-    """An independent AUTOSAR E2E P2 receiver over the frames a candump was delivered: what
+class SpeedSeq:
+    """An independent model of rattle/speed_seq.h: PinionSpeed frames lost from the 8-bit
+    sequence (SpeedSeq:Counter) and the receive time against the frame cycle (us)."""
+    TOL_US, TOL_CYCLES = 20000, 2
+
+    def __init__(self, cycle_us):
+        self.c = cycle_us
+        self.last = self.cand = None
+
+    def tol(self, dt):
+        return self.TOL_US + self.TOL_CYCLES * self.c + dt // 1024
+
+    def advance(self, d8, dt):
+        """a = d8 + 256 k nearest to dt if within the tolerance, else None"""
+        best = min((d8 + 256 * k for k in range(dt // (256 * self.c) + 2) if d8 + 256 * k > 0),
+                   key=lambda a: abs(a * self.c - dt))
+        return best if abs(best * self.c - dt) <= self.tol(dt) else None
+
+    def check(self, seq, t):
+        """-> (status, lost) with status first/ok/lost/repeated/wrong/resync"""
+        if self.last is None:
+            self.last = (seq, t)
+            return 'first', 0
+        dt = max(0, t - self.last[1])
+        if self.tol(dt) >= 128 * self.c:
+            self.last, self.cand = (seq, t), None
+            return 'resync', 0
+        d8 = (seq - self.last[0]) % 256
+        if d8 == 0 and dt < self.tol(dt):
+            return 'repeated', 0
+        a = self.advance(d8, dt)
+        if a is None:
+            fits = False
+            if self.cand is not None:
+                dc, dtc = (seq - self.cand[0]) % 256, max(0, t - self.cand[1])
+                fits = dc != 0 and self.tol(dtc) < 128 * self.c and \
+                    self.advance(dc, dtc) is not None
+            if not fits and dt <= 128 * self.c:
+                self.cand = (seq, t)
+                return 'wrong', 0
+            self.last, self.cand = (seq, t), None
+            return 'resync', 0
+        self.last, self.cand = (seq, t), None
+        return ('ok', 0) if a == 1 else ('lost', a - 1)
+
+
+def e2e_model(src, candump, cycle_us=3000):
+    """An independent receiver over the frames a candump was delivered (AUTOSAR E2E P2 for
+    GearboxState, the 8-bit sequence against the receive time for PinionSpeed): what
     rattlemon, fed the same frames, must have counted."""
     exp = {'rx_speed': 0, 'rx_state': 0, 'rej_sequence': 0, 'rej_crc': 0, 'lost_frames': 0,
-           'gaps': 0}
+           'gaps': 0, 'seq_resyncs': 0}
+    speed = SpeedSeq(cycle_us)
     cfg = {0x0C0: (data_ids(src, 192), max_delta(src, 192)),
            0x0C1: (data_ids(src, 193), max_delta(src, 193))}
     last = {}
@@ -171,6 +219,25 @@ def e2e_model(src, candump):
             exp['rej_crc'] += 1
             continue
         c = b[1] & 15
+        if fid == 0x0C0:
+            t_us = int(round(float(parts[0].strip('()')) * 1e6))
+            st, lost = speed.check(b[1], t_us)
+            if st in ('repeated', 'wrong'):
+                exp['rej_sequence'] += 1
+                continue
+            if st == 'lost':
+                exp['lost_frames'] += lost
+                exp['gaps'] += 1
+            if st == 'resync':
+                exp['seq_resyncs'] += 1
+                exp['gaps'] += 1
+            for i in range(3):  # runs of missing samples are gap events
+                miss = b[2 + 2 * i:4 + 2 * i] == b'\xff\xff'
+                if miss and not speed.__dict__.get('prev_missing'):
+                    exp['gaps'] += 1
+                speed.prev_missing = miss
+            exp['rx_speed'] += 1
+            continue
         if fid not in last:
             status = 'initial'
         else:
@@ -211,6 +278,7 @@ def faults(out, build, src):
     expect_eq(c, 'rej_range', g['rej_range'], where)
     expect_eq(c, 'lost_frames', g['lost_frames'], where)
     expect_eq(c, 'gaps', g['gaps'], where)
+    expect_eq(c, 'seq_resyncs', g['seq_resyncs'], where)
     expect_eq(c, 'missing_samples', g['missing_samples'], where)
     expect_eq(c, 'err_frames', g['err_frames'], where)
     expect_eq(c, 'err_ctrl', g['err_frames'], where)
@@ -270,7 +338,8 @@ def link(out, build, src):
     # same bus, recorded what was delivered, and an independent E2E receiver over that recording
     # gives the counts rattlemon must have.
     exp = e2e_model(src, os.path.join(d, 'bus.candump'))
-    for k in ('rx_speed', 'rx_state', 'rej_sequence', 'rej_crc', 'lost_frames', 'gaps'):
+    for k in ('rx_speed', 'rx_state', 'rej_sequence', 'rej_crc', 'lost_frames', 'gaps',
+              'seq_resyncs'):
         expect_eq(c, k, exp[k], where + ' (E2E model over candump)')
     check(g['reopened'] == 1, f'{where}: the generator re-opened its socket too')
     st = statuses(d)
@@ -406,7 +475,7 @@ def memcheck(out, build, src):
     g = lines(os.path.join(d, 'gen.json'), 'expect')[0]
     where = 'memcheck'
     for k in ('rej_crc', 'rej_sequence', 'rej_length', 'rej_unknown_id', 'rej_range',
-              'lost_frames', 'gaps', 'missing_samples', 'err_frames'):
+              'lost_frames', 'gaps', 'seq_resyncs', 'missing_samples', 'err_frames'):
         expect_eq(c, k, g[k], where)
     expect_eq(c, 'kernel_drops', 0, where)
     check(c.get('rx_frames') == g['sent_total'],
@@ -417,6 +486,61 @@ def memcheck(out, build, src):
     validity_invariants(st, where)
 
 
+def soak(out, build, src):
+    """Soak of the live path (soak.sh): every counter equals what was injected, RSS and open
+    fds flat, no status update late by more than one period. Prints the figures."""
+    d = os.path.join(out, 'soak')
+    c = summary(d)
+    g = lines(os.path.join(d, 'gen.json'), 'expect')[0]
+    dur, seed = open(os.path.join(d, 'params')).read().split()
+    where = f'soak {dur} s (seed {seed})'
+    # sequence, CRC, losses: an independent receiver over what the bus delivered (frames in
+    # flight while a link changes may be dropped by the kernel after send() succeeded)
+    exp = e2e_model(src, os.path.join(d, 'bus.candump'), cycle_us=1000)
+    for k in ('rx_speed', 'rx_state', 'rej_sequence', 'rej_crc', 'lost_frames', 'gaps',
+              'seq_resyncs'):
+        expect_eq(c, k, exp[k], where + ' (model over the recording)')
+    for k in ('rej_length', 'rej_unknown_id', 'rej_range', 'missing_samples', 'err_frames'):
+        expect_eq(c, k, g[k], where + ' (generator)')
+    ev = [ln.split()[0] for ln in open(os.path.join(d, 'events'))]
+    expect_eq(c, 'link_down', ev.count('down'), where + ' (events)')
+    expect_eq(c, 'link_gone', ev.count('del'), where + ' (events)')
+    expect_eq(c, 'reopened', ev.count('add'), where + ' (events)')
+    # every PinionSpeed silence in the recording longer than 1.2 s (timeout 1 s) is one stale
+    t = [float(ln.split()[0].strip('()')) for ln in open(os.path.join(d, 'bus.candump'))
+         if ' 0C0#' in ln]
+    silences = sum(1 for a, b in zip(t, t[1:]) if b - a > 1.2)
+    expect_eq(c, 'stale_speed', silences, where + ' (silences > 1.2 s in the recording)')
+    expect_eq(c, 'stale_state', 0, where)
+    for k in ('kernel_drops', 'tick_overruns', 'late_updates', 'malformed_lines'):
+        expect_eq(c, k, 0, where)
+    res = [ln.split() for ln in open(os.path.join(d, 'resources')) if len(ln.split()) == 3]
+    rss = [int(r[1]) for r in res]
+    fds = [int(r[2]) for r in res]
+    warm = rss[min(10, len(rss) - 1)]
+    check(max(rss[10:] or rss) - warm <= 256,
+          f'{where}: RSS flat: {warm} kB after 10 s, max {max(rss)} kB, last {rss[-1]} kB '
+          f'({len(rss)} samples; limit +256 kB)')
+    check(max(fds) - min(fds) <= 1 and fds[-1] == fds[0],
+          f'{where}: open fds flat: first {fds[0]}, min {min(fds)}, max {max(fds)}, last {fds[-1]}')
+    st = statuses(d)
+    validity_invariants(st, where)
+    ts = [s['t'] for s in st]
+    worst = max((b - a for a, b in zip(ts, ts[1:])), default=0.0)
+    check(worst <= 0.2, f'{where}: {len(st)} updates, largest interval {worst * 1000:.1f} ms '
+          f'(one period late at most: <= 200 ms)')
+    print(f'     injected: {len(open(os.path.join(d, "faults")).read().split())} generator '
+          f'faults, {len(ev) // 2} link events; counters: lost_frames {c.get("lost_frames")}, '
+          f'gaps {c.get("gaps")}, seq_resyncs {c.get("seq_resyncs")}, rej_crc {c.get("rej_crc")}, '
+          f'rej_sequence {c.get("rej_sequence")}, rej_length {c.get("rej_length")}, '
+          f'rej_unknown_id {c.get("rej_unknown_id")}, rej_range {c.get("rej_range")}, '
+          f'missing_samples {c.get("missing_samples")}, err_frames {c.get("err_frames")}, '
+          f'stale_speed {c.get("stale_speed")}, link_down {c.get("link_down")}, '
+          f'link_gone {c.get("link_gone")}, reopened {c.get("reopened")}, '
+          f'rx_speed {c.get("rx_speed")}, ticks {c.get("ticks")}; '
+          f'generator late > 10 ms: {g.get("late")}, worst {g.get("max_late_ms")} ms')
+
+
 def main():
     what, out, build, src = sys.argv[1:5]
     rc_file = os.path.join(out, 'run.rc')
@@ -424,7 +548,7 @@ def main():
         print(f'FAIL the VM run left no results in {out} (see the e2e_vm_run test output)')
         return 1
     {'faults': faults, 'link': link, 'nominal': nominal, 'interop': interop,
-     'memcheck': memcheck}[what](out, build, src)
+     'memcheck': memcheck, 'soak': soak}[what](out, build, src)
     print(f'{what}: {len(FAILS)} failure(s)')
     return 1 if FAILS else 0
 

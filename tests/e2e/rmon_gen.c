@@ -11,10 +11,10 @@
  * Fault kinds (each at time T seconds after start):
  *   crc        an extra PinionSpeed with a corrupted CRC             -> rej_crc + 1
  *   repeat     the last PinionSpeed sent again                         -> rej_sequence + 1
- *   lost:S     S = 1..3 PinionSpeed frames not sent (counter skips)    -> lost_frames + S, gaps + 1
- *   jump:S     S = 4..14 frames not sent (beyond E2EMaxDeltaCounter)   -> rej_sequence + 1, gaps +
- * 1 length     a PinionSpeed of 5 bytes                                -> rej_length + 1 unknown a
- * frame with ID 0x0C5 (in the input block, not defined) -> rej_unknown_id + 1 range      a
+ *   lost:S     S PinionSpeed frames not sent (sequence and time skip)  -> lost_frames + S, gaps + 1
+ *   jump:S     the same (kept for old scripts; any S is counted exactly)  -> lost_frames + S, gaps
+ * + 1 length     a PinionSpeed of 5 bytes                                -> rej_length + 1 unknown
+ * a frame with ID 0x0C5 (in the input block, not defined) -> rej_unknown_id + 1 range      a
  * GearboxState with a valid CRC and oil at 200 degC     -> rej_range + 1 missing    one sample
  * 0xFFFF in the next PinionSpeed               -> missing_samples + 1 pause:MS   nothing sent for
  * MS ms (counters do not advance)        -> stale events per timeout
@@ -42,7 +42,7 @@
 #include "rattle/codec.h"
 #include "rattle/e2e.h"
 
-#define MAX_FAULTS 64
+#define MAX_FAULTS 2048
 
 typedef enum {
     F_CRC,
@@ -66,7 +66,7 @@ typedef struct fault {
 
 typedef struct expect {
     uint64_t rej_crc, rej_sequence, rej_length, rej_unknown_id, rej_range;
-    uint64_t lost_frames, gaps, missing_samples, pauses;
+    uint64_t lost_frames, gaps, missing_samples, pauses, seq_resyncs;
     uint64_t err_frames;
     uint64_t sent_speed, sent_state, sent_total, late;
     uint64_t unsent_down, unsent_gone, reopened;
@@ -76,6 +76,7 @@ typedef struct expect {
 typedef struct gen {
     rmon_can_sock_t s;
     double omega, delta, order, fs, oil;
+    uint64_t period_ns; /* PinionSpeed cycle: 3 samples / fs (3 ms at 1 kHz) */
     double duration;
     uint8_t speed_seq; /* 8-bit PinionSpeed sequence */
     uint8_t state_ctr; /* GearboxState counter */
@@ -169,6 +170,7 @@ static void make_speed(gen_t *g, rattle_can_frame_t *f)
         m.speed[1] = RATTLE_SAMPLE_MISSING;
         g->next_missing = false;
         g->x.missing_samples++;
+        g->x.gaps++; /* a run of missing samples is one gap event */
     }
     (void)rattle_codec_encode_pinion_speed(&m, f, NULL);
 }
@@ -228,15 +230,13 @@ static uint64_t inject(gen_t *g, fault_t *ft)
         break;
     case F_LOST:
     case F_JUMP:
+        /* arg frames not sent: their sequence numbers and their time slots are skipped, as on
+         * a bus that lost them; rattlemon counts them from the 8-bit sequence and the time */
         g->speed_seq = (uint8_t)(g->speed_seq + ft->arg);
         g->sample += (uint64_t)ft->arg * RATTLE_CODEC_SPEED_SAMPLES;
-        if (ft->kind == F_LOST) {
-            g->x.lost_frames += ft->arg;
-        } else {
-            g->x.rej_sequence++;
-        }
+        g->x.lost_frames += ft->arg;
         g->x.gaps++;
-        break;
+        return (uint64_t)ft->arg * g->period_ns;
     case F_LENGTH:
         make_speed(g, &f);
         f.len = 5;
@@ -271,7 +271,13 @@ static uint64_t inject(gen_t *g, fault_t *ft)
         g->next_missing = true;
         break;
     case F_PAUSE:
+        /* the sender stands still (its sequence too): a resync, losses unknown, if the pause
+         * exceeds 128 frame cycles (rattle/speed_seq.h) */
         g->x.pauses++;
+        if ((uint64_t)ft->arg * 1000000u > 128u * g->period_ns) {
+            g->x.seq_resyncs++;
+            g->x.gaps++;
+        }
         return (uint64_t)ft->arg * 1000000u;
     case F_ERRFRAME: {
         /* An error frame as a controller reports it (CAN_ERR_CRTL, RX buffer overflow). */
@@ -330,14 +336,14 @@ static void print_expect(const gen_t *g, FILE *f)
             "{\"type\":\"expect\",\"rej_crc\":%" PRIu64 ",\"rej_sequence\":%" PRIu64
             ",\"rej_length\":%" PRIu64 ",\"rej_unknown_id\":%" PRIu64 ",\"rej_range\":%" PRIu64
             ",\"lost_frames\":%" PRIu64 ",\"gaps\":%" PRIu64 ",\"missing_samples\":%" PRIu64
-            ",\"pauses\":%" PRIu64 ",\"err_frames\":%" PRIu64 ",\"sent_speed\":%" PRIu64
-            ",\"sent_state\":%" PRIu64 ",\"sent_total\":%" PRIu64 ",\"late\":%" PRIu64
-            ",\"unsent_down\":%" PRIu64 ",\"unsent_gone\":%" PRIu64 ",\"reopened\":%" PRIu64
-            ",\"max_late_ms\":%.1f}\n",
+            ",\"pauses\":%" PRIu64 ",\"seq_resyncs\":%" PRIu64 ",\"err_frames\":%" PRIu64
+            ",\"sent_speed\":%" PRIu64 ",\"sent_state\":%" PRIu64 ",\"sent_total\":%" PRIu64
+            ",\"late\":%" PRIu64 ",\"unsent_down\":%" PRIu64 ",\"unsent_gone\":%" PRIu64
+            ",\"reopened\":%" PRIu64 ",\"max_late_ms\":%.1f}\n",
             x->rej_crc, x->rej_sequence, x->rej_length, x->rej_unknown_id, x->rej_range,
-            x->lost_frames, x->gaps, x->missing_samples, x->pauses, x->err_frames, x->sent_speed,
-            x->sent_state, x->sent_total, x->late, x->unsent_down, x->unsent_gone, x->reopened,
-            (double)x->max_late_ns * 1e-6);
+            x->lost_frames, x->gaps, x->missing_samples, x->pauses, x->seq_resyncs, x->err_frames,
+            x->sent_speed, x->sent_state, x->sent_total, x->late, x->unsent_down, x->unsent_gone,
+            x->reopened, (double)x->max_late_ns * 1e-6);
 }
 
 /* ---- latency listener ----------------------------------------------------------------------- */
@@ -616,7 +622,8 @@ int main(int argc, char **argv)
         fprintf(stderr, "rmon-gen: cannot open the latency listener\n");
         return 1;
     }
-    const uint64_t period = 3000000u; /* 3 ms per PinionSpeed at 1 kHz: 3 samples */
+    g.period_ns = (uint64_t)llround(RATTLE_CODEC_SPEED_SAMPLES * 1e9 / g.fs);
+    const uint64_t period = g.period_ns; /* 3 ms per PinionSpeed at 1 kHz: 3 samples */
     const uint64_t t0 = mono_ns();
     uint64_t next = t0, next_state = t0;
     const uint64_t t_end = t0 + (uint64_t)(g.duration * 1e9);

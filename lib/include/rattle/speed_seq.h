@@ -8,9 +8,11 @@
  * + 1/1024 of the elapsed time (receive-time jitter, sender clock error) of the elapsed time.
  * The count is exact while that tolerance stays below 128 cycles: for a silence shorter than
  * 366 s at the nominal 3 ms cycle (73 s at 5 kHz, 0.6 ms). A longer silence cannot be counted:
- * RATTLE_SPEED_SEQ_RESYNC. A sequence number that does not fit the time is a stray frame or the
- * first of a restarted sender: WRONG (do not use it); if the next frame follows that one in
- * order, the stream resyncs there. Integer only, no state outside the caller's struct. */
+ * RATTLE_SPEED_SEQ_RESYNC. A sequence number that does not fit the time within 128 cycles of
+ * the last frame is a stray frame or the first of a restarted sender: WRONG (do not use it); if
+ * the next frame follows that one in order, the stream resyncs there. After a longer silence
+ * (the sender paused, its sequence stood still) a frame that does not fit is a resync too.
+ * Integer only, no state outside the caller's struct. */
 #ifndef RATTLE_SPEED_SEQ_H
 #define RATTLE_SPEED_SEQ_H
 

@@ -76,11 +76,26 @@ static void test_repeat_wrong_resync(void **state)
     assert_int_equal(rattle_speed_seq_check(&s, 2u, 1015000u + 256u * 3000u, &lost),
                      RATTLE_SPEED_SEQ_LOST);
     assert_int_equal(lost, 255u);
-    /* a sender that paused 1.8 s and resumed with the next number: resync (losses unknown) */
-    assert_int_equal(rattle_speed_seq_check(&s, 3u, 1015000u + 256u * 3000u + 1800000u, &lost),
+    /* a 1.8 s silence: the sender advanced its sequence per cycle, 599 lost */
+    uint32_t t = 1015000u + 256u * 3000u;
+    assert_int_equal(rattle_speed_seq_check(&s, (uint8_t)(2u + 600u), t + 1800000u, &lost),
+                     RATTLE_SPEED_SEQ_LOST);
+    assert_int_equal(lost, 599u);
+    t += 1800000u;
+    /* a late frame (a VM stall of 150 cycles, nothing lost), then the queued ones at once */
+    assert_int_equal(rattle_speed_seq_check(&s, (uint8_t)(3u + 600u), t + 150u * 3000u, &lost),
+                     RATTLE_SPEED_SEQ_OK);
+    assert_int_equal(rattle_speed_seq_check(&s, (uint8_t)(4u + 600u), t + 150u * 3000u, &lost),
+                     RATTLE_SPEED_SEQ_OK);
+    /* the late frames did not move the schedule: it stands 2 cycles (+1/1024) after t */
+    t += 2u * 3002u;
+    /* 988 cycles later the same number fits no advance (768 and 1024 are outside [796, 996]):
+     * a new stream */
+    assert_int_equal(rattle_speed_seq_check(&s, (uint8_t)(4u + 600u), t + 988u * 3000u, &lost),
                      RATTLE_SPEED_SEQ_RESYNC);
-    /* a silence too long to count (tolerance >= 128 cycles): resync */
-    assert_int_equal(rattle_speed_seq_check(&s, 4u, 1015000u + 400000000u, &lost),
+    t += 988u * 3000u;
+    /* a silence too long to count (the tolerances span 256 cycles): resync */
+    assert_int_equal(rattle_speed_seq_check(&s, 9u, t + 1000000000u, &lost),
                      RATTLE_SPEED_SEQ_RESYNC);
     /* reset: first again */
     rattle_speed_seq_reset(&s);

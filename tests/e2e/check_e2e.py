@@ -151,47 +151,64 @@ def max_delta(src, msg_id):
 
 class SpeedSeq:
     """An independent model of rattle/speed_seq.h: PinionSpeed frames lost from the 8-bit
-    sequence (SpeedSeq:Counter) and the receive time against the frame cycle (us)."""
-    TOL_US, TOL_CYCLES = 20000, 2
+    sequence (SpeedSeq:Counter) and the receive time (us) against a reference schedule."""
+    LATE, EARLY_US, EARLY_C, EARLY_MAX, DRIFT = 192, 20000, 2, 48, 8192
 
     def __init__(self, cycle_us):
         self.c = cycle_us
-        self.last = self.cand = None
+        self.last = self.ideal = self.cand = None
+        self.prev_missing = False
 
-    def tol(self, dt):
-        return self.TOL_US + self.TOL_CYCLES * self.c + dt // 1024
+    def early(self, dt):
+        return min(self.EARLY_US + self.EARLY_C * self.c, self.EARLY_MAX * self.c) + \
+            dt // self.DRIFT
+
+    def late(self, dt):
+        return self.LATE * self.c + dt // self.DRIFT
+
+    def ambiguous(self, dt):
+        return dt >= 1 << 30 or self.early(dt) + self.late(dt) >= 256 * self.c
 
     def advance(self, d8, dt):
-        """a = d8 + 256 k nearest to dt if within the tolerance, else None"""
-        best = min((d8 + 256 * k for k in range(dt // (256 * self.c) + 2) if d8 + 256 * k > 0),
-                   key=lambda a: abs(a * self.c - dt))
-        return best if abs(best * self.c - dt) <= self.tol(dt) else None
+        """the a = d8 + 256 k with a * c in [dt - late, dt + early], else None"""
+        lo, hi = max(0, dt - self.late(dt)), dt + self.early(dt)
+        for a in range(d8 if d8 else 256, hi // self.c + 257, 256):
+            if lo <= a * self.c <= hi:
+                return a
+        return None
+
+    def take(self, seq, t, a):
+        ideal = t
+        if self.ideal is not None and a:
+            pred = self.ideal + a * self.c + (a * self.c) // 1024
+            if t >= pred:
+                ideal = pred
+        self.last, self.ideal, self.cand = seq, ideal, None
 
     def check(self, seq, t):
         """-> (status, lost) with status first/ok/lost/repeated/wrong/resync"""
         if self.last is None:
-            self.last = (seq, t)
+            self.take(seq, t, 0)
             return 'first', 0
-        dt = max(0, t - self.last[1])
-        if self.tol(dt) >= 128 * self.c:
-            self.last, self.cand = (seq, t), None
+        dt = max(0, t - self.ideal)
+        if self.ambiguous(dt):
+            self.take(seq, t, 0)
             return 'resync', 0
-        d8 = (seq - self.last[0]) % 256
-        if d8 == 0 and dt < self.tol(dt):
-            return 'repeated', 0
+        d8 = (seq - self.last) % 256
         a = self.advance(d8, dt)
         if a is None:
+            if d8 == 0 and dt <= self.late(dt):
+                return 'repeated', 0
             fits = False
             if self.cand is not None:
                 dc, dtc = (seq - self.cand[0]) % 256, max(0, t - self.cand[1])
-                fits = dc != 0 and self.tol(dtc) < 128 * self.c and \
-                    self.advance(dc, dtc) is not None
-            if not fits and dt <= 128 * self.c:
+                fits = dc != 0 and not self.ambiguous(dtc) and self.advance(dc, dtc) is not None
+            if not fits and dt <= 256 * self.c:
                 self.cand = (seq, t)
                 return 'wrong', 0
-            self.last, self.cand = (seq, t), None
+            self.take(seq, t, 0)
             return 'resync', 0
-        self.last, self.cand = (seq, t), None
+        self.take(seq, t, a)
         return ('ok', 0) if a == 1 else ('lost', a - 1)
 
 
@@ -233,7 +250,7 @@ def e2e_model(src, candump, cycle_us=3000):
                 exp['gaps'] += 1
             for i in range(3):  # runs of missing samples are gap events
                 miss = b[2 + 2 * i:4 + 2 * i] == b'\xff\xff'
-                if miss and not speed.__dict__.get('prev_missing'):
+                if miss and not speed.prev_missing:
                     exp['gaps'] += 1
                 speed.prev_missing = miss
             exp['rx_speed'] += 1

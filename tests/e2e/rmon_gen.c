@@ -17,7 +17,7 @@
  * a frame with ID 0x0C5 (in the input block, not defined) -> rej_unknown_id + 1 range      a
  * GearboxState with a valid CRC and oil at 200 degC     -> rej_range + 1 missing    one sample
  * 0xFFFF in the next PinionSpeed               -> missing_samples + 1 pause:MS   nothing sent for
- * MS ms (counters do not advance)        -> stale events per timeout
+ * MS ms (the sequence counts on)        -> lost_frames + MS / cycle, gaps + 1, stale
  */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -184,8 +184,9 @@ static void send_speed(gen_t *g)
         g->x.sent_speed++;
         g->last_speed = f;
         g->have_last = true;
-        g->speed_seq++; /* the sequence counts frames on the bus: an outage is not a loss */
     }
+    g->speed_seq++; /* the sequence counts frame cycles (the contract): a frame that could not
+                       be sent is a lost frame for the receiver */
 }
 
 static void make_state(gen_t *g, rattle_can_frame_t *f, double oil)
@@ -270,15 +271,17 @@ static uint64_t inject(gen_t *g, fault_t *ft)
     case F_MISSING:
         g->next_missing = true;
         break;
-    case F_PAUSE:
-        /* the sender stands still (its sequence too): a resync, losses unknown, if the pause
-         * exceeds 128 frame cycles (rattle/speed_seq.h) */
+    case F_PAUSE: {
+        /* the sender sends nothing for arg ms (a whole number of cycles); its sequence goes on
+         * counting cycles, so the receiver counts exactly these frames as lost */
+        uint64_t slots = ((uint64_t)ft->arg * 1000000u) / g->period_ns;
         g->x.pauses++;
-        if ((uint64_t)ft->arg * 1000000u > 128u * g->period_ns) {
-            g->x.seq_resyncs++;
-            g->x.gaps++;
-        }
-        return (uint64_t)ft->arg * 1000000u;
+        g->speed_seq = (uint8_t)(g->speed_seq + slots);
+        g->sample += slots * RATTLE_CODEC_SPEED_SAMPLES;
+        g->x.lost_frames += slots;
+        g->x.gaps++;
+        return slots * g->period_ns;
+    }
     case F_ERRFRAME: {
         /* An error frame as a controller reports it (CAN_ERR_CRTL, RX buffer overflow). */
         struct can_frame ef;

@@ -1,18 +1,20 @@
 /* rattle: frames lost on the PinionSpeed stream, counted exactly from its 8-bit frame sequence
  * (SpeedSeq:Counter, 0..255) and the receive time against the frame cycle.
  *
- * The 4-bit E2E alive counter alone cannot tell 16 lost frames from none. The 8-bit sequence
- * advances by a = lost + 1 modulo 256 and the receive time by about a cycles: the tracker takes
- * the one advance a = d8 + 256 k (k >= 0) nearest to the elapsed time, and accepts it only if
- * a cycles lie within the tolerance RATTLE_SPEED_SEQ_TOL_US + RATTLE_SPEED_SEQ_TOL_CYCLES cycles
- * + 1/1024 of the elapsed time (receive-time jitter, sender clock error) of the elapsed time.
- * The count is exact while that tolerance stays below 128 cycles: for a silence shorter than
- * 366 s at the nominal 3 ms cycle (73 s at 5 kHz, 0.6 ms). A longer silence cannot be counted:
- * RATTLE_SPEED_SEQ_RESYNC. A sequence number that does not fit the time within 128 cycles of
- * the last frame is a stray frame or the first of a restarted sender: WRONG (do not use it); if
- * the next frame follows that one in order, the stream resyncs there. After a longer silence
- * (the sender paused, its sequence stood still) a frame that does not fit is a resync too.
- * Integer only, no state outside the caller's struct. */
+ * Contract (docs/bus.md): the sender advances the sequence once per frame cycle, whether or not
+ * the frame reaches the bus; so every missing number is a lost frame. The 4-bit E2E alive
+ * counter alone cannot tell 16 lost frames from none. The tracker keeps a reference schedule
+ * (the earliest receive time consistent with the sequence so far) and takes, for a new frame,
+ * the one advance a = d8 + 256 k (k >= 0) whose a cycles lie within [elapsed - late, elapsed +
+ * early]: late = RATTLE_SPEED_SEQ_LATE_CYCLES cycles (a sender or kernel that delivers late,
+ * a VM stall), early = RATTLE_SPEED_SEQ_EARLY_US + RATTLE_SPEED_SEQ_EARLY_CYCLES cycles (at most
+ * RATTLE_SPEED_SEQ_EARLY_MAX_CYCLES), both plus 1/RATTLE_SPEED_SEQ_DRIFT_DIV of the elapsed time
+ * (sender clock error). The window is narrower than 256 cycles, so at most one a fits and the
+ * count is exact, for a silence of up to about 225 000 cycles (11 min at the nominal 3 ms,
+ * 71 s at 5 kHz). A longer silence cannot be counted: RATTLE_SPEED_SEQ_RESYNC. A number that fits
+ * no advance is a stray frame or the first of a restarted sender: WRONG (do not use it); if the
+ * next frame follows it in order, the stream resyncs there; after a silence of more than 256
+ * cycles such a frame starts a new stream at once. Integer only, no state outside the struct. */
 #ifndef RATTLE_SPEED_SEQ_H
 #define RATTLE_SPEED_SEQ_H
 
@@ -25,10 +27,13 @@
 extern "C" {
 #endif
 
-#define RATTLE_SPEED_SEQ_TOL_US     20000u /* receive-time error tolerated, us (20 ms) ... */
-#define RATTLE_SPEED_SEQ_TOL_CYCLES 2u     /* ... plus this many frame cycles */
-#define RATTLE_SPEED_SEQ_CYCLE_MIN  100u   /* shortest frame cycle accepted, us */
-#define RATTLE_SPEED_SEQ_CYCLE_MAX  10000u /* longest frame cycle accepted, us */
+#define RATTLE_SPEED_SEQ_LATE_CYCLES      192u   /* late tolerance, frame cycles */
+#define RATTLE_SPEED_SEQ_EARLY_US         20000u /* early tolerance, us (20 ms) ... */
+#define RATTLE_SPEED_SEQ_EARLY_CYCLES     2u     /* ... plus this many cycles ... */
+#define RATTLE_SPEED_SEQ_EARLY_MAX_CYCLES 48u    /* ... but at most this many cycles */
+#define RATTLE_SPEED_SEQ_DRIFT_DIV        8192u  /* clock error allowed: 1/8192 of the time */
+#define RATTLE_SPEED_SEQ_CYCLE_MIN        100u   /* shortest frame cycle accepted, us */
+#define RATTLE_SPEED_SEQ_CYCLE_MAX        10000u /* longest frame cycle accepted, us */
 
 typedef enum rattle_speed_seq_status {
     RATTLE_SPEED_SEQ_FIRST = 0,    /* first frame (or first after a reset): nothing to compare */
@@ -47,7 +52,7 @@ typedef struct rattle_speed_seq {
     bool have_cand;    /* a WRONG frame that may start a new stream */
     uint8_t last;      /* sequence number of the reference frame */
     uint8_t cand;      /* sequence number of the candidate */
-    uint32_t t_last;   /* receive time of the reference, us (free-running, wraps) */
+    uint32_t t_ideal;  /* reference schedule time of the last frame, us (free-running, wraps) */
     uint32_t t_cand;   /* receive time of the candidate, us */
 } rattle_speed_seq_t;
 
@@ -59,8 +64,8 @@ rattle_err_t rattle_speed_seq_init(rattle_speed_seq_t *s, uint32_t cycle_us);
 void rattle_speed_seq_reset(rattle_speed_seq_t *s);
 
 /* Classify frame seq (0..255) received at t_us (free-running us clock, wraps at 2^32; a time
- * before the reference counts as the same time, so a silence must stay below 2^31 us, 35 min:
- * the caller resets before).
+ * before the reference counts as the same time; a silence of 2^30 us, 18 min, or more is a
+ * resync, and the caller must reset before 2^31 us).
  * *lost: frames missing before this one (LOST: >= 1, else 0). s or lost NULL: WRONG. */
 rattle_speed_seq_status_t rattle_speed_seq_check(rattle_speed_seq_t *s, uint8_t seq, uint32_t t_us,
                                                  uint32_t *lost);

@@ -89,11 +89,11 @@ static void test_repeat_wrong_resync(void **state)
                      RATTLE_SPEED_SEQ_OK);
     /* the late frames did not move the schedule: it stands 2 cycles (+1/1024) after t */
     t += 2u * 3002u;
-    /* 988 cycles later the same number fits no advance (768 and 1024 are outside [796, 996]):
+    /* 1008 cycles later the same number fits no advance (768 and 1024 are outside [784, 1016]):
      * a new stream */
-    assert_int_equal(rattle_speed_seq_check(&s, (uint8_t)(4u + 600u), t + 988u * 3000u, &lost),
+    assert_int_equal(rattle_speed_seq_check(&s, (uint8_t)(4u + 600u), t + 1008u * 3000u, &lost),
                      RATTLE_SPEED_SEQ_RESYNC);
-    t += 988u * 3000u;
+    t += 1008u * 3000u;
     /* a silence too long to count (the tolerances span 256 cycles): resync */
     assert_int_equal(rattle_speed_seq_check(&s, 9u, t + 1000000000u, &lost),
                      RATTLE_SPEED_SEQ_RESYNC);

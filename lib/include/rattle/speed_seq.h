@@ -10,8 +10,8 @@
  * a VM stall), early = RATTLE_SPEED_SEQ_EARLY_US + RATTLE_SPEED_SEQ_EARLY_CYCLES cycles (at most
  * RATTLE_SPEED_SEQ_EARLY_MAX_CYCLES), both plus 1/RATTLE_SPEED_SEQ_DRIFT_DIV of the elapsed time
  * (sender clock error). The window is narrower than 256 cycles, so at most one a fits and the
- * count is exact, for a silence of up to about 225 000 cycles (11 min at the nominal 3 ms,
- * 71 s at 5 kHz). A longer silence cannot be counted: RATTLE_SPEED_SEQ_RESYNC. A number that fits
+ * count is exact, for a silence of up to about 190 000 cycles (9.5 min at the nominal 3 ms,
+ * 39 s at 5 kHz). A longer silence cannot be counted: RATTLE_SPEED_SEQ_RESYNC. A number that fits
  * no advance is a stray frame or the first of a restarted sender: WRONG (do not use it); if the
  * next frame follows it in order, the stream resyncs there; after a silence of more than 256
  * cycles such a frame starts a new stream at once. Integer only, no state outside the struct. */
@@ -27,11 +27,11 @@
 extern "C" {
 #endif
 
-#define RATTLE_SPEED_SEQ_LATE_CYCLES      192u   /* late tolerance, frame cycles */
+#define RATTLE_SPEED_SEQ_LATE_CYCLES      224u   /* late tolerance, frame cycles */
 #define RATTLE_SPEED_SEQ_EARLY_US         20000u /* early tolerance, us (20 ms) ... */
 #define RATTLE_SPEED_SEQ_EARLY_CYCLES     2u     /* ... plus this many cycles ... */
-#define RATTLE_SPEED_SEQ_EARLY_MAX_CYCLES 48u    /* ... but at most this many cycles */
-#define RATTLE_SPEED_SEQ_DRIFT_DIV        8192u  /* clock error allowed: 1/8192 of the time */
+#define RATTLE_SPEED_SEQ_EARLY_MAX_CYCLES 24u    /* ... but at most this many cycles */
+#define RATTLE_SPEED_SEQ_DRIFT_DIV        16384u /* clock error allowed: 1/16384 (61 ppm) */
 #define RATTLE_SPEED_SEQ_CYCLE_MIN        100u   /* shortest frame cycle accepted, us */
 #define RATTLE_SPEED_SEQ_CYCLE_MAX        10000u /* longest frame cycle accepted, us */
 

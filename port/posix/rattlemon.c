@@ -422,6 +422,25 @@ static void classify_down(daemon_t *d)
     rmon_log(&d->log, "link", "%s is down (ENETDOWN): socket kept, waiting", d->o.iface);
 }
 
+/* Log what a frame did to the PinionSpeed sequence (lost frames, a resync), rate limited. */
+static void log_sequence(daemon_t *d, const rmon_counters_t *before, const char *where)
+{
+    const rmon_counters_t *c = &d->app->c;
+    char text[320];
+    if (c->lost_frames != before->lost_frames) {
+        snprintf(text, sizeof(text), "%s%s%llu PinionSpeed frames lost", where != NULL ? where : "",
+                 where != NULL ? ": " : "",
+                 (unsigned long long)(c->lost_frames - before->lost_frames));
+        rmon_log_limited(&d->log, "gap", text);
+    }
+    if (c->seq_resyncs != before->seq_resyncs) {
+        snprintf(text, sizeof(text),
+                 "%s%sPinionSpeed sequence resynchronised (frames lost there unknown)",
+                 where != NULL ? where : "", where != NULL ? ": " : "");
+        rmon_log_limited(&d->log, "gap", text);
+    }
+}
+
 /* ---- transmit with back-pressure ------------------------------------------------------- */
 static void tx_flush(daemon_t *d)
 {
@@ -498,6 +517,7 @@ static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_me
         if (app->c.rx_used == before.rx_used) {
             rmon_log_reject(&d->log, &before, &app->c, f, NULL);
         }
+        log_sequence(d, &before, NULL);
         break;
     }
     case RMON_CAN_RX_ERROR:
@@ -829,6 +849,7 @@ static void replay_frame(daemon_t *d, const rmon_replay_rec_t *r, uint64_t t, co
         if (app->c.rx_used == before.rx_used && app->c.rx_foreign == before.rx_foreign) {
             rmon_log_reject(&d->log, &before, &app->c, &r->frame, NULL);
         }
+        log_sequence(d, &before, where);
         if (d->o.on_update && rmon_app_has_new_output(app)) {
             rattle_can_frame_t out[RMON_TX_MAX];
             rmon_status_t st;

@@ -555,7 +555,9 @@ def soak(out, build, src):
           f'stale_speed {c.get("stale_speed")}, link_down {c.get("link_down")}, '
           f'link_gone {c.get("link_gone")}, reopened {c.get("reopened")}, '
           f'rx_speed {c.get("rx_speed")}, ticks {c.get("ticks")}; '
-          f'generator late > 10 ms: {g.get("late")}, worst {g.get("max_late_ms")} ms')
+          f'generator late > 10 ms: {g.get("late")}, worst {g.get("max_late_ms")} ms; '
+          f'generator: {g.get("lost_frames")} frames skipped (bursts, pauses), '
+          f'{g.get("unsent_down")} + {g.get("unsent_gone")} not sent (link down, removed)')
 
 
 def main():

@@ -313,7 +313,7 @@ static int parse_fault(const char *spec, fault_t *ft)
         kind_t k;
         unsigned lo, hi; /* argument range (0, 0: none) */
     } tab[] = {{"crc", F_CRC, 0, 0},          {"repeat", F_REPEAT, 0, 0},
-               {"lost", F_LOST, 1, 3},        {"jump", F_JUMP, 4, 14},
+               {"lost", F_LOST, 1, 100000},   {"jump", F_JUMP, 1, 100000},
                {"length", F_LENGTH, 0, 0},    {"unknown", F_UNKNOWN, 0, 0},
                {"range", F_RANGE, 0, 0},      {"missing", F_MISSING, 0, 0},
                {"pause", F_PAUSE, 1, 600000}, {"errframe", F_ERRFRAME, 0, 0}};

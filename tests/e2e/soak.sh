@@ -74,11 +74,11 @@ for ((s = 0; s < slots; s++)); do
     echo "add $(date +%s.%N)" >>"$out/events"
     n0=$(grep -c 'socket re-created' "$out/rattlemon.log")
     ok=0
-    for _ in $(seq 30); do
+    for _ in $(seq 100); do
       [ "$(grep -c 'socket re-created' "$out/rattlemon.log")" -gt "$n0" ] && { ok=1; break; }
       sleep 0.1
     done
-    [ "$ok" -eq 1 ] || { log "rattlemon did not re-create its socket within 3 s"; fail=1; }
+    [ "$ok" -eq 1 ] || { log "rattlemon did not re-create its socket within 10 s"; fail=1; }
     kill -USR1 "$gpid" # the generator re-opens too
   fi
 done

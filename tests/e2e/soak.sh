@@ -68,11 +68,11 @@ for ((s = 0; s < slots; s++)); do
     sleep "$off"
     ip link set dev "$ifc" up; echo "up $(date +%s.%N)" >>"$out/events"
   else
+    n0=$(grep -c 'socket re-created' "$out/rattlemon.log")
     ip link del dev "$ifc"; echo "del $(date +%s.%N)" >>"$out/events"
     sleep "$off"
     ip link add dev "$ifc" type vcan && ip link set dev "$ifc" up
     echo "add $(date +%s.%N)" >>"$out/events"
-    n0=$(grep -c 'socket re-created' "$out/rattlemon.log")
     ok=0
     for _ in $(seq 100); do
       [ "$(grep -c 'socket re-created' "$out/rattlemon.log")" -gt "$n0" ] && { ok=1; break; }

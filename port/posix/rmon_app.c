@@ -142,13 +142,15 @@ void rmon_app_time_jump(rmon_app_t *app)
 static bool speed_sequence(rmon_app_t *app, uint8_t seq, uint64_t t_ns)
 {
     uint32_t lost = 0;
-    if (app->seq.have && t_ns - app->t_seq_ns > 1000000000000ull) {
+    /* (live receive times can step back a little: the realtime-monotonic offset is read once
+     * per batch; only a real silence of 1000 s counts here) */
+    if (app->seq.have && t_ns > app->t_seq_ns && t_ns - app->t_seq_ns > 1000000000000ull) {
         rattle_speed_seq_reset(&app->seq); /* beyond the us clock's range: cannot be counted */
         app->c.seq_resyncs++;
         app->c.gaps++;
         (void)rattle_monitor_gap(&app->mon, RATTLE_CODEC_SPEED_SAMPLES);
     }
-    app->t_seq_ns = t_ns;
+    app->t_seq_ns = t_ns > app->t_seq_ns ? t_ns : app->t_seq_ns;
     switch (rattle_speed_seq_check(&app->seq, seq, (uint32_t)(t_ns / 1000u), &lost)) {
     case RATTLE_SPEED_SEQ_REPEATED:
     case RATTLE_SPEED_SEQ_WRONG:

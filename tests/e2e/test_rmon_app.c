@@ -165,6 +165,16 @@ int main(int argc, char **argv)
               app.c.rej_range == c0.rej_range + 1u && app.c.stale_speed == c0.stale_speed,
           "no other counter moved");
 
+    /* a receive time a little before the previous one (live: the clock offset is read once per
+     * batch) is the same time, not a silence of 584 years: no resync */
+    {
+        rmon_counters_t c1 = app.c;
+        speed_frame(&s, &f);
+        rmon_app_on_frame(&app, &f, t - 1000u);
+        CHECK(app.c.seq_resyncs == c1.seq_resyncs && app.c.rx_speed == c1.rx_speed + 1u,
+              "time a little back: used, no resync");
+    }
+
     /* stale input: 200 ms without PinionSpeed (timeout 50 ms), status invalid meanwhile */
     rattle_can_frame_t out[RMON_TX_MAX];
     rmon_status_t st;

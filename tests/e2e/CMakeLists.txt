@@ -60,7 +60,11 @@ set_tests_properties(rattlemon_replay_bench PROPERTIES LABELS bench TIMEOUT 600)
 # Soak of the live path (60 s; the 10-minute run: tests/e2e/soak_vm.sh BUILD OUT 600, figures in
 # docs/hardening.md): 3x the nominal frame rate, random faults of every kind, link down/up and
 # delete/re-create; every counter as injected, RSS and fds flat, no update late.
-add_test(NAME e2e_soak
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_vm.sh ${CMAKE_BINARY_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/soak 60)
-set_tests_properties(e2e_soak PROPERTIES LABELS e2e TIMEOUT 600 RESOURCE_LOCK rattle_vcan0)
+# Not in the sanitize preset (its e2e run already covers the live path with ASan + UBSan; the
+# soak's second VM boot would push the CI past its time budget).
+if(NOT RATTLE_SANITIZE)
+  add_test(NAME e2e_soak
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_vm.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/soak 60)
+  set_tests_properties(e2e_soak PROPERTIES LABELS e2e TIMEOUT 600 RESOURCE_LOCK rattle_vcan0)
+endif()

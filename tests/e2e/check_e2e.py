@@ -217,7 +217,7 @@ def e2e_model(src, candump, cycle_us=3000):
     GearboxState, the 8-bit sequence against the receive time for PinionSpeed): what
     rattlemon, fed the same frames, must have counted."""
     exp = {'rx_speed': 0, 'rx_state': 0, 'rej_sequence': 0, 'rej_crc': 0, 'lost_frames': 0,
-           'gaps': 0, 'seq_resyncs': 0}
+           'gaps': 0, 'seq_resyncs': 0, 'missing_samples': 0}
     speed = SpeedSeq(cycle_us)
     cfg = {0x0C0: (data_ids(src, 192), max_delta(src, 192)),
            0x0C1: (data_ids(src, 193), max_delta(src, 193))}
@@ -232,7 +232,9 @@ def e2e_model(src, candump, cycle_us=3000):
             continue
         b = bytes.fromhex(data)
         dl, md = cfg[fid]
-        if len(b) != 8 or crc8h2f(b[1:] + bytes([dl[b[1] & 15]])) != b[0]:
+        if len(b) != 8:
+            continue  # a length fault, not a CRC fault (rej_length)
+        if crc8h2f(b[1:] + bytes([dl[b[1] & 15]])) != b[0]:
             exp['rej_crc'] += 1
             continue
         c = b[1] & 15
@@ -250,6 +252,7 @@ def e2e_model(src, candump, cycle_us=3000):
                 exp['gaps'] += 1
             for i in range(3):  # runs of missing samples are gap events
                 miss = b[2 + 2 * i:4 + 2 * i] == b'\xff\xff'
+                exp['missing_samples'] += miss
                 if miss and not speed.prev_missing:
                     exp['gaps'] += 1
                 speed.prev_missing = miss
@@ -515,9 +518,9 @@ def soak(out, build, src):
     # flight while a link changes may be dropped by the kernel after send() succeeded)
     exp = e2e_model(src, os.path.join(d, 'bus.candump'), cycle_us=1000)
     for k in ('rx_speed', 'rx_state', 'rej_sequence', 'rej_crc', 'lost_frames', 'gaps',
-              'seq_resyncs'):
+              'seq_resyncs', 'missing_samples'):
         expect_eq(c, k, exp[k], where + ' (model over the recording)')
-    for k in ('rej_length', 'rej_unknown_id', 'rej_range', 'missing_samples', 'err_frames'):
+    for k in ('rej_length', 'rej_unknown_id', 'rej_range', 'err_frames'):
         expect_eq(c, k, g[k], where + ' (generator)')
     ev = [ln.split()[0] for ln in open(os.path.join(d, 'events'))]
     expect_eq(c, 'link_down', ev.count('down'), where + ' (events)')

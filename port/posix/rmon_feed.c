@@ -50,17 +50,39 @@ static void run_cycles(rmon_feed_t *fd, uint64_t t_ns)
 
 void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
 {
-    uint64_t t = r->t_ns;
+    uint64_t t = r->t_ns + fd->off;
+    rmon_app_t *app = fd->app;
     if (!fd->started) {
         fd->started = true;
         fd->next_tick = t + RMON_STATUS_PERIOD_NS;
+        fd->t_last = t;
     }
-    if (t < fd->t_last) {
-        t = fd->t_last; /* logs are in time order; never step the logic back in time */
+    if (t + RMON_JUMP_BACK_NS < fd->t_last) {
+        const uint64_t back = fd->t_last - t;
+        fd->off += back;
+        t = fd->t_last;
+        rmon_app_time_jump(app);
+        if (fd->sink.jump != NULL) {
+            fd->sink.jump(fd->sink.ctx, -(int64_t)back);
+        }
+    } else if (t > fd->t_last + RMON_JUMP_FWD_NS) {
+        /* publish until every input is stale, then restart the clock at the new time */
+        const uint64_t to = app->opt.speed_timeout_ns > app->opt.state_timeout_ns
+                                ? app->opt.speed_timeout_ns
+                                : app->opt.state_timeout_ns;
+        run_cycles(fd, fd->t_last + to + RMON_STATUS_PERIOD_NS);
+        rmon_app_time_jump(app);
+        if (fd->sink.jump != NULL) {
+            fd->sink.jump(fd->sink.ctx, (int64_t)(t - fd->t_last));
+        }
+        fd->next_tick = t + RMON_STATUS_PERIOD_NS;
+    } else if (t < fd->t_last) {
+        t = fd->t_last; /* a small step back (reordered frames): same time */
+    } else {
+        /* in order */
     }
     fd->t_last = t;
     run_cycles(fd, t);
-    rmon_app_t *app = fd->app;
     switch (r->kind) {
     case RMON_CAN_RX_FRAME: {
         rmon_counters_t before = app->c;
@@ -94,6 +116,5 @@ void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
 
 void rmon_feed_malformed(rmon_feed_t *fd)
 {
-    fd->app->c.rx_frames++;
-    fd->app->c.rej_length++;
+    fd->app->c.malformed_lines++;
 }

@@ -18,6 +18,13 @@
 extern "C" {
 #endif
 
+/* Replay time rules (rattlemon --replay and rattle-analyze): log time forward by more than
+ * RMON_JUMP_FWD_NS or back by more than RMON_JUMP_BACK_NS (two logs concatenated) is a time jump:
+ * the updates up to the point where every input is stale are published, then the inputs restart
+ * (rmon_app_time_jump); work stays bounded whatever the time stamps. */
+#define RMON_JUMP_FWD_NS  10000000000ull /* 10 s */
+#define RMON_JUMP_BACK_NS 1000000000ull  /* 1 s */
+
 /* Where the results go; any callback may be NULL. ctx is passed back unchanged. */
 typedef struct rmon_feed_sink {
     void *ctx;
@@ -30,6 +37,8 @@ typedef struct rmon_feed_sink {
     /* a data frame that was not used; before/after are the counters around it */
     void (*reject)(void *ctx, const rmon_counters_t *before, const rmon_counters_t *after,
                    const rattle_can_frame_t *f);
+    /* a time jump of the log (forward > 0, backward < 0 ns): the inputs restart */
+    void (*jump)(void *ctx, int64_t by_ns);
 } rmon_feed_sink_t;
 
 /* Driver state; caller-allocated. */
@@ -39,7 +48,8 @@ typedef struct rmon_feed {
     bool on_update;     /* also publish as soon as the estimator has a new output */
     bool started;       /* a record was seen */
     uint64_t next_tick; /* log time of the next status cycle, ns */
-    uint64_t t_last;    /* log time of the last record, ns (time never steps back) */
+    uint64_t t_last;    /* logic time of the last record, ns (time never steps back) */
+    uint64_t off;       /* added to the log time after backward jumps, ns */
     unsigned diag_div;  /* status cycles since the last Diagnostics frame, 0 .. 9 */
 } rmon_feed_t;
 
@@ -47,10 +57,11 @@ typedef struct rmon_feed {
 void rmon_feed_init(rmon_feed_t *fd, rmon_app_t *app, bool on_update, const rmon_feed_sink_t *sink);
 
 /* One record of the log (any kind): runs the cycles due before it, then hands it to the app. A
- * record older than the previous one is taken at the previous one's time. */
+ * record slightly older than the previous one is taken at the previous one's time; a time jump
+ * (RMON_JUMP_*) is a gap. */
 void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r);
 
-/* A line that is not a frame: counted as a malformed frame (rx_frames, rej_length). */
+/* A line that is not a frame: counted as a malformed line (malformed_lines), never fatal. */
 void rmon_feed_malformed(rmon_feed_t *fd);
 
 #ifdef __cplusplus

@@ -276,7 +276,7 @@ static int run_log(run_t *r, rmon_feed_t *fd)
         }
         if (rc < 0) {
             if (++r->log_bad <= RAN_REPORT_LINES) {
-                fprintf(stderr, "rattle-analyze: %s (counted as a malformed frame)\n", err);
+                fprintf(stderr, "rattle-analyze: %s (counted as a malformed line)\n", err);
             }
             rmon_feed_malformed(fd);
             continue;

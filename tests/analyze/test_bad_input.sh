@@ -53,10 +53,10 @@ run_expect fractional_rate 1 "rate.csv: sample rate 1000\.4999.* Hz .* is not a 
 c=$WORK/r250.csv; { echo "t,speed"; awk 'BEGIN { for (k = 0; k < 400; k++) printf "%.6f,83\n", k / 250 }'; } >"$c"
 run_expect rate_too_low 1 "r250.csv: the estimator cannot run at its 250 Hz: .*sample_rate: below the minimum" "$WORK/o15b" -c "$INI" --csv "$c" && nothing_written rate_too_low "$WORK/o15b"
 
-run_expect csv_as_log 1 "text.csv:1: expected .*: not a candump -L log" "$WORK/o16" -c "$INI" --log "$WORK/text.csv" && nothing_written csv_as_log "$WORK/o16"
+run_expect csv_as_log 1 "text.csv:1: not a candump -L log" "$WORK/o16" -c "$INI" --log "$WORK/text.csv" && nothing_written csv_as_log "$WORK/o16"
 run_expect binary_log 1 "binary.csv:1: .*not a candump -L log" "$WORK/o17" -c "$INI" --log "$WORK/binary.csv" && nothing_written binary_log "$WORK/o17"
 : >"$WORK/empty.log"
-run_expect empty_log 1 "empty.log: empty \(no frames\)" "$WORK/o18" -c "$INI" --log "$WORK/empty.log" && nothing_written empty_log "$WORK/o18"
+run_expect empty_log 1 "empty.log: no frames \(empty file" "$WORK/o18" -c "$INI" --log "$WORK/empty.log" && nothing_written empty_log "$WORK/o18"
 echo "(1700000000.000000) vcan0 123#00" >"$WORK/foreign.log"
 run_expect no_speed_frames 1 "foreign.log: no usable PinionSpeed frame" "$WORK/o19" -c "$INI" --log "$WORK/foreign.log" && nothing_written no_speed_frames "$WORK/o19"
 run_expect missing_file 1 "nope.csv: cannot read: No such file" "$WORK/o20" -c "$INI" --csv "$WORK/nope.csv"
@@ -65,10 +65,10 @@ run_expect missing_file 1 "nope.csv: cannot read: No such file" "$WORK/o20" -c "
 scen=$(scenario short "$SRC/tests/e2e/scenarios/table1-demo.ini" 2.0)
 "$SIM" run "$scen" --out "$WORK/sim" --no-trace >/dev/null || fail "rattle-sim run"
 awk 'NR == 300 { print "(1700000000.3) vcan0 0C0#zz" } NR == 400 { print "garbage line" } { print }' "$WORK/sim/bus.log" >"$WORK/damaged.log"
-if run_expect damaged_log 3 "damaged.log:300: malformed frame" "$WORK/o21" -c "$INI" --log "$WORK/damaged.log" --no-plot; then
-  grep -q "damaged.log:401: expected" "$WORK/damaged_log.err" && pass "damaged_log: second bad line named" || fail "damaged_log: line 401 not named"
+if run_expect damaged_log 3 "damaged.log:300: bad hex in the data" "$WORK/o21" -c "$INI" --log "$WORK/damaged.log" --no-plot; then
+  grep -q "damaged.log:401: missing field" "$WORK/damaged_log.err" && pass "damaged_log: second bad line named" || fail "damaged_log: line 401 not named"
   grep -q "outputs are complete for the rest of the log" "$WORK/damaged_log.err" && pass "damaged_log: says the outputs cover the rest" || fail "damaged_log: no note on the outputs"
-  grep -q "rejected: length 2," "$WORK/damaged_log.out" && pass "damaged_log: 2 malformed frames counted" || fail "damaged_log: count"
+  grep -q "; 2 malformed, " "$WORK/damaged_log.out" && grep -q "rejected: length 0," "$WORK/damaged_log.out" && pass "damaged_log: 2 malformed lines counted (as lines, not as frames)" || fail "damaged_log: count"
   [ -s "$WORK/o21/updates.csv" ] && pass "damaged_log: updates.csv written" || fail "damaged_log: no updates.csv"
 fi
 

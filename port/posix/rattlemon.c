@@ -425,7 +425,7 @@ static void classify_down(daemon_t *d)
 static void log_sequence(daemon_t *d, const rmon_counters_t *before, const char *where)
 {
     const rmon_counters_t *c = &d->app->c;
-    char text[320];
+    char text[448]; /* where (< 300) and the longest message */
     if (c->lost_frames != before->lost_frames) {
         snprintf(text, sizeof(text), "%s%s%llu PinionSpeed frames lost", where != NULL ? where : "",
                  where != NULL ? ": " : "",
@@ -862,7 +862,7 @@ static void replay_frame(daemon_t *d, const rmon_replay_rec_t *r, uint64_t t, co
     } else {
         app->c.rx_frames++;
         app->c.rej_unknown_id++; /* not a classic data frame: not an input of the contract */
-        char text[128];
+        char text[448];          /* where (< 300), what and the message */
         snprintf(text, sizeof(text), "unknown id: %s: %s (not a classic CAN data frame)", where,
                  r->what != NULL ? r->what : "frame");
         rmon_log_limited(&d->log, "reject", text);

@@ -438,11 +438,10 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
     return conf_finish(&cp);
 }
 
-/* After parsing: required sections and keys, alternatives, derived values. */
-static rattle_err_t conf_finish(conf_parse_t *cp)
+/* Every global section present with its required keys; RATTLE_OK or the first error. */
+static rattle_err_t conf_check_required(conf_parse_t *cp)
 {
     rattle_conf_gearbox_t *g = cp->out;
-    double order = 1.0; /* excitation order 2 cylinders / strokes */
     for (int s = 0; s < (int)CONF_SEC_COUNT; s++) {
         if (s == (int)CONF_SEC_NONE || s == (int)CONF_SEC_PAIR) {
             continue;
@@ -461,6 +460,17 @@ static rattle_err_t conf_finish(conf_parse_t *cp)
                 return cp->err;
             }
         }
+    }
+    return RATTLE_OK;
+}
+
+/* After parsing: required sections and keys, alternatives, derived values. */
+static rattle_err_t conf_finish(conf_parse_t *cp)
+{
+    rattle_conf_gearbox_t *g = cp->out;
+    double order = 1.0; /* excitation order 2 cylinders / strokes */
+    if (conf_check_required(cp) != RATTLE_OK) {
+        return cp->err;
     }
     if (floor(g->sample_rate) != g->sample_rate) {
         conf_fail(cp, RATTLE_ERR_PARSE, g->line[CONF_G_SAMPLE_RATE],

@@ -22,6 +22,7 @@ rattle_err_t rattle_speed_seq_init(rattle_speed_seq_t *s, uint32_t cycle_us)
     return RATTLE_OK;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_speed_seq_reset(rattle_speed_seq_t *s)
 {
     if (s != NULL) {
@@ -63,7 +64,10 @@ static uint32_t advance_of(const rattle_speed_seq_t *s, uint8_t d8, uint32_t dt)
     const uint32_t c = s->cycle_us;
     const uint32_t span = SEQ_MOD * c;
     const uint32_t late = tol_late(s, dt);
-    const uint32_t lo = (dt > late) ? (dt - late) : 0u; /* earliest a * c allowed */
+    uint32_t lo = 0u; /* earliest a * c allowed */
+    if (dt > late) {
+        lo = dt - late;
+    }
     const uint32_t d8c = (uint32_t)d8 * c;
     uint32_t k = 0u;
     if (lo > d8c) {
@@ -73,7 +77,9 @@ static uint32_t advance_of(const rattle_speed_seq_t *s, uint8_t d8, uint32_t dt)
     if (a == 0u) {
         a = SEQ_MOD; /* the same number a whole turn later */
     }
-    return ((a * c) >= lo && (a * c) <= (dt + tol_early(s, dt))) ? a : 0u;
+    const uint32_t ac = a * c;
+    const uint32_t hi = dt + tol_early(s, dt);
+    return ((ac >= lo) && (ac <= hi)) ? a : 0u;
 }
 
 /* New reference after a frame of advance a at t_us: the earliest time consistent with the

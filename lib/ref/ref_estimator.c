@@ -44,7 +44,6 @@ static void restart(rattle_ref_est_t *e, rattle_est_state_t state)
     clear_win(&e->win);
     clear_win(&e->cyc);
     e->win_r = 0.0;
-    e->win_cycles = 0u;
     e->out_omega = e->out_delta_omega = e->out_quality = 0.0;
     e->state = (uint8_t)state;
 }
@@ -265,8 +264,6 @@ static void publish(rattle_ref_est_t *e, const rattle_ref_est_sums_t *s)
     e->out_omega = clamp(s->sx / s->n, e->speed_min, e->speed_max);
     e->out_delta_omega = dw;
     e->out_quality = q;
-    e->out_a = a;
-    e->out_b = b;
     if (q >= RATTLE_EST_QUALITY_MIN / 65536.0) {
         e->state = (uint8_t)RATTLE_EST_VALID;
     } else {
@@ -275,7 +272,6 @@ static void publish(rattle_ref_est_t *e, const rattle_ref_est_sums_t *s)
     }
     inc_sat(&e->counters.outputs, 1u);
     e->win_r = 0.0;
-    e->win_cycles = 0u;
 }
 
 /* The phase wrapped: the closed block's plain and rising-edge sums (weights phase / 2^32 of
@@ -317,7 +313,6 @@ static void block_end(rattle_ref_est_t *e)
     } else if (e->blocks == e->settle_cycles * cyl + 1u) {
         (void)win_add(&e->win, &plain, &edge, cyl * e->win_cycles_cfg, &done);
         e->win_r = 0.0;
-        e->win_cycles = 0u;
     }
     clear_block(e);
 }

@@ -80,6 +80,19 @@ static void start(rattle_est_t *e, rattle_q16_t w)
     rattle_est_count(&e->counters.samples, 1u);
 }
 
+/* Write the hot loop's block sums and baseline back to the state. */
+static inline void store_block(rattle_est_t *e, int64_t sw, int64_t rw, int64_t sc, int64_t ss,
+                               int64_t rc, int64_t rs, int64_t base)
+{
+    e->sum_w = sw;
+    e->run_w = rw;
+    e->sum_c = sc;
+    e->sum_s = ss;
+    e->run_c = rc;
+    e->run_s = rs;
+    e->base = base;
+}
+
 /* The hot path: consume samples while they are plausible. Returns how many were consumed; the
  * sample at the returned index (if < n) was rejected and is left to the caller.
  *
@@ -131,13 +144,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             half ^= 1u;
             if (half == 0u) {
                 /* phase wrapped: this sample opens the next period */
-                e->sum_w = sw;
-                e->run_w = rw;
-                e->sum_c = sc;
-                e->sum_s = ss;
-                e->run_c = rc;
-                e->run_s = rs;
-                e->base = base;
+                store_block(e, sw, rw, sc, ss, rc, rs, base);
                 e->n = cnt0 + i;
                 e->t = t0 + i;
                 rattle_est_period_end(e);
@@ -169,13 +176,7 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         rc += sc;
         rs += ss;
     }
-    e->sum_w = sw;
-    e->run_w = rw;
-    e->sum_c = sc;
-    e->sum_s = ss;
-    e->run_c = rc;
-    e->run_s = rs;
-    e->base = base;
+    store_block(e, sw, rw, sc, ss, rc, rs, base);
     e->phase = (half << 31) | (th >> 1);
     e->n = cnt0 + i;
     e->t = t0 + i;

@@ -54,7 +54,7 @@ typedef struct rattle_ref_est {
     uint32_t phase, dphi, phase0;
     uint32_t t; /* samples since the tracker started */
     double prev;
-    unsigned blocks, block_in_cycle, ring_head;
+    unsigned blocks, ring_head;
     uint32_t periods, cycles;
     struct {
         double n, sw;    /* samples and sum of samples of a block */
@@ -66,9 +66,7 @@ typedef struct rattle_ref_est {
     double cyc_b[RATTLE_EST_QUALITY_HISTORY]; /* first, rad/s */
     double cyc_m[RATTLE_EST_QUALITY_HISTORY];
     double win_r; /* sum of the window's cycle residuals r_c */
-    unsigned win_cycles;
     double out_omega, out_delta_omega, out_quality;
-    double out_a, out_b; /* last window's cos / sin coefficients, rad/s */
     rattle_est_counters_t counters;
 } rattle_ref_est_t;
 

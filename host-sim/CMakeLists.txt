@@ -11,28 +11,11 @@ set(RATTLE_SIM_CORE
   plant_setup.c sim_drv.c lib_models.c run.c sweep.c validate.c bench.c fidelity.c)
 add_library(rattle_sim_core STATIC ${RATTLE_SIM_CORE})
 target_include_directories(rattle_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rattle_sim_core PUBLIC rattle ${RATTLE_SIM_INIH} m)
+target_link_libraries(rattle_sim_core PUBLIC rattle rattle_ref rattle_conf ${RATTLE_SIM_INIH} m)
 target_compile_definitions(rattle_sim_core PUBLIC _GNU_SOURCE
   RATTLE_SIM_PYTHON="${RATTLE_SIM_PYTHON}"
   RATTLE_SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_fig9.py"
   RATTLE_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-if(TARGET rattle_ref)
-  target_link_libraries(rattle_sim_core PUBLIC rattle_ref)
-  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_REF=1)
-endif()
-if(TARGET rattle_conf)
-  target_link_libraries(rattle_sim_core PUBLIC rattle_conf)
-  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_CONF=1)
-endif()
-# The codec and the monitor are part of lib once their owners have landed them.
-file(GLOB RATTLE_SIM_CODEC_SRC ${PROJECT_SOURCE_DIR}/lib/src/codec*.c)
-if(RATTLE_SIM_CODEC_SRC)
-  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_CODEC=1)
-endif()
-file(GLOB RATTLE_SIM_MONITOR_SRC ${PROJECT_SOURCE_DIR}/lib/src/monitor*.c)
-if(RATTLE_SIM_MONITOR_SRC AND EXISTS ${PROJECT_SOURCE_DIR}/lib/include/rattle/monitor.h)
-  target_compile_definitions(rattle_sim_core PUBLIC RATTLE_SIM_HAVE_MONITOR=1)
-endif()
 rattle_warnings(rattle_sim_core)
 # The simulator is a numerical tool: always optimised (bench and sweeps), except for coverage.
 if(NOT RATTLE_COVERAGE)

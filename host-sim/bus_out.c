@@ -17,9 +17,7 @@
 #include <linux/can.h>
 #include <linux/can/raw.h>
 
-#if RATTLE_SIM_HAVE_CODEC
 #include "rattle/codec.h"
-#endif
 
 struct sim_bus {
     FILE *log;
@@ -38,14 +36,6 @@ struct sim_bus {
 sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realtime, double t0_epoch,
                         char *err, size_t errlen)
 {
-#if !RATTLE_SIM_HAVE_CODEC
-    (void)log_path;
-    (void)can_iface;
-    (void)realtime;
-    (void)t0_epoch;
-    snprintf(err, errlen, "bus output: rattle-sim was built without the lib codec");
-    return NULL;
-#else
     sim_bus_t *b = calloc(1, sizeof *b);
     if (b == NULL) {
         snprintf(err, errlen, "bus output: out of memory");
@@ -106,10 +96,8 @@ sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realti
     }
     b->started = false;
     return b;
-#endif
 }
 
-#if RATTLE_SIM_HAVE_CODEC
 static void pace(sim_bus_t *b, double t)
 {
     if (!b->realtime || b->fd < 0) {
@@ -192,12 +180,10 @@ static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err,
     b->st.frames++;
     return true;
 }
-#endif
 
 bool sim_bus_pinion_speed(sim_bus_t *b, double t, const double speed[3], const bool valid[3],
                           char *err, size_t errlen)
 {
-#if RATTLE_SIM_HAVE_CODEC
     rattle_msg_pinion_speed_t m;
     m.seq = b->speed_seq++;
     for (unsigned i = 0; i < 3; ++i) {
@@ -218,17 +204,11 @@ bool sim_bus_pinion_speed(sim_bus_t *b, double t, const double speed[3], const b
         return false;
     }
     return emit(b, t, &f, err, errlen);
-#else
-    (void)b, (void)t, (void)speed, (void)valid;
-    snprintf(err, errlen, "no codec");
-    return false;
-#endif
 }
 
 bool sim_bus_gearbox_state(sim_bus_t *b, double t, double oil_c, bool oil_valid, int trans,
                            bool clutch, bool idle, char *err, size_t errlen)
 {
-#if RATTLE_SIM_HAVE_CODEC
     rattle_msg_gearbox_state_t m;
     m.oil_temp = (rattle_q16_t)llround(oil_c * 65536.0);
     m.oil_temp_valid = oil_valid;
@@ -246,11 +226,6 @@ bool sim_bus_gearbox_state(sim_bus_t *b, double t, double oil_c, bool oil_valid,
         return false;
     }
     return emit(b, t, &f, err, errlen);
-#else
-    (void)b, (void)t, (void)oil_c, (void)oil_valid, (void)trans, (void)clutch, (void)idle;
-    snprintf(err, errlen, "no codec");
-    return false;
-#endif
 }
 
 bool sim_bus_close(sim_bus_t *b, sim_bus_stats_t *stats, char *err, size_t errlen)

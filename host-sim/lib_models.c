@@ -6,27 +6,20 @@
 #include <stdlib.h>
 #include <string.h>
 
-#if RATTLE_SIM_HAVE_MONITOR && RATTLE_SIM_HAVE_CONF
-#define SIM_USE_LIB 1
 #include "rattle/monitor.h"
 #include "rattle/report.h"
 #include "rattle_conf/gearbox.h"
-#else
-#define SIM_USE_LIB 0
-#endif
 
 const char *sim_lib_models_source(void)
 {
-    return SIM_USE_LIB ? "lib fixed-point (rattle_gear_coef_init + rattle_report_update)"
-                       : "host-sim double (predict.c; lib monitor not built)";
+    return "lib fixed-point (rattle_gear_coef_init + rattle_report_update)";
 }
 
 bool sim_lib_have_monitor(void)
 {
-    return SIM_USE_LIB != 0;
+    return true;
 }
 
-#if SIM_USE_LIB
 static rattle_q16_t q16(double x)
 {
     return (rattle_q16_t)llround(x * 65536.0);
@@ -69,12 +62,10 @@ static void from_report(const rattle_report_t *r, sim_lib_eval_t *o)
     o->rms = (r->valid & RATTLE_REPORT_V_RMS) ? uq32(r->rms) : (double)NAN;
     o->t_drag = (r->valid & RATTLE_REPORT_V_DRAG) ? (double)r->t_drag / 268435456.0 : (double)NAN;
 }
-#endif
 
 bool sim_lib_eval(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cfg, double omega_m,
                   double dw, int model, sim_lib_eval_t *out, char *err, size_t errlen)
 {
-#if SIM_USE_LIB
     rattle_gear_params_t gp;
     if (!lib_params(pl, pair, cfg, model, &gp, err, errlen)) {
         return false;
@@ -109,38 +100,12 @@ bool sim_lib_eval(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cf
     }
     from_report(&rep, out);
     return true;
-#else
-    double W = sim_drive_excitation(&pl->drive) * omega_m / pl->drive.omega_m;
-    double ww = cfg->rb_pinion * cfg->pinion_ratio * omega_m / cfg->rb_wheel;
-    double T = cfg->drag != NULL ? cfg->drag(cfg->drag_ctx, ww) : cfg->drag_torque;
-    sim_pred_in_t in = {cfg->inertia_w,
-                        cfg->stiffness,
-                        cfg->zeta,
-                        cfg->half_backlash,
-                        cfg->rb_pinion,
-                        cfg->rb_wheel,
-                        T,
-                        dw * cfg->pinion_ratio,
-                        W};
-    sim_pred_out_t po;
-    (void)pair;
-    (void)err;
-    (void)errlen;
-    sim_predict(&in, &po);
-    out->rattle = po.A > po.a_w;
-    out->cls = po.cls;
-    out->v_d = model == 0 ? po.vd_eq19 : po.vd_kin;
-    out->rms = model == 0 ? po.rms_eq19 : po.rms_kin;
-    out->t_drag = T;
-    return true;
-#endif
 }
 
 bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cfg,
                          const double *samples, size_t n, sim_lib_eval_t out[2], double *est_wm,
                          double *est_dw, char *err, size_t errlen)
 {
-#if SIM_USE_LIB
     rattle_gear_params_t gp[2];
     for (int m = 0; m < 2; ++m) {
         if (!lib_params(pl, pair, cfg, m, &gp[m], err, errlen)) {
@@ -189,9 +154,4 @@ bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cf
     from_report(&rep[0], &out[0]);
     from_report(&rep[1], &out[1]);
     return true;
-#else
-    (void)pl, (void)pair, (void)cfg, (void)samples, (void)n, (void)out, (void)est_wm, (void)est_dw;
-    snprintf(err, errlen, "the library monitor is not built");
-    return false;
-#endif
 }

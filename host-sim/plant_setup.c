@@ -23,16 +23,10 @@ double sim_drag_model(const void *ctx, double omega_w)
 
 double sim_drag_model_direct(const void *ctx, double omega_w)
 {
-#if RATTLE_SIM_HAVE_REF
     const sim_drag_ctx_t *c = ctx;
     rattle_ref_drag_out_t out;
     rattle_ref_drag_torque(&c->drag, &c->oil, fabs(omega_w), c->temp_c, &out);
     return omega_w >= 0.0 ? out.total : -out.total;
-#else
-    (void)ctx;
-    (void)omega_w;
-    return (double)NAN;
-#endif
 }
 
 double sim_plant_drag(const sim_plant_t *pl, unsigned i, double omega_w)
@@ -43,7 +37,6 @@ double sim_plant_drag(const sim_plant_t *pl, unsigned i, double omega_w)
 
 bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
 {
-#if RATTLE_SIM_HAVE_CONF
     const sim_scenario_t *sc = &pl->sc;
     const rattle_conf_gearbox_t *gb = &pl->gb;
     pl->n_pairs = gb->n_pairs;
@@ -98,7 +91,6 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
         } else if (p->drag_mode == RATTLE_DRAG_CONSTANT) {
             c->drag_torque = p->drag_torque;
         } else {
-#if RATTLE_SIM_HAVE_REF
             d->drag.mode = p->drag_mode;
             d->drag.t_const = p->drag_torque;
             d->drag.f0 = p->bearing_f0;
@@ -124,11 +116,6 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             for (unsigned k = 0; k < SIM_DRAG_TAB; ++k) {
                 d->tab[k] = sim_drag_model_direct(d, d->tab_step * (double)k);
             }
-#else
-            snprintf(err, errlen, "%s: [pair %s] drag: model drag needs lib/ref (not built)",
-                     gb->path, p->name);
-            return false;
-#endif
         }
         char why[200];
         if (!sim_pair_cfg_check(c, why, sizeof why)) {
@@ -137,11 +124,6 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
         }
     }
     return true;
-#else
-    (void)pl;
-    snprintf(err, errlen, "rattle-sim was built without lib/conf (rattle_conf)");
-    return false;
-#endif
 }
 
 bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_t errlen)
@@ -150,11 +132,9 @@ bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_
     if (!sim_scenario_load(scenario_path, &pl->sc, err, errlen)) {
         return false;
     }
-#if RATTLE_SIM_HAVE_CONF
     if (rattle_conf_load(pl->sc.gearbox, &pl->gb, err, errlen) != RATTLE_OK) {
         return false;
     }
-#endif
     return sim_plant_apply(pl, err, errlen);
 }
 

@@ -9,12 +9,8 @@
 #include "pair.h"
 #include "scenario.h"
 
-#if RATTLE_SIM_HAVE_CONF
 #include "rattle_conf/gearbox.h"
-#endif
-#if RATTLE_SIM_HAVE_REF
 #include "rattle_ref/ref_drag.h"
-#endif
 
 #define SIM_MAX_PAIRS 8
 
@@ -25,18 +21,14 @@
 typedef struct sim_drag_ctx {
     double tab[SIM_DRAG_TAB]; /* N m at i * tab_step */
     double tab_step;          /* rad/s, 0: no table */
-#if RATTLE_SIM_HAVE_REF
     rattle_ref_drag_t drag;
     rattle_ref_oil_t oil;
-#endif
     double temp_c; /* oil temperature, degC */
 } sim_drag_ctx_t;
 
 typedef struct sim_plant {
     sim_scenario_t sc;
-#if RATTLE_SIM_HAVE_CONF
     rattle_conf_gearbox_t gb;
-#endif
     unsigned n_pairs;
     char names[SIM_MAX_PAIRS][32];
     sim_pair_cfg_t cfg[SIM_MAX_PAIRS];

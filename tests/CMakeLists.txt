@@ -1,9 +1,14 @@
-# Every sub-folder with a CMakeLists.txt is a test area owned by one part of the project.
-# Labels: unit, accuracy, e2e, target, fuzz, bench (bench is never part of a pass/fail run).
-find_package(cmocka CONFIG QUIET)
-file(GLOB RATTLE_TEST_AREAS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(area ${RATTLE_TEST_AREAS})
-  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+# The test areas, one folder each. Labels: unit, accuracy, fidelity, e2e, target, fuzz, bench
+# (bench is never part of a pass/fail run). Every area is always built: a missing dependency
+# stops the configure with its name, it never drops a test.
+find_package(cmocka CONFIG REQUIRED)
+set(RATTLE_CMOCKA ${CMOCKA_LIBRARIES})
+include_directories(${CMOCKA_INCLUDE_DIR})
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+# Debian's python3 (numpy, matplotlib, python-can from scripts/deps-apt.txt), not a pyenv shim.
+find_program(RATTLE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
+foreach(area fix codec estimator drag physics accuracy error calib coverage sim fidelity dbc
+             analyze e2e badinput purity fuzz bench)
+  add_subdirectory(${area})
 endforeach()

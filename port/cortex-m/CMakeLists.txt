@@ -170,12 +170,10 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME target.lib.purity COMMAND ${Python3_EXECUTABLE} ${CM_DIR}/tools/lib_report.py
   --lib $<TARGET_FILE:rattle> --tool-prefix arm-none-eabi-)
 set_tests_properties(target.lib.purity PROPERTIES LABELS target)
-# the project's purity script (owner: fixmath) on the ARM archive, when present
-if(EXISTS ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh)
-  add_test(NAME target.lib.purity_script
-    COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh --no-src $<TARGET_FILE:rattle>)
-  set_tests_properties(target.lib.purity_script PROPERTIES LABELS target)
-endif()
+# the project's purity script on the ARM archive
+add_test(NAME target.lib.purity_script
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh --no-src $<TARGET_FILE:rattle>)
+set_tests_properties(target.lib.purity_script PROPERTIES LABELS target)
 # the call graph must be bounded: no recursion, no dynamic frame, no indirect call
 add_test(NAME target.lib.stack_bounded COMMAND sh -c "${Python3_EXECUTABLE} ${CM_DIR}/tools/stack_depth.py --image $<TARGET_FILE:cm_lib_whole> --objdump arm-none-eabi-objdump $(find ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/cm_lib_callgraph.dir -name '*.ci')")
 set_tests_properties(target.lib.stack_bounded PROPERTIES LABELS target)

@@ -2,18 +2,7 @@
 # rattlemon_app (frame handling, no I/O) is a library of its own so tests and fuzz targets can
 # drive it with frames.
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  return()
-endif()
-if(NOT TARGET rattle_conf OR NOT TARGET rattle_canlog)
-  message(STATUS "port/posix: rattle_conf (lib/conf) or rattle_canlog (tools/canlog) not available, rattlemon not built")
-  return()
-endif()
-
-# The monitor (lib/src/monitor*.c) is another part's work in progress: build once it exists.
-file(GLOB RMON_MONITOR_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/monitor*.c)
-if(NOT RMON_MONITOR_SRC AND NOT RATTLEMON_ALLOW_STUB)
-  message(STATUS "port/posix: lib monitor not implemented yet, rattlemon not built")
-  return()
+  message(FATAL_ERROR "port/posix (rattlemon, SocketCAN) builds on Linux only: RATTLE_HOST=OFF elsewhere")
 endif()
 
 add_library(rattlemon_app STATIC rmon_app.c rmon_feed.c rmon_out.c rmon_replay.c)

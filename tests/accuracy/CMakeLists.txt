@@ -2,9 +2,6 @@
 # report against the double reference (lib/ref), >= 100 000 random cases over the documented
 # envelope, plus the reference's own validation (brute-force free flight, numeric RMS integral).
 # Prints max and p99 of every quantity and fails when a budget is exceeded.
-if(NOT TARGET rattle_ref)
-  return()
-endif()
 add_executable(test_physics_accuracy test_physics_accuracy.c)
 target_link_libraries(test_physics_accuracy PRIVATE rattle rattle_ref m)
 rattle_warnings(test_physics_accuracy)

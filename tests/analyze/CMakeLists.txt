@@ -1,19 +1,12 @@
 # rattle-analyze (port/posix/analyze, docs/analyze.md): bad input, figures against known values
 # and the simulator's truth, the python-can route for ASC/BLF logs. Label unit; about 2 s each.
-if(NOT TARGET rattle-analyze)
-  return()
-endif()
 # The python-can route needs Debian's python3 (python3-can, scripts/deps-apt.txt); the test fails,
 # and says so, when that python has no python-can.
-find_program(RATTLE_ANALYZE_TEST_PY NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT RATTLE_ANALYZE_TEST_PY)
-  set(RATTLE_ANALYZE_TEST_PY python3)
-endif()
 set(RAN_ARGS $<TARGET_FILE:rattle-analyze> $<TARGET_FILE:rattle-sim> ${PROJECT_SOURCE_DIR})
 foreach(t bad_input figures python_can)
   set(extra)
   if(t STREQUAL "python_can")
-    set(extra ${RATTLE_ANALYZE_TEST_PY})
+    set(extra ${RATTLE_SYSTEM_PYTHON})
   elseif(t STREQUAL "figures")
     set(extra $<TARGET_FILE:rattlemon>)
   endif()

@@ -1,19 +1,11 @@
 # Bad-input corpus: every case is a data file (cases/*.case: command, expected exit status,
 # message patterns, counters), run by one data-driven runner (run_case.py). One ctest per case,
 # label unit and badinput; the sanitize preset runs the same cases on the ASan/UBSan build.
-if(NOT TARGET rattlemon OR NOT TARGET rattle-calib OR NOT TARGET rattle-sim)
-  return()
-endif()
-find_package(Python3 COMPONENTS Interpreter)
-set(BADINPUT_PY python3)
-if(Python3_Interpreter_FOUND)
-  set(BADINPUT_PY ${Python3_EXECUTABLE})
-endif()
 file(GLOB BADINPUT_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.case)
 foreach(case ${BADINPUT_CASES})
   get_filename_component(name ${case} NAME_WE)
   add_test(NAME badinput.${name}
-           COMMAND ${BADINPUT_PY} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py ${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py ${case}
                    --src ${PROJECT_SOURCE_DIR}
                    --bin rattlemon=$<TARGET_FILE:rattlemon>
                    --bin rattle-calib=$<TARGET_FILE:rattle-calib>

@@ -1,6 +1,6 @@
 # rattle_add_callgrind_bench(): deterministic instruction-count benchmarks with callgrind.
 #
-#   include(${PROJECT_SOURCE_DIR}/tests/bench/RattleBench.cmake)   # any tests/<area>/CMakeLists.txt
+#   (tests/bench/CMakeLists.txt includes this file; every benchmark is declared there)
 #   rattle_add_callgrind_bench(<name> <driver_target> <function_pattern> <calls_per_run>
 #                              [BASELINE <ref_function_pattern> <ref_calls_per_run>]
 #                              [ARGS <driver args>...])
@@ -18,30 +18,20 @@
 # function (a nested match toggles collection off); link nothing dynamically that the measured
 # function calls lazily (drivers get -Wl,-z,now so PLT resolution happens before collection).
 # Benchmarks print figures only; they fail only when valgrind or the driver fails.
-include_guard(GLOBAL)
+find_program(RATTLE_VALGRIND valgrind REQUIRED)
 
-find_program(RATTLE_VALGRIND valgrind)
+add_library(rattle_bench_support STATIC ${CMAKE_CURRENT_LIST_DIR}/bench_support.c)
+target_include_directories(rattle_bench_support PUBLIC ${CMAKE_CURRENT_LIST_DIR})
+rattle_warnings(rattle_bench_support)
 
-if(NOT TARGET rattle_bench_support)
-  add_library(rattle_bench_support STATIC ${CMAKE_CURRENT_LIST_DIR}/bench_support.c)
-  target_include_directories(rattle_bench_support PUBLIC ${CMAKE_CURRENT_LIST_DIR})
-  rattle_warnings(rattle_bench_support)
-endif()
-
-if(NOT TARGET bench)
-  add_custom_target(bench
-    COMMAND ${CMAKE_CTEST_COMMAND} -L bench -V
-    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-    COMMENT "callgrind instruction counts (label bench)"
-    USES_TERMINAL)
-endif()
+add_custom_target(bench
+  COMMAND ${CMAKE_CTEST_COMMAND} -L bench -V
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  COMMENT "callgrind instruction counts (label bench)"
+  USES_TERMINAL)
 
 function(rattle_add_callgrind_bench name driver pattern calls)
   cmake_parse_arguments(PARSE_ARGV 4 RB "" "" "BASELINE;ARGS")
-  if(NOT RATTLE_VALGRIND)
-    message(STATUS "valgrind not found: bench.${name} not added")
-    return()
-  endif()
   target_link_options(${driver} PRIVATE -Wl,-z,now)
   set(base_args)
   if(RB_BASELINE)
@@ -49,7 +39,6 @@ function(rattle_add_callgrind_bench name driver pattern calls)
     list(GET RB_BASELINE 1 bcalls)
     set(base_args --base ${bpat} --base-calls ${bcalls})
   endif()
-  # The runner is found relative to this file, whatever directory includes it first.
   set(runner ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/callgrind_bench.sh)
   add_test(NAME bench.${name}
     COMMAND ${runner} --valgrind ${RATTLE_VALGRIND} --name ${name}

@@ -1,9 +1,6 @@
 # rattle-calib and the gearbox INI loader: every bad-file error kind (one file each under bad/),
 # the report of the shipped examples, and the emitted calibration C (compiles, verifies its CRC,
 # rejects a corrupted byte, agrees with the fixed-point init of the same parameters).
-if(NOT TARGET rattle-calib)
-  return()
-endif()
 
 file(GLOB RATTLE_CALIB_BAD CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bad/*.ini)
 foreach(ini ${RATTLE_CALIB_BAD})
@@ -41,11 +38,6 @@ add_test(NAME calib_bad_symbol
 set_tests_properties(calib_bad_symbol PROPERTIES LABELS unit WILL_FAIL TRUE)
 
 # Loader unit test (no tool involved).
-if(TARGET cmocka::cmocka)
-  set(RATTLE_CMOCKA cmocka::cmocka)
-else()
-  set(RATTLE_CMOCKA cmocka)
-endif()
 add_executable(test_conf_load test_conf_load.c)
 target_link_libraries(test_conf_load PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
 target_compile_definitions(test_conf_load PRIVATE

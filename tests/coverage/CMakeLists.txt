@@ -1,10 +1,5 @@
 # Coverage completion (owner: covtests): unit tests that reach, through the public API, the
 # error and saturation paths the area tests leave out, each asserting the documented behaviour.
-if(TARGET cmocka::cmocka)
-  set(RATTLE_CMOCKA cmocka::cmocka)
-else()
-  set(RATTLE_CMOCKA cmocka)
-endif()
 foreach(t drag codec calib e2e)
   add_executable(test_cov_${t} test_cov_${t}.c)
   target_link_libraries(test_cov_${t} PRIVATE rattle rattle_ref ${RATTLE_CMOCKA} m)

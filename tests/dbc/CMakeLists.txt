@@ -1,30 +1,21 @@
 # Third-party cross-check: candied (npm 2.2.0, pinned in package-lock.json; scripts/deps.sh runs
-# `npm ci` here) loads can-dbc/rattle.dbc and decodes frames written by the C codec. Missing node
-# or candied FAILS the test (never a skip).
+# `npm ci` here) loads can-dbc/rattle.dbc and decodes frames written by the C codec. A missing
+# node stops the configure; a missing candied FAILS the test (never a skip).
 add_executable(dbc_frames dbc_frames.c)
 target_link_libraries(dbc_frames PRIVATE rattle)
 rattle_warnings(dbc_frames)
 
-find_program(RATTLE_NODE NAMES node nodejs)
-if(NOT RATTLE_NODE)
-  set(RATTLE_NODE node) # not found: the test fails with "Could not find executable node"
-endif()
+find_program(RATTLE_NODE NAMES node nodejs REQUIRED)
 add_test(NAME dbc_candied_crosscheck
          COMMAND ${RATTLE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/crosscheck.js
                  ${PROJECT_SOURCE_DIR}/can-dbc/rattle.dbc $<TARGET_FILE:dbc_frames> 2000)
 set_tests_properties(dbc_candied_crosscheck PROPERTIES LABELS unit)
 
 # The strict DBC checker (tools/dbcgen/dbc.py) accepts rattle.dbc and rejects broken variants.
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
-  set(RATTLE_DBC_PY ${Python3_EXECUTABLE})
-else()
-  set(RATTLE_DBC_PY python3)
-endif()
-add_test(NAME dbc_parser_strict COMMAND ${RATTLE_DBC_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_dbc_parser.py)
+add_test(NAME dbc_parser_strict COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_dbc_parser.py)
 # Worst-case bit-stuffed bus load at 500 kbit/s (docs/bus.md) must stay within the 15 % goal.
 # Also: the exact stuffed length of real codec frames never exceeds the worst-case formula.
 add_test(NAME dbc_busload_15pct
-         COMMAND ${RATTLE_DBC_PY} ${PROJECT_SOURCE_DIR}/tools/dbcgen/busload.py --max-load 15
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/dbcgen/busload.py --max-load 15
                  --frames $<TARGET_FILE:dbc_frames>)
 set_tests_properties(dbc_parser_strict dbc_busload_15pct PROPERTIES LABELS unit)

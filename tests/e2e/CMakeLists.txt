@@ -1,9 +1,6 @@
 # End-to-end tests of rattlemon over a real kernel CAN stack (label e2e), and its benchmarks
-# (label bench). Everything that needs vcan0 runs in ONE boot of tests/vm/canvm.sh (the host's
+# (label bench, in tests/bench). Everything that needs vcan0 runs in ONE boot of tests/vm/canvm.sh (the host's
 # vcan0 when its kernel has CAN); the checks then read the artifacts on the host. docs/e2e.md.
-if(NOT TARGET rattlemon)
-  return()
-endif()
 
 add_executable(rmon-gen rmon_gen.c ${PROJECT_SOURCE_DIR}/port/posix/can_socket.c)
 target_include_directories(rmon-gen PRIVATE ${PROJECT_SOURCE_DIR}/port/posix)
@@ -21,11 +18,7 @@ rattle_warnings(test_rmon_app)
 add_test(NAME rmon_app_faults COMMAND test_rmon_app ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(rmon_app_faults PROPERTIES LABELS unit)
 
-find_package(Python3 COMPONENTS Interpreter)
 set(RMON_PY ${Python3_EXECUTABLE})
-if(NOT RMON_PY)
-  set(RMON_PY python3) # not found: the checks fail with "Could not find executable"
-endif()
 set(RMON_E2E_OUT ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
 add_test(NAME e2e_vm_run
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vm.sh ${CMAKE_BINARY_DIR} ${RMON_E2E_OUT})
@@ -46,16 +39,6 @@ foreach(check ${RMON_E2E_CHECKS})
                    ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(e2e_${check} PROPERTIES LABELS e2e FIXTURES_REQUIRED rmon_e2e)
 endforeach()
-
-# Benchmarks (label bench, never pass/fail on timing): frames/s, latency p50/p99, CPU use.
-add_test(NAME e2e_bench
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/e2e_vm.sh ${CMAKE_BINARY_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/bench bench.sh)
-set_tests_properties(e2e_bench PROPERTIES LABELS bench TIMEOUT 900 RESOURCE_LOCK rattle_vcan0)
-add_test(NAME rattlemon_replay_bench
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_replay.sh ${CMAKE_BINARY_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/bench-replay)
-set_tests_properties(rattlemon_replay_bench PROPERTIES LABELS bench TIMEOUT 600)
 
 # Soak of the live path (60 s; the 10-minute run: tests/e2e/soak_vm.sh BUILD OUT 600, figures in
 # docs/hardening.md): 3x the nominal frame rate, random faults of every kind, link down/up and

@@ -4,9 +4,6 @@
 # The bounds asserted are what the rebound model achieves (93.2 % within 10 %, max 34.4 %
 # measured), BELOW the issue's target of 95 % within 10 % and never beyond 20 %: the gap is
 # stated in docs/physics.md. About 5 s on 2 cores.
-if(NOT TARGET rattle-sim)
-  return()
-endif()
 add_test(NAME fidelity
   COMMAND rattle-sim fidelity --points 400 --seed 1 --jobs 2 --settle 40 --periods 160
           --min-within10 0.92 --max-error 0.35 --min-class 0.99)

@@ -1,11 +1,6 @@
 # Fixed-point math (lib/src/fix_*.c): unit tests (edge cases, saturation, every error code,
 # exact-rounding properties checked with 128-bit integers) and the accuracy sweep against the
 # double reference (lib/ref/ref_fix.c), which prints max and p99 errors per function.
-if(TARGET cmocka::cmocka)
-  set(RATTLE_CMOCKA cmocka::cmocka)
-else()
-  set(RATTLE_CMOCKA cmocka)
-endif()
 
 add_executable(test_fix_unit test_fix_unit.c)
 target_link_libraries(test_fix_unit PRIVATE rattle ${RATTLE_CMOCKA})
@@ -13,10 +8,8 @@ rattle_warnings(test_fix_unit)
 add_test(NAME fix_unit COMMAND test_fix_unit)
 set_tests_properties(fix_unit PROPERTIES LABELS unit)
 
-if(TARGET rattle_ref)
-  add_executable(test_fix_accuracy test_fix_accuracy.c)
-  target_link_libraries(test_fix_accuracy PRIVATE rattle rattle_ref m)
-  rattle_warnings(test_fix_accuracy)
-  add_test(NAME fix_accuracy COMMAND test_fix_accuracy)
-  set_tests_properties(fix_accuracy PROPERTIES LABELS accuracy)
-endif()
+add_executable(test_fix_accuracy test_fix_accuracy.c)
+target_link_libraries(test_fix_accuracy PRIVATE rattle rattle_ref m)
+rattle_warnings(test_fix_accuracy)
+add_test(NAME fix_accuracy COMMAND test_fix_accuracy)
+set_tests_properties(fix_accuracy PROPERTIES LABELS accuracy)

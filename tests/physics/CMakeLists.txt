@@ -2,17 +2,10 @@
 # radius, RMS factors, impact classes against analytic limits, report validity, CRC-32 and the
 # calibration image, the monitor end to end with the estimator, and the portable 128-bit path
 # (Cortex-M4) bit-identical to the host's __int128 path.
-if(TARGET cmocka::cmocka)
-  set(RATTLE_CMOCKA cmocka::cmocka)
-else()
-  set(RATTLE_CMOCKA cmocka)
-endif()
 foreach(t gear impact report calib monitor portable)
   add_executable(test_physics_${t} test_${t}.c)
   target_link_libraries(test_physics_${t} PRIVATE rattle ${RATTLE_CMOCKA} m)
-  if(TARGET rattle_ref)
-    target_link_libraries(test_physics_${t} PRIVATE rattle_ref)
-  endif()
+  target_link_libraries(test_physics_${t} PRIVATE rattle_ref)
   target_include_directories(test_physics_${t} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
   rattle_warnings(test_physics_${t})
   add_test(NAME physics_${t} COMMAND test_physics_${t})

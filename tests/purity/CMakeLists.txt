@@ -4,9 +4,6 @@
 # soft-float helpers (ARM cross compiler) and a source using double.
 # The Cortex-M4 build runs the same script on its own librattle.a (port/cortex-m/report.sh).
 set(RATTLE_CHECK_PURITY ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh)
-if(NOT EXISTS ${RATTLE_CHECK_PURITY})
-  set(RATTLE_CHECK_PURITY ${CMAKE_CURRENT_SOURCE_DIR}/../../scripts/check-purity.sh)
-endif()
 
 add_test(NAME purity_lib COMMAND ${RATTLE_CHECK_PURITY} $<TARGET_FILE:rattle>)
 set_tests_properties(purity_lib PROPERTIES LABELS unit)

@@ -1,21 +1,13 @@
 # Plant simulator (host-sim): closed forms, convergence, scenarios, sensor, sweep CSV, bus log.
-if(NOT TARGET rattle_sim_core)
-  return()
-endif()
-if(TARGET cmocka::cmocka)
-  set(RATTLE_SIM_CMOCKA cmocka::cmocka)
-else()
-  set(RATTLE_SIM_CMOCKA cmocka)
-endif()
 
 add_executable(test_sim_unit test_sim_unit.c)
-target_link_libraries(test_sim_unit PRIVATE rattle_sim_core ${RATTLE_SIM_CMOCKA})
+target_link_libraries(test_sim_unit PRIVATE rattle_sim_core ${RATTLE_CMOCKA})
 rattle_warnings(test_sim_unit)
 add_test(NAME sim_unit COMMAND test_sim_unit)
 set_tests_properties(sim_unit PROPERTIES LABELS unit)
 
 add_executable(test_sim_outputs test_sim_outputs.c)
-target_link_libraries(test_sim_outputs PRIVATE rattle_sim_core ${RATTLE_SIM_CMOCKA})
+target_link_libraries(test_sim_outputs PRIVATE rattle_sim_core ${RATTLE_CMOCKA})
 target_compile_definitions(test_sim_outputs PRIVATE
   RATTLE_SIM_TEST_SCENARIO="${PROJECT_SOURCE_DIR}/host-sim/scenarios/table1.ini"
   RATTLE_SIM_TEST_EXE="$<TARGET_FILE:rattle-sim>")

@@ -19,9 +19,7 @@
 #include "sim_drv.h"
 #include "sweep.h"
 
-#if RATTLE_SIM_HAVE_CODEC
 #include "rattle/codec.h"
-#endif
 
 #define PI 3.14159265358979323846
 
@@ -122,7 +120,6 @@ static int run_sim(const char *args, char *out, size_t outlen)
 static void test_bus_log(void **state)
 {
     (void)state;
-#if RATTLE_SIM_HAVE_CODEC
     char args[512], out[8192];
     snprintf(args, sizeof args, "run '%s' --out '%s/run' --no-trace", RATTLE_SIM_TEST_SCENARIO,
              tmpdir);
@@ -190,9 +187,6 @@ static void test_bus_log(void **state)
     assert_int_equal(n_speed, 333);
     assert_int_equal(n_state, 10);
     assert_true(worst < 1e-4);
-#else
-    skip();
-#endif
 }
 
 /* --can on a missing interface (or a kernel without CAN) fails with a clear message. */

@@ -3,14 +3,7 @@
 #   rattle-target-replay INI LOG tables.c --write ecu.log   ==   rattlemon -r LOG -c INI -w d.log
 # The cortex-m4 preset then checks that the Cortex-M4 image sends exactly the host build's frames
 # (target.replay.*), so image == host build == daemon.
-if(NOT TARGET rattle_conf)
-  return()
-endif()
 set(CM ${PROJECT_SOURCE_DIR}/port/cortex-m)
-file(GLOB TR_MONITOR CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/monitor*.c)
-if(NOT TR_MONITOR)
-  return()
-endif()
 
 add_executable(rattle-target-replay ${CM}/replay/replay_gen.c ${CM}/replay/calib_emit.c
   ${CM}/app/ecu_app.c ${CM}/app/ecu_status.c)
@@ -27,9 +20,6 @@ rattle_warnings(rattle-target-faultlog)
 set_property(GLOBAL PROPERTY TARGET_REPLAY_DIRS ${CM} ${CMAKE_CURRENT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR})
 function(target_replay_tests)
-  if(NOT TARGET rattlemon)
-    return()
-  endif()
   get_property(dirs GLOBAL PROPERTY TARGET_REPLAY_DIRS)
   list(GET dirs 0 CM)
   list(GET dirs 1 src)

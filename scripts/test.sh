@@ -6,18 +6,13 @@ cd "$(dirname "$0")/.."
 ./scripts/deps.sh
 fail=0
 run() { echo "=== $*"; "$@" || { echo "FAILED: $*"; fail=1; }; }
-for p in host sanitize; do
+for p in host sanitize cortex-m4; do
   run cmake --preset "$p" >/dev/null
   run cmake --build --preset "$p"
   run ctest --preset "$p"
 done
-if [ -f port/cortex-m/CMakeLists.txt ]; then
-  run cmake --preset cortex-m4 >/dev/null
-  run cmake --build --preset cortex-m4
-  run ctest --preset cortex-m4
-fi
-for extra in scripts/check-*.sh; do
-  [ -x "$extra" ] && run "$extra"
+for check in coverage format fuzz purity static valgrind; do
+  run "scripts/check-$check.sh"
 done
 [ "$fail" -eq 0 ] && echo "ALL TEST STAGES PASSED" || echo "SOME TEST STAGES FAILED"
 exit "$fail"

@@ -11,9 +11,9 @@
  * three quarters of a turn (RATTLE_EST_TABLE_LEN entries). Within a half turn the bin index is
  * the top RATTLE_EST_TABLE_QBITS bits of the in-half-turn angle, sin = table[bin] and
  * cos = table[bin + RATTLE_EST_TABLE_COS]; the second half turn follows by symmetry
- * (rattle_est_table_sin()). Measured against a quarter-wave table (4 KiB, sums rotated a quarter
- * turn per quadrant): 183 instead of 190 Thumb-2 instructions per 1-sample push, the quarter
- * turn rotation costing register moves in the loop. */
+ * (rattle_est_table_sin()). Three quarters rather than a quarter wave: a quarter-wave table
+ * would need the sums rotated a quarter turn per quadrant, and that rotation costs register
+ * moves in the per-sample loop, which is the hot path. */
 #define RATTLE_EST_TABLE_BITS  12u
 #define RATTLE_EST_TABLE_BINS  ((uint32_t)1u << RATTLE_EST_TABLE_BITS)
 #define RATTLE_EST_TABLE_QBITS (RATTLE_EST_TABLE_BITS - 1u)

@@ -1,9 +1,9 @@
 /* Saturating add/sub/mul, rounding shift and rounded division for the rattle Q formats.
  *
- * Cost notes (x86-64 instructions and Cortex-M4): add/sub/mul are a handful of instructions and
- * inline-friendly. rattle_div_q / rattle_udiv_q64 use one 64-bit division (on Cortex-M4 a call to
- * libgcc's __aeabi_uldivmod, roughly 100-300 cycles) and, only when the scaled remainder does not
- * fit 64 bits, a bounded shift-subtract loop of at most 63 steps. Keep them off per-sample paths.
+ * Cost notes: add/sub/mul are a handful of instructions and inline-friendly. rattle_div_q /
+ * rattle_udiv_q64 use one 64-bit division (on Cortex-M4 a call to libgcc's __aeabi_uldivmod, which
+ * has no hardware 64-bit divide) and, only when the scaled remainder does not fit 64 bits, a
+ * bounded shift-subtract loop of at most 63 steps. Keep them off per-sample paths.
  */
 #include "rattle/fix.h"
 

@@ -1,4 +1,4 @@
 # Host tools, one folder each.
-foreach(tool canlog gen rattle-calib target-replay)
+foreach(tool gen rattle-calib target-replay)
   add_subdirectory(${tool})
 endforeach()

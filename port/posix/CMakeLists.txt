@@ -5,9 +5,9 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
   message(FATAL_ERROR "port/posix (rattlemon, SocketCAN) builds on Linux only: RATTLE_HOST=OFF elsewhere")
 endif()
 
-add_library(rattlemon_app STATIC rmon_app.c rmon_feed.c rmon_out.c rmon_replay.c)
+add_library(rattlemon_app STATIC rmon_app.c rmon_feed.c rmon_out.c rmon_replay.c canlog.c)
 target_include_directories(rattlemon_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rattlemon_app PUBLIC rattle rattle_conf rattle_canlog PRIVATE m)
+target_link_libraries(rattlemon_app PUBLIC rattle rattle_conf PRIVATE m)
 target_compile_definitions(rattlemon_app PRIVATE _GNU_SOURCE)
 rattle_warnings(rattlemon_app)
 

@@ -15,9 +15,9 @@ add_test(NAME dbcgen_up_to_date
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/dbcgen/dbcgen.py --check)
 set_tests_properties(dbcgen_up_to_date PROPERTIES LABELS unit)
 
-# tools/canlog (host helper library): unit tests, and can-utils' log2long reading our output.
+# port/posix/canlog.c (rattlemon's candump text parser): unit tests, and can-utils' log2long reading our output.
 add_executable(test_canlog test_canlog.c)
-target_link_libraries(test_canlog PRIVATE rattle_canlog ${RATTLE_CMOCKA})
+target_link_libraries(test_canlog PRIVATE rattlemon_app ${RATTLE_CMOCKA})
 rattle_warnings(test_canlog)
 add_test(NAME canlog COMMAND test_canlog)
 add_test(NAME canlog_log2long

@@ -36,7 +36,7 @@ add_subdirectory(lib)
 
 if(RATTLE_HOST)
   enable_testing()
-  foreach(part lib/ref lib/conf tools host-sim port/posix)
+  foreach(part ref conf tools host-sim port/posix)
     add_subdirectory(${part})
   endforeach()
   if(RATTLE_TESTS)

@@ -1,5 +1,5 @@
 # rattle-sim: the plant simulator (double precision, host only). Uses lib (codec, monitor),
-# lib/ref (drag reference) and lib/conf (gearbox INI); nothing depends on host-sim.
+# ref/ (drag reference) and conf/ (gearbox INI); nothing depends on host-sim.
 find_library(RATTLE_SIM_INIH inih REQUIRED)
 find_program(RATTLE_SIM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT RATTLE_SIM_PYTHON)

@@ -1,5 +1,5 @@
-/* A complete plant: the scenario, the gearbox file (lib/conf) and the per-pair simulator
- * configuration derived from them, including the Eq. 1-3 drag of lib/ref. */
+/* A complete plant: the scenario, the gearbox file (conf/) and the per-pair simulator
+ * configuration derived from them, including the Eq. 1-3 drag of ref/. */
 #ifndef RATTLE_SIM_PLANT_SETUP_H
 #define RATTLE_SIM_PLANT_SETUP_H
 
@@ -16,7 +16,7 @@
 
 #define SIM_DRAG_TAB 4096 /* drag table points (linear interpolation in wheel speed) */
 
-/* Context of the speed-dependent drag of one wheel: the lib/ref model, tabulated once per
+/* Context of the speed-dependent drag of one wheel: the ref/ model, tabulated once per
  * plant over 0 .. tab_max rad/s (interpolation error < 1e-7 relative; beyond: direct call). */
 typedef struct sim_drag_ctx {
     double tab[SIM_DRAG_TAB]; /* N m at i * tab_step */
@@ -57,7 +57,7 @@ void sim_plant_free(sim_plant_t *pl);
 /* Drag callback for sim_pair_cfg_t (ctx = sim_drag_ctx_t): table lookup. */
 double sim_drag_model(const void *ctx, double omega_w);
 
-/* The same evaluated directly by lib/ref (no table). */
+/* The same evaluated directly by ref/ (no table). */
 double sim_drag_model_direct(const void *ctx, double omega_w);
 
 #endif /* RATTLE_SIM_PLANT_SETUP_H */

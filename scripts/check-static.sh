@@ -2,7 +2,7 @@
 # Static analysis gate (issue 6) over lib/:
 #   1. cppcheck 2.x with the MISRA C:2012 addon (+ warning/style/performance/portability) over
 #      lib/src and lib/include;
-#   2. clang-tidy with the check set in .clang-tidy over lib/src, lib/ref and lib/conf.
+#   2. clang-tidy with the check set in .clang-tidy over lib/src, ref/ and conf/.
 # A finding is accepted only if it is a documented deviation: docs/misra-deviations.md, block
 # ```suppressions``` (tool, id, path glob, deviation ID), or an in-code suppression
 # (`cppcheck-suppress ... ; DEV-nnn`, `NOLINT(check) DEV-nnn`) whose ID is documented there.
@@ -91,7 +91,7 @@ if [ "$only" != "cppcheck" ]; then
         exit 2
     fi
     echo "   self-test: clang-tidy reports the known readability-braces-around-statements finding"
-    mapfile -t srcs < <(find lib/src lib/ref lib/conf -name '*.c' 2>/dev/null | sort)
+    mapfile -t srcs < <(find lib/src ref conf -name '*.c' 2>/dev/null | sort)
     for f in "${srcs[@]}"; do
         clang-tidy -p "$out" --quiet "$f" >>"$tmp/tidy.txt" 2>/dev/null
     done

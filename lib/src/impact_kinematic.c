@@ -1,6 +1,6 @@
 /* Exact free-flight kinematics of the wheel between impacts, dimensionless, fixed point.
  *
- * Algorithm (docs/physics.md, identical in lib/ref/ref_impact.c): with rho = sin(phi_s),
+ * Algorithm (docs/physics.md, identical in ref/ref_impact.c): with rho = sin(phi_s),
  * c = cos(phi_s) and psi the phase after separation, the lead is d(psi) and the relative speed
  * u(psi) = d'(psi). Its maxima on the falling pinion half-cycles have closed-form envelope values
  * (s + rho)^2 / (2 rho), s = sqrt(1 - L^2), L = c - rho psi; its minima are all > 0.

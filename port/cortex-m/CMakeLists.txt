@@ -185,7 +185,7 @@ add_dependencies(report rattle cm_lib_callgraph cm_lib_whole)
 # --- the ECU application and the replay test ----------------------------------------------------
 # app/ is target-independent: the host generator compiles the very same files.
 set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c ${CM_DIR}/app/ecu_status.c)
-file(GLOB CM_CONF_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/conf/*.c)
+file(GLOB CM_CONF_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/conf/*.c)
 # host library for the INI loader, asked of the host cc (find_library searches the target here)
 execute_process(COMMAND ${RATTLE_HOST_CC} -print-file-name=libinih.so OUTPUT_VARIABLE CM_INIH
   OUTPUT_STRIP_TRAILING_WHITESPACE)
@@ -197,7 +197,7 @@ cm_lib_has(CM_HAVE_APP rattle_monitor_init rattle_monitor_update rattle_monitor_
   rattle_codec_encode_rattle_status)
 if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
   cm_host_tool(replay_gen
-    INCLUDES ${CM_DIR} ${CM_DIR}/app ${CM_DIR}/replay ${PROJECT_SOURCE_DIR}/lib/conf/include
+    INCLUDES ${CM_DIR} ${CM_DIR}/app ${CM_DIR}/replay ${PROJECT_SOURCE_DIR}/conf/include
     SOURCES ${CM_DIR}/replay/replay_gen.c ${CM_DIR}/replay/calib_emit.c ${CM_APP_SOURCES}
       ${CM_CONF_SOURCES} LIBS -linih -lm)
   cm_host_tool(log_gen SOURCES ${CM_DIR}/replay/log_gen.c LIBS -lm)

@@ -1,4 +1,4 @@
-# rattlemon: the SocketCAN daemon (Linux only). Dependencies point inward: lib, lib/conf.
+# rattlemon: the SocketCAN daemon (Linux only). Dependencies point inward: lib, conf/.
 # rattlemon_app (frame handling, no I/O) is a library of its own so tests and fuzz targets can
 # drive it with frames.
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")

@@ -1,5 +1,5 @@
 # Physics accuracy (owner: physics): the fixed-point gear coefficients, impact model and per-pair
-# report against the double reference (lib/ref), >= 100 000 random cases over the documented
+# report against the double reference (ref/), >= 100 000 random cases over the documented
 # envelope, plus the reference's own validation (brute-force free flight, numeric RMS integral).
 # Prints max and p99 of every quantity and fails when a budget is exceeded.
 add_executable(test_physics_accuracy test_physics_accuracy.c)

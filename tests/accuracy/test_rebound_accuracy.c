@@ -1,5 +1,5 @@
 /* Accuracy of the fixed-point rebound model (lib/src/impact_rebound.c, gear_zeta.c) against the
- * double reference (lib/ref/ref_rebound.c), over the envelope of the fidelity test
+ * double reference (ref/ref_rebound.c), over the envelope of the fidelity test
  * (docs/physics.md):
  *  - zeta recovered from the coefficients, 2 000 random pairs;
  *  - the window factor W, 100 000 random (zeta, q, w) with |q| <= 1, |w| <= 0.1;

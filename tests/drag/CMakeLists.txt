@@ -1,5 +1,5 @@
 # Drag (lib/src/drag_*.c, lib/src/oil_viscosity.c): unit tests (every field's check, input
-# envelope, limits, constant mode, cache) and accuracy against lib/ref/ref_drag.c.
+# envelope, limits, constant mode, cache) and accuracy against ref/ref_drag.c.
 
 add_executable(test_drag_unit test_drag_unit.c)
 target_link_libraries(test_drag_unit PRIVATE rattle rattle_ref ${RATTLE_CMOCKA} m)

@@ -1,4 +1,4 @@
-/* Accuracy of the fixed-point drag against the double reference (lib/ref/ref_drag.c), over
+/* Accuracy of the fixed-point drag against the double reference (ref/ref_drag.c), over
  * random cases spanning the documented envelope: oils ISO VG 10 .. 1000 class (nu40 10 ..
  * 1000 mm^2/s, nu100/nu40 0.05 .. 0.25), oil -20 .. 120 degC, wheel 0 .. 2000 rad/s (log-spread
  * plus exact 0), and every geometry field over its params.h range.

@@ -1,6 +1,6 @@
 # Streaming estimator (lib/src/estimator_*.c): unit tests (every config field, API errors, every
 # bad-sample status, gap -> resettle, private tables) and accuracy tests (fixed point vs the
-# double twin in lib/ref; true amplitude on synthetic signals with quantization, noise, drift).
+# double twin in ref/; true amplitude on synthetic signals with quantization, noise, drift).
 
 add_executable(test_est_unit test_est_unit.c)
 target_link_libraries(test_est_unit PRIVATE rattle ${RATTLE_CMOCKA} m)

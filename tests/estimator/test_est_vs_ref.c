@@ -1,4 +1,4 @@
-/* Accuracy: the fixed-point estimator against the same algorithm in double (lib/ref), on random
+/* Accuracy: the fixed-point estimator against the same algorithm in double (ref/), on random
  * cases over the envelope omega_m 50..300 rad/s, delta_omega 0..50 rad/s, orders 1..6 (2- and
  * 4-stroke), sample rates 500..5000 Hz, with 0.01 rad/s quantization and a drift of up to
  * +-5.24 rad/s^2. Both estimators see the same quantized samples. A case is

@@ -1,6 +1,6 @@
 # Fixed-point math (lib/src/fix_*.c): unit tests (edge cases, saturation, every error code,
 # exact-rounding properties checked with 128-bit integers) and the accuracy sweep against the
-# double reference (lib/ref/ref_fix.c), which prints max and p99 errors per function.
+# double reference (ref/ref_fix.c), which prints max and p99 errors per function.
 
 add_executable(test_fix_unit test_fix_unit.c)
 target_link_libraries(test_fix_unit PRIVATE rattle ${RATTLE_CMOCKA})

@@ -1,5 +1,5 @@
 /* Generates lib/src/impact_rebound_table.c: the rebound model's tables (docs/physics.md),
- * computed with the double reference (lib/ref/ref_rebound.c, ref_impact.c).
+ * computed with the double reference (ref/ref_rebound.c, ref_impact.c).
  *
  *   ratio[z][b][r] = u_rebound / u_kinematic (UQ2.14) and press[z][b][r] = F / A at the dominant
  *   impact (Q1.14), side[z][b][r] = mean flank sign (Q1.14), on the grid

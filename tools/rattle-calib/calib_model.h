@@ -56,7 +56,7 @@ typedef struct calib_eval {
     int klass;            /* rattle_impact_class_t of the kinematics */
     double v_d_paper;     /* m/s */
     double v_d_kinematic; /* m/s */
-    double v_d_rebound;   /* m/s (rebound orbit, lib/ref/ref_rebound.c) */
+    double v_d_rebound;   /* m/s (rebound orbit, ref/ref_rebound.c) */
     double rms_paper;     /* v_d_paper omega_n g, m/s^2 */
     double rms_kinematic; /* v_d_kinematic omega_n g, m/s^2 */
     double rms_rebound;   /* v_d_rebound omega_n g_exact W, m/s^2 (the accurate model) */

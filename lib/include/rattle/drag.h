@@ -93,7 +93,7 @@ rattle_err_t rattle_drag_churn(const rattle_drag_params_t *p, rattle_log2_t log2
  * Returns: RATTLE_ERR_NULL; the check error of p or oil; RATTLE_ERR_BELOW_MIN / ABOVE_MAX for
  * speed or temp_c outside the envelope (out all 0); RATTLE_ERR_OVERFLOW if a torque reaches
  * 16 N m (that value saturated to UINT32_MAX: not a valid result); else RATTLE_OK.
- * Relative error of total against lib/ref, measured by tests/drag over the envelope: max
+ * Relative error of total against ref/, measured by tests/drag over the envelope: max
  * 4.7e-5, p99 8.4e-6 (docs/drag.md). */
 rattle_err_t rattle_drag_torque(const rattle_drag_params_t *p, const rattle_oil_params_t *oil,
                                 rattle_q16_t speed, rattle_q16_t temp_c, rattle_drag_out_t *out);

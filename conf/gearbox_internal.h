@@ -1,4 +1,4 @@
-/* Internal to lib/conf: the key tables and helpers shared by the loader and the conversions. */
+/* Internal to conf/: the key tables and helpers shared by the loader and the conversions. */
 #ifndef RATTLE_CONF_GEARBOX_INTERNAL_H
 #define RATTLE_CONF_GEARBOX_INTERNAL_H
 

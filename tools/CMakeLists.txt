@@ -1,4 +1,5 @@
 # Host tools, one folder each.
-foreach(tool gen rattle-calib target-replay)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+foreach(tool archgraph gen rattle-calib target-replay)
   add_subdirectory(${tool})
 endforeach()

@@ -45,19 +45,32 @@ static void shaft(const model_t *m, double t, const double *x, double *ws, doubl
     *wsd = tq / m->js;
 }
 
+/* The right-hand side evaluates each force once: in kinematic mode only the prescribed shaft
+ * acceleration (its speed enters nowhere), in driveline mode the shaft torque, whose mesh forces
+ * are reused for the wheels. A fair RK4 baseline for the event-driven integrator (bench). */
 static void rhs(const model_t *m, double t, const double *x, double *dx)
 {
-    double ws, wsd;
-    shaft(m, t, x, &ws, &wsd);
+    double f[SIM_MAX_PAIRS];
+    for (unsigned i = 0; i < m->n; ++i) {
+        f[i] = mesh_force(m, i, x);
+    }
+    double wsd;
     if (m->o->kinematic) {
+        wsd = sim_drive_accel(&m->pl->drive, t);
         dx[0] = dx[1] = 0.0;
     } else {
-        dx[0] = sim_drive_speed(&m->pl->drive, t) - ws;
+        double wf = sim_drive_speed(&m->pl->drive, t);
+        double tq = m->o->clutch_k * x[0] + m->o->clutch_c * (wf - x[1]);
+        for (unsigned i = 0; i < m->n; ++i) {
+            tq -= m->g[i] * f[i];
+        }
+        wsd = tq / m->js;
+        dx[0] = wf - x[1];
         dx[1] = wsd;
     }
     for (unsigned i = 0; i < m->n; ++i) {
         dx[2 + 2 * i] = x[3 + 2 * i];
-        dx[3 + 2 * i] = m->g[i] * wsd - mesh_force(m, i, x) / m->me[i] + m->aw[i];
+        dx[3 + 2 * i] = m->g[i] * wsd - f[i] / m->me[i] + m->aw[i];
     }
 }
 
@@ -231,10 +244,10 @@ bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const tra
     while (t < t_end && ok) {
         double hs = fmin(h, t_end - t);
         for (unsigned i = 0; i < m.n; ++i) { /* drag frozen over the step */
-            double ws, wsd;
-            shaft(&m, t, x, &ws, &wsd);
-            double ww = (m.g[i] * ws - x[3 + 2 * i]) / m.rbw[i];
             if (pl->cfg[i].drag != NULL) {
+                double ws, wsd;
+                shaft(&m, t, x, &ws, &wsd);
+                double ww = (m.g[i] * ws - x[3 + 2 * i]) / m.rbw[i];
                 m.aw[i] = m.rbw[i] * sim_plant_drag(pl, i, ww) / pl->cfg[i].inertia_w;
             }
         }

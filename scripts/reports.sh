@@ -52,7 +52,7 @@ for n in "${names[@]}"; do
     fidelity)
       build host && write fidelity ctest_body host -L fidelity ;;
     bench)
-      build release && write bench sh -c 'ctest --preset release -V 2>&1 | grep -E "^[0-9]+: (bench |codec|rattlemon|frames|latency)" | sed "s/^[0-9]*: //"' ;;
+      build release && write bench ctest_body release ;;
     target)
       build cortex-m4 && write target cmake --build --preset cortex-m4 --target report ;;
     coverage)

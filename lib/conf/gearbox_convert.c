@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "rattle/calib.h"
 #include "rattle/drag.h"
 #include "rattle/estimator.h"
 #include "rattle/gear.h"
@@ -216,6 +217,33 @@ rattle_err_t rattle_conf_to_est_config(const rattle_conf_gearbox_t *conf, rattle
     }
     out->settle_periods = (uint8_t)conf->settle_periods;
     return rattle_est_check(out, diag); /* the estimator's own checks (e.g. Nyquist) */
+}
+
+rattle_err_t rattle_conf_to_calib(const rattle_conf_gearbox_t *conf, rattle_calib_t *out,
+                                  rattle_diag_t *diag)
+{
+    if (conf == NULL || out == NULL) {
+        return conv_fail(diag, RATTLE_FIELD_NONE, RATTLE_ERR_NULL, 0u);
+    }
+    memset(out, 0, sizeof(*out));
+    if (conf->n_pairs == 0u || conf->n_pairs > RATTLE_CALIB_MAX_PAIRS) {
+        return conv_fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
+    }
+    rattle_est_config_t est;
+    rattle_oil_params_t oil;
+    rattle_gear_params_t params[RATTLE_CALIB_MAX_PAIRS];
+    memset(params, 0, sizeof(params));
+    rattle_err_t e = rattle_conf_to_est_config(conf, &est, diag);
+    if (e == RATTLE_OK) {
+        e = rattle_conf_to_oil(conf, &oil, diag);
+    }
+    for (unsigned i = 0u; e == RATTLE_OK && i < conf->n_pairs; i++) {
+        e = rattle_conf_to_params(conf, (uint8_t)i, &params[i], diag);
+    }
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    return rattle_calib_build(&est, &oil, params, (uint8_t)conf->n_pairs, out, diag);
 }
 
 static const char *why_text(rattle_err_t why)

@@ -47,6 +47,19 @@ double rattle_ref_base_radius(double teeth, double module_m, double alpha_rad)
     return module_m * teeth * cos(alpha_rad) / 2.0;
 }
 
+void rattle_ref_gear_derive(rattle_ref_gear_t *o)
+{
+    o->omega_n = o->rb_w * sqrt(o->stiffness / o->inertia_w);
+    o->omega_d = o->omega_n * sqrt(1.0 - o->zeta * o->zeta);
+    o->c_g = 2.0 * o->zeta * sqrt(o->stiffness * o->inertia_w) / o->rb_w;
+    o->g_approx = rattle_ref_g_approx(o->zeta);
+    o->g_exact = rattle_ref_g_exact(o->zeta);
+    o->g = (o->rms_model == RATTLE_RMS_EXACT) ? o->g_exact : o->g_approx;
+    o->c19 = o->omega_n * o->g * sqrt(2.0);
+    o->aw_per_torque = o->rb_w / o->inertia_w;
+    o->crit_per_torque = o->rb_w / (o->rb_p * o->inertia_w);
+}
+
 void rattle_ref_gear_from_params(const rattle_gear_params_t *p, rattle_ref_gear_t *o)
 {
     memset(o, 0, sizeof(*o));
@@ -61,15 +74,7 @@ void rattle_ref_gear_from_params(const rattle_gear_params_t *p, rattle_ref_gear_
     o->impact_model = p->impact_model;
     o->rms_model = p->rms_model;
     rattle_ref_drag_from_params(&p->drag, &o->drag);
-    o->omega_n = o->rb_w * sqrt(o->stiffness / o->inertia_w);
-    o->omega_d = o->omega_n * sqrt(1.0 - o->zeta * o->zeta);
-    o->c_g = 2.0 * o->zeta * sqrt(o->stiffness * o->inertia_w) / o->rb_w;
-    o->g_approx = rattle_ref_g_approx(o->zeta);
-    o->g_exact = rattle_ref_g_exact(o->zeta);
-    o->g = (p->rms_model == RATTLE_RMS_EXACT) ? o->g_exact : o->g_approx;
-    o->c19 = o->omega_n * o->g * sqrt(2.0);
-    o->aw_per_torque = o->rb_w / o->inertia_w;
-    o->crit_per_torque = o->rb_w / (o->rb_p * o->inertia_w);
+    rattle_ref_gear_derive(o);
 }
 
 static uint64_t ref_uq(double x, int frac)
@@ -93,27 +98,26 @@ void rattle_ref_gear_to_coef(const rattle_gear_params_t *p, rattle_gear_coef_t *
 {
     rattle_ref_gear_t r;
     rattle_ref_gear_from_params(p, &r);
-    memset(c, 0, sizeof(*c));
-    c->rb_pinion = p->rb_pinion;
-    c->rb_wheel = p->rb_wheel;
-    c->half_backlash = p->half_backlash;
-    c->pinion_ratio = p->pinion_ratio;
-    c->rms_ref = p->rms_ref;
-    c->impact_model = p->impact_model;
-    c->rms_model = p->rms_model;
-    c->drag = p->drag;
+    /* the parameter fields as the library copies them (zeroed if p fails rattle_gear_check);
+     * every derived field is overwritten below from double arithmetic */
+    (void)rattle_gear_coef_init(p, c, NULL);
+    /* the coefficients' g: exact for the exact RMS model and for the rebound impact model (its
+     * window factor is relative to the exact g), as rattle_gear_coef_init chooses it */
+    double g = ((p->rms_model == RATTLE_RMS_EXACT) || (p->impact_model == RATTLE_IMPACT_REBOUND))
+                   ? r.g_exact
+                   : r.g_approx;
     c->omega_n = ref_uq(r.omega_n, 32);
     c->omega_d = ref_uq(r.omega_d, 32);
     c->c_g = ref_uq(r.c_g, 32);
     c->g_approx = (uint32_t)ref_uq(r.g_approx, 30);
     c->g_exact = (uint32_t)ref_uq(r.g_exact, 30);
-    c->c19 = ref_uq(r.c19, 32);
+    c->c19 = ref_uq(r.omega_n * g * sqrt(2.0), 32);
     c->aw_per_torque = ref_uq(r.aw_per_torque, 32);
     c->crit_per_torque = ref_uq(r.crit_per_torque, 32);
     c->rb_pinion_m = ref_uq(r.rb_p, 32);
     c->backlash_q64 = ref_uq(r.b, 64);
     c->wheel_per_pinion = (uint32_t)ref_uq(r.rb_p / r.rb_w, 24);
-    c->log2_omega_n_g = ref_l2(r.omega_n * r.g);
+    c->log2_omega_n_g = ref_l2(r.omega_n * g);
     c->log2_rms_ref = ref_l2(r.rms_ref);
     c->log2_4b = ref_l2(4.0 * r.b);
 }

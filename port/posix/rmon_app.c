@@ -29,22 +29,18 @@ int rmon_app_init(rmon_app_t *app, const rattle_conf_gearbox_t *conf, const rmon
         return -1;
     }
     app->n_pairs = (uint8_t)conf->n_pairs;
-    rattle_gear_params_t params[RATTLE_CODEC_PAIRS]; /* read by rattle_monitor_init only */
-    memset(params, 0, sizeof(params));
+    for (uint8_t i = 0; i < app->n_pairs; i++) {
+        snprintf(app->pair_name[i], sizeof(app->pair_name[i]), "%s", conf->pairs[i].name);
+    }
+    /* the ECU's path: the sealed calibration image, then the monitor from it */
+    rattle_calib_t calib; /* read by rattle_monitor_init only */
     rattle_monitor_config_t mc;
     memset(&mc, 0, sizeof(mc));
     rattle_diag_t diag;
     memset(&diag, 0, sizeof(diag));
-    rattle_err_t e = rattle_conf_to_est_config(conf, &mc.est, &diag);
+    rattle_err_t e = rattle_conf_to_calib(conf, &calib, &diag);
     if (e == RATTLE_OK) {
-        e = rattle_conf_to_oil(conf, &mc.oil, &diag);
-    }
-    for (uint8_t i = 0; e == RATTLE_OK && i < app->n_pairs; i++) {
-        e = rattle_conf_to_params(conf, i, &params[i], &diag);
-        snprintf(app->pair_name[i], sizeof(app->pair_name[i]), "%s", conf->pairs[i].name);
-    }
-    if (e == RATTLE_OK) {
-        mc.params = params;
+        mc.calib = &calib;
         e = rattle_monitor_init(&app->mon, &mc, app->pairs, app->n_pairs, &diag);
     }
     if (e != RATTLE_OK) {
@@ -59,7 +55,7 @@ int rmon_app_init(rmon_app_t *app, const rattle_conf_gearbox_t *conf, const rmon
     }
     /* Frame cycle: RATTLE_CODEC_SPEED_SAMPLES samples at the sensor rate (3 ms at 1 kHz). */
     e = rattle_speed_seq_init(
-        &app->seq, (uint32_t)(RATTLE_CODEC_SPEED_SAMPLES * 1000000u / mc.est.sample_rate_hz));
+        &app->seq, (uint32_t)(RATTLE_CODEC_SPEED_SAMPLES * 1000000u / calib.est.sample_rate_hz));
     if (e != RATTLE_OK) {
         snprintf(err, errlen, "PinionSpeed sequence tracker: %s", rattle_err_str(e));
         return -1;

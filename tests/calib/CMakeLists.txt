@@ -1,6 +1,6 @@
 # rattle-calib and the gearbox INI loader: every bad-file error kind (one file each under bad/),
 # the report of the shipped examples, and the emitted calibration C (compiles, verifies its CRC,
-# rejects a corrupted byte, agrees with the fixed-point init of the same parameters).
+# rejects a corrupted byte, is the image rattle_conf_to_calib builds, agrees with lib/ref).
 if(NOT TARGET rattle-calib)
   return()
 endif()
@@ -63,13 +63,13 @@ rattle_warnings(test_conf_paths)
 add_test(NAME conf_paths COMMAND test_conf_paths)
 set_tests_properties(conf_paths PROPERTIES LABELS unit)
 
-# rattle-calib's design model against its formulas and a numerical integral.
-add_executable(test_calib_model test_calib_model.c ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_model.c)
-target_include_directories(test_calib_model PRIVATE ${PROJECT_SOURCE_DIR}/tools/rattle-calib)
-target_link_libraries(test_calib_model PRIVATE rattle_ref rattle ${RATTLE_CMOCKA} m)
-rattle_warnings(test_calib_model)
-add_test(NAME calib_model COMMAND test_calib_model)
-set_tests_properties(calib_model PROPERTIES LABELS unit)
+# rattle-calib's design figures (on lib/ref) against their formulas and a numerical integral.
+add_executable(test_calib_eval test_calib_eval.c ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_eval.c)
+target_include_directories(test_calib_eval PRIVATE ${PROJECT_SOURCE_DIR}/tools/rattle-calib)
+target_link_libraries(test_calib_eval PRIVATE rattle_ref rattle ${RATTLE_CMOCKA} m)
+rattle_warnings(test_calib_eval)
+add_test(NAME calib_eval COMMAND test_calib_eval)
+set_tests_properties(calib_eval PROPERTIES LABELS unit)
 
 # Emitted calibration, generated at build time from the examples and verified by the library.
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -85,13 +85,11 @@ foreach(ini ${PROJECT_SOURCE_DIR}/examples/table1.ini ${PROJECT_SOURCE_DIR}/exam
     COMMENT "rattle-calib --emit-c ${ex}.ini")
   list(APPEND gen_sources ${gen_dir}/${sym}.c)
 endforeach()
-add_executable(test_calib_emit test_calib_emit.c ${gen_sources}
-  ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_emit.c
-  ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_model.c)
-target_include_directories(test_calib_emit PRIVATE ${PROJECT_SOURCE_DIR}/tools/rattle-calib)
+add_executable(test_calib_emit test_calib_emit.c ${gen_sources})
 target_link_libraries(test_calib_emit PRIVATE rattle_conf rattle_ref rattle ${RATTLE_CMOCKA} m)
 target_compile_definitions(test_calib_emit PRIVATE
-  RATTLE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  RATTLE_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  RATTLE_HOSTILE_INI="${CMAKE_CURRENT_SOURCE_DIR}/hostile-names.ini")
 rattle_warnings(test_calib_emit)
 add_test(NAME calib_emit COMMAND test_calib_emit)
 set_tests_properties(calib_emit PROPERTIES LABELS "unit;accuracy")

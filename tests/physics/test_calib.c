@@ -1,5 +1,6 @@
 /* CRC-32 and the calibration image: check value, serialization independent of padding,
- * every single-bit flip of a covered field rejected, header errors. */
+ * every single-bit flip of a covered field rejected, header errors; rattle_calib_build (the one
+ * coefficient path) builds what coef_init + seal build and rejects every bad input. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -140,6 +141,19 @@ static void test_header_and_content_errors(void **state)
 }
 
 /* every content check of a sealed image names its field and pair */
+static void model_drag(rattle_drag_params_t *dp)
+{
+    dp->mode = 1u;
+    dp->f0 = 2000u;
+    dp->dm = 40000u;
+    dp->density = 870000u;
+    dp->area = 3000u;
+    dp->depth = 30000u;
+    dp->diameter = 100000u;
+    dp->volume = 1000000000u;
+    dp->radius = 50000u;
+}
+
 static void test_content_checks(void **state)
 {
     (void)state;
@@ -194,16 +208,7 @@ static void test_content_checks(void **state)
     /* a model-drag pair makes the oil part of the check */
     rattle_calib_t k;
     build(&k, 0x00);
-    rattle_drag_params_t *dp = &k.pair[0].drag;
-    dp->mode = 1u;
-    dp->f0 = 2000u;
-    dp->dm = 40000u;
-    dp->density = 870000u;
-    dp->area = 3000u;
-    dp->depth = 30000u;
-    dp->diameter = 100000u;
-    dp->volume = 1000000000u;
-    dp->radius = 50000u;
+    model_drag(&k.pair[0].drag);
     k.oil.nu40 = 1u;
     assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
     rattle_diag_t d;
@@ -214,6 +219,63 @@ static void test_content_checks(void **state)
     assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_OK);
 }
 
+static void test_build(void **state)
+{
+    (void)state;
+    rattle_calib_t want;
+    build(&want, 0x00);
+    rattle_gear_params_t p[2];
+    table1_params(&p[0]);
+    table1_params(&p[1]);
+    p[1].half_backlash = 80000u;
+    p[1].rms_model = 1u;
+    rattle_calib_t k;
+    rattle_diag_t d;
+    assert_int_equal(rattle_calib_build(&want.est, &want.oil, p, 2u, &k, &d), RATTLE_OK);
+    assert_int_equal(d.why, RATTLE_OK);
+    assert_int_equal(k.magic, RATTLE_CALIB_MAGIC);
+    assert_int_equal(k.n_pairs, 2u);
+    assert_int_equal(k.crc, want.crc); /* every covered field as coef_init + seal give it */
+    assert_int_equal(rattle_calib_crc(&k), k.crc);
+    assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_OK);
+    assert_int_equal(k.pair[1].omega_n, want.pair[1].omega_n);
+    assert_int_equal(k.pair[1].c19, want.pair[1].c19);
+
+    /* bad arguments: an error, and never an image that verifies */
+    assert_int_equal(rattle_calib_build(&want.est, &want.oil, p, 2u, NULL, &d), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_calib_build(&want.est, &want.oil, NULL, 2u, &k, &d), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_VERSION);
+    assert_int_equal(rattle_calib_build(NULL, &want.oil, p, 2u, &k, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_calib_build(&want.est, NULL, p, 2u, &k, NULL), RATTLE_ERR_NULL);
+    const uint8_t counts[2] = {0u, (uint8_t)(RATTLE_CALIB_MAX_PAIRS + 1u)};
+    for (unsigned i = 0u; i < 2u; i++) {
+        assert_int_equal(rattle_calib_build(&want.est, &want.oil, p, counts[i], &k, &d),
+                         RATTLE_ERR_CAPACITY);
+        assert_int_equal(d.field, RATTLE_FIELD_PAIR_COUNT);
+        assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_VERSION);
+    }
+    /* a bad pair: its field and index */
+    p[1].zeta = 1u;
+    assert_int_equal(rattle_calib_build(&want.est, &want.oil, p, 2u, &k, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_ZETA);
+    assert_int_equal(d.index, 1u);
+    assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_VERSION);
+    table1_params(&p[1]);
+    /* the estimator and (for a model-drag pair) the oil are checked as on the target */
+    rattle_est_config_t est = want.est;
+    est.cylinders = 0u;
+    assert_int_not_equal(rattle_calib_build(&est, &want.oil, p, 2u, &k, &d), RATTLE_OK);
+    assert_int_equal(d.field, RATTLE_FIELD_CYLINDERS);
+    assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_VERSION);
+    model_drag(&p[0].drag);
+    rattle_oil_params_t oil = want.oil;
+    oil.nu40 = 1u;
+    assert_int_equal(rattle_calib_build(&want.est, &oil, p, 2u, &k, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(d.field, RATTLE_FIELD_OIL_NU40);
+    assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_VERSION);
+    assert_int_equal(rattle_calib_build(&want.est, &want.oil, p, 2u, &k, &d), RATTLE_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -222,6 +284,7 @@ int main(void)
         cmocka_unit_test(test_every_flipped_bit_rejected),
         cmocka_unit_test(test_header_and_content_errors),
         cmocka_unit_test(test_content_checks),
+        cmocka_unit_test(test_build),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,139 +1,8 @@
-/* The calibration image: coefficients in double, rounded to the library's formats; its CRC over
- * the serialization of rattle/calib.h; and its C source. */
+/* The calibration image as C source: the image of rattle_conf_to_calib() (rattle_calib_build,
+ * the one coefficient path), every field in declaration order. */
 #include <math.h>
-#include <string.h>
 
 #include "calib_tool.h"
-
-static uint64_t uq(double v, int frac)
-{
-    double x = nearbyint(ldexp(v, frac));
-    if (!(x >= 0.0)) {
-        return 0u;
-    }
-    if (x >= 18446744073709551615.0) {
-        return UINT64_MAX;
-    }
-    return (uint64_t)x;
-}
-
-static int32_t log2_q24(double v)
-{
-    return (int32_t)nearbyint(log2(v) * 16777216.0);
-}
-
-void calib_build(const calib_job_t *job, rattle_calib_t *out)
-{
-    memset(out, 0, sizeof(*out));
-    out->magic = RATTLE_CALIB_MAGIC;
-    out->version = (uint16_t)RATTLE_CALIB_VERSION;
-    out->n_pairs = (uint8_t)job->conf->n_pairs;
-    out->est = job->est;
-    out->oil = job->oil;
-    for (unsigned i = 0u; i < job->conf->n_pairs; i++) {
-        const rattle_gear_params_t *p = &job->params[i];
-        const calib_pair_si_t *s = &job->si[i];
-        rattle_gear_coef_t *c = &out->pair[i];
-        calib_coef_t k;
-        calib_coef(s, &k);
-        c->rb_pinion = p->rb_pinion;
-        c->rb_wheel = p->rb_wheel;
-        c->half_backlash = p->half_backlash;
-        c->pinion_ratio = p->pinion_ratio;
-        c->rms_ref = p->rms_ref;
-        c->impact_model = p->impact_model;
-        c->rms_model = p->rms_model;
-        c->drag = p->drag;
-        c->omega_n = uq(k.omega_n, 32);
-        c->omega_d = uq(k.omega_d, 32);
-        c->c_g = uq(k.c_g, 32);
-        c->g_approx = (uint32_t)uq(k.g_approx, 30);
-        c->g_exact = (uint32_t)uq(k.g_exact, 30);
-        c->c19 = uq(k.c19, 32);
-        c->aw_per_torque = uq(s->rb_wheel / s->inertia_w, 32);
-        c->crit_per_torque = uq(s->rb_wheel / (s->rb_pinion * s->inertia_w), 32);
-        c->rb_pinion_m = uq(s->rb_pinion, 32);
-        c->backlash_q64 = uq(s->half_backlash, 64);
-        c->wheel_per_pinion = (uint32_t)uq(s->rb_pinion / s->rb_wheel, 24);
-        c->log2_omega_n_g = log2_q24(k.omega_n * k.g);
-        c->log2_rms_ref = log2_q24(s->rms_ref);
-        c->log2_4b = log2_q24(4.0 * s->half_backlash);
-    }
-    out->crc = calib_crc(out);
-}
-
-/* Serialization: every field in declaration order, little-endian in its declared width,
- * reserved fields and unused pairs left out. */
-typedef struct ser {
-    uint32_t crc;
-} ser_t;
-
-static void ser_bytes(ser_t *s, uint64_t v, unsigned n)
-{
-    for (unsigned i = 0u; i < n; i++) {
-        uint8_t b = (uint8_t)(v >> (8u * i));
-        s->crc ^= b;
-        for (int k = 0; k < 8; k++) {
-            s->crc = (s->crc >> 1) ^ (0xEDB88320u & (0u - (s->crc & 1u)));
-        }
-    }
-}
-
-uint32_t calib_crc(const rattle_calib_t *c)
-{
-    ser_t s = {0xFFFFFFFFu};
-    ser_bytes(&s, c->magic, 4u);
-    ser_bytes(&s, c->version, 2u);
-    ser_bytes(&s, c->n_pairs, 1u);
-    ser_bytes(&s, c->est.sample_rate_hz, 2u);
-    ser_bytes(&s, c->est.cylinders, 1u);
-    ser_bytes(&s, c->est.strokes, 1u);
-    ser_bytes(&s, (uint32_t)c->est.speed_min, 4u);
-    ser_bytes(&s, (uint32_t)c->est.speed_max, 4u);
-    ser_bytes(&s, (uint32_t)c->est.step_max, 4u);
-    ser_bytes(&s, c->est.avg_periods, 1u);
-    ser_bytes(&s, c->est.settle_periods, 1u);
-    ser_bytes(&s, c->oil.nu40, 4u);
-    ser_bytes(&s, c->oil.nu100, 4u);
-    unsigned n = c->n_pairs <= RATTLE_CALIB_MAX_PAIRS ? c->n_pairs : RATTLE_CALIB_MAX_PAIRS;
-    for (unsigned i = 0u; i < n; i++) {
-        const rattle_gear_coef_t *p = &c->pair[i];
-        ser_bytes(&s, p->rb_pinion, 4u);
-        ser_bytes(&s, p->rb_wheel, 4u);
-        ser_bytes(&s, p->half_backlash, 4u);
-        ser_bytes(&s, p->pinion_ratio, 4u);
-        ser_bytes(&s, p->rms_ref, 4u);
-        ser_bytes(&s, p->impact_model, 1u);
-        ser_bytes(&s, p->rms_model, 1u);
-        const rattle_drag_params_t *d = &p->drag;
-        ser_bytes(&s, d->mode, 1u);
-        ser_bytes(&s, d->t_const, 4u);
-        ser_bytes(&s, d->f0, 4u);
-        ser_bytes(&s, d->dm, 4u);
-        ser_bytes(&s, d->t1, 4u);
-        ser_bytes(&s, d->density, 4u);
-        ser_bytes(&s, d->area, 4u);
-        ser_bytes(&s, d->depth, 4u);
-        ser_bytes(&s, d->diameter, 4u);
-        ser_bytes(&s, d->volume, 4u);
-        ser_bytes(&s, d->radius, 4u);
-        ser_bytes(&s, p->omega_n, 8u);
-        ser_bytes(&s, p->omega_d, 8u);
-        ser_bytes(&s, p->c_g, 8u);
-        ser_bytes(&s, p->g_approx, 4u);
-        ser_bytes(&s, p->g_exact, 4u);
-        ser_bytes(&s, p->c19, 8u);
-        ser_bytes(&s, p->aw_per_torque, 8u);
-        ser_bytes(&s, p->crit_per_torque, 8u);
-        ser_bytes(&s, p->rb_pinion_m, 8u);
-        ser_bytes(&s, p->backlash_q64, 8u);
-        ser_bytes(&s, p->wheel_per_pinion, 4u);
-        ser_bytes(&s, (uint32_t)p->log2_omega_n_g, 4u);
-        ser_bytes(&s, (uint32_t)p->log2_rms_ref, 4u);
-        ser_bytes(&s, (uint32_t)p->log2_4b, 4u);
-    }
-    return s.crc ^ 0xFFFFFFFFu;
-}
 
 /* Text inside a C comment: printable ASCII only, and never the sequence that ends the comment. */
 static void comment_text(FILE *f, const char *s)
@@ -157,8 +26,8 @@ int calib_emit_c(FILE *f, const calib_job_t *job, const rattle_calib_t *c, const
     fprintf(f, " (gearbox \"");
     comment_text(f, g->name);
     fprintf(f, "\").\n * Do not edit: regenerate.\n");
-    fprintf(f, " * Coefficients computed in double and rounded to the formats of rattle/gear.h;\n"
-               " * CRC-32/ISO-HDLC of the serialization in rattle/calib.h. Verify with\n"
+    fprintf(f, " * Coefficients by rattle_calib_build() (fixed point, the path of rattlemon and\n"
+               " * the ECU); CRC-32/ISO-HDLC of the serialization in rattle/calib.h. Verify with\n"
                " * rattle_calib_verify() before use. */\n");
     fprintf(f, "#include \"rattle/calib.h\"\n\n");
     fprintf(f, "extern const rattle_calib_t %s;\n\n", symbol);

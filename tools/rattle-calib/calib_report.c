@@ -17,7 +17,7 @@ static void report_drag_fixed(FILE *f, const calib_job_t *job, unsigned i, const
     rattle_drag_out_t fx;
     rattle_q16_t w = (rattle_q16_t)nearbyint(e->omega_w * 65536.0);
     rattle_q16_t t = (rattle_q16_t)nearbyint(job->op.oil_temp * 65536.0);
-    rattle_err_t err = rattle_drag_torque(&job->params[i].drag, &job->oil, w, t, &fx);
+    rattle_err_t err = rattle_drag_torque(&job->image.pair[i].drag, &job->image.oil, w, t, &fx);
     if (err != RATTLE_OK) {
         fprintf(f, "  fixed-point drag  rattle_drag_torque: %s\n", rattle_err_str(err));
         return;
@@ -31,10 +31,10 @@ static void report_drag_fixed(FILE *f, const calib_job_t *job, unsigned i, const
 static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
 {
     const rattle_conf_pair_t *cp = &job->conf->pairs[i];
-    const calib_pair_si_t *p = &job->si[i];
+    const rattle_ref_gear_t *p = &job->ref[i];
+    const rattle_ref_gear_t *k = p; /* lib/ref coefficients */
     calib_eval_t e;
     calib_evaluate(p, &job->op, &e);
-    const calib_coef_t *k = &e.coef;
     fprintf(f, "\n== pair %s ", cp->name);
     if (cp->teeth_pinion > 0.0) {
         fprintf(f, "(%g/%g teeth, module %g mm, %g deg)", cp->teeth_pinion, cp->teeth_wheel,
@@ -46,9 +46,9 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
             p->drag.mode == (int)RATTLE_DRAG_CONSTANT ? "constant" : "model");
     const char *ind = "                    "; /* continuation indent */
     fprintf(f, "  parameters        I_w %.4g kg m^2, k_g %.4g N/m, zeta %.4g, b %.4g um\n",
-            p->inertia_w, p->stiffness, p->zeta, p->half_backlash * 1e6);
-    fprintf(f, "%sr_bp %.3f mm, r_bw %.3f mm, pinion ratio %.6f\n", ind, p->rb_pinion * 1e3,
-            p->rb_wheel * 1e3, p->pinion_ratio);
+            p->inertia_w, p->stiffness, p->zeta, p->b * 1e6);
+    fprintf(f, "%sr_bp %.3f mm, r_bw %.3f mm, pinion ratio %.6f\n", ind, p->rb_p * 1e3,
+            p->rb_w * 1e3, p->ratio);
     fprintf(f, "  mesh              omega_n %.1f rad/s (%.1f Hz), omega_d %.1f rad/s\n", k->omega_n,
             k->omega_n / (2.0 * CALIB_PI), k->omega_d);
     fprintf(f, "%sc_g %.2f N s/m\n", ind, k->c_g);
@@ -57,12 +57,13 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
     fprintf(f, "  Eq. 19            C19 = omega_n g sqrt(2) = %.1f 1/s with the %s g\n", k->c19,
             p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "paper's");
     fprintf(f, "%s(%.1f 1/s with the %s); RMS = k_d C19 sqrt(b)\n", ind,
-            p->rms_model == (int)RATTLE_RMS_EXACT ? k->c19_approx : k->c19_exact,
+            k->omega_n * (p->rms_model == (int)RATTLE_RMS_EXACT ? k->g_approx : k->g_exact) *
+                sqrt(2.0),
             p->rms_model == (int)RATTLE_RMS_EXACT ? "paper's g" : "exact integral");
     fprintf(f, "  operating point   pinion %.2f rad/s (%.0f rpm), wheel %.2f rad/s\n", e.omega_p,
             e.omega_p * 60.0 / (2.0 * CALIB_PI), e.omega_w);
-    fprintf(f, "%sdw_p %.3f rad/s at Omega %.1f rad/s (%.1f Hz)\n", ind,
-            job->op.delta * p->pinion_ratio, e.big_omega, e.big_omega / (2.0 * CALIB_PI));
+    fprintf(f, "%sdw_p %.3f rad/s at Omega %.1f rad/s (%.1f Hz)\n", ind, job->op.delta * p->ratio,
+            e.big_omega, e.big_omega / (2.0 * CALIB_PI));
     if (p->drag.mode == (int)RATTLE_DRAG_CONSTANT) {
         fprintf(f, "  drag              constant T_drag %.4f mN m\n", e.drag.total * 1e3);
     } else {
@@ -154,12 +155,13 @@ void calib_report(FILE *f, const calib_job_t *job)
             "crit r/s^2", "x crit", "class", "RMS m/s^2", "dB");
     for (unsigned i = 0u; i < g->n_pairs; i++) {
         calib_eval_t e;
-        calib_evaluate(&job->si[i], &job->op, &e);
+        calib_evaluate(&job->ref[i], &job->op, &e);
         double ratio = e.crit > 0.0 ? e.pinion_decel / e.crit : 0.0;
-        fprintf(f, "  %-12s %10.1f %10.4f %10.3f %7.1f %13s %10.1f", g->pairs[i].name, e.coef.c19,
-                e.drag.total * 1e3, e.crit, ratio, class_name(e.rattle ? e.klass : 0), e.rms);
+        fprintf(f, "  %-12s %10.1f %10.4f %10.3f %7.1f %13s %10.1f", g->pairs[i].name,
+                job->ref[i].c19, e.drag.total * 1e3, e.crit, ratio,
+                class_name(e.rattle ? e.klass : 0), e.rms);
         if (e.rms > 0.0) {
-            fprintf(f, " %+8.2f\n", 20.0 * log10(e.rms / job->si[i].rms_ref));
+            fprintf(f, " %+8.2f\n", 20.0 * log10(e.rms / job->ref[i].rms_ref));
         } else {
             fprintf(f, " %8s\n", "-");
         }

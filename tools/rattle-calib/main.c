@@ -1,5 +1,6 @@
 /* rattle-calib: design report of every gear pair of a gearbox file, and const calibration
- * emitter. Double precision, host only.
+ * emitter. Host only: the report's figures in double from lib/ref; the image by the library's
+ * rattle_calib_build (fixed point, the path of rattlemon and the ECU build).
  *
  *   rattle-calib [--oil-temp DEGC] [--speed RAD_S] [--delta RAD_S] GEARBOX.ini
  *   rattle-calib --emit-c OUT.c [--symbol NAME] GEARBOX.ini
@@ -112,18 +113,13 @@ int main(int argc, char **argv)
     static calib_job_t job;
     job.conf = &conf;
     rattle_diag_t diag;
-    for (unsigned i = 0u; i < conf.n_pairs; i++) {
+    for (unsigned i = 0u; e == RATTLE_OK && i < conf.n_pairs; i++) {
         e = rattle_conf_to_params(&conf, (uint8_t)i, &job.params[i], &diag);
-        if (e != RATTLE_OK) {
-            fprintf(stderr, "rattle-calib: %s\n",
-                    rattle_conf_diag_str(&conf, &diag, err, sizeof(err)));
-            return 1;
-        }
-        calib_pair_from_params(&job.params[i], &job.si[i]);
+        rattle_ref_gear_from_params(&job.params[i], &job.ref[i]); /* the report's double twin */
     }
-    e = rattle_conf_to_est_config(&conf, &job.est, &diag);
     if (e == RATTLE_OK) {
-        e = rattle_conf_to_oil(&conf, &job.oil, &diag);
+        /* the image: the one coefficient path (rattle_calib_build), as rattlemon and the ECU */
+        e = rattle_conf_to_calib(&conf, &job.image, &diag);
     }
     if (e != RATTLE_OK) {
         fprintf(stderr, "rattle-calib: %s\n", rattle_conf_diag_str(&conf, &diag, err, sizeof(err)));
@@ -133,7 +129,7 @@ int main(int argc, char **argv)
     job.op.delta = isnan(delta) ? conf.idle_delta : delta;
     job.op.order = 2.0 * (double)conf.cylinders / (double)conf.strokes;
     job.op.oil_temp = isnan(temp) ? conf.oil_temp : temp;
-    rattle_ref_oil_from_params(&job.oil, &job.op.oil);
+    rattle_ref_oil_from_params(&job.image.oil, &job.op.oil);
     if (!(job.op.shaft_speed > 0.0 && job.op.shaft_speed <= 2000.0) ||
         !(job.op.delta >= 0.0 && job.op.delta < job.op.shaft_speed) ||
         !(job.op.oil_temp >= -20.0 && job.op.oil_temp <= 120.0)) {
@@ -151,14 +147,13 @@ int main(int argc, char **argv)
         }
         return 0;
     }
-    static rattle_calib_t cal;
-    calib_build(&job, &cal);
+    const rattle_calib_t *cal = &job.image;
     FILE *f = fopen(emit, "w");
     if (f == NULL) {
         fprintf(stderr, "rattle-calib: %s: cannot write: %s\n", emit, strerror(errno));
         return 3;
     }
-    int rc = calib_emit_c(f, &job, &cal, symbol);
+    int rc = calib_emit_c(f, &job, cal, symbol);
     errno = 0;
     bool failed = ferror(f) != 0;
     if (fclose(f) != 0 || rc != 0 || failed) {
@@ -166,7 +161,7 @@ int main(int argc, char **argv)
                 errno != 0 ? strerror(errno) : "write error");
         return 3;
     }
-    printf("rattle-calib: wrote %s (%u gear pairs, CRC-32 0x%08X)\n", emit, (unsigned)cal.n_pairs,
-           (unsigned)cal.crc);
+    printf("rattle-calib: wrote %s (%u gear pairs, CRC-32 0x%08X)\n", emit, (unsigned)cal->n_pairs,
+           (unsigned)cal->crc);
     return 0;
 }

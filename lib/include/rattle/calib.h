@@ -1,6 +1,7 @@
 /* rattle calibration image: a const, CRC-32-protected set of every gear pair's coefficients, the
- * oil and the estimator configuration, as emitted by the host tool `rattle-calib` (double
- * precision) and verified on target before use.
+ * oil and the estimator configuration, built by rattle_calib_build() (the one coefficient path:
+ * fixed point, the same on the host and the target), emitted as C by the host tool
+ * `rattle-calib` and verified on target before use.
  *
  * The CRC is CRC-32/ISO-HDLC (the zlib/Ethernet CRC: reflected polynomial 0xEDB88320, init and
  * xorout 0xFFFFFFFF; check value of "123456789" = 0xCBF43926) over a defined serialization,
@@ -56,6 +57,17 @@ rattle_err_t rattle_calib_verify(const rattle_calib_t *calib, rattle_diag_t *dia
 /* Set magic, version and crc of a calibration being built (host tool or on-target init).
  * Returns RATTLE_ERR_NULL or RATTLE_ERR_CAPACITY (n_pairs 0 or > 8), else RATTLE_OK. */
 rattle_err_t rattle_calib_seal(rattle_calib_t *calib);
+
+/* Build the sealed calibration image of a gearbox from its parameters: est and oil copied,
+ * every pair's coefficients by rattle_gear_coef_init(), sealed (rattle_calib_seal) and checked
+ * as the target checks it (rattle_calib_verify). The one path from the gearbox description to
+ * the coefficients: rattlemon, the ECU image generation and rattle-calib all call it.
+ * n_pairs 1 .. RATTLE_CALIB_MAX_PAIRS parameter sets in params[]. Returns RATTLE_OK;
+ * RATTLE_ERR_NULL; RATTLE_ERR_CAPACITY (RATTLE_FIELD_PAIR_COUNT); or the first failing field
+ * in *diag (may be NULL; diag->index = the pair). On error *out is zeroed (it never verifies). */
+rattle_err_t rattle_calib_build(const rattle_est_config_t *est, const rattle_oil_params_t *oil,
+                                const rattle_gear_params_t *params, uint8_t n_pairs,
+                                rattle_calib_t *out, rattle_diag_t *diag);
 
 #ifdef __cplusplus
 }

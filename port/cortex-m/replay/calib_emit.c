@@ -4,15 +4,7 @@
 #include <inttypes.h>
 #include <string.h>
 
-#include "rattle/gear.h"
 #include "rattle_conf/gearbox.h"
-
-static int fail(const char *what, const rattle_diag_t *d)
-{
-    fprintf(stderr, "calib: %s: field %s, %s, pair %u\n", what, rattle_field_str(d->field),
-            rattle_err_str(d->why), (unsigned)d->index);
-    return -1;
-}
 
 int calib_from_ini(const char *ini_path, rattle_calib_t *calib)
 {
@@ -24,28 +16,9 @@ int calib_from_ini(const char *ini_path, rattle_calib_t *calib)
         fprintf(stderr, "calib: %s\n", err);
         return -1;
     }
-    if (conf.n_pairs == 0u || conf.n_pairs > RATTLE_CALIB_MAX_PAIRS) {
-        fprintf(stderr, "calib: %s: %u pairs\n", ini_path, conf.n_pairs);
-        return -1;
-    }
-    calib->n_pairs = (uint8_t)conf.n_pairs;
-    if (rattle_conf_to_est_config(&conf, &calib->est, &d) != RATTLE_OK) {
-        return fail("estimator", &d);
-    }
-    if (rattle_conf_to_oil(&conf, &calib->oil, &d) != RATTLE_OK) {
-        return fail("oil", &d);
-    }
-    for (uint8_t p = 0; p < calib->n_pairs; p++) {
-        rattle_gear_params_t gp;
-        if (rattle_conf_to_params(&conf, p, &gp, &d) != RATTLE_OK) {
-            return fail("pair parameters", &d);
-        }
-        if (rattle_gear_coef_init(&gp, &calib->pair[p], &d) != RATTLE_OK) {
-            return fail("pair coefficients", &d);
-        }
-    }
-    if (rattle_calib_seal(calib) != RATTLE_OK) {
-        fprintf(stderr, "calib: seal failed\n");
+    /* the one coefficient path (rattlemon and rattle-calib build their image with it too) */
+    if (rattle_conf_to_calib(&conf, calib, &d) != RATTLE_OK) {
+        fprintf(stderr, "calib: %s\n", rattle_conf_diag_str(&conf, &d, err, sizeof err));
         return -1;
     }
     return 0;

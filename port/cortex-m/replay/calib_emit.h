@@ -1,5 +1,6 @@
-/* Host side of the calibration: build a sealed rattle_calib_t from a gearbox INI file (through
- * lib/conf and the fixed-point coefficient init of lib), and write it as a C initializer. */
+/* Host side of the calibration: build a sealed rattle_calib_t from a gearbox INI file (lib/conf's
+ * rattle_conf_to_calib, i.e. rattle_calib_build: the path rattlemon and rattle-calib use), and
+ * write it as a C initializer. */
 #ifndef RATTLE_CALIB_EMIT_H
 #define RATTLE_CALIB_EMIT_H
 

@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "rattle/calib.h"
 #include "rattle/error.h"
 #include "rattle/params.h"
 
@@ -132,6 +133,13 @@ rattle_err_t rattle_conf_to_est_config(const rattle_conf_gearbox_t *conf, rattle
 /* Oil as rattle_oil_params_t, checked by rattle_oil_check. */
 rattle_err_t rattle_conf_to_oil(const rattle_conf_gearbox_t *conf, rattle_oil_params_t *out,
                                 rattle_diag_t *diag);
+
+/* The whole gearbox as its sealed calibration image: the three conversions above, then
+ * rattle_calib_build() (the one coefficient path, lib/include/rattle/calib.h). n_pairs above
+ * RATTLE_CALIB_MAX_PAIRS gives RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY. Errors as the
+ * conversions (describe them with rattle_conf_diag_str); *out is zeroed on error. */
+rattle_err_t rattle_conf_to_calib(const rattle_conf_gearbox_t *conf, rattle_calib_t *out,
+                                  rattle_diag_t *diag);
 
 /* Describe a diagnostic from the conversions: "path:line: [section] key: reason (RATTLE_ERR_..)".
  * Returns buf. */

@@ -1,5 +1,7 @@
 /* Double-precision reference of rattle/gear.h: gear-pair coefficients in SI. Host only. Also
- * builds the fixed-point rattle_gear_coef_t from double arithmetic (the `rattle-calib` path). */
+ * rounds the double coefficients to the formats of rattle_gear_coef_t (the reference the
+ * fixed-point rattle_gear_coef_init is tested against). rattle-calib's design report is built on
+ * these functions. */
 #ifndef RATTLE_REF_GEAR_H
 #define RATTLE_REF_GEAR_H
 
@@ -48,8 +50,14 @@ double rattle_ref_base_radius(double teeth, double module_m, double alpha_rad);
 /* Integer parameters to SI and the coefficients (no range check). */
 void rattle_ref_gear_from_params(const rattle_gear_params_t *p, rattle_ref_gear_t *out);
 
-/* The fixed-point coefficient struct computed in double and rounded to its formats (what
- * `rattle-calib` emits); no range check (call rattle_gear_check first). */
+/* Recompute the derived coefficients (omega_n .. crit_per_torque) of g from its SI parameters
+ * (inertia_w, stiffness, zeta, rb_p, rb_w, rms_model), e.g. after scaling one of them. */
+void rattle_ref_gear_derive(rattle_ref_gear_t *g);
+
+/* The fixed-point coefficient struct computed in double and rounded to its formats (g of the
+ * exact model for rms_model EXACT or impact_model REBOUND, as the library chooses it); the
+ * parameter fields as rattle_gear_coef_init copies them. p must pass rattle_gear_check (else
+ * the parameter fields are 0). */
 void rattle_ref_gear_to_coef(const rattle_gear_params_t *p, rattle_gear_coef_t *coef);
 
 #ifdef __cplusplus

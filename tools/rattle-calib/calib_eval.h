@@ -1,25 +1,12 @@
-/* Double-precision design model of one gear pair at an operating point: coefficients, drag,
- * Eq. 8 threshold, impact speed and RMS, and the sensitivities d ln RMS / d ln p. */
-#ifndef RATTLE_CALIB_MODEL_H
-#define RATTLE_CALIB_MODEL_H
+/* rattle-calib's design figures of one gear pair at an operating point, in double, built on the
+ * library's double reference (lib/ref) alone: coefficients (rattle_ref_gear_t), drag
+ * (rattle_ref_drag_torque), the Eq. 8 threshold and the impact of each model
+ * (rattle_ref_impact_eval, rattle_ref_rebound_eval), and the sensitivities d ln RMS / d ln p. */
+#ifndef RATTLE_CALIB_EVAL_H
+#define RATTLE_CALIB_EVAL_H
 
-#include "rattle/params.h"
 #include "rattle_ref/ref_drag.h"
-
-/* SI parameters of a pair (as the library will see them: from the integer params). */
-typedef struct calib_pair_si {
-    double inertia_w;     /* kg m^2 */
-    double stiffness;     /* N/m */
-    double zeta;          /* 1 */
-    double half_backlash; /* m */
-    double rb_pinion;     /* m */
-    double rb_wheel;      /* m */
-    double pinion_ratio;  /* 1 */
-    double rms_ref;       /* m/s^2 */
-    int impact_model;     /* rattle_impact_model_t */
-    int rms_model;        /* rattle_rms_model_t */
-    rattle_ref_drag_t drag;
-} calib_pair_si_t;
+#include "rattle_ref/ref_gear.h"
 
 /* Operating point. */
 typedef struct calib_op {
@@ -30,20 +17,7 @@ typedef struct calib_op {
     rattle_ref_oil_t oil;
 } calib_op_t;
 
-typedef struct calib_coef {
-    double omega_n;    /* rad/s */
-    double omega_d;    /* rad/s */
-    double c_g;        /* N s/m */
-    double g_approx;   /* paper's g(zeta) */
-    double g_exact;    /* exact first-half-period RMS factor */
-    double g;          /* of rms_model */
-    double c19;        /* omega_n g sqrt 2, 1/s */
-    double c19_approx; /* with g_approx */
-    double c19_exact;  /* with g_exact */
-} calib_coef_t;
-
 typedef struct calib_eval {
-    calib_coef_t coef;
     double omega_p;   /* pinion speed, rad/s */
     double omega_w;   /* wheel speed, rad/s */
     double big_omega; /* excitation frequency, rad/s */
@@ -61,15 +35,12 @@ typedef struct calib_eval {
     double rms_kinematic; /* v_d_kinematic omega_n g, m/s^2 */
     double rms_rebound;   /* v_d_rebound omega_n g_exact W, m/s^2 (the accurate model) */
     double v_d;           /* of impact_model */
-    double rms;           /* v_d omega_n g, m/s^2 */
-    int ok;               /* 1 if the kinematic solve converged */
+    double rms;           /* of impact_model, m/s^2 */
+    int ok;               /* 1 if the kinematic and paper solves converged */
 } calib_eval_t;
 
-void calib_pair_from_params(const rattle_gear_params_t *p, calib_pair_si_t *out);
-double calib_g_approx(double zeta);
-double calib_g_exact(double zeta);
-void calib_coef(const calib_pair_si_t *p, calib_coef_t *out);
-void calib_evaluate(const calib_pair_si_t *p, const calib_op_t *op, calib_eval_t *out);
+/* The figures of pair g (lib/ref coefficients) at op. */
+void calib_evaluate(const rattle_ref_gear_t *g, const calib_op_t *op, calib_eval_t *out);
 
 /* Parameters of the sensitivity table. */
 typedef enum calib_sens_param {
@@ -91,8 +62,9 @@ typedef struct calib_sens {
     double kinematic; /* central difference through the exact kinematics */
 } calib_sens_t;
 
-/* d ln RMS / d ln p by central differences of +-rel (e.g. 1e-3). */
-void calib_sensitivities(const calib_pair_si_t *p, const calib_op_t *op, double rel,
+/* d ln RMS / d ln p by central differences of +-rel (e.g. 1e-3); the coefficients of each
+ * scaled pair are re-derived by rattle_ref_gear_derive. */
+void calib_sensitivities(const rattle_ref_gear_t *g, const calib_op_t *op, double rel,
                          calib_sens_t out[CALIB_S_COUNT]);
 
 #endif

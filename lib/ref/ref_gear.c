@@ -47,17 +47,17 @@ double rattle_ref_base_radius(double teeth, double module_m, double alpha_rad)
     return module_m * teeth * cos(alpha_rad) / 2.0;
 }
 
-void rattle_ref_gear_derive(rattle_ref_gear_t *o)
+void rattle_ref_gear_derive(rattle_ref_gear_t *g)
 {
-    o->omega_n = o->rb_w * sqrt(o->stiffness / o->inertia_w);
-    o->omega_d = o->omega_n * sqrt(1.0 - o->zeta * o->zeta);
-    o->c_g = 2.0 * o->zeta * sqrt(o->stiffness * o->inertia_w) / o->rb_w;
-    o->g_approx = rattle_ref_g_approx(o->zeta);
-    o->g_exact = rattle_ref_g_exact(o->zeta);
-    o->g = (o->rms_model == RATTLE_RMS_EXACT) ? o->g_exact : o->g_approx;
-    o->c19 = o->omega_n * o->g * sqrt(2.0);
-    o->aw_per_torque = o->rb_w / o->inertia_w;
-    o->crit_per_torque = o->rb_w / (o->rb_p * o->inertia_w);
+    g->omega_n = g->rb_w * sqrt(g->stiffness / g->inertia_w);
+    g->omega_d = g->omega_n * sqrt(1.0 - g->zeta * g->zeta);
+    g->c_g = 2.0 * g->zeta * sqrt(g->stiffness * g->inertia_w) / g->rb_w;
+    g->g_approx = rattle_ref_g_approx(g->zeta);
+    g->g_exact = rattle_ref_g_exact(g->zeta);
+    g->g = (g->rms_model == RATTLE_RMS_EXACT) ? g->g_exact : g->g_approx;
+    g->c19 = g->omega_n * g->g * sqrt(2.0);
+    g->aw_per_torque = g->rb_w / g->inertia_w;
+    g->crit_per_torque = g->rb_w / (g->rb_p * g->inertia_w);
 }
 
 void rattle_ref_gear_from_params(const rattle_gear_params_t *p, rattle_ref_gear_t *o)

@@ -12,9 +12,8 @@
 /* Everything the report and the emitter need, converted once. */
 typedef struct calib_job {
     const rattle_conf_gearbox_t *conf;
-    rattle_calib_t image;                               /* rattle_conf_to_calib(conf): sealed */
-    rattle_gear_params_t params[RATTLE_CONF_MAX_PAIRS]; /* of each pair (conf_to_params) */
-    rattle_ref_gear_t ref[RATTLE_CONF_MAX_PAIRS];       /* lib/ref double twin of each pair */
+    rattle_calib_t image;                         /* rattle_conf_to_calib(conf): sealed */
+    rattle_ref_gear_t ref[RATTLE_CONF_MAX_PAIRS]; /* lib/ref double twin of each pair */
     calib_op_t op; /* operating point of the report (INI values or command-line overrides) */
 } calib_job_t;
 

@@ -114,8 +114,11 @@ int main(int argc, char **argv)
     job.conf = &conf;
     rattle_diag_t diag;
     for (unsigned i = 0u; e == RATTLE_OK && i < conf.n_pairs; i++) {
-        e = rattle_conf_to_params(&conf, (uint8_t)i, &job.params[i], &diag);
-        rattle_ref_gear_from_params(&job.params[i], &job.ref[i]); /* the report's double twin */
+        rattle_gear_params_t p;
+        e = rattle_conf_to_params(&conf, (uint8_t)i, &p, &diag);
+        if (e == RATTLE_OK) {
+            rattle_ref_gear_from_params(&p, &job.ref[i]); /* the report's double twin */
+        }
     }
     if (e == RATTLE_OK) {
         /* the image: the one coefficient path (rattle_calib_build), as rattlemon and the ECU */

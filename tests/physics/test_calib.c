@@ -260,6 +260,8 @@ static void test_build(void **state)
     assert_int_equal(d.field, RATTLE_FIELD_ZETA);
     assert_int_equal(d.index, 1u);
     assert_int_equal(rattle_calib_verify(&k, NULL), RATTLE_ERR_VERSION);
+    assert_int_equal(rattle_calib_build(&want.est, &want.oil, p, 2u, &k, NULL),
+                     RATTLE_ERR_BELOW_MIN);
     table1_params(&p[1]);
     /* the estimator and (for a model-drag pair) the oil are checked as on the target */
     rattle_est_config_t est = want.est;

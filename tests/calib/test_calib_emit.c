@@ -292,7 +292,7 @@ static void compare(const char *what, unsigned i, const rattle_gear_coef_t *h,
         double e = fabs((double)l[k][0] - (double)l[k][1]);
         o->lsb = e > o->lsb ? e : o->lsb;
         if (e > 2.0) {
-            fail_msg("%s pair %u log2 %d: fixed %d vs double %d", what, i, l[k][1], l[k][0]);
+            fail_msg("%s pair %u log2 %d: fixed %d vs double %d", what, i, k, l[k][1], l[k][0]);
         }
     }
 }

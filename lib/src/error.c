@@ -124,6 +124,14 @@ const char *rattle_field_str(rattle_field_t field)
         return "avg_periods";
     case RATTLE_FIELD_SETTLE:
         return "settle_periods";
+    case RATTLE_FIELD_EDGE_CLOCK:
+        return "edge_clock";
+    case RATTLE_FIELD_EDGE_TEETH:
+        return "edge_teeth";
+    case RATTLE_FIELD_EDGE_GAP:
+        return "edge_gap";
+    case RATTLE_FIELD_EDGE_LEARN:
+        return "edge_learn";
     case RATTLE_FIELD_PAIR_COUNT:
         return "pairs";
     case RATTLE_FIELD_CALIBRATION:

@@ -75,6 +75,11 @@ typedef enum rattle_field {
     RATTLE_FIELD_SPEED_STEP = 101,
     RATTLE_FIELD_AVERAGING = 102,
     RATTLE_FIELD_SETTLE = 103,
+    /* edge input (rattle/edge.h) */
+    RATTLE_FIELD_EDGE_CLOCK = 104,
+    RATTLE_FIELD_EDGE_TEETH = 105,
+    RATTLE_FIELD_EDGE_GAP = 106,
+    RATTLE_FIELD_EDGE_LEARN = 107,
     /* monitor */
     RATTLE_FIELD_PAIR_COUNT = 128,
     RATTLE_FIELD_CALIBRATION = 129,

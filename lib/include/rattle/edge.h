@@ -1,0 +1,218 @@
+/* rattle edge input: mean speed omega_m and the firing-order amplitude delta_omega from the
+ * timestamps of the edges of a toothed wheel (a timer-capture channel), as a transmission ECU
+ * measures speed. docs/tooth-wheel.md gives the method, the derivation and the figures.
+ *
+ * Per edge (the hot path, rattle_edge_push()): the interval to the previous edge is checked
+ * (duplicate, backwards, timer stopped, too fast / too slow, an extra edge, a lost edge, the
+ * reference gap where it belongs) and the edge time is stored at its angle position in a block of
+ * two revolutions (the missing teeth of the gap are interpolated). Per block (two revolutions =
+ * whole engine cycles for 2- and 4-strokes): the time-domain Fourier coefficient of omega(t) at the
+ * firing order over the block, computed exactly from the edge times in the angle domain
+ *   (1/T) integral omega(t) e^{-i Omega t} dt = (1/T) integral e^{-i Omega t(theta)} dtheta,
+ * by the trapezoid rule on the tooth grid (spectrally accurate, no angle -> time correction left),
+ * omega_m = block angle / block time (the exact time mean). Blocks are averaged into windows with
+ * the same states, quality and output (rattle_est_out_t) as the time-domain estimator.
+ * Tooth pitch errors are learned on line (rattle_edge_learn()).
+ *
+ * Fixed point only, no heap, no static state: the caller owns rattle_edge_t. One writer per
+ * object; distinct objects are independent. */
+#ifndef RATTLE_EDGE_H
+#define RATTLE_EDGE_H
+
+#include <stdint.h>
+
+#include "rattle/error.h"
+#include "rattle/estimator.h"
+#include "rattle/fix.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RATTLE_EDGE_CLOCK_MIN 1000000u  /* lowest timer clock, Hz */
+#define RATTLE_EDGE_CLOCK_MAX 80000000u /* highest timer clock, Hz */
+#define RATTLE_EDGE_TEETH_MIN 8u        /* fewest tooth positions per revolution */
+#define RATTLE_EDGE_TEETH_MAX 200u      /* most tooth positions per revolution */
+#define RATTLE_EDGE_GAP_MAX   2u        /* most missing teeth in the reference gap (60-2) */
+/* Tooth positions per block (two revolutions), most. */
+#define RATTLE_EDGE_BLOCK_MAX (2u * RATTLE_EDGE_TEETH_MAX)
+/* Fewest tooth positions per excitation period (teeth >= 4 n_o). */
+#define RATTLE_EDGE_MIN_TEETH_PER_PERIOD 4u
+/* Fewest timer counts per tooth pitch at speed_max (the interval checks need a resolution). */
+#define RATTLE_EDGE_MIN_COUNTS 32u
+/* Blocks of history behind a block's residual (its third difference), as the estimator. */
+#define RATTLE_EDGE_HIST 4u
+/* Largest block amplitude |Z| / omega_m at which pitch learning runs, Q0.16 (2 %): learning
+ * assumes no firing-order excitation (docs/tooth-wheel.md, why). */
+#define RATTLE_EDGE_LEARN_DW_MAX 1311u
+/* Largest learned correction, pitch Q1.15 (a quarter pitch). */
+#define RATTLE_EDGE_LEARN_MAX 8192
+
+/* Configuration of an edge input. */
+typedef struct rattle_edge_config {
+    uint32_t clock_hz;      /* timer clock, Hz: 1e6 .. 8e7 (RATTLE_FIELD_EDGE_CLOCK) */
+    uint8_t teeth;          /* tooth positions per revolution, missing ones included: 8 .. 200,
+                               and >= 4 n_o (RATTLE_FIELD_EDGE_TEETH) */
+    uint8_t gap;            /* missing teeth in the reference gap: 0 (none), 1, 2; at most
+                               teeth / 8 (RATTLE_FIELD_EDGE_GAP) */
+    uint8_t cylinders;      /* 1 .. 16 (RATTLE_FIELD_CYLINDERS) */
+    uint8_t strokes;        /* 2 or 4; n_o = 2 cylinders / strokes (RATTLE_FIELD_STROKES) */
+    rattle_q16_t speed_min; /* lowest plausible speed, rad/s Q16.16: 1 .. speed_max - 1 LSB
+                               (RATTLE_FIELD_SPEED_MIN) */
+    rattle_q16_t speed_max; /* highest plausible speed, rad/s Q16.16: .. 1000, and a pitch of
+                               >= 32 timer counts at it (RATTLE_FIELD_SPEED_MAX) */
+    uint8_t win_blocks;     /* blocks (2 revolutions each) per output window: 1 .. 16
+                               (RATTLE_FIELD_AVERAGING) */
+    uint8_t settle_blocks;  /* blocks after a (re)start before the first window: 3 .. 16
+                               (RATTLE_FIELD_SETTLE) */
+    uint8_t learn_shift;    /* pitch learning gain 2^-learn_shift per block: 0 (no learning)
+                               or 1 .. 10 (RATTLE_FIELD_EDGE_LEARN) */
+    uint8_t pad;
+} rattle_edge_config_t;
+
+/* Why the last reset happened (rattle_edge_counters_t.last_fault). */
+typedef enum rattle_edge_fault {
+    RATTLE_EDGE_FAULT_NONE = 0,        /* no fault since init */
+    RATTLE_EDGE_FAULT_DUPLICATE = 1,   /* an edge with the previous edge's timestamp */
+    RATTLE_EDGE_FAULT_BACKWARDS = 2,   /* a timestamp before the previous one */
+    RATTLE_EDGE_FAULT_STOPPED = 3,     /* two or more edges with one timestamp: timer stopped */
+    RATTLE_EDGE_FAULT_EXTRA = 4,       /* an interval < 5/8 of the previous: an extra edge */
+    RATTLE_EDGE_FAULT_LOST = 5,        /* an interval > 8/5 of the previous where no gap is due:
+                                          a lost edge (or a gap in the wrong place) */
+    RATTLE_EDGE_FAULT_GAP_MISSING = 6, /* a normal interval where the reference gap is due */
+    RATTLE_EDGE_FAULT_LOW = 7,         /* an interval slower than speed_min */
+    RATTLE_EDGE_FAULT_HIGH = 8,        /* an interval faster than speed_max */
+    RATTLE_EDGE_FAULT_TIMEOUT = 9      /* rattle_edge_idle(): no edge for longer than speed_min
+                                          allows (shaft stopped or sensor lost) */
+} rattle_edge_fault_t;
+
+/* Event counters since init; each saturates at UINT32_MAX. */
+typedef struct rattle_edge_counters {
+    uint32_t edges;        /* edges accepted */
+    uint32_t duplicate;    /* RATTLE_EDGE_FAULT_DUPLICATE */
+    uint32_t backwards;    /* RATTLE_EDGE_FAULT_BACKWARDS */
+    uint32_t stopped;      /* RATTLE_EDGE_FAULT_STOPPED (each further equal timestamp counts) */
+    uint32_t extra;        /* RATTLE_EDGE_FAULT_EXTRA */
+    uint32_t lost;         /* RATTLE_EDGE_FAULT_LOST */
+    uint32_t gap_missing;  /* RATTLE_EDGE_FAULT_GAP_MISSING */
+    uint32_t low;          /* RATTLE_EDGE_FAULT_LOW */
+    uint32_t high;         /* RATTLE_EDGE_FAULT_HIGH */
+    uint32_t timeout;      /* RATTLE_EDGE_FAULT_TIMEOUT */
+    uint32_t resets;       /* restarts of a running tracker by a fault or rattle_edge_reset() */
+    uint32_t syncs;        /* reference gaps found after a (re)start (gap configured) */
+    uint32_t blocks;       /* blocks (2 revolutions) closed */
+    uint32_t outputs;      /* window outputs, valid or refused */
+    uint32_t unexplained;  /* windows refused for a quality below RATTLE_EST_QUALITY_MIN */
+    uint32_t learned;      /* blocks used by the pitch learning */
+    uint32_t learn_frozen; /* blocks not used while learning was on (not steady, excitation) */
+    uint8_t last_fault;    /* rattle_edge_fault_t of the last fault */
+    uint8_t pad[3];
+} rattle_edge_counters_t;
+
+/* Edge input state; caller-allocated, opaque in use (read through rattle_edge_get()). */
+typedef struct rattle_edge {
+    /* configuration, derived at init */
+    uint64_t k_mean;    /* 4 pi f_clk 2^16: block mean rad/s Q16.16 = k_mean / counts */
+    uint64_t k_tooth;   /* 2 pi f_clk 2^16 / teeth: tooth speed Q16.16 = k_tooth / counts */
+    uint32_t dt_min;    /* fewest counts per pitch (speed_max) */
+    uint32_t dt_max;    /* most counts per pitch (speed_min) */
+    uint32_t clock_hz;  /* Hz */
+    uint16_t teeth;     /* tooth positions per revolution */
+    uint16_t block_len; /* tooth positions per block, 2 teeth */
+    uint8_t gap;        /* missing teeth */
+    uint8_t periods;    /* excitation periods per block, 4 cylinders / strokes (1 .. 32) */
+    uint8_t win_blocks;
+    uint8_t settle_blocks;
+    uint8_t learn_shift;
+    uint8_t learn_on; /* rattle_edge_learn(): learning requested */
+    uint8_t state;    /* rattle_est_state_t */
+    uint8_t has_prev; /* prev_ts valid */
+    uint8_t has_dt;   /* prev_dt: 0 unknown, 1 provisional (first interval), 2 confirmed */
+    uint8_t synced;   /* block positions known (gap found, or the first block started) */
+    uint8_t zero_run; /* consecutive equal timestamps (saturating) */
+    uint8_t running;  /* an edge was accepted since the last fault or reset */
+    /* hot path */
+    uint32_t prev_ts;  /* timer count of the last accepted edge */
+    uint32_t prev_dt;  /* counts of the last pitch (a gap interval divided by gap + 1) */
+    uint32_t pitch_ct; /* mean counts per pitch of the last block (learning correction) */
+    uint16_t pos;      /* position of the last accepted edge in the block, 0 .. block_len - 1 */
+    uint16_t pad0;
+    uint32_t blk_t[RATTLE_EDGE_BLOCK_MAX]; /* counts since the block's first edge per position */
+    int16_t corr[RATTLE_EDGE_TEETH_MAX];   /* learned position error per tooth, pitch Q1.15 */
+    /* the last blocks, newest first: raw phasor (a, b), mean, counts */
+    int32_t za[RATTLE_EDGE_HIST + 1u];  /* rad/s Q16.16 */
+    int32_t zb[RATTLE_EDGE_HIST + 1u];  /* rad/s Q16.16 */
+    int32_t zm[RATTLE_EDGE_HIST + 1u];  /* block mean, rad/s Q16.16 */
+    uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
+    /* finalized (ramp-corrected) phasors, newest first */
+    int32_t fa[RATTLE_EDGE_HIST];
+    int32_t fb[RATTLE_EDGE_HIST];
+    uint32_t hist_n; /* blocks closed since the (re)start (saturating) */
+    uint32_t fin_n;  /* finalized blocks since the (re)start (saturating) */
+    /* output window */
+    int64_t win_a;  /* sum of finalized a, rad/s Q16.16 */
+    int64_t win_b;  /* sum of finalized b */
+    uint64_t win_t; /* sum of block counts */
+    int64_t win_r;  /* worst block residual, (rad/s)^2 Q16 */
+    uint32_t win_n; /* blocks in the window */
+    /* published output */
+    rattle_q16_t out_omega;
+    rattle_q16_t out_delta_omega;
+    uint16_t out_quality;
+    uint16_t pad1;
+    rattle_edge_counters_t counters;
+} rattle_edge_t;
+
+/* Check an edge configuration: RATTLE_OK, RATTLE_ERR_NULL, or the first failing field in *diag
+ * (may be NULL) with the field noted at rattle_edge_config_t. */
+rattle_err_t rattle_edge_check(const rattle_edge_config_t *cfg, rattle_diag_t *diag);
+
+/* Check cfg and initialize e (state SETTLING, counters 0, no learned corrections). On error e is
+ * zeroed and every later call returns RATTLE_ERR_STATE. */
+rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
+                              rattle_diag_t *diag);
+
+/* Feed n edge timestamps (free-running 32-bit timer counts at clock_hz, wrapping) in the order
+ * of capture. A bad interval is counted by kind, resets the tracker (state GAP or IMPLAUSIBLE)
+ * and the next good edges start settling again; no output is ever computed across it. Returns
+ * RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
+rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_t *ts, uint32_t n);
+
+/* Tell the input the timer's count now (e.g. from a periodic task): if longer than one pitch at
+ * speed_min (times gap + 1) has passed since the last edge, it is a TIMEOUT fault (state GAP).
+ * Returns RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
+rattle_err_t rattle_edge_idle(rattle_edge_t *e, uint32_t now);
+
+/* Restart settling without a fault; counted in resets. Learned corrections are kept if a gap
+ * is configured (tooth identity from the gap), else dropped. */
+rattle_err_t rattle_edge_reset(rattle_edge_t *e);
+
+/* Request pitch learning (on != 0) or stop it. Learning runs on blocks whose block amplitude is
+ * below RATTLE_EDGE_LEARN_DW_MAX of omega_m and whose mean is steady (an engine without firing
+ * excitation: overrun fuel cut-off, motoring); other blocks are counted in learn_frozen.
+ * RATTLE_ERR_STATE if learning is not configured (learn_shift 0). */
+rattle_err_t rattle_edge_learn(rattle_edge_t *e, uint8_t on);
+
+/* Copy the current output, as rattle_est_get(): RATTLE_OK when out->state == RATTLE_EST_VALID,
+ * RATTLE_ERR_NOT_READY otherwise (values 0, state, counters filled), ERR_NULL, ERR_STATE.
+ * out->counters maps the edge counters: samples = edges, missing = lost + stopped + timeout,
+ * gap_events = lost + stopped + timeout + gap_missing, low, high, step = duplicate + backwards +
+ * extra, resets, outputs, unexplained; out->periods = excitation periods of the closed blocks. */
+rattle_err_t rattle_edge_get(const rattle_edge_t *e, rattle_est_out_t *out);
+
+/* The edge counters (with last_fault). RATTLE_OK, ERR_NULL, ERR_STATE. */
+rattle_err_t rattle_edge_counters(const rattle_edge_t *e, rattle_edge_counters_t *out);
+
+/* Speed over the last accepted pitch, rad/s Q16.16 (0 before the first interval); pitch errors
+ * not corrected. */
+rattle_q16_t rattle_edge_tooth_speed(const rattle_edge_t *e);
+
+/* Learned position error of tooth k (0 .. teeth - 1, counted from the edge after the gap), pitch
+ * Q1.15 (32768 = one pitch); 0 for k out of range or e NULL. */
+int32_t rattle_edge_pitch_error(const rattle_edge_t *e, uint32_t k);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_EDGE_H */

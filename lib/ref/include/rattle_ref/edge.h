@@ -1,0 +1,48 @@
+/* Double-precision twin of the edge input (rattle/edge.h): the same interval checks, block
+ * positions, gap interpolation, phasor, drift correction, residual, windows and pitch learning,
+ * in double with exact trigonometry. Host only; the reference of tests/edge. */
+#ifndef RATTLE_REF_EDGE_H
+#define RATTLE_REF_EDGE_H
+
+#include <stdint.h>
+
+#include "rattle/edge.h"
+#include "rattle/estimator.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Reference edge input state (caller-allocated); times in timer counts, speeds in rad/s. */
+typedef struct rattle_ref_edge {
+    double clock, dt_min, dt_max;
+    unsigned teeth, gap, block_len, periods, win_blocks, settle_blocks, learn_shift;
+    int learn_on, state, has_prev, has_dt, synced, zero_run, running;
+    uint32_t prev_ts;
+    double prev_dt, pitch_ct;
+    unsigned pos;
+    double blk_t[RATTLE_EDGE_BLOCK_MAX];
+    double corr[RATTLE_EDGE_TEETH_MAX]; /* pitch fractions */
+    double za[RATTLE_EDGE_HIST + 1], zb[RATTLE_EDGE_HIST + 1], zm[RATTLE_EDGE_HIST + 1];
+    double zt[RATTLE_EDGE_HIST + 1];
+    double fa[RATTLE_EDGE_HIST], fb[RATTLE_EDGE_HIST];
+    unsigned hist_n, fin_n, win_n;
+    double win_a, win_b, win_t, win_r;
+    double out_omega, out_dw, out_q;
+    rattle_edge_counters_t counters;
+} rattle_ref_edge_t;
+
+/* Initialize from cfg (checked with rattle_edge_check()); 0 on success, -1 if rejected. */
+int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg);
+/* Feed n timestamps (as rattle_edge_push()). */
+void rattle_ref_edge_push(rattle_ref_edge_t *e, const uint32_t *ts, uint32_t n);
+/* Learning on / off (as rattle_edge_learn()). */
+void rattle_ref_edge_learn(rattle_ref_edge_t *e, int on);
+/* Output as rattle_edge_get() (values Q16.16 rounded from the double results); 0 when valid. */
+int rattle_ref_edge_get(const rattle_ref_edge_t *e, rattle_est_out_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* RATTLE_REF_EDGE_H */

@@ -1,0 +1,222 @@
+/* Edge input, per block of two revolutions: the firing-order phasor from the edge times, the
+ * block mean, the drift correction, the residual (quality), the output windows and the pitch
+ * learning. docs/tooth-wheel.md derives each step. */
+#include "edge_internal.h"
+
+#include "estimator_internal.h"
+
+/* round(2^16 / (2 pi)): the drift term (m_next - m_prev) / (2 pi P) */
+#define INV_TWO_PI_Q16 10430
+/* Largest third difference / bend taken into a residual, rad/s Q16.16 (4096 rad/s) */
+#define RESID_CLAMP ((int64_t)1 << 28)
+
+static int64_t edge_abs64(int64_t v)
+{
+    return (v < 0) ? -v : v;
+}
+
+static int64_t edge_clamp(int64_t v, int64_t lim)
+{
+    if (v > lim) {
+        return lim;
+    }
+    return (v < -lim) ? -lim : v;
+}
+
+static int32_t edge_sat32(int64_t v)
+{
+    return (int32_t)edge_clamp(v, (int64_t)INT32_MAX);
+}
+
+/* Learned correction of block position p, counts (corr is pitch Q1.15 of pitch_ct counts). */
+static int64_t edge_corr(const rattle_edge_t *e, uint32_t p)
+{
+    const uint32_t k = (p >= e->teeth) ? (p - e->teeth) : p;
+    return rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
+}
+
+/* Corrected time of position p since the block's first edge, counts (>= 0). */
+static int64_t edge_time(const rattle_edge_t *e, uint32_t p)
+{
+    const int64_t t = (int64_t)e->blk_t[p] - edge_corr(e, p);
+    return (t < 0) ? 0 : t;
+}
+
+/* Shift the raw history by one block and store the new one at index 0. */
+static void edge_push_hist(rattle_edge_t *e, int32_t a, int32_t b, int32_t m, uint32_t t_end)
+{
+    for (uint32_t i = RATTLE_EDGE_HIST; i > 0u; i--) {
+        e->za[i] = e->za[i - 1u];
+        e->zb[i] = e->zb[i - 1u];
+        e->zm[i] = e->zm[i - 1u];
+        e->zt[i] = e->zt[i - 1u];
+    }
+    e->za[0] = a;
+    e->zb[0] = b;
+    e->zm[0] = m;
+    e->zt[0] = t_end;
+    if (e->hist_n != UINT32_MAX) {
+        e->hist_n++;
+    }
+}
+
+/* Drift allowance of the block of t counts: 2 a_max T, rad/s Q16.16. */
+static int64_t edge_allow(const rattle_edge_t *e, uint32_t t)
+{
+    return (int64_t)((2u * (uint64_t)RATTLE_EST_DRIFT_MAX * t) / e->clock_hz);
+}
+
+/* Bend of the block means i, i+1, i+2 beyond the drift allowance of block i, rad/s Q16.16. */
+static int64_t edge_bend(const rattle_edge_t *e, uint32_t i)
+{
+    const int64_t d2 = (int64_t)e->zm[i] - (2 * (int64_t)e->zm[i + 1u]) + (int64_t)e->zm[i + 2u];
+    const int64_t over = edge_abs64(d2) - edge_allow(e, e->zt[i]);
+    return (over > 0) ? edge_clamp(over, RESID_CLAMP) : 0;
+}
+
+/* Residual of the newest finalized block, (rad/s)^2 Q16: n |third difference|^2 / 80 plus the
+ * bend of the means beyond the drift allowance squared (as the estimator). */
+static int64_t edge_residual(const rattle_edge_t *e)
+{
+    const int64_t da = edge_clamp((int64_t)e->fa[0] - (3 * (int64_t)e->fa[1]) +
+                                      (3 * (int64_t)e->fa[2]) - (int64_t)e->fa[3],
+                                  RESID_CLAMP);
+    const int64_t db = edge_clamp((int64_t)e->fb[0] - (3 * (int64_t)e->fb[1]) +
+                                      (3 * (int64_t)e->fb[2]) - (int64_t)e->fb[3],
+                                  RESID_CLAMP);
+    const int64_t d3 = ((da * da) >> 16) + ((db * db) >> 16);
+    const int64_t bend = edge_bend(e, 1u);
+    return ((d3 * (int64_t)e->block_len) / 80) + ((bend * bend) >> 16);
+}
+
+/* Publish the window. */
+static void edge_publish(rattle_edge_t *e)
+{
+    const int64_t n = (int64_t)e->win_n;
+    const int64_t a = e->win_a / n;
+    const int64_t b = e->win_b / n;
+    const uint32_t dw = rattle_isqrt64((uint64_t)((a * a) + (b * b)));
+    const uint64_t wm = ((uint64_t)e->win_n * e->k_mean) / e->win_t;
+    const uint64_t p = (((uint64_t)dw * dw) >> 16) / 2u;
+    const uint64_t r = (uint64_t)e->win_r;
+    uint64_t q = 0u;
+    if ((p + r) > 0u) {
+        q = (p << 16) / (p + r);
+    }
+    e->out_quality = (q > 65535u) ? 65535u : (uint16_t)q;
+    rattle_edge_count(&e->counters.outputs);
+    if (e->out_quality >= RATTLE_EST_QUALITY_MIN) {
+        e->state = (uint8_t)RATTLE_EST_VALID;
+        e->out_omega = (wm > (uint64_t)INT32_MAX) ? INT32_MAX : (rattle_q16_t)wm;
+        e->out_delta_omega = (rattle_q16_t)dw;
+    } else {
+        rattle_edge_count(&e->counters.unexplained);
+        e->state = (uint8_t)RATTLE_EST_UNEXPLAINED;
+        e->out_omega = 0;
+        e->out_delta_omega = 0;
+    }
+    e->win_a = 0;
+    e->win_b = 0;
+    e->win_t = 0u;
+    e->win_r = 0;
+    e->win_n = 0u;
+}
+
+/* Finalize the previous block (index 1) with the drift correction from its neighbours' means
+ * and take it into the window. */
+static void edge_finalize(rattle_edge_t *e)
+{
+    for (uint32_t i = RATTLE_EDGE_HIST - 1u; i > 0u; i--) {
+        e->fa[i] = e->fa[i - 1u];
+        e->fb[i] = e->fb[i - 1u];
+    }
+    /* a ramp a t of the mean adds 2 i a / Omega to Z = a - i b over whole periods:
+     * b += (m_next - m_prev) / (2 pi P) */
+    const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
+    const int64_t ramp = rattle_rshift_round((dm * INV_TWO_PI_Q16) / (int64_t)e->periods, 16u);
+    e->fa[0] = e->za[1];
+    e->fb[0] = edge_sat32((int64_t)e->zb[1] + ramp);
+    if (e->fin_n != UINT32_MAX) {
+        e->fin_n++;
+    }
+    if (e->fin_n <= e->settle_blocks) {
+        return;
+    }
+    const int64_t r = edge_residual(e);
+    e->win_a += e->fa[0];
+    e->win_b += e->fb[0];
+    e->win_t += e->zt[1];
+    e->win_r = (r > e->win_r) ? r : e->win_r;
+    e->win_n++;
+    if (e->win_n >= e->win_blocks) {
+        edge_publish(e);
+    }
+}
+
+/* Deviation of position p from the parabola through positions 0, N, 2 N, pitch Q1.15. */
+static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t t_end)
+{
+    const int64_t n = (int64_t)e->teeth;
+    const int64_t x = (int64_t)p;
+    /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
+    const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
+    const int64_t q = num / (2 * n * n);
+    const int64_t d = edge_time(e, p) - q;
+    return (d * 32768) / (int64_t)e->pitch_ct;
+}
+
+/* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen. */
+static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
+{
+    const int64_t z2 = ((int64_t)e->za[0] * e->za[0]) + ((int64_t)e->zb[0] * e->zb[0]);
+    const int64_t lim = ((int64_t)e->zm[0] * RATTLE_EDGE_LEARN_DW_MAX) >> 16;
+    const int64_t d2 = (int64_t)e->zm[0] - (2 * (int64_t)e->zm[1]) + (int64_t)e->zm[2];
+    if ((e->hist_n < 3u) || (z2 > (lim * lim)) || (edge_abs64(d2) > edge_allow(e, t_end))) {
+        rattle_edge_count(&e->counters.learn_frozen);
+        return;
+    }
+    const int64_t t_n = edge_time(e, e->teeth);
+    const uint32_t present = (uint32_t)e->teeth - e->gap;
+    const int64_t d0 = edge_dev(e, 0u, t_n, (int64_t)t_end);
+    for (uint32_t k = 1u; k < present; k++) {
+        const int64_t dev = ((edge_dev(e, k, t_n, (int64_t)t_end) +
+                              edge_dev(e, k + e->teeth, t_n, (int64_t)t_end)) /
+                             2) -
+                            d0;
+        const int64_t c = (int64_t)e->corr[k] + rattle_rshift_round(dev, e->learn_shift);
+        e->corr[k] = (int16_t)edge_clamp(c, RATTLE_EDGE_LEARN_MAX);
+    }
+    rattle_edge_count(&e->counters.learned);
+}
+
+void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
+{
+    const uint32_t n = e->block_len;
+    if (e->pitch_ct == 0u) {
+        e->pitch_ct = t_end / n;
+    }
+    /* angle of position p: counts x k >> 12, 2^32 per excitation period */
+    const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
+    int64_t sc = 0;
+    int64_t ss = 0;
+    for (uint32_t p = 0u; p < n; p++) {
+        const uint32_t phi = (uint32_t)(((uint64_t)edge_time(e, p) * k) >> RATTLE_EDGE_K_FRAC);
+        const uint32_t bin = phi >> RATTLE_EST_TABLE_SHIFT;
+        sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+        ss += rattle_est_table_sin(bin);
+    }
+    const int64_t m = (int64_t)(e->k_mean / t_end);
+    /* Z = (2 / n) sum e^{-i phi} x m: a = 2 m sum cos / (n 32767), b = 2 m sum sin / (n 32767) */
+    const int64_t den = (int64_t)n * 32767;
+    const int32_t a = edge_sat32(((2 * m * sc) + (den / 2)) / den);
+    const int32_t b = edge_sat32(((2 * m * ss) + (den / 2)) / den);
+    edge_push_hist(e, a, b, edge_sat32(m), t_end);
+    rattle_edge_count(&e->counters.blocks);
+    if ((e->learn_on != 0u) && (e->learn_shift != 0u)) {
+        edge_learn_block(e, t_end);
+    }
+    e->pitch_ct = t_end / n;
+    if (e->hist_n >= 3u) {
+        edge_finalize(e);
+    }
+}

@@ -1,0 +1,213 @@
+/* Edge input hot path: per timestamp, the interval checks and the position bookkeeping. */
+#include "edge_internal.h"
+
+#include <stddef.h>
+
+/* Intervals are compared with the last pitch p: "about k pitches" is [5/8, 8/5] k p. */
+#define BAND_LO 5u
+#define BAND_HI 8u
+
+typedef enum edge_class {
+    EDGE_NORMAL = 0, /* one pitch */
+    EDGE_GAP = 1,    /* the reference gap (gap + 1 pitches) */
+    EDGE_SKIP = 2,   /* accepted, not classified (first interval, or waiting for the gap) */
+    EDGE_BAD = 3     /* a fault was recorded */
+} edge_class_t;
+
+static edge_class_t edge_fault(rattle_edge_t *e, rattle_edge_fault_t fault, uint32_t *counter)
+{
+    rattle_edge_count(counter);
+    e->counters.last_fault = (uint8_t)fault;
+    if (e->running != 0u) {
+        rattle_edge_count(&e->counters.resets);
+    }
+    rattle_edge_restart(e);
+    const int gap_like =
+        (fault == RATTLE_EDGE_FAULT_LOST) || (fault == RATTLE_EDGE_FAULT_STOPPED) ||
+        (fault == RATTLE_EDGE_FAULT_TIMEOUT) || (fault == RATTLE_EDGE_FAULT_GAP_MISSING);
+    e->state = (uint8_t)(gap_like ? RATTLE_EST_GAP : RATTLE_EST_IMPLAUSIBLE);
+    return EDGE_BAD;
+}
+
+/* dt within [5/8, 8/5] of k pitches p. */
+static int edge_about(uint32_t dt, uint32_t p, uint32_t k)
+{
+    const uint64_t kp = (uint64_t)p * k;
+    return (((uint64_t)dt * BAND_HI) >= (kp * BAND_LO)) &&
+           (((uint64_t)dt * BAND_LO) <= (kp * BAND_HI));
+}
+
+/* The reference gap is due after this edge position. */
+static int edge_gap_due(const rattle_edge_t *e)
+{
+    const uint32_t tooth = (e->pos >= e->teeth) ? ((uint32_t)e->pos - e->teeth) : e->pos;
+    return (e->gap != 0u) && (e->synced != 0u) && ((tooth + e->gap + 1u) == e->teeth);
+}
+
+/* Classify an interval against the confirmed pitch prev_dt. */
+static edge_class_t edge_classify(rattle_edge_t *e, uint32_t dt)
+{
+    const uint32_t p = e->prev_dt;
+    const uint32_t steps = (uint32_t)e->gap + 1u;
+    if (edge_gap_due(e)) {
+        if (edge_about(dt, p, steps)) {
+            return EDGE_GAP;
+        }
+        if (edge_about(dt, p, 1u)) {
+            return edge_fault(e, RATTLE_EDGE_FAULT_GAP_MISSING, &e->counters.gap_missing);
+        }
+    } else if (edge_about(dt, p, 1u)) {
+        return EDGE_NORMAL;
+    } else if ((e->gap != 0u) && (e->synced == 0u) && edge_about(dt, p, steps)) {
+        return EDGE_GAP;
+    } else {
+        /* neither one pitch nor a gap that is due: below */
+    }
+    if (((uint64_t)dt * BAND_HI) < ((uint64_t)p * BAND_LO)) {
+        return edge_fault(e, RATTLE_EDGE_FAULT_EXTRA, &e->counters.extra);
+    }
+    return edge_fault(e, RATTLE_EDGE_FAULT_LOST, &e->counters.lost);
+}
+
+/* Store an accepted interval at its positions; missing teeth of a gap on the parabola through
+ * the previous pitch, this edge and the one before it. */
+static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps, uint32_t p_prev)
+{
+    const uint32_t base = e->blk_t[e->pos];
+    /* t(x) = base + b x + c x^2 through x = -1 (base - p_prev) and x = steps (base + dt):
+     * c = (dt - steps p_prev) / (steps (steps + 1)), b = p_prev + c */
+    const int64_t den = (int64_t)steps * (int64_t)(steps + 1u);
+    const int64_t c2 = (int64_t)dt - ((int64_t)steps * (int64_t)p_prev);
+    for (uint32_t j = 1u; j < steps; j++) {
+        const int64_t x = (int64_t)j;
+        const int64_t tj = ((int64_t)p_prev * x) + ((c2 * ((x * x) + x)) / den);
+        e->blk_t[e->pos + j] = base + (uint32_t)tj;
+    }
+    const uint32_t next = (uint32_t)e->pos + steps;
+    if (next >= e->block_len) {
+        rattle_edge_block_end(e, base + dt);
+        e->blk_t[0] = 0u;
+        e->pos = 0u;
+    } else {
+        e->blk_t[next] = base + dt;
+        e->pos = (uint16_t)next;
+    }
+}
+
+/* Accept the interval dt of class c ending at ts. */
+static void edge_accept(rattle_edge_t *e, uint32_t ts, uint32_t dt, edge_class_t c)
+{
+    const uint32_t steps = (c == EDGE_GAP) ? ((uint32_t)e->gap + 1u) : 1u;
+    const uint32_t pitch = (steps == 1u) ? dt : (dt / steps);
+    rattle_edge_count(&e->counters.edges);
+    e->running = 1u;
+    if ((e->synced != 0u) && (c != EDGE_SKIP)) {
+        edge_store(e, dt, steps, e->prev_dt);
+    } else if ((c == EDGE_GAP) || ((e->gap == 0u) && (e->has_dt == 2u))) {
+        /* the first block starts at this edge: after the gap, or at any confirmed edge */
+        e->synced = 1u;
+        e->pos = 0u;
+        e->blk_t[0] = 0u;
+        if (c == EDGE_GAP) {
+            rattle_edge_count(&e->counters.syncs);
+        }
+    } else {
+        /* waiting for the gap */
+    }
+    e->prev_ts = ts;
+    e->prev_dt = pitch;
+}
+
+/* One timestamp. */
+static void edge_one(rattle_edge_t *e, uint32_t ts)
+{
+    if (e->has_prev == 0u) {
+        e->has_prev = 1u;
+        e->prev_ts = ts;
+        rattle_edge_count(&e->counters.edges);
+        return;
+    }
+    const uint32_t dt = ts - e->prev_ts;
+    if (dt == 0u) {
+        if (e->zero_run != 0u) {
+            (void)edge_fault(e, RATTLE_EDGE_FAULT_STOPPED, &e->counters.stopped);
+        } else {
+            e->zero_run = 1u;
+            (void)edge_fault(e, RATTLE_EDGE_FAULT_DUPLICATE, &e->counters.duplicate);
+        }
+        return;
+    }
+    e->zero_run = 0u;
+    const uint32_t steps_max = (uint32_t)e->gap + 1u;
+    if (dt > 0x7FFFFFFFu) {
+        (void)edge_fault(e, RATTLE_EDGE_FAULT_BACKWARDS, &e->counters.backwards);
+    } else if (dt > (e->dt_max * steps_max)) {
+        (void)edge_fault(e, RATTLE_EDGE_FAULT_LOW, &e->counters.low);
+    } else if (e->has_dt != 2u) {
+        /* no confirmed pitch yet: take this interval as the pitch (confirmed when the next one
+         * is about the same), no fault can be judged */
+        const int same = (e->has_dt == 1u) && edge_about(dt, e->prev_dt, 1u);
+        e->has_dt = same ? 2u : 1u;
+        if (dt < e->dt_min) {
+            (void)edge_fault(e, RATTLE_EDGE_FAULT_HIGH, &e->counters.high);
+        } else {
+            edge_accept(e, ts, dt, EDGE_SKIP);
+        }
+        return;
+    } else {
+        const edge_class_t c = edge_classify(e, dt);
+        if (c == EDGE_BAD) {
+            /* an extra edge is dropped (the next interval is measured from the last good edge);
+             * after any other fault this edge is the new reference */
+            if (e->counters.last_fault != (uint8_t)RATTLE_EDGE_FAULT_EXTRA) {
+                e->prev_ts = ts;
+            }
+            return;
+        }
+        const uint32_t steps = (c == EDGE_GAP) ? steps_max : 1u;
+        if (dt < (e->dt_min * steps)) {
+            (void)edge_fault(e, RATTLE_EDGE_FAULT_HIGH, &e->counters.high);
+        } else if (dt > (e->dt_max * steps)) {
+            (void)edge_fault(e, RATTLE_EDGE_FAULT_LOW, &e->counters.low);
+        } else {
+            edge_accept(e, ts, dt, c);
+            return;
+        }
+    }
+    /* backwards, low or high: this edge is the new reference, the pitch is unknown */
+    e->prev_ts = ts;
+    e->has_dt = 0u;
+}
+
+rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_t *ts, uint32_t n)
+{
+    if ((e == NULL) || ((ts == NULL) && (n > 0u))) {
+        return RATTLE_ERR_NULL;
+    }
+    if (e->block_len == 0u) {
+        return RATTLE_ERR_STATE;
+    }
+    for (uint32_t i = 0u; i < n; i++) {
+        edge_one(e, ts[i]);
+    }
+    return RATTLE_OK;
+}
+
+rattle_err_t rattle_edge_idle(rattle_edge_t *e, uint32_t now)
+{
+    if (e == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    if (e->block_len == 0u) {
+        return RATTLE_ERR_STATE;
+    }
+    const uint32_t since = now - e->prev_ts;
+    if ((e->has_prev != 0u) && (since <= 0x7FFFFFFFu) &&
+        (since > (e->dt_max * ((uint32_t)e->gap + 1u)))) {
+        (void)edge_fault(e, RATTLE_EDGE_FAULT_TIMEOUT, &e->counters.timeout);
+        /* the next edge starts a new acquisition */
+        e->has_prev = 0u;
+        e->has_dt = 0u;
+    }
+    return RATTLE_OK;
+}

@@ -1,0 +1,24 @@
+# Edge input (lib/src/edge_*.c, issue 14): unit tests (configuration, API, every bad edge stream
+# with its state and counter, pitch learning) and accuracy against the truth of a toothed-wheel
+# model and the double twin (lib/ref/ref_edge.c).
+if(TARGET cmocka::cmocka)
+  set(RATTLE_EDGE_CMOCKA cmocka::cmocka)
+else()
+  set(RATTLE_EDGE_CMOCKA cmocka)
+endif()
+
+add_executable(test_edge_unit test_edge_unit.c)
+target_link_libraries(test_edge_unit PRIVATE rattle ${RATTLE_EDGE_CMOCKA} m)
+rattle_warnings(test_edge_unit)
+add_test(NAME edge_unit COMMAND test_edge_unit)
+set_tests_properties(edge_unit PROPERTIES LABELS unit)
+
+add_executable(test_edge_accuracy test_edge_accuracy.c)
+target_link_libraries(test_edge_accuracy PRIVATE rattle rattle_ref m)
+target_compile_options(test_edge_accuracy PRIVATE -O2)
+rattle_warnings(test_edge_accuracy)
+# three parts, run in parallel: before learning, after learning, refusal of a chirp
+foreach(part 1 2 3)
+  add_test(NAME edge_accuracy_${part} COMMAND test_edge_accuracy ${part})
+  set_tests_properties(edge_accuracy_${part} PROPERTIES LABELS accuracy)
+endforeach()

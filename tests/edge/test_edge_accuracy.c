@@ -1,0 +1,375 @@
+/* Accuracy of the edge input (issue 14): delta_omega of the firing order within 1 % of the true
+ * amplitude and omega_m within 0.05 % of the true mean speed over the output window, for wheels
+ * of 20 .. 120 teeth (with no gap, 1 or 2 missing teeth), timers of 1 .. 80 MHz, idle 500 ..
+ * 1500 rpm, 4-stroke engines of 3, 4, 6 and 8 cylinders, 16 start phases spread over one engine
+ * cycle, and the signal classes of tests/estimator/test_est_orders.c:
+ *   single  the firing order alone, dw = 0.15 w0 (the paper's 12.57 rad/s at 800 rpm)
+ *   harm    2nd and 3rd harmonic of the firing order, 30 % of dw each
+ *   half    every half order 0.5 .. n_o - 0.5, 20 % of dw each
+ *   runout  wheel runout: apparent speed error of 1 % of w_m at order 1
+ *   noise   edge timing jitter equal to a tooth speed noise of 1 % of dw
+ *   drift   +-5.24 rad/s^2 ramps (+-50 rpm/s) or a wander of 1.67 rad/s at 0.5 Hz
+ *   all     every class at once
+ * Each case has tooth position errors: uniform +-0.05 deg without learning (part 1), or
+ * +-0.2 deg learned first during 5 s without firing (overrun), then the engine fires (part 2).
+ * Both the fixed-point input and its double twin (lib/ref/ref_edge.c) run; the budget is
+ * asserted on the fixed-point outputs, every valid output counts (the first one included).
+ * Part 3: signals that are not engine-periodic (a chirp) must be refused (UNEXPLAINED).
+ * Usage: test_edge_accuracy [part] (1, 2, 3; none = all). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "edge_wheel.h"
+#include "rattle/edge.h"
+#include "rattle_ref/edge.h"
+
+#define DW_BUDGET 0.01
+#define WM_BUDGET 0.0005
+#define BETA      0.15
+#define STARTS    16u
+#define DUR_S     3.0
+#define LEARN_S   5.0
+#define RING      8192u
+#define DEG       (EW_TWO_PI / 360.0)
+
+enum { C_SINGLE, C_HARM, C_HALF, C_RUNOUT, C_NOISE, C_DRIFT, C_ALL, C_N };
+static const char *const class_name[C_N] = {"single", "harm",  "half", "runout",
+                                            "noise",  "drift", "all"};
+
+static const unsigned k_teeth[] = {20u, 36u, 60u, 120u};
+static const double k_clock[] = {1e6, 8e6, 80e6};
+static const double k_w0[] = {52.36, 83.78, 157.08};
+static const unsigned k_cyl[] = {3u, 4u, 6u, 8u};
+static const unsigned k_gap[] = {0u, 1u, 2u};
+
+typedef struct {
+    double dw_max, wm_max, q_min, ref_dw_max, ref_wm_max, fx_ref_max;
+    unsigned outputs, refused, cases;
+} result_t;
+
+static void result_add(result_t *r, const result_t *x)
+{
+    r->dw_max = fmax(r->dw_max, x->dw_max);
+    r->wm_max = fmax(r->wm_max, x->wm_max);
+    r->ref_dw_max = fmax(r->ref_dw_max, x->ref_dw_max);
+    r->ref_wm_max = fmax(r->ref_wm_max, x->ref_wm_max);
+    r->fx_ref_max = fmax(r->fx_ref_max, x->fx_ref_max);
+    r->q_min = (r->outputs == 0u) ? x->q_min : fmin(r->q_min, x->q_min);
+    r->outputs += x->outputs;
+    r->refused += x->refused;
+    r->cases += x->cases;
+}
+
+typedef struct {
+    unsigned teeth, gap, cyl;
+    double clock, w0;
+} combo_t;
+
+static rattle_edge_config_t config(const combo_t *c, unsigned learn_shift)
+{
+    const rattle_edge_config_t cfg = {
+        .clock_hz = (uint32_t)c->clock,
+        .teeth = (uint8_t)c->teeth,
+        .gap = (uint8_t)c->gap,
+        .cylinders = (uint8_t)c->cyl,
+        .strokes = 4u,
+        .speed_min = 20 << 16,
+        .speed_max = 400 << 16,
+        .win_blocks = 2u,
+        .settle_blocks = 3u,
+        .learn_shift = (uint8_t)learn_shift,
+    };
+    return cfg;
+}
+
+/* The wheel of a case: speed content of the class, pitch errors, runout, jitter. */
+static void setup(ew_t *g, const combo_t *c, unsigned cls, unsigned start, double pitch_deg,
+                  double t_fire)
+{
+    memset(g, 0, sizeof(*g));
+    g->rng.s = 0x9E3779B97F4A7C15ull ^ ((uint64_t)(cls * 131u + start) << 20) ^ c->teeth;
+    g->order = c->cyl / 2.0;
+    g->w0 = c->w0;
+    g->dw = BETA * c->w0;
+    g->phi0 = EW_TWO_PI * ew_urand(&g->rng);
+    g->t_fire = t_fire;
+    g->teeth = c->teeth;
+    g->gap = c->gap;
+    g->clock = c->clock;
+    g->count0 = 0xFFFFFFFFu - (uint32_t)(0.5 * c->clock); /* the timer wraps after 0.5 s */
+    for (unsigned k = 0; k < c->teeth; k++) {
+        g->pitch[k] = pitch_deg * DEG * (2.0 * ew_urand(&g->rng) - 1.0);
+    }
+    const int all = (cls == C_ALL);
+    if (cls == C_HARM || all) {
+        for (unsigned h = 2; h <= 3; h++) {
+            g->extra[g->n_extra].order = h * g->order;
+            g->extra[g->n_extra].amp = 0.3 * g->dw;
+            g->extra[g->n_extra].phase = EW_TWO_PI * ew_urand(&g->rng);
+            g->n_extra++;
+        }
+    }
+    if (cls == C_HALF || all) {
+        for (double o = 0.5; o < g->order - 0.25 && g->n_extra < 8; o += 0.5) {
+            g->extra[g->n_extra].order = o;
+            g->extra[g->n_extra].amp = 0.2 * g->dw;
+            g->extra[g->n_extra].phase = EW_TWO_PI * ew_urand(&g->rng);
+            g->n_extra++;
+        }
+    }
+    if (cls == C_RUNOUT || all) {
+        g->runout = 0.01;
+        g->runout_phase = EW_TWO_PI * ew_urand(&g->rng);
+    }
+    if (cls == C_NOISE || all) {
+        const double dt = EW_TWO_PI / (c->teeth * c->w0);
+        g->jitter = 0.01 * g->dw * dt / (sqrt(2.0) * c->w0);
+    }
+    if (cls == C_DRIFT || all) {
+        const unsigned kind = start % 3u;
+        if (kind == 0u) {
+            g->drift = 5.24;
+        } else if (kind == 1u) {
+            g->drift = -5.24;
+        } else {
+            g->wander_amp = 1.67;
+            g->wander_period = 2.0;
+        }
+    }
+    /* start phases spread over one engine cycle (4 pi) */
+    ew_start(g, 2.0 * EW_TWO_PI * start / STARTS);
+}
+
+/* Run one case; outputs of windows starting after t_check are held to the budget. */
+static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double pitch_deg,
+                         unsigned learn_shift, double t_fire, double dur)
+{
+    result_t r = {0};
+    r.cases = 1u;
+    ew_t g;
+    setup(&g, c, cls, start, pitch_deg, t_fire);
+    const rattle_edge_config_t cfg = config(c, learn_shift);
+    static rattle_edge_t e;
+    static rattle_ref_edge_t re;
+    rattle_diag_t d;
+    if (rattle_edge_init(&e, &cfg, &d) != RATTLE_OK || rattle_ref_edge_init(&re, &cfg) != 0) {
+        fprintf(stderr, "FAIL: config rejected: %s %s\n", rattle_field_str(d.field),
+                rattle_err_str(d.why));
+        exit(1);
+    }
+    if (learn_shift > 0u) {
+        (void)rattle_edge_learn(&e, 1u);
+        rattle_ref_edge_learn(&re, 1);
+    }
+    static double t_pos[RING];
+    uint32_t outs = 0u, ref_outs = 0u;
+    int learning = (learn_shift > 0u);
+    const double dw_true = BETA * c->w0;
+    for (;;) {
+        double t;
+        uint32_t cnt;
+        const unsigned long pos = ew_next(&g, &t, &cnt);
+        if (t > dur) {
+            break;
+        }
+        t_pos[pos % RING] = t;
+        if (learning && t > t_fire - 0.3) {
+            (void)rattle_edge_learn(&e, 0u);
+            rattle_ref_edge_learn(&re, 0);
+            learning = 0;
+        }
+        (void)rattle_edge_push(&e, &cnt, 1u);
+        rattle_ref_edge_push(&re, &cnt, 1u);
+        rattle_est_out_t o, ro;
+        const rattle_err_t err = rattle_edge_get(&e, &o);
+        const int rv = rattle_ref_edge_get(&re, &ro);
+        if (o.counters.outputs == outs) {
+            continue;
+        }
+        outs = o.counters.outputs;
+        /* the window: W blocks ending one block before this edge */
+        const unsigned long bl = 2ul * c->teeth;
+        const unsigned long p_end = pos - bl, p_start = pos - bl * (cfg.win_blocks + 1u);
+        if (t_pos[p_start % RING] < t_fire) {
+            continue;
+        }
+        const double wm_true =
+            2.0 * EW_TWO_PI * cfg.win_blocks / (t_pos[p_end % RING] - t_pos[p_start % RING]);
+        if (err != RATTLE_OK) {
+            r.refused++;
+            continue;
+        }
+        const double dw = o.delta_omega / 65536.0, wm = o.omega_m / 65536.0;
+        const double q = o.quality / 65536.0;
+        r.dw_max = fmax(r.dw_max, fabs(dw - dw_true) / dw_true);
+        r.wm_max = fmax(r.wm_max, fabs(wm - wm_true) / wm_true);
+        r.q_min = (r.outputs == 0u) ? q : fmin(r.q_min, q);
+        r.outputs++;
+        if (ro.counters.outputs != ref_outs && rv == 0) {
+            ref_outs = ro.counters.outputs;
+            const double rdw = ro.delta_omega / 65536.0, rwm = ro.omega_m / 65536.0;
+            r.ref_dw_max = fmax(r.ref_dw_max, fabs(rdw - dw_true) / dw_true);
+            r.ref_wm_max = fmax(r.ref_wm_max, fabs(rwm - wm_true) / wm_true);
+            r.fx_ref_max = fmax(r.fx_ref_max, fabs(dw - rdw) / dw_true);
+        }
+    }
+    return r;
+}
+
+static int check(const char *what, const result_t *r, unsigned min_outputs)
+{
+    int fail = 0;
+    if (r->dw_max > DW_BUDGET || r->wm_max > WM_BUDGET) {
+        fprintf(stderr,
+                "FAIL: %s: max dw err %.3f %%, max w_m err %.4f %% (budget 1 %%, 0.05 %%)\n", what,
+                100 * r->dw_max, 100 * r->wm_max);
+        fail = 1;
+    }
+    if (r->refused > 0u || r->outputs < min_outputs) {
+        fprintf(stderr, "FAIL: %s: %u outputs (at least %u), %u refused\n", what, r->outputs,
+                min_outputs, r->refused);
+        fail = 1;
+    }
+    return fail;
+}
+
+static void print_row(const char *name, const result_t *r)
+{
+    printf("  %-7s %5u %6u   %7.3f%%   %8.4f%%   %6.3f %7u | %7.3f%%  %8.4f%%   %7.3f%%\n", name,
+           r->cases, r->outputs, 100 * r->dw_max, 100 * r->wm_max, r->q_min, r->refused,
+           100 * r->ref_dw_max, 100 * r->ref_wm_max, 100 * r->fx_ref_max);
+}
+
+static combo_t combo(unsigned start, unsigned ti, unsigned ci)
+{
+    const combo_t c = {
+        .teeth = k_teeth[ti],
+        .gap = k_gap[(start + ti + ci) % 3u],
+        .cyl = k_cyl[ci],
+        .clock = k_clock[(start + ti) % 3u],
+        .w0 = k_w0[(start + ci) % 3u],
+    };
+    return c;
+}
+
+static int part_grid(int learn)
+{
+    const double pitch = learn ? 0.2 : 0.05;
+    printf("edge input, %s: pitch errors +-%.2f deg%s; %u teeth x %u engines x %u starts per "
+           "class, timers 1/8/80 MHz, 500/800/1500 rpm, gap 0/1/2 rotating; %.0f s each\n",
+           learn ? "after learning" : "before learning", pitch,
+           learn ? " (learned 5 s without firing, gain 2^-3 per block)" : "",
+           (unsigned)(sizeof k_teeth / sizeof k_teeth[0]),
+           (unsigned)(sizeof k_cyl / sizeof k_cyl[0]), STARTS, learn ? LEARN_S + DUR_S : DUR_S);
+    printf("  class   cases outputs max dw err  max wm err  min qual refused | double: dw err    "
+           "wm err   fixed-double\n");
+    result_t total = {0};
+    result_t per_teeth[4] = {{0}}, per_start[STARTS] = {{0}}, per_clock[3] = {{0}};
+    int fail = 0;
+    for (unsigned cls = 0; cls < C_N; cls++) {
+        result_t rc = {0};
+        for (unsigned s = 0; s < STARTS; s++) {
+            for (unsigned ti = 0; ti < 4u; ti++) {
+                for (unsigned ci = 0; ci < 4u; ci++) {
+                    const combo_t c = combo(s, ti, ci);
+                    if (learn && ti != (s % 4u)) {
+                        continue; /* the learning part runs one wheel per start */
+                    }
+                    const result_t x =
+                        learn ? run_case(&c, cls, s, pitch, 3u, LEARN_S, LEARN_S + DUR_S)
+                              : run_case(&c, cls, s, pitch, 0u, 0.0, DUR_S);
+                    char what[128];
+                    snprintf(what, sizeof what,
+                             "%s teeth %u gap %u cyl %u clock %.0f w0 %.2f start %u",
+                             class_name[cls], c.teeth, c.gap, c.cyl, c.clock, c.w0, s);
+                    fail |= check(what, &x, 2u);
+                    result_add(&rc, &x);
+                    result_add(&per_teeth[ti], &x);
+                    result_add(&per_start[s], &x);
+                    result_add(&per_clock[(s + ti) % 3u], &x);
+                }
+            }
+        }
+        print_row(class_name[cls], &rc);
+        result_add(&total, &rc);
+    }
+    print_row("total", &total);
+    for (unsigned ti = 0; ti < 4u; ti++) {
+        printf("  %3u teeth: max dw err %.3f %%, max omega_m err %.4f %%\n", k_teeth[ti],
+               100 * per_teeth[ti].dw_max, 100 * per_teeth[ti].wm_max);
+    }
+    for (unsigned k = 0; k < 3u; k++) {
+        printf("  timer %2.0f MHz: max dw err %.3f %%, max omega_m err %.4f %%\n", k_clock[k] / 1e6,
+               100 * per_clock[k].dw_max, 100 * per_clock[k].wm_max);
+    }
+    printf("  max dw err per start (1/16 cycle steps):");
+    for (unsigned s = 0; s < STARTS; s++) {
+        printf(" %.2f", 100 * per_start[s].dw_max);
+    }
+    printf(" %%\n");
+    return fail;
+}
+
+/* A chirp not locked to the shaft must be refused. */
+static int part_unexplained(void)
+{
+    unsigned judged = 0u, refused = 0u;
+    double q_max = 0.0;
+    for (unsigned s = 0; s < STARTS; s++) {
+        const combo_t c = combo(s, s % 4u, s % 4u);
+        ew_t g;
+        setup(&g, &c, C_SINGLE, s, 0.05, 0.0);
+        g.dw = 0.0;
+        g.chirp_amp = BETA * c.w0;
+        g.chirp_f0 = 30.0;
+        g.chirp_rate = 10.0;
+        const rattle_edge_config_t cfg = config(&c, 0u);
+        static rattle_edge_t e;
+        (void)rattle_edge_init(&e, &cfg, NULL);
+        uint32_t outs = 0u;
+        for (;;) {
+            double t;
+            uint32_t cnt;
+            (void)ew_next(&g, &t, &cnt);
+            if (t > DUR_S) {
+                break;
+            }
+            (void)rattle_edge_push(&e, &cnt, 1u);
+            rattle_est_out_t o;
+            const rattle_err_t err = rattle_edge_get(&e, &o);
+            if (o.counters.outputs != outs) {
+                outs = o.counters.outputs;
+                judged++;
+                refused += (err != RATTLE_OK);
+                q_max = fmax(q_max, o.quality / 65536.0);
+            }
+        }
+    }
+    printf("  unexplained chirp (30 Hz + 10 Hz/s, amplitude 0.15 w0): %u windows judged, %u "
+           "refused; highest quality %.3f, threshold %.3f\n",
+           judged, refused, q_max, RATTLE_EST_QUALITY_MIN / 65536.0);
+    if (judged == 0u || refused != judged) {
+        fprintf(stderr, "FAIL: a chirp was published\n");
+        return 1;
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const int part = (argc > 1) ? atoi(argv[1]) : 0;
+    int fail = 0;
+    if (part == 0 || part == 1) {
+        fail |= part_grid(0);
+    }
+    if (part == 0 || part == 2) {
+        fail |= part_grid(1);
+    }
+    if (part == 0 || part == 3) {
+        fail |= part_unexplained();
+    }
+    printf(fail ? "FAILED\n" : "PASSED\n");
+    return fail;
+}

@@ -30,6 +30,10 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
     const double k_tooth = TWO_PI * cfg->clock_hz / cfg->teeth;
     e->dt_min = floor(k_tooth / (cfg->speed_max / 65536.0));
     e->dt_max = floor(k_tooth / (cfg->speed_min / 65536.0));
+    e->harm = 1u;
+    while (e->harm < 3u && (e->harm + 1u) * e->periods < e->teeth) {
+        e->harm++;
+    }
     e->state = RATTLE_EST_SETTLING;
     return 0;
 }
@@ -165,13 +169,21 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
     if (e->pitch_ct == 0.0) {
         e->pitch_ct = t_end / n;
     }
-    double sc = 0.0, ss = 0.0;
+    double sc = 0.0, ss = 0.0, hc[3] = {0}, hs[3] = {0};
     for (unsigned p = 0u; p < n; p++) {
         const double phi = TWO_PI * e->periods * time_at(e, p) / t_end;
         sc += cos(phi);
         ss += sin(phi);
+        for (unsigned h = 0; h < 3; h++) {
+            hc[h] += cos((h + 1) * phi);
+            hs[h] += sin((h + 1) * phi);
+        }
     }
     const double m = 2.0 * TWO_PI * e->clock / t_end;
+    for (unsigned h = 0; h < 3; h++) {
+        e->ha[h] = 2.0 * m * hc[h] / n;
+        e->hb[h] = 2.0 * m * hs[h] / n;
+    }
     for (unsigned i = RATTLE_EDGE_HIST; i > 0u; i--) {
         e->za[i] = e->za[i - 1u];
         e->zb[i] = e->zb[i - 1u];
@@ -193,12 +205,51 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
     }
 }
 
+/* Time of missing tooth j of a gap of `steps` pitches from base (counts) lasting dt: on the
+ * last block's model omega = m + sum_h a_h cos(h phi) + b_h sin(h phi), h = 1 .. 3
+ * (phi = 2 pi P tau / T), equal fractions of the model's mean-speed time
+ * U(tau) = tau + T sum_h (a_h sin(h phi) - b_h cos(h phi)) / (2 pi P h m). */
+/* The last block's model at t counts: the fluctuation's angle in mean-speed counts, and
+ * *du = 1 + fluctuation / m. */
+static double model(const rattle_ref_edge_t *e, double t, double *du)
+{
+    const double t_pred = (e->hist_n >= 2u && 2 * e->zt[0] - e->zt[1] > e->zt[0] / 2)
+                              ? 2 * e->zt[0] - e->zt[1]
+                              : e->zt[0];
+    const double m = e->zm[0], k = TWO_PI * e->periods / t_pred;
+    double d = 0.0, w = 0.0;
+    for (unsigned h = 1; h <= e->harm; h++) {
+        const double ph = h * k * t;
+        d += (e->ha[h - 1] * sin(ph) - e->hb[h - 1] * cos(ph)) / h;
+        w += e->ha[h - 1] * cos(ph) + e->hb[h - 1] * sin(ph);
+    }
+    *du = 1.0 + w / m;
+    return d * e->zt[0] / (TWO_PI * e->periods * m);
+}
+
+static double gap_time(const rattle_ref_edge_t *e, double base, double dt, unsigned j,
+                       unsigned steps)
+{
+    double du;
+    const double tb = base + dt;
+    const double ua = base + model(e, base, &du);
+    const double ub = tb + model(e, tb, &du);
+    const double target = ua + (ub - ua) * j / steps;
+    double t = base + dt * j / steps;
+    for (int it = 0; it < 3; it++) {
+        const double u = t + model(e, t, &du);
+        t -= (u - target) / du;
+    }
+    return t;
+}
+
 static void store(rattle_ref_edge_t *e, double dt, unsigned steps, double p_prev)
 {
     const double base = e->blk_t[e->pos];
     const double c2 = (dt - steps * p_prev) / (steps * (steps + 1.0));
     for (unsigned j = 1u; j < steps; j++) {
-        e->blk_t[e->pos + j] = base + p_prev * j + c2 * (j * j + j);
+        e->blk_t[e->pos + j] = (e->hist_n > 0u) ? gap_time(e, base, dt, j, steps)
+                                                : base + p_prev * j + c2 * (j * j + j);
     }
     const unsigned next = e->pos + steps;
     if (next >= e->block_len) {

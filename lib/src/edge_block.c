@@ -23,9 +23,73 @@ static int64_t edge_clamp(int64_t v, int64_t lim)
     return (v < -lim) ? -lim : v;
 }
 
+/* num / den rounded to nearest (den > 0). */
+static int64_t edge_div_round(int64_t num, int64_t den)
+{
+    return (num >= 0) ? ((num + (den / 2)) / den) : -((-num + (den / 2)) / den);
+}
+
 static int32_t edge_sat32(int64_t v)
 {
     return (int32_t)edge_clamp(v, (int64_t)INT32_MAX);
+}
+
+/* The last block's model at tau counts, harmonics h = 1 .. harm of the firing order:
+ * *dev = T sum_h (a_h sin h phi - b_h cos h phi) / (2 pi P h m) counts (the fluctuation's angle
+ * in mean-speed counts), *du = 1 + sum_h (a_h cos h phi + b_h sin h phi) / m in Q1.15. */
+static void edge_model(const rattle_edge_t *e, int64_t tau, uint64_t k, int64_t *dev, int64_t *du)
+{
+    const uint32_t phi = (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * k) >> RATTLE_EDGE_K_FRAC);
+    const int64_t m = (int64_t)e->zm[0];
+    int64_t g = 0;
+    int64_t w = 0;
+    for (uint32_t h = 1u; h <= e->harm; h++) {
+        const uint32_t bin = (phi * h) >> RATTLE_EST_TABLE_SHIFT;
+        const int64_t sn = rattle_est_table_sin(bin);
+        const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+        const int64_t a = (h == 1u) ? (int64_t)e->za[0] : (int64_t)e->ha[h - 2u];
+        const int64_t b = (h == 1u) ? (int64_t)e->zb[0] : (int64_t)e->hb[h - 2u];
+        g += ((a * sn) - (b * cs)) / (int64_t)h;
+        w += (a * cs) + (b * sn);
+    }
+    const int64_t r15 = edge_clamp(g / m, (int64_t)1 << 16);
+    const int64_t num = (r15 * (int64_t)e->zt[0]) * INV_TWO_PI_Q16;
+    *dev = rattle_asr64(num / (int64_t)e->periods, 31u);
+    const int64_t d = 32768 + edge_clamp(w / m, (int64_t)1 << 16);
+    *du = (d < 8192) ? 8192 : d;
+}
+
+uint32_t rattle_edge_gap_time(const rattle_edge_t *e, uint32_t base, uint32_t dt, uint32_t j,
+                              uint32_t steps)
+{
+    /* this block's length extrapolated from the last two (drift) */
+    uint32_t t_pred = e->zt[0];
+    if (e->hist_n >= 2u) {
+        const int64_t tp = (2 * (int64_t)e->zt[0]) - (int64_t)e->zt[1];
+        t_pred = (tp > ((int64_t)e->zt[0] / 2)) ? (uint32_t)tp : e->zt[0];
+    }
+    const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_pred;
+    int64_t dev = 0;
+    int64_t du = 0;
+    edge_model(e, (int64_t)base, k, &dev, &du);
+    const int64_t ua = (int64_t)base + dev;
+    const int64_t tb = (int64_t)base + (int64_t)dt;
+    edge_model(e, tb, k, &dev, &du);
+    const int64_t ub = tb + dev;
+    const int64_t target = ua + (((ub - ua) * (int64_t)j) / (int64_t)steps);
+    int64_t t = (int64_t)base + (((int64_t)dt * (int64_t)j) / (int64_t)steps);
+    for (uint32_t it = 0u; it < 3u; it++) {
+        edge_model(e, t, k, &dev, &du);
+        t -= (((t + dev) - target) * 32768) / du;
+    }
+    /* stay strictly inside the gap */
+    if (t <= (int64_t)base) {
+        t = (int64_t)base + 1;
+    }
+    if (t >= tb) {
+        t = tb - 1;
+    }
+    return (uint32_t)t;
 }
 
 /* Learned correction of block position p, counts (corr is pitch Q1.15 of pitch_ct counts). */
@@ -197,19 +261,25 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     }
     /* angle of position p: counts x k >> 12, 2^32 per excitation period */
     const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
-    int64_t sc = 0;
-    int64_t ss = 0;
+    int64_t sc[3] = {0, 0, 0};
+    int64_t ss[3] = {0, 0, 0};
     for (uint32_t p = 0u; p < n; p++) {
         const uint32_t phi = (uint32_t)(((uint64_t)edge_time(e, p) * k) >> RATTLE_EDGE_K_FRAC);
-        const uint32_t bin = phi >> RATTLE_EST_TABLE_SHIFT;
-        sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-        ss += rattle_est_table_sin(bin);
+        for (uint32_t h = 0u; h < 3u; h++) {
+            const uint32_t bin = (phi * (h + 1u)) >> RATTLE_EST_TABLE_SHIFT;
+            sc[h] += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+            ss[h] += rattle_est_table_sin(bin);
+        }
     }
     const int64_t m = (int64_t)(e->k_mean / t_end);
     /* Z = (2 / n) sum e^{-i phi} x m: a = 2 m sum cos / (n 32767), b = 2 m sum sin / (n 32767) */
     const int64_t den = (int64_t)n * 32767;
-    const int32_t a = edge_sat32(((2 * m * sc) + (den / 2)) / den);
-    const int32_t b = edge_sat32(((2 * m * ss) + (den / 2)) / den);
+    const int32_t a = edge_sat32(edge_div_round(2 * m * sc[0], den));
+    const int32_t b = edge_sat32(edge_div_round(2 * m * ss[0], den));
+    for (uint32_t h = 0u; h < 2u; h++) {
+        e->ha[h] = edge_sat32(edge_div_round(2 * m * sc[h + 1u], den));
+        e->hb[h] = edge_sat32(edge_div_round(2 * m * ss[h + 1u], den));
+    }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     rattle_edge_count(&e->counters.blocks);
     if ((e->learn_on != 0u) && (e->learn_shift != 0u)) {

@@ -140,6 +140,11 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
     e->win_blocks = cfg->win_blocks;
     e->settle_blocks = cfg->settle_blocks;
     e->learn_shift = cfg->learn_shift;
+    /* the gap model's harmonics h P below the block's Nyquist (teeth): no aliased phasor */
+    e->harm = 1u;
+    while ((e->harm < 3u) && (((uint32_t)e->harm + 1u) * e->periods < cfg->teeth)) {
+        e->harm++;
+    }
     e->state = (uint8_t)RATTLE_EST_SETTLING;
     return RATTLE_OK;
 }

@@ -27,4 +27,10 @@ void rattle_edge_restart(rattle_edge_t *e);
  * its first edge: phasor, mean, history, learning, windows, output. */
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end);
 
+/* Time of missing tooth j (1 .. steps - 1) of a gap of `steps` pitches that starts base counts
+ * after the block's first edge and lasts dt counts, from the last block's phasor (hist_n >= 1):
+ * equal steps of the model's mean-speed time, two Newton steps (docs/tooth-wheel.md). */
+uint32_t rattle_edge_gap_time(const rattle_edge_t *e, uint32_t base, uint32_t dt, uint32_t j,
+                              uint32_t steps);
+
 #endif /* RATTLE_EDGE_INTERNAL_H */

@@ -69,8 +69,9 @@ static edge_class_t edge_classify(rattle_edge_t *e, uint32_t dt)
     return edge_fault(e, RATTLE_EDGE_FAULT_LOST, &e->counters.lost);
 }
 
-/* Store an accepted interval at its positions; missing teeth of a gap on the parabola through
- * the previous pitch, this edge and the one before it. */
+/* Store an accepted interval at its positions; missing teeth of a gap from the last block's
+ * model (rattle_edge_gap_time()), in the first block on the parabola through the previous
+ * pitch, this edge and the one before it. */
 static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps, uint32_t p_prev)
 {
     const uint32_t base = e->blk_t[e->pos];
@@ -79,9 +80,13 @@ static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps, uint32_t p
     const int64_t den = (int64_t)steps * (int64_t)(steps + 1u);
     const int64_t c2 = (int64_t)dt - ((int64_t)steps * (int64_t)p_prev);
     for (uint32_t j = 1u; j < steps; j++) {
-        const int64_t x = (int64_t)j;
-        const int64_t tj = ((int64_t)p_prev * x) + ((c2 * ((x * x) + x)) / den);
-        e->blk_t[e->pos + j] = base + (uint32_t)tj;
+        if (e->hist_n > 0u) {
+            e->blk_t[e->pos + j] = rattle_edge_gap_time(e, base, dt, j, steps);
+        } else {
+            const int64_t x = (int64_t)j;
+            const int64_t tj = ((int64_t)p_prev * x) + ((c2 * ((x * x) + x)) / den);
+            e->blk_t[e->pos + j] = base + (uint32_t)tj;
+        }
     }
     const uint32_t next = (uint32_t)e->pos + steps;
     if (next >= e->block_len) {

@@ -124,6 +124,7 @@ typedef struct rattle_edge {
     uint8_t win_blocks;
     uint8_t settle_blocks;
     uint8_t learn_shift;
+    uint8_t harm;     /* harmonics of the firing order in the gap model: h P < teeth, 1 .. 3 */
     uint8_t learn_on; /* rattle_edge_learn(): learning requested */
     uint8_t state;    /* rattle_est_state_t */
     uint8_t has_prev; /* prev_ts valid */
@@ -144,6 +145,9 @@ typedef struct rattle_edge {
     int32_t zb[RATTLE_EDGE_HIST + 1u];  /* rad/s Q16.16 */
     int32_t zm[RATTLE_EDGE_HIST + 1u];  /* block mean, rad/s Q16.16 */
     uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
+    /* the last block's phasors of 2 x and 3 x the firing order (the gap model), rad/s Q16.16 */
+    int32_t ha[2];
+    int32_t hb[2];
     /* finalized (ramp-corrected) phasors, newest first */
     int32_t fa[RATTLE_EDGE_HIST];
     int32_t fb[RATTLE_EDGE_HIST];

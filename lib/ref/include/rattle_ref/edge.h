@@ -26,6 +26,8 @@ typedef struct rattle_ref_edge {
     double za[RATTLE_EDGE_HIST + 1], zb[RATTLE_EDGE_HIST + 1], zm[RATTLE_EDGE_HIST + 1];
     double zt[RATTLE_EDGE_HIST + 1];
     double fa[RATTLE_EDGE_HIST], fb[RATTLE_EDGE_HIST];
+    double ha[3], hb[3]; /* last block's phasors of the firing order and 2, 3 x (gap model) */
+    unsigned harm;       /* harmonics used by the gap model (1 .. 3) */
     unsigned hist_n, fin_n, win_n;
     double win_a, win_b, win_t, win_r;
     double out_omega, out_dw, out_q;

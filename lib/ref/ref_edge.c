@@ -125,7 +125,9 @@ static void finalize(rattle_ref_edge_t *e)
     const double d2 = e->zm[1] - 2 * e->zm[2] + e->zm[3];
     double bend = fabs(d2) - allow(e, e->zt[1]);
     bend = bend > 0.0 ? bend : 0.0;
-    const double r = e->block_len * (da * da + db * db) / 80.0 + bend * bend;
+    const double d1a = e->fa[0] - e->fa[1], d1b = e->fb[0] - e->fb[1];
+    const double r = e->block_len * (da * da + db * db) / 80.0 +
+                     e->block_len * (d1a * d1a + d1b * d1b) / 8.0 + bend * bend;
     e->win_a += e->fa[0];
     e->win_b += e->fb[0];
     e->win_t += e->zt[1];

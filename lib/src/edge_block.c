@@ -138,8 +138,10 @@ static int64_t edge_bend(const rattle_edge_t *e, uint32_t i)
     return (over > 0) ? edge_clamp(over, RESID_CLAMP) : 0;
 }
 
-/* Residual of the newest finalized block, (rad/s)^2 Q16: n |third difference|^2 / 80 plus the
- * bend of the means beyond the drift allowance squared (as the estimator). */
+/* Residual of the newest finalized block, (rad/s)^2 Q16: n |third difference|^2 / 80 (as the
+ * estimator), n |first difference|^2 / 8 (a phasor that moves against the wheel), both sigma^2
+ * for white noise of sigma per tooth, plus the bend of the means beyond the drift allowance
+ * squared. */
 static int64_t edge_residual(const rattle_edge_t *e)
 {
     const int64_t da = edge_clamp((int64_t)e->fa[0] - (3 * (int64_t)e->fa[1]) +
@@ -149,8 +151,13 @@ static int64_t edge_residual(const rattle_edge_t *e)
                                       (3 * (int64_t)e->fb[2]) - (int64_t)e->fb[3],
                                   RESID_CLAMP);
     const int64_t d3 = ((da * da) >> 16) + ((db * db) >> 16);
+    /* the firing order is locked to the wheel: its phasor does not move from block to block */
+    const int64_t fa1 = edge_clamp((int64_t)e->fa[0] - (int64_t)e->fa[1], RESID_CLAMP);
+    const int64_t fb1 = edge_clamp((int64_t)e->fb[0] - (int64_t)e->fb[1], RESID_CLAMP);
+    const int64_t d1 = ((fa1 * fa1) >> 16) + ((fb1 * fb1) >> 16);
     const int64_t bend = edge_bend(e, 1u);
-    return ((d3 * (int64_t)e->block_len) / 80) + ((bend * bend) >> 16);
+    return ((d3 * (int64_t)e->block_len) / 80) + ((d1 * (int64_t)e->block_len) / 8) +
+           ((bend * bend) >> 16);
 }
 
 /* Publish the window. */

@@ -2,7 +2,6 @@
 #include "edge_internal.h"
 
 #include <stddef.h>
-#include <string.h>
 
 #define CYLINDERS_MAX   16u
 #define WIN_BLOCKS_MAX  16u
@@ -123,7 +122,7 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
     if (e == NULL) {
         return edge_fail(diag, RATTLE_FIELD_NONE, RATTLE_ERR_NULL);
     }
-    (void)memset(e, 0, sizeof(*e));
+    *e = (rattle_edge_t){0};
     const rattle_err_t err = rattle_edge_check(cfg, diag);
     if (err != RATTLE_OK) {
         return err;
@@ -175,7 +174,9 @@ void rattle_edge_restart(rattle_edge_t *e)
     e->out_quality = 0u;
     if (e->gap == 0u) {
         /* no reference: the tooth identity of the next start is unknown */
-        (void)memset(e->corr, 0, sizeof(e->corr));
+        for (uint32_t k = 0u; k < RATTLE_EDGE_TEETH_MAX; k++) {
+            e->corr[k] = 0;
+        }
     }
 }
 
@@ -256,7 +257,7 @@ rattle_err_t rattle_edge_get(const rattle_edge_t *e, rattle_est_out_t *out)
     if (err != RATTLE_OK) {
         return err;
     }
-    (void)memset(out, 0, sizeof(*out));
+    *out = (rattle_est_out_t){0};
     out->state = e->state;
     out->last_fault = edge_est_fault(e->counters.last_fault);
     const uint64_t periods = (uint64_t)e->hist_n * e->periods;

@@ -40,6 +40,7 @@ static inline double ew_grand(ew_rng_t *r)
 typedef struct ew {
     /* speed */
     double order, w0, dw, drift, wander_amp, wander_period, phi0, t_fire;
+    double t_drift; /* the drift ramp starts here (s) */
     unsigned n_extra;
     struct {
         double order, amp, phase;
@@ -58,7 +59,7 @@ typedef struct ew {
 
 static inline double ew_mean(const ew_t *g, double t)
 {
-    double w = g->w0 + g->drift * t;
+    double w = g->w0 + ((t > g->t_drift) ? g->drift * (t - g->t_drift) : 0.0);
     if (g->wander_period > 0.0) {
         w += g->wander_amp * sin(EW_TWO_PI * t / g->wander_period);
     }
@@ -67,7 +68,8 @@ static inline double ew_mean(const ew_t *g, double t)
 
 static inline double ew_theta_m(const ew_t *g, double t)
 {
-    double th = g->w0 * t + 0.5 * g->drift * t * t;
+    const double td = (t > g->t_drift) ? t - g->t_drift : 0.0;
+    double th = g->w0 * t + 0.5 * g->drift * td * td;
     if (g->wander_period > 0.0) {
         th += g->wander_amp * g->wander_period / EW_TWO_PI *
               (1.0 - cos(EW_TWO_PI * t / g->wander_period));

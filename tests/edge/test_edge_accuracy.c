@@ -100,6 +100,7 @@ static void setup(ew_t *g, const combo_t *c, unsigned cls, unsigned start, doubl
     g->dw = BETA * c->w0;
     g->phi0 = EW_TWO_PI * ew_urand(&g->rng);
     g->t_fire = t_fire;
+    g->t_drift = (t_fire > 0.0) ? t_fire - 1.0 : 0.0; /* ramps: 4 s at most */
     g->teeth = c->teeth;
     g->gap = c->gap;
     g->clock = c->clock;
@@ -372,6 +373,8 @@ int main(int argc, char **argv)
 {
     const int part = (argc > 1) ? atoi(argv[1]) : 0;
     int fail = 0;
+    printf("sizeof(rattle_edge_t) = %zu B, sizeof(rattle_ref_edge_t) = %zu B\n",
+           sizeof(rattle_edge_t), sizeof(rattle_ref_edge_t));
     if (part == 0 || part == 1) {
         fail |= part_grid(0);
     }

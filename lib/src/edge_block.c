@@ -8,7 +8,9 @@
 /* round(2^16 / (2 pi)): the drift term (m_next - m_prev) / (2 pi P) */
 #define INV_TWO_PI_Q16 10430
 /* Largest third difference / bend taken into a residual, rad/s Q16.16 (4096 rad/s) */
-#define RESID_CLAMP ((int64_t)1 << 28)
+#define RESID_CLAMP ((int64_t)268435456)
+/* 2^16 as a signed bound */
+#define EDGE_TWO16 ((int64_t)65536)
 
 static int64_t edge_abs64(int64_t v)
 {
@@ -26,6 +28,9 @@ static int64_t edge_clamp(int64_t v, int64_t lim)
 /* num / den rounded to nearest (den > 0). */
 static int64_t edge_div_round(int64_t num, int64_t den)
 {
+    if (den <= 0) {
+        return 0;
+    }
     return (num >= 0) ? ((num + (den / 2)) / den) : -((-num + (den / 2)) / den);
 }
 
@@ -52,10 +57,10 @@ static void edge_model(const rattle_edge_t *e, int64_t tau, uint64_t k, int64_t 
         g += ((a * sn) - (b * cs)) / (int64_t)h;
         w += (a * cs) + (b * sn);
     }
-    const int64_t r15 = edge_clamp(g / m, (int64_t)1 << 16);
+    const int64_t r15 = edge_clamp(g / m, EDGE_TWO16);
     const int64_t num = (r15 * (int64_t)e->zt[0]) * INV_TWO_PI_Q16;
     *dev = rattle_asr64(num / (int64_t)e->periods, 31u);
-    const int64_t d = 32768 + edge_clamp(w / m, (int64_t)1 << 16);
+    const int64_t d = 32768 + edge_clamp(w / m, EDGE_TWO16);
     *du = (d < 8192) ? 8192 : d;
 }
 
@@ -127,7 +132,8 @@ static void edge_push_hist(rattle_edge_t *e, int32_t a, int32_t b, int32_t m, ui
 /* Drift allowance of the block of t counts: 2 a_max T, rad/s Q16.16. */
 static int64_t edge_allow(const rattle_edge_t *e, uint32_t t)
 {
-    return (int64_t)((2u * (uint64_t)RATTLE_EST_DRIFT_MAX * t) / e->clock_hz);
+    const uint64_t allow = (2u * (uint64_t)RATTLE_EST_DRIFT_MAX * t) / e->clock_hz;
+    return (int64_t)allow;
 }
 
 /* Bend of the block means i, i+1, i+2 beyond the drift allowance of block i, rad/s Q16.16. */
@@ -150,14 +156,14 @@ static int64_t edge_residual(const rattle_edge_t *e)
     const int64_t db = edge_clamp((int64_t)e->fb[0] - (3 * (int64_t)e->fb[1]) +
                                       (3 * (int64_t)e->fb[2]) - (int64_t)e->fb[3],
                                   RESID_CLAMP);
-    const int64_t d3 = ((da * da) >> 16) + ((db * db) >> 16);
+    const int64_t d3 = rattle_asr64(da * da, 16u) + rattle_asr64(db * db, 16u);
     /* the firing order is locked to the wheel: its phasor does not move from block to block */
     const int64_t fa1 = edge_clamp((int64_t)e->fa[0] - (int64_t)e->fa[1], RESID_CLAMP);
     const int64_t fb1 = edge_clamp((int64_t)e->fb[0] - (int64_t)e->fb[1], RESID_CLAMP);
-    const int64_t d1 = ((fa1 * fa1) >> 16) + ((fb1 * fb1) >> 16);
+    const int64_t d1 = rattle_asr64(fa1 * fa1, 16u) + rattle_asr64(fb1 * fb1, 16u);
     const int64_t bend = edge_bend(e, 1u);
     return ((d3 * (int64_t)e->block_len) / 80) + ((d1 * (int64_t)e->block_len) / 8) +
-           ((bend * bend) >> 16);
+           rattle_asr64(bend * bend, 16u);
 }
 
 /* Publish the window. */
@@ -166,7 +172,8 @@ static void edge_publish(rattle_edge_t *e)
     const int64_t n = (int64_t)e->win_n;
     const int64_t a = e->win_a / n;
     const int64_t b = e->win_b / n;
-    const uint32_t dw = rattle_isqrt64((uint64_t)((a * a) + (b * b)));
+    const int64_t pw = (a * a) + (b * b);
+    const uint32_t dw = rattle_isqrt64((uint64_t)pw);
     const uint64_t wm = ((uint64_t)e->win_n * e->k_mean) / e->win_t;
     const uint64_t p = (((uint64_t)dw * dw) >> 16) / 2u;
     const uint64_t r = (uint64_t)e->win_r;
@@ -240,7 +247,7 @@ static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t
 static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
 {
     const int64_t z2 = ((int64_t)e->za[0] * e->za[0]) + ((int64_t)e->zb[0] * e->zb[0]);
-    const int64_t lim = ((int64_t)e->zm[0] * RATTLE_EDGE_LEARN_DW_MAX) >> 16;
+    const int64_t lim = rattle_asr64((int64_t)e->zm[0] * RATTLE_EDGE_LEARN_DW_MAX, 16u);
     const int64_t d2 = (int64_t)e->zm[0] - (2 * (int64_t)e->zm[1]) + (int64_t)e->zm[2];
     if ((e->hist_n < 3u) || (z2 > (lim * lim)) || (edge_abs64(d2) > edge_allow(e, t_end))) {
         rattle_edge_count(&e->counters.learn_frozen);
@@ -278,7 +285,8 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
             ss[h] += rattle_est_table_sin(bin);
         }
     }
-    const int64_t m = (int64_t)(e->k_mean / t_end);
+    const uint64_t mu = e->k_mean / t_end;
+    const int64_t m = (int64_t)mu;
     /* Z = (2 / n) sum e^{-i phi} x m: a = 2 m sum cos / (n 32767), b = 2 m sum sin / (n 32767) */
     const int64_t den = (int64_t)n * 32767;
     const int32_t a = edge_sat32(edge_div_round(2 * m * sc[0], den));

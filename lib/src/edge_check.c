@@ -98,6 +98,7 @@ static rattle_err_t edge_check_windows(const rattle_edge_config_t *cfg, rattle_d
     return RATTLE_OK;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 rattle_err_t rattle_edge_check(const rattle_edge_config_t *cfg, rattle_diag_t *diag)
 {
     if (cfg == NULL) {
@@ -141,7 +142,7 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
     e->learn_shift = cfg->learn_shift;
     /* the gap model's harmonics h P below the block's Nyquist (teeth): no aliased phasor */
     e->harm = 1u;
-    while ((e->harm < 3u) && (((uint32_t)e->harm + 1u) * e->periods < cfg->teeth)) {
+    while ((e->harm < 3u) && ((((uint32_t)e->harm + 1u) * e->periods) < cfg->teeth)) {
         e->harm++;
     }
     e->state = (uint8_t)RATTLE_EST_SETTLING;

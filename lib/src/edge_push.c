@@ -1,6 +1,7 @@
 /* Edge input hot path: per timestamp, the interval checks and the position bookkeeping. */
 #include "edge_internal.h"
 
+#include <stdbool.h>
 #include <stddef.h>
 
 /* Intervals are compared with the last pitch p: "about k pitches" is [5/8, 8/5] k p. */
@@ -22,15 +23,16 @@ static edge_class_t edge_fault(rattle_edge_t *e, rattle_edge_fault_t fault, uint
         rattle_edge_count(&e->counters.resets);
     }
     rattle_edge_restart(e);
-    const int gap_like =
+    const bool gap_like =
         (fault == RATTLE_EDGE_FAULT_LOST) || (fault == RATTLE_EDGE_FAULT_STOPPED) ||
         (fault == RATTLE_EDGE_FAULT_TIMEOUT) || (fault == RATTLE_EDGE_FAULT_GAP_MISSING);
-    e->state = (uint8_t)(gap_like ? RATTLE_EST_GAP : RATTLE_EST_IMPLAUSIBLE);
+    const rattle_est_state_t st = gap_like ? RATTLE_EST_GAP : RATTLE_EST_IMPLAUSIBLE;
+    e->state = (uint8_t)st;
     return EDGE_BAD;
 }
 
 /* dt within [5/8, 8/5] of k pitches p. */
-static int edge_about(uint32_t dt, uint32_t p, uint32_t k)
+static bool edge_about(uint32_t dt, uint32_t p, uint32_t k)
 {
     const uint64_t kp = (uint64_t)p * k;
     return (((uint64_t)dt * BAND_HI) >= (kp * BAND_LO)) &&
@@ -38,7 +40,7 @@ static int edge_about(uint32_t dt, uint32_t p, uint32_t k)
 }
 
 /* The reference gap is due after this edge position. */
-static int edge_gap_due(const rattle_edge_t *e)
+static bool edge_gap_due(const rattle_edge_t *e)
 {
     const uint32_t tooth = (e->pos >= e->teeth) ? ((uint32_t)e->pos - e->teeth) : e->pos;
     return (e->gap != 0u) && (e->synced != 0u) && ((tooth + e->gap + 1u) == e->teeth);
@@ -77,7 +79,8 @@ static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps, uint32_t p
     const uint32_t base = e->blk_t[e->pos];
     /* t(x) = base + b x + c x^2 through x = -1 (base - p_prev) and x = steps (base + dt):
      * c = (dt - steps p_prev) / (steps (steps + 1)), b = p_prev + c */
-    const int64_t den = (int64_t)steps * (int64_t)(steps + 1u);
+    const uint32_t steps1 = steps + 1u;
+    const int64_t den = (int64_t)steps * (int64_t)steps1;
     const int64_t c2 = (int64_t)dt - ((int64_t)steps * (int64_t)p_prev);
     for (uint32_t j = 1u; j < steps; j++) {
         if (e->hist_n > 0u) {
@@ -151,7 +154,7 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
     } else if (e->has_dt != 2u) {
         /* no confirmed pitch yet: take this interval as the pitch (confirmed when the next one
          * is about the same), no fault can be judged */
-        const int same = (e->has_dt == 1u) && edge_about(dt, e->prev_dt, 1u);
+        const bool same = (e->has_dt == 1u) && edge_about(dt, e->prev_dt, 1u);
         e->has_dt = same ? 2u : 1u;
         if (dt < e->dt_min) {
             (void)edge_fault(e, RATTLE_EDGE_FAULT_HIGH, &e->counters.high);

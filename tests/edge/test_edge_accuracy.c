@@ -67,6 +67,17 @@ static void result_add(result_t *r, const result_t *x)
     r->cases += x->cases;
 }
 
+/* every |fixed - double| / dw of a part, for its typical value */
+#define FXD_MAX 40000u
+static double g_fxd[FXD_MAX];
+static unsigned g_nfxd;
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
 typedef struct {
     unsigned teeth, gap, cyl;
     double clock, w0;
@@ -100,7 +111,7 @@ static void setup(ew_t *g, const combo_t *c, unsigned cls, unsigned start, doubl
     g->dw = BETA * c->w0;
     g->phi0 = EW_TWO_PI * ew_urand(&g->rng);
     g->t_fire = t_fire;
-    g->t_drift = (t_fire > 0.0) ? t_fire - 1.0 : 0.0; /* ramps: 4 s at most */
+    g->t_drift = t_fire; /* ramps from the firing on: 3 s at most (500 rpm - 15.7 rad/s) */
     g->teeth = c->teeth;
     g->gap = c->gap;
     g->clock = c->clock;
@@ -222,6 +233,9 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
             r.ref_dw_max = fmax(r.ref_dw_max, fabs(rdw - dw_true) / dw_true);
             r.ref_wm_max = fmax(r.ref_wm_max, fabs(rwm - wm_true) / wm_true);
             r.fx_ref_max = fmax(r.fx_ref_max, fabs(dw - rdw) / dw_true);
+            if (g_nfxd < FXD_MAX) {
+                g_fxd[g_nfxd++] = fabs(dw - rdw) / dw_true;
+            }
         }
     }
     return r;
@@ -308,6 +322,15 @@ static int part_grid(int learn)
     }
     print_row("total", &total);
     printf("  budget held for %u teeth and more; the rows below give every wheel\n", HELD_TEETH);
+    if (g_nfxd > 0u) {
+        qsort(g_fxd, g_nfxd, sizeof g_fxd[0], cmp_double);
+        printf(
+            "  fixed vs double |dw - dw_ref| / dw over %u outputs: p50 %.4f %%  p99 %.4f %%  max "
+            "%.4f %% (12-bit phase table against exact trigonometry)\n",
+            g_nfxd, 100 * g_fxd[g_nfxd / 2u], 100 * g_fxd[(g_nfxd * 99u) / 100u],
+            100 * g_fxd[g_nfxd - 1u]);
+        g_nfxd = 0u;
+    }
     for (unsigned ti = 0; ti < 4u; ti++) {
         printf("  %3u teeth: max dw err %.3f %%, max omega_m err %.4f %%\n", k_teeth[ti],
                100 * per_teeth[ti].dw_max, 100 * per_teeth[ti].wm_max);

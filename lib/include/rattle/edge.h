@@ -45,8 +45,8 @@ extern "C" {
 /* Largest block amplitude |Z| / omega_m at which pitch learning runs, Q0.16 (2 %): learning
  * assumes no firing-order excitation (docs/tooth-wheel.md, why). */
 #define RATTLE_EDGE_LEARN_DW_MAX 1311u
-/* Largest learned correction, pitch Q1.15 (a quarter pitch). */
-#define RATTLE_EDGE_LEARN_MAX 8192
+/* Largest learned correction, pitch Q1.15 (half a pitch: a runout of 1 % on 200 teeth is 0.32). */
+#define RATTLE_EDGE_LEARN_MAX 16383
 
 /* Configuration of an edge input. */
 typedef struct rattle_edge_config {

@@ -247,7 +247,7 @@ static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t
 static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
 {
     const int64_t z2 = ((int64_t)e->za[0] * e->za[0]) + ((int64_t)e->zb[0] * e->zb[0]);
-    const int64_t lim = rattle_asr64((int64_t)e->zm[0] * RATTLE_EDGE_LEARN_DW_MAX, 16u);
+    const int64_t lim = rattle_asr64((int64_t)e->zm[0] * (int64_t)RATTLE_EDGE_LEARN_DW_MAX, 16u);
     const int64_t d2 = (int64_t)e->zm[0] - (2 * (int64_t)e->zm[1]) + (int64_t)e->zm[2];
     if ((e->hist_n < 3u) || (z2 > (lim * lim)) || (edge_abs64(d2) > edge_allow(e, t_end))) {
         rattle_edge_count(&e->counters.learn_frozen);
@@ -270,6 +270,9 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
+    if ((n == 0u) || (t_end == 0u)) {
+        return; /* not initialized, or a block of no duration: nothing to close */
+    }
     if (e->pitch_ct == 0u) {
         e->pitch_ct = t_end / n;
     }

@@ -99,6 +99,8 @@ static void test_block_guards(void **state)
         e.blk_t[p] = p;
     }
     e.win_t = 0u;
+    rattle_edge_block_end(&e, 0u); /* no duration: ignored */
+    assert_int_equal(e.counters.blocks, 0u);
     rattle_edge_block_end(&e, 1u);
     assert_int_equal(e.hist_n, UINT32_MAX);
     assert_int_equal(e.fin_n, UINT32_MAX);

@@ -288,8 +288,9 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
             ss[h] += rattle_est_table_sin(bin);
         }
     }
+    /* the block mean, saturated (a block shorter than speed_max allows never reaches here) */
     const uint64_t mu = e->k_mean / t_end;
-    const int64_t m = (int64_t)mu;
+    const int64_t m = (mu > (uint64_t)INT32_MAX) ? (int64_t)INT32_MAX : (int64_t)mu;
     /* Z = (2 / n) sum e^{-i phi} x m: a = 2 m sum cos / (n 32767), b = 2 m sum sin / (n 32767) */
     const int64_t den = (int64_t)n * 32767;
     const int32_t a = edge_sat32(edge_div_round(2 * m * sc[0], den));

@@ -8,7 +8,7 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 # Debian's python3 (numpy, matplotlib, python-can from scripts/deps-apt.txt), not a pyenv shim.
 find_program(RATTLE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
-foreach(area fix codec estimator drag physics accuracy error calib coverage sim fidelity dbc
+foreach(area fix codec estimator edge drag physics accuracy error calib coverage sim fidelity dbc
              analyze e2e badinput purity fuzz bench)
   add_subdirectory(${area})
 endforeach()

@@ -1,14 +1,8 @@
 # Edge input (lib/src/edge_*.c, issue 14): unit tests (configuration, API, every bad edge stream
 # with its state and counter, pitch learning) and accuracy against the truth of a toothed-wheel
-# model and the double twin (lib/ref/ref_edge.c).
-if(TARGET cmocka::cmocka)
-  set(RATTLE_EDGE_CMOCKA cmocka::cmocka)
-else()
-  set(RATTLE_EDGE_CMOCKA cmocka)
-endif()
-
+# model and the double twin (ref/ref_edge.c).
 add_executable(test_edge_unit test_edge_unit.c)
-target_link_libraries(test_edge_unit PRIVATE rattle ${RATTLE_EDGE_CMOCKA} m)
+target_link_libraries(test_edge_unit PRIVATE rattle ${RATTLE_CMOCKA} m)
 rattle_warnings(test_edge_unit)
 add_test(NAME edge_unit COMMAND test_edge_unit)
 set_tests_properties(edge_unit PROPERTIES LABELS unit)
@@ -25,7 +19,7 @@ endforeach()
 
 add_executable(test_edge_guards test_edge_guards.c)
 target_include_directories(test_edge_guards PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
-target_link_libraries(test_edge_guards PRIVATE rattle ${RATTLE_EDGE_CMOCKA} m)
+target_link_libraries(test_edge_guards PRIVATE rattle ${RATTLE_CMOCKA} m)
 rattle_warnings(test_edge_guards)
 add_test(NAME edge_guards COMMAND test_edge_guards)
 set_tests_properties(edge_guards PROPERTIES LABELS unit)

@@ -12,7 +12,7 @@
  *   all     every class at once
  * Each case has tooth position errors: uniform +-0.05 deg without learning (part 1), or
  * +-0.2 deg learned first during 5 s without firing (overrun), then the engine fires (part 2).
- * Both the fixed-point input and its double twin (lib/ref/ref_edge.c) run; the budget is
+ * Both the fixed-point input and its double twin (ref/ref_edge.c) run; the budget is
  * asserted on the fixed-point outputs, every valid output counts (the first one included).
  * The budget is asserted for wheels of HELD_TEETH teeth and more; 20 and 36 teeth are run and
  * their maxima printed (the limits are in docs/tooth-wheel.md).

@@ -23,9 +23,10 @@ static rattle_q16_t *es_field(rattle_msg_estimator_status_t *m, unsigned i)
     }
 }
 
-rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_status_t *m,
-                                                  uint8_t counter, rattle_can_frame_t *frame,
-                                                  uint32_t *sat)
+rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimator_status_t *m,
+                                                       uint8_t counter, rattle_can_frame_t *frame,
+                                                       uint32_t *sat,
+                                                       rattle_msg_estimator_status_t *sent)
 {
     if ((m == NULL) || (frame == NULL)) {
         return RATTLE_ERR_NULL;
@@ -38,24 +39,47 @@ rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_sta
         return RATTLE_ERR_ABOVE_MAX;
     }
     rattle_msg_estimator_status_t v = *m;
+    rattle_msg_estimator_status_t out = {0};
+    out.state = m->state;
+    out.periods = m->periods;
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS);
     rattle_codec_put(frame->data, &sig_state, (int32_t)m->state);
     rattle_codec_put(frame->data, &sig_periods, (int32_t)m->periods);
     for (unsigned i = 0; i < ES_NUM; i++) {
-        int32_t raw = ((m->valid & es_valid_bit[i]) != 0u)
-                          ? rattle_codec_q16_to_raw(*es_field(&v, i), &es_sig_num[i], &s, 1u << i)
-                          : es_sig_num[i].na;
+        int32_t raw = es_sig_num[i].na;
+        if ((m->valid & es_valid_bit[i]) != 0u) {
+            /* a value outside the range is not representable: not available (contract) */
+            uint32_t f = 0u;
+            raw = rattle_codec_q16_to_raw(*es_field(&v, i), &es_sig_num[i], &f, 1u);
+            if (f != 0u) {
+                s |= (uint32_t)1u << i;
+                raw = es_sig_num[i].na;
+            } else {
+                out.valid |= es_valid_bit[i];
+                *es_field(&out, i) = rattle_codec_raw_to_q16(raw, &es_sig_num[i]);
+            }
+        }
         rattle_codec_put(frame->data, &es_sig_num[i], raw);
     }
     rattle_err_t e = rattle_codec_frame_end(frame, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, counter);
     if (sat != NULL) {
         *sat = s;
     }
+    if (sent != NULL) {
+        *sent = out;
+    }
     if (e != RATTLE_OK) {
         return e;
     }
     return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
+}
+
+rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_status_t *m,
+                                                  uint8_t counter, rattle_can_frame_t *frame,
+                                                  uint32_t *sat)
+{
+    return rattle_codec_encode_estimator_status_sent(m, counter, frame, sat, NULL);
 }
 
 rattle_err_t rattle_codec_decode_estimator_status(const rattle_can_frame_t *frame,

@@ -27,8 +27,35 @@ static rattle_q16_t *rs_field(rattle_msg_rattle_status_t *m, unsigned i)
     }
 }
 
-rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t *m, uint8_t counter,
-                                               rattle_can_frame_t *frame, uint32_t *sat)
+/* The contract's wire value of numeric field i (can-dbc/rattle.dbc):
+ * - a valid status without rattle (RattleFlag 0) has RMS = 0: RmsLevel 0 ("RMS <= 1e-6"), Index 0,
+ *   LevelDb -204.8 ("also means RMS = 0"), Vd 0, whatever the fields hold;
+ * - RmsLevel below 0 dB and LevelDb below -204.8 dB are the floors of the DBC, not saturation;
+ * - any other value outside its range is not representable: not available, saturation bit set. */
+static int32_t rs_wire(const rattle_msg_rattle_status_t *m, bool no_rattle, unsigned i,
+                       uint32_t *sat)
+{
+    const rattle_codec_sig_t *sig = &rs_sig_num[i];
+    if (no_rattle) {
+        return (i == 2u) ? sig->raw_min : 0;
+    }
+    if ((m->valid & rs_valid_bit[i]) == 0u) {
+        return sig->na;
+    }
+    rattle_msg_rattle_status_t v = *m; /* non-const copy for rs_field() */
+    uint32_t s = 0u;
+    const int32_t raw = rattle_codec_q16_to_raw(*rs_field(&v, i), sig, &s, 1u);
+    const bool floor = ((i == 0u) || (i == 2u)) && (raw == sig->raw_min);
+    if ((s == 0u) || floor) {
+        return raw;
+    }
+    *sat |= (uint32_t)1u << i;
+    return sig->na;
+}
+
+rattle_err_t rattle_codec_encode_rattle_status_sent(const rattle_msg_rattle_status_t *m,
+                                                    uint8_t counter, rattle_can_frame_t *frame,
+                                                    uint32_t *sat, rattle_msg_rattle_status_t *sent)
 {
     if ((m == NULL) || (frame == NULL)) {
         return RATTLE_ERR_NULL;
@@ -44,27 +71,45 @@ rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t 
     }
     unsigned slot_n = (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + m->pair;
     rattle_codec_slot_t slot = (rattle_codec_slot_t)slot_n;
-    rattle_msg_rattle_status_t v = *m; /* non-const copy for rs_field() */
+    const bool no_rattle = status_valid && !m->rattle;
+    rattle_msg_rattle_status_t out = {0};
+    out.pair = m->pair;
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, slot);
     rattle_codec_put(frame->data, &sig_valid, status_valid ? 1 : 0);
     rattle_codec_put(frame->data, &sig_flag, (status_valid && m->rattle) ? 1 : 0);
     rattle_codec_put(frame->data, &sig_class,
                      status_valid ? (int32_t)m->impact_class : (int32_t)RATTLE_CODEC_IMPACT_NA);
+    if (status_valid) {
+        out.valid = RATTLE_CODEC_RS_VALID_STATUS;
+        out.rattle = m->rattle;
+        out.impact_class = m->impact_class;
+    }
     for (unsigned i = 0; i < RS_NUM; i++) {
-        int32_t raw = ((m->valid & rs_valid_bit[i]) != 0u)
-                          ? rattle_codec_q16_to_raw(*rs_field(&v, i), &rs_sig_num[i], &s, 1u << i)
-                          : rs_sig_num[i].na;
+        const int32_t raw = rs_wire(m, no_rattle, i, &s);
         rattle_codec_put(frame->data, &rs_sig_num[i], raw);
+        if (raw != rs_sig_num[i].na) {
+            out.valid |= rs_valid_bit[i];
+            *rs_field(&out, i) = rattle_codec_raw_to_q16(raw, &rs_sig_num[i]);
+        }
     }
     rattle_err_t e = rattle_codec_frame_end(frame, slot, counter);
     if (sat != NULL) {
         *sat = s;
     }
+    if (sent != NULL) {
+        *sent = out;
+    }
     if (e != RATTLE_OK) {
         return e;
     }
     return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
+}
+
+rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t *m, uint8_t counter,
+                                               rattle_can_frame_t *frame, uint32_t *sat)
+{
+    return rattle_codec_encode_rattle_status_sent(m, counter, frame, sat, NULL);
 }
 
 rattle_err_t rattle_codec_decode_rattle_status(const rattle_can_frame_t *frame,

@@ -186,7 +186,7 @@ add_dependencies(report rattle cm_lib_callgraph cm_lib_whole)
 
 # --- the ECU application and the replay test ----------------------------------------------------
 # app/ is target-independent: the host generator compiles the very same files.
-set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c ${CM_DIR}/app/ecu_status.c)
+set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c)
 file(GLOB CM_CONF_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/conf/*.c)
 # host library for the INI loader, asked of the host cc (find_library searches the target here)
 execute_process(COMMAND ${RATTLE_HOST_CC} -print-file-name=libinih.so OUTPUT_VARIABLE CM_INIH

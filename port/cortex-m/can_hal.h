@@ -69,7 +69,9 @@ typedef struct rattle_can_hal {
     /* Queue one frame for transmission without blocking. Returns RATTLE_OK, or
      * RATTLE_ERR_CAPACITY when no transmit mailbox is free (the application counts the frame
      * as not sent and goes on), or RATTLE_ERR_IO on a controller error (e.g. bus-off). */
-    rattle_err_t (*send)(void *ctx, const rattle_can_frame_t *frame);
+    rattle_err_t (*send)(void *ctx, const rattle_can_frame_t *frame, uint32_t t_us);
+    /* (t_us: the sending task's time; the node's rattle_node_send_fn, so the node sends
+     * through the HAL directly) */
     /* Optional (may be NULL): called once per main-loop pass before the ring is drained. A
      * polled driver, or the replay HAL, pushes received frames into `rx` here; an
      * interrupt-driven driver leaves it NULL. */

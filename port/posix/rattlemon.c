@@ -26,7 +26,7 @@
 
 #include "can_socket.h"
 #include "rmon_app.h"
-#include "rmon_feed.h" /* RMON_JUMP_FWD_NS, RMON_JUMP_BACK_NS */
+#include "rmon_feed.h" /* the replay schedule (rattle-analyze runs the same) */
 #include "rmon_log.h"
 #include "rmon_out.h"
 #include "rmon_replay.h"
@@ -103,9 +103,12 @@ typedef struct daemon {
     bool gone;
     uint64_t next_reopen_ns;
     unsigned reopen_ms;
-    bool out_failed; /* an output could not be written: stop, exit 1 */
-    int wlog_errno;  /* errno of the first failed write to -w */
-    uint64_t t_log;  /* replay: the log time now, ns since the epoch (event log stamps) */
+    bool out_failed;     /* an output could not be written: stop, exit 1 */
+    int wlog_errno;      /* errno of the first failed write to -w */
+    uint64_t t_log;      /* replay: the log time now, ns since the epoch (event log stamps) */
+    const char *where;   /* replay: "file:line" of the record being fed */
+    uint64_t dur_ns;     /* replay: log time to replay (--duration), UINT64_MAX: all */
+    bool replay_started; /* replay: the start line is logged */
 } daemon_t;
 
 static uint64_t mono_ns(void)
@@ -763,107 +766,71 @@ static int run_live(daemon_t *d)
     return exit_code;
 }
 
-/* ---- replay (offline) -------------------------------------------------------------------- */
-typedef struct replay_clock {
-    bool started;
-    uint64_t t_first;   /* logic time of the first record */
-    uint64_t t_last;    /* logic time of the last record */
-    uint64_t off;       /* added to the log time after backward jumps */
-    uint64_t next_tick; /* logic time of the next status update */
-    unsigned diag_div;
-} replay_clock_t;
-
-static void replay_emit(daemon_t *d, const rattle_can_frame_t *f, unsigned n, uint64_t t)
+/* ---- replay (offline): rmon_feed's schedule, the daemon's logging as its hooks ---------- */
+static void replay_frames(void *ctx, const rattle_can_frame_t *f, unsigned n, uint64_t t)
 {
+    daemon_t *d = ctx;
+    d->t_log = t;
     for (unsigned i = 0; i < n; i++) {
-        d->app->c.tx_frames++;
         write_frame_log(d, &f[i], t);
     }
 }
 
-/* Status (and diagnostics) updates due up to logic time t_until (inclusive). */
-static void replay_ticks(daemon_t *d, replay_clock_t *c, uint64_t t_until)
+static void replay_status(void *ctx, const rmon_status_t *st)
 {
-    while (t_until >= c->next_tick && !d->out_failed) {
-        d->t_log = c->next_tick;
-        rmon_app_check_stale(d->app, c->next_tick);
-        rattle_can_frame_t out[RMON_TX_MAX];
-        rmon_status_t st;
-        unsigned n = rmon_app_tick(d->app, c->next_tick, out, &st);
-        replay_emit(d, out, n, c->next_tick);
-        print_status(d, &st);
-        if (++c->diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
-            c->diag_div = 0;
-            rattle_can_frame_t df;
-            replay_emit(d, &df, rmon_app_diag(d->app, &df), c->next_tick);
-        }
-        c->next_tick += RMON_STATUS_PERIOD_NS;
-    }
+    daemon_t *d = ctx;
+    d->t_log = st->t_ns;
+    print_status(d, st);
 }
 
-/* Log time of a record -> logic time. Time runs forward only: a step back of more than
- * RMON_JUMP_BACK_NS or forward of more than RMON_JUMP_FWD_NS (two logs concatenated) is a time
- * jump: the updates up to the point where every input is stale are published (as live), then the
- * inputs restart (counted, logged). Work stays bounded whatever the time stamps. */
-static uint64_t replay_time(daemon_t *d, replay_clock_t *c, uint64_t t_log, const char *where)
+/* A time jump (rmon_feed applies the rule): logged, the inputs restart. */
+static void replay_jump(void *ctx, int64_t by_ns, uint64_t t)
 {
-    uint64_t t = t_log + c->off;
-    if (!c->started) {
-        c->started = true;
-        c->t_first = c->t_last = t;
-        c->next_tick = t + RMON_STATUS_PERIOD_NS;
-        return t;
-    }
-    if (t + RMON_JUMP_BACK_NS < c->t_last) {
-        const uint64_t back = c->t_last - t;
-        c->off += back;
-        t = c->t_last;
-        d->t_log = t;
-        rmon_log(&d->log, "jump", "%s: log time steps back by %.3f s: a gap, inputs restart", where,
-                 (double)back * 1e-9);
-        rmon_app_time_jump(d->app);
-    } else if (t > c->t_last + RMON_JUMP_FWD_NS) {
-        uint64_t to = d->app->opt.speed_timeout_ns > d->app->opt.state_timeout_ns
-                          ? d->app->opt.speed_timeout_ns
-                          : d->app->opt.state_timeout_ns;
-        replay_ticks(d, c, c->t_last + to + RMON_STATUS_PERIOD_NS);
-        d->t_log = t;
-        rmon_log(&d->log, "jump", "%s: log time jumps forward by %.3f s: a gap, inputs restart",
-                 where, (double)(t - c->t_last) * 1e-9);
-        rmon_app_time_jump(d->app);
-        c->next_tick = t + RMON_STATUS_PERIOD_NS;
-    } else if (t < c->t_last) {
-        t = c->t_last; /* a small step back (reordered frames): same time */
-    }
-    c->t_last = t;
-    return t;
-}
-
-static void replay_frame(daemon_t *d, const rmon_replay_rec_t *r, uint64_t t, const char *where)
-{
-    rmon_app_t *app = d->app;
-    rmon_counters_t before = app->c;
-    if (r->kind == RMON_CAN_RX_FRAME) {
-        rmon_app_on_frame(app, &r->frame, t);
-        if (app->c.rx_used == before.rx_used && app->c.rx_foreign == before.rx_foreign) {
-            rmon_log_reject(&d->log, &before, &app->c, &r->frame, NULL);
-        }
-        log_sequence(d, &before, where);
-        if (d->o.on_update && rmon_app_has_new_output(app)) {
-            rattle_can_frame_t out[RMON_TX_MAX];
-            rmon_status_t st;
-            unsigned n = rmon_app_tick(app, t, out, &st);
-            replay_emit(d, out, n, t);
-            print_status(d, &st);
-        }
-    } else if (r->kind == RMON_CAN_RX_ERROR) {
-        rmon_app_on_error_frame(app, r->err_class);
-        rmon_log(&d->log, "errframe", "%s: error frame class 0x%03" PRIx32, where, r->err_class);
+    daemon_t *d = ctx;
+    d->t_log = t;
+    if (by_ns < 0) {
+        rmon_log(&d->log, "jump", "%s: log time steps back by %.3f s: a gap, inputs restart",
+                 d->where, (double)-by_ns * 1e-9);
     } else {
-        app->c.rx_frames++;
-        app->c.rej_unknown_id++; /* not a classic data frame: not an input of the contract */
-        char text[448];          /* where (< 300), what and the message */
-        snprintf(text, sizeof(text), "unknown id: %s: %s (not a classic CAN data frame)", where,
+        rmon_log(&d->log, "jump", "%s: log time jumps forward by %.3f s: a gap, inputs restart",
+                 d->where, (double)by_ns * 1e-9);
+    }
+}
+
+/* The start line at the first record; the run ends at --duration or when output failed. */
+static bool replay_at(void *ctx, uint64_t t, uint64_t t_first)
+{
+    daemon_t *d = ctx;
+    d->t_log = t;
+    if (!d->replay_started) {
+        d->replay_started = true;
+        rmon_log(&d->log, "start", "rattlemon %s replaying %s, %u gear pair(s)", RMON_VERSION,
+                 d->o.replay, (unsigned)d->app->n_pairs);
+    }
+    if (t - t_first >= d->dur_ns) {
+        rmon_log(&d->log, "stop", "duration reached at %s", d->where);
+        return false;
+    }
+    return !d->out_failed;
+}
+
+/* What the app did with a record: rejects and sequence events to the event log. */
+static void replay_handled(void *ctx, const rmon_replay_rec_t *r, const rmon_counters_t *before,
+                           uint64_t t)
+{
+    daemon_t *d = ctx;
+    const rmon_counters_t *c = &d->app->c;
+    d->t_log = t;
+    if (r->kind == RMON_CAN_RX_FRAME) {
+        if (c->rx_used == before->rx_used && c->rx_foreign == before->rx_foreign) {
+            rmon_log_reject(&d->log, before, c, &r->frame, NULL);
+        }
+        log_sequence(d, before, d->where);
+    } else if (r->kind == RMON_CAN_RX_ERROR) {
+        rmon_log(&d->log, "errframe", "%s: error frame class 0x%03" PRIx32, d->where, r->err_class);
+    } else {
+        char text[448]; /* where (< 300), what and the message */
+        snprintf(text, sizeof(text), "unknown id: %s: %s (not a classic CAN data frame)", d->where,
                  r->what != NULL ? r->what : "frame");
         rmon_log_limited(&d->log, "reject", text);
     }
@@ -878,10 +845,17 @@ static int run_replay(daemon_t *d)
         return 2;
     }
     rmon_log_set_time(&d->log, &d->t_log);
-    replay_clock_t c;
-    memset(&c, 0, sizeof(c));
+    d->dur_ns = d->o.duration_s > 0.0 ? (uint64_t)(d->o.duration_s * 1e9) : UINT64_MAX;
+    const rmon_feed_sink_t sink = {.ctx = d,
+                                   .frames = replay_frames,
+                                   .status = replay_status,
+                                   .used = NULL,
+                                   .handled = replay_handled,
+                                   .jump = replay_jump,
+                                   .at = replay_at};
+    rmon_feed_t fd;
+    rmon_feed_init(&fd, d->app, d->o.on_update, &sink);
     int rc_exit = 0;
-    const uint64_t dur = d->o.duration_s > 0.0 ? (uint64_t)(d->o.duration_s * 1e9) : UINT64_MAX;
     while (!d->out_failed) {
         rmon_replay_rec_t r;
         int rc = rmon_replay_next(&rp, &r, err, sizeof(err));
@@ -892,7 +866,7 @@ static int run_replay(daemon_t *d)
             break;
         }
         if (rc < 0) {
-            d->app->c.malformed_lines++; /* not a frame: its own counter, never fatal */
+            rmon_feed_malformed(&fd); /* not a frame: its own counter, never fatal */
             char text[600];
             snprintf(text, sizeof(text), "malformed line: %s", err);
             rmon_log_limited(&d->log, "reject", text);
@@ -904,21 +878,12 @@ static int run_replay(daemon_t *d)
         }
         char where[300];
         snprintf(where, sizeof(where), "%s:%u", d->o.replay, rp.line);
-        const bool first = !c.started;
-        uint64_t t = replay_time(d, &c, r.t_ns, where);
-        if (first) {
-            d->t_log = t;
-            rmon_log(&d->log, "start", "rattlemon %s replaying %s, %u gear pair(s)", RMON_VERSION,
-                     d->o.replay, (unsigned)d->app->n_pairs);
-        }
-        if (t - c.t_first >= dur) {
-            d->t_log = t;
-            rmon_log(&d->log, "stop", "duration reached at %s", where);
+        d->where = where;
+        const bool go_on = rmon_feed_record(&fd, &r);
+        d->where = NULL;
+        if (!go_on) {
             break;
         }
-        replay_ticks(d, &c, t);
-        d->t_log = t;
-        replay_frame(d, &r, t, where);
     }
     rmon_replay_close(&rp);
     if (d->out_failed) {

@@ -16,6 +16,7 @@
 #include "rattle/can.h"
 #include "rattle/codec.h"
 #include "rattle/monitor.h"
+#include "rattle/node.h"
 #include "rattle_conf/gearbox.h"
 #include "rattle/speed_seq.h"
 
@@ -23,9 +24,9 @@
 extern "C" {
 #endif
 
-#define RMON_STATUS_PERIOD_NS 100000000ull  /* RattleStatus / EstimatorStatus cycle, 100 ms */
-#define RMON_DIAG_PERIOD_NS   1000000000ull /* Diagnostics cycle, 1000 ms */
-#define RMON_TX_MAX           (RATTLE_CODEC_PAIRS + 2u) /* frames one tick can produce */
+#define RMON_STATUS_PERIOD_NS 100000000ull       /* RattleStatus / EstimatorStatus cycle, 100 ms */
+#define RMON_DIAG_PERIOD_NS   1000000000ull      /* Diagnostics cycle, 1000 ms */
+#define RMON_TX_MAX           RATTLE_NODE_TX_MAX /* frames one tick can produce */
 
 /* Every counter of the daemon. All count events since start; none wraps in practice (64 bit). */
 typedef struct rmon_counters {
@@ -84,8 +85,8 @@ typedef struct rmon_app_options {
     uint64_t state_timeout_ns; /* GearboxState older than this -> stale (default 500 ms) */
 } rmon_app_options_t;
 
-/* One status update, as published: the values decoded back from the frames that were sent,
- * so what is printed is exactly what is on the bus. */
+/* One status update, as published: the node's messages as sent (rattle_node_t est / status[],
+ * the values a receiver decodes), so what is printed is exactly what is on the bus. */
 typedef struct rmon_status {
     uint64_t seq;                       /* update number, 1.. */
     uint64_t t_ns;                      /* time of the update (the daemon's clock) */
@@ -100,27 +101,18 @@ typedef struct rmon_status {
     bool state_seen; /* a usable GearboxState was ever received */
 } rmon_status_t;
 
-/* Application state; caller-allocated. */
+/* Application state; caller-allocated. The bus node itself is lib's (rattle/node.h); this adds
+ * the daemon's 64-bit counters, pair names and the published update. */
 typedef struct rmon_app {
     rmon_app_options_t opt;
     uint8_t n_pairs;
     char pair_name[RATTLE_CODEC_PAIRS][RATTLE_CONF_NAME_LEN];
-    rattle_monitor_t mon;
-    rattle_pair_t pairs[RATTLE_CODEC_PAIRS];
-    rattle_codec_rx_t rx;
-    rattle_speed_seq_t seq;     /* PinionSpeed 8-bit sequence tracker */
-    uint64_t t_seq_ns;          /* receive time of the last frame given to the tracker */
-    bool prev_missing;          /* the last sample received was missing (a gap run is open) */
-    uint32_t samples_per_frame; /* RATTLE_CODEC_SPEED_SAMPLES */
-    /* input freshness */
-    bool have_speed, have_state;
-    bool speed_stale, state_stale;
-    uint64_t t_speed_ns, t_state_ns; /* time of the last usable frame */
-    rattle_msg_gearbox_state_t gearbox;
-    /* output */
-    uint8_t tx_counter[RATTLE_CODEC_SLOT_COUNT]; /* E2E alive counter per transmitted message */
-    uint32_t last_outputs;                       /* estimator output sequence at the last tick */
-    rmon_status_t last;                          /* last published update */
+    rattle_node_t node;          /* frames in, status frames out */
+    rattle_node_counters_t seen; /* node counters already summed into c (they wrap at 2^32) */
+    rattle_can_frame_t *tx;      /* frames of the running task go here ... */
+    unsigned tx_n;               /* ... this many so far (<= RMON_TX_MAX) */
+    uint32_t last_outputs;       /* estimator output sequence at the last tick */
+    rmon_status_t last;          /* last published update */
     rmon_counters_t c;
 } rmon_app_t;
 
@@ -140,13 +132,14 @@ void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_
  * the sequence tracker, so nothing is computed across the break. */
 void rmon_app_time_jump(rmon_app_t *app);
 
-/* Copy the estimator's own counters (speed_low/high/steps) into app->c. */
+/* Sum the node's counters into app->c (64-bit) and copy the estimator's own counters
+ * (speed_low/high/steps). Every rmon_app_* call does it; for callers that read the node. */
 void rmon_app_sync_counters(rmon_app_t *app);
 
 /* Count a received error frame by class (CAN_ERR_* bits of its identifier). */
 void rmon_app_on_error_frame(rmon_app_t *app, uint32_t err_class);
 
-/* Check input freshness at t_ns (stale transitions are counted here and in rmon_app_tick). */
+/* Check input freshness at t_ns (rattle_node_check_stale; rmon_app_tick does it too). */
 void rmon_app_check_stale(rmon_app_t *app, uint64_t t_ns);
 
 /* Status cycle: update the monitor, encode EstimatorStatus and one RattleStatus per pair into

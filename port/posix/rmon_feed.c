@@ -36,7 +36,6 @@ static void publish(rmon_feed_t *fd, uint64_t t_ns)
 static void run_cycles(rmon_feed_t *fd, uint64_t t_ns)
 {
     while (t_ns >= fd->next_tick) {
-        rmon_app_check_stale(fd->app, fd->next_tick);
         publish(fd, fd->next_tick);
         if (++fd->diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
             fd->diag_div = 0;
@@ -48,13 +47,15 @@ static void run_cycles(rmon_feed_t *fd, uint64_t t_ns)
     }
 }
 
-void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
+/* Log time -> logic time by the jump rules (RMON_JUMP_*), running a forward jump's cycles. */
+static uint64_t logic_time(rmon_feed_t *fd, uint64_t t_log)
 {
-    uint64_t t = r->t_ns + fd->off;
+    uint64_t t = t_log + fd->off;
     rmon_app_t *app = fd->app;
     if (!fd->started) {
         fd->started = true;
         fd->next_tick = t + RMON_STATUS_PERIOD_NS;
+        fd->t_first = t;
         fd->t_last = t;
     }
     if (t + RMON_JUMP_BACK_NS < fd->t_last) {
@@ -63,7 +64,7 @@ void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
         t = fd->t_last;
         rmon_app_time_jump(app);
         if (fd->sink.jump != NULL) {
-            fd->sink.jump(fd->sink.ctx, -(int64_t)back);
+            fd->sink.jump(fd->sink.ctx, -(int64_t)back, t);
         }
     } else if (t > fd->t_last + RMON_JUMP_FWD_NS) {
         /* publish until every input is stale, then restart the clock at the new time */
@@ -73,7 +74,7 @@ void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
         run_cycles(fd, fd->t_last + to + RMON_STATUS_PERIOD_NS);
         rmon_app_time_jump(app);
         if (fd->sink.jump != NULL) {
-            fd->sink.jump(fd->sink.ctx, (int64_t)(t - fd->t_last));
+            fd->sink.jump(fd->sink.ctx, (int64_t)(t - fd->t_last), t);
         }
         fd->next_tick = t + RMON_STATUS_PERIOD_NS;
     } else if (t < fd->t_last) {
@@ -82,23 +83,25 @@ void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
         /* in order */
     }
     fd->t_last = t;
+    return t;
+}
+
+bool rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
+{
+    rmon_app_t *app = fd->app;
+    const uint64_t t = logic_time(fd, r->t_ns);
+    if (fd->sink.at != NULL && !fd->sink.at(fd->sink.ctx, t, fd->t_first)) {
+        return false;
+    }
     run_cycles(fd, t);
+    const rmon_counters_t before = app->c;
     switch (r->kind) {
-    case RMON_CAN_RX_FRAME: {
-        rmon_counters_t before = app->c;
+    case RMON_CAN_RX_FRAME:
         rmon_app_on_frame(app, &r->frame, t);
-        if (app->c.rx_used == before.rx_used) {
-            if (fd->sink.reject != NULL) {
-                fd->sink.reject(fd->sink.ctx, &before, &app->c, &r->frame);
-            }
-        } else if (fd->sink.used != NULL) {
+        if (app->c.rx_used != before.rx_used && fd->sink.used != NULL) {
             fd->sink.used(fd->sink.ctx, &r->frame, t);
         }
-        if (fd->on_update && rmon_app_has_new_output(app)) {
-            publish(fd, t);
-        }
         break;
-    }
     case RMON_CAN_RX_ERROR:
         rmon_app_on_error_frame(app, r->err_class);
         break;
@@ -109,9 +112,16 @@ void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
     case RMON_CAN_RX_OTHER:
     default:
         app->c.rx_frames++;
-        app->c.rej_unknown_id++;
+        app->c.rej_unknown_id++; /* not a classic data frame: not an input of the contract */
         break;
     }
+    if (fd->sink.handled != NULL) {
+        fd->sink.handled(fd->sink.ctx, r, &before, t);
+    }
+    if (r->kind == RMON_CAN_RX_FRAME && fd->on_update && rmon_app_has_new_output(app)) {
+        publish(fd, t);
+    }
+    return true;
 }
 
 void rmon_feed_malformed(rmon_feed_t *fd)

@@ -25,7 +25,9 @@ extern "C" {
 #define RMON_JUMP_FWD_NS  10000000000ull /* 10 s */
 #define RMON_JUMP_BACK_NS 1000000000ull  /* 1 s */
 
-/* Where the results go; any callback may be NULL. ctx is passed back unchanged. */
+/* Where the results go, and the caller's hooks; any callback may be NULL. ctx is passed back
+ * unchanged. Order per record: time rules (a jump: its cycles, then jump), at, the cycles due,
+ * the record (used, handled), an on_update publish. */
 typedef struct rmon_feed_sink {
     void *ctx;
     /* n frames published at log time t_ns (status frames of a cycle, or the Diagnostics frame) */
@@ -34,11 +36,16 @@ typedef struct rmon_feed_sink {
     void (*status)(void *ctx, const rmon_status_t *st);
     /* a data frame that passed every check and was used, at log time t_ns */
     void (*used)(void *ctx, const rattle_can_frame_t *f, uint64_t t_ns);
-    /* a data frame that was not used; before/after are the counters around it */
-    void (*reject)(void *ctx, const rmon_counters_t *before, const rmon_counters_t *after,
-                   const rattle_can_frame_t *f);
-    /* a time jump of the log (forward > 0, backward < 0 ns): the inputs restart */
-    void (*jump)(void *ctx, int64_t by_ns);
+    /* any record, just after the app took it at logic time t_ns; before = the counters before
+     * it (what changed says what happened: a reject, a gap, ...) */
+    void (*handled)(void *ctx, const rmon_replay_rec_t *r, const rmon_counters_t *before,
+                    uint64_t t_ns);
+    /* a time jump of the log (forward > 0, backward < 0 ns): the inputs restart at logic time
+     * t_ns */
+    void (*jump)(void *ctx, int64_t by_ns, uint64_t t_ns);
+    /* a record at logic time t_ns (the first record's: t_first_ns), before the cycles due up to
+     * it; false ends the run there (nothing more of this record is done) */
+    bool (*at)(void *ctx, uint64_t t_ns, uint64_t t_first_ns);
 } rmon_feed_sink_t;
 
 /* Driver state; caller-allocated. */
@@ -47,6 +54,7 @@ typedef struct rmon_feed {
     rmon_feed_sink_t sink;
     bool on_update;     /* also publish as soon as the estimator has a new output */
     bool started;       /* a record was seen */
+    uint64_t t_first;   /* logic time of the first record, ns */
     uint64_t next_tick; /* log time of the next status cycle, ns */
     uint64_t t_last;    /* logic time of the last record, ns (time never steps back) */
     uint64_t off;       /* added to the log time after backward jumps, ns */
@@ -58,8 +66,8 @@ void rmon_feed_init(rmon_feed_t *fd, rmon_app_t *app, bool on_update, const rmon
 
 /* One record of the log (any kind): runs the cycles due before it, then hands it to the app. A
  * record slightly older than the previous one is taken at the previous one's time; a time jump
- * (RMON_JUMP_*) is a gap. */
-void rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r);
+ * (RMON_JUMP_*) is a gap. Returns false if the at hook ended the run (record not taken). */
+bool rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r);
 
 /* A line that is not a frame: counted as a malformed line (malformed_lines), never fatal. */
 void rmon_feed_malformed(rmon_feed_t *fd);

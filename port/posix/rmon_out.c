@@ -182,7 +182,7 @@ void rmon_json_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
     fputs(",\"impact_model\":[", f); /* per pair, in the order of "pairs" */
     for (unsigned i = 0; i < st->n_pairs; i++) {
         fprintf(f, "%s\"%s\"", i ? "," : "",
-                rattle_impact_model_name(app->pairs[i].coef.impact_model));
+                rattle_impact_model_name(app->node.pairs[i].coef.impact_model));
     }
     fputc(']', f);
     fputs("}\n", f);
@@ -257,7 +257,7 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
         if ((p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u) {
             fprintf(f, " level=%+7.1f dB", (double)p->level_db / 65536.0);
         }
-        fprintf(f, " model=%s\n", rattle_impact_model_name(app->pairs[i].coef.impact_model));
+        fprintf(f, " model=%s\n", rattle_impact_model_name(app->node.pairs[i].coef.impact_model));
     }
 }
 
@@ -307,7 +307,7 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
         } else {
             fputs("  RMS       --- m/s^2", f);
         }
-        fprintf(f, "  (%s model)%s", rattle_impact_model_name(app->pairs[i].coef.impact_model),
+        fprintf(f, "  (%s model)%s", rattle_impact_model_name(app->node.pairs[i].coef.impact_model),
                 eol);
     }
     return 1u + st->n_pairs;

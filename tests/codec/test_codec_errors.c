@@ -300,11 +300,34 @@ static void test_saturation_reported(void **state)
     assert_int_equal(sat, 0u);
     rattle_msg_rattle_status_t rs = {
         0, RATTLE_CODEC_RS_VALID_ALL, true, 2, -65536, 100 * 65536, -300 * 65536, 30 * 65536};
+    /* the contract: RmsLevel and LevelDb below their floors are the floors (not saturation);
+     * Index and Vd beyond their maxima are not available */
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
-    assert_int_equal(sat, 0xFu);
+    assert_int_equal(sat, 0xAu);
+    assert_int_equal(f.len, 8);
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_OK);
+    assert_int_equal(m.u.rattle_status.valid,
+                     RATTLE_CODEC_RS_VALID_ALL &
+                         ~(RATTLE_CODEC_RS_VALID_INDEX | RATTLE_CODEC_RS_VALID_VD));
+    assert_int_equal(m.u.rattle_status.rms_level, 0);
+    assert_int_equal(m.u.rattle_status.level_db, -13421773); /* -204.8 dB */
+    assert_int_equal(m.u.rattle_status.index, 0);
+    /* a valid status without rattle: RMS = 0, levels as the DBC defines them, all valid */
+    rs.rattle = false;
+    rs.valid = RATTLE_CODEC_RS_VALID_STATUS; /* even with no value given */
+    assert_int_equal(rattle_codec_encode_rattle_status(&rs, 1, &f, &sat), RATTLE_OK);
+    assert_int_equal(sat, 0u);
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_OK);
+    assert_int_equal(m.u.rattle_status.valid, RATTLE_CODEC_RS_VALID_ALL);
+    assert_int_equal(m.u.rattle_status.rms_level, 0);
+    assert_int_equal(m.u.rattle_status.index, 0);
+    assert_int_equal(m.u.rattle_status.level_db, -13421773);
+    assert_int_equal(m.u.rattle_status.v_d, 0);
     rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 0, -65536, 2 * 65536, 0};
     assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
     assert_int_equal(sat, 6u);
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_OK);
+    assert_int_equal(m.u.estimator_status.valid, RATTLE_CODEC_ES_VALID_OMEGA_M); /* rest n/a */
     assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, NULL), RATTLE_ERR_OVERFLOW);
 }
 

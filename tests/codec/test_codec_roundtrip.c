@@ -1,7 +1,10 @@
 /* Round-trip properties of every message of the bus contract.
  *  1. Random physical values (in range, near the limits, far outside, special values):
  *     decode(encode(x)) is within 0.5 wire LSB + 0.5 Q16 LSB of x when x is in range, and equals
- *     the range limit with the field's saturation bit set when it is outside.
+ *     the range limit with the field's saturation bit set when it is outside (input messages);
+ *     the status messages follow the contract's rules instead (rattle/codec.h): outside the range
+ *     a field is not available (saturation bit set) except below the RmsLevel / LevelDb floors,
+ *     a valid status without rattle sends RMS = 0, and the encoder's *sent is what decodes.
  *  2. Exhaustive over every raw value of every numeric field: decode gives raw * factor (within
  *     0.5 Q16 LSB) or a range error or "not available", and re-encoding the decoded message
  *     reproduces the frame bit for bit.
@@ -93,6 +96,36 @@ static void check_field(const char *what, rattle_q16_t in, rattle_q16_t out, uin
     } else if ((sat & bit) != 0u &&
                fabs(y - (x < 0.5 * (r->min + r->max) ? r->min : r->max)) * 65536.0 > 0.5 + 1e-9) {
         fail_msg("%s: tie region in %.9f out %.9f", what, x, y);
+    }
+}
+
+/* A status field through the wire by the contract's rules (rattle/codec.h): within the range it
+ * is sent rounded; outside, below a DBC floor (floor = true: RmsLevel, LevelDb) it is the floor,
+ * else it is not available with its saturation bit set. ok: the field's valid bit after decode. */
+static void check_status_field(const char *what, rattle_q16_t in, rattle_q16_t out, bool ok,
+                               uint32_t sat, uint32_t bit, const range_t *r, bool floor)
+{
+    double x = (double)in / 65536.0, y = (double)out / 65536.0;
+    double lo = r->min - 0.5 * r->factor, hi = r->max + 0.5 * r->factor;
+    double margin = 0.01 * r->factor;
+    if (x > lo + margin && x < hi - margin) {
+        double err = fabs(x - y) * 65536.0;
+        if (!ok || (sat & bit) != 0u || err > 0.5 * r->factor * 65536.0 + 0.5 + 1e-9) {
+            fail_msg("%s: in %.9f out %.9f sat %u err %.3f Q16 LSB", what, x, y, sat & bit, err);
+        }
+        checked_in++;
+    } else if (x < lo - margin && floor) {
+        if (!ok || (sat & bit) != 0u || fabs(y - r->min) * 65536.0 > 0.5 + 1e-9) {
+            fail_msg("%s: in %.9f out %.9f expected the floor %.9f", what, x, y, r->min);
+        }
+        checked_sat++;
+    } else if (x < lo - margin || x > hi + margin) {
+        if (ok || (sat & bit) == 0u || out != 0) {
+            fail_msg("%s: in %.9f out %.9f (valid %d) expected not available", what, x, y, ok);
+        }
+        checked_sat++;
+    } else if (ok == ((sat & bit) != 0u)) {
+        fail_msg("%s: tie region in %.9f: valid %d with saturation bit %u", what, x, ok, sat & bit);
     }
 }
 
@@ -200,15 +233,20 @@ static void test_rattle_status_random(void **state)
             (rattle_codec_slot_t)(RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + in.pair);
         rattle_can_frame_t f;
         uint32_t sat;
-        rattle_err_t e = rattle_codec_encode_rattle_status(&in, counter_of[slot]++ & 15u, &f, &sat);
+        rattle_msg_rattle_status_t sent;
+        rattle_err_t e =
+            rattle_codec_encode_rattle_status_sent(&in, counter_of[slot]++ & 15u, &f, &sat, &sent);
         assert_int_equal(e, sat != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK);
         assert_int_equal(f.id, 0x3C0u + in.pair);
         rattle_codec_msg_t m;
         decode_ok(&f, slot, &m);
         const rattle_msg_rattle_status_t *o = &m.u.rattle_status;
+        /* what the encoder says it sent is what a receiver decodes */
+        assert_memory_equal(&sent, o, sizeof(sent));
         assert_int_equal(o->pair, in.pair);
-        assert_int_equal(o->valid, in.valid);
         bool sv = (in.valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u;
+        assert_int_equal(o->valid & RATTLE_CODEC_RS_VALID_STATUS,
+                         in.valid & RATTLE_CODEC_RS_VALID_STATUS);
         assert_int_equal(o->rattle, sv && in.rattle);
         assert_int_equal(o->impact_class, sv ? in.impact_class : 0);
         if (!sv) {
@@ -219,10 +257,22 @@ static void test_rattle_status_random(void **state)
         const range_t *rs[4] = {&R_RMS, &R_INDEX, &R_DB, &R_VD};
         const uint8_t vb[4] = {RATTLE_CODEC_RS_VALID_RMS, RATTLE_CODEC_RS_VALID_INDEX,
                                RATTLE_CODEC_RS_VALID_DB, RATTLE_CODEC_RS_VALID_VD};
+        if (sv && !in.rattle) {
+            /* no rattle: RMS = 0 by the contract, every level valid whatever was given */
+            assert_int_equal(o->valid, RATTLE_CODEC_RS_VALID_ALL);
+            assert_int_equal(sat, 0u);
+            assert_int_equal(o->rms_level, 0);
+            assert_int_equal(o->index, 0);
+            assert_int_equal(o->v_d, 0);
+            assert_int_equal(o->level_db, -13421773); /* -204.8 dB in Q15.16, rounded */
+            continue;
+        }
         for (int i = 0; i < 4; i++) {
             if ((in.valid & vb[i]) != 0u) {
-                check_field("rattle status", ins[i], outs[i], sat, 1u << i, rs[i]);
+                check_status_field("rattle status", ins[i], outs[i], (o->valid & vb[i]) != 0u, sat,
+                                   1u << i, rs[i], i == 0 || i == 2);
             } else {
+                assert_int_equal(o->valid & vb[i], 0u);
                 assert_int_equal(outs[i], 0);
                 assert_int_equal(sat & (1u << i), 0u);
             }
@@ -243,22 +293,25 @@ static void test_estimator_status_random(void **state)
         in.periods = (uint8_t)rnd_below(256);
         rattle_can_frame_t f;
         uint32_t sat;
-        rattle_err_t e = rattle_codec_encode_estimator_status(
-            &in, counter_of[RATTLE_CODEC_SLOT_ESTIMATOR_STATUS]++ & 15u, &f, &sat);
+        rattle_msg_estimator_status_t sent;
+        rattle_err_t e = rattle_codec_encode_estimator_status_sent(
+            &in, counter_of[RATTLE_CODEC_SLOT_ESTIMATOR_STATUS]++ & 15u, &f, &sat, &sent);
         assert_int_equal(e, sat != 0u ? RATTLE_ERR_OVERFLOW : RATTLE_OK);
         rattle_codec_msg_t m;
         decode_ok(&f, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, &m);
         const rattle_msg_estimator_status_t *o = &m.u.estimator_status;
+        assert_memory_equal(&sent, o, sizeof(sent));
         assert_int_equal(o->state, in.state);
-        assert_int_equal(o->valid, in.valid);
         assert_int_equal(o->periods, in.periods);
         const rattle_q16_t ins[3] = {in.omega_m, in.delta_omega, in.quality};
         const rattle_q16_t outs[3] = {o->omega_m, o->delta_omega, o->quality};
         const range_t *rs[3] = {&R_SPEED, &R_SPEED, &R_QUALITY};
         for (int i = 0; i < 3; i++) {
             if ((in.valid & (1u << i)) != 0u) {
-                check_field("estimator status", ins[i], outs[i], sat, 1u << i, rs[i]);
+                check_status_field("estimator status", ins[i], outs[i],
+                                   (o->valid & (1u << i)) != 0u, sat, 1u << i, rs[i], false);
             } else {
+                assert_int_equal(o->valid & (1u << i), 0u);
                 assert_int_equal(outs[i], 0);
             }
         }

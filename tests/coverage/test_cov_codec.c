@@ -54,8 +54,8 @@ static void test_decode_without_counter(void **state)
     assert_int_equal(d2.stale, 17u % 16u);
 }
 
-/* omega_m = 32767.99 rad/s (limit 655.34) and delta_omega = -32767.99 (limit 0): saturated to
- * the DBC limits, bits 0 and 1 set, quality in range untouched. */
+/* omega_m = 32767.99 rad/s (limit 655.34) and delta_omega = -32767.99 (limit 0): not
+ * representable, sent as not available (the contract), bits 0 and 1 set, quality untouched. */
 static void test_estimator_status_far_out_of_range(void **state)
 {
     (void)state;
@@ -74,9 +74,8 @@ static void test_estimator_status_far_out_of_range(void **state)
     uint8_t ctr = 0u;
     assert_int_equal(rattle_codec_decode_estimator_status(&f, &d, &ctr), RATTLE_OK);
     assert_int_equal(ctr, 1u);
-    assert_int_equal(d.valid, RATTLE_CODEC_ES_VALID_ALL);
-    /* 655.34 rad/s = raw 65534 * 0.01, in Q15.16 rounded */
-    assert_int_equal(d.omega_m, (rattle_q16_t)((65534LL * Q16_ONE + 50) / 100));
+    assert_int_equal(d.valid, RATTLE_CODEC_ES_VALID_QUALITY);
+    assert_int_equal(d.omega_m, 0);
     assert_int_equal(d.delta_omega, 0);
     /* 0.5 within one wire LSB (0.004) */
     assert_true(d.quality >= Q16_ONE / 2 - 263 && d.quality <= Q16_ONE / 2 + 263);
@@ -98,21 +97,19 @@ static void test_rattle_status_far_out_of_range(void **state)
     rattle_can_frame_t f;
     uint32_t sat = 0u;
     assert_int_equal(rattle_codec_encode_rattle_status(&m, 4u, &f, &sat), RATTLE_ERR_OVERFLOW);
-    assert_int_equal(sat, (1u << 2) | (1u << 3));
+    assert_int_equal(sat, 1u << 3); /* level_db below -204.8 is the floor, v_d not available */
     rattle_msg_rattle_status_t d;
     assert_int_equal(rattle_codec_decode_rattle_status(&f, &d, NULL), RATTLE_OK);
     assert_int_equal(d.pair, 2u);
-    assert_int_equal(d.valid, RATTLE_CODEC_RS_VALID_ALL);
+    assert_int_equal(d.valid, RATTLE_CODEC_RS_VALID_ALL & ~RATTLE_CODEC_RS_VALID_VD);
     assert_true(d.rattle);
     assert_int_equal(d.impact_class, RATTLE_CODEC_IMPACT_DOUBLE);
     assert_int_equal(d.rms_level, 100 * Q16_ONE);
     assert_int_equal(d.index, Q16_ONE);
-    /* the DBC limits: LevelDb [-204.8|204.6] (raw -2048, 0.1 dB; rattle/codec.h says -204.7),
-     * v_d 20.47 m/s; Q15.16 rounding of the decode within 1 LSB */
+    /* the DBC floor: LevelDb -204.8 (raw -2048, 0.1 dB); Q15.16 rounding within 1 LSB */
     assert_true(d.level_db >= -(rattle_q16_t)((2048LL * Q16_ONE + 5) / 10) - 1);
     assert_true(d.level_db <= -(rattle_q16_t)((2048LL * Q16_ONE + 5) / 10) + 1);
-    assert_true(d.v_d >= (rattle_q16_t)(20.465 * Q16_ONE));
-    assert_true(d.v_d <= (rattle_q16_t)(20.475 * Q16_ONE));
+    assert_int_equal(d.v_d, 0);
 }
 
 int main(void)

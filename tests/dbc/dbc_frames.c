@@ -154,12 +154,21 @@ int main(int argc, char **argv)
         /* an invalid status travels as flag 0 and class NotAvailable (3) */
         sig_int("RattleFlag", sv && rs.rattle, o->rattle);
         sig_int("ImpactClass", sv ? rs.impact_class : 3, sv ? o->impact_class : 3);
-        sig_q("RmsLevel", rs.valid & RATTLE_CODEC_RS_VALID_RMS, rs.rms_level, o->rms_level,
-              sat & 1u);
-        sig_q("Index", rs.valid & RATTLE_CODEC_RS_VALID_INDEX, rs.index, o->index, (sat >> 1) & 1u);
-        sig_q("LevelDb", rs.valid & RATTLE_CODEC_RS_VALID_DB, rs.level_db, o->level_db,
-              (sat >> 2) & 1u);
-        sig_q("Vd", rs.valid & RATTLE_CODEC_RS_VALID_VD, rs.v_d, o->v_d, (sat >> 3) & 1u);
+        /* the contract (rattle/codec.h): a valid status without rattle means RMS = 0 (levels 0
+         * and -204.8 dB, sent valid); a value outside its range travels as not available */
+        const bool no_rattle = sv && !rs.rattle;
+        const char *rs_name[4] = {"RmsLevel", "Index", "LevelDb", "Vd"};
+        const rattle_q16_t rs_in[4] = {rs.rms_level, rs.index, rs.level_db, rs.v_d};
+        const rattle_q16_t rs_out[4] = {o->rms_level, o->index, o->level_db, o->v_d};
+        const rattle_q16_t rs_zero[4] = {0, 0, (rattle_q16_t)(-2048 * 65536 / 10), 0};
+        for (unsigned i = 0; i < 4u; i++) {
+            const bool given = (rs.valid & (RATTLE_CODEC_RS_VALID_RMS << i)) != 0u;
+            const bool wire = no_rattle || (given && ((sat >> i) & 1u) == 0u);
+            /* below the floor of RmsLevel / LevelDb: the floor (checked as a saturation) */
+            const bool floor = !no_rattle && (i % 2u == 0u) && rs_in[i] < rs_zero[i];
+            sig_q(rs_name[i], wire || (given && floor), no_rattle ? rs_zero[i] : rs_in[i],
+                  rs_out[i], floor);
+        }
         end();
         /* EstimatorStatus */
         rattle_msg_estimator_status_t es;
@@ -175,12 +184,13 @@ int main(int argc, char **argv)
         begin(&f);
         common(&f);
         sig_int("EstState", es.state, eo->state);
-        sig_q("OmegaM", es.valid & RATTLE_CODEC_ES_VALID_OMEGA_M, es.omega_m, eo->omega_m,
-              sat & 1u);
-        sig_q("DeltaOmega", es.valid & RATTLE_CODEC_ES_VALID_DELTA, es.delta_omega, eo->delta_omega,
-              (sat >> 1) & 1u);
-        sig_q("Quality", es.valid & RATTLE_CODEC_ES_VALID_QUALITY, es.quality, eo->quality,
-              (sat >> 2) & 1u);
+        /* a value outside its range travels as not available (the contract) */
+        sig_q("OmegaM", (es.valid & RATTLE_CODEC_ES_VALID_OMEGA_M) != 0u && (sat & 1u) == 0u,
+              es.omega_m, eo->omega_m, false);
+        sig_q("DeltaOmega", (es.valid & RATTLE_CODEC_ES_VALID_DELTA) != 0u && (sat & 2u) == 0u,
+              es.delta_omega, eo->delta_omega, false);
+        sig_q("Quality", (es.valid & RATTLE_CODEC_ES_VALID_QUALITY) != 0u && (sat & 4u) == 0u,
+              es.quality, eo->quality, false);
         sig_int("Periods", es.periods, eo->periods);
         end();
         /* Diagnostics */

@@ -13,7 +13,7 @@ if(NOT TR_MONITOR)
 endif()
 
 add_executable(rattle-target-replay ${CM}/replay/replay_gen.c ${CM}/replay/calib_emit.c
-  ${CM}/app/ecu_app.c ${CM}/app/ecu_status.c)
+  ${CM}/app/ecu_app.c)
 target_include_directories(rattle-target-replay PRIVATE ${CM} ${CM}/app ${CM}/replay)
 target_link_libraries(rattle-target-replay PRIVATE rattle rattle_conf)
 rattle_warnings(rattle-target-replay)

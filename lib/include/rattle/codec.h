@@ -6,11 +6,12 @@
  *
  * Conventions for every message: classic CAN, 11-bit ID, DLC 8, Intel (little-endian) signals,
  * AUTOSAR E2E Profile 2 (rattle/e2e.h): byte 0 CRC8H2F, byte 1 bits 0..3 alive counter.
- * Physical values are integers or Q15.16 (rattle_q16_t). Encoders check ranges and saturate:
- * a saturated field is flagged in *sat (bit n = n-th numeric field, see each message) and the
- * encoder returns RATTLE_ERR_OVERFLOW with a complete, protected frame. A value that cannot be
- * represented at all (enum out of range, counter > 15, pair > 7) returns an error and sets
- * frame->len = 0. Decoders check ID, length, CRC and ranges; a value outside its DBC range is
+ * Physical values are integers or Q15.16 (rattle_q16_t). Encoders check ranges: a field outside
+ * its range is flagged in *sat (bit n = n-th numeric field, see each message) and the encoder
+ * returns RATTLE_ERR_OVERFLOW with a complete, protected frame; the input messages saturate it
+ * to the limit, the status messages send it as not available (the contract's rule). A value that
+ * cannot be represented at all (enum out of range, counter > 15, pair > 7) returns an error and
+ * sets frame->len = 0. Decoders check ID, length, CRC and ranges; a value outside its DBC range is
  * rejected (RATTLE_ERR_BELOW_MIN / RATTLE_ERR_ABOVE_MAX), never returned as valid.
  * Rounding: encode rounds to the nearest wire LSB (ties away from zero); decode rounds to the
  * nearest Q16 LSB, so decode(encode(x)) is within 0.5 wire LSB + 0.5 Q16 LSB of x.
@@ -104,7 +105,16 @@ typedef enum rattle_codec_impact {
 #define RATTLE_CODEC_RS_VALID_ALL    0x1Fu
 
 /* Severity of one gear pair. A field whose valid bit is clear is sent as not available and
- * decodes as 0. Saturation bits: 0 rms_level, 1 index, 2 level_db, 3 v_d. */
+ * decodes as 0. Saturation bits: 0 rms_level, 1 index, 2 level_db, 3 v_d.
+ * The contract's rules (can-dbc/rattle.dbc), applied by the encoder:
+ *   - a valid status without rattle (StatusValid 1, RattleFlag 0) means RMS = 0: RmsLevel 0
+ *     ("RMS <= 1e-6 m/s^2"), Index 0, LevelDb -204.8 ("also means RMS = 0") and Vd 0 are sent
+ *     valid, whatever the numeric fields and their valid bits hold;
+ *   - rms_level below 0 dB is sent as 0 (RMS <= 1e-6 m/s^2) and level_db below -204.8 dB as
+ *     -204.8: the DBC's floors, not saturation;
+ *   - any other value outside its range is not representable: it is sent as not available
+ *     (never a clamped number flagged valid), its saturation bit is set and the encoder returns
+ *     RATTLE_ERR_OVERFLOW with a complete, protected frame. */
 typedef struct rattle_msg_rattle_status {
     uint8_t pair;           /* gear pair 0..7 (CAN ID = 0x3C0 + pair) */
     uint8_t valid;          /* RATTLE_CODEC_RS_VALID_* bits */
@@ -133,7 +143,8 @@ typedef enum rattle_codec_est_state {
 #define RATTLE_CODEC_ES_VALID_QUALITY 0x04u /* quality */
 #define RATTLE_CODEC_ES_VALID_ALL     0x07u
 
-/* Saturation bits: 0 omega_m, 1 delta_omega, 2 quality. */
+/* Saturation bits: 0 omega_m, 1 delta_omega, 2 quality. A value outside its range is sent as not
+ * available (contract rule, as for RattleStatus), its bit set, RATTLE_ERR_OVERFLOW returned. */
 typedef struct rattle_msg_estimator_status {
     uint8_t state;            /* rattle_codec_est_state_t 0..4 */
     uint8_t valid;            /* RATTLE_CODEC_ES_VALID_* bits; clear -> not-available code */
@@ -169,6 +180,17 @@ rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t 
 rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_status_t *m,
                                                   uint8_t counter, rattle_can_frame_t *frame,
                                                   uint32_t *sat);
+/* The status encoders above, also returning in *sent (may be NULL) the message exactly as a
+ * receiver decodes the frame: values rounded to the wire LSB, validity bits as on the wire after
+ * the contract's rules. *sent is written on RATTLE_OK and RATTLE_ERR_OVERFLOW. */
+rattle_err_t rattle_codec_encode_rattle_status_sent(const rattle_msg_rattle_status_t *m,
+                                                    uint8_t counter, rattle_can_frame_t *frame,
+                                                    uint32_t *sat,
+                                                    rattle_msg_rattle_status_t *sent);
+rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimator_status_t *m,
+                                                       uint8_t counter, rattle_can_frame_t *frame,
+                                                       uint32_t *sat,
+                                                       rattle_msg_estimator_status_t *sent);
 rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m, uint8_t counter,
                                              rattle_can_frame_t *frame, uint32_t *sat);
 

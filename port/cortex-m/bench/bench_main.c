@@ -116,11 +116,12 @@ static rattle_pair_t pairs[RATTLE_CALIB_MAX_PAIRS];
 static rattle_report_t reports[RATTLE_CALIB_MAX_PAIRS];
 
 static rattle_calib_t calib;
-static rattle_ecu_t ecu;
+static rattle_node_t ecu;
 
-static rattle_err_t drop_frame(void *ctx, const rattle_can_frame_t *frame)
+static rattle_err_t drop_frame(void *ctx, const rattle_can_frame_t *frame, uint32_t t_us)
 {
     (void)ctx;
+    (void)t_us;
     (void)frame;
     return RATTLE_OK;
 }
@@ -153,7 +154,8 @@ static int bench_ecu(bench_signal_t *sig)
         if (i % 33 == 0) {
             (void)rattle_codec_encode_gearbox_state(&gs, gs_counter, &f, NULL);
             gs_counter = (uint8_t)((gs_counter + 1u) & 15u);
-            rattle_ecu_on_frame(&ecu, &f, t_us);
+            rattle_node_run(&ecu, t_us);
+            rattle_node_on_frame(&ecu, &f, t_us);
         }
         rattle_msg_pinion_speed_t m = {.seq = seq++};
         for (int k = 0; k < 3; k++) {
@@ -162,12 +164,13 @@ static int bench_ecu(bench_signal_t *sig)
         (void)rattle_codec_encode_pinion_speed(&m, &f, NULL);
         t_us += 3000u;
         if (i == 300) {
-            phase(8, "rattle_ecu_on_frame, 1 PinionSpeed frame (+ 10 Hz task when due)");
+            phase(8, "rattle_node_run + _on_frame, 1 PinionSpeed frame (+ 10 Hz task when due)");
         }
         if (i >= 300) {
             rattle_mark_start();
         }
-        rattle_ecu_on_frame(&ecu, &f, t_us);
+        rattle_node_run(&ecu, t_us); /* the 10 Hz task when due, then the frame */
+        rattle_node_on_frame(&ecu, &f, t_us);
         if (i >= 300) {
             rattle_mark_stop();
         }
@@ -255,7 +258,7 @@ int main(void)
     figure("sizeof(rattle_pair_t)", sizeof(rattle_pair_t), "B");
     figure("sizeof(rattle_monitor_t)", sizeof(rattle_monitor_t), "B");
     figure("sizeof(rattle_report_t)", sizeof(rattle_report_t), "B");
-    figure("sizeof(rattle_ecu_t) (whole application, 8 pairs)", sizeof(rattle_ecu_t), "B");
+    figure("sizeof(rattle_node_t) (whole application, 8 pairs)", sizeof(rattle_node_t), "B");
 #endif
     figure("sizeof(rattle_codec_rx_t)", sizeof(rattle_codec_rx_t), "B");
 

@@ -20,15 +20,15 @@ enum { MAX_FRAMES = 200000, MAX_OUT = 200000 };
 static rattle_can_frame_t out_frames[MAX_OUT];
 static uint32_t out_t_us[MAX_OUT];
 static uint32_t n_out;
-static rattle_ecu_t ecu;
+static rattle_node_t ecu;
 
-static rattle_err_t capture(void *ctx, const rattle_can_frame_t *frame)
+static rattle_err_t capture(void *ctx, const rattle_can_frame_t *frame, uint32_t t_us)
 {
     (void)ctx;
     if (n_out >= MAX_OUT) {
         return RATTLE_ERR_CAPACITY;
     }
-    out_t_us[n_out] = ecu.t_task;
+    out_t_us[n_out] = t_us;
     out_frames[n_out++] = *frame;
     return RATTLE_OK;
 }
@@ -151,7 +151,8 @@ int main(int argc, char **argv)
         return 1;
     }
     for (uint32_t i = 0; i < n_in; i++) {
-        rattle_ecu_on_frame(&ecu, &in_frames[i].frame, in_frames[i].t_us);
+        rattle_node_run(&ecu, in_frames[i].t_us); /* the tasks due before this frame */
+        rattle_node_on_frame(&ecu, &in_frames[i].frame, in_frames[i].t_us);
     }
 
     FILE *out = fopen(argv[3], "w");

@@ -1,6 +1,7 @@
 /* The rattle ECU image for QEMU mps2-an386: the main loop of a CAN node, fed by the replay HAL.
  *
- *   for (;;) { hal.poll(); while (ring_pop) rattle_ecu_on_frame(); rattle_ecu_run(now); }
+ *   for (;;) { hal.poll(); while (ring_pop) { rattle_node_run(t); rattle_node_on_frame(); }
+ *              rattle_node_run(now); }
  *
  * Every status frame sent is compared with what the host build of the same application sent for
  * the same recording (replay_expected[], generated at build time), and printed in candump -L
@@ -25,7 +26,7 @@ typedef struct check {
     uint32_t mismatches; /* frames that differ from the host build's */
 } check_t;
 
-static rattle_ecu_t ecu;
+static rattle_node_t ecu;
 static rattle_can_ring_t ring;
 static replay_hal_t replay;
 static check_t check;
@@ -119,12 +120,13 @@ int main(void)
         hal.poll(hal.ctx, hal.rx);
         rattle_can_rx_t rx;
         while (rattle_can_ring_pop(hal.rx, &rx)) {
-            rattle_ecu_on_frame(&ecu, &rx.frame, rx.time_us);
+            rattle_node_run(&ecu, rx.time_us); /* the tasks due before this frame */
+            rattle_node_on_frame(&ecu, &rx.frame, rx.time_us);
         }
         if (replay_hal_done(&replay)) {
             break; /* the recording ends with its last frame, like the host replay */
         }
-        rattle_ecu_run(&ecu, hal.now_us(hal.ctx));
+        rattle_node_run(&ecu, hal.now_us(hal.ctx));
     }
 
     line("frames of the input block: ", ecu.c.rx_frames);
@@ -138,7 +140,7 @@ int main(void)
     line("lost frames: ", ecu.c.lost_frames);
     line("gap events: ", ecu.c.gaps);
     line("missing samples: ", ecu.c.missing_samples);
-    line("stale events: ", ecu.c.stale);
+    line("stale events: ", ecu.c.stale_speed + ecu.c.stale_state);
     line("status task runs: ", ecu.c.status_runs);
     line("receive ring drops: ", rattle_can_ring_dropped(&ring));
     line("status frames sent by the target: ", check.sent);

@@ -28,8 +28,9 @@ static uint32_t replay_now(void *ctx)
     return h->now_us;
 }
 
-static rattle_err_t replay_send(void *ctx, const rattle_can_frame_t *frame)
+static rattle_err_t replay_send(void *ctx, const rattle_can_frame_t *frame, uint32_t t_us)
 {
+    (void)t_us; /* the replay records the frame at the simulated clock of the send */
     replay_hal_t *h = ctx;
     return h->sink != NULL ? h->sink(h->sink_ctx, h->now_us, frame) : RATTLE_OK;
 }

@@ -15,10 +15,11 @@ int main(void);
 extern const uint8_t __rattle_calib_start__[];
 
 static rattle_calib_t copy; /* RAM copy to corrupt */
-static rattle_ecu_t ecu;
+static rattle_node_t ecu;
 
-static rattle_err_t no_send(void *ctx, const rattle_can_frame_t *frame)
+static rattle_err_t no_send(void *ctx, const rattle_can_frame_t *frame, uint32_t t_us)
 {
+    (void)t_us;
     (void)ctx;
     (void)frame;
     return RATTLE_OK;

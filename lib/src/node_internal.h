@@ -1,0 +1,20 @@
+/* Private to lib/src/node_*.c: what the receive and transmit halves of the bus node share. */
+#ifndef RATTLE_NODE_INTERNAL_H
+#define RATTLE_NODE_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "rattle/node.h"
+
+/* A result the node does not act on, with the reason at the call (the call cannot fail there,
+ * or the failure is counted elsewhere). */
+#define RATTLE_NODE_IGNORE(e) ((void)(e))
+
+/* true if time a is at or after time b on the wrapping 32-bit us clock (|a - b| < 2^31). */
+static inline bool rattle_node_at_or_after(uint32_t a, uint32_t b)
+{
+    return (uint32_t)(a - b) < 0x80000000u;
+}
+
+#endif /* RATTLE_NODE_INTERNAL_H */

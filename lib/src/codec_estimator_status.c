@@ -39,9 +39,6 @@ rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimato
         return RATTLE_ERR_ABOVE_MAX;
     }
     rattle_msg_estimator_status_t v = *m;
-    rattle_msg_estimator_status_t out = {0};
-    out.state = m->state;
-    out.periods = m->periods;
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS);
     rattle_codec_put(frame->data, &sig_state, (int32_t)m->state);
@@ -55,9 +52,6 @@ rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimato
             if (f != 0u) {
                 s |= (uint32_t)1u << i;
                 raw = es_sig_num[i].na;
-            } else {
-                out.valid |= es_valid_bit[i];
-                *es_field(&out, i) = rattle_codec_raw_to_q16(raw, &es_sig_num[i]);
             }
         }
         rattle_codec_put(frame->data, &es_sig_num[i], raw);
@@ -66,11 +60,15 @@ rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimato
     if (sat != NULL) {
         *sat = s;
     }
-    if (sent != NULL) {
-        *sent = out;
-    }
     if (e != RATTLE_OK) {
         return e;
+    }
+    if (sent != NULL) {
+        /* what a receiver reads: the frame's own unpacking (every value was put in range) */
+        e = rattle_codec_unpack_estimator_status(frame, sent);
+        if (e != RATTLE_OK) {
+            return e;
+        }
     }
     return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }

@@ -27,6 +27,20 @@ static rattle_q16_t *rs_field(rattle_msg_rattle_status_t *m, unsigned i)
     }
 }
 
+static rattle_q16_t rs_value(const rattle_msg_rattle_status_t *m, unsigned i)
+{
+    switch (i) {
+    case 0u:
+        return m->rms_level;
+    case 1u:
+        return m->index;
+    case 2u:
+        return m->level_db;
+    default:
+        return m->v_d;
+    }
+}
+
 /* The contract's wire value of numeric field i (can-dbc/rattle.dbc):
  * - a valid status without rattle (RattleFlag 0) has RMS = 0: RmsLevel 0 ("RMS <= 1e-6"), Index 0,
  *   LevelDb -204.8 ("also means RMS = 0"), Vd 0, whatever the fields hold;
@@ -42,9 +56,8 @@ static int32_t rs_wire(const rattle_msg_rattle_status_t *m, bool no_rattle, unsi
     if ((m->valid & rs_valid_bit[i]) == 0u) {
         return sig->na;
     }
-    rattle_msg_rattle_status_t v = *m; /* non-const copy for rs_field() */
     uint32_t s = 0u;
-    const int32_t raw = rattle_codec_q16_to_raw(*rs_field(&v, i), sig, &s, 1u);
+    const int32_t raw = rattle_codec_q16_to_raw(rs_value(m, i), sig, &s, 1u);
     const bool floor = ((i == 0u) || (i == 2u)) && (raw == sig->raw_min);
     if ((s == 0u) || floor) {
         return raw;
@@ -72,36 +85,28 @@ rattle_err_t rattle_codec_encode_rattle_status_sent(const rattle_msg_rattle_stat
     unsigned slot_n = (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + m->pair;
     rattle_codec_slot_t slot = (rattle_codec_slot_t)slot_n;
     const bool no_rattle = status_valid && !m->rattle;
-    rattle_msg_rattle_status_t out = {0};
-    out.pair = m->pair;
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, slot);
     rattle_codec_put(frame->data, &sig_valid, status_valid ? 1 : 0);
     rattle_codec_put(frame->data, &sig_flag, (status_valid && m->rattle) ? 1 : 0);
     rattle_codec_put(frame->data, &sig_class,
                      status_valid ? (int32_t)m->impact_class : (int32_t)RATTLE_CODEC_IMPACT_NA);
-    if (status_valid) {
-        out.valid = RATTLE_CODEC_RS_VALID_STATUS;
-        out.rattle = m->rattle;
-        out.impact_class = m->impact_class;
-    }
     for (unsigned i = 0; i < RS_NUM; i++) {
-        const int32_t raw = rs_wire(m, no_rattle, i, &s);
-        rattle_codec_put(frame->data, &rs_sig_num[i], raw);
-        if (raw != rs_sig_num[i].na) {
-            out.valid |= rs_valid_bit[i];
-            *rs_field(&out, i) = rattle_codec_raw_to_q16(raw, &rs_sig_num[i]);
-        }
+        rattle_codec_put(frame->data, &rs_sig_num[i], rs_wire(m, no_rattle, i, &s));
     }
     rattle_err_t e = rattle_codec_frame_end(frame, slot, counter);
     if (sat != NULL) {
         *sat = s;
     }
-    if (sent != NULL) {
-        *sent = out;
-    }
     if (e != RATTLE_OK) {
         return e;
+    }
+    if (sent != NULL) {
+        /* what a receiver reads: the frame's own unpacking (every value was put in range) */
+        e = rattle_codec_unpack_rattle_status(frame, m->pair, sent);
+        if (e != RATTLE_OK) {
+            return e;
+        }
     }
     return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }

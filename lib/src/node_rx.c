@@ -13,6 +13,7 @@ void rattle_node_default_config(rattle_node_config_t *cfg)
         cfg->diag_period_us = RATTLE_NODE_DIAG_PERIOD_US;
         cfg->speed_timeout_us = RATTLE_NODE_SPEED_TIMEOUT_US;
         cfg->state_timeout_us = RATTLE_NODE_STATE_TIMEOUT_US;
+        cfg->publish = true;
     }
 }
 
@@ -123,17 +124,21 @@ static void state_goes_stale(rattle_node_t *node)
 
 void rattle_node_check_stale(rattle_node_t *node, uint32_t t_us)
 {
-    if (node->have_speed && !node->speed_stale && rattle_node_at_or_after(t_us, node->t_speed) &&
-        ((uint32_t)(t_us - node->t_speed) > node->cfg.speed_timeout_us)) {
-        speed_goes_stale(node);
+    if (node->have_speed && rattle_node_at_or_after(t_us, node->t_speed)) {
+        const uint32_t quiet = t_us - node->t_speed;
+        if (!node->speed_stale) {
+            if (quiet > node->cfg.speed_timeout_us) {
+                speed_goes_stale(node);
+            }
+        } else if (quiet > RATTLE_NODE_SEQ_SILENCE_US) {
+            node->seq_silent = true; /* before the us clock's half range: counted at a frame */
+        } else {
+            /* stale, still countable */
+        }
     }
     if (node->have_state && !node->state_stale && rattle_node_at_or_after(t_us, node->t_state) &&
         ((uint32_t)(t_us - node->t_state) > node->cfg.state_timeout_us)) {
         state_goes_stale(node);
-    }
-    if (node->seq.have && !node->seq_silent && rattle_node_at_or_after(t_us, node->t_seq) &&
-        ((uint32_t)(t_us - node->t_seq) > RATTLE_NODE_SEQ_SILENCE_US)) {
-        node->seq_silent = true; /* before the us clock's half range: counted at the next frame */
     }
 }
 
@@ -171,9 +176,6 @@ static bool speed_sequence(rattle_node_t *node, uint8_t seq, uint32_t t_us)
         node->c.seq_resyncs++;
         node->c.gaps++;
         gap(node, RATTLE_CODEC_SPEED_SAMPLES);
-    }
-    if (!node->seq.have || rattle_node_at_or_after(t_us, node->t_seq)) {
-        node->t_seq = t_us;
     }
     uint32_t lost = 0u;
     bool use = true;
@@ -219,7 +221,6 @@ static void use_speed(rattle_node_t *node, const rattle_msg_pinion_speed_t *m, u
     node->have_speed = true;
     node->speed_stale = false;
     node->t_speed = t_us;
-    node->c.rx_speed++;
 }
 
 static void use_state(rattle_node_t *node, const rattle_msg_gearbox_state_t *m, uint32_t t_us)
@@ -233,7 +234,6 @@ static void use_state(rattle_node_t *node, const rattle_msg_gearbox_state_t *m, 
     node->have_state = true;
     node->state_stale = false;
     node->t_state = t_us;
-    node->c.rx_state++;
 }
 
 void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, uint32_t t_us)
@@ -253,9 +253,7 @@ void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, 
     /* PinionSpeed: CRC only here; its sequence is checked with all 8 bits and the receive time
      * (the 4-bit E2E counter cannot see 16 lost frames). */
     const bool speed = frame->id == RATTLE_CAN_ID_PINION_SPEED;
-    rattle_err_t e = (frame->len > RATTLE_CAN_MAX_LEN)
-                         ? RATTLE_ERR_LENGTH
-                         : rattle_codec_decode(speed ? NULL : &node->rx, frame, &msg);
+    rattle_err_t e = rattle_codec_decode(speed ? NULL : &node->rx, frame, &msg);
     if ((e == RATTLE_OK) && (msg.slot != RATTLE_CODEC_SLOT_PINION_SPEED) &&
         (msg.slot != RATTLE_CODEC_SLOT_GEARBOX_STATE)) {
         e = RATTLE_ERR_UNKNOWN_ID; /* a frame of the contract, but not one of our inputs */

@@ -109,8 +109,10 @@ void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
     rattle_can_frame_t f;
     rattle_msg_estimator_status_t es;
     est_msg(&out, speed_fresh, &es);
+    const bool pub = node->cfg.publish;
     e = rattle_codec_encode_estimator_status_sent(
-        &es, next_counter(node, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS), &f, NULL, &node->est);
+        &es, next_counter(node, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS), &f, NULL,
+        pub ? &node->est : NULL);
     send_frame(node, e, &f, t_us);
     for (uint8_t p = 0u; p < node->n_pairs; p++) {
         rattle_msg_rattle_status_t rs;
@@ -118,24 +120,26 @@ void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
         const rattle_codec_slot_t slot =
             (rattle_codec_slot_t)((unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + p);
         e = rattle_codec_encode_rattle_status_sent(&rs, next_counter(node, slot), &f, NULL,
-                                                   &node->status[p]);
+                                                   pub ? &node->status[p] : NULL);
         send_frame(node, e, &f, t_us);
     }
 }
 
 void rattle_node_diag_task(rattle_node_t *node, uint32_t t_us)
 {
-    rattle_msg_diagnostics_t *d = &node->diag;
-    d->rej_length = node->c.rej_length;
-    d->rej_unknown_id = node->c.rej_unknown_id;
-    d->rej_crc = node->c.rej_crc;
-    d->rej_sequence = node->c.rej_sequence;
-    d->rej_range = node->c.rej_range;
-    d->gaps = node->c.gaps;
-    d->stale = node->c.stale_speed + node->c.stale_state;
+    const rattle_msg_diagnostics_t d = {.rej_length = node->c.rej_length,
+                                        .rej_unknown_id = node->c.rej_unknown_id,
+                                        .rej_crc = node->c.rej_crc,
+                                        .rej_sequence = node->c.rej_sequence,
+                                        .rej_range = node->c.rej_range,
+                                        .gaps = node->c.gaps,
+                                        .stale = node->c.stale_speed + node->c.stale_state};
     rattle_can_frame_t f;
     const uint8_t ctr = next_counter(node, RATTLE_CODEC_SLOT_DIAGNOSTICS);
-    send_frame(node, rattle_codec_encode_diagnostics(d, ctr, &f, NULL), &f, t_us);
+    send_frame(node, rattle_codec_encode_diagnostics(&d, ctr, &f, NULL), &f, t_us);
+    if (node->cfg.publish) {
+        node->diag = d; /* the counters' low bits travel; the message keeps them whole */
+    }
 }
 
 void rattle_node_run(rattle_node_t *node, uint32_t now_us)

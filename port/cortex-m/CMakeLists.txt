@@ -246,6 +246,8 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
   rattle_cm_test(target.calib cm_test_calib)
   cm_replay(faults ${CM_GEN}/faults.log)
   cm_replay(five ${CM_DIR}/replay/idle_five_speed.log ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
+  # the contract's rules (a non-rattling pair, a stale input, a saturated value) on the target
+  cm_replay(contract ${CM_GEN}/faults.log ${CM_DIR}/replay/contract.ini)
   # the ECU image of record (sizes in the report): the rattle-sim replay
   add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_ecu_sim>
     ${CMAKE_CURRENT_BINARY_DIR}/cm_ecu.elf DEPENDS cm_ecu_sim VERBATIM)

@@ -100,8 +100,6 @@ static const counter_map_t k_map[] = {
     MAP(rx_foreign, rx_foreign),
     MAP(rx_frames, rx_frames),
     MAP(rx_used, rx_used),
-    MAP(rx_speed, rx_speed),
-    MAP(rx_state, rx_state),
     MAP(rej_length, rej_length),
     MAP(rej_unknown_id, rej_unknown_id),
     MAP(rej_crc, rej_crc),
@@ -153,7 +151,15 @@ void rmon_app_time_jump(rmon_app_t *app)
 
 void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_t t_ns)
 {
+    const uint32_t used = app->node.c.rx_used;
     rattle_node_on_frame(&app->node, frame, node_us(t_ns));
+    if (app->node.c.rx_used != used) { /* the node uses its two inputs only */
+        if (frame->id == RATTLE_CAN_ID_PINION_SPEED) {
+            app->c.rx_speed++;
+        } else {
+            app->c.rx_state++;
+        }
+    }
     sum_counters(app);
 }
 

@@ -41,7 +41,7 @@ extern "C" {
 #define RATTLE_NODE_DIAG_PERIOD_US   1000000u /* default diagnostics period, us (1000 ms) */
 #define RATTLE_NODE_SPEED_TIMEOUT_US 50000u   /* default PinionSpeed timeout, us (50 ms) */
 #define RATTLE_NODE_STATE_TIMEOUT_US 500000u  /* default GearboxState timeout, us (500 ms) */
-/* A PinionSpeed silence this long (us, 1000 s) is beyond what the sequence can count: the next
+/* No PinionSpeed used for this long (us, 1000 s) is beyond what the sequence can count: the next
  * frame restarts the sequence (counted in seq_resyncs). Below 2^30 us, the tracker's limit. */
 #define RATTLE_NODE_SEQ_SILENCE_US 1000000000u
 #define RATTLE_NODE_TX_MAX         (RATTLE_CODEC_PAIRS + 2u) /* frames one task run can send */
@@ -63,6 +63,8 @@ typedef struct rattle_node_config {
     uint32_t diag_period_us;   /* diagnostics period, us, >= status period (contract: 1 s) */
     uint32_t speed_timeout_us; /* PinionSpeed older than this is stale, us, 1 .. 2^30 */
     uint32_t state_timeout_us; /* GearboxState older than this is stale, us, 1 .. 2^30 */
+    bool publish; /* keep the messages as sent in est / status[] / diag (a port that shows them:
+                     rattlemon); false: only send them (an ECU: no decode-side rounding per task) */
 } rattle_node_config_t;
 
 /* Event counters since init. 32-bit, each wraps modulo 2^32 (a receiver takes differences:
@@ -71,8 +73,6 @@ typedef struct rattle_node_counters {
     uint32_t rx_foreign;      /* frames outside the input block, ignored */
     uint32_t rx_frames;       /* frames of the input block handed to rattle_node_on_frame() */
     uint32_t rx_used;         /* frames used */
-    uint32_t rx_speed;        /* PinionSpeed frames used */
-    uint32_t rx_state;        /* GearboxState frames used */
     uint32_t rej_length;      /* rejected: length != 8 */
     uint32_t rej_unknown_id;  /* rejected: not an input of the bus contract */
     uint32_t rej_crc;         /* rejected: E2E CRC */
@@ -107,13 +107,12 @@ typedef struct rattle_node {
     bool have_state;      /* a GearboxState frame was used */
     bool speed_stale;     /* no PinionSpeed within its timeout */
     bool state_stale;     /* no GearboxState within its timeout */
-    bool seq_silent;      /* PinionSpeed silent for RATTLE_NODE_SEQ_SILENCE_US: resync next frame */
+    bool seq_silent;      /* no PinionSpeed used for RATTLE_NODE_SEQ_SILENCE_US: resync next */
     uint32_t t_speed;     /* us, last used PinionSpeed */
     uint32_t t_state;     /* us, last used GearboxState */
-    uint32_t t_seq;       /* us, last PinionSpeed given to the sequence tracker */
     uint32_t next_status; /* us, next status task (rattle_node_run) */
     uint32_t next_diag;   /* us, next diagnostics task (rattle_node_run) */
-    /* published */
+    /* published (cfg.publish) */
     rattle_msg_gearbox_state_t gearbox; /* last used GearboxState; oil_temp_valid false and
                                            trans_state INVALID while stale or never received */
     rattle_msg_estimator_status_t est;  /* EstimatorStatus as last sent (as decoded) */
@@ -122,7 +121,7 @@ typedef struct rattle_node {
     rattle_node_counters_t c;
 } rattle_node_t;
 
-/* The contract's periods and timeouts; send and send_ctx NULL. */
+/* The contract's periods and timeouts, publish true; send and send_ctx NULL. */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_default_config(rattle_node_config_t *cfg);
 

@@ -17,6 +17,7 @@ rattle_err_t rattle_ecu_init(rattle_node_t *node, const rattle_calib_t *calib,
     rattle_node_default_config(&cfg);
     cfg.send = send;
     cfg.send_ctx = send_ctx;
+    cfg.publish = false; /* the ECU only sends its messages */
     const rattle_monitor_config_t mc = {
         .est = calib->est, .oil = calib->oil, .params = NULL, .calib = calib};
     return rattle_node_init(node, &cfg, &mc, calib->n_pairs, diag);

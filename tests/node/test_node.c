@@ -1,0 +1,332 @@
+/* Unit test of the lib bus node (rattle/node.h), without a port: frames built with the codec go
+ * through rattle_node_on_frame() at chosen times, rattle_node_run() drives the schedule, and a
+ * send callback captures what goes out. Every unused frame must land in exactly one counter; no
+ * status may carry a valid value while an input is stale; the published messages must be what a
+ * receiver decodes from the frames sent.
+ * Usage: test_node TABLE1.ini CONTRACT.ini */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rattle/codec.h"
+#include "rattle/node.h"
+#include "rattle_conf/gearbox.h"
+
+static int g_fail;
+
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        if (!(cond)) {                                                                             \
+            g_fail++;                                                                              \
+            printf("FAIL %s:%d: ", __FILE__, __LINE__);                                            \
+            printf(__VA_ARGS__);                                                                   \
+            printf("\n");                                                                          \
+        }                                                                                          \
+    } while (0)
+
+typedef struct sink {
+    unsigned n;
+    bool refuse;
+    rattle_can_frame_t f[64];
+    uint32_t t[64];
+} sink_t;
+
+static rattle_err_t capture(void *ctx, const rattle_can_frame_t *frame, uint32_t t_us)
+{
+    sink_t *s = ctx;
+    if (s->refuse) {
+        return RATTLE_ERR_CAPACITY;
+    }
+    s->f[s->n % 64u] = *frame;
+    s->t[s->n % 64u] = t_us;
+    s->n++;
+    return RATTLE_OK;
+}
+
+static rattle_conf_gearbox_t g_conf;
+static rattle_gear_params_t g_params[RATTLE_NODE_MAX_PAIRS];
+static rattle_monitor_config_t g_mc;
+
+static int load(const char *path)
+{
+    char err[512];
+    rattle_diag_t d;
+    memset(&g_mc, 0, sizeof(g_mc));
+    if (rattle_conf_load(path, &g_conf, err, sizeof(err)) != RATTLE_OK ||
+        rattle_conf_to_est_config(&g_conf, &g_mc.est, &d) != RATTLE_OK ||
+        rattle_conf_to_oil(&g_conf, &g_mc.oil, &d) != RATTLE_OK) {
+        printf("cannot load %s: %s\n", path, err);
+        return -1;
+    }
+    for (uint8_t i = 0; i < g_conf.n_pairs; i++) {
+        if (rattle_conf_to_params(&g_conf, i, &g_params[i], &d) != RATTLE_OK) {
+            return -1;
+        }
+    }
+    g_mc.params = g_params;
+    return 0;
+}
+
+static rattle_node_t node;
+static sink_t sink;
+
+static void start(uint32_t speed_timeout_us)
+{
+    rattle_node_config_t cfg;
+    rattle_node_default_config(&cfg);
+    cfg.send = capture;
+    cfg.send_ctx = &sink;
+    cfg.speed_timeout_us = speed_timeout_us;
+    memset(&sink, 0, sizeof(sink));
+    rattle_diag_t d;
+    CHECK(rattle_node_init(&node, &cfg, &g_mc, (uint8_t)g_conf.n_pairs, &d) == RATTLE_OK, "init");
+}
+
+typedef struct src {
+    uint8_t seq;
+    uint8_t state_ctr;
+    uint64_t k;
+    double delta; /* rad/s amplitude */
+} src_t;
+
+static void speed_frame(src_t *s, rattle_can_frame_t *f)
+{
+    rattle_msg_pinion_speed_t m;
+    m.seq = s->seq++;
+    for (unsigned i = 0; i < 3; i++) {
+        double t = (double)(s->k + i) / 1000.0;
+        double w = 83.78 + s->delta * cos(3.0 * 83.78 * t);
+        m.speed[i] = (rattle_q16_t)lround(w * 65536.0);
+    }
+    s->k += 3;
+    CHECK(rattle_codec_encode_pinion_speed(&m, f, NULL) == RATTLE_OK, "encode speed");
+}
+
+static void state_frame(src_t *s, rattle_can_frame_t *f)
+{
+    rattle_msg_gearbox_state_t m = {.oil_temp = 70 * 65536,
+                                    .oil_temp_valid = true,
+                                    .trans_state = RATTLE_CODEC_TRANS_NEUTRAL,
+                                    .clutch_engaged = true,
+                                    .idle = true};
+    CHECK(rattle_codec_encode_gearbox_state(&m, s->state_ctr, f, NULL) == RATTLE_OK, "encode");
+    s->state_ctr = (uint8_t)((s->state_ctr + 1u) % 16u);
+}
+
+/* Sum of the counters a frame of the input block lands in (used or one rejection). */
+static uint32_t landed(const rattle_node_counters_t *c)
+{
+    return c->rx_used + c->rej_length + c->rej_unknown_id + c->rej_crc + c->rej_sequence +
+           c->rej_range;
+}
+
+/* The published messages are what a receiver decodes from the last frames sent. */
+static void check_published(void)
+{
+    const unsigned per = 1u + node.n_pairs;
+    unsigned first = sink.n;
+    for (unsigned k = 1u; k <= per + 1u && k <= sink.n; k++) {
+        if (sink.f[(sink.n - k) % 64u].id == RATTLE_CAN_ID_ESTIMATOR_STATUS) {
+            first = sink.n - k; /* the last status task's frames (a Diagnostics may follow) */
+            break;
+        }
+    }
+    if (sink.refuse || first + per > sink.n) {
+        return;
+    }
+    for (unsigned i = 0; i < per; i++) {
+        const rattle_can_frame_t *f = &sink.f[(first + i) % 64u];
+        rattle_codec_msg_t m;
+        CHECK(rattle_codec_decode(NULL, f, &m) == RATTLE_OK, "sent frame decodes");
+        if (i == 0u) {
+            CHECK(memcmp(&m.u.estimator_status, &node.est, sizeof(node.est)) == 0,
+                  "published EstimatorStatus = decoded frame");
+        } else {
+            CHECK(memcmp(&m.u.rattle_status, &node.status[i - 1u], sizeof(node.status[0])) == 0,
+                  "published RattleStatus_%u = decoded frame", i - 1u);
+        }
+    }
+}
+
+/* Nominal stream from *t for dur_us (GearboxState every 99 ms unless no_state), the schedule
+ * run before every frame; checks the stale invariant and the published messages per task. */
+static void run(src_t *s, uint32_t *t, uint32_t dur_us, bool no_state)
+{
+    const uint32_t end = *t + dur_us;
+    for (; (int32_t)(end - *t) > 0; *t += 3000u) {
+        rattle_can_frame_t f;
+        const uint32_t runs = node.c.status_runs;
+        rattle_node_run(&node, *t);
+        if (node.c.status_runs != runs) {
+            check_published();
+            const bool stale = node.speed_stale || node.state_stale;
+            bool any = node.est.valid != 0u;
+            for (unsigned i = 0; i < node.n_pairs; i++) {
+                any = any || node.status[i].valid != 0u;
+            }
+            CHECK(!(any && stale), "valid value while stale");
+        }
+        if (!no_state && (s->k / 3u) % 33u == 0u) {
+            state_frame(s, &f);
+            rattle_node_on_frame(&node, &f, *t);
+        }
+        speed_frame(s, &f);
+        rattle_node_on_frame(&node, &f, *t);
+    }
+}
+
+static void test_init_errors(void)
+{
+    rattle_node_t n;
+    rattle_node_config_t cfg;
+    rattle_node_default_config(&cfg);
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_NULL, "send NULL");
+    cfg.send = capture;
+    cfg.send_ctx = &sink;
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 0u, NULL) == RATTLE_ERR_BELOW_MIN, "0 pairs");
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 9u, NULL) == RATTLE_ERR_ABOVE_MAX, "9 pairs");
+    cfg.status_period_us = 0u;
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_BELOW_MIN, "period 0");
+    cfg.status_period_us = 100000u;
+    cfg.diag_period_us = 50000u;
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_BELOW_MIN, "diag < status");
+    cfg.diag_period_us = 1000000u;
+    cfg.state_timeout_us = (1u << 30) + 1u;
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_ABOVE_MAX, "timeout 2^30+1");
+}
+
+/* Every unused frame in exactly one counter; foreign frames ignored. */
+static void test_routing(void)
+{
+    start(RATTLE_NODE_SPEED_TIMEOUT_US);
+    src_t s = {.delta = 12.57};
+    uint32_t t = 1000u;
+    run(&s, &t, 300000u, false);
+    rattle_can_frame_t f;
+    rattle_node_counters_t c = node.c;
+    speed_frame(&s, &f);
+    f.id = 0x3C0u; /* an output of the contract: outside the input block */
+    rattle_node_on_frame(&node, &f, t);
+    CHECK(node.c.rx_foreign == c.rx_foreign + 1u && node.c.rx_frames == c.rx_frames, "foreign");
+    f.id = 0x0C5u; /* reserved in the block */
+    rattle_node_on_frame(&node, &f, t);
+    CHECK(node.c.rej_unknown_id == c.rej_unknown_id + 1u, "unknown id");
+    speed_frame(&s, &f);
+    f.len = 6u;
+    rattle_node_on_frame(&node, &f, t);
+    CHECK(node.c.rej_length == c.rej_length + 1u, "length");
+    speed_frame(&s, &f);
+    f.data[0] ^= 0x5Au;
+    rattle_node_on_frame(&node, &f, t);
+    CHECK(node.c.rej_crc == c.rej_crc + 1u, "crc");
+    state_frame(&s, &f);
+    rattle_node_on_frame(&node, &f, t);
+    rattle_node_on_frame(&node, &f, t); /* the same GearboxState again: repeated */
+    CHECK(node.c.rej_sequence == c.rej_sequence + 1u, "repeated");
+    CHECK(landed(&node.c) - landed(&c) == node.c.rx_frames - c.rx_frames,
+          "every frame of the block counted once: %u landed, %u frames",
+          landed(&node.c) - landed(&c), node.c.rx_frames - c.rx_frames);
+    /* two PinionSpeed frames skipped: lost, with the three rejected above (their numbers never
+     * arrived in a used frame): five, counted exactly, one gap event */
+    s.seq = (uint8_t)(s.seq + 2u);
+    s.k += 6u;
+    c = node.c;
+    speed_frame(&s, &f);
+    rattle_node_on_frame(&node, &f, t + 9000u);
+    CHECK(node.c.lost_frames == c.lost_frames + 5u, "lost %u", node.c.lost_frames - c.lost_frames);
+    CHECK(node.c.gaps == c.gaps + 1u, "gap event");
+}
+
+/* Staleness: a GearboxState outage > 500 ms is one stale event; nothing valid meanwhile (run()
+ * checks); the input revives. A refused send is counted, never retried. */
+static void test_stale_and_send(void)
+{
+    start(RATTLE_NODE_SPEED_TIMEOUT_US);
+    src_t s = {.delta = 12.57};
+    uint32_t t = 5000u;
+    run(&s, &t, 2000000u, false);
+    CHECK(node.est.valid != 0u, "estimator valid after 2 s");
+    const rattle_node_counters_t c = node.c;
+    run(&s, &t, 800000u, true);
+    CHECK(node.c.stale_state == c.stale_state + 1u, "one stale event");
+    CHECK(node.state_stale && node.gearbox.trans_state == RATTLE_CODEC_TRANS_INVALID,
+          "stale state published invalid");
+    run(&s, &t, 300000u, false);
+    CHECK(!node.state_stale, "revived");
+    sink.refuse = true;
+    const rattle_node_counters_t d = node.c;
+    run(&s, &t, 200000u, false);
+    CHECK(node.c.tx_errors - d.tx_errors == (node.c.status_runs - d.status_runs) * 2u,
+          "refused frames counted: %u errors in %u runs", node.c.tx_errors - d.tx_errors,
+          node.c.status_runs - d.status_runs);
+    CHECK(node.c.tx_frames == d.tx_frames, "nothing counted as sent");
+    sink.refuse = false;
+    /* an input break: every fresh input turns stale, one gap more than the stale ones */
+    const rattle_node_counters_t e = node.c;
+    rattle_node_restart(&node);
+    CHECK(node.speed_stale && node.state_stale, "restart: inputs stale");
+    CHECK(node.c.stale_speed == e.stale_speed + 1u && node.c.stale_state == e.stale_state + 1u,
+          "restart counted");
+}
+
+/* The schedule: one status run per 100 ms boundary and a Diagnostics every tenth, across the
+ * wrap of the 32-bit us clock; counters wrap too (documented). */
+static void test_schedule_wrap(void)
+{
+    start(RATTLE_NODE_SPEED_TIMEOUT_US);
+    src_t s = {.delta = 12.57};
+    uint32_t t = UINT32_MAX - 1500000u; /* the clock wraps 1.5 s in */
+    const uint32_t t0 = t;
+    run(&s, &t, 3000000u, false);
+    const uint32_t runs = node.c.status_runs;
+    /* first run 100 ms after the first frame; the last due at or before the last frame */
+    const uint32_t expect = (uint32_t)((t - 3000u - t0) / 100000u);
+    CHECK(runs == expect, "status runs %u, expected %u", runs, expect);
+    const uint32_t diags = node.c.tx_frames - runs * (1u + node.n_pairs);
+    CHECK(diags == runs / 10u, "diagnostics %u for %u runs", diags, runs);
+    CHECK(sink.t[(sink.n - 1u) % 64u] == t0 + runs * 100000u, "task time of the last frame");
+    node.c.rx_foreign = UINT32_MAX;
+    rattle_can_frame_t f = {.id = 0x123u, .len = 8u};
+    rattle_node_on_frame(&node, &f, t);
+    CHECK(node.c.rx_foreign == 0u, "counters wrap modulo 2^32");
+}
+
+/* The contract's pairs (contract.ini): a pair that does not rattle with fresh inputs is sent
+ * with RMS = 0 (RmsLevel 0, LevelDb -204.8 dB, all valid); a saturated index as not available. */
+static void test_contract_pairs(void)
+{
+    start(RATTLE_NODE_SPEED_TIMEOUT_US);
+    src_t s = {.delta = 12.57};
+    uint32_t t = 0u;
+    run(&s, &t, 3000000u, false);
+    CHECK(node.n_pairs == 3u, "contract.ini: 3 pairs");
+    const rattle_msg_rattle_status_t *q = &node.status[2];
+    CHECK(q->valid == RATTLE_CODEC_RS_VALID_ALL && !q->rattle, "quiet pair valid, no rattle");
+    CHECK(q->rms_level == 0 && q->index == 0 && q->v_d == 0 && q->level_db == -13421773,
+          "quiet pair levels %d %d %d %d", q->rms_level, q->index, q->level_db, q->v_d);
+    const rattle_msg_rattle_status_t *x = &node.status[1];
+    CHECK(x->rattle && (x->valid & RATTLE_CODEC_RS_VALID_INDEX) == 0u &&
+              (x->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u,
+          "saturated index not available, RMS valid (valid 0x%x)", x->valid);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 3) {
+        printf("usage: %s TABLE1.ini CONTRACT.ini\n", argv[0]);
+        return 2;
+    }
+    if (load(argv[1]) != 0) {
+        return 2;
+    }
+    test_init_errors();
+    test_routing();
+    test_stale_and_send();
+    test_schedule_wrap();
+    if (load(argv[2]) != 0) {
+        return 2;
+    }
+    test_contract_pairs();
+    printf("%s: %d failure(s)\n", argv[0], g_fail);
+    return g_fail != 0 ? 1 : 0;
+}

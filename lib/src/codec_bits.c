@@ -28,11 +28,23 @@ static uint32_t len_mask(const rattle_codec_sig_t *s)
     return (s->len >= 32u) ? UINT32_MAX : (((uint32_t)1u << s->len) - 1u);
 }
 
-void rattle_codec_put(uint8_t *data, const rattle_codec_sig_t *s, int32_t raw)
+void rattle_codec_put_word(uint64_t *w, const rattle_codec_sig_t *s, int32_t raw)
 {
     uint64_t m = (uint64_t)len_mask(s) << s->start;
     uint64_t v = (uint64_t)(uint32_t)raw << s->start; /* two's complement for signed signals */
-    store_le64(data, (load_le64(data) & ~m) | (v & m));
+    *w = (*w & ~m) | (v & m);
+}
+
+void rattle_codec_put(uint8_t *data, const rattle_codec_sig_t *s, int32_t raw)
+{
+    uint64_t w = load_le64(data);
+    rattle_codec_put_word(&w, s, raw);
+    store_le64(data, w);
+}
+
+void rattle_codec_store_word(uint8_t *data, uint64_t w)
+{
+    store_le64(data, w);
 }
 
 int32_t rattle_codec_get(const uint8_t *data, const rattle_codec_sig_t *s)

@@ -43,11 +43,13 @@ rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m, 
     }
     rattle_msg_diagnostics_t v = *m;
     rattle_codec_frame_begin(frame, RATTLE_CODEC_SLOT_DIAGNOSTICS);
+    uint64_t w = 0u;
     for (unsigned i = 0; i < DG_NUM; i++) {
         uint32_t mask = (1u << sig_cnt[i].len) - 1u; /* len 4..8 */
         uint32_t cnt = *dg_field(&v, i) & mask;
-        rattle_codec_put(frame->data, &sig_cnt[i], (int32_t)cnt);
+        rattle_codec_put_word(&w, &sig_cnt[i], (int32_t)cnt);
     }
+    rattle_codec_store_word(frame->data, w);
     return rattle_codec_frame_end(frame, RATTLE_CODEC_SLOT_DIAGNOSTICS, counter);
 }
 

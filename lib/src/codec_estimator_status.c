@@ -41,8 +41,9 @@ rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimato
     rattle_msg_estimator_status_t v = *m;
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS);
-    rattle_codec_put(frame->data, &sig_state, (int32_t)m->state);
-    rattle_codec_put(frame->data, &sig_periods, (int32_t)m->periods);
+    uint64_t w = 0u;
+    rattle_codec_put_word(&w, &sig_state, (int32_t)m->state);
+    rattle_codec_put_word(&w, &sig_periods, (int32_t)m->periods);
     for (unsigned i = 0; i < ES_NUM; i++) {
         int32_t raw = es_sig_num[i].na;
         if ((m->valid & es_valid_bit[i]) != 0u) {
@@ -54,21 +55,19 @@ rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimato
                 raw = es_sig_num[i].na;
             }
         }
-        rattle_codec_put(frame->data, &es_sig_num[i], raw);
+        rattle_codec_put_word(&w, &es_sig_num[i], raw);
     }
+    rattle_codec_store_word(frame->data, w);
     rattle_err_t e = rattle_codec_frame_end(frame, RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, counter);
     if (sat != NULL) {
         *sat = s;
     }
-    if (e != RATTLE_OK) {
-        return e;
-    }
-    if (sent != NULL) {
+    if ((e == RATTLE_OK) && (sent != NULL)) {
         /* what a receiver reads: the frame's own unpacking (every value was put in range) */
         e = rattle_codec_unpack_estimator_status(frame, sent);
-        if (e != RATTLE_OK) {
-            return e;
-        }
+    }
+    if (e != RATTLE_OK) {
+        return e;
     }
     return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }

@@ -37,6 +37,11 @@ typedef struct rattle_codec_slot_info {
 /* Helpers in codec_bits.c. */
 /* Write raw (two's complement for signed signals) into its bits; other bits untouched. */
 void rattle_codec_put(uint8_t *data, const rattle_codec_sig_t *s, int32_t raw);
+/* The same on the 8 data bytes as one little-endian word (byte 0 in bits 0..7): an encoder
+ * puts every signal into a word and stores it once. */
+void rattle_codec_put_word(uint64_t *w, const rattle_codec_sig_t *s, int32_t raw);
+/* Store a data word into the 8 data bytes. */
+void rattle_codec_store_word(uint8_t *data, uint64_t w);
 /* Read a signal's raw value (sign-extended for signed signals). */
 int32_t rattle_codec_get(const uint8_t *data, const rattle_codec_sig_t *s);
 /* Physical Q15.16 -> raw, rounded to nearest (ties away from 0), clamped to [raw_min, raw_max];

@@ -27,40 +27,24 @@ static rattle_q16_t *rs_field(rattle_msg_rattle_status_t *m, unsigned i)
     }
 }
 
-static rattle_q16_t rs_value(const rattle_msg_rattle_status_t *m, unsigned i)
-{
-    switch (i) {
-    case 0u:
-        return m->rms_level;
-    case 1u:
-        return m->index;
-    case 2u:
-        return m->level_db;
-    default:
-        return m->v_d;
-    }
-}
-
-/* The contract's wire value of numeric field i (can-dbc/rattle.dbc):
+/* The contract's wire value of numeric field i (can-dbc/rattle.dbc), v a copy of the message:
  * - a valid status without rattle (RattleFlag 0) has RMS = 0: RmsLevel 0 ("RMS <= 1e-6"), Index 0,
  *   LevelDb -204.8 ("also means RMS = 0"), Vd 0, whatever the fields hold;
  * - RmsLevel below 0 dB and LevelDb below -204.8 dB are the floors of the DBC, not saturation;
  * - any other value outside its range is not representable: not available, saturation bit set. */
-static int32_t rs_wire(const rattle_msg_rattle_status_t *m, bool no_rattle, unsigned i,
-                       uint32_t *sat)
+static int32_t rs_wire(rattle_msg_rattle_status_t *v, bool no_rattle, unsigned i, uint32_t *sat)
 {
     const rattle_codec_sig_t *sig = &rs_sig_num[i];
     if (no_rattle) {
         return (i == 2u) ? sig->raw_min : 0;
     }
-    if ((m->valid & rs_valid_bit[i]) == 0u) {
+    if ((v->valid & rs_valid_bit[i]) == 0u) {
         return sig->na;
     }
     uint32_t s = 0u;
-    const int32_t raw = rattle_codec_q16_to_raw(rs_value(m, i), sig, &s, 1u);
-    const bool floor = ((i == 0u) || (i == 2u)) && (raw == sig->raw_min);
-    if ((s == 0u) || floor) {
-        return raw;
+    const int32_t raw = rattle_codec_q16_to_raw(*rs_field(v, i), sig, &s, 1u);
+    if ((s == 0u) || ((i != 1u) && (i != 3u) && (raw == sig->raw_min))) {
+        return raw; /* in range, or a floor (RmsLevel, LevelDb) */
     }
     *sat |= (uint32_t)1u << i;
     return sig->na;
@@ -84,29 +68,29 @@ rattle_err_t rattle_codec_encode_rattle_status_sent(const rattle_msg_rattle_stat
     }
     unsigned slot_n = (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + m->pair;
     rattle_codec_slot_t slot = (rattle_codec_slot_t)slot_n;
+    rattle_msg_rattle_status_t v = *m; /* non-const copy for rs_field() */
     const bool no_rattle = status_valid && !m->rattle;
     uint32_t s = 0u;
     rattle_codec_frame_begin(frame, slot);
-    rattle_codec_put(frame->data, &sig_valid, status_valid ? 1 : 0);
-    rattle_codec_put(frame->data, &sig_flag, (status_valid && m->rattle) ? 1 : 0);
-    rattle_codec_put(frame->data, &sig_class,
-                     status_valid ? (int32_t)m->impact_class : (int32_t)RATTLE_CODEC_IMPACT_NA);
+    uint64_t w = 0u;
+    rattle_codec_put_word(&w, &sig_valid, status_valid ? 1 : 0);
+    rattle_codec_put_word(&w, &sig_flag, (status_valid && m->rattle) ? 1 : 0);
+    rattle_codec_put_word(
+        &w, &sig_class, status_valid ? (int32_t)m->impact_class : (int32_t)RATTLE_CODEC_IMPACT_NA);
     for (unsigned i = 0; i < RS_NUM; i++) {
-        rattle_codec_put(frame->data, &rs_sig_num[i], rs_wire(m, no_rattle, i, &s));
+        rattle_codec_put_word(&w, &rs_sig_num[i], rs_wire(&v, no_rattle, i, &s));
     }
+    rattle_codec_store_word(frame->data, w);
     rattle_err_t e = rattle_codec_frame_end(frame, slot, counter);
     if (sat != NULL) {
         *sat = s;
     }
-    if (e != RATTLE_OK) {
-        return e;
-    }
-    if (sent != NULL) {
+    if ((e == RATTLE_OK) && (sent != NULL)) {
         /* what a receiver reads: the frame's own unpacking (every value was put in range) */
         e = rattle_codec_unpack_rattle_status(frame, m->pair, sent);
-        if (e != RATTLE_OK) {
-            return e;
-        }
+    }
+    if (e != RATTLE_OK) {
+        return e;
     }
     return (s != 0u) ? RATTLE_ERR_OVERFLOW : RATTLE_OK;
 }

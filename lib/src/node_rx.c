@@ -17,19 +17,29 @@ void rattle_node_default_config(rattle_node_config_t *cfg)
     }
 }
 
-/* Periods and timeouts: 1 .. 2^30 us (wrap-safe differences); diagnostics >= status. */
-static rattle_err_t check_config(const rattle_node_config_t *cfg)
+/* A period or timeout: 1 .. 2^30 us (wrap-safe differences). */
+static rattle_err_t check_us(uint32_t us, rattle_err_t e)
 {
-    const uint32_t lim = (uint32_t)1u << 30;
-    if ((cfg->status_period_us == 0u) || (cfg->speed_timeout_us == 0u) ||
-        (cfg->state_timeout_us == 0u) || (cfg->diag_period_us < cfg->status_period_us)) {
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    if (us == 0u) {
         return RATTLE_ERR_BELOW_MIN;
     }
-    if ((cfg->status_period_us > lim) || (cfg->diag_period_us > lim) ||
-        (cfg->speed_timeout_us > lim) || (cfg->state_timeout_us > lim)) {
-        return RATTLE_ERR_ABOVE_MAX;
+    return (us > ((uint32_t)1u << 30)) ? RATTLE_ERR_ABOVE_MAX : RATTLE_OK;
+}
+
+/* Every period and timeout in range, the diagnostics period not below the status period. */
+static rattle_err_t check_config(const rattle_node_config_t *cfg)
+{
+    rattle_err_t e = check_us(cfg->status_period_us, RATTLE_OK);
+    e = check_us(cfg->diag_period_us, e);
+    e = check_us(cfg->speed_timeout_us, e);
+    e = check_us(cfg->state_timeout_us, e);
+    if ((e == RATTLE_OK) && (cfg->diag_period_us < cfg->status_period_us)) {
+        e = RATTLE_ERR_INCONSISTENT;
     }
-    return RATTLE_OK;
+    return e;
 }
 
 rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *cfg,
@@ -44,9 +54,6 @@ rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *c
     rattle_err_t e = check_config(cfg);
     if (e != RATTLE_OK) {
         return e;
-    }
-    if ((n_pairs == 0u) || (n_pairs > RATTLE_NODE_MAX_PAIRS)) {
-        return (n_pairs == 0u) ? RATTLE_ERR_BELOW_MIN : RATTLE_ERR_ABOVE_MAX;
     }
     node->cfg = *cfg;
     e = rattle_monitor_init(&node->mon, mc, node->pairs, n_pairs, diag);
@@ -67,9 +74,6 @@ rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *c
     }
     node->n_pairs = n_pairs;
     node->gearbox.trans_state = (uint8_t)RATTLE_CODEC_TRANS_INVALID;
-    for (uint8_t p = 0u; p < n_pairs; p++) {
-        node->status[p].pair = p;
-    }
     return RATTLE_OK;
 }
 

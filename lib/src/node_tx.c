@@ -137,9 +137,6 @@ void rattle_node_diag_task(rattle_node_t *node, uint32_t t_us)
     rattle_can_frame_t f;
     const uint8_t ctr = next_counter(node, RATTLE_CODEC_SLOT_DIAGNOSTICS);
     send_frame(node, rattle_codec_encode_diagnostics(&d, ctr, &f, NULL), &f, t_us);
-    if (node->cfg.publish) {
-        node->diag = d; /* the counters' low bits travel; the message keeps them whole */
-    }
 }
 
 void rattle_node_run(rattle_node_t *node, uint32_t now_us)

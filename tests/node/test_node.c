@@ -183,13 +183,13 @@ static void test_init_errors(void)
     CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_NULL, "send NULL");
     cfg.send = capture;
     cfg.send_ctx = &sink;
-    CHECK(rattle_node_init(&n, &cfg, &g_mc, 0u, NULL) == RATTLE_ERR_BELOW_MIN, "0 pairs");
-    CHECK(rattle_node_init(&n, &cfg, &g_mc, 9u, NULL) == RATTLE_ERR_ABOVE_MAX, "9 pairs");
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 0u, NULL) == RATTLE_ERR_CAPACITY, "0 pairs");
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 9u, NULL) == RATTLE_ERR_CAPACITY, "9 pairs");
     cfg.status_period_us = 0u;
     CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_BELOW_MIN, "period 0");
     cfg.status_period_us = 100000u;
     cfg.diag_period_us = 50000u;
-    CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_BELOW_MIN, "diag < status");
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_INCONSISTENT, "diag < status");
     cfg.diag_period_us = 1000000u;
     cfg.state_timeout_us = (1u << 30) + 1u;
     CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_ABOVE_MAX, "timeout 2^30+1");

@@ -63,7 +63,7 @@ typedef struct rattle_node_config {
     uint32_t diag_period_us;   /* diagnostics period, us, >= status period (contract: 1 s) */
     uint32_t speed_timeout_us; /* PinionSpeed older than this is stale, us, 1 .. 2^30 */
     uint32_t state_timeout_us; /* GearboxState older than this is stale, us, 1 .. 2^30 */
-    bool publish; /* keep the messages as sent in est / status[] / diag (a port that shows them:
+    bool publish; /* keep the messages as sent in est / status[] (a port that shows them:
                      rattlemon); false: only send them (an ECU: no decode-side rounding per task) */
 } rattle_node_config_t;
 
@@ -117,7 +117,6 @@ typedef struct rattle_node {
                                            trans_state INVALID while stale or never received */
     rattle_msg_estimator_status_t est;  /* EstimatorStatus as last sent (as decoded) */
     rattle_msg_rattle_status_t status[RATTLE_NODE_MAX_PAIRS]; /* RattleStatus_i as last sent */
-    rattle_msg_diagnostics_t diag;                            /* Diagnostics as last sent */
     rattle_node_counters_t c;
 } rattle_node_t;
 
@@ -126,9 +125,10 @@ typedef struct rattle_node {
 void rattle_node_default_config(rattle_node_config_t *cfg);
 
 /* Start a node: monitor from mc (rattle/monitor.h: a sealed calibration or parameters) with
- * n_pairs pairs (1 .. RATTLE_NODE_MAX_PAIRS). Returns RATTLE_OK, RATTLE_ERR_NULL (node, cfg, mc
- * or cfg->send NULL), RATTLE_ERR_BELOW_MIN / ABOVE_MAX (a period or timeout, n_pairs) or the
- * monitor's error with *diag naming the field (diag may be NULL). */
+ * n_pairs pairs (1 .. RATTLE_NODE_MAX_PAIRS, else the monitor's RATTLE_ERR_CAPACITY). Returns
+ * RATTLE_OK, RATTLE_ERR_NULL (node, cfg, mc or cfg->send NULL), RATTLE_ERR_BELOW_MIN / ABOVE_MAX
+ * (a period or timeout outside 1 .. 2^30 us), RATTLE_ERR_INCONSISTENT (diagnostics period below
+ * the status period) or the monitor's error with *diag naming the field (diag may be NULL). */
 rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *cfg,
                               const rattle_monitor_config_t *mc, uint8_t n_pairs,
                               rattle_diag_t *diag);
@@ -147,7 +147,7 @@ void rattle_node_run(rattle_node_t *node, uint32_t now_us);
  * n_pairs-1 sent (published in est / status[]). */
 void rattle_node_status_task(rattle_node_t *node, uint32_t t_us);
 
-/* The diagnostics task at t_us: Diagnostics sent (published in diag). */
+/* The diagnostics task at t_us: Diagnostics sent (the counters' low bits, rattle/codec.h). */
 void rattle_node_diag_task(rattle_node_t *node, uint32_t t_us);
 
 /* Input staleness at t_us (the status task and every frame check it first): an input silent

@@ -1,4 +1,6 @@
 /* rattlemon application logic: frames in, status frames out. No sockets, no clocks, no I/O.
+ * The bus node is lib's (rattle/node.h, the one the ECU image runs); this adds the daemon's side:
+ * options, 64-bit counters, error frames, pair names and the published update.
  *
  * The daemon (rattlemon.c) and the replay mode feed every received frame to rmon_app_on_frame()
  * with its time, and call rmon_app_tick() at the status cycle (100 ms) and rmon_app_diag() at the

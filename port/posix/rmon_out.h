@@ -1,5 +1,6 @@
 /* rattlemon output formatting: JSON status lines, the counter summary, the readable status line.
- * Values printed are the published (wire) values decoded back; invalid values print as null. */
+ * Values printed are the messages the node sent (as a receiver decodes them); invalid values
+ * print as null. */
 #ifndef RMON_OUT_H
 #define RMON_OUT_H
 

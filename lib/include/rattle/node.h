@@ -121,7 +121,6 @@ typedef struct rattle_node {
 } rattle_node_t;
 
 /* The contract's periods and timeouts, publish true; send and send_ctx NULL. */
-/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_default_config(rattle_node_config_t *cfg);
 
 /* Start a node: monitor from mc (rattle/monitor.h: a sealed calibration or parameters) with

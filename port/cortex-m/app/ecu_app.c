@@ -13,14 +13,11 @@ rattle_err_t rattle_ecu_init(rattle_node_t *node, const rattle_calib_t *calib,
     if (e != RATTLE_OK) {
         return e;
     }
-    /* the contract's periods and timeouts; the ECU only sends its messages (publish false) */
-    const rattle_node_config_t cfg = {.send = send,
-                                      .send_ctx = send_ctx,
-                                      .status_period_us = RATTLE_NODE_STATUS_PERIOD_US,
-                                      .diag_period_us = RATTLE_NODE_DIAG_PERIOD_US,
-                                      .speed_timeout_us = RATTLE_NODE_SPEED_TIMEOUT_US,
-                                      .state_timeout_us = RATTLE_NODE_STATE_TIMEOUT_US,
-                                      .publish = false};
+    rattle_node_config_t cfg;
+    rattle_node_default_config(&cfg); /* the contract's periods and timeouts */
+    cfg.send = send;
+    cfg.send_ctx = send_ctx;
+    cfg.publish = false; /* the ECU only sends its messages */
     /* est and oil come from the calibration (ignored in mc when calib is given) */
     const rattle_monitor_config_t mc = {.params = NULL, .calib = calib};
     return rattle_node_init(node, &cfg, &mc, calib->n_pairs, diag);

@@ -94,6 +94,7 @@ static void send_frame(rattle_node_t *node, rattle_err_t enc, const rattle_can_f
     }
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
 {
     rattle_node_check_stale(node, t_us);
@@ -117,14 +118,15 @@ void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
     for (uint8_t p = 0u; p < node->n_pairs; p++) {
         rattle_msg_rattle_status_t rs;
         rattle_msg(&node->reports[p], p, fresh, &rs);
-        const rattle_codec_slot_t slot =
-            (rattle_codec_slot_t)((unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + p);
+        const unsigned slot_n = (unsigned)RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + p;
+        const rattle_codec_slot_t slot = (rattle_codec_slot_t)slot_n;
         e = rattle_codec_encode_rattle_status_sent(&rs, next_counter(node, slot), &f, NULL,
                                                    pub ? &node->status[p] : NULL);
         send_frame(node, e, &f, t_us);
     }
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_diag_task(rattle_node_t *node, uint32_t t_us)
 {
     const rattle_msg_diagnostics_t d = {.rej_length = node->c.rej_length,

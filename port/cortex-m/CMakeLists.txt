@@ -184,7 +184,7 @@ add_dependencies(report rattle cm_lib_callgraph cm_lib_whole)
 
 # --- the ECU application and the replay test ----------------------------------------------------
 # app/ is target-independent: the host generator compiles the very same files.
-set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c ${CM_DIR}/app/ecu_status.c)
+set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c)
 file(GLOB CM_CONF_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/conf/*.c)
 # host library for the INI loader, asked of the host cc (find_library searches the target here)
 execute_process(COMMAND ${RATTLE_HOST_CC} -print-file-name=libinih.so OUTPUT_VARIABLE CM_INIH
@@ -244,6 +244,8 @@ if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
   rattle_cm_test(target.calib cm_test_calib)
   cm_replay(faults ${CM_GEN}/faults.log)
   cm_replay(five ${CM_DIR}/replay/idle_five_speed.log ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
+  # the contract's rules (a non-rattling pair, a stale input, a saturated value) on the target
+  cm_replay(contract ${CM_GEN}/faults.log ${CM_DIR}/replay/contract.ini)
   # the ECU image of record (sizes in the report): the rattle-sim replay
   add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_ecu_sim>
     ${CMAKE_CURRENT_BINARY_DIR}/cm_ecu.elf DEPENDS cm_ecu_sim VERBATIM)

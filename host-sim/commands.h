@@ -13,7 +13,8 @@ int sim_cmd_sweep(int argc, char **argv);
 int sim_cmd_validate(int argc, char **argv);
 
 /* rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] [--csv FILE]
- * [--min-within10 F] [--max-error F] [--min-class F]: library vs simulated truth (fidelity.c) */
+ * [--min-within10 F] [--max-error F] [--min-class F] [--worst N]: library vs simulated truth
+ * (fidelity.c) */
 int sim_cmd_fidelity(int argc, char **argv);
 /* rattle-sim bench [--scenario FILE] */
 int sim_cmd_bench(int argc, char **argv);

@@ -2,10 +2,12 @@
  * points of the envelope (docs/physics.md, "Fidelity"). Each point is simulated with the pair
  * simulator (pair.h, truth.h: kinematic drive of one order, constant drag) and evaluated with the
  * library through the daemon's per-pair path (rattle_gear_coef_init + rattle_report_update,
- * lib_models.c) for the rebound model (the default) and the paper model. Points are split over
- * --jobs forked workers. Prints the error distributions of the RMS, of v_d and of RMS / v_d
- * separately, the class agreement on steady points, and with --check asserts bounds on the
- * rebound model. */
+ * lib_models.c) for the rebound model (the default) and the paper model, and by the rebound
+ * model's double reference (lib/ref/ref_rebound.c: the orbit itself, without the table). Points
+ * are split over --jobs forked workers. Prints the error distributions of the RMS, of v_d and of
+ * RMS / v_d separately, the class agreement on steady points, with --worst N the N worst points
+ * of the rebound model with their dimensionless numbers, and with --min-within10 / --max-error /
+ * --min-class asserts bounds on the library's rebound model. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,11 +18,14 @@
 #include "commands.h"
 #include "lib_models.h"
 #include "plant_setup.h"
+#include "rattle_ref/ref_rebound.h"
 #include "sensor.h"
 #include "truth.h"
 
-#define FID_PI     3.14159265358979323846
-#define FID_MODELS 2 /* [0] rebound (default), [1] paper */
+#define FID_PI 3.14159265358979323846
+#define FID_MODELS                                                                                 \
+    3             /* [0] rebound (default), [1] paper: the library; [2] rebound double reference */
+#define FID_LIB 2 /* models evaluated by the library */
 
 typedef struct fid_point {
     double b, k, iw, zeta, wm, dw, torque, order;
@@ -29,6 +34,7 @@ typedef struct fid_point {
 typedef struct fid_result {
     fid_point_t pt;
     double rms_sim, vd_sim, vd_cv;
+    double beta, rho, e, contact; /* 2 b Omega / V, a_w / A, restitution, contact / period */
     int cls_sim, stable;
     double rms[FID_MODELS], vd[FID_MODELS];
     int cls[FID_MODELS];
@@ -109,9 +115,9 @@ static void fid_eval(sim_plant_t *pl, const fid_point_t *p, double settle, doubl
     out->vd_cv = tr.vd_cv;
     out->cls_sim = tr.regime;
     out->stable = tr.stable;
-    static const int models[FID_MODELS] = {RATTLE_IMPACT_REBOUND, RATTLE_IMPACT_PAPER};
+    static const int models[FID_LIB] = {RATTLE_IMPACT_REBOUND, RATTLE_IMPACT_PAPER};
     char err[256];
-    for (int m = 0; m < FID_MODELS; m++) {
+    for (int m = 0; m < FID_LIB; m++) {
         sim_lib_eval_t le;
         if (!sim_lib_eval(pl, 0, &c, p->wm, p->dw, models[m], &le, err, sizeof err)) {
             fprintf(stderr, "rattle-sim fidelity: %s\n", err);
@@ -121,6 +127,20 @@ static void fid_eval(sim_plant_t *pl, const fid_point_t *p, double settle, doubl
         out->vd[m] = le.v_d;
         out->cls[m] = le.cls;
     }
+    /* the double reference's orbit at the same point (no table), and the point's numbers */
+    double om = p->order * p->wm;
+    double v = c.rb_pinion * c.pinion_ratio * p->dw;
+    double aw = c.rb_wheel * p->torque / p->iw;
+    double wn = c.rb_wheel * sqrt(p->k / p->iw);
+    rattle_ref_rebound_t rr;
+    rattle_ref_rebound_eval(v, om, aw, p->b, p->zeta, wn, &rr);
+    out->rms[2] = rr.rms;
+    out->vd[2] = rr.v_d;
+    out->cls[2] = rr.klass;
+    out->beta = 2.0 * p->b * om / v;
+    out->rho = aw / (v * om);
+    out->e = rattle_ref_restitution(p->zeta);
+    out->contact = om / (2.0 * wn * sqrt(1.0 - p->zeta * p->zeta));
     out->ok = 1;
 }
 
@@ -165,6 +185,48 @@ static void fid_print(const char *what, fid_dist_t d)
            "%5.1f %%  within 20 %% %5.1f %%\n",
            what, 100 * d.median, 100 * d.p90, 100 * d.p99, 100 * d.max, 100 * d.within10,
            100 * d.within20);
+}
+
+/* The `count` points of largest |RMS error| of the rebound model, with their dimensionless numbers.
+ */
+static void fid_worst(const fid_result_t *res, unsigned n, unsigned count)
+{
+    if (count == 0) {
+        return;
+    }
+    unsigned *idx = calloc(n, sizeof *idx);
+    unsigned k = 0;
+    for (unsigned i = 0; idx != NULL && i < n; i++) {
+        if (res[i].ok && res[i].rms_sim > 0.0 && res[i].vd_sim > 0.0 && res[i].vd[0] > 0.0) {
+            idx[k++] = i;
+        }
+    }
+    /* selection of the largest errors (count is small) */
+    printf("worst %u points of the rebound model (error = model / simulated - 1; contact = "
+           "pi / omega_d in excitation periods; cv = simulated period-to-period spread of v_d):\n",
+           count < k ? count : k);
+    printf("  %8s %8s %8s %8s | %8s %7s %6s %7s %6s %6s\n", "RMS", "v_d", "RMS/v_d", "dbl v_d",
+           "beta", "rho", "e", "contact", "cv", "steady");
+    for (unsigned j = 0; j < count && j < k; j++) {
+        unsigned best = j;
+        for (unsigned i = j + 1; i < k; i++) {
+            const fid_result_t *a = &res[idx[i]];
+            const fid_result_t *b = &res[idx[best]];
+            if (fabs(a->rms[0] / a->rms_sim - 1.0) > fabs(b->rms[0] / b->rms_sim - 1.0)) {
+                best = i;
+            }
+        }
+        unsigned t = idx[j];
+        idx[j] = idx[best];
+        idx[best] = t;
+        const fid_result_t *r = &res[idx[j]];
+        printf("  %+7.1f%% %+7.1f%% %+7.1f%% %+7.1f%% | %8.4f %7.4f %6.3f %7.4f %6.3f %6d\n",
+               100 * (r->rms[0] / r->rms_sim - 1.0), 100 * (r->vd[0] / r->vd_sim - 1.0),
+               100 * ((r->rms[0] / r->vd[0]) / (r->rms_sim / r->vd_sim) - 1.0),
+               100 * (r->vd[2] / r->vd_sim - 1.0), r->beta, r->rho, r->e, r->contact, r->vd_cv,
+               r->stable);
+    }
+    free(idx);
 }
 
 static int fid_run_workers(sim_plant_t *pl, const fid_point_t *pts, unsigned n, unsigned jobs,
@@ -239,7 +301,7 @@ static bool parse_num(const char *opt, const char *v, double lo, double hi, doub
 int sim_cmd_fidelity(int argc, char **argv)
 {
     double points = 200, seed = 1, jobs = 2, settle = 10, periods = 20;
-    double min_within10 = -1.0, max_err = -1.0, min_class = -1.0;
+    double min_within10 = -1.0, max_err = -1.0, min_class = -1.0, worst = 0;
     const char *csv = NULL;
     for (int i = 0; i < argc; ++i) {
         const char *a = argv[i];
@@ -264,6 +326,8 @@ int sim_cmd_fidelity(int argc, char **argv)
             ok = parse_num(a, argv[++i], 0, 100, &max_err);
         } else if (strcmp(a, "--min-class") == 0) {
             ok = parse_num(a, argv[++i], 0, 1, &min_class);
+        } else if (strcmp(a, "--worst") == 0) {
+            ok = parse_num(a, argv[++i], 0, 1000, &worst);
         } else if (strcmp(a, "--csv") == 0) {
             csv = argv[++i];
         } else {
@@ -314,10 +378,11 @@ int sim_cmd_fidelity(int argc, char **argv)
         if (bad > 0) {
             printf("  %u point(s) without a simulated impact or a library value\n", bad);
         }
-        static const char *names[FID_MODELS] = {"rebound (default)", "paper"};
+        static const char *names[FID_MODELS] = {"rebound (default)", "paper",
+                                                "rebound double reference (orbit, no table)"};
         fid_dist_t rms_d[FID_MODELS];
         unsigned steady = 0;
-        unsigned agree[FID_MODELS] = {0, 0};
+        unsigned agree[FID_MODELS] = {0, 0, 0};
         for (unsigned i = 0; i < n; i++) {
             if (res[i].ok && res[i].stable) {
                 steady++;
@@ -355,6 +420,7 @@ int sim_cmd_fidelity(int argc, char **argv)
             printf("  class agreement on %u steady points: %u (%.1f %%)\n", steady, agree[m],
                    steady ? 100.0 * agree[m] / steady : 0.0);
         }
+        fid_worst(res, n, (unsigned)worst);
         if (csv != NULL) {
             FILE *f = fopen(csv, "w");
             if (f == NULL) {
@@ -363,16 +429,16 @@ int sim_cmd_fidelity(int argc, char **argv)
             } else {
                 fprintf(f, "b,k,iw,zeta,omega_m,dw,drag,order,rms_sim,vd_sim,vd_cv,class_sim,"
                            "stable,rms_rebound,vd_rebound,class_rebound,rms_paper,vd_paper,"
-                           "class_paper\n");
+                           "class_paper,rms_ref,vd_ref,beta,rho,e,contact\n");
                 for (unsigned i = 0; i < n; i++) {
                     const fid_result_t *r = &res[i];
                     fprintf(f,
                             "%.6g,%.6g,%.6g,%.5f,%.4f,%.4f,%.5f,%.1f,%.6g,%.6g,%.4f,%d,%d,"
-                            "%.6g,%.6g,%d,%.6g,%.6g,%d\n",
+                            "%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.5f,%.5f\n",
                             r->pt.b, r->pt.k, r->pt.iw, r->pt.zeta, r->pt.wm, r->pt.dw,
                             r->pt.torque, r->pt.order, r->rms_sim, r->vd_sim, r->vd_cv, r->cls_sim,
                             r->stable, r->rms[0], r->vd[0], r->cls[0], r->rms[1], r->vd[1],
-                            r->cls[1]);
+                            r->cls[1], r->rms[2], r->vd[2], r->beta, r->rho, r->e, r->contact);
                 }
                 fclose(f);
             }

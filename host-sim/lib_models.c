@@ -137,12 +137,12 @@ bool sim_lib_eval(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cf
 }
 
 bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cfg,
-                         const double *samples, size_t n, sim_lib_eval_t out[2], double *est_wm,
-                         double *est_dw, char *err, size_t errlen)
+                         const double *samples, size_t n, sim_lib_eval_t out[SIM_LIB_MODELS],
+                         double *est_wm, double *est_dw, char *err, size_t errlen)
 {
 #if SIM_USE_LIB
-    rattle_gear_params_t gp[2];
-    for (int m = 0; m < 2; ++m) {
+    rattle_gear_params_t gp[SIM_LIB_MODELS];
+    for (int m = 0; m < SIM_LIB_MODELS; ++m) {
         if (!lib_params(pl, pair, cfg, m, &gp[m], err, errlen)) {
             return false;
         }
@@ -158,12 +158,12 @@ bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cf
     }
     mc.params = gp;
     rattle_monitor_t *mon = malloc(sizeof *mon);
-    rattle_pair_t pairs[2];
+    rattle_pair_t pairs[SIM_LIB_MODELS];
     if (mon == NULL) {
         snprintf(err, errlen, "out of memory");
         return false;
     }
-    if (rattle_monitor_init(mon, &mc, pairs, 2, &d) != RATTLE_OK) {
+    if (rattle_monitor_init(mon, &mc, pairs, SIM_LIB_MODELS, &d) != RATTLE_OK) {
         snprintf(err, errlen, "rattle_monitor_init: %s %s (pair %u)", rattle_field_str(d.field),
                  rattle_err_str(d.why), (unsigned)d.index);
         free(mon);
@@ -175,8 +175,8 @@ bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cf
         rattle_q16_t s = isnan(samples[i]) ? RATTLE_SAMPLE_MISSING : q16(samples[i]);
         rattle_monitor_push(mon, &s, 1);
     }
-    rattle_report_t rep[2];
-    rattle_err_t e = rattle_monitor_update(mon, rep, 2);
+    rattle_report_t rep[SIM_LIB_MODELS];
+    rattle_err_t e = rattle_monitor_update(mon, rep, SIM_LIB_MODELS);
     rattle_est_out_t eo;
     rattle_monitor_est(mon, &eo);
     free(mon);
@@ -186,8 +186,9 @@ bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cf
         snprintf(err, errlen, "estimator not valid at the end of the stream");
         return false;
     }
-    from_report(&rep[0], &out[0]);
-    from_report(&rep[1], &out[1]);
+    for (int m = 0; m < SIM_LIB_MODELS; ++m) {
+        from_report(&rep[m], &out[m]);
+    }
     return true;
 #else
     (void)pl, (void)pair, (void)cfg, (void)samples, (void)n, (void)out, (void)est_wm, (void)est_dw;

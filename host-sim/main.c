@@ -4,7 +4,7 @@
  *   rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]
  *   rattle-sim validate --out DIR [--scenario FILE] [--quick]
  *   rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] [--csv F]
- *                       [--min-within10 F] [--max-error F] [--min-class F]
+ *                       [--min-within10 F] [--max-error F] [--min-class F] [--worst N]
  *   rattle-sim bench [--scenario FILE] */
 #include <stdio.h>
 #include <string.h>
@@ -20,7 +20,7 @@ static void usage(FILE *f)
             "  rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]\n"
             "  rattle-sim validate --out DIR [--scenario FILE] [--quick]\n"
             "  rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] "
-            "[--csv FILE] [--min-within10 F] [--max-error F] [--min-class F]\n"
+            "[--csv FILE] [--min-within10 F] [--max-error F] [--min-class F] [--worst N]\n"
             "  rattle-sim bench [--scenario FILE]\n"
             "default scenario: %s\n",
             sim_default_scenario());

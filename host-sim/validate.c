@@ -5,9 +5,10 @@
  * instead of the file's Eq. 1-3 drag, for single-sided and threshold cases), the plant is simulated
  * (kinematic drive, truth = first-impact-window RMS, truth.h), its sampled shaft speed (sensor
  * model of the scenario: rate, quantisation, noise) is fed to the library monitor (estimator +
- * per-pair reports) with two pairs: the paper's impact model and the kinematic one. The relative
- * RMS error of each against the truth is written to DIR/validate.csv, and its distribution over
- * the cases with a stable rattle regime to DIR/validate_summary.txt (and stdout). */
+ * per-pair reports) with three pairs: the paper's impact model, the kinematic one and the rebound
+ * model (the default). The relative RMS error of each against the truth is written to
+ * DIR/validate.csv, and its distribution over the cases with a stable rattle regime to
+ * DIR/validate_summary.txt (and stdout). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -27,11 +28,11 @@ typedef struct vcase {
     int regime;
     bool stable;
     double rms_sim, vd_sim, est_wm, est_dw;
-    double rms[2]; /* paper, kinematic (through the estimator) */
-    double direct; /* kinematic at the true omega_m, dw (no estimator) */
+    double rms[SIM_LIB_MODELS]; /* paper, kinematic, rebound (through the estimator) */
+    double direct;              /* kinematic at the true omega_m, dw (no estimator) */
     int cls_lib;
     bool lib_ok;
-    double err[2], err_direct;
+    double err[SIM_LIB_MODELS], err_direct;
 } vcase_t;
 
 static int cmp_dbl(const void *a, const void *b)
@@ -52,12 +53,18 @@ static double pct(double *v, size_t n, double p)
 
 static void summary(FILE *f, const vcase_t *c, size_t n, const char *title, int regime_filter)
 {
-    double *e[3];
-    size_t m = 0, within[3] = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) {
+    enum { NE = 4 };
+    double *e[NE];
+    size_t m = 0, within[NE] = {0, 0, 0, 0};
+    bool oom = false;
+    for (int k = 0; k < NE; ++k) {
         e[k] = malloc(n * sizeof(double));
+        oom |= e[k] == NULL;
     }
-    if (e[0] == NULL || e[1] == NULL || e[2] == NULL) {
+    if (oom) {
+        for (int k = 0; k < NE; ++k) {
+            free(e[k]);
+        }
         return;
     }
     for (size_t i = 0; i < n; ++i) {
@@ -65,20 +72,21 @@ static void summary(FILE *f, const vcase_t *c, size_t n, const char *title, int 
             (regime_filter && c[i].regime != regime_filter)) {
             continue;
         }
-        double v[3] = {fabs(c[i].err[0]), fabs(c[i].err[1]), fabs(c[i].err_direct)};
-        for (int k = 0; k < 3; ++k) {
+        double v[NE] = {fabs(c[i].err[2]), fabs(c[i].err[0]), fabs(c[i].err[1]),
+                        fabs(c[i].err_direct)};
+        for (int k = 0; k < NE; ++k) {
             e[k][m] = v[k];
             within[k] += v[k] <= 0.10;
         }
         ++m;
     }
     fprintf(f, "%s: %zu cases\n", title, m);
-    static const char *const names[3] = {"paper (Eq. 19), via estimator ",
-                                         "kinematic, via estimator      ",
-                                         "kinematic, true omega_m and dw"};
+    static const char *const names[NE] = {
+        "rebound (default), estimator  ", "paper (Eq. 19), via estimator ",
+        "kinematic, via estimator      ", "kinematic, true omega_m and dw"};
     fprintf(f, "  %-30s %8s %8s %8s %8s %8s  %s\n", "model |RMS/RMS_sim - 1|", "median", "p90",
             "p99", "max", "mean", "within 10 %");
-    for (int k = 0; k < 3 && m > 0; ++k) {
+    for (int k = 0; k < NE && m > 0; ++k) {
         double mean = 0.0;
         for (size_t i = 0; i < m; ++i) {
             mean += e[k][i];
@@ -90,7 +98,7 @@ static void summary(FILE *f, const vcase_t *c, size_t n, const char *title, int 
                 100 * med, 100 * p90, 100 * p99, 100 * mx, 100 * mean, within[k], m,
                 100.0 * (double)within[k] / (double)m);
     }
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < NE; ++k) {
         free(e[k]);
     }
 }
@@ -122,6 +130,29 @@ static void by_group(FILE *f, const vcase_t *c, size_t n, const char *name, int 
     }
     fprintf(f, "\n");
     free(e);
+}
+
+/* The stable rattle cases where model m (1 kinematic, 2 rebound) misses by more than 10 %: the
+ * first 25 listed, then the count. */
+static void list_misses(FILE *o, const vcase_t *cs, size_t nc, int m, const char *name)
+{
+    unsigned long shown = 0, total = 0;
+    for (size_t i = 0; i < nc; ++i) {
+        const vcase_t *v = &cs[i];
+        if (v->lib_ok && v->stable && v->regime != 0 && fabs(v->err[m]) > 0.10) {
+            if (shown < 25) {
+                fprintf(o,
+                        "  %s > 10 %%: %-7s wm %6.2f dw %5.2f oil %3.0f %s-sided: sim %.4g, "
+                        "model %.4g (%+.1f %%), kinematic direct %+.1f %%, paper %+.1f %%\n",
+                        name, v->variant, v->wm, v->dw, v->oil,
+                        v->regime == 1 ? "single" : "double", v->rms_sim, v->rms[m],
+                        100 * v->err[m], 100 * v->err_direct, 100 * v->err[0]);
+                shown++;
+            }
+            total++;
+        }
+    }
+    fprintf(o, "%s model outside 10 %% in %lu stable cases (%lu listed)\n", name, total, shown);
 }
 
 int sim_cmd_validate(int argc, char **argv)
@@ -193,7 +224,8 @@ int sim_cmd_validate(int argc, char **argv)
         return 1;
     }
     fprintf(f, "variant,omega_m,dw,oil,regime_sim,stable,rms_sim,vd_sim,est_omega_m,est_dw,"
-               "class_lib,rms_paper,rms_kin,err_paper,err_kin,rms_kin_direct,err_kin_direct\n");
+               "class_lib,rms_paper,rms_kin,err_paper,err_kin,rms_kin_direct,err_kin_direct,"
+               "rms_rebound,err_rebound\n");
     pl->sc.duration = duration;
     pl->sc.settle = settle;
     unsigned long n_fail = 0;
@@ -249,7 +281,7 @@ int sim_cmd_validate(int argc, char **argv)
                     v->stable = tr.stable;
                     v->rms_sim = tr.rms_first;
                     v->vd_sim = tr.vd_mean;
-                    sim_lib_eval_t le[2], ld;
+                    sim_lib_eval_t le[SIM_LIB_MODELS], ld;
                     v->lib_ok = sim_lib_monitor_run(pl, 0, &c, samples, nsamp, le, &v->est_wm,
                                                     &v->est_dw, err, sizeof err) &&
                                 sim_lib_eval(pl, 0, &c, wms[iw], dws[id], 1, &ld, err, sizeof err);
@@ -260,7 +292,7 @@ int sim_cmd_validate(int argc, char **argv)
                         continue;
                     }
                     v->cls_lib = le[1].cls;
-                    for (int m = 0; m < 2; ++m) {
+                    for (int m = 0; m < SIM_LIB_MODELS; ++m) {
                         v->rms[m] = isnan(le[m].rms) ? 0.0 : le[m].rms;
                         v->err[m] = v->rms_sim > 0.0 ? v->rms[m] / v->rms_sim - 1.0 : (double)NAN;
                     }
@@ -268,10 +300,11 @@ int sim_cmd_validate(int argc, char **argv)
                     v->err_direct = v->rms_sim > 0.0 ? v->direct / v->rms_sim - 1.0 : (double)NAN;
                     fprintf(f,
                             "%s,%.4g,%.4g,%.0f,%d,%d,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.5f,%.5f,"
-                            "%.6g,%.5f\n",
+                            "%.6g,%.5f,%.6g,%.5f\n",
                             v->variant, v->wm, v->dw, v->oil, v->regime, v->stable ? 1 : 0,
                             v->rms_sim, v->vd_sim, v->est_wm, v->est_dw, v->cls_lib, v->rms[0],
-                            v->rms[1], v->err[0], v->err[1], v->direct, v->err_direct);
+                            v->rms[1], v->err[0], v->err[1], v->direct, v->err_direct, v->rms[2],
+                            v->err[2]);
                 }
             }
         }
@@ -331,25 +364,8 @@ int sim_cmd_validate(int argc, char **argv)
             }
             free(e);
         }
-        /* where the kinematic model misses by more than 10 % */
-        unsigned long shown = 0, total = 0;
-        for (size_t i = 0; i < nc; ++i) {
-            const vcase_t *v = &cs[i];
-            if (v->lib_ok && v->stable && v->regime != 0 && fabs(v->err[1]) > 0.10) {
-                if (shown < 25) {
-                    fprintf(o,
-                            "  kinematic > 10 %%: %-7s wm %6.2f dw %5.2f oil %3.0f %s-sided: sim "
-                            "%.4g, kin %.4g (%+.1f %%), direct %+.1f %%, paper %+.1f %%\n",
-                            v->variant, v->wm, v->dw, v->oil, v->regime == 1 ? "single" : "double",
-                            v->rms_sim, v->rms[1], 100 * v->err[1], 100 * v->err_direct,
-                            100 * v->err[0]);
-                    shown++;
-                }
-                total++;
-            }
-        }
-        fprintf(o, "kinematic model outside 10 %% in %lu stable cases (%lu listed)\n", total,
-                shown);
+        list_misses(o, cs, nc, 1, "kinematic");
+        list_misses(o, cs, nc, 2, "rebound");
     }
     if (fs != NULL) {
         fclose(fs);

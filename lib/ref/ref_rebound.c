@@ -9,10 +9,10 @@
 
 #define RB_PI       3.14159265358979323846
 #define RB_2PI      (2.0 * RB_PI)
-#define RB_STEP     0.05 /* longest flight step, rad of phase */
-#define RB_STICK    1e-9 /* rebound speed (units of V, relative to 1 + sqrt(beta)) that sticks */
-#define RB_GUARD    4000000L /* impacts + releases per orbit */
+#define RB_STEP     0.05     /* longest flight step, rad of phase */
+#define RB_GUARD    4000000L /* flights + contacts per orbit */
 #define RB_GL_PIECE 64       /* quadrature pieces of the window */
+#define RB_QUASI    1e-10    /* decayed homogeneous contact response, relative to the forced */
 
 /* h - sin h and 1 - cos h - h^2/2 without cancellation. */
 static double rb_s(double h)
@@ -121,19 +121,6 @@ static int rb_next_hit(const rb_flight_t *f, double hmax, double *hit)
     return 0;
 }
 
-/* Phase >= phi at which a wheel stuck on the flank (mode +1 drive, -1 coast) separates. */
-static double rb_release(double phi, int mode, double rho)
-{
-    double ps = asin(rho);
-    double base = floor(phi / RB_2PI) * RB_2PI;
-    double a = sin(phi) - rho;
-    if ((mode > 0 && a > 0.0) || (mode < 0 && a < 0.0)) {
-        return phi;
-    }
-    double c = base + ((mode > 0) ? ps : RB_PI - ps);
-    return (c <= phi) ? c + RB_2PI : c;
-}
-
 typedef struct rb_stats {
     int settle;
     long kcur;
@@ -165,55 +152,147 @@ static void rb_close_periods(rb_stats_t *st, long k)
     st->kcur = k;
 }
 
-void rattle_ref_rebound_nd(double rho, double beta, double e, int settle, int periods,
-                           rattle_ref_rebound_nd_t *out)
+/* Contact phase of the finite-contact orbit: penetration y >= 0 beyond the flank (units V / Omega)
+ * under y'' + 2 zeta kappa y' + kappa^2 y = s (sin phi - rho), s = +1 coast flank, -1 drive flank,
+ * y(phi0) = 0, y'(phi0) = v0 > 0. Particular response s (pa sin phi + pb cos phi - rho / kappa^2)
+ * plus the damped homogeneous response, all in closed form. */
+typedef struct rb_contact {
+    double phi0, s, zeta, kappa, kd, rho, pa, pb, c1, c2;
+} rb_contact_t;
+
+static void rb_contact_init(rb_contact_t *c, double phi0, double v0, double s, double zeta,
+                            double kappa, double rho)
+{
+    double k2 = kappa * kappa;
+    double den = (k2 - 1.0) * (k2 - 1.0) + 4.0 * zeta * zeta * k2;
+    c->phi0 = phi0;
+    c->s = s;
+    c->zeta = zeta;
+    c->kappa = kappa;
+    c->kd = kappa * sqrt(1.0 - zeta * zeta);
+    c->rho = rho;
+    c->pa = (k2 - 1.0) / den;
+    c->pb = -2.0 * zeta * kappa / den;
+    double yp0 = s * (c->pa * sin(phi0) + c->pb * cos(phi0) - rho / k2);
+    double vp0 = s * (c->pa * cos(phi0) - c->pb * sin(phi0));
+    c->c1 = -yp0;
+    c->c2 = (v0 - vp0 + zeta * kappa * c->c1) / c->kd;
+}
+
+/* y and y' at tau = phi - phi0. */
+static void rb_contact_at(const rb_contact_t *c, double tau, double *y, double *v)
+{
+    double phi = c->phi0 + tau;
+    double ex = exp(-c->zeta * c->kappa * tau);
+    double cs = cos(c->kd * tau);
+    double sn = sin(c->kd * tau);
+    double yh = ex * (c->c1 * cs + c->c2 * sn);
+    double vh = ex * ((c->c2 * c->kd - c->zeta * c->kappa * c->c1) * cs -
+                      (c->c1 * c->kd + c->zeta * c->kappa * c->c2) * sn);
+    *y = yh + c->s * (c->pa * sin(phi) + c->pb * cos(phi) - c->rho / (c->kappa * c->kappa));
+    *v = vh + c->s * (c->pa * cos(phi) - c->pb * sin(phi));
+}
+
+/* Phase after phi0 where the contact ends (y back to 0), at most tmax later; speed y' there. */
+static double rb_contact_exit(const rb_contact_t *c, double tmax, double *v_exit)
+{
+    const double step = RB_PI / (12.0 * c->kd);
+    double t = 0.0;
+    double y;
+    double v;
+    const double ps = sqrt(c->pa * c->pa + c->pb * c->pb);
+    const double lvl = c->rho / (c->kappa * c->kappa * ps);
+    const double hom = fabs(c->c1) + fabs(c->c2);
+    while (t < tmax) {
+        if (hom * exp(-c->zeta * c->kappa * t) < RB_QUASI * ps && lvl < 1.0) {
+            /* homogeneous part decayed: the contact ends where the quasi-static particular
+             * response s (ps sin(phi + dl) - rho / kappa^2) falls to zero */
+            double dl = atan2(c->pb, c->pa);
+            double as = asin(lvl);
+            double target = (c->s > 0.0) ? RB_PI - as : as;
+            double ph = c->phi0 + t + dl;
+            double n = ceil((ph - target) / RB_2PI);
+            double tz = target + n * RB_2PI - dl - c->phi0;
+            if (tz > tmax) {
+                break;
+            }
+            rb_contact_at(c, tz, &y, &v);
+            *v_exit = v;
+            return tz;
+        }
+        double tb = fmin(t + step, tmax);
+        rb_contact_at(c, tb, &y, &v);
+        if (y <= 0.0) {
+            double lo = t;
+            double hi = tb;
+            for (int i = 0; i < 200 && hi - lo > 1e-15 * (1.0 + hi); i++) {
+                double m = 0.5 * (lo + hi);
+                rb_contact_at(c, m, &y, &v);
+                if (y <= 0.0) {
+                    hi = m;
+                } else {
+                    lo = m;
+                }
+            }
+            rb_contact_at(c, hi, &y, &v);
+            *v_exit = v;
+            return hi;
+        }
+        t = tb;
+    }
+    *v_exit = 0.0;
+    return tmax;
+}
+
+void rattle_ref_rebound_nd_contact(double rho, double beta, double zeta, double kappa, int settle,
+                                   int periods, rattle_ref_rebound_nd_t *out)
 {
     memset(out, 0, sizeof(*out));
     rb_stats_t st;
     memset(&st, 0, sizeof(st));
     st.settle = settle;
     const double pend = RB_2PI * (double)(settle + periods);
-    double phi = 0.0;
+    /* start at rest on the drive flank where the pinion's deceleration reaches a_w: a contact of
+     * zero entry speed, which ends at once */
+    double phi = asin(rho);
     double x = 0.0;
     double u = 0.0;
-    int mode = 1; /* resting on the drive flank */
+    int side = 1;
+    double vin = 0.0;
     long guard = 0;
     while (phi < pend && guard < RB_GUARD) {
-        guard++;
-        if (mode != 0) {
-            phi = rb_release(phi, mode, rho);
-            x = (mode > 0) ? 0.0 : beta;
-            u = 0.0;
-            mode = 0;
-            if (phi >= pend) {
+        if (guard > 0) {
+            rb_flight_t f = {x, u, phi, rho, beta};
+            double h;
+            side = rb_next_hit(&f, pend - phi, &h);
+            if (side == 0) {
                 break;
             }
+            vin = fabs(rb_u(&f, h));
+            phi += h;
+            out->n_impact++;
+            rb_close_periods(&st, (long)floor(phi / RB_2PI));
+            double a = sin(phi) - rho;
+            double press = (side == 2) ? a : -a;
+            if (vin > st.vmax) {
+                st.vmax = vin;
+                st.fmax_ = press;
+                st.smax = (side == 2) ? 1.0 : -1.0;
+            }
+            st.flank[side - 1] = 1;
         }
-        rb_flight_t f = {x, u, phi, rho, beta};
-        double h;
-        int side = rb_next_hit(&f, pend - phi, &h);
-        if (side == 0) {
-            break; /* no impact before the end */
+        guard++;
+        rb_contact_t c;
+        double s = (side == 2) ? 1.0 : -1.0;
+        rb_contact_init(&c, phi, vin, s, zeta, kappa, rho);
+        double vex;
+        double tau = rb_contact_exit(&c, pend - phi, &vex);
+        phi += tau;
+        x = (side == 2) ? beta : 0.0;
+        u = -s * fabs(vex);
+        if (u == 0.0) {
+            u = -s * 1e-300;
         }
-        double ui = rb_u(&f, h);
-        phi += h;
-        x = (side == 1) ? 0.0 : beta;
-        double vin = fabs(ui);
-        out->n_impact++;
-        rb_close_periods(&st, (long)floor(phi / RB_2PI));
-        double a = sin(phi) - rho;
-        double press = (side == 2) ? a : -a;
-        if (vin > st.vmax) {
-            st.vmax = vin;
-            st.fmax_ = press;
-            st.smax = (side == 2) ? 1.0 : -1.0;
-        }
-        st.flank[side - 1] = 1;
-        if (press > 0.0 && vin * e < RB_STICK * (1.0 + sqrt(beta))) {
-            mode = (side == 1) ? 1 : -1;
-            continue;
-        }
-        u = -ui * e;
     }
     rb_close_periods(&st, (long)floor(pend / RB_2PI));
     out->ok = guard < RB_GUARD;
@@ -225,9 +304,9 @@ void rattle_ref_rebound_nd(double rho, double beta, double e, int settle, int pe
         out->cv = (st.n > 1) ? sqrt(fmax(0.0, st.s_u2 / n - out->u * out->u)) / out->u : 0.0;
     }
     int best = 0;
-    for (int c = 1; c < 3; c++) {
-        if (st.cls[c] > st.cls[best]) {
-            best = c;
+    for (int k = 1; k < 3; k++) {
+        if (st.cls[k] > st.cls[best]) {
+            best = k;
         }
     }
     out->klass = best;
@@ -306,8 +385,8 @@ void rattle_ref_rebound_eval(double v_amp, double omega, double a_w, double b, d
     rattle_ref_impact_solve_nd(1.0 - rho, beta, &kin);
     out->klass = kin.klass;
     rattle_ref_rebound_nd_t nd;
-    rattle_ref_rebound_nd(rho, beta, rattle_ref_restitution(zeta), RATTLE_REF_REBOUND_SETTLE,
-                          RATTLE_REF_REBOUND_PERIODS, &nd);
+    rattle_ref_rebound_nd_contact(rho, beta, zeta, omega_n / omega, RATTLE_REF_REBOUND_SETTLE,
+                                  RATTLE_REF_REBOUND_PERIODS, &nd);
     out->v_d = nd.u * v_amp;
     out->cv = nd.cv;
     if (!(out->v_d > 0.0)) {

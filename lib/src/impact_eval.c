@@ -55,6 +55,9 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
     if (eps == 0u) {
         eps = 1u; /* A - a_w below 2^-62 A: the smallest representable excess */
     }
+    if ((model == (uint8_t)RATTLE_IMPACT_REBOUND) && (in->omega_n == 0u)) {
+        return RATTLE_ERR_DOMAIN; /* the contact duration needs the mesh frequency */
+    }
     rattle_impact_nd_t nd;
     rattle_err_t err = rattle_impact_solve_nd(eps, beta, &nd);
     if (err != RATTLE_OK) {
@@ -76,8 +79,14 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
         lv = lV + nd.log2_u;
         if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
             rattle_impact_rebound_t rb;
+            /* log2 kappa = log2(omega_n / Omega) */
+            rattle_log2_t lwn = 0;
+            rattle_log2_t lom = 0;
+            (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
+            (void)rattle_log2_uq(in->omega, 32u, &lom);
             /* eps and beta passed the solver's domain checks: the lookup cannot fail */
-            (void)rattle_impact_rebound_lookup(eps, beta, in->zeta_q30, &rb);
+            (void)rattle_impact_rebound_lookup(eps, beta, in->zeta_q30,
+                                               (rattle_log2_t)((int64_t)lwn - lom), &rb);
             lv += rb.log2_ratio;
             out->log2_ratio = rb.log2_ratio;
             out->press = rb.press;

@@ -9,16 +9,17 @@
 #define Q14        14u
 #define ONE14      INT64_C(16384) /* 1 in Q14 */
 #define Q28        28u
-#define ONE28      INT64_C(268435456)               /* 1 in Q28 */
-#define ZETA_LO30  ((int64_t)10737418)              /* 0.01 in Q30 */
-#define ZETA_DZ30  ((int64_t)20401094)              /* 0.019 in Q30 */
-#define ZETA_DW30  ((int64_t)5368709)               /* 0.005 in Q30 */
-#define RHO_LAST62 ((uint64_t)4565569158243114025u) /* 0.99 in UQ2.62 */
-#define RHO_NODE62 ((uint64_t)1 << 58)              /* 1/16 */
-#define QW_MAX28   INT64_C(536870912) /* |q|, |w| clamp: 2 in Q28 (products stay below 2^62) */
-#define W2_MIN28   INT64_C(256)       /* W^2 floor 2^-20 in Q28 */
-#define ONE24      INT64_C(16777216)  /* 1 in Q24 (log2 values) */
-#define RHO_15_62  ((uint64_t)4323455642275676160u) /* 15/16 in UQ2.62 */
+#define ONE28      INT64_C(268435456)  /* 1 in Q28 */
+#define ZETA_LO30  ((int64_t)10737418) /* 0.01 in Q30 */
+#define ZETA_DZ30  ((int64_t)20401094) /* 0.019 in Q30 */
+#define ZETA_DW30  ((int64_t)5368709)  /* 0.005 in Q30 */
+#define QW_MAX28   INT64_C(536870912)  /* |q|, |w| clamp: 2 in Q28 (products stay below 2^62) */
+#define W2_MIN28   INT64_C(256)        /* W^2 floor 2^-20 in Q28 */
+#define ONE24      INT64_C(16777216)   /* 1 in Q24 (log2 values) */
+#define ONE31      INT64_C(2147483648) /* 1 in Q31 (sqrt(rho)) */
+#define T9_31      INT64_C(1932735283) /* sqrt(rho) node 9: 0.9 in Q31 */
+#define T10_31     INT64_C(2136719251) /* sqrt(rho) node 10: sqrt(0.99) in Q31 */
+#define SIDE_SHIFT 8u                  /* side Q1.6 -> Q1.14 */
 
 /* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (x >= 0, Q of x and step equal),
  * clamped to the last interval [n - 2, n - 1]. step < 2^49 so that the remainder times 2^14
@@ -46,45 +47,46 @@ static int64_t lerp14(int64_t a, int64_t b, int64_t f)
 }
 
 typedef struct rb_pos {
-    unsigned z;
-    unsigned b;
-    unsigned r;
-    int64_t fz;
-    int64_t fb;
-    int64_t fr;
+    unsigned i[4]; /* node index: kappa, zeta, beta, rho */
+    int64_t f[4];  /* Q14 fraction inside the cell, same order */
 } rb_pos_t;
 
-/* Trilinear interpolation of one table (values Q14). */
-static int64_t tri16(const void *tab, int is_signed, const rb_pos_t *p)
+/* Node value of table t (0 ratio, 1 press, 2 side), in Q14. */
+static int64_t node_val(unsigned t, const unsigned n[4])
 {
-    int64_t v[2][2][2];
-    for (unsigned dz = 0u; dz < 2u; dz++) {
-        for (unsigned db = 0u; db < 2u; db++) {
-            for (unsigned dr = 0u; dr < 2u; dr++) {
-                unsigned z = p->z + dz;
-                unsigned b = p->b + db;
-                unsigned r = p->r + dr;
-                if (is_signed != 0) {
-                    const int16_t(*t)[RATTLE_REBOUND_NB][RATTLE_REBOUND_NR] = tab;
-                    v[dz][db][dr] = t[z][b][r];
-                } else {
-                    const uint16_t(*t)[RATTLE_REBOUND_NB][RATTLE_REBOUND_NR] = tab;
-                    v[dz][db][dr] = t[z][b][r];
-                }
-            }
+    if (t == 0u) {
+        return (int64_t)rattle_rebound_ratio[n[0]][n[1]][n[2]][n[3]];
+    }
+    if (t == 1u) {
+        return (int64_t)rattle_rebound_press[n[0]][n[1]][n[2]][n[3]];
+    }
+    return (int64_t)rattle_rebound_side[n[0]][n[1]][n[2]][n[3]] * (INT64_C(1) << SIDE_SHIFT);
+}
+
+/* Quadrilinear interpolation of table t: the 16 corners of the cell, folded one dimension at a
+ * time (rho first, kappa last). */
+static int64_t quad16(unsigned t, const rb_pos_t *p)
+{
+    int64_t v[16];
+    for (unsigned c = 0u; c < 16u; c++) {
+        unsigned n[4];
+        for (unsigned d = 0u; d < 4u; d++) {
+            n[d] = p->i[d] + ((c >> (3u - d)) & 1u);
+        }
+        v[c] = node_val(t, n);
+    }
+    unsigned len = 16u;
+    for (unsigned d = 4u; d > 0u; d--) {
+        len /= 2u;
+        for (unsigned c = 0u; c < len; c++) {
+            v[c] = lerp14(v[2u * c], v[(2u * c) + 1u], p->f[d - 1u]);
         }
     }
-    int64_t w[2];
-    for (unsigned dz = 0u; dz < 2u; dz++) {
-        int64_t a = lerp14(v[dz][0][0], v[dz][0][1], p->fr);
-        int64_t c = lerp14(v[dz][1][0], v[dz][1][1], p->fr);
-        w[dz] = lerp14(a, c, p->fb);
-    }
-    return lerp14(w[0], w[1], p->fz);
+    return v[0];
 }
 
 rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, uint32_t zeta_q30,
-                                          rattle_impact_rebound_t *out)
+                                          rattle_log2_t log2_kappa, rattle_impact_rebound_t *out)
 {
     if (out == NULL) {
         return RATTLE_ERR_NULL;
@@ -96,27 +98,28 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
         return RATTLE_ERR_DOMAIN;
     }
     rb_pos_t p;
-    node_pos((int64_t)zeta_q30 - ZETA_LO30, ZETA_DZ30, RATTLE_REBOUND_NZ, &p.z, &p.fz);
+    /* node k at log2 kappa = 2 + k */
+    node_pos((int64_t)log2_kappa - (2 * ONE24), ONE24, RATTLE_REBOUND_NK, &p.i[0], &p.f[0]);
+    node_pos((int64_t)zeta_q30 - ZETA_LO30, ZETA_DZ30, RATTLE_REBOUND_NZ, &p.i[1], &p.f[1]);
     rattle_log2_t lb = 0;
     (void)rattle_log2_uq(beta_q40, 40u, &lb);
-    /* node b at log2 beta = -10 + b / 2: position 2 (log2 beta + 10) in Q24 */
-    node_pos(2 * ((int64_t)lb + (10 * ONE24)), ONE24, RATTLE_REBOUND_NB, &p.b, &p.fb);
-    uint64_t rho = ((uint64_t)1 << 62) - eps_q62;
-    if (rho < RHO_15_62) {
-        /* Q42: the remainder (< 2^38) shifted by 14 stays inside int64 */
-        node_pos((int64_t)(rho >> 20), (int64_t)(RHO_NODE62 >> 20), RATTLE_REBOUND_NR, &p.r, &p.fr);
+    /* node b at log2 beta = -9 + b / 2: position 2 (log2 beta + 9) in Q24 */
+    node_pos(2 * ((int64_t)lb + (9 * ONE24)), ONE24, RATTLE_REBOUND_NB, &p.i[2], &p.f[2]);
+    /* node r at sqrt(rho) = r / 10 (r <= 9), then sqrt(0.99): sqrt of UQ2.62 is Q31 */
+    int64_t t31 = (int64_t)rattle_isqrt64(((uint64_t)1 << 62) - eps_q62);
+    if (t31 < T9_31) {
+        node_pos(10 * t31, ONE31, RATTLE_REBOUND_NR, &p.i[3], &p.f[3]);
     } else {
-        /* last interval: nodes 15/16 and 0.99 */
-        p.r = RATTLE_REBOUND_NR - 2u;
-        uint64_t d = rho - RHO_15_62;
-        uint64_t span = RHO_LAST62 - RHO_15_62;
-        p.fr = (d >= span) ? ONE14 : (int64_t)rattle_muldiv_u64(d, (uint64_t)ONE14, span);
+        p.i[3] = RATTLE_REBOUND_NR - 2u;
+        int64_t d = t31 - T9_31;
+        int64_t span = T10_31 - T9_31;
+        p.f[3] = (d >= span) ? ONE14 : ((d * ONE14) / span);
     }
-    /* every node is >= 16 (0.001, the generator's output), so the interpolation is > 0 */
-    int64_t ratio = tri16(rattle_rebound_ratio, 0, &p);
+    /* every ratio node is >= 16 (0.001, the generator's floor), so the interpolation is > 0 */
+    int64_t ratio = quad16(0u, &p);
     (void)rattle_log2_uq((uint64_t)ratio, Q14, &out->log2_ratio);
-    out->press = (int16_t)tri16(rattle_rebound_press, 1, &p);
-    out->side = (int16_t)tri16(rattle_rebound_side, 1, &p);
+    out->press = (int16_t)quad16(1u, &p);
+    out->side = (int16_t)quad16(2u, &p);
     return RATTLE_OK;
 }
 

@@ -140,6 +140,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     ii.a_w = rep->a_w;
     ii.backlash_q64 = coef->backlash_q64;
     ii.zeta_q30 = rattle_gear_zeta_q30(coef);
+    ii.omega_n = coef->omega_n;
     rattle_impact_t im;
     err = rattle_impact_eval(&ii, coef->impact_model, &im);
     /* A < 2^32 m/s^2 always here (|dw_p| < 32768 rad/s, r_bp <= 0.15 m, Omega < 2^19 rad/s), so

@@ -69,9 +69,13 @@ int main(void)
     acc_stat_t s_vd_typ;
     acc_init(&s_zeta, "zeta from coefficients", "rel", 2000, 1e-6, 1e-6);
     acc_init(&s_w, "window factor W", "rel", 100000, 2e-5, 5e-5);
-    acc_init(&s_vd, "v_d (table vs orbit)", "rel", 300, 0.15, 0.35);
-    acc_init(&s_rms, "RMS (table vs orbit)", "rel", 300, 0.15, 0.35);
-    acc_init(&s_vd_typ, "v_d, steady orbits (cv<2%)", "rel", 300, 0.12, 0.35);
+    /* budgets of the 4-D table (rho, beta, zeta, kappa) against the finite-contact orbit: the
+     * max tightened from 0.35 (3-D table) to 0.25; the steady-orbit p99 moved from 0.12 to 0.13
+     * (measured 0.122: periodic orbits at small zeta that bifurcate inside a cell, docs/physics.md)
+     */
+    acc_init(&s_vd, "v_d (table vs orbit)", "rel", 300, 0.15, 0.25);
+    acc_init(&s_rms, "RMS (table vs orbit)", "rel", 300, 0.15, 0.25);
+    acc_init(&s_vd_typ, "v_d, steady orbits (cv<2%)", "rel", 300, 0.13, 0.25);
     for (int i = 0; i < 2000; i++) {
         rattle_gear_params_t p;
         double zeta = 0.01 + 0.19 * urand();
@@ -143,6 +147,7 @@ int main(void)
         in.a_w = uq32(aw);
         in.backlash_q64 = c.backlash_q64;
         in.zeta_q30 = rattle_gear_zeta_q30(&c);
+        in.omega_n = c.omega_n;
         rattle_impact_t im;
         if (rattle_impact_eval(&in, (uint8_t)RATTLE_IMPACT_REBOUND, &im) != RATTLE_OK) {
             printf("impact_eval failed\n");

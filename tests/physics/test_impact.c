@@ -134,6 +134,15 @@ static void test_eval_flag_and_paper(void **state)
     assert_int_equal(out.rattle, 1);
     double want = sqrt(4.0 * b * (v * om - aw));
     assert_true(fabs(ldexp((double)out.v_d, -32) / want - 1.0) < 1e-5);
+    /* the rebound model needs omega_n (the contact duration) */
+    in.zeta_q30 = (uint32_t)llround(0.06 * 1073741824.0);
+    in.omega_n = 0u;
+    assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_REBOUND, &out), RATTLE_ERR_DOMAIN);
+    assert_int_equal(out.rattle, 1);
+    assert_true(out.v_d == 0u);
+    in.omega_n = uq32(21371.5);
+    assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_REBOUND, &out), RATTLE_OK);
+    assert_true(out.v_d > 0u);
     /* model outside the enum */
     assert_int_equal(rattle_impact_eval(&in, 3u, &out), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(rattle_impact_eval(NULL, 0u, &out), RATTLE_ERR_NULL);
@@ -200,38 +209,55 @@ static void test_rebound_lookup_edges(void **state)
     (void)state;
     rattle_impact_rebound_t r;
     const uint32_t z06 = (uint32_t)llround(0.06 * 1073741824.0);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), z06, NULL), RATTLE_ERR_NULL);
-    assert_int_equal(rattle_impact_rebound_lookup(0u, q40(0.1), z06, &r), RATTLE_ERR_DOMAIN);
+    const rattle_log2_t k5 = 5 * 16777216; /* kappa = 32 */
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), z06, k5, NULL),
+                     RATTLE_ERR_NULL);
+    assert_int_equal(rattle_impact_rebound_lookup(0u, q40(0.1), z06, k5, &r), RATTLE_ERR_DOMAIN);
     assert_int_equal(r.log2_ratio, 0);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), 0u, z06, &r), RATTLE_ERR_DOMAIN);
-    assert_int_equal(rattle_impact_rebound_lookup(((uint64_t)1 << 62) + 1u, q40(0.1), z06, &r),
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), 0u, z06, k5, &r), RATTLE_ERR_DOMAIN);
+    assert_int_equal(rattle_impact_rebound_lookup(((uint64_t)1 << 62) + 1u, q40(0.1), z06, k5, &r),
                      RATTLE_ERR_DOMAIN);
     rattle_impact_rebound_t a;
     rattle_impact_rebound_t b;
-    /* beta below 2^-10 and above 16, zeta below 0.01 and above 0.2: clamped */
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(1e-4), z06, &a), RATTLE_OK);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(ldexp(1.0, -10)), z06, &b),
+    /* beta below 2^-9 and above 4, zeta below 0.01 and above 0.2, kappa below 4 and above 1024:
+     * clamped */
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(1e-4), z06, k5, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(ldexp(1.0, -9)), z06, k5, &b),
                      RATTLE_OK);
     assert_int_equal(a.log2_ratio, b.log2_ratio);
     assert_int_equal(a.press, b.press);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(100.0), z06, &a), RATTLE_OK);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(16.0), z06, &b), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(100.0), z06, k5, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(4.0), z06, k5, &b), RATTLE_OK);
     assert_int_equal(a.log2_ratio, b.log2_ratio);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 0u, &a), RATTLE_OK);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 10737418u, &b), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 0u, k5, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 10737418u, k5, &b),
+                     RATTLE_OK);
     assert_int_equal(a.log2_ratio, b.log2_ratio);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 1073741824u, &a), RATTLE_OK);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 214748365u, &b), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 1073741824u, k5, &a),
+                     RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), 214748365u, k5, &b),
+                     RATTLE_OK);
+    assert_int_equal(a.log2_ratio, b.log2_ratio);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), z06, 0, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), z06, 2 * 16777216, &b),
+                     RATTLE_OK);
+    assert_int_equal(a.log2_ratio, b.log2_ratio);
+    assert_int_equal(a.press, b.press);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), z06, 14 * 16777216, &a),
+                     RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.5), q40(0.1), z06, 10 * 16777216, &b),
+                     RATTLE_OK);
     assert_int_equal(a.log2_ratio, b.log2_ratio);
     /* rho beyond the last node (0.99) takes its value; rho = 0 (eps = 1) is the first node */
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.001), q40(0.1), z06, &a), RATTLE_OK);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.01), q40(0.1), z06, &b), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.001), q40(0.1), z06, k5, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.01), q40(0.1), z06, k5, &b), RATTLE_OK);
     assert_int_equal(a.log2_ratio, b.log2_ratio);
-    assert_int_equal(rattle_impact_rebound_lookup((uint64_t)1 << 62, q40(0.1), z06, &a), RATTLE_OK);
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.97), q40(0.1), z06, &b), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup((uint64_t)1 << 62, q40(0.1), z06, k5, &a),
+                     RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.97), q40(0.1), z06, k5, &b), RATTLE_OK);
     /* short flights at moderate rho: within 5 % of the kinematics, pressing positive (the flight
      * ends while the pinion still decelerates the wheel into the coast flank), coast side */
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.9), q40(0.01), z06, &a), RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.9), q40(0.01), z06, k5, &a), RATTLE_OK);
     assert_true(fabs(exp2((double)a.log2_ratio / 16777216.0) - 1.0) < 0.05);
     assert_true(a.press > 0);
 }

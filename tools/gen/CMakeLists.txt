@@ -4,4 +4,14 @@ if(TARGET rattle_ref)
   target_link_libraries(gen_rebound_table PRIVATE rattle_ref m)
   rattle_warnings(gen_rebound_table)
   target_compile_options(gen_rebound_table PRIVATE -O2)
+  # The committed rebound table equals the generator's output: three (kappa, zeta) slices of the
+  # 99 recomputed (small, middle, large contact duration and damping), the rest read back.
+  add_test(NAME rebound_table_regen
+    COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:gen_rebound_table>
+            -DTABLE=${PROJECT_SOURCE_DIR}/lib/src/impact_rebound_table.c
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/impact_rebound_table.c
+            "-DSLICES=0 0 4 5 8 10"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/regen_check.cmake)
+  set_tests_properties(rebound_table_regen PROPERTIES LABELS "unit;accuracy" PROCESSORS 2
+                       TIMEOUT 300)
 endif()

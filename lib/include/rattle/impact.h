@@ -12,9 +12,10 @@
  *   single-sided: d returns to 0 first (drive flank hit), v_d = -V u there.
  * Paper model (Eq. 19, triangle reading): v_d = sqrt(4 b (A - a_w)) = V sqrt(2 beta eps); its
  * class is still taken from the kinematics.
- * Rebound model: v_d = the kinematic v_d times ratio(rho, beta, zeta) = u_rebound / u_kinematic,
- * where u_rebound is the mean dominant impact speed of the steady orbit of the impact oscillator
- * with restitution e(zeta) (docs/physics.md), trilinear in tables generated on the host
+ * Rebound model: v_d = the kinematic v_d times ratio(rho, beta, zeta, kappa) =
+ * u_rebound / u_kinematic, where u_rebound is the mean dominant impact speed of the steady orbit
+ * of the backlash oscillator whose contacts are damped mesh oscillations of finite duration
+ * (kappa = omega_n / Omega, docs/physics.md), quadrilinear in tables generated on the host
  * (impact_rebound_table.h); the RMS then carries the window factor W of
  * rattle_impact_window(). The class stays the kinematic one.
  *
@@ -73,6 +74,7 @@ typedef struct rattle_impact_in {
     rattle_uq32_t a_w;          /* drag deceleration r_bw T_drag / I_w, m/s^2 */
     rattle_uq32_t backlash_q64; /* b in m, UQ0.64 (rattle_gear_coef_t.backlash_q64) */
     uint32_t zeta_q30;          /* zeta, UQ2.30 (rebound model only; rattle_gear_zeta_q30()) */
+    rattle_uq32_t omega_n;      /* mesh natural frequency, rad/s (rebound model only; > 0) */
 } rattle_impact_in_t;
 
 /* Result of one impact evaluation. */
@@ -98,10 +100,11 @@ typedef struct rattle_impact_rebound {
 } rattle_impact_rebound_t;
 
 /* Table lookup of the rebound corrections for eps = 1 - rho (UQ2.62, 0 < eps <= 1), beta
- * (UQ24.40, > 0; clamped to the grid 2^-10 .. 16) and zeta (UQ2.30, clamped to 0.01 .. 0.2).
- * Returns RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (out zeroed). */
+ * (UQ24.40, > 0; clamped to the grid 2^-9 .. 4), zeta (UQ2.30, clamped to 0.01 .. 0.2) and
+ * log2 kappa = log2(omega_n / Omega) (Q7.24, clamped to 2 .. 10). Returns RATTLE_OK,
+ * RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (out zeroed). */
 rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, uint32_t zeta_q30,
-                                          rattle_impact_rebound_t *out);
+                                          rattle_log2_t log2_kappa, rattle_impact_rebound_t *out);
 
 /* Inputs of the impact window factor. */
 typedef struct rattle_impact_window_in {

@@ -1,11 +1,13 @@
 /* Double-precision rebound model (the physics of RATTLE_IMPACT_REBOUND, docs/physics.md).
  *
- * Impact speed: the steady orbit of the impact oscillator x'' = sin(phi) - rho on the backlash
- * [0, beta] (lead of the wheel in units of V / Omega, phase phi = Omega t, rho = a_w / A,
- * beta = 2 b Omega / V), each contact replaced by an instantaneous rebound with restitution
- * e = exp(-pi zeta / sqrt(1 - zeta^2)) (the speed after the damped half-oscillation), sticking on a
- * flank while the relative acceleration presses the wheel into it. The dominant impact of each
- * excitation period (largest speed, as rattle-sim's truth) is averaged over the measured periods.
+ * Impact speed: the steady orbit of the backlash oscillator x'' = sin(phi) - rho on [0, beta]
+ * (lead of the wheel in units of V / Omega, phase phi = Omega t, rho = a_w / A,
+ * beta = 2 b Omega / V) whose contacts are the damped mesh oscillation of finite duration
+ * (about pi / kappa rad of excitation phase, kappa = omega_n / Omega): the wheel leaves each
+ * contact with the damped rebound (restitution e = exp(-pi zeta / sqrt(1 - zeta^2)) of the free
+ * oscillation) and the forced response superposed, and stays in contact while the relative
+ * acceleration holds it there. The dominant impact of each excitation period (largest speed, as
+ * rattle-sim's truth) is averaged over the measured periods.
  *
  * Window: the RMS of the wheel acceleration over [0, pi/omega_d] after an impact of speed v_d with
  * the relative acceleration F (pressing the wheel into the flank) and the drag a_w superposed:
@@ -32,10 +34,14 @@ typedef struct rattle_ref_rebound_nd {
     int ok;        /* 1 if the orbit was followed to the end (no step guard hit) */
 } rattle_ref_rebound_nd_t;
 
-/* Orbit for 0 <= rho < 1, beta > 0, 0 < e < 1: settle periods, then periods measured
- * (1 .. 100000 each). */
-void rattle_ref_rebound_nd(double rho, double beta, double e, int settle, int periods,
-                           rattle_ref_rebound_nd_t *out);
+/* Orbit for 0 <= rho < 1, beta > 0 (settle periods, then periods measured, 1 .. 100000 each),
+ * each contact integrated over its finite duration: the penetration y beyond the flank obeys y'' +
+ * 2 zeta kappa y' + kappa^2 y = (relative acceleration), kappa = omega_n / Omega (the mesh's
+ * natural frequency in units of the excitation's), damping in contact only, so the excitation phase
+ * advances during each contact and the wheel leaves with the forced response superposed on the
+ * damped rebound. 0 < zeta < 1, kappa > 1. */
+void rattle_ref_rebound_nd_contact(double rho, double beta, double zeta, double kappa, int settle,
+                                   int periods, rattle_ref_rebound_nd_t *out);
 
 /* Restitution of the contact e(zeta) = exp(-pi zeta / sqrt(1 - zeta^2)), 0 <= zeta < 1. */
 double rattle_ref_restitution(double zeta);

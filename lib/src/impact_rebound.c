@@ -79,7 +79,8 @@ static int64_t quad16(unsigned t, const rb_pos_t *p)
     for (unsigned d = 4u; d > 0u; d--) {
         len /= 2u;
         for (unsigned c = 0u; c < len; c++) {
-            v[c] = lerp14(v[2u * c], v[(2u * c) + 1u], p->f[d - 1u]);
+            unsigned lo = 2u * c;
+            v[c] = lerp14(v[lo], v[lo + 1u], p->f[d - 1u]);
         }
     }
     return v[0];

@@ -1,7 +1,6 @@
 /* The analytic models the simulation is compared with, as computed by the rattle library in
  * fixed point (gear.h coefficients + report.h per-pair update, and the whole monitor with its
- * estimator) when those parts are built, or else by the simulator's double-precision
- * transcription (predict.h). sim_lib_models_source() says which one is in use. */
+ * estimator): the daemon's path, so that what is validated is what runs. */
 #ifndef RATTLE_SIM_LIB_MODELS_H
 #define RATTLE_SIM_LIB_MODELS_H
 

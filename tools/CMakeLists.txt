@@ -1,5 +1,5 @@
 # Host tools, one folder each.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
-foreach(tool archgraph gen rattle-calib target-replay)
+foreach(tool archgraph gen rattle-calib)
   add_subdirectory(${tool})
 endforeach()

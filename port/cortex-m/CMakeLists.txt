@@ -1,16 +1,8 @@
-# Bare-metal Cortex-M4 port for QEMU mps2-an386: ECU image, on-target tests (ctest label
-# `target`), and the size/stack/instruction reports (target `report`).
-# Only added when cross-compiling (CMAKE_SYSTEM_NAME Generic, preset cortex-m4).
+# Bare-metal Cortex-M4 port for QEMU mps2-an386: the board support (startup, vector table,
+# semihosting, linker script), the CAN receive ring and the ECU application glue around lib's bus
+# node. The on-target tests, the replay images and the reports are the test harness's
+# (tests/target). Only added when cross-compiling (CMAKE_SYSTEM_NAME Generic, preset cortex-m4).
 set(CM_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-set(CM_GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
-file(MAKE_DIRECTORY ${CM_GEN})
-
-find_program(RATTLE_QEMU_ARM qemu-system-arm REQUIRED)
-# Host C compiler for the build-time generators (vectors, replay tables): they link the HOST build
-# of the same lib sources, which is what "bit-exact against the host" compares with.
-find_program(RATTLE_HOST_CC NAMES cc gcc clang REQUIRED)
-set(RATTLE_QEMU_CMD ${RATTLE_QEMU_ARM} -M mps2-an386 -nographic -monitor none -serial none
-    -semihosting-config enable=on,target=native -kernel)
 
 # --- board support: startup, vector table, semihosting ----------------------------------------
 add_library(rattle_cm_board STATIC target/startup.c target/semihost.c)
@@ -24,7 +16,7 @@ function(rattle_cm_image name)
   add_executable(${name} ${IMG_SOURCES})
   set_target_properties(${name} PROPERTIES SUFFIX ".elf")
   target_link_libraries(${name} PRIVATE ${IMG_LIBS} rattle_cm_board)
-  target_include_directories(${name} PRIVATE ${CM_DIR} ${CM_DIR}/test ${CM_DIR}/app ${IMG_INCLUDES})
+  target_include_directories(${name} PRIVATE ${CM_DIR} ${CM_DIR}/app ${CMAKE_CURRENT_SOURCE_DIR} ${IMG_INCLUDES})
   target_compile_definitions(${name} PRIVATE ${IMG_DEFS})
   target_link_options(${name} PRIVATE -T${CM_DIR}/target/mps2-an386.ld -nostartfiles
     -Wl,--gc-sections -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map -Wl,--print-memory-usage)
@@ -32,256 +24,14 @@ function(rattle_cm_image name)
   rattle_warnings(${name})
 endfunction()
 
-# rattle_cm_test(<name> <image> [WILL_FAIL]): run an image under QEMU as a ctest.
-function(rattle_cm_test name image)
-  add_test(NAME ${name} COMMAND ${RATTLE_QEMU_CMD} $<TARGET_FILE:${image}>)
-  set_tests_properties(${name} PROPERTIES LABELS target TIMEOUT 300)
-  if("WILL_FAIL" IN_LIST ARGN)
-    set_tests_properties(${name} PROPERTIES WILL_FAIL TRUE)
-  endif()
-endfunction()
-
-set(TT_SOURCES test/target_test.c test/tt_out_semihost.c)
-
-# --- runner self-tests: a pass, a deliberate failed check, a deliberate fault -----------------
-foreach(mode 0 1 2)
-  rattle_cm_image(cm_selftest_${mode} SOURCES test/test_runner_selftest.c ${TT_SOURCES}
-    DEFS RATTLE_SELFTEST_FAIL=${mode})
-endforeach()
-rattle_cm_test(target.runner.pass cm_selftest_0)
-rattle_cm_test(target.runner.failed_check_fails cm_selftest_1 WILL_FAIL)
-rattle_cm_test(target.runner.fault_fails cm_selftest_2 WILL_FAIL)
-
-# --- host-built generators -----------------------------------------------------------------------
-# The lib sources, compiled by the HOST cc into each generator (no dependency on a host build dir).
-file(GLOB CM_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/*.c)
-set(CM_HOST_CFLAGS -std=c11 -O2 -Wall -Wextra -Wconversion -Wsign-conversion -Werror
-    -I${PROJECT_SOURCE_DIR}/lib/include)
-
-# cm_lib_has(<out> <symbol>...): TRUE if lib/src defines every symbol (a parallel team fills lib
-# in over time; parts of the on-target suite appear as the functions they test do).
-function(cm_lib_has out)
-  set(all "")
-  foreach(f ${CM_LIB_SOURCES})
-    file(READ ${f} txt)
-    string(APPEND all "${txt}")
-  endforeach()
-  foreach(sym ${ARGN})
-    if(NOT all MATCHES "\n[a-z_0-9 \t*]*[ *]${sym}\\(")
-      set(${out} FALSE PARENT_SCOPE)
-      return()
-    endif()
-  endforeach()
-  set(${out} TRUE PARENT_SCOPE)
-endfunction()
-
-# cm_host_tool(<name> INCLUDES <dirs>... SOURCES <files>... LIBS <-l...>): a host executable
-# built from the given sources plus the lib sources.
-function(cm_host_tool name)
-  cmake_parse_arguments(HT "" "" "INCLUDES;SOURCES;LIBS" ${ARGN})
-  set(exe ${CM_GEN}/${name})
-  list(TRANSFORM HT_INCLUDES PREPEND -I)
-  add_custom_command(OUTPUT ${exe}
-    COMMAND ${RATTLE_HOST_CC} ${CM_HOST_CFLAGS} ${HT_INCLUDES} ${HT_SOURCES} ${CM_LIB_SOURCES}
-      ${HT_LIBS} -o ${exe}
-    DEPENDS ${HT_SOURCES} ${CM_LIB_SOURCES}
-    COMMENT "Host cc: ${name} (links the host build of lib)" VERBATIM)
-  # one target drives the rule: outputs used by several targets must not be built in parallel
-  add_custom_target(cm_tool_${name} DEPENDS ${exe})
-endfunction()
-
-# cm_generated(<target> <file>): a target that drives the rule producing <file>.
-function(cm_generated target file)
-  add_custom_target(${target} DEPENDS ${file})
-endfunction()
-
-# --- bit-exact fixed-point vectors ---------------------------------------------------------------
-set(FV_PER_FN 600 CACHE STRING "random vectors per fixed-point function in the bit-exact test")
-cm_lib_has(CM_HAVE_FIX rattle_sat32 rattle_rshift_round rattle_q16_add_sat rattle_q16_sub_sat
-  rattle_q16_mul rattle_q31_mul rattle_q30_mul rattle_div_q rattle_udiv_q64 rattle_isqrt64
-  rattle_sqrt_uq rattle_log2_uq rattle_exp2_uq rattle_exp_neg_q16 rattle_sincos_q31 rattle_asin_q30
-  rattle_sincos_fast_q31)
-if(CM_HAVE_FIX)
-  cm_host_tool(fix_vectors_gen INCLUDES ${CM_DIR}/vectors
-    SOURCES ${CM_DIR}/vectors/fix_vectors_gen.c ${CM_DIR}/vectors/fix_eval.c)
-  add_custom_command(OUTPUT ${CM_GEN}/fix_vectors.c
-    COMMAND ${CM_GEN}/fix_vectors_gen ${FV_PER_FN} ${CM_GEN}/fix_vectors.c
-    DEPENDS ${CM_GEN}/fix_vectors_gen
-    COMMENT "Recording fixed-point vectors with the host build of lib" VERBATIM)
-  cm_generated(cm_gen_fix_vectors ${CM_GEN}/fix_vectors.c)
-  add_dependencies(cm_gen_fix_vectors cm_tool_fix_vectors_gen)
-  rattle_cm_image(cm_test_fix_bitexact
-    SOURCES test/test_fix_bitexact.c vectors/fix_eval.c ${CM_GEN}/fix_vectors.c ${TT_SOURCES}
-    LIBS rattle INCLUDES ${CM_DIR}/vectors)
-  add_dependencies(cm_test_fix_bitexact cm_gen_fix_vectors)
-  rattle_cm_test(target.fix.bitexact cm_test_fix_bitexact)
-else()
-  message(STATUS "port/cortex-m: lib/src lacks some fix.h functions; fix bit-exact test skipped")
-endif()
-
-# --- bit-exact stateful vectors: estimator stream, drag, oil ------------------------------------
-cm_lib_has(CM_HAVE_LV rattle_est_init rattle_est_push rattle_est_gap rattle_est_get
-  rattle_drag_torque rattle_oil_viscosity)
-if(CM_HAVE_LV)
-  cm_host_tool(lib_vectors_gen INCLUDES ${CM_DIR}/vectors
-    SOURCES ${CM_DIR}/vectors/lib_vectors_gen.c ${CM_DIR}/vectors/lib_eval.c LIBS -lm)
-  add_custom_command(OUTPUT ${CM_GEN}/lib_vectors.c
-    COMMAND ${CM_GEN}/lib_vectors_gen ${CM_GEN}/lib_vectors.c
-    DEPENDS ${CM_GEN}/lib_vectors_gen
-    COMMENT "Recording estimator/drag/oil vectors with the host build of lib" VERBATIM)
-  cm_generated(cm_gen_lib_vectors ${CM_GEN}/lib_vectors.c)
-  add_dependencies(cm_gen_lib_vectors cm_tool_lib_vectors_gen)
-  rattle_cm_image(cm_test_lib_bitexact
-    SOURCES test/test_lib_bitexact.c vectors/lib_eval.c ${CM_GEN}/lib_vectors.c ${TT_SOURCES}
-    LIBS rattle INCLUDES ${CM_DIR}/vectors)
-  add_dependencies(cm_test_lib_bitexact cm_gen_lib_vectors)
-  rattle_cm_test(target.lib.bitexact cm_test_lib_bitexact)
-endif()
-
-# --- unit checks on the target against independent references ---------------------------------
-cm_lib_has(CM_HAVE_UNIT rattle_crc8h2f rattle_crc8_j1850 rattle_isqrt64 rattle_q16_mul
-  rattle_sincos_q31 rattle_codec_encode_pinion_speed rattle_codec_decode rattle_codec_rx_init)
-if(CM_HAVE_UNIT)
-  rattle_cm_image(cm_test_unit SOURCES test/test_unit_target.c ${TT_SOURCES} LIBS rattle)
-  rattle_cm_test(target.unit cm_test_unit)
-endif()
-
 # --- CAN HAL: the lock-free receive ring ---------------------------------------------------------
 add_library(rattle_cm_can STATIC can_ring.c)
 target_include_directories(rattle_cm_can PUBLIC ${CM_DIR})
 target_link_libraries(rattle_cm_can PUBLIC rattle)
 rattle_warnings(rattle_cm_can)
-rattle_cm_image(cm_test_can_ring SOURCES test/test_can_ring.c ${TT_SOURCES} LIBS rattle_cm_can)
-rattle_cm_test(target.can.ring cm_test_can_ring)
-
-# --- analysis build of lib: same sources and flags as `rattle`, plus the call graph ------------
-add_library(cm_lib_callgraph OBJECT ${CM_LIB_SOURCES})
-target_include_directories(cm_lib_callgraph PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
-target_compile_options(cm_lib_callgraph PRIVATE -ffreestanding -fno-builtin -fstack-usage
-  -fcallgraph-info=su)
-rattle_warnings(cm_lib_callgraph)
-
-rattle_cm_image(cm_lib_whole SOURCES target/lib_whole_main.c)
-target_link_options(cm_lib_whole PRIVATE -Wl,--no-gc-sections)
-target_link_libraries(cm_lib_whole PRIVATE -Wl,--whole-archive rattle -Wl,--no-whole-archive)
-
-# --- checks that fail the build's tests: purity of lib ------------------------------------------
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
-add_test(NAME target.lib.purity COMMAND ${Python3_EXECUTABLE} ${CM_DIR}/tools/lib_report.py
-  --lib $<TARGET_FILE:rattle> --tool-prefix arm-none-eabi-)
-set_tests_properties(target.lib.purity PROPERTIES LABELS target)
-# the project's purity script on the ARM archive
-add_test(NAME target.lib.purity_script
-  COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh --no-src $<TARGET_FILE:rattle>)
-set_tests_properties(target.lib.purity_script PROPERTIES LABELS target)
-# the call graph must be bounded: no recursion, no dynamic frame, no indirect call
-add_test(NAME target.lib.stack_bounded COMMAND sh -c "${Python3_EXECUTABLE} ${CM_DIR}/tools/stack_depth.py --image $<TARGET_FILE:cm_lib_whole> --objdump arm-none-eabi-objdump $(find ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/cm_lib_callgraph.dir -name '*.ci')")
-set_tests_properties(target.lib.stack_bounded PROPERTIES LABELS target)
-
-# --- `report`: everything of report.sh ---------------------------------------------------------
-add_custom_target(report COMMAND ${CM_DIR}/report.sh ${CMAKE_BINARY_DIR} USES_TERMINAL VERBATIM)
-add_dependencies(report rattle cm_lib_callgraph cm_lib_whole)
-
-# --- the ECU application and the replay test ----------------------------------------------------
-# app/ is target-independent: the host generator compiles the very same files.
+# --- the ECU application: calibration check, then lib's bus node ---------------------------------
 set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c)
-file(GLOB CM_CONF_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/conf/*.c)
-# host library for the INI loader, asked of the host cc (find_library searches the target here)
-execute_process(COMMAND ${RATTLE_HOST_CC} -print-file-name=libinih.so OUTPUT_VARIABLE CM_INIH
-  OUTPUT_STRIP_TRAILING_WHITESPACE)
-if(NOT IS_ABSOLUTE "${CM_INIH}")
-  set(CM_INIH "")
-endif()
-cm_lib_has(CM_HAVE_APP rattle_monitor_init rattle_monitor_update rattle_monitor_est
-  rattle_calib_verify rattle_calib_seal rattle_gear_coef_init rattle_codec_decode
-  rattle_codec_encode_rattle_status)
-if(CM_HAVE_APP AND CM_CONF_SOURCES AND CM_INIH)
-  cm_host_tool(replay_gen
-    INCLUDES ${CM_DIR} ${CM_DIR}/app ${CM_DIR}/replay ${PROJECT_SOURCE_DIR}/conf/include
-    SOURCES ${CM_DIR}/replay/replay_gen.c ${CM_DIR}/replay/calib_emit.c ${CM_APP_SOURCES}
-      ${CM_CONF_SOURCES} LIBS -linih -lm)
-  cm_host_tool(log_gen SOURCES ${CM_DIR}/replay/log_gen.c LIBS -lm)
-  add_custom_command(OUTPUT ${CM_GEN}/faults.log
-    COMMAND ${CM_GEN}/log_gen ${CM_GEN}/faults.log 8
-    DEPENDS ${CM_GEN}/log_gen COMMENT "Writing the bus-fault log with the host codec" VERBATIM)
-  cm_generated(cm_gen_faults_log ${CM_GEN}/faults.log)
-  add_dependencies(cm_gen_faults_log cm_tool_log_gen)
-
-  add_library(rattle_cm_app STATIC ${CM_APP_SOURCES})
-  target_include_directories(rattle_cm_app PUBLIC ${CM_DIR}/app)
-  target_link_libraries(rattle_cm_app PUBLIC rattle rattle_cm_can)
-  rattle_warnings(rattle_cm_app)
-
-  # cm_replay(<name> <log> [<gearbox.ini>]): tables from the log + the ECU image that replays
-  # and checks them (gearbox default: examples/table1.ini).
-  function(cm_replay name log)
-    set(ini ${PROJECT_SOURCE_DIR}/examples/table1.ini)
-    if(ARGC GREATER 2)
-      set(ini ${ARGV2})
-    endif()
-    set(tab ${CM_GEN}/replay_${name}.c)
-    add_custom_command(OUTPUT ${tab}
-      COMMAND ${CM_GEN}/replay_gen ${ini} ${log} ${tab}
-      DEPENDS ${CM_GEN}/replay_gen ${log} ${ini}
-      COMMENT "Replay tables for ${name}: host build of the ECU application" VERBATIM)
-    cm_generated(cm_gen_replay_${name} ${tab})
-    add_dependencies(cm_gen_replay_${name} cm_tool_replay_gen cm_gen_faults_log)
-    rattle_cm_image(cm_ecu_${name}
-      SOURCES target/ecu_main.c target/replay_hal.c ${tab}
-      LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay)
-    rattle_cm_test(target.replay.${name} cm_ecu_${name})
-    # the same image printing every status frame as a candump -L line (for docs and diffing)
-    rattle_cm_image(cm_ecu_${name}_print
-      SOURCES target/ecu_main.c target/replay_hal.c ${tab}
-      LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay DEFS RATTLE_ECU_PRINT=1)
-    add_dependencies(cm_ecu_${name} cm_gen_replay_${name})
-    add_dependencies(cm_ecu_${name}_print cm_gen_replay_${name})
-  endfunction()
-  cm_replay(sim ${CM_DIR}/replay/idle_table1.log)
-  rattle_cm_image(cm_test_calib SOURCES test/test_calib_target.c ${CM_GEN}/replay_sim.c
-    ${TT_SOURCES} LIBS rattle_cm_app INCLUDES ${CM_DIR}/replay)
-  add_dependencies(cm_test_calib cm_gen_replay_sim)
-  rattle_cm_test(target.calib cm_test_calib)
-  cm_replay(faults ${CM_GEN}/faults.log)
-  cm_replay(five ${CM_DIR}/replay/idle_five_speed.log ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
-  # the contract's rules (a non-rattling pair, a stale input, a saturated value) on the target
-  cm_replay(contract ${CM_GEN}/faults.log ${CM_DIR}/replay/contract.ini)
-  # the ECU image of record (sizes in the report): the rattle-sim replay
-  add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_ecu_sim>
-    ${CMAKE_CURRENT_BINARY_DIR}/cm_ecu.elf DEPENDS cm_ecu_sim VERBATIM)
-else()
-  message(STATUS "port/cortex-m: monitor/calib/codec/conf not complete yet; ECU image skipped")
-endif()
-
-# --- benchmark image (instruction counts, state sizes, measured stack); run by `report` -------
-cm_lib_has(CM_HAVE_EST rattle_est_init rattle_est_push rattle_est_get rattle_codec_decode)
-if(CM_HAVE_EST)
-  rattle_cm_image(cm_bench SOURCES bench/bench_main.c bench/bench_signal.c target/bench_mark.c
-    LIBS rattle INCLUDES ${CM_DIR}/bench)
-  if(TARGET rattle_cm_app)
-    target_link_libraries(cm_bench PRIVATE rattle_cm_app)
-    target_compile_definitions(cm_bench PRIVATE RATTLE_CM_HAVE_MONITOR=1)
-  endif()
-endif()
-
-# --- the same benchmark with lib at -O2 (the preset builds MinSizeRel, -Os): speed vs size -----
-if(CM_HAVE_EST AND TARGET rattle_cm_app)
-  add_library(cm_lib_o2 STATIC ${CM_LIB_SOURCES})
-  target_include_directories(cm_lib_o2 PUBLIC ${PROJECT_SOURCE_DIR}/lib/include)
-  target_compile_options(cm_lib_o2 PRIVATE -ffreestanding -fno-builtin -O2)
-  rattle_warnings(cm_lib_o2)
-  add_library(cm_app_o2 STATIC ${CM_APP_SOURCES} ${CM_DIR}/can_ring.c)
-  target_include_directories(cm_app_o2 PUBLIC ${CM_DIR} ${CM_DIR}/app)
-  target_compile_options(cm_app_o2 PRIVATE -O2)
-  target_link_libraries(cm_app_o2 PUBLIC cm_lib_o2)
-  rattle_warnings(cm_app_o2)
-  rattle_cm_image(cm_bench_o2 SOURCES bench/bench_main.c bench/bench_signal.c target/bench_mark.c
-    LIBS cm_app_o2 INCLUDES ${CM_DIR}/bench DEFS RATTLE_CM_HAVE_MONITOR=1)
-endif()
-
-# `report` reads every image: build them first (those that exist in this configuration)
-foreach(t cm_bench cm_bench_o2 cm_ecu)
-  if(TARGET ${t})
-    add_dependencies(report ${t})
-  endif()
-endforeach()
+add_library(rattle_cm_app STATIC ${CM_APP_SOURCES})
+target_include_directories(rattle_cm_app PUBLIC ${CM_DIR}/app)
+target_link_libraries(rattle_cm_app PUBLIC rattle rattle_cm_can)
+rattle_warnings(rattle_cm_app)

@@ -6,5 +6,5 @@ add_executable(test_node test_node.c)
 target_link_libraries(test_node PRIVATE rattle rattle_conf m)
 rattle_warnings(test_node)
 add_test(NAME node_unit COMMAND test_node ${PROJECT_SOURCE_DIR}/examples/table1.ini
-  ${PROJECT_SOURCE_DIR}/port/cortex-m/replay/contract.ini)
+  ${PROJECT_SOURCE_DIR}/tests/target/replay/contract.ini)
 set_tests_properties(node_unit PROPERTIES LABELS unit)

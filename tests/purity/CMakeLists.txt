@@ -2,7 +2,7 @@
 # libm, stdio, OS) and over lib/src + lib/include (no float/double, freestanding headers only).
 # The self-test proves the check can fail: it must reject fixtures that call malloc, sqrt/puts,
 # soft-float helpers (ARM cross compiler) and a source using double.
-# The Cortex-M4 build runs the same script on its own librattle.a (port/cortex-m/report.sh).
+# The Cortex-M4 build runs the same script on its own librattle.a (tests/target/report.sh).
 set(RATTLE_CHECK_PURITY ${PROJECT_SOURCE_DIR}/scripts/check-purity.sh)
 
 add_test(NAME purity_lib COMMAND ${RATTLE_CHECK_PURITY} $<TARGET_FILE:rattle>)

@@ -28,7 +28,7 @@ COMPONENTS = [
     ("host-sim", "host-sim\\n(rattle-sim)", 1),
     ("tools/rattle-calib", "rattle-calib", 1),
     ("tools/gen", "tools/gen\\n(table generators)", 1),
-    ("tools/target-replay", "target-replay", 0),
+    ("tests/target-replay", "target-replay", 0),
     ("tests", "tests", 0),
 ]
 
@@ -38,7 +38,7 @@ def forbidden(a, b):
     if a == "lib" and b != "lib":
         return "lib depends on nothing"
     if b in ("port/posix", "port/posix/analyze", "port/cortex-m", "host-sim") and a not in (
-            "tests", "tools/target-replay", "port/posix/analyze") and a != b:
+            "tests", "tests/target-replay", "port/posix/analyze") and a != b:
         return "only tests and test harnesses depend on a port or the simulator"
     if a in ("ref", "conf") and b not in ("lib", "ref", "conf"):
         return "host libraries depend only on lib"

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # Target reports of the Cortex-M4 build: purity of lib, flash/RAM of lib and of the images, the
 # worst-case stack depth (call graph), the state sizes, and the Thumb-2 instruction counts.
-# usage: port/cortex-m/report.sh [<cortex-m4 build dir>]   (default: build/cortex-m4)
+# usage: tests/target/report.sh [<cortex-m4 build dir>]   (default: build/cortex-m4)
 # Also run by `cmake --build --preset cortex-m4 --target report`. Exits non-zero if the purity
 # check or the stack analysis fails; the goals themselves are reported, not enforced.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 B="$(cd "${1:-$root/build/cortex-m4}" && pwd)"
-P="$B/port/cortex-m"
+P="$B/tests/target"
 T="${TOOL_PREFIX:-arm-none-eabi-}"
 QEMU="${QEMU:-qemu-system-arm}"
 rc=0

@@ -10,13 +10,8 @@
 #include "rattle/estimator.h"
 #include "semihost.h"
 
-#ifndef RATTLE_CM_HAVE_MONITOR
-#define RATTLE_CM_HAVE_MONITOR 0 /* 1 once lib has the monitor (set by CMakeLists.txt) */
-#endif
-#if RATTLE_CM_HAVE_MONITOR
 #include "ecu_app.h"
 #include "rattle/monitor.h"
-#endif
 
 int main(void);
 
@@ -86,7 +81,6 @@ static const rattle_est_config_t est_cfg = {
     .settle_periods = 2u,
 };
 
-#if RATTLE_CM_HAVE_MONITOR
 /* The paper's Table 1 pair with the drag of examples/table1.ini (units of params.h). */
 static const rattle_gear_params_t table1 = {
     .inertia_w = 1160000u,
@@ -230,7 +224,6 @@ static int bench_monitor(bench_signal_t *sig)
     }
     return bench_ecu(sig);
 }
-#endif
 
 static void bench_codec(void)
 {
@@ -254,12 +247,10 @@ int main(void)
     bench_signal_t sig;
     rattle_diag_t diag;
     figure("sizeof(rattle_est_t)", sizeof(rattle_est_t), "B");
-#if RATTLE_CM_HAVE_MONITOR
     figure("sizeof(rattle_pair_t)", sizeof(rattle_pair_t), "B");
     figure("sizeof(rattle_monitor_t)", sizeof(rattle_monitor_t), "B");
     figure("sizeof(rattle_report_t)", sizeof(rattle_report_t), "B");
     figure("sizeof(rattle_node_t) (whole application, 8 pairs)", sizeof(rattle_node_t), "B");
-#endif
     figure("sizeof(rattle_codec_rx_t)", sizeof(rattle_codec_rx_t), "B");
 
     /* phase 0: empty windows (the fixed cost of the markers, subtracted by insn_count.py) */
@@ -312,11 +303,9 @@ int main(void)
     figure("estimator omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
     figure("estimator delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
     bench_codec();
-#if RATTLE_CM_HAVE_MONITOR
     if (bench_monitor(&sig) != 0) {
         return 1;
     }
-#endif
     rattle_mark_phase();
     return 0;
 }

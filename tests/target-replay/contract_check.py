@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The contract recording holds what it must: reads rattlemon --json status lines of the
-"contract" replay (port/cortex-m/replay/contract.ini on the bus-fault log) and requires
+"contract" replay (tests/target/replay/contract.ini on the bus-fault log) and requires
   - a non-rattling pair with fresh inputs, sent with the DBC's levels for RMS = 0
     (RmsLevel 0, Index 0, LevelDb -204.8 dB, Vd 0, all valid),
   - a saturated value sent as not available (an Index null while the RMS of the pair is valid),

@@ -99,6 +99,14 @@ static int open_socket(rmon_can_sock_t *s)
                 rc = -errno;
             } else {
                 s->ifindex = (int)idx;
+                /* bind() to an interface that is down sets ENETDOWN on the socket at once
+                 * (net/can/raw.c): the state at open, not an event. Reading SO_ERROR clears
+                 * it; the caller asks the interface for its state (IFF_UP). */
+                int soerr = 0;
+                socklen_t sl = sizeof(soerr);
+                if (getsockopt(fd, SOL_SOCKET, SO_ERROR, &soerr, &sl) != 0) {
+                    rc = -errno;
+                }
             }
         }
     }

@@ -69,7 +69,9 @@ typedef struct rmon_can_rx_meta {
 } rmon_can_rx_meta_t;
 
 /* Open (socket, options, bind) per cfg. Returns 0, or -errno (-ENODEV: no such interface,
- * -EINVAL: bad cfg, -EAFNOSUPPORT: this kernel has no CAN). On error s->fd is -1. */
+ * -EINVAL: bad cfg, -EAFNOSUPPORT: this kernel has no CAN). On error s->fd is -1. An interface
+ * that is down at the bind is not reported as ENETDOWN by a later read (the kernel's bind-time
+ * error is cleared): only a NETDEV_DOWN after the open is. */
 int rmon_can_open(rmon_can_sock_t *s, const rmon_can_config_t *cfg);
 
 /* Close and open again with the stored configuration (after ENODEV). Returns as rmon_can_open. */

@@ -98,8 +98,11 @@ typedef struct daemon {
     rmon_log_t log;
     FILE *wlog;
     txq_t txq;
-    bool link_down;    /* ENETDOWN seen and confirmed (counted) */
-    bool down_pending; /* ENETDOWN seen, not yet classified: a removal also starts with it */
+    bool link_down;     /* ENETDOWN seen and confirmed (counted) */
+    bool down_pending;  /* ENETDOWN read, not yet classified: a removal also starts with it */
+    bool have_rt_off;   /* rt_off_ns measured */
+    uint64_t rt_off_ns; /* CLOCK_REALTIME - CLOCK_MONOTONIC, ns, whole us (receive stamps) */
+    uint64_t t_rx_last; /* monotonic receive time of the last frame read, ns */
     bool gone;
     uint64_t next_reopen_ns;
     unsigned reopen_ms;
@@ -398,13 +401,13 @@ static void print_status(daemon_t *d, const rmon_status_t *st_in)
     check_outputs_written(d);
 }
 
-/* ENETDOWN: the interface went down, or is being removed (the kernel closes it first, then
- * unregisters it). Classified at the next cycle, so a removal counts only as link_gone. */
+/* ENETDOWN on a read: the kernel reports it once per NETDEV_DOWN of the bound interface (the
+ * socket error is cleared by the read), also when the interface is being removed (it is closed
+ * first, then unregistered). A send while down fails with ENETDOWN every time: that is not an
+ * event (tx_errors only). Classified at the next cycle, so a removal counts only as link_gone. */
 static void note_down(daemon_t *d)
 {
-    if (!d->link_down) {
-        d->down_pending = true;
-    }
+    d->down_pending = true;
 }
 
 static void classify_down(daemon_t *d)
@@ -413,8 +416,8 @@ static void classify_down(daemon_t *d)
         return;
     }
     d->down_pending = false;
-    if (d->gone || !rmon_can_iface_exists(d->o.iface)) {
-        return; /* a removal: ENODEV follows (or has been seen) */
+    if (d->gone || if_nametoindex(d->o.iface) != (unsigned)d->sock.ifindex) {
+        return; /* a removal (the name is gone, or names a new interface): ENODEV follows */
     }
     d->link_down = true;
     d->app->c.link_down++;
@@ -453,10 +456,7 @@ static void tx_flush(daemon_t *d)
             d->app->c.tx_frames++;
             write_frame_log(d, f, real_ns());
         } else {
-            d->app->c.tx_errors++;
-            if (rc == -ENETDOWN) {
-                note_down(d);
-            }
+            d->app->c.tx_errors++; /* ENETDOWN here repeats for every frame: not a link event */
         }
         d->txq.head = (d->txq.head + 1u) % TXQ_LEN;
         d->txq.n--;
@@ -491,10 +491,48 @@ static void publish(daemon_t *d, uint64_t t_ns)
 }
 
 /* ---- receive ----------------------------------------------------------------------------- */
-/* now: CLOCK_MONOTONIC, off: CLOCK_REALTIME - CLOCK_MONOTONIC, both read once per batch (a
- * clock read is a system call on some virtual machines). */
+/* CLOCK_REALTIME - CLOCK_MONOTONIC (the kernel stamps frames on the realtime clock, the logic runs
+ * monotonic), from a monotonic-realtime-monotonic bracket no wider than 50 us, so a stall between
+ * the reads (a descheduled VM) cannot skew it; whole microseconds, so every receive time keeps
+ * its microsecond stamp exactly. Kept unless it moves by more than 1 ms (the realtime clock was
+ * set). */
+static void update_rt_offset(daemon_t *d)
+{
+    for (unsigned i = 0; i < 3u; i++) {
+        const uint64_t m1 = mono_ns();
+        const uint64_t r = real_ns();
+        const uint64_t m2 = mono_ns();
+        if (m2 - m1 > 50000u && (i < 2u || d->have_rt_off)) {
+            continue;
+        }
+        const uint64_t off = ((r - (m1 + (m2 - m1) / 2u)) + 500u) / 1000u * 1000u;
+        const uint64_t diff = off > d->rt_off_ns ? off - d->rt_off_ns : d->rt_off_ns - off;
+        if (!d->have_rt_off || diff > 1000000u) {
+            d->rt_off_ns = off;
+            d->have_rt_off = true;
+        }
+        return;
+    }
+}
+
+/* Monotonic receive time of a frame: its kernel stamp (so a late read is not mistaken for a late
+ * frame), never after the present (*now is re-read when a stamp is after it: frames keep arriving
+ * while a batch is read). */
+static uint64_t rx_time(daemon_t *d, const rmon_can_rx_meta_t *m, uint64_t *now)
+{
+    if (m->t_ns == 0u || m->t_ns <= d->rt_off_ns) {
+        *now = mono_ns();
+        return *now;
+    }
+    const uint64_t t = m->t_ns - d->rt_off_ns;
+    if (t > *now) {
+        *now = mono_ns();
+    }
+    return t > *now ? *now : t;
+}
+
 static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_meta_t *m,
-                  uint64_t now, uint64_t off)
+                  uint64_t *now)
 {
     rmon_app_t *app = d->app;
     if (m->new_drops != 0u) {
@@ -504,13 +542,8 @@ static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_me
     }
     switch (m->kind) {
     case RMON_CAN_RX_FRAME: {
-        /* Kernel receive time, moved to the monotonic clock the logic runs on (so a late
-         * read does not look like a late frame). */
-        uint64_t t = now;
-        if (m->t_ns != 0u) {
-            t = m->t_ns > off ? m->t_ns - off : now;
-            t = t > now ? now : t;
-        }
+        const uint64_t t = rx_time(d, m, now);
+        d->t_rx_last = t;
         rmon_counters_t before = app->c;
         rmon_app_on_frame(app, f, t);
         if (app->c.rx_used == before.rx_used) {
@@ -535,15 +568,8 @@ static void on_rx(daemon_t *d, const rattle_can_frame_t *f, const rmon_can_rx_me
         rmon_log(&d->log, "reject", "extended or remote frame");
         break;
     }
-    if (d->link_down) {
-        d->link_down = false;
-        rmon_log(&d->log, "link", "%s is up again (frames arrive)", d->o.iface);
-    }
-    if (d->down_pending) { /* went down and is up again within one cycle */
-        d->down_pending = false;
-        d->app->c.link_down++;
-        rmon_log(&d->log, "link", "%s went down and is up again", d->o.iface);
-    }
+    /* (a frame read after an ENETDOWN says nothing about the link: it may have been queued
+     * before the interface went down; the cycle classifies the ENETDOWN) */
 }
 
 static void sock_gone(daemon_t *d)
@@ -561,19 +587,21 @@ static void sock_gone(daemon_t *d)
     d->next_reopen_ns = mono_ns() + (uint64_t)d->reopen_ms * 1000000u;
 }
 
-static void rx_drain(daemon_t *d)
+/* Read at most RX_BATCH frames. Returns true if the queue was read empty (or the socket is
+ * gone), false if frames may still wait (a batch cut short). */
+static bool rx_drain(daemon_t *d)
 {
-    const uint64_t now = mono_ns();
-    const uint64_t off = real_ns() - now;
+    uint64_t now = mono_ns();
+    update_rt_offset(d);
     for (unsigned i = 0; i < RX_BATCH && d->sock.fd >= 0; i++) {
         rattle_can_frame_t f;
         rmon_can_rx_meta_t m;
         int rc = rmon_can_recv(&d->sock, &f, &m);
         if (rc == 0) {
-            return;
+            return true;
         }
         if (rc > 0) {
-            on_rx(d, &f, &m, now, off);
+            on_rx(d, &f, &m, &now);
             if (d->o.on_update && rmon_app_has_new_output(d->app)) {
                 publish(d, mono_ns());
             }
@@ -585,11 +613,12 @@ static void rx_drain(daemon_t *d)
         }
         if (rc == -ENODEV) {
             sock_gone(d);
-            return;
+            return true;
         }
         rmon_log(&d->log, "error", "recv: %s", strerror(-rc));
-        return;
+        return true;
     }
+    return d->sock.fd < 0;
 }
 
 /* IFF_UP of the interface (for logging the link coming back while no frame arrives). */
@@ -658,6 +687,8 @@ static int run_live(daemon_t *d)
     } else if (rc != 0) {
         fprintf(stderr, "rattlemon: cannot open CAN socket on %s: %s\n", d->o.iface, strerror(-rc));
         return 1;
+    } else {
+        d->link_down = !iface_up(d); /* a state at start, not a counted event */
     }
 
     sigset_t mask;
@@ -712,7 +743,7 @@ static int run_live(daemon_t *d)
             break;
         }
         if (d->sock.fd >= 0 && (p[2].revents & (POLLIN | POLLERR)) != 0) {
-            rx_drain(d);
+            (void)rx_drain(d);
         }
         if (d->sock.fd >= 0 && (p[2].revents & POLLOUT) != 0) {
             tx_flush(d);
@@ -730,15 +761,19 @@ static int run_live(daemon_t *d)
             if (now > due + RMON_STATUS_PERIOD_NS) {
                 d->app->c.late_updates++;
             }
-            rx_drain(d); /* an ENODEV may be queued behind the ENETDOWN */
+            (void)rx_drain(d); /* an ENODEV may be queued behind the ENETDOWN */
             classify_down(d);
             try_reopen(d, now);
             if (d->link_down && !d->gone && iface_up(d)) {
                 d->link_down = false;
                 rmon_log(&d->log, "link", "%s is up again", d->o.iface);
             }
-            rx_drain(d); /* publish what has arrived, not an older picture */
-            publish(d, now);
+            /* Publish what has arrived, not an older picture. Staleness is judged at the time up
+             * to which every frame has been read: now, or, if frames still wait (a batch cut
+             * short after a stall), the receive time of the last frame read (the frames behind
+             * it are judged by their own receive times when they are read). */
+            const bool empty = rx_drain(d);
+            publish(d, empty || d->t_rx_last > now ? now : d->t_rx_last);
             /* count timer periods, not wake-ups: a late loop must not stretch the 1 s cycle */
             diag_div += (unsigned)(exp > 10u ? 10u : exp);
             if (diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {

@@ -212,15 +212,40 @@ class SpeedSeq:
         return ('ok', 0) if a == 1 else ('lost', a - 1)
 
 
-def e2e_model(src, candump, cycle_us=3000):
+def signal_range(src, msg_id, name):
+    """(raw_min, raw_max, raw_na) of a signal, from its SG_ line and VAL_ table in the DBC."""
+    lo = hi = na = None
+    cur = None
+    for ln in open(os.path.join(src, 'can-dbc', 'rattle.dbc')):
+        p = ln.split()
+        if ln.startswith('BO_ '):
+            cur = int(p[1])
+        elif cur == msg_id and len(p) > 1 and p[0] == 'SG_' and p[1] == name:
+            scale = float(ln.split('(')[1].split(',')[0])
+            a, b = ln.split('[')[1].split(']')[0].split('|')
+            lo, hi = round(float(a) / scale), round(float(b) / scale)
+        if ln.startswith(f'VAL_ {msg_id} {name} '):
+            na = int(p[3])
+    if lo is None:
+        raise SystemExit(f'no signal {name} in message {msg_id} of the DBC')
+    return lo, hi, na
+
+
+def e2e_model(src, candump, cycle_us=3000, used=None):
     """An independent receiver over the frames a candump was delivered (AUTOSAR E2E P2 for
-    GearboxState, the 8-bit sequence against the receive time for PinionSpeed): what
-    rattlemon, fed the same frames, must have counted."""
+    GearboxState, the 8-bit sequence against the receive time for PinionSpeed, the DBC range of
+    OilTemp): what rattlemon, fed the same frames, must have counted. used: a dict that gets the
+    receive times (us) of the frames used, per ID (0x0C0, 0x0C1)."""
     exp = {'rx_speed': 0, 'rx_state': 0, 'rej_sequence': 0, 'rej_crc': 0, 'lost_frames': 0,
-           'gaps': 0, 'seq_resyncs': 0, 'missing_samples': 0}
+           'gaps': 0, 'seq_resyncs': 0, 'missing_samples': 0, 'rej_range': 0, 'rej_length': 0,
+           'rej_unknown_id': 0, 'resync_times': [], 'rej_seq_speed': 0}
+    used = {} if used is None else used
+    used.setdefault(0x0C0, [])
+    used.setdefault(0x0C1, [])
     speed = SpeedSeq(cycle_us)
     cfg = {0x0C0: (data_ids(src, 192), max_delta(src, 192)),
            0x0C1: (data_ids(src, 193), max_delta(src, 193))}
+    oil_lo, oil_hi, oil_na = signal_range(src, 193, 'OilTemp')
     last = {}
     for ln in open(candump):
         parts = ln.split()
@@ -228,21 +253,26 @@ def e2e_model(src, candump, cycle_us=3000):
             continue
         ids, data = parts[2].split('#')
         fid = int(ids, 16)
+        if fid & 0x7F0 != 0x0C0:
+            continue
         if fid not in cfg:
+            exp['rej_unknown_id'] += 1  # in the input block, not defined by the contract
             continue
         b = bytes.fromhex(data)
         dl, md = cfg[fid]
+        t_us = int(round(float(parts[0].strip('()')) * 1e6))
         if len(b) != 8:
-            continue  # a length fault, not a CRC fault (rej_length)
+            exp['rej_length'] += 1  # a length fault, not a CRC fault
+            continue
         if crc8h2f(b[1:] + bytes([dl[b[1] & 15]])) != b[0]:
             exp['rej_crc'] += 1
             continue
         c = b[1] & 15
         if fid == 0x0C0:
-            t_us = int(round(float(parts[0].strip('()')) * 1e6))
             st, lost = speed.check(b[1], t_us)
             if st in ('repeated', 'wrong'):
                 exp['rej_sequence'] += 1
+                exp['rej_seq_speed'] += 1
                 continue
             if st == 'lost':
                 exp['lost_frames'] += lost
@@ -250,6 +280,7 @@ def e2e_model(src, candump, cycle_us=3000):
             if st == 'resync':
                 exp['seq_resyncs'] += 1
                 exp['gaps'] += 1
+                exp['resync_times'].append(t_us)
             for i in range(3):  # runs of missing samples are gap events
                 miss = b[2 + 2 * i:4 + 2 * i] == b'\xff\xff'
                 exp['missing_samples'] += miss
@@ -257,6 +288,7 @@ def e2e_model(src, candump, cycle_us=3000):
                     exp['gaps'] += 1
                 speed.prev_missing = miss
             exp['rx_speed'] += 1
+            used[fid].append(t_us)
             continue
         if fid not in last:
             status = 'initial'
@@ -275,7 +307,12 @@ def e2e_model(src, candump, cycle_us=3000):
                     exp['gaps'] += 1
             continue
         last[fid] = c
-        exp['rx_speed' if fid == 0x0C0 else 'rx_state'] += 1
+        oil = int.from_bytes(b[2:4], 'little', signed=True)
+        if oil != oil_na and not oil_lo <= oil <= oil_hi:
+            exp['rej_range'] += 1  # its counter was consumed (above), the frame is not used
+            continue
+        exp['rx_state'] += 1
+        used[fid].append(t_us)
     return exp
 
 
@@ -506,61 +543,154 @@ def memcheck(out, build, src):
     validity_invariants(st, where)
 
 
+def silences(times_us, timeout_us):
+    """Timeouts of an input over the receive times of its used frames: every silence longer
+    than the timeout (rattlemon checks at every frame and every cycle, so it sees each one)."""
+    return sum(1 for a, b in zip(times_us, times_us[1:]) if b - a > timeout_us)
+
+
+def stall_cover(stalls, a, b):
+    """Seconds of [a, b] covered by measured stalls ((due, woke) intervals, merged)."""
+    cut = sorted((max(a, s), min(b, e)) for s, e in stalls if e > a and s < b)
+    total, end = 0.0, a
+    for s, e in cut:
+        s = max(s, end)
+        if e > s:
+            total += e - s
+            end = e
+    return total
+
+
 def soak(out, build, src):
-    """Soak of the live path (soak.sh): every counter equals what was injected, RSS and open
-    fds flat, no status update late by more than one period. Prints the figures."""
+    """Soak of the live path (soak.sh): every counter equals what the bus delivered (an
+    independent model over the recording) and what was injected, RSS and open fds flat, no
+    status update late by more than one period unless a stall of the VM, measured apart from
+    rattlemon (vm-stall), covers it. Prints the figures."""
     d = os.path.join(out, 'soak')
     c = summary(d)
     g = lines(os.path.join(d, 'gen.json'), 'expect')[0]
     dur, seed = open(os.path.join(d, 'params')).read().split()
     where = f'soak {dur} s (seed {seed})'
-    # sequence, CRC, losses: an independent receiver over what the bus delivered (frames in
-    # flight while a link changes may be dropped by the kernel after send() succeeded)
-    exp = e2e_model(src, os.path.join(d, 'bus.candump'), cycle_us=1000)
-    for k in ('rx_speed', 'rx_state', 'rej_sequence', 'rej_crc', 'lost_frames', 'gaps',
-              'seq_resyncs', 'missing_samples'):
+    speed_to, state_to = 1.0, 5.0  # soak.sh: --speed-timeout 1000 --state-timeout 5000
+    # 1. Exact: rattlemon against an independent receiver over what the bus delivered (its
+    # frames and their kernel receive times, the same stamps rattlemon's socket got). Timing
+    # cannot excuse a difference here: the same frames at the same times give the same counts.
+    used = {}
+    exp = e2e_model(src, os.path.join(d, 'bus.candump'), cycle_us=1000, used=used)
+    for k in ('rx_speed', 'rx_state', 'rej_sequence', 'rej_crc', 'rej_length', 'rej_unknown_id',
+              'rej_range', 'lost_frames', 'gaps', 'seq_resyncs', 'missing_samples'):
         expect_eq(c, k, exp[k], where + ' (model over the recording)')
-    for k in ('rej_length', 'rej_unknown_id', 'rej_range', 'err_frames'):
-        expect_eq(c, k, g[k], where + ' (generator)')
-    ev = [ln.split()[0] for ln in open(os.path.join(d, 'events'))]
-    expect_eq(c, 'link_down', ev.count('down'), where + ' (events)')
-    expect_eq(c, 'link_gone', ev.count('del'), where + ' (events)')
-    expect_eq(c, 'reopened', ev.count('add'), where + ' (events)')
-    # every PinionSpeed silence in the recording longer than 1.2 s (timeout 1 s) is one stale
-    t = [float(ln.split()[0].strip('()')) for ln in open(os.path.join(d, 'bus.candump'))
-         if ' 0C0#' in ln]
-    silences = sum(1 for a, b in zip(t, t[1:]) if b - a > 1.2)
-    expect_eq(c, 'stale_speed', silences, where + ' (silences > 1.2 s in the recording)')
-    expect_eq(c, 'stale_state', 0, where)
-    for k in ('kernel_drops', 'tick_overruns', 'late_updates', 'malformed_lines'):
+    # stale: every silence between used frames longer than the timeout, and the end of the
+    # input if rattlemon ran on past the timeout (from its last update; within 0.2 s of the
+    # timeout either count is right: the update is stamped after its cycle ran)
+    st = statuses(d)
+    t_end = st[-1]['t'] if st else 0.0
+    for name, fid, to in (('stale_speed', 0x0C0, speed_to), ('stale_state', 0x0C1, state_to)):
+        n = silences(used[fid], int(to * 1e6))
+        tail = t_end - used[fid][-1] * 1e-6 if used[fid] else 0.0
+        allowed = [n] if tail <= to else [n + 1] if tail > to + 0.2 else [n, n + 1]
+        check(c.get(name) in allowed, f'{where} (silences > {to:g} s between used frames in the '
+              f'recording: {n}, input ended {tail:.2f} s before the last update): {name} = '
+              f'{c.get(name)}, expected {allowed}')
+    # 2. Injected: what the generator did, against what the bus delivered.
+    for k in ('rej_crc', 'rej_length', 'rej_unknown_id', 'rej_range', 'missing_samples'):
+        check(exp[k] == g[k], f'{where} (generator): {k}: injected {g[k]}, on the bus {exp[k]}')
+    expect_eq(c, 'err_frames', g['err_frames'], where + ' (generator)')
+    ev = [ln.split() for ln in open(os.path.join(d, 'events'))]
+    kinds = [e[0] for e in ev]
+    expect_eq(c, 'link_down', kinds.count('down'), where + ' (events)')
+    expect_eq(c, 'link_gone', kinds.count('del'), where + ' (events)')
+    expect_eq(c, 'reopened', kinds.count('add'), where + ' (events)')
+    check(g['reopened'] == kinds.count('add'), f'{where}: the generator re-opened its socket '
+          f'{g["reopened"]} times for {kinds.count("add")} re-creations')
+    # Lost PinionSpeed frames. The sequence counts frame cycles, so every cycle without a
+    # delivered frame is lost for the receiver: the generator's skipped (bursts, pauses) and
+    # unsent (link down / removed) frames, plus frames the kernel dropped in flight at a link
+    # change (sent, not in the recording). With no resync the count must be exact; at a resync
+    # (a frame more than 224 cycles late: a stalled sender) the losses there are unknown.
+    good = exp['rx_speed'] + exp['rej_seq_speed'] - g['rej_sequence']  # regular ones recorded
+    inflight = g['sent_speed'] - good
+    injected = g['lost_frames'] + g['unsent_down'] + g['unsent_gone'] + inflight
+    if exp['seq_resyncs'] == 0:
+        check(c.get('lost_frames') == injected, f'{where} (generator): lost_frames = '
+              f'{c.get("lost_frames")}, injected {injected} ({g["lost_frames"]} skipped + '
+              f'{g["unsent_down"]} + {g["unsent_gone"]} not sent while down / removed + '
+              f'{inflight} dropped in flight)')
+    else:
+        print(f'     lost_frames {c.get("lost_frames")} counted exactly, injected {injected}: '
+              f'{injected - (c.get("lost_frames") or 0)} lost in {exp["seq_resyncs"]} resyncs '
+              '(frames more than 224 cycles late: counts there unknown, by design)')
+    for k in ('kernel_drops', 'malformed_lines'):
         expect_eq(c, k, 0, where)
+    # 3. Resources.
     res = [ln.split() for ln in open(os.path.join(d, 'resources')) if len(ln.split()) == 3]
+    t_res = [float(r[0]) for r in res]
     rss = [int(r[1]) for r in res]
     fds = [int(r[2]) for r in res]
-    warm = rss[min(10, len(rss) - 1)]
-    check(max(rss[10:] or rss) - warm <= 256,
+    i10 = next((i for i, t in enumerate(t_res) if t - t_res[0] >= 10.0), len(rss) - 1)
+    warm = rss[i10]
+    check(max(rss[i10:]) - warm <= 256 and len(rss) >= int(dur) // 2,
           f'{where}: RSS flat: {warm} kB after 10 s, max {max(rss)} kB, last {rss[-1]} kB '
-          f'({len(rss)} samples; limit +256 kB)')
+          f'({len(rss)} samples over {t_res[-1] - t_res[0]:.0f} s; limit +256 kB)')
     check(max(fds) - min(fds) <= 1 and fds[-1] == fds[0],
           f'{where}: open fds flat: first {fds[0]}, min {min(fds)}, max {max(fds)}, last {fds[-1]}')
-    st = statuses(d)
     validity_invariants(st, where)
+    # 4. Timing. An update is late by more than one period when the interval since the one
+    # before exceeds two periods (200 ms): measured between consecutive status lines, stamped
+    # (CLOCK_REALTIME) when rattlemon wrote them. An interval is explained by the machine if
+    # stalls measured by vm-stall (a process that only sleeps and wakes, on any CPU of the VM)
+    # cover enough of it that without them it would be <= 200 ms; every other one fails.
+    stalls, probes = [], []
+    for o in lines(os.path.join(d, 'stalls.json')):
+        if o['type'] == 'stall':
+            stalls.append((o['due'], o['woke']))
+        else:
+            probes.append(o)
     ts = [s['t'] for s in st]
+    late, unexplained = [], []
+    for a, b in zip(ts, ts[1:]):
+        if b - a > 0.2:
+            cov = stall_cover(stalls, a, b)
+            late.append((a, b, cov))
+            if b - a - cov > 0.2:
+                unexplained.append((a, b, cov))
     worst = max((b - a for a, b in zip(ts, ts[1:])), default=0.0)
-    check(worst <= 0.2, f'{where}: {len(st)} updates, largest interval {worst * 1000:.1f} ms '
-          f'(one period late at most: <= 200 ms)')
+    pr = ', '.join(f'CPU {p["cpu"]}: {p["wakeups"]} wake-ups, {p["stalls"]} late >= '
+                   f'{p["min_us"] / 1000:g} ms, worst {p["late_max_ms"]:.1f} ms, '
+                   f'{p["stalled_ms"] / 1000:.2f} s in all' for p in probes)
+    print(f'     VM stalls measured by vm-stall (period {probes[0]["period_us"] if probes else "?"}'
+          f' us): {pr}')
+    check(len(probes) > 0 and all(p['lost'] == 0 for p in probes),
+          f'{where}: vm-stall measured every CPU ({len(probes)}), no stall record lost')
+    check(not unexplained, f'{where}: {len(st)} updates, largest interval {worst * 1000:.1f} ms; '
+          f'{len(late)} intervals > 200 ms, {len(late) - len(unexplained)} covered by a measured '
+          f'VM stall, {len(unexplained)} not (one period late at most: <= 200 ms without the '
+          'stalls)')
+    for a, b, cov in unexplained[:10]:
+        print(f'     not explained: {b - a:.3f} s between updates at {a:.3f} and {b:.3f}, '
+              f'stalls cover {cov:.3f} s of it')
+    # rattlemon's own view of its lateness: zero unless some interval was late
+    for k in ('tick_overruns', 'late_updates'):
+        if late:
+            print(f'     {k} {c.get(k)} (rattlemon\'s count; the intervals above say whether '
+                  'the machine explains them)')
+        else:
+            expect_eq(c, k, 0, where + ' (no interval > 200 ms)')
+    gen_late = f'generator late > 10 ms: {g.get("late")}, worst {g.get("max_late_ms")} ms'
     print(f'     injected: {len(open(os.path.join(d, "faults")).read().split())} generator '
           f'faults, {len(ev) // 2} link events; counters: lost_frames {c.get("lost_frames")}, '
           f'gaps {c.get("gaps")}, seq_resyncs {c.get("seq_resyncs")}, rej_crc {c.get("rej_crc")}, '
           f'rej_sequence {c.get("rej_sequence")}, rej_length {c.get("rej_length")}, '
           f'rej_unknown_id {c.get("rej_unknown_id")}, rej_range {c.get("rej_range")}, '
           f'missing_samples {c.get("missing_samples")}, err_frames {c.get("err_frames")}, '
-          f'stale_speed {c.get("stale_speed")}, link_down {c.get("link_down")}, '
-          f'link_gone {c.get("link_gone")}, reopened {c.get("reopened")}, '
-          f'rx_speed {c.get("rx_speed")}, ticks {c.get("ticks")}; '
-          f'generator late > 10 ms: {g.get("late")}, worst {g.get("max_late_ms")} ms; '
+          f'stale_speed {c.get("stale_speed")}, stale_state {c.get("stale_state")}, '
+          f'link_down {c.get("link_down")}, link_gone {c.get("link_gone")}, '
+          f'reopened {c.get("reopened")}, rx_speed {c.get("rx_speed")}, '
+          f'rx_state {c.get("rx_state")}, ticks {c.get("ticks")}, tick_overruns '
+          f'{c.get("tick_overruns")}, late_updates {c.get("late_updates")}; {gen_late}; '
           f'generator: {g.get("lost_frames")} frames skipped (bursts, pauses), '
-          f'{g.get("unsent_down")} + {g.get("unsent_gone")} not sent (link down, removed)')
+          f'{g.get("unsent_down")} + {g.get("unsent_gone")} not sent (link down, removed), '
+          f'{g.get("rej_sequence")} repeats')
 
 
 def main():

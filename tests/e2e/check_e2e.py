@@ -243,6 +243,7 @@ def e2e_model(src, candump, cycle_us=3000, used=None):
     used.setdefault(0x0C0, [])
     used.setdefault(0x0C1, [])
     speed = SpeedSeq(cycle_us)
+    anchor = None  # receive time of the frame the sequence reference was last taken from anew
     cfg = {0x0C0: (data_ids(src, 192), max_delta(src, 192)),
            0x0C1: (data_ids(src, 193), max_delta(src, 193))}
     oil_lo, oil_hi, oil_na = signal_range(src, 193, 'OilTemp')
@@ -270,6 +271,7 @@ def e2e_model(src, candump, cycle_us=3000, used=None):
         c = b[1] & 15
         if fid == 0x0C0:
             st, lost = speed.check(b[1], t_us)
+            anchor = t_us if st == 'first' else anchor
             if st in ('repeated', 'wrong'):
                 exp['rej_sequence'] += 1
                 exp['rej_seq_speed'] += 1
@@ -280,7 +282,8 @@ def e2e_model(src, candump, cycle_us=3000, used=None):
             if st == 'resync':
                 exp['seq_resyncs'] += 1
                 exp['gaps'] += 1
-                exp['resync_times'].append(t_us)
+                exp['resync_times'].append((anchor, t_us))
+                anchor = t_us
             for i in range(3):  # runs of missing samples are gap events
                 miss = b[2 + 2 * i:4 + 2 * i] == b'\xff\xff'
                 exp['missing_samples'] += miss
@@ -617,9 +620,24 @@ def soak(out, build, src):
               f'{g["unsent_down"]} + {g["unsent_gone"]} not sent while down / removed + '
               f'{inflight} dropped in flight)')
     else:
-        print(f'     lost_frames {c.get("lost_frames")} counted exactly, injected {injected}: '
-              f'{injected - (c.get("lost_frames") or 0)} lost in {exp["seq_resyncs"]} resyncs '
-              '(frames more than 224 cycles late: counts there unknown, by design)')
+        # A resync is the machine's doing only where the sender was measured late enough for
+        # its frames to leave the window (224 cycles = 224 ms late at 1 ms): the generator
+        # behind its schedule by more than 200 ms (an episode, 0.3 s after its end included)
+        # since the sequence reference was last taken anew (the stream's first frame or the
+        # previous resync). The reference is the earliest receive time consistent with the
+        # sequence: taken at a late frame, it stays late until the sender has caught up, and a
+        # sender on time again after a silence then looks early (docs/hardening.md).
+        gl = [(o['t'], o['end'], o['ms']) for o in lines(os.path.join(d, 'gen_late.json'))]
+        unexpl = [t * 1e-6 for a, t in exp['resync_times']
+                  if not any(s - 0.01 <= t * 1e-6 and a * 1e-6 <= e + 0.3 for s, e, _ in gl)]
+        unknown = injected - (c.get('lost_frames') or 0)
+        check(unknown >= 0 and not unexpl,
+              f'{where} (generator): lost_frames {c.get("lost_frames")} counted, injected '
+              f'{injected}: {unknown} lost in {exp["seq_resyncs"]} resyncs (counts there unknown, '
+              f'by design), {exp["seq_resyncs"] - len(unexpl)} of them where the generator was '
+              f'measured > 200 ms behind its schedule ({len(gl)} such episodes, worst '
+              f'{max((m for _, _, m in gl), default=0):.0f} ms), {len(unexpl)} not'
+              + (f' (at {", ".join(f"{t:.3f}" for t in unexpl[:5])})' if unexpl else ''))
     for k in ('kernel_drops', 'malformed_lines'):
         expect_eq(c, k, 0, where)
     # 3. Resources.

@@ -42,7 +42,9 @@
 #include "rattle/codec.h"
 #include "rattle/e2e.h"
 
-#define MAX_FAULTS 2048
+#define MAX_FAULTS  2048
+#define MAX_LATE    4096       /* --late-log episodes kept */
+#define LATE_LOG_NS 200000000u /* an episode: behind schedule by more than 200 ms */
 
 typedef enum {
     F_CRC,
@@ -88,6 +90,11 @@ typedef struct gen {
     unsigned n_faults;
     expect_t x;
     bool gone; /* interface removed: wait for SIGUSR1, then re-open */
+    /* --late-log: episodes behind schedule by more than LATE_LOG_NS (realtime of the first and
+     * the last late send, worst lateness in the episode) */
+    uint64_t late_t_ns[MAX_LATE], late_end_ns[MAX_LATE], late_max_ns[MAX_LATE];
+    unsigned n_late;
+    uint64_t late_prev_ns; /* monotonic time of the previous late iteration */
 } gen_t;
 
 static volatile sig_atomic_t g_resume;
@@ -159,18 +166,16 @@ static double speed_at(const gen_t *g, uint64_t k)
     return g->omega + g->delta * cos(g->order * g->omega * t);
 }
 
-static void make_speed(gen_t *g, rattle_can_frame_t *f)
+/* missing: mark one sample missing (0xFFFF), else a complete frame */
+static void make_speed(gen_t *g, rattle_can_frame_t *f, bool missing)
 {
     rattle_msg_pinion_speed_t m;
     m.seq = g->speed_seq;
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
         m.speed[i] = (rattle_q16_t)lround(speed_at(g, g->sample + i) * 65536.0);
     }
-    if (g->next_missing) {
+    if (missing) {
         m.speed[1] = RATTLE_SAMPLE_MISSING;
-        g->next_missing = false;
-        g->x.missing_samples++;
-        g->x.gaps++; /* a run of missing samples is one gap event */
     }
     (void)rattle_codec_encode_pinion_speed(&m, f, NULL);
 }
@@ -178,12 +183,18 @@ static void make_speed(gen_t *g, rattle_can_frame_t *f)
 static void send_speed(gen_t *g)
 {
     rattle_can_frame_t f;
-    make_speed(g, &f);
+    const bool missing = g->next_missing;
+    make_speed(g, &f, missing);
     g->sample += RATTLE_CODEC_SPEED_SAMPLES;
     if (send_frame(g, &f) == 0) {
         g->x.sent_speed++;
         g->last_speed = f;
         g->have_last = true;
+        if (missing) { /* injected once it is on the bus (not while the link is down) */
+            g->next_missing = false;
+            g->x.missing_samples++;
+            g->x.gaps++; /* a run of missing samples is one gap event */
+        }
     }
     g->speed_seq++; /* the sequence counts frame cycles (the contract): a frame that could not
                        be sent is a lost frame for the receiver */
@@ -211,6 +222,28 @@ static void send_state(gen_t *g)
     }
 }
 
+/* --late-log: the PinionSpeed frame due at next was sent (send() returned) at sent, both
+ * CLOCK_MONOTONIC: measured after the send, so a stall inside the iteration counts too. */
+static void note_late(gen_t *g, uint64_t sent, uint64_t next)
+{
+    if (sent <= next + LATE_LOG_NS) {
+        return;
+    }
+    struct timespec rt; /* one episode while it stays behind */
+    clock_gettime(CLOCK_REALTIME, &rt);
+    const uint64_t r = (uint64_t)rt.tv_sec * 1000000000u + (uint64_t)rt.tv_nsec;
+    if (g->n_late > 0u && sent - g->late_prev_ns < 100000000u) {
+        g->late_end_ns[g->n_late - 1u] = r;
+        if (sent - next > g->late_max_ns[g->n_late - 1u]) {
+            g->late_max_ns[g->n_late - 1u] = sent - next;
+        }
+    } else if (g->n_late < MAX_LATE) {
+        g->late_t_ns[g->n_late] = g->late_end_ns[g->n_late] = r;
+        g->late_max_ns[g->n_late++] = sent - next;
+    }
+    g->late_prev_ns = sent;
+}
+
 /* Returns the pause length in ns (0 for other faults). */
 static uint64_t inject(gen_t *g, fault_t *ft)
 {
@@ -218,7 +251,7 @@ static uint64_t inject(gen_t *g, fault_t *ft)
     ft->done = true;
     switch (ft->kind) {
     case F_CRC:
-        make_speed(g, &f);
+        make_speed(g, &f, false);
         f.data[0] ^= 0x5Au;
         if (send_frame(g, &f) == 0) {
             g->x.rej_crc++;
@@ -239,7 +272,7 @@ static uint64_t inject(gen_t *g, fault_t *ft)
         g->x.gaps++;
         return (uint64_t)ft->arg * g->period_ns;
     case F_LENGTH:
-        make_speed(g, &f);
+        make_speed(g, &f, false);
         f.len = 5;
         if (send_frame(g, &f) == 0) {
             g->x.rej_length++;
@@ -487,8 +520,10 @@ static int record(const char *ifname, const char *path)
 static const char k_usage[] =
     "Usage: rmon-gen -i IFACE [--duration S] [--omega W] [--delta D] [--order N] [--fs HZ]\n"
     "                [--oil C] [--fault T:KIND[:ARG]]... [--done-file F] [--fast N] [--latency]\n"
+    "                [--late-log F]\n"
     "SIGINT/SIGTERM stop it (the expected counters are printed); --done-file F is created once\n"
-    "every scripted fault has been sent (after a pause: once sending has resumed).\n"
+    "every scripted fault has been sent (after a pause: once sending has resumed); --late-log F\n"
+    "gets one JSON line per episode behind schedule by more than 200 ms (start, end, worst).\n"
     "       rmon-gen -i IFACE --record FILE   (record 0x0C0..0x0CF across link changes)\n";
 
 int main(int argc, char **argv)
@@ -499,6 +534,7 @@ int main(int argc, char **argv)
     bool latency = false;
     const char *done_file = NULL;
     const char *record_file = NULL;
+    const char *late_file = NULL;
     g.omega = 83.78;
     g.delta = 12.57;
     g.order = 3.0;
@@ -516,7 +552,8 @@ int main(int argc, char **argv)
         O_FAST,
         O_LAT,
         O_DONE,
-        O_REC
+        O_REC,
+        O_LATE
     };
     static const struct option lo[] = {{"interface", required_argument, NULL, 'i'},
                                        {"duration", required_argument, NULL, O_DUR},
@@ -530,6 +567,7 @@ int main(int argc, char **argv)
                                        {"latency", no_argument, NULL, O_LAT},
                                        {"done-file", required_argument, NULL, O_DONE},
                                        {"record", required_argument, NULL, O_REC},
+                                       {"late-log", required_argument, NULL, O_LATE},
                                        {"help", no_argument, NULL, 'h'},
                                        {NULL, 0, NULL, 0}};
     int c;
@@ -574,6 +612,9 @@ int main(int argc, char **argv)
             break;
         case O_REC:
             record_file = optarg;
+            break;
+        case O_LATE:
+            late_file = optarg;
             break;
         case 'h':
             fputs(k_usage, stdout);
@@ -680,6 +721,7 @@ int main(int argc, char **argv)
             next_state += 100000000u;
         }
         send_speed(&g);
+        note_late(&g, mono_ns(), next);
         if (latency) {
             lat_drain(&lat);
         }
@@ -691,5 +733,20 @@ int main(int argc, char **argv)
         lat_report(&lat);
     }
     print_expect(&g, stdout);
+    if (late_file != NULL) {
+        FILE *lf = fopen(late_file, "w");
+        for (unsigned i = 0; lf != NULL && i < g.n_late; i++) {
+            fprintf(lf,
+                    "{\"type\":\"gen_late\",\"t\":%" PRIu64 ".%06" PRIu64 ",\"end\":%" PRIu64
+                    ".%06" PRIu64 ",\"ms\":%.1f}\n",
+                    g.late_t_ns[i] / 1000000000u, (g.late_t_ns[i] % 1000000000u) / 1000u,
+                    g.late_end_ns[i] / 1000000000u, (g.late_end_ns[i] % 1000000000u) / 1000u,
+                    (double)g.late_max_ns[i] * 1e-6);
+        }
+        if (lf == NULL || fclose(lf) != 0) {
+            fprintf(stderr, "rmon-gen: cannot write %s\n", late_file);
+            return 1;
+        }
+    }
     return 0;
 }

@@ -67,7 +67,8 @@ mpid=$!
 N=0
 for ((i = 0; i < 50; i++)); do [ -f "$scratch/rattlemon.log" ] && count ' start ' "$scratch/rattlemon.log"; [ "$N" -gt 0 ] && break; nap 0.1; done
 # The generator runs until this script stops it (after the last link event), at most 60 s longer.
-"$gen" -i "$ifc" --fs 3000 --duration $(( dur + 60 )) "${faults[@]}" >"$scratch/gen.json" \
+"$gen" -i "$ifc" --fs 3000 --duration $(( dur + 60 )) --late-log "$scratch/gen_late.json" \
+  "${faults[@]}" >"$scratch/gen.json" \
   2>"$scratch/gen.err" &
 gpid=$!
 now_us; t0=$NOW

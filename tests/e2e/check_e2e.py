@@ -606,28 +606,35 @@ def soak(out, build, src):
     expect_eq(c, 'reopened', kinds.count('add'), where + ' (events)')
     check(g['reopened'] == kinds.count('add'), f'{where}: the generator re-opened its socket '
           f'{g["reopened"]} times for {kinds.count("add")} re-creations')
-    # Lost PinionSpeed frames. The sequence counts frame cycles, so every cycle without a
-    # delivered frame is lost for the receiver: the generator's skipped (bursts, pauses) and
-    # unsent (link down / removed) frames, plus frames the kernel dropped in flight at a link
-    # change (sent, not in the recording). With no resync the count must be exact; at a resync
-    # (a frame more than 224 cycles late: a stalled sender) the losses there are unknown.
-    good = exp['rx_speed'] + exp['rej_seq_speed'] - g['rej_sequence']  # regular ones recorded
-    inflight = g['sent_speed'] - good
-    injected = g['lost_frames'] + g['unsent_down'] + g['unsent_gone'] + inflight
+    # Lost PinionSpeed frames. The sequence counts frame cycles, so every cycle without a frame
+    # on the bus is a lost frame for the receiver: the generator's skipped frames (bursts,
+    # pauses), the cycles it was too late for (--skip-late 20: a real-time sender does not send
+    # its backlog late), the frames it could not send (link down, removed) and frames the
+    # kernel dropped in flight at a link change (sent, not in the recording). Between its first
+    # and its last frame sent the generator counts span cycles; the receiver used rx_speed
+    # frames of them: without a resync the difference must be lost_frames exactly. At a resync
+    # (a frame beyond the window: a stalled sender) the losses there are unknown, by design.
+    span = g['last_cycle'] - g['first_cycle'] + 1
+    injected = span - exp['rx_speed']
+    regular = exp['rx_speed'] + exp['rej_seq_speed'] - g['rej_sequence']  # repeats excluded
+    skipped = g.get('late_skipped', 0)
+    parts = (f'{span} cycles from the first to the last frame sent - {exp["rx_speed"]} used; '
+             f'generator: {g["lost_frames"]} skipped (bursts, pauses), {skipped} not sent late '
+             f'(> 20 ms behind), {g["unsent_down"]} + {g["unsent_gone"]} not sent while down / '
+             f'removed, {g["sent_speed"] - regular} dropped in flight')
     if exp['seq_resyncs'] == 0:
         check(c.get('lost_frames') == injected, f'{where} (generator): lost_frames = '
-              f'{c.get("lost_frames")}, injected {injected} ({g["lost_frames"]} skipped + '
-              f'{g["unsent_down"]} + {g["unsent_gone"]} not sent while down / removed + '
-              f'{inflight} dropped in flight)')
+              f'{c.get("lost_frames")}, injected {injected} ({parts})')
     else:
         # A resync is the machine's doing only where the sender was measured late enough for
-        # its frames to leave the window (224 cycles = 224 ms late at 1 ms): the generator
-        # behind its schedule by more than 200 ms (an episode, 0.3 s after its end included)
-        # since the sequence reference was last taken anew (the stream's first frame or the
-        # previous resync). The reference is the earliest receive time consistent with the
-        # sequence: taken at a late frame, it stays late until the sender has caught up, and a
-        # sender on time again after a silence then looks early (docs/hardening.md).
-        gl = [(o['t'], o['end'], o['ms']) for o in lines(os.path.join(d, 'gen_late.json'))]
+        # its frames to leave the window (224 cycles late .. 20 ms + 2 cycles = 22 ms early at
+        # 1 ms) since the sequence reference was last taken anew (the stream's first frame or
+        # the previous resync): the reference is the earliest receive time consistent with the
+        # sequence, so one taken at a frame sent more than 22 ms late makes the on-time frames
+        # after it look early (docs/hardening.md). Measured by the generator after each send()
+        # (--late-log: episodes of frames sent more than 20 ms behind schedule, worst lateness).
+        gl = [(o['t'], o['end'], o['ms']) for o in lines(os.path.join(d, 'gen_late.json'))
+              if o['ms'] > 22.0]
         unexpl = [t * 1e-6 for a, t in exp['resync_times']
                   if not any(s - 0.01 <= t * 1e-6 and a * 1e-6 <= e + 0.3 for s, e, _ in gl)]
         unknown = injected - (c.get('lost_frames') or 0)
@@ -635,7 +642,7 @@ def soak(out, build, src):
               f'{where} (generator): lost_frames {c.get("lost_frames")} counted, injected '
               f'{injected}: {unknown} lost in {exp["seq_resyncs"]} resyncs (counts there unknown, '
               f'by design), {exp["seq_resyncs"] - len(unexpl)} of them where the generator was '
-              f'measured > 200 ms behind its schedule ({len(gl)} such episodes, worst '
+              f'measured > 22 ms behind its schedule ({len(gl)} such episodes, worst '
               f'{max((m for _, _, m in gl), default=0):.0f} ms), {len(unexpl)} not'
               + (f' (at {", ".join(f"{t:.3f}" for t in unexpl[:5])})' if unexpl else ''))
     for k in ('kernel_drops', 'malformed_lines'):
@@ -647,7 +654,8 @@ def soak(out, build, src):
     fds = [int(r[2]) for r in res]
     i10 = next((i for i, t in enumerate(t_res) if t - t_res[0] >= 10.0), len(rss) - 1)
     warm = rss[i10]
-    check(max(rss[i10:]) - warm <= 256 and len(rss) >= int(dur) // 2,
+    check(max(rss[i10:]) - warm <= 256 and len(rss) >= int(dur) // 5 and
+          t_res[-1] - t_res[0] >= 0.8 * int(dur),
           f'{where}: RSS flat: {warm} kB after 10 s, max {max(rss)} kB, last {rss[-1]} kB '
           f'({len(rss)} samples over {t_res[-1] - t_res[0]:.0f} s; limit +256 kB)')
     check(max(fds) - min(fds) <= 1 and fds[-1] == fds[0],

@@ -43,8 +43,8 @@
 #include "rattle/e2e.h"
 
 #define MAX_FAULTS  2048
-#define MAX_LATE    4096       /* --late-log episodes kept */
-#define LATE_LOG_NS 200000000u /* an episode: behind schedule by more than 200 ms */
+#define MAX_LATE    4096      /* --late-log episodes kept */
+#define LATE_LOG_NS 20000000u /* an episode: a frame sent more than 20 ms behind schedule */
 
 typedef enum {
     F_CRC,
@@ -72,7 +72,10 @@ typedef struct expect {
     uint64_t err_frames;
     uint64_t sent_speed, sent_state, sent_total, late;
     uint64_t unsent_down, unsent_gone, reopened;
-    uint64_t max_late_ns; /* worst lateness against the schedule */
+    uint64_t max_late_ns;  /* worst lateness against the schedule */
+    uint64_t late_skipped; /* --skip-late: cycles not sent because they were already late */
+    uint64_t cycle;        /* frame cycles so far (the sequence unwrapped) */
+    uint64_t first_cycle, last_cycle; /* cycles of the first and the last PinionSpeed sent */
 } expect_t;
 
 typedef struct gen {
@@ -187,6 +190,10 @@ static void send_speed(gen_t *g)
     make_speed(g, &f, missing);
     g->sample += RATTLE_CODEC_SPEED_SAMPLES;
     if (send_frame(g, &f) == 0) {
+        if (g->x.sent_speed == 0u) {
+            g->x.first_cycle = g->x.cycle;
+        }
+        g->x.last_cycle = g->x.cycle;
         g->x.sent_speed++;
         g->last_speed = f;
         g->have_last = true;
@@ -198,6 +205,7 @@ static void send_speed(gen_t *g)
     }
     g->speed_seq++; /* the sequence counts frame cycles (the contract): a frame that could not
                        be sent is a lost frame for the receiver */
+    g->x.cycle++;
 }
 
 static void make_state(gen_t *g, rattle_can_frame_t *f, double oil)
@@ -267,6 +275,7 @@ static uint64_t inject(gen_t *g, fault_t *ft)
         /* arg frames not sent: their sequence numbers and their time slots are skipped, as on
          * a bus that lost them; rattlemon counts them from the 8-bit sequence and the time */
         g->speed_seq = (uint8_t)(g->speed_seq + ft->arg);
+        g->x.cycle += ft->arg;
         g->sample += (uint64_t)ft->arg * RATTLE_CODEC_SPEED_SAMPLES;
         g->x.lost_frames += ft->arg;
         g->x.gaps++;
@@ -310,6 +319,7 @@ static uint64_t inject(gen_t *g, fault_t *ft)
         uint64_t slots = ((uint64_t)ft->arg * 1000000u) / g->period_ns;
         g->x.pauses++;
         g->speed_seq = (uint8_t)(g->speed_seq + slots);
+        g->x.cycle += slots;
         g->sample += slots * RATTLE_CODEC_SPEED_SAMPLES;
         g->x.lost_frames += slots;
         g->x.gaps++;
@@ -375,11 +385,13 @@ static void print_expect(const gen_t *g, FILE *f)
             ",\"pauses\":%" PRIu64 ",\"seq_resyncs\":%" PRIu64 ",\"err_frames\":%" PRIu64
             ",\"sent_speed\":%" PRIu64 ",\"sent_state\":%" PRIu64 ",\"sent_total\":%" PRIu64
             ",\"late\":%" PRIu64 ",\"unsent_down\":%" PRIu64 ",\"unsent_gone\":%" PRIu64
-            ",\"reopened\":%" PRIu64 ",\"max_late_ms\":%.1f}\n",
+            ",\"reopened\":%" PRIu64 ",\"max_late_ms\":%.1f,\"late_skipped\":%" PRIu64
+            ",\"first_cycle\":%" PRIu64 ",\"last_cycle\":%" PRIu64 "}\n",
             x->rej_crc, x->rej_sequence, x->rej_length, x->rej_unknown_id, x->rej_range,
             x->lost_frames, x->gaps, x->missing_samples, x->pauses, x->seq_resyncs, x->err_frames,
             x->sent_speed, x->sent_state, x->sent_total, x->late, x->unsent_down, x->unsent_gone,
-            x->reopened, (double)x->max_late_ns * 1e-6);
+            x->reopened, (double)x->max_late_ns * 1e-6, x->late_skipped, x->first_cycle,
+            x->last_cycle);
 }
 
 /* ---- latency listener ----------------------------------------------------------------------- */
@@ -520,10 +532,11 @@ static int record(const char *ifname, const char *path)
 static const char k_usage[] =
     "Usage: rmon-gen -i IFACE [--duration S] [--omega W] [--delta D] [--order N] [--fs HZ]\n"
     "                [--oil C] [--fault T:KIND[:ARG]]... [--done-file F] [--fast N] [--latency]\n"
-    "                [--late-log F]\n"
+    "                [--late-log F] [--skip-late MS]\n"
     "SIGINT/SIGTERM stop it (the expected counters are printed); --done-file F is created once\n"
     "every scripted fault has been sent (after a pause: once sending has resumed); --late-log F\n"
-    "gets one JSON line per episode behind schedule by more than 200 ms (start, end, worst).\n"
+    "gets one JSON line per episode of frames sent > 20 ms behind schedule (start, end, worst);\n"
+    "--skip-late MS: a cycle more than MS late is not sent (lost, counted in late_skipped).\n"
     "       rmon-gen -i IFACE --record FILE   (record 0x0C0..0x0CF across link changes)\n";
 
 int main(int argc, char **argv)
@@ -535,6 +548,7 @@ int main(int argc, char **argv)
     const char *done_file = NULL;
     const char *record_file = NULL;
     const char *late_file = NULL;
+    uint64_t skip_late_ns = 0;
     g.omega = 83.78;
     g.delta = 12.57;
     g.order = 3.0;
@@ -553,7 +567,8 @@ int main(int argc, char **argv)
         O_LAT,
         O_DONE,
         O_REC,
-        O_LATE
+        O_LATE,
+        O_SKIP
     };
     static const struct option lo[] = {{"interface", required_argument, NULL, 'i'},
                                        {"duration", required_argument, NULL, O_DUR},
@@ -568,6 +583,7 @@ int main(int argc, char **argv)
                                        {"done-file", required_argument, NULL, O_DONE},
                                        {"record", required_argument, NULL, O_REC},
                                        {"late-log", required_argument, NULL, O_LATE},
+                                       {"skip-late", required_argument, NULL, O_SKIP},
                                        {"help", no_argument, NULL, 'h'},
                                        {NULL, 0, NULL, 0}};
     int c;
@@ -615,6 +631,9 @@ int main(int argc, char **argv)
             break;
         case O_LATE:
             late_file = optarg;
+            break;
+        case O_SKIP:
+            skip_late_ns = (uint64_t)(atof(optarg) * 1e6);
             break;
         case 'h':
             fputs(k_usage, stdout);
@@ -703,6 +722,19 @@ int main(int argc, char **argv)
         }
         if (now > next && now - next > g.x.max_late_ns) {
             g.x.max_late_ns = now - next;
+        }
+        if (skip_late_ns != 0u && now > next + skip_late_ns) {
+            /* A real-time sender does not send its backlog late: the cycles it slept through
+             * are lost frames for the receiver (the sequence counts cycles, docs/bus.md). */
+            const uint64_t n = (now - next) / period;
+            g.speed_seq = (uint8_t)(g.speed_seq + n);
+            g.x.cycle += n;
+            g.sample += n * RATTLE_CODEC_SPEED_SAMPLES;
+            g.x.late_skipped += n;
+            next += n * period;
+            if (next_state + 100000000u <= next) {
+                next_state = next; /* one GearboxState now, then every 100 ms again */
+            }
         }
         double t = (double)(next - t0) * 1e-9;
         uint64_t pause = 0;

@@ -68,9 +68,12 @@ N=0
 for ((i = 0; i < 50; i++)); do [ -f "$scratch/rattlemon.log" ] && count ' start ' "$scratch/rattlemon.log"; [ "$N" -gt 0 ] && break; nap 0.1; done
 # The generator runs until this script stops it (after the last link event), at most 60 s longer.
 "$gen" -i "$ifc" --fs 3000 --duration $(( dur + 60 )) --late-log "$scratch/gen_late.json" \
+  --skip-late 20 \
   "${faults[@]}" >"$scratch/gen.json" \
   2>"$scratch/gen.err" &
 gpid=$!
+nap 0.2
+kill -0 "$gpid" 2>/dev/null || { log "rmon-gen did not start:"; cat "$scratch/gen.err" >&2; exit 1; }
 now_us; t0=$NOW
 : >"$scratch/events"
 : >"$scratch/resources"

@@ -588,16 +588,22 @@ static void sock_gone(daemon_t *d)
 }
 
 /* Read at most RX_BATCH frames. Returns true if the queue was read empty (or the socket is
- * gone), false if frames may still wait (a batch cut short). */
+ * gone), false if frames may still wait (a batch cut short). ENODEV comes before the frames
+ * queued ahead of it (a read returns the socket error first): those are read to the end before
+ * the socket is closed, so nothing received before a removal is lost. */
 static bool rx_drain(daemon_t *d)
 {
     uint64_t now = mono_ns();
+    bool unregistered = false;
     update_rt_offset(d);
-    for (unsigned i = 0; i < RX_BATCH && d->sock.fd >= 0; i++) {
+    for (unsigned i = 0; (i < RX_BATCH || unregistered) && d->sock.fd >= 0; i++) {
         rattle_can_frame_t f;
         rmon_can_rx_meta_t m;
         int rc = rmon_can_recv(&d->sock, &f, &m);
         if (rc == 0) {
+            if (unregistered) {
+                sock_gone(d);
+            }
             return true;
         }
         if (rc > 0) {
@@ -612,10 +618,13 @@ static bool rx_drain(daemon_t *d)
             continue;
         }
         if (rc == -ENODEV) {
-            sock_gone(d);
-            return true;
+            unregistered = true; /* read what was queued before it, then close */
+            continue;
         }
         rmon_log(&d->log, "error", "recv: %s", strerror(-rc));
+        if (unregistered) {
+            sock_gone(d);
+        }
         return true;
     }
     return d->sock.fd < 0;

@@ -497,16 +497,20 @@ static int record(const char *ifname, const char *path)
         if (poll(&p, 1, 100) <= 0) {
             continue;
         }
+        bool unregistered = false;
         for (;;) {
             rattle_can_frame_t fr;
             rmon_can_rx_meta_t m;
             int rc = rmon_can_recv(&s, &fr, &m);
             if (rc == 0) {
+                if (unregistered) { /* every frame queued before the ENODEV has been read */
+                    rmon_can_close(&s);
+                }
                 break;
             }
             if (rc == -ENODEV) {
-                rmon_can_close(&s);
-                break;
+                unregistered = true;
+                continue;
             }
             if (rc < 0) {
                 continue; /* ENETDOWN: the socket stays bound */

@@ -633,8 +633,11 @@ def soak(out, build, src):
         # sequence, so one taken at a frame sent more than 22 ms late makes the on-time frames
         # after it look early (docs/hardening.md). Measured by the generator after each send()
         # (--late-log: episodes of frames sent more than 20 ms behind schedule, worst lateness).
-        gl = [(o['t'], o['end'], o['ms']) for o in lines(os.path.join(d, 'gen_late.json'))
-              if o['ms'] > 22.0]
+        gl = [(o['t'], o['end'], o['ms']) for o in lines(os.path.join(d, 'gen_late.json'),
+                                                          'gen_late') if o['ms'] > 22.0]
+        gs = lines(os.path.join(d, 'gen_late.json'), 'gen_late_summary')
+        check(len(gs) == 1 and gs[0]['dropped'] == 0, f'{where}: the generator kept every '
+              f'lateness episode ({gs[0] if gs else "no summary"})')
         unexpl = [t * 1e-6 for a, t in exp['resync_times']
                   if not any(s - 0.01 <= t * 1e-6 and a * 1e-6 <= e + 0.3 for s, e, _ in gl)]
         unknown = injected - (c.get('lost_frames') or 0)

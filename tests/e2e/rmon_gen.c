@@ -43,7 +43,7 @@
 #include "rattle/e2e.h"
 
 #define MAX_FAULTS  2048
-#define MAX_LATE    4096      /* --late-log episodes kept */
+#define MAX_LATE    65536     /* --late-log episodes kept */
 #define LATE_LOG_NS 20000000u /* an episode: a frame sent more than 20 ms behind schedule */
 
 typedef enum {
@@ -97,6 +97,7 @@ typedef struct gen {
      * the last late send, worst lateness in the episode) */
     uint64_t late_t_ns[MAX_LATE], late_end_ns[MAX_LATE], late_max_ns[MAX_LATE];
     unsigned n_late;
+    uint64_t late_dropped; /* episodes beyond MAX_LATE (reported, never silently) */
     uint64_t late_prev_ns; /* monotonic time of the previous late iteration */
 } gen_t;
 
@@ -245,7 +246,9 @@ static void note_late(gen_t *g, uint64_t sent, uint64_t next)
         if (sent - next > g->late_max_ns[g->n_late - 1u]) {
             g->late_max_ns[g->n_late - 1u] = sent - next;
         }
-    } else if (g->n_late < MAX_LATE) {
+    } else if (g->n_late >= MAX_LATE) {
+        g->late_dropped++;
+    } else {
         g->late_t_ns[g->n_late] = g->late_end_ns[g->n_late] = r;
         g->late_max_ns[g->n_late++] = sent - next;
     }
@@ -778,6 +781,10 @@ int main(int argc, char **argv)
                     g.late_t_ns[i] / 1000000000u, (g.late_t_ns[i] % 1000000000u) / 1000u,
                     g.late_end_ns[i] / 1000000000u, (g.late_end_ns[i] % 1000000000u) / 1000u,
                     (double)g.late_max_ns[i] * 1e-6);
+        }
+        if (lf != NULL) {
+            fprintf(lf, "{\"type\":\"gen_late_summary\",\"episodes\":%u,\"dropped\":%" PRIu64 "}\n",
+                    g.n_late, g.late_dropped);
         }
         if (lf == NULL || fclose(lf) != 0) {
             fprintf(stderr, "rmon-gen: cannot write %s\n", late_file);

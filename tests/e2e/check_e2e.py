@@ -619,8 +619,8 @@ def soak(out, build, src):
     regular = exp['rx_speed'] + exp['rej_seq_speed'] - g['rej_sequence']  # repeats excluded
     skipped = g.get('late_skipped', 0)
     parts = (f'{span} cycles from the first to the last frame sent - {exp["rx_speed"]} used; '
-             f'generator: {g["lost_frames"]} skipped (bursts, pauses), {skipped} not sent late '
-             f'(> 20 ms behind), {g["unsent_down"]} + {g["unsent_gone"]} not sent while down / '
+             f'generator: {g["lost_frames"]} skipped (bursts, pauses and {skipped} cycles more '
+             f'than 20 ms late), {g["unsent_down"]} + {g["unsent_gone"]} not sent while down / '
              f'removed, {g["sent_speed"] - regular} dropped in flight')
     if exp['seq_resyncs'] == 0:
         check(c.get('lost_frames') == injected, f'{where} (generator): lost_frames = '

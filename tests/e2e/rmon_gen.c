@@ -73,7 +73,8 @@ typedef struct expect {
     uint64_t sent_speed, sent_state, sent_total, late;
     uint64_t unsent_down, unsent_gone, reopened;
     uint64_t max_late_ns;  /* worst lateness against the schedule */
-    uint64_t late_skipped; /* --skip-late: cycles not sent because they were already late */
+    uint64_t late_skipped; /* --skip-late: cycles not sent because they were already late (also
+                              in lost_frames and gaps) */
     uint64_t cycle;        /* frame cycles so far (the sequence unwrapped) */
     uint64_t first_cycle, last_cycle; /* cycles of the first and the last PinionSpeed sent */
 } expect_t;
@@ -738,6 +739,8 @@ int main(int argc, char **argv)
             g.x.cycle += n;
             g.sample += n * RATTLE_CODEC_SPEED_SAMPLES;
             g.x.late_skipped += n;
+            g.x.lost_frames += n; /* lost frames for the receiver: one gap event */
+            g.x.gaps++;
             next += n * period;
             if (next_state + 100000000u <= next) {
                 next_state = next; /* one GearboxState now, then every 100 ms again */

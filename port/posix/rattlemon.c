@@ -481,12 +481,19 @@ static void tx_frames(daemon_t *d, const rattle_can_frame_t *f, unsigned n)
     tx_flush(d);
 }
 
-static void publish(daemon_t *d, uint64_t t_ns)
+/* One status update; diag: Diagnostics is due too. Every frame goes to the bus before stdout is
+ * written (a slow stdout, e.g. a file on a busy network share, must not delay the bus). */
+static void publish(daemon_t *d, uint64_t t_ns, bool diag)
 {
     rattle_can_frame_t out[RMON_TX_MAX];
     rmon_status_t st;
     unsigned n = rmon_app_tick(d->app, t_ns, out, &st);
     tx_frames(d, out, n);
+    if (diag) {
+        rattle_can_frame_t df;
+        unsigned nd = rmon_app_diag(d->app, &df);
+        tx_frames(d, &df, nd);
+    }
     print_status(d, &st);
 }
 
@@ -609,7 +616,7 @@ static bool rx_drain(daemon_t *d)
         if (rc > 0) {
             on_rx(d, &f, &m, &now);
             if (d->o.on_update && rmon_app_has_new_output(d->app)) {
-                publish(d, mono_ns());
+                publish(d, mono_ns(), false);
             }
             continue;
         }
@@ -782,15 +789,13 @@ static int run_live(daemon_t *d)
              * short after a stall), the receive time of the last frame read (the frames behind
              * it are judged by their own receive times when they are read). */
             const bool empty = rx_drain(d);
-            publish(d, empty || d->t_rx_last > now ? now : d->t_rx_last);
             /* count timer periods, not wake-ups: a late loop must not stretch the 1 s cycle */
             diag_div += (unsigned)(exp > 10u ? 10u : exp);
-            if (diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS) {
+            const bool diag = diag_div >= RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS;
+            if (diag) {
                 diag_div -= (unsigned)(RMON_DIAG_PERIOD_NS / RMON_STATUS_PERIOD_NS);
-                rattle_can_frame_t df;
-                unsigned nd = rmon_app_diag(d->app, &df);
-                tx_frames(d, &df, nd);
             }
+            publish(d, empty || d->t_rx_last > now ? now : d->t_rx_last, diag);
             if (now >= t_end) {
                 rmon_log(&d->log, "stop", "duration reached");
                 break;

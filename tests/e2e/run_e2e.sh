@@ -58,9 +58,7 @@ phase_faults() {
   start_mon "$d" || return 1
   # Scripted faults (the generator counts what it injected, see rmon_gen.c). The pauses: 1800 ms
   # makes PinionSpeed stale (timeout 1000 ms) but not GearboxState (2500 ms); 3500 ms both.
-  # --skip-late 20: a real-time sender (a cycle it wakes up for > 20 ms late is a lost frame,
-  # counted, not a late backlog that a loaded VM would turn into resyncs).
-  "$gen" -i "$ifc" --duration 120 --done-file "$d/gen.done" --skip-late 20 \
+  "$gen" -i "$ifc" --duration 120 --done-file "$d/gen.done" \
     --fault 2.0:crc --fault 2.3:repeat --fault 2.6:lost:2 --fault 2.9:jump:6 \
     --fault 3.2:length --fault 3.5:unknown --fault 3.8:range --fault 4.1:missing \
     --fault 4.4:errframe --fault 4.7:repeat --fault 4.8:crc --fault 5.0:lost:3 \
@@ -158,7 +156,7 @@ phase_memcheck() {
     start_mon "$d" --speed-timeout 60000 --state-timeout 60000 || return 1
   # Every fault kind of phase A once (counts in gen.json) and a pause. The timeouts are 60 s: a
   # rattlemon that lags seconds behind the bus under valgrind must not see its input as stale.
-  "$gen" -i "$ifc" --duration 60 --done-file "$d/gen.done" --skip-late 20 \
+  "$gen" -i "$ifc" --duration 60 --done-file "$d/gen.done" \
     --fault 1.0:crc --fault 1.3:repeat --fault 1.6:lost:2 --fault 1.9:jump:6 \
     --fault 2.2:length --fault 2.5:unknown --fault 2.8:range --fault 3.1:missing \
     --fault 3.4:errframe --fault 4.0:pause:1800 >"$d/gen.json" 2>"$d/gen.err" &

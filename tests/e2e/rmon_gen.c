@@ -42,7 +42,9 @@
 #include "rattle/codec.h"
 #include "rattle/e2e.h"
 
-#define MAX_FAULTS 2048
+#define MAX_FAULTS  2048
+#define MAX_LATE    65536     /* --late-log episodes kept */
+#define LATE_LOG_NS 20000000u /* an episode: a frame sent more than 20 ms behind schedule */
 
 typedef enum {
     F_CRC,
@@ -70,7 +72,11 @@ typedef struct expect {
     uint64_t err_frames;
     uint64_t sent_speed, sent_state, sent_total, late;
     uint64_t unsent_down, unsent_gone, reopened;
-    uint64_t max_late_ns; /* worst lateness against the schedule */
+    uint64_t max_late_ns;  /* worst lateness against the schedule */
+    uint64_t late_skipped; /* --skip-late: cycles not sent because they were already late (also
+                              in lost_frames and gaps) */
+    uint64_t cycle;        /* frame cycles so far (the sequence unwrapped) */
+    uint64_t first_cycle, last_cycle; /* cycles of the first and the last PinionSpeed sent */
 } expect_t;
 
 typedef struct gen {
@@ -88,6 +94,12 @@ typedef struct gen {
     unsigned n_faults;
     expect_t x;
     bool gone; /* interface removed: wait for SIGUSR1, then re-open */
+    /* --late-log: episodes behind schedule by more than LATE_LOG_NS (realtime of the first and
+     * the last late send, worst lateness in the episode) */
+    uint64_t late_t_ns[MAX_LATE], late_end_ns[MAX_LATE], late_max_ns[MAX_LATE];
+    unsigned n_late;
+    uint64_t late_dropped; /* episodes beyond MAX_LATE (reported, never silently) */
+    uint64_t late_prev_ns; /* monotonic time of the previous late iteration */
 } gen_t;
 
 static volatile sig_atomic_t g_resume;
@@ -159,18 +171,16 @@ static double speed_at(const gen_t *g, uint64_t k)
     return g->omega + g->delta * cos(g->order * g->omega * t);
 }
 
-static void make_speed(gen_t *g, rattle_can_frame_t *f)
+/* missing: mark one sample missing (0xFFFF), else a complete frame */
+static void make_speed(gen_t *g, rattle_can_frame_t *f, bool missing)
 {
     rattle_msg_pinion_speed_t m;
     m.seq = g->speed_seq;
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
         m.speed[i] = (rattle_q16_t)lround(speed_at(g, g->sample + i) * 65536.0);
     }
-    if (g->next_missing) {
+    if (missing) {
         m.speed[1] = RATTLE_SAMPLE_MISSING;
-        g->next_missing = false;
-        g->x.missing_samples++;
-        g->x.gaps++; /* a run of missing samples is one gap event */
     }
     (void)rattle_codec_encode_pinion_speed(&m, f, NULL);
 }
@@ -178,15 +188,26 @@ static void make_speed(gen_t *g, rattle_can_frame_t *f)
 static void send_speed(gen_t *g)
 {
     rattle_can_frame_t f;
-    make_speed(g, &f);
+    const bool missing = g->next_missing;
+    make_speed(g, &f, missing);
     g->sample += RATTLE_CODEC_SPEED_SAMPLES;
     if (send_frame(g, &f) == 0) {
+        if (g->x.sent_speed == 0u) {
+            g->x.first_cycle = g->x.cycle;
+        }
+        g->x.last_cycle = g->x.cycle;
         g->x.sent_speed++;
         g->last_speed = f;
         g->have_last = true;
+        if (missing) { /* injected once it is on the bus (not while the link is down) */
+            g->next_missing = false;
+            g->x.missing_samples++;
+            g->x.gaps++; /* a run of missing samples is one gap event */
+        }
     }
     g->speed_seq++; /* the sequence counts frame cycles (the contract): a frame that could not
                        be sent is a lost frame for the receiver */
+    g->x.cycle++;
 }
 
 static void make_state(gen_t *g, rattle_can_frame_t *f, double oil)
@@ -211,6 +232,30 @@ static void send_state(gen_t *g)
     }
 }
 
+/* --late-log: the PinionSpeed frame due at next was sent (send() returned) at sent, both
+ * CLOCK_MONOTONIC: measured after the send, so a stall inside the iteration counts too. */
+static void note_late(gen_t *g, uint64_t sent, uint64_t next)
+{
+    if (sent <= next + LATE_LOG_NS) {
+        return;
+    }
+    struct timespec rt; /* one episode while it stays behind */
+    clock_gettime(CLOCK_REALTIME, &rt);
+    const uint64_t r = (uint64_t)rt.tv_sec * 1000000000u + (uint64_t)rt.tv_nsec;
+    if (g->n_late > 0u && sent - g->late_prev_ns < 100000000u) {
+        g->late_end_ns[g->n_late - 1u] = r;
+        if (sent - next > g->late_max_ns[g->n_late - 1u]) {
+            g->late_max_ns[g->n_late - 1u] = sent - next;
+        }
+    } else if (g->n_late >= MAX_LATE) {
+        g->late_dropped++;
+    } else {
+        g->late_t_ns[g->n_late] = g->late_end_ns[g->n_late] = r;
+        g->late_max_ns[g->n_late++] = sent - next;
+    }
+    g->late_prev_ns = sent;
+}
+
 /* Returns the pause length in ns (0 for other faults). */
 static uint64_t inject(gen_t *g, fault_t *ft)
 {
@@ -218,7 +263,7 @@ static uint64_t inject(gen_t *g, fault_t *ft)
     ft->done = true;
     switch (ft->kind) {
     case F_CRC:
-        make_speed(g, &f);
+        make_speed(g, &f, false);
         f.data[0] ^= 0x5Au;
         if (send_frame(g, &f) == 0) {
             g->x.rej_crc++;
@@ -234,12 +279,13 @@ static uint64_t inject(gen_t *g, fault_t *ft)
         /* arg frames not sent: their sequence numbers and their time slots are skipped, as on
          * a bus that lost them; rattlemon counts them from the 8-bit sequence and the time */
         g->speed_seq = (uint8_t)(g->speed_seq + ft->arg);
+        g->x.cycle += ft->arg;
         g->sample += (uint64_t)ft->arg * RATTLE_CODEC_SPEED_SAMPLES;
         g->x.lost_frames += ft->arg;
         g->x.gaps++;
         return (uint64_t)ft->arg * g->period_ns;
     case F_LENGTH:
-        make_speed(g, &f);
+        make_speed(g, &f, false);
         f.len = 5;
         if (send_frame(g, &f) == 0) {
             g->x.rej_length++;
@@ -277,6 +323,7 @@ static uint64_t inject(gen_t *g, fault_t *ft)
         uint64_t slots = ((uint64_t)ft->arg * 1000000u) / g->period_ns;
         g->x.pauses++;
         g->speed_seq = (uint8_t)(g->speed_seq + slots);
+        g->x.cycle += slots;
         g->sample += slots * RATTLE_CODEC_SPEED_SAMPLES;
         g->x.lost_frames += slots;
         g->x.gaps++;
@@ -342,11 +389,13 @@ static void print_expect(const gen_t *g, FILE *f)
             ",\"pauses\":%" PRIu64 ",\"seq_resyncs\":%" PRIu64 ",\"err_frames\":%" PRIu64
             ",\"sent_speed\":%" PRIu64 ",\"sent_state\":%" PRIu64 ",\"sent_total\":%" PRIu64
             ",\"late\":%" PRIu64 ",\"unsent_down\":%" PRIu64 ",\"unsent_gone\":%" PRIu64
-            ",\"reopened\":%" PRIu64 ",\"max_late_ms\":%.1f}\n",
+            ",\"reopened\":%" PRIu64 ",\"max_late_ms\":%.1f,\"late_skipped\":%" PRIu64
+            ",\"first_cycle\":%" PRIu64 ",\"last_cycle\":%" PRIu64 "}\n",
             x->rej_crc, x->rej_sequence, x->rej_length, x->rej_unknown_id, x->rej_range,
             x->lost_frames, x->gaps, x->missing_samples, x->pauses, x->seq_resyncs, x->err_frames,
             x->sent_speed, x->sent_state, x->sent_total, x->late, x->unsent_down, x->unsent_gone,
-            x->reopened, (double)x->max_late_ns * 1e-6);
+            x->reopened, (double)x->max_late_ns * 1e-6, x->late_skipped, x->first_cycle,
+            x->last_cycle);
 }
 
 /* ---- latency listener ----------------------------------------------------------------------- */
@@ -452,16 +501,20 @@ static int record(const char *ifname, const char *path)
         if (poll(&p, 1, 100) <= 0) {
             continue;
         }
+        bool unregistered = false;
         for (;;) {
             rattle_can_frame_t fr;
             rmon_can_rx_meta_t m;
             int rc = rmon_can_recv(&s, &fr, &m);
             if (rc == 0) {
+                if (unregistered) { /* every frame queued before the ENODEV has been read */
+                    rmon_can_close(&s);
+                }
                 break;
             }
             if (rc == -ENODEV) {
-                rmon_can_close(&s);
-                break;
+                unregistered = true;
+                continue;
             }
             if (rc < 0) {
                 continue; /* ENETDOWN: the socket stays bound */
@@ -487,8 +540,11 @@ static int record(const char *ifname, const char *path)
 static const char k_usage[] =
     "Usage: rmon-gen -i IFACE [--duration S] [--omega W] [--delta D] [--order N] [--fs HZ]\n"
     "                [--oil C] [--fault T:KIND[:ARG]]... [--done-file F] [--fast N] [--latency]\n"
+    "                [--late-log F] [--skip-late MS]\n"
     "SIGINT/SIGTERM stop it (the expected counters are printed); --done-file F is created once\n"
-    "every scripted fault has been sent (after a pause: once sending has resumed).\n"
+    "every scripted fault has been sent (after a pause: once sending has resumed); --late-log F\n"
+    "gets one JSON line per episode of frames sent > 20 ms behind schedule (start, end, worst);\n"
+    "--skip-late MS: a cycle more than MS late is not sent (lost, counted in late_skipped).\n"
     "       rmon-gen -i IFACE --record FILE   (record 0x0C0..0x0CF across link changes)\n";
 
 int main(int argc, char **argv)
@@ -499,6 +555,8 @@ int main(int argc, char **argv)
     bool latency = false;
     const char *done_file = NULL;
     const char *record_file = NULL;
+    const char *late_file = NULL;
+    uint64_t skip_late_ns = 0;
     g.omega = 83.78;
     g.delta = 12.57;
     g.order = 3.0;
@@ -516,7 +574,9 @@ int main(int argc, char **argv)
         O_FAST,
         O_LAT,
         O_DONE,
-        O_REC
+        O_REC,
+        O_LATE,
+        O_SKIP
     };
     static const struct option lo[] = {{"interface", required_argument, NULL, 'i'},
                                        {"duration", required_argument, NULL, O_DUR},
@@ -530,6 +590,8 @@ int main(int argc, char **argv)
                                        {"latency", no_argument, NULL, O_LAT},
                                        {"done-file", required_argument, NULL, O_DONE},
                                        {"record", required_argument, NULL, O_REC},
+                                       {"late-log", required_argument, NULL, O_LATE},
+                                       {"skip-late", required_argument, NULL, O_SKIP},
                                        {"help", no_argument, NULL, 'h'},
                                        {NULL, 0, NULL, 0}};
     int c;
@@ -574,6 +636,12 @@ int main(int argc, char **argv)
             break;
         case O_REC:
             record_file = optarg;
+            break;
+        case O_LATE:
+            late_file = optarg;
+            break;
+        case O_SKIP:
+            skip_late_ns = (uint64_t)(atof(optarg) * 1e6);
             break;
         case 'h':
             fputs(k_usage, stdout);
@@ -663,6 +731,21 @@ int main(int argc, char **argv)
         if (now > next && now - next > g.x.max_late_ns) {
             g.x.max_late_ns = now - next;
         }
+        if (skip_late_ns != 0u && now > next + skip_late_ns) {
+            /* A real-time sender does not send its backlog late: the cycles it slept through
+             * are lost frames for the receiver (the sequence counts cycles, docs/bus.md). */
+            const uint64_t n = (now - next) / period;
+            g.speed_seq = (uint8_t)(g.speed_seq + n);
+            g.x.cycle += n;
+            g.sample += n * RATTLE_CODEC_SPEED_SAMPLES;
+            g.x.late_skipped += n;
+            g.x.lost_frames += n; /* lost frames for the receiver: one gap event */
+            g.x.gaps++;
+            next += n * period;
+            if (next_state + 100000000u <= next) {
+                next_state = next; /* one GearboxState now, then every 100 ms again */
+            }
+        }
         double t = (double)(next - t0) * 1e-9;
         uint64_t pause = 0;
         for (unsigned i = 0; i < g.n_faults; i++) {
@@ -680,6 +763,7 @@ int main(int argc, char **argv)
             next_state += 100000000u;
         }
         send_speed(&g);
+        note_late(&g, mono_ns(), next);
         if (latency) {
             lat_drain(&lat);
         }
@@ -691,5 +775,24 @@ int main(int argc, char **argv)
         lat_report(&lat);
     }
     print_expect(&g, stdout);
+    if (late_file != NULL) {
+        FILE *lf = fopen(late_file, "w");
+        for (unsigned i = 0; lf != NULL && i < g.n_late; i++) {
+            fprintf(lf,
+                    "{\"type\":\"gen_late\",\"t\":%" PRIu64 ".%06" PRIu64 ",\"end\":%" PRIu64
+                    ".%06" PRIu64 ",\"ms\":%.1f}\n",
+                    g.late_t_ns[i] / 1000000000u, (g.late_t_ns[i] % 1000000000u) / 1000u,
+                    g.late_end_ns[i] / 1000000000u, (g.late_end_ns[i] % 1000000000u) / 1000u,
+                    (double)g.late_max_ns[i] * 1e-6);
+        }
+        if (lf != NULL) {
+            fprintf(lf, "{\"type\":\"gen_late_summary\",\"episodes\":%u,\"dropped\":%" PRIu64 "}\n",
+                    g.n_late, g.late_dropped);
+        }
+        if (lf == NULL || fclose(lf) != 0) {
+            fprintf(stderr, "rmon-gen: cannot write %s\n", late_file);
+            return 1;
+        }
+    }
     return 0;
 }

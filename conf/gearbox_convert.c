@@ -6,9 +6,9 @@
 #include <string.h>
 
 #include "rattle/calib.h"
-#include "rattle/drag.h"
-#include "rattle/estimator.h"
-#include "rattle/gear.h"
+#include "rattle/advanced/drag.h"
+#include "rattle/advanced/estimator.h"
+#include "rattle/advanced/gear.h"
 
 static rattle_err_t conv_fail(rattle_diag_t *diag, rattle_field_t f, rattle_err_t why,
                               uint8_t index)

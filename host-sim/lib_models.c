@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "rattle/monitor.h"
-#include "rattle/report.h"
+#include "rattle/advanced/report.h"
 #include "rattle_conf/gearbox.h"
 
 const char *sim_lib_models_source(void)
@@ -129,16 +129,26 @@ bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cf
         free(mon);
         return false;
     }
-    rattle_monitor_set_state(mon, RATTLE_TRANS_NEUTRAL);
-    rattle_monitor_set_oil(mon, q16(pl->oil_temp), 1);
-    for (size_t i = 0; i < n; ++i) {
+    rattle_err_t e = rattle_monitor_set_state(mon, RATTLE_TRANS_NEUTRAL);
+    if (e == RATTLE_OK) {
+        e = rattle_monitor_set_oil(mon, q16(pl->oil_temp), 1);
+    }
+    for (size_t i = 0; i < n && e == RATTLE_OK; ++i) {
         rattle_q16_t s = isnan(samples[i]) ? RATTLE_SAMPLE_MISSING : q16(samples[i]);
-        rattle_monitor_push(mon, &s, 1);
+        e = rattle_monitor_push(mon, &s, 1);
+    }
+    rattle_est_out_t eo;
+    if (e == RATTLE_OK) {
+        e = rattle_monitor_est(mon, &eo); /* NOT_READY still writes the output: judged below */
+        e = (e == RATTLE_ERR_NOT_READY) ? RATTLE_OK : e;
+    }
+    if (e != RATTLE_OK) {
+        snprintf(err, errlen, "monitor input: %s", rattle_err_str(e));
+        free(mon);
+        return false;
     }
     rattle_report_t rep[SIM_LIB_MODELS];
-    rattle_err_t e = rattle_monitor_update(mon, rep, SIM_LIB_MODELS);
-    rattle_est_out_t eo;
-    rattle_monitor_est(mon, &eo);
+    e = rattle_monitor_update(mon, rep, SIM_LIB_MODELS);
     free(mon);
     *est_wm = (double)eo.omega_m / 65536.0;
     *est_dw = (double)eo.delta_omega / 65536.0;

@@ -1,4 +1,4 @@
-/* Double-precision reference of rattle/fix.h (see rattle_ref/ref_fix.h). Host only. */
+/* Double-precision reference of rattle/advanced/fix.h (see rattle_ref/ref_fix.h). Host only. */
 #include "rattle_ref/ref_fix.h"
 
 #include <math.h>

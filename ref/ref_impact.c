@@ -4,8 +4,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "rattle/impact.h"
-#include "rattle/params.h"
+#include "rattle/advanced/impact.h"
+#include "rattle/advanced/params.h"
 
 #define REF_PI       3.14159265358979323846
 #define REF_2PI      (2.0 * REF_PI)

@@ -4,7 +4,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "rattle/impact.h"
+#include "rattle/advanced/impact.h"
 #include "rattle_ref/ref_impact.h"
 
 #define RB_PI       3.14159265358979323846

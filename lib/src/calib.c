@@ -3,8 +3,8 @@
 
 #include <stdbool.h>
 
-#include "rattle/drag.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/drag.h"
+#include "rattle/advanced/estimator.h"
 
 /* CRC state fed field by field, little-endian, in declaration order. */
 static uint32_t put(uint32_t crc, uint64_t v, unsigned bytes)

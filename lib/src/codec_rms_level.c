@@ -1,4 +1,4 @@
-/* RMS acceleration -> RmsLevel (dB re 1 um/s^2), in the log2 domain of rattle/fix.h. */
+/* RMS acceleration -> RmsLevel (dB re 1 um/s^2), in the log2 domain of rattle/advanced/fix.h. */
 #include "rattle/codec.h"
 
 /* 20 log10(2) in Q8.24: 101008905 / 2^24 = 6.0205999017 (error -1.2e-8). */

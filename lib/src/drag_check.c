@@ -1,5 +1,5 @@
-/* Range checks of rattle_drag_params_t (ranges: rattle/params.h). */
-#include "rattle/drag.h"
+/* Range checks of rattle_drag_params_t (ranges: rattle/advanced/params.h). */
+#include "rattle/advanced/drag.h"
 
 #include <stddef.h>
 

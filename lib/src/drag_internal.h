@@ -2,7 +2,7 @@
 #ifndef RATTLE_DRAG_INTERNAL_H
 #define RATTLE_DRAG_INTERNAL_H
 
-#include "rattle/drag.h"
+#include "rattle/advanced/drag.h"
 
 /* 2^(y / 2^24) for y in Q24 held in int64, as rattle_torque_t (UQ4.28). y <= -128 gives 0;
  * results >= 16 N m give UINT32_MAX and RATTLE_ERR_OVERFLOW. */

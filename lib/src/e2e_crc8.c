@@ -3,7 +3,7 @@
  * eight times (start 0, no xor), so crc' = table[crc ^ byte]. 2 x 256 B of const flash; the
  * choice against a 16-entry nibble table (2 x 16 B, two lookups per byte) is measured in
  * docs/bus.md. tests/codec/test_codec_e2e.c checks every entry against a bitwise reference. */
-#include "rattle/e2e.h"
+#include "rattle/advanced/e2e.h"
 
 static uint8_t crc8_update(uint8_t crc, const uint8_t table[256], const uint8_t *data, size_t len)
 {

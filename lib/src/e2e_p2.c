@@ -1,5 +1,5 @@
 /* AUTOSAR E2E Profile 2: protect (sender) and check (receiver state machine). */
-#include "rattle/e2e.h"
+#include "rattle/advanced/e2e.h"
 
 #define P2_MIN_LEN 2u /* CRC byte + counter byte */
 

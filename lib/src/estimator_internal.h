@@ -5,7 +5,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 
 /* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn (the top 12 phase bits), stored for
  * three quarters of a turn (RATTLE_EST_TABLE_LEN entries). Within a half turn the bin index is

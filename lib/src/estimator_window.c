@@ -6,7 +6,7 @@
 
 #include <stdbool.h>
 
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 #define Q16_SHIFT  16u
 #define MEAN_SHIFT 12u /* window means: num << 12 over the weight in Q12 (1/4096 sample) */

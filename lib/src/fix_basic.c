@@ -5,7 +5,7 @@
  * has no hardware 64-bit divide) and, only when the scaled remainder does not fit 64 bits, a
  * bounded shift-subtract loop of at most 63 steps. Keep them off per-sample paths.
  */
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 #include <stdbool.h>
 #include <stddef.h>

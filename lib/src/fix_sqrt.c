@@ -1,6 +1,6 @@
 /* Integer square roots (exact, bounded loops: at most 32 shift-subtract steps, no multiply or
  * divide; rattle_sqrt_uq adds one multiply). Measured costs: docs/fixed-point.md. */
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 uint32_t rattle_isqrt64(uint64_t x)
 {

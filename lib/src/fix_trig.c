@@ -1,7 +1,7 @@
 /* sin/cos by a 1024-entry sine table (fix_tables.c) with a Taylor correction (precise) or a
  * linear interpolation (fast), and asin by CORDIC vectoring. Integer only. Measured costs:
  * docs/fixed-point.md (tests/bench, callgrind). */
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 #include <stddef.h>
 

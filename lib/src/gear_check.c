@@ -1,8 +1,8 @@
 /* Range check of one gear pair's parameters (every field, in declaration order). */
 #include <stddef.h>
 
-#include "rattle/drag.h"
-#include "rattle/gear.h"
+#include "rattle/advanced/drag.h"
+#include "rattle/advanced/gear.h"
 
 static rattle_err_t range(uint32_t v, uint32_t lo, uint32_t hi, rattle_field_t field,
                           rattle_diag_t *diag)

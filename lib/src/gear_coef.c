@@ -2,7 +2,7 @@
 #include <stddef.h>
 
 #include "gear_internal.h"
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 #include "wide.h"
 
 #define ONE60    ((uint64_t)1 << 60)

@@ -4,7 +4,7 @@
 
 #include <stdint.h>
 
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 
 /* UQ4.60 zeta from 1e-6 units. */
 uint64_t rattle_gear_zeta60(uint32_t zeta_u);

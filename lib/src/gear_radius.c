@@ -1,7 +1,7 @@
 /* Base radius from teeth, module and pressure angle. */
 #include <stddef.h>
 
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 #include "wide.h"
 
 /* 2^32 / (2 pi 1e6) in UQ32.32: urad -> turns (2^32 per turn) */

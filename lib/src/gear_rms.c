@@ -1,6 +1,6 @@
 /* The first-half-period RMS factors g(zeta): the paper's approximation and the exact closed form,
  * computed once at initialisation in UQ4.60 (uint64, [0, 16), LSB 8.7e-19). */
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 
 #include <stddef.h>
 

@@ -1,7 +1,7 @@
-/* zeta of a gear pair recovered from its coefficients (rattle/gear.h). */
+/* zeta of a gear pair recovered from its coefficients (rattle/advanced/gear.h). */
 #include <stddef.h>
 
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 #include "wide.h"
 
 uint32_t rattle_gear_zeta_q30(const rattle_gear_coef_t *c)

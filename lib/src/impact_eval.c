@@ -1,8 +1,8 @@
 /* One impact evaluation: Eq. 8 flag, class, v_d by the selected model, from SI inputs. */
 #include <stddef.h>
 
-#include "rattle/impact.h"
-#include "rattle/params.h"
+#include "rattle/advanced/impact.h"
+#include "rattle/advanced/params.h"
 #include "wide.h"
 
 static void impact_zero(rattle_impact_t *out)

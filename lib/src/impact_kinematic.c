@@ -11,7 +11,7 @@
  *     beta follows from the envelope in closed form (then checked and corrected by one cycle).
  * Every root is found by Newton steps safeguarded by bisection in a sign-change bracket,
  * RATTLE_IMPACT_MAX_ITER at most. Arithmetic: int64 Q24.39 ("kq"), 128-bit products. */
-#include "rattle/impact.h"
+#include "rattle/advanced/impact.h"
 
 #include <stdbool.h>
 #include <stddef.h>

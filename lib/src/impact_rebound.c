@@ -1,9 +1,9 @@
 /* Rebound impact model in fixed point: table lookup of the rebound orbit's corrections and the
- * impact window with the pinion's forced motion superposed (rattle/impact.h, docs/physics.md). */
+ * impact window with the pinion's forced motion superposed (rattle/advanced/impact.h, docs/physics.md). */
 #include <stddef.h>
 
 #include "impact_rebound_table.h"
-#include "rattle/impact.h"
+#include "rattle/advanced/impact.h"
 #include "wide.h"
 
 #define Q14        14u

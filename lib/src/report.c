@@ -1,5 +1,5 @@
 /* One full per-pair update: speeds, drag, Eq. 8 flag, impact class, v_d, RMS, index, dB. */
-#include "rattle/report.h"
+#include "rattle/advanced/report.h"
 
 #include <stdbool.h>
 #include <stddef.h>

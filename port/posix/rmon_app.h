@@ -20,7 +20,7 @@
 #include "rattle/monitor.h"
 #include "rattle/node.h"
 #include "rattle_conf/gearbox.h"
-#include "rattle/speed_seq.h"
+#include "rattle/advanced/speed_seq.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -47,7 +47,7 @@ typedef struct rmon_counters {
     uint64_t rej_range;      /* a signal outside its DBC range */
     /* input quality */
     uint64_t lost_frames;     /* PinionSpeed frames lost, exactly: 8-bit SpeedSeq:Counter
-                                 sequence against the receive time (rattle/speed_seq.h) */
+                                 sequence against the receive time (rattle/advanced/speed_seq.h) */
     uint64_t seq_resyncs;     /* PinionSpeed stream restarts: a silence too long to count
                                  (> 366 s at 3 ms), a sender restart, or a replay time jump;
                                  how many frames were lost there is unknown */

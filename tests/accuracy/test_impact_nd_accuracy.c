@@ -11,8 +11,8 @@
 #include <stdio.h>
 
 #include "acc_stats.h"
-#include "rattle/gear.h"
-#include "rattle/impact.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/impact.h"
 #include "rattle_ref/ref_gear.h"
 #include "rattle_ref/ref_impact.h"
 

@@ -12,8 +12,8 @@
 #include <string.h>
 
 #include "acc_stats.h"
-#include "rattle/gear.h"
-#include "rattle/report.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/report.h"
 #include "rattle_ref/ref_gear.h"
 #include "rattle_ref/ref_impact.h"
 #include "rattle_ref/ref_report.h"

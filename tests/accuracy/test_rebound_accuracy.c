@@ -11,9 +11,9 @@
 #include <stdio.h>
 
 #include "acc_stats.h"
-#include "rattle/gear.h"
-#include "rattle/impact.h"
-#include "rattle/params.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/impact.h"
+#include "rattle/advanced/params.h"
 #include "rattle_ref/ref_rebound.h"
 
 static uint64_t g_seed = 20261217u;

@@ -19,18 +19,19 @@ int main(void)
 {
     rattle_can_frame_t f[16];
     unsigned nf = 0;
+    unsigned fails = 0; /* calls that did not return RATTLE_OK (printed: figures of error paths) */
     for (uint8_t c = 0; c < 16; c++) {
         rattle_msg_pinion_speed_t ps = {(uint8_t)c,
                                         {83 * 65536, 84 * 65536, RATTLE_SAMPLE_MISSING}};
-        (void)rattle_codec_encode_pinion_speed(&ps, &f[nf++], NULL);
+        fails += (rattle_codec_encode_pinion_speed(&ps, &f[nf++], NULL) != RATTLE_OK) ? 1u : 0u;
     }
     rattle_codec_rx_t rx;
-    (void)rattle_codec_rx_init(&rx);
+    fails += (rattle_codec_rx_init(&rx) != RATTLE_OK) ? 1u : 0u;
     rattle_codec_msg_t m;
     volatile int32_t sink = 0;
     double t0 = now_ns();
     for (unsigned i = 0; i < N; i++) {
-        (void)rattle_codec_decode(&rx, &f[i & 15u], &m);
+        fails += (rattle_codec_decode(&rx, &f[i & 15u], &m) != RATTLE_OK) ? 1u : 0u;
         sink += m.u.pinion_speed.speed[0];
     }
     double t1 = now_ns();
@@ -40,7 +41,9 @@ int main(void)
     double t2 = now_ns();
     for (unsigned i = 0; i < N; i++) {
         rs.v_d = (rattle_q16_t)(i & 0xFFFFu);
-        (void)rattle_codec_encode_rattle_status(&rs, (uint8_t)(i & 15u), &g, NULL);
+        fails += (rattle_codec_encode_rattle_status(&rs, (uint8_t)(i & 15u), &g, NULL) != RATTLE_OK)
+                     ? 1u
+                     : 0u;
         sink += g.data[0];
     }
     double t3 = now_ns();
@@ -53,5 +56,6 @@ int main(void)
            "(all 12 receivers), rattle_codec_msg_t %zu B\n",
            sizeof(rattle_can_frame_t), sizeof(rattle_e2e_p2_rx_t), sizeof(rattle_codec_rx_t),
            sizeof(rattle_codec_msg_t));
-    return sink == 42 ? 1 : 0;
+    printf("calls that did not return RATTLE_OK: %u\n", fails);
+    return (sink == 42 || fails != 0u) ? 1 : 0;
 }

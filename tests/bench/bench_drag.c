@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "bench_support.h"
-#include "rattle/drag.h"
+#include "rattle/advanced/drag.h"
 #include "rattle_ref/ref_drag.h"
 
 int main(int argc, char **argv)

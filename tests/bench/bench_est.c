@@ -15,7 +15,7 @@
 #include <string.h>
 
 #include "bench_support.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 #include "rattle_ref/estimator.h"
 
 #define BENCH_SAMPLES 30000u

@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "bench_support.h"
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 #include "rattle_ref/ref_fix.h"
 
 #define BENCH_N 4096

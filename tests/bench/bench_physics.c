@@ -6,8 +6,8 @@
 #include <string.h>
 
 #include "bench_support.h"
-#include "rattle/gear.h"
-#include "rattle/report.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/report.h"
 #include "rattle_ref/ref_report.h"
 
 static void params(rattle_gear_params_t *p, int impact, int model_drag)

@@ -20,7 +20,7 @@
 #include <cmocka.h>
 
 #include "rattle/calib.h"
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 #include "rattle_conf/gearbox.h"
 #include "rattle_ref/ref_gear.h"
 

@@ -9,7 +9,7 @@
 #include <cmocka.h>
 
 #include "rattle/codec.h"
-#include "rattle/e2e.h"
+#include "rattle/advanced/e2e.h"
 
 static void test_crc8_j1850_vectors(void **state)
 {

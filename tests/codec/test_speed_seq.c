@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "rattle/speed_seq.h"
+#include "rattle/advanced/speed_seq.h"
 
 /* deterministic jitter in [-j, +j] us */
 static int32_t jitter(uint32_t *st, int32_t j)

@@ -1,4 +1,4 @@
-/* Coverage of rattle/drag.h paths the drag tests do not reach: the stand-alone bearing and churn
+/* Coverage of rattle/advanced/drag.h paths the drag tests do not reach: the stand-alone bearing and churn
  * functions (checked against rattle_drag_torque and the double reference), their argument
  * errors, zero parameters (not re-checked by contract), the churn underflow to 0, the Walther
  * line beyond its representable range, and NULL handling of the prepared and cached paths. */
@@ -10,7 +10,7 @@
 
 #include <cmocka.h>
 
-#include "rattle/drag.h"
+#include "rattle/advanced/drag.h"
 #include "rattle_ref/ref_drag.h"
 
 #define Q16(x) ((rattle_q16_t)lround((x)*65536.0))

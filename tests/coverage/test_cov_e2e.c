@@ -1,4 +1,4 @@
-/* Coverage of rattle/e2e.h through the public API: configurations whose data_length lies outside
+/* Coverage of rattle/advanced/e2e.h through the public API: configurations whose data_length lies outside
  * the documented 2 .. 8 are refused by protect (RATTLE_ERR_LENGTH, payload untouched) and by
  * check (WRONG_CRC, receiver state kept), and rattle_e2e_p2_usable() for every status. */
 #include <setjmp.h>
@@ -9,7 +9,7 @@
 
 #include <cmocka.h>
 
-#include "rattle/e2e.h"
+#include "rattle/advanced/e2e.h"
 
 static void make_cfg(rattle_e2e_p2_config_t *cfg, uint8_t len)
 {

@@ -12,7 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "rattle/drag.h"
+#include "rattle/advanced/drag.h"
 #include "rattle_ref/ref_drag.h"
 
 #define N_CASES 200000

@@ -1,4 +1,4 @@
-/* Unit tests of rattle/drag.h: each field's range check, the runtime envelope, the limits
+/* Unit tests of rattle/advanced/drag.h: each field's range check, the runtime envelope, the limits
  * (w = 0, no immersion), constant mode, saturation and the cache. */
 #include <math.h>
 #include <setjmp.h>
@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "rattle/drag.h"
+#include "rattle/advanced/drag.h"
 #include "rattle_ref/ref_drag.h"
 
 #define Q16(x) ((rattle_q16_t)lround((x)*65536.0))

@@ -150,7 +150,7 @@ def max_delta(src, msg_id):
 
 
 class SpeedSeq:
-    """An independent model of rattle/speed_seq.h: PinionSpeed frames lost from the 8-bit
+    """An independent model of rattle/advanced/speed_seq.h: PinionSpeed frames lost from the 8-bit
     sequence (SpeedSeq:Counter) and the receive time (us) against a reference schedule."""
     LATE, EARLY_US, EARLY_C, EARLY_MAX, DRIFT = 224, 20000, 2, 24, 16384
 

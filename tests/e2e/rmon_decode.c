@@ -36,7 +36,10 @@ int main(int argc, char **argv)
         return 2;
     }
     rattle_codec_rx_t rx;
-    rattle_codec_rx_init(&rx);
+    if (rattle_codec_rx_init(&rx) != RATTLE_OK) {
+        fprintf(stderr, "rmon-decode: codec receiver init failed\n");
+        return 2;
+    }
     unsigned long frames = 0, e2e_errors = 0, updates = 0, incomplete = 0, diag = 0;
     rattle_msg_estimator_status_t est;
     rattle_msg_rattle_status_t pairs[RATTLE_CODEC_PAIRS];

@@ -40,7 +40,7 @@
 
 #include "can_socket.h"
 #include "rattle/codec.h"
-#include "rattle/e2e.h"
+#include "rattle/advanced/e2e.h"
 
 #define MAX_FAULTS  2048
 #define MAX_LATE    65536     /* --late-log episodes kept */
@@ -78,6 +78,16 @@ typedef struct expect {
     uint64_t cycle;        /* frame cycles so far (the sequence unwrapped) */
     uint64_t first_cycle, last_cycle; /* cycles of the first and the last PinionSpeed sent */
 } expect_t;
+
+/* The generator encodes in-range values only (faults are made after encoding): a refusal is a
+ * generator bug, never a frame to send. */
+static void encoded(rattle_err_t e)
+{
+    if (e != RATTLE_OK) {
+        fprintf(stderr, "rmon-gen: encoding failed: %s\n", rattle_err_str(e));
+        exit(1);
+    }
+}
 
 typedef struct gen {
     rmon_can_sock_t s;
@@ -182,7 +192,7 @@ static void make_speed(gen_t *g, rattle_can_frame_t *f, bool missing)
     if (missing) {
         m.speed[1] = RATTLE_SAMPLE_MISSING;
     }
-    (void)rattle_codec_encode_pinion_speed(&m, f, NULL);
+    encoded(rattle_codec_encode_pinion_speed(&m, f, NULL));
 }
 
 static void send_speed(gen_t *g)
@@ -219,7 +229,7 @@ static void make_state(gen_t *g, rattle_can_frame_t *f, double oil)
     m.trans_state = RATTLE_CODEC_TRANS_NEUTRAL;
     m.clutch_engaged = true;
     m.idle = true;
-    (void)rattle_codec_encode_gearbox_state(&m, g->state_ctr, f, NULL);
+    encoded(rattle_codec_encode_gearbox_state(&m, g->state_ctr, f, NULL));
 }
 
 static void send_state(gen_t *g)

@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "rattle/codec.h"
-#include "rattle/e2e.h"
+#include "rattle/advanced/e2e.h"
 #include "rmon_app.h"
 
 static int g_fail;
@@ -39,7 +39,8 @@ static void speed_frame(src_t *s, rattle_can_frame_t *f)
         m.speed[i] = (rattle_q16_t)lround(w * 65536.0);
     }
     s->k += 3;
-    (void)rattle_codec_encode_pinion_speed(&m, f, NULL);
+    const rattle_err_t e = rattle_codec_encode_pinion_speed(&m, f, NULL);
+    CHECK(e == RATTLE_OK, "encode PinionSpeed: %s", rattle_err_str(e));
 }
 
 static void state_frame(src_t *s, rattle_can_frame_t *f)
@@ -51,7 +52,8 @@ static void state_frame(src_t *s, rattle_can_frame_t *f)
     m.trans_state = RATTLE_CODEC_TRANS_NEUTRAL;
     m.clutch_engaged = true;
     m.idle = true;
-    (void)rattle_codec_encode_gearbox_state(&m, s->state_ctr, f, NULL);
+    const rattle_err_t e = rattle_codec_encode_gearbox_state(&m, s->state_ctr, f, NULL);
+    CHECK(e == RATTLE_OK, "encode GearboxState: %s", rattle_err_str(e));
     s->state_ctr = (uint8_t)((s->state_ctr + 1u) % 16u);
 }
 

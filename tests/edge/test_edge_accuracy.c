@@ -27,6 +27,15 @@
 #include "rattle/edge.h"
 #include "rattle_ref/edge.h"
 
+/* A call of the input under test that fails where the wheel model is clean is a test failure. */
+static void must_ok(rattle_err_t e, const char *what)
+{
+    if (e != RATTLE_OK) {
+        fprintf(stderr, "FAIL %s: %s\n", what, rattle_err_str(e));
+        exit(1);
+    }
+}
+
 #define DW_BUDGET 0.01
 #define WM_BUDGET 0.0005
 #define BETA      0.15
@@ -177,7 +186,7 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         exit(1);
     }
     if (learn_shift > 0u) {
-        (void)rattle_edge_learn(&e, 1u);
+        must_ok(rattle_edge_learn(&e, 1u), "rattle_edge_learn");
         rattle_ref_edge_learn(&re, 1);
     }
     static double t_pos[RING];
@@ -193,11 +202,11 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         }
         t_pos[pos % RING] = t;
         if (learning && t > t_fire - 0.3) {
-            (void)rattle_edge_learn(&e, 0u);
+            must_ok(rattle_edge_learn(&e, 0u), "rattle_edge_learn");
             rattle_ref_edge_learn(&re, 0);
             learning = 0;
         }
-        (void)rattle_edge_push(&e, &cnt, 1u);
+        must_ok(rattle_edge_push(&e, &cnt, 1u), "rattle_edge_push");
         rattle_ref_edge_push(&re, &cnt, 1u);
         rattle_est_out_t o, ro;
         const rattle_err_t err = rattle_edge_get(&e, &o);
@@ -362,7 +371,7 @@ static int part_unexplained(void)
         g.chirp_rate = 10.0;
         const rattle_edge_config_t cfg = config(&c, 0u);
         static rattle_edge_t e;
-        (void)rattle_edge_init(&e, &cfg, NULL);
+        must_ok(rattle_edge_init(&e, &cfg, NULL), "rattle_edge_init");
         uint32_t outs = 0u;
         for (;;) {
             double t;
@@ -371,7 +380,7 @@ static int part_unexplained(void)
             if (t > DUR_S) {
                 break;
             }
-            (void)rattle_edge_push(&e, &cnt, 1u);
+            must_ok(rattle_edge_push(&e, &cnt, 1u), "rattle_edge_push");
             rattle_est_out_t o;
             const rattle_err_t err = rattle_edge_get(&e, &o);
             if (o.counters.outputs != outs) {

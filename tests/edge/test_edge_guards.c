@@ -40,7 +40,7 @@ static void test_high_low_after_pitch(void **state)
     const uint32_t fast = ts[3] + e.dt_min - (e.dt_min / 10u);
     assert_int_equal(rattle_edge_push(&e, &fast, 1u), RATTLE_OK);
     rattle_edge_counters_t k;
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.high, 1u);
     /* with a gap, an interval up to 3 slowest pitches passes the first check: a pitch just below
      * the slowest, then one above it */
@@ -51,7 +51,7 @@ static void test_high_low_after_pitch(void **state)
     assert_int_equal(rattle_edge_push(&e, us, 4u), RATTLE_OK);
     const uint32_t slow = us[3] + e.dt_max + (e.dt_max / 20u);
     assert_int_equal(rattle_edge_push(&e, &slow, 1u), RATTLE_OK);
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.low, 1u);
 }
 
@@ -105,7 +105,7 @@ static void test_block_guards(void **state)
     assert_int_equal(e.hist_n, UINT32_MAX);
     assert_int_equal(e.fin_n, UINT32_MAX);
     rattle_est_out_t o;
-    (void)rattle_edge_get(&e, &o);
+    assert_int_equal(rattle_edge_get(&e, &o), RATTLE_OK);
     assert_int_equal(e.counters.outputs, 1u);
     /* the gap model with an absurd phasor keeps the missing tooth inside the gap */
     e.zm[0] = 1 << 16;

@@ -62,7 +62,8 @@ static unsigned feed(rattle_edge_t *e, ew_t *g, unsigned n, uint32_t *last)
 {
     unsigned valid = 0u;
     rattle_est_out_t o;
-    (void)rattle_edge_get(e, &o);
+    const rattle_err_t e0 = rattle_edge_get(e, &o); /* NOT_READY still writes the output */
+    assert_true(e0 == RATTLE_OK || e0 == RATTLE_ERR_NOT_READY);
     uint32_t outs = o.counters.outputs;
     for (unsigned i = 0; i < n; i++) {
         const uint32_t ts = next_ts(g);
@@ -204,7 +205,8 @@ static uint32_t settle(rattle_edge_t *e, ew_t *g, unsigned gap)
     uint32_t last = 0u;
     assert_true(feed(e, g, 30u * TEETH, &last) > 0u);
     rattle_est_out_t o;
-    assert_int_equal(rattle_edge_get(e, &o), RATTLE_OK);
+    const rattle_err_t e0 = rattle_edge_get(e, &o); /* NOT_READY still writes the output */
+    assert_true(e0 == RATTLE_OK || e0 == RATTLE_ERR_NOT_READY);
     assert_int_equal(o.state, RATTLE_EST_VALID);
     assert_true(fabs(o.delta_omega / 65536.0 - 12.57) < 0.13);
     assert_true(fabs(o.omega_m / 65536.0 - 83.78) < 0.05);
@@ -252,7 +254,7 @@ static void test_duplicate_stopped_backwards(void **state)
     const uint32_t same[3] = {last, last, last};
     assert_int_equal(rattle_edge_push(&e, same, 3u), RATTLE_OK);
     rattle_edge_counters_t k;
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.duplicate, 1u);
     assert_int_equal(k.resets, 1u);
     expect_fault(&e, &g, 0u, RATTLE_EST_GAP, RATTLE_EDGE_FAULT_STOPPED, OFF(stopped), 2u);
@@ -280,7 +282,7 @@ static void test_lost_extra(void **state)
         assert_int_equal(rattle_edge_push(&e, &extra, 1u), RATTLE_OK);
         assert_int_equal(rattle_edge_push(&e, &ts, 1u), RATTLE_OK);
         rattle_edge_counters_t k;
-        (void)rattle_edge_counters(&e, &k);
+        assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
         assert_int_equal(k.lost, 0u); /* the real edge after the extra one is accepted */
         expect_fault(&e, &g, gap, RATTLE_EST_IMPLAUSIBLE, RATTLE_EDGE_FAULT_EXTRA, OFF(extra), 1u);
     }
@@ -297,7 +299,7 @@ static void test_gap_missing_misplaced(void **state)
     uint32_t last;
     (void)feed(&e, &g, 2u * TEETH, &last);
     rattle_edge_counters_t k;
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_true(k.gap_missing >= 1u);
     rattle_est_out_t o;
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_ERR_NOT_READY);
@@ -308,7 +310,7 @@ static void test_gap_missing_misplaced(void **state)
     (void)settle(&e, &g, 0u);
     g.gap = 2u;
     (void)feed(&e, &g, 2u * TEETH, &last);
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_true(k.lost >= 1u);
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_ERR_NOT_READY);
 }
@@ -323,7 +325,7 @@ static void test_low_high_timeout(void **state)
     uint32_t ts = last + (uint32_t)(8e6 * EW_TWO_PI / TEETH / 5.0);
     assert_int_equal(rattle_edge_push(&e, &ts, 1u), RATTLE_OK);
     rattle_edge_counters_t k;
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.low, 1u);
     rattle_est_out_t o;
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_ERR_NOT_READY);
@@ -332,20 +334,20 @@ static void test_low_high_timeout(void **state)
     /* a pitch at 500 rad/s (above speed_max) while no pitch is known */
     const uint32_t fast = ts + (uint32_t)(8e6 * EW_TWO_PI / TEETH / 500.0);
     assert_int_equal(rattle_edge_push(&e, &fast, 1u), RATTLE_OK);
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.high, 1u);
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_ERR_NOT_READY);
     assert_int_equal(o.last_fault, RATTLE_EST_FAULT_HIGH);
     /* timeout: no edge for a second */
     last = settle(&e, &g, 0u);
     assert_int_equal(rattle_edge_idle(&e, last + 1000u), RATTLE_OK);
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.timeout, 0u);
     assert_int_equal(rattle_edge_idle(&e, last + 8000000u), RATTLE_OK);
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.timeout, 1u);
     assert_int_equal(rattle_edge_idle(&e, last + 9000000u), RATTLE_OK); /* counted once */
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(k.timeout, 1u);
     expect_fault(&e, &g, 0u, RATTLE_EST_GAP, RATTLE_EDGE_FAULT_TIMEOUT, OFF(timeout), 1u);
 }
@@ -362,7 +364,7 @@ static void test_reset_and_counters(void **state)
     assert_int_equal(o.state, RATTLE_EST_SETTLING);
     assert_int_equal(o.counters.resets, 1u);
     rattle_edge_counters_t k;
-    (void)rattle_edge_counters(&e, &k);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_int_equal(o.counters.samples, k.edges);
     assert_true(k.syncs >= 1u);
     assert_true(k.blocks >= 6u);
@@ -407,7 +409,7 @@ static void test_learning(void **state)
         uint32_t last;
         (void)feed(&e, &g, 80u * TEETH, &last);
         rattle_edge_counters_t k;
-        (void)rattle_edge_counters(&e, &k);
+        assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
         assert_true(k.learned > 30u);
         /* learned position error of tooth k relative to tooth 0, pitch Q1.15 */
         /* tooth 0 of the learner: the edge after the gap, or (no gap) the edge where the first
@@ -430,7 +432,7 @@ static void test_learning(void **state)
         g.dw = 12.57;
         g.t_fire = 0.0;
         (void)feed(&e, &g, 20u * TEETH, &last);
-        (void)rattle_edge_counters(&e, &k);
+        assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
         print_message("learning, gap %u: learned %u -> %u, frozen %u, faults lost %u extra %u\n",
                       gap, learned, k.learned, k.learn_frozen, k.lost, k.extra);
         assert_true(k.learn_frozen > 5u);

@@ -13,7 +13,7 @@
 #include <math.h>
 #include <stdint.h>
 
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 
 #define EST_TWO_PI 6.283185307179586476925286766559
 

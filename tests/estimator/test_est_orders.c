@@ -22,7 +22,7 @@
 #include <string.h>
 
 #include "est_signal.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 #include "rattle_ref/estimator.h"
 
 #define DW_BUDGET 0.01

@@ -21,7 +21,7 @@
 #include <stdlib.h>
 
 #include "est_signal.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 #include "rattle_ref/estimator.h"
 
 #define BUDGET_REL 0.01

@@ -13,7 +13,7 @@
 
 #include "../../lib/src/estimator_internal.h"
 #include "est_signal.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 
 #define Q16(x) ((rattle_q16_t)((x)*65536.0))
 

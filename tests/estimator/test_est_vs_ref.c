@@ -18,7 +18,7 @@
 #include <stdlib.h>
 
 #include "est_signal.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 #include "rattle_ref/estimator.h"
 
 #define OUTPUTS_PER_CASE 3u

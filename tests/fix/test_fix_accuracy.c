@@ -1,4 +1,4 @@
-/* Accuracy of rattle/fix.h against the double reference (rattle_ref/ref_fix.h).
+/* Accuracy of rattle/advanced/fix.h against the double reference (rattle_ref/ref_fix.h).
  *
  * Every function is swept over its whole documented domain (>= 100 000 points each, exhaustive
  * where the domain is small enough). For each function the test prints the number of points, the
@@ -14,7 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 #include "rattle_ref/ref_fix.h"
 
 #define MAX_POINTS 2200000u

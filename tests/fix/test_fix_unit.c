@@ -1,4 +1,4 @@
-/* Unit tests of rattle/fix.h: edge cases, saturation, each error code, and exact-rounding
+/* Unit tests of rattle/advanced/fix.h: edge cases, saturation, each error code, and exact-rounding
  * properties of mul/div/sqrt checked with 128-bit integer arithmetic (host compilers only). */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -7,7 +7,7 @@
 
 #include <cmocka.h>
 
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 typedef __int128 i128;
 typedef unsigned __int128 u128;

@@ -22,7 +22,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memset(&c, 0, sizeof c);
     memcpy(&c, data + 1, (size - 1u) < sizeof c ? (size - 1u) : sizeof c);
     if ((data[0] & 1u) != 0u) {
-        (void)rattle_calib_seal(&c);
+        /* sealing may refuse a malformed image (verify then rejects it); never a positive code */
+        if (rattle_calib_seal(&c) > RATTLE_OK) {
+            abort();
+        }
     }
     rattle_diag_t d;
     memset(&d, 0, sizeof d);
@@ -40,9 +43,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         rattle_err_t m = rattle_monitor_init(&mon, &cfg, pairs, c.n_pairs, &d2);
         if (m == RATTLE_OK) {
             rattle_report_t rep[RATTLE_CALIB_MAX_PAIRS];
-            (void)rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL);
-            (void)rattle_monitor_set_oil(&mon, 70 << 16, 1);
-            (void)rattle_monitor_update(&mon, rep, c.n_pairs);
+            const rattle_err_t st = rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL);
+            const rattle_err_t so = rattle_monitor_set_oil(&mon, 70 << 16, 1);
+            /* Reports are always written; RATTLE_OK would claim every report fully valid. */
+            const rattle_err_t up = rattle_monitor_update(&mon, rep, c.n_pairs);
+            if (st > RATTLE_OK || so > RATTLE_OK || up == RATTLE_OK) {
+                abort();
+            }
             for (unsigned i = 0; i < c.n_pairs; i++) {
                 /* The estimator has not settled: nothing may be presented as valid. */
                 if ((rep[i].valid & (RATTLE_REPORT_V_RMS | RATTLE_REPORT_V_VD)) != 0u) {

@@ -68,9 +68,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         } else {
             check_err(&m);
         }
-        /* The stateless path (no receiver) must agree on CRC acceptance. */
+        /* The stateless path (no receiver): a refused frame sets no validity bit. */
         rattle_codec_msg_t m2;
-        (void)rattle_codec_decode(NULL, &f, &m2);
+        if (rattle_codec_decode(NULL, &f, &m2) != RATTLE_OK) {
+            check_err(&m2);
+        }
     }
     return 0;
 }

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

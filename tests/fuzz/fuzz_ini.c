@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 #include "rattle_conf/gearbox.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);

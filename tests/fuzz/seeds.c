@@ -3,12 +3,22 @@
  * OUTDIR/{codec,estimator,calib,rattlemon}/seed_N. */
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rattle/codec.h"
 #include "rattle/calib.h"
-#include "rattle/estimator.h"
-#include "rattle/gear.h"
+#include "rattle/advanced/estimator.h"
+#include "rattle/advanced/gear.h"
+
+/* A seed the library refuses to encode is a broken seed generator: stop. */
+static void must(rattle_err_t e)
+{
+    if (e != RATTLE_OK) {
+        fprintf(stderr, "fuzz_seeds: encoding a seed failed: %s\n", rattle_err_str(e));
+        exit(1);
+    }
+}
 
 static int write_file(const char *dir, const char *sub, int n, const uint8_t *buf, size_t len)
 {
@@ -45,12 +55,12 @@ static int codec_seeds(const char *dir)
             ps.speed[i] = (rattle_q16_t)((84 + (int)((k * 3u + i) % 13u)) * 65536);
         }
         rattle_can_frame_t f;
-        (void)rattle_codec_encode_pinion_speed(&ps, &f, NULL);
+        must(rattle_codec_encode_pinion_speed(&ps, &f, NULL));
         len += put_frame(&buf[len], &f);
         if (k % 10u == 0u) {
             rattle_msg_gearbox_state_t gs = {70 * 65536, true, RATTLE_CODEC_TRANS_NEUTRAL, true,
                                              true};
-            (void)rattle_codec_encode_gearbox_state(&gs, (uint8_t)(k / 10u), &f, NULL);
+            must(rattle_codec_encode_gearbox_state(&gs, (uint8_t)(k / 10u), &f, NULL));
             len += put_frame(&buf[len], &f);
         }
     }
@@ -60,16 +70,16 @@ static int codec_seeds(const char *dir)
         rattle_msg_rattle_status_t rs = {
             p, RATTLE_CODEC_RS_VALID_ALL, true, 2, 120 * 65536, 65536, 0, 65536 / 4};
         rattle_can_frame_t f;
-        (void)rattle_codec_encode_rattle_status(&rs, p, &f, NULL);
+        must(rattle_codec_encode_rattle_status(&rs, p, &f, NULL));
         rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
     }
     rattle_msg_estimator_status_t es = {1, RATTLE_CODEC_ES_VALID_ALL, 84 * 65536, 12 * 65536, 60000,
                                         30};
     rattle_can_frame_t f;
-    (void)rattle_codec_encode_estimator_status(&es, 3, &f, NULL);
+    must(rattle_codec_encode_estimator_status(&es, 3, &f, NULL));
     rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
     rattle_msg_diagnostics_t dg = {1, 2, 3, 4, 5, 6, 7};
-    (void)rattle_codec_encode_diagnostics(&dg, 4, &f, NULL);
+    must(rattle_codec_encode_diagnostics(&dg, 4, &f, NULL));
     rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));
     return rc;
 }
@@ -187,7 +197,7 @@ static int rattlemon_seeds(const char *dir)
         if (k % 33u == 0u) {
             rattle_msg_gearbox_state_t gs = {70 * 65536, true, RATTLE_CODEC_TRANS_NEUTRAL, true,
                                              true};
-            (void)rattle_codec_encode_gearbox_state(&gs, (uint8_t)((k / 33u) & 15u), &f, NULL);
+            must(rattle_codec_encode_gearbox_state(&gs, (uint8_t)((k / 33u) & 15u), &f, NULL));
             buf[len] = 0;
         } else {
             rattle_msg_pinion_speed_t ps = {(uint8_t)k, {0, 0, 0}};
@@ -196,7 +206,7 @@ static int rattlemon_seeds(const char *dir)
                 int tri = ph < 13u ? (int)ph * 2 - 12 : 38 - (int)ph * 2;
                 ps.speed[i] = (rattle_q16_t)(84 * 65536 + tri * 65536);
             }
-            (void)rattle_codec_encode_pinion_speed(&ps, &f, NULL);
+            must(rattle_codec_encode_pinion_speed(&ps, &f, NULL));
             buf[len] = 30;
         }
         buf[len + 1] = (uint8_t)(f.id & 0xFFu);

@@ -4,7 +4,7 @@
 
 #include <string.h>
 
-#include "rattle/params.h"
+#include "rattle/advanced/params.h"
 
 static inline void table1_params(rattle_gear_params_t *p)
 {

@@ -6,7 +6,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "rattle/gear.h"
+#include "rattle/advanced/gear.h"
 #include "table1.h"
 
 typedef struct field_case {

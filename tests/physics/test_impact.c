@@ -8,7 +8,7 @@
 #include <string.h>
 #include <cmocka.h>
 
-#include "rattle/impact.h"
+#include "rattle/advanced/impact.h"
 
 static uint64_t q62(double x)
 {

@@ -31,8 +31,8 @@
 #define rattle_gear_sqrt60     portable_gear_sqrt60
 #define rattle_gear_g_approx   portable_gear_g_approx
 #define rattle_gear_g_exact    portable_gear_g_exact
-#include "rattle/gear.h"
-#include "rattle/impact.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/impact.h"
 #include "../../lib/src/gear_coef.c"
 #undef ONE60
 #include "../../lib/src/gear_rms.c"

@@ -7,7 +7,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include "rattle/report.h"
+#include "rattle/advanced/report.h"
 #include "table1.h"
 
 static void in_table1(rattle_report_in_t *in)

@@ -4,8 +4,8 @@
 #include <stdint.h>
 
 #include "rattle/codec.h"
-#include "rattle/e2e.h"
-#include "rattle/fix.h"
+#include "rattle/advanced/e2e.h"
+#include "rattle/advanced/fix.h"
 #include "target_test.h"
 
 int main(void);

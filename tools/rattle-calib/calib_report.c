@@ -2,8 +2,8 @@
 #include <math.h>
 
 #include "calib_tool.h"
-#include "rattle/drag.h"
-#include "rattle/impact.h"
+#include "rattle/advanced/drag.h"
+#include "rattle/advanced/impact.h"
 
 #define CALIB_PI 3.14159265358979323846
 

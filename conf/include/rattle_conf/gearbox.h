@@ -13,7 +13,7 @@
 
 #include "rattle/calib.h"
 #include "rattle/error.h"
-#include "rattle/params.h"
+#include "rattle/advanced/params.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -16,8 +16,8 @@
 #include <stdint.h>
 
 #include "rattle/error.h"
-#include "rattle/gear.h"
-#include "rattle/params.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/params.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -52,11 +52,12 @@ uint32_t rattle_calib_crc(const rattle_calib_t *calib);
  * > 0, omega_n > 0). Returns RATTLE_OK, RATTLE_ERR_NULL, RATTLE_ERR_VERSION (magic or version),
  * RATTLE_ERR_CRC, or a field error; *diag (may be NULL) names RATTLE_FIELD_CALIBRATION (or the
  * pair's field) and diag->index the pair. */
-rattle_err_t rattle_calib_verify(const rattle_calib_t *calib, rattle_diag_t *diag);
+RATTLE_CHECKRETURN rattle_err_t rattle_calib_verify(const rattle_calib_t *calib,
+                                                    rattle_diag_t *diag);
 
 /* Set magic, version and crc of a calibration being built (host tool or on-target init).
  * Returns RATTLE_ERR_NULL or RATTLE_ERR_CAPACITY (n_pairs 0 or > 8), else RATTLE_OK. */
-rattle_err_t rattle_calib_seal(rattle_calib_t *calib);
+RATTLE_CHECKRETURN rattle_err_t rattle_calib_seal(rattle_calib_t *calib);
 
 /* Build the sealed calibration image of a gearbox from its parameters: est and oil copied,
  * every pair's coefficients by rattle_gear_coef_init(), sealed (rattle_calib_seal) and checked
@@ -65,9 +66,11 @@ rattle_err_t rattle_calib_seal(rattle_calib_t *calib);
  * n_pairs 1 .. RATTLE_CALIB_MAX_PAIRS parameter sets in params[]. Returns RATTLE_OK;
  * RATTLE_ERR_NULL; RATTLE_ERR_CAPACITY (RATTLE_FIELD_PAIR_COUNT); or the first failing field
  * in *diag (may be NULL; diag->index = the pair). On error *out is zeroed (it never verifies). */
-rattle_err_t rattle_calib_build(const rattle_est_config_t *est, const rattle_oil_params_t *oil,
-                                const rattle_gear_params_t *params, uint8_t n_pairs,
-                                rattle_calib_t *out, rattle_diag_t *diag);
+RATTLE_CHECKRETURN rattle_err_t rattle_calib_build(const rattle_est_config_t *est,
+                                                   const rattle_oil_params_t *oil,
+                                                   const rattle_gear_params_t *params,
+                                                   uint8_t n_pairs, rattle_calib_t *out,
+                                                   rattle_diag_t *diag);
 
 #ifdef __cplusplus
 }

@@ -5,7 +5,7 @@
  * when the two differ. docs/bus.md describes every signal.
  *
  * Conventions for every message: classic CAN, 11-bit ID, DLC 8, Intel (little-endian) signals,
- * AUTOSAR E2E Profile 2 (rattle/e2e.h): byte 0 CRC8H2F, byte 1 bits 0..3 alive counter.
+ * AUTOSAR E2E Profile 2 (rattle/advanced/e2e.h): byte 0 CRC8H2F, byte 1 bits 0..3 alive counter.
  * Physical values are integers or Q15.16 (rattle_q16_t). Encoders check ranges: a field outside
  * its range is flagged in *sat (bit n = n-th numeric field, see each message) and the encoder
  * returns RATTLE_ERR_OVERFLOW with a complete, protected frame; the input messages saturate it
@@ -24,15 +24,15 @@
 #include <stdint.h>
 
 #include "rattle/can.h"
-#include "rattle/e2e.h"
+#include "rattle/advanced/e2e.h"
 #include "rattle/error.h"
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-/* Marks a missing / invalid pinion speed sample (same value as in rattle/estimator.h). */
+/* Marks a missing / invalid pinion speed sample (same value as in rattle/advanced/estimator.h). */
 #ifndef RATTLE_SAMPLE_MISSING
 #define RATTLE_SAMPLE_MISSING ((rattle_q16_t)INT32_MIN)
 #endif
@@ -171,44 +171,47 @@ typedef struct rattle_msg_diagnostics {
 /* Encoders: counter 0..15 is the E2E alive counter (PinionSpeed takes it from seq). sat may be
  * NULL. Return RATTLE_OK, RATTLE_ERR_OVERFLOW (frame complete, *sat says which field),
  * RATTLE_ERR_NULL, RATTLE_ERR_ABOVE_MAX (counter / enum / pair out of range; frame->len = 0). */
-rattle_err_t rattle_codec_encode_pinion_speed(const rattle_msg_pinion_speed_t *m,
-                                              rattle_can_frame_t *frame, uint32_t *sat);
-rattle_err_t rattle_codec_encode_gearbox_state(const rattle_msg_gearbox_state_t *m, uint8_t counter,
-                                               rattle_can_frame_t *frame, uint32_t *sat);
-rattle_err_t rattle_codec_encode_rattle_status(const rattle_msg_rattle_status_t *m, uint8_t counter,
-                                               rattle_can_frame_t *frame, uint32_t *sat);
-rattle_err_t rattle_codec_encode_estimator_status(const rattle_msg_estimator_status_t *m,
-                                                  uint8_t counter, rattle_can_frame_t *frame,
-                                                  uint32_t *sat);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_encode_pinion_speed(const rattle_msg_pinion_speed_t *m,
+                                                                 rattle_can_frame_t *frame,
+                                                                 uint32_t *sat);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_encode_gearbox_state(
+    const rattle_msg_gearbox_state_t *m, uint8_t counter, rattle_can_frame_t *frame, uint32_t *sat);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_encode_rattle_status(
+    const rattle_msg_rattle_status_t *m, uint8_t counter, rattle_can_frame_t *frame, uint32_t *sat);
+RATTLE_CHECKRETURN rattle_err_t
+rattle_codec_encode_estimator_status(const rattle_msg_estimator_status_t *m, uint8_t counter,
+                                     rattle_can_frame_t *frame, uint32_t *sat);
 /* The status encoders above, also returning in *sent (may be NULL) the message exactly as a
  * receiver decodes the frame: values rounded to the wire LSB, validity bits as on the wire after
  * the contract's rules. *sent is written on RATTLE_OK and RATTLE_ERR_OVERFLOW. */
-rattle_err_t rattle_codec_encode_rattle_status_sent(const rattle_msg_rattle_status_t *m,
-                                                    uint8_t counter, rattle_can_frame_t *frame,
-                                                    uint32_t *sat,
-                                                    rattle_msg_rattle_status_t *sent);
-rattle_err_t rattle_codec_encode_estimator_status_sent(const rattle_msg_estimator_status_t *m,
-                                                       uint8_t counter, rattle_can_frame_t *frame,
-                                                       uint32_t *sat,
-                                                       rattle_msg_estimator_status_t *sent);
-rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m, uint8_t counter,
-                                             rattle_can_frame_t *frame, uint32_t *sat);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_encode_rattle_status_sent(
+    const rattle_msg_rattle_status_t *m, uint8_t counter, rattle_can_frame_t *frame, uint32_t *sat,
+    rattle_msg_rattle_status_t *sent);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_encode_estimator_status_sent(
+    const rattle_msg_estimator_status_t *m, uint8_t counter, rattle_can_frame_t *frame,
+    uint32_t *sat, rattle_msg_estimator_status_t *sent);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg_diagnostics_t *m,
+                                                                uint8_t counter,
+                                                                rattle_can_frame_t *frame,
+                                                                uint32_t *sat);
 
 /* Decoders: check the ID (RATTLE_ERR_UNKNOWN_ID), the length (RATTLE_ERR_LENGTH), the E2E CRC
  * (RATTLE_ERR_CRC) and every range (RATTLE_ERR_BELOW_MIN / RATTLE_ERR_ABOVE_MAX). On error *m
  * is cleared: zero, every validity flag false, speeds RATTLE_SAMPLE_MISSING, trans_state
  * RATTLE_CODEC_TRANS_INVALID. *counter (may be NULL) gets the alive counter. */
-rattle_err_t rattle_codec_decode_pinion_speed(const rattle_can_frame_t *frame,
-                                              rattle_msg_pinion_speed_t *m);
-rattle_err_t rattle_codec_decode_gearbox_state(const rattle_can_frame_t *frame,
-                                               rattle_msg_gearbox_state_t *m, uint8_t *counter);
-rattle_err_t rattle_codec_decode_rattle_status(const rattle_can_frame_t *frame,
-                                               rattle_msg_rattle_status_t *m, uint8_t *counter);
-rattle_err_t rattle_codec_decode_estimator_status(const rattle_can_frame_t *frame,
-                                                  rattle_msg_estimator_status_t *m,
-                                                  uint8_t *counter);
-rattle_err_t rattle_codec_decode_diagnostics(const rattle_can_frame_t *frame,
-                                             rattle_msg_diagnostics_t *m, uint8_t *counter);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_decode_pinion_speed(const rattle_can_frame_t *frame,
+                                                                 rattle_msg_pinion_speed_t *m);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_decode_gearbox_state(const rattle_can_frame_t *frame,
+                                                                  rattle_msg_gearbox_state_t *m,
+                                                                  uint8_t *counter);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_decode_rattle_status(const rattle_can_frame_t *frame,
+                                                                  rattle_msg_rattle_status_t *m,
+                                                                  uint8_t *counter);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_decode_estimator_status(
+    const rattle_can_frame_t *frame, rattle_msg_estimator_status_t *m, uint8_t *counter);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_decode_diagnostics(const rattle_can_frame_t *frame,
+                                                                rattle_msg_diagnostics_t *m,
+                                                                uint8_t *counter);
 
 /* ---- Dispatching decoder with the E2E receiver state machine ------------------------------ */
 /* Receiver state for every message of the contract; caller-owned, one per bus. */
@@ -236,7 +239,7 @@ typedef struct rattle_codec_msg {
 
 /* Initialise every slot's E2E receiver with the DBC's E2EMaxDeltaCounter for that message.
  * Override one slot with rattle_e2e_p2_rx_init(&rx->e2e[slot], d). */
-rattle_err_t rattle_codec_rx_init(rattle_codec_rx_t *rx);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_rx_init(rattle_codec_rx_t *rx);
 
 /* Decode any frame of the contract: ID -> slot (RATTLE_ERR_UNKNOWN_ID), length
  * (RATTLE_ERR_LENGTH), E2E check against rx (RATTLE_ERR_CRC; REPEATED or WRONG_SEQUENCE ->
@@ -244,8 +247,9 @@ rattle_err_t rattle_codec_rx_init(rattle_codec_rx_t *rx);
  * (out->e2e = OK when it matches). RATTLE_OK means out->u holds a usable message
  * (out->e2e is OK, OK_SOME_LOST or INITIAL). On any error out->u is cleared as by the message
  * decoder; out->slot / e2e / counter are filled as far as the checks got. */
-rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx, const rattle_can_frame_t *frame,
-                                 rattle_codec_msg_t *out);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx,
+                                                    const rattle_can_frame_t *frame,
+                                                    rattle_codec_msg_t *out);
 
 /* ---- Helpers ------------------------------------------------------------------------------ */
 /* RMS acceleration rms = x * 2^-frac m/s^2 (x any uint64, frac 0..63) as the RmsLevel signal:
@@ -253,11 +257,12 @@ rattle_err_t rattle_codec_decode(rattle_codec_rx_t *rx, const rattle_can_frame_t
  * are returned as computed (the encoder saturates them to 0). x == 0 returns RATTLE_ERR_DOMAIN with
  * *level = 0 (the wire floor, read as "RMS <= 1 um/s^2"); frac > 63 returns RATTLE_ERR_ABOVE_MAX.
  */
-rattle_err_t rattle_codec_rms_level(uint64_t x, unsigned frac, rattle_q16_t *level);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_rms_level(uint64_t x, unsigned frac,
+                                                       rattle_q16_t *level);
 
 /* ---- Contract metadata (from the DBC) ----------------------------------------------------- */
 /* Slot of a CAN ID; RATTLE_ERR_UNKNOWN_ID if the ID is not in the contract. */
-rattle_err_t rattle_codec_slot_of(uint32_t id, rattle_codec_slot_t *slot);
+RATTLE_CHECKRETURN rattle_err_t rattle_codec_slot_of(uint32_t id, rattle_codec_slot_t *slot);
 /* CAN ID of a slot; 0xFFFFFFFF for an invalid slot. */
 uint32_t rattle_codec_id_of(rattle_codec_slot_t slot);
 /* GenMsgCycleTime of a slot in ms (3, 100 or 1000); 0 for an invalid slot. */

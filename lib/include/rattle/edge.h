@@ -22,8 +22,8 @@
 #include <stdint.h>
 
 #include "rattle/error.h"
-#include "rattle/estimator.h"
-#include "rattle/fix.h"
+#include "rattle/advanced/estimator.h"
+#include "rattle/advanced/fix.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -169,43 +169,45 @@ typedef struct rattle_edge {
 
 /* Check an edge configuration: RATTLE_OK, RATTLE_ERR_NULL, or the first failing field in *diag
  * (may be NULL) with the field noted at rattle_edge_config_t. */
-rattle_err_t rattle_edge_check(const rattle_edge_config_t *cfg, rattle_diag_t *diag);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_check(const rattle_edge_config_t *cfg,
+                                                  rattle_diag_t *diag);
 
 /* Check cfg and initialize e (state SETTLING, counters 0, no learned corrections). On error e is
  * zeroed and every later call returns RATTLE_ERR_STATE. */
-rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
-                              rattle_diag_t *diag);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
+                                                 rattle_diag_t *diag);
 
 /* Feed n edge timestamps (free-running 32-bit timer counts at clock_hz, wrapping) in the order
  * of capture. A bad interval is counted by kind, resets the tracker (state GAP or IMPLAUSIBLE)
  * and the next good edges start settling again; no output is ever computed across it. Returns
  * RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
-rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_t *ts, uint32_t n);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_t *ts, uint32_t n);
 
 /* Tell the input the timer's count now (e.g. from a periodic task): if longer than one pitch at
  * speed_min (times gap + 1) has passed since the last edge, it is a TIMEOUT fault (state GAP).
  * Returns RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
-rattle_err_t rattle_edge_idle(rattle_edge_t *e, uint32_t now);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_idle(rattle_edge_t *e, uint32_t now);
 
 /* Restart settling without a fault; counted in resets. Learned corrections are kept if a gap
  * is configured (tooth identity from the gap), else dropped. */
-rattle_err_t rattle_edge_reset(rattle_edge_t *e);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_reset(rattle_edge_t *e);
 
 /* Request pitch learning (on != 0) or stop it. Learning runs on blocks whose block amplitude is
  * below RATTLE_EDGE_LEARN_DW_MAX of omega_m and whose mean is steady (an engine without firing
  * excitation: overrun fuel cut-off, motoring); other blocks are counted in learn_frozen.
  * RATTLE_ERR_STATE if learning is not configured (learn_shift 0). */
-rattle_err_t rattle_edge_learn(rattle_edge_t *e, uint8_t on);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_learn(rattle_edge_t *e, uint8_t on);
 
 /* Copy the current output, as rattle_est_get(): RATTLE_OK when out->state == RATTLE_EST_VALID,
  * RATTLE_ERR_NOT_READY otherwise (values 0, state, counters filled), ERR_NULL, ERR_STATE.
  * out->counters maps the edge counters: samples = edges, missing = lost + stopped + timeout,
  * gap_events = lost + stopped + timeout + gap_missing, low, high, step = duplicate + backwards +
  * extra, resets, outputs, unexplained; out->periods = excitation periods of the closed blocks. */
-rattle_err_t rattle_edge_get(const rattle_edge_t *e, rattle_est_out_t *out);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_get(const rattle_edge_t *e, rattle_est_out_t *out);
 
 /* The edge counters (with last_fault). RATTLE_OK, ERR_NULL, ERR_STATE. */
-rattle_err_t rattle_edge_counters(const rattle_edge_t *e, rattle_edge_counters_t *out);
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_counters(const rattle_edge_t *e,
+                                                     rattle_edge_counters_t *out);
 
 /* Speed over the last accepted pitch, rad/s Q16.16 (0 before the first interval); pitch errors
  * not corrected. */

@@ -8,6 +8,14 @@
 extern "C" {
 #endif
 
+/* Marks a function whose result the caller must check (nanopb's `checkreturn`): gcc and clang
+ * warn, and -Werror fails, where a rattle_err_t is dropped. Empty for other compilers. */
+#if defined(__GNUC__) || defined(__clang__)
+#define RATTLE_CHECKRETURN __attribute__((warn_unused_result))
+#else
+#define RATTLE_CHECKRETURN
+#endif
+
 /* Every fallible rattle_ function returns one of these. 0 is success; errors are negative. */
 typedef enum rattle_err {
     RATTLE_OK = 0,                /* success */

@@ -20,13 +20,13 @@
 #include <stdint.h>
 
 #include "rattle/calib.h"
-#include "rattle/drag.h"
+#include "rattle/advanced/drag.h"
 #include "rattle/error.h"
-#include "rattle/estimator.h"
-#include "rattle/fix.h"
-#include "rattle/gear.h"
-#include "rattle/params.h"
-#include "rattle/report.h"
+#include "rattle/advanced/estimator.h"
+#include "rattle/advanced/fix.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/params.h"
+#include "rattle/advanced/report.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -76,32 +76,39 @@ typedef struct rattle_monitor {
  * pair), or verifies the calibration. n_pairs 1 .. 8 (RATTLE_FIELD_PAIR_COUNT, ERR_CAPACITY;
  * also if it differs from calib->n_pairs). On error the monitor is unusable (later calls
  * return RATTLE_ERR_STATE). */
-rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_config_t *cfg,
-                                 rattle_pair_t *pairs, uint8_t n_pairs, rattle_diag_t *diag);
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_init(rattle_monitor_t *mon,
+                                                    const rattle_monitor_config_t *cfg,
+                                                    rattle_pair_t *pairs, uint8_t n_pairs,
+                                                    rattle_diag_t *diag);
 
 /* Forward n samples (rad/s Q15.16, RATTLE_SAMPLE_MISSING allowed) to the estimator. */
-rattle_err_t rattle_monitor_push(rattle_monitor_t *mon, const rattle_q16_t *samples, uint32_t n);
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_push(rattle_monitor_t *mon,
+                                                    const rattle_q16_t *samples, uint32_t n);
 
 /* Report n_missing lost samples to the estimator (a gap). */
-rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing);
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing);
 
 /* Oil temperature in degC Q15.16; valid = 0 marks it invalid (drag-model pairs then report
  * RATTLE_REPORT_S_OIL). A valid temperature outside -20 .. 120 degC is stored and reported
  * invalid by the drag (RATTLE_ERR_BELOW_MIN / ABOVE_MAX in the report). */
-rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon, rattle_q16_t temp_c_q16, uint8_t valid);
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon,
+                                                       rattle_q16_t temp_c_q16, uint8_t valid);
 
 /* Transmission state (rattle_trans_state_t; values > 3 are stored as INVALID and return
  * RATTLE_ERR_ABOVE_MAX). A change into or out of SHIFTING / INVALID restarts the estimator's
  * settling (rattle_est_reset). */
-rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon, uint8_t trans_state);
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon,
+                                                         uint8_t trans_state);
 
 /* Compute the reports of the first n pairs (n <= n_pairs, else RATTLE_ERR_CAPACITY) into
  * reports[0 .. n-1]. Returns RATTLE_OK if every report is fully valid, RATTLE_ERR_NOT_READY if
  * the estimator is not valid, else the first report's error; reports are always written. */
-rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *reports, uint8_t n);
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_update(rattle_monitor_t *mon,
+                                                      rattle_report_t *reports, uint8_t n);
 
 /* The estimator's current output (for the EstimatorStatus frame). */
-rattle_err_t rattle_monitor_est(const rattle_monitor_t *mon, rattle_est_out_t *out);
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_est(const rattle_monitor_t *mon,
+                                                   rattle_est_out_t *out);
 
 #ifdef __cplusplus
 }

@@ -1,9 +1,9 @@
 /* rattle bus node: the monitor on the bus of can-dbc/rattle.dbc. Frames in, status frames out.
  *
  * One node for every port (the ECU image, rattlemon): frame routing (the input block 0x0C0 ..
- * 0x0CF), E2E and the PinionSpeed 8-bit sequence (rattle/speed_seq.h), input staleness, the
- * status task (monitor update, EstimatorStatus, one RattleStatus per pair, every 100 ms) and the
- * diagnostics task (Diagnostics, every 1 s), report -> message conversion. The contract's wire
+ * 0x0CF), E2E and the PinionSpeed 8-bit sequence (rattle/advanced/speed_seq.h), input staleness,
+ * the status task (monitor update, EstimatorStatus, one RattleStatus per pair, every 100 ms) and
+ * the diagnostics task (Diagnostics, every 1 s), report -> message conversion. The contract's wire
  * rules (saturation -> not available, a non-rattling pair's levels) are the codec's
  * (rattle/codec.h). Every frame of the input block that is not used is counted under exactly one
  * reason; an input not refreshed within its timeout is stale and nothing derived from it is sent
@@ -30,8 +30,8 @@
 #include "rattle/codec.h"
 #include "rattle/error.h"
 #include "rattle/monitor.h"
-#include "rattle/report.h"
-#include "rattle/speed_seq.h"
+#include "rattle/advanced/report.h"
+#include "rattle/advanced/speed_seq.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -128,9 +128,10 @@ void rattle_node_default_config(rattle_node_config_t *cfg);
  * RATTLE_OK, RATTLE_ERR_NULL (node, cfg, mc or cfg->send NULL), RATTLE_ERR_BELOW_MIN / ABOVE_MAX
  * (a period or timeout outside 1 .. 2^30 us), RATTLE_ERR_INCONSISTENT (diagnostics period below
  * the status period) or the monitor's error with *diag naming the field (diag may be NULL). */
-rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *cfg,
-                              const rattle_monitor_config_t *mc, uint8_t n_pairs,
-                              rattle_diag_t *diag);
+RATTLE_CHECKRETURN rattle_err_t rattle_node_init(rattle_node_t *node,
+                                                 const rattle_node_config_t *cfg,
+                                                 const rattle_monitor_config_t *mc, uint8_t n_pairs,
+                                                 rattle_diag_t *diag);
 
 /* One received frame (any id, len 0..8) with its receive time t_us. Never fails: a frame of the
  * input block that is not used is counted in exactly one rej_* counter. Runs no task: call

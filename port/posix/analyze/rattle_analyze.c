@@ -23,7 +23,7 @@
 #include "rmon_app.h"
 #include "rmon_feed.h"
 #include "rmon_out.h"
-#include "rattle/impact.h"
+#include "rattle/advanced/impact.h"
 #include "rmon_replay.h"
 
 #define RAN_VERSION      "0.1.0"

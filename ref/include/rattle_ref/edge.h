@@ -7,7 +7,7 @@
 #include <stdint.h>
 
 #include "rattle/edge.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 
 #ifdef __cplusplus
 extern "C" {

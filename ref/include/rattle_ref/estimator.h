@@ -1,4 +1,4 @@
-/* Double-precision twin of the fixed-point estimator (rattle/estimator.h): the same algorithm
+/* Double-precision twin of the fixed-point estimator (rattle/advanced/estimator.h): the same algorithm
  * (same uint32 phase accumulator, cycle-mean tracker, baseline, engine-cycle window fit, quality,
  * faults) with double arithmetic and direct sums instead of closed forms. Demodulation uses the
  * same 12-bit phase bins as the fixed-point table by default (exact trigonometry on request). Host
@@ -8,7 +8,7 @@
 
 #include <stdint.h>
 
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 
 #ifdef __cplusplus
 extern "C" {

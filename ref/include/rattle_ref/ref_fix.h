@@ -1,4 +1,4 @@
-/* Double-precision reference of rattle/fix.h, host only. The ideal (real-number) value of every
+/* Double-precision reference of rattle/advanced/fix.h, host only. The ideal (real-number) value of every
  * fixed-point function, evaluated with libm, plus exact-rounding conversions between double and
  * the rattle Q formats. Tests and benchmarks compare lib/ against these. */
 #ifndef RATTLE_REF_FIX_H
@@ -6,7 +6,7 @@
 
 #include <stdint.h>
 
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 #ifdef __cplusplus
 extern "C" {

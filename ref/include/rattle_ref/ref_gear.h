@@ -1,12 +1,12 @@
-/* Double-precision reference of rattle/gear.h: gear-pair coefficients in SI. Host only. Also
+/* Double-precision reference of rattle/advanced/gear.h: gear-pair coefficients in SI. Host only. Also
  * rounds the double coefficients to the formats of rattle_gear_coef_t (the reference the
  * fixed-point rattle_gear_coef_init is tested against). rattle-calib's design report is built on
  * these functions. */
 #ifndef RATTLE_REF_GEAR_H
 #define RATTLE_REF_GEAR_H
 
-#include "rattle/gear.h"
-#include "rattle/params.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/params.h"
 #include "rattle_ref/ref_drag.h"
 
 #ifdef __cplusplus

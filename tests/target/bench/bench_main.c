@@ -7,7 +7,7 @@
 #include "bench_mark.h"
 #include "bench_signal.h"
 #include "rattle/codec.h"
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 #include "semihost.h"
 
 #include "ecu_app.h"
@@ -23,6 +23,16 @@ static void phase(unsigned n, const char *name)
     rattle_semihost_puts(" ");
     rattle_semihost_puts(name);
     rattle_semihost_puts("\n");
+}
+
+/* Front-door calls whose result the bench does not branch on: a failure is counted and printed
+ * (the figures of a run with failed calls are not to be trusted). */
+static uint32_t bench_call_errors;
+static void check(rattle_err_t e)
+{
+    if (e != RATTLE_OK) {
+        bench_call_errors++;
+    }
 }
 
 static void figure(const char *name, uint64_t v, const char *unit)
@@ -146,7 +156,7 @@ static int bench_ecu(bench_signal_t *sig)
     for (int i = 0; i < 600; i++) {
         rattle_can_frame_t f;
         if (i % 33 == 0) {
-            (void)rattle_codec_encode_gearbox_state(&gs, gs_counter, &f, NULL);
+            check(rattle_codec_encode_gearbox_state(&gs, gs_counter, &f, NULL));
             gs_counter = (uint8_t)((gs_counter + 1u) & 15u);
             rattle_node_run(&ecu, t_us);
             rattle_node_on_frame(&ecu, &f, t_us);
@@ -155,7 +165,7 @@ static int bench_ecu(bench_signal_t *sig)
         for (int k = 0; k < 3; k++) {
             m.speed[k] = bench_signal_next(sig);
         }
-        (void)rattle_codec_encode_pinion_speed(&m, &f, NULL);
+        check(rattle_codec_encode_pinion_speed(&m, &f, NULL));
         t_us += 3000u;
         if (i == 300) {
             phase(8, "rattle_node_run + _on_frame, 1 PinionSpeed frame (+ 10 Hz task when due)");
@@ -187,17 +197,17 @@ static int bench_monitor(bench_signal_t *sig)
         rattle_semihost_puts("monitor config rejected\n");
         return 1;
     }
-    (void)rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL);
-    (void)rattle_monitor_set_oil(&mon, 70 << 16, 1u);
+    check(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL));
+    check(rattle_monitor_set_oil(&mon, 70 << 16, 1u));
     for (int i = 0; i < 600; i++) {
         const rattle_q16_t x = bench_signal_next(sig);
-        (void)rattle_monitor_push(&mon, &x, 1u);
+        check(rattle_monitor_push(&mon, &x, 1u));
     }
     phase(5, "rattle_monitor_push, 1 sample per call");
     for (int i = 0; i < 1000; i++) {
         const rattle_q16_t x = bench_signal_next(sig);
         rattle_mark_start();
-        (void)rattle_monitor_push(&mon, &x, 1u);
+        check(rattle_monitor_push(&mon, &x, 1u));
         rattle_mark_stop();
     }
     phase(6, "rattle_monitor_update, 1 pair (full update)");
@@ -207,7 +217,7 @@ static int bench_monitor(bench_signal_t *sig)
     for (int i = 0; i < 20; i++) {
         for (int k = 0; k < 100; k++) { /* 100 ms of samples between updates */
             const rattle_q16_t x = bench_signal_next(sig);
-            (void)rattle_monitor_push(&mon, &x, 1u);
+            check(rattle_monitor_push(&mon, &x, 1u));
         }
         rattle_mark_start();
         e = rattle_monitor_update(&mon, reports, 1u);
@@ -219,7 +229,7 @@ static int bench_monitor(bench_signal_t *sig)
     phase(7, "rattle_monitor_update, 8 pairs");
     for (int i = 0; i < 10; i++) {
         rattle_mark_start();
-        (void)rattle_monitor_update(&mon, reports, RATTLE_CALIB_MAX_PAIRS);
+        check(rattle_monitor_update(&mon, reports, RATTLE_CALIB_MAX_PAIRS));
         rattle_mark_stop();
     }
     return bench_ecu(sig);
@@ -228,16 +238,16 @@ static int bench_monitor(bench_signal_t *sig)
 static void bench_codec(void)
 {
     rattle_codec_rx_t rx;
-    (void)rattle_codec_rx_init(&rx);
+    check(rattle_codec_rx_init(&rx));
     phase(4, "rattle_codec_decode, 1 PinionSpeed frame (E2E check + 3 samples)");
     for (unsigned i = 0; i < 50u; i++) {
         const rattle_msg_pinion_speed_t m = {.seq = (uint8_t)i,
                                              .speed = {80 << 16, 81 << 16, 82 << 16}};
         rattle_can_frame_t f;
-        (void)rattle_codec_encode_pinion_speed(&m, &f, NULL);
+        check(rattle_codec_encode_pinion_speed(&m, &f, NULL));
         rattle_codec_msg_t msg;
         rattle_mark_start();
-        (void)rattle_codec_decode(&rx, &f, &msg);
+        check(rattle_codec_decode(&rx, &f, &msg));
         rattle_mark_stop();
     }
 }
@@ -307,5 +317,6 @@ int main(void)
         return 1;
     }
     rattle_mark_phase();
-    return 0;
+    figure("failed front-door calls", bench_call_errors, "");
+    return (bench_call_errors == 0u) ? 0 : 1;
 }

@@ -5,7 +5,7 @@
 
 #include <stdint.h>
 
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 typedef struct bench_signal {
     rattle_angle_t phase; /* excitation phase, full turn = 2^32 */

@@ -1,7 +1,7 @@
 /* Evaluate fixed-point vectors through lib (see fix_eval.h). */
 #include "fix_eval.h"
 
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 /* Two's complement reinterpretation without implementation-defined conversions. */
 static int64_t as_i64(uint64_t u)

@@ -7,7 +7,7 @@
 
 #include <stdint.h>
 
-/* Functions of lib/include/rattle/fix.h under test. */
+/* Functions of lib/include/rattle/advanced/fix.h under test. */
 typedef enum fv_fn {
     FV_SAT32 = 0,       /* a: int64 x */
     FV_RSHIFT_ROUND,    /* a: int64 x, k: sh */

@@ -3,9 +3,9 @@
 
 #include <stddef.h>
 
-#include "rattle/drag.h"
-#include "rattle/gear.h"
-#include "rattle/report.h"
+#include "rattle/advanced/drag.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/report.h"
 
 static const rattle_est_config_t est_cfg = {
     .sample_rate_hz = 1000u,

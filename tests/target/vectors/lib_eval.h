@@ -9,7 +9,7 @@
 
 #include <stdint.h>
 
-#include "rattle/estimator.h"
+#include "rattle/advanced/estimator.h"
 
 typedef enum lv_kind {
     LV_EST_PUSH = 0, /* in: 3 samples (Q15.16, INT32_MIN = missing); out: the estimator output */

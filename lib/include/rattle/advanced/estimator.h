@@ -19,8 +19,8 @@
 #include <stdint.h>
 
 #include "rattle/error.h"
-#include "rattle/fix.h"
-#include "rattle/params.h"
+#include "rattle/advanced/fix.h"
+#include "rattle/advanced/params.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -28,8 +28,8 @@
 #include <stdint.h>
 
 #include "rattle/error.h"
-#include "rattle/fix.h"
-#include "rattle/gear.h"
+#include "rattle/advanced/fix.h"
+#include "rattle/advanced/gear.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -5,18 +5,18 @@
  *   UQ32.32 (rattle_uq32_t): [0, 4.29e9), LSB 2.3e-10 (v_d in m/s, RMS and accelerations in m/s^2);
  *   UQ16.16 (index): [0, 65536), LSB 1.5e-5, saturating with RATTLE_REPORT_S_SATURATED;
  *   Q15.16 (dB, speeds): [-32768, 32768), LSB 1.5e-5;
- *   UQ4.28 (torque, rattle_torque_t of rattle/drag.h): [0, 16) N m, LSB 3.7e-9 N m;
+ *   UQ4.28 (torque, rattle_torque_t of rattle/advanced/drag.h): [0, 16) N m, LSB 3.7e-9 N m;
  *   Q7.24 (log2 values): [-128, 128), LSB 6e-8. */
 #ifndef RATTLE_REPORT_H
 #define RATTLE_REPORT_H
 
 #include <stdint.h>
 
-#include "rattle/drag.h"
+#include "rattle/advanced/drag.h"
 #include "rattle/error.h"
-#include "rattle/fix.h"
-#include "rattle/gear.h"
-#include "rattle/impact.h"
+#include "rattle/advanced/fix.h"
+#include "rattle/advanced/gear.h"
+#include "rattle/advanced/impact.h"
 
 #ifdef __cplusplus
 extern "C" {

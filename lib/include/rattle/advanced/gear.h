@@ -15,8 +15,8 @@
 #include <stdint.h>
 
 #include "rattle/error.h"
-#include "rattle/fix.h"
-#include "rattle/params.h"
+#include "rattle/advanced/fix.h"
+#include "rattle/advanced/params.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -62,7 +62,7 @@ typedef struct rattle_gear_coef {
     uint8_t rms_model;         /* rattle_rms_model_t */
     uint8_t reserved0;         /* 0 */
     uint8_t reserved1;         /* 0 */
-    rattle_drag_params_t drag; /* drag of the wheel (rattle/drag.h) */
+    rattle_drag_params_t drag; /* drag of the wheel (rattle/advanced/drag.h) */
     /* derived */
     rattle_uq32_t omega_n;         /* natural frequency r_bw sqrt(k_g/I_w), rad/s: ~700 .. 4.8e5 */
     rattle_uq32_t omega_d;         /* damped natural frequency omega_n sqrt(1-zeta^2), rad/s */
@@ -81,7 +81,7 @@ typedef struct rattle_gear_coef {
     rattle_log2_t log2_4b;         /* log2(4 b / m), Q7.24 (paper impact model) */
 } rattle_gear_coef_t;
 
-/* Check every field of a gear pair against the ranges of rattle/params.h (and the drag
+/* Check every field of a gear pair against the ranges of rattle/advanced/params.h (and the drag
  * parameters through rattle_drag_check()). Returns RATTLE_OK, RATTLE_ERR_NULL (params NULL) or
  * the first failing field in *diag (diag may be NULL): RATTLE_ERR_BELOW_MIN / ABOVE_MAX;
  * impact_model / rms_model outside their enum give ABOVE_MAX. diag->index is left 0. */

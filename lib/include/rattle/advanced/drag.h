@@ -6,16 +6,16 @@
  * Envelope of the runtime inputs (outside it the functions return an error, outputs are zero):
  *   wheel speed  0 .. 2000 rad/s  (Q15.16)
  *   oil temp   -20 .. 120 degC    (Q15.16)
- * Parameters: rattle_drag_params_t / rattle_oil_params_t in rattle/params.h, ranges checked by
- * rattle_drag_check() / rattle_oil_check(). */
+ * Parameters: rattle_drag_params_t / rattle_oil_params_t in rattle/advanced/params.h, ranges
+ * checked by rattle_drag_check() / rattle_oil_check(). */
 #ifndef RATTLE_DRAG_H
 #define RATTLE_DRAG_H
 
 #include <stdint.h>
 
 #include "rattle/error.h"
-#include "rattle/fix.h"
-#include "rattle/params.h"
+#include "rattle/advanced/fix.h"
+#include "rattle/advanced/params.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -48,8 +48,8 @@ typedef struct rattle_drag_out {
  * RATTLE_ERR_INCONSISTENT (nu100 >= nu40); *diag (may be NULL) names the field. */
 rattle_err_t rattle_oil_check(const rattle_oil_params_t *oil, rattle_diag_t *diag);
 
-/* Check drag parameters against the ranges documented in rattle/params.h. Only the fields the
- * mode uses are checked: t_const in constant mode; f0, dm, t1, density, area, depth, diameter,
+/* Check drag parameters against the ranges documented in rattle/advanced/params.h. Only the fields
+ * the mode uses are checked: t_const in constant mode; f0, dm, t1, density, area, depth, diameter,
  * volume, radius in model mode. Also RATTLE_ERR_INCONSISTENT if depth > diameter (a gear cannot
  * be immersed deeper than its diameter). mode outside the enum: RATTLE_FIELD_DRAG_MODE,
  * RATTLE_ERR_ABOVE_MAX. diag->index is left 0 (the caller sets the pair index). */

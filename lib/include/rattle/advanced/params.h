@@ -9,7 +9,7 @@
 
 #include <stdint.h>
 
-#include "rattle/fix.h"
+#include "rattle/advanced/fix.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -71,7 +71,7 @@ typedef struct rattle_oil_params {
     uint32_t nu100; /* kinematic viscosity at 100 degC, 1e-3 mm^2/s: 1000 .. nu40 - 1 */
 } rattle_oil_params_t;
 
-/* Engine excitation and the speed sensor, for the streaming estimator (rattle/estimator.h;
+/* Engine excitation and the speed sensor, for the streaming estimator (rattle/advanced/estimator.h;
  * rattle_est_check() gives the field and reason of the first violated range). */
 typedef struct rattle_est_config {
     uint16_t sample_rate_hz; /* pinion speed sample rate: 500 .. 5000 Hz */

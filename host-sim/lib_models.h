@@ -28,8 +28,8 @@ bool sim_lib_eval(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cf
 /* Which library path computes the models (printed in the reports). */
 const char *sim_lib_models_source(void);
 
-/* Report pairs of sim_lib_monitor_run: one per impact model, indexed by its value (rattle/advanced/params.h:
- * 0 paper, 1 kinematic, 2 rebound). */
+/* Report pairs of sim_lib_monitor_run: one per impact model, indexed by its value
+ * (rattle/advanced/params.h: 0 paper, 1 kinematic, 2 rebound). */
 #define SIM_LIB_MODELS 3
 
 /* Run the library monitor on a stream of samples (rad/s, NAN = missing) at the plant's sensor

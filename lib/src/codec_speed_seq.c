@@ -1,5 +1,5 @@
-/* PinionSpeed frame sequence tracker (see rattle/advanced/speed_seq.h). 32-bit arithmetic only: every
- * product is bounded by the ambiguity limit (both tolerances together < 256 cycles). */
+/* PinionSpeed frame sequence tracker (see rattle/advanced/speed_seq.h). 32-bit arithmetic only:
+ * every product is bounded by the ambiguity limit (both tolerances together < 256 cycles). */
 #include "rattle/advanced/speed_seq.h"
 
 #include <stddef.h>

@@ -1,5 +1,6 @@
 /* Rebound impact model in fixed point: table lookup of the rebound orbit's corrections and the
- * impact window with the pinion's forced motion superposed (rattle/advanced/impact.h, docs/physics.md). */
+ * impact window with the pinion's forced motion superposed (rattle/advanced/impact.h,
+ * docs/physics.md). */
 #include <stddef.h>
 
 #include "impact_rebound_table.h"

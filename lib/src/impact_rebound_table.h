@@ -11,8 +11,8 @@
  *         press = F / A, the relative acceleration pressing the wheel into the flank at the
  *         dominant impact, Q1.14 (-2 .. 2); side = mean flank sign (+1 coast, -1 drive), Q1.6
  *         (int8, LSB 0.016).
- * Window coefficients c0 .. c4 of W^2 (rattle/advanced/impact.h) at zeta = 0.01 + 0.005 k, k = 0 .. 38,
- * Q3.28 (-8 .. 8, LSB 3.7e-9). */
+ * Window coefficients c0 .. c4 of W^2 (rattle/advanced/impact.h) at zeta = 0.01 + 0.005 k, k = 0 ..
+ * 38, Q3.28 (-8 .. 8, LSB 3.7e-9). */
 #ifndef RATTLE_IMPACT_REBOUND_TABLE_H
 #define RATTLE_IMPACT_REBOUND_TABLE_H
 

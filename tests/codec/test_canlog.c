@@ -1,5 +1,6 @@
-/* port/posix/canlog.c: candump -L lines and compact frames, parse and format, every error; formatted
- * lines are also fed to can-utils' own log2long (when installed) by the canlog_log2long test. */
+/* port/posix/canlog.c: candump -L lines and compact frames, parse and format, every error;
+ * formatted lines are also fed to can-utils' own log2long (when installed) by the canlog_log2long
+ * test. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

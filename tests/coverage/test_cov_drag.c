@@ -1,5 +1,5 @@
-/* Coverage of rattle/advanced/drag.h paths the drag tests do not reach: the stand-alone bearing and churn
- * functions (checked against rattle_drag_torque and the double reference), their argument
+/* Coverage of rattle/advanced/drag.h paths the drag tests do not reach: the stand-alone bearing and
+ * churn functions (checked against rattle_drag_torque and the double reference), their argument
  * errors, zero parameters (not re-checked by contract), the churn underflow to 0, the Walther
  * line beyond its representable range, and NULL handling of the prepared and cached paths. */
 #include <math.h>

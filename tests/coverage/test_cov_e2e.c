@@ -1,6 +1,6 @@
-/* Coverage of rattle/advanced/e2e.h through the public API: configurations whose data_length lies outside
- * the documented 2 .. 8 are refused by protect (RATTLE_ERR_LENGTH, payload untouched) and by
- * check (WRONG_CRC, receiver state kept), and rattle_e2e_p2_usable() for every status. */
+/* Coverage of rattle/advanced/e2e.h through the public API: configurations whose data_length lies
+ * outside the documented 2 .. 8 are refused by protect (RATTLE_ERR_LENGTH, payload untouched) and
+ * by check (WRONG_CRC, receiver state kept), and rattle_e2e_p2_usable() for every status. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

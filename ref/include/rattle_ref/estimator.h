@@ -1,8 +1,8 @@
-/* Double-precision twin of the fixed-point estimator (rattle/advanced/estimator.h): the same algorithm
- * (same uint32 phase accumulator, cycle-mean tracker, baseline, engine-cycle window fit, quality,
- * faults) with double arithmetic and direct sums instead of closed forms. Demodulation uses the
- * same 12-bit phase bins as the fixed-point table by default (exact trigonometry on request). Host
- * only; used as the reference in tests/estimator and the baseline in tests/bench. */
+/* Double-precision twin of the fixed-point estimator (rattle/advanced/estimator.h): the same
+ * algorithm (same uint32 phase accumulator, cycle-mean tracker, baseline, engine-cycle window fit,
+ * quality, faults) with double arithmetic and direct sums instead of closed forms. Demodulation
+ * uses the same 12-bit phase bins as the fixed-point table by default (exact trigonometry on
+ * request). Host only; used as the reference in tests/estimator and the baseline in tests/bench. */
 #ifndef RATTLE_REF_ESTIMATOR_H
 #define RATTLE_REF_ESTIMATOR_H
 

@@ -1,7 +1,7 @@
-/* Double-precision reference of rattle/advanced/drag.h: Palmgren bearing torque, churning torque and the
- * Walther / ASTM D341 oil viscosity, in plain SI. Host only. The formulas are evaluated in their
- * textbook form (Re, Fr and C_m computed explicitly) so that the fixed-point power-law form of
- * lib/src/drag_*.c is checked against an independent evaluation of the same model. */
+/* Double-precision reference of rattle/advanced/drag.h: Palmgren bearing torque, churning torque
+ * and the Walther / ASTM D341 oil viscosity, in plain SI. Host only. The formulas are evaluated in
+ * their textbook form (Re, Fr and C_m computed explicitly) so that the fixed-point power-law form
+ * of lib/src/drag_*.c is checked against an independent evaluation of the same model. */
 #ifndef RATTLE_REF_DRAG_H
 #define RATTLE_REF_DRAG_H
 

@@ -1,6 +1,6 @@
-/* Double-precision reference of rattle/advanced/fix.h, host only. The ideal (real-number) value of every
- * fixed-point function, evaluated with libm, plus exact-rounding conversions between double and
- * the rattle Q formats. Tests and benchmarks compare lib/ against these. */
+/* Double-precision reference of rattle/advanced/fix.h, host only. The ideal (real-number) value of
+ * every fixed-point function, evaluated with libm, plus exact-rounding conversions between double
+ * and the rattle Q formats. Tests and benchmarks compare lib/ against these. */
 #ifndef RATTLE_REF_FIX_H
 #define RATTLE_REF_FIX_H
 

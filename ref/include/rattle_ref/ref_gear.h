@@ -1,5 +1,5 @@
-/* Double-precision reference of rattle/advanced/gear.h: gear-pair coefficients in SI. Host only. Also
- * rounds the double coefficients to the formats of rattle_gear_coef_t (the reference the
+/* Double-precision reference of rattle/advanced/gear.h: gear-pair coefficients in SI. Host only.
+ * Also rounds the double coefficients to the formats of rattle_gear_coef_t (the reference the
  * fixed-point rattle_gear_coef_init is tested against). rattle-calib's design report is built on
  * these functions. */
 #ifndef RATTLE_REF_GEAR_H

@@ -1,6 +1,6 @@
-/* Double-precision reference of rattle/advanced/impact.h: the same dimensionless free-flight algorithm
- * (regimes, brackets, closed-form cycle count) in double with a tolerance of 1e-14, plus a
- * brute-force scan used by tests to validate the algorithm itself. Host only. */
+/* Double-precision reference of rattle/advanced/impact.h: the same dimensionless free-flight
+ * algorithm (regimes, brackets, closed-form cycle count) in double with a tolerance of 1e-14, plus
+ * a brute-force scan used by tests to validate the algorithm itself. Host only. */
 #ifndef RATTLE_REF_IMPACT_H
 #define RATTLE_REF_IMPACT_H
 

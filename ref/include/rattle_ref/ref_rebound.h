@@ -58,7 +58,8 @@ double rattle_ref_window_factor(double zeta, double q, double w);
 #define RATTLE_REF_REBOUND_PERIODS 60
 
 /* Full double model in SI: V (m/s), Omega (rad/s), a_w (m/s^2), b (m), zeta, omega_n (rad/s).
- * v_d in m/s, rms in m/s^2 (0 without rattle), klass the kinematic class (rattle/advanced/impact.h). */
+ * v_d in m/s, rms in m/s^2 (0 without rattle), klass the kinematic class
+ * (rattle/advanced/impact.h). */
 typedef struct rattle_ref_rebound {
     int rattle;
     int klass;

@@ -1,4 +1,5 @@
-/* Double-precision reference of rattle/advanced/report.h: one full per-pair update in SI. Host only. */
+/* Double-precision reference of rattle/advanced/report.h: one full per-pair update in SI. Host
+ * only. */
 #ifndef RATTLE_REF_REPORT_H
 #define RATTLE_REF_REPORT_H
 

@@ -54,7 +54,8 @@ for n in "${names[@]}"; do
     bench)
       build release && write bench ctest_body release ;;
     target)
-      build cortex-m4 && write target cmake --build --preset cortex-m4 --target report ;;
+      build cortex-m4 &&
+        write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;
     coverage)
       write coverage sh -c 'scripts/check-coverage.sh | tail -4' ;;
     *)

@@ -310,6 +310,66 @@ static void test_contract_pairs(void)
           "saturated index not available, RMS valid (valid 0x%x)", x->valid);
 }
 
+/* The API's remaining contracts: NULL arguments, the calibration path, IDs beyond 11 bits in the
+ * input block's low bits, and a clock jump of more than 1000 status periods (bounded work). */
+static void test_api_edges(void)
+{
+    rattle_node_default_config(NULL); /* no effect, no crash */
+    rattle_node_t n;
+    rattle_node_config_t cfg;
+    rattle_node_default_config(&cfg);
+    cfg.send = capture;
+    cfg.send_ctx = &sink;
+    CHECK(rattle_node_init(NULL, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_NULL, "node NULL");
+    CHECK(rattle_node_init(&n, NULL, &g_mc, 1u, NULL) == RATTLE_ERR_NULL, "cfg NULL");
+    CHECK(rattle_node_init(&n, &cfg, NULL, 1u, NULL) == RATTLE_ERR_NULL, "monitor config NULL");
+    cfg.speed_timeout_us = 0u;
+    CHECK(rattle_node_init(&n, &cfg, &g_mc, 1u, NULL) == RATTLE_ERR_BELOW_MIN, "timeout 0");
+
+    /* the ECU's path: the monitor from the sealed calibration image */
+    rattle_calib_t calib;
+    rattle_diag_t d;
+    CHECK(rattle_conf_to_calib(NULL, &calib, &d) == RATTLE_ERR_NULL, "conf NULL");
+    CHECK(rattle_conf_to_calib(&g_conf, NULL, &d) == RATTLE_ERR_NULL, "image NULL");
+    rattle_conf_gearbox_t bad = g_conf;
+    bad.n_pairs = 0u;
+    CHECK(rattle_conf_to_calib(&bad, &calib, &d) == RATTLE_ERR_CAPACITY, "0 pairs");
+    bad.n_pairs = RATTLE_CALIB_MAX_PAIRS + 1u;
+    CHECK(rattle_conf_to_calib(&bad, &calib, &d) == RATTLE_ERR_CAPACITY, "9 pairs");
+    CHECK(rattle_conf_to_calib(&g_conf, &calib, &d) == RATTLE_OK, "calibration image");
+    rattle_monitor_config_t mc;
+    memset(&mc, 0, sizeof(mc));
+    mc.calib = &calib;
+    memset(&sink, 0, sizeof(sink));
+    cfg.speed_timeout_us = RATTLE_NODE_SPEED_TIMEOUT_US;
+    if (rattle_node_init(&node, &cfg, &mc, (uint8_t)g_conf.n_pairs, &d) != RATTLE_OK) {
+        CHECK(false, "init from the calibration image");
+        return;
+    }
+
+    /* an ID of the input block's low 11 bits but wider than 11 bits is not an input */
+    src_t src = {.delta = 12.57};
+    rattle_can_frame_t f;
+    speed_frame(&src, &f);
+    f.id = 0x10C0u;
+    const rattle_node_counters_t before = node.c;
+    rattle_node_on_frame(&node, &f, 1000u);
+    CHECK(node.c.rx_used == before.rx_used, "a 29-bit ID used");
+    CHECK(landed(&node.c) + node.c.rx_foreign == landed(&before) + before.rx_foreign + 1u,
+          "a 29-bit ID in no counter");
+
+    /* a clock jump of 200 s: at most 1000 status runs, then the schedule restarts from now */
+    uint32_t t = 2000u;
+    speed_frame(&src, &f);
+    rattle_node_on_frame(&node, &f, t);
+    const uint32_t runs = node.c.status_runs;
+    t += 200000000u;
+    rattle_node_run(&node, t);
+    CHECK(node.c.status_runs - runs == 1000u, "clock jump: %u status runs",
+          (unsigned)(node.c.status_runs - runs));
+    CHECK(node.next_status == t + RATTLE_NODE_STATUS_PERIOD_US, "schedule restarts from now");
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 3) {
@@ -323,6 +383,7 @@ int main(int argc, char **argv)
     test_routing();
     test_stale_and_send();
     test_schedule_wrap();
+    test_api_edges();
     if (load(argv[2]) != 0) {
         return 2;
     }

@@ -534,10 +534,12 @@ static rattle_err_t conf_finish(conf_parse_t *cp)
         }
         /* Drag and inertia together: a constant drag that decelerates the free wheel faster
          * than the largest pinion acceleration at idle (order * idle_speed^2, the fluctuation
-         * as large as the mean speed) can never let it rattle: a unit slip (N mm, g m^2). */
+         * as large as the mean speed) can never let it rattle: a unit slip (N mm, g m^2). An
+         * engine outside its own range (cylinders 0: no order) is left to its own message. */
         const double a_drag = p->drag_torque / p->inertia_w;
         const double a_max = order * g->idle_speed * g->idle_speed;
-        if (p->drag_mode == (int)RATTLE_DRAG_CONSTANT && p->inertia_w > 0.0 && a_drag > a_max) {
+        if (p->drag_mode == (int)RATTLE_DRAG_CONSTANT && p->inertia_w > 0.0 && a_max > 0.0 &&
+            a_drag > a_max) {
             conf_fail(cp, RATTLE_ERR_INCONSISTENT, p->line[RATTLE_CONF_K_DRAG_TORQUE],
                       "[pair %s] drag_torque %g N m / inertia_w %g kg m^2 = %.4g rad/s^2 exceeds "
                       "the largest pinion acceleration at idle (%.4g rad/s^2): implausible "

@@ -205,6 +205,8 @@ static void test_real_values(void **state)
                {"0x", "hexadecimal is not accepted: write a decimal number"},
                {"0x3E8", "hexadecimal is not accepted: write a decimal number"},
                {"0x1.8p-5", "hexadecimal is not accepted: write a decimal number"},
+               {"+0x10", "hexadecimal is not accepted: write a decimal number"},
+               {"-0X3E8", "hexadecimal is not accepted: write a decimal number"},
                {"inf", "not a decimal number"},
                {"nan", "not a decimal number"},
                {"1e", "exponent without digits"},
@@ -397,6 +399,23 @@ static void test_cross_field_and_bytes(void **state)
     /* high bytes are escaped in the message */
     assert_int_equal(load_text(GEARBOX "[caf\xc3\xa9]\n", err, sizeof(err)), RATTLE_ERR_PARSE);
     assert_non_null(strstr(err, "[caf\\xC3\\xA9]: unknown section"));
+}
+
+/* The cross-field checks judge only values inside their own ranges; a value outside is left to
+ * the conversion, whose message names that one key: the load itself succeeds. */
+static void test_cross_field_left_to_conversion(void **state)
+{
+    (void)state;
+    load_ok(GEARBOX "[engine]\ncylinders = 4\nstrokes = 3\n" OIL_WITH("")
+                SENSOR PAIR_WITH(RADII CONST_DRAG));
+    load_ok(GEARBOX "[engine]\ncylinders = 0\nstrokes = 4\n" OIL_WITH("")
+                SENSOR PAIR_WITH(RADII CONST_DRAG));
+    load_ok(GEARBOX ENGINE_WITH("") OIL_WITH(
+        "") "[sensor]\nsample_rate = 100\nspeed_min = 10\nspeed_max = 400\nspeed_step_max = 20\n"
+            "avg_periods = 8\nsettle_periods = 4\n" PAIR_WITH(RADII CONST_DRAG));
+    load_ok(GEARBOX ENGINE_WITH("") OIL_WITH(
+        "") "[sensor]\nsample_rate = 1000\nspeed_min = 400\nspeed_max = 10\nspeed_step_max = 20\n"
+            "avg_periods = 8\nsettle_periods = 4\n" PAIR_WITH(RADII CONST_DRAG));
 }
 
 static void test_inih_failure(void **state)
@@ -980,6 +999,7 @@ int main(void)
         cmocka_unit_test(test_inih_failure),
         cmocka_unit_test(test_engine_oil_ranges),
         cmocka_unit_test(test_cross_field_and_bytes),
+        cmocka_unit_test(test_cross_field_left_to_conversion),
         cmocka_unit_test(test_geometry),
         cmocka_unit_test(test_drag_and_inertia_keys),
         cmocka_unit_test(test_params_conversion),

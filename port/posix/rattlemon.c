@@ -404,10 +404,11 @@ static void print_status(daemon_t *d, const rmon_status_t *st_in)
     check_outputs_written(d);
 }
 
-/* ENETDOWN on a read: the kernel reports it once per NETDEV_DOWN of the bound interface (the
- * socket error is cleared by the read), also when the interface is being removed (it is closed
- * first, then unregistered). A send while down fails with ENETDOWN every time: that is not an
- * event (tx_errors only). Classified at the next cycle, so a removal counts only as link_gone. */
+/* ENETDOWN: the kernel reports it once per NETDEV_DOWN of the bound interface as the socket's
+ * error, to whichever call comes first, a read or a send (the call clears it), also when the
+ * interface is being removed (it is closed first, then unregistered); a send while down then
+ * fails with ENETDOWN every time. One down is one event: classified at the next cycle (so a
+ * removal counts only as link_gone), and not counted again until the link was seen up. */
 static void note_down(daemon_t *d)
 {
     d->down_pending = true;
@@ -419,6 +420,9 @@ static void classify_down(daemon_t *d)
         return;
     }
     d->down_pending = false;
+    if (d->link_down) {
+        return; /* the same down, reported again */
+    }
     if (d->gone || if_nametoindex(d->o.iface) != (unsigned)d->sock.ifindex) {
         return; /* a removal (the name is gone, or names a new interface): ENODEV follows */
     }
@@ -459,7 +463,10 @@ static void tx_flush(daemon_t *d)
             d->app->c.tx_frames++;
             write_frame_log(d, f, real_ns());
         } else {
-            d->app->c.tx_errors++; /* ENETDOWN here repeats for every frame: not a link event */
+            d->app->c.tx_errors++; /* every frame that could not be sent */
+            if (rc == -ENETDOWN) {
+                note_down(d); /* the down may surface here first (one event: classify_down) */
+            }
         }
         d->txq.head = (d->txq.head + 1u) % TXQ_LEN;
         d->txq.n--;

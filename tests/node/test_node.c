@@ -70,7 +70,8 @@ static int load(const char *path)
 static rattle_node_t node;
 static sink_t sink;
 
-static void start(uint32_t speed_timeout_us)
+/* The node on the capture sink, its monitor from mc; false (and a failure) if init refuses. */
+static bool start_from(const rattle_monitor_config_t *mc, uint32_t speed_timeout_us)
 {
     rattle_node_config_t cfg;
     rattle_node_default_config(&cfg);
@@ -79,7 +80,14 @@ static void start(uint32_t speed_timeout_us)
     cfg.speed_timeout_us = speed_timeout_us;
     memset(&sink, 0, sizeof(sink));
     rattle_diag_t d;
-    CHECK(rattle_node_init(&node, &cfg, &g_mc, (uint8_t)g_conf.n_pairs, &d) == RATTLE_OK, "init");
+    const bool ok = rattle_node_init(&node, &cfg, mc, (uint8_t)g_conf.n_pairs, &d) == RATTLE_OK;
+    CHECK(ok, "init");
+    return ok;
+}
+
+static void start(uint32_t speed_timeout_us)
+{
+    (void)start_from(&g_mc, speed_timeout_us);
 }
 
 typedef struct src {
@@ -340,10 +348,7 @@ static void test_api_edges(void)
     rattle_monitor_config_t mc;
     memset(&mc, 0, sizeof(mc));
     mc.calib = &calib;
-    memset(&sink, 0, sizeof(sink));
-    cfg.speed_timeout_us = RATTLE_NODE_SPEED_TIMEOUT_US;
-    if (rattle_node_init(&node, &cfg, &mc, (uint8_t)g_conf.n_pairs, &d) != RATTLE_OK) {
-        CHECK(false, "init from the calibration image");
+    if (!start_from(&mc, RATTLE_NODE_SPEED_TIMEOUT_US)) {
         return;
     }
 

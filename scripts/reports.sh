@@ -57,7 +57,7 @@ for n in "${names[@]}"; do
       build cortex-m4 &&
         write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;
     coverage)
-      write coverage sh -c 'scripts/check-coverage.sh | tail -4' ;;
+      write coverage bash -o pipefail -c 'scripts/check-coverage.sh 2>&1 | grep -E "^(lines|functions|branches):"' ;;
     *)
       echo "reports: unknown report '$n' (known: ${all[*]})" >&2; rc=2 ;;
   esac

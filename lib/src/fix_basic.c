@@ -140,9 +140,8 @@ static bool udiv_round(uint64_t n, uint64_t d, unsigned frac, uint64_t limit, ui
 rattle_err_t rattle_div_q(int64_t num, int64_t den, unsigned frac, int32_t *out)
 {
     rattle_err_t err = RATTLE_OK;
-    if (out == NULL) {
-        err = RATTLE_ERR_NULL;
-    } else if (den == 0) {
+    RATTLE_ASSERT(out != NULL);
+    if (den == 0) {
         *out = 0;
         err = RATTLE_ERR_DIV0;
     } else if (frac > 62u) {
@@ -166,9 +165,8 @@ rattle_err_t rattle_div_q(int64_t num, int64_t den, unsigned frac, int32_t *out)
 rattle_err_t rattle_udiv_q64(uint64_t num, uint64_t den, unsigned frac, uint64_t *out)
 {
     rattle_err_t err = RATTLE_OK;
-    if (out == NULL) {
-        err = RATTLE_ERR_NULL;
-    } else if (den == 0u) {
+    RATTLE_ASSERT(out != NULL);
+    if (den == 0u) {
         *out = 0u;
         err = RATTLE_ERR_DIV0;
     } else if (frac > 63u) {

@@ -25,9 +25,8 @@ static unsigned msb64(uint64_t x)
 rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
 {
     rattle_err_t err = RATTLE_OK;
-    if (out == NULL) {
-        err = RATTLE_ERR_NULL;
-    } else if (frac > 63u) {
+    RATTLE_ASSERT(out != NULL);
+    if (frac > 63u) {
         *out = INT32_MIN;
         err = RATTLE_ERR_ABOVE_MAX;
     } else if (x == 0u) {
@@ -85,9 +84,8 @@ static uint32_t exp2_frac_q31(uint32_t g)
 rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out)
 {
     rattle_err_t err = RATTLE_OK;
-    if (out == NULL) {
-        err = RATTLE_ERR_NULL;
-    } else if (frac > 63u) {
+    RATTLE_ASSERT(out != NULL);
+    if (frac > 63u) {
         *out = 0u;
         err = RATTLE_ERR_ABOVE_MAX;
     } else {
@@ -118,9 +116,8 @@ rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out)
 rattle_err_t rattle_exp_neg_q16(rattle_q16_t x, rattle_q30_t *out)
 {
     rattle_err_t err = RATTLE_OK;
-    if (out == NULL) {
-        err = RATTLE_ERR_NULL;
-    } else if (x > 0) {
+    RATTLE_ASSERT(out != NULL);
+    if (x > 0) {
         *out = RATTLE_Q30_ONE;
         err = RATTLE_ERR_DOMAIN;
     } else if (x <= -(22 * RATTLE_Q16_ONE)) {

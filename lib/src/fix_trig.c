@@ -101,9 +101,8 @@ void rattle_sincos_fast_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t 
 rattle_err_t rattle_asin_q30(rattle_q30_t x, int32_t *phase)
 {
     rattle_err_t err = RATTLE_OK;
-    if (phase == NULL) {
-        err = RATTLE_ERR_NULL;
-    } else if ((x > RATTLE_Q30_ONE) || (x < -RATTLE_Q30_ONE)) {
+    RATTLE_ASSERT(phase != NULL);
+    if ((x > RATTLE_Q30_ONE) || (x < -RATTLE_Q30_ONE)) {
         *phase = (x > 0) ? QUARTER_TURN : -QUARTER_TURN;
         err = RATTLE_ERR_DOMAIN;
     } else {

@@ -9,6 +9,11 @@
 
 #include "rattle/advanced/fix.h"
 
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 typedef __int128 i128;
 typedef unsigned __int128 u128;
 
@@ -164,7 +169,6 @@ static void test_div_q_errors(void **state)
     q = 77;
     assert_int_equal(rattle_div_q(1, 3, 63u, &q), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(q, 0);
-    assert_int_equal(rattle_div_q(1, 3, 16u, NULL), RATTLE_ERR_NULL);
     assert_int_equal(rattle_div_q(1, 1, 31u, &q), RATTLE_ERR_OVERFLOW); /* 2^31 */
     assert_int_equal(q, INT32_MAX);
     assert_int_equal(rattle_div_q(-1, 1, 31u, &q), RATTLE_OK); /* -2^31 fits */
@@ -229,7 +233,6 @@ static void test_udiv_q64(void **state)
     assert_int_equal(rattle_udiv_q64(1u, 0u, 0u, &q), RATTLE_ERR_DIV0);
     assert_true(q == 0u);
     assert_int_equal(rattle_udiv_q64(1u, 1u, 64u, &q), RATTLE_ERR_ABOVE_MAX);
-    assert_int_equal(rattle_udiv_q64(1u, 1u, 0u, NULL), RATTLE_ERR_NULL);
     assert_int_equal(rattle_udiv_q64(UINT64_MAX, 1u, 0u, &q), RATTLE_OK);
     assert_true(q == UINT64_MAX);
     assert_int_equal(rattle_udiv_q64(UINT64_MAX, 1u, 1u, &q), RATTLE_ERR_OVERFLOW);
@@ -316,7 +319,6 @@ static void test_log2(void **state)
     l = 5;
     assert_int_equal(rattle_log2_uq(1u, 64u, &l), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(l, INT32_MIN);
-    assert_int_equal(rattle_log2_uq(1u, 0u, NULL), RATTLE_ERR_NULL);
     /* exact on every power of two, for every frac */
     for (unsigned k = 0u; k < 64u; k++) {
         for (unsigned f = 0u; f < 64u; f++) {
@@ -345,7 +347,6 @@ static void test_exp2(void **state)
     uint64_t o = 3u;
     assert_int_equal(rattle_exp2_uq(0, 64u, &o), RATTLE_ERR_ABOVE_MAX);
     assert_true(o == 0u);
-    assert_int_equal(rattle_exp2_uq(0, 0u, NULL), RATTLE_ERR_NULL);
     /* integers are exact */
     for (int n = -63; n < 64; n++) {
         for (unsigned f = 0u; f < 64u; f++) {
@@ -382,7 +383,6 @@ static void test_exp_neg(void **state)
     assert_int_equal(rattle_exp_neg_q16(1, &o), RATTLE_ERR_DOMAIN);
     assert_int_equal(o, RATTLE_Q30_ONE);
     assert_int_equal(rattle_exp_neg_q16(RATTLE_Q16_MAX, &o), RATTLE_ERR_DOMAIN);
-    assert_int_equal(rattle_exp_neg_q16(0, NULL), RATTLE_ERR_NULL);
     assert_int_equal(rattle_exp_neg_q16(0, &o), RATTLE_OK);
     assert_int_equal(o, RATTLE_Q30_ONE);
     assert_int_equal(rattle_exp_neg_q16(RATTLE_Q16_MIN, &o), RATTLE_OK);
@@ -448,7 +448,6 @@ static void test_asin(void **state)
 {
     (void)state;
     int32_t p = 5;
-    assert_int_equal(rattle_asin_q30(0, NULL), RATTLE_ERR_NULL);
     assert_int_equal(rattle_asin_q30(RATTLE_Q30_ONE + 1, &p), RATTLE_ERR_DOMAIN);
     assert_int_equal(p, 0x40000000);
     assert_int_equal(rattle_asin_q30(INT32_MIN, &p), RATTLE_ERR_DOMAIN);
@@ -474,6 +473,69 @@ static void test_asin(void **state)
     }
 }
 
+/* A broken contract (a NULL output pointer) must stop the program at RATTLE_ASSERT, not return.
+ * Each call runs in a child; its SIGILL / SIGTRAP handler exits with 42 through exit() so that a
+ * coverage build still writes the child's counters. The parent checks that status. */
+#define TRAPPED 42
+static void on_trap(int sig)
+{
+    (void)sig;
+    exit(TRAPPED); /* NOLINT: the child ends here; exit() flushes the coverage counters */
+}
+
+static void expect_trap(void (*call)(void), const char *what)
+{
+    const pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        (void)signal(SIGILL, on_trap);
+        (void)signal(SIGTRAP, on_trap);
+        call();
+        _exit(0); /* returned: the contract was not enforced */
+    }
+    int st = 0;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    if (!WIFEXITED(st) || (WEXITSTATUS(st) != TRAPPED)) {
+        fail_msg("%s with a NULL output did not stop at RATTLE_ASSERT (status 0x%x)", what, st);
+    }
+}
+
+static void null_div_q(void)
+{
+    (void)rattle_div_q(1, 3, 16u, NULL);
+}
+static void null_udiv_q64(void)
+{
+    (void)rattle_udiv_q64(1u, 1u, 0u, NULL);
+}
+static void null_log2(void)
+{
+    (void)rattle_log2_uq(1u, 0u, NULL);
+}
+static void null_exp2(void)
+{
+    (void)rattle_exp2_uq(0, 0u, NULL);
+}
+static void null_exp_neg(void)
+{
+    (void)rattle_exp_neg_q16(0, NULL);
+}
+static void null_asin(void)
+{
+    (void)rattle_asin_q30(0, NULL);
+}
+
+static void test_null_outputs_trap(void **state)
+{
+    (void)state;
+    expect_trap(null_div_q, "rattle_div_q");
+    expect_trap(null_udiv_q64, "rattle_udiv_q64");
+    expect_trap(null_log2, "rattle_log2_uq");
+    expect_trap(null_exp2, "rattle_exp2_uq");
+    expect_trap(null_exp_neg, "rattle_exp_neg_q16");
+    expect_trap(null_asin, "rattle_asin_q30");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -484,7 +546,7 @@ int main(void)
         cmocka_unit_test(test_isqrt),        cmocka_unit_test(test_sqrt_uq),
         cmocka_unit_test(test_log2),         cmocka_unit_test(test_exp2),
         cmocka_unit_test(test_exp_neg),      cmocka_unit_test(test_sincos),
-        cmocka_unit_test(test_asin),
+        cmocka_unit_test(test_asin),         cmocka_unit_test(test_null_outputs_trap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

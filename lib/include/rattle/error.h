@@ -16,6 +16,34 @@ extern "C" {
 #define RATTLE_CHECKRETURN
 #endif
 
+/* A broken contract that no correct caller can reach (littlefs's LFS_ASSERT): used by the
+ * arithmetic building blocks of rattle/advanced/fix.h for their output pointers, where a NULL
+ * check and its error code would only be noise on every internal call. Functions that take the
+ * caller's state or configuration return RATTLE_ERR_NULL instead. Default: stop at once
+ * (__builtin_trap, an undefined-instruction fault on the Cortex-M, SIGILL on a host). Define
+ * RATTLE_ASSERT(c) when compiling lib to route it to the image's fault handler, or
+ * RATTLE_NO_ASSERT to compile the checks out. */
+#ifndef RATTLE_ASSERT
+#if defined(RATTLE_NO_ASSERT)
+#define RATTLE_ASSERT(c) ((void)0)
+#elif defined(__GNUC__) || defined(__clang__)
+#define RATTLE_ASSERT(c)                                                                           \
+    do {                                                                                           \
+        if (!(c)) {                                                                                \
+            __builtin_trap();                                                                      \
+        }                                                                                          \
+    } while (0)
+#else
+#define RATTLE_ASSERT(c)                                                                           \
+    do {                                                                                           \
+        if (!(c)) {                                                                                \
+            for (;;) {                                                                             \
+            }                                                                                      \
+        }                                                                                          \
+    } while (0)
+#endif
+#endif
+
 /* Every fallible rattle_ function returns one of these. 0 is success; errors are negative. */
 typedef enum rattle_err {
     RATTLE_OK = 0,                /* success */

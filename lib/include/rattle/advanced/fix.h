@@ -69,7 +69,7 @@ rattle_q30_t rattle_q30_mul(rattle_q30_t a, rattle_q30_t b);
 
 /* Division: *out = round(num / den * 2^frac) (ties away from zero), frac 0..62, saturated to
  * int32. Returns RATTLE_ERR_DIV0 if den == 0 (*out = 0), RATTLE_ERR_ABOVE_MAX if frac > 62
- * (*out = 0), RATTLE_ERR_OVERFLOW if saturated, RATTLE_ERR_NULL if out is NULL, else OK.
+ * (*out = 0), RATTLE_ERR_OVERFLOW if saturated, else OK. out != NULL (RATTLE_ASSERT).
  * Error <= 0.5 LSB when not saturated. Cost: one 64-bit division (__aeabi_uldivmod on
  * Cortex-M4), plus up to 63 shift-subtract steps when |num % den| >= 2^(64 - frac): keep it
  * off per-sample paths. */
@@ -77,7 +77,7 @@ rattle_err_t rattle_div_q(int64_t num, int64_t den, unsigned frac, int32_t *out)
 
 /* Unsigned 64-bit division with rounding: round(num * 2^frac / den) (ties up), frac 0..63,
  * saturated to UINT64_MAX. Returns RATTLE_ERR_DIV0 / RATTLE_ERR_ABOVE_MAX (frac > 63) /
- * RATTLE_ERR_OVERFLOW / RATTLE_ERR_NULL / OK as rattle_div_q. Same cost as rattle_div_q. */
+ * RATTLE_ERR_OVERFLOW / OK as rattle_div_q, out != NULL. Same cost as rattle_div_q. */
 rattle_err_t rattle_udiv_q64(uint64_t num, uint64_t den, unsigned frac, uint64_t *out);
 
 /* floor(sqrt(x)) for any 64-bit x; exact. Bounded loop (32 iterations). */
@@ -91,19 +91,19 @@ uint32_t rattle_sqrt_uq(uint32_t x, unsigned frac);
 
 /* log2 of x * 2^-frac for x > 0 (x any uint64, frac 0..63), in Q7.24 (result in [-63, 64)).
  * Error <= 4 LSB (2.4e-7). Returns RATTLE_ERR_DOMAIN for x == 0 and RATTLE_ERR_ABOVE_MAX for
- * frac > 63 (*out = INT32_MIN for both), RATTLE_ERR_NULL if out is NULL. Exact (0 error) for
+ * frac > 63 (*out = INT32_MIN for both); out != NULL (RATTLE_ASSERT). Exact (0 error) for
  * powers of two. */
 rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out);
 
 /* 2^y as an unsigned value with `frac` fractional bits (frac 0..63), y in Q7.24.
  * Relative error <= 2.4e-7 (plus 0.5 LSB of the output). Saturates to UINT64_MAX with
  * RATTLE_ERR_OVERFLOW when the result does not fit; results below 0.5 LSB give 0 and OK.
- * frac > 63 returns RATTLE_ERR_ABOVE_MAX (*out = 0); NULL out returns RATTLE_ERR_NULL. */
+ * frac > 63 returns RATTLE_ERR_ABOVE_MAX (*out = 0); out != NULL (RATTLE_ASSERT). */
 rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out);
 
 /* e^x for x <= 0 in Q15.16 (x > 0 is clamped to 0: *out = RATTLE_Q30_ONE and RATTLE_ERR_DOMAIN),
  * result in Q1.30 (e^0 = RATTLE_Q30_ONE, exact). Absolute error <= 4 LSB of Q1.30. x <= -22
- * gives 0 (e^-22 < 0.5 LSB). NULL out returns RATTLE_ERR_NULL. */
+ * gives 0 (e^-22 < 0.5 LSB). out != NULL (RATTLE_ASSERT). */
 rattle_err_t rattle_exp_neg_q16(rattle_q16_t x, rattle_q30_t *out);
 
 /* sin and cos of a phase (full turn = 2^32), in Q0.31, saturated to [-RATTLE_Q31_MAX, MAX].
@@ -119,7 +119,7 @@ void rattle_sincos_fast_q31(rattle_angle_t phase, rattle_q31_t *s, rattle_q31_t 
 
 /* asin(x) for x in Q1.30 within [-1, 1], as a phase (full turn = 2^32) in [-1/4, 1/4] turn,
  * two's complement. |x| > 1 returns RATTLE_ERR_DOMAIN with the result clamped to +-1/4 turn;
- * NULL phase returns RATTLE_ERR_NULL. Absolute error <= 2^-22 turn (1.5e-6 rad) over the
+ * phase != NULL (RATTLE_ASSERT). Absolute error <= 2^-22 turn (1.5e-6 rad) over the
  * whole domain [-1, 1] (sqrt(1 - x^2) is exact-rounded, then 31 CORDIC steps). */
 rattle_err_t rattle_asin_q30(rattle_q30_t x, int32_t *phase);
 

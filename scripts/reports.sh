@@ -3,13 +3,18 @@
 # docs/reports/NAME.txt (the docs link these files instead of copying numbers into prose).
 #   scripts/reports.sh            every report
 #   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench target coverage
+#                                 bus daemon calib drag target-tests valgrind static fuzz e2e soak
+# Run times on the shared 2-core machine, builds aside: bus, daemon, calib, drag, target-tests and
+# valgrind well under a minute each; static a few minutes; fuzz 5 min (60 s per target, the CI's
+# FUZZ_SECONDS) plus its clang build; e2e and soak each boot the CAN VM (tests/vm/canvm.sh), the
+# only place their figures exist: e2e about 2 min, soak about 2 min.
 # Each file starts with the command, the date, the commit and the machine it ran on. Builds the
 # presets it needs. Exits non-zero when a command fails (its output is still written, marked).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=docs/reports
 mkdir -p "$out"
-all=(accuracy estimator fidelity bench target coverage)
+all=(accuracy estimator fidelity bench target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
 [ $# -gt 0 ] && names=("$@") || names=("${all[@]}")
 rc=0
 
@@ -17,13 +22,47 @@ build() { # preset
   cmake --preset "$1" >/dev/null && cmake --build --preset "$1" >/dev/null
 }
 
-# ctest output of the tests of one label or regex, without ctest's own framing lines.
+# ctest output of the tests of one label or regex, without ctest's own framing lines, cmocka's
+# per-test bookkeeping (its FAILED lines stay) and the work tree's path.
 ctest_body() { # preset args...
   local p=$1; shift
   ctest --preset "$p" "$@" -V 2>&1 |
-    sed -n 's/^[0-9]*: //p' | grep -v '^Test command:\|^Working Directory:\|^Environment variables:\|^Test timeout computed\|^ [A-Z_]*='
+    sed -n 's/^[0-9]*: //p' | grep -v '^Test command:\|^Working Directory:\|^Environment variables:\|^Test timeout computed\|^ [A-Z_]*=' |
+    grep -v '^\[ *\(RUN\|OK\|PASSED\) *\]\|^\[=*\]' | sed "s|$PWD/||g"
   return "${PIPESTATUS[0]}"
 }
+
+# rattlemon over a rattle-sim recording of the Table 1 scenario: the exit summary (stderr) and
+# the last status and summary lines of --json (docs/daemon.md).
+daemon_report() {
+  local d b=build/host
+  d=$(mktemp -d) || return 1
+  echo "\$ rattle-sim run tests/e2e/scenarios/table1-e2e.ini --out DIR --log DIR/sim.log --no-trace"
+  "$b/host-sim/rattle-sim" run tests/e2e/scenarios/table1-e2e.ini --out "$d" --log "$d/sim.log" \
+    --no-trace >/dev/null || return 1
+  echo "\$ rattlemon -r DIR/sim.log -c examples/table1.ini"
+  "$b/port/posix/rattlemon" -r "$d/sim.log" -c examples/table1.ini 2>&1 >/dev/null || return 1
+  echo "\$ rattlemon -r DIR/sim.log -c examples/table1.ini --json -q | tail -2"
+  "$b/port/posix/rattlemon" -r "$d/sim.log" -c examples/table1.ini --json -q | tail -2 || return 1
+  rm -rf "$d"
+}
+
+# rattle-calib's design report and calibration emitter over the Table 1 example, and the emitted
+# images checked against the library and the double reference (docs/gearbox-ini.md, drag.md).
+calib_report() {
+  local d b=build/host
+  d=$(mktemp -d) || return 1
+  echo "\$ rattle-calib examples/table1.ini"
+  "$b/tools/rattle-calib/rattle-calib" examples/table1.ini || return 1
+  echo
+  echo "\$ rattle-calib --emit-c DIR/table1_calib.c --symbol calib_table1 examples/table1.ini"
+  "$b/tools/rattle-calib/rattle-calib" --emit-c "$d/table1_calib.c" --symbol calib_table1 \
+    examples/table1.ini 2>&1 | sed "s|$d/|DIR/|" || return 1
+  rm -rf "$d"
+  echo
+  ctest_body host -R '^calib_emit$'
+}
+export -f ctest_body daemon_report calib_report
 
 write() { # name command...
   local name=$1; shift
@@ -56,6 +95,28 @@ for n in "${names[@]}"; do
     target)
       build cortex-m4 &&
         write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;
+    bus)
+      build host && write bus ctest_body host \
+        -R '^(codec_roundtrip|codec_e2e|dbc_candied_crosscheck|dbc_parser_strict|dbc_busload_15pct|canlog_log2long)$' ;;
+    daemon)
+      build host && write daemon bash -o pipefail -c daemon_report ;;
+    calib)
+      build host && write calib bash -o pipefail -c calib_report ;;
+    drag)
+      build host && write drag ctest_body host -R '^drag_(unit|accuracy)$' ;;
+    target-tests)
+      build cortex-m4 && build host &&
+        write target-tests bash -o pipefail -c 'ctest_body cortex-m4 && ctest_body host -R "^target_replay"' ;;
+    valgrind)
+      write valgrind scripts/check-valgrind.sh ;;
+    static)
+      write static scripts/check-static.sh ;;
+    fuzz)
+      write fuzz bash -o pipefail -c 'scripts/check-fuzz.sh 2>&1 | grep -v "^\[ *[0-9]*%\]"' ;;
+    e2e)
+      build host && write e2e ctest_body host -R '^e2e_(vm_run|faults|link|nominal|interop|memcheck)$' ;;
+    soak)
+      build host && write soak ctest_body host -R '^e2e_soak$' ;;
     coverage)
       write coverage bash -o pipefail -c 'scripts/check-coverage.sh 2>&1 | grep -E "^(lines|functions|branches):"' ;;
     *)

@@ -9,6 +9,6 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 find_program(RATTLE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 foreach(area fix codec estimator edge node drag physics accuracy error calib coverage sim fidelity dbc
-             analyze e2e badinput purity fuzz bench target-replay)
+             analyze e2e badinput purity fuzz bench target-replay docs)
   add_subdirectory(${area})
 endforeach()

@@ -22,12 +22,22 @@ build() { # preset
   cmake --preset "$1" >/dev/null && cmake --build --preset "$1" >/dev/null
 }
 
+# The tests' own lines of `ctest -V`; with REPORT_TIMES set also ctest's line per test with its
+# run time (for the reports whose tests boot a VM: how long the boot and the phases took).
+ctest_lines() {
+  if [ -n "${REPORT_TIMES:-}" ]; then
+    sed -n -e 's/^[0-9]*: //p' -e 's/^ *[0-9]*\/[0-9]* Test *#[0-9]*: \([^ ]*\) [ .]*\([A-Za-z*]*\) *\([0-9.]* sec\)$/ctest: \1 \2 \3/p'
+  else
+    sed -n 's/^[0-9]*: //p'
+  fi
+}
+
 # ctest output of the tests of one label or regex, without ctest's own framing lines, cmocka's
 # per-test bookkeeping (its FAILED lines stay) and the work tree's path.
 ctest_body() { # preset args...
   local p=$1; shift
-  ctest --preset "$p" "$@" -V 2>&1 |
-    sed -n 's/^[0-9]*: //p' | grep -v '^Test command:\|^Working Directory:\|^Environment variables:\|^Test timeout computed\|^ [A-Z_]*=' |
+  ctest --preset "$p" "$@" -V 2>&1 | ctest_lines |
+    grep -v '^Test command:\|^Working Directory:\|^Environment variables:\|^Test timeout computed\|^ [A-Z0-9_]*=' |
     grep -v '^\[ *\(RUN\|OK\|PASSED\) *\]\|^\[=*\]' | sed "s|$PWD/||g"
   return "${PIPESTATUS[0]}"
 }
@@ -62,7 +72,7 @@ calib_report() {
   echo
   ctest_body host -R '^calib_emit$'
 }
-export -f ctest_body daemon_report calib_report
+export -f ctest_lines ctest_body daemon_report calib_report
 
 write() { # name command...
   local name=$1; shift
@@ -114,9 +124,9 @@ for n in "${names[@]}"; do
     fuzz)
       write fuzz bash -o pipefail -c 'scripts/check-fuzz.sh 2>&1 | grep -v "^\[ *[0-9]*%\]"' ;;
     e2e)
-      build host && write e2e ctest_body host -R '^e2e_(vm_run|faults|link|nominal|interop|memcheck)$' ;;
+      build host && REPORT_TIMES=1 write e2e ctest_body host -R '^e2e_(vm_run|faults|link|nominal|interop|memcheck)$' ;;
     soak)
-      build host && write soak ctest_body host -R '^e2e_soak$' ;;
+      build host && REPORT_TIMES=1 write soak ctest_body host -R '^e2e_soak$' ;;
     coverage)
       write coverage bash -o pipefail -c 'scripts/check-coverage.sh 2>&1 | grep -E "^(lines|functions|branches):"' ;;
     *)

@@ -118,7 +118,7 @@ for n in "${names[@]}"; do
       build cortex-m4 && build host &&
         write target-tests bash -o pipefail -c 'ctest_body cortex-m4 && ctest_body host -R "^target_replay"' ;;
     valgrind)
-      write valgrind scripts/check-valgrind.sh ;;
+      write valgrind bash -o pipefail -c 'scripts/check-valgrind.sh 2>&1 | grep -v "^\[ *[0-9]*%\]" | sed -E "s|/tmp/tmp\.[A-Za-z0-9]+|TMPDIR|g"' ;;
     static)
       write static scripts/check-static.sh ;;
     fuzz)

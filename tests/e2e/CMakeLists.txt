@@ -47,8 +47,8 @@ foreach(check ${RMON_E2E_CHECKS})
   set_tests_properties(e2e_${check} PROPERTIES LABELS e2e FIXTURES_REQUIRED rmon_e2e)
 endforeach()
 
-# Soak of the live path (60 s; the 10-minute run: tests/e2e/soak_vm.sh BUILD OUT 600, figures in
-# docs/hardening.md): 3x the nominal frame rate, random faults of every kind, link down/up and
+# Soak of the live path (60 s; the 10-minute run: tests/e2e/soak_vm.sh BUILD OUT 600; what the
+# check prints: docs/reports/soak.txt, scripts/reports.sh soak; docs/hardening.md): 3x the nominal frame rate, random faults of every kind, link down/up and
 # delete/re-create; every counter as the bus delivered it, RSS and fds flat, no update late by
 # more than one period unless a measured VM stall covers it. One VM boot + 60 s (about 2 min).
 # Not in the sanitize preset: its e2e run already covers the live path with ASan + UBSan, and a

@@ -4,10 +4,10 @@
 #   scripts/reports.sh            every report
 #   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench target coverage
 #                                 bus daemon calib drag target-tests valgrind static fuzz e2e soak
-# Run times on the shared 2-core machine, builds aside: bus, daemon, calib, drag, target-tests and
-# valgrind well under a minute each; static a few minutes; fuzz 5 min (60 s per target, the CI's
-# FUZZ_SECONDS) plus its clang build; e2e and soak each boot the CAN VM (tests/vm/canvm.sh), the
-# only place their figures exist: e2e about 2 min, soak about 2 min.
+# Run times measured on the shared 2-core machine (load average 7 to 12), builds aside: bus,
+# daemon, calib, drag, target-tests, valgrind under a minute each; static about 8 min; fuzz about
+# 7 min (its clang build, then 60 s per target, the CI's FUZZ_SECONDS); e2e and soak each boot the
+# CAN VM (tests/vm/canvm.sh), the only place their figures exist: e2e 3 to 4 min, soak about 2 min.
 # Each file starts with the command, the date, the commit and the machine it ran on. Builds the
 # presets it needs. Exits non-zero when a command fails (its output is still written, marked).
 set -uo pipefail

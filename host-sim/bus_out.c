@@ -11,6 +11,7 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -19,9 +20,10 @@
 
 #include "rattle/codec.h"
 
+#include "textout.h"
+
 struct sim_bus {
-    FILE *log;
-    char log_path[512]; /* for error messages */
+    sim_out_t *log; /* NULL: no log, or the log is the null device (nothing formatted) */
     char iface[IFNAMSIZ];
     int fd;
     bool realtime;
@@ -33,8 +35,17 @@ struct sim_bus {
     sim_bus_stats_t st;
 };
 
+/* True if path names the null device: whatever is written there is discarded, so the candump
+ * text is not built at all. */
+static bool is_null_device(const char *path)
+{
+    struct stat a, n;
+    return stat(path, &a) == 0 && S_ISCHR(a.st_mode) && stat("/dev/null", &n) == 0 &&
+           a.st_rdev == n.st_rdev;
+}
+
 sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realtime, double t0_epoch,
-                        char *err, size_t errlen)
+                        bool ref, char *err, size_t errlen)
 {
     sim_bus_t *b = calloc(1, sizeof *b);
     if (b == NULL) {
@@ -82,11 +93,9 @@ sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realti
             return NULL;
         }
     }
-    if (log_path != NULL) {
-        snprintf(b->log_path, sizeof b->log_path, "%s", log_path);
-        b->log = fopen(log_path, "w");
+    if (log_path != NULL && !is_null_device(log_path)) {
+        b->log = sim_out_open(log_path, ref, err, errlen);
         if (b->log == NULL) {
-            snprintf(err, errlen, "%s: cannot create: %s", log_path, strerror(errno));
             if (b->fd >= 0) {
                 close(b->fd);
             }
@@ -123,19 +132,30 @@ static void pace(sim_bus_t *b, double t)
     }
 }
 
+/* A failed log write: the message of the close, the log closed (no further frames). */
+static bool log_failed(sim_bus_t *b, char *err, size_t errlen)
+{
+    (void)sim_out_close(b->log, err, errlen);
+    b->log = NULL;
+    return false;
+}
+
 static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err, size_t errlen)
 {
-    if (b->log != NULL) {
-        double ts = b->t0_epoch + t;
-        errno = 0;
-        fprintf(b->log, "(%.6f) %s %03X#", ts, b->iface, (unsigned)f->id);
+    if (b->log != NULL) { /* "(%.6f) %s %03X#" and "%02X" per byte; errors reported at close */
+        sim_out_chr(b->log, '(');
+        sim_out_fixed(b->log, b->t0_epoch + t, 6);
+        sim_out_str(b->log, ") ");
+        sim_out_str(b->log, b->iface);
+        sim_out_chr(b->log, ' ');
+        sim_out_hex(b->log, (unsigned)f->id, 3);
+        sim_out_chr(b->log, '#');
         for (unsigned i = 0; i < f->len; ++i) {
-            fprintf(b->log, "%02X", f->data[i]);
+            sim_out_hex(b->log, f->data[i], 2);
         }
-        if (fputc('\n', b->log) == EOF || ferror(b->log) != 0) {
-            snprintf(err, errlen, "cannot write %s: %s", b->log_path,
-                     errno != 0 ? strerror(errno) : "write error");
-            return false;
+        sim_out_chr(b->log, '\n');
+        if (!sim_out_ok(b->log)) {
+            return log_failed(b, err, errlen);
         }
     }
     if (b->fd >= 0) {
@@ -237,14 +257,8 @@ bool sim_bus_close(sim_bus_t *b, sim_bus_stats_t *stats, char *err, size_t errle
     if (stats != NULL) {
         *stats = b->st;
     }
-    if (b->log != NULL) {
-        errno = 0;
-        bool failed = ferror(b->log) != 0;
-        if (fclose(b->log) != 0 || failed) {
-            snprintf(err, errlen, "cannot write %s: %s", b->log_path,
-                     errno != 0 ? strerror(errno) : "write error");
-            ok = false;
-        }
+    if (!sim_out_close(b->log, err, errlen)) {
+        ok = false;
     }
     if (b->fd >= 0) {
         close(b->fd);

@@ -18,11 +18,13 @@ typedef struct sim_bus_stats {
     unsigned long enobufs_waits; /* ENOBUFS -> poll() waits on the socket */
 } sim_bus_stats_t;
 
-/* Open the outputs: log_path (NULL: none), can_iface (NULL: none), realtime pacing of the
- * socket (ignored without socket). t0_epoch is the log timestamp of plant time 0 (s).
+/* Open the outputs: log_path (NULL: none; the null device: frames are encoded and counted but
+ * no text is built), can_iface (NULL: none), realtime pacing of the socket (ignored without
+ * socket). t0_epoch is the log timestamp of plant time 0 (s). ref: the log's numbers through
+ * snprintf (textout.h) instead of the fast formats (the same text).
  * Returns NULL with a message in err on failure (e.g. the kernel has no CAN: EAFNOSUPPORT). */
 sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realtime, double t0_epoch,
-                        char *err, size_t errlen);
+                        bool ref, char *err, size_t errlen);
 
 /* PinionSpeed frame at plant time t with three consecutive samples (rad/s; valid[i] false
  * marks a missing sample). Returns false on an I/O or encoder error (message in err). */

@@ -3,8 +3,27 @@
 #ifndef RATTLE_SIM_COMMANDS_H
 #define RATTLE_SIM_COMMANDS_H
 
-/* rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] */
+#include <stdbool.h>
+#include <stdio.h>
+
+/* rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--trace]
+ * [--no-trace] [--printf] */
 int sim_cmd_run(int argc, char **argv);
+
+/* What `rattle-sim run` does, from parsed arguments (also timed by `rattle-sim bench`). */
+typedef struct sim_run_args {
+    const char *scen; /* scenario file */
+    const char *out;  /* output directory (created) */
+    const char *can;  /* SocketCAN interface or NULL */
+    const char *log;  /* candump -L log, NULL: OUT/bus.log; the null device: no text built */
+    bool realtime;    /* pace the socket in real time */
+    bool trace;       /* write trace_<i>.csv at the scenario's trace_rate */
+    bool ref;         /* numbers of the large files through snprintf (--printf, the reference) */
+    FILE *msg;        /* summary lines (stdout), NULL: none */
+} sim_run_args_t;
+
+/* Exit status as sim_cmd_run. */
+int sim_run_scenario(const sim_run_args_t *a);
 
 /* rattle-sim sweep --out DIR [--scenario FILE] [--duration S (3)] [--no-plot] */
 int sim_cmd_sweep(int argc, char **argv);

@@ -177,9 +177,9 @@ static void accumulate(pacc_t *a, double ta, double fa, double tb, double fb, do
     a->overall += lin_int(ta, fa, tb, fb, fmax(ta, t_steady), tb);
 }
 
-bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const trace[SIM_MAX_PAIRS],
-                 sim_shaft_trace_t *shaft_out, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
-                 size_t errlen)
+bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o,
+                 sim_out_t *const trace[SIM_MAX_PAIRS], sim_shaft_trace_t *shaft_out,
+                 sim_drv_result_t res[SIM_MAX_PAIRS], char *err, size_t errlen)
 {
     model_t m;
     memset(&m, 0, sizeof m);
@@ -315,10 +315,15 @@ bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const tra
                     double ws, wsd;
                     shaft(&m, next_sample, x1, &ws, &wsd);
                     double a0 = acc_w(&m, i, x), a1 = acc_w(&m, i, x1);
-                    double F = (a0 + f * (a1 - a0) + m.aw[i]) * m.me[i];
-                    fprintf(trace[i], "%.9f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%d\n", next_sample, xi, v,
-                            a0 + f * (a1 - a0), F, ws * pl->cfg[i].pinion_ratio,
-                            (m.g[i] * ws - v) / m.rbw[i], m.mode[i]);
+                    sim_pair_state_t st;
+                    st.xi = xi;
+                    st.xi_dot = v;
+                    st.acc_w = a0 + f * (a1 - a0);
+                    st.force = (a0 + f * (a1 - a0) + m.aw[i]) * m.me[i];
+                    st.omega_p = ws * pl->cfg[i].pinion_ratio;
+                    st.omega_w = (m.g[i] * ws - v) / m.rbw[i];
+                    st.mode = m.mode[i];
+                    sim_trace_row(trace[i], next_sample, &st);
                 }
                 next_sample += sample_dt;
             }
@@ -369,7 +374,7 @@ bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const tra
     return ok;
 }
 
-bool sim_driveline_run(const sim_plant_t *pl, FILE *const trace[SIM_MAX_PAIRS],
+bool sim_driveline_run(const sim_plant_t *pl, sim_out_t *const trace[SIM_MAX_PAIRS],
                        sim_shaft_trace_t *shaft, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
                        size_t errlen)
 {

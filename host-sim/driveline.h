@@ -28,12 +28,12 @@ typedef struct sim_rk4_opts {
 } sim_rk4_opts_t;
 
 /* Run all pairs of pl with the RK4 plant; traces / shaft as in sim_drv_run. */
-bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const trace[SIM_MAX_PAIRS],
-                 sim_shaft_trace_t *shaft, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
-                 size_t errlen);
+bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o,
+                 sim_out_t *const trace[SIM_MAX_PAIRS], sim_shaft_trace_t *shaft,
+                 sim_drv_result_t res[SIM_MAX_PAIRS], char *err, size_t errlen);
 
 /* The driveline drive of a scenario (clutch and shaft from [drive]). */
-bool sim_driveline_run(const sim_plant_t *pl, FILE *const trace[SIM_MAX_PAIRS],
+bool sim_driveline_run(const sim_plant_t *pl, sim_out_t *const trace[SIM_MAX_PAIRS],
                        sim_shaft_trace_t *shaft, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
                        size_t errlen);
 

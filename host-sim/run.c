@@ -12,6 +12,7 @@
 #include "plant_setup.h"
 #include "sensor.h"
 #include "sim_drv.h"
+#include "textout.h"
 #include "truth.h"
 
 const char *sim_default_scenario(void)
@@ -46,19 +47,18 @@ static bool close_out(FILE *f, const char *path)
 }
 
 /* Sensor samples and bus frames of the measured shaft speed (kinematic: the prescribed drive). */
-static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, const char *can,
-                    sim_bus_t *bus, const sim_shaft_trace_t *shaft)
+static int emit_bus(const sim_plant_t *pl, const sim_run_args_t *a, const char *log, sim_bus_t *bus,
+                    const sim_shaft_trace_t *shaft)
 {
-    char path[SIM_PATH_LEN + 64], err[512];
-    (void)can;
-    snprintf(path, sizeof path, "%s/sensor.csv", out);
-    FILE *sf = fopen(path, "w");
+    char path[SIM_PATH_LEN + 64], err[1024];
+    snprintf(path, sizeof path, "%s/sensor.csv", a->out);
+    sim_out_t *sf = sim_out_open(path, a->ref, err, sizeof err);
     if (sf == NULL) {
-        fprintf(stderr, "%s: cannot create\n", path);
+        fprintf(stderr, "rattle-sim: %s\n", err);
         sim_bus_close(bus, NULL, err, sizeof err);
         return 1;
     }
-    fprintf(sf, "t,speed_true,speed_meas,valid\n");
+    sim_out_str(sf, "t,speed_true,speed_meas,valid\n");
     const sim_scenario_t *sc = &pl->sc;
     sim_sensor_t sen;
     sim_sensor_init(&sen, pl->sample_rate, sc->noise, sc->missing, sc->quantum, sc->seed);
@@ -85,7 +85,13 @@ static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, con
         double truth = shaft != NULL ? sim_shaft_speed(shaft, t) : sim_drive_speed(&pl->drive, t);
         double m = 0.0;
         bool ok = sim_sensor_sample(&sen, truth, &m);
-        fprintf(sf, "%.6f,%.6f,%.2f,%d\n", t, truth, ok ? m : (double)NAN, ok ? 1 : 0);
+        /* "%.6f,%.6f,%.2f,%d\n" */
+        sim_out_fixed(sf, t, 6);
+        sim_out_chr(sf, ',');
+        sim_out_fixed(sf, truth, 6);
+        sim_out_chr(sf, ',');
+        sim_out_fixed(sf, ok ? m : (double)NAN, 2);
+        sim_out_str(sf, ok ? ",1\n" : ",0\n");
         v3[k3] = m;
         ok3[k3] = ok;
         if (++k3 == 3) {
@@ -96,7 +102,8 @@ static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, con
             }
         }
     }
-    if (!close_out(sf, path)) {
+    if (!sim_out_close(sf, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
         rc = 1;
     }
     sim_bus_stats_t st = {0, 0, 0};
@@ -104,74 +111,77 @@ static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, con
         fprintf(stderr, "rattle-sim: %s\n", err);
         rc = 1;
     }
-    printf("sensor: %lu samples (%lu missing) at %g Hz -> %s/sensor.csv\n", sen.n, sen.n_missing,
-           pl->sample_rate, out);
-    if (bus != NULL) {
-        printf("bus: %lu frames (%lu saturated, %lu ENOBUFS waits) -> %s%s%s\n", st.frames,
-               st.saturated, st.enobufs_waits, log, can ? " and " : "", can ? can : "");
+    if (a->msg != NULL) {
+        fprintf(a->msg, "sensor: %lu samples (%lu missing) at %g Hz -> %s/sensor.csv\n", sen.n,
+                sen.n_missing, pl->sample_rate, a->out);
+        if (bus != NULL) {
+            fprintf(a->msg, "bus: %lu frames (%lu saturated, %lu ENOBUFS waits) -> %s%s%s\n",
+                    st.frames, st.saturated, st.enobufs_waits, log, a->can ? " and " : "",
+                    a->can ? a->can : "");
+        }
     }
     return rc;
 }
 
-int sim_cmd_run(int argc, char **argv)
+/* impacts_<i>.csv: "%.9f,%s,%.6g,%.6g\n" per impact. */
+static bool write_impacts(const char *path, const sim_drv_result_t *r, bool ref)
 {
-    const char *scen = NULL, *out = NULL, *can = NULL, *log = NULL;
-    bool realtime = false, trace = true;
-    for (int i = 0; i < argc; ++i) {
-        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
-            out = argv[++i];
-        } else if (strcmp(argv[i], "--can") == 0 && i + 1 < argc) {
-            can = argv[++i];
-        } else if (strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
-            log = argv[++i];
-        } else if (strcmp(argv[i], "--realtime") == 0) {
-            realtime = true;
-        } else if (strcmp(argv[i], "--fast") == 0) {
-            realtime = false;
-        } else if (strcmp(argv[i], "--no-trace") == 0) {
-            trace = false;
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            printf("usage: rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] "
-                   "[--log FILE] [--no-trace]\n");
-            return 0;
-        } else if (argv[i][0] != '-' && scen == NULL) {
-            scen = argv[i];
-        } else {
-            fprintf(stderr, "rattle-sim run: unexpected argument '%s'\n", argv[i]);
-            return 2;
-        }
+    char err[1024];
+    sim_out_t *f = sim_out_open(path, ref, err, sizeof err);
+    if (f == NULL) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        return false;
     }
-    if (scen == NULL || out == NULL) {
-        fprintf(stderr, "usage: rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] "
-                        "[--log FILE] [--no-trace]\n");
-        return 2;
+    sim_out_str(f, "t,flank,v_d,rms_window\n");
+    for (size_t j = 0; j < r->n_impacts; ++j) {
+        const sim_impact_t *im = &r->impacts[j];
+        sim_out_fixed(f, im->t, 9);
+        sim_out_str(f, im->flank > 0 ? ",drive," : ",coast,");
+        sim_out_gen(f, im->v_d, 6);
+        sim_out_chr(f, ',');
+        sim_out_gen(f, im->rms_win, 6);
+        sim_out_chr(f, '\n');
     }
+    if (!sim_out_close(f, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        return false;
+    }
+    return true;
+}
+
+#define RUN_USAGE                                                                                  \
+    "usage: rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--trace] "  \
+    "[--no-trace] [--printf]\n"
+
+int sim_run_scenario(const sim_run_args_t *a)
+{
     sim_plant_t *pl = calloc(1, sizeof *pl);
     char err[1024];
     if (pl == NULL) {
         return 1;
     }
-    if (!sim_plant_load(scen, pl, err, sizeof err)) {
+    if (!sim_plant_load(a->scen, pl, err, sizeof err)) {
         fprintf(stderr, "rattle-sim: %s\n", err);
         free(pl);
         return 2;
     }
-    if (!make_dir(out)) {
-        fprintf(stderr, "rattle-sim: cannot create %s: %s\n", out, strerror(errno));
+    if (!make_dir(a->out)) {
+        fprintf(stderr, "rattle-sim: cannot create %s: %s\n", a->out, strerror(errno));
         sim_plant_free(pl);
         free(pl);
         return 1;
     }
     /* open the bus first: a missing CAN interface fails before any work is done */
     char logpath[SIM_PATH_LEN + 64];
+    const char *log = a->log;
     if (log == NULL) {
-        snprintf(logpath, sizeof logpath, "%s/bus.log", out);
+        snprintf(logpath, sizeof logpath, "%s/bus.log", a->out);
         log = logpath;
     }
-    sim_bus_t *bus = sim_bus_open(log, can, realtime, 1700000000.0, err, sizeof err);
+    sim_bus_t *bus = sim_bus_open(log, a->can, a->realtime, 1700000000.0, a->ref, err, sizeof err);
     if (bus == NULL) {
         fprintf(stderr, "rattle-sim: %s\n", err);
-        if (can != NULL || log != logpath) { /* an output that was asked for */
+        if (a->can != NULL || log != logpath) { /* an output that was asked for */
             sim_plant_free(pl);
             free(pl);
             return 1;
@@ -179,7 +189,7 @@ int sim_cmd_run(int argc, char **argv)
         fprintf(stderr, "rattle-sim: continuing without bus output\n");
     }
     char path[SIM_PATH_LEN + 64];
-    snprintf(path, sizeof path, "%s/truth.csv", out);
+    snprintf(path, sizeof path, "%s/truth.csv", a->out);
     FILE *tf = fopen(path, "w");
     if (tf == NULL) {
         fprintf(stderr, "%s: cannot create\n", path);
@@ -190,29 +200,36 @@ int sim_cmd_run(int argc, char **argv)
     }
     fprintf(tf, "pair,name,rms_first,rms_overall,vd_mean,vd_cv,rms_cv,regime,stable,periods,"
                 "periods_impact,periods_double,n_impacts\n");
-    printf("scenario %s: %s, %u pair(s), %s drive, omega_m %.4g rad/s, %.4g s (steady from "
-           "%.4g s)\n",
-           pl->sc.name, pl->sc.gearbox, pl->n_pairs,
-           pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? "driveline" : "kinematic", pl->drive.omega_m,
-           pl->sc.duration, pl->sc.settle);
+    if (a->msg != NULL) {
+        fprintf(a->msg,
+                "scenario %s: %s, %u pair(s), %s drive, omega_m %.4g rad/s, %.4g s (steady from "
+                "%.4g s)\n",
+                pl->sc.name, pl->sc.gearbox, pl->n_pairs,
+                pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? "driveline" : "kinematic",
+                pl->drive.omega_m, pl->sc.duration, pl->sc.settle);
+    }
     int rc = 0;
     sim_drv_result_t res[SIM_MAX_PAIRS];
+    memset(res, 0, sizeof res);
     sim_shaft_trace_t shaft = {0};
-    FILE *trf[SIM_MAX_PAIRS] = {NULL};
-    for (unsigned i = 0; i < pl->n_pairs && trace && pl->sc.trace_rate > 0.0; ++i) {
-        snprintf(path, sizeof path, "%s/trace_%u.csv", out, i);
-        trf[i] = fopen(path, "w");
-        if (trf[i] != NULL) {
-            fprintf(trf[i], "t,xi,xi_dot,acc_w,force,omega_p,omega_w,mode\n");
+    sim_out_t *trf[SIM_MAX_PAIRS] = {NULL};
+    for (unsigned i = 0; i < pl->n_pairs && a->trace && pl->sc.trace_rate > 0.0 && rc == 0; ++i) {
+        snprintf(path, sizeof path, "%s/trace_%u.csv", a->out, i);
+        trf[i] = sim_out_open(path, a->ref, err, sizeof err);
+        if (trf[i] == NULL) {
+            fprintf(stderr, "rattle-sim: %s\n", err);
+            rc = 1;
+        } else {
+            sim_out_str(trf[i], "t,xi,xi_dot,acc_w,force,omega_p,omega_w,mode\n");
         }
     }
-    if (!sim_drv_run(pl, trf, &shaft, res, err, sizeof err)) {
+    if (rc == 0 && !sim_drv_run(pl, trf, &shaft, res, err, sizeof err)) {
         fprintf(stderr, "rattle-sim: %s\n", err);
         rc = 1;
     }
     for (unsigned i = 0; i < pl->n_pairs; ++i) {
-        snprintf(path, sizeof path, "%s/trace_%u.csv", out, i);
-        if (!close_out(trf[i], path)) {
+        if (!sim_out_close(trf[i], err, sizeof err)) {
+            fprintf(stderr, "rattle-sim: %s\n", err);
             rc = 1;
         }
     }
@@ -222,32 +239,28 @@ int sim_cmd_run(int argc, char **argv)
                 tr->rms_first, tr->rms_overall, tr->vd_mean, tr->vd_cv, tr->rms_cv,
                 class_name(tr->regime), tr->stable ? 1 : 0, tr->periods, tr->periods_impact,
                 tr->periods_double, tr->n_impacts);
-        printf("pair %u %s: %s rattle%s, rms_first %.5g m/s^2, rms_overall %.5g m/s^2, v_d %.5g "
-               "m/s (cv %.2g), %lu impacts\n",
-               i, pl->names[i], class_name(tr->regime), tr->stable ? " (stable)" : " (unsteady)",
-               tr->rms_first, tr->rms_overall, tr->vd_mean, tr->vd_cv, tr->n_impacts);
-        snprintf(path, sizeof path, "%s/impacts_%u.csv", out, i);
-        FILE *f = fopen(path, "w");
-        if (f != NULL) {
-            fprintf(f, "t,flank,v_d,rms_window\n");
-            for (size_t j = 0; j < res[i].n_impacts; ++j) {
-                const sim_impact_t *im = &res[i].impacts[j];
-                fprintf(f, "%.9f,%s,%.6g,%.6g\n", im->t, im->flank > 0 ? "drive" : "coast", im->v_d,
-                        im->rms_win);
-            }
-            if (!close_out(f, path)) {
-                rc = 1;
-            }
+        if (a->msg != NULL) {
+            fprintf(a->msg,
+                    "pair %u %s: %s rattle%s, rms_first %.5g m/s^2, rms_overall %.5g m/s^2, v_d "
+                    "%.5g m/s (cv %.2g), %lu impacts\n",
+                    i, pl->names[i], class_name(tr->regime),
+                    tr->stable ? " (stable)" : " (unsteady)", tr->rms_first, tr->rms_overall,
+                    tr->vd_mean, tr->vd_cv, tr->n_impacts);
         }
+        snprintf(path, sizeof path, "%s/impacts_%u.csv", a->out, i);
+        if (!write_impacts(path, &res[i], a->ref)) {
+            rc = 1;
+        }
+    }
+    for (unsigned i = 0; i < pl->n_pairs; ++i) {
         free(res[i].impacts);
     }
-    snprintf(path, sizeof path, "%s/truth.csv", out);
+    snprintf(path, sizeof path, "%s/truth.csv", a->out);
     if (!close_out(tf, path)) {
         rc = 1;
     }
     if (rc == 0) {
-        rc = emit_bus(pl, out, log, can, bus,
-                      pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? &shaft : NULL);
+        rc = emit_bus(pl, a, log, bus, pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? &shaft : NULL);
     } else {
         sim_bus_close(bus, NULL, err, sizeof err);
     }
@@ -255,4 +268,41 @@ int sim_cmd_run(int argc, char **argv)
     sim_plant_free(pl);
     free(pl);
     return rc;
+}
+
+int sim_cmd_run(int argc, char **argv)
+{
+    sim_run_args_t a = {NULL, NULL, NULL, NULL, false, true, false, stdout};
+    for (int i = 0; i < argc; ++i) {
+        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            a.out = argv[++i];
+        } else if (strcmp(argv[i], "--can") == 0 && i + 1 < argc) {
+            a.can = argv[++i];
+        } else if (strcmp(argv[i], "--log") == 0 && i + 1 < argc) {
+            a.log = argv[++i];
+        } else if (strcmp(argv[i], "--realtime") == 0) {
+            a.realtime = true;
+        } else if (strcmp(argv[i], "--fast") == 0) {
+            a.realtime = false;
+        } else if (strcmp(argv[i], "--trace") == 0) {
+            a.trace = true;
+        } else if (strcmp(argv[i], "--no-trace") == 0) {
+            a.trace = false;
+        } else if (strcmp(argv[i], "--printf") == 0) {
+            a.ref = true;
+        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            printf(RUN_USAGE);
+            return 0;
+        } else if (argv[i][0] != '-' && a.scen == NULL) {
+            a.scen = argv[i];
+        } else {
+            fprintf(stderr, "rattle-sim run: unexpected argument '%s'\n", argv[i]);
+            return 2;
+        }
+    }
+    if (a.scen == NULL || a.out == NULL) {
+        fprintf(stderr, RUN_USAGE);
+        return 2;
+    }
+    return sim_run_scenario(&a);
 }

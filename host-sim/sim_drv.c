@@ -30,10 +30,30 @@ void sim_shaft_free(sim_shaft_trace_t *s)
     s->n = 0;
 }
 
+void sim_trace_row(sim_out_t *o, double t, const sim_pair_state_t *s)
+{
+    /* "%.9f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%d\n" */
+    sim_out_fixed(o, t, 9);
+    sim_out_chr(o, ',');
+    sim_out_exp(o, s->xi, 6);
+    sim_out_chr(o, ',');
+    sim_out_exp(o, s->xi_dot, 6);
+    sim_out_chr(o, ',');
+    sim_out_exp(o, s->acc_w, 6);
+    sim_out_chr(o, ',');
+    sim_out_exp(o, s->force, 6);
+    sim_out_chr(o, ',');
+    sim_out_fixed(o, s->omega_p, 6);
+    sim_out_chr(o, ',');
+    sim_out_fixed(o, s->omega_w, 6);
+    sim_out_chr(o, ',');
+    sim_out_int(o, s->mode);
+    sim_out_chr(o, '\n');
+}
+
 static void trace_row(void *ctx, double t, const sim_pair_state_t *s)
 {
-    fprintf((FILE *)ctx, "%.9f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%d\n", t, s->xi, s->xi_dot, s->acc_w,
-            s->force, s->omega_p, s->omega_w, s->mode);
+    sim_trace_row(ctx, t, s);
 }
 
 bool sim_drv_run_pair(const sim_plant_t *pl, const sim_pair_cfg_t *cfg, const sim_num_t *num,
@@ -49,8 +69,9 @@ bool sim_drv_run_pair(const sim_plant_t *pl, const sim_pair_cfg_t *cfg, const si
     return sim_run_pair(&p, &o, truth);
 }
 
-bool sim_drv_run(const sim_plant_t *pl, FILE *const trace[SIM_MAX_PAIRS], sim_shaft_trace_t *shaft,
-                 sim_drv_result_t res[SIM_MAX_PAIRS], char *err, size_t errlen)
+bool sim_drv_run(const sim_plant_t *pl, sim_out_t *const trace[SIM_MAX_PAIRS],
+                 sim_shaft_trace_t *shaft, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
+                 size_t errlen)
 {
     if (pl->sc.drive_mode == SIM_DRIVE_DRIVELINE) {
         return sim_driveline_run(pl, trace, shaft, res, err, errlen);

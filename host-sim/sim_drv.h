@@ -9,6 +9,7 @@
 #include <stdio.h>
 
 #include "plant_setup.h"
+#include "textout.h"
 #include "truth.h"
 
 typedef struct sim_drv_result {
@@ -28,10 +29,15 @@ typedef struct sim_shaft_trace {
 double sim_shaft_speed(const sim_shaft_trace_t *s, double t);
 void sim_shaft_free(sim_shaft_trace_t *s);
 
+/* One row of trace_<i>.csv: t (s), xi (m), xi' (m/s), wheel acceleration (m/s^2), mesh force (N),
+ * pinion and wheel speed (rad/s), mode. */
+void sim_trace_row(sim_out_t *o, double t, const sim_pair_state_t *s);
+
 /* Run. trace[i] (may be NULL) receives CSV rows of pair i at sc.trace_rate. shaft is filled in
  * driveline mode. Returns false with a message on failure. */
-bool sim_drv_run(const sim_plant_t *pl, FILE *const trace[SIM_MAX_PAIRS], sim_shaft_trace_t *shaft,
-                 sim_drv_result_t res[SIM_MAX_PAIRS], char *err, size_t errlen);
+bool sim_drv_run(const sim_plant_t *pl, sim_out_t *const trace[SIM_MAX_PAIRS],
+                 sim_shaft_trace_t *shaft, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
+                 size_t errlen);
 
 /* Run pair i of pl kinematically with a modified configuration (sweeps, validation). */
 bool sim_drv_run_pair(const sim_plant_t *pl, const sim_pair_cfg_t *cfg, const sim_num_t *num,

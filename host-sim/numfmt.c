@@ -1,0 +1,227 @@
+/* Fast decimal formatting (see numfmt.h).
+ *
+ * The digits are the exact binary value times a power of ten, rounded to an integer q < 2^52:
+ * with s = 10^k exact (|k| <= 22), p = a s rounded and the error e = fma(a, s, -p) give
+ * a s = p + e exactly (for k < 0, p = a / s and the residual fma(-p, s, a) has the sign of
+ * a / s - p). p rounded to even gives q unless p lies exactly halfway between two integers,
+ * where the sign of e decides, or keeps the even one when e = 0 (a true tie). Since
+ * p < 2^52, its ulp divides 0.5, so a p that is not halfway cannot have its exact value on the
+ * other side of a half. */
+#include "numfmt.h"
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+
+#define TWO52 4503599627370496.0 /* 2^52 */
+
+static const double p10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                               1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                               1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+static const uint64_t u10[17] = {1u,
+                                 10u,
+                                 100u,
+                                 1000u,
+                                 10000u,
+                                 100000u,
+                                 1000000u,
+                                 10000000u,
+                                 100000000u,
+                                 1000000000u,
+                                 10000000000u,
+                                 100000000000u,
+                                 1000000000000u,
+                                 10000000000000u,
+                                 100000000000000u,
+                                 1000000000000000u,
+                                 10000000000000000u};
+
+/* q = a 10^k rounded to the nearest integer, ties to even (a >= 0 finite, |k| <= 22); false if
+ * the scaled value is not below 2^52 (the caller then falls back to snprintf). */
+static bool round_scaled(double a, int k, uint64_t *q)
+{
+    double p, e;
+    if (k >= 0) {
+        p = a * p10[k];
+        e = fma(a, p10[k], -p);
+    } else {
+        double s = p10[-k];
+        p = a / s;
+        e = fma(-p, s, a);
+    }
+    if (!(p < TWO52)) {
+        return false;
+    }
+    double r = (p + TWO52) - TWO52; /* round to nearest even */
+    double d = p - r;               /* exact */
+    if (d == 0.5 && e > 0.0) {
+        r += 1.0;
+    } else if (d == -0.5 && e < 0.0) {
+        r -= 1.0;
+    }
+    *q = (uint64_t)r;
+    return true;
+}
+
+/* Decimal digits of v (no leading zeros, "0" for 0); returns the count. */
+static size_t put_uint(char *o, uint64_t v)
+{
+    char t[20];
+    size_t n = 0;
+    do {
+        t[n++] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    } while (v != 0u);
+    for (size_t i = 0; i < n; ++i) {
+        o[i] = t[n - 1 - i];
+    }
+    return n;
+}
+
+/* Exactly w digits of v (v < 10^w), zero padded. */
+static void put_padded(char *o, uint64_t v, unsigned w)
+{
+    for (unsigned i = w; i > 0; --i) {
+        o[i - 1] = (char)('0' + (int)(v % 10u));
+        v /= 10u;
+    }
+}
+
+size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
+{
+    uint64_t q = 0;
+    if (dec > 9 || !isfinite(x) || !round_scaled(fabs(x), (int)dec, &q)) {
+        return (size_t)snprintf(buf, SIM_NUMFMT_MAX, "%.*f", (int)dec, x);
+    }
+    char *o = buf;
+    if (signbit(x)) {
+        *o++ = '-';
+    }
+    o += put_uint(o, q / u10[dec]);
+    if (dec > 0) {
+        *o++ = '.';
+        put_padded(o, q % u10[dec], dec);
+        o += dec;
+    }
+    *o = '\0';
+    return (size_t)(o - buf);
+}
+
+/* x != 0 finite: q (dec + 1 digits) and the decimal exponent X of x rounded to dec + 1
+ * significant digits; false outside the fast range. */
+static bool sig_digits(double a, unsigned dec, uint64_t *q, int *X)
+{
+    int e2 = 0;
+    (void)frexp(a, &e2); /* a in [2^(e2-1), 2^e2) */
+    int E = (int)floor((double)(e2 - 1) * 0.30102999566398120);
+    /* 10^E <= a < 10^(E+2): one of E, E + 1 is the exponent */
+    for (int pass = 0; pass < 2; ++pass) {
+        int k = (int)dec - E;
+        if (k < -22 || k > 22 || !round_scaled(a, k, q)) {
+            return false;
+        }
+        if (*q < u10[dec + 1]) {
+            break;
+        }
+        ++E; /* a >= 10^(E+1), or rounding carried into a new digit */
+    }
+    if (*q >= u10[dec + 1]) { /* 9.99..5 -> 10.0: still the second pass's carry */
+        *q /= 10u;
+        ++E;
+    }
+    *X = E;
+    return true;
+}
+
+/* "e+05": sign and at least two exponent digits. */
+static size_t put_exp10(char *o, int X)
+{
+    size_t n = 0;
+    o[n++] = 'e';
+    o[n++] = X < 0 ? '-' : '+';
+    unsigned m = (unsigned)(X < 0 ? -X : X);
+    if (m < 10u) {
+        o[n++] = '0';
+    }
+    n += put_uint(o + n, m);
+    return n;
+}
+
+size_t sim_fmt_exp(char *buf, double x, unsigned dec)
+{
+    uint64_t q = 0;
+    int X = 0;
+    if (dec > 15 || !isfinite(x) || (x != 0.0 && !sig_digits(fabs(x), dec, &q, &X))) {
+        return (size_t)snprintf(buf, SIM_NUMFMT_MAX, "%.*e", (int)dec, x);
+    }
+    char *o = buf;
+    if (signbit(x)) {
+        *o++ = '-';
+    }
+    char d[17];
+    put_padded(d, q, dec + 1); /* q = 0 for x = 0 */
+    *o++ = d[0];
+    if (dec > 0) {
+        *o++ = '.';
+        for (unsigned i = 1; i <= dec; ++i) {
+            *o++ = d[i];
+        }
+    }
+    o += put_exp10(o, X);
+    *o = '\0';
+    return (size_t)(o - buf);
+}
+
+size_t sim_fmt_gen(char *buf, double x, unsigned prec)
+{
+    unsigned P = prec == 0 ? 1u : prec;
+    uint64_t q = 0;
+    int X = 0;
+    if (P > 16 || !isfinite(x) || (x != 0.0 && !sig_digits(fabs(x), P - 1, &q, &X))) {
+        return (size_t)snprintf(buf, SIM_NUMFMT_MAX, "%.*g", (int)prec, x);
+    }
+    char *o = buf;
+    if (signbit(x)) {
+        *o++ = '-';
+    }
+    char d[17];
+    put_padded(d, q, P);
+    unsigned nd = P; /* significant digits without the trailing zeros */
+    while (nd > 1 && d[nd - 1] == '0') {
+        --nd;
+    }
+    if (X < -4 || X >= (int)P) {
+        *o++ = d[0];
+        if (nd > 1) {
+            *o++ = '.';
+            for (unsigned i = 1; i < nd; ++i) {
+                *o++ = d[i];
+            }
+        }
+        o += put_exp10(o, X);
+    } else if (X >= 0) {
+        unsigned ni = (unsigned)X + 1u; /* integer digits, <= P */
+        for (unsigned i = 0; i < ni; ++i) {
+            *o++ = d[i];
+        }
+        if (nd > ni) {
+            *o++ = '.';
+            for (unsigned i = ni; i < nd; ++i) {
+                *o++ = d[i];
+            }
+        }
+    } else {
+        *o++ = '0';
+        *o++ = '.';
+        for (int i = -1; i > X; --i) {
+            *o++ = '0';
+        }
+        for (unsigned i = 0; i < nd; ++i) {
+            *o++ = d[i];
+        }
+    }
+    *o = '\0';
+    return (size_t)(o - buf);
+}

@@ -5,6 +5,15 @@
 #include <stdio.h>
 #include <string.h>
 
+/* Table point k (< SIM_DRAG_TAB), computed on first use. */
+static double tab_at(const sim_drag_ctx_t *c, size_t k)
+{
+    if (isnan(c->tab[k])) {
+        c->fill[k] = sim_drag_model_direct(c, c->tab_step * (double)k);
+    }
+    return c->tab[k];
+}
+
 double sim_drag_model(const void *ctx, double omega_w)
 {
     const sim_drag_ctx_t *c = ctx;
@@ -14,7 +23,8 @@ double sim_drag_model(const void *ctx, double omega_w)
         if (x < (double)(SIM_DRAG_TAB - 1)) {
             size_t i = (size_t)x;
             double f = x - (double)i;
-            double t = c->tab[i] + f * (c->tab[i + 1] - c->tab[i]);
+            double t0 = tab_at(c, i), t1 = tab_at(c, i + 1);
+            double t = t0 + f * (t1 - t0);
             return omega_w >= 0.0 ? t : -t;
         }
     }
@@ -113,8 +123,9 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             }
             wmax *= 3.0 * p->rb_pinion * p->pinion_ratio / p->rb_wheel;
             d->tab_step = wmax / (double)(SIM_DRAG_TAB - 1);
+            d->fill = d->tab;
             for (unsigned k = 0; k < SIM_DRAG_TAB; ++k) {
-                d->tab[k] = sim_drag_model_direct(d, d->tab_step * (double)k);
+                d->tab[k] = (double)NAN;
             }
         }
         char why[200];

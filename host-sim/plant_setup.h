@@ -16,10 +16,13 @@
 
 #define SIM_DRAG_TAB 4096 /* drag table points (linear interpolation in wheel speed) */
 
-/* Context of the speed-dependent drag of one wheel: the ref/ model, tabulated once per
- * plant over 0 .. tab_max rad/s (interpolation error < 1e-7 relative; beyond: direct call). */
+/* Context of the speed-dependent drag of one wheel: the ref/ model, tabulated per plant over
+ * 0 .. tab_max rad/s (interpolation error < 1e-7 relative; beyond: direct call). A table point
+ * is computed when the interpolation first needs it (a run at idle uses a few dozen of the 4096;
+ * computing all of them cost more than the Table 1 run's integrator). */
 typedef struct sim_drag_ctx {
-    double tab[SIM_DRAG_TAB]; /* N m at i * tab_step */
+    double tab[SIM_DRAG_TAB]; /* N m at i * tab_step, NAN until first needed */
+    double *fill;             /* = tab: the cache is written through the callback's const ctx */
     double tab_step;          /* rad/s, 0: no table */
     rattle_ref_drag_t drag;
     rattle_ref_oil_t oil;

@@ -1,23 +1,78 @@
-/* rattle-sim bench: real-time factor of the event-driven integrator for Table 1 over 1 s of plant
- * time, against a plain fixed-step RK4 (200 steps per natural period) and a converged reference
- * (the event-driven integrator with every tolerance tightened). Prints figures; never fails on
- * timing. */
+/* rattle-sim bench: real-time factors, from one run, of
+ *  - a full `rattle-sim run` of the scenario with its default outputs (plant load, integration,
+ *    every file written to a fresh directory), and the same without the trace;
+ *  - the event-driven integrator alone (pair 0, 1 s of plant time, no outputs);
+ *  - the fair baseline: a plain fixed-step RK4 of the same kinematic model (200 steps per
+ *    natural period, each force evaluated once per stage) and RK4 with event location;
+ * with the accuracy of each against a converged reference (the event-driven integrator with
+ * every tolerance tightened). Times are process CPU time (user + system: the machine is shared),
+ * wall time beside the full runs. Prints figures; never fails on timing. */
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "commands.h"
 #include "driveline.h"
 #include "plant_setup.h"
 #include "sim_drv.h"
 
-static double now(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts); /* CPU time: the machine may be shared */
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double now(void)
+{
+    return clock_s(CLOCK_PROCESS_CPUTIME_ID); /* CPU time: the machine may be shared */
+}
+
+/* Remove the files of dir (the outputs of one run), keep dir. */
+static void clear_dir(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d == NULL) {
+        return;
+    }
+    char path[1024];
+    for (struct dirent *e = readdir(d); e != NULL; e = readdir(d)) {
+        if (e->d_name[0] != '.') {
+            snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+            (void)unlink(path);
+        }
+    }
+    closedir(d);
+}
+
+/* Full runs of `rattle-sim run SCEN --out DIR [--no-trace]` in-process for >= 0.3 s of CPU;
+ * CPU and wall seconds per run; false if a run failed. */
+static bool time_full(const char *scen, bool trace, double *cpu, double *wall, unsigned *reps)
+{
+    char dir[] = "/tmp/rattle_sim_bench_XXXXXX";
+    if (mkdtemp(dir) == NULL) {
+        perror("rattle-sim bench: mkdtemp");
+        return false;
+    }
+    sim_run_args_t a = {scen, dir, NULL, NULL, false, trace, false, NULL};
+    double c0 = now(), w0 = clock_s(CLOCK_MONOTONIC), el = 0.0;
+    unsigned n = 0;
+    bool ok = true;
+    do {
+        ok = sim_run_scenario(&a) == 0;
+        ++n;
+        el = now() - c0;
+    } while (ok && el < 0.3 && n < 10000);
+    *wall = (clock_s(CLOCK_MONOTONIC) - w0) / n;
+    *cpu = el / n;
+    *reps = n;
+    clear_dir(dir);
+    (void)rmdir(dir);
+    return ok;
 }
 
 /* Repeat the event-driven run for at least 0.3 s of wall time; returns seconds per run. */
@@ -63,6 +118,31 @@ int sim_cmd_bench(int argc, char **argv)
         free(pl);
         return 2;
     }
+    /* the whole command first, on the scenario as it is */
+    double plant_s = pl->sc.duration;
+    double trace_hz = pl->sc.trace_rate;
+    for (int k = 0; k < 2; ++k) {
+        double cpu = 0.0, wall = 0.0;
+        unsigned reps = 0;
+        if (!time_full(scen, k == 0, &cpu, &wall, &reps)) {
+            fprintf(stderr, "rattle-sim bench: the full run failed\n");
+            sim_plant_free(pl);
+            free(pl);
+            return 1;
+        }
+        printf("full run `rattle-sim run %s --out DIR%s` (%u pair(s), %.3g s of plant time, "
+               "%s): %.3f ms CPU per run, real-time factor %.0fx (wall %.3f ms, %.0fx; %u runs)\n",
+               scen, k == 0 ? "" : " --no-trace", pl->n_pairs, plant_s,
+               k == 0 ? "default outputs: truth, impacts, sensor, bus.log and the trace"
+                      : "no trace",
+               cpu * 1e3, plant_s / cpu, wall * 1e3, plant_s / wall, reps);
+        if (k == 0) {
+            printf("  (the trace samples the state at %.0f Hz: one closed-form evaluation and one "
+                   "CSV row per sample)\n",
+                   trace_hz);
+        }
+    }
+
     pl->sc.duration = 1.0;
     if (pl->sc.settle >= 1.0) {
         pl->sc.settle = 0.25;
@@ -72,8 +152,8 @@ int sim_cmd_bench(int argc, char **argv)
     sim_num_t def = pl->num;
     sim_num_defaults(&def, cfg, &pl->drive);
     double wn = cfg->rb_wheel * sqrt(cfg->stiffness / cfg->inertia_w);
-    printf("bench: %s pair %s, 1 s of plant time (steady state from %.3g s), omega_n %.0f rad/s, "
-           "drag %s\n",
+    printf("integrators: %s pair %s, 1 s of plant time (steady state from %.3g s), omega_n %.0f "
+           "rad/s, drag %s, no outputs\n",
            pl->sc.name, pl->names[0], pl->sc.settle, wn,
            cfg->drag != NULL ? "Eq. 1-3 (speed dependent)" : "constant");
 
@@ -99,8 +179,8 @@ int sim_cmd_bench(int argc, char **argv)
     sim_truth_t tev;
     unsigned reps = 0;
     double s_ev = time_event(pl, cfg, &def, &tev, &reps);
-    printf("event-driven (defaults tol_t %.2g s, drag_dt %.2g s, drag_tol %.2g): %.3f ms per plant "
-           "second, "
+    printf("event-driven integrator alone (defaults tol_t %.2g s, drag_dt %.2g s, drag_tol %.2g): "
+           "%.3f ms per plant second, "
            "real-time factor %.0fx (%u runs, %lu closed-form evaluations per run); "
            "rms_first %+.4f %%, rms_overall %+.4f %% vs reference\n",
            def.tol_t, def.drag_dt, def.drag_tol, s_ev * 1e3, 1.0 / s_ev, reps, tev.n_eval,
@@ -118,7 +198,8 @@ int sim_cmd_bench(int argc, char **argv)
            cc.drag_torque, s_cc * 1e3, 1.0 / s_cc, tcc.rms_first,
            rel(tcc.rms_first, tref.rms_first));
 
-    /* plain RK4 baseline and RK4 with event location, 200 steps per natural period */
+    /* the fair baseline: plain RK4 of the same kinematic model at a fixed step, and RK4 with
+     * event location (driveline.c) */
     for (int k = 0; k < 2; ++k) {
         sim_rk4_opts_t o;
         memset(&o, 0, sizeof o);
@@ -133,14 +214,19 @@ int sim_cmd_bench(int argc, char **argv)
             fprintf(stderr, "rattle-sim bench: %s\n", err);
             break;
         }
-        printf("RK4 %s, 200 steps per natural period (h = %.3g s): %.1f ms per plant second, "
-               "real-time factor %.1fx; rms_first %.7g m/s^2 (%+.4f %%), rms_overall %.7g "
-               "(%+.4f %%), %lu impacts\n",
-               k == 0 ? "plain (contact switches at step ends)" : "with event location",
-               2.0 * 3.14159265358979 / wn / 200.0, el * 1e3, 1.0 / el, res[0].truth.rms_first,
-               rel(res[0].truth.rms_first, tref.rms_first), res[0].truth.rms_overall,
-               rel(res[0].truth.rms_overall, tref.rms_overall), res[0].truth.n_impacts);
-        printf("  speed-up of the event-driven integrator over this RK4: %.0fx\n", el / s_ev);
+        double h = 2.0 * 3.14159265358979 / wn / 200.0;
+        printf("RK4 %s, fixed step h = %.3g s (200 per natural period, %.0f steps; per step 4 "
+               "stages, each evaluating the mesh force and the drive's acceleration once, the "
+               "drag once at the step's start%s): %.1f ms per plant second, real-time factor "
+               "%.1fx; rms_first %.7g m/s^2 (%+.4f %%), rms_overall %.7g (%+.4f %%), %lu "
+               "impacts\n",
+               k == 0 ? "plain (the baseline: contact switches at step ends)"
+                      : "with event location",
+               h, 1.0 / h, k == 0 ? "" : "; crossings located by secant re-steps", el * 1e3,
+               1.0 / el, res[0].truth.rms_first, rel(res[0].truth.rms_first, tref.rms_first),
+               res[0].truth.rms_overall, rel(res[0].truth.rms_overall, tref.rms_overall),
+               res[0].truth.n_impacts);
+        printf("  ratio: the event-driven integrator is %.0fx faster than this RK4\n", el / s_ev);
         free(res[0].impacts);
     }
     sim_plant_free(pl);

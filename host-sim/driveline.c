@@ -243,11 +243,12 @@ bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o,
     double t = 0.0;
     while (t < t_end && ok) {
         double hs = fmin(h, t_end - t);
-        for (unsigned i = 0; i < m.n; ++i) { /* drag frozen over the step */
+        /* drag frozen over the step, at the shaft speed of its start (kinematic: the drive's
+         * speed alone; its acceleration is not needed here) */
+        double ws_step = o->kinematic ? sim_drive_speed(&pl->drive, t) : x[1];
+        for (unsigned i = 0; i < m.n; ++i) {
             if (pl->cfg[i].drag != NULL) {
-                double ws, wsd;
-                shaft(&m, t, x, &ws, &wsd);
-                double ww = (m.g[i] * ws - x[3 + 2 * i]) / m.rbw[i];
+                double ww = (m.g[i] * ws_step - x[3 + 2 * i]) / m.rbw[i];
                 m.aw[i] = m.rbw[i] * sim_plant_drag(pl, i, ww) / pl->cfg[i].inertia_w;
             }
         }

@@ -13,6 +13,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 
 #define TWO52 4503599627370496.0 /* 2^52 */
 
@@ -65,28 +66,74 @@ static bool round_scaled(double a, int k, uint64_t *q)
     return true;
 }
 
+static const char digit_pairs[201] = "00010203040506070809"
+                                     "10111213141516171819"
+                                     "20212223242526272829"
+                                     "30313233343536373839"
+                                     "40414243444546474849"
+                                     "50515253545556575859"
+                                     "60616263646566676869"
+                                     "70717273747576777879"
+                                     "80818283848586878889"
+                                     "90919293949596979899";
+
+/* The decimal digits of v, at least w of them (zero padded), end at t + 20 (t has 20 chars);
+ * returns the count. Two digits per division, 32-bit divisions once v fits. */
+static inline unsigned digits(char *t, uint64_t v, unsigned w)
+{
+    char *e = t + 20, *p = e;
+    while (v > UINT32_MAX) {
+        unsigned r = (unsigned)(v % 100u);
+        v /= 100u;
+        p -= 2;
+        p[0] = digit_pairs[2u * r];
+        p[1] = digit_pairs[2u * r + 1u];
+    }
+    uint32_t u = (uint32_t)v;
+    while (u >= 100u) {
+        uint32_t r = u % 100u;
+        u /= 100u;
+        p -= 2;
+        p[0] = digit_pairs[2u * r];
+        p[1] = digit_pairs[2u * r + 1u];
+    }
+    if (u >= 10u) {
+        p -= 2;
+        p[0] = digit_pairs[2u * u];
+        p[1] = digit_pairs[2u * u + 1u];
+    } else {
+        *--p = (char)('0' + (int)u);
+    }
+    while ((unsigned)(e - p) < w) {
+        *--p = '0';
+    }
+    return (unsigned)(e - p);
+}
+
+/* n bytes (n < 20: a byte loop beats a memcpy call) */
+static inline char *copy(char *o, const char *s, unsigned n)
+{
+    for (unsigned i = 0; i < n; ++i) {
+        o[i] = s[i];
+    }
+    return o + n;
+}
+
 /* Decimal digits of v (no leading zeros, "0" for 0); returns the count. */
 static size_t put_uint(char *o, uint64_t v)
 {
     char t[20];
-    size_t n = 0;
-    do {
-        t[n++] = (char)('0' + (int)(v % 10u));
-        v /= 10u;
-    } while (v != 0u);
-    for (size_t i = 0; i < n; ++i) {
-        o[i] = t[n - 1 - i];
-    }
+    unsigned n = digits(t, v, 1);
+    (void)copy(o, t + 20 - n, n);
     return n;
 }
 
-/* Exactly w digits of v (v < 10^w), zero padded. */
+/* Exactly w digits of v (v < 10^w, w <= 20), zero padded. */
 static void put_padded(char *o, uint64_t v, unsigned w)
 {
-    for (unsigned i = w; i > 0; --i) {
-        o[i - 1] = (char)('0' + (int)(v % 10u));
-        v /= 10u;
-    }
+    char t[20];
+    (void)digits(t, v, w);
+    (void)copy(o, t + 20 - w, w);
 }
 
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
@@ -95,15 +142,16 @@ size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
     if (dec > 9 || !isfinite(x) || !round_scaled(fabs(x), (int)dec, &q)) {
         return (size_t)snprintf(buf, SIM_NUMFMT_MAX, "%.*f", (int)dec, x);
     }
-    char *o = buf;
+    char *o = buf, t[20];
     if (signbit(x)) {
         *o++ = '-';
     }
-    o += put_uint(o, q / u10[dec]);
+    unsigned n = digits(t, q, dec + 1u), ni = n - dec; /* ni >= 1 integer digits */
+    const char *d = t + 20 - n;
+    o = copy(o, d, ni);
     if (dec > 0) {
         *o++ = '.';
-        put_padded(o, q % u10[dec], dec);
-        o += dec;
+        o = copy(o, d + ni, dec);
     }
     *o = '\0';
     return (size_t)(o - buf);
@@ -113,9 +161,15 @@ size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
  * significant digits; false outside the fast range. */
 static bool sig_digits(double a, unsigned dec, uint64_t *q, int *X)
 {
-    int e2 = 0;
-    (void)frexp(a, &e2); /* a in [2^(e2-1), 2^e2) */
-    int E = (int)floor((double)(e2 - 1) * 0.30102999566398120);
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    int e2 = (int)((bits >> 52) & 0x7FFu) - 1022; /* a in [2^(e2-1), 2^e2) for normal a */
+    if (e2 == -1022) {
+        (void)frexp(a, &e2); /* subnormal */
+    }
+    /* E = floor((e2 - 1) log10 2), 78913 / 2^18 = log10 2 - 2.7e-8 (exact for |e2| < 1100) */
+    int t = (e2 - 1) * 78913;
+    int E = t >= 0 ? t / 262144 : -((-t + 262143) / 262144);
     /* 10^E <= a < 10^(E+2): one of E, E + 1 is the exponent */
     for (int pass = 0; pass < 2; ++pass) {
         int k = (int)dec - E;
@@ -127,9 +181,12 @@ static bool sig_digits(double a, unsigned dec, uint64_t *q, int *X)
         }
         ++E; /* a >= 10^(E+1), or rounding carried into a new digit */
     }
-    if (*q >= u10[dec + 1]) { /* 9.99..5 -> 10.0: still the second pass's carry */
-        *q /= 10u;
+    if (*q == u10[dec + 1]) { /* 9.99..5 -> 10.0: the second pass's rounding carried */
+        *q = u10[dec];
         ++E;
+    }
+    if (*q < u10[dec] || *q > u10[dec + 1]) {
+        return false; /* not reached for |E| <= 330 (the estimate is E or E - 1) */
     }
     *X = E;
     return true;

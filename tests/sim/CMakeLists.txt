@@ -10,7 +10,15 @@ add_executable(test_sim_outputs test_sim_outputs.c)
 target_link_libraries(test_sim_outputs PRIVATE rattle_sim_core ${RATTLE_CMOCKA})
 target_compile_definitions(test_sim_outputs PRIVATE
   RATTLE_SIM_TEST_SCENARIO="${PROJECT_SOURCE_DIR}/host-sim/scenarios/table1.ini"
+  RATTLE_SIM_TEST_DRIVELINE="${PROJECT_SOURCE_DIR}/host-sim/scenarios/driveline.ini"
   RATTLE_SIM_TEST_EXE="$<TARGET_FILE:rattle-sim>")
 rattle_warnings(test_sim_outputs)
 add_test(NAME sim_outputs COMMAND test_sim_outputs)
 set_tests_properties(sim_outputs PROPERTIES LABELS unit)
+
+# The fast number formats of the simulator's outputs against snprintf (random and edge values).
+add_executable(test_sim_numfmt test_sim_numfmt.c)
+target_link_libraries(test_sim_numfmt PRIVATE rattle_sim_core ${RATTLE_CMOCKA})
+rattle_warnings(test_sim_numfmt)
+add_test(NAME sim_numfmt COMMAND test_sim_numfmt)
+set_tests_properties(sim_numfmt PROPERTIES LABELS unit)

@@ -1,6 +1,8 @@
 /* Output tests of rattle-sim: the Fig. 9 sweep CSV (structure, and its Eq. 19 column against the
  * analytic values sqrt(f), 1/sqrt(f), g(zeta)/g(0.06)), the candump -L bus log decoded with the
- * library codec against the sensor samples, and the --can error path. */
+ * library codec against the sensor samples, the fast number formats against snprintf on whole
+ * runs (every file byte-identical to --printf), --log /dev/null and a failing log, and the --can
+ * error path. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -189,6 +191,95 @@ static void test_bus_log(void **state)
     assert_true(worst < 1e-4);
 }
 
+/* Bytes of a whole file (malloc'd, caller frees), NULL if it cannot be read. */
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (f == NULL) {
+        return NULL;
+    }
+    char *b = NULL;
+    long n = fseek(f, 0, SEEK_END) == 0 ? ftell(f) : -1;
+    if (n >= 0 && fseek(f, 0, SEEK_SET) == 0) {
+        b = malloc((size_t)n + 1u);
+        if (b != NULL && fread(b, 1, (size_t)n, f) != (size_t)n) {
+            free(b);
+            b = NULL;
+        }
+    }
+    fclose(f);
+    *len = n >= 0 ? (size_t)n : 0u;
+    return b;
+}
+
+/* Same bytes in DIR_A/name and DIR_B/name; prints the size. */
+static void assert_same_file(const char *a, const char *b, const char *name)
+{
+    char pa[256], pb[256];
+    snprintf(pa, sizeof pa, "%s/%s", a, name);
+    snprintf(pb, sizeof pb, "%s/%s", b, name);
+    size_t na = 0, nb = 0;
+    char *da = slurp(pa, &na), *db = slurp(pb, &nb);
+    if (da == NULL || db == NULL) {
+        fail_msg("cannot read %s or %s", pa, pb);
+    }
+    size_t i = 0;
+    while (i < na && i < nb && da[i] == db[i]) {
+        ++i;
+    }
+    printf("%s: %zu bytes, %s\n", name, na, i == na && na == nb ? "identical" : "DIFFERENT");
+    if (i != na || na != nb) {
+        fail_msg("%s and %s differ at byte %zu", pa, pb, i);
+    }
+    free(da);
+    free(db);
+}
+
+/* The fast formats write exactly what snprintf writes: a default run (trace included, every
+ * conversion of the outputs: %.9f %.6e %.6f %.2f %.6g, the candump hex) and the same run with
+ * --printf give byte-identical files. The driveline scenario covers the RK4 plant's trace. */
+static void test_fast_formats_equal_printf(void **state)
+{
+    (void)state;
+    static const char *const files[] = {"truth.csv", "impacts_0.csv", "trace_0.csv", "sensor.csv",
+                                        "bus.log"};
+    const char *scen[2] = {RATTLE_SIM_TEST_SCENARIO, RATTLE_SIM_TEST_DRIVELINE};
+    for (int k = 0; k < 2; ++k) {
+        char a[160], b[160], args[512], out[8192];
+        snprintf(a, sizeof a, "%s/fast%d", tmpdir, k);
+        snprintf(b, sizeof b, "%s/printf%d", tmpdir, k);
+        snprintf(args, sizeof args, "run '%s' --out '%s'", scen[k], a);
+        assert_int_equal(run_sim(args, out, sizeof out), 0);
+        snprintf(args, sizeof args, "run '%s' --out '%s' --printf", scen[k], b);
+        assert_int_equal(run_sim(args, out, sizeof out), 0);
+        for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+            assert_same_file(a, b, files[i]);
+        }
+    }
+}
+
+/* --log /dev/null: the frames are still encoded and counted, no text is built, no bus.log. A log
+ * that cannot be written (/dev/full) fails the run with a message naming it. */
+static void test_log_null_and_full(void **state)
+{
+    (void)state;
+    char args[512], out[8192], path[200];
+    snprintf(args, sizeof args, "run '%s' --out '%s/null' --no-trace --log /dev/null",
+             RATTLE_SIM_TEST_SCENARIO, tmpdir);
+    int rc = run_sim(args, out, sizeof out);
+    printf("%s", out);
+    assert_int_equal(rc, 0);
+    assert_non_null(strstr(out, "bus: 343 frames (0 saturated, 0 ENOBUFS waits) -> /dev/null"));
+    snprintf(path, sizeof path, "%s/null/bus.log", tmpdir);
+    assert_int_equal(access(path, F_OK), -1);
+    snprintf(args, sizeof args, "run '%s' --out '%s/full' --no-trace --log /dev/full",
+             RATTLE_SIM_TEST_SCENARIO, tmpdir);
+    rc = run_sim(args, out, sizeof out);
+    printf("%s", out);
+    assert_int_equal(rc, 1);
+    assert_non_null(strstr(out, "cannot write /dev/full"));
+}
+
 /* --can on a missing interface (or a kernel without CAN) fails with a clear message. */
 static void test_can_error(void **state)
 {
@@ -309,6 +400,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sweep_csv),
         cmocka_unit_test(test_bus_log),
+        cmocka_unit_test(test_fast_formats_equal_printf),
+        cmocka_unit_test(test_log_null_and_full),
         cmocka_unit_test(test_can_error),
         cmocka_unit_test(test_bad_gearbox_named),
         cmocka_unit_test(test_driveline_stiff_equals_kinematic),

@@ -118,6 +118,17 @@ int sim_cmd_bench(int argc, char **argv)
         free(pl);
         return 2;
     }
+    FILE *la = fopen("/proc/loadavg", "r");
+    char load[64] = "unknown";
+    if (la != NULL) {
+        if (fgets(load, sizeof load, la) != NULL) {
+            load[strcspn(load, "\n")] = '\0';
+        }
+        fclose(la);
+    }
+    printf("load average at the start: %s (the figures are CPU time; other work on the machine "
+           "still slows them through shared caches and cores)\n",
+           load);
     /* the whole command first, on the scenario as it is */
     double plant_s = pl->sc.duration;
     double trace_hz = pl->sc.trace_rate;

@@ -2,14 +2,14 @@
 # The measured figures of the docs, each written by the command that measures it into
 # docs/reports/NAME.txt (the docs link these files instead of copying numbers into prose).
 #   scripts/reports.sh            every report
-#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench target coverage
+#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim target coverage
 # Each file starts with the command, the date, the commit and the machine it ran on. Builds the
 # presets it needs. Exits non-zero when a command fails (its output is still written, marked).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=docs/reports
 mkdir -p "$out"
-all=(accuracy estimator fidelity bench target coverage)
+all=(accuracy estimator fidelity bench sim target coverage)
 [ $# -gt 0 ] && names=("$@") || names=("${all[@]}")
 rc=0
 
@@ -53,6 +53,9 @@ for n in "${names[@]}"; do
       build host && write fidelity ctest_body host -L fidelity ;;
     bench)
       build release && write bench ctest_body release ;;
+    sim)
+      build release &&
+        write sim bash -o pipefail -c 'build/release/host-sim/rattle-sim bench && tests/bench/callgrind_sim.sh build/release/host-sim/rattle-sim' ;;
     target)
       build cortex-m4 &&
         write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Where the instructions of `rattle-sim run` go, counted by callgrind (deterministic): the
+# default Table 1 scenario with its default outputs and with --no-trace. Prints the whole run's
+# instructions and, inclusive, those of the integrator, the trace rows, the number formats of
+# the text outputs, the candump log and the plant load (functions the optimiser inlined are not
+# listed). Usage: callgrind_sim.sh RATTLE_SIM [SCENARIO]
+set -euo pipefail
+sim=$1
+scen=$(realpath "${2:-$(dirname "$0")/../../host-sim/scenarios/table1.ini}")
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fns='sim_plant_load|sim_drv_run|sim_pair_step|on_interval|sim_pair_eval|sim_trace_row|sim_out_fixed|sim_out_exp|sim_out_gen|sim_bus_pinion_speed|sim_bus_gearbox_state|emit|fprintf|__printf_fp'
+for mode in default --no-trace; do
+    args=(run "$scen" --out "$tmp/out")
+    [ "$mode" = default ] || args+=("$mode")
+    valgrind --tool=callgrind --callgrind-out-file="$tmp/cg" "$sim" "${args[@]}" >/dev/null 2>"$tmp/vg"
+    total=$(sed -n 's/.*Collected : *//p; s/.*I *refs: *//p' "$tmp/vg" | tr -d , | head -1)
+    echo "callgrind: rattle-sim ${args[*]/$tmp\/out/DIR}: $total instructions in all, inclusive:"
+    callgrind_annotate --inclusive=yes "$tmp/cg" 2>/dev/null |
+        awk -v fns="^($fns)\$" -v total="$total" '
+            /^ *[0-9,]+ +\(/ {
+                n = $1; gsub(",", "", n)
+                f = $0; sub(/^.*:/, "", f); sub(/ .*$/, "", f)
+                if (f ~ fns && !(f in seen)) {
+                    seen[f] = 1
+                    printf "  %-24s %11d  %5.1f %%\n", f, n, 100.0 * n / total
+                }
+            }'
+    rm -rf "$tmp/out" "$tmp/cg"
+done

@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -30,6 +31,14 @@ static double clock_s(clockid_t id)
 static double now(void)
 {
     return clock_s(CLOCK_PROCESS_CPUTIME_ID); /* CPU time: the machine may be shared */
+}
+
+/* System CPU seconds of the process so far (the rest of the CPU time is user time). */
+static double sys_s(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
 /* Remove the files of dir (the outputs of one run), keep dir. */
@@ -51,7 +60,8 @@ static void clear_dir(const char *dir)
 
 /* Full runs of `rattle-sim run SCEN --out DIR [--no-trace]` in-process for >= 0.3 s of CPU;
  * CPU and wall seconds per run; false if a run failed. */
-static bool time_full(const char *scen, bool trace, double *cpu, double *wall, unsigned *reps)
+static bool time_full(const char *scen, bool trace, double *cpu, double *sys, double *wall,
+                      unsigned *reps)
 {
     char dir[] = "/tmp/rattle_sim_bench_XXXXXX";
     if (mkdtemp(dir) == NULL) {
@@ -59,7 +69,7 @@ static bool time_full(const char *scen, bool trace, double *cpu, double *wall, u
         return false;
     }
     sim_run_args_t a = {scen, dir, NULL, NULL, false, trace, false, NULL};
-    double c0 = now(), w0 = clock_s(CLOCK_MONOTONIC), el = 0.0;
+    double c0 = now(), s0 = sys_s(), w0 = clock_s(CLOCK_MONOTONIC), el = 0.0;
     unsigned n = 0;
     bool ok = true;
     do {
@@ -69,6 +79,7 @@ static bool time_full(const char *scen, bool trace, double *cpu, double *wall, u
     } while (ok && el < 0.3 && n < 10000);
     *wall = (clock_s(CLOCK_MONOTONIC) - w0) / n;
     *cpu = el / n;
+    *sys = (sys_s() - s0) / n;
     *reps = n;
     clear_dir(dir);
     (void)rmdir(dir);
@@ -133,20 +144,22 @@ int sim_cmd_bench(int argc, char **argv)
     double plant_s = pl->sc.duration;
     double trace_hz = pl->sc.trace_rate;
     for (int k = 0; k < 2; ++k) {
-        double cpu = 0.0, wall = 0.0;
+        double cpu = 0.0, sys = 0.0, wall = 0.0;
         unsigned reps = 0;
-        if (!time_full(scen, k == 0, &cpu, &wall, &reps)) {
+        if (!time_full(scen, k == 0, &cpu, &sys, &wall, &reps)) {
             fprintf(stderr, "rattle-sim bench: the full run failed\n");
             sim_plant_free(pl);
             free(pl);
             return 1;
         }
         printf("full run `rattle-sim run %s --out DIR%s` (%u pair(s), %.3g s of plant time, "
-               "%s): %.3f ms CPU per run, real-time factor %.0fx (wall %.3f ms, %.0fx; %u runs)\n",
+               "%s): %.3f ms CPU per run (%.3f ms of it system), real-time factor %.0fx (wall %.3f "
+               "ms, "
+               "%.0fx; %u runs)\n",
                scen, k == 0 ? "" : " --no-trace", pl->n_pairs, plant_s,
                k == 0 ? "default outputs: truth, impacts, sensor, bus.log and the trace"
                       : "no trace",
-               cpu * 1e3, plant_s / cpu, wall * 1e3, plant_s / wall, reps);
+               cpu * 1e3, sys * 1e3, plant_s / cpu, wall * 1e3, plant_s / wall, reps);
         if (k == 0) {
             printf("  (the trace samples the state at %.0f Hz: one closed-form evaluation and one "
                    "CSV row per sample)\n",

@@ -35,6 +35,9 @@ static sim_y3_t particular(const sim_lin2_t *s, double t)
     return r;
 }
 
+static void add_homogeneous(const sim_lin2_t *s, double tau, double e, double cs, double sn,
+                            sim_y3_t *r);
+
 bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha, double kappa,
                    const sim_forcing_t *f)
 {
@@ -105,31 +108,50 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
         s->hB = h1;
         s->h2max0 = 0.0;
     }
+    /* the value at t0, as sim_lin2_eval computes it at tau = 0: exp(-0) = cos(0) = 1, sin(0) = 0
+     * exactly, so the same arithmetic without the calls gives the same bits */
+    s->y_t0 = p;
+    add_homogeneous(s, 0.0, 1.0, 1.0, 0.0, &s->y_t0);
     return true;
+}
+
+/* Add the homogeneous solution at tau = t - t0 to r, given e = its decay factor, cs, sn = cos and
+ * sin of wd tau (the eval computes them; at tau = 0 they are exactly 1, 1, 0). */
+static void add_homogeneous(const sim_lin2_t *s, double tau, double e, double cs, double sn,
+                            sim_y3_t *r)
+{
+    if (s->kind == KIND_OSC) {
+        double h = e * (s->hA * cs + s->hB * sn);
+        double hv = e * ((-s->alpha * s->hA + s->wd * s->hB) * cs +
+                         (-s->alpha * s->hB - s->wd * s->hA) * sn);
+        r->y += h;
+        r->v += hv;
+        r->a += -2.0 * s->alpha * hv - s->kappa * h;
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        r->y += s->hA + s->hB * e;
+        r->v += -2.0 * s->alpha * s->hB * e;
+        r->a += 4.0 * s->alpha * s->alpha * s->hB * e;
+    } else {
+        r->y += s->hA + s->hB * tau;
+        r->v += s->hB;
+    }
 }
 
 sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t)
 {
-    sim_y3_t r = particular(s, t);
-    double tau = t - s->t0;
-    if (s->kind == KIND_OSC) {
-        double e = exp(-s->alpha * tau);
-        double cs = cos(s->wd * tau), sn = sin(s->wd * tau);
-        double h = e * (s->hA * cs + s->hB * sn);
-        double hv = e * ((-s->alpha * s->hA + s->wd * s->hB) * cs +
-                         (-s->alpha * s->hB - s->wd * s->hA) * sn);
-        r.y += h;
-        r.v += hv;
-        r.a += -2.0 * s->alpha * hv - s->kappa * h;
-    } else if (s->kind == KIND_DAMPED_FREE) {
-        double e = exp(-2.0 * s->alpha * tau);
-        r.y += s->hA + s->hB * e;
-        r.v += -2.0 * s->alpha * s->hB * e;
-        r.a += 4.0 * s->alpha * s->alpha * s->hB * e;
-    } else {
-        r.y += s->hA + s->hB * tau;
-        r.v += s->hB;
+    if (t == s->t0) {
+        return s->y_t0; /* what the general case gives at tau = 0 */
     }
+    sim_y3_t r = particular(s, t);
+    double tau = t - s->t0, e = 1.0, cs = 1.0, sn = 0.0;
+    if (s->kind == KIND_OSC) {
+        e = exp(-s->alpha * tau);
+        cs = cos(s->wd * tau);
+        sn = sin(s->wd * tau);
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        e = exp(-2.0 * s->alpha * tau);
+    }
+    add_homogeneous(s, tau, e, cs, sn, &r);
     return r;
 }
 

@@ -25,6 +25,11 @@ typedef struct sim_forcing {
     double phase[SIM_MAX_ORDERS]; /* phi_k, rad, at absolute time t = 0 */
 } sim_forcing_t;
 
+/* Value, first and second derivative of y at one time. */
+typedef struct sim_y3 {
+    double y, v, a; /* y, y', y'' */
+} sim_y3_t;
+
 /* One solved segment. */
 typedef struct sim_lin2 {
     double t0;                    /* start time, s */
@@ -46,12 +51,8 @@ typedef struct sim_lin2 {
     double ph_im[SIM_MAX_ORDERS]; /* sin(W_k t0 + phi_k) */
     double h2max0;                /* bound of |h''| at t0 (decays for t > t0) */
     double p2max;                 /* bound of |y_p''| for all t */
+    sim_y3_t y_t0;                /* y, y', y'' at t0 (the integrator starts every search there) */
 } sim_lin2_t;
-
-/* Value, first and second derivative of y at one time. */
-typedef struct sim_y3 {
-    double y, v, a; /* y, y', y'' */
-} sim_y3_t;
 
 /* Solve the segment. Returns false if the coefficients are outside the supported regimes
  * (kappa < 0, alpha < 0, overdamped, kappa = 0 with the particular term undefined, n too large). */

@@ -6,8 +6,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-/* rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--trace]
- * [--no-trace] [--printf] */
+/* rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--no-trace]
+ * [--printf] */
 int sim_cmd_run(int argc, char **argv);
 
 /* What `rattle-sim run` does, from parsed arguments (also timed by `rattle-sim bench`). */

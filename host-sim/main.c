@@ -1,6 +1,7 @@
 /* rattle-sim: plant simulator of the idling gearbox (see docs/simulation.md).
  *
  *   rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--no-trace]
+ *                  [--printf]
  *   rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]
  *   rattle-sim validate --out DIR [--scenario FILE] [--quick]
  *   rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] [--csv F]
@@ -16,7 +17,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage:\n"
             "  rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] "
-            "[--no-trace]\n"
+            "[--no-trace] [--printf]\n"
             "  rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]\n"
             "  rattle-sim validate --out DIR [--scenario FILE] [--quick]\n"
             "  rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] "

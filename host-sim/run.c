@@ -150,7 +150,7 @@ static bool write_impacts(const char *path, const sim_drv_result_t *r, bool ref)
 }
 
 #define RUN_USAGE                                                                                  \
-    "usage: rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--trace] "  \
+    "usage: rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] "            \
     "[--no-trace] [--printf]\n"
 
 int sim_run_scenario(const sim_run_args_t *a)
@@ -284,8 +284,6 @@ int sim_cmd_run(int argc, char **argv)
             a.realtime = true;
         } else if (strcmp(argv[i], "--fast") == 0) {
             a.realtime = false;
-        } else if (strcmp(argv[i], "--trace") == 0) {
-            a.trace = true;
         } else if (strcmp(argv[i], "--no-trace") == 0) {
             a.trace = false;
         } else if (strcmp(argv[i], "--printf") == 0) {

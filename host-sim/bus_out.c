@@ -154,6 +154,9 @@ static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err,
             sim_out_hex(b->log, f->data[i], 2);
         }
         sim_out_chr(b->log, '\n');
+        if (b->realtime && b->fd >= 0) {
+            sim_out_flush(b->log); /* paced: the log keeps up with the bus, line by line */
+        }
         if (!sim_out_ok(b->log)) {
             return log_failed(b, err, errlen);
         }

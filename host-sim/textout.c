@@ -104,6 +104,15 @@ bool sim_out_close(sim_out_t *o, char *err, size_t errlen)
     return !failed;
 }
 
+void sim_out_flush(sim_out_t *o)
+{
+    flush(o);
+    if (!o->failed && fflush(o->f) != 0) {
+        o->failed = true;
+        o->err_no = errno;
+    }
+}
+
 bool sim_out_ok(const sim_out_t *o)
 {
     return !o->failed;

@@ -20,6 +20,9 @@ sim_out_t *sim_out_wrap(FILE *f, const char *name, bool ref);
 /* Flush and close; false (message in err naming the file) if any write failed. NULL: true. */
 bool sim_out_close(sim_out_t *o, char *err, size_t errlen);
 
+/* Write what is buffered now (a log followed live). */
+void sim_out_flush(sim_out_t *o);
+
 /* False once a write to the file has failed (the rest is discarded; sim_out_close reports it). */
 bool sim_out_ok(const sim_out_t *o);
 

@@ -95,6 +95,9 @@ sim_bus_t *sim_bus_open(const char *log_path, const char *can_iface, bool realti
     }
     if (log_path != NULL && !is_null_device(log_path)) {
         b->log = sim_out_open(log_path, ref, err, errlen);
+        if (b->log != NULL && realtime && b->fd >= 0) {
+            sim_out_set_block(b->log, 4096); /* paced: the log keeps up with the bus */
+        }
         if (b->log == NULL) {
             if (b->fd >= 0) {
                 close(b->fd);
@@ -154,9 +157,6 @@ static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err,
             sim_out_hex(b->log, f->data[i], 2);
         }
         sim_out_chr(b->log, '\n');
-        if (b->realtime && b->fd >= 0) {
-            sim_out_flush(b->log); /* paced: the log keeps up with the bus, line by line */
-        }
         if (!sim_out_ok(b->log)) {
             return log_failed(b, err, errlen);
         }

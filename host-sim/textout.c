@@ -11,11 +11,12 @@
 
 struct sim_out {
     FILE *f;
-    bool own;    /* fclose at the end */
-    bool ref;    /* snprintf instead of the fast formats */
-    bool failed; /* a write failed */
-    int err_no;  /* errno of the first failed write */
-    size_t n;    /* bytes in buf */
+    bool own;     /* fclose at the end */
+    bool ref;     /* snprintf instead of the fast formats */
+    bool failed;  /* a write failed */
+    int err_no;   /* errno of the first failed write */
+    size_t n;     /* bytes in buf */
+    size_t block; /* write when n reaches it (OUT_BUF, or less for a live log) */
     char name[512];
     char buf[OUT_BUF];
 };
@@ -32,10 +33,10 @@ static void flush(sim_out_t *o)
     o->n = 0;
 }
 
-/* Room for n more bytes. */
+/* Room for n more bytes (n <= SIM_NUMFMT_MAX: a live log may run past block by one item). */
 static char *room(sim_out_t *o, size_t n)
 {
-    if (o->n + n > OUT_BUF) {
+    if (o->n >= o->block || o->n + n > OUT_BUF) {
         flush(o);
     }
     return o->buf + o->n;
@@ -53,6 +54,7 @@ static sim_out_t *make(FILE *f, const char *name, bool own, bool ref)
     o->failed = false;
     o->err_no = 0;
     o->n = 0;
+    o->block = OUT_BUF;
     snprintf(o->name, sizeof o->name, "%s", name);
     return o;
 }
@@ -104,13 +106,9 @@ bool sim_out_close(sim_out_t *o, char *err, size_t errlen)
     return !failed;
 }
 
-void sim_out_flush(sim_out_t *o)
+void sim_out_set_block(sim_out_t *o, size_t bytes)
 {
-    flush(o);
-    if (!o->failed && fflush(o->f) != 0) {
-        o->failed = true;
-        o->err_no = errno;
-    }
+    o->block = bytes < 64u ? 64u : (bytes > OUT_BUF ? OUT_BUF : bytes);
 }
 
 bool sim_out_ok(const sim_out_t *o)

@@ -35,8 +35,8 @@ static sim_y3_t particular(const sim_lin2_t *s, double t)
     return r;
 }
 
-static void add_homogeneous(const sim_lin2_t *s, double tau, double e, double cs, double sn,
-                            sim_y3_t *r);
+static inline void add_homogeneous(const sim_lin2_t *s, double tau, double e, double cs, double sn,
+                                   sim_y3_t *r);
 
 bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha, double kappa,
                    const sim_forcing_t *f)
@@ -117,8 +117,8 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
 
 /* Add the homogeneous solution at tau = t - t0 to r, given e = its decay factor, cs, sn = cos and
  * sin of wd tau (the eval computes them; at tau = 0 they are exactly 1, 1, 0). */
-static void add_homogeneous(const sim_lin2_t *s, double tau, double e, double cs, double sn,
-                            sim_y3_t *r)
+static inline void add_homogeneous(const sim_lin2_t *s, double tau, double e, double cs, double sn,
+                                   sim_y3_t *r)
 {
     if (s->kind == KIND_OSC) {
         double h = e * (s->hA * cs + s->hB * sn);

@@ -16,7 +16,7 @@ struct sim_out {
     bool failed;  /* a write failed */
     int err_no;   /* errno of the first failed write */
     size_t n;     /* bytes in buf */
-    size_t block; /* write when n reaches it (OUT_BUF, or less for a live log) */
+    size_t block; /* bytes buffered at most (OUT_BUF, or less for a live log) */
     char name[512];
     char buf[OUT_BUF];
 };
@@ -33,10 +33,10 @@ static void flush(sim_out_t *o)
     o->n = 0;
 }
 
-/* Room for n more bytes (n <= SIM_NUMFMT_MAX: a live log may run past block by one item). */
+/* Room for n more bytes (n <= SIM_NUMFMT_MAX <= block). */
 static char *room(sim_out_t *o, size_t n)
 {
-    if (o->n >= o->block || o->n + n > OUT_BUF) {
+    if (o->n + n > o->block) {
         flush(o);
     }
     return o->buf + o->n;
@@ -108,7 +108,7 @@ bool sim_out_close(sim_out_t *o, char *err, size_t errlen)
 
 void sim_out_set_block(sim_out_t *o, size_t bytes)
 {
-    o->block = bytes < 64u ? 64u : (bytes > OUT_BUF ? OUT_BUF : bytes);
+    o->block = bytes < 1024u ? 1024u : (bytes > OUT_BUF ? OUT_BUF : bytes);
 }
 
 bool sim_out_ok(const sim_out_t *o)

@@ -20,7 +20,7 @@ sim_out_t *sim_out_wrap(FILE *f, const char *name, bool ref);
 /* Flush and close; false (message in err naming the file) if any write failed. NULL: true. */
 bool sim_out_close(sim_out_t *o, char *err, size_t errlen);
 
-/* Write whenever bytes (64 .. 64 KiB) are buffered instead of 64 KiB: a log followed live. */
+/* Buffer at most bytes (1 .. 64 KiB) instead of 64 KiB: a log followed live. */
 void sim_out_set_block(sim_out_t *o, size_t bytes);
 
 /* False once a write to the file has failed (the rest is discarded; sim_out_close reports it). */

@@ -177,9 +177,9 @@ static void accumulate(pacc_t *a, double ta, double fa, double tb, double fb, do
     a->overall += lin_int(ta, fa, tb, fb, fmax(ta, t_steady), tb);
 }
 
-bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const trace[SIM_MAX_PAIRS],
-                 sim_shaft_trace_t *shaft_out, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
-                 size_t errlen)
+bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o,
+                 sim_out_t *const trace[SIM_MAX_PAIRS], sim_shaft_trace_t *shaft_out,
+                 sim_drv_result_t res[SIM_MAX_PAIRS], char *err, size_t errlen)
 {
     model_t m;
     memset(&m, 0, sizeof m);
@@ -243,11 +243,12 @@ bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const tra
     double t = 0.0;
     while (t < t_end && ok) {
         double hs = fmin(h, t_end - t);
-        for (unsigned i = 0; i < m.n; ++i) { /* drag frozen over the step */
+        /* drag frozen over the step, at the shaft speed of its start (kinematic: the drive's
+         * speed alone; its acceleration is not needed here) */
+        double ws_step = o->kinematic ? sim_drive_speed(&pl->drive, t) : x[1];
+        for (unsigned i = 0; i < m.n; ++i) {
             if (pl->cfg[i].drag != NULL) {
-                double ws, wsd;
-                shaft(&m, t, x, &ws, &wsd);
-                double ww = (m.g[i] * ws - x[3 + 2 * i]) / m.rbw[i];
+                double ww = (m.g[i] * ws_step - x[3 + 2 * i]) / m.rbw[i];
                 m.aw[i] = m.rbw[i] * sim_plant_drag(pl, i, ww) / pl->cfg[i].inertia_w;
             }
         }
@@ -315,10 +316,15 @@ bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const tra
                     double ws, wsd;
                     shaft(&m, next_sample, x1, &ws, &wsd);
                     double a0 = acc_w(&m, i, x), a1 = acc_w(&m, i, x1);
-                    double F = (a0 + f * (a1 - a0) + m.aw[i]) * m.me[i];
-                    fprintf(trace[i], "%.9f,%.6e,%.6e,%.6e,%.6e,%.6f,%.6f,%d\n", next_sample, xi, v,
-                            a0 + f * (a1 - a0), F, ws * pl->cfg[i].pinion_ratio,
-                            (m.g[i] * ws - v) / m.rbw[i], m.mode[i]);
+                    sim_pair_state_t st;
+                    st.xi = xi;
+                    st.xi_dot = v;
+                    st.acc_w = a0 + f * (a1 - a0);
+                    st.force = (a0 + f * (a1 - a0) + m.aw[i]) * m.me[i];
+                    st.omega_p = ws * pl->cfg[i].pinion_ratio;
+                    st.omega_w = (m.g[i] * ws - v) / m.rbw[i];
+                    st.mode = m.mode[i];
+                    sim_trace_row(trace[i], next_sample, &st);
                 }
                 next_sample += sample_dt;
             }
@@ -369,7 +375,7 @@ bool sim_rk4_run(const sim_plant_t *pl, const sim_rk4_opts_t *o, FILE *const tra
     return ok;
 }
 
-bool sim_driveline_run(const sim_plant_t *pl, FILE *const trace[SIM_MAX_PAIRS],
+bool sim_driveline_run(const sim_plant_t *pl, sim_out_t *const trace[SIM_MAX_PAIRS],
                        sim_shaft_trace_t *shaft, sim_drv_result_t res[SIM_MAX_PAIRS], char *err,
                        size_t errlen)
 {

@@ -2,7 +2,7 @@
 # The measured figures of the docs, each written by the command that measures it into
 # docs/reports/NAME.txt (the docs link these files instead of copying numbers into prose).
 #   scripts/reports.sh            every report
-#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench target coverage
+#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim target coverage
 #                                 bus daemon calib drag target-tests valgrind static fuzz e2e soak
 # Run times measured on the shared 2-core machine (load average 7 to 12), builds aside: bus,
 # daemon, calib, drag, target-tests, valgrind under a minute each; static about 8 min; fuzz about
@@ -14,7 +14,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 out=docs/reports
 mkdir -p "$out"
-all=(accuracy estimator fidelity bench target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
+all=(accuracy estimator fidelity bench sim target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
 [ $# -gt 0 ] && names=("$@") || names=("${all[@]}")
 rc=0
 
@@ -102,6 +102,9 @@ for n in "${names[@]}"; do
       build host && write fidelity ctest_body host -L fidelity ;;
     bench)
       build release && write bench ctest_body release ;;
+    sim)
+      build release &&
+        write sim bash -o pipefail -c 'build/release/host-sim/rattle-sim bench && tests/bench/callgrind_sim.sh build/release/host-sim/rattle-sim' ;;
     target)
       build cortex-m4 &&
         write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;

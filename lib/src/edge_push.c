@@ -219,3 +219,17 @@ rattle_err_t rattle_edge_idle(rattle_edge_t *e, uint32_t now)
     }
     return RATTLE_OK;
 }
+
+rattle_err_t rattle_edge_lost(rattle_edge_t *e)
+{
+    if (e == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    if (e->block_len == 0u) {
+        return RATTLE_ERR_STATE;
+    }
+    (void)edge_fault(e, RATTLE_EDGE_FAULT_LOST, &e->counters.lost);
+    e->has_prev = 0u;
+    e->has_dt = 0u;
+    return RATTLE_OK;
+}

@@ -29,6 +29,11 @@ add_library(rattle_cm_can STATIC can_ring.c)
 target_include_directories(rattle_cm_can PUBLIC ${CM_DIR})
 target_link_libraries(rattle_cm_can PUBLIC rattle)
 rattle_warnings(rattle_cm_can)
+# --- input-capture HAL: the lock-free ring of tooth-edge timer counts, fed into lib's edge input
+add_library(rattle_cm_edge STATIC edge_ring.c)
+target_include_directories(rattle_cm_edge PUBLIC ${CM_DIR})
+target_link_libraries(rattle_cm_edge PUBLIC rattle)
+rattle_warnings(rattle_cm_edge)
 # --- the ECU application: calibration check, then lib's bus node ---------------------------------
 set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c)
 add_library(rattle_cm_app STATIC ${CM_APP_SOURCES})

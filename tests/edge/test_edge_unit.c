@@ -165,6 +165,7 @@ static void test_api(void **state)
     assert_int_equal(rattle_edge_push(&e, &ts, 1u), RATTLE_ERR_STATE);
     assert_int_equal(rattle_edge_idle(&e, 0u), RATTLE_ERR_STATE);
     assert_int_equal(rattle_edge_reset(&e), RATTLE_ERR_STATE);
+    assert_int_equal(rattle_edge_lost(&e), RATTLE_ERR_STATE);
     assert_int_equal(rattle_edge_learn(&e, 1u), RATTLE_ERR_STATE);
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_ERR_STATE);
     assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_ERR_STATE);
@@ -179,6 +180,7 @@ static void test_api(void **state)
     assert_int_equal(rattle_edge_push(&e, NULL, 0u), RATTLE_OK);
     assert_int_equal(rattle_edge_idle(NULL, 0u), RATTLE_ERR_NULL);
     assert_int_equal(rattle_edge_reset(NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_edge_lost(NULL), RATTLE_ERR_NULL);
     assert_int_equal(rattle_edge_learn(NULL, 1u), RATTLE_ERR_NULL);
     assert_int_equal(rattle_edge_get(NULL, &o), RATTLE_ERR_NULL);
     assert_int_equal(rattle_edge_get(&e, NULL), RATTLE_ERR_NULL);
@@ -352,6 +354,32 @@ static void test_low_high_timeout(void **state)
     expect_fault(&e, &g, 0u, RATTLE_EST_GAP, RATTLE_EDGE_FAULT_TIMEOUT, OFF(timeout), 1u);
 }
 
+/* Edges lost before the next one (a full capture ring): a LOST fault, and no interval across
+ * the hole (3 lost edges after a 60-2 gap would otherwise span about a gap's 3 pitches). */
+static void test_lost_hole(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    ew_t g;
+    rattle_edge_counters_t k;
+    rattle_edge_config_t c = cfg_base(2u);
+    assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+    assert_int_equal(rattle_edge_lost(&e), RATTLE_OK); /* before any edge: no tracker to reset */
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+    assert_int_equal(k.lost, 1u);
+    assert_int_equal(k.resets, 0u);
+    (void)settle(&e, &g, 2u);
+    for (unsigned i = 0; i < 2u; i++) {
+        (void)next_ts(&g); /* edges that never reach the input */
+    }
+    assert_int_equal(rattle_edge_lost(&e), RATTLE_OK);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+    assert_int_equal(k.resets, 1u);
+    expect_fault(&e, &g, 2u, RATTLE_EST_GAP, RATTLE_EDGE_FAULT_LOST, OFF(lost), 1u);
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+    assert_int_equal(k.lost, 1u); /* the edge after the hole started anew: no fault across it */
+}
+
 static void test_reset_and_counters(void **state)
 {
     (void)state;
@@ -455,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_lost_extra),
         cmocka_unit_test(test_gap_missing_misplaced),
         cmocka_unit_test(test_low_high_timeout),
+        cmocka_unit_test(test_lost_hole),
         cmocka_unit_test(test_reset_and_counters),
         cmocka_unit_test(test_unexplained),
         cmocka_unit_test(test_learning),

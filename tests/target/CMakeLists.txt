@@ -101,6 +101,31 @@ rattle_cm_image(cm_test_can_ring SOURCES test_can_ring.c ${TT_SOURCES} LIBS ratt
 rattle_cm_test(target.can.ring cm_test_can_ring)
 
 
+# --- the edge input (issue 14): capture ring, recorded edge stream host = target, bench --------
+# edge_gen (host cc, host build of lib) records the stream from tests/edge/edge_wheel.h and the
+# host lib's run of it; the target image plays it through the capture interrupt and the ring;
+# edge_compare.sh diffs the two outputs. cm_bench_edge: instructions per edge (report.sh).
+set(TE_DIR ${TT_DIR}/edge)
+cm_host_tool(edge_gen INCLUDES ${TE_DIR} ${PROJECT_SOURCE_DIR}/tests/edge
+  SOURCES ${TE_DIR}/edge_gen.c ${TE_DIR}/edge_report.c LIBS -lm)
+add_custom_command(OUTPUT ${CM_GEN}/edge_stream.c ${CM_GEN}/edge_expected.txt
+  COMMAND ${CM_GEN}/edge_gen ${CM_GEN}/edge_stream.c ${CM_GEN}/edge_expected.txt
+  DEPENDS ${CM_GEN}/edge_gen
+  COMMENT "Recording the edge stream and the host build of lib's run of it" VERBATIM)
+cm_generated(cm_gen_edge_stream ${CM_GEN}/edge_stream.c)
+add_dependencies(cm_gen_edge_stream cm_tool_edge_gen)
+rattle_cm_image(cm_test_edge_ring SOURCES test_edge_ring.c ${TT_SOURCES} LIBS rattle_cm_edge)
+rattle_cm_test(target.edge.ring cm_test_edge_ring)
+rattle_cm_image(cm_edge_replay SOURCES ${TE_DIR}/edge_main.c ${TE_DIR}/edge_report.c
+  ${CM_GEN}/edge_stream.c LIBS rattle_cm_edge INCLUDES ${TE_DIR})
+add_dependencies(cm_edge_replay cm_gen_edge_stream)
+add_test(NAME target.edge.bitexact COMMAND ${TE_DIR}/edge_compare.sh ${CM_GEN}/edge_expected.txt
+  ${RATTLE_QEMU_CMD} $<TARGET_FILE:cm_edge_replay>)
+set_tests_properties(target.edge.bitexact PROPERTIES LABELS target TIMEOUT 300)
+rattle_cm_image(cm_bench_edge SOURCES ${TE_DIR}/edge_bench.c bench_mark.c ${CM_GEN}/edge_stream.c
+  LIBS rattle_cm_edge INCLUDES ${TE_DIR})
+add_dependencies(cm_bench_edge cm_gen_edge_stream)
+
 # --- analysis build of lib: same sources and flags as `rattle`, plus the call graph ------------
 add_library(cm_lib_callgraph OBJECT ${CM_LIB_SOURCES})
 target_include_directories(cm_lib_callgraph PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
@@ -210,4 +235,4 @@ rattle_cm_image(cm_bench_o2 SOURCES bench/bench_main.c bench/bench_signal.c benc
   LIBS cm_app_o2 INCLUDES ${TT_DIR}/bench)
 
 # `report` reads every image: build them first (those that exist in this configuration)
-add_dependencies(report cm_bench cm_bench_o2 cm_ecu)
+add_dependencies(report cm_bench cm_bench_o2 cm_ecu cm_bench_edge cm_edge_replay)

@@ -188,6 +188,12 @@ RATTLE_CHECKRETURN rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_
  * Returns RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
 RATTLE_CHECKRETURN rattle_err_t rattle_edge_idle(rattle_edge_t *e, uint32_t now);
 
+/* Tell the input that edges were lost before the next one (e.g. a full capture ring dropped
+ * them): a LOST fault (counted in lost, state GAP), and the next edge starts a new acquisition,
+ * so that no interval is measured across the hole (one across it could pass for the reference
+ * gap). Returns RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_STATE. */
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_lost(rattle_edge_t *e);
+
 /* Restart settling without a fault; counted in resets. Learned corrections are kept if a gap
  * is configured (tooth identity from the gap), else dropped. */
 RATTLE_CHECKRETURN rattle_err_t rattle_edge_reset(rattle_edge_t *e);

@@ -1,0 +1,91 @@
+/* Lock-free SPSC capture ring and its feed into the edge input (see edge_hal.h). */
+#include "edge_hal.h"
+
+#include <stddef.h>
+
+void rattle_edge_ring_init(rattle_edge_ring_t *ring)
+{
+    atomic_store_explicit(&ring->head, 0u, memory_order_relaxed);
+    atomic_store_explicit(&ring->tail, 0u, memory_order_relaxed);
+    atomic_store_explicit(&ring->dropped, 0u, memory_order_relaxed);
+    ring->pending = 0u;
+}
+
+bool rattle_edge_capture(rattle_edge_ring_t *ring, uint32_t count)
+{
+    const uint32_t head = atomic_load_explicit(&ring->head, memory_order_relaxed);
+    /* acquire: the consumer has finished reading the slot it released */
+    const uint32_t tail = atomic_load_explicit(&ring->tail, memory_order_acquire);
+    if ((uint32_t)(head - tail) >= RATTLE_EDGE_RING_SLOTS) {
+        const uint32_t d = atomic_load_explicit(&ring->dropped, memory_order_relaxed);
+        if (d != UINT32_MAX) {
+            atomic_store_explicit(&ring->dropped, d + 1u, memory_order_relaxed);
+        }
+        ring->pending = 1u;
+        return false;
+    }
+    const uint32_t i = head & (RATTLE_EDGE_RING_SLOTS - 1u);
+    ring->count[i] = count;
+    ring->hole[i] = (uint8_t)ring->pending;
+    ring->pending = 0u;
+    /* release: the slot's contents are visible before the new head */
+    atomic_store_explicit(&ring->head, head + 1u, memory_order_release);
+    return true;
+}
+
+bool rattle_edge_ring_pop(rattle_edge_ring_t *ring, uint32_t *count, bool *hole)
+{
+    const uint32_t tail = atomic_load_explicit(&ring->tail, memory_order_relaxed);
+    const uint32_t head = atomic_load_explicit(&ring->head, memory_order_acquire);
+    if (head == tail) {
+        return false;
+    }
+    const uint32_t i = tail & (RATTLE_EDGE_RING_SLOTS - 1u);
+    *count = ring->count[i];
+    *hole = ring->hole[i] != 0u;
+    atomic_store_explicit(&ring->tail, tail + 1u, memory_order_release);
+    return true;
+}
+
+uint32_t rattle_edge_ring_dropped(const rattle_edge_ring_t *ring)
+{
+    return atomic_load_explicit(&ring->dropped, memory_order_relaxed);
+}
+
+rattle_err_t rattle_edge_ring_feed(rattle_edge_ring_t *ring, rattle_edge_t *e, uint32_t max,
+                                   uint32_t *fed)
+{
+    if ((ring == NULL) || (e == NULL)) {
+        return RATTLE_ERR_NULL;
+    }
+    uint32_t buf[RATTLE_EDGE_FEED_BATCH];
+    uint32_t n = 0u;
+    uint32_t moved = 0u;
+    rattle_err_t err = RATTLE_OK;
+    uint32_t count;
+    bool hole;
+    while ((err == RATTLE_OK) && (moved < max) && rattle_edge_ring_pop(ring, &count, &hole)) {
+        moved++;
+        if (hole) {
+            /* the edges before the hole first, then the hole, then this edge */
+            err = rattle_edge_push(e, buf, n);
+            n = 0u;
+            if (err == RATTLE_OK) {
+                err = rattle_edge_lost(e);
+            }
+        }
+        buf[n] = count;
+        n++;
+        if ((n == RATTLE_EDGE_FEED_BATCH) && (err == RATTLE_OK)) {
+            err = rattle_edge_push(e, buf, n);
+            n = 0u;
+        }
+    }
+    if ((n > 0u) && (err == RATTLE_OK)) {
+        err = rattle_edge_push(e, buf, n);
+    }
+    if (fed != NULL) {
+        *fed = moved;
+    }
+    return err;
+}

@@ -7,12 +7,13 @@
  * timer count at the configured clock, wrapping) and calls rattle_edge_capture() (single
  * producer: one interrupt per ring). Consumer: the main loop drains the ring into the edge input
  * with rattle_edge_ring_feed() (single consumer). Lock-free as the CAN ring (can_hal.h): the
- * producer writes only `head`, `dropped` and its own `pending`, the consumer only `tail`; each
+ * producer writes only `head`, the counters and its own `pending`, the consumer only `tail`; each
  * index is one aligned 32-bit word with C11 acquire/release atomics, so no interrupt masking is
  * needed on a single core.
  *
  * Overflow is never silent: an edge that finds the ring full is dropped and counted in
- * `dropped`, and the next edge that enters carries a mark (`hole`); the feed turns the mark into
+ * `dropped` (an edge the hardware lost, in `overcapture`), and the next edge that enters carries
+ * a mark (`hole`); the feed turns the mark into
  * rattle_edge_lost() before that edge, so the edge input never measures an interval across the
  * missing edges (a LOST fault, state GAP, a new acquisition).
  *
@@ -33,7 +34,7 @@ extern "C" {
 
 /* Capture ring capacity, edges; a power of two. 64 edges = 3.2 ms at 20 kHz (a 200-tooth wheel
  * at 630 rad/s, 6000 rpm), 76 ms at idle on a 60-2 wheel (84 rad/s, 800 edges/s): several
- * 1 ms main-loop periods either way. RAM: 64 * 5 B + 16 B. */
+ * 1 ms main-loop periods either way. RAM: 64 * 5 B + 20 B. */
 #ifndef RATTLE_EDGE_RING_SLOTS
 #define RATTLE_EDGE_RING_SLOTS 64u
 #endif
@@ -50,7 +51,9 @@ typedef struct rattle_edge_ring {
     _Atomic uint32_t head;    /* edges pushed; written by the producer (ISR) only */
     _Atomic uint32_t tail;    /* edges popped; written by the consumer (main loop) only */
     _Atomic uint32_t dropped; /* edges lost to a full ring since init, saturating; producer only */
-    uint32_t pending;         /* producer only: edges dropped since the last one that entered */
+    _Atomic uint32_t overcapture; /* edges the capture hardware lost (rattle_edge_capture_lost()),
+                                     saturating; producer only */
+    uint32_t pending;             /* producer only: edges dropped since the last one that entered */
     uint32_t count[RATTLE_EDGE_RING_SLOTS]; /* captured timer counts, 1 / clock_hz each */
     uint8_t hole[RATTLE_EDGE_RING_SLOTS];   /* 1: edges were dropped just before this one */
 } rattle_edge_ring_t;
@@ -62,6 +65,14 @@ void rattle_edge_ring_init(rattle_edge_ring_t *ring);
  * wrapping, at the edge input's clock_hz). Returns false, and counts the edge in `dropped`, if
  * the ring is full; the next edge that enters is marked as following a hole. */
 bool rattle_edge_capture(rattle_edge_ring_t *ring, uint32_t count);
+
+/* Producer side: the capture hardware lost an edge (an over-capture flag: an edge was captured
+ * before the ISR read the previous one). Counted in `overcapture`; the next edge that enters is
+ * marked as following a hole, as after a full ring. */
+void rattle_edge_capture_lost(rattle_edge_ring_t *ring);
+
+/* Edges the capture hardware reported lost since init (saturates at UINT32_MAX). */
+uint32_t rattle_edge_ring_overcapture(const rattle_edge_ring_t *ring);
 
 /* Consumer side: copy the oldest edge out; *hole = true if edges were dropped just before it.
  * Returns false if the ring is empty. */

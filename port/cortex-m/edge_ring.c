@@ -8,7 +8,17 @@ void rattle_edge_ring_init(rattle_edge_ring_t *ring)
     atomic_store_explicit(&ring->head, 0u, memory_order_relaxed);
     atomic_store_explicit(&ring->tail, 0u, memory_order_relaxed);
     atomic_store_explicit(&ring->dropped, 0u, memory_order_relaxed);
+    atomic_store_explicit(&ring->overcapture, 0u, memory_order_relaxed);
     ring->pending = 0u;
+}
+
+/* Saturating increment of a producer-owned counter. */
+static void count_up(_Atomic uint32_t *c)
+{
+    const uint32_t v = atomic_load_explicit(c, memory_order_relaxed);
+    if (v != UINT32_MAX) {
+        atomic_store_explicit(c, v + 1u, memory_order_relaxed);
+    }
 }
 
 bool rattle_edge_capture(rattle_edge_ring_t *ring, uint32_t count)
@@ -17,10 +27,7 @@ bool rattle_edge_capture(rattle_edge_ring_t *ring, uint32_t count)
     /* acquire: the consumer has finished reading the slot it released */
     const uint32_t tail = atomic_load_explicit(&ring->tail, memory_order_acquire);
     if ((uint32_t)(head - tail) >= RATTLE_EDGE_RING_SLOTS) {
-        const uint32_t d = atomic_load_explicit(&ring->dropped, memory_order_relaxed);
-        if (d != UINT32_MAX) {
-            atomic_store_explicit(&ring->dropped, d + 1u, memory_order_relaxed);
-        }
+        count_up(&ring->dropped);
         ring->pending = 1u;
         return false;
     }
@@ -31,6 +38,12 @@ bool rattle_edge_capture(rattle_edge_ring_t *ring, uint32_t count)
     /* release: the slot's contents are visible before the new head */
     atomic_store_explicit(&ring->head, head + 1u, memory_order_release);
     return true;
+}
+
+void rattle_edge_capture_lost(rattle_edge_ring_t *ring)
+{
+    count_up(&ring->overcapture);
+    ring->pending = 1u;
 }
 
 bool rattle_edge_ring_pop(rattle_edge_ring_t *ring, uint32_t *count, bool *hole)
@@ -50,6 +63,11 @@ bool rattle_edge_ring_pop(rattle_edge_ring_t *ring, uint32_t *count, bool *hole)
 uint32_t rattle_edge_ring_dropped(const rattle_edge_ring_t *ring)
 {
     return atomic_load_explicit(&ring->dropped, memory_order_relaxed);
+}
+
+uint32_t rattle_edge_ring_overcapture(const rattle_edge_ring_t *ring)
+{
+    return atomic_load_explicit(&ring->overcapture, memory_order_relaxed);
 }
 
 rattle_err_t rattle_edge_ring_feed(rattle_edge_ring_t *ring, rattle_edge_t *e, uint32_t max,

@@ -68,4 +68,22 @@ if [ -f "$P/cm_bench_o2.elf" ]; then
     python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench_o2.elf" || rc=1
     ${T}size -A "$P/cm_bench_o2.elf" | awk '$1 == ".text" { print "cm_bench_o2.elf .text " $2 " B" }'
 fi
+# --- edge input (issue 14, port/cortex-m edge_hal.h): its own section, kept apart from the goals
+if [ -f "$P/cm_bench_edge.elf" ]; then
+    echo
+    echo "## Edge input: state sizes and the recorded 60-2 stream (printed by cm_bench_edge.elf)"
+    "$QEMU" -M mps2-an386 -nographic -monitor none -serial none \
+        -semihosting-config enable=on,target=native -kernel "$P/cm_bench_edge.elf" 2>&1 |
+        grep -v '^phase ' || rc=1
+    echo
+    echo "## Edge input: Thumb-2 instructions per edge (same trace count; the worst call closes a block)"
+    python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench_edge.elf" || rc=1
+    if [ -n "$image" ] && [ -f "$P/cm_edge_replay.elf" ]; then
+        echo
+        echo "## Edge input: flash growth of the ECU image (symbols of the edge replay image not in cm_ecu.elf, harness excluded)"
+        mapfile -t harness < <(find "$P/CMakeFiles/cm_edge_replay.dir" -name '*.obj' | sort)
+        python3 "$here/tools/flash_growth.py" --nm "${T}nm" --base "$image" \
+            --image "$P/cm_edge_replay.elf" --exclude "${harness[@]}" || rc=1
+    fi
+fi
 exit "$rc"

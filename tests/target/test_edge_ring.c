@@ -39,6 +39,14 @@ static void test_fifo_order_capacity_hole(void)
     TT_CHECK(!hole);
     TT_CHECK(!rattle_edge_ring_pop(&ring, &c, &hole));
     TT_EQ(rattle_edge_ring_dropped(&ring), 2);
+    /* an edge the capture hardware lost (over-capture): counted apart, the next edge marked */
+    rattle_edge_capture_lost(&ring);
+    TT_CHECK(rattle_edge_capture(&ring, 11u));
+    TT_CHECK(rattle_edge_ring_pop(&ring, &c, &hole));
+    TT_EQ(c, 11u);
+    TT_CHECK(hole);
+    TT_EQ(rattle_edge_ring_overcapture(&ring), 1);
+    TT_EQ(rattle_edge_ring_dropped(&ring), 2);
 }
 
 static void test_index_wraparound_and_saturation(void)
@@ -61,6 +69,9 @@ static void test_index_wraparound_and_saturation(void)
     }
     TT_CHECK(!rattle_edge_capture(&ring, 0u));
     TT_EQ_U(rattle_edge_ring_dropped(&ring), UINT32_MAX);
+    atomic_store(&ring.overcapture, UINT32_MAX);
+    rattle_edge_capture_lost(&ring);
+    TT_EQ_U(rattle_edge_ring_overcapture(&ring), UINT32_MAX);
 }
 
 /* --- producer in an interrupt: PendSV captures a burst of edges with consecutive counts ---- */

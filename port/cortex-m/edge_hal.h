@@ -33,7 +33,7 @@ extern "C" {
 #endif
 
 /* Capture ring capacity, edges; a power of two. 64 edges = 3.2 ms at 20 kHz (a 200-tooth wheel
- * at 630 rad/s, 6000 rpm), 76 ms at idle on a 60-2 wheel (84 rad/s, 800 edges/s): several
+ * at 630 rad/s, 6000 rpm), 83 ms at idle on a 60-2 wheel (84 rad/s, 775 edges/s): several
  * 1 ms main-loop periods either way. RAM: 64 * 5 B + 20 B. */
 #ifndef RATTLE_EDGE_RING_SLOTS
 #define RATTLE_EDGE_RING_SLOTS 64u

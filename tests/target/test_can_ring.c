@@ -4,6 +4,7 @@
 #include <stdint.h>
 
 #include "can_hal.h"
+#include "startup.h"
 #include "target_test.h"
 
 int main(void);
@@ -63,7 +64,6 @@ static volatile uint32_t isr_next;  /* next number the ISR pushes */
 static volatile uint32_t isr_burst; /* frames per interrupt */
 
 /* overrides the weak PendSV vector of startup.c */
-void rattle_pendsv_handler(void);
 void rattle_pendsv_handler(void)
 {
     for (uint32_t i = 0; i < isr_burst; i++) {
@@ -72,13 +72,6 @@ void rattle_pendsv_handler(void)
             isr_next = isr_next + 1u;
         }
     }
-}
-
-static void pend_pendsv(void)
-{
-    volatile uint32_t *const icsr = (volatile uint32_t *)0xE000ED04u;
-    *icsr = 1u << 28; /* PENDSVSET: taken immediately (interrupts are enabled) */
-    __asm__ volatile("dsb\n isb" ::: "memory");
 }
 
 static void test_isr_producer(void)
@@ -91,7 +84,7 @@ static void test_isr_producer(void)
     uint32_t order_errors = 0u;
     rattle_can_rx_t out;
     for (uint32_t round = 0; round < 2000u; round++) {
-        pend_pendsv();
+        rattle_pendsv_trigger();
         /* drain only part of the ring so that it fills up and the ISR sees it full too */
         for (uint32_t k = 0; k < 4u && rattle_can_ring_pop(&ring, &out); k++) {
             order_errors += (out.time_us != expect) ? 1u : 0u;

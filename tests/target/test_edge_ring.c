@@ -5,6 +5,7 @@
 #include <stdint.h>
 
 #include "edge_hal.h"
+#include "startup.h"
 #include "target_test.h"
 
 int main(void);
@@ -79,7 +80,6 @@ static volatile uint32_t isr_next;
 static volatile uint32_t isr_burst;
 static volatile uint32_t isr_refused;
 
-void rattle_pendsv_handler(void);
 void rattle_pendsv_handler(void)
 {
     for (uint32_t i = 0; i < isr_burst; i++) {
@@ -89,13 +89,6 @@ void rattle_pendsv_handler(void)
             isr_refused = isr_refused + 1u;
         }
     }
-}
-
-static void pend_pendsv(void)
-{
-    volatile uint32_t *const icsr = (volatile uint32_t *)0xE000ED04u;
-    *icsr = 1u << 28; /* PENDSVSET: taken immediately (interrupts are enabled) */
-    __asm__ volatile("dsb\n isb" ::: "memory");
 }
 
 static void test_isr_producer(void)
@@ -108,7 +101,7 @@ static void test_isr_producer(void)
     uint32_t c;
     bool hole;
     for (uint32_t round = 0; round < 3000u; round++) {
-        pend_pendsv();
+        rattle_pendsv_trigger();
         for (uint32_t k = 0; k < 6u && rattle_edge_ring_pop(&ring, &c, &hole); k++) {
             order_errors += (c != expect) ? 1u : 0u;
             holes += hole ? 1u : 0u;

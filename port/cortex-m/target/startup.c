@@ -95,3 +95,10 @@ __attribute__((section(".isr_vector"), used)) static const rattle_vector_t vecto
     rattle_systick_handler,
     [16 ... 47] = unexpected_handler,
 };
+
+void rattle_pendsv_trigger(void)
+{
+    volatile uint32_t *const icsr = (volatile uint32_t *)0xE000ED04u;
+    *icsr = 1u << 28; /* ICSR.PENDSVSET: taken at once (interrupts are enabled) */
+    __asm__ volatile("dsb\n isb" ::: "memory");
+}

@@ -24,26 +24,6 @@ static void check(rattle_err_t e)
     failed += (e != RATTLE_OK) ? 1u : 0u;
 }
 
-static void phase(unsigned n, const char *name)
-{
-    rattle_mark_phase();
-    rattle_semihost_puts("phase ");
-    rattle_semihost_put_u64(n);
-    rattle_semihost_puts(" ");
-    rattle_semihost_puts(name);
-    rattle_semihost_puts("\n");
-}
-
-static void figure(const char *name, uint64_t v, const char *unit)
-{
-    rattle_semihost_puts(name);
-    rattle_semihost_puts(" = ");
-    rattle_semihost_put_u64(v);
-    rattle_semihost_puts(" ");
-    rattle_semihost_puts(unit);
-    rattle_semihost_puts("\n");
-}
-
 /* Pass ranges (1 ms each) of the stream's clean stretches: learning (no firing, from the first
  * settled blocks to 2.6 s) and firing with valid outputs (3.6 .. 4.9 s, before the first event). */
 enum {
@@ -108,24 +88,24 @@ static void pass_end(uint32_t pass, uint32_t now)
 static void next_phase(uint32_t pass)
 {
     if (pass == P_LEARN) {
-        phase(1, "rattle_edge_push, 1 edge, learning on");
+        rattle_bench_phase(1, "rattle_edge_push, 1 edge, learning on");
     } else if (pass == P_LEARN_END) {
         rattle_mark_phase(); /* not measured: the firing ramps up */
     } else if (pass == P_FIRE) {
-        phase(3, "rattle_edge_push, 1 edge, firing, VALID");
+        rattle_bench_phase(3, "rattle_edge_push, 1 edge, firing, VALID");
     } else if (pass == P_CAPTURE) {
-        phase(4, "rattle_edge_capture (capture ISR entry)");
+        rattle_bench_phase(4, "rattle_edge_capture (capture ISR entry)");
     } else if (pass == P_FEED) {
-        phase(5, "rattle_edge_ring_feed, 1 edge in the ring");
+        rattle_bench_phase(5, "rattle_edge_ring_feed, 1 edge in the ring");
     } else if (pass == P_IDLE) {
-        phase(6, "rattle_edge_idle, 1 pass");
+        rattle_bench_phase(6, "rattle_edge_idle, 1 pass");
     }
 }
 
 int main(void)
 {
-    figure("sizeof(rattle_edge_t)", sizeof(rattle_edge_t), "B");
-    figure("sizeof(rattle_edge_ring_t)", sizeof(rattle_edge_ring_t), "B");
+    rattle_bench_figure("sizeof(rattle_edge_t)", sizeof(rattle_edge_t), "B");
+    rattle_bench_figure("sizeof(rattle_edge_ring_t)", sizeof(rattle_edge_ring_t), "B");
     rattle_semihost_puts("phase 0 empty window\n");
     for (int i = 0; i < 8; i++) {
         rattle_mark_start();
@@ -156,7 +136,7 @@ int main(void)
             next_phase(pass);
         }
     }
-    phase(7, "rattle_edge_get");
+    rattle_bench_phase(7, "rattle_edge_get");
     rattle_est_out_t out;
     rattle_err_t got = RATTLE_OK;
     for (int i = 0; i < 10; i++) {
@@ -165,10 +145,10 @@ int main(void)
         rattle_mark_stop();
     }
     rattle_mark_phase();
-    figure("edge input valid at the end of the bench", got == RATTLE_OK, "(1 = yes)");
-    figure("edge omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
-    figure("edge delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
-    figure("window outputs in the bench", out.counters.outputs, "");
-    figure("failed front-door calls", failed, "");
+    rattle_bench_figure("edge input valid at the end of the bench", got == RATTLE_OK, "(1 = yes)");
+    rattle_bench_figure("edge omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
+    rattle_bench_figure("edge delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
+    rattle_bench_figure("window outputs in the bench", out.counters.outputs, "");
+    rattle_bench_figure("failed front-door calls", failed, "");
     return (failed == 0u && got == RATTLE_OK) ? 0 : 1;
 }

@@ -13,6 +13,7 @@
 #include "edge_report.h"
 #include "edge_stream.h"
 #include "semihost.h"
+#include "startup.h"
 
 int main(void);
 
@@ -22,7 +23,6 @@ static volatile uint32_t isr_count; /* the "capture register" the interrupt read
 static volatile uint32_t isr_edges; /* edges the interrupt handled */
 
 /* overrides the weak PendSV vector of startup.c: the capture interrupt */
-void rattle_pendsv_handler(void);
 void rattle_pendsv_handler(void)
 {
     (void)rattle_edge_capture(&ring, isr_count); /* a full ring counts the edge in dropped */
@@ -32,9 +32,7 @@ void rattle_pendsv_handler(void)
 static void capture_irq(uint32_t count)
 {
     isr_count = count;
-    volatile uint32_t *const icsr = (volatile uint32_t *)0xE000ED04u;
-    *icsr = 1u << 28; /* PENDSVSET: taken immediately (interrupts are enabled) */
-    __asm__ volatile("dsb\n isb" ::: "memory");
+    rattle_pendsv_trigger();
 }
 
 int main(void)

@@ -251,6 +251,7 @@ int main(int argc, char **argv)
     }
     fprintf(s, "};\n\nconst uint32_t es_record_count = %" PRIu32 "u;\n", n_rec);
     const int bad = play(x);
-    const int closed = (fclose(s) == 0) & (fclose(x) == 0);
-    return (bad == 0 && closed) ? 0 : 1;
+    const int s_closed = fclose(s) == 0;
+    const int x_closed = fclose(x) == 0;
+    return (bad == 0 && s_closed && x_closed) ? 0 : 1;
 }

@@ -13,9 +13,9 @@
  *
  * Overflow is never silent: an edge that finds the ring full is dropped and counted in
  * `dropped` (an edge the hardware lost, in `overcapture`), and the next edge that enters carries
- * a mark (`hole`); the feed turns the mark into
- * rattle_edge_lost() before that edge, so the edge input never measures an interval across the
- * missing edges (a LOST fault, state GAP, a new acquisition).
+ * a mark (`hole`); the feed turns the mark into rattle_edge_lost() before that edge, so the edge
+ * input never measures an interval across the missing edges (a LOST fault, state GAP, a new
+ * acquisition).
  *
  * Target-independent C11, so the replay tests build the same code on the host. */
 #ifndef RATTLE_PORT_EDGE_HAL_H
@@ -53,7 +53,7 @@ typedef struct rattle_edge_ring {
     _Atomic uint32_t dropped; /* edges lost to a full ring since init, saturating; producer only */
     _Atomic uint32_t overcapture; /* edges the capture hardware lost (rattle_edge_capture_lost()),
                                      saturating; producer only */
-    uint32_t pending;             /* producer only: edges dropped since the last one that entered */
+    uint32_t pending; /* producer only: 1 if edges were lost since the last one entered */
     uint32_t count[RATTLE_EDGE_RING_SLOTS]; /* captured timer counts, 1 / clock_hz each */
     uint8_t hole[RATTLE_EDGE_RING_SLOTS];   /* 1: edges were dropped just before this one */
 } rattle_edge_ring_t;

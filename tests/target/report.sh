@@ -81,7 +81,9 @@ if [ -f "$P/cm_bench_edge.elf" ]; then
     if [ -n "$image" ] && [ -f "$P/cm_edge_replay.elf" ]; then
         echo
         echo "## Edge input: flash growth of the ECU image (symbols of the edge replay image not in cm_ecu.elf, harness excluded)"
-        mapfile -t harness < <(find "$P/CMakeFiles/cm_edge_replay.dir" -name '*.obj' | sort)
+        # the replay's own objects, and the board's startup (its PendSV trigger is the harness's)
+        mapfile -t harness < <(find "$P/CMakeFiles/cm_edge_replay.dir" \
+            "$B/port/cortex-m/CMakeFiles/rattle_cm_board.dir" -name '*.obj' | sort)
         python3 "$here/tools/flash_growth.py" --nm "${T}nm" --base "$image" \
             --image "$P/cm_edge_replay.elf" --exclude "${harness[@]}" || rc=1
     fi

@@ -20,13 +20,18 @@
 #define RATTLE_EST_TABLE_COS   (RATTLE_EST_TABLE_BINS / 4u)
 #define RATTLE_EST_TABLE_LEN   ((RATTLE_EST_TABLE_BINS / 2u) + RATTLE_EST_TABLE_COS)
 #define RATTLE_EST_TABLE_SHIFT (32u - RATTLE_EST_TABLE_BITS)
+/* Bit of the phase (2^32 per excitation period) that is its half turn. */
+#define RATTLE_EST_HALF_TURN 0x80000000u
 
 /* Largest angle per sample (just below a quarter turn, so at least 4 samples per period),
  * rattle_est_dphi() saturates there. */
 #define RATTLE_EST_DPHI_MAX 0x3FFFFFFFu
 
-/* Baseline format: rad/s with 48 fractional bits (Q16.48 in int64). */
-#define RATTLE_EST_BASE_FRAC 48u
+/* Baseline format in the state: rad/s with 22 fractional bits (Q10.22 in uint32, 0 .. 1024
+ * rad/s; its slope per sample Q10.22 in int32). The tracker computes in Q16.48 (int64) and
+ * converts; the hot path takes x = sample - (base >> RATTLE_EST_BASE_SHIFT) in Q16.16. */
+#define RATTLE_EST_BASE_FRAC  22u
+#define RATTLE_EST_BASE_SHIFT (RATTLE_EST_BASE_FRAC - 16u)
 /* k_phase format: angle per sample per rad/s with 13 fractional bits. */
 #define RATTLE_EST_K_FRAC 13u
 
@@ -78,11 +83,15 @@ void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win);
 /* floor(b * a / 2^32) for |b| < 2^62, without a 128-bit product. */
 int64_t rattle_est_mulshr32(int64_t b, uint32_t a);
 
-/* floor(num / d) for d >= 1, exact. On a 32-bit machine with d <= 65535 (block lengths, the
- * averaging count) it runs as three 32-bit divisions (one instruction each on a Cortex-M4)
- * instead of the 64-bit division helper; otherwise it is the C division. Checked against the C
- * division on the target by the bit-exact tests (port/cortex-m). */
-uint64_t rattle_est_udiv(uint64_t num, uint32_t d);
+/* floor(num / den) for den >= 1, exact. On a 32-bit machine with den < 2^32 it runs on 32-bit
+ * divisions (one instruction each on a Cortex-M4): three for den <= 65535, a normalized
+ * two-digit long division otherwise, instead of the 64-bit division helper (about 100
+ * instructions); on a 64-bit machine it is the C division. Checked against the C division on the
+ * target (tests/target/test_unit_target.c) and by the bit-exact vectors. */
+uint64_t rattle_est_udiv(uint64_t num, uint64_t den);
+
+/* a / d truncated toward zero, as C's division (d >= 1, |a| < 2^63), on rattle_est_udiv(). */
+int64_t rattle_est_sdiv(int64_t a, uint64_t d);
 
 /* Shared by the hot path (estimator_track.c), the per-period update (estimator_period.c) and the
  * windows (estimator_window.c). */
@@ -90,7 +99,7 @@ uint64_t rattle_est_udiv(uint64_t num, uint32_t d);
 void rattle_est_count(uint32_t *c, uint32_t d);
 /* Angle per sample at mean speed omega (rad/s Q16.16, within the configured speed range). */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
-/* Zero the current block's sums and sample count. */
+/* Zero the current block's sums and sample count (its samples go to counters.samples). */
 void rattle_est_clear_block(rattle_est_t *e);
 /* Zero both windows and the quality history of the current window. */
 void rattle_est_clear_windows(rattle_est_t *e);

@@ -32,6 +32,7 @@ uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
 
 void rattle_est_clear_block(rattle_est_t *e)
 {
+    rattle_est_count(&e->counters.samples, e->n); /* the block's samples were accepted */
     e->sum_w = 0;
     e->run_w = 0;
     e->sum_c = 0;
@@ -47,13 +48,6 @@ int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
     const int64_t hi = rattle_asr64(b, 32u);
     const uint64_t lo = (uint64_t)b & 0xFFFFFFFFu;
     return (hi * (int64_t)a) + (int64_t)((lo * a) >> 32);
-}
-
-/* a / d truncated toward zero, as C's division; d >= 1 */
-static int64_t sdiv(int64_t a, uint32_t d)
-{
-    const int64_t q = (int64_t)rattle_est_udiv((a >= 0) ? (uint64_t)a : (uint64_t)(-a), d);
-    return (a >= 0) ? q : -q;
 }
 
 /* rising-edge sum of y over the block: sum_k (phase0 + k dphi) / 2^32 y_k, from the plain sum
@@ -111,7 +105,7 @@ static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt, int
     }
     /* Q16.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
     const int64_t dm = (int64_t)m_new - (int64_t)m_old;
-    return clamp_range(sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
+    return clamp_range(rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
 }
 
 /* The extrapolated mean (Q16.48) at d0 half samples after the cycle centre and d1 after the
@@ -123,7 +117,7 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
     int64_t quad = 0;
     if (dd > 0u) {
         const uint64_t span4 = (uint64_t)span48 * 4u;
-        const uint64_t klu = span4 / dd;
+        const uint64_t klu = rattle_est_udiv(span4, dd);
         const int64_t kl = (int64_t)klu;
         const int64_t kc = clamp_range(k2, -kl, kl);
         /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
@@ -149,14 +143,15 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
     const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
                        (int64_t)e->ring[ring_at(e, 2u)].cm;
     const int64_t n = (int64_t)e->ring[ring_at(e, 0u)].n;
-    const int64_t allowed = (((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n) / (int64_t)e->fs;
+    const int64_t allowed = rattle_est_sdiv(((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n, e->fs);
     const int64_t mag = (d2 >= 0) ? d2 : -d2;
     if (mag <= allowed) {
         return;
     }
     /* implied amplitude error x amplitude, rad/s Q16.16: 2 cyl excess / (pi P), over the budget
      * (1/100): cyl excess 200 / (pi P); |excess| < 2^28, P <= 80 */
-    const int64_t v = (((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN) / (p_win * 1000);
+    const int64_t v = rattle_est_sdiv(((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN,
+                                      (uint64_t)p_win * 1000u);
     const int64_t v_max = (int64_t)0x40000000; /* 2^30 */
     const int64_t vs = (v > v_max) ? v_max : v;
     const int64_t vv = vs * vs;
@@ -182,7 +177,7 @@ static void predict(rattle_est_t *e)
     step_check(e, cm);
     /* centres in half samples since the tracker started (wrapping differences) */
     const uint32_t c0 = (2u * e->t) - span_n;
-    const int64_t lim = sdiv(hi - lo, (span_n > 0u) ? span_n : 1u);
+    const int64_t lim = rattle_est_sdiv(hi - lo, (span_n > 0u) ? span_n : 1u);
     int64_t s1 = 0; /* rad/s per sample, Q16.48 */
     int64_t k2 = 0; /* rad/s per sample^2, Q16.48 */
     uint32_t c1 = c0;
@@ -196,7 +191,7 @@ static void predict(rattle_est_t *e)
             const int64_t s2 = slope_of(r1->cm, r2->cm, c1 - r2->c_cm, lim);
             const uint32_t dt = c0 - r2->c_cm;
             if ((dt > 0u) && (dt < 0x80000000u)) {
-                k2 = sdiv((s1 - s2) * 2, dt);
+                k2 = rattle_est_sdiv((s1 - s2) * 2, dt);
             }
         }
     }
@@ -216,9 +211,19 @@ static void predict(rattle_est_t *e)
     const uint32_t end = (2u * e->t) + (2u * n_next);
     const int64_t target =
         clamp_range(extrapolate(cm48, s1, k2, end - c0, end - c1, hi - lo), lo, hi);
-    /* keep the baseline inside [0, speed_max] so that |x| < 2^26 in the hot path */
-    e->base = clamp_range(e->base, 0, hi);
-    e->base_step = sdiv(target - e->base, n_next);
+    /* the baseline (Q10.22) heads for the target, its slope truncated toward zero and spread
+     * over n_next + 1 samples: a period holds at most n_next + 1 samples (its first phase is
+     * below dphi), so the baseline stays between its start and the target, inside
+     * [0, speed_max] (< 2^32 in Q10.22), and |x| < 2^26 in the hot path. The distance is below
+     * 2^32, so one 32-bit division gives the slope. */
+    const uint32_t hi22 = (uint32_t)((uint64_t)hi >> (48u - RATTLE_EST_BASE_FRAC));
+    const uint32_t target22 = (uint32_t)((uint64_t)target >> (48u - RATTLE_EST_BASE_FRAC));
+    const uint32_t base = (e->base > hi22) ? hi22 : e->base;
+    const bool up = target22 >= base;
+    const uint32_t dist = up ? (target22 - base) : (base - target22);
+    const uint32_t slope = dist / (n_next + 1u); /* n_next >= 4: < 2^31 */
+    e->base = base;
+    e->base_step = up ? (int32_t)slope : -(int32_t)slope;
 }
 
 /* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed ring and windows, predict. */
@@ -248,6 +253,7 @@ void rattle_est_period_end(rattle_est_t *e)
     e->ring_head = (uint8_t)(((uint32_t)e->ring_head + 1u) % RATTLE_EST_RING_LEN);
     rattle_est_count(&e->periods, 1u);
     rattle_est_count(&e->blocks, 1u);
+    e->t += n; /* the tracker's clock: samples since it started, at the end of this block */
     predict(e);
     rattle_est_sums_t done;
     if (rattle_est_win_add(&e->cyc, &plain, &edge, cyl, &done)) {

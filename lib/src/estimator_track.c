@@ -8,8 +8,6 @@
 
 #include "rattle/advanced/fix.h"
 
-#define BASE_ONE ((int64_t)0x100000000LL) /* 2^32: Q16.16 -> Q16.48 */
-
 /* Stop tracking; the next plausible sample starts a new tracker. */
 static void restart(rattle_est_t *e, rattle_est_state_t state)
 {
@@ -66,31 +64,17 @@ static void start(rattle_est_t *e, rattle_q16_t w)
     e->dphi = rattle_est_dphi(e, w);
     e->phase = 0u;
     e->phase0 = 0u;
-    e->base = (int64_t)w * BASE_ONE;
+    e->base = (uint32_t)w << RATTLE_EST_BASE_SHIFT; /* w <= speed_max < 2^26 */
     e->base_step = 0;
     e->ring_head = 0u;
     e->cycles = 0u;
     rattle_est_clear_block(e);
     rattle_est_clear_windows(e);
-    /* this sample: x = 0 adds nothing to the demodulation sums */
+    /* this sample: x = 0 adds nothing to the demodulation sums; counted with its block */
     e->sum_w = (int64_t)w;
     e->run_w = (int64_t)w;
     e->n = 1u;
-    e->t = 1u;
-    rattle_est_count(&e->counters.samples, 1u);
-}
-
-/* Write the hot loop's block sums and baseline back to the state. */
-static inline void store_block(rattle_est_t *e, int64_t sw, int64_t rw, int64_t sc, int64_t ss,
-                               int64_t rc, int64_t rs, int64_t base)
-{
-    e->sum_w = sw;
-    e->run_w = rw;
-    e->sum_c = sc;
-    e->sum_s = ss;
-    e->run_c = rc;
-    e->run_s = rs;
-    e->base = base;
+    e->t = 0u;
 }
 
 /* The hot path: consume samples while they are plausible. Returns how many were consumed; the
@@ -99,10 +83,18 @@ static inline void store_block(rattle_est_t *e, int64_t sw, int64_t rw, int64_t 
  * Per sample: the plain sums of w and of y = floor(x cos / 2^15), floor(x sin / 2^15) (x the
  * sample minus the baseline), and the running sums of each (sum over the block of the sums after
  * each sample), from which the period end forms the rising-edge weighted sums in closed form.
- * The phase runs as a half-turn bit and the angle within the half turn (2^32 per half turn), so
- * the demodulation needs a table of three quarters of a turn only (cos at a quarter turn past
- * sin): in the second half turn the four demodulation sums hold their negated values, negated at
- * each half-turn boundary; after the second (the period end) they are the true sums again. */
+ * Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the demodulation
+ * needs a table of three quarters of a turn only (cos at a quarter turn past sin): in the second
+ * half turn the four demodulation sums hold their negated values, negated at each half-turn
+ * boundary (dphi < 2^30: a step crosses at most one); after the second (the period end) they
+ * are the true sums again.
+ *
+ * Written for the way it is fed (one CAN frame of a few samples per call): the six 64-bit sums
+ * are updated in the state itself (on a 32-bit target a load, two adds and a store each) and the
+ * scalars in registers, rather than all of them loaded into locals and stored back, which on a
+ * register-starved target spills and costs more than the samples themselves. The baseline is
+ * 32-bit (Q10.22): one add per sample. The tracker's clock and the sample counter advance by
+ * the block's length at its end (rattle_est_period_end(), rattle_est_clear_block()). */
 static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
 {
     const uint32_t lo = (uint32_t)e->speed_min;
@@ -110,21 +102,11 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
     const uint32_t step = e->step_max;
     const uint32_t step2 = 2u * step;
     const int16_t *const tab = rattle_est_sin_q15;
-    int64_t sw = e->sum_w;
-    int64_t rw = e->run_w;
-    int64_t sc = e->sum_c;
-    int64_t ss = e->sum_s;
-    int64_t rc = e->run_c;
-    int64_t rs = e->run_s;
-    int64_t base = e->base;
-    int64_t dbase = e->base_step;
-    uint32_t half = e->phase >> 31;
-    uint32_t th = e->phase << 1; /* angle within the half turn, 2^32 per half turn */
-    uint32_t dth = e->dphi << 1; /* dphi < 2^30 (rattle_est_dphi()): never 0, one crossing */
-    /* samples of the current block = cnt0 + i (mod 2^32): the block's samples before this call,
-     * then 0 - i at the sample i that opens a new block; the same for the tracker's clock */
-    uint32_t cnt0 = e->n;
-    const uint32_t t0 = e->t;
+    uint32_t base = e->base;
+    uint32_t dbase = (uint32_t)e->base_step; /* two's complement: base += slope */
+    uint32_t phase = e->phase;
+    uint32_t dphi = e->dphi;
+    uint32_t cnt = e->n;
     rattle_q16_t prev = e->prev;
     uint32_t i = 0u;
     for (; i < n; i++) {
@@ -134,54 +116,49 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
             break;
         }
         prev = w;
-        const uint32_t next = th + dth;
-        if (next < th) {
+        const uint32_t next = phase + dphi;
+        if (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u) {
             /* crossed into the other half turn: the table's sin and cos change sign */
-            sc = -sc;
-            ss = -ss;
-            rc = -rc;
-            rs = -rs;
-            half ^= 1u;
-            if (half == 0u) {
+            e->sum_c = -e->sum_c;
+            e->sum_s = -e->sum_s;
+            e->run_c = -e->run_c;
+            e->run_s = -e->run_s;
+            if (next < phase) {
                 /* phase wrapped: this sample opens the next period */
-                store_block(e, sw, rw, sc, ss, rc, rs, base);
-                e->n = cnt0 + i;
-                e->t = t0 + i;
+                e->n = cnt;
+                e->base = base;
                 rattle_est_period_end(e);
-                e->phase0 = next >> 1;
-                sw = 0;
-                rw = 0;
-                sc = 0;
-                ss = 0;
-                rc = 0;
-                rs = 0;
-                cnt0 = 0u - i;
+                e->phase0 = next;
+                cnt = 0u;
                 base = e->base;
-                dbase = e->base_step;
-                dth = e->dphi << 1;
+                dbase = (uint32_t)e->base_step;
+                dphi = e->dphi;
             }
         }
-        th = next;
-        /* base >= 0 (the tracker keeps it in [0, speed_max]) so the shift is a floor */
-        const int32_t x = w - (int32_t)rattle_asr64(base, RATTLE_EST_BASE_FRAC - 16u);
+        phase = next;
+        /* base <= speed_max < 2^32 (Q10.22, kept there by the tracker) */
+        const int32_t x = w - (int32_t)(base >> RATTLE_EST_BASE_SHIFT);
         base += dbase;
-        /* the top RATTLE_EST_TABLE_QBITS bits of th: 32 - QBITS = RATTLE_EST_TABLE_SHIFT + 1 */
-        const uint32_t bin = th >> (RATTLE_EST_TABLE_SHIFT + 1u);
-        const int32_t sn = tab[bin];
-        const int32_t cs = tab[bin + RATTLE_EST_TABLE_COS];
-        sw += w;
-        rw += sw;
-        sc += rattle_asr64((int64_t)x * cs, 15u);
-        ss += rattle_asr64((int64_t)x * sn, 15u);
-        rc += sc;
-        rs += ss;
+        /* bits 30 .. 20 of the phase: the bin within the half turn */
+        const uint32_t bin =
+            (phase >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
+        const int64_t yc = rattle_asr64((int64_t)x * tab[bin + RATTLE_EST_TABLE_COS], 15u);
+        const int64_t ys = rattle_asr64((int64_t)x * tab[bin], 15u);
+        const int64_t sw = e->sum_w + w;
+        const int64_t sc = e->sum_c + yc;
+        const int64_t ss = e->sum_s + ys;
+        e->sum_w = sw;
+        e->sum_c = sc;
+        e->sum_s = ss;
+        e->run_w += sw;
+        e->run_c += sc;
+        e->run_s += ss;
+        cnt++;
     }
-    store_block(e, sw, rw, sc, ss, rc, rs, base);
-    e->phase = (half << 31) | (th >> 1);
-    e->n = cnt0 + i;
-    e->t = t0 + i;
+    e->phase = phase;
+    e->base = base;
+    e->n = cnt;
     e->prev = prev;
-    rattle_est_count(&e->counters.samples, i);
     return i;
 }
 
@@ -261,5 +238,7 @@ rattle_err_t rattle_est_get(const rattle_est_t *est, rattle_est_out_t *out)
     out->last_fault = est->last_fault;
     out->periods = est->periods;
     out->counters = est->counters;
+    /* the current block's samples are counted when it closes */
+    rattle_est_count(&out->counters.samples, est->n);
     return valid ? RATTLE_OK : RATTLE_ERR_NOT_READY;
 }

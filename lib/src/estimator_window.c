@@ -12,26 +12,91 @@
 #define MEAN_SHIFT 12u /* window means: num << 12 over the weight in Q12 (1/4096 sample) */
 #define R_SAT      ((int64_t)0x1000000000000000LL) /* 2^60: residual saturation, (rad/s)^2 Q16 */
 
-uint64_t rattle_est_udiv(uint64_t num, uint32_t d)
+#if !(defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu))
+/* floor((hi 2^32 + lo) / d) for hi < d, d >= 2^16: the quotient fits 32 bits. Long division
+ * in two 16-bit digits with a normalized divisor (Knuth D as in Hacker's Delight, divlu): each
+ * digit estimate from one 32-bit division is at most 2 too large and corrected. */
+static uint32_t udiv_norm(uint32_t hi, uint32_t lo, uint32_t d)
+{
+    uint32_t sh = 0u; /* d << sh has its top bit set; d >= 2^16: sh <= 15 */
+    uint32_t dn = d;
+    if (dn <= 0x00FFFFFFu) {
+        sh += 8u;
+        dn <<= 8u;
+    }
+    if (dn <= 0x0FFFFFFFu) {
+        sh += 4u;
+        dn <<= 4u;
+    }
+    if (dn <= 0x3FFFFFFFu) {
+        sh += 2u;
+        dn <<= 2u;
+    }
+    if (dn <= 0x7FFFFFFFu) {
+        sh += 1u;
+        dn <<= 1u;
+    }
+    const uint32_t d1 = dn >> 16;
+    const uint32_t d0 = dn & 0xFFFFu;
+    /* hi < d: hi << sh < 2^32 */
+    const uint32_t u32 = (hi << sh) | ((sh > 0u) ? (lo >> (32u - sh)) : 0u);
+    const uint32_t u10 = lo << sh;
+    const uint32_t u1 = u10 >> 16;
+    const uint32_t u0 = u10 & 0xFFFFu;
+    uint32_t q1 = u32 / d1;
+    uint32_t r = u32 - (q1 * d1);
+    while ((q1 > 0xFFFFu) || ((q1 * d0) > ((r << 16) | u1))) {
+        q1--;
+        r += d1;
+        if (r > 0xFFFFu) {
+            break;
+        }
+    }
+    const uint32_t u21 = ((u32 << 16) | u1) - (q1 * dn); /* < dn */
+    uint32_t q0 = u21 / d1;
+    r = u21 - (q0 * d1);
+    while ((q0 > 0xFFFFu) || ((q0 * d0) > ((r << 16) | u0))) {
+        q0--;
+        r += d1;
+        if (r > 0xFFFFu) {
+            break;
+        }
+    }
+    return (q1 << 16) | q0;
+}
+#endif
+
+uint64_t rattle_est_udiv(uint64_t num, uint64_t den)
 {
 #if defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu)
     /* 64-bit machine: its native division is cheaper still (the result is the same) */
-    return num / d;
+    return num / den;
 #else
-    if (d > 0xFFFFu) {
-        return num / d;
+    if (den > UINT32_MAX) {
+        return num / den;
     }
-    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
-     * below d < 2^16, so every dividend below fits 32 bits */
+    const uint32_t d = (uint32_t)den;
     const uint32_t hi = (uint32_t)(num >> 32);
     const uint32_t lo = (uint32_t)num;
     const uint32_t q_hi = hi / d;
-    const uint32_t c1 = ((hi - (q_hi * d)) << 16) | (lo >> 16);
+    const uint32_t r_hi = hi - (q_hi * d);
+    if (d > 0xFFFFu) {
+        return ((uint64_t)q_hi << 32) | udiv_norm(r_hi, lo, d);
+    }
+    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
+     * below d < 2^16, so every dividend below fits 32 bits */
+    const uint32_t c1 = (r_hi << 16) | (lo >> 16);
     const uint32_t q1 = c1 / d;
     const uint32_t c2 = ((c1 - (q1 * d)) << 16) | (lo & 0xFFFFu);
     const uint32_t q2 = c2 / d;
     return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
 #endif
+}
+
+int64_t rattle_est_sdiv(int64_t a, uint64_t d)
+{
+    const int64_t q = (int64_t)rattle_est_udiv((a >= 0) ? (uint64_t)a : (uint64_t)(-a), d);
+    return (a >= 0) ? q : -q;
 }
 
 static void add_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
@@ -90,7 +155,7 @@ int32_t rattle_est_win_mean(int64_t num, int64_t cnt)
         return 0;
     }
     const uint64_t mag = ((num >= 0) ? (uint64_t)num : (uint64_t)(-num)) << MEAN_SHIFT;
-    const uint64_t q = (mag + ((uint64_t)d / 2u)) / (uint64_t)d;
+    const uint64_t q = rattle_est_udiv(mag + ((uint64_t)d / 2u), (uint64_t)d);
     const uint64_t qs = (q > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : q;
     return (num >= 0) ? (int32_t)qs : -(int32_t)qs;
 }
@@ -133,9 +198,11 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
          * samples; allowed = 2 RATTLE_EST_DRIFT_MAX x the cycle's duration n / fs */
         const int64_t e2 = add_sat(sq16(da), sq16(db));
         const int64_t n = rattle_asr64(cyc->cnt, Q16_SHIFT);
-        const int64_t rz = (e2 > (R_SAT / ((n > 0) ? n : 1))) ? R_SAT : ((e2 * n) / 80);
-        const int64_t fs = (e->fs > 0u) ? (int64_t)e->fs : 1;
-        const int64_t allowed = (((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n) / fs;
+        const int64_t rz = (e2 > rattle_est_sdiv(R_SAT, (n > 0) ? (uint64_t)n : 1u))
+                               ? R_SAT
+                               : rattle_est_sdiv(e2 * n, 80u);
+        const uint64_t fs = (e->fs > 0u) ? (uint64_t)e->fs : 1u;
+        const int64_t allowed = rattle_est_sdiv(((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n, fs);
         const int64_t dm_abs = (dm >= 0) ? dm : -dm;
         int64_t excess = 0;
         if (dm_abs > allowed) {
@@ -169,7 +236,7 @@ void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
     const int64_t r = e->win_r;
     uint32_t q = 0u;
     if ((p + r) > 0) {
-        const int64_t qq = (p * 65536) / (p + r);
+        const int64_t qq = rattle_est_sdiv(p * 65536, (uint64_t)(p + r));
         q = (qq > 65535) ? 65535u : (uint32_t)qq;
     }
     const int64_t lo = (int64_t)e->speed_min;

@@ -597,7 +597,7 @@ static void test_period_guards(void **state)
     assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
     const rattle_q16_t s0 = Q16(100.0);
     assert_int_equal(rattle_est_push(&e, &s0, 1u), RATTLE_OK);
-    const int64_t hi48 = (int64_t)c.speed_max * ((int64_t)1 << 32);
+    const uint32_t hi22 = (uint32_t)c.speed_max << 6; /* the baseline's Q10.22 */
     const double means[] = {399.0, 21.0, 200.0, 390.0};
     for (size_t k = 0; k < sizeof means / sizeof means[0]; k++) {
         /* a full ring of periods at the given mean, the previous cycle mean at the other end */
@@ -610,17 +610,18 @@ static void test_period_guards(void **state)
             e.ring[i].c_cm = e.t * 2u - 300u;
         }
         e.blocks = 40u;
-        e.base = (k == 3u) ? hi48 : 0;
+        e.base = (k == 3u) ? hi22 : 0u;
         e.phase0 = 0u;
         e.n = 25u;
         rattle_est_period_end(&e);
         assert_true(e.dphi > 0u && e.dphi <= 0x40000000u);
-        assert_true(e.base >= 0 && e.base <= hi48);
-        /* the baseline at the end of the next period (round(2^32 / dphi) samples) */
-        const int64_t n_next = (int64_t)((4294967296.0 + e.dphi / 2u) / e.dphi);
-        const int64_t end = e.base + e.base_step * n_next;
-        assert_true(end >= ((int64_t)c.speed_min * ((int64_t)1 << 32)) - ((int64_t)1 << 40));
-        assert_true(end <= hi48);
+        assert_true(e.base <= hi22);
+        /* the baseline after the longest next period (round(2^32 / dphi) + 1 samples): inside
+         * the speed range but for the slope's truncation (1 LSB per sample) */
+        const int64_t n_max = (int64_t)((4294967296.0 + e.dphi / 2u) / e.dphi) + 1;
+        const int64_t end = (int64_t)e.base + ((int64_t)e.base_step * n_max);
+        assert_true(end >= ((int64_t)c.speed_min << 6) - n_max);
+        assert_true(end <= (int64_t)hi22);
         assert_int_equal(e.n, 0u);
     }
 }

@@ -8,6 +8,8 @@
 #include "rattle/advanced/fix.h"
 #include "target_test.h"
 
+#include "../../lib/src/estimator_internal.h"
+
 int main(void);
 
 static uint64_t rng = 0x9E3779B97F4A7C15ull;
@@ -52,6 +54,31 @@ static void test_isqrt64_exact(void)
     TT_EQ(bad, 0);
     TT_EQ_U(rattle_isqrt64(UINT64_MAX), 0xFFFFFFFFu);
     TT_EQ_U(rattle_isqrt64(0), 0);
+}
+
+/* The estimator's 64-bit by 32-bit division on 32-bit divisions against libgcc's 64-bit
+ * division: divisors below 2^16, normalized ones from 2^16 to 2^32 - 1 (every shift), and the
+ * edges where a digit estimate needs its corrections. */
+static void test_est_udiv_exact(void)
+{
+    static const uint64_t edge_d[] = {1u,          2u,          0xFFFFu,     0x10000u,
+                                      0x10001u,    0x7FFFFFFFu, 0x80000000u, 0x80000001u,
+                                      0xFFFFFFFFu, 0x1FFFFu,    0xFFFF0001u, 0x100000000u};
+    uint32_t bad = 0;
+    for (int i = 0; i < 6000; i++) {
+        const uint64_t num = rnd() >> (rnd() % 64u);
+        uint64_t d = (rnd() >> 32) >> (rnd() % 32u);
+        if (i < (int)(sizeof edge_d / sizeof edge_d[0])) {
+            d = edge_d[i];
+        }
+        d = (d == 0u) ? 1u : d;
+        bad += (rattle_est_udiv(num, d) == (num / d)) ? 0u : 1u;
+        bad += (rattle_est_udiv(UINT64_MAX - num, d) == ((UINT64_MAX - num) / d)) ? 0u : 1u;
+        bad += (rattle_est_sdiv(-(int64_t)(num >> 1), d) == (-(int64_t)(num >> 1) / (int64_t)d))
+                   ? 0u
+                   : 1u;
+    }
+    TT_EQ(bad, 0);
 }
 
 static void test_q16_mul_rounding(void)
@@ -144,12 +171,11 @@ static void test_e2e_receiver_sequence(void)
     TT_EQ(msg.e2e, RATTLE_E2E_P2_WRONG_SEQUENCE);
 }
 
-static const tt_case_t cases[] = {TT_CASE(test_crc8_published_vectors),
-                                  TT_CASE(test_isqrt64_exact),
-                                  TT_CASE(test_q16_mul_rounding),
-                                  TT_CASE(test_sincos_unit_circle),
-                                  TT_CASE(test_codec_round_trip_and_rejects),
-                                  TT_CASE(test_e2e_receiver_sequence)};
+static const tt_case_t cases[] = {
+    TT_CASE(test_crc8_published_vectors), TT_CASE(test_isqrt64_exact),
+    TT_CASE(test_est_udiv_exact),         TT_CASE(test_q16_mul_rounding),
+    TT_CASE(test_sincos_unit_circle),     TT_CASE(test_codec_round_trip_and_rejects),
+    TT_CASE(test_e2e_receiver_sequence)};
 
 int main(void)
 {

@@ -162,11 +162,11 @@ typedef struct rattle_est {
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
     uint32_t phase0;   /* angle of the block's first sample */
-    uint32_t n;        /* samples in this block */
-    int64_t base;      /* baseline at the next sample, rad/s Q16.48, in [0, speed_max] */
-    int64_t base_step; /* baseline change per sample, rad/s Q16.48 */
+    uint32_t n;        /* samples in this block (counted in counters.samples when it ends) */
+    uint32_t base;     /* baseline at the next sample, rad/s Q10.22, in [0, speed_max] */
+    int32_t base_step; /* baseline change per sample, rad/s Q10.22 */
     rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
-    uint32_t t;        /* samples since the tracker started (wrapping) */
+    uint32_t t;        /* samples since the tracker started, to the current block (wrapping) */
     uint32_t blocks;   /* complete blocks since reset, saturating at UINT32_MAX */
     uint32_t periods;  /* complete periods since reset (saturating) */
     uint32_t cycles;   /* one-cycle windows completed since reset (saturating) */

@@ -61,7 +61,10 @@ static int64_t edge_sum(const rattle_est_t *e, int64_t sum_y, int64_t run_y)
 /* ring slot `lag` periods before the newest */
 static uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
 {
-    return ((uint32_t)e->ring_head + (2u * RATTLE_EST_RING_LEN) - 1u - lag) % RATTLE_EST_RING_LEN;
+    /* lag <= RATTLE_EST_RING_LEN (at most 2 ceil(cyl / 2) <= cyl + 1) */
+    const uint32_t head = e->ring_head;
+    const uint32_t newest = (head > 0u) ? (head - 1u) : (RATTLE_EST_RING_LEN - 1u);
+    return (newest >= lag) ? (newest - lag) : ((newest + RATTLE_EST_RING_LEN) - lag);
 }
 
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods with the
@@ -72,25 +75,24 @@ static rattle_q16_t cycle_mean(const rattle_est_t *e, uint32_t *span)
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const bool full = e->blocks >= len;
     const uint32_t have = full ? len : e->blocks;
-    int64_t cnt = 0;
     int64_t sum = 0;
     uint32_t sp = 0u;
+    uint32_t idx = ring_at(e, 0u); /* newest first, stepping back through the ring */
+    uint32_t oldest = idx;
     for (uint32_t k = 0u; k < have; k++) {
-        const rattle_est_ring_t *r = &e->ring[ring_at(e, k)];
-        int64_t c = (int64_t)r->n * CNT_ONE;
-        int64_t s = r->sw;
-        if (full && (k == 0u)) { /* newest: falling edge */
-            c -= r->ne;
-            s -= r->swe;
-        } else if (full && (k == (len - 1u))) { /* oldest: rising edge */
-            c = r->ne;
-            s = r->swe;
-        } else {
-            /* a middle period: weight 1 */
-        }
-        cnt += c;
-        sum += s;
+        const rattle_est_ring_t *r = &e->ring[idx];
+        sum += r->sw;
         sp += r->n;
+        oldest = idx;
+        idx = (idx == 0u) ? (RATTLE_EST_RING_LEN - 1u) : (idx - 1u);
+    }
+    int64_t cnt = (int64_t)sp * CNT_ONE;
+    if (full) {
+        /* the newest period's falling edge (weight 1 - rising), the oldest's rising edge */
+        const rattle_est_ring_t *r0 = &e->ring[ring_at(e, 0u)];
+        const rattle_est_ring_t *rl = &e->ring[oldest];
+        cnt += (rl->ne - ((int64_t)rl->n * CNT_ONE)) - r0->ne;
+        sum += (rl->swe - rl->sw) - r0->swe;
     }
     *span = sp;
     return rattle_est_win_mean(sum, cnt);
@@ -250,7 +252,8 @@ void rattle_est_period_end(rattle_est_t *e)
     slot->sw = plain.sw;
     slot->swe = edge.sw;
     slot->ne = edge.cnt;
-    e->ring_head = (uint8_t)(((uint32_t)e->ring_head + 1u) % RATTLE_EST_RING_LEN);
+    e->ring_head =
+        (uint8_t)((e->ring_head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (e->ring_head + 1u));
     rattle_est_count(&e->periods, 1u);
     rattle_est_count(&e->blocks, 1u);
     e->t += n; /* the tracker's clock: samples since it started, at the end of this block */

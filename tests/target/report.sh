@@ -20,8 +20,11 @@ echo "# rattle Cortex-M4 target report"
 echo "toolchain: $(${T}gcc --version | head -1); $($QEMU --version | head -1)"
 echo "build: $B ($(grep -m1 '^CMAKE_BUILD_TYPE' "$B/CMakeCache.txt" | cut -d= -f2))"
 echo
+# outputs the goal rows at the end read (issue 15)
+gdir="$(mktemp -d)"
+trap 'rm -rf "$gdir"' EXIT
 python3 "$here/tools/lib_report.py" --lib "$B/lib/librattle.a" --tool-prefix "$T" \
-    ${image:+--image "$image"} || rc=1
+    ${image:+--image "$image"} | tee "$gdir/lib.txt" || rc=1
 if [ -x "$root/scripts/check-purity.sh" ]; then
     echo
     echo "## scripts/check-purity.sh on the ARM librattle.a"
@@ -50,7 +53,8 @@ fi
 echo
 echo "## Stack (static: -fstack-usage frames over the -fcallgraph-info call graph of lib)"
 mapfile -t ci < <(find "$P/CMakeFiles/cm_lib_callgraph.dir" -name '*.ci' | sort)
-python3 "$here/tools/stack_depth.py" --image "$P/cm_lib_whole.elf" --objdump "${T}objdump" "${ci[@]}" || rc=1
+python3 "$here/tools/stack_depth.py" --image "$P/cm_lib_whole.elf" --objdump "${T}objdump" "${ci[@]}" |
+    tee "$gdir/stack.txt" || rc=1
 
 if [ -f "$P/cm_bench.elf" ]; then
     echo
@@ -60,12 +64,49 @@ if [ -f "$P/cm_bench.elf" ]; then
         grep -v '^phase ' || rc=1
     echo
     echo "## Thumb-2 instructions per call (QEMU -singlestep -d exec trace, exact count)"
-    python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench.elf" || rc=1
+    python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench.elf" |
+        tee "$gdir/insn.txt" || rc=1
 fi
 if [ -f "$P/cm_bench_o2.elf" ]; then
     echo
     echo "## The same with lib and the application at -O2 (cm_bench_o2.elf; the build is -Os)"
     python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench_o2.elf" || rc=1
     ${T}size -A "$P/cm_bench_o2.elf" | awk '$1 == ".text" { print "cm_bench_o2.elf .text " $2 " B" }'
+fi
+
+# --- goal rows of issue 15 (lean ECU): each measured figure above against its goal -----------
+echo
+echo "## Goals of issue 15 (measured above; met = measured <= goal)"
+goal() { # goal NAME MEASURED GOAL UNIT
+    awk -v n="$1" -v m="$2" -v g="$3" -v u="$4" 'BEGIN {
+        if (m == "") { printf "%-66s %10s   goal <= %6s %-13s NOT MEASURED\n", n, "-", g, u; exit }
+        printf "%-66s %10s   goal <= %6s %-13s %s\n", n, m, g, u, (m + 0 <= g + 0) ? "met" : "not met" }'
+}
+insn_mean() { # mean of a phase of cm_bench.elf, by the start of its name
+    awk -v p="$1" 'index($0, p) == 1 && NF >= 4 && $(NF - 3) ~ /^[0-9]+$/ { print $(NF - 1); exit }' \
+        "$gdir/insn.txt" 2>/dev/null
+}
+lib_in_image=$(awk '/^lib linked into/ { gsub(/,/, ""); for (i = 1; i <= NF; i++) {
+    if ($i == "code") c = $(i + 1); if ($i == "const") k = $(i + 1) } print c + k }' "$gdir/lib.txt")
+goal "lib linked into the ECU image (code + constants, cm_ecu.elf)" "$lib_in_image" 12288 "B"
+goal "full update of one gear pair, Thumb-2 instructions (mean)" \
+    "$(insn_mean "rattle_monitor_update, 1 pair")" 3000 "instructions"
+goal "full update of 8 gear pairs, Thumb-2 instructions (mean)" \
+    "$(insn_mean "rattle_monitor_update, 8 pairs")" 24000 "instructions"
+goal "stack bound of lib (static call graph, worst case)" \
+    "$(awk '/^worst case:/ { print $3 }' "$gdir/stack.txt")" 512 "B"
+est1=$(insn_mean "rattle_est_push, 1 sample per call")
+est3=$(insn_mean "rattle_est_push, 3 samples per call")
+goal "estimator per sample, 1 sample per call (mean, period work incl.)" "$est1" 100 "instructions"
+goal "estimator per sample, one 3-sample frame per call (mean / 3)" \
+    "$(awk -v m="$est3" 'BEGIN { if (m != "") printf "%.1f", m / 3 }')" 100 "instructions"
+if [ -n "$image" ]; then
+    # the calibration image is a fixed rattle_calib_t with RATTLE_CALIB_MAX_PAIRS pair slots;
+    # per pair = its size over the pairs this image uses (n_pairs, the byte at offset 6)
+    ${T}objcopy -O binary -j .rattle_calib "$image" "$gdir/calib.bin"
+    cal=$(stat -c %s "$gdir/calib.bin")
+    npairs=$(od -An -tu1 -j6 -N1 "$gdir/calib.bin" | tr -d ' ')
+    goal "calibration image per used pair ($cal B, n_pairs $npairs, cm_ecu.elf)" \
+        "$(awk -v c="$cal" -v n="$npairs" 'BEGIN { if (n > 0) printf "%.0f", c / n }')" 1536 "B"
 fi
 exit "$rc"

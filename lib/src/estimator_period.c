@@ -228,6 +228,20 @@ static void predict(rattle_est_t *e)
     e->base_step = up ? (int32_t)slope : -(int32_t)slope;
 }
 
+void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
+{
+    /* the table's sin and cos change sign with the half turn (estimator_track.c) */
+    e->sum_c = -e->sum_c;
+    e->sum_s = -e->sum_s;
+    e->run_c = -e->run_c;
+    e->run_s = -e->run_s;
+    if (next < e->phase) {
+        /* the phase wrapped: this sample opens the next period */
+        rattle_est_period_end(e);
+        e->phase0 = next;
+    }
+}
+
 /* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed ring and windows, predict. */
 void rattle_est_period_end(rattle_est_t *e)
 {

@@ -89,59 +89,37 @@ static void start(rattle_est_t *e, rattle_q16_t w)
  * boundary (dphi < 2^30: a step crosses at most one); after the second (the period end) they
  * are the true sums again.
  *
- * Written for the way it is fed (one CAN frame of a few samples per call): the six 64-bit sums
- * are updated in the state itself (on a 32-bit target a load, two adds and a store each) and the
- * scalars in registers, rather than all of them loaded into locals and stored back, which on a
+ * Written for the way it is fed (one CAN frame of a few samples per call): every field is
+ * read from and written to the state itself (on a 32-bit target a load, two adds and a store
+ * per 64-bit sum) rather than loaded into locals first and stored back, which on a
  * register-starved target spills and costs more than the samples themselves. The baseline is
  * 32-bit (Q10.22): one add per sample. The tracker's clock and the sample counter advance by
  * the block's length at its end (rattle_est_period_end(), rattle_est_clear_block()). */
 static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
 {
-    const uint32_t lo = (uint32_t)e->speed_min;
-    const uint32_t span = e->speed_span;
-    const uint32_t step = e->step_max;
-    const uint32_t step2 = 2u * step;
     const int16_t *const tab = rattle_est_sin_q15;
-    uint32_t base = e->base;
-    uint32_t dbase = (uint32_t)e->base_step; /* two's complement: base += slope */
-    uint32_t phase = e->phase;
-    uint32_t dphi = e->dphi;
-    uint32_t cnt = e->n;
-    rattle_q16_t prev = e->prev;
     uint32_t i = 0u;
     for (; i < n; i++) {
         const rattle_q16_t w = s[i];
         /* missing, low or high; or |w - prev| > step_max */
-        if ((((uint32_t)w - lo) > span) || ((((uint32_t)w - (uint32_t)prev) + step) > step2)) {
+        const uint32_t step = e->step_max;
+        if ((((uint32_t)w - (uint32_t)e->speed_min) > e->speed_span) ||
+            ((((uint32_t)w - (uint32_t)e->prev) + step) > (2u * step))) {
             break;
         }
-        prev = w;
-        const uint32_t next = phase + dphi;
+        e->prev = w;
+        const uint32_t phase = e->phase;
+        const uint32_t next = phase + e->dphi;
         if (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u) {
-            /* crossed into the other half turn: the table's sin and cos change sign */
-            e->sum_c = -e->sum_c;
-            e->sum_s = -e->sum_s;
-            e->run_c = -e->run_c;
-            e->run_s = -e->run_s;
-            if (next < phase) {
-                /* phase wrapped: this sample opens the next period */
-                e->n = cnt;
-                e->base = base;
-                rattle_est_period_end(e);
-                e->phase0 = next;
-                cnt = 0u;
-                base = e->base;
-                dbase = (uint32_t)e->base_step;
-                dphi = e->dphi;
-            }
+            rattle_est_half_turn(e, next); /* twice per period, out of line */
         }
-        phase = next;
+        e->phase = next;
         /* base <= speed_max < 2^32 (Q10.22, kept there by the tracker) */
+        const uint32_t base = e->base;
         const int32_t x = w - (int32_t)(base >> RATTLE_EST_BASE_SHIFT);
-        base += dbase;
+        e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
         /* bits 30 .. 20 of the phase: the bin within the half turn */
-        const uint32_t bin =
-            (phase >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
+        const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
         const int64_t yc = rattle_asr64((int64_t)x * tab[bin + RATTLE_EST_TABLE_COS], 15u);
         const int64_t ys = rattle_asr64((int64_t)x * tab[bin], 15u);
         const int64_t sw = e->sum_w + w;
@@ -153,12 +131,8 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         e->run_w += sw;
         e->run_c += sc;
         e->run_s += ss;
-        cnt++;
+        e->n++;
     }
-    e->phase = phase;
-    e->base = base;
-    e->n = cnt;
-    e->prev = prev;
     return i;
 }
 

@@ -215,7 +215,9 @@ static void predict(rattle_ref_est_t *e)
     const double ke = clamp(k2, -kle, kle);
     const double target = clamp(cm + s1 * e0 + ke * e0 * e1, e->speed_min, e->speed_max);
     e->base = clamp(e->base, 0.0, e->speed_max);
-    e->base_step = (target - e->base) / n_next;
+    /* spread over n_next + 1 samples, as the fixed-point code (which so stays between the
+     * baseline and the target through the longest period) */
+    e->base_step = (target - e->base) / (n_next + 1.0);
 }
 
 /* One engine cycle window closed: the second differences of its phasor and mean against the

@@ -63,8 +63,15 @@ static uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
 {
     /* lag <= RATTLE_EST_RING_LEN (at most 2 ceil(cyl / 2) <= cyl + 1) */
     const uint32_t head = e->ring_head;
-    const uint32_t newest = (head > 0u) ? (head - 1u) : (RATTLE_EST_RING_LEN - 1u);
-    return (newest >= lag) ? (newest - lag) : ((newest + RATTLE_EST_RING_LEN) - lag);
+    uint32_t newest = RATTLE_EST_RING_LEN - 1u;
+    if (head > 0u) {
+        newest = head - 1u;
+    }
+    uint32_t slot = newest + RATTLE_EST_RING_LEN;
+    if (newest >= lag) {
+        slot = newest;
+    }
+    return slot - lag;
 }
 
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods with the
@@ -222,7 +229,10 @@ static void predict(rattle_est_t *e)
     const uint32_t target22 = (uint32_t)((uint64_t)target >> (48u - RATTLE_EST_BASE_FRAC));
     const uint32_t base = (e->base > hi22) ? hi22 : e->base;
     const bool up = target22 >= base;
-    const uint32_t dist = up ? (target22 - base) : (base - target22);
+    uint32_t dist = base - target22;
+    if (up) {
+        dist = target22 - base;
+    }
     const uint32_t slope = dist / (n_next + 1u); /* n_next >= 4: < 2^31 */
     e->base = base;
     e->base_step = up ? (int32_t)slope : -(int32_t)slope;
@@ -243,6 +253,7 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
 }
 
 /* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed ring and windows, predict. */
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_est_period_end(rattle_est_t *e)
 {
     const uint32_t n = e->n;

@@ -116,7 +116,8 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         e->phase = next;
         /* base <= speed_max < 2^32 (Q10.22, kept there by the tracker) */
         const uint32_t base = e->base;
-        const int32_t x = w - (int32_t)(base >> RATTLE_EST_BASE_SHIFT);
+        const uint32_t base16 = base >> RATTLE_EST_BASE_SHIFT; /* Q16.16 */
+        const int32_t x = w - (int32_t)base16;
         e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
         /* bits 30 .. 20 of the phase: the bin within the half turn */
         const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);

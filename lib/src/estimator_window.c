@@ -236,7 +236,8 @@ void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
     const int64_t r = e->win_r;
     uint32_t q = 0u;
     if ((p + r) > 0) {
-        const int64_t qq = rattle_est_sdiv(p * 65536, (uint64_t)(p + r));
+        const int64_t pr = p + r;
+        const int64_t qq = rattle_est_sdiv(p * 65536, (uint64_t)pr);
         q = (qq > 65535) ? 65535u : (uint32_t)qq;
     }
     const int64_t lo = (int64_t)e->speed_min;

@@ -610,7 +610,8 @@ static void test_period_guards(void **state)
             e.ring[i].c_cm = e.t * 2u - 300u;
         }
         e.blocks = 40u;
-        e.base = (k == 3u) ? hi22 : 0u;
+        /* the last case: a baseline above speed_max (a state gone wrong) is pulled back */
+        e.base = (k == 3u) ? (hi22 + 4096u) : 0u;
         e.phase0 = 0u;
         e.n = 25u;
         rattle_est_period_end(&e);

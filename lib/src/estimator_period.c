@@ -32,6 +32,7 @@ uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
 
 void rattle_est_clear_block(rattle_est_t *e)
 {
+    rattle_est_count(&e->counters.samples, e->n); /* the block's samples were accepted */
     e->sum_w = 0;
     e->run_w = 0;
     e->sum_c = 0;
@@ -49,13 +50,6 @@ int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
     return (hi * (int64_t)a) + (int64_t)((lo * a) >> 32);
 }
 
-/* a / d truncated toward zero, as C's division; d >= 1 */
-static int64_t sdiv(int64_t a, uint32_t d)
-{
-    const int64_t q = (int64_t)rattle_est_udiv((a >= 0) ? (uint64_t)a : (uint64_t)(-a), d);
-    return (a >= 0) ? q : -q;
-}
-
 /* rising-edge sum of y over the block: sum_k (phase0 + k dphi) / 2^32 y_k, from the plain sum
  * sum_y and the running sum run_y (sum_k k y_k = n sum_y - run_y) */
 static int64_t edge_sum(const rattle_est_t *e, int64_t sum_y, int64_t run_y)
@@ -67,7 +61,17 @@ static int64_t edge_sum(const rattle_est_t *e, int64_t sum_y, int64_t run_y)
 /* ring slot `lag` periods before the newest */
 static uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
 {
-    return ((uint32_t)e->ring_head + (2u * RATTLE_EST_RING_LEN) - 1u - lag) % RATTLE_EST_RING_LEN;
+    /* lag <= RATTLE_EST_RING_LEN (at most 2 ceil(cyl / 2) <= cyl + 1) */
+    const uint32_t head = e->ring_head;
+    uint32_t newest = RATTLE_EST_RING_LEN - 1u;
+    if (head > 0u) {
+        newest = head - 1u;
+    }
+    uint32_t slot = newest + RATTLE_EST_RING_LEN;
+    if (newest >= lag) {
+        slot = newest;
+    }
+    return slot - lag;
 }
 
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods with the
@@ -78,25 +82,24 @@ static rattle_q16_t cycle_mean(const rattle_est_t *e, uint32_t *span)
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const bool full = e->blocks >= len;
     const uint32_t have = full ? len : e->blocks;
-    int64_t cnt = 0;
     int64_t sum = 0;
     uint32_t sp = 0u;
+    uint32_t idx = ring_at(e, 0u); /* newest first, stepping back through the ring */
+    uint32_t oldest = idx;
     for (uint32_t k = 0u; k < have; k++) {
-        const rattle_est_ring_t *r = &e->ring[ring_at(e, k)];
-        int64_t c = (int64_t)r->n * CNT_ONE;
-        int64_t s = r->sw;
-        if (full && (k == 0u)) { /* newest: falling edge */
-            c -= r->ne;
-            s -= r->swe;
-        } else if (full && (k == (len - 1u))) { /* oldest: rising edge */
-            c = r->ne;
-            s = r->swe;
-        } else {
-            /* a middle period: weight 1 */
-        }
-        cnt += c;
-        sum += s;
+        const rattle_est_ring_t *r = &e->ring[idx];
+        sum += r->sw;
         sp += r->n;
+        oldest = idx;
+        idx = (idx == 0u) ? (RATTLE_EST_RING_LEN - 1u) : (idx - 1u);
+    }
+    int64_t cnt = (int64_t)sp * CNT_ONE;
+    if (full) {
+        /* the newest period's falling edge (weight 1 - rising), the oldest's rising edge */
+        const rattle_est_ring_t *r0 = &e->ring[ring_at(e, 0u)];
+        const rattle_est_ring_t *rl = &e->ring[oldest];
+        cnt += (rl->ne - ((int64_t)rl->n * CNT_ONE)) - r0->ne;
+        sum += (rl->swe - rl->sw) - r0->swe;
     }
     *span = sp;
     return rattle_est_win_mean(sum, cnt);
@@ -111,7 +114,7 @@ static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt, int
     }
     /* Q16.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
     const int64_t dm = (int64_t)m_new - (int64_t)m_old;
-    return clamp_range(sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
+    return clamp_range(rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
 }
 
 /* The extrapolated mean (Q16.48) at d0 half samples after the cycle centre and d1 after the
@@ -123,7 +126,7 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
     int64_t quad = 0;
     if (dd > 0u) {
         const uint64_t span4 = (uint64_t)span48 * 4u;
-        const uint64_t klu = span4 / dd;
+        const uint64_t klu = rattle_est_udiv(span4, dd);
         const int64_t kl = (int64_t)klu;
         const int64_t kc = clamp_range(k2, -kl, kl);
         /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
@@ -149,14 +152,15 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
     const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
                        (int64_t)e->ring[ring_at(e, 2u)].cm;
     const int64_t n = (int64_t)e->ring[ring_at(e, 0u)].n;
-    const int64_t allowed = (((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n) / (int64_t)e->fs;
+    const int64_t allowed = rattle_est_sdiv(((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n, e->fs);
     const int64_t mag = (d2 >= 0) ? d2 : -d2;
     if (mag <= allowed) {
         return;
     }
     /* implied amplitude error x amplitude, rad/s Q16.16: 2 cyl excess / (pi P), over the budget
      * (1/100): cyl excess 200 / (pi P); |excess| < 2^28, P <= 80 */
-    const int64_t v = (((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN) / (p_win * 1000);
+    const int64_t v = rattle_est_sdiv(((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN,
+                                      (uint64_t)p_win * 1000u);
     const int64_t v_max = (int64_t)0x40000000; /* 2^30 */
     const int64_t vs = (v > v_max) ? v_max : v;
     const int64_t vv = vs * vs;
@@ -182,7 +186,7 @@ static void predict(rattle_est_t *e)
     step_check(e, cm);
     /* centres in half samples since the tracker started (wrapping differences) */
     const uint32_t c0 = (2u * e->t) - span_n;
-    const int64_t lim = sdiv(hi - lo, (span_n > 0u) ? span_n : 1u);
+    const int64_t lim = rattle_est_sdiv(hi - lo, (span_n > 0u) ? span_n : 1u);
     int64_t s1 = 0; /* rad/s per sample, Q16.48 */
     int64_t k2 = 0; /* rad/s per sample^2, Q16.48 */
     uint32_t c1 = c0;
@@ -196,7 +200,7 @@ static void predict(rattle_est_t *e)
             const int64_t s2 = slope_of(r1->cm, r2->cm, c1 - r2->c_cm, lim);
             const uint32_t dt = c0 - r2->c_cm;
             if ((dt > 0u) && (dt < 0x80000000u)) {
-                k2 = sdiv((s1 - s2) * 2, dt);
+                k2 = rattle_est_sdiv((s1 - s2) * 2, dt);
             }
         }
     }
@@ -216,12 +220,40 @@ static void predict(rattle_est_t *e)
     const uint32_t end = (2u * e->t) + (2u * n_next);
     const int64_t target =
         clamp_range(extrapolate(cm48, s1, k2, end - c0, end - c1, hi - lo), lo, hi);
-    /* keep the baseline inside [0, speed_max] so that |x| < 2^26 in the hot path */
-    e->base = clamp_range(e->base, 0, hi);
-    e->base_step = sdiv(target - e->base, n_next);
+    /* the baseline (Q10.22) heads for the target, its slope truncated toward zero and spread
+     * over n_next + 1 samples: a period holds at most n_next + 1 samples (its first phase is
+     * below dphi), so the baseline stays between its start and the target, inside
+     * [0, speed_max] (< 2^32 in Q10.22), and |x| < 2^26 in the hot path. The distance is below
+     * 2^32, so one 32-bit division gives the slope. */
+    const uint32_t hi22 = (uint32_t)((uint64_t)hi >> (48u - RATTLE_EST_BASE_FRAC));
+    const uint32_t target22 = (uint32_t)((uint64_t)target >> (48u - RATTLE_EST_BASE_FRAC));
+    const uint32_t base = (e->base > hi22) ? hi22 : e->base;
+    const bool up = target22 >= base;
+    uint32_t dist = base - target22;
+    if (up) {
+        dist = target22 - base;
+    }
+    const uint32_t slope = dist / (n_next + 1u); /* n_next >= 4: < 2^31 */
+    e->base = base;
+    e->base_step = up ? (int32_t)slope : -(int32_t)slope;
+}
+
+void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
+{
+    /* the table's sin and cos change sign with the half turn (estimator_track.c) */
+    e->sum_c = -e->sum_c;
+    e->sum_s = -e->sum_s;
+    e->run_c = -e->run_c;
+    e->run_s = -e->run_s;
+    if (next < e->phase) {
+        /* the phase wrapped: this sample opens the next period */
+        rattle_est_period_end(e);
+        e->phase0 = next;
+    }
 }
 
 /* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed ring and windows, predict. */
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_est_period_end(rattle_est_t *e)
 {
     const uint32_t n = e->n;
@@ -245,9 +277,11 @@ void rattle_est_period_end(rattle_est_t *e)
     slot->sw = plain.sw;
     slot->swe = edge.sw;
     slot->ne = edge.cnt;
-    e->ring_head = (uint8_t)(((uint32_t)e->ring_head + 1u) % RATTLE_EST_RING_LEN);
+    e->ring_head =
+        (uint8_t)((e->ring_head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (e->ring_head + 1u));
     rattle_est_count(&e->periods, 1u);
     rattle_est_count(&e->blocks, 1u);
+    e->t += n; /* the tracker's clock: samples since it started, at the end of this block */
     predict(e);
     rattle_est_sums_t done;
     if (rattle_est_win_add(&e->cyc, &plain, &edge, cyl, &done)) {

@@ -3,8 +3,11 @@
  * simulator (pair.h, truth.h: kinematic drive of one order, constant drag) and evaluated with the
  * library through the daemon's per-pair path (rattle_gear_coef_init + rattle_report_update,
  * lib_models.c) for the rebound model (the default) and the paper model, and by the rebound
- * model's double reference (ref/ref_rebound.c: the orbit itself, without the table). Points
- * are split over --jobs forked workers. Prints the error distributions of the RMS, of v_d and of
+ * model's double reference (ref/ref_rebound.c: the orbit itself, without the table). Each point
+ * is simulated a second time from a start shifted by FID_DPHASE; where that moves the truth (small
+ * zeta: chaotic transients and coexisting orbits, docs/physics.md), the truth is the mean over
+ * FID_STARTS starts and the point is counted as start-sensitive. Points are split over --jobs
+ * forked workers. Prints the error distributions of the RMS, of v_d and of
  * RMS / v_d separately, the class agreement on steady points, with --worst N the N worst points
  * of the rebound model with their dimensionless numbers, and with --min-within10 / --max-error /
  * --min-class asserts bounds on the library's rebound model. */
@@ -26,6 +29,12 @@
 #define FID_MODELS                                                                                 \
     3             /* [0] rebound (default), [1] paper: the library; [2] rebound double reference */
 #define FID_LIB 2 /* models evaluated by the library */
+/* A point is start-sensitive when the drive phase shifted by FID_DPHASE (an initial-condition
+ * change, not a parameter change) moves the simulated v_d or RMS by more than FID_SENS; its truth
+ * is then the mean over FID_STARTS starts (phase j FID_DPHASE, j = 0 .. FID_STARTS - 1) */
+#define FID_DPHASE 1e-4
+#define FID_SENS   0.02
+#define FID_STARTS 8
 
 typedef struct fid_point {
     double b, k, iw, zeta, wm, dw, torque, order;
@@ -33,8 +42,11 @@ typedef struct fid_point {
 
 typedef struct fid_result {
     fid_point_t pt;
-    double rms_sim, vd_sim, vd_cv;
-    double beta, rho, e, contact; /* 2 b Omega / V, a_w / A, restitution, contact / period */
+    double rms_sim, vd_sim, vd_cv; /* the truth: one start, or the mean over FID_STARTS starts */
+    double rms_one, vd_one;        /* the single start's truth (drive phase 0) */
+    double vd_lo, vd_hi;           /* range of v_d over the starts (equal to vd_one if one) */
+    int sensitive;                 /* 1 if a start perturbed by 1e-6 rad changed the truth */
+    double beta, rho, e, contact;  /* 2 b Omega / V, a_w / A, restitution, contact / period */
     int cls_sim, stable;
     double rms[FID_MODELS], vd[FID_MODELS];
     int cls[FID_MODELS];
@@ -76,6 +88,25 @@ static unsigned long fid_draw(const sim_pair_cfg_t *base, unsigned long seed, un
     return rejected;
 }
 
+/* One simulation of the pair c from the start at drive phase `phase` (rad): settle + periods
+ * excitation periods of length T, the truth of the last `periods`. */
+static bool fid_sim(sim_plant_t *pl, const sim_pair_cfg_t *c, double T, double settle,
+                    double periods, double phase, sim_truth_t *tr)
+{
+    pl->drive.phase[0] = phase;
+    sim_pair_t sp;
+    if (!sim_pair_init(&sp, c, &pl->drive, NULL, 0.0)) {
+        return false;
+    }
+    sim_run_opts_t o;
+    memset(&o, 0, sizeof o);
+    o.t_steady = settle * T;
+    o.t_end = (settle + periods) * T;
+    bool ok = sim_run_pair(&sp, &o, tr);
+    pl->drive.phase[0] = 0.0;
+    return ok;
+}
+
 static void fid_eval(sim_plant_t *pl, const fid_point_t *p, double settle, double periods,
                      fid_result_t *out)
 {
@@ -97,17 +128,9 @@ static void fid_eval(sim_plant_t *pl, const fid_point_t *p, double settle, doubl
     pl->drive.phase[0] = 0.0;
     pl->drive.prof_t = NULL;
     pl->drive.prof_n = 0;
-    sim_pair_t sp;
-    if (!sim_pair_init(&sp, &c, &pl->drive, NULL, 0.0)) {
-        return;
-    }
     double T = 2.0 * FID_PI / (p->order * p->wm);
-    sim_run_opts_t o;
-    memset(&o, 0, sizeof o);
-    o.t_steady = settle * T;
-    o.t_end = (settle + periods) * T;
     sim_truth_t tr;
-    if (!sim_run_pair(&sp, &o, &tr)) {
+    if (!fid_sim(pl, &c, T, settle, periods, 0.0, &tr)) {
         return;
     }
     out->rms_sim = tr.rms_first;
@@ -115,6 +138,34 @@ static void fid_eval(sim_plant_t *pl, const fid_point_t *p, double settle, doubl
     out->vd_cv = tr.vd_cv;
     out->cls_sim = tr.regime;
     out->stable = tr.stable;
+    out->rms_one = tr.rms_first;
+    out->vd_one = tr.vd_mean;
+    out->vd_lo = tr.vd_mean;
+    out->vd_hi = tr.vd_mean;
+    /* the same point from a start shifted by FID_DPHASE: if the truth moves, average the starts */
+    sim_truth_t t1;
+    if (!fid_sim(pl, &c, T, settle, periods, FID_DPHASE, &t1)) {
+        return;
+    }
+    if (fabs(t1.vd_mean - tr.vd_mean) > FID_SENS * tr.vd_mean ||
+        fabs(t1.rms_first - tr.rms_first) > FID_SENS * tr.rms_first) {
+        out->sensitive = 1;
+        double srms = tr.rms_first + t1.rms_first;
+        double svd = tr.vd_mean + t1.vd_mean;
+        out->vd_lo = fmin(tr.vd_mean, t1.vd_mean);
+        out->vd_hi = fmax(tr.vd_mean, t1.vd_mean);
+        for (int j = 2; j < FID_STARTS; j++) {
+            if (!fid_sim(pl, &c, T, settle, periods, j * FID_DPHASE, &t1)) {
+                return;
+            }
+            srms += t1.rms_first;
+            svd += t1.vd_mean;
+            out->vd_lo = fmin(out->vd_lo, t1.vd_mean);
+            out->vd_hi = fmax(out->vd_hi, t1.vd_mean);
+        }
+        out->rms_sim = srms / FID_STARTS;
+        out->vd_sim = svd / FID_STARTS;
+    }
     static const int models[FID_LIB] = {RATTLE_IMPACT_REBOUND, RATTLE_IMPACT_PAPER};
     char err[256];
     for (int m = 0; m < FID_LIB; m++) {
@@ -205,8 +256,8 @@ static void fid_worst(const fid_result_t *res, unsigned n, unsigned count)
     printf("worst %u points of the rebound model (error = model / simulated - 1; contact = "
            "pi / omega_d in excitation periods; cv = simulated period-to-period spread of v_d):\n",
            count < k ? count : k);
-    printf("  %8s %8s %8s %8s | %8s %7s %6s %7s %6s %6s\n", "RMS", "v_d", "RMS/v_d", "dbl v_d",
-           "beta", "rho", "e", "contact", "cv", "steady");
+    printf("  %8s %8s %8s %8s | %8s %7s %6s %7s %6s %6s %5s\n", "RMS", "v_d", "RMS/v_d", "dbl v_d",
+           "beta", "rho", "e", "contact", "cv", "steady", "sens");
     for (unsigned j = 0; j < count && j < k; j++) {
         unsigned best = j;
         for (unsigned i = j + 1; i < k; i++) {
@@ -220,13 +271,41 @@ static void fid_worst(const fid_result_t *res, unsigned n, unsigned count)
         idx[j] = idx[best];
         idx[best] = t;
         const fid_result_t *r = &res[idx[j]];
-        printf("  %+7.1f%% %+7.1f%% %+7.1f%% %+7.1f%% | %8.4f %7.4f %6.3f %7.4f %6.3f %6d\n",
+        printf("  %+7.1f%% %+7.1f%% %+7.1f%% %+7.1f%% | %8.4f %7.4f %6.3f %7.4f %6.3f %6d %5d\n",
                100 * (r->rms[0] / r->rms_sim - 1.0), 100 * (r->vd[0] / r->vd_sim - 1.0),
                100 * ((r->rms[0] / r->vd[0]) / (r->rms_sim / r->vd_sim) - 1.0),
                100 * (r->vd[2] / r->vd_sim - 1.0), r->beta, r->rho, r->e, r->contact, r->vd_cv,
-               r->stable);
+               r->stable, r->sensitive);
     }
     free(idx);
+}
+
+/* The start-sensitive points: how many, how far their single starts spread, and the rebound
+ * model against the single start's truth (drive phase 0) instead of the mean over the starts. */
+static void fid_sensitive(const fid_result_t *res, unsigned n, double *e)
+{
+    unsigned k = 0;
+    for (unsigned i = 0; i < n; i++) {
+        const fid_result_t *r = &res[i];
+        if (r->ok && r->sensitive && r->vd_sim > 0.0) {
+            e[k++] = 0.5 * (r->vd_hi - r->vd_lo) / r->vd_sim;
+        }
+    }
+    fid_dist_t d = fid_stats(e, k);
+    printf("start-sensitive points (the start shifted by %g rad moves the simulated v_d or RMS by "
+           "more than %g %%; their truth is the mean over %d starts): %u of %u; half range of "
+           "their v_d over the starts: median %.1f %%, max %.1f %% of the mean\n",
+           FID_DPHASE, 100 * FID_SENS, FID_STARTS, k, n, 100 * d.median, 100 * d.max);
+    k = 0;
+    for (unsigned i = 0; i < n; i++) {
+        const fid_result_t *r = &res[i];
+        if (r->ok && r->rms_one > 0.0 && r->rms[0] > 0.0) {
+            e[k++] = r->rms[0] / r->rms_one - 1.0;
+        }
+    }
+    char label[64];
+    snprintf(label, sizeof label, "rebound vs one start (%u)", k);
+    fid_print(label, fid_stats(e, k));
 }
 
 static int fid_run_workers(sim_plant_t *pl, const fid_point_t *pts, unsigned n, unsigned jobs,
@@ -416,6 +495,7 @@ int sim_cmd_fidelity(int argc, char **argv)
             printf("  class agreement on %u steady points: %u (%.1f %%)\n", steady, agree[m],
                    steady ? 100.0 * agree[m] / steady : 0.0);
         }
+        fid_sensitive(res, n, e);
         fid_worst(res, n, (unsigned)worst);
         if (csv != NULL) {
             FILE *f = fopen(csv, "w");
@@ -423,18 +503,23 @@ int sim_cmd_fidelity(int argc, char **argv)
                 fprintf(stderr, "rattle-sim fidelity: cannot create %s\n", csv);
                 rc = 1;
             } else {
-                fprintf(f, "b,k,iw,zeta,omega_m,dw,drag,order,rms_sim,vd_sim,vd_cv,class_sim,"
-                           "stable,rms_rebound,vd_rebound,class_rebound,rms_paper,vd_paper,"
-                           "class_paper,rms_ref,vd_ref,beta,rho,e,contact\n");
+                fprintf(
+                    f,
+                    "b,k,iw,zeta,omega_m,dw,drag,order,rms_sim,vd_sim,vd_cv,class_sim,"
+                    "stable,rms_rebound,vd_rebound,class_rebound,rms_paper,vd_paper,"
+                    "class_paper,rms_ref,vd_ref,beta,rho,e,contact,sensitive,rms_one,vd_one,vd_lo,"
+                    "vd_hi\n");
                 for (unsigned i = 0; i < n; i++) {
                     const fid_result_t *r = &res[i];
                     fprintf(f,
                             "%.6g,%.6g,%.6g,%.5f,%.4f,%.4f,%.5f,%.1f,%.6g,%.6g,%.4f,%d,%d,"
-                            "%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.5f,%.5f\n",
+                            "%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.5f,%.5f,%d,%.6g,"
+                            "%.6g,%.6g,%.6g\n",
                             r->pt.b, r->pt.k, r->pt.iw, r->pt.zeta, r->pt.wm, r->pt.dw,
                             r->pt.torque, r->pt.order, r->rms_sim, r->vd_sim, r->vd_cv, r->cls_sim,
                             r->stable, r->rms[0], r->vd[0], r->cls[0], r->rms[1], r->vd[1],
-                            r->cls[1], r->rms[2], r->vd[2], r->beta, r->rho, r->e, r->contact);
+                            r->cls[1], r->rms[2], r->vd[2], r->beta, r->rho, r->e, r->contact,
+                            r->sensitive, r->rms_one, r->vd_one, r->vd_lo, r->vd_hi);
                 }
                 fclose(f);
             }

@@ -154,14 +154,15 @@ static void rb_close_periods(rb_stats_t *st, long k)
 
 /* Contact phase of the finite-contact orbit: penetration y >= 0 beyond the flank (units V / Omega)
  * under y'' + 2 zeta kappa y' + kappa^2 y = s (sin phi - rho), s = +1 coast flank, -1 drive flank,
- * y(phi0) = 0, y'(phi0) = v0 > 0. Particular response s (pa sin phi + pb cos phi - rho / kappa^2)
- * plus the damped homogeneous response, all in closed form. */
+ * y(phi0) = y0 >= 0, y'(phi0) = v0 (an impact: y0 = 0, v0 > 0). Particular response
+ * s (pa sin phi + pb cos phi - rho / kappa^2) plus the damped homogeneous response, all in closed
+ * form. */
 typedef struct rb_contact {
     double phi0, s, zeta, kappa, kd, rho, pa, pb, c1, c2;
 } rb_contact_t;
 
-static void rb_contact_init(rb_contact_t *c, double phi0, double v0, double s, double zeta,
-                            double kappa, double rho)
+static void rb_contact_init(rb_contact_t *c, double phi0, double y0, double v0, double s,
+                            double zeta, double kappa, double rho)
 {
     double k2 = kappa * kappa;
     double den = (k2 - 1.0) * (k2 - 1.0) + 4.0 * zeta * zeta * k2;
@@ -175,7 +176,7 @@ static void rb_contact_init(rb_contact_t *c, double phi0, double v0, double s, d
     c->pb = -2.0 * zeta * kappa / den;
     double yp0 = s * (c->pa * sin(phi0) + c->pb * cos(phi0) - rho / k2);
     double vp0 = s * (c->pa * cos(phi0) - c->pb * sin(phi0));
-    c->c1 = -yp0;
+    c->c1 = y0 - yp0;
     c->c2 = (v0 - vp0 + zeta * kappa * c->c1) / c->kd;
 }
 
@@ -252,9 +253,12 @@ void rattle_ref_rebound_nd_contact(double rho, double beta, double zeta, double 
     memset(&st, 0, sizeof(st));
     st.settle = settle;
     const double pend = RB_2PI * (double)(settle + periods);
-    /* start at rest on the drive flank where the pinion's deceleration reaches a_w: a contact of
-     * zero entry speed, which ends at once */
-    double phi = asin(rho);
+    /* start where the plant starts (rattle-sim's pair: sim_pair_init): at phase 0 (the pinion's
+     * deceleration is zero there), in contact with the drive flank at the static deflection of the
+     * drag, y = rho / kappa^2, at rest relative to the pinion; the first contact ends where the
+     * dynamic response of the mesh releases the wheel (near phi = asin rho) */
+    double phi = 0.0;
+    double y0 = rho / (kappa * kappa);
     double x = 0.0;
     double u = 0.0;
     int side = 1;
@@ -284,7 +288,8 @@ void rattle_ref_rebound_nd_contact(double rho, double beta, double zeta, double 
         guard++;
         rb_contact_t c;
         double s = (side == 2) ? 1.0 : -1.0;
-        rb_contact_init(&c, phi, vin, s, zeta, kappa, rho);
+        rb_contact_init(&c, phi, y0, vin, s, zeta, kappa, rho);
+        y0 = 0.0;
         double vex;
         double tau = rb_contact_exit(&c, pend - phi, &vex);
         phi += tau;

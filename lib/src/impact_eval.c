@@ -67,16 +67,17 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
     out->regime = nd.regime;
     out->cycle = nd.cycle;
     rattle_log2_t lv;
-    if (model == (uint8_t)RATTLE_IMPACT_PAPER) {
+    if (model == (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+        rattle_log2_t lV;
+        (void)rattle_log2_uq(in->v_amp, 32u, &lV);
+        lv = lV + nd.log2_u;
+    } else {
+        /* the paper's v_d = sqrt(4 b (A - a_w)), also the rebound model's continuous scale */
         rattle_log2_t ld;
         (void)rattle_log2_uq(diff, 32u, &ld);
         rattle_log2_t l4b = (rattle_log2_t)INT32_MIN;
         (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
         lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
-    } else {
-        rattle_log2_t lV;
-        (void)rattle_log2_uq(in->v_amp, 32u, &lV);
-        lv = lV + nd.log2_u;
         if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
             rattle_impact_rebound_t rb;
             /* log2 kappa = log2(omega_n / Omega) */

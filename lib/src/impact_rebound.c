@@ -8,6 +8,7 @@
 #include "wide.h"
 
 #define Q14        14u
+#define RATIO_Q    12u            /* ratio table: UQ4.12 */
 #define ONE14      INT64_C(16384) /* 1 in Q14 */
 #define Q28        28u
 #define ONE28      INT64_C(268435456)  /* 1 in Q28 */
@@ -19,8 +20,13 @@
 #define ONE24      INT64_C(16777216)   /* 1 in Q24 (log2 values) */
 #define ONE31      INT64_C(2147483648) /* 1 in Q31 (sqrt(rho)) */
 #define T9_31      INT64_C(1932735283) /* sqrt(rho) node 9: 0.9 in Q31 */
-#define T10_31     INT64_C(2136719251) /* sqrt(rho) node 10: sqrt(0.99) in Q31 */
+#define NR_UNIFORM 10u                 /* sqrt(rho) nodes 0 .. 9 at r / 10 */
 #define SIDE_SHIFT 8u                  /* side Q1.6 -> Q1.14 */
+
+/* The sqrt(rho) nodes beyond the uniform ones (impact_rebound_table.h), Q31: 0.9, 0.95, 0.975,
+ * sqrt(0.99). */
+static const int64_t t_high31[RATTLE_REBOUND_NR - NR_UNIFORM + 1u] = {
+    T9_31, INT64_C(2040109466), INT64_C(2093796557), INT64_C(2136719251)};
 
 /* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (x >= 0, Q of x and step equal),
  * clamped to the last interval [n - 2, n - 1]. step < 2^49 so that the remainder times 2^14
@@ -52,7 +58,7 @@ typedef struct rb_pos {
     int64_t f[4];  /* Q14 fraction inside the cell, same order */
 } rb_pos_t;
 
-/* Node value of table t (0 ratio, 1 press, 2 side), in Q14. */
+/* Node value of table t (0 ratio in UQ4.12, 1 press in Q14, 2 side in Q14). */
 static int64_t node_val(unsigned t, const unsigned n[4])
 {
     if (t == 0u) {
@@ -110,16 +116,21 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
     /* node r at sqrt(rho) = r / 10 (r <= 9), then sqrt(0.99): sqrt of UQ2.62 is Q31 */
     int64_t t31 = (int64_t)rattle_isqrt64(((uint64_t)1 << 62) - eps_q62);
     if (t31 < T9_31) {
-        node_pos(10 * t31, ONE31, RATTLE_REBOUND_NR, &p.i[3], &p.f[3]);
+        node_pos(10 * t31, ONE31, NR_UNIFORM, &p.i[3], &p.f[3]);
     } else {
-        p.i[3] = RATTLE_REBOUND_NR - 2u;
-        int64_t d = t31 - T9_31;
-        int64_t span = T10_31 - T9_31;
+        /* the dense nodes towards the threshold: the last interval whose start is <= t31 */
+        unsigned j = 0u;
+        while ((j < (RATTLE_REBOUND_NR - NR_UNIFORM - 1u)) && (t31 >= t_high31[j + 1u])) {
+            j++;
+        }
+        p.i[3] = (NR_UNIFORM - 1u) + j;
+        int64_t d = t31 - t_high31[j];
+        int64_t span = t_high31[j + 1u] - t_high31[j];
         p.f[3] = (d >= span) ? ONE14 : ((d * ONE14) / span);
     }
-    /* every ratio node is >= 16 (0.001, the generator's floor), so the interpolation is > 0 */
+    /* every ratio node is >= 1 (2^-12, the generator's floor), so the interpolation is > 0 */
     int64_t ratio = quad16(0u, &p);
-    (void)rattle_log2_uq((uint64_t)ratio, Q14, &out->log2_ratio);
+    (void)rattle_log2_uq((uint64_t)ratio, RATIO_Q, &out->log2_ratio);
     out->press = (int16_t)quad16(1u, &p);
     out->side = (int16_t)quad16(2u, &p);
     return RATTLE_OK;

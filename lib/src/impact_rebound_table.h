@@ -1,13 +1,16 @@
 /* Tables of the rebound impact model, generated on the host from the double reference by
  * tools/gen/gen_rebound_table.c (docs/physics.md). Internal to lib/src.
  *
- * Grid: sqrt(rho) = r / 10 for r = 0 .. 9 and sqrt(0.99) for r = 10 (rho = a_w / A; nodes dense
- *       at small rho, where the envelope's points lie);
+ * Grid: sqrt(rho) = r / 10 for r = 0 .. 9, then 0.95, 0.975 and sqrt(0.99) for r = 10 .. 12
+ *       (rho = a_w / A; nodes dense at small rho, where the envelope's points lie, and towards the
+ *       threshold, where the single/double-sided boundary crosses the cells);
  *       log2(beta) = -9 + b / 2, b = 0 .. 22 (beta = 2 b Omega / V from 2e-3 to 4);
  *       zeta = 0.01 + 0.019 z, z = 0 .. 10 (the documented zeta range 0.01 .. 0.2);
  *       log2(kappa) = 2 + k, k = 0 .. 8 (kappa = omega_n / Omega from 4 to 1024: the contact lasts
  *       pi / kappa rad of excitation phase).
- * Values: ratio = u_rebound / u_kinematic, UQ2.14 (0 .. 4, LSB 6.1e-5);
+ * Values: ratio = u_rebound / u_paper, u_paper = sqrt(2 (1 - rho) beta) the paper's impact speed
+ *         in units of V (continuous across the single/double-sided boundary), UQ4.12 (2^-12 ..
+ *         16, LSB 2.4e-4);
  *         press = F / A, the relative acceleration pressing the wheel into the flank at the
  *         dominant impact, Q1.14 (-2 .. 2); side = mean flank sign (+1 coast, -1 drive), Q1.6
  *         (int8, LSB 0.016).
@@ -18,7 +21,7 @@
 
 #include <stdint.h>
 
-#define RATTLE_REBOUND_NR 11u
+#define RATTLE_REBOUND_NR 13u
 #define RATTLE_REBOUND_NB 23u
 #define RATTLE_REBOUND_NZ 11u
 #define RATTLE_REBOUND_NK 9u

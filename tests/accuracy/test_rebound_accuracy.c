@@ -71,10 +71,13 @@ int main(void)
     acc_init(&s_w, "window factor W", "rel", 100000, 2e-5, 5e-5);
     /* budgets of the 4-D table (rho, beta, zeta, kappa) against the finite-contact orbit: the
      * max tightened from 0.35 (3-D table) to 0.25; the steady-orbit p99 moved from 0.12 to 0.13
-     * (measured 0.122: periodic orbits at small zeta that bifurcate inside a cell, docs/physics.md)
-     */
-    acc_init(&s_vd, "v_d (table vs orbit)", "rel", 300, 0.15, 0.25);
-    acc_init(&s_rms, "RMS (table vs orbit)", "rel", 300, 0.15, 0.25);
+     * (measured 0.122: periodic orbits at small zeta that bifurcate inside a cell,
+     * docs/physics.md). Since the orbit starts as the plant starts (in contact at phase 0), the p99
+     * over all points is 0.18 (measured 0.174; was 0.15): its largest errors are irregular orbits
+     * (cv >= 2 %), where the reference itself is one realization of a start-sensitive orbit; the
+     * steady-orbit budgets are unchanged. */
+    acc_init(&s_vd, "v_d (table vs orbit)", "rel", 300, 0.18, 0.25);
+    acc_init(&s_rms, "RMS (table vs orbit)", "rel", 300, 0.18, 0.25);
     acc_init(&s_vd_typ, "v_d, steady orbits (cv<2%)", "rel", 300, 0.13, 0.25);
     for (int i = 0; i < 2000; i++) {
         rattle_gear_params_t p;

@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include "rattle/advanced/impact.h"
+#include "rattle_ref/ref_rebound.h"
 
 static uint64_t q62(double x)
 {
@@ -202,8 +203,8 @@ static void test_solver_limits(void **state)
 }
 
 /* Rebound lookup: argument and domain errors, clamping at the grid's edges (the result at a point
- * beyond an edge equals the edge's), and the ratio at small beta (short flights: the rebound
- * barely changes the kinematic speed). */
+ * beyond an edge equals the edge's), and at a grid node the double reference's orbit over the
+ * paper's speed sqrt(2 eps beta) (the stored ratio's definition). */
 static void test_rebound_lookup_edges(void **state)
 {
     (void)state;
@@ -255,11 +256,17 @@ static void test_rebound_lookup_edges(void **state)
     assert_int_equal(rattle_impact_rebound_lookup((uint64_t)1 << 62, q40(0.1), z06, k5, &a),
                      RATTLE_OK);
     assert_int_equal(rattle_impact_rebound_lookup(q62(0.97), q40(0.1), z06, k5, &b), RATTLE_OK);
-    /* short flights at moderate rho: within 5 % of the kinematics, pressing positive (the flight
-     * ends while the pinion still decelerates the wheel into the coast flank), coast side */
-    assert_int_equal(rattle_impact_rebound_lookup(q62(0.9), q40(0.01), z06, k5, &a), RATTLE_OK);
-    assert_true(fabs(exp2((double)a.log2_ratio / 16777216.0) - 1.0) < 0.05);
-    assert_true(a.press > 0);
+    /* the node sqrt(rho) = 0.3, beta = 2^-5, zeta = 0.067, kappa = 32: the orbit's u over
+     * sqrt(2 eps beta), to the UQ4.12 step and the Q14 weights' rounding */
+    const uint32_t z067 = (uint32_t)llround(0.067 * 1073741824.0);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.91), q40(ldexp(1.0, -5)), z067, k5, &a),
+                     RATTLE_OK);
+    rattle_ref_rebound_nd_t nd;
+    rattle_ref_rebound_nd_contact(0.09, ldexp(1.0, -5), 0.067, 32.0, RATTLE_REF_REBOUND_SETTLE,
+                                  RATTLE_REF_REBOUND_PERIODS, &nd);
+    double ratio = nd.u / sqrt(2.0 * 0.91 * ldexp(1.0, -5));
+    assert_true(fabs(exp2((double)a.log2_ratio / 16777216.0) / ratio - 1.0) < 1e-3);
+    assert_true(fabs((double)a.press / 16384.0 - nd.f) < 1e-3);
 }
 
 static void test_window_edges(void **state)

@@ -1,18 +1,25 @@
 /* Generates lib/src/impact_rebound_table.c: the rebound model's tables (docs/physics.md),
- * computed with the double reference (ref/ref_rebound.c, ref_impact.c).
+ * computed with the double reference (ref/ref_rebound.c).
  *
- *   ratio[k][z][b][r] = u_rebound / u_kinematic (UQ2.14), press = F / A at the dominant impact
- *   (Q1.14) and side = mean flank sign (Q1.6) of the finite-contact orbit
+ *   ratio[k][z][b][r] = u_rebound / u_paper (UQ4.12), u_paper = sqrt(2 (1 - rho) beta) the
+ *   paper's impact speed in units of V (a scale continuous across the single/double-sided
+ *   boundary, where the kinematic u jumps), press = F / A at the dominant impact (Q1.14) and
+ *   side = mean flank sign (Q1.6) of the finite-contact orbit started as the plant starts
  *   (rattle_ref_rebound_nd_contact) on the grid of impact_rebound_table.h:
- *   sqrt(rho) = r / 10 (r = 0 .. 9) and sqrt(0.99) (r = 10), log2 beta = -9 + b / 2 (b = 0 .. 22),
- *   zeta = 0.01 + 0.019 z (z = 0 .. 10), log2 kappa = 2 + k (k = 0 .. 8), kappa = omega_n / Omega;
- *   window[j][0..4] = c0 .. c4 of W^2 (Q3.28) at zeta = 0.01 + 0.005 j (j = 0 .. 38).
+ *   sqrt(rho) = r / 10 (r = 0 .. 9), 0.95, 0.975 and sqrt(0.99) (r = 10 .. 12), log2 beta = -9 + b
+ * / 2 (b = 0 .. 22), zeta = 0.01 + 0.019 z (z = 0 .. 10), log2 kappa = 2 + k (k = 0 .. 8), kappa =
+ * omega_n / Omega; window[j][0..4] = c0 .. c4 of W^2 (Q3.28) at zeta = 0.01 + 0.005 j (j = 0 ..
+ * 38).
  *
- * Usage: gen_rebound_table [--jobs N] > lib/src/impact_rebound_table.c   (all nodes, ~15 min of
- *        CPU: N forked workers share the kappa slices)
+ * Usage: gen_rebound_table [--jobs N] [--raw-out RAW] > lib/src/impact_rebound_table.c
+ *        (all nodes, ~20 min of 2 cores: N forked workers share the (kappa, zeta) slices; RAW
+ *        keeps the orbits' unquantized results)
+ *        gen_rebound_table --raw-in RAW > FILE   (the same tables from RAW without recomputing:
+ *        for studies of the formats)
  *        gen_rebound_table --check FILE --slice K Z [--slice K Z ...] --out OUT
  *        (recomputes only the (kappa, zeta) slices named, takes every other node from FILE and
- *        writes OUT, which must then equal FILE byte for byte: the ctest rebound_table_regen). */
+ *        writes OUT, which must then equal FILE byte for byte: the ctest rebound_table_regen).
+ * stderr: progress, and a summary (clamped values, irregular orbits, the ratio's range). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,10 +27,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "rattle_ref/ref_impact.h"
 #include "rattle_ref/ref_rebound.h"
 
-#define NR     11
+#define NR     13
 #define NB     23
 #define NZ     11
 #define NK     9
@@ -34,47 +40,107 @@
 
 static long tab[NTAB][NK][NZ][NB][NR]; /* ratio, press, side */
 
+/* The orbit's raw results at one node, before quantization. */
+typedef struct node_raw {
+    double u;     /* mean dominant impact speed / V of the orbit */
+    double f;     /* F / A at the dominant impact */
+    double side;  /* mean flank sign */
+    double cv;    /* period-to-period spread of the dominant speed */
+    double scale; /* the continuous scale u_paper = sqrt(2 (1 - rho) beta) */
+} node_raw_t;
+
+static node_raw_t raw[NK][NZ][NB][NR];
+
 static double node_rho(int r)
 {
-    return (r == NR - 1) ? 0.99 : (double)(r * r) / 100.0;
+    /* sqrt(rho) = r / 10 up to 0.9, then 0.95, 0.975 and sqrt(0.99): dense towards the
+     * threshold, where the single/double-sided boundary crosses the cells */
+    static const double t_high[2] = {0.95, 0.975};
+    double rho = (double)(r * r) / 100.0;
+    if (r == NR - 1) {
+        rho = 0.99;
+    } else if (r >= 10) {
+        rho = t_high[r - 10] * t_high[r - 10];
+    }
+    return (rho < 1e-6) ? 1e-6 : rho;
 }
 
-static long quant(double x, double lo, double hi, double scale)
+static double node_beta(int b)
 {
+    return pow(2.0, -9.0 + 0.5 * b);
+}
+
+static long quant(double x, double lo, double hi, double scale, long *clamped)
+{
+    if (x < lo || x > hi) {
+        (*clamped)++;
+    }
     x = fmin(fmax(x, lo), hi);
     return lround(x * scale);
 }
 
-/* One (kappa, zeta) slice: PLANE nodes of each table into v[t][b][r]. */
-static void gen_slice(int k, int z, long v[NTAB][NB][NR])
+/* One (kappa, zeta) slice: the orbit at PLANE nodes into v[b][r]. */
+static void gen_slice(int k, int z, node_raw_t v[NB][NR])
 {
     double zeta = 0.01 + 0.019 * z;
     double kappa = pow(2.0, 2.0 + k);
     for (int b = 0; b < NB; b++) {
-        double beta = pow(2.0, -9.0 + 0.5 * b);
+        double beta = node_beta(b);
         for (int r = 0; r < NR; r++) {
             double rho = node_rho(r);
-            if (rho < 1e-6) {
-                rho = 1e-6;
-            }
-            rattle_ref_impact_nd_t kin;
-            rattle_ref_impact_solve_nd(1.0 - rho, beta, &kin);
             rattle_ref_rebound_nd_t nd;
             rattle_ref_rebound_nd_contact(rho, beta, zeta, kappa, RATTLE_REF_REBOUND_SETTLE,
                                           RATTLE_REF_REBOUND_PERIODS, &nd);
-            double rt = (kin.u > 0.0 && nd.u > 0.0) ? nd.u / kin.u : 1.0;
-            v[0][b][r] = quant(rt, 0.001, 3.99, 16384.0);
-            v[1][b][r] = quant(nd.f, -1.99, 1.99, 16384.0);
-            v[2][b][r] = quant(nd.side, -1.0, 1.0, 64.0);
+            v[b][r].u = nd.u;
+            v[b][r].f = nd.f;
+            v[b][r].side = nd.side;
+            v[b][r].cv = nd.cv;
+            v[b][r].scale = sqrt(2.0 * (1.0 - rho) * beta);
         }
     }
 }
 
-static void store_slice(int s, long v[NTAB][NB][NR])
+/* Quantize one slice's raw nodes into the tables: ratio = u / scale (UQ4.12), press (Q1.14),
+ * side (Q1.6). Counts the values clamped to a format's range. */
+static void store_slice(int s, const node_raw_t v[NB][NR], long *clamped)
 {
-    for (int t = 0; t < NTAB; t++) {
-        memcpy(tab[t][s / NZ][s % NZ], v[t], sizeof(long) * PLANE);
+    int k = s / NZ;
+    int z = s % NZ;
+    for (int b = 0; b < NB; b++) {
+        for (int r = 0; r < NR; r++) {
+            const node_raw_t *n = &v[b][r];
+            raw[k][z][b][r] = *n;
+            double rt = (n->u > 0.0) ? n->u / n->scale : 1.0;
+            tab[0][k][z][b][r] = quant(rt, 1.0 / 4096.0, 15.999, 4096.0, clamped);
+            tab[1][k][z][b][r] = quant(n->f, -1.99, 1.99, 16384.0, clamped);
+            tab[2][k][z][b][r] = quant(n->side, -1.0, 1.0, 64.0, clamped);
+        }
     }
+}
+
+/* Summary of the generated nodes on stderr: clamped values, irregular orbits (cv > 2 %), the
+ * range of the ratio. */
+static void summary(const int *list, int n, long clamped)
+{
+    long irregular = 0;
+    double lo = HUGE_VAL;
+    double hi = 0.0;
+    for (int i = 0; i < n; i++) {
+        for (int b = 0; b < NB; b++) {
+            for (int r = 0; r < NR; r++) {
+                const node_raw_t *v = &raw[list[i] / NZ][list[i] % NZ][b][r];
+                irregular += v->cv > 0.02;
+                if (v->u > 0.0) {
+                    lo = fmin(lo, v->u / v->scale);
+                    hi = fmax(hi, v->u / v->scale);
+                }
+            }
+        }
+    }
+    fprintf(stderr,
+            "gen_rebound_table: %d node(s): %ld value(s) clamped to their format's range, %ld "
+            "irregular orbit(s) (cv > 2 %%), ratio u / u_paper %.4f .. %.4f\n",
+            n * PLANE, clamped, irregular, lo, hi);
 }
 
 /* All slices (or the listed ones) with `jobs` forked workers sending whole slices back. */
@@ -90,7 +156,7 @@ static int gen_slices(const int *list, int n, int jobs)
         if (pid[j] == 0) {
             close(fds[j][0]);
             for (int i = j; i < n; i += jobs) {
-                static long v[NTAB][NB][NR];
+                static node_raw_t v[NB][NR];
                 gen_slice(list[i] / NZ, list[i] % NZ, v);
                 if (write(fds[j][1], v, sizeof v) != (ssize_t)sizeof v) {
                     _exit(1);
@@ -101,8 +167,9 @@ static int gen_slices(const int *list, int n, int jobs)
         close(fds[j][1]);
     }
     int rc = 0;
+    long clamped = 0;
     for (int i = 0; i < n && rc == 0; i++) {
-        static long v[NTAB][NB][NR];
+        static node_raw_t v[NB][NR];
         size_t got = 0;
         while (got < sizeof v) {
             ssize_t g = read(fds[i % jobs][0], (char *)v + got, sizeof v - got);
@@ -114,7 +181,7 @@ static int gen_slices(const int *list, int n, int jobs)
             got += (size_t)g;
         }
         if (rc == 0) {
-            store_slice(list[i], v);
+            store_slice(list[i], v, &clamped);
             fprintf(stderr, "slice kappa 2^%d zeta %.3f done (%d of %d)\n", 2 + list[i] / NZ,
                     0.01 + 0.019 * (list[i] % NZ), i + 1, n);
         }
@@ -126,6 +193,9 @@ static int gen_slices(const int *list, int n, int jobs)
         if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
             rc = 1;
         }
+    }
+    if (rc == 0) {
+        summary(list, n, clamped);
     }
     return rc;
 }
@@ -219,11 +289,32 @@ static int load(const char *path)
     return 0;
 }
 
+/* The raw node results (node_raw_t, host byte order) written to or read from `path`: a study aid
+ * (other quantizations of the same orbits without recomputing them), not a committed artefact. */
+static int raw_io(const char *path, int write_it)
+{
+    FILE *f = fopen(path, write_it ? "wb" : "rb");
+    size_t n = 0;
+    if (f != NULL) {
+        n = write_it ? fwrite(raw, sizeof raw, 1, f) : fread(raw, sizeof raw, 1, f);
+        if (fclose(f) != 0) {
+            n = 0;
+        }
+    }
+    if (n != 1) {
+        fprintf(stderr, "gen_rebound_table: cannot %s %s\n", write_it ? "write" : "read", path);
+        return 1;
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     int jobs = 1;
     const char *check = NULL;
     const char *out = NULL;
+    const char *raw_in = NULL;
+    const char *raw_out = NULL;
     int list[NSLICE];
     int n = 0;
     for (int i = 1; i < argc; i++) {
@@ -233,6 +324,10 @@ int main(int argc, char **argv)
             check = argv[++i];
         } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
             out = argv[++i];
+        } else if (strcmp(argv[i], "--raw-out") == 0 && i + 1 < argc) {
+            raw_out = argv[++i];
+        } else if (strcmp(argv[i], "--raw-in") == 0 && i + 1 < argc) {
+            raw_in = argv[++i];
         } else if (strcmp(argv[i], "--slice") == 0 && i + 2 < argc && n < NSLICE) {
             int k = atoi(argv[++i]);
             int z = atoi(argv[++i]);
@@ -242,7 +337,8 @@ int main(int argc, char **argv)
             }
             list[n++] = k * NZ + z;
         } else {
-            fprintf(stderr, "usage: gen_rebound_table [--jobs N] > FILE\n"
+            fprintf(stderr, "usage: gen_rebound_table [--jobs N] [--raw-out RAW] > FILE\n"
+                            "       gen_rebound_table --raw-in RAW > FILE\n"
                             "       gen_rebound_table --check FILE --slice K Z ... --out OUT\n");
             return 2;
         }
@@ -261,7 +357,20 @@ int main(int argc, char **argv)
             list[n] = n;
         }
     }
-    if (gen_slices(list, n, jobs) != 0) {
+    if (raw_in != NULL) {
+        if (raw_io(raw_in, 0) != 0) {
+            return 1;
+        }
+        long clamped = 0;
+        for (n = 0; n < NSLICE; n++) {
+            list[n] = n;
+            store_slice(n, raw[n / NZ][n % NZ], &clamped);
+        }
+        summary(list, n, clamped);
+    } else if (gen_slices(list, n, jobs) != 0) {
+        return 1;
+    }
+    if (raw_out != NULL && raw_io(raw_out, 1) != 0) {
         return 1;
     }
     FILE *f = (out != NULL) ? fopen(out, "w") : stdout;

@@ -12,12 +12,14 @@
  *   single-sided: d returns to 0 first (drive flank hit), v_d = -V u there.
  * Paper model (Eq. 19, triangle reading): v_d = sqrt(4 b (A - a_w)) = V sqrt(2 beta eps); its
  * class is still taken from the kinematics.
- * Rebound model: v_d = the kinematic v_d times ratio(rho, beta, zeta, kappa) =
- * u_rebound / u_kinematic, where u_rebound is the mean dominant impact speed of the steady orbit
- * of the backlash oscillator whose contacts are damped mesh oscillations of finite duration
+ * Rebound model: v_d = the paper's v_d times ratio(rho, beta, zeta, kappa) =
+ * u_rebound / sqrt(2 beta eps), where u_rebound is the mean dominant impact speed of the steady
+ * orbit of the backlash oscillator whose contacts are damped mesh oscillations of finite duration
  * (kappa = omega_n / Omega, docs/physics.md), quadrilinear in tables generated on the host
- * (impact_rebound_table.h); the RMS then carries the window factor W of
- * rattle_impact_window(). The class stays the kinematic one.
+ * (impact_rebound_table.h); the paper's v_d is the scale because it is continuous in rho and
+ * beta (the kinematic v_d jumps at the single/double-sided boundary, the orbit's does not). The
+ * RMS then carries the window factor W of rattle_impact_window(). The class stays the kinematic
+ * one.
  *
  * The kinematic solver (impact_kinematic.c) is closed-form in the number of excitation cycles and
  * uses Newton (Halley for the lead) iterations safeguarded by bisection (at most
@@ -87,14 +89,14 @@ typedef struct rattle_impact {
     rattle_uq32_t a_pinion;   /* A = V Omega, m/s^2, UQ32.32 (saturated) */
     rattle_uq32_t v_d;        /* impact speed, m/s, UQ32.32 (0 without rattle) */
     rattle_log2_t log2_v_d;   /* log2(v_d / (m/s)), Q7.24 (INT32_MIN without rattle) */
-    rattle_log2_t log2_ratio; /* rebound model: log2(v_d / v_d kinematic), Q7.24 (else 0) */
+    rattle_log2_t log2_ratio; /* rebound model: log2(v_d / v_d paper), Q7.24 (else 0) */
     int16_t press; /* rebound model: F / A pressing into the flank at the impact, Q1.14 (else 0) */
     int16_t side;  /* rebound model: mean flank sign, Q1.14 (+1 coast, -1 drive; else 0) */
 } rattle_impact_t;
 
 /* Rebound corrections at one point (rattle_impact_rebound_lookup). */
 typedef struct rattle_impact_rebound {
-    rattle_log2_t log2_ratio; /* log2(u_rebound / u_kinematic), Q7.24: about -1.6 .. +2 */
+    rattle_log2_t log2_ratio; /* log2(u_rebound / sqrt(2 beta eps)), Q7.24: -12 .. +4 */
     int16_t press;            /* F / A at the dominant impact, Q1.14 (-2 .. 2) */
     int16_t side;             /* mean flank sign, Q1.14 (-1 .. 1) */
 } rattle_impact_rebound_t;

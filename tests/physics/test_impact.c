@@ -267,6 +267,37 @@ static void test_rebound_lookup_edges(void **state)
     double ratio = nd.u / sqrt(2.0 * 0.91 * ldexp(1.0, -5));
     assert_true(fabs(exp2((double)a.log2_ratio / 16777216.0) / ratio - 1.0) < 1e-3);
     assert_true(fabs((double)a.press / 16384.0 - nd.f) < 1e-3);
+    /* the dense sqrt(rho) nodes towards the threshold: the node 0.95 against its orbit, and
+     * between two nodes (all else on nodes) the interpolation lies between their values */
+    rattle_impact_rebound_t n9;
+    rattle_impact_rebound_t n95;
+    rattle_impact_rebound_t n975;
+    const double rho95 = 0.95 * 0.95;
+    assert_int_equal(
+        rattle_impact_rebound_lookup(q62(1.0 - rho95), q40(ldexp(1.0, -5)), z067, k5, &n95),
+        RATTLE_OK);
+    rattle_ref_rebound_nd_contact(rho95, ldexp(1.0, -5), 0.067, 32.0, RATTLE_REF_REBOUND_SETTLE,
+                                  RATTLE_REF_REBOUND_PERIODS, &nd);
+    ratio = nd.u / sqrt(2.0 * (1.0 - rho95) * ldexp(1.0, -5));
+    assert_true(fabs(exp2((double)n95.log2_ratio / 16777216.0) / ratio - 1.0) < 2e-3);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(0.19), q40(ldexp(1.0, -5)), z067, k5, &n9),
+                     RATTLE_OK);
+    assert_int_equal(rattle_impact_rebound_lookup(q62(1.0 - 0.975 * 0.975), q40(ldexp(1.0, -5)),
+                                                  z067, k5, &n975),
+                     RATTLE_OK);
+    const double mids[2] = {0.925, 0.9625}; /* inside [0.9, 0.95] and [0.95, 0.975] */
+    const rattle_impact_rebound_t *lo[2] = {&n9, &n95};
+    const rattle_impact_rebound_t *hi[2] = {&n95, &n975};
+    for (int i = 0; i < 2; i++) {
+        assert_int_equal(rattle_impact_rebound_lookup(q62(1.0 - mids[i] * mids[i]),
+                                                      q40(ldexp(1.0, -5)), z067, k5, &a),
+                         RATTLE_OK);
+        double rm = exp2((double)a.log2_ratio / 16777216.0);
+        double r0 = exp2((double)lo[i]->log2_ratio / 16777216.0);
+        double r1 = exp2((double)hi[i]->log2_ratio / 16777216.0);
+        assert_true(rm >= fmin(r0, r1) * (1.0 - 1e-6) && rm <= fmax(r0, r1) * (1.0 + 1e-6));
+        assert_true(fabs(rm - r0) > 1e-4 * r0 && fabs(rm - r1) > 1e-4 * r1); /* strictly inside */
+    }
 }
 
 static void test_window_edges(void **state)

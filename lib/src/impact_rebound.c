@@ -23,11 +23,6 @@
 #define NR_UNIFORM 10u                 /* sqrt(rho) nodes 0 .. 9 at r / 10 */
 #define SIDE_SHIFT 8u                  /* side Q1.6 -> Q1.14 */
 
-/* The sqrt(rho) nodes beyond the uniform ones (impact_rebound_table.h), Q31: 0.9, 0.95, 0.975,
- * sqrt(0.99). */
-static const int64_t t_high31[RATTLE_REBOUND_NR - NR_UNIFORM + 1u] = {
-    T9_31, INT64_C(2040109466), INT64_C(2093796557), INT64_C(2136719251)};
-
 /* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (x >= 0, Q of x and step equal),
  * clamped to the last interval [n - 2, n - 1]. step < 2^49 so that the remainder times 2^14
  * cannot overflow. */
@@ -118,7 +113,10 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
     if (t31 < T9_31) {
         node_pos(10 * t31, ONE31, NR_UNIFORM, &p.i[3], &p.f[3]);
     } else {
-        /* the dense nodes towards the threshold: the last interval whose start is <= t31 */
+        /* the dense nodes towards the threshold (impact_rebound_table.h), Q31: 0.9, 0.95, 0.975,
+         * sqrt(0.99); the last interval whose start is <= t31 */
+        static const int64_t t_high31[RATTLE_REBOUND_NR - NR_UNIFORM + 1u] = {
+            T9_31, INT64_C(2040109466), INT64_C(2093796557), INT64_C(2136719251)};
         unsigned j = 0u;
         while ((j < (RATTLE_REBOUND_NR - NR_UNIFORM - 1u)) && (t31 >= t_high31[j + 1u])) {
             j++;

@@ -7,7 +7,7 @@ if(NOT RATTLE_SIM_PYTHON)
 endif()
 
 set(RATTLE_SIM_CORE
-  lin2.c drive.c pair.c truth.c predict.c driveline.c sensor.c scenario.c bus_out.c
+  lin2.c drive.c pair.c truth.c predict.c driveline.c sensor.c wheel.c scenario.c bus_out.c
   plant_setup.c sim_drv.c lib_models.c run.c sweep.c validate.c bench.c fidelity.c)
 add_library(rattle_sim_core STATIC ${RATTLE_SIM_CORE})
 target_include_directories(rattle_sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

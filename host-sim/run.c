@@ -13,6 +13,7 @@
 #include "sensor.h"
 #include "sim_drv.h"
 #include "truth.h"
+#include "wheel.h"
 
 const char *sim_default_scenario(void)
 {
@@ -111,6 +112,46 @@ static int emit_bus(const sim_plant_t *pl, const char *out, const char *log, con
                st.saturated, st.enobufs_waits, log, can ? " and " : "", can ? can : "");
     }
     return rc;
+}
+
+static double kin_speed(const void *ctx, double t)
+{
+    return sim_drive_speed(ctx, t);
+}
+
+static double shaft_speed(const void *ctx, double t)
+{
+    return sim_shaft_speed(ctx, t);
+}
+
+/* edges.csv: the measured shaft's toothed wheel ([wheel], wheel.h). */
+static int emit_edges(const sim_plant_t *pl, const char *out, const sim_shaft_trace_t *shaft)
+{
+    const sim_scenario_t *sc = &pl->sc;
+    char path[SIM_PATH_LEN + 64];
+    snprintf(path, sizeof path, "%s/edges.csv", out);
+    FILE *f = fopen(path, "w");
+    if (f == NULL) {
+        fprintf(stderr, "%s: cannot create\n", path);
+        return 1;
+    }
+    sim_wheel_t *w = malloc(sizeof *w);
+    if (w == NULL) {
+        fclose(f);
+        return 1;
+    }
+    sim_wheel_init(w, (unsigned)sc->wheel_teeth, (unsigned)sc->wheel_gap, sc->wheel_pitch,
+                   sc->wheel_runout, sc->wheel_clock, sc->wheel_jitter, (uint32_t)sc->wheel_count0,
+                   sc->wheel_seed_set ? sc->wheel_seed : sc->seed,
+                   shaft != NULL ? shaft_speed : kin_speed,
+                   shaft != NULL ? (const void *)shaft : (const void *)&pl->drive);
+    const unsigned long n = sim_wheel_write(w, f, sc->duration);
+    printf("wheel: %lu edges, %u-%u teeth, pitch errors +-%.3g deg (worst %.3g deg), runout %.3g, "
+           "timer %.6g Hz, jitter %.3g s -> %s\n",
+           n, w->teeth, w->gap, sc->wheel_pitch, w->worst_pitch * 360.0 / 6.283185307179586,
+           sc->wheel_runout, sc->wheel_clock, sc->wheel_jitter, path);
+    free(w);
+    return close_out(f, path) ? 0 : 1;
 }
 
 int sim_cmd_run(int argc, char **argv)
@@ -248,6 +289,9 @@ int sim_cmd_run(int argc, char **argv)
     if (rc == 0) {
         rc = emit_bus(pl, out, log, can, bus,
                       pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? &shaft : NULL);
+        if (rc == 0) {
+            rc = emit_edges(pl, out, pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? &shaft : NULL);
+        }
     } else {
         sim_bus_close(bus, NULL, err, sizeof err);
     }

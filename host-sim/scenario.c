@@ -88,6 +88,12 @@ static const numkey_t numkeys[] = {
     {"sensor", "quantum", OFF(quantum), 0.0, 10.0},
     {"sensor", "oil_temp_noise", OFF(oil_temp_noise), 0.0, 50.0},
     {"output", "trace_rate", OFF(trace_rate), 0.0, 1e7},
+    {"wheel", "teeth", OFF(wheel_teeth), 8.0, 200.0},
+    {"wheel", "gap", OFF(wheel_gap), 0.0, 2.0},
+    {"wheel", "pitch_error", OFF(wheel_pitch), 0.0, 1.0},
+    {"wheel", "runout", OFF(wheel_runout), 0.0, 0.05},
+    {"wheel", "clock", OFF(wheel_clock), 1e6, 8e7},
+    {"wheel", "jitter", OFF(wheel_jitter), 0.0, 1e-4},
 };
 
 static int handler(void *user, const char *sec, const char *key, const char *v)
@@ -105,8 +111,25 @@ static int handler(void *user, const char *sec, const char *key, const char *v)
             if (!num(v, k->lo, k->hi, dst, why, sizeof why)) {
                 return fail(c, sec, key, why);
             }
+            if (strcmp(sec, "wheel") == 0 &&
+                (strcmp(key, "teeth") == 0 || strcmp(key, "gap") == 0) && *dst != floor(*dst)) {
+                return fail(c, sec, key, "must be a whole number");
+            }
             return 1;
         }
+    }
+    if (strcmp(sec, "wheel") == 0 && (strcmp(key, "count0") == 0 || strcmp(key, "seed") == 0)) {
+        double x;
+        if (!num(v, 0.0, 4294967295.0, &x, why, sizeof why) || x != floor(x)) {
+            return fail(c, sec, key, "must be an integer 0 .. 4294967295");
+        }
+        if (strcmp(key, "seed") == 0) {
+            s->wheel_seed = (unsigned long)x;
+            s->wheel_seed_set = true;
+        } else {
+            s->wheel_count0 = (unsigned long)x;
+        }
+        return 1;
     }
     if (strcmp(sec, "scenario") == 0) {
         if (strcmp(key, "name") == 0) {
@@ -236,6 +259,13 @@ void sim_scenario_defaults(sim_scenario_t *s)
     s->clutch_engaged = true;
     s->idle = true;
     s->trace_rate = 20000.0;
+    s->wheel_teeth = 60.0;
+    s->wheel_gap = 2.0;
+    s->wheel_pitch = 0.05;
+    s->wheel_runout = 0.0;
+    s->wheel_clock = 1e6;
+    s->wheel_jitter = 0.0;
+    s->wheel_count0 = 4294000000ul;
 }
 
 bool sim_scenario_load(const char *path, sim_scenario_t *s, char *err, size_t errlen)
@@ -258,6 +288,11 @@ bool sim_scenario_load(const char *path, sim_scenario_t *s, char *err, size_t er
     }
     if (s->gearbox[0] == '\0') {
         snprintf(err, errlen, "%s: [scenario] gearbox: missing (path of the gearbox INI)", path);
+        return false;
+    }
+    if (s->wheel_gap > floor(s->wheel_teeth / 8.0)) {
+        snprintf(err, errlen, "%s: [wheel] gap: %g missing teeth on %g teeth (at most teeth / 8)",
+                 path, s->wheel_gap, s->wheel_teeth);
         return false;
     }
     if (!(s->settle < s->duration)) {

@@ -15,6 +15,14 @@
  *   [sensor]   rate (Hz, gearbox sample_rate); noise (rad/s RMS, 0); missing (probability, 0);
  *              quantum (rad/s, 0.01); trans_state = neutral | in_gear | shifting (neutral);
  *              clutch_engaged (0/1, 1); idle (0/1, 1); oil_temp_noise (degC RMS, 0)
+ *   [wheel]    the toothed-wheel sensor of the measured shaft (edges.csv, docs/tooth-wheel.md):
+ *              teeth (positions per revolution, missing ones included, 8 .. 200, 60); gap
+ *              (missing teeth of the reference gap, 0 .. 2, 2); pitch_error (deg, each tooth's
+ *              position error uniform in +-pitch_error, 0.05); runout (1, apparent speed error
+ *              runout x omega once per revolution, 0 .. 0.05, 0); clock (timer Hz, 1e6 .. 8e7,
+ *              1e6); jitter (s RMS of the capture time, 0 .. 1e-4, 0); count0 (the timer's
+ *              count at t = 0, integer, 4294000000: it wraps 0.97 s into a run at 1 MHz);
+ *              seed (integer, the scenario's seed)
  *   [output]   trace_rate (Hz, 20000; 0 disables traces)
  * Errors name the file, the line, the section and the key. */
 #ifndef RATTLE_SIM_SCENARIO_H
@@ -52,6 +60,12 @@ typedef struct sim_scenario {
     int trans_state; /* 0 neutral, 1 in gear, 2 shifting */
     bool clutch_engaged, idle;
     double trace_rate; /* Hz */
+    /* [wheel] */
+    double wheel_teeth, wheel_gap;          /* whole numbers (checked at load) */
+    double wheel_pitch, wheel_runout;       /* deg, 1 */
+    double wheel_clock, wheel_jitter;       /* Hz, s */
+    unsigned long wheel_count0, wheel_seed; /* timer count at t = 0; seed of the pitch errors */
+    bool wheel_seed_set;
 } sim_scenario_t;
 
 /* Defaults for every field (no gearbox, no drive). */

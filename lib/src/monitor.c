@@ -107,16 +107,81 @@ static rattle_err_t usable(const rattle_monitor_t *mon)
     return (mon->initialized != 0u) ? RATTLE_OK : RATTLE_ERR_STATE;
 }
 
-rattle_err_t rattle_monitor_push(rattle_monitor_t *mon, const rattle_q16_t *samples, uint32_t n)
+rattle_err_t rattle_monitor_use_edges(rattle_monitor_t *mon, rattle_edge_t *edge,
+                                      const rattle_edge_config_t *cfg, rattle_diag_t *diag)
 {
     rattle_err_t e = usable(mon);
+    if ((e == RATTLE_OK) && ((edge == NULL) || (cfg == NULL))) {
+        e = RATTLE_ERR_NULL;
+    }
+    if ((e == RATTLE_OK) && (mon->edge != NULL)) {
+        e = RATTLE_ERR_STATE;
+    }
+    if (e != RATTLE_OK) {
+        return mon_fail(diag, RATTLE_FIELD_NONE, e, 0u);
+    }
+    e = rattle_edge_init(edge, cfg, diag);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    /* the report's half order 2 n_o = 4 cylinders / strokes, as the estimator's */
+    if (((4u * (uint32_t)cfg->cylinders) / (uint32_t)cfg->strokes) != mon->half_order) {
+        return mon_fail(diag, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_INCONSISTENT, 0u);
+    }
+    mon->edge = edge;
+    return RATTLE_OK;
+}
+
+/* RATTLE_OK if mon is initialized and takes edges (want_edges) or samples (!want_edges). */
+static rattle_err_t usable_for(const rattle_monitor_t *mon, bool want_edges)
+{
+    rattle_err_t e = usable(mon);
+    if ((e == RATTLE_OK) && ((mon->edge != NULL) != want_edges)) {
+        e = RATTLE_ERR_STATE;
+    }
+    return e;
+}
+
+rattle_err_t rattle_monitor_push_edges(rattle_monitor_t *mon, const uint32_t *counts, uint32_t n)
+{
+    rattle_err_t e = usable_for(mon, true);
+    return (e != RATTLE_OK) ? e : rattle_edge_push(mon->edge, counts, n);
+}
+
+rattle_err_t rattle_monitor_edge_idle(rattle_monitor_t *mon, uint32_t now)
+{
+    rattle_err_t e = usable_for(mon, true);
+    return (e != RATTLE_OK) ? e : rattle_edge_idle(mon->edge, now);
+}
+
+rattle_err_t rattle_monitor_push(rattle_monitor_t *mon, const rattle_q16_t *samples, uint32_t n)
+{
+    rattle_err_t e = usable_for(mon, false);
     return (e != RATTLE_OK) ? e : rattle_est_push(&mon->est, samples, n);
+}
+
+/* Restart the settling of whichever input the monitor takes (cannot fail: initialized). */
+static void input_reset(rattle_monitor_t *mon)
+{
+    if (mon->edge != NULL) {
+        const rattle_err_t e = rattle_edge_reset(mon->edge);
+        (void)e;
+    } else {
+        (void)rattle_est_reset(&mon->est);
+    }
 }
 
 rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing)
 {
     rattle_err_t e = usable(mon);
-    return (e != RATTLE_OK) ? e : rattle_est_gap(&mon->est, n_missing);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    if (mon->edge != NULL) {
+        /* a broken input stream: the edge input restarts (its own faults are found per edge) */
+        return (n_missing == 0u) ? RATTLE_OK : rattle_edge_reset(mon->edge);
+    }
+    return rattle_est_gap(&mon->est, n_missing);
 }
 
 rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon, rattle_q16_t temp_c_q16, uint8_t valid)
@@ -149,7 +214,7 @@ rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon, uint8_t trans_state
     }
     if (st != mon->trans_state) {
         if (state_ok(st) != state_ok(mon->trans_state)) {
-            (void)rattle_est_reset(&mon->est);
+            input_reset(mon);
         }
         if (mon->state_changes != UINT32_MAX) {
             mon->state_changes++;
@@ -179,7 +244,7 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
         return RATTLE_ERR_CAPACITY;
     }
     rattle_est_out_t eo;
-    rattle_err_t ee = rattle_est_get(&mon->est, &eo);
+    rattle_err_t ee = rattle_monitor_est(mon, &eo);
     rattle_report_in_t in;
     in.omega_m = eo.omega_m;
     in.delta_omega = eo.delta_omega;
@@ -217,5 +282,8 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
 rattle_err_t rattle_monitor_est(const rattle_monitor_t *mon, rattle_est_out_t *out)
 {
     rattle_err_t e = usable(mon);
-    return (e != RATTLE_OK) ? e : rattle_est_get(&mon->est, out);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    return (mon->edge != NULL) ? rattle_edge_get(mon->edge, out) : rattle_est_get(&mon->est, out);
 }

@@ -207,6 +207,14 @@ static bool speed_sequence(rattle_node_t *node, uint8_t seq, uint32_t t_us)
     return use;
 }
 
+/* The speed input was refreshed at t_us. */
+static void speed_fresh(rattle_node_t *node, uint32_t t_us)
+{
+    node->have_speed = true;
+    node->speed_stale = false;
+    node->t_speed = t_us;
+}
+
 static void use_speed(rattle_node_t *node, const rattle_msg_pinion_speed_t *m, uint32_t t_us)
 {
     for (unsigned i = 0u; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
@@ -222,9 +230,7 @@ static void use_speed(rattle_node_t *node, const rattle_msg_pinion_speed_t *m, u
     /* the estimator counts refused samples itself (rattle_est_out_t counters) */
     rattle_err_t e = rattle_monitor_push(&node->mon, m->speed, RATTLE_CODEC_SPEED_SAMPLES);
     RATTLE_NODE_IGNORE(e);
-    node->have_speed = true;
-    node->speed_stale = false;
-    node->t_speed = t_us;
+    speed_fresh(node, t_us);
 }
 
 static void use_state(rattle_node_t *node, const rattle_msg_gearbox_state_t *m, uint32_t t_us)
@@ -240,17 +246,44 @@ static void use_state(rattle_node_t *node, const rattle_msg_gearbox_state_t *m, 
     node->t_state = t_us;
 }
 
+/* The first input anchors the task schedule. */
+static void anchor(rattle_node_t *node, uint32_t t_us)
+{
+    if (!node->started) {
+        node->started = true;
+        node->next_status = t_us + node->cfg.status_period_us;
+        node->next_diag = t_us + node->cfg.diag_period_us;
+    }
+}
+
+rattle_err_t rattle_node_use_edges(rattle_node_t *node, rattle_edge_t *edge,
+                                   const rattle_edge_config_t *cfg, rattle_diag_t *diag)
+{
+    return (node == NULL) ? RATTLE_ERR_NULL : rattle_monitor_use_edges(&node->mon, edge, cfg, diag);
+}
+
+rattle_err_t rattle_node_on_edges(rattle_node_t *node, const uint32_t *counts, uint32_t n,
+                                  uint32_t t_us)
+{
+    if (node == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    rattle_err_t e = rattle_monitor_push_edges(&node->mon, counts, n);
+    if (e == RATTLE_OK) {
+        anchor(node, t_us);
+        rattle_node_check_stale(node, t_us); /* edges that revive a stale input count the gap */
+        speed_fresh(node, t_us);
+    }
+    return e;
+}
+
 void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, uint32_t t_us)
 {
     if (((frame->id & RATTLE_NODE_INPUT_MASK) != RATTLE_NODE_INPUT_BLOCK) || (frame->id > 0x7FFu)) {
         node->c.rx_foreign++; /* another node's traffic: a hardware filter drops it */
         return;
     }
-    if (!node->started) {
-        node->started = true;
-        node->next_status = t_us + node->cfg.status_period_us;
-        node->next_diag = t_us + node->cfg.diag_period_us;
-    }
+    anchor(node, t_us);
     node->c.rx_frames++;
     rattle_node_check_stale(node, t_us); /* a frame that revives a stale input counts the gap */
     rattle_codec_msg_t msg;
@@ -258,9 +291,11 @@ void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, 
      * (the 4-bit E2E counter cannot see 16 lost frames). */
     const bool speed = frame->id == RATTLE_CAN_ID_PINION_SPEED;
     rattle_err_t e = rattle_codec_decode(speed ? NULL : &node->rx, frame, &msg);
-    if ((e == RATTLE_OK) && (msg.slot != RATTLE_CODEC_SLOT_PINION_SPEED) &&
-        (msg.slot != RATTLE_CODEC_SLOT_GEARBOX_STATE)) {
-        e = RATTLE_ERR_UNKNOWN_ID; /* a frame of the contract, but not one of our inputs */
+    if ((e == RATTLE_OK) && (((msg.slot != RATTLE_CODEC_SLOT_PINION_SPEED) &&
+                              (msg.slot != RATTLE_CODEC_SLOT_GEARBOX_STATE)) ||
+                             (speed && (node->mon.edge != NULL)))) {
+        e = RATTLE_ERR_UNKNOWN_ID; /* a frame of the contract, but not one of our inputs (the
+                                      speed comes from edges: rattle_node_use_edges) */
     }
     if (e != RATTLE_OK) {
         count_reject(node, e);

@@ -159,6 +159,28 @@ void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_
     sum_counters(app);
 }
 
+int rmon_app_use_edges(rmon_app_t *app, const rattle_edge_config_t *cfg, char *err, size_t errlen)
+{
+    rattle_diag_t diag;
+    memset(&diag, 0, sizeof(diag));
+    rattle_err_t e = rattle_node_use_edges(&app->node, &app->edge, cfg, &diag);
+    if (e != RATTLE_OK) {
+        snprintf(err, errlen, "edge input: %s (field %s)", rattle_err_str(e),
+                 rattle_field_str(diag.field));
+        return -1;
+    }
+    return 0;
+}
+
+void rmon_app_on_edges(rmon_app_t *app, const uint32_t *counts, unsigned n, uint64_t t_ns)
+{
+    /* cannot fail after rmon_app_use_edges: the edge input counts bad edges itself */
+    const rattle_err_t e = rattle_node_on_edges(&app->node, counts, n, node_us(t_ns));
+    (void)e;
+    app->rx_edges += n;
+    sum_counters(app);
+}
+
 void rmon_app_sync_counters(rmon_app_t *app)
 {
     sum_counters(app);

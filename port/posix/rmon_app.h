@@ -116,6 +116,8 @@ typedef struct rmon_app {
     uint32_t last_outputs;       /* estimator output sequence at the last tick */
     rmon_status_t last;          /* last published update */
     rmon_counters_t c;
+    rattle_edge_t edge; /* the node's speed input after rmon_app_use_edges */
+    uint64_t rx_edges;  /* edge timestamps fed (rmon_app_on_edges) */
 } rmon_app_t;
 
 /* Defaults for options. */
@@ -125,6 +127,13 @@ void rmon_app_default_options(rmon_app_options_t *opt);
  * ("path:line: [section] key: reason") when a value is rejected by the library. */
 int rmon_app_init(rmon_app_t *app, const rattle_conf_gearbox_t *conf, const rmon_app_options_t *opt,
                   char *err, size_t errlen);
+
+/* Take the speed from a toothed wheel's edge timestamps instead of PinionSpeed frames
+ * (rattle_node_use_edges). Returns 0, or -1 with the library's reason in err. */
+int rmon_app_use_edges(rmon_app_t *app, const rattle_edge_config_t *cfg, char *err, size_t errlen);
+
+/* n edge timestamps (timer counts) captured up to t_ns: fed to the node's edge input. */
+void rmon_app_on_edges(rmon_app_t *app, const uint32_t *counts, unsigned n, uint64_t t_ns);
 
 /* Handle one received data frame (any id, any len 0..8) at time t_ns. Never fails: a frame that
  * is not used is counted in exactly one rej_* counter. */

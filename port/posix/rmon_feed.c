@@ -86,14 +86,35 @@ static uint64_t logic_time(rmon_feed_t *fd, uint64_t t_log)
     return t;
 }
 
+/* An input at log time t_log: its logic time in *t, the at hook, the cycles due before it.
+ * false: the hook ended the run. */
+static bool input_at(rmon_feed_t *fd, uint64_t t_log, uint64_t *t)
+{
+    *t = logic_time(fd, t_log);
+    if (fd->sink.at != NULL && !fd->sink.at(fd->sink.ctx, *t, fd->t_first)) {
+        return false;
+    }
+    run_cycles(fd, *t);
+    return true;
+}
+
+bool rmon_feed_edges(rmon_feed_t *fd, uint64_t t_ns, const uint32_t *counts, unsigned n)
+{
+    uint64_t t;
+    if (!input_at(fd, t_ns, &t)) {
+        return false;
+    }
+    rmon_app_on_edges(fd->app, counts, n, t);
+    return true;
+}
+
 bool rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
 {
     rmon_app_t *app = fd->app;
-    const uint64_t t = logic_time(fd, r->t_ns);
-    if (fd->sink.at != NULL && !fd->sink.at(fd->sink.ctx, t, fd->t_first)) {
+    uint64_t t;
+    if (!input_at(fd, r->t_ns, &t)) {
         return false;
     }
-    run_cycles(fd, t);
     const rmon_counters_t before = app->c;
     switch (r->kind) {
     case RMON_CAN_RX_FRAME:

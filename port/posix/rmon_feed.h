@@ -69,6 +69,10 @@ void rmon_feed_init(rmon_feed_t *fd, rmon_app_t *app, bool on_update, const rmon
  * (RMON_JUMP_*) is a gap. Returns false if the at hook ended the run (record not taken). */
 bool rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r);
 
+/* n edge timestamps captured up to log time t_ns (rmon_app_use_edges first): the same time rules
+ * and cycles as a record, then rmon_app_on_edges. Returns false if the at hook ended the run. */
+bool rmon_feed_edges(rmon_feed_t *fd, uint64_t t_ns, const uint32_t *counts, unsigned n);
+
 /* A line that is not a frame: counted as a malformed line (malformed_lines), never fatal. */
 void rmon_feed_malformed(rmon_feed_t *fd);
 

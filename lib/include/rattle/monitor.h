@@ -13,6 +13,11 @@
  *   rattle_monitor_set_oil(&mon, 70 << 16, 1);
  *   rattle_monitor_push(&mon, samples, 3);            // per CAN frame
  *   rattle_monitor_update(&mon, rep, 5);              // every 100 ms
+ *
+ * Edge input (a toothed wheel on a timer-capture channel, rattle/edge.h): after init,
+ * rattle_monitor_use_edges(&mon, &edge, &edge_cfg, &d) switches the monitor from speed samples to
+ * edge timestamps; then rattle_monitor_push_edges() takes the timer counts instead of
+ * rattle_monitor_push(), with the same states, quality, reports and resets.
  */
 #ifndef RATTLE_MONITOR_H
 #define RATTLE_MONITOR_H
@@ -20,6 +25,7 @@
 #include <stdint.h>
 
 #include "rattle/calib.h"
+#include "rattle/edge.h"
 #include "rattle/advanced/drag.h"
 #include "rattle/error.h"
 #include "rattle/advanced/estimator.h"
@@ -69,6 +75,8 @@ typedef struct rattle_monitor {
     rattle_q16_t oil_temp;   /* degC Q15.16 */
     uint32_t half_order;     /* 2 n_o */
     uint32_t state_changes;  /* transmission state changes (saturating) */
+    rattle_edge_t *edge;     /* NULL: speed samples (est); else the caller's edge input, which
+                                replaces est (rattle_monitor_use_edges) */
 } rattle_monitor_t;
 
 /* Initialize from cfg: checks the estimator config, the oil (model-mode pairs only need it, but
@@ -85,7 +93,28 @@ RATTLE_CHECKRETURN rattle_err_t rattle_monitor_init(rattle_monitor_t *mon,
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_push(rattle_monitor_t *mon,
                                                     const rattle_q16_t *samples, uint32_t n);
 
-/* Report n_missing lost samples to the estimator (a gap). */
+/* Switch an initialized monitor to edge input: edge (caller storage, kept until the monitor is
+ * re-initialized) is initialized from cfg (rattle_edge_init) and from then on replaces the
+ * estimator: rattle_monitor_push_edges / rattle_monitor_edge_idle feed it, rattle_monitor_push
+ * returns RATTLE_ERR_STATE, gaps and state changes reset it, update and est read it. cfg's
+ * cylinders and strokes must give the monitor's excitation order (RATTLE_FIELD_CYLINDERS,
+ * RATTLE_ERR_INCONSISTENT). Returns RATTLE_OK, RATTLE_ERR_NULL, RATTLE_ERR_STATE (monitor not
+ * initialized, or already on edges) or rattle_edge_init's error with *diag (may be NULL); on an
+ * error the monitor keeps its speed-sample input. */
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_use_edges(rattle_monitor_t *mon, rattle_edge_t *edge,
+                                                         const rattle_edge_config_t *cfg,
+                                                         rattle_diag_t *diag);
+
+/* Forward n edge timestamps (timer counts, rattle_edge_push) to the edge input. RATTLE_ERR_STATE
+ * when the monitor takes speed samples. */
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_push_edges(rattle_monitor_t *mon,
+                                                          const uint32_t *counts, uint32_t n);
+
+/* The timer's count now for the edge input's timeout (rattle_edge_idle). RATTLE_ERR_STATE when
+ * the monitor takes speed samples. */
+RATTLE_CHECKRETURN rattle_err_t rattle_monitor_edge_idle(rattle_monitor_t *mon, uint32_t now);
+
+/* Report n_missing lost samples to the estimator (a gap; with edge input: a reset of it). */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing);
 
 /* Oil temperature in degC Q15.16; valid = 0 marks it invalid (drag-model pairs then report
@@ -106,7 +135,7 @@ RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon,
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_update(rattle_monitor_t *mon,
                                                       rattle_report_t *reports, uint8_t n);
 
-/* The estimator's current output (for the EstimatorStatus frame). */
+/* The estimator's (or edge input's) current output (for the EstimatorStatus frame). */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_est(const rattle_monitor_t *mon,
                                                    rattle_est_out_t *out);
 

@@ -138,6 +138,22 @@ RATTLE_CHECKRETURN rattle_err_t rattle_node_init(rattle_node_t *node,
  * rattle_node_run(node, t_us) first for the tasks due before it. */
 void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, uint32_t t_us);
 
+/* Take the speed input from a toothed wheel instead of PinionSpeed frames: the monitor's edge
+ * input (rattle_monitor_use_edges: edge in caller storage, cfg, its errors and *diag). From then on
+ * rattle_node_on_edges() feeds it and refreshes the speed input; a PinionSpeed frame is not an
+ * input of this node (counted in rej_unknown_id). */
+RATTLE_CHECKRETURN rattle_err_t rattle_node_use_edges(rattle_node_t *node, rattle_edge_t *edge,
+                                                      const rattle_edge_config_t *cfg,
+                                                      rattle_diag_t *diag);
+
+/* n edge timestamps (timer counts, rattle_edge_push) captured up to the time t_us: fed to the
+ * edge input, and the speed input is fresh at t_us (as a used PinionSpeed frame; it anchors the
+ * schedule like a frame of the input block). Runs no task: call rattle_node_run first. Returns
+ * the monitor's result (RATTLE_ERR_STATE without rattle_node_use_edges, RATTLE_ERR_NULL); the
+ * edge input counts bad edges itself (rattle_edge_counters_t). */
+RATTLE_CHECKRETURN rattle_err_t rattle_node_on_edges(rattle_node_t *node, const uint32_t *counts,
+                                                     uint32_t n, uint32_t t_us);
+
 /* Run every task due at or before now_us on the node's schedule (the first status task one
  * status period after the first frame of the input block). Bounded: at most 1000 status runs
  * per call; a longer silence skips the missed runs. */

@@ -7,7 +7,8 @@ if(NOT RATTLE_ANALYZE_PY)
   set(RATTLE_ANALYZE_PY /usr/bin/python3) # run time says so when it is missing (exit status 4)
 endif()
 
-add_executable(rattle-analyze rattle_analyze.c ran_csv.c ran_source.c ran_updates.c)
+add_executable(rattle-analyze rattle_analyze.c ran_csv.c ran_edges.c ran_source.c ran_text.c
+  ran_updates.c)
 target_link_libraries(rattle-analyze PRIVATE rattlemon_app m)
 target_compile_definitions(rattle-analyze PRIVATE _GNU_SOURCE)
 target_compile_definitions(rattle-analyze PRIVATE

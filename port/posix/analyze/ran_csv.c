@@ -1,6 +1,8 @@
 /* rattle-analyze: recorded speed CSV reader (see ran_csv.h). */
 #include "ran_csv.h"
 
+#include "ran_text.h"
+
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
@@ -10,130 +12,25 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#define MAX_COLS 256u
-
-typedef struct reader {
-    const char *path;
-    FILE *f;
-    char *line;
-    size_t cap;
-    unsigned lineno;
-    char *err;
-    size_t errlen;
-} reader_t;
-
 typedef struct cols {
     int t, speed, oil; /* column index, -1 if absent */
     unsigned n;        /* columns in the header */
 } cols_t;
 
-static int fail(reader_t *r, unsigned line, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-/* err = "path:line: message" (line 0: "path: message"); returns -1. */
-static int fail(reader_t *r, unsigned line, const char *fmt, ...)
+static int parse_header(ran_text_t *r, const char *speed_col, cols_t *c)
 {
-    char msg[320];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof(msg), fmt, ap);
-    va_end(ap);
-    if (line > 0u) {
-        snprintf(r->err, r->errlen, "%s:%u: %s", r->path, line, msg);
-    } else {
-        snprintf(r->err, r->errlen, "%s: %s", r->path, msg);
-    }
-    return -1;
-}
-
-/* Next line that is not blank or a comment, without its line end. 1 = got one, 0 = end, -1 =
- * error (not text, too long, read error). */
-static int next_line(reader_t *r)
-{
-    for (;;) {
-        errno = 0;
-        ssize_t n = getline(&r->line, &r->cap, r->f);
-        if (n < 0) {
-            if (ferror(r->f)) {
-                return fail(r, r->lineno + 1u, "read error: %s", strerror(errno));
-            }
-            return 0;
-        }
-        r->lineno++;
-        if ((size_t)n > RAN_CSV_LINE_MAX) {
-            return fail(r, r->lineno, "line too long (more than %u bytes)", RAN_CSV_LINE_MAX);
-        }
-        size_t len = (size_t)n;
-        for (size_t i = 0; i < len; i++) {
-            unsigned char c = (unsigned char)r->line[i];
-            if ((c < 0x20u && c != '\t' && c != '\r' && c != '\n') || c == 0x7Fu) {
-                return fail(r, r->lineno, "not a text CSV file (byte 0x%02x at column %zu)", c,
-                            i + 1u);
-            }
-        }
-        while (len > 0u && (r->line[len - 1u] == '\n' || r->line[len - 1u] == '\r')) {
-            r->line[--len] = '\0';
-        }
-        const char *p = r->line;
-        if (r->lineno == 1u && (unsigned char)p[0] == 0xEFu && (unsigned char)p[1] == 0xBBu &&
-            (unsigned char)p[2] == 0xBFu) {
-            memmove(r->line, r->line + 3, len - 2u); /* UTF-8 byte order mark */
-        }
-        while (isspace((unsigned char)*p)) {
-            p++;
-        }
-        if (*p != '\0' && *p != '#') {
-            return 1;
-        }
-    }
-}
-
-/* Split line in place at commas; trims spaces and one pair of double quotes. Returns the count
- * (MAX_COLS + 1 if there are more). */
-static unsigned split(char *line, char **f)
-{
-    unsigned n = 0;
-    char *p = line;
-    for (;;) {
-        char *end = strchr(p, ',');
-        if (end != NULL) {
-            *end = '\0';
-        }
-        if (n == MAX_COLS) {
-            return MAX_COLS + 1u;
-        }
-        while (isspace((unsigned char)*p)) {
-            p++;
-        }
-        size_t len = strlen(p);
-        while (len > 0u && isspace((unsigned char)p[len - 1u])) {
-            p[--len] = '\0';
-        }
-        if (len >= 2u && p[0] == '"' && p[len - 1u] == '"') {
-            p[len - 1u] = '\0';
-            p++;
-        }
-        f[n++] = p;
-        if (end == NULL) {
-            return n;
-        }
-        p = end + 1;
-    }
-}
-
-static int parse_header(reader_t *r, const char *speed_col, cols_t *c)
-{
-    int rc = next_line(r);
+    int rc = ran_text_next(r);
     if (rc < 0) {
         return -1;
     }
     if (rc == 0) {
-        return fail(r, 0u, "empty file (no header line naming the columns t and %s)", speed_col);
+        return ran_text_fail(r, 0u, "empty file (no header line naming the columns t and %s)",
+                             speed_col);
     }
-    char *f[MAX_COLS + 1u];
-    unsigned n = split(r->line, f);
-    if (n > MAX_COLS) {
-        return fail(r, r->lineno, "more than %u columns", MAX_COLS);
+    char *f[RAN_TEXT_MAX_COLS + 1u];
+    unsigned n = ran_text_split(r->line, f);
+    if (n > RAN_TEXT_MAX_COLS) {
+        return ran_text_fail(r, r->lineno, "more than %u columns", RAN_TEXT_MAX_COLS);
     }
     c->t = c->speed = c->oil = -1;
     c->n = n;
@@ -143,7 +40,7 @@ static int parse_header(reader_t *r, const char *speed_col, cols_t *c)
                     : strcmp(f[i], "oil_temp") == 0 ? &c->oil
                                                     : NULL;
         if (slot != NULL && *slot >= 0) {
-            return fail(r, r->lineno, "column '%s' appears twice in the header", f[i]);
+            return ran_text_fail(r, r->lineno, "column '%s' appears twice in the header", f[i]);
         }
         if (slot != NULL) {
             *slot = (int)i;
@@ -153,39 +50,19 @@ static int parse_header(reader_t *r, const char *speed_col, cols_t *c)
         char msg[160];
         snprintf(msg, sizeof(msg), "no column '%s' in the header (the header needs t and %s)",
                  c->t < 0 ? "t" : speed_col, speed_col);
-        return fail(r, r->lineno, "%s", msg);
+        return ran_text_fail(r, r->lineno, "%s", msg);
     }
     return 0;
 }
 
-/* A number field. *v = NAN for an empty / nan field when missing_ok. 0 or -1 (message). */
-static int number(reader_t *r, const char *s, const char *col, bool missing_ok, double *v)
-{
-    if (missing_ok && (*s == '\0' || strcasecmp(s, "nan") == 0)) {
-        *v = (double)NAN;
-        return 0;
-    }
-    char *end = NULL;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (*s == '\0' || end == s || *end != '\0' || errno == ERANGE || !isfinite(x) ||
-        strncasecmp(s, "nan", 3) == 0) {
-        char msg[160];
-        snprintf(msg, sizeof(msg), "column %s: '%.40s' is not a number", col, s);
-        return fail(r, r->lineno, "%s", msg);
-    }
-    *v = x;
-    return 0;
-}
-
-static int range(reader_t *r, const char *col, double v, double lo, double hi, const char *unit)
+static int range(ran_text_t *r, const char *col, double v, double lo, double hi, const char *unit)
 {
     if (!(v >= lo && v <= hi)) {
         char msg[200];
         snprintf(msg, sizeof(msg),
                  "column %s: %g %s is outside %g .. %g %s (the bus signal's range)", col, v, unit,
                  lo, hi, unit);
-        return fail(r, r->lineno, "%s", msg);
+        return ran_text_fail(r, r->lineno, "%s", msg);
     }
     return 0;
 }
@@ -216,35 +93,35 @@ static int grow(ran_csv_t *c, size_t *cap, unsigned **lines)
     return 0;
 }
 
-static int read_rows(reader_t *r, const cols_t *cols, const char *speed_col, ran_csv_t *c,
+static int read_rows(ran_text_t *r, const cols_t *cols, const char *speed_col, ran_csv_t *c,
                      unsigned **lines)
 {
     size_t cap = 0;
-    char *f[MAX_COLS + 1u];
+    char *f[RAN_TEXT_MAX_COLS + 1u];
     if (cols->oil >= 0) {
         c->oil = malloc(sizeof(double)); /* marks the column present; grown below */
         if (c->oil == NULL) {
-            return fail(r, 0u, "out of memory");
+            return ran_text_fail(r, 0u, "out of memory");
         }
     }
     int rc;
-    while ((rc = next_line(r)) == 1) {
-        unsigned n = split(r->line, f);
+    while ((rc = ran_text_next(r)) == 1) {
+        unsigned n = ran_text_split(r->line, f);
         if (n != cols->n) {
             char msg[120];
             snprintf(msg, sizeof(msg), "%u fields, the header has %u", n, cols->n);
-            return fail(r, r->lineno, "%s", msg);
+            return ran_text_fail(r, r->lineno, "%s", msg);
         }
         if (c->n == RAN_CSV_MAX_ROWS) {
-            return fail(r, r->lineno, "more than %u rows", RAN_CSV_MAX_ROWS);
+            return ran_text_fail(r, r->lineno, "more than %u rows", RAN_CSV_MAX_ROWS);
         }
         if (c->n == cap && grow(c, &cap, lines) != 0) {
-            return fail(r, r->lineno, "out of memory");
+            return ran_text_fail(r, r->lineno, "out of memory");
         }
         double t = 0.0, s = (double)NAN, o = (double)NAN;
-        if (number(r, f[cols->t], "t", false, &t) != 0 ||
-            number(r, f[cols->speed], speed_col, true, &s) != 0 ||
-            (cols->oil >= 0 && number(r, f[cols->oil], "oil_temp", true, &o) != 0)) {
+        if (ran_text_number(r, f[cols->t], "t", false, &t) != 0 ||
+            ran_text_number(r, f[cols->speed], speed_col, true, &s) != 0 ||
+            (cols->oil >= 0 && ran_text_number(r, f[cols->oil], "oil_temp", true, &o) != 0)) {
             return -1;
         }
         if (!isnan(s) && range(r, speed_col, s, 0.0, 655.34, "rad/s") != 0) {
@@ -258,7 +135,7 @@ static int read_rows(reader_t *r, const cols_t *cols, const char *speed_col, ran
             snprintf(msg, sizeof(msg), "time %s (t = %.9g s after %.9g s on line %u)",
                      t < c->t[c->n - 1u] ? "goes backwards" : "does not advance", t,
                      c->t[c->n - 1u], (*lines)[c->n - 1u]);
-            return fail(r, r->lineno, "%s", msg);
+            return ran_text_fail(r, r->lineno, "%s", msg);
         }
         c->t[c->n] = t;
         c->speed[c->n] = s;
@@ -273,9 +150,9 @@ static int read_rows(reader_t *r, const cols_t *cols, const char *speed_col, ran
         return -1;
     }
     if (c->n < 2u) {
-        return fail(r, r->lineno, "%s",
-                    c->n == 0u ? "no data rows after the header"
-                               : "one data row: a sample rate needs two");
+        return ran_text_fail(r, r->lineno, "%s",
+                             c->n == 0u ? "no data rows after the header"
+                                        : "one data row: a sample rate needs two");
     }
     return 0;
 }
@@ -287,14 +164,14 @@ static int cmp_double(const void *a, const void *b)
 }
 
 /* Nominal interval (median), whole-Hz rate over the span, gaps and jitter per interval. */
-static int check_sampling(reader_t *r, ran_csv_t *c, const unsigned *lines)
+static int check_sampling(ran_text_t *r, ran_csv_t *c, const unsigned *lines)
 {
     size_t ni = c->n - 1u;
     double *dt = malloc(ni * sizeof(double));
     c->gap = calloc(c->n, sizeof(uint32_t));
     if (dt == NULL || c->gap == NULL) {
         free(dt);
-        return fail(r, 0u, "out of memory");
+        return ran_text_fail(r, 0u, "out of memory");
     }
     for (size_t i = 0; i < ni; i++) {
         dt[i] = c->t[i + 1u] - c->t[i];
@@ -314,7 +191,7 @@ static int check_sampling(reader_t *r, ran_csv_t *c, const unsigned *lines)
                      "sample interval %.9g s is not a whole multiple of the nominal %.9g s "
                      "(within %.0f %%): irregular sampling is not resampled",
                      c->t[i] - c->t[i - 1u], nominal, RAN_CSV_JITTER * 100.0);
-            return fail(r, lines[i], "%s", msg);
+            return ran_text_fail(r, lines[i], "%s", msg);
         }
         if (dev > c->jitter_max) {
             c->jitter_max = dev;
@@ -336,7 +213,7 @@ static int check_sampling(reader_t *r, ran_csv_t *c, const unsigned *lines)
                  "sample rate %.6f Hz (%.0f intervals over %.9g s) is not a whole number of Hz "
                  "(the estimator's sample_rate_hz)",
                  rate, steps, c->span_s);
-        return fail(r, 0u, "%s", msg);
+        return ran_text_fail(r, 0u, "%s", msg);
     }
     c->rate_hz = (unsigned)whole;
     return 0;
@@ -345,24 +222,12 @@ static int check_sampling(reader_t *r, ran_csv_t *c, const unsigned *lines)
 int ran_csv_load(const char *path, const char *speed_col, ran_csv_t *csv, char *err, size_t errlen)
 {
     memset(csv, 0, sizeof(*csv));
-    reader_t r;
-    memset(&r, 0, sizeof(r));
-    r.path = path;
-    r.err = err;
-    r.errlen = errlen;
     if (speed_col == NULL) {
         speed_col = "speed";
     }
-    struct stat sb;
-    if (stat(path, &sb) != 0) {
-        return fail(&r, 0u, "cannot read: %s", strerror(errno));
-    }
-    if (S_ISDIR(sb.st_mode)) {
-        return fail(&r, 0u, "is a directory, not a CSV file");
-    }
-    r.f = fopen(path, "r");
-    if (r.f == NULL) {
-        return fail(&r, 0u, "cannot read: %s", strerror(errno));
+    ran_text_t r;
+    if (ran_text_open(&r, path, err, errlen) != 0) {
+        return -1;
     }
     cols_t cols;
     unsigned *lines = NULL;
@@ -374,8 +239,7 @@ int ran_csv_load(const char *path, const char *speed_col, ran_csv_t *csv, char *
         rc = check_sampling(&r, csv, lines);
     }
     free(lines);
-    free(r.line);
-    fclose(r.f);
+    ran_text_close(&r);
     if (rc != 0) {
         ran_csv_free(csv);
     }

@@ -94,6 +94,34 @@ static int sample(src_t *s, double v)
     return 0;
 }
 
+int ran_source_feed_edges(const ran_edges_t *ed, const ran_source_opts_t *o, rmon_feed_t *fd,
+                          ran_tooth_fn tooth, void *tooth_ctx, ran_source_stats_t *st, char *err,
+                          size_t errlen)
+{
+    src_t s;
+    memset(&s, 0, sizeof(s));
+    memset(st, 0, sizeof(*st));
+    s.o = o;
+    s.fd = fd;
+    s.st = st;
+    s.err = err;
+    s.errlen = errlen;
+    s.oil = o->oil_c;
+    for (size_t i = 0; i < ed->n; i++) {
+        const uint64_t t_ns = (uint64_t)llround((ed->t[i] - ed->t[0]) * 1e9);
+        if (states_until(&s, t_ns) != 0) {
+            return -1;
+        }
+        rmon_feed_edges(fd, t_ns, &ed->count[i], 1u);
+        st->edges++;
+        st->end_ns = t_ns;
+        if (tooth != NULL) {
+            tooth(tooth_ctx, t_ns, (double)rattle_edge_tooth_speed(&fd->app->edge) / 65536.0);
+        }
+    }
+    return 0;
+}
+
 int ran_source_feed(const ran_csv_t *csv, const ran_source_opts_t *o, rmon_feed_t *fd,
                     ran_source_stats_t *st, char *err, size_t errlen)
 {

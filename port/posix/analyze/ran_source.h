@@ -10,6 +10,7 @@
 #include <stdint.h>
 
 #include "ran_csv.h"
+#include "ran_edges.h"
 #include "rmon_feed.h"
 
 /* What the GearboxState frames carry. */
@@ -20,7 +21,8 @@ typedef struct ran_source_opts {
 
 /* Counts of one run. */
 typedef struct ran_source_stats {
-    size_t speed_frames; /* PinionSpeed frames fed */
+    size_t speed_frames; /* PinionSpeed frames fed (CSV) */
+    size_t edges;        /* edges fed (edge file) */
     size_t state_frames; /* GearboxState frames fed */
     size_t tail_samples; /* samples after the last whole frame (0 .. 2), not fed */
     uint64_t end_ns;     /* time of the last frame, ns after the first sample */
@@ -30,5 +32,16 @@ typedef struct ran_source_stats {
  * refused a value: not expected after ran_csv_load's range checks). */
 int ran_source_feed(const ran_csv_t *csv, const ran_source_opts_t *o, rmon_feed_t *fd,
                     ran_source_stats_t *st, char *err, size_t errlen);
+
+/* After each edge: its log time (ns after the first edge) and the edge input's tooth speed,
+ * rad/s (0 before its first interval). */
+typedef void (*ran_tooth_fn)(void *ctx, uint64_t t_ns, double rad_s);
+
+/* Feed the edges of ed to fd (log time 0 = the first edge; rmon_app_use_edges done), one at its
+ * time, with GearboxState every 100 ms as for a CSV; tooth (may be NULL) sees every edge. Returns
+ * 0, or -1 with err filled (an encoder refused a value). */
+int ran_source_feed_edges(const ran_edges_t *ed, const ran_source_opts_t *o, rmon_feed_t *fd,
+                          ran_tooth_fn tooth, void *tooth_ctx, ran_source_stats_t *st, char *err,
+                          size_t errlen);
 
 #endif /* RAN_SOURCE_H */

@@ -111,6 +111,17 @@ static void on_status(void *ctx, const rmon_status_t *st)
     u->n++;
 }
 
+/* One row of speed.csv at t s (NAN: an empty field). */
+static void speed_row(ran_updates_t *u, double t, double rad_s)
+{
+    fprintf(u->spd, "%.6f,", t);
+    if (!isnan(rad_s)) {
+        fprintf(u->spd, "%.2f", rad_s);
+    }
+    fputc('\n', u->spd);
+    u->n_samples++;
+}
+
 /* A used PinionSpeed frame: its three samples at t - 2/fs, t - 1/fs, t (the frame goes out
  * with its newest sample). The library decoder gives the values the monitor received. */
 static void on_used(void *ctx, const rattle_can_frame_t *f, uint64_t t_ns)
@@ -124,13 +135,14 @@ static void on_used(void *ctx, const rattle_can_frame_t *f, uint64_t t_ns)
     const double t = secs(u, t_ns);
     for (unsigned i = 0; i < RATTLE_CODEC_SPEED_SAMPLES; i++) {
         const double ts = t - (double)(RATTLE_CODEC_SPEED_SAMPLES - 1u - i) / (double)u->rate_hz;
-        fprintf(u->spd, "%.6f,", ts);
-        if (m.speed[i] != RATTLE_SAMPLE_MISSING) {
-            fprintf(u->spd, "%.2f", (double)m.speed[i] / 65536.0);
-        }
-        fputc('\n', u->spd);
-        u->n_samples++;
+        speed_row(u, ts,
+                  m.speed[i] != RATTLE_SAMPLE_MISSING ? (double)m.speed[i] / 65536.0 : (double)NAN);
     }
+}
+
+void ran_updates_speed(ran_updates_t *u, uint64_t t_ns, double rad_s)
+{
+    speed_row(u, secs(u, t_ns), rad_s);
 }
 
 rmon_feed_sink_t ran_updates_sink(ran_updates_t *u)

@@ -27,7 +27,7 @@ typedef struct ran_updates {
     FILE *upd;                     /* updates.csv being written */
     FILE *spd;                     /* speed.csv being written */
     const rmon_app_t *app;         /* pair names and count */
-    unsigned rate_hz;              /* sample rate of the PinionSpeed samples, Hz */
+    unsigned rate_hz;              /* sample rate of the PinionSpeed samples, Hz (0: edges) */
     uint64_t t0_ns;                /* log time of the output's t = 0 */
     uint64_t n;                    /* updates */
     uint64_t n_est;                /* updates with valid omega_m and delta_omega */
@@ -41,6 +41,9 @@ typedef struct ran_updates {
 /* Start: write both header lines. */
 void ran_updates_init(ran_updates_t *u, FILE *upd, FILE *spd, const rmon_app_t *app,
                       unsigned rate_hz, uint64_t t0_ns);
+
+/* One row of speed.csv: t_ns log time, the speed (rad/s; NAN: an empty field, missing). */
+void ran_updates_speed(ran_updates_t *u, uint64_t t_ns, double rad_s);
 
 /* The feed's sink that writes through u (ctx = u). */
 rmon_feed_sink_t ran_updates_sink(ran_updates_t *u);

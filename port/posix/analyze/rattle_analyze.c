@@ -2,10 +2,12 @@
  *
  *   rattle-analyze -c GEARBOX.ini --csv FILE [--out DIR]
  *   rattle-analyze -c GEARBOX.ini --log FILE [--out DIR]
+ *   rattle-analyze -c GEARBOX.ini --edges FILE --teeth N [--gap G] [--clock HZ] [--out DIR]
  *
  * Both inputs run through rattlemon's own application logic (rmon_app: codec, E2E checks, the
  * fixed-point monitor) on rattlemon --replay's schedule (rmon_feed): a CSV becomes the bus
- * frames a sensor would send (ran_source), a candump -L log is read by rattlemon's reader. */
+ * frames a sensor would send (ran_source), a candump -L log is read by rattlemon's reader, the
+ * edge times of a toothed wheel go to the node's edge input (rattle_node_on_edges). */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -18,6 +20,7 @@
 #include <unistd.h>
 
 #include "ran_csv.h"
+#include "ran_edges.h"
 #include "ran_source.h"
 #include "ran_updates.h"
 #include "rmon_app.h"
@@ -40,10 +43,12 @@ enum {
 static const char k_usage[] =
     "Usage: rattle-analyze -c GEARBOX.ini --csv FILE [options]\n"
     "       rattle-analyze -c GEARBOX.ini --log FILE [options]\n"
+    "       rattle-analyze -c GEARBOX.ini --edges FILE --teeth N [--gap G] [--clock HZ] [options]\n"
     "\n"
     "The rattle monitor of rattlemon and the ECU (same codec, E2E checks and fixed-point\n"
-    "monitor) over recorded data: a CSV of the measured shaft speed, or a candump -L log of the\n"
-    "bus. Prints a summary and writes DIR/updates.csv (one row per 100 ms status update),\n"
+    "monitor) over recorded data: a CSV of the measured shaft speed, a candump -L log of the\n"
+    "bus, or the edge times of a toothed wheel (the ECU's edge input). Prints a summary and writes "
+    "DIR/updates.csv (one row per 100 ms status update),\n"
     "DIR/speed.csv (the samples the monitor used), DIR/summary.txt and DIR/analysis.png.\n"
     "\n"
     "Options:\n"
@@ -53,11 +58,19 @@ static const char k_usage[] =
     "                         INI's [sensor] sample_rate is replaced); gaps of whole samples are\n"
     "                         marked missing, other irregular intervals are refused\n"
     "      --log FILE         candump -L log (vcan0 0C0#..., PinionSpeed and GearboxState)\n"
+    "      --edges FILE       header line with a column t (s, edge times, increasing), optional\n"
+    "                         count (the timer's count, wrapping at 2^32); rattle-sim's edges.csv\n"
+    "      --teeth N          edges: tooth positions per revolution, missing ones included\n"
+    "                         (8 .. 200)\n"
+    "      --gap G            edges: missing teeth of the reference gap, 0 .. 2 (default 0)\n"
+    "      --clock HZ         edges: timer clock, 1e6 .. 8e7 Hz (default 1e6); the counts are\n"
+    "                         t * HZ when the file has no count column\n"
     "  -o, --out DIR          output folder (default ./analysis; created if needed)\n"
     "      --speed-col NAME   CSV: the speed column's name (default speed)\n"
-    "      --oil-temp DEGC    CSV without oil_temp: the oil temperature sent (default: the\n"
+    "      --oil-temp DEGC    CSV without oil_temp, edges: the oil temperature sent (default: the\n"
     "                         INI's [oil] temp)\n"
-    "      --state STATE      CSV: transmission state sent, neutral or in_gear (default neutral)\n"
+    "      --state STATE      CSV, edges: transmission state sent, neutral or in_gear (default "
+    "neutral)\n"
     "      --no-plot          do not make analysis.png\n"
     "  -h, --help             this text\n"
     "  -V, --version          version\n"
@@ -70,19 +83,48 @@ static const char k_usage[] =
     "not be made (reason printed).\n";
 
 typedef struct opts {
-    const char *config, *csv, *log, *out, *speed_col;
-    double oil_c;
+    const char *config, *csv, *log, *edges, *out, *speed_col;
+    double oil_c, clock_hz;
     bool oil_given, no_plot;
     uint8_t trans;
+    long teeth, gap; /* --teeth, --gap (-1: not given) */
 } opts_t;
+
+/* An integer option in lo .. hi; -1 (message) if not. */
+static long int_opt(const char *name, const char *v, long lo, long hi)
+{
+    char *end = NULL;
+    errno = 0;
+    const long x = strtol(v, &end, 10);
+    if (end == v || *end != '\0' || errno != 0 || x < lo || x > hi) {
+        fprintf(stderr, "rattle-analyze: %s: '%s' is not an integer %ld .. %ld\n", name, v, lo, hi);
+        return -1;
+    }
+    return x;
+}
 
 static int parse_args(int argc, char **argv, opts_t *o)
 {
-    enum { O_CSV = 256, O_LOG, O_SPEED_COL, O_OIL, O_STATE, O_NO_PLOT };
+    enum {
+        O_CSV = 256,
+        O_LOG,
+        O_SPEED_COL,
+        O_OIL,
+        O_STATE,
+        O_NO_PLOT,
+        O_EDGES,
+        O_TEETH,
+        O_GAP,
+        O_CLOCK
+    };
     static const struct option lo[] = {
         {"config", required_argument, NULL, 'c'},
         {"csv", required_argument, NULL, O_CSV},
         {"log", required_argument, NULL, O_LOG},
+        {"edges", required_argument, NULL, O_EDGES},
+        {"teeth", required_argument, NULL, O_TEETH},
+        {"gap", required_argument, NULL, O_GAP},
+        {"clock", required_argument, NULL, O_CLOCK},
         {"out", required_argument, NULL, 'o'},
         {"speed-col", required_argument, NULL, O_SPEED_COL},
         {"oil-temp", required_argument, NULL, O_OIL},
@@ -96,6 +138,9 @@ static int parse_args(int argc, char **argv, opts_t *o)
     o->out = "analysis";
     o->speed_col = "speed";
     o->trans = RATTLE_CODEC_TRANS_NEUTRAL;
+    o->teeth = -1;
+    o->gap = -1;
+    o->clock_hz = 1e6;
     int c;
     while ((c = getopt_long(argc, argv, "c:o:hV", lo, NULL)) != -1) {
         char *end = NULL;
@@ -108,6 +153,30 @@ static int parse_args(int argc, char **argv, opts_t *o)
             break;
         case O_LOG:
             o->log = optarg;
+            break;
+        case O_EDGES:
+            o->edges = optarg;
+            break;
+        case O_TEETH:
+            if ((o->teeth = int_opt("--teeth", optarg, RATTLE_EDGE_TEETH_MIN,
+                                    RATTLE_EDGE_TEETH_MAX)) < 0) {
+                return -1;
+            }
+            break;
+        case O_GAP:
+            if ((o->gap = int_opt("--gap", optarg, 0, RATTLE_EDGE_GAP_MAX)) < 0) {
+                return -1;
+            }
+            break;
+        case O_CLOCK:
+            o->clock_hz = strtod(optarg, &end);
+            if (end == optarg || *end != '\0' ||
+                !(o->clock_hz >= RATTLE_EDGE_CLOCK_MIN && o->clock_hz <= RATTLE_EDGE_CLOCK_MAX) ||
+                o->clock_hz != floor(o->clock_hz)) {
+                fprintf(stderr, "rattle-analyze: --clock: '%s' is not a whole 1e6 .. 8e7 Hz\n",
+                        optarg);
+                return -1;
+            }
             break;
         case 'o':
             o->out = optarg;
@@ -156,8 +225,18 @@ static int parse_args(int argc, char **argv, opts_t *o)
         fprintf(stderr, "rattle-analyze: -c GEARBOX.ini is required (see --help)\n");
         return -1;
     }
-    if ((o->csv == NULL) == (o->log == NULL)) {
-        fprintf(stderr, "rattle-analyze: give exactly one of --csv FILE and --log FILE\n");
+    if ((o->csv != NULL) + (o->log != NULL) + (o->edges != NULL) != 1) {
+        fprintf(stderr,
+                "rattle-analyze: give exactly one of --csv FILE, --log FILE and --edges FILE\n");
+        return -1;
+    }
+    if ((o->edges != NULL) != (o->teeth >= 0)) {
+        fprintf(stderr,
+                "rattle-analyze: --teeth N goes with --edges FILE (and is required there)\n");
+        return -1;
+    }
+    if (o->edges == NULL && (o->gap >= 0 || o->clock_hz != 1e6)) {
+        fprintf(stderr, "rattle-analyze: --gap and --clock go with --edges FILE\n");
         return -1;
     }
     if (strlen(o->out) > RAN_PATH_MAX - 64u) {
@@ -236,6 +315,7 @@ typedef struct run {
     rattle_conf_gearbox_t conf;
     rmon_app_t app;
     ran_csv_t csv;
+    ran_edges_t edges;
     ran_source_stats_t src;
     ran_updates_t upd;
     unsigned log_lines, log_bad, log_back; /* --log: lines read, malformed, time steps back */
@@ -306,6 +386,32 @@ static int run_log(run_t *r, rmon_feed_t *fd)
     return 0;
 }
 
+/* The input file's name. */
+static const char *input_path(const run_t *r)
+{
+    return r->o.csv != NULL ? r->o.csv : (r->o.log != NULL ? r->o.log : r->o.edges);
+}
+
+static void summary_edges(FILE *f, const run_t *r)
+{
+    const ran_edges_t *e = &r->edges;
+    const rattle_edge_counters_t k = r->app.edge.counters;
+    fprintf(f,
+            "input: %s (edges): %zu edges, %.6g s, intervals %.6g .. %.6g ms; timer counts %s; "
+            "wheel %ld teeth, gap %ld, timer %.6g Hz\n",
+            r->o.edges, e->n, e->span_s, e->pitch_min * 1e3, e->pitch_max * 1e3,
+            e->has_count ? "from the count column" : "t x clock", r->o.teeth,
+            r->o.gap < 0 ? 0L : r->o.gap, r->o.clock_hz);
+    fprintf(f,
+            "edge input: %u edges accepted; faults: duplicate %u, backwards %u, stopped %u, extra "
+            "%u, lost %u, gap missing %u, low %u, high %u, timeout %u (last %u); resets %u, syncs "
+            "%u, blocks %u, outputs %u, refused %u\n",
+            k.edges, k.duplicate, k.backwards, k.stopped, k.extra, k.lost, k.gap_missing, k.low,
+            k.high, k.timeout, k.last_fault, k.resets, k.syncs, k.blocks, k.outputs, k.unexplained);
+    fprintf(f, "  with %zu GearboxState frames (oil constant, state %s)\n", r->src.state_frames,
+            rmon_trans_name(r->o.trans));
+}
+
 static void summary(FILE *f, const run_t *r)
 {
     const rmon_counters_t *c = &r->app.c;
@@ -323,6 +429,8 @@ static void summary(FILE *f, const run_t *r)
                 r->src.speed_frames, r->src.state_frames,
                 v->oil != NULL ? "from the oil_temp column" : "constant",
                 rmon_trans_name(r->o.trans));
+    } else if (r->o.edges != NULL) {
+        summary_edges(f, r);
     } else {
         fprintf(f,
                 "input: %s (candump -L): %u lines, %.6g s; %u malformed, %u steps back in time\n",
@@ -396,7 +504,7 @@ static int plot(const run_t *r)
     argv[n++] = "--gearbox";
     argv[n++] = r->conf.name;
     argv[n++] = "--input";
-    argv[n++] = r->o.csv != NULL ? r->o.csv : r->o.log;
+    argv[n++] = input_path(r);
     for (unsigned i = 0; i < r->app.n_pairs; i++) {
         snprintf(pairs[i], sizeof(pairs[i]), "%s=%s", r->app.pair_name[i],
                  rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model));
@@ -429,6 +537,36 @@ static int plot(const run_t *r)
         return -1;
     }
     return 0;
+}
+
+/* The edge input from the gearbox's engine and plausible speeds, and the wheel options. */
+static int edge_config(run_t *r, rattle_edge_config_t *ec)
+{
+    rattle_est_config_t est;
+    rattle_diag_t dg;
+    memset(&dg, 0, sizeof(dg));
+    if (rattle_conf_to_est_config(&r->conf, &est, &dg) != RATTLE_OK) {
+        char b[256];
+        fprintf(stderr, "rattle-analyze: %s\n", rattle_conf_diag_str(&r->conf, &dg, b, sizeof(b)));
+        return -1;
+    }
+    memset(ec, 0, sizeof(*ec));
+    ec->clock_hz = (uint32_t)r->o.clock_hz;
+    ec->teeth = (uint8_t)r->o.teeth;
+    ec->gap = (uint8_t)(r->o.gap < 0 ? 0 : r->o.gap);
+    ec->cylinders = est.cylinders;
+    ec->strokes = est.strokes;
+    ec->speed_min = est.speed_min;
+    ec->speed_max = est.speed_max;
+    ec->win_blocks = 2u; /* docs/tooth-wheel.md: the defaults */
+    ec->settle_blocks = 3u;
+    ec->learn_shift = 0u; /* no learning: a recording does not say when the engine does not fire */
+    return 0;
+}
+
+static void tooth_row(void *ctx, uint64_t t_ns, double rad_s)
+{
+    ran_updates_speed(ctx, t_ns, rad_s > 0.0 ? rad_s : (double)NAN);
 }
 
 static int analyse(run_t *r)
@@ -468,9 +606,25 @@ static int analyse(run_t *r)
             ao.speed_timeout_ns = 4u * frame_ns;
         }
     }
+    if (r->o.edges != NULL &&
+        ran_edges_load(r->o.edges, r->o.clock_hz, &r->edges, err, sizeof(err)) != 0) {
+        fprintf(stderr, "rattle-analyze: %s\n", err);
+        return EXIT_INPUT;
+    }
     if (rmon_app_init(&r->app, &r->conf, &ao, err, sizeof(err)) != 0) {
         fprintf(stderr, "rattle-analyze: %s\n", err);
         return EXIT_USAGE;
+    }
+    if (r->o.edges != NULL) {
+        rattle_edge_config_t ec;
+        if (edge_config(r, &ec) != 0) {
+            return EXIT_USAGE;
+        }
+        if (rmon_app_use_edges(&r->app, &ec, err, sizeof(err)) != 0) {
+            fprintf(stderr, "rattle-analyze: --teeth %ld --gap %u --clock %.6g with %s: %s\n",
+                    r->o.teeth, ec.gap, r->o.clock_hz, r->o.config, err);
+            return EXIT_USAGE;
+        }
     }
     if (make_dirs(r->o.out) != 0) {
         fprintf(stderr, "rattle-analyze: cannot create the folder %s: %s\n", r->o.out,
@@ -483,7 +637,7 @@ static int analyse(run_t *r)
         out_close(&fu, false);
         return EXIT_USAGE;
     }
-    ran_updates_init(&r->upd, fu.f, fs.f, &r->app, rate, 0u);
+    ran_updates_init(&r->upd, fu.f, fs.f, &r->app, r->o.edges != NULL ? 0u : rate, 0u);
     const rmon_feed_sink_t sink = ran_updates_sink(&r->upd);
     rmon_feed_t fd;
     rmon_feed_init(&fd, &r->app, false, &sink);
@@ -495,14 +649,24 @@ static int analyse(run_t *r)
         if (rc != 0) {
             fprintf(stderr, "rattle-analyze: %s: %s\n", r->o.csv, err);
         }
+    } else if (r->o.edges != NULL) {
+        const ran_source_opts_t so = {r->o.oil_given ? r->o.oil_c : r->conf.oil_temp, r->o.trans};
+        rc = ran_source_feed_edges(&r->edges, &so, &fd, tooth_row, &r->upd, &r->src, err,
+                                   sizeof(err));
+        if (rc != 0) {
+            fprintf(stderr, "rattle-analyze: %s: %s\n", r->o.edges, err);
+        }
     } else {
         rc = run_log(r, &fd);
     }
-    if (rc == 0 && r->app.c.rx_speed == 0u) {
+    if (rc == 0 && r->o.edges != NULL && r->app.edge.counters.edges == 0u) {
+        fprintf(stderr, "rattle-analyze: %s: no edge accepted by the edge input\n", r->o.edges);
+        rc = -1;
+    } else if (rc == 0 && r->o.edges == NULL && r->app.c.rx_speed == 0u) {
         fprintf(stderr,
                 "rattle-analyze: %s: no usable PinionSpeed frame (%llu frames read, %llu "
                 "rejected)\n",
-                r->o.csv != NULL ? r->o.csv : r->o.log, (unsigned long long)r->app.c.rx_frames,
+                input_path(r), (unsigned long long)r->app.c.rx_frames,
                 (unsigned long long)(r->app.c.rx_frames - r->app.c.rx_used));
         rc = -1;
     }
@@ -557,5 +721,6 @@ int main(int argc, char **argv)
     }
     int rc = analyse(&r);
     ran_csv_free(&r.csv);
+    ran_edges_free(&r.edges);
     return rc;
 }

@@ -1,0 +1,113 @@
+/* Toothed-wheel sensor model (see wheel.h). */
+#include "wheel.h"
+
+#include <math.h>
+
+#define TWO_PI 6.283185307179586476925286766559
+
+void sim_wheel_init(sim_wheel_t *w, unsigned teeth, unsigned gap, double pitch_error_deg,
+                    double runout, double clock, double jitter, uint32_t count0, uint64_t seed,
+                    sim_speed_fn speed, const void *ctx)
+{
+    w->teeth = teeth > SIM_WHEEL_TEETH_MAX ? SIM_WHEEL_TEETH_MAX : teeth;
+    w->gap = gap;
+    sim_rng_t prng;
+    sim_rng_seed(&prng, seed * 2654435761u + 17u);
+    w->worst_pitch = 0.0;
+    for (unsigned k = 0; k < w->teeth; k++) {
+        w->pitch[k] = (2.0 * sim_rng_uniform(&prng) - 1.0) * pitch_error_deg * (TWO_PI / 360.0);
+        w->worst_pitch = fmax(w->worst_pitch, fabs(w->pitch[k]));
+    }
+    w->runout = runout;
+    w->runout_phase = TWO_PI * sim_rng_uniform(&prng);
+    w->clock = clock;
+    w->jitter = jitter;
+    w->count0 = count0;
+    sim_rng_seed(&w->rng, seed * 40503u + 101u);
+    w->speed = speed;
+    w->ctx = ctx;
+    w->t = 0.0;
+    w->th = 0.0;
+    w->w = speed(ctx, 0.0);
+    w->pos = 0;
+    w->n_edges = 0;
+}
+
+/* The shaft angle at which the sensor sees position pos (its error and the runout included):
+ * th + runout sin(th + phase) = the position's angle, by Newton. */
+static double target(const sim_wheel_t *w, unsigned long pos)
+{
+    const double a = (double)pos * TWO_PI / w->teeth + w->pitch[pos % w->teeth];
+    double th = a;
+    for (int i = 0; i < 8; i++) {
+        const double f = th + w->runout * sin(th + w->runout_phase) - a;
+        th -= f / (1.0 + w->runout * cos(th + w->runout_phase));
+    }
+    return th;
+}
+
+/* The crossing of angle a in the step [t, t + h] (angles th0, th1, speeds w0, w1): Newton on
+ * the cubic Hermite, as a fraction of the step. */
+static double crossing(double th0, double th1, double w0, double w1, double h, double a)
+{
+    double s = (a - th0) / (th1 - th0);
+    for (int i = 0; i < 20; i++) {
+        const double s2 = s * s, s3 = s2 * s;
+        const double f = (2 * s3 - 3 * s2 + 1) * th0 + (s3 - 2 * s2 + s) * h * w0 +
+                         (-2 * s3 + 3 * s2) * th1 + (s3 - s2) * h * w1 - a;
+        const double df = (6 * s2 - 6 * s) * th0 + (3 * s2 - 4 * s + 1) * h * w0 +
+                          (-6 * s2 + 6 * s) * th1 + (3 * s2 - 2 * s) * h * w1;
+        s -= f / df;
+    }
+    return s;
+}
+
+bool sim_wheel_next(sim_wheel_t *w, double t_end, double *t_true, double *t_meas, uint32_t *count,
+                    unsigned *tooth)
+{
+    while ((w->pos % w->teeth) >= w->teeth - w->gap) {
+        w->pos++; /* the missing teeth of the gap */
+    }
+    const double a = target(w, w->pos);
+    const double h = SIM_WHEEL_STEP;
+    while (w->t < t_end) {
+        const double wm = w->speed(w->ctx, w->t + 0.5 * h);
+        const double w1 = w->speed(w->ctx, w->t + h);
+        const double th1 = w->th + h / 6.0 * (w->w + 4.0 * wm + w1);
+        if (a <= th1) {
+            const double te = w->t + crossing(w->th, th1, w->w, w1, h, a) * h;
+            const double tm = te + (w->jitter > 0.0 ? w->jitter * sim_rng_normal(&w->rng) : 0.0);
+            const double ticks = floor(tm * w->clock);
+            *t_true = te;
+            *t_meas = ticks / w->clock;
+            *count = w->count0 + (uint32_t)((uint64_t)(int64_t)ticks & 0xFFFFFFFFu);
+            *tooth = (unsigned)(w->pos % w->teeth);
+            w->pos++;
+            w->n_edges++;
+            return te < t_end;
+        }
+        w->t += h;
+        w->th = th1;
+        w->w = w1;
+    }
+    return false;
+}
+
+unsigned long sim_wheel_write(sim_wheel_t *w, FILE *f, double duration)
+{
+    fprintf(f, "t,count,tooth,t_true\n");
+    unsigned long n = 0;
+    for (;;) {
+        double tt, tm;
+        uint32_t c;
+        unsigned k;
+        if (!sim_wheel_next(w, duration, &tt, &tm, &c, &k)) {
+            return n;
+        }
+        if (tm < 0.0) {
+            continue; /* jitter before t = 0: not captured */
+        }
+        fprintf(f, "%.10f,%lu,%u,%.10f\n", tm, (unsigned long)c, k, tt);
+        n++;
+    }
+}

@@ -1,0 +1,173 @@
+/* rattle-analyze: edge time reader (see ran_edges.h). */
+#include "ran_edges.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ran_csv.h"
+#include "ran_text.h"
+
+typedef struct ecols {
+    int t, count; /* column index, -1 if absent */
+    unsigned n;   /* columns in the header */
+} ecols_t;
+
+static int header(ran_text_t *r, ecols_t *c)
+{
+    int rc = ran_text_next(r);
+    if (rc < 0) {
+        return -1;
+    }
+    if (rc == 0) {
+        return ran_text_fail(r, 0u, "empty file (no header line naming the column t)");
+    }
+    char *f[RAN_TEXT_MAX_COLS + 1u];
+    const unsigned n = ran_text_split(r->line, f);
+    if (n > RAN_TEXT_MAX_COLS) {
+        return ran_text_fail(r, r->lineno, "more than %u columns", RAN_TEXT_MAX_COLS);
+    }
+    c->t = c->count = -1;
+    c->n = n;
+    for (unsigned i = 0; i < n; i++) {
+        int *slot = strcmp(f[i], "t") == 0 ? &c->t : strcmp(f[i], "count") == 0 ? &c->count : NULL;
+        if (slot != NULL && *slot >= 0) {
+            return ran_text_fail(r, r->lineno, "column '%s' appears twice in the header", f[i]);
+        }
+        if (slot != NULL) {
+            *slot = (int)i;
+        }
+    }
+    if (c->t < 0) {
+        return ran_text_fail(r, r->lineno,
+                             "no column 't' in the header (edge times in s; optional count)");
+    }
+    return 0;
+}
+
+static int grow(ran_edges_t *e, size_t *cap, unsigned **lines)
+{
+    const size_t nc = *cap == 0u ? 4096u : *cap * 2u;
+    double *t = realloc(e->t, nc * sizeof(double));
+    if (t != NULL) {
+        e->t = t;
+    }
+    uint32_t *k = realloc(e->count, nc * sizeof(uint32_t));
+    if (k != NULL) {
+        e->count = k;
+    }
+    unsigned *l = realloc(*lines, nc * sizeof(unsigned));
+    if (l != NULL) {
+        *lines = l;
+    }
+    if (t == NULL || k == NULL || l == NULL) {
+        return -1;
+    }
+    *cap = nc;
+    return 0;
+}
+
+/* The count field: an integer 0 .. 2^32 - 1. */
+static int count_field(ran_text_t *r, const char *s, uint32_t *out)
+{
+    double v = 0.0;
+    if (ran_text_number(r, s, "count", false, &v) != 0) {
+        return -1;
+    }
+    if (!(v >= 0.0 && v <= 4294967295.0) || v != floor(v)) {
+        return ran_text_fail(r, r->lineno,
+                             "column count: '%.40s' is not a timer count (an integer 0 .. "
+                             "4294967295)",
+                             s);
+    }
+    *out = (uint32_t)v;
+    return 0;
+}
+
+static int rows(ran_text_t *r, const ecols_t *c, double clock_hz, ran_edges_t *e, unsigned **lines)
+{
+    size_t cap = 0;
+    char *f[RAN_TEXT_MAX_COLS + 1u];
+    int rc;
+    while ((rc = ran_text_next(r)) == 1) {
+        const unsigned n = ran_text_split(r->line, f);
+        if (n != c->n) {
+            return ran_text_fail(r, r->lineno, "%u fields, the header has %u", n, c->n);
+        }
+        if (e->n == RAN_CSV_MAX_ROWS) {
+            return ran_text_fail(r, r->lineno, "more than %u rows", RAN_CSV_MAX_ROWS);
+        }
+        if (e->n == cap && grow(e, &cap, lines) != 0) {
+            return ran_text_fail(r, r->lineno, "out of memory");
+        }
+        double t = 0.0;
+        uint32_t k = 0u;
+        if (ran_text_number(r, f[c->t], "t", false, &t) != 0 ||
+            (c->count >= 0 && count_field(r, f[c->count], &k) != 0)) {
+            return -1;
+        }
+        if (e->n > 0u && !(t > e->t[e->n - 1u])) {
+            return ran_text_fail(r, r->lineno, "time %s (t = %.9g s after %.9g s on line %u)",
+                                 t < e->t[e->n - 1u] ? "goes backwards" : "does not advance", t,
+                                 e->t[e->n - 1u], (*lines)[e->n - 1u]);
+        }
+        if (e->n > 0u && t - e->t[0] > 4.0e6) {
+            return ran_text_fail(r, r->lineno, "more than 4e6 s after the first edge");
+        }
+        if (c->count < 0) {
+            const double x = e->n == 0u ? 0.0 : round((t - e->t[0]) * clock_hz);
+            k = (uint32_t)((uint64_t)x & 0xFFFFFFFFu);
+        }
+        e->t[e->n] = t;
+        e->count[e->n] = k;
+        (*lines)[e->n] = r->lineno;
+        e->n++;
+    }
+    if (rc < 0) {
+        return -1;
+    }
+    if (e->n < 2u) {
+        return ran_text_fail(r, r->lineno, "%s",
+                             e->n == 0u ? "no data rows after the header"
+                                        : "one edge: a speed needs two");
+    }
+    return 0;
+}
+
+int ran_edges_load(const char *path, double clock_hz, ran_edges_t *e, char *err, size_t errlen)
+{
+    memset(e, 0, sizeof(*e));
+    ran_text_t r;
+    if (ran_text_open(&r, path, err, errlen) != 0) {
+        return -1;
+    }
+    ecols_t c;
+    unsigned *lines = NULL;
+    int rc = header(&r, &c);
+    if (rc == 0) {
+        rc = rows(&r, &c, clock_hz, e, &lines);
+    }
+    free(lines);
+    ran_text_close(&r);
+    if (rc != 0) {
+        ran_edges_free(e);
+        return -1;
+    }
+    e->has_count = c.count >= 0;
+    e->span_s = e->t[e->n - 1u] - e->t[0];
+    e->pitch_min = INFINITY;
+    e->pitch_max = 0.0;
+    for (size_t i = 1; i < e->n; i++) {
+        const double d = e->t[i] - e->t[i - 1u];
+        e->pitch_min = d < e->pitch_min ? d : e->pitch_min;
+        e->pitch_max = d > e->pitch_max ? d : e->pitch_max;
+    }
+    return 0;
+}
+
+void ran_edges_free(ran_edges_t *e)
+{
+    free(e->t);
+    free(e->count);
+    memset(e, 0, sizeof(*e));
+}

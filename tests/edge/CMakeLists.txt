@@ -23,3 +23,11 @@ target_link_libraries(test_edge_guards PRIVATE rattle ${RATTLE_CMOCKA} m)
 rattle_warnings(test_edge_guards)
 add_test(NAME edge_guards COMMAND test_edge_guards)
 set_tests_properties(edge_guards PROPERTIES LABELS unit)
+
+# The monitor and the bus node fed from edges (rattle_monitor_use_edges, rattle_node_use_edges).
+add_executable(test_edge_monitor test_edge_monitor.c)
+target_include_directories(test_edge_monitor PRIVATE ${PROJECT_SOURCE_DIR}/tests/physics)
+target_link_libraries(test_edge_monitor PRIVATE rattle ${RATTLE_CMOCKA} m)
+rattle_warnings(test_edge_monitor)
+add_test(NAME edge_monitor COMMAND test_edge_monitor)
+set_tests_properties(edge_monitor PROPERTIES LABELS unit)

@@ -3,7 +3,7 @@
 # The python-can route needs Debian's python3 (python3-can, scripts/deps-apt.txt); the test fails,
 # and says so, when that python has no python-can.
 set(RAN_ARGS $<TARGET_FILE:rattle-analyze> $<TARGET_FILE:rattle-sim> ${PROJECT_SOURCE_DIR})
-foreach(t bad_input figures python_can)
+foreach(t bad_input figures python_can edges)
   set(extra)
   if(t STREQUAL "python_can")
     set(extra ${RATTLE_SYSTEM_PYTHON})

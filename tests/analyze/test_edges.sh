@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# rattle-sim's toothed wheel -> edges.csv -> rattle-analyze --edges: the file's columns, omega_m,
+# delta_omega and the pair's class and RMS against the simulator's truth and against the same
+# run's sensor.csv through the speed-sample path; the timer counts from t alone giving the same
+# updates; a lost and a duplicate edge counted by the edge input, with no valid update computed
+# across them. Every figure checked is printed.
+# Usage: test_edges.sh RATTLE_ANALYZE RATTLE_SIM SOURCE_DIR WORK_DIR
+ANALYZE=$1 SIM=$2 SRC=$3 WORK=$4
+. "$(dirname "$0")/common.sh"
+rm -rf "$WORK" && mkdir -p "$WORK"
+INI=$SRC/examples/table1.ini
+# Budgets of issue 14 (and 10): delta omega within 1 %, omega_m within 0.05 %.
+DW_TOL=0.01 OM_TOL=0.0005 RMS_TOL=0.01
+
+col() { head -1 "$1" | tr ',' '\n' | awk -v n="$2" '$0 == n { print NR; f = 1; exit } END { if (!f) print 0 }'; }
+
+# stats FILE COLUMN: "n mean" over the non-empty fields.
+stats() { awk -F, -v c="$(col "$1" "$2")" 'NR > 1 && $c != "" { n++; s += $c } END { printf "%d %.6f\n", n, n ? s / n : 0 }' "$1"; }
+
+# check_est NAME FILE OMEGA DELTA: every valid update within the budgets of the true values.
+check_est() {
+  local f=$2 co cd
+  co=$(col "$f" omega_m) cd=$(col "$f" delta_omega)
+  awk -F, -v co="$co" -v cd="$cd" -v om="$3" -v dw="$4" -v to="$OM_TOL" -v td="$DW_TOL" -v name="$1" '
+    NR > 1 && $co != "" { n++; eo = ($co - om) / om; ed = ($cd - dw) / dw
+      if (eo < 0) eo = -eo; if (ed < 0) ed = -ed
+      if (eo > mo) mo = eo; if (ed > md) md = ed }
+    END { printf "     %s: %d valid updates, max |omega_m error| %.4f %%, max |delta_omega error| %.3f %%\n",
+            name, n, 100 * mo, 100 * md
+          exit !(n >= 5 && mo <= to && md <= td) }' "$f" \
+    && pass "$1: omega_m within 0.05 %, delta_omega within 1 % of the simulator's drive" \
+    || fail "$1: estimates outside the budget (or fewer than 5 valid updates)"
+}
+
+# run_wheel NAME TEETH GAP CLOCK RUNOUT JITTER: the Table 1 demo point (4 s) on that wheel, through
+# both paths; checks against the truth and between the paths.
+run_wheel() {
+  local name=$1 teeth=$2 gap=$3 clock=$4 scen
+  scen=$(scenario "$name" "$SRC/tests/e2e/scenarios/table1-demo.ini" 4.0)
+  printf '\n[wheel]\nteeth = %s\ngap = %s\npitch_error = 0.05\nrunout = %s\nclock = %s\njitter = %s\n' \
+    "$teeth" "$gap" "$5" "$clock" "$6" >>"$scen"
+  "$SIM" run "$scen" --out "$WORK/$name" --no-trace >"$WORK/$name.sim" || { fail "$name: rattle-sim run"; return; }
+  grep -q "^wheel: [0-9]* edges, $teeth-$gap teeth" "$WORK/$name.sim" && pass "$name: $(grep '^wheel:' "$WORK/$name.sim" | cut -d'>' -f1)" || fail "$name: no wheel line"
+  local e=$WORK/$name/edges.csv
+  [ "$(head -1 "$e")" = "t,count,tooth,t_true" ] && pass "$name: edges.csv header t,count,tooth,t_true" || fail "$name: edges.csv header $(head -1 "$e")"
+  awk -F, -v n="$teeth" -v g="$gap" 'NR > 1 { seen[$3] = 1; if ($3 >= n - g) bad++ } END { for (k in seen) m++; exit !(m == n - g && !bad) }' "$e" \
+    && pass "$name: every present tooth 0 .. $((teeth - gap - 1)) appears, none of the gap" || fail "$name: tooth column"
+  "$ANALYZE" -c "$INI" --edges "$e" --teeth "$teeth" --gap "$gap" --clock "$clock" --out "$WORK/${name}_e" --no-plot >"$WORK/${name}_e.out" \
+    && pass "$name: --edges status 0" || { fail "$name: --edges status $?"; return; }
+  "$ANALYZE" -c "$INI" --csv "$WORK/$name/sensor.csv" --speed-col speed_meas --out "$WORK/${name}_c" --no-plot >"$WORK/${name}_c.out" \
+    || fail "$name: --csv status $?"
+  [ "$(head -1 "$WORK/${name}_e/updates.csv")" = "$(head -1 "$WORK/${name}_c/updates.csv")" ] \
+    && pass "$name: updates.csv has the sensor.csv path's columns" || fail "$name: updates.csv columns differ"
+  grep -q "edges accepted; faults: duplicate 0, backwards 0, stopped 0, extra 0, lost 0, gap missing 0" "$WORK/${name}_e.out" \
+    && pass "$name: no edge fault" || fail "$name: $(grep '^edge input' "$WORK/${name}_e.out")"
+  check_est "$name edges" "$WORK/${name}_e/updates.csv" 83.78 12.57
+  local regime se sc
+  regime=$(awk -F, 'NR == 2 { print $8 }' "$WORK/$name/truth.csv")
+  awk -F, -v c="$(col "$WORK/${name}_e/updates.csv" main_class)" -v w="$regime" 'NR > 1 && $c != "" { n++; if ($c != w) bad++ } END { exit !(n >= 5 && !bad) }' "$WORK/${name}_e/updates.csv" \
+    && pass "$name: class $regime (the simulator's) in every valid update" || fail "$name: class differs from the simulator's $regime"
+  for c in delta_omega main_rms; do
+    se=$(stats "$WORK/${name}_e/updates.csv" $c) sc=$(stats "$WORK/${name}_c/updates.csv" $c)
+    awk -v e="$se" -v s="$sc" -v t=$RMS_TOL -v c=$c -v name="$name" 'BEGIN { split(e, a, " "); split(s, b, " ")
+        d = (a[2] - b[2]) / b[2]; printf "     %s %s: edges %.4f (%d updates), sensor.csv %.4f (%d updates), difference %.3f %%\n", name, c, a[2], a[1], b[2], b[1], 100 * d
+        exit !(a[1] >= 5 && b[1] >= 5 && d <= t && d >= -t) }' \
+      && pass "$name: mean $c of the edge path within 1 % of the sensor.csv path's" || fail "$name: mean $c differs by more than 1 %"
+  done
+}
+
+run_wheel w60 60 2 1e6 0 0
+run_wheel w36 36 1 8e6 0.01 2e-7
+
+# The timer counts from t alone (no count column): the same counts up to a constant, the same
+# updates.
+cut -d, -f1 "$WORK/w60/edges.csv" >"$WORK/t_only.csv"
+"$ANALYZE" -c "$INI" --edges "$WORK/t_only.csv" --teeth 60 --gap 2 --out "$WORK/t_only" --no-plot >"$WORK/t_only.out" || fail "t only: status $?"
+grep -q "timer counts t x clock" "$WORK/t_only.out" && cmp -s "$WORK/t_only/updates.csv" "$WORK/w60_e/updates.csv" \
+  && pass "t only: counts from t x clock, the same updates.csv as with the count column" || fail "t only: updates differ"
+
+# A lost edge (row 1500 removed) and, later, a duplicate (row 2500 repeated 0.1 us later with its
+# count): each counted by the edge input, no valid update until it settled again.
+awk -F, 'NR == 1500 { next } { print } NR == 2500 { printf "%.10f,%s,%s,%s\n", $1 + 1e-7, $2, $3, $4 }' "$WORK/w60/edges.csv" >"$WORK/bad_stream.csv"
+"$ANALYZE" -c "$INI" --edges "$WORK/bad_stream.csv" --teeth 60 --gap 2 --out "$WORK/bad_stream" --no-plot >"$WORK/bad_stream.out" || fail "bad stream: status $?"
+grep -q "faults: duplicate 1, backwards 0, stopped 0, extra 0, lost 1, gap missing 0" "$WORK/bad_stream.out" \
+  && pass "bad stream: 1 lost and 1 duplicate edge counted" || fail "bad stream: $(grep '^edge input' "$WORK/bad_stream.out")"
+tl=$(awk -F, 'NR == 1500 { print $1 }' "$WORK/w60/edges.csv") td=$(awk -F, 'NR == 2500 { print $1 }' "$WORK/w60/edges.csv")
+awk -F, -v tl="$tl" -v td="$td" 'NR > 1 { v = ($5 == "valid")
+    if ($1 > tl && $1 < tl + 0.5 && v) bad++; if ($1 > td && $1 < td + 0.5 && v) bad++; if (v) n++ }
+  END { printf "     bad stream: lost edge at %.3f s, duplicate at %.3f s; %d valid updates, %d within 0.5 s after either\n", tl, td, n, bad; exit !(n > 0 && !bad) }' "$WORK/bad_stream/updates.csv" \
+  && pass "bad stream: no valid update within 0.5 s after either fault (re-settling)" || fail "bad stream: a valid update across a fault"
+finish

@@ -14,8 +14,12 @@
  * +-0.2 deg learned first during 5 s without firing (overrun), then the engine fires (part 2).
  * Both the fixed-point input and its double twin (ref/ref_edge.c) run; the budget is
  * asserted on the fixed-point outputs, every valid output counts (the first one included).
- * The budget is asserted for wheels of HELD_TEETH teeth and more; 20 and 36 teeth are run and
- * their maxima printed (the limits are in docs/tooth-wheel.md).
+ * The budget is asserted for wheels of HELD_TEETH teeth and more, and on coarser wheels (20, 36
+ * teeth) without a reference gap for every class whose orders lie below the wheel's Nyquist
+ * order teeth / 2 (8 cylinders' 3rd harmonic, order 12, on 20 teeth does not: no method recovers
+ * it from 20 samples per revolution; printed, not held). Coarse wheels with a gap are held at
+ * COARSE_GAP_BOUND (the gap fill's limit, docs/tooth-wheel.md); the test prints the maxima per
+ * class, cylinders and gap for 20 and 36 teeth.
  * Part 3: signals that are not engine-periodic (a chirp) must be refused (UNEXPLAINED).
  * Usage: test_edge_accuracy [part] (1, 2, 3; none = all). */
 #include <math.h>
@@ -44,9 +48,15 @@ static void must_ok(rattle_err_t e, const char *what)
 #define LEARN_S   5.0
 #define RING      8192u
 #define DEG       (EW_TWO_PI / 360.0)
-/* The budget is held from this many teeth on; coarser wheels are run and printed (see
+/* The budget is held from this many teeth on; coarser wheels as held_bound() says (see
  * docs/tooth-wheel.md, limits: harmonics above the tooth Nyquist, the gap interpolation). */
 #define HELD_TEETH 60u
+/* Coarse wheels (20, 36 teeth) with a gap: the bound held instead of DW_BUDGET (the gap fill
+ * models the firing order and its harmonics, not the half orders: docs/tooth-wheel.md). */
+#define COARSE_GAP_20 0.045
+#define COARSE_GAP_36 0.015
+/* the bound per coarse wheel, 20 and 36 teeth */
+static const double k_coarse_gap_bound[2] = {COARSE_GAP_20, COARSE_GAP_36};
 
 enum { C_SINGLE, C_HARM, C_HALF, C_RUNOUT, C_NOISE, C_DRIFT, C_ALL, C_N };
 static const char *const class_name[C_N] = {"single", "harm",  "half", "runout",
@@ -91,6 +101,27 @@ typedef struct {
     unsigned teeth, gap, cyl;
     double clock, w0;
 } combo_t;
+
+/* The highest order of the speed in class cls (per revolution): 3 n_o with harmonics. */
+static double top_order(const combo_t *c, unsigned cls)
+{
+    const double n_o = c->cyl / 2.0;
+    return (cls == C_HARM || cls == C_ALL) ? 3.0 * n_o : n_o;
+}
+
+/* The dw bound a case is held to (0: printed, not held): DW_BUDGET from HELD_TEETH teeth on and
+ * on coarse wheels without a gap, COARSE_GAP_BOUND on coarse wheels with a gap; nothing where a
+ * speed order lies at or above the wheel's Nyquist order. */
+static double held_bound(const combo_t *c, unsigned cls, unsigned ti)
+{
+    if (c->teeth >= HELD_TEETH) {
+        return DW_BUDGET;
+    }
+    if (top_order(c, cls) >= c->teeth / 2.0) {
+        return 0.0;
+    }
+    return (c->gap == 0u) ? DW_BUDGET : k_coarse_gap_bound[ti];
+}
 
 static rattle_edge_config_t config(const combo_t *c, unsigned learn_shift)
 {
@@ -250,13 +281,13 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
     return r;
 }
 
-static int check(const char *what, const result_t *r, unsigned min_outputs)
+static int check(const char *what, const result_t *r, unsigned min_outputs, double dw_bound)
 {
     int fail = 0;
-    if (r->dw_max > DW_BUDGET || r->wm_max > WM_BUDGET) {
+    if (r->dw_max > dw_bound || r->wm_max > WM_BUDGET) {
         fprintf(stderr,
-                "FAIL: %s: max dw err %.3f %%, max w_m err %.4f %% (budget 1 %%, 0.05 %%)\n", what,
-                100 * r->dw_max, 100 * r->wm_max);
+                "FAIL: %s: max dw err %.3f %%, max w_m err %.4f %% (held %.2f %%, 0.05 %%)\n", what,
+                100 * r->dw_max, 100 * r->wm_max, 100 * dw_bound);
         fail = 1;
     }
     if (r->refused > 0u || r->outputs < min_outputs) {
@@ -299,6 +330,8 @@ static int part_grid(int learn)
            "wm err   fixed-double\n");
     result_t total = {0};
     result_t per_teeth[4] = {{0}}, per_start[STARTS] = {{0}}, per_clock[3] = {{0}};
+    static double coarse[2][C_N][4][3]; /* 20 / 36 teeth: max dw err per class, cylinders, gap */
+    memset(coarse, 0, sizeof coarse);
     int fail = 0;
     for (unsigned cls = 0; cls < C_N; cls++) {
         result_t rc = {0};
@@ -316,8 +349,13 @@ static int part_grid(int learn)
                     snprintf(what, sizeof what,
                              "%s teeth %u gap %u cyl %u clock %.0f w0 %.2f start %u",
                              class_name[cls], c.teeth, c.gap, c.cyl, c.clock, c.w0, s);
-                    if (c.teeth >= HELD_TEETH) {
-                        fail |= check(what, &x, 2u);
+                    const double bound = held_bound(&c, cls, ti);
+                    if (bound > 0.0) {
+                        fail |= check(what, &x, 2u, bound);
+                    }
+                    if (ti < 2u) {
+                        double *m = &coarse[ti][cls][ci][c.gap];
+                        *m = fmax(*m, x.dw_max);
                     }
                     result_add(&rc, &x);
                     result_add(&per_teeth[ti], &x);
@@ -330,7 +368,10 @@ static int part_grid(int learn)
         result_add(&total, &rc);
     }
     print_row("total", &total);
-    printf("  budget held for %u teeth and more; the rows below give every wheel\n", HELD_TEETH);
+    printf("  budget held for %u teeth and more, and for 20 / 36 teeth without a gap where every "
+           "order < teeth / 2; 20 / 36 teeth with a gap held at %.1f / %.1f %%; the rows below "
+           "give every wheel\n",
+           HELD_TEETH, 100 * k_coarse_gap_bound[0], 100 * k_coarse_gap_bound[1]);
     if (g_nfxd > 0u) {
         qsort(g_fxd, g_nfxd, sizeof g_fxd[0], cmp_double);
         printf(
@@ -343,6 +384,27 @@ static int part_grid(int learn)
     for (unsigned ti = 0; ti < 4u; ti++) {
         printf("  %3u teeth: max dw err %.3f %%, max omega_m err %.4f %%\n", k_teeth[ti],
                100 * per_teeth[ti].dw_max, 100 * per_teeth[ti].wm_max);
+    }
+    for (unsigned ti = 0; ti < 2u; ti++) {
+        printf("  %u teeth, max dw err %% per class; columns cylinders 3 4 6 8, each gap 0 1 2 "
+               "(- not run, * an order at or above teeth / 2: not held):\n",
+               k_teeth[ti]);
+        for (unsigned cls = 0; cls < C_N; cls++) {
+            printf("    %-7s", class_name[cls]);
+            for (unsigned ci = 0; ci < 4u; ci++) {
+                printf(" |");
+                for (unsigned gp = 0; gp < 3u; gp++) {
+                    const double m = coarse[ti][cls][ci][gp];
+                    const combo_t c = {k_teeth[ti], gp, k_cyl[ci], 1e6, 80.0};
+                    if (m > 0.0) {
+                        printf(" %5.2f%c", 100 * m, held_bound(&c, cls, ti) > 0.0 ? ' ' : '*');
+                    } else {
+                        printf("      -");
+                    }
+                }
+            }
+            printf("\n");
+        }
     }
     for (unsigned k = 0; k < 3u; k++) {
         printf("  timer %2.0f MHz: max dw err %.3f %%, max omega_m err %.4f %%\n", k_clock[k] / 1e6,

@@ -86,6 +86,8 @@ e=$WORK/e_back.csv; { echo "t,count"; edge_rows | head -20; echo "0.001,1000"; }
 run_expect edges_backwards 1 "e_back.csv:22: time goes backwards \(t = 0.001 s after 0.025 s on line 21\)" "$WORK/e4" -c "$INI" --edges "$e" --teeth 60 && nothing_written edges_backwards "$WORK/e4"
 e=$WORK/e_fields.csv; { echo "t,count"; edge_rows | head -3; echo "0.005"; } >"$e"
 run_expect edges_fields 1 "e_fields.csv:5: 1 fields, the header has 2" "$WORK/e5" -c "$INI" --edges "$e" --teeth 60
+e=$WORK/e_clock.csv; { echo "t,count"; edge_rows; } >"$e"
+run_expect edges_clock_mismatch 1 "e_clock.csv: the count column advances 1e\+06 counts per second of t, but --clock is 2e\+06 Hz" "$WORK/e5b" -c "$INI" --edges "$e" --teeth 60 --clock 2e6 && nothing_written edges_clock_mismatch "$WORK/e5b"
 echo "t" >"$WORK/e_header.csv"
 run_expect edges_header_only 1 "e_header.csv:1: no data rows" "$WORK/e6" -c "$INI" --edges "$WORK/e_header.csv" --teeth 60
 : >"$WORK/e_empty.csv"

@@ -2,6 +2,7 @@
 #include "ran_edges.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -134,6 +135,43 @@ static int rows(ran_text_t *r, const ecols_t *c, double clock_hz, ran_edges_t *e
     return 0;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* A count column and --clock must agree: the median over the intervals of count advance (modulo
+ * 2^32) per second of t is the timer's clock as recorded. More than 1 % away from --clock means
+ * the option is wrong (or t is not in seconds), and every speed would be off by that factor, so
+ * the file is refused rather than analysed. The median leaves a few bad edges (duplicates,
+ * backwards or 16-bit counts) to the edge input, which counts them. */
+static int check_clock(const char *path, const ran_edges_t *e, double clock_hz, char *err,
+                       size_t errlen)
+{
+    double *rate = malloc((e->n - 1u) * sizeof(double));
+    if (rate == NULL) {
+        (void)snprintf(err, errlen, "%s: out of memory", path);
+        return -1;
+    }
+    for (size_t i = 1; i < e->n; i++) {
+        rate[i - 1u] =
+            (double)(uint32_t)(e->count[i] - e->count[i - 1u]) / (e->t[i] - e->t[i - 1u]);
+    }
+    qsort(rate, e->n - 1u, sizeof(double), cmp_double);
+    const double med = rate[(e->n - 1u) / 2u];
+    free(rate);
+    if (fabs(med / clock_hz - 1.0) > 0.01) {
+        (void)snprintf(err, errlen,
+                       "%s: the count column advances %.6g counts per second of t, but --clock is "
+                       "%.6g Hz: give the timer clock the counts were recorded at (or t is not in "
+                       "seconds)",
+                       path, med, clock_hz);
+        return -1;
+    }
+    return 0;
+}
+
 int ran_edges_load(const char *path, double clock_hz, ran_edges_t *e, char *err, size_t errlen)
 {
     memset(e, 0, sizeof(*e));
@@ -154,6 +192,10 @@ int ran_edges_load(const char *path, double clock_hz, ran_edges_t *e, char *err,
         return -1;
     }
     e->has_count = c.count >= 0;
+    if (e->has_count && check_clock(path, e, clock_hz, err, errlen) != 0) {
+        ran_edges_free(e);
+        return -1;
+    }
     e->span_s = e->t[e->n - 1u] - e->t[0];
     e->pitch_min = INFINITY;
     e->pitch_max = 0.0;

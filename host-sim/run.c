@@ -163,6 +163,14 @@ static int emit_edges(const sim_plant_t *pl, const sim_run_args_t *a,
                 "%.3g, timer %.6g Hz, jitter %.3g s -> %s\n",
                 n, w->teeth, w->gap, sc->wheel_pitch, w->worst_pitch * 360.0 / 6.283185307179586,
                 sc->wheel_runout, sc->wheel_clock, sc->wheel_jitter, path);
+        /* the matching analysis, and what it needs: the edge input's first valid output comes
+         * after about 15 revolutions (7 blocks of 2 plus finding the gap, docs/tooth-wheel.md) */
+        const double revs = sc->duration * pl->drive.omega_m / 6.283185307179586;
+        fprintf(a->msg,
+                "wheel: analyse with rattle-analyze -c %s --edges %s --teeth %u --gap %u "
+                "--clock %.0f%s\n",
+                sc->gearbox, path, w->teeth, w->gap, sc->wheel_clock,
+                revs < 15.0 ? " (this run is under 15 revolutions: no valid edge output yet)" : "");
     }
     free(w);
     return close_out(f, path) ? 0 : 1;

@@ -235,6 +235,12 @@ static int handler(void *user, const char *sec, const char *key, const char *v)
             return fail(c, sec, key, "must be 0 or 1");
         }
     } else {
+        /* a section with numeric keys only (e.g. [wheel]) is known: the key is what is wrong */
+        for (size_t i = 0; i < sizeof numkeys / sizeof numkeys[0]; ++i) {
+            if (strcmp(sec, numkeys[i].sec) == 0) {
+                return fail(c, sec, key, "unknown key");
+            }
+        }
         return fail(c, sec, key, "unknown section");
     }
     return fail(c, sec, key, "unknown key");

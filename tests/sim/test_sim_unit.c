@@ -320,6 +320,7 @@ static void test_bad_scenarios(void **state)
         {"[scenario]\ngearbox = g.ini\n[plant]\ndamping = sometimes\n", "[plant] damping"},
         {"[scenario]\ngearbox = g.ini\n[plant]\nfoo = 1\n", "[plant] foo: unknown key"},
         {"[scenario]\ngearbox = g.ini\n[weird]\nx = 1\n", "[weird] x: unknown section"},
+        {"[scenario]\ngearbox = g.ini\n[wheel]\nteeh = 60\n", "[wheel] teeh: unknown key"},
         {"[scenario]\nduration = 1\n", "[scenario] gearbox: missing"},
         {"[scenario]\ngearbox = g.ini\nduration = 1\nsettle = 2\n", "[scenario] settle"},
         {"[scenario]\ngearbox = g.ini\n[drive]\namp2 = 3\n", "[drive] order1: missing"},

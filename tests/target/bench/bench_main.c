@@ -15,16 +15,6 @@
 
 int main(void);
 
-static void phase(unsigned n, const char *name)
-{
-    rattle_mark_phase();
-    rattle_semihost_puts("phase ");
-    rattle_semihost_put_u64(n);
-    rattle_semihost_puts(" ");
-    rattle_semihost_puts(name);
-    rattle_semihost_puts("\n");
-}
-
 /* Front-door calls whose result the bench does not branch on: a failure is counted and printed
  * (the figures of a run with failed calls are not to be trusted). */
 static uint32_t bench_call_errors;
@@ -33,16 +23,6 @@ static void check(rattle_err_t e)
     if (e != RATTLE_OK) {
         bench_call_errors++;
     }
-}
-
-static void figure(const char *name, uint64_t v, const char *unit)
-{
-    rattle_semihost_puts(name);
-    rattle_semihost_puts(" = ");
-    rattle_semihost_put_u64(v);
-    rattle_semihost_puts(" ");
-    rattle_semihost_puts(unit);
-    rattle_semihost_puts("\n");
 }
 
 /* --- stack high-water mark: paint below the current SP, run, find the lowest touched word --- */
@@ -168,7 +148,8 @@ static int bench_ecu(bench_signal_t *sig)
         check(rattle_codec_encode_pinion_speed(&m, &f, NULL));
         t_us += 3000u;
         if (i == 300) {
-            phase(8, "rattle_node_run + _on_frame, 1 PinionSpeed frame (+ 10 Hz task when due)");
+            rattle_bench_phase(
+                8, "rattle_node_run + _on_frame, 1 PinionSpeed frame (+ 10 Hz task when due)");
         }
         if (i >= 300) {
             rattle_mark_start();
@@ -179,7 +160,7 @@ static int bench_ecu(bench_signal_t *sig)
             rattle_mark_stop();
         }
     }
-    figure("ECU status frames sent in the bench", ecu.c.tx_frames, "");
+    rattle_bench_figure("ECU status frames sent in the bench", ecu.c.tx_frames, "");
     return 0;
 }
 
@@ -203,14 +184,14 @@ static int bench_monitor(bench_signal_t *sig)
         const rattle_q16_t x = bench_signal_next(sig);
         check(rattle_monitor_push(&mon, &x, 1u));
     }
-    phase(5, "rattle_monitor_push, 1 sample per call");
+    rattle_bench_phase(5, "rattle_monitor_push, 1 sample per call");
     for (int i = 0; i < 1000; i++) {
         const rattle_q16_t x = bench_signal_next(sig);
         rattle_mark_start();
         check(rattle_monitor_push(&mon, &x, 1u));
         rattle_mark_stop();
     }
-    phase(6, "rattle_monitor_update, 1 pair (full update)");
+    rattle_bench_phase(6, "rattle_monitor_update, 1 pair (full update)");
     const uintptr_t sp0 = current_sp();
     const uintptr_t painted = stack_paint();
     rattle_err_t e = RATTLE_OK;
@@ -223,10 +204,11 @@ static int bench_monitor(bench_signal_t *sig)
         e = rattle_monitor_update(&mon, reports, 1u);
         rattle_mark_stop();
     }
-    figure("stack of rattle_monitor_update (measured, incl. call)", stack_used(painted, sp0), "B");
-    figure("rattle_monitor_update result (0 = RATTLE_OK)", (uint64_t)(uint32_t)-e, "");
-    figure("report valid bits of pair 0", reports[0].valid, "");
-    phase(7, "rattle_monitor_update, 8 pairs");
+    rattle_bench_figure("stack of rattle_monitor_update (measured, incl. call)",
+                        stack_used(painted, sp0), "B");
+    rattle_bench_figure("rattle_monitor_update result (0 = RATTLE_OK)", (uint64_t)(uint32_t)-e, "");
+    rattle_bench_figure("report valid bits of pair 0", reports[0].valid, "");
+    rattle_bench_phase(7, "rattle_monitor_update, 8 pairs");
     for (int i = 0; i < 10; i++) {
         rattle_mark_start();
         check(rattle_monitor_update(&mon, reports, RATTLE_CALIB_MAX_PAIRS));
@@ -239,7 +221,7 @@ static void bench_codec(void)
 {
     rattle_codec_rx_t rx;
     check(rattle_codec_rx_init(&rx));
-    phase(4, "rattle_codec_decode, 1 PinionSpeed frame (E2E check + 3 samples)");
+    rattle_bench_phase(4, "rattle_codec_decode, 1 PinionSpeed frame (E2E check + 3 samples)");
     for (unsigned i = 0; i < 50u; i++) {
         const rattle_msg_pinion_speed_t m = {.seq = (uint8_t)i,
                                              .speed = {80 << 16, 81 << 16, 82 << 16}};
@@ -256,12 +238,13 @@ int main(void)
 {
     bench_signal_t sig;
     rattle_diag_t diag;
-    figure("sizeof(rattle_est_t)", sizeof(rattle_est_t), "B");
-    figure("sizeof(rattle_pair_t)", sizeof(rattle_pair_t), "B");
-    figure("sizeof(rattle_monitor_t)", sizeof(rattle_monitor_t), "B");
-    figure("sizeof(rattle_report_t)", sizeof(rattle_report_t), "B");
-    figure("sizeof(rattle_node_t) (whole application, 8 pairs)", sizeof(rattle_node_t), "B");
-    figure("sizeof(rattle_codec_rx_t)", sizeof(rattle_codec_rx_t), "B");
+    rattle_bench_figure("sizeof(rattle_est_t)", sizeof(rattle_est_t), "B");
+    rattle_bench_figure("sizeof(rattle_pair_t)", sizeof(rattle_pair_t), "B");
+    rattle_bench_figure("sizeof(rattle_monitor_t)", sizeof(rattle_monitor_t), "B");
+    rattle_bench_figure("sizeof(rattle_report_t)", sizeof(rattle_report_t), "B");
+    rattle_bench_figure("sizeof(rattle_node_t) (whole application, 8 pairs)", sizeof(rattle_node_t),
+                        "B");
+    rattle_bench_figure("sizeof(rattle_codec_rx_t)", sizeof(rattle_codec_rx_t), "B");
 
     /* phase 0: empty windows (the fixed cost of the markers, subtracted by insn_count.py) */
     rattle_semihost_puts("phase 0 empty window\n");
@@ -280,9 +263,10 @@ int main(void)
         (void)rattle_est_push(&est, &x, 1u);
     }
     rattle_est_out_t out;
-    figure("estimator valid after warm-up", rattle_est_get(&est, &out) == RATTLE_OK, "(1 = yes)");
+    rattle_bench_figure("estimator valid after warm-up", rattle_est_get(&est, &out) == RATTLE_OK,
+                        "(1 = yes)");
 
-    phase(1, "rattle_est_push, 1 sample per call");
+    rattle_bench_phase(1, "rattle_est_push, 1 sample per call");
     const uintptr_t sp0 = current_sp();
     const uintptr_t painted = stack_paint();
     for (int i = 0; i < 1000; i++) {
@@ -291,9 +275,10 @@ int main(void)
         (void)rattle_est_push(&est, &x, 1u);
         rattle_mark_stop();
     }
-    figure("stack of rattle_est_push (measured, incl. call)", stack_used(painted, sp0), "B");
+    rattle_bench_figure("stack of rattle_est_push (measured, incl. call)", stack_used(painted, sp0),
+                        "B");
 
-    phase(2, "rattle_est_push, 3 samples per call (1 frame)");
+    rattle_bench_phase(2, "rattle_est_push, 3 samples per call (1 frame)");
     for (int i = 0; i < 300; i++) {
         rattle_q16_t x[3];
         for (int k = 0; k < 3; k++) {
@@ -304,19 +289,19 @@ int main(void)
         rattle_mark_stop();
     }
 
-    phase(3, "rattle_est_get");
+    rattle_bench_phase(3, "rattle_est_get");
     for (int i = 0; i < 10; i++) {
         rattle_mark_start();
         (void)rattle_est_get(&est, &out);
         rattle_mark_stop();
     }
-    figure("estimator omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
-    figure("estimator delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
+    rattle_bench_figure("estimator omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
+    rattle_bench_figure("estimator delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
     bench_codec();
     if (bench_monitor(&sig) != 0) {
         return 1;
     }
     rattle_mark_phase();
-    figure("failed front-door calls", bench_call_errors, "");
+    rattle_bench_figure("failed front-door calls", bench_call_errors, "");
     return (bench_call_errors == 0u) ? 0 : 1;
 }

@@ -94,19 +94,26 @@ static int sample(src_t *s, double v)
     return 0;
 }
 
+/* A source run's state: zeroed statistics, the options' oil temperature until a row gives one. */
+static void src_init(src_t *s, const ran_source_opts_t *o, rmon_feed_t *fd, ran_source_stats_t *st,
+                     char *err, size_t errlen)
+{
+    memset(s, 0, sizeof(*s));
+    memset(st, 0, sizeof(*st));
+    s->o = o;
+    s->fd = fd;
+    s->st = st;
+    s->err = err;
+    s->errlen = errlen;
+    s->oil = o->oil_c;
+}
+
 int ran_source_feed_edges(const ran_edges_t *ed, const ran_source_opts_t *o, rmon_feed_t *fd,
                           ran_tooth_fn tooth, void *tooth_ctx, ran_source_stats_t *st, char *err,
                           size_t errlen)
 {
     src_t s;
-    memset(&s, 0, sizeof(s));
-    memset(st, 0, sizeof(*st));
-    s.o = o;
-    s.fd = fd;
-    s.st = st;
-    s.err = err;
-    s.errlen = errlen;
-    s.oil = o->oil_c;
+    src_init(&s, o, fd, st, err, errlen);
     for (size_t i = 0; i < ed->n; i++) {
         const uint64_t t_ns = (uint64_t)llround((ed->t[i] - ed->t[0]) * 1e9);
         if (states_until(&s, t_ns) != 0) {
@@ -126,15 +133,8 @@ int ran_source_feed(const ran_csv_t *csv, const ran_source_opts_t *o, rmon_feed_
                     ran_source_stats_t *st, char *err, size_t errlen)
 {
     src_t s;
-    memset(&s, 0, sizeof(s));
-    memset(st, 0, sizeof(*st));
+    src_init(&s, o, fd, st, err, errlen);
     s.csv = csv;
-    s.o = o;
-    s.fd = fd;
-    s.st = st;
-    s.err = err;
-    s.errlen = errlen;
-    s.oil = o->oil_c;
     for (size_t i = 0; i < csv->n; i++) {
         for (uint32_t k = 0; k < csv->gap[i]; k++) {
             if (sample(&s, (double)NAN) != 0) {

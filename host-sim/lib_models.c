@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rattle/calib.h"
 #include "rattle/monitor.h"
 #include "rattle/advanced/report.h"
 #include "rattle_conf/gearbox.h"
@@ -107,16 +108,23 @@ bool sim_lib_monitor_run(const sim_plant_t *pl, unsigned pair, const sim_pair_cf
             return false;
         }
     }
-    rattle_monitor_config_t mc;
-    memset(&mc, 0, sizeof mc);
+    rattle_est_config_t est;
+    rattle_oil_params_t oil;
     rattle_diag_t d;
-    if (rattle_conf_to_est_config(&pl->gb, &mc.est, &d) != RATTLE_OK ||
-        rattle_conf_to_oil(&pl->gb, &mc.oil, &d) != RATTLE_OK) {
+    if (rattle_conf_to_est_config(&pl->gb, &est, &d) != RATTLE_OK ||
+        rattle_conf_to_oil(&pl->gb, &oil, &d) != RATTLE_OK) {
         char buf[256];
         snprintf(err, errlen, "%s", rattle_conf_diag_str(&pl->gb, &d, buf, sizeof buf));
         return false;
     }
-    mc.params = gp;
+    /* the one coefficient path, as rattlemon and the ECU image: the sealed calibration image */
+    rattle_calib_t calib;
+    if (rattle_calib_build(&est, &oil, gp, SIM_LIB_MODELS, &calib, &d) != RATTLE_OK) {
+        snprintf(err, errlen, "rattle_calib_build: %s %s (pair %u)", rattle_field_str(d.field),
+                 rattle_err_str(d.why), (unsigned)d.index);
+        return false;
+    }
+    const rattle_monitor_config_t mc = {.calib = &calib};
     rattle_monitor_t *mon = malloc(sizeof *mon);
     rattle_pair_t pairs[SIM_LIB_MODELS];
     if (mon == NULL) {

@@ -43,46 +43,20 @@ rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_con
     if ((n_pairs == 0u) || (n_pairs > RATTLE_CALIB_MAX_PAIRS)) {
         return mon_fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
     }
-    if ((cfg->params == NULL) == (cfg->calib == NULL)) {
-        return mon_fail(diag, RATTLE_FIELD_CALIBRATION, RATTLE_ERR_INCONSISTENT, 0u);
+    if (cfg->calib == NULL) {
+        return mon_fail(diag, RATTLE_FIELD_CALIBRATION, RATTLE_ERR_NULL, 0u);
     }
-    rattle_err_t e;
-    const rattle_est_config_t *est = &cfg->est;
-    if (cfg->calib != NULL) {
-        e = rattle_calib_verify(cfg->calib, diag);
-        if (e != RATTLE_OK) {
-            return e;
-        }
-        if (cfg->calib->n_pairs != n_pairs) {
-            return mon_fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
-        }
-        est = &cfg->calib->est;
-        mon->oil = cfg->calib->oil;
-        for (unsigned i = 0u; i < n_pairs; i++) {
-            pairs[i].coef = cfg->calib->pair[i];
-        }
-    } else {
-        bool model = false;
-        for (unsigned i = 0u; i < n_pairs; i++) {
-            e = rattle_gear_coef_init(&cfg->params[i], &pairs[i].coef, diag);
-            if (e != RATTLE_OK) {
-                if (diag != NULL) {
-                    diag->index = (uint8_t)i;
-                }
-                return e;
-            }
-            if (cfg->params[i].drag.mode == (uint8_t)RATTLE_DRAG_MODEL) {
-                model = true;
-            }
-        }
-        if (model) {
-            rattle_diag_t dd;
-            e = rattle_oil_check(&cfg->oil, &dd);
-            if (e != RATTLE_OK) {
-                return mon_fail(diag, dd.field, dd.why, 0u);
-            }
-        }
-        mon->oil = cfg->oil;
+    rattle_err_t e = rattle_calib_verify(cfg->calib, diag);
+    if (e != RATTLE_OK) {
+        return e;
+    }
+    if (cfg->calib->n_pairs != n_pairs) {
+        return mon_fail(diag, RATTLE_FIELD_PAIR_COUNT, RATTLE_ERR_CAPACITY, 0u);
+    }
+    const rattle_est_config_t *est = &cfg->calib->est;
+    mon->oil = cfg->calib->oil;
+    for (unsigned i = 0u; i < n_pairs; i++) {
+        pairs[i].coef = cfg->calib->pair[i];
     }
     rattle_diag_t de = {RATTLE_FIELD_NONE, RATTLE_OK, 0u};
     e = rattle_est_init(&mon->est, est, &de);

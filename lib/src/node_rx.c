@@ -65,9 +65,8 @@ rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *c
         return e;
     }
     /* frame cycle: RATTLE_CODEC_SPEED_SAMPLES samples at the sensor rate (3 ms at 1 kHz); the
-     * monitor checked the rate (500 .. 5000 Hz) */
-    const uint32_t rate = (mc->calib != NULL) ? (uint32_t)mc->calib->est.sample_rate_hz
-                                              : (uint32_t)mc->est.sample_rate_hz;
+     * monitor verified the calibration and its rate (500 .. 5000 Hz) */
+    const uint32_t rate = (uint32_t)mc->calib->est.sample_rate_hz;
     e = rattle_speed_seq_init(&node->seq, (RATTLE_CODEC_SPEED_SAMPLES * 1000000u) / rate);
     if (e != RATTLE_OK) {
         return e;

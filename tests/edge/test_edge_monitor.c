@@ -22,21 +22,27 @@
 
 static rattle_gear_params_t g_params;
 
+static rattle_calib_t g_calib;
+
+/* The monitor's configuration: Table 1's pair in a sealed calibration image. */
 static void mon_cfg(rattle_monitor_config_t *cfg)
 {
-    memset(cfg, 0, sizeof(*cfg));
-    cfg->est.sample_rate_hz = 1000u;
-    cfg->est.cylinders = 6u;
-    cfg->est.strokes = 4u;
-    cfg->est.speed_min = 20 << 16;
-    cfg->est.speed_max = 400 << 16;
-    cfg->est.step_max = 20 << 16;
-    cfg->est.avg_periods = 8u;
-    cfg->est.settle_periods = 4u;
-    cfg->oil.nu40 = 100000u;
-    cfg->oil.nu100 = 14000u;
+    rattle_est_config_t est;
+    memset(&est, 0, sizeof(est));
+    est.sample_rate_hz = 1000u;
+    est.cylinders = 6u;
+    est.strokes = 4u;
+    est.speed_min = 20 << 16;
+    est.speed_max = 400 << 16;
+    est.step_max = 20 << 16;
+    est.avg_periods = 8u;
+    est.settle_periods = 4u;
+    const rattle_oil_params_t oil = {.nu40 = 100000u, .nu100 = 14000u};
     table1_params(&g_params);
-    cfg->params = &g_params;
+    rattle_diag_t d;
+    assert_int_equal(rattle_calib_build(&est, &oil, &g_params, 1u, &g_calib, &d), RATTLE_OK);
+    memset(cfg, 0, sizeof(*cfg));
+    cfg->calib = &g_calib;
 }
 
 static rattle_edge_config_t edge_cfg(void)

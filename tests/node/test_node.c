@@ -44,7 +44,7 @@ static rattle_err_t capture(void *ctx, const rattle_can_frame_t *frame, uint32_t
 }
 
 static rattle_conf_gearbox_t g_conf;
-static rattle_gear_params_t g_params[RATTLE_NODE_MAX_PAIRS];
+static rattle_calib_t g_calib;
 static rattle_monitor_config_t g_mc;
 
 static int load(const char *path)
@@ -52,18 +52,16 @@ static int load(const char *path)
     char err[512];
     rattle_diag_t d;
     memset(&g_mc, 0, sizeof(g_mc));
-    if (rattle_conf_load(path, &g_conf, err, sizeof(err)) != RATTLE_OK ||
-        rattle_conf_to_est_config(&g_conf, &g_mc.est, &d) != RATTLE_OK ||
-        rattle_conf_to_oil(&g_conf, &g_mc.oil, &d) != RATTLE_OK) {
+    if (rattle_conf_load(path, &g_conf, err, sizeof(err)) != RATTLE_OK) {
         printf("cannot load %s: %s\n", path, err);
         return -1;
     }
-    for (uint8_t i = 0; i < g_conf.n_pairs; i++) {
-        if (rattle_conf_to_params(&g_conf, i, &g_params[i], &d) != RATTLE_OK) {
-            return -1;
-        }
+    if (rattle_conf_to_calib(&g_conf, &g_calib, &d) != RATTLE_OK) {
+        printf("%s: no calibration image (%s %s)\n", path, rattle_field_str(d.field),
+               rattle_err_str(d.why));
+        return -1;
     }
-    g_mc.params = g_params;
+    g_mc.calib = &g_calib;
     return 0;
 }
 

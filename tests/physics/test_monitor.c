@@ -28,21 +28,33 @@ static void est_cfg(rattle_est_config_t *e)
 }
 
 static rattle_gear_params_t g_params[2];
+static rattle_est_config_t g_est;
+static rattle_oil_params_t g_oil;
+static rattle_calib_t g_calib;
 
+/* Two pairs (Table 1, and a second with more backlash, the kinematic model, rms model 1 and a
+ * 1.5 ratio) in g_params, their estimator and oil in g_est / g_oil; cfg->calib still NULL. */
 static void cfg_two(rattle_monitor_config_t *cfg)
 {
     memset(cfg, 0, sizeof(*cfg));
-    est_cfg(&cfg->est);
-    cfg->oil.nu40 = 100000u;
-    cfg->oil.nu100 = 14000u;
+    est_cfg(&g_est);
+    memset(&g_oil, 0, sizeof(g_oil));
+    g_oil.nu40 = 100000u;
+    g_oil.nu100 = 14000u;
     table1_params(&g_params[0]);
     table1_params(&g_params[1]);
     g_params[1].half_backlash = 120000u;
     g_params[1].impact_model = 0u;
     g_params[1].rms_model = 1u;
     g_params[1].pinion_ratio = 98304u; /* 1.5 */
-    cfg->params = g_params;
-    cfg->calib = NULL;
+}
+
+/* The calibration image of g_params / g_est / g_oil (rattle_calib_build), into cfg. */
+static void build_two(rattle_monitor_config_t *cfg)
+{
+    rattle_diag_t d;
+    assert_int_equal(rattle_calib_build(&g_est, &g_oil, g_params, 2u, &g_calib, &d), RATTLE_OK);
+    cfg->calib = &g_calib;
 }
 
 /* omega = wm + dw cos(3 theta), theta the integrated mean speed; n samples from sample k0 */
@@ -73,21 +85,28 @@ static void test_init_errors(void **state)
     rattle_monitor_config_t cfg;
     rattle_diag_t d;
     cfg_two(&cfg);
+    build_two(&cfg);
     assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 0u, &d), RATTLE_ERR_CAPACITY);
     assert_int_equal(d.field, RATTLE_FIELD_PAIR_COUNT);
     assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 9u, &d), RATTLE_ERR_CAPACITY);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 1u, &d), RATTLE_ERR_CAPACITY);
     assert_int_equal(rattle_monitor_init(&mon, NULL, pairs, 2u, &d), RATTLE_ERR_NULL);
-    cfg.params = NULL;
-    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_INCONSISTENT);
+    cfg.calib = NULL;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_NULL);
     assert_int_equal(d.field, RATTLE_FIELD_CALIBRATION);
+    /* the parameter checks are the calibration build's, with the failing pair in diag */
     cfg_two(&cfg);
     g_params[1].zeta = 5u;
-    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(rattle_calib_build(&g_est, &g_oil, g_params, 2u, &g_calib, &d),
+                     RATTLE_ERR_BELOW_MIN);
     assert_int_equal(d.field, RATTLE_FIELD_ZETA);
     assert_int_equal(d.index, 1);
+    cfg.calib = &g_calib; /* the zeroed image of the failed build never verifies */
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_VERSION);
     cfg_two(&cfg);
-    cfg.est.sample_rate_hz = 6000u;
-    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_ABOVE_MAX);
+    g_est.sample_rate_hz = 6000u;
+    assert_int_equal(rattle_calib_build(&g_est, &g_oil, g_params, 2u, &g_calib, &d),
+                     RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(d.field, RATTLE_FIELD_SAMPLE_RATE);
     /* a model-drag pair makes the oil mandatory */
     cfg_two(&cfg);
@@ -100,9 +119,12 @@ static void test_init_errors(void **state)
     g_params[0].drag.diameter = 100000u;
     g_params[0].drag.volume = 1000000000u;
     g_params[0].drag.radius = 50000u;
-    cfg.oil.nu40 = 1u;
-    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_BELOW_MIN);
+    g_oil.nu40 = 1u;
+    assert_int_equal(rattle_calib_build(&g_est, &g_oil, g_params, 2u, &g_calib, &d),
+                     RATTLE_ERR_BELOW_MIN);
     assert_int_equal(d.field, RATTLE_FIELD_OIL_NU40);
+    cfg.calib = &g_calib;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_ERR_VERSION);
     /* the failed monitor refuses every call */
     rattle_report_t rep[2];
     rattle_q16_t s = 80 << 16;
@@ -142,6 +164,7 @@ static void test_end_to_end(void **state)
     rattle_diag_t d;
     rattle_report_t rep[2];
     cfg_two(&cfg);
+    build_two(&cfg);
     assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_OK);
     /* transmission state unset: nothing valid */
     assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
@@ -194,8 +217,8 @@ static void test_calib_path_same_reports(void **state)
     cfg_two(&cfg);
     memset(&k, 0, sizeof(k));
     k.n_pairs = 2u;
-    k.est = cfg.est;
-    k.oil = cfg.oil;
+    k.est = g_est;
+    k.oil = g_oil;
     rattle_diag_t d;
     for (unsigned i = 0; i < 2; i++) {
         assert_int_equal(rattle_gear_coef_init(&g_params[i], &k.pair[i], &d), RATTLE_OK);
@@ -205,6 +228,8 @@ static void test_calib_path_same_reports(void **state)
     rattle_monitor_t mb;
     rattle_pair_t pa[2];
     rattle_pair_t pb[2];
+    build_two(&cfg); /* rattle_calib_build: the same image as the coefficients sealed by hand */
+    assert_int_equal(g_calib.crc, k.crc); /* the CRC covers every serialized field */
     assert_int_equal(rattle_monitor_init(&ma, &cfg, pa, 2u, &d), RATTLE_OK);
     rattle_monitor_config_t cc;
     memset(&cc, 0, sizeof(cc));
@@ -242,11 +267,18 @@ static void test_errors_without_diag(void **state)
     rattle_pair_t pairs[2];
     rattle_monitor_config_t cfg;
     cfg_two(&cfg);
+    build_two(&cfg);
     assert_int_equal(rattle_monitor_init(NULL, &cfg, pairs, 2u, NULL), RATTLE_ERR_NULL);
     assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 0u, NULL), RATTLE_ERR_CAPACITY);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 1u, NULL), RATTLE_ERR_CAPACITY);
     g_params[0].stiffness = 1u;
-    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, NULL), RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(rattle_calib_build(&g_est, &g_oil, g_params, 2u, &g_calib, NULL),
+                     RATTLE_ERR_BELOW_MIN);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, NULL), RATTLE_ERR_VERSION);
+    cfg.calib = NULL;
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, NULL), RATTLE_ERR_NULL);
     cfg_two(&cfg);
+    build_two(&cfg);
     assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, NULL), RATTLE_OK);
     /* oil: invalid, then valid; state: same state twice, then ok -> ok (no reset) */
     assert_int_equal(rattle_monitor_set_oil(&mon, 80 << 16, 0u), RATTLE_OK);
@@ -269,7 +301,7 @@ static void test_errors_without_diag(void **state)
     static rattle_calib_t k;
     memset(&k, 0, sizeof(k));
     k.n_pairs = 1u;
-    k.est = cfg.est;
+    k.est = g_est;
     assert_int_equal(rattle_gear_coef_init(&g_params[0], &k.pair[0], NULL), RATTLE_OK);
     assert_int_equal(rattle_calib_seal(&k), RATTLE_OK);
     rattle_monitor_config_t cc;

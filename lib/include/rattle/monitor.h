@@ -6,8 +6,7 @@
  * (typically every 100 ms). No heap, no static state; one writer per monitor.
  *
  *   rattle_monitor_t mon; rattle_pair_t pairs[5]; rattle_report_t rep[5]; rattle_diag_t d;
- *   rattle_monitor_config_t cfg = { .est = est_cfg, .oil = oil, .params = gear_params,
- *                                   .calib = NULL };
+ *   rattle_monitor_config_t cfg = { .calib = &calib };  // sealed image: rattle/calib.h
  *   if (rattle_monitor_init(&mon, &cfg, pairs, 5, &d) != RATTLE_OK) { report d.field, d.why }
  *   rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL);
  *   rattle_monitor_set_oil(&mon, 70 << 16, 1);
@@ -46,12 +45,11 @@ typedef enum rattle_trans_state {
     RATTLE_TRANS_INVALID = 3   /* signal invalid: no estimate */
 } rattle_trans_state_t;
 
-/* Monitor configuration: exactly one of params / calib is non-NULL. */
+/* Monitor configuration. The coefficients come only from a sealed calibration image (built on
+ * the host or at boot by rattle_calib_build, the one coefficient path), so that the
+ * design-time computation stays out of an ECU image that flashes its calibration. */
 typedef struct rattle_monitor_config {
-    rattle_est_config_t est;            /* estimator (ignored when calib is given) */
-    rattle_oil_params_t oil;            /* oil (ignored when calib is given) */
-    const rattle_gear_params_t *params; /* n_pairs parameter sets (fixed-point init), or NULL */
-    const rattle_calib_t *calib;        /* verified calibration image, or NULL */
+    const rattle_calib_t *calib; /* calibration image, verified at init; must not be NULL */
 } rattle_monitor_config_t;
 
 /* Per-pair state, caller-allocated (one per gear pair). */
@@ -79,11 +77,11 @@ typedef struct rattle_monitor {
                                 replaces est (rattle_monitor_use_edges) */
 } rattle_monitor_t;
 
-/* Initialize from cfg: checks the estimator config, the oil (model-mode pairs only need it, but
- * it is always checked when params are given) and each pair (rattle_gear_check, diag->index =
- * pair), or verifies the calibration. n_pairs 1 .. 8 (RATTLE_FIELD_PAIR_COUNT, ERR_CAPACITY;
- * also if it differs from calib->n_pairs). On error the monitor is unusable (later calls
- * return RATTLE_ERR_STATE). */
+/* Initialize from cfg->calib: verifies the image (rattle_calib_verify: CRC, estimator, oil,
+ * every pair; diag->index = pair) and copies each pair's coefficients into pairs[]. n_pairs
+ * 1 .. 8 and equal to calib->n_pairs (RATTLE_FIELD_PAIR_COUNT, ERR_CAPACITY); cfg->calib NULL:
+ * RATTLE_ERR_NULL (RATTLE_FIELD_CALIBRATION). The image need not outlive the call. On error the
+ * monitor is unusable (later calls return RATTLE_ERR_STATE). */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_init(rattle_monitor_t *mon,
                                                     const rattle_monitor_config_t *cfg,
                                                     rattle_pair_t *pairs, uint8_t n_pairs,

@@ -17,8 +17,7 @@ rattle_err_t rattle_ecu_init(rattle_node_t *node, const rattle_calib_t *calib,
     rattle_node_default_config(&cfg); /* the contract's periods and timeouts */
     cfg.send = send;
     cfg.send_ctx = send_ctx;
-    cfg.publish = false; /* the ECU only sends its messages */
-    /* est and oil come from the calibration (ignored in mc when calib is given) */
-    const rattle_monitor_config_t mc = {.params = NULL, .calib = calib};
+    cfg.publish = false;                                 /* the ECU only sends its messages */
+    const rattle_monitor_config_t mc = {.calib = calib}; /* est, oil and pairs from the image */
     return rattle_node_init(node, &cfg, &mc, calib->n_pairs, diag);
 }

@@ -95,6 +95,7 @@ static const rattle_gear_params_t table1 = {
              .radius = 50000u},
 };
 static rattle_gear_params_t params8[RATTLE_CALIB_MAX_PAIRS];
+static rattle_calib_t bench_calib; /* built on the target: rattle_calib_build */
 static rattle_monitor_t mon;
 static rattle_pair_t pairs[RATTLE_CALIB_MAX_PAIRS];
 static rattle_report_t reports[RATTLE_CALIB_MAX_PAIRS];
@@ -170,10 +171,13 @@ static int bench_monitor(bench_signal_t *sig)
     for (unsigned p = 0; p < RATTLE_CALIB_MAX_PAIRS; p++) {
         params8[p] = table1;
     }
-    const rattle_monitor_config_t cfg = {.est = est_cfg,
-                                         .oil = {.nu40 = 100000u, .nu100 = 15000u},
-                                         .params = params8,
-                                         .calib = NULL};
+    const rattle_oil_params_t oil = {.nu40 = 100000u, .nu100 = 15000u};
+    if (rattle_calib_build(&est_cfg, &oil, params8, RATTLE_CALIB_MAX_PAIRS, &bench_calib, &diag) !=
+        RATTLE_OK) {
+        rattle_semihost_puts("calibration rejected\n");
+        return 1;
+    }
+    const rattle_monitor_config_t cfg = {.calib = &bench_calib};
     if (rattle_monitor_init(&mon, &cfg, pairs, RATTLE_CALIB_MAX_PAIRS, &diag) != RATTLE_OK) {
         rattle_semihost_puts("monitor config rejected\n");
         return 1;

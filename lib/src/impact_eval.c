@@ -5,6 +5,8 @@
 #include "rattle/advanced/params.h"
 #include "wide.h"
 
+#define ONE24 INT64_C(16777216) /* 1 in Q7.24 (log2 values) */
+
 static void impact_zero(rattle_impact_t *out)
 {
     out->rattle = 0u;
@@ -18,6 +20,72 @@ static void impact_zero(rattle_impact_t *out)
     out->log2_ratio = 0;
     out->press = 0;
     out->side = 0;
+}
+
+/* eps = 1 - rho (UQ2.62) and beta = 2 b Omega / V (UQ24.40) exactly, then the kinematic solver. */
+static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
+                                 rattle_impact_nd_t *nd)
+{
+    rattle_u128_t n;
+    n.hi = 0u;
+    n.lo = diff;
+    uint64_t eps = rattle_u128_div_round(rattle_u128_shl(n, 62u), a);
+    /* beta in UQ24.40: (b_q64 Omega_q32) 2^-23 / V_q32 */
+    rattle_u128_t bo = rattle_u128_mul(in->backlash_q64, in->omega);
+    rattle_u128_t bn;
+    bn.hi = bo.hi >> 23;
+    bn.lo = (bo.lo >> 23) | (bo.hi << 41);
+    uint64_t beta = rattle_u128_div_round(bn, in->v_amp); /* saturates for beta >= 2^24 */
+    if (eps == 0u) {
+        eps = 1u; /* A - a_w below 2^-62 A: the smallest representable excess */
+    }
+    return rattle_impact_solve_nd(eps, beta, nd);
+}
+
+/* The paper's and the rebound model's v_d (log2 in *lv) and the class, all in the log domain:
+ * log2 beta = log2(4 b) - 1 + log2 Omega - log2 V, sqrt(rho) = exp2((log2 a_w - log2 A) / 2). */
+static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
+                                  uint8_t model, rattle_impact_t *out, rattle_log2_t *lv)
+{
+    rattle_log2_t law = (rattle_log2_t)INT32_MIN;
+    (void)rattle_log2_uq(in->a_w, 32u, &law);
+    rattle_log2_t la = 0;
+    (void)rattle_log2_uq(a, 32u, &la);
+    const int64_t l_rho = (int64_t)law - la;
+    if (l_rho < (-26 * ONE24)) {
+        return RATTLE_ERR_DOMAIN; /* rho below 2^-26 (also a_w = 0): the models' common domain */
+    }
+    uint64_t t31 = 0u;
+    (void)rattle_exp2_uq((rattle_log2_t)(l_rho / 2), 31u, &t31); /* rho < 1: no overflow */
+    /* the paper's v_d = sqrt(4 b (A - a_w)), also the rebound model's continuous scale */
+    rattle_log2_t ld = 0;
+    (void)rattle_log2_uq(diff, 32u, &ld);
+    rattle_log2_t l4b = (rattle_log2_t)INT32_MIN;
+    (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
+    *lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
+    rattle_log2_t lV = 0;
+    rattle_log2_t lom = 0;
+    (void)rattle_log2_uq(in->v_amp, 32u, &lV);
+    (void)rattle_log2_uq(in->omega, 32u, &lom);
+    const rattle_log2_t lb = (rattle_log2_t)(((int64_t)l4b - ONE24) + ((int64_t)lom - lV));
+    /* log2 kappa = log2(omega_n / Omega) (the paper model reads only the class) */
+    rattle_log2_t lk = 0;
+    if (in->omega_n != 0u) {
+        rattle_log2_t lwn = 0;
+        (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
+        lk = (rattle_log2_t)((int64_t)lwn - lom);
+    }
+    rattle_impact_rebound_t rb;
+    /* cannot fail: t31 < 2^31 (rho < 1) and lb is finite (b, Omega and V > 0 here) */
+    (void)rattle_impact_rebound_lookup_log((uint32_t)t31, lb, in->zeta_q30, lk, &rb);
+    out->klass = rb.klass;
+    if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
+        *lv += rb.log2_ratio;
+        out->log2_ratio = rb.log2_ratio;
+        out->press = rb.press;
+        out->side = rb.side;
+    }
+    return RATTLE_OK;
 }
 
 rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out)
@@ -42,56 +110,27 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
     }
     out->rattle = 1u;
     uint64_t diff = a - in->a_w;
-    rattle_u128_t n;
-    n.hi = 0u;
-    n.lo = diff;
-    uint64_t eps = rattle_u128_div_round(rattle_u128_shl(n, 62u), a);
-    /* beta = 2 b Omega / V in UQ24.40: (b_q64 Omega_q32) 2^-23 / V_q32 */
-    rattle_u128_t bo = rattle_u128_mul(in->backlash_q64, in->omega);
-    rattle_u128_t bn;
-    bn.hi = bo.hi >> 23;
-    bn.lo = (bo.lo >> 23) | (bo.hi << 41);
-    uint64_t beta = rattle_u128_div_round(bn, in->v_amp); /* saturates for beta >= 2^24 */
-    if (eps == 0u) {
-        eps = 1u; /* A - a_w below 2^-62 A: the smallest representable excess */
-    }
     if ((model == (uint8_t)RATTLE_IMPACT_REBOUND) && (in->omega_n == 0u)) {
         return RATTLE_ERR_DOMAIN; /* the contact duration needs the mesh frequency */
     }
-    rattle_impact_nd_t nd;
-    rattle_err_t err = rattle_impact_solve_nd(eps, beta, &nd);
-    if (err != RATTLE_OK) {
-        return err;
-    }
-    out->klass = nd.klass;
-    out->regime = nd.regime;
-    out->cycle = nd.cycle;
-    rattle_log2_t lv;
+    rattle_err_t err = RATTLE_OK;
+    rattle_log2_t lv = 0;
     if (model == (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+        rattle_impact_nd_t nd;
+        err = kinematic_nd(in, a, diff, &nd);
+        if (err != RATTLE_OK) {
+            return err;
+        }
+        out->klass = nd.klass;
+        out->regime = nd.regime;
+        out->cycle = nd.cycle;
         rattle_log2_t lV;
         (void)rattle_log2_uq(in->v_amp, 32u, &lV);
         lv = lV + nd.log2_u;
     } else {
-        /* the paper's v_d = sqrt(4 b (A - a_w)), also the rebound model's continuous scale */
-        rattle_log2_t ld;
-        (void)rattle_log2_uq(diff, 32u, &ld);
-        rattle_log2_t l4b = (rattle_log2_t)INT32_MIN;
-        (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
-        lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
-        if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
-            rattle_impact_rebound_t rb;
-            /* log2 kappa = log2(omega_n / Omega) */
-            rattle_log2_t lwn = 0;
-            rattle_log2_t lom = 0;
-            (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
-            (void)rattle_log2_uq(in->omega, 32u, &lom);
-            /* eps and beta passed the solver's domain checks: the lookup cannot fail */
-            (void)rattle_impact_rebound_lookup(eps, beta, in->zeta_q30,
-                                               (rattle_log2_t)((int64_t)lwn - lom), &rb);
-            lv += rb.log2_ratio;
-            out->log2_ratio = rb.log2_ratio;
-            out->press = rb.press;
-            out->side = rb.side;
+        err = paper_rebound(in, a, diff, model, out, &lv);
+        if (err != RATTLE_OK) {
+            return err;
         }
     }
     out->log2_v_d = lv;

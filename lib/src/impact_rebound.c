@@ -3,6 +3,7 @@
  * docs/physics.md). */
 #include <stddef.h>
 
+#include "impact_class_table.h"
 #include "impact_rebound_table.h"
 #include "rattle/advanced/impact.h"
 #include "wide.h"
@@ -53,63 +54,59 @@ typedef struct rb_pos {
     int64_t f[4];  /* Q14 fraction inside the cell, same order */
 } rb_pos_t;
 
-/* Node value of table t (0 ratio in UQ4.12, 1 press in Q14, 2 side in Q14). */
-static int64_t node_val(unsigned t, const unsigned n[4])
+/* a + (b - a) f / 2^14 rounded (ties away from zero) in 32 bits: |b - a| < 2^17 and f <= 2^14,
+ * so the product stays below 2^31 (the table values are 16-bit). */
+static int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 {
-    if (t == 0u) {
-        return (int64_t)rattle_rebound_ratio[n[0]][n[1]][n[2]][n[3]];
-    }
-    if (t == 1u) {
-        return (int64_t)rattle_rebound_press[n[0]][n[1]][n[2]][n[3]];
-    }
-    return (int64_t)rattle_rebound_side[n[0]][n[1]][n[2]][n[3]] * (INT64_C(1) << SIDE_SHIFT);
+    const int32_t d = (b - a) * f;
+    const uint32_t m = (d < 0) ? (uint32_t)(-d) : (uint32_t)d;
+    const int32_t r = (int32_t)((m + ((uint32_t)1 << (Q14 - 1u))) >> Q14);
+    return a + ((d < 0) ? -r : r);
 }
 
-/* Quadrilinear interpolation of table t: the 16 corners of the cell, folded one dimension at a
- * time (rho first, kappa last). */
-static int64_t quad16(unsigned t, const rb_pos_t *p)
+/* Quadrilinear interpolation of the three tables at once (0 ratio in UQ4.12, 1 press in Q14,
+ * 2 side in Q14): the 16 corners of the cell, folded one dimension at a time (rho first, kappa
+ * last). */
+static void quad16(const rb_pos_t *p, int32_t out[3])
 {
-    int64_t v[16];
+    int32_t v[3][16];
     for (unsigned c = 0u; c < 16u; c++) {
-        unsigned n[4];
-        for (unsigned d = 0u; d < 4u; d++) {
-            n[d] = p->i[d] + ((c >> (3u - d)) & 1u);
-        }
-        v[c] = node_val(t, n);
+        const unsigned k = p->i[0] + ((c >> 3u) & 1u);
+        const unsigned z = p->i[1] + ((c >> 2u) & 1u);
+        const unsigned b = p->i[2] + ((c >> 1u) & 1u);
+        const unsigned r = p->i[3] + (c & 1u);
+        v[0][c] = (int32_t)rattle_rebound_ratio[k][z][b][r];
+        v[1][c] = (int32_t)rattle_rebound_press[k][z][b][r];
+        v[2][c] = (int32_t)rattle_rebound_side[k][z][b][r] * (INT32_C(1) << SIDE_SHIFT);
     }
-    unsigned len = 16u;
-    for (unsigned d = 4u; d > 0u; d--) {
-        len /= 2u;
-        for (unsigned c = 0u; c < len; c++) {
-            unsigned lo = 2u * c;
-            v[c] = lerp14(v[lo], v[lo + 1u], p->f[d - 1u]);
-        }
+    int32_t f[4];
+    for (unsigned d = 0u; d < 4u; d++) {
+        f[d] = (int32_t)p->f[d];
     }
-    return v[0];
+    for (unsigned t = 0u; t < 3u; t++) {
+        unsigned len = 16u;
+        for (unsigned d = 4u; d > 0u; d--) {
+            len /= 2u;
+            for (unsigned c = 0u; c < len; c++) {
+                const unsigned lo = 2u * c;
+                v[t][c] = lerp14_32(v[t][lo], v[t][lo + 1u], f[d - 1u]);
+            }
+        }
+        out[t] = v[t][0];
+    }
 }
 
-rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, uint32_t zeta_q30,
-                                          rattle_log2_t log2_kappa, rattle_impact_rebound_t *out)
+/* The lookup at sqrt(rho) t31 (Q31, 0 .. 1) and log2 beta lb (Q7.24). */
+static void lookup_at(int64_t t31, rattle_log2_t lb, uint32_t zeta_q30, rattle_log2_t log2_kappa,
+                      rattle_impact_rebound_t *out)
 {
-    if (out == NULL) {
-        return RATTLE_ERR_NULL;
-    }
-    out->log2_ratio = 0;
-    out->press = 0;
-    out->side = 0;
-    if ((eps_q62 == 0u) || (eps_q62 > ((uint64_t)1 << 62)) || (beta_q40 == 0u)) {
-        return RATTLE_ERR_DOMAIN;
-    }
     rb_pos_t p;
     /* node k at log2 kappa = 2 + k */
     node_pos((int64_t)log2_kappa - (2 * ONE24), ONE24, RATTLE_REBOUND_NK, &p.i[0], &p.f[0]);
     node_pos((int64_t)zeta_q30 - ZETA_LO30, ZETA_DZ30, RATTLE_REBOUND_NZ, &p.i[1], &p.f[1]);
-    rattle_log2_t lb = 0;
-    (void)rattle_log2_uq(beta_q40, 40u, &lb);
     /* node b at log2 beta = -9 + b / 2: position 2 (log2 beta + 9) in Q24 */
     node_pos(2 * ((int64_t)lb + (9 * ONE24)), ONE24, RATTLE_REBOUND_NB, &p.i[2], &p.f[2]);
-    /* node r at sqrt(rho) = r / 10 (r <= 9), then sqrt(0.99): sqrt of UQ2.62 is Q31 */
-    int64_t t31 = (int64_t)rattle_isqrt64(((uint64_t)1 << 62) - eps_q62);
+    /* node r at sqrt(rho) = r / 10 (r <= 9), then sqrt(0.99) */
     if (t31 < T9_31) {
         node_pos(10 * t31, ONE31, NR_UNIFORM, &p.i[3], &p.f[3]);
     } else {
@@ -126,11 +123,61 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
         int64_t span = t_high31[j + 1u] - t_high31[j];
         p.f[3] = (d >= span) ? ONE14 : ((d * ONE14) / span);
     }
+    /* the kinematic class: double-sided below the boundary sqrt(rho*)(beta), node j at log2 beta
+     * = -9 + j / 4 (impact_class_table.h), UQ0.16 -> Q31 */
+    unsigned jb = 0u;
+    int64_t fb = 0;
+    node_pos(4 * ((int64_t)lb + (9 * ONE24)), ONE24, RATTLE_CLASS_NB, &jb, &fb);
+    int64_t s16 = (int64_t)lerp14_32((int32_t)rattle_class_boundary[jb],
+                                     (int32_t)rattle_class_boundary[jb + 1u], (int32_t)fb);
+    out->klass = (t31 < (s16 * (INT64_C(1) << 15))) ? (uint8_t)RATTLE_IMPACT_DOUBLE
+                                                    : (uint8_t)RATTLE_IMPACT_SINGLE;
+    int32_t v[3];
+    quad16(&p, v);
     /* every ratio node is >= 1 (2^-12, the generator's floor), so the interpolation is > 0 */
-    int64_t ratio = quad16(0u, &p);
-    (void)rattle_log2_uq((uint64_t)ratio, RATIO_Q, &out->log2_ratio);
-    out->press = (int16_t)quad16(1u, &p);
-    out->side = (int16_t)quad16(2u, &p);
+    (void)rattle_log2_uq((uint64_t)v[0], RATIO_Q, &out->log2_ratio);
+    out->press = (int16_t)v[1];
+    out->side = (int16_t)v[2];
+}
+
+static void rebound_zero(rattle_impact_rebound_t *out)
+{
+    out->log2_ratio = 0;
+    out->press = 0;
+    out->side = 0;
+    out->klass = (uint8_t)RATTLE_IMPACT_NONE;
+}
+
+rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, uint32_t zeta_q30,
+                                          rattle_log2_t log2_kappa, rattle_impact_rebound_t *out)
+{
+    if (out == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    rebound_zero(out);
+    if ((eps_q62 == 0u) || (eps_q62 > ((uint64_t)1 << 62)) || (beta_q40 == 0u)) {
+        return RATTLE_ERR_DOMAIN;
+    }
+    rattle_log2_t lb = 0;
+    (void)rattle_log2_uq(beta_q40, 40u, &lb);
+    /* sqrt of UQ2.62 is Q31 */
+    lookup_at((int64_t)rattle_isqrt64(((uint64_t)1 << 62) - eps_q62), lb, zeta_q30, log2_kappa,
+              out);
+    return RATTLE_OK;
+}
+
+rattle_err_t rattle_impact_rebound_lookup_log(uint32_t sqrt_rho_q31, rattle_log2_t log2_beta,
+                                              uint32_t zeta_q30, rattle_log2_t log2_kappa,
+                                              rattle_impact_rebound_t *out)
+{
+    if (out == NULL) {
+        return RATTLE_ERR_NULL;
+    }
+    rebound_zero(out);
+    if ((sqrt_rho_q31 > ((uint32_t)1 << 31)) || (log2_beta == INT32_MIN)) {
+        return RATTLE_ERR_DOMAIN;
+    }
+    lookup_at((int64_t)sqrt_rho_q31, log2_beta, zeta_q30, log2_kappa, out);
     return RATTLE_OK;
 }
 

@@ -1,6 +1,7 @@
 /* Impact model: classes and v_d against analytic limits of the free flight (computed here, not
  * from the library), the paper model's closed form, domain errors. */
 #include <math.h>
+#include <stdlib.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -300,6 +301,43 @@ static void test_rebound_lookup_edges(void **state)
     }
 }
 
+/* The log-domain entry of the lookup: argument and domain errors, and the same corrections and
+ * class as the eps / beta entry at points across the grid (the inputs differ only by the
+ * rounding of sqrt(rho) and log2 beta: the ratio within 2^-20 in log2, press and side within 1
+ * LSB of Q14, the class equal away from its boundary). */
+static void test_rebound_lookup_log(void **state)
+{
+    (void)state;
+    rattle_impact_rebound_t r;
+    const uint32_t z = (uint32_t)llround(0.05 * 1073741824.0);
+    const rattle_log2_t k = 6 * 16777216;
+    assert_int_equal(rattle_impact_rebound_lookup_log(1u << 30, 0, z, k, NULL), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_impact_rebound_lookup_log((1u << 31) + 1u, 0, z, k, &r),
+                     RATTLE_ERR_DOMAIN);
+    assert_int_equal(r.klass, RATTLE_IMPACT_NONE);
+    assert_int_equal(rattle_impact_rebound_lookup_log(1u << 30, INT32_MIN, z, k, &r),
+                     RATTLE_ERR_DOMAIN);
+    unsigned n = 0u;
+    for (int i = 1; i < 20; i++) {
+        for (int j = 0; j < 24; j++) {
+            const double s = 0.05 * i - 0.013;
+            const double beta = ldexp(1.0, -9) * pow(2.0, 0.5 * j + 0.11);
+            rattle_impact_rebound_t a;
+            rattle_impact_rebound_t b;
+            assert_int_equal(rattle_impact_rebound_lookup(q62(1.0 - s * s), q40(beta), z, k, &a),
+                             RATTLE_OK);
+            const uint32_t t31 = (uint32_t)llround(s * 2147483648.0);
+            const rattle_log2_t lb = (rattle_log2_t)llround(log2(beta) * 16777216.0);
+            assert_int_equal(rattle_impact_rebound_lookup_log(t31, lb, z, k, &b), RATTLE_OK);
+            assert_true(abs(a.log2_ratio - b.log2_ratio) <= 16);
+            assert_true(abs(a.press - b.press) <= 1 && abs(a.side - b.side) <= 1);
+            assert_int_equal(a.klass, b.klass);
+            n += (b.klass == RATTLE_IMPACT_SINGLE);
+        }
+    }
+    assert_true(n > 0u && n < 19u * 24u); /* both classes met */
+}
+
 static void test_window_edges(void **state)
 {
     (void)state;
@@ -352,6 +390,7 @@ int main(void)
         cmocka_unit_test(test_eval_edges),
         cmocka_unit_test(test_solver_limits),
         cmocka_unit_test(test_rebound_lookup_edges),
+        cmocka_unit_test(test_rebound_lookup_log),
         cmocka_unit_test(test_window_edges),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

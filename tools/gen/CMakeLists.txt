@@ -13,3 +13,12 @@ add_test(NAME rebound_table_regen
           -P ${CMAKE_CURRENT_SOURCE_DIR}/regen_check.cmake)
 set_tests_properties(rebound_table_regen PROPERTIES LABELS "unit;accuracy" PROCESSORS 2
                      TIMEOUT 300)
+add_executable(gen_class_boundary gen_class_boundary.c)
+target_link_libraries(gen_class_boundary PRIVATE rattle_ref m)
+rattle_warnings(gen_class_boundary)
+target_compile_options(gen_class_boundary PRIVATE -O2)
+# The committed class boundary equals the generator's output byte for byte (all nodes, ~1 s).
+add_test(NAME class_table_regen
+  COMMAND sh -c "$<TARGET_FILE:gen_class_boundary> > class_table.c && cmp class_table.c ${PROJECT_SOURCE_DIR}/lib/src/impact_class_table.c"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(class_table_regen PROPERTIES LABELS "unit;accuracy")

@@ -83,7 +83,8 @@ typedef struct rattle_impact_in {
 typedef struct rattle_impact {
     uint8_t rattle; /* 1 iff A > a_w (Eq. 8) */
     uint8_t klass;  /* rattle_impact_class_t */
-    uint8_t regime; /* as rattle_impact_nd_t (0 without rattle) */
+    uint8_t regime; /* as rattle_impact_nd_t (0 without rattle, and for the paper and rebound
+                       models, which read the class from its tabulated boundary) */
     uint8_t reserved;
     uint32_t cycle;           /* as rattle_impact_nd_t */
     rattle_uq32_t a_pinion;   /* A = V Omega, m/s^2, UQ32.32 (saturated) */
@@ -99,6 +100,8 @@ typedef struct rattle_impact_rebound {
     rattle_log2_t log2_ratio; /* log2(u_rebound / sqrt(2 beta eps)), Q7.24: -12 .. +4 */
     int16_t press;            /* F / A at the dominant impact, Q1.14 (-2 .. 2) */
     int16_t side;             /* mean flank sign, Q1.14 (-1 .. 1) */
+    uint8_t klass; /* rattle_impact_class_t of the kinematic model, from its tabulated boundary
+                      sqrt(rho*)(beta) (beta clamped to 2^-9 .. 8); NONE on error */
 } rattle_impact_rebound_t;
 
 /* Table lookup of the rebound corrections for eps = 1 - rho (UQ2.62, 0 < eps <= 1), beta
@@ -107,6 +110,14 @@ typedef struct rattle_impact_rebound {
  * RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (out zeroed). */
 rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, uint32_t zeta_q30,
                                           rattle_log2_t log2_kappa, rattle_impact_rebound_t *out);
+
+/* The same lookup from sqrt(rho) in Q31 (0 .. 2^31 = 1) and log2 beta in Q7.24 (the
+ * per-update path, which has both in the log domain and needs no 128-bit division). Returns
+ * RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (sqrt_rho above 1 or log2_beta INT32_MIN, out
+ * zeroed). */
+rattle_err_t rattle_impact_rebound_lookup_log(uint32_t sqrt_rho_q31, rattle_log2_t log2_beta,
+                                              uint32_t zeta_q30, rattle_log2_t log2_kappa,
+                                              rattle_impact_rebound_t *out);
 
 /* Inputs of the impact window factor. */
 typedef struct rattle_impact_window_in {

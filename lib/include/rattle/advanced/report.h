@@ -54,7 +54,8 @@ typedef struct rattle_report {
     uint8_t pair;                    /* gear pair index */
     uint8_t rattle;                  /* 1 iff A > a_w (Eq. 8) */
     uint8_t impact_class;            /* rattle_impact_class_t */
-    uint8_t regime;                  /* kinematic regime (rattle_impact_nd_t), 0 without rattle */
+    uint8_t regime;                  /* kinematic regime (rattle_impact_nd_t); 0 without rattle
+                                        and for the paper and rebound models (no solver run) */
     uint32_t cycle;                  /* excitation cycle of the impact after separation */
     rattle_q16_t omega_pinion;       /* mean pinion speed, rad/s Q15.16 */
     rattle_q16_t delta_omega_pinion; /* pinion speed fluctuation amplitude, rad/s Q15.16 */

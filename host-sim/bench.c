@@ -1,6 +1,8 @@
 /* rattle-sim bench: real-time factors, from one run, of
  *  - a full `rattle-sim run` of the scenario with its default outputs (plant load, integration,
- *    every file written to a fresh directory), and the same without the trace;
+ *    every file written to a fresh directory: on the disk's file system under --dir, default
+ *    /tmp, and on the memory file system /dev/shm when there is one), and the same with the
+ *    opt-in 20 kHz trace;
  *  - the event-driven integrator alone (pair 0, 1 s of plant time, no outputs);
  *  - the fair baseline: a plain fixed-step RK4 of the same kinematic model (200 steps per
  *    natural period, each force evaluated once per stage) and RK4 with event location;
@@ -13,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/statfs.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -48,7 +52,7 @@ static void clear_dir(const char *dir)
     if (d == NULL) {
         return;
     }
-    char path[1024];
+    char path[1024 + 256 + 2];
     for (struct dirent *e = readdir(d); e != NULL; e = readdir(d)) {
         if (e->d_name[0] != '.') {
             snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
@@ -58,14 +62,38 @@ static void clear_dir(const char *dir)
     closedir(d);
 }
 
-/* Full runs of `rattle-sim run SCEN --out DIR [--no-trace]` in-process for >= 0.3 s of CPU;
- * CPU and wall seconds per run; false if a run failed. */
-static bool time_full(const char *scen, bool trace, double *cpu, double *sys, double *wall,
-                      unsigned *reps)
+/* The file system type of path, as a name. */
+static const char *fs_name(const char *path)
 {
-    char dir[] = "/tmp/rattle_sim_bench_XXXXXX";
+    struct statfs st;
+    if (statfs(path, &st) != 0) {
+        return "unknown file system";
+    }
+    switch ((unsigned long)st.f_type) {
+    case 0x01021994ul:
+        return "tmpfs, in memory";
+    case 0xEF53ul:
+        return "ext4";
+    case 0x58465342ul:
+        return "xfs";
+    case 0x9123683Eul:
+        return "btrfs";
+    case 0x794C7630ul:
+        return "overlayfs";
+    default:
+        return "other file system";
+    }
+}
+
+/* Full runs of `rattle-sim run SCEN --out DIR [--trace]` in-process for >= 0.3 s of CPU, DIR a
+ * fresh directory under parent; CPU and wall seconds per run; false if a run failed. */
+static bool time_full(const char *scen, const char *parent, bool trace, double *cpu, double *sys,
+                      double *wall, unsigned *reps)
+{
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s/rattle_sim_bench_XXXXXX", parent);
     if (mkdtemp(dir) == NULL) {
-        perror("rattle-sim bench: mkdtemp");
+        fprintf(stderr, "rattle-sim bench: cannot create a directory in %s\n", parent);
         return false;
     }
     sim_run_args_t a = {scen, dir, NULL, NULL, false, trace, false, NULL};
@@ -111,9 +139,12 @@ static double rel(double a, double ref)
 int sim_cmd_bench(int argc, char **argv)
 {
     const char *scen = sim_default_scenario();
+    const char *parent = "/tmp";
     for (int i = 0; i < argc; ++i) {
         if (strcmp(argv[i], "--scenario") == 0 && i + 1 < argc) {
             scen = argv[++i];
+        } else if (strcmp(argv[i], "--dir") == 0 && i + 1 < argc) {
+            parent = argv[++i];
         } else {
             fprintf(stderr, "rattle-sim bench: unexpected argument '%s'\n", argv[i]);
             return 2;
@@ -140,27 +171,35 @@ int sim_cmd_bench(int argc, char **argv)
     printf("load average at the start: %s (the figures are CPU time; other work on the machine "
            "still slows them through shared caches and cores)\n",
            load);
-    /* the whole command first, on the scenario as it is */
+    /* the whole command first, on the scenario as it is: default outputs on the disk's and on
+     * the memory file system, then with the opt-in trace */
     double plant_s = pl->sc.duration;
     double trace_hz = pl->sc.trace_rate;
-    for (int k = 0; k < 2; ++k) {
+    struct stat shm;
+    bool have_shm = stat("/dev/shm", &shm) == 0 && S_ISDIR(shm.st_mode) &&
+                    strcmp(fs_name(parent), "tmpfs, in memory") != 0;
+    for (int k = 0; k < 3; ++k) {
+        const char *where = k == 1 ? "/dev/shm" : parent;
         double cpu = 0.0, sys = 0.0, wall = 0.0;
         unsigned reps = 0;
-        if (!time_full(scen, k == 0, &cpu, &sys, &wall, &reps)) {
+        if (k == 1 && !have_shm) {
+            continue;
+        }
+        if (!time_full(scen, where, k == 2, &cpu, &sys, &wall, &reps)) {
             fprintf(stderr, "rattle-sim bench: the full run failed\n");
             sim_plant_free(pl);
             free(pl);
             return 1;
         }
-        printf("full run `rattle-sim run %s --out DIR%s` (%u pair(s), %.3g s of plant time, "
-               "%s): %.3f ms CPU per run (%.3f ms of it system), real-time factor %.0fx (wall %.3f "
-               "ms, "
-               "%.0fx; %u runs)\n",
-               scen, k == 0 ? "" : " --no-trace", pl->n_pairs, plant_s,
-               k == 0 ? "default outputs: truth, impacts, sensor, bus.log and the trace"
-                      : "no trace",
-               cpu * 1e3, sys * 1e3, plant_s / cpu, wall * 1e3, plant_s / wall, reps);
-        if (k == 0) {
+        printf("full run `rattle-sim run %s --out DIR%s` (%u pair(s), %.3g s of plant time, %s; "
+               "DIR in %s, %s): %.3f ms CPU per run (%.3f ms of it system), real-time factor "
+               "%.0fx (wall %.3f ms, %.0fx; %u runs)\n",
+               scen, k == 2 ? " --trace" : "", pl->n_pairs, plant_s,
+               k == 2 ? "default outputs and the opt-in trace"
+                      : "default outputs: truth, impacts, sensor, bus.log, edges",
+               where, fs_name(where), cpu * 1e3, sys * 1e3, plant_s / cpu, wall * 1e3,
+               plant_s / wall, reps);
+        if (k == 2) {
             printf("  (the trace samples the state at %.0f Hz: one closed-form evaluation and one "
                    "CSV row per sample)\n",
                    trace_hz);

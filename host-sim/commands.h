@@ -6,8 +6,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-/* rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--no-trace]
- * [--printf] */
+/* rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE]
+ * [--trace | --no-trace] [--printf] (the trace is off by default) */
 int sim_cmd_run(int argc, char **argv);
 
 /* What `rattle-sim run` does, from parsed arguments (also timed by `rattle-sim bench`). */
@@ -17,9 +17,9 @@ typedef struct sim_run_args {
     const char *can;  /* SocketCAN interface or NULL */
     const char *log;  /* candump -L log, NULL: OUT/bus.log; the null device: no text built */
     bool realtime;    /* pace the socket in real time */
-    bool trace;       /* write trace_<i>.csv at the scenario's trace_rate */
-    bool ref;         /* numbers of the large files through snprintf (--printf, the reference) */
-    FILE *msg;        /* summary lines (stdout), NULL: none */
+    bool trace; /* write trace_<i>.csv at the scenario's trace_rate (--trace; off by default) */
+    bool ref;   /* numbers of the large files through snprintf (--printf, the reference) */
+    FILE *msg;  /* summary lines (stdout), NULL: none */
 } sim_run_args_t;
 
 /* Exit status as sim_cmd_run. */
@@ -35,7 +35,7 @@ int sim_cmd_validate(int argc, char **argv);
  * [--min-within10 F] [--max-error F] [--min-class F] [--worst N]: library vs simulated truth
  * (fidelity.c) */
 int sim_cmd_fidelity(int argc, char **argv);
-/* rattle-sim bench [--scenario FILE] */
+/* rattle-sim bench [--scenario FILE] [--dir DIR] */
 int sim_cmd_bench(int argc, char **argv);
 
 /* Default scenario: host-sim/scenarios/table1.ini of the source tree. */

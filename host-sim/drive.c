@@ -23,6 +23,39 @@ double sim_drive_speed(const sim_drive_t *d, double t)
     return w;
 }
 
+double sim_drive_angle(const sim_drive_t *d, double t, double *omega)
+{
+    if (d->prof_t != NULL) {
+        *omega = sim_drive_speed(d, t);
+        return (double)NAN;
+    }
+    double th = d->omega_m * t, w = d->omega_m;
+    for (unsigned k = 0; k < d->n; ++k) {
+        double wk = d->order[k] * d->omega_m, ph = wk * t + d->phase[k];
+        double sn = sin(ph), cs = cos(ph);
+        th += d->amp[k] / wk * (sn - sin(d->phase[k]));
+        w += d->amp[k] * cs;
+    }
+    *omega = w;
+    return th;
+}
+
+double sim_drive_speed_min(const sim_drive_t *d)
+{
+    double w = d->omega_m;
+    if (d->prof_t != NULL) {
+        w = d->prof_w[0];
+        for (size_t i = 1; i < d->prof_n; ++i) {
+            w = d->prof_w[i] < w ? d->prof_w[i] : w;
+        }
+        return w;
+    }
+    for (unsigned k = 0; k < d->n; ++k) {
+        w -= fabs(d->amp[k]);
+    }
+    return w;
+}
+
 double sim_drive_accel(const sim_drive_t *d, double t)
 {
     if (d->prof_t != NULL) {

@@ -38,6 +38,15 @@ double sim_drive_piece_accel(const sim_drive_t *d, size_t i, double t);
  */
 double sim_drive_piece_end(const sim_drive_t *d, size_t i, double t);
 
+/* Shaft angle of an orders drive at t, rad (0 at t = 0), the exact integral of w_s:
+ *   omega_m t + sum_k dw_k / W_k (sin(W_k t + phase_k) - sin(phase_k)),  W_k = order_k omega_m,
+ * and *omega = w_s(t) (rad/s). NAN for a profile drive. */
+double sim_drive_angle(const sim_drive_t *d, double t, double *omega);
+
+/* Lower bound of w_s over all t, rad/s: omega_m - sum |dw_k| (orders), the smallest profile
+ * speed (profile). */
+double sim_drive_speed_min(const sim_drive_t *d);
+
 /* Fundamental excitation frequency, rad/s: order[0] * omega_m (orders) or omega_m * order[0] with
  * the profile's mean speed stored in omega_m by the caller. */
 double sim_drive_excitation(const sim_drive_t *d);

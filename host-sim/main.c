@@ -1,12 +1,12 @@
 /* rattle-sim: plant simulator of the idling gearbox (see docs/simulation.md).
  *
- *   rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] [--no-trace]
- *                  [--printf]
+ *   rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE]
+ *                  [--trace | --no-trace] [--printf]
  *   rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]
  *   rattle-sim validate --out DIR [--scenario FILE] [--quick]
  *   rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] [--csv F]
  *                       [--min-within10 F] [--max-error F] [--min-class F] [--worst N]
- *   rattle-sim bench [--scenario FILE] */
+ *   rattle-sim bench [--scenario FILE] [--dir DIR] */
 #include <stdio.h>
 #include <string.h>
 
@@ -17,12 +17,12 @@ static void usage(FILE *f)
     fprintf(f,
             "usage:\n"
             "  rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] "
-            "[--no-trace] [--printf]\n"
+            "[--trace | --no-trace] [--printf]\n"
             "  rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]\n"
             "  rattle-sim validate --out DIR [--scenario FILE] [--quick]\n"
             "  rattle-sim fidelity [--points N] [--seed S] [--jobs J] [--settle P] [--periods P] "
             "[--csv FILE] [--min-within10 F] [--max-error F] [--min-class F] [--worst N]\n"
-            "  rattle-sim bench [--scenario FILE]\n"
+            "  rattle-sim bench [--scenario FILE] [--dir DIR]\n"
             "default scenario: %s\n",
             sim_default_scenario());
 }

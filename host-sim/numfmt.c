@@ -139,7 +139,7 @@ static void put_padded(char *o, uint64_t v, unsigned w)
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
 {
     uint64_t q = 0;
-    if (dec > 9 || !isfinite(x) || !round_scaled(fabs(x), (int)dec, &q)) {
+    if (dec > 12 || !isfinite(x) || !round_scaled(fabs(x), (int)dec, &q)) {
         return (size_t)snprintf(buf, SIM_NUMFMT_MAX, "%.*f", (int)dec, x);
     }
     char *o = buf, t[20];

@@ -15,7 +15,7 @@
  * -DBL_MAX has 320 characters). */
 #define SIM_NUMFMT_MAX 330
 
-/* "%.*f": x with dec (0 .. 9) decimals into buf (>= SIM_NUMFMT_MAX chars); returns the length. */
+/* "%.*f": x with dec (0 .. 12) decimals into buf (>= SIM_NUMFMT_MAX chars); returns the length. */
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec);
 
 /* "%.*e": x with dec (0 .. 15) decimals in the mantissa; returns the length. */

@@ -129,6 +129,11 @@ static double kin_speed(const void *ctx, double t)
     return sim_drive_speed(ctx, t);
 }
 
+static double kin_angle(const void *ctx, double t, double *omega)
+{
+    return sim_drive_angle(ctx, t, omega);
+}
+
 static double shaft_speed(const void *ctx, double t)
 {
     return sim_shaft_speed(ctx, t);
@@ -139,16 +144,16 @@ static int emit_edges(const sim_plant_t *pl, const sim_run_args_t *a,
                       const sim_shaft_trace_t *shaft)
 {
     const sim_scenario_t *sc = &pl->sc;
-    char path[SIM_PATH_LEN + 64];
+    char path[SIM_PATH_LEN + 64], err[1024];
     snprintf(path, sizeof path, "%s/edges.csv", a->out);
-    FILE *f = fopen(path, "w");
+    sim_out_t *f = sim_out_open(path, a->ref, err, sizeof err);
     if (f == NULL) {
-        fprintf(stderr, "%s: cannot create\n", path);
+        fprintf(stderr, "rattle-sim: %s\n", err);
         return 1;
     }
     sim_wheel_t *w = malloc(sizeof *w);
     if (w == NULL) {
-        fclose(f);
+        (void)sim_out_close(f, err, sizeof err);
         return 1;
     }
     sim_wheel_init(w, (unsigned)sc->wheel_teeth, (unsigned)sc->wheel_gap, sc->wheel_pitch,
@@ -156,6 +161,11 @@ static int emit_edges(const sim_plant_t *pl, const sim_run_args_t *a,
                    sc->wheel_seed_set ? sc->wheel_seed : sc->seed,
                    shaft != NULL ? shaft_speed : kin_speed,
                    shaft != NULL ? (const void *)shaft : (const void *)&pl->drive);
+    if (shaft == NULL && pl->drive.prof_t == NULL) {
+        /* the orders drive's angle is known: each edge by Newton on it (no integration);
+         * ignored when the speed can reach 0 (the speed is integrated then) */
+        (void)sim_wheel_use_angle(w, kin_angle, &pl->drive, sim_drive_speed_min(&pl->drive));
+    }
     const unsigned long n = sim_wheel_write(w, f, sc->duration);
     if (a->msg != NULL) {
         fprintf(a->msg,
@@ -173,7 +183,11 @@ static int emit_edges(const sim_plant_t *pl, const sim_run_args_t *a,
                 revs < 15.0 ? " (this run is under 15 revolutions: no valid edge output yet)" : "");
     }
     free(w);
-    return close_out(f, path) ? 0 : 1;
+    if (!sim_out_close(f, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        return 1;
+    }
+    return 0;
 }
 
 /* impacts_<i>.csv: "%.9f,%s,%.6g,%.6g\n" per impact. */
@@ -204,7 +218,7 @@ static bool write_impacts(const char *path, const sim_drv_result_t *r, bool ref)
 
 #define RUN_USAGE                                                                                  \
     "usage: rattle-sim run SCENARIO --out DIR [--can IFACE] [--realtime] [--log FILE] "            \
-    "[--no-trace] [--printf]\n"
+    "[--trace | --no-trace] [--printf]\n"
 
 int sim_run_scenario(const sim_run_args_t *a)
 {
@@ -328,7 +342,8 @@ int sim_run_scenario(const sim_run_args_t *a)
 
 int sim_cmd_run(int argc, char **argv)
 {
-    sim_run_args_t a = {NULL, NULL, NULL, NULL, false, true, false, stdout};
+    /* the 20 kHz trace is opt-in (--trace): it costs more than the rest of the run together */
+    sim_run_args_t a = {NULL, NULL, NULL, NULL, false, false, false, stdout};
     for (int i = 0; i < argc; ++i) {
         if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
             a.out = argv[++i];
@@ -340,8 +355,10 @@ int sim_cmd_run(int argc, char **argv)
             a.realtime = true;
         } else if (strcmp(argv[i], "--fast") == 0) {
             a.realtime = false;
+        } else if (strcmp(argv[i], "--trace") == 0) {
+            a.trace = true;
         } else if (strcmp(argv[i], "--no-trace") == 0) {
-            a.trace = false;
+            a.trace = false; /* the default; kept for the scripts that say it */
         } else if (strcmp(argv[i], "--printf") == 0) {
             a.ref = true;
         } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {

@@ -16,12 +16,16 @@
 #include <stdio.h>
 
 #include "sensor.h"
+#include "textout.h"
 
 #define SIM_WHEEL_TEETH_MAX 200u
 #define SIM_WHEEL_STEP      2e-5 /* s, integration step of the shaft angle */
 
 /* The shaft speed at t (rad/s). */
 typedef double (*sim_speed_fn)(const void *ctx, double t);
+
+/* The shaft angle at t (rad, 0 at t = 0) and its speed *omega (rad/s). ctx is caller data. */
+typedef double (*sim_angle_fn)(const void *ctx, double t, double *omega);
 
 /* Wheel, timer and integration state; sim_wheel_init() first. */
 typedef struct sim_wheel {
@@ -33,6 +37,9 @@ typedef struct sim_wheel {
     sim_rng_t rng;                     /* jitter */
     sim_speed_fn speed;
     const void *ctx;
+    sim_angle_fn angle;    /* closed-form angle (sim_wheel_use_angle), or NULL: Simpson */
+    const void *angle_ctx; /* passed to angle */
+    double omega_min;      /* lower bound of the speed (> 0) when angle is set, rad/s */
     double t, th, w;       /* integration: time s, angle rad, speed rad/s at t */
     unsigned long pos;     /* next tooth position (tooth = pos % teeth) */
     unsigned long n_edges; /* edges produced */
@@ -45,6 +52,14 @@ void sim_wheel_init(sim_wheel_t *w, unsigned teeth, unsigned gap, double pitch_e
                     double runout, double clock, double jitter, uint32_t count0, uint64_t seed,
                     sim_speed_fn speed, const void *ctx);
 
+/* Use a closed-form shaft angle instead of integrating the speed (the kinematic drive, whose
+ * angle is known): each edge is the root of angle(t) = the position's angle, by Newton
+ * bracketed by [previous edge, + remaining angle / omega_min], to 1e-15 s. omega_min (rad/s)
+ * must bound the speed from below and be > 0 (the angle then rises strictly and every
+ * position is crossed once); otherwise the call is ignored (false) and the speed is
+ * integrated. */
+bool sim_wheel_use_angle(sim_wheel_t *w, sim_angle_fn angle, const void *ctx, double omega_min);
+
 /* The next edge before t_end s: its true time (s), the time the timer measured (s, the count's
  * time), the timer count latched, and the tooth (0 .. teeth - 1, 0 = the first after the gap).
  * false: no edge before t_end (the shaft turned too little). */
@@ -52,7 +67,8 @@ bool sim_wheel_next(sim_wheel_t *w, double t_end, double *t_true, double *t_meas
                     unsigned *tooth);
 
 /* Write every edge before duration s to f as CSV rows "t,count,tooth,t_true" (header
- * included). Returns the number of edges. */
-unsigned long sim_wheel_write(sim_wheel_t *w, FILE *f, double duration);
+ * included; "%.10f,%lu,%u,%.10f", the fast formats of textout.h). Returns the number of
+ * edges. */
+unsigned long sim_wheel_write(sim_wheel_t *w, sim_out_t *f, double duration);
 
 #endif /* RATTLE_SIM_WHEEL_H */

@@ -34,7 +34,7 @@ typedef struct tally {
 static void check(double x, tally_t *t)
 {
     char a[SIM_NUMFMT_MAX], b[SIM_NUMFMT_MAX];
-    for (unsigned d = 0; d <= 10; ++d) {
+    for (unsigned d = 0; d <= 13; ++d) {
         size_t n = sim_fmt_fixed(a, x, d);
         snprintf(b, sizeof b, "%.*f", (int)d, x);
         t->n++;

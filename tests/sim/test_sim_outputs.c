@@ -235,22 +235,23 @@ static void assert_same_file(const char *a, const char *b, const char *name)
     free(db);
 }
 
-/* The fast formats write exactly what snprintf writes: a default run (trace included, every
- * conversion of the outputs: %.9f %.6e %.6f %.2f %.6g, the candump hex) and the same run with
- * --printf give byte-identical files. The driveline scenario covers the RK4 plant's trace. */
+/* The fast formats write exactly what snprintf writes: a run with the opt-in trace (every
+ * conversion of the outputs: %.9f %.6e %.6f %.2f %.6g, the edges' %.10f %lu %u, the candump
+ * hex) and the same run with --printf give byte-identical files. The driveline scenario covers
+ * the RK4 plant's trace. */
 static void test_fast_formats_equal_printf(void **state)
 {
     (void)state;
-    static const char *const files[] = {"truth.csv", "impacts_0.csv", "trace_0.csv", "sensor.csv",
-                                        "bus.log"};
+    static const char *const files[] = {"truth.csv",  "impacts_0.csv", "trace_0.csv",
+                                        "sensor.csv", "bus.log",       "edges.csv"};
     const char *scen[2] = {RATTLE_SIM_TEST_SCENARIO, RATTLE_SIM_TEST_DRIVELINE};
     for (int k = 0; k < 2; ++k) {
         char a[160], b[160], args[512], out[8192];
         snprintf(a, sizeof a, "%s/fast%d", tmpdir, k);
         snprintf(b, sizeof b, "%s/printf%d", tmpdir, k);
-        snprintf(args, sizeof args, "run '%s' --out '%s'", scen[k], a);
+        snprintf(args, sizeof args, "run '%s' --out '%s' --trace", scen[k], a);
         assert_int_equal(run_sim(args, out, sizeof out), 0);
-        snprintf(args, sizeof args, "run '%s' --out '%s' --printf", scen[k], b);
+        snprintf(args, sizeof args, "run '%s' --out '%s' --trace --printf", scen[k], b);
         assert_int_equal(run_sim(args, out, sizeof out), 0);
         for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
             assert_same_file(a, b, files[i]);

@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "fastmath.h"
+
 double sim_drive_speed(const sim_drive_t *d, double t)
 {
     if (d->prof_t != NULL) {
@@ -18,7 +20,9 @@ double sim_drive_speed(const sim_drive_t *d, double t)
     }
     double w = d->omega_m;
     for (unsigned k = 0; k < d->n; ++k) {
-        w += d->amp[k] * cos(d->order[k] * d->omega_m * t + d->phase[k]);
+        double sn, cs;
+        sim_sincos(d->order[k] * d->omega_m * t + d->phase[k], &sn, &cs);
+        w += d->amp[k] * cs;
     }
     return w;
 }
@@ -31,9 +35,9 @@ double sim_drive_angle(const sim_drive_t *d, double t, double *omega)
     }
     double th = d->omega_m * t, w = d->omega_m;
     for (unsigned k = 0; k < d->n; ++k) {
-        double wk = d->order[k] * d->omega_m, ph = wk * t + d->phase[k];
-        double sn = sin(ph), cs = cos(ph);
-        th += d->amp[k] / wk * (sn - sin(d->phase[k]));
+        double wk = d->order[k] * d->omega_m, sn, cs;
+        sim_sincos(wk * t + d->phase[k], &sn, &cs);
+        th += d->amp[k] / wk * sn;
         w += d->amp[k] * cs;
     }
     *omega = w;
@@ -63,10 +67,28 @@ double sim_drive_accel(const sim_drive_t *d, double t)
     }
     double a = 0.0;
     for (unsigned k = 0; k < d->n; ++k) {
-        double w = d->order[k] * d->omega_m;
-        a -= d->amp[k] * w * sin(w * t + d->phase[k]);
+        double w = d->order[k] * d->omega_m, sn, cs;
+        sim_sincos(w * t + d->phase[k], &sn, &cs);
+        a -= d->amp[k] * w * sn;
     }
     return a;
+}
+
+double sim_drive_speed_accel(const sim_drive_t *d, double t, double *accel)
+{
+    if (d->prof_t != NULL) {
+        *accel = sim_drive_accel(d, t);
+        return sim_drive_speed(d, t);
+    }
+    double w = d->omega_m, a = 0.0;
+    for (unsigned k = 0; k < d->n; ++k) {
+        double wk = d->order[k] * d->omega_m, sn, cs;
+        sim_sincos(wk * t + d->phase[k], &sn, &cs);
+        w += d->amp[k] * cs;
+        a -= d->amp[k] * wk * sn;
+    }
+    *accel = a;
+    return w;
 }
 
 size_t sim_drive_piece(const sim_drive_t *d, double t, size_t hint)

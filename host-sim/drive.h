@@ -28,6 +28,9 @@ double sim_drive_speed(const sim_drive_t *d, double t);
 /* Shaft acceleration dw_s/dt at t, rad/s^2. */
 double sim_drive_accel(const sim_drive_t *d, double t);
 
+/* w_s(t) (rad/s) and *accel = dw_s/dt (rad/s^2) at t, with one sine and cosine per order. */
+double sim_drive_speed_accel(const sim_drive_t *d, double t, double *accel);
+
 /* Index i of the profile piece [t_i, t_{i+1}) holding t (0 .. prof_n - 2); 0 without profile. */
 size_t sim_drive_piece(const sim_drive_t *d, double t, size_t hint);
 
@@ -38,9 +41,10 @@ double sim_drive_piece_accel(const sim_drive_t *d, size_t i, double t);
  */
 double sim_drive_piece_end(const sim_drive_t *d, size_t i, double t);
 
-/* Shaft angle of an orders drive at t, rad (0 at t = 0), the exact integral of w_s:
- *   omega_m t + sum_k dw_k / W_k (sin(W_k t + phase_k) - sin(phase_k)),  W_k = order_k omega_m,
- * and *omega = w_s(t) (rad/s). NAN for a profile drive. */
+/* Shaft angle of an orders drive at t up to a constant, rad, the exact integral of w_s:
+ *   omega_m t + sum_k dw_k / W_k sin(W_k t + phase_k),  W_k = order_k omega_m
+ * (the turn since t = 0 is angle(t) - angle(0)), and *omega = w_s(t) (rad/s). NAN for a
+ * profile drive. */
 double sim_drive_angle(const sim_drive_t *d, double t, double *omega);
 
 /* Lower bound of w_s over all t, rad/s: omega_m - sum |dw_k| (orders), the smallest profile

@@ -4,6 +4,8 @@
 #include <complex.h>
 #include <math.h>
 
+#include "fastmath.h"
+
 enum { KIND_OSC = 0, KIND_DAMPED_FREE = 1, KIND_FREE = 2 };
 
 /* Particular solution (constant and sinusoids) and its two derivatives at time t. */
@@ -24,8 +26,16 @@ static sim_y3_t particular(const sim_lin2_t *s, double t)
         r.y = (0.5 * s->c0 + s->c1 * tau / 6.0) * tau * tau;
     }
     for (unsigned k = 0; k < s->n; ++k) {
-        double th = s->omega[k] * t + s->phase[k];
-        double sn = sin(th), cs = cos(th);
+        double sn, cs, x = s->omega[k] * tau;
+        if (fabs(x) <= 0.78) {
+            /* the phase at t0 rotated by W tau (|W tau| <= pi/4: the kernels alone, no
+             * reduction; tau = 0 gives the phase at t0 exactly) */
+            double sx = sim_ksin(x, 0.0), cx = sim_kcos(x, 0.0);
+            sn = s->ph_im[k] * cx + s->ph_re[k] * sx;
+            cs = s->ph_re[k] * cx - s->ph_im[k] * sx;
+        } else {
+            sim_sincos(s->omega[k] * t + s->phase[k], &sn, &cs);
+        }
         double w = s->omega[k];
         double yk = s->P[k] * sn + s->Q[k] * cs;
         r.y += yk;
@@ -85,8 +95,7 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
         }
         s->omega[k] = w;
         s->phase[k] = f->phase[k];
-        s->ph_re[k] = cos(w * t0 + f->phase[k]);
-        s->ph_im[k] = sin(w * t0 + f->phase[k]);
+        sim_sincos(w * t0 + f->phase[k], &s->ph_im[k], &s->ph_re[k]);
         s->P[k] = f->amp[k] * re / d;
         s->Q[k] = -f->amp[k] * im / d;
         s->p2max += w * w * sqrt(s->P[k] * s->P[k] + s->Q[k] * s->Q[k]);
@@ -145,11 +154,10 @@ sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t)
     sim_y3_t r = particular(s, t);
     double tau = t - s->t0, e = 1.0, cs = 1.0, sn = 0.0;
     if (s->kind == KIND_OSC) {
-        e = exp(-s->alpha * tau);
-        cs = cos(s->wd * tau);
-        sn = sin(s->wd * tau);
+        e = sim_exp(-s->alpha * tau);
+        sim_sincos(s->wd * tau, &sn, &cs);
     } else if (s->kind == KIND_DAMPED_FREE) {
-        e = exp(-2.0 * s->alpha * tau);
+        e = sim_exp(-2.0 * s->alpha * tau);
     }
     add_homogeneous(s, tau, e, cs, sn, &r);
     return r;
@@ -163,9 +171,9 @@ double sim_lin2_accel_bound(const sim_lin2_t *s, double t)
     }
     double decay = 0.0;
     if (s->kind == KIND_OSC) {
-        decay = exp(-s->alpha * tau);
+        decay = sim_exp(-s->alpha * tau);
     } else if (s->kind == KIND_DAMPED_FREE) {
-        decay = exp(-2.0 * s->alpha * tau);
+        decay = sim_exp(-2.0 * s->alpha * tau);
     }
     return s->h2max0 * decay + s->p2max;
 }
@@ -181,6 +189,17 @@ static double complex cplx(double re, double im)
     u.d[0] = re;
     u.d[1] = im;
     return u.z;
+}
+
+/* e^(l tau) for real tau: e^(Re l tau) (cos, sin)(Im l tau) by the inline functions */
+static double complex cexp_fast(double complex l, double tau)
+{
+    double sn = 0.0, cs = 1.0;
+    if (cimag(l) != 0.0) {
+        sim_sincos(cimag(l) * tau, &sn, &cs);
+    }
+    double e = creal(l) != 0.0 ? sim_exp(creal(l) * tau) : 1.0;
+    return cplx(e * cs, e * sn);
 }
 
 /* integral over [a, b] of e^(mu tau) d tau, given ea = e^(mu a), eb = e^(mu b), d = b - a */
@@ -252,8 +271,8 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
     double ta = a - s->t0, tb = b - s->t0, d = b - a;
     double complex ea[SIM_MAX_ORDERS + 2], eb[SIM_MAX_ORDERS + 2];
     for (unsigned j = 0; j < n; ++j) {
-        ea[j] = cexp(l[j] * ta);
-        eb[j] = cexp(l[j] * tb);
+        ea[j] = ta == 0.0 ? cplx(1.0, 0.0) : cexp_fast(l[j], ta); /* e^0 = 1 exactly */
+        eb[j] = cexp_fast(l[j], tb);
     }
     /* polynomial part squared */
     double sum =

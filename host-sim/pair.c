@@ -82,13 +82,12 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
          * with the wheel's acceleration w_w' of the phase (free flight: the drag deceleration;
          * contact: the wheel follows the pinion). In contact the piece ends when the neglected
          * curvature (the pinion's jerk) may have moved the drag by drag_tol (relative). */
-        double rb = p->cfg.rb_wheel;
-        double omega_w = (sim_pair_pinion_v(p, t0) - xi_dot) / rb;
+        double rb = p->cfg.rb_wheel, acc_s = 0.0;
+        double omega_w = (p->up_gain * sim_drive_speed_accel(d, t0, &acc_s) - xi_dot) / rb;
         torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
         double dtdw = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5) -
                       p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5); /* N m per rad/s */
-        double wdot = p->mode == SIM_FREE ? -torque / p->cfg.inertia_w
-                                          : p->up_gain * sim_drive_accel(d, t0) / rb;
+        double wdot = p->mode == SIM_FREE ? -torque / p->cfg.inertia_w : p->up_gain * acc_s / rb;
         slope = dtdw * wdot;
         if (p->mode != SIM_FREE && dtdw != 0.0) {
             double jerk = p->up_gain * p->drive_jerk_max / rb; /* bound of |w_w''|, rad/s^3 */

@@ -2,6 +2,7 @@
 #include "plant_setup.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -139,7 +140,14 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
 
 bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_t errlen)
 {
-    memset(pl, 0, sizeof *pl);
+    /* everything but the drag tables (256 KiB, most of the struct: sim_plant_apply sets each
+     * used pair's table to NAN, the others are never read), so that a run touches only the
+     * pages it uses */
+    memset(pl, 0, offsetof(sim_plant_t, drag));
+    for (unsigned i = 0; i < SIM_MAX_PAIRS; ++i) {
+        memset(&pl->drag[i].fill, 0, sizeof pl->drag[i] - offsetof(sim_drag_ctx_t, fill));
+    }
+    memset(pl->inertia_p, 0, sizeof *pl - offsetof(sim_plant_t, inertia_p));
     if (!sim_scenario_load(scenario_path, &pl->sc, err, errlen)) {
         return false;
     }

@@ -129,9 +129,16 @@ static double kin_speed(const void *ctx, double t)
     return sim_drive_speed(ctx, t);
 }
 
+/* The orders drive's shaft angle from 0 at t = 0. */
+typedef struct kin_angle_ctx {
+    const sim_drive_t *d;
+    double th0; /* sim_drive_angle at t = 0, rad */
+} kin_angle_ctx_t;
+
 static double kin_angle(const void *ctx, double t, double *omega)
 {
-    return sim_drive_angle(ctx, t, omega);
+    const kin_angle_ctx_t *k = ctx;
+    return sim_drive_angle(k->d, t, omega) - k->th0;
 }
 
 static double shaft_speed(const void *ctx, double t)
@@ -161,10 +168,13 @@ static int emit_edges(const sim_plant_t *pl, const sim_run_args_t *a,
                    sc->wheel_seed_set ? sc->wheel_seed : sc->seed,
                    shaft != NULL ? shaft_speed : kin_speed,
                    shaft != NULL ? (const void *)shaft : (const void *)&pl->drive);
+    kin_angle_ctx_t kc = {&pl->drive, 0.0};
     if (shaft == NULL && pl->drive.prof_t == NULL) {
         /* the orders drive's angle is known: each edge by Newton on it (no integration);
          * ignored when the speed can reach 0 (the speed is integrated then) */
-        (void)sim_wheel_use_angle(w, kin_angle, &pl->drive, sim_drive_speed_min(&pl->drive));
+        double w0 = 0.0;
+        kc.th0 = sim_drive_angle(&pl->drive, 0.0, &w0);
+        (void)sim_wheel_use_angle(w, kin_angle, &kc, sim_drive_speed_min(&pl->drive));
     }
     const unsigned long n = sim_wheel_write(w, f, sc->duration);
     if (a->msg != NULL) {

@@ -345,13 +345,13 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
                 if (g1.g[i] <= 0.0) {
                     guard2_t g0 = guards(p, y); /* guard values at the bracket's start */
                     double te = find_root(p, i, &g0, t, &g1, t1);
-                    sim_pair_state_t s = sim_pair_eval(p, te);
+                    sim_y3_t s = sim_lin2_eval(&p->seg, te); /* y' = xi' (no drive speed) */
                     report(p, t_rep, te);
                     ev->t = te;
                     if (p->mode == SIM_FREE) {
                         ev->kind = SIM_EV_IMPACT;
                         ev->flank = g1.flank[i];
-                        ev->v_d = fabs(s.xi_dot);
+                        ev->v_d = fabs(s.v);
                         p->mode = g1.flank[i];
                     } else {
                         ev->kind = SIM_EV_EXIT;
@@ -360,7 +360,7 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
                     }
                     /* the boundary is met exactly: xi = +-b */
                     double xb = (double)g1.flank[i] * p->cfg.half_backlash;
-                    (void)build_seg(p, te, xb, s.xi_dot);
+                    (void)build_seg(p, te, xb, s.v);
                     return;
                 }
             }
@@ -373,9 +373,9 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             return;
         }
         /* refresh the closed form (drag update or profile breakpoint); state carried over */
-        sim_pair_state_t s = sim_pair_eval(p, tend);
+        sim_y3_t s = sim_lin2_eval(&p->seg, tend);
         report(p, t_rep, tend);
         t_rep = tend;
-        (void)build_seg(p, tend, s.xi, s.xi_dot);
+        (void)build_seg(p, tend, s.y + (double)p->mode * p->cfg.half_backlash, s.v);
     }
 }

@@ -13,11 +13,14 @@
 
 #include <cmocka.h>
 
+#include "drive.h"
+#include "fastmath.h"
 #include "pair.h"
 #include "predict.h"
 #include "scenario.h"
 #include "sensor.h"
 #include "truth.h"
+#include "wheel.h"
 
 #define PI 3.14159265358979323846
 
@@ -422,6 +425,123 @@ static void test_profile_drive(void **state)
     free(w);
 }
 
+/* |a - b| in units of the last place of b (b != 0) */
+static double ulps(double a, double b)
+{
+    double u = nextafter(fabs(b), HUGE_VAL) - fabs(b);
+    return fabs(a - b) / u;
+}
+
+/* The inline sin, cos and exp (fastmath.h) against libm over the integrator's argument ranges
+ * (segment phases up to 3e4 rad, damped oscillator decays down to -700) and the fallback beyond:
+ * at most 1 ulp, or 1.2e-16 absolute where the result is below 1e-3 (near a zero of sin/cos,
+ * where ulps of the result measure the argument's rounding, not the function's). */
+static void test_fastmath(void **state)
+{
+    (void)state;
+    uint64_t r = 0x9E3779B97F4A7C15ull;
+    double worst_sc = 0.0, worst_abs = 0.0, worst_exp = 0.0;
+    static const double range[4] = {0.78, 4.0, 300.0, 3e4};
+    for (int i = 0; i < 400000; ++i) {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        double u = (double)(r >> 11) * 0x1p-53; /* [0, 1) */
+        double x = (2.0 * u - 1.0) * range[i & 3];
+        double s, c;
+        sim_sincos(x, &s, &c);
+        double ls = sin(x), lc = cos(x);
+        worst_abs = fmax(worst_abs, fmax(fabs(s - ls), fabs(c - lc)));
+        if (fabs(ls) > 1e-3) {
+            worst_sc = fmax(worst_sc, ulps(s, ls));
+        }
+        if (fabs(lc) > 1e-3) {
+            worst_sc = fmax(worst_sc, ulps(c, lc));
+        }
+        double y = (i & 1) ? -700.0 * u : 2.0 * u - 1.0;
+        worst_exp = fmax(worst_exp, ulps(sim_exp(y), exp(y)));
+    }
+    double s, c;
+    sim_sincos(1e7, &s, &c); /* beyond the fast range: libm */
+    printf("fastmath: sin/cos max %.2f ulp (max abs %.3g), exp max %.2f ulp; fallback sin(1e7) "
+           "%.17g vs %.17g\n",
+           worst_sc, worst_abs, worst_exp, s, sin(1e7));
+    assert_true(worst_sc <= 1.0);
+    assert_true(worst_abs <= 1.2e-16);
+    assert_true(worst_exp <= 1.0);
+    assert_true(s == sin(1e7) && c == cos(1e7));
+    assert_true(sim_exp(-800.0) == exp(-800.0));
+}
+
+static double drive_speed_cb(const void *ctx, double t)
+{
+    return sim_drive_speed(ctx, t);
+}
+
+typedef struct angle_ctx {
+    const sim_drive_t *d;
+    double th0;
+} angle_ctx_t;
+
+static double drive_angle_cb(const void *ctx, double t, double *omega)
+{
+    const angle_ctx_t *a = ctx;
+    return sim_drive_angle(a->d, t, omega) - a->th0;
+}
+
+/* The toothed wheel's edges by Newton on the orders drive's exact angle (what rattle-sim run
+ * uses) against the integrated speed (Simpson steps of 20 us, Hermite crossings, used for the
+ * driveline and profile drives): the same edges, teeth and timer counts, true times within
+ * 2e-11 s (the integral's error at this large fluctuation; 3e-14 s at Table 1), over 2 s, with
+ * runout and jitter. A speed that can reach
+ * 0 is refused (the wheel then integrates). */
+static void test_wheel_angle(void **state)
+{
+    (void)state;
+    sim_drive_t d;
+    memset(&d, 0, sizeof d);
+    d.omega_m = 83.78;
+    d.n = 2;
+    d.order[0] = 3.0;
+    d.amp[0] = 25.0;
+    d.phase[0] = 0.3;
+    d.order[1] = 1.5;
+    d.amp[1] = 4.0;
+    d.phase[1] = -1.0;
+    angle_ctx_t ac = {&d, 0.0};
+    double w0 = 0.0;
+    ac.th0 = sim_drive_angle(&d, 0.0, &w0);
+    static sim_wheel_t a, b;
+    sim_wheel_init(&a, 60, 2, 0.05, 0.002, 1e6, 2e-7, 4294000000u, 7, drive_speed_cb, &d);
+    sim_wheel_init(&b, 60, 2, 0.05, 0.002, 1e6, 2e-7, 4294000000u, 7, drive_speed_cb, &d);
+    assert_false(sim_wheel_use_angle(&b, drive_angle_cb, &ac, 0.0));
+    assert_true(sim_wheel_use_angle(&b, drive_angle_cb, &ac, sim_drive_speed_min(&d)));
+    assert_true(sim_drive_speed_min(&d) > 0.0);
+    unsigned long n = 0, count_diff = 0;
+    double worst = 0.0;
+    for (;;) {
+        double ta, ma, tb, mb;
+        uint32_t ca, cb;
+        unsigned ka, kb;
+        bool oka = sim_wheel_next(&a, 2.0, &ta, &ma, &ca, &ka);
+        bool okb = sim_wheel_next(&b, 2.0, &tb, &mb, &cb, &kb);
+        assert_int_equal(oka, okb);
+        if (!oka) {
+            break;
+        }
+        assert_int_equal(ka, kb);
+        worst = fmax(worst, fabs(ta - tb));
+        count_diff += ca != cb;
+        n++;
+    }
+    printf("wheel: %lu edges over 2 s, exact angle vs integrated speed: max |t_true| difference "
+           "%.3g s, %lu timer counts different\n",
+           n, worst, count_diff);
+    assert_true(n > 1500);
+    assert_true(worst < 2e-11); /* the Simpson integral's error at this fluctuation */
+    assert_int_equal(count_diff, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -434,6 +554,8 @@ int main(void)
         cmocka_unit_test(test_bad_scenarios),
         cmocka_unit_test(test_sensor),
         cmocka_unit_test(test_profile_drive),
+        cmocka_unit_test(test_fastmath),
+        cmocka_unit_test(test_wheel_angle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

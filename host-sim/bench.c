@@ -178,6 +178,7 @@ int sim_cmd_bench(int argc, char **argv)
     struct stat shm;
     bool have_shm = stat("/dev/shm", &shm) == 0 && S_ISDIR(shm.st_mode) &&
                     strcmp(fs_name(parent), "tmpfs, in memory") != 0;
+    double rtf[2] = {0.0, 0.0}; /* default outputs: under parent, on /dev/shm */
     for (int k = 0; k < 3; ++k) {
         const char *where = k == 1 ? "/dev/shm" : parent;
         double cpu = 0.0, sys = 0.0, wall = 0.0;
@@ -199,6 +200,17 @@ int sim_cmd_bench(int argc, char **argv)
                       : "default outputs: truth, impacts, sensor, bus.log, edges",
                where, fs_name(where), cpu * 1e3, sys * 1e3, plant_s / cpu, wall * 1e3,
                plant_s / wall, reps);
+        if (k < 2) {
+            rtf[k] = plant_s / cpu;
+        }
+        if (k == 1 || (k == 2 && !have_shm)) {
+            double best = rtf[0] > rtf[1] ? rtf[0] : rtf[1];
+            printf("  goal (issue 15): >= 2000x for a full run with the default outputs: %s "
+                   "(%.0fx in %s%s)\n",
+                   best >= 2000.0 ? "met" : "not met", best,
+                   rtf[1] > rtf[0] ? "/dev/shm" : parent,
+                   rtf[1] > rtf[0] ? "; the disk's file system adds the system time above" : "");
+        }
         if (k == 2) {
             printf("  (the trace samples the state at %.0f Hz: one closed-form evaluation and one "
                    "CSV row per sample)\n",
@@ -235,9 +247,9 @@ int sim_cmd_bench(int argc, char **argv)
     }
     printf("reference (tol_t 1e-15 s, dt_min %.2g s, drag_dt %.2g s, drag_tol %.2g): rms_first "
            "%.7g m/s^2, "
-           "rms_overall %.7g m/s^2, %lu impacts, regime %s\n",
-           ref.dt_min, ref.drag_dt, ref.drag_tol, tref.rms_first, tref.rms_overall, tref.n_impacts,
-           tref.stable ? "stable" : "unsteady");
+           "rms_overall %.7g m/s^2, v_d %.7g m/s, %lu impacts, regime %s\n",
+           ref.dt_min, ref.drag_dt, ref.drag_tol, tref.rms_first, tref.rms_overall, tref.vd_mean,
+           tref.n_impacts, tref.stable ? "stable" : "unsteady");
 
     sim_truth_t tev;
     unsigned reps = 0;
@@ -245,9 +257,10 @@ int sim_cmd_bench(int argc, char **argv)
     printf("event-driven integrator alone (defaults tol_t %.2g s, drag_dt %.2g s, drag_tol %.2g): "
            "%.3f ms per plant second, "
            "real-time factor %.0fx (%u runs, %lu closed-form evaluations per run); "
-           "rms_first %+.4f %%, rms_overall %+.4f %% vs reference\n",
+           "rms_first %+.4f %%, rms_overall %+.4f %%, v_d %+.5f %% vs reference\n",
            def.tol_t, def.drag_dt, def.drag_tol, s_ev * 1e3, 1.0 / s_ev, reps, tev.n_eval,
-           rel(tev.rms_first, tref.rms_first), rel(tev.rms_overall, tref.rms_overall));
+           rel(tev.rms_first, tref.rms_first), rel(tev.rms_overall, tref.rms_overall),
+           rel(tev.vd_mean, tref.vd_mean));
 
     /* the same with a constant drag equal to the drag at the mean wheel speed */
     sim_pair_cfg_t cc = *cfg;
@@ -261,14 +274,15 @@ int sim_cmd_bench(int argc, char **argv)
            cc.drag_torque, s_cc * 1e3, 1.0 / s_cc, tcc.rms_first,
            rel(tcc.rms_first, tref.rms_first));
 
-    /* the fair baseline: plain RK4 of the same kinematic model at a fixed step, and RK4 with
-     * event location (driveline.c) */
-    for (int k = 0; k < 2; ++k) {
+    /* the fair baseline: plain RK4 of the same kinematic model at a fixed step, RK4 with event
+     * location (driveline.c), and the same at a 10x smaller step: the independent check of the
+     * closed forms' rms_first and v_d */
+    for (int k = 0; k < 3; ++k) {
         sim_rk4_opts_t o;
         memset(&o, 0, sizeof o);
         o.kinematic = true;
-        o.locate_events = k == 1;
-        o.steps_per_tn = 200.0;
+        o.locate_events = k >= 1;
+        o.steps_per_tn = k == 2 ? 2000.0 : 200.0;
         sim_drv_result_t res[SIM_MAX_PAIRS];
         double t0 = now();
         bool ok = sim_rk4_run(pl, &o, NULL, NULL, res, err, sizeof err);
@@ -277,19 +291,28 @@ int sim_cmd_bench(int argc, char **argv)
             fprintf(stderr, "rattle-sim bench: %s\n", err);
             break;
         }
-        double h = 2.0 * 3.14159265358979 / wn / 200.0;
-        printf("RK4 %s, fixed step h = %.3g s (200 per natural period, %.0f steps; per step 4 "
+        const sim_truth_t *tr = &res[0].truth;
+        double h = 2.0 * 3.14159265358979 / wn / o.steps_per_tn;
+        printf("RK4 %s, fixed step h = %.3g s (%.0f per natural period, %.0f steps; per step 4 "
                "stages, each evaluating the mesh force and the drive's acceleration once, the "
                "drag once at the step's start%s): %.1f ms per plant second, real-time factor "
-               "%.1fx; rms_first %.7g m/s^2 (%+.4f %%), rms_overall %.7g (%+.4f %%), %lu "
-               "impacts\n",
+               "%.1fx; rms_first %.7g m/s^2 (%+.4f %%), rms_overall %.7g (%+.4f %%), v_d %.7g m/s "
+               "(%+.4f %%), %lu impacts\n",
                k == 0 ? "plain (the baseline: contact switches at step ends)"
                       : "with event location",
-               h, 1.0 / h, k == 0 ? "" : "; crossings located by secant re-steps", el * 1e3,
-               1.0 / el, res[0].truth.rms_first, rel(res[0].truth.rms_first, tref.rms_first),
-               res[0].truth.rms_overall, rel(res[0].truth.rms_overall, tref.rms_overall),
-               res[0].truth.n_impacts);
-        printf("  ratio: the event-driven integrator is %.0fx faster than this RK4\n", el / s_ev);
+               h, o.steps_per_tn, 1.0 / h, k == 0 ? "" : "; crossings located by secant re-steps",
+               el * 1e3, 1.0 / el, tr->rms_first, rel(tr->rms_first, tref.rms_first),
+               tr->rms_overall, rel(tr->rms_overall, tref.rms_overall), tr->vd_mean,
+               rel(tr->vd_mean, tref.vd_mean), tr->n_impacts);
+        if (k < 2) {
+            printf("  ratio: the event-driven integrator is %.0fx faster than this RK4\n",
+                   el / s_ev);
+        } else {
+            printf("  event-driven integrator vs this RK4: rms_first %+.4f %%, rms_overall %+.4f "
+                   "%%, v_d %+.4f %%, %lu vs %lu impacts\n",
+                   rel(tev.rms_first, tr->rms_first), rel(tev.rms_overall, tr->rms_overall),
+                   rel(tev.vd_mean, tr->vd_mean), tev.n_impacts, tr->n_impacts);
+        }
         free(res[0].impacts);
     }
     sim_plant_free(pl);

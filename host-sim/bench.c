@@ -207,8 +207,7 @@ int sim_cmd_bench(int argc, char **argv)
             double best = rtf[0] > rtf[1] ? rtf[0] : rtf[1];
             printf("  goal (issue 15): >= 2000x for a full run with the default outputs: %s "
                    "(%.0fx in %s%s)\n",
-                   best >= 2000.0 ? "met" : "not met", best,
-                   rtf[1] > rtf[0] ? "/dev/shm" : parent,
+                   best >= 2000.0 ? "met" : "not met", best, rtf[1] > rtf[0] ? "/dev/shm" : parent,
                    rtf[1] > rtf[0] ? "; the disk's file system adds the system time above" : "");
         }
         if (k == 2) {

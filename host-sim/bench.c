@@ -86,7 +86,8 @@ static const char *fs_name(const char *path)
 }
 
 /* Full runs of `rattle-sim run SCEN --out DIR [--trace]` in-process for >= 0.3 s of CPU, DIR a
- * fresh directory under parent; CPU and wall seconds per run; false if a run failed. */
+ * fresh directory under parent, emptied after each run; CPU and wall seconds per run; false if a
+ * run failed. */
 static bool time_full(const char *scen, const char *parent, bool trace, double *cpu, double *sys,
                       double *wall, unsigned *reps)
 {
@@ -97,19 +98,24 @@ static bool time_full(const char *scen, const char *parent, bool trace, double *
         return false;
     }
     sim_run_args_t a = {scen, dir, NULL, NULL, false, trace, false, NULL};
-    double c0 = now(), s0 = sys_s(), w0 = clock_s(CLOCK_MONOTONIC), el = 0.0;
+    double el = 0.0, es = 0.0, ew = 0.0;
     unsigned n = 0;
     bool ok = true;
     do {
+        /* each run into the emptied directory, as a first run writes its files (the removal of
+         * the previous run's files is not timed) */
+        double c0 = now(), s0 = sys_s(), w0 = clock_s(CLOCK_MONOTONIC);
         ok = sim_run_scenario(&a) == 0;
+        el += now() - c0;
+        es += sys_s() - s0;
+        ew += clock_s(CLOCK_MONOTONIC) - w0;
         ++n;
-        el = now() - c0;
+        clear_dir(dir);
     } while (ok && el < 0.3 && n < 10000);
-    *wall = (clock_s(CLOCK_MONOTONIC) - w0) / n;
+    *wall = ew / n;
     *cpu = el / n;
-    *sys = (sys_s() - s0) / n;
+    *sys = es / n;
     *reps = n;
-    clear_dir(dir);
     (void)rmdir(dir);
     return ok;
 }

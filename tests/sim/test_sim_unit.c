@@ -492,9 +492,8 @@ static double drive_angle_cb(const void *ctx, double t, double *omega)
 /* The toothed wheel's edges by Newton on the orders drive's exact angle (what rattle-sim run
  * uses) against the integrated speed (Simpson steps of 20 us, Hermite crossings, used for the
  * driveline and profile drives): the same edges, teeth and timer counts, true times within
- * 2e-11 s (the integral's error at this large fluctuation; 3e-14 s at Table 1), over 2 s, with
- * runout and jitter. A speed that can reach
- * 0 is refused (the wheel then integrates). */
+ * 2e-11 s (the integral's error at this large fluctuation), over 2 s, with runout and jitter. A
+ * speed that can reach 0 is refused (the wheel then integrates). */
 static void test_wheel_angle(void **state)
 {
     (void)state;

@@ -19,7 +19,7 @@ target_compile_definitions(rattle_sim_core PUBLIC _GNU_SOURCE
 rattle_warnings(rattle_sim_core)
 # The simulator is a numerical tool: always optimised (bench and sweeps), except for coverage.
 if(NOT RATTLE_COVERAGE)
-  target_compile_options(rattle_sim_core PRIVATE -O2)
+  target_compile_options(rattle_sim_core PRIVATE -O3)
 endif()
 # The exact acceleration integral multiplies and divides complex numbers that are never infinite
 # or NaN: skip the C99 Annex G special-case library calls there.

@@ -3,8 +3,9 @@
 # seeds 1, 2, 3), for the rebound model (the default) and the paper model (docs/physics.md,
 # "Fidelity"). Start-sensitive points (small zeta: a start shifted by 1e-4 rad moves the truth)
 # take the mean over 8 starts as the truth. Asserted per seed: what is achieved, rounded
-# (measured within 10 % / max: seed 1 96.8 % / 24.9 %, seed 2 94.8 % / 33.7 %, seed 3
-# 96.5 % / 23.8 %), and class agreement >= 99 %. The issue's 95 % within 10 % holds on seeds 1
+# (measured within 10 % / max: seed 1 97.0 % / 23.8 %, seed 2 94.5 % / 33.7 %, seed 3
+# 96.0 % / 23.8 %; seed 2 is now at its bound: the start-sensitive points move with the
+# simulator's last bits), and class agreement >= 99 %. The issue's 95 % within 10 % holds on seeds 1
 # and 3, its 20 % maximum on none: the gap (orbits at small zeta that change between table nodes)
 # is stated in docs/physics.md. --worst 20 lists the worst points with their dimensionless
 # numbers. About 1 min per seed on 2 loaded cores.

@@ -82,13 +82,12 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
          * with the wheel's acceleration w_w' of the phase (free flight: the drag deceleration;
          * contact: the wheel follows the pinion). In contact the piece ends when the neglected
          * curvature (the pinion's jerk) may have moved the drag by drag_tol (relative). */
-        double rb = p->cfg.rb_wheel;
-        double omega_w = (sim_pair_pinion_v(p, t0) - xi_dot) / rb;
+        double rb = p->cfg.rb_wheel, acc_s = 0.0;
+        double omega_w = (p->up_gain * sim_drive_speed_accel(d, t0, &acc_s) - xi_dot) / rb;
         torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
         double dtdw = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5) -
                       p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5); /* N m per rad/s */
-        double wdot = p->mode == SIM_FREE ? -torque / p->cfg.inertia_w
-                                          : p->up_gain * sim_drive_accel(d, t0) / rb;
+        double wdot = p->mode == SIM_FREE ? -torque / p->cfg.inertia_w : p->up_gain * acc_s / rb;
         slope = dtdw * wdot;
         if (p->mode != SIM_FREE && dtdw != 0.0) {
             double jerk = p->up_gain * p->drive_jerk_max / rb; /* bound of |w_w''|, rad/s^3 */
@@ -346,13 +345,13 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
                 if (g1.g[i] <= 0.0) {
                     guard2_t g0 = guards(p, y); /* guard values at the bracket's start */
                     double te = find_root(p, i, &g0, t, &g1, t1);
-                    sim_pair_state_t s = sim_pair_eval(p, te);
+                    sim_y3_t s = sim_lin2_eval(&p->seg, te); /* y' = xi' (no drive speed) */
                     report(p, t_rep, te);
                     ev->t = te;
                     if (p->mode == SIM_FREE) {
                         ev->kind = SIM_EV_IMPACT;
                         ev->flank = g1.flank[i];
-                        ev->v_d = fabs(s.xi_dot);
+                        ev->v_d = fabs(s.v);
                         p->mode = g1.flank[i];
                     } else {
                         ev->kind = SIM_EV_EXIT;
@@ -361,7 +360,7 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
                     }
                     /* the boundary is met exactly: xi = +-b */
                     double xb = (double)g1.flank[i] * p->cfg.half_backlash;
-                    (void)build_seg(p, te, xb, s.xi_dot);
+                    (void)build_seg(p, te, xb, s.v);
                     return;
                 }
             }
@@ -374,9 +373,9 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             return;
         }
         /* refresh the closed form (drag update or profile breakpoint); state carried over */
-        sim_pair_state_t s = sim_pair_eval(p, tend);
+        sim_y3_t s = sim_lin2_eval(&p->seg, tend);
         report(p, t_rep, tend);
         t_rep = tend;
-        (void)build_seg(p, tend, s.xi, s.xi_dot);
+        (void)build_seg(p, tend, s.y + (double)p->mode * p->cfg.half_backlash, s.v);
     }
 }

@@ -57,6 +57,7 @@ rattle_err_t rattle_monitor_init(rattle_monitor_t *mon, const rattle_monitor_con
     mon->oil = cfg->calib->oil;
     for (unsigned i = 0u; i < n_pairs; i++) {
         pairs[i].coef = cfg->calib->pair[i];
+        pairs[i].zeta_q30 = rattle_gear_zeta_q30(&pairs[i].coef);
     }
     rattle_diag_t de = {RATTLE_FIELD_NONE, RATTLE_OK, 0u};
     e = rattle_est_init(&mon->est, est, &de);
@@ -231,6 +232,7 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
     rattle_err_t ret = RATTLE_OK;
     for (unsigned i = 0u; i < n; i++) {
         rattle_pair_t *p = &mon->pairs[i];
+        in.zeta_q30 = p->zeta_q30;
         rattle_err_t r = rattle_report_update(&p->coef, &mon->oil, &p->drag, &in, &reports[i]);
         reports[i].pair = (uint8_t)i;
         inc(&p->updates);

@@ -139,7 +139,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     ii.omega = ((uint64_t)(uint32_t)in->omega_m * in->half_order) << 15;
     ii.a_w = rep->a_w;
     ii.backlash_q64 = coef->backlash_q64;
-    ii.zeta_q30 = rattle_gear_zeta_q30(coef);
+    ii.zeta_q30 = (in->zeta_q30 != 0u) ? in->zeta_q30 : rattle_gear_zeta_q30(coef);
     ii.omega_n = coef->omega_n;
     rattle_impact_t im;
     err = rattle_impact_eval(&ii, coef->impact_model, &im);

@@ -59,6 +59,7 @@ typedef struct rattle_pair {
     uint32_t updates;         /* reports computed (saturating) */
     uint32_t invalid;         /* reports with any value invalid (saturating) */
     uint32_t errors;          /* reports with err != RATTLE_OK (saturating) */
+    uint32_t zeta_q30;        /* zeta from coef (rattle_gear_zeta_q30), UQ2.30, set at init */
 } rattle_pair_t;
 
 /* The monitor. */

@@ -80,6 +80,8 @@ typedef struct rattle_report_in {
     uint8_t oil_valid;        /* 1 if oil_temp is valid */
     uint8_t state_ok;         /* 1 if the transmission state allows an estimate */
     uint8_t reserved;
+    uint32_t zeta_q30; /* the pair's zeta, UQ2.30 (rattle_gear_zeta_q30(coef), a constant of the
+                          pair the monitor computes once); 0: computed from coef on each call */
 } rattle_report_in_t;
 
 /* Full update of one pair: pinion speed = omega_m * ratio, dw_p = delta_omega * ratio,

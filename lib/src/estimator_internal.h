@@ -99,8 +99,11 @@ int64_t rattle_est_sdiv(int64_t a, uint64_t d);
 void rattle_est_count(uint32_t *c, uint32_t d);
 /* Angle per sample at mean speed omega (rad/s Q16.16, within the configured speed range). */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
-/* Zero the current block's sums and sample count (its samples go to counters.samples). */
-void rattle_est_clear_block(rattle_est_t *e);
+/* Samples in the open block: (phase - phase0) / dphi + 1 while tracking (the phase advances by
+ * dphi per sample within a block and does not wrap inside it), 0 otherwise. */
+uint32_t rattle_est_block_n(const rattle_est_t *e);
+/* Zero the current block's sums; its n samples go to counters.samples. */
+void rattle_est_clear_block(rattle_est_t *e, uint32_t n);
 /* Zero both windows and the quality history of the current window. */
 void rattle_est_clear_windows(rattle_est_t *e);
 /* The phase of the sample being pushed (next; e->phase is the last sample's) crossed into the
@@ -108,8 +111,9 @@ void rattle_est_clear_windows(rattle_est_t *e);
  * wrapped, close the period (rattle_est_period_end()) and start the next at phase next. Kept
  * out of the hot loop's translation unit, so that its loads stay off the per-sample path. */
 void rattle_est_half_turn(rattle_est_t *e, uint32_t next);
-/* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed the ring and the windows,
- * predict the next block's phase increment and baseline slope. Clears the block sums. */
+/* The phase wrapped: close the block (e->sum_*, e->run_*, rattle_est_block_n()), feed the ring
+ * and the windows, predict the next block's phase increment and baseline slope. Clears the block
+ * sums. */
 void rattle_est_period_end(rattle_est_t *e);
 
 #endif /* RATTLE_ESTIMATOR_INTERNAL_H */

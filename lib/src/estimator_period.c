@@ -30,16 +30,21 @@ uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
     return (d > RATTLE_EST_DPHI_MAX) ? RATTLE_EST_DPHI_MAX : (uint32_t)d;
 }
 
-void rattle_est_clear_block(rattle_est_t *e)
+uint32_t rattle_est_block_n(const rattle_est_t *e)
 {
-    rattle_est_count(&e->counters.samples, e->n); /* the block's samples were accepted */
+    /* dphi >= 1 while tracking (rattle_est_dphi() of a speed >= 1 rad/s) */
+    return (e->has_prev != 0u) ? (((e->phase - e->phase0) / e->dphi) + 1u) : 0u;
+}
+
+void rattle_est_clear_block(rattle_est_t *e, uint32_t n)
+{
+    rattle_est_count(&e->counters.samples, n); /* the block's samples were accepted */
     e->sum_w = 0;
     e->run_w = 0;
     e->sum_c = 0;
     e->sum_s = 0;
     e->run_c = 0;
     e->run_s = 0;
-    e->n = 0u;
 }
 
 int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
@@ -52,9 +57,9 @@ int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
 
 /* rising-edge sum of y over the block: sum_k (phase0 + k dphi) / 2^32 y_k, from the plain sum
  * sum_y and the running sum run_y (sum_k k y_k = n sum_y - run_y) */
-static int64_t edge_sum(const rattle_est_t *e, int64_t sum_y, int64_t run_y)
+static int64_t edge_sum(const rattle_est_t *e, uint32_t n, int64_t sum_y, int64_t run_y)
 {
-    const int64_t k_y = ((int64_t)e->n * sum_y) - run_y;
+    const int64_t k_y = ((int64_t)n * sum_y) - run_y;
     return rattle_est_mulshr32(sum_y, e->phase0) + rattle_est_mulshr32(k_y, e->dphi);
 }
 
@@ -74,34 +79,21 @@ static uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
     return slot - lag;
 }
 
-/* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods with the
- * windows' linear edges, or the plain mean of the periods so far while there are fewer. Returns
- * the mean (rad/s Q16.16); *span gets the samples spanned. */
-static rattle_q16_t cycle_mean(const rattle_est_t *e, uint32_t *span)
+/* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods (their sums
+ * kept in e->cyc_sw, e->cyc_n as periods enter and leave) with the windows' linear edges, or the
+ * plain mean of the periods so far while there are fewer. Returns the mean (rad/s Q16.16). */
+static rattle_q16_t cycle_mean(const rattle_est_t *e)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
-    const bool full = e->blocks >= len;
-    const uint32_t have = full ? len : e->blocks;
-    int64_t sum = 0;
-    uint32_t sp = 0u;
-    uint32_t idx = ring_at(e, 0u); /* newest first, stepping back through the ring */
-    uint32_t oldest = idx;
-    for (uint32_t k = 0u; k < have; k++) {
-        const rattle_est_ring_t *r = &e->ring[idx];
-        sum += r->sw;
-        sp += r->n;
-        oldest = idx;
-        idx = (idx == 0u) ? (RATTLE_EST_RING_LEN - 1u) : (idx - 1u);
-    }
-    int64_t cnt = (int64_t)sp * CNT_ONE;
-    if (full) {
+    int64_t sum = e->cyc_sw;
+    int64_t cnt = (int64_t)e->cyc_n * CNT_ONE;
+    if (e->blocks >= len) {
         /* the newest period's falling edge (weight 1 - rising), the oldest's rising edge */
         const rattle_est_ring_t *r0 = &e->ring[ring_at(e, 0u)];
-        const rattle_est_ring_t *rl = &e->ring[oldest];
+        const rattle_est_ring_t *rl = &e->ring[ring_at(e, len - 1u)];
         cnt += (rl->ne - ((int64_t)rl->n * CNT_ONE)) - r0->ne;
         sum += (rl->swe - rl->sw) - r0->swe;
     }
-    *span = sp;
     return rattle_est_win_mean(sum, cnt);
 }
 
@@ -117,21 +109,35 @@ static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt, int
     return clamp_range(rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
 }
 
+/* The curvature k2 (Q16.48 per half sample^2 x 4) held so that its term k2 dd / 4 stays
+ * within the span (Q16.48): |k2| <= floor(4 span / dd). The bound needs no division when the
+ * product is small enough to compare directly (both factors below 2^31: the product is exact),
+ * the usual case. */
+static int64_t curv_clamp(int64_t k2, uint64_t dd, int64_t span48)
+{
+    const uint64_t span4 = (uint64_t)span48 * 4u; /* < 2^60 */
+    const uint64_t kmag = (k2 >= 0) ? (uint64_t)k2 : (uint64_t)(-k2);
+    if (((kmag | dd) >> 31) == 0u) {
+        if ((kmag * dd) <= span4) {
+            return k2;
+        }
+    }
+    if (dd == 0u) {
+        return 0; /* no curvature term */
+    }
+    const int64_t kl = (int64_t)rattle_est_udiv(span4, dd);
+    return clamp_range(k2, -kl, kl);
+}
+
 /* The extrapolated mean (Q16.48) at d0 half samples after the cycle centre and d1 after the
  * earlier centre: cm + s1 d0 + k d0 d1 (Newton form), the curvature term held to the span. */
 static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, uint32_t d1,
                            int64_t span48)
 {
     const uint64_t dd = (uint64_t)d0 * d1; /* < 2^46 */
-    int64_t quad = 0;
-    if (dd > 0u) {
-        const uint64_t span4 = (uint64_t)span48 * 4u;
-        const uint64_t klu = rattle_est_udiv(span4, dd);
-        const int64_t kl = (int64_t)klu;
-        const int64_t kc = clamp_range(k2, -kl, kl);
-        /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
-        quad = ((kc * (int64_t)d0) * (int64_t)d1) / 4;
-    }
+    const int64_t kc = curv_clamp(k2, dd, span48);
+    /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
+    const int64_t quad = ((kc * (int64_t)d0) * (int64_t)d1) / 4;
     return cm48 + ((s1 * (int64_t)d0) / 2) + quad;
 }
 
@@ -152,7 +158,7 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
     const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
                        (int64_t)e->ring[ring_at(e, 2u)].cm;
     const int64_t n = (int64_t)e->ring[ring_at(e, 0u)].n;
-    const int64_t allowed = rattle_est_sdiv(((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n, e->fs);
+    const int64_t allowed = rattle_asr64(n * (int64_t)e->drift_q, 16u);
     const int64_t mag = (d2 >= 0) ? d2 : -d2;
     if (mag <= allowed) {
         return;
@@ -181,8 +187,8 @@ static void predict(rattle_est_t *e)
     const int64_t hi = ((int64_t)e->speed_min + (int64_t)e->speed_span) * BASE_ONE;
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const uint32_t lag_l = len / 2u;
-    uint32_t span_n = 0u;
-    const rattle_q16_t cm = cycle_mean(e, &span_n);
+    const uint32_t span_n = e->cyc_n;
+    const rattle_q16_t cm = cycle_mean(e);
     step_check(e, cm);
     /* centres in half samples since the tracker started (wrapping differences) */
     const uint32_t c0 = (2u * e->t) - span_n;
@@ -252,12 +258,13 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
     }
 }
 
-/* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed ring and windows, predict. */
+/* The phase wrapped: close the block, feed ring and windows, predict. */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_est_period_end(rattle_est_t *e)
 {
-    const uint32_t n = e->n;
+    const uint32_t n = rattle_est_block_n(e);
     const uint32_t cyl = e->cyl;
+    const uint32_t len = cyl + 1u;
     rattle_est_sums_t plain;
     plain.cnt = (int64_t)n * CNT_ONE;
     plain.sw = e->sum_w;
@@ -269,9 +276,21 @@ void rattle_est_period_end(rattle_est_t *e)
     const uint64_t tri = ((uint64_t)n * (uint64_t)n_1) / 2u; /* n < 2^16: < 2^31 */
     edge.cnt = rattle_est_mulshr32(plain.cnt, e->phase0) +
                rattle_est_mulshr32((int64_t)tri * CNT_ONE, e->dphi);
-    edge.sw = edge_sum(e, e->sum_w, e->run_w);
-    edge.sc = edge_sum(e, e->sum_c, e->run_c);
-    edge.ss = edge_sum(e, e->sum_s, e->run_s);
+    edge.sw = edge_sum(e, n, e->sum_w, e->run_w);
+    edge.sc = 0; /* used only where the period is a window edge, which keeps its running sums */
+    edge.ss = 0;
+    if (e->edge_cs != 0u) {
+        edge.sc = edge_sum(e, n, e->sum_c, e->run_c);
+        edge.ss = edge_sum(e, n, e->sum_s, e->run_s);
+    }
+    if (e->blocks >= len) {
+        /* the oldest period of the tracker's cycle leaves it (read before its slot is reused) */
+        const rattle_est_ring_t *old = &e->ring[ring_at(e, len - 1u)];
+        e->cyc_sw -= old->sw;
+        e->cyc_n -= old->n;
+    }
+    e->cyc_sw += plain.sw;
+    e->cyc_n += n;
     rattle_est_ring_t *slot = &e->ring[e->ring_head];
     slot->n = n;
     slot->sw = plain.sw;
@@ -299,5 +318,9 @@ void rattle_est_period_end(rattle_est_t *e)
     } else {
         /* settling */
     }
-    rattle_est_clear_block(e);
+    /* the windows' edges are the periods that close a one-cycle window (every window starts
+     * and ends with one): the next one does when this one completed the cycle window's cyl - 1
+     * inner periods */
+    e->edge_cs = (e->cyc.blocks >= cyl) ? 1u : 0u;
+    rattle_est_clear_block(e, n);
 }

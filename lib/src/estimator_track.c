@@ -14,11 +14,11 @@ static void restart(rattle_est_t *e, rattle_est_state_t state)
     if (e->has_prev != 0u) {
         rattle_est_count(&e->counters.resets, 1u);
     }
+    rattle_est_clear_block(e, rattle_est_block_n(e)); /* the open block's samples were accepted */
     e->has_prev = 0u;
     e->blocks = 0u;
     e->periods = 0u;
     e->cycles = 0u;
-    rattle_est_clear_block(e);
     rattle_est_clear_windows(e);
     e->out_omega = 0;
     e->out_delta_omega = 0;
@@ -68,38 +68,55 @@ static void start(rattle_est_t *e, rattle_q16_t w)
     e->base_step = 0;
     e->ring_head = 0u;
     e->cycles = 0u;
-    rattle_est_clear_block(e);
+    e->cyc_n = 0u;
+    e->cyc_sw = 0;
+    e->edge_cs = 1u; /* the first period starts the first one-cycle window */
+    rattle_est_clear_block(e, 0u);
     rattle_est_clear_windows(e);
-    /* this sample: x = 0 adds nothing to the demodulation sums; counted with its block */
+    /* this sample (the block's first, phase = phase0): x = 0 adds nothing to the demodulation
+     * sums; counted with its block */
     e->sum_w = (int64_t)w;
     e->run_w = (int64_t)w;
-    e->n = 1u;
     e->t = 0u;
 }
 
-/* The hot path: consume samples while they are plausible. Returns how many were consumed; the
- * sample at the returned index (if < n) was rejected and is left to the caller.
+/* A sample the hot path did not take: the first plausible one after a reset starts the tracker,
+ * any other is rejected. */
+static void other_sample(rattle_est_t *e, rattle_q16_t w)
+{
+    if ((e->has_prev == 0u) && (((uint32_t)w - (uint32_t)e->speed_min) <= e->speed_span)) {
+        start(e, w);
+    } else {
+        bad_sample(e, w);
+    }
+}
+
+/* The hot path: consume samples while they are plausible (n >= 1). Returns how many were
+ * consumed; the sample at the returned index (if < n) was rejected and is left to the caller.
  *
  * Per sample: the plain sums of w and of y = floor(x cos / 2^15), floor(x sin / 2^15) (x the
- * sample minus the baseline), and the running sums of each (sum over the block of the sums after
- * each sample), from which the period end forms the rising-edge weighted sums in closed form.
- * Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the demodulation
- * needs a table of three quarters of a turn only (cos at a quarter turn past sin): in the second
- * half turn the four demodulation sums hold their negated values, negated at each half-turn
- * boundary (dphi < 2^30: a step crosses at most one); after the second (the period end) they
- * are the true sums again.
+ * sample minus the baseline), and the running sum of w (sum over the block of the sums after
+ * each sample), from which the period end forms the rising-edge weighted sums in closed form;
+ * the running sums of the two demodulation sums only in a period that is an edge of a window
+ * (e->edge_cs: one period of each engine cycle), the only periods whose edge sums of them are
+ * used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
+ * demodulation needs a table of three quarters of a turn only (cos at a quarter turn past sin):
+ * in the second half turn the four demodulation sums hold their negated values, negated at each
+ * half-turn boundary (dphi < 2^30: a step crosses at most one); after the second (the period
+ * end) they are the true sums again.
  *
  * Written for the way it is fed (one CAN frame of a few samples per call): every field is
  * read from and written to the state itself (on a 32-bit target a load, two adds and a store
  * per 64-bit sum) rather than loaded into locals first and stored back, which on a
  * register-starved target spills and costs more than the samples themselves. The baseline is
- * 32-bit (Q10.22): one add per sample. The tracker's clock and the sample counter advance by
- * the block's length at its end (rattle_est_period_end(), rattle_est_clear_block()). */
+ * 32-bit (Q10.22): one add per sample. No sample counter: the block's length follows from its
+ * phase (rattle_est_block_n()); the tracker's clock and the sample counter advance by it at the
+ * block's end (rattle_est_period_end(), rattle_est_clear_block()). */
 static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
 {
     const int16_t *const tab = rattle_est_sin_q15;
     uint32_t i = 0u;
-    for (; i < n; i++) {
+    do {
         const rattle_q16_t w = s[i];
         /* missing, low or high; or |w - prev| > step_max */
         const uint32_t step = e->step_max;
@@ -130,10 +147,12 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         e->sum_c = sc;
         e->sum_s = ss;
         e->run_w += sw;
-        e->run_c += sc;
-        e->run_s += ss;
-        e->n++;
-    }
+        if (e->edge_cs != 0u) {
+            e->run_c += sc;
+            e->run_s += ss;
+        }
+        i++;
+    } while (i < n);
     return i;
 }
 
@@ -147,21 +166,14 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
     }
     uint32_t i = 0u;
     while (i < n) { /* bounded: every pass consumes at least one sample */
-        const rattle_q16_t w = samples[i];
-        if (est->has_prev == 0u) {
-            if (((uint32_t)w - (uint32_t)est->speed_min) > est->speed_span) {
-                bad_sample(est, w);
-            } else {
-                start(est, w);
+        if (est->has_prev != 0u) {
+            i += run(est, &samples[i], n - i);
+            if (i >= n) {
+                break;
             }
-            i++;
-            continue;
         }
-        i += run(est, &samples[i], n - i);
-        if (i < n) {
-            bad_sample(est, samples[i]);
-            i++;
-        }
+        other_sample(est, samples[i]); /* rejected, or the first after a reset */
+        i++;
     }
     return RATTLE_OK;
 }
@@ -214,6 +226,6 @@ rattle_err_t rattle_est_get(const rattle_est_t *est, rattle_est_out_t *out)
     out->periods = est->periods;
     out->counters = est->counters;
     /* the current block's samples are counted when it closes */
-    rattle_est_count(&out->counters.samples, est->n);
+    rattle_est_count(&out->counters.samples, rattle_est_block_n(est));
     return valid ? RATTLE_OK : RATTLE_ERR_NOT_READY;
 }

@@ -195,14 +195,13 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
                            (int64_t)e->cyc_b[2];
         const int64_t dm = (int64_t)m - (2 * (int64_t)e->cyc_m[0]) + (int64_t)e->cyc_m[1];
         /* r_c = n |d3 Z|^2 / 80 + (|d2 m| - allowed)^2, (rad/s)^2 Q16; |d| < 2^35, n < 2^23
-         * samples; allowed = 2 RATTLE_EST_DRIFT_MAX x the cycle's duration n / fs */
+         * samples; allowed = 2 RATTLE_EST_DRIFT_MAX x the cycle's duration n / fs (drift_q) */
         const int64_t e2 = add_sat(sq16(da), sq16(db));
         const int64_t n = rattle_asr64(cyc->cnt, Q16_SHIFT);
         const int64_t rz = (e2 > rattle_est_sdiv(R_SAT, (n > 0) ? (uint64_t)n : 1u))
                                ? R_SAT
                                : rattle_est_sdiv(e2 * n, 80u);
-        const uint64_t fs = (e->fs > 0u) ? (uint64_t)e->fs : 1u;
-        const int64_t allowed = rattle_est_sdiv(((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n, fs);
+        const int64_t allowed = rattle_asr64(n * (int64_t)e->drift_q, 16u);
         const int64_t dm_abs = (dm >= 0) ? dm : -dm;
         int64_t excess = 0;
         if (dm_abs > allowed) {

@@ -612,8 +612,11 @@ static void test_period_guards(void **state)
         e.blocks = 40u;
         /* the last case: a baseline above speed_max (a state gone wrong) is pulled back */
         e.base = (k == 3u) ? (hi22 + 4096u) : 0u;
+        /* the tracker's cycle sums as the periods above give them; a closing block of 25 */
+        e.cyc_sw = (int64_t)Q16(means[k]) * 25 * (int64_t)(c.cylinders + 1u);
+        e.cyc_n = 25u * (c.cylinders + 1u);
         e.phase0 = 0u;
-        e.n = 25u;
+        e.phase = 24u * e.dphi;
         rattle_est_period_end(&e);
         assert_true(e.dphi > 0u && e.dphi <= 0x40000000u);
         assert_true(e.base <= hi22);
@@ -623,7 +626,7 @@ static void test_period_guards(void **state)
         const int64_t end = (int64_t)e.base + ((int64_t)e.base_step * n_max);
         assert_true(end >= ((int64_t)c.speed_min << 6) - n_max);
         assert_true(end <= (int64_t)hi22);
-        assert_int_equal(e.n, 0u);
+        assert_int_equal(e.sum_w, 0);
     }
 }
 

@@ -150,9 +150,12 @@ typedef struct rattle_est {
     uint8_t last_fault;     /* rattle_est_fault_t */
     uint8_t has_prev;       /* 0 after a reset: the next sample starts a new tracker */
     uint8_t ring_head;      /* next ring slot, 0 .. RATTLE_EST_RING_LEN - 1 */
-    uint8_t pad0[3];
+    uint8_t edge_cs;        /* 1 while the open period is an edge of a window (its running sums
+                               run_c, run_s are kept), 0 otherwise (they stay 0) */
+    uint8_t pad0[2];
     /* current period (block): plain and running sums as accumulated by the hot path. Between
-     * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn. */
+     * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn.
+     * Its sample count is (phase - phase0) / dphi + 1 (rattle_est_block_n()). */
     int64_t sum_w;     /* sum of samples, rad/s Q16.16 (< 2^42) */
     int64_t run_w;     /* sum over the block of the running sum_w, Q16.16 (< 2^58) */
     int64_t sum_c;     /* sum of floor(x cos / 2^15), x = sample - baseline, Q16.16 (< 2^42) */
@@ -162,7 +165,7 @@ typedef struct rattle_est {
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
     uint32_t phase0;   /* angle of the block's first sample */
-    uint32_t n;        /* samples in this block (counted in counters.samples when it ends) */
+    uint32_t cyc_n;    /* samples of the ring's last cycle + 1 periods (the tracker's span) */
     uint32_t base;     /* baseline at the next sample, rad/s Q10.22, in [0, speed_max] */
     int32_t base_step; /* baseline change per sample, rad/s Q10.22 */
     rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
@@ -170,7 +173,9 @@ typedef struct rattle_est {
     uint32_t blocks;   /* complete blocks since reset, saturating at UINT32_MAX */
     uint32_t periods;  /* complete periods since reset (saturating) */
     uint32_t cycles;   /* one-cycle windows completed since reset (saturating) */
-    uint32_t pad1;
+    uint32_t drift_q;  /* 2 RATTLE_EST_DRIFT_MAX / fs: the drift allowance per sample, rad/s
+                          Q16.16 x 2^16 (< 2^27) */
+    int64_t cyc_sw;    /* sum of the samples of those periods, rad/s Q16.16 x samples */
     rattle_est_ring_t ring[RATTLE_EST_RING_LEN]; /* the last periods, newest at ring_head - 1 */
     rattle_est_win_t cyc;                        /* one-cycle windows (quality) */
     rattle_est_win_t win;                        /* output windows */

@@ -60,14 +60,15 @@ typedef struct rattle_est_sums {
     int64_t ss;  /* sum of weight x (sample - baseline) sin, same unit */
 } rattle_est_sums_t;
 
-/* Start window w with a period's rising-edge sums. */
-void rattle_est_win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge);
-
 /* Add a closed period (plain and rising-edge sums) to a window of nb periods (started, or
  * started by it). Returns true when the window is complete: *out holds its sums, and the period
  * (its falling edge) has started the next window as its rising edge. */
 bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
                         const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out);
+
+/* A one-cycle window closed inside the output window (e->win started): add it; after the
+ * window's win_cycles cycles publish the window and start the next. */
+void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc);
 
 /* num / cnt for a window sum num (rad/s Q16.16 x samples) and its weight cnt (samples Q16,
  * >= 1 sample): rad/s Q16.16, rounded to nearest, clamped to +-2^31. */
@@ -76,9 +77,6 @@ int32_t rattle_est_win_mean(int64_t num, int64_t cnt);
 /* A one-cycle window closed: update the quality history (and the output window's worst
  * cycle). */
 void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc);
-
-/* An output window closed: publish omega_m, delta_omega, quality and the state. */
-void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win);
 
 /* floor(b * a / 2^32) for |b| < 2^62, without a 128-bit product. */
 int64_t rattle_est_mulshr32(int64_t b, uint32_t a);

@@ -97,16 +97,30 @@ static rattle_q16_t cycle_mean(const rattle_est_t *e)
     return rattle_est_win_mean(sum, cnt);
 }
 
-/* slope between two cycle means (rad/s Q16.16) dt half samples apart: rad/s per sample Q16.48,
- * held to +-lim; 0 unless 0 < dt < 2^31 */
-static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt, int64_t lim)
+/* slope between two cycle means (rad/s Q16.16) dt half samples apart: rad/s per sample Q16.48
+ * (|slope| < 2^61), not yet held to the span (slope_clamp()); 0 unless 0 < dt < 2^31 */
+static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt)
 {
     if ((dt == 0u) || (dt >= 0x80000000u)) {
         return 0;
     }
     /* Q16.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
     const int64_t dm = (int64_t)m_new - (int64_t)m_old;
-    return clamp_range(rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
+    return rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt);
+}
+
+/* A slope s (Q16.48 per sample, |s| < 2^61) held to +-span48 / n (the speed span over the n >= 1
+ * samples of the tracker's cycle). The test compares |s| n with the span in units of 2^20 (no
+ * division; the products stay below 2^62), so the bound engages within 2^-17 of its exact
+ * place; only a slope beyond it costs the division. */
+static int64_t slope_clamp(int64_t s, uint32_t n, int64_t span48)
+{
+    const uint64_t mag = (s >= 0) ? (uint64_t)s : (uint64_t)(-s);
+    if (((mag >> 20) * n) <= ((uint64_t)span48 >> 20)) {
+        return s;
+    }
+    const int64_t lim = rattle_est_sdiv(span48, n);
+    return (s >= 0) ? lim : -lim;
 }
 
 /* The curvature k2 (Q16.48 per half sample^2 x 4) held so that its term k2 dd / 4 stays
@@ -192,18 +206,22 @@ static void predict(rattle_est_t *e)
     step_check(e, cm);
     /* centres in half samples since the tracker started (wrapping differences) */
     const uint32_t c0 = (2u * e->t) - span_n;
-    const int64_t lim = rattle_est_sdiv(hi - lo, (span_n > 0u) ? span_n : 1u);
-    int64_t s1 = 0; /* rad/s per sample, Q16.48 */
-    int64_t k2 = 0; /* rad/s per sample^2, Q16.48 */
+    const uint32_t span_c = (span_n > 0u) ? span_n : 1u;
+    int64_t s1_raw = 0; /* rad/s per sample, Q16.48, before the clamp */
+    int64_t s1 = 0;     /* rad/s per sample, Q16.48 */
+    int64_t k2 = 0;     /* rad/s per sample^2, Q16.48 */
     uint32_t c1 = c0;
     if (e->blocks > len) {
         const uint32_t lag = ((e->blocks - len) < lag_l) ? (e->blocks - len) : lag_l;
         const rattle_est_ring_t *r1 = &e->ring[ring_at(e, lag)];
         c1 = r1->c_cm;
-        s1 = slope_of(cm, r1->cm, c0 - c1, lim);
+        s1_raw = slope_of(cm, r1->cm, c0 - c1);
+        s1 = slope_clamp(s1_raw, span_c, hi - lo);
         if ((e->blocks >= (len + (2u * lag_l))) && (lag == lag_l)) {
+            /* the slope from r2 to r1 is the one r1 computed when it was the newest (then
+             * also over lag_l periods: blocks was >= len + lag_l), held to today's span */
             const rattle_est_ring_t *r2 = &e->ring[ring_at(e, 2u * lag_l)];
-            const int64_t s2 = slope_of(r1->cm, r2->cm, c1 - r2->c_cm, lim);
+            const int64_t s2 = slope_clamp(r1->s_raw, span_c, hi - lo);
             const uint32_t dt = c0 - r2->c_cm;
             if ((dt > 0u) && (dt < 0x80000000u)) {
                 k2 = rattle_est_sdiv((s1 - s2) * 2, dt);
@@ -213,6 +231,7 @@ static void predict(rattle_est_t *e)
     rattle_est_ring_t *newest = &e->ring[ring_at(e, 0u)];
     newest->cm = cm;
     newest->c_cm = c0;
+    newest->s_raw = s1_raw;
     const int64_t cm48 = (int64_t)cm * BASE_ONE;
     /* the next period's centre: 2 t + n_last half samples */
     const uint32_t mid = (2u * e->t) + newest->n;
@@ -268,8 +287,8 @@ void rattle_est_period_end(rattle_est_t *e)
     rattle_est_sums_t plain;
     plain.cnt = (int64_t)n * CNT_ONE;
     plain.sw = e->sum_w;
-    plain.sc = e->sum_c;
-    plain.ss = e->sum_s;
+    plain.sc = rattle_asr64(e->sum_c, 15u); /* Q16.16 x Q1.15 -> Q16.16 (floor) */
+    plain.ss = rattle_asr64(e->sum_s, 15u);
     rattle_est_sums_t edge;
     /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 */
     const uint32_t n_1 = n - 1u;
@@ -280,8 +299,8 @@ void rattle_est_period_end(rattle_est_t *e)
     edge.sc = 0; /* used only where the period is a window edge, which keeps its running sums */
     edge.ss = 0;
     if (e->edge_cs != 0u) {
-        edge.sc = edge_sum(e, n, e->sum_c, e->run_c);
-        edge.ss = edge_sum(e, n, e->sum_s, e->run_s);
+        edge.sc = edge_sum(e, n, plain.sc, e->run_c);
+        edge.ss = edge_sum(e, n, plain.ss, e->run_s);
     }
     if (e->blocks >= len) {
         /* the oldest period of the tracker's cycle leaves it (read before its slot is reused) */
@@ -305,18 +324,18 @@ void rattle_est_period_end(rattle_est_t *e)
     rattle_est_sums_t done;
     if (rattle_est_win_add(&e->cyc, &plain, &edge, cyl, &done)) {
         rattle_est_cycle_end(e, &done);
-    }
-    const uint32_t nb = cyl * (uint32_t)e->win_cycles;
-    if (e->win.blocks > 0u) {
-        if (rattle_est_win_add(&e->win, &plain, &edge, nb, &done)) {
-            rattle_est_publish(e, &done);
+        /* an output window is its win_cycles consecutive one-cycle windows: their edges add up
+         * to its own (each inner edge period's rising and falling parts sum to the period) */
+        if (e->win.blocks > 0u) {
+            rattle_est_win_cycle(e, &done);
+        } else if (e->blocks == (((uint32_t)e->settle_cycles * cyl) + 1u)) {
+            /* settled: the cycle window this period starts is the first output window's first */
+            e->win = (rattle_est_win_t){0};
+            e->win.blocks = 1u;
+            e->win_r = 0;
+        } else {
+            /* settling */
         }
-    } else if (e->blocks == (((uint32_t)e->settle_cycles * cyl) + 1u)) {
-        /* settled: this period is the first window's rising edge */
-        rattle_est_win_start(&e->win, &edge);
-        e->win_r = 0;
-    } else {
-        /* settling */
     }
     /* the windows' edges are the periods that close a one-cycle window (every window starts
      * and ends with one): the next one does when this one completed the cycle window's cyl - 1

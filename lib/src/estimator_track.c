@@ -91,15 +91,16 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
     }
 }
 
-/* The hot path: consume samples while they are plausible (n >= 1). Returns how many were
- * consumed; the sample at the returned index (if < n) was rejected and is left to the caller.
+/* The hot path: consume the samples from s up to end (s < end) while they are plausible.
+ * Returns where it stopped: end, or the sample it rejected, left to the caller.
  *
- * Per sample: the plain sums of w and of y = floor(x cos / 2^15), floor(x sin / 2^15) (x the
- * sample minus the baseline), and the running sum of w (sum over the block of the sums after
- * each sample), from which the period end forms the rising-edge weighted sums in closed form;
- * the running sums of the two demodulation sums only in a period that is an edge of a window
- * (e->edge_cs: one period of each engine cycle), the only periods whose edge sums of them are
- * used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
+ * Per sample: the plain sums of w and of x cos, x sin (x the sample minus the baseline; the
+ * exact products, Q16.16 x Q1.15, one multiply-accumulate each), and the running sum of w (sum
+ * over the block of the sums after each sample), from which the period end forms the
+ * rising-edge weighted sums in closed form; the running sums of the two demodulation sums
+ * (of their partial sums in Q16.16, floor(sum / 2^15)) only in a period that is an edge of a
+ * window (e->edge_cs: one period of each engine cycle), the only periods whose edge sums of
+ * them are used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
  * demodulation needs a table of three quarters of a turn only (cos at a quarter turn past sin):
  * in the second half turn the four demodulation sums hold their negated values, negated at each
  * half-turn boundary (dphi < 2^30: a step crosses at most one); after the second (the period
@@ -112,12 +113,12 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * 32-bit (Q10.22): one add per sample. No sample counter: the block's length follows from its
  * phase (rattle_est_block_n()); the tracker's clock and the sample counter advance by it at the
  * block's end (rattle_est_period_end(), rattle_est_clear_block()). */
-static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
+static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rattle_q16_t *end)
 {
     const int16_t *const tab = rattle_est_sin_q15;
-    uint32_t i = 0u;
+    const rattle_q16_t *p = s;
     do {
-        const rattle_q16_t w = s[i];
+        const rattle_q16_t w = *p;
         /* missing, low or high; or |w - prev| > step_max */
         const uint32_t step = e->step_max;
         if ((((uint32_t)w - (uint32_t)e->speed_min) > e->speed_span) ||
@@ -138,22 +139,22 @@ static uint32_t run(rattle_est_t *e, const rattle_q16_t *s, uint32_t n)
         e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
         /* bits 30 .. 20 of the phase: the bin within the half turn */
         const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
-        const int64_t yc = rattle_asr64((int64_t)x * tab[bin + RATTLE_EST_TABLE_COS], 15u);
-        const int64_t ys = rattle_asr64((int64_t)x * tab[bin], 15u);
+        /* x cos, x sin exact (Q16.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
+        const int64_t sc = e->sum_c + ((int64_t)x * tab[bin + RATTLE_EST_TABLE_COS]);
+        const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
         const int64_t sw = e->sum_w + w;
-        const int64_t sc = e->sum_c + yc;
-        const int64_t ss = e->sum_s + ys;
-        e->sum_w = sw;
         e->sum_c = sc;
         e->sum_s = ss;
+        e->sum_w = sw;
         e->run_w += sw;
         if (e->edge_cs != 0u) {
-            e->run_c += sc;
-            e->run_s += ss;
+            /* the running sums in Q16.16 (floor of the partial sums): < 2^58 */
+            e->run_c += rattle_asr64(sc, 15u);
+            e->run_s += rattle_asr64(ss, 15u);
         }
-        i++;
-    } while (i < n);
-    return i;
+        p++;
+    } while (p != end);
+    return p;
 }
 
 rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uint32_t n)
@@ -161,19 +162,23 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
     if ((est == NULL) || ((samples == NULL) && (n > 0u))) {
         return RATTLE_ERR_NULL;
     }
-    if (est->k_phase == 0u) {
+    if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
         return RATTLE_ERR_STATE;
     }
-    uint32_t i = 0u;
-    while (i < n) { /* bounded: every pass consumes at least one sample */
+    if (n == 0u) {
+        return RATTLE_OK; /* (samples may be NULL) */
+    }
+    const rattle_q16_t *p = samples;
+    const rattle_q16_t *const end = &samples[n];
+    while (p != end) { /* bounded: every pass consumes at least one sample */
         if (est->has_prev != 0u) {
-            i += run(est, &samples[i], n - i);
-            if (i >= n) {
+            p = run(est, p, end);
+            if (p == end) {
                 break;
             }
         }
-        other_sample(est, samples[i]); /* rejected, or the first after a reset */
-        i++;
+        other_sample(est, *p); /* rejected, or the first after a reset */
+        p++;
     }
     return RATTLE_OK;
 }

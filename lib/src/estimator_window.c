@@ -115,7 +115,8 @@ static void sub_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
     w->ss -= s->ss;
 }
 
-void rattle_est_win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge)
+/* Start window w with a period's rising-edge sums. */
+static void win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge)
 {
     w->cnt = 0;
     w->sw = 0;
@@ -129,7 +130,7 @@ bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
                         const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out)
 {
     if (w->blocks == 0u) {
-        rattle_est_win_start(w, edge);
+        win_start(w, edge);
         return false;
     }
     add_sums(w, plain);
@@ -143,7 +144,7 @@ bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
     out->sw = w->sw;
     out->sc = w->sc;
     out->ss = w->ss;
-    rattle_est_win_start(w, edge);
+    win_start(w, edge);
     return true;
 }
 
@@ -223,7 +224,8 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
     rattle_est_count(&e->cycles, 1u);
 }
 
-void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
+/* An output window closed: publish omega_m, delta_omega, quality and the state. */
+static void publish(rattle_est_t *e, const rattle_est_sums_t *win)
 {
     const int64_t a = rattle_est_win_mean(2 * win->sc, win->cnt);
     const int64_t b = rattle_est_win_mean(2 * win->ss, win->cnt);
@@ -253,4 +255,17 @@ void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
     }
     rattle_est_count(&e->counters.outputs, 1u);
     e->win_r = 0;
+}
+
+void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc)
+{
+    add_sums(&e->win, cyc);
+    if (e->win.blocks < (uint32_t)e->win_cycles) {
+        e->win.blocks++;
+        return;
+    }
+    const rattle_est_sums_t done = {e->win.cnt, e->win.sw, e->win.sc, e->win.ss};
+    publish(e, &done);
+    e->win = (rattle_est_win_t){0};
+    e->win.blocks = 1u; /* the next window starts with the next cycle window */
 }

@@ -132,6 +132,8 @@ typedef struct rattle_est_ring {
     rattle_q16_t cm; /* tracker's cycle mean after this period, rad/s Q16.16 */
     uint32_t c_cm;   /* its centre, half samples since the tracker started (wrapping) */
     uint32_t pad;
+    int64_t s_raw; /* slope of cm from the cycle mean ceil(cyl / 2) periods before, rad/s per
+                      sample Q16.48 (|s_raw| < 2^61), before its clamp; 0 if none */
 } rattle_est_ring_t;
 
 /* Estimator state; caller-allocated, opaque in use (read only through rattle_est_get()).
@@ -158,10 +160,10 @@ typedef struct rattle_est {
      * Its sample count is (phase - phase0) / dphi + 1 (rattle_est_block_n()). */
     int64_t sum_w;     /* sum of samples, rad/s Q16.16 (< 2^42) */
     int64_t run_w;     /* sum over the block of the running sum_w, Q16.16 (< 2^58) */
-    int64_t sum_c;     /* sum of floor(x cos / 2^15), x = sample - baseline, Q16.16 (< 2^42) */
-    int64_t sum_s;     /* sum of floor(x sin / 2^15), Q16.16 */
-    int64_t run_c;     /* sum of the running sum_c (< 2^58) */
-    int64_t run_s;     /* sum of the running sum_s */
+    int64_t sum_c;     /* sum of x cos, x = sample - baseline, Q16.16 x Q1.15 (< 2^57) */
+    int64_t sum_s;     /* sum of x sin, Q16.16 x Q1.15 */
+    int64_t run_c;     /* sum of floor(running sum_c / 2^15), Q16.16 (< 2^58; edge_cs only) */
+    int64_t run_s;     /* the same of sum_s */
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
     uint32_t phase0;   /* angle of the block's first sample */
@@ -177,8 +179,9 @@ typedef struct rattle_est {
                           Q16.16 x 2^16 (< 2^27) */
     int64_t cyc_sw;    /* sum of the samples of those periods, rad/s Q16.16 x samples */
     rattle_est_ring_t ring[RATTLE_EST_RING_LEN]; /* the last periods, newest at ring_head - 1 */
-    rattle_est_win_t cyc;                        /* one-cycle windows (quality) */
-    rattle_est_win_t win;                        /* output windows */
+    rattle_est_win_t cyc; /* one-cycle windows (quality); blocks counts its periods */
+    rattle_est_win_t win; /* output windows: the sums of its closed one-cycle windows; blocks =
+                             1 + the cycles in it (0 = settling, no window yet) */
     /* the last cycles' phasors (a cos + b sin) and means, newest first, rad/s Q16.16 */
     rattle_q16_t cyc_a[RATTLE_EST_QUALITY_HISTORY];
     rattle_q16_t cyc_b[RATTLE_EST_QUALITY_HISTORY];

@@ -64,19 +64,11 @@ static int64_t edge_sum(const rattle_est_t *e, uint32_t n, int64_t sum_y, int64_
 }
 
 /* ring slot `lag` periods before the newest */
-static uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
+static inline uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
 {
-    /* lag <= RATTLE_EST_RING_LEN (at most 2 ceil(cyl / 2) <= cyl + 1) */
-    const uint32_t head = e->ring_head;
-    uint32_t newest = RATTLE_EST_RING_LEN - 1u;
-    if (head > 0u) {
-        newest = head - 1u;
-    }
-    uint32_t slot = newest + RATTLE_EST_RING_LEN;
-    if (newest >= lag) {
-        slot = newest;
-    }
-    return slot - lag;
+    /* lag < RATTLE_EST_RING_LEN (at most max(cyl, 2 ceil(cyl / 2)) <= 16): slot <= 32 */
+    const uint32_t slot = ((uint32_t)e->ring_head + (RATTLE_EST_RING_LEN - 1u)) - lag;
+    return (slot >= RATTLE_EST_RING_LEN) ? (slot - RATTLE_EST_RING_LEN) : slot;
 }
 
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods (their sums
@@ -150,9 +142,10 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
 {
     const uint64_t dd = (uint64_t)d0 * d1; /* < 2^46 */
     const int64_t kc = curv_clamp(k2, dd, span48);
-    /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
-    const int64_t quad = ((kc * (int64_t)d0) * (int64_t)d1) / 4;
-    return cm48 + ((s1 * (int64_t)d0) / 2) + quad;
+    /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61; the halving and
+     * quartering floor (1 LSB of Q16.48 at most) */
+    const int64_t quad = rattle_asr64((kc * (int64_t)d0) * (int64_t)d1, 2u);
+    return cm48 + rattle_asr64(s1 * (int64_t)d0, 1u) + quad;
 }
 
 /* A step of the mean speed inside the output window: the tracker's cycle mean, taken after
@@ -268,8 +261,10 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
     /* the table's sin and cos change sign with the half turn (estimator_track.c) */
     e->sum_c = -e->sum_c;
     e->sum_s = -e->sum_s;
-    e->run_c = -e->run_c;
-    e->run_s = -e->run_s;
+    if (e->edge_cs != 0u) { /* 0 otherwise */
+        e->run_c = -e->run_c;
+        e->run_s = -e->run_s;
+    }
     if (next < e->phase) {
         /* the phase wrapped: this sample opens the next period */
         rattle_est_period_end(e);
@@ -290,11 +285,12 @@ void rattle_est_period_end(rattle_est_t *e)
     plain.sc = rattle_asr64(e->sum_c, 15u); /* Q16.16 x Q1.15 -> Q16.16 (floor) */
     plain.ss = rattle_asr64(e->sum_s, 15u);
     rattle_est_sums_t edge;
-    /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 */
+    /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 (floor): the terms
+     * < 2^48 and < 2^61 */
     const uint32_t n_1 = n - 1u;
-    const uint64_t tri = ((uint64_t)n * (uint64_t)n_1) / 2u; /* n < 2^16: < 2^31 */
-    edge.cnt = rattle_est_mulshr32(plain.cnt, e->phase0) +
-               rattle_est_mulshr32((int64_t)tri * CNT_ONE, e->dphi);
+    const uint64_t tri = ((uint64_t)n * (uint64_t)n_1) / 2u; /* n <= 2^16: < 2^31 */
+    const uint64_t wsum = ((uint64_t)n * e->phase0) + (tri * e->dphi);
+    edge.cnt = (int64_t)(wsum >> 16);
     edge.sw = edge_sum(e, n, e->sum_w, e->run_w);
     edge.sc = 0; /* used only where the period is a window edge, which keeps its running sums */
     edge.ss = 0;
@@ -317,8 +313,8 @@ void rattle_est_period_end(rattle_est_t *e)
     slot->ne = edge.cnt;
     e->ring_head =
         (uint8_t)((e->ring_head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (e->ring_head + 1u));
-    rattle_est_count(&e->periods, 1u);
-    rattle_est_count(&e->blocks, 1u);
+    e->periods += (uint32_t)(e->periods != UINT32_MAX); /* saturating */
+    e->blocks += (uint32_t)(e->blocks != UINT32_MAX);
     e->t += n; /* the tracker's clock: samples since it started, at the end of this block */
     predict(e);
     rattle_est_sums_t done;

@@ -116,6 +116,7 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
 static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rattle_q16_t *end)
 {
     const int16_t *const tab = rattle_est_sin_q15;
+    const int16_t *const tab_cos = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
     const rattle_q16_t *p = s;
     do {
         const rattle_q16_t w = *p;
@@ -140,7 +141,7 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
         /* bits 30 .. 20 of the phase: the bin within the half turn */
         const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
         /* x cos, x sin exact (Q16.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
-        const int64_t sc = e->sum_c + ((int64_t)x * tab[bin + RATTLE_EST_TABLE_COS]);
+        const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
         const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
         const int64_t sw = e->sum_w + w;
         e->sum_c = sc;
@@ -170,7 +171,7 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
     }
     const rattle_q16_t *p = samples;
     const rattle_q16_t *const end = &samples[n];
-    while (p != end) { /* bounded: every pass consumes at least one sample */
+    do { /* bounded: every pass consumes at least one sample */
         if (est->has_prev != 0u) {
             p = run(est, p, end);
             if (p == end) {
@@ -179,7 +180,7 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
         }
         other_sample(est, *p); /* rejected, or the first after a reset */
         p++;
-    }
+    } while (p != end);
     return RATTLE_OK;
 }
 

@@ -73,15 +73,15 @@ static inline uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
 
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods (their sums
  * kept in e->cyc_sw, e->cyc_n as periods enter and leave) with the windows' linear edges, or the
- * plain mean of the periods so far while there are fewer. Returns the mean (rad/s Q16.16). */
-static rattle_q16_t cycle_mean(const rattle_est_t *e)
+ * plain mean of the periods so far while there are fewer; r0 is the newest period. Returns the
+ * mean (rad/s Q16.16). */
+static rattle_q16_t cycle_mean(const rattle_est_t *e, const rattle_est_ring_t *r0)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
     int64_t sum = e->cyc_sw;
     int64_t cnt = (int64_t)e->cyc_n * CNT_ONE;
     if (e->blocks >= len) {
         /* the newest period's falling edge (weight 1 - rising), the oldest's rising edge */
-        const rattle_est_ring_t *r0 = &e->ring[ring_at(e, 0u)];
         const rattle_est_ring_t *rl = &e->ring[ring_at(e, len - 1u)];
         cnt += (rl->ne - ((int64_t)rl->n * CNT_ONE)) - r0->ne;
         sum += (rl->swe - rl->sw) - r0->swe;
@@ -155,7 +155,7 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
  * window's amplitude is at most 2 S / (pi P) for a window of P periods, and the residual is set
  * so that it reaches the firing-order power p when that effect reaches 1 % of the amplitude
  * (RATTLE_EST_STEP_GAIN; docs/estimator.md, quality). */
-static void step_check(rattle_est_t *e, rattle_q16_t cm)
+static void step_check(rattle_est_t *e, rattle_q16_t cm, uint32_t n_last)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
@@ -164,7 +164,7 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
     }
     const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
                        (int64_t)e->ring[ring_at(e, 2u)].cm;
-    const int64_t n = (int64_t)e->ring[ring_at(e, 0u)].n;
+    const int64_t n = (int64_t)n_last;
     const int64_t allowed = rattle_asr64(n * (int64_t)e->drift_q, 16u);
     const int64_t mag = (d2 >= 0) ? d2 : -d2;
     if (mag <= allowed) {
@@ -188,15 +188,15 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
  * L and 2 L periods before (L = ceil(cyl / 2); a line through one earlier mean while there are
  * not three), gives the mean speed at the next period's centre (its phase increment) and at its
  * end (the baseline heads there, so it stays continuous). */
-static void predict(rattle_est_t *e)
+static void predict(rattle_est_t *e, rattle_est_ring_t *newest)
 {
     const int64_t lo = (int64_t)e->speed_min * BASE_ONE;
     const int64_t hi = ((int64_t)e->speed_min + (int64_t)e->speed_span) * BASE_ONE;
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const uint32_t lag_l = len / 2u;
     const uint32_t span_n = e->cyc_n;
-    const rattle_q16_t cm = cycle_mean(e);
-    step_check(e, cm);
+    const rattle_q16_t cm = cycle_mean(e, newest);
+    step_check(e, cm, newest->n);
     /* centres in half samples since the tracker started (wrapping differences) */
     const uint32_t c0 = (2u * e->t) - span_n;
     const uint32_t span_c = (span_n > 0u) ? span_n : 1u;
@@ -221,7 +221,6 @@ static void predict(rattle_est_t *e)
             }
         }
     }
-    rattle_est_ring_t *newest = &e->ring[ring_at(e, 0u)];
     newest->cm = cm;
     newest->c_cm = c0;
     newest->s_raw = s1_raw;
@@ -315,8 +314,8 @@ void rattle_est_period_end(rattle_est_t *e)
         (uint8_t)((e->ring_head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (e->ring_head + 1u));
     e->periods += (uint32_t)(e->periods != UINT32_MAX); /* saturating */
     e->blocks += (uint32_t)(e->blocks != UINT32_MAX);
-    e->t += n; /* the tracker's clock: samples since it started, at the end of this block */
-    predict(e);
+    e->t += n;        /* the tracker's clock: samples since it started, at the end of this block */
+    predict(e, slot); /* slot: now the newest */
     rattle_est_sums_t done;
     if (rattle_est_win_add(&e->cyc, &plain, &edge, cyl, &done)) {
         rattle_est_cycle_end(e, &done);

@@ -128,10 +128,8 @@ static int64_t curv_clamp(int64_t k2, uint64_t dd, int64_t span48)
             return k2;
         }
     }
-    if (dd == 0u) {
-        return 0; /* no curvature term */
-    }
-    const int64_t kl = (int64_t)rattle_est_udiv(span4, dd);
+    /* dd = 0 (no curvature term, whatever the clamp) divides by 1 */
+    const int64_t kl = (int64_t)rattle_est_udiv(span4, dd + (uint64_t)(dd == 0u));
     return clamp_range(k2, -kl, kl);
 }
 

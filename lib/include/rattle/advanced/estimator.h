@@ -2,14 +2,13 @@
  * delta_omega of the engine-order component n_o, from a stream of pinion speed samples.
  *
  * Algorithm (docs/estimator.md): a phase accumulator (rattle_angle_t, 2^32 = one excitation
- * period) advances each sample by n_o * omega_pred / fs, where omega_pred is the mean speed
- * predicted from the last block mean and a smoothed slope between block means (so the
- * fluctuation itself does not modulate the phase, and a drifting idle speed is followed). Each wrap
- * of the phase closes a block of one excitation period; the block's samples, minus a predicted
- * linear baseline, are fitted by least squares to a0 + a1 t + a cos(phase) + b sin(phase) (the ramp
- * term absorbs any drift the prediction missed), exact for a non-integer number of samples per
- * period. The first settle_periods blocks after a reset only lock the tracker; then avg_periods
- * block amplitudes sqrt(a^2 + b^2) are averaged into one output.
+ * period) advances each sample by n_o * omega_pred / fs, omega_pred the mean speed the tracker
+ * predicts from the cycle means of the last periods (so the fluctuation itself does not modulate
+ * the phase, and a drifting idle speed is followed). Each wrap of the phase closes a period; the
+ * samples minus a continuous predicted baseline are demodulated at the firing order, and the
+ * periods are summed into windows of whole engine cycles with linear edges (every half order,
+ * harmonic and the runout are orthogonal to the firing order over them): one-cycle windows for
+ * the quality, windows of rattle_est_window_cycles() cycles for the output.
  *
  * Fixed point only, no heap, no static state: the caller owns rattle_est_t. Not re-entrant per
  * object (one writer); distinct objects are independent. */

@@ -138,9 +138,10 @@ rattle_err_t rattle_est_init(rattle_est_t *est, const rattle_est_config_t *cfg, 
     est->step_max = (uint32_t)cfg->step_max;
     est->fs = cfg->sample_rate_hz;
     /* 2 RATTLE_EST_DRIFT_MAX / fs in Q16.16 x 2^16, rounded: < 2^27 */
-    est->drift_q = (uint32_t)(((((uint64_t)2u * (uint64_t)RATTLE_EST_DRIFT_MAX) << 16) +
-                               ((uint64_t)cfg->sample_rate_hz / 2u)) /
-                              cfg->sample_rate_hz);
+    const uint64_t drift_num = ((uint64_t)2u * (uint64_t)RATTLE_EST_DRIFT_MAX) << 16;
+    const uint64_t drift_q =
+        (drift_num + ((uint64_t)cfg->sample_rate_hz / 2u)) / cfg->sample_rate_hz;
+    est->drift_q = (uint32_t)drift_q;
     est->cyl = cfg->cylinders;
     est->win_cycles = (uint8_t)rattle_est_window_cycles(cfg);
     est->settle_cycles = (uint8_t)rattle_est_settle_cycles(cfg);

@@ -116,9 +116,9 @@ static int64_t slope_clamp(int64_t s, uint32_t n, int64_t span48)
 }
 
 /* The curvature k2 (Q16.48 per half sample^2 x 4) held so that its term k2 dd / 4 stays
- * within the span (Q16.48): |k2| <= floor(4 span / dd). The bound needs no division when the
- * product is small enough to compare directly (both factors below 2^31: the product is exact),
- * the usual case. */
+ * within the span (Q16.48). A curvature whose term is within it is kept as it is, found without
+ * a division when the product is small enough to compare directly (both factors below 2^31: the
+ * product is exact), the usual case; otherwise |k2| <= floor(4 span / (dd + 1)). */
 static int64_t curv_clamp(int64_t k2, uint64_t dd, int64_t span48)
 {
     const uint64_t span4 = (uint64_t)span48 * 4u; /* < 2^60 */
@@ -128,8 +128,9 @@ static int64_t curv_clamp(int64_t k2, uint64_t dd, int64_t span48)
             return k2;
         }
     }
-    /* dd = 0 (no curvature term, whatever the clamp) divides by 1 */
-    const int64_t kl = (int64_t)rattle_est_udiv(span4, dd + (uint64_t)(dd == 0u));
+    /* over dd + 1 (dd may be 0: then the term is 0 whatever the clamp): the bound is lower by
+     * a relative 1 / dd at most */
+    const int64_t kl = (int64_t)rattle_est_udiv(span4, dd + 1u);
     return clamp_range(k2, -kl, kl);
 }
 
@@ -287,7 +288,8 @@ void rattle_est_period_end(rattle_est_t *e)
     const uint32_t n_1 = n - 1u;
     const uint64_t tri = ((uint64_t)n * (uint64_t)n_1) / 2u; /* n <= 2^16: < 2^31 */
     const uint64_t wsum = ((uint64_t)n * e->phase0) + (tri * e->dphi);
-    edge.cnt = (int64_t)(wsum >> 16);
+    const uint64_t wsum16 = wsum >> 16;
+    edge.cnt = (int64_t)wsum16;
     edge.sw = edge_sum(e, n, e->sum_w, e->run_w);
     edge.sc = 0; /* used only where the period is a window edge, which keeps its running sums */
     edge.ss = 0;
@@ -310,8 +312,8 @@ void rattle_est_period_end(rattle_est_t *e)
     slot->ne = edge.cnt;
     e->ring_head =
         (uint8_t)((e->ring_head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (e->ring_head + 1u));
-    e->periods += (uint32_t)(e->periods != UINT32_MAX); /* saturating */
-    e->blocks += (uint32_t)(e->blocks != UINT32_MAX);
+    rattle_est_count(&e->periods, 1u);
+    rattle_est_count(&e->blocks, 1u);
     e->t += n;        /* the tracker's clock: samples since it started, at the end of this block */
     predict(e, slot); /* slot: now the newest */
     rattle_est_sums_t done;

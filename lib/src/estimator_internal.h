@@ -60,14 +60,15 @@ typedef struct rattle_est_sums {
     int64_t ss;  /* sum of weight x (sample - baseline) sin, same unit */
 } rattle_est_sums_t;
 
-/* Start window w with a period's rising-edge sums. */
-void rattle_est_win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge);
-
 /* Add a closed period (plain and rising-edge sums) to a window of nb periods (started, or
  * started by it). Returns true when the window is complete: *out holds its sums, and the period
  * (its falling edge) has started the next window as its rising edge. */
 bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
                         const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out);
+
+/* A one-cycle window closed inside the output window (e->win started): add it; after the
+ * window's win_cycles cycles publish the window and start the next. */
+void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc);
 
 /* num / cnt for a window sum num (rad/s Q16.16 x samples) and its weight cnt (samples Q16,
  * >= 1 sample): rad/s Q16.16, rounded to nearest, clamped to +-2^31. */
@@ -76,9 +77,6 @@ int32_t rattle_est_win_mean(int64_t num, int64_t cnt);
 /* A one-cycle window closed: update the quality history (and the output window's worst
  * cycle). */
 void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc);
-
-/* An output window closed: publish omega_m, delta_omega, quality and the state. */
-void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win);
 
 /* floor(b * a / 2^32) for |b| < 2^62, without a 128-bit product. */
 int64_t rattle_est_mulshr32(int64_t b, uint32_t a);
@@ -99,8 +97,11 @@ int64_t rattle_est_sdiv(int64_t a, uint64_t d);
 void rattle_est_count(uint32_t *c, uint32_t d);
 /* Angle per sample at mean speed omega (rad/s Q16.16, within the configured speed range). */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
-/* Zero the current block's sums and sample count (its samples go to counters.samples). */
-void rattle_est_clear_block(rattle_est_t *e);
+/* Samples in the open block: (phase - phase0) / dphi + 1 while tracking (the phase advances by
+ * dphi per sample within a block and does not wrap inside it), 0 otherwise. */
+uint32_t rattle_est_block_n(const rattle_est_t *e);
+/* Zero the current block's sums; its n samples go to counters.samples. */
+void rattle_est_clear_block(rattle_est_t *e, uint32_t n);
 /* Zero both windows and the quality history of the current window. */
 void rattle_est_clear_windows(rattle_est_t *e);
 /* The phase of the sample being pushed (next; e->phase is the last sample's) crossed into the
@@ -108,8 +109,9 @@ void rattle_est_clear_windows(rattle_est_t *e);
  * wrapped, close the period (rattle_est_period_end()) and start the next at phase next. Kept
  * out of the hot loop's translation unit, so that its loads stay off the per-sample path. */
 void rattle_est_half_turn(rattle_est_t *e, uint32_t next);
-/* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed the ring and the windows,
- * predict the next block's phase increment and baseline slope. Clears the block sums. */
+/* The phase wrapped: close the block (e->sum_*, e->run_*, rattle_est_block_n()), feed the ring
+ * and the windows, predict the next block's phase increment and baseline slope. Clears the block
+ * sums. */
 void rattle_est_period_end(rattle_est_t *e);
 
 #endif /* RATTLE_ESTIMATOR_INTERNAL_H */

@@ -30,16 +30,21 @@ uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
     return (d > RATTLE_EST_DPHI_MAX) ? RATTLE_EST_DPHI_MAX : (uint32_t)d;
 }
 
-void rattle_est_clear_block(rattle_est_t *e)
+uint32_t rattle_est_block_n(const rattle_est_t *e)
 {
-    rattle_est_count(&e->counters.samples, e->n); /* the block's samples were accepted */
+    /* dphi >= 1 while tracking (rattle_est_dphi() of a speed >= 1 rad/s) */
+    return (e->has_prev != 0u) ? (((e->phase - e->phase0) / e->dphi) + 1u) : 0u;
+}
+
+void rattle_est_clear_block(rattle_est_t *e, uint32_t n)
+{
+    rattle_est_count(&e->counters.samples, n); /* the block's samples were accepted */
     e->sum_w = 0;
     e->run_w = 0;
     e->sum_c = 0;
     e->sum_s = 0;
     e->run_c = 0;
     e->run_s = 0;
-    e->n = 0u;
 }
 
 int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
@@ -52,69 +57,81 @@ int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
 
 /* rising-edge sum of y over the block: sum_k (phase0 + k dphi) / 2^32 y_k, from the plain sum
  * sum_y and the running sum run_y (sum_k k y_k = n sum_y - run_y) */
-static int64_t edge_sum(const rattle_est_t *e, int64_t sum_y, int64_t run_y)
+static int64_t edge_sum(const rattle_est_t *e, uint32_t n, int64_t sum_y, int64_t run_y)
 {
-    const int64_t k_y = ((int64_t)e->n * sum_y) - run_y;
+    const int64_t k_y = ((int64_t)n * sum_y) - run_y;
     return rattle_est_mulshr32(sum_y, e->phase0) + rattle_est_mulshr32(k_y, e->dphi);
 }
 
 /* ring slot `lag` periods before the newest */
-static uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
+static inline uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
 {
-    /* lag <= RATTLE_EST_RING_LEN (at most 2 ceil(cyl / 2) <= cyl + 1) */
-    const uint32_t head = e->ring_head;
-    uint32_t newest = RATTLE_EST_RING_LEN - 1u;
-    if (head > 0u) {
-        newest = head - 1u;
-    }
-    uint32_t slot = newest + RATTLE_EST_RING_LEN;
-    if (newest >= lag) {
-        slot = newest;
-    }
-    return slot - lag;
+    /* lag < RATTLE_EST_RING_LEN (at most max(cyl, 2 ceil(cyl / 2)) <= 16): slot <= 32 */
+    const uint32_t slot = ((uint32_t)e->ring_head + (RATTLE_EST_RING_LEN - 1u)) - lag;
+    return (slot >= RATTLE_EST_RING_LEN) ? (slot - RATTLE_EST_RING_LEN) : slot;
 }
 
-/* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods with the
- * windows' linear edges, or the plain mean of the periods so far while there are fewer. Returns
- * the mean (rad/s Q16.16); *span gets the samples spanned. */
-static rattle_q16_t cycle_mean(const rattle_est_t *e, uint32_t *span)
+/* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods (their sums
+ * kept in e->cyc_sw, e->cyc_n as periods enter and leave) with the windows' linear edges, or the
+ * plain mean of the periods so far while there are fewer; r0 is the newest period. Returns the
+ * mean (rad/s Q16.16). */
+static rattle_q16_t cycle_mean(const rattle_est_t *e, const rattle_est_ring_t *r0)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
-    const bool full = e->blocks >= len;
-    const uint32_t have = full ? len : e->blocks;
-    int64_t sum = 0;
-    uint32_t sp = 0u;
-    uint32_t idx = ring_at(e, 0u); /* newest first, stepping back through the ring */
-    uint32_t oldest = idx;
-    for (uint32_t k = 0u; k < have; k++) {
-        const rattle_est_ring_t *r = &e->ring[idx];
-        sum += r->sw;
-        sp += r->n;
-        oldest = idx;
-        idx = (idx == 0u) ? (RATTLE_EST_RING_LEN - 1u) : (idx - 1u);
-    }
-    int64_t cnt = (int64_t)sp * CNT_ONE;
-    if (full) {
+    int64_t sum = e->cyc_sw;
+    int64_t cnt = (int64_t)e->cyc_n * CNT_ONE;
+    if (e->blocks >= len) {
         /* the newest period's falling edge (weight 1 - rising), the oldest's rising edge */
-        const rattle_est_ring_t *r0 = &e->ring[ring_at(e, 0u)];
-        const rattle_est_ring_t *rl = &e->ring[oldest];
+        const rattle_est_ring_t *rl = &e->ring[ring_at(e, len - 1u)];
         cnt += (rl->ne - ((int64_t)rl->n * CNT_ONE)) - r0->ne;
         sum += (rl->swe - rl->sw) - r0->swe;
     }
-    *span = sp;
     return rattle_est_win_mean(sum, cnt);
 }
 
-/* slope between two cycle means (rad/s Q16.16) dt half samples apart: rad/s per sample Q16.48,
- * held to +-lim; 0 unless 0 < dt < 2^31 */
-static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt, int64_t lim)
+/* slope between two cycle means (rad/s Q16.16) dt half samples apart: rad/s per sample Q16.48
+ * (|slope| < 2^61), not yet held to the span (slope_clamp()); 0 unless 0 < dt < 2^31 */
+static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt)
 {
     if ((dt == 0u) || (dt >= 0x80000000u)) {
         return 0;
     }
     /* Q16.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
     const int64_t dm = (int64_t)m_new - (int64_t)m_old;
-    return clamp_range(rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt), -lim, lim);
+    return rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt);
+}
+
+/* A slope s (Q16.48 per sample, |s| < 2^61) held to +-span48 / n (the speed span over the n >= 1
+ * samples of the tracker's cycle). The test compares |s| n with the span in units of 2^20 (no
+ * division; the products stay below 2^62), so the bound engages within 2^-17 of its exact
+ * place; only a slope beyond it costs the division. */
+static int64_t slope_clamp(int64_t s, uint32_t n, int64_t span48)
+{
+    const uint64_t mag = (s >= 0) ? (uint64_t)s : (uint64_t)(-s);
+    if (((mag >> 20) * n) <= ((uint64_t)span48 >> 20)) {
+        return s;
+    }
+    const int64_t lim = rattle_est_sdiv(span48, n);
+    return (s >= 0) ? lim : -lim;
+}
+
+/* The curvature k2 (Q16.48 per half sample^2 x 4) held so that its term k2 dd / 4 stays
+ * within the span (Q16.48). A curvature whose term is within it is kept as it is, found without
+ * a division when the product is small enough to compare directly (both factors below 2^31: the
+ * product is exact), the usual case; otherwise |k2| <= floor(4 span / (dd + 1)). */
+static int64_t curv_clamp(int64_t k2, uint64_t dd, int64_t span48)
+{
+    const uint64_t span4 = (uint64_t)span48 * 4u; /* < 2^60 */
+    const uint64_t kmag = (k2 >= 0) ? (uint64_t)k2 : (uint64_t)(-k2);
+    if (((kmag | dd) >> 31) == 0u) {
+        if ((kmag * dd) <= span4) {
+            return k2;
+        }
+    }
+    /* over dd + 1 (dd may be 0: then the term is 0 whatever the clamp): the bound is lower by
+     * a relative 1 / dd at most */
+    const int64_t kl = (int64_t)rattle_est_udiv(span4, dd + 1u);
+    return clamp_range(k2, -kl, kl);
 }
 
 /* The extrapolated mean (Q16.48) at d0 half samples after the cycle centre and d1 after the
@@ -123,16 +140,11 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
                            int64_t span48)
 {
     const uint64_t dd = (uint64_t)d0 * d1; /* < 2^46 */
-    int64_t quad = 0;
-    if (dd > 0u) {
-        const uint64_t span4 = (uint64_t)span48 * 4u;
-        const uint64_t klu = rattle_est_udiv(span4, dd);
-        const int64_t kl = (int64_t)klu;
-        const int64_t kc = clamp_range(k2, -kl, kl);
-        /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61 */
-        quad = ((kc * (int64_t)d0) * (int64_t)d1) / 4;
-    }
-    return cm48 + ((s1 * (int64_t)d0) / 2) + quad;
+    const int64_t kc = curv_clamp(k2, dd, span48);
+    /* |kc d0| <= 4 span / d1: the product with d1 stays within 4 span < 2^61; the halving and
+     * quartering floor (1 LSB of Q16.48 at most) */
+    const int64_t quad = rattle_asr64((kc * (int64_t)d0) * (int64_t)d1, 2u);
+    return cm48 + rattle_asr64(s1 * (int64_t)d0, 1u) + quad;
 }
 
 /* A step of the mean speed inside the output window: the tracker's cycle mean, taken after
@@ -142,7 +154,7 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
  * window's amplitude is at most 2 S / (pi P) for a window of P periods, and the residual is set
  * so that it reaches the firing-order power p when that effect reaches 1 % of the amplitude
  * (RATTLE_EST_STEP_GAIN; docs/estimator.md, quality). */
-static void step_check(rattle_est_t *e, rattle_q16_t cm)
+static void step_check(rattle_est_t *e, rattle_q16_t cm, uint32_t n_last)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
@@ -151,8 +163,8 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
     }
     const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
                        (int64_t)e->ring[ring_at(e, 2u)].cm;
-    const int64_t n = (int64_t)e->ring[ring_at(e, 0u)].n;
-    const int64_t allowed = rattle_est_sdiv(((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n, e->fs);
+    const int64_t n = (int64_t)n_last;
+    const int64_t allowed = rattle_asr64(n * (int64_t)e->drift_q, 16u);
     const int64_t mag = (d2 >= 0) ? d2 : -d2;
     if (mag <= allowed) {
         return;
@@ -175,38 +187,42 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm)
  * L and 2 L periods before (L = ceil(cyl / 2); a line through one earlier mean while there are
  * not three), gives the mean speed at the next period's centre (its phase increment) and at its
  * end (the baseline heads there, so it stays continuous). */
-static void predict(rattle_est_t *e)
+static void predict(rattle_est_t *e, rattle_est_ring_t *newest)
 {
     const int64_t lo = (int64_t)e->speed_min * BASE_ONE;
     const int64_t hi = ((int64_t)e->speed_min + (int64_t)e->speed_span) * BASE_ONE;
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const uint32_t lag_l = len / 2u;
-    uint32_t span_n = 0u;
-    const rattle_q16_t cm = cycle_mean(e, &span_n);
-    step_check(e, cm);
+    const uint32_t span_n = e->cyc_n;
+    const rattle_q16_t cm = cycle_mean(e, newest);
+    step_check(e, cm, newest->n);
     /* centres in half samples since the tracker started (wrapping differences) */
     const uint32_t c0 = (2u * e->t) - span_n;
-    const int64_t lim = rattle_est_sdiv(hi - lo, (span_n > 0u) ? span_n : 1u);
-    int64_t s1 = 0; /* rad/s per sample, Q16.48 */
-    int64_t k2 = 0; /* rad/s per sample^2, Q16.48 */
+    const uint32_t span_c = (span_n > 0u) ? span_n : 1u;
+    int64_t s1_raw = 0; /* rad/s per sample, Q16.48, before the clamp */
+    int64_t s1 = 0;     /* rad/s per sample, Q16.48 */
+    int64_t k2 = 0;     /* rad/s per sample^2, Q16.48 */
     uint32_t c1 = c0;
     if (e->blocks > len) {
         const uint32_t lag = ((e->blocks - len) < lag_l) ? (e->blocks - len) : lag_l;
         const rattle_est_ring_t *r1 = &e->ring[ring_at(e, lag)];
         c1 = r1->c_cm;
-        s1 = slope_of(cm, r1->cm, c0 - c1, lim);
+        s1_raw = slope_of(cm, r1->cm, c0 - c1);
+        s1 = slope_clamp(s1_raw, span_c, hi - lo);
         if ((e->blocks >= (len + (2u * lag_l))) && (lag == lag_l)) {
+            /* the slope from r2 to r1 is the one r1 computed when it was the newest (then
+             * also over lag_l periods: blocks was >= len + lag_l), held to today's span */
             const rattle_est_ring_t *r2 = &e->ring[ring_at(e, 2u * lag_l)];
-            const int64_t s2 = slope_of(r1->cm, r2->cm, c1 - r2->c_cm, lim);
+            const int64_t s2 = slope_clamp(r1->s_raw, span_c, hi - lo);
             const uint32_t dt = c0 - r2->c_cm;
             if ((dt > 0u) && (dt < 0x80000000u)) {
                 k2 = rattle_est_sdiv((s1 - s2) * 2, dt);
             }
         }
     }
-    rattle_est_ring_t *newest = &e->ring[ring_at(e, 0u)];
     newest->cm = cm;
     newest->c_cm = c0;
+    newest->s_raw = s1_raw;
     const int64_t cm48 = (int64_t)cm * BASE_ONE;
     /* the next period's centre: 2 t + n_last half samples */
     const uint32_t mid = (2u * e->t) + newest->n;
@@ -243,8 +259,10 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
     /* the table's sin and cos change sign with the half turn (estimator_track.c) */
     e->sum_c = -e->sum_c;
     e->sum_s = -e->sum_s;
-    e->run_c = -e->run_c;
-    e->run_s = -e->run_s;
+    if (e->edge_cs != 0u) { /* 0 otherwise */
+        e->run_c = -e->run_c;
+        e->run_s = -e->run_s;
+    }
     if (next < e->phase) {
         /* the phase wrapped: this sample opens the next period */
         rattle_est_period_end(e);
@@ -252,26 +270,41 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
     }
 }
 
-/* The phase wrapped: close the block (e->sum_*, e->run_*, e->n), feed ring and windows, predict. */
+/* The phase wrapped: close the block, feed ring and windows, predict. */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_est_period_end(rattle_est_t *e)
 {
-    const uint32_t n = e->n;
+    const uint32_t n = rattle_est_block_n(e);
     const uint32_t cyl = e->cyl;
+    const uint32_t len = cyl + 1u;
     rattle_est_sums_t plain;
     plain.cnt = (int64_t)n * CNT_ONE;
     plain.sw = e->sum_w;
-    plain.sc = e->sum_c;
-    plain.ss = e->sum_s;
+    plain.sc = rattle_asr64(e->sum_c, 15u); /* Q16.16 x Q1.15 -> Q16.16 (floor) */
+    plain.ss = rattle_asr64(e->sum_s, 15u);
     rattle_est_sums_t edge;
-    /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 */
+    /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 (floor): the terms
+     * < 2^48 and < 2^61 */
     const uint32_t n_1 = n - 1u;
-    const uint64_t tri = ((uint64_t)n * (uint64_t)n_1) / 2u; /* n < 2^16: < 2^31 */
-    edge.cnt = rattle_est_mulshr32(plain.cnt, e->phase0) +
-               rattle_est_mulshr32((int64_t)tri * CNT_ONE, e->dphi);
-    edge.sw = edge_sum(e, e->sum_w, e->run_w);
-    edge.sc = edge_sum(e, e->sum_c, e->run_c);
-    edge.ss = edge_sum(e, e->sum_s, e->run_s);
+    const uint64_t tri = ((uint64_t)n * (uint64_t)n_1) / 2u; /* n <= 2^16: < 2^31 */
+    const uint64_t wsum = ((uint64_t)n * e->phase0) + (tri * e->dphi);
+    const uint64_t wsum16 = wsum >> 16;
+    edge.cnt = (int64_t)wsum16;
+    edge.sw = edge_sum(e, n, e->sum_w, e->run_w);
+    edge.sc = 0; /* used only where the period is a window edge, which keeps its running sums */
+    edge.ss = 0;
+    if (e->edge_cs != 0u) {
+        edge.sc = edge_sum(e, n, plain.sc, e->run_c);
+        edge.ss = edge_sum(e, n, plain.ss, e->run_s);
+    }
+    if (e->blocks >= len) {
+        /* the oldest period of the tracker's cycle leaves it (read before its slot is reused) */
+        const rattle_est_ring_t *old = &e->ring[ring_at(e, len - 1u)];
+        e->cyc_sw -= old->sw;
+        e->cyc_n -= old->n;
+    }
+    e->cyc_sw += plain.sw;
+    e->cyc_n += n;
     rattle_est_ring_t *slot = &e->ring[e->ring_head];
     slot->n = n;
     slot->sw = plain.sw;
@@ -281,23 +314,27 @@ void rattle_est_period_end(rattle_est_t *e)
         (uint8_t)((e->ring_head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (e->ring_head + 1u));
     rattle_est_count(&e->periods, 1u);
     rattle_est_count(&e->blocks, 1u);
-    e->t += n; /* the tracker's clock: samples since it started, at the end of this block */
-    predict(e);
+    e->t += n;        /* the tracker's clock: samples since it started, at the end of this block */
+    predict(e, slot); /* slot: now the newest */
     rattle_est_sums_t done;
     if (rattle_est_win_add(&e->cyc, &plain, &edge, cyl, &done)) {
         rattle_est_cycle_end(e, &done);
-    }
-    const uint32_t nb = cyl * (uint32_t)e->win_cycles;
-    if (e->win.blocks > 0u) {
-        if (rattle_est_win_add(&e->win, &plain, &edge, nb, &done)) {
-            rattle_est_publish(e, &done);
+        /* an output window is its win_cycles consecutive one-cycle windows: their edges add up
+         * to its own (each inner edge period's rising and falling parts sum to the period) */
+        if (e->win.blocks > 0u) {
+            rattle_est_win_cycle(e, &done);
+        } else if (e->blocks == (((uint32_t)e->settle_cycles * cyl) + 1u)) {
+            /* settled: the cycle window this period starts is the first output window's first */
+            e->win = (rattle_est_win_t){0};
+            e->win.blocks = 1u;
+            e->win_r = 0;
+        } else {
+            /* settling */
         }
-    } else if (e->blocks == (((uint32_t)e->settle_cycles * cyl) + 1u)) {
-        /* settled: this period is the first window's rising edge */
-        rattle_est_win_start(&e->win, &edge);
-        e->win_r = 0;
-    } else {
-        /* settling */
     }
-    rattle_est_clear_block(e);
+    /* the windows' edges are the periods that close a one-cycle window (every window starts
+     * and ends with one): the next one does when this one completed the cycle window's cyl - 1
+     * inner periods */
+    e->edge_cs = (e->cyc.blocks >= cyl) ? 1u : 0u;
+    rattle_est_clear_block(e, n);
 }

@@ -115,7 +115,8 @@ static void sub_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
     w->ss -= s->ss;
 }
 
-void rattle_est_win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge)
+/* Start window w with a period's rising-edge sums. */
+static void win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge)
 {
     w->cnt = 0;
     w->sw = 0;
@@ -129,7 +130,7 @@ bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
                         const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out)
 {
     if (w->blocks == 0u) {
-        rattle_est_win_start(w, edge);
+        win_start(w, edge);
         return false;
     }
     add_sums(w, plain);
@@ -143,7 +144,7 @@ bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
     out->sw = w->sw;
     out->sc = w->sc;
     out->ss = w->ss;
-    rattle_est_win_start(w, edge);
+    win_start(w, edge);
     return true;
 }
 
@@ -195,14 +196,13 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
                            (int64_t)e->cyc_b[2];
         const int64_t dm = (int64_t)m - (2 * (int64_t)e->cyc_m[0]) + (int64_t)e->cyc_m[1];
         /* r_c = n |d3 Z|^2 / 80 + (|d2 m| - allowed)^2, (rad/s)^2 Q16; |d| < 2^35, n < 2^23
-         * samples; allowed = 2 RATTLE_EST_DRIFT_MAX x the cycle's duration n / fs */
+         * samples; allowed = 2 RATTLE_EST_DRIFT_MAX x the cycle's duration n / fs (drift_q) */
         const int64_t e2 = add_sat(sq16(da), sq16(db));
         const int64_t n = rattle_asr64(cyc->cnt, Q16_SHIFT);
         const int64_t rz = (e2 > rattle_est_sdiv(R_SAT, (n > 0) ? (uint64_t)n : 1u))
                                ? R_SAT
                                : rattle_est_sdiv(e2 * n, 80u);
-        const uint64_t fs = (e->fs > 0u) ? (uint64_t)e->fs : 1u;
-        const int64_t allowed = rattle_est_sdiv(((int64_t)2 * RATTLE_EST_DRIFT_MAX) * n, fs);
+        const int64_t allowed = rattle_asr64(n * (int64_t)e->drift_q, 16u);
         const int64_t dm_abs = (dm >= 0) ? dm : -dm;
         int64_t excess = 0;
         if (dm_abs > allowed) {
@@ -224,7 +224,8 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc)
     rattle_est_count(&e->cycles, 1u);
 }
 
-void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
+/* An output window closed: publish omega_m, delta_omega, quality and the state. */
+static void publish(rattle_est_t *e, const rattle_est_sums_t *win)
 {
     const int64_t a = rattle_est_win_mean(2 * win->sc, win->cnt);
     const int64_t b = rattle_est_win_mean(2 * win->ss, win->cnt);
@@ -254,4 +255,17 @@ void rattle_est_publish(rattle_est_t *e, const rattle_est_sums_t *win)
     }
     rattle_est_count(&e->counters.outputs, 1u);
     e->win_r = 0;
+}
+
+void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc)
+{
+    add_sums(&e->win, cyc);
+    if (e->win.blocks < (uint32_t)e->win_cycles) {
+        e->win.blocks++;
+        return;
+    }
+    const rattle_est_sums_t done = {e->win.cnt, e->win.sw, e->win.sc, e->win.ss};
+    publish(e, &done);
+    e->win = (rattle_est_win_t){0};
+    e->win.blocks = 1u; /* the next window starts with the next cycle window */
 }

@@ -2,14 +2,13 @@
  * delta_omega of the engine-order component n_o, from a stream of pinion speed samples.
  *
  * Algorithm (docs/estimator.md): a phase accumulator (rattle_angle_t, 2^32 = one excitation
- * period) advances each sample by n_o * omega_pred / fs, where omega_pred is the mean speed
- * predicted from the last block mean and a smoothed slope between block means (so the
- * fluctuation itself does not modulate the phase, and a drifting idle speed is followed). Each wrap
- * of the phase closes a block of one excitation period; the block's samples, minus a predicted
- * linear baseline, are fitted by least squares to a0 + a1 t + a cos(phase) + b sin(phase) (the ramp
- * term absorbs any drift the prediction missed), exact for a non-integer number of samples per
- * period. The first settle_periods blocks after a reset only lock the tracker; then avg_periods
- * block amplitudes sqrt(a^2 + b^2) are averaged into one output.
+ * period) advances each sample by n_o * omega_pred / fs, omega_pred the mean speed the tracker
+ * predicts from the cycle means of the last periods (so the fluctuation itself does not modulate
+ * the phase, and a drifting idle speed is followed). Each wrap of the phase closes a period; the
+ * samples minus a continuous predicted baseline are demodulated at the firing order, and the
+ * periods are summed into windows of whole engine cycles with linear edges (every half order,
+ * harmonic and the runout are orthogonal to the firing order over them): one-cycle windows for
+ * the quality, windows of rattle_est_window_cycles() cycles for the output.
  *
  * Fixed point only, no heap, no static state: the caller owns rattle_est_t. Not re-entrant per
  * object (one writer); distinct objects are independent. */
@@ -132,6 +131,8 @@ typedef struct rattle_est_ring {
     rattle_q16_t cm; /* tracker's cycle mean after this period, rad/s Q16.16 */
     uint32_t c_cm;   /* its centre, half samples since the tracker started (wrapping) */
     uint32_t pad;
+    int64_t s_raw; /* slope of cm from the cycle mean ceil(cyl / 2) periods before, rad/s per
+                      sample Q16.48 (|s_raw| < 2^61), before its clamp; 0 if none */
 } rattle_est_ring_t;
 
 /* Estimator state; caller-allocated, opaque in use (read only through rattle_est_get()).
@@ -150,19 +151,22 @@ typedef struct rattle_est {
     uint8_t last_fault;     /* rattle_est_fault_t */
     uint8_t has_prev;       /* 0 after a reset: the next sample starts a new tracker */
     uint8_t ring_head;      /* next ring slot, 0 .. RATTLE_EST_RING_LEN - 1 */
-    uint8_t pad0[3];
+    uint8_t edge_cs;        /* 1 while the open period is an edge of a window (its running sums
+                               run_c, run_s are kept), 0 otherwise (they stay 0) */
+    uint8_t pad0[2];
     /* current period (block): plain and running sums as accumulated by the hot path. Between
-     * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn. */
+     * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn.
+     * Its sample count is (phase - phase0) / dphi + 1 (rattle_est_block_n()). */
     int64_t sum_w;     /* sum of samples, rad/s Q16.16 (< 2^42) */
     int64_t run_w;     /* sum over the block of the running sum_w, Q16.16 (< 2^58) */
-    int64_t sum_c;     /* sum of floor(x cos / 2^15), x = sample - baseline, Q16.16 (< 2^42) */
-    int64_t sum_s;     /* sum of floor(x sin / 2^15), Q16.16 */
-    int64_t run_c;     /* sum of the running sum_c (< 2^58) */
-    int64_t run_s;     /* sum of the running sum_s */
+    int64_t sum_c;     /* sum of x cos, x = sample - baseline, Q16.16 x Q1.15 (< 2^57) */
+    int64_t sum_s;     /* sum of x sin, Q16.16 x Q1.15 */
+    int64_t run_c;     /* sum of floor(running sum_c / 2^15), Q16.16 (< 2^58; edge_cs only) */
+    int64_t run_s;     /* the same of sum_s */
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
     uint32_t phase0;   /* angle of the block's first sample */
-    uint32_t n;        /* samples in this block (counted in counters.samples when it ends) */
+    uint32_t cyc_n;    /* samples of the ring's last cycle + 1 periods (the tracker's span) */
     uint32_t base;     /* baseline at the next sample, rad/s Q10.22, in [0, speed_max] */
     int32_t base_step; /* baseline change per sample, rad/s Q10.22 */
     rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
@@ -170,10 +174,13 @@ typedef struct rattle_est {
     uint32_t blocks;   /* complete blocks since reset, saturating at UINT32_MAX */
     uint32_t periods;  /* complete periods since reset (saturating) */
     uint32_t cycles;   /* one-cycle windows completed since reset (saturating) */
-    uint32_t pad1;
+    uint32_t drift_q;  /* 2 RATTLE_EST_DRIFT_MAX / fs: the drift allowance per sample, rad/s
+                          Q16.16 x 2^16 (< 2^27) */
+    int64_t cyc_sw;    /* sum of the samples of those periods, rad/s Q16.16 x samples */
     rattle_est_ring_t ring[RATTLE_EST_RING_LEN]; /* the last periods, newest at ring_head - 1 */
-    rattle_est_win_t cyc;                        /* one-cycle windows (quality) */
-    rattle_est_win_t win;                        /* output windows */
+    rattle_est_win_t cyc; /* one-cycle windows (quality); blocks counts its periods */
+    rattle_est_win_t win; /* output windows: the sums of its closed one-cycle windows; blocks =
+                             1 + the cycles in it (0 = settling, no window yet) */
     /* the last cycles' phasors (a cos + b sin) and means, newest first, rad/s Q16.16 */
     rattle_q16_t cyc_a[RATTLE_EST_QUALITY_HISTORY];
     rattle_q16_t cyc_b[RATTLE_EST_QUALITY_HISTORY];

@@ -30,9 +30,12 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
     const double k_tooth = TWO_PI * cfg->clock_hz / cfg->teeth;
     e->dt_min = floor(k_tooth / (cfg->speed_max / 65536.0));
     e->dt_max = floor(k_tooth / (cfg->speed_min / 65536.0));
-    e->harm = 1u;
-    while (e->harm < 3u && (e->harm + 1u) * e->periods < e->teeth) {
-        e->harm++;
+    /* the gap model: block harmonics 1 .. P and 2 P, 3 P below the Nyquist (teeth) */
+    e->fill_k = 0u;
+    for (unsigned q = 1u; cfg->gap != 0u && q < cfg->teeth; q++) {
+        if (q <= e->periods || (q % e->periods == 0u && q <= 3u * e->periods)) {
+            e->fill_q[e->fill_k++] = q;
+        }
     }
     e->state = RATTLE_EST_SETTLING;
     return 0;
@@ -171,20 +174,20 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
     if (e->pitch_ct == 0.0) {
         e->pitch_ct = t_end / n;
     }
-    double sc = 0.0, ss = 0.0, hc[3] = {0}, hs[3] = {0};
+    double sc = 0.0, ss = 0.0, hc[RATTLE_EDGE_FILL_MAX] = {0}, hs[RATTLE_EDGE_FILL_MAX] = {0};
     for (unsigned p = 0u; p < n; p++) {
-        const double phi = TWO_PI * e->periods * time_at(e, p) / t_end;
-        sc += cos(phi);
-        ss += sin(phi);
-        for (unsigned h = 0; h < 3; h++) {
-            hc[h] += cos((h + 1) * phi);
-            hs[h] += sin((h + 1) * phi);
+        const double psi = TWO_PI * time_at(e, p) / t_end;
+        sc += cos(e->periods * psi);
+        ss += sin(e->periods * psi);
+        for (unsigned q = 0; q < e->fill_k; q++) {
+            hc[q] += cos(e->fill_q[q] * psi);
+            hs[q] += sin(e->fill_q[q] * psi);
         }
     }
     const double m = 2.0 * TWO_PI * e->clock / t_end;
-    for (unsigned h = 0; h < 3; h++) {
-        e->ha[h] = 2.0 * m * hc[h] / n;
-        e->hb[h] = 2.0 * m * hs[h] / n;
+    for (unsigned q = 0; q < e->fill_k; q++) {
+        e->ha[q] = 2.0 * m * hc[q] / n;
+        e->hb[q] = 2.0 * m * hs[q] / n;
     }
     for (unsigned i = RATTLE_EDGE_HIST; i > 0u; i--) {
         e->za[i] = e->za[i - 1u];
@@ -208,9 +211,9 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
 }
 
 /* Time of missing tooth j of a gap of `steps` pitches from base (counts) lasting dt: on the
- * last block's model omega = m + sum_h a_h cos(h phi) + b_h sin(h phi), h = 1 .. 3
- * (phi = 2 pi P tau / T), equal fractions of the model's mean-speed time
- * U(tau) = tau + T sum_h (a_h sin(h phi) - b_h cos(h phi)) / (2 pi P h m). */
+ * last block's model omega = m + sum_q a_q cos(q psi) + b_q sin(q psi), q = fill_q[]
+ * (psi = 2 pi tau / T), equal fractions of the model's mean-speed time
+ * U(tau) = tau + T sum_q (a_q sin(q psi) - b_q cos(q psi)) / (2 pi q m). */
 /* The last block's model at t counts: the fluctuation's angle in mean-speed counts, and
  * *du = 1 + fluctuation / m. */
 static double model(const rattle_ref_edge_t *e, double t, double *du)
@@ -218,15 +221,16 @@ static double model(const rattle_ref_edge_t *e, double t, double *du)
     const double t_pred = (e->hist_n >= 2u && 2 * e->zt[0] - e->zt[1] > e->zt[0] / 2)
                               ? 2 * e->zt[0] - e->zt[1]
                               : e->zt[0];
-    const double m = e->zm[0], k = TWO_PI * e->periods / t_pred;
+    const double m = e->zm[0], k = TWO_PI / t_pred;
     double d = 0.0, w = 0.0;
-    for (unsigned h = 1; h <= e->harm; h++) {
-        const double ph = h * k * t;
-        d += (e->ha[h - 1] * sin(ph) - e->hb[h - 1] * cos(ph)) / h;
-        w += e->ha[h - 1] * cos(ph) + e->hb[h - 1] * sin(ph);
+    for (unsigned i = 0; i < e->fill_k; i++) {
+        const unsigned q = e->fill_q[i];
+        const double ph = q * k * t;
+        d += (e->ha[i] * sin(ph) - e->hb[i] * cos(ph)) / q;
+        w += e->ha[i] * cos(ph) + e->hb[i] * sin(ph);
     }
     *du = 1.0 + w / m;
-    return d * e->zt[0] / (TWO_PI * e->periods * m);
+    return d * e->zt[0] / (TWO_PI * m);
 }
 
 static double gap_time(const rattle_ref_edge_t *e, double base, double dt, unsigned j,
@@ -373,6 +377,13 @@ void rattle_ref_edge_push(rattle_ref_edge_t *e, const uint32_t *ts, uint32_t n)
     for (uint32_t i = 0u; i < n; i++) {
         one(e, ts[i]);
     }
+}
+
+void rattle_ref_edge_lost(rattle_ref_edge_t *e)
+{
+    fault(e, RATTLE_EDGE_FAULT_LOST, &e->counters.lost);
+    e->has_prev = 0;
+    e->has_dt = 0;
 }
 
 int rattle_ref_edge_get(const rattle_ref_edge_t *e, rattle_est_out_t *out)

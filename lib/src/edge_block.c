@@ -39,27 +39,29 @@ static int32_t edge_sat32(int64_t v)
     return (int32_t)edge_clamp(v, (int64_t)INT32_MAX);
 }
 
-/* The last block's model at tau counts, harmonics h = 1 .. harm of the firing order:
- * *dev = T sum_h (a_h sin h phi - b_h cos h phi) / (2 pi P h m) counts (the fluctuation's angle
- * in mean-speed counts), *du = 1 + sum_h (a_h cos h phi + b_h sin h phi) / m in Q1.15. */
+/* The last block's model at tau counts over its block harmonics q = fill_q[i] (k: block phase
+ * scale, 2^32 per block): *dev = T sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m) counts (the
+ * fluctuation's angle in mean-speed counts), *du = 1 + sum_q (a_q cos q psi + b_q sin q psi) / m
+ * in Q1.15. */
 static void edge_model(const rattle_edge_t *e, int64_t tau, uint64_t k, int64_t *dev, int64_t *du)
 {
-    const uint32_t phi = (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * k) >> RATTLE_EDGE_K_FRAC);
+    const uint32_t psi = (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * k) >> RATTLE_EDGE_K_FRAC);
     const int64_t m = (int64_t)e->zm[0];
     int64_t g = 0;
     int64_t w = 0;
-    for (uint32_t h = 1u; h <= e->harm; h++) {
-        const uint32_t bin = (phi * h) >> RATTLE_EST_TABLE_SHIFT;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t q = e->fill_q[i];
+        const uint32_t bin = (psi * q) >> RATTLE_EST_TABLE_SHIFT;
         const int64_t sn = rattle_est_table_sin(bin);
         const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-        const int64_t a = (h == 1u) ? (int64_t)e->za[0] : (int64_t)e->ha[h - 2u];
-        const int64_t b = (h == 1u) ? (int64_t)e->zb[0] : (int64_t)e->hb[h - 2u];
-        g += ((a * sn) - (b * cs)) / (int64_t)h;
+        const int64_t a = (int64_t)e->ha[i];
+        const int64_t b = (int64_t)e->hb[i];
+        g += ((a * sn) - (b * cs)) / (int64_t)q;
         w += (a * cs) + (b * sn);
     }
     const int64_t r15 = edge_clamp(g / m, EDGE_TWO16);
     const int64_t num = (r15 * (int64_t)e->zt[0]) * INV_TWO_PI_Q16;
-    *dev = rattle_asr64(num / (int64_t)e->periods, 31u);
+    *dev = rattle_asr64(num, 31u);
     const int64_t d = 32768 + edge_clamp(w / m, EDGE_TWO16);
     *du = (d < 8192) ? 8192 : d;
 }
@@ -73,7 +75,7 @@ uint32_t rattle_edge_gap_time(const rattle_edge_t *e, uint32_t base, uint32_t dt
         const int64_t tp = (2 * (int64_t)e->zt[0]) - (int64_t)e->zt[1];
         t_pred = (tp > ((int64_t)e->zt[0] / 2)) ? (uint32_t)tp : e->zt[0];
     }
-    const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_pred;
+    const uint64_t k = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_pred;
     int64_t dev = 0;
     int64_t du = 0;
     edge_model(e, (int64_t)base, k, &dev, &du);
@@ -276,16 +278,23 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     if (e->pitch_ct == 0u) {
         e->pitch_ct = t_end / n;
     }
-    /* angle of position p: counts x k >> 12, 2^32 per excitation period */
+    /* angle of position p: counts x k >> 12, 2^32 per excitation period (k1: per block) */
     const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
-    int64_t sc[3] = {0, 0, 0};
-    int64_t ss[3] = {0, 0, 0};
+    const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
+    int64_t sc = 0;
+    int64_t ss = 0;
+    int64_t hc[RATTLE_EDGE_FILL_MAX] = {0};
+    int64_t hs[RATTLE_EDGE_FILL_MAX] = {0};
     for (uint32_t p = 0u; p < n; p++) {
-        const uint32_t phi = (uint32_t)(((uint64_t)edge_time(e, p) * k) >> RATTLE_EDGE_K_FRAC);
-        for (uint32_t h = 0u; h < 3u; h++) {
-            const uint32_t bin = (phi * (h + 1u)) >> RATTLE_EST_TABLE_SHIFT;
-            sc[h] += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-            ss[h] += rattle_est_table_sin(bin);
+        const uint64_t tp = (uint64_t)edge_time(e, p);
+        const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
+        sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+        ss += rattle_est_table_sin(bin);
+        const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
+        for (uint32_t i = 0u; i < e->fill_k; i++) {
+            const uint32_t hbin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
+            hc[i] += rattle_est_table_sin(hbin + RATTLE_EST_TABLE_COS);
+            hs[i] += rattle_est_table_sin(hbin);
         }
     }
     /* the block mean, saturated (a block shorter than speed_max allows never reaches here) */
@@ -293,11 +302,11 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const int64_t m = (mu > (uint64_t)INT32_MAX) ? (int64_t)INT32_MAX : (int64_t)mu;
     /* Z = (2 / n) sum e^{-i phi} x m: a = 2 m sum cos / (n 32767), b = 2 m sum sin / (n 32767) */
     const int64_t den = (int64_t)n * 32767;
-    const int32_t a = edge_sat32(edge_div_round(2 * m * sc[0], den));
-    const int32_t b = edge_sat32(edge_div_round(2 * m * ss[0], den));
-    for (uint32_t h = 0u; h < 2u; h++) {
-        e->ha[h] = edge_sat32(edge_div_round(2 * m * sc[h + 1u], den));
-        e->hb[h] = edge_sat32(edge_div_round(2 * m * ss[h + 1u], den));
+    const int32_t a = edge_sat32(edge_div_round(2 * m * sc, den));
+    const int32_t b = edge_sat32(edge_div_round(2 * m * ss, den));
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        e->ha[i] = edge_sat32(edge_div_round(2 * m * hc[i], den));
+        e->hb[i] = edge_sat32(edge_div_round(2 * m * hs[i], den));
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     rattle_edge_count(&e->counters.blocks);

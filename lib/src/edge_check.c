@@ -1,6 +1,8 @@
 /* Edge input: configuration check, initialization, reset, learning switch and the getters. */
 #include "edge_internal.h"
 
+#include <stdbool.h>
+
 #include <stddef.h>
 
 #define CYLINDERS_MAX   16u
@@ -140,10 +142,16 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
     e->win_blocks = cfg->win_blocks;
     e->settle_blocks = cfg->settle_blocks;
     e->learn_shift = cfg->learn_shift;
-    /* the gap model's harmonics h P below the block's Nyquist (teeth): no aliased phasor */
-    e->harm = 1u;
-    while ((e->harm < 3u) && ((((uint32_t)e->harm + 1u) * e->periods) < cfg->teeth)) {
-        e->harm++;
+    /* the gap model (with a gap): block harmonics 1 .. P (the engine orders up to the firing
+     * order) and 2 P, 3 P, each below the block's Nyquist (teeth): no aliased phasor */
+    if (cfg->gap != 0u) {
+        for (uint32_t q = 1u; q < cfg->teeth; q++) {
+            const bool firing = ((q % e->periods) == 0u) && (q <= (3u * (uint32_t)e->periods));
+            if ((q <= e->periods) || firing) {
+                e->fill_q[e->fill_k] = (uint8_t)q;
+                e->fill_k++;
+            }
+        }
     }
     e->state = (uint8_t)RATTLE_EST_SETTLING;
     return RATTLE_OK;

@@ -52,9 +52,11 @@ static void must_ok(rattle_err_t e, const char *what)
  * docs/tooth-wheel.md, limits: harmonics above the tooth Nyquist, the gap interpolation). */
 #define HELD_TEETH 60u
 /* Coarse wheels (20, 36 teeth) with a gap: the bound held instead of DW_BUDGET (the gap fill
- * models the firing order and its harmonics, not the half orders: docs/tooth-wheel.md). */
-#define COARSE_GAP_20 0.045
-#define COARSE_GAP_36 0.015
+ * models the engine orders up to the firing order and its 2nd and 3rd harmonic; what is left is
+ * the fill's sensitivity to edge jitter, runout and unlearned pitch errors next to the gap:
+ * docs/tooth-wheel.md). */
+#define COARSE_GAP_20 0.030
+#define COARSE_GAP_36 0.013
 /* the bound per coarse wheel, 20 and 36 teeth */
 static const double k_coarse_gap_bound[2] = {COARSE_GAP_20, COARSE_GAP_36};
 
@@ -121,23 +123,6 @@ static double held_bound(const combo_t *c, unsigned cls, unsigned ti)
         return 0.0;
     }
     return (c->gap == 0u) ? DW_BUDGET : k_coarse_gap_bound[ti];
-}
-
-static rattle_edge_config_t config(const combo_t *c, unsigned learn_shift)
-{
-    const rattle_edge_config_t cfg = {
-        .clock_hz = (uint32_t)c->clock,
-        .teeth = (uint8_t)c->teeth,
-        .gap = (uint8_t)c->gap,
-        .cylinders = (uint8_t)c->cyl,
-        .strokes = 4u,
-        .speed_min = 20 << 16,
-        .speed_max = 400 << 16,
-        .win_blocks = 2u,
-        .settle_blocks = 3u,
-        .learn_shift = (uint8_t)learn_shift,
-    };
-    return cfg;
 }
 
 /* The wheel of a case: speed content of the class, pitch errors, runout, jitter. */
@@ -207,7 +192,7 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
     r.cases = 1u;
     ew_t g;
     setup(&g, c, cls, start, pitch_deg, t_fire);
-    const rattle_edge_config_t cfg = config(c, learn_shift);
+    const rattle_edge_config_t cfg = ew_edge_config(&g, c->cyl, learn_shift);
     static rattle_edge_t e;
     static rattle_ref_edge_t re;
     rattle_diag_t d;
@@ -431,7 +416,7 @@ static int part_unexplained(void)
         g.chirp_amp = BETA * c.w0;
         g.chirp_f0 = 30.0;
         g.chirp_rate = 10.0;
-        const rattle_edge_config_t cfg = config(&c, 0u);
+        const rattle_edge_config_t cfg = ew_edge_config(&g, c.cyl, 0u);
         static rattle_edge_t e;
         must_ok(rattle_edge_init(&e, &cfg, NULL), "rattle_edge_init");
         uint32_t outs = 0u;

@@ -107,20 +107,26 @@ static void test_block_guards(void **state)
     rattle_est_out_t o;
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_OK);
     assert_int_equal(e.counters.outputs, 1u);
-    /* the gap model with an absurd phasor keeps the missing tooth inside the gap */
+    /* the gap model (a gap configured) with absurd phasors keeps the missing tooth inside the
+     * gap */
+    c = cfg(2u);
+    assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+    assert_true(e.fill_k > 0u);
     e.zm[0] = 1 << 16;
-    e.za[0] = INT32_MAX;
-    e.zb[0] = INT32_MAX;
-    e.ha[0] = INT32_MAX;
-    e.hb[0] = INT32_MIN;
+    for (uint32_t i = 0u; i < e.fill_k; i++) {
+        e.ha[i] = INT32_MAX;
+        e.hb[i] = INT32_MIN;
+    }
     e.zt[0] = 100000u;
     e.zt[1] = 100000000u; /* extrapolated length negative: the last length is used */
     e.hist_n = 2u;
     const uint32_t t = rattle_edge_gap_time(&e, 1000u, 3000u, 1u, 3u);
     assert_true(t > 1000u);
     assert_true(t < 4000u);
-    e.zb[0] = INT32_MIN;
-    e.ha[0] = INT32_MIN;
+    for (uint32_t i = 0u; i < e.fill_k; i++) {
+        e.ha[i] = INT32_MIN;
+        e.hb[i] = INT32_MAX;
+    }
     const uint32_t u = rattle_edge_gap_time(&e, 1000u, 3000u, 2u, 3u);
     assert_true(u > 1000u);
     assert_true(u < 4000u);

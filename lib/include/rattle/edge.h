@@ -45,6 +45,10 @@ extern "C" {
 /* Largest block amplitude |Z| / omega_m at which pitch learning runs, Q0.16 (2 %): learning
  * assumes no firing-order excitation (docs/tooth-wheel.md, why). */
 #define RATTLE_EDGE_LEARN_DW_MAX 1311u
+/* Most block harmonics in the gap fill's model (docs/tooth-wheel.md, reference gap): every
+ * engine order up to the firing order (block harmonics 1 .. P, P <= 32) and the firing order's
+ * 2nd and 3rd harmonic. */
+#define RATTLE_EDGE_FILL_MAX 34u
 /* Largest learned correction, pitch Q1.15 (half a pitch: a runout of 1 % on 200 teeth is 0.32). */
 #define RATTLE_EDGE_LEARN_MAX 16383
 
@@ -124,7 +128,7 @@ typedef struct rattle_edge {
     uint8_t win_blocks;
     uint8_t settle_blocks;
     uint8_t learn_shift;
-    uint8_t harm;     /* harmonics of the firing order in the gap model: h P < teeth, 1 .. 3 */
+    uint8_t fill_k;   /* block harmonics in the gap model: 0 without a gap, else 1 .. 34 */
     uint8_t learn_on; /* rattle_edge_learn(): learning requested */
     uint8_t state;    /* rattle_est_state_t */
     uint8_t has_prev; /* prev_ts valid */
@@ -145,9 +149,12 @@ typedef struct rattle_edge {
     int32_t zb[RATTLE_EDGE_HIST + 1u];  /* rad/s Q16.16 */
     int32_t zm[RATTLE_EDGE_HIST + 1u];  /* block mean, rad/s Q16.16 */
     uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
-    /* the last block's phasors of 2 x and 3 x the firing order (the gap model), rad/s Q16.16 */
-    int32_t ha[2];
-    int32_t hb[2];
+    /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1) and the
+     * last block's phasors of each, rad/s Q16.16 */
+    uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
+    uint8_t pad2[2];
+    int32_t ha[RATTLE_EDGE_FILL_MAX];
+    int32_t hb[RATTLE_EDGE_FILL_MAX];
     /* finalized (ramp-corrected) phasors, newest first */
     int32_t fa[RATTLE_EDGE_HIST];
     int32_t fb[RATTLE_EDGE_HIST];

@@ -26,8 +26,10 @@ typedef struct rattle_ref_edge {
     double za[RATTLE_EDGE_HIST + 1], zb[RATTLE_EDGE_HIST + 1], zm[RATTLE_EDGE_HIST + 1];
     double zt[RATTLE_EDGE_HIST + 1];
     double fa[RATTLE_EDGE_HIST], fb[RATTLE_EDGE_HIST];
-    double ha[3], hb[3]; /* last block's phasors of the firing order and 2, 3 x (gap model) */
-    unsigned harm;       /* harmonics used by the gap model (1 .. 3) */
+    double ha[RATTLE_EDGE_FILL_MAX], hb[RATTLE_EDGE_FILL_MAX]; /* last block's phasors of the
+                          block harmonics 1 .. fill_k (the gap model) */
+    unsigned fill_k;                       /* block harmonics of the gap model (0 without a gap) */
+    unsigned fill_q[RATTLE_EDGE_FILL_MAX]; /* their numbers */
     unsigned hist_n, fin_n, win_n;
     double win_a, win_b, win_t, win_r;
     double out_omega, out_dw, out_q;
@@ -38,6 +40,9 @@ typedef struct rattle_ref_edge {
 int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg);
 /* Feed n timestamps (as rattle_edge_push()). */
 void rattle_ref_edge_push(rattle_ref_edge_t *e, const uint32_t *ts, uint32_t n);
+/* Edges lost before the next one (as rattle_edge_lost()): a LOST fault, and the next edge
+ * starts a new acquisition. */
+void rattle_ref_edge_lost(rattle_ref_edge_t *e);
 /* Learning on / off (as rattle_edge_learn()). */
 void rattle_ref_edge_learn(rattle_ref_edge_t *e, int on);
 /* Output as rattle_edge_get() (values Q16.16 rounded from the double results); 0 when valid. */

@@ -26,11 +26,17 @@ void sim_wheel_init(sim_wheel_t *w, unsigned teeth, unsigned gap, double pitch_e
     sim_rng_seed(&w->rng, seed * 40503u + 101u);
     w->speed = speed;
     w->ctx = ctx;
-    w->t = 0.0;
-    w->th = 0.0;
-    w->w = speed(ctx, 0.0);
-    w->pos = 0;
+    w->step = SIM_WHEEL_STEP;
     w->n_edges = 0;
+    sim_wheel_start(w, 0.0);
+}
+
+void sim_wheel_start(sim_wheel_t *w, double theta0)
+{
+    w->t = 0.0;
+    w->th = theta0;
+    w->w = w->speed(w->ctx, 0.0);
+    w->pos = (unsigned long)ceil(theta0 * w->teeth / TWO_PI);
 }
 
 /* The shaft angle at which the sensor sees position pos (its error and the runout included):
@@ -69,7 +75,7 @@ bool sim_wheel_next(sim_wheel_t *w, double t_end, double *t_true, double *t_meas
         w->pos++; /* the missing teeth of the gap */
     }
     const double a = target(w, w->pos);
-    const double h = SIM_WHEEL_STEP;
+    const double h = w->step;
     while (w->t < t_end) {
         const double wm = w->speed(w->ctx, w->t + 0.5 * h);
         const double w1 = w->speed(w->ctx, w->t + h);

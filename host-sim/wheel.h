@@ -33,6 +33,7 @@ typedef struct sim_wheel {
     sim_rng_t rng;                     /* jitter */
     sim_speed_fn speed;
     const void *ctx;
+    double step;           /* integration step, s (SIM_WHEEL_STEP from sim_wheel_init) */
     double t, th, w;       /* integration: time s, angle rad, speed rad/s at t */
     unsigned long pos;     /* next tooth position (tooth = pos % teeth) */
     unsigned long n_edges; /* edges produced */
@@ -44,6 +45,10 @@ typedef struct sim_wheel {
 void sim_wheel_init(sim_wheel_t *w, unsigned teeth, unsigned gap, double pitch_error_deg,
                     double runout, double clock, double jitter, uint32_t count0, uint64_t seed,
                     sim_speed_fn speed, const void *ctx);
+
+/* Restart the shaft at angle theta0 rad (a start phase) at t = 0: the next edge is the first
+ * tooth position at or after it. Keeps the wheel, its errors and the timer. */
+void sim_wheel_start(sim_wheel_t *w, double theta0);
 
 /* The next edge before t_end s: its true time (s), the time the timer measured (s, the count's
  * time), the timer count latched, and the tooth (0 .. teeth - 1, 0 = the first after the gap).

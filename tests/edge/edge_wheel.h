@@ -1,11 +1,13 @@
-/* Toothed-wheel model for the edge tests (host only, double): a shaft speed
+/* Toothed-wheel model for the edge tests (host only, double): the speed below, driving
+ * rattle-sim's wheel (host-sim/wheel.c: the shaft angle, the edge crossings, the errors and the
+ * timer live there, in one place); a shaft speed
  *   w(t) = w_m(t) + dw(t) cos(n_o theta_m(t) + phi0) + sum_k a_k cos(o_k theta_m(t) + p_k)
  *          + chirp(t),
  *   w_m(t) = w0 + drift t + wander_amp sin(2 pi t / wander_period), theta_m = integral of w_m,
  * dw(t) = dw from t_fire on (ramped over 0.2 s before it, 0 earlier: a learning phase without
- * firing), the shaft angle theta(t) = integral of w (Simpson steps of 50 us, cubic Hermite
- * crossings), and a wheel of `teeth` positions, `gap` of them missing before tooth 0, tooth k's
- * edge displaced by pitch[k] rad, a runout of `runout` rad (the apparent angle theta +
+ * firing), the shaft angle theta(t) = integral of w (sim_wheel: Simpson steps, here of 50 us,
+ * cubic Hermite crossings), and a wheel of `teeth` positions, `gap` of them missing before tooth 0,
+ * tooth k's edge displaced by pitch[k] rad, a runout of `runout` rad (the apparent angle theta +
  * runout sin(theta + runout_phase): an apparent speed error of runout x w), timing jitter
  * `jitter` s (Gaussian), and a timer of `clock` Hz starting at count `count0` (wrapping).
  * Deterministic for a seed. */
@@ -14,6 +16,9 @@
 
 #include <math.h>
 #include <stdint.h>
+
+#include "rattle/edge.h"
+#include "wheel.h"
 
 #define EW_TWO_PI 6.283185307179586476925286766559
 #define EW_STEP   5e-5
@@ -28,13 +33,6 @@ static inline double ew_urand(ew_rng_t *r)
     r->s ^= r->s >> 7;
     r->s ^= r->s << 17;
     return ((double)(r->s >> 11) + 0.5) / 9007199254740992.0;
-}
-
-static inline double ew_grand(ew_rng_t *r)
-{
-    const double u = ew_urand(r);
-    const double v = ew_urand(r);
-    return sqrt(-2.0 * log(u)) * cos(EW_TWO_PI * v);
 }
 
 typedef struct ew {
@@ -52,9 +50,8 @@ typedef struct ew {
     double runout, runout_phase, jitter, clock;
     uint32_t count0;
     ew_rng_t rng;
-    /* integration state */
-    double t, th, w;
-    unsigned long pos; /* next tooth position (0, 1, ...: tooth pos % teeth) */
+    /* rattle-sim's wheel driven by ew_speed(), set up by ew_start() */
+    sim_wheel_t wheel;
 } ew_t;
 
 static inline double ew_mean(const ew_t *g, double t)
@@ -100,64 +97,54 @@ static inline double ew_speed(const ew_t *g, double t)
     return w;
 }
 
-/* Start at shaft angle theta0 (the start phase) at t = 0. */
+static inline double ew_speed_cb(const void *ctx, double t)
+{
+    return ew_speed((const ew_t *)ctx, t);
+}
+
+/* Start at shaft angle theta0 (the start phase) at t = 0: rattle-sim's wheel with this model's
+ * teeth, gap, pitch errors, runout, jitter (its generator seeded from rng) and timer. g must
+ * not move afterwards (the wheel calls back into it). */
 static inline void ew_start(ew_t *g, double theta0)
 {
-    g->t = 0.0;
-    g->th = theta0;
-    g->w = ew_speed(g, 0.0);
-    const double d = EW_TWO_PI / g->teeth;
-    g->pos = (unsigned long)ceil(theta0 / d);
-}
-
-/* Shaft angle of the next edge's position (with its pitch error and the runout). */
-static inline double ew_target(const ew_t *g, unsigned long pos)
-{
-    const double target = (double)pos * EW_TWO_PI / g->teeth + g->pitch[pos % g->teeth];
-    /* solve th + runout sin(th + phase) = target */
-    double th = target;
-    for (int i = 0; i < 8; i++) {
-        const double f = th + g->runout * sin(th + g->runout_phase) - target;
-        th -= f / (1.0 + g->runout * cos(th + g->runout_phase));
+    sim_wheel_init(&g->wheel, g->teeth, g->gap, 0.0, g->runout, g->clock, g->jitter, g->count0,
+                   g->rng.s, ew_speed_cb, g);
+    for (unsigned k = 0; k < g->teeth; k++) {
+        g->wheel.pitch[k] = g->pitch[k];
     }
-    return th;
+    g->wheel.runout_phase = g->runout_phase;
+    g->wheel.step = EW_STEP;
+    sim_wheel_start(&g->wheel, theta0);
 }
 
-/* Next edge: true time (s) and timer count; returns the tooth position. */
+/* Next edge: true time (s) and timer count; returns the tooth position (0, 1, ...: the tooth is
+ * the position % teeth). */
 static inline unsigned long ew_next(ew_t *g, double *t_true, uint32_t *count)
 {
-    for (;;) {
-        while ((g->pos % g->teeth) >= g->teeth - g->gap) {
-            g->pos++;
-        }
-        const double target = ew_target(g, g->pos);
-        const double h = EW_STEP;
-        const double wm = ew_speed(g, g->t + 0.5 * h);
-        const double w1 = ew_speed(g, g->t + h);
-        const double th1 = g->th + h / 6.0 * (g->w + 4.0 * wm + w1);
-        if (target <= th1) {
-            /* cubic Hermite on [t, t + h], Newton for the crossing */
-            double s = (target - g->th) / (th1 - g->th);
-            for (int i = 0; i < 20; i++) {
-                const double s2 = s * s, s3 = s2 * s;
-                const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
-                const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-                const double f = h00 * g->th + h10 * h * g->w + h01 * th1 + h11 * h * w1 - target;
-                const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1;
-                const double d01 = -6 * s2 + 6 * s, d11 = 3 * s2 - 2 * s;
-                const double df = d00 * g->th + d10 * h * g->w + d01 * th1 + d11 * h * w1;
-                s -= f / df;
-            }
-            const double te = g->t + s * h;
-            *t_true = te;
-            const double tm = te + ((g->jitter > 0.0) ? g->jitter * ew_grand(&g->rng) : 0.0);
-            *count = g->count0 + (uint32_t)(int64_t)floor(tm * g->clock);
-            return g->pos++;
-        }
-        g->t += h;
-        g->th = th1;
-        g->w = w1;
-    }
+    double t_meas;
+    unsigned tooth;
+    (void)sim_wheel_next(&g->wheel, INFINITY, t_true, &t_meas, count, &tooth);
+    return g->wheel.pos - 1u;
+}
+
+/* The edge configuration the tests share for this wheel: 4-stroke, 20 .. 400 rad/s, windows of
+ * 2 blocks, 3 blocks settling. */
+static inline rattle_edge_config_t ew_edge_config(const ew_t *g, unsigned cylinders,
+                                                  unsigned learn_shift)
+{
+    const rattle_edge_config_t c = {
+        .clock_hz = (uint32_t)g->clock,
+        .teeth = (uint8_t)g->teeth,
+        .gap = (uint8_t)g->gap,
+        .cylinders = (uint8_t)cylinders,
+        .strokes = 4u,
+        .speed_min = 20 << 16,
+        .speed_max = 400 << 16,
+        .win_blocks = 2u,
+        .settle_blocks = 3u,
+        .learn_shift = (uint8_t)learn_shift,
+    };
+    return c;
 }
 
 #endif /* EDGE_WHEEL_H */

@@ -159,7 +159,7 @@ static void test_same_as_edge_input(void **state)
         const uint32_t c = next_ts(&g, &t);
         assert_int_equal(rattle_monitor_push_edges(&mon, &c, 1u), RATTLE_OK);
         assert_int_equal(rattle_edge_push(&alone, &c, 1u), RATTLE_OK);
-        if ((g.pos % 37u) != 0u) {
+        if ((g.wheel.pos % 37u) != 0u) {
             continue;
         }
         rattle_est_out_t a, b;

@@ -297,7 +297,7 @@ static void test_gap_missing_misplaced(void **state)
     ew_t g;
     (void)settle(&e, &g, 2u);
     /* the wheel now shows every tooth (a wheel without the gap, or the wrong wheel) */
-    g.gap = 0u;
+    g.wheel.gap = 0u;
     uint32_t last;
     (void)feed(&e, &g, 2u * TEETH, &last);
     rattle_edge_counters_t k;
@@ -310,7 +310,7 @@ static void test_gap_missing_misplaced(void **state)
     assert_int_equal(o.counters.gap_events, k.gap_missing + k.lost);
     /* a wheel with a gap where none is configured: every gap is a lost edge pair */
     (void)settle(&e, &g, 0u);
-    g.gap = 2u;
+    g.wheel.gap = 2u;
     (void)feed(&e, &g, 2u * TEETH, &last);
     assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
     assert_true(k.lost >= 1u);

@@ -102,12 +102,15 @@ rattle_cm_test(target.can.ring cm_test_can_ring)
 
 
 # --- the edge input (issue 14): capture ring, recorded edge stream host = target, bench --------
-# edge_gen (host cc, host build of lib) records the stream from tests/edge/edge_wheel.h and the
-# host lib's run of it; the target image plays it through the capture interrupt and the ring;
+# edge_gen (host cc, host build of lib) records the stream from tests/edge/edge_wheel.h (driving
+# host-sim/wheel.c) and the host lib's run of it; the target image plays it through the capture
+# interrupt and the ring;
 # edge_compare.sh diffs the two outputs. cm_bench_edge: instructions per edge (report.sh).
 set(TE_DIR ${TT_DIR}/edge)
 cm_host_tool(edge_gen INCLUDES ${TE_DIR} ${PROJECT_SOURCE_DIR}/tests/edge
-  SOURCES ${TE_DIR}/edge_gen.c ${TE_DIR}/edge_report.c LIBS -lm)
+  ${PROJECT_SOURCE_DIR}/host-sim
+  SOURCES ${TE_DIR}/edge_gen.c ${TE_DIR}/edge_report.c ${PROJECT_SOURCE_DIR}/host-sim/wheel.c
+  ${PROJECT_SOURCE_DIR}/host-sim/sensor.c LIBS -lm)
 add_custom_command(OUTPUT ${CM_GEN}/edge_stream.c ${CM_GEN}/edge_expected.txt
   COMMAND ${CM_GEN}/edge_gen ${CM_GEN}/edge_stream.c ${CM_GEN}/edge_expected.txt
   DEPENDS ${CM_GEN}/edge_gen

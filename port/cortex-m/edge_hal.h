@@ -27,6 +27,7 @@
 
 #include "rattle/edge.h"
 #include "rattle/error.h"
+#include "rattle/node.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -89,6 +90,16 @@ uint32_t rattle_edge_ring_dropped(const rattle_edge_ring_t *ring);
  * ring for the next pass. */
 RATTLE_CHECKRETURN rattle_err_t rattle_edge_ring_feed(rattle_edge_ring_t *ring, rattle_edge_t *e,
                                                       uint32_t max, uint32_t *fed);
+
+/* Consumer side for an ECU whose node takes its speed from edges (rattle_node_use_edges(node, e,
+ * ...)): as rattle_edge_ring_feed(), but the edges go through rattle_node_on_edges(node, ..., t_us)
+ * (t_us: the node's time now, us), which also keeps the node's speed input fresh; a hole becomes
+ * rattle_edge_lost(e). Call rattle_node_run(node, t_us) before it. Returns RATTLE_OK,
+ * RATTLE_ERR_NULL or the node's error. */
+RATTLE_CHECKRETURN rattle_err_t rattle_edge_ring_feed_node(rattle_edge_ring_t *ring,
+                                                           rattle_node_t *node, rattle_edge_t *e,
+                                                           uint32_t t_us, uint32_t max,
+                                                           uint32_t *fed);
 
 #ifdef __cplusplus
 }

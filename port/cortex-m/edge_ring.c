@@ -70,12 +70,21 @@ uint32_t rattle_edge_ring_overcapture(const rattle_edge_ring_t *ring)
     return atomic_load_explicit(&ring->overcapture, memory_order_relaxed);
 }
 
-rattle_err_t rattle_edge_ring_feed(rattle_edge_ring_t *ring, rattle_edge_t *e, uint32_t max,
-                                   uint32_t *fed)
+/* n edges to the edge input e, or through the node (node != NULL: rattle_node_on_edges at t_us,
+ * which also refreshes the speed input). */
+static rattle_err_t edge_ring_push(rattle_edge_t *e, rattle_node_t *node, const uint32_t *buf,
+                                   uint32_t n, uint32_t t_us)
 {
-    if ((ring == NULL) || (e == NULL)) {
-        return RATTLE_ERR_NULL;
+    if (node != NULL) {
+        return (n > 0u) ? rattle_node_on_edges(node, buf, n, t_us) : RATTLE_OK;
     }
+    return rattle_edge_push(e, buf, n);
+}
+
+/* The drain of rattle_edge_ring_feed() and rattle_edge_ring_feed_node(). */
+static rattle_err_t edge_ring_drain(rattle_edge_ring_t *ring, rattle_edge_t *e, rattle_node_t *node,
+                                    uint32_t t_us, uint32_t max, uint32_t *fed)
+{
     uint32_t buf[RATTLE_EDGE_FEED_BATCH];
     uint32_t n = 0u;
     uint32_t moved = 0u;
@@ -86,7 +95,7 @@ rattle_err_t rattle_edge_ring_feed(rattle_edge_ring_t *ring, rattle_edge_t *e, u
         moved++;
         if (hole) {
             /* the edges before the hole first, then the hole, then this edge */
-            err = rattle_edge_push(e, buf, n);
+            err = edge_ring_push(e, node, buf, n, t_us);
             n = 0u;
             if (err == RATTLE_OK) {
                 err = rattle_edge_lost(e);
@@ -95,15 +104,34 @@ rattle_err_t rattle_edge_ring_feed(rattle_edge_ring_t *ring, rattle_edge_t *e, u
         buf[n] = count;
         n++;
         if ((n == RATTLE_EDGE_FEED_BATCH) && (err == RATTLE_OK)) {
-            err = rattle_edge_push(e, buf, n);
+            err = edge_ring_push(e, node, buf, n, t_us);
             n = 0u;
         }
     }
     if ((n > 0u) && (err == RATTLE_OK)) {
-        err = rattle_edge_push(e, buf, n);
+        err = edge_ring_push(e, node, buf, n, t_us);
     }
     if (fed != NULL) {
         *fed = moved;
     }
     return err;
+}
+
+rattle_err_t rattle_edge_ring_feed(rattle_edge_ring_t *ring, rattle_edge_t *e, uint32_t max,
+                                   uint32_t *fed)
+{
+    if ((ring == NULL) || (e == NULL)) {
+        return RATTLE_ERR_NULL;
+    }
+    return edge_ring_drain(ring, e, NULL, 0u, max, fed);
+}
+
+rattle_err_t rattle_edge_ring_feed_node(rattle_edge_ring_t *ring, rattle_node_t *node,
+                                        rattle_edge_t *e, uint32_t t_us, uint32_t max,
+                                        uint32_t *fed)
+{
+    if ((ring == NULL) || (node == NULL) || (e == NULL)) {
+        return RATTLE_ERR_NULL;
+    }
+    return edge_ring_drain(ring, e, node, t_us, max, fed);
 }

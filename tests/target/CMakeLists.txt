@@ -11,6 +11,7 @@ file(MAKE_DIRECTORY ${CM_GEN})
 # of the same lib sources, which is what "bit-exact against the host" compares with.
 find_program(RATTLE_HOST_CC NAMES cc gcc clang REQUIRED)
 get_target_property(CM_APP_SOURCES rattle_cm_app SOURCES)
+get_target_property(CM_APP_EDGE_SOURCES rattle_cm_app_edges SOURCES)
 
 find_program(RATTLE_QEMU_ARM qemu-system-arm REQUIRED)
 set(RATTLE_QEMU_CMD ${RATTLE_QEMU_ARM} -M mps2-an386 -nographic -monitor none -serial none
@@ -212,6 +213,28 @@ cm_replay(faults ${CM_GEN}/faults.log)
 cm_replay(five ${TT_DIR}/replay/idle_five_speed.log ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
 # the contract's rules (a non-rattling pair, a stale input, a saturated value) on the target
 cm_replay(contract ${CM_GEN}/faults.log ${TT_DIR}/replay/contract.ini)
+# the edge-fed ECU (port/cortex-m/app/ecu_edges.c): the recorded edge stream through the capture
+# interrupt, the ring and rattle_node_on_edges, with the Table 1 calibration of the sim replay;
+# every frame sent = the host build's (edge_node_gen, the same application and player code)
+cm_host_tool(edge_node_gen
+  INCLUDES ${TE_DIR} ${CM_DIR} ${CM_DIR}/app ${TT_DIR}/replay
+  SOURCES ${TE_DIR}/edge_node_gen.c ${TE_DIR}/edge_node_play.c ${CM_GEN}/edge_stream.c
+    ${CM_GEN}/replay_sim.c ${CM_APP_SOURCES} ${CM_APP_EDGE_SOURCES} ${CM_DIR}/edge_ring.c
+    ${CM_DIR}/can_ring.c LIBS -lm)
+add_dependencies(cm_tool_edge_node_gen cm_gen_edge_stream cm_gen_replay_sim)
+add_custom_command(OUTPUT ${CM_GEN}/edge_node_expected.txt
+  COMMAND ${CM_GEN}/edge_node_gen ${CM_GEN}/edge_node_expected.txt
+  DEPENDS ${CM_GEN}/edge_node_gen
+  COMMENT "The edge-fed ECU application's frames, host build" VERBATIM)
+cm_generated(cm_gen_edge_node ${CM_GEN}/edge_node_expected.txt)
+add_dependencies(cm_gen_edge_node cm_tool_edge_node_gen)
+rattle_cm_image(cm_ecu_edges SOURCES ${TE_DIR}/edge_node_main.c ${TE_DIR}/edge_node_play.c
+  ${CM_GEN}/edge_stream.c ${CM_GEN}/replay_sim.c LIBS rattle_cm_app_edges
+  INCLUDES ${TE_DIR} ${TT_DIR}/replay)
+add_dependencies(cm_ecu_edges cm_gen_edge_stream cm_gen_replay_sim cm_gen_edge_node)
+add_test(NAME target.edge.node COMMAND ${TE_DIR}/edge_compare.sh --prefix=node
+  ${CM_GEN}/edge_node_expected.txt ${RATTLE_QEMU_CMD} $<TARGET_FILE:cm_ecu_edges>)
+set_tests_properties(target.edge.node PROPERTIES LABELS target TIMEOUT 300)
 # the ECU image of record (sizes in the report): the rattle-sim replay
 add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_ecu_sim>
   ${CMAKE_CURRENT_BINARY_DIR}/cm_ecu.elf DEPENDS cm_ecu_sim VERBATIM)

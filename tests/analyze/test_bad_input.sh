@@ -75,31 +75,32 @@ fi
 # Edge files (--edges): file:line and reason, nothing written.
 edge_rows() { awk 'BEGIN { for (k = 1; k <= 400; k++) printf "%.7f,%d\n", k * 0.00125, k * 1250 }'; }
 e=$WORK/e_nocol.csv; { echo "time,count"; edge_rows; } >"$e"
-run_expect edges_no_t 1 "e_nocol.csv:1: no column 't' in the header" "$WORK/e1" -c "$INI" --edges "$e" --teeth 60 && nothing_written edges_no_t "$WORK/e1"
+run_expect edges_no_t 1 "e_nocol.csv:1: no column 't' in the header" "$WORK/e1" -c "$INI" --edges "$e" --teeth 60 --gap 0 && nothing_written edges_no_t "$WORK/e1"
 e=$WORK/e_text.csv; { echo "t,count"; edge_rows | head -9; echo "0.0x1,1"; } >"$e"
-run_expect edges_text 1 "e_text.csv:11: column t: '0.0x1' is not a number" "$WORK/e2" -c "$INI" --edges "$e" --teeth 60
+run_expect edges_text 1 "e_text.csv:11: column t: '0.0x1' is not a number" "$WORK/e2" -c "$INI" --edges "$e" --teeth 60 --gap 0
 e=$WORK/e_count.csv; { echo "t,count"; edge_rows | head -4; echo "0.00625,6250.5"; } >"$e"
-run_expect edges_count 1 "e_count.csv:6: column count: '6250.5' is not a timer count" "$WORK/e3" -c "$INI" --edges "$e" --teeth 60
+run_expect edges_count 1 "e_count.csv:6: column count: '6250.5' is not a timer count" "$WORK/e3" -c "$INI" --edges "$e" --teeth 60 --gap 0
 e=$WORK/e_count2.csv; { echo "t,count"; edge_rows | head -4; echo "0.00625,4294967296"; } >"$e"
-run_expect edges_count_range 1 "e_count2.csv:6: column count: '4294967296' is not a timer count" "$WORK/e3b" -c "$INI" --edges "$e" --teeth 60
+run_expect edges_count_range 1 "e_count2.csv:6: column count: '4294967296' is not a timer count" "$WORK/e3b" -c "$INI" --edges "$e" --teeth 60 --gap 0
 e=$WORK/e_back.csv; { echo "t,count"; edge_rows | head -20; echo "0.001,1000"; } >"$e"
-run_expect edges_backwards 1 "e_back.csv:22: time goes backwards \(t = 0.001 s after 0.025 s on line 21\)" "$WORK/e4" -c "$INI" --edges "$e" --teeth 60 && nothing_written edges_backwards "$WORK/e4"
+run_expect edges_backwards 1 "e_back.csv:22: time goes backwards \(t = 0.001 s after 0.025 s on line 21\)" "$WORK/e4" -c "$INI" --edges "$e" --teeth 60 --gap 0 && nothing_written edges_backwards "$WORK/e4"
 e=$WORK/e_fields.csv; { echo "t,count"; edge_rows | head -3; echo "0.005"; } >"$e"
-run_expect edges_fields 1 "e_fields.csv:5: 1 fields, the header has 2" "$WORK/e5" -c "$INI" --edges "$e" --teeth 60
+run_expect edges_fields 1 "e_fields.csv:5: 1 fields, the header has 2" "$WORK/e5" -c "$INI" --edges "$e" --teeth 60 --gap 0
 e=$WORK/e_clock.csv; { echo "t,count"; edge_rows; } >"$e"
-run_expect edges_clock_mismatch 1 "e_clock.csv: the count column advances 1e\+06 counts per second of t, but --clock is 2e\+06 Hz" "$WORK/e5b" -c "$INI" --edges "$e" --teeth 60 --clock 2e6 && nothing_written edges_clock_mismatch "$WORK/e5b"
+run_expect edges_clock_mismatch 1 "e_clock.csv: the count column advances 1e\+06 counts per second of t, but --clock is 2e\+06 Hz" "$WORK/e5b" -c "$INI" --edges "$e" --teeth 60 --gap 0 --clock 2e6 && nothing_written edges_clock_mismatch "$WORK/e5b"
 echo "t" >"$WORK/e_header.csv"
-run_expect edges_header_only 1 "e_header.csv:1: no data rows" "$WORK/e6" -c "$INI" --edges "$WORK/e_header.csv" --teeth 60
+run_expect edges_header_only 1 "e_header.csv:1: no data rows" "$WORK/e6" -c "$INI" --edges "$WORK/e_header.csv" --teeth 60 --gap 0
 : >"$WORK/e_empty.csv"
-run_expect edges_empty 1 "e_empty.csv: empty file" "$WORK/e7" -c "$INI" --edges "$WORK/e_empty.csv" --teeth 60
-run_expect edges_binary 1 "binary.csv:1: not a text CSV file" "$WORK/e8" -c "$INI" --edges "$WORK/binary.csv" --teeth 60
-run_expect edges_dir 1 "adir: is a directory" "$WORK/e9" -c "$INI" --edges "$WORK/adir" --teeth 60
+run_expect edges_empty 1 "e_empty.csv: empty file" "$WORK/e7" -c "$INI" --edges "$WORK/e_empty.csv" --teeth 60 --gap 0
+run_expect edges_binary 1 "binary.csv:1: not a text CSV file" "$WORK/e8" -c "$INI" --edges "$WORK/binary.csv" --teeth 60 --gap 0
+run_expect edges_dir 1 "adir: is a directory" "$WORK/e9" -c "$INI" --edges "$WORK/adir" --teeth 60 --gap 0
 e=$WORK/e_ok.csv; { echo "t,count"; edge_rows; } >"$e"
 run_expect edges_no_teeth 2 "--teeth N goes with --edges FILE" "$WORK/e10" -c "$INI" --edges "$e"
+run_expect edges_no_gap 2 "--gap G is required with --edges FILE" "$WORK/e10b" -c "$INI" --edges "$e" --teeth 60
 run_expect teeth_without_edges 2 "--teeth N goes with --edges FILE" "$WORK/e11" -c "$INI" --csv "$c" --teeth 60
-run_expect edges_teeth_range 2 "--teeth: '7' is not an integer 8 .. 200" "$WORK/e12" -c "$INI" --edges "$e" --teeth 7
+run_expect edges_teeth_range 2 "--teeth: '7' is not an integer 8 .. 200" "$WORK/e12" -c "$INI" --edges "$e" --teeth 7 --gap 0
 run_expect edges_gap_range 2 "--gap: '3' is not an integer 0 .. 2" "$WORK/e13" -c "$INI" --edges "$e" --teeth 60 --gap 3
-run_expect edges_clock 2 "--clock: '5e5' is not a whole 1e6 .. 8e7 Hz" "$WORK/e14" -c "$INI" --edges "$e" --teeth 60 --clock 5e5
+run_expect edges_clock 2 "--clock: '5e5' is not a whole 1e6 .. 8e7 Hz" "$WORK/e14" -c "$INI" --edges "$e" --teeth 60 --gap 0 --clock 5e5
 run_expect edges_gap_teeth 2 "edge input: .*field edge_gap" "$WORK/e15" -c "$INI" --edges "$e" --teeth 8 --gap 2 && nothing_written edges_gap_teeth "$WORK/e15"
 run_expect gap_without_edges 2 "--gap and --clock go with --edges FILE" "$WORK/e16" -c "$INI" --csv "$c" --gap 1
 

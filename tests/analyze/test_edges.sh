@@ -83,9 +83,28 @@ awk -F, 'NR == 1500 { next } { print } NR == 2500 { printf "%.10f,%s,%s,%s\n", $
 "$ANALYZE" -c "$INI" --edges "$WORK/bad_stream.csv" --teeth 60 --gap 2 --out "$WORK/bad_stream" --no-plot >"$WORK/bad_stream.out" || fail "bad stream: status $?"
 grep -q "faults: duplicate 1, backwards 0, stopped 0, extra 0, lost 1, gap missing 0" "$WORK/bad_stream.out" \
   && pass "bad stream: 1 lost and 1 duplicate edge counted" || fail "bad stream: $(grep '^edge input' "$WORK/bad_stream.out")"
+grep -q "(the last fault: duplicate)" "$WORK/bad_stream.out" \
+  && pass "bad stream: the last fault named (duplicate)" || fail "bad stream: last fault not named: $(grep '^edge input' "$WORK/bad_stream.out")"
 tl=$(awk -F, 'NR == 1500 { print $1 }' "$WORK/w60/edges.csv") td=$(awk -F, 'NR == 2500 { print $1 }' "$WORK/w60/edges.csv")
 awk -F, -v tl="$tl" -v td="$td" 'NR > 1 { v = ($5 == "valid")
     if ($1 > tl && $1 < tl + 0.5 && v) bad++; if ($1 > td && $1 < td + 0.5 && v) bad++; if (v) n++ }
   END { printf "     bad stream: lost edge at %.3f s, duplicate at %.3f s; %d valid updates, %d within 0.5 s after either\n", tl, td, n, bad; exit !(n > 0 && !bad) }' "$WORK/bad_stream/updates.csv" \
   && pass "bad stream: no valid update within 0.5 s after either fault (re-settling)" || fail "bad stream: a valid update across a fault"
+# No valid update (exit status 5, the likely causes printed): the 60-2 wheel read without its gap;
+# the 36-1 wheel read as 36-2 (the gap not where --gap expects it); 16-bit timer counts; a run
+# too short for a first output.
+no_valid() {
+  local name=$1 want=$2 st=0
+  shift 2
+  "$ANALYZE" -c "$INI" "$@" --out "$WORK/$name" --no-plot >"$WORK/$name.out" 2>"$WORK/$name.err" || st=$?
+  [ "$st" -eq 5 ] && grep -q -- "$want" "$WORK/$name.err" \
+    && pass "$name: status 5, '$(grep -m1 -- "$want" "$WORK/$name.err" | sed 's/^ *- //' | cut -c1-90)...'" \
+    || fail "$name: status $st, $(cat "$WORK/$name.err")"
+}
+no_valid nv_gap0 "a wheel with a reference gap read as one without" --edges "$WORK/w60/edges.csv" --teeth 60 --gap 0
+no_valid nv_gap_wrong "--gap 2, but the gap was" --edges "$WORK/w36/edges.csv" --teeth 36 --gap 2 --clock 8e6
+awk -F, 'NR == 1 { print "t,count"; next } { printf "%s,%d\n", $1, $2 % 65536 }' "$WORK/w60/edges.csv" >"$WORK/c16.csv"
+no_valid nv_16bit "counts of a 16-bit timer" --edges "$WORK/c16.csv" --teeth 60 --gap 2
+head -400 "$WORK/w60/edges.csv" >"$WORK/short.csv"
+no_valid nv_short "the run is too short" --edges "$WORK/short.csv" --teeth 60 --gap 2
 finish

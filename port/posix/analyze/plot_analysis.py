@@ -49,6 +49,8 @@ def main():
     ap.add_argument("--gearbox", required=True)
     ap.add_argument("--input", required=True)
     ap.add_argument("--pair", action="append", default=[], help="NAME=IMPACT_MODEL")
+    ap.add_argument("--kind", choices=("samples", "edges"), default="samples",
+                    help="the input: speed samples (CSV, bus log) or tooth-edge times")
     a = ap.parse_args()
     upd = read(f"{a.dir}/updates.csv")
     spd = read(f"{a.dir}/speed.csv")
@@ -57,7 +59,10 @@ def main():
     models = ", ".join(p.replace("=", ": impact model ") for p in a.pair)
     fig.suptitle(f"rattle-analyze: gearbox {a.gearbox} ({models})\ninput {a.input}", fontsize=10)
 
-    ax[0].plot(num(spd["t"]), num(spd["speed"]), lw=0.4, color="0.45", label="speed received (bus, 0.01 rad/s)")
+    edges = a.kind == "edges"
+    speed_label = ("tooth speed (edge input, one per tooth pitch)" if edges
+                   else "speed received (bus, 0.01 rad/s)")
+    ax[0].plot(num(spd["t"]), num(spd["speed"]), lw=0.4, color="0.45", label=speed_label)
     ax[0].plot(t, num(upd["omega_m"]), lw=1.5, color="C0", label=r"$\omega_m$ estimate")
     ax[0].set_ylabel("shaft speed (rad/s)")
     ax[0].legend(loc="upper right", fontsize=8, framealpha=0.95)
@@ -89,7 +94,8 @@ def main():
                            ls="none", label=f"{name}: {c}-sided" if c != "none" else f"{name}: no impact")
     ax[2].set_ylabel("severity RMS / RMS_ref (x ref)")
     ax[2].set_ylim(0.0, top(all_idx))
-    ax[2].set_xlabel("time since the first sample or frame (s)")
+    ax[2].set_xlabel("time since the first edge (s)" if edges
+                     else "time since the first sample or frame (s)")
     ax[2].legend(loc="upper right", fontsize=8)
     for x in ax:
         x.grid(alpha=0.3)

@@ -2,7 +2,7 @@
  *
  *   rattle-analyze -c GEARBOX.ini --csv FILE [--out DIR]
  *   rattle-analyze -c GEARBOX.ini --log FILE [--out DIR]
- *   rattle-analyze -c GEARBOX.ini --edges FILE --teeth N [--gap G] [--clock HZ] [--out DIR]
+ *   rattle-analyze -c GEARBOX.ini --edges FILE --teeth N --gap G [--clock HZ] [--out DIR]
  *
  * Both inputs run through rattlemon's own application logic (rmon_app: codec, E2E checks, the
  * fixed-point monitor) on rattlemon --replay's schedule (rmon_feed): a CSV becomes the bus
@@ -37,13 +37,14 @@ enum {
     EXIT_INPUT = 1,   /* the input cannot be analysed: nothing written */
     EXIT_USAGE = 2,   /* usage or configuration error: nothing written */
     EXIT_DAMAGED = 3, /* log lines that could not be read: outputs complete for the rest */
-    EXIT_NO_PLOT = 4  /* updates.csv etc. written, analysis.png could not be made */
+    EXIT_NO_PLOT = 4, /* updates.csv etc. written, analysis.png could not be made */
+    EXIT_NO_VALID = 5 /* edges: outputs written, but no valid update (likely causes printed) */
 };
 
 static const char k_usage[] =
     "Usage: rattle-analyze -c GEARBOX.ini --csv FILE [options]\n"
     "       rattle-analyze -c GEARBOX.ini --log FILE [options]\n"
-    "       rattle-analyze -c GEARBOX.ini --edges FILE --teeth N [--gap G] [--clock HZ] [options]\n"
+    "       rattle-analyze -c GEARBOX.ini --edges FILE --teeth N --gap G [--clock HZ] [options]\n"
     "\n"
     "The rattle monitor of rattlemon and the ECU (same codec, E2E checks and fixed-point\n"
     "monitor) over recorded data: a CSV of the measured shaft speed, a candump -L log of the\n"
@@ -62,7 +63,8 @@ static const char k_usage[] =
     "                         count (the timer's count, wrapping at 2^32); rattle-sim's edges.csv\n"
     "      --teeth N          edges: tooth positions per revolution, missing ones included\n"
     "                         (8 .. 200)\n"
-    "      --gap G            edges: missing teeth of the reference gap, 0 .. 2 (default 0)\n"
+    "      --gap G            edges: missing teeth of the reference gap, 0 .. 2 (required:\n"
+    "                         0 for a wheel without a gap; rattle-sim's default wheel is 60-2)\n"
     "      --clock HZ         edges: timer clock, 1e6 .. 8e7 Hz (default 1e6); the counts are\n"
     "                         t * HZ when the file has no count column\n"
     "  -o, --out DIR          output folder (default ./analysis; created if needed)\n"
@@ -80,7 +82,8 @@ static const char k_usage[] =
     "Exit status: 0 done; 1 input that cannot be analysed (file:line and reason, nothing\n"
     "written); 2 usage or configuration error; 3 a log with lines that could not be read\n"
     "(counted and named, outputs complete for the rest); 4 outputs written but the plot could\n"
-    "not be made (reason printed).\n";
+    "not be made (reason printed); 5 edges: outputs written but no valid update (the likely\n"
+    "causes printed from the edge input's counters).\n";
 
 typedef struct opts {
     const char *config, *csv, *log, *edges, *out, *speed_col;
@@ -233,6 +236,13 @@ static int parse_args(int argc, char **argv, opts_t *o)
     if ((o->edges != NULL) != (o->teeth >= 0)) {
         fprintf(stderr,
                 "rattle-analyze: --teeth N goes with --edges FILE (and is required there)\n");
+        return -1;
+    }
+    if (o->edges != NULL && o->gap < 0) {
+        fprintf(stderr, "rattle-analyze: --gap G is required with --edges FILE: the missing teeth "
+                        "of the wheel's reference gap, 0 for a wheel without one (rattle-sim's "
+                        "default wheel is 60-2: --teeth 60 --gap 2; a wrong gap gives a fault "
+                        "every revolution)\n");
         return -1;
     }
     if (o->edges == NULL && (o->gap >= 0 || o->clock_hz != 1e6)) {
@@ -392,6 +402,14 @@ static const char *input_path(const run_t *r)
     return r->o.csv != NULL ? r->o.csv : (r->o.log != NULL ? r->o.log : r->o.edges);
 }
 
+/* rattle_edge_fault_t as a word (docs/tooth-wheel.md, bad edge streams). */
+static const char *fault_name(uint8_t f)
+{
+    static const char *const names[] = {"none", "duplicate",   "backwards", "stopped", "extra",
+                                        "lost", "gap missing", "low",       "high",    "timeout"};
+    return f < sizeof(names) / sizeof(names[0]) ? names[f] : "?";
+}
+
 static void summary_edges(FILE *f, const run_t *r)
 {
     const ran_edges_t *e = &r->edges;
@@ -404,12 +422,79 @@ static void summary_edges(FILE *f, const run_t *r)
             r->o.gap < 0 ? 0L : r->o.gap, r->o.clock_hz);
     fprintf(f,
             "edge input: %u edges accepted; faults: duplicate %u, backwards %u, stopped %u, extra "
-            "%u, lost %u, gap missing %u, low %u, high %u, timeout %u (last %u); resets %u, syncs "
-            "%u, blocks %u, outputs %u, refused %u\n",
+            "%u, lost %u, gap missing %u, low %u, high %u, timeout %u (the last fault: %s); "
+            "resets %u, syncs %u, blocks %u, outputs %u, refused %u\n",
             k.edges, k.duplicate, k.backwards, k.stopped, k.extra, k.lost, k.gap_missing, k.low,
-            k.high, k.timeout, k.last_fault, k.resets, k.syncs, k.blocks, k.outputs, k.unexplained);
+            k.high, k.timeout, fault_name(k.last_fault), k.resets, k.syncs, k.blocks, k.outputs,
+            k.unexplained);
     fprintf(f, "  with %zu GearboxState frames (oil constant, state %s)\n", r->src.state_frames,
             rmon_trans_name(r->o.trans));
+}
+
+/* Edges without a valid update: the likely causes, from the edge input's counters. */
+static void no_valid_hint(FILE *f, const run_t *r)
+{
+    const rattle_edge_counters_t k = r->app.edge.counters;
+    const rattle_edge_t *e = &r->app.edge;
+    const unsigned need = 2u + e->settle_blocks + e->win_blocks; /* docs/tooth-wheel.md */
+    const double revs = (double)k.edges / (double)(e->teeth - e->gap);
+    uint32_t cmax = 0u;
+    for (size_t i = 0; i < r->edges.n; i++) {
+        cmax = r->edges.count[i] > cmax ? r->edges.count[i] : cmax;
+    }
+    unsigned hints = 0u;
+    fprintf(f, "rattle-analyze: %s: no valid estimator update from the edges; likely causes:\n",
+            r->o.edges);
+    if (e->gap == 0u && k.lost > 0u && (double)k.lost >= 0.5 * revs / 2.0) {
+        fprintf(f,
+                "  - %u lost-edge faults over about %.0f revolutions: a wheel with a reference "
+                "gap read as one without (--gap 0); try --gap 2 or --gap 1 (rattle-sim's "
+                "default wheel is 60-2)\n",
+                k.lost, revs);
+        hints++;
+    }
+    if (e->gap != 0u && (k.gap_missing > 0u || k.syncs == 0u)) {
+        fprintf(f,
+                "  - --gap %u, but the gap was %s (gap missing %u, syncs %u): a wheel without "
+                "a reference gap (--gap 0) or with another one, or a wrong --teeth\n",
+                (unsigned)e->gap, k.syncs == 0u ? "never found" : "not where it belongs",
+                k.gap_missing, k.syncs);
+        hints++;
+    }
+    if (r->edges.has_count && k.backwards > 0u && cmax < 65536u) {
+        fprintf(f,
+                "  - %u backwards timestamps and no count above %u: counts of a 16-bit timer, "
+                "which wrap at 65536; the edge input needs a free-running 32-bit count "
+                "(extend the capture in the ISR)\n",
+                k.backwards, cmax);
+        hints++;
+    }
+    if (k.low + k.high > 0u) {
+        fprintf(f,
+                "  - %u intervals outside the plausible speeds (low %u, high %u): a wrong "
+                "--teeth or --clock\n",
+                k.low + k.high, k.low, k.high);
+        hints++;
+    }
+    if (k.unexplained > 0u) {
+        fprintf(f,
+                "  - %u windows refused for their quality: a speed not periodic with the "
+                "engine (a wrong --teeth, or the gearbox INI's engine)\n",
+                k.unexplained);
+        hints++;
+    }
+    if (k.blocks < need + 1u) {
+        fprintf(f,
+                "  - %u blocks (2 revolutions each) closed, the first valid output needs %u "
+                "after a sync (about %u revolutions): the run is too short, or restarted "
+                "by the faults above (resets %u)\n",
+                k.blocks, need, 2u * need, k.resets);
+        hints++;
+    }
+    if (hints == 0u) {
+        fprintf(f, "  - none recognised: see the edge input's counters above "
+                   "(docs/tooth-wheel.md, bad edge streams)\n");
+    }
 }
 
 static void summary(FILE *f, const run_t *r)
@@ -440,7 +525,8 @@ static void summary(FILE *f, const run_t *r)
     fprintf(f,
             "bus: %llu PinionSpeed and %llu GearboxState frames used, %llu other frames ignored; "
             "rejected: length %llu, unknown id %llu, CRC %llu, sequence %llu, range %llu; lost "
-            "%llu, gaps %llu, missing samples %llu, stale %llu/%llu\n",
+            "%llu, gaps %llu, missing samples %llu, stale (inputs timed out) speed %llu, state "
+            "%llu\n",
             (unsigned long long)c->rx_speed, (unsigned long long)c->rx_state,
             (unsigned long long)c->rx_foreign, (unsigned long long)c->rej_length,
             (unsigned long long)c->rej_unknown_id, (unsigned long long)c->rej_crc,
@@ -505,6 +591,8 @@ static int plot(const run_t *r)
     argv[n++] = r->conf.name;
     argv[n++] = "--input";
     argv[n++] = input_path(r);
+    argv[n++] = "--kind";
+    argv[n++] = r->o.edges != NULL ? "edges" : "samples";
     for (unsigned i = 0; i < r->app.n_pairs; i++) {
         snprintf(pairs[i], sizeof(pairs[i]), "%s=%s", r->app.pair_name[i],
                  rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model));
@@ -689,9 +777,9 @@ static int analyse(run_t *r)
         return EXIT_INPUT;
     }
     summary(stdout, r);
-    printf("outputs: %s/updates.csv (%llu rows), %s/speed.csv (%llu samples), %s/summary.txt\n",
+    printf("outputs: %s/updates.csv (%llu rows), %s/speed.csv (%llu %s), %s/summary.txt\n",
            r->o.out, (unsigned long long)r->upd.n, r->o.out, (unsigned long long)r->upd.n_samples,
-           r->o.out);
+           r->o.edges != NULL ? "tooth speeds" : "samples", r->o.out);
     char png[RAN_PATH_MAX];
     snprintf(png, sizeof(png), "%s/analysis.png", r->o.out);
     unlink(png); /* never leave a plot of an earlier run beside these outputs */
@@ -701,6 +789,10 @@ static int analyse(run_t *r)
                 "rattle-analyze: %s: %u malformed lines and %u steps back in time (named above); "
                 "the outputs are complete for the rest of the log\n",
                 r->o.log, r->log_bad, r->log_back);
+    }
+    if (r->o.edges != NULL && r->upd.n_est == 0u) {
+        no_valid_hint(stderr, r);
+        status = EXIT_NO_VALID;
     }
     if (r->o.no_plot) {
         printf("plot: not made (--no-plot)\n");

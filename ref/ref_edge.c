@@ -33,7 +33,7 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
     /* the gap model: block harmonics 1 .. P and 2 P, 3 P below the Nyquist (teeth) */
     e->fill_k = 0u;
     for (unsigned q = 1u; cfg->gap != 0u && q < cfg->teeth; q++) {
-        if (q <= e->periods || (q % e->periods == 0u && q <= 3u * e->periods)) {
+        if (q <= e->periods || q == 2u * e->periods || q == 3u * e->periods) {
             e->fill_q[e->fill_k++] = q;
         }
     }

@@ -1,8 +1,6 @@
 /* Edge input: configuration check, initialization, reset, learning switch and the getters. */
 #include "edge_internal.h"
 
-#include <stdbool.h>
-
 #include <stddef.h>
 
 #define CYLINDERS_MAX   16u
@@ -146,8 +144,8 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
      * order) and 2 P, 3 P, each below the block's Nyquist (teeth): no aliased phasor */
     if (cfg->gap != 0u) {
         for (uint32_t q = 1u; q < cfg->teeth; q++) {
-            const bool firing = ((q % e->periods) == 0u) && (q <= (3u * (uint32_t)e->periods));
-            if ((q <= e->periods) || firing) {
+            const uint32_t p = e->periods;
+            if ((q <= p) || (q == (2u * p)) || (q == (3u * p))) {
                 e->fill_q[e->fill_k] = (uint8_t)q;
                 e->fill_k++;
             }

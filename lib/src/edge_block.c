@@ -283,8 +283,12 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     int64_t sc = 0;
     int64_t ss = 0;
-    int64_t hc[RATTLE_EDGE_FILL_MAX] = {0};
-    int64_t hs[RATTLE_EDGE_FILL_MAX] = {0};
+    /* the gap model's sums in place of the last block's phasors (its fills are all placed: this
+     * block's last interval was stored before it closed); |sum| <= 400 x 32767 < 2^31 */
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        e->ha[i] = 0;
+        e->hb[i] = 0;
+    }
     for (uint32_t p = 0u; p < n; p++) {
         const uint64_t tp = (uint64_t)edge_time(e, p);
         const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
@@ -293,8 +297,8 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
         const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
         for (uint32_t i = 0u; i < e->fill_k; i++) {
             const uint32_t hbin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
-            hc[i] += rattle_est_table_sin(hbin + RATTLE_EST_TABLE_COS);
-            hs[i] += rattle_est_table_sin(hbin);
+            e->ha[i] += rattle_est_table_sin(hbin + RATTLE_EST_TABLE_COS);
+            e->hb[i] += rattle_est_table_sin(hbin);
         }
     }
     /* the block mean, saturated (a block shorter than speed_max allows never reaches here) */
@@ -305,8 +309,8 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const int32_t a = edge_sat32(edge_div_round(2 * m * sc, den));
     const int32_t b = edge_sat32(edge_div_round(2 * m * ss, den));
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->ha[i] = edge_sat32(edge_div_round(2 * m * hc[i], den));
-        e->hb[i] = edge_sat32(edge_div_round(2 * m * hs[i], den));
+        e->ha[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->ha[i], den));
+        e->hb[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hb[i], den));
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     rattle_edge_count(&e->counters.blocks);

@@ -29,11 +29,18 @@ void sim_wheel_init(sim_wheel_t *w, unsigned teeth, unsigned gap, double pitch_e
     w->angle = NULL;
     w->angle_ctx = NULL;
     w->omega_min = 0.0;
-    w->t = 0.0;
-    w->th = 0.0;
-    w->w = speed(ctx, 0.0);
-    w->pos = 0;
+    w->step = SIM_WHEEL_STEP;
     w->n_edges = 0;
+    sim_wheel_start(w, 0.0);
+}
+
+void sim_wheel_start(sim_wheel_t *w, double theta0)
+{
+    w->t = 0.0;
+    w->th = theta0;
+    w->th0 = theta0;
+    w->w = w->speed(w->ctx, 0.0);
+    w->pos = (unsigned long)ceil(theta0 * w->teeth / TWO_PI);
 }
 
 /* The edge of the current position at true time te: the capture (jitter, timer count), the
@@ -92,13 +99,19 @@ bool sim_wheel_use_angle(sim_wheel_t *w, sim_angle_fn angle, const void *ctx, do
     return true;
 }
 
+/* The closed-form shaft angle at t (rad, from the start phase th0) and *om its speed. */
+static double shaft_angle(const sim_wheel_t *w, double t, double *om)
+{
+    return w->th0 + w->angle(w->angle_ctx, t, om);
+}
+
 /* The time in [t0, t1] at which the closed-form angle reaches a (angle(t0) <= a <= angle(t1)),
  * with *th the angle and *om the speed there: Newton from t, kept inside the bracket (bisection
  * when it would leave it), to 1e-15 s. */
 static double angle_root(const sim_wheel_t *w, double t0, double t1, double t, double a, double *th,
                          double *om)
 {
-    double f = w->angle(w->angle_ctx, t, om) - a;
+    double f = shaft_angle(w, t, om) - a;
     for (int i = 0; i < 60 && f != 0.0; i++) {
         if (f < 0.0) {
             t0 = t;
@@ -111,7 +124,7 @@ static double angle_root(const sim_wheel_t *w, double t0, double t1, double t, d
         }
         const double step = fabs(tn - t);
         t = tn;
-        f = w->angle(w->angle_ctx, t, om) - a;
+        f = shaft_angle(w, t, om) - a;
         if (step < 1e-15) {
             break;
         }
@@ -151,7 +164,7 @@ bool sim_wheel_next(sim_wheel_t *w, double t_end, double *t_true, double *t_meas
         w->pos++; /* the missing teeth of the gap */
     }
     const double a = target(w, w->pos);
-    const double h = SIM_WHEEL_STEP;
+    const double h = w->step;
     while (w->angle == NULL && w->t < t_end) {
         const double wm = w->speed(w->ctx, w->t + 0.5 * h);
         const double w1 = w->speed(w->ctx, w->t + h);

@@ -40,6 +40,8 @@ typedef struct sim_wheel {
     sim_angle_fn angle;    /* closed-form angle (sim_wheel_use_angle), or NULL: Simpson */
     const void *angle_ctx; /* passed to angle */
     double omega_min;      /* lower bound of the speed (> 0) when angle is set, rad/s */
+    double th0;            /* start phase added to the closed-form angle, rad (sim_wheel_start) */
+    double step;           /* integration step, s (SIM_WHEEL_STEP from sim_wheel_init) */
     double t, th, w;       /* integration: time s, angle rad, speed rad/s at t */
     unsigned long pos;     /* next tooth position (tooth = pos % teeth) */
     unsigned long n_edges; /* edges produced */
@@ -59,6 +61,10 @@ void sim_wheel_init(sim_wheel_t *w, unsigned teeth, unsigned gap, double pitch_e
  * position is crossed once); otherwise the call is ignored (false) and the speed is
  * integrated. */
 bool sim_wheel_use_angle(sim_wheel_t *w, sim_angle_fn angle, const void *ctx, double omega_min);
+
+/* Restart the shaft at angle theta0 rad (a start phase) at t = 0: the next edge is the first
+ * tooth position at or after it. Keeps the wheel, its errors and the timer. */
+void sim_wheel_start(sim_wheel_t *w, double theta0);
 
 /* The next edge before t_end s: its true time (s), the time the timer measured (s, the count's
  * time), the timer count latched, and the tooth (0 .. teeth - 1, 0 = the first after the gap).

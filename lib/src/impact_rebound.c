@@ -60,7 +60,8 @@ static int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 {
     const int32_t d = (b - a) * f;
     const uint32_t m = (d < 0) ? (0u - (uint32_t)d) : (uint32_t)d;
-    const int32_t r = (int32_t)((m + ((uint32_t)1 << (Q14 - 1u))) >> Q14);
+    const uint32_t q = (m + ((uint32_t)1 << (Q14 - 1u))) >> Q14;
+    const int32_t r = (int32_t)q;
     return a + ((d < 0) ? -r : r);
 }
 

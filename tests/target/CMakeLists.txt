@@ -111,7 +111,8 @@ set(TE_DIR ${TT_DIR}/edge)
 cm_host_tool(edge_gen INCLUDES ${TE_DIR} ${PROJECT_SOURCE_DIR}/tests/edge
   ${PROJECT_SOURCE_DIR}/host-sim
   SOURCES ${TE_DIR}/edge_gen.c ${TE_DIR}/edge_report.c ${PROJECT_SOURCE_DIR}/host-sim/wheel.c
-  ${PROJECT_SOURCE_DIR}/host-sim/sensor.c LIBS -lm)
+  ${PROJECT_SOURCE_DIR}/host-sim/sensor.c ${PROJECT_SOURCE_DIR}/host-sim/textout.c
+  ${PROJECT_SOURCE_DIR}/host-sim/numfmt.c LIBS -lm)
 add_custom_command(OUTPUT ${CM_GEN}/edge_stream.c ${CM_GEN}/edge_expected.txt
   COMMAND ${CM_GEN}/edge_gen ${CM_GEN}/edge_stream.c ${CM_GEN}/edge_expected.txt
   DEPENDS ${CM_GEN}/edge_gen

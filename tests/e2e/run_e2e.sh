@@ -156,10 +156,13 @@ phase_memcheck() {
     start_mon "$d" --speed-timeout 60000 --state-timeout 60000 || return 1
   # Every fault kind of phase A once (counts in gen.json) and a pause. The timeouts are 60 s: a
   # rattlemon that lags seconds behind the bus under valgrind must not see its input as stale.
+  # The first fault comes at 2 s: the estimator is valid from about 0.8 s, so about 12 status
+  # updates carry a valid estimate before the faults (at 1 s there were only ~2, and a loaded
+  # machine could publish none of them in time).
   "$gen" -i "$ifc" --duration 60 --done-file "$d/gen.done" \
-    --fault 1.0:crc --fault 1.3:repeat --fault 1.6:lost:2 --fault 1.9:jump:6 \
-    --fault 2.2:length --fault 2.5:unknown --fault 2.8:range --fault 3.1:missing \
-    --fault 3.4:errframe --fault 4.0:pause:1800 >"$d/gen.json" 2>"$d/gen.err" &
+    --fault 2.0:crc --fault 2.3:repeat --fault 2.6:lost:2 --fault 2.9:jump:6 \
+    --fault 3.2:length --fault 3.5:unknown --fault 3.8:range --fault 4.1:missing \
+    --fault 4.4:errframe --fault 5.0:pause:1800 >"$d/gen.json" 2>"$d/gen.err" &
   local gpid=$!
   wait_file "$d/gen.done" 60 || fail=1
   kill -TERM "$gpid"; wait "$gpid"

@@ -13,33 +13,7 @@
 #include "rattle/advanced/drag.h"
 #include "rattle_ref/ref_drag.h"
 
-#define Q16(x) ((rattle_q16_t)lround((x)*65536.0))
-
-/* examples/table1.ini: 6206-like bearing, 75W-90 oil. */
-static rattle_drag_params_t table1_drag(void)
-{
-    rattle_drag_params_t p = {
-        .mode = RATTLE_DRAG_MODEL,
-        .t_const = 0u,
-        .f0 = 2000u,
-        .dm = 46000u,
-        .t1 = 110u,
-        .density = 870000u,
-        .area = 6300u,
-        .depth = 30000u,
-        .diameter = 100000u,
-        .volume = 1500000u,
-        .radius = 50000u,
-    };
-    return p;
-}
-
-static const rattle_oil_params_t table1_oil = {.nu40 = 100000u, .nu100 = 15000u};
-
-static double torque_nm(rattle_torque_t t)
-{
-    return ldexp((double)t, -(int)RATTLE_TORQUE_FRAC);
-}
+#include "../drag/drag_fixture.h"
 
 static double rel_err(double got, double want)
 {

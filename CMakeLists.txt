@@ -8,9 +8,18 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(RATTLE_HOST "Build host-only parts (reference, tools, simulator, daemon, tests)" ON)
-option(RATTLE_TESTS "Build the test suite" ON)
-option(RATTLE_BENCH "Build benchmarks" ON)
+# Built as a subproject (add_subdirectory from an ECU or host project), rattle builds lib only
+# by default: the host tools, tests and benchmarks are for this repository's own builds.
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  set(RATTLE_TOP_LEVEL ON)
+else()
+  set(RATTLE_TOP_LEVEL OFF)
+endif()
+option(RATTLE_HOST "Build host-only parts (reference, tools, simulator, daemon, tests)"
+       ${RATTLE_TOP_LEVEL})
+option(RATTLE_TESTS "Build the test suite (host; with the cross toolchain: the QEMU target tests)"
+       ${RATTLE_TOP_LEVEL})
+option(RATTLE_BENCH "Build benchmarks" ${RATTLE_TOP_LEVEL})
 option(RATTLE_COVERAGE "Instrument for coverage (gcov)" OFF)
 option(RATTLE_SANITIZE "Build with ASan + UBSan, no recovery" OFF)
 option(RATTLE_FUZZ "Build libFuzzer targets (clang only)" OFF)
@@ -45,7 +54,16 @@ if(RATTLE_HOST)
 endif()
 
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
-  enable_testing()
-  add_subdirectory(port/cortex-m)
-  add_subdirectory(tests/target)
+  # the Cortex-M4 port's libraries (CAN ring rattle_cm_can, ECU application rattle_cm_app, edge
+  # ring rattle_cm_edge, rattle_cm_app_edges; as a subproject built only when linked); then the
+  # QEMU tests, the reference images and the target report
+  if(RATTLE_TOP_LEVEL)
+    add_subdirectory(port/cortex-m)
+  else()
+    add_subdirectory(port/cortex-m EXCLUDE_FROM_ALL)
+  endif()
+  if(RATTLE_TESTS)
+    enable_testing()
+    add_subdirectory(tests/target)
+  endif()
 endif()

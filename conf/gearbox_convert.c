@@ -300,7 +300,12 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
         /* a pair key of no loaded pair has no line (k->index is not an index of conf->line) */
         line = (k->sec == CONF_SEC_PAIR) ? 0u : conf->line[k->index];
     }
+    /* the lib reports a value outside a discrete set (strokes 3) as inconsistent: it is simply
+     * not one of the allowed values, which the message then lists */
+    const char *why = (diag->why == RATTLE_ERR_INCONSISTENT && diag->field == RATTLE_FIELD_STROKES)
+                          ? "not one of the allowed values"
+                          : why_text(diag->why);
     (void)snprintf(buf, len, "%s:%u: [%s] %s: %s (%s; allowed: %s)", conf->path, line, sect, key,
-                   why_text(diag->why), rattle_err_str(diag->why), k->unit);
+                   why, rattle_err_str(diag->why), k->unit);
     return buf;
 }

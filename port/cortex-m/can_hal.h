@@ -27,7 +27,8 @@ extern "C" {
 #endif
 
 /* Receive ring capacity, frames; a power of two. 32 frames = 96 ms of PinionSpeed frames at the
- * nominal 3 ms cycle, far more than one 10 ms main-loop period. RAM: 32 * 16 B + 12 B. */
+ * nominal 3 ms cycle, far more than one 10 ms main-loop period. RAM: 32 * 20 B (rattle_can_rx_t)
+ * + 12 B = 652 B. */
 #ifndef RATTLE_CAN_RING_SLOTS
 #define RATTLE_CAN_RING_SLOTS 32u
 #endif

@@ -20,7 +20,7 @@ set_tests_properties(calib_usage PROPERTIES LABELS unit WILL_FAIL TRUE)
 foreach(ex table1 five-speed)
   add_test(NAME calib_report_${ex} COMMAND rattle-calib ${PROJECT_SOURCE_DIR}/examples/${ex}.ini)
   set_tests_properties(calib_report_${ex} PROPERTIES LABELS unit
-                       PASS_REGULAR_EXPRESSION "Eq. 8 threshold.*sensitivity")
+                       PASS_REGULAR_EXPRESSION "Eq. 8 threshold.*ECU [(]lib, fixed point.*sensitivity")
 endforeach()
 
 # Command-line overrides of the operating point reach the report; an unwritable output fails.
@@ -30,6 +30,11 @@ set_tests_properties(calib_override PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "idle 100.00 rad/s.*[+]- 5.00 rad/s.*report at 20.0 degC.*20.0 degC: nu")
 add_test(NAME calib_override_bad COMMAND rattle-calib --oil-temp 200 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_override_bad PROPERTIES LABELS unit WILL_FAIL TRUE)
+# an operating point the ECU's estimator cannot measure (above [sensor] speed_max 400 rad/s; 800
+# rpm typed as rad/s) is refused as the INI's idle_speed is, not reported
+add_test(NAME calib_override_outside_sensor
+         COMMAND rattle-calib --speed 800 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_override_outside_sensor PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME calib_emit_unwritable
          COMMAND rattle-calib --emit-c /nonexistent-dir/x.c ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_emit_unwritable PROPERTIES LABELS unit WILL_FAIL TRUE)

@@ -916,8 +916,16 @@ static void test_diag_str(void **state)
 
     /* global keys: their section and line */
     expect_diag(RATTLE_FIELD_SPEED_MIN, RATTLE_ERR_BELOW_MIN, 0, line_of(two_pairs, "speed_min"),
-                "[sensor] speed_min: below the minimum (RATTLE_ERR_BELOW_MIN; allowed: rad/s, 0 .. "
+                "[sensor] speed_min: below the minimum (RATTLE_ERR_BELOW_MIN; allowed: rad/s, 1 .. "
                 "< speed_max)");
+    /* a value outside a discrete set: named as such, not as a contradiction */
+    expect_diag(RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT, 0, line_of(two_pairs, "strokes"),
+                "[engine] strokes: not one of the allowed values (RATTLE_ERR_INCONSISTENT; "
+                "allowed: 2 or 4)");
+    expect_diag(RATTLE_FIELD_SPEED_STEP, RATTLE_ERR_ABOVE_MAX, 0,
+                line_of(two_pairs, "speed_step_max"),
+                "[sensor] speed_step_max: above the maximum (RATTLE_ERR_ABOVE_MAX; allowed: rad/s "
+                "per sample, > 0 .. speed_max - speed_min)");
     expect_diag(RATTLE_FIELD_OIL_NU100, RATTLE_ERR_INCONSISTENT, 0, line_of(two_pairs, "nu100"),
                 "[oil] nu100: inconsistent with related values (RATTLE_ERR_INCONSISTENT; allowed: "
                 "m^2/s, 1e-6 .. < nu40)");
@@ -985,6 +993,36 @@ static void test_diag_str(void **state)
     assert_string_equal(tiny, "(no d");
 }
 
+/* ---- the calibration image as C source ---------------------------------------------------- */
+
+/* rattle_conf_emit_calib: the definition in its section, and a failed write reported (a stream
+ * opened for reading refuses every write). What the emitted image holds is checked by
+ * test_calib_emit (compiled and verified byte for byte). */
+static void test_emit_calib(void **state)
+{
+    (void)state;
+    load_ok(VALID);
+    rattle_calib_t c;
+    rattle_diag_t d;
+    assert_int_equal(rattle_conf_to_calib(&conf, &c, &d), RATTLE_OK);
+    FILE *f = tmpfile();
+    assert_non_null(f);
+    assert_int_equal(rattle_conf_emit_calib(f, &conf, &c, "my_calib"), 0);
+    long n = ftell(f);
+    assert_true(n > 0 && n < 8192);
+    char text[8192];
+    rewind(f);
+    size_t got = fread(text, 1u, sizeof(text) - 1u, f);
+    text[got] = '\0';
+    assert_int_equal(fclose(f), 0);
+    assert_non_null(strstr(text, "RATTLE_CALIB_SECTION const rattle_calib_t my_calib = {"));
+    assert_non_null(strstr(text, "section(\".rattle_calib\")"));
+    FILE *ro = fopen("/dev/null", "r");
+    assert_non_null(ro);
+    assert_int_equal(rattle_conf_emit_calib(ro, &conf, &c, "my_calib"), -1);
+    assert_int_equal(fclose(ro), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1006,6 +1044,7 @@ int main(void)
         cmocka_unit_test(test_oil_conversion),
         cmocka_unit_test(test_est_conversion),
         cmocka_unit_test(test_diag_str),
+        cmocka_unit_test(test_emit_calib),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -8,7 +8,7 @@ set(TT ${PROJECT_SOURCE_DIR}/tests/target)
 set(src ${CMAKE_CURRENT_SOURCE_DIR})
 set(dir ${CMAKE_CURRENT_BINARY_DIR})
 
-add_executable(rattle-target-replay ${TT}/replay/replay_gen.c ${TT}/replay/calib_emit.c
+add_executable(rattle-target-replay ${TT}/replay/replay_gen.c ${TT}/replay/calib_ini.c
   ${CM}/app/ecu_app.c)
 target_include_directories(rattle-target-replay PRIVATE ${CM} ${CM}/app ${TT}/replay)
 target_link_libraries(rattle-target-replay PRIVATE rattle rattle_conf)

@@ -170,7 +170,7 @@ if(NOT IS_ABSOLUTE "${CM_INIH}")
 endif()
 cm_host_tool(replay_gen
   INCLUDES ${CM_DIR} ${CM_DIR}/app ${TT_DIR}/replay ${PROJECT_SOURCE_DIR}/conf/include
-  SOURCES ${TT_DIR}/replay/replay_gen.c ${TT_DIR}/replay/calib_emit.c ${CM_APP_SOURCES}
+  SOURCES ${TT_DIR}/replay/replay_gen.c ${TT_DIR}/replay/calib_ini.c ${CM_APP_SOURCES}
     ${CM_CONF_SOURCES} LIBS -linih -lm)
 cm_host_tool(log_gen SOURCES ${TT_DIR}/replay/log_gen.c LIBS -lm)
 add_custom_command(OUTPUT ${CM_GEN}/faults.log

@@ -1,6 +1,6 @@
 # rattle-calib: design report (double, ref/) and const calibration emitter (the image of
 # rattle_calib_build, lib); host only.
-add_executable(rattle-calib main.c calib_eval.c calib_report.c calib_emit.c)
+add_executable(rattle-calib main.c calib_eval.c calib_report.c)
 target_link_libraries(rattle-calib PRIVATE rattle_conf rattle_ref rattle m)
 rattle_warnings(rattle-calib)
 install(TARGETS rattle-calib RUNTIME DESTINATION bin)

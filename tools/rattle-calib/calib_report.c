@@ -1,9 +1,11 @@
 /* The design report: one block per gear pair, in engineering units. */
 #include <math.h>
+#include <string.h>
 
 #include "calib_tool.h"
 #include "rattle/advanced/drag.h"
 #include "rattle/advanced/impact.h"
+#include "rattle/advanced/report.h"
 
 #define CALIB_PI 3.14159265358979323846
 
@@ -19,13 +21,46 @@ static void report_drag_fixed(FILE *f, const calib_job_t *job, unsigned i, const
     rattle_q16_t t = (rattle_q16_t)nearbyint(job->op.oil_temp * 65536.0);
     rattle_err_t err = rattle_drag_torque(&job->image.pair[i].drag, &job->image.oil, w, t, &fx);
     if (err != RATTLE_OK) {
-        fprintf(f, "  fixed-point drag  rattle_drag_torque: %s\n", rattle_err_str(err));
+        fprintf(f,
+                "  fixed-point drag  rattle_drag_torque: %s at wheel speed %.1f rad/s, oil %.1f "
+                "degC (outside lib's drag envelope, rattle/advanced/drag.h): the ECU reports this "
+                "pair invalid here\n",
+                rattle_err_str(err), e->omega_w, job->op.oil_temp);
         return;
     }
     double tf = ldexp((double)fx.total, -(int)RATTLE_TORQUE_FRAC);
     fprintf(f,
             "  fixed-point drag  T_drag %.4f mN m from lib (rattle_drag_torque), %+.1e relative\n",
             tf * 1e3, (tf - e->drag.total) / e->drag.total);
+}
+
+/* What the ECU computes at the report's operating point: lib's fixed-point per-pair update
+ * (rattle_report_update) on the sealed calibration, the path of rattlemon and the ECU image. */
+static void report_ecu(FILE *f, const calib_job_t *job, unsigned i, double rms_host)
+{
+    rattle_report_in_t in;
+    memset(&in, 0, sizeof in);
+    in.omega_m = (rattle_q16_t)nearbyint(job->op.shaft_speed * 65536.0);
+    in.delta_omega = (rattle_q16_t)nearbyint(job->op.delta * 65536.0);
+    in.half_order = (uint32_t)nearbyint(2.0 * job->op.order);
+    in.oil_temp = (rattle_q16_t)nearbyint(job->op.oil_temp * 65536.0);
+    in.speed_valid = 1u;
+    in.oil_valid = 1u;
+    in.state_ok = 1u;
+    rattle_report_t rep;
+    rattle_err_t err = rattle_report_update(&job->image.pair[i], &job->image.oil, NULL, &in, &rep);
+    const char *ind = "                    ";
+    if (err != RATTLE_OK || (rep.valid & RATTLE_REPORT_V_RMS) == 0u) {
+        fprintf(f, "%sECU (lib, fixed point): no valid RMS (%s, valid bits 0x%02x)\n", ind,
+                rattle_err_str(err), (unsigned)rep.valid);
+        return;
+    }
+    double rms = ldexp((double)rep.rms, -32);
+    fprintf(f, "%sECU (lib, fixed point, as the ECU evaluates it): %.1f m/s^2", ind, rms);
+    if (rms_host > 0.0) {
+        fprintf(f, ", %+.2f %% against the selected model above", 100.0 * (rms / rms_host - 1.0));
+    }
+    fprintf(f, "\n");
 }
 
 static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
@@ -40,9 +75,12 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
         fprintf(f, "(%g/%g teeth, module %g mm, %g deg)", cp->teeth_pinion, cp->teeth_wheel,
                 cp->module * 1e3, cp->pressure_angle);
     }
+    const char *rms_model = p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "approx";
+    if (p->impact_model == (int)RATTLE_IMPACT_REBOUND) {
+        rms_model = "the rebound window (rms_model is not used by the rebound model)";
+    }
     fprintf(f, "  impact model %s, RMS model %s, drag %s\n",
-            rattle_impact_model_name((uint8_t)p->impact_model),
-            p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "approx",
+            rattle_impact_model_name((uint8_t)p->impact_model), rms_model,
             p->drag.mode == (int)RATTLE_DRAG_CONSTANT ? "constant" : "model");
     const char *ind = "                    "; /* continuation indent */
     fprintf(f, "  parameters        I_w %.4g kg m^2, k_g %.4g N/m, zeta %.4g, b %.4g um\n",
@@ -56,7 +94,7 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
             k->g_approx, k->g_exact, 100.0 * (k->g_exact / k->g_approx - 1.0));
     fprintf(f, "  Eq. 19            C19 = omega_n g sqrt(2) = %.1f 1/s with the %s g\n", k->c19,
             p->rms_model == (int)RATTLE_RMS_EXACT ? "exact" : "paper's");
-    fprintf(f, "%s(%.1f 1/s with the %s); RMS = k_d C19 sqrt(b)\n", ind,
+    fprintf(f, "%s(%.1f 1/s with the %s); RMS = k_d C19 sqrt(b), k_d = v_d / sqrt(2 b)\n", ind,
             k->omega_n * (p->rms_model == (int)RATTLE_RMS_EXACT ? k->g_approx : k->g_exact) *
                 sqrt(2.0),
             p->rms_model == (int)RATTLE_RMS_EXACT ? "paper's g" : "exact integral");
@@ -110,6 +148,7 @@ static void report_pair(FILE *f, const calib_job_t *job, unsigned i)
         fprintf(f, "%sselected (%s): %.1f m/s^2, index %.3f, %+.2f dB re %.4g m/s^2\n", ind,
                 rattle_impact_model_name((uint8_t)p->impact_model), e.rms, e.rms / p->rms_ref,
                 20.0 * log10(e.rms / p->rms_ref), p->rms_ref);
+        report_ecu(f, job, i, e.rms);
     } else {
         fprintf(f, "  impact            none: the wheel follows the pinion (RMS 0)\n");
     }

@@ -1,4 +1,5 @@
-/* rattle-calib internals shared by main.c, calib_report.c and calib_emit.c. */
+/* rattle-calib internals shared by main.c and calib_report.c (the image's C source is
+ * rattle_conf_emit_calib, conf/). */
 #ifndef RATTLE_CALIB_TOOL_H
 #define RATTLE_CALIB_TOOL_H
 
@@ -18,8 +19,5 @@ typedef struct calib_job {
 } calib_job_t;
 
 void calib_report(FILE *f, const calib_job_t *job);
-
-/* Write the image as C source defining `const rattle_calib_t symbol`. Returns 0 on success. */
-int calib_emit_c(FILE *f, const calib_job_t *job, const rattle_calib_t *c, const char *symbol);
 
 #endif

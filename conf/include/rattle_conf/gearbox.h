@@ -9,6 +9,7 @@
 #define RATTLE_CONF_GEARBOX_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "rattle/calib.h"
@@ -140,6 +141,14 @@ rattle_err_t rattle_conf_to_oil(const rattle_conf_gearbox_t *conf, rattle_oil_pa
  * conversions (describe them with rattle_conf_diag_str); *out is zeroed on error. */
 rattle_err_t rattle_conf_to_calib(const rattle_conf_gearbox_t *conf, rattle_calib_t *out,
                                   rattle_diag_t *diag);
+
+/* Write the sealed image c as a C definition `const rattle_calib_t symbol = {...};` to f: every
+ * field in declaration order, the coefficients with their values in comments, in the section
+ * .rattle_calib (RATTLE_CALIB_SECTION, a GCC/Clang attribute unless predefined). conf (the file
+ * c was built from) names the gearbox and the pairs in comments. The caller writes the file's own
+ * header and `#include "rattle/calib.h"`. Returns 0, or -1 if a write to f failed. */
+int rattle_conf_emit_calib(FILE *f, const rattle_conf_gearbox_t *conf, const rattle_calib_t *c,
+                           const char *symbol);
 
 /* Describe a diagnostic from the conversions: "path:line: [section] key: reason (RATTLE_ERR_..)".
  * Returns buf. */

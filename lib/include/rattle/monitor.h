@@ -8,10 +8,13 @@
  *   rattle_monitor_t mon; rattle_pair_t pairs[5]; rattle_report_t rep[5]; rattle_diag_t d;
  *   rattle_monitor_config_t cfg = { .calib = &calib };  // sealed image: rattle/calib.h
  *   if (rattle_monitor_init(&mon, &cfg, pairs, 5, &d) != RATTLE_OK) { report d.field, d.why }
- *   rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL);
- *   rattle_monitor_set_oil(&mon, 70 << 16, 1);
- *   rattle_monitor_push(&mon, samples, 3);            // per CAN frame
- *   rattle_monitor_update(&mon, rep, 5);              // every 100 ms
+ *   // every call returns rattle_err_t and is RATTLE_CHECKRETURN: test it (a (void) cast does
+ *   // not silence the warning); the monitor starts in RATTLE_TRANS_INVALID, so set the state
+ *   // before the first samples (a change out of INVALID restarts the settling)
+ *   if (rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL) != RATTLE_OK) { ... }
+ *   if (rattle_monitor_set_oil(&mon, 70 << 16, 1) != RATTLE_OK) { ... }
+ *   if (rattle_monitor_push(&mon, samples, 3) != RATTLE_OK) { ... }   // per CAN frame
+ *   rattle_err_t e = rattle_monitor_update(&mon, rep, 5);   // every 100 ms; RATTLE_OK: all valid
  *
  * Edge input (a toothed wheel on a timer-capture channel, rattle/edge.h): after init,
  * rattle_monitor_use_edges(&mon, &edge, &edge_cfg, &d) switches the monitor from speed samples to
@@ -124,7 +127,8 @@ RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon,
 
 /* Transmission state (rattle_trans_state_t; values > 3 are stored as INVALID and return
  * RATTLE_ERR_ABOVE_MAX). A change into or out of SHIFTING / INVALID restarts the estimator's
- * settling (rattle_est_reset). */
+ * settling (rattle_est_reset); the monitor starts in INVALID, so the first state set restarts it
+ * (set the state before the first samples). */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon,
                                                          uint8_t trans_state);
 

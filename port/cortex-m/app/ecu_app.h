@@ -2,7 +2,7 @@
  * flash. Target-independent C11 (no OS, no heap, no I/O), so the SAME code runs in the Cortex-M4
  * image and in the host build that records the replay test's expected frames.
  *
- * The image's main loop (target/ecu_main.c) is the port's scheduling glue:
+ * The reference image's main loop (tests/target/ecu_main.c) is the port's scheduling glue:
  *   for (;;) { hal.poll(); while (ring_pop(&rx)) { rattle_node_run(&node, rx.time_us);
  *              rattle_node_on_frame(&node, &rx.frame, rx.time_us); }
  *              rattle_node_run(&node, hal.now_us()); }

@@ -28,7 +28,7 @@ SECTIONS
   {
     __rattle_calib_start__ = .;
     KEEP(*(.rattle_calib))
-    KEEP(*(.rodata.rattle_calib)) /* `rattle-calib --emit-c F.c --symbol rattle_calib`, -fdata-sections */
+    KEEP(*(.rodata.rattle_calib)) /* a hand-written `const rattle_calib_t rattle_calib`, -fdata-sections */
     __rattle_calib_end__ = .;
   } > CALIB
 

@@ -1,6 +1,6 @@
 /* Minimal Arm semihosting output for the on-target image and tests (QEMU: -semihosting-config
- * enable=on,target=native). Text goes to the host's stdout; rattle_semihost_exit() ends QEMU with
- * the given process exit status, so ctest sees a failing run. No stdio, no heap. */
+ * enable=on,target=native). Text (SYS_WRITE0) goes to QEMU's stderr; rattle_semihost_exit() ends
+ * QEMU with the given process exit status, so ctest sees a failing run. No stdio, no heap. */
 #ifndef RATTLE_PORT_SEMIHOST_H
 #define RATTLE_PORT_SEMIHOST_H
 

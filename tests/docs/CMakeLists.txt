@@ -7,3 +7,15 @@ foreach(page bus daemon)
                    ${PROJECT_SOURCE_DIR}/docs/${page}.md --path $<TARGET_FILE_DIR:rattlemon>)
   set_tests_properties(docs_${page}_generated PROPERTIES LABELS unit)
 endforeach()
+
+# The C examples of the guides compile against the real headers with -Werror (every result
+# checked, signatures current): tests/docs/snippets.py, the integrator's own functions in
+# tests/docs/snippet_prelude.h.
+foreach(page porting estimator physics)
+  add_test(NAME docs_${page}_examples
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/snippets.py
+                   ${PROJECT_SOURCE_DIR}/docs/${page}.md --cc ${CMAKE_C_COMPILER}
+                   -I ${PROJECT_SOURCE_DIR}/lib/include -I ${PROJECT_SOURCE_DIR}/port/cortex-m
+                   -I ${PROJECT_SOURCE_DIR}/port/cortex-m/app)
+  set_tests_properties(docs_${page}_examples PROPERTIES LABELS unit)
+endforeach()

@@ -91,6 +91,23 @@ double sim_drive_speed_accel(const sim_drive_t *d, double t, double *accel)
     return w;
 }
 
+double sim_drive_speed_accel_sc(const sim_drive_t *d, double t, double *accel, double *sn,
+                                double *cs)
+{
+    if (d->prof_t != NULL) {
+        return sim_drive_speed_accel(d, t, accel);
+    }
+    double w = d->omega_m, a = 0.0;
+    for (unsigned k = 0; k < d->n; ++k) {
+        double wk = d->order[k] * d->omega_m;
+        sim_sincos(wk * t + d->phase[k], &sn[k], &cs[k]);
+        w += d->amp[k] * cs[k];
+        a -= d->amp[k] * wk * sn[k];
+    }
+    *accel = a;
+    return w;
+}
+
 size_t sim_drive_piece(const sim_drive_t *d, double t, size_t hint)
 {
     if (d->prof_t == NULL || d->prof_n < 2) {

@@ -31,6 +31,11 @@ double sim_drive_accel(const sim_drive_t *d, double t);
 /* w_s(t) (rad/s) and *accel = dw_s/dt (rad/s^2) at t, with one sine and cosine per order. */
 double sim_drive_speed_accel(const sim_drive_t *d, double t, double *accel);
 
+/* The same, and sn[k], cs[k] = sin and cos of order_k omega_m t + phase_k (orders drive; the
+ * values sim_sincos gives; untouched for a profile drive). */
+double sim_drive_speed_accel_sc(const sim_drive_t *d, double t, double *accel, double *sn,
+                                double *cs);
+
 /* Index i of the profile piece [t_i, t_{i+1}) holding t (0 .. prof_n - 2); 0 without profile. */
 size_t sim_drive_piece(const sim_drive_t *d, double t, size_t hint);
 

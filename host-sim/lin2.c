@@ -27,7 +27,10 @@ static sim_y3_t particular(const sim_lin2_t *s, double t)
     }
     for (unsigned k = 0; k < s->n; ++k) {
         double sn, cs, x = s->omega[k] * tau;
-        if (fabs(x) <= 0.78) {
+        if (tau == 0.0) { /* what the kernels give at 0: sin 0 = 0, cos 0 = 1 exactly */
+            sn = s->ph_im[k];
+            cs = s->ph_re[k];
+        } else if (fabs(x) <= 0.78) {
             /* the phase at t0 rotated by W tau (|W tau| <= pi/4: the kernels alone, no
              * reduction; tau = 0 gives the phase at t0 exactly) */
             double sx = sim_ksin(x, 0.0), cx = sim_kcos(x, 0.0);
@@ -48,43 +51,33 @@ static sim_y3_t particular(const sim_lin2_t *s, double t)
 static inline void add_homogeneous(const sim_lin2_t *s, double tau, double e, double cs, double sn,
                                    sim_y3_t *r);
 
-bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha, double kappa,
-                   const sim_forcing_t *f)
+/* 1 / z of a complex z != 0 as (re, im); 0 for z = 0 */
+static void inv_c(double re, double im, double out[2])
+{
+    double m2 = re * re + im * im;
+    out[0] = m2 > 0.0 ? re / m2 : 0.0;
+    out[1] = m2 > 0.0 ? -im / m2 : 0.0;
+}
+
+bool sim_lin2_mode_init(sim_lin2_mode_t *m, double alpha, double kappa, const sim_forcing_t *f)
 {
     if (!(alpha >= 0.0) || !(kappa >= 0.0) || f->n > SIM_MAX_ORDERS) {
         return false;
     }
-    s->t0 = t0;
-    s->alpha = alpha;
-    s->kappa = kappa;
-    s->c0 = f->c0;
-    s->c1 = f->c1;
-    s->tau_max = f->tau_max;
-    s->n = f->n;
-    s->yc = s->yr = s->pa = s->pb = 0.0;
-    s->wd = 0.0;
-    if (f->c1 != 0.0 && !(f->tau_max < HUGE_VAL)) {
-        return false; /* a ramp needs a finite validity for the acceleration bound */
-    }
+    m->alpha = alpha;
+    m->kappa = kappa;
+    m->wd = 0.0;
+    m->n = f->n;
     if (kappa > 0.0) {
         if (alpha * alpha >= kappa) {
             return false; /* overdamped or critical: not a mesh regime */
         }
-        s->kind = KIND_OSC;
-        s->wd = sqrt(kappa - alpha * alpha);
-        s->yr = f->c1 / kappa;
-        s->yc = f->c0 / kappa - 2.0 * alpha * f->c1 / (kappa * kappa);
+        m->kind = KIND_OSC;
+        m->wd = sqrt(kappa - alpha * alpha);
     } else if (alpha > 0.0) {
-        s->kind = KIND_DAMPED_FREE;
-        s->pb = f->c1 / (4.0 * alpha);
-        s->pa = (f->c0 - 2.0 * s->pb) / (2.0 * alpha);
+        m->kind = KIND_DAMPED_FREE;
     } else {
-        s->kind = KIND_FREE;
-    }
-    if (s->kind == KIND_FREE) {
-        s->p2max = fabs(f->c0) + (f->c1 != 0.0 ? fabs(f->c1) * f->tau_max : 0.0);
-    } else {
-        s->p2max = 2.0 * fabs(s->pb);
+        m->kind = KIND_FREE;
     }
     for (unsigned k = 0; k < f->n; ++k) {
         double w = f->omega[k];
@@ -93,12 +86,82 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
         if (!(w > 0.0) || !(d > 0.0)) {
             return false;
         }
-        s->omega[k] = w;
-        s->phase[k] = f->phase[k];
-        sim_sincos(w * t0 + f->phase[k], &s->ph_im[k], &s->ph_re[k]);
-        s->P[k] = f->amp[k] * re / d;
-        s->Q[k] = -f->amp[k] * im / d;
-        s->p2max += w * w * sqrt(s->P[k] * s->P[k] + s->Q[k] * s->Q[k]);
+        m->omega[k] = w;
+        m->phase[k] = f->phase[k];
+        m->P[k] = f->amp[k] * re / d;
+        m->Q[k] = -f->amp[k] * im / d;
+        m->p2sin[k] = w * w * sqrt(m->P[k] * m->P[k] + m->Q[k] * m->Q[k]);
+    }
+    /* the exponents of the exact integral, in sim_lin2_int_sq's order */
+    double l[SIM_MAX_ORDERS + 1][2];
+    unsigned n = 0;
+    if (m->kind == KIND_OSC) {
+        l[n][0] = -alpha;
+        l[n][1] = m->wd;
+        ++n;
+    } else if (m->kind == KIND_DAMPED_FREE) {
+        l[n][0] = -2.0 * alpha;
+        l[n][1] = 0.0;
+        ++n;
+    }
+    for (unsigned k = 0; k < f->n; ++k) {
+        l[n][0] = 0.0;
+        l[n][1] = f->omega[k];
+        ++n;
+    }
+    m->n_exp = n;
+    unsigned q = 0;
+    for (unsigned j = 0; j < n; ++j) {
+        inv_c(l[j][0], l[j][1], m->inv_l[j]);
+        for (unsigned k = j; k < n; ++k, ++q) {
+            inv_c(l[j][0] + l[k][0], l[j][1] + l[k][1], m->inv_pair[q][0]);
+            inv_c(l[j][0] + l[k][0], l[j][1] - l[k][1], m->inv_pair[q][1]);
+        }
+    }
+    return true;
+}
+
+bool sim_lin2_start(sim_lin2_t *s, const sim_lin2_mode_t *m, double t0, double y0, double v0,
+                    double c0, double c1, double tau_max, const double *sn, const double *cs)
+{
+    double alpha = m->alpha, kappa = m->kappa;
+    s->t0 = t0;
+    s->alpha = alpha;
+    s->kappa = kappa;
+    s->c0 = c0;
+    s->c1 = c1;
+    s->tau_max = tau_max;
+    s->n = m->n;
+    s->yc = s->yr = s->pa = s->pb = 0.0;
+    s->wd = m->wd;
+    s->kind = m->kind;
+    if (c1 != 0.0 && !(tau_max < HUGE_VAL)) {
+        return false; /* a ramp needs a finite validity for the acceleration bound */
+    }
+    if (s->kind == KIND_OSC) {
+        s->yr = c1 / kappa;
+        s->yc = c0 / kappa - 2.0 * alpha * c1 / (kappa * kappa);
+    } else if (s->kind == KIND_DAMPED_FREE) {
+        s->pb = c1 / (4.0 * alpha);
+        s->pa = (c0 - 2.0 * s->pb) / (2.0 * alpha);
+    }
+    if (s->kind == KIND_FREE) {
+        s->p2max = fabs(c0) + (c1 != 0.0 ? fabs(c1) * tau_max : 0.0);
+    } else {
+        s->p2max = 2.0 * fabs(s->pb);
+    }
+    for (unsigned k = 0; k < m->n; ++k) {
+        s->omega[k] = m->omega[k];
+        s->phase[k] = m->phase[k];
+        if (sn != NULL) {
+            s->ph_im[k] = sn[k];
+            s->ph_re[k] = cs[k];
+        } else {
+            sim_sincos(m->omega[k] * t0 + m->phase[k], &s->ph_im[k], &s->ph_re[k]);
+        }
+        s->P[k] = m->P[k];
+        s->Q[k] = m->Q[k];
+        s->p2max += m->p2sin[k];
     }
     sim_y3_t p = particular(s, t0);
     double h0 = y0 - p.y, h1 = v0 - p.v;
@@ -122,6 +185,16 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
     s->y_t0 = p;
     add_homogeneous(s, 0.0, 1.0, 1.0, 0.0, &s->y_t0);
     return true;
+}
+
+bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha, double kappa,
+                   const sim_forcing_t *f)
+{
+    sim_lin2_mode_t m;
+    if (!sim_lin2_mode_init(&m, alpha, kappa, f)) {
+        return false;
+    }
+    return sim_lin2_start(s, &m, t0, y0, v0, f->c0, f->c1, f->tau_max, NULL, NULL);
 }
 
 /* Add the homogeneous solution at tau = t - t0 to r, given e = its decay factor, cs, sn = cos and
@@ -148,7 +221,14 @@ static inline void add_homogeneous(const sim_lin2_t *s, double tau, double e, do
 
 sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t)
 {
+    double decay;
+    return sim_lin2_eval_d(s, t, &decay);
+}
+
+sim_y3_t sim_lin2_eval_d(const sim_lin2_t *s, double t, double *decay)
+{
     if (t == s->t0) {
+        *decay = 1.0;   /* exp(-0) */
         return s->y_t0; /* what the general case gives at tau = 0 */
     }
     sim_y3_t r = particular(s, t);
@@ -160,6 +240,7 @@ sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t)
         e = sim_exp(-2.0 * s->alpha * tau);
     }
     add_homogeneous(s, tau, e, cs, sn, &r);
+    *decay = e;
     return r;
 }
 
@@ -202,12 +283,27 @@ static double complex cexp_fast(double complex l, double tau)
     return cplx(e * cs, e * sn);
 }
 
-/* integral over [a, b] of e^(mu tau) d tau, given ea = e^(mu a), eb = e^(mu b), d = b - a */
-static double complex int_exp(double complex mu, double complex ea, double complex eb, double d)
+/* 1 / mu: from the mode's table (inv != NULL) or by one division */
+static inline double complex recip(double complex mu, const double *inv)
+{
+    if (inv != NULL) {
+        return cplx(inv[0], inv[1]);
+    }
+    double m2 = creal(mu) * creal(mu) + cimag(mu) * cimag(mu); /* no __divdc3 call */
+    return conj(mu) / m2;
+}
+
+/* integral over [a, b] of e^(mu tau) d tau, given ea = e^(mu a), eb = e^(mu b), d = b - a;
+ * inv: 1 / mu or NULL */
+static double complex int_exp(double complex mu, double complex ea, double complex eb, double d,
+                              const double *inv)
 {
     double complex x = mu * d;
     if (fabs(creal(x)) + fabs(cimag(x)) < 1e-3) {
         return ea * d * (1.0 + x / 2.0 + x * x / 6.0 + x * x * x / 24.0 + x * x * x * x / 120.0);
+    }
+    if (inv != NULL) {
+        return (eb - ea) * cplx(inv[0], inv[1]);
     }
     double m2 = creal(mu) * creal(mu) + cimag(mu) * cimag(mu); /* no __divdc3 call */
     return (eb - ea) * conj(mu) / m2;
@@ -215,7 +311,7 @@ static double complex int_exp(double complex mu, double complex ea, double compl
 
 /* integral over [a, b] of tau e^(mu tau) d tau (a = ta, b = tb), given ea, eb as int_exp */
 static double complex int_texp(double complex mu, double complex ea, double complex eb, double ta,
-                               double tb)
+                               double tb, const double *inv_mu)
 {
     double d = tb - ta;
     double complex x = mu * d;
@@ -226,13 +322,13 @@ static double complex int_texp(double complex mu, double complex ea, double comp
             d * d * (0.5 + x / 3.0 + x * x / 8.0 + x * x * x / 30.0 + x * x * x * x / 144.0);
         return ea * (ta * s0 + s1);
     }
-    double m2 = creal(mu) * creal(mu) + cimag(mu) * cimag(mu);
-    double complex inv = conj(mu) / m2; /* 1 / mu */
+    double complex inv = recip(mu, inv_mu); /* 1 / mu */
     return eb * (tb * inv - inv * inv) - ea * (ta * inv - inv * inv);
 }
 
-double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc,
-                       double wr)
+/* sim_lin2_int_sq and sim_lin2_int_sq_mode: m NULL or the segment's mode */
+static double int_sq(const sim_lin2_t *s, const sim_lin2_mode_t *m, double a, double b, double wv,
+                     double wy, double wc, double wr)
 {
     /* f(tau) = sum_j Re(c_j e^(l_j tau)) + p0 + p1 tau, tau = t - t0 */
     double complex c[SIM_MAX_ORDERS + 2], l[SIM_MAX_ORDERS + 2];
@@ -268,6 +364,9 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
                cplx(s->ph_re[k], s->ph_im[k]);
         ++n;
     }
+    if (m != NULL && m->n_exp != n) {
+        m = NULL; /* not this segment's mode: divide */
+    }
     double ta = a - s->t0, tb = b - s->t0, d = b - a;
     double complex ea[SIM_MAX_ORDERS + 2], eb[SIM_MAX_ORDERS + 2];
     for (unsigned j = 0; j < n; ++j) {
@@ -277,20 +376,36 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
     /* polynomial part squared */
     double sum =
         p0 * p0 * d + p0 * p1 * (tb * tb - ta * ta) + p1 * p1 * (tb * tb * tb - ta * ta * ta) / 3.0;
+    unsigned q = 0;
     for (unsigned j = 0; j < n; ++j) {
         /* cross terms with the polynomial */
-        double complex i0 = int_exp(l[j], ea[j], eb[j], d);
+        const double *il = m != NULL ? m->inv_l[j] : NULL;
+        double complex i0 = int_exp(l[j], ea[j], eb[j], d, il);
         double complex cr = p0 * i0;
         if (p1 != 0.0) {
-            cr += p1 * int_texp(l[j], ea[j], eb[j], ta, tb);
+            cr += p1 * int_texp(l[j], ea[j], eb[j], ta, tb, il);
         }
         sum += 2.0 * creal(c[j] * cr);
-        for (unsigned k = j; k < n; ++k) { /* the (j, k) and (k, j) terms are equal */
-            double complex i1 = int_exp(l[j] + l[k], ea[j] * ea[k], eb[j] * eb[k], d);
+        for (unsigned k = j; k < n; ++k, ++q) { /* the (j, k) and (k, j) terms are equal */
+            const double *i1m = m != NULL ? m->inv_pair[q][0] : NULL;
+            const double *i2m = m != NULL ? m->inv_pair[q][1] : NULL;
+            double complex i1 = int_exp(l[j] + l[k], ea[j] * ea[k], eb[j] * eb[k], d, i1m);
             double complex i2 =
-                int_exp(l[j] + conj(l[k]), ea[j] * conj(ea[k]), eb[j] * conj(eb[k]), d);
+                int_exp(l[j] + conj(l[k]), ea[j] * conj(ea[k]), eb[j] * conj(eb[k]), d, i2m);
             sum += (k == j ? 0.5 : 1.0) * creal(c[j] * c[k] * i1 + c[j] * conj(c[k]) * i2);
         }
     }
     return sum;
+}
+
+double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc,
+                       double wr)
+{
+    return int_sq(s, NULL, a, b, wv, wy, wc, wr);
+}
+
+double sim_lin2_int_sq_mode(const sim_lin2_t *s, const sim_lin2_mode_t *m, double a, double b,
+                            double wv, double wy, double wc, double wr)
+{
+    return int_sq(s, m, a, b, wv, wy, wc, wr);
 }

@@ -54,6 +54,37 @@ typedef struct sim_lin2 {
     sim_y3_t y_t0;                /* y, y', y'' at t0 (the integrator starts every search there) */
 } sim_lin2_t;
 
+/* What a segment's closed form takes from its equation alone (alpha, kappa and the sinusoids'
+ * frequencies and amplitudes), the same for every segment of one contact state of a pair:
+ * solved once (sim_lin2_mode_init) instead of at every segment start. */
+typedef struct sim_lin2_mode {
+    double alpha, kappa, wd;      /* as sim_lin2_t */
+    int kind;                     /* as sim_lin2_t */
+    unsigned n;                   /* sinusoid count */
+    double P[SIM_MAX_ORDERS];     /* particular sin coefficient */
+    double Q[SIM_MAX_ORDERS];     /* particular cos coefficient */
+    double omega[SIM_MAX_ORDERS]; /* W_k, rad/s */
+    double phase[SIM_MAX_ORDERS]; /* phi_k, rad */
+    double p2sin[SIM_MAX_ORDERS]; /* W_k^2 |P_k - i Q_k|: term k of the bound of |y_p''| */
+    /* 1 / mu of every exponent of the exact integral of a squared segment (see sim_lin2_int_sq):
+     * the exponents l_j (l_0 = -alpha + i wd or -2 alpha, then i W_k), and l_j + l_k, l_j +
+     * conj(l_k) for j <= k, stored in the order the integral visits them; 0 for mu = 0 */
+    unsigned n_exp;                                                         /* exponents l_j */
+    double inv_l[SIM_MAX_ORDERS + 1][2];                                    /* 1 / l_j (re, im) */
+    double inv_pair[(SIM_MAX_ORDERS + 1) * (SIM_MAX_ORDERS + 2) / 2][2][2]; /* [jk][sum, conj] */
+} sim_lin2_mode_t;
+
+/* Solve the mode of y'' + 2 alpha y' + kappa y = f (f's c0, c1 and tau_max are ignored). False
+ * for the cases sim_lin2_init refuses. */
+bool sim_lin2_mode_init(sim_lin2_mode_t *m, double alpha, double kappa, const sim_forcing_t *f);
+
+/* Start a segment of mode m at t0 from y(t0) = y0, y'(t0) = v0 with the constant c0 and the ramp
+ * c1 (valid for t - t0 <= tau_max); sn, cs: sin and cos of W_k t0 + phi_k if the caller has
+ * them (exactly what sim_sincos gives), else NULL. The same closed form, bit for bit, as
+ * sim_lin2_init with the same equation. False if c1 != 0 with an infinite tau_max. */
+bool sim_lin2_start(sim_lin2_t *s, const sim_lin2_mode_t *m, double t0, double y0, double v0,
+                    double c0, double c1, double tau_max, const double *sn, const double *cs);
+
 /* Solve the segment. Returns false if the coefficients are outside the supported regimes
  * (kappa < 0, alpha < 0, overdamped, kappa = 0 with the particular term undefined, n too large). */
 bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha, double kappa,
@@ -61,6 +92,17 @@ bool sim_lin2_init(sim_lin2_t *s, double t0, double y0, double v0, double alpha,
 
 /* Evaluate y, y', y'' at absolute time t (t >= t0 expected; the closed form is valid anywhere). */
 sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t);
+
+/* sim_lin2_eval, and *decay = the homogeneous part's decay factor at t (e^(-alpha (t - t0)),
+ * e^(-2 alpha (t - t0)) damped free, 1 undamped): sim_lin2_bound_at(s, *decay) is then
+ * sim_lin2_accel_bound(s, t) without a second exponential. */
+sim_y3_t sim_lin2_eval_d(const sim_lin2_t *s, double t, double *decay);
+
+/* sim_lin2_accel_bound at the time whose decay factor sim_lin2_eval_d gave. */
+static inline double sim_lin2_bound_at(const sim_lin2_t *s, double decay)
+{
+    return s->h2max0 * decay + s->p2max;
+}
 
 /* Upper bound of |y''| valid for every time >= t (t >= t0). */
 double sim_lin2_accel_bound(const sim_lin2_t *s, double t);
@@ -71,5 +113,10 @@ double sim_lin2_accel_bound(const sim_lin2_t *s, double t);
  * wv, wy != 0 without damping). */
 double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc,
                        double wr);
+
+/* The same with the segment's mode m (the one it was started with): the reciprocal exponents
+ * come from m instead of a division per term; equal to sim_lin2_int_sq to rounding. */
+double sim_lin2_int_sq_mode(const sim_lin2_t *s, const sim_lin2_mode_t *m, double a, double b,
+                            double wv, double wy, double wc, double wr);
 
 #endif /* RATTLE_SIM_LIN2_H */

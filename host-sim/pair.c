@@ -74,16 +74,19 @@ double sim_pair_pinion_v(const sim_pair_t *p, double t)
 static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
 {
     const sim_drive_t *d = p->drive;
-    sim_forcing_t f;
     double torque = p->cfg.drag_torque, slope = 0.0; /* N m, N m/s */
     double piece_dt = p->num.drag_dt;
+    double sn[SIM_MAX_ORDERS], cs[SIM_MAX_ORDERS]; /* the drive's phases at t0 */
+    bool have_sc = false;
     if (p->cfg.drag != NULL) {
         /* speed-dependent drag, linear in time over the piece: T(t) = T0 + T' w_w' (t - t0),
          * with the wheel's acceleration w_w' of the phase (free flight: the drag deceleration;
          * contact: the wheel follows the pinion). In contact the piece ends when the neglected
          * curvature (the pinion's jerk) may have moved the drag by drag_tol (relative). */
         double rb = p->cfg.rb_wheel, acc_s = 0.0;
-        double omega_w = (p->up_gain * sim_drive_speed_accel(d, t0, &acc_s) - xi_dot) / rb;
+        double omega_w =
+            (p->up_gain * sim_drive_speed_accel_sc(d, t0, &acc_s, sn, cs) - xi_dot) / rb;
+        have_sc = d->prof_t == NULL;
         torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
         double dtdw = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5) -
                       p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5); /* N m per rad/s */
@@ -101,23 +104,10 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
     p->a_w = p->cfg.rb_wheel * torque / p->cfg.inertia_w;
     p->a_w1 = p->cfg.rb_wheel * slope / p->cfg.inertia_w;
     p->piece = sim_drive_piece(d, t0, p->piece);
-    f.c0 = p->a_w + p->up_gain * sim_drive_piece_accel(d, p->piece, t0);
-    f.c1 = p->a_w1;
-    f.tau_max = piece_dt;
-    f.n = 0;
-    if (d->prof_t == NULL) {
-        f.n = d->n;
-        for (unsigned k = 0; k < d->n; ++k) {
-            double w = d->order[k] * d->omega_m;
-            f.omega[k] = w;
-            f.phase[k] = d->phase[k];
-            f.amp[k] = -p->up_gain * d->amp[k] * w;
-        }
-    }
-    double alpha = (p->mode != SIM_FREE || p->cfg.damping_always) ? p->alpha : 0.0;
-    double kappa = p->mode != SIM_FREE ? p->wn * p->wn : 0.0;
+    double c0 = p->a_w + p->up_gain * sim_drive_piece_accel(d, p->piece, t0);
     double y0 = xi - (double)p->mode * p->cfg.half_backlash;
-    if (!sim_lin2_init(&p->seg, t0, y0, xi_dot, alpha, kappa, &f)) {
+    if (!sim_lin2_start(&p->seg, &p->modes[p->mode != SIM_FREE], t0, y0, xi_dot, c0, p->a_w1,
+                        piece_dt, have_sc ? sn : NULL, have_sc ? cs : NULL)) {
         return false;
     }
     p->seg_limit = sim_drive_piece_end(d, p->piece, t0);
@@ -162,6 +152,21 @@ bool sim_pair_init_state(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_dri
     p->n_eval = 0;
     p->on_interval = NULL;
     p->on_interval_ctx = NULL;
+    /* the two equations (free flight, contact) with the drive's sinusoids as forcing */
+    sim_forcing_t f = {0};
+    if (drive->prof_t == NULL) {
+        f.n = drive->n;
+        for (unsigned k = 0; k < drive->n; ++k) {
+            double w = drive->order[k] * drive->omega_m;
+            f.omega[k] = w;
+            f.phase[k] = drive->phase[k];
+            f.amp[k] = -p->up_gain * drive->amp[k] * w;
+        }
+    }
+    if (!sim_lin2_mode_init(&p->modes[0], cfg->damping_always ? p->alpha : 0.0, 0.0, &f) ||
+        !sim_lin2_mode_init(&p->modes[1], p->alpha, p->wn * p->wn, &f)) {
+        return false;
+    }
     return build_seg(p, t0, xi, xi_dot);
 }
 
@@ -260,24 +265,18 @@ static double safe_step(double g, double dg, double g2max)
     return sq;
 }
 
-static double guard_at(const sim_pair_t *p, double t, unsigned which, double *dg, double *ddg)
-{
-    sim_y3_t y = sim_lin2_eval(&p->seg, t);
-    guard2_t g = guards(p, y);
-    *dg = g.dg[which];
-    *ddg = g.ddg[which];
-    return g.g[which];
-}
-
-/* Root of guard `which` in [a, b] with g(a) > 0 >= g(b) (values and slopes given): safeguarded
- * Newton. */
-static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, double a,
-                        const guard2_t *gb_, double b)
+/* Root of guard `which` in [a, b] with g(a) > 0 >= g(b) (values and slopes given, ya and yb
+ * the closed form there): safeguarded Newton. *y_root is the closed form at the returned time
+ * when it was evaluated there (*have_y), else untouched. */
+static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, sim_y3_t ya, double a,
+                        const guard2_t *gb_, sim_y3_t yb, double b, sim_y3_t *y_root, bool *have_y)
 {
     bool left = fabs(ga_->g[which]) < fabs(gb_->g[which]);
     double t = left ? a : b;
     const guard2_t *g0 = left ? ga_ : gb_;
+    sim_y3_t y = left ? ya : yb;
     double g = g0->g[which], dg = g0->dg[which], ddg = g0->ddg[which];
+    *have_y = false;
     for (int it = 0; it < 100; ++it) {
         if (dg != 0.0 && fabs(g / dg) < p->num.tol_t) {
             break; /* the Newton estimate says t is within tol_t of the root */
@@ -294,7 +293,11 @@ static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, doub
             return tn;
         }
         t = tn;
-        g = guard_at(p, t, which, &dg, &ddg);
+        y = sim_lin2_eval(&p->seg, t);
+        guard2_t gg = guards(p, y);
+        g = gg.g[which];
+        dg = gg.dg[which];
+        ddg = gg.ddg[which];
         p->n_eval++;
         if (g > 0.0) {
             a = t;
@@ -305,6 +308,8 @@ static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, doub
             break;
         }
     }
+    *y_root = y;
+    *have_y = true;
     return t;
 }
 
@@ -324,11 +329,12 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
     for (;;) {
         double tend = p->seg_limit < t_limit ? p->seg_limit : t_limit;
         double t = p->search_t;
-        sim_y3_t y = sim_lin2_eval(&p->seg, t);
+        double decay = 1.0;
+        sim_y3_t y = sim_lin2_eval_d(&p->seg, t, &decay);
         p->n_eval++;
         while (t < tend) {
             guard2_t g = guards(p, y);
-            double g2 = sim_lin2_accel_bound(&p->seg, t);
+            double g2 = sim_lin2_bound_at(&p->seg, decay);
             double dt = HUGE_VAL;
             for (unsigned i = 0; i < g.n; ++i) {
                 double s = safe_step(g.g[i], g.dg[i], g2);
@@ -338,14 +344,19 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
                 dt = p->num.dt_min;
             }
             double t1 = (t + dt < tend) ? t + dt : tend;
-            sim_y3_t y1 = sim_lin2_eval(&p->seg, t1);
+            double decay1 = 1.0;
+            sim_y3_t y1 = sim_lin2_eval_d(&p->seg, t1, &decay1);
             p->n_eval++;
             guard2_t g1 = guards(p, y1);
             for (unsigned i = 0; i < g1.n; ++i) {
                 if (g1.g[i] <= 0.0) {
                     guard2_t g0 = guards(p, y); /* guard values at the bracket's start */
-                    double te = find_root(p, i, &g0, t, &g1, t1);
-                    sim_y3_t s = sim_lin2_eval(&p->seg, te); /* y' = xi' (no drive speed) */
+                    sim_y3_t s;
+                    bool have = false;
+                    double te = find_root(p, i, &g0, y, t, &g1, y1, t1, &s, &have);
+                    if (!have) {
+                        s = sim_lin2_eval(&p->seg, te); /* y' = xi' (no drive speed) */
+                    }
                     report(p, t_rep, te);
                     ev->t = te;
                     if (p->mode == SIM_FREE) {
@@ -366,6 +377,7 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             }
             t = t1;
             y = y1;
+            decay = decay1;
         }
         p->search_t = tend;
         if (tend >= t_limit) {
@@ -373,7 +385,7 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             return;
         }
         /* refresh the closed form (drag update or profile breakpoint); state carried over */
-        sim_y3_t s = sim_lin2_eval(&p->seg, tend);
+        sim_y3_t s = y; /* the closed form at t = tend */
         report(p, t_rep, tend);
         t_rep = tend;
         (void)build_seg(p, tend, s.y + (double)p->mode * p->cfg.half_backlash, s.v);

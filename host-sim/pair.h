@@ -86,13 +86,14 @@ typedef struct sim_pair {
     double up_gain;            /* r_bp * pinion_ratio, m/rad */
     double drive_jerk_max;     /* bound of |d^2 w_s/dt^2|, rad/s^3 */
     int mode;
-    double a_w;           /* drag deceleration at the start of the current piece, m/s^2 */
-    double a_w1;          /* its rate of change over the piece, m/s^3 */
-    sim_lin2_t seg;       /* current closed form (coordinate y = xi - mode b) */
-    double seg_limit;     /* time at which the closed form must be refreshed */
-    double search_t;      /* no event in [seg.t0, search_t] */
-    size_t piece;         /* profile piece hint */
-    unsigned long n_eval; /* closed-form evaluations (statistics) */
+    double a_w;               /* drag deceleration at the start of the current piece, m/s^2 */
+    double a_w1;              /* its rate of change over the piece, m/s^3 */
+    sim_lin2_mode_t modes[2]; /* the closed forms' equations: [0] free flight, [1] contact */
+    sim_lin2_t seg;           /* current closed form (coordinate y = xi - mode b) */
+    double seg_limit;         /* time at which the closed form must be refreshed */
+    double search_t;          /* no event in [seg.t0, search_t] */
+    size_t piece;             /* profile piece hint */
+    unsigned long n_eval;     /* closed-form evaluations (statistics) */
     sim_interval_fn on_interval;
     void *on_interval_ctx;
 } sim_pair_t;

@@ -17,7 +17,8 @@ double sim_acc2_integral(const sim_pair_t *p, double a, double b)
     if (!(b > a)) {
         return 0.0;
     }
-    return sim_lin2_int_sq(&p->seg, a, b, 2.0 * p->seg.alpha, p->seg.kappa, -p->a_w, -p->a_w1);
+    return sim_lin2_int_sq_mode(&p->seg, &p->modes[p->mode != SIM_FREE], a, b, 2.0 * p->seg.alpha,
+                                p->seg.kappa, -p->a_w, -p->a_w1);
 }
 
 double sim_acc2_integral_gl(const sim_pair_t *p, double a, double b)

@@ -59,6 +59,15 @@ static void inv_c(double re, double im, double out[2])
     out[1] = m2 > 0.0 ? -im / m2 : 0.0;
 }
 
+/* *mu_min = the smaller of itself (0: none yet) and |re| + |im| of a nonzero exponent */
+static void mu_min_add(double *mu_min, double re, double im)
+{
+    double a = fabs(re) + fabs(im);
+    if (a > 0.0 && (*mu_min == 0.0 || a < *mu_min)) {
+        *mu_min = a;
+    }
+}
+
 bool sim_lin2_mode_init(sim_lin2_mode_t *m, double alpha, double kappa, const sim_forcing_t *f)
 {
     if (!(alpha >= 0.0) || !(kappa >= 0.0) || f->n > SIM_MAX_ORDERS) {
@@ -110,12 +119,16 @@ bool sim_lin2_mode_init(sim_lin2_mode_t *m, double alpha, double kappa, const si
         ++n;
     }
     m->n_exp = n;
+    m->mu_min = 0.0;
     unsigned q = 0;
     for (unsigned j = 0; j < n; ++j) {
         inv_c(l[j][0], l[j][1], m->inv_l[j]);
+        mu_min_add(&m->mu_min, l[j][0], l[j][1]);
         for (unsigned k = j; k < n; ++k, ++q) {
             inv_c(l[j][0] + l[k][0], l[j][1] + l[k][1], m->inv_pair[q][0]);
             inv_c(l[j][0] + l[k][0], l[j][1] - l[k][1], m->inv_pair[q][1]);
+            mu_min_add(&m->mu_min, l[j][0] + l[k][0], l[j][1] + l[k][1]);
+            mu_min_add(&m->mu_min, l[j][0] + l[k][0], l[j][1] - l[k][1]);
         }
     }
     return true;
@@ -408,4 +421,170 @@ double sim_lin2_int_sq_mode(const sim_lin2_t *s, const sim_lin2_mode_t *m, doubl
                             double wv, double wy, double wc, double wr)
 {
     return int_sq(s, m, a, b, wv, wy, wc, wr);
+}
+
+/* integral over [0, d] of e^(mu tau), E = e^(mu d), inv = 1 / mu */
+static inline double complex int0_exp(double complex mu, double complex E, double d,
+                                      const double *inv)
+{
+    double complex x = mu * d;
+    if (fabs(creal(x)) + fabs(cimag(x)) < 1e-3) {
+        return d * (1.0 + x / 2.0 + x * x / 6.0 + x * x * x / 24.0 + x * x * x * x / 120.0);
+    }
+    return (E - 1.0) * cplx(inv[0], inv[1]);
+}
+
+/* integral over [0, d] of tau e^(mu tau), E = e^(mu d), inv = 1 / mu */
+static inline double complex int0_texp(double complex mu, double complex E, double d,
+                                       const double *inv)
+{
+    double complex x = mu * d;
+    if (fabs(creal(x)) + fabs(cimag(x)) < 1e-3) {
+        return d * d * (0.5 + x / 3.0 + x * x / 8.0 + x * x * x / 30.0 + x * x * x * x / 144.0);
+    }
+    double complex iv = cplx(inv[0], inv[1]);
+    return E * (d * iv - iv * iv) + iv * iv;
+}
+
+/* Re(a b) */
+static inline double re_mul(double complex a, double complex b)
+{
+    return creal(a) * creal(b) - cimag(a) * cimag(b);
+}
+
+/* sim_lin2_int_sq_ends of an oscillator segment with at most one sinusoid, term by term in
+ * scalars: f = Re(C0 e^(l0 tau)) + Re(C1 e^(i W tau)) + p0 + p1 tau, l0 = -alpha + i wd; an end
+ * at which some exponent's |mu d| is below 1e-3 (sim_lin2_int_sq's series) goes to int_sq.
+ * False if the segment is not of that kind. */
+static bool ends_osc1(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n_end,
+                      const double *b, double wv, double wy, double wc, double wr, double *out)
+{
+    if (s->kind != KIND_OSC || s->n > 1 || m->n_exp != s->n + 1) {
+        return false;
+    }
+    const double p0 = wc + (wy * s->yc + wv * s->yr), p1 = wr + wy * s->yr;
+    const double complex l0 = cplx(-s->alpha, s->wd);
+    const double complex C0 = (wv * l0 + wy) * cplx(s->hA, -s->hB);
+    const double complex il0 = cplx(m->inv_l[0][0], m->inv_l[0][1]);
+    const double complex i2l0 = cplx(m->inv_pair[0][0][0], m->inv_pair[0][0][1]);
+    const double i2a = m->inv_pair[0][1][0]; /* 1 / (-2 alpha), 0 for alpha = 0 */
+    const double complex A00 = 0.5 * (C0 * C0);
+    const double B00 = 0.5 * (creal(C0) * creal(C0) + cimag(C0) * cimag(C0));
+    double complex C1 = 0.0, il1 = 0.0, ia = 0.0, ib = 0.0, i2w = 0.0, A01 = 0.0, B01 = 0.0,
+                   A11 = 0.0;
+    double B11 = 0.0, W = 0.0;
+    if (s->n == 1) {
+        W = s->omega[0];
+        C1 = (wv * cplx(0.0, W) + wy) * cplx(s->Q[0], -s->P[0]) * cplx(s->ph_re[0], s->ph_im[0]);
+        il1 = cplx(m->inv_l[1][0], m->inv_l[1][1]);
+        ia = cplx(m->inv_pair[1][0][0], m->inv_pair[1][0][1]);  /* 1 / (l0 + i W) */
+        ib = cplx(m->inv_pair[1][1][0], m->inv_pair[1][1][1]);  /* 1 / (l0 - i W) */
+        i2w = cplx(m->inv_pair[2][0][0], m->inv_pair[2][0][1]); /* 1 / (2 i W) */
+        A01 = C0 * C1;
+        B01 = C0 * conj(C1);
+        A11 = 0.5 * (C1 * C1);
+        B11 = 0.5 * (creal(C1) * creal(C1) + cimag(C1) * cimag(C1));
+    }
+    for (unsigned i = 0; i < n_end; ++i) {
+        const double d = b[i] - s->t0;
+        if (!(d * m->mu_min >= 1e-3)) {
+            out[i] = int_sq(s, m, s->t0, b[i], wv, wy, wc, wr);
+            continue;
+        }
+        double sn, cs;
+        sim_sincos(s->wd * d, &sn, &cs);
+        const double e = sim_exp(-s->alpha * d);
+        const double complex E0 = cplx(e * cs, e * sn);
+        double sum = p0 * p0 * d + p0 * p1 * (d * d) + p1 * p1 * (d * d * d) / 3.0;
+        double complex cr0 = p0 * ((E0 - 1.0) * il0);
+        if (p1 != 0.0) {
+            cr0 += p1 * (E0 * (d * il0 - il0 * il0) + il0 * il0);
+        }
+        sum += 2.0 * re_mul(C0, cr0);
+        sum +=
+            re_mul(A00, (E0 * E0 - 1.0) * i2l0) + B00 * (s->alpha != 0.0 ? (e * e - 1.0) * i2a : d);
+        if (s->n == 1) {
+            double sw, cw;
+            sim_sincos(W * d, &sw, &cw);
+            const double complex E1 = cplx(cw, sw);
+            double complex cr1 = p0 * ((E1 - 1.0) * il1);
+            if (p1 != 0.0) {
+                cr1 += p1 * (E1 * (d * il1 - il1 * il1) + il1 * il1);
+            }
+            sum += 2.0 * re_mul(C1, cr1);
+            sum += re_mul(A01, (E0 * E1 - 1.0) * ia) + re_mul(B01, (E0 * conj(E1) - 1.0) * ib);
+            sum += re_mul(A11, (E1 * E1 - 1.0) * i2w) + B11 * d;
+        }
+        out[i] = sum;
+    }
+    return true;
+}
+
+void sim_lin2_int_sq_ends(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n_end,
+                          const double *b, double wv, double wy, double wc, double wr, double *out)
+{
+    if (m != NULL && (wv != 0.0 || wy != 0.0) && ends_osc1(s, m, n_end, b, wv, wy, wc, wr, out)) {
+        return;
+    }
+    unsigned n = 0;
+    double complex c[SIM_MAX_ORDERS + 1], l[SIM_MAX_ORDERS + 1];
+    double p0 = wc, p1 = wr;
+    bool fast = m != NULL && m->n_exp == s->n + 1 && (wv != 0.0 || wy != 0.0);
+    if (fast && s->kind == KIND_OSC) {
+        p0 += wy * s->yc + wv * s->yr;
+        p1 += wy * s->yr;
+        l[n] = cplx(-s->alpha, s->wd);
+        c[n] = (wv * l[n] + wy) * cplx(s->hA, -s->hB);
+        ++n;
+    } else if (fast && s->kind == KIND_DAMPED_FREE && wy == 0.0) {
+        p0 += wv * s->pa;
+        p1 += 2.0 * wv * s->pb;
+        l[n] = cplx(-2.0 * s->alpha, 0.0);
+        c[n] = wv * l[n] * s->hB;
+        ++n;
+    } else {
+        for (unsigned i = 0; i < n_end; ++i) {
+            out[i] = int_sq(s, m, s->t0, b[i], wv, wy, wc, wr);
+        }
+        return;
+    }
+    for (unsigned k = 0; k < s->n; ++k) {
+        l[n] = cplx(0.0, s->omega[k]);
+        c[n] = (wv * l[n] + wy) * cplx(s->Q[k], -s->P[k]) * cplx(s->ph_re[k], s->ph_im[k]);
+        ++n;
+    }
+    /* the coefficient products of the squared terms, shared by every end */
+    double complex cc1[(SIM_MAX_ORDERS + 1) * (SIM_MAX_ORDERS + 2) / 2];
+    double complex cc2[(SIM_MAX_ORDERS + 1) * (SIM_MAX_ORDERS + 2) / 2];
+    unsigned q = 0;
+    for (unsigned j = 0; j < n; ++j) {
+        for (unsigned k = j; k < n; ++k, ++q) {
+            double w = k == j ? 0.5 : 1.0;
+            cc1[q] = w * (c[j] * c[k]);
+            cc2[q] = w * (c[j] * conj(c[k]));
+        }
+    }
+    for (unsigned i = 0; i < n_end; ++i) {
+        double d = b[i] - s->t0;
+        double complex E[SIM_MAX_ORDERS + 1];
+        for (unsigned j = 0; j < n; ++j) {
+            E[j] = cexp_fast(l[j], d);
+        }
+        double sum = p0 * p0 * d + p0 * p1 * (d * d) + p1 * p1 * (d * d * d) / 3.0;
+        q = 0;
+        for (unsigned j = 0; j < n; ++j) {
+            double complex cr = p0 * int0_exp(l[j], E[j], d, m->inv_l[j]);
+            if (p1 != 0.0) {
+                cr += p1 * int0_texp(l[j], E[j], d, m->inv_l[j]);
+            }
+            sum += 2.0 * creal(c[j] * cr);
+            for (unsigned k = j; k < n; ++k, ++q) {
+                double complex i1 = int0_exp(l[j] + l[k], E[j] * E[k], d, m->inv_pair[q][0]);
+                double complex i2 =
+                    int0_exp(l[j] + conj(l[k]), E[j] * conj(E[k]), d, m->inv_pair[q][1]);
+                sum += creal(cc1[q] * i1 + cc2[q] * i2);
+            }
+        }
+        out[i] = sum;
+    }
 }

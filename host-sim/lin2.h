@@ -69,7 +69,8 @@ typedef struct sim_lin2_mode {
     /* 1 / mu of every exponent of the exact integral of a squared segment (see sim_lin2_int_sq):
      * the exponents l_j (l_0 = -alpha + i wd or -2 alpha, then i W_k), and l_j + l_k, l_j +
      * conj(l_k) for j <= k, stored in the order the integral visits them; 0 for mu = 0 */
-    unsigned n_exp;                                                         /* exponents l_j */
+    unsigned n_exp; /* exponents l_j */
+    double mu_min;  /* the smallest |Re mu| + |Im mu| of the nonzero exponents (0: none) */
     double inv_l[SIM_MAX_ORDERS + 1][2];                                    /* 1 / l_j (re, im) */
     double inv_pair[(SIM_MAX_ORDERS + 1) * (SIM_MAX_ORDERS + 2) / 2][2][2]; /* [jk][sum, conj] */
 } sim_lin2_mode_t;
@@ -113,6 +114,12 @@ double sim_lin2_accel_bound(const sim_lin2_t *s, double t);
  * wv, wy != 0 without damping). */
 double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, double wy, double wc,
                        double wr);
+
+/* The integrals of sim_lin2_int_sq from the segment start t0 to each of b[0 .. n-1] (> t0) into
+ * out, with the segment's mode m: what the ends share (the coefficients, their products) is done
+ * once, and no division is left. Equal to sim_lin2_int_sq to rounding. */
+void sim_lin2_int_sq_ends(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n,
+                          const double *b, double wv, double wy, double wc, double wr, double *out);
 
 /* The same with the segment's mode m (the one it was started with): the reciprocal exponents
  * come from m instead of a division per term; equal to sim_lin2_int_sq to rounding. */

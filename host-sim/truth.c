@@ -58,9 +58,46 @@ typedef struct acc {
     bool oom;
 } acc_t;
 
-static void on_interval(void *ctx, const sim_pair_t *p, double ta, double tb)
+/* The integrals of the squared wheel acceleration from the segment start ta = seg.t0 to tb and
+ * to every window end before tb, with one call (the closed form's coefficients shared): the
+ * windows' sums and the overall sum updated, closed windows stored. */
+static void from_start(acc_t *a, const sim_pair_t *p, double ta, double tb)
 {
-    acc_t *a = ctx;
+    double ends[MAX_WINDOWS + 1], val[MAX_WINDOWS + 1];
+    unsigned n = 0;
+    ends[n++] = tb;
+    for (unsigned i = 0; i < a->n_win; ++i) {
+        if (a->win[i].t1 < tb && a->win[i].t1 > ta) {
+            ends[n++] = a->win[i].t1;
+        }
+    }
+    sim_lin2_int_sq_ends(&p->seg, &p->modes[p->mode != SIM_FREE], n, ends, 2.0 * p->seg.alpha,
+                         p->seg.kappa, -p->a_w, -p->a_w1, val);
+    unsigned k = 1;
+    for (unsigned i = 0; i < a->n_win;) {
+        window_t *w = &a->win[i];
+        if (w->t1 < tb && w->t1 > ta) {
+            w->sum += val[k++];
+        } else if (w->t1 >= tb) {
+            w->sum += val[0];
+        }
+        if (w->t1 <= tb) {
+            a->imp[w->impact].rms_win = sqrt(w->sum / (w->t1 - w->t0));
+            a->win[i] = a->win[--a->n_win];
+        } else {
+            ++i;
+        }
+    }
+    if (a->o->t_steady <= ta) {
+        a->overall += val[0];
+    } else {
+        a->overall += sim_acc2_integral(p, a->o->t_steady, tb);
+    }
+}
+
+/* The windows' and the overall sums over [ta, tb] by one integral per piece. */
+static void by_pieces(acc_t *a, const sim_pair_t *p, double ta, double tb)
+{
     double full = -1.0; /* integral over the whole interval, computed once when needed */
     for (unsigned i = 0; i < a->n_win;) {
         window_t *w = &a->win[i];
@@ -85,6 +122,20 @@ static void on_interval(void *ctx, const sim_pair_t *p, double ta, double tb)
         a->overall += full;
     } else {
         a->overall += sim_acc2_integral(p, lo, tb);
+    }
+}
+
+static void on_interval(void *ctx, const sim_pair_t *p, double ta, double tb)
+{
+    acc_t *a = ctx;
+    bool from_t0 = ta == p->seg.t0 && tb > ta;
+    for (unsigned i = 0; i < a->n_win && from_t0; ++i) {
+        from_t0 = a->win[i].t0 <= ta; /* every window open over the whole interval's start */
+    }
+    if (from_t0) {
+        from_start(a, p, ta, tb);
+    } else {
+        by_pieces(a, p, ta, tb);
     }
     if (a->o->sample != NULL) {
         while (a->next_sample <= tb) {

@@ -15,6 +15,7 @@
 
 #include "drive.h"
 #include "fastmath.h"
+#include "lin2.h"
 #include "pair.h"
 #include "predict.h"
 #include "scenario.h"
@@ -269,6 +270,51 @@ static double lin_drag(const void *ctx, double w)
 {
     (void)ctx;
     return 0.8 + 0.004 * w; /* N m: speed-dependent, about 1.2 N m at idle */
+}
+
+/* The integrals from a segment's start to several ends at once (sim_lin2_int_sq_ends, what the
+ * run uses: with one sinusoid term by term, else the general form) agree with Gauss-Legendre
+ * quadrature and with sim_lin2_int_sq, for one and two orders, contact and free flight, damping
+ * in contact or always, with and without the drag ramp; the shortest end takes the series. */
+static void test_acc2_ends(void **state)
+{
+    (void)state;
+    sim_pair_cfg_t c = table1(0.3);
+    double worst_gl = 0.0, worst_gen = 0.0;
+    for (int k = 0; k < 8; ++k) {
+        sim_drive_t d = drive1(83.78, 12.57);
+        if (k >= 4) {
+            d.n = 2;
+            d.order[1] = 6.0;
+            d.amp[1] = 3.0;
+            d.phase[1] = 0.4;
+        }
+        c.damping_always = (k & 1) != 0;
+        c.drag = (k & 2) != 0 ? lin_drag : NULL;
+        for (int contact = 0; contact < 2; ++contact) {
+            sim_pair_t p;
+            double t0 = 0.01;
+            assert_true(sim_pair_init_state(&p, &c, &d, NULL, t0, contact ? c.half_backlash : 0.0,
+                                            0.08, contact ? SIM_DRIVE : SIM_FREE));
+            const double ends[4] = {t0 + 1e-9, t0 + 2e-5, t0 + 1.5e-4, t0 + 3e-4};
+            double val[4];
+            sim_lin2_int_sq_ends(&p.seg, &p.modes[contact], 4, ends, 2.0 * p.seg.alpha, p.seg.kappa,
+                                 -p.a_w, -p.a_w1, val);
+            p.num.quad_len /= 8.0;
+            for (int i = 0; i < 4; ++i) {
+                double gl = sim_acc2_integral_gl(&p, t0, ends[i]);
+                double gen = sim_lin2_int_sq(&p.seg, t0, ends[i], 2.0 * p.seg.alpha, p.seg.kappa,
+                                             -p.a_w, -p.a_w1);
+                worst_gl = fmax(worst_gl, fabs(val[i] / gl - 1.0));
+                worst_gen = fmax(worst_gen, fabs(val[i] / gen - 1.0));
+            }
+        }
+    }
+    printf("integral from the segment start to several ends: max rel. difference %.2e from "
+           "Gauss-Legendre, %.2e from the general form\n",
+           worst_gl, worst_gen);
+    assert_true(worst_gl < 1e-10);
+    assert_true(worst_gen < 1e-12);
 }
 
 /* Tightening the event tolerance, the minimum search step and the drag refresh step changes every
@@ -549,6 +595,7 @@ int main(void)
         cmocka_unit_test(test_free_flight_kinematics),
         cmocka_unit_test(test_contact_phase_oscillator),
         cmocka_unit_test(test_acc2_integral),
+        cmocka_unit_test(test_acc2_ends),
         cmocka_unit_test(test_convergence),
         cmocka_unit_test(test_bad_scenarios),
         cmocka_unit_test(test_sensor),

@@ -128,12 +128,39 @@ static size_t put_uint(char *o, uint64_t v)
     return n;
 }
 
-/* Exactly w digits of v (v < 10^w, w <= 20), zero padded. */
-static void put_padded(char *o, uint64_t v, unsigned w)
+/* The two digits of r < 100 at o[0], o[1]. */
+static inline void put_pair(char *o, unsigned r)
 {
-    char t[20];
-    (void)digits(t, v, w);
-    (void)copy(o, t + 20 - w, w);
+    o[0] = digit_pairs[2u * r];
+    o[1] = digit_pairs[2u * r + 1u];
+}
+
+/* Exactly w digits of v (v < 10^w, w <= 20), zero padded, written in place from the last. */
+static inline void put_padded(char *o, uint64_t v, unsigned w)
+{
+    char *p = o + w;
+    while (v > UINT32_MAX && p - o >= 2) {
+        p -= 2;
+        put_pair(p, (unsigned)(v % 100u));
+        v /= 100u;
+    }
+    uint32_t u = (uint32_t)v;
+    while (p - o >= 2) {
+        p -= 2;
+        put_pair(p, u % 100u);
+        u /= 100u;
+    }
+    if (p > o) {
+        *--p = (char)('0' + (int)(u % 10u));
+    }
+}
+
+/* Number of decimal digits of v (1 for 0), v < 10^16. */
+static inline unsigned n_digits(uint64_t v)
+{
+    unsigned bits = 64u - (unsigned)__builtin_clzll(v | 1u);
+    unsigned t = (bits * 1233u) >> 12; /* floor(log10 v) or one more */
+    return t + (v >= u10[t] ? 1u : 0u) + (v == 0u ? 1u : 0u);
 }
 
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
@@ -142,19 +169,29 @@ size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
     if (dec > 12 || !isfinite(x) || !round_scaled(fabs(x), (int)dec, &q)) {
         return (size_t)snprintf(buf, SIM_NUMFMT_MAX, "%.*f", (int)dec, x);
     }
-    char *o = buf, t[20];
+    char *o = buf;
     if (signbit(x)) {
         *o++ = '-';
     }
-    unsigned n = digits(t, q, dec + 1u), ni = n - dec; /* ni >= 1 integer digits */
-    const char *d = t + 20 - n;
-    o = copy(o, d, ni);
-    if (dec > 0) {
-        *o++ = '.';
-        o = copy(o, d + ni, dec);
+    /* the digits in place from the last: dec decimals, the point, ni >= 1 integer digits */
+    unsigned nq = n_digits(q), ni = nq > dec ? nq - dec : 1u;
+    char *end = o + ni + (dec > 0 ? dec + 1u : 0u), *p = end;
+    unsigned k = dec;
+    for (; k >= 2u; k -= 2u) {
+        p -= 2;
+        put_pair(p, (unsigned)(q % 100u));
+        q /= 100u;
     }
-    *o = '\0';
-    return (size_t)(o - buf);
+    if (k > 0u) {
+        *--p = (char)('0' + (int)(q % 10u));
+        q /= 10u;
+    }
+    if (dec > 0) {
+        *--p = '.';
+    }
+    put_padded(o, q, ni);
+    *end = '\0';
+    return (size_t)(end - buf);
 }
 
 /* x != 0 finite: q (dec + 1 digits) and the decimal exponent X of x rounded to dec + 1

@@ -153,9 +153,7 @@ static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err,
         sim_out_chr(b->log, ' ');
         sim_out_hex(b->log, (unsigned)f->id, 3);
         sim_out_chr(b->log, '#');
-        for (unsigned i = 0; i < f->len; ++i) {
-            sim_out_hex(b->log, f->data[i], 2);
-        }
+        sim_out_hex_bytes(b->log, f->data, f->len);
         sim_out_chr(b->log, '\n');
         if (!sim_out_ok(b->log)) {
             return log_failed(b, err, errlen);

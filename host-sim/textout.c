@@ -139,20 +139,38 @@ void sim_out_chr(sim_out_t *o, char c)
 
 void sim_out_int(sim_out_t *o, long v)
 {
-    char *p = room(o, 24), t[24];
+    static const char pairs[201] = "00010203040506070809"
+                                   "10111213141516171819"
+                                   "20212223242526272829"
+                                   "30313233343536373839"
+                                   "40414243444546474849"
+                                   "50515253545556575859"
+                                   "60616263646566676869"
+                                   "70717273747576777879"
+                                   "80818283848586878889"
+                                   "90919293949596979899";
+    char *p = room(o, 24), t[24], *e = t + sizeof t, *d = e;
     unsigned long m = v < 0 ? 0ul - (unsigned long)v : (unsigned long)v;
-    size_t n = 0, k = 0;
-    do {
-        t[n++] = (char)('0' + (int)(m % 10u));
-        m /= 10u;
-    } while (m != 0u);
+    while (m >= 100u) { /* two digits at a time, from the last */
+        unsigned r = (unsigned)(m % 100u);
+        m /= 100u;
+        d -= 2;
+        d[0] = pairs[2u * r];
+        d[1] = pairs[2u * r + 1u];
+    }
+    if (m >= 10u) {
+        d -= 2;
+        d[0] = pairs[2u * m];
+        d[1] = pairs[2u * m + 1u];
+    } else {
+        *--d = (char)('0' + (int)m);
+    }
+    size_t k = 0;
     if (v < 0) {
         p[k++] = '-';
     }
-    while (n > 0) {
-        p[k++] = t[--n];
-    }
-    o->n += k;
+    memcpy(p + k, d, (size_t)(e - d));
+    o->n += k + (size_t)(e - d);
 }
 
 void sim_out_hex(sim_out_t *o, unsigned v, unsigned width)
@@ -165,6 +183,18 @@ void sim_out_hex(sim_out_t *o, unsigned v, unsigned width)
         v >>= 4;
     }
     o->n += w;
+}
+
+void sim_out_hex_bytes(sim_out_t *o, const unsigned char *b, unsigned n)
+{
+    static const char hex[] = "0123456789ABCDEF";
+    unsigned m = n > 64u ? 64u : n;
+    char *p = room(o, 2u * m);
+    for (unsigned i = 0; i < m; ++i) {
+        p[2u * i] = hex[b[i] >> 4];
+        p[2u * i + 1u] = hex[b[i] & 0xFu];
+    }
+    o->n += 2u * m;
 }
 
 void sim_out_fixed(sim_out_t *o, double x, unsigned dec)

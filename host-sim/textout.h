@@ -30,8 +30,9 @@ void sim_out_str(sim_out_t *o, const char *s);              /* text as is */
 void sim_out_chr(sim_out_t *o, char c);                     /* one character */
 void sim_out_int(sim_out_t *o, long v);                     /* "%ld" */
 void sim_out_hex(sim_out_t *o, unsigned v, unsigned width); /* "%0*X", v < 16^width, width 1 .. 8 */
-void sim_out_fixed(sim_out_t *o, double x, unsigned dec);   /* "%.*f", dec 0 .. 12 */
-void sim_out_exp(sim_out_t *o, double x, unsigned dec);     /* "%.*e", dec 0 .. 15 */
-void sim_out_gen(sim_out_t *o, double x, unsigned prec);    /* "%.*g", prec 1 .. 16 */
+void sim_out_hex_bytes(sim_out_t *o, const unsigned char *b, unsigned n); /* "%02X" each, n <= 64 */
+void sim_out_fixed(sim_out_t *o, double x, unsigned dec);                 /* "%.*f", dec 0 .. 12 */
+void sim_out_exp(sim_out_t *o, double x, unsigned dec);                   /* "%.*e", dec 0 .. 15 */
+void sim_out_gen(sim_out_t *o, double x, unsigned prec);                  /* "%.*g", prec 1 .. 16 */
 
 #endif /* RATTLE_SIM_TEXTOUT_H */

@@ -2,7 +2,7 @@
 # Where the instructions of `rattle-sim run` go, counted by callgrind (deterministic): the
 # default Table 1 scenario with its default outputs and with the opt-in --trace. Prints the
 # whole run's instructions and, inclusive, those of the integrator (its closed-form evaluations,
-# segment starts, exact integrals and the inline sin/cos), the toothed wheel's edges, the trace
+# segment starts with the drag lookups, exact integrals and the inline sin/cos), the toothed wheel's edges, the trace
 # rows, the number formats of the text outputs, the candump log and the plant load (functions
 # the optimiser inlined are not listed). Usage: callgrind_sim.sh RATTLE_SIM [SCENARIO]
 set -euo pipefail
@@ -10,7 +10,7 @@ sim=$1
 scen=$(realpath "${2:-$(dirname "$0")/../../host-sim/scenarios/table1.ini}")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-fns='sim_plant_load|sim_drv_run|sim_pair_step|sim_lin2_eval|build_seg|on_interval|sim_lin2_int_sq|sim_sincos|sim_pair_eval|sim_wheel_write|sim_trace_row|sim_out_fixed|sim_out_exp|sim_out_gen|sim_bus_pinion_speed|sim_bus_gearbox_state|emit|fprintf|__printf_fp'
+fns='sim_plant_load|sim_drv_run|sim_pair_step|sim_lin2_eval|sim_lin2_eval_d|build_seg|sim_lin2_start|sim_drag_model|on_interval|sim_lin2_int_sq|sim_lin2_int_sq_ends|sim_sincos|sim_pair_eval|sim_wheel_next|sim_wheel_write|sim_trace_row|sim_out_fixed|sim_out_exp|sim_out_gen|sim_bus_pinion_speed|sim_bus_gearbox_state|emit|fprintf|__printf_fp'
 for mode in default --trace; do
     args=(run "$scen" --out "$tmp/out")
     [ "$mode" = default ] || args+=("$mode")

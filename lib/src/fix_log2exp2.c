@@ -8,18 +8,34 @@
 
 #include "fix_tables.h"
 
-/* Position of the most significant set bit of x != 0 (0..63). Bounded: 6 steps. */
-static unsigned msb64(uint64_t x)
+/* Position of the most significant set bit of x != 0 (0..31). Bounded: 5 steps. */
+static unsigned msb32(uint32_t x)
 {
     unsigned p = 0u;
-    uint64_t v = x;
-    for (unsigned s = 32u; s > 0u; s >>= 1) {
+    uint32_t v = x;
+    for (unsigned s = 16u; s > 0u; s >>= 1) {
         if ((v >> s) != 0u) {
             v >>= s;
             p += s;
         }
     }
     return p;
+}
+
+/* Position of the most significant set bit of x != 0 (0..63), on 32-bit words (a 64-bit shift
+ * costs several instructions on a 32-bit core). */
+static unsigned msb64(uint64_t x)
+{
+    const uint32_t hi = (uint32_t)(x >> 32);
+    return (hi != 0u) ? (32u + msb32(hi)) : msb32((uint32_t)x);
+}
+
+/* (t y) 2^-36 rounded, t and y in int32: one 32x32->64 multiply (the operands always fit: the
+ * coefficients are below 2^31 in magnitude and |y36| < 2^31). */
+static int32_t mul36(int32_t t, int32_t y)
+{
+    const int64_t p = ((int64_t)t * y) + 0x800000000LL;
+    return (int32_t)rattle_asr64(p, 36u);
 }
 
 rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
@@ -47,15 +63,16 @@ rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
         const uint32_t m = (uint32_t)xn;
         const uint32_t i = (m >> 25) & (RATTLE_FIX_LOG2_N - 1u); /* segment [1 + i/64, ...) */
         /* y = m * inv_i - 1, |y| < 2^-6, in Q36 (|y36| < 2^31) */
-        const uint64_t prod = (uint64_t)m * rattle_fix_log2_inv_q31[i]; /* Q62 */
-        const int64_t y62 = (int64_t)prod - 0x4000000000000000LL;       /* - 2^62 */
-        const int64_t y36 = rattle_asr64(y62 + 0x2000000LL, 26u);       /* rounded */
-        /* log2(1 + y) = y (c1 + y (c2 + y (c3 + y c4))), coefficients Q30, result Q30 */
-        int64_t t = RATTLE_FIX_LOG2_C4_Q30;
-        t = RATTLE_FIX_LOG2_C3_Q30 + rattle_asr64((t * y36) + 0x800000000LL, 36u);
-        t = RATTLE_FIX_LOG2_C2_Q30 + rattle_asr64((t * y36) + 0x800000000LL, 36u);
-        t = RATTLE_FIX_LOG2_C1_Q30 + rattle_asr64((t * y36) + 0x800000000LL, 36u);
-        const int64_t poly = rattle_asr64((t * y36) + 0x800000000LL, 36u); /* Q30 */
+        const uint64_t prod = (uint64_t)m * rattle_fix_log2_inv_q31[i];    /* Q62 */
+        const int64_t y62 = (int64_t)prod - 0x4000000000000000LL;          /* - 2^62 */
+        const int32_t y36 = (int32_t)rattle_asr64(y62 + 0x2000000LL, 26u); /* rounded */
+        /* log2(1 + y) = y (c1 + y (c2 + y (c3 + y c4))), coefficients Q30, result Q30; every
+         * partial sum stays within 2^-5 of its coefficient, so in int32 */
+        int32_t t = RATTLE_FIX_LOG2_C4_Q30;
+        t = RATTLE_FIX_LOG2_C3_Q30 + mul36(t, y36);
+        t = RATTLE_FIX_LOG2_C2_Q30 + mul36(t, y36);
+        t = RATTLE_FIX_LOG2_C1_Q30 + mul36(t, y36);
+        const int32_t poly = mul36(t, y36); /* Q30 */
         const int64_t frac_q30 = (int64_t)rattle_fix_log2_nlog_q30[i] + poly;
         const int64_t ipart = (int64_t)p - (int64_t)frac; /* -63..63 */
         const int64_t frac_q24 = rattle_asr64(frac_q30 + 32, 6u);
@@ -64,21 +81,28 @@ rattle_err_t rattle_log2_uq(uint64_t x, unsigned frac, rattle_log2_t *out)
     return err;
 }
 
+/* (t r + 2^31) 2^-32 in uint32: one 32x32->64 multiply (t, r < 2^32, so no overflow). */
+static uint32_t mul32r(uint32_t t, uint32_t r)
+{
+    const uint64_t p = ((uint64_t)t * r) + 0x80000000u;
+    return (uint32_t)(p >> 32);
+}
+
 /* 2^g for g in [0, 1) given in Q0.32, as a Q1.31 mantissa in [2^31, 2^32). */
 static uint32_t exp2_frac_q31(uint32_t g)
 {
     const uint32_t i = (g >> 26) & (RATTLE_FIX_EXP2_N - 1u); /* segment i/64 */
-    const uint32_t r32 = g & 0x03FFFFFFu;                    /* Q0.32, < 2^-6 */
-    const uint64_t r = r32;
-    /* 2^r - 1 in Q0.32 by Horner, all terms non-negative */
-    uint64_t t = RATTLE_FIX_EXP2_A4_Q32;
-    t = RATTLE_FIX_EXP2_A3_Q32 + (((t * r) + 0x80000000u) >> 32);
-    t = RATTLE_FIX_EXP2_A2_Q32 + (((t * r) + 0x80000000u) >> 32);
-    t = RATTLE_FIX_EXP2_A1_Q32 + (((t * r) + 0x80000000u) >> 32);
-    const uint64_t q = ((t * r) + 0x80000000u) >> 32; /* 2^r - 1, Q0.32, < 0.011 */
-    const uint64_t base = rattle_fix_exp2_q31[i];
+    const uint32_t r = g & 0x03FFFFFFu;                      /* Q0.32, < 2^-6 */
+    /* 2^r - 1 in Q0.32 by Horner, all terms non-negative; every partial sum is below
+     * A1 (1 + 2^-5) < 2^32 */
+    uint32_t t = RATTLE_FIX_EXP2_A4_Q32;
+    t = RATTLE_FIX_EXP2_A3_Q32 + mul32r(t, r);
+    t = RATTLE_FIX_EXP2_A2_Q32 + mul32r(t, r);
+    t = RATTLE_FIX_EXP2_A1_Q32 + mul32r(t, r);
+    const uint32_t q = mul32r(t, r); /* 2^r - 1, Q0.32, < 0.011 */
+    const uint32_t base = rattle_fix_exp2_q31[i];
     /* base * 2^r = base + base * (2^r - 1); < 2^32 since 2^g < 2 - 2^-25 */
-    return (uint32_t)(base + (((base * q) + 0x80000000u) >> 32));
+    return base + mul32r(base, q);
 }
 
 rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out)

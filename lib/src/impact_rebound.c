@@ -12,36 +12,74 @@
 #define RATIO_Q    12u            /* ratio table: UQ4.12 */
 #define ONE14      INT64_C(16384) /* 1 in Q14 */
 #define Q28        28u
-#define ONE28      INT64_C(268435456)  /* 1 in Q28 */
-#define ZETA_LO30  ((int64_t)10737418) /* 0.01 in Q30 */
-#define ZETA_DZ30  ((int64_t)20401094) /* 0.019 in Q30 */
-#define ZETA_DW30  ((int64_t)5368709)  /* 0.005 in Q30 */
-#define QW_MAX28   INT64_C(536870912)  /* |q|, |w| clamp: 2 in Q28 (products stay below 2^62) */
-#define W2_MIN28   INT64_C(256)        /* W^2 floor 2^-20 in Q28 */
-#define ONE24      INT64_C(16777216)   /* 1 in Q24 (log2 values) */
-#define ONE31      INT64_C(2147483648) /* 1 in Q31 (sqrt(rho)) */
-#define T9_31      INT64_C(1932735283) /* sqrt(rho) node 9: 0.9 in Q31 */
-#define NR_UNIFORM 10u                 /* sqrt(rho) nodes 0 .. 9 at r / 10 */
-#define SIDE_SHIFT 8u                  /* side Q1.6 -> Q1.14 */
+#define ONE28      INT64_C(268435456) /* 1 in Q28 */
+#define ZETA_LO30  10737418u          /* 0.01 in Q30 */
+#define ZETA_DZ30  20401094u          /* 0.019 in Q30 */
+#define ZETA_DW30  5368709u           /* 0.005 in Q30 */
+#define QW_MAX28   INT64_C(536870912) /* |q|, |w| clamp: 2 in Q28 (products stay below 2^62) */
+#define W2_MIN28   INT64_C(256)       /* W^2 floor 2^-20 in Q28 */
+#define ONE24      INT64_C(16777216)  /* 1 in Q24 (log2 values) */
+#define T9_31      1932735283u        /* sqrt(rho) node 9: 0.9 in Q31 */
+#define NR_UNIFORM 10u                /* sqrt(rho) nodes 0 .. 9 at r / 10 */
+#define SIDE_SHIFT 8u                 /* side Q1.6 -> Q1.14 */
 
-/* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (x >= 0, Q of x and step equal),
- * clamped to the last interval [n - 2, n - 1]. step < 2^49 so that the remainder times 2^14
- * cannot overflow. */
-static void node_pos(int64_t x, int64_t step, unsigned n, unsigned *i, int64_t *f)
+/* Index and Q14 fraction of x on nodes 0, 2^sh, 2 2^sh, ... (Q of x and of 2^sh equal,
+ * 14 <= sh <= 62), clamped to the last interval [n - 2, n - 1]; x <= 0 is node 0. The log-domain
+ * axes are uniform in log2, so the index is a shift and the fraction a mask (no division). */
+static void node_pos_pow2(int64_t x, unsigned sh, unsigned n, unsigned *i, int32_t *f)
 {
-    if (x <= 0) {
-        *i = 0u;
-        *f = 0;
-        return;
+    *i = 0u;
+    *f = 0;
+    if (x > 0) {
+        const uint64_t ux = (uint64_t)x;
+        const uint64_t k = ux >> sh;
+        if (k >= ((uint64_t)n - 1u)) {
+            *i = n - 2u;
+            *f = (int32_t)ONE14;
+        } else {
+            const uint64_t mask = ((uint64_t)1 << sh) - 1u;
+            const uint64_t rem = ux & mask;
+            const uint64_t fr = rem >> (sh - Q14);
+            *i = (unsigned)k;
+            *f = (int32_t)fr;
+        }
     }
-    int64_t k = x / step;
-    if (k >= (int64_t)n - 1) {
+}
+
+/* rem 2^14 / step truncated, for rem < step <= 2^27: long division in 32 bits, 5 + 5 + 4
+ * quotient bits per step (each partial remainder shifted stays below 2^32). */
+static int32_t frac14(uint32_t rem, uint32_t step)
+{
+    uint32_t q = 0u;
+    uint32_t r = rem;
+    for (unsigned s = 0u; s < 3u; s++) {
+        const unsigned c = (s < 2u) ? 5u : 4u;
+        const uint32_t num = r << c;
+        const uint32_t d = num / step;
+        q = (q << c) + d;
+        r = num - (d * step);
+    }
+    return (int32_t)q;
+}
+
+/* Index and Q14 fraction of x on nodes 0, step, 2 step, ... (0 < step <= 2^27), clamped to the
+ * last interval [n - 2, n - 1]: 32-bit divisions only. */
+static void node_pos_step(uint32_t x, uint32_t step, unsigned n, unsigned *i, int32_t *f)
+{
+    const uint32_t k = x / step;
+    if (k >= (n - 1u)) {
         *i = n - 2u;
-        *f = ONE14;
-        return;
+        *f = (int32_t)ONE14;
+    } else {
+        *i = k;
+        *f = frac14(x - (k * step), step);
     }
-    *i = (unsigned)k;
-    *f = ((x - (k * step)) * ONE14) / step;
+}
+
+/* zeta above the grid's first node 0.01 (UQ2.30), 0 below it */
+static uint32_t zeta_above_lo(uint32_t zeta_q30)
+{
+    return (zeta_q30 > ZETA_LO30) ? (zeta_q30 - ZETA_LO30) : 0u;
 }
 
 static int64_t lerp14(int64_t a, int64_t b, int64_t f)
@@ -51,7 +89,7 @@ static int64_t lerp14(int64_t a, int64_t b, int64_t f)
 
 typedef struct rb_pos {
     unsigned i[4]; /* node index: kappa, zeta, beta, rho */
-    int64_t f[4];  /* Q14 fraction inside the cell, same order */
+    int32_t f[4];  /* Q14 fraction inside the cell, same order */
 } rb_pos_t;
 
 /* a + (b - a) f / 2^14 rounded (ties away from zero) in 32 bits: |b - a| < 2^17 and f <= 2^14,
@@ -66,31 +104,32 @@ static int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 }
 
 /* Quadrilinear interpolation of the three tables at once (0 ratio in UQ4.12, 1 press in Q14,
- * 2 side in Q14): the 16 corners of the cell, folded one dimension at a time (rho first, kappa
- * last). */
+ * 2 side in Q14), folded one dimension at a time (rho first, kappa last): the rho pair of each
+ * of the 8 (kappa, zeta, beta) corners is interpolated as it is read, then 8 -> 4 -> 2 -> 1. */
 static void quad16(const rb_pos_t *p, int32_t out[3])
 {
-    int32_t v[3][16];
-    for (unsigned c = 0u; c < 16u; c++) {
-        const unsigned k = p->i[0] + ((c >> 3u) & 1u);
-        const unsigned z = p->i[1] + ((c >> 2u) & 1u);
-        const unsigned b = p->i[2] + ((c >> 1u) & 1u);
-        const unsigned r = p->i[3] + (c & 1u);
-        v[0][c] = (int32_t)rattle_rebound_ratio[k][z][b][r];
-        v[1][c] = (int32_t)rattle_rebound_press[k][z][b][r];
-        v[2][c] = (int32_t)rattle_rebound_side[k][z][b][r] * (INT32_C(1) << SIDE_SHIFT);
-    }
-    int32_t f[4];
-    for (unsigned d = 0u; d < 4u; d++) {
-        f[d] = (int32_t)p->f[d];
+    int32_t v[3][8];
+    const unsigned r = p->i[3];
+    const int32_t fr = p->f[3];
+    for (unsigned c = 0u; c < 8u; c++) {
+        const unsigned k = p->i[0] + ((c >> 2u) & 1u);
+        const unsigned z = p->i[1] + ((c >> 1u) & 1u);
+        const unsigned b = p->i[2] + (c & 1u);
+        const uint16_t *ra = rattle_rebound_ratio[k][z][b];
+        const int16_t *pr = rattle_rebound_press[k][z][b];
+        const int8_t *si = rattle_rebound_side[k][z][b];
+        v[0][c] = lerp14_32((int32_t)ra[r], (int32_t)ra[r + 1u], fr);
+        v[1][c] = lerp14_32((int32_t)pr[r], (int32_t)pr[r + 1u], fr);
+        v[2][c] = lerp14_32((int32_t)si[r] * (INT32_C(1) << SIDE_SHIFT),
+                            (int32_t)si[r + 1u] * (INT32_C(1) << SIDE_SHIFT), fr);
     }
     for (unsigned t = 0u; t < 3u; t++) {
-        unsigned len = 16u;
-        for (unsigned d = 4u; d > 0u; d--) {
+        unsigned len = 8u;
+        for (unsigned d = 3u; d > 0u; d--) {
             len /= 2u;
             for (unsigned c = 0u; c < len; c++) {
                 const unsigned lo = 2u * c;
-                v[t][c] = lerp14_32(v[t][lo], v[t][lo + 1u], f[d - 1u]);
+                v[t][c] = lerp14_32(v[t][lo], v[t][lo + 1u], p->f[d - 1u]);
             }
         }
         out[t] = v[t][0];
@@ -98,41 +137,42 @@ static void quad16(const rb_pos_t *p, int32_t out[3])
 }
 
 /* The lookup at sqrt(rho) t31 (Q31, 0 .. 1) and log2 beta lb (Q7.24). */
-static void lookup_at(int64_t t31, rattle_log2_t lb, uint32_t zeta_q30, rattle_log2_t log2_kappa,
+static void lookup_at(uint32_t t31, rattle_log2_t lb, uint32_t zeta_q30, rattle_log2_t log2_kappa,
                       rattle_impact_rebound_t *out)
 {
     rb_pos_t p;
     /* node k at log2 kappa = 2 + k */
-    node_pos((int64_t)log2_kappa - (2 * ONE24), ONE24, RATTLE_REBOUND_NK, &p.i[0], &p.f[0]);
-    node_pos((int64_t)zeta_q30 - ZETA_LO30, ZETA_DZ30, RATTLE_REBOUND_NZ, &p.i[1], &p.f[1]);
+    node_pos_pow2((int64_t)log2_kappa - (2 * ONE24), 24u, RATTLE_REBOUND_NK, &p.i[0], &p.f[0]);
+    node_pos_step(zeta_above_lo(zeta_q30), ZETA_DZ30, RATTLE_REBOUND_NZ, &p.i[1], &p.f[1]);
     /* node b at log2 beta = -9 + b / 2: position 2 (log2 beta + 9) in Q24 */
-    node_pos(2 * ((int64_t)lb + (9 * ONE24)), ONE24, RATTLE_REBOUND_NB, &p.i[2], &p.f[2]);
+    const int64_t lb9 = (int64_t)lb + (9 * ONE24);
+    node_pos_pow2(2 * lb9, 24u, RATTLE_REBOUND_NB, &p.i[2], &p.f[2]);
     /* node r at sqrt(rho) = r / 10 (r <= 9), then sqrt(0.99) */
     if (t31 < T9_31) {
-        node_pos(10 * t31, ONE31, NR_UNIFORM, &p.i[3], &p.f[3]);
+        node_pos_pow2(10 * (int64_t)t31, 31u, NR_UNIFORM, &p.i[3], &p.f[3]);
     } else {
         /* the dense nodes towards the threshold (impact_rebound_table.h), Q31: 0.9, 0.95, 0.975,
          * sqrt(0.99); the last interval whose start is <= t31 */
-        static const int64_t t_high31[RATTLE_REBOUND_NR - NR_UNIFORM + 1u] = {
-            T9_31, INT64_C(2040109466), INT64_C(2093796557), INT64_C(2136719251)};
+        static const uint32_t t_high31[RATTLE_REBOUND_NR - NR_UNIFORM + 1u] = {
+            T9_31, 2040109466u, 2093796557u, 2136719251u};
         unsigned j = 0u;
         while ((j < (RATTLE_REBOUND_NR - NR_UNIFORM - 1u)) && (t31 >= t_high31[j + 1u])) {
             j++;
         }
         p.i[3] = (NR_UNIFORM - 1u) + j;
-        int64_t d = t31 - t_high31[j];
-        int64_t span = t_high31[j + 1u] - t_high31[j];
-        p.f[3] = (d >= span) ? ONE14 : ((d * ONE14) / span);
+        const uint32_t d = t31 - t_high31[j];
+        const uint32_t span = t_high31[j + 1u] - t_high31[j];
+        p.f[3] = (d >= span) ? (int32_t)ONE14 : frac14(d, span);
     }
     /* the kinematic class: double-sided below the boundary sqrt(rho*)(beta), node j at log2 beta
      * = -9 + j / 4 (impact_class_table.h), UQ0.16 -> Q31 */
     unsigned jb = 0u;
-    int64_t fb = 0;
-    node_pos(4 * ((int64_t)lb + (9 * ONE24)), ONE24, RATTLE_CLASS_NB, &jb, &fb);
-    int64_t s16 = (int64_t)lerp14_32((int32_t)rattle_class_boundary[jb],
-                                     (int32_t)rattle_class_boundary[jb + 1u], (int32_t)fb);
-    out->klass = (t31 < (s16 * (INT64_C(1) << 15))) ? (uint8_t)RATTLE_IMPACT_DOUBLE
-                                                    : (uint8_t)RATTLE_IMPACT_SINGLE;
+    int32_t fb = 0;
+    node_pos_pow2(4 * lb9, 24u, RATTLE_CLASS_NB, &jb, &fb);
+    const int32_t s16 =
+        lerp14_32((int32_t)rattle_class_boundary[jb], (int32_t)rattle_class_boundary[jb + 1u], fb);
+    const uint32_t s31 = (uint32_t)s16 << 15;
+    out->klass = (t31 < s31) ? (uint8_t)RATTLE_IMPACT_DOUBLE : (uint8_t)RATTLE_IMPACT_SINGLE;
     int32_t v[3];
     quad16(&p, v);
     /* every ratio node is >= 1 (2^-12, the generator's floor), so the interpolation is > 0 */
@@ -162,8 +202,7 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
     rattle_log2_t lb = 0;
     (void)rattle_log2_uq(beta_q40, 40u, &lb);
     /* sqrt of UQ2.62 is Q31 */
-    lookup_at((int64_t)rattle_isqrt64(((uint64_t)1 << 62) - eps_q62), lb, zeta_q30, log2_kappa,
-              out);
+    lookup_at(rattle_isqrt64(((uint64_t)1 << 62) - eps_q62), lb, zeta_q30, log2_kappa, out);
     return RATTLE_OK;
 }
 
@@ -178,7 +217,7 @@ rattle_err_t rattle_impact_rebound_lookup_log(uint32_t sqrt_rho_q31, rattle_log2
     if ((sqrt_rho_q31 > ((uint32_t)1 << 31)) || (log2_beta == INT32_MIN)) {
         return RATTLE_ERR_DOMAIN;
     }
-    lookup_at((int64_t)sqrt_rho_q31, log2_beta, zeta_q30, log2_kappa, out);
+    lookup_at(sqrt_rho_q31, log2_beta, zeta_q30, log2_kappa, out);
     return RATTLE_OK;
 }
 
@@ -216,8 +255,8 @@ rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_lo
         return RATTLE_ERR_DOMAIN;
     }
     unsigned k = 0u;
-    int64_t fk = 0;
-    node_pos((int64_t)in->zeta_q30 - ZETA_LO30, ZETA_DW30, RATTLE_REBOUND_NW, &k, &fk);
+    int32_t fk = 0;
+    node_pos_step(zeta_above_lo(in->zeta_q30), ZETA_DW30, RATTLE_REBOUND_NW, &k, &fk);
     int64_t c[5];
     for (unsigned j = 0u; j < 5u; j++) {
         c[j] = lerp14(rattle_rebound_window[k][j], rattle_rebound_window[k + 1u][j], fk);

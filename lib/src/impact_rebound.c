@@ -93,14 +93,26 @@ typedef struct rb_pos {
 } rb_pos_t;
 
 /* a + (b - a) f / 2^14 rounded (ties away from zero) in 32 bits: |b - a| < 2^17 and f <= 2^14,
- * so the product stays below 2^31 (the table values are 16-bit). */
-static int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
+ * so the product stays below 2^31 (the table values are 16-bit). Branch-free: for d < 0,
+ * floor((d + 2^13 - 1) / 2^14) = -floor((-d + 2^13) / 2^14). */
+static inline int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 {
     const int32_t d = (b - a) * f;
-    const uint32_t m = (d < 0) ? (0u - (uint32_t)d) : (uint32_t)d;
-    const uint32_t q = (m + ((uint32_t)1 << (Q14 - 1u))) >> Q14;
-    const int32_t r = (int32_t)q;
-    return a + ((d < 0) ? -r : r);
+    const uint32_t neg = (uint32_t)d >> 31;
+    const int32_t h = (INT32_C(1) << (Q14 - 1u)) - (int32_t)neg;
+    return a + rattle_asr32(d + h, Q14);
+}
+
+/* 8 corner values (bit 0 beta, bit 1 zeta, bit 2 kappa) folded beta, zeta, kappa. */
+static int32_t fold8(const int32_t v[8], const rb_pos_t *p)
+{
+    const int32_t w0 = lerp14_32(v[0], v[1], p->f[2]);
+    const int32_t w1 = lerp14_32(v[2], v[3], p->f[2]);
+    const int32_t w2 = lerp14_32(v[4], v[5], p->f[2]);
+    const int32_t w3 = lerp14_32(v[6], v[7], p->f[2]);
+    const int32_t x0 = lerp14_32(w0, w1, p->f[1]);
+    const int32_t x1 = lerp14_32(w2, w3, p->f[1]);
+    return lerp14_32(x0, x1, p->f[0]);
 }
 
 /* Quadrilinear interpolation of the three tables at once (0 ratio in UQ4.12, 1 press in Q14,
@@ -109,30 +121,25 @@ static int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 static void quad16(const rb_pos_t *p, int32_t out[3])
 {
     int32_t v[3][8];
+    const unsigned b0 = p->i[2];
     const unsigned r = p->i[3];
     const int32_t fr = p->f[3];
-    for (unsigned c = 0u; c < 8u; c++) {
-        const unsigned k = p->i[0] + ((c >> 2u) & 1u);
-        const unsigned z = p->i[1] + ((c >> 1u) & 1u);
-        const unsigned b = p->i[2] + (c & 1u);
-        const uint16_t *ra = rattle_rebound_ratio[k][z][b];
-        const int16_t *pr = rattle_rebound_press[k][z][b];
-        const int8_t *si = rattle_rebound_side[k][z][b];
-        v[0][c] = lerp14_32((int32_t)ra[r], (int32_t)ra[r + 1u], fr);
-        v[1][c] = lerp14_32((int32_t)pr[r], (int32_t)pr[r + 1u], fr);
-        v[2][c] = lerp14_32((int32_t)si[r] * (INT32_C(1) << SIDE_SHIFT),
-                            (int32_t)si[r + 1u] * (INT32_C(1) << SIDE_SHIFT), fr);
+    for (unsigned c = 0u; c < 4u; c++) {
+        const unsigned k = p->i[0] + ((c >> 1u) & 1u);
+        const unsigned z = p->i[1] + (c & 1u);
+        const uint16_t(*ra)[RATTLE_REBOUND_NR] = &rattle_rebound_ratio[k][z][b0];
+        const int16_t(*pr)[RATTLE_REBOUND_NR] = &rattle_rebound_press[k][z][b0];
+        const int8_t(*si)[RATTLE_REBOUND_NR] = &rattle_rebound_side[k][z][b0];
+        for (unsigned e = 0u; e < 2u; e++) {
+            const unsigned o = (2u * c) + e;
+            v[0][o] = lerp14_32((int32_t)ra[e][r], (int32_t)ra[e][r + 1u], fr);
+            v[1][o] = lerp14_32((int32_t)pr[e][r], (int32_t)pr[e][r + 1u], fr);
+            v[2][o] = lerp14_32((int32_t)si[e][r] * (INT32_C(1) << SIDE_SHIFT),
+                                (int32_t)si[e][r + 1u] * (INT32_C(1) << SIDE_SHIFT), fr);
+        }
     }
     for (unsigned t = 0u; t < 3u; t++) {
-        unsigned len = 8u;
-        for (unsigned d = 3u; d > 0u; d--) {
-            len /= 2u;
-            for (unsigned c = 0u; c < len; c++) {
-                const unsigned lo = 2u * c;
-                v[t][c] = lerp14_32(v[t][lo], v[t][lo + 1u], p->f[d - 1u]);
-            }
-        }
-        out[t] = v[t][0];
+        out[t] = fold8(v[t], p);
     }
 }
 

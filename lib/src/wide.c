@@ -160,6 +160,11 @@ uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh)
     unsigned __int128 r = (p >> sh) + ((p >> (sh - 1u)) & 1u);
     return (r >> 64) ? UINT64_MAX : (uint64_t)r;
 #else
+    if (((a >> 32) == 0u) && ((b >> 32) == 0u) && (sh > 0u) && (sh < 64u)) {
+        /* 32 x 32 bits: one multiply, and the rounded shift cannot overflow */
+        const uint64_t p = a * b;
+        return (p >> sh) + ((p >> (sh - 1u)) & 1u);
+    }
     return rattle_u128_shr_sat(rattle_u128_mul(a, b), sh);
 #endif
 }

@@ -20,6 +20,9 @@ static void impact_zero(rattle_impact_t *out)
     out->log2_ratio = 0;
     out->press = 0;
     out->side = 0;
+    out->log2_a = INT32_MIN;
+    out->log2_a_w = INT32_MIN;
+    out->log2_omega_n = INT32_MIN;
 }
 
 /* eps = 1 - rho (UQ2.62) and beta = 2 b Omega / V (UQ24.40) exactly, then the kinematic solver. */
@@ -70,11 +73,14 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     const rattle_log2_t lb = (rattle_log2_t)(((int64_t)l4b - ONE24) + ((int64_t)lom - lV));
     /* log2 kappa = log2(omega_n / Omega) (the paper model reads only the class) */
     rattle_log2_t lk = 0;
+    rattle_log2_t lwn = INT32_MIN;
     if (in->omega_n != 0u) {
-        rattle_log2_t lwn = 0;
         (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
         lk = (rattle_log2_t)((int64_t)lwn - lom);
     }
+    out->log2_a = la; /* carried for the window factor */
+    out->log2_a_w = law;
+    out->log2_omega_n = lwn;
     rattle_impact_rebound_t rb;
     /* cannot fail: t31 < 2^31 (rho < 1) and lb is finite (b, Omega and V > 0 here) */
     (void)rattle_impact_rebound_lookup_log((uint32_t)t31, lb, in->zeta_q30, lk, &rb);

@@ -82,9 +82,19 @@ static uint32_t zeta_above_lo(uint32_t zeta_q30)
     return (zeta_q30 > ZETA_LO30) ? (zeta_q30 - ZETA_LO30) : 0u;
 }
 
+/* x 2^-s rounded to nearest, ties away from zero (as rattle_rshift_round), for 1 <= s <= 62 and
+ * |x| < 2^62: branch-free, floor((x + 2^(s-1) - 1) 2^-s) for x < 0. */
+static inline int64_t round_shr(int64_t x, unsigned s)
+{
+    const uint64_t neg = (uint64_t)x >> 63;
+    const int64_t h = (INT64_C(1) << (s - 1u)) - (int64_t)neg;
+    return rattle_asr64(x + h, s);
+}
+
+/* the window coefficients: |b - a| < 2^32, so the product is below 2^46 */
 static int64_t lerp14(int64_t a, int64_t b, int64_t f)
 {
-    return a + rattle_rshift_round((b - a) * f, Q14);
+    return a + round_shr((b - a) * f, Q14);
 }
 
 typedef struct rb_pos {
@@ -247,9 +257,42 @@ static int64_t signed_ratio28(int64_t m, rattle_log2_t l0)
     return (m < 0) ? -v : v;
 }
 
-static int64_t mul28(int64_t a, int64_t b)
+/* a b 2^-28 rounded, a and b in Q28 within int32 (q, w and their products |.| <= 4, the
+ * coefficients |c| < 8): one 32x32->64 multiply. */
+static int64_t mul28(int32_t a, int32_t b)
 {
-    return rattle_rshift_round(a * b, Q28);
+    return round_shr((int64_t)a * b, Q28);
+}
+
+/* log2 W from the logs of A, a_w (INT32_MIN for a_w = 0) and omega_n (all Q7.24). */
+static rattle_log2_t window_log(uint32_t zeta_q30, rattle_log2_t log2_v_d, rattle_log2_t lwn,
+                                rattle_log2_t la, rattle_log2_t law, int16_t press, int16_t side)
+{
+    unsigned k = 0u;
+    int32_t fk = 0;
+    node_pos_step(zeta_above_lo(zeta_q30), ZETA_DW30, RATTLE_REBOUND_NW, &k, &fk);
+    int32_t c[5];
+    for (unsigned j = 0u; j < 5u; j++) {
+        c[j] = (int32_t)lerp14(rattle_rebound_window[k][j], rattle_rebound_window[k + 1u][j], fk);
+    }
+    /* log2(1 / (v_d omega_n)) */
+    const rattle_log2_t lden = (rattle_log2_t)(-(int64_t)log2_v_d - lwn);
+    const int32_t q = (int32_t)signed_ratio28(press, (rattle_log2_t)((int64_t)la + lden));
+    int32_t w = 0;
+    if (law != INT32_MIN) {
+        w = (int32_t)signed_ratio28(side, (rattle_log2_t)((int64_t)law + lden));
+    }
+    const int32_t qq = (int32_t)mul28(q, q);
+    const int32_t qw = (int32_t)mul28(q, w);
+    const int32_t ww = (int32_t)mul28(w, w);
+    int64_t w2 = ONE28 + (2 * mul28(q, c[1])) + mul28(qq, c[2]) + (2 * mul28(w, c[0])) +
+                 (2 * mul28(qw, c[3])) + mul28(ww, c[4]);
+    if (w2 < W2_MIN28) {
+        w2 = W2_MIN28;
+    }
+    rattle_log2_t l2 = 0;
+    (void)rattle_log2_uq((uint64_t)w2, Q28, &l2);
+    return (rattle_log2_t)rattle_rshift_round((int64_t)l2, 1u);
 }
 
 rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_log2_t *log2_w)
@@ -261,33 +304,27 @@ rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_lo
     if ((in->a_pinion == 0u) || (in->omega_n == 0u)) {
         return RATTLE_ERR_DOMAIN;
     }
-    unsigned k = 0u;
-    int32_t fk = 0;
-    node_pos_step(zeta_above_lo(in->zeta_q30), ZETA_DW30, RATTLE_REBOUND_NW, &k, &fk);
-    int64_t c[5];
-    for (unsigned j = 0u; j < 5u; j++) {
-        c[j] = lerp14(rattle_rebound_window[k][j], rattle_rebound_window[k + 1u][j], fk);
-    }
-    /* log2(1 / (v_d omega_n)) */
     rattle_log2_t lwn = 0;
     (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
-    rattle_log2_t lden = (rattle_log2_t)(-(int64_t)in->log2_v_d - lwn);
     rattle_log2_t la = 0;
     (void)rattle_log2_uq(in->a_pinion, 32u, &la);
-    int64_t q = signed_ratio28(in->press, (rattle_log2_t)((int64_t)la + lden));
-    int64_t w = 0;
-    if (in->a_w > 0u) {
-        rattle_log2_t law = 0;
-        (void)rattle_log2_uq(in->a_w, 32u, &law);
-        w = signed_ratio28(in->side, (rattle_log2_t)((int64_t)law + lden));
+    rattle_log2_t law = INT32_MIN; /* stays so for a_w = 0 */
+    (void)rattle_log2_uq(in->a_w, 32u, &law);
+    *log2_w = window_log(in->zeta_q30, in->log2_v_d, lwn, la, law, in->press, in->side);
+    return RATTLE_OK;
+}
+
+rattle_err_t rattle_impact_window_of(const rattle_impact_t *im, uint32_t zeta_q30,
+                                     rattle_log2_t *log2_w)
+{
+    if ((im == NULL) || (log2_w == NULL)) {
+        return RATTLE_ERR_NULL;
     }
-    int64_t w2 = ONE28 + (2 * mul28(q, c[1])) + mul28(mul28(q, q), c[2]) + (2 * mul28(w, c[0])) +
-                 (2 * mul28(mul28(q, w), c[3])) + mul28(mul28(w, w), c[4]);
-    if (w2 < W2_MIN28) {
-        w2 = W2_MIN28;
+    *log2_w = 0;
+    if ((im->log2_a == INT32_MIN) || (im->log2_omega_n == INT32_MIN)) {
+        return RATTLE_ERR_DOMAIN;
     }
-    rattle_log2_t l2 = 0;
-    (void)rattle_log2_uq((uint64_t)w2, Q28, &l2);
-    *log2_w = (rattle_log2_t)rattle_rshift_round((int64_t)l2, 1u);
+    *log2_w = window_log(zeta_q30, im->log2_v_d, im->log2_omega_n, im->log2_a, im->log2_a_w,
+                         im->press, im->side);
     return RATTLE_OK;
 }

@@ -167,15 +167,8 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     rep->valid |= RATTLE_REPORT_V_VD;
     rattle_log2_t lw = 0;
     if (coef->impact_model == (uint8_t)RATTLE_IMPACT_REBOUND) {
-        rattle_impact_window_in_t wi;
-        wi.zeta_q30 = ii.zeta_q30;
-        wi.log2_v_d = im.log2_v_d;
-        wi.omega_n = coef->omega_n;
-        wi.a_pinion = im.a_pinion;
-        wi.a_w = ii.a_w;
-        wi.press = im.press;
-        wi.side = im.side;
-        (void)rattle_impact_window(&wi, &lw); /* A > a_w >= 0 and omega_n > 0 here */
+        /* with the logs the evaluation took; A > a_w >= 0 and omega_n > 0 here */
+        (void)rattle_impact_window_of(&im, ii.zeta_q30, &lw);
     }
     /* the window factor enters the severity as an effective impact speed v_d W */
     err = rattle_report_severity(coef, (rattle_log2_t)((int64_t)im.log2_v_d + lw), rep);

@@ -338,6 +338,60 @@ static void test_rebound_lookup_log(void **state)
     assert_true(n > 0u && n < 19u * 24u); /* both classes met */
 }
 
+/* The window factor from an evaluation's carried logs equals the one from its inputs. */
+static void test_window_of(void **state)
+{
+    (void)state;
+    rattle_impact_in_t in;
+    memset(&in, 0, sizeof(in));
+    in.backlash_q64 = (uint64_t)llround(ldexp(60e-6, 64));
+    in.zeta_q30 = (uint32_t)llround(0.05 * 1073741824.0);
+    in.omega_n = uq32(9000.0);
+    rattle_impact_t im;
+    rattle_log2_t lw = 7;
+    assert_int_equal(rattle_impact_window_of(NULL, in.zeta_q30, &lw), RATTLE_ERR_NULL);
+    assert_int_equal(rattle_impact_window_of(&im, in.zeta_q30, NULL), RATTLE_ERR_NULL);
+    unsigned n = 0u;
+    for (int i = 0; i < 40; i++) {
+        in.v_amp = uq32(0.05 + 0.04 * i);
+        in.omega = uq32(150.0 + 9.0 * i);
+        in.a_w = uq32(2.0 + 3.0 * (i % 7));
+        for (uint8_t model = 0u; model <= (uint8_t)RATTLE_IMPACT_REBOUND; model += 2u) {
+            if ((rattle_impact_eval(&in, model, &im) != RATTLE_OK) || !im.rattle) {
+                continue;
+            }
+            rattle_impact_window_in_t wi;
+            wi.zeta_q30 = in.zeta_q30;
+            wi.log2_v_d = im.log2_v_d;
+            wi.omega_n = in.omega_n;
+            wi.a_pinion = im.a_pinion;
+            wi.a_w = in.a_w;
+            wi.press = im.press;
+            wi.side = im.side;
+            rattle_log2_t l1 = 1;
+            rattle_log2_t l2 = 2;
+            assert_int_equal(rattle_impact_window(&wi, &l1), RATTLE_OK);
+            assert_int_equal(rattle_impact_window_of(&im, in.zeta_q30, &l2), RATTLE_OK);
+            assert_int_equal(l1, l2);
+            n++;
+        }
+    }
+    assert_true(n > 40u); /* both models, most points with rattle */
+    /* no logs: the kinematic model's result, no rattle, and the paper model without omega_n */
+    assert_int_equal(rattle_impact_eval(&in, (uint8_t)RATTLE_IMPACT_KINEMATIC, &im), RATTLE_OK);
+    assert_int_equal(rattle_impact_window_of(&im, in.zeta_q30, &lw), RATTLE_ERR_DOMAIN);
+    assert_int_equal(lw, 0);
+    in.a_w = uq32(1e5);
+    assert_int_equal(rattle_impact_eval(&in, (uint8_t)RATTLE_IMPACT_REBOUND, &im), RATTLE_OK);
+    assert_int_equal(im.rattle, 0);
+    assert_int_equal(rattle_impact_window_of(&im, in.zeta_q30, &lw), RATTLE_ERR_DOMAIN);
+    in.a_w = uq32(2.0);
+    in.omega_n = 0u;
+    assert_int_equal(rattle_impact_eval(&in, (uint8_t)RATTLE_IMPACT_PAPER, &im), RATTLE_OK);
+    assert_int_equal(im.rattle, 1);
+    assert_int_equal(rattle_impact_window_of(&im, in.zeta_q30, &lw), RATTLE_ERR_DOMAIN);
+}
+
 static void test_window_edges(void **state)
 {
     (void)state;
@@ -392,6 +446,7 @@ int main(void)
         cmocka_unit_test(test_rebound_lookup_edges),
         cmocka_unit_test(test_rebound_lookup_log),
         cmocka_unit_test(test_window_edges),
+        cmocka_unit_test(test_window_of),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

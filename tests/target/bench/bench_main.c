@@ -81,7 +81,7 @@ static const rattle_gear_params_t table1 = {
     .rb_wheel = 46985u,
     .pinion_ratio = 65536u,
     .rms_ref = 1000000u,
-    .impact_model = RATTLE_IMPACT_PAPER,
+    .impact_model = RATTLE_IMPACT_REBOUND,
     .rms_model = RATTLE_RMS_APPROX,
     .drag = {.mode = RATTLE_DRAG_MODEL,
              .f0 = 2000u,

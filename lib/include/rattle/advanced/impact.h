@@ -93,6 +93,12 @@ typedef struct rattle_impact {
     rattle_log2_t log2_ratio; /* rebound model: log2(v_d / v_d paper), Q7.24 (else 0) */
     int16_t press; /* rebound model: F / A pressing into the flank at the impact, Q1.14 (else 0) */
     int16_t side;  /* rebound model: mean flank sign, Q1.14 (+1 coast, -1 drive; else 0) */
+    /* paper and rebound models, with rattle: the logs the window factor reads again
+     * (rattle_impact_window_of), Q7.24; INT32_MIN when not taken (no rattle, kinematic model,
+     * a_w = 0, omega_n = 0) */
+    rattle_log2_t log2_a;       /* log2(A / (m/s^2)) */
+    rattle_log2_t log2_a_w;     /* log2(a_w / (m/s^2)) */
+    rattle_log2_t log2_omega_n; /* log2(omega_n / (rad/s)) */
 } rattle_impact_t;
 
 /* Rebound corrections at one point (rattle_impact_rebound_lookup). */
@@ -136,6 +142,14 @@ typedef struct rattle_impact_window_in {
  *   W^2 in Q4.28 clamped at 2^-20; RMS = v_d omega_n g_exact(zeta) W. Returns RATTLE_OK,
  *   RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (A or omega_n zero; *log2_w = 0). */
 rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_log2_t *log2_w);
+
+/* The same factor from an evaluation's result (rattle_impact_eval with the paper or rebound
+ * model, which took the logs of A, a_w and omega_n already) and zeta (UQ2.30): equal to
+ * rattle_impact_window() of the same inputs, without taking those logs again (the per-update
+ * path). Returns RATTLE_OK, RATTLE_ERR_NULL or RATTLE_ERR_DOMAIN (no logs in `im`: no rattle,
+ * the kinematic model, or omega_n = 0; *log2_w = 0). */
+rattle_err_t rattle_impact_window_of(const rattle_impact_t *im, uint32_t zeta_q30,
+                                     rattle_log2_t *log2_w);
 
 /* Evaluate the flag, the class and v_d by `model` (rattle_impact_model_t). Returns RATTLE_OK,
  * RATTLE_ERR_NULL, RATTLE_ERR_ABOVE_MAX (model), RATTLE_ERR_OVERFLOW (A does not fit UQ32.32),

@@ -8,16 +8,30 @@
 
 #include "fix_tables.h"
 
-/* Position of the most significant set bit of x != 0 (0..31). Bounded: 5 steps. */
+/* Position of the most significant set bit of x != 0 (0..31): a binary search of 5 steps,
+ * unrolled. */
 static unsigned msb32(uint32_t x)
 {
     unsigned p = 0u;
     uint32_t v = x;
-    for (unsigned s = 16u; s > 0u; s >>= 1) {
-        if ((v >> s) != 0u) {
-            v >>= s;
-            p += s;
-        }
+    if ((v >> 16) != 0u) {
+        v >>= 16;
+        p += 16u;
+    }
+    if ((v >> 8) != 0u) {
+        v >>= 8;
+        p += 8u;
+    }
+    if ((v >> 4) != 0u) {
+        v >>= 4;
+        p += 4u;
+    }
+    if ((v >> 2) != 0u) {
+        v >>= 2;
+        p += 2u;
+    }
+    if ((v >> 1) != 0u) {
+        p += 1u;
     }
     return p;
 }
@@ -27,7 +41,9 @@ static unsigned msb32(uint32_t x)
 static unsigned msb64(uint64_t x)
 {
     const uint32_t hi = (uint32_t)(x >> 32);
-    return (hi != 0u) ? (32u + msb32(hi)) : msb32((uint32_t)x);
+    const uint32_t word = (hi != 0u) ? hi : (uint32_t)x;
+    const unsigned base = (hi != 0u) ? 32u : 0u;
+    return base + msb32(word);
 }
 
 /* (t y) 2^-36 rounded, t and y in int32: one 32x32->64 multiply (the operands always fit: the

@@ -238,21 +238,22 @@ rattle_err_t rattle_impact_rebound_lookup_log(uint32_t sqrt_rho_q31, rattle_log2
     return RATTLE_OK;
 }
 
-/* m / 2^14 times exp2(l0) in Q28 for a Q14 factor m, clamped to +-QW_MAX28; 0 for m == 0. */
+/* m / 2^14 times exp2(l0) in Q28 for a Q14 factor m, clamped to +-QW_MAX28; 0 for m == 0.
+ * exp2(l0) is taken in Q28 and multiplied by m (|m| <= 2^15): the absolute error stays within
+ * about 1 LSB of Q28, as a log2 of m would give, without taking that log. For l0 >= 15 the
+ * product is at least 2^-14 2^15 = 2, the clamp. */
 static int64_t signed_ratio28(int64_t m, rattle_log2_t l0)
 {
     if (m == 0) {
         return 0;
     }
-    uint64_t mag = (uint64_t)((m < 0) ? -m : m);
-    rattle_log2_t lm = 0;
-    (void)rattle_log2_uq(mag, Q14, &lm);
-    int64_t l = (int64_t)lm + l0;
+    const uint64_t mag = (uint64_t)((m < 0) ? -m : m);
     int64_t v = QW_MAX28;
-    if (l < ONE24) { /* below 2 */
+    if (l0 < (15 * ONE24)) {
         uint64_t e = 0u;
-        (void)rattle_exp2_uq((rattle_log2_t)((l < (-60 * ONE24)) ? (-60 * ONE24) : l), Q28, &e);
-        v = (e > (uint64_t)QW_MAX28) ? QW_MAX28 : (int64_t)e;
+        (void)rattle_exp2_uq(l0, Q28, &e);                                   /* < 2^43 */
+        const uint64_t p = ((mag * e) + ((uint64_t)1 << (Q14 - 1u))) >> Q14; /* < 2^58 */
+        v = (p > (uint64_t)QW_MAX28) ? QW_MAX28 : (int64_t)p;
     }
     return (m < 0) ? -v : v;
 }

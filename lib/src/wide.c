@@ -165,7 +165,17 @@ uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh)
         const uint64_t p = a * b;
         return (p >> sh) + ((p >> (sh - 1u)) & 1u);
     }
-    return rattle_u128_shr_sat(rattle_u128_mul(a, b), sh);
+    const rattle_u128_t p = rattle_u128_mul(a, b);
+    if ((sh > 0u) && (sh < 64u)) {
+        /* rattle_u128_shr_sat for 1 <= sh <= 63: p.hi <= 2^64 - 2, so the carry cannot wrap */
+        const uint64_t lo = p.lo + ((uint64_t)1 << (sh - 1u));
+        const uint64_t hi = p.hi + ((lo < p.lo) ? 1u : 0u);
+        if ((hi >> sh) != 0u) {
+            return UINT64_MAX;
+        }
+        return (hi << (64u - sh)) | (lo >> sh);
+    }
+    return rattle_u128_shr_sat(p, sh);
 #endif
 }
 

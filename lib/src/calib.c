@@ -103,6 +103,11 @@ static rattle_err_t coef_check(const rattle_gear_coef_t *c, rattle_diag_t *diag,
     if (c->impact_model > (uint8_t)RATTLE_IMPACT_REBOUND) {
         return calib_fail(diag, RATTLE_FIELD_IMPACT_MODEL, RATTLE_ERR_ABOVE_MAX, i);
     }
+#if defined(RATTLE_NO_KINEMATIC)
+    if (c->impact_model == (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+        return calib_fail(diag, RATTLE_FIELD_IMPACT_MODEL, RATTLE_ERR_NOT_BUILT, i);
+    }
+#endif
     if (c->rms_model > (uint8_t)RATTLE_RMS_EXACT) {
         return calib_fail(diag, RATTLE_FIELD_RMS_MODEL, RATTLE_ERR_ABOVE_MAX, i);
     }

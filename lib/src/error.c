@@ -44,6 +44,8 @@ const char *rattle_err_str(rattle_err_t err)
         return "RATTLE_ERR_IO";
     case RATTLE_ERR_PARSE:
         return "RATTLE_ERR_PARSE";
+    case RATTLE_ERR_NOT_BUILT:
+        return "RATTLE_ERR_NOT_BUILT";
     default:
         return "RATTLE_ERR_UNKNOWN";
     }

@@ -68,6 +68,15 @@ rattle_err_t rattle_gear_check(const rattle_gear_params_t *p, rattle_diag_t *dia
         e = range(p->impact_model, 0u, (uint32_t)RATTLE_IMPACT_REBOUND, RATTLE_FIELD_IMPACT_MODEL,
                   diag);
     }
+#if defined(RATTLE_NO_KINEMATIC)
+    if ((e == RATTLE_OK) && (p->impact_model == (uint8_t)RATTLE_IMPACT_KINEMATIC)) {
+        e = RATTLE_ERR_NOT_BUILT; /* left out of this build (docs/porting.md) */
+        if (diag != NULL) {
+            diag->field = RATTLE_FIELD_IMPACT_MODEL;
+            diag->why = e;
+        }
+    }
+#endif
     if (e == RATTLE_OK) {
         e = range(p->rms_model, 0u, (uint32_t)RATTLE_RMS_EXACT, RATTLE_FIELD_RMS_MODEL, diag);
     }

@@ -25,6 +25,7 @@ static void impact_zero(rattle_impact_t *out)
     out->log2_omega_n = INT32_MIN;
 }
 
+#if !defined(RATTLE_NO_KINEMATIC)
 /* eps = 1 - rho (UQ2.62) and beta = 2 b Omega / V (UQ24.40) exactly, then the kinematic solver. */
 static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
                                  rattle_impact_nd_t *nd)
@@ -44,6 +45,7 @@ static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint6
     }
     return rattle_impact_solve_nd(eps, beta, nd);
 }
+#endif
 
 /* The paper's and the rebound model's v_d (log2 in *lv) and the class, all in the log domain:
  * log2 beta = log2(4 b) - 1 + log2 Omega - log2 V, sqrt(rho) = exp2((log2 a_w - log2 A) / 2). */
@@ -122,6 +124,9 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
     rattle_err_t err = RATTLE_OK;
     rattle_log2_t lv = 0;
     if (model == (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+#if defined(RATTLE_NO_KINEMATIC)
+        return RATTLE_ERR_NOT_BUILT; /* left out of this build (docs/porting.md) */
+#else
         rattle_impact_nd_t nd;
         err = kinematic_nd(in, a, diff, &nd);
         if (err != RATTLE_OK) {
@@ -133,6 +138,7 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
         rattle_log2_t lV;
         (void)rattle_log2_uq(in->v_amp, 32u, &lV);
         lv = lV + nd.log2_u;
+#endif
     } else {
         err = paper_rebound(in, a, diff, model, out, &lv);
         if (err != RATTLE_OK) {

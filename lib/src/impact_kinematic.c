@@ -18,6 +18,9 @@
 
 #include "wide.h"
 
+/* left out of the ECU configuration (RATTLE_NO_KINEMATIC, docs/porting.md) */
+#if !defined(RATTLE_NO_KINEMATIC)
+
 #define KQ            39u
 #define KQ_ONE        ((int64_t)549755813888) /* 2^39 = 1 */
 #define KQ_HALF       ((int64_t)274877906944) /* 2^38 = 1/2 */
@@ -588,3 +591,7 @@ rattle_err_t rattle_impact_solve_nd(uint64_t eps_q62, uint64_t beta_q40, rattle_
     out->cycle = (uint32_t)((cyc < 0) ? 0 : cyc);
     return RATTLE_OK;
 }
+
+#else
+typedef int rattle_impact_kinematic_not_built_t; /* ISO C: no empty translation unit */
+#endif /* RATTLE_NO_KINEMATIC */

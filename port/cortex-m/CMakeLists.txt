@@ -24,21 +24,30 @@ function(rattle_cm_image name)
   rattle_warnings(${name})
 endfunction()
 
+# --- lib as the ECU links it: without the kinematic impact model (RATTLE_NO_KINEMATIC: its
+# solver is the deepest stack and 4.9 KB of flash; selecting it gives RATTLE_ERR_NOT_BUILT at
+# calibration, docs/porting.md). The on-target bit-exact tests keep the whole lib (rattle).
+file(GLOB CM_ECU_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/*.c)
+add_library(rattle_ecu STATIC ${CM_ECU_LIB_SOURCES})
+target_include_directories(rattle_ecu PUBLIC ${PROJECT_SOURCE_DIR}/lib/include)
+target_compile_definitions(rattle_ecu PUBLIC RATTLE_NO_KINEMATIC=1)
+target_compile_options(rattle_ecu PRIVATE -ffreestanding -fno-builtin -fstack-usage)
+rattle_warnings(rattle_ecu)
 # --- CAN HAL: the lock-free receive ring ---------------------------------------------------------
 add_library(rattle_cm_can STATIC can_ring.c)
 target_include_directories(rattle_cm_can PUBLIC ${CM_DIR})
-target_link_libraries(rattle_cm_can PUBLIC rattle)
+target_link_libraries(rattle_cm_can PUBLIC rattle_ecu)
 rattle_warnings(rattle_cm_can)
 # --- input-capture HAL: the lock-free ring of tooth-edge timer counts, fed into lib's edge input
 add_library(rattle_cm_edge STATIC edge_ring.c)
 target_include_directories(rattle_cm_edge PUBLIC ${CM_DIR})
-target_link_libraries(rattle_cm_edge PUBLIC rattle)
+target_link_libraries(rattle_cm_edge PUBLIC rattle_ecu)
 rattle_warnings(rattle_cm_edge)
 # --- the ECU application: calibration check, then lib's bus node ---------------------------------
 set(CM_APP_SOURCES ${CM_DIR}/app/ecu_app.c)
 add_library(rattle_cm_app STATIC ${CM_APP_SOURCES})
 target_include_directories(rattle_cm_app PUBLIC ${CM_DIR}/app)
-target_link_libraries(rattle_cm_app PUBLIC rattle rattle_cm_can)
+target_link_libraries(rattle_cm_app PUBLIC rattle_ecu rattle_cm_can)
 rattle_warnings(rattle_cm_app)
 # --- the ECU application fed from a toothed wheel: the node's speed from the edge input -------
 set(CM_APP_EDGE_SOURCES ${CM_DIR}/app/ecu_edges.c)

@@ -136,11 +136,12 @@ add_library(cm_lib_callgraph OBJECT ${CM_LIB_SOURCES})
 target_include_directories(cm_lib_callgraph PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
 target_compile_options(cm_lib_callgraph PRIVATE -ffreestanding -fno-builtin -fstack-usage
   -fcallgraph-info=su)
+target_compile_definitions(cm_lib_callgraph PRIVATE RATTLE_NO_KINEMATIC=1) # as the ECU links it
 rattle_warnings(cm_lib_callgraph)
 
 rattle_cm_image(cm_lib_whole SOURCES lib_whole_main.c)
 target_link_options(cm_lib_whole PRIVATE -Wl,--no-gc-sections)
-target_link_libraries(cm_lib_whole PRIVATE -Wl,--whole-archive rattle -Wl,--no-whole-archive)
+target_link_libraries(cm_lib_whole PRIVATE -Wl,--whole-archive rattle_ecu -Wl,--no-whole-archive)
 
 # --- checks that fail the build's tests: purity of lib ------------------------------------------
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -157,7 +158,7 @@ set_tests_properties(target.lib.stack_bounded PROPERTIES LABELS target)
 
 # --- `report`: everything of report.sh ---------------------------------------------------------
 add_custom_target(report COMMAND ${TT_DIR}/report.sh ${CMAKE_BINARY_DIR} USES_TERMINAL VERBATIM)
-add_dependencies(report rattle cm_lib_callgraph cm_lib_whole)
+add_dependencies(report rattle rattle_ecu cm_lib_callgraph cm_lib_whole)
 
 # --- the ECU application replaying recordings: frames sent = the host build's -------------------
 # app/ is target-independent: the host generator compiles the very same files.
@@ -242,7 +243,7 @@ add_custom_target(cm_ecu ALL COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:cm_e
 
 # --- benchmark image (instruction counts, state sizes, measured stack); run by `report` -------
 rattle_cm_image(cm_bench SOURCES bench/bench_main.c bench/bench_signal.c bench_mark.c
-  LIBS rattle INCLUDES ${TT_DIR}/bench)
+  LIBS rattle_ecu INCLUDES ${TT_DIR}/bench)
 if(TARGET rattle_cm_app)
   target_link_libraries(cm_bench PRIVATE rattle_cm_app)
   target_compile_definitions(cm_bench PRIVATE RATTLE_CM_HAVE_MONITOR=1)
@@ -252,6 +253,7 @@ endif()
 add_library(cm_lib_o2 STATIC ${CM_LIB_SOURCES})
 target_include_directories(cm_lib_o2 PUBLIC ${PROJECT_SOURCE_DIR}/lib/include)
 target_compile_options(cm_lib_o2 PRIVATE -ffreestanding -fno-builtin -O2)
+target_compile_definitions(cm_lib_o2 PUBLIC RATTLE_NO_KINEMATIC=1)
 rattle_warnings(cm_lib_o2)
 add_library(cm_app_o2 STATIC ${CM_APP_SOURCES} ${CM_DIR}/can_ring.c)
 target_include_directories(cm_app_o2 PUBLIC ${CM_DIR} ${CM_DIR}/app)

@@ -23,7 +23,8 @@ echo
 # outputs the goal rows at the end read (issue 15)
 gdir="$(mktemp -d)"
 trap 'rm -rf "$gdir"' EXIT
-python3 "$here/tools/lib_report.py" --lib "$B/lib/librattle.a" --tool-prefix "$T" \
+# lib as the ECU links it: librattle_ecu.a, built without the kinematic model (RATTLE_NO_KINEMATIC)
+python3 "$here/tools/lib_report.py" --lib "$B/port/cortex-m/librattle_ecu.a" --tool-prefix "$T" \
     ${image:+--image "$image"} | tee "$gdir/lib.txt" || rc=1
 if [ -x "$root/scripts/check-purity.sh" ]; then
     echo

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "ecu_app.h"
+#include "rattle/advanced/impact.h"
 #include "rattle/calib.h"
 #include "replay_table.h"
 #include "target_test.h"
@@ -139,9 +140,42 @@ static void test_corruption_rejected(void)
     TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_OK);
 }
 
-static const tt_case_t cases[] = {TT_CASE(test_crc32_check_value),
-                                  TT_CASE(test_image_in_flash_verifies),
-                                  TT_CASE(test_corruption_rejected)};
+/* The ECU's lib is built without the kinematic model (RATTLE_NO_KINEMATIC): a calibration that
+ * selects it is refused with RATTLE_ERR_NOT_BUILT, naming the field and the pair, and the
+ * application does not start; the evaluation itself refuses it too. The shipped models run. */
+static void test_kinematic_not_built(void)
+{
+    rattle_diag_t d;
+    memcpy(&copy, &replay_calib, sizeof copy);
+    copy.pair[0].impact_model = (uint8_t)RATTLE_IMPACT_KINEMATIC;
+    TT_EQ(rattle_calib_seal(&copy), RATTLE_OK);
+    TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_ERR_NOT_BUILT);
+    TT_EQ(d.field, RATTLE_FIELD_IMPACT_MODEL);
+    TT_EQ(d.index, 0);
+    TT_EQ(rattle_ecu_init(&ecu, &copy, no_send, NULL, &d), RATTLE_ERR_NOT_BUILT);
+    copy.pair[0].impact_model = (uint8_t)RATTLE_IMPACT_PAPER;
+    TT_EQ(rattle_calib_seal(&copy), RATTLE_OK);
+    TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_OK);
+    rattle_impact_in_t in;
+    memset(&in, 0, sizeof in);
+    in.v_amp = (uint64_t)1 << 32; /* 1 m/s */
+    in.omega = (uint64_t)200 << 32;
+    in.a_w = (uint64_t)20 << 32;
+    in.backlash_q64 = replay_calib.pair[0].backlash_q64;
+    in.zeta_q30 = 1u << 26;
+    in.omega_n = replay_calib.pair[0].omega_n;
+    rattle_impact_t im;
+    TT_EQ(rattle_impact_eval(&in, (uint8_t)RATTLE_IMPACT_KINEMATIC, &im), RATTLE_ERR_NOT_BUILT);
+    TT_EQ(im.v_d, 0);
+    TT_EQ(rattle_impact_eval(&in, (uint8_t)RATTLE_IMPACT_REBOUND, &im), RATTLE_OK);
+    TT_CHECK(im.v_d > 0u);
+    TT_EQ(rattle_impact_eval(&in, (uint8_t)RATTLE_IMPACT_PAPER, &im), RATTLE_OK);
+    TT_CHECK(im.v_d > 0u);
+}
+
+static const tt_case_t cases[] = {
+    TT_CASE(test_crc32_check_value), TT_CASE(test_kinematic_not_built),
+    TT_CASE(test_image_in_flash_verifies), TT_CASE(test_corruption_rejected)};
 
 int main(void)
 {

@@ -154,7 +154,8 @@ rattle_err_t rattle_impact_window_of(const rattle_impact_t *im, uint32_t zeta_q3
 /* Evaluate the flag, the class and v_d by `model` (rattle_impact_model_t). Returns RATTLE_OK,
  * RATTLE_ERR_NULL, RATTLE_ERR_ABOVE_MAX (model), RATTLE_ERR_OVERFLOW (A does not fit UQ32.32),
  * or the solver's error; on error out->v_d = 0, out->klass = NONE and only out->rattle is
- * meaningful if the flag itself was computed (A fitted). */
+ * meaningful if the flag itself was computed (A fitted). Built with RATTLE_NO_KINEMATIC (the ECU
+ * configuration, docs/porting.md) the kinematic model gives RATTLE_ERR_NOT_BUILT. */
 rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out);
 
 /* Name of an impact model for readouts and reports: "paper", "kinematic", "rebound", or "?"

@@ -82,6 +82,8 @@ rattle_add_callgrind_bench(pair_update_kinematic bench_physics rattle_report_upd
                            BASELINE rattle_ref_report_update ${n} ARGS kinematic ${n})
 rattle_add_callgrind_bench(pair_update_paper bench_physics rattle_report_update ${n}
                            BASELINE rattle_ref_report_update ${n} ARGS paper ${n})
+rattle_add_callgrind_bench(pair_update_rebound bench_physics rattle_report_update ${n}
+                           BASELINE rattle_ref_report_update ${n} ARGS rebound ${n})
 rattle_add_callgrind_bench(pair_update_drag_model bench_physics rattle_report_update ${n}
                            BASELINE rattle_ref_report_update ${n} ARGS model ${n})
 rattle_add_callgrind_bench(gear_coef_init bench_physics rattle_gear_coef_init 100

@@ -1,6 +1,6 @@
 /* Bench driver: one full per-pair update, fixed point then the double reference (same inputs).
- * Usage: bench_physics kinematic|paper|model|init <calls>. Inputs sweep the Table 1 pair over
- * idle speeds 70..100 rad/s and fluctuations 4..20 rad/s (every call a different case). */
+ * Usage: bench_physics kinematic|paper|rebound|model|init <calls>. Inputs sweep the Table 1 pair
+ * over idle speeds 70..100 rad/s and fluctuations 4..20 rad/s (every call a different case). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,11 +38,14 @@ static void params(rattle_gear_params_t *p, int impact, int model_drag)
 int main(int argc, char **argv)
 {
     if (argc < 3) {
-        fprintf(stderr, "usage: %s kinematic|paper|model|init <calls>\n", argv[0]);
+        fprintf(stderr, "usage: %s kinematic|paper|rebound|model|init <calls>\n", argv[0]);
         return 2;
     }
     int n = atoi(argv[2]);
     int impact = strcmp(argv[1], "paper") == 0 ? 0 : 1;
+    if (strcmp(argv[1], "rebound") == 0) {
+        impact = 2; /* the default model */
+    }
     int model = strcmp(argv[1], "model") == 0;
     rattle_gear_params_t p;
     params(&p, impact, model);

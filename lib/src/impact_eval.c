@@ -2,6 +2,7 @@
 #include <stddef.h>
 
 #include "rattle/advanced/impact.h"
+#include "impact_internal.h"
 #include "rattle/advanced/params.h"
 #include "wide.h"
 
@@ -50,7 +51,8 @@ static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint6
 /* The paper's and the rebound model's v_d (log2 in *lv) and the class, all in the log domain:
  * log2 beta = log2(4 b) - 1 + log2 Omega - log2 V, sqrt(rho) = exp2((log2 a_w - log2 A) / 2). */
 static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
-                                  uint8_t model, rattle_impact_t *out, rattle_log2_t *lv)
+                                  uint8_t model, rattle_log2_t log2_4b, rattle_impact_t *out,
+                                  rattle_log2_t *lv)
 {
     rattle_log2_t law = (rattle_log2_t)INT32_MIN;
     (void)rattle_log2_uq(in->a_w, 32u, &law);
@@ -65,8 +67,10 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     /* the paper's v_d = sqrt(4 b (A - a_w)), also the rebound model's continuous scale */
     rattle_log2_t ld = 0;
     (void)rattle_log2_uq(diff, 32u, &ld);
-    rattle_log2_t l4b = (rattle_log2_t)INT32_MIN;
-    (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
+    rattle_log2_t l4b = log2_4b;
+    if (l4b == INT32_MIN) {
+        (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
+    }
     *lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
     rattle_log2_t lV = 0;
     rattle_log2_t lom = 0;
@@ -97,6 +101,12 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
 }
 
 rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out)
+{
+    return rattle_impact_eval_b(in, model, (rattle_log2_t)INT32_MIN, out);
+}
+
+rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
+                                  rattle_log2_t log2_4b, rattle_impact_t *out)
 {
     if (out == NULL) {
         return RATTLE_ERR_NULL;
@@ -140,7 +150,7 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
         lv = lV + nd.log2_u;
 #endif
     } else {
-        err = paper_rebound(in, a, diff, model, out, &lv);
+        err = paper_rebound(in, a, diff, model, log2_4b, out, &lv);
         if (err != RATTLE_OK) {
             return err;
         }

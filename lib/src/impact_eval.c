@@ -87,11 +87,13 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     out->log2_a = la; /* carried for the window factor */
     out->log2_a_w = law;
     out->log2_omega_n = lwn;
-    rattle_impact_rebound_t rb;
-    /* cannot fail: t31 < 2^31 (rho < 1) and lb is finite (b, Omega and V > 0 here) */
-    (void)rattle_impact_rebound_lookup_log((uint32_t)t31, lb, in->zeta_q30, lk, &rb);
-    out->klass = rb.klass;
-    if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
+    if (model != (uint8_t)RATTLE_IMPACT_REBOUND) {
+        out->klass = rattle_impact_class_log((uint32_t)t31, lb); /* the paper model */
+    } else {
+        rattle_impact_rebound_t rb;
+        /* cannot fail: t31 < 2^31 (rho < 1) and lb is finite (b, Omega and V > 0 here) */
+        (void)rattle_impact_rebound_lookup_log((uint32_t)t31, lb, in->zeta_q30, lk, &rb);
+        out->klass = rb.klass;
         *lv += rb.log2_ratio;
         out->log2_ratio = rb.log2_ratio;
         out->press = rb.press;

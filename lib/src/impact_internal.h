@@ -10,4 +10,10 @@
 rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
                                   rattle_log2_t log2_4b, rattle_impact_t *out);
 
+/* The kinematic class (RATTLE_IMPACT_SINGLE or _DOUBLE) at sqrt(rho) in Q31 (0 .. 2^31) and
+ * log2 beta in Q7.24 (not INT32_MIN), from the tabulated boundary (impact_class_table.h): what
+ * rattle_impact_rebound_lookup_log() gives in klass, without the rebound corrections (the paper
+ * model reads only the class). */
+uint8_t rattle_impact_class_log(uint32_t t31, rattle_log2_t lb);
+
 #endif /* RATTLE_IMPACT_INTERNAL_H */

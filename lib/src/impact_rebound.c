@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 #include "impact_class_table.h"
+#include "impact_internal.h"
 #include "impact_rebound_table.h"
 #include "rattle/advanced/impact.h"
 #include "wide.h"
@@ -11,6 +12,7 @@
 #define Q14        14u
 #define RATIO_Q    12u            /* ratio table: UQ4.12 */
 #define ONE14      INT64_C(16384) /* 1 in Q14 */
+#define HALF14     INT32_C(8192)  /* 0.5 in Q14 (rounding) */
 #define Q28        28u
 #define ONE28      INT64_C(268435456) /* 1 in Q28 */
 #define ZETA_LO30  10737418u          /* 0.01 in Q30 */
@@ -87,7 +89,8 @@ static uint32_t zeta_above_lo(uint32_t zeta_q30)
 static inline int64_t round_shr(int64_t x, unsigned s)
 {
     const uint64_t neg = (uint64_t)x >> 63;
-    const int64_t h = (INT64_C(1) << (s - 1u)) - (int64_t)neg;
+    const uint64_t half = (uint64_t)1 << (s - 1u);
+    const int64_t h = (int64_t)half - (int64_t)neg;
     return rattle_asr64(x + h, s);
 }
 
@@ -109,7 +112,7 @@ static inline int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 {
     const int32_t d = (b - a) * f;
     const uint32_t neg = (uint32_t)d >> 31;
-    const int32_t h = (INT32_C(1) << (Q14 - 1u)) - (int32_t)neg;
+    const int32_t h = HALF14 - (int32_t)neg;
     return a + rattle_asr32(d + h, Q14);
 }
 
@@ -153,6 +156,20 @@ static void quad16(const rb_pos_t *p, int32_t out[3])
     }
 }
 
+/* The kinematic class at sqrt(rho) t31 (Q31) and log2 beta lb (Q7.24): double-sided below the
+ * boundary sqrt(rho*)(beta), node j at log2 beta = -9 + j / 4 (impact_class_table.h), UQ0.16 ->
+ * Q31. */
+uint8_t rattle_impact_class_log(uint32_t t31, rattle_log2_t lb)
+{
+    unsigned jb = 0u;
+    int32_t fb = 0;
+    node_pos_pow2(4 * ((int64_t)lb + (9 * ONE24)), 24u, RATTLE_CLASS_NB, &jb, &fb);
+    const int32_t s16 =
+        lerp14_32((int32_t)rattle_class_boundary[jb], (int32_t)rattle_class_boundary[jb + 1u], fb);
+    const uint32_t s31 = (uint32_t)s16 << 15;
+    return (t31 < s31) ? (uint8_t)RATTLE_IMPACT_DOUBLE : (uint8_t)RATTLE_IMPACT_SINGLE;
+}
+
 /* The lookup at sqrt(rho) t31 (Q31, 0 .. 1) and log2 beta lb (Q7.24). */
 static void lookup_at(uint32_t t31, rattle_log2_t lb, uint32_t zeta_q30, rattle_log2_t log2_kappa,
                       rattle_impact_rebound_t *out)
@@ -181,15 +198,7 @@ static void lookup_at(uint32_t t31, rattle_log2_t lb, uint32_t zeta_q30, rattle_
         const uint32_t span = t_high31[j + 1u] - t_high31[j];
         p.f[3] = (d >= span) ? (int32_t)ONE14 : frac14(d, span);
     }
-    /* the kinematic class: double-sided below the boundary sqrt(rho*)(beta), node j at log2 beta
-     * = -9 + j / 4 (impact_class_table.h), UQ0.16 -> Q31 */
-    unsigned jb = 0u;
-    int32_t fb = 0;
-    node_pos_pow2(4 * lb9, 24u, RATTLE_CLASS_NB, &jb, &fb);
-    const int32_t s16 =
-        lerp14_32((int32_t)rattle_class_boundary[jb], (int32_t)rattle_class_boundary[jb + 1u], fb);
-    const uint32_t s31 = (uint32_t)s16 << 15;
-    out->klass = (t31 < s31) ? (uint8_t)RATTLE_IMPACT_DOUBLE : (uint8_t)RATTLE_IMPACT_SINGLE;
+    out->klass = rattle_impact_class_log(t31, lb);
     int32_t v[3];
     quad16(&p, v);
     /* every ratio node is >= 1 (2^-12, the generator's floor), so the interpolation is > 0 */

@@ -41,8 +41,12 @@ static unsigned msb32(uint32_t x)
 static unsigned msb64(uint64_t x)
 {
     const uint32_t hi = (uint32_t)(x >> 32);
-    const uint32_t word = (hi != 0u) ? hi : (uint32_t)x;
-    const unsigned base = (hi != 0u) ? 32u : 0u;
+    uint32_t word = (uint32_t)x;
+    unsigned base = 0u;
+    if (hi != 0u) {
+        word = hi;
+        base = 32u;
+    }
     return base + msb32(word);
 }
 

@@ -79,7 +79,7 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     const rattle_log2_t lb = (rattle_log2_t)(((int64_t)l4b - ONE24) + ((int64_t)lom - lV));
     /* log2 kappa = log2(omega_n / Omega) (the paper model reads only the class) */
     rattle_log2_t lk = 0;
-    rattle_log2_t lwn = INT32_MIN;
+    rattle_log2_t lwn = (rattle_log2_t)INT32_MIN;
     if (in->omega_n != 0u) {
         (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
         lk = (rattle_log2_t)((int64_t)lwn - lom);

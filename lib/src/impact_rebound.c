@@ -41,7 +41,8 @@ static void node_pos_pow2(int64_t x, unsigned sh, unsigned n, unsigned *i, int32
         } else {
             const uint64_t mask = ((uint64_t)1 << sh) - 1u;
             const uint64_t rem = ux & mask;
-            const uint64_t fr = rem >> (sh - Q14);
+            const unsigned down = sh - Q14;
+            const uint64_t fr = rem >> down;
             *i = (unsigned)k;
             *f = (int32_t)fr;
         }
@@ -55,7 +56,10 @@ static int32_t frac14(uint32_t rem, uint32_t step)
     uint32_t q = 0u;
     uint32_t r = rem;
     for (unsigned s = 0u; s < 3u; s++) {
-        const unsigned c = (s < 2u) ? 5u : 4u;
+        unsigned c = 5u;
+        if (s == 2u) {
+            c = 4u;
+        }
         const uint32_t num = r << c;
         const uint32_t d = num / step;
         q = (q << c) + d;
@@ -81,7 +85,11 @@ static void node_pos_step(uint32_t x, uint32_t step, unsigned n, unsigned *i, in
 /* zeta above the grid's first node 0.01 (UQ2.30), 0 below it */
 static uint32_t zeta_above_lo(uint32_t zeta_q30)
 {
-    return (zeta_q30 > ZETA_LO30) ? (zeta_q30 - ZETA_LO30) : 0u;
+    uint32_t z = 0u;
+    if (zeta_q30 > ZETA_LO30) {
+        z = zeta_q30 - ZETA_LO30;
+    }
+    return z;
 }
 
 /* x 2^-s rounded to nearest, ties away from zero (as rattle_rshift_round), for 1 <= s <= 62 and
@@ -89,7 +97,8 @@ static uint32_t zeta_above_lo(uint32_t zeta_q30)
 static inline int64_t round_shr(int64_t x, unsigned s)
 {
     const uint64_t neg = (uint64_t)x >> 63;
-    const uint64_t half = (uint64_t)1 << (s - 1u);
+    const unsigned sm1 = s - 1u;
+    const uint64_t half = (uint64_t)1 << sm1;
     const int64_t h = (int64_t)half - (int64_t)neg;
     return rattle_asr64(x + h, s);
 }
@@ -318,7 +327,7 @@ rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_lo
     (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
     rattle_log2_t la = 0;
     (void)rattle_log2_uq(in->a_pinion, 32u, &la);
-    rattle_log2_t law = INT32_MIN; /* stays so for a_w = 0 */
+    rattle_log2_t law = (rattle_log2_t)INT32_MIN; /* stays so for a_w = 0 */
     (void)rattle_log2_uq(in->a_w, 32u, &law);
     *log2_w = window_log(in->zeta_q30, in->log2_v_d, lwn, la, law, in->press, in->side);
     return RATTLE_OK;

@@ -163,17 +163,20 @@ uint64_t rattle_mulshr_u64(uint64_t a, uint64_t b, unsigned sh)
     if (((a >> 32) == 0u) && ((b >> 32) == 0u) && (sh > 0u) && (sh < 64u)) {
         /* 32 x 32 bits: one multiply, and the rounded shift cannot overflow */
         const uint64_t p = a * b;
-        return (p >> sh) + ((p >> (sh - 1u)) & 1u);
+        const unsigned sm1 = sh - 1u;
+        return (p >> sh) + ((p >> sm1) & 1u);
     }
     const rattle_u128_t p = rattle_u128_mul(a, b);
     if ((sh > 0u) && (sh < 64u)) {
         /* rattle_u128_shr_sat for 1 <= sh <= 63: p.hi <= 2^64 - 2, so the carry cannot wrap */
-        const uint64_t lo = p.lo + ((uint64_t)1 << (sh - 1u));
+        const unsigned sm1 = sh - 1u;
+        const uint64_t lo = p.lo + ((uint64_t)1 << sm1);
         const uint64_t hi = p.hi + ((lo < p.lo) ? 1u : 0u);
         if ((hi >> sh) != 0u) {
             return UINT64_MAX;
         }
-        return (hi << (64u - sh)) | (lo >> sh);
+        const unsigned up = 64u - sh;
+        return (hi << up) | (lo >> sh);
     }
     return rattle_u128_shr_sat(p, sh);
 #endif

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "ecu_app.h"
+#include "rattle/advanced/gear.h"
 #include "rattle/advanced/impact.h"
 #include "rattle/calib.h"
 #include "replay_table.h"
@@ -153,6 +154,19 @@ static void test_kinematic_not_built(void)
     TT_EQ(d.field, RATTLE_FIELD_IMPACT_MODEL);
     TT_EQ(d.index, 0);
     TT_EQ(rattle_ecu_init(&ecu, &copy, no_send, NULL, &d), RATTLE_ERR_NOT_BUILT);
+    /* the parameter check of the calibration path (rattle_gear_coef_init) says the same */
+    const rattle_gear_params_t kin = {.rms_ref = 1000000u,
+                                      .pinion_ratio = 65536u,
+                                      .rb_wheel = 46985u,
+                                      .rb_pinion = 46985u,
+                                      .half_backlash = 50000u,
+                                      .zeta = 60000u,
+                                      .stiffness = 240000000u,
+                                      .inertia_w = 1160000u,
+                                      .impact_model = (uint8_t)RATTLE_IMPACT_KINEMATIC};
+    TT_EQ(rattle_gear_check(&kin, &d), RATTLE_ERR_NOT_BUILT);
+    TT_EQ(d.field, RATTLE_FIELD_IMPACT_MODEL);
+    TT_EQ(rattle_gear_check(&kin, NULL), RATTLE_ERR_NOT_BUILT);
     copy.pair[0].impact_model = (uint8_t)RATTLE_IMPACT_PAPER;
     TT_EQ(rattle_calib_seal(&copy), RATTLE_OK);
     TT_EQ(rattle_calib_verify(&copy, &d), RATTLE_OK);

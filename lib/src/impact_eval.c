@@ -2,6 +2,7 @@
 #include <stddef.h>
 
 #include "rattle/advanced/impact.h"
+#include "impact_internal.h"
 #include "rattle/advanced/params.h"
 #include "wide.h"
 
@@ -20,8 +21,12 @@ static void impact_zero(rattle_impact_t *out)
     out->log2_ratio = 0;
     out->press = 0;
     out->side = 0;
+    out->log2_a = INT32_MIN;
+    out->log2_a_w = INT32_MIN;
+    out->log2_omega_n = INT32_MIN;
 }
 
+#if !defined(RATTLE_NO_KINEMATIC)
 /* eps = 1 - rho (UQ2.62) and beta = 2 b Omega / V (UQ24.40) exactly, then the kinematic solver. */
 static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
                                  rattle_impact_nd_t *nd)
@@ -41,11 +46,13 @@ static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint6
     }
     return rattle_impact_solve_nd(eps, beta, nd);
 }
+#endif
 
 /* The paper's and the rebound model's v_d (log2 in *lv) and the class, all in the log domain:
  * log2 beta = log2(4 b) - 1 + log2 Omega - log2 V, sqrt(rho) = exp2((log2 a_w - log2 A) / 2). */
 static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
-                                  uint8_t model, rattle_impact_t *out, rattle_log2_t *lv)
+                                  uint8_t model, rattle_log2_t log2_4b, rattle_impact_t *out,
+                                  rattle_log2_t *lv)
 {
     rattle_log2_t law = (rattle_log2_t)INT32_MIN;
     (void)rattle_log2_uq(in->a_w, 32u, &law);
@@ -60,8 +67,10 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     /* the paper's v_d = sqrt(4 b (A - a_w)), also the rebound model's continuous scale */
     rattle_log2_t ld = 0;
     (void)rattle_log2_uq(diff, 32u, &ld);
-    rattle_log2_t l4b = (rattle_log2_t)INT32_MIN;
-    (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
+    rattle_log2_t l4b = log2_4b;
+    if (l4b == INT32_MIN) {
+        (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
+    }
     *lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
     rattle_log2_t lV = 0;
     rattle_log2_t lom = 0;
@@ -70,16 +79,21 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     const rattle_log2_t lb = (rattle_log2_t)(((int64_t)l4b - ONE24) + ((int64_t)lom - lV));
     /* log2 kappa = log2(omega_n / Omega) (the paper model reads only the class) */
     rattle_log2_t lk = 0;
+    rattle_log2_t lwn = (rattle_log2_t)INT32_MIN;
     if (in->omega_n != 0u) {
-        rattle_log2_t lwn = 0;
         (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
         lk = (rattle_log2_t)((int64_t)lwn - lom);
     }
-    rattle_impact_rebound_t rb;
-    /* cannot fail: t31 < 2^31 (rho < 1) and lb is finite (b, Omega and V > 0 here) */
-    (void)rattle_impact_rebound_lookup_log((uint32_t)t31, lb, in->zeta_q30, lk, &rb);
-    out->klass = rb.klass;
-    if (model == (uint8_t)RATTLE_IMPACT_REBOUND) {
+    out->log2_a = la; /* carried for the window factor */
+    out->log2_a_w = law;
+    out->log2_omega_n = lwn;
+    if (model != (uint8_t)RATTLE_IMPACT_REBOUND) {
+        out->klass = rattle_impact_class_log((uint32_t)t31, lb); /* the paper model */
+    } else {
+        rattle_impact_rebound_t rb;
+        /* cannot fail: t31 < 2^31 (rho < 1) and lb is finite (b, Omega and V > 0 here) */
+        (void)rattle_impact_rebound_lookup_log((uint32_t)t31, lb, in->zeta_q30, lk, &rb);
+        out->klass = rb.klass;
         *lv += rb.log2_ratio;
         out->log2_ratio = rb.log2_ratio;
         out->press = rb.press;
@@ -89,6 +103,12 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
 }
 
 rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out)
+{
+    return rattle_impact_eval_b(in, model, (rattle_log2_t)INT32_MIN, out);
+}
+
+rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
+                                  rattle_log2_t log2_4b, rattle_impact_t *out)
 {
     if (out == NULL) {
         return RATTLE_ERR_NULL;
@@ -116,6 +136,9 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
     rattle_err_t err = RATTLE_OK;
     rattle_log2_t lv = 0;
     if (model == (uint8_t)RATTLE_IMPACT_KINEMATIC) {
+#if defined(RATTLE_NO_KINEMATIC)
+        return RATTLE_ERR_NOT_BUILT; /* left out of this build (docs/porting.md) */
+#else
         rattle_impact_nd_t nd;
         err = kinematic_nd(in, a, diff, &nd);
         if (err != RATTLE_OK) {
@@ -127,8 +150,9 @@ rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rat
         rattle_log2_t lV;
         (void)rattle_log2_uq(in->v_amp, 32u, &lV);
         lv = lV + nd.log2_u;
+#endif
     } else {
-        err = paper_rebound(in, a, diff, model, out, &lv);
+        err = paper_rebound(in, a, diff, model, log2_4b, out, &lv);
         if (err != RATTLE_OK) {
             return err;
         }

@@ -4,6 +4,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "impact_internal.h"
 #include "wide.h"
 
 /* 20 log10(2) in Q8.24: dB per unit of log2 */
@@ -142,7 +143,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     ii.zeta_q30 = (in->zeta_q30 != 0u) ? in->zeta_q30 : rattle_gear_zeta_q30(coef);
     ii.omega_n = coef->omega_n;
     rattle_impact_t im;
-    err = rattle_impact_eval(&ii, coef->impact_model, &im);
+    err = rattle_impact_eval_b(&ii, coef->impact_model, coef->log2_4b, &im);
     /* A < 2^32 m/s^2 always here (|dw_p| < 32768 rad/s, r_bp <= 0.15 m, Omega < 2^19 rad/s), so
      * the flag is computed whatever the solver says; only an overflow of A would void it. */
     rep->a_pinion = im.a_pinion;
@@ -167,15 +168,8 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     rep->valid |= RATTLE_REPORT_V_VD;
     rattle_log2_t lw = 0;
     if (coef->impact_model == (uint8_t)RATTLE_IMPACT_REBOUND) {
-        rattle_impact_window_in_t wi;
-        wi.zeta_q30 = ii.zeta_q30;
-        wi.log2_v_d = im.log2_v_d;
-        wi.omega_n = coef->omega_n;
-        wi.a_pinion = im.a_pinion;
-        wi.a_w = ii.a_w;
-        wi.press = im.press;
-        wi.side = im.side;
-        (void)rattle_impact_window(&wi, &lw); /* A > a_w >= 0 and omega_n > 0 here */
+        /* with the logs the evaluation took; A > a_w >= 0 and omega_n > 0 here */
+        (void)rattle_impact_window_of(&im, ii.zeta_q30, &lw);
     }
     /* the window factor enters the severity as an effective impact speed v_d W */
     err = rattle_report_severity(coef, (rattle_log2_t)((int64_t)im.log2_v_d + lw), rep);

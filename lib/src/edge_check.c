@@ -21,7 +21,7 @@ static rattle_err_t edge_fail(rattle_diag_t *diag, rattle_field_t field, rattle_
     return why;
 }
 
-/* 2 pi f 2^16 / teeth: tooth speed Q16.16 = this / counts per pitch. */
+/* 2 pi f 2^16 / teeth: tooth speed Q15.16 = this / counts per pitch. */
 static uint64_t edge_k_tooth(const rattle_edge_config_t *cfg)
 {
     return ((TWO_PI_Q32 * (uint64_t)cfg->clock_hz) / cfg->teeth) >> 16;

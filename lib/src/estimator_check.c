@@ -137,7 +137,7 @@ rattle_err_t rattle_est_init(rattle_est_t *est, const rattle_est_config_t *cfg, 
     est->speed_span = (uint32_t)cfg->speed_max - (uint32_t)cfg->speed_min;
     est->step_max = (uint32_t)cfg->step_max;
     est->fs = cfg->sample_rate_hz;
-    /* 2 RATTLE_EST_DRIFT_MAX / fs in Q16.16 x 2^16, rounded: < 2^27 */
+    /* 2 RATTLE_EST_DRIFT_MAX / fs in Q15.16 x 2^16, rounded: < 2^27 */
     const uint64_t drift_num = ((uint64_t)2u * (uint64_t)RATTLE_EST_DRIFT_MAX) << 16;
     const uint64_t drift_q =
         (drift_num + ((uint64_t)cfg->sample_rate_hz / 2u)) / cfg->sample_rate_hz;

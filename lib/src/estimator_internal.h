@@ -29,7 +29,7 @@
 
 /* Baseline format in the state: rad/s with 22 fractional bits (Q10.22 in uint32, 0 .. 1024
  * rad/s; its slope per sample Q10.22 in int32). The tracker computes in Q16.48 (int64) and
- * converts; the hot path takes x = sample - (base >> RATTLE_EST_BASE_SHIFT) in Q16.16. */
+ * converts; the hot path takes x = sample - (base >> RATTLE_EST_BASE_SHIFT) in Q15.16. */
 #define RATTLE_EST_BASE_FRAC  22u
 #define RATTLE_EST_BASE_SHIFT (RATTLE_EST_BASE_FRAC - 16u)
 /* k_phase format: angle per sample per rad/s with 13 fractional bits. */
@@ -55,7 +55,7 @@ static inline int32_t rattle_est_table_sin(uint32_t b)
  * weight 1) and rising-edge (sample k weighted by its phase / 2^32, 0 .. 1). */
 typedef struct rattle_est_sums {
     int64_t cnt; /* sum of the weights, samples Q16 */
-    int64_t sw;  /* sum of weight x sample, rad/s Q16.16 x samples */
+    int64_t sw;  /* sum of weight x sample, rad/s Q15.16 x samples */
     int64_t sc;  /* sum of weight x (sample - baseline) cos, same unit */
     int64_t ss;  /* sum of weight x (sample - baseline) sin, same unit */
 } rattle_est_sums_t;
@@ -70,8 +70,8 @@ bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
  * window's win_cycles cycles publish the window and start the next. */
 void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc);
 
-/* num / cnt for a window sum num (rad/s Q16.16 x samples) and its weight cnt (samples Q16,
- * >= 1 sample): rad/s Q16.16, rounded to nearest, clamped to +-2^31. */
+/* num / cnt for a window sum num (rad/s Q15.16 x samples) and its weight cnt (samples Q16,
+ * >= 1 sample): rad/s Q15.16, rounded to nearest, clamped to +-2^31. */
 int32_t rattle_est_win_mean(int64_t num, int64_t cnt);
 
 /* A one-cycle window closed: update the quality history (and the output window's worst
@@ -95,7 +95,7 @@ int64_t rattle_est_sdiv(int64_t a, uint64_t d);
  * windows (estimator_window.c). */
 /* *c += d, saturating at UINT32_MAX. */
 void rattle_est_count(uint32_t *c, uint32_t d);
-/* Angle per sample at mean speed omega (rad/s Q16.16, within the configured speed range). */
+/* Angle per sample at mean speed omega (rad/s Q15.16, within the configured speed range). */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
 /* Samples in the open block: (phase - phase0) / dphi + 1 while tracking (the phase advances by
  * dphi per sample within a block and does not wrap inside it), 0 otherwise. */

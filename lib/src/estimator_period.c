@@ -8,7 +8,7 @@
 
 #include <stdbool.h>
 
-#define BASE_ONE ((int64_t)0x100000000LL) /* 2^32: Q16.16 -> Q16.48 */
+#define BASE_ONE ((int64_t)0x100000000LL) /* 2^32: Q15.16 -> Q16.48 */
 #define CNT_ONE  ((int64_t)0x10000)       /* one sample in the Q16 weight sums */
 
 void rattle_est_count(uint32_t *c, uint32_t d)
@@ -21,7 +21,7 @@ static int64_t clamp_range(int64_t v, int64_t lo, int64_t hi)
     return (v < lo) ? lo : ((v > hi) ? hi : v);
 }
 
-/* angle per sample for a mean speed omega (rad/s Q16.16, 1 .. 1000 rad/s), below a quarter turn:
+/* angle per sample for a mean speed omega (rad/s Q15.16, 1 .. 1000 rad/s), below a quarter turn:
  * rattle_est_check() admits speed_max up to dphi = 2^30 + 0.5 before rounding, and the hot path
  * needs every step to cross at most one quadrant boundary (4 or more samples per period) */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
@@ -74,7 +74,7 @@ static inline uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods (their sums
  * kept in e->cyc_sw, e->cyc_n as periods enter and leave) with the windows' linear edges, or the
  * plain mean of the periods so far while there are fewer; r0 is the newest period. Returns the
- * mean (rad/s Q16.16). */
+ * mean (rad/s Q15.16). */
 static rattle_q16_t cycle_mean(const rattle_est_t *e, const rattle_est_ring_t *r0)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
@@ -89,14 +89,14 @@ static rattle_q16_t cycle_mean(const rattle_est_t *e, const rattle_est_ring_t *r
     return rattle_est_win_mean(sum, cnt);
 }
 
-/* slope between two cycle means (rad/s Q16.16) dt half samples apart: rad/s per sample Q16.48
+/* slope between two cycle means (rad/s Q15.16) dt half samples apart: rad/s per sample Q16.48
  * (|slope| < 2^61), not yet held to the span (slope_clamp()); 0 unless 0 < dt < 2^31 */
 static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt)
 {
     if ((dt == 0u) || (dt >= 0x80000000u)) {
         return 0;
     }
-    /* Q16.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
+    /* Q15.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
     const int64_t dm = (int64_t)m_new - (int64_t)m_old;
     return rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt);
 }
@@ -169,7 +169,7 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm, uint32_t n_last)
     if (mag <= allowed) {
         return;
     }
-    /* implied amplitude error x amplitude, rad/s Q16.16: 2 cyl excess / (pi P), over the budget
+    /* implied amplitude error x amplitude, rad/s Q15.16: 2 cyl excess / (pi P), over the budget
      * (1/100): cyl excess 200 / (pi P); |excess| < 2^28, P <= 80 */
     const int64_t v = rattle_est_sdiv(((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN,
                                       (uint64_t)p_win * 1000u);
@@ -280,7 +280,7 @@ void rattle_est_period_end(rattle_est_t *e)
     rattle_est_sums_t plain;
     plain.cnt = (int64_t)n * CNT_ONE;
     plain.sw = e->sum_w;
-    plain.sc = rattle_asr64(e->sum_c, 15u); /* Q16.16 x Q1.15 -> Q16.16 (floor) */
+    plain.sc = rattle_asr64(e->sum_c, 15u); /* Q15.16 x Q1.15 -> Q15.16 (floor) */
     plain.ss = rattle_asr64(e->sum_s, 15u);
     rattle_est_sums_t edge;
     /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 (floor): the terms

@@ -95,10 +95,10 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * Returns where it stopped: end, or the sample it rejected, left to the caller.
  *
  * Per sample: the plain sums of w and of x cos, x sin (x the sample minus the baseline; the
- * exact products, Q16.16 x Q1.15, one multiply-accumulate each), and the running sum of w (sum
+ * exact products, Q15.16 x Q1.15, one multiply-accumulate each), and the running sum of w (sum
  * over the block of the sums after each sample), from which the period end forms the
  * rising-edge weighted sums in closed form; the running sums of the two demodulation sums
- * (of their partial sums in Q16.16, floor(sum / 2^15)) only in a period that is an edge of a
+ * (of their partial sums in Q15.16, floor(sum / 2^15)) only in a period that is an edge of a
  * window (e->edge_cs: one period of each engine cycle), the only periods whose edge sums of
  * them are used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
  * demodulation needs a table of three quarters of a turn only (cos at a quarter turn past sin):
@@ -135,12 +135,12 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
         e->phase = next;
         /* base <= speed_max < 2^32 (Q10.22, kept there by the tracker) */
         const uint32_t base = e->base;
-        const uint32_t base16 = base >> RATTLE_EST_BASE_SHIFT; /* Q16.16 */
+        const uint32_t base16 = base >> RATTLE_EST_BASE_SHIFT; /* Q15.16 */
         const int32_t x = w - (int32_t)base16;
         e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
         /* bits 30 .. 20 of the phase: the bin within the half turn */
         const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
-        /* x cos, x sin exact (Q16.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
+        /* x cos, x sin exact (Q15.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
         const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
         const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
         const int64_t sw = e->sum_w + w;
@@ -149,7 +149,7 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
         e->sum_w = sw;
         e->run_w += sw;
         if (e->edge_cs != 0u) {
-            /* the running sums in Q16.16 (floor of the partial sums): < 2^58 */
+            /* the running sums in Q15.16 (floor of the partial sums): < 2^58 */
             e->run_c += rattle_asr64(sc, 15u);
             e->run_s += rattle_asr64(ss, 15u);
         }

@@ -168,7 +168,7 @@ void rattle_est_clear_windows(rattle_est_t *e)
     e->win_r = 0;
 }
 
-/* x^2 in Q16 for x in Q16.16 (|x| < 2^31): (x^2) >> 16 */
+/* x^2 in Q16 for x in Q15.16 (|x| < 2^31): (x^2) >> 16 */
 static int64_t sq16(int64_t x)
 {
     const int64_t xx = x * x;

@@ -167,7 +167,7 @@ rattle_err_t rattle_exp_neg_q16(rattle_q16_t x, rattle_q30_t *out)
     } else if (x <= -(22 * RATTLE_Q16_ONE)) {
         *out = 0; /* e^-22 = 2.8e-10 < 0.5 LSB of Q1.30 */
     } else {
-        const uint32_t t = (uint32_t)(-x); /* Q16.16, < 22 */
+        const uint32_t t = (uint32_t)(-x); /* UQ16.16, < 22 */
         /* u = t log2(e) in Q32.32: t (< 2^21) * log2e (Q31) < 2^53, then Q47 -> Q32 rounded */
         const uint64_t u = (((uint64_t)t * RATTLE_FIX_LOG2E_Q31) + 0x4000u) >> 15;
         const unsigned n = (unsigned)(u >> 32); /* 0..31 */

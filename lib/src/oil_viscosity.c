@@ -92,7 +92,7 @@ rattle_err_t rattle_drag_walther_eval(int32_t y40, int64_t slope_q32, rattle_q16
     if (temp_c > RATTLE_OIL_TEMP_MAX) {
         return RATTLE_ERR_ABOVE_MAX;
     }
-    /* T_K in Q16.16 is 253.15 .. 393.15 K: positive. */
+    /* T_K in Q15.16 is 253.15 .. 393.15 K: positive. */
     rattle_log2_t x;
     const int64_t temp_k = (int64_t)temp_c + KELVIN_Q16;
     rattle_err_t err = rattle_log2_uq((uint64_t)temp_k, 16u, &x);

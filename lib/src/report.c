@@ -62,7 +62,7 @@ rattle_err_t rattle_report_severity(const rattle_gear_coef_t *coef, rattle_log2_
         rep->index = (uint32_t)idx;
         rep->valid |= RATTLE_REPORT_V_INDEX;
     }
-    /* dB = 20 log10(2) * rel: Q7.24 * Q8.24 -> Q16.16 */
+    /* dB = 20 log10(2) * rel: Q7.24 * Q8.24 -> Q15.16 */
     rep->level_db = rattle_sat32(rattle_rshift_round(rel * DB_PER_LOG2_Q24, 32u));
     rep->valid |= RATTLE_REPORT_V_DB;
     return RATTLE_OK;

@@ -1,6 +1,6 @@
 /* Accuracy of the fixed-point physics (gear coefficients, Eq. 8 flag, impact class, v_d, RMS,
  * index, dB) against the double reference, over the documented envelope, 120 000 random cases
- * (fixed seed). Both sides get the same integer parameters and the same Q16.16 speeds.
+ * (fixed seed). Both sides get the same integer parameters and the same Q15.16 speeds.
  * Envelope (log-uniform where wide): I_w 1e-4..1e-2 kg m^2, k_g 5e7..1e9 N/m, zeta 0.01..0.2,
  * b 5..300 um, r_bp and r_bw 10..150 mm, omega_m 50..300 rad/s, dw 0..50 rad/s (uniform),
  * orders 1..6, T_drag 1e-3..5 N m (constant mode), both impact and both RMS models.

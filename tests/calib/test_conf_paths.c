@@ -810,14 +810,14 @@ static void test_est_conversion(void **state)
     expect_est(RATTLE_OK, RATTLE_FIELD_NONE);
     conf.cylinders = 4;
     conf.strokes = 4;
-    /* speed_min: >= 0 here (Q16.16 must hold it), >= 1 rad/s by the estimator's check */
+    /* speed_min: >= 0 here (Q15.16 must hold it), >= 1 rad/s by the estimator's check */
     conf.speed_min = -0.5;
     expect_est(RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_SPEED_MIN);
-    conf.speed_min = -1e6; /* below INT32_MIN in Q16.16 */
+    conf.speed_min = -1e6; /* below INT32_MIN in Q15.16 */
     expect_est(RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_SPEED_MIN);
     conf.speed_min = (double)NAN;
     expect_est(RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_SPEED_MIN);
-    conf.speed_min = 1e6; /* above INT32_MAX in Q16.16 */
+    conf.speed_min = 1e6; /* above INT32_MAX in Q15.16 */
     expect_est(RATTLE_ERR_ABOVE_MAX, RATTLE_FIELD_SPEED_MIN);
     conf.speed_min = 0.5;
     expect_est(RATTLE_ERR_BELOW_MIN, RATTLE_FIELD_SPEED_MIN);

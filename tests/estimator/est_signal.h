@@ -5,7 +5,7 @@
  *   of sensor-wheel runout), plus optional non-periodic content: a chirp (a component whose
  *   frequency sweeps independently of the shaft) and a step of the mean speed,
  *   w_m(t) = w0 + drift t + wander_amp sin(2 pi t / wander_period),
- * quantized to `quant` rad/s (the DBC resolution, 0.01 rad/s) and converted to Q16.16.
+ * quantized to `quant` rad/s (the DBC resolution, 0.01 rad/s) and converted to Q15.16.
  * Gaussian noise from a fixed-seed xorshift generator, so every run is reproducible. */
 #ifndef EST_SIGNAL_H
 #define EST_SIGNAL_H

@@ -45,7 +45,7 @@ void rattle_ref_edge_push(rattle_ref_edge_t *e, const uint32_t *ts, uint32_t n);
 void rattle_ref_edge_lost(rattle_ref_edge_t *e);
 /* Learning on / off (as rattle_edge_learn()). */
 void rattle_ref_edge_learn(rattle_ref_edge_t *e, int on);
-/* Output as rattle_edge_get() (values Q16.16 rounded from the double results); 0 when valid. */
+/* Output as rattle_edge_get() (values Q15.16 rounded from the double results); 0 when valid. */
 int rattle_ref_edge_get(const rattle_ref_edge_t *e, rattle_est_out_t *out);
 
 #ifdef __cplusplus

@@ -299,8 +299,8 @@ int main(void)
         (void)rattle_est_get(&est, &out);
         rattle_mark_stop();
     }
-    rattle_bench_figure("estimator omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
-    rattle_bench_figure("estimator delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
+    rattle_bench_figure("estimator omega_m (Q15.16)", (uint64_t)(uint32_t)out.omega_m, "");
+    rattle_bench_figure("estimator delta_omega (Q15.16)", (uint64_t)(uint32_t)out.delta_omega, "");
     bench_codec();
     if (bench_monitor(&sig) != 0) {
         return 1;

@@ -28,10 +28,10 @@ extern "C" {
 /* A sample value meaning "this sample is missing" (e.g. 0xFFFF on the bus). */
 #define RATTLE_SAMPLE_MISSING ((rattle_q16_t)INT32_MIN)
 
-/* Lowest configurable speed_min, rad/s Q16.16 (1 rad/s): bounds one excitation period to
+/* Lowest configurable speed_min, rad/s Q15.16 (1 rad/s): bounds one excitation period to
  * < 65536 samples at every configurable rate and order. */
 #define RATTLE_EST_SPEED_MIN_LOW ((rattle_q16_t)0x00010000)
-/* Highest configurable speed_max, rad/s Q16.16 (1000 rad/s). */
+/* Highest configurable speed_max, rad/s Q15.16 (1000 rad/s). */
 #define RATTLE_EST_SPEED_MAX_HIGH ((rattle_q16_t)(1000 * 65536))
 /* Fewest samples per excitation period at speed_max: n_o * speed_max / (2 pi) <= fs / 4. */
 #define RATTLE_EST_MIN_SAMPLES_PER_PERIOD 4u
@@ -52,7 +52,7 @@ typedef enum rattle_est_state {
 #define RATTLE_EST_QUALITY_MIN 32768u
 
 /* Largest idle speed drift the estimator follows as drift rather than as unexplained content,
- * rad/s^2 Q16.16 (5.24 rad/s^2 = 50 rpm/s): a change of the mean speed's slope between cycles
+ * rad/s^2 Q15.16 (5.24 rad/s^2 = 50 rpm/s): a change of the mean speed's slope between cycles
  * up to twice this (a full reversal) is allowed for in the quality. */
 #define RATTLE_EST_DRIFT_MAX ((rattle_q16_t)343409)
 
@@ -98,9 +98,9 @@ typedef struct rattle_est_counters {
 
 /* Output of rattle_est_get(). Values are 0 unless state == RATTLE_EST_VALID. */
 typedef struct rattle_est_out {
-    rattle_q16_t omega_m;     /* mean pinion speed over the averaging window, rad/s Q16.16,
+    rattle_q16_t omega_m;     /* mean pinion speed over the averaging window, rad/s Q15.16,
                                  within [speed_min, speed_max] of the configuration */
-    rattle_q16_t delta_omega; /* amplitude of the order-n_o component, rad/s Q16.16, >= 0 */
+    rattle_q16_t delta_omega; /* amplitude of the order-n_o component, rad/s Q15.16, >= 0 */
     uint16_t quality;         /* Q0.16 in [0, 65535]: per period p / (p + r), p the power of the
                                  fitted order component, r the residual power of the fit; mean
                                  over the window. ~65535 for a clean order component, ~2/N for
@@ -115,7 +115,7 @@ typedef struct rattle_est_out {
  * each weighted 0..1 on the rising period, 1 inside, 1..0 on the falling period. */
 typedef struct rattle_est_win {
     int64_t cnt;     /* sum of the weights, samples Q16 (< 2^39) */
-    int64_t sw;      /* sum of weight x sample, rad/s Q16.16 x samples (< 2^49) */
+    int64_t sw;      /* sum of weight x sample, rad/s Q15.16 x samples (< 2^49) */
     int64_t sc;      /* sum of weight x (sample - baseline) cos(phase), same unit */
     int64_t ss;      /* sum of weight x (sample - baseline) sin(phase), same unit */
     uint32_t blocks; /* periods since its rising period, 0 = not started */
@@ -124,11 +124,11 @@ typedef struct rattle_est_win {
 
 /* One closed excitation period in the tracker's ring. */
 typedef struct rattle_est_ring {
-    int64_t sw;      /* sum of its samples, rad/s Q16.16 x samples */
+    int64_t sw;      /* sum of its samples, rad/s Q15.16 x samples */
     int64_t swe;     /* the same with the rising-edge weights */
     int64_t ne;      /* sum of the rising-edge weights, samples Q16 */
     uint32_t n;      /* samples */
-    rattle_q16_t cm; /* tracker's cycle mean after this period, rad/s Q16.16 */
+    rattle_q16_t cm; /* tracker's cycle mean after this period, rad/s Q15.16 */
     uint32_t c_cm;   /* its centre, half samples since the tracker started (wrapping) */
     uint32_t pad;
     int64_t s_raw; /* slope of cm from the cycle mean ceil(cyl / 2) periods before, rad/s per
@@ -140,9 +140,9 @@ typedef struct rattle_est_ring {
 typedef struct rattle_est {
     /* configuration, derived at init */
     uint64_t k_phase;       /* angle per sample per rad/s, Q.13 (dphi = omega_q16 * k >> 29) */
-    rattle_q16_t speed_min; /* rad/s Q16.16 */
-    uint32_t speed_span;    /* speed_max - speed_min, rad/s Q16.16 */
-    uint32_t step_max;      /* rad/s Q16.16 */
+    rattle_q16_t speed_min; /* rad/s Q15.16 */
+    uint32_t speed_span;    /* speed_max - speed_min, rad/s Q15.16 */
+    uint32_t step_max;      /* rad/s Q15.16 */
     uint16_t fs;            /* sample rate, Hz: 500..5000 */
     uint8_t cyl;            /* excitation periods per engine cycle (= cylinders), 1..16 */
     uint8_t win_cycles;     /* engine cycles per output window, 2..64 */
@@ -157,11 +157,11 @@ typedef struct rattle_est {
     /* current period (block): plain and running sums as accumulated by the hot path. Between
      * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn.
      * Its sample count is (phase - phase0) / dphi + 1 (rattle_est_block_n()). */
-    int64_t sum_w;     /* sum of samples, rad/s Q16.16 (< 2^42) */
-    int64_t run_w;     /* sum over the block of the running sum_w, Q16.16 (< 2^58) */
-    int64_t sum_c;     /* sum of x cos, x = sample - baseline, Q16.16 x Q1.15 (< 2^57) */
-    int64_t sum_s;     /* sum of x sin, Q16.16 x Q1.15 */
-    int64_t run_c;     /* sum of floor(running sum_c / 2^15), Q16.16 (< 2^58; edge_cs only) */
+    int64_t sum_w;     /* sum of samples, rad/s Q15.16 (< 2^42) */
+    int64_t run_w;     /* sum over the block of the running sum_w, Q15.16 (< 2^58) */
+    int64_t sum_c;     /* sum of x cos, x = sample - baseline, Q15.16 x Q1.15 (< 2^57) */
+    int64_t sum_s;     /* sum of x sin, Q15.16 x Q1.15 */
+    int64_t run_c;     /* sum of floor(running sum_c / 2^15), Q15.16 (< 2^58; edge_cs only) */
     int64_t run_s;     /* the same of sum_s */
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
@@ -169,26 +169,26 @@ typedef struct rattle_est {
     uint32_t cyc_n;    /* samples of the ring's last cycle + 1 periods (the tracker's span) */
     uint32_t base;     /* baseline at the next sample, rad/s Q10.22, in [0, speed_max] */
     int32_t base_step; /* baseline change per sample, rad/s Q10.22 */
-    rattle_q16_t prev; /* last accepted sample, rad/s Q16.16 */
+    rattle_q16_t prev; /* last accepted sample, rad/s Q15.16 */
     uint32_t t;        /* samples since the tracker started, to the current block (wrapping) */
     uint32_t blocks;   /* complete blocks since reset, saturating at UINT32_MAX */
     uint32_t periods;  /* complete periods since reset (saturating) */
     uint32_t cycles;   /* one-cycle windows completed since reset (saturating) */
     uint32_t drift_q;  /* 2 RATTLE_EST_DRIFT_MAX / fs: the drift allowance per sample, rad/s
-                          Q16.16 x 2^16 (< 2^27) */
-    int64_t cyc_sw;    /* sum of the samples of those periods, rad/s Q16.16 x samples */
+                          Q15.16 x 2^16 (< 2^27) */
+    int64_t cyc_sw;    /* sum of the samples of those periods, rad/s Q15.16 x samples */
     rattle_est_ring_t ring[RATTLE_EST_RING_LEN]; /* the last periods, newest at ring_head - 1 */
     rattle_est_win_t cyc; /* one-cycle windows (quality); blocks counts its periods */
     rattle_est_win_t win; /* output windows: the sums of its closed one-cycle windows; blocks =
                              1 + the cycles in it (0 = settling, no window yet) */
-    /* the last cycles' phasors (a cos + b sin) and means, newest first, rad/s Q16.16 */
+    /* the last cycles' phasors (a cos + b sin) and means, newest first, rad/s Q15.16 */
     rattle_q16_t cyc_a[RATTLE_EST_QUALITY_HISTORY];
     rattle_q16_t cyc_b[RATTLE_EST_QUALITY_HISTORY];
     rattle_q16_t cyc_m[RATTLE_EST_QUALITY_HISTORY];
     int64_t win_r; /* worst cycle residual r_c in the window, (rad/s)^2 Q16 */
     /* published output */
-    rattle_q16_t out_omega;       /* rad/s Q16.16 */
-    rattle_q16_t out_delta_omega; /* rad/s Q16.16 */
+    rattle_q16_t out_omega;       /* rad/s Q15.16 */
+    rattle_q16_t out_delta_omega; /* rad/s Q15.16 */
     uint16_t out_quality;         /* Q0.16 */
     uint16_t pad2;
     rattle_est_counters_t counters;
@@ -213,7 +213,7 @@ rattle_err_t rattle_est_check(const rattle_est_config_t *cfg, rattle_diag_t *dia
 rattle_err_t rattle_est_init(rattle_est_t *est, const rattle_est_config_t *cfg,
                              rattle_diag_t *diag);
 
-/* Feed n consecutive samples (rad/s Q16.16; RATTLE_SAMPLE_MISSING marks a missing sample).
+/* Feed n consecutive samples (rad/s Q15.16; RATTLE_SAMPLE_MISSING marks a missing sample).
  * The per-sample hot path. A missing or implausible sample is counted, resets the tracker and
  * starts settling again (state GAP or IMPLAUSIBLE). Returns RATTLE_OK, RATTLE_ERR_NULL
  * (est NULL, or samples NULL with n > 0) or RATTLE_ERR_STATE (est not initialized). */

@@ -58,7 +58,7 @@ typedef struct rattle_gear_params {
     uint32_t half_backlash; /* half backlash b, 1e-9 m: 5000 .. 300000 (5 .. 300 um) */
     uint32_t rb_pinion;     /* pinion base radius r_bp, 1e-6 m: 10000 .. 150000 */
     uint32_t rb_wheel;      /* wheel base radius r_bw, 1e-6 m: 10000 .. 150000 */
-    uint32_t pinion_ratio;  /* pinion / measured shaft speed, Q16.16: 6553 .. 655360 (~0.1 .. 10) */
+    uint32_t pinion_ratio;  /* pinion / measured shaft speed, UQ16.16: 6553 .. 655360 (~0.1 .. 10) */
     uint32_t rms_ref;       /* RMS_ref for index and dB, 1e-3 m/s^2: 1 .. 4000000000 */
     uint8_t impact_model;   /* rattle_impact_model_t */
     uint8_t rms_model;      /* rattle_rms_model_t */
@@ -78,11 +78,11 @@ typedef struct rattle_est_config {
     uint8_t cylinders;       /* engine cylinders: 1 .. 16 */
     uint8_t strokes;         /* 2 or 4; excitation order n_o = 2 * cylinders / strokes:
                                 0.5 .. 16 in half orders */
-    rattle_q16_t speed_min;  /* lowest plausible sample, rad/s Q16.16: 1 .. speed_max - 1 LSB */
-    rattle_q16_t speed_max;  /* highest plausible sample, rad/s Q16.16: .. 1000, and at most
+    rattle_q16_t speed_min;  /* lowest plausible sample, rad/s Q15.16: 1 .. speed_max - 1 LSB */
+    rattle_q16_t speed_max;  /* highest plausible sample, rad/s Q15.16: .. 1000, and at most
                                 2 pi fs / (4 n_o) (>= 4 samples per excitation period) */
     rattle_q16_t step_max;   /* largest plausible change between consecutive samples, rad/s
-                                Q16.16: 1 LSB .. speed_max - speed_min */
+                                Q15.16: 1 LSB .. speed_max - speed_min */
     uint8_t avg_periods;     /* excitation periods averaged in one output: 1 .. 64 */
     uint8_t settle_periods;  /* periods after a reset that only lock the tracker: 1 .. 64
                                 (4 recommended; outputs are valid after settle + avg periods) */

@@ -58,10 +58,10 @@ typedef struct rattle_gear_params {
     uint32_t half_backlash; /* half backlash b, 1e-9 m: 5000 .. 300000 (5 .. 300 um) */
     uint32_t rb_pinion;     /* pinion base radius r_bp, 1e-6 m: 10000 .. 150000 */
     uint32_t rb_wheel;      /* wheel base radius r_bw, 1e-6 m: 10000 .. 150000 */
-    uint32_t pinion_ratio; /* pinion / measured shaft speed, UQ16.16: 6553 .. 655360 (~0.1 .. 10) */
-    uint32_t rms_ref;      /* RMS_ref for index and dB, 1e-3 m/s^2: 1 .. 4000000000 */
-    uint8_t impact_model;  /* rattle_impact_model_t */
-    uint8_t rms_model;     /* rattle_rms_model_t */
+    uint32_t pinion_ratio;  /* pinion / measured shaft speed, UQ16.16: 6553 .. 655360 (0.1 .. 10) */
+    uint32_t rms_ref;       /* RMS_ref for index and dB, 1e-3 m/s^2: 1 .. 4000000000 */
+    uint8_t impact_model;   /* rattle_impact_model_t */
+    uint8_t rms_model;      /* rattle_rms_model_t */
     rattle_drag_params_t drag;
 } rattle_gear_params_t;
 

@@ -30,11 +30,55 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
     const double k_tooth = TWO_PI * cfg->clock_hz / cfg->teeth;
     e->dt_min = floor(k_tooth / (cfg->speed_max / 65536.0));
     e->dt_max = floor(k_tooth / (cfg->speed_min / 65536.0));
-    /* the gap model: block harmonics 1 .. P and 2 P, 3 P below the Nyquist (teeth) */
+    /* the gap fill: least squares over the block's present positions of a periodic model of
+     * the block harmonics 1 .. P and 2 P, 3 P below the Nyquist (teeth), in the angle domain:
+     * with the uniform grid's projection kernel k(m) = (1 + 2 sum_q cos(2 pi q m / n)) / n,
+     * the fills f = (I - K_gg)^-1 K_gp d (docs/tooth-wheel.md, Method 5) */
     e->fill_k = 0u;
     for (unsigned q = 1u; cfg->gap != 0u && q < cfg->teeth; q++) {
         if (q <= e->periods || q == 2u * e->periods || q == 3u * e->periods) {
             e->fill_q[e->fill_k++] = q;
+        }
+    }
+    const unsigned n = e->block_len;
+    for (unsigned m = 0u; m < n; m++) {
+        double k = 1.0;
+        for (unsigned i = 0u; i < e->fill_k; i++) {
+            k += 2.0 * cos(TWO_PI * e->fill_q[i] * m / n);
+        }
+        e->kern[m] = k / n;
+    }
+    e->n_gap = 2u * e->gap;
+    for (unsigned j = 0u; j < e->gap; j++) {
+        e->gap_pos[j] = e->teeth - e->gap + j;
+        e->gap_pos[e->gap + j] = n - e->gap + j;
+    }
+    /* (I - K_gg)^-1 by Gauss-Jordan */
+    double a[4][8] = {{0}};
+    const unsigned g2 = e->n_gap;
+    for (unsigned i = 0u; i < g2; i++) {
+        for (unsigned j = 0u; j < g2; j++) {
+            a[i][j] = (i == j) - e->kern[(e->gap_pos[i] + n - e->gap_pos[j]) % n];
+        }
+        a[i][g2 + i] = 1.0;
+    }
+    for (unsigned c = 0u; c < g2; c++) {
+        const double piv = a[c][c];
+        for (unsigned j = 0u; j < 2u * g2; j++) {
+            a[c][j] /= piv;
+        }
+        for (unsigned i = 0u; i < g2; i++) {
+            if (i != c) {
+                const double f = a[i][c];
+                for (unsigned j = 0u; j < 2u * g2; j++) {
+                    a[i][j] -= f * a[c][j];
+                }
+            }
+        }
+    }
+    for (unsigned i = 0u; i < g2; i++) {
+        for (unsigned j = 0u; j < g2; j++) {
+            e->fill_m[i][j] = a[i][g2 + j];
         }
     }
     e->state = RATTLE_EST_SETTLING;
@@ -168,12 +212,76 @@ static void learn_block(rattle_ref_edge_t *e, double t_end)
     inc(&e->counters.learned);
 }
 
+/* The last block's model omega = m + sum_q a_q cos(q psi) + b_q sin(q psi) (q = fill_q[],
+ * psi = 2 pi t / T over this block's length T) at t counts: the fluctuation's angle in
+ * mean-speed counts, dev = T sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m), and
+ * *du = 1 + fluctuation / m. Without a model (the first block) 0 and 1. */
+static double model(const rattle_ref_edge_t *e, double t, double t_blk, double *du)
+{
+    *du = 1.0;
+    if (e->hist_n == 0u) {
+        return 0.0;
+    }
+    const double m = e->zm[0], k = TWO_PI / t_blk;
+    double d = 0.0, w = 0.0;
+    for (unsigned i = 0; i < e->fill_k; i++) {
+        const unsigned q = e->fill_q[i];
+        const double ph = q * k * t;
+        d += (e->ha[i] * sin(ph) - e->hb[i] * cos(ph)) / q;
+        w += e->ha[i] * cos(ph) + e->hb[i] * sin(ph);
+    }
+    *du = 1.0 + w / m;
+    return d / (k * m);
+}
+
+/* The missing positions of the block that closes at t_end: the deviations d_p of the present
+ * positions from the block's line and its drift parabola D x (1 - x) (D from the last block's
+ * length: a ramp of the mean), least squares of the periodic model over them, placed. */
+static void fill_gaps(rattle_ref_edge_t *e, double t_end)
+{
+    const unsigned n = e->block_len;
+    const double tp = e->zt[0];
+    const double dd = (e->hist_n > 0u) ? t_end * t_end * (tp - t_end) / (tp * (t_end + tp)) : 0.0;
+    double du;
+    const double u0 = model(e, 0.0, t_end, &du);
+    const double u1 = t_end + model(e, t_end, t_end, &du);
+    double raw[4] = {0}, base[4];
+    unsigned gi = 0u;
+    for (unsigned p = 0u; p < n; p++) {
+        const double x = (double)p / n;
+        const double line = u0 + (u1 - u0) * x + dd * x * (1.0 - x);
+        if (gi < e->n_gap && p == e->gap_pos[gi]) {
+            base[gi++] = line;
+            continue;
+        }
+        const double t = time_at(e, p);
+        const double d = t + model(e, t, t_end, &du) - line;
+        for (unsigned i = 0u; i < e->n_gap; i++) {
+            raw[i] += e->kern[(e->gap_pos[i] + n - p) % n] * d;
+        }
+    }
+    for (unsigned i = 0u; i < e->n_gap; i++) {
+        double f = 0.0;
+        for (unsigned j = 0u; j < e->n_gap; j++) {
+            f += e->fill_m[i][j] * raw[j];
+        }
+        const double target = base[i] + f;
+        double t = e->blk_t[e->gap_pos[i]];
+        for (int it = 0; it < 3; it++) {
+            const double u = t + model(e, t, t_end, &du);
+            t -= (u - target) / du;
+        }
+        e->blk_t[e->gap_pos[i]] = t;
+    }
+}
+
 static void block_end(rattle_ref_edge_t *e, double t_end)
 {
     const unsigned n = e->block_len;
     if (e->pitch_ct == 0.0) {
         e->pitch_ct = t_end / n;
     }
+    fill_gaps(e, t_end);
     double sc = 0.0, ss = 0.0, hc[RATTLE_EDGE_FILL_MAX] = {0}, hs[RATTLE_EDGE_FILL_MAX] = {0};
     for (unsigned p = 0u; p < n; p++) {
         const double psi = TWO_PI * time_at(e, p) / t_end;
@@ -210,52 +318,11 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
     }
 }
 
-/* Time of missing tooth j of a gap of `steps` pitches from base (counts) lasting dt: on the
- * last block's model omega = m + sum_q a_q cos(q psi) + b_q sin(q psi), q = fill_q[]
- * (psi = 2 pi tau / T), equal fractions of the model's mean-speed time
- * U(tau) = tau + T sum_q (a_q sin(q psi) - b_q cos(q psi)) / (2 pi q m). */
-/* The last block's model at t counts: the fluctuation's angle in mean-speed counts, and
- * *du = 1 + fluctuation / m. */
-static double model(const rattle_ref_edge_t *e, double t, double *du)
-{
-    const double t_pred = (e->hist_n >= 2u && 2 * e->zt[0] - e->zt[1] > e->zt[0] / 2)
-                              ? 2 * e->zt[0] - e->zt[1]
-                              : e->zt[0];
-    const double m = e->zm[0], k = TWO_PI / t_pred;
-    double d = 0.0, w = 0.0;
-    for (unsigned i = 0; i < e->fill_k; i++) {
-        const unsigned q = e->fill_q[i];
-        const double ph = q * k * t;
-        d += (e->ha[i] * sin(ph) - e->hb[i] * cos(ph)) / q;
-        w += e->ha[i] * cos(ph) + e->hb[i] * sin(ph);
-    }
-    *du = 1.0 + w / m;
-    return d * e->zt[0] / (TWO_PI * m);
-}
-
-static double gap_time(const rattle_ref_edge_t *e, double base, double dt, unsigned j,
-                       unsigned steps)
-{
-    double du;
-    const double tb = base + dt;
-    const double ua = base + model(e, base, &du);
-    const double ub = tb + model(e, tb, &du);
-    const double target = ua + (ub - ua) * j / steps;
-    double t = base + dt * j / steps;
-    for (int it = 0; it < 3; it++) {
-        const double u = t + model(e, t, &du);
-        t -= (u - target) / du;
-    }
-    return t;
-}
-
-static void store(rattle_ref_edge_t *e, double dt, unsigned steps, double p_prev)
+static void store(rattle_ref_edge_t *e, double dt, unsigned steps)
 {
     const double base = e->blk_t[e->pos];
-    const double c2 = (dt - steps * p_prev) / (steps * (steps + 1.0));
     for (unsigned j = 1u; j < steps; j++) {
-        e->blk_t[e->pos + j] = (e->hist_n > 0u) ? gap_time(e, base, dt, j, steps)
-                                                : base + p_prev * j + c2 * (j * j + j);
+        e->blk_t[e->pos + j] = base + dt * j / steps; /* placed at the block's end */
     }
     const unsigned next = e->pos + steps;
     if (next >= e->block_len) {
@@ -275,7 +342,7 @@ static void accept(rattle_ref_edge_t *e, uint32_t ts, double dt, int gap_cls, in
     inc(&e->counters.edges);
     e->running = 1;
     if (e->synced && !skip) {
-        store(e, dt, steps, e->prev_dt);
+        store(e, dt, steps);
     } else if (gap_cls || (e->gap == 0u && e->has_dt == 2)) {
         e->synced = 1;
         e->pos = 0u;

@@ -9,8 +9,6 @@
 #define INV_TWO_PI_Q16 10430
 /* Largest third difference / bend taken into a residual, rad/s Q16.16 (4096 rad/s) */
 #define RESID_CLAMP ((int64_t)268435456)
-/* 2^16 as a signed bound */
-#define EDGE_TWO16 ((int64_t)65536)
 
 static int64_t edge_abs64(int64_t v)
 {
@@ -39,66 +37,6 @@ static int32_t edge_sat32(int64_t v)
     return (int32_t)edge_clamp(v, (int64_t)INT32_MAX);
 }
 
-/* The last block's model at tau counts over its block harmonics q = fill_q[i] (k: block phase
- * scale, 2^32 per block): *dev = T sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m) counts (the
- * fluctuation's angle in mean-speed counts), *du = 1 + sum_q (a_q cos q psi + b_q sin q psi) / m
- * in Q1.15. */
-static void edge_model(const rattle_edge_t *e, int64_t tau, uint64_t k, int64_t *dev, int64_t *du)
-{
-    const uint32_t psi = (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * k) >> RATTLE_EDGE_K_FRAC);
-    const int64_t m = (int64_t)e->zm[0];
-    int64_t g = 0;
-    int64_t w = 0;
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const uint32_t q = e->fill_q[i];
-        const uint32_t bin = (psi * q) >> RATTLE_EST_TABLE_SHIFT;
-        const int64_t sn = rattle_est_table_sin(bin);
-        const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-        const int64_t a = (int64_t)e->ha[i];
-        const int64_t b = (int64_t)e->hb[i];
-        g += ((a * sn) - (b * cs)) / (int64_t)q;
-        w += (a * cs) + (b * sn);
-    }
-    const int64_t r15 = edge_clamp(g / m, EDGE_TWO16);
-    const int64_t num = (r15 * (int64_t)e->zt[0]) * INV_TWO_PI_Q16;
-    *dev = rattle_asr64(num, 31u);
-    const int64_t d = 32768 + edge_clamp(w / m, EDGE_TWO16);
-    *du = (d < 8192) ? 8192 : d;
-}
-
-uint32_t rattle_edge_gap_time(const rattle_edge_t *e, uint32_t base, uint32_t dt, uint32_t j,
-                              uint32_t steps)
-{
-    /* this block's length extrapolated from the last two (drift) */
-    uint32_t t_pred = e->zt[0];
-    if (e->hist_n >= 2u) {
-        const int64_t tp = (2 * (int64_t)e->zt[0]) - (int64_t)e->zt[1];
-        t_pred = (tp > ((int64_t)e->zt[0] / 2)) ? (uint32_t)tp : e->zt[0];
-    }
-    const uint64_t k = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_pred;
-    int64_t dev = 0;
-    int64_t du = 0;
-    edge_model(e, (int64_t)base, k, &dev, &du);
-    const int64_t ua = (int64_t)base + dev;
-    const int64_t tb = (int64_t)base + (int64_t)dt;
-    edge_model(e, tb, k, &dev, &du);
-    const int64_t ub = tb + dev;
-    const int64_t target = ua + (((ub - ua) * (int64_t)j) / (int64_t)steps);
-    int64_t t = (int64_t)base + (((int64_t)dt * (int64_t)j) / (int64_t)steps);
-    for (uint32_t it = 0u; it < 3u; it++) {
-        edge_model(e, t, k, &dev, &du);
-        t -= (((t + dev) - target) * 32768) / du;
-    }
-    /* stay strictly inside the gap */
-    if (t <= (int64_t)base) {
-        t = (int64_t)base + 1;
-    }
-    if (t >= tb) {
-        t = tb - 1;
-    }
-    return (uint32_t)t;
-}
-
 /* Learned correction of block position p, counts (corr is pitch Q1.15 of pitch_ct counts). */
 static int64_t edge_corr(const rattle_edge_t *e, uint32_t p)
 {
@@ -106,8 +44,7 @@ static int64_t edge_corr(const rattle_edge_t *e, uint32_t p)
     return rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
 }
 
-/* Corrected time of position p since the block's first edge, counts (>= 0). */
-static int64_t edge_time(const rattle_edge_t *e, uint32_t p)
+int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p)
 {
     const int64_t t = (int64_t)e->blk_t[p] - edge_corr(e, p);
     return (t < 0) ? 0 : t;
@@ -241,7 +178,7 @@ static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t
     /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
     const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
     const int64_t q = num / (2 * n * n);
-    const int64_t d = edge_time(e, p) - q;
+    const int64_t d = rattle_edge_time(e, p) - q;
     return (d * 32768) / (int64_t)e->pitch_ct;
 }
 
@@ -255,7 +192,7 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         rattle_edge_count(&e->counters.learn_frozen);
         return;
     }
-    const int64_t t_n = edge_time(e, e->teeth);
+    const int64_t t_n = rattle_edge_time(e, e->teeth);
     const uint32_t present = (uint32_t)e->teeth - e->gap;
     const int64_t d0 = edge_dev(e, 0u, t_n, (int64_t)t_end);
     for (uint32_t k = 1u; k < present; k++) {
@@ -278,19 +215,22 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     if (e->pitch_ct == 0u) {
         e->pitch_ct = t_end / n;
     }
+    if (e->gap != 0u) {
+        rattle_edge_fill(e, t_end);
+    }
     /* angle of position p: counts x k >> 12, 2^32 per excitation period (k1: per block) */
     const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     int64_t sc = 0;
     int64_t ss = 0;
-    /* the gap model's sums in place of the last block's phasors (its fills are all placed: this
-     * block's last interval was stored before it closed); |sum| <= 400 x 32767 < 2^31 */
+    /* the gap model's sums in place of the last block's phasors (the fill above used those);
+     * |sum| <= 400 x 32767 < 2^31 */
     for (uint32_t i = 0u; i < e->fill_k; i++) {
         e->ha[i] = 0;
         e->hb[i] = 0;
     }
     for (uint32_t p = 0u; p < n; p++) {
-        const uint64_t tp = (uint64_t)edge_time(e, p);
+        const uint64_t tp = (uint64_t)rattle_edge_time(e, p);
         const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
         sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
         ss += rattle_est_table_sin(bin);

@@ -141,7 +141,8 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
     e->settle_blocks = cfg->settle_blocks;
     e->learn_shift = cfg->learn_shift;
     /* the gap model (with a gap): block harmonics 1 .. P (the engine orders up to the firing
-     * order) and 2 P, 3 P, each below the block's Nyquist (teeth): no aliased phasor */
+     * order) and 2 P, 3 P, each below the block's Nyquist (teeth): no aliased phasor; the
+     * fill's kernel over them */
     if (cfg->gap != 0u) {
         for (uint32_t q = 1u; q < cfg->teeth; q++) {
             const uint32_t p = e->periods;
@@ -150,6 +151,7 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
                 e->fill_k++;
             }
         }
+        rattle_edge_fill_init(e);
     }
     e->state = (uint8_t)RATTLE_EST_SETTLING;
     return RATTLE_OK;

@@ -27,10 +27,19 @@ void rattle_edge_restart(rattle_edge_t *e);
  * its first edge: phasor, mean, history, learning, windows, output. */
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end);
 
-/* Time of missing tooth j (1 .. steps - 1) of a gap of `steps` pitches that starts base counts
- * after the block's first edge and lasts dt counts, from the last block's phasor (hist_n >= 1):
- * equal steps of the model's mean-speed time, two Newton steps (docs/tooth-wheel.md). */
-uint32_t rattle_edge_gap_time(const rattle_edge_t *e, uint32_t base, uint32_t dt, uint32_t j,
-                              uint32_t steps);
+/* Place the missing positions of the block that closes t_end counts after its first edge
+ * (docs/tooth-wheel.md, Method 5): the present positions' deviations from the last block's
+ * model (its mean-speed time), least squares over the block's own present positions in the
+ * angle domain (kern, fill_m), the model solved for the times (three Newton steps). */
+void rattle_edge_fill(rattle_edge_t *e, uint32_t t_end);
+
+/* The gap fill's kernel and (I - K_gg)^-1 (kern, fill_m) from fill_q[] (gap configured). */
+void rattle_edge_fill_init(rattle_edge_t *e);
+
+/* Corrected time of block position p since the block's first edge, counts (>= 0). */
+int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p);
+
+/* cos(2 pi r / n) in Q2.30 (|error| < 1e-8; n >= 1). */
+int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n);
 
 #endif /* RATTLE_EDGE_INTERNAL_H */

@@ -71,25 +71,13 @@ static edge_class_t edge_classify(rattle_edge_t *e, uint32_t dt)
     return edge_fault(e, RATTLE_EDGE_FAULT_LOST, &e->counters.lost);
 }
 
-/* Store an accepted interval at its positions; missing teeth of a gap from the last block's
- * model (rattle_edge_gap_time()), in the first block on the parabola through the previous
- * pitch, this edge and the one before it. */
-static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps, uint32_t p_prev)
+/* Store an accepted interval at its positions; the missing teeth of a gap provisionally on
+ * the line between its edges (placed when the block closes: rattle_edge_fill()). */
+static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps)
 {
     const uint32_t base = e->blk_t[e->pos];
-    /* t(x) = base + b x + c x^2 through x = -1 (base - p_prev) and x = steps (base + dt):
-     * c = (dt - steps p_prev) / (steps (steps + 1)), b = p_prev + c */
-    const uint32_t steps1 = steps + 1u;
-    const int64_t den = (int64_t)steps * (int64_t)steps1;
-    const int64_t c2 = (int64_t)dt - ((int64_t)steps * (int64_t)p_prev);
     for (uint32_t j = 1u; j < steps; j++) {
-        if (e->hist_n > 0u) {
-            e->blk_t[e->pos + j] = rattle_edge_gap_time(e, base, dt, j, steps);
-        } else {
-            const int64_t x = (int64_t)j;
-            const int64_t tj = ((int64_t)p_prev * x) + ((c2 * ((x * x) + x)) / den);
-            e->blk_t[e->pos + j] = base + (uint32_t)tj;
-        }
+        e->blk_t[e->pos + j] = base + (uint32_t)(((uint64_t)dt * j) / steps);
     }
     const uint32_t next = (uint32_t)e->pos + steps;
     if (next >= e->block_len) {
@@ -110,7 +98,7 @@ static void edge_accept(rattle_edge_t *e, uint32_t ts, uint32_t dt, edge_class_t
     rattle_edge_count(&e->counters.edges);
     e->running = 1u;
     if ((e->synced != 0u) && (c != EDGE_SKIP)) {
-        edge_store(e, dt, steps, e->prev_dt);
+        edge_store(e, dt, steps);
     } else if ((c == EDGE_GAP) || ((e->gap == 0u) && (e->has_dt == 2u))) {
         /* the first block starts at this edge: after the gap, or at any confirmed edge */
         e->synced = 1u;

@@ -17,9 +17,9 @@
  * The budget is asserted for wheels of HELD_TEETH teeth and more, and on coarser wheels (20, 36
  * teeth) without a reference gap for every class whose orders lie below the wheel's Nyquist
  * order teeth / 2 (8 cylinders' 3rd harmonic, order 12, on 20 teeth does not: no method recovers
- * it from 20 samples per revolution; printed, not held). Coarse wheels with a gap are held at
- * COARSE_GAP_BOUND (the gap fill's limit, docs/tooth-wheel.md); the test prints the maxima per
- * class, cylinders and gap for 20 and 36 teeth.
+ * it from 20 samples per revolution; printed, not held). Coarse wheels with a gap are held to the
+ * budget after learning and at COARSE_GAP_20 / COARSE_GAP_36 before (docs/tooth-wheel.md,
+ * limits); the test prints the maxima per class, cylinders and gap for 20 and 36 teeth.
  * Part 3: signals that are not engine-periodic (a chirp) must be refused (UNEXPLAINED).
  * Usage: test_edge_accuracy [part] (1, 2, 3; none = all). */
 #include <math.h>
@@ -51,14 +51,14 @@ static void must_ok(rattle_err_t e, const char *what)
 /* The budget is held from this many teeth on; coarser wheels as held_bound() says (see
  * docs/tooth-wheel.md, limits: harmonics above the tooth Nyquist, the gap interpolation). */
 #define HELD_TEETH 60u
-/* Coarse wheels (20, 36 teeth) with a gap: the bound held instead of DW_BUDGET (the gap fill
- * models the engine orders up to the firing order and its 2nd and 3rd harmonic; what is left is
- * the fill's sensitivity to edge jitter, runout and unlearned pitch errors next to the gap:
- * docs/tooth-wheel.md). */
-#define COARSE_GAP_20 0.030
-#define COARSE_GAP_36 0.013
-/* the bound per coarse wheel, 20 and 36 teeth */
-static const double k_coarse_gap_bound[2] = {COARSE_GAP_20, COARSE_GAP_36};
+/* Coarse wheels (20, 36 teeth) with a gap: after learning the budget; before learning the
+ * bound held instead of DW_BUDGET (the unlearned +-0.05 deg position errors of the present teeth
+ * enter the gap fill's least squares as well as the sum: docs/tooth-wheel.md, limits). */
+#define COARSE_GAP_20 0.013
+#define COARSE_GAP_36 0.0105
+/* the bound per part (before, after learning) and coarse wheel (20, 36 teeth) */
+static const double k_coarse_gap_bound[2][2] = {{COARSE_GAP_20, COARSE_GAP_36},
+                                                {DW_BUDGET, DW_BUDGET}};
 
 enum { C_SINGLE, C_HARM, C_HALF, C_RUNOUT, C_NOISE, C_DRIFT, C_ALL, C_N };
 static const char *const class_name[C_N] = {"single", "harm",  "half", "runout",
@@ -114,7 +114,7 @@ static double top_order(const combo_t *c, unsigned cls)
 /* The dw bound a case is held to (0: printed, not held): DW_BUDGET from HELD_TEETH teeth on and
  * on coarse wheels without a gap, COARSE_GAP_BOUND on coarse wheels with a gap; nothing where a
  * speed order lies at or above the wheel's Nyquist order. */
-static double held_bound(const combo_t *c, unsigned cls, unsigned ti)
+static double held_bound(const combo_t *c, unsigned cls, unsigned ti, int learn)
 {
     if (c->teeth >= HELD_TEETH) {
         return DW_BUDGET;
@@ -122,7 +122,7 @@ static double held_bound(const combo_t *c, unsigned cls, unsigned ti)
     if (top_order(c, cls) >= c->teeth / 2.0) {
         return 0.0;
     }
-    return (c->gap == 0u) ? DW_BUDGET : k_coarse_gap_bound[ti];
+    return (c->gap == 0u) ? DW_BUDGET : k_coarse_gap_bound[learn][ti];
 }
 
 /* The wheel of a case: speed content of the class, pitch errors, runout, jitter. */
@@ -334,7 +334,7 @@ static int part_grid(int learn)
                     snprintf(what, sizeof what,
                              "%s teeth %u gap %u cyl %u clock %.0f w0 %.2f start %u",
                              class_name[cls], c.teeth, c.gap, c.cyl, c.clock, c.w0, s);
-                    const double bound = held_bound(&c, cls, ti);
+                    const double bound = held_bound(&c, cls, ti, learn);
                     if (bound > 0.0) {
                         fail |= check(what, &x, 2u, bound);
                     }
@@ -354,9 +354,9 @@ static int part_grid(int learn)
     }
     print_row("total", &total);
     printf("  budget held for %u teeth and more, and for 20 / 36 teeth without a gap where every "
-           "order < teeth / 2; 20 / 36 teeth with a gap held at %.1f / %.1f %%; the rows below "
+           "order < teeth / 2; 20 / 36 teeth with a gap held at %.2f / %.2f %%; the rows below "
            "give every wheel\n",
-           HELD_TEETH, 100 * k_coarse_gap_bound[0], 100 * k_coarse_gap_bound[1]);
+           HELD_TEETH, 100 * k_coarse_gap_bound[learn][0], 100 * k_coarse_gap_bound[learn][1]);
     if (g_nfxd > 0u) {
         qsort(g_fxd, g_nfxd, sizeof g_fxd[0], cmp_double);
         printf(
@@ -382,7 +382,8 @@ static int part_grid(int learn)
                     const double m = coarse[ti][cls][ci][gp];
                     const combo_t c = {k_teeth[ti], gp, k_cyl[ci], 1e6, 80.0};
                     if (m > 0.0) {
-                        printf(" %5.2f%c", 100 * m, held_bound(&c, cls, ti) > 0.0 ? ' ' : '*');
+                        printf(" %5.2f%c", 100 * m,
+                               held_bound(&c, cls, ti, learn) > 0.0 ? ' ' : '*');
                     } else {
                         printf("      -");
                     }

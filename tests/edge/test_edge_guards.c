@@ -107,29 +107,34 @@ static void test_block_guards(void **state)
     rattle_est_out_t o;
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_OK);
     assert_int_equal(e.counters.outputs, 1u);
-    /* the gap model (a gap configured) with absurd phasors keeps the missing tooth inside the
-     * gap */
+    /* the gap fill (a gap configured) with absurd phasors keeps every missing position
+     * strictly between the edges around it, both ways */
     c = cfg(2u);
     assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
     assert_true(e.fill_k > 0u);
-    e.zm[0] = 1 << 16;
-    for (uint32_t i = 0u; i < e.fill_k; i++) {
-        e.ha[i] = INT32_MAX;
-        e.hb[i] = INT32_MIN;
+    for (int32_t sign = -1; sign <= 1; sign += 2) {
+        const uint32_t n = e.block_len;
+        for (uint32_t p = 0u; p < n; p++) {
+            e.blk_t[p] = 1000u * p;
+        }
+        e.zm[0] = 1 << 16;
+        for (uint32_t i = 0u; i < e.fill_k; i++) {
+            e.ha[i] = (sign > 0) ? INT32_MAX : INT32_MIN;
+            e.hb[i] = (sign > 0) ? INT32_MIN : INT32_MAX;
+        }
+        e.zt[0] = 1000u * n;
+        e.hist_n = 2u;
+        rattle_edge_fill(&e, 1000u * n);
+        for (uint32_t p = 1u; p < n; p++) {
+            assert_true(e.blk_t[p] > e.blk_t[p - 1u]);
+        }
+        assert_true(e.blk_t[n - 1u] < 1000u * n);
     }
-    e.zt[0] = 100000u;
-    e.zt[1] = 100000000u; /* extrapolated length negative: the last length is used */
-    e.hist_n = 2u;
-    const uint32_t t = rattle_edge_gap_time(&e, 1000u, 3000u, 1u, 3u);
-    assert_true(t > 1000u);
-    assert_true(t < 4000u);
-    for (uint32_t i = 0u; i < e.fill_k; i++) {
-        e.ha[i] = INT32_MIN;
-        e.hb[i] = INT32_MAX;
-    }
-    const uint32_t u = rattle_edge_gap_time(&e, 1000u, 3000u, 2u, 3u);
-    assert_true(u > 1000u);
-    assert_true(u < 4000u);
+    /* the kernel's cosine in every quadrant */
+    assert_int_equal(rattle_edge_cos_q30(0u, 8u), 1073741824);
+    assert_true(rattle_edge_cos_q30(2u, 8u) < 8 && rattle_edge_cos_q30(2u, 8u) > -8);
+    assert_true(rattle_edge_cos_q30(4u, 8u) < -1073741816);
+    assert_true(rattle_edge_cos_q30(7u, 8u) > 759250000 && rattle_edge_cos_q30(7u, 8u) < 759250200);
 }
 
 int main(void)

@@ -155,6 +155,12 @@ typedef struct rattle_edge {
     uint8_t pad2[2];
     int32_t ha[RATTLE_EDGE_FILL_MAX];
     int32_t hb[RATTLE_EDGE_FILL_MAX];
+    /* the gap fill (docs/tooth-wheel.md, Method 5): the angle-domain projection kernel of the
+     * block harmonics fill_q[] on the block's uniform grid, k(m) = (1 + 2 sum_q cos(2 pi q m /
+     * n)) / n for m = 0 .. n / 2 (k(n - m) = k(m)), Q2.30; and (I - K_gg)^-1 over the 2 gap
+     * missing positions of a block, Q8.24 (entries below 5 for every valid configuration) */
+    int32_t kern[RATTLE_EDGE_TEETH_MAX + 1u];
+    int32_t fill_m[2u * RATTLE_EDGE_GAP_MAX][2u * RATTLE_EDGE_GAP_MAX];
     /* finalized (ramp-corrected) phasors, newest first */
     int32_t fa[RATTLE_EDGE_HIST];
     int32_t fb[RATTLE_EDGE_HIST];

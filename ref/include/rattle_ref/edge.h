@@ -27,7 +27,10 @@ typedef struct rattle_ref_edge {
     double zt[RATTLE_EDGE_HIST + 1];
     double fa[RATTLE_EDGE_HIST], fb[RATTLE_EDGE_HIST];
     double ha[RATTLE_EDGE_FILL_MAX], hb[RATTLE_EDGE_FILL_MAX]; /* last block's phasors of the
-                          block harmonics 1 .. fill_k (the gap model) */
+                          block harmonics fill_q[] (the gap model) */
+    double kern[RATTLE_EDGE_BLOCK_MAX];    /* the gap fill's projection kernel k(m) */
+    double fill_m[4][4];                   /* (I - K_gg)^-1 over the gap positions */
+    unsigned gap_pos[4], n_gap;            /* the missing positions of a block (2 gap) */
     unsigned fill_k;                       /* block harmonics of the gap model (0 without a gap) */
     unsigned fill_q[RATTLE_EDGE_FILL_MAX]; /* their numbers */
     unsigned hist_n, fin_n, win_n;

@@ -1,0 +1,209 @@
+/* Edge input, the reference gap's missing positions: the fill's kernel (at init) and the fill
+ * of each block from its own present positions. docs/tooth-wheel.md (Method 5) derives it. */
+#include "edge_internal.h"
+
+#include "estimator_internal.h"
+
+/* pi / 2 in Q2.30 */
+#define HALF_PI_Q30 1686629713LL
+/* 1 in Q2.30 and Q8.24 */
+#define ONE_Q30 ((int64_t)1073741824)
+#define ONE_Q24 ((int64_t)16777216)
+/* round(2^16 / (2 pi)) */
+#define INV_TWO_PI_Q16 10430
+/* Largest deviation of a present position taken into the fill, counts (2^30) */
+#define FILL_DEV_MAX ((int64_t)1073741824)
+/* Taylor terms of cos and sin on [0, pi / 2): x^14 / 14! and x^15 / 15! (< 1e-9) */
+#define TAYLOR_TERMS 7
+
+static int64_t fill_clamp(int64_t v, int64_t lim)
+{
+    if (v > lim) {
+        return lim;
+    }
+    return (v < -lim) ? -lim : v;
+}
+
+int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n)
+{
+    /* quadrant and the angle in it: 2 pi r / n = quad pi / 2 + (pi / 2) rem / n */
+    const uint64_t s = 4u * (uint64_t)(r % n);
+    const uint64_t quad = s / n;
+    const uint64_t rem = s - (quad * n);
+    const int64_t x = (int64_t)(((uint64_t)HALF_PI_Q30 * rem) / n);
+    const int64_t x2 = rattle_asr64(x * x, 30u);
+    int64_t c = ONE_Q30;
+    int64_t sn = ONE_Q30;
+    for (int64_t j = TAYLOR_TERMS; j >= 1; j--) {
+        c = ONE_Q30 - (rattle_asr64(x2 * c, 30u) / (((2 * j) - 1) * (2 * j)));
+        sn = ONE_Q30 - (rattle_asr64(x2 * sn, 30u) / ((2 * j) * ((2 * j) + 1)));
+    }
+    sn = rattle_asr64(x * sn, 30u);
+    int64_t v;
+    if (quad == 0u) {
+        v = c;
+    } else if (quad == 1u) {
+        v = -sn;
+    } else if (quad == 2u) {
+        v = -c;
+    } else {
+        v = sn;
+    }
+    return (int32_t)v;
+}
+
+/* Block position of missing position i (0 .. 2 gap - 1): the gap before tooth 0 of the second
+ * revolution, then the one before the next block's first edge. */
+static uint32_t fill_pos(const rattle_edge_t *e, uint32_t i)
+{
+    const uint32_t g = e->gap;
+    return (i < g) ? ((uint32_t)e->teeth - g + i) : ((uint32_t)e->block_len - g + (i - g));
+}
+
+/* Kernel k(p - q) of block positions p, q, Q2.30. */
+static int64_t fill_kern(const rattle_edge_t *e, uint32_t p, uint32_t q)
+{
+    const uint32_t n = e->block_len;
+    const uint32_t m = (p + n - q) % n;
+    return (int64_t)e->kern[(m > e->teeth) ? (n - m) : m];
+}
+
+void rattle_edge_fill_init(rattle_edge_t *e)
+{
+    const uint32_t n = e->block_len;
+    for (uint32_t m = 0u; m <= e->teeth; m++) {
+        int64_t acc = ONE_Q30;
+        for (uint32_t i = 0u; i < e->fill_k; i++) {
+            acc += 2 * (int64_t)rattle_edge_cos_q30((uint32_t)e->fill_q[i] * m, n);
+        }
+        /* |k| <= k(0) = (2 fill_k + 1) / n < 1 */
+        e->kern[m] = (int32_t)(acc / (int64_t)n);
+    }
+    /* (I - K_gg)^-1 by Gauss-Jordan in Q8.24: I - K_gg is symmetric positive definite (its
+     * smallest eigenvalue is above 0.1 for every valid configuration), no pivoting needed */
+    const uint32_t ng = 2u * (uint32_t)e->gap;
+    int64_t a[2u * RATTLE_EDGE_GAP_MAX][4u * RATTLE_EDGE_GAP_MAX] = {{0}};
+    for (uint32_t i = 0u; i < ng; i++) {
+        for (uint32_t j = 0u; j < ng; j++) {
+            a[i][j] = -rattle_asr64(fill_kern(e, fill_pos(e, i), fill_pos(e, j)), 6u);
+        }
+        a[i][i] += ONE_Q24;
+        a[i][ng + i] = ONE_Q24;
+    }
+    for (uint32_t c = 0u; c < ng; c++) {
+        const int64_t piv = a[c][c];
+        for (uint32_t j = 0u; j < (2u * ng); j++) {
+            a[c][j] = (a[c][j] * ONE_Q24) / piv;
+        }
+        for (uint32_t i = 0u; i < ng; i++) {
+            const int64_t f = (i == c) ? 0 : a[i][c];
+            for (uint32_t j = 0u; j < (2u * ng); j++) {
+                a[i][j] -= rattle_asr64(f * a[c][j], 24u);
+            }
+        }
+    }
+    for (uint32_t i = 0u; i < ng; i++) {
+        for (uint32_t j = 0u; j < ng; j++) {
+            e->fill_m[i][j] = (int32_t)a[i][ng + j];
+        }
+    }
+}
+
+/* The last block's model (its phasors ha, hb of the block harmonics fill_q[] and mean zm[0]) at
+ * tau counts of a block of t_blk counts (k1 = 2^44 / t_blk: 2^32 per block): *dev = t_blk
+ * sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m) counts (the fluctuation's angle in
+ * mean-speed counts), *du = 1 + sum_q (a_q cos q psi + b_q sin q psi) / m, Q1.15. No model
+ * before the first block: 0 and 1. */
+static void fill_model(const rattle_edge_t *e, int64_t tau, uint32_t t_blk, uint64_t k1,
+                       int64_t *dev, int64_t *du)
+{
+    *dev = 0;
+    *du = 32768;
+    if (e->hist_n == 0u) {
+        return;
+    }
+    const uint32_t psi = (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * k1) >> RATTLE_EDGE_K_FRAC);
+    const int64_t m = (int64_t)e->zm[0];
+    int64_t g = 0;
+    int64_t w = 0;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t q = e->fill_q[i];
+        const uint32_t bin = (psi * q) >> RATTLE_EST_TABLE_SHIFT;
+        const int64_t sn = rattle_est_table_sin(bin);
+        const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+        const int64_t a = (int64_t)e->ha[i];
+        const int64_t b = (int64_t)e->hb[i];
+        g += ((a * sn) - (b * cs)) / (int64_t)q;
+        w += (a * cs) + (b * sn);
+    }
+    /* g / m in Q8.23 (clamped to +-2), times t_blk / (2 pi) */
+    const int64_t r23 = fill_clamp((g * 256) / m, (int64_t)1 << 24);
+    const int64_t num = rattle_asr64(r23 * (int64_t)t_blk, 7u);
+    *dev = rattle_rshift_round(num * INV_TWO_PI_Q16, 32u);
+    const int64_t d = 32768 + fill_clamp(w / m, (int64_t)65536);
+    *du = (d < 8192) ? 8192 : d;
+}
+
+void rattle_edge_fill(rattle_edge_t *e, uint32_t t_end)
+{
+    const uint32_t n = e->block_len;
+    const uint32_t ng = 2u * (uint32_t)e->gap;
+    const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
+    int64_t dev = 0;
+    int64_t du = 0;
+    fill_model(e, 0, t_end, k1, &dev, &du);
+    const int64_t u0 = dev;
+    fill_model(e, (int64_t)t_end, t_end, k1, &dev, &du);
+    const int64_t du1 = ((int64_t)t_end + dev) - u0;
+    /* a ramp of the mean: the parabola dd x (1 - x) of the block's time, dd from the last
+     * block's length tp: t_end^2 (tp - t_end) / (tp (tp + t_end)) */
+    int64_t dd = 0;
+    if (e->hist_n > 0u) {
+        const int64_t tp = (int64_t)e->zt[0];
+        const int64_t tc = (int64_t)t_end;
+        const int64_t r = ((tp - tc) * ONE_Q30) / (tp + tc);
+        dd = (rattle_asr64(tc * r, 30u) * tc) / tp;
+    }
+    const int64_t nn = (int64_t)n * (int64_t)n;
+    int64_t raw[2u * RATTLE_EDGE_GAP_MAX] = {0};
+    for (uint32_t p = 0u; p < n; p++) {
+        const uint32_t tooth = (p >= e->teeth) ? (p - e->teeth) : p;
+        if ((tooth + e->gap) < e->teeth) {
+            const int64_t x = (int64_t)p;
+            const int64_t line = u0 + ((du1 * x) / (int64_t)n) + ((dd * x * ((int64_t)n - x)) / nn);
+            const int64_t t = rattle_edge_time(e, p);
+            fill_model(e, t, t_end, k1, &dev, &du);
+            const int64_t d = fill_clamp((t + dev) - line, FILL_DEV_MAX);
+            for (uint32_t i = 0u; i < ng; i++) {
+                raw[i] += fill_kern(e, fill_pos(e, i), p) * d;
+            }
+        }
+    }
+    for (uint32_t i = 0u; i < ng; i++) {
+        int64_t f = 0;
+        for (uint32_t j = 0u; j < ng; j++) {
+            f += (int64_t)e->fill_m[i][j] * rattle_asr64(raw[j], 30u);
+        }
+        const uint32_t gp = fill_pos(e, i);
+        const int64_t x = (int64_t)gp;
+        const int64_t target = u0 + ((du1 * x) / (int64_t)n) + ((dd * x * ((int64_t)n - x)) / nn) +
+                               rattle_rshift_round(f, 24u);
+        int64_t t = (int64_t)e->blk_t[gp];
+        for (uint32_t it = 0u; it < 3u; it++) {
+            fill_model(e, t, t_end, k1, &dev, &du);
+            t -= (((t + dev) - target) * 32768) / du;
+        }
+        /* strictly between the edges around it, in order (room left for the ones after it) */
+        const int64_t lo = (int64_t)e->blk_t[gp - 1u];
+        const uint32_t next = (i < e->gap) ? e->teeth : n;
+        const int64_t after = (int64_t)e->gap - 1 - (int64_t)(i % e->gap);
+        const int64_t hi = ((next < n) ? (int64_t)e->blk_t[next] : (int64_t)t_end) - after;
+        if (t <= lo) {
+            t = lo + 1;
+        }
+        if (t >= hi) {
+            t = hi - 1;
+        }
+        e->blk_t[gp] = (uint32_t)t;
+    }
+}

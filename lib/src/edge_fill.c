@@ -109,52 +109,87 @@ void rattle_edge_fill_init(rattle_edge_t *e)
     }
 }
 
-/* The last block's model (its phasors ha, hb of the block harmonics fill_q[] and mean zm[0]) at
- * tau counts of a block of t_blk counts (k1 = 2^44 / t_blk: 2^32 per block): *dev = t_blk
- * sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m) counts (the fluctuation's angle in
- * mean-speed counts), *du = 1 + sum_q (a_q cos q psi + b_q sin q psi) / m, Q1.15. No model
- * before the first block: 0 and 1. */
-static void fill_model(const rattle_edge_t *e, int64_t tau, uint32_t t_blk, uint64_t k1,
-                       int64_t *dev, int64_t *du)
+/* The last block's model per fill (its phasors ha, hb of the block harmonics fill_q[] and mean
+ * zm[0], for a block of t_blk counts): the phasors divided by their harmonic, and the phase and
+ * mean scales; none before the first block (hist_n 0). */
+typedef struct fill_model {
+    int32_t aq[RATTLE_EDGE_FILL_MAX]; /* ha / q, rad/s Q16.16 */
+    int32_t bq[RATTLE_EDGE_FILL_MAX]; /* hb / q */
+    uint64_t k1;                      /* 2^44 / t_blk: angle 2^32 per block = counts k1 >> 12 */
+    int64_t inv_m;                    /* 2^40 / zm[0] */
+    int64_t t_blk;                    /* counts */
+    uint32_t on;                      /* a model exists */
+} fill_model_t;
+
+static void fill_model_init(const rattle_edge_t *e, uint32_t t_blk, fill_model_t *md)
 {
-    *dev = 0;
-    *du = 32768;
-    if (e->hist_n == 0u) {
-        return;
-    }
-    const uint32_t psi = (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * k1) >> RATTLE_EDGE_K_FRAC);
-    const int64_t m = (int64_t)e->zm[0];
-    int64_t g = 0;
-    int64_t w = 0;
+    md->k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_blk;
+    md->t_blk = (int64_t)t_blk;
+    md->on = (e->hist_n > 0u) ? 1u : 0u;
+    md->inv_m = ((int64_t)1 << 40) / ((e->zm[0] > 0) ? (int64_t)e->zm[0] : 1);
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const uint32_t q = e->fill_q[i];
-        const uint32_t bin = (psi * q) >> RATTLE_EST_TABLE_SHIFT;
+        md->aq[i] = e->ha[i] / (int32_t)e->fill_q[i];
+        md->bq[i] = e->hb[i] / (int32_t)e->fill_q[i];
+    }
+}
+
+/* Block phase of tau counts, 2^32 per block. */
+static uint32_t fill_psi(const fill_model_t *md, int64_t tau)
+{
+    return (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * md->k1) >> RATTLE_EDGE_K_FRAC);
+}
+
+/* The model's fluctuation angle at tau in mean-speed counts: t_blk sum_q (a_q sin q psi - b_q
+ * cos q psi) / (2 pi q m); 0 without a model. */
+static int64_t fill_dev(const rattle_edge_t *e, const fill_model_t *md, int64_t tau)
+{
+    if (md->on == 0u) {
+        return 0;
+    }
+    const uint32_t psi = fill_psi(md, tau);
+    int64_t g = 0;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
         const int64_t sn = rattle_est_table_sin(bin);
         const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-        const int64_t a = (int64_t)e->ha[i];
-        const int64_t b = (int64_t)e->hb[i];
-        g += ((a * sn) - (b * cs)) / (int64_t)q;
-        w += (a * cs) + (b * sn);
+        g += ((int64_t)md->aq[i] * sn) - ((int64_t)md->bq[i] * cs);
     }
-    /* g / m in Q8.23 (clamped to +-2), times t_blk / (2 pi) */
-    const int64_t r23 = fill_clamp((g * 256) / m, (int64_t)1 << 24);
-    const int64_t num = rattle_asr64(r23 * (int64_t)t_blk, 7u);
-    *dev = rattle_rshift_round(num * INV_TWO_PI_Q16, 32u);
-    const int64_t d = 32768 + fill_clamp(w / m, (int64_t)65536);
-    *du = (d < 8192) ? 8192 : d;
+    /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16 */
+    const int64_t r23 =
+        fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * md->inv_m, 16u), (int64_t)1 << 24);
+    const int64_t num = rattle_asr64(r23 * md->t_blk, 7u);
+    return rattle_rshift_round(num * INV_TWO_PI_Q16, 32u);
+}
+
+/* The model's d(mean-speed time) / dt at tau: 1 + sum_q (a_q cos q psi + b_q sin q psi) / m,
+ * Q1.15, at least 1/4; 1 without a model. */
+static int64_t fill_du(const rattle_edge_t *e, const fill_model_t *md, int64_t tau)
+{
+    if (md->on == 0u) {
+        return 32768;
+    }
+    const uint32_t psi = fill_psi(md, tau);
+    int64_t w = 0;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
+        const int64_t sn = rattle_est_table_sin(bin);
+        const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+        w += ((int64_t)e->ha[i] * cs) + ((int64_t)e->hb[i] * sn);
+    }
+    /* w / m in Q1.15: w is Q31, >> 16 times 2^40 / m, >> 40 */
+    const int64_t d =
+        32768 + fill_clamp(rattle_asr64(rattle_asr64(w, 16u) * md->inv_m, 40u), (int64_t)65536);
+    return (d < 8192) ? 8192 : d;
 }
 
 void rattle_edge_fill(rattle_edge_t *e, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
     const uint32_t ng = 2u * (uint32_t)e->gap;
-    const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
-    int64_t dev = 0;
-    int64_t du = 0;
-    fill_model(e, 0, t_end, k1, &dev, &du);
-    const int64_t u0 = dev;
-    fill_model(e, (int64_t)t_end, t_end, k1, &dev, &du);
-    const int64_t du1 = ((int64_t)t_end + dev) - u0;
+    fill_model_t md;
+    fill_model_init(e, t_end, &md);
+    const int64_t u0 = fill_dev(e, &md, 0);
+    const int64_t du1 = ((int64_t)t_end + fill_dev(e, &md, (int64_t)t_end)) - u0;
     /* a ramp of the mean: the parabola dd x (1 - x) of the block's time, dd from the last
      * block's length tp: t_end^2 (tp - t_end) / (tp (tp + t_end)) */
     int64_t dd = 0;
@@ -164,16 +199,18 @@ void rattle_edge_fill(rattle_edge_t *e, uint32_t t_end)
         const int64_t r = ((tp - tc) * ONE_Q30) / (tp + tc);
         dd = (rattle_asr64(tc * r, 30u) * tc) / tp;
     }
-    const int64_t nn = (int64_t)n * (int64_t)n;
+    /* the line and the parabola per position, Q16 counts: u0 + p slope + p (n - p) curve */
+    const int64_t slope = (du1 * 65536) / (int64_t)n;
+    const int64_t curve = (dd * 65536) / ((int64_t)n * (int64_t)n);
     int64_t raw[2u * RATTLE_EDGE_GAP_MAX] = {0};
     for (uint32_t p = 0u; p < n; p++) {
         const uint32_t tooth = (p >= e->teeth) ? (p - e->teeth) : p;
         if ((tooth + e->gap) < e->teeth) {
             const int64_t x = (int64_t)p;
-            const int64_t line = u0 + ((du1 * x) / (int64_t)n) + ((dd * x * ((int64_t)n - x)) / nn);
+            const int64_t line =
+                u0 + rattle_asr64((x * slope) + (x * ((int64_t)n - x) * curve), 16u);
             const int64_t t = rattle_edge_time(e, p);
-            fill_model(e, t, t_end, k1, &dev, &du);
-            const int64_t d = fill_clamp((t + dev) - line, FILL_DEV_MAX);
+            const int64_t d = fill_clamp((t + fill_dev(e, &md, t)) - line, FILL_DEV_MAX);
             for (uint32_t i = 0u; i < ng; i++) {
                 raw[i] += fill_kern(e, fill_pos(e, i), p) * d;
             }
@@ -186,12 +223,12 @@ void rattle_edge_fill(rattle_edge_t *e, uint32_t t_end)
         }
         const uint32_t gp = fill_pos(e, i);
         const int64_t x = (int64_t)gp;
-        const int64_t target = u0 + ((du1 * x) / (int64_t)n) + ((dd * x * ((int64_t)n - x)) / nn) +
+        const int64_t target = u0 +
+                               rattle_asr64((x * slope) + (x * ((int64_t)n - x) * curve), 16u) +
                                rattle_rshift_round(f, 24u);
         int64_t t = (int64_t)e->blk_t[gp];
         for (uint32_t it = 0u; it < 3u; it++) {
-            fill_model(e, t, t_end, k1, &dev, &du);
-            t -= (((t + dev) - target) * 32768) / du;
+            t -= (((t + fill_dev(e, &md, t)) - target) * 32768) / fill_du(e, &md, t);
         }
         /* strictly between the edges around it, in order (room left for the ones after it) */
         const int64_t lo = (int64_t)e->blk_t[gp - 1u];

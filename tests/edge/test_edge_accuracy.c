@@ -317,6 +317,9 @@ static int part_grid(int learn)
     result_t per_teeth[4] = {{0}}, per_start[STARTS] = {{0}}, per_clock[3] = {{0}};
     static double coarse[2][C_N][4][3]; /* 20 / 36 teeth: max dw err per class, cylinders, gap */
     memset(coarse, 0, sizeof coarse);
+    /* 20 / 36 teeth, held cases with a gap: max dw err with the gap, of the same cases without
+     * it, and the largest increase of a case */
+    double pair[2][3] = {{0}};
     int fail = 0;
     for (unsigned cls = 0; cls < C_N; cls++) {
         result_t rc = {0};
@@ -341,6 +344,18 @@ static int part_grid(int learn)
                     if (ti < 2u) {
                         double *m = &coarse[ti][cls][ci][c.gap];
                         *m = fmax(*m, x.dw_max);
+                    }
+                    if (ti < 2u && c.gap != 0u && bound > 0.0) {
+                        /* the same case (position errors, signal, timer, start) on the wheel
+                         * without a gap: what the gap adds */
+                        combo_t c0 = c;
+                        c0.gap = 0u;
+                        const result_t y =
+                            learn ? run_case(&c0, cls, s, pitch, 3u, LEARN_S, LEARN_S + DUR_S)
+                                  : run_case(&c0, cls, s, pitch, 0u, 0.0, DUR_S);
+                        pair[ti][0] = fmax(pair[ti][0], x.dw_max);
+                        pair[ti][1] = fmax(pair[ti][1], y.dw_max);
+                        pair[ti][2] = fmax(pair[ti][2], x.dw_max - y.dw_max);
                     }
                     result_add(&rc, &x);
                     result_add(&per_teeth[ti], &x);
@@ -391,6 +406,11 @@ static int part_grid(int learn)
             }
             printf("\n");
         }
+    }
+    for (unsigned ti = 0; ti < 2u; ti++) {
+        printf("  %u teeth with a gap, held cases: max dw err %.3f %%; the same cases on the wheel "
+               "without a gap %.3f %%; largest increase of a case by the gap %+.3f %%\n",
+               k_teeth[ti], 100 * pair[ti][0], 100 * pair[ti][1], 100 * pair[ti][2]);
     }
     for (unsigned k = 0; k < 3u; k++) {
         printf("  timer %2.0f MHz: max dw err %.3f %%, max omega_m err %.4f %%\n", k_clock[k] / 1e6,

@@ -1,12 +1,15 @@
 /* Edge input guards: saturations and clamps that no physical edge stream reaches (absurd states
- * set through the private header), so that each is known to hold; and the HIGH / LOW checks of
- * an interval that passed the pitch comparison. */
+ * set through the private header), so that each is known to hold; the HIGH / LOW checks of an
+ * interval that passed the pitch comparison; and the gap fill's tables over every valid
+ * configuration (docs/tooth-wheel.md, Method 5). */
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
 
 #include <cmocka.h>
+#include <stdio.h>
 
 #include "edge_internal.h"
 
@@ -137,12 +140,84 @@ static void test_block_guards(void **state)
     assert_true(rattle_edge_cos_q30(7u, 8u) > 759250000 && rattle_edge_cos_q30(7u, 8u) < 759250200);
 }
 
+/* The gap fill's tables (kern, fill_m) of every valid wheel with a gap (teeth 8 .. 200, 1 or 2
+ * missing, every excitation order): the largest entry of (I - K_gg)^-1 (the Gauss-Jordan's
+ * products stay in range below 8), and the noise gain of the firing-order sum of the filled
+ * block against the same block without a gap, sqrt(sum |w_p|^2 / n) with the effective weights
+ * w_p = e^{-i P x_p} + sum_g L_gp e^{-i P x_g} of the present positions, L = (I - K_gg)^-1 K_gp
+ * (from the fixed-point tables). */
+static void test_fill_tables(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    const double two_pi = 6.283185307179586;
+    unsigned configs = 0u;
+    double m_max = 0.0, gain_max = 0.0, gain_coarse = 0.0;
+    for (unsigned teeth = 8u; teeth <= 200u; teeth++) {
+        for (unsigned gap = 1u; gap <= 2u; gap++) {
+            for (unsigned strokes = 2u; strokes <= 4u; strokes += 2u) {
+                for (unsigned cyl = 1u; cyl <= 16u; cyl++) {
+                    rattle_edge_config_t c = cfg(gap);
+                    c.teeth = (uint8_t)teeth;
+                    c.cylinders = (uint8_t)cyl;
+                    c.strokes = (uint8_t)strokes;
+                    c.speed_max = 20 << 16;
+                    c.speed_min = 1 << 16;
+                    if (rattle_edge_init(&e, &c, NULL) != RATTLE_OK) {
+                        continue;
+                    }
+                    configs++;
+                    const unsigned n = e.block_len, ng = 2u * gap;
+                    unsigned gp[4];
+                    for (unsigned i = 0u; i < ng; i++) {
+                        gp[i] = (i < gap) ? teeth - gap + i : n - gap + (i - gap);
+                        for (unsigned j = 0u; j < ng; j++) {
+                            m_max = fmax(m_max, fabs(e.fill_m[i][j] / 16777216.0));
+                        }
+                    }
+                    double sum = 0.0;
+                    for (unsigned p = 0u; p < n; p++) {
+                        if ((p % teeth) + gap >= teeth) {
+                            continue;
+                        }
+                        double wr = cos(two_pi * e.periods * p / n);
+                        double wi = -sin(two_pi * e.periods * p / n);
+                        for (unsigned g = 0u; g < ng; g++) {
+                            double l = 0.0;
+                            for (unsigned i = 0u; i < ng; i++) {
+                                const unsigned m = (gp[i] + n - p) % n;
+                                l += e.fill_m[g][i] / 16777216.0 * e.kern[(m > teeth) ? n - m : m] /
+                                     1073741824.0;
+                            }
+                            wr += l * cos(two_pi * e.periods * gp[g] / n);
+                            wi -= l * sin(two_pi * e.periods * gp[g] / n);
+                        }
+                        sum += wr * wr + wi * wi;
+                    }
+                    const double gain = sqrt(sum / n);
+                    gain_max = fmax(gain_max, gain);
+                    if (teeth == 20u || teeth == 36u) {
+                        gain_coarse = fmax(gain_coarse, gain);
+                    }
+                }
+            }
+        }
+    }
+    printf("gap fill over %u valid configurations with a gap: largest (I - K_gg)^-1 entry %.3f; "
+           "noise gain of the firing-order sum against no gap: max %.3f (20 and 36 teeth: %.3f)\n",
+           configs, m_max, gain_max, gain_coarse);
+    assert_true(configs > 5000u);
+    assert_true(m_max < 8.0);
+    assert_true(gain_max < 2.0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_high_low_after_pitch),
         cmocka_unit_test(test_saturations),
         cmocka_unit_test(test_block_guards),
+        cmocka_unit_test(test_fill_tables),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

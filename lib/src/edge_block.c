@@ -3,6 +3,8 @@
  * learning. docs/tooth-wheel.md derives each step. */
 #include "edge_internal.h"
 
+#include <stddef.h>
+
 #include "estimator_internal.h"
 
 /* round(2^16 / (2 pi)): the drift term (m_next - m_prev) / (2 pi P) */
@@ -206,6 +208,36 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
     rattle_edge_count(&e->counters.learned);
 }
 
+/* Z's block sums. */
+typedef struct edge_sums {
+    int64_t sc; /* sum cos(phi), Q1.15 */
+    int64_t ss; /* sum sin(phi) */
+} edge_sums_t;
+
+/* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
+ * the harmonics' (hsum_c, hsum_s); with a fill running (fill != 0), return the model's sum
+ * there from the same table lookups (else 0). */
+static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t k1, edge_sums_t *s,
+                            uint32_t fill)
+{
+    const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
+    s->sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+    s->ss += rattle_est_table_sin(bin);
+    const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
+    int64_t g = 0;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t hbin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
+        const int32_t cs = rattle_est_table_sin(hbin + RATTLE_EST_TABLE_COS);
+        const int32_t sn = rattle_est_table_sin(hbin);
+        e->hsum_c[i] += cs;
+        e->hsum_s[i] += sn;
+        if (fill != 0u) {
+            g += rattle_edge_fill_term(e, i, sn, cs);
+        }
+    }
+    return g;
+}
+
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
@@ -215,32 +247,42 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     if (e->pitch_ct == 0u) {
         e->pitch_ct = t_end / n;
     }
-    if (e->gap != 0u) {
-        rattle_edge_fill(e, t_end);
-    }
     /* angle of position p: counts x k >> 12, 2^32 per excitation period (k1: per block) */
     const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
-    int64_t sc = 0;
-    int64_t ss = 0;
-    /* the gap model's sums in place of the last block's phasors (the fill above used those);
-     * |sum| <= 400 x 32767 < 2^31 */
+    edge_sums_t sums = {0};
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->ha[i] = 0;
-        e->hb[i] = 0;
+        e->hsum_c[i] = 0;
+        e->hsum_s[i] = 0;
+    }
+    /* with a gap: the present positions first (their sums and the fill's least squares), then
+     * the missing ones placed and summed */
+    rattle_edge_fill_ctx_t fill;
+    const uint32_t filling = (e->gap != 0u) ? 1u : 0u;
+    if (filling != 0u) {
+        rattle_edge_fill_begin(e, t_end, &fill);
     }
     for (uint32_t p = 0u; p < n; p++) {
-        const uint64_t tp = (uint64_t)rattle_edge_time(e, p);
-        const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
-        sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-        ss += rattle_est_table_sin(bin);
-        const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
-        for (uint32_t i = 0u; i < e->fill_k; i++) {
-            const uint32_t hbin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
-            e->ha[i] += rattle_est_table_sin(hbin + RATTLE_EST_TABLE_COS);
-            e->hb[i] += rattle_est_table_sin(hbin);
+        const uint32_t tooth = (p >= e->teeth) ? (p - e->teeth) : p;
+        if ((tooth + e->gap) < e->teeth) {
+            const int64_t tp = rattle_edge_time(e, p);
+            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, &sums, filling);
+            if (filling != 0u) {
+                rattle_edge_fill_add(e, &fill, p, tp, g);
+            }
         }
     }
+    if (filling != 0u) {
+        rattle_edge_fill_end(e, &fill, t_end);
+        for (uint32_t j = 0u; j < e->gap; j++) {
+            const uint32_t p1 = ((uint32_t)e->teeth - e->gap) + j;
+            const uint32_t p2 = ((uint32_t)n - e->gap) + j;
+            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p1), k, k1, &sums, 0u);
+            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p2), k, k1, &sums, 0u);
+        }
+    }
+    const int64_t sc = sums.sc;
+    const int64_t ss = sums.ss;
     /* the block mean, saturated (a block shorter than speed_max allows never reaches here) */
     const uint64_t mu = e->k_mean / t_end;
     const int64_t m = (mu > (uint64_t)INT32_MAX) ? (int64_t)INT32_MAX : (int64_t)mu;
@@ -248,9 +290,12 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const int64_t den = (int64_t)n * 32767;
     const int32_t a = edge_sat32(edge_div_round(2 * m * sc, den));
     const int32_t b = edge_sat32(edge_div_round(2 * m * ss, den));
+    /* the gap model's phasors of this block / q, in place of the last block's (the fill used
+     * those) */
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->ha[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->ha[i], den));
-        e->hb[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hb[i], den));
+        const int64_t dq = den * (int64_t)e->fill_q[i];
+        e->ha[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_c[i], dq));
+        e->hb[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_s[i], dq));
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     rattle_edge_count(&e->counters.blocks);

@@ -82,23 +82,23 @@ void rattle_edge_fill_init(rattle_edge_t *e)
     /* (I - K_gg)^-1 by Gauss-Jordan in Q8.24: I - K_gg is symmetric positive definite (its
      * smallest eigenvalue is above 0.1 for every valid configuration), no pivoting needed */
     const uint32_t ng = 2u * (uint32_t)e->gap;
-    int64_t a[2u * RATTLE_EDGE_GAP_MAX][4u * RATTLE_EDGE_GAP_MAX] = {{0}};
+    int32_t a[2u * RATTLE_EDGE_GAP_MAX][4u * RATTLE_EDGE_GAP_MAX] = {{0}};
     for (uint32_t i = 0u; i < ng; i++) {
         for (uint32_t j = 0u; j < ng; j++) {
-            a[i][j] = -rattle_asr64(fill_kern(e, fill_pos(e, i), fill_pos(e, j)), 6u);
+            a[i][j] = (int32_t)-rattle_asr64(fill_kern(e, fill_pos(e, i), fill_pos(e, j)), 6u);
         }
-        a[i][i] += ONE_Q24;
-        a[i][ng + i] = ONE_Q24;
+        a[i][i] += (int32_t)ONE_Q24;
+        a[i][ng + i] = (int32_t)ONE_Q24;
     }
     for (uint32_t c = 0u; c < ng; c++) {
         const int64_t piv = a[c][c];
         for (uint32_t j = 0u; j < (2u * ng); j++) {
-            a[c][j] = (a[c][j] * ONE_Q24) / piv;
+            a[c][j] = (int32_t)(((int64_t)a[c][j] * ONE_Q24) / piv);
         }
         for (uint32_t i = 0u; i < ng; i++) {
             const int64_t f = (i == c) ? 0 : a[i][c];
             for (uint32_t j = 0u; j < (2u * ng); j++) {
-                a[i][j] -= rattle_asr64(f * a[c][j], 24u);
+                a[i][j] -= (int32_t)rattle_asr64(f * (int64_t)a[c][j], 24u);
             }
         }
     }
@@ -109,126 +109,124 @@ void rattle_edge_fill_init(rattle_edge_t *e)
     }
 }
 
-/* The last block's model per fill (its phasors ha, hb of the block harmonics fill_q[] and mean
- * zm[0], for a block of t_blk counts): the phasors divided by their harmonic, and the phase and
- * mean scales; none before the first block (hist_n 0). */
-typedef struct fill_model {
-    int32_t aq[RATTLE_EDGE_FILL_MAX]; /* ha / q, rad/s Q16.16 */
-    int32_t bq[RATTLE_EDGE_FILL_MAX]; /* hb / q */
-    uint64_t k1;                      /* 2^44 / t_blk: angle 2^32 per block = counts k1 >> 12 */
-    int64_t inv_m;                    /* 2^40 / zm[0] */
-    int64_t t_blk;                    /* counts */
-    uint32_t on;                      /* a model exists */
-} fill_model_t;
-
-static void fill_model_init(const rattle_edge_t *e, uint32_t t_blk, fill_model_t *md)
-{
-    md->k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_blk;
-    md->t_blk = (int64_t)t_blk;
-    md->on = (e->hist_n > 0u) ? 1u : 0u;
-    md->inv_m = ((int64_t)1 << 40) / ((e->zm[0] > 0) ? (int64_t)e->zm[0] : 1);
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        md->aq[i] = e->ha[i] / (int32_t)e->fill_q[i];
-        md->bq[i] = e->hb[i] / (int32_t)e->fill_q[i];
-    }
-}
-
 /* Block phase of tau counts, 2^32 per block. */
-static uint32_t fill_psi(const fill_model_t *md, int64_t tau)
+static uint32_t fill_psi(const rattle_edge_fill_ctx_t *f, int64_t tau)
 {
-    return (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * md->k1) >> RATTLE_EDGE_K_FRAC);
+    return (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * f->k1) >> RATTLE_EDGE_K_FRAC);
 }
 
-/* The model's fluctuation angle at tau in mean-speed counts: t_blk sum_q (a_q sin q psi - b_q
- * cos q psi) / (2 pi q m); 0 without a model. */
-static int64_t fill_dev(const rattle_edge_t *e, const fill_model_t *md, int64_t tau)
+/* The model's fluctuation angle in mean-speed counts from its sum g (rattle_edge_fill_term()):
+ * t_blk sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m); 0 without a model. */
+static int64_t fill_dev_of(const rattle_edge_fill_ctx_t *f, int64_t g)
 {
-    if (md->on == 0u) {
+    if (f->on == 0u) {
         return 0;
-    }
-    const uint32_t psi = fill_psi(md, tau);
-    int64_t g = 0;
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
-        const int64_t sn = rattle_est_table_sin(bin);
-        const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-        g += ((int64_t)md->aq[i] * sn) - ((int64_t)md->bq[i] * cs);
     }
     /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16 */
     const int64_t r23 =
-        fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * md->inv_m, 16u), (int64_t)1 << 24);
-    const int64_t num = rattle_asr64(r23 * md->t_blk, 7u);
+        fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * f->inv_m, 16u), (int64_t)1 << 24);
+    const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
     return rattle_rshift_round(num * INV_TWO_PI_Q16, 32u);
+}
+
+/* The model's fluctuation angle at tau counts (its own table lookups). */
+static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
+{
+    const uint32_t psi = fill_psi(f, tau);
+    int64_t g = 0;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
+        g += rattle_edge_fill_term(e, i, rattle_est_table_sin(bin),
+                                   rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS));
+    }
+    return fill_dev_of(f, g);
 }
 
 /* The model's d(mean-speed time) / dt at tau: 1 + sum_q (a_q cos q psi + b_q sin q psi) / m,
  * Q1.15, at least 1/4; 1 without a model. */
-static int64_t fill_du(const rattle_edge_t *e, const fill_model_t *md, int64_t tau)
+static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
 {
-    if (md->on == 0u) {
+    if (f->on == 0u) {
         return 32768;
     }
-    const uint32_t psi = fill_psi(md, tau);
+    const uint32_t psi = fill_psi(f, tau);
     int64_t w = 0;
     for (uint32_t i = 0u; i < e->fill_k; i++) {
         const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
         const int64_t sn = rattle_est_table_sin(bin);
         const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-        w += ((int64_t)e->ha[i] * cs) + ((int64_t)e->hb[i] * sn);
+        w += (((int64_t)e->ha[i] * cs) + ((int64_t)e->hb[i] * sn)) * (int64_t)e->fill_q[i];
     }
-    /* w / m in Q1.15: w is Q31, >> 16 times 2^40 / m, >> 40 */
-    const int64_t d =
-        32768 + fill_clamp(rattle_asr64(rattle_asr64(w, 16u) * md->inv_m, 40u), (int64_t)65536);
+    /* w / m in Q1.15: w is Q31, >> 16 (clamped to 2^23 rad/s: the product stays below 2^62)
+     * times 2^40 / m, >> 40 */
+    const int64_t w15 = fill_clamp(rattle_asr64(w, 16u), (int64_t)1 << 38);
+    const int64_t d = 32768 + fill_clamp(rattle_asr64(w15 * f->inv_m, 40u), (int64_t)65536);
     return (d < 8192) ? 8192 : d;
 }
 
-void rattle_edge_fill(rattle_edge_t *e, uint32_t t_end)
+void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_fill_ctx_t *f)
 {
     const uint32_t n = e->block_len;
-    const uint32_t ng = 2u * (uint32_t)e->gap;
-    fill_model_t md;
-    fill_model_init(e, t_end, &md);
-    const int64_t u0 = fill_dev(e, &md, 0);
-    const int64_t du1 = ((int64_t)t_end + fill_dev(e, &md, (int64_t)t_end)) - u0;
+    f->k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
+    f->t_blk = (int64_t)t_end;
+    f->on = (e->hist_n > 0u) ? 1u : 0u;
+    /* the mean at least 1 rad/s (speed_min): 2^40 / m <= 2^24 */
+    f->inv_m = ((int64_t)1 << 40) / ((e->zm[0] > 65536) ? (int64_t)e->zm[0] : 65536);
+    for (uint32_t i = 0u; i < (2u * RATTLE_EDGE_GAP_MAX); i++) {
+        f->raw[i] = 0;
+        f->gp[i] = (i < (2u * (uint32_t)e->gap)) ? fill_pos(e, i) : 0u;
+    }
+    f->u0 = fill_dev(e, f, 0);
+    const int64_t du1 = ((int64_t)t_end + fill_dev(e, f, (int64_t)t_end)) - f->u0;
     /* a ramp of the mean: the parabola dd x (1 - x) of the block's time, dd from the last
      * block's length tp: t_end^2 (tp - t_end) / (tp (tp + t_end)) */
     int64_t dd = 0;
-    if (e->hist_n > 0u) {
+    if (f->on != 0u) {
         const int64_t tp = (int64_t)e->zt[0];
         const int64_t tc = (int64_t)t_end;
         const int64_t r = ((tp - tc) * ONE_Q30) / (tp + tc);
         dd = (rattle_asr64(tc * r, 30u) * tc) / tp;
     }
     /* the line and the parabola per position, Q16 counts: u0 + p slope + p (n - p) curve */
-    const int64_t slope = (du1 * 65536) / (int64_t)n;
-    const int64_t curve = (dd * 65536) / ((int64_t)n * (int64_t)n);
-    int64_t raw[2u * RATTLE_EDGE_GAP_MAX] = {0};
-    for (uint32_t p = 0u; p < n; p++) {
-        const uint32_t tooth = (p >= e->teeth) ? (p - e->teeth) : p;
-        if ((tooth + e->gap) < e->teeth) {
-            const int64_t x = (int64_t)p;
-            const int64_t line =
-                u0 + rattle_asr64((x * slope) + (x * ((int64_t)n - x) * curve), 16u);
-            const int64_t t = rattle_edge_time(e, p);
-            const int64_t d = fill_clamp((t + fill_dev(e, &md, t)) - line, FILL_DEV_MAX);
-            for (uint32_t i = 0u; i < ng; i++) {
-                raw[i] += fill_kern(e, fill_pos(e, i), p) * d;
-            }
-        }
+    f->slope = (du1 * 65536) / (int64_t)n;
+    f->curve = (dd * 65536) / ((int64_t)n * (int64_t)n);
+}
+
+/* The line and the drift parabola at block position p, counts. */
+static int64_t fill_line(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t p)
+{
+    const int64_t x = (int64_t)p;
+    const int64_t n = (int64_t)e->block_len;
+    return f->u0 + rattle_asr64((x * f->slope) + (x * (n - x) * f->curve), 16u);
+}
+
+void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
+                          int64_t g)
+{
+    const int64_t d = fill_clamp((t + fill_dev_of(f, g)) - fill_line(e, f, p), FILL_DEV_MAX);
+    const uint32_t n = e->block_len;
+    for (uint32_t i = 0u; i < (2u * (uint32_t)e->gap); i++) {
+        /* kernel index |gp - p| on the block's circle (k(n - m) = k(m)) */
+        const uint32_t gp = f->gp[i];
+        const uint32_t m = (gp >= p) ? (gp - p) : (p - gp);
+        f->raw[i] += (int64_t)e->kern[(m > e->teeth) ? (n - m) : m] * d;
     }
+}
+
+void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t t_end)
+{
+    const uint32_t n = e->block_len;
+    const uint32_t ng = 2u * (uint32_t)e->gap;
     for (uint32_t i = 0u; i < ng; i++) {
-        int64_t f = 0;
+        int64_t acc = 0;
         for (uint32_t j = 0u; j < ng; j++) {
-            f += (int64_t)e->fill_m[i][j] * rattle_asr64(raw[j], 30u);
+            acc += (int64_t)e->fill_m[i][j] * rattle_asr64(f->raw[j], 30u);
         }
         const uint32_t gp = fill_pos(e, i);
-        const int64_t x = (int64_t)gp;
-        const int64_t target = u0 +
-                               rattle_asr64((x * slope) + (x * ((int64_t)n - x) * curve), 16u) +
-                               rattle_rshift_round(f, 24u);
+        const int64_t target = fill_line(e, f, gp) + rattle_rshift_round(acc, 24u);
         int64_t t = (int64_t)e->blk_t[gp];
         for (uint32_t it = 0u; it < 3u; it++) {
-            t -= (((t + fill_dev(e, &md, t)) - target) * 32768) / fill_du(e, &md, t);
+            t -= (((t + fill_dev(e, f, t)) - target) * 32768) / fill_du(e, f, t);
         }
         /* strictly between the edges around it, in order (room left for the ones after it) */
         const int64_t lo = (int64_t)e->blk_t[gp - 1u];

@@ -27,11 +27,42 @@ void rattle_edge_restart(rattle_edge_t *e);
  * its first edge: phasor, mean, history, learning, windows, output. */
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end);
 
-/* Place the missing positions of the block that closes t_end counts after its first edge
- * (docs/tooth-wheel.md, Method 5): the present positions' deviations from the last block's
- * model (its mean-speed time), least squares over the block's own present positions in the
- * angle domain (kern, fill_m), the model solved for the times (three Newton steps). */
-void rattle_edge_fill(rattle_edge_t *e, uint32_t t_end);
+/* The reference gap's fill of one block (docs/tooth-wheel.md, Method 5): the present positions'
+ * deviations from the last block's model (its mean-speed time), least squares over the block's
+ * own present positions in the angle domain (kern, fill_m), the model solved for the times of
+ * the missing ones (three Newton steps). rattle_edge_block_end() runs it over its pass of the
+ * present positions: _begin(), _add() per present position, _end() places the missing ones. */
+typedef struct rattle_edge_fill_ctx {
+    int64_t raw[2u * RATTLE_EDGE_GAP_MAX]; /* K_gp d, counts Q2.30 */
+    uint32_t gp[2u * RATTLE_EDGE_GAP_MAX]; /* the missing block positions */
+    uint64_t k1;                           /* 2^44 / block counts: 2^32 per block = t k1 >> 12 */
+    int64_t inv_m;                         /* 2^40 / the last block's mean (Q16.16) */
+    int64_t t_blk;                         /* block counts */
+    int64_t u0;                            /* the model's mean-speed time at the block's start */
+    int64_t slope;                         /* the line's counts per position, Q16 */
+    int64_t curve;                         /* the drift parabola's coefficient, Q16 counts */
+    uint32_t on;                           /* a model exists (a block closed before) */
+} rattle_edge_fill_ctx_t;
+
+/* Start the fill of the block that closes t_end counts after its first edge. */
+void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_fill_ctx_t *f);
+
+/* The model's term a_q sin(q psi) - b_q cos(q psi) of harmonic i (ha, hb: the last block's
+ * phasors / q) from the table's sin and cos at q psi: the fill's share of
+ * rattle_edge_block_end()'s table lookups. */
+static inline int64_t rattle_edge_fill_term(const rattle_edge_t *e, uint32_t i, int64_t sn,
+                                            int64_t cs)
+{
+    return ((int64_t)e->ha[i] * sn) - ((int64_t)e->hb[i] * cs);
+}
+
+/* Present position p at corrected time t counts with the model's sum g there. */
+void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
+                          int64_t g);
+
+/* Place the missing positions (blk_t), strictly between the edges around each; the last
+ * block's phasors ha, hb are still those of the model. */
+void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t t_end);
 
 /* The gap fill's kernel and (I - K_gg)^-1 (kern, fill_m) from fill_q[] (gap configured). */
 void rattle_edge_fill_init(rattle_edge_t *e);

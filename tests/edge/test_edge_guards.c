@@ -110,8 +110,8 @@ static void test_block_guards(void **state)
     rattle_est_out_t o;
     assert_int_equal(rattle_edge_get(&e, &o), RATTLE_OK);
     assert_int_equal(e.counters.outputs, 1u);
-    /* the gap fill (a gap configured) with absurd phasors keeps every missing position
-     * strictly between the edges around it, both ways */
+    /* the gap fill (a gap configured, a block closing) with absurd phasors keeps every missing
+     * position strictly between the edges around it, both ways */
     c = cfg(2u);
     assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
     assert_true(e.fill_k > 0u);
@@ -127,7 +127,7 @@ static void test_block_guards(void **state)
         }
         e.zt[0] = 1000u * n;
         e.hist_n = 2u;
-        rattle_edge_fill(&e, 1000u * n);
+        rattle_edge_block_end(&e, 1000u * n);
         for (uint32_t p = 1u; p < n; p++) {
             assert_true(e.blk_t[p] > e.blk_t[p - 1u]);
         }

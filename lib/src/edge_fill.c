@@ -126,7 +126,8 @@ static int64_t fill_dev_of(const rattle_edge_fill_ctx_t *f, int64_t g)
     const int64_t r23 =
         fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * f->inv_m, 16u), (int64_t)1 << 24);
     const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
-    return rattle_rshift_round(num * INV_TWO_PI_Q16, 32u);
+    /* rounded (a tie rounds up; no call: this is the deepest frame of the edge path) */
+    return rattle_asr64((num * INV_TWO_PI_Q16) + ((int64_t)1 << 31), 32u);
 }
 
 /* The model's fluctuation angle at tau counts (its own table lookups). */

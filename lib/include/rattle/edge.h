@@ -5,9 +5,10 @@
  * Per edge (the hot path, rattle_edge_push()): the interval to the previous edge is checked
  * (duplicate, backwards, timer stopped, too fast / too slow, an extra edge, a lost edge, the
  * reference gap where it belongs) and the edge time is stored at its angle position in a block of
- * two revolutions (the missing teeth of the gap are interpolated). Per block (two revolutions =
- * whole engine cycles for 2- and 4-strokes): the time-domain Fourier coefficient of omega(t) at the
- * firing order over the block, computed exactly from the edge times in the angle domain
+ * two revolutions (the missing teeth of the gap filled by least squares over the block's present
+ * edges). Per block (two revolutions = whole engine cycles for 2- and 4-strokes): the time-domain
+ * Fourier coefficient of omega(t) at the firing order over the block, computed exactly from the
+ * edge times in the angle domain
  *   (1/T) integral omega(t) e^{-i Omega t} dt = (1/T) integral e^{-i Omega t(theta)} dtheta,
  * by the trapezoid rule on the tooth grid (spectrally accurate, no angle -> time correction left),
  * omega_m = block angle / block time (the exact time mean). Blocks are averaged into windows with

@@ -1,6 +1,7 @@
 /* Double-precision twin of the edge input (rattle/edge.h): the same interval checks, block
- * positions, gap interpolation, phasor, drift correction, residual, windows and pitch learning,
- * in double with exact trigonometry. Host only; the reference of tests/edge. */
+ * positions, gap fill (least squares over the block's present positions), phasor, drift correction,
+ * residual, windows and pitch learning, in double with exact trigonometry. Host only; the reference
+ * of tests/edge. */
 #ifndef RATTLE_REF_EDGE_H
 #define RATTLE_REF_EDGE_H
 

@@ -64,6 +64,9 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
     }
     for (unsigned c = 0u; c < g2; c++) {
         const double piv = a[c][c];
+        if (piv == 0.0) {
+            return -1; /* I - K_gg is positive definite: not reached */
+        }
         for (unsigned j = 0u; j < 2u * g2; j++) {
             a[c][j] /= piv;
         }
@@ -245,7 +248,7 @@ static void fill_gaps(rattle_ref_edge_t *e, double t_end)
     double du;
     const double u0 = model(e, 0.0, t_end, &du);
     const double u1 = t_end + model(e, t_end, t_end, &du);
-    double raw[4] = {0}, base[4];
+    double raw[4] = {0}, base[4] = {0};
     unsigned gi = 0u;
     for (unsigned p = 0u; p < n; p++) {
         const double x = (double)p / n;

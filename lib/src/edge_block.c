@@ -3,7 +3,8 @@
  * learning. docs/tooth-wheel.md derives each step. */
 #include "edge_internal.h"
 
-#include <stddef.h>
+#include <stdbool.h>
+
 
 #include "estimator_internal.h"
 
@@ -215,10 +216,10 @@ typedef struct edge_sums {
 } edge_sums_t;
 
 /* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
- * the harmonics' (hsum_c, hsum_s); with a fill running (fill != 0), return the model's sum
+ * the harmonics' (hsum_c, hsum_s); with a fill running (fill), return the model's sum
  * there from the same table lookups (else 0). */
 static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t k1, edge_sums_t *s,
-                            uint32_t fill)
+                            bool fill)
 {
     const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
     s->sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
@@ -231,7 +232,7 @@ static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t 
         const int32_t sn = rattle_est_table_sin(hbin);
         e->hsum_c[i] += cs;
         e->hsum_s[i] += sn;
-        if (fill != 0u) {
+        if (fill) {
             g += rattle_edge_fill_term(e, i, sn, cs);
         }
     }
@@ -258,8 +259,8 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     /* with a gap: the present positions first (their sums and the fill's least squares), then
      * the missing ones placed and summed */
     rattle_edge_fill_ctx_t fill;
-    const uint32_t filling = (e->gap != 0u) ? 1u : 0u;
-    if (filling != 0u) {
+    const bool filling = (e->gap != 0u);
+    if (filling) {
         rattle_edge_fill_begin(e, t_end, &fill);
     }
     for (uint32_t p = 0u; p < n; p++) {
@@ -267,18 +268,18 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
         if ((tooth + e->gap) < e->teeth) {
             const int64_t tp = rattle_edge_time(e, p);
             const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, &sums, filling);
-            if (filling != 0u) {
+            if (filling) {
                 rattle_edge_fill_add(e, &fill, p, tp, g);
             }
         }
     }
-    if (filling != 0u) {
+    if (filling) {
         rattle_edge_fill_end(e, &fill, t_end);
         for (uint32_t j = 0u; j < e->gap; j++) {
             const uint32_t p1 = ((uint32_t)e->teeth - e->gap) + j;
             const uint32_t p2 = ((uint32_t)n - e->gap) + j;
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p1), k, k1, &sums, 0u);
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p2), k, k1, &sums, 0u);
+            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p1), k, k1, &sums, false);
+            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p2), k, k1, &sums, false);
         }
     }
     const int64_t sc = sums.sc;

@@ -13,6 +13,11 @@
 #define INV_TWO_PI_Q16 10430
 /* Largest deviation of a present position taken into the fill, counts (2^30) */
 #define FILL_DEV_MAX ((int64_t)1073741824)
+/* 2^24 (the model's Q8.23 clamp: +-2), 2^31 (half of 2^32), 2^38, 2^40 */
+#define R23_MAX  ((int64_t)16777216)
+#define HALF_Q32 ((int64_t)2147483648)
+#define W15_MAX  ((int64_t)274877906944)
+#define TWO40    ((int64_t)1099511627776)
 /* Taylor terms of cos and sin on [0, pi / 2): x^14 / 14! and x^15 / 15! (< 1e-9) */
 #define TAYLOR_TERMS 7
 
@@ -24,13 +29,16 @@ static int64_t fill_clamp(int64_t v, int64_t lim)
     return (v < -lim) ? -lim : v;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n)
 {
     /* quadrant and the angle in it: 2 pi r / n = quad pi / 2 + (pi / 2) rem / n */
-    const uint64_t s = 4u * (uint64_t)(r % n);
+    const uint32_t rr = r % n;
+    const uint64_t s = 4u * (uint64_t)rr;
     const uint64_t quad = s / n;
     const uint64_t rem = s - (quad * n);
-    const int64_t x = (int64_t)(((uint64_t)HALF_PI_Q30 * rem) / n);
+    const uint64_t xu = ((uint64_t)HALF_PI_Q30 * rem) / n;
+    const int64_t x = (int64_t)xu;
     const int64_t x2 = rattle_asr64(x * x, 30u);
     int64_t c = ONE_Q30;
     int64_t sn = ONE_Q30;
@@ -65,7 +73,11 @@ static int64_t fill_kern(const rattle_edge_t *e, uint32_t p, uint32_t q)
 {
     const uint32_t n = e->block_len;
     const uint32_t m = (p + n - q) % n;
-    return (int64_t)e->kern[(m > e->teeth) ? (n - m) : m];
+    uint32_t idx = m;
+    if (m > e->teeth) {
+        idx = n - m;
+    }
+    return (int64_t)e->kern[idx];
 }
 
 void rattle_edge_fill_init(rattle_edge_t *e)
@@ -82,7 +94,12 @@ void rattle_edge_fill_init(rattle_edge_t *e)
     /* (I - K_gg)^-1 by Gauss-Jordan in Q8.24: I - K_gg is symmetric positive definite (its
      * smallest eigenvalue is above 0.1 for every valid configuration), no pivoting needed */
     const uint32_t ng = 2u * (uint32_t)e->gap;
-    int32_t a[2u * RATTLE_EDGE_GAP_MAX][4u * RATTLE_EDGE_GAP_MAX] = {{0}};
+    int32_t a[2u * RATTLE_EDGE_GAP_MAX][4u * RATTLE_EDGE_GAP_MAX];
+    for (uint32_t i = 0u; i < (2u * RATTLE_EDGE_GAP_MAX); i++) {
+        for (uint32_t j = 0u; j < (4u * RATTLE_EDGE_GAP_MAX); j++) {
+            a[i][j] = 0;
+        }
+    }
     for (uint32_t i = 0u; i < ng; i++) {
         for (uint32_t j = 0u; j < ng; j++) {
             a[i][j] = (int32_t)-rattle_asr64(fill_kern(e, fill_pos(e, i), fill_pos(e, j)), 6u);
@@ -119,15 +136,14 @@ static uint32_t fill_psi(const rattle_edge_fill_ctx_t *f, int64_t tau)
  * t_blk sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m); 0 without a model. */
 static int64_t fill_dev_of(const rattle_edge_fill_ctx_t *f, int64_t g)
 {
-    if (f->on == 0u) {
+    if (!f->on) {
         return 0;
     }
     /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16 */
-    const int64_t r23 =
-        fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * f->inv_m, 16u), (int64_t)1 << 24);
+    const int64_t r23 = fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * f->inv_m, 16u), R23_MAX);
     const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
     /* rounded (a tie rounds up; no call: this is the deepest frame of the edge path) */
-    return rattle_asr64((num * INV_TWO_PI_Q16) + ((int64_t)1 << 31), 32u);
+    return rattle_asr64((num * INV_TWO_PI_Q16) + HALF_Q32, 32u);
 }
 
 /* The model's fluctuation angle at tau counts (its own table lookups). */
@@ -147,7 +163,7 @@ static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f,
  * Q1.15, at least 1/4; 1 without a model. */
 static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
 {
-    if (f->on == 0u) {
+    if (!f->on) {
         return 32768;
     }
     const uint32_t psi = fill_psi(f, tau);
@@ -160,7 +176,7 @@ static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, 
     }
     /* w / m in Q1.15: w is Q31, >> 16 (clamped to 2^23 rad/s: the product stays below 2^62)
      * times 2^40 / m, >> 40 */
-    const int64_t w15 = fill_clamp(rattle_asr64(w, 16u), (int64_t)1 << 38);
+    const int64_t w15 = fill_clamp(rattle_asr64(w, 16u), W15_MAX);
     const int64_t d = 32768 + fill_clamp(rattle_asr64(w15 * f->inv_m, 40u), (int64_t)65536);
     return (d < 8192) ? 8192 : d;
 }
@@ -170,9 +186,9 @@ void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_
     const uint32_t n = e->block_len;
     f->k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     f->t_blk = (int64_t)t_end;
-    f->on = (e->hist_n > 0u) ? 1u : 0u;
+    f->on = (e->hist_n > 0u);
     /* the mean at least 1 rad/s (speed_min): 2^40 / m <= 2^24 */
-    f->inv_m = ((int64_t)1 << 40) / ((e->zm[0] > 65536) ? (int64_t)e->zm[0] : 65536);
+    f->inv_m = TWO40 / ((e->zm[0] > 65536) ? (int64_t)e->zm[0] : 65536);
     for (uint32_t i = 0u; i < (2u * RATTLE_EDGE_GAP_MAX); i++) {
         f->raw[i] = 0;
         f->gp[i] = (i < (2u * (uint32_t)e->gap)) ? fill_pos(e, i) : 0u;
@@ -182,7 +198,7 @@ void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_
     /* a ramp of the mean: the parabola dd x (1 - x) of the block's time, dd from the last
      * block's length tp: t_end^2 (tp - t_end) / (tp (tp + t_end)) */
     int64_t dd = 0;
-    if (f->on != 0u) {
+    if (f->on) {
         const int64_t tp = (int64_t)e->zt[0];
         const int64_t tc = (int64_t)t_end;
         const int64_t r = ((tp - tc) * ONE_Q30) / (tp + tc);
@@ -209,8 +225,14 @@ void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uin
     for (uint32_t i = 0u; i < (2u * (uint32_t)e->gap); i++) {
         /* kernel index |gp - p| on the block's circle (k(n - m) = k(m)) */
         const uint32_t gp = f->gp[i];
-        const uint32_t m = (gp >= p) ? (gp - p) : (p - gp);
-        f->raw[i] += (int64_t)e->kern[(m > e->teeth) ? (n - m) : m] * d;
+        uint32_t m = p - gp;
+        if (gp >= p) {
+            m = gp - p;
+        }
+        if (m > e->teeth) {
+            m = n - m;
+        }
+        f->raw[i] += (int64_t)e->kern[m] * d;
     }
 }
 
@@ -232,7 +254,8 @@ void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uin
         /* strictly between the edges around it, in order (room left for the ones after it) */
         const int64_t lo = (int64_t)e->blk_t[gp - 1u];
         const uint32_t next = (i < e->gap) ? e->teeth : n;
-        const int64_t after = (int64_t)e->gap - 1 - (int64_t)(i % e->gap);
+        const uint32_t in_gap = i % e->gap;
+        const int64_t after = ((int64_t)e->gap - 1) - (int64_t)in_gap;
         const int64_t hi = ((next < n) ? (int64_t)e->blk_t[next] : (int64_t)t_end) - after;
         if (t <= lo) {
             t = lo + 1;

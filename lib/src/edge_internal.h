@@ -2,6 +2,7 @@
 #ifndef RATTLE_EDGE_INTERNAL_H
 #define RATTLE_EDGE_INTERNAL_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "rattle/edge.h"
@@ -41,7 +42,7 @@ typedef struct rattle_edge_fill_ctx {
     int64_t u0;                            /* the model's mean-speed time at the block's start */
     int64_t slope;                         /* the line's counts per position, Q16 */
     int64_t curve;                         /* the drift parabola's coefficient, Q16 counts */
-    uint32_t on;                           /* a model exists (a block closed before) */
+    bool on;                               /* a model exists (a block closed before) */
 } rattle_edge_fill_ctx_t;
 
 /* Start the fill of the block that closes t_end counts after its first edge. */

@@ -5,7 +5,6 @@
 
 #include <stdbool.h>
 
-
 #include "estimator_internal.h"
 
 /* round(2^16 / (2 pi)): the drift term (m_next - m_prev) / (2 pi P) */

@@ -41,6 +41,9 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
         }
     }
     const unsigned n = e->block_len;
+    if (n == 0u) {
+        return -1; /* 2 teeth >= 16 after rattle_edge_check(): not reached */
+    }
     for (unsigned m = 0u; m < n; m++) {
         double k = 1.0;
         for (unsigned i = 0u; i < e->fill_k; i++) {

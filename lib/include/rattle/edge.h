@@ -5,9 +5,10 @@
  * Per edge (the hot path, rattle_edge_push()): the interval to the previous edge is checked
  * (duplicate, backwards, timer stopped, too fast / too slow, an extra edge, a lost edge, the
  * reference gap where it belongs) and the edge time is stored at its angle position in a block of
- * two revolutions (the missing teeth of the gap are interpolated). Per block (two revolutions =
- * whole engine cycles for 2- and 4-strokes): the time-domain Fourier coefficient of omega(t) at the
- * firing order over the block, computed exactly from the edge times in the angle domain
+ * two revolutions (the missing teeth of the gap filled by least squares over the block's present
+ * edges). Per block (two revolutions = whole engine cycles for 2- and 4-strokes): the time-domain
+ * Fourier coefficient of omega(t) at the firing order over the block, computed exactly from the
+ * edge times in the angle domain
  *   (1/T) integral omega(t) e^{-i Omega t} dt = (1/T) integral e^{-i Omega t(theta)} dtheta,
  * by the trapezoid rule on the tooth grid (spectrally accurate, no angle -> time correction left),
  * omega_m = block angle / block time (the exact time mean). Blocks are averaged into windows with
@@ -149,12 +150,21 @@ typedef struct rattle_edge {
     int32_t zb[RATTLE_EDGE_HIST + 1u];  /* rad/s Q16.16 */
     int32_t zm[RATTLE_EDGE_HIST + 1u];  /* block mean, rad/s Q16.16 */
     uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
-    /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1) and the
-     * last block's phasors of each, rad/s Q16.16 */
+    /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1), the
+     * last block's phasors of each divided by q, rad/s Q16.16, and the closing block's sums of
+     * cos, sin (q psi) over its positions, Q1.15 (|sum| <= 400 x 32767) */
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
     uint8_t pad2[2];
     int32_t ha[RATTLE_EDGE_FILL_MAX];
     int32_t hb[RATTLE_EDGE_FILL_MAX];
+    int32_t hsum_c[RATTLE_EDGE_FILL_MAX];
+    int32_t hsum_s[RATTLE_EDGE_FILL_MAX];
+    /* the gap fill (docs/tooth-wheel.md, Method 5): the angle-domain projection kernel of the
+     * block harmonics fill_q[] on the block's uniform grid, k(m) = (1 + 2 sum_q cos(2 pi q m /
+     * n)) / n for m = 0 .. n / 2 (k(n - m) = k(m)), Q2.30; and (I - K_gg)^-1 over the 2 gap
+     * missing positions of a block, Q8.24 (entries below 5 for every valid configuration) */
+    int32_t kern[RATTLE_EDGE_TEETH_MAX + 1u];
+    int32_t fill_m[2u * RATTLE_EDGE_GAP_MAX][2u * RATTLE_EDGE_GAP_MAX];
     /* finalized (ramp-corrected) phasors, newest first */
     int32_t fa[RATTLE_EDGE_HIST];
     int32_t fb[RATTLE_EDGE_HIST];

@@ -1,0 +1,268 @@
+/* Edge input, the reference gap's missing positions: the fill's kernel (at init) and the fill
+ * of each block from its own present positions. docs/tooth-wheel.md (Method 5) derives it. */
+#include "edge_internal.h"
+
+#include "estimator_internal.h"
+
+/* pi / 2 in Q2.30 */
+#define HALF_PI_Q30 1686629713LL
+/* 1 in Q2.30 and Q8.24 */
+#define ONE_Q30 ((int64_t)1073741824)
+#define ONE_Q24 ((int64_t)16777216)
+/* round(2^16 / (2 pi)) */
+#define INV_TWO_PI_Q16 10430
+/* Largest deviation of a present position taken into the fill, counts (2^30) */
+#define FILL_DEV_MAX ((int64_t)1073741824)
+/* 2^24 (the model's Q8.23 clamp: +-2), 2^31 (half of 2^32), 2^38, 2^40 */
+#define R23_MAX  ((int64_t)16777216)
+#define HALF_Q32 ((int64_t)2147483648)
+#define W15_MAX  ((int64_t)274877906944)
+#define TWO40    ((int64_t)1099511627776)
+/* Taylor terms of cos and sin on [0, pi / 2): x^14 / 14! and x^15 / 15! (< 1e-9) */
+#define TAYLOR_TERMS 7
+
+static int64_t fill_clamp(int64_t v, int64_t lim)
+{
+    if (v > lim) {
+        return lim;
+    }
+    return (v < -lim) ? -lim : v;
+}
+
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
+int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n)
+{
+    /* quadrant and the angle in it: 2 pi r / n = quad pi / 2 + (pi / 2) rem / n */
+    const uint32_t rr = r % n;
+    const uint64_t s = 4u * (uint64_t)rr;
+    const uint64_t quad = s / n;
+    const uint64_t rem = s - (quad * n);
+    const uint64_t xu = ((uint64_t)HALF_PI_Q30 * rem) / n;
+    const int64_t x = (int64_t)xu;
+    const int64_t x2 = rattle_asr64(x * x, 30u);
+    int64_t c = ONE_Q30;
+    int64_t sn = ONE_Q30;
+    for (int64_t j = TAYLOR_TERMS; j >= 1; j--) {
+        c = ONE_Q30 - (rattle_asr64(x2 * c, 30u) / (((2 * j) - 1) * (2 * j)));
+        sn = ONE_Q30 - (rattle_asr64(x2 * sn, 30u) / ((2 * j) * ((2 * j) + 1)));
+    }
+    sn = rattle_asr64(x * sn, 30u);
+    int64_t v;
+    if (quad == 0u) {
+        v = c;
+    } else if (quad == 1u) {
+        v = -sn;
+    } else if (quad == 2u) {
+        v = -c;
+    } else {
+        v = sn;
+    }
+    return (int32_t)v;
+}
+
+/* Block position of missing position i (0 .. 2 gap - 1): the gap before tooth 0 of the second
+ * revolution, then the one before the next block's first edge. */
+static uint32_t fill_pos(const rattle_edge_t *e, uint32_t i)
+{
+    const uint32_t g = e->gap;
+    return (i < g) ? ((uint32_t)e->teeth - g + i) : ((uint32_t)e->block_len - g + (i - g));
+}
+
+/* Kernel k(p - q) of block positions p, q, Q2.30. */
+static int64_t fill_kern(const rattle_edge_t *e, uint32_t p, uint32_t q)
+{
+    const uint32_t n = e->block_len;
+    const uint32_t m = (p + n - q) % n;
+    uint32_t idx = m;
+    if (m > e->teeth) {
+        idx = n - m;
+    }
+    return (int64_t)e->kern[idx];
+}
+
+void rattle_edge_fill_init(rattle_edge_t *e)
+{
+    const uint32_t n = e->block_len;
+    for (uint32_t m = 0u; m <= e->teeth; m++) {
+        int64_t acc = ONE_Q30;
+        for (uint32_t i = 0u; i < e->fill_k; i++) {
+            acc += 2 * (int64_t)rattle_edge_cos_q30((uint32_t)e->fill_q[i] * m, n);
+        }
+        /* |k| <= k(0) = (2 fill_k + 1) / n < 1 */
+        e->kern[m] = (int32_t)(acc / (int64_t)n);
+    }
+    /* (I - K_gg)^-1 by Gauss-Jordan in Q8.24: I - K_gg is symmetric positive definite (its
+     * smallest eigenvalue is above 0.1 for every valid configuration), no pivoting needed */
+    const uint32_t ng = 2u * (uint32_t)e->gap;
+    int32_t a[2u * RATTLE_EDGE_GAP_MAX][4u * RATTLE_EDGE_GAP_MAX];
+    for (uint32_t i = 0u; i < (2u * RATTLE_EDGE_GAP_MAX); i++) {
+        for (uint32_t j = 0u; j < (4u * RATTLE_EDGE_GAP_MAX); j++) {
+            a[i][j] = 0;
+        }
+    }
+    for (uint32_t i = 0u; i < ng; i++) {
+        for (uint32_t j = 0u; j < ng; j++) {
+            a[i][j] = (int32_t)-rattle_asr64(fill_kern(e, fill_pos(e, i), fill_pos(e, j)), 6u);
+        }
+        a[i][i] += (int32_t)ONE_Q24;
+        a[i][ng + i] = (int32_t)ONE_Q24;
+    }
+    for (uint32_t c = 0u; c < ng; c++) {
+        const int64_t piv = a[c][c];
+        for (uint32_t j = 0u; j < (2u * ng); j++) {
+            a[c][j] = (int32_t)(((int64_t)a[c][j] * ONE_Q24) / piv);
+        }
+        for (uint32_t i = 0u; i < ng; i++) {
+            const int64_t f = (i == c) ? 0 : a[i][c];
+            for (uint32_t j = 0u; j < (2u * ng); j++) {
+                a[i][j] -= (int32_t)rattle_asr64(f * (int64_t)a[c][j], 24u);
+            }
+        }
+    }
+    for (uint32_t i = 0u; i < ng; i++) {
+        for (uint32_t j = 0u; j < ng; j++) {
+            e->fill_m[i][j] = (int32_t)a[i][ng + j];
+        }
+    }
+}
+
+/* Block phase of tau counts, 2^32 per block. */
+static uint32_t fill_psi(const rattle_edge_fill_ctx_t *f, int64_t tau)
+{
+    return (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * f->k1) >> RATTLE_EDGE_K_FRAC);
+}
+
+/* The model's fluctuation angle in mean-speed counts from its sum g (rattle_edge_fill_term()):
+ * t_blk sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m); 0 without a model. */
+static int64_t fill_dev_of(const rattle_edge_fill_ctx_t *f, int64_t g)
+{
+    if (!f->on) {
+        return 0;
+    }
+    /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16 */
+    const int64_t r23 = fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * f->inv_m, 16u), R23_MAX);
+    const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
+    /* rounded (a tie rounds up; no call: this is the deepest frame of the edge path) */
+    return rattle_asr64((num * INV_TWO_PI_Q16) + HALF_Q32, 32u);
+}
+
+/* The model's fluctuation angle at tau counts (its own table lookups). */
+static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
+{
+    const uint32_t psi = fill_psi(f, tau);
+    int64_t g = 0;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
+        g += rattle_edge_fill_term(e, i, rattle_est_table_sin(bin),
+                                   rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS));
+    }
+    return fill_dev_of(f, g);
+}
+
+/* The model's d(mean-speed time) / dt at tau: 1 + sum_q (a_q cos q psi + b_q sin q psi) / m,
+ * Q1.15, at least 1/4; 1 without a model. */
+static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
+{
+    if (!f->on) {
+        return 32768;
+    }
+    const uint32_t psi = fill_psi(f, tau);
+    int64_t w = 0;
+    for (uint32_t i = 0u; i < e->fill_k; i++) {
+        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
+        const int64_t sn = rattle_est_table_sin(bin);
+        const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+        w += (((int64_t)e->ha[i] * cs) + ((int64_t)e->hb[i] * sn)) * (int64_t)e->fill_q[i];
+    }
+    /* w / m in Q1.15: w is Q31, >> 16 (clamped to 2^23 rad/s: the product stays below 2^62)
+     * times 2^40 / m, >> 40 */
+    const int64_t w15 = fill_clamp(rattle_asr64(w, 16u), W15_MAX);
+    const int64_t d = 32768 + fill_clamp(rattle_asr64(w15 * f->inv_m, 40u), (int64_t)65536);
+    return (d < 8192) ? 8192 : d;
+}
+
+void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_fill_ctx_t *f)
+{
+    const uint32_t n = e->block_len;
+    f->k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
+    f->t_blk = (int64_t)t_end;
+    f->on = (e->hist_n > 0u);
+    /* the mean at least 1 rad/s (speed_min): 2^40 / m <= 2^24 */
+    f->inv_m = TWO40 / ((e->zm[0] > 65536) ? (int64_t)e->zm[0] : 65536);
+    for (uint32_t i = 0u; i < (2u * RATTLE_EDGE_GAP_MAX); i++) {
+        f->raw[i] = 0;
+        f->gp[i] = (i < (2u * (uint32_t)e->gap)) ? fill_pos(e, i) : 0u;
+    }
+    f->u0 = fill_dev(e, f, 0);
+    const int64_t du1 = ((int64_t)t_end + fill_dev(e, f, (int64_t)t_end)) - f->u0;
+    /* a ramp of the mean: the parabola dd x (1 - x) of the block's time, dd from the last
+     * block's length tp: t_end^2 (tp - t_end) / (tp (tp + t_end)) */
+    int64_t dd = 0;
+    if (f->on) {
+        const int64_t tp = (int64_t)e->zt[0];
+        const int64_t tc = (int64_t)t_end;
+        const int64_t r = ((tp - tc) * ONE_Q30) / (tp + tc);
+        dd = (rattle_asr64(tc * r, 30u) * tc) / tp;
+    }
+    /* the line and the parabola per position, Q16 counts: u0 + p slope + p (n - p) curve */
+    f->slope = (du1 * 65536) / (int64_t)n;
+    f->curve = (dd * 65536) / ((int64_t)n * (int64_t)n);
+}
+
+/* The line and the drift parabola at block position p, counts. */
+static int64_t fill_line(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t p)
+{
+    const int64_t x = (int64_t)p;
+    const int64_t n = (int64_t)e->block_len;
+    return f->u0 + rattle_asr64((x * f->slope) + (x * (n - x) * f->curve), 16u);
+}
+
+void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
+                          int64_t g)
+{
+    const int64_t d = fill_clamp((t + fill_dev_of(f, g)) - fill_line(e, f, p), FILL_DEV_MAX);
+    const uint32_t n = e->block_len;
+    for (uint32_t i = 0u; i < (2u * (uint32_t)e->gap); i++) {
+        /* kernel index |gp - p| on the block's circle (k(n - m) = k(m)) */
+        const uint32_t gp = f->gp[i];
+        uint32_t m = p - gp;
+        if (gp >= p) {
+            m = gp - p;
+        }
+        if (m > e->teeth) {
+            m = n - m;
+        }
+        f->raw[i] += (int64_t)e->kern[m] * d;
+    }
+}
+
+void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t t_end)
+{
+    const uint32_t n = e->block_len;
+    const uint32_t ng = 2u * (uint32_t)e->gap;
+    for (uint32_t i = 0u; i < ng; i++) {
+        int64_t acc = 0;
+        for (uint32_t j = 0u; j < ng; j++) {
+            acc += (int64_t)e->fill_m[i][j] * rattle_asr64(f->raw[j], 30u);
+        }
+        const uint32_t gp = fill_pos(e, i);
+        const int64_t target = fill_line(e, f, gp) + rattle_rshift_round(acc, 24u);
+        int64_t t = (int64_t)e->blk_t[gp];
+        for (uint32_t it = 0u; it < 3u; it++) {
+            t -= (((t + fill_dev(e, f, t)) - target) * 32768) / fill_du(e, f, t);
+        }
+        /* strictly between the edges around it, in order (room left for the ones after it) */
+        const int64_t lo = (int64_t)e->blk_t[gp - 1u];
+        const uint32_t next = (i < e->gap) ? e->teeth : n;
+        const uint32_t in_gap = i % e->gap;
+        const int64_t after = ((int64_t)e->gap - 1) - (int64_t)in_gap;
+        const int64_t hi = ((next < n) ? (int64_t)e->blk_t[next] : (int64_t)t_end) - after;
+        if (t <= lo) {
+            t = lo + 1;
+        }
+        if (t >= hi) {
+            t = hi - 1;
+        }
+        e->blk_t[gp] = (uint32_t)t;
+    }
+}

@@ -9,7 +9,7 @@
 
 /* round(2^16 / (2 pi)): the drift term (m_next - m_prev) / (2 pi P) */
 #define INV_TWO_PI_Q16 10430
-/* Largest third difference / bend taken into a residual, rad/s Q16.16 (4096 rad/s) */
+/* Largest third difference / bend taken into a residual, rad/s Q15.16 (4096 rad/s) */
 #define RESID_CLAMP ((int64_t)268435456)
 
 static int64_t edge_abs64(int64_t v)
@@ -70,14 +70,14 @@ static void edge_push_hist(rattle_edge_t *e, int32_t a, int32_t b, int32_t m, ui
     }
 }
 
-/* Drift allowance of the block of t counts: 2 a_max T, rad/s Q16.16. */
+/* Drift allowance of the block of t counts: 2 a_max T, rad/s Q15.16. */
 static int64_t edge_allow(const rattle_edge_t *e, uint32_t t)
 {
     const uint64_t allow = (2u * (uint64_t)RATTLE_EST_DRIFT_MAX * t) / e->clock_hz;
     return (int64_t)allow;
 }
 
-/* Bend of the block means i, i+1, i+2 beyond the drift allowance of block i, rad/s Q16.16. */
+/* Bend of the block means i, i+1, i+2 beyond the drift allowance of block i, rad/s Q15.16. */
 static int64_t edge_bend(const rattle_edge_t *e, uint32_t i)
 {
     const int64_t d2 = (int64_t)e->zm[i] - (2 * (int64_t)e->zm[i + 1u]) + (int64_t)e->zm[i + 2u];

@@ -37,7 +37,7 @@ typedef struct rattle_edge_fill_ctx {
     int64_t raw[2u * RATTLE_EDGE_GAP_MAX]; /* K_gp d, counts Q2.30 */
     uint32_t gp[2u * RATTLE_EDGE_GAP_MAX]; /* the missing block positions */
     uint64_t k1;                           /* 2^44 / block counts: 2^32 per block = t k1 >> 12 */
-    int64_t inv_m;                         /* 2^40 / the last block's mean (Q16.16) */
+    int64_t inv_m;                         /* 2^40 / the last block's mean (Q15.16) */
     int64_t t_blk;                         /* block counts */
     int64_t u0;                            /* the model's mean-speed time at the block's start */
     int64_t slope;                         /* the line's counts per position, Q16 */

@@ -62,9 +62,9 @@ typedef struct rattle_edge_config {
                                teeth / 8 (RATTLE_FIELD_EDGE_GAP) */
     uint8_t cylinders;      /* 1 .. 16 (RATTLE_FIELD_CYLINDERS) */
     uint8_t strokes;        /* 2 or 4; n_o = 2 cylinders / strokes (RATTLE_FIELD_STROKES) */
-    rattle_q16_t speed_min; /* lowest plausible speed, rad/s Q16.16: 1 .. speed_max - 1 LSB
+    rattle_q16_t speed_min; /* lowest plausible speed, rad/s Q15.16: 1 .. speed_max - 1 LSB
                                (RATTLE_FIELD_SPEED_MIN) */
-    rattle_q16_t speed_max; /* highest plausible speed, rad/s Q16.16: .. 1000, and a pitch of
+    rattle_q16_t speed_max; /* highest plausible speed, rad/s Q15.16: .. 1000, and a pitch of
                                >= 32 timer counts at it (RATTLE_FIELD_SPEED_MAX) */
     uint8_t win_blocks;     /* blocks (2 revolutions each) per output window: 1 .. 16
                                (RATTLE_FIELD_AVERAGING) */
@@ -117,8 +117,8 @@ typedef struct rattle_edge_counters {
 /* Edge input state; caller-allocated, opaque in use (read through rattle_edge_get()). */
 typedef struct rattle_edge {
     /* configuration, derived at init */
-    uint64_t k_mean;    /* 4 pi f_clk 2^16: block mean rad/s Q16.16 = k_mean / counts */
-    uint64_t k_tooth;   /* 2 pi f_clk 2^16 / teeth: tooth speed Q16.16 = k_tooth / counts */
+    uint64_t k_mean;    /* 4 pi f_clk 2^16: block mean rad/s Q15.16 = k_mean / counts */
+    uint64_t k_tooth;   /* 2 pi f_clk 2^16 / teeth: tooth speed Q15.16 = k_tooth / counts */
     uint32_t dt_min;    /* fewest counts per pitch (speed_max) */
     uint32_t dt_max;    /* most counts per pitch (speed_min) */
     uint32_t clock_hz;  /* Hz */
@@ -146,12 +146,12 @@ typedef struct rattle_edge {
     uint32_t blk_t[RATTLE_EDGE_BLOCK_MAX]; /* counts since the block's first edge per position */
     int16_t corr[RATTLE_EDGE_TEETH_MAX];   /* learned position error per tooth, pitch Q1.15 */
     /* the last blocks, newest first: raw phasor (a, b), mean, counts */
-    int32_t za[RATTLE_EDGE_HIST + 1u];  /* rad/s Q16.16 */
-    int32_t zb[RATTLE_EDGE_HIST + 1u];  /* rad/s Q16.16 */
-    int32_t zm[RATTLE_EDGE_HIST + 1u];  /* block mean, rad/s Q16.16 */
+    int32_t za[RATTLE_EDGE_HIST + 1u];  /* rad/s Q15.16 */
+    int32_t zb[RATTLE_EDGE_HIST + 1u];  /* rad/s Q15.16 */
+    int32_t zm[RATTLE_EDGE_HIST + 1u];  /* block mean, rad/s Q15.16 */
     uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
     /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1), the
-     * last block's phasors of each divided by q, rad/s Q16.16, and the closing block's sums of
+     * last block's phasors of each divided by q, rad/s Q15.16, and the closing block's sums of
      * cos, sin (q psi) over its positions, Q1.15 (|sum| <= 400 x 32767) */
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
     uint8_t pad2[2];
@@ -171,7 +171,7 @@ typedef struct rattle_edge {
     uint32_t hist_n; /* blocks closed since the (re)start (saturating) */
     uint32_t fin_n;  /* finalized blocks since the (re)start (saturating) */
     /* output window */
-    int64_t win_a;  /* sum of finalized a, rad/s Q16.16 */
+    int64_t win_a;  /* sum of finalized a, rad/s Q15.16 */
     int64_t win_b;  /* sum of finalized b */
     uint64_t win_t; /* sum of block counts */
     int64_t win_r;  /* worst block residual, (rad/s)^2 Q16 */
@@ -232,7 +232,7 @@ RATTLE_CHECKRETURN rattle_err_t rattle_edge_get(const rattle_edge_t *e, rattle_e
 RATTLE_CHECKRETURN rattle_err_t rattle_edge_counters(const rattle_edge_t *e,
                                                      rattle_edge_counters_t *out);
 
-/* Speed over the last accepted pitch, rad/s Q16.16 (0 before the first interval); pitch errors
+/* Speed over the last accepted pitch, rad/s Q15.16 (0 before the first interval); pitch errors
  * not corrected. */
 rattle_q16_t rattle_edge_tooth_speed(const rattle_edge_t *e);
 

@@ -146,8 +146,8 @@ int main(void)
     }
     rattle_mark_phase();
     rattle_bench_figure("edge input valid at the end of the bench", got == RATTLE_OK, "(1 = yes)");
-    rattle_bench_figure("edge omega_m (Q16.16)", (uint64_t)(uint32_t)out.omega_m, "");
-    rattle_bench_figure("edge delta_omega (Q16.16)", (uint64_t)(uint32_t)out.delta_omega, "");
+    rattle_bench_figure("edge omega_m (Q15.16)", (uint64_t)(uint32_t)out.omega_m, "");
+    rattle_bench_figure("edge delta_omega (Q15.16)", (uint64_t)(uint32_t)out.delta_omega, "");
     rattle_bench_figure("window outputs in the bench", out.counters.outputs, "");
     rattle_bench_figure("failed front-door calls", failed, "");
     return (failed == 0u && got == RATTLE_OK) ? 0 : 1;

@@ -110,6 +110,11 @@ static inline unsigned digits(char *t, uint64_t v, unsigned w)
     return (unsigned)(e - p);
 }
 
+unsigned sim_fmt_digits(char t[20], uint64_t v, unsigned w)
+{
+    return digits(t, v, w);
+}
+
 /* n bytes (n < 20: a byte loop beats a memcpy call) */
 static inline char *copy(char *o, const char *s, unsigned n)
 {

@@ -10,10 +10,15 @@
 #define RATTLE_SIM_NUMFMT_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 /* Longest text any of these functions writes, including the terminating NUL ("%.9f" of
  * -DBL_MAX has 320 characters). */
 #define SIM_NUMFMT_MAX 330
+
+/* The decimal digits of v, at least w (1 .. 20) of them, zero padded, written to end at
+ * t + 20 (t holds 20 chars); returns the count (the digits start at t + 20 - count). */
+unsigned sim_fmt_digits(char t[20], uint64_t v, unsigned w);
 
 /* "%.*f": x with dec (0 .. 12) decimals into buf (>= SIM_NUMFMT_MAX chars); returns the length. */
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec);

@@ -139,38 +139,15 @@ void sim_out_chr(sim_out_t *o, char c)
 
 void sim_out_int(sim_out_t *o, long v)
 {
-    static const char pairs[201] = "00010203040506070809"
-                                   "10111213141516171819"
-                                   "20212223242526272829"
-                                   "30313233343536373839"
-                                   "40414243444546474849"
-                                   "50515253545556575859"
-                                   "60616263646566676869"
-                                   "70717273747576777879"
-                                   "80818283848586878889"
-                                   "90919293949596979899";
-    char *p = room(o, 24), t[24], *e = t + sizeof t, *d = e;
+    char *p = room(o, 24), t[20];
     unsigned long m = v < 0 ? 0ul - (unsigned long)v : (unsigned long)v;
-    while (m >= 100u) { /* two digits at a time, from the last */
-        unsigned r = (unsigned)(m % 100u);
-        m /= 100u;
-        d -= 2;
-        d[0] = pairs[2u * r];
-        d[1] = pairs[2u * r + 1u];
-    }
-    if (m >= 10u) {
-        d -= 2;
-        d[0] = pairs[2u * m];
-        d[1] = pairs[2u * m + 1u];
-    } else {
-        *--d = (char)('0' + (int)m);
-    }
+    unsigned n = sim_fmt_digits(t, (uint64_t)m, 1u); /* two digits at a time (numfmt.c) */
     size_t k = 0;
     if (v < 0) {
         p[k++] = '-';
     }
-    memcpy(p + k, d, (size_t)(e - d));
-    o->n += k + (size_t)(e - d);
+    memcpy(p + k, t + 20 - n, n);
+    o->n += k + n;
 }
 
 void sim_out_hex(sim_out_t *o, unsigned v, unsigned width)

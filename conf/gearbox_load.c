@@ -489,24 +489,16 @@ static rattle_err_t conf_finish(conf_parse_t *cp)
         return cp->err;
     }
     /* Cross-field checks; a value outside its own range is left to the conversion's message. */
-    if (g->speed_min < g->speed_max &&
-        !(g->idle_speed >= g->speed_min && g->idle_speed <= g->speed_max)) {
-        conf_fail(cp, RATTLE_ERR_INCONSISTENT, g->line[CONF_G_IDLE_SPEED],
-                  "[engine] idle_speed %g rad/s is outside the sensor range [sensor] speed_min "
-                  "%g .. speed_max %g rad/s (rpm typed as rad/s? 1 rpm = 0.10472 rad/s)",
-                  g->idle_speed, g->speed_min, g->speed_max);
+    char why[200];
+    const rattle_conf_speed_t sp =
+        rattle_conf_check_speed(g, g->idle_speed, "[engine] idle_speed", why, sizeof(why));
+    if (sp != RATTLE_CONF_SPEED_OK) {
+        conf_fail(cp, RATTLE_ERR_INCONSISTENT,
+                  g->line[sp == RATTLE_CONF_SPEED_RANGE ? CONF_G_IDLE_SPEED : CONF_G_SAMPLE_RATE],
+                  "%s", why);
         return cp->err;
     }
     order = 2.0 * (double)g->cylinders / (double)(g->strokes != 0u ? g->strokes : 1u);
-    const double per_period = g->sample_rate * 6.283185307179586 / (order * g->idle_speed);
-    if (g->cylinders >= 1u && g->cylinders <= 16u && (g->strokes == 2u || g->strokes == 4u) &&
-        g->sample_rate >= 500.0 && per_period < 4.0) {
-        conf_fail(cp, RATTLE_ERR_INCONSISTENT, g->line[CONF_G_SAMPLE_RATE],
-                  "[sensor] sample_rate %g Hz gives %.2f samples per excitation period at "
-                  "[engine] idle_speed %g rad/s (order %g): at least 4 needed",
-                  g->sample_rate, per_period, g->idle_speed, order);
-        return cp->err;
-    }
     if (!(g->oil_temp >= -20.0 && g->oil_temp <= 120.0)) {
         conf_fail(cp, g->oil_temp >= -20.0 ? RATTLE_ERR_ABOVE_MAX : RATTLE_ERR_BELOW_MIN,
                   g->line[CONF_G_OIL_TEMP], "[oil] temp: outside -20 .. 120 degC");

@@ -33,8 +33,10 @@ set_tests_properties(calib_override_bad PROPERTIES LABELS unit WILL_FAIL TRUE)
 # an operating point the ECU's estimator cannot measure (above [sensor] speed_max 400 rad/s; 800
 # rpm typed as rad/s) is refused as the INI's idle_speed is, not reported
 add_test(NAME calib_override_outside_sensor
-         COMMAND rattle-calib --speed 800 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
-set_tests_properties(calib_override_outside_sensor PROPERTIES LABELS unit WILL_FAIL TRUE)
+         COMMAND sh -c "\"$0\" --speed 800 \"$1\" 2>&1; echo \"rc=$?\""
+                 $<TARGET_FILE:rattle-calib> ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_override_outside_sensor PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "table1.ini: --speed 800 rad/s is outside the sensor range [[]sensor[]] speed_min 10 .. speed_max 400 rad/s.*rc=2")
 add_test(NAME calib_emit_unwritable
          COMMAND rattle-calib --emit-c /nonexistent-dir/x.c ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_emit_unwritable PROPERTIES LABELS unit WILL_FAIL TRUE)

@@ -140,22 +140,11 @@ int main(int argc, char **argv)
                         "rad/s, 0 <= delta < speed, oil -20 .. 120 degC)\n");
         return 2;
     }
-    /* the checks the INI's idle point gets (conf/gearbox_load.c): a point the ECU's estimator
-     * cannot measure is refused, not reported */
-    if (job.op.shaft_speed < conf.speed_min || job.op.shaft_speed > conf.speed_max) {
-        fprintf(stderr,
-                "rattle-calib: --speed %g rad/s is outside the sensor range [sensor] speed_min "
-                "%g .. speed_max %g rad/s of %s (rpm typed as rad/s? 1 rpm = 0.10472 rad/s)\n",
-                job.op.shaft_speed, conf.speed_min, conf.speed_max, path);
-        return 2;
-    }
-    const double per_period =
-        conf.sample_rate * 6.283185307179586 / (job.op.order * job.op.shaft_speed);
-    if (per_period < 4.0) {
-        fprintf(stderr,
-                "rattle-calib: --speed %g rad/s: [sensor] sample_rate %g Hz gives %.2f samples "
-                "per excitation period (order %g): at least 4 needed\n",
-                job.op.shaft_speed, conf.sample_rate, per_period, job.op.order);
+    /* the checks the INI's idle point gets (rattle_conf_check_speed, as conf/gearbox_load.c):
+     * a point the ECU's estimator cannot measure is refused, not reported */
+    if (rattle_conf_check_speed(&conf, job.op.shaft_speed, "--speed", err, sizeof(err)) !=
+        RATTLE_CONF_SPEED_OK) {
+        fprintf(stderr, "rattle-calib: %s: %s\n", path, err);
         return 2;
     }
     if (emit == NULL) {

@@ -150,6 +150,22 @@ rattle_err_t rattle_conf_to_calib(const rattle_conf_gearbox_t *conf, rattle_cali
 int rattle_conf_emit_calib(FILE *f, const rattle_conf_gearbox_t *conf, const rattle_calib_t *c,
                            const char *symbol);
 
+/* Result of rattle_conf_check_speed: which check a mean pinion speed fails. */
+typedef enum rattle_conf_speed {
+    RATTLE_CONF_SPEED_OK = 0,    /* measurable */
+    RATTLE_CONF_SPEED_RANGE = 1, /* outside [sensor] speed_min .. speed_max */
+    RATTLE_CONF_SPEED_RATE = 2 /* fewer than 4 samples per excitation period at the firing order */
+} rattle_conf_speed_t;
+
+/* Whether the estimator can measure the mean pinion speed `speed` (rad/s, > 0) with conf's sensor
+ * and engine: inside [sensor] speed_min .. speed_max and at least 4 samples per excitation period.
+ * conf and what must not be NULL. On a failure msg (msglen bytes; NULL with 0) holds the
+ * reason, naming the speed as `what` (e.g. "[engine] idle_speed" or "--speed"). Checks whose inputs
+ * are outside their own range (cylinders, strokes, sample_rate) pass: those fields get their own
+ * message. */
+rattle_conf_speed_t rattle_conf_check_speed(const rattle_conf_gearbox_t *conf, double speed,
+                                            const char *what, char *msg, size_t msglen);
+
 /* Describe a diagnostic from the conversions: "path:line: [section] key: reason (RATTLE_ERR_..)".
  * Returns buf. */
 const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle_diag_t *diag,

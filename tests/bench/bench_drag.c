@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../drag/drag_fixture.h"
 #include "bench_support.h"
 #include "rattle/advanced/drag.h"
 #include "rattle_ref/ref_drag.h"
@@ -18,17 +19,8 @@ int main(int argc, char **argv)
     }
     const char *mode = argv[1];
     long n = strtol(argv[2], NULL, 10);
-    rattle_drag_params_t p = {.mode = RATTLE_DRAG_MODEL,
-                              .f0 = 2000u,
-                              .dm = 46000u,
-                              .t1 = 110u,
-                              .density = 870000u,
-                              .area = 6300u,
-                              .depth = 30000u,
-                              .diameter = 100000u,
-                              .volume = 1500000u,
-                              .radius = 50000u};
-    rattle_oil_params_t oil = {.nu40 = 100000u, .nu100 = 15000u};
+    const rattle_drag_params_t p = table1_drag(); /* examples/table1.ini */
+    const rattle_oil_params_t oil = table1_oil;
     rattle_drag_out_t out;
     rattle_drag_prep_t prep;
     rattle_drag_cache_t cache;

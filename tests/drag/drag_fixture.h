@@ -1,6 +1,8 @@
 /* The drag tests' shared fixture: the Table 1 example of examples/table1.ini (6206-like bearing,
  * 75W-90 oil) as drag and oil parameters, and the torque format's conversion to N m. Included by
- * tests/drag/test_drag_unit.c and tests/coverage/test_cov_drag.c (one copy of the fixture). */
+ * tests/drag/test_drag_unit.c, tests/coverage/test_cov_drag.c and tests/bench/bench_drag.c (one
+ * copy of the fixture; the target harness, which has no libm, keeps its own in
+ * tests/target/vectors/lib_eval.c). */
 #ifndef RATTLE_TEST_DRAG_FIXTURE_H
 #define RATTLE_TEST_DRAG_FIXTURE_H
 

@@ -198,10 +198,15 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                 "%s\n",
                 pl->names[0], pl->drive.omega_m, dw, W, T, pl->oil_temp, pl->sc.duration,
                 pl->sc.settle, sim_lib_models_source());
-        fprintf(report, "%-9s %7s %10s %10s %6s %8s %8s %8s  %s\n", "param", "factor", "value",
-                "rms_sim", "sem", "sim", "eq19", "kin", "regime");
+        fprintf(report,
+                "columns: rms_sim and sem (m/s^2, standard error of the period mean); sim, eq19, "
+                "kin, reb normalized to the Table 1 case; rebound and paper: the library's "
+                "absolute RMS against rms_sim\n");
+        fprintf(report, "%-9s %7s %10s %10s %6s %8s %8s %8s %8s %8s %8s  %s\n", "param", "factor",
+                "value", "rms_sim", "sem", "sim", "eq19", "kin", "reb", "rebound", "paper",
+                "regime");
     }
-    double lx[5], ly[3][5]; /* log factor, log norms (sim, eq19, kin) of the backlash rows */
+    double lx[5], ly[4][5]; /* log factor, log norms (sim, eq19, kin, reb) of the backlash rows */
     for (int p = 0; p < 4; ++p) {
         for (unsigned i = 0; i < 5; ++i) {
             sim_pair_cfg_t c;
@@ -232,6 +237,7 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                 ly[0][i] = log(sn);
                 ly[1][i] = log(en);
                 ly[2][i] = log(kn);
+                ly[3][i] = log(lr.rms / lrb.rms);
             }
             double sem_rel =
                 tr.periods_impact > 1 ? tr.rms_cv / sqrt((double)tr.periods_impact) : 0.0;
@@ -255,9 +261,12 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                 double sem = tr.periods_impact > 1
                                  ? 100.0 * tr.rms_cv / sqrt((double)tr.periods_impact)
                                  : 0.0;
-                fprintf(report, "%-9s %7.4f %10.4g %10.5g %5.2f%% %8.4f %8.4f %8.4f  %s%s\n",
-                        param_names[p], factor, value, tr.rms_first, sem, sn, en, kn, reg,
-                        tr.stable ? "" : " (unsteady)");
+                fprintf(report,
+                        "%-9s %7.4f %10.4g %10.5g %5.2f%% %8.4f %8.4f %8.4f %8.4f %+7.1f%% "
+                        "%+7.1f%%  %s%s\n",
+                        param_names[p], factor, value, tr.rms_first, sem, sn, en, kn,
+                        lr.rms / lrb.rms, 100.0 * (lr.rms / tr.rms_first - 1.0),
+                        100.0 * (lp.rms / tr.rms_first - 1.0), reg, tr.stable ? "" : " (unsteady)");
             }
         }
     }
@@ -265,8 +274,8 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
     fclose(fd);
     if (report != NULL) {
         /* least-squares exponent of RMS ~ b^n over the five backlash cases */
-        double n[3];
-        for (int k = 0; k < 3; ++k) {
+        double n[4];
+        for (int k = 0; k < 4; ++k) {
             double mx = 0.0, my = 0.0, sxy = 0.0, sxx = 0.0;
             for (int i = 0; i < 5; ++i) {
                 mx += lx[i] / 5.0;
@@ -280,8 +289,8 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
         }
         fprintf(report,
                 "backlash exponent n of RMS ~ b^n (log-log fit, b/3 .. 5b/3): simulation %.3f, "
-                "Eq. 19 %.3f, kinematic %.3f\n",
-                n[0], n[1], n[2]);
+                "Eq. 19 %.3f, kinematic %.3f, rebound %.3f\n",
+                n[0], n[1], n[2], n[3]);
     }
     return 0;
 }

@@ -76,11 +76,16 @@ analyze() { # $1 = build folder, $2 = output folder
       echo "pair $name (impact model $model): no valid estimate; truth rms_first $truth m/s^2"
       continue
     fi
+    # RMS and index travel as separate bus signals, each rounded to its own step (RmsLevel
+    # 0.0625 dB = 0.72 %, Index 0.01): each is compared with the truth on its own, with the
+    # half step that bounds its rounding
     awk -v n="$name" -v m="$model" -v e="$est" -v i="$idx" -v t="$truth" -v r="$ref" 'BEGIN {
       printf "pair %s, impact model %s (RMS_ref %g m/s^2):\n", n, m, r
-      printf "  monitor estimate  %9.1f m/s^2  %6.3f x ref\n", e, i
-      printf "  simulator truth   %9.1f m/s^2  %6.3f x ref\n", t, t / r
-      printf "  relative error    %+8.1f %%\n", 100 * (e - t) / t }'
+      printf "                    RMS (RmsLevel)     x ref (Index)\n"
+      printf "  monitor estimate  %9.1f m/s^2    %6.3f\n", e, i
+      printf "  simulator truth   %9.1f m/s^2    %6.3f\n", t, t / r
+      printf "  relative error    %+8.1f %%          %+6.1f %%\n", 100 * (e - t) / t, 100 * (i - t / r) / (t / r)
+      printf "  bus rounding      +- %.2f %%          +- %.2f %%\n", 100 * (10 ^ (0.0625 / 40) - 1), 100 * 0.005 / i }'
   done < <(tail -n +2 "$out/sim/truth.csv")
   echo
   echo "outputs (kept): $out/"

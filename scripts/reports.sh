@@ -2,7 +2,7 @@
 # The measured figures of the docs, each written by the command that measures it into
 # docs/reports/NAME.txt (the docs link these files instead of copying numbers into prose).
 #   scripts/reports.sh            every report
-#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim target coverage
+#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim sweep target coverage
 #                                 bus daemon calib drag target-tests valgrind static fuzz e2e soak
 # Run times measured on the shared 2-core machine (load average 7 to 12), builds aside: bus,
 # daemon, calib, drag, target-tests, valgrind under a minute each; static about 8 min; fuzz about
@@ -14,7 +14,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 out=docs/reports
 mkdir -p "$out"
-all=(accuracy estimator fidelity bench sim target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
+all=(accuracy estimator fidelity bench sim sweep target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
 [ $# -gt 0 ] && names=("$@") || names=("${all[@]}")
 rc=0
 
@@ -72,7 +72,24 @@ calib_report() {
   echo
   ctest_body host -R '^calib_emit$'
 }
-export -f ctest_lines ctest_body daemon_report calib_report
+# The paper's Fig. 9 sweeps (docs/simulation.md section 4): the printed table, the Table 1 row of
+# fig9_detail.csv (absolute levels and impact speeds), and the plots copied into docs/img.
+sweep_report() {
+  local d b=build/host
+  d=$(mktemp -d) || return 1
+  echo "\$ rattle-sim sweep --out DIR"
+  "$b/host-sim/rattle-sim" sweep --out "$d" | sed "s|$d/|DIR/|" || return 1
+  echo
+  echo "\$ the Table 1 case of DIR/fig9_detail.csv (m/s^2, m/s)"
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    $c["param"] == "backlash" && $c["factor"] == 1 {
+      printf "rms_sim %.1f  rms_kin_lib %.1f  rms_eq19_tri %.1f  v_d sim %.6f  kin %.6f  eq19_tri %.6f\n",
+        $c["rms_sim"], $c["rms_kin_lib"], $c["rms_eq19_tri"], $c["vd_sim"], $c["vd_kin"], $c["vd_eq19_tri"] }' \
+    "$d/fig9_detail.csv" || return 1
+  cp "$d"/fig9*.png docs/img/ || return 1
+  rm -rf "$d"
+}
+export -f ctest_lines ctest_body daemon_report calib_report sweep_report
 
 write() { # name command...
   local name=$1; shift
@@ -105,6 +122,8 @@ for n in "${names[@]}"; do
     sim)
       build release &&
         write sim bash -o pipefail -c 'build/release/host-sim/rattle-sim bench && tests/bench/callgrind_sim.sh build/release/host-sim/rattle-sim' ;;
+    sweep)
+      build host && write sweep bash -o pipefail -c sweep_report ;;
     target)
       build cortex-m4 &&
         write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;

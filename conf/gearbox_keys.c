@@ -53,7 +53,9 @@ static const conf_key_t conf_global_keys[CONF_G_KEYS] = {
        "Hz, whole number, 500 .. 5000", RATTLE_FIELD_SAMPLE_RATE),
     GK(CONF_SEC_SENSOR, "speed_min", CONF_G_SPEED_MIN, speed_min, CONF_T_REAL, 1,
        "rad/s, 1 .. < speed_max", RATTLE_FIELD_SPEED_MIN),
-    GK(CONF_SEC_SENSOR, "speed_max", CONF_G_SPEED_MAX, speed_max, CONF_T_REAL, 1, "rad/s, <= 1000",
+    GK(CONF_SEC_SENSOR, "speed_max", CONF_G_SPEED_MAX, speed_max, CONF_T_REAL, 1,
+       "rad/s, <= 1000, and n_o speed_max / (2 pi) <= sample_rate / 4 (n_o = 2 cylinders / "
+       "strokes)",
        RATTLE_FIELD_SPEED_MAX),
     GK(CONF_SEC_SENSOR, "speed_step_max", CONF_G_SPEED_STEP_MAX, speed_step_max, CONF_T_REAL, 1,
        "rad/s per sample, > 0 .. speed_max - speed_min", RATTLE_FIELD_SPEED_STEP),

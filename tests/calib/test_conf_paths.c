@@ -922,6 +922,11 @@ static void test_diag_str(void **state)
     expect_diag(RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT, 0, line_of(two_pairs, "strokes"),
                 "[engine] strokes: not one of the allowed values (RATTLE_ERR_INCONSISTENT; "
                 "allowed: 2 or 4)");
+    /* a cross-field rule the estimator checks: the message states the rule */
+    expect_diag(RATTLE_FIELD_SPEED_MAX, RATTLE_ERR_INCONSISTENT, 0, line_of(two_pairs, "speed_max"),
+                "[sensor] speed_max: inconsistent with related values (RATTLE_ERR_INCONSISTENT; "
+                "allowed: rad/s, <= 1000, and n_o speed_max / (2 pi) <= sample_rate / 4 (n_o = 2 "
+                "cylinders / strokes))");
     expect_diag(RATTLE_FIELD_SPEED_STEP, RATTLE_ERR_ABOVE_MAX, 0,
                 line_of(two_pairs, "speed_step_max"),
                 "[sensor] speed_step_max: above the maximum (RATTLE_ERR_ABOVE_MAX; allowed: rad/s "

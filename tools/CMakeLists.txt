@@ -1,5 +1,5 @@
 # Host tools, one folder each.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
-foreach(tool archgraph gen rattle-calib)
+foreach(tool archgraph gen rattle-calib study)
   add_subdirectory(${tool})
 endforeach()

@@ -22,9 +22,3 @@ add_test(NAME class_table_regen
   COMMAND sh -c "$<TARGET_FILE:gen_class_boundary> > class_table.c && cmp class_table.c ${PROJECT_SOURCE_DIR}/lib/src/impact_class_table.c"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(class_table_regen PROPERTIES LABELS "unit;accuracy")
-# Study of the rebound table's grid against a fidelity CSV (docs/physics.md section 3; not a test:
-# minutes per grid).
-add_executable(grid_study grid_study.c)
-target_link_libraries(grid_study PRIVATE rattle_ref m)
-rattle_warnings(grid_study)
-target_compile_options(grid_study PRIVATE -O2)

@@ -113,7 +113,7 @@ done
 build=$root/build/demo
 echo "demo: building rattlemon, rattle-sim and rattle-analyze in $build"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DRATTLE_TESTS=OFF -DRATTLE_BENCH=OFF >/dev/null
-cmake --build "$build" -j2 --target rattlemon rattle-sim rattle-analyze >/dev/null
+cmake --build "$build" -j2 --target rattlemon rattle-sim rattle-analyze rattle-calib >/dev/null
 [ "$build_only" -eq 0 ] || exit 0
 readout=lines
 [ -t 1 ] && readout=tty

@@ -36,6 +36,7 @@
 #define TXQ_LEN       64u  /* transmit queue for ENOBUFS back-pressure */
 #define REOPEN_MIN_MS 100u
 #define REOPEN_MAX_MS 1000u
+#define EXIT_DAMAGED  4 /* replay: malformed log lines (named, counted; the rest replayed) */
 
 static const char k_usage[] =
     "Usage: rattlemon -i IFACE -c GEARBOX.ini [options]\n"
@@ -68,7 +69,8 @@ static const char k_usage[] =
     "  -V, --version            version\n"
     "\n"
     "Exit status: 0 on a clean stop, 1 on a runtime error (an output that cannot be written),\n"
-    "2 on a usage, configuration or input-log error, 3 if this kernel has no SocketCAN.\n";
+    "2 on a usage, configuration or input-log error, 3 if this kernel has no SocketCAN,\n"
+    "4 replay: the log had malformed lines (the first named, all counted; the rest replayed).\n";
 
 typedef struct opts {
     const char *iface;
@@ -112,6 +114,7 @@ typedef struct daemon {
     const char *where;   /* replay: "file:line" of the record being fed */
     uint64_t dur_ns;     /* replay: log time to replay (--duration), UINT64_MAX: all */
     bool replay_started; /* replay: the start line is logged */
+    bool nothing_read;   /* replay: the log was refused before its first record (no summary) */
 } daemon_t;
 
 static uint64_t mono_ns(void)
@@ -879,7 +882,7 @@ static void replay_handled(void *ctx, const rmon_replay_rec_t *r, const rmon_cou
     d->t_log = t;
     if (r->kind == RMON_CAN_RX_FRAME) {
         if (c->rx_used == before->rx_used && c->rx_foreign == before->rx_foreign) {
-            rmon_log_reject(&d->log, before, c, &r->frame, NULL);
+            rmon_log_reject(&d->log, before, c, &r->frame, d->where);
         }
         log_sequence(d, before, d->where);
     } else if (r->kind == RMON_CAN_RX_ERROR) {
@@ -898,6 +901,7 @@ static int run_replay(daemon_t *d)
     char err[512];
     if (rmon_replay_open(&rp, d->o.replay, err, sizeof(err)) != 0) {
         fprintf(stderr, "rattlemon: %s\n", err);
+        d->nothing_read = true;
         return 2;
     }
     rmon_log_set_time(&d->log, &d->t_log);
@@ -918,10 +922,17 @@ static int run_replay(daemon_t *d)
         if (rc == -2) {
             fprintf(stderr, "rattlemon: %s\n", err);
             rmon_log(&d->log, "error", "%s", err);
+            d->nothing_read = rp.records == 0u;
             rc_exit = 2;
             break;
         }
         if (rc < 0) {
+            if (d->app->c.malformed_lines == 0u) {
+                fprintf(stderr,
+                        "rattlemon: %s (the first malformed line; all are counted in "
+                        "malformed_lines, the rest of the log is replayed)\n",
+                        err);
+            }
             rmon_feed_malformed(&fd); /* not a frame: its own counter, never fatal */
             char text[600];
             snprintf(text, sizeof(text), "malformed line: %s", err);
@@ -945,7 +956,18 @@ static int run_replay(daemon_t *d)
     if (d->out_failed) {
         return 1;
     }
+    if (rc_exit == 0 && d->app->c.malformed_lines > 0u) {
+        fprintf(stderr, "rattlemon: %s: %llu malformed line(s), the first named above: exit %d\n",
+                d->o.replay, (unsigned long long)d->app->c.malformed_lines, EXIT_DAMAGED);
+        rc_exit = EXIT_DAMAGED;
+    }
     return rc_exit;
+}
+
+/* a - b of two getrusage times, s. */
+static double tv_diff_s(const struct timeval *a, const struct timeval *b)
+{
+    return (double)(a->tv_sec - b->tv_sec) + (double)(a->tv_usec - b->tv_usec) * 1e-6;
 }
 
 int main(int argc, char **argv)
@@ -983,15 +1005,24 @@ int main(int argc, char **argv)
         }
         setvbuf(d.wlog, NULL, _IOLBF, 0);
     }
+    struct rusage ru0, ru;
+    getrusage(RUSAGE_SELF, &ru0); /* the run's interval: start-up is in neither figure */
     const uint64_t t0 = mono_ns();
     int rc = d.o.replay != NULL ? run_replay(&d) : run_live(&d);
-    struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     rmon_usage_t use;
     use.wall_s = (double)(mono_ns() - t0) * 1e-9;
-    use.cpu_user_s = (double)ru.ru_utime.tv_sec + (double)ru.ru_utime.tv_usec * 1e-6;
-    use.cpu_sys_s = (double)ru.ru_stime.tv_sec + (double)ru.ru_stime.tv_usec * 1e-6;
+    use.cpu_user_s = tv_diff_s(&ru.ru_utime, &ru0.ru_utime);
+    use.cpu_sys_s = tv_diff_s(&ru.ru_stime, &ru0.ru_stime);
     rmon_app_sync_counters(&app);
+    if (d.nothing_read) {
+        /* the message said why; an all-zero table would only hide it */
+        (void)rmon_log_close(&d.log, err, sizeof(err));
+        if (d.wlog != NULL) {
+            (void)fclose(d.wlog);
+        }
+        return rc;
+    }
     if (d.o.json && !d.out_failed) {
         rmon_json_summary(stdout, &app.c, &use);
     }

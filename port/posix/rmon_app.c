@@ -235,6 +235,10 @@ unsigned rmon_app_tick(rmon_app_t *app, uint64_t t_ns, rattle_can_frame_t *out, 
     st->state_seen = nd->have_state;
     st->gearbox = nd->gearbox;
     st->est = nd->est;
+    st->est_was_valid = app->est_ever_valid;
+    if ((st->est.valid & RATTLE_CODEC_ES_VALID_ALL) == RATTLE_CODEC_ES_VALID_ALL) {
+        app->est_ever_valid = true;
+    }
     st->n_pairs = app->n_pairs;
     for (uint8_t i = 0; i < app->n_pairs; i++) {
         st->pairs[i] = nd->status[i];

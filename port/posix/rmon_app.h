@@ -99,8 +99,11 @@ typedef struct rmon_status {
     rattle_msg_estimator_status_t est;  /* as sent (0x3B0) */
     uint8_t n_pairs;
     rattle_msg_rattle_status_t pairs[RATTLE_CODEC_PAIRS]; /* as sent (0x3C0 + i) */
-    bool speed_seen; /* a usable PinionSpeed was ever received (stale = timed out or never) */
-    bool state_seen; /* a usable GearboxState was ever received */
+    bool speed_seen;    /* a usable PinionSpeed was ever received (stale = timed out or never) */
+    bool state_seen;    /* a usable GearboxState was ever received */
+    bool est_was_valid; /* an earlier update carried a valid estimate (omega_m, delta_omega,
+                           quality): an invalid one now is an estimate lost, not one not yet
+                           reached */
 } rmon_status_t;
 
 /* Application state; caller-allocated. The bus node itself is lib's (rattle/node.h); this adds
@@ -115,6 +118,7 @@ typedef struct rmon_app {
     unsigned tx_n;               /* ... this many so far (<= RMON_TX_MAX) */
     uint32_t last_outputs;       /* estimator output sequence at the last tick */
     rmon_status_t last;          /* last published update */
+    bool est_ever_valid;         /* some update so far carried a valid estimate */
     rmon_counters_t c;
     rattle_edge_t edge; /* the node's speed input after rmon_app_use_edges */
     uint64_t rx_edges;  /* edge timestamps fed (rmon_app_on_edges) */

@@ -146,7 +146,7 @@ void rmon_log_reject(rmon_log_t *log, const rmon_counters_t *before, const rmon_
     }
     hex[2u * n] = '\0';
     rmon_log(log, "reject", "%s%s%s: %03X#%s", reject_reason(before, after),
-             what != NULL ? ", " : "", what != NULL ? what : "", (unsigned)f->id, hex);
+             what != NULL ? ": " : "", what != NULL ? what : "", (unsigned)f->id, hex);
 }
 
 void rmon_log_summary(rmon_log_t *log, const rmon_counters_t *c)

@@ -39,8 +39,9 @@ int rmon_log_check(rmon_log_t *log, char *err, size_t errlen);
 void rmon_log(rmon_log_t *log, const char *tag, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-/* Log why a frame was rejected, from the counter that changed between before and after.
- * what: a name for the frame kind ("remote frame") or NULL. Rate limited. */
+/* Log why a frame was rejected, from the counter that changed between before and after:
+ * "REASON: WHAT: ID#DATA". what: where the frame came from (replay: "LOG:LINE") or NULL. Rate
+ * limited. */
 void rmon_log_reject(rmon_log_t *log, const rmon_counters_t *before, const rmon_counters_t *after,
                      const rattle_can_frame_t *f, const char *what);
 

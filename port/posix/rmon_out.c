@@ -11,7 +11,7 @@
 #field, offsetof(rmon_counters_t, field), what                                             \
     }
 static const rmon_counter_desc_t k_counters[] = {
-    C(rx_frames, "frames read from the socket (data, error, malformed)"),
+    C(rx_frames, "frames read: data and error frames (malformed log lines: malformed_lines)"),
     C(rx_used, "frames used (passed every check)"),
     C(rx_speed, "PinionSpeed frames used"),
     C(rx_state, "GearboxState frames used"),
@@ -214,10 +214,17 @@ void rmon_text_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *us
         fprintf(f, "  %-16s %12llu  %s\n", t[i].name,
                 (unsigned long long)rmon_counter_value(c, &t[i]), t[i].what);
     }
-    if (use != NULL && use->wall_s > 0.0) {
-        double cpu = use->cpu_user_s + use->cpu_sys_s;
-        fprintf(f, "  %.3f s elapsed, CPU %.3f s user + %.3f s system = %.2f %% of one core\n",
-                use->wall_s, use->cpu_user_s, use->cpu_sys_s, 100.0 * cpu / use->wall_s);
+    if (use == NULL) {
+        return;
+    }
+    fprintf(f, "  %.3f s elapsed, CPU %.3f s user + %.3f s system", use->wall_s, use->cpu_user_s,
+            use->cpu_sys_s);
+    if (use->wall_s >= RMON_USAGE_MIN_WALL_S) {
+        const double cpu = use->cpu_user_s + use->cpu_sys_s;
+        fprintf(f, " = %.2f %% of one core\n", 100.0 * cpu / use->wall_s);
+    } else {
+        fprintf(f, " (no CPU share: under %.1f s elapsed, too short to mean anything)\n",
+                RMON_USAGE_MIN_WALL_S);
     }
 }
 
@@ -261,6 +268,23 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
     }
 }
 
+/* Why an estimate that was valid is not now, by the estimator state (docs/estimator.md). */
+static const char *est_lost_reason(uint8_t state)
+{
+    switch (state) {
+    case RATTLE_CODEC_EST_SETTLING:
+        return "settling again after a restart";
+    case RATTLE_CODEC_EST_GAP:
+        return "speed samples missing, settling again";
+    case RATTLE_CODEC_EST_IMPLAUSIBLE:
+        return "implausible speed samples, settling again";
+    case RATTLE_CODEC_EST_UNEXPLAINED:
+        return "window quality below the gate";
+    default:
+        return "held invalid while an input is stale"; /* state valid, bits cleared */
+    }
+}
+
 unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, bool clear_eol)
 {
     const char *eol = clear_eol ? "\033[K\n" : "\n";
@@ -275,8 +299,10 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
     if ((e->valid & RATTLE_CODEC_ES_VALID_ALL) == RATTLE_CODEC_ES_VALID_ALL) {
         fprintf(f, " w_m %6.2f rad/s  dw %5.2f rad/s  q %.2f", (double)e->omega_m / 65536.0,
                 (double)e->delta_omega / 65536.0, (double)e->quality / 65536.0);
-    } else {
+    } else if (!st->est_was_valid) {
         fputs(" (no valid estimate yet)", f);
+    } else {
+        fprintf(f, " (estimate lost: %s)", est_lost_reason(e->state));
     }
     if (!st->speed_seen || !st->state_seen) {
         fputs("  [waiting for input]", f);

@@ -22,12 +22,17 @@ typedef struct rmon_counter_desc {
     const char *what; /* one-line description */
 } rmon_counter_desc_t;
 
-/* Resources used by the run (getrusage, CLOCK_MONOTONIC). */
+/* Resources used by the run (getrusage, CLOCK_MONOTONIC), all over the same interval: from the
+ * start of the run (after start-up: options, INI, outputs opened) to its end. */
 typedef struct rmon_usage {
     double wall_s;     /* elapsed time of the run, s */
     double cpu_user_s; /* user CPU time, s */
     double cpu_sys_s;  /* system CPU time, s */
 } rmon_usage_t;
+
+/* Shortest run whose CPU share the summary prints, s: the CPU times come in scheduler ticks
+ * (4 ms at 250 Hz), so a shorter run's share is mostly rounding (50 ticks: +-2 %). */
+#define RMON_USAGE_MIN_WALL_S 0.2
 
 /* The table of every counter, in summary order; *n gets its length. */
 const rmon_counter_desc_t *rmon_counter_table(size_t *n);

@@ -76,7 +76,8 @@ static int read_line(rmon_replay_t *rp, char *line, size_t size, size_t *n)
     return (*n == 0u && c == EOF) ? 0 : 1;
 }
 
-#define EXPECTED "expected candump -L lines \"(seconds.micro) iface ID#DATA\""
+#define FORMAT   "\"(seconds.micro) iface ID#DATA\""
+#define EXPECTED "expected candump -L lines " FORMAT
 
 /* Classify what the canlog parser refuses: an error frame (8-digit ID with CAN_ERR_FLAG), a
  * remote or CAN FD frame (kept, counted and named, not a parse error), or malformed: *why. */
@@ -169,8 +170,9 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
         }
         rp->line++;
         if (rl >= 2) {
-            snprintf(err, errlen, "%s:%u: NUL byte in the line%s: not a text log", rp->path,
-                     rp->line, rl == 3 ? " and no line end within 64 KiB" : "");
+            snprintf(err, errlen, "%s:%u: NUL byte in the line%s: not a text log%s", rp->path,
+                     rp->line, rl == 3 ? " and no line end within 64 KiB" : "",
+                     rp->records == 0u ? " (not a candump -L log; " EXPECTED ")" : "");
             return (rp->records == 0u || rl == 3) ? -2 : -1;
         }
         if (n == sizeof(line) - 1u && line[n - 1u] != '\n') {
@@ -198,13 +200,15 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
         }
         memset(rec, 0, sizeof(*rec));
         const char *why = NULL;
+        const char *hint = ""; /* the format, for a later line (the first one gets EXPECTED) */
         unsigned long long sec = 0;
         unsigned usec = 0;
         int off = 0;
         char ifn[32];
         if (sscanf(p, "(%llu.%6u) %31s %n", &sec, &usec, ifn, &off) < 3 || off <= 0 ||
             p[1] == '-' || p[1] == '+') {
-            why = "missing field or bad time stamp (expected \"(seconds.micro) iface ID#DATA\")";
+            why = "missing field or bad time stamp";
+            hint = " (expected " FORMAT ")";
         } else if (sec > RMON_REPLAY_SEC_MAX) {
             snprintf(err, errlen, "%s:%u: time stamp %llu s is past %llu s (year 2106)", rp->path,
                      rp->line, sec, RMON_REPLAY_SEC_MAX);
@@ -241,7 +245,7 @@ int rmon_replay_next(rmon_replay_t *rp, rmon_replay_rec_t *rec, char *err, size_
                      rp->line, esc, why, EXPECTED);
             return -2;
         }
-        snprintf(err, errlen, "%s:%u: %s", rp->path, rp->line, why);
+        snprintf(err, errlen, "%s:%u: %s%s", rp->path, rp->line, why, hint);
         return -1;
     }
 }

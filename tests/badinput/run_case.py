@@ -7,8 +7,10 @@ A case is a data file of directives, one per line ('#' starts a comment line):
   stdin: PATH / stdout-to: PATH / stdout-closed: yes
   status: N                    expected exit status (required)
   stderr: REGEX                must be found in stderr (any number of these)
+  no-stderr: REGEX             must not be found in stderr (any number of these)
   stdout: REGEX                must be found in stdout
   no-stdout: yes               stdout must be empty
+  no-stdout-match: REGEX       must not be found in stdout (any number of these)
   counter.NAME: N              counter NAME of rattlemon's --json summary line equals N
   counter.NAME: <= N           ... is at most N
   eventlog: REGEX              must be found in {T}/ev.log (rattlemon --log {T}/ev.log)
@@ -120,7 +122,7 @@ def main():
         return s.replace("{T}", tmp).replace("{D}", here).replace("{S}", opt.src)
 
     lines = open(opt.case, encoding="utf-8").read().split("\n")
-    d = {"stderr": [], "stdout": [], "counter": {}, "eventlog": [], "unchanged": []}
+    d = {"stderr": [], "no-stderr": [], "stdout": [], "no-stdout-match": [], "counter": {}, "eventlog": [], "unchanged": []}
     i = 0
     while i < len(lines):
         line = lines[i]
@@ -153,7 +155,7 @@ def main():
         key, val = key.strip(), val.strip()
         if key.startswith("counter."):
             d["counter"][key[8:]] = val
-        elif key in ("stderr", "stdout", "eventlog", "unchanged"):
+        elif key in ("stderr", "no-stderr", "stdout", "no-stdout-match", "eventlog", "unchanged"):
             d[key].append(val)
         elif key == "mkdir":
             os.makedirs(subst(val), exist_ok=True)
@@ -202,10 +204,16 @@ def main():
     for rx in d["stderr"]:
         if not re.search(rx, err, re.S):
             fails.append("stderr does not match: %s" % rx)
+    for rx in d["no-stderr"]:
+        if re.search(rx, err, re.S):
+            fails.append("stderr matches, it must not: %s" % rx)
     text = out.decode("utf-8", "backslashreplace")
     for rx in d["stdout"]:
         if not re.search(rx, text, re.S):
             fails.append("stdout does not match: %s" % rx)
+    for rx in d["no-stdout-match"]:
+        if re.search(rx, text, re.S):
+            fails.append("stdout matches, it must not: %s" % rx)
     if d.get("no-stdout") == "yes" and out:
         fails.append("stdout not empty: %r" % out[:200])
     if "max-stdout-bytes" in d and len(out) > int(d["max-stdout-bytes"]):

@@ -181,6 +181,14 @@ void rmon_app_on_edges(rmon_app_t *app, const uint32_t *counts, unsigned n, uint
     sum_counters(app);
 }
 
+void rmon_app_edge_idle(rmon_app_t *app, uint32_t count_now)
+{
+    /* cannot fail after rmon_app_use_edges (RATTLE_ERR_STATE without it: nothing to check) */
+    const rattle_err_t e = rattle_monitor_edge_idle(&app->node.mon, count_now);
+    (void)e;
+    sum_counters(app);
+}
+
 void rmon_app_sync_counters(rmon_app_t *app)
 {
     sum_counters(app);

@@ -139,6 +139,11 @@ int rmon_app_use_edges(rmon_app_t *app, const rattle_edge_config_t *cfg, char *e
 /* n edge timestamps (timer counts) captured up to t_ns: fed to the node's edge input. */
 void rmon_app_on_edges(rmon_app_t *app, const uint32_t *counts, unsigned n, uint64_t t_ns);
 
+/* The edge input's timeout check with the timer's count now (rattle_monitor_edge_idle), as a
+ * timer-driven ECU task calls it between edges: no edge for longer than the timeout is a
+ * TIMEOUT fault (counted in the edge input's timeout counter). */
+void rmon_app_edge_idle(rmon_app_t *app, uint32_t count_now);
+
 /* Handle one received data frame (any id, any len 0..8) at time t_ns. Never fails: a frame that
  * is not used is counted in exactly one rej_* counter. */
 void rmon_app_on_frame(rmon_app_t *app, const rattle_can_frame_t *frame, uint64_t t_ns);

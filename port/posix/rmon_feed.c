@@ -108,6 +108,16 @@ bool rmon_feed_edges(rmon_feed_t *fd, uint64_t t_ns, const uint32_t *counts, uns
     return true;
 }
 
+bool rmon_feed_edge_idle(rmon_feed_t *fd, uint64_t t_ns, uint32_t count_now)
+{
+    uint64_t t;
+    if (!input_at(fd, t_ns, &t)) {
+        return false;
+    }
+    rmon_app_edge_idle(fd->app, count_now);
+    return true;
+}
+
 bool rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r)
 {
     rmon_app_t *app = fd->app;

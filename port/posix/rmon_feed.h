@@ -73,6 +73,11 @@ bool rmon_feed_record(rmon_feed_t *fd, const rmon_replay_rec_t *r);
  * and cycles as a record, then rmon_app_on_edges. Returns false if the at hook ended the run. */
 bool rmon_feed_edges(rmon_feed_t *fd, uint64_t t_ns, const uint32_t *counts, unsigned n);
 
+/* The edge input's timeout check at log time t_ns, between edges, with the timer's count then
+ * (rmon_app_edge_idle): the same time rules and cycles as a record. Returns false if the at hook
+ * ended the run. */
+bool rmon_feed_edge_idle(rmon_feed_t *fd, uint64_t t_ns, uint32_t count_now);
+
 /* A line that is not a frame: counted as a malformed line (malformed_lines), never fatal. */
 void rmon_feed_malformed(rmon_feed_t *fd);
 

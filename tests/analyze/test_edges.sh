@@ -90,6 +90,17 @@ awk -F, -v tl="$tl" -v td="$td" 'NR > 1 { v = ($5 == "valid")
     if ($1 > tl && $1 < tl + 0.5 && v) bad++; if ($1 > td && $1 < td + 0.5 && v) bad++; if (v) n++ }
   END { printf "     bad stream: lost edge at %.3f s, duplicate at %.3f s; %d valid updates, %d within 0.5 s after either\n", tl, td, n, bad; exit !(n > 0 && !bad) }' "$WORK/bad_stream/updates.csv" \
   && pass "bad stream: no valid update within 0.5 s after either fault (re-settling)" || fail "bad stream: a valid update across a fault"
+# A hole in the edge stream: 37 edges removed (about 50 ms at 800 rpm on the 60-2 wheel, longer
+# than the timeout of a pitch at speed_min x (gap + 1)). The timer-driven timeout check (every
+# 10 ms of recording time between edges) finds it: a TIMEOUT fault, not a LOW interval.
+awk -F, 'NR >= 1500 && NR < 1537 { next } { print }' "$WORK/w60/edges.csv" >"$WORK/hole.csv"
+"$ANALYZE" -c "$INI" --edges "$WORK/hole.csv" --teeth 60 --gap 2 --out "$WORK/hole" --no-plot >"$WORK/hole.out" || fail "hole: status $?"
+grep -q "lost 0, gap missing 0, low 0, high 0, timeout 1 (the last fault: timeout)" "$WORK/hole.out" \
+  && pass "hole: a 50 ms hole is one timeout (no low interval)" || fail "hole: $(grep '^edge input' "$WORK/hole.out")"
+# A clean run: no fault, and resets 1 (the monitor restarts its input once when the first
+# GearboxState makes the transmission state usable; docs/analyze.md).
+grep -q "timeout 0 (the last fault: none); resets 1, syncs 1," "$WORK/w60_e.out" \
+  && pass "w60: no fault, resets 1 (the restart at the first GearboxState)" || fail "w60: $(grep '^edge input' "$WORK/w60_e.out")"
 # No valid update (exit status 5, the likely causes printed): the 60-2 wheel read without its gap;
 # the 36-1 wheel read as 36-2 (the gap not where --gap expects it); 16-bit timer counts; a run
 # too short for a first output.
@@ -107,4 +118,18 @@ awk -F, 'NR == 1 { print "t,count"; next } { printf "%s,%d\n", $1, $2 % 65536 }'
 no_valid nv_16bit "counts of a 16-bit timer" --edges "$WORK/c16.csv" --teeth 60 --gap 2
 head -400 "$WORK/w60/edges.csv" >"$WORK/short.csv"
 no_valid nv_short "the run is too short" --edges "$WORK/short.csv" --teeth 60 --gap 2
+# The estimator line counts the updates per estimator state (why "0 valid"): the counts add up to
+# the updates and their valid count is the valid updates (no stale input here), in every run
+# above; the 60-2 wheel read with --gap 0 is gap, the 16-bit counts implausible, every update.
+for o in "$WORK"/*.out; do
+  line=$(grep -m1 '^estimator:' "$o") || continue
+  echo "$line" | awk '{ n = $2; v = $4; gsub(/[(),;]/, " "); s = 0
+      for (i = 1; i <= NF; i++) if ($i ~ /^(settling|valid|gap|implausible|unexplained)$/ && $(i + 1) ~ /^[0-9]+$/) { s += $(i + 1); if ($i == "valid") sv = $(i + 1) }
+      exit !(s == n && sv == v) }' \
+    && pass "$(basename "$o" .out): $(echo "$line" | cut -d';' -f1)" || fail "$(basename "$o" .out): state counts do not add up: $line"
+done
+grep -q "^estimator: 39 updates, 0 valid (state: settling 0, valid 0, gap 39," "$WORK/nv_gap0.out" \
+  && pass "nv_gap0: every update in state gap" || fail "nv_gap0: $(grep '^estimator' "$WORK/nv_gap0.out")"
+grep -q "^estimator: 39 updates, 0 valid (state: settling 0, valid 0, gap 0, implausible 39," "$WORK/nv_16bit.out" \
+  && pass "nv_16bit: every update in state implausible" || fail "nv_16bit: $(grep '^estimator' "$WORK/nv_16bit.out")"
 finish

@@ -192,6 +192,7 @@ int ran_edges_load(const char *path, double clock_hz, ran_edges_t *e, char *err,
         return -1;
     }
     e->has_count = c.count >= 0;
+    e->clock_hz = clock_hz;
     if (e->has_count && check_clock(path, e, clock_hz, err, errlen) != 0) {
         ran_edges_free(e);
         return -1;

@@ -20,6 +20,7 @@ typedef struct ran_edges {
     double *t;        /* time of edge i, s */
     uint32_t *count;  /* timer count of edge i (from the count column, or t * clock) */
     int has_count;    /* 1: the file has a count column */
+    double clock_hz;  /* the timer clock the counts run at (--clock), Hz */
     double span_s;    /* t[n-1] - t[0], s */
     double pitch_min; /* shortest interval t[i] - t[i-1], s */
     double pitch_max; /* longest interval, s */

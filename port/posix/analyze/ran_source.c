@@ -7,6 +7,9 @@
 
 #include "rattle/codec.h"
 
+#define RAN_IDLE_PERIOD_NS 10000000u   /* the edge input's timeout check: every 10 ms (ECU task) */
+#define RAN_IDLE_SPAN_NS   1000000000u /* ... for at most 1 s into a silence */
+
 typedef struct src {
     const ran_csv_t *csv;
     const ran_source_opts_t *o;
@@ -108,6 +111,29 @@ static void src_init(src_t *s, const ran_source_opts_t *o, rmon_feed_t *fd, ran_
     s->oil = o->oil_c;
 }
 
+/* The edge input's timeout checks a timer-driven ECU makes between edge i - 1 and the edge at
+ * t_ns: every RAN_IDLE_PERIOD_NS of recording time, with the count the free-running timer had
+ * then (the last edge's count plus the time since it at --clock), until the timeout has fired
+ * or RAN_IDLE_SPAN_NS into a hole (longer than any timeout; a longer silence is the feed's time
+ * jump, not a run of checks). */
+static int idle_until(src_t *s, const ran_edges_t *ed, size_t i, uint64_t t_ns)
+{
+    const uint64_t t_prev = (uint64_t)llround((ed->t[i - 1u] - ed->t[0]) * 1e9);
+    const uint32_t timeouts = s->fd->app->edge.counters.timeout;
+    for (uint64_t t = (t_prev / RAN_IDLE_PERIOD_NS + 1u) * RAN_IDLE_PERIOD_NS;
+         t < t_ns && t - t_prev <= RAN_IDLE_SPAN_NS; t += RAN_IDLE_PERIOD_NS) {
+        if (states_until(s, t) != 0) {
+            return -1;
+        }
+        const double ticks = (double)(t - t_prev) * 1e-9 * ed->clock_hz;
+        rmon_feed_edge_idle(s->fd, t, ed->count[i - 1u] + (uint32_t)llround(ticks));
+        if (s->fd->app->edge.counters.timeout != timeouts) {
+            break;
+        }
+    }
+    return 0;
+}
+
 int ran_source_feed_edges(const ran_edges_t *ed, const ran_source_opts_t *o, rmon_feed_t *fd,
                           ran_tooth_fn tooth, void *tooth_ctx, ran_source_stats_t *st, char *err,
                           size_t errlen)
@@ -116,7 +142,7 @@ int ran_source_feed_edges(const ran_edges_t *ed, const ran_source_opts_t *o, rmo
     src_init(&s, o, fd, st, err, errlen);
     for (size_t i = 0; i < ed->n; i++) {
         const uint64_t t_ns = (uint64_t)llround((ed->t[i] - ed->t[0]) * 1e9);
-        if (states_until(&s, t_ns) != 0) {
+        if ((i > 0u && idle_until(&s, ed, i, t_ns) != 0) || states_until(&s, t_ns) != 0) {
             return -1;
         }
         rmon_feed_edges(fd, t_ns, &ed->count[i], 1u);

@@ -38,7 +38,9 @@ int ran_source_feed(const ran_csv_t *csv, const ran_source_opts_t *o, rmon_feed_
 typedef void (*ran_tooth_fn)(void *ctx, uint64_t t_ns, double rad_s);
 
 /* Feed the edges of ed to fd (log time 0 = the first edge; rmon_app_use_edges done), one at its
- * time, with GearboxState every 100 ms as for a CSV; tooth (may be NULL) sees every edge. Returns
+ * time, with GearboxState every 100 ms as for a CSV, and between edges the edge input's timeout
+ * check every 10 ms of recording time (as a timer-driven ECU task; a hole in the edge stream
+ * longer than the timeout is a TIMEOUT fault); tooth (may be NULL) sees every edge. Returns
  * 0, or -1 with err filled (an encoder refused a value). */
 int ran_source_feed_edges(const ran_edges_t *ed, const ran_source_opts_t *o, rmon_feed_t *fd,
                           ran_tooth_fn tooth, void *tooth_ctx, ran_source_stats_t *st, char *err,

@@ -61,6 +61,9 @@ static void est_row(ran_updates_t *u, const rattle_msg_estimator_status_t *e)
     field(u->upd, "%.5f", dw, dw_v);
     field(u->upd, "%.5f", q, q_v);
     fprintf(u->upd, ",%s", rmon_est_state_name(e->state));
+    if (e->state < RAN_EST_STATES) {
+        u->n_state[e->state]++;
+    }
     if (om_v && dw_v) {
         min_max(om, u->n_est, &u->om_min, &u->om_max);
         min_max(dw, u->n_est, &u->dw_min, &u->dw_max);
@@ -103,6 +106,7 @@ static void on_status(void *ctx, const rmon_status_t *st)
 {
     ran_updates_t *u = ctx;
     fprintf(u->upd, "%.6f", secs(u, st->t_ns));
+    u->n_stale += (st->speed_stale || st->state_stale) ? 1u : 0u;
     est_row(u, &st->est);
     for (unsigned i = 0; i < u->app->n_pairs; i++) {
         pair_row(u, &st->pairs[i], &u->pair[i]);

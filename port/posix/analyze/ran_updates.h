@@ -11,6 +11,9 @@
 #include "rmon_app.h"
 #include "rmon_feed.h"
 
+#define RAN_EST_STATES                                                                             \
+    5u /* estimator states on the bus, RATTLE_CODEC_EST_SETTLING .. UNEXPLAINED */
+
 /* Statistics of one gear pair over the updates where its value was valid. */
 typedef struct ran_pair_stats {
     uint64_t n_status;                /* updates with a valid rattle flag and class */
@@ -24,17 +27,20 @@ typedef struct ran_pair_stats {
 
 /* Writer and statistics; caller-allocated, ran_updates_init() first. */
 typedef struct ran_updates {
-    FILE *upd;                     /* updates.csv being written */
-    FILE *spd;                     /* speed.csv being written */
-    const rmon_app_t *app;         /* pair names and count */
-    unsigned rate_hz;              /* sample rate of the PinionSpeed samples, Hz (0: edges) */
-    uint64_t t0_ns;                /* log time of the output's t = 0 */
-    uint64_t n;                    /* updates */
-    uint64_t n_est;                /* updates with valid omega_m and delta_omega */
-    double om_sum, om_min, om_max; /* rad/s */
-    double dw_sum, dw_min, dw_max; /* rad/s */
-    double q_sum;                  /* quality, 1 */
-    uint64_t n_samples;            /* speed samples written (missing ones included, empty) */
+    FILE *upd;                        /* updates.csv being written */
+    FILE *spd;                        /* speed.csv being written */
+    const rmon_app_t *app;            /* pair names and count */
+    unsigned rate_hz;                 /* sample rate of the PinionSpeed samples, Hz (0: edges) */
+    uint64_t t0_ns;                   /* log time of the output's t = 0 */
+    uint64_t n;                       /* updates */
+    uint64_t n_est;                   /* updates with valid omega_m and delta_omega */
+    uint64_t n_state[RAN_EST_STATES]; /* updates per estimator state as sent (settling, valid,
+                                         gap, implausible, unexplained: rattle_codec_est_state_t) */
+    uint64_t n_stale;                 /* updates with an input stale (values sent invalid) */
+    double om_sum, om_min, om_max;    /* rad/s */
+    double dw_sum, dw_min, dw_max;    /* rad/s */
+    double q_sum;                     /* quality, 1 */
+    uint64_t n_samples;               /* speed samples written (missing ones included, empty) */
     ran_pair_stats_t pair[RATTLE_CODEC_PAIRS];
 } ran_updates_t;
 

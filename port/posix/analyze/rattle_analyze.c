@@ -357,10 +357,9 @@ static int run_log(run_t *r, rmon_feed_t *fd)
             break;
         }
         if (rc < 0 && !any) {
-            fprintf(stderr,
-                    "rattle-analyze: %s: not a candump -L log (lines like "
-                    "\"(1700000000.000000) vcan0 0C0#...\")\n",
-                    err);
+            /* the reader says why and which format it expects (not a candump -L log, an
+             * empty one, a time stamp past 2106), once */
+            fprintf(stderr, "rattle-analyze: %s\n", err);
             rmon_replay_close(&rp);
             return -1;
         }
@@ -537,6 +536,12 @@ static void summary(FILE *f, const run_t *r)
     const ran_updates_t *u = &r->upd;
     fprintf(f, "estimator: %llu updates, %llu valid", (unsigned long long)u->n,
             (unsigned long long)u->n_est);
+    fputs(" (state:", f);
+    for (uint8_t k = 0; k < RAN_EST_STATES; k++) {
+        fprintf(f, "%s %s %llu", k != 0u ? "," : "", rmon_est_state_name(k),
+                (unsigned long long)u->n_state[k]);
+    }
+    fprintf(f, "; an input stale in %llu)", (unsigned long long)u->n_stale);
     if (u->n_est > 0u) {
         const double n = (double)u->n_est;
         fprintf(f,

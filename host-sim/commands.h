@@ -38,6 +38,9 @@ int sim_cmd_fidelity(int argc, char **argv);
 /* rattle-sim bench [--scenario FILE] [--dir DIR] */
 int sim_cmd_bench(int argc, char **argv);
 
+/* arg asks a subcommand for its usage (-h, --help): it prints it on stdout, exit status 0. */
+bool sim_help_arg(const char *arg);
+
 /* Default scenario: host-sim/scenarios/table1.ini of the source tree. */
 const char *sim_default_scenario(void);
 

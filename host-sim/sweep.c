@@ -66,6 +66,9 @@ static bool make_dir(const char *dir)
     return mkdir(dir, 0777) == 0 || errno == EEXIST;
 }
 
+#define SWEEP_USAGE                                                                                \
+    "usage: rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]\n"
+
 int sim_cmd_sweep(int argc, char **argv)
 {
     const char *out = NULL, *scen = sim_default_scenario();
@@ -78,6 +81,9 @@ int sim_cmd_sweep(int argc, char **argv)
             scen = argv[++i];
         } else if (strcmp(argv[i], "--no-plot") == 0) {
             plot = false;
+        } else if (sim_help_arg(argv[i])) {
+            fputs(SWEEP_USAGE, stdout);
+            return 0;
         } else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
             char *end;
             duration = strtod(argv[++i], &end);
@@ -91,8 +97,7 @@ int sim_cmd_sweep(int argc, char **argv)
         }
     }
     if (out == NULL) {
-        fprintf(stderr, "usage: rattle-sim sweep --out DIR [--scenario FILE] [--duration S] "
-                        "[--no-plot]\n");
+        fputs(SWEEP_USAGE, stderr);
         return 2;
     }
     sim_plant_t *pl = calloc(1, sizeof *pl);

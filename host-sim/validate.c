@@ -155,6 +155,8 @@ static void list_misses(FILE *o, const vcase_t *cs, size_t nc, int m, const char
     fprintf(o, "%s model outside 10 %% in %lu stable cases (%lu listed)\n", name, total, shown);
 }
 
+#define VALIDATE_USAGE "usage: rattle-sim validate --out DIR [--scenario FILE] [--quick]\n"
+
 int sim_cmd_validate(int argc, char **argv)
 {
     const char *out = NULL, *scen = sim_default_scenario();
@@ -166,13 +168,16 @@ int sim_cmd_validate(int argc, char **argv)
             scen = argv[++i];
         } else if (strcmp(argv[i], "--quick") == 0) {
             quick = true;
+        } else if (sim_help_arg(argv[i])) {
+            fputs(VALIDATE_USAGE, stdout);
+            return 0;
         } else {
             fprintf(stderr, "rattle-sim validate: unexpected argument '%s'\n", argv[i]);
             return 2;
         }
     }
     if (out == NULL) {
-        fprintf(stderr, "usage: rattle-sim validate --out DIR [--scenario FILE] [--quick]\n");
+        fputs(VALIDATE_USAGE, stderr);
         return 2;
     }
     sim_plant_t *pl = calloc(1, sizeof *pl);

@@ -27,11 +27,6 @@ static void usage(FILE *f)
             sim_default_scenario());
 }
 
-bool sim_help_arg(const char *arg)
-{
-    return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0;
-}
-
 int main(int argc, char **argv)
 {
     if (argc < 2) {

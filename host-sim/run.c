@@ -21,6 +21,11 @@ const char *sim_default_scenario(void)
     return RATTLE_SIM_SOURCE_DIR "/scenarios/table1.ini";
 }
 
+bool sim_help_arg(const char *arg)
+{
+    return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0;
+}
+
 static bool make_dir(const char *dir)
 {
     return mkdir(dir, 0777) == 0 || errno == EEXIST;
@@ -371,7 +376,7 @@ int sim_cmd_run(int argc, char **argv)
             a.trace = false; /* the default; kept for the scripts that say it */
         } else if (strcmp(argv[i], "--printf") == 0) {
             a.ref = true;
-        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+        } else if (sim_help_arg(argv[i])) {
             printf(RUN_USAGE);
             return 0;
         } else if (argv[i][0] != '-' && a.scen == NULL) {

@@ -181,6 +181,14 @@ void rmon_app_on_edges(rmon_app_t *app, const uint32_t *counts, unsigned n, uint
     sum_counters(app);
 }
 
+void rmon_app_edge_idle(rmon_app_t *app, uint32_t count_now)
+{
+    /* cannot fail after rmon_app_use_edges (RATTLE_ERR_STATE without it: nothing to check) */
+    const rattle_err_t e = rattle_monitor_edge_idle(&app->node.mon, count_now);
+    (void)e;
+    sum_counters(app);
+}
+
 void rmon_app_sync_counters(rmon_app_t *app)
 {
     sum_counters(app);
@@ -235,6 +243,10 @@ unsigned rmon_app_tick(rmon_app_t *app, uint64_t t_ns, rattle_can_frame_t *out, 
     st->state_seen = nd->have_state;
     st->gearbox = nd->gearbox;
     st->est = nd->est;
+    st->est_was_valid = app->est_ever_valid;
+    if ((st->est.valid & RATTLE_CODEC_ES_VALID_ALL) == RATTLE_CODEC_ES_VALID_ALL) {
+        app->est_ever_valid = true;
+    }
     st->n_pairs = app->n_pairs;
     for (uint8_t i = 0; i < app->n_pairs; i++) {
         st->pairs[i] = nd->status[i];

@@ -99,8 +99,11 @@ typedef struct rmon_status {
     rattle_msg_estimator_status_t est;  /* as sent (0x3B0) */
     uint8_t n_pairs;
     rattle_msg_rattle_status_t pairs[RATTLE_CODEC_PAIRS]; /* as sent (0x3C0 + i) */
-    bool speed_seen; /* a usable PinionSpeed was ever received (stale = timed out or never) */
-    bool state_seen; /* a usable GearboxState was ever received */
+    bool speed_seen;    /* a usable PinionSpeed was ever received (stale = timed out or never) */
+    bool state_seen;    /* a usable GearboxState was ever received */
+    bool est_was_valid; /* an earlier update carried a valid estimate (omega_m, delta_omega,
+                           quality): an invalid one now is an estimate lost, not one not yet
+                           reached */
 } rmon_status_t;
 
 /* Application state; caller-allocated. The bus node itself is lib's (rattle/node.h); this adds
@@ -115,6 +118,7 @@ typedef struct rmon_app {
     unsigned tx_n;               /* ... this many so far (<= RMON_TX_MAX) */
     uint32_t last_outputs;       /* estimator output sequence at the last tick */
     rmon_status_t last;          /* last published update */
+    bool est_ever_valid;         /* some update so far carried a valid estimate */
     rmon_counters_t c;
     rattle_edge_t edge; /* the node's speed input after rmon_app_use_edges */
     uint64_t rx_edges;  /* edge timestamps fed (rmon_app_on_edges) */
@@ -134,6 +138,11 @@ int rmon_app_use_edges(rmon_app_t *app, const rattle_edge_config_t *cfg, char *e
 
 /* n edge timestamps (timer counts) captured up to t_ns: fed to the node's edge input. */
 void rmon_app_on_edges(rmon_app_t *app, const uint32_t *counts, unsigned n, uint64_t t_ns);
+
+/* The edge input's timeout check with the timer's count now (rattle_monitor_edge_idle), as a
+ * timer-driven ECU task calls it between edges: no edge for longer than the timeout is a
+ * TIMEOUT fault (counted in the edge input's timeout counter). */
+void rmon_app_edge_idle(rmon_app_t *app, uint32_t count_now);
 
 /* Handle one received data frame (any id, any len 0..8) at time t_ns. Never fails: a frame that
  * is not used is counted in exactly one rej_* counter. */

@@ -12,7 +12,10 @@
  *   r  sqrt(rho) nodes 0, 0.025, 0.05, 0.075 below 0.1 (table: 0, 0.1, ...)
  *   Z  zeta exact (not interpolated)              K  kappa exact: a per-pair table's best case
  * Prints the share of points within 10 % and the largest error. About 2 min per 400 points on
- * one core for a 4-D grid (16 orbits per point), a quarter of that with Z and K. */
+ * one core for a 4-D grid (16 orbits per point), a quarter of that with Z and K.
+ * It also prints the library's own error (the CSV's rms_rebound against the truth) split by the
+ * largest cv (period-to-period spread of the dominant impact speed) of the grid's corner orbits:
+ * the points a per-node "irregular orbit" flag of the table would mark as uncertain. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,13 +31,23 @@ typedef struct {
     int exact;
 } axis_t;
 
-static double ratio(double rho, double beta, double zeta, double kappa)
+static double ratio_cv(double rho, double beta, double zeta, double kappa, double *cv)
 {
     rattle_ref_rebound_nd_t o;
     rattle_ref_rebound_nd_contact(rho < 1e-6 ? 1e-6 : rho, beta, zeta, kappa,
                                   RATTLE_REF_REBOUND_SETTLE, RATTLE_REF_REBOUND_PERIODS, &o);
+    *cv = o.cv;
     return o.u / sqrt(2.0 * (1.0 - rho) * beta);
 }
+
+static double ratio(double rho, double beta, double zeta, double kappa)
+{
+    double cv;
+    return ratio_cv(rho, beta, zeta, kappa, &cv);
+}
+
+#define N_CV 4
+static const double cv_thr[N_CV] = {0.02, 0.05, 0.1, 0.15};
 
 static void uniform(axis_t *a, double lo, double hi, double step)
 {
@@ -109,6 +122,8 @@ int main(int argc, char **argv)
     }
     int n = 0, within = 0;
     double worst = 0.0;
+    int flagged[N_CV] = {0}, ok_within[N_CV] = {0};
+    double ok_worst[N_CV] = {0.0};
     while (fgets(line, sizeof line, f) != NULL) {
         double v[40];
         int c = 0;
@@ -124,8 +139,8 @@ int main(int argc, char **argv)
             continue;
         }
         /* columns of host-sim/fidelity.c's CSV */
-        const double zeta = v[3], rms_sim = v[8], rms_ref = v[19], beta = v[21], rho = v[22],
-                     contact = v[24];
+        const double zeta = v[3], rms_sim = v[8], rms_lib = v[13], rms_ref = v[19], beta = v[21],
+                     rho = v[22], contact = v[24];
         if (!(rms_sim > 0.0) || !(rms_ref > 0.0) || !(rho < 1.0)) {
             continue;
         }
@@ -141,7 +156,7 @@ int main(int argc, char **argv)
                 locate(&ax[d], x[d], &id[d], &fr[d]);
             }
         }
-        double acc = 0.0;
+        double acc = 0.0, cv_max = 0.0;
         for (int corner = 0; corner < 16; corner++) {
             double w = 1.0, y[4];
             int skip = 0;
@@ -156,16 +171,34 @@ int main(int argc, char **argv)
                 }
             }
             if (!skip && w > 0.0) {
-                acc += w * ratio(y[0] * y[0], pow(2.0, y[1]), y[2], pow(2.0, y[3]));
+                double cv;
+                acc += w * ratio_cv(y[0] * y[0], pow(2.0, y[1]), y[2], pow(2.0, y[3]), &cv);
+                cv_max = cv > cv_max ? cv : cv_max;
             }
         }
         const double err = fabs(rms_ref / rms_sim * acc / ratio(rho, beta, zeta, kappa) - 1.0);
         n++;
         within += err <= 0.1;
         worst = err > worst ? err : worst;
+        const double err_lib = fabs(rms_lib / rms_sim - 1.0);
+        for (int t = 0; t < N_CV; t++) {
+            if (cv_max > cv_thr[t]) {
+                flagged[t]++;
+            } else {
+                ok_within[t] += err_lib <= 0.1;
+                ok_worst[t] = err_lib > ok_worst[t] ? err_lib : ok_worst[t];
+            }
+        }
     }
     fclose(f);
     printf("grid %s: %d points, within 10 %% %.1f %%, max %.1f %%\n", g, n,
            n ? 100.0 * within / n : 0.0, 100.0 * worst);
+    for (int t = 0; t < N_CV; t++) {
+        const int ok = n - flagged[t];
+        printf("library, points whose corner orbits all have cv <= %.2f: %d (%.1f %% flagged "
+               "otherwise), within 10 %% %.1f %%, max %.1f %%\n",
+               cv_thr[t], ok, n ? 100.0 * flagged[t] / n : 0.0,
+               ok ? 100.0 * ok_within[t] / ok : 0.0, 100.0 * ok_worst[t]);
+    }
     return 0;
 }

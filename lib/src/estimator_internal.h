@@ -70,6 +70,9 @@ bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
  * window's win_cycles cycles publish the window and start the next. */
 void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc);
 
+/* Open window w with no sums yet: its first period (blocks = 1) is still to be added. */
+void rattle_est_win_open(rattle_est_win_t *w);
+
 /* num / cnt for a window sum num (rad/s Q15.16 x samples) and its weight cnt (samples Q16,
  * >= 1 sample): rad/s Q15.16, rounded to nearest, clamped to +-2^31. */
 int32_t rattle_est_win_mean(int64_t num, int64_t cnt);

@@ -63,26 +63,26 @@ static int64_t edge_sum(const rattle_est_t *e, uint32_t n, int64_t sum_y, int64_
     return rattle_est_mulshr32(sum_y, e->phase0) + rattle_est_mulshr32(k_y, e->dphi);
 }
 
-/* ring slot `lag` periods before the newest */
-static inline uint32_t ring_at(const rattle_est_t *e, uint32_t lag)
+/* ring slot `lag` periods before slot `newest` (lag < RATTLE_EST_RING_LEN: at most
+ * max(cyl, 2 ceil(cyl / 2)) <= 16) */
+static inline uint32_t ring_back(uint32_t newest, uint32_t lag)
 {
-    /* lag < RATTLE_EST_RING_LEN (at most max(cyl, 2 ceil(cyl / 2)) <= 16): slot <= 32 */
-    const uint32_t slot = ((uint32_t)e->ring_head + (RATTLE_EST_RING_LEN - 1u)) - lag;
-    return (slot >= RATTLE_EST_RING_LEN) ? (slot - RATTLE_EST_RING_LEN) : slot;
+    return (newest >= lag) ? (newest - lag) : ((newest + RATTLE_EST_RING_LEN) - lag);
 }
 
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods (their sums
  * kept in e->cyc_sw, e->cyc_n as periods enter and leave) with the windows' linear edges, or the
  * plain mean of the periods so far while there are fewer; r0 is the newest period. Returns the
  * mean (rad/s Q15.16). */
-static rattle_q16_t cycle_mean(const rattle_est_t *e, const rattle_est_ring_t *r0)
+static rattle_q16_t cycle_mean(const rattle_est_t *e, uint32_t newest)
 {
+    const rattle_est_ring_t *r0 = &e->ring[newest];
     const uint32_t len = (uint32_t)e->cyl + 1u;
     int64_t sum = e->cyc_sw;
     int64_t cnt = (int64_t)e->cyc_n * CNT_ONE;
     if (e->blocks >= len) {
         /* the newest period's falling edge (weight 1 - rising), the oldest's rising edge */
-        const rattle_est_ring_t *rl = &e->ring[ring_at(e, len - 1u)];
+        const rattle_est_ring_t *rl = &e->ring[ring_back(newest, len - 1u)];
         cnt += (rl->ne - ((int64_t)rl->n * CNT_ONE)) - r0->ne;
         sum += (rl->swe - rl->sw) - r0->swe;
     }
@@ -154,21 +154,21 @@ static int64_t extrapolate(int64_t cm48, int64_t s1, int64_t k2, uint32_t d0, ui
  * window's amplitude is at most 2 S / (pi P) for a window of P periods, and the residual is set
  * so that it reaches the firing-order power p when that effect reaches 1 % of the amplitude
  * (RATTLE_EST_STEP_GAIN; docs/estimator.md, quality). */
-static void step_check(rattle_est_t *e, rattle_q16_t cm, uint32_t n_last)
+static void step_check(rattle_est_t *e, rattle_q16_t cm, uint32_t newest, uint32_t n_last)
 {
     const uint32_t len = (uint32_t)e->cyl + 1u;
-    const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
-    if ((e->win.blocks == 0u) || (e->blocks < (len + 2u)) || (p_win <= 0) || (e->fs == 0u)) {
-        return; /* no window yet (or not an initialized estimator) */
+    if ((e->win.blocks == 0u) || (e->blocks < (len + 2u))) {
+        return; /* no window yet */
     }
-    const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_at(e, 1u)].cm) +
-                       (int64_t)e->ring[ring_at(e, 2u)].cm;
-    const int64_t n = (int64_t)n_last;
-    const int64_t allowed = rattle_asr64(n * (int64_t)e->drift_q, 16u);
+    const int64_t d2 = (int64_t)cm - (2 * (int64_t)e->ring[ring_back(newest, 1u)].cm) +
+                       (int64_t)e->ring[ring_back(newest, 2u)].cm;
+    /* n_last < 2^16, drift_q < 2^27: allowed < 2^27 */
+    const int64_t allowed = (int64_t)(((uint64_t)n_last * e->drift_q) >> 16);
     const int64_t mag = (d2 >= 0) ? d2 : -d2;
     if (mag <= allowed) {
         return;
     }
+    const int64_t p_win = (int64_t)e->cyl * (int64_t)e->win_cycles;
     /* implied amplitude error x amplitude, rad/s Q15.16: 2 cyl excess / (pi P), over the budget
      * (1/100): cyl excess 200 / (pi P); |excess| < 2^28, P <= 80 */
     const int64_t v = rattle_est_sdiv(((mag - allowed) * (int64_t)e->cyl) * RATTLE_EST_STEP_GAIN,
@@ -187,15 +187,16 @@ static void step_check(rattle_est_t *e, rattle_q16_t cm, uint32_t n_last)
  * L and 2 L periods before (L = ceil(cyl / 2); a line through one earlier mean while there are
  * not three), gives the mean speed at the next period's centre (its phase increment) and at its
  * end (the baseline heads there, so it stays continuous). */
-static void predict(rattle_est_t *e, rattle_est_ring_t *newest)
+static void predict(rattle_est_t *e, uint32_t i_new)
 {
+    rattle_est_ring_t *newest = &e->ring[i_new];
     const int64_t lo = (int64_t)e->speed_min * BASE_ONE;
     const int64_t hi = ((int64_t)e->speed_min + (int64_t)e->speed_span) * BASE_ONE;
     const uint32_t len = (uint32_t)e->cyl + 1u;
     const uint32_t lag_l = len / 2u;
     const uint32_t span_n = e->cyc_n;
-    const rattle_q16_t cm = cycle_mean(e, newest);
-    step_check(e, cm, newest->n);
+    const rattle_q16_t cm = cycle_mean(e, i_new);
+    step_check(e, cm, i_new, newest->n);
     /* centres in half samples since the tracker started (wrapping differences) */
     const uint32_t c0 = (2u * e->t) - span_n;
     const uint32_t span_c = (span_n > 0u) ? span_n : 1u;
@@ -205,14 +206,14 @@ static void predict(rattle_est_t *e, rattle_est_ring_t *newest)
     uint32_t c1 = c0;
     if (e->blocks > len) {
         const uint32_t lag = ((e->blocks - len) < lag_l) ? (e->blocks - len) : lag_l;
-        const rattle_est_ring_t *r1 = &e->ring[ring_at(e, lag)];
+        const rattle_est_ring_t *r1 = &e->ring[ring_back(i_new, lag)];
         c1 = r1->c_cm;
         s1_raw = slope_of(cm, r1->cm, c0 - c1);
         s1 = slope_clamp(s1_raw, span_c, hi - lo);
         if ((e->blocks >= (len + (2u * lag_l))) && (lag == lag_l)) {
             /* the slope from r2 to r1 is the one r1 computed when it was the newest (then
              * also over lag_l periods: blocks was >= len + lag_l), held to today's span */
-            const rattle_est_ring_t *r2 = &e->ring[ring_at(e, 2u * lag_l)];
+            const rattle_est_ring_t *r2 = &e->ring[ring_back(i_new, 2u * lag_l)];
             const int64_t s2 = slope_clamp(r1->s_raw, span_c, hi - lo);
             const uint32_t dt = c0 - r2->c_cm;
             if ((dt > 0u) && (dt < 0x80000000u)) {
@@ -274,7 +275,8 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_est_period_end(rattle_est_t *e)
 {
-    const uint32_t n = rattle_est_block_n(e);
+    /* the block's samples (rattle_est_block_n() while tracking, which the caller is) */
+    const uint32_t n = ((e->phase - e->phase0) / e->dphi) + 1u;
     const uint32_t cyl = e->cyl;
     const uint32_t len = cyl + 1u;
     rattle_est_sums_t plain;
@@ -297,25 +299,26 @@ void rattle_est_period_end(rattle_est_t *e)
         edge.sc = edge_sum(e, n, plain.sc, e->run_c);
         edge.ss = edge_sum(e, n, plain.ss, e->run_s);
     }
+    const uint32_t head = e->ring_head; /* the slot of this period */
     if (e->blocks >= len) {
-        /* the oldest period of the tracker's cycle leaves it (read before its slot is reused) */
-        const rattle_est_ring_t *old = &e->ring[ring_at(e, len - 1u)];
+        /* the oldest period of the tracker's cycle leaves it (read before its slot is reused:
+         * len periods before this one) */
+        const rattle_est_ring_t *old = &e->ring[ring_back(head, len)];
         e->cyc_sw -= old->sw;
         e->cyc_n -= old->n;
     }
     e->cyc_sw += plain.sw;
     e->cyc_n += n;
-    rattle_est_ring_t *slot = &e->ring[e->ring_head];
+    rattle_est_ring_t *slot = &e->ring[head];
     slot->n = n;
     slot->sw = plain.sw;
     slot->swe = edge.sw;
     slot->ne = edge.cnt;
-    e->ring_head =
-        (uint8_t)((e->ring_head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (e->ring_head + 1u));
-    rattle_est_count(&e->periods, 1u);
-    rattle_est_count(&e->blocks, 1u);
+    e->ring_head = (uint8_t)((head >= (RATTLE_EST_RING_LEN - 1u)) ? 0u : (head + 1u));
+    e->periods += (e->periods != UINT32_MAX) ? 1u : 0u; /* saturating */
+    e->blocks += (e->blocks != UINT32_MAX) ? 1u : 0u;
     e->t += n;        /* the tracker's clock: samples since it started, at the end of this block */
-    predict(e, slot); /* slot: now the newest */
+    predict(e, head); /* its slot: now the newest */
     rattle_est_sums_t done;
     if (rattle_est_win_add(&e->cyc, &plain, &edge, cyl, &done)) {
         rattle_est_cycle_end(e, &done);
@@ -325,8 +328,7 @@ void rattle_est_period_end(rattle_est_t *e)
             rattle_est_win_cycle(e, &done);
         } else if (e->blocks == (((uint32_t)e->settle_cycles * cyl) + 1u)) {
             /* settled: the cycle window this period starts is the first output window's first */
-            e->win = (rattle_est_win_t){0};
-            e->win.blocks = 1u;
+            rattle_est_win_open(&e->win);
             e->win_r = 0;
         } else {
             /* settling */

@@ -163,20 +163,24 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
     if ((est == NULL) || ((samples == NULL) && (n > 0u))) {
         return RATTLE_ERR_NULL;
     }
-    if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
-        return RATTLE_ERR_STATE;
-    }
     if (n == 0u) {
-        return RATTLE_OK; /* (samples may be NULL) */
+        /* (samples may be NULL) */
+        return (est->fs == 0u) ? RATTLE_ERR_STATE : RATTLE_OK;
     }
     const rattle_q16_t *p = samples;
     const rattle_q16_t *const end = &samples[n];
     do { /* bounded: every pass consumes at least one sample */
         if (est->has_prev != 0u) {
+            /* tracking (has_prev is set only by start(), on an initialized estimator): the
+             * fast path, without the initialization check */
             p = run(est, p, end);
             if (p == end) {
                 break;
             }
+        } else if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
+            return RATTLE_ERR_STATE;
+        } else {
+            /* not tracking: this sample may start the tracker */
         }
         other_sample(est, *p); /* rejected, or the first after a reset */
         p++;

@@ -18,24 +18,9 @@
  * digit estimate from one 32-bit division is at most 2 too large and corrected. */
 static uint32_t udiv_norm(uint32_t hi, uint32_t lo, uint32_t d)
 {
-    uint32_t sh = 0u; /* d << sh has its top bit set; d >= 2^16: sh <= 15 */
-    uint32_t dn = d;
-    if (dn <= 0x00FFFFFFu) {
-        sh += 8u;
-        dn <<= 8u;
-    }
-    if (dn <= 0x0FFFFFFFu) {
-        sh += 4u;
-        dn <<= 4u;
-    }
-    if (dn <= 0x3FFFFFFFu) {
-        sh += 2u;
-        dn <<= 2u;
-    }
-    if (dn <= 0x7FFFFFFFu) {
-        sh += 1u;
-        dn <<= 1u;
-    }
+    /* d << sh has its top bit set; d >= 2^16: sh <= 15 (one CLZ instruction on a Cortex-M) */
+    const uint32_t sh = (uint32_t)__builtin_clz(d);
+    const uint32_t dn = d << sh;
     const uint32_t d1 = dn >> 16;
     const uint32_t d0 = dn & 0xFFFFu;
     /* hi < d: hi << sh < 2^32 */
@@ -161,6 +146,17 @@ int32_t rattle_est_win_mean(int64_t num, int64_t cnt)
     return (num >= 0) ? (int32_t)qs : -(int32_t)qs;
 }
 
+void rattle_est_win_open(rattle_est_win_t *w)
+{
+    /* field by field: a compound literal here is a call of memset */
+    w->cnt = 0;
+    w->sw = 0;
+    w->sc = 0;
+    w->ss = 0;
+    w->blocks = 1u;
+    w->pad = 0u;
+}
+
 void rattle_est_clear_windows(rattle_est_t *e)
 {
     e->cyc = (rattle_est_win_t){0};
@@ -266,6 +262,5 @@ void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc)
     }
     const rattle_est_sums_t done = {e->win.cnt, e->win.sw, e->win.sc, e->win.ss};
     publish(e, &done);
-    e->win = (rattle_est_win_t){0};
-    e->win.blocks = 1u; /* the next window starts with the next cycle window */
+    rattle_est_win_open(&e->win); /* the next window starts with the next cycle window */
 }

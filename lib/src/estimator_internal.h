@@ -94,6 +94,39 @@ uint64_t rattle_est_udiv(uint64_t num, uint64_t den);
 /* a / d truncated toward zero, as C's division (d >= 1, |a| < 2^63), on rattle_est_udiv(). */
 int64_t rattle_est_sdiv(int64_t a, uint64_t d);
 
+/* floor(num / d) for 1 <= d <= 65535, exact: rattle_est_udiv()'s path for such divisors (three
+ * 32-bit divisions on a 32-bit machine, the C division on a 64-bit one), inline for the
+ * per-period path, where most divisors are below 2^16 (spans of a few periods in samples). */
+static inline uint64_t rattle_est_udiv16(uint64_t num, uint32_t d)
+{
+#if defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu)
+    return num / d;
+#else
+    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
+     * below d < 2^16, so every dividend below fits 32 bits */
+    const uint32_t hi = (uint32_t)(num >> 32);
+    const uint32_t lo = (uint32_t)num;
+    const uint32_t q_hi = hi / d;
+    const uint32_t c1 = ((hi - (q_hi * d)) << 16) | (lo >> 16);
+    const uint32_t q1 = c1 / d;
+    const uint32_t c2 = ((c1 - (q1 * d)) << 16) | (lo & 0xFFFFu);
+    const uint32_t q2 = c2 / d;
+    return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
+#endif
+}
+
+/* a / d truncated toward zero for 1 <= d < 2^32 (|a| < 2^63): rattle_est_udiv16() inline for
+ * d <= 65535, rattle_est_sdiv() otherwise. */
+static inline int64_t rattle_est_sdiv32(int64_t a, uint32_t d)
+{
+    if (d > 0xFFFFu) {
+        return rattle_est_sdiv(a, d);
+    }
+    const uint64_t mag = (a >= 0) ? (uint64_t)a : (0u - (uint64_t)a);
+    const uint64_t q = rattle_est_udiv16(mag, d);
+    return (a >= 0) ? (int64_t)q : -(int64_t)q;
+}
+
 /* Shared by the hot path (estimator_track.c), the per-period update (estimator_period.c) and the
  * windows (estimator_window.c). */
 /* *c += d, saturating at UINT32_MAX. */

@@ -98,7 +98,7 @@ static int64_t slope_of(rattle_q16_t m_new, rattle_q16_t m_old, uint32_t dt)
     }
     /* Q15.16 << 33 per half sample = Q16.48 per sample; |dm| < 2^27 */
     const int64_t dm = (int64_t)m_new - (int64_t)m_old;
-    return rattle_est_sdiv(dm * ((int64_t)2 * BASE_ONE), dt);
+    return rattle_est_sdiv32(dm * ((int64_t)2 * BASE_ONE), dt);
 }
 
 /* A slope s (Q16.48 per sample, |s| < 2^61) held to +-span48 / n (the speed span over the n >= 1
@@ -217,7 +217,7 @@ static void predict(rattle_est_t *e, uint32_t i_new)
             const int64_t s2 = slope_clamp(r1->s_raw, span_c, hi - lo);
             const uint32_t dt = c0 - r2->c_cm;
             if ((dt > 0u) && (dt < 0x80000000u)) {
-                k2 = rattle_est_sdiv((s1 - s2) * 2, dt);
+                k2 = rattle_est_sdiv32((s1 - s2) * 2, dt);
             }
         }
     }

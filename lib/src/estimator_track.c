@@ -16,6 +16,7 @@ static void restart(rattle_est_t *e, rattle_est_state_t state)
     }
     rattle_est_clear_block(e, rattle_est_block_n(e)); /* the open block's samples were accepted */
     e->has_prev = 0u;
+    e->accept_lim = 0u; /* the hot path takes no sample until start() */
     e->blocks = 0u;
     e->periods = 0u;
     e->cycles = 0u;
@@ -60,6 +61,7 @@ static void bad_sample(rattle_est_t *e, rattle_q16_t w)
 static void start(rattle_est_t *e, rattle_q16_t w)
 {
     e->has_prev = 1u;
+    e->accept_lim = e->speed_span + 1u; /* speed_span < 2^26 */
     e->prev = w;
     e->dphi = rattle_est_dphi(e, w);
     e->phase = 0u;
@@ -120,9 +122,9 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
     const rattle_q16_t *p = s;
     do {
         const rattle_q16_t w = *p;
-        /* missing, low or high; or |w - prev| > step_max */
+        /* missing, low or high (or not tracking: accept_lim 0); or |w - prev| > step_max */
         const uint32_t step = e->step_max;
-        if ((((uint32_t)w - (uint32_t)e->speed_min) > e->speed_span) ||
+        if ((((uint32_t)w - (uint32_t)e->speed_min) >= e->accept_lim) ||
             ((((uint32_t)w - (uint32_t)e->prev) + step) > (2u * step))) {
             break;
         }
@@ -170,17 +172,14 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
     const rattle_q16_t *p = samples;
     const rattle_q16_t *const end = &samples[n];
     do { /* bounded: every pass consumes at least one sample */
-        if (est->has_prev != 0u) {
-            /* tracking (has_prev is set only by start(), on an initialized estimator): the
-             * fast path, without the initialization check */
-            p = run(est, p, end);
-            if (p == end) {
-                break;
-            }
-        } else if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
+        /* the hot path; it stops at once unless tracking (accept_lim), so that the fast path
+         * has no test of the state (has_prev, initialized) */
+        p = run(est, p, end);
+        if (p == end) {
+            break;
+        }
+        if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
             return RATTLE_ERR_STATE;
-        } else {
-            /* not tracking: this sample may start the tracker */
         }
         other_sample(est, *p); /* rejected, or the first after a reset */
         p++;

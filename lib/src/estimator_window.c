@@ -63,18 +63,12 @@ uint64_t rattle_est_udiv(uint64_t num, uint64_t den)
     const uint32_t d = (uint32_t)den;
     const uint32_t hi = (uint32_t)(num >> 32);
     const uint32_t lo = (uint32_t)num;
+    if (d <= 0xFFFFu) {
+        return rattle_est_udiv16(num, d);
+    }
     const uint32_t q_hi = hi / d;
     const uint32_t r_hi = hi - (q_hi * d);
-    if (d > 0xFFFFu) {
-        return ((uint64_t)q_hi << 32) | udiv_norm(r_hi, lo, d);
-    }
-    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
-     * below d < 2^16, so every dividend below fits 32 bits */
-    const uint32_t c1 = (r_hi << 16) | (lo >> 16);
-    const uint32_t q1 = c1 / d;
-    const uint32_t c2 = ((c1 - (q1 * d)) << 16) | (lo & 0xFFFFu);
-    const uint32_t q2 = c2 / d;
-    return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
+    return ((uint64_t)q_hi << 32) | udiv_norm(r_hi, lo, d);
 #endif
 }
 

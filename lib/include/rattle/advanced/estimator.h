@@ -143,6 +143,9 @@ typedef struct rattle_est {
     rattle_q16_t speed_min; /* rad/s Q15.16 */
     uint32_t speed_span;    /* speed_max - speed_min, rad/s Q15.16 */
     uint32_t step_max;      /* rad/s Q15.16 */
+    uint32_t accept_lim;    /* speed_span + 1 while tracking (has_prev), 0 otherwise: the hot
+                               path takes a sample only if sample - speed_min < accept_lim, so it
+                               stops at once on an estimator that is not tracking */
     uint16_t fs;            /* sample rate, Hz: 500..5000 */
     uint8_t cyl;            /* excitation periods per engine cycle (= cylinders), 1..16 */
     uint8_t win_cycles;     /* engine cycles per output window, 2..64 */

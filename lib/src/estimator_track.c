@@ -142,14 +142,14 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
         e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
         /* bits 30 .. 20 of the phase: the bin within the half turn */
         const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
-        /* x cos, x sin exact (Q15.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
-        const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
-        const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
         const int64_t sw = e->sum_w + w;
-        e->sum_c = sc;
-        e->sum_s = ss;
         e->sum_w = sw;
         e->run_w += sw;
+        /* x cos, x sin exact (Q15.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
+        const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
+        e->sum_c = sc;
+        const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
+        e->sum_s = ss;
         if (e->edge_cs != 0u) {
             /* the running sums in Q15.16 (floor of the partial sums): < 2^58 */
             e->run_c += rattle_asr64(sc, 15u);

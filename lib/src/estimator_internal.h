@@ -60,11 +60,35 @@ typedef struct rattle_est_sums {
     int64_t ss;  /* sum of weight x (sample - baseline) sin, same unit */
 } rattle_est_sums_t;
 
+/* w += s (the four sums). */
+static inline void rattle_est_win_accum(rattle_est_win_t *w, const rattle_est_sums_t *s)
+{
+    w->cnt += s->cnt;
+    w->sw += s->sw;
+    w->sc += s->sc;
+    w->ss += s->ss;
+}
+
+/* rattle_est_win_add() of a period that starts window w (w->blocks == 0) or closes it (w->blocks
+ * >= its nb periods): returns true when it closed it. */
+bool rattle_est_win_edge(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                         const rattle_est_sums_t *edge, rattle_est_sums_t *out);
+
 /* Add a closed period (plain and rising-edge sums) to a window of nb periods (started, or
  * started by it). Returns true when the window is complete: *out holds its sums, and the period
- * (its falling edge) has started the next window as its rising edge. */
-bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
-                        const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out);
+ * (its falling edge) has started the next window as its rising edge. Inline for an inner period
+ * (the usual case, once per period), rattle_est_win_edge() otherwise. */
+static inline bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                                      const rattle_est_sums_t *edge, uint32_t nb,
+                                      rattle_est_sums_t *out)
+{
+    if ((w->blocks != 0u) && (w->blocks < nb)) {
+        rattle_est_win_accum(w, plain);
+        w->blocks++;
+        return false;
+    }
+    return rattle_est_win_edge(w, plain, edge, out);
+}
 
 /* A one-cycle window closed inside the output window (e->win started): add it; after the
  * window's win_cycles cycles publish the window and start the next. */
@@ -131,7 +155,16 @@ static inline int64_t rattle_est_sdiv32(int64_t a, uint32_t d)
  * windows (estimator_window.c). */
 /* *c += d, saturating at UINT32_MAX. */
 void rattle_est_count(uint32_t *c, uint32_t d);
-/* Angle per sample at mean speed omega (rad/s Q15.16, within the configured speed range). */
+/* Angle per sample at mean speed omega (rad/s Q15.16, 1 .. 1000 rad/s) for k_phase (angle per
+ * sample per rad/s, Q.13), below a quarter turn: rattle_est_check() admits speed_max up to
+ * dphi = 2^30 + 0.5 before rounding, and the hot path needs every step to cross at most one
+ * quadrant boundary (4 or more samples per period). Inline for the per-period path. */
+static inline uint32_t rattle_est_dphi_of(uint64_t k_phase, rattle_q16_t omega)
+{
+    const uint64_t d = (((uint64_t)(uint32_t)omega * k_phase) + ((uint64_t)1u << 28)) >> 29;
+    return (d > RATTLE_EST_DPHI_MAX) ? RATTLE_EST_DPHI_MAX : (uint32_t)d;
+}
+/* rattle_est_dphi_of() of the estimator's k_phase. */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
 /* Samples in the open block: (phase - phase0) / dphi + 1 while tracking (the phase advances by
  * dphi per sample within a block and does not wrap inside it), 0 otherwise. */

@@ -21,13 +21,9 @@ static int64_t clamp_range(int64_t v, int64_t lo, int64_t hi)
     return (v < lo) ? lo : ((v > hi) ? hi : v);
 }
 
-/* angle per sample for a mean speed omega (rad/s Q15.16, 1 .. 1000 rad/s), below a quarter turn:
- * rattle_est_check() admits speed_max up to dphi = 2^30 + 0.5 before rounding, and the hot path
- * needs every step to cross at most one quadrant boundary (4 or more samples per period) */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega)
 {
-    const uint64_t d = (((uint64_t)(uint32_t)omega * e->k_phase) + ((uint64_t)1u << 28)) >> 29;
-    return (d > RATTLE_EST_DPHI_MAX) ? RATTLE_EST_DPHI_MAX : (uint32_t)d;
+    return rattle_est_dphi_of(e->k_phase, omega);
 }
 
 uint32_t rattle_est_block_n(const rattle_est_t *e)
@@ -229,7 +225,7 @@ static void predict(rattle_est_t *e, uint32_t i_new)
     const uint32_t mid = (2u * e->t) + newest->n;
     const int64_t pred =
         clamp_range(extrapolate(cm48, s1, k2, mid - c0, mid - c1, hi - lo), lo, hi);
-    e->dphi = rattle_est_dphi(e, (rattle_q16_t)(pred / BASE_ONE));
+    e->dphi = rattle_est_dphi_of(e->k_phase, (rattle_q16_t)(pred / BASE_ONE));
     /* round(2^32 / dphi) in 32-bit divisions: 2^32 + dphi/2 = (2^32 - 1) + 1 + dphi/2 */
     const uint32_t q0 = UINT32_MAX / e->dphi;
     const uint32_t r0 = UINT32_MAX - (q0 * e->dphi); /* < dphi < 2^30: r0 + 1 + dphi/2 fits */

@@ -78,14 +78,6 @@ int64_t rattle_est_sdiv(int64_t a, uint64_t d)
     return (a >= 0) ? q : -q;
 }
 
-static void add_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
-{
-    w->cnt += s->cnt;
-    w->sw += s->sw;
-    w->sc += s->sc;
-    w->ss += s->ss;
-}
-
 static void sub_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
 {
     w->cnt -= s->cnt;
@@ -101,23 +93,20 @@ static void win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge)
     w->sw = 0;
     w->sc = 0;
     w->ss = 0;
-    add_sums(w, edge);
+    rattle_est_win_accum(w, edge);
     w->blocks = 1u;
 }
 
-bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
-                        const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out)
+bool rattle_est_win_edge(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                         const rattle_est_sums_t *edge, rattle_est_sums_t *out)
 {
     if (w->blocks == 0u) {
         win_start(w, edge);
         return false;
     }
-    add_sums(w, plain);
-    if (w->blocks < nb) {
-        w->blocks++;
-        return false;
-    }
-    /* the falling period: weight 1 - rising */
+    /* blocks >= nb (rattle_est_win_add() takes the inner periods itself): the falling period,
+     * weight 1 - rising */
+    rattle_est_win_accum(w, plain);
     sub_sums(w, edge);
     out->cnt = w->cnt;
     out->sw = w->sw;
@@ -249,7 +238,7 @@ static void publish(rattle_est_t *e, const rattle_est_sums_t *win)
 
 void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc)
 {
-    add_sums(&e->win, cyc);
+    rattle_est_win_accum(&e->win, cyc);
     if (e->win.blocks < (uint32_t)e->win_cycles) {
         e->win.blocks++;
         return;

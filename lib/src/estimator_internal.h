@@ -154,7 +154,10 @@ static inline int64_t rattle_est_sdiv32(int64_t a, uint32_t d)
 /* Shared by the hot path (estimator_track.c), the per-period update (estimator_period.c) and the
  * windows (estimator_window.c). */
 /* *c += d, saturating at UINT32_MAX. */
-void rattle_est_count(uint32_t *c, uint32_t d);
+static inline void rattle_est_count(uint32_t *c, uint32_t d)
+{
+    *c = (*c > (UINT32_MAX - d)) ? UINT32_MAX : (*c + d);
+}
 /* Angle per sample at mean speed omega (rad/s Q15.16, 1 .. 1000 rad/s) for k_phase (angle per
  * sample per rad/s, Q.13), below a quarter turn: rattle_est_check() admits speed_max up to
  * dphi = 2^30 + 0.5 before rounding, and the hot path needs every step to cross at most one

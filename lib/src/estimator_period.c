@@ -11,11 +11,6 @@
 #define BASE_ONE ((int64_t)0x100000000LL) /* 2^32: Q15.16 -> Q16.48 */
 #define CNT_ONE  ((int64_t)0x10000)       /* one sample in the Q16 weight sums */
 
-void rattle_est_count(uint32_t *c, uint32_t d)
-{
-    *c = (*c > (UINT32_MAX - d)) ? UINT32_MAX : (*c + d);
-}
-
 static int64_t clamp_range(int64_t v, int64_t lo, int64_t hi)
 {
     return (v < lo) ? lo : ((v > hi) ? hi : v);

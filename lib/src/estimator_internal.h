@@ -177,13 +177,15 @@ void rattle_est_clear_block(rattle_est_t *e, uint32_t n);
 /* Zero both windows and the quality history of the current window. */
 void rattle_est_clear_windows(rattle_est_t *e);
 /* The phase of the sample being pushed (next; e->phase is the last sample's) crossed into the
- * other half turn: negate the demodulation sums (the hot path's three-quarter table) and, if it
- * wrapped, close the period (rattle_est_period_end()) and start the next at phase next. Kept
+ * other half turn: negate the demodulation sums (the hot path's three-quarter table) or, if it
+ * wrapped, close the period (rattle_est_period_end(), which takes them negated) and start the
+ * next at phase next. Kept
  * out of the hot loop's translation unit, so that its loads stay off the per-sample path. */
 void rattle_est_half_turn(rattle_est_t *e, uint32_t next);
-/* The phase wrapped: close the block (e->sum_*, e->run_*, rattle_est_block_n()), feed the ring
- * and the windows, predict the next block's phase increment and baseline slope. Clears the block
- * sums. */
+/* The phase wrapped: close the block (e->sum_*, e->run_*, rattle_est_block_n(); the
+ * demodulation sums sum_c, sum_s, run_c, run_s negated, as they are held in the second half
+ * turn), feed the ring and the windows, predict the next block's phase increment and baseline
+ * slope. Clears the block sums. */
 void rattle_est_period_end(rattle_est_t *e);
 
 #endif /* RATTLE_ESTIMATOR_INTERNAL_H */

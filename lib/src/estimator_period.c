@@ -248,17 +248,19 @@ static void predict(rattle_est_t *e, uint32_t i_new)
 
 void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
 {
-    /* the table's sin and cos change sign with the half turn (estimator_track.c) */
-    e->sum_c = -e->sum_c;
-    e->sum_s = -e->sum_s;
-    if (e->edge_cs != 0u) { /* 0 otherwise */
-        e->run_c = -e->run_c;
-        e->run_s = -e->run_s;
-    }
     if (next < e->phase) {
-        /* the phase wrapped: this sample opens the next period */
+        /* the phase wrapped: this sample opens the next period (the period end takes the
+         * demodulation sums negated, as they are in the second half turn, and clears them) */
         rattle_est_period_end(e);
         e->phase0 = next;
+    } else {
+        /* the table's sin and cos change sign with the half turn (estimator_track.c) */
+        e->sum_c = -e->sum_c;
+        e->sum_s = -e->sum_s;
+        if (e->edge_cs != 0u) { /* 0 otherwise */
+            e->run_c = -e->run_c;
+            e->run_s = -e->run_s;
+        }
     }
 }
 
@@ -273,8 +275,10 @@ void rattle_est_period_end(rattle_est_t *e)
     rattle_est_sums_t plain;
     plain.cnt = (int64_t)n * CNT_ONE;
     plain.sw = e->sum_w;
-    plain.sc = rattle_asr64(e->sum_c, 15u); /* Q15.16 x Q1.15 -> Q15.16 (floor) */
-    plain.ss = rattle_asr64(e->sum_s, 15u);
+    /* the demodulation sums are held negated in the second half turn, which ends here
+     * (|sums| < 2^58) */
+    plain.sc = rattle_asr64(-e->sum_c, 15u); /* Q15.16 x Q1.15 -> Q15.16 (floor) */
+    plain.ss = rattle_asr64(-e->sum_s, 15u);
     rattle_est_sums_t edge;
     /* sum of the weights: (phase0 n + dphi n (n - 1) / 2) / 2^32, in Q16 (floor): the terms
      * < 2^48 and < 2^61 */
@@ -287,8 +291,8 @@ void rattle_est_period_end(rattle_est_t *e)
     edge.sc = 0; /* used only where the period is a window edge, which keeps its running sums */
     edge.ss = 0;
     if (e->edge_cs != 0u) {
-        edge.sc = edge_sum(e, n, plain.sc, e->run_c);
-        edge.ss = edge_sum(e, n, plain.ss, e->run_s);
+        edge.sc = edge_sum(e, n, plain.sc, -e->run_c);
+        edge.ss = edge_sum(e, n, plain.ss, -e->run_s);
     }
     const uint32_t head = e->ring_head; /* the slot of this period */
     if (e->blocks >= len) {

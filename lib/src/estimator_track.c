@@ -105,8 +105,8 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * them are used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
  * demodulation needs a table of three quarters of a turn only (cos at a quarter turn past sin):
  * in the second half turn the four demodulation sums hold their negated values, negated at each
- * half-turn boundary (dphi < 2^30: a step crosses at most one); after the second (the period
- * end) they are the true sums again.
+ * half-turn boundary (dphi < 2^30: a step crosses at most one) but the period end's, where the
+ * period end takes them negated (and clears them).
  *
  * Written for the way it is fed (one CAN frame of a few samples per call): every field is
  * read from and written to the state itself (on a 32-bit target a load, two adds and a store

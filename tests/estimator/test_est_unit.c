@@ -44,6 +44,11 @@ static void expect_field(const rattle_est_config_t *c, rattle_field_t field, rat
     const rattle_q16_t s = Q16(80.0);
     rattle_est_out_t o;
     assert_int_equal(rattle_est_push(&e, &s, 1u), RATTLE_ERR_STATE);
+    /* also a sample equal to the zeroed range and step (the hot path's gate, accept_lim, is 0),
+     * several at once, and none */
+    const rattle_q16_t zeros[3] = {0, 0, 0};
+    assert_int_equal(rattle_est_push(&e, zeros, 3u), RATTLE_ERR_STATE);
+    assert_int_equal(rattle_est_push(&e, NULL, 0u), RATTLE_ERR_STATE);
     assert_int_equal(rattle_est_gap(&e, 1u), RATTLE_ERR_STATE);
     assert_int_equal(rattle_est_reset(&e), RATTLE_ERR_STATE);
     assert_int_equal(rattle_est_get(&e, &o), RATTLE_ERR_STATE);
@@ -525,6 +530,51 @@ static void test_window_helpers(void **state)
     assert_int_equal(w.cnt, 11 * 65536);
 }
 
+/* The per-period path's inline divisions against C's: rattle_est_udiv16() for every 16-bit
+ * divisor class, rattle_est_sdiv32() on both sides of its 16-bit path (truncation toward zero
+ * for either sign), rattle_est_dphi_of() = rattle_est_dphi(); and an inner period of a window
+ * of two (rattle_est_win_add()'s inline path) between its two edges. */
+static void test_inline_divisions(void **state)
+{
+    (void)state;
+    est_rng_t r = {0x9E3779B9u};
+    const uint32_t dens[] = {1u,     2u,     3u,      80u,         255u,       4096u,
+                             65535u, 65536u, 100000u, 0x7FFFFFFFu, 0xFFFFFFFFu};
+    for (uint32_t k = 0u; k < 20000u; k++) {
+        (void)est_urand(&r);
+        const uint64_t num = r.s >> (k % 40u);
+        const uint32_t d = dens[k % (sizeof dens / sizeof dens[0])];
+        if (d <= 0xFFFFu) {
+            assert_true(rattle_est_udiv16(num, d) == num / d);
+        }
+        const int64_t a = (int64_t)(num >> 1) * (((k & 1u) != 0u) ? -1 : 1);
+        assert_true(rattle_est_sdiv32(a, d) == a / (int64_t)d);
+    }
+    assert_true(rattle_est_udiv16(UINT64_MAX, 65535u) == UINT64_MAX / 65535u);
+    assert_true(rattle_est_sdiv32(INT64_MAX, 7u) == INT64_MAX / 7);
+    assert_true(rattle_est_sdiv32(-INT64_MAX, 100000u) == -INT64_MAX / 100000);
+    rattle_est_t e;
+    const rattle_est_config_t c = good_cfg();
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    for (rattle_q16_t w = RATTLE_EST_SPEED_MIN_LOW; w <= c.speed_max; w += 65537) {
+        assert_int_equal(rattle_est_dphi_of(e.k_phase, w), rattle_est_dphi(&e, w));
+    }
+    rattle_est_win_t win = {0};
+    const rattle_est_sums_t plain = {25 * 65536, 25, 2, 3};
+    const rattle_est_sums_t edge = {12 * 65536, 12, 1, 1};
+    rattle_est_sums_t out = {0, 0, 0, 0};
+    assert_false(rattle_est_win_add(&win, &plain, &edge, 2u, &out)); /* rising edge */
+    assert_false(rattle_est_win_add(&win, &plain, &edge, 2u, &out)); /* inner */
+    assert_int_equal(win.blocks, 2u);
+    assert_int_equal(win.cnt, (12 + 25) * 65536);
+    assert_true(rattle_est_win_add(&win, &plain, &edge, 2u, &out)); /* falling edge */
+    assert_int_equal(out.cnt, (12 + 25 + 25 - 12) * 65536);
+    assert_int_equal(out.sw, 12 + 25 + 25 - 12);
+    assert_int_equal(out.sc, 1 + 2 + 2 - 1);
+    assert_int_equal(out.ss, 1 + 3 + 3 - 1);
+    assert_int_equal(win.blocks, 1u);
+}
+
 static void test_counters_saturate(void **state)
 {
     (void)state;
@@ -649,25 +699,16 @@ static void test_sine_table(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_config_fields),
-        cmocka_unit_test(test_half_order),
-        cmocka_unit_test(test_null_args),
-        cmocka_unit_test(test_settle_then_valid),
-        cmocka_unit_test(test_missing_sample),
-        cmocka_unit_test(test_gap_call),
-        cmocka_unit_test(test_implausible),
-        cmocka_unit_test(test_step_limit_exact),
-        cmocka_unit_test(test_faults_while_reset),
-        cmocka_unit_test(test_reset),
-        cmocka_unit_test(test_quality_gate),
-        cmocka_unit_test(test_random_in_range),
-        cmocka_unit_test(test_window_helpers),
-        cmocka_unit_test(test_counters_saturate),
-        cmocka_unit_test(test_cycles),
-        cmocka_unit_test(test_long_run),
-        cmocka_unit_test(test_near_speed_min),
-        cmocka_unit_test(test_period_guards),
-        cmocka_unit_test(test_sine_table),
+        cmocka_unit_test(test_config_fields),      cmocka_unit_test(test_half_order),
+        cmocka_unit_test(test_null_args),          cmocka_unit_test(test_settle_then_valid),
+        cmocka_unit_test(test_missing_sample),     cmocka_unit_test(test_gap_call),
+        cmocka_unit_test(test_implausible),        cmocka_unit_test(test_step_limit_exact),
+        cmocka_unit_test(test_faults_while_reset), cmocka_unit_test(test_reset),
+        cmocka_unit_test(test_quality_gate),       cmocka_unit_test(test_random_in_range),
+        cmocka_unit_test(test_window_helpers),     cmocka_unit_test(test_inline_divisions),
+        cmocka_unit_test(test_counters_saturate),  cmocka_unit_test(test_cycles),
+        cmocka_unit_test(test_long_run),           cmocka_unit_test(test_near_speed_min),
+        cmocka_unit_test(test_period_guards),      cmocka_unit_test(test_sine_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -58,7 +58,8 @@ static void test_isqrt64_exact(void)
 
 /* The estimator's 64-bit by 32-bit division on 32-bit divisions against libgcc's 64-bit
  * division: divisors below 2^16, normalized ones from 2^16 to 2^32 - 1 (every shift), and the
- * edges where a digit estimate needs its corrections. */
+ * edges where a digit estimate needs its corrections; also its inline forms
+ * (rattle_est_udiv16(), rattle_est_sdiv32()). */
 static void test_est_udiv_exact(void)
 {
     static const uint64_t edge_d[] = {1u,          2u,          0xFFFFu,     0x10000u,
@@ -77,6 +78,15 @@ static void test_est_udiv_exact(void)
         bad += (rattle_est_sdiv(-(int64_t)(num >> 1), d) == (-(int64_t)(num >> 1) / (int64_t)d))
                    ? 0u
                    : 1u;
+        /* the per-period path's inline forms (16-bit divisors, and below 2^32 signed) */
+        if (d <= 0xFFFFu) {
+            bad += (rattle_est_udiv16(num, (uint32_t)d) == (num / d)) ? 0u : 1u;
+        }
+        if (d <= 0xFFFFFFFFu) {
+            const int64_t a = -(int64_t)(num >> 1);
+            bad += (rattle_est_sdiv32(a, (uint32_t)d) == (a / (int64_t)d)) ? 0u : 1u;
+            bad += (rattle_est_sdiv32(-a, (uint32_t)d) == (-a / (int64_t)d)) ? 0u : 1u;
+        }
     }
     TT_EQ(bad, 0);
 }

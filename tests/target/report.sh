@@ -121,6 +121,15 @@ est3=$(insn_mean "rattle_est_push, 3 samples per call")
 goal "estimator per sample, 1 sample per call (mean, period work incl.)" "$est1" 100 "instructions"
 goal "estimator per sample, one 3-sample frame per call (mean / 3)" \
     "$(awk -v m="$est3" 'BEGIN { if (m != "") printf "%.1f", m / 3 }')" 100 "instructions"
+# the worst single call is stated, not a goal: the call that closes an output window (the
+# period's fit, the cycle window's and the output's divisions, the square root)
+insn_max() { # max of a phase of cm_bench.elf, by the start of its name
+    awk -v p="$1" 'index($0, p) == 1 && NF >= 4 && $(NF - 3) ~ /^[0-9]+$/ { print $NF; exit }' \
+        "$gdir/insn.txt" 2>/dev/null
+}
+printf "%-66s %10s   (stated, no goal)\n" \
+    "estimator worst single call, 1 sample per call (closes an output window)" \
+    "$(insn_max "rattle_est_push, 1 sample per call")"
 if [ -n "$image" ]; then
     # the calibration image is a fixed rattle_calib_t with RATTLE_CALIB_MAX_PAIRS pair slots;
     # per pair = its size over the pairs this image uses (n_pairs, the byte at offset 6)

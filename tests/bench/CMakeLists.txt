@@ -54,6 +54,8 @@ add_executable(bench_est bench_est.c)
 target_link_libraries(bench_est PRIVATE rattle rattle_ref rattle_bench_support m)
 rattle_warnings(bench_est)
 set(n 30000) # samples per run (BENCH_SAMPLES): the figures are per sample
+rattle_add_callgrind_bench(est_push_1k_single bench_est rattle_est_push ${n}
+                           BASELINE rattle_ref_est_push ${n} ARGS 1000 1)
 rattle_add_callgrind_bench(est_push_1k_frame bench_est rattle_est_push ${n}
                            BASELINE rattle_ref_est_push ${n} ARGS 1000 3)
 rattle_add_callgrind_bench(est_push_1k_batch bench_est rattle_est_push ${n}

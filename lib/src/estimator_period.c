@@ -58,7 +58,11 @@ static int64_t edge_sum(const rattle_est_t *e, uint32_t n, int64_t sum_y, int64_
  * max(cyl, 2 ceil(cyl / 2)) <= 16) */
 static inline uint32_t ring_back(uint32_t newest, uint32_t lag)
 {
-    return (newest >= lag) ? (newest - lag) : ((newest + RATTLE_EST_RING_LEN) - lag);
+    uint32_t slot = newest - lag; /* modulo 2^32, then modulo the ring */
+    if (newest < lag) {
+        slot += RATTLE_EST_RING_LEN;
+    }
+    return slot;
 }
 
 /* The tracker's mean over the last engine cycle: the ring's last cyl + 1 periods (their sums

@@ -128,7 +128,7 @@ insn_max() { # max of a phase of cm_bench.elf, by the start of its name
         "$gdir/insn.txt" 2>/dev/null
 }
 printf "%-66s %10s   (stated, no goal)\n" \
-    "estimator worst single call, 1 sample per call (output window close)" \
+    "estimator worst single call, 1 sample per call (window close)" \
     "$(insn_max "rattle_est_push, 1 sample per call")"
 if [ -n "$image" ]; then
     # the calibration image is a fixed rattle_calib_t with RATTLE_CALIB_MAX_PAIRS pair slots;

@@ -60,15 +60,42 @@ typedef struct rattle_est_sums {
     int64_t ss;  /* sum of weight x (sample - baseline) sin, same unit */
 } rattle_est_sums_t;
 
+/* w += s (the four sums). */
+static inline void rattle_est_win_accum(rattle_est_win_t *w, const rattle_est_sums_t *s)
+{
+    w->cnt += s->cnt;
+    w->sw += s->sw;
+    w->sc += s->sc;
+    w->ss += s->ss;
+}
+
+/* rattle_est_win_add() of a period that starts window w (w->blocks == 0) or closes it (w->blocks
+ * >= its nb periods): returns true when it closed it. */
+bool rattle_est_win_edge(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                         const rattle_est_sums_t *edge, rattle_est_sums_t *out);
+
 /* Add a closed period (plain and rising-edge sums) to a window of nb periods (started, or
  * started by it). Returns true when the window is complete: *out holds its sums, and the period
- * (its falling edge) has started the next window as its rising edge. */
-bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
-                        const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out);
+ * (its falling edge) has started the next window as its rising edge. Inline for an inner period
+ * (the usual case, once per period), rattle_est_win_edge() otherwise. */
+static inline bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                                      const rattle_est_sums_t *edge, uint32_t nb,
+                                      rattle_est_sums_t *out)
+{
+    if ((w->blocks != 0u) && (w->blocks < nb)) {
+        rattle_est_win_accum(w, plain);
+        w->blocks++;
+        return false;
+    }
+    return rattle_est_win_edge(w, plain, edge, out);
+}
 
 /* A one-cycle window closed inside the output window (e->win started): add it; after the
  * window's win_cycles cycles publish the window and start the next. */
 void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc);
+
+/* Open window w with no sums yet: its first period (blocks = 1) is still to be added. */
+void rattle_est_win_open(rattle_est_win_t *w);
 
 /* num / cnt for a window sum num (rad/s Q15.16 x samples) and its weight cnt (samples Q16,
  * >= 1 sample): rad/s Q15.16, rounded to nearest, clamped to +-2^31. */
@@ -91,11 +118,56 @@ uint64_t rattle_est_udiv(uint64_t num, uint64_t den);
 /* a / d truncated toward zero, as C's division (d >= 1, |a| < 2^63), on rattle_est_udiv(). */
 int64_t rattle_est_sdiv(int64_t a, uint64_t d);
 
+/* floor(num / d) for 1 <= d <= 65535, exact: rattle_est_udiv()'s path for such divisors (three
+ * 32-bit divisions on a 32-bit machine, the C division on a 64-bit one), inline for the
+ * per-period path, where most divisors are below 2^16 (spans of a few periods in samples). */
+static inline uint64_t rattle_est_udiv16(uint64_t num, uint32_t d)
+{
+#if defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu)
+    return num / d;
+#else
+    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
+     * below d < 2^16, so every dividend below fits 32 bits */
+    const uint32_t hi = (uint32_t)(num >> 32);
+    const uint32_t lo = (uint32_t)num;
+    const uint32_t q_hi = hi / d;
+    const uint32_t c1 = ((hi - (q_hi * d)) << 16) | (lo >> 16);
+    const uint32_t q1 = c1 / d;
+    const uint32_t c2 = ((c1 - (q1 * d)) << 16) | (lo & 0xFFFFu);
+    const uint32_t q2 = c2 / d;
+    return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
+#endif
+}
+
+/* a / d truncated toward zero for 1 <= d < 2^32 (|a| < 2^63): rattle_est_udiv16() inline for
+ * d <= 65535, rattle_est_sdiv() otherwise. */
+static inline int64_t rattle_est_sdiv32(int64_t a, uint32_t d)
+{
+    if (d > 0xFFFFu) {
+        return rattle_est_sdiv(a, d);
+    }
+    const uint64_t mag = (a >= 0) ? (uint64_t)a : (0u - (uint64_t)a);
+    const uint64_t q = rattle_est_udiv16(mag, d);
+    return (a >= 0) ? (int64_t)q : -(int64_t)q;
+}
+
 /* Shared by the hot path (estimator_track.c), the per-period update (estimator_period.c) and the
  * windows (estimator_window.c). */
 /* *c += d, saturating at UINT32_MAX. */
-void rattle_est_count(uint32_t *c, uint32_t d);
-/* Angle per sample at mean speed omega (rad/s Q15.16, within the configured speed range). */
+static inline void rattle_est_count(uint32_t *c, uint32_t d)
+{
+    *c = (*c > (UINT32_MAX - d)) ? UINT32_MAX : (*c + d);
+}
+/* Angle per sample at mean speed omega (rad/s Q15.16, 1 .. 1000 rad/s) for k_phase (angle per
+ * sample per rad/s, Q.13), below a quarter turn: rattle_est_check() admits speed_max up to
+ * dphi = 2^30 + 0.5 before rounding, and the hot path needs every step to cross at most one
+ * quadrant boundary (4 or more samples per period). Inline for the per-period path. */
+static inline uint32_t rattle_est_dphi_of(uint64_t k_phase, rattle_q16_t omega)
+{
+    const uint64_t d = (((uint64_t)(uint32_t)omega * k_phase) + ((uint64_t)1u << 28)) >> 29;
+    return (d > RATTLE_EST_DPHI_MAX) ? RATTLE_EST_DPHI_MAX : (uint32_t)d;
+}
+/* rattle_est_dphi_of() of the estimator's k_phase. */
 uint32_t rattle_est_dphi(const rattle_est_t *e, rattle_q16_t omega);
 /* Samples in the open block: (phase - phase0) / dphi + 1 while tracking (the phase advances by
  * dphi per sample within a block and does not wrap inside it), 0 otherwise. */
@@ -105,13 +177,15 @@ void rattle_est_clear_block(rattle_est_t *e, uint32_t n);
 /* Zero both windows and the quality history of the current window. */
 void rattle_est_clear_windows(rattle_est_t *e);
 /* The phase of the sample being pushed (next; e->phase is the last sample's) crossed into the
- * other half turn: negate the demodulation sums (the hot path's three-quarter table) and, if it
- * wrapped, close the period (rattle_est_period_end()) and start the next at phase next. Kept
+ * other half turn: negate the demodulation sums (the hot path's three-quarter table) or, if it
+ * wrapped, close the period (rattle_est_period_end(), which takes them negated) and start the
+ * next at phase next. Kept
  * out of the hot loop's translation unit, so that its loads stay off the per-sample path. */
 void rattle_est_half_turn(rattle_est_t *e, uint32_t next);
-/* The phase wrapped: close the block (e->sum_*, e->run_*, rattle_est_block_n()), feed the ring
- * and the windows, predict the next block's phase increment and baseline slope. Clears the block
- * sums. */
+/* The phase wrapped: close the block (e->sum_*, e->run_*, rattle_est_block_n(); the
+ * demodulation sums sum_c, sum_s, run_c, run_s negated, as they are held in the second half
+ * turn), feed the ring and the windows, predict the next block's phase increment and baseline
+ * slope. Clears the block sums. */
 void rattle_est_period_end(rattle_est_t *e);
 
 #endif /* RATTLE_ESTIMATOR_INTERNAL_H */

@@ -16,6 +16,7 @@ static void restart(rattle_est_t *e, rattle_est_state_t state)
     }
     rattle_est_clear_block(e, rattle_est_block_n(e)); /* the open block's samples were accepted */
     e->has_prev = 0u;
+    e->accept_lim = 0u; /* the hot path takes no sample until start() */
     e->blocks = 0u;
     e->periods = 0u;
     e->cycles = 0u;
@@ -60,6 +61,7 @@ static void bad_sample(rattle_est_t *e, rattle_q16_t w)
 static void start(rattle_est_t *e, rattle_q16_t w)
 {
     e->has_prev = 1u;
+    e->accept_lim = e->speed_span + 1u; /* speed_span < 2^26 */
     e->prev = w;
     e->dphi = rattle_est_dphi(e, w);
     e->phase = 0u;
@@ -103,8 +105,8 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * them are used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
  * demodulation needs a table of three quarters of a turn only (cos at a quarter turn past sin):
  * in the second half turn the four demodulation sums hold their negated values, negated at each
- * half-turn boundary (dphi < 2^30: a step crosses at most one); after the second (the period
- * end) they are the true sums again.
+ * half-turn boundary (dphi < 2^30: a step crosses at most one) but the period end's, where the
+ * period end takes them negated (and clears them).
  *
  * Written for the way it is fed (one CAN frame of a few samples per call): every field is
  * read from and written to the state itself (on a 32-bit target a load, two adds and a store
@@ -120,9 +122,9 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
     const rattle_q16_t *p = s;
     do {
         const rattle_q16_t w = *p;
-        /* missing, low or high; or |w - prev| > step_max */
+        /* missing, low or high (or not tracking: accept_lim 0); or |w - prev| > step_max */
         const uint32_t step = e->step_max;
-        if ((((uint32_t)w - (uint32_t)e->speed_min) > e->speed_span) ||
+        if ((((uint32_t)w - (uint32_t)e->speed_min) >= e->accept_lim) ||
             ((((uint32_t)w - (uint32_t)e->prev) + step) > (2u * step))) {
             break;
         }
@@ -140,14 +142,14 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
         e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
         /* bits 30 .. 20 of the phase: the bin within the half turn */
         const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
-        /* x cos, x sin exact (Q15.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
-        const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
-        const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
         const int64_t sw = e->sum_w + w;
-        e->sum_c = sc;
-        e->sum_s = ss;
         e->sum_w = sw;
         e->run_w += sw;
+        /* x cos, x sin exact (Q15.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
+        const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
+        e->sum_c = sc;
+        const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
+        e->sum_s = ss;
         if (e->edge_cs != 0u) {
             /* the running sums in Q15.16 (floor of the partial sums): < 2^58 */
             e->run_c += rattle_asr64(sc, 15u);
@@ -163,20 +165,21 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
     if ((est == NULL) || ((samples == NULL) && (n > 0u))) {
         return RATTLE_ERR_NULL;
     }
-    if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
-        return RATTLE_ERR_STATE;
-    }
     if (n == 0u) {
-        return RATTLE_OK; /* (samples may be NULL) */
+        /* (samples may be NULL) */
+        return (est->fs == 0u) ? RATTLE_ERR_STATE : RATTLE_OK;
     }
     const rattle_q16_t *p = samples;
     const rattle_q16_t *const end = &samples[n];
     do { /* bounded: every pass consumes at least one sample */
-        if (est->has_prev != 0u) {
-            p = run(est, p, end);
-            if (p == end) {
-                break;
-            }
+        /* the hot path; it stops at once unless tracking (accept_lim), so that the fast path
+         * has no test of the state (has_prev, initialized) */
+        p = run(est, p, end);
+        if (p == end) {
+            break;
+        }
+        if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
+            return RATTLE_ERR_STATE;
         }
         other_sample(est, *p); /* rejected, or the first after a reset */
         p++;

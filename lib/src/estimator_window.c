@@ -18,24 +18,9 @@
  * digit estimate from one 32-bit division is at most 2 too large and corrected. */
 static uint32_t udiv_norm(uint32_t hi, uint32_t lo, uint32_t d)
 {
-    uint32_t sh = 0u; /* d << sh has its top bit set; d >= 2^16: sh <= 15 */
-    uint32_t dn = d;
-    if (dn <= 0x00FFFFFFu) {
-        sh += 8u;
-        dn <<= 8u;
-    }
-    if (dn <= 0x0FFFFFFFu) {
-        sh += 4u;
-        dn <<= 4u;
-    }
-    if (dn <= 0x3FFFFFFFu) {
-        sh += 2u;
-        dn <<= 2u;
-    }
-    if (dn <= 0x7FFFFFFFu) {
-        sh += 1u;
-        dn <<= 1u;
-    }
+    /* d << sh has its top bit set; d >= 2^16: sh <= 15 (one CLZ instruction on a Cortex-M) */
+    const uint32_t sh = (uint32_t)__builtin_clz(d);
+    const uint32_t dn = d << sh;
     const uint32_t d1 = dn >> 16;
     const uint32_t d0 = dn & 0xFFFFu;
     /* hi < d: hi << sh < 2^32 */
@@ -78,18 +63,12 @@ uint64_t rattle_est_udiv(uint64_t num, uint64_t den)
     const uint32_t d = (uint32_t)den;
     const uint32_t hi = (uint32_t)(num >> 32);
     const uint32_t lo = (uint32_t)num;
+    if (d <= 0xFFFFu) {
+        return rattle_est_udiv16(num, d);
+    }
     const uint32_t q_hi = hi / d;
     const uint32_t r_hi = hi - (q_hi * d);
-    if (d > 0xFFFFu) {
-        return ((uint64_t)q_hi << 32) | udiv_norm(r_hi, lo, d);
-    }
-    /* long division: the high word by d, then two 16-bit digits; each partial remainder is
-     * below d < 2^16, so every dividend below fits 32 bits */
-    const uint32_t c1 = (r_hi << 16) | (lo >> 16);
-    const uint32_t q1 = c1 / d;
-    const uint32_t c2 = ((c1 - (q1 * d)) << 16) | (lo & 0xFFFFu);
-    const uint32_t q2 = c2 / d;
-    return ((uint64_t)q_hi << 32) | ((uint64_t)q1 << 16) | q2;
+    return ((uint64_t)q_hi << 32) | udiv_norm(r_hi, lo, d);
 #endif
 }
 
@@ -97,14 +76,6 @@ int64_t rattle_est_sdiv(int64_t a, uint64_t d)
 {
     const int64_t q = (int64_t)rattle_est_udiv((a >= 0) ? (uint64_t)a : (uint64_t)(-a), d);
     return (a >= 0) ? q : -q;
-}
-
-static void add_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
-{
-    w->cnt += s->cnt;
-    w->sw += s->sw;
-    w->sc += s->sc;
-    w->ss += s->ss;
 }
 
 static void sub_sums(rattle_est_win_t *w, const rattle_est_sums_t *s)
@@ -122,23 +93,20 @@ static void win_start(rattle_est_win_t *w, const rattle_est_sums_t *edge)
     w->sw = 0;
     w->sc = 0;
     w->ss = 0;
-    add_sums(w, edge);
+    rattle_est_win_accum(w, edge);
     w->blocks = 1u;
 }
 
-bool rattle_est_win_add(rattle_est_win_t *w, const rattle_est_sums_t *plain,
-                        const rattle_est_sums_t *edge, uint32_t nb, rattle_est_sums_t *out)
+bool rattle_est_win_edge(rattle_est_win_t *w, const rattle_est_sums_t *plain,
+                         const rattle_est_sums_t *edge, rattle_est_sums_t *out)
 {
     if (w->blocks == 0u) {
         win_start(w, edge);
         return false;
     }
-    add_sums(w, plain);
-    if (w->blocks < nb) {
-        w->blocks++;
-        return false;
-    }
-    /* the falling period: weight 1 - rising */
+    /* blocks >= nb (rattle_est_win_add() takes the inner periods itself): the falling period,
+     * weight 1 - rising */
+    rattle_est_win_accum(w, plain);
     sub_sums(w, edge);
     out->cnt = w->cnt;
     out->sw = w->sw;
@@ -159,6 +127,17 @@ int32_t rattle_est_win_mean(int64_t num, int64_t cnt)
     const uint64_t q = rattle_est_udiv(mag + ((uint64_t)d / 2u), (uint64_t)d);
     const uint64_t qs = (q > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : q;
     return (num >= 0) ? (int32_t)qs : -(int32_t)qs;
+}
+
+void rattle_est_win_open(rattle_est_win_t *w)
+{
+    /* field by field: a compound literal here is a call of memset */
+    w->cnt = 0;
+    w->sw = 0;
+    w->sc = 0;
+    w->ss = 0;
+    w->blocks = 1u;
+    w->pad = 0u;
 }
 
 void rattle_est_clear_windows(rattle_est_t *e)
@@ -259,13 +238,12 @@ static void publish(rattle_est_t *e, const rattle_est_sums_t *win)
 
 void rattle_est_win_cycle(rattle_est_t *e, const rattle_est_sums_t *cyc)
 {
-    add_sums(&e->win, cyc);
+    rattle_est_win_accum(&e->win, cyc);
     if (e->win.blocks < (uint32_t)e->win_cycles) {
         e->win.blocks++;
         return;
     }
     const rattle_est_sums_t done = {e->win.cnt, e->win.sw, e->win.sc, e->win.ss};
     publish(e, &done);
-    e->win = (rattle_est_win_t){0};
-    e->win.blocks = 1u; /* the next window starts with the next cycle window */
+    rattle_est_win_open(&e->win); /* the next window starts with the next cycle window */
 }

@@ -49,16 +49,6 @@ int64_t rattle_rshift_round(int64_t x, unsigned sh)
     return r;
 }
 
-/* p * 2^-sh rounded to nearest, ties away from zero, for |p| <= 2^62 and sh 1..62 (the
- * products of two int32): no overflow since |p| + 2^(sh-1) < 2^63. */
-static int64_t round_shift_prod(int64_t p, unsigned sh)
-{
-    const unsigned sm1 = sh - 1u;
-    const uint64_t half = (uint64_t)1u << sm1; /* <= 2^61 */
-    const int64_t bias = (int64_t)half - ((p < 0) ? 1 : 0);
-    return rattle_asr64(p + bias, sh);
-}
-
 rattle_q16_t rattle_q16_add_sat(rattle_q16_t a, rattle_q16_t b)
 {
     return rattle_sat32((int64_t)a + (int64_t)b);
@@ -71,17 +61,17 @@ rattle_q16_t rattle_q16_sub_sat(rattle_q16_t a, rattle_q16_t b)
 
 rattle_q16_t rattle_q16_mul(rattle_q16_t a, rattle_q16_t b)
 {
-    return rattle_sat32(round_shift_prod((int64_t)a * (int64_t)b, 16u));
+    return rattle_sat32(rattle_round_shr64((int64_t)a * (int64_t)b, 16u));
 }
 
 rattle_q31_t rattle_q31_mul(rattle_q31_t a, rattle_q31_t b)
 {
-    return rattle_sat32(round_shift_prod((int64_t)a * (int64_t)b, 31u));
+    return rattle_sat32(rattle_round_shr64((int64_t)a * (int64_t)b, 31u));
 }
 
 rattle_q30_t rattle_q30_mul(rattle_q30_t a, rattle_q30_t b)
 {
-    return rattle_sat32(round_shift_prod((int64_t)a * (int64_t)b, 30u));
+    return rattle_sat32(rattle_round_shr64((int64_t)a * (int64_t)b, 30u));
 }
 
 /* round(n * 2^frac / d) for d != 0, frac 0..63. Returns false (and *q = limit) if the result

@@ -92,21 +92,10 @@ static uint32_t zeta_above_lo(uint32_t zeta_q30)
     return z;
 }
 
-/* x 2^-s rounded to nearest, ties away from zero (as rattle_rshift_round), for 1 <= s <= 62 and
- * |x| < 2^62: branch-free, floor((x + 2^(s-1) - 1) 2^-s) for x < 0. */
-static inline int64_t round_shr(int64_t x, unsigned s)
-{
-    const uint64_t neg = (uint64_t)x >> 63;
-    const unsigned sm1 = s - 1u;
-    const uint64_t half = (uint64_t)1 << sm1;
-    const int64_t h = (int64_t)half - (int64_t)neg;
-    return rattle_asr64(x + h, s);
-}
-
 /* the window coefficients: |b - a| < 2^32, so the product is below 2^46 */
 static int64_t lerp14(int64_t a, int64_t b, int64_t f)
 {
-    return a + round_shr((b - a) * f, Q14);
+    return a + rattle_round_shr64((b - a) * f, Q14);
 }
 
 typedef struct rb_pos {
@@ -114,10 +103,18 @@ typedef struct rb_pos {
     int32_t f[4];  /* Q14 fraction inside the cell, same order */
 } rb_pos_t;
 
+/* Inlined where it is called: the lookup runs 45 of these per update, and at -Os a call would
+ * cost as much as the lerp itself. */
+#if defined(__GNUC__) || defined(__clang__)
+#define RB_INLINE __attribute__((always_inline))
+#else
+#define RB_INLINE
+#endif
+
 /* a + (b - a) f / 2^14 rounded (ties away from zero) in 32 bits: |b - a| < 2^17 and f <= 2^14,
  * so the product stays below 2^31 (the table values are 16-bit). Branch-free: for d < 0,
  * floor((d + 2^13 - 1) / 2^14) = -floor((-d + 2^13) / 2^14). */
-static inline int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
+static inline RB_INLINE int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 {
     const int32_t d = (b - a) * f;
     const uint32_t neg = (uint32_t)d >> 31;
@@ -125,43 +122,45 @@ static inline int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
     return a + rattle_asr32(d + h, Q14);
 }
 
-/* 8 corner values (bit 0 beta, bit 1 zeta, bit 2 kappa) folded beta, zeta, kappa. */
-static int32_t fold8(const int32_t v[8], const rb_pos_t *p)
+/* The three tables (0 ratio in UQ4.12, 1 press in Q14, 2 side in Q14) at cell corner (k, z) and
+ * the two beta nodes of the cell, each interpolated in rho, then in beta (fraction fb). */
+static void corner_kz(unsigned k, unsigned z, const rb_pos_t *p, int32_t y[3])
 {
-    const int32_t w0 = lerp14_32(v[0], v[1], p->f[2]);
-    const int32_t w1 = lerp14_32(v[2], v[3], p->f[2]);
-    const int32_t w2 = lerp14_32(v[4], v[5], p->f[2]);
-    const int32_t w3 = lerp14_32(v[6], v[7], p->f[2]);
-    const int32_t x0 = lerp14_32(w0, w1, p->f[1]);
-    const int32_t x1 = lerp14_32(w2, w3, p->f[1]);
-    return lerp14_32(x0, x1, p->f[0]);
-}
-
-/* Quadrilinear interpolation of the three tables at once (0 ratio in UQ4.12, 1 press in Q14,
- * 2 side in Q14), folded one dimension at a time (rho first, kappa last): the rho pair of each
- * of the 8 (kappa, zeta, beta) corners is interpolated as it is read, then 8 -> 4 -> 2 -> 1. */
-static void quad16(const rb_pos_t *p, int32_t out[3])
-{
-    int32_t v[3][8];
-    const unsigned b0 = p->i[2];
+    const unsigned b = p->i[2];
     const unsigned r = p->i[3];
     const int32_t fr = p->f[3];
-    for (unsigned c = 0u; c < 4u; c++) {
-        const unsigned k = p->i[0] + ((c >> 1u) & 1u);
-        const unsigned z = p->i[1] + (c & 1u);
-        const uint16_t(*ra)[RATTLE_REBOUND_NR] = &rattle_rebound_ratio[k][z][b0];
-        const int16_t(*pr)[RATTLE_REBOUND_NR] = &rattle_rebound_press[k][z][b0];
-        const int8_t(*si)[RATTLE_REBOUND_NR] = &rattle_rebound_side[k][z][b0];
-        for (unsigned e = 0u; e < 2u; e++) {
-            const unsigned o = (2u * c) + e;
-            v[0][o] = lerp14_32((int32_t)ra[e][r], (int32_t)ra[e][r + 1u], fr);
-            v[1][o] = lerp14_32((int32_t)pr[e][r], (int32_t)pr[e][r + 1u], fr);
-            v[2][o] = lerp14_32((int32_t)si[e][r] * (INT32_C(1) << SIDE_SHIFT),
-                                (int32_t)si[e][r + 1u] * (INT32_C(1) << SIDE_SHIFT), fr);
+    const uint16_t(*ra)[RATTLE_REBOUND_NR] = &rattle_rebound_ratio[k][z][b];
+    const int16_t(*pr)[RATTLE_REBOUND_NR] = &rattle_rebound_press[k][z][b];
+    const int8_t(*si)[RATTLE_REBOUND_NR] = &rattle_rebound_side[k][z][b];
+    const int32_t r0 = lerp14_32((int32_t)ra[0][r], (int32_t)ra[0][r + 1u], fr);
+    const int32_t r1 = lerp14_32((int32_t)ra[1][r], (int32_t)ra[1][r + 1u], fr);
+    const int32_t p0 = lerp14_32((int32_t)pr[0][r], (int32_t)pr[0][r + 1u], fr);
+    const int32_t p1 = lerp14_32((int32_t)pr[1][r], (int32_t)pr[1][r + 1u], fr);
+    const int32_t s0 = lerp14_32((int32_t)si[0][r] * (INT32_C(1) << SIDE_SHIFT),
+                                 (int32_t)si[0][r + 1u] * (INT32_C(1) << SIDE_SHIFT), fr);
+    const int32_t s1 = lerp14_32((int32_t)si[1][r] * (INT32_C(1) << SIDE_SHIFT),
+                                 (int32_t)si[1][r + 1u] * (INT32_C(1) << SIDE_SHIFT), fr);
+    y[0] = lerp14_32(r0, r1, p->f[2]);
+    y[1] = lerp14_32(p0, p1, p->f[2]);
+    y[2] = lerp14_32(s0, s1, p->f[2]);
+}
+
+/* Quadrilinear interpolation of the three tables at once, folded one dimension at a time (rho
+ * first, then beta, zeta, kappa) as the corners are read: no array of the 16 corners is kept. */
+static void quad16(const rb_pos_t *p, int32_t out[3])
+{
+    int32_t x[2][3];
+    for (unsigned h = 0u; h < 2u; h++) {
+        int32_t y0[3];
+        int32_t y1[3];
+        corner_kz(p->i[0] + h, p->i[1], p, y0);
+        corner_kz(p->i[0] + h, p->i[1] + 1u, p, y1);
+        for (unsigned t = 0u; t < 3u; t++) {
+            x[h][t] = lerp14_32(y0[t], y1[t], p->f[1]);
         }
     }
     for (unsigned t = 0u; t < 3u; t++) {
-        out[t] = fold8(v[t], p);
+        out[t] = lerp14_32(x[0][t], x[1][t], p->f[0]);
     }
 }
 
@@ -280,7 +279,7 @@ static int64_t signed_ratio28(int64_t m, rattle_log2_t l0)
  * coefficients |c| < 8): one 32x32->64 multiply. */
 static int64_t mul28(int32_t a, int32_t b)
 {
-    return round_shr((int64_t)a * b, Q28);
+    return rattle_round_shr64((int64_t)a * b, Q28);
 }
 
 /* log2 W from the logs of A, a_w (INT32_MIN for a_w = 0) and omega_n (all Q7.24). */
@@ -311,7 +310,7 @@ static rattle_log2_t window_log(uint32_t zeta_q30, rattle_log2_t log2_v_d, rattl
     }
     rattle_log2_t l2 = 0;
     (void)rattle_log2_uq((uint64_t)w2, Q28, &l2);
-    return (rattle_log2_t)rattle_rshift_round((int64_t)l2, 1u);
+    return (rattle_log2_t)rattle_round_shr64((int64_t)l2, 1u);
 }
 
 rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_log2_t *log2_w)

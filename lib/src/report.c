@@ -63,14 +63,16 @@ rattle_err_t rattle_report_severity(const rattle_gear_coef_t *coef, rattle_log2_
         rep->valid |= RATTLE_REPORT_V_INDEX;
     }
     /* dB = 20 log10(2) * rel: Q7.24 * Q8.24 -> Q15.16 */
-    rep->level_db = rattle_sat32(rattle_rshift_round(rel * DB_PER_LOG2_Q24, 32u));
+    /* |rel| < 2^31 (l and log2_rms_ref within +-96), so |rel * DB| < 2^58 */
+    rep->level_db = rattle_sat32(rattle_round_shr64(rel * DB_PER_LOG2_Q24, 32u));
     rep->valid |= RATTLE_REPORT_V_DB;
     return RATTLE_OK;
 }
 
+/* x k 2^-frac rounded and saturated, frac 16 or 24: |x k| < 2^63 - 2^31 */
 static rattle_q16_t scale_q16(rattle_q16_t x, uint32_t k, unsigned frac)
 {
-    return rattle_sat32(rattle_rshift_round((int64_t)x * (int64_t)k, frac));
+    return rattle_sat32(rattle_round_shr64((int64_t)x * (int64_t)k, frac));
 }
 
 rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_oil_params_t *oil,

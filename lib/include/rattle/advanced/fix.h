@@ -46,6 +46,18 @@ static inline int32_t rattle_asr32(int32_t v, unsigned s)
     return v >> s;
 }
 
+/* x * 2^-s rounded to nearest, ties away from zero: the value of rattle_rshift_round(x, s), for
+ * 1 <= s <= 62 and |x| + 2^(s-1) < 2^63 (e.g. any product of an int32 and a uint32). Branch-free
+ * and inline, a few instructions for a constant s: floor((x + 2^(s-1) - 1) 2^-s) for x < 0. */
+static inline int64_t rattle_round_shr64(int64_t x, unsigned s)
+{
+    const uint64_t neg = (uint64_t)x >> 63;
+    const unsigned sm1 = s - 1u;
+    const uint64_t half = (uint64_t)1 << sm1;
+    const int64_t h = (int64_t)half - (int64_t)neg;
+    return rattle_asr64(x + h, s);
+}
+
 /* Saturate a 64-bit value to int32. */
 int32_t rattle_sat32(int64_t x);
 

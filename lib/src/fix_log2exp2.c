@@ -8,10 +8,14 @@
 
 #include "fix_tables.h"
 
-/* Position of the most significant set bit of x != 0 (0..31): a binary search of 5 steps,
+/* Position of the most significant set bit of x != 0 (0..31): one CLZ instruction where the
+ * compiler has the builtin (Cortex-M3 and up, x86 LZCNT/BSR), else a binary search of 5 steps,
  * unrolled. */
 static unsigned msb32(uint32_t x)
 {
+#if defined(__GNUC__) || defined(__clang__)
+    return 31u - (unsigned)__builtin_clz(x);
+#else
     unsigned p = 0u;
     uint32_t v = x;
     if ((v >> 16) != 0u) {
@@ -34,6 +38,7 @@ static unsigned msb32(uint32_t x)
         p += 1u;
     }
     return p;
+#endif
 }
 
 /* Position of the most significant set bit of x != 0 (0..63), on 32-bit words (a 64-bit shift

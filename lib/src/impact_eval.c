@@ -48,16 +48,23 @@ static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint6
 }
 #endif
 
+/* log2 of x (UQ with frac fractional bits) as a value, INT32_MIN for x = 0: each call's output
+ * lives in its own scope, so the frame holds one slot for all of them, not one per log. */
+static rattle_log2_t log2_of(uint64_t x, unsigned frac)
+{
+    rattle_log2_t l = (rattle_log2_t)INT32_MIN;
+    (void)rattle_log2_uq(x, frac, &l);
+    return l;
+}
+
 /* The paper's and the rebound model's v_d (log2 in *lv) and the class, all in the log domain:
  * log2 beta = log2(4 b) - 1 + log2 Omega - log2 V, sqrt(rho) = exp2((log2 a_w - log2 A) / 2). */
 static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
                                   uint8_t model, rattle_log2_t log2_4b, rattle_impact_t *out,
                                   rattle_log2_t *lv)
 {
-    rattle_log2_t law = (rattle_log2_t)INT32_MIN;
-    (void)rattle_log2_uq(in->a_w, 32u, &law);
-    rattle_log2_t la = 0;
-    (void)rattle_log2_uq(a, 32u, &la);
+    const rattle_log2_t law = log2_of(in->a_w, 32u); /* INT32_MIN for a_w = 0 */
+    const rattle_log2_t la = log2_of(a, 32u);
     const int64_t l_rho = (int64_t)law - la;
     if (l_rho < (-26 * ONE24)) {
         return RATTLE_ERR_DOMAIN; /* rho below 2^-26 (also a_w = 0): the models' common domain */
@@ -65,23 +72,17 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     uint64_t t31 = 0u;
     (void)rattle_exp2_uq((rattle_log2_t)(l_rho / 2), 31u, &t31); /* rho < 1: no overflow */
     /* the paper's v_d = sqrt(4 b (A - a_w)), also the rebound model's continuous scale */
-    rattle_log2_t ld = 0;
-    (void)rattle_log2_uq(diff, 32u, &ld);
-    rattle_log2_t l4b = log2_4b;
-    if (l4b == INT32_MIN) {
-        (void)rattle_log2_uq(in->backlash_q64, 62u, &l4b);
-    }
+    const rattle_log2_t ld = log2_of(diff, 32u);
+    const rattle_log2_t l4b = (log2_4b != INT32_MIN) ? log2_4b : log2_of(in->backlash_q64, 62u);
     *lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
-    rattle_log2_t lV = 0;
-    rattle_log2_t lom = 0;
-    (void)rattle_log2_uq(in->v_amp, 32u, &lV);
-    (void)rattle_log2_uq(in->omega, 32u, &lom);
+    const rattle_log2_t lV = log2_of(in->v_amp, 32u);
+    const rattle_log2_t lom = log2_of(in->omega, 32u);
     const rattle_log2_t lb = (rattle_log2_t)(((int64_t)l4b - ONE24) + ((int64_t)lom - lV));
     /* log2 kappa = log2(omega_n / Omega) (the paper model reads only the class) */
     rattle_log2_t lk = 0;
     rattle_log2_t lwn = (rattle_log2_t)INT32_MIN;
     if (in->omega_n != 0u) {
-        (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
+        lwn = log2_of(in->omega_n, 32u);
         lk = (rattle_log2_t)((int64_t)lwn - lom);
     }
     out->log2_a = la; /* carried for the window factor */

@@ -16,4 +16,8 @@ rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
  * model reads only the class). */
 uint8_t rattle_impact_class_log(uint32_t t31, rattle_log2_t lb);
 
+/* rattle_impact_window_of() for an evaluation known to be in its domain (the rebound model with
+ * rattle = 1: log2_a and log2_omega_n finite), as a value: log2 W in Q7.24. */
+rattle_log2_t rattle_impact_window_log(const rattle_impact_t *im, uint32_t zeta_q30);
+
 #endif /* RATTLE_IMPACT_INTERNAL_H */

@@ -6,6 +6,7 @@
 #include "impact_class_table.h"
 #include "impact_internal.h"
 #include "impact_rebound_table.h"
+#include "inline_hint.h"
 #include "rattle/advanced/impact.h"
 #include "wide.h"
 
@@ -103,18 +104,11 @@ typedef struct rb_pos {
     int32_t f[4];  /* Q14 fraction inside the cell, same order */
 } rb_pos_t;
 
-/* Inlined where it is called: the lookup runs 45 of these per update, and at -Os a call would
- * cost as much as the lerp itself. */
-#if defined(__GNUC__) || defined(__clang__)
-#define RB_INLINE __attribute__((always_inline))
-#else
-#define RB_INLINE
-#endif
-
 /* a + (b - a) f / 2^14 rounded (ties away from zero) in 32 bits: |b - a| < 2^17 and f <= 2^14,
  * so the product stays below 2^31 (the table values are 16-bit). Branch-free: for d < 0,
- * floor((d + 2^13 - 1) / 2^14) = -floor((-d + 2^13) / 2^14). */
-static inline RB_INLINE int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
+ * floor((d + 2^13 - 1) / 2^14) = -floor((-d + 2^13) / 2^14). Inlined: a lookup runs 45 of these,
+ * and at -Os a call would cost as much as the lerp itself. */
+static inline RATTLE_ALWAYS_INLINE int32_t lerp14_32(int32_t a, int32_t b, int32_t f)
 {
     const int32_t d = (b - a) * f;
     const uint32_t neg = (uint32_t)d >> 31;
@@ -235,9 +229,10 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
     }
     rattle_log2_t lb = 0;
     (void)rattle_log2_uq(beta_q40, 40u, &lb);
-    /* sqrt of UQ2.62 is Q31 */
-    lookup_at(rattle_isqrt64(((uint64_t)1 << 62) - eps_q62), lb, zeta_q30, log2_kappa, out);
-    return RATTLE_OK;
+    /* sqrt of UQ2.62 is Q31, <= 2^31; lb is finite (beta > 0): within the log form's domain
+     * (lookup_at has that one caller, so it is inlined there: no frame of its own) */
+    return rattle_impact_rebound_lookup_log(rattle_isqrt64(((uint64_t)1 << 62) - eps_q62), lb,
+                                            zeta_q30, log2_kappa, out);
 }
 
 rattle_err_t rattle_impact_rebound_lookup_log(uint32_t sqrt_rho_q31, rattle_log2_t log2_beta,
@@ -342,7 +337,12 @@ rattle_err_t rattle_impact_window_of(const rattle_impact_t *im, uint32_t zeta_q3
     if ((im->log2_a == INT32_MIN) || (im->log2_omega_n == INT32_MIN)) {
         return RATTLE_ERR_DOMAIN;
     }
-    *log2_w = window_log(zeta_q30, im->log2_v_d, im->log2_omega_n, im->log2_a, im->log2_a_w,
-                         im->press, im->side);
+    *log2_w = rattle_impact_window_log(im, zeta_q30);
     return RATTLE_OK;
+}
+
+rattle_log2_t rattle_impact_window_log(const rattle_impact_t *im, uint32_t zeta_q30)
+{
+    return window_log(zeta_q30, im->log2_v_d, im->log2_omega_n, im->log2_a, im->log2_a_w, im->press,
+                      im->side);
 }

@@ -4,6 +4,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "inline_hint.h"
+
 static rattle_err_t mon_fail(rattle_diag_t *diag, rattle_field_t f, rattle_err_t why, unsigned i)
 {
     if (diag != NULL) {
@@ -206,6 +208,25 @@ static void inc(uint32_t *c)
     }
 }
 
+/* The inputs common to every pair's report: the estimate (its rattle_est_out_t lives only here,
+ * off the stack of the pair updates), oil and transmission state. */
+static RATTLE_NOINLINE void update_inputs(const rattle_monitor_t *mon, rattle_report_in_t *in)
+{
+    rattle_est_out_t eo;
+    eo.omega_m = 0; /* the fields read below, for a failed get (mon is usable here) */
+    eo.delta_omega = 0;
+    eo.state = (uint8_t)RATTLE_EST_SETTLING;
+    const rattle_err_t ee = rattle_monitor_est(mon, &eo);
+    in->omega_m = eo.omega_m;
+    in->delta_omega = eo.delta_omega;
+    in->half_order = mon->half_order;
+    in->oil_temp = mon->oil_temp;
+    in->speed_valid = ((ee == RATTLE_OK) && (eo.state == (uint8_t)RATTLE_EST_VALID)) ? 1u : 0u;
+    in->oil_valid = mon->oil_valid;
+    in->state_ok = (uint8_t)state_ok(mon->trans_state);
+    in->reserved = 0u;
+}
+
 rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *reports, uint8_t n)
 {
     rattle_err_t e = usable(mon);
@@ -218,17 +239,8 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
     if (n > mon->n_pairs) {
         return RATTLE_ERR_CAPACITY;
     }
-    rattle_est_out_t eo;
-    rattle_err_t ee = rattle_monitor_est(mon, &eo);
     rattle_report_in_t in;
-    in.omega_m = eo.omega_m;
-    in.delta_omega = eo.delta_omega;
-    in.half_order = mon->half_order;
-    in.oil_temp = mon->oil_temp;
-    in.speed_valid = ((ee == RATTLE_OK) && (eo.state == (uint8_t)RATTLE_EST_VALID)) ? 1u : 0u;
-    in.oil_valid = mon->oil_valid;
-    in.state_ok = (uint8_t)state_ok(mon->trans_state);
-    in.reserved = 0u;
+    update_inputs(mon, &in);
     rattle_err_t ret = RATTLE_OK;
     for (unsigned i = 0u; i < n; i++) {
         rattle_pair_t *p = &mon->pairs[i];

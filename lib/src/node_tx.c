@@ -2,6 +2,7 @@
  * message, the schedule. The wire rules (saturation, a non-rattling pair) are the codec's. */
 #include <stddef.h>
 
+#include "inline_hint.h"
 #include "node_internal.h"
 
 /* UQ32.32 -> Q15.16, rounded, saturating at RATTLE_Q16_MAX (the codec then sends it as not
@@ -95,15 +96,12 @@ static void send_frame(rattle_node_t *node, rattle_err_t enc, const rattle_can_f
 }
 
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
-void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
+/* The status frames of one task run (its frame and message locals live only here, off the
+ * stack of the pair updates). */
+static RATTLE_NOINLINE void status_send(rattle_node_t *node, uint32_t t_us)
 {
-    rattle_node_check_stale(node, t_us);
-    node->c.status_runs++;
-    /* an invalid pair shows in its report's validity bits; the update cannot fail otherwise */
-    rattle_err_t e = rattle_monitor_update(&node->mon, node->reports, node->n_pairs);
-    RATTLE_NODE_IGNORE(e);
     rattle_est_out_t out;
-    e = rattle_monitor_est(&node->mon, &out);
+    rattle_err_t e = rattle_monitor_est(&node->mon, &out);
     RATTLE_NODE_IGNORE(e); /* initialized monitor: always RATTLE_OK */
     const bool speed_fresh = node->have_speed && !node->speed_stale;
     const bool fresh = speed_fresh && node->have_state && !node->state_stale;
@@ -124,6 +122,16 @@ void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
                                                    pub ? &node->status[p] : NULL);
         send_frame(node, e, &f, t_us);
     }
+}
+
+void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
+{
+    rattle_node_check_stale(node, t_us);
+    node->c.status_runs++;
+    /* an invalid pair shows in its report's validity bits; the update cannot fail otherwise */
+    const rattle_err_t e = rattle_monitor_update(&node->mon, node->reports, node->n_pairs);
+    RATTLE_NODE_IGNORE(e);
+    status_send(node, t_us);
 }
 
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */

@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "impact_internal.h"
+#include "inline_hint.h"
 #include "wide.h"
 
 /* 20 log10(2) in Q8.24: dB per unit of log2 */
@@ -12,7 +13,7 @@
 
 static void report_zero(rattle_report_t *r)
 {
-    rattle_report_t z = {0};
+    static const rattle_report_t z = {0}; /* copied from flash: no 88 B zero on the stack */
     *r = z;
     r->err = RATTLE_OK;
     r->log2_rms = INT32_MIN;
@@ -75,6 +76,45 @@ static rattle_q16_t scale_q16(rattle_q16_t x, uint32_t k, unsigned frac)
     return rattle_sat32(rattle_round_shr64((int64_t)x * (int64_t)k, frac));
 }
 
+/* T_drag and a_w of the update, rep->status and rep->err set on an error (its rattle_drag_out_t
+ * lives only here, off the stack of the impact evaluation). */
+static RATTLE_NOINLINE rattle_err_t report_drag(const rattle_gear_coef_t *coef,
+                                                const rattle_oil_params_t *oil,
+                                                rattle_drag_cache_t *cache,
+                                                const rattle_report_in_t *in, rattle_report_t *rep)
+{
+    rattle_err_t err;
+    if ((coef->drag.mode == (uint8_t)RATTLE_DRAG_MODEL) && !in->oil_valid) {
+        rep->status |= RATTLE_REPORT_S_OIL;
+        rep->err = RATTLE_ERR_NOT_READY;
+        return rep->err;
+    }
+    bool constant = (coef->drag.mode == (uint8_t)RATTLE_DRAG_CONSTANT);
+    /* constant drag does not depend on speed: the drag envelope does not apply */
+    rattle_q16_t w_drag = constant ? 0 : rep->omega_wheel;
+    if (!constant && (rep->omega_wheel > RATTLE_DRAG_SPEED_MAX)) {
+        rep->status |= RATTLE_REPORT_S_SPEED_RANGE;
+        rep->err = RATTLE_ERR_ABOVE_MAX;
+        return rep->err;
+    }
+    rattle_drag_out_t dr;
+    if (cache != NULL) {
+        err =
+            rattle_drag_torque_cached(&coef->drag, oil, cache, rep->omega_wheel, in->oil_temp, &dr);
+    } else {
+        err = rattle_drag_torque(&coef->drag, oil, w_drag, in->oil_temp, &dr);
+    }
+    if (err != RATTLE_OK) {
+        rep->status |= RATTLE_REPORT_S_DRAG_ERR;
+        rep->err = err;
+        return err;
+    }
+    rep->t_drag = dr.total;
+    rep->a_w = rattle_mulshr_u64(dr.total, coef->aw_per_torque, RATTLE_TORQUE_FRAC);
+    rep->valid |= RATTLE_REPORT_V_DRAG;
+    return RATTLE_OK;
+}
+
 rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_oil_params_t *oil,
                                   rattle_drag_cache_t *cache, const rattle_report_in_t *in,
                                   rattle_report_t *rep)
@@ -106,35 +146,10 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     rep->omega_wheel = scale_q16(rep->omega_pinion, coef->wheel_per_pinion, 24u);
     rep->valid |= RATTLE_REPORT_V_SPEED;
 
-    /* drag */
-    if ((coef->drag.mode == (uint8_t)RATTLE_DRAG_MODEL) && !in->oil_valid) {
-        rep->status |= RATTLE_REPORT_S_OIL;
-        rep->err = RATTLE_ERR_NOT_READY;
-        return rep->err;
-    }
-    bool constant = (coef->drag.mode == (uint8_t)RATTLE_DRAG_CONSTANT);
-    /* constant drag does not depend on speed: the drag envelope does not apply */
-    rattle_q16_t w_drag = constant ? 0 : rep->omega_wheel;
-    if (!constant && (rep->omega_wheel > RATTLE_DRAG_SPEED_MAX)) {
-        rep->status |= RATTLE_REPORT_S_SPEED_RANGE;
-        rep->err = RATTLE_ERR_ABOVE_MAX;
-        return rep->err;
-    }
-    rattle_drag_out_t dr;
-    if (cache != NULL) {
-        err =
-            rattle_drag_torque_cached(&coef->drag, oil, cache, rep->omega_wheel, in->oil_temp, &dr);
-    } else {
-        err = rattle_drag_torque(&coef->drag, oil, w_drag, in->oil_temp, &dr);
-    }
+    err = report_drag(coef, oil, cache, in, rep);
     if (err != RATTLE_OK) {
-        rep->status |= RATTLE_REPORT_S_DRAG_ERR;
-        rep->err = err;
         return err;
     }
-    rep->t_drag = dr.total;
-    rep->a_w = rattle_mulshr_u64(dr.total, coef->aw_per_torque, RATTLE_TORQUE_FRAC);
-    rep->valid |= RATTLE_REPORT_V_DRAG;
 
     /* Eq. 8, impact */
     rattle_impact_in_t ii;
@@ -171,7 +186,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     rattle_log2_t lw = 0;
     if (coef->impact_model == (uint8_t)RATTLE_IMPACT_REBOUND) {
         /* with the logs the evaluation took; A > a_w >= 0 and omega_n > 0 here */
-        (void)rattle_impact_window_of(&im, ii.zeta_q30, &lw);
+        lw = rattle_impact_window_log(&im, ii.zeta_q30);
     }
     /* the window factor enters the severity as an effective impact speed v_d W */
     err = rattle_report_severity(coef, (rattle_log2_t)((int64_t)im.log2_v_d + lw), rep);

@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "fix_tables.h"
+#include "inline_hint.h"
 
 /* Position of the most significant set bit of x != 0 (0..31): one CLZ instruction where the
  * compiler has the builtin (Cortex-M3 and up, x86 LZCNT/BSR), else a binary search of 5 steps,
@@ -113,8 +114,9 @@ static uint32_t mul32r(uint32_t t, uint32_t r)
     return (uint32_t)(p >> 32);
 }
 
-/* 2^g for g in [0, 1) given in Q0.32, as a Q1.31 mantissa in [2^31, 2^32). */
-static uint32_t exp2_frac_q31(uint32_t g)
+/* 2^g for g in [0, 1) given in Q0.32, as a Q1.31 mantissa in [2^31, 2^32) (inlined: exp2 is
+ * called six times per pair update). */
+static inline RATTLE_ALWAYS_INLINE uint32_t exp2_frac_q31(uint32_t g)
 {
     const uint32_t i = (g >> 26) & (RATTLE_FIX_EXP2_N - 1u); /* segment i/64 */
     const uint32_t r = g & 0x03FFFFFFu;                      /* Q0.32, < 2^-6 */

@@ -3,6 +3,7 @@
 
 #include "rattle/advanced/impact.h"
 #include "impact_internal.h"
+#include "inline_hint.h"
 #include "rattle/advanced/params.h"
 #include "wide.h"
 
@@ -50,7 +51,7 @@ static rattle_err_t kinematic_nd(const rattle_impact_in_t *in, uint64_t a, uint6
 
 /* log2 of x (UQ with frac fractional bits) as a value, INT32_MIN for x = 0: each call's output
  * lives in its own scope, so the frame holds one slot for all of them, not one per log. */
-static rattle_log2_t log2_of(uint64_t x, unsigned frac)
+static inline RATTLE_ALWAYS_INLINE rattle_log2_t log2_of(uint64_t x, unsigned frac)
 {
     rattle_log2_t l = (rattle_log2_t)INT32_MIN;
     (void)rattle_log2_uq(x, frac, &l);

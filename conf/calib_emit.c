@@ -98,7 +98,8 @@ int rattle_conf_emit_calib(FILE *f, const rattle_conf_gearbox_t *conf, const rat
                       "            .wheel_per_pinion = 0x%08lXu,\n"
                       "            .log2_omega_n_g = %ld,\n"
                       "            .log2_rms_ref = %ld,\n"
-                      "            .log2_4b = %ld,\n",
+                      "            .log2_4b = %ld,\n"
+                      "            .log2_omega_n = %ld,\n",
                       (unsigned long long)p->omega_n, ldexp((double)p->omega_n, -32),
                       (unsigned long long)p->omega_d, ldexp((double)p->omega_d, -32),
                       (unsigned long long)p->c_g, ldexp((double)p->c_g, -32),
@@ -108,7 +109,7 @@ int rattle_conf_emit_calib(FILE *f, const rattle_conf_gearbox_t *conf, const rat
                       (unsigned long long)p->aw_per_torque, (unsigned long long)p->crit_per_torque,
                       (unsigned long long)p->rb_pinion_m, (unsigned long long)p->backlash_q64,
                       (unsigned long)p->wheel_per_pinion, (long)p->log2_omega_n_g,
-                      (long)p->log2_rms_ref, (long)p->log2_4b);
+                      (long)p->log2_rms_ref, (long)p->log2_4b, (long)p->log2_omega_n);
         (void)fprintf(f, "        },\n");
     }
     (void)fprintf(f, "    },\n    .crc = 0x%08Xu,\n};\n", (unsigned)c->crc);

@@ -120,4 +120,5 @@ void rattle_ref_gear_to_coef(const rattle_gear_params_t *p, rattle_gear_coef_t *
     c->log2_omega_n_g = ref_l2(r.omega_n * g);
     c->log2_rms_ref = ref_l2(r.rms_ref);
     c->log2_4b = ref_l2(4.0 * r.b);
+    c->log2_omega_n = ref_l2(r.omega_n);
 }

@@ -59,6 +59,7 @@ static uint32_t put_coef(uint32_t crc, const rattle_gear_coef_t *c)
     acc = put(acc, (uint32_t)c->log2_omega_n_g, 4u);
     acc = put(acc, (uint32_t)c->log2_rms_ref, 4u);
     acc = put(acc, (uint32_t)c->log2_4b, 4u);
+    acc = put(acc, (uint32_t)c->log2_omega_n, 4u);
     return acc;
 }
 

@@ -94,5 +94,6 @@ rattle_err_t rattle_gear_coef_init(const rattle_gear_params_t *p, rattle_gear_co
     c->log2_omega_n_g = log2_or_min(wg, 32u);
     c->log2_rms_ref = log2_or_min(rattle_muldiv_u64(p->rms_ref, (uint64_t)1 << 40, 1000u), 40u);
     c->log2_4b = log2_or_min(c->backlash_q64, 62u);
+    c->log2_omega_n = log2_or_min(c->omega_n, 32u);
     return RATTLE_OK;
 }

@@ -61,8 +61,8 @@ static inline RATTLE_ALWAYS_INLINE rattle_log2_t log2_of(uint64_t x, unsigned fr
 /* The paper's and the rebound model's v_d (log2 in *lv) and the class, all in the log domain:
  * log2 beta = log2(4 b) - 1 + log2 Omega - log2 V, sqrt(rho) = exp2((log2 a_w - log2 A) / 2). */
 static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint64_t diff,
-                                  uint8_t model, rattle_log2_t log2_4b, rattle_impact_t *out,
-                                  rattle_log2_t *lv)
+                                  uint8_t model, const rattle_log2_t sealed[2],
+                                  rattle_impact_t *out, rattle_log2_t *lv)
 {
     const rattle_log2_t law = log2_of(in->a_w, 32u); /* INT32_MIN for a_w = 0 */
     const rattle_log2_t la = log2_of(a, 32u);
@@ -74,7 +74,7 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     (void)rattle_exp2_uq((rattle_log2_t)(l_rho / 2), 31u, &t31); /* rho < 1: no overflow */
     /* the paper's v_d = sqrt(4 b (A - a_w)), also the rebound model's continuous scale */
     const rattle_log2_t ld = log2_of(diff, 32u);
-    const rattle_log2_t l4b = (log2_4b != INT32_MIN) ? log2_4b : log2_of(in->backlash_q64, 62u);
+    const rattle_log2_t l4b = (sealed[0] != INT32_MIN) ? sealed[0] : log2_of(in->backlash_q64, 62u);
     *lv = (rattle_log2_t)(((int64_t)ld + l4b) / 2);
     const rattle_log2_t lV = log2_of(in->v_amp, 32u);
     const rattle_log2_t lom = log2_of(in->omega, 32u);
@@ -83,7 +83,7 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
     rattle_log2_t lk = 0;
     rattle_log2_t lwn = (rattle_log2_t)INT32_MIN;
     if (in->omega_n != 0u) {
-        lwn = log2_of(in->omega_n, 32u);
+        lwn = (sealed[1] != INT32_MIN) ? sealed[1] : log2_of(in->omega_n, 32u);
         lk = (rattle_log2_t)((int64_t)lwn - lom);
     }
     out->log2_a = la; /* carried for the window factor */
@@ -106,11 +106,12 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
 
 rattle_err_t rattle_impact_eval(const rattle_impact_in_t *in, uint8_t model, rattle_impact_t *out)
 {
-    return rattle_impact_eval_b(in, model, (rattle_log2_t)INT32_MIN, out);
+    return rattle_impact_eval_b(in, model, (rattle_log2_t)INT32_MIN, (rattle_log2_t)INT32_MIN, out);
 }
 
 rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
-                                  rattle_log2_t log2_4b, rattle_impact_t *out)
+                                  rattle_log2_t log2_4b, rattle_log2_t log2_omega_n,
+                                  rattle_impact_t *out)
 {
     if (out == NULL) {
         return RATTLE_ERR_NULL;
@@ -154,7 +155,8 @@ rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
         lv = lV + nd.log2_u;
 #endif
     } else {
-        err = paper_rebound(in, a, diff, model, log2_4b, out, &lv);
+        const rattle_log2_t sealed[2] = {log2_4b, log2_omega_n};
+        err = paper_rebound(in, a, diff, model, sealed, out, &lv);
         if (err != RATTLE_OK) {
             return err;
         }

@@ -4,11 +4,13 @@
 
 #include "rattle/advanced/impact.h"
 
-/* rattle_impact_eval() with log2(4 b / m) in Q7.24 given (rattle_gear_coef_t.log2_4b, sealed in
- * the calibration: the per-update path takes no log of a per-pair constant), or INT32_MIN to
- * take it from in->backlash_q64. Same returns as rattle_impact_eval(). */
+/* rattle_impact_eval() with log2(4 b / m) and log2(omega_n / (rad/s)) in Q7.24 given
+ * (rattle_gear_coef_t.log2_4b and .log2_omega_n, sealed in the calibration: the per-update path
+ * takes no log of a per-pair constant), each INT32_MIN to take it from in->backlash_q64 or
+ * in->omega_n. Same returns as rattle_impact_eval(). */
 rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
-                                  rattle_log2_t log2_4b, rattle_impact_t *out);
+                                  rattle_log2_t log2_4b, rattle_log2_t log2_omega_n,
+                                  rattle_impact_t *out);
 
 /* The kinematic class (RATTLE_IMPACT_SINGLE or _DOUBLE) at sqrt(rho) in Q31 (0 .. 2^31) and
  * log2 beta in Q7.24 (not INT32_MIN), from the tabulated boundary (impact_class_table.h): what

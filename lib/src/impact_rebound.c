@@ -277,9 +277,9 @@ static int64_t mul28(int32_t a, int32_t b)
     return rattle_round_shr64((int64_t)a * b, Q28);
 }
 
-/* log2 W from the logs of A, a_w (INT32_MIN for a_w = 0) and omega_n (all Q7.24). */
-static rattle_log2_t window_log(uint32_t zeta_q30, rattle_log2_t log2_v_d, rattle_log2_t lwn,
-                                rattle_log2_t la, rattle_log2_t law, int16_t press, int16_t side)
+/* log2 W from the logs of v_d, A, a_w (INT32_MIN for a_w = 0) and omega_n (all Q7.24) and the
+ * press and side of the lookup, as the evaluation carries them in *im. */
+rattle_log2_t rattle_impact_window_log(const rattle_impact_t *im, uint32_t zeta_q30)
 {
     unsigned k = 0u;
     int32_t fk = 0;
@@ -289,11 +289,12 @@ static rattle_log2_t window_log(uint32_t zeta_q30, rattle_log2_t log2_v_d, rattl
         c[j] = (int32_t)lerp14(rattle_rebound_window[k][j], rattle_rebound_window[k + 1u][j], fk);
     }
     /* log2(1 / (v_d omega_n)) */
-    const rattle_log2_t lden = (rattle_log2_t)(-(int64_t)log2_v_d - lwn);
-    const int32_t q = (int32_t)signed_ratio28(press, (rattle_log2_t)((int64_t)la + lden));
+    const rattle_log2_t lden = (rattle_log2_t)(-(int64_t)im->log2_v_d - im->log2_omega_n);
+    const int32_t q =
+        (int32_t)signed_ratio28(im->press, (rattle_log2_t)((int64_t)im->log2_a + lden));
     int32_t w = 0;
-    if (law != INT32_MIN) {
-        w = (int32_t)signed_ratio28(side, (rattle_log2_t)((int64_t)law + lden));
+    if (im->log2_a_w != INT32_MIN) {
+        w = (int32_t)signed_ratio28(im->side, (rattle_log2_t)((int64_t)im->log2_a_w + lden));
     }
     const int32_t qq = (int32_t)mul28(q, q);
     const int32_t qw = (int32_t)mul28(q, w);
@@ -317,13 +318,14 @@ rattle_err_t rattle_impact_window(const rattle_impact_window_in_t *in, rattle_lo
     if ((in->a_pinion == 0u) || (in->omega_n == 0u)) {
         return RATTLE_ERR_DOMAIN;
     }
-    rattle_log2_t lwn = 0;
-    (void)rattle_log2_uq(in->omega_n, 32u, &lwn);
-    rattle_log2_t la = 0;
-    (void)rattle_log2_uq(in->a_pinion, 32u, &la);
-    rattle_log2_t law = (rattle_log2_t)INT32_MIN; /* stays so for a_w = 0 */
-    (void)rattle_log2_uq(in->a_w, 32u, &law);
-    *log2_w = window_log(in->zeta_q30, in->log2_v_d, lwn, la, law, in->press, in->side);
+    rattle_impact_t im = {0}; /* the fields the window reads are set below */
+    (void)rattle_log2_uq(in->omega_n, 32u, &im.log2_omega_n);
+    (void)rattle_log2_uq(in->a_pinion, 32u, &im.log2_a);
+    (void)rattle_log2_uq(in->a_w, 32u, &im.log2_a_w); /* INT32_MIN for a_w = 0 */
+    im.log2_v_d = in->log2_v_d;
+    im.press = in->press;
+    im.side = in->side;
+    *log2_w = rattle_impact_window_log(&im, in->zeta_q30);
     return RATTLE_OK;
 }
 
@@ -339,10 +341,4 @@ rattle_err_t rattle_impact_window_of(const rattle_impact_t *im, uint32_t zeta_q3
     }
     *log2_w = rattle_impact_window_log(im, zeta_q30);
     return RATTLE_OK;
-}
-
-rattle_log2_t rattle_impact_window_log(const rattle_impact_t *im, uint32_t zeta_q30)
-{
-    return window_log(zeta_q30, im->log2_v_d, im->log2_omega_n, im->log2_a, im->log2_a_w, im->press,
-                      im->side);
 }

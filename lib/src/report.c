@@ -160,7 +160,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     ii.zeta_q30 = (in->zeta_q30 != 0u) ? in->zeta_q30 : rattle_gear_zeta_q30(coef);
     ii.omega_n = coef->omega_n;
     rattle_impact_t im;
-    err = rattle_impact_eval_b(&ii, coef->impact_model, coef->log2_4b, &im);
+    err = rattle_impact_eval_b(&ii, coef->impact_model, coef->log2_4b, coef->log2_omega_n, &im);
     /* A < 2^32 m/s^2 always here (|dw_p| < 32768 rad/s, r_bp <= 0.15 m, Omega < 2^19 rad/s), so
      * the flag is computed whatever the solver says; only an overflow of A would void it. */
     rep->a_pinion = im.a_pinion;

@@ -74,6 +74,7 @@ static void ser_pair(ser_t *s, const rattle_gear_coef_t *p)
     ser_bytes(s, (uint32_t)p->log2_omega_n_g, 4u);
     ser_bytes(s, (uint32_t)p->log2_rms_ref, 4u);
     ser_bytes(s, (uint32_t)p->log2_4b, 4u);
+    ser_bytes(s, (uint32_t)p->log2_omega_n, 4u);
 }
 
 static void serialize(const rattle_calib_t *c, ser_t *s)
@@ -164,6 +165,7 @@ static void test_corrupted_bytes_fail(void **state)
         SP(pair[0].g_exact, 1),
         SP(pair[0].backlash_q64, 1),
         SP(pair[0].log2_4b, 1),
+        SP(pair[0].log2_omega_n, 1),
         SP(pair[4].crit_per_torque, 1),
         SP(pair[4].log2_rms_ref, 1),
         SP(crc, 1),
@@ -283,12 +285,13 @@ static void compare(const char *what, unsigned i, const rattle_gear_coef_t *h,
                      n[k][0]);
         }
     }
-    const int32_t l[3][2] = {
+    const int32_t l[4][2] = {
         {r->log2_omega_n_g, h->log2_omega_n_g},
         {r->log2_rms_ref, h->log2_rms_ref},
         {r->log2_4b, h->log2_4b},
+        {r->log2_omega_n, h->log2_omega_n},
     };
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < 4; k++) {
         double e = fabs((double)l[k][0] - (double)l[k][1]);
         o->lsb = e > o->lsb ? e : o->lsb;
         if (e > 2.0) {

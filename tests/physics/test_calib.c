@@ -102,6 +102,7 @@ static void test_every_flipped_bit_rejected(void **state)
     flip_and_expect(&k, &c->c19, sizeof(c->c19));
     flip_and_expect(&k, &c->backlash_q64, sizeof(c->backlash_q64));
     flip_and_expect(&k, &c->log2_4b, sizeof(c->log2_4b));
+    flip_and_expect(&k, &c->log2_omega_n, sizeof(c->log2_omega_n));
     flip_and_expect(&k, &k.est.sample_rate_hz, sizeof(k.est.sample_rate_hz));
     flip_and_expect(&k, &k.est.speed_max, sizeof(k.est.speed_max));
     flip_and_expect(&k, &k.oil.nu100, sizeof(k.oil.nu100));
@@ -116,7 +117,7 @@ static void test_header_and_content_errors(void **state)
     rattle_calib_t k;
     rattle_diag_t d;
     build(&k, 0x00);
-    k.version = 2u;
+    k.version = (uint16_t)(RATTLE_CALIB_VERSION + 1u);
     assert_int_equal(rattle_calib_verify(&k, &d), RATTLE_ERR_VERSION);
     build(&k, 0x00);
     k.n_pairs = 9u;

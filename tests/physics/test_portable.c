@@ -124,6 +124,7 @@ static void test_coef_bit_identical(void **state)
         assert_true(a.aw_per_torque == b.aw_per_torque && a.crit_per_torque == b.crit_per_torque);
         assert_true(a.backlash_q64 == b.backlash_q64 && a.rb_pinion_m == b.rb_pinion_m);
         assert_true(a.log2_omega_n_g == b.log2_omega_n_g && a.log2_4b == b.log2_4b);
+        assert_true(a.log2_omega_n == b.log2_omega_n);
     }
 }
 

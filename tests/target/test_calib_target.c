@@ -107,6 +107,7 @@ static const span_t covered[] = {CAL(magic),
                                  CO(log2_omega_n_g),
                                  CO(log2_rms_ref),
                                  CO(log2_4b),
+                                 CO(log2_omega_n),
                                  CAL(crc)};
 
 static void test_corruption_rejected(void)

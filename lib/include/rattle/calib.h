@@ -24,7 +24,7 @@ extern "C" {
 #endif
 
 #define RATTLE_CALIB_MAGIC     0x42494C43u /* "CLIB" little-endian */
-#define RATTLE_CALIB_VERSION   1u
+#define RATTLE_CALIB_VERSION   2u          /* 2: rattle_gear_coef_t.log2_omega_n added */
 #define RATTLE_CALIB_MAX_PAIRS 8u
 
 /* The calibration image. */

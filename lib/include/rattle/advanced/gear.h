@@ -79,6 +79,8 @@ typedef struct rattle_gear_coef {
     rattle_log2_t log2_omega_n_g;  /* log2(omega_n * g / (1/s)), g of rms_model, Q7.24 */
     rattle_log2_t log2_rms_ref;    /* log2(RMS_ref / (m/s^2)), Q7.24 */
     rattle_log2_t log2_4b;         /* log2(4 b / m), Q7.24 (paper impact model) */
+    rattle_log2_t log2_omega_n;    /* log2(omega_n / (rad/s)), Q7.24: 9.4 .. 18.9 (rebound model:
+                                      kappa and the window, no log per update) */
 } rattle_gear_coef_t;
 
 /* Check every field of a gear pair against the ranges of rattle/advanced/params.h (and the drag

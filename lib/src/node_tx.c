@@ -95,7 +95,6 @@ static void send_frame(rattle_node_t *node, rattle_err_t enc, const rattle_can_f
     }
 }
 
-/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 /* The status frames of one task run (its frame and message locals live only here, off the
  * stack of the pair updates). */
 static RATTLE_NOINLINE void status_send(rattle_node_t *node, uint32_t t_us)
@@ -124,6 +123,7 @@ static RATTLE_NOINLINE void status_send(rattle_node_t *node, uint32_t t_us)
     }
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
 {
     rattle_node_check_stale(node, t_us);

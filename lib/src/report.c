@@ -13,7 +13,7 @@
 
 static void report_zero(rattle_report_t *r)
 {
-    static const rattle_report_t z = {0}; /* copied from flash: no 88 B zero on the stack */
+    static const rattle_report_t z = {0}; /* a constant: no 88 B zero built on the stack */
     *r = z;
     r->err = RATTLE_OK;
     r->log2_rms = INT32_MIN;

@@ -4,6 +4,7 @@
  * (stack painted before, scanned after). Never fails on a figure: it reports them. */
 #include <stdint.h>
 
+#include "../../drag/drag_table1.h"
 #include "bench_mark.h"
 #include "bench_signal.h"
 #include "rattle/codec.h"
@@ -83,16 +84,7 @@ static const rattle_gear_params_t table1 = {
     .rms_ref = 1000000u,
     .impact_model = RATTLE_IMPACT_REBOUND,
     .rms_model = RATTLE_RMS_APPROX,
-    .drag = {.mode = RATTLE_DRAG_MODEL,
-             .f0 = 2000u,
-             .dm = 46000u,
-             .t1 = 110u,
-             .density = 870000u,
-             .area = 6300u,
-             .depth = 30000u,
-             .diameter = 100000u,
-             .volume = 1500000u,
-             .radius = 50000u},
+    .drag = RATTLE_TEST_TABLE1_DRAG,
 };
 static rattle_gear_params_t params8[RATTLE_CALIB_MAX_PAIRS];
 static rattle_calib_t bench_calib; /* built on the target: rattle_calib_build */
@@ -171,7 +163,7 @@ static int bench_monitor(bench_signal_t *sig)
     for (unsigned p = 0; p < RATTLE_CALIB_MAX_PAIRS; p++) {
         params8[p] = table1;
     }
-    const rattle_oil_params_t oil = {.nu40 = 100000u, .nu100 = 15000u};
+    const rattle_oil_params_t oil = RATTLE_TEST_TABLE1_OIL;
     if (rattle_calib_build(&est_cfg, &oil, params8, RATTLE_CALIB_MAX_PAIRS, &bench_calib, &diag) !=
         RATTLE_OK) {
         rattle_semihost_puts("calibration rejected\n");

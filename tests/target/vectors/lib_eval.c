@@ -3,6 +3,7 @@
 
 #include <stddef.h>
 
+#include "../../drag/drag_table1.h"
 #include "rattle/advanced/drag.h"
 #include "rattle/advanced/gear.h"
 #include "rattle/advanced/report.h"
@@ -20,21 +21,11 @@ static const rattle_est_config_t est_cfg = {
 
 /* Table 1 drag (examples/table1.ini, docs/drag.md) and a constant-drag set. */
 static const rattle_drag_params_t drag_sets[2] = {
-    {.mode = RATTLE_DRAG_MODEL,
-     .t_const = 0u,
-     .f0 = 2000u,
-     .dm = 46000u,
-     .t1 = 110u,
-     .density = 870000u,
-     .area = 6300u,
-     .depth = 30000u,
-     .diameter = 100000u,
-     .volume = 1500000u,
-     .radius = 50000u},
+    RATTLE_TEST_TABLE1_DRAG,
     {.mode = RATTLE_DRAG_CONSTANT, .t_const = 250000u},
 };
 
-static const rattle_oil_params_t oil = {.nu40 = 100000u, .nu100 = 15000u};
+static const rattle_oil_params_t oil = RATTLE_TEST_TABLE1_OIL;
 
 static int32_t as_i32(uint32_t v)
 {

@@ -14,7 +14,7 @@ static void impact_zero(rattle_impact_t *out)
     out->rattle = 0u;
     out->klass = (uint8_t)RATTLE_IMPACT_NONE;
     out->regime = 0u;
-    out->reserved = 0u;
+    out->uncertain = 0u;
     out->cycle = 0u;
     out->a_pinion = 0u;
     out->v_d = 0u;

@@ -81,12 +81,13 @@ typedef struct rattle_impact_in {
 
 /* Result of one impact evaluation. */
 typedef struct rattle_impact {
-    uint8_t rattle; /* 1 iff A > a_w (Eq. 8) */
-    uint8_t klass;  /* rattle_impact_class_t */
-    uint8_t regime; /* as rattle_impact_nd_t (0 without rattle, and for the paper and rebound
-                       models, which read the class from its tabulated boundary) */
-    uint8_t reserved;
-    uint32_t cycle;           /* as rattle_impact_nd_t */
+    uint8_t rattle;    /* 1 iff A > a_w (Eq. 8) */
+    uint8_t klass;     /* rattle_impact_class_t */
+    uint8_t regime;    /* as rattle_impact_nd_t (0 without rattle, and for the paper and rebound
+                          models, which read the class from its tabulated boundary) */
+    uint8_t uncertain; /* rebound model: 1 if the table cell of this point holds an irregular
+                          orbit (v_d may be off by more than 10 %), else 0 */
+    uint32_t cycle;    /* as rattle_impact_nd_t */
     rattle_uq32_t a_pinion;   /* A = V Omega, m/s^2, UQ32.32 (saturated) */
     rattle_uq32_t v_d;        /* impact speed, m/s, UQ32.32 (0 without rattle) */
     rattle_log2_t log2_v_d;   /* log2(v_d / (m/s)), Q7.24 (INT32_MIN without rattle) */

@@ -45,6 +45,10 @@ extern "C" {
                                                          as a bound: index only) */
 #define RATTLE_REPORT_S_NO_RATTLE (1u << 7)           /* valid, A <= a_w: v_d = RMS = 0, no dB */
 #define RATTLE_REPORT_S_COEF      ((uint32_t)1u << 8) /* pair coefficients missing or corrupt */
+/* valid, but the impact orbit near this operating point is irregular (rebound model): v_d and
+ * RMS may be off by more than 10 %; set from rattle_impact_t.uncertain, never clears a validity
+ * bit */
+#define RATTLE_REPORT_S_UNCERTAIN ((uint32_t)1u << 9)
 
 /* One gear pair's severity report. */
 typedef struct rattle_report {

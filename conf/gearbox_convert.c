@@ -184,7 +184,7 @@ rattle_err_t rattle_conf_to_est_config(const rattle_conf_gearbox_t *conf, rattle
     }
     out->cylinders = (uint8_t)conf->cylinders;
     if (conf->strokes != 2u && conf->strokes != 4u) {
-        return conv_fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT, 0u);
+        return conv_fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_NOT_ALLOWED, 0u);
     }
     out->strokes = (uint8_t)conf->strokes;
     rattle_err_t e = to_q16(conf->speed_min, &out->speed_min);
@@ -255,6 +255,8 @@ static const char *why_text(rattle_err_t why)
         return "above the maximum";
     case RATTLE_ERR_INCONSISTENT:
         return "inconsistent with related values";
+    case RATTLE_ERR_NOT_ALLOWED:
+        return "not one of the allowed values";
     case RATTLE_ERR_NULL:
         return "missing argument";
     default:
@@ -300,12 +302,7 @@ const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle
         /* a pair key of no loaded pair has no line (k->index is not an index of conf->line) */
         line = (k->sec == CONF_SEC_PAIR) ? 0u : conf->line[k->index];
     }
-    /* the lib reports a value outside a discrete set (strokes 3) as inconsistent: it is simply
-     * not one of the allowed values, which the message then lists */
-    const char *why = (diag->why == RATTLE_ERR_INCONSISTENT && diag->field == RATTLE_FIELD_STROKES)
-                          ? "not one of the allowed values"
-                          : why_text(diag->why);
     (void)snprintf(buf, len, "%s:%u: [%s] %s: %s (%s; allowed: %s)", conf->path, line, sect, key,
-                   why, rattle_err_str(diag->why), k->unit);
+                   why_text(diag->why), rattle_err_str(diag->why), k->unit);
     return buf;
 }

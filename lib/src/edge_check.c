@@ -51,7 +51,7 @@ static rattle_err_t edge_check_wheel(const rattle_edge_config_t *cfg, rattle_dia
         return edge_fail(diag, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_ABOVE_MAX);
     }
     if ((cfg->strokes != 2u) && (cfg->strokes != 4u)) {
-        return edge_fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT);
+        return edge_fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_NOT_ALLOWED);
     }
     /* teeth per excitation period = 2 teeth / periods per block >= 4 */
     const uint32_t periods = (4u * (uint32_t)cfg->cylinders) / cfg->strokes;

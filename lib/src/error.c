@@ -46,6 +46,8 @@ const char *rattle_err_str(rattle_err_t err)
         return "RATTLE_ERR_PARSE";
     case RATTLE_ERR_NOT_BUILT:
         return "RATTLE_ERR_NOT_BUILT";
+    case RATTLE_ERR_NOT_ALLOWED:
+        return "RATTLE_ERR_NOT_ALLOWED";
     default:
         return "RATTLE_ERR_UNKNOWN";
     }

@@ -84,7 +84,7 @@ rattle_err_t rattle_est_check(const rattle_est_config_t *cfg, rattle_diag_t *dia
         return est_check_fail(diag, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_ABOVE_MAX);
     }
     if ((cfg->strokes != 2u) && (cfg->strokes != 4u)) {
-        return est_check_fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT);
+        return est_check_fail(diag, RATTLE_FIELD_STROKES, RATTLE_ERR_NOT_ALLOWED);
     }
     if (cfg->speed_min < RATTLE_EST_SPEED_MIN_LOW) {
         return est_check_fail(diag, RATTLE_FIELD_SPEED_MIN, RATTLE_ERR_BELOW_MIN);

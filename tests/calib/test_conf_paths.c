@@ -804,7 +804,7 @@ static void test_est_conversion(void **state)
     expect_est(RATTLE_ERR_ABOVE_MAX, RATTLE_FIELD_CYLINDERS);
     conf.cylinders = 4;
     conf.strokes = 3;
-    expect_est(RATTLE_ERR_INCONSISTENT, RATTLE_FIELD_STROKES);
+    expect_est(RATTLE_ERR_NOT_ALLOWED, RATTLE_FIELD_STROKES);
     conf.cylinders = 2; /* two-stroke twin: n_o = 2 as for the four-stroke four */
     conf.strokes = 2;
     expect_est(RATTLE_OK, RATTLE_FIELD_NONE);
@@ -919,8 +919,8 @@ static void test_diag_str(void **state)
                 "[sensor] speed_min: below the minimum (RATTLE_ERR_BELOW_MIN; allowed: rad/s, 1 .. "
                 "< speed_max)");
     /* a value outside a discrete set: named as such, not as a contradiction */
-    expect_diag(RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT, 0, line_of(two_pairs, "strokes"),
-                "[engine] strokes: not one of the allowed values (RATTLE_ERR_INCONSISTENT; "
+    expect_diag(RATTLE_FIELD_STROKES, RATTLE_ERR_NOT_ALLOWED, 0, line_of(two_pairs, "strokes"),
+                "[engine] strokes: not one of the allowed values (RATTLE_ERR_NOT_ALLOWED; "
                 "allowed: 2 or 4)");
     /* a cross-field rule the estimator checks: the message states the rule */
     expect_diag(RATTLE_FIELD_SPEED_MAX, RATTLE_ERR_INCONSISTENT, 0, line_of(two_pairs, "speed_max"),

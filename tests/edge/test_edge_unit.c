@@ -117,7 +117,7 @@ static void test_config(void **state)
     expect_field(&c, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_ABOVE_MAX);
     c = cfg_base(0u);
     c.strokes = 3u;
-    expect_field(&c, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT);
+    expect_field(&c, RATTLE_FIELD_STROKES, RATTLE_ERR_NOT_ALLOWED);
     c = cfg_base(0u);
     c.teeth = 8u;
     c.cylinders = 8u; /* n_o 4: needs 16 teeth */

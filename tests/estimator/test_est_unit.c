@@ -75,9 +75,9 @@ static void test_config_fields(void **state)
     expect_field(&c, RATTLE_FIELD_CYLINDERS, RATTLE_ERR_ABOVE_MAX);
     c = good_cfg();
     c.strokes = 3u;
-    expect_field(&c, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT);
+    expect_field(&c, RATTLE_FIELD_STROKES, RATTLE_ERR_NOT_ALLOWED);
     c.strokes = 0u;
-    expect_field(&c, RATTLE_FIELD_STROKES, RATTLE_ERR_INCONSISTENT);
+    expect_field(&c, RATTLE_FIELD_STROKES, RATTLE_ERR_NOT_ALLOWED);
     c = good_cfg();
     c.speed_min = Q16(1.0) - 1;
     expect_field(&c, RATTLE_FIELD_SPEED_MIN, RATTLE_ERR_BELOW_MIN);

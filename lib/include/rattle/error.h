@@ -66,8 +66,10 @@ typedef enum rattle_err {
     RATTLE_ERR_STATE = -17,       /* call not allowed in the object's current state */
     RATTLE_ERR_IO = -18,          /* host side only: file or socket I/O failed */
     RATTLE_ERR_PARSE = -19,       /* host side only: text input could not be parsed */
-    RATTLE_ERR_NOT_BUILT = -20    /* a selectable feature left out of this build (the kinematic
+    RATTLE_ERR_NOT_BUILT = -20,   /* a selectable feature left out of this build (the kinematic
                                      impact model under RATTLE_NO_KINEMATIC, docs/porting.md) */
+    RATTLE_ERR_NOT_ALLOWED = -21  /* a parameter is not one of its documented discrete values
+                                     (strokes: 2 or 4) */
 } rattle_err_t;
 
 /* Identifies the configuration field a diagnostic refers to. Append new fields at the end of a

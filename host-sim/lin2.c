@@ -8,8 +8,9 @@
 
 enum { KIND_OSC = 0, KIND_DAMPED_FREE = 1, KIND_FREE = 2 };
 
-/* Particular solution (constant and sinusoids) and its two derivatives at time t. */
-static sim_y3_t particular(const sim_lin2_t *s, double t)
+/* Particular solution (constant and sinusoids) and its two derivatives at time t; at != NULL: the
+ * first sinusoid's cos and sin of W tau kept there when the kernels gave them. */
+static inline sim_y3_t particular(const sim_lin2_t *s, double t, sim_lin2_at_t *at)
 {
     double tau = t - s->t0;
     sim_y3_t r = {0.0, 0.0, 0.0};
@@ -34,6 +35,11 @@ static sim_y3_t particular(const sim_lin2_t *s, double t)
             /* the phase at t0 rotated by W tau (|W tau| <= pi/4: the kernels alone, no
              * reduction; tau = 0 gives the phase at t0 exactly) */
             double sx = sim_ksin(x, 0.0), cx = sim_kcos(x, 0.0);
+            if (at != NULL && k == 0) {
+                at->cw = cx;
+                at->sw = sx;
+                at->w_ok = 1;
+            }
             sn = s->ph_im[k] * cx + s->ph_re[k] * sx;
             cs = s->ph_re[k] * cx - s->ph_im[k] * sx;
         } else {
@@ -176,7 +182,7 @@ bool sim_lin2_start(sim_lin2_t *s, const sim_lin2_mode_t *m, double t0, double y
         s->Q[k] = m->Q[k];
         s->p2max += m->p2sin[k];
     }
-    sim_y3_t p = particular(s, t0);
+    sim_y3_t p = particular(s, t0, NULL);
     double h0 = y0 - p.y, h1 = v0 - p.v;
     if (s->kind == KIND_OSC) {
         s->hA = h0;
@@ -240,12 +246,22 @@ sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t)
 
 sim_y3_t sim_lin2_eval_d(const sim_lin2_t *s, double t, double *decay)
 {
+    return sim_lin2_eval_at(s, t, decay, NULL);
+}
+
+sim_y3_t sim_lin2_eval_at(const sim_lin2_t *s, double t, double *decay, sim_lin2_at_t *at)
+{
+    double tau = t - s->t0;
+    if (at != NULL) {
+        at->tau = tau;
+        at->w_ok = 0;
+    }
     if (t == s->t0) {
         *decay = 1.0;   /* exp(-0) */
         return s->y_t0; /* what the general case gives at tau = 0 */
     }
-    sim_y3_t r = particular(s, t);
-    double tau = t - s->t0, e = 1.0, cs = 1.0, sn = 0.0;
+    sim_y3_t r = particular(s, t, at);
+    double e = 1.0, cs = 1.0, sn = 0.0;
     if (s->kind == KIND_OSC) {
         e = sim_exp(-s->alpha * tau);
         sim_sincos(s->wd * tau, &sn, &cs);
@@ -254,6 +270,11 @@ sim_y3_t sim_lin2_eval_d(const sim_lin2_t *s, double t, double *decay)
     }
     add_homogeneous(s, tau, e, cs, sn, &r);
     *decay = e;
+    if (at != NULL) {
+        at->e = e;
+        at->cs = cs;
+        at->sn = sn;
+    }
     return r;
 }
 
@@ -457,7 +478,8 @@ static inline double re_mul(double complex a, double complex b)
  * at which some exponent's |mu d| is below 1e-3 (sim_lin2_int_sq's series) goes to int_sq.
  * False if the segment is not of that kind. */
 static bool ends_osc1(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n_end,
-                      const double *b, double wv, double wy, double wc, double wr, double *out)
+                      const double *b, double wv, double wy, double wc, double wr, double *out,
+                      const sim_lin2_at_t *at)
 {
     if (s->kind != KIND_OSC || s->n > 1 || m->n_exp != s->n + 1) {
         return false;
@@ -491,9 +513,17 @@ static bool ends_osc1(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n_
             out[i] = int_sq(s, m, s->t0, b[i], wv, wy, wc, wr);
             continue;
         }
-        double sn, cs;
-        sim_sincos(s->wd * d, &sn, &cs);
-        const double e = sim_exp(-s->alpha * d);
+        /* the evaluation's factors at this end, or computed as it computes them */
+        const bool have = at != NULL && at->tau == d;
+        double sn, cs, e;
+        if (have) {
+            sn = at->sn;
+            cs = at->cs;
+            e = at->e;
+        } else {
+            sim_sincos(s->wd * d, &sn, &cs);
+            e = sim_exp(-s->alpha * d);
+        }
         const double complex E0 = cplx(e * cs, e * sn);
         double sum = p0 * p0 * d + p0 * p1 * (d * d) + p1 * p1 * (d * d * d) / 3.0;
         double complex cr0 = p0 * ((E0 - 1.0) * il0);
@@ -505,7 +535,12 @@ static bool ends_osc1(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n_
             re_mul(A00, (E0 * E0 - 1.0) * i2l0) + B00 * (s->alpha != 0.0 ? (e * e - 1.0) * i2a : d);
         if (s->n == 1) {
             double sw, cw;
-            sim_sincos(W * d, &sw, &cw);
+            if (have && at->w_ok) {
+                sw = at->sw; /* sim_sincos reduces |W d| <= 0.78 to the same kernels */
+                cw = at->cw;
+            } else {
+                sim_sincos(W * d, &sw, &cw);
+            }
             const double complex E1 = cplx(cw, sw);
             double complex cr1 = p0 * ((E1 - 1.0) * il1);
             if (p1 != 0.0) {
@@ -521,9 +556,11 @@ static bool ends_osc1(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n_
 }
 
 void sim_lin2_int_sq_ends(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n_end,
-                          const double *b, double wv, double wy, double wc, double wr, double *out)
+                          const double *b, double wv, double wy, double wc, double wr, double *out,
+                          const sim_lin2_at_t *at)
 {
-    if (m != NULL && (wv != 0.0 || wy != 0.0) && ends_osc1(s, m, n_end, b, wv, wy, wc, wr, out)) {
+    if (m != NULL && (wv != 0.0 || wy != 0.0) &&
+        ends_osc1(s, m, n_end, b, wv, wy, wc, wr, out, at)) {
         return;
     }
     unsigned n = 0;

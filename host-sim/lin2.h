@@ -99,6 +99,20 @@ sim_y3_t sim_lin2_eval(const sim_lin2_t *s, double t);
  * sim_lin2_accel_bound(s, t) without a second exponential. */
 sim_y3_t sim_lin2_eval_d(const sim_lin2_t *s, double t, double *decay);
 
+/* The transcendental factors of one evaluation at tau = t - t0, which the exact integral from t0
+ * to the same t needs again (sim_lin2_int_sq_ends): kept by the caller instead of computed twice.
+ */
+typedef struct sim_lin2_at {
+    double tau;    /* t - t0 they belong to; NAN (or any other tau) = not this end */
+    double e;      /* oscillator: e^(-alpha tau) */
+    double cs, sn; /* oscillator: cos, sin (wd tau) */
+    double cw, sw; /* cos, sin (W_0 tau) of the first sinusoid, if w_ok */
+    int w_ok;      /* 1: cw, sw hold the kernels' value (|W_0 tau| <= 0.78), 0: not kept */
+} sim_lin2_at_t;
+
+/* sim_lin2_eval_d, and *at = the factors at t (at may be NULL). */
+sim_y3_t sim_lin2_eval_at(const sim_lin2_t *s, double t, double *decay, sim_lin2_at_t *at);
+
 /* sim_lin2_accel_bound at the time whose decay factor sim_lin2_eval_d gave. */
 static inline double sim_lin2_bound_at(const sim_lin2_t *s, double decay)
 {
@@ -117,9 +131,12 @@ double sim_lin2_int_sq(const sim_lin2_t *s, double a, double b, double wv, doubl
 
 /* The integrals of sim_lin2_int_sq from the segment start t0 to each of b[0 .. n-1] (> t0) into
  * out, with the segment's mode m: what the ends share (the coefficients, their products) is done
- * once, and no division is left. Equal to sim_lin2_int_sq to rounding. */
+ * once, and no division is left. Equal to sim_lin2_int_sq to rounding. at (or NULL): the factors
+ * of an evaluation of this segment (sim_lin2_eval_at), used, bit for bit the same, for the end
+ * b[i] - t0 == at->tau. */
 void sim_lin2_int_sq_ends(const sim_lin2_t *s, const sim_lin2_mode_t *m, unsigned n,
-                          const double *b, double wv, double wy, double wc, double wr, double *out);
+                          const double *b, double wv, double wy, double wc, double wr, double *out,
+                          const sim_lin2_at_t *at);
 
 /* The same with the segment's mode m (the one it was started with): the reciprocal exponents
  * come from m instead of a division per term; equal to sim_lin2_int_sq to rounding. */

@@ -266,13 +266,16 @@ static double safe_step(double g, double dg, double g2max)
 }
 
 /* Root of guard `which` in [a, b] with g(a) > 0 >= g(b) (values and slopes given, ya and yb
- * the closed form there): safeguarded Newton. *y_root is the closed form at the returned time
- * when it was evaluated there (*have_y), else untouched. */
+ * the closed form there, ata and atb their factors): safeguarded Newton. *y_root is the closed
+ * form at the returned time and *at its factors when it was evaluated there (*have_y), else
+ * y_root is untouched. */
 static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, sim_y3_t ya, double a,
-                        const guard2_t *gb_, sim_y3_t yb, double b, sim_y3_t *y_root, bool *have_y)
+                        const guard2_t *gb_, sim_y3_t yb, double b, sim_y3_t *y_root, bool *have_y,
+                        const sim_lin2_at_t *ata, const sim_lin2_at_t *atb, sim_lin2_at_t *at)
 {
     bool left = fabs(ga_->g[which]) < fabs(gb_->g[which]);
     double t = left ? a : b;
+    *at = left ? *ata : *atb;
     const guard2_t *g0 = left ? ga_ : gb_;
     sim_y3_t y = left ? ya : yb;
     double g = g0->g[which], dg = g0->dg[which], ddg = g0->ddg[which];
@@ -293,7 +296,8 @@ static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, sim_
             return tn;
         }
         t = tn;
-        y = sim_lin2_eval(&p->seg, t);
+        double decay;
+        y = sim_lin2_eval_at(&p->seg, t, &decay, at);
         guard2_t gg = guards(p, y);
         g = gg.g[which];
         dg = gg.dg[which];
@@ -330,7 +334,10 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
         double tend = p->seg_limit < t_limit ? p->seg_limit : t_limit;
         double t = p->search_t;
         double decay = 1.0;
-        sim_y3_t y = sim_lin2_eval_d(&p->seg, t, &decay);
+        sim_lin2_at_t
+            ats[2]; /* the factors of y and of y1 (the exact integral to tend uses them) */
+        unsigned iy = 0;
+        sim_y3_t y = sim_lin2_eval_at(&p->seg, t, &decay, &ats[iy]);
         p->n_eval++;
         while (t < tend) {
             guard2_t g = guards(p, y);
@@ -345,7 +352,7 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             }
             double t1 = (t + dt < tend) ? t + dt : tend;
             double decay1 = 1.0;
-            sim_y3_t y1 = sim_lin2_eval_d(&p->seg, t1, &decay1);
+            sim_y3_t y1 = sim_lin2_eval_at(&p->seg, t1, &decay1, &ats[1u - iy]);
             p->n_eval++;
             guard2_t g1 = guards(p, y1);
             for (unsigned i = 0; i < g1.n; ++i) {
@@ -353,9 +360,11 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
                     guard2_t g0 = guards(p, y); /* guard values at the bracket's start */
                     sim_y3_t s;
                     bool have = false;
-                    double te = find_root(p, i, &g0, y, t, &g1, y1, t1, &s, &have);
+                    double te = find_root(p, i, &g0, y, t, &g1, y1, t1, &s, &have, &ats[iy],
+                                          &ats[1u - iy], &p->at);
                     if (!have) {
-                        s = sim_lin2_eval(&p->seg, te); /* y' = xi' (no drive speed) */
+                        double dec;
+                        s = sim_lin2_eval_at(&p->seg, te, &dec, &p->at); /* y' = xi' */
                     }
                     report(p, t_rep, te);
                     ev->t = te;
@@ -378,8 +387,10 @@ void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             t = t1;
             y = y1;
             decay = decay1;
+            iy = 1u - iy;
         }
         p->search_t = tend;
+        p->at = ats[iy]; /* y is the closed form at tend */
         if (tend >= t_limit) {
             report(p, t_rep, t_limit);
             return;

@@ -92,6 +92,7 @@ typedef struct sim_pair {
     sim_lin2_t seg;           /* current closed form (coordinate y = xi - mode b) */
     double seg_limit;         /* time at which the closed form must be refreshed */
     double search_t;          /* no event in [seg.t0, search_t] */
+    sim_lin2_at_t at;         /* the closed form's factors at the end of the interval reported */
     size_t piece;             /* profile piece hint */
     unsigned long n_eval;     /* closed-form evaluations (statistics) */
     sim_interval_fn on_interval;

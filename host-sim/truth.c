@@ -72,7 +72,7 @@ static void from_start(acc_t *a, const sim_pair_t *p, double ta, double tb)
         }
     }
     sim_lin2_int_sq_ends(&p->seg, &p->modes[p->mode != SIM_FREE], n, ends, 2.0 * p->seg.alpha,
-                         p->seg.kappa, -p->a_w, -p->a_w1, val);
+                         p->seg.kappa, -p->a_w, -p->a_w1, val, &p->at);
     unsigned k = 1;
     for (unsigned i = 0; i < a->n_win;) {
         window_t *w = &a->win[i];

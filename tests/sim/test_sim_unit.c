@@ -299,7 +299,7 @@ static void test_acc2_ends(void **state)
             const double ends[4] = {t0 + 1e-9, t0 + 2e-5, t0 + 1.5e-4, t0 + 3e-4};
             double val[4];
             sim_lin2_int_sq_ends(&p.seg, &p.modes[contact], 4, ends, 2.0 * p.seg.alpha, p.seg.kappa,
-                                 -p.a_w, -p.a_w1, val);
+                                 -p.a_w, -p.a_w1, val, NULL);
             p.num.quad_len /= 8.0;
             for (int i = 0; i < 4; ++i) {
                 double gl = sim_acc2_integral_gl(&p, t0, ends[i]);

@@ -18,8 +18,10 @@ target_compile_definitions(rattle_sim_core PUBLIC _GNU_SOURCE
   RATTLE_SIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 rattle_warnings(rattle_sim_core)
 # The simulator is a numerical tool: always optimised (bench and sweeps), except for coverage.
+# -fno-math-errno: sqrt is the instruction alone (the simulator never reads errno after a math
+# call; the results are the same, sqrt being correctly rounded either way).
 if(NOT RATTLE_COVERAGE)
-  target_compile_options(rattle_sim_core PRIVATE -O3)
+  target_compile_options(rattle_sim_core PRIVATE -O3 -fno-math-errno)
 endif()
 # The exact acceleration integral multiplies and divides complex numbers that are never infinite
 # or NaN: skip the C99 Annex G special-case library calls there.
@@ -29,4 +31,12 @@ endif()
 
 add_executable(rattle-sim main.c)
 target_link_libraries(rattle-sim PRIVATE rattle_sim_core)
+# Link-time optimisation across the simulator's files (the integrator's calls into lin2.c, drive.c
+# and the output formats inline): about 2.5 % fewer instructions per run, the same bits (it does
+# not change the floating-point semantics). Not with coverage (the counters are per file).
+include(CheckIPOSupported)
+check_ipo_supported(RESULT RATTLE_SIM_IPO LANGUAGES C)
+if(RATTLE_SIM_IPO AND NOT RATTLE_COVERAGE)
+  set_property(TARGET rattle_sim_core rattle-sim PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
 rattle_warnings(rattle-sim)

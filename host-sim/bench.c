@@ -120,6 +120,64 @@ static bool time_full(const char *scen, const char *parent, bool trace, double *
     return ok;
 }
 
+/* The fixed part of a full run: CPU seconds per plant load (the scenario and gearbox INI files
+ * read and parsed, the plant and its drag set up), repeated for >= 0.1 s; < 0 if it failed. */
+static double time_load(const char *scen)
+{
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    if (pl == NULL) {
+        return -1.0;
+    }
+    double t0 = now(), el = 0.0;
+    unsigned n = 0;
+    do {
+        memset(pl, 0, sizeof *pl);
+        if (!sim_plant_load(scen, pl, err, sizeof err)) {
+            free(pl);
+            return -1.0;
+        }
+        sim_plant_free(pl);
+        ++n;
+        el = now() - t0;
+    } while (el < 0.1 && n < 10000);
+    free(pl);
+    return el / n;
+}
+
+/* The file system's part of a full run: CPU and system seconds to create and close a run's five
+ * default output files (empty) in a fresh directory under parent, repeated for >= 0.1 s (their
+ * removal not timed); false if it failed. */
+static bool time_files(const char *parent, double *cpu, double *sys)
+{
+    static const char *const names[] = {"truth.csv", "impacts_0.csv", "sensor.csv", "bus.log",
+                                        "edges.csv"};
+    char dir[1024], path[1024 + 32];
+    snprintf(dir, sizeof dir, "%s/rattle_sim_bench_XXXXXX", parent);
+    if (mkdtemp(dir) == NULL) {
+        return false;
+    }
+    double el = 0.0, es = 0.0;
+    unsigned n = 0;
+    bool ok = true;
+    do {
+        double c0 = now(), s0 = sys_s();
+        for (size_t i = 0; i < sizeof names / sizeof names[0] && ok; ++i) {
+            snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+            FILE *f = fopen(path, "w");
+            ok = f != NULL && fclose(f) == 0;
+        }
+        el += now() - c0;
+        es += sys_s() - s0;
+        ++n;
+        clear_dir(dir);
+    } while (ok && el < 0.1 && n < 10000);
+    (void)rmdir(dir);
+    *cpu = el / n;
+    *sys = es / n;
+    return ok;
+}
+
 /* Repeat the event-driven run for at least 0.3 s of wall time; returns seconds per run. */
 static double time_event(const sim_plant_t *pl, const sim_pair_cfg_t *cfg, const sim_num_t *num,
                          sim_truth_t *tr, unsigned *reps)
@@ -215,6 +273,16 @@ int sim_cmd_bench(int argc, char **argv)
                    "(%.0fx in %s%s)\n",
                    best >= 2000.0 ? "met" : "not met", best, rtf[1] > rtf[0] ? "/dev/shm" : parent,
                    rtf[1] > rtf[0] ? "; the disk's file system adds the system time above" : "");
+        }
+        if (k == 1 || (k == 0 && !have_shm)) {
+            double fc = 0.0, fs = 0.0, ld = time_load(scen);
+            bool fok = time_files(where, &fc, &fs);
+            if (ld >= 0.0 && fok) {
+                printf("  fixed part of it: plant load (scenario and gearbox INI read and parsed, "
+                       "plant and drag set up) %.3f ms CPU; creating and closing the 5 output "
+                       "files (empty) in DIR %.3f ms CPU (%.3f ms of it system)\n",
+                       ld * 1e3, fc * 1e3, fs * 1e3);
+            }
         }
         if (k == 2) {
             printf("  (the trace samples the state at %.0f Hz: one closed-form evaluation and one "

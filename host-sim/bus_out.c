@@ -21,6 +21,7 @@
 #include "rattle/codec.h"
 
 #include "textout.h"
+#include "flatten.h"
 
 struct sim_bus {
     sim_out_t *log; /* NULL: no log, or the log is the null device (nothing formatted) */
@@ -143,7 +144,8 @@ static bool log_failed(sim_bus_t *b, char *err, size_t errlen)
     return false;
 }
 
-static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err, size_t errlen)
+SIM_FLATTEN static bool emit(sim_bus_t *b, double t, const rattle_can_frame_t *f, char *err,
+                             size_t errlen)
 {
     if (b->log != NULL) { /* "(%.6f) %s %03X#" and "%02X" per byte; errors reported at close */
         sim_out_chr(b->log, '(');

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "flatten.h"
 #define PI 3.14159265358979323846
 
 void sim_num_defaults(sim_num_t *num, const sim_pair_cfg_t *cfg, const sim_drive_t *drive)
@@ -324,7 +325,8 @@ static void report(sim_pair_t *p, double ta, double tb)
     }
 }
 
-void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
+/* The integrator's inner loops: every closed-form evaluation and segment start inlined. */
+SIM_FLATTEN void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
 {
     ev->kind = SIM_EV_NONE;
     ev->flank = 0;

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "bus_out.h"
+#include "flatten.h"
 #include "commands.h"
 #include "plant_setup.h"
 #include "sensor.h"
@@ -53,8 +54,8 @@ static bool close_out(FILE *f, const char *path)
 }
 
 /* Sensor samples and bus frames of the measured shaft speed (kinematic: the prescribed drive). */
-static int emit_bus(const sim_plant_t *pl, const sim_run_args_t *a, const char *log, sim_bus_t *bus,
-                    const sim_shaft_trace_t *shaft)
+SIM_FLATTEN static int emit_bus(const sim_plant_t *pl, const sim_run_args_t *a, const char *log,
+                                sim_bus_t *bus, const sim_shaft_trace_t *shaft)
 {
     char path[SIM_PATH_LEN + 64], err[1024];
     snprintf(path, sizeof path, "%s/sensor.csv", a->out);
@@ -206,7 +207,7 @@ static int emit_edges(const sim_plant_t *pl, const sim_run_args_t *a,
 }
 
 /* impacts_<i>.csv: "%.9f,%s,%.6g,%.6g\n" per impact. */
-static bool write_impacts(const char *path, const sim_drv_result_t *r, bool ref)
+SIM_FLATTEN static bool write_impacts(const char *path, const sim_drv_result_t *r, bool ref)
 {
     char err[1024];
     sim_out_t *f = sim_out_open(path, ref, err, sizeof err);

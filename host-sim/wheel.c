@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "flatten.h"
+
 #define TWO_PI 6.283185307179586476925286766559
 
 void sim_wheel_init(sim_wheel_t *w, unsigned teeth, unsigned gap, double pitch_error_deg,
@@ -184,7 +186,7 @@ bool sim_wheel_next(sim_wheel_t *w, double t_end, double *t_true, double *t_meas
     return false;
 }
 
-unsigned long sim_wheel_write(sim_wheel_t *w, sim_out_t *f, double duration)
+SIM_FLATTEN unsigned long sim_wheel_write(sim_wheel_t *w, sim_out_t *f, double duration)
 {
     sim_out_str(f, "t,count,tooth,t_true\n");
     unsigned long n = 0;

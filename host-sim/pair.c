@@ -88,9 +88,14 @@ static bool build_seg(sim_pair_t *p, double t0, double xi, double xi_dot)
         double omega_w =
             (p->up_gain * sim_drive_speed_accel_sc(d, t0, &acc_s, sn, cs) - xi_dot) / rb;
         have_sc = d->prof_t == NULL;
-        torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
-        double dtdw = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5) -
-                      p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5); /* N m per rad/s */
+        double dtdw; /* N m per rad/s */
+        if (p->cfg.drag3 != NULL) {
+            dtdw = p->cfg.drag3(p->cfg.drag_ctx, omega_w, &torque);
+        } else {
+            torque = p->cfg.drag(p->cfg.drag_ctx, omega_w);
+            dtdw = p->cfg.drag(p->cfg.drag_ctx, omega_w + 0.5) -
+                   p->cfg.drag(p->cfg.drag_ctx, omega_w - 0.5);
+        }
         double wdot = p->mode == SIM_FREE ? -torque / p->cfg.inertia_w : p->up_gain * acc_s / rb;
         slope = dtdw * wdot;
         if (p->mode != SIM_FREE && dtdw != 0.0) {

@@ -23,6 +23,10 @@
 /* Drag torque on the wheel, N m, as a function of wheel speed (rad/s). ctx is caller data. */
 typedef double (*sim_drag_fn)(const void *ctx, double omega_w);
 
+/* The same drag's three values a segment start needs, in one call: *torque = T(omega_w), returns
+ * T(omega_w + 0.5) - T(omega_w - 0.5) (N m), each as the sim_drag_fn it goes with computes it. */
+typedef double (*sim_drag3_fn)(const void *ctx, double omega_w, double *torque);
+
 /* Physical parameters of one pair (SI). */
 typedef struct sim_pair_cfg {
     double inertia_w;     /* I_w, kg m^2, > 0 */
@@ -35,6 +39,7 @@ typedef struct sim_pair_cfg {
     double drag_torque;   /* constant drag, N m, >= 0 (used when drag == NULL) */
     sim_drag_fn drag;     /* speed-dependent drag, or NULL for drag_torque */
     const void *drag_ctx; /* passed to drag */
+    sim_drag3_fn drag3;   /* NULL, or drag's three values in one call (used only with drag) */
     bool damping_always;  /* true: c_g xi' also in free flight (the paper's Eq. 4 as printed) */
 } sim_pair_cfg_t;
 

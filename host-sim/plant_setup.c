@@ -32,6 +32,12 @@ double sim_drag_model(const void *ctx, double omega_w)
     return sim_drag_model_direct(ctx, omega_w);
 }
 
+double sim_drag_model3(const void *ctx, double omega_w, double *torque)
+{
+    *torque = sim_drag_model(ctx, omega_w);
+    return sim_drag_model(ctx, omega_w + 0.5) - sim_drag_model(ctx, omega_w - 0.5);
+}
+
 double sim_drag_model_direct(const void *ctx, double omega_w)
 {
     const sim_drag_ctx_t *c = ctx;
@@ -116,6 +122,7 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             d->oil.nu40 = gb->nu40 * 1e6; /* m^2/s -> mm^2/s */
             d->oil.nu100 = gb->nu100 * 1e6;
             c->drag = sim_drag_model;
+            c->drag3 = sim_drag_model3;
             c->drag_ctx = d;
             /* table up to 3x the largest nominal wheel speed */
             double wmax = pl->drive.omega_m;

@@ -60,6 +60,9 @@ void sim_plant_free(sim_plant_t *pl);
 /* Drag callback for sim_pair_cfg_t (ctx = sim_drag_ctx_t): table lookup. */
 double sim_drag_model(const void *ctx, double omega_w);
 
+/* sim_drag3_fn of sim_drag_model: the three lookups in one call. */
+double sim_drag_model3(const void *ctx, double omega_w, double *torque);
+
 /* The same evaluated directly by ref/ (no table). */
 double sim_drag_model_direct(const void *ctx, double omega_w);
 

@@ -182,10 +182,19 @@ size_t sim_fmt_fixed(char *buf, double x, unsigned dec)
     unsigned nq = n_digits(q), ni = nq > dec ? nq - dec : 1u;
     char *end = o + ni + (dec > 0 ? dec + 1u : 0u), *p = end;
     unsigned k = dec;
-    for (; k >= 2u; k -= 2u) {
+    for (; k >= 2u && q > UINT32_MAX; k -= 2u) {
         p -= 2;
         put_pair(p, (unsigned)(q % 100u));
         q /= 100u;
+    }
+    if (q <= UINT32_MAX) { /* the rest in 32-bit arithmetic (cheaper divisions by constants) */
+        uint32_t u = (uint32_t)q;
+        for (; k >= 2u; k -= 2u) {
+            p -= 2;
+            put_pair(p, u % 100u);
+            u /= 100u;
+        }
+        q = u;
     }
     if (k > 0u) {
         *--p = (char)('0' + (int)(q % 10u));

@@ -281,6 +281,7 @@ static void test_acc2_ends(void **state)
     (void)state;
     sim_pair_cfg_t c = table1(0.3);
     double worst_gl = 0.0, worst_gen = 0.0;
+    int n_at = 0; /* ends whose evaluation kept the sinusoid's factors */
     for (int k = 0; k < 8; ++k) {
         sim_drive_t d = drive1(83.78, 12.57);
         if (k >= 4) {
@@ -307,12 +308,23 @@ static void test_acc2_ends(void **state)
                                              -p.a_w, -p.a_w1);
                 worst_gl = fmax(worst_gl, fabs(val[i] / gl - 1.0));
                 worst_gen = fmax(worst_gen, fabs(val[i] / gen - 1.0));
+                /* with the factors of an evaluation at the end (what the run passes): the same
+                 * bits as computing them again */
+                sim_lin2_at_t at;
+                double decay = 0.0, with_at = 0.0;
+                (void)sim_lin2_eval_at(&p.seg, ends[i], &decay, &at);
+                sim_lin2_int_sq_ends(&p.seg, &p.modes[contact], 1, &ends[i], 2.0 * p.seg.alpha,
+                                     p.seg.kappa, -p.a_w, -p.a_w1, &with_at, &at);
+                assert_true(with_at == val[i]);
+                n_at += at.w_ok;
             }
         }
     }
     printf("integral from the segment start to several ends: max rel. difference %.2e from "
-           "Gauss-Legendre, %.2e from the general form\n",
-           worst_gl, worst_gen);
+           "Gauss-Legendre, %.2e from the general form; with an evaluation's factors identical "
+           "(%d ends with the sinusoid's)\n",
+           worst_gl, worst_gen, n_at);
+    assert_true(n_at > 0);
     assert_true(worst_gl < 1e-10);
     assert_true(worst_gen < 1e-12);
 }

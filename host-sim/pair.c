@@ -346,8 +346,8 @@ SIM_FLATTEN void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
         unsigned iy = 0;
         sim_y3_t y = sim_lin2_eval_at(&p->seg, t, &decay, &ats[iy]);
         p->n_eval++;
+        guard2_t g = guards(p, y); /* the guards at t (carried over from the step's end) */
         while (t < tend) {
-            guard2_t g = guards(p, y);
             double g2 = sim_lin2_bound_at(&p->seg, decay);
             double dt = HUGE_VAL;
             for (unsigned i = 0; i < g.n; ++i) {
@@ -364,10 +364,9 @@ SIM_FLATTEN void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             guard2_t g1 = guards(p, y1);
             for (unsigned i = 0; i < g1.n; ++i) {
                 if (g1.g[i] <= 0.0) {
-                    guard2_t g0 = guards(p, y); /* guard values at the bracket's start */
                     sim_y3_t s;
                     bool have = false;
-                    double te = find_root(p, i, &g0, y, t, &g1, y1, t1, &s, &have, &ats[iy],
+                    double te = find_root(p, i, &g, y, t, &g1, y1, t1, &s, &have, &ats[iy],
                                           &ats[1u - iy], &p->at);
                     if (!have) {
                         double dec;
@@ -393,6 +392,7 @@ SIM_FLATTEN void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             }
             t = t1;
             y = y1;
+            g = g1;
             decay = decay1;
             iy = 1u - iy;
         }

@@ -5,6 +5,7 @@
 #include <stdio.h>
 
 #include "flatten.h"
+
 #define PI 3.14159265358979323846
 
 void sim_num_defaults(sim_num_t *num, const sim_pair_cfg_t *cfg, const sim_drive_t *drive)
@@ -158,6 +159,8 @@ bool sim_pair_init_state(sim_pair_t *p, const sim_pair_cfg_t *cfg, const sim_dri
     p->n_eval = 0;
     p->on_interval = NULL;
     p->on_interval_ctx = NULL;
+    p->at.tau = (double)NAN; /* no evaluation's factors yet */
+    p->at.w_ok = 0;
     /* the two equations (free flight, contact) with the drive's sinusoids as forcing */
     sim_forcing_t f = {0};
     if (drive->prof_t == NULL) {

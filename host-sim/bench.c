@@ -131,8 +131,7 @@ static double time_load(const char *scen)
     }
     double t0 = now(), el = 0.0;
     unsigned n = 0;
-    do {
-        memset(pl, 0, sizeof *pl);
+    do { /* sim_plant_load clears what it uses, as in a run */
         if (!sim_plant_load(scen, pl, err, sizeof err)) {
             free(pl);
             return -1.0;

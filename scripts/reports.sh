@@ -129,7 +129,7 @@ for n in "${names[@]}"; do
         write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;
     bus)
       build host && write bus ctest_body host \
-        -R '^(codec_roundtrip|codec_e2e|dbc_candied_crosscheck|dbc_parser_strict|dbc_busload_15pct|canlog_log2long)$' ;;
+        -R '^(codec_roundtrip|codec_e2e|dbc_candied_crosscheck|dbc_parser_strict|dbc_busload_15pct|dbc_vd_range|canlog_log2long)$' ;;
     daemon)
       build host && write daemon bash -o pipefail -c daemon_report ;;
     calib)

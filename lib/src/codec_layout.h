@@ -124,7 +124,8 @@ rattle_err_t rattle_codec_unpack_diagnostics(const rattle_can_frame_t *frame,
 #define RATTLE_L_RATTLE_STATUS_RMS_LEVEL {1, 16, 0, 4094, 4095, 16u, 12u, false, true}
 #define RATTLE_L_RATTLE_STATUS_INDEX {1, 100, 0, 4094, 4095, 28u, 12u, false, true}
 #define RATTLE_L_RATTLE_STATUS_LEVEL_DB {1, 10, -2048, 2046, 2047, 40u, 12u, true, true}
-#define RATTLE_L_RATTLE_STATUS_VD {1, 200, 0, 4094, 4095, 52u, 12u, false, true}
+#define RATTLE_L_RATTLE_STATUS_VD {1, 200, 0, 2046, 2047, 52u, 11u, false, true}
+#define RATTLE_L_RATTLE_STATUS_UNCERTAIN {1, 1, 0, 1, 0, 63u, 1u, false, false}
 
 /* Every slot in rattle_codec_slot_t order: {name, id, cycle_ms, max_delta, {data IDs, len}} */
 #define RATTLE_L_SLOTS \

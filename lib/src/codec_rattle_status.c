@@ -4,6 +4,7 @@
 static const rattle_codec_sig_t sig_flag = RATTLE_L_RATTLE_STATUS_RATTLE_FLAG;
 static const rattle_codec_sig_t sig_class = RATTLE_L_RATTLE_STATUS_IMPACT_CLASS;
 static const rattle_codec_sig_t sig_valid = RATTLE_L_RATTLE_STATUS_STATUS_VALID;
+static const rattle_codec_sig_t sig_uncertain = RATTLE_L_RATTLE_STATUS_UNCERTAIN;
 
 /* The numeric fields in saturation-bit order, with their validity bit. */
 #define RS_NUM 4u
@@ -77,9 +78,16 @@ rattle_err_t rattle_codec_encode_rattle_status_sent(const rattle_msg_rattle_stat
     rattle_codec_put_word(&w, &sig_flag, (status_valid && m->rattle) ? 1 : 0);
     rattle_codec_put_word(
         &w, &sig_class, status_valid ? (int32_t)m->impact_class : (int32_t)RATTLE_CODEC_IMPACT_NA);
-    for (unsigned i = 0; i < RS_NUM; i++) {
+    const int32_t rms_raw = rs_wire(&v, no_rattle, 0u, &s);
+    rattle_codec_put_word(&w, &rs_sig_num[0], rms_raw);
+    for (unsigned i = 1u; i < RS_NUM; i++) {
         rattle_codec_put_word(&w, &rs_sig_num[i], rs_wire(&v, no_rattle, i, &s));
     }
+    /* the contract: Uncertain only qualifies a severity that is on the wire (a rattling pair's
+     * RmsLevel) */
+    const bool uncertain =
+        m->uncertain && status_valid && m->rattle && (rms_raw != rs_sig_num[0].na);
+    rattle_codec_put_word(&w, &sig_uncertain, uncertain ? 1 : 0);
     rattle_codec_store_word(frame->data, w);
     rattle_err_t e = rattle_codec_frame_end(frame, slot, counter);
     if (sat != NULL) {
@@ -152,6 +160,12 @@ rattle_err_t rattle_codec_unpack_rattle_status(const rattle_can_frame_t *frame, 
         }
         *rs_field(&out, i) = rattle_codec_raw_to_q16(raw, &rs_sig_num[i]);
         out.valid |= rs_valid_bit[i];
+    }
+    if (rattle_codec_get(frame->data, &sig_uncertain) != 0) {
+        if (!out.rattle || ((out.valid & RATTLE_CODEC_RS_VALID_RMS) == 0u)) {
+            return RATTLE_ERR_INCONSISTENT; /* flags a severity that is not on the wire */
+        }
+        out.uncertain = true;
     }
     *m = out;
     return RATTLE_OK;

@@ -52,6 +52,8 @@ static void rattle_msg(const rattle_report_t *rep, uint8_t pair, bool fresh,
         m->valid |= RATTLE_CODEC_RS_VALID_VD;
         m->v_d = uq32_to_q16(rep->v_d);
     }
+    /* the codec sends it only with the severity it qualifies (valid status, rattle, RMS) */
+    m->uncertain = (rep->status & RATTLE_REPORT_S_UNCERTAIN) != 0u;
 }
 
 /* EstimatorStatus from the estimator output; speed_fresh = false: every value not available. */

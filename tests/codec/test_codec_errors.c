@@ -223,7 +223,8 @@ static void test_decode_range_errors(void **state)
         assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
     }
     /* a valid rattle status must carry a class 0..2 */
-    rattle_msg_rattle_status_t rs = {4, RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0};
+    rattle_msg_rattle_status_t rs = {4,    RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0,
+                                     false};
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, NULL), RATTLE_OK);
     poke(&f, RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 4, 13, 2, 3);
     assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
@@ -258,7 +259,7 @@ static void test_encode_unrepresentable(void **state)
     gs.trans_state = 3;
     assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 16, &f, &sat), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(f.len, 0);
-    rattle_msg_rattle_status_t rs = {8, RATTLE_CODEC_RS_VALID_ALL, false, 0, 0, 0, 0, 0};
+    rattle_msg_rattle_status_t rs = {8, RATTLE_CODEC_RS_VALID_ALL, false, 0, 0, 0, 0, 0, false};
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(f.len, 0);
     rs.pair = 7;
@@ -299,7 +300,8 @@ static void test_saturation_reported(void **state)
     assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 0, &f, &sat), RATTLE_OK);
     assert_int_equal(sat, 0u);
     rattle_msg_rattle_status_t rs = {
-        0, RATTLE_CODEC_RS_VALID_ALL, true, 2, -65536, 100 * 65536, -300 * 65536, 30 * 65536};
+        0,    RATTLE_CODEC_RS_VALID_ALL, true, 2, -65536, 100 * 65536, -300 * 65536, 30 * 65536,
+        false};
     /* the contract: RmsLevel and LevelDb below their floors are the floors (not saturation);
      * Index and Vd beyond their maxima are not available */
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
@@ -329,6 +331,99 @@ static void test_saturation_reported(void **state)
     assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_OK);
     assert_int_equal(m.u.estimator_status.valid, RATTLE_CODEC_ES_VALID_OMEGA_M); /* rest n/a */
     assert_int_equal(rattle_codec_encode_estimator_status(&es, 0, &f, NULL), RATTLE_ERR_OVERFLOW);
+}
+
+/* Vd (52|11, 0.005 m/s, 0 .. 10.23 m/s): saturation at the new maximum. The largest Q16 value
+ * that rounds to raw 2046 is sent, the next one (raw 2047 would be the not-available code) and
+ * anything above are not available with saturation bit 3. */
+static void test_vd_saturation_at_max(void **state)
+{
+    (void)state;
+    const rattle_q16_t last = 670597; /* 10.2324982 m/s: raw 2046.4996 -> 2046 = 10.23 m/s */
+    const rattle_q16_t v[] = {last - 1, last, last + 1, 20 * 65536, RATTLE_Q16_MAX};
+    const bool ok[] = {true, true, false, false, false};
+    for (unsigned k = 0; k < sizeof v / sizeof v[0]; k++) {
+        rattle_msg_rattle_status_t rs = {
+            3, RATTLE_CODEC_RS_VALID_ALL, true, 2, 140 * 65536, 65536, 0, v[k], false};
+        rs.uncertain = true;
+        rattle_can_frame_t f;
+        uint32_t sat = 0;
+        rattle_msg_rattle_status_t sent;
+        const rattle_err_t e = rattle_codec_encode_rattle_status_sent(&rs, 2, &f, &sat, &sent);
+        assert_int_equal(e, ok[k] ? RATTLE_OK : RATTLE_ERR_OVERFLOW);
+        assert_int_equal(sat, ok[k] ? 0u : 8u);
+        const unsigned raw = ((unsigned)f.data[6] >> 4 | (unsigned)f.data[7] << 4) & 0x7FFu;
+        assert_int_equal(raw, ok[k] ? 2046u : 0x7FFu);
+        assert_int_equal(f.data[7] >> 7, 1u); /* Uncertain, next to Vd, untouched */
+        rattle_msg_rattle_status_t d;
+        assert_int_equal(rattle_codec_decode_rattle_status(&f, &d, NULL), RATTLE_OK);
+        assert_memory_equal(&d, &sent, sizeof d);
+        assert_int_equal((d.valid & RATTLE_CODEC_RS_VALID_VD) != 0u, ok[k]);
+        assert_int_equal(d.v_d, ok[k] ? 670433 : 0); /* 10.23 m/s = round(10.23 * 65536) */
+        assert_true(d.uncertain);
+    }
+}
+
+/* Uncertain (bit 63): sent only with a valid status, rattle and a valid RmsLevel; a frame that
+ * sets it without them is refused (RATTLE_ERR_INCONSISTENT, message cleared). */
+static void test_uncertain_rules(void **state)
+{
+    (void)state;
+    /* encoder: all 16 combinations of the four conditions */
+    for (unsigned c = 0; c < 16u; c++) {
+        const bool flag = (c & 1u) != 0u, sv = (c & 2u) != 0u, rattle = (c & 4u) != 0u;
+        const bool rms = (c & 8u) != 0u;
+        rattle_msg_rattle_status_t rs = {
+            1, RATTLE_CODEC_RS_VALID_ALL, rattle, 2, 100 * 65536, 65536, 0, 65536 / 5, false};
+        rs.uncertain = flag;
+        rs.valid = (uint8_t)(RATTLE_CODEC_RS_VALID_ALL & ~(sv ? 0u : RATTLE_CODEC_RS_VALID_STATUS) &
+                             ~(rms ? 0u : RATTLE_CODEC_RS_VALID_RMS));
+        rattle_can_frame_t f;
+        rattle_msg_rattle_status_t sent;
+        assert_int_equal(rattle_codec_encode_rattle_status_sent(&rs, 5, &f, NULL, &sent),
+                         RATTLE_OK);
+        /* without rattle the contract sends RMS = 0 (valid): still no Uncertain */
+        const bool want = flag && sv && rattle && rms;
+        assert_int_equal(f.data[7] >> 7, want ? 1u : 0u);
+        assert_int_equal(sent.uncertain, want);
+        rattle_msg_rattle_status_t d;
+        assert_int_equal(rattle_codec_decode_rattle_status(&f, &d, NULL), RATTLE_OK);
+        assert_memory_equal(&d, &sent, sizeof d);
+    }
+    /* decoder: the bit poked into frames that lack one condition each */
+    rattle_msg_rattle_status_t base = {
+        5, RATTLE_CODEC_RS_VALID_ALL, true, 1, 90 * 65536, 65536, 0, 65536 / 4, false};
+    rattle_msg_rattle_status_t bad[3] = {base, base, base};
+    bad[0].valid = 0;      /* status not valid */
+    bad[1].rattle = false; /* no rattle (RMS = 0 by the contract) */
+    bad[2].valid = RATTLE_CODEC_RS_VALID_ALL & ~RATTLE_CODEC_RS_VALID_RMS; /* no RmsLevel */
+    for (unsigned k = 0; k < 3u; k++) {
+        rattle_can_frame_t f;
+        assert_int_equal(rattle_codec_encode_rattle_status(&bad[k], 7, &f, NULL), RATTLE_OK);
+        rattle_msg_rattle_status_t d;
+        assert_int_equal(rattle_codec_decode_rattle_status(&f, &d, NULL), RATTLE_OK);
+        assert_false(d.uncertain);
+        poke(&f, RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 5, 63, 1, 1);
+        assert_int_equal(rattle_codec_decode_rattle_status(&f, &d, NULL), RATTLE_ERR_INCONSISTENT);
+        assert_int_equal(d.valid, 0);
+        assert_false(d.uncertain);
+        rattle_codec_msg_t m;
+        assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_INCONSISTENT);
+        assert_int_equal(m.u.rattle_status.valid, 0);
+        assert_false(m.u.rattle_status.uncertain);
+    }
+    /* ... and into the frame that has them all: decodes with uncertain set */
+    rattle_can_frame_t f;
+    assert_int_equal(rattle_codec_encode_rattle_status(&base, 7, &f, NULL), RATTLE_OK);
+    poke(&f, RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 5, 63, 1, 1);
+    rattle_codec_msg_t m;
+    assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_OK);
+    assert_true(m.u.rattle_status.uncertain);
+    assert_int_equal(m.u.rattle_status.valid, RATTLE_CODEC_RS_VALID_ALL);
+    base.uncertain = true;
+    rattle_can_frame_t g;
+    assert_int_equal(rattle_codec_encode_rattle_status(&base, 7, &g, NULL), RATTLE_OK);
+    assert_memory_equal(g.data, f.data, 8); /* the encoder writes the same frame */
 }
 
 static void test_metadata(void **state)
@@ -370,7 +465,8 @@ static void test_per_message_decoders(void **state)
     assert_int_equal(rattle_codec_decode_gearbox_state(&f, &gs, &ctr), RATTLE_OK);
     assert_int_equal(ctr, 9);
     assert_true(gs.oil_temp_valid && gs.clutch_engaged && gs.idle);
-    rattle_msg_rattle_status_t rs = {6, RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0};
+    rattle_msg_rattle_status_t rs = {6,    RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0,
+                                     false};
     rattle_msg_rattle_status_t rso;
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 10, &f, NULL), RATTLE_OK);
     assert_int_equal(rattle_codec_decode_rattle_status(&f, &rso, &ctr), RATTLE_OK);
@@ -439,6 +535,8 @@ int main(void)
         cmocka_unit_test(test_decode_range_errors),
         cmocka_unit_test(test_encode_unrepresentable),
         cmocka_unit_test(test_saturation_reported),
+        cmocka_unit_test(test_vd_saturation_at_max),
+        cmocka_unit_test(test_uncertain_rules),
         cmocka_unit_test(test_metadata),
         cmocka_unit_test(test_per_message_decoders),
     };

@@ -45,7 +45,7 @@ static const range_t R_OIL = {0.1, -40.0, 150.0};
 static const range_t R_RMS = {0.0625, 0.0, 255.875};
 static const range_t R_INDEX = {0.01, 0.0, 40.94};
 static const range_t R_DB = {0.1, -204.8, 204.6};
-static const range_t R_VD = {0.005, 0.0, 20.47};
+static const range_t R_VD = {0.005, 0.0, 10.23};
 static const range_t R_QUALITY = {0.004, 0.0, 1.0};
 
 /* A Q16 test value for a field: mostly in range, some near the limits, some far outside. */
@@ -72,7 +72,7 @@ static rattle_q16_t draw(const range_t *r)
     }
 }
 
-static unsigned checked_in, checked_sat;
+static unsigned checked_in, checked_sat, n_uncertain;
 
 /* in -> out through the wire with saturation bit `bit` of `sat`. */
 static void check_field(const char *what, rattle_q16_t in, rattle_q16_t out, uint32_t sat,
@@ -229,6 +229,7 @@ static void test_rattle_status_random(void **state)
         in.index = draw(&R_INDEX);
         in.level_db = draw(&R_DB);
         in.v_d = draw(&R_VD);
+        in.uncertain = rnd_below(2) != 0;
         rattle_codec_slot_t slot =
             (rattle_codec_slot_t)(RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + in.pair);
         rattle_can_frame_t f;
@@ -252,6 +253,12 @@ static void test_rattle_status_random(void **state)
         if (!sv) {
             assert_int_equal((f.data[1] >> 5) & 3u, 3u); /* ImpactClass NotAvailable on the wire */
         }
+        /* Uncertain (bit 63) only qualifies a rattling pair's RMS that is on the wire */
+        const bool unc =
+            in.uncertain && sv && in.rattle && (o->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u;
+        assert_int_equal(o->uncertain, unc);
+        assert_int_equal(f.data[7] >> 7, unc ? 1u : 0u);
+        n_uncertain += unc ? 1u : 0u;
         const rattle_q16_t ins[4] = {in.rms_level, in.index, in.level_db, in.v_d};
         const rattle_q16_t outs[4] = {o->rms_level, o->index, o->level_db, o->v_d};
         const range_t *rs[4] = {&R_RMS, &R_INDEX, &R_DB, &R_VD};
@@ -405,7 +412,7 @@ static const field_t fields[] = {
      4},
     {"Index", RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 1, 28, 12, false, {0.01, 0, 40.94}, 4095, 5},
     {"LevelDb", RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 7, 40, 12, true, {0.1, -204.8, 204.6}, 2047, 6},
-    {"Vd", RATTLE_CODEC_SLOT_RATTLE_STATUS_0, 52, 12, false, {0.005, 0, 20.47}, 4095, 7},
+    {"Vd", RATTLE_CODEC_SLOT_RATTLE_STATUS_0, 52, 11, false, {0.005, 0, 10.23}, 2047, 7},
     {"OmegaM", RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, 16, 16, false, {0.01, 0, 655.34}, 65535, 8},
     {"DeltaOmega", RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, 32, 16, false, {0.01, 0, 655.34}, 65535, 9},
     {"Quality", RATTLE_CODEC_SLOT_ESTIMATOR_STATUS, 48, 8, false, {0.004, 0, 1}, 255, 10},
@@ -432,7 +439,8 @@ static void base_frame(rattle_codec_slot_t slot, uint8_t counter, rattle_can_fra
                                         140 * 65536,
                                         65536,
                                         3 * 65536,
-                                        65536 / 2};
+                                        65536 / 2,
+                                        false};
         assert_int_equal(rattle_codec_encode_rattle_status(&m, counter, f, &sat), RATTLE_OK);
     }
 }
@@ -521,8 +529,10 @@ static void test_report(void **state)
     printf("random round trips: %u in-range fields within 0.5 wire LSB + 0.5 Q16 LSB, %u saturated "
            "fields flagged\n",
            checked_in, checked_sat);
+    printf("random round trips: %u RattleStatus frames sent with Uncertain = 1\n", n_uncertain);
     assert_true(checked_in > 100000u);
     assert_true(checked_sat > 10000u);
+    assert_true(n_uncertain > 1000u);
 }
 
 /* RmsLevel helper against double math. */

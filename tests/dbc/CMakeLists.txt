@@ -19,3 +19,11 @@ add_test(NAME dbc_busload_15pct
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/dbcgen/busload.py --max-load 15
                  --frames $<TARGET_FILE:dbc_frames>)
 set_tests_properties(dbc_parser_strict dbc_busload_15pct PROPERTIES LABELS unit)
+
+# Vd's range (0 .. 10.23 m/s since the Uncertain bit took its top bit) against the largest impact
+# speed of rattle-sim's fidelity envelope: simulated, both library models, the double reference
+# (400 points, seed 1; docs/bus.md). Label fidelity: it runs the simulator (about 15 s on 2 cores).
+add_test(NAME dbc_vd_range
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/vd_range.py
+                 $<TARGET_FILE:rattle-sim> --points 400 --seed 1 --jobs 2)
+set_tests_properties(dbc_vd_range PROPERTIES LABELS fidelity PROCESSORS 2 TIMEOUT 300)

@@ -143,7 +143,8 @@ int main(int argc, char **argv)
         rs.rms_level = draw(0.0, 255.875);
         rs.index = draw(0.0, 40.94);
         rs.level_db = draw(-204.8, 204.6);
-        rs.v_d = draw(0.0, 20.47);
+        rs.v_d = draw(0.0, 10.23);
+        rs.uncertain = below(2) != 0;
         need(rattle_codec_encode_rattle_status(&rs, ctr, &f, &sat), "encode RattleStatus");
         need(rattle_codec_decode(NULL, &f, &d), "decode RattleStatus");
         const rattle_msg_rattle_status_t *o = &d.u.rattle_status;
@@ -169,6 +170,10 @@ int main(int argc, char **argv)
             sig_q(rs_name[i], wire || (given && floor), no_rattle ? rs_zero[i] : rs_in[i],
                   rs_out[i], floor);
         }
+        /* Uncertain qualifies a rattling pair's RmsLevel that is on the wire (below the floor it
+         * is sent as the floor, not saturated) */
+        const bool rms_wire = (rs.valid & RATTLE_CODEC_RS_VALID_RMS) != 0u && (sat & 1u) == 0u;
+        sig_int("Uncertain", rs.uncertain && sv && rs.rattle && rms_wire, o->uncertain);
         end();
         /* EstimatorStatus */
         rattle_msg_estimator_status_t es;

@@ -36,7 +36,7 @@ static void check_err(const rattle_codec_msg_t *m)
             }
         }
     } else if (m->slot >= RATTLE_CODEC_SLOT_RATTLE_STATUS_0 && m->slot < RATTLE_CODEC_SLOT_COUNT) {
-        if (m->u.rattle_status.valid != 0u) {
+        if ((m->u.rattle_status.valid != 0u) || m->u.rattle_status.uncertain) {
             abort();
         }
     } else if (m->slot == RATTLE_CODEC_SLOT_ESTIMATOR_STATUS) {

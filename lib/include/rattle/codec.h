@@ -104,6 +104,11 @@ typedef enum rattle_codec_impact {
 #define RATTLE_CODEC_RS_VALID_VD     0x10u /* v_d */
 #define RATTLE_CODEC_RS_VALID_ALL    0x1Fu
 
+/* The wording every readout uses for a severity flagged uncertain (rattle_msg_rattle_status_t
+ * .uncertain, RATTLE_REPORT_S_UNCERTAIN in rattle/advanced/report.h): rattlemon, rattle-analyze,
+ * rattle-calib and the demo print this string, so they say the same thing. */
+#define RATTLE_CODEC_UNCERTAIN_TEXT "uncertain (irregular rattle; may be off by more than 10 %)"
+
 /* Severity of one gear pair. A field whose valid bit is clear is sent as not available and
  * decodes as 0. Saturation bits: 0 rms_level, 1 index, 2 level_db, 3 v_d.
  * The contract's rules (can-dbc/rattle.dbc), applied by the encoder:
@@ -114,7 +119,10 @@ typedef enum rattle_codec_impact {
  *     -204.8: the DBC's floors, not saturation;
  *   - any other value outside its range is not representable: it is sent as not available
  *     (never a clamped number flagged valid), its saturation bit is set and the encoder returns
- *     RATTLE_ERR_OVERFLOW with a complete, protected frame. */
+ *     RATTLE_ERR_OVERFLOW with a complete, protected frame;
+ *   - Uncertain is sent as 1 only with a valid status, rattle and a valid RmsLevel on the wire;
+ *     otherwise uncertain is ignored (sent 0). A decoder refuses a frame whose Uncertain is 1
+ *     without them (RATTLE_ERR_INCONSISTENT). */
 typedef struct rattle_msg_rattle_status {
     uint8_t pair;           /* gear pair 0..7 (CAN ID = 0x3C0 + pair) */
     uint8_t valid;          /* RATTLE_CODEC_RS_VALID_* bits */
@@ -125,7 +133,11 @@ typedef struct rattle_msg_rattle_status {
                              * m/s^2), wire LSB 0.0625 dB */
     rattle_q16_t index;     /* RMS / RMS_ref, Q15.16, 0 .. 40.94, wire LSB 0.01 */
     rattle_q16_t level_db;  /* 20 log10(RMS / RMS_ref), dB Q15.16, -204.7 .. 204.6, LSB 0.1 */
-    rattle_q16_t v_d;       /* impact speed, m/s Q15.16, 0 .. 20.47, wire LSB 0.005 m/s */
+    rattle_q16_t v_d;       /* impact speed, m/s Q15.16, 0 .. 10.23, wire LSB 0.005 m/s */
+    bool uncertain;         /* severity uncertain (signal Uncertain): the impact orbit near the
+                             * point is irregular (rebound model), v_d and the RMS levels may be
+                             * off by more than 10 %; true only with a valid status, rattle and a
+                             * valid rms_level (see above) */
 } rattle_msg_rattle_status_t;
 
 /* ---- 0x3B0 EstimatorStatus --------------------------------------------------------------- */
@@ -196,7 +208,8 @@ RATTLE_CHECKRETURN rattle_err_t rattle_codec_encode_diagnostics(const rattle_msg
                                                                 uint32_t *sat);
 
 /* Decoders: check the ID (RATTLE_ERR_UNKNOWN_ID), the length (RATTLE_ERR_LENGTH), the E2E CRC
- * (RATTLE_ERR_CRC) and every range (RATTLE_ERR_BELOW_MIN / RATTLE_ERR_ABOVE_MAX). On error *m
+ * (RATTLE_ERR_CRC), every range (RATTLE_ERR_BELOW_MIN / RATTLE_ERR_ABOVE_MAX) and, for
+ * RattleStatus, an Uncertain bit without its conditions (RATTLE_ERR_INCONSISTENT). On error *m
  * is cleared: zero, every validity flag false, speeds RATTLE_SAMPLE_MISSING, trans_state
  * RATTLE_CODEC_TRANS_INVALID. *counter (may be NULL) gets the alive counter. */
 RATTLE_CHECKRETURN rattle_err_t rattle_codec_decode_pinion_speed(const rattle_can_frame_t *frame,
@@ -243,7 +256,8 @@ RATTLE_CHECKRETURN rattle_err_t rattle_codec_rx_init(rattle_codec_rx_t *rx);
 
 /* Decode any frame of the contract: ID -> slot (RATTLE_ERR_UNKNOWN_ID), length
  * (RATTLE_ERR_LENGTH), E2E check against rx (RATTLE_ERR_CRC; REPEATED or WRONG_SEQUENCE ->
- * RATTLE_ERR_SEQUENCE), then the message decoder (range errors). rx == NULL checks the CRC only
+ * RATTLE_ERR_SEQUENCE), then the message decoder (range errors, RATTLE_ERR_INCONSISTENT for an
+ * Uncertain bit without its conditions). rx == NULL checks the CRC only
  * (out->e2e = OK when it matches). RATTLE_OK means out->u holds a usable message
  * (out->e2e is OK, OK_SOME_LOST or INITIAL). On any error out->u is cleared as by the message
  * decoder; out->slot / e2e / counter are filled as far as the checks got. */

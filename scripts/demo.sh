@@ -64,13 +64,31 @@ analyze() { # $1 = build folder, $2 = output folder
     >"$out/analyze.out" || rc=$?
   sed 's/^/  /' "$out/analyze.out"
   [ "$rc" -eq 0 ] || { echo "demo: rattle-analyze exit status $rc" >&2; return "$rc"; }
+  compare "$out" "$ini"
+  echo
+  echo "outputs (kept): $out/"
+  echo "  bus log $out/sim/bus.log, truth $out/sim/truth.csv, updates $out/analysis/updates.csv"
+  if [ -f "$out/analysis/analysis.png" ]; then
+    echo "plot: $out/analysis/analysis.png"
+  fi
+}
+
+# Estimate vs truth per pair, from rattle-analyze's $1/analysis/summary.txt and rattle-sim's
+# $1/sim/truth.csv; $2 = the gearbox INI (RMS_ref). tests/analyze/test_demo_compare.sh runs it
+# (demo.sh --compare) on a summary with updates flagged uncertain.
+compare() {
+  local out=$1 ini=$2
   echo
   echo "=== estimate vs truth (steady state; monitor: mean of the valid updates; truth: rattle-sim rms_first)"
-  local name model est idx ref truth
+  local name model est idx ref truth unc
   while IFS=, read -r _ name truth _; do
     model=$(sed -n "s/^pair $name (impact model \([^)]*\)).*/\1/p" "$out/analysis/summary.txt")
     est=$(sed -n "s/^pair $name .*; RMS \([0-9.]*\) m\/s^2.*/\1/p" "$out/analysis/summary.txt")
     idx=$(sed -n "s/^pair $name .*, \([0-9.]*\) x ref.*/\1/p" "$out/analysis/summary.txt")
+    # the updates flagged uncertain, in rattle-analyze's words (RATTLE_CODEC_UNCERTAIN_TEXT):
+    # "uncertain (...) in N of M updates with a valid RMS"; empty when none was
+    unc=$(sed -n "s/^pair $name .*; \(uncertain (.*) in \([1-9][0-9]*\) of [0-9]* updates\) with a valid RMS$/\1/p" \
+      "$out/analysis/summary.txt")
     ref=$(rms_ref "$ini" "$name")
     if [ -z "$est" ]; then
       echo "pair $name (impact model $model): no valid estimate; truth rms_first $truth m/s^2"
@@ -86,17 +104,18 @@ analyze() { # $1 = build folder, $2 = output folder
       printf "  simulator truth   %9.1f m/s^2    %6.3f\n", t, t / r
       printf "  relative error    %+8.1f %%          %+6.1f %%\n", 100 * (e - t) / t, 100 * (i - t / r) / (t / r)
       printf "  bus rounding      +- %.2f %%          +- %.2f %%\n", 100 * (10 ^ (0.0625 / 40) - 1), 100 * 0.005 / i }'
+    if [ -n "$unc" ]; then
+      echo "  estimate $unc"
+    fi
   done < <(tail -n +2 "$out/sim/truth.csv")
-  echo
-  echo "outputs (kept): $out/"
-  echo "  bus log $out/sim/bus.log, truth $out/sim/truth.csv, updates $out/analysis/updates.csv"
-  if [ -f "$out/analysis/analysis.png" ]; then
-    echo "plot: $out/analysis/analysis.png"
-  fi
 }
 
 if [ "${1:-}" = "--inside" ]; then
   inside "$2" "$3"
+  exit
+fi
+if [ "${1:-}" = "--compare" ]; then # internal: $2 = output folder, $3 = gearbox INI
+  compare "$2" "$3"
   exit
 fi
 

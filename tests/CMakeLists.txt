@@ -8,7 +8,7 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 # Debian's python3 (numpy, matplotlib, python-can from scripts/deps-apt.txt), not a pyenv shim.
 find_program(RATTLE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
-foreach(area fix codec estimator edge node drag physics accuracy error calib coverage sim fidelity dbc
+foreach(area fix codec estimator edge node drag physics accuracy error calib coverage sim fidelity dbc readout
              analyze e2e badinput purity fuzz bench target-replay docs)
   add_subdirectory(${area})
 endforeach()

@@ -128,6 +128,17 @@ static const char *tf(int b)
     return b ? "true" : "false";
 }
 
+int rmon_uncertain_known(const rattle_msg_rattle_status_t *p)
+{
+    return (p->valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u &&
+           (p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u;
+}
+
+const char *rmon_uncertain_note(const rattle_msg_rattle_status_t *p)
+{
+    return (rmon_uncertain_known(p) && p->uncertain) ? " " RATTLE_CODEC_UNCERTAIN_TEXT : "";
+}
+
 void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *e,
                     const rattle_msg_rattle_status_t *pairs, unsigned n_pairs,
                     const char (*names)[RATTLE_CONF_NAME_LEN])
@@ -163,7 +174,11 @@ void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *e,
         q16(f, "level_db", p->level_db, (p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u);
         fputc(',', f);
         q16(f, "v_d", p->v_d, (p->valid & RATTLE_CODEC_RS_VALID_VD) != 0u);
-        fputc('}', f);
+        if (rmon_uncertain_known(p)) {
+            fprintf(f, ",\"uncertain\":%s}", tf(p->uncertain));
+        } else {
+            fputs(",\"uncertain\":null}", f);
+        }
     }
     fputs("]", f);
 }
@@ -264,7 +279,8 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
         if ((p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u) {
             fprintf(f, " level=%+7.1f dB", (double)p->level_db / 65536.0);
         }
-        fprintf(f, " model=%s\n", rattle_impact_model_name(app->node.pairs[i].coef.impact_model));
+        fprintf(f, " model=%s%s\n", rattle_impact_model_name(app->node.pairs[i].coef.impact_model),
+                rmon_uncertain_note(p));
     }
 }
 
@@ -333,8 +349,9 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
         } else {
             fputs("  RMS       --- m/s^2", f);
         }
-        fprintf(f, "  (%s model)%s", rattle_impact_model_name(app->node.pairs[i].coef.impact_model),
-                eol);
+        fprintf(f, "  (%s model)%s%s",
+                rattle_impact_model_name(app->node.pairs[i].coef.impact_model),
+                rmon_uncertain_note(p), eol);
     }
     return 1u + st->n_pairs;
 }

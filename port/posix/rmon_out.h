@@ -55,12 +55,23 @@ void rmon_json_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *us
 /* The summary as "name value  description" lines, then the resources (use may be NULL). */
 void rmon_text_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *use);
 
-/* One human-readable line per pair (severity, class, RMS) for the terminal. */
+/* One human-readable line per pair (severity, class, RMS, model, the uncertain note) for the
+ * terminal. */
 void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app);
 
-/* Live readout: one header line and one line per pair (severity index and level, class, RMS);
+/* Live readout: one header line and one line per pair (severity index and level, class, RMS,
+ * model, the uncertain note);
  * clear_eol appends "erase to end of line" for redrawing in place. Returns the lines written. */
 unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, bool clear_eol);
+
+/* 1 if a pair's message can say whether its severity is uncertain: a valid status and a valid
+ * RMS (the wire's condition for the Uncertain bit); otherwise the flag is unknown (JSON null,
+ * an empty updates.csv field). */
+int rmon_uncertain_known(const rattle_msg_rattle_status_t *p);
+
+/* " " RATTLE_CODEC_UNCERTAIN_TEXT when the pair's severity is flagged uncertain, else "": the
+ * note that --text, the live readout and rattle-analyze append to a severity. */
+const char *rmon_uncertain_note(const rattle_msg_rattle_status_t *p);
 
 /* RMS acceleration in m/s^2 from the wire level (dB re 1 um/s^2, Q15.16). */
 double rmon_rms_from_level(int32_t level_q16);

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Compare rattle-analyze's updates.csv with rattlemon --replay --json of the same log: the same
 number of updates, and in each the same estimator state, omega_m, delta_omega, quality and, per
-pair, rattle flag, class, RMS and index (both print the wire values). Standard library only.
+pair, rattle flag, class, RMS, index and the uncertain flag (both print the wire values). Standard library only.
 Usage: same_as_rattlemon.py UPDATES_CSV RATTLEMON_JSON"""
 import csv
 import json
@@ -28,9 +28,13 @@ def main(upd_path, json_path):
             want[f"{n}_class"] = p.get("class")
             want[f"{n}_rms"] = p.get("rms")
             want[f"{n}_index"] = p.get("index")
+            u = p.get("uncertain", "missing")  # the key must be there (null when unknown)
+            want[f"{n}_uncertain"] = u if u in (None, "missing") else int(u)
         for k, v in want.items():
             got = r[k]
-            if v is None or v == "n/a":
+            if v == "missing":
+                ok = False
+            elif v is None or v == "n/a":
                 ok = got == ""
             elif isinstance(v, str):
                 ok = got == v

@@ -33,21 +33,24 @@ check_est() {
 # RMS and index agree (index = RMS / rms_ref).
 check_pairs() {
   local name=$1 f=$2 truth=$3 gb=$4 want="t,omega_m,delta_omega,quality,est_state" p regime ref
-  while IFS=, read -r _ p _; do want="$want,${p}_rattle,${p}_class,${p}_rms,${p}_index"; done < <(tail -n +2 "$truth")
+  while IFS=, read -r _ p _; do want="$want,${p}_rattle,${p}_class,${p}_rms,${p}_index,${p}_uncertain"; done < <(tail -n +2 "$truth")
   [ "$(head -1 "$f")" = "$want" ] && pass "$name: header $want" || fail "$name: header $(head -1 "$f"), expected $want"
   while IFS=, read -r _ p _ _ _ _ _ regime stable _; do
     ref=$(awk -v s="[pair $p]" '$0 == s { in_p = 1; next } /^\[/ { in_p = 0 } in_p && $1 == "rms_ref" { print $3; exit }' "$gb")
+    # the uncertain column: 0 or 1 where the status and the RMS are valid, empty elsewhere
     awk -F, -v cc="$(col "$f" "${p}_class")" -v cr="$(col "$f" "${p}_rms")" -v ci="$(col "$f" "${p}_index")" \
-        -v want="$regime" -v ref="$ref" -v name="$name pair $p" '
+        -v cu="$(col "$f" "${p}_uncertain")" -v want="$regime" -v ref="$ref" -v name="$name pair $p" '
+      NR > 1 { known = ($cc != "" && $cr != ""); if (known ? ($cu != "0" && $cu != "1") : ($cu != "")) ubad++
+               if ($cu == "1") nu++ }
       NR > 1 && $cc != "" { n++; if ($cc != want) bad++
         e = $cr / ref - $ci; if (e < 0) e = -e; if (e > me) me = e }
-      END { printf "     %s: %d valid updates, class %s expected, %d differ; max |RMS/rms_ref - index| %.4f\n",
-              name, n, want, bad, me
-            exit !(n >= 5 && me <= 0.02) + 2 * (bad > 0) }' "$f"
+      END { printf "     %s: %d valid updates, class %s expected, %d differ; max |RMS/rms_ref - index| %.4f; %d flagged uncertain, %d uncertain fields inconsistent\n",
+              name, n, want, bad, me, nu, ubad
+            exit !(n >= 5 && me <= 0.02 && ubad == 0) + 2 * (bad > 0) }' "$f"
     case "$?:$stable" in
       0:*) pass "$name pair $p: class $regime in every valid update (simulator: $regime, stable $stable), RMS and index consistent" ;;
       2:0) pass "$name pair $p: RMS and index consistent; class not asserted (the simulation is not steady: the impact model need not agree)" ;;
-      *) fail "$name pair $p: class or RMS/index check failed" ;;
+      *) fail "$name pair $p: class, RMS/index or uncertain-column check failed" ;;
     esac
   done < <(tail -n +2 "$truth")
 }

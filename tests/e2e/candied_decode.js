@@ -62,7 +62,10 @@ for (const line of fs.readFileSync(logPath, 'utf8').split('\n')) {
     rattle: valid ? val(bound, msg, 'RattleFlag') === 1 : null,
     class: valid ? CLASS[val(bound, msg, 'ImpactClass')] : null,
     rms_level: val(bound, msg, 'RmsLevel'), index: val(bound, msg, 'Index'),
-    level_db: val(bound, msg, 'LevelDb'), v_d: val(bound, msg, 'Vd') });
+    level_db: val(bound, msg, 'LevelDb'), v_d: val(bound, msg, 'Vd'),
+    // the DBC: Uncertain qualifies a valid status with a valid RmsLevel (else unknown, null)
+    uncertain: valid && val(bound, msg, 'RmsLevel') !== null ? val(bound, msg, 'Uncertain') === 1
+                                                             : null });
   if (cur.pairs.length === nPairs) {
     console.log(JSON.stringify(cur));
     updates++;

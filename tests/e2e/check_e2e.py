@@ -71,6 +71,12 @@ def validity_invariants(st, where):
             for bit, k in ((2, 'rms_level'), (4, 'index'), (8, 'level_db'), (16, 'v_d')):
                 if ((p['valid'] & bit) != 0) != (p[k] is not None):
                     bad += 1
+            # the uncertain flag is known exactly when the status and the RMS are valid, and
+            # never set without rattle
+            if ((p['valid'] & 3) == 3) != (p['uncertain'] is not None):
+                bad += 1
+            if p['uncertain'] and not p['rattle']:
+                bad += 1
     check(bad == 0, f'{where}: {len(st)} status updates, {bad} with a value valid while its '
           'input was stale / the estimator not valid / its bit clear')
 
@@ -507,7 +513,7 @@ def interop(out, build, src):
         if a['est']['state'] != b['est']['state']:
             bad += 1
         for pa, pb in zip(a['pairs'], b['pairs']):
-            for k in ('rattle', 'class'):
+            for k in ('rattle', 'class', 'uncertain'):
                 if pa[k] != pb[k]:
                     bad += 1
             for k in ('rms_level', 'index', 'level_db', 'v_d'):

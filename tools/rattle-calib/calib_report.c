@@ -6,6 +6,7 @@
 #include "rattle/advanced/drag.h"
 #include "rattle/advanced/impact.h"
 #include "rattle/advanced/report.h"
+#include "rattle/codec.h"
 
 #define CALIB_PI 3.14159265358979323846
 
@@ -49,16 +50,25 @@ static void report_ecu(FILE *f, const calib_job_t *job, unsigned i, double rms_h
     in.state_ok = 1u;
     rattle_report_t rep;
     rattle_err_t err = rattle_report_update(&job->image.pair[i], &job->image.oil, NULL, &in, &rep);
+    calib_report_ecu_line(f, err, &rep, rms_host);
+}
+
+void calib_report_ecu_line(FILE *f, rattle_err_t err, const rattle_report_t *rep, double rms_host)
+{
     const char *ind = "                    ";
-    if (err != RATTLE_OK || (rep.valid & RATTLE_REPORT_V_RMS) == 0u) {
+    if (err != RATTLE_OK || (rep->valid & RATTLE_REPORT_V_RMS) == 0u) {
         fprintf(f, "%sECU (lib, fixed point): no valid RMS (%s, valid bits 0x%02x)\n", ind,
-                rattle_err_str(err), (unsigned)rep.valid);
+                rattle_err_str(err), (unsigned)rep->valid);
         return;
     }
-    double rms = ldexp((double)rep.rms, -32);
+    double rms = ldexp((double)rep->rms, -32);
     fprintf(f, "%sECU (lib, fixed point, as the ECU evaluates it): %.1f m/s^2", ind, rms);
     if (rms_host > 0.0) {
         fprintf(f, ", %+.2f %% against the selected model above", 100.0 * (rms / rms_host - 1.0));
+    }
+    if ((rep->status & RATTLE_REPORT_S_UNCERTAIN) != 0u) {
+        fprintf(f, "\n%s%s: the RattleStatus frame carries Uncertain = 1", ind,
+                RATTLE_CODEC_UNCERTAIN_TEXT);
     }
     fprintf(f, "\n");
 }

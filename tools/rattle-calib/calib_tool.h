@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "calib_eval.h"
+#include "rattle/advanced/report.h"
 #include "rattle/calib.h"
 #include "rattle_conf/gearbox.h"
 #include "rattle_ref/ref_gear.h"
@@ -19,5 +20,11 @@ typedef struct calib_job {
 } calib_job_t;
 
 void calib_report(FILE *f, const calib_job_t *job);
+
+/* The report's line of what the ECU computes at the operating point: lib's report rep (err its
+ * rattle_report_update result) as RMS, its difference to the host's rms_host (m/s^2; <= 0: none
+ * printed), and RATTLE_CODEC_UNCERTAIN_TEXT on a line of its own when the report carries
+ * RATTLE_REPORT_S_UNCERTAIN. */
+void calib_report_ecu_line(FILE *f, rattle_err_t err, const rattle_report_t *rep, double rms_host);
 
 #endif

@@ -49,6 +49,9 @@ def main():
     ap.add_argument("--gearbox", required=True)
     ap.add_argument("--input", required=True)
     ap.add_argument("--pair", action="append", default=[], help="NAME=IMPACT_MODEL")
+    ap.add_argument("--uncertain-label", default="uncertain",
+                    help="legend text of the updates flagged uncertain (rattle-analyze passes "
+                         "RATTLE_CODEC_UNCERTAIN_TEXT of rattle/codec.h)")
     ap.add_argument("--kind", choices=("samples", "edges"), default="samples",
                     help="the input: speed samples (CSV, bus log) or tooth-edge times")
     a = ap.parse_args()
@@ -92,6 +95,12 @@ def main():
             if pts:
                 ax[2].plot([x for x, _ in pts], [y for _, y in pts], m, ms=3, color=f"C{i}",
                            ls="none", label=f"{name}: {c}-sided" if c != "none" else f"{name}: no impact")
+        # updates whose severity the bus flagged uncertain (RattleStatus Uncertain)
+        unc = [(tt, v) for tt, v, u in zip(t, idx, upd[f"{name}_uncertain"])
+               if u == "1" and not math.isnan(v)]
+        if unc:
+            ax[2].plot([x for x, _ in unc], [y for _, y in unc], "x", ms=6, color="C3", ls="none",
+                       label=f"{name}: {a.uncertain_label}")
     ax[2].set_ylabel("severity RMS / RMS_ref (x ref)")
     ax[2].set_ylim(0.0, top(all_idx))
     ax[2].set_xlabel("time since the first edge (s)" if edges

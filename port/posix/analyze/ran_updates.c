@@ -19,7 +19,7 @@ void ran_updates_init(ran_updates_t *u, FILE *upd, FILE *spd, const rmon_app_t *
     fputs("t,omega_m,delta_omega,quality,est_state", upd);
     for (unsigned i = 0; i < app->n_pairs; i++) {
         const char *nm = app->pair_name[i];
-        fprintf(upd, ",%s_rattle,%s_class,%s_rms,%s_index", nm, nm, nm, nm);
+        fprintf(upd, ",%s_rattle,%s_class,%s_rms,%s_index,%s_uncertain", nm, nm, nm, nm, nm);
     }
     fputc('\n', upd);
     fputs("t,speed\n", spd);
@@ -86,6 +86,8 @@ static void pair_row(ran_updates_t *u, const rattle_msg_rattle_status_t *p, ran_
     fprintf(u->upd, ",%s", sv ? rmon_class_name(p->impact_class) : "");
     field(u->upd, "%.6g", rms, rv);
     field(u->upd, "%.5f", idx, iv); /* Q15.16 as decoded (wire LSB 0.01) */
+    const int uk = rmon_uncertain_known(p);
+    field(u->upd, "%.0f", p->uncertain ? 1.0 : 0.0, uk);
     if (sv) {
         s->n_status++;
         s->n_rattle += p->rattle ? 1u : 0u;
@@ -95,6 +97,9 @@ static void pair_row(ran_updates_t *u, const rattle_msg_rattle_status_t *p, ran_
         min_max(rms, s->n_rms, &s->rms_min, &s->rms_max);
         s->rms_sum += rms;
         s->n_rms++;
+    }
+    if (uk && p->uncertain) {
+        s->n_uncertain++;
     }
     if (iv) {
         s->index_sum += idx;
@@ -157,4 +162,28 @@ rmon_feed_sink_t ran_updates_sink(ran_updates_t *u)
     s.status = on_status;
     s.used = on_used;
     return s;
+}
+
+void ran_pair_summary(FILE *f, const char *name, const char *model, const ran_pair_stats_t *p)
+{
+    fprintf(f, "pair %s (impact model %s): ", name, model);
+    if (p->n_status == 0u) {
+        fprintf(f, "no valid update\n");
+        return;
+    }
+    fprintf(f, "rattle in %llu of %llu valid updates; class double %llu, single %llu, none %llu",
+            (unsigned long long)p->n_rattle, (unsigned long long)p->n_status,
+            (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_DOUBLE],
+            (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_SINGLE],
+            (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_NONE]);
+    if (p->n_rms > 0u && p->n_index > 0u) {
+        fprintf(f, "; RMS %.1f m/s^2 (%.1f .. %.1f), %.3f x ref (means over %llu updates)",
+                p->rms_sum / (double)p->n_rms, p->rms_min, p->rms_max,
+                p->index_sum / (double)p->n_index, (unsigned long long)p->n_rms);
+    }
+    if (p->n_rms > 0u) {
+        fprintf(f, "; %s in %llu of %llu updates with a valid RMS", RATTLE_CODEC_UNCERTAIN_TEXT,
+                (unsigned long long)p->n_uncertain, (unsigned long long)p->n_rms);
+    }
+    fputc('\n', f);
 }

@@ -1,6 +1,8 @@
 /* rattle-analyze: the outputs of a run. Every published update (rmon_status_t, the values as
  * they went out on the bus, decoded back) becomes one row of updates.csv; every PinionSpeed
  * frame the monitor used gives three rows of speed.csv; both feed the summary statistics.
+ * Per pair, updates.csv holds rattle (0/1), class, RMS (m/s^2), index and uncertain (1 = the
+ * severity is flagged uncertain, 0 = not; empty, like the RMS, when the RMS is not available).
  * A value that was not available on the bus is an empty field, never a number. */
 #ifndef RAN_UPDATES_H
 #define RAN_UPDATES_H
@@ -20,6 +22,7 @@ typedef struct ran_pair_stats {
     uint64_t n_rattle;                /* ... of which flagged rattling */
     uint64_t n_class[3];              /* ... per class none / single / double */
     uint64_t n_rms;                   /* updates with a valid RMS */
+    uint64_t n_uncertain;             /* ... of which flagged uncertain (RattleStatus Uncertain) */
     double rms_sum, rms_min, rms_max; /* m/s^2 */
     uint64_t n_index;                 /* updates with a valid index */
     double index_sum;                 /* x ref */
@@ -53,5 +56,11 @@ void ran_updates_speed(ran_updates_t *u, uint64_t t_ns, double rad_s);
 
 /* The feed's sink that writes through u (ctx = u). */
 rmon_feed_sink_t ran_updates_sink(ran_updates_t *u);
+
+/* The summary line of pair name (impact model model): "pair NAME (impact model M): ", the
+ * rattle and class counts, the means of RMS and index, and how many of the updates with a valid
+ * RMS were flagged uncertain (RATTLE_CODEC_UNCERTAIN_TEXT), then a newline. scripts/demo.sh
+ * reads this line from summary.txt. */
+void ran_pair_summary(FILE *f, const char *name, const char *model, const ran_pair_stats_t *p);
 
 #endif /* RAN_UPDATES_H */

@@ -552,25 +552,9 @@ static void summary(FILE *f, const run_t *r)
     }
     fputc('\n', f);
     for (unsigned i = 0; i < r->app.n_pairs; i++) {
-        const ran_pair_stats_t *p = &u->pair[i];
-        fprintf(f, "pair %s (impact model %s): ", r->app.pair_name[i],
-                rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model));
-        if (p->n_status == 0u) {
-            fprintf(f, "no valid update\n");
-            continue;
-        }
-        fprintf(f,
-                "rattle in %llu of %llu valid updates; class double %llu, single %llu, none %llu",
-                (unsigned long long)p->n_rattle, (unsigned long long)p->n_status,
-                (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_DOUBLE],
-                (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_SINGLE],
-                (unsigned long long)p->n_class[RATTLE_CODEC_IMPACT_NONE]);
-        if (p->n_rms > 0u && p->n_index > 0u) {
-            fprintf(f, "; RMS %.1f m/s^2 (%.1f .. %.1f), %.3f x ref (means over %llu updates)",
-                    p->rms_sum / (double)p->n_rms, p->rms_min, p->rms_max,
-                    p->index_sum / (double)p->n_index, (unsigned long long)p->n_rms);
-        }
-        fputc('\n', f);
+        ran_pair_summary(f, r->app.pair_name[i],
+                         rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model),
+                         &u->pair[i]);
     }
 }
 
@@ -598,6 +582,8 @@ static int plot(const run_t *r)
     argv[n++] = input_path(r);
     argv[n++] = "--kind";
     argv[n++] = r->o.edges != NULL ? "edges" : "samples";
+    argv[n++] = "--uncertain-label"; /* the readouts' one wording of the flag */
+    argv[n++] = RATTLE_CODEC_UNCERTAIN_TEXT;
     for (unsigned i = 0; i < r->app.n_pairs; i++) {
         snprintf(pairs[i], sizeof(pairs[i]), "%s=%s", r->app.pair_name[i],
                  rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model));

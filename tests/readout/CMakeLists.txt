@@ -1,0 +1,23 @@
+# The "severity uncertain" flag in every readout (issue 11): rattlemon's live readout, --text and
+# --json, rattle-analyze's updates.csv, statistics and summary, rattle-calib's ECU line, all with
+# messages the codec made from fabricated reports (nothing in lib sets the flag yet); then the
+# demo's estimate-vs-truth block over the summaries that test wrote. Label unit, well under 1 s.
+add_executable(test_readout_uncertain test_readout_uncertain.c
+  ${PROJECT_SOURCE_DIR}/port/posix/analyze/ran_updates.c
+  ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_report.c
+  ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_eval.c)
+target_include_directories(test_readout_uncertain PRIVATE ${PROJECT_SOURCE_DIR}/port/posix/analyze
+  ${PROJECT_SOURCE_DIR}/tools/rattle-calib)
+target_link_libraries(test_readout_uncertain PRIVATE rattlemon_app rattle_conf rattle_ref rattle
+  ${RATTLE_CMOCKA} m)
+rattle_warnings(test_readout_uncertain)
+set(RATTLE_READOUT_OUT ${CMAKE_CURRENT_BINARY_DIR}/demo)
+add_test(NAME readout_uncertain
+         COMMAND sh -c "rm -rf '${RATTLE_READOUT_OUT}' && \"$0\" \"$1\" '${RATTLE_READOUT_OUT}'"
+                 $<TARGET_FILE:test_readout_uncertain> ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
+set_tests_properties(readout_uncertain PROPERTIES LABELS unit FIXTURES_SETUP readout_summaries)
+add_test(NAME readout_demo_compare
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_compare.sh ${PROJECT_SOURCE_DIR}
+                 ${RATTLE_READOUT_OUT} ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
+set_tests_properties(readout_demo_compare PROPERTIES LABELS unit FIXTURES_REQUIRED readout_summaries
+                     FAIL_REGULAR_EXPRESSION "^FAIL ")

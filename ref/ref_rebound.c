@@ -405,3 +405,51 @@ void rattle_ref_rebound_eval(double v_amp, double omega, double a_w, double b, d
     g = sqrt(1.0 / c[4]);
     out->rms = out->v_d * omega_n * g * rattle_ref_window_factor(zeta, out->q, out->w);
 }
+
+/* index and fraction of x on ascending nodes n[0 .. m-1], clamped to the last interval (a point
+ * beyond an end lies in the end cell, fraction 0 or 1) */
+static void rb_locate(const double *n, int m, double x, int *i, double *f)
+{
+    int k = 0;
+    while (k < m - 2 && x >= n[k + 1]) {
+        k++;
+    }
+    *i = k;
+    *f = fmin(fmax((x - n[k]) / (n[k + 1] - n[k]), 0.0), 1.0);
+}
+
+void rattle_ref_rebound_cell(double rho, double beta, double zeta, double kappa, int cell[4],
+                             double frac[4])
+{
+    double nk[RATTLE_REF_REBOUND_NK];
+    double nz[RATTLE_REF_REBOUND_NZ];
+    double nb[RATTLE_REF_REBOUND_NB];
+    double nr[RATTLE_REF_REBOUND_NR];
+    for (int k = 0; k < RATTLE_REF_REBOUND_NK; k++) {
+        nk[k] = 2.0 + k; /* log2 kappa */
+    }
+    for (int z = 0; z < RATTLE_REF_REBOUND_NZ; z++) {
+        nz[z] = 0.01 + 0.019 * z;
+    }
+    for (int b = 0; b < RATTLE_REF_REBOUND_NB; b++) {
+        nb[b] = -9.0 + 0.5 * b; /* log2 beta */
+    }
+    for (int r = 0; r < 10; r++) {
+        nr[r] = 0.1 * r; /* sqrt(rho) */
+    }
+    nr[10] = 0.95;
+    nr[11] = 0.975;
+    nr[12] = sqrt(0.99);
+    rb_locate(nk, RATTLE_REF_REBOUND_NK, log2(kappa), &cell[0], &frac[0]);
+    rb_locate(nz, RATTLE_REF_REBOUND_NZ, zeta, &cell[1], &frac[1]);
+    rb_locate(nb, RATTLE_REF_REBOUND_NB, log2(beta), &cell[2], &frac[2]);
+    rb_locate(nr, RATTLE_REF_REBOUND_NR, sqrt(rho), &cell[3], &frac[3]);
+}
+
+int rattle_ref_rebound_cell_index(const int cell[4])
+{
+    return (((((cell[0] * (RATTLE_REF_REBOUND_NZ - 1)) + cell[1]) * (RATTLE_REF_REBOUND_NB - 1)) +
+             cell[2]) *
+            (RATTLE_REF_REBOUND_NR - 1)) +
+           cell[3];
+}

@@ -9,7 +9,9 @@
  *   sqrt(rho) = r / 10 (r = 0 .. 9), 0.95, 0.975 and sqrt(0.99) (r = 10 .. 12), log2 beta = -9 + b
  * / 2 (b = 0 .. 22), zeta = 0.01 + 0.019 z (z = 0 .. 10), log2 kappa = 2 + k (k = 0 .. 8), kappa =
  * omega_n / Omega; window[j][0..4] = c0 .. c4 of W^2 (Q3.28) at zeta = 0.01 + 0.005 j (j = 0 ..
- * 38).
+ * 38); uncertain = one bit per CELL (the OR of its 16 corner nodes' "irregular orbit", cv >
+ * RATTLE_REF_REBOUND_CV_UNCERTAIN, precomputed so that the lookup reads one bit), packed LSB
+ * first in the order of rattle_ref_rebound_cell_index.
  *
  * Usage: gen_rebound_table [--jobs N] [--raw-out RAW] > lib/src/impact_rebound_table.c
  *        (all nodes, ~20 min of 2 cores: N forked workers share the (kappa, zeta) slices; RAW
@@ -29,14 +31,16 @@
 
 #include "rattle_ref/ref_rebound.h"
 
-#define NR     13
-#define NB     23
-#define NZ     11
-#define NK     9
+#define NR     RATTLE_REF_REBOUND_NR
+#define NB     RATTLE_REF_REBOUND_NB
+#define NZ     RATTLE_REF_REBOUND_NZ
+#define NK     RATTLE_REF_REBOUND_NK
 #define NW     39
 #define NSLICE (NK * NZ)
 #define PLANE  (NB * NR)
 #define NTAB   3
+#define NCELL  ((NK - 1) * (NZ - 1) * (NB - 1) * (NR - 1))
+#define NBYTE  ((NCELL + 7) / 8)
 
 static long tab[NTAB][NK][NZ][NB][NR]; /* ratio, press, side */
 
@@ -50,6 +54,10 @@ typedef struct node_raw {
 } node_raw_t;
 
 static node_raw_t raw[NK][NZ][NB][NR];
+/* 1 if the node's orbit is irregular (cv > RATTLE_REF_REBOUND_CV_UNCERTAIN); with --check, the
+ * nodes not recomputed hold the largest set consistent with the committed cell bits */
+static unsigned char irregular[NK][NZ][NB][NR];
+static unsigned char cellbits[NBYTE]; /* the uncertain cells, packed as emitted */
 
 static double node_rho(int r)
 {
@@ -114,22 +122,90 @@ static void store_slice(int s, const node_raw_t v[NB][NR], long *clamped)
             tab[0][k][z][b][r] = quant(rt, 1.0 / 4096.0, 15.999, 4096.0, clamped);
             tab[1][k][z][b][r] = quant(n->f, -1.99, 1.99, 16384.0, clamped);
             tab[2][k][z][b][r] = quant(n->side, -1.0, 1.0, 64.0, clamped);
+            irregular[k][z][b][r] = n->cv > RATTLE_REF_REBOUND_CV_UNCERTAIN;
         }
     }
 }
 
-/* Summary of the generated nodes on stderr: clamped values, irregular orbits (cv > 2 %), the
- * range of the ratio. */
+/* 1 if any of the 16 corner nodes of cell (k, z, b, r) is irregular. */
+static int cell_or(int k, int z, int b, int r)
+{
+    int any = 0;
+    for (int c = 0; c < 16; c++) {
+        any |= irregular[k + (c & 1)][z + ((c >> 1) & 1)][b + ((c >> 2) & 1)][r + ((c >> 3) & 1)];
+    }
+    return any;
+}
+
+static int cell_bit(int idx)
+{
+    return (cellbits[idx / 8] >> (idx % 8)) & 1;
+}
+
+/* The cell bits from the node flags; returns the number of uncertain cells. */
+static long cells_from_nodes(void)
+{
+    long n = 0;
+    memset(cellbits, 0, sizeof cellbits);
+    for (int k = 0; k < NK - 1; k++) {
+        for (int z = 0; z < NZ - 1; z++) {
+            for (int b = 0; b < NB - 1; b++) {
+                for (int r = 0; r < NR - 1; r++) {
+                    const int c[4] = {k, z, b, r};
+                    const int idx = rattle_ref_rebound_cell_index(c);
+                    if (cell_or(k, z, b, r)) {
+                        cellbits[idx / 8] |= (unsigned char)(1u << (idx % 8));
+                        n++;
+                    }
+                }
+            }
+        }
+    }
+    return n;
+}
+
+/* --check: the node flags from committed cell bits, the largest set consistent with them (a node
+ * is taken as irregular iff every cell it is a corner of is uncertain). The OR over a cell's
+ * corners of this set gives the committed bits back exactly; replacing the recomputed slices'
+ * nodes by their true flags then reproduces the committed bits only if those slices' flags agree
+ * with them (a cell uncertain only through a recomputed node that is now regular, or a
+ * recomputed irregular node in a cell committed as certain, changes the file). */
+static void nodes_from_cells(void)
+{
+    for (int k = 0; k < NK; k++) {
+        for (int z = 0; z < NZ; z++) {
+            for (int b = 0; b < NB; b++) {
+                for (int r = 0; r < NR; r++) {
+                    int all = 1;
+                    for (int c = 0; c < 16; c++) {
+                        const int cc[4] = {k - (c & 1), z - ((c >> 1) & 1), b - ((c >> 2) & 1),
+                                           r - ((c >> 3) & 1)};
+                        if (cc[0] >= 0 && cc[0] < NK - 1 && cc[1] >= 0 && cc[1] < NZ - 1 &&
+                            cc[2] >= 0 && cc[2] < NB - 1 && cc[3] >= 0 && cc[3] < NR - 1) {
+                            all &= cell_bit(rattle_ref_rebound_cell_index(cc));
+                        }
+                    }
+                    irregular[k][z][b][r] = (unsigned char)all;
+                }
+            }
+        }
+    }
+}
+
+/* Summary of the generated nodes on stderr: clamped values, irregular orbits (cv > 2 % and cv
+ * > RATTLE_REF_REBOUND_CV_UNCERTAIN), the range of the ratio. */
 static void summary(const int *list, int n, long clamped)
 {
-    long irregular = 0;
+    long irr2 = 0;
+    long irr = 0;
     double lo = HUGE_VAL;
     double hi = 0.0;
     for (int i = 0; i < n; i++) {
         for (int b = 0; b < NB; b++) {
             for (int r = 0; r < NR; r++) {
                 const node_raw_t *v = &raw[list[i] / NZ][list[i] % NZ][b][r];
-                irregular += v->cv > 0.02;
+                irr2 += v->cv > 0.02;
+                irr += v->cv > RATTLE_REF_REBOUND_CV_UNCERTAIN;
                 if (v->u > 0.0) {
                     lo = fmin(lo, v->u / v->scale);
                     hi = fmax(hi, v->u / v->scale);
@@ -139,8 +215,8 @@ static void summary(const int *list, int n, long clamped)
     }
     fprintf(stderr,
             "gen_rebound_table: %d node(s): %ld value(s) clamped to their format's range, %ld "
-            "irregular orbit(s) (cv > 2 %%), ratio u / u_paper %.4f .. %.4f\n",
-            n * PLANE, clamped, irregular, lo, hi);
+            "irregular orbit(s) (cv > 2 %%), %ld with cv > %.2f, ratio u / u_paper %.4f .. %.4f\n",
+            n * PLANE, clamped, irr2, irr, RATTLE_REF_REBOUND_CV_UNCERTAIN, lo, hi);
 }
 
 /* All slices (or the listed ones) with `jobs` forked workers sending whole slices back. */
@@ -233,6 +309,12 @@ static void emit(FILE *f)
         }
         fprintf(f, "};\n\n");
     }
+    fprintf(f, "const uint8_t rattle_rebound_uncertain[RATTLE_REBOUND_CELL_BYTES] = {\n");
+    for (int i = 0; i < NBYTE; i++) {
+        fprintf(f, "%s%d%s", (i % 16 == 0) ? "    " : "", cellbits[i],
+                (i % 16 == 15 || i + 1 == NBYTE) ? ",\n" : ", ");
+    }
+    fprintf(f, "};\n\n");
     fprintf(f, "const int32_t rattle_rebound_window[RATTLE_REBOUND_NW][5] = {\n");
     for (int j = 0; j < NW; j++) {
         double c[5];
@@ -244,8 +326,35 @@ static void emit(FILE *f)
     fprintf(f, "};\n/* clang-format on */\n");
 }
 
-/* Read the node values of the three tables from a committed file: the integers between each
- * table's "= {" and its "};", in order. */
+/* The integers of the table that starts at the next "= {" after *p, up to its "};", into dst
+ * (expected values; *p moves past the table). Returns the count read, -1 if no table follows. */
+static long load_table(const char **p, long *dst, long expected)
+{
+    const char *q = strstr(*p, "= {");
+    if (q == NULL) {
+        return -1;
+    }
+    q += 3;
+    long cnt = 0;
+    while (*q != '\0' && !(q[0] == '}' && q[1] == ';')) {
+        if (*q == '-' || (*q >= '0' && *q <= '9')) {
+            char *end;
+            long v = strtol(q, &end, 10);
+            if (cnt < expected) {
+                dst[cnt] = v;
+            }
+            cnt++;
+            q = end;
+        } else {
+            q++;
+        }
+    }
+    *p = q;
+    return cnt;
+}
+
+/* Read the node values of the three tables and the cell bits from a committed file, in order;
+ * the node flags are then the largest set consistent with the cell bits (nodes_from_cells). */
 static int load(const char *path)
 {
     FILE *f = fopen(path, "r");
@@ -258,34 +367,25 @@ static int load(const char *path)
     fclose(f);
     buf[n] = '\0';
     const char *p = buf;
-    for (int t = 0; t < NTAB; t++) {
-        p = strstr(p, "= {");
-        if (p == NULL) {
-            fprintf(stderr, "gen_rebound_table: %s: table %d not found\n", path, t);
-            return 1;
-        }
-        p += 3;
-        long *dst = &tab[t][0][0][0][0];
-        long cnt = 0;
-        while (*p != '\0' && !(p[0] == '}' && p[1] == ';')) {
-            if (*p == '-' || (*p >= '0' && *p <= '9')) {
-                char *end;
-                long v = strtol(p, &end, 10);
-                if (cnt < (long)NSLICE * PLANE) {
-                    dst[cnt] = v;
-                }
-                cnt++;
-                p = end;
-            } else {
-                p++;
-            }
-        }
-        if (cnt != (long)NSLICE * PLANE) {
-            fprintf(stderr, "gen_rebound_table: %s: table %d has %ld values, %d expected\n", path,
-                    t, cnt, NSLICE * PLANE);
+    static long bytes[NBYTE];
+    for (int t = 0; t <= NTAB; t++) {
+        const long expected = (t < NTAB) ? (long)NSLICE * PLANE : (long)NBYTE;
+        const long cnt = load_table(&p, (t < NTAB) ? &tab[t][0][0][0][0] : bytes, expected);
+        if (cnt != expected) {
+            fprintf(stderr, "gen_rebound_table: %s: table %d has %ld values, %ld expected\n", path,
+                    t, cnt, expected);
             return 1;
         }
     }
+    for (int i = 0; i < NBYTE; i++) {
+        if (bytes[i] < 0 || bytes[i] > 255) {
+            fprintf(stderr, "gen_rebound_table: %s: cell byte %d = %ld out of range\n", path, i,
+                    bytes[i]);
+            return 1;
+        }
+        cellbits[i] = (unsigned char)bytes[i];
+    }
+    nodes_from_cells();
     return 0;
 }
 
@@ -373,6 +473,9 @@ int main(int argc, char **argv)
     if (raw_out != NULL && raw_io(raw_out, 1) != 0) {
         return 1;
     }
+    const long uncertain = cells_from_nodes();
+    fprintf(stderr, "gen_rebound_table: %ld of %d cells uncertain (%.1f %%), %d B of cell bits\n",
+            uncertain, NCELL, 100.0 * (double)uncertain / NCELL, NBYTE);
     FILE *f = (out != NULL) ? fopen(out, "w") : stdout;
     if (f == NULL) {
         fprintf(stderr, "gen_rebound_table: cannot create %s\n", out);

@@ -53,6 +53,30 @@ void rattle_ref_window_coef(double zeta, double c[5]);
 /* W for zeta, q and w as above (W^2 clamped at 1e-6: only for |q|, |w| >> 1). */
 double rattle_ref_window_factor(double zeta, double q, double w);
 
+/* The rebound table's "uncertain" rule (tools/gen/gen_rebound_table.c, docs/physics.md): a
+ * node's orbit is irregular when its cv (rattle_ref_rebound_nd_t.cv) exceeds this; a table cell
+ * is uncertain when any of its 16 corner nodes is irregular. */
+#define RATTLE_REF_REBOUND_CV_UNCERTAIN 0.10
+
+/* Grid of the rebound table (lib/src/impact_rebound_table.h): nodes per axis, in the order
+ * kappa, zeta, beta, sqrt(rho) of rattle_ref_rebound_cell. */
+#define RATTLE_REF_REBOUND_NK 9
+#define RATTLE_REF_REBOUND_NZ 11
+#define RATTLE_REF_REBOUND_NB 23
+#define RATTLE_REF_REBOUND_NR 13
+
+/* The double twin of the fixed-point lookup's cell selection: the cell of the rebound table that
+ * holds (rho in [0, 1), beta > 0, zeta, kappa > 0), each axis clamped to the grid as the lookup
+ * clamps it (a point beyond an end is in the last cell). cell[0..3] = node index of the cell's
+ * lower corner along kappa, zeta, beta, sqrt(rho); frac[0..3] = the position inside the cell,
+ * 0 .. 1 (the distance to a cell boundary, for comparisons with the fixed-point selection). */
+void rattle_ref_rebound_cell(double rho, double beta, double zeta, double kappa, int cell[4],
+                             double frac[4]);
+
+/* Linear index of a cell in the table's cell-bit array (kappa slowest, sqrt(rho) fastest):
+ * ((k (NZ - 1) + z) (NB - 1) + b) (NR - 1) + r. */
+int rattle_ref_rebound_cell_index(const int cell[4]);
+
 /* Defaults of the orbit used by the table and by rattle_ref_rebound_eval. */
 #define RATTLE_REF_REBOUND_SETTLE  20
 #define RATTLE_REF_REBOUND_PERIODS 60

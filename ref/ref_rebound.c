@@ -445,11 +445,3 @@ void rattle_ref_rebound_cell(double rho, double beta, double zeta, double kappa,
     rb_locate(nb, RATTLE_REF_REBOUND_NB, log2(beta), &cell[2], &frac[2]);
     rb_locate(nr, RATTLE_REF_REBOUND_NR, sqrt(rho), &cell[3], &frac[3]);
 }
-
-int rattle_ref_rebound_cell_index(const int cell[4])
-{
-    return (((((cell[0] * (RATTLE_REF_REBOUND_NZ - 1)) + cell[1]) * (RATTLE_REF_REBOUND_NB - 1)) +
-             cell[2]) *
-            (RATTLE_REF_REBOUND_NR - 1)) +
-           cell[3];
-}

@@ -93,9 +93,10 @@ static rattle_err_t paper_rebound(const rattle_impact_in_t *in, uint64_t a, uint
         out->klass = rattle_impact_class_log((uint32_t)t31, lb); /* the paper model */
     } else {
         rattle_impact_rebound_t rb;
-        /* cannot fail: t31 < 2^31 (rho < 1) and lb is finite (b, Omega and V > 0 here) */
-        (void)rattle_impact_rebound_lookup_log((uint32_t)t31, lb, in->zeta_q30, lk, &rb);
+        /* in the lookup's domain: t31 < 2^31 (rho < 1) and lb is finite (b, Omega, V > 0 here) */
+        rattle_impact_rebound_at((uint32_t)t31, lb, in->zeta_q30, lk, &rb);
         out->klass = rb.klass;
+        out->uncertain = rb.uncertain;
         *lv += rb.log2_ratio;
         out->log2_ratio = rb.log2_ratio;
         out->press = rb.press;

@@ -18,6 +18,12 @@ rattle_err_t rattle_impact_eval_b(const rattle_impact_in_t *in, uint8_t model,
  * model reads only the class). */
 uint8_t rattle_impact_class_log(uint32_t t31, rattle_log2_t lb);
 
+/* rattle_impact_rebound_lookup_log() inside its domain (sqrt(rho) t31 in Q31, 0 .. 2^31; log2 beta
+ * lb in Q7.24, not INT32_MIN), without the argument checks: the per-update path, whose inputs are
+ * in the domain by construction. Writes every field of *out. */
+void rattle_impact_rebound_at(uint32_t t31, rattle_log2_t lb, uint32_t zeta_q30,
+                              rattle_log2_t log2_kappa, rattle_impact_rebound_t *out);
+
 /* rattle_impact_window_of() for an evaluation known to be in its domain (the rebound model with
  * rattle = 1: log2_a and log2_omega_n finite), as a value: log2 W in Q7.24. */
 rattle_log2_t rattle_impact_window_log(const rattle_impact_t *im, uint32_t zeta_q30);

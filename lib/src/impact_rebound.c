@@ -172,9 +172,9 @@ uint8_t rattle_impact_class_log(uint32_t t31, rattle_log2_t lb)
     return (t31 < s31) ? (uint8_t)RATTLE_IMPACT_DOUBLE : (uint8_t)RATTLE_IMPACT_SINGLE;
 }
 
-/* The lookup at sqrt(rho) t31 (Q31, 0 .. 1) and log2 beta lb (Q7.24). */
-static void lookup_at(uint32_t t31, rattle_log2_t lb, uint32_t zeta_q30, rattle_log2_t log2_kappa,
-                      rattle_impact_rebound_t *out)
+/* The lookup at sqrt(rho) t31 (Q31, 0 .. 1) and log2 beta lb (Q7.24) (impact_internal.h). */
+void rattle_impact_rebound_at(uint32_t t31, rattle_log2_t lb, uint32_t zeta_q30,
+                              rattle_log2_t log2_kappa, rattle_impact_rebound_t *out)
 {
     rb_pos_t p;
     /* node k at log2 kappa = 2 + k */
@@ -201,6 +201,9 @@ static void lookup_at(uint32_t t31, rattle_log2_t lb, uint32_t zeta_q30, rattle_
         p.f[3] = (d >= span) ? (int32_t)ONE14 : frac14(d, span);
     }
     out->klass = rattle_impact_class_log(t31, lb);
+    /* the cell's precomputed "some corner irregular" bit (impact_rebound_table.h) */
+    const unsigned row = rattle_rebound_uncertain[p.i[0]][p.i[1]][p.i[2]];
+    out->uncertain = (uint8_t)((row >> p.i[3]) & 1u);
     int32_t v[3];
     quad16(&p, v);
     /* every ratio node is >= 1 (2^-12, the generator's floor), so the interpolation is > 0 */
@@ -215,6 +218,7 @@ static void rebound_zero(rattle_impact_rebound_t *out)
     out->press = 0;
     out->side = 0;
     out->klass = (uint8_t)RATTLE_IMPACT_NONE;
+    out->uncertain = 0u;
 }
 
 rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, uint32_t zeta_q30,
@@ -229,8 +233,7 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
     }
     rattle_log2_t lb = 0;
     (void)rattle_log2_uq(beta_q40, 40u, &lb);
-    /* sqrt of UQ2.62 is Q31, <= 2^31; lb is finite (beta > 0): within the log form's domain
-     * (lookup_at has that one caller, so it is inlined there: no frame of its own) */
+    /* sqrt of UQ2.62 is Q31, <= 2^31; lb is finite (beta > 0): within the log form's domain */
     return rattle_impact_rebound_lookup_log(rattle_isqrt64(((uint64_t)1 << 62) - eps_q62), lb,
                                             zeta_q30, log2_kappa, out);
 }
@@ -242,11 +245,11 @@ rattle_err_t rattle_impact_rebound_lookup_log(uint32_t sqrt_rho_q31, rattle_log2
     if (out == NULL) {
         return RATTLE_ERR_NULL;
     }
-    rebound_zero(out);
     if ((sqrt_rho_q31 > ((uint32_t)1 << 31)) || (log2_beta == INT32_MIN)) {
+        rebound_zero(out);
         return RATTLE_ERR_DOMAIN;
     }
-    lookup_at(sqrt_rho_q31, log2_beta, zeta_q30, log2_kappa, out);
+    rattle_impact_rebound_at(sqrt_rho_q31, log2_beta, zeta_q30, log2_kappa, out); /* all fields */
     return RATTLE_OK;
 }
 

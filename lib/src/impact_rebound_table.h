@@ -14,12 +14,12 @@
  *         press = F / A, the relative acceleration pressing the wheel into the flank at the
  *         dominant impact, Q1.14 (-2 .. 2); side = mean flank sign (+1 coast, -1 drive), Q1.6
  *         (int8, LSB 0.016).
- * Uncertain cells: one bit per cell of the grid (8 x 10 x 22 x 12 = 21120 cells, 2640 B), 1 when
- * any of the cell's 16 corner nodes holds an irregular orbit (period-to-period spread cv of the
- * dominant impact speed > 0.10: bifurcations, chaotic or multi-periodic orbits, which the
- * interpolation cannot follow; docs/physics.md). The OR is precomputed so that a lookup reads one
- * bit: cell (k, z, b, r) (lower corner node indices) is bit i % 8 of byte i / 8,
- * i = ((k (NZ - 1) + z) (NB - 1) + b) (NR - 1) + r.
+ * Uncertain cells: one bit per cell of the grid (8 x 10 x 22 x 12 = 21120 cells, 1760 rows of
+ * 16 bits = 3520 B), 1 when any of the cell's 16 corner nodes holds an irregular orbit
+ * (period-to-period spread cv of the dominant impact speed > 0.10: bifurcations, chaotic or
+ * multi-periodic orbits, which the interpolation cannot follow; docs/physics.md). The OR is
+ * precomputed so that a lookup reads one bit: cell (k, z, b, r) (lower corner node indices) is
+ * bit r of rattle_rebound_uncertain[k][z][b] (bits 12 .. 15 are 0).
  * Window coefficients c0 .. c4 of W^2 (rattle/advanced/impact.h) at zeta = 0.01 + 0.005 k, k = 0 ..
  * 38, Q3.28 (-8 .. 8, LSB 3.7e-9). */
 #ifndef RATTLE_IMPACT_REBOUND_TABLE_H
@@ -32,12 +32,6 @@
 #define RATTLE_REBOUND_NZ 11u
 #define RATTLE_REBOUND_NK 9u
 #define RATTLE_REBOUND_NW 39u
-/* bytes of the cell bits: (NK - 1) (NZ - 1) (NB - 1) (NR - 1) / 8 */
-#define RATTLE_REBOUND_CELL_BYTES                                                                  \
-    ((((RATTLE_REBOUND_NK - 1u) * (RATTLE_REBOUND_NZ - 1u) * (RATTLE_REBOUND_NB - 1u) *            \
-       (RATTLE_REBOUND_NR - 1u)) +                                                                 \
-      7u) /                                                                                        \
-     8u)
 
 extern const uint16_t rattle_rebound_ratio[RATTLE_REBOUND_NK][RATTLE_REBOUND_NZ][RATTLE_REBOUND_NB]
                                           [RATTLE_REBOUND_NR];
@@ -45,7 +39,8 @@ extern const int16_t rattle_rebound_press[RATTLE_REBOUND_NK][RATTLE_REBOUND_NZ][
                                          [RATTLE_REBOUND_NR];
 extern const int8_t rattle_rebound_side[RATTLE_REBOUND_NK][RATTLE_REBOUND_NZ][RATTLE_REBOUND_NB]
                                        [RATTLE_REBOUND_NR];
-extern const uint8_t rattle_rebound_uncertain[RATTLE_REBOUND_CELL_BYTES];
+extern const uint16_t rattle_rebound_uncertain[RATTLE_REBOUND_NK - 1u][RATTLE_REBOUND_NZ - 1u]
+                                              [RATTLE_REBOUND_NB - 1u];
 extern const int32_t rattle_rebound_window[RATTLE_REBOUND_NW][5];
 
 #endif /* RATTLE_IMPACT_REBOUND_TABLE_H */

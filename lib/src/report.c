@@ -183,6 +183,8 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     }
     rep->v_d = im.v_d;
     rep->valid |= RATTLE_REPORT_V_VD;
+    /* valid, and flagged where the rebound table cannot resolve the orbit (0 or 1: no branch) */
+    rep->status |= RATTLE_REPORT_S_UNCERTAIN * (uint32_t)im.uncertain;
     rattle_log2_t lw = 0;
     if (coef->impact_model == (uint8_t)RATTLE_IMPACT_REBOUND) {
         /* with the logs the evaluation took; A > a_w >= 0 and omega_n > 0 here */

@@ -16,6 +16,9 @@ set_tests_properties(impact_nd_accuracy PROPERTIES LABELS accuracy TIMEOUT 120)
 
 add_executable(test_rebound_accuracy test_rebound_accuracy.c)
 target_link_libraries(test_rebound_accuracy PRIVATE rattle rattle_ref m)
+# the committed cell bits (lib/src/impact_rebound_table.h) and their double cell selection
+target_include_directories(test_rebound_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/lib/src
+                           ${PROJECT_SOURCE_DIR}/tests/physics)
 rattle_warnings(test_rebound_accuracy)
 add_test(NAME rebound_accuracy COMMAND test_rebound_accuracy)
 set_tests_properties(rebound_accuracy PROPERTIES LABELS accuracy TIMEOUT 300)

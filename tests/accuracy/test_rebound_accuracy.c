@@ -4,7 +4,11 @@
  *  - zeta recovered from the coefficients, 2 000 random pairs;
  *  - the window factor W, 100 000 random (zeta, q, w) with |q| <= 1, |w| <= 0.1;
  *  - v_d and the RMS of the whole model, 300 random operating points, against the reference's
- *    direct orbit (so the error includes the table's interpolation).
+ *    direct orbit (so the error includes the table's interpolation);
+ *  - the "uncertain" flag (the table cell's bit) of the fixed-point lookup against the double
+ *    twin's cell selection (rattle_ref_rebound_cell), at those 300 points and at 200 000 random
+ *    dimensionless points: disagreements are counted and printed, and each must lie within
+ *    FLAG_EDGE of a cell face (the only place where the two selections may round apart).
  * Prints max / p99 / p50 of each relative error and fails when a budget is exceeded. */
 #include <math.h>
 #include <stdint.h>
@@ -15,6 +19,35 @@
 #include "rattle/advanced/impact.h"
 #include "rattle/advanced/params.h"
 #include "rattle_ref/ref_rebound.h"
+#include "rebound_cell.h"
+
+/* a fixed-vs-double flag disagreement must lie within this fraction of a cell from a face */
+#define FLAG_EDGE 1e-3
+
+typedef struct flag_stat {
+    unsigned n, flagged, disagree, far; /* far: disagreements away from every face */
+    double edge_max;                    /* largest distance to a face of a disagreement */
+} flag_stat_t;
+
+static void flag_add(flag_stat_t *f, int fixed, int dbl, double edge)
+{
+    f->n++;
+    f->flagged += (unsigned)fixed;
+    if (fixed != dbl) {
+        f->disagree++;
+        f->far += edge >= FLAG_EDGE;
+        f->edge_max = fmax(f->edge_max, edge);
+    }
+}
+
+static int flag_report(const char *what, const flag_stat_t *f)
+{
+    printf("uncertain flag, %s: %u points, %u flagged (%.1f %%), %u fixed-vs-double "
+           "disagreement(s), %u of them farther than %g cell from a face (largest distance %.2e)\n",
+           what, f->n, f->flagged, f->n ? 100.0 * f->flagged / f->n : 0.0, f->disagree, f->far,
+           FLAG_EDGE, f->edge_max);
+    return (f->far != 0u) || (f->flagged == 0u) || (f->flagged == f->n);
+}
 
 static uint64_t g_seed = 20261217u;
 
@@ -79,6 +112,8 @@ int main(void)
     acc_init(&s_vd, "v_d (table vs orbit)", "rel", 300, 0.18, 0.25);
     acc_init(&s_rms, "RMS (table vs orbit)", "rel", 300, 0.18, 0.25);
     acc_init(&s_vd_typ, "v_d, steady orbits (cv<2%)", "rel", 300, 0.13, 0.25);
+    flag_stat_t f_op = {0u, 0u, 0u, 0u, 0.0};
+    flag_stat_t f_nd = {0u, 0u, 0u, 0u, 0.0};
     for (int i = 0; i < 2000; i++) {
         rattle_gear_params_t p;
         double zeta = 0.01 + 0.19 * urand();
@@ -179,6 +214,28 @@ int main(void)
         if (ref.cv < 0.02) {
             acc_add(&s_vd_typ, evd);
         }
+        double edge = 0.0;
+        const int dbl = rebound_cell_bit(aw / (v * om), 2.0 * b * om / v, zeta, wn / om, &edge);
+        flag_add(&f_op, im.uncertain, dbl, edge);
+    }
+    /* after the operating points, so that their draws are unchanged */
+    for (int i = 0; i < 200000; i++) {
+        /* the grid's span and a little beyond each end (clamped there) */
+        const double s = 0.999 * urand();
+        const double beta = exp2(-9.5 + 12.0 * urand());
+        const double zeta = 0.005 + 0.2 * urand();
+        const double lk = 1.5 + 9.0 * urand();
+        rattle_impact_rebound_t o;
+        if (rattle_impact_rebound_lookup(
+                (uint64_t)llround(ldexp(1.0 - s * s, 62)), (uint64_t)llround(ldexp(beta, 40)),
+                (uint32_t)llround(zeta * 1073741824.0), (rattle_log2_t)llround(lk * 16777216.0),
+                &o) != RATTLE_OK) {
+            printf("rebound lookup failed\n");
+            return 1;
+        }
+        double edge = 0.0;
+        const int dbl = rebound_cell_bit(s * s, beta, zeta, exp2(lk), &edge);
+        flag_add(&f_nd, o.uncertain, dbl, edge);
     }
     printf("window inputs over the operating points: max |q| %.3f, max |w| %.4f (clamp 2)\n", qmax,
            wmax);
@@ -188,6 +245,8 @@ int main(void)
     fail |= acc_report(&s_vd);
     fail |= acc_report(&s_rms);
     fail |= acc_report(&s_vd_typ);
+    fail |= flag_report("300 operating points", &f_op);
+    fail |= flag_report("200000 random lookups", &f_nd);
     printf("%s\n", fail ? "FAIL" : "PASS");
     return fail;
 }

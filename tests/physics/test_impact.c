@@ -11,6 +11,7 @@
 
 #include "rattle/advanced/impact.h"
 #include "rattle_ref/ref_rebound.h"
+#include "rebound_cell.h"
 
 static uint64_t q62(double x)
 {
@@ -338,6 +339,129 @@ static void test_rebound_lookup_log(void **state)
     assert_true(n > 0u && n < 19u * 24u); /* both classes met */
 }
 
+/* sqrt(rho) of the table's node r (impact_rebound_table.h) */
+static double node_sqrt_rho(int r)
+{
+    static const double high[3] = {0.95, 0.975, 0.99498743710662};
+    return (r < 10) ? 0.1 * r : high[r - 10];
+}
+
+/* The lookup's "uncertain" bit: at the centre of every cell of the grid it is the committed bit
+ * of that cell (the generator's OR of its corners); beyond each end of an axis it is the end
+ * cell's; both values occur; on a domain error it is 0. */
+static void test_rebound_lookup_uncertain(void **state)
+{
+    (void)state;
+    unsigned flagged = 0u;
+    unsigned cells = 0u;
+    for (int k = 0; k < RATTLE_REF_REBOUND_NK - 1; k++) {
+        for (int z = 0; z < RATTLE_REF_REBOUND_NZ - 1; z++) {
+            for (int b = 0; b < RATTLE_REF_REBOUND_NB - 1; b++) {
+                for (int r = 0; r < RATTLE_REF_REBOUND_NR - 1; r++) {
+                    const double lk = 2.5 + k;
+                    const double zeta = 0.01 + 0.019 * (z + 0.5);
+                    const double lb = -9.0 + 0.5 * (b + 0.5);
+                    const double s = 0.5 * (node_sqrt_rho(r) + node_sqrt_rho(r + 1));
+                    double edge = 0.0;
+                    const int want = rebound_cell_bit(s * s, exp2(lb), zeta, exp2(lk), &edge);
+                    assert_true(edge > 0.49); /* the centre: the double selection agrees */
+                    rattle_impact_rebound_t o;
+                    assert_int_equal(rattle_impact_rebound_lookup_log(
+                                         (uint32_t)llround(s * 2147483648.0),
+                                         (rattle_log2_t)llround(lb * 16777216.0),
+                                         (uint32_t)llround(zeta * 1073741824.0),
+                                         (rattle_log2_t)llround(lk * 16777216.0), &o),
+                                     RATTLE_OK);
+                    assert_int_equal(o.uncertain, want);
+                    flagged += o.uncertain;
+                    cells++;
+                }
+            }
+        }
+    }
+    print_message("rebound table: %u of %u cells uncertain\n", flagged, cells);
+    assert_true(flagged > 0u && flagged < cells);
+    /* beyond the ends: kappa 2^1 / 2^12, zeta 0.001 / 0.5, beta 2^-12 / 16 are in the end cells */
+    const double ends[2][3] = {{2.0, 0.001, ldexp(1.0, -12)}, {4096.0, 0.5, 16.0}};
+    for (int e = 0; e < 2; e++) {
+        for (int r = 0; r < 2; r++) {
+            const double s = (r == 0) ? 0.05 : 0.999;
+            rattle_impact_rebound_t o;
+            assert_int_equal(rattle_impact_rebound_lookup(
+                                 q62(1.0 - s * s), q40(ends[e][2]),
+                                 (uint32_t)llround(ends[e][1] * 1073741824.0),
+                                 (rattle_log2_t)llround(log2(ends[e][0]) * 16777216.0), &o),
+                             RATTLE_OK);
+            assert_int_equal(o.uncertain,
+                             rebound_cell_bit(s * s, ends[e][2], ends[e][1], ends[e][0], NULL));
+        }
+    }
+    /* a domain error zeroes it (a flagged cell first, so that a stale 1 would show) */
+    rattle_impact_rebound_t o;
+    unsigned found = 0u;
+    for (int b = 0; (b < 22) && (found == 0u); b++) {
+        const double beta = exp2(-9.0 + 0.5 * (b + 0.5));
+        found = (unsigned)rebound_cell_bit(0.0225, beta, 0.0195, exp2(6.5), NULL);
+        if (found != 0u) {
+            assert_int_equal(
+                rattle_impact_rebound_lookup(q62(0.9775), q40(beta), 20937965u, 109051904, &o),
+                RATTLE_OK);
+            assert_int_equal(o.uncertain, 1);
+        }
+    }
+    assert_true(found != 0u);
+    assert_int_equal(rattle_impact_rebound_lookup(0u, q40(0.1), 20937965u, 6 * 16777216, &o),
+                     RATTLE_ERR_DOMAIN);
+    assert_int_equal(o.uncertain, 0);
+}
+
+/* rattle_impact_eval: the rebound model carries the cell's bit into rattle_impact_t.uncertain;
+ * the paper model leaves it 0 at the same points, and so does a point without rattle. */
+static void test_eval_uncertain(void **state)
+{
+    (void)state;
+    unsigned seen[2] = {0u, 0u};
+    const double v = 0.5;    /* m/s */
+    const double om = 300.0; /* rad/s */
+    for (int i = 0; i < 400; i++) {
+        /* a lattice over the envelope's dimensionless numbers, off the cell faces */
+        const double s = 0.02 + 0.9 * (double)(i % 7) / 7.0;
+        const double beta = exp2(-8.7 + 10.0 * (double)((i / 7) % 9) / 9.0);
+        const double zeta = 0.013 + 0.18 * (double)((i / 63) % 3) / 3.0;
+        const double kappa = exp2(2.3 + 7.0 * (double)(i % 5) / 5.0);
+        rattle_impact_in_t in;
+        in.v_amp = uq32(v);
+        in.omega = uq32(om);
+        in.a_w = uq32(s * s * v * om);
+        in.backlash_q64 = (uint64_t)llround(ldexp(beta * v / (2.0 * om), 64));
+        in.zeta_q30 = (uint32_t)llround(zeta * 1073741824.0);
+        in.omega_n = uq32(kappa * om);
+        rattle_impact_t out;
+        assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_REBOUND, &out), RATTLE_OK);
+        double edge = 0.0;
+        const int want = rebound_cell_bit(s * s, beta, zeta, kappa, &edge);
+        if (edge > 1e-3) {
+            assert_int_equal(out.uncertain, want);
+        }
+        seen[out.uncertain]++;
+        assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_PAPER, &out), RATTLE_OK);
+        assert_int_equal(out.uncertain, 0);
+    }
+    assert_true(seen[0] > 0u && seen[1] > 0u);
+    /* no rattle (A <= a_w): nothing evaluated, nothing flagged */
+    rattle_impact_in_t in;
+    in.v_amp = uq32(v);
+    in.omega = uq32(om);
+    in.a_w = uq32(2.0 * v * om);
+    in.backlash_q64 = (uint64_t)1 << 50;
+    in.zeta_q30 = 20937965u;
+    in.omega_n = uq32(64.0 * om);
+    rattle_impact_t out;
+    assert_int_equal(rattle_impact_eval(&in, RATTLE_IMPACT_REBOUND, &out), RATTLE_OK);
+    assert_int_equal(out.rattle, 0);
+    assert_int_equal(out.uncertain, 0);
+}
+
 /* The window factor from an evaluation's carried logs equals the one from its inputs. */
 static void test_window_of(void **state)
 {
@@ -445,6 +569,8 @@ int main(void)
         cmocka_unit_test(test_solver_limits),
         cmocka_unit_test(test_rebound_lookup_edges),
         cmocka_unit_test(test_rebound_lookup_log),
+        cmocka_unit_test(test_rebound_lookup_uncertain),
+        cmocka_unit_test(test_eval_uncertain),
         cmocka_unit_test(test_window_edges),
         cmocka_unit_test(test_window_of),
     };

@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include "rattle/advanced/report.h"
+#include "rebound_cell.h"
 #include "table1.h"
 
 static void in_table1(rattle_report_in_t *in)
@@ -242,6 +243,72 @@ static void test_speed_range_and_solver_domain(void **state)
     assert_false(r.valid & (RATTLE_REPORT_V_CLASS | RATTLE_REPORT_V_VD | RATTLE_REPORT_V_RMS));
 }
 
+/* RATTLE_REPORT_S_UNCERTAIN: with the rebound model it is the table cell's bit at the pair's
+ * dimensionless numbers (double cell selection, away from the cell faces), on a report that stays
+ * fully valid; it is never set by the paper model, nor without rattle. Table 1's pair at zeta
+ * 0.02 and 0.06 over a grid of shaft speeds and order amplitudes: both outcomes occur. */
+static void test_uncertain_status(void **state)
+{
+    (void)state;
+    unsigned seen[2] = {0u, 0u};
+    const double zetas[2] = {0.02, 0.06};
+    for (int zi = 0; zi < 2; zi++) {
+        rattle_gear_params_t p;
+        table1_params(&p);
+        p.zeta = (uint32_t)lround(zetas[zi] * 1e6);
+        rattle_gear_coef_t c[2];
+        rattle_diag_t d;
+        p.impact_model = RATTLE_IMPACT_REBOUND;
+        assert_int_equal(rattle_gear_coef_init(&p, &c[0], &d), RATTLE_OK);
+        p.impact_model = RATTLE_IMPACT_PAPER;
+        assert_int_equal(rattle_gear_coef_init(&p, &c[1], &d), RATTLE_OK);
+        for (int i = 0; i < 24; i++) {
+            for (int j = 0; j < 24; j++) {
+                rattle_report_in_t in;
+                in_table1(&in);
+                const double wm = 40.0 + 5.0 * i;
+                const double dw = 1.0 + 1.25 * j;
+                in.omega_m = (rattle_q16_t)lround(wm * 65536.0);
+                in.delta_omega = (rattle_q16_t)lround(dw * 65536.0);
+                rattle_report_t r;
+                assert_int_equal(rattle_report_update(&c[0], NULL, NULL, &in, &r), RATTLE_OK);
+                const unsigned u = (r.status & RATTLE_REPORT_S_UNCERTAIN) ? 1u : 0u;
+                const double om = 3.0 * wm;
+                const double v = 0.046985 * dw;
+                const double aw = 0.046985 * 0.05 / 1.16e-3;
+                const double wn = 0.046985 * sqrt(2.4e8 / 1.16e-3);
+                if (!r.rattle) {
+                    assert_int_equal(u, 0u);
+                    continue;
+                }
+                double edge = 0.0;
+                const int want = rebound_cell_bit(aw / (v * om), 2.0 * 50e-6 * om / v, zetas[zi],
+                                                  wn / om, &edge);
+                if (edge > 1e-3) {
+                    assert_int_equal(u, (unsigned)want);
+                }
+                assert_int_equal(r.valid, RATTLE_REPORT_V_ALL); /* it clears no validity bit */
+                seen[u]++;
+                assert_int_equal(rattle_report_update(&c[1], NULL, NULL, &in, &r), RATTLE_OK);
+                assert_false(r.status & RATTLE_REPORT_S_UNCERTAIN);
+            }
+        }
+    }
+    print_message("Table 1 grid, rebound model: %u certain, %u uncertain reports\n", seen[0],
+                  seen[1]);
+    assert_true(seen[0] > 0u && seen[1] > 0u);
+    /* the rebound model without rattle (A = 0.12 m/s^2 < a_w = 2.03): not flagged */
+    rattle_gear_coef_t c;
+    coef_table1(&c, RATTLE_IMPACT_REBOUND);
+    rattle_report_in_t in;
+    in_table1(&in);
+    in.delta_omega = (rattle_q16_t)lround(0.01 * 65536.0);
+    rattle_report_t r;
+    assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
+    assert_int_equal(r.rattle, 0);
+    assert_int_equal(r.status, RATTLE_REPORT_S_NO_RATTLE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -252,6 +319,7 @@ int main(void)
         cmocka_unit_test(test_severity_edges),
         cmocka_unit_test(test_index_saturates_invalid),
         cmocka_unit_test(test_speed_range_and_solver_domain),
+        cmocka_unit_test(test_uncertain_status),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,8 +10,8 @@
  * / 2 (b = 0 .. 22), zeta = 0.01 + 0.019 z (z = 0 .. 10), log2 kappa = 2 + k (k = 0 .. 8), kappa =
  * omega_n / Omega; window[j][0..4] = c0 .. c4 of W^2 (Q3.28) at zeta = 0.01 + 0.005 j (j = 0 ..
  * 38); uncertain = one bit per CELL (the OR of its 16 corner nodes' "irregular orbit", cv >
- * RATTLE_REF_REBOUND_CV_UNCERTAIN, precomputed so that the lookup reads one bit), packed LSB
- * first in the order of rattle_ref_rebound_cell_index.
+ * RATTLE_REF_REBOUND_CV_UNCERTAIN, precomputed so that the lookup reads one bit): cell
+ * (k, z, b, r) is bit r of the 16-bit row [k][z][b].
  *
  * Usage: gen_rebound_table [--jobs N] [--raw-out RAW] > lib/src/impact_rebound_table.c
  *        (all nodes, ~20 min of 2 cores: N forked workers share the (kappa, zeta) slices; RAW
@@ -40,7 +40,7 @@
 #define PLANE  (NB * NR)
 #define NTAB   3
 #define NCELL  ((NK - 1) * (NZ - 1) * (NB - 1) * (NR - 1))
-#define NBYTE  ((NCELL + 7) / 8)
+#define NROW   ((NK - 1) * (NZ - 1) * (NB - 1)) /* 16-bit rows of cell bits, bit r */
 
 static long tab[NTAB][NK][NZ][NB][NR]; /* ratio, press, side */
 
@@ -57,7 +57,7 @@ static node_raw_t raw[NK][NZ][NB][NR];
 /* 1 if the node's orbit is irregular (cv > RATTLE_REF_REBOUND_CV_UNCERTAIN); with --check, the
  * nodes not recomputed hold the largest set consistent with the committed cell bits */
 static unsigned char irregular[NK][NZ][NB][NR];
-static unsigned char cellbits[NBYTE]; /* the uncertain cells, packed as emitted */
+static unsigned cellbits[NK - 1][NZ - 1][NB - 1]; /* the uncertain cells: bit r of [k][z][b] */
 
 static double node_rho(int r)
 {
@@ -137,9 +137,9 @@ static int cell_or(int k, int z, int b, int r)
     return any;
 }
 
-static int cell_bit(int idx)
+static int cell_bit(const int c[4])
 {
-    return (cellbits[idx / 8] >> (idx % 8)) & 1;
+    return (int)((cellbits[c[0]][c[1]][c[2]] >> c[3]) & 1u);
 }
 
 /* The cell bits from the node flags; returns the number of uncertain cells. */
@@ -151,10 +151,8 @@ static long cells_from_nodes(void)
         for (int z = 0; z < NZ - 1; z++) {
             for (int b = 0; b < NB - 1; b++) {
                 for (int r = 0; r < NR - 1; r++) {
-                    const int c[4] = {k, z, b, r};
-                    const int idx = rattle_ref_rebound_cell_index(c);
                     if (cell_or(k, z, b, r)) {
-                        cellbits[idx / 8] |= (unsigned char)(1u << (idx % 8));
+                        cellbits[k][z][b] |= 1u << r;
                         n++;
                     }
                 }
@@ -182,7 +180,7 @@ static void nodes_from_cells(void)
                                            r - ((c >> 3) & 1)};
                         if (cc[0] >= 0 && cc[0] < NK - 1 && cc[1] >= 0 && cc[1] < NZ - 1 &&
                             cc[2] >= 0 && cc[2] < NB - 1 && cc[3] >= 0 && cc[3] < NR - 1) {
-                            all &= cell_bit(rattle_ref_rebound_cell_index(cc));
+                            all &= cell_bit(cc);
                         }
                     }
                     irregular[k][z][b][r] = (unsigned char)all;
@@ -309,10 +307,19 @@ static void emit(FILE *f)
         }
         fprintf(f, "};\n\n");
     }
-    fprintf(f, "const uint8_t rattle_rebound_uncertain[RATTLE_REBOUND_CELL_BYTES] = {\n");
-    for (int i = 0; i < NBYTE; i++) {
-        fprintf(f, "%s%d%s", (i % 16 == 0) ? "    " : "", cellbits[i],
-                (i % 16 == 15 || i + 1 == NBYTE) ? ",\n" : ", ");
+    fprintf(f,
+            "const uint16_t rattle_rebound_uncertain[RATTLE_REBOUND_NK - 1u][RATTLE_REBOUND_NZ - "
+            "1u][RATTLE_REBOUND_NB - 1u] = {\n");
+    for (int k = 0; k < NK - 1; k++) {
+        fprintf(f, "    {\n");
+        for (int z = 0; z < NZ - 1; z++) {
+            fprintf(f, "        {");
+            for (int b = 0; b < NB - 1; b++) {
+                fprintf(f, "%u%s", cellbits[k][z][b], (b + 2 < NB) ? ", " : "");
+            }
+            fprintf(f, "},\n");
+        }
+        fprintf(f, "    },\n");
     }
     fprintf(f, "};\n\n");
     fprintf(f, "const int32_t rattle_rebound_window[RATTLE_REBOUND_NW][5] = {\n");
@@ -367,23 +374,23 @@ static int load(const char *path)
     fclose(f);
     buf[n] = '\0';
     const char *p = buf;
-    static long bytes[NBYTE];
+    static long rows[NROW];
     for (int t = 0; t <= NTAB; t++) {
-        const long expected = (t < NTAB) ? (long)NSLICE * PLANE : (long)NBYTE;
-        const long cnt = load_table(&p, (t < NTAB) ? &tab[t][0][0][0][0] : bytes, expected);
+        const long expected = (t < NTAB) ? (long)NSLICE * PLANE : (long)NROW;
+        const long cnt = load_table(&p, (t < NTAB) ? &tab[t][0][0][0][0] : rows, expected);
         if (cnt != expected) {
             fprintf(stderr, "gen_rebound_table: %s: table %d has %ld values, %ld expected\n", path,
                     t, cnt, expected);
             return 1;
         }
     }
-    for (int i = 0; i < NBYTE; i++) {
-        if (bytes[i] < 0 || bytes[i] > 255) {
-            fprintf(stderr, "gen_rebound_table: %s: cell byte %d = %ld out of range\n", path, i,
-                    bytes[i]);
+    for (int i = 0; i < NROW; i++) {
+        if (rows[i] < 0 || rows[i] >= (1L << (NR - 1))) {
+            fprintf(stderr, "gen_rebound_table: %s: cell row %d = %ld out of range\n", path, i,
+                    rows[i]);
             return 1;
         }
-        cellbits[i] = (unsigned char)bytes[i];
+        (&cellbits[0][0][0])[i] = (unsigned)rows[i];
     }
     nodes_from_cells();
     return 0;
@@ -475,7 +482,7 @@ int main(int argc, char **argv)
     }
     const long uncertain = cells_from_nodes();
     fprintf(stderr, "gen_rebound_table: %ld of %d cells uncertain (%.1f %%), %d B of cell bits\n",
-            uncertain, NCELL, 100.0 * (double)uncertain / NCELL, NBYTE);
+            uncertain, NCELL, 100.0 * (double)uncertain / NCELL, (int)(2 * NROW));
     FILE *f = (out != NULL) ? fopen(out, "w") : stdout;
     if (f == NULL) {
         fprintf(stderr, "gen_rebound_table: cannot create %s\n", out);

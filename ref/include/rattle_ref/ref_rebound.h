@@ -73,10 +73,6 @@ double rattle_ref_window_factor(double zeta, double q, double w);
 void rattle_ref_rebound_cell(double rho, double beta, double zeta, double kappa, int cell[4],
                              double frac[4]);
 
-/* Linear index of a cell in the table's cell-bit array (kappa slowest, sqrt(rho) fastest):
- * ((k (NZ - 1) + z) (NB - 1) + b) (NR - 1) + r. */
-int rattle_ref_rebound_cell_index(const int cell[4]);
-
 /* Defaults of the orbit used by the table and by rattle_ref_rebound_eval. */
 #define RATTLE_REF_REBOUND_SETTLE  20
 #define RATTLE_REF_REBOUND_PERIODS 60

@@ -107,8 +107,11 @@ typedef struct rattle_impact_rebound {
     rattle_log2_t log2_ratio; /* log2(u_rebound / sqrt(2 beta eps)), Q7.24: -12 .. +4 */
     int16_t press;            /* F / A at the dominant impact, Q1.14 (-2 .. 2) */
     int16_t side;             /* mean flank sign, Q1.14 (-1 .. 1) */
-    uint8_t klass; /* rattle_impact_class_t of the kinematic model, from its tabulated boundary
-                      sqrt(rho*)(beta) (beta clamped to 2^-9 .. 8); NONE on error */
+    uint8_t klass;     /* rattle_impact_class_t of the kinematic model, from its tabulated boundary
+                          sqrt(rho*)(beta) (beta clamped to 2^-9 .. 8); NONE on error */
+    uint8_t uncertain; /* 1 if the table cell of the point (after clamping) has a corner node
+                          with an irregular orbit (cv > 0.10, docs/physics.md), else 0 (also on
+                          error) */
 } rattle_impact_rebound_t;
 
 /* Table lookup of the rebound corrections for eps = 1 - rho (UQ2.62, 0 < eps <= 1), beta

@@ -10,7 +10,11 @@
  * forked workers. Prints the error distributions of the RMS, of v_d and of
  * RMS / v_d separately, the class agreement on steady points, with --worst N the N worst points
  * of the rebound model with their dimensionless numbers, and with --min-within10 / --max-error /
- * --min-class asserts bounds on the library's rebound model. */
+ * --min-class asserts bounds on the library's rebound model. The rebound model's reports carry
+ * RATTLE_REPORT_S_UNCERTAIN where the table cell holds an irregular orbit (docs/physics.md): its
+ * RMS error is also printed split into the certain and the uncertain points, with how the flag
+ * relates to the simulated orbit (steady, cv), and --min-within10-certain / --max-error-certain /
+ * --max-flagged assert the certain points' bounds and the share of flagged points. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,6 +54,7 @@ typedef struct fid_result {
     int cls_sim, stable;
     double rms[FID_MODELS], vd[FID_MODELS];
     int cls[FID_MODELS];
+    int uncertain; /* the rebound model's report has RATTLE_REPORT_S_UNCERTAIN */
     int ok;
 } fid_result_t;
 
@@ -177,6 +182,12 @@ static void fid_eval(sim_plant_t *pl, const fid_point_t *p, double settle, doubl
         out->rms[m] = le.rms;
         out->vd[m] = le.v_d;
         out->cls[m] = le.cls;
+        if (m == 0) {
+            out->uncertain = le.uncertain;
+        } else if (le.uncertain) {
+            fprintf(stderr, "rattle-sim fidelity: the paper model's report is flagged uncertain\n");
+            return;
+        }
     }
     /* the double reference's orbit at the same point (no table), and the point's numbers */
     double om = p->order * p->wm;
@@ -256,8 +267,8 @@ static void fid_worst(const fid_result_t *res, unsigned n, unsigned count)
     printf("worst %u points of the rebound model (error = model / simulated - 1; contact = "
            "pi / omega_d in excitation periods; cv = simulated period-to-period spread of v_d):\n",
            count < k ? count : k);
-    printf("  %8s %8s %8s %8s | %8s %7s %6s %7s %6s %6s %5s\n", "RMS", "v_d", "RMS/v_d", "dbl v_d",
-           "beta", "rho", "e", "contact", "cv", "steady", "sens");
+    printf("  %8s %8s %8s %8s | %8s %7s %6s %7s %6s %6s %5s %4s\n", "RMS", "v_d", "RMS/v_d",
+           "dbl v_d", "beta", "rho", "e", "contact", "cv", "steady", "sens", "flag");
     for (unsigned j = 0; j < count && j < k; j++) {
         unsigned best = j;
         for (unsigned i = j + 1; i < k; i++) {
@@ -271,13 +282,70 @@ static void fid_worst(const fid_result_t *res, unsigned n, unsigned count)
         idx[j] = idx[best];
         idx[best] = t;
         const fid_result_t *r = &res[idx[j]];
-        printf("  %+7.1f%% %+7.1f%% %+7.1f%% %+7.1f%% | %8.4f %7.4f %6.3f %7.4f %6.3f %6d %5d\n",
-               100 * (r->rms[0] / r->rms_sim - 1.0), 100 * (r->vd[0] / r->vd_sim - 1.0),
-               100 * ((r->rms[0] / r->vd[0]) / (r->rms_sim / r->vd_sim) - 1.0),
-               100 * (r->vd[2] / r->vd_sim - 1.0), r->beta, r->rho, r->e, r->contact, r->vd_cv,
-               r->stable, r->sensitive);
+        printf(
+            "  %+7.1f%% %+7.1f%% %+7.1f%% %+7.1f%% | %8.4f %7.4f %6.3f %7.4f %6.3f %6d %5d %4d\n",
+            100 * (r->rms[0] / r->rms_sim - 1.0), 100 * (r->vd[0] / r->vd_sim - 1.0),
+            100 * ((r->rms[0] / r->vd[0]) / (r->rms_sim / r->vd_sim) - 1.0),
+            100 * (r->vd[2] / r->vd_sim - 1.0), r->beta, r->rho, r->e, r->contact, r->vd_cv,
+            r->stable, r->sensitive, r->uncertain);
     }
     free(idx);
+}
+
+/* The rebound model's RMS error split by its report's uncertain flag (all points, certain,
+ * uncertain), and how the flag relates to the simulated orbit: per group the steady points, the
+ * median simulated cv and the points whose simulated cv exceeds 0.10 (the table's rule, applied
+ * to the truth). Returns the certain points' distribution and the flagged share in *flagged. */
+static fid_dist_t fid_split(const fid_result_t *res, unsigned n, double *e, double *flagged)
+{
+    static const char *names[3] = {"RMS, all", "RMS, certain", "RMS, flagged uncertain"};
+    fid_dist_t certain = {0, 0, 0, 0, 0, 0};
+    unsigned total = 0;
+    unsigned count[3] = {0, 0, 0};
+    for (int g = 0; g < 3; g++) {
+        unsigned k = 0;
+        for (unsigned i = 0; i < n; i++) {
+            const fid_result_t *r = &res[i];
+            if (!r->ok || !(r->rms_sim > 0.0) || !(r->vd_sim > 0.0) || !(r->vd[0] > 0.0) ||
+                (g == 1 && r->uncertain) || (g == 2 && !r->uncertain)) {
+                continue;
+            }
+            e[k++] = r->rms[0] / r->rms_sim - 1.0;
+        }
+        count[g] = k;
+        total = count[0];
+        char label[64];
+        snprintf(label, sizeof label, "%s (%u, %.1f %%)", names[g], k,
+                 total ? 100.0 * k / total : 0.0);
+        fid_dist_t d = fid_stats(e, k);
+        if (g == 1) {
+            certain = d;
+        }
+        fid_print(label, d);
+    }
+    *flagged = total ? (double)count[2] / total : 0.0;
+    printf("  the flag against the simulated orbit (cv = simulated period-to-period spread of "
+           "v_d):\n");
+    for (int g = 1; g < 3; g++) {
+        unsigned k = 0;
+        unsigned steady = 0;
+        unsigned irregular = 0;
+        for (unsigned i = 0; i < n; i++) {
+            const fid_result_t *r = &res[i];
+            if (!r->ok || !(r->rms_sim > 0.0) || (r->uncertain != 0) != (g == 2)) {
+                continue;
+            }
+            e[k++] = r->vd_cv;
+            steady += (unsigned)r->stable;
+            irregular += r->vd_cv > 0.10;
+        }
+        fid_dist_t d = fid_stats(e, k);
+        printf("    %-10s %3u points: steady %3u (%5.1f %%), simulated cv > 0.10 %3u (%5.1f %%), "
+               "median cv %.3f, p90 cv %.3f\n",
+               g == 1 ? "certain" : "flagged", k, steady, k ? 100.0 * steady / k : 0.0, irregular,
+               k ? 100.0 * irregular / k : 0.0, d.median, d.p90);
+    }
+    return certain;
 }
 
 /* The start-sensitive points: how many, how far their single starts spread, and the rebound
@@ -381,6 +449,7 @@ int sim_cmd_fidelity(int argc, char **argv)
 {
     double points = 200, seed = 1, jobs = 2, settle = 10, periods = 20;
     double min_within10 = -1.0, max_err = -1.0, min_class = -1.0, worst = 0;
+    double min_within10_certain = -1.0, max_err_certain = -1.0, max_flagged = -1.0;
     const char *csv = NULL;
     for (int i = 0; i < argc; ++i) {
         const char *a = argv[i];
@@ -403,6 +472,12 @@ int sim_cmd_fidelity(int argc, char **argv)
             ok = parse_num(a, argv[++i], 0, 1, &min_within10);
         } else if (strcmp(a, "--max-error") == 0) {
             ok = parse_num(a, argv[++i], 0, 100, &max_err);
+        } else if (strcmp(a, "--min-within10-certain") == 0) {
+            ok = parse_num(a, argv[++i], 0, 1, &min_within10_certain);
+        } else if (strcmp(a, "--max-error-certain") == 0) {
+            ok = parse_num(a, argv[++i], 0, 100, &max_err_certain);
+        } else if (strcmp(a, "--max-flagged") == 0) {
+            ok = parse_num(a, argv[++i], 0, 1, &max_flagged);
         } else if (strcmp(a, "--min-class") == 0) {
             ok = parse_num(a, argv[++i], 0, 1, &min_class);
         } else if (strcmp(a, "--worst") == 0) {
@@ -495,6 +570,10 @@ int sim_cmd_fidelity(int argc, char **argv)
             printf("  class agreement on %u steady points: %u (%.1f %%)\n", steady, agree[m],
                    steady ? 100.0 * agree[m] / steady : 0.0);
         }
+        double flagged = 0.0;
+        printf("rebound (default) model, split by the report's uncertain flag "
+               "(RATTLE_REPORT_S_UNCERTAIN):\n");
+        const fid_dist_t certain = fid_split(res, n, e, &flagged);
         fid_sensitive(res, n, e);
         fid_worst(res, n, (unsigned)worst);
         if (csv != NULL) {
@@ -508,23 +587,24 @@ int sim_cmd_fidelity(int argc, char **argv)
                     "b,k,iw,zeta,omega_m,dw,drag,order,rms_sim,vd_sim,vd_cv,class_sim,"
                     "stable,rms_rebound,vd_rebound,class_rebound,rms_paper,vd_paper,"
                     "class_paper,rms_ref,vd_ref,beta,rho,e,contact,sensitive,rms_one,vd_one,vd_lo,"
-                    "vd_hi\n");
+                    "vd_hi,uncertain\n");
                 for (unsigned i = 0; i < n; i++) {
                     const fid_result_t *r = &res[i];
                     fprintf(f,
                             "%.6g,%.6g,%.6g,%.5f,%.4f,%.4f,%.5f,%.1f,%.6g,%.6g,%.4f,%d,%d,"
                             "%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.5f,%.5f,%d,%.6g,"
-                            "%.6g,%.6g,%.6g\n",
+                            "%.6g,%.6g,%.6g,%d\n",
                             r->pt.b, r->pt.k, r->pt.iw, r->pt.zeta, r->pt.wm, r->pt.dw,
                             r->pt.torque, r->pt.order, r->rms_sim, r->vd_sim, r->vd_cv, r->cls_sim,
                             r->stable, r->rms[0], r->vd[0], r->cls[0], r->rms[1], r->vd[1],
                             r->cls[1], r->rms[2], r->vd[2], r->beta, r->rho, r->e, r->contact,
-                            r->sensitive, r->rms_one, r->vd_one, r->vd_lo, r->vd_hi);
+                            r->sensitive, r->rms_one, r->vd_one, r->vd_lo, r->vd_hi, r->uncertain);
                 }
                 fclose(f);
             }
         }
-        if (bad > 0 && (min_within10 >= 0 || max_err >= 0)) {
+        if (bad > 0 && (min_within10 >= 0 || max_err >= 0 || min_within10_certain >= 0 ||
+                        max_err_certain >= 0 || max_flagged >= 0)) {
             printf("FAIL: %u point(s) could not be evaluated\n", bad);
             rc = 1;
         }
@@ -538,12 +618,32 @@ int sim_cmd_fidelity(int argc, char **argv)
                    100 * max_err);
             rc = 1;
         }
+        if (min_within10_certain >= 0 && certain.within10 < min_within10_certain) {
+            printf("FAIL: rebound within 10 %% on %.1f %% of the certain points, below %.1f %%\n",
+                   100 * certain.within10, 100 * min_within10_certain);
+            rc = 1;
+        }
+        if (max_err_certain >= 0 && certain.max > max_err_certain) {
+            printf("FAIL: rebound largest error on the certain points %.1f %% above %.1f %%\n",
+                   100 * certain.max, 100 * max_err_certain);
+            rc = 1;
+        }
+        if (max_flagged >= 0) {
+            printf("flagged uncertain: %.1f %% of the points (ceiling %.1f %%)\n", 100 * flagged,
+                   100 * max_flagged);
+            if (flagged > max_flagged) {
+                printf("FAIL: %.1f %% of the points flagged uncertain, above %.1f %%\n",
+                       100 * flagged, 100 * max_flagged);
+                rc = 1;
+            }
+        }
         if (min_class >= 0 && steady > 0 && (double)agree[0] / steady < min_class) {
             printf("FAIL: rebound class agreement %.1f %% below %.1f %%\n",
                    100.0 * agree[0] / steady, 100 * min_class);
             rc = 1;
         }
-        if (rc == 0 && (min_within10 >= 0 || max_err >= 0 || min_class >= 0)) {
+        if (rc == 0 && (min_within10 >= 0 || max_err >= 0 || min_class >= 0 ||
+                        min_within10_certain >= 0 || max_err_certain >= 0 || max_flagged >= 0)) {
             printf("PASS\n");
         }
     }

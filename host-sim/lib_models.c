@@ -57,6 +57,7 @@ static void from_report(const rattle_report_t *r, sim_lib_eval_t *o)
     o->v_d = (r->valid & RATTLE_REPORT_V_VD) ? uq32(r->v_d) : (double)NAN;
     o->rms = (r->valid & RATTLE_REPORT_V_RMS) ? uq32(r->rms) : (double)NAN;
     o->t_drag = (r->valid & RATTLE_REPORT_V_DRAG) ? (double)r->t_drag / 268435456.0 : (double)NAN;
+    o->uncertain = (r->status & RATTLE_REPORT_S_UNCERTAIN) ? 1 : 0;
 }
 
 bool sim_lib_eval(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cfg, double omega_m,

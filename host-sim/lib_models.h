@@ -20,6 +20,7 @@ typedef struct sim_lib_eval {
     double v_d;    /* m/s */
     double rms;    /* m/s^2 (0 without rattle) */
     double t_drag; /* N m */
+    int uncertain; /* 1 if the report is flagged RATTLE_REPORT_S_UNCERTAIN (rebound model) */
 } sim_lib_eval_t;
 
 bool sim_lib_eval(const sim_plant_t *pl, unsigned pair, const sim_pair_cfg_t *cfg, double omega_m,

@@ -13,6 +13,13 @@ add_test(NAME rebound_table_regen
           -P ${CMAKE_CURRENT_SOURCE_DIR}/regen_check.cmake)
 set_tests_properties(rebound_table_regen PROPERTIES LABELS "unit;accuracy" PROCESSORS 2
                      TIMEOUT 300)
+# ... and that check fails on a table whose uncertain-cell bits were cleared (one slice, ~5 s)
+add_test(NAME rebound_table_regen_detects
+  COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:gen_rebound_table>
+          -DTABLE=${PROJECT_SOURCE_DIR}/lib/src/impact_rebound_table.c
+          -DDIR=${CMAKE_CURRENT_BINARY_DIR} "-DSLICE=0 0"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/regen_detect.cmake)
+set_tests_properties(rebound_table_regen_detects PROPERTIES LABELS "unit;accuracy" TIMEOUT 120)
 add_executable(gen_class_boundary gen_class_boundary.c)
 target_link_libraries(gen_class_boundary PRIVATE rattle_ref m)
 rattle_warnings(gen_class_boundary)

@@ -238,6 +238,8 @@ rattle_err_t rattle_impact_rebound_lookup(uint64_t eps_q62, uint64_t beta_q40, u
                                             zeta_q30, log2_kappa, out);
 }
 
+/* public (impact.h); the update path calls rattle_impact_rebound_at directly */
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 rattle_err_t rattle_impact_rebound_lookup_log(uint32_t sqrt_rho_q31, rattle_log2_t log2_beta,
                                               uint32_t zeta_q30, rattle_log2_t log2_kappa,
                                               rattle_impact_rebound_t *out)

@@ -87,11 +87,18 @@ static void test_drag_model_needs_oil(void **state)
     assert_int_equal(r.valid, RATTLE_REPORT_V_SPEED);
     assert_true(r.status & RATTLE_REPORT_S_OIL);
     assert_true(r.t_drag == 0u && r.rms == 0u);
-    /* a temperature outside the drag envelope: the drag error, nothing downstream valid */
+    /* a valid temperature outside the drag envelope: the oil input's fault (S_OIL, not
+     * S_DRAG_ERR), above and below, nothing downstream valid */
     in_table1(&in);
     in.oil_temp = 130 << 16;
     assert_int_equal(rattle_report_update(&c, &oil, NULL, &in, &r), RATTLE_ERR_ABOVE_MAX);
-    assert_true(r.status & RATTLE_REPORT_S_DRAG_ERR);
+    assert_true(r.status & RATTLE_REPORT_S_OIL);
+    assert_false(r.status & RATTLE_REPORT_S_DRAG_ERR);
+    assert_int_equal(r.valid & ~RATTLE_REPORT_V_SPEED, 0u);
+    in.oil_temp = -30 * 65536;
+    assert_int_equal(rattle_report_update(&c, &oil, NULL, &in, &r), RATTLE_ERR_BELOW_MIN);
+    assert_true(r.status & RATTLE_REPORT_S_OIL);
+    assert_false(r.status & RATTLE_REPORT_S_DRAG_ERR);
     assert_int_equal(r.valid & ~RATTLE_REPORT_V_SPEED, 0u);
     /* valid oil: a full report */
     in_table1(&in);

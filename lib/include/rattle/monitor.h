@@ -120,8 +120,8 @@ RATTLE_CHECKRETURN rattle_err_t rattle_monitor_edge_idle(rattle_monitor_t *mon, 
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing);
 
 /* Oil temperature in degC Q15.16; valid = 0 marks it invalid (drag-model pairs then report
- * RATTLE_REPORT_S_OIL). A valid temperature outside -20 .. 120 degC is stored and reported
- * invalid by the drag (RATTLE_ERR_BELOW_MIN / ABOVE_MAX in the report). */
+ * RATTLE_REPORT_S_OIL). A valid temperature outside -20 .. 120 degC is stored; drag-model pairs
+ * report it as RATTLE_REPORT_S_OIL with RATTLE_ERR_BELOW_MIN / ABOVE_MAX in the report. */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon,
                                                        rattle_q16_t temp_c_q16, uint8_t valid);
 

@@ -36,10 +36,12 @@ extern "C" {
 /* Status bits of rattle_report_t.status: why something is not valid. */
 #define RATTLE_REPORT_S_EST_NOT_VALID (1u << 0) /* estimator not in state VALID */
 #define RATTLE_REPORT_S_STATE         (1u << 1) /* transmission state shifting / invalid / unset */
-#define RATTLE_REPORT_S_OIL           (1u << 2) /* drag model needs oil temperature: invalid/unset */
-#define RATTLE_REPORT_S_SPEED_RANGE   (1u << 3) /* wheel speed outside the drag envelope */
-#define RATTLE_REPORT_S_DRAG_ERR      (1u << 4) /* drag evaluation failed (see err) */
-#define RATTLE_REPORT_S_IMPACT_ERR    (1u << 5) /* impact solver failed (see err) */
+#define RATTLE_REPORT_S_OIL                                                                        \
+    (1u << 2) /* drag model: oil temperature invalid, unset or outside -20 .. 120 degC (err        \
+                 BELOW_MIN / ABOVE_MAX) */
+#define RATTLE_REPORT_S_SPEED_RANGE (1u << 3) /* wheel speed outside the drag envelope */
+#define RATTLE_REPORT_S_DRAG_ERR    (1u << 4) /* drag evaluation failed (see err) */
+#define RATTLE_REPORT_S_IMPACT_ERR  (1u << 5) /* impact solver failed (see err) */
 #define RATTLE_REPORT_S_SATURATED                                                                  \
     (1u << 6)                                         /* a value saturated its format (still exact \
                                                          as a bound: index only) */

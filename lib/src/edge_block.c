@@ -220,15 +220,16 @@ typedef struct edge_sums {
 static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t k1, edge_sums_t *s,
                             bool fill)
 {
-    const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
-    s->sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-    s->ss += rattle_est_table_sin(bin);
+    int32_t sn;
+    int32_t cs;
+    /* the bin is the top 12 bits of the angle (tp k) >> 12, i.e. bits 32 .. 43 of tp k */
+    rattle_edge_sincos((uint32_t)((tp * k) >> 32u), &sn, &cs);
+    s->sc += cs;
+    s->ss += sn;
     const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
     int64_t g = 0;
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const uint32_t hbin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
-        const int32_t cs = rattle_est_table_sin(hbin + RATTLE_EST_TABLE_COS);
-        const int32_t sn = rattle_est_table_sin(hbin);
+        rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
         e->hsum_c[i] += cs;
         e->hsum_s[i] += sn;
         if (fill) {

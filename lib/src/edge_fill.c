@@ -152,9 +152,10 @@ static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f,
     const uint32_t psi = fill_psi(f, tau);
     int64_t g = 0;
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
-        g += rattle_edge_fill_term(e, i, rattle_est_table_sin(bin),
-                                   rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS));
+        int32_t sn;
+        int32_t cs;
+        rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
+        g += rattle_edge_fill_term(e, i, sn, cs);
     }
     return fill_dev_of(f, g);
 }
@@ -169,9 +170,9 @@ static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, 
     const uint32_t psi = fill_psi(f, tau);
     int64_t w = 0;
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const uint32_t bin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
-        const int64_t sn = rattle_est_table_sin(bin);
-        const int64_t cs = rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
+        int32_t sn;
+        int32_t cs;
+        rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
         w += (((int64_t)e->ha[i] * cs) + ((int64_t)e->hb[i] * sn)) * (int64_t)e->fill_q[i];
     }
     /* w / m in Q1.15: w is Q31, >> 16 (clamped to 2^23 rad/s: the product stays below 2^62)
@@ -220,7 +221,9 @@ static int64_t fill_line(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f
 void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
                           int64_t g)
 {
-    const int64_t d = fill_clamp((t + fill_dev_of(f, g)) - fill_line(e, f, p), FILL_DEV_MAX);
+    /* |d| <= 2^30: the kernel products are 32 x 32 bits */
+    const int32_t d =
+        (int32_t)fill_clamp((t + fill_dev_of(f, g)) - fill_line(e, f, p), FILL_DEV_MAX);
     const uint32_t n = e->block_len;
     for (uint32_t i = 0u; i < (2u * (uint32_t)e->gap); i++) {
         /* kernel index |gp - p| on the block's circle (k(n - m) = k(m)) */
@@ -232,7 +235,7 @@ void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uin
         if (m > e->teeth) {
             m = n - m;
         }
-        f->raw[i] += (int64_t)e->kern[m] * d;
+        f->raw[i] += (int64_t)e->kern[m] * (int64_t)d;
     }
 }
 

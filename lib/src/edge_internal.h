@@ -5,6 +5,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "estimator_internal.h"
+#include "inline_hint.h"
 #include "rattle/edge.h"
 
 /* Counter increment, saturating at UINT32_MAX. */
@@ -13,6 +15,20 @@ static inline void rattle_edge_count(uint32_t *c)
     if (*c != UINT32_MAX) {
         *c += 1u;
     }
+}
+
+/* sin and cos of full-turn bin b (taken modulo a turn), Q1.15: equal to rattle_est_table_sin(b)
+ * and rattle_est_table_sin(b + RATTLE_EST_TABLE_COS), from one index and one sign (the table
+ * holds three quarters of a turn, so the cosine of an in-half-turn bin is 1024 entries on). */
+static inline RATTLE_ALWAYS_INLINE void rattle_edge_sincos(uint32_t b, int32_t *sn, int32_t *cs)
+{
+    const uint32_t half_turn = (uint32_t)1u << RATTLE_EST_TABLE_QBITS;
+    const uint32_t i = b & (half_turn - 1u);
+    const int32_t s = rattle_est_sin_q15[i];
+    const int32_t c = rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS];
+    const bool neg = (b & half_turn) != 0u;
+    *sn = neg ? -s : s;
+    *cs = neg ? -c : c;
 }
 
 /* Phase scale: angle (2^32 per excitation period) = counts * k >> RATTLE_EDGE_K_FRAC with

@@ -172,6 +172,26 @@ static void edge_finalize(rattle_edge_t *e)
     }
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
+int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
+{
+    const uint64_t mag = (uint64_t)((num < 0) ? -num : num);
+    const uint64_t d = (uint64_t)den;
+    uint64_t q;
+    if ((mag <= (uint64_t)INT32_MAX) && (d <= (uint64_t)INT32_MAX)) {
+        q = (uint64_t)((uint32_t)mag / (uint32_t)d);
+    } else if ((d < ((uint64_t)1u << 17u)) && (mag < ((uint64_t)1u << 47u))) {
+        const uint32_t d32 = (uint32_t)d;
+        const uint32_t a = (uint32_t)(mag >> 15u);
+        const uint32_t qa = a / d32;
+        const uint32_t lo = ((a - (qa * d32)) << 15u) | ((uint32_t)mag & 0x7FFFu);
+        q = ((uint64_t)qa << 15u) + (uint64_t)(lo / d32);
+    } else {
+        q = mag / d;
+    }
+    return (num < 0) ? -(int64_t)q : (int64_t)q;
+}
+
 /* Deviation of position p from the parabola through positions 0, N, 2 N, pitch Q1.15. */
 static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t t_end)
 {
@@ -179,9 +199,9 @@ static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t
     const int64_t x = (int64_t)p;
     /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
     const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
-    const int64_t q = num / (2 * n * n);
+    const int64_t q = rattle_edge_div_trunc(num, 2 * n * n);
     const int64_t d = rattle_edge_time(e, p) - q;
-    return (d * 32768) / (int64_t)e->pitch_ct;
+    return rattle_edge_div_trunc(d * 32768, (int64_t)e->pitch_ct);
 }
 
 /* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen. */

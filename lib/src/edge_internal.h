@@ -84,6 +84,12 @@ void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uin
 /* The gap fill's kernel and (I - K_gg)^-1 (kern, fill_m) from fill_q[] (gap configured). */
 void rattle_edge_fill_init(rattle_edge_t *e);
 
+/* num / den truncated toward zero, equal to C's num / den (den > 0), without the 64-bit division
+ * where it is not needed (the learning's two per position): a 32-bit one where both fit in 32
+ * bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| = a 2^15 + b: a / den, then
+ * (a % den) 2^15 + b < 2^32); else the 64-bit one. */
+int64_t rattle_edge_div_trunc(int64_t num, int64_t den);
+
 /* Corrected time of block position p since the block's first edge, counts (>= 0). */
 int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p);
 

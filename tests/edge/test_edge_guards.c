@@ -140,6 +140,53 @@ static void test_block_guards(void **state)
     assert_true(rattle_edge_cos_q30(7u, 8u) > 759250000 && rattle_edge_cos_q30(7u, 8u) < 759250200);
 }
 
+/* The learning's division (rattle_edge_div_trunc) equals C's truncating division in each of its
+ * three ways: both in 32 bits, a small divisor with a numerator below 2^47 (two 32-bit
+ * divisions), and the 64-bit division otherwise; both signs, exact multiples and the edges. */
+static void test_div_trunc(void **state)
+{
+    (void)state;
+    const int64_t nums[] = {0,
+                            1,
+                            -1,
+                            32767,
+                            -32768,
+                            2147483647,
+                            -2147483647,
+                            2147483648LL,
+                            -2147483648LL,
+                            80000LL * 65536,
+                            123456789012LL,
+                            -123456789012LL,
+                            (1LL << 47) - 1,
+                            -((1LL << 47) - 1),
+                            1LL << 47,
+                            -(1LL << 47),
+                            4611686018427387903LL,
+                            -4611686018427387903LL};
+    const int64_t dens[] = {1,      3,          7200,         79999,       131071,
+                            131072, 2147483647, 2147483648LL, 6000000000LL};
+    unsigned checked = 0u;
+    for (size_t i = 0u; i < sizeof nums / sizeof nums[0]; i++) {
+        for (size_t j = 0u; j < sizeof dens / sizeof dens[0]; j++) {
+            assert_true(rattle_edge_div_trunc(nums[i], dens[j]) == nums[i] / dens[j]);
+            checked++;
+        }
+    }
+    /* a pseudo-random sweep over the small-divisor range */
+    uint64_t x = 0x9E3779B97F4A7C15ULL;
+    for (unsigned k = 0u; k < 20000u; k++) {
+        x ^= x << 13u;
+        x ^= x >> 7u;
+        x ^= x << 17u;
+        const int64_t num = (int64_t)(x >> 17u) - (1LL << 46);
+        const int64_t den = (int64_t)(1u + (uint32_t)(x % 131071u));
+        assert_true(rattle_edge_div_trunc(num, den) == num / den);
+        checked++;
+    }
+    assert_true(checked > 20000u);
+}
+
 /* The gap fill's tables (kern, fill_m) of every valid wheel with a gap (teeth 8 .. 200, 1 or 2
  * missing, every excitation order): the largest entry of (I - K_gg)^-1 (the Gauss-Jordan's
  * products stay in range below 8), and the noise gain of the firing-order sum of the filled
@@ -218,6 +265,7 @@ int main(void)
         cmocka_unit_test(test_saturations),
         cmocka_unit_test(test_block_guards),
         cmocka_unit_test(test_fill_tables),
+        cmocka_unit_test(test_div_trunc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -136,6 +136,9 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
     e->teeth = cfg->teeth;
     e->block_len = (uint16_t)(2u * (uint32_t)cfg->teeth);
     e->gap = cfg->gap;
+    /* the positions after which the gap is due (none without a gap: beyond the block) */
+    e->fast_gap1 = (cfg->gap != 0u) ? (uint16_t)(cfg->teeth - cfg->gap - 1u) : UINT16_MAX;
+    e->fast_gap2 = (cfg->gap != 0u) ? (uint16_t)(e->fast_gap1 + cfg->teeth) : UINT16_MAX;
     e->periods = (uint8_t)((4u * (uint32_t)cfg->cylinders) / cfg->strokes);
     e->win_blocks = cfg->win_blocks;
     e->settle_blocks = cfg->settle_blocks;

@@ -31,6 +31,18 @@ static edge_class_t edge_fault(rattle_edge_t *e, rattle_edge_fault_t fault, uint
     return EDGE_BAD;
 }
 
+/* The pitch p of the next interval's checks, and edge_fast()'s bounds of one pitch from it:
+ * dt * 8 >= 5 p and dt * 5 <= 8 p (edge_about(dt, p, 1)) within [dt_min, dt_max]. */
+static inline RATTLE_ALWAYS_INLINE void edge_set_pitch(rattle_edge_t *e, uint32_t p)
+{
+    /* p <= dt_max <= 6.3e7 (8 teeth at 80 MHz and 1 rad/s): 8 p stays in 32 bits */
+    const uint32_t lo = ((p * BAND_LO) + (BAND_HI - 1u)) / BAND_HI;
+    const uint32_t hi = (p * BAND_HI) / BAND_LO;
+    e->prev_dt = p;
+    e->fast_lo = (lo > e->dt_min) ? lo : e->dt_min;
+    e->fast_hi = (hi < e->dt_max) ? hi : e->dt_max;
+}
+
 /* dt within [5/8, 8/5] of k pitches p. */
 static bool edge_about(uint32_t dt, uint32_t p, uint32_t k)
 {
@@ -111,7 +123,7 @@ static void edge_accept(rattle_edge_t *e, uint32_t ts, uint32_t dt, edge_class_t
         /* waiting for the gap */
     }
     e->prev_ts = ts;
-    e->prev_dt = pitch;
+    edge_set_pitch(e, pitch);
 }
 
 /* One timestamp. */
@@ -175,6 +187,36 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
     e->has_dt = 0u;
 }
 
+/* The usual edge in few instructions: a synced block, a confirmed pitch p, no gap due after the
+ * last position, and an interval of about one pitch within the speed limits (the bounds
+ * [ceil(5 p / 8), floor(8 p / 5)] and [dt_min, dt_max], the same tests as edge_classify() and
+ * edge_one()). Returns false, having changed nothing, for any other edge (edge_one() then). */
+static inline RATTLE_ALWAYS_INLINE bool edge_fast(rattle_edge_t *e, uint32_t ts)
+{
+    const uint32_t dt = ts - e->prev_ts;
+    const uint32_t pos = e->pos;
+    if ((e->has_dt != 2u) || (e->synced == 0u) || (dt < e->fast_lo) || (dt > e->fast_hi) ||
+        (pos == e->fast_gap1) || (pos == e->fast_gap2)) {
+        return false;
+    }
+    e->zero_run = 0u;
+    rattle_edge_count(&e->counters.edges);
+    e->running = 1u;
+    const uint32_t base = e->blk_t[pos];
+    const uint32_t next = pos + 1u;
+    if (next >= e->block_len) {
+        rattle_edge_block_end(e, base + dt);
+        e->blk_t[0] = 0u;
+        e->pos = 0u;
+    } else {
+        e->blk_t[next] = base + dt;
+        e->pos = (uint16_t)next;
+    }
+    e->prev_ts = ts;
+    edge_set_pitch(e, dt);
+    return true;
+}
+
 rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_t *ts, uint32_t n)
 {
     if ((e == NULL) || ((ts == NULL) && (n > 0u))) {
@@ -184,7 +226,9 @@ rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_t *ts, uint32_t n)
         return RATTLE_ERR_STATE;
     }
     for (uint32_t i = 0u; i < n; i++) {
-        edge_one(e, ts[i]);
+        if (!edge_fast(e, ts[i])) {
+            edge_one(e, ts[i]);
+        }
     }
     return RATTLE_OK;
 }

@@ -138,11 +138,15 @@ typedef struct rattle_edge {
     uint8_t zero_run; /* consecutive equal timestamps (saturating) */
     uint8_t running;  /* an edge was accepted since the last fault or reset */
     /* hot path */
-    uint32_t prev_ts;  /* timer count of the last accepted edge */
-    uint32_t prev_dt;  /* counts of the last pitch (a gap interval divided by gap + 1) */
-    uint32_t pitch_ct; /* mean counts per pitch of the last block (learning correction) */
-    uint16_t pos;      /* position of the last accepted edge in the block, 0 .. block_len - 1 */
+    uint32_t prev_ts;   /* timer count of the last accepted edge */
+    uint32_t prev_dt;   /* counts of the last pitch (a gap interval divided by gap + 1) */
+    uint32_t pitch_ct;  /* mean counts per pitch of the last block (learning correction) */
+    uint16_t pos;       /* position of the last accepted edge in the block, 0 .. block_len - 1 */
+    uint16_t fast_gap1; /* positions after which the gap is due (UINT16_MAX without a gap) */
+    uint16_t fast_gap2;
     uint16_t pad0;
+    uint32_t fast_lo; /* the next interval of one pitch, counts: ceil(5/8 prev_dt) .. */
+    uint32_t fast_hi; /* .. floor(8/5 prev_dt), within dt_min .. dt_max */
     uint32_t blk_t[RATTLE_EDGE_BLOCK_MAX]; /* counts since the block's first edge per position */
     int16_t corr[RATTLE_EDGE_TEETH_MAX];   /* learned position error per tooth, pitch Q1.15 */
     /* the last blocks, newest first: raw phasor (a, b), mean, counts */

@@ -247,16 +247,23 @@ static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t 
     s->sc += cs;
     s->ss += sn;
     const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
+    /* the loop's operands in locals (the sums' stores could otherwise alias them) */
+    const uint32_t nk = e->fill_k;
+    const uint8_t *const fq = e->fill_q;
+    const int32_t *const ha = e->ha;
+    const int32_t *const hb = e->hb;
+    int32_t *const hc = e->hsum_c;
+    int32_t *const hs = e->hsum_s;
     int64_t g = 0;
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
-        e->hsum_c[i] += cs;
-        e->hsum_s[i] += sn;
-        if (fill) {
-            g += rattle_edge_fill_term(e, i, sn, cs);
-        }
+    for (uint32_t i = 0u; i < nk; i++) {
+        rattle_edge_sincos((psi * fq[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
+        hc[i] += cs;
+        hs[i] += sn;
+        /* rattle_edge_fill_term(): a_q sin - b_q cos (two multiply-accumulates) */
+        g += (int64_t)ha[i] * sn;
+        g += (int64_t)hb[i] * -cs;
     }
-    return g;
+    return fill ? g : 0;
 }
 
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)

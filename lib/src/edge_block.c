@@ -4,6 +4,7 @@
 #include "edge_internal.h"
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "estimator_internal.h"
 
@@ -39,17 +40,18 @@ static int32_t edge_sat32(int64_t v)
     return (int32_t)edge_clamp(v, (int64_t)INT32_MAX);
 }
 
-/* Learned correction of block position p, counts (corr is pitch Q1.15 of pitch_ct counts). */
-static int64_t edge_corr(const rattle_edge_t *e, uint32_t p)
+/* Corrected time of block position p of tooth k (p or p - teeth), counts: the learned
+ * correction (corr, pitch Q1.15 of pitch_ct counts) taken off, at least 0. */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_time(const rattle_edge_t *e, uint32_t p, uint32_t k)
 {
-    const uint32_t k = (p >= e->teeth) ? (p - e->teeth) : p;
-    return rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
+    const int64_t t =
+        (int64_t)e->blk_t[p] - rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
+    return (t < 0) ? 0 : t;
 }
 
 int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p)
 {
-    const int64_t t = (int64_t)e->blk_t[p] - edge_corr(e, p);
-    return (t < 0) ? 0 : t;
+    return edge_time(e, p, (p >= e->teeth) ? (p - e->teeth) : p);
 }
 
 /* Shift the raw history by one block and store the new one at index 0. */
@@ -237,8 +239,8 @@ typedef struct edge_sums {
 /* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
  * the harmonics' (hsum_c, hsum_s); with a fill running (fill), return the model's sum
  * there from the same table lookups (else 0). */
-static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t k1, edge_sums_t *s,
-                            bool fill)
+static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k,
+                                                        uint64_t k1, edge_sums_t *s, bool fill)
 {
     int32_t sn;
     int32_t cs;
@@ -266,6 +268,27 @@ static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t 
     return fill ? g : 0;
 }
 
+/* The block's pass over its present positions, in position order: Z's and the harmonics' sums
+ * and, with a gap (fill not NULL), the fill's least squares. Its own frame (the stack bound):
+ * the per-position work inlined here, not in rattle_edge_block_end()'s frame. */
+static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, uint64_t k, uint64_t k1, edge_sums_t *s,
+                                      rattle_edge_fill_ctx_t *fill)
+{
+    const uint32_t teeth = e->teeth;
+    const uint32_t present = teeth - (uint32_t)e->gap;
+    for (uint32_t rev = 0u; rev < 2u; rev++) {
+        const uint32_t p0 = rev * teeth;
+        for (uint32_t tooth = 0u; tooth < present; tooth++) {
+            const uint32_t p = p0 + tooth;
+            const int64_t tp = edge_time(e, p, tooth);
+            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s, fill != NULL);
+            if (fill != NULL) {
+                rattle_edge_fill_add(e, fill, p, tp, g);
+            }
+        }
+    }
+}
+
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
@@ -290,16 +313,7 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     if (filling) {
         rattle_edge_fill_begin(e, t_end, &fill);
     }
-    for (uint32_t p = 0u; p < n; p++) {
-        const uint32_t tooth = (p >= e->teeth) ? (p - e->teeth) : p;
-        if ((tooth + e->gap) < e->teeth) {
-            const int64_t tp = rattle_edge_time(e, p);
-            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, &sums, filling);
-            if (filling) {
-                rattle_edge_fill_add(e, &fill, p, tp, g);
-            }
-        }
-    }
+    edge_pass(e, k, k1, &sums, filling ? &fill : NULL);
     if (filling) {
         rattle_edge_fill_end(e, &fill, t_end);
         for (uint32_t j = 0u; j < e->gap; j++) {

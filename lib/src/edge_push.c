@@ -85,7 +85,7 @@ static edge_class_t edge_classify(rattle_edge_t *e, uint32_t dt)
 
 /* Store an accepted interval at its positions; the missing teeth of a gap provisionally on
  * the line between its edges (placed when the block closes: rattle_edge_fill()). */
-static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps)
+static inline RATTLE_ALWAYS_INLINE void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps)
 {
     const uint32_t base = e->blk_t[e->pos];
     for (uint32_t j = 1u; j < steps; j++) {
@@ -103,7 +103,8 @@ static void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps)
 }
 
 /* Accept the interval dt of class c ending at ts. */
-static void edge_accept(rattle_edge_t *e, uint32_t ts, uint32_t dt, edge_class_t c)
+static inline RATTLE_ALWAYS_INLINE void edge_accept(rattle_edge_t *e, uint32_t ts, uint32_t dt,
+                                                    edge_class_t c)
 {
     const uint32_t steps = (c == EDGE_GAP) ? ((uint32_t)e->gap + 1u) : 1u;
     const uint32_t pitch = (steps == 1u) ? dt : (dt / steps);

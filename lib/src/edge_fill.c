@@ -29,14 +29,6 @@ static int64_t fill_clamp(int64_t v, int64_t lim)
     return (v < -lim) ? -lim : v;
 }
 
-static int32_t fill_clamp32(int32_t v, int32_t lim)
-{
-    if (v > lim) {
-        return lim;
-    }
-    return (v < -lim) ? -lim : v;
-}
-
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n)
 {
@@ -229,11 +221,10 @@ static int64_t fill_line(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f
 void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
                           int64_t g)
 {
-    /* d = t + dev - line clamped to +-2^30, in 32 bits: t - line clamped first (the same unless
-     * it is beyond 2^30 already), |dev| < 2^30 (|r23| <= 2^24, t_blk < 2^31), so the sum stays
-     * in 32 bits and the kernel products are 32 x 32 bits */
+    /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <= 2^24,
+     * t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
     const int32_t tl = (int32_t)fill_clamp(t - fill_line(e, f, p), FILL_DEV_MAX);
-    const int32_t d = fill_clamp32(tl + (int32_t)fill_dev_of(f, g), (int32_t)FILL_DEV_MAX);
+    const int32_t d = tl + (int32_t)fill_dev_of(f, g);
     const uint32_t n = e->block_len;
     for (uint32_t i = 0u; i < (2u * (uint32_t)e->gap); i++) {
         /* kernel index |gp - p| on the block's circle (k(n - m) = k(m)) */

@@ -58,6 +58,41 @@ static void test_high_low_after_pitch(void **state)
     assert_int_equal(k.low, 1u);
 }
 
+/* The push's fast path (edge_fast(): bounds kept from the last pitch) accepts exactly the
+ * intervals the full checks accept as one pitch: ceil(5 p / 8) and floor(8 p / 5) pass, one
+ * count beyond either is an extra / a lost edge; on a synced stream with a confirmed pitch p. */
+static void test_fast_band(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    const rattle_edge_config_t c = cfg(0u);
+    const uint32_t p = 20001u; /* 5 p / 8 = 12500.6, 8 p / 5 = 32001.6 */
+    const uint32_t dts[4] = {12500u, 12501u, 32001u, 32002u};
+    const uint32_t extra[4] = {1u, 0u, 0u, 0u};
+    const uint32_t lost[4] = {0u, 0u, 0u, 1u};
+    for (unsigned i = 0u; i < 4u; i++) {
+        assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+        const uint32_t ts[5] = {7u, 7u + p, 7u + (2u * p), 7u + (3u * p), 7u + (3u * p) + dts[i]};
+        assert_int_equal(rattle_edge_push(&e, ts, 4u), RATTLE_OK);
+        assert_int_equal(e.synced, 1u);
+        assert_int_equal(e.has_dt, 2u);
+        assert_int_equal(e.fast_lo, 12501u);
+        assert_int_equal(e.fast_hi, 32001u);
+        assert_int_equal(rattle_edge_push(&e, &ts[4], 1u), RATTLE_OK);
+        rattle_edge_counters_t k;
+        assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+        assert_int_equal(k.extra, extra[i]);
+        assert_int_equal(k.lost, lost[i]);
+        const uint32_t accepted = (extra[i] + lost[i] == 0u) ? 1u : 0u;
+        assert_int_equal(k.edges, 4u + accepted);
+        assert_int_equal(e.pos, 2u * accepted); /* a fault restarts the block */
+        if (accepted != 0u) {
+            assert_int_equal(e.prev_dt, dts[i]);
+            assert_int_equal(e.blk_t[e.pos], p + dts[i]);
+        }
+    }
+}
+
 static void test_saturations(void **state)
 {
     (void)state;
@@ -261,11 +296,9 @@ static void test_fill_tables(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_high_low_after_pitch),
-        cmocka_unit_test(test_saturations),
-        cmocka_unit_test(test_block_guards),
-        cmocka_unit_test(test_fill_tables),
-        cmocka_unit_test(test_div_trunc),
+        cmocka_unit_test(test_high_low_after_pitch), cmocka_unit_test(test_fast_band),
+        cmocka_unit_test(test_saturations),          cmocka_unit_test(test_block_guards),
+        cmocka_unit_test(test_fill_tables),          cmocka_unit_test(test_div_trunc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -236,8 +236,34 @@ typedef struct edge_sums {
     int64_t ss; /* sum sin(phi) */
 } edge_sums_t;
 
+/* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last block's
+ * model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
+ * registers to itself. */
+static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
+{
+    /* the loop's operands in locals (the sums' stores could otherwise alias them) */
+    const uint8_t *const fq = e->fill_q;
+    const int32_t *const ha = e->ha;
+    const int32_t *const hb = e->hb;
+    int32_t *const hnc = e->hsum_nc;
+    int32_t *const hs = e->hsum_s;
+    int64_t g = 0;
+    for (uint32_t i = e->fill_k; i > 0u; i--) {
+        const uint32_t j = i - 1u;
+        int32_t sn;
+        int32_t ncs;
+        rattle_edge_sin_ncos((psi * fq[j]) >> RATTLE_EST_TABLE_SHIFT, &sn, &ncs);
+        hnc[j] += ncs;
+        hs[j] += sn;
+        /* a_q sin - b_q cos (two multiply-accumulates) */
+        g += (int64_t)ha[j] * sn;
+        g += (int64_t)hb[j] * ncs;
+    }
+    return g;
+}
+
 /* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
- * the harmonics' (hsum_c, hsum_s); with a fill running (fill), return the model's sum
+ * the harmonics' (hsum_nc, hsum_s); with a fill running (fill), return the model's sum
  * there from the same table lookups (else 0). */
 static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k,
                                                         uint64_t k1, edge_sums_t *s, bool fill)
@@ -248,23 +274,10 @@ static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64
     rattle_edge_sincos((uint32_t)((tp * k) >> 32u), &sn, &cs);
     s->sc += cs;
     s->ss += sn;
-    const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
-    /* the loop's operands in locals (the sums' stores could otherwise alias them) */
-    const uint32_t nk = e->fill_k;
-    const uint8_t *const fq = e->fill_q;
-    const int32_t *const ha = e->ha;
-    const int32_t *const hb = e->hb;
-    int32_t *const hc = e->hsum_c;
-    int32_t *const hs = e->hsum_s;
-    int64_t g = 0;
-    for (uint32_t i = 0u; i < nk; i++) {
-        rattle_edge_sincos((psi * fq[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
-        hc[i] += cs;
-        hs[i] += sn;
-        /* rattle_edge_fill_term(): a_q sin - b_q cos (two multiply-accumulates) */
-        g += (int64_t)ha[i] * sn;
-        g += (int64_t)hb[i] * -cs;
+    if (e->fill_k == 0u) {
+        return 0;
     }
+    const int64_t g = edge_harmonics(e, (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC));
     return fill ? g : 0;
 }
 
@@ -303,7 +316,7 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     edge_sums_t sums = {0};
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->hsum_c[i] = 0;
+        e->hsum_nc[i] = 0;
         e->hsum_s[i] = 0;
     }
     /* with a gap: the present positions first (their sums and the fill's least squares), then
@@ -336,7 +349,8 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
      * those) */
     for (uint32_t i = 0u; i < e->fill_k; i++) {
         const int64_t dq = den * (int64_t)e->fill_q[i];
-        e->ha[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_c[i], dq));
+        /* a_q from minus the sum of cos: the rounding and the clamp are odd functions */
+        e->ha[i] = -edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_nc[i], dq));
         e->hb[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_s[i], dq));
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);

@@ -156,12 +156,12 @@ typedef struct rattle_edge {
     uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
     /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1), the
      * last block's phasors of each divided by q, rad/s Q15.16, and the closing block's sums of
-     * cos, sin (q psi) over its positions, Q1.15 (|sum| <= 400 x 32767) */
+     * -cos, sin (q psi) over its positions, Q1.15 (|sum| <= 400 x 32767) */
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
     uint8_t pad2[2];
     int32_t ha[RATTLE_EDGE_FILL_MAX];
     int32_t hb[RATTLE_EDGE_FILL_MAX];
-    int32_t hsum_c[RATTLE_EDGE_FILL_MAX];
+    int32_t hsum_nc[RATTLE_EDGE_FILL_MAX];
     int32_t hsum_s[RATTLE_EDGE_FILL_MAX];
     /* the gap fill (docs/tooth-wheel.md, Method 5): the angle-domain projection kernel of the
      * block harmonics fill_q[] on the block's uniform grid, k(m) = (1 + 2 sum_q cos(2 pi q m /

@@ -177,17 +177,20 @@ static void edge_finalize(rattle_edge_t *e)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
 {
-    const uint64_t mag = (uint64_t)((num < 0) ? -num : num);
+    const int64_t an = (num < 0) ? -num : num;
+    const uint64_t mag = (uint64_t)an;
     const uint64_t d = (uint64_t)den;
     uint64_t q;
     if ((mag <= (uint64_t)INT32_MAX) && (d <= (uint64_t)INT32_MAX)) {
-        q = (uint64_t)((uint32_t)mag / (uint32_t)d);
+        const uint32_t q32 = (uint32_t)mag / (uint32_t)d;
+        q = q32;
     } else if ((d < ((uint64_t)1u << 17u)) && (mag < ((uint64_t)1u << 47u))) {
         const uint32_t d32 = (uint32_t)d;
         const uint32_t a = (uint32_t)(mag >> 15u);
         const uint32_t qa = a / d32;
         const uint32_t lo = ((a - (qa * d32)) << 15u) | ((uint32_t)mag & 0x7FFFu);
-        q = ((uint64_t)qa << 15u) + (uint64_t)(lo / d32);
+        const uint32_t ql = lo / d32;
+        q = ((uint64_t)qa << 15u) + ql;
     } else {
         q = mag / d;
     }
@@ -263,10 +266,10 @@ static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
 }
 
 /* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
- * the harmonics' (hsum_nc, hsum_s); with a fill running (fill), return the model's sum
- * there from the same table lookups (else 0). */
+ * the harmonics' (hsum_nc, hsum_s); return the last block's model there from the same table
+ * lookups (0 without a gap: no harmonics). */
 static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k,
-                                                        uint64_t k1, edge_sums_t *s, bool fill)
+                                                        uint64_t k1, edge_sums_t *s)
 {
     int32_t sn;
     int32_t cs;
@@ -274,11 +277,7 @@ static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64
     rattle_edge_sincos((uint32_t)((tp * k) >> 32u), &sn, &cs);
     s->sc += cs;
     s->ss += sn;
-    if (e->fill_k == 0u) {
-        return 0;
-    }
-    const int64_t g = edge_harmonics(e, (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC));
-    return fill ? g : 0;
+    return edge_harmonics(e, (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC));
 }
 
 /* The block's pass over its present positions, in position order: Z's and the harmonics' sums
@@ -294,7 +293,7 @@ static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, uint64_t k, uint64_t k1,
         for (uint32_t tooth = 0u; tooth < present; tooth++) {
             const uint32_t p = p0 + tooth;
             const int64_t tp = edge_time(e, p, tooth);
-            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s, fill != NULL);
+            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
             if (fill != NULL) {
                 rattle_edge_fill_add(e, fill, p, tp, g);
             }
@@ -332,8 +331,8 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
         for (uint32_t j = 0u; j < e->gap; j++) {
             const uint32_t p1 = ((uint32_t)e->teeth - e->gap) + j;
             const uint32_t p2 = ((uint32_t)n - e->gap) + j;
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p1), k, k1, &sums, false);
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p2), k, k1, &sums, false);
+            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p1), k, k1, &sums);
+            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p2), k, k1, &sums);
         }
     }
     const int64_t sc = sums.sc;

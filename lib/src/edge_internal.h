@@ -10,7 +10,7 @@
 #include "rattle/edge.h"
 
 /* Counter increment, saturating at UINT32_MAX. */
-static inline RATTLE_ALWAYS_INLINE void rattle_edge_count(uint32_t *c)
+static inline void rattle_edge_count(uint32_t *c)
 {
     if (*c != UINT32_MAX) {
         *c += 1u;

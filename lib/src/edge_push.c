@@ -33,7 +33,7 @@ static edge_class_t edge_fault(rattle_edge_t *e, rattle_edge_fault_t fault, uint
 
 /* The pitch p of the next interval's checks, and edge_fast()'s bounds of one pitch from it:
  * dt * 8 >= 5 p and dt * 5 <= 8 p (edge_about(dt, p, 1)) within [dt_min, dt_max]. */
-static inline RATTLE_ALWAYS_INLINE void edge_set_pitch(rattle_edge_t *e, uint32_t p)
+static void edge_set_pitch(rattle_edge_t *e, uint32_t p)
 {
     /* p <= dt_max <= 6.3e7 (8 teeth at 80 MHz and 1 rad/s): 8 p stays in 32 bits */
     const uint32_t lo = ((p * BAND_LO) + (BAND_HI - 1u)) / BAND_HI;
@@ -148,6 +148,8 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
     }
     e->zero_run = 0u;
     const uint32_t steps_max = (uint32_t)e->gap + 1u;
+    edge_class_t take = EDGE_BAD; /* the class to accept the edge as (one call: inlined once) */
+    bool new_ref = true;          /* else: this edge is the new reference, the pitch unknown */
     if (dt > 0x7FFFFFFFu) {
         (void)edge_fault(e, RATTLE_EDGE_FAULT_BACKWARDS, &e->counters.backwards);
     } else if (dt > (e->dt_max * steps_max)) {
@@ -160,9 +162,9 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
         if (dt < e->dt_min) {
             (void)edge_fault(e, RATTLE_EDGE_FAULT_HIGH, &e->counters.high);
         } else {
-            edge_accept(e, ts, dt, EDGE_SKIP);
+            take = EDGE_SKIP;
         }
-        return;
+        new_ref = false;
     } else {
         const edge_class_t c = edge_classify(e, dt);
         if (c == EDGE_BAD) {
@@ -179,13 +181,18 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
         } else if (dt > (e->dt_max * steps)) {
             (void)edge_fault(e, RATTLE_EDGE_FAULT_LOW, &e->counters.low);
         } else {
-            edge_accept(e, ts, dt, c);
-            return;
+            take = c;
         }
     }
-    /* backwards, low or high: this edge is the new reference, the pitch is unknown */
-    e->prev_ts = ts;
-    e->has_dt = 0u;
+    if (take != EDGE_BAD) {
+        edge_accept(e, ts, dt, take);
+    } else if (new_ref) {
+        /* backwards, low or high */
+        e->prev_ts = ts;
+        e->has_dt = 0u;
+    } else {
+        /* too fast before a pitch was confirmed: counted, the reference kept */
+    }
 }
 
 /* The usual edge in few instructions: a synced block, a confirmed pitch p, no gap due after the

@@ -93,6 +93,36 @@ static void test_fast_band(void **state)
     }
 }
 
+/* A normal pitch where the gap is due in the second revolution of a block (the fast path's
+ * second gap position) is GAP_MISSING, as in the first. */
+static void test_fast_gap_second_rev(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    const rattle_edge_config_t c = cfg(2u);
+    assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+    const uint32_t p = 20000u;
+    uint32_t t = 100u;
+    unsigned pushed = 0u;
+    /* an ideal 60-2 wheel from tooth 10: 58 edges a turn, the gap after tooth 57 */
+    for (unsigned k = 10u; (pushed < 400u) && !((e.synced != 0u) && (e.pos == e.fast_gap2)); k++) {
+        t += p;
+        if ((k % 60u) < 58u) {
+            assert_int_equal(rattle_edge_push(&e, &t, 1u), RATTLE_OK);
+            pushed++;
+        }
+    }
+    assert_int_equal(e.synced, 1u);
+    assert_int_equal(e.pos, 117u);
+    const uint32_t normal = e.prev_ts + p;
+    assert_int_equal(rattle_edge_push(&e, &normal, 1u), RATTLE_OK);
+    rattle_edge_counters_t k;
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+    assert_int_equal(k.gap_missing, 1u);
+    assert_int_equal(k.lost + k.extra, 0u);
+    assert_int_equal(e.state, (uint8_t)RATTLE_EST_GAP);
+}
+
 static void test_saturations(void **state)
 {
     (void)state;
@@ -296,9 +326,13 @@ static void test_fill_tables(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_high_low_after_pitch), cmocka_unit_test(test_fast_band),
-        cmocka_unit_test(test_saturations),          cmocka_unit_test(test_block_guards),
-        cmocka_unit_test(test_fill_tables),          cmocka_unit_test(test_div_trunc),
+        cmocka_unit_test(test_high_low_after_pitch),
+        cmocka_unit_test(test_fast_band),
+        cmocka_unit_test(test_fast_gap_second_rev),
+        cmocka_unit_test(test_saturations),
+        cmocka_unit_test(test_block_guards),
+        cmocka_unit_test(test_fill_tables),
+        cmocka_unit_test(test_div_trunc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

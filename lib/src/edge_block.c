@@ -280,23 +280,20 @@ static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64
     return edge_harmonics(e, (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC));
 }
 
-/* The block's pass over its present positions, in position order: Z's and the harmonics' sums
- * and, with a gap (fill not NULL), the fill's least squares. Its own frame (the stack bound):
- * the per-position work inlined here, not in rattle_edge_block_end()'s frame. */
+/* The block's pass over positions p0 .. p0 + count - 1 of one revolution (tooth0 the first one's
+ * tooth), in position order: Z's and the harmonics' sums and, with fill not NULL, the fill's
+ * least squares. Its own frame (the stack bound): the per-position work inlined here, not in
+ * rattle_edge_block_end()'s frame. */
 static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, uint64_t k, uint64_t k1, edge_sums_t *s,
-                                      rattle_edge_fill_ctx_t *fill)
+                                      rattle_edge_fill_ctx_t *fill, uint32_t p0, uint32_t tooth0,
+                                      uint32_t count)
 {
-    const uint32_t teeth = e->teeth;
-    const uint32_t present = teeth - (uint32_t)e->gap;
-    for (uint32_t rev = 0u; rev < 2u; rev++) {
-        const uint32_t p0 = rev * teeth;
-        for (uint32_t tooth = 0u; tooth < present; tooth++) {
-            const uint32_t p = p0 + tooth;
-            const int64_t tp = edge_time(e, p, tooth);
-            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
-            if (fill != NULL) {
-                rattle_edge_fill_add(e, fill, p, tp, g);
-            }
+    for (uint32_t j = 0u; j < count; j++) {
+        const uint32_t p = p0 + j;
+        const int64_t tp = edge_time(e, p, tooth0 + j);
+        const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
+        if (fill != NULL) {
+            rattle_edge_fill_add(e, fill, p, tp, g);
         }
     }
 }
@@ -325,15 +322,16 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     if (filling) {
         rattle_edge_fill_begin(e, t_end, &fill);
     }
-    edge_pass(e, k, k1, &sums, filling ? &fill : NULL);
+    const uint32_t teeth = e->teeth;
+    const uint32_t present = teeth - (uint32_t)e->gap;
+    rattle_edge_fill_ctx_t *const fp = filling ? &fill : NULL;
+    edge_pass(e, k, k1, &sums, fp, 0u, 0u, present);
+    edge_pass(e, k, k1, &sums, fp, teeth, 0u, present);
     if (filling) {
+        /* the missing positions once placed (the sums are exact: their order does not matter) */
         rattle_edge_fill_end(e, &fill, t_end);
-        for (uint32_t j = 0u; j < e->gap; j++) {
-            const uint32_t p1 = ((uint32_t)e->teeth - e->gap) + j;
-            const uint32_t p2 = ((uint32_t)n - e->gap) + j;
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p1), k, k1, &sums);
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p2), k, k1, &sums);
-        }
+        edge_pass(e, k, k1, &sums, NULL, present, present, e->gap);
+        edge_pass(e, k, k1, &sums, NULL, teeth + present, present, e->gap);
     }
     const int64_t sc = sums.sc;
     const int64_t ss = sums.ss;

@@ -4,6 +4,7 @@
 #include "edge_internal.h"
 
 #include <stdbool.h>
+#include <stddef.h>
 
 #include "estimator_internal.h"
 
@@ -39,17 +40,18 @@ static int32_t edge_sat32(int64_t v)
     return (int32_t)edge_clamp(v, (int64_t)INT32_MAX);
 }
 
-/* Learned correction of block position p, counts (corr is pitch Q1.15 of pitch_ct counts). */
-static int64_t edge_corr(const rattle_edge_t *e, uint32_t p)
+/* Corrected time of block position p of tooth k (p or p - teeth), counts: the learned
+ * correction (corr, pitch Q1.15 of pitch_ct counts) taken off, at least 0. */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_time(const rattle_edge_t *e, uint32_t p, uint32_t k)
 {
-    const uint32_t k = (p >= e->teeth) ? (p - e->teeth) : p;
-    return rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
+    const int64_t t =
+        (int64_t)e->blk_t[p] - rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
+    return (t < 0) ? 0 : t;
 }
 
 int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p)
 {
-    const int64_t t = (int64_t)e->blk_t[p] - edge_corr(e, p);
-    return (t < 0) ? 0 : t;
+    return edge_time(e, p, (p >= e->teeth) ? (p - e->teeth) : p);
 }
 
 /* Shift the raw history by one block and store the new one at index 0. */
@@ -172,6 +174,29 @@ static void edge_finalize(rattle_edge_t *e)
     }
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
+int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
+{
+    const int64_t an = (num < 0) ? -num : num;
+    const uint64_t mag = (uint64_t)an;
+    const uint64_t d = (uint64_t)den;
+    uint64_t q;
+    if ((mag <= (uint64_t)INT32_MAX) && (d <= (uint64_t)INT32_MAX)) {
+        const uint32_t q32 = (uint32_t)mag / (uint32_t)d;
+        q = q32;
+    } else if ((d < ((uint64_t)1u << 17u)) && (mag < ((uint64_t)1u << 47u))) {
+        const uint32_t d32 = (uint32_t)d;
+        const uint32_t a = (uint32_t)(mag >> 15u);
+        const uint32_t qa = a / d32;
+        const uint32_t lo = ((a - (qa * d32)) << 15u) | ((uint32_t)mag & 0x7FFFu);
+        const uint32_t ql = lo / d32;
+        q = ((uint64_t)qa << 15u) + ql;
+    } else {
+        q = mag / d;
+    }
+    return (num < 0) ? -(int64_t)q : (int64_t)q;
+}
+
 /* Deviation of position p from the parabola through positions 0, N, 2 N, pitch Q1.15. */
 static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t t_end)
 {
@@ -179,9 +204,9 @@ static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t
     const int64_t x = (int64_t)p;
     /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
     const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
-    const int64_t q = num / (2 * n * n);
+    const int64_t q = rattle_edge_div_trunc(num, 2 * n * n);
     const int64_t d = rattle_edge_time(e, p) - q;
-    return (d * 32768) / (int64_t)e->pitch_ct;
+    return rattle_edge_div_trunc(d * 32768, (int64_t)e->pitch_ct);
 }
 
 /* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen. */
@@ -214,28 +239,63 @@ typedef struct edge_sums {
     int64_t ss; /* sum sin(phi) */
 } edge_sums_t;
 
-/* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
- * the harmonics' (hsum_c, hsum_s); with a fill running (fill), return the model's sum
- * there from the same table lookups (else 0). */
-static int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k, uint64_t k1, edge_sums_t *s,
-                            bool fill)
+/* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last block's
+ * model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
+ * registers to itself. */
+static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
 {
-    const uint32_t bin = (uint32_t)((tp * k) >> RATTLE_EDGE_K_FRAC) >> RATTLE_EST_TABLE_SHIFT;
-    s->sc += rattle_est_table_sin(bin + RATTLE_EST_TABLE_COS);
-    s->ss += rattle_est_table_sin(bin);
-    const uint32_t psi = (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC);
+    /* the loop's operands in locals (the sums' stores could otherwise alias them) */
+    const uint8_t *const fq = e->fill_q;
+    const int32_t *const ha = e->ha;
+    const int32_t *const hb = e->hb;
+    int32_t *const hnc = e->hsum_nc;
+    int32_t *const hs = e->hsum_s;
     int64_t g = 0;
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const uint32_t hbin = (psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT;
-        const int32_t cs = rattle_est_table_sin(hbin + RATTLE_EST_TABLE_COS);
-        const int32_t sn = rattle_est_table_sin(hbin);
-        e->hsum_c[i] += cs;
-        e->hsum_s[i] += sn;
-        if (fill) {
-            g += rattle_edge_fill_term(e, i, sn, cs);
-        }
+    for (uint32_t i = e->fill_k; i > 0u; i--) {
+        const uint32_t j = i - 1u;
+        int32_t sn;
+        int32_t ncs;
+        rattle_edge_sin_ncos((psi * fq[j]) >> RATTLE_EST_TABLE_SHIFT, &sn, &ncs);
+        hnc[j] += ncs;
+        hs[j] += sn;
+        /* a_q sin - b_q cos (two multiply-accumulates) */
+        g += (int64_t)ha[j] * sn;
+        g += (int64_t)hb[j] * ncs;
     }
     return g;
+}
+
+/* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
+ * the harmonics' (hsum_nc, hsum_s); return the last block's model there from the same table
+ * lookups (0 without a gap: no harmonics). */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k,
+                                                        uint64_t k1, edge_sums_t *s)
+{
+    int32_t sn;
+    int32_t cs;
+    /* the bin is the top 12 bits of the angle (tp k) >> 12, i.e. bits 32 .. 43 of tp k */
+    rattle_edge_sincos((uint32_t)((tp * k) >> 32u), &sn, &cs);
+    s->sc += cs;
+    s->ss += sn;
+    return edge_harmonics(e, (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC));
+}
+
+/* The block's pass over positions p0 .. p0 + count - 1 of one revolution (tooth0 the first one's
+ * tooth), in position order: Z's and the harmonics' sums and, with fill not NULL, the fill's
+ * least squares. Its own frame (the stack bound): the per-position work inlined here, not in
+ * rattle_edge_block_end()'s frame. */
+static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, uint64_t k, uint64_t k1, edge_sums_t *s,
+                                      rattle_edge_fill_ctx_t *fill, uint32_t p0, uint32_t tooth0,
+                                      uint32_t count)
+{
+    for (uint32_t j = 0u; j < count; j++) {
+        const uint32_t p = p0 + j;
+        const int64_t tp = edge_time(e, p, tooth0 + j);
+        const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
+        if (fill != NULL) {
+            rattle_edge_fill_add(e, fill, p, tp, g);
+        }
+    }
 }
 
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
@@ -252,7 +312,7 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     edge_sums_t sums = {0};
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->hsum_c[i] = 0;
+        e->hsum_nc[i] = 0;
         e->hsum_s[i] = 0;
     }
     /* with a gap: the present positions first (their sums and the fill's least squares), then
@@ -262,24 +322,16 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     if (filling) {
         rattle_edge_fill_begin(e, t_end, &fill);
     }
-    for (uint32_t p = 0u; p < n; p++) {
-        const uint32_t tooth = (p >= e->teeth) ? (p - e->teeth) : p;
-        if ((tooth + e->gap) < e->teeth) {
-            const int64_t tp = rattle_edge_time(e, p);
-            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, &sums, filling);
-            if (filling) {
-                rattle_edge_fill_add(e, &fill, p, tp, g);
-            }
-        }
-    }
+    const uint32_t teeth = e->teeth;
+    const uint32_t present = teeth - (uint32_t)e->gap;
+    rattle_edge_fill_ctx_t *const fp = filling ? &fill : NULL;
+    edge_pass(e, k, k1, &sums, fp, 0u, 0u, present);
+    edge_pass(e, k, k1, &sums, fp, teeth, 0u, present);
     if (filling) {
+        /* the missing positions once placed (the sums are exact: their order does not matter) */
         rattle_edge_fill_end(e, &fill, t_end);
-        for (uint32_t j = 0u; j < e->gap; j++) {
-            const uint32_t p1 = ((uint32_t)e->teeth - e->gap) + j;
-            const uint32_t p2 = ((uint32_t)n - e->gap) + j;
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p1), k, k1, &sums, false);
-            (void)edge_sum_pos(e, (uint64_t)rattle_edge_time(e, p2), k, k1, &sums, false);
-        }
+        edge_pass(e, k, k1, &sums, NULL, present, present, e->gap);
+        edge_pass(e, k, k1, &sums, NULL, teeth + present, present, e->gap);
     }
     const int64_t sc = sums.sc;
     const int64_t ss = sums.ss;
@@ -294,7 +346,8 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
      * those) */
     for (uint32_t i = 0u; i < e->fill_k; i++) {
         const int64_t dq = den * (int64_t)e->fill_q[i];
-        e->ha[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_c[i], dq));
+        /* a_q from minus the sum of cos: the rounding and the clamp are odd functions */
+        e->ha[i] = -edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_nc[i], dq));
         e->hb[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_s[i], dq));
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);

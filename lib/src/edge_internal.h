@@ -5,6 +5,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "estimator_internal.h"
+#include "inline_hint.h"
 #include "rattle/edge.h"
 
 /* Counter increment, saturating at UINT32_MAX. */
@@ -13,6 +15,28 @@ static inline void rattle_edge_count(uint32_t *c)
     if (*c != UINT32_MAX) {
         *c += 1u;
     }
+}
+
+/* sin and minus cos of full-turn bin b (taken modulo a turn), Q1.15: rattle_est_table_sin(b) and
+ * -rattle_est_table_sin(b + RATTLE_EST_TABLE_COS), from one index and one sign (the table holds
+ * three quarters of a turn, so the cosine of an in-half-turn bin is 1024 entries on). */
+static inline RATTLE_ALWAYS_INLINE void rattle_edge_sin_ncos(uint32_t b, int32_t *sn, int32_t *ncs)
+{
+    const uint32_t half_turn = (uint32_t)1u << RATTLE_EST_TABLE_QBITS;
+    const uint32_t i = b & (half_turn - 1u);
+    const int32_t s = rattle_est_sin_q15[i];
+    const int32_t c = rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS];
+    const bool neg = (b & half_turn) != 0u;
+    *sn = neg ? -s : s;
+    *ncs = neg ? c : -c;
+}
+
+/* sin and cos of full-turn bin b, Q1.15 (rattle_edge_sin_ncos()). */
+static inline RATTLE_ALWAYS_INLINE void rattle_edge_sincos(uint32_t b, int32_t *sn, int32_t *cs)
+{
+    int32_t ncs;
+    rattle_edge_sin_ncos(b, sn, &ncs);
+    *cs = -ncs;
 }
 
 /* Phase scale: angle (2^32 per excitation period) = counts * k >> RATTLE_EDGE_K_FRAC with
@@ -67,6 +91,12 @@ void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uin
 
 /* The gap fill's kernel and (I - K_gg)^-1 (kern, fill_m) from fill_q[] (gap configured). */
 void rattle_edge_fill_init(rattle_edge_t *e);
+
+/* num / den truncated toward zero, equal to C's num / den (den > 0), without the 64-bit division
+ * where it is not needed (the learning's two per position): a 32-bit one where both fit in 32
+ * bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| = a 2^15 + b: a / den, then
+ * (a % den) 2^15 + b < 2^32); else the 64-bit one. */
+int64_t rattle_edge_div_trunc(int64_t num, int64_t den);
 
 /* Corrected time of block position p since the block's first edge, counts (>= 0). */
 int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p);

@@ -58,6 +58,71 @@ static void test_high_low_after_pitch(void **state)
     assert_int_equal(k.low, 1u);
 }
 
+/* The push's fast path (edge_fast(): bounds kept from the last pitch) accepts exactly the
+ * intervals the full checks accept as one pitch: ceil(5 p / 8) and floor(8 p / 5) pass, one
+ * count beyond either is an extra / a lost edge; on a synced stream with a confirmed pitch p. */
+static void test_fast_band(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    const rattle_edge_config_t c = cfg(0u);
+    const uint32_t p = 20001u; /* 5 p / 8 = 12500.6, 8 p / 5 = 32001.6 */
+    const uint32_t dts[4] = {12500u, 12501u, 32001u, 32002u};
+    const uint32_t extra[4] = {1u, 0u, 0u, 0u};
+    const uint32_t lost[4] = {0u, 0u, 0u, 1u};
+    for (unsigned i = 0u; i < 4u; i++) {
+        assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+        const uint32_t ts[5] = {7u, 7u + p, 7u + (2u * p), 7u + (3u * p), 7u + (3u * p) + dts[i]};
+        assert_int_equal(rattle_edge_push(&e, ts, 4u), RATTLE_OK);
+        assert_int_equal(e.synced, 1u);
+        assert_int_equal(e.has_dt, 2u);
+        assert_int_equal(e.fast_lo, 12501u);
+        assert_int_equal(e.fast_hi, 32001u);
+        assert_int_equal(rattle_edge_push(&e, &ts[4], 1u), RATTLE_OK);
+        rattle_edge_counters_t k;
+        assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+        assert_int_equal(k.extra, extra[i]);
+        assert_int_equal(k.lost, lost[i]);
+        const uint32_t accepted = (extra[i] + lost[i] == 0u) ? 1u : 0u;
+        assert_int_equal(k.edges, 4u + accepted);
+        assert_int_equal(e.pos, 2u * accepted); /* a fault restarts the block */
+        if (accepted != 0u) {
+            assert_int_equal(e.prev_dt, dts[i]);
+            assert_int_equal(e.blk_t[e.pos], p + dts[i]);
+        }
+    }
+}
+
+/* A normal pitch where the gap is due in the second revolution of a block (the fast path's
+ * second gap position) is GAP_MISSING, as in the first. */
+static void test_fast_gap_second_rev(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    const rattle_edge_config_t c = cfg(2u);
+    assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+    const uint32_t p = 20000u;
+    uint32_t t = 100u;
+    unsigned pushed = 0u;
+    /* an ideal 60-2 wheel from tooth 10: 58 edges a turn, the gap after tooth 57 */
+    for (unsigned k = 10u; (pushed < 400u) && !((e.synced != 0u) && (e.pos == e.fast_gap2)); k++) {
+        t += p;
+        if ((k % 60u) < 58u) {
+            assert_int_equal(rattle_edge_push(&e, &t, 1u), RATTLE_OK);
+            pushed++;
+        }
+    }
+    assert_int_equal(e.synced, 1u);
+    assert_int_equal(e.pos, 117u);
+    const uint32_t normal = e.prev_ts + p;
+    assert_int_equal(rattle_edge_push(&e, &normal, 1u), RATTLE_OK);
+    rattle_edge_counters_t k;
+    assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+    assert_int_equal(k.gap_missing, 1u);
+    assert_int_equal(k.lost + k.extra, 0u);
+    assert_int_equal(e.state, (uint8_t)RATTLE_EST_GAP);
+}
+
 static void test_saturations(void **state)
 {
     (void)state;
@@ -140,6 +205,53 @@ static void test_block_guards(void **state)
     assert_true(rattle_edge_cos_q30(7u, 8u) > 759250000 && rattle_edge_cos_q30(7u, 8u) < 759250200);
 }
 
+/* The learning's division (rattle_edge_div_trunc) equals C's truncating division in each of its
+ * three ways: both in 32 bits, a small divisor with a numerator below 2^47 (two 32-bit
+ * divisions), and the 64-bit division otherwise; both signs, exact multiples and the edges. */
+static void test_div_trunc(void **state)
+{
+    (void)state;
+    const int64_t nums[] = {0,
+                            1,
+                            -1,
+                            32767,
+                            -32768,
+                            2147483647,
+                            -2147483647,
+                            2147483648LL,
+                            -2147483648LL,
+                            80000LL * 65536,
+                            123456789012LL,
+                            -123456789012LL,
+                            (1LL << 47) - 1,
+                            -((1LL << 47) - 1),
+                            1LL << 47,
+                            -(1LL << 47),
+                            4611686018427387903LL,
+                            -4611686018427387903LL};
+    const int64_t dens[] = {1,      3,          7200,         79999,       131071,
+                            131072, 2147483647, 2147483648LL, 6000000000LL};
+    unsigned checked = 0u;
+    for (size_t i = 0u; i < sizeof nums / sizeof nums[0]; i++) {
+        for (size_t j = 0u; j < sizeof dens / sizeof dens[0]; j++) {
+            assert_true(rattle_edge_div_trunc(nums[i], dens[j]) == nums[i] / dens[j]);
+            checked++;
+        }
+    }
+    /* a pseudo-random sweep over the small-divisor range */
+    uint64_t x = 0x9E3779B97F4A7C15ULL;
+    for (unsigned k = 0u; k < 20000u; k++) {
+        x ^= x << 13u;
+        x ^= x >> 7u;
+        x ^= x << 17u;
+        const int64_t num = (int64_t)(x >> 17u) - (1LL << 46);
+        const int64_t den = (int64_t)(1u + (uint32_t)(x % 131071u));
+        assert_true(rattle_edge_div_trunc(num, den) == num / den);
+        checked++;
+    }
+    assert_true(checked > 20000u);
+}
+
 /* The gap fill's tables (kern, fill_m) of every valid wheel with a gap (teeth 8 .. 200, 1 or 2
  * missing, every excitation order): the largest entry of (I - K_gg)^-1 (the Gauss-Jordan's
  * products stay in range below 8), and the noise gain of the firing-order sum of the filled
@@ -215,9 +327,12 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_high_low_after_pitch),
+        cmocka_unit_test(test_fast_band),
+        cmocka_unit_test(test_fast_gap_second_rev),
         cmocka_unit_test(test_saturations),
         cmocka_unit_test(test_block_guards),
         cmocka_unit_test(test_fill_tables),
+        cmocka_unit_test(test_div_trunc),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -138,11 +138,15 @@ typedef struct rattle_edge {
     uint8_t zero_run; /* consecutive equal timestamps (saturating) */
     uint8_t running;  /* an edge was accepted since the last fault or reset */
     /* hot path */
-    uint32_t prev_ts;  /* timer count of the last accepted edge */
-    uint32_t prev_dt;  /* counts of the last pitch (a gap interval divided by gap + 1) */
-    uint32_t pitch_ct; /* mean counts per pitch of the last block (learning correction) */
-    uint16_t pos;      /* position of the last accepted edge in the block, 0 .. block_len - 1 */
+    uint32_t prev_ts;   /* timer count of the last accepted edge */
+    uint32_t prev_dt;   /* counts of the last pitch (a gap interval divided by gap + 1) */
+    uint32_t pitch_ct;  /* mean counts per pitch of the last block (learning correction) */
+    uint16_t pos;       /* position of the last accepted edge in the block, 0 .. block_len - 1 */
+    uint16_t fast_gap1; /* positions after which the gap is due (UINT16_MAX without a gap) */
+    uint16_t fast_gap2;
     uint16_t pad0;
+    uint32_t fast_lo; /* the next interval of one pitch, counts: ceil(5/8 prev_dt) .. */
+    uint32_t fast_hi; /* .. floor(8/5 prev_dt), within dt_min .. dt_max */
     uint32_t blk_t[RATTLE_EDGE_BLOCK_MAX]; /* counts since the block's first edge per position */
     int16_t corr[RATTLE_EDGE_TEETH_MAX];   /* learned position error per tooth, pitch Q1.15 */
     /* the last blocks, newest first: raw phasor (a, b), mean, counts */
@@ -152,12 +156,12 @@ typedef struct rattle_edge {
     uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
     /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1), the
      * last block's phasors of each divided by q, rad/s Q15.16, and the closing block's sums of
-     * cos, sin (q psi) over its positions, Q1.15 (|sum| <= 400 x 32767) */
+     * -cos, sin (q psi) over its positions, Q1.15 (|sum| <= 400 x 32767) */
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
     uint8_t pad2[2];
     int32_t ha[RATTLE_EDGE_FILL_MAX];
     int32_t hb[RATTLE_EDGE_FILL_MAX];
-    int32_t hsum_c[RATTLE_EDGE_FILL_MAX];
+    int32_t hsum_nc[RATTLE_EDGE_FILL_MAX];
     int32_t hsum_s[RATTLE_EDGE_FILL_MAX];
     /* the gap fill (docs/tooth-wheel.md, Method 5): the angle-domain projection kernel of the
      * block harmonics fill_q[] on the block's uniform grid, k(m) = (1 + 2 sum_q cos(2 pi q m /

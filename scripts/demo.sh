@@ -37,7 +37,9 @@ inside() { # runs where vcan0 exists: $1 = build folder, $2 = output folder
   sleep 0.5
   local rc=0
   "$sim" run "$scen" --out "$out/sim" --can "$ifc" --realtime --no-trace >"$out/sim.out" 2>&1 || rc=$?
-  sleep 0.3
+  # stop the monitor within its 250 ms speed timeout of the last frame: a longer wait would count
+  # the end of the simulation as a stale PinionSpeed event
+  sleep 0.1
   kill -INT "$mpid" 2>/dev/null || true
   wait "$mpid" || rc=$?
   echo
@@ -102,7 +104,10 @@ compare() {
       printf "                    RMS (RmsLevel)     x ref (Index)\n"
       printf "  monitor estimate  %9.1f m/s^2    %6.3f\n", e, i
       printf "  simulator truth   %9.1f m/s^2    %6.3f\n", t, t / r
-      printf "  relative error    %+8.1f %%          %+6.1f %%\n", 100 * (e - t) / t, 100 * (i - t / r) / (t / r)
+      # rounded to the printed 0.1 % first, so that a tiny negative error reads 0.0, not -0.0
+      re = sprintf("%.1f", 100 * (e - t) / t) + 0; ri = sprintf("%.1f", 100 * (i - t / r) / (t / r)) + 0
+      if (re == 0) re = 0; if (ri == 0) ri = 0
+      printf "  relative error    %+8.1f %%          %+6.1f %%\n", re, ri
       printf "  bus rounding      +- %.2f %%          +- %.2f %%\n", 100 * (10 ^ (0.0625 / 40) - 1), 100 * 0.005 / i }'
     if [ -n "$unc" ]; then
       echo "  estimate $unc"

@@ -105,11 +105,13 @@ def main():
     ax[2].set_ylim(0.0, top(all_idx))
     ax[2].set_xlabel("time since the first edge (s)" if edges
                      else "time since the first sample or frame (s)")
-    ax[2].legend(loc="upper right", fontsize=8)
+    # below the panel, not on it: a flat severity series at the top would sit under the legend
+    ax[2].legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=3, fontsize=8,
+                 frameon=False)
     for x in ax:
         x.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(a.png, dpi=110, format="png")
+    fig.savefig(a.png, dpi=110, format="png", bbox_inches="tight")
     return 0
 
 

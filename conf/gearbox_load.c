@@ -401,7 +401,7 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
     cp.file = fopen(path, "r");
     if (cp.file == NULL) {
         if (err != NULL && errlen > 0u) {
-            (void)snprintf(err, errlen, "%s:0: cannot open: %s", path, strerror(errno));
+            (void)snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         }
         return RATTLE_ERR_IO;
     }
@@ -409,7 +409,7 @@ rattle_err_t rattle_conf_load(const char *path, rattle_conf_gearbox_t *out, char
     if (fstat(fileno(cp.file), &st) != 0 || !S_ISREG(st.st_mode) ||
         (long long)st.st_size > (long long)RATTLE_CONF_MAX_BYTES) {
         if (err != NULL && errlen > 0u) {
-            (void)snprintf(err, errlen, "%s:0: %s", path,
+            (void)snprintf(err, errlen, "%s: %s", path,
                            S_ISDIR(st.st_mode) ? "is a directory, not a gearbox file"
                            : !S_ISREG(st.st_mode)
                                ? "not a regular file (device, pipe or socket)"

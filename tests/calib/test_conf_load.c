@@ -131,7 +131,7 @@ static void test_null_and_io(void **state)
     assert_int_equal(rattle_conf_load("x.ini", NULL, err, sizeof(err)), RATTLE_ERR_NULL);
     assert_int_equal(rattle_conf_load("/nonexistent/x.ini", &conf, err, sizeof(err)),
                      RATTLE_ERR_IO);
-    assert_non_null(strstr(err, "/nonexistent/x.ini:0: cannot open"));
+    assert_non_null(strstr(err, "/nonexistent/x.ini: cannot open"));
     /* no error buffer is fine */
     assert_int_equal(rattle_conf_load("/nonexistent/x.ini", &conf, NULL, 0), RATTLE_ERR_IO);
     rattle_diag_t d;

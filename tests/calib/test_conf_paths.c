@@ -342,17 +342,17 @@ static void test_read_error(void **state)
     rattle_err_t e = rattle_conf_load(dir, &conf, err, sizeof(err));
     assert_int_equal(rmdir(dir), 0);
     char want[128];
-    (void)snprintf(want, sizeof(want), "%s:0: is a directory, not a gearbox file", dir);
+    (void)snprintf(want, sizeof(want), "%s: is a directory, not a gearbox file", dir);
     assert_string_equal(err, want);
     assert_int_equal(e, RATTLE_ERR_IO);
     assert_int_equal(rattle_conf_load("/dev/zero", &conf, err, sizeof(err)), RATTLE_ERR_IO);
-    assert_string_equal(err, "/dev/zero:0: not a regular file (device, pipe or socket)");
+    assert_string_equal(err, "/dev/zero: not a regular file (device, pipe or socket)");
     /* larger than RATTLE_CONF_MAX_BYTES */
     static char big[RATTLE_CONF_MAX_BYTES + 64];
     memset(big, '\n', sizeof(big) - 1u);
     big[sizeof(big) - 1u] = '\0';
     assert_int_equal(load_text(big, err, sizeof(err)), RATTLE_ERR_CAPACITY);
-    assert_non_null(strstr(err, ":0: larger than 65536 bytes"));
+    assert_non_null(strstr(err, ": larger than 65536 bytes"));
 }
 
 /* Cross-field checks name both keys; control bytes stop the load at their line; non-printable

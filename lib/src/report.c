@@ -109,7 +109,7 @@ static RATTLE_NOINLINE rattle_err_t report_drag(const rattle_gear_coef_t *coef,
          * fault (S_OIL with BELOW_MIN / ABOVE_MAX), not the drag evaluation's; tested only on
          * this error path, so the update costs nothing more */
         bool oil_out = (in->oil_temp < RATTLE_OIL_TEMP_MIN) || (in->oil_temp > RATTLE_OIL_TEMP_MAX);
-        rep->status |= oil_out ? RATTLE_REPORT_S_OIL : RATTLE_REPORT_S_DRAG_ERR;
+        rep->status |= (oil_out ? RATTLE_REPORT_S_OIL : RATTLE_REPORT_S_DRAG_ERR);
         rep->err = err;
         return err;
     }

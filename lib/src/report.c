@@ -108,8 +108,11 @@ static RATTLE_NOINLINE rattle_err_t report_drag(const rattle_gear_coef_t *coef,
         /* a valid oil temperature outside the drag model's -20 .. 120 degC is the oil input's
          * fault (S_OIL with BELOW_MIN / ABOVE_MAX), not the drag evaluation's; tested only on
          * this error path, so the update costs nothing more */
-        bool oil_out = (in->oil_temp < RATTLE_OIL_TEMP_MIN) || (in->oil_temp > RATTLE_OIL_TEMP_MAX);
-        rep->status |= (oil_out ? RATTLE_REPORT_S_OIL : RATTLE_REPORT_S_DRAG_ERR);
+        if ((in->oil_temp < RATTLE_OIL_TEMP_MIN) || (in->oil_temp > RATTLE_OIL_TEMP_MAX)) {
+            rep->status |= RATTLE_REPORT_S_OIL;
+        } else {
+            rep->status |= RATTLE_REPORT_S_DRAG_ERR;
+        }
         rep->err = err;
         return err;
     }

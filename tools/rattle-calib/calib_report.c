@@ -37,7 +37,7 @@ static void report_drag_fixed(FILE *f, const calib_job_t *job, unsigned i, const
 
 /* What the ECU computes at the report's operating point: lib's fixed-point per-pair update
  * (rattle_report_update) on the sealed calibration, the path of rattlemon and the ECU image. */
-static void report_ecu(FILE *f, const calib_job_t *job, unsigned i, double rms_host)
+static rattle_err_t ecu_update(const calib_job_t *job, unsigned i, rattle_report_t *rep)
 {
     rattle_report_in_t in;
     memset(&in, 0, sizeof in);
@@ -48,9 +48,25 @@ static void report_ecu(FILE *f, const calib_job_t *job, unsigned i, double rms_h
     in.speed_valid = 1u;
     in.oil_valid = 1u;
     in.state_ok = 1u;
+    memset(rep, 0, sizeof *rep);
+    return rattle_report_update(&job->image.pair[i], &job->image.oil, NULL, &in, rep);
+}
+
+static void report_ecu(FILE *f, const calib_job_t *job, unsigned i, double rms_host)
+{
     rattle_report_t rep;
-    rattle_err_t err = rattle_report_update(&job->image.pair[i], &job->image.oil, NULL, &in, &rep);
+    rattle_err_t err = ecu_update(job, i, &rep);
     calib_report_ecu_line(f, err, &rep, rms_host);
+}
+
+/* 1 if the ECU's update of pair i at the report's operating point has a valid RMS flagged
+ * RATTLE_REPORT_S_UNCERTAIN (the pair block's ECU line then prints RATTLE_CODEC_UNCERTAIN_TEXT). */
+static int ecu_uncertain(const calib_job_t *job, unsigned i)
+{
+    rattle_report_t rep;
+    rattle_err_t err = ecu_update(job, i, &rep);
+    return err == RATTLE_OK && (rep.valid & RATTLE_REPORT_V_RMS) != 0u &&
+           (rep.status & RATTLE_REPORT_S_UNCERTAIN) != 0u;
 }
 
 void calib_report_ecu_line(FILE *f, rattle_err_t err, const rattle_report_t *rep, double rms_host)
@@ -200,6 +216,8 @@ void calib_report(FILE *f, const calib_job_t *job)
     }
     fprintf(f, "\n== summary at %.2f rad/s +- %.2f rad/s, oil %.1f degC\n", job->op.shaft_speed,
             job->op.delta, job->op.oil_temp);
+    fprintf(f, "  (a row ending in \"uncertain\": the ECU flags that pair's severity %s)\n",
+            RATTLE_CODEC_UNCERTAIN_TEXT);
     fprintf(f, "  %-12s %10s %10s %10s %7s %13s %10s %8s\n", "pair", "C19 1/s", "T_drag mNm",
             "crit r/s^2", "x crit", "class", "RMS m/s^2", "dB");
     for (unsigned i = 0u; i < g->n_pairs; i++) {
@@ -210,9 +228,10 @@ void calib_report(FILE *f, const calib_job_t *job)
                 job->ref[i].c19, e.drag.total * 1e3, e.crit, ratio,
                 class_name(e.rattle ? e.klass : 0), e.rms);
         if (e.rms > 0.0) {
-            fprintf(f, " %+8.2f\n", 20.0 * log10(e.rms / job->ref[i].rms_ref));
+            fprintf(f, " %+8.2f", 20.0 * log10(e.rms / job->ref[i].rms_ref));
         } else {
-            fprintf(f, " %8s\n", "-");
+            fprintf(f, " %8s", "-");
         }
+        fprintf(f, "%s\n", ecu_uncertain(job, i) ? " uncertain" : "");
     }
 }

@@ -12,7 +12,9 @@
  *   rms_reb, rms_reb_norm  the rebound model (the default) through the library, m/s^2 and
  *                 normalised; rms_paper the paper model (Eq. 19 triangle) through the library
  *   omega_m, dw, order, drag, oil_temp  the operating point (rad/s, rad/s, 1, N m, degC)
- * DIR/fig9_detail.csv adds the impact speeds, the regime and the triangle reading of Eq. 19. */
+ *   uncertain     1 if the library's rebound report is flagged RATTLE_REPORT_S_UNCERTAIN, else 0
+ * DIR/fig9_detail.csv adds the impact speeds, the regime and the triangle reading of Eq. 19
+ * (last column: the same uncertain flag). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -168,12 +170,12 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
         return 1;
     }
     fprintf(f, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm,rms_sim_sem,"
-               "stable,rms_reb,rms_reb_norm,rms_paper,omega_m,dw,order,drag,oil_temp\n");
+               "stable,rms_reb,rms_reb_norm,rms_paper,omega_m,dw,order,drag,oil_temp,uncertain\n");
     fprintf(
         fd,
         "param,factor,value,rms_sim,rms_kin,rms_eq19_tri,vd_sim,vd_kin,vd_eq19_tri,"
         "regime_sim,class_kin,stable,rms_cv,rms_eq19_tri_norm,rms_overall,rms_kin_lib,vd_kin_lib,"
-        "class_kin_lib\n");
+        "class_kin_lib,uncertain\n");
     sim_truth_t tb;
     sim_pred_out_t pb;
     sim_lib_eval_t lb;
@@ -248,19 +250,20 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                 tr.periods_impact > 1 ? tr.rms_cv / sqrt((double)tr.periods_impact) : 0.0;
             fprintf(f,
                     "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.4g,%d,%.8g,%.8g,%.8g,%.6g,%.6g,%.4g,%.6g,"
-                    "%.4g\n",
+                    "%.4g,%d\n",
                     param_names[p], factor, value, tr.rms_first, sn, en, kn, sem_rel,
                     tr.stable ? 1 : 0, lr.rms, lr.rms / lrb.rms, lp.rms, pl->drive.omega_m, dw,
-                    W / pl->drive.omega_m, T, pl->oil_temp);
+                    W / pl->drive.omega_m, T, pl->oil_temp, lr.uncertain);
             const char *reg = tr.regime == SIM_CLASS_DOUBLE
                                   ? "double"
                                   : (tr.regime == SIM_CLASS_SINGLE ? "single" : "none");
             fprintf(fd,
                     "%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%d,%d,%.4g,%.6g,%.6g,%.6g,%.6g,"
-                    "%d\n",
+                    "%d,%d\n",
                     param_names[p], factor, value, tr.rms_first, po.rms_kin, po.rms_eq19,
                     tr.vd_mean, po.vd_kin, po.vd_eq19, reg, po.cls, tr.stable ? 1 : 0, tr.rms_cv,
-                    po.rms_eq19 / pb.rms_eq19, tr.rms_overall, lk.rms, lk.v_d, lk.cls);
+                    po.rms_eq19 / pb.rms_eq19, tr.rms_overall, lk.rms, lk.v_d, lk.cls,
+                    lr.uncertain);
             if (report != NULL) {
                 /* standard error of the period mean (periods taken as independent) */
                 double sem = tr.periods_impact > 1

@@ -31,6 +31,7 @@ typedef struct vcase {
     double rms[SIM_LIB_MODELS]; /* paper, kinematic, rebound (through the estimator) */
     double direct;              /* kinematic at the true omega_m, dw (no estimator) */
     int cls_lib;
+    int uncertain; /* 1 if the rebound report is flagged RATTLE_REPORT_S_UNCERTAIN */
     bool lib_ok;
     double err[SIM_LIB_MODELS], err_direct;
 } vcase_t;
@@ -143,10 +144,11 @@ static void list_misses(FILE *o, const vcase_t *cs, size_t nc, int m, const char
             if (shown < 25) {
                 fprintf(o,
                         "  %s > 10 %%: %-7s wm %6.2f dw %5.2f oil %3.0f %s-sided: sim %.4g, "
-                        "model %.4g (%+.1f %%), kinematic direct %+.1f %%, paper %+.1f %%\n",
+                        "model %.4g (%+.1f %%), kinematic direct %+.1f %%, paper %+.1f %%%s\n",
                         name, v->variant, v->wm, v->dw, v->oil,
                         v->regime == 1 ? "single" : "double", v->rms_sim, v->rms[m],
-                        100 * v->err[m], 100 * v->err_direct, 100 * v->err[0]);
+                        100 * v->err[m], 100 * v->err_direct, 100 * v->err[0],
+                        (m == 2 && v->uncertain) ? " (flagged uncertain)" : "");
                 shown++;
             }
             total++;
@@ -226,7 +228,7 @@ int sim_cmd_validate(int argc, char **argv)
     }
     fprintf(f, "variant,omega_m,dw,oil,regime_sim,stable,rms_sim,vd_sim,est_omega_m,est_dw,"
                "class_lib,rms_paper,rms_kin,err_paper,err_kin,rms_kin_direct,err_kin_direct,"
-               "rms_rebound,err_rebound\n");
+               "rms_rebound,err_rebound,uncertain\n");
     pl->sc.duration = duration;
     pl->sc.settle = settle;
     unsigned long n_fail = 0;
@@ -293,6 +295,7 @@ int sim_cmd_validate(int argc, char **argv)
                         continue;
                     }
                     v->cls_lib = le[1].cls;
+                    v->uncertain = le[2].uncertain;
                     for (int m = 0; m < SIM_LIB_MODELS; ++m) {
                         v->rms[m] = isnan(le[m].rms) ? 0.0 : le[m].rms;
                         v->err[m] = v->rms_sim > 0.0 ? v->rms[m] / v->rms_sim - 1.0 : (double)NAN;
@@ -301,11 +304,11 @@ int sim_cmd_validate(int argc, char **argv)
                     v->err_direct = v->rms_sim > 0.0 ? v->direct / v->rms_sim - 1.0 : (double)NAN;
                     fprintf(f,
                             "%s,%.4g,%.4g,%.0f,%d,%d,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.5f,%.5f,"
-                            "%.6g,%.5f,%.6g,%.5f\n",
+                            "%.6g,%.5f,%.6g,%.5f,%d\n",
                             v->variant, v->wm, v->dw, v->oil, v->regime, v->stable ? 1 : 0,
                             v->rms_sim, v->vd_sim, v->est_wm, v->est_dw, v->cls_lib, v->rms[0],
                             v->rms[1], v->err[0], v->err[1], v->direct, v->err_direct, v->rms[2],
-                            v->err[2]);
+                            v->err[2], v->uncertain);
                 }
             }
         }

@@ -67,7 +67,7 @@ static void test_sweep_csv(void **state)
     assert_non_null(fgets(line, sizeof line, f));
     assert_string_equal(line, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm,"
                               "rms_sim_sem,stable,rms_reb,rms_reb_norm,rms_paper,omega_m,dw,order,"
-                              "drag,oil_temp\n");
+                              "drag,oil_temp,uncertain\n");
     static const char *const params[4] = {"backlash", "stiffness", "inertia", "damping"};
     const sim_pair_cfg_t *c = &pl->cfg[0];
     double base[4] = {c->half_backlash, c->stiffness, c->inertia_w, 0.06};
@@ -82,6 +82,10 @@ static void test_sweep_csv(void **state)
                                     &rsn, &e19, &kin),
                              7);
             assert_string_equal(name, params[p]);
+            /* last column: the rebound report's uncertain flag, 0 or 1 */
+            const char *last = strrchr(line, ',');
+            assert_non_null(last);
+            assert_true(strcmp(last, ",0\n") == 0 || strcmp(last, ",1\n") == 0);
             double expect_fac = p == 3 ? 0.02 * (i + 1) / 0.06 : (i + 1) / 3.0;
             assert_true(fabs(fac - expect_fac) < 1e-5);
             double expect_val = p == 3 ? 0.02 * (i + 1) : base[p] * (i + 1) / 3.0;

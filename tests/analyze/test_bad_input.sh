@@ -114,6 +114,34 @@ c=$WORK/ok.csv; { echo "t,speed"; good_rows; } >"$c"
 if RATTLE_PYTHON=/bin/false run_expect no_python 4 "analysis.png not made .* the other outputs are complete" "$WORK/o25" -c "$INI" --csv "$c"; then
   [ -s "$WORK/o25/updates.csv" ] && [ ! -e "$WORK/o25/analysis.png" ] && pass "no_python: updates.csv kept, no analysis.png" || fail "no_python: outputs"
 fi
+# An oil temperature outside the drag model's -20 .. 120 degC: --oil-temp is said once on stderr
+# before the run, and the summary names the reason instead of only "no valid update"; from the
+# CSV's oil_temp column (--oil-temp not used: no warning) the same reason; at the file's own
+# temperature the same speeds give valid updates (so the oil is the cause).
+long_rows() { awk -v oil="$1" 'BEGIN { for (k = 0; k < 1000; k++) printf "%.6f,%.2f%s\n", k / 1000, 83.78 + 12.57 * sin(3 * 83.78 * k / 1000), oil }'; }
+c=$WORK/long.csv; { echo "t,speed"; long_rows ""; } >"$c"
+OILRE="no valid update: oil temperature 130.0 degC outside the drag model's -20 .. 120 degC \(RATTLE_REPORT_S_OIL\) in [1-9][0-9]* of [1-9][0-9]* updates"
+if run_expect oil_outside 0 "^rattle-analyze: warning: --oil-temp 130.0 degC is outside the drag model's -20 .. 120 degC: 1 pair\(s\) with drag = model will have no valid update \(RATTLE_REPORT_S_OIL\)$" "$WORK/o26" -c "$INI" --csv "$c" --oil-temp 130 --no-plot; then
+  n=$(grep -c "warning: --oil-temp" "$WORK/oil_outside.err")
+  [ "$n" -eq 1 ] && pass "oil_outside: warned once" || fail "oil_outside: warned $n times"
+  grep -Eq "^pair main \(impact model rebound\): $OILRE" "$WORK/o26/summary.txt" && pass "oil_outside: summary names the oil temperature" || fail "oil_outside: summary: $(grep '^pair' "$WORK/o26/summary.txt")"
+fi
+c=$WORK/long_oil.csv; { echo "t,speed,oil_temp"; long_rows ",130"; } >"$c"
+# run_ok NAME OUTDIR ARGS...: status 0 (stderr may be empty)
+run_ok() {
+  local name=$1 out=$2; shift 2
+  rm -rf "$out"
+  "$ANALYZE" "$@" --out "$out" >"$WORK/$name.out" 2>"$WORK/$name.err" && pass "$name: status 0" && return 0
+  fail "$name: exit status $?"; sed 's/^/     /' "$WORK/$name.err"; return 1
+}
+if run_ok oil_column_outside "$WORK/o27" -c "$INI" --csv "$c" --no-plot; then
+  grep -q "warning: --oil-temp" "$WORK/oil_column_outside.err" && fail "oil_column_outside: warned about an unused --oil-temp" || pass "oil_column_outside: no --oil-temp warning"
+  grep -Eq "$OILRE" "$WORK/o27/summary.txt" && pass "oil_column_outside: summary names the oil temperature" || fail "oil_column_outside: summary: $(grep '^pair' "$WORK/o27/summary.txt")"
+fi
+if run_ok oil_inside "$WORK/o28" -c "$INI" --csv "$WORK/long.csv" --no-plot; then
+  grep -q "warning" "$WORK/oil_inside.err" && fail "oil_inside: warned" || pass "oil_inside: no warning"
+  grep -Eq "^pair main .*: rattle in [1-9]" "$WORK/o28/summary.txt" && pass "oil_inside: valid updates" || fail "oil_inside: summary: $(grep '^pair' "$WORK/o28/summary.txt")"
+fi
 # No temporary file is left behind anywhere.
 left=$(find "$WORK" -name '.*.tmp' | wc -l)
 [ "$left" -eq 0 ] && pass "no temporary files left" || fail "$left temporary files left"

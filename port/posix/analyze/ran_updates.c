@@ -74,8 +74,27 @@ static void est_row(ran_updates_t *u, const rattle_msg_estimator_status_t *e)
     }
 }
 
-static void pair_row(ran_updates_t *u, const rattle_msg_rattle_status_t *p, ran_pair_stats_t *s)
+/* The reasons an update of a pair was not valid: the library's report status bits. */
+static void count_reasons(const rattle_report_t *rep, const rattle_msg_gearbox_state_t *gs,
+                          ran_pair_stats_t *s)
 {
+    s->n_invalid++;
+    for (unsigned b = 0; b < RAN_REASONS; b++) {
+        const uint32_t bit = (uint32_t)1u << b;
+        if (bit != RATTLE_REPORT_S_SATURATED && bit != RATTLE_REPORT_S_NO_RATTLE &&
+            (rep->status & bit) != 0u) {
+            s->n_reason[b]++;
+        }
+    }
+    if ((rep->status & RATTLE_REPORT_S_OIL) != 0u) {
+        s->oil_c = gs->oil_temp_valid ? (double)gs->oil_temp / 65536.0 : (double)NAN;
+    }
+}
+
+static void pair_row(ran_updates_t *u, const rmon_status_t *st, unsigned i)
+{
+    const rattle_msg_rattle_status_t *p = &st->pairs[i];
+    ran_pair_stats_t *s = &u->pair[i];
     const int sv = (p->valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u &&
                    p->impact_class <= RATTLE_CODEC_IMPACT_DOUBLE;
     const int rv = (p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u;
@@ -92,6 +111,8 @@ static void pair_row(ran_updates_t *u, const rattle_msg_rattle_status_t *p, ran_
         s->n_status++;
         s->n_rattle += p->rattle ? 1u : 0u;
         s->n_class[p->impact_class]++;
+    } else {
+        count_reasons(&u->app->node.reports[i], &st->gearbox, s);
     }
     if (rv) {
         min_max(rms, s->n_rms, &s->rms_min, &s->rms_max);
@@ -114,7 +135,7 @@ static void on_status(void *ctx, const rmon_status_t *st)
     u->n_stale += (st->speed_stale || st->state_stale) ? 1u : 0u;
     est_row(u, &st->est);
     for (unsigned i = 0; i < u->app->n_pairs; i++) {
-        pair_row(u, &st->pairs[i], &u->pair[i]);
+        pair_row(u, st, i);
     }
     fputc('\n', u->upd);
     u->n++;
@@ -164,11 +185,69 @@ rmon_feed_sink_t ran_updates_sink(ran_updates_t *u)
     return s;
 }
 
+/* The name and meaning of status bit b (< RAN_REASONS), from rattle/advanced/report.h. */
+static const char *const k_reason[RAN_REASONS][2] = {
+    {"RATTLE_REPORT_S_EST_NOT_VALID", "the estimator not in state valid"},
+    {"RATTLE_REPORT_S_STATE", "transmission state shifting, invalid or not received"},
+    {"RATTLE_REPORT_S_OIL", "oil temperature invalid or not received"},
+    {"RATTLE_REPORT_S_SPEED_RANGE", "wheel speed outside the drag model's envelope"},
+    {"RATTLE_REPORT_S_DRAG_ERR", "drag evaluation failed"},
+    {"RATTLE_REPORT_S_IMPACT_ERR", "impact solver failed"},
+    {"", ""}, /* SATURATED: not a reason */
+    {"", ""}, /* NO_RATTLE: not a reason */
+    {"RATTLE_REPORT_S_COEF", "pair coefficients missing or corrupt"},
+};
+
+/* The bit in lo .. hi - 1 counted most often (the lowest on a tie); RAN_REASONS if none. */
+static unsigned most_frequent(const ran_pair_stats_t *p, unsigned lo, unsigned hi)
+{
+    unsigned best = RAN_REASONS;
+    for (unsigned b = lo; b < hi; b++) {
+        if (p->n_reason[b] > 0u && (best == RAN_REASONS || p->n_reason[b] > p->n_reason[best])) {
+            best = b;
+        }
+    }
+    return best;
+}
+
+static void reason_text(FILE *f, const ran_pair_stats_t *p, unsigned b)
+{
+    if (((uint32_t)1u << b) == RATTLE_REPORT_S_OIL && !isnan(p->oil_c)) {
+        fprintf(f, "oil temperature %.1f degC outside the drag model's -20 .. 120 degC", p->oil_c);
+    } else {
+        fputs(k_reason[b][1], f);
+    }
+    fprintf(f, " (%s) in %llu", k_reason[b][0], (unsigned long long)p->n_reason[b]);
+}
+
+/* ": REASON (NAME) in N of M updates" for the most frequent reason. The library evaluates the
+ * drag and the impact only with a valid estimate and transmission state (report.c), so a reason
+ * of that evaluation (bits 2 ..) comes first; the most frequent of the two gates (bits 0, 1)
+ * follows as "; REASON (NAME) in K", or alone when no update got further. Nothing when no
+ * invalid update had a reason. */
+static void invalid_reason(FILE *f, const ran_pair_stats_t *p)
+{
+    const unsigned eval = most_frequent(p, 2u, RAN_REASONS);
+    const unsigned gate = most_frequent(p, 0u, 2u);
+    if (eval == RAN_REASONS && gate == RAN_REASONS) {
+        return;
+    }
+    fputs(": ", f);
+    reason_text(f, p, eval != RAN_REASONS ? eval : gate);
+    fprintf(f, " of %llu updates", (unsigned long long)p->n_invalid);
+    if (eval != RAN_REASONS && gate != RAN_REASONS) {
+        fputs("; ", f);
+        reason_text(f, p, gate);
+    }
+}
+
 void ran_pair_summary(FILE *f, const char *name, const char *model, const ran_pair_stats_t *p)
 {
     fprintf(f, "pair %s (impact model %s): ", name, model);
     if (p->n_status == 0u) {
-        fprintf(f, "no valid update\n");
+        fprintf(f, "no valid update");
+        invalid_reason(f, p);
+        fputc('\n', f);
         return;
     }
     fprintf(f, "rattle in %llu of %llu valid updates; class double %llu, single %llu, none %llu",

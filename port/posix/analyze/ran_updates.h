@@ -15,6 +15,8 @@
 
 #define RAN_EST_STATES                                                                             \
     5u /* estimator states on the bus, RATTLE_CODEC_EST_SETTLING .. UNEXPLAINED */
+#define RAN_REASONS                                                                                \
+    9u /* RATTLE_REPORT_S_* bits 0 .. 8 (EST_NOT_VALID .. COEF) counted as reasons */
 
 /* Statistics of one gear pair over the updates where its value was valid. */
 typedef struct ran_pair_stats {
@@ -26,6 +28,11 @@ typedef struct ran_pair_stats {
     double rms_sum, rms_min, rms_max; /* m/s^2 */
     uint64_t n_index;                 /* updates with a valid index */
     double index_sum;                 /* x ref */
+    uint64_t n_invalid;               /* updates without a valid rattle flag and class */
+    uint64_t n_reason[RAN_REASONS];   /* ... per RATTLE_REPORT_S_* bit of the library's report
+                                         (SATURATED and NO_RATTLE are no reasons: never counted) */
+    double oil_c;                     /* oil temperature sent with the last update counted under
+                                         RATTLE_REPORT_S_OIL, degC; NAN: not valid on the bus */
 } ran_pair_stats_t;
 
 /* Writer and statistics; caller-allocated, ran_updates_init() first. */
@@ -60,7 +67,9 @@ rmon_feed_sink_t ran_updates_sink(ran_updates_t *u);
 /* The summary line of pair name (impact model model): "pair NAME (impact model M): ", the
  * rattle and class counts, the means of RMS and index, and how many of the updates with a valid
  * RMS were flagged uncertain (RATTLE_CODEC_UNCERTAIN_TEXT), then a newline. scripts/demo.sh
- * reads this line from summary.txt. */
+ * reads this line from summary.txt. Without any valid update: "no valid update", then the most
+ * frequent reason of the library's reports (": REASON (RATTLE_REPORT_S_X) in N of M updates";
+ * with S_OIL and a valid oil temperature outside -20 .. 120 degC, the temperature). */
 void ran_pair_summary(FILE *f, const char *name, const char *model, const ran_pair_stats_t *p);
 
 #endif /* RAN_UPDATES_H */

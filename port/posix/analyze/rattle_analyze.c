@@ -648,6 +648,27 @@ static void tooth_row(void *ctx, uint64_t t_ns, double rad_s)
     ran_updates_speed(ctx, t_ns, rad_s > 0.0 ? rad_s : (double)NAN);
 }
 
+/* --oil-temp outside the drag model's -20 .. 120 degC, used (a CSV without oil_temp, or edges)
+ * with a drag-model pair: said once, before the run (those pairs report RATTLE_REPORT_S_OIL). */
+static void oil_warning(const run_t *r)
+{
+    const bool used = r->o.edges != NULL || (r->o.csv != NULL && r->csv.oil == NULL);
+    if (!r->o.oil_given || !used || (r->o.oil_c >= -20.0 && r->o.oil_c <= 120.0)) {
+        return;
+    }
+    unsigned n = 0;
+    for (unsigned i = 0; i < r->conf.n_pairs; i++) {
+        n += r->conf.pairs[i].drag_mode == (int)RATTLE_DRAG_MODEL ? 1u : 0u;
+    }
+    if (n > 0u) {
+        fprintf(stderr,
+                "rattle-analyze: warning: --oil-temp %.1f degC is outside the drag model's -20 .. "
+                "120 degC: %u pair(s) with drag = model will have no valid update "
+                "(RATTLE_REPORT_S_OIL)\n",
+                r->o.oil_c, n);
+    }
+}
+
 static int analyse(run_t *r)
 {
     char err[1024];
@@ -705,6 +726,7 @@ static int analyse(run_t *r)
             return EXIT_USAGE;
         }
     }
+    oil_warning(r);
     if (make_dirs(r->o.out) != 0) {
         fprintf(stderr, "rattle-analyze: cannot create the folder %s: %s\n", r->o.out,
                 strerror(errno));

@@ -1,7 +1,8 @@
 # The "severity uncertain" flag in every readout (issue 11): rattlemon's live readout, --text and
 # --json, rattle-analyze's updates.csv, statistics and summary, rattle-calib's ECU line, all with
 # messages the codec made from fabricated reports (nothing in lib sets the flag yet); then the
-# demo's estimate-vs-truth block over the summaries that test wrote. Label unit, well under 1 s.
+# demo's estimate-vs-truth block over the summaries that test wrote; also rattle-analyze's reason
+# for a pair without any valid update. Label unit, well under 1 s.
 add_executable(test_readout_uncertain test_readout_uncertain.c
   ${PROJECT_SOURCE_DIR}/port/posix/analyze/ran_updates.c
   ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_report.c

@@ -9,6 +9,7 @@
  * two rattle-analyze-like folders for test_demo_compare.sh: flagged/ (summary.txt with 2 of 3
  * updates flagged uncertain, updates.csv, speed.csv) and clear/ (none flagged). */
 #define _GNU_SOURCE
+#include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -356,6 +357,47 @@ static void test_calib_ecu_line(void **state)
     free(text);
 }
 
+/* rattle-analyze's summary of a pair without any valid update: the most frequent reason of the
+ * library's reports, an evaluation reason (bits 2 ..) before the gates (estimator, state). */
+static char *summary_of(const ran_pair_stats_t *p)
+{
+    mem_t m;
+    mem_open(&m);
+    ran_pair_summary(m.f, "main", "rebound", p);
+    return mem_close(&m);
+}
+
+static void test_no_valid_reason(void **state)
+{
+    (void)state;
+    ran_pair_stats_t p;
+    memset(&p, 0, sizeof p);
+    char *t = summary_of(&p); /* no update at all: no reason to name */
+    assert_string_equal(t, "pair main (impact model rebound): no valid update\n");
+    free(t);
+    p.n_invalid = 9u;
+    p.n_reason[0] = 7u; /* RATTLE_REPORT_S_EST_NOT_VALID */
+    p.n_reason[1] = 8u; /* RATTLE_REPORT_S_STATE */
+    t = summary_of(&p);
+    assert_string_equal(t, "pair main (impact model rebound): no valid update: transmission state "
+                           "shifting, invalid or not received (RATTLE_REPORT_S_STATE) in 8 of 9 "
+                           "updates\n");
+    free(t);
+    p.n_reason[2] = 1u; /* RATTLE_REPORT_S_OIL, oil not valid on the bus */
+    p.n_reason[3] = 1u; /* tie with SPEED_RANGE: the lower bit */
+    p.oil_c = (double)NAN;
+    t = summary_of(&p);
+    assert_string_equal(t, "pair main (impact model rebound): no valid update: oil temperature "
+                           "invalid or not received (RATTLE_REPORT_S_OIL) in 1 of 9 updates; "
+                           "transmission state shifting, invalid or not received "
+                           "(RATTLE_REPORT_S_STATE) in 8\n");
+    free(t);
+    p.n_reason[8] = 2u; /* RATTLE_REPORT_S_COEF, more often */
+    t = summary_of(&p);
+    count_in(t, ": pair coefficients missing or corrupt (RATTLE_REPORT_S_COEF) in 2 of 9", 1u);
+    free(t);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 3) {
@@ -378,7 +420,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_codec_sends_flag), cmocka_unit_test(test_live_readout),
         cmocka_unit_test(test_text_status),      cmocka_unit_test(test_json_status),
         cmocka_unit_test(test_updates_csv),      cmocka_unit_test(test_summaries_for_demo),
-        cmocka_unit_test(test_calib_ecu_line),
+        cmocka_unit_test(test_calib_ecu_line),   cmocka_unit_test(test_no_valid_reason),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

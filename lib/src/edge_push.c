@@ -83,15 +83,17 @@ static edge_class_t edge_classify(rattle_edge_t *e, uint32_t dt)
     return edge_fault(e, RATTLE_EDGE_FAULT_LOST, &e->counters.lost);
 }
 
-/* Store an accepted interval at its positions; the missing teeth of a gap provisionally on
- * the line between its edges (placed when the block closes: rattle_edge_fill()). */
-static inline RATTLE_ALWAYS_INLINE void edge_store(rattle_edge_t *e, uint32_t dt, uint32_t steps)
+/* Store an accepted interval at its positions from pos (= e->pos, passed so that a caller that
+ * holds it in a register saves the reload); the missing teeth of a gap provisionally on the line
+ * between its edges (placed when the block closes: rattle_edge_fill()). */
+static inline RATTLE_ALWAYS_INLINE void edge_store(rattle_edge_t *e, uint32_t pos, uint32_t dt,
+                                                   uint32_t steps)
 {
-    const uint32_t base = e->blk_t[e->pos];
+    const uint32_t base = e->blk_t[pos];
     for (uint32_t j = 1u; j < steps; j++) {
-        e->blk_t[e->pos + j] = base + (uint32_t)(((uint64_t)dt * j) / steps);
+        e->blk_t[pos + j] = base + (uint32_t)(((uint64_t)dt * j) / steps);
     }
-    const uint32_t next = (uint32_t)e->pos + steps;
+    const uint32_t next = pos + steps;
     if (next >= e->block_len) {
         rattle_edge_block_end(e, base + dt);
         e->blk_t[0] = 0u;
@@ -111,7 +113,7 @@ static inline RATTLE_ALWAYS_INLINE void edge_accept(rattle_edge_t *e, uint32_t t
     rattle_edge_count(&e->counters.edges);
     e->running = 1u;
     if ((e->synced != 0u) && (c != EDGE_SKIP)) {
-        edge_store(e, dt, steps);
+        edge_store(e, e->pos, dt, steps);
     } else if ((c == EDGE_GAP) || ((e->gap == 0u) && (e->has_dt == 2u))) {
         /* the first block starts at this edge: after the gap, or at any confirmed edge */
         e->synced = 1u;
@@ -210,16 +212,7 @@ static inline RATTLE_ALWAYS_INLINE bool edge_fast(rattle_edge_t *e, uint32_t ts)
     e->zero_run = 0u;
     rattle_edge_count(&e->counters.edges);
     e->running = 1u;
-    const uint32_t base = e->blk_t[pos];
-    const uint32_t next = pos + 1u;
-    if (next >= e->block_len) {
-        rattle_edge_block_end(e, base + dt);
-        e->blk_t[0] = 0u;
-        e->pos = 0u;
-    } else {
-        e->blk_t[next] = base + dt;
-        e->pos = (uint16_t)next;
-    }
+    edge_store(e, pos, dt, 1u); /* one step: inlined without its loop */
     e->prev_ts = ts;
     edge_set_pitch(e, dt);
     return true;

@@ -116,6 +116,15 @@ static int classify_other(const char *p, rmon_replay_rec_t *rec, const char **wh
         rec->what = "remote frame";
         return 0;
     }
+    const char *d = &p[nid + 1u];
+    d += strspn(d, "0123456789abcdefABCDEF.");
+    if (isspace((unsigned char)*d)) {
+        d += strspn(d, " \t\r\n");
+        if (*d != '\0') {
+            *why = "unexpected text after the frame's data (only candump -x's R or T may follow)";
+            return -1;
+        }
+    }
     *why = "bad hex in the data (2 hex digits per byte, optionally '.'-separated)";
     return -1;
 }

@@ -24,6 +24,7 @@ else()
 endif()
 rattle_add_fuzz(fuzz_codec fuzz_codec.c)
 rattle_add_fuzz(fuzz_estimator fuzz_estimator.c)
+rattle_add_fuzz(fuzz_edge fuzz_edge.c)
 rattle_add_fuzz(fuzz_calib fuzz_calib.c)
 rattle_add_fuzz(fuzz_ini fuzz_ini.c)
 target_link_libraries(fuzz_ini PRIVATE rattle_conf)
@@ -41,7 +42,7 @@ endif()
 
 set(seeds ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 add_test(NAME fuzz_seed_corpora
-         COMMAND sh -c "rm -rf '${seeds}' && mkdir -p '${seeds}/codec' '${seeds}/estimator' '${seeds}/calib' '${seeds}/rattlemon' '${seeds}/ini' && \"$0\" '${seeds}'"
+         COMMAND sh -c "rm -rf '${seeds}' && mkdir -p '${seeds}/codec' '${seeds}/estimator' '${seeds}/calib' '${seeds}/rattlemon' '${seeds}/ini' '${seeds}/edge' && \"$0\" '${seeds}'"
                  $<TARGET_FILE:fuzz_seeds>)
 set_tests_properties(fuzz_seed_corpora PROPERTIES LABELS unit FIXTURES_SETUP fuzz_seeds)
 foreach(t ${RATTLE_FUZZ_TARGETS})

@@ -1,6 +1,6 @@
 /* Seed corpora for the fuzz targets, built with the library's own encoders (the same valid
  * inputs the unit tests use). Usage: fuzz_seeds OUTDIR ->
- * OUTDIR/{codec,estimator,calib,rattlemon}/seed_N. */
+ * OUTDIR/{codec,estimator,edge,calib,rattlemon}/seed_N. */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -141,6 +141,52 @@ static int estimator_seeds(const char *dir)
     return rc;
 }
 
+/* Edge seeds (fuzz_edge.c's format): a 16 MHz timer, 20 .. 300 rad/s, 6 cylinders, 4 strokes,
+ * windows of 2 blocks, settle 3, learning gain 2^-4, a fluctuation of +-40/2048 of the pitch;
+ * 60-2, 36 teeth without a gap, and 60-2 with a lost edge, a reset and learning switched on;
+ * 1600 records each (13 blocks of 60 teeth) with a get every 200. */
+static int edge_seeds(const char *dir)
+{
+    static uint8_t buf[16 + 5 * 1600];
+    int rc = 0;
+    for (int variant = 0; variant < 3; variant++) {
+        memset(buf, 0, sizeof buf);
+        put32(&buf[0], 15000000u); /* even first byte: clock 1 MHz + this */
+        buf[4] = (variant == 1) ? 36 : 60;
+        buf[5] = (variant == 1) ? 0 : 2;
+        buf[6] = 6;
+        buf[7] = 0;  /* 4 strokes */
+        buf[8] = 19; /* speed_min 20 rad/s */
+        buf[10] = (uint8_t)(279 & 0xFF);
+        buf[11] = (uint8_t)(279 >> 8); /* speed_max 300 rad/s */
+        buf[12] = 2;
+        buf[13] = 3;
+        buf[14] = 4;
+        buf[15] = 40;
+        size_t len = 16;
+        for (int k = 0; k < 1600; k++) {
+            uint8_t op = (uint8_t)(k % 16); /* a wheel edge, no jitter */
+            if (k % 200 == 199) {
+                op = 0xFF; /* get */
+            }
+            if (variant == 2 && k == 600) {
+                op = 0xF2; /* lost */
+            }
+            if (variant == 2 && k == 900) {
+                op = 0xF1; /* reset */
+            }
+            if (variant == 2 && k == 10) {
+                op = 0xF3; /* learn on */
+            }
+            buf[len] = op;
+            put32(&buf[len + 1], (variant == 2 && k == 10) ? 1u : 0u);
+            len += 5;
+        }
+        rc |= write_file(dir, "edge", variant, buf, len);
+    }
+    return rc;
+}
+
 /* Calibration seeds: the paper's Table 1 pair (constant drag 0.02 N m) initialised by the
  * library and sealed, once as a 1-pair and once as a 3-pair image; first byte 0 = no re-seal. */
 static int calib_seeds(const char *dir)
@@ -231,7 +277,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: %s OUTDIR (with its sub-folders present)\n", argv[0]);
         return 2;
     }
-    int rc = codec_seeds(argv[1]) | estimator_seeds(argv[1]);
+    int rc = codec_seeds(argv[1]) | estimator_seeds(argv[1]) | edge_seeds(argv[1]);
     rc |= calib_seeds(argv[1]) | rattlemon_seeds(argv[1]);
     return rc;
 }

@@ -524,7 +524,9 @@ static void summary(FILE *f, const run_t *r)
     fprintf(f,
             "bus: %llu PinionSpeed and %llu GearboxState frames used, %llu other frames ignored; "
             "rejected: length %llu, unknown id %llu, CRC %llu, sequence %llu, range %llu; lost "
-            "%llu, gaps %llu, missing samples %llu, stale (inputs timed out) speed %llu, state "
+            "%llu, gap events to the estimator %llu, missing samples %llu, stale (inputs timed "
+            "out) speed "
+            "%llu, state "
             "%llu\n",
             (unsigned long long)c->rx_speed, (unsigned long long)c->rx_state,
             (unsigned long long)c->rx_foreign, (unsigned long long)c->rej_length,

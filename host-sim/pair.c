@@ -7,6 +7,10 @@
 #include "flatten.h"
 
 #define PI 3.14159265358979323846
+/* A falling guard's step reaches this many times the estimated crossing (the second-order
+ * estimate is within about 1 % of it at the step lengths the search takes): it lands just past
+ * the crossing, where the root finder's first second-order step is within tol_t */
+#define SIM_OVERSHOOT 1.02
 
 void sim_num_defaults(sim_num_t *num, const sim_pair_cfg_t *cfg, const sim_drive_t *drive)
 {
@@ -250,14 +254,31 @@ static guard2_t guards(const sim_pair_t *p, sim_y3_t y)
     return g;
 }
 
-/* Largest step over which g cannot reach zero given |g''| <= g2max. */
+/* The step s of the root of the guard's second-order Taylor polynomial g + g' s + g'' s^2 / 2
+ * nearest 0 (Newton's g / g' corrected for the curvature; Newton's step itself where the
+ * polynomial has no real root); NAN for g' = 0 without a root. */
+static double taylor2_step(double g, double dg, double ddg)
+{
+    double disc = dg * dg - 2.0 * g * ddg;
+    if (dg == 0.0 && !(disc > 0.0)) {
+        return (double)NAN;
+    }
+    if (!(disc >= 0.0)) {
+        return -g / dg;
+    }
+    double q = dg + (dg < 0.0 ? -sqrt(disc) : sqrt(disc)); /* |q| >= |g'|: no cancellation */
+    return -2.0 * g / q;
+}
+
 /* Step over which an undetected zero crossing of g is impossible, given |g''| <= g2max:
  *  - the quadratic lower bound g + g' s - g2max s^2 / 2 stays positive up to s_q;
  *  - while g is falling, g' stays negative for s < |g'| / g2max, so g is monotonic there: a step
  *    of that length either keeps g > 0 (no crossing inside) or brackets exactly one crossing.
- *    It is used up to 1.5 times the Newton estimate g / |g'| of the crossing, which then lands
- *    just past it instead of creeping up from one side. */
-static double safe_step(double g, double dg, double g2max)
+ *    It is used up to SIM_OVERSHOOT times the estimate of the crossing (the root of the
+ *    second-order Taylor polynomial with the guard's g'', else Newton's g / |g'|), which then
+ *    lands just past it instead of creeping up from one side. Any length within these two
+ *    regions is safe; the estimate only chooses one. */
+static double safe_step(double g, double dg, double ddg, double g2max)
 {
     if (g < 0.0) {
         g = 0.0;
@@ -267,7 +288,11 @@ static double safe_step(double g, double dg, double g2max)
     }
     double sq = (dg + sqrt(dg * dg + 2.0 * g2max * g)) / g2max;
     if (dg < 0.0) {
-        double mono = 0.9 * -dg / g2max, newton = 1.5 * g / -dg;
+        double est = taylor2_step(g, dg, ddg);
+        if (!(est > 0.0)) {
+            est = g / -dg;
+        }
+        double mono = 0.9 * -dg / g2max, newton = SIM_OVERSHOOT * est;
         double sm = mono < newton ? mono : newton;
         return sm > sq ? sm : sq;
     }
@@ -275,8 +300,9 @@ static double safe_step(double g, double dg, double g2max)
 }
 
 /* Root of guard `which` in [a, b] with g(a) > 0 >= g(b) (values and slopes given, ya and yb
- * the closed form there, ata and atb their factors): safeguarded Newton. *y_root is the closed
- * form at the returned time and *at its factors when it was evaluated there (*have_y), else
+ * the closed form there, ata and atb their factors): safeguarded second-order Newton (the root of
+ * the guard's Taylor polynomial to g'', bisection where that leaves the bracket). *y_root is the
+ * closed form at the returned time and *at its factors when it was evaluated there (*have_y), else
  * y_root is untouched. */
 static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, sim_y3_t ya, double a,
                         const guard2_t *gb_, sim_y3_t yb, double b, sim_y3_t *y_root, bool *have_y,
@@ -288,22 +314,35 @@ static double find_root(sim_pair_t *p, unsigned which, const guard2_t *ga_, sim_
     const guard2_t *g0 = left ? ga_ : gb_;
     sim_y3_t y = left ? ya : yb;
     double g = g0->g[which], dg = g0->dg[which], ddg = g0->ddg[which];
+    /* g''' estimated from the two latest evaluations' g'' (the bracket's ends first) */
+    const guard2_t *g1 = left ? gb_ : ga_;
+    double t_prev = left ? b : a, ddg_prev = g1->ddg[which];
     *have_y = false;
     for (int it = 0; it < 100; ++it) {
-        if (dg != 0.0 && fabs(g / dg) < p->num.tol_t) {
-            break; /* the Newton estimate says t is within tol_t of the root */
+        double tn = 0.5 * (a + b);
+        double s2 = taylor2_step(g, dg, ddg);
+        bool newton = t + s2 > a && t + s2 < b;
+        if (newton) {
+            tn = t + s2;
         }
-        double tn = (dg != 0.0) ? t - g / dg : 0.5 * (a + b);
-        bool newton = tn > a && tn < b;
-        if (!newton) {
-            tn = 0.5 * (a + b);
+        if (dg != 0.0 && fabs(g / dg) < p->num.tol_t) {
+            /* the Newton estimate says t is within tol_t of the root: the second-order step
+             * from there is the root to rounding (its error is about g''' (g / g')^3 / g') */
+            if (newton && tn != t) {
+                return tn;
+            }
+            break;
         }
         double step = fabs(tn - t);
-        /* Newton's error after this step is about |g''| / (2 |g'|) step^2: if that is well below
-         * the tolerance, tn is the root without a further evaluation */
-        if (newton && dg != 0.0 && fabs(ddg) * step * step < 0.2 * fabs(dg) * p->num.tol_t) {
+        /* the second-order step's error is about |g'''| step^3 / (6 |g'|): if that is well below
+         * the tolerance (under tol_t / 60 with the estimated g'''), tn is the root without a
+         * further evaluation */
+        double g3 = fabs((ddg - ddg_prev) / (t - t_prev));
+        if (newton && g3 * step * step * step < 0.1 * fabs(dg) * p->num.tol_t) {
             return tn;
         }
+        t_prev = t;
+        ddg_prev = ddg;
         t = tn;
         double decay;
         y = sim_lin2_eval_at(&p->seg, t, &decay, at);
@@ -354,7 +393,7 @@ SIM_FLATTEN void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
             double g2 = sim_lin2_bound_at(&p->seg, decay);
             double dt = HUGE_VAL;
             for (unsigned i = 0; i < g.n; ++i) {
-                double s = safe_step(g.g[i], g.dg[i], g2);
+                double s = safe_step(g.g[i], g.dg[i], g.ddg[i], g2);
                 dt = s < dt ? s : dt;
             }
             if (dt < p->num.dt_min) {

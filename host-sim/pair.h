@@ -8,7 +8,8 @@
  *   contact (y=xi-+b):  y'' + 2 alpha y' + omega_n^2 y = u_p'' + a_w
  * where u_p'' is the pinion's tangential acceleration. Each piece is solved in closed form
  * (lin2.h); contact entry and exit |xi| = b are located by guaranteed-safe stepping (a quadratic
- * lower bound from the closed form's acceleration bound) and a safeguarded Newton root finder.
+ * lower bound from the closed form's acceleration bound) and a safeguarded second-order Newton
+ * root finder.
  * Speed-dependent drag enters each piece linear in time (exact ramp forcing); pieces end at
  * drag refreshes and profile breakpoints, with the state carried over exactly. */
 #ifndef RATTLE_SIM_PAIR_H

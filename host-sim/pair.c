@@ -413,6 +413,7 @@ SIM_FLATTEN void sim_pair_step(sim_pair_t *p, double t_limit, sim_event_t *ev)
                     if (!have) {
                         double dec;
                         s = sim_lin2_eval_at(&p->seg, te, &dec, &p->at); /* y' = xi' */
+                        p->n_eval++;
                     }
                     report(p, t_rep, te);
                     ev->t = te;

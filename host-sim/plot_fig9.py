@@ -6,7 +6,9 @@ Writes OUT_DIR/fig9.png (2 x 2 normalized panels), OUT_DIR/fig9_<param>.png (one
 and OUT_DIR/fig9_absolute.png (absolute RMS: simulated, rebound model, paper model).
 Every figure names the operating point and the drag. Simulated points carry error bars of
 +-2 standard errors of the period mean (rms_sim_sem); unsteady points (class changes or
-cv(v_d) >= 5 %) are drawn as open red circles. The normalized axes span at least 0.5 .. 1.5 so
+cv(v_d) >= 5 %) are drawn as open red circles. Rebound-model points whose report the library
+flags uncertain (fig9.csv's uncertain = 1, the bus's Uncertain bit) carry an orange cross, its
+legend in the words of every readout (RATTLE_CODEC_UNCERTAIN_TEXT). The normalized axes span at least 0.5 .. 1.5 so
 that the simulation's noise (a few per cent) does not look like structure.
 Called by `rattle-sim sweep`; needs python3-matplotlib (Debian)."""
 import csv
@@ -56,6 +58,18 @@ def sim_points(ax, x, y, sem, stable, label):
                 label="unsteady (simulation)")
 
 
+# RATTLE_CODEC_UNCERTAIN_TEXT of lib/include/rattle/codec.h (the words every readout prints)
+UNCERTAIN_TEXT = "uncertain (irregular rattle; may be off by more than 10 %)"
+
+
+def uncertain_points(ax, x, y, rows):
+    """An orange cross on each rebound point flagged uncertain (none: nothing drawn)."""
+    pts = [(a, b) for a, b, r in zip(x, y, rows) if r["uncertain"] == "1"]
+    if pts:
+        ax.plot([a for a, _ in pts], [b for _, b in pts], "x", color="darkorange", ms=11, mew=2,
+                label="rebound " + UNCERTAIN_TEXT)
+
+
 def draw(ax, rows, param, title, xlabel):
     x = xs(rows, param)
     sn = [float(r["rms_sim_norm"]) for r in rows]
@@ -63,7 +77,9 @@ def draw(ax, rows, param, title, xlabel):
                [r["stable"] == "1" for r in rows], "simulation")
     ax.plot(x, [float(r["rms_eq19_norm"]) for r in rows], "b--s", label="Eq. 19 (paper)")
     ax.plot(x, [float(r["rms_kin_norm"]) for r in rows], "r:^", label="exact kinematics")
-    ax.plot(x, [float(r["rms_reb_norm"]) for r in rows], "g-.d", label="rebound (default)")
+    reb = [float(r["rms_reb_norm"]) for r in rows]
+    ax.plot(x, reb, "g-.d", label="rebound (default)")
+    uncertain_points(ax, x, reb, rows)
     ys = sn + [float(r[k]) for r in rows for k in ("rms_eq19_norm", "rms_kin_norm",
                                                    "rms_reb_norm")]
     ax.set_ylim(min(0.5, 0.95 * min(ys)), max(1.5, 1.05 * max(ys)))
@@ -79,7 +95,9 @@ def draw_abs(ax, rows, param, title, xlabel):
     sim = [float(r["rms_sim"]) for r in rows]
     sim_points(ax, x, sim, [float(r["rms_sim_sem"]) for r in rows],
                [r["stable"] == "1" for r in rows], "simulation")
-    ax.plot(x, [float(r["rms_reb"]) for r in rows], "g-.d", label="rebound model (default)")
+    reb = [float(r["rms_reb"]) for r in rows]
+    ax.plot(x, reb, "g-.d", label="rebound model (default)")
+    uncertain_points(ax, x, reb, rows)
     ax.plot(x, [float(r["rms_paper"]) for r in rows], "b--s", label="paper model")
     ax.set_ylim(0.0, 1.1 * max(sim + [float(r["rms_paper"]) for r in rows]))
     ax.set_title(title)

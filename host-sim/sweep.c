@@ -23,6 +23,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "rattle/codec.h"
+
 #include "commands.h"
 #include "lib_models.h"
 #include "plant_setup.h"
@@ -271,10 +273,12 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
                                  : 0.0;
                 fprintf(report,
                         "%-9s %7.4f %10.4g %10.5g %5.2f%% %8.4f %8.4f %8.4f %8.4f %+7.1f%% "
-                        "%+7.1f%%  %s%s\n",
+                        "%+7.1f%%  %s%s%s%s\n",
                         param_names[p], factor, value, tr.rms_first, sem, sn, en, kn,
                         lr.rms / lrb.rms, 100.0 * (lr.rms / tr.rms_first - 1.0),
-                        100.0 * (lp.rms / tr.rms_first - 1.0), reg, tr.stable ? "" : " (unsteady)");
+                        100.0 * (lp.rms / tr.rms_first - 1.0), reg, tr.stable ? "" : " (unsteady)",
+                        lr.uncertain ? "; rebound " : "",
+                        lr.uncertain ? RATTLE_CODEC_UNCERTAIN_TEXT : "");
             }
         }
     }

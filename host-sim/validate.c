@@ -16,6 +16,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "rattle/codec.h"
+
 #include "commands.h"
 #include "lib_models.h"
 #include "plant_setup.h"
@@ -144,11 +146,12 @@ static void list_misses(FILE *o, const vcase_t *cs, size_t nc, int m, const char
             if (shown < 25) {
                 fprintf(o,
                         "  %s > 10 %%: %-7s wm %6.2f dw %5.2f oil %3.0f %s-sided: sim %.4g, "
-                        "model %.4g (%+.1f %%), kinematic direct %+.1f %%, paper %+.1f %%%s\n",
+                        "model %.4g (%+.1f %%), kinematic direct %+.1f %%, paper %+.1f %%%s%s\n",
                         name, v->variant, v->wm, v->dw, v->oil,
                         v->regime == 1 ? "single" : "double", v->rms_sim, v->rms[m],
                         100 * v->err[m], 100 * v->err_direct, 100 * v->err[0],
-                        (m == 2 && v->uncertain) ? " (flagged uncertain)" : "");
+                        (m == 2 && v->uncertain) ? "; flagged " : "",
+                        (m == 2 && v->uncertain) ? RATTLE_CODEC_UNCERTAIN_TEXT : "");
                 shown++;
             }
             total++;
@@ -317,7 +320,8 @@ int sim_cmd_validate(int argc, char **argv)
     snprintf(path, sizeof path, "%s/validate_summary.txt", out);
     FILE *fs = fopen(path, "w");
     FILE *dst[2] = {stdout, fs};
-    unsigned long n_rattle = 0, n_stable = 0, flag_mismatch = 0, cls_mismatch = 0;
+    unsigned long n_rattle = 0, n_stable = 0, flag_mismatch = 0, cls_mismatch = 0, n_ok = 0;
+    unsigned long n_unc = 0, n_unc_stable = 0; /* rebound reports flagged uncertain */
     for (size_t i = 0; i < nc; ++i) {
         if (!cs[i].lib_ok) {
             continue;
@@ -326,6 +330,9 @@ int sim_cmd_validate(int argc, char **argv)
         n_stable += cs[i].regime != 0 && cs[i].stable;
         flag_mismatch += (cs[i].regime != 0) != (cs[i].cls_lib > 0);
         cls_mismatch += cs[i].regime != 0 && cs[i].stable && cs[i].cls_lib != cs[i].regime;
+        n_ok++;
+        n_unc += cs[i].uncertain != 0;
+        n_unc_stable += cs[i].uncertain != 0 && cs[i].regime != 0 && cs[i].stable;
     }
     for (int d = 0; d < 2; ++d) {
         FILE *o = dst[d];
@@ -341,6 +348,10 @@ int sim_cmd_validate(int argc, char **argv)
                 "simulated rattle in %lu cases, stable regime in %lu; rattle flag mismatches "
                 "(sim vs lib kinematic) %lu; class mismatches in stable cases %lu\n",
                 n_rattle, n_stable, flag_mismatch, cls_mismatch);
+        fprintf(o,
+                "rebound model %s in %lu of %lu cases (%lu of the %lu stable rattle cases; "
+                "column uncertain of validate.csv)\n",
+                RATTLE_CODEC_UNCERTAIN_TEXT, n_unc, n_ok, n_unc_stable, n_stable);
         summary(o, cs, nc, "stable rattle, all", 0);
         summary(o, cs, nc, "stable rattle, single-sided", 1);
         summary(o, cs, nc, "stable rattle, double-sided", 2);

@@ -29,7 +29,7 @@ add_test(NAME sim_two_orders_severity
           $<TARGET_FILE:rattle-analyze> ${PROJECT_SOURCE_DIR}/host-sim/scenarios/two_orders.ini
           ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(sim_two_orders_severity PROPERTIES LABELS unit TIMEOUT 120)
-# validate.csv's uncertain column and the "(flagged uncertain)" of the printed rebound misses
+# validate.csv's uncertain column, the flag on the printed rebound misses and the summary's count
 # agree case by case (full grid, about 1.5 s).
 add_test(NAME sim_validate_uncertain
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/validate_uncertain.py $<TARGET_FILE:rattle-sim>)

@@ -58,7 +58,12 @@ static void test_sweep_csv(void **state)
     }
     pl->sc.duration = 0.4; /* short runs: the structure and the analytic column are tested */
     pl->sc.settle = 0.15;
-    assert_int_equal(sim_sweep_write(pl, tmpdir, NULL, err, sizeof err), 0);
+    FILE *rep = tmpfile(); /* the printed table: its rows carry the CSV's uncertain flag */
+    assert_non_null(rep);
+    assert_int_equal(sim_sweep_write(pl, tmpdir, rep, err, sizeof err), 0);
+    rewind(rep);
+    char rline[512];
+    int flagged = 0;
     char path[128];
     snprintf(path, sizeof path, "%s/fig9.csv", tmpdir);
     FILE *f = fopen(path, "r");
@@ -86,6 +91,15 @@ static void test_sweep_csv(void **state)
             const char *last = strrchr(line, ',');
             assert_non_null(last);
             assert_true(strcmp(last, ",0\n") == 0 || strcmp(last, ",1\n") == 0);
+            /* the table's row of this case (the next line that starts with its parameter name)
+             * names the flag in the readouts' words exactly when the CSV has uncertain = 1 */
+            do {
+                assert_non_null(fgets(rline, sizeof rline, rep));
+            } while (strncmp(rline, params[p], strlen(params[p])) != 0);
+            int unc = strcmp(last, ",1\n") == 0;
+            assert_int_equal(strstr(rline, "; rebound " RATTLE_CODEC_UNCERTAIN_TEXT "\n") != NULL,
+                             unc);
+            flagged += unc;
             double expect_fac = p == 3 ? 0.02 * (i + 1) / 0.06 : (i + 1) / 3.0;
             assert_true(fabs(fac - expect_fac) < 1e-5);
             double expect_val = p == 3 ? 0.02 * (i + 1) : base[p] * (i + 1) / 3.0;
@@ -105,7 +119,10 @@ static void test_sweep_csv(void **state)
     }
     assert_null(fgets(line, sizeof line, f));
     fclose(f);
-    printf("fig9.csv: %d rows, max |rms_eq19_norm - analytic| = %.2e\n", rows, worst);
+    fclose(rep);
+    printf("fig9.csv: %d rows (%d flagged uncertain, the table agrees), max |rms_eq19_norm - "
+           "analytic| = %.2e\n",
+           rows, flagged, worst);
     assert_true(worst < 1e-7); /* the CSV carries 8 significant digits */
     sim_plant_free(pl);
     free(pl);

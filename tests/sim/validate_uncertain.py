@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rattle-sim validate: validate.csv's `uncertain` column (the library's RATTLE_REPORT_S_UNCERTAIN
-for the rebound model) is 0/1, and every printed "rebound > 10 %" line ends in
-"(flagged uncertain)" exactly when its case's row has uncertain = 1.
+for the rebound model) is 0/1, every printed "rebound > 10 %" line ends in
+"; flagged " + RATTLE_CODEC_UNCERTAIN_TEXT exactly when its case's row has uncertain = 1, and the
+summary's count of flagged cases (all, and stable rattle) equals the CSV's.
 Usage: validate_uncertain.py RATTLE_SIM"""
 import csv
 import re
@@ -9,7 +10,13 @@ import subprocess
 import sys
 import tempfile
 
-LINE = re.compile(r"^  rebound > 10 %: (\S+)\s+wm\s+([\d.]+) dw\s+([\d.]+) oil\s+(\d+) .*?(\(flagged uncertain\))?$")
+# RATTLE_CODEC_UNCERTAIN_TEXT (lib/include/rattle/codec.h), the words of every readout
+UNC = "uncertain (irregular rattle; may be off by more than 10 %)"
+LINE = re.compile(r"^  rebound > 10 %: (\S+)\s+wm\s+([\d.]+) dw\s+([\d.]+) oil\s+(\d+) .*?(; flagged "
+                  + re.escape(UNC) + ")?$")
+COUNT = re.compile(r"^rebound model " + re.escape(UNC)
+                   + r" in (\d+) of (\d+) cases \((\d+) of the (\d+) stable rattle cases; "
+                   r"column uncertain of validate\.csv\)$", re.M)
 
 
 def main():
@@ -34,6 +41,11 @@ def main():
         assert (match[0]["uncertain"] == "1") == (flag is not None), "flag differs: " + line
         seen[flag is not None] += 1
     n1 = sum(r["uncertain"] == "1" for r in rows)
+    stable = [r for r in rows if r["regime_sim"] != "0" and r["stable"] == "1"]
+    counts = COUNT.findall(out)
+    assert len(counts) == 1, "no (or more than one) count of flagged cases in the summary"
+    want = (n1, len(rows), sum(r["uncertain"] == "1" for r in stable), len(stable))
+    assert tuple(map(int, counts[0])) == want, "summary count %s, CSV %s" % (counts[0], want)
     print("validate.csv: %d cases, %d flagged uncertain; rebound > 10 %% lines: %d flagged, %d not"
           % (len(rows), n1, seen[True], seen[False]))
     assert seen[True] > 0 and seen[False] > 0, "the grid no longer has both kinds of miss"

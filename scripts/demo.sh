@@ -19,6 +19,16 @@ root=$(pwd)
 secs=${RATTLE_DEMO_SECONDS:-20}
 case "$secs" in ''|*[!0-9]*|0) echo "demo: RATTLE_DEMO_SECONDS=$secs: a whole number of seconds >= 1" >&2; exit 2 ;; esac
 
+# Copies rattle-sim's output (stdin) to stdout and sends SIGINT to process $1 at the line that
+# reports the bus frames sent (the last frame is out).
+stop_at_bus_line() {
+  local l
+  while IFS= read -r l; do
+    printf '%s\n' "$l"
+    case "$l" in "bus: "*) kill -INT "$1" 2>/dev/null || true ;; esac
+  done
+}
+
 inside() { # runs where vcan0 exists: $1 = build folder, $2 = output folder
   local build=$1 out=$2 ifc=${RATTLE_CAN_IFACE:-vcan0} readout=${RATTLE_DEMO_READOUT:-lines}
   local mon=$build/port/posix/rattlemon sim=$build/host-sim/rattle-sim
@@ -36,10 +46,13 @@ inside() { # runs where vcan0 exists: $1 = build folder, $2 = output folder
   local mpid=$!
   sleep 0.5
   local rc=0
-  "$sim" run "$scen" --out "$out/sim" --can "$ifc" --realtime --no-trace >"$out/sim.out" 2>&1 || rc=$?
-  # stop the monitor within its 250 ms speed timeout of the last frame: a longer wait would count
-  # the end of the simulation as a stale PinionSpeed event
-  sleep 0.1
+  # Stop the monitor within its 250 ms speed timeout of the last frame, or it counts the end of
+  # the simulation as a stale PinionSpeed (and GearboxState) event. rattle-sim prints its "bus: N
+  # frames" line as soon as its last frame is out, before it writes edges.csv (about 1.5 s inside
+  # the VM): with its stdout line-buffered, that line stops rattlemon. The second kill covers a
+  # simulator that failed before its bus line.
+  stdbuf -oL "$sim" run "$scen" --out "$out/sim" --can "$ifc" --realtime --no-trace 2>&1 |
+    stop_at_bus_line "$mpid" >"$out/sim.out" || rc=$?
   kill -INT "$mpid" 2>/dev/null || true
   wait "$mpid" || rc=$?
   echo

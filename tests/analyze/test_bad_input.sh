@@ -125,6 +125,8 @@ if run_expect oil_outside 0 "^rattle-analyze: warning: --oil-temp 130.0 degC is 
   n=$(grep -c "warning: --oil-temp" "$WORK/oil_outside.err")
   [ "$n" -eq 1 ] && pass "oil_outside: warned once" || fail "oil_outside: warned $n times"
   grep -Eq "^pair main \(impact model rebound\): $OILRE" "$WORK/o26/summary.txt" && pass "oil_outside: summary names the oil temperature" || fail "oil_outside: summary: $(grep '^pair' "$WORK/o26/summary.txt")"
+  grep -q "GearboxState frames (oil constant 130.0 degC from --oil-temp, state neutral)" "$WORK/o26/summary.txt" \
+    && pass "oil_outside: the input line gives the oil sent and its source (--oil-temp)" || fail "oil_outside: $(grep 'GearboxState frames (' "$WORK/o26/summary.txt")"
 fi
 c=$WORK/long_oil.csv; { echo "t,speed,oil_temp"; long_rows ",130"; } >"$c"
 # run_ok NAME OUTDIR ARGS...: status 0 (stderr may be empty)
@@ -137,10 +139,15 @@ run_ok() {
 if run_ok oil_column_outside "$WORK/o27" -c "$INI" --csv "$c" --no-plot; then
   grep -q "warning: --oil-temp" "$WORK/oil_column_outside.err" && fail "oil_column_outside: warned about an unused --oil-temp" || pass "oil_column_outside: no --oil-temp warning"
   grep -Eq "$OILRE" "$WORK/o27/summary.txt" && pass "oil_column_outside: summary names the oil temperature" || fail "oil_column_outside: summary: $(grep '^pair' "$WORK/o27/summary.txt")"
+  grep -q "GearboxState frames (oil from the oil_temp column, state neutral)" "$WORK/o27/summary.txt" \
+    && pass "oil_column_outside: the input line names the oil_temp column" || fail "oil_column_outside: $(grep 'GearboxState frames (' "$WORK/o27/summary.txt")"
 fi
 if run_ok oil_inside "$WORK/o28" -c "$INI" --csv "$WORK/long.csv" --no-plot; then
   grep -q "warning" "$WORK/oil_inside.err" && fail "oil_inside: warned" || pass "oil_inside: no warning"
   grep -Eq "^pair main .*: rattle in [1-9]" "$WORK/o28/summary.txt" && pass "oil_inside: valid updates" || fail "oil_inside: summary: $(grep '^pair' "$WORK/o28/summary.txt")"
+  ini_oil=$(awk '/^\[oil\]/ { o = 1; next } /^\[/ { o = 0 } o && $1 == "temp" { printf "%.1f", $3 }' "$INI")
+  grep -q "GearboxState frames (oil constant $ini_oil degC from the INI's \[oil\] temp, state neutral)" "$WORK/o28/summary.txt" \
+    && pass "oil_inside: the input line gives the INI's oil temperature ($ini_oil degC)" || fail "oil_inside: $(grep 'GearboxState frames (' "$WORK/o28/summary.txt")"
 fi
 # No temporary file is left behind anywhere.
 left=$(find "$WORK" -name '.*.tmp' | wc -l)

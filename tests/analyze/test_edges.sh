@@ -80,7 +80,19 @@ grep -q "timer counts t x clock" "$WORK/t_only.out" && cmp -s "$WORK/t_only/upda
 # A lost edge (row 1500 removed) and, later, a duplicate (row 2500 repeated 0.1 us later with its
 # count): each counted by the edge input, no valid update until it settled again.
 awk -F, 'NR == 1500 { next } { print } NR == 2500 { printf "%.10f,%s,%s,%s\n", $1 + 1e-7, $2, $3, $4 }' "$WORK/w60/edges.csv" >"$WORK/bad_stream.csv"
-"$ANALYZE" -c "$INI" --edges "$WORK/bad_stream.csv" --teeth 60 --gap 2 --out "$WORK/bad_stream" --no-plot >"$WORK/bad_stream.out" || fail "bad stream: status $?"
+"$ANALYZE" -c "$INI" --edges "$WORK/bad_stream.csv" --teeth 60 --gap 2 --out "$WORK/bad_stream" --no-plot >"$WORK/bad_stream.out" 2>"$WORK/bad_stream.err" || fail "bad stream: status $?"
+# each fault named on stderr with the line of its edge (the lost edge shows at the next one,
+# file line 1500 once row 1500 is gone; the duplicate is file line 2500) and its time
+tl1500=$(sed -n 1500p "$WORK/bad_stream.csv" | cut -d, -f1) tl2500=$(sed -n 2500p "$WORK/bad_stream.csv" | cut -d, -f1)
+for want in "1500: lost $tl1500" "2500: duplicate $tl2500"; do
+  set -- $want
+  grep -E "^rattle-analyze: .*bad_stream\.csv:$1 edge at t = [0-9.]+ s: $2 \(counted by the edge input\)$" "$WORK/bad_stream.err" \
+    | awk -v t="$3" '{ v = $0; sub(/.* t = /, "", v); sub(/ s:.*/, "", v); d = v - t; if (d < 0) d = -d; if (d < 1e-8) ok = 1 } END { exit !ok }' \
+    && pass "bad stream: stderr names the $2 edge at line ${1%:} (t = $3 s)" || fail "bad stream: $2 at line ${1%:} not named: $(cat "$WORK/bad_stream.err")"
+done
+[ "$(grep -c 'counted by the edge input' "$WORK/bad_stream.err")" -eq 2 ] && pass "bad stream: two faults, two lines" || fail "bad stream: $(cat "$WORK/bad_stream.err")"
+grep -q "GearboxState frames (oil constant 70.0 degC from the INI's \[oil\] temp, state neutral)" "$WORK/bad_stream.out" \
+  && pass "bad stream: the oil sent and its source named" || fail "bad stream: $(grep 'GearboxState frames' "$WORK/bad_stream.out")"
 grep -q "faults: duplicate 1, backwards 0, stopped 0, extra 0, lost 1, gap missing 0" "$WORK/bad_stream.out" \
   && pass "bad stream: 1 lost and 1 duplicate edge counted" || fail "bad stream: $(grep '^edge input' "$WORK/bad_stream.out")"
 grep -q "(the last fault: duplicate)" "$WORK/bad_stream.out" \
@@ -94,7 +106,17 @@ awk -F, -v tl="$tl" -v td="$td" 'NR > 1 { v = ($5 == "valid")
 # than the timeout of a pitch at speed_min x (gap + 1)). The timer-driven timeout check (every
 # 10 ms of recording time between edges) finds it: a TIMEOUT fault, not a LOW interval.
 awk -F, 'NR >= 1500 && NR < 1537 { next } { print }' "$WORK/w60/edges.csv" >"$WORK/hole.csv"
-"$ANALYZE" -c "$INI" --edges "$WORK/hole.csv" --teeth 60 --gap 2 --out "$WORK/hole" --no-plot >"$WORK/hole.out" || fail "hole: status $?"
+"$ANALYZE" -c "$INI" --edges "$WORK/hole.csv" --teeth 60 --gap 2 --out "$WORK/hole" --no-plot >"$WORK/hole.out" 2>"$WORK/hole.err" || fail "hole: status $?"
+grep -Eq "^rattle-analyze: .*hole\.csv:1500: edge at t = [0-9.]+ s: timeout in the hole before it \(counted by the edge input\)$" "$WORK/hole.err" \
+  && pass "hole: stderr names the timeout at the edge after the hole (line 1500)" || fail "hole: timeout not named: $(cat "$WORK/hole.err")"
+# Twelve duplicates (every 200th row from 800 repeated 0.1 us later): the first 10 named, then
+# the count (status 5: restarted every 200 edges, the input never settles to a valid update).
+awk -F, '{ print } NR >= 800 && NR <= 3000 && NR % 200 == 0 { printf "%.10f,%s,%s,%s\n", $1 + 1e-7, $2, $3, $4 }' "$WORK/w60/edges.csv" >"$WORK/dups.csv"
+"$ANALYZE" -c "$INI" --edges "$WORK/dups.csv" --teeth 60 --gap 2 --out "$WORK/dups" --no-plot >"$WORK/dups.out" 2>"$WORK/dups.err"
+rc=$?; [ "$rc" -eq 5 ] && pass "dups: status 5 (no valid update)" || fail "dups: status $rc"
+n=$(grep -c ": duplicate (counted by the edge input)$" "$WORK/dups.err")
+grep -q "faults: duplicate 12," "$WORK/dups.out" && [ "$n" -eq 10 ] && grep -q "dups.csv: 12 edge faults in all (the first 10 named)$" "$WORK/dups.err" \
+  && pass "dups: 12 duplicates counted, the first 10 named, then the count" || fail "dups: $n named: $(tail -2 "$WORK/dups.err"); $(grep '^edge input' "$WORK/dups.out")"
 grep -q "lost 0, gap missing 0, low 0, high 0, timeout 1 (the last fault: timeout)" "$WORK/hole.out" \
   && pass "hole: a 50 ms hole is one timeout (no low interval)" || fail "hole: $(grep '^edge input' "$WORK/hole.out")"
 # A clean run: no fault, and resets 1 (the monitor restarts its input once when the first

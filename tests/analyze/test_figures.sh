@@ -106,7 +106,7 @@ awk 'BEGIN { print "t,speed,oil_temp"; fs = 2000; om = 90; dw = 9
 "$ANALYZE" -c "$SRC/examples/table1.ini" --csv "$WORK/gen.csv" --out "$WORK/gen" --no-plot >"$WORK/gen.out" \
   && pass "generated csv: status 0" || fail "generated csv: status $?"
 grep -q "gen.csv is sampled at 2000 Hz: the estimator runs at that rate" "$WORK/gen.out" && pass "generated csv: 2000 Hz found and used" || fail "generated csv: rate"
-grep -q "3 samples missing, 1 gaps (25 samples marked missing), largest jitter 5.0 %" "$WORK/gen.out" \
+grep -q "3 rows with an empty (or nan) speed, 1 time gaps (25 samples inserted as missing), largest jitter 5.0 %" "$WORK/gen.out" \
   && pass "generated csv: 3 missing, 1 gap of 25 samples, 5 % jitter reported" || fail "generated csv: gap/jitter report: $(grep '^input' "$WORK/gen.out")"
 grep -q "missing samples 28," "$WORK/gen.out" && pass "generated csv: the monitor saw 28 missing samples" || fail "generated csv: missing samples: $(grep '^bus' "$WORK/gen.out")"
 check_est generated "$WORK/gen/updates.csv" 90 9

@@ -180,12 +180,10 @@ int ran_edges_load(const char *path, double clock_hz, ran_edges_t *e, char *err,
         return -1;
     }
     ecols_t c;
-    unsigned *lines = NULL;
     int rc = header(&r, &c);
     if (rc == 0) {
-        rc = rows(&r, &c, clock_hz, e, &lines);
+        rc = rows(&r, &c, clock_hz, e, &e->line);
     }
-    free(lines);
     ran_text_close(&r);
     if (rc != 0) {
         ran_edges_free(e);
@@ -212,5 +210,6 @@ void ran_edges_free(ran_edges_t *e)
 {
     free(e->t);
     free(e->count);
+    free(e->line);
     memset(e, 0, sizeof(*e));
 }

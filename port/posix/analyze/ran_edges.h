@@ -19,6 +19,7 @@ typedef struct ran_edges {
     size_t n;         /* edges */
     double *t;        /* time of edge i, s */
     uint32_t *count;  /* timer count of edge i (from the count column, or t * clock) */
+    unsigned *line;   /* file line (1 = the header's first line) of edge i */
     int has_count;    /* 1: the file has a count column */
     double clock_hz;  /* the timer clock the counts run at (--clock), Hz */
     double span_s;    /* t[n-1] - t[0], s */

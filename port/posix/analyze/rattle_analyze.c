@@ -330,6 +330,8 @@ typedef struct run {
     ran_updates_t upd;
     unsigned log_lines, log_bad, log_back; /* --log: lines read, malformed, time steps back */
     uint64_t log_t0_ns, log_end_ns;
+    size_t edge_i;                   /* --edges: the next edge's index */
+    uint32_t edge_faults, edge_told; /* --edges: faults counted so far, and named */
 } run_t;
 
 /* --log: rattlemon's reader. The first record must be a candump -L line (else this is not such
@@ -409,6 +411,14 @@ static const char *fault_name(uint8_t f)
     return f < sizeof(names) / sizeof(names[0]) ? names[f] : "?";
 }
 
+/* The oil temperature the GearboxState frames carried when no CSV column gave it: its value and
+ * where it came from. */
+static void oil_text(const run_t *r, char *b, size_t n)
+{
+    snprintf(b, n, "constant %.1f degC from %s", r->o.oil_given ? r->o.oil_c : r->conf.oil_temp,
+             r->o.oil_given ? "--oil-temp" : "the INI's [oil] temp");
+}
+
 static void summary_edges(FILE *f, const run_t *r)
 {
     const ran_edges_t *e = &r->edges;
@@ -426,7 +436,9 @@ static void summary_edges(FILE *f, const run_t *r)
             k.edges, k.duplicate, k.backwards, k.stopped, k.extra, k.lost, k.gap_missing, k.low,
             k.high, k.timeout, fault_name(k.last_fault), k.resets, k.syncs, k.blocks, k.outputs,
             k.unexplained);
-    fprintf(f, "  with %zu GearboxState frames (oil constant, state %s)\n", r->src.state_frames,
+    char oil[96];
+    oil_text(r, oil, sizeof(oil));
+    fprintf(f, "  with %zu GearboxState frames (oil %s, state %s)\n", r->src.state_frames, oil,
             rmon_trans_name(r->o.trans));
 }
 
@@ -504,15 +516,17 @@ static void summary(FILE *f, const run_t *r)
     if (r->o.csv != NULL) {
         const ran_csv_t *v = &r->csv;
         fprintf(f,
-                "input: %s (CSV): %zu rows, %u Hz, %.6g s; %zu samples missing, %zu gaps (%zu "
-                "samples marked missing), largest jitter %.1f %% of the interval; %zu trailing "
-                "samples not sent (a frame holds 3)\n",
+                "input: %s (CSV): %zu rows, %u Hz, %.6g s; %zu rows with an empty (or nan) "
+                "speed, %zu time gaps (%zu samples inserted as missing), largest jitter %.1f %% "
+                "of the interval; %zu trailing samples not sent (a frame holds 3)\n",
                 r->o.csv, v->n, v->rate_hz, v->span_s, v->n_missing, v->n_gaps, v->n_gap_samp,
                 v->jitter_max * 100.0, r->src.tail_samples);
+        char oil[96] = "from the oil_temp column";
+        if (v->oil == NULL) {
+            oil_text(r, oil, sizeof(oil));
+        }
         fprintf(f, "  sent as %zu PinionSpeed and %zu GearboxState frames (oil %s, state %s)\n",
-                r->src.speed_frames, r->src.state_frames,
-                v->oil != NULL ? "from the oil_temp column" : "constant",
-                rmon_trans_name(r->o.trans));
+                r->src.speed_frames, r->src.state_frames, oil, rmon_trans_name(r->o.trans));
     } else if (r->o.edges != NULL) {
         summary_edges(f, r);
     } else {
@@ -645,9 +659,41 @@ static int edge_config(run_t *r, rattle_edge_config_t *ec)
     return 0;
 }
 
+/* Faults the edge input counted (all kinds). */
+static uint32_t edge_fault_sum(const rattle_edge_counters_t *k)
+{
+    return k->duplicate + k->backwards + k->stopped + k->extra + k->lost + k->gap_missing + k->low +
+           k->high + k->timeout;
+}
+
+/* After each edge: its tooth speed goes to the updates, and the faults the edge input counted
+ * since the edge before (at this edge, or a timeout in the hole before it) are named with the
+ * file line, the first RAN_REPORT_LINES times (as --log names its malformed lines). */
 static void tooth_row(void *ctx, uint64_t t_ns, double rad_s)
 {
-    ran_updates_speed(ctx, t_ns, rad_s > 0.0 ? rad_s : (double)NAN);
+    run_t *r = ctx;
+    ran_updates_speed(&r->upd, t_ns, rad_s > 0.0 ? rad_s : (double)NAN);
+    const rattle_edge_counters_t *k = &r->app.edge.counters;
+    const uint32_t n = edge_fault_sum(k);
+    const size_t i = r->edge_i++;
+    if (n == r->edge_faults) {
+        return;
+    }
+    if (r->edge_told < RAN_REPORT_LINES) {
+        char what[64];
+        if (n - r->edge_faults > 1u) {
+            snprintf(what, sizeof(what), "%u faults, the last: %s", n - r->edge_faults,
+                     fault_name(k->last_fault));
+        } else {
+            snprintf(what, sizeof(what), "%s", fault_name(k->last_fault));
+        }
+        fprintf(stderr,
+                "rattle-analyze: %s:%u: edge at t = %.9g s: %s%s (counted by the edge input)\n",
+                r->o.edges, r->edges.line[i], r->edges.t[i], what,
+                k->last_fault == RATTLE_EDGE_FAULT_TIMEOUT ? " in the hole before it" : "");
+        r->edge_told++;
+    }
+    r->edge_faults = n;
 }
 
 /* --oil-temp outside the drag model's -20 .. 120 degC, used (a CSV without oil_temp, or edges)
@@ -754,10 +800,13 @@ static int analyse(run_t *r)
         }
     } else if (r->o.edges != NULL) {
         const ran_source_opts_t so = {r->o.oil_given ? r->o.oil_c : r->conf.oil_temp, r->o.trans};
-        rc = ran_source_feed_edges(&r->edges, &so, &fd, tooth_row, &r->upd, &r->src, err,
-                                   sizeof(err));
+        rc = ran_source_feed_edges(&r->edges, &so, &fd, tooth_row, r, &r->src, err, sizeof(err));
         if (rc != 0) {
             fprintf(stderr, "rattle-analyze: %s: %s\n", r->o.edges, err);
+        }
+        if (r->edge_faults > r->edge_told) {
+            fprintf(stderr, "rattle-analyze: %s: %u edge faults in all (the first %u named)\n",
+                    r->o.edges, r->edge_faults, r->edge_told);
         }
     } else {
         rc = run_log(r, &fd);

@@ -2,8 +2,9 @@
 # The measured figures of the docs, each written by the command that measures it into
 # docs/reports/NAME.txt (the docs link these files instead of copying numbers into prose).
 #   scripts/reports.sh            every report
-#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim sweep target coverage
-#                                 bus daemon calib drag target-tests valgrind static fuzz e2e soak
+#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim sweep validate
+#                                 target coverage bus daemon calib drag target-tests valgrind static
+#                                 fuzz e2e soak
 # Run times measured on the shared 2-core machine (load average 7 to 12), builds aside: bus,
 # daemon, calib, drag, target-tests, valgrind under a minute each; static about 8 min; fuzz about
 # 7 min (its clang build, then 60 s per target, the CI's FUZZ_SECONDS); e2e and soak each boot the
@@ -14,7 +15,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 out=docs/reports
 mkdir -p "$out"
-all=(accuracy estimator fidelity bench sim sweep target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
+all=(accuracy estimator fidelity bench sim sweep validate target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
 [ $# -gt 0 ] && names=("$@") || names=("${all[@]}")
 rc=0
 
@@ -89,7 +90,16 @@ sweep_report() {
   cp "$d"/fig9*.png docs/img/ || return 1
   rm -rf "$d"
 }
-export -f ctest_lines ctest_body daemon_report calib_report sweep_report
+# The library's estimate against the simulated truth over the validation grid (docs/simulation.md
+# section 5): the summary and the listed misses, as printed (validate.csv is left out).
+validate_report() {
+  local d b=build/host
+  d=$(mktemp -d) || return 1
+  echo "\$ rattle-sim validate --out DIR"
+  "$b/host-sim/rattle-sim" validate --out "$d" | sed "s|$d/|DIR/|" || return 1
+  rm -rf "$d"
+}
+export -f ctest_lines ctest_body daemon_report calib_report sweep_report validate_report
 
 write() { # name command...
   local name=$1; shift
@@ -124,6 +134,8 @@ for n in "${names[@]}"; do
         write sim bash -o pipefail -c 'build/release/host-sim/rattle-sim bench && tests/bench/callgrind_sim.sh build/release/host-sim/rattle-sim' ;;
     sweep)
       build host && write sweep bash -o pipefail -c sweep_report ;;
+    validate)
+      build host && write validate bash -o pipefail -c validate_report ;;
     target)
       build cortex-m4 &&
         write target bash -o pipefail -c 'cmake --build --preset cortex-m4 --target report | grep -v "^\[ *[0-9]*%\]"' ;;

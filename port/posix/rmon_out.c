@@ -243,6 +243,53 @@ void rmon_text_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *us
     }
 }
 
+const char *rmon_report_reason(unsigned b, const char **name)
+{
+    /* name and meaning of status bit b, from rattle/advanced/report.h */
+    static const char *const k_reason[RMON_REPORT_REASONS][2] = {
+        {"RATTLE_REPORT_S_EST_NOT_VALID", "the estimator not in state valid"},
+        {"RATTLE_REPORT_S_STATE", "transmission state shifting, invalid or not received"},
+        {"RATTLE_REPORT_S_OIL", "oil temperature invalid or not received"},
+        {"RATTLE_REPORT_S_SPEED_RANGE", "wheel speed outside the drag model's envelope"},
+        {"RATTLE_REPORT_S_DRAG_ERR", "drag evaluation failed"},
+        {"RATTLE_REPORT_S_IMPACT_ERR", "impact solver failed"},
+        {"", ""}, /* SATURATED: not a reason */
+        {"", ""}, /* NO_RATTLE: not a reason */
+        {"RATTLE_REPORT_S_COEF", "pair coefficients missing or corrupt"},
+    };
+    const unsigned k = b < RMON_REPORT_REASONS ? b : 6u;
+    *name = k_reason[k][0];
+    return k_reason[k][1];
+}
+
+unsigned rmon_report_reason_bit(uint32_t s)
+{
+    for (unsigned b = 2u; b < RMON_REPORT_REASONS + 2u; b++) {
+        const unsigned k = b % RMON_REPORT_REASONS; /* 2 .. 8, then the gates 0, 1 */
+        const uint32_t bit = (uint32_t)1u << k;
+        if (bit != RATTLE_REPORT_S_SATURATED && bit != RATTLE_REPORT_S_NO_RATTLE &&
+            (s & bit) != 0u) {
+            return k;
+        }
+    }
+    return RMON_REPORT_REASONS;
+}
+
+/* "status invalid: REASON" of pair i for --text. */
+static void text_invalid(FILE *f, const rmon_status_t *st, const rmon_app_t *app, unsigned i)
+{
+    const unsigned b = rmon_report_reason_bit(app->node.reports[i].status);
+    const char *name = "";
+    if (st->speed_stale || st->state_stale) {
+        fprintf(f, "status invalid: %s input stale\n", st->speed_stale ? "speed" : "state");
+    } else if (b < RMON_REPORT_REASONS) {
+        const char *what = rmon_report_reason(b, &name);
+        fprintf(f, "status invalid: %s (%s)\n", what, name);
+    } else {
+        fputs("status invalid: no reason in the pair's report\n", f);
+    }
+}
+
 void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
 {
     const rattle_msg_estimator_status_t *e = &st->est;
@@ -263,7 +310,7 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
         const rattle_msg_rattle_status_t *p = &st->pairs[i];
         fprintf(f, "  pair %u %-12s ", (unsigned)p->pair, app->pair_name[i]);
         if ((p->valid & RATTLE_CODEC_RS_VALID_STATUS) == 0u) {
-            fputs("status invalid\n", f);
+            text_invalid(f, st, app, i);
             continue;
         }
         fprintf(f, "rattle=%-3s class=%-6s", p->rattle ? "yes" : "no",

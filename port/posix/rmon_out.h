@@ -55,9 +55,22 @@ void rmon_json_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *us
 /* The summary as "name value  description" lines, then the resources (use may be NULL). */
 void rmon_text_summary(FILE *f, const rmon_counters_t *c, const rmon_usage_t *use);
 
-/* One human-readable line per pair (severity, class, RMS, model, the uncertain note) for the
- * terminal. */
+/* One human-readable line per pair (severity, class, RMS, model, the uncertain note; an invalid
+ * status with its reason: an input stale, else the pair report's reason bit) for the terminal. */
 void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app);
+
+#define RMON_REPORT_REASONS                                                                        \
+    9u /* RATTLE_REPORT_S_* bits 0 .. 8 (EST_NOT_VALID .. COEF): reasons of an invalid update */
+
+/* Report status bit b (< RMON_REPORT_REASONS) as the reason a pair's update is invalid: its
+ * meaning, and in *name its macro name (rattle/advanced/report.h); "" for SATURATED and
+ * NO_RATTLE, which are no reasons (and for b out of range). */
+const char *rmon_report_reason(unsigned b, const char **name);
+
+/* The bit of report status s that explains an invalid update: the lowest evaluation bit (2 ..)
+ * first, else the lowest gate bit (0, 1; the library evaluates drag and impact only past the
+ * gates, report.c); RMON_REPORT_REASONS if s has none. */
+unsigned rmon_report_reason_bit(uint32_t s);
 
 /* Live readout: one header line and one line per pair (severity index and level, class, RMS,
  * model, the uncertain note);

@@ -22,3 +22,11 @@ add_test(NAME readout_demo_compare
                  ${RATTLE_READOUT_OUT} ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
 set_tests_properties(readout_demo_compare PROPERTIES LABELS unit FIXTURES_REQUIRED readout_summaries
                      FAIL_REGULAR_EXPRESSION "^FAIL ")
+# rattlemon --text names the reason of a pair's invalid status (an input stale, else the pair
+# report's reason bit). Label unit, well under 1 s.
+add_executable(test_text_invalid test_text_invalid.c)
+target_link_libraries(test_text_invalid PRIVATE rattlemon_app rattle_conf rattle ${RATTLE_CMOCKA} m)
+rattle_warnings(test_text_invalid)
+add_test(NAME readout_text_invalid
+         COMMAND test_text_invalid ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(readout_text_invalid PROPERTIES LABELS unit)

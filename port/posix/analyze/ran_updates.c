@@ -185,19 +185,6 @@ rmon_feed_sink_t ran_updates_sink(ran_updates_t *u)
     return s;
 }
 
-/* The name and meaning of status bit b (< RAN_REASONS), from rattle/advanced/report.h. */
-static const char *const k_reason[RAN_REASONS][2] = {
-    {"RATTLE_REPORT_S_EST_NOT_VALID", "the estimator not in state valid"},
-    {"RATTLE_REPORT_S_STATE", "transmission state shifting, invalid or not received"},
-    {"RATTLE_REPORT_S_OIL", "oil temperature invalid or not received"},
-    {"RATTLE_REPORT_S_SPEED_RANGE", "wheel speed outside the drag model's envelope"},
-    {"RATTLE_REPORT_S_DRAG_ERR", "drag evaluation failed"},
-    {"RATTLE_REPORT_S_IMPACT_ERR", "impact solver failed"},
-    {"", ""}, /* SATURATED: not a reason */
-    {"", ""}, /* NO_RATTLE: not a reason */
-    {"RATTLE_REPORT_S_COEF", "pair coefficients missing or corrupt"},
-};
-
 /* The bit in lo .. hi - 1 counted most often (the lowest on a tie); RAN_REASONS if none. */
 static unsigned most_frequent(const ran_pair_stats_t *p, unsigned lo, unsigned hi)
 {
@@ -212,12 +199,14 @@ static unsigned most_frequent(const ran_pair_stats_t *p, unsigned lo, unsigned h
 
 static void reason_text(FILE *f, const ran_pair_stats_t *p, unsigned b)
 {
+    const char *name = "";
+    const char *what = rmon_report_reason(b, &name);
     if (((uint32_t)1u << b) == RATTLE_REPORT_S_OIL && !isnan(p->oil_c)) {
         fprintf(f, "oil temperature %.1f degC outside the drag model's -20 .. 120 degC", p->oil_c);
     } else {
-        fputs(k_reason[b][1], f);
+        fputs(what, f);
     }
-    fprintf(f, " (%s) in %llu", k_reason[b][0], (unsigned long long)p->n_reason[b]);
+    fprintf(f, " (%s) in %llu", name, (unsigned long long)p->n_reason[b]);
 }
 
 /* ": REASON (NAME) in N of M updates" for the most frequent reason. The library evaluates the

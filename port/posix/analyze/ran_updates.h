@@ -12,11 +12,11 @@
 
 #include "rmon_app.h"
 #include "rmon_feed.h"
+#include "rmon_out.h"
 
 #define RAN_EST_STATES                                                                             \
     5u /* estimator states on the bus, RATTLE_CODEC_EST_SETTLING .. UNEXPLAINED */
-#define RAN_REASONS                                                                                \
-    9u /* RATTLE_REPORT_S_* bits 0 .. 8 (EST_NOT_VALID .. COEF) counted as reasons */
+#define RAN_REASONS RMON_REPORT_REASONS /* RATTLE_REPORT_S_* bits counted as reasons */
 
 /* Statistics of one gear pair over the updates where its value was valid. */
 typedef struct ran_pair_stats {

@@ -1,0 +1,118 @@
+/* rattlemon --text: a pair whose status is not valid is printed with its reason (as the live
+ * readout gives one for the estimator): an input stale first (the node sends every value invalid
+ * then), else the pair report's reason bit (rmon_report_reason_bit: an evaluation bit before the
+ * gates), else "no reason in the pair's report". The reports are set by hand on a real app.
+ * Usage: test_text_invalid GEARBOX.ini */
+#define _GNU_SOURCE
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "rattle/advanced/report.h"
+#include "rattle/codec.h"
+#include "rmon_app.h"
+#include "rmon_out.h"
+
+static rattle_conf_gearbox_t g_conf;
+static rmon_app_t g_app;
+
+/* The --text pair line of an update whose pair 0 has no valid status, the report's status bits
+ * `report` and the staleness given. */
+static char *pair_line(uint32_t report, bool speed_stale, bool state_stale)
+{
+    rmon_status_t st;
+    memset(&st, 0, sizeof st);
+    st.n_pairs = 1u;
+    st.speed_seen = true;
+    st.state_seen = true;
+    st.speed_stale = speed_stale;
+    st.state_stale = state_stale;
+    st.pairs[0].valid = 0u;
+    g_app.node.reports[0].status = report;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    rmon_text_status(f, &st, &g_app);
+    assert_int_equal(fclose(f), 0);
+    fputs(buf, stdout);           /* what a user sees */
+    char *nl = strchr(buf, '\n'); /* line 0: the estimator; line 1: the pair */
+    assert_non_null(nl);
+    char *pl = strstr(nl + 1, "status invalid");
+    assert_non_null(pl);
+    char *line = strdup(pl);
+    free(buf);
+    assert_non_null(line);
+    return line;
+}
+
+static void expect(uint32_t report, bool speed_stale, bool state_stale, const char *want)
+{
+    char *l = pair_line(report, speed_stale, state_stale);
+    assert_string_equal(l, want);
+    free(l);
+}
+
+static void test_reasons(void **state)
+{
+    (void)state;
+    expect(RATTLE_REPORT_S_EST_NOT_VALID, true, false, "status invalid: speed input stale\n");
+    expect(RATTLE_REPORT_S_EST_NOT_VALID, false, true, "status invalid: state input stale\n");
+    expect(RATTLE_REPORT_S_EST_NOT_VALID | RATTLE_REPORT_S_STATE, false, false,
+           "status invalid: the estimator not in state valid (RATTLE_REPORT_S_EST_NOT_VALID)\n");
+    expect(RATTLE_REPORT_S_STATE, false, false,
+           "status invalid: transmission state shifting, invalid or not received "
+           "(RATTLE_REPORT_S_STATE)\n");
+    /* an evaluation bit before a gate bit */
+    expect(RATTLE_REPORT_S_STATE | RATTLE_REPORT_S_OIL, false, false,
+           "status invalid: oil temperature invalid or not received (RATTLE_REPORT_S_OIL)\n");
+    expect(RATTLE_REPORT_S_EST_NOT_VALID | RATTLE_REPORT_S_COEF, false, false,
+           "status invalid: pair coefficients missing or corrupt (RATTLE_REPORT_S_COEF)\n");
+    /* SATURATED, NO_RATTLE and UNCERTAIN are no reasons */
+    expect(RATTLE_REPORT_S_SATURATED | RATTLE_REPORT_S_NO_RATTLE | RATTLE_REPORT_S_UNCERTAIN, false,
+           false, "status invalid: no reason in the pair's report\n");
+    expect(0u, false, false, "status invalid: no reason in the pair's report\n");
+}
+
+static void test_reason_table(void **state)
+{
+    (void)state;
+    const char *name = NULL;
+    assert_string_equal(rmon_report_reason(4u, &name), "drag evaluation failed");
+    assert_string_equal(name, "RATTLE_REPORT_S_DRAG_ERR");
+    assert_string_equal(rmon_report_reason(6u, &name), ""); /* SATURATED */
+    assert_string_equal(rmon_report_reason(RMON_REPORT_REASONS, &name), "");
+    assert_string_equal(name, "");
+    assert_int_equal(rmon_report_reason_bit(RATTLE_REPORT_S_SPEED_RANGE | 1u), 3u);
+    assert_int_equal(rmon_report_reason_bit(RATTLE_REPORT_S_NO_RATTLE), RMON_REPORT_REASONS);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: test_text_invalid GEARBOX.ini\n");
+        return 2;
+    }
+    char err[512];
+    if (rattle_conf_load(argv[1], &g_conf, err, sizeof err) != RATTLE_OK) {
+        fprintf(stderr, "%s\n", err);
+        return 2;
+    }
+    rmon_app_options_t opt;
+    rmon_app_default_options(&opt);
+    if (rmon_app_init(&g_app, &g_conf, &opt, err, sizeof err) != 0) {
+        fprintf(stderr, "test_text_invalid: %s: %s\n", argv[1], err);
+        return 2;
+    }
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reasons),
+        cmocka_unit_test(test_reason_table),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -30,3 +30,9 @@ rattle_warnings(test_text_invalid)
 add_test(NAME readout_text_invalid
          COMMAND test_text_invalid ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(readout_text_invalid PROPERTIES LABELS unit)
+# Every key rattlemon --json prints is in docs/daemon.md's JSON table (a replay of a rattle-sim
+# recording; about 1 s).
+add_test(NAME readout_json_keys_documented
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json_keys_documented.py
+                 $<TARGET_FILE:rattle-sim> $<TARGET_FILE:rattlemon> ${PROJECT_SOURCE_DIR})
+set_tests_properties(readout_json_keys_documented PROPERTIES LABELS unit TIMEOUT 60)

@@ -132,6 +132,10 @@ if [ "${1:-}" = "--inside" ]; then
   inside "$2" "$3"
   exit
 fi
+if [ "${1:-}" = "--stop-at-bus-line" ]; then # internal (tests/readout/test_demo_stop.sh): $2 = PID
+  stop_at_bus_line "$2"
+  exit
+fi
 if [ "${1:-}" = "--compare" ]; then # internal: $2 = output folder, $3 = gearbox INI
   compare "$2" "$3"
   exit

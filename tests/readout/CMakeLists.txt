@@ -36,3 +36,9 @@ add_test(NAME readout_json_keys_documented
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json_keys_documented.py
                  $<TARGET_FILE:rattle-sim> $<TARGET_FILE:rattlemon> ${PROJECT_SOURCE_DIR})
 set_tests_properties(readout_json_keys_documented PROPERTIES LABELS unit TIMEOUT 60)
+# The demo stops rattlemon at rattle-sim's bus line, not at its exit (scripts/demo.sh
+# stop_at_bus_line; a 2 s simulation and a 3 s fake writer, about 4 s).
+add_test(NAME readout_demo_stop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_stop.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:rattle-sim> ${CMAKE_CURRENT_BINARY_DIR}/demo_stop)
+set_tests_properties(readout_demo_stop PROPERTIES LABELS unit TIMEOUT 60 FAIL_REGULAR_EXPRESSION "^FAIL ")

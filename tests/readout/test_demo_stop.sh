@@ -4,7 +4,8 @@
 # frame (about 1.5 s in the VM), longer than rattlemon's 250 ms speed timeout, which then counted
 # the end of the run as stale input (`stale 1/1`). Checked here without a VM: (1) rattle-sim run
 # prints its bus line before the lines of what it writes after the last frame (the wheel; the
-# demo runs it under stdbuf -oL so that the line is not held in a buffer until exit);
+# demo runs it under stdbuf -oL so that the line is not held in a buffer until exit; not here:
+# stdbuf preloads a library, which the sanitize build refuses);
 # (2) stop_at_bus_line copies every line and sends SIGINT to the process at the bus line, while
 # the writer is still running. The live effect (stale 0/0) is the demo's own summary.
 # Usage: test_demo_stop.sh SOURCE_DIR RATTLE_SIM WORK_DIR
@@ -16,7 +17,7 @@ rm -rf "$work" && mkdir -p "$work"
 # (1) the order of rattle-sim's lines: bus before wheel (the demo's scenario, 2 s)
 sed -e 's#^duration *=.*#duration = 2.0#' -e "s#^gearbox *=.*#gearbox = $src/examples/table1.ini#" \
   "$src/tests/e2e/scenarios/table1-demo.ini" >"$work/scen.ini"
-stdbuf -oL "$sim" run "$work/scen.ini" --out "$work/sim" --no-trace >"$work/sim.out" 2>&1 || fail "rattle-sim run: status $?"
+"$sim" run "$work/scen.ini" --out "$work/sim" --no-trace >"$work/sim.out" 2>&1 || fail "rattle-sim run: status $?"
 sed 's/^/  /' "$work/sim.out"
 b=$(grep -n '^bus: ' "$work/sim.out" | cut -d: -f1) w=$(grep -n '^wheel: ' "$work/sim.out" | head -1 | cut -d: -f1)
 [ -n "$b" ] && [ -n "$w" ] && [ "$b" -lt "$w" ] && echo "ok   rattle-sim prints its bus line (line $b) before the wheel (line $w)" ||

@@ -22,3 +22,23 @@ add_test(NAME readout_demo_compare
                  ${RATTLE_READOUT_OUT} ${PROJECT_SOURCE_DIR}/examples/five-speed.ini)
 set_tests_properties(readout_demo_compare PROPERTIES LABELS unit FIXTURES_REQUIRED readout_summaries
                      FAIL_REGULAR_EXPRESSION "^FAIL ")
+# rattlemon --text names the reason of a pair's invalid status (an input stale, else the pair
+# report's reason bit). Label unit, well under 1 s.
+add_executable(test_text_invalid test_text_invalid.c)
+target_link_libraries(test_text_invalid PRIVATE rattlemon_app rattle_conf rattle ${RATTLE_CMOCKA} m)
+rattle_warnings(test_text_invalid)
+add_test(NAME readout_text_invalid
+         COMMAND test_text_invalid ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(readout_text_invalid PROPERTIES LABELS unit)
+# Every key rattlemon --json prints is in docs/daemon.md's JSON table (a replay of a rattle-sim
+# recording; about 1 s).
+add_test(NAME readout_json_keys_documented
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json_keys_documented.py
+                 $<TARGET_FILE:rattle-sim> $<TARGET_FILE:rattlemon> ${PROJECT_SOURCE_DIR})
+set_tests_properties(readout_json_keys_documented PROPERTIES LABELS unit TIMEOUT 60)
+# The demo stops rattlemon at rattle-sim's bus line, not at its exit (scripts/demo.sh
+# stop_at_bus_line; a 2 s simulation and a 3 s fake writer, about 4 s).
+add_test(NAME readout_demo_stop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_stop.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:rattle-sim> ${CMAKE_CURRENT_BINARY_DIR}/demo_stop)
+set_tests_properties(readout_demo_stop PROPERTIES LABELS unit TIMEOUT 60 FAIL_REGULAR_EXPRESSION "^FAIL ")

@@ -8,8 +8,6 @@
 
 #include "estimator_internal.h"
 
-/* round(2^16 / (2 pi)): the drift term (m_next - m_prev) / (2 pi P) */
-#define INV_TWO_PI_Q16 10430
 /* Largest third difference / bend taken into a residual, rad/s Q15.16 (4096 rad/s) */
 #define RESID_CLAMP ((int64_t)268435456)
 
@@ -47,11 +45,6 @@ static inline RATTLE_ALWAYS_INLINE int64_t edge_time(const rattle_edge_t *e, uin
     const int64_t t =
         (int64_t)e->blk_t[p] - rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
     return (t < 0) ? 0 : t;
-}
-
-int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p)
-{
-    return edge_time(e, p, (p >= e->teeth) ? (p - e->teeth) : p);
 }
 
 /* Shift the raw history by one block and store the new one at index 0. */
@@ -154,7 +147,8 @@ static void edge_finalize(rattle_edge_t *e)
     /* a ramp a t of the mean adds 2 i a / Omega to Z = a - i b over whole periods:
      * b += (m_next - m_prev) / (2 pi P) */
     const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
-    const int64_t ramp = rattle_rshift_round((dm * INV_TWO_PI_Q16) / (int64_t)e->periods, 16u);
+    const int64_t ramp =
+        rattle_rshift_round((dm * RATTLE_EDGE_INV_TWO_PI_Q16) / (int64_t)e->periods, 16u);
     e->fa[0] = e->za[1];
     e->fb[0] = edge_sat32((int64_t)e->zb[1] + ramp);
     if (e->fin_n != UINT32_MAX) {
@@ -174,38 +168,34 @@ static void edge_finalize(rattle_edge_t *e)
     }
 }
 
-/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
-int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
+/* floor(num / den) and num - floor(num / den) den (den > 0). */
+static void edge_floor_div(int64_t num, int32_t den, int64_t *q, int32_t *r)
 {
-    const int64_t an = (num < 0) ? -num : num;
-    const uint64_t mag = (uint64_t)an;
-    const uint64_t d = (uint64_t)den;
-    uint64_t q;
-    if ((mag <= (uint64_t)INT32_MAX) && (d <= (uint64_t)INT32_MAX)) {
-        const uint32_t q32 = (uint32_t)mag / (uint32_t)d;
-        q = q32;
-    } else if ((d < ((uint64_t)1u << 17u)) && (mag < ((uint64_t)1u << 47u))) {
-        const uint32_t d32 = (uint32_t)d;
-        const uint32_t a = (uint32_t)(mag >> 15u);
-        const uint32_t qa = a / d32;
-        const uint32_t lo = ((a - (qa * d32)) << 15u) | ((uint32_t)mag & 0x7FFFu);
-        const uint32_t ql = lo / d32;
-        q = ((uint64_t)qa << 15u) + ql;
-    } else {
-        q = mag / d;
+    int64_t fq = num / den;
+    int64_t fr = num - (fq * den);
+    if (fr < 0) {
+        fr += den;
+        fq--;
     }
-    return (num < 0) ? -(int64_t)q : (int64_t)q;
+    *q = fq;
+    *r = (int32_t)fr;
 }
 
-/* Deviation of position p from the parabola through positions 0, N, 2 N, pitch Q1.15. */
-static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t t_end)
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
+void rattle_edge_quot_init(rattle_edge_quot_t *s, int64_t a, int64_t b, int64_t x0, int32_t den)
 {
-    const int64_t n = (int64_t)e->teeth;
-    const int64_t x = (int64_t)p;
-    /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
-    const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
-    const int64_t q = rattle_edge_div_trunc(num, 2 * n * n);
-    const int64_t d = rattle_edge_time(e, p) - q;
+    s->den = den;
+    edge_floor_div((a * x0) + (b * x0 * x0), den, &s->q, &s->r);
+    edge_floor_div(a + (b * ((2 * x0) + 1)), den, &s->dq, &s->dr);
+    edge_floor_div(2 * b, den, &s->cq, &s->cr);
+}
+
+/* Deviation of block position p (tooth k) from the parabola through positions 0, N, 2 N (its
+ * value at p the next of qs), pitch Q1.15. */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_dev(const rattle_edge_t *e, uint32_t p, uint32_t k,
+                                                    rattle_edge_quot_t *qs)
+{
+    const int64_t d = edge_time(e, p, k) - rattle_edge_quot_next(qs);
     return rattle_edge_div_trunc(d * 32768, (int64_t)e->pitch_ct);
 }
 
@@ -219,15 +209,26 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         rattle_edge_count(&e->counters.learn_frozen);
         return;
     }
-    const int64_t t_n = rattle_edge_time(e, e->teeth);
+    const int64_t t_n = edge_time(e, e->teeth, 0u);
     const uint32_t present = (uint32_t)e->teeth - e->gap;
-    const int64_t d0 = edge_dev(e, 0u, t_n, (int64_t)t_end);
+    /* the parabola q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2), truncated:
+     * (a x + b x^2) / (2 N^2) with a = (4 t_n - t_end) N, b = t_end - 2 t_n; x runs over the
+     * first revolution's positions (from 0) and the second one's (from N + 1) */
+    const int64_t n = (int64_t)e->teeth;
+    const int64_t te = (int64_t)t_end;
+    const int64_t qa = ((4 * t_n) - te) * n;
+    const int64_t qb = te - (2 * t_n);
+    rattle_edge_quot_t q1;
+    rattle_edge_quot_t q2;
+    const int32_t den = (int32_t)(2 * n * n); /* <= 80000 */
+    rattle_edge_quot_init(&q1, qa, qb, 0, den);
+    rattle_edge_quot_init(&q2, qa, qb, n + 1, den);
+    const int64_t d0 = edge_dev(e, 0u, 0u, &q1);
     for (uint32_t k = 1u; k < present; k++) {
-        const int64_t dev = ((edge_dev(e, k, t_n, (int64_t)t_end) +
-                              edge_dev(e, k + e->teeth, t_n, (int64_t)t_end)) /
-                             2) -
-                            d0;
-        const int64_t c = (int64_t)e->corr[k] + rattle_rshift_round(dev, e->learn_shift);
+        const int64_t dev = ((edge_dev(e, k, k, &q1) + edge_dev(e, k + e->teeth, k, &q2)) / 2) - d0;
+        /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and
+         * |dev| < 2^49 (|d| < 2^33 counts, a pitch of at least 1) */
+        const int64_t c = (int64_t)e->corr[k] + rattle_round_shr64(dev, e->learn_shift);
         e->corr[k] = (int16_t)edge_clamp(c, RATTLE_EDGE_LEARN_MAX);
     }
     rattle_edge_count(&e->counters.learned);
@@ -282,19 +283,24 @@ static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64
 
 /* The block's pass over positions p0 .. p0 + count - 1 of one revolution (tooth0 the first one's
  * tooth), in position order: Z's and the harmonics' sums and, with fill not NULL, the fill's
- * least squares. Its own frame (the stack bound): the per-position work inlined here, not in
- * rattle_edge_block_end()'s frame. */
+ * least squares (p0 = 0 or teeth, count = teeth - gap). Its own frame (the stack bound): the
+ * per-position work inlined here, not in rattle_edge_block_end()'s frame. */
 static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, uint64_t k, uint64_t k1, edge_sums_t *s,
                                       rattle_edge_fill_ctx_t *fill, uint32_t p0, uint32_t tooth0,
                                       uint32_t count)
 {
-    for (uint32_t j = 0u; j < count; j++) {
-        const uint32_t p = p0 + j;
-        const int64_t tp = edge_time(e, p, tooth0 + j);
-        const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
-        if (fill != NULL) {
-            rattle_edge_fill_add(e, fill, p, tp, g);
+    if (fill != NULL) {
+        rattle_edge_fill_pass(e, fill, p0);
+        for (uint32_t j = 0u; j < count; j++) {
+            const int64_t tp = edge_time(e, p0 + j, tooth0 + j);
+            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
+            rattle_edge_fill_add(e, fill, j, tp, g);
         }
+        return;
+    }
+    for (uint32_t j = 0u; j < count; j++) {
+        const int64_t tp = edge_time(e, p0 + j, tooth0 + j);
+        (void)edge_sum_pos(e, (uint64_t)tp, k, k1, s);
     }
 }
 

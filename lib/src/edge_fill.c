@@ -9,25 +9,11 @@
 /* 1 in Q2.30 and Q8.24 */
 #define ONE_Q30 ((int64_t)1073741824)
 #define ONE_Q24 ((int64_t)16777216)
-/* round(2^16 / (2 pi)) */
-#define INV_TWO_PI_Q16 10430
-/* Largest deviation of a present position taken into the fill, counts (2^30) */
-#define FILL_DEV_MAX ((int64_t)1073741824)
-/* 2^24 (the model's Q8.23 clamp: +-2), 2^31 (half of 2^32), 2^38, 2^40 */
-#define R23_MAX  ((int64_t)16777216)
-#define HALF_Q32 ((int64_t)2147483648)
-#define W15_MAX  ((int64_t)274877906944)
-#define TWO40    ((int64_t)1099511627776)
+/* 2^38, 2^40 */
+#define W15_MAX ((int64_t)274877906944)
+#define TWO40   ((int64_t)1099511627776)
 /* Taylor terms of cos and sin on [0, pi / 2): x^14 / 14! and x^15 / 15! (< 1e-9) */
 #define TAYLOR_TERMS 7
-
-static int64_t fill_clamp(int64_t v, int64_t lim)
-{
-    if (v > lim) {
-        return lim;
-    }
-    return (v < -lim) ? -lim : v;
-}
 
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n)
@@ -132,20 +118,6 @@ static uint32_t fill_psi(const rattle_edge_fill_ctx_t *f, int64_t tau)
     return (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * f->k1) >> RATTLE_EDGE_K_FRAC);
 }
 
-/* The model's fluctuation angle in mean-speed counts from its sum g (rattle_edge_fill_term()):
- * t_blk sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m); 0 without a model. */
-static int64_t fill_dev_of(const rattle_edge_fill_ctx_t *f, int64_t g)
-{
-    if (!f->on) {
-        return 0;
-    }
-    /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16 */
-    const int64_t r23 = fill_clamp(rattle_asr64(rattle_asr64(g, 16u) * f->inv_m, 16u), R23_MAX);
-    const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
-    /* rounded (a tie rounds up; no call: this is the deepest frame of the edge path) */
-    return rattle_asr64((num * INV_TWO_PI_Q16) + HALF_Q32, 32u);
-}
-
 /* The model's fluctuation angle at tau counts (its own table lookups). */
 static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
 {
@@ -157,7 +129,7 @@ static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f,
         rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
         g += rattle_edge_fill_term(e, i, sn, cs);
     }
-    return fill_dev_of(f, g);
+    return rattle_edge_fill_dev_of(f, g);
 }
 
 /* The model's d(mean-speed time) / dt at tau: 1 + sum_q (a_q cos q psi + b_q sin q psi) / m,
@@ -177,8 +149,9 @@ static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, 
     }
     /* w / m in Q1.15: w is Q31, >> 16 (clamped to 2^23 rad/s: the product stays below 2^62)
      * times 2^40 / m, >> 40 */
-    const int64_t w15 = fill_clamp(rattle_asr64(w, 16u), W15_MAX);
-    const int64_t d = 32768 + fill_clamp(rattle_asr64(w15 * f->inv_m, 40u), (int64_t)65536);
+    const int64_t w15 = rattle_edge_fill_clamp(rattle_asr64(w, 16u), W15_MAX);
+    const int64_t d =
+        32768 + rattle_edge_fill_clamp(rattle_asr64(w15 * f->inv_m, 40u), (int64_t)65536);
     return (d < 8192) ? 8192 : d;
 }
 
@@ -218,26 +191,20 @@ static int64_t fill_line(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f
     return f->u0 + rattle_asr64((x * f->slope) + (x * (n - x) * f->curve), 16u);
 }
 
-void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
-                          int64_t g)
+void rattle_edge_fill_pass(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p0)
 {
-    /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <= 2^24,
-     * t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
-    const int32_t tl = (int32_t)fill_clamp(t - fill_line(e, f, p), FILL_DEV_MAX);
-    const int32_t d = tl + (int32_t)fill_dev_of(f, g);
-    const uint32_t n = e->block_len;
-    for (uint32_t i = 0u; i < (2u * (uint32_t)e->gap); i++) {
-        /* kernel index |gp - p| on the block's circle (k(n - m) = k(m)) */
-        const uint32_t gp = f->gp[i];
-        uint32_t m = p - gp;
-        if (gp >= p) {
-            m = gp - p;
-        }
-        if (m > e->teeth) {
-            m = n - m;
-        }
-        f->raw[i] += (int64_t)e->kern[m] * (int64_t)d;
-    }
+    const int64_t x = (int64_t)p0;
+    const int64_t n = (int64_t)e->block_len;
+    const uint32_t g = e->gap;
+    f->s_lp = (x * f->slope) + (x * (n - x) * f->curve);
+    f->s_dp = f->slope + (((n - (2 * x)) - 1) * f->curve);
+    /* pass 0: the first revolution's missing positions teeth - gap + i at kernel index
+     * teeth - gap + i - j, the second one's at n - gap + i folded, gap - i + j; pass teeth the
+     * other way round */
+    f->a0 = (uint32_t)e->teeth - g;
+    f->b0 = g;
+    f->raw_a = (p0 == 0u) ? &f->raw[0] : &f->raw[g];
+    f->raw_b = (p0 == 0u) ? &f->raw[g] : &f->raw[0];
 }
 
 void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t t_end)

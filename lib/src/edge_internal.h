@@ -66,7 +66,17 @@ typedef struct rattle_edge_fill_ctx {
     int64_t u0;                            /* the model's mean-speed time at the block's start */
     int64_t slope;                         /* the line's counts per position, Q16 */
     int64_t curve;                         /* the drift parabola's coefficient, Q16 counts */
-    bool on;                               /* a model exists (a block closed before) */
+    /* the pass (rattle_edge_fill_pass()): at its next position p, s_lp = p slope + p (n - p)
+     * curve and s_dp = its step to p + 1 (Q16 counts; s_dp moves by -2 curve a position); the
+     * kernel weights of pass position j are kern[a0 - j + i] into raw_a[i] and kern[b0 + j - i]
+     * into raw_b[i] (i < gap: the missing positions of one revolution, then of the other) */
+    int64_t s_lp;
+    int64_t s_dp;
+    int64_t *raw_a;
+    int64_t *raw_b;
+    uint32_t a0;
+    uint32_t b0;
+    bool on; /* a model exists (a block closed before) */
 } rattle_edge_fill_ctx_t;
 
 /* Start the fill of the block that closes t_end counts after its first edge. */
@@ -81,9 +91,71 @@ static inline int64_t rattle_edge_fill_term(const rattle_edge_t *e, uint32_t i, 
     return ((int64_t)e->ha[i] * sn) - ((int64_t)e->hb[i] * cs);
 }
 
-/* Present position p at corrected time t counts with the model's sum g there. */
-void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
-                          int64_t g);
+/* round(2^16 / (2 pi)) */
+#define RATTLE_EDGE_INV_TWO_PI_Q16 10430
+/* Largest deviation of a present position taken into the fill, counts (2^30) */
+#define RATTLE_EDGE_FILL_DEV_MAX ((int64_t)1073741824)
+/* the model's Q8.23 clamp (+-2): 2^24 */
+#define RATTLE_EDGE_FILL_R23_MAX ((int64_t)16777216)
+
+static inline int64_t rattle_edge_fill_clamp(int64_t v, int64_t lim)
+{
+    if (v > lim) {
+        return lim;
+    }
+    return (v < -lim) ? -lim : v;
+}
+
+/* The model's fluctuation angle in mean-speed counts from its sum g (rattle_edge_fill_term()):
+ * t_blk sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m); 0 without a model. */
+static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_fill_dev_of(const rattle_edge_fill_ctx_t *f,
+                                                                   int64_t g)
+{
+    if (!f->on) {
+        return 0;
+    }
+    /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16. 512 <=
+     * inv_m <= 2^24 (m <= INT32_MAX): a g / 2^16 outside 32 bits is clamped whatever m, one
+     * inside takes a 32 x 32-bit product */
+    const int64_t g16 = rattle_asr64(g, 16u);
+    int64_t r23 = (g16 < 0) ? -RATTLE_EDGE_FILL_R23_MAX : RATTLE_EDGE_FILL_R23_MAX;
+    if ((g16 >= (int64_t)INT32_MIN) && (g16 <= (int64_t)INT32_MAX)) {
+        const int64_t gm = (int64_t)(int32_t)g16 * (int64_t)(int32_t)f->inv_m;
+        r23 = rattle_edge_fill_clamp(rattle_asr64(gm, 16u), RATTLE_EDGE_FILL_R23_MAX);
+    }
+    const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
+    /* rounded (a tie rounds up; no call: this is the deepest frame of the edge path) */
+    return rattle_asr64((num * RATTLE_EDGE_INV_TWO_PI_Q16) + (int64_t)2147483648, 32u);
+}
+
+/* Start the fill's pass over the present positions p0 .. p0 + teeth - gap - 1 (p0 = 0 or teeth,
+ * in this order of positions). */
+void rattle_edge_fill_pass(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p0);
+
+/* Pass position j (block position p0 + j) at corrected time t counts with the model's sum g
+ * there: d = t - line + the model's angle, its kernel products into K_gp d (two per missing
+ * position, no index arithmetic: on the block's circle the kernel index of a missing position of
+ * the same revolution falls by one a position, of the other one rises by one). */
+static inline RATTLE_ALWAYS_INLINE void rattle_edge_fill_add(const rattle_edge_t *e,
+                                                             rattle_edge_fill_ctx_t *f, uint32_t j,
+                                                             int64_t t, int64_t g)
+{
+    /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <= 2^24,
+     * t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
+    const int64_t line = f->u0 + rattle_asr64(f->s_lp, 16u);
+    f->s_lp += f->s_dp;
+    f->s_dp -= 2 * f->curve;
+    const int32_t tl = (int32_t)rattle_edge_fill_clamp(t - line, RATTLE_EDGE_FILL_DEV_MAX);
+    const int64_t d = (int64_t)(tl + (int32_t)rattle_edge_fill_dev_of(f, g));
+    const int32_t *const ka = &e->kern[f->a0 - j];
+    const int32_t *const kb = &e->kern[f->b0 + j];
+    int64_t *const ra = f->raw_a;
+    int64_t *const rb = f->raw_b;
+    for (uint32_t i = 0u; i < (uint32_t)e->gap; i++) {
+        ra[i] += (int64_t)ka[i] * d;
+        rb[i] += (int64_t)kb[-(int32_t)i] * d;
+    }
+}
 
 /* Place the missing positions (blk_t), strictly between the edges around each; the last
  * block's phasors ha, hb are still those of the model. */
@@ -93,13 +165,66 @@ void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uin
 void rattle_edge_fill_init(rattle_edge_t *e);
 
 /* num / den truncated toward zero, equal to C's num / den (den > 0), without the 64-bit division
- * where it is not needed (the learning's two per position): a 32-bit one where both fit in 32
+ * where it is not needed (the learning's per position): a 32-bit one where both fit in 32
  * bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| = a 2^15 + b: a / den, then
- * (a % den) 2^15 + b < 2^32); else the 64-bit one. */
-int64_t rattle_edge_div_trunc(int64_t num, int64_t den);
+ * (a % den) 2^15 + b < 2^32); else the 64-bit one. Inline: the usual case is one division. */
+static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
+{
+    const int64_t an = (num < 0) ? -num : num;
+    const uint64_t mag = (uint64_t)an;
+    const uint64_t d = (uint64_t)den;
+    uint64_t q;
+    if ((mag <= (uint64_t)INT32_MAX) && (d <= (uint64_t)INT32_MAX)) {
+        const uint32_t q32 = (uint32_t)mag / (uint32_t)d;
+        q = q32;
+    } else if ((d < ((uint64_t)1u << 17u)) && (mag < ((uint64_t)1u << 47u))) {
+        const uint32_t d32 = (uint32_t)d;
+        const uint32_t a = (uint32_t)(mag >> 15u);
+        const uint32_t qa = a / d32;
+        const uint32_t lo = ((a - (qa * d32)) << 15u) | ((uint32_t)mag & 0x7FFFu);
+        const uint32_t ql = lo / d32;
+        q = ((uint64_t)qa << 15u) + ql;
+    } else {
+        q = mag / d;
+    }
+    return (num < 0) ? -(int64_t)q : (int64_t)q;
+}
 
-/* Corrected time of block position p since the block's first edge, counts (>= 0). */
-int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p);
+/* trunc(num(x) / den) of a quadratic num(x) = a x + b x^2 at x = x0, x0 + 1, ... without a
+ * division per x (the learning's parabola through a block's tooth-0 edges): num(x) = q den + r,
+ * 0 <= r < den, and its step num(x + 1) - num(x) = a + b (2 x + 1) = dq den + dr, which moves
+ * by 2 b = cq den + cr, are carried exactly; trunc is floor, plus 1 where num < 0 and r != 0. */
+typedef struct rattle_edge_quot {
+    int64_t q;
+    int64_t dq;
+    int64_t cq;
+    int32_t r; /* the remainders: 0 <= r, dr, cr < den < 2^31 */
+    int32_t dr;
+    int32_t cr;
+    int32_t den;
+} rattle_edge_quot_t;
+
+/* Start at x0 (0 < den < 2^30; |a x|, |b x^2| < 2^61 over the run). */
+void rattle_edge_quot_init(rattle_edge_quot_t *s, int64_t a, int64_t b, int64_t x0, int32_t den);
+
+/* trunc(num(x) / den) at the current x, then x advances by one. */
+static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_quot_next(rattle_edge_quot_t *s)
+{
+    const int64_t t = ((s->q < 0) && (s->r != 0)) ? (s->q + 1) : s->q;
+    s->q += s->dq;
+    s->r += s->dr; /* < 2 den: no overflow */
+    if (s->r >= s->den) {
+        s->r -= s->den;
+        s->q++;
+    }
+    s->dq += s->cq;
+    s->dr += s->cr;
+    if (s->dr >= s->den) {
+        s->dr -= s->den;
+        s->dq++;
+    }
+    return t;
+}
 
 /* cos(2 pi r / n) in Q2.30 (|error| < 1e-8; n >= 1). */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n);

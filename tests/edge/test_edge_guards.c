@@ -323,6 +323,91 @@ static void test_fill_tables(void **state)
     assert_true(gain_max < 2.0);
 }
 
+/* xorshift64 step */
+static uint64_t guard_rand(uint64_t *x)
+{
+    *x ^= *x << 13u;
+    *x ^= *x >> 7u;
+    *x ^= *x << 17u;
+    return *x;
+}
+
+/* The learning's parabola without a division per position (rattle_edge_quot_next) equals C's
+ * truncating division of a x + b x^2 at every x of a run: both signs of the numerator (the
+ * rounding toward zero of negative ones), the learning's divisors 2 N^2 and others, steps that
+ * carry in the remainder and in its step. */
+static void test_quot(void **state)
+{
+    (void)state;
+    uint64_t x = 0x2545F4914F6CDD1DULL;
+    unsigned checked = 0u;
+    unsigned negative = 0u;
+    for (unsigned run = 0u; run < 3000u; run++) {
+        const int32_t den = (run % 3u == 0u)
+                                ? (int32_t)(2u * (8u + (run % 193u)) * (8u + (run % 193u)))
+                                : (int32_t)(1u + (guard_rand(&x) % 1000000u));
+        /* |a| < 2^41, |b| < 2^33 (block counts < 2^31 times 4 teeth), x < 400 */
+        const int64_t a = (int64_t)(guard_rand(&x) >> 22u) - (1LL << 41);
+        const int64_t b = (int64_t)(guard_rand(&x) >> 30u) - (1LL << 33);
+        const int64_t x0 = (int64_t)(guard_rand(&x) % 200u);
+        rattle_edge_quot_t q;
+        rattle_edge_quot_init(&q, a, b, x0, den);
+        for (int64_t xi = x0; xi < x0 + 200; xi++) {
+            const int64_t num = (a * xi) + (b * xi * xi);
+            assert_true(rattle_edge_quot_next(&q) == num / den);
+            negative += (num < 0) ? 1u : 0u;
+            checked++;
+        }
+    }
+    assert_true(checked == 600000u);
+    assert_true(negative > 1000u);
+}
+
+/* The gap model's angle (rattle_edge_fill_dev_of: a 32 x 32-bit product where g / 2^16 fits in
+ * 32 bits, the clamp of the 64-bit product otherwise) equals the 64-bit form over the whole range
+ * of its operands: g up to 2^53, 2^40 / m from 512 (m = INT32_MAX) to 2^24 (m = 1 rad/s), blocks
+ * up to 2^30 counts, and g just inside and outside 32 bits after the shift. */
+static void test_fill_dev_of(void **state)
+{
+    (void)state;
+    rattle_edge_fill_ctx_t f = {0};
+    f.on = false;
+    assert_true(rattle_edge_fill_dev_of(&f, 123456789) == 0);
+    f.on = true;
+    uint64_t x = 0x9E3779B97F4A7C15ULL;
+    const int64_t edges[] = {0,
+                             1,
+                             -1,
+                             65535,
+                             -65536,
+                             (1LL << 47) - 1,
+                             -(1LL << 47),
+                             (1LL << 47),
+                             -(1LL << 47) - 1,
+                             (1LL << 47) + 65536,
+                             1LL << 53,
+                             -(1LL << 53)};
+    unsigned clamped = 0u;
+    for (unsigned k = 0u; k < 200000u; k++) {
+        const int64_t g = (k < 12000u) ? edges[k % 12u]
+                                       : (int64_t)(guard_rand(&x) >> (10u + (k % 30u))) -
+                                             (int64_t)((1ULL << 53u) >> (k % 30u));
+        const uint32_t inv_sel = (uint32_t)(guard_rand(&x) % 4u);
+        f.inv_m = (inv_sel == 0u)   ? 512
+                  : (inv_sel == 1u) ? 16777216
+                                    : (int64_t)(512u + (guard_rand(&x) % 16776705u));
+        f.t_blk = (int64_t)(512u + (guard_rand(&x) % 1073741312u));
+        const int64_t r23 = rattle_edge_fill_clamp(
+            rattle_asr64(rattle_asr64(g, 16u) * f.inv_m, 16u), RATTLE_EDGE_FILL_R23_MAX);
+        clamped +=
+            ((r23 == RATTLE_EDGE_FILL_R23_MAX) || (r23 == -RATTLE_EDGE_FILL_R23_MAX)) ? 1u : 0u;
+        const int64_t num = rattle_asr64(r23 * f.t_blk, 7u);
+        const int64_t want = rattle_asr64((num * 10430) + 2147483648LL, 32u);
+        assert_true(rattle_edge_fill_dev_of(&f, g) == want);
+    }
+    assert_true(clamped > 1000u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +418,8 @@ int main(void)
         cmocka_unit_test(test_block_guards),
         cmocka_unit_test(test_fill_tables),
         cmocka_unit_test(test_div_trunc),
+        cmocka_unit_test(test_quot),
+        cmocka_unit_test(test_fill_dev_of),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

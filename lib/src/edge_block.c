@@ -240,8 +240,8 @@ typedef struct edge_sums {
     int64_t ss; /* sum sin(phi) */
 } edge_sums_t;
 
-/* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last block's
- * model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
+/* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last
+ * block's model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
  * registers to itself. */
 static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
 {
@@ -251,19 +251,22 @@ static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
     const int32_t *const hb = e->hb;
     int32_t *const hnc = e->hsum_nc;
     int32_t *const hs = e->hsum_s;
-    int64_t g = 0;
+    const int16_t *const tab_s = rattle_est_sin_q15;
+    const int16_t *const tab_c = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
+    int64_t gs = 0; /* sum a_q sin */
+    int64_t gc = 0; /* sum b_q cos */
     for (uint32_t i = e->fill_k; i > 0u; i--) {
         const uint32_t j = i - 1u;
-        int32_t sn;
-        int32_t ncs;
-        rattle_edge_sin_ncos((psi * fq[j]) >> RATTLE_EST_TABLE_SHIFT, &sn, &ncs);
-        hnc[j] += ncs;
+        /* the full-turn bin (rattle_edge_sincos() without its mask: the shift leaves 12 bits) */
+        const uint32_t bin = (psi * fq[j]) >> RATTLE_EST_TABLE_SHIFT;
+        const int32_t sn = tab_s[bin];
+        const int32_t cs = tab_c[bin];
+        hnc[j] -= cs;
         hs[j] += sn;
-        /* a_q sin - b_q cos (two multiply-accumulates) */
-        g += (int64_t)ha[j] * sn;
-        g += (int64_t)hb[j] * ncs;
+        gs += (int64_t)ha[j] * sn;
+        gc += (int64_t)hb[j] * cs;
     }
-    return g;
+    return gs - gc;
 }
 
 /* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and

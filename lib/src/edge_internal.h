@@ -17,26 +17,14 @@ static inline void rattle_edge_count(uint32_t *c)
     }
 }
 
-/* sin and minus cos of full-turn bin b (taken modulo a turn), Q1.15: rattle_est_table_sin(b) and
- * -rattle_est_table_sin(b + RATTLE_EST_TABLE_COS), from one index and one sign (the table holds
- * three quarters of a turn, so the cosine of an in-half-turn bin is 1024 entries on). */
-static inline RATTLE_ALWAYS_INLINE void rattle_edge_sin_ncos(uint32_t b, int32_t *sn, int32_t *ncs)
-{
-    const uint32_t half_turn = (uint32_t)1u << RATTLE_EST_TABLE_QBITS;
-    const uint32_t i = b & (half_turn - 1u);
-    const int32_t s = rattle_est_sin_q15[i];
-    const int32_t c = rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS];
-    const bool neg = (b & half_turn) != 0u;
-    *sn = neg ? -s : s;
-    *ncs = neg ? c : -c;
-}
-
-/* sin and cos of full-turn bin b, Q1.15 (rattle_edge_sin_ncos()). */
+/* sin and cos of full-turn bin b (taken modulo a turn), Q1.15: rattle_est_table_sin(b) and
+ * rattle_est_table_sin(b + RATTLE_EST_TABLE_COS), two lookups without a sign (the table holds a
+ * turn and a quarter). */
 static inline RATTLE_ALWAYS_INLINE void rattle_edge_sincos(uint32_t b, int32_t *sn, int32_t *cs)
 {
-    int32_t ncs;
-    rattle_edge_sin_ncos(b, sn, &ncs);
-    *cs = -ncs;
+    const uint32_t i = b & (RATTLE_EST_TABLE_BINS - 1u);
+    *sn = rattle_est_sin_q15[i];
+    *cs = rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS];
 }
 
 /* Phase scale: angle (2^32 per excitation period) = counts * k >> RATTLE_EDGE_K_FRAC with

@@ -8,9 +8,10 @@
 #include "rattle/advanced/estimator.h"
 
 /* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn (the top 12 phase bits), stored for
- * three quarters of a turn (RATTLE_EST_TABLE_LEN entries). Within a half turn the bin index is
- * the top RATTLE_EST_TABLE_QBITS bits of the in-half-turn angle, sin = table[bin] and
- * cos = table[bin + RATTLE_EST_TABLE_COS]; the second half turn follows by symmetry
+ * a turn and a quarter (RATTLE_EST_TABLE_LEN entries; the estimator reads three quarters, the
+ * edge input's sin [b] and cos [b + RATTLE_EST_TABLE_COS] of any full-turn bin b). Within a half
+ * turn the bin index is the top RATTLE_EST_TABLE_QBITS bits of the in-half-turn angle, sin =
+ * table[bin] and cos = table[bin + RATTLE_EST_TABLE_COS]; the second half turn follows by symmetry
  * (rattle_est_table_sin()). Three quarters rather than a quarter wave: a quarter-wave table
  * would need the sums rotated a quarter turn per quadrant, and that rotation costs register
  * moves in the per-sample loop, which is the hot path. */
@@ -18,7 +19,7 @@
 #define RATTLE_EST_TABLE_BINS  ((uint32_t)1u << RATTLE_EST_TABLE_BITS)
 #define RATTLE_EST_TABLE_QBITS (RATTLE_EST_TABLE_BITS - 1u)
 #define RATTLE_EST_TABLE_COS   (RATTLE_EST_TABLE_BINS / 4u)
-#define RATTLE_EST_TABLE_LEN   ((RATTLE_EST_TABLE_BINS / 2u) + RATTLE_EST_TABLE_COS)
+#define RATTLE_EST_TABLE_LEN   (RATTLE_EST_TABLE_BINS + RATTLE_EST_TABLE_COS)
 #define RATTLE_EST_TABLE_SHIFT (32u - RATTLE_EST_TABLE_BITS)
 /* Bit of the phase (2^32 per excitation period) that is its half turn. */
 #define RATTLE_EST_HALF_TURN 0x80000000u
@@ -35,9 +36,8 @@
 /* k_phase format: angle per sample per rad/s with 13 fractional bits. */
 #define RATTLE_EST_K_FRAC 13u
 
-/* sin(2 pi (i + 0.5) / 4096) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1 (three
- * quarters of a turn). cos of in-half-turn bin i is rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS].
- */
+/* sin(2 pi (i + 0.5) / 4096) in Q1.15 (32767 = 1), i = 0 .. RATTLE_EST_TABLE_LEN - 1 (a turn and
+ * a quarter). cos of bin i (0 .. 4095) is rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS]. */
 extern const int16_t rattle_est_sin_q15[RATTLE_EST_TABLE_LEN];
 
 /* sin of full-turn bin b (0 .. RATTLE_EST_TABLE_BINS - 1, taken modulo a turn) at its centre,

@@ -693,6 +693,10 @@ static void test_sine_table(void **state)
         assert_int_equal(rattle_est_table_sin(b), (int32_t)round(32767.0 * sin(ph)));
         assert_int_equal(rattle_est_table_sin(b + RATTLE_EST_TABLE_COS),
                          (int32_t)round(32767.0 * cos(ph)));
+        /* the edge input's direct lookups of the full turn (the table's last quarters) */
+        assert_int_equal(rattle_est_sin_q15[b], rattle_est_table_sin(b));
+        assert_int_equal(rattle_est_sin_q15[b + RATTLE_EST_TABLE_COS],
+                         rattle_est_table_sin(b + RATTLE_EST_TABLE_COS));
     }
 }
 

@@ -42,8 +42,10 @@ static int32_t edge_sat32(int64_t v)
  * correction (corr, pitch Q1.15 of pitch_ct counts) taken off, at least 0. */
 static inline RATTLE_ALWAYS_INLINE int64_t edge_time(const rattle_edge_t *e, uint32_t p, uint32_t k)
 {
+    /* pitch_ct = block counts / positions < 2^32 / 16: a 32 x 32-bit product */
+    const int32_t pitch = (int32_t)e->pitch_ct;
     const int64_t t =
-        (int64_t)e->blk_t[p] - rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
+        (int64_t)e->blk_t[p] - rattle_asr64((int64_t)e->corr[k] * (int64_t)pitch, 15u);
     return (t < 0) ? 0 : t;
 }
 
@@ -236,8 +238,8 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
 
 /* Z's block sums. */
 typedef struct edge_sums {
-    int64_t sc; /* sum cos(phi), Q1.15 */
-    int64_t ss; /* sum sin(phi) */
+    int32_t sc; /* sum cos(phi), Q1.15: |sum| <= 400 x 32767 < 2^24 */
+    int32_t ss; /* sum sin(phi) */
 } edge_sums_t;
 
 /* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last

@@ -198,6 +198,7 @@ void rattle_edge_fill_pass(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, ui
     const uint32_t g = e->gap;
     f->s_lp = (x * f->slope) + (x * (n - x) * f->curve);
     f->s_dp = f->slope + (((n - (2 * x)) - 1) * f->curve);
+    f->curve2 = 2 * f->curve;
     /* pass 0: the first revolution's missing positions teeth - gap + i at kernel index
      * teeth - gap + i - j, the second one's at n - gap + i folded, gap - i + j; pass teeth the
      * other way round */

@@ -60,6 +60,7 @@ typedef struct rattle_edge_fill_ctx {
      * into raw_b[i] (i < gap: the missing positions of one revolution, then of the other) */
     int64_t s_lp;
     int64_t s_dp;
+    int64_t curve2; /* 2 curve */
     int64_t *raw_a;
     int64_t *raw_b;
     uint32_t a0;
@@ -132,16 +133,19 @@ static inline RATTLE_ALWAYS_INLINE void rattle_edge_fill_add(const rattle_edge_t
      * t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
     const int64_t line = f->u0 + rattle_asr64(f->s_lp, 16u);
     f->s_lp += f->s_dp;
-    f->s_dp -= 2 * f->curve;
+    f->s_dp -= f->curve2;
     const int32_t tl = (int32_t)rattle_edge_fill_clamp(t - line, RATTLE_EDGE_FILL_DEV_MAX);
     const int64_t d = (int64_t)(tl + (int32_t)rattle_edge_fill_dev_of(f, g));
     const int32_t *const ka = &e->kern[f->a0 - j];
     const int32_t *const kb = &e->kern[f->b0 + j];
     int64_t *const ra = f->raw_a;
     int64_t *const rb = f->raw_b;
-    for (uint32_t i = 0u; i < (uint32_t)e->gap; i++) {
-        ra[i] += (int64_t)ka[i] * d;
-        rb[i] += (int64_t)kb[-(int32_t)i] * d;
+    /* i = 0 and, with two missing teeth, i = 1 (RATTLE_EDGE_GAP_MAX = 2) */
+    ra[0] += (int64_t)ka[0] * d;
+    rb[0] += (int64_t)kb[0] * d;
+    if (e->gap > 1u) {
+        ra[1] += (int64_t)ka[1] * d;
+        rb[1] += (int64_t)kb[-1] * d;
     }
 }
 

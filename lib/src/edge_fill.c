@@ -118,33 +118,20 @@ static uint32_t fill_psi(const rattle_edge_fill_ctx_t *f, int64_t tau)
     return (uint32_t)(((uint64_t)((tau < 0) ? 0 : tau) * f->k1) >> RATTLE_EDGE_K_FRAC);
 }
 
-/* The model's fluctuation angle at tau counts (its own table lookups). */
-static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
+/* The model at tau counts from one set of table lookups: its fluctuation angle in mean-speed
+ * counts (rattle_edge_fill_dev_of()), and in *du its d(mean-speed time) / dt, 1 + sum_q (a_q
+ * cos q psi + b_q sin q psi) / m, Q1.15, at least 1/4 (1 without a model). */
+static int64_t fill_model(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau,
+                          int64_t *du)
 {
     const uint32_t psi = fill_psi(f, tau);
     int64_t g = 0;
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        int32_t sn;
-        int32_t cs;
-        rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
-        g += rattle_edge_fill_term(e, i, sn, cs);
-    }
-    return rattle_edge_fill_dev_of(f, g);
-}
-
-/* The model's d(mean-speed time) / dt at tau: 1 + sum_q (a_q cos q psi + b_q sin q psi) / m,
- * Q1.15, at least 1/4; 1 without a model. */
-static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
-{
-    if (!f->on) {
-        return 32768;
-    }
-    const uint32_t psi = fill_psi(f, tau);
     int64_t w = 0;
     for (uint32_t i = 0u; i < e->fill_k; i++) {
         int32_t sn;
         int32_t cs;
         rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
+        g += rattle_edge_fill_term(e, i, sn, cs);
         w += (((int64_t)e->ha[i] * cs) + ((int64_t)e->hb[i] * sn)) * (int64_t)e->fill_q[i];
     }
     /* w / m in Q1.15: w is Q31, >> 16 (clamped to 2^23 rad/s: the product stays below 2^62)
@@ -152,7 +139,15 @@ static int64_t fill_du(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, 
     const int64_t w15 = rattle_edge_fill_clamp(rattle_asr64(w, 16u), W15_MAX);
     const int64_t d =
         32768 + rattle_edge_fill_clamp(rattle_asr64(w15 * f->inv_m, 40u), (int64_t)65536);
-    return (d < 8192) ? 8192 : d;
+    *du = f->on ? ((d < 8192) ? 8192 : d) : 32768;
+    return rattle_edge_fill_dev_of(f, g);
+}
+
+/* The model's fluctuation angle at tau counts. */
+static int64_t fill_dev(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, int64_t tau)
+{
+    int64_t du;
+    return fill_model(e, f, tau, &du);
 }
 
 void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_fill_ctx_t *f)
@@ -221,7 +216,10 @@ void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uin
         const int64_t target = fill_line(e, f, gp) + rattle_rshift_round(acc, 24u);
         int64_t t = (int64_t)e->blk_t[gp];
         for (uint32_t it = 0u; it < 3u; it++) {
-            t -= (((t + fill_dev(e, f, t)) - target) * 32768) / fill_du(e, f, t);
+            int64_t du;
+            const int64_t dev = fill_model(e, f, t, &du);
+            /* du in [8192, 98304]: C's division, mostly in 32 bits */
+            t -= rattle_edge_div_trunc(((t + dev) - target) * 32768, du);
         }
         /* strictly between the edges around it, in order (room left for the ones after it) */
         const int64_t lo = (int64_t)e->blk_t[gp - 1u];

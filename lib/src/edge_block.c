@@ -170,6 +170,28 @@ static void edge_finalize(rattle_edge_t *e)
     }
 }
 
+int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
+{
+    const int64_t an = (num < 0) ? -num : num;
+    const uint64_t mag = (uint64_t)an;
+    const uint64_t d = (uint64_t)den;
+    uint64_t q;
+    if ((mag <= (uint64_t)INT32_MAX) && (d <= (uint64_t)INT32_MAX)) {
+        const uint32_t q32 = (uint32_t)mag / (uint32_t)d;
+        q = q32;
+    } else if ((d < ((uint64_t)1u << 17u)) && (mag < ((uint64_t)1u << 47u))) {
+        const uint32_t d32 = (uint32_t)d;
+        const uint32_t a = (uint32_t)(mag >> 15u);
+        const uint32_t qa = a / d32;
+        const uint32_t lo = ((a - (qa * d32)) << 15u) | ((uint32_t)mag & 0x7FFFu);
+        const uint32_t ql = lo / d32;
+        q = ((uint64_t)qa << 15u) + ql;
+    } else {
+        q = mag / d;
+    }
+    return (num < 0) ? -(int64_t)q : (int64_t)q;
+}
+
 /* floor(num / den) and num - floor(num / den) den (den > 0). */
 static void edge_floor_div(int64_t num, int32_t den, int64_t *q, int32_t *r)
 {

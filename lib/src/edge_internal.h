@@ -87,6 +87,7 @@ static inline int64_t rattle_edge_fill_term(const rattle_edge_t *e, uint32_t i, 
 /* the model's Q8.23 clamp (+-2): 2^24 */
 #define RATTLE_EDGE_FILL_R23_MAX ((int64_t)16777216)
 
+/* v clamped to [-lim, lim] (lim >= 0). */
 static inline int64_t rattle_edge_fill_clamp(int64_t v, int64_t lim)
 {
     if (v > lim) {
@@ -157,30 +158,10 @@ void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uin
 void rattle_edge_fill_init(rattle_edge_t *e);
 
 /* num / den truncated toward zero, equal to C's num / den (den > 0), without the 64-bit division
- * where it is not needed (the learning's per position): a 32-bit one where both fit in 32
- * bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| = a 2^15 + b: a / den, then
- * (a % den) 2^15 + b < 2^32); else the 64-bit one. Inline: the usual case is one division. */
-static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
-{
-    const int64_t an = (num < 0) ? -num : num;
-    const uint64_t mag = (uint64_t)an;
-    const uint64_t d = (uint64_t)den;
-    uint64_t q;
-    if ((mag <= (uint64_t)INT32_MAX) && (d <= (uint64_t)INT32_MAX)) {
-        const uint32_t q32 = (uint32_t)mag / (uint32_t)d;
-        q = q32;
-    } else if ((d < ((uint64_t)1u << 17u)) && (mag < ((uint64_t)1u << 47u))) {
-        const uint32_t d32 = (uint32_t)d;
-        const uint32_t a = (uint32_t)(mag >> 15u);
-        const uint32_t qa = a / d32;
-        const uint32_t lo = ((a - (qa * d32)) << 15u) | ((uint32_t)mag & 0x7FFFu);
-        const uint32_t ql = lo / d32;
-        q = ((uint64_t)qa << 15u) + ql;
-    } else {
-        q = mag / d;
-    }
-    return (num < 0) ? -(int64_t)q : (int64_t)q;
-}
+ * where it is not needed (the learning's per position, the gap fill's Newton steps): a 32-bit
+ * one where both fit in 32 bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| =
+ * a 2^15 + b: a / den, then (a % den) 2^15 + b < 2^32); else the 64-bit one. */
+int64_t rattle_edge_div_trunc(int64_t num, int64_t den);
 
 /* trunc(num(x) / den) of a quadratic num(x) = a x + b x^2 at x = x0, x0 + 1, ... without a
  * division per x (the learning's parabola through a block's tooth-0 edges): num(x) = q den + r,

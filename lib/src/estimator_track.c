@@ -103,7 +103,7 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * (of their partial sums in Q15.16, floor(sum / 2^15)) only in a period that is an edge of a
  * window (e->edge_cs: one period of each engine cycle), the only periods whose edge sums of
  * them are used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
- * demodulation needs a table of three quarters of a turn only (cos at a quarter turn past sin):
+ * demodulation reads three quarters of a turn of the table (cos at a quarter turn past sin):
  * in the second half turn the four demodulation sums hold their negated values, negated at each
  * half-turn boundary (dphi < 2^30: a step crosses at most one) but the period end's, where the
  * period end takes them negated (and clears them).

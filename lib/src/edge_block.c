@@ -192,34 +192,15 @@ int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
     return (num < 0) ? -(int64_t)q : (int64_t)q;
 }
 
-/* floor(num / den) and num - floor(num / den) den (den > 0). */
-static void edge_floor_div(int64_t num, int32_t den, int64_t *q, int32_t *r)
+/* Deviation of position p (tooth k) from the parabola through positions 0, N, 2 N, pitch Q1.15. */
+static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, uint32_t k, int64_t t_n, int64_t t_end)
 {
-    int64_t fq = num / den;
-    int64_t fr = num - (fq * den);
-    if (fr < 0) {
-        fr += den;
-        fq--;
-    }
-    *q = fq;
-    *r = (int32_t)fr;
-}
-
-/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
-void rattle_edge_quot_init(rattle_edge_quot_t *s, int64_t a, int64_t b, int64_t x0, int32_t den)
-{
-    s->den = den;
-    edge_floor_div((a * x0) + (b * x0 * x0), den, &s->q, &s->r);
-    edge_floor_div(a + (b * ((2 * x0) + 1)), den, &s->dq, &s->dr);
-    edge_floor_div(2 * b, den, &s->cq, &s->cr);
-}
-
-/* Deviation of block position p (tooth k) from the parabola through positions 0, N, 2 N (its
- * value at p the next of qs), pitch Q1.15. */
-static inline RATTLE_ALWAYS_INLINE int64_t edge_dev(const rattle_edge_t *e, uint32_t p, uint32_t k,
-                                                    rattle_edge_quot_t *qs)
-{
-    const int64_t d = edge_time(e, p, k) - rattle_edge_quot_next(qs);
+    const int64_t n = (int64_t)e->teeth;
+    const int64_t x = (int64_t)p;
+    /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
+    const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
+    const int64_t q = rattle_edge_div_trunc(num, 2 * n * n);
+    const int64_t d = edge_time(e, p, k) - q;
     return rattle_edge_div_trunc(d * 32768, (int64_t)e->pitch_ct);
 }
 
@@ -235,21 +216,12 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
     }
     const int64_t t_n = edge_time(e, e->teeth, 0u);
     const uint32_t present = (uint32_t)e->teeth - e->gap;
-    /* the parabola q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2), truncated:
-     * (a x + b x^2) / (2 N^2) with a = (4 t_n - t_end) N, b = t_end - 2 t_n; x runs over the
-     * first revolution's positions (from 0) and the second one's (from N + 1) */
-    const int64_t n = (int64_t)e->teeth;
-    const int64_t te = (int64_t)t_end;
-    const int64_t qa = ((4 * t_n) - te) * n;
-    const int64_t qb = te - (2 * t_n);
-    rattle_edge_quot_t q1;
-    rattle_edge_quot_t q2;
-    const int32_t den = (int32_t)(2 * n * n); /* <= 80000 */
-    rattle_edge_quot_init(&q1, qa, qb, 0, den);
-    rattle_edge_quot_init(&q2, qa, qb, n + 1, den);
-    const int64_t d0 = edge_dev(e, 0u, 0u, &q1);
+    const int64_t d0 = edge_dev(e, 0u, 0u, t_n, (int64_t)t_end);
     for (uint32_t k = 1u; k < present; k++) {
-        const int64_t dev = ((edge_dev(e, k, k, &q1) + edge_dev(e, k + e->teeth, k, &q2)) / 2) - d0;
+        const int64_t dev = ((edge_dev(e, k, k, t_n, (int64_t)t_end) +
+                              edge_dev(e, k + e->teeth, k, t_n, (int64_t)t_end)) /
+                             2) -
+                            d0;
         /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and
          * |dev| < 2^49 (|d| < 2^33 counts, a pitch of at least 1) */
         const int64_t c = (int64_t)e->corr[k] + rattle_round_shr64(dev, e->learn_shift);

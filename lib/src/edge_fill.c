@@ -160,7 +160,6 @@ void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_
     f->inv_m = TWO40 / ((e->zm[0] > 65536) ? (int64_t)e->zm[0] : 65536);
     for (uint32_t i = 0u; i < (2u * RATTLE_EDGE_GAP_MAX); i++) {
         f->raw[i] = 0;
-        f->gp[i] = (i < (2u * (uint32_t)e->gap)) ? fill_pos(e, i) : 0u;
     }
     f->u0 = fill_dev(e, f, 0);
     const int64_t du1 = ((int64_t)t_end + fill_dev(e, f, (int64_t)t_end)) - f->u0;
@@ -197,8 +196,6 @@ void rattle_edge_fill_pass(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, ui
     /* pass 0: the first revolution's missing positions teeth - gap + i at kernel index
      * teeth - gap + i - j, the second one's at n - gap + i folded, gap - i + j; pass teeth the
      * other way round */
-    f->a0 = (uint32_t)e->teeth - g;
-    f->b0 = g;
     f->raw_a = (p0 == 0u) ? &f->raw[0] : &f->raw[g];
     f->raw_b = (p0 == 0u) ? &f->raw[g] : &f->raw[0];
 }

@@ -47,7 +47,6 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end);
  * present positions: _begin(), _add() per present position, _end() places the missing ones. */
 typedef struct rattle_edge_fill_ctx {
     int64_t raw[2u * RATTLE_EDGE_GAP_MAX]; /* K_gp d, counts Q2.30 */
-    uint32_t gp[2u * RATTLE_EDGE_GAP_MAX]; /* the missing block positions */
     uint64_t k1;                           /* 2^44 / block counts: 2^32 per block = t k1 >> 12 */
     int64_t inv_m;                         /* 2^40 / the last block's mean (Q15.16) */
     int64_t t_blk;                         /* block counts */
@@ -56,15 +55,14 @@ typedef struct rattle_edge_fill_ctx {
     int64_t curve;                         /* the drift parabola's coefficient, Q16 counts */
     /* the pass (rattle_edge_fill_pass()): at its next position p, s_lp = p slope + p (n - p)
      * curve and s_dp = its step to p + 1 (Q16 counts; s_dp moves by -2 curve a position); the
-     * kernel weights of pass position j are kern[a0 - j + i] into raw_a[i] and kern[b0 + j - i]
-     * into raw_b[i] (i < gap: the missing positions of one revolution, then of the other) */
+     * kernel weights of pass position j are kern[teeth - gap - j + i] into raw_a[i] and
+     * kern[gap + j - i] into raw_b[i] (i < gap: the missing positions of one revolution, then of
+     * the other) */
     int64_t s_lp;
     int64_t s_dp;
     int64_t curve2; /* 2 curve */
     int64_t *raw_a;
     int64_t *raw_b;
-    uint32_t a0;
-    uint32_t b0;
     bool on; /* a model exists (a block closed before) */
 } rattle_edge_fill_ctx_t;
 
@@ -137,14 +135,15 @@ static inline RATTLE_ALWAYS_INLINE void rattle_edge_fill_add(const rattle_edge_t
     f->s_dp -= f->curve2;
     const int32_t tl = (int32_t)rattle_edge_fill_clamp(t - line, RATTLE_EDGE_FILL_DEV_MAX);
     const int64_t d = (int64_t)(tl + (int32_t)rattle_edge_fill_dev_of(f, g));
-    const int32_t *const ka = &e->kern[f->a0 - j];
-    const int32_t *const kb = &e->kern[f->b0 + j];
+    const uint32_t gap = e->gap;
+    const int32_t *const ka = &e->kern[((uint32_t)e->teeth - gap) - j];
+    const int32_t *const kb = &e->kern[gap + j];
     int64_t *const ra = f->raw_a;
     int64_t *const rb = f->raw_b;
     /* i = 0 and, with two missing teeth, i = 1 (RATTLE_EDGE_GAP_MAX = 2) */
     ra[0] += (int64_t)ka[0] * d;
     rb[0] += (int64_t)kb[0] * d;
-    if (e->gap > 1u) {
+    if (gap > 1u) {
         ra[1] += (int64_t)ka[1] * d;
         rb[1] += (int64_t)kb[-1] * d;
     }
@@ -162,42 +161,6 @@ void rattle_edge_fill_init(rattle_edge_t *e);
  * one where both fit in 32 bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| =
  * a 2^15 + b: a / den, then (a % den) 2^15 + b < 2^32); else the 64-bit one. */
 int64_t rattle_edge_div_trunc(int64_t num, int64_t den);
-
-/* trunc(num(x) / den) of a quadratic num(x) = a x + b x^2 at x = x0, x0 + 1, ... without a
- * division per x (the learning's parabola through a block's tooth-0 edges): num(x) = q den + r,
- * 0 <= r < den, and its step num(x + 1) - num(x) = a + b (2 x + 1) = dq den + dr, which moves
- * by 2 b = cq den + cr, are carried exactly; trunc is floor, plus 1 where num < 0 and r != 0. */
-typedef struct rattle_edge_quot {
-    int64_t q;
-    int64_t dq;
-    int64_t cq;
-    int32_t r; /* the remainders: 0 <= r, dr, cr < den < 2^31 */
-    int32_t dr;
-    int32_t cr;
-    int32_t den;
-} rattle_edge_quot_t;
-
-/* Start at x0 (0 < den < 2^30; |a x|, |b x^2| < 2^61 over the run). */
-void rattle_edge_quot_init(rattle_edge_quot_t *s, int64_t a, int64_t b, int64_t x0, int32_t den);
-
-/* trunc(num(x) / den) at the current x, then x advances by one. */
-static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_quot_next(rattle_edge_quot_t *s)
-{
-    const int64_t t = ((s->q < 0) && (s->r != 0)) ? (s->q + 1) : s->q;
-    s->q += s->dq;
-    s->r += s->dr; /* < 2 den: no overflow */
-    if (s->r >= s->den) {
-        s->r -= s->den;
-        s->q++;
-    }
-    s->dq += s->cq;
-    s->dr += s->cr;
-    if (s->dr >= s->den) {
-        s->dr -= s->den;
-        s->dq++;
-    }
-    return t;
-}
 
 /* cos(2 pi r / n) in Q2.30 (|error| < 1e-8; n >= 1). */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n);

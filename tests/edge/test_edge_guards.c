@@ -332,37 +332,6 @@ static uint64_t guard_rand(uint64_t *x)
     return *x;
 }
 
-/* The learning's parabola without a division per position (rattle_edge_quot_next) equals C's
- * truncating division of a x + b x^2 at every x of a run: both signs of the numerator (the
- * rounding toward zero of negative ones), the learning's divisors 2 N^2 and others, steps that
- * carry in the remainder and in its step. */
-static void test_quot(void **state)
-{
-    (void)state;
-    uint64_t x = 0x2545F4914F6CDD1DULL;
-    unsigned checked = 0u;
-    unsigned negative = 0u;
-    for (unsigned run = 0u; run < 3000u; run++) {
-        const int32_t den = (run % 3u == 0u)
-                                ? (int32_t)(2u * (8u + (run % 193u)) * (8u + (run % 193u)))
-                                : (int32_t)(1u + (guard_rand(&x) % 1000000u));
-        /* |a| < 2^41, |b| < 2^33 (block counts < 2^31 times 4 teeth), x < 400 */
-        const int64_t a = (int64_t)(guard_rand(&x) >> 22u) - (1LL << 41);
-        const int64_t b = (int64_t)(guard_rand(&x) >> 30u) - (1LL << 33);
-        const int64_t x0 = (int64_t)(guard_rand(&x) % 200u);
-        rattle_edge_quot_t q;
-        rattle_edge_quot_init(&q, a, b, x0, den);
-        for (int64_t xi = x0; xi < x0 + 200; xi++) {
-            const int64_t num = (a * xi) + (b * xi * xi);
-            assert_true(rattle_edge_quot_next(&q) == num / den);
-            negative += (num < 0) ? 1u : 0u;
-            checked++;
-        }
-    }
-    assert_true(checked == 600000u);
-    assert_true(negative > 1000u);
-}
-
 /* The gap model's angle (rattle_edge_fill_dev_of: a 32 x 32-bit product where g / 2^16 fits in
  * 32 bits, the clamp of the 64-bit product otherwise) equals the 64-bit form over the whole range
  * of its operands: g up to 2^53, 2^40 / m from 512 (m = INT32_MAX) to 2^24 (m = 1 rad/s), blocks
@@ -418,7 +387,6 @@ int main(void)
         cmocka_unit_test(test_block_guards),
         cmocka_unit_test(test_fill_tables),
         cmocka_unit_test(test_div_trunc),
-        cmocka_unit_test(test_quot),
         cmocka_unit_test(test_fill_dev_of),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -134,7 +134,8 @@ static inline RATTLE_ALWAYS_INLINE void rattle_edge_fill_add(const rattle_edge_t
     f->s_lp += f->s_dp;
     f->s_dp -= f->curve2;
     const int32_t tl = (int32_t)rattle_edge_fill_clamp(t - line, RATTLE_EDGE_FILL_DEV_MAX);
-    const int64_t d = (int64_t)(tl + (int32_t)rattle_edge_fill_dev_of(f, g));
+    const int32_t d32 = tl + (int32_t)rattle_edge_fill_dev_of(f, g);
+    const int64_t d = (int64_t)d32;
     const uint32_t gap = e->gap;
     const int32_t *const ka = &e->kern[((uint32_t)e->teeth - gap) - j];
     const int32_t *const kb = &e->kern[gap + j];

@@ -8,8 +8,6 @@
 
 #include "estimator_internal.h"
 
-/* round(2^16 / (2 pi)): the drift term (m_next - m_prev) / (2 pi P) */
-#define INV_TWO_PI_Q16 10430
 /* Largest third difference / bend taken into a residual, rad/s Q15.16 (4096 rad/s) */
 #define RESID_CLAMP ((int64_t)268435456)
 
@@ -44,14 +42,11 @@ static int32_t edge_sat32(int64_t v)
  * correction (corr, pitch Q1.15 of pitch_ct counts) taken off, at least 0. */
 static inline RATTLE_ALWAYS_INLINE int64_t edge_time(const rattle_edge_t *e, uint32_t p, uint32_t k)
 {
+    /* pitch_ct = block counts / positions < 2^32 / 16: a 32 x 32-bit product */
+    const int32_t pitch = (int32_t)e->pitch_ct;
     const int64_t t =
-        (int64_t)e->blk_t[p] - rattle_asr64((int64_t)e->corr[k] * (int64_t)e->pitch_ct, 15u);
+        (int64_t)e->blk_t[p] - rattle_asr64((int64_t)e->corr[k] * (int64_t)pitch, 15u);
     return (t < 0) ? 0 : t;
-}
-
-int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p)
-{
-    return edge_time(e, p, (p >= e->teeth) ? (p - e->teeth) : p);
 }
 
 /* Shift the raw history by one block and store the new one at index 0. */
@@ -154,7 +149,8 @@ static void edge_finalize(rattle_edge_t *e)
     /* a ramp a t of the mean adds 2 i a / Omega to Z = a - i b over whole periods:
      * b += (m_next - m_prev) / (2 pi P) */
     const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
-    const int64_t ramp = rattle_rshift_round((dm * INV_TWO_PI_Q16) / (int64_t)e->periods, 16u);
+    const int64_t ramp =
+        rattle_rshift_round((dm * RATTLE_EDGE_INV_TWO_PI_Q16) / (int64_t)e->periods, 16u);
     e->fa[0] = e->za[1];
     e->fb[0] = edge_sat32((int64_t)e->zb[1] + ramp);
     if (e->fin_n != UINT32_MAX) {
@@ -174,7 +170,6 @@ static void edge_finalize(rattle_edge_t *e)
     }
 }
 
-/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
 {
     const int64_t an = (num < 0) ? -num : num;
@@ -197,15 +192,15 @@ int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
     return (num < 0) ? -(int64_t)q : (int64_t)q;
 }
 
-/* Deviation of position p from the parabola through positions 0, N, 2 N, pitch Q1.15. */
-static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, int64_t t_n, int64_t t_end)
+/* Deviation of position p (tooth k) from the parabola through positions 0, N, 2 N, pitch Q1.15. */
+static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, uint32_t k, int64_t t_n, int64_t t_end)
 {
     const int64_t n = (int64_t)e->teeth;
     const int64_t x = (int64_t)p;
     /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
     const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
     const int64_t q = rattle_edge_div_trunc(num, 2 * n * n);
-    const int64_t d = rattle_edge_time(e, p) - q;
+    const int64_t d = edge_time(e, p, k) - q;
     return rattle_edge_div_trunc(d * 32768, (int64_t)e->pitch_ct);
 }
 
@@ -219,15 +214,17 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         rattle_edge_count(&e->counters.learn_frozen);
         return;
     }
-    const int64_t t_n = rattle_edge_time(e, e->teeth);
+    const int64_t t_n = edge_time(e, e->teeth, 0u);
     const uint32_t present = (uint32_t)e->teeth - e->gap;
-    const int64_t d0 = edge_dev(e, 0u, t_n, (int64_t)t_end);
+    const int64_t d0 = edge_dev(e, 0u, 0u, t_n, (int64_t)t_end);
     for (uint32_t k = 1u; k < present; k++) {
-        const int64_t dev = ((edge_dev(e, k, t_n, (int64_t)t_end) +
-                              edge_dev(e, k + e->teeth, t_n, (int64_t)t_end)) /
+        const int64_t dev = ((edge_dev(e, k, k, t_n, (int64_t)t_end) +
+                              edge_dev(e, k + e->teeth, k, t_n, (int64_t)t_end)) /
                              2) -
                             d0;
-        const int64_t c = (int64_t)e->corr[k] + rattle_rshift_round(dev, e->learn_shift);
+        /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and
+         * |dev| < 2^49 (|d| < 2^33 counts, a pitch of at least 1) */
+        const int64_t c = (int64_t)e->corr[k] + rattle_round_shr64(dev, e->learn_shift);
         e->corr[k] = (int16_t)edge_clamp(c, RATTLE_EDGE_LEARN_MAX);
     }
     rattle_edge_count(&e->counters.learned);
@@ -235,12 +232,12 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
 
 /* Z's block sums. */
 typedef struct edge_sums {
-    int64_t sc; /* sum cos(phi), Q1.15 */
-    int64_t ss; /* sum sin(phi) */
+    int32_t sc; /* sum cos(phi), Q1.15: |sum| <= 400 x 32767 < 2^24 */
+    int32_t ss; /* sum sin(phi) */
 } edge_sums_t;
 
-/* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last block's
- * model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
+/* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last
+ * block's model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
  * registers to itself. */
 static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
 {
@@ -250,19 +247,22 @@ static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
     const int32_t *const hb = e->hb;
     int32_t *const hnc = e->hsum_nc;
     int32_t *const hs = e->hsum_s;
-    int64_t g = 0;
+    const int16_t *const tab_s = rattle_est_sin_q15;
+    const int16_t *const tab_c = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
+    int64_t gs = 0; /* sum a_q sin */
+    int64_t gc = 0; /* sum b_q cos */
     for (uint32_t i = e->fill_k; i > 0u; i--) {
         const uint32_t j = i - 1u;
-        int32_t sn;
-        int32_t ncs;
-        rattle_edge_sin_ncos((psi * fq[j]) >> RATTLE_EST_TABLE_SHIFT, &sn, &ncs);
-        hnc[j] += ncs;
+        /* the full-turn bin (rattle_edge_sincos() without its mask: the shift leaves 12 bits) */
+        const uint32_t bin = (psi * fq[j]) >> RATTLE_EST_TABLE_SHIFT;
+        const int32_t sn = tab_s[bin];
+        const int32_t cs = tab_c[bin];
+        hnc[j] -= cs;
         hs[j] += sn;
-        /* a_q sin - b_q cos (two multiply-accumulates) */
-        g += (int64_t)ha[j] * sn;
-        g += (int64_t)hb[j] * ncs;
+        gs += (int64_t)ha[j] * sn;
+        gc += (int64_t)hb[j] * cs;
     }
-    return g;
+    return gs - gc;
 }
 
 /* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
@@ -282,19 +282,24 @@ static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64
 
 /* The block's pass over positions p0 .. p0 + count - 1 of one revolution (tooth0 the first one's
  * tooth), in position order: Z's and the harmonics' sums and, with fill not NULL, the fill's
- * least squares. Its own frame (the stack bound): the per-position work inlined here, not in
- * rattle_edge_block_end()'s frame. */
+ * least squares (p0 = 0 or teeth, count = teeth - gap). Its own frame (the stack bound): the
+ * per-position work inlined here, not in rattle_edge_block_end()'s frame. */
 static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, uint64_t k, uint64_t k1, edge_sums_t *s,
                                       rattle_edge_fill_ctx_t *fill, uint32_t p0, uint32_t tooth0,
                                       uint32_t count)
 {
-    for (uint32_t j = 0u; j < count; j++) {
-        const uint32_t p = p0 + j;
-        const int64_t tp = edge_time(e, p, tooth0 + j);
-        const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
-        if (fill != NULL) {
-            rattle_edge_fill_add(e, fill, p, tp, g);
+    if (fill != NULL) {
+        rattle_edge_fill_pass(e, fill, p0);
+        for (uint32_t j = 0u; j < count; j++) {
+            const int64_t tp = edge_time(e, p0 + j, tooth0 + j);
+            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
+            rattle_edge_fill_add(e, fill, j, tp, g);
         }
+        return;
+    }
+    for (uint32_t j = 0u; j < count; j++) {
+        const int64_t tp = edge_time(e, p0 + j, tooth0 + j);
+        (void)edge_sum_pos(e, (uint64_t)tp, k, k1, s);
     }
 }
 

@@ -17,26 +17,14 @@ static inline void rattle_edge_count(uint32_t *c)
     }
 }
 
-/* sin and minus cos of full-turn bin b (taken modulo a turn), Q1.15: rattle_est_table_sin(b) and
- * -rattle_est_table_sin(b + RATTLE_EST_TABLE_COS), from one index and one sign (the table holds
- * three quarters of a turn, so the cosine of an in-half-turn bin is 1024 entries on). */
-static inline RATTLE_ALWAYS_INLINE void rattle_edge_sin_ncos(uint32_t b, int32_t *sn, int32_t *ncs)
-{
-    const uint32_t half_turn = (uint32_t)1u << RATTLE_EST_TABLE_QBITS;
-    const uint32_t i = b & (half_turn - 1u);
-    const int32_t s = rattle_est_sin_q15[i];
-    const int32_t c = rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS];
-    const bool neg = (b & half_turn) != 0u;
-    *sn = neg ? -s : s;
-    *ncs = neg ? c : -c;
-}
-
-/* sin and cos of full-turn bin b, Q1.15 (rattle_edge_sin_ncos()). */
+/* sin and cos of full-turn bin b (taken modulo a turn), Q1.15: rattle_est_table_sin(b) and
+ * rattle_est_table_sin(b + RATTLE_EST_TABLE_COS), two lookups without a sign (the table holds a
+ * turn and a quarter). */
 static inline RATTLE_ALWAYS_INLINE void rattle_edge_sincos(uint32_t b, int32_t *sn, int32_t *cs)
 {
-    int32_t ncs;
-    rattle_edge_sin_ncos(b, sn, &ncs);
-    *cs = -ncs;
+    const uint32_t i = b & (RATTLE_EST_TABLE_BINS - 1u);
+    *sn = rattle_est_sin_q15[i];
+    *cs = rattle_est_sin_q15[i + RATTLE_EST_TABLE_COS];
 }
 
 /* Phase scale: angle (2^32 per excitation period) = counts * k >> RATTLE_EDGE_K_FRAC with
@@ -59,14 +47,23 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end);
  * present positions: _begin(), _add() per present position, _end() places the missing ones. */
 typedef struct rattle_edge_fill_ctx {
     int64_t raw[2u * RATTLE_EDGE_GAP_MAX]; /* K_gp d, counts Q2.30 */
-    uint32_t gp[2u * RATTLE_EDGE_GAP_MAX]; /* the missing block positions */
     uint64_t k1;                           /* 2^44 / block counts: 2^32 per block = t k1 >> 12 */
     int64_t inv_m;                         /* 2^40 / the last block's mean (Q15.16) */
     int64_t t_blk;                         /* block counts */
     int64_t u0;                            /* the model's mean-speed time at the block's start */
     int64_t slope;                         /* the line's counts per position, Q16 */
     int64_t curve;                         /* the drift parabola's coefficient, Q16 counts */
-    bool on;                               /* a model exists (a block closed before) */
+    /* the pass (rattle_edge_fill_pass()): at its next position p, s_lp = p slope + p (n - p)
+     * curve and s_dp = its step to p + 1 (Q16 counts; s_dp moves by -2 curve a position); the
+     * kernel weights of pass position j are kern[teeth - gap - j + i] into raw_a[i] and
+     * kern[gap + j - i] into raw_b[i] (i < gap: the missing positions of one revolution, then of
+     * the other) */
+    int64_t s_lp;
+    int64_t s_dp;
+    int64_t curve2; /* 2 curve */
+    int64_t *raw_a;
+    int64_t *raw_b;
+    bool on; /* a model exists (a block closed before) */
 } rattle_edge_fill_ctx_t;
 
 /* Start the fill of the block that closes t_end counts after its first edge. */
@@ -81,9 +78,77 @@ static inline int64_t rattle_edge_fill_term(const rattle_edge_t *e, uint32_t i, 
     return ((int64_t)e->ha[i] * sn) - ((int64_t)e->hb[i] * cs);
 }
 
-/* Present position p at corrected time t counts with the model's sum g there. */
-void rattle_edge_fill_add(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p, int64_t t,
-                          int64_t g);
+/* round(2^16 / (2 pi)) */
+#define RATTLE_EDGE_INV_TWO_PI_Q16 10430
+/* Largest deviation of a present position taken into the fill, counts (2^30) */
+#define RATTLE_EDGE_FILL_DEV_MAX ((int64_t)1073741824)
+/* the model's Q8.23 clamp (+-2): 2^24 */
+#define RATTLE_EDGE_FILL_R23_MAX ((int64_t)16777216)
+
+/* v clamped to [-lim, lim] (lim >= 0). */
+static inline int64_t rattle_edge_fill_clamp(int64_t v, int64_t lim)
+{
+    if (v > lim) {
+        return lim;
+    }
+    return (v < -lim) ? -lim : v;
+}
+
+/* The model's fluctuation angle in mean-speed counts from its sum g (rattle_edge_fill_term()):
+ * t_blk sum_q (a_q sin q psi - b_q cos q psi) / (2 pi q m); 0 without a model. */
+static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_fill_dev_of(const rattle_edge_fill_ctx_t *f,
+                                                                   int64_t g)
+{
+    if (!f->on) {
+        return 0;
+    }
+    /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16. 512 <=
+     * inv_m <= 2^24 (m <= INT32_MAX): a g / 2^16 outside 32 bits is clamped whatever m, one
+     * inside takes a 32 x 32-bit product */
+    const int64_t g16 = rattle_asr64(g, 16u);
+    int64_t r23 = (g16 < 0) ? -RATTLE_EDGE_FILL_R23_MAX : RATTLE_EDGE_FILL_R23_MAX;
+    if ((g16 >= (int64_t)INT32_MIN) && (g16 <= (int64_t)INT32_MAX)) {
+        const int64_t gm = (int64_t)(int32_t)g16 * (int64_t)(int32_t)f->inv_m;
+        r23 = rattle_edge_fill_clamp(rattle_asr64(gm, 16u), RATTLE_EDGE_FILL_R23_MAX);
+    }
+    const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
+    /* rounded (a tie rounds up; no call: this is the deepest frame of the edge path) */
+    return rattle_asr64((num * RATTLE_EDGE_INV_TWO_PI_Q16) + (int64_t)2147483648, 32u);
+}
+
+/* Start the fill's pass over the present positions p0 .. p0 + teeth - gap - 1 (p0 = 0 or teeth,
+ * in this order of positions). */
+void rattle_edge_fill_pass(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p0);
+
+/* Pass position j (block position p0 + j) at corrected time t counts with the model's sum g
+ * there: d = t - line + the model's angle, its kernel products into K_gp d (two per missing
+ * position, no index arithmetic: on the block's circle the kernel index of a missing position of
+ * the same revolution falls by one a position, of the other one rises by one). */
+static inline RATTLE_ALWAYS_INLINE void rattle_edge_fill_add(const rattle_edge_t *e,
+                                                             rattle_edge_fill_ctx_t *f, uint32_t j,
+                                                             int64_t t, int64_t g)
+{
+    /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <= 2^24,
+     * t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
+    const int64_t line = f->u0 + rattle_asr64(f->s_lp, 16u);
+    f->s_lp += f->s_dp;
+    f->s_dp -= f->curve2;
+    const int32_t tl = (int32_t)rattle_edge_fill_clamp(t - line, RATTLE_EDGE_FILL_DEV_MAX);
+    const int32_t d32 = tl + (int32_t)rattle_edge_fill_dev_of(f, g);
+    const int64_t d = (int64_t)d32;
+    const uint32_t gap = e->gap;
+    const int32_t *const ka = &e->kern[((uint32_t)e->teeth - gap) - j];
+    const int32_t *const kb = &e->kern[gap + j];
+    int64_t *const ra = f->raw_a;
+    int64_t *const rb = f->raw_b;
+    /* i = 0 and, with two missing teeth, i = 1 (RATTLE_EDGE_GAP_MAX = 2) */
+    ra[0] += (int64_t)ka[0] * d;
+    rb[0] += (int64_t)kb[0] * d;
+    if (gap > 1u) {
+        ra[1] += (int64_t)ka[1] * d;
+        rb[1] += (int64_t)kb[-1] * d;
+    }
+}
 
 /* Place the missing positions (blk_t), strictly between the edges around each; the last
  * block's phasors ha, hb are still those of the model. */
@@ -93,13 +158,10 @@ void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uin
 void rattle_edge_fill_init(rattle_edge_t *e);
 
 /* num / den truncated toward zero, equal to C's num / den (den > 0), without the 64-bit division
- * where it is not needed (the learning's two per position): a 32-bit one where both fit in 32
- * bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| = a 2^15 + b: a / den, then
- * (a % den) 2^15 + b < 2^32); else the 64-bit one. */
+ * where it is not needed (the learning's per position, the gap fill's Newton steps): a 32-bit
+ * one where both fit in 32 bits; for den < 2^17 and |num| < 2^47 two 32-bit ones (|num| =
+ * a 2^15 + b: a / den, then (a % den) 2^15 + b < 2^32); else the 64-bit one. */
 int64_t rattle_edge_div_trunc(int64_t num, int64_t den);
-
-/* Corrected time of block position p since the block's first edge, counts (>= 0). */
-int64_t rattle_edge_time(const rattle_edge_t *e, uint32_t p);
 
 /* cos(2 pi r / n) in Q2.30 (|error| < 1e-8; n >= 1). */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n);

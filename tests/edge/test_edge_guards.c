@@ -323,6 +323,60 @@ static void test_fill_tables(void **state)
     assert_true(gain_max < 2.0);
 }
 
+/* xorshift64 step */
+static uint64_t guard_rand(uint64_t *x)
+{
+    *x ^= *x << 13u;
+    *x ^= *x >> 7u;
+    *x ^= *x << 17u;
+    return *x;
+}
+
+/* The gap model's angle (rattle_edge_fill_dev_of: a 32 x 32-bit product where g / 2^16 fits in
+ * 32 bits, the clamp of the 64-bit product otherwise) equals the 64-bit form over the whole range
+ * of its operands: g up to 2^53, 2^40 / m from 512 (m = INT32_MAX) to 2^24 (m = 1 rad/s), blocks
+ * up to 2^30 counts, and g just inside and outside 32 bits after the shift. */
+static void test_fill_dev_of(void **state)
+{
+    (void)state;
+    rattle_edge_fill_ctx_t f = {0};
+    f.on = false;
+    assert_true(rattle_edge_fill_dev_of(&f, 123456789) == 0);
+    f.on = true;
+    uint64_t x = 0x9E3779B97F4A7C15ULL;
+    const int64_t edges[] = {0,
+                             1,
+                             -1,
+                             65535,
+                             -65536,
+                             (1LL << 47) - 1,
+                             -(1LL << 47),
+                             (1LL << 47),
+                             -(1LL << 47) - 1,
+                             (1LL << 47) + 65536,
+                             1LL << 53,
+                             -(1LL << 53)};
+    unsigned clamped = 0u;
+    for (unsigned k = 0u; k < 200000u; k++) {
+        const int64_t g = (k < 12000u) ? edges[k % 12u]
+                                       : (int64_t)(guard_rand(&x) >> (10u + (k % 30u))) -
+                                             (int64_t)((1ULL << 53u) >> (k % 30u));
+        const uint32_t inv_sel = (uint32_t)(guard_rand(&x) % 4u);
+        f.inv_m = (inv_sel == 0u)   ? 512
+                  : (inv_sel == 1u) ? 16777216
+                                    : (int64_t)(512u + (guard_rand(&x) % 16776705u));
+        f.t_blk = (int64_t)(512u + (guard_rand(&x) % 1073741312u));
+        const int64_t r23 = rattle_edge_fill_clamp(
+            rattle_asr64(rattle_asr64(g, 16u) * f.inv_m, 16u), RATTLE_EDGE_FILL_R23_MAX);
+        clamped +=
+            ((r23 == RATTLE_EDGE_FILL_R23_MAX) || (r23 == -RATTLE_EDGE_FILL_R23_MAX)) ? 1u : 0u;
+        const int64_t num = rattle_asr64(r23 * f.t_blk, 7u);
+        const int64_t want = rattle_asr64((num * 10430) + 2147483648LL, 32u);
+        assert_true(rattle_edge_fill_dev_of(&f, g) == want);
+    }
+    assert_true(clamped > 1000u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_block_guards),
         cmocka_unit_test(test_fill_tables),
         cmocka_unit_test(test_div_trunc),
+        cmocka_unit_test(test_fill_dev_of),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -44,7 +44,8 @@ static void restart(rattle_ref_est_t *e, rattle_est_state_t state)
     clear_win(&e->win);
     clear_win(&e->cyc);
     e->win_r = 0.0;
-    e->out_omega = e->out_delta_omega = e->out_quality = 0.0;
+    e->out_omega = e->out_delta_omega = e->out_quality = e->out_harmonics = 0.0;
+    e->harm = 0u;
     e->state = (uint8_t)state;
 }
 
@@ -266,6 +267,7 @@ static void publish(rattle_ref_est_t *e, const rattle_ref_est_sums_t *s)
     e->out_omega = clamp(s->sx / s->n, e->speed_min, e->speed_max);
     e->out_delta_omega = dw;
     e->out_quality = q;
+    e->out_harmonics = (dw > 0.0) ? e->harm_amp / dw : 0.0;
     if (q >= RATTLE_EST_QUALITY_MIN / 65536.0) {
         e->state = (uint8_t)RATTLE_EST_VALID;
     } else {
@@ -279,8 +281,31 @@ static void publish(rattle_ref_est_t *e, const rattle_ref_est_sums_t *s)
 /* The phase wrapped: the closed block's plain and rising-edge sums (weights phase / 2^32 of
  * each sample, from the running sums in closed form) feed the cycle ring, the one-cycle windows
  * and the output window; then the tracker predicts the next block. */
+/* The harmonics' schedule at a period end (lib/src/estimator_harm.c): arm, start the measured
+ * period, or close it (its amplitudes of 2 n_o and 3 n_o over its n samples). */
+static void harm_step(rattle_ref_est_t *e, double n)
+{
+    if (e->harm_wait > 2u) {
+        e->harm_wait--;
+    } else if (e->harm_wait == 2u) {
+        e->harm = 1u;
+        e->harm_wait = 1u;
+    } else if (e->harm_wait == 1u) {
+        e->harm = 2u;
+        memset(e->h_sum, 0, sizeof e->h_sum);
+        e->harm_wait = 0u;
+    } else {
+        const double d2 = hypot(2.0 * e->h_sum[0] / n, 2.0 * e->h_sum[1] / n);
+        const double d3 = hypot(2.0 * e->h_sum[2] / n, 2.0 * e->h_sum[3] / n);
+        e->harm_amp = 2.0 * d2 + 3.0 * d3;
+        e->harm = 0u;
+        e->harm_wait = RATTLE_EST_HARM_PERIODS - 1u;
+    }
+}
+
 static void block_end(rattle_ref_est_t *e)
 {
+    harm_step(e, e->n);
     const unsigned cyl = e->cycle_blocks;
     const double n = e->n;
     const double p0 = (double)e->phase0 / TURN;
@@ -330,6 +355,21 @@ static void accumulate(rattle_ref_est_t *e, double w)
     e->sw += w;
     e->sc += x * cos(phi_d);
     e->ss += x * sin(phi_d);
+    if (e->harm == 2u) {
+        const uint32_t p2 = 2u * e->phase; /* the angles of 2 phi, 3 phi wrap modulo a turn */
+        const uint32_t p3 = 3u * e->phase;
+        const double bins = (double)(1u << (32 - RATTLE_REF_TABLE_SHIFT));
+        const double phi2 = e->exact_trig
+                                ? TWO_PI * (double)p2 / TURN
+                                : TWO_PI * ((double)(p2 >> RATTLE_REF_TABLE_SHIFT) + 0.5) / bins;
+        const double phi3 = e->exact_trig
+                                ? TWO_PI * (double)p3 / TURN
+                                : TWO_PI * ((double)(p3 >> RATTLE_REF_TABLE_SHIFT) + 0.5) / bins;
+        e->h_sum[0] += x * cos(phi2);
+        e->h_sum[1] += x * sin(phi2);
+        e->h_sum[2] += x * cos(phi3);
+        e->h_sum[3] += x * sin(phi3);
+    }
     e->pw += e->sw;
     e->pc += e->sc;
     e->ps += e->ss;
@@ -370,6 +410,9 @@ static void one_sample(rattle_ref_est_t *e, double w)
         e->t = 0u;
         e->ring_head = 0u;
         e->cycles = 0u;
+        e->harm = 0u;
+        e->harm_amp = 0.0;
+        e->harm_wait = e->settle_cycles * e->cycle_blocks - 1u;
         clear_block(e);
         accumulate(e, w);
         return;
@@ -453,6 +496,7 @@ rattle_err_t rattle_ref_est_get(const rattle_ref_est_t *est, rattle_ref_est_out_
     out->delta_omega = valid ? est->out_delta_omega : 0.0;
     out->quality =
         (valid || est->state == (uint8_t)RATTLE_EST_UNEXPLAINED) ? est->out_quality : 0.0;
+    out->harmonics = valid ? est->out_harmonics : 0.0;
     out->state = est->state;
     out->last_fault = est->last_fault;
     out->periods = est->periods;

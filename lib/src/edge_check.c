@@ -284,6 +284,7 @@ rattle_err_t rattle_edge_get(const rattle_edge_t *e, rattle_est_out_t *out)
     out->omega_m = e->out_omega;
     out->delta_omega = e->out_delta_omega;
     out->quality = e->out_quality;
+    out->harmonics = (uint16_t)RATTLE_EST_HARMONICS_UNMEASURED; /* docs/tooth-wheel.md */
     return RATTLE_OK;
 }
 

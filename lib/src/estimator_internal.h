@@ -188,4 +188,82 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next);
  * slope. Clears the block sums. */
 void rattle_est_period_end(rattle_est_t *e);
 
+/* Harmonics schedule (docs/estimator.md, harmonics): harm_wait at this value or below at a
+ * period end arms (2), starts the measured period (1) or closes it (0). */
+#define RATTLE_EST_HARM_ARM 2u
+
+/* A plausible sample for a tracker whose acceptance limit is lim (speed_span + 1 while
+ * tracking): within the speed range and within step_max of the previous sample. */
+static inline bool rattle_est_plausible(const rattle_est_t *e, rattle_q16_t w, uint32_t lim)
+{
+    const uint32_t step = e->step_max;
+    return (((uint32_t)w - (uint32_t)e->speed_min) < lim) &&
+           ((((uint32_t)w - (uint32_t)e->prev) + step) <= (2u * step));
+}
+
+/* Take a plausible sample w into the open block (the per-sample step of both loops, the hot
+ * path's run() and the harmonics' rattle_est_run_harm()): advance the phase (a half-turn
+ * crossing, out of line, may close the period), add w and x = w - baseline demodulated at the
+ * firing order to the block sums. Returns x (rad/s Q15.16); e->phase is the sample's phase.
+ *
+ * Every field is read from and written to the state itself (on a 32-bit target a load, two
+ * adds and a store per 64-bit sum) rather than loaded into locals first and stored back, which
+ * on a register-starved target spills and costs more than the samples themselves. The baseline
+ * is 32-bit (Q10.22): one add per sample. Bit 31 of the phase is the half turn and bits 30 .. 20
+ * the bin within it: in the second half turn the four demodulation sums hold their negated
+ * values (estimator_track.c). */
+static inline void rattle_est_take(rattle_est_t *e, rattle_q16_t w)
+{
+    const int16_t *const tab = rattle_est_sin_q15;
+    const int16_t *const tab_cos = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
+    e->prev = w;
+    const uint32_t phase = e->phase;
+    const uint32_t next = phase + e->dphi;
+    if (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u) {
+        rattle_est_half_turn(e, next); /* twice per period, out of line */
+    }
+    e->phase = next;
+    /* base <= speed_max < 2^32 (Q10.22, kept there by the tracker) */
+    const uint32_t base = e->base;
+    const uint32_t base16 = base >> RATTLE_EST_BASE_SHIFT; /* Q15.16 */
+    const int32_t x = w - (int32_t)base16;
+    e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
+    /* bits 30 .. 20 of the phase: the bin within the half turn */
+    const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
+    const int64_t sw = e->sum_w + w;
+    e->sum_w = sw;
+    e->run_w += sw;
+    /* x cos, x sin exact (Q15.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
+    const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
+    e->sum_c = sc;
+    const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
+    e->sum_s = ss;
+    if (e->edge_cs != 0u) {
+        /* the running sums in Q15.16 (floor of the partial sums): < 2^58 */
+        e->run_c += rattle_asr64(sc, 15u);
+        e->run_s += rattle_asr64(ss, 15u);
+    }
+}
+
+/* The slow loop of the harmonics (e->harm != 0: the hot path's acceptance limit is 0, so it
+ * hands every sample over): take the plausible samples from s up to end (s < end) as
+ * rattle_est_take() does, in the measured period also into the harmonic sums. Returns where it
+ * stopped: end, the sample after the one that closed the measurement (the hot path takes over),
+ * or a rejected sample, left to the caller. */
+const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
+                                        const rattle_q16_t *end);
+
+/* A period closed with e->harm_wait <= RATTLE_EST_HARM_ARM: arm the slow loop, start the
+ * measured period or close it (the amplitudes of 2 n_o and 3 n_o over its n samples into
+ * e->harm_amp) and restart the countdown. */
+void rattle_est_harm_step(rattle_est_t *e, uint32_t n);
+
+/* The harmonics ratio h of the output (UQ4.12, rattle_est_out_t.harmonics) for a firing-order
+ * amplitude dw (rad/s Q15.16): harm_amp / dw, saturating at RATTLE_EST_HARMONICS_MAX. */
+uint16_t rattle_est_harm_ratio(const rattle_est_t *e, uint32_t dw);
+
+/* Periods from a (re)start to the first armed measurement: the measured period is the last of
+ * settling (the tracker has locked on), so the first output window has a measurement. */
+uint32_t rattle_est_harm_first(const rattle_est_t *e);
+
 #endif /* RATTLE_ESTIMATOR_INTERNAL_H */

@@ -275,6 +275,12 @@ void rattle_est_period_end(rattle_est_t *e)
     /* the block's samples (rattle_est_block_n() while tracking, which the caller is) */
     const uint32_t n = ((e->phase - e->phase0) / e->dphi) + 1u;
     const uint32_t cyl = e->cyl;
+    /* the harmonics' schedule (estimator_harm.c) */
+    if (e->harm_wait <= RATTLE_EST_HARM_ARM) {
+        rattle_est_harm_step(e, n);
+    } else {
+        e->harm_wait--;
+    }
     const uint32_t len = cyl + 1u;
     rattle_est_sums_t plain;
     plain.cnt = (int64_t)n * CNT_ONE;

@@ -24,6 +24,8 @@ static void restart(rattle_est_t *e, rattle_est_state_t state)
     e->out_omega = 0;
     e->out_delta_omega = 0;
     e->out_quality = 0u;
+    e->out_harmonics = 0u;
+    e->harm = 0u;
     e->state = (uint8_t)state;
 }
 
@@ -73,6 +75,9 @@ static void start(rattle_est_t *e, rattle_q16_t w)
     e->cyc_n = 0u;
     e->cyc_sw = 0;
     e->edge_cs = 1u; /* the first period starts the first one-cycle window */
+    e->harm = 0u;
+    e->harm_amp = 0;
+    e->harm_wait = rattle_est_harm_first(e);
     rattle_est_clear_block(e, 0u);
     rattle_est_clear_windows(e);
     /* this sample (the block's first, phase = phase0): x = 0 adds nothing to the demodulation
@@ -96,9 +101,9 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
 /* The hot path: consume the samples from s up to end (s < end) while they are plausible.
  * Returns where it stopped: end, or the sample it rejected, left to the caller.
  *
- * Per sample: the plain sums of w and of x cos, x sin (x the sample minus the baseline; the
- * exact products, Q15.16 x Q1.15, one multiply-accumulate each), and the running sum of w (sum
- * over the block of the sums after each sample), from which the period end forms the
+ * Per sample (rattle_est_take()): the plain sums of w and of x cos, x sin (x the sample minus the
+ * baseline; the exact products, Q15.16 x Q1.15, one multiply-accumulate each), and the running sum
+ * of w (sum over the block of the sums after each sample), from which the period end forms the
  * rising-edge weighted sums in closed form; the running sums of the two demodulation sums
  * (of their partial sums in Q15.16, floor(sum / 2^15)) only in a period that is an edge of a
  * window (e->edge_cs: one period of each engine cycle), the only periods whose edge sums of
@@ -108,53 +113,21 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * half-turn boundary (dphi < 2^30: a step crosses at most one) but the period end's, where the
  * period end takes them negated (and clears them).
  *
- * Written for the way it is fed (one CAN frame of a few samples per call): every field is
- * read from and written to the state itself (on a 32-bit target a load, two adds and a store
- * per 64-bit sum) rather than loaded into locals first and stored back, which on a
- * register-starved target spills and costs more than the samples themselves. The baseline is
- * 32-bit (Q10.22): one add per sample. No sample counter: the block's length follows from its
- * phase (rattle_est_block_n()); the tracker's clock and the sample counter advance by it at the
- * block's end (rattle_est_period_end(), rattle_est_clear_block()). */
+ * Written for the way it is fed (one CAN frame of a few samples per call). No sample counter:
+ * the block's length follows from its phase (rattle_est_block_n()); the tracker's clock and the
+ * sample counter advance by it at the block's end (rattle_est_period_end(),
+ * rattle_est_clear_block()). */
 static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rattle_q16_t *end)
 {
-    const int16_t *const tab = rattle_est_sin_q15;
-    const int16_t *const tab_cos = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
     const rattle_q16_t *p = s;
     do {
         const rattle_q16_t w = *p;
-        /* missing, low or high (or not tracking: accept_lim 0); or |w - prev| > step_max */
-        const uint32_t step = e->step_max;
-        if ((((uint32_t)w - (uint32_t)e->speed_min) >= e->accept_lim) ||
-            ((((uint32_t)w - (uint32_t)e->prev) + step) > (2u * step))) {
+        /* missing, low or high (or not tracking, or the harmonics' slow loop: accept_lim 0); or
+         * |w - prev| > step_max */
+        if (!rattle_est_plausible(e, w, e->accept_lim)) {
             break;
         }
-        e->prev = w;
-        const uint32_t phase = e->phase;
-        const uint32_t next = phase + e->dphi;
-        if (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u) {
-            rattle_est_half_turn(e, next); /* twice per period, out of line */
-        }
-        e->phase = next;
-        /* base <= speed_max < 2^32 (Q10.22, kept there by the tracker) */
-        const uint32_t base = e->base;
-        const uint32_t base16 = base >> RATTLE_EST_BASE_SHIFT; /* Q15.16 */
-        const int32_t x = w - (int32_t)base16;
-        e->base = base + (uint32_t)e->base_step; /* two's complement: base += slope */
-        /* bits 30 .. 20 of the phase: the bin within the half turn */
-        const uint32_t bin = (next >> RATTLE_EST_TABLE_SHIFT) & ((RATTLE_EST_TABLE_BINS / 2u) - 1u);
-        const int64_t sw = e->sum_w + w;
-        e->sum_w = sw;
-        e->run_w += sw;
-        /* x cos, x sin exact (Q15.16 x Q1.15: |product| < 2^41), one multiply-accumulate each */
-        const int64_t sc = e->sum_c + ((int64_t)x * tab_cos[bin]);
-        e->sum_c = sc;
-        const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
-        e->sum_s = ss;
-        if (e->edge_cs != 0u) {
-            /* the running sums in Q15.16 (floor of the partial sums): < 2^58 */
-            e->run_c += rattle_asr64(sc, 15u);
-            e->run_s += rattle_asr64(ss, 15u);
-        }
+        rattle_est_take(e, w);
         p++;
     } while (p != end);
     return p;
@@ -181,8 +154,13 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
         if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
             return RATTLE_ERR_STATE;
         }
-        other_sample(est, *p); /* rejected, or the first after a reset */
-        p++;
+        if (est->harm != 0u) {
+            /* the harmonics' period (and the one before it): the slow loop */
+            p = rattle_est_run_harm(est, p, end);
+        } else {
+            other_sample(est, *p); /* rejected, or the first after a reset */
+            p++;
+        }
     } while (p != end);
     return RATTLE_OK;
 }
@@ -230,6 +208,7 @@ rattle_err_t rattle_est_get(const rattle_est_t *est, rattle_est_out_t *out)
     out->omega_m = valid ? est->out_omega : 0;
     out->delta_omega = valid ? est->out_delta_omega : 0;
     out->quality = judged ? est->out_quality : 0u;
+    out->harmonics = valid ? est->out_harmonics : 0u;
     out->state = est->state;
     out->last_fault = est->last_fault;
     out->periods = est->periods;

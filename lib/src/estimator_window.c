@@ -226,6 +226,7 @@ static void publish(rattle_est_t *e, const rattle_est_sums_t *win)
     e->out_omega = (rattle_q16_t)((m < lo) ? lo : ((m > hi) ? hi : m));
     e->out_delta_omega = (rattle_q16_t)((dw > (uint32_t)INT32_MAX) ? (uint32_t)INT32_MAX : dw);
     e->out_quality = (uint16_t)q;
+    e->out_harmonics = rattle_est_harm_ratio(e, dw);
     if (q >= RATTLE_EST_QUALITY_MIN) {
         e->state = (uint8_t)RATTLE_EST_VALID;
     } else {

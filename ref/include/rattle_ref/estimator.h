@@ -66,6 +66,15 @@ typedef struct rattle_ref_est {
     double cyc_b[RATTLE_EST_QUALITY_HISTORY]; /* first, rad/s */
     double cyc_m[RATTLE_EST_QUALITY_HISTORY];
     double win_r; /* sum of the window's cycle residuals r_c */
+    /* harmonics (as rattle_est_t): 0 idle, 1 armed, 2 measuring; the countdown to the next
+     * armed period; the measured period's sums of x cos 2 phi, x sin 2 phi, x cos 3 phi,
+     * x sin 3 phi (12-bit bin centres of 2 phi and 3 phi, as the fixed-point table); and
+     * 2 dw_2 + 3 dw_3 of the last measured period, rad/s */
+    unsigned harm;
+    uint32_t harm_wait;
+    double h_sum[4];
+    double harm_amp;
+    double out_harmonics; /* (2 dw_2 + 3 dw_3) / delta_omega of the output */
     double out_omega, out_delta_omega, out_quality;
     rattle_est_counters_t counters;
 } rattle_ref_est_t;
@@ -75,6 +84,7 @@ typedef struct rattle_ref_est_out {
     double omega_m;     /* rad/s */
     double delta_omega; /* rad/s */
     double quality;     /* 0 .. 1 (the fixed-point quality / 65536) */
+    double harmonics;   /* h = (2 dw_2 + 3 dw_3) / delta_omega (the fixed-point one x 4096) */
     uint8_t state;
     uint8_t last_fault;
     uint32_t periods;

@@ -1,0 +1,104 @@
+/* The harmonics of the firing order (docs/estimator.md, harmonics): the amplitudes of the orders
+ * 2 n_o and 3 n_o over one excitation period every RATTLE_EST_HARM_PERIODS periods, and their
+ * acceleration relative to the firing order's, h = (2 dw_2 + 3 dw_3) / delta_omega, which the
+ * report uses to flag a severity the single-order impact model cannot give (docs/physics.md,
+ * "One order"). A period is one whole turn of the firing order's phase, so both harmonics
+ * complete whole periods in it (a rectangle window of one period: every other harmonic is
+ * orthogonal to them; a half order leaks, docs/estimator.md gives how much).
+ *
+ * The hot path (estimator_track.c) does not carry the two extra bins: for the measured period
+ * and the one before it its acceptance limit is 0, so it hands every sample to the slow loop
+ * here, which takes the sample as the hot path does and, in the measured period, adds it to the
+ * four harmonic sums. */
+#include "estimator_internal.h"
+
+#include <stdbool.h>
+
+#include "rattle/advanced/fix.h"
+
+#define CNT_ONE ((int64_t)0x10000) /* one sample in the Q16 weight sums */
+
+const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
+                                        const rattle_q16_t *end)
+{
+    const uint32_t lim = e->speed_span + 1u; /* the tracking limit (accept_lim is 0 here) */
+    const rattle_q16_t *p = s;
+    do {
+        const rattle_q16_t w = *p;
+        if (!rattle_est_plausible(e, w, lim)) {
+            break;
+        }
+        /* x as rattle_est_take() forms it (before it advances the baseline) */
+        const int32_t x = w - (int32_t)(e->base >> RATTLE_EST_BASE_SHIFT);
+        rattle_est_take(e, w);
+        p++;
+        if (e->harm == 0u) {
+            break; /* this sample closed the measured period and opened the next: hot path */
+        }
+        if (e->harm == 2u) {
+            /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
+            const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
+            const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
+            e->h_sum[0] += (int64_t)x * rattle_est_table_sin(b2 + RATTLE_EST_TABLE_COS);
+            e->h_sum[1] += (int64_t)x * rattle_est_table_sin(b2);
+            e->h_sum[2] += (int64_t)x * rattle_est_table_sin(b3 + RATTLE_EST_TABLE_COS);
+            e->h_sum[3] += (int64_t)x * rattle_est_table_sin(b3);
+        }
+    } while (p != end);
+    return p;
+}
+
+/* Amplitude of the phasor (2 sc / n, 2 ss / n) of a period's sums sc, ss (Q15.16 x Q1.15) over
+ * its weight cnt (samples Q16): rad/s Q15.16. */
+static uint32_t amplitude(int64_t sc, int64_t ss, int64_t cnt)
+{
+    const int64_t a = rattle_est_win_mean(2 * rattle_asr64(sc, 15u), cnt);
+    const int64_t b = rattle_est_win_mean(2 * rattle_asr64(ss, 15u), cnt);
+    /* |a|, |b| <= 2^31: a^2 + b^2 < 2^63 */
+    return rattle_isqrt64((uint64_t)(a * a) + (uint64_t)(b * b));
+}
+
+void rattle_est_harm_step(rattle_est_t *e, uint32_t n)
+{
+    if (e->harm_wait == RATTLE_EST_HARM_ARM) {
+        /* the next period runs in the slow loop (its first sample, this one, is the hot
+         * path's): the period after it is measured from its first sample on */
+        e->harm = 1u;
+        e->accept_lim = 0u;
+        e->harm_wait = 1u;
+    } else if (e->harm_wait == 1u) {
+        e->harm = 2u; /* the period this sample opens is measured */
+        e->h_sum[0] = 0;
+        e->h_sum[1] = 0;
+        e->h_sum[2] = 0;
+        e->h_sum[3] = 0;
+        e->harm_wait = 0u;
+    } else {
+        /* the measured period closed (n samples, < 2^16): 2 dw_2 + 3 dw_3, each < 2^31 */
+        const int64_t cnt = (int64_t)n * CNT_ONE;
+        const uint64_t d2 = amplitude(e->h_sum[0], e->h_sum[1], cnt);
+        const uint64_t d3 = amplitude(e->h_sum[2], e->h_sum[3], cnt);
+        const uint64_t amp = (2u * d2) + (3u * d3);
+        e->harm_amp = (rattle_q16_t)((amp > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : amp);
+        e->harm = 0u;
+        e->accept_lim = e->speed_span + 1u; /* back to the hot path */
+        /* the next measured period starts RATTLE_EST_HARM_PERIODS after this one started */
+        e->harm_wait = RATTLE_EST_HARM_PERIODS - 1u;
+    }
+}
+
+uint16_t rattle_est_harm_ratio(const rattle_est_t *e, uint32_t dw)
+{
+    /* dw = 0 has no valid output (its quality is 0): any ratio, no division by 0 */
+    const uint32_t d = (dw > 0u) ? dw : 1u;
+    const uint64_t num = (uint64_t)(uint32_t)e->harm_amp << 12; /* UQ4.12 of the quotient */
+    const uint64_t q = rattle_est_udiv(num + (d / 2u), d);
+    return (q > RATTLE_EST_HARMONICS_MAX) ? (uint16_t)RATTLE_EST_HARMONICS_MAX : (uint16_t)q;
+}
+
+uint32_t rattle_est_harm_first(const rattle_est_t *e)
+{
+    /* measured period W + 1 after the start for a countdown W (armed at the end of period
+     * W - 1): the last period of settling, settle_cycles cyl >= 3 */
+    return ((uint32_t)e->settle_cycles * e->cyl) - 1u;
+}

@@ -282,7 +282,8 @@ static void publish(rattle_ref_est_t *e, const rattle_ref_est_sums_t *s)
  * each sample, from the running sums in closed form) feed the cycle ring, the one-cycle windows
  * and the output window; then the tracker predicts the next block. */
 /* The harmonics' schedule at a period end (lib/src/estimator_harm.c): arm, start the measured
- * period, or close it (its amplitudes of 2 n_o and 3 n_o over its n samples). */
+ * cycle, or add a period of n samples to it and close it after its last (the amplitudes of
+ * 2 n_o and 3 n_o over its samples). */
 static void harm_step(rattle_ref_est_t *e, double n)
 {
     if (e->harm_wait > 2u) {
@@ -293,13 +294,20 @@ static void harm_step(rattle_ref_est_t *e, double n)
     } else if (e->harm_wait == 1u) {
         e->harm = 2u;
         memset(e->h_sum, 0, sizeof e->h_sum);
+        e->harm_n = 0.0;
+        e->harm_left = e->cycle_blocks;
         e->harm_wait = 0u;
     } else {
-        const double d2 = hypot(2.0 * e->h_sum[0] / n, 2.0 * e->h_sum[1] / n);
-        const double d3 = hypot(2.0 * e->h_sum[2] / n, 2.0 * e->h_sum[3] / n);
+        e->harm_n += n;
+        if (--e->harm_left > 0u) {
+            return;
+        }
+        const double m = e->harm_n;
+        const double d2 = hypot(2.0 * e->h_sum[0] / m, 2.0 * e->h_sum[1] / m);
+        const double d3 = hypot(2.0 * e->h_sum[2] / m, 2.0 * e->h_sum[3] / m);
         e->harm_amp = 2.0 * d2 + 3.0 * d3;
         e->harm = 0u;
-        e->harm_wait = RATTLE_EST_HARM_PERIODS - 1u;
+        e->harm_wait = RATTLE_EST_HARM_PERIODS - e->cycle_blocks - 1u;
     }
 }
 
@@ -356,6 +364,8 @@ static void accumulate(rattle_ref_est_t *e, double w)
     e->sc += x * cos(phi_d);
     e->ss += x * sin(phi_d);
     if (e->harm == 2u) {
+        /* less the last cycle's firing order, as the fixed point */
+        const double r = x - (e->cyc_a[0] * cos(phi_d) + e->cyc_b[0] * sin(phi_d));
         const uint32_t p2 = 2u * e->phase; /* the angles of 2 phi, 3 phi wrap modulo a turn */
         const uint32_t p3 = 3u * e->phase;
         const double bins = (double)(1u << (32 - RATTLE_REF_TABLE_SHIFT));
@@ -365,10 +375,10 @@ static void accumulate(rattle_ref_est_t *e, double w)
         const double phi3 = e->exact_trig
                                 ? TWO_PI * (double)p3 / TURN
                                 : TWO_PI * ((double)(p3 >> RATTLE_REF_TABLE_SHIFT) + 0.5) / bins;
-        e->h_sum[0] += x * cos(phi2);
-        e->h_sum[1] += x * sin(phi2);
-        e->h_sum[2] += x * cos(phi3);
-        e->h_sum[3] += x * sin(phi3);
+        e->h_sum[0] += r * cos(phi2);
+        e->h_sum[1] += r * sin(phi2);
+        e->h_sum[2] += r * cos(phi3);
+        e->h_sum[3] += r * sin(phi3);
     }
     e->pw += e->sw;
     e->pc += e->sc;
@@ -412,7 +422,7 @@ static void one_sample(rattle_ref_est_t *e, double w)
         e->cycles = 0u;
         e->harm = 0u;
         e->harm_amp = 0.0;
-        e->harm_wait = e->settle_cycles * e->cycle_blocks - 1u;
+        e->harm_wait = (e->settle_cycles - 1u) * e->cycle_blocks;
         clear_block(e);
         accumulate(e, w);
         return;

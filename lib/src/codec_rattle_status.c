@@ -96,6 +96,10 @@ rattle_err_t rattle_codec_encode_rattle_status_sent(const rattle_msg_rattle_stat
     if ((e == RATTLE_OK) && (sent != NULL)) {
         /* what a receiver reads: the frame's own unpacking (every value was put in range) */
         e = rattle_codec_unpack_rattle_status(frame, m->pair, sent);
+        if (e == RATTLE_OK) {
+            /* the reason is not on the wire: the sender's, with the flag it qualifies */
+            sent->uncertain_why = sent->uncertain ? m->uncertain_why : 0u;
+        }
     }
     if (e != RATTLE_OK) {
         return e;

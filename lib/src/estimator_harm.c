@@ -1,13 +1,13 @@
 /* The harmonics of the firing order (docs/estimator.md, harmonics): the amplitudes of the orders
- * 2 n_o and 3 n_o over one excitation period every RATTLE_EST_HARM_PERIODS periods, and their
- * acceleration relative to the firing order's, h = (2 dw_2 + 3 dw_3) / delta_omega, which the
- * report uses to flag a severity the single-order impact model cannot give (docs/physics.md,
- * "One order"). A period is one whole turn of the firing order's phase, so both harmonics
- * complete whole periods in it (a rectangle window of one period: every other harmonic is
- * orthogonal to them; a half order leaks, docs/estimator.md gives how much).
+ * 2 n_o and 3 n_o over one engine cycle every RATTLE_EST_HARM_PERIODS excitation periods, and
+ * their acceleration relative to the firing order's, h = (2 dw_2 + 3 dw_3) / delta_omega, which
+ * the report uses to flag a severity the single-order impact model cannot give (docs/physics.md,
+ * "One order"). An engine cycle (cyl periods) is a whole period of every half order and of the
+ * runout as well as of the harmonics, so the rectangle window of one cycle keeps them out of the
+ * two bins (one period would not: a half order leaks into them).
  *
- * The hot path (estimator_track.c) does not carry the two extra bins: for the measured period
- * and the one before it its acceptance limit is 0, so it hands every sample to the slow loop
+ * The hot path (estimator_track.c) does not carry the two extra bins: for the measured cycle
+ * and the period before it its acceptance limit is 0, so it hands every sample to the slow loop
  * here, which takes the sample as the hot path does and, in the measured period, adds it to the
  * four harmonic sums. */
 #include "estimator_internal.h"
@@ -36,13 +36,22 @@ const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
             break; /* this sample closed the measured period and opened the next: hot path */
         }
         if (e->harm == 2u) {
+            /* x less the firing order of the last cycle (a cos phi + b sin phi): the samples of
+             * one period do not cover its turn evenly (N samples, the first anywhere in the
+             * first dphi), so the firing order would leak into the bins by ~1 / N of itself */
+            const uint32_t b1 = e->phase >> RATTLE_EST_TABLE_SHIFT;
+            const int64_t fit =
+                ((int64_t)e->cyc_a[0] * rattle_est_table_sin(b1 + RATTLE_EST_TABLE_COS)) +
+                ((int64_t)e->cyc_b[0] * rattle_est_table_sin(b1));
+            /* |a|, |b| <= |x| range (< 2^26): the residual fits 32 bits */
+            const int64_t r = (int64_t)x - rattle_asr64(fit, 15u);
             /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
             const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
             const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-            e->h_sum[0] += (int64_t)x * rattle_est_table_sin(b2 + RATTLE_EST_TABLE_COS);
-            e->h_sum[1] += (int64_t)x * rattle_est_table_sin(b2);
-            e->h_sum[2] += (int64_t)x * rattle_est_table_sin(b3 + RATTLE_EST_TABLE_COS);
-            e->h_sum[3] += (int64_t)x * rattle_est_table_sin(b3);
+            e->h_sum[0] += r * rattle_est_table_sin(b2 + RATTLE_EST_TABLE_COS);
+            e->h_sum[1] += r * rattle_est_table_sin(b2);
+            e->h_sum[2] += r * rattle_est_table_sin(b3 + RATTLE_EST_TABLE_COS);
+            e->h_sum[3] += r * rattle_est_table_sin(b3);
         }
     } while (p != end);
     return p;
@@ -67,23 +76,30 @@ void rattle_est_harm_step(rattle_est_t *e, uint32_t n)
         e->accept_lim = 0u;
         e->harm_wait = 1u;
     } else if (e->harm_wait == 1u) {
-        e->harm = 2u; /* the period this sample opens is measured */
+        e->harm = 2u; /* the engine cycle this sample opens is measured */
         e->h_sum[0] = 0;
         e->h_sum[1] = 0;
         e->h_sum[2] = 0;
         e->h_sum[3] = 0;
+        e->harm_n = 0u;
+        e->harm_left = e->cyl;
         e->harm_wait = 0u;
     } else {
-        /* the measured period closed (n samples, < 2^16): 2 dw_2 + 3 dw_3, each < 2^31 */
-        const int64_t cnt = (int64_t)n * CNT_ONE;
+        e->harm_n += n; /* < 16 x 2^16 */
+        e->harm_left--;
+        if (e->harm_left > 0u) {
+            return; /* more periods of the cycle to measure */
+        }
+        /* the measured cycle closed: 2 dw_2 + 3 dw_3, each < 2^31 */
+        const int64_t cnt = (int64_t)e->harm_n * CNT_ONE;
         const uint64_t d2 = amplitude(e->h_sum[0], e->h_sum[1], cnt);
         const uint64_t d3 = amplitude(e->h_sum[2], e->h_sum[3], cnt);
         const uint64_t amp = (2u * d2) + (3u * d3);
         e->harm_amp = (rattle_q16_t)((amp > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : amp);
         e->harm = 0u;
         e->accept_lim = e->speed_span + 1u; /* back to the hot path */
-        /* the next measured period starts RATTLE_EST_HARM_PERIODS after this one started */
-        e->harm_wait = RATTLE_EST_HARM_PERIODS - 1u;
+        /* the next measured cycle starts RATTLE_EST_HARM_PERIODS after this one started */
+        e->harm_wait = RATTLE_EST_HARM_PERIODS - (uint32_t)e->cyl - 1u;
     }
 }
 
@@ -98,7 +114,7 @@ uint16_t rattle_est_harm_ratio(const rattle_est_t *e, uint32_t dw)
 
 uint32_t rattle_est_harm_first(const rattle_est_t *e)
 {
-    /* measured period W + 1 after the start for a countdown W (armed at the end of period
-     * W - 1): the last period of settling, settle_cycles cyl >= 3 */
-    return ((uint32_t)e->settle_cycles * e->cyl) - 1u;
+    /* measured from period W + 1 after the start for a countdown W (armed at the end of period
+     * W - 1): the last engine cycle of settling, W = (settle_cycles - 1) cyl >= 2 */
+    return ((uint32_t)e->settle_cycles - 1u) * e->cyl;
 }

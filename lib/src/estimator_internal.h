@@ -253,16 +253,16 @@ static inline void rattle_est_take(rattle_est_t *e, rattle_q16_t w)
 const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
                                         const rattle_q16_t *end);
 
-/* A period closed with e->harm_wait <= RATTLE_EST_HARM_ARM: arm the slow loop, start the
- * measured period or close it (the amplitudes of 2 n_o and 3 n_o over its n samples into
- * e->harm_amp) and restart the countdown. */
+/* A period of n samples closed with e->harm_wait <= RATTLE_EST_HARM_ARM: arm the slow loop,
+ * start the measured cycle, or add the period to it and, at its last, close it (the amplitudes
+ * of 2 n_o and 3 n_o over its samples into e->harm_amp) and restart the countdown. */
 void rattle_est_harm_step(rattle_est_t *e, uint32_t n);
 
 /* The harmonics ratio h of the output (UQ4.12, rattle_est_out_t.harmonics) for a firing-order
  * amplitude dw (rad/s Q15.16): harm_amp / dw, saturating at RATTLE_EST_HARMONICS_MAX. */
 uint16_t rattle_est_harm_ratio(const rattle_est_t *e, uint32_t dw);
 
-/* Periods from a (re)start to the first armed measurement: the measured period is the last of
+/* Periods from a (re)start to the first armed measurement: the measured cycle is the last of
  * settling (the tracker has locked on), so the first output window has a measurement. */
 uint32_t rattle_est_harm_first(const rattle_est_t *e);
 

@@ -154,11 +154,16 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
         if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
             return RATTLE_ERR_STATE;
         }
+        bool handed_back = false; /* the slow loop ended at the end or the hot path's turn */
         if (est->harm != 0u) {
-            /* the harmonics' period (and the one before it): the slow loop */
+            /* the harmonics' cycle (and the period before it): the slow loop, up to the end,
+             * the end of the measurement (the hot path again) or a rejected sample */
             p = rattle_est_run_harm(est, p, end);
-        } else {
-            other_sample(est, *p); /* rejected, or the first after a reset */
+            handed_back = (p == end) || (est->harm == 0u);
+        }
+        if (!handed_back) {
+            other_sample(est, *p); /* rejected (a fault stops the slow loop), or the first after
+                                      a reset */
             p++;
         }
     } while (p != end);

@@ -215,6 +215,7 @@ static RATTLE_NOINLINE void update_inputs(const rattle_monitor_t *mon, rattle_re
     rattle_est_out_t eo;
     eo.omega_m = 0; /* the fields read below, for a failed get (mon is usable here) */
     eo.delta_omega = 0;
+    eo.harmonics = 0u;
     eo.state = (uint8_t)RATTLE_EST_SETTLING;
     const rattle_err_t ee = rattle_monitor_est(mon, &eo);
     in->omega_m = eo.omega_m;
@@ -225,6 +226,8 @@ static RATTLE_NOINLINE void update_inputs(const rattle_monitor_t *mon, rattle_re
     in->oil_valid = mon->oil_valid;
     in->state_ok = (uint8_t)state_ok(mon->trans_state);
     in->reserved = 0u;
+    in->harmonics = eo.harmonics; /* 0 unless valid */
+    in->pad = 0u;
 }
 
 rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *reports, uint8_t n)

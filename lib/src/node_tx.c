@@ -54,6 +54,13 @@ static void rattle_msg(const rattle_report_t *rep, uint8_t pair, bool fresh,
     }
     /* the codec sends it only with the severity it qualifies (valid status, rattle, RMS) */
     m->uncertain = (rep->status & RATTLE_REPORT_S_UNCERTAIN) != 0u;
+    m->uncertain_why = 0u; /* host readouts only (not on the wire) */
+    if ((rep->status & RATTLE_REPORT_S_IRREGULAR) != 0u) {
+        m->uncertain_why |= RATTLE_CODEC_WHY_IRREGULAR;
+    }
+    if ((rep->status & RATTLE_REPORT_S_HARMONICS) != 0u) {
+        m->uncertain_why |= RATTLE_CODEC_WHY_HARMONICS;
+    }
 }
 
 /* EstimatorStatus from the estimator output; speed_fresh = false: every value not available. */

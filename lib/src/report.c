@@ -1,6 +1,8 @@
 /* One full per-pair update: speeds, drag, Eq. 8 flag, impact class, v_d, RMS, index, dB. */
 #include "rattle/advanced/report.h"
 
+#include "rattle/advanced/estimator.h"
+
 #include <stdbool.h>
 #include <stddef.h>
 
@@ -191,7 +193,13 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     rep->v_d = im.v_d;
     rep->valid |= RATTLE_REPORT_V_VD;
     /* valid, and flagged where the rebound table cannot resolve the orbit (0 or 1: no branch) */
-    rep->status |= RATTLE_REPORT_S_UNCERTAIN * (uint32_t)im.uncertain;
+    rep->status |= (RATTLE_REPORT_S_UNCERTAIN | RATTLE_REPORT_S_IRREGULAR) * (uint32_t)im.uncertain;
+    /* harmonics of the firing order the single-order model does not take (docs/physics.md,
+     * "One order"); an unmeasured ratio is not flagged */
+    if ((in->harmonics > RATTLE_REPORT_HARMONICS_MAX) &&
+        (in->harmonics != RATTLE_EST_HARMONICS_UNMEASURED)) {
+        rep->status |= RATTLE_REPORT_S_UNCERTAIN | RATTLE_REPORT_S_HARMONICS;
+    }
     rattle_log2_t lw = 0;
     if (coef->impact_model == (uint8_t)RATTLE_IMPACT_REBOUND) {
         /* with the logs the evaluation took; A > a_w >= 0 and omega_n > 0 here */

@@ -134,9 +134,15 @@ int rmon_uncertain_known(const rattle_msg_rattle_status_t *p)
            (p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u;
 }
 
+const char *rmon_uncertain_sep(const rattle_msg_rattle_status_t *p)
+{
+    return (rmon_uncertain_known(p) && p->uncertain) ? " " : "";
+}
+
 const char *rmon_uncertain_note(const rattle_msg_rattle_status_t *p)
 {
-    return (rmon_uncertain_known(p) && p->uncertain) ? " " RATTLE_CODEC_UNCERTAIN_TEXT : "";
+    return (rmon_uncertain_known(p) && p->uncertain) ? rattle_codec_uncertain_text(p->uncertain_why)
+                                                     : "";
 }
 
 void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *e,
@@ -175,9 +181,15 @@ void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *e,
         fputc(',', f);
         q16(f, "v_d", p->v_d, (p->valid & RATTLE_CODEC_RS_VALID_VD) != 0u);
         if (rmon_uncertain_known(p)) {
-            fprintf(f, ",\"uncertain\":%s}", tf(p->uncertain));
+            fprintf(f, ",\"uncertain\":%s", tf(p->uncertain));
         } else {
-            fputs(",\"uncertain\":null}", f);
+            fputs(",\"uncertain\":null", f);
+        }
+        /* why (rattle_codec_uncertain_reason()), null unless flagged */
+        if (rmon_uncertain_known(p) && p->uncertain) {
+            fprintf(f, ",\"reason\":\"%s\"}", rattle_codec_uncertain_reason(p->uncertain_why));
+        } else {
+            fputs(",\"reason\":null}", f);
         }
     }
     fputs("]", f);
@@ -279,8 +291,9 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
         if ((p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u) {
             fprintf(f, " level=%+7.1f dB", (double)p->level_db / 65536.0);
         }
-        fprintf(f, " model=%s%s\n", rattle_impact_model_name(app->node.pairs[i].coef.impact_model),
-                rmon_uncertain_note(p));
+        fprintf(f, " model=%s%s%s\n",
+                rattle_impact_model_name(app->node.pairs[i].coef.impact_model),
+                rmon_uncertain_sep(p), rmon_uncertain_note(p));
     }
 }
 
@@ -349,9 +362,9 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
         } else {
             fputs("  RMS       --- m/s^2", f);
         }
-        fprintf(f, "  (%s model)%s%s",
+        fprintf(f, "  (%s model)%s%s%s",
                 rattle_impact_model_name(app->node.pairs[i].coef.impact_model),
-                rmon_uncertain_note(p), eol);
+                rmon_uncertain_sep(p), rmon_uncertain_note(p), eol);
     }
     return 1u + st->n_pairs;
 }

@@ -69,8 +69,10 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
  * an empty updates.csv field). */
 int rmon_uncertain_known(const rattle_msg_rattle_status_t *p);
 
-/* " " RATTLE_CODEC_UNCERTAIN_TEXT when the pair's severity is flagged uncertain, else "": the
- * note that --text, the live readout and rattle-analyze append to a severity. */
+/* The reason's text (rattle_codec_uncertain_text() of the pair's uncertain_why) when the pair's
+ * severity is flagged uncertain, else "": the note that --text and the live readout append to a
+ * severity (after a space, rmon_uncertain_sep()). */
+const char *rmon_uncertain_sep(const rattle_msg_rattle_status_t *p);
 const char *rmon_uncertain_note(const rattle_msg_rattle_status_t *p);
 
 /* RMS acceleration in m/s^2 from the wire level (dB re 1 um/s^2, Q15.16). */

@@ -23,6 +23,7 @@
 
 #include "est_signal.h"
 #include "rattle/advanced/estimator.h"
+#include "rattle/advanced/report.h"
 #include "rattle_ref/estimator.h"
 
 #define DW_BUDGET 0.01
@@ -31,6 +32,8 @@
 #define DW        12.57
 #define STARTS    16u
 #define DUR_S     2.0
+/* h of the fixed point within this of its double twin (absolute; h's LSB is 2.4e-4) */
+#define H_TWIN_BUDGET 0.005
 
 enum { C_SINGLE, C_HARM, C_HALF, C_RUNOUT, C_NOISE, C_DRIFT, C_ALL, C_N };
 static const char *const class_name[C_N] = {"single", "harm",  "half", "runout",
@@ -39,10 +42,21 @@ static const char *const class_name[C_N] = {"single", "harm",  "half", "runout",
 typedef struct {
     double dw_max, wm_max, q_min;
     unsigned outputs, invalid;
+    /* harmonics ratio h (rattle_est_out_t.harmonics / 4096): largest and smallest of the valid
+     * outputs, largest |fixed - double| and its sum (typical = mean) over the outputs compared
+     * (output i of each), largest |fixed - true| */
+    double h_max, h_min, h_twin_max, h_twin_sum, h_true_max;
+    unsigned h_twin_n;
 } result_t;
 
 static void result_add(result_t *r, const result_t *x)
 {
+    r->h_max = fmax(r->h_max, x->h_max);
+    r->h_min = (r->outputs == 0u) ? x->h_min : fmin(r->h_min, x->h_min);
+    r->h_twin_max = fmax(r->h_twin_max, x->h_twin_max);
+    r->h_twin_sum += x->h_twin_sum;
+    r->h_twin_n += x->h_twin_n;
+    r->h_true_max = fmax(r->h_true_max, x->h_true_max);
     r->dw_max = fmax(r->dw_max, x->dw_max);
     r->wm_max = fmax(r->wm_max, x->wm_max);
     r->q_min = (r->outputs == 0u) ? x->q_min : fmin(r->q_min, x->q_min);
@@ -152,12 +166,21 @@ static void make_signal(est_signal_t *g, int c, unsigned fs, unsigned cyl, unsig
     }
 }
 
+/* True harmonics ratio of class c: 2 a_2 / dw + 3 a_3 / dw (harmonics at 30 % of dw each). */
+static double true_h(int c)
+{
+    return (c == C_HARM || c == C_ALL) ? (2.0 + 3.0) * 0.3 : 0.0;
+}
+
 /* Run one signal through both estimators; errors of every valid fixed-point output. */
-static result_t run_case(est_signal_t *g, const rattle_est_config_t *cfg, result_t *ref_res,
-                         double *q_min_fx)
+static result_t run_case(est_signal_t *g, const rattle_est_config_t *cfg, double h_true,
+                         result_t *ref_res, double *q_min_fx)
 {
     result_t r = {0}, rr = {0};
+    double h_fx[64], h_rf[64]; /* the valid outputs' h, in order (2 s: fewer than 64) */
+    unsigned n_fx = 0u, n_rf = 0u;
     r.q_min = 2.0;
+    r.h_min = 1e9;
     rr.q_min = 2.0;
     rattle_est_t fx;
     rattle_ref_est_t rf;
@@ -187,6 +210,13 @@ static result_t run_case(est_signal_t *g, const rattle_est_config_t *cfg, result
             } else {
                 r.dw_max = fmax(r.dw_max, fabs(o.delta_omega / 65536.0 - g->dw) / g->dw);
                 r.q_min = fmin(r.q_min, o.quality / 65536.0);
+                const double h = o.harmonics / 4096.0;
+                r.h_max = fmax(r.h_max, h);
+                r.h_min = fmin(r.h_min, h);
+                r.h_true_max = fmax(r.h_true_max, fabs(h - h_true));
+                if (n_fx < 64u) {
+                    h_fx[n_fx++] = h;
+                }
                 r.outputs++;
                 if (last_out > 0u) {
                     const double wm = true_mean(g, last_out, k);
@@ -204,6 +234,11 @@ static result_t run_case(est_signal_t *g, const rattle_est_config_t *cfg, result
             } else {
                 rr.dw_max = fmax(rr.dw_max, fabs(ro.delta_omega - g->dw) / g->dw);
                 rr.q_min = fmin(rr.q_min, ro.quality);
+                rr.h_max = fmax(rr.h_max, ro.harmonics);
+                rr.h_true_max = fmax(rr.h_true_max, fabs(ro.harmonics - h_true));
+                if (n_rf < 64u) {
+                    h_rf[n_rf++] = ro.harmonics;
+                }
                 rr.outputs++;
                 if (last_out_rf > 0u) {
                     const double wm = true_mean(g, last_out_rf, k);
@@ -212,6 +247,12 @@ static result_t run_case(est_signal_t *g, const rattle_est_config_t *cfg, result
             }
             last_out_rf = k;
         }
+    }
+    for (unsigned i = 0u; (i < n_fx) && (i < n_rf); i++) {
+        const double e = fabs(h_fx[i] - h_rf[i]);
+        r.h_twin_max = fmax(r.h_twin_max, e);
+        r.h_twin_sum += e;
+        r.h_twin_n++;
     }
     *ref_res = rr;
     *q_min_fx = r.q_min;
@@ -343,6 +384,45 @@ static int unexplained(void)
     return fail;
 }
 
+/* The harmonics ratio h per class (docs/estimator.md, harmonics): the fixed point against its
+ * double twin (max and mean of |fixed - double|, budget H_TWIN_BUDGET), against the true ratio,
+ * and against the report's flag threshold: no class without harmonics may reach it (a half
+ * order, the runout, noise or drift leaking into the one-period bins would flag a severity that
+ * is right), every class with them must exceed it. */
+static int harmonics_report(const result_t *by_class, const result_t *by_class_rf)
+{
+    const double flag = RATTLE_REPORT_HARMONICS_MAX / 4096.0;
+    int fail = 0;
+    printf("  harmonics ratio h = (2 dw_2 + 3 dw_3) / dw (true: harm, all %.2f; others 0), flagged "
+           "above %.4f:\n",
+           true_h(C_HARM), flag);
+    printf("  %-7s %8s %8s %12s %10s %10s | double: %8s %12s\n", "class", "min h", "max h",
+           "max |h-true|", "twin max", "twin mean", "max h", "max |h-true|");
+    for (int c = 0; c < C_N; c++) {
+        const result_t *r = &by_class[c];
+        const double mean = (r->h_twin_n > 0u) ? r->h_twin_sum / r->h_twin_n : 0.0;
+        printf("  %-7s %8.4f %8.4f %12.4f %10.5f %10.5f | %8.4f %12.4f\n", class_name[c], r->h_min,
+               r->h_max, r->h_true_max, r->h_twin_max, mean, by_class_rf[c].h_max,
+               by_class_rf[c].h_true_max);
+        if (r->h_twin_max > H_TWIN_BUDGET) {
+            printf("FAIL: %s: h fixed vs double %.5f > %.5f\n", class_name[c], r->h_twin_max,
+                   H_TWIN_BUDGET);
+            fail = 1;
+        }
+        if ((true_h(c) == 0.0) && (r->h_max > flag)) {
+            printf("FAIL: %s: h %.4f would flag a signal without harmonics\n", class_name[c],
+                   r->h_max);
+            fail = 1;
+        }
+        if ((true_h(c) > flag) && (r->h_min <= flag)) {
+            printf("FAIL: %s: h %.4f would not flag harmonics of h = %.2f\n", class_name[c],
+                   r->h_min, true_h(c));
+            fail = 1;
+        }
+    }
+    return fail;
+}
+
 int main(void)
 {
     static const unsigned cyls[] = {3u, 4u, 5u, 6u, 8u};
@@ -362,7 +442,7 @@ int main(void)
                     make_signal(&g, c, rates[ir], cyls[ic], st, &rng);
                     result_t rr;
                     double qf;
-                    const result_t r = run_case(&g, &cfg, &rr, &qf);
+                    const result_t r = run_case(&g, &cfg, true_h(c), &rr, &qf);
                     cases++;
                     result_add(&by_class[c], &r);
                     result_add(&by_class_rf[c], &rr);
@@ -418,6 +498,7 @@ int main(void)
         printf(" %.2f", 100.0 * by_start[st]);
     }
     printf(" %%\n");
+    fail |= harmonics_report(by_class, by_class_rf);
     fail |= unexplained();
     printf("%s\n", fail ? "FAILED" : "PASSED");
     return fail;

@@ -696,6 +696,79 @@ static void test_sine_table(void **state)
     }
 }
 
+/* Feed until the harmonics' slow loop is in state st (1 armed, 2 measuring), at most limit. */
+static void feed_until_harm(rattle_est_t *e, est_signal_t *g, uint8_t st, uint32_t limit)
+{
+    for (uint32_t i = 0u; (i < limit) && (e->harm != st); i++) {
+        feed(e, g, 1u);
+    }
+    assert_int_equal(e->harm, st);
+}
+
+/* The harmonics ratio (estimator_harm.c): measured in the last settling cycle, so the first
+ * valid output has it; again one cycle every RATTLE_EST_HARM_PERIODS periods (the slow loop
+ * hands the samples back to the hot path after it); 0 while not valid; a fault inside the slow
+ * loop stops it; a ratio beyond the format saturates; frames of several samples through both
+ * loops. */
+static void test_harmonics(void **state)
+{
+    (void)state;
+    const rattle_est_config_t c = good_cfg();
+    rattle_est_t e;
+    est_signal_t g = paper_signal();
+    g.n_extra = 1u; /* 2nd harmonic at 2 rad/s: h = 2 x 2 / 12.57 = 0.318 */
+    g.extra[0].order = 6.0;
+    g.extra[0].amp = 2.0;
+    assert_int_equal(rattle_est_init(&e, &c, NULL), RATTLE_OK);
+    rattle_est_out_t o;
+    assert_int_equal(rattle_est_get(&e, &o), RATTLE_ERR_NOT_READY);
+    assert_int_equal(o.harmonics, 0u);
+    assert_true(feed_until_valid(&e, &g, 2000u) > 0u);
+    assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
+    const double h_true = 2.0 * 2.0 / 12.57;
+    print_message("first valid output: h %.4f (true %.4f)\n", o.harmonics / 4096.0, h_true);
+    assert_true(fabs(o.harmonics / 4096.0 - h_true) < 0.01);
+    /* the next measurement: armed, measured over a cycle, back on the hot path */
+    assert_int_equal(e.harm, 0u);
+    assert_true(e.harm_wait > RATTLE_EST_HARM_ARM);
+    feed_until_harm(&e, &g, 1u, RATTLE_EST_HARM_PERIODS * 30u);
+    assert_int_equal(e.accept_lim, 0u);
+    feed_until_harm(&e, &g, 2u, 100u);
+    /* frames of 3 samples until the measured cycle closes */
+    for (uint32_t i = 0u; (i < 200u) && (e.harm != 0u); i++) {
+        rattle_q16_t f[3];
+        for (int k = 0; k < 3; k++) {
+            f[k] = est_to_q16(est_signal_next(&g));
+        }
+        assert_int_equal(rattle_est_push(&e, f, 3u), RATTLE_OK);
+    }
+    assert_int_equal(e.harm, 0u);
+    assert_int_equal(e.accept_lim, e.speed_span + 1u);
+    assert_int_equal(e.harm_wait, RATTLE_EST_HARM_PERIODS - c.cylinders - 1u);
+    feed(&e, &g, 400u);
+    assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
+    assert_true(fabs(o.harmonics / 4096.0 - h_true) < 0.01);
+    /* a missing sample inside the slow loop: a gap, the loop stopped */
+    feed_until_harm(&e, &g, 2u, RATTLE_EST_HARM_PERIODS * 30u);
+    const rattle_q16_t miss = RATTLE_SAMPLE_MISSING;
+    assert_int_equal(rattle_est_push(&e, &miss, 1u), RATTLE_OK);
+    assert_int_equal(e.harm, 0u);
+    assert_int_equal(rattle_est_get(&e, &o), RATTLE_ERR_NOT_READY);
+    assert_int_equal(o.state, RATTLE_EST_GAP);
+    assert_int_equal(o.harmonics, 0u);
+    assert_true(feed_until_valid(&e, &g, 2000u) > 0u);
+    assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
+    assert_true(fabs(o.harmonics / 4096.0 - h_true) < 0.01);
+    /* the ratio's format: beyond 16 it saturates; dw = 0 divides by 1 */
+    e.harm_amp = Q16(20.0);
+    assert_int_equal(rattle_est_harm_ratio(&e, (uint32_t)Q16(1.0)), RATTLE_EST_HARMONICS_MAX);
+    assert_int_equal(rattle_est_harm_ratio(&e, (uint32_t)Q16(2.0)), 40960u);
+    e.harm_amp = 3;
+    assert_int_equal(rattle_est_harm_ratio(&e, 0u), 3u * 4096u); /* 3 LSB over 1 LSB */
+    e.harm_amp = 0;
+    assert_int_equal(rattle_est_harm_ratio(&e, 0u), 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -709,6 +782,7 @@ int main(void)
         cmocka_unit_test(test_counters_saturate),  cmocka_unit_test(test_cycles),
         cmocka_unit_test(test_long_run),           cmocka_unit_test(test_near_speed_min),
         cmocka_unit_test(test_period_guards),      cmocka_unit_test(test_sine_table),
+        cmocka_unit_test(test_harmonics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

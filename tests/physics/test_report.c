@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "rattle/advanced/estimator.h"
 #include "rattle/advanced/report.h"
 #include "rebound_cell.h"
 #include "table1.h"
@@ -316,6 +317,53 @@ static void test_uncertain_status(void **state)
     assert_int_equal(r.status, RATTLE_REPORT_S_NO_RATTLE);
 }
 
+/* RATTLE_REPORT_S_HARMONICS: the harmonics ratio h above RATTLE_REPORT_HARMONICS_MAX flags a
+ * rattling pair's severity uncertain for that reason, on a report that stays fully valid and
+ * with the same values; at the threshold and below, and for RATTLE_EST_HARMONICS_UNMEASURED, it
+ * is not flagged; without rattle it is never flagged (the bus carries Uncertain only with a
+ * severity). Both impact models. */
+static void test_harmonics_status(void **state)
+{
+    (void)state;
+    const uint8_t models[2] = {RATTLE_IMPACT_PAPER, RATTLE_IMPACT_REBOUND};
+    for (int mi = 0; mi < 2; mi++) {
+        rattle_gear_coef_t c;
+        coef_table1(&c, models[mi]);
+        rattle_report_in_t in;
+        in_table1(&in);
+        rattle_report_t r0, r;
+        assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r0), RATTLE_OK);
+        assert_int_equal(r0.rattle, 1);
+        assert_false(r0.status & RATTLE_REPORT_S_HARMONICS);
+        const uint32_t irregular =
+            r0.status & (RATTLE_REPORT_S_UNCERTAIN | RATTLE_REPORT_S_IRREGULAR);
+        const uint16_t hs[5] = {1u, RATTLE_REPORT_HARMONICS_MAX - 1u, RATTLE_REPORT_HARMONICS_MAX,
+                                RATTLE_REPORT_HARMONICS_MAX + 1u, RATTLE_EST_HARMONICS_MAX};
+        for (int k = 0; k < 5; k++) {
+            in.harmonics = hs[k];
+            assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
+            const int flag = hs[k] > RATTLE_REPORT_HARMONICS_MAX;
+            assert_int_equal((r.status & RATTLE_REPORT_S_HARMONICS) != 0u, flag);
+            assert_int_equal((r.status & RATTLE_REPORT_S_UNCERTAIN) != 0u,
+                             flag || (irregular != 0u));
+            /* the irregular reason is the rebound table's, whatever h */
+            assert_int_equal(r.status & RATTLE_REPORT_S_IRREGULAR,
+                             irregular & RATTLE_REPORT_S_IRREGULAR);
+            assert_int_equal(r.valid, RATTLE_REPORT_V_ALL);
+            assert_true(r.rms == r0.rms && r.v_d == r0.v_d);
+        }
+        in.harmonics = (uint16_t)RATTLE_EST_HARMONICS_UNMEASURED;
+        assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
+        assert_false(r.status & RATTLE_REPORT_S_HARMONICS);
+        /* no rattle: not flagged whatever h */
+        in.harmonics = (uint16_t)RATTLE_EST_HARMONICS_MAX;
+        in.delta_omega = (rattle_q16_t)lround(0.01 * 65536.0);
+        assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
+        assert_int_equal(r.rattle, 0);
+        assert_int_equal(r.status, RATTLE_REPORT_S_NO_RATTLE);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -327,6 +375,7 @@ int main(void)
         cmocka_unit_test(test_index_saturates_invalid),
         cmocka_unit_test(test_speed_range_and_solver_domain),
         cmocka_unit_test(test_uncertain_status),
+        cmocka_unit_test(test_harmonics_status),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -48,6 +48,7 @@ static rattle_msg_rattle_status_t sent_status(uint8_t pair, uint8_t valid, bool 
     m.level_db = 394264; /* +6.02 dB */
     m.v_d = 19661;       /* 0.3 m/s */
     m.uncertain = uncertain;
+    m.uncertain_why = uncertain ? (uint8_t)RATTLE_CODEC_WHY_IRREGULAR : 0u;
     rattle_can_frame_t f;
     rattle_msg_rattle_status_t sent;
     assert_int_equal(rattle_codec_encode_rattle_status_sent(&m, 1u, &f, NULL, &sent), RATTLE_OK);
@@ -147,7 +148,9 @@ static void test_codec_sends_flag(void **state)
     assert_int_equal(rmon_uncertain_known(&st.pairs[0]), 1);
     assert_int_equal(rmon_uncertain_known(&st.pairs[2]), 0);
     assert_int_equal(rmon_uncertain_known(&st.pairs[3]), 0);
-    assert_string_equal(rmon_uncertain_note(&st.pairs[0]), " " RATTLE_CODEC_UNCERTAIN_TEXT);
+    assert_string_equal(rmon_uncertain_note(&st.pairs[0]), RATTLE_CODEC_UNCERTAIN_TEXT);
+    assert_string_equal(rmon_uncertain_sep(&st.pairs[0]), " ");
+    assert_string_equal(rmon_uncertain_sep(&st.pairs[1]), "");
     assert_string_equal(rmon_uncertain_note(&st.pairs[1]), "");
 }
 
@@ -191,9 +194,11 @@ static void test_json_status(void **state)
     mem_open(&m);
     rmon_json_status(m.f, &st, &g_app);
     char *text = mem_close(&m);
-    /* one "uncertain" per pair object, in pair order: true, false, null (status), null (RMS) */
-    const char *want[NP] = {"\"uncertain\":true}", "\"uncertain\":false}", "\"uncertain\":null}",
-                            "\"uncertain\":null}"};
+    /* one "uncertain" per pair object, in pair order: true, false, null (status), null (RMS),
+     * each with its reason (null unless flagged) */
+    const char *want[NP] = {
+        "\"uncertain\":true,\"reason\":\"irregular\"}", "\"uncertain\":false,\"reason\":null}",
+        "\"uncertain\":null,\"reason\":null}", "\"uncertain\":null,\"reason\":null}"};
     const char *p = text;
     for (unsigned i = 0; i < NP; i++) {
         char key[32];
@@ -256,7 +261,7 @@ static void test_updates_csv(void **state)
         snprintf(col, sizeof col, ",%s_uncertain", g_app.pair_name[i]);
         count_in(line, col, 1u);
     }
-    /* rows: 5 estimator columns, then 5 per pair; the 5th of a pair is uncertain */
+    /* rows: 5 estimator columns, then 6 per pair; the 5th of a pair is uncertain, the 6th why */
     const char *want0[3] = {"1", "1", "0"};
     for (unsigned k = 0; k < 3u; k++) {
         line_of(csv, 1u + k, line, sizeof line);
@@ -266,12 +271,14 @@ static void test_updates_csv(void **state)
         while (s != NULL && n < 64u) {
             f[n++] = strsep(&s, ",");
         }
-        assert_int_equal(n, 5u + 5u * g_app.n_pairs);
-        assert_string_equal(f[5 + 4], want0[k]); /* pair 0 */
-        assert_string_equal(f[10 + 4], "0");     /* pair 1: not flagged */
-        assert_string_equal(f[15 + 4], "");      /* pair 2: status invalid: unknown */
-        assert_string_equal(f[20 + 4], "");      /* pair 3: no RMS: unknown */
-        assert_string_equal(f[20 + 2], "");      /* ... like its RMS */
+        assert_int_equal(n, 5u + 6u * g_app.n_pairs);
+        assert_string_equal(f[5 + 4], want0[k]);                                /* pair 0 */
+        assert_string_equal(f[5 + 5], (want0[k][0] == '1') ? "irregular" : ""); /* its reason */
+        assert_string_equal(f[11 + 4], "0"); /* pair 1: not flagged */
+        assert_string_equal(f[11 + 5], "");  /* ... no reason */
+        assert_string_equal(f[17 + 4], "");  /* pair 2: status invalid: unknown */
+        assert_string_equal(f[23 + 4], "");  /* pair 3: no RMS: unknown */
+        assert_string_equal(f[23 + 2], "");  /* ... like its RMS */
     }
     free(csv);
     assert_int_equal(u->pair[0].n_uncertain, 2u);
@@ -288,7 +295,7 @@ static void test_updates_csv(void **state)
     mem_open(&m);
     ran_pair_summary(m.f, g_app.pair_name[1], "rebound", &u->pair[1]);
     sum = mem_close(&m);
-    count_in(sum, "; " RATTLE_CODEC_UNCERTAIN_TEXT " in 0 of 3 updates with a valid RMS\n", 1u);
+    count_in(sum, "; uncertain in 0 of 3 updates with a valid RMS\n", 1u);
     free(sum);
     free(u);
 }

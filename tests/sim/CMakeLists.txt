@@ -23,11 +23,12 @@ rattle_warnings(test_sim_numfmt)
 add_test(NAME sim_numfmt COMMAND test_sim_numfmt)
 set_tests_properties(sim_numfmt PROPERTIES LABELS unit)
 # The severity with a harmonic of the firing order in the speed: the estimator's delta_omega is
-# asserted, the single-order model's error against the truth printed (docs/physics.md section 10).
+# asserted, the single-order model's error against the truth printed (docs/physics.md section 10),
+# every update flagged uncertain for the harmonics; a single-order scenario is not.
 add_test(NAME sim_two_orders_severity
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/two_orders.sh $<TARGET_FILE:rattle-sim>
           $<TARGET_FILE:rattle-analyze> ${PROJECT_SOURCE_DIR}/host-sim/scenarios/two_orders.ini
-          ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+          ${PROJECT_SOURCE_DIR}/examples/table1.ini ${PROJECT_SOURCE_DIR}/host-sim/scenarios/table1.ini)
 set_tests_properties(sim_two_orders_severity PROPERTIES LABELS unit TIMEOUT 120)
 # validate.csv's uncertain column and the "(flagged uncertain)" of the printed rebound misses
 # agree case by case (full grid, about 1.5 s).

@@ -6,6 +6,11 @@ truth (rattle-sim run, 3 s, kinematic drive) against the library's single-order 
 equivalent amplitudes of the acceleration waveform (none: the firing order's own; peak: the peak
 deceleration; rms: the acceleration's RMS; perperiod: the peak deceleration of each firing
 period, severities averaged), evaluated by rattle-calib --delta (the ECU's fixed-point figure).
+Last, the harmonics ratio h = k a / 12.57 of each row (k = 2 for order 6, 3 for order 9: the
+acceleration of the harmonic relative to the firing order's, the estimator's
+rattle_est_out_t.harmonics) and the smallest h at which the library's severity ("none") leaves
++-10 %, interpolated linearly in h between the amplitudes of one order and phase (from h = 0,
+error 0): the report's flag threshold RATTLE_REPORT_HARMONICS_MAX is chosen below it.
 Usage: harmonics.py BUILD_DIR (e.g. build/host); about 1 min."""
 import os
 import re
@@ -72,3 +77,23 @@ for k in rows[0][4]:
         e = np.array([r[4][k] / r[3] - 1 for r in rows if r[0] == o2])
         print(f"{k:>9} order {o2:3g}: mean {100 * e.mean():+5.1f} %, from {100 * e.min():+5.1f} "
               f"to {100 * e.max():+5.1f} %")
+# the harmonics ratio and where the severity error leaves +-10 %
+print("harmonics ratio h = k amp / 12.57 (k = order / 3) and the library's severity error:")
+cross = []
+for o2 in (6.0, 9.0):
+    k = o2 / 3.0
+    for ph in (0.0, 0.7, 1.57, 3.14, 4.71):
+        pts = [(0.0, 0.0)] + [(k * r[1] / A1, r[4]["none"] / r[3] - 1) for r in rows
+                              if r[0] == o2 and r[2] == ph]
+        print(f"  order {o2:g} phase {ph:4g}: " +
+              ", ".join(f"h {h:.3f} {100 * e:+.1f} %" for h, e in pts[1:]))
+        for (h0, e0), (h1, e1) in zip(pts, pts[1:]):
+            if abs(e1) >= 0.10:
+                # linear in h between the two points, |e| from |e0| to |e1|
+                hc = h0 + (0.10 - abs(e0)) / (abs(e1) - abs(e0)) * (h1 - h0)
+                cross.append((hc, o2, ph))
+                break
+hc, o2, ph = min(cross)
+print(f"smallest h at which the severity error leaves +-10 %: {hc:.3f} (order {o2:g}, phase {ph:g}); "
+      f"largest h of a row still within +-10 % (the error depends on the phase): "
+      f"{max(k * r[1] / A1 for r in rows for k in [r[0] / 3.0] if r[0] in (6.0, 9.0) and abs(r[4]['none'] / r[3] - 1) < 0.10):.3f}")

@@ -105,9 +105,32 @@ typedef enum rattle_codec_impact {
 #define RATTLE_CODEC_RS_VALID_ALL    0x1Fu
 
 /* The wording every readout uses for a severity flagged uncertain (rattle_msg_rattle_status_t
- * .uncertain, RATTLE_REPORT_S_UNCERTAIN in rattle/advanced/report.h): rattlemon, rattle-analyze,
- * rattle-calib and the demo print this string, so they say the same thing. */
+ * .uncertain, RATTLE_REPORT_S_UNCERTAIN in rattle/advanced/report.h), one per reason
+ * (rattle_codec_uncertain_text() picks it): rattlemon, rattle-analyze, rattle-calib and the demo
+ * print these strings, so they say the same thing. */
+/* the rebound model: an irregular impact orbit (RATTLE_REPORT_S_IRREGULAR) */
 #define RATTLE_CODEC_UNCERTAIN_TEXT "uncertain (irregular rattle; may be off by more than 10 %)"
+/* harmonics of the firing order the single-order model does not take (RATTLE_REPORT_S_HARMONICS) */
+#define RATTLE_CODEC_UNCERTAIN_HARMONICS_TEXT                                                      \
+    "uncertain (harmonics of the firing order; may be off by more than 10 %)"
+/* both reasons */
+#define RATTLE_CODEC_UNCERTAIN_BOTH_TEXT                                                           \
+    "uncertain (irregular rattle, harmonics of the firing order; may be off by more than 10 %)"
+/* a flag whose reason is not known: decoded from the bus, which carries the one Uncertain bit */
+#define RATTLE_CODEC_UNCERTAIN_UNKNOWN_TEXT                                                        \
+    "uncertain (reason not on the bus; may be off by more than 10 %)"
+
+/* Reasons of a severity flagged uncertain (rattle_msg_rattle_status_t.uncertain_why, bits). */
+#define RATTLE_CODEC_WHY_IRREGULAR 0x01u /* RATTLE_REPORT_S_IRREGULAR */
+#define RATTLE_CODEC_WHY_HARMONICS 0x02u /* RATTLE_REPORT_S_HARMONICS */
+
+/* The readouts' text for a flag of reasons why (RATTLE_CODEC_WHY_* bits; 0 = not known):
+ * RATTLE_CODEC_UNCERTAIN_TEXT, _HARMONICS_TEXT, _BOTH_TEXT or _UNKNOWN_TEXT (never NULL). */
+const char *rattle_codec_uncertain_text(uint8_t why);
+
+/* The same as one word for machine readouts (rattlemon --json "reason", rattle-analyze's
+ * updates.csv): "irregular", "harmonics", "irregular+harmonics" or "unknown" (never NULL). */
+const char *rattle_codec_uncertain_reason(uint8_t why);
 
 /* Severity of one gear pair. A field whose valid bit is clear is sent as not available and
  * decodes as 0. Saturation bits: 0 rms_level, 1 index, 2 level_db, 3 v_d.
@@ -138,6 +161,10 @@ typedef struct rattle_msg_rattle_status {
                              * point is irregular (rebound model), v_d and the RMS levels may be
                              * off by more than 10 %; true only with a valid status, rattle and a
                              * valid rms_level (see above) */
+    uint8_t uncertain_why;  /* why it is uncertain, RATTLE_CODEC_WHY_* bits, set by the node from
+                             * its report (RATTLE_REPORT_S_IRREGULAR, _S_HARMONICS); not on the
+                             * wire: 0 (not known) in a decoded frame; the encoder's "sent" copy
+                             * keeps the sender's with a flag that went out */
 } rattle_msg_rattle_status_t;
 
 /* ---- 0x3B0 EstimatorStatus --------------------------------------------------------------- */

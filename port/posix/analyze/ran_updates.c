@@ -19,7 +19,8 @@ void ran_updates_init(ran_updates_t *u, FILE *upd, FILE *spd, const rmon_app_t *
     fputs("t,omega_m,delta_omega,quality,est_state", upd);
     for (unsigned i = 0; i < app->n_pairs; i++) {
         const char *nm = app->pair_name[i];
-        fprintf(upd, ",%s_rattle,%s_class,%s_rms,%s_index,%s_uncertain", nm, nm, nm, nm, nm);
+        fprintf(upd, ",%s_rattle,%s_class,%s_rms,%s_index,%s_uncertain,%s_why", nm, nm, nm, nm, nm,
+                nm);
     }
     fputc('\n', upd);
     fputs("t,speed\n", spd);
@@ -107,6 +108,9 @@ static void pair_row(ran_updates_t *u, const rmon_status_t *st, unsigned i)
     field(u->upd, "%.5f", idx, iv); /* Q15.16 as decoded (wire LSB 0.01) */
     const int uk = rmon_uncertain_known(p);
     field(u->upd, "%.0f", p->uncertain ? 1.0 : 0.0, uk);
+    /* why it is flagged (rattle_codec_uncertain_reason()); empty unless flagged */
+    fprintf(u->upd, ",%s",
+            (uk && p->uncertain) ? rattle_codec_uncertain_reason(p->uncertain_why) : "");
     if (sv) {
         s->n_status++;
         s->n_rattle += p->rattle ? 1u : 0u;
@@ -121,6 +125,7 @@ static void pair_row(ran_updates_t *u, const rmon_status_t *st, unsigned i)
     }
     if (uk && p->uncertain) {
         s->n_uncertain++;
+        s->n_why[p->uncertain_why & (RATTLE_CODEC_WHY_IRREGULAR | RATTLE_CODEC_WHY_HARMONICS)]++;
     }
     if (iv) {
         s->index_sum += idx;
@@ -260,9 +265,16 @@ void ran_pair_summary(FILE *f, const char *name, const char *model, const ran_pa
                 p->rms_sum / (double)p->n_rms, p->rms_min, p->rms_max,
                 p->index_sum / (double)p->n_index, (unsigned long long)p->n_rms);
     }
-    if (p->n_rms > 0u) {
-        fprintf(f, "; %s in %llu of %llu updates with a valid RMS", RATTLE_CODEC_UNCERTAIN_TEXT,
-                (unsigned long long)p->n_uncertain, (unsigned long long)p->n_rms);
+    if ((p->n_rms > 0u) && (p->n_uncertain == 0u)) {
+        fprintf(f, "; uncertain in 0 of %llu updates with a valid RMS",
+                (unsigned long long)p->n_rms);
+    }
+    for (uint8_t why = 0u; (p->n_rms > 0u) && (why < 4u); why++) {
+        if (p->n_why[why] > 0u) {
+            fprintf(f, "; %s in %llu of %llu updates with a valid RMS",
+                    rattle_codec_uncertain_text(why), (unsigned long long)p->n_why[why],
+                    (unsigned long long)p->n_rms);
+        }
     }
     fputc('\n', f);
 }

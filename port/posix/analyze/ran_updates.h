@@ -25,6 +25,8 @@ typedef struct ran_pair_stats {
     uint64_t n_class[3];              /* ... per class none / single / double */
     uint64_t n_rms;                   /* updates with a valid RMS */
     uint64_t n_uncertain;             /* ... of which flagged uncertain (RattleStatus Uncertain) */
+    uint64_t n_why[4];                /* ... of those per reason (uncertain_why, RATTLE_CODEC_WHY_*
+                                         bits: 0 not known, irregular, harmonics, both) */
     double rms_sum, rms_min, rms_max; /* m/s^2 */
     uint64_t n_index;                 /* updates with a valid index */
     double index_sum;                 /* x ref */
@@ -66,7 +68,9 @@ rmon_feed_sink_t ran_updates_sink(ran_updates_t *u);
 
 /* The summary line of pair name (impact model model): "pair NAME (impact model M): ", the
  * rattle and class counts, the means of RMS and index, and how many of the updates with a valid
- * RMS were flagged uncertain (RATTLE_CODEC_UNCERTAIN_TEXT), then a newline. scripts/demo.sh
+ * RMS were flagged uncertain, per reason (rattle_codec_uncertain_text(): "; TEXT in N of M
+ * updates with a valid RMS" for each reason met, or "; uncertain in 0 of M ..." for none), then a
+ * newline. scripts/demo.sh
  * reads this line from summary.txt. Without any valid update: "no valid update", then the most
  * frequent reason of the library's reports (": REASON (RATTLE_REPORT_S_X) in N of M updates";
  * with S_OIL and a valid oil temperature outside -20 .. 120 degC, the temperature). */

@@ -72,6 +72,8 @@ typedef struct rattle_ref_est {
      * 2 dw_2 + 3 dw_3 of the last measured period, rad/s */
     unsigned harm;
     uint32_t harm_wait;
+    unsigned harm_left; /* periods of the measured cycle still to close */
+    double harm_n;      /* samples of its closed periods */
     double h_sum[4];
     double harm_amp;
     double out_harmonics; /* (2 dw_2 + 3 dw_3) / delta_omega of the output */

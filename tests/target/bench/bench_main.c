@@ -61,6 +61,12 @@ static uintptr_t current_sp(void)
 
 static rattle_est_t est;
 
+/* Samples of one harmonics interval of the bench signal (RATTLE_EST_HARM_PERIODS excitation
+ * periods of 25 samples: 40 Hz at 1 kHz): phases 1 and 2 each span one, so that their means hold
+ * the one engine cycle in it that the estimator's slower harmonics loop measures
+ * (docs/estimator.md, harmonics) beside the hot path's periods. */
+#define EST_INTERVAL_SAMPLES (RATTLE_EST_HARM_PERIODS * 25u)
+
 static const rattle_est_config_t est_cfg = {
     .sample_rate_hz = 1000u,
     .cylinders = 6u,
@@ -265,7 +271,7 @@ int main(void)
     rattle_bench_phase(1, "rattle_est_push, 1 sample per call");
     const uintptr_t sp0 = current_sp();
     const uintptr_t painted = stack_paint();
-    for (int i = 0; i < 1000; i++) {
+    for (unsigned i = 0u; i < EST_INTERVAL_SAMPLES; i++) {
         const rattle_q16_t x = bench_signal_next(&sig);
         rattle_mark_start();
         (void)rattle_est_push(&est, &x, 1u);
@@ -275,7 +281,7 @@ int main(void)
                         "B");
 
     rattle_bench_phase(2, "rattle_est_push, 3 samples per call (1 frame)");
-    for (int i = 0; i < 300; i++) {
+    for (unsigned i = 0u; i < ((EST_INTERVAL_SAMPLES + 2u) / 3u); i++) {
         rattle_q16_t x[3];
         for (int k = 0; k < 3; k++) {
             x[k] = bench_signal_next(&sig);

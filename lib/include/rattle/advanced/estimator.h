@@ -82,9 +82,10 @@ typedef enum rattle_est_fault {
     RATTLE_EST_FAULT_STEP = 5     /* |sample - previous sample| > step_max */
 } rattle_est_fault_t;
 
-/* Periods between two measurements of the harmonics (the start of one measured period to the
- * next): their sums run in one period of these only (a slower path of the hot loop), so that
- * they add little to the mean cost per sample (docs/estimator.md, harmonics). */
+/* Excitation periods between two measurements of the harmonics (the start of one measured
+ * engine cycle to the next; > RATTLE_EST_CYLINDERS_MAX + 3): their sums run in one cycle of
+ * these only (a slower path of the hot loop), so that they add little to the mean cost per
+ * sample (docs/estimator.md, harmonics). */
 #define RATTLE_EST_HARM_PERIODS 128u
 /* Largest harmonics value (UQ4.12, 15.9995): a larger ratio saturates here. */
 #define RATTLE_EST_HARMONICS_MAX 0xFFFEu
@@ -117,7 +118,7 @@ typedef struct rattle_est_out {
     uint16_t harmonics;       /* h = (2 dw_2 + 3 dw_3) / delta_omega, the acceleration of the
                                  harmonics 2 n_o, 3 n_o relative to the firing order's, UQ4.12:
                                  [0, RATTLE_EST_HARMONICS_MAX] (0 .. 15.9995, LSB 2.4e-4,
-                                 saturating), measured over one period every
+                                 saturating), measured over one engine cycle every
                                  RATTLE_EST_HARM_PERIODS periods (docs/estimator.md, harmonics);
                                  RATTLE_EST_HARMONICS_UNMEASURED from an input that does not
                                  measure it (the edge input); 0 unless state == VALID */
@@ -173,9 +174,9 @@ typedef struct rattle_est {
     uint8_t edge_cs;        /* 1 while the open period is an edge of a window (its running sums
                                run_c, run_s are kept), 0 otherwise (they stay 0) */
     uint8_t harm;           /* harmonics measurement: 0 idle, 1 armed (the period before the
-                               measured one runs in the slow loop, its first sample already
-                               taken), 2 measuring (the open period's harmonic sums h_sum) */
-    uint8_t pad0;
+                               measured cycle runs in the slow loop, its first sample already
+                               taken), 2 measuring (the cycle's harmonic sums h_sum) */
+    uint8_t harm_left;      /* periods of the measured cycle still to close (harm 2) */
     /* current period (block): plain and running sums as accumulated by the hot path. Between
      * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn.
      * Its sample count is (phase - phase0) / dphi + 1 (rattle_est_block_n()). */
@@ -208,12 +209,14 @@ typedef struct rattle_est {
     rattle_q16_t cyc_b[RATTLE_EST_QUALITY_HISTORY];
     rattle_q16_t cyc_m[RATTLE_EST_QUALITY_HISTORY];
     int64_t win_r; /* worst cycle residual r_c in the window, (rad/s)^2 Q16 */
-    /* harmonics (docs/estimator.md): sums over the measured period of x cos 2 phi, x sin 2 phi,
-     * x cos 3 phi, x sin 3 phi (x = sample - baseline), Q15.16 x Q1.15 (< 2^57) */
+    /* harmonics (docs/estimator.md): sums over the measured cycle of x cos 2 phi, x sin 2 phi,
+     * x cos 3 phi, x sin 3 phi (x = sample - baseline - the last cycle's firing order),
+     * Q15.16 x Q1.15 (< 2^61: < 2^20 samples) */
     int64_t h_sum[4];
     uint32_t harm_wait;    /* periods before the next measurement is armed (countdown) */
-    rattle_q16_t harm_amp; /* 2 dw_2 + 3 dw_3 of the last measured period, rad/s Q15.16 (the
-                              first is measured in the last period of settling, before the first
+    uint32_t harm_n;       /* samples of the measured cycle's closed periods */
+    rattle_q16_t harm_amp; /* 2 dw_2 + 3 dw_3 of the last measured cycle, rad/s Q15.16 (the
+                              first is measured in the last cycle of settling, before the first
                               output) */
     /* published output */
     rattle_q16_t out_omega;       /* rad/s Q15.16 */

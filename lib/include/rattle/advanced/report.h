@@ -51,6 +51,21 @@ extern "C" {
  * RMS may be off by more than 10 %; set from rattle_impact_t.uncertain, never clears a validity
  * bit */
 #define RATTLE_REPORT_S_UNCERTAIN ((uint32_t)1u << 9)
+/* valid, but the measured speed carries harmonics of the firing order (2 n_o, 3 n_o) strong
+ * enough that the single-order impact model's severity is off by more than 10 %: the
+ * estimator's harmonics ratio h (rattle_est_out_t.harmonics) above RATTLE_REPORT_HARMONICS_MAX
+ * (docs/physics.md, "One order"); set together with RATTLE_REPORT_S_UNCERTAIN (its reason),
+ * only where that is set for the rebound model (rattle, v_d valid); never clears a validity
+ * bit */
+#define RATTLE_REPORT_S_HARMONICS ((uint32_t)1u << 10)
+/* the reason of a RATTLE_REPORT_S_UNCERTAIN set from the rebound model (irregular orbit), beside
+ * RATTLE_REPORT_S_HARMONICS: host readouts name the reason (rattle_codec_uncertain_text()) */
+#define RATTLE_REPORT_S_IRREGULAR ((uint32_t)1u << 11)
+/* Largest harmonics ratio h (UQ4.12, as rattle_est_out_t.harmonics) whose severity is not
+ * flagged: 0.125 (512), the smallest h at which tools/study/harmonics.py measures a severity
+ * error beyond 10 % (docs/physics.md, "One order"). RATTLE_EST_HARMONICS_UNMEASURED (an input
+ * that does not measure the harmonics) is not flagged. */
+#define RATTLE_REPORT_HARMONICS_MAX 512u
 
 /* One gear pair's severity report. */
 typedef struct rattle_report {
@@ -86,8 +101,13 @@ typedef struct rattle_report_in {
     uint8_t oil_valid;        /* 1 if oil_temp is valid */
     uint8_t state_ok;         /* 1 if the transmission state allows an estimate */
     uint8_t reserved;
-    uint32_t zeta_q30; /* the pair's zeta, UQ2.30 (rattle_gear_zeta_q30(coef), a constant of the
-                          pair the monitor computes once); 0: computed from coef on each call */
+    uint32_t zeta_q30;  /* the pair's zeta, UQ2.30 (rattle_gear_zeta_q30(coef), a constant of the
+                           pair the monitor computes once); 0: computed from coef on each call */
+    uint16_t harmonics; /* harmonics ratio h of the speed, UQ4.12 (rattle_est_out_t.harmonics):
+                           above RATTLE_REPORT_HARMONICS_MAX the severity is flagged
+                           (RATTLE_REPORT_S_HARMONICS); 0 or RATTLE_EST_HARMONICS_UNMEASURED:
+                           none measured, not flagged */
+    uint16_t pad;
 } rattle_report_in_t;
 
 /* Full update of one pair: pinion speed = omega_m * ratio, dw_p = delta_omega * ratio,

@@ -36,7 +36,7 @@ int main(void)
     }
     double t1 = now_ns();
     rattle_msg_rattle_status_t rs = {
-        3, RATTLE_CODEC_RS_VALID_ALL, true, 2, 140 * 65536, 65536, 3 * 65536, 32768, false};
+        3, RATTLE_CODEC_RS_VALID_ALL, true, 2, 140 * 65536, 65536, 3 * 65536, 32768, false, 0u};
     rattle_can_frame_t g;
     double t2 = now_ns();
     for (unsigned i = 0; i < N; i++) {

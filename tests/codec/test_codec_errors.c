@@ -224,7 +224,7 @@ static void test_decode_range_errors(void **state)
     }
     /* a valid rattle status must carry a class 0..2 */
     rattle_msg_rattle_status_t rs = {4,    RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0,
-                                     false};
+                                     false, 0u};
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, NULL), RATTLE_OK);
     poke(&f, RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 4, 13, 2, 3);
     assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
@@ -259,7 +259,7 @@ static void test_encode_unrepresentable(void **state)
     gs.trans_state = 3;
     assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 16, &f, &sat), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(f.len, 0);
-    rattle_msg_rattle_status_t rs = {8, RATTLE_CODEC_RS_VALID_ALL, false, 0, 0, 0, 0, 0, false};
+    rattle_msg_rattle_status_t rs = {8, RATTLE_CODEC_RS_VALID_ALL, false, 0, 0, 0, 0, 0, false, 0u};
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_ABOVE_MAX);
     assert_int_equal(f.len, 0);
     rs.pair = 7;
@@ -301,7 +301,7 @@ static void test_saturation_reported(void **state)
     assert_int_equal(sat, 0u);
     rattle_msg_rattle_status_t rs = {
         0,    RATTLE_CODEC_RS_VALID_ALL, true, 2, -65536, 100 * 65536, -300 * 65536, 30 * 65536,
-        false};
+        false, 0u};
     /* the contract: RmsLevel and LevelDb below their floors are the floors (not saturation);
      * Index and Vd beyond their maxima are not available */
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
@@ -344,7 +344,7 @@ static void test_vd_saturation_at_max(void **state)
     const bool ok[] = {true, true, false, false, false};
     for (unsigned k = 0; k < sizeof v / sizeof v[0]; k++) {
         rattle_msg_rattle_status_t rs = {
-            3, RATTLE_CODEC_RS_VALID_ALL, true, 2, 140 * 65536, 65536, 0, v[k], false};
+            3, RATTLE_CODEC_RS_VALID_ALL, true, 2, 140 * 65536, 65536, 0, v[k], false, 0u};
         rs.uncertain = true;
         rattle_can_frame_t f;
         uint32_t sat = 0;
@@ -374,7 +374,7 @@ static void test_uncertain_rules(void **state)
         const bool flag = (c & 1u) != 0u, sv = (c & 2u) != 0u, rattle = (c & 4u) != 0u;
         const bool rms = (c & 8u) != 0u;
         rattle_msg_rattle_status_t rs = {
-            1, RATTLE_CODEC_RS_VALID_ALL, rattle, 2, 100 * 65536, 65536, 0, 65536 / 5, false};
+            1, RATTLE_CODEC_RS_VALID_ALL, rattle, 2, 100 * 65536, 65536, 0, 65536 / 5, false, 0u};
         rs.uncertain = flag;
         rs.valid = (uint8_t)(RATTLE_CODEC_RS_VALID_ALL & ~(sv ? 0u : RATTLE_CODEC_RS_VALID_STATUS) &
                              ~(rms ? 0u : RATTLE_CODEC_RS_VALID_RMS));
@@ -392,7 +392,7 @@ static void test_uncertain_rules(void **state)
     }
     /* decoder: the bit poked into frames that lack one condition each */
     rattle_msg_rattle_status_t base = {
-        5, RATTLE_CODEC_RS_VALID_ALL, true, 1, 90 * 65536, 65536, 0, 65536 / 4, false};
+        5, RATTLE_CODEC_RS_VALID_ALL, true, 1, 90 * 65536, 65536, 0, 65536 / 4, false, 0u};
     rattle_msg_rattle_status_t bad[3] = {base, base, base};
     bad[0].valid = 0;      /* status not valid */
     bad[1].rattle = false; /* no rattle (RMS = 0 by the contract) */
@@ -466,7 +466,7 @@ static void test_per_message_decoders(void **state)
     assert_int_equal(ctr, 9);
     assert_true(gs.oil_temp_valid && gs.clutch_engaged && gs.idle);
     rattle_msg_rattle_status_t rs = {6,    RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0,
-                                     false};
+                                     false, 0u};
     rattle_msg_rattle_status_t rso;
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 10, &f, NULL), RATTLE_OK);
     assert_int_equal(rattle_codec_decode_rattle_status(&f, &rso, &ctr), RATTLE_OK);

@@ -440,7 +440,8 @@ static void base_frame(rattle_codec_slot_t slot, uint8_t counter, rattle_can_fra
                                         65536,
                                         3 * 65536,
                                         65536 / 2,
-                                        false};
+                                        false,
+                                        0u};
         assert_int_equal(rattle_codec_encode_rattle_status(&m, counter, f, &sat), RATTLE_OK);
     }
 }

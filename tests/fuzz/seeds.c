@@ -75,7 +75,7 @@ static int codec_seeds(const char *dir)
                                          65536,
                                          0,
                                          65536 / 4,
-                                         (p & 1u) != 0u};
+                                         (p & 1u) != 0u, 0u};
         rattle_can_frame_t f;
         must(rattle_codec_encode_rattle_status(&rs, p, &f, NULL));
         rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));

@@ -45,7 +45,7 @@ static void est_words(const lv_ctx_t *ctx, int32_t err, uint32_t out[7])
     out[0] = (uint32_t)o.omega_m;
     out[1] = (uint32_t)o.delta_omega;
     out[2] = (uint32_t)o.quality | ((uint32_t)o.state << 16) | ((uint32_t)o.last_fault << 24);
-    out[3] = o.periods;
+    out[3] = o.periods ^ ((uint32_t)o.harmonics << 16); /* harmonics: docs/estimator.md */
     out[4] = o.counters.samples ^ (o.counters.missing << 16);
     out[5] = o.counters.resets | (o.counters.outputs << 16);
     out[6] = (uint32_t)err ^ ((uint32_t)g << 8) ^ ((uint32_t)ctx->init_err << 16);
@@ -86,6 +86,8 @@ static void report_words(uint32_t seed, rattle_q16_t dw, rattle_q16_t wm, uint32
         in.omega_m = wm;
         in.delta_omega = dw;
         in.half_order = lcg(&x, 3u, 13u);
+        /* both sides of the harmonics flag (RATTLE_REPORT_HARMONICS_MAX = 512) */
+        in.harmonics = (uint16_t)lcg(&x, 0u, 1024u);
         in.oil_temp = 70 * 65536;
         in.speed_valid = 1u;
         in.oil_valid = 1u;

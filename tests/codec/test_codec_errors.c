@@ -223,8 +223,8 @@ static void test_decode_range_errors(void **state)
         assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
     }
     /* a valid rattle status must carry a class 0..2 */
-    rattle_msg_rattle_status_t rs = {4,    RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0,
-                                     false, 0u};
+    rattle_msg_rattle_status_t rs = {
+        4, RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0, false, 0u};
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, NULL), RATTLE_OK);
     poke(&f, RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + 4, 13, 2, 3);
     assert_int_equal(rattle_codec_decode(NULL, &f, &m), RATTLE_ERR_ABOVE_MAX);
@@ -300,8 +300,8 @@ static void test_saturation_reported(void **state)
     assert_int_equal(rattle_codec_encode_gearbox_state(&gs, 0, &f, &sat), RATTLE_OK);
     assert_int_equal(sat, 0u);
     rattle_msg_rattle_status_t rs = {
-        0,    RATTLE_CODEC_RS_VALID_ALL, true, 2, -65536, 100 * 65536, -300 * 65536, 30 * 65536,
-        false, 0u};
+        0, RATTLE_CODEC_RS_VALID_ALL, true, 2, -65536, 100 * 65536, -300 * 65536, 30 * 65536, false,
+        0u};
     /* the contract: RmsLevel and LevelDb below their floors are the floors (not saturation);
      * Index and Vd beyond their maxima are not available */
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 0, &f, &sat), RATTLE_ERR_OVERFLOW);
@@ -465,8 +465,8 @@ static void test_per_message_decoders(void **state)
     assert_int_equal(rattle_codec_decode_gearbox_state(&f, &gs, &ctr), RATTLE_OK);
     assert_int_equal(ctr, 9);
     assert_true(gs.oil_temp_valid && gs.clutch_engaged && gs.idle);
-    rattle_msg_rattle_status_t rs = {6,    RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0,
-                                     false, 0u};
+    rattle_msg_rattle_status_t rs = {
+        6, RATTLE_CODEC_RS_VALID_ALL, true, 1, 65536, 65536, 0, 0, false, 0u};
     rattle_msg_rattle_status_t rso;
     assert_int_equal(rattle_codec_encode_rattle_status(&rs, 10, &f, NULL), RATTLE_OK);
     assert_int_equal(rattle_codec_decode_rattle_status(&f, &rso, &ctr), RATTLE_OK);

@@ -182,7 +182,7 @@ static void test_same_as_edge_input(void **state)
                                        1u,
                                        1u,
                                        0u,
-                                       0u, /* zeta 0: computed from the coefficients */
+                                       0u,          /* zeta 0: computed from the coefficients */
                                        a.harmonics, /* the edge input's: not measured */
                                        0u};
         rattle_drag_cache_t cache;

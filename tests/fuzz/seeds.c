@@ -67,15 +67,9 @@ static int codec_seeds(const char *dir)
     rc |= write_file(dir, "codec", n++, buf, len);
     /* One frame of every status message (odd pairs with the severity flagged uncertain). */
     for (uint8_t p = 0; p < 8u; p++) {
-        rattle_msg_rattle_status_t rs = {p,
-                                         RATTLE_CODEC_RS_VALID_ALL,
-                                         true,
-                                         2,
-                                         120 * 65536,
-                                         65536,
-                                         0,
-                                         65536 / 4,
-                                         (p & 1u) != 0u, 0u};
+        rattle_msg_rattle_status_t rs = {
+            p, RATTLE_CODEC_RS_VALID_ALL, true, 2, 120 * 65536, 65536, 0, 65536 / 4, (p & 1u) != 0u,
+            0u};
         rattle_can_frame_t f;
         must(rattle_codec_encode_rattle_status(&rs, p, &f, NULL));
         rc |= write_file(dir, "codec", n++, buf, put_frame(buf, &f));

@@ -30,6 +30,7 @@ def main(upd_path, json_path):
             want[f"{n}_index"] = p.get("index")
             u = p.get("uncertain", "missing")  # the key must be there (null when unknown)
             want[f"{n}_uncertain"] = u if u in (None, "missing") else int(u)
+            want[f"{n}_why"] = p.get("reason", "missing")  # its reason (null unless flagged)
         for k, v in want.items():
             got = r[k]
             if v == "missing":

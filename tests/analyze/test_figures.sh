@@ -33,7 +33,7 @@ check_est() {
 # RMS and index agree (index = RMS / rms_ref).
 check_pairs() {
   local name=$1 f=$2 truth=$3 gb=$4 want="t,omega_m,delta_omega,quality,est_state" p regime ref
-  while IFS=, read -r _ p _; do want="$want,${p}_rattle,${p}_class,${p}_rms,${p}_index,${p}_uncertain"; done < <(tail -n +2 "$truth")
+  while IFS=, read -r _ p _; do want="$want,${p}_rattle,${p}_class,${p}_rms,${p}_index,${p}_uncertain,${p}_why"; done < <(tail -n +2 "$truth")
   [ "$(head -1 "$f")" = "$want" ] && pass "$name: header $want" || fail "$name: header $(head -1 "$f"), expected $want"
   while IFS=, read -r _ p _ _ _ _ _ regime stable _; do
     ref=$(awk -v s="[pair $p]" '$0 == s { in_p = 1; next } /^\[/ { in_p = 0 } in_p && $1 == "rms_ref" { print $3; exit }' "$gb")

@@ -18,42 +18,53 @@
 
 #define CNT_ONE ((int64_t)0x10000) /* one sample in the Q16 weight sums */
 
+/* Add a sample of the measured cycle (x = sample - baseline, rad/s Q15.16, at phase e->phase)
+ * to the harmonic sums. */
+static void harm_add(rattle_est_t *e, int32_t x)
+{
+    /* x less the firing order of the last cycle (a cos phi + b sin phi): the samples of a period
+     * do not cover its turn evenly (N samples, the first anywhere in the first dphi), so the
+     * firing order would leak into the bins by ~1 / N of itself */
+    const uint32_t b1 = e->phase >> RATTLE_EST_TABLE_SHIFT;
+    const int64_t fit = ((int64_t)e->cyc_a[0] * rattle_est_table_sin(b1 + RATTLE_EST_TABLE_COS)) +
+                        ((int64_t)e->cyc_b[0] * rattle_est_table_sin(b1));
+    /* |a|, |b| <= |x| range (< 2^26): the residual fits 32 bits */
+    const int64_t r = (int64_t)x - rattle_asr64(fit, 15u);
+    /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
+    const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
+    const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
+    e->h_sum[0] += r * rattle_est_table_sin(b2 + RATTLE_EST_TABLE_COS);
+    e->h_sum[1] += r * rattle_est_table_sin(b2);
+    e->h_sum[2] += r * rattle_est_table_sin(b3 + RATTLE_EST_TABLE_COS);
+    e->h_sum[3] += r * rattle_est_table_sin(b3);
+}
+
 const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
                                         const rattle_q16_t *end)
 {
     const uint32_t lim = e->speed_span + 1u; /* the tracking limit (accept_lim is 0 here) */
     const rattle_q16_t *p = s;
-    do {
+    bool go = true;
+    while (go && (p != end)) {
         const rattle_q16_t w = *p;
         if (!rattle_est_plausible(e, w, lim)) {
-            break;
+            go = false; /* rejected: left to the caller */
+        } else {
+            /* x as rattle_est_take() forms it (before it advances the baseline) */
+            const uint32_t base16 = e->base >> RATTLE_EST_BASE_SHIFT;
+            const int32_t x = w - (int32_t)base16;
+            rattle_est_take(e, w);
+            p++;
+            if (e->harm == 0u) {
+                go = false; /* this sample closed the measured cycle and opened a period: the
+                               hot path's again */
+            } else if (e->harm == 2u) {
+                harm_add(e, x);
+            } else {
+                /* armed: the period before the measured cycle */
+            }
         }
-        /* x as rattle_est_take() forms it (before it advances the baseline) */
-        const int32_t x = w - (int32_t)(e->base >> RATTLE_EST_BASE_SHIFT);
-        rattle_est_take(e, w);
-        p++;
-        if (e->harm == 0u) {
-            break; /* this sample closed the measured period and opened the next: hot path */
-        }
-        if (e->harm == 2u) {
-            /* x less the firing order of the last cycle (a cos phi + b sin phi): the samples of
-             * one period do not cover its turn evenly (N samples, the first anywhere in the
-             * first dphi), so the firing order would leak into the bins by ~1 / N of itself */
-            const uint32_t b1 = e->phase >> RATTLE_EST_TABLE_SHIFT;
-            const int64_t fit =
-                ((int64_t)e->cyc_a[0] * rattle_est_table_sin(b1 + RATTLE_EST_TABLE_COS)) +
-                ((int64_t)e->cyc_b[0] * rattle_est_table_sin(b1));
-            /* |a|, |b| <= |x| range (< 2^26): the residual fits 32 bits */
-            const int64_t r = (int64_t)x - rattle_asr64(fit, 15u);
-            /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
-            const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-            const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-            e->h_sum[0] += r * rattle_est_table_sin(b2 + RATTLE_EST_TABLE_COS);
-            e->h_sum[1] += r * rattle_est_table_sin(b2);
-            e->h_sum[2] += r * rattle_est_table_sin(b3 + RATTLE_EST_TABLE_COS);
-            e->h_sum[3] += r * rattle_est_table_sin(b3);
-        }
-    } while (p != end);
+    }
     return p;
 }
 
@@ -64,7 +75,9 @@ static uint32_t amplitude(int64_t sc, int64_t ss, int64_t cnt)
     const int64_t a = rattle_est_win_mean(2 * rattle_asr64(sc, 15u), cnt);
     const int64_t b = rattle_est_win_mean(2 * rattle_asr64(ss, 15u), cnt);
     /* |a|, |b| <= 2^31: a^2 + b^2 < 2^63 */
-    return rattle_isqrt64((uint64_t)(a * a) + (uint64_t)(b * b));
+    const int64_t aa = a * a;
+    const int64_t bb = b * b;
+    return rattle_isqrt64((uint64_t)aa + (uint64_t)bb);
 }
 
 void rattle_est_harm_step(rattle_est_t *e, uint32_t n)
@@ -108,7 +121,8 @@ uint16_t rattle_est_harm_ratio(const rattle_est_t *e, uint32_t dw)
     /* dw = 0 has no valid output (its quality is 0): any ratio, no division by 0 */
     const uint32_t d = (dw > 0u) ? dw : 1u;
     const uint64_t num = (uint64_t)(uint32_t)e->harm_amp << 12; /* UQ4.12 of the quotient */
-    const uint64_t q = rattle_est_udiv(num + (d / 2u), d);
+    const uint64_t half = (uint64_t)d / 2u;                     /* rounded to nearest */
+    const uint64_t q = rattle_est_udiv(num + half, d);
     return (q > RATTLE_EST_HARMONICS_MAX) ? (uint16_t)RATTLE_EST_HARMONICS_MAX : (uint16_t)q;
 }
 

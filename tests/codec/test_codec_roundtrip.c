@@ -230,6 +230,7 @@ static void test_rattle_status_random(void **state)
         in.level_db = draw(&R_DB);
         in.v_d = draw(&R_VD);
         in.uncertain = rnd_below(2) != 0;
+        in.uncertain_why = (uint8_t)rnd_below(4); /* host-side only: not on the wire */
         rattle_codec_slot_t slot =
             (rattle_codec_slot_t)(RATTLE_CODEC_SLOT_RATTLE_STATUS_0 + in.pair);
         rattle_can_frame_t f;
@@ -242,8 +243,13 @@ static void test_rattle_status_random(void **state)
         rattle_codec_msg_t m;
         decode_ok(&f, slot, &m);
         const rattle_msg_rattle_status_t *o = &m.u.rattle_status;
-        /* what the encoder says it sent is what a receiver decodes */
-        assert_memory_equal(&sent, o, sizeof(sent));
+        /* what the encoder says it sent is what a receiver decodes, but the reason of the
+         * Uncertain bit, which is not on the wire: the sender's copy keeps it with the flag */
+        assert_int_equal(o->uncertain_why, 0u);
+        assert_int_equal(sent.uncertain_why, sent.uncertain ? in.uncertain_why : 0u);
+        rattle_msg_rattle_status_t dec = *o;
+        dec.uncertain_why = sent.uncertain_why;
+        assert_memory_equal(&sent, &dec, sizeof(sent));
         assert_int_equal(o->pair, in.pair);
         bool sv = (in.valid & RATTLE_CODEC_RS_VALID_STATUS) != 0u;
         assert_int_equal(o->valid & RATTLE_CODEC_RS_VALID_STATUS,

@@ -6,18 +6,57 @@
 #include <stdio.h>
 #include <string.h>
 
+#define REF_PI 3.14159265358979323846 /* as ref/ref_drag.c */
+
+void sim_drag_prepare(sim_drag_ctx_t *c)
+{
+    const rattle_ref_drag_t *p = &c->drag;
+    c->nu = rattle_ref_oil_viscosity(&c->oil, c->temp_c);
+    c->dm_mm = p->dm * 1e3;
+    c->f0_scaled = 1e-7 * p->f0;
+    c->t0_low = 160e-7 * p->f0 * c->dm_mm * c->dm_mm * c->dm_mm;
+    const double d = p->diameter;
+    c->cm_geometry = 1.36 * pow(p->depth / d, 0.45) * pow(p->volume / (d * d * d), 0.1);
+}
+
+double sim_drag_model_prepared(const sim_drag_ctx_t *c, double omega_w)
+{
+    /* rattle_ref_drag_torque's total, its products in its order (left to right) */
+    const rattle_ref_drag_t *p = &c->drag;
+    if (p->mode == (int)RATTLE_DRAG_CONSTANT) {
+        return omega_w >= 0.0 ? p->t_const : -p->t_const;
+    }
+    const double w = fabs(omega_w), nu = c->nu;
+    const double n_rpm = w * 60.0 / (2.0 * REF_PI);
+    const double nu_n = nu * n_rpm;
+    double t0_nmm = c->t0_low;
+    if (nu_n >= 2000.0) {
+        t0_nmm = c->f0_scaled * pow(nu_n, 2.0 / 3.0) * c->dm_mm * c->dm_mm * c->dm_mm;
+    }
+    const double bearing = t0_nmm * 1e-3 + p->t1;
+    double churn = 0.0;
+    if (w > 0.0 && p->depth > 0.0) {
+        const double nu_si = nu * 1e-6, r = p->radius;
+        const double re = w * r * r / nu_si, fr = w * w * r / RATTLE_REF_G;
+        const double cm = c->cm_geometry * pow(re, -0.21) * pow(fr, -0.6);
+        churn = 0.5 * p->density * w * w * r * r * r * p->area * cm;
+    }
+    const double total = bearing + churn;
+    return omega_w >= 0.0 ? total : -total;
+}
+
 /* Table point k (< SIM_DRAG_TAB), computed on first use. */
-static double tab_at(const sim_drag_ctx_t *c, size_t k)
+static inline double tab_at(const sim_drag_ctx_t *c, size_t k)
 {
     if (isnan(c->tab[k])) {
-        c->fill[k] = sim_drag_model_direct(c, c->tab_step * (double)k);
+        c->fill[k] = sim_drag_model_prepared(c, c->tab_step * (double)k);
     }
     return c->tab[k];
 }
 
-double sim_drag_model(const void *ctx, double omega_w)
+/* The table's interpolation at omega_w (the direct model beyond the table). */
+static inline double lookup(const sim_drag_ctx_t *c, double omega_w)
 {
-    const sim_drag_ctx_t *c = ctx;
     double w = fabs(omega_w);
     if (c->tab_step > 0.0) {
         double x = w / c->tab_step;
@@ -29,13 +68,19 @@ double sim_drag_model(const void *ctx, double omega_w)
             return omega_w >= 0.0 ? t : -t;
         }
     }
-    return sim_drag_model_direct(ctx, omega_w);
+    return sim_drag_model_direct(c, omega_w);
+}
+
+double sim_drag_model(const void *ctx, double omega_w)
+{
+    return lookup(ctx, omega_w);
 }
 
 double sim_drag_model3(const void *ctx, double omega_w, double *torque)
 {
-    *torque = sim_drag_model(ctx, omega_w);
-    return sim_drag_model(ctx, omega_w + 0.5) - sim_drag_model(ctx, omega_w - 0.5);
+    const sim_drag_ctx_t *c = ctx;
+    *torque = lookup(c, omega_w);
+    return lookup(c, omega_w + 0.5) - lookup(c, omega_w - 0.5);
 }
 
 double sim_drag_model_direct(const void *ctx, double omega_w)
@@ -132,6 +177,7 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             wmax *= 3.0 * p->rb_pinion * p->pinion_ratio / p->rb_wheel;
             d->tab_step = wmax / (double)(SIM_DRAG_TAB - 1);
             d->fill = d->tab;
+            sim_drag_prepare(d);
             for (unsigned k = 0; k < SIM_DRAG_TAB; ++k) {
                 d->tab[k] = (double)NAN;
             }

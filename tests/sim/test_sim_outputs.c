@@ -333,6 +333,48 @@ static void test_bad_gearbox_named(void **state)
 
 /* Driveline drive with a very stiff, damped clutch and a very heavy shaft: the pinion follows
  * the flywheel, so the RK4 driveline plant must reproduce the event-driven kinematic truth. */
+/* The drag table's points (sim_drag_model_prepared, the temperature-only factors hoisted) are
+ * ref/'s Eq. 1-3 bit for bit: over the speeds below and above the bearing's nu n = 2000 switch,
+ * both signs and 0, at four oil temperatures, with and without churning, and in constant mode. */
+static void test_drag_prepared_equals_ref(void **state)
+{
+    (void)state;
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    assert_non_null(pl);
+    if (!sim_plant_load(RATTLE_SIM_TEST_SCENARIO, pl, err, sizeof err)) {
+        fail_msg("%s", err);
+    }
+    sim_drag_ctx_t *c = &pl->drag[0];
+    assert_true(c->tab_step > 0.0); /* Table 1: the speed-dependent drag */
+    static const double temps[4] = {-20.0, 20.0, 70.0, 130.0};
+    unsigned long n = 0, diff = 0, switched = 0;
+    for (int variant = 0; variant < 3; ++variant) {
+        if (variant == 1) {
+            c->drag.depth = 0.0; /* no churning */
+        } else if (variant == 2) {
+            c->drag.mode = (int)RATTLE_DRAG_CONSTANT;
+        }
+        for (unsigned it = 0; it < 4; ++it) {
+            c->temp_c = temps[it];
+            sim_drag_prepare(c);
+            for (int k = -400; k <= 4000; ++k) {
+                double w = 0.37 * (double)k + 1e-3 * (double)(k % 7);
+                double a = sim_drag_model_prepared(c, w), b = sim_drag_model_direct(c, w);
+                switched += c->nu * fabs(w) * 60.0 / (2.0 * PI) >= 2000.0 ? 1u : 0u;
+                diff += memcmp(&a, &b, sizeof a) != 0 ? 1u : 0u;
+                ++n;
+            }
+        }
+    }
+    printf("drag table points vs ref/: %lu speeds, %lu differ (%lu above nu n = 2000)\n", n, diff,
+           switched);
+    assert_int_equal(diff, 0);
+    assert_true(switched > 0 && switched < n);
+    sim_plant_free(pl);
+    free(pl);
+}
+
 static void test_driveline_stiff_equals_kinematic(void **state)
 {
     (void)state;
@@ -426,6 +468,7 @@ int main(void)
         cmocka_unit_test(test_log_null_and_full),
         cmocka_unit_test(test_can_error),
         cmocka_unit_test(test_bad_gearbox_named),
+        cmocka_unit_test(test_drag_prepared_equals_ref),
         cmocka_unit_test(test_driveline_stiff_equals_kinematic),
         cmocka_unit_test(test_rk4_cross_check),
     };

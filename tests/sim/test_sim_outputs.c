@@ -331,20 +331,25 @@ static void test_bad_gearbox_named(void **state)
     assert_non_null(strstr(out, "[drive] phase1"));
 }
 
-/* Driveline drive with a very stiff, damped clutch and a very heavy shaft: the pinion follows
- * the flywheel, so the RK4 driveline plant must reproduce the event-driven kinematic truth. */
+/* The Table 1 test scenario's plant (calloc'd). */
+static sim_plant_t *load_test_plant(void)
+{
+    sim_plant_t *p = calloc(1, sizeof *p);
+    char why[1024];
+    assert_non_null(p);
+    if (!sim_plant_load(RATTLE_SIM_TEST_SCENARIO, p, why, sizeof why)) {
+        fail_msg("%s", why);
+    }
+    return p;
+}
+
 /* The drag table's points (sim_drag_model_prepared, the temperature-only factors hoisted) are
  * ref/'s Eq. 1-3 bit for bit: over the speeds below and above the bearing's nu n = 2000 switch,
  * both signs and 0, at four oil temperatures, with and without churning, and in constant mode. */
 static void test_drag_prepared_equals_ref(void **state)
 {
     (void)state;
-    sim_plant_t *pl = calloc(1, sizeof *pl);
-    char err[1024];
-    assert_non_null(pl);
-    if (!sim_plant_load(RATTLE_SIM_TEST_SCENARIO, pl, err, sizeof err)) {
-        fail_msg("%s", err);
-    }
+    sim_plant_t *pl = load_test_plant();
     sim_drag_ctx_t *c = &pl->drag[0];
     assert_true(c->tab_step > 0.0); /* Table 1: the speed-dependent drag */
     static const double temps[4] = {-20.0, 20.0, 70.0, 130.0};
@@ -375,6 +380,8 @@ static void test_drag_prepared_equals_ref(void **state)
     free(pl);
 }
 
+/* Driveline drive with a very stiff, damped clutch and a very heavy shaft: the pinion follows
+ * the flywheel, so the RK4 driveline plant must reproduce the event-driven kinematic truth. */
 static void test_driveline_stiff_equals_kinematic(void **state)
 {
     (void)state;

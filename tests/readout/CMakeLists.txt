@@ -3,7 +3,7 @@
 # messages the codec made from fabricated reports (nothing in lib sets the flag yet); then the
 # demo's estimate-vs-truth block over the summaries that test wrote; also rattle-analyze's reason
 # for a pair without any valid update. Label unit, well under 1 s.
-add_executable(test_readout_uncertain test_readout_uncertain.c
+add_executable(test_readout_uncertain test_readout_uncertain.c readout_app.c
   ${PROJECT_SOURCE_DIR}/port/posix/analyze/ran_updates.c
   ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_report.c
   ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_eval.c)
@@ -24,7 +24,7 @@ set_tests_properties(readout_demo_compare PROPERTIES LABELS unit FIXTURES_REQUIR
                      FAIL_REGULAR_EXPRESSION "^FAIL ")
 # rattlemon --text names the reason of a pair's invalid status (an input stale, else the pair
 # report's reason bit). Label unit, well under 1 s.
-add_executable(test_text_invalid test_text_invalid.c)
+add_executable(test_text_invalid test_text_invalid.c readout_app.c)
 target_link_libraries(test_text_invalid PRIVATE rattlemon_app rattle_conf rattle ${RATTLE_CMOCKA} m)
 rattle_warnings(test_text_invalid)
 add_test(NAME readout_text_invalid

@@ -24,6 +24,7 @@
 #include "calib_tool.h"
 #include "ran_updates.h"
 #include "rattle/codec.h"
+#include "readout_app.h"
 #include "rmon_app.h"
 #include "rmon_out.h"
 
@@ -411,15 +412,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: test_readout_uncertain GEARBOX.ini OUTDIR\n");
         return 2;
     }
-    char err[512];
-    if (rattle_conf_load(argv[1], &g_conf, err, sizeof err) != RATTLE_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 2;
-    }
-    rmon_app_options_t opt;
-    rmon_app_default_options(&opt);
-    if (rmon_app_init(&g_app, &g_conf, &opt, err, sizeof err) != 0 || g_app.n_pairs < NP) {
-        fprintf(stderr, "test_readout_uncertain: %s: %s (needs %u pairs)\n", argv[1], err, NP);
+    if (readout_app_load("test_readout_uncertain", argv[1], NP, &g_conf, &g_app) != 0) {
         return 2;
     }
     g_outdir = argv[2];

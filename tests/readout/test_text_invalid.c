@@ -16,6 +16,7 @@
 
 #include "rattle/advanced/report.h"
 #include "rattle/codec.h"
+#include "readout_app.h"
 #include "rmon_app.h"
 #include "rmon_out.h"
 
@@ -99,15 +100,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: test_text_invalid GEARBOX.ini\n");
         return 2;
     }
-    char err[512];
-    if (rattle_conf_load(argv[1], &g_conf, err, sizeof err) != RATTLE_OK) {
-        fprintf(stderr, "%s\n", err);
-        return 2;
-    }
-    rmon_app_options_t opt;
-    rmon_app_default_options(&opt);
-    if (rmon_app_init(&g_app, &g_conf, &opt, err, sizeof err) != 0) {
-        fprintf(stderr, "test_text_invalid: %s: %s\n", argv[1], err);
+    if (readout_app_load("test_text_invalid", argv[1], 1u, &g_conf, &g_app) != 0) {
         return 2;
     }
     const struct CMUnitTest tests[] = {

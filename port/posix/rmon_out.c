@@ -113,11 +113,47 @@ double rmon_rms_from_level(int32_t level_q16)
     return 1e-6 * pow(10.0, ((double)level_q16 / 65536.0) / 20.0);
 }
 
-/* A Q15.16 value with 5 decimals (its resolution is 1.5e-5), or null. */
-static void q16(FILE *f, const char *key, int32_t v, int valid)
+void rmon_put_wire(FILE *f, int32_t v, unsigned dp)
+{
+    fprintf(f, "%.*f", (int)dp, (double)v / 65536.0);
+}
+
+void rmon_put_rms(FILE *f, int32_t level_q16)
+{
+    const double x = rmon_rms_from_level(level_q16);
+    int dp = RMON_RMS_DIGITS - 1 - (int)floor(log10(x));
+    if (nearbyint(x * pow(10.0, (double)dp)) >= pow(10.0, (double)RMON_RMS_DIGITS)) {
+        dp--; /* rounds up to the next power of ten: 999.96 -> 1000, not 1000.0 */
+    }
+    fprintf(f, "%.*f", dp > 0 ? dp : 0, x);
+}
+
+rmon_input_t rmon_input_of(bool seen, bool stale)
+{
+    if (!seen) {
+        return RMON_INPUT_NEVER;
+    }
+    return stale ? RMON_INPUT_STALE : RMON_INPUT_FRESH;
+}
+
+const char *rmon_input_name(rmon_input_t in)
+{
+    switch (in) {
+    case RMON_INPUT_FRESH:
+        return "fresh";
+    case RMON_INPUT_STALE:
+        return "stale";
+    default:
+        return "never_received";
+    }
+}
+
+/* A decoded wire value with its DBC decimals (RMON_DP_*), or null. */
+static void q16(FILE *f, const char *key, int32_t v, unsigned dp, int valid)
 {
     if (valid) {
-        fprintf(f, "\"%s\":%.5f", key, (double)v / 65536.0);
+        fprintf(f, "\"%s\":", key);
+        rmon_put_wire(f, v, dp);
     } else {
         fprintf(f, "\"%s\":null", key);
     }
@@ -151,11 +187,13 @@ void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *e,
 {
     fprintf(f, "\"est\":{\"state\":\"%s\",\"valid\":%u,", rmon_est_state_name(e->state),
             (unsigned)e->valid);
-    q16(f, "omega_m", e->omega_m, (e->valid & RATTLE_CODEC_ES_VALID_OMEGA_M) != 0u);
+    q16(f, "omega_m", e->omega_m, RMON_DP_SPEED, (e->valid & RATTLE_CODEC_ES_VALID_OMEGA_M) != 0u);
     fputc(',', f);
-    q16(f, "delta_omega", e->delta_omega, (e->valid & RATTLE_CODEC_ES_VALID_DELTA) != 0u);
+    q16(f, "delta_omega", e->delta_omega, RMON_DP_SPEED,
+        (e->valid & RATTLE_CODEC_ES_VALID_DELTA) != 0u);
     fputc(',', f);
-    q16(f, "quality", e->quality, (e->valid & RATTLE_CODEC_ES_VALID_QUALITY) != 0u);
+    q16(f, "quality", e->quality, RMON_DP_QUALITY,
+        (e->valid & RATTLE_CODEC_ES_VALID_QUALITY) != 0u);
     fprintf(f, ",\"periods\":%u},\"pairs\":[", (unsigned)e->periods);
     for (unsigned i = 0; i < n_pairs; i++) {
         const rattle_msg_rattle_status_t *p = &pairs[i];
@@ -169,17 +207,20 @@ void rmon_json_wire(FILE *f, const rattle_msg_estimator_status_t *e,
         } else {
             fprintf(f, "\"rattle\":null,\"class\":null,");
         }
-        q16(f, "rms_level", p->rms_level, rv);
+        q16(f, "rms_level", p->rms_level, RMON_DP_RMS_LEVEL, rv);
         if (rv) {
-            fprintf(f, ",\"rms\":%.6g,", rmon_rms_from_level(p->rms_level));
+            fputs(",\"rms\":", f);
+            rmon_put_rms(f, p->rms_level);
+            fputc(',', f);
         } else {
             fprintf(f, ",\"rms\":null,");
         }
-        q16(f, "index", p->index, (p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u);
+        q16(f, "index", p->index, RMON_DP_INDEX, (p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u);
         fputc(',', f);
-        q16(f, "level_db", p->level_db, (p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u);
+        q16(f, "level_db", p->level_db, RMON_DP_LEVEL_DB,
+            (p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u);
         fputc(',', f);
-        q16(f, "v_d", p->v_d, (p->valid & RATTLE_CODEC_RS_VALID_VD) != 0u);
+        q16(f, "v_d", p->v_d, RMON_DP_VD, (p->valid & RATTLE_CODEC_RS_VALID_VD) != 0u);
         if (rmon_uncertain_known(p)) {
             fprintf(f, ",\"uncertain\":%s", tf(p->uncertain));
         } else {
@@ -201,8 +242,12 @@ void rmon_json_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
     fprintf(f, "{\"type\":\"status\",\"seq\":%llu,\"t\":%.6f,", (unsigned long long)st->seq,
             (double)st->t_ns * 1e-9);
     fprintf(f, "\"stale\":{\"speed\":%s,\"state\":%s},", tf(st->speed_stale), tf(st->state_stale));
+    /* why an input is not fresh: stale (timed out) or never received (the bus cannot say) */
+    fprintf(f, "\"input\":{\"speed\":\"%s\",\"state\":\"%s\"},",
+            rmon_input_name(rmon_input_of(st->speed_seen, st->speed_stale)),
+            rmon_input_name(rmon_input_of(st->state_seen, st->state_stale)));
     fprintf(f, "\"gearbox\":{");
-    q16(f, "oil_temp", g->oil_temp, g->oil_temp_valid);
+    q16(f, "oil_temp", g->oil_temp, RMON_DP_OIL, g->oil_temp_valid);
     fprintf(f, ",\"trans_state\":\"%s\",\"clutch\":%s,\"idle\":%s},",
             rmon_trans_name(g->trans_state), tf(g->clutch_engaged), tf(g->idle));
     rmon_json_wire(f, &st->est, st->pairs, st->n_pairs, app->pair_name);
@@ -293,13 +338,31 @@ static void text_invalid(FILE *f, const rmon_status_t *st, const rmon_app_t *app
     const unsigned b = rmon_report_reason_bit(app->node.reports[i].status);
     const char *name = "";
     if (st->speed_stale || st->state_stale) {
-        fprintf(f, "status invalid: %s input stale\n", st->speed_stale ? "speed" : "state");
+        const bool spd = st->speed_stale;
+        const bool seen = spd ? st->speed_seen : st->state_seen;
+        if (seen) {
+            fprintf(f, "status invalid: %s input stale\n", spd ? "speed" : "state");
+        } else {
+            fprintf(f, "status invalid: %s input never received (no %s frame yet)\n",
+                    spd ? "speed" : "state", spd ? "PinionSpeed" : "GearboxState");
+        }
     } else if (b < RMON_REPORT_REASONS) {
         const char *what = rmon_report_reason(b, &name);
         fprintf(f, "status invalid: %s (%s)\n", what, name);
     } else {
         fputs("status invalid: no reason in the pair's report\n", f);
     }
+}
+
+/* " [speed stale]", " [state never received]", ...: an input that is not fresh; "" if fresh. */
+static const char *input_tag(rmon_input_t in, bool speed)
+{
+    static const char *const k_tags[2][2] = {{" [state stale]", " [state never received]"},
+                                             {" [speed stale]", " [speed never received]"}};
+    if (in == RMON_INPUT_FRESH) {
+        return "";
+    }
+    return k_tags[speed ? 1 : 0][in == RMON_INPUT_NEVER ? 1 : 0];
 }
 
 void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
@@ -316,8 +379,8 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
     } else {
         fprintf(f, " dw=   --- rad/s");
     }
-    fprintf(f, "%s%s\n", st->speed_stale ? " [speed stale]" : "",
-            st->state_stale ? " [state stale]" : "");
+    fprintf(f, "%s%s\n", input_tag(rmon_input_of(st->speed_seen, st->speed_stale), true),
+            input_tag(rmon_input_of(st->state_seen, st->state_stale), false));
     for (unsigned i = 0; i < st->n_pairs; i++) {
         const rattle_msg_rattle_status_t *p = &st->pairs[i];
         fprintf(f, "  pair %u %-12s ", (unsigned)p->pair, app->pair_name[i]);
@@ -381,7 +444,9 @@ unsigned rmon_readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app, b
         fprintf(f, " (estimate lost: %s)", est_lost_reason(e->state));
     }
     if (!st->speed_seen || !st->state_seen) {
-        fputs("  [waiting for input]", f);
+        fprintf(f, "  [waiting for input: %s never received]",
+                !st->speed_seen ? (!st->state_seen ? "PinionSpeed and GearboxState" : "PinionSpeed")
+                                : "GearboxState");
     } else if (st->speed_stale || st->state_stale) {
         fputs(st->speed_stale ? "  [speed input stale]" : "  [state input stale]", f);
     }

@@ -91,6 +91,44 @@ const char *rmon_uncertain_note(const rattle_msg_rattle_status_t *p);
 /* RMS acceleration in m/s^2 from the wire level (dB re 1 um/s^2, Q15.16). */
 double rmon_rms_from_level(int32_t level_q16);
 
+/* Decimals a decoded wire value is printed with in --json and updates.csv: those of its DBC
+ * factor (can-dbc/rattle.dbc, docs/bus.md), so the value prints as the wire step it is
+ * (12.57, not 12.57001: the decoder's Q15.16 is within 2^-17 of the step). test_wire_format
+ * checks each against the DBC's factor and every raw value. */
+#define RMON_DP_SPEED     2u /* PinionSpeed SpeedN, OmegaM, DeltaOmega: 0.01 rad/s */
+#define RMON_DP_QUALITY   3u /* Quality: 0.004 */
+#define RMON_DP_OIL       1u /* OilTemp: 0.1 degC */
+#define RMON_DP_RMS_LEVEL 4u /* RmsLevel: 0.0625 dB */
+#define RMON_DP_INDEX     2u /* Index: 0.01 (x ref) */
+#define RMON_DP_LEVEL_DB  1u /* LevelDb: 0.1 dB */
+#define RMON_DP_VD        3u /* Vd: 0.005 m/s */
+
+/* Significant digits of the RMS in m/s^2 derived from RmsLevel: the fewest that tell every
+ * 0.0625 dB step (0.72 %) apart, so the printed RMS gives the level back (4 digits round by at
+ * most 0.05 %, 0.004 dB). At 1e4 m/s^2 and above, every integer digit (no exponent). */
+#define RMON_RMS_DIGITS 4
+
+/* A decoded wire value v (Q15.16) with dp decimals (RMON_DP_*). */
+void rmon_put_wire(FILE *f, int32_t v, unsigned dp);
+
+/* The RMS of wire level level_q16 (rmon_rms_from_level), m/s^2, with RMON_RMS_DIGITS
+ * significant digits in plain decimal notation. */
+void rmon_put_rms(FILE *f, int32_t level_q16);
+
+/* State of an input (PinionSpeed, GearboxState) at an update, for the readouts: why a status
+ * the node sends invalid has no fresh input. The bus has no code for it (docs/bus.md). */
+typedef enum rmon_input {
+    RMON_INPUT_FRESH = 0, /* received within its timeout */
+    RMON_INPUT_STALE,     /* received, then not within its timeout */
+    RMON_INPUT_NEVER      /* no usable frame received yet (since start or the last restart) */
+} rmon_input_t;
+
+/* The state of an input from its seen / stale flags (rmon_status_t speed_seen, speed_stale). */
+rmon_input_t rmon_input_of(bool seen, bool stale);
+
+/* Its name in --json ("input") and updates.csv: "fresh", "stale", "never_received". */
+const char *rmon_input_name(rmon_input_t in);
+
 /* Names of enumerations ("double", "valid", ...); never NULL. */
 const char *rmon_class_name(uint8_t impact_class);
 const char *rmon_est_state_name(uint8_t state);

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Compare rattle-analyze's updates.csv with rattlemon --replay --json of the same log: the same
 number of updates, and in each the same estimator state, omega_m, delta_omega, quality and, per
-pair, rattle flag, class, RMS, index and the uncertain flag (both print the wire values). Standard library only.
+pair, impact model, rattle flag, class, RMS, index, the uncertain flag and its reason, and the
+state of both inputs (both print the wire values at the same resolution: equal, not close). Standard library only.
 Usage: same_as_rattlemon.py UPDATES_CSV RATTLEMON_JSON"""
 import csv
 import json
@@ -19,14 +20,17 @@ def main(upd_path, json_path):
     bad = 0
     for i, (r, s) in enumerate(zip(rows, st)):
         e = s["est"]
-        want = {"est_state": e["state"]}
-        for k in ("omega_m", "delta_omega", "quality"):
-            want[k] = e[k]
-        for p in s["pairs"]:
+        want = {"est_state": e["state"], "speed_input": s["input"]["speed"],
+                "state_input": s["input"]["state"]}
+        for k, col in (("omega_m", "omega_m_rad_s"), ("delta_omega", "delta_omega_rad_s"),
+                       ("quality", "quality")):
+            want[col] = e[k]
+        for p, model in zip(s["pairs"], s["impact_model"]):
             n = p["name"]
+            want[f"{n}_impact_model"] = model
             want[f"{n}_rattle"] = None if p.get("rattle") is None else int(p["rattle"])
             want[f"{n}_class"] = p.get("class")
-            want[f"{n}_rms"] = p.get("rms")
+            want[f"{n}_rms_mps2"] = p.get("rms")
             want[f"{n}_index"] = p.get("index")
             u = p.get("uncertain", "missing")  # the key must be there (null when unknown)
             want[f"{n}_uncertain"] = u if u in (None, "missing") else int(u)
@@ -40,7 +44,8 @@ def main(upd_path, json_path):
             elif isinstance(v, str):
                 ok = got == v
             else:
-                ok = got != "" and abs(float(got) - float(v)) <= 1e-5 * max(1.0, abs(float(v)))
+                # both print the wire value at its resolution (RMON_DP_*, RMON_RMS_DIGITS): equal
+                ok = got != "" and float(got) == float(v)
             if not ok:
                 bad += 1
                 if bad <= 5:

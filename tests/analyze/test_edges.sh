@@ -20,7 +20,7 @@ stats() { awk -F, -v c="$(col "$1" "$2")" 'NR > 1 && $c != "" { n++; s += $c } E
 # check_est NAME FILE OMEGA DELTA: every valid update within the budgets of the true values.
 check_est() {
   local f=$2 co cd
-  co=$(col "$f" omega_m) cd=$(col "$f" delta_omega)
+  co=$(col "$f" omega_m_rad_s) cd=$(col "$f" delta_omega_rad_s)
   awk -F, -v co="$co" -v cd="$cd" -v om="$3" -v dw="$4" -v to="$OM_TOL" -v td="$DW_TOL" -v name="$1" '
     NR > 1 && $co != "" { n++; eo = ($co - om) / om; ed = ($cd - dw) / dw
       if (eo < 0) eo = -eo; if (ed < 0) ed = -ed
@@ -58,7 +58,7 @@ run_wheel() {
   regime=$(awk -F, 'NR == 2 { print $8 }' "$WORK/$name/truth.csv")
   awk -F, -v c="$(col "$WORK/${name}_e/updates.csv" main_class)" -v w="$regime" 'NR > 1 && $c != "" { n++; if ($c != w) bad++ } END { exit !(n >= 5 && !bad) }' "$WORK/${name}_e/updates.csv" \
     && pass "$name: class $regime (the simulator's) in every valid update" || fail "$name: class differs from the simulator's $regime"
-  for c in delta_omega main_rms; do
+  for c in delta_omega_rad_s main_rms_mps2; do
     se=$(stats "$WORK/${name}_e/updates.csv" $c) sc=$(stats "$WORK/${name}_c/updates.csv" $c)
     awk -v e="$se" -v s="$sc" -v t=$RMS_TOL -v c=$c -v name="$name" 'BEGIN { split(e, a, " "); split(s, b, " ")
         d = (a[2] - b[2]) / b[2]; printf "     %s %s: edges %.4f (%d updates), sensor.csv %.4f (%d updates), difference %.3f %%\n", name, c, a[2], a[1], b[2], b[1], 100 * d

@@ -16,7 +16,7 @@ col() { head -1 "$1" | tr ',' '\n' | awk -v n="$2" '$0 == n { print NR; f = 1; e
 # check_est NAME FILE OMEGA DELTA: every valid update within the budgets of the true values.
 check_est() {
   local f=$2 om=$3 dw=$4 co cd
-  co=$(col "$f" omega_m) cd=$(col "$f" delta_omega)
+  co=$(col "$f" omega_m_rad_s) cd=$(col "$f" delta_omega_rad_s)
   awk -F, -v co="$co" -v cd="$cd" -v om="$om" -v dw="$dw" -v to="$OM_TOL" -v td="$DW_TOL" -v name="$1" '
     NR > 1 && $co != "" { n++; eo = ($co - om) / om; ed = ($cd - dw) / dw
       if (eo < 0) eo = -eo; if (ed < 0) ed = -ed
@@ -32,13 +32,18 @@ check_est() {
 # update equals the simulator's regime where the simulation is steady (printed for the others);
 # RMS and index agree (index = RMS / rms_ref).
 check_pairs() {
-  local name=$1 f=$2 truth=$3 gb=$4 want="t,omega_m,delta_omega,quality,est_state" p regime ref
-  while IFS=, read -r _ p _; do want="$want,${p}_rattle,${p}_class,${p}_rms,${p}_index,${p}_uncertain,${p}_why"; done < <(tail -n +2 "$truth")
+  local name=$1 f=$2 truth=$3 gb=$4 want="t_s,omega_m_rad_s,delta_omega_rad_s,quality,est_state,speed_input,state_input" p regime ref model
+  while IFS=, read -r _ p _; do want="$want,${p}_impact_model,${p}_rattle,${p}_class,${p}_rms_mps2,${p}_index,${p}_uncertain,${p}_why"; done < <(tail -n +2 "$truth")
   [ "$(head -1 "$f")" = "$want" ] && pass "$name: header $want" || fail "$name: header $(head -1 "$f"), expected $want"
   while IFS=, read -r _ p _ _ _ _ _ regime stable _; do
     ref=$(awk -v s="[pair $p]" '$0 == s { in_p = 1; next } /^\[/ { in_p = 0 } in_p && $1 == "rms_ref" { print $3; exit }' "$gb")
+    # the impact model column: on every row, the model the summary names for the pair
+    model=$(sed -n "s/^pair $p (impact model \([a-z]*\)).*/\1/p" "$(dirname "$f")/summary.txt")
+    awk -F, -v c="$(col "$f" "${p}_impact_model")" -v m="$model" 'NR > 1 { n++; if ($c != m) bad++ } END { exit !(n > 0 && m != "" && !bad) }' "$f" \
+      && pass "$name pair $p: ${p}_impact_model $model (the summary's) on every row" \
+      || fail "$name pair $p: ${p}_impact_model differs from the summary's '$model'"
     # the uncertain column: 0 or 1 where the status and the RMS are valid, empty elsewhere
-    awk -F, -v cc="$(col "$f" "${p}_class")" -v cr="$(col "$f" "${p}_rms")" -v ci="$(col "$f" "${p}_index")" \
+    awk -F, -v cc="$(col "$f" "${p}_class")" -v cr="$(col "$f" "${p}_rms_mps2")" -v ci="$(col "$f" "${p}_index")" \
         -v cu="$(col "$f" "${p}_uncertain")" -v want="$regime" -v ref="$ref" -v name="$name pair $p" '
       NR > 1 { known = ($cc != "" && $cr != ""); if (known ? ($cu != "0" && $cu != "1") : ($cu != "")) ubad++
                if ($cu == "1") nu++ }

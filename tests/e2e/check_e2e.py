@@ -522,10 +522,10 @@ def interop(out, build, src):
                     bad += 1
                 elif x is not None:
                     worst = max(worst, abs(x - y))
-    # rattlemon prints the Q16 decode with 5 decimals: |candied - printed| <= 0.5 Q16 LSB +
-    # 0.5e-5 rounding < 2e-5
-    check(bad == 0 and worst < 2e-5, f'candied decode vs rattlemon output: {bad} mismatches, '
-          f'max |difference| {worst:.2e} (limit 2e-5)')
+    # rattlemon prints each value with its DBC factor's decimals (docs/daemon.md): the wire value
+    # itself, equal to candied's raw x factor up to the float rounding of that product
+    check(bad == 0 and worst <= 1e-9, f'candied decode vs rattlemon output: {bad} mismatches, '
+          f'max |difference| {worst:.2e} (limit 1e-9)')
 
 
 def memcheck(out, build, src):

@@ -42,3 +42,21 @@ add_test(NAME readout_demo_stop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_stop.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:rattle-sim> ${CMAKE_CURRENT_BINARY_DIR}/demo_stop)
 set_tests_properties(readout_demo_stop PROPERTIES LABELS unit TIMEOUT 60 FAIL_REGULAR_EXPRESSION "^FAIL ")
+# rattlemon --json and rattle-analyze's updates.csv print each decoded wire value with the
+# decimals of its DBC factor, exactly (every raw value of every signal through the library codec),
+# and the RMS with the fewest significant digits that give every RmsLevel back. Label unit, < 1 s.
+add_executable(test_wire_format test_wire_format.c)
+target_link_libraries(test_wire_format PRIVATE rattlemon_app rattle ${RATTLE_CMOCKA} m)
+rattle_warnings(test_wire_format)
+add_test(NAME readout_wire_format
+         COMMAND test_wire_format ${PROJECT_SOURCE_DIR}/can-dbc/rattle.dbc)
+set_tests_properties(readout_wire_format PROPERTIES LABELS unit)
+# rattlemon --json against the third-party DBC decode (candied) of the frames it sent: equal
+# within 1e-9, not within a Q16 tail (a replay of a 1 s rattle-sim recording; about 1 s).
+find_program(RATTLE_NODE NAMES node nodejs REQUIRED)
+add_test(NAME readout_json_candied
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json_vs_candied.py
+                 $<TARGET_FILE:rattle-sim> $<TARGET_FILE:rattlemon> ${RATTLE_NODE}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(readout_json_candied PROPERTIES LABELS unit TIMEOUT 60
+                     FAIL_REGULAR_EXPRESSION "FAIL ")

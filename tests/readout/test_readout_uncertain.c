@@ -262,7 +262,8 @@ static void test_updates_csv(void **state)
         snprintf(col, sizeof col, ",%s_uncertain", g_app.pair_name[i]);
         count_in(line, col, 1u);
     }
-    /* rows: 5 estimator columns, then 6 per pair; the 5th of a pair is uncertain, the 6th why */
+    /* rows: 7 columns (t, estimator, inputs), then 7 per pair: impact model, rattle, class, RMS,
+     * index, uncertain, why */
     const char *want0[3] = {"1", "1", "0"};
     for (unsigned k = 0; k < 3u; k++) {
         line_of(csv, 1u + k, line, sizeof line);
@@ -272,14 +273,18 @@ static void test_updates_csv(void **state)
         while (s != NULL && n < 64u) {
             f[n++] = strsep(&s, ",");
         }
-        assert_int_equal(n, 5u + 6u * g_app.n_pairs);
-        assert_string_equal(f[5 + 4], want0[k]);                                /* pair 0 */
-        assert_string_equal(f[5 + 5], (want0[k][0] == '1') ? "irregular" : ""); /* its reason */
-        assert_string_equal(f[11 + 4], "0"); /* pair 1: not flagged */
-        assert_string_equal(f[11 + 5], "");  /* ... no reason */
-        assert_string_equal(f[17 + 4], "");  /* pair 2: status invalid: unknown */
-        assert_string_equal(f[23 + 4], "");  /* pair 3: no RMS: unknown */
-        assert_string_equal(f[23 + 2], "");  /* ... like its RMS */
+        assert_int_equal(n, 7u + 7u * g_app.n_pairs);
+        assert_string_equal(f[5], "fresh"); /* speed_input */
+        assert_string_equal(f[6], "fresh"); /* state_input */
+        assert_string_equal(f[7 + 0],
+                            rattle_impact_model_name(g_app.node.pairs[0].coef.impact_model));
+        assert_string_equal(f[7 + 5], want0[k]);                                /* pair 0 */
+        assert_string_equal(f[7 + 6], (want0[k][0] == '1') ? "irregular" : ""); /* its reason */
+        assert_string_equal(f[14 + 5], "0"); /* pair 1: not flagged */
+        assert_string_equal(f[14 + 6], "");  /* ... no reason */
+        assert_string_equal(f[21 + 5], "");  /* pair 2: status invalid: unknown */
+        assert_string_equal(f[28 + 5], "");  /* pair 3: no RMS: unknown */
+        assert_string_equal(f[28 + 3], "");  /* ... like its RMS */
     }
     free(csv);
     assert_int_equal(u->pair[0].n_uncertain, 2u);

@@ -25,13 +25,14 @@ static rmon_app_t g_app;
 
 /* The --text pair line of an update whose pair 0 has no valid status, the report's status bits
  * `report` and the staleness given. */
-static char *pair_line(uint32_t report, bool speed_stale, bool state_stale)
+static char *pair_line_seen(uint32_t report, bool speed_stale, bool state_stale, bool speed_seen,
+                            bool state_seen)
 {
     rmon_status_t st;
     memset(&st, 0, sizeof st);
     st.n_pairs = 1u;
-    st.speed_seen = true;
-    st.state_seen = true;
+    st.speed_seen = speed_seen;
+    st.state_seen = state_seen;
     st.speed_stale = speed_stale;
     st.state_stale = state_stale;
     st.pairs[0].valid = 0u;
@@ -51,6 +52,11 @@ static char *pair_line(uint32_t report, bool speed_stale, bool state_stale)
     free(buf);
     assert_non_null(line);
     return line;
+}
+
+static char *pair_line(uint32_t report, bool speed_stale, bool state_stale)
+{
+    return pair_line_seen(report, speed_stale, state_stale, true, true);
 }
 
 static void expect(uint32_t report, bool speed_stale, bool state_stale, const char *want)
@@ -81,6 +87,76 @@ static void test_reasons(void **state)
     expect(0u, false, false, "status invalid: no reason in the pair's report\n");
 }
 
+/* Output of fn(st) as a string (caller frees). */
+static char *printed(void (*fn)(FILE *, const rmon_status_t *, const rmon_app_t *),
+                     const rmon_status_t *st)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    fn(f, st, &g_app);
+    assert_int_equal(fclose(f), 0);
+    fputs(buf, stdout);
+    return buf;
+}
+
+static void readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
+{
+    (void)rmon_readout(f, st, app, false);
+}
+
+/* An input never received is told apart from one that timed out (the node marks both stale; the
+ * bus has no code for it): --text's pair reason and header tag, the live readout, --json's
+ * "input" object. Before the first GearboxState the node reports RATTLE_REPORT_S_STATE. */
+static void test_never_received(void **state)
+{
+    (void)state;
+    char *l = pair_line_seen(RATTLE_REPORT_S_STATE, false, true, true, false);
+    assert_string_equal(l, "status invalid: state input never received (no GearboxState frame "
+                           "yet)\n");
+    free(l);
+    l = pair_line_seen(RATTLE_REPORT_S_EST_NOT_VALID, true, true, false, false);
+    assert_string_equal(l, "status invalid: speed input never received (no PinionSpeed frame "
+                           "yet)\n");
+    free(l);
+    assert_int_equal(rmon_input_of(false, true), RMON_INPUT_NEVER);
+    assert_int_equal(rmon_input_of(true, true), RMON_INPUT_STALE);
+    assert_int_equal(rmon_input_of(true, false), RMON_INPUT_FRESH);
+    rmon_status_t st;
+    memset(&st, 0, sizeof st);
+    st.n_pairs = 1u;
+    st.speed_seen = true;
+    st.speed_stale = false;
+    st.state_seen = false; /* PinionSpeed flowing, no GearboxState yet */
+    st.state_stale = true;
+    char *t = printed(rmon_text_status, &st);
+    assert_non_null(strstr(t, " [state never received]\n"));
+    assert_null(strstr(t, "[speed"));
+    free(t);
+    t = printed(readout, &st);
+    assert_non_null(strstr(t, "  [waiting for input: GearboxState never received]\n"));
+    free(t);
+    t = printed(rmon_json_status, &st);
+    assert_non_null(strstr(t, "\"input\":{\"speed\":\"fresh\",\"state\":\"never_received\"}"));
+    free(t);
+    st.state_seen = true; /* received, then timed out */
+    t = printed(rmon_text_status, &st);
+    assert_non_null(strstr(t, " [state stale]\n"));
+    free(t);
+    t = printed(readout, &st);
+    assert_non_null(strstr(t, "  [state input stale]\n"));
+    free(t);
+    t = printed(rmon_json_status, &st);
+    assert_non_null(strstr(t, "\"input\":{\"speed\":\"fresh\",\"state\":\"stale\"}"));
+    free(t);
+    st.speed_seen = false;
+    st.state_seen = false;
+    t = printed(readout, &st);
+    assert_non_null(strstr(t, "[waiting for input: PinionSpeed and GearboxState never received]"));
+    free(t);
+}
+
 static void test_reason_table(void **state)
 {
     (void)state;
@@ -106,6 +182,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_reasons),
         cmocka_unit_test(test_reason_table),
+        cmocka_unit_test(test_never_received),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

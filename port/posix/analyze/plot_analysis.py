@@ -57,7 +57,7 @@ def main():
     a = ap.parse_args()
     upd = read(f"{a.dir}/updates.csv")
     spd = read(f"{a.dir}/speed.csv")
-    t = num(upd["t"])
+    t = num(upd["t_s"])
     fig, ax = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
     models = ", ".join(p.replace("=", ": impact model ") for p in a.pair)
     fig.suptitle(f"rattle-analyze: gearbox {a.gearbox} ({models})\ninput {a.input}", fontsize=10)
@@ -66,11 +66,11 @@ def main():
     speed_label = ("tooth speed (edge input, one per tooth pitch)" if edges
                    else "speed received (bus, 0.01 rad/s)")
     ax[0].plot(num(spd["t"]), num(spd["speed"]), lw=0.4, color="0.45", label=speed_label)
-    ax[0].plot(t, num(upd["omega_m"]), lw=1.5, color="C0", label=r"$\omega_m$ estimate")
+    ax[0].plot(t, num(upd["omega_m_rad_s"]), lw=1.5, color="C0", label=r"$\omega_m$ estimate")
     ax[0].set_ylabel("shaft speed (rad/s)")
     ax[0].legend(loc="upper right", fontsize=8, framealpha=0.95)
 
-    dw = num(upd["delta_omega"])
+    dw = num(upd["delta_omega_rad_s"])
     ax[1].plot(t, dw, lw=1.5, color="C1", label=r"$\Delta\omega$ (firing order)")
     ax[1].set_ylabel(r"$\Delta\omega$ (rad/s)")
     ax[1].set_ylim(0.0, top(dw))  # from zero: the wire's 0.01 rad/s steps are not structure

@@ -16,11 +16,12 @@ void ran_updates_init(ran_updates_t *u, FILE *upd, FILE *spd, const rmon_app_t *
     u->app = app;
     u->rate_hz = rate_hz;
     u->t0_ns = t0_ns;
-    fputs("t,omega_m,delta_omega,quality,est_state", upd);
+    /* a unit suffix on every column with a unit (docs/analyze.md): _s, _rad_s, _mps2 */
+    fputs("t_s,omega_m_rad_s,delta_omega_rad_s,quality,est_state,speed_input,state_input", upd);
     for (unsigned i = 0; i < app->n_pairs; i++) {
         const char *nm = app->pair_name[i];
-        fprintf(upd, ",%s_rattle,%s_class,%s_rms,%s_index,%s_uncertain,%s_why", nm, nm, nm, nm, nm,
-                nm);
+        fprintf(upd, ",%s_impact_model,%s_rattle,%s_class,%s_rms_mps2,%s_index,%s_uncertain,%s_why",
+                nm, nm, nm, nm, nm, nm, nm);
     }
     fputc('\n', upd);
     fputs("t,speed\n", spd);
@@ -41,12 +42,21 @@ static void min_max(double v, uint64_t n_before, double *mn, double *mx)
     }
 }
 
-/* ",value" with the given format, or "," when not valid. */
-static void field(FILE *f, const char *fmt, double v, int valid)
+/* ",flag" (0/1), or "," when not valid. */
+static void flag(FILE *f, bool v, int valid)
 {
     fputc(',', f);
     if (valid) {
-        fprintf(f, fmt, v);
+        fputc(v ? '1' : '0', f);
+    }
+}
+
+/* ",value" of a decoded wire value with its DBC decimals (RMON_DP_*), or "," when not valid. */
+static void wire(FILE *f, int32_t v, unsigned dp, int valid)
+{
+    fputc(',', f);
+    if (valid) {
+        rmon_put_wire(f, v, dp);
     }
 }
 
@@ -58,9 +68,9 @@ static void est_row(ran_updates_t *u, const rattle_msg_estimator_status_t *e)
     const double om = (double)e->omega_m / 65536.0;
     const double dw = (double)e->delta_omega / 65536.0;
     const double q = (double)e->quality / 65536.0;
-    field(u->upd, "%.5f", om, om_v);
-    field(u->upd, "%.5f", dw, dw_v);
-    field(u->upd, "%.5f", q, q_v);
+    wire(u->upd, e->omega_m, RMON_DP_SPEED, om_v);
+    wire(u->upd, e->delta_omega, RMON_DP_SPEED, dw_v);
+    wire(u->upd, e->quality, RMON_DP_QUALITY, q_v);
     fprintf(u->upd, ",%s", rmon_est_state_name(e->state));
     if (e->state < RAN_EST_STATES) {
         u->n_state[e->state]++;
@@ -102,12 +112,16 @@ static void pair_row(ran_updates_t *u, const rmon_status_t *st, unsigned i)
     const int iv = (p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u;
     const double rms = rmon_rms_from_level(p->rms_level);
     const double idx = (double)p->index / 65536.0;
-    field(u->upd, "%.0f", p->rattle ? 1.0 : 0.0, sv);
+    fprintf(u->upd, ",%s", rattle_impact_model_name(u->app->node.pairs[i].coef.impact_model));
+    flag(u->upd, p->rattle, sv);
     fprintf(u->upd, ",%s", sv ? rmon_class_name(p->impact_class) : "");
-    field(u->upd, "%.6g", rms, rv);
-    field(u->upd, "%.5f", idx, iv); /* Q15.16 as decoded (wire LSB 0.01) */
+    fputc(',', u->upd);
+    if (rv) {
+        rmon_put_rms(u->upd, p->rms_level); /* RMON_RMS_DIGITS significant digits */
+    }
+    wire(u->upd, p->index, RMON_DP_INDEX, iv);
     const int uk = rmon_uncertain_known(p);
-    field(u->upd, "%.0f", p->uncertain ? 1.0 : 0.0, uk);
+    flag(u->upd, p->uncertain, uk);
     /* why it is flagged (rattle_codec_uncertain_reason()); empty unless flagged */
     fprintf(u->upd, ",%s",
             (uk && p->uncertain) ? rattle_codec_uncertain_reason(p->uncertain_why) : "");
@@ -139,6 +153,8 @@ static void on_status(void *ctx, const rmon_status_t *st)
     fprintf(u->upd, "%.6f", secs(u, st->t_ns));
     u->n_stale += (st->speed_stale || st->state_stale) ? 1u : 0u;
     est_row(u, &st->est);
+    fprintf(u->upd, ",%s,%s", rmon_input_name(rmon_input_of(st->speed_seen, st->speed_stale)),
+            rmon_input_name(rmon_input_of(st->state_seen, st->state_stale)));
     for (unsigned i = 0; i < u->app->n_pairs; i++) {
         pair_row(u, st, i);
     }

@@ -30,14 +30,20 @@ set_tests_properties(calib_override PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "idle 100.00 rad/s.*[+]- 5.00 rad/s.*report at 20.0 degC.*20.0 degC: nu")
 # The ECU's uncertain flag (RATTLE_REPORT_S_UNCERTAIN) reaches the summary row, not only the
 # pair block: at 150 rad/s +- 4 Table 1's rebound cell is irregular; at the file's idle it is not.
+# Both runs also check (summary_ecu.sh) that the summary row shows the ECU's fixed-point RMS and
+# its difference beside the double reference, the figures of the pair block's ECU line.
 add_test(NAME calib_summary_uncertain
-         COMMAND rattle-calib --speed 150 --delta 4 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/summary_ecu.sh $<TARGET_FILE:rattle-calib>
+                 --speed 150 --delta 4 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_summary_uncertain PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "ECU [(]lib[^\n]*\n *uncertain [(]irregular.*== summary[^\n]*\n[^\n]*\n[^\n]*dB\n  main [^\n]* uncertain\n")
-add_test(NAME calib_summary_certain COMMAND rattle-calib ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+  PASS_REGULAR_EXPRESSION "ECU [(]lib[^\n]*\n *uncertain [(]irregular.*== summary[^\n]*\n[^\n]*\n[^\n]*\n[^\n]*dB\n  main [^\n]* uncertain\n.*ok   1 summary rows"
+  FAIL_REGULAR_EXPRESSION "FAIL ")
+add_test(NAME calib_summary_certain
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/summary_ecu.sh $<TARGET_FILE:rattle-calib>
+                 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_summary_certain PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "dB\n  main [^\n]*[0-9]\n"
-  FAIL_REGULAR_EXPRESSION "ECU [(]lib[^\n]*\n *uncertain|dB\n  main [^\n]* uncertain")
+  PASS_REGULAR_EXPRESSION "dB\n  main [^\n]*[0-9]\n.*ok   1 summary rows"
+  FAIL_REGULAR_EXPRESSION "ECU [(]lib[^\n]*\n *uncertain|dB\n  main [^\n]* uncertain|FAIL ")
 add_test(NAME calib_override_bad COMMAND rattle-calib --oil-temp 200 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
 set_tests_properties(calib_override_bad PROPERTIES LABELS unit WILL_FAIL TRUE)
 # an operating point the ECU's estimator cannot measure (above [sensor] speed_max 400 rad/s; 800

@@ -218,8 +218,10 @@ void calib_report(FILE *f, const calib_job_t *job)
             job->op.delta, job->op.oil_temp);
     fprintf(f, "  (a row ending in \"uncertain\": the ECU flags that pair's severity %s)\n",
             RATTLE_CODEC_UNCERTAIN_TEXT);
-    fprintf(f, "  %-12s %10s %10s %10s %7s %13s %10s %8s\n", "pair", "C19 1/s", "T_drag mNm",
-            "crit r/s^2", "x crit", "class", "RMS m/s^2", "dB");
+    fprintf(f, "  (RMS m/s^2: the double reference (ref/) of the selected model; ECU m/s^2: lib's "
+               "fixed-point value at the same point, ECU %%: its difference to the reference)\n");
+    fprintf(f, "  %-12s %10s %10s %10s %7s %13s %10s %10s %8s %8s\n", "pair", "C19 1/s",
+            "T_drag mNm", "crit r/s^2", "x crit", "class", "RMS m/s^2", "ECU m/s^2", "ECU %", "dB");
     for (unsigned i = 0u; i < g->n_pairs; i++) {
         calib_eval_t e;
         calib_evaluate(&job->ref[i], &job->op, &e);
@@ -227,6 +229,19 @@ void calib_report(FILE *f, const calib_job_t *job)
         fprintf(f, "  %-12s %10.1f %10.4f %10.3f %7.1f %13s %10.1f", g->pairs[i].name,
                 job->ref[i].c19, e.drag.total * 1e3, e.crit, ratio,
                 class_name(e.rattle ? e.klass : 0), e.rms);
+        rattle_report_t rep;
+        const rattle_err_t err = ecu_update(job, i, &rep);
+        if (err == RATTLE_OK && (rep.valid & RATTLE_REPORT_V_RMS) != 0u) {
+            const double ecu = ldexp((double)rep.rms, -32);
+            fprintf(f, " %10.1f", ecu);
+            if (e.rms > 0.0) {
+                fprintf(f, " %+8.2f", 100.0 * (ecu / e.rms - 1.0));
+            } else {
+                fprintf(f, " %8s", "-");
+            }
+        } else {
+            fprintf(f, " %10s %8s", "invalid", "-"); /* the pair block's ECU line says why */
+        }
         if (e.rms > 0.0) {
             fprintf(f, " %+8.2f", 20.0 * log10(e.rms / job->ref[i].rms_ref));
         } else {

@@ -3,7 +3,8 @@
 
 usage: plot_fig9.py FIG9_CSV OUT_DIR
 Writes OUT_DIR/fig9.png (2 x 2 normalized panels), OUT_DIR/fig9_<param>.png (one panel each)
-and OUT_DIR/fig9_absolute.png (absolute RMS: simulated, rebound model, paper model).
+and OUT_DIR/fig9_absolute.png (absolute RMS: simulated, rebound model, paper model, kinematic
+model).
 Every figure names the operating point and the drag. Simulated points carry error bars of
 +-2 standard errors of the period mean (rms_sim_sem); unsteady points (class changes or
 cv(v_d) >= 5 %) are drawn as open red circles. Rebound-model points whose report the library
@@ -99,7 +100,9 @@ def draw_abs(ax, rows, param, title, xlabel):
     ax.plot(x, reb, "g-.d", label="rebound model (default)")
     uncertain_points(ax, x, reb, rows)
     ax.plot(x, [float(r["rms_paper"]) for r in rows], "b--s", label="paper model")
-    ax.set_ylim(0.0, 1.1 * max(sim + [float(r["rms_paper"]) for r in rows]))
+    kin = [float(r["rms_kin_lib"]) for r in rows]
+    ax.plot(x, kin, "r:^", label="kinematic model")
+    ax.set_ylim(0.0, 1.1 * max(sim + kin + [float(r["rms_paper"]) for r in rows]))
     ax.set_title(title)
     ax.set_xlabel(xlabel)
     ax.set_ylabel("first-impact RMS, m/s^2")

@@ -10,7 +10,9 @@
  *   rms_sim_sem   standard error of rms_sim relative to it (period-to-period spread / sqrt(n))
  *   stable        1 if every steady period had the regime's class and cv(v_d) < 5 % (truth.h)
  *   rms_reb, rms_reb_norm  the rebound model (the default) through the library, m/s^2 and
- *                 normalised; rms_paper the paper model (Eq. 19 triangle) through the library
+ *                 normalised; rms_paper the paper model (Eq. 19 triangle) through the library;
+ *                 rms_kin_lib the kinematic model through the library, m/s^2 (rms_kin_norm x its
+ *                 Table 1 value; fig9_detail.csv's column of the same name)
  *   omega_m, dw, order, drag, oil_temp  the operating point (rad/s, rad/s, 1, N m, degC)
  *   uncertain     1 if the library's rebound report is flagged RATTLE_REPORT_S_UNCERTAIN, else 0
  * DIR/fig9_detail.csv adds the impact speeds, the regime and the triangle reading of Eq. 19
@@ -172,7 +174,8 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
         return 1;
     }
     fprintf(f, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm,rms_sim_sem,"
-               "stable,rms_reb,rms_reb_norm,rms_paper,omega_m,dw,order,drag,oil_temp,uncertain\n");
+               "stable,rms_reb,rms_reb_norm,rms_paper,rms_kin_lib,omega_m,dw,order,drag,oil_temp,"
+               "uncertain\n");
     fprintf(
         fd,
         "param,factor,value,rms_sim,rms_kin,rms_eq19_tri,vd_sim,vd_kin,vd_eq19_tri,"
@@ -251,11 +254,11 @@ int sim_sweep_write(const sim_plant_t *pl, const char *out, FILE *report, char *
             double sem_rel =
                 tr.periods_impact > 1 ? tr.rms_cv / sqrt((double)tr.periods_impact) : 0.0;
             fprintf(f,
-                    "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.4g,%d,%.8g,%.8g,%.8g,%.6g,%.6g,%.4g,%.6g,"
-                    "%.4g,%d\n",
+                    "%s,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.4g,%d,%.8g,%.8g,%.8g,%.8g,%.6g,%.6g,%.4g,"
+                    "%.6g,%.4g,%d\n",
                     param_names[p], factor, value, tr.rms_first, sn, en, kn, sem_rel,
-                    tr.stable ? 1 : 0, lr.rms, lr.rms / lrb.rms, lp.rms, pl->drive.omega_m, dw,
-                    W / pl->drive.omega_m, T, pl->oil_temp, lr.uncertain);
+                    tr.stable ? 1 : 0, lr.rms, lr.rms / lrb.rms, lp.rms, lk.rms, pl->drive.omega_m,
+                    dw, W / pl->drive.omega_m, T, pl->oil_temp, lr.uncertain);
             const char *reg = tr.regime == SIM_CLASS_DOUBLE
                                   ? "double"
                                   : (tr.regime == SIM_CLASS_SINGLE ? "single" : "none");

@@ -71,21 +71,31 @@ static void test_sweep_csv(void **state)
     char line[512];
     assert_non_null(fgets(line, sizeof line, f));
     assert_string_equal(line, "param,factor,value,rms_sim,rms_sim_norm,rms_eq19_norm,rms_kin_norm,"
-                              "rms_sim_sem,stable,rms_reb,rms_reb_norm,rms_paper,omega_m,dw,order,"
-                              "drag,oil_temp,uncertain\n");
+                              "rms_sim_sem,stable,rms_reb,rms_reb_norm,rms_paper,rms_kin_lib,"
+                              "omega_m,dw,order,drag,oil_temp,uncertain\n");
     static const char *const params[4] = {"backlash", "stiffness", "inertia", "damping"};
     const sim_pair_cfg_t *c = &pl->cfg[0];
     double base[4] = {c->half_backlash, c->stiffness, c->inertia_w, 0.06};
     double worst = 0.0;
+    double kin_row0 = 0.0, worst_kin = 0.0; /* rms_kin_lib / rms_kin_norm: the Table 1 value */
     int rows = 0;
     for (int p = 0; p < 4; ++p) {
         for (int i = 0; i < 5; ++i) {
             assert_non_null(fgets(line, sizeof line, f));
             char name[32];
-            double fac, val, rs, rsn, e19, kin;
-            assert_int_equal(sscanf(line, "%31[^,],%lf,%lf,%lf,%lf,%lf,%lf", name, &fac, &val, &rs,
-                                    &rsn, &e19, &kin),
-                             7);
+            double fac, val, rs, rsn, e19, kin, sem, reb, rebn, pap, kabs;
+            int stable;
+            assert_int_equal(sscanf(line, "%31[^,],%lf,%lf,%lf,%lf,%lf,%lf,%lf,%d,%lf,%lf,%lf,%lf",
+                                    name, &fac, &val, &rs, &rsn, &e19, &kin, &sem, &stable, &reb,
+                                    &rebn, &pap, &kabs),
+                             13);
+            /* the kinematic model's absolute RMS (fig9_absolute.png's curve): positive, and
+             * rms_kin_norm of it against the Table 1 case's (the middle row of every sweep) */
+            assert_true(kabs > 0.0 && isfinite(kabs));
+            if (i == 0) {
+                kin_row0 = kabs / kin;
+            }
+            worst_kin = fmax(worst_kin, fabs(kabs / kin / kin_row0 - 1.0));
             assert_string_equal(name, params[p]);
             /* last column: the rebound report's uncertain flag, 0 or 1 */
             const char *last = strrchr(line, ',');
@@ -121,9 +131,11 @@ static void test_sweep_csv(void **state)
     fclose(f);
     fclose(rep);
     printf("fig9.csv: %d rows (%d flagged uncertain, the table agrees), max |rms_eq19_norm - "
-           "analytic| = %.2e\n",
-           rows, flagged, worst);
-    assert_true(worst < 1e-7); /* the CSV carries 8 significant digits */
+           "analytic| = %.2e; rms_kin_lib / rms_kin_norm the Table 1 case's %.1f m/s^2 within "
+           "%.1e\n",
+           rows, flagged, worst, kin_row0, worst_kin);
+    assert_true(worst_kin < 1e-6); /* 8 significant digits of both columns */
+    assert_true(worst < 1e-7);     /* the CSV carries 8 significant digits */
     sim_plant_free(pl);
     free(pl);
 }

@@ -138,14 +138,8 @@ rmon_input_t rmon_input_of(bool seen, bool stale)
 
 const char *rmon_input_name(rmon_input_t in)
 {
-    switch (in) {
-    case RMON_INPUT_FRESH:
-        return "fresh";
-    case RMON_INPUT_STALE:
-        return "stale";
-    default:
-        return "never_received";
-    }
+    static const char *const k_names[] = {"fresh", "stale", "never_received"};
+    return k_names[(unsigned)in <= (unsigned)RMON_INPUT_NEVER ? (unsigned)in : 2u];
 }
 
 /* A decoded wire value with its DBC decimals (RMON_DP_*), or null. */

@@ -101,6 +101,18 @@ static char *printed(void (*fn)(FILE *, const rmon_status_t *, const rmon_app_t 
     return buf;
 }
 
+/* fn(st) prints want (and no speed tag while the speed input is fresh). */
+static void prints(void (*fn)(FILE *, const rmon_status_t *, const rmon_app_t *),
+                   const rmon_status_t *st, const char *want)
+{
+    char *t = printed(fn, st);
+    assert_non_null(strstr(t, want));
+    if (st->speed_seen && !st->speed_stale) {
+        assert_null(strstr(t, "[speed"));
+    }
+    free(t);
+}
+
 static void readout(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
 {
     (void)rmon_readout(f, st, app, false);
@@ -130,31 +142,21 @@ static void test_never_received(void **state)
     st.speed_stale = false;
     st.state_seen = false; /* PinionSpeed flowing, no GearboxState yet */
     st.state_stale = true;
-    char *t = printed(rmon_text_status, &st);
-    assert_non_null(strstr(t, " [state never received]\n"));
-    assert_null(strstr(t, "[speed"));
-    free(t);
-    t = printed(readout, &st);
-    assert_non_null(strstr(t, "  [waiting for input: GearboxState never received]\n"));
-    free(t);
-    t = printed(rmon_json_status, &st);
-    assert_non_null(strstr(t, "\"input\":{\"speed\":\"fresh\",\"state\":\"never_received\"}"));
-    free(t);
-    st.state_seen = true; /* received, then timed out */
-    t = printed(rmon_text_status, &st);
-    assert_non_null(strstr(t, " [state stale]\n"));
-    free(t);
-    t = printed(readout, &st);
-    assert_non_null(strstr(t, "  [state input stale]\n"));
-    free(t);
-    t = printed(rmon_json_status, &st);
-    assert_non_null(strstr(t, "\"input\":{\"speed\":\"fresh\",\"state\":\"stale\"}"));
-    free(t);
+    /* the three readouts of each case: --text header, live readout, --json */
+    static const char *const k_want[2][3] = {
+        {" [state never received]\n", "  [waiting for input: GearboxState never received]\n",
+         "\"input\":{\"speed\":\"fresh\",\"state\":\"never_received\"}"},
+        {" [state stale]\n", "  [state input stale]\n",
+         "\"input\":{\"speed\":\"fresh\",\"state\":\"stale\"}"}};
+    for (unsigned k = 0; k < 2u; k++) {
+        st.state_seen = k == 1u; /* 1: received, then timed out */
+        prints(rmon_text_status, &st, k_want[k][0]);
+        prints(readout, &st, k_want[k][1]);
+        prints(rmon_json_status, &st, k_want[k][2]);
+    }
     st.speed_seen = false;
     st.state_seen = false;
-    t = printed(readout, &st);
-    assert_non_null(strstr(t, "[waiting for input: PinionSpeed and GearboxState never received]"));
-    free(t);
+    prints(readout, &st, "[waiting for input: PinionSpeed and GearboxState never received]");
 }
 
 static void test_reason_table(void **state)

@@ -3,7 +3,7 @@
 # messages the codec made from fabricated reports (nothing in lib sets the flag yet); then the
 # demo's estimate-vs-truth block over the summaries that test wrote; also rattle-analyze's reason
 # for a pair without any valid update. Label unit, well under 1 s.
-add_executable(test_readout_uncertain test_readout_uncertain.c
+add_executable(test_readout_uncertain test_readout_uncertain.c readout_app.c
   ${PROJECT_SOURCE_DIR}/port/posix/analyze/ran_updates.c
   ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_report.c
   ${PROJECT_SOURCE_DIR}/tools/rattle-calib/calib_eval.c)
@@ -24,7 +24,7 @@ set_tests_properties(readout_demo_compare PROPERTIES LABELS unit FIXTURES_REQUIR
                      FAIL_REGULAR_EXPRESSION "^FAIL ")
 # rattlemon --text names the reason of a pair's invalid status (an input stale, else the pair
 # report's reason bit). Label unit, well under 1 s.
-add_executable(test_text_invalid test_text_invalid.c)
+add_executable(test_text_invalid test_text_invalid.c readout_app.c)
 target_link_libraries(test_text_invalid PRIVATE rattlemon_app rattle_conf rattle ${RATTLE_CMOCKA} m)
 rattle_warnings(test_text_invalid)
 add_test(NAME readout_text_invalid
@@ -42,3 +42,21 @@ add_test(NAME readout_demo_stop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_stop.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:rattle-sim> ${CMAKE_CURRENT_BINARY_DIR}/demo_stop)
 set_tests_properties(readout_demo_stop PROPERTIES LABELS unit TIMEOUT 60 FAIL_REGULAR_EXPRESSION "^FAIL ")
+# rattlemon --json and rattle-analyze's updates.csv print each decoded wire value with the
+# decimals of its DBC factor, exactly (every raw value of every signal through the library codec),
+# and the RMS with the fewest significant digits that give every RmsLevel back. Label unit, < 1 s.
+add_executable(test_wire_format test_wire_format.c)
+target_link_libraries(test_wire_format PRIVATE rattlemon_app rattle ${RATTLE_CMOCKA} m)
+rattle_warnings(test_wire_format)
+add_test(NAME readout_wire_format
+         COMMAND test_wire_format ${PROJECT_SOURCE_DIR}/can-dbc/rattle.dbc)
+set_tests_properties(readout_wire_format PROPERTIES LABELS unit)
+# rattlemon --json against the third-party DBC decode (candied) of the frames it sent: equal
+# within 1e-9, not within a Q16 tail (a replay of a 1 s rattle-sim recording; about 1 s).
+find_program(RATTLE_NODE NAMES node nodejs REQUIRED)
+add_test(NAME readout_json_candied
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/json_vs_candied.py
+                 $<TARGET_FILE:rattle-sim> $<TARGET_FILE:rattlemon> ${RATTLE_NODE}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(readout_json_candied PROPERTIES LABELS unit TIMEOUT 60
+                     FAIL_REGULAR_EXPRESSION "FAIL ")

@@ -9,7 +9,8 @@
  * The hot path (estimator_track.c) does not carry the two extra bins: for the measured cycle
  * and the period before it its acceptance limit is 0, so it hands every sample to the slow loop
  * here, which takes the sample as the hot path does and, in the measured period, adds it to the
- * four harmonic sums. */
+ * four harmonic sums; the samples that cross a half turn (and may close a period) it leaves to
+ * the caller (rattle_est_harm_cross()). */
 #include "estimator_internal.h"
 
 #include <stdbool.h>
@@ -18,51 +19,30 @@
 
 #define CNT_ONE ((int64_t)0x10000) /* one sample in the Q16 weight sums */
 
-/* Add a sample of the measured cycle (x = sample - baseline, rad/s Q15.16, at phase e->phase)
- * to the harmonic sums. */
-static void harm_add(rattle_est_t *e, int32_t x)
-{
-    /* x less the firing order of the last cycle (a cos phi + b sin phi): the samples of a period
-     * do not cover its turn evenly (N samples, the first anywhere in the first dphi), so the
-     * firing order would leak into the bins by ~1 / N of itself */
-    const uint32_t b1 = e->phase >> RATTLE_EST_TABLE_SHIFT;
-    const int64_t fit = ((int64_t)e->cyc_a[0] * rattle_est_table_sin(b1 + RATTLE_EST_TABLE_COS)) +
-                        ((int64_t)e->cyc_b[0] * rattle_est_table_sin(b1));
-    /* |a|, |b| <= |x| range (< 2^26): the residual fits 32 bits */
-    const int64_t r = (int64_t)x - rattle_asr64(fit, 15u);
-    /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
-    const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-    const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-    e->h_sum[0] += r * rattle_est_table_sin(b2 + RATTLE_EST_TABLE_COS);
-    e->h_sum[1] += r * rattle_est_table_sin(b2);
-    e->h_sum[2] += r * rattle_est_table_sin(b3 + RATTLE_EST_TABLE_COS);
-    e->h_sum[3] += r * rattle_est_table_sin(b3);
-}
-
 const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
                                         const rattle_q16_t *end)
 {
     const uint32_t lim = e->speed_span + 1u; /* the tracking limit (accept_lim is 0 here) */
+    /* e->harm stays as it is here (1 armed, 2 measuring): only a period end changes it */
+    const bool measuring = e->harm == 2u;
     const rattle_q16_t *p = s;
     bool go = true;
     while (go && (p != end)) {
         const rattle_q16_t w = *p;
-        if (!rattle_est_plausible(e, w, lim)) {
-            go = false; /* rejected: left to the caller */
+        const uint32_t phase = e->phase;
+        const uint32_t next = phase + e->dphi;
+        if (!rattle_est_plausible(e, w, lim) || (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u)) {
+            go = false; /* rejected, or a half turn to cross: left to the caller */
         } else {
-            /* x as rattle_est_take() forms it (before it advances the baseline) */
+            /* x as rattle_est_take_at() forms it (before it advances the baseline) */
             const uint32_t base16 = e->base >> RATTLE_EST_BASE_SHIFT;
             const int32_t x = w - (int32_t)base16;
-            rattle_est_take(e, w);
+            e->prev = w;
+            rattle_est_take_at(e, w, next);
             p++;
-            if (e->harm == 0u) {
-                go = false; /* this sample closed the measured cycle and opened a period: the
-                               hot path's again */
-            } else if (e->harm == 2u) {
-                harm_add(e, x);
-            } else {
-                /* armed: the period before the measured cycle */
-            }
+            if (measuring) {
+                rattle_est_harm_add(e, x);
+            } /* else armed: the period before the measured cycle */
         }
     }
     return p;

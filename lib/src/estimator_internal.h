@@ -7,6 +7,8 @@
 
 #include "rattle/advanced/estimator.h"
 
+#include "inline_hint.h"
+
 /* Demodulation table: RATTLE_EST_TABLE_BINS bins per turn (the top 12 phase bits), stored for
  * a turn and a quarter (RATTLE_EST_TABLE_LEN entries; the estimator reads three quarters, the
  * edge input's sin [b] and cos [b + RATTLE_EST_TABLE_COS] of any full-turn bin b). Within a half
@@ -201,10 +203,10 @@ static inline bool rattle_est_plausible(const rattle_est_t *e, rattle_q16_t w, u
            ((((uint32_t)w - (uint32_t)e->prev) + step) <= (2u * step));
 }
 
-/* Take a plausible sample w into the open block (the per-sample step of both loops, the hot
- * path's run() and the harmonics' rattle_est_run_harm()): advance the phase (a half-turn
- * crossing, out of line, may close the period), add w and x = w - baseline demodulated at the
- * firing order to the block sums. Returns x (rad/s Q15.16); e->phase is the sample's phase.
+/* The per-sample step of both loops after the half-turn test (rattle_est_take()): the sample
+ * w's phase is next (no half turn between it and the last sample's, or one already crossed by
+ * rattle_est_half_turn()); add w and x = w - baseline demodulated at the firing order to the
+ * block sums.
  *
  * Every field is read from and written to the state itself (on a 32-bit target a load, two
  * adds and a store per 64-bit sum) rather than loaded into locals first and stored back, which
@@ -212,16 +214,11 @@ static inline bool rattle_est_plausible(const rattle_est_t *e, rattle_q16_t w, u
  * is 32-bit (Q10.22): one add per sample. Bit 31 of the phase is the half turn and bits 30 .. 20
  * the bin within it: in the second half turn the four demodulation sums hold their negated
  * values (estimator_track.c). */
-static inline void rattle_est_take(rattle_est_t *e, rattle_q16_t w)
+static inline RATTLE_ALWAYS_INLINE void rattle_est_take_at(rattle_est_t *e, rattle_q16_t w,
+                                                           uint32_t next)
 {
     const int16_t *const tab = rattle_est_sin_q15;
     const int16_t *const tab_cos = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
-    e->prev = w;
-    const uint32_t phase = e->phase;
-    const uint32_t next = phase + e->dphi;
-    if (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u) {
-        rattle_est_half_turn(e, next); /* twice per period, out of line */
-    }
     e->phase = next;
     /* base <= speed_max < 2^32 (Q10.22, kept there by the tracker) */
     const uint32_t base = e->base;
@@ -245,11 +242,68 @@ static inline void rattle_est_take(rattle_est_t *e, rattle_q16_t w)
     }
 }
 
+/* Take a plausible sample w into the open block (the hot path's run() per sample, and the
+ * sample at which the harmonics' slow loop hands a half turn to its caller): advance the
+ * phase (a half-turn crossing, out of line, may close the period), then rattle_est_take_at();
+ * e->phase is the sample's phase. */
+static inline RATTLE_ALWAYS_INLINE void rattle_est_take(rattle_est_t *e, rattle_q16_t w)
+{
+    e->prev = w;
+    const uint32_t phase = e->phase;
+    const uint32_t next = phase + e->dphi;
+    if (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u) {
+        rattle_est_half_turn(e, next); /* twice per period, out of line */
+    }
+    rattle_est_take_at(e, w, next);
+}
+
+/* Add a sample of the measured cycle (x = sample - baseline, rad/s Q15.16, as the slow loop
+ * forms it before it takes the sample; e->phase is the sample's phase) to the four harmonic
+ * sums. Sin and cos of a full-turn bin b are two lookups without a sign, table[b] and
+ * table[b + RATTLE_EST_TABLE_COS] (the table holds a turn and a quarter). */
+static inline RATTLE_ALWAYS_INLINE void rattle_est_harm_add(rattle_est_t *e, int32_t x)
+{
+    const int16_t *const tab = rattle_est_sin_q15;
+    const int16_t *const tab_cos = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
+    /* x less the firing order of the last cycle (a cos phi + b sin phi): the samples of a period
+     * do not cover its turn evenly (N samples, the first anywhere in the first dphi), so the
+     * firing order would leak into the bins by ~1 / N of itself */
+    const uint32_t b1 = e->phase >> RATTLE_EST_TABLE_SHIFT;
+    const int64_t fit =
+        ((int64_t)e->cyc_a[0] * tab_cos[b1]) + ((int64_t)e->cyc_b[0] * tab[b1]);
+    /* |a|, |b| <= |x| range (< 2^26): the fit and the residual fit 32 bits */
+    const int64_t fit16 = rattle_asr64(fit, 15u);
+    const int32_t r = x - (int32_t)fit16;
+    /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
+    const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
+    const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
+    e->h_sum[0] += (int64_t)r * tab_cos[b2];
+    e->h_sum[1] += (int64_t)r * tab[b2];
+    e->h_sum[2] += (int64_t)r * tab_cos[b3];
+    e->h_sum[3] += (int64_t)r * tab[b3];
+}
+
+/* The sample w at which the harmonics' slow loop stopped for a half turn (plausible): taken
+ * here, in the caller's frame as the hot path takes it (the half turn, or the period end that
+ * may close the measurement, runs there and not in the slow loop's frame), and added to the
+ * harmonic sums if the measurement still runs (e->harm 2 after the period end). */
+static inline RATTLE_ALWAYS_INLINE void rattle_est_harm_cross(rattle_est_t *e, rattle_q16_t w)
+{
+    /* x as the slow loop forms it: with the baseline before a period end's prediction */
+    const uint32_t base16 = e->base >> RATTLE_EST_BASE_SHIFT;
+    const int32_t x = w - (int32_t)base16;
+    rattle_est_take(e, w);
+    if (e->harm == 2u) {
+        rattle_est_harm_add(e, x);
+    }
+}
+
 /* The slow loop of the harmonics (e->harm != 0: the hot path's acceptance limit is 0, so it
  * hands every sample over): take the plausible samples from s up to end (s < end) as
- * rattle_est_take() does, in the measured period also into the harmonic sums. Returns where it
- * stopped: end, the sample after the one that closed the measurement (the hot path takes over),
- * or a rejected sample, left to the caller. */
+ * rattle_est_take_at() does, in the measured cycle also into the harmonic sums. It calls
+ * nothing: it stops before a sample whose phase crosses a half turn (the caller takes it,
+ * rattle_est_harm_cross(), so that no period end runs on top of this loop's frame). Returns
+ * where it stopped: end, a rejected sample or a half-turn sample, both left to the caller. */
 const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
                                         const rattle_q16_t *end);
 

@@ -154,12 +154,18 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
         if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
             return RATTLE_ERR_STATE;
         }
-        bool handed_back = false; /* the slow loop ended at the end or the hot path's turn */
+        bool handed_back = false; /* the slow loop took the sample it stopped at, or the end */
         if (est->harm != 0u) {
-            /* the harmonics' cycle (and the period before it): the slow loop, up to the end,
-             * the end of the measurement (the hot path again) or a rejected sample */
+            /* the harmonics' cycle (and the period before it): the slow loop, up to the end, a
+             * half turn (taken here, where the hot path takes it) or a rejected sample */
             p = rattle_est_run_harm(est, p, end);
-            handed_back = (p == end) || (est->harm == 0u);
+            handed_back = p == end;
+            if ((!handed_back) && rattle_est_plausible(est, *p, est->speed_span + 1u)) {
+                rattle_est_harm_cross(est, *p); /* may close the measurement: harm 0, the hot
+                                                   path's again */
+                p++;
+                handed_back = true;
+            }
         }
         if (!handed_back) {
             other_sample(est, *p); /* rejected (a fault stops the slow loop), or the first after

@@ -225,9 +225,7 @@ static RATTLE_NOINLINE void update_inputs(const rattle_monitor_t *mon, rattle_re
     in->speed_valid = ((ee == RATTLE_OK) && (eo.state == (uint8_t)RATTLE_EST_VALID)) ? 1u : 0u;
     in->oil_valid = mon->oil_valid;
     in->state_ok = (uint8_t)state_ok(mon->trans_state);
-    in->reserved = 0u;
-    in->harmonics = eo.harmonics; /* 0 unless valid */
-    in->pad = 0u;
+    in->harmonics_high = rattle_report_harmonics_high(eo.harmonics); /* h 0 unless valid */
 }
 
 rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *reports, uint8_t n)

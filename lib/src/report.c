@@ -1,8 +1,6 @@
 /* One full per-pair update: speeds, drag, Eq. 8 flag, impact class, v_d, RMS, index, dB. */
 #include "rattle/advanced/report.h"
 
-#include "rattle/advanced/estimator.h"
-
 #include <stdbool.h>
 #include <stddef.h>
 
@@ -196,8 +194,7 @@ rattle_err_t rattle_report_update(const rattle_gear_coef_t *coef, const rattle_o
     rep->status |= (RATTLE_REPORT_S_UNCERTAIN | RATTLE_REPORT_S_IRREGULAR) * (uint32_t)im.uncertain;
     /* harmonics of the firing order the single-order model does not take (docs/physics.md,
      * "One order"); an unmeasured ratio is not flagged */
-    if ((in->harmonics > RATTLE_REPORT_HARMONICS_MAX) &&
-        (in->harmonics != RATTLE_EST_HARMONICS_UNMEASURED)) {
+    if (in->harmonics_high != 0u) {
         rep->status |= RATTLE_REPORT_S_UNCERTAIN | RATTLE_REPORT_S_HARMONICS;
     }
     rattle_log2_t lw = 0;

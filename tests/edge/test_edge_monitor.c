@@ -181,10 +181,9 @@ static void test_same_as_edge_input(void **state)
                                        (uint8_t)(ea == RATTLE_OK ? 1u : 0u),
                                        1u,
                                        1u,
-                                       0u,
-                                       0u,          /* zeta 0: computed from the coefficients */
-                                       a.harmonics, /* the edge input's: not measured */
-                                       0u};
+                                       /* the edge input's h: not measured, never flagged */
+                                       rattle_report_harmonics_high(a.harmonics),
+                                       0u}; /* zeta 0: computed from the coefficients */
         rattle_drag_cache_t cache;
         assert_int_equal(rattle_drag_cache_init(&cache, RATTLE_DRAG_CACHE_SPEED_STEP,
                                                 RATTLE_DRAG_CACHE_TEMP_STEP),

@@ -317,7 +317,8 @@ static void test_uncertain_status(void **state)
     assert_int_equal(r.status, RATTLE_REPORT_S_NO_RATTLE);
 }
 
-/* RATTLE_REPORT_S_HARMONICS: the harmonics ratio h above RATTLE_REPORT_HARMONICS_MAX flags a
+/* RATTLE_REPORT_S_HARMONICS: the harmonics ratio h above RATTLE_REPORT_HARMONICS_MAX
+ * (rattle_report_harmonics_high(), the monitor's rule for rattle_report_in_t.harmonics_high) flags a
  * rattling pair's severity uncertain for that reason, on a report that stays fully valid and
  * with the same values; at the threshold and below, and for RATTLE_EST_HARMONICS_UNMEASURED, it
  * is not flagged; without rattle it is never flagged (the bus carries Uncertain only with a
@@ -340,7 +341,7 @@ static void test_harmonics_status(void **state)
         const uint16_t hs[5] = {1u, RATTLE_REPORT_HARMONICS_MAX - 1u, RATTLE_REPORT_HARMONICS_MAX,
                                 RATTLE_REPORT_HARMONICS_MAX + 1u, RATTLE_EST_HARMONICS_MAX};
         for (int k = 0; k < 5; k++) {
-            in.harmonics = hs[k];
+            in.harmonics_high = rattle_report_harmonics_high(hs[k]);
             assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
             const int flag = hs[k] > RATTLE_REPORT_HARMONICS_MAX;
             assert_int_equal((r.status & RATTLE_REPORT_S_HARMONICS) != 0u, flag);
@@ -352,11 +353,11 @@ static void test_harmonics_status(void **state)
             assert_int_equal(r.valid, RATTLE_REPORT_V_ALL);
             assert_true(r.rms == r0.rms && r.v_d == r0.v_d);
         }
-        in.harmonics = (uint16_t)RATTLE_EST_HARMONICS_UNMEASURED;
+        in.harmonics_high = rattle_report_harmonics_high(RATTLE_EST_HARMONICS_UNMEASURED);
         assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
         assert_false(r.status & RATTLE_REPORT_S_HARMONICS);
         /* no rattle: not flagged whatever h */
-        in.harmonics = (uint16_t)RATTLE_EST_HARMONICS_MAX;
+        in.harmonics_high = rattle_report_harmonics_high(RATTLE_EST_HARMONICS_MAX);
         in.delta_omega = (rattle_q16_t)lround(0.01 * 65536.0);
         assert_int_equal(rattle_report_update(&c, NULL, NULL, &in, &r), RATTLE_OK);
         assert_int_equal(r.rattle, 0);

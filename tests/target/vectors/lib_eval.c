@@ -87,7 +87,7 @@ static void report_words(uint32_t seed, rattle_q16_t dw, rattle_q16_t wm, uint32
         in.delta_omega = dw;
         in.half_order = lcg(&x, 3u, 13u);
         /* both sides of the harmonics flag (RATTLE_REPORT_HARMONICS_MAX = 512) */
-        in.harmonics = (uint16_t)lcg(&x, 0u, 1024u);
+        in.harmonics_high = rattle_report_harmonics_high((uint16_t)lcg(&x, 0u, 1024u));
         in.oil_temp = 70 * 65536;
         in.speed_valid = 1u;
         in.oil_valid = 1u;

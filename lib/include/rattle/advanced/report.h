@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include "rattle/advanced/drag.h"
+#include "rattle/advanced/estimator.h"
 #include "rattle/error.h"
 #include "rattle/advanced/fix.h"
 #include "rattle/advanced/gear.h"
@@ -100,15 +101,20 @@ typedef struct rattle_report_in {
     uint8_t speed_valid;      /* 1 if omega_m / delta_omega are valid */
     uint8_t oil_valid;        /* 1 if oil_temp is valid */
     uint8_t state_ok;         /* 1 if the transmission state allows an estimate */
-    uint8_t reserved;
-    uint32_t zeta_q30;  /* the pair's zeta, UQ2.30 (rattle_gear_zeta_q30(coef), a constant of the
-                           pair the monitor computes once); 0: computed from coef on each call */
-    uint16_t harmonics; /* harmonics ratio h of the speed, UQ4.12 (rattle_est_out_t.harmonics):
-                           above RATTLE_REPORT_HARMONICS_MAX the severity is flagged
-                           (RATTLE_REPORT_S_HARMONICS); 0 or RATTLE_EST_HARMONICS_UNMEASURED:
-                           none measured, not flagged */
-    uint16_t pad;
+    uint8_t harmonics_high;   /* 1 if the speed's harmonics ratio h flags the severity
+                                 (rattle_report_harmonics_high() of rattle_est_out_t.harmonics:
+                                 RATTLE_REPORT_S_HARMONICS), 0 otherwise */
+    uint32_t zeta_q30; /* the pair's zeta, UQ2.30 (rattle_gear_zeta_q30(coef), a constant of the
+                          pair the monitor computes once); 0: computed from coef on each call */
 } rattle_report_in_t;
+
+/* The one rule of the harmonics flag: 1 if the harmonics ratio h (UQ4.12,
+ * rattle_est_out_t.harmonics, 0 .. 0xFFFF) is above RATTLE_REPORT_HARMONICS_MAX and measured
+ * (not RATTLE_EST_HARMONICS_UNMEASURED), else 0: rattle_report_in_t.harmonics_high. */
+static inline uint8_t rattle_report_harmonics_high(uint16_t h)
+{
+    return ((h > RATTLE_REPORT_HARMONICS_MAX) && (h != RATTLE_EST_HARMONICS_UNMEASURED)) ? 1u : 0u;
+}
 
 /* Full update of one pair: pinion speed = omega_m * ratio, dw_p = delta_omega * ratio,
  * Omega = n_o * omega_m, wheel speed = omega_p r_bp / r_bw, T_drag (rattle_drag_torque_cached,

@@ -259,29 +259,9 @@ static inline RATTLE_ALWAYS_INLINE void rattle_est_take(rattle_est_t *e, rattle_
 
 /* Add a sample of the measured cycle (x = sample - baseline, rad/s Q15.16, as the slow loop
  * forms it before it takes the sample; e->phase is the sample's phase) to the four harmonic
- * sums. Sin and cos of a full-turn bin b are two lookups without a sign, table[b] and
- * table[b + RATTLE_EST_TABLE_COS] (the table holds a turn and a quarter). */
-static inline RATTLE_ALWAYS_INLINE void rattle_est_harm_add(rattle_est_t *e, int32_t x)
-{
-    const int16_t *const tab = rattle_est_sin_q15;
-    const int16_t *const tab_cos = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
-    /* x less the firing order of the last cycle (a cos phi + b sin phi): the samples of a period
-     * do not cover its turn evenly (N samples, the first anywhere in the first dphi), so the
-     * firing order would leak into the bins by ~1 / N of itself */
-    const uint32_t b1 = e->phase >> RATTLE_EST_TABLE_SHIFT;
-    const int64_t fit =
-        ((int64_t)e->cyc_a[0] * tab_cos[b1]) + ((int64_t)e->cyc_b[0] * tab[b1]);
-    /* |a|, |b| <= |x| range (< 2^26): the fit and the residual fit 32 bits */
-    const int64_t fit16 = rattle_asr64(fit, 15u);
-    const int32_t r = x - (int32_t)fit16;
-    /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
-    const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-    const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-    e->h_sum[0] += (int64_t)r * tab_cos[b2];
-    e->h_sum[1] += (int64_t)r * tab[b2];
-    e->h_sum[2] += (int64_t)r * tab_cos[b3];
-    e->h_sum[3] += (int64_t)r * tab[b3];
-}
+ * sums: for the half-turn samples rattle_est_harm_cross() takes (the slow loop has its own
+ * inline copy). */
+void rattle_est_harm_add(rattle_est_t *e, int32_t x);
 
 /* The sample w at which the harmonics' slow loop stopped for a half turn (plausible): taken
  * here, in the caller's frame as the hot path takes it (the half turn, or the period end that
@@ -294,7 +274,7 @@ static inline RATTLE_ALWAYS_INLINE void rattle_est_harm_cross(rattle_est_t *e, r
     const int32_t x = w - (int32_t)base16;
     rattle_est_take(e, w);
     if (e->harm == 2u) {
-        rattle_est_harm_add(e, x);
+        rattle_est_harm_add(e, x); /* out of line: keeps the caller's frame small */
     }
 }
 

@@ -174,13 +174,8 @@ static void test_same_as_edge_input(void **state)
         assert_memory_equal(&a, &b, sizeof(a));
         rattle_report_t rep, want;
         const rattle_err_t er = rattle_monitor_update(&mon, &rep, 1u);
-        const rattle_report_in_t in = {a.omega_m,
-                                       a.delta_omega,
-                                       mon.half_order,
-                                       70 << 16,
-                                       (uint8_t)(ea == RATTLE_OK ? 1u : 0u),
-                                       1u,
-                                       1u,
+        const rattle_report_in_t in = {a.omega_m, a.delta_omega, mon.half_order, 70 << 16,
+                                       (uint8_t)(ea == RATTLE_OK ? 1u : 0u), 1u, 1u,
                                        /* the edge input's h: not measured, never flagged */
                                        rattle_report_harmonics_high(a.harmonics),
                                        0u}; /* zeta 0: computed from the coefficients */

@@ -318,11 +318,11 @@ static void test_uncertain_status(void **state)
 }
 
 /* RATTLE_REPORT_S_HARMONICS: the harmonics ratio h above RATTLE_REPORT_HARMONICS_MAX
- * (rattle_report_harmonics_high(), the monitor's rule for rattle_report_in_t.harmonics_high) flags a
- * rattling pair's severity uncertain for that reason, on a report that stays fully valid and
- * with the same values; at the threshold and below, and for RATTLE_EST_HARMONICS_UNMEASURED, it
- * is not flagged; without rattle it is never flagged (the bus carries Uncertain only with a
- * severity). Both impact models. */
+ * (rattle_report_harmonics_high(), the monitor's rule for rattle_report_in_t.harmonics_high) flags
+ * a rattling pair's severity uncertain for that reason, on a report that stays fully valid and with
+ * the same values; at the threshold and below, and for RATTLE_EST_HARMONICS_UNMEASURED, it is not
+ * flagged; without rattle it is never flagged (the bus carries Uncertain only with a severity).
+ * Both impact models. */
 static void test_harmonics_status(void **state)
 {
     (void)state;

@@ -174,17 +174,11 @@ static void test_same_as_edge_input(void **state)
         assert_memory_equal(&a, &b, sizeof(a));
         rattle_report_t rep, want;
         const rattle_err_t er = rattle_monitor_update(&mon, &rep, 1u);
-        const rattle_report_in_t in = {a.omega_m,
-                                       a.delta_omega,
-                                       mon.half_order,
-                                       70 << 16,
-                                       (uint8_t)(ea == RATTLE_OK ? 1u : 0u),
-                                       1u,
-                                       1u,
-                                       0u,
-                                       0u,          /* zeta 0: computed from the coefficients */
-                                       a.harmonics, /* the edge input's: not measured */
-                                       0u};
+        const rattle_report_in_t in = {a.omega_m, a.delta_omega, mon.half_order, 70 << 16,
+                                       (uint8_t)(ea == RATTLE_OK ? 1u : 0u), 1u, 1u,
+                                       /* the edge input's h: not measured, never flagged */
+                                       rattle_report_harmonics_high(a.harmonics),
+                                       0u}; /* zeta 0: computed from the coefficients */
         rattle_drag_cache_t cache;
         assert_int_equal(rattle_drag_cache_init(&cache, RATTLE_DRAG_CACHE_SPEED_STEP,
                                                 RATTLE_DRAG_CACHE_TEMP_STEP),

@@ -236,71 +236,150 @@ typedef struct edge_sums {
     int32_t ss; /* sum sin(phi) */
 } edge_sums_t;
 
-/* The gap model's harmonics at block phase psi: their sums (hsum_nc, hsum_s) and the last
- * block's model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
- * registers to itself. */
-static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
+/* The block's phase scales: the firing order's angle (bits 32 .. 43 of counts x k: the
+ * full-turn bin; k < 2^40 as two 32-bit halves) and the block's phase psi (counts x k1 >> 12,
+ * 2^32 per block), and the gap model's harmonics (np consecutive ones q = 1 .. np, then nx
+ * more of q = xq[i]). */
+typedef struct edge_scale {
+    uint32_t k_lo;
+    uint32_t k_hi;
+    uint64_t k1;
+    const uint8_t *xq;
+    uint32_t np;
+    uint32_t nx;
+} edge_scale_t;
+
+/* Harmonic h at angle ang (2^32 per turn), the table's sin at tab_s and cos at tab_c: its
+ * sums, and its model term added to *g (two products accumulated one by one). */
+static inline RATTLE_ALWAYS_INLINE void edge_harm_add(rattle_edge_harm_t *h, const int16_t *tab_s,
+                                                      const int16_t *tab_c, uint32_t ang,
+                                                      int64_t *g)
 {
-    /* the loop's operands in locals (the sums' stores could otherwise alias them) */
-    const uint8_t *const fq = e->fill_q;
-    const int32_t *const ha = e->ha;
-    const int32_t *const hb = e->hb;
-    int32_t *const hnc = e->hsum_nc;
-    int32_t *const hs = e->hsum_s;
+    /* the full-turn bin (rattle_edge_sincos() without its mask: the shift leaves 12 bits) */
+    const uint32_t bin = ang >> RATTLE_EST_TABLE_SHIFT;
+    const int32_t sn = tab_s[bin];
+    const int32_t cs = tab_c[bin];
+    h->nc -= cs;
+    h->s += sn;
+    *g += (int64_t)h->a * sn;
+    *g += (int64_t)h->bn * cs;
+}
+
+/* The gap model's harmonics at block phase psi: their sums (harm[].nc, .s) and the last block's
+ * model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
+ * registers to itself. */
+static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_harm_t *h, const edge_scale_t *sc,
+                                              uint32_t psi)
+{
     const int16_t *const tab_s = rattle_est_sin_q15;
     const int16_t *const tab_c = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
-    int64_t gs = 0; /* sum a_q sin */
-    int64_t gc = 0; /* sum b_q cos */
-    for (uint32_t i = e->fill_k; i > 0u; i--) {
-        const uint32_t j = i - 1u;
-        /* the full-turn bin (rattle_edge_sincos() without its mask: the shift leaves 12 bits) */
-        const uint32_t bin = (psi * fq[j]) >> RATTLE_EST_TABLE_SHIFT;
-        const int32_t sn = tab_s[bin];
-        const int32_t cs = tab_c[bin];
-        hnc[j] -= cs;
-        hs[j] += sn;
-        gs += (int64_t)ha[j] * sn;
-        gc += (int64_t)hb[j] * cs;
+    int64_t g = 0;
+    uint32_t ang = psi;
+    rattle_edge_harm_t *hp = h;
+    /* q = 1 .. np: the angle q psi (mod 2^32) by addition */
+    for (uint32_t i = sc->np; i > 0u; i--) {
+        edge_harm_add(hp, tab_s, tab_c, ang, &g);
+        ang += psi;
+        hp++;
     }
-    return gs - gc;
+    const uint8_t *const xq = sc->xq;
+    for (uint32_t i = 0u; i < sc->nx; i++) {
+        edge_harm_add(hp, tab_s, tab_c, psi * (uint32_t)xq[i], &g);
+        hp++;
+    }
+    return g;
 }
 
-/* Add position at tp counts (k: excitation phase scale, k1: block phase scale) to Z's sums and
- * the harmonics' (hsum_nc, hsum_s); return the last block's model there from the same table
- * lookups (0 without a gap: no harmonics). */
-static inline RATTLE_ALWAYS_INLINE int64_t edge_sum_pos(rattle_edge_t *e, uint64_t tp, uint64_t k,
-                                                        uint64_t k1, edge_sums_t *s)
+/* Corrected time of a position (blk_t, the learned correction corr of its tooth, pitch_ct),
+ * counts, at least 0 (edge_time()); below 2^32. */
+static inline RATTLE_ALWAYS_INLINE uint32_t edge_time_at(uint32_t t, int32_t corr, int32_t pitch)
 {
-    int32_t sn;
-    int32_t cs;
-    /* the bin is the top 12 bits of the angle (tp k) >> 12, i.e. bits 32 .. 43 of tp k */
-    rattle_edge_sincos((uint32_t)((tp * k) >> 32u), &sn, &cs);
-    s->sc += cs;
-    s->ss += sn;
-    return edge_harmonics(e, (uint32_t)((tp * k1) >> RATTLE_EDGE_K_FRAC));
+    const int64_t c = (int64_t)t - rattle_asr64((int64_t)corr * (int64_t)pitch, 15u);
+    return (c < 0) ? 0u : (uint32_t)c;
 }
 
-/* The block's pass over positions p0 .. p0 + count - 1 of one revolution (tooth0 the first one's
- * tooth), in position order: Z's and the harmonics' sums and, with fill not NULL, the fill's
- * least squares (p0 = 0 or teeth, count = teeth - gap). Its own frame (the stack bound): the
- * per-position work inlined here, not in rattle_edge_block_end()'s frame. */
-static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, uint64_t k, uint64_t k1, edge_sums_t *s,
-                                      rattle_edge_fill_ctx_t *fill, uint32_t p0, uint32_t tooth0,
-                                      uint32_t count)
+/* The firing order's full-turn bin of time tp (bits 32 .. 43 of tp k). */
+static inline RATTLE_ALWAYS_INLINE uint32_t edge_bin(const edge_scale_t *sc, uint32_t tp)
 {
-    if (fill != NULL) {
-        rattle_edge_fill_pass(e, fill, p0);
-        for (uint32_t j = 0u; j < count; j++) {
-            const int64_t tp = edge_time(e, p0 + j, tooth0 + j);
-            const int64_t g = edge_sum_pos(e, (uint64_t)tp, k, k1, s);
-            rattle_edge_fill_add(e, fill, j, tp, g);
-        }
-        return;
-    }
+    const uint32_t hi = (uint32_t)(((uint64_t)tp * sc->k_lo) >> 32u) + (tp * sc->k_hi);
+    return hi & (RATTLE_EST_TABLE_BINS - 1u);
+}
+
+/* The block's pass over positions p0 .. p0 + count - 1 (tooth0 the first one's tooth), in
+ * position order, without the fill: Z's and the harmonics' sums. */
+static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, edge_sums_t *s,
+                                      uint32_t p0, uint32_t tooth0, uint32_t count)
+{
+    const uint32_t *const bt = &e->blk_t[p0];
+    const int16_t *const cr = &e->corr[tooth0];
+    const int32_t pitch = (int32_t)e->pitch_ct;
+    int32_t zc = s->sc;
+    int32_t zs = s->ss;
     for (uint32_t j = 0u; j < count; j++) {
-        const int64_t tp = edge_time(e, p0 + j, tooth0 + j);
-        (void)edge_sum_pos(e, (uint64_t)tp, k, k1, s);
+        const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
+        const uint32_t bin = edge_bin(sc, tp);
+        zc += rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
+        zs += rattle_est_sin_q15[bin];
+        (void)edge_harmonics(e->harm, sc,
+                             (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
     }
+    s->sc = zc;
+    s->ss = zs;
+}
+
+/* The same over the present positions of one revolution (p0 = 0 or teeth, count = teeth - gap,
+ * tooth 0 first) with the fill's least squares (rattle_edge_fill_pass()): per position d = t -
+ * line + the model's angle (rattle_edge_fill_dev_of()), its kernel products into K_gp d (two per
+ * missing position, no index arithmetic: on the block's circle the kernel index of a missing
+ * position of the same revolution falls by one a position, of the other one rises by one). Its
+ * own frame (the stack bound): the per-position work inlined here, not in
+ * rattle_edge_block_end()'s frame. */
+static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t *sc, edge_sums_t *s,
+                                           rattle_edge_fill_ctx_t *f, uint32_t p0, uint32_t count)
+{
+    rattle_edge_fill_pass(e, f, p0);
+    const uint32_t *const bt = &e->blk_t[p0];
+    const int16_t *const cr = e->corr;
+    const int32_t pitch = (int32_t)e->pitch_ct;
+    const uint32_t gap = e->gap;
+    const int32_t *ka = &e->kern[(uint32_t)e->teeth - gap];
+    const int32_t *kb = &e->kern[gap];
+    int64_t *const ra = f->raw_a;
+    int64_t *const rb = f->raw_b;
+    /* the line and the parabola stepped (Q16 counts), in locals */
+    int64_t s_lp = f->s_lp;
+    int64_t s_dp = f->s_dp;
+    const int64_t curve2 = f->curve2;
+    const int64_t u0 = f->u0;
+    int32_t zc = s->sc;
+    int32_t zs = s->ss;
+    for (uint32_t j = 0u; j < count; j++) {
+        const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
+        const uint32_t bin = edge_bin(sc, tp);
+        zc += rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
+        zs += rattle_est_sin_q15[bin];
+        const int64_t g =
+            edge_harmonics(e->harm, sc, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <=
+         * 2^24, t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
+        const int64_t line = u0 + rattle_asr64(s_lp, 16u);
+        s_lp += s_dp;
+        s_dp -= curve2;
+        const int32_t tl =
+            (int32_t)rattle_edge_fill_clamp((int64_t)tp - line, RATTLE_EDGE_FILL_DEV_MAX);
+        const int64_t d = (int64_t)(tl + (int32_t)rattle_edge_fill_dev_of(f, g));
+        /* i = 0 and, with two missing teeth, i = 1 (RATTLE_EDGE_GAP_MAX = 2) */
+        ra[0] += (int64_t)ka[0] * d;
+        rb[0] += (int64_t)kb[0] * d;
+        if (gap > 1u) {
+            ra[1] += (int64_t)ka[1] * d;
+            rb[1] += (int64_t)kb[-1] * d;
+        }
+        ka--;
+        kb++;
+    }
+    s->sc = zc;
+    s->ss = zs;
 }
 
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
@@ -314,46 +393,52 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     }
     /* angle of position p: counts x k >> 12, 2^32 per excitation period (k1: per block) */
     const uint64_t k = ((uint64_t)e->periods << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
-    const uint64_t k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
+    edge_scale_t sc;
+    sc.k_lo = (uint32_t)k;
+    sc.k_hi = (uint32_t)(k >> 32u);
+    sc.k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
+    /* the gap model's harmonics 1 .. P, then 2 P and 3 P below the Nyquist (fill_q[]) */
+    sc.np = (e->fill_k != 0u) ? (uint32_t)e->periods : 0u;
+    sc.nx = (uint32_t)e->fill_k - sc.np;
+    sc.xq = &e->fill_q[sc.np];
     edge_sums_t sums = {0};
     for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->hsum_nc[i] = 0;
-        e->hsum_s[i] = 0;
-    }
-    /* with a gap: the present positions first (their sums and the fill's least squares), then
-     * the missing ones placed and summed */
-    rattle_edge_fill_ctx_t fill;
-    const bool filling = (e->gap != 0u);
-    if (filling) {
-        rattle_edge_fill_begin(e, t_end, &fill);
+        e->harm[i].nc = 0;
+        e->harm[i].s = 0;
     }
     const uint32_t teeth = e->teeth;
     const uint32_t present = teeth - (uint32_t)e->gap;
-    rattle_edge_fill_ctx_t *const fp = filling ? &fill : NULL;
-    edge_pass(e, k, k1, &sums, fp, 0u, 0u, present);
-    edge_pass(e, k, k1, &sums, fp, teeth, 0u, present);
-    if (filling) {
-        /* the missing positions once placed (the sums are exact: their order does not matter) */
+    if (e->gap != 0u) {
+        /* with a gap: the present positions first (their sums and the fill's least squares),
+         * then the missing ones placed and summed (the sums are exact: their order does not
+         * matter) */
+        rattle_edge_fill_ctx_t fill;
+        rattle_edge_fill_begin(e, t_end, &fill);
+        edge_pass_fill(e, &sc, &sums, &fill, 0u, present);
+        edge_pass_fill(e, &sc, &sums, &fill, teeth, present);
         rattle_edge_fill_end(e, &fill, t_end);
-        edge_pass(e, k, k1, &sums, NULL, present, present, e->gap);
-        edge_pass(e, k, k1, &sums, NULL, teeth + present, present, e->gap);
+        edge_pass(e, &sc, &sums, present, present, e->gap);
+        edge_pass(e, &sc, &sums, teeth + present, present, e->gap);
+    } else {
+        edge_pass(e, &sc, &sums, 0u, 0u, teeth);
+        edge_pass(e, &sc, &sums, teeth, 0u, teeth);
     }
-    const int64_t sc = sums.sc;
-    const int64_t ss = sums.ss;
+    const int64_t sc_sum = sums.sc;
+    const int64_t ss_sum = sums.ss;
     /* the block mean, saturated (a block shorter than speed_max allows never reaches here) */
     const uint64_t mu = e->k_mean / t_end;
     const int64_t m = (mu > (uint64_t)INT32_MAX) ? (int64_t)INT32_MAX : (int64_t)mu;
     /* Z = (2 / n) sum e^{-i phi} x m: a = 2 m sum cos / (n 32767), b = 2 m sum sin / (n 32767) */
     const int64_t den = (int64_t)n * 32767;
-    const int32_t a = edge_sat32(edge_div_round(2 * m * sc, den));
-    const int32_t b = edge_sat32(edge_div_round(2 * m * ss, den));
+    const int32_t a = edge_sat32(edge_div_round(2 * m * sc_sum, den));
+    const int32_t b = edge_sat32(edge_div_round(2 * m * ss_sum, den));
     /* the gap model's phasors of this block / q, in place of the last block's (the fill used
-     * those) */
+     * those): a_q from minus the sum of cos, b_q negated (the rounding and the clamp are odd
+     * functions) */
     for (uint32_t i = 0u; i < e->fill_k; i++) {
         const int64_t dq = den * (int64_t)e->fill_q[i];
-        /* a_q from minus the sum of cos: the rounding and the clamp are odd functions */
-        e->ha[i] = -edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_nc[i], dq));
-        e->hb[i] = edge_sat32(edge_div_round(2 * m * (int64_t)e->hsum_s[i], dq));
+        e->harm[i].a = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].nc, dq));
+        e->harm[i].bn = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].s, dq));
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     rattle_edge_count(&e->counters.blocks);

@@ -132,7 +132,7 @@ static int64_t fill_model(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *
         int32_t cs;
         rattle_edge_sincos((psi * e->fill_q[i]) >> RATTLE_EST_TABLE_SHIFT, &sn, &cs);
         g += rattle_edge_fill_term(e, i, sn, cs);
-        w += (((int64_t)e->ha[i] * cs) + ((int64_t)e->hb[i] * sn)) * (int64_t)e->fill_q[i];
+        w += (((int64_t)e->harm[i].a * cs) - ((int64_t)e->harm[i].bn * sn)) * (int64_t)e->fill_q[i];
     }
     /* w / m in Q1.15: w is Q31, >> 16 (clamped to 2^23 rad/s: the product stays below 2^62)
      * times 2^40 / m, >> 40 */

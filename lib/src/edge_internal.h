@@ -69,13 +69,12 @@ typedef struct rattle_edge_fill_ctx {
 /* Start the fill of the block that closes t_end counts after its first edge. */
 void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_fill_ctx_t *f);
 
-/* The model's term a_q sin(q psi) - b_q cos(q psi) of harmonic i (ha, hb: the last block's
- * phasors / q) from the table's sin and cos at q psi: the fill's share of
- * rattle_edge_block_end()'s table lookups. */
+/* The model's term a_q sin(q psi) - b_q cos(q psi) of harmonic i (a, bn: the last block's
+ * phasors / q, b negated) from the table's sin and cos at q psi. */
 static inline int64_t rattle_edge_fill_term(const rattle_edge_t *e, uint32_t i, int64_t sn,
                                             int64_t cs)
 {
-    return ((int64_t)e->ha[i] * sn) - ((int64_t)e->hb[i] * cs);
+    return ((int64_t)e->harm[i].a * sn) + ((int64_t)e->harm[i].bn * cs);
 }
 
 /* round(2^16 / (2 pi)) */
@@ -104,14 +103,15 @@ static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_fill_dev_of(const rattle_
     }
     /* g / m in Q8.23 (clamped to +-2): g is Q31 rad/s, g / 2^16 times 2^40 / m, >> 16. 512 <=
      * inv_m <= 2^24 (m <= INT32_MAX): a g / 2^16 outside 32 bits is clamped whatever m, one
-     * inside takes a 32 x 32-bit product */
+     * inside takes a 32 x 32-bit product; r23 (25 bits) times the block's counts (< 2^31) too */
     const int64_t g16 = rattle_asr64(g, 16u);
-    int64_t r23 = (g16 < 0) ? -RATTLE_EDGE_FILL_R23_MAX : RATTLE_EDGE_FILL_R23_MAX;
+    int32_t r23 =
+        (g16 < 0) ? -(int32_t)RATTLE_EDGE_FILL_R23_MAX : (int32_t)RATTLE_EDGE_FILL_R23_MAX;
     if ((g16 >= (int64_t)INT32_MIN) && (g16 <= (int64_t)INT32_MAX)) {
         const int64_t gm = (int64_t)(int32_t)g16 * (int64_t)(int32_t)f->inv_m;
-        r23 = rattle_edge_fill_clamp(rattle_asr64(gm, 16u), RATTLE_EDGE_FILL_R23_MAX);
+        r23 = (int32_t)rattle_edge_fill_clamp(rattle_asr64(gm, 16u), RATTLE_EDGE_FILL_R23_MAX);
     }
-    const int64_t num = rattle_asr64(r23 * f->t_blk, 7u);
+    const int64_t num = rattle_asr64((int64_t)r23 * (int64_t)(int32_t)f->t_blk, 7u);
     /* rounded (a tie rounds up; no call: this is the deepest frame of the edge path) */
     return rattle_asr64((num * RATTLE_EDGE_INV_TWO_PI_Q16) + (int64_t)2147483648, 32u);
 }
@@ -120,38 +120,8 @@ static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_fill_dev_of(const rattle_
  * in this order of positions). */
 void rattle_edge_fill_pass(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, uint32_t p0);
 
-/* Pass position j (block position p0 + j) at corrected time t counts with the model's sum g
- * there: d = t - line + the model's angle, its kernel products into K_gp d (two per missing
- * position, no index arithmetic: on the block's circle the kernel index of a missing position of
- * the same revolution falls by one a position, of the other one rises by one). */
-static inline RATTLE_ALWAYS_INLINE void rattle_edge_fill_add(const rattle_edge_t *e,
-                                                             rattle_edge_fill_ctx_t *f, uint32_t j,
-                                                             int64_t t, int64_t g)
-{
-    /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <= 2^24,
-     * t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
-    const int64_t line = f->u0 + rattle_asr64(f->s_lp, 16u);
-    f->s_lp += f->s_dp;
-    f->s_dp -= f->curve2;
-    const int32_t tl = (int32_t)rattle_edge_fill_clamp(t - line, RATTLE_EDGE_FILL_DEV_MAX);
-    const int32_t d32 = tl + (int32_t)rattle_edge_fill_dev_of(f, g);
-    const int64_t d = (int64_t)d32;
-    const uint32_t gap = e->gap;
-    const int32_t *const ka = &e->kern[((uint32_t)e->teeth - gap) - j];
-    const int32_t *const kb = &e->kern[gap + j];
-    int64_t *const ra = f->raw_a;
-    int64_t *const rb = f->raw_b;
-    /* i = 0 and, with two missing teeth, i = 1 (RATTLE_EDGE_GAP_MAX = 2) */
-    ra[0] += (int64_t)ka[0] * d;
-    rb[0] += (int64_t)kb[0] * d;
-    if (gap > 1u) {
-        ra[1] += (int64_t)ka[1] * d;
-        rb[1] += (int64_t)kb[-1] * d;
-    }
-}
-
 /* Place the missing positions (blk_t), strictly between the edges around each; the last
- * block's phasors ha, hb are still those of the model. */
+ * block's phasors (harm[].a, .bn) are still those of the model. */
 void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t t_end);
 
 /* The gap fill's kernel and (I - K_gg)^-1 (kern, fill_m) from fill_q[] (gap configured). */

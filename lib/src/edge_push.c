@@ -129,8 +129,9 @@ static inline RATTLE_ALWAYS_INLINE void edge_accept(rattle_edge_t *e, uint32_t t
     edge_set_pitch(e, pitch);
 }
 
-/* One timestamp. */
-static void edge_one(rattle_edge_t *e, uint32_t ts)
+/* One timestamp. A call of its own: rattle_edge_push()'s loop of the fast path then saves few
+ * registers. */
+static RATTLE_NOINLINE void edge_one(rattle_edge_t *e, uint32_t ts)
 {
     if (e->has_prev == 0u) {
         e->has_prev = 1u;
@@ -210,7 +211,10 @@ static inline RATTLE_ALWAYS_INLINE bool edge_fast(rattle_edge_t *e, uint32_t ts)
         return false;
     }
     e->zero_run = 0u;
-    rattle_edge_count(&e->counters.edges);
+    /* rattle_edge_count() in line */
+    if (e->counters.edges != UINT32_MAX) {
+        e->counters.edges++;
+    }
     e->running = 1u;
     edge_store(e, pos, dt, 1u); /* one step: inlined without its loop */
     e->prev_ts = ts;

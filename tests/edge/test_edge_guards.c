@@ -187,8 +187,8 @@ static void test_block_guards(void **state)
         }
         e.zm[0] = 1 << 16;
         for (uint32_t i = 0u; i < e.fill_k; i++) {
-            e.ha[i] = (sign > 0) ? INT32_MAX : INT32_MIN;
-            e.hb[i] = (sign > 0) ? INT32_MIN : INT32_MAX;
+            e.harm[i].a = (sign > 0) ? INT32_MAX : INT32_MIN;
+            e.harm[i].bn = (sign > 0) ? INT32_MAX : INT32_MIN; /* b = -bn */
         }
         e.zt[0] = 1000u * n;
         e.hist_n = 2u;

@@ -114,6 +114,17 @@ typedef struct rattle_edge_counters {
     uint8_t pad[3];
 } rattle_edge_counters_t;
 
+/* One block harmonic q of the gap model (rattle_edge_t.harm): the closing block's sums over its
+ * positions of -cos(q psi) and sin(q psi), Q1.15 (|sum| <= 400 x 32767), and the last block's
+ * phasor of it divided by q, a and minus b, rad/s Q15.16 (+-INT32_MAX): its model term
+ * a sin(q psi) - b cos(q psi) = a sin + bn cos. */
+typedef struct rattle_edge_harm {
+    int32_t nc; /* sum -cos(q psi), Q1.15 */
+    int32_t s;  /* sum sin(q psi), Q1.15 */
+    int32_t a;  /* a_q / q, rad/s Q15.16 */
+    int32_t bn; /* -b_q / q, rad/s Q15.16 */
+} rattle_edge_harm_t;
+
 /* Edge input state; caller-allocated, opaque in use (read through rattle_edge_get()). */
 typedef struct rattle_edge {
     /* configuration, derived at init */
@@ -154,15 +165,12 @@ typedef struct rattle_edge {
     int32_t zb[RATTLE_EDGE_HIST + 1u];  /* rad/s Q15.16 */
     int32_t zm[RATTLE_EDGE_HIST + 1u];  /* block mean, rad/s Q15.16 */
     uint32_t zt[RATTLE_EDGE_HIST + 1u]; /* block length, counts */
-    /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1), the
-     * last block's phasors of each divided by q, rad/s Q15.16, and the closing block's sums of
-     * -cos, sin (q psi) over its positions, Q1.15 (|sum| <= 400 x 32767) */
+    /* the gap model: block harmonics q (fill_q[i] periods per block, 1 .. teeth - 1: 1 .. P
+     * first, then 2 P, 3 P where below teeth), per harmonic interleaved (one load of a pair in
+     * the per-position loop): rattle_edge_harm_t */
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
     uint8_t pad2[2];
-    int32_t ha[RATTLE_EDGE_FILL_MAX];
-    int32_t hb[RATTLE_EDGE_FILL_MAX];
-    int32_t hsum_nc[RATTLE_EDGE_FILL_MAX];
-    int32_t hsum_s[RATTLE_EDGE_FILL_MAX];
+    rattle_edge_harm_t harm[RATTLE_EDGE_FILL_MAX];
     /* the gap fill (docs/tooth-wheel.md, Method 5): the angle-domain projection kernel of the
      * block harmonics fill_q[] on the block's uniform grid, k(m) = (1 + 2 sum_q cos(2 pi q m /
      * n)) / n for m = 0 .. n / 2 (k(n - m) = k(m)), Q2.30; and (I - K_gg)^-1 over the 2 gap

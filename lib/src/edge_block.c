@@ -238,15 +238,11 @@ typedef struct edge_sums {
 
 /* The block's phase scales: the firing order's angle (bits 32 .. 43 of counts x k: the
  * full-turn bin; k < 2^40 as two 32-bit halves) and the block's phase psi (counts x k1 >> 12,
- * 2^32 per block), and the gap model's harmonics (np consecutive ones q = 1 .. np, then nx
- * more of q = xq[i]). */
+ * 2^32 per block). */
 typedef struct edge_scale {
     uint32_t k_lo;
     uint32_t k_hi;
     uint64_t k1;
-    const uint8_t *xq;
-    uint32_t np;
-    uint32_t nx;
 } edge_scale_t;
 
 /* Harmonic h at angle ang (2^32 per turn), the table's sin at tab_s and cos at tab_c: its
@@ -268,22 +264,21 @@ static inline RATTLE_ALWAYS_INLINE void edge_harm_add(rattle_edge_harm_t *h, con
 /* The gap model's harmonics at block phase psi: their sums (harm[].nc, .s) and the last block's
  * model there (rattle_edge_fill_term() summed). A call of its own: the loop then has the
  * registers to itself. */
-static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_harm_t *h, const edge_scale_t *sc,
-                                              uint32_t psi)
+static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
 {
     const int16_t *const tab_s = rattle_est_sin_q15;
     const int16_t *const tab_c = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
     int64_t g = 0;
     uint32_t ang = psi;
-    rattle_edge_harm_t *hp = h;
-    /* q = 1 .. np: the angle q psi (mod 2^32) by addition */
-    for (uint32_t i = sc->np; i > 0u; i--) {
+    rattle_edge_harm_t *hp = e->harm;
+    /* q = 1 .. P (fill_np): the angle q psi (mod 2^32) by addition; then 2 P, 3 P */
+    for (uint32_t i = e->fill_np; i > 0u; i--) {
         edge_harm_add(hp, tab_s, tab_c, ang, &g);
         ang += psi;
         hp++;
     }
-    const uint8_t *const xq = sc->xq;
-    for (uint32_t i = 0u; i < sc->nx; i++) {
+    const uint8_t *const xq = &e->fill_q[e->fill_np];
+    for (uint32_t i = 0u; i < e->fill_nx; i++) {
         edge_harm_add(hp, tab_s, tab_c, psi * (uint32_t)xq[i], &g);
         hp++;
     }
@@ -320,8 +315,7 @@ static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, 
         const uint32_t bin = edge_bin(sc, tp);
         zc += rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
         zs += rattle_est_sin_q15[bin];
-        (void)edge_harmonics(e->harm, sc,
-                             (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        (void)edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
     }
     s->sc = zc;
     s->ss = zs;
@@ -359,7 +353,7 @@ static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t 
         zc += rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
         zs += rattle_est_sin_q15[bin];
         const int64_t g =
-            edge_harmonics(e->harm, sc, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+            edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
         /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <=
          * 2^24, t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
         const int64_t line = u0 + rattle_asr64(s_lp, 16u);
@@ -367,7 +361,8 @@ static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t 
         s_dp -= curve2;
         const int32_t tl =
             (int32_t)rattle_edge_fill_clamp((int64_t)tp - line, RATTLE_EDGE_FILL_DEV_MAX);
-        const int64_t d = (int64_t)(tl + (int32_t)rattle_edge_fill_dev_of(f, g));
+        const int32_t d32 = tl + (int32_t)rattle_edge_fill_dev_of(f, g);
+        const int64_t d = (int64_t)d32;
         /* i = 0 and, with two missing teeth, i = 1 (RATTLE_EDGE_GAP_MAX = 2) */
         ra[0] += (int64_t)ka[0] * d;
         rb[0] += (int64_t)kb[0] * d;
@@ -397,10 +392,6 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     sc.k_lo = (uint32_t)k;
     sc.k_hi = (uint32_t)(k >> 32u);
     sc.k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
-    /* the gap model's harmonics 1 .. P, then 2 P and 3 P below the Nyquist (fill_q[]) */
-    sc.np = (e->fill_k != 0u) ? (uint32_t)e->periods : 0u;
-    sc.nx = (uint32_t)e->fill_k - sc.np;
-    sc.xq = &e->fill_q[sc.np];
     edge_sums_t sums = {0};
     for (uint32_t i = 0u; i < e->fill_k; i++) {
         e->harm[i].nc = 0;

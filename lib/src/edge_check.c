@@ -154,6 +154,8 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
                 e->fill_k++;
             }
         }
+        e->fill_np = e->periods; /* P < teeth: 1 .. P all taken */
+        e->fill_nx = (uint8_t)(e->fill_k - e->fill_np);
         rattle_edge_fill_init(e);
     }
     e->state = (uint8_t)RATTLE_EST_SETTLING;

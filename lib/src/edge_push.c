@@ -129,9 +129,8 @@ static inline RATTLE_ALWAYS_INLINE void edge_accept(rattle_edge_t *e, uint32_t t
     edge_set_pitch(e, pitch);
 }
 
-/* One timestamp. A call of its own: rattle_edge_push()'s loop of the fast path then saves few
- * registers. */
-static RATTLE_NOINLINE void edge_one(rattle_edge_t *e, uint32_t ts)
+/* One timestamp. */
+static void edge_one(rattle_edge_t *e, uint32_t ts)
 {
     if (e->has_prev == 0u) {
         e->has_prev = 1u;

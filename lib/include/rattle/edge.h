@@ -169,7 +169,8 @@ typedef struct rattle_edge {
      * first, then 2 P, 3 P where below teeth), per harmonic interleaved (one load of a pair in
      * the per-position loop): rattle_edge_harm_t */
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
-    uint8_t pad2[2];
+    uint8_t fill_np; /* of them consecutive from q = 1: P (0 without a gap) */
+    uint8_t fill_nx; /* the rest: fill_k - fill_np (2 P, 3 P where below teeth) */
     rattle_edge_harm_t harm[RATTLE_EDGE_FILL_MAX];
     /* the gap fill (docs/tooth-wheel.md, Method 5): the angle-domain projection kernel of the
      * block harmonics fill_q[] on the block's uniform grid, k(m) = (1 + 2 sum_q cos(2 pi q m /

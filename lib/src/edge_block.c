@@ -300,6 +300,15 @@ static inline RATTLE_ALWAYS_INLINE uint32_t edge_bin(const edge_scale_t *sc, uin
     return hi & (RATTLE_EST_TABLE_BINS - 1u);
 }
 
+/* The firing order's phasor sums (cos into *zc, sin into *zs) at time tp. */
+static inline RATTLE_ALWAYS_INLINE void edge_phasor_add(const edge_scale_t *sc, uint32_t tp,
+                                                        int32_t *zc, int32_t *zs)
+{
+    const uint32_t bin = edge_bin(sc, tp);
+    *zc += rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
+    *zs += rattle_est_sin_q15[bin];
+}
+
 /* The block's pass over positions p0 .. p0 + count - 1 (tooth0 the first one's tooth), in
  * position order, without the fill: Z's and the harmonics' sums. */
 static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, edge_sums_t *s,
@@ -312,9 +321,7 @@ static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, 
     int32_t zs = s->ss;
     for (uint32_t j = 0u; j < count; j++) {
         const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
-        const uint32_t bin = edge_bin(sc, tp);
-        zc += rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
-        zs += rattle_est_sin_q15[bin];
+        edge_phasor_add(sc, tp, &zc, &zs);
         (void)edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
     }
     s->sc = zc;
@@ -349,9 +356,7 @@ static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t 
     int32_t zs = s->ss;
     for (uint32_t j = 0u; j < count; j++) {
         const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
-        const uint32_t bin = edge_bin(sc, tp);
-        zc += rattle_est_sin_q15[bin + RATTLE_EST_TABLE_COS];
-        zs += rattle_est_sin_q15[bin];
+        edge_phasor_add(sc, tp, &zc, &zs);
         const int64_t g =
             edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
         /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <=

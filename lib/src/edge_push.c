@@ -210,7 +210,10 @@ static inline RATTLE_ALWAYS_INLINE bool edge_fast(rattle_edge_t *e, uint32_t ts)
         return false;
     }
     e->zero_run = 0u;
-    rattle_edge_count(&e->counters.edges);
+    /* rattle_edge_count() in line */
+    if (e->counters.edges != UINT32_MAX) {
+        e->counters.edges++;
+    }
     e->running = 1u;
     edge_store(e, pos, dt, 1u); /* one step: inlined without its loop */
     e->prev_ts = ts;

@@ -231,10 +231,13 @@ unsigned rmon_app_tick(rmon_app_t *app, uint64_t t_ns, rattle_can_frame_t *out, 
     app->tx = NULL;
     rmon_app_sync_counters(app);
     rattle_est_out_t eo;
-    if (rattle_monitor_est(&nd->mon, &eo) == RATTLE_OK) {
+    const bool eo_ok = rattle_monitor_est(&nd->mon, &eo) == RATTLE_OK;
+    if (eo_ok) {
         app->last_outputs = eo.counters.outputs;
     }
     memset(st, 0, sizeof(*st));
+    /* the edge input gives no harmonics ratio (docs/tooth-wheel.md): the report cannot flag them */
+    st->harmonics_unmeasured = eo_ok && eo.harmonics == (uint16_t)RATTLE_EST_HARMONICS_UNMEASURED;
     st->seq = app->c.ticks;
     st->t_ns = t_ns;
     st->speed_stale = nd->speed_stale || !nd->have_speed;

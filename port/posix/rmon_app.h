@@ -104,6 +104,10 @@ typedef struct rmon_status {
     bool est_was_valid; /* an earlier update carried a valid estimate (omega_m, delta_omega,
                            quality): an invalid one now is an estimate lost, not one not yet
                            reached */
+    bool harmonics_unmeasured; /* the estimate is valid but its input does not measure the
+                                  harmonics of the firing order (the edge input,
+                                  RATTLE_EST_HARMONICS_UNMEASURED): an Uncertain 0 then does
+                                  not cover them (docs/tooth-wheel.md, "No harmonics ratio") */
 } rmon_status_t;
 
 /* Application state; caller-allocated. The bus node itself is lib's (rattle/node.h); this adds

@@ -3,9 +3,9 @@
 # The python-can route needs Debian's python3 (python3-can, scripts/deps-apt.txt); the test fails,
 # and says so, when that python has no python-can.
 set(RAN_ARGS $<TARGET_FILE:rattle-analyze> $<TARGET_FILE:rattle-sim> ${PROJECT_SOURCE_DIR})
-foreach(t bad_input figures python_can edges)
+foreach(t bad_input figures python_can edges plot_legend)
   set(extra)
-  if(t STREQUAL "python_can")
+  if(t STREQUAL "python_can" OR t STREQUAL "plot_legend")
     set(extra ${RATTLE_SYSTEM_PYTHON})
   elseif(t STREQUAL "figures")
     set(extra $<TARGET_FILE:rattlemon>)

@@ -51,7 +51,32 @@ c=$WORK/rate.csv; { echo "t,speed"; awk 'BEGIN { for (k = 0; k < 400; k++) print
 run_expect fractional_rate 1 "rate.csv: sample rate 1000\.4999.* Hz .* is not a whole number of Hz" "$WORK/o15" -c "$INI" --csv "$c"
 
 c=$WORK/r250.csv; { echo "t,speed"; awk 'BEGIN { for (k = 0; k < 400; k++) printf "%.6f,83\n", k / 250 }'; } >"$c"
-run_expect rate_too_low 1 "r250.csv: the estimator cannot run at its 250 Hz: .*sample_rate: below the minimum" "$WORK/o15b" -c "$INI" --csv "$c" && nothing_written rate_too_low "$WORK/o15b"
+run_expect rate_too_low 1 "^rattle-analyze: .*r250.csv: sample rate 250 Hz from column t is outside the estimator's 500 .. 5000 Hz \(is t in seconds\?\)$" "$WORK/o15b" -c "$INI" --csv "$c" && nothing_written rate_too_low "$WORK/o15b"
+# t in ms: one message on the file's rate (not the INI's sample_rate), no note on stdout first
+c=$WORK/tms.csv; { echo "t,speed"; good_rows | awk -F, '{ printf "%.3f,%s\n", $1 * 1000, $2 }'; } >"$c"
+if run_expect t_in_ms 1 "tms.csv: sample rate 1 Hz from column t is outside the estimator's 500 .. 5000 Hz \(is t in seconds\?\)$" "$WORK/o15c" -c "$INI" --csv "$c"; then
+  [ ! -s "$WORK/t_in_ms.out" ] && [ "$(wc -l <"$WORK/t_in_ms.err")" -eq 1 ] && ! grep -q "table1.ini" "$WORK/t_in_ms.err" \
+    && pass "t_in_ms: one line, nothing on stdout, the INI not blamed" || fail "t_in_ms: $(cat "$WORK/t_in_ms.out" "$WORK/t_in_ms.err")"
+fi
+# Header rules: any case, a unit in brackets (the column's own), else the columns found; a
+# header separated by ';' or tabs is named as not comma separated.
+for h in "T,Speed,Oil_Temp" "t [s],speed [rad/s]" "t [S], SPEED [rad/s] ,oil_temp [degC]"; do
+  c=$WORK/hdr.csv; n=$(echo "$h" | tr ',' '\n' | wc -l)
+  { echo "$h"; good_rows | awk -F, -v n="$n" '{ printf "%s,%s%s\n", $1, $2, n == 3 ? ",70" : "" }'; } >"$c"
+  "$ANALYZE" -c "$INI" --csv "$c" --out "$WORK/oh" --no-plot >"$WORK/hdr.out" 2>&1 && grep -q "^input: .*hdr.csv (CSV): 400 rows, 1000 Hz" "$WORK/hdr.out" \
+    && pass "header '$h': read" || fail "header '$h': $(cat "$WORK/hdr.out")"
+done
+c=$WORK/semi.csv; { echo "t;speed;oil_temp"; good_rows | tr ',' ';'; } >"$c"
+run_expect header_semicolon 1 "semi.csv:1: the header 't;speed;oil_temp' has no comma but a ';': the file is not comma separated" "$WORK/o15d" -c "$INI" --csv "$c"
+c=$WORK/tab.csv; { printf 't\tspeed\n'; good_rows | tr ',' '\t'; } >"$c"
+run_expect header_tab 1 "tab.csv:1: the header .* has no comma but a 'tab': the file is not comma separated" "$WORK/o15e" -c "$INI" --csv "$c"
+c=$WORK/unit.csv; { echo "t [ms],speed"; good_rows; } >"$c"
+run_expect header_wrong_unit 1 "unit.csv:1: column 't \[ms\]': the unit of t must be s \(or none\)" "$WORK/o15f" -c "$INI" --csv "$c"
+c=$WORK/found.csv; { echo "time,velocity"; good_rows; } >"$c"
+run_expect header_found 1 "found.csv:1: no column 't' in the header \(the header needs t and speed\); found: 'time', 'velocity'$" "$WORK/o15g" -c "$INI" --csv "$c"
+# --help fits 78 columns
+w=$("$ANALYZE" --help | awk '{ if (length($0) > m) m = length($0) } END { print m }')
+[ "$w" -le 78 ] && pass "--help: widest line $w columns" || fail "--help: a line of $w columns"
 
 run_expect csv_as_log 1 "text.csv:1: not a candump -L log" "$WORK/o16" -c "$INI" --log "$WORK/text.csv" && nothing_written csv_as_log "$WORK/o16"
 run_expect binary_log 1 "binary.csv:1: .*not a candump -L log" "$WORK/o17" -c "$INI" --log "$WORK/binary.csv" && nothing_written binary_log "$WORK/o17"

@@ -68,6 +68,16 @@ run_wheel() {
 }
 
 run_wheel w60 60 2 1e6 0 0
+# The edge input does not measure the harmonics (RATTLE_EST_HARMONICS_UNMEASURED): the summary
+# says the uncertain count does not cover them, and every row of updates.csv with a known flag
+# says harmonics_unmeasured in main_why; the sensor.csv path (measured) never does.
+grep -Eq "^pair main .*; uncertain in 0 of ([0-9]+) updates with a valid RMS; harmonics of the firing order not measured \(edge input\) in \1 of \1 updates with a valid RMS: the uncertain count does not cover them$" "$WORK/w60_e.out" \
+  && pass "w60: the summary says the harmonics were not measured" || fail "w60: $(grep '^pair' "$WORK/w60_e.out")"
+awk -F, -v cu="$(col "$WORK/w60_e/updates.csv" main_uncertain)" -v cw="$(col "$WORK/w60_e/updates.csv" main_why)" \
+  'NR > 1 && $cu != "" { n++; if ($cw !~ /harmonics_unmeasured$/) bad++ } END { printf "     w60 edges: %d rows with a known flag, %d without harmonics_unmeasured\n", n, bad; exit !(n >= 5 && !bad) }' "$WORK/w60_e/updates.csv" \
+  && pass "w60: main_why says harmonics_unmeasured in every row with a known flag" || fail "w60: main_why"
+! grep -q harmonics_unmeasured "$WORK/w60_c/updates.csv" "$WORK/w60_c.out" \
+  && pass "w60 sensor.csv path: harmonics measured, never harmonics_unmeasured" || fail "w60 sensor.csv path says harmonics_unmeasured"
 run_wheel w36 36 1 8e6 0.01 2e-7
 
 # The timer counts from t alone (no count column): the same counts up to a constant, the same

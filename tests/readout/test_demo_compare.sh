@@ -29,7 +29,7 @@ grep -qxF "  estimate $text in 2 of 3 updates" "$out/flagged/compare.out" ||
 py=${RATTLE_PYTHON:-/usr/bin/python3}
 "$py" "$src/port/posix/analyze/plot_analysis.py" --dir "$out/flagged/analysis" \
   --png "$out/flagged/analysis/analysis.png" --gearbox test --input fabricated --pair "$name=rebound" \
-  --uncertain-label "$text" && [ "$(head -c 4 "$out/flagged/analysis/analysis.png" | tail -c 3)" = PNG ] ||
+  --uncertain-label "irregular=$text" && [ "$(head -c 4 "$out/flagged/analysis/analysis.png" | tail -c 3)" = PNG ] ||
   fail "plot_analysis.py over updates flagged uncertain: no PNG"
 [ "$fails" -eq 0 ] && echo "demo compare: the estimate is called '$text' when flagged (2 of 3 updates), not otherwise"
 exit "$fails"

@@ -42,19 +42,46 @@ def top(vals):
     return 1.2 * max(finite) if finite and max(finite) > 0 else 1.0
 
 
-def main():
+def uncertain_marks(upd, name, t, idx, labels, unmeasured_label):
+    """The legend entries of pair name's uncertain marks: (label, [(t, index)]) per reason in
+    its <name>_why column among the updates flagged uncertain (RattleStatus Uncertain), the
+    label from labels (REASON -> text); then, when the input did not measure the harmonics
+    (harmonics_unmeasured), (that text, []): no mark, a note."""
+    why = upd[f"{name}_why"]
+    unc = {}
+    for tt, v, u, w in zip(t, idx, upd[f"{name}_uncertain"], why):
+        if u == "1" and not math.isnan(v):
+            unc.setdefault(w.split("+harmonics_unmeasured")[0], []).append((tt, v))
+    out = [(labels.get(r, f"uncertain ({r})"), pts) for r, pts in sorted(unc.items())]
+    n_unm = sum(1 for w in why if "harmonics_unmeasured" in w)
+    if n_unm:
+        out.append((f"{unmeasured_label} in {n_unm} of {len(why)} updates, not covered by the "
+                    "uncertain marks", []))
+    return out
+
+
+def parse_args(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--dir", required=True)
     ap.add_argument("--png", required=True)
     ap.add_argument("--gearbox", required=True)
     ap.add_argument("--input", required=True)
     ap.add_argument("--pair", action="append", default=[], help="NAME=IMPACT_MODEL")
-    ap.add_argument("--uncertain-label", default="uncertain",
-                    help="legend text of the updates flagged uncertain (rattle-analyze passes "
-                         "RATTLE_CODEC_UNCERTAIN_TEXT of rattle/codec.h)")
+    ap.add_argument("--uncertain-label", action="append", default=[], metavar="REASON=TEXT",
+                    help="legend text of the updates flagged uncertain for REASON (the "
+                         "<pair>_why of updates.csv; rattle-analyze passes "
+                         "rattle_codec_uncertain_text() of rattle/codec.h for each reason)")
+    ap.add_argument("--unmeasured-label", default="harmonics not measured",
+                    help="legend text when <pair>_why says harmonics_unmeasured (the input did "
+                         "not measure the harmonics: the uncertain marks do not cover them)")
     ap.add_argument("--kind", choices=("samples", "edges"), default="samples",
                     help="the input: speed samples (CSV, bus log) or tooth-edge times")
-    a = ap.parse_args()
+    return ap.parse_args(argv)
+
+
+def main():
+    a = parse_args()
+    labels = dict(x.split("=", 1) for x in a.uncertain_label)
     upd = read(f"{a.dir}/updates.csv")
     spd = read(f"{a.dir}/speed.csv")
     t = num(upd["t_s"])
@@ -95,12 +122,13 @@ def main():
             if pts:
                 ax[2].plot([x for x, _ in pts], [y for _, y in pts], m, ms=3, color=f"C{i}",
                            ls="none", label=f"{name}: {c}-sided" if c != "none" else f"{name}: no impact")
-        # updates whose severity the bus flagged uncertain (RattleStatus Uncertain)
-        unc = [(tt, v) for tt, v, u in zip(t, idx, upd[f"{name}_uncertain"])
-               if u == "1" and not math.isnan(v)]
-        if unc:
-            ax[2].plot([x for x, _ in unc], [y for _, y in unc], "x", ms=6, color="C3", ls="none",
-                       label=f"{name}: {a.uncertain_label}")
+        for k, (label, pts) in enumerate(uncertain_marks(upd, name, t, idx, labels,
+                                                          a.unmeasured_label)):
+            if pts:
+                ax[2].plot([x for x, _ in pts], [y for _, y in pts], "x+*"[k % 3], ms=6,
+                           color=f"C{3 + k}", ls="none", label=f"{name}: {label}")
+            else:  # nothing to mark: the legend says what the uncertain marks do not cover
+                ax[2].plot([], [], ls="none", label=f"{name}: {label}")
     ax[2].set_ylabel("severity RMS / RMS_ref (x ref)")
     ax[2].set_ylim(0.0, top(all_idx))
     ax[2].set_xlabel("time since the first edge (s)" if edges

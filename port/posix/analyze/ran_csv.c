@@ -32,25 +32,16 @@ static int parse_header(ran_text_t *r, const char *speed_col, cols_t *c)
     if (n > RAN_TEXT_MAX_COLS) {
         return ran_text_fail(r, r->lineno, "more than %u columns", RAN_TEXT_MAX_COLS);
     }
-    c->t = c->speed = c->oil = -1;
     c->n = n;
-    for (unsigned i = 0; i < n; i++) {
-        int *slot = strcmp(f[i], "t") == 0          ? &c->t
-                    : strcmp(f[i], speed_col) == 0  ? &c->speed
-                    : strcmp(f[i], "oil_temp") == 0 ? &c->oil
-                                                    : NULL;
-        if (slot != NULL && *slot >= 0) {
-            return ran_text_fail(r, r->lineno, "column '%s' appears twice in the header", f[i]);
-        }
-        if (slot != NULL) {
-            *slot = (int)i;
-        }
+    const ran_text_col_t want[] = {
+        {"t", "s", &c->t}, {speed_col, "rad/s", &c->speed}, {"oil_temp", "degC", &c->oil}};
+    if (ran_text_find_cols(r, f, n, want, 3u) != 0) {
+        return -1;
     }
     if (c->t < 0 || c->speed < 0) {
-        char msg[160];
-        snprintf(msg, sizeof(msg), "no column '%s' in the header (the header needs t and %s)",
-                 c->t < 0 ? "t" : speed_col, speed_col);
-        return ran_text_fail(r, r->lineno, "%s", msg);
+        char need[160];
+        snprintf(need, sizeof(need), "the header needs t and %s", speed_col);
+        return ran_text_no_column(r, f, n, c->t < 0 ? "t" : speed_col, need);
     }
     return 0;
 }

@@ -28,20 +28,13 @@ static int header(ran_text_t *r, ecols_t *c)
     if (n > RAN_TEXT_MAX_COLS) {
         return ran_text_fail(r, r->lineno, "more than %u columns", RAN_TEXT_MAX_COLS);
     }
-    c->t = c->count = -1;
     c->n = n;
-    for (unsigned i = 0; i < n; i++) {
-        int *slot = strcmp(f[i], "t") == 0 ? &c->t : strcmp(f[i], "count") == 0 ? &c->count : NULL;
-        if (slot != NULL && *slot >= 0) {
-            return ran_text_fail(r, r->lineno, "column '%s' appears twice in the header", f[i]);
-        }
-        if (slot != NULL) {
-            *slot = (int)i;
-        }
+    const ran_text_col_t want[] = {{"t", "s", &c->t}, {"count", NULL, &c->count}};
+    if (ran_text_find_cols(r, f, n, want, 2u) != 0) {
+        return -1;
     }
     if (c->t < 0) {
-        return ran_text_fail(r, r->lineno,
-                             "no column 't' in the header (edge times in s; optional count)");
+        return ran_text_no_column(r, f, n, "t", "edge times in s; optional count");
     }
     return 0;
 }

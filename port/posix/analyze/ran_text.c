@@ -102,6 +102,93 @@ unsigned ran_text_split(char *line, char **f)
     }
 }
 
+/* 1 when field names col (any case, optionally "[unit]" after it), 0 when not, -1 (message)
+ * when it names it with another unit. */
+static int col_match(ran_text_t *r, const char *field, const ran_text_col_t *col)
+{
+    const size_t len = strlen(col->name);
+    if (strncasecmp(field, col->name, len) != 0) {
+        return 0;
+    }
+    const char *p = field + len;
+    while (isspace((unsigned char)*p)) {
+        p++;
+    }
+    if (*p == '\0') {
+        return 1;
+    }
+    const size_t ul = strlen(p);
+    if (*p != '[' || ul < 2u || p[ul - 1u] != ']') {
+        return 0; /* another column ("t2", "speed_meas", "t s") */
+    }
+    const char *u = p + 1;
+    size_t un = ul - 2u;
+    while (un > 0u && isspace((unsigned char)*u)) {
+        u++;
+        un--;
+    }
+    while (un > 0u && isspace((unsigned char)u[un - 1u])) {
+        un--;
+    }
+    if (col->unit != NULL && strlen(col->unit) == un && strncasecmp(u, col->unit, un) == 0) {
+        return 1;
+    }
+    char msg[200];
+    if (col->unit != NULL) {
+        snprintf(msg, sizeof(msg), "column '%.60s': the unit of %s must be %s (or none)", field,
+                 col->name, col->unit);
+    } else {
+        snprintf(msg, sizeof(msg), "column '%.60s': %s has no unit", field, col->name);
+    }
+    return ran_text_fail(r, r->lineno, "%s", msg);
+}
+
+int ran_text_find_cols(ran_text_t *r, char *const *f, unsigned n, const ran_text_col_t *cols,
+                       unsigned k)
+{
+    for (unsigned j = 0; j < k; j++) {
+        *cols[j].slot = -1;
+    }
+    for (unsigned i = 0; i < n; i++) {
+        for (unsigned j = 0; j < k; j++) {
+            const int m = col_match(r, f[i], &cols[j]);
+            if (m < 0) {
+                return -1;
+            }
+            if (m == 0) {
+                continue;
+            }
+            if (*cols[j].slot >= 0) {
+                return ran_text_fail(r, r->lineno, "column '%s' appears twice in the header",
+                                     cols[j].name);
+            }
+            *cols[j].slot = (int)i;
+            break;
+        }
+    }
+    return 0;
+}
+
+int ran_text_no_column(ran_text_t *r, char *const *f, unsigned n, const char *name,
+                       const char *need)
+{
+    if (n == 1u && strpbrk(f[0], ";\t") != NULL) {
+        return ran_text_fail(r, r->lineno,
+                             "the header '%.60s' has no comma but a '%s': the file is not comma "
+                             "separated (rattle-analyze reads ',' only)",
+                             f[0], strchr(f[0], ';') != NULL ? ";" : "tab");
+    }
+    char found[200] = "";
+    size_t used = 0;
+    for (unsigned i = 0; i < n && used < sizeof(found); i++) {
+        const int w =
+            snprintf(found + used, sizeof(found) - used, "%s'%s'", i > 0u ? ", " : "", f[i]);
+        used += w > 0 ? (size_t)w : 0u;
+    }
+    return ran_text_fail(r, r->lineno, "no column '%s' in the header (%s); found: %s", name, need,
+                         found);
+}
+
 /* A number field. *v = NAN for an empty / nan field when missing_ok. 0 or -1 (message). */
 int ran_text_number(ran_text_t *r, const char *s, const char *col, bool missing_ok, double *v)
 {

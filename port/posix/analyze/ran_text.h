@@ -40,6 +40,26 @@ int ran_text_next(ran_text_t *r);
  * (RAN_TEXT_MAX_COLS + 1 if there are more). */
 unsigned ran_text_split(char *line, char **f);
 
+/* A column a header line may name: name, its unit (NULL: none) and where its index goes. */
+typedef struct ran_text_col {
+    const char *name; /* e.g. "t" */
+    const char *unit; /* e.g. "s"; NULL: the column has no unit */
+    int *slot;        /* the field's index, -1 when the header does not name the column */
+} ran_text_col_t;
+
+/* Find cols[0 .. k-1] among the header fields f[0 .. n-1] of the current line: a field names a
+ * column when it is the name, in any case, optionally followed by the column's unit in brackets
+ * ("t [s]", "Speed [rad/s]", "OIL_TEMP [degC]"). 0, or -1 with "path:line: reason" (a column
+ * named twice, or a bracketed unit other than the column's). */
+int ran_text_find_cols(ran_text_t *r, char *const *f, unsigned n, const ran_text_col_t *cols,
+                       unsigned k);
+
+/* -1 with "path:line: no column 'name' in the header (need); found: A, B" for the header fields
+ * f[0 .. n-1]; for a header of one field holding a ';' or a tab: the file is not comma
+ * separated. */
+int ran_text_no_column(ran_text_t *r, char *const *f, unsigned n, const char *name,
+                       const char *need);
+
 /* A number field of column col. *v = NAN for an empty / nan field when missing_ok. 0 or -1
  * ("column col: 'text' is not a number"). */
 int ran_text_number(ran_text_t *r, const char *s, const char *col, bool missing_ok, double *v);

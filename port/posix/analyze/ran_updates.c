@@ -121,10 +121,17 @@ static void pair_row(ran_updates_t *u, const rmon_status_t *st, unsigned i)
     }
     wire(u->upd, p->index, RMON_DP_INDEX, iv);
     const int uk = rmon_uncertain_known(p);
+    const bool unmeasured = uk && st->harmonics_unmeasured;
     flag(u->upd, p->uncertain, uk);
-    /* why it is flagged (rattle_codec_uncertain_reason()); empty unless flagged */
-    fprintf(u->upd, ",%s",
-            (uk && p->uncertain) ? rattle_codec_uncertain_reason(p->uncertain_why) : "");
+    /* why it is flagged (rattle_codec_uncertain_reason()), and RAN_WHY_UNMEASURED when the input
+     * did not measure the harmonics (then a 0 does not cover them); empty: checked, none */
+    fputc(',', u->upd);
+    if (uk && p->uncertain) {
+        fprintf(u->upd, "%s%s", rattle_codec_uncertain_reason(p->uncertain_why),
+                unmeasured ? "+" RAN_WHY_UNMEASURED : "");
+    } else if (unmeasured) {
+        fputs(RAN_WHY_UNMEASURED, u->upd);
+    }
     if (sv) {
         s->n_status++;
         s->n_rattle += p->rattle ? 1u : 0u;
@@ -136,6 +143,9 @@ static void pair_row(ran_updates_t *u, const rmon_status_t *st, unsigned i)
         min_max(rms, s->n_rms, &s->rms_min, &s->rms_max);
         s->rms_sum += rms;
         s->n_rms++;
+    }
+    if (unmeasured) {
+        s->n_unmeasured++;
     }
     if (uk && p->uncertain) {
         s->n_uncertain++;
@@ -280,6 +290,12 @@ void ran_pair_summary(FILE *f, const char *name, const char *model, const ran_pa
                     rattle_codec_uncertain_text(why), (unsigned long long)p->n_why[why],
                     (unsigned long long)p->n_rms);
         }
+    }
+    if (p->n_unmeasured > 0u) {
+        fprintf(f,
+                "; " RAN_UNMEASURED_TEXT " in %llu of %llu updates with a valid RMS: the "
+                "uncertain count does not cover them",
+                (unsigned long long)p->n_unmeasured, (unsigned long long)p->n_rms);
     }
     fputc('\n', f);
 }

@@ -1,8 +1,9 @@
 /* rattle-analyze: the outputs of a run. Every published update (rmon_status_t, the values as
  * they went out on the bus, decoded back) becomes one row of updates.csv; every PinionSpeed
  * frame the monitor used gives three rows of speed.csv; both feed the summary statistics.
- * Per pair, updates.csv holds rattle (0/1), class, RMS (m/s^2), index and uncertain (1 = the
- * severity is flagged uncertain, 0 = not; empty, like the RMS, when the RMS is not available).
+ * Per pair, updates.csv holds rattle (0/1), class, RMS (m/s^2), index, uncertain (1 = the
+ * severity is flagged uncertain, 0 = not; empty, like the RMS, when the RMS is not available) and
+ * why (the reason of a 1; RAN_WHY_UNMEASURED when the input did not measure the harmonics).
  * A value that was not available on the bus is an empty field, never a number. */
 #ifndef RAN_UPDATES_H
 #define RAN_UPDATES_H
@@ -18,6 +19,13 @@
     5u /* estimator states on the bus, RATTLE_CODEC_EST_SETTLING .. UNEXPLAINED */
 #define RAN_REASONS RMON_REPORT_REASONS /* RATTLE_REPORT_S_* bits counted as reasons */
 
+/* updates.csv <pair>_why: the input did not measure the harmonics of the firing order (the edge
+ * input), so an uncertain 0 does not cover them; alone, or after the reason as "REASON+..." */
+#define RAN_WHY_UNMEASURED "harmonics_unmeasured"
+/* the summary's words for it: "; TEXT in N of M updates with a valid RMS: the uncertain count
+ * does not cover them" */
+#define RAN_UNMEASURED_TEXT "harmonics of the firing order not measured (edge input)"
+
 /* Statistics of one gear pair over the updates where its value was valid. */
 typedef struct ran_pair_stats {
     uint64_t n_status;                /* updates with a valid rattle flag and class */
@@ -25,6 +33,8 @@ typedef struct ran_pair_stats {
     uint64_t n_class[3];              /* ... per class none / single / double */
     uint64_t n_rms;                   /* updates with a valid RMS */
     uint64_t n_uncertain;             /* ... of which flagged uncertain (RattleStatus Uncertain) */
+    uint64_t n_unmeasured;            /* ... of which the input did not measure the harmonics
+                                         (rmon_status_t.harmonics_unmeasured: edge input) */
     uint64_t n_why[4];                /* ... of those per reason (uncertain_why, RATTLE_CODEC_WHY_*
                                          bits: 0 not known, irregular, harmonics, both) */
     double rms_sum, rms_min, rms_max; /* m/s^2 */
@@ -69,8 +79,10 @@ rmon_feed_sink_t ran_updates_sink(ran_updates_t *u);
 /* The summary line of pair name (impact model model): "pair NAME (impact model M): ", the
  * rattle and class counts, the means of RMS and index, and how many of the updates with a valid
  * RMS were flagged uncertain, per reason (rattle_codec_uncertain_text(): "; TEXT in N of M
- * updates with a valid RMS" for each reason met, or "; uncertain in 0 of M ..." for none), then a
- * newline. scripts/demo.sh
+ * updates with a valid RMS" for each reason met, or "; uncertain in 0 of M ..." for none), then
+ * "; RAN_UNMEASURED_TEXT in K of M updates with a valid RMS: the uncertain count does not cover
+ * them" when the input did not measure the harmonics in
+ * K of them (the uncertain counts then do not cover the harmonics), then a newline. scripts/demo.sh
  * reads this line from summary.txt. Without any valid update: "no valid update", then the most
  * frequent reason of the library's reports (": REASON (RATTLE_REPORT_S_X) in N of M updates";
  * with S_OIL and a valid oil temperature outside -20 .. 120 degC, the temperature). */

@@ -44,46 +44,54 @@ enum {
 static const char k_usage[] =
     "Usage: rattle-analyze -c GEARBOX.ini --csv FILE [options]\n"
     "       rattle-analyze -c GEARBOX.ini --log FILE [options]\n"
-    "       rattle-analyze -c GEARBOX.ini --edges FILE --teeth N --gap G [--clock HZ] [options]\n"
+    "       rattle-analyze -c GEARBOX.ini --edges FILE --teeth N --gap G\n"
+    "                      [--clock HZ] [options]\n"
     "\n"
-    "The rattle monitor of rattlemon and the ECU (same codec, E2E checks and fixed-point\n"
-    "monitor) over recorded data: a CSV of the measured shaft speed, a candump -L log of the\n"
-    "bus, or the edge times of a toothed wheel (the ECU's edge input). Prints a summary and writes "
-    "DIR/updates.csv (one row per 100 ms status update),\n"
-    "DIR/speed.csv (the samples the monitor used), DIR/summary.txt and DIR/analysis.png.\n"
+    "The rattle monitor of rattlemon and the ECU (same codec, E2E checks and\n"
+    "fixed-point monitor) over recorded data: a CSV of the measured shaft speed, a\n"
+    "candump -L log of the bus, or the edge times of a toothed wheel (the ECU's\n"
+    "edge input). Prints a summary and writes DIR/updates.csv (one row per 100 ms\n"
+    "status update), DIR/speed.csv (the samples the monitor used), DIR/summary.txt\n"
+    "and DIR/analysis.png.\n"
     "\n"
     "Options:\n"
     "  -c, --config FILE      gearbox description (INI, docs/gearbox-ini.md)\n"
-    "      --csv FILE         header line with columns t (s) and speed (rad/s), optional\n"
-    "                         oil_temp (degC); a constant, whole-Hz sample rate (its own, the\n"
-    "                         INI's [sensor] sample_rate is replaced); gaps of whole samples are\n"
-    "                         marked missing, other irregular intervals are refused\n"
-    "      --log FILE         candump -L log (vcan0 0C0#..., PinionSpeed and GearboxState)\n"
-    "      --edges FILE       header line with a column t (s, edge times, increasing), optional\n"
-    "                         count (the timer's count, wrapping at 2^32); rattle-sim's edges.csv\n"
-    "      --teeth N          edges: tooth positions per revolution, missing ones included\n"
-    "                         (8 .. 200)\n"
-    "      --gap G            edges: missing teeth of the reference gap, 0 .. 2 (required:\n"
-    "                         0 for a wheel without a gap; rattle-sim's default wheel is 60-2)\n"
-    "      --clock HZ         edges: timer clock, 1e6 .. 8e7 Hz (default 1e6); the counts are\n"
-    "                         t * HZ when the file has no count column\n"
+    "      --csv FILE         header line with columns t (s) and speed (rad/s),\n"
+    "                         optional oil_temp (degC); a constant, whole-Hz sample\n"
+    "                         rate (its own, the INI's [sensor] sample_rate is\n"
+    "                         replaced); gaps of whole samples are marked missing,\n"
+    "                         other irregular intervals are refused\n"
+    "      --log FILE         candump -L log (vcan0 0C0#..., PinionSpeed and\n"
+    "                         GearboxState)\n"
+    "      --edges FILE       header line with a column t (s, edge times,\n"
+    "                         increasing), optional count (the timer's count,\n"
+    "                         wrapping at 2^32); rattle-sim's edges.csv\n"
+    "      --teeth N          edges: tooth positions per revolution, missing ones\n"
+    "                         included (8 .. 200)\n"
+    "      --gap G            edges: missing teeth of the reference gap, 0 .. 2\n"
+    "                         (required: 0 for a wheel without a gap; rattle-sim's\n"
+    "                         default wheel is 60-2)\n"
+    "      --clock HZ         edges: timer clock, 1e6 .. 8e7 Hz (default 1e6); the\n"
+    "                         counts are t * HZ when the file has no count column\n"
     "  -o, --out DIR          output folder (default ./analysis; created if needed)\n"
     "      --speed-col NAME   CSV: the speed column's name (default speed)\n"
-    "      --oil-temp DEGC    CSV without oil_temp, edges: the oil temperature sent (default: the\n"
-    "                         INI's [oil] temp)\n"
-    "      --state STATE      CSV, edges: transmission state sent, neutral or in_gear (default "
-    "neutral)\n"
+    "      --oil-temp DEGC    CSV without oil_temp, edges: the oil temperature sent\n"
+    "                         (default: the INI's [oil] temp)\n"
+    "      --state STATE      CSV, edges: transmission state sent, neutral or\n"
+    "                         in_gear (default neutral)\n"
     "      --no-plot          do not make analysis.png\n"
     "  -h, --help             this text\n"
     "  -V, --version          version\n"
     "\n"
-    "Environment: RATTLE_PYTHON, a python3 with matplotlib for the plot (default: the one\n"
-    "found at build time, /usr/bin/python3 first).\n"
-    "Exit status: 0 done; 1 input that cannot be analysed (file:line and reason, nothing\n"
-    "written); 2 usage or configuration error; 3 a log with lines that could not be read\n"
-    "(counted and named, outputs complete for the rest); 4 outputs written but the plot could\n"
-    "not be made (reason printed); 5 edges: outputs written but no valid update (the likely\n"
-    "causes printed from the edge input's counters).\n";
+    "Environment: RATTLE_PYTHON, a python3 with matplotlib for the plot (default:\n"
+    "the one found at build time, /usr/bin/python3 first).\n"
+    "\n"
+    "Exit status: 0 done; 1 input that cannot be analysed (file:line and reason,\n"
+    "nothing written); 2 usage or configuration error; 3 a log with lines that\n"
+    "could not be read (counted and named, outputs complete for the rest);\n"
+    "4 outputs written but the plot could not be made (reason printed); 5 edges:\n"
+    "outputs written but no valid update (the likely causes printed from the edge\n"
+    "input's counters).\n";
 
 typedef struct opts {
     const char *config, *csv, *log, *edges, *out, *speed_col;
@@ -581,10 +589,10 @@ static int plot(const run_t *r)
     if (py == NULL || *py == '\0') {
         py = RATTLE_ANALYZE_PYTHON;
     }
-    char out[RAN_PATH_MAX], final[RAN_PATH_MAX], pairs[RATTLE_CODEC_PAIRS][80];
+    char out[RAN_PATH_MAX], final[RAN_PATH_MAX], pairs[RATTLE_CODEC_PAIRS][80], why[4][160];
     snprintf(out, sizeof(out), "%s/.analysis.png.%ld.tmp", r->o.out, (long)getpid());
     snprintf(final, sizeof(final), "%s/analysis.png", r->o.out);
-    const char *argv[16 + 2 * RATTLE_CODEC_PAIRS];
+    const char *argv[24 + 2 * RATTLE_CODEC_PAIRS];
     unsigned n = 0;
     argv[n++] = py;
     argv[n++] = RATTLE_ANALYZE_PLOT;
@@ -598,8 +606,15 @@ static int plot(const run_t *r)
     argv[n++] = input_path(r);
     argv[n++] = "--kind";
     argv[n++] = r->o.edges != NULL ? "edges" : "samples";
-    argv[n++] = "--uncertain-label"; /* the readouts' one wording of the flag */
-    argv[n++] = RATTLE_CODEC_UNCERTAIN_TEXT;
+    /* the readouts' wording of the flag, one per reason updates.csv's <pair>_why names */
+    for (uint8_t w = 0u; w < 4u; w++) {
+        snprintf(why[w], sizeof(why[w]), "%s=%s", rattle_codec_uncertain_reason(w),
+                 rattle_codec_uncertain_text(w));
+        argv[n++] = "--uncertain-label";
+        argv[n++] = why[w];
+    }
+    argv[n++] = "--unmeasured-label"; /* the summary's words for harmonics_unmeasured */
+    argv[n++] = RAN_UNMEASURED_TEXT;
     for (unsigned i = 0; i < r->app.n_pairs; i++) {
         snprintf(pairs[i], sizeof(pairs[i]), "%s=%s", r->app.pair_name[i],
                  rattle_impact_model_name((uint8_t)r->conf.pairs[i].impact_model));
@@ -733,20 +748,29 @@ static int analyse(run_t *r)
             return EXIT_INPUT;
         }
         rate = r->csv.rate_hz;
-        if ((double)rate != r->conf.sample_rate) {
-            printf("rattle-analyze: %s is sampled at %u Hz: the estimator runs at that rate "
-                   "(%s says %g Hz)\n",
-                   r->o.csv, rate, r->o.config, r->conf.sample_rate);
-        }
+        const double ini_rate = r->conf.sample_rate;
         r->conf.sample_rate = (double)rate;
         rattle_est_config_t ec;
         rattle_diag_t dg;
         memset(&dg, 0, sizeof(dg));
         if (rattle_conf_to_est_config(&r->conf, &ec, &dg) != RATTLE_OK) {
-            char b[256];
-            fprintf(stderr, "rattle-analyze: %s: the estimator cannot run at its %u Hz: %s\n",
-                    r->o.csv, rate, rattle_conf_diag_str(&r->conf, &dg, b, sizeof(b)));
+            if (dg.field == RATTLE_FIELD_SAMPLE_RATE) {
+                /* the file's own rate, not the INI's: the INI's sample_rate is not used */
+                fprintf(stderr,
+                        "rattle-analyze: %s: sample rate %u Hz from column t is outside the "
+                        "estimator's 500 .. 5000 Hz%s\n",
+                        r->o.csv, rate, rate < 500u ? " (is t in seconds?)" : "");
+            } else {
+                char b[256];
+                fprintf(stderr, "rattle-analyze: %s: the estimator cannot run at its %u Hz: %s\n",
+                        r->o.csv, rate, rattle_conf_diag_str(&r->conf, &dg, b, sizeof(b)));
+            }
             return EXIT_INPUT;
+        }
+        if ((double)rate != ini_rate) {
+            printf("rattle-analyze: %s is sampled at %u Hz: the estimator runs at that rate "
+                   "(%s says %g Hz)\n",
+                   r->o.csv, rate, r->o.config, ini_rate);
         }
         /* A PinionSpeed frame every 3 samples: stale only after 4 frames are missing. */
         uint64_t frame_ns = 3000000000ull / rate;

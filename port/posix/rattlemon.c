@@ -114,7 +114,8 @@ typedef struct daemon {
     const char *where;   /* replay: "file:line" of the record being fed */
     uint64_t dur_ns;     /* replay: log time to replay (--duration), UINT64_MAX: all */
     bool replay_started; /* replay: the start line is logged */
-    bool nothing_read;   /* replay: the log was refused before its first record (no summary) */
+    bool nothing_read;   /* nothing could be read (no summary): replay, the log was refused before
+                            its first record; live, the kernel has no SocketCAN */
 } daemon_t;
 
 static uint64_t mono_ns(void)
@@ -704,6 +705,7 @@ static int run_live(daemon_t *d)
                 "rattlemon: this kernel has no SocketCAN (socket(PF_CAN): %s); "
                 "see tests/vm/canvm.sh for a VM with one\n",
                 strerror(-rc));
+        d->nothing_read = true; /* no summary, no counter table (docs/daemon.md) */
         return 3;
     }
     if (rc == -ENODEV) {

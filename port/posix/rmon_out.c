@@ -362,7 +362,7 @@ static const char *input_tag(rmon_input_t in, bool speed)
 void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
 {
     const rattle_msg_estimator_status_t *e = &st->est;
-    fprintf(f, "t=%9.3f est=%-11s", (double)st->t_ns * 1e-9, rmon_est_state_name(e->state));
+    fprintf(f, "t=%9.3f s est=%-11s", (double)st->t_ns * 1e-9, rmon_est_state_name(e->state));
     if ((e->valid & RATTLE_CODEC_ES_VALID_OMEGA_M) != 0u) {
         fprintf(f, " w_m=%7.2f", (double)e->omega_m / 65536.0);
     } else {
@@ -384,13 +384,18 @@ void rmon_text_status(FILE *f, const rmon_status_t *st, const rmon_app_t *app)
         }
         fprintf(f, "rattle=%-3s class=%-6s", p->rattle ? "yes" : "no",
                 rmon_class_name(p->impact_class));
+        /* at the wire's resolution, as --json (RMON_RMS_DIGITS, RMON_DP_INDEX) */
+        fputs(" RMS=", f);
         if ((p->valid & RATTLE_CODEC_RS_VALID_RMS) != 0u) {
-            fprintf(f, " RMS=%10.2f m/s^2", rmon_rms_from_level(p->rms_level));
+            rmon_put_rms(f, p->rms_level);
         } else {
-            fprintf(f, " RMS=       --- m/s^2");
+            fputs("---", f);
         }
+        fputs(" m/s^2", f);
         if ((p->valid & RATTLE_CODEC_RS_VALID_INDEX) != 0u) {
-            fprintf(f, " index=%6.2f", (double)p->index / 65536.0);
+            fputs(" index=", f);
+            rmon_put_wire(f, p->index, RMON_DP_INDEX);
+            fputs(" x ref", f);
         }
         if ((p->valid & RATTLE_CODEC_RS_VALID_DB) != 0u) {
             fprintf(f, " level=%+7.1f dB", (double)p->level_db / 65536.0);

@@ -60,3 +60,10 @@ add_test(NAME readout_json_candied
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(readout_json_candied PROPERTIES LABELS unit TIMEOUT 60
                      FAIL_REGULAR_EXPRESSION "FAIL ")
+# rattlemon -i on a kernel without SocketCAN prints nothing on stdout (exit 3). Skipped where the
+# kernel has SocketCAN. Label unit, well under 1 s.
+add_test(NAME readout_no_socketcan
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_no_socketcan.sh $<TARGET_FILE:rattlemon>
+                 ${PROJECT_SOURCE_DIR}/examples/table1.ini ${CMAKE_CURRENT_BINARY_DIR}/no_socketcan)
+set_tests_properties(readout_no_socketcan PROPERTIES LABELS unit SKIP_RETURN_CODE 77
+                     FAIL_REGULAR_EXPRESSION "^FAIL ")

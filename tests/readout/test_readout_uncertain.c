@@ -183,6 +183,15 @@ static void test_text_status(void **state)
     char *text = mem_close(&m);
     fputs(text, stdout);
     check_pair_lines(text, 1u);
+    /* at the wire's resolution, as --json prints them (RmsLevel 186 dB: 1995.26 m/s^2, 4
+     * significant digits), each with its unit */
+    char line[1024];
+    line_of(text, 0u, line, sizeof line);
+    count_in(line, "t=1700000000.000 s ", 1u);
+    line_of(text, 1u, line, sizeof line);
+    count_in(line, " RMS=1995 m/s^2 index=2.00 x ref ", 1u);
+    line_of(text, 4u, line, sizeof line);
+    count_in(line, " RMS=--- m/s^2 index=2.00 x ref ", 1u);
     free(text);
 }
 

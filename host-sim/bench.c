@@ -223,6 +223,7 @@ int sim_cmd_bench(int argc, char **argv)
         free(pl);
         return 2;
     }
+    sim_plant_print_warn(pl);
     FILE *la = fopen("/proc/loadavg", "r");
     char load[64] = "unknown";
     if (la != NULL) {

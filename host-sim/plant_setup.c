@@ -191,6 +191,41 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
     return true;
 }
 
+/* The scenario's drive against the gearbox (after sim_plant_apply): a mean speed the monitor cannot
+ * measure with the file's sensor at the scenario's rate is refused (the check of the gearbox's
+ * idle_speed, with its rpm hint); an order1 other than the engine's firing order is a warning in
+ * pl->warn (the monitor expects the firing order). */
+static bool check_drive(sim_plant_t *pl, char *err, size_t errlen)
+{
+    const sim_scenario_t *sc = &pl->sc;
+    rattle_conf_gearbox_t *gb = &pl->gb;
+    if (sc->omega_m_set || sc->rate_line != 0u) {
+        char msg[300];
+        const double rate = gb->sample_rate;
+        gb->sample_rate = pl->sample_rate; /* the scenario's rate, restored below */
+        rattle_conf_speed_t r = rattle_conf_check_speed(
+            gb, pl->drive.omega_m, sc->omega_m_set ? "[drive] omega_m" : "[engine] idle_speed", msg,
+            sizeof msg);
+        gb->sample_rate = rate;
+        if (r != RATTLE_CONF_SPEED_OK) {
+            unsigned line = r == RATTLE_CONF_SPEED_RATE && sc->rate_line != 0u ? sc->rate_line
+                                                                               : sc->omega_m_line;
+            snprintf(err, errlen, "%s:%u: %s (gearbox %s)", sc->path, line, msg, gb->path);
+            return false;
+        }
+    }
+    const double firing = 2.0 * (double)pl->cylinders / (double)pl->strokes;
+    if (sc->orders_set && sc->order1_line != 0u && fabs(pl->drive.order[0] - firing) > 1e-9) {
+        snprintf(pl->warn, sizeof pl->warn,
+                 "%s:%u: [drive] order1: %g is not the firing order %g of the gearbox's engine "
+                 "(%u cylinders, %u strokes): the monitor (rattlemon, rattle-analyze) expects "
+                 "order %g",
+                 sc->path, sc->order1_line, pl->drive.order[0], firing, pl->cylinders, pl->strokes,
+                 firing);
+    }
+    return true;
+}
+
 bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_t errlen)
 {
     /* everything but the drag tables (256 KiB, most of the struct: sim_plant_apply sets each
@@ -207,7 +242,25 @@ bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_
     if (rattle_conf_load(pl->sc.gearbox, &pl->gb, err, errlen) != RATTLE_OK) {
         return false;
     }
-    return sim_plant_apply(pl, err, errlen);
+    /* the gearbox file gets the checks of rattle-calib, rattlemon and rattle-analyze (the
+     * library's ranges, e.g. zeta 0.01 .. 0.2), with their "file:line: [section] key" message: a
+     * file the simulator runs is one the monitor accepts. Studies beyond these ranges change the
+     * configuration in memory (sweep, validate, fidelity), where sim_pair_cfg_check's wider
+     * physical limits apply. */
+    rattle_calib_t cal;
+    rattle_diag_t diag;
+    if (rattle_conf_to_calib(&pl->gb, &cal, &diag) != RATTLE_OK) {
+        (void)rattle_conf_diag_str(&pl->gb, &diag, err, errlen);
+        return false;
+    }
+    return sim_plant_apply(pl, err, errlen) && check_drive(pl, err, errlen);
+}
+
+void sim_plant_print_warn(const sim_plant_t *pl)
+{
+    if (pl->warn[0] != '\0') {
+        fprintf(stderr, "rattle-sim: warning: %s\n", pl->warn);
+    }
 }
 
 void sim_plant_free(sim_plant_t *pl)

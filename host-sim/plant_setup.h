@@ -50,9 +50,13 @@ typedef struct sim_plant {
     double oil_temp; /* degC */
     unsigned cylinders, strokes;
     double sample_rate; /* Hz */
+    char warn[600];     /* sim_plant_load's warning about the scenario ("" none), for stderr */
 } sim_plant_t;
 
-/* Load a scenario and its gearbox. err receives "file:line: [section] key: reason". */
+/* Load a scenario and its gearbox. err receives "file:line: [section] key: reason". The gearbox
+ * file gets the checks of the other tools (rattle_conf_to_calib); the scenario's omega_m and rate
+ * the gearbox idle point's (rattle_conf_check_speed); an order1 other than the engine's firing
+ * order leaves a warning in pl->warn. */
 bool sim_plant_load(const char *scenario_path, sim_plant_t *pl, char *err, size_t errlen);
 
 /* Re-derive the drive and the pair configurations after pl->sc was changed (e.g. oil_temp,
@@ -61,6 +65,9 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen);
 
 /* Drag torque of pair i at wheel speed omega_w (rad/s), N m. */
 double sim_plant_drag(const sim_plant_t *pl, unsigned i, double omega_w);
+
+/* pl->warn, if any, on stderr as "rattle-sim: warning: ...". */
+void sim_plant_print_warn(const sim_plant_t *pl);
 
 void sim_plant_free(sim_plant_t *pl);
 

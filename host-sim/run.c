@@ -248,6 +248,7 @@ int sim_run_scenario(const sim_run_args_t *a)
         free(pl);
         return 2;
     }
+    sim_plant_print_warn(pl);
     if (!make_dir(a->out)) {
         fprintf(stderr, "rattle-sim: cannot create %s: %s\n", a->out, strerror(errno));
         sim_plant_free(pl);

@@ -15,6 +15,8 @@ typedef struct ctx {
     bool failed;
     char why[256];
     char sec[64], key[64];
+    FILE *f;       /* the scenario file */
+    unsigned line; /* line just read (inih passes none to the handler) */
 } ctx_t;
 
 static int fail(ctx_t *c, const char *sec, const char *key, const char *why)
@@ -115,6 +117,16 @@ static int handler(void *user, const char *sec, const char *key, const char *v)
                 (strcmp(key, "teeth") == 0 || strcmp(key, "gap") == 0) && *dst != floor(*dst)) {
                 return fail(c, sec, key, "must be a whole number");
             }
+            if (dst == &s->rate) {
+                if (*dst != floor(*dst)) {
+                    snprintf(why, sizeof why,
+                             "%g is not a whole number of Hz (as the gearbox's [sensor] "
+                             "sample_rate: the bus and rattle-analyze carry whole Hz)",
+                             *dst);
+                    return fail(c, sec, key, why);
+                }
+                s->rate_line = c->line;
+            }
             return 1;
         }
     }
@@ -166,6 +178,7 @@ static int handler(void *user, const char *sec, const char *key, const char *v)
                 return fail(c, sec, key, why);
             }
             s->omega_m_set = true;
+            s->omega_m_line = c->line;
             return 1;
         }
         if (strcmp(key, "profile") == 0) {
@@ -189,6 +202,9 @@ static int handler(void *user, const char *sec, const char *key, const char *v)
                 }
                 if (i + 1 > s->drive.n) {
                     s->drive.n = i + 1;
+                }
+                if (p == 0 && i == 0) {
+                    s->order1_line = c->line;
                 }
                 s->orders_set = true;
                 return 1;
@@ -274,16 +290,29 @@ void sim_scenario_defaults(sim_scenario_t *s)
     s->wheel_count0 = 4294000000ul;
 }
 
+/* inih's reader (fgets), counting the lines for the checks made after the parse */
+static char *read_line(char *str, int num, void *stream)
+{
+    ctx_t *c = stream;
+    char *r = fgets(str, num, c->f);
+    if (r != NULL) {
+        ++c->line;
+    }
+    return r;
+}
+
 bool sim_scenario_load(const char *path, sim_scenario_t *s, char *err, size_t errlen)
 {
     sim_scenario_defaults(s);
     snprintf(s->path, sizeof s->path, "%s", path);
-    ctx_t c = {s, err, errlen, false, "", "", ""};
-    int rc = ini_parse(path, handler, &c);
-    if (rc == -1) {
-        snprintf(err, errlen, "%s: cannot open", path);
+    ctx_t c = {s, err, errlen, false, "", "", "", NULL, 0};
+    c.f = fopen(path, "r");
+    if (c.f == NULL) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return false;
     }
+    int rc = ini_parse_stream(read_line, &c, handler, &c);
+    fclose(c.f);
     if (rc != 0 || c.failed) {
         if (c.failed) {
             snprintf(err, errlen, "%s:%d: [%s] %s: %s", path, rc, c.sec, c.key, c.why);

@@ -12,13 +12,12 @@
  *   [plant]    damping = contact | always (contact); drag = gearbox | constant (gearbox);
  *              drag_torque (N m, with drag = constant); oil_temp (degC, gearbox oil_temp);
  *              tol_t (s), dt_min (s), drag_dt (s), rk4_steps (steps per natural period, driveline)
- *   [sensor]   rate (Hz, gearbox sample_rate); noise (rad/s RMS, 0); missing (probability, 0);
- *              quantum (rad/s, 0.01); trans_state = neutral | in_gear | shifting (neutral);
- *              clutch_engaged (0/1, 1); idle (0/1, 1); oil_temp_noise (degC RMS, 0)
- *   [wheel]    the toothed-wheel sensor of the measured shaft (edges.csv, docs/tooth-wheel.md):
- *              teeth (positions per revolution, missing ones included, 8 .. 200, 60); gap
- *              (missing teeth of the reference gap, 0 .. 2, 2); pitch_error (deg, each tooth's
- *              position error uniform in +-pitch_error, 0.05); runout (1, apparent speed error
+ *   [sensor]   rate (whole Hz, gearbox sample_rate); noise (rad/s RMS, 0); missing (probability,
+ * 0); quantum (rad/s, 0.01); trans_state = neutral | in_gear | shifting (neutral); clutch_engaged
+ * (0/1, 1); idle (0/1, 1); oil_temp_noise (degC RMS, 0) [wheel]    the toothed-wheel sensor of the
+ * measured shaft (edges.csv, docs/tooth-wheel.md): teeth (positions per revolution, missing ones
+ * included, 8 .. 200, 60); gap (missing teeth of the reference gap, 0 .. 2, 2); pitch_error (deg,
+ * each tooth's position error uniform in +-pitch_error, 0.05); runout (1, apparent speed error
  *              runout x omega once per revolution, 0 .. 0.05, 0); clock (timer Hz, 1e6 .. 8e7,
  *              1e6); jitter (s RMS of the capture time, 0 .. 1e-4, 0); count0 (the timer's
  *              count at t = 0, integer, 4294000000: it wraps 0.97 s into a run at 1 MHz);
@@ -47,6 +46,7 @@ typedef struct sim_scenario {
     int drive_mode;    /* SIM_DRIVE_* */
     sim_drive_t drive; /* omega_m < 0 / n == 0 until defaults are applied */
     bool omega_m_set, orders_set;
+    unsigned omega_m_line, order1_line, rate_line; /* line of the key in the file, 0: absent */
     char profile[SIM_PATH_LEN];
     double *prof_t, *prof_w; /* owned (sim_scenario_free) */
     size_t prof_n;

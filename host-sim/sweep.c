@@ -116,6 +116,7 @@ int sim_cmd_sweep(int argc, char **argv)
         free(pl);
         return 2;
     }
+    sim_plant_print_warn(pl);
     if (!make_dir(out)) {
         fprintf(stderr, "rattle-sim: cannot create %s: %s\n", out, strerror(errno));
         sim_plant_free(pl);

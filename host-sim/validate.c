@@ -195,6 +195,7 @@ int sim_cmd_validate(int argc, char **argv)
         free(pl);
         return 2;
     }
+    sim_plant_print_warn(pl);
     if (mkdir(out, 0777) != 0 && errno != EEXIST) {
         fprintf(stderr, "rattle-sim: cannot create %s\n", out);
         sim_plant_free(pl);

@@ -31,6 +31,8 @@ endif()
 
 add_executable(rattle-sim main.c)
 target_link_libraries(rattle-sim PRIVATE rattle_sim_core)
+# --version prints the project's version (rattlemon and rattle-analyze print the same number)
+target_compile_definitions(rattle-sim PRIVATE RATTLE_SIM_VERSION="${PROJECT_VERSION}")
 # Link-time optimisation across the simulator's files (the integrator's calls into lin2.c, drive.c
 # and the output formats inline): about 2.5 % fewer instructions per run, the same bits (it does
 # not change the floating-point semantics). Not with coverage (the counters are per file).

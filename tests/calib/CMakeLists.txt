@@ -44,8 +44,22 @@ add_test(NAME calib_summary_certain
 set_tests_properties(calib_summary_certain PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "dB\n  main [^\n]*[0-9]\n.*ok   1 summary rows"
   FAIL_REGULAR_EXPRESSION "ECU [(]lib[^\n]*\n *uncertain|dB\n  main [^\n]* uncertain|FAIL ")
-add_test(NAME calib_override_bad COMMAND rattle-calib --oil-temp 200 ${PROJECT_SOURCE_DIR}/examples/table1.ini)
-set_tests_properties(calib_override_bad PROPERTIES LABELS unit WILL_FAIL TRUE)
+# An operating point outside the envelope: the message names the value, where it came from and the
+# bound it violates (an override, or the file's key it is checked against), exit 2.
+add_test(NAME calib_override_bad
+         COMMAND sh -c "\"$0\" --oil-temp 200 \"$1\" 2>&1; echo \"rc=$?\""
+                 $<TARGET_FILE:rattle-calib> ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_override_bad PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "--oil-temp 200 degC outside the envelope: oil -20 [.][.] 120 degC\nrc=2")
+add_test(NAME calib_override_delta_above_speed
+         COMMAND sh -c "\"$0\" --speed 5 \"$1\" 2>&1; echo \"rc=$?\""
+                 $<TARGET_FILE:rattle-calib> ${PROJECT_SOURCE_DIR}/examples/table1.ini)
+set_tests_properties(calib_override_delta_above_speed PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "[[]engine[]] idle_delta 12.57 rad/s outside the envelope: 0 <= delta < speed [(]--speed 5 rad/s[)]\nrc=2")
+# --version: the project's version, as rattlemon and rattle-analyze print it
+add_test(NAME calib_version COMMAND rattle-calib --version)
+set_tests_properties(calib_version PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "^rattle-calib ${PROJECT_VERSION}\n$")
 # an operating point the ECU's estimator cannot measure (above [sensor] speed_max 400 rad/s; 800
 # rpm typed as rad/s) is refused as the INI's idle_speed is, not reported
 add_test(NAME calib_override_outside_sensor

@@ -1,4 +1,5 @@
-# Run rattle-calib on one bad gearbox file: it must exit with status 1 and print, on stderr, the
+# Run rattle-calib on one bad gearbox file: it must exit with status 2 (an invalid file, as
+# rattlemon and rattle-analyze) and print, on stderr, the
 # message given on the file's first line ("; expect: <text>", {F} = the file's path).
 file(READ ${INI} head LIMIT 400)
 string(REGEX MATCH "^; expect: ([^\n]*)" matched "${head}")
@@ -9,8 +10,8 @@ set(expect "${CMAKE_MATCH_1}")
 string(REPLACE "{F}" "${INI}" expect "${expect}")
 execute_process(COMMAND ${TOOL} ${INI} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message(STATUS "stderr: ${err}")
-if(NOT rc EQUAL 1)
-  message(FATAL_ERROR "exit status ${rc}, expected 1")
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "exit status ${rc}, expected 2")
 endif()
 string(FIND "${err}" "${expect}" at)
 if(at EQUAL -1)

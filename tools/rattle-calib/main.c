@@ -5,8 +5,11 @@
  *   rattle-calib [--oil-temp DEGC] [--speed RAD_S] [--delta RAD_S] GEARBOX.ini
  *   rattle-calib --emit-c OUT.c [--symbol NAME] GEARBOX.ini
  *
- * Exit status: 0 success, 1 the gearbox file is invalid (message on stderr names file, line,
- * section, key and reason), 2 usage error, 3 the output file cannot be written. */
+ *   rattle-calib --version | --help
+ *
+ * Exit status (as rattlemon and rattle-analyze): 0 success, 2 usage error or invalid gearbox file
+ * (the message on stderr names file, line, section, key and reason) or operating point (the value
+ * and the bound it violates), 3 the output file cannot be written. */
 #include <errno.h>
 #include <stdbool.h>
 #include <math.h>
@@ -24,7 +27,10 @@ static void usage(FILE *f)
                "Prints the design report of every gear pair (coefficients, drag, Eq. 8\n"
                "threshold, impact, sensitivities) or writes a CRC-protected const calibration\n"
                "as C source. --oil-temp/--speed/--delta override the file's operating point\n"
-               "([oil] temp, [engine] idle_speed and idle_delta).\n");
+               "([oil] temp, [engine] idle_speed and idle_delta).\n"
+               "       rattle-calib --version\n"
+               "Exit status: 0 success, 2 usage error or invalid gearbox file or operating point,\n"
+               "3 the output cannot be written.\n");
 }
 
 static int parse_num(const char *opt, const char *s, double *out)
@@ -54,6 +60,34 @@ static int valid_symbol(const char *s)
     return 1;
 }
 
+/* The report's operating point against the envelope (speed 0 .. 2000 rad/s, 0 <= delta < speed,
+ * oil -20 .. 120 degC): false with a message naming the value, where it came from (the option or
+ * the file's key: *_file) and the bound it violates. */
+static bool envelope_ok(const calib_op_t *op, bool speed_file, bool delta_file, bool temp_file)
+{
+    const char *sp = speed_file ? "[engine] idle_speed" : "--speed";
+    const char *dl = delta_file ? "[engine] idle_delta" : "--delta";
+    const char *tp = temp_file ? "[oil] temp" : "--oil-temp";
+    if (!(op->shaft_speed > 0.0 && op->shaft_speed <= 2000.0)) {
+        fprintf(stderr, "rattle-calib: %s %g rad/s outside the envelope: 0 < speed <= 2000 rad/s\n",
+                sp, op->shaft_speed);
+        return false;
+    }
+    if (!(op->delta >= 0.0 && op->delta < op->shaft_speed)) {
+        fprintf(stderr,
+                "rattle-calib: %s %g rad/s outside the envelope: 0 <= delta < speed (%s %g "
+                "rad/s)\n",
+                dl, op->delta, sp, op->shaft_speed);
+        return false;
+    }
+    if (!(op->oil_temp >= -20.0 && op->oil_temp <= 120.0)) {
+        fprintf(stderr, "rattle-calib: %s %g degC outside the envelope: oil -20 .. 120 degC\n", tp,
+                op->oil_temp);
+        return false;
+    }
+    return true;
+}
+
 int main(int argc, char **argv)
 {
     const char *emit = NULL;
@@ -67,6 +101,9 @@ int main(int argc, char **argv)
         int has_arg = (i + 1 < argc);
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
             usage(stdout);
+            return 0;
+        } else if (strcmp(a, "-V") == 0 || strcmp(a, "--version") == 0) {
+            printf("rattle-calib %s\n", RATTLE_CALIB_TOOL_VERSION);
             return 0;
         } else if (strcmp(a, "--emit-c") == 0 && has_arg) {
             emit = argv[++i];
@@ -108,7 +145,7 @@ int main(int argc, char **argv)
     rattle_err_t e = rattle_conf_load(path, &conf, err, sizeof(err));
     if (e != RATTLE_OK) {
         fprintf(stderr, "rattle-calib: %s (%s)\n", err, rattle_err_str(e));
-        return 1;
+        return 2;
     }
     static calib_job_t job;
     job.conf = &conf;
@@ -126,18 +163,14 @@ int main(int argc, char **argv)
     }
     if (e != RATTLE_OK) {
         fprintf(stderr, "rattle-calib: %s\n", rattle_conf_diag_str(&conf, &diag, err, sizeof(err)));
-        return 1;
+        return 2;
     }
     job.op.shaft_speed = isnan(speed) ? conf.idle_speed : speed;
     job.op.delta = isnan(delta) ? conf.idle_delta : delta;
     job.op.order = 2.0 * (double)conf.cylinders / (double)conf.strokes;
     job.op.oil_temp = isnan(temp) ? conf.oil_temp : temp;
     rattle_ref_oil_from_params(&job.image.oil, &job.op.oil);
-    if (!(job.op.shaft_speed > 0.0 && job.op.shaft_speed <= 2000.0) ||
-        !(job.op.delta >= 0.0 && job.op.delta < job.op.shaft_speed) ||
-        !(job.op.oil_temp >= -20.0 && job.op.oil_temp <= 120.0)) {
-        fprintf(stderr, "rattle-calib: operating point outside the envelope (speed 0 .. 2000 "
-                        "rad/s, 0 <= delta < speed, oil -20 .. 120 degC)\n");
+    if (!envelope_ok(&job.op, isnan(speed), isnan(delta), isnan(temp))) {
         return 2;
     }
     /* the checks the INI's idle point gets (rattle_conf_check_speed, as conf/gearbox_load.c):

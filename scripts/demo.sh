@@ -9,7 +9,8 @@
 #      redrawn in place on a terminal, one block per second otherwise (CI, logs, the VM console);
 #   4. prints what rattlemon received, rejected and published, and the simulator's own figures;
 #   5. ends with rattle-analyze over the bus log rattle-sim recorded (the same monitor), its plot,
-#      and the estimate next to the simulator's truth (m/s^2 and x ref) with the relative error.
+#      and the estimate next to the simulator's truth (m/s^2 and x ref): each bus figure's error and
+#      resolution, and the monitor's own error against the truth.
 # Everything it names stays in build/demo/out/ (replaced by the next run).
 # Options: --no-deps (skip scripts/deps.sh), --build-only. Environment: RATTLE_DEMO_SECONDS
 # (simulated and monitored seconds, default 20).
@@ -110,18 +111,28 @@ compare() {
       continue
     fi
     # RMS and index travel as separate bus signals, each rounded to its own step (RmsLevel
-    # 0.0625 dB = 0.72 %, Index 0.01): each is compared with the truth on its own, with the
-    # half step that bounds its rounding
-    awk -v n="$name" -v m="$model" -v e="$est" -v i="$idx" -v t="$truth" -v r="$ref" 'BEGIN {
+    # 0.0625 dB = +-0.36 %, Index 0.01): each bus figure differs from the truth by the monitor's
+    # own error plus its rounding, so the two can differ. The monitor's value before the bus lies
+    # where both figures' rounding intervals overlap (widened by the summary's printed digits,
+    # 0.05 m/s^2 and 0.0005); that range against the truth is the monitor's error.
+    awk -v n="$name" -v m="$model" -v e="$est" -v i="$idx" -v t="$truth" -v r="$ref" '
+    function pct(x) { x = sprintf("%.1f", 100 * (x - t) / t) + 0; if (x == 0) x = 0; return x }
+    BEGIN {
+      q = 10 ^ (0.0625 / 40)
       printf "pair %s, impact model %s (RMS_ref %g m/s^2):\n", n, m, r
-      printf "                    RMS (RmsLevel)     x ref (Index)\n"
-      printf "  monitor estimate  %9.1f m/s^2    %6.3f\n", e, i
-      printf "  simulator truth   %9.1f m/s^2    %6.3f\n", t, t / r
-      # rounded to the printed 0.1 % first, so that a tiny negative error reads 0.0, not -0.0
-      re = sprintf("%.1f", 100 * (e - t) / t) + 0; ri = sprintf("%.1f", 100 * (i - t / r) / (t / r)) + 0
-      if (re == 0) re = 0; if (ri == 0) ri = 0
-      printf "  relative error    %+8.1f %%          %+6.1f %%\n", re, ri
-      printf "  bus rounding      +- %.2f %%          +- %.2f %%\n", 100 * (10 ^ (0.0625 / 40) - 1), 100 * 0.005 / i }'
+      printf "                      RMS (RmsLevel)     x ref (Index)\n"
+      printf "  monitor, on the bus %9.1f m/s^2    %6.3f\n", e, i
+      printf "  bus resolution      0.0625 dB steps    0.01 steps\n"
+      printf "                      (+- %.2f %%)        (+- %.2f %% at %.2f)\n", 100 * (q - 1), 100 * 0.005 / i, i
+      printf "  simulator truth     %9.1f m/s^2    %6.3f\n", t, t / r
+      printf "  bus figure - truth  %+8.1f %%          %+6.1f %%\n", pct(e), pct(i * r)
+      lo = (e - 0.05) / q; hi = (e + 0.05) * q
+      ilo = (i - 0.0055) * r; ihi = (i + 0.0055) * r
+      if (ilo > lo) lo = ilo; if (ihi < hi) hi = ihi
+      if (lo <= hi)
+        printf "  monitor - truth     %+.1f .. %+.1f %% (its value before the bus, %.1f .. %.1f m/s^2, is where both figures%s steps overlap)\n", pct(lo), pct(hi), lo, hi, "\047"
+      else
+        printf "  monitor - truth     the two bus figures disagree beyond their steps\n" }'
     if [ -n "$unc" ]; then
       echo "  estimate $unc"
     fi
@@ -146,7 +157,7 @@ for a in "$@"; do
   case "$a" in
     --no-deps) deps=0 ;;
     --build-only) build_only=1 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "demo: unknown option $a" >&2; exit 2 ;;
   esac
 done

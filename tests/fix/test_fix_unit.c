@@ -279,6 +279,26 @@ static void test_isqrt(void **state)
     assert_true(rattle_isqrt64(UINT64_MAX) == UINT32_MAX);
     assert_true(rattle_isqrt64((uint64_t)UINT32_MAX * UINT32_MAX) == UINT32_MAX);
     assert_true(rattle_isqrt64((uint64_t)UINT32_MAX * UINT32_MAX - 1u) == UINT32_MAX - 1u);
+    /* every value up to 2^16 (each root of the first steps), and the squares of roots of
+     * every bit length and their neighbours, where the steps' correction decides */
+    for (uint64_t x = 0u; x <= 65536u; x++) {
+        const u128 s = rattle_isqrt64(x);
+        assert_true((s * s <= x) && ((s + 1u) * (s + 1u) > x));
+    }
+    for (unsigned b = 1u; b <= 32u; b++) {
+        for (int i = 0; i < 64; i++) {
+            /* b bits: 2^(b - 1) plus b - 1 random bits; the largest roots at b = 32 */
+            const uint64_t low = (b > 1u) ? (rnd64() >> (65u - b)) : 0u;
+            const uint64_t s =
+                (b == 32u) ? (UINT32_MAX - (uint64_t)i) : (((uint64_t)1u << (b - 1u)) + low);
+            const uint64_t sq = s * s;
+            assert_true(rattle_isqrt64(sq) == s);
+            assert_true(rattle_isqrt64(sq - 1u) == s - 1u);
+            if (s < UINT32_MAX) {
+                assert_true(rattle_isqrt64(sq + (2u * s)) == s); /* (s + 1)^2 - 1 */
+            }
+        }
+    }
     for (int i = 0; i < 200000; i++) {
         const uint64_t x = rnd_bits();
         const u128 s = rattle_isqrt64(x);

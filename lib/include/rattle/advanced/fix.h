@@ -92,7 +92,8 @@ rattle_err_t rattle_div_q(int64_t num, int64_t den, unsigned frac, int32_t *out)
  * RATTLE_ERR_OVERFLOW / OK as rattle_div_q, out != NULL. Same cost as rattle_div_q. */
 rattle_err_t rattle_udiv_q64(uint64_t num, uint64_t den, unsigned frac, uint64_t *out);
 
-/* floor(sqrt(x)) for any 64-bit x; exact. Bounded loop (32 iterations). */
+/* floor(sqrt(x)) for any 64-bit x; exact. No loop: four 32-bit divisions and a 32x32->64
+ * multiply (Zimmermann's recursive square root on 32-bit words). */
 uint32_t rattle_isqrt64(uint64_t x);
 
 /* sqrt of an unsigned value with `frac` fractional bits (frac 0..32), returned with the same

@@ -152,11 +152,13 @@ rattle_err_t rattle_exp2_uq(rattle_log2_t y, unsigned frac, uint64_t *out)
         } else if (s >= 0) {
             *out = (uint64_t)m << (unsigned)s;
         } else if (s >= -32) {
-            const unsigned sh = (unsigned)(-s);
-            const unsigned sm1 = sh - 1u;
-            const uint64_t half = (uint64_t)1u << sm1;
-            const uint64_t sum = (uint64_t)m + half;
-            *out = sum >> sh;
+            /* round(m 2^-sh), sh 1..32, on 32 bits: with r = floor(m 2^-(sh - 1)),
+             * floor((m + 2^(sh - 1)) 2^-sh) = floor((r + 1) / 2) = r / 2 + the bit shifted out
+             * (no 64-bit shift; <= 2^31) */
+            const unsigned sm1 = (unsigned)(-s) - 1u;
+            const uint32_t r = m >> sm1;
+            const uint32_t q = (r >> 1) + (r & 1u);
+            *out = q;
         } else {
             *out = 0u; /* below 0.5 LSB */
         }

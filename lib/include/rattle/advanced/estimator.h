@@ -200,6 +200,11 @@ typedef struct rattle_est {
     uint32_t drift_q;  /* 2 RATTLE_EST_DRIFT_MAX / fs: the drift allowance per sample, rad/s
                           Q15.16 x 2^16 (< 2^27) */
     int64_t cyc_sw;    /* sum of the samples of those periods, rad/s Q15.16 x samples */
+    /* harmonics (docs/estimator.md): sums over the measured cycle of x cos 2 phi, x sin 2 phi,
+     * x cos 3 phi, x sin 3 phi (x = sample - baseline - the last cycle's firing order),
+     * Q15.16 x Q1.15 (< 2^61: < 2^20 samples); here, within the reach of a Cortex-M4 LDRD/STRD
+     * offset (1020 B), where the slow loop adds to them with one instruction each */
+    int64_t h_sum[4];
     rattle_est_ring_t ring[RATTLE_EST_RING_LEN]; /* the last periods, newest at ring_head - 1 */
     rattle_est_win_t cyc; /* one-cycle windows (quality); blocks counts its periods */
     rattle_est_win_t win; /* output windows: the sums of its closed one-cycle windows; blocks =
@@ -208,11 +213,7 @@ typedef struct rattle_est {
     rattle_q16_t cyc_a[RATTLE_EST_QUALITY_HISTORY];
     rattle_q16_t cyc_b[RATTLE_EST_QUALITY_HISTORY];
     rattle_q16_t cyc_m[RATTLE_EST_QUALITY_HISTORY];
-    int64_t win_r; /* worst cycle residual r_c in the window, (rad/s)^2 Q16 */
-    /* harmonics (docs/estimator.md): sums over the measured cycle of x cos 2 phi, x sin 2 phi,
-     * x cos 3 phi, x sin 3 phi (x = sample - baseline - the last cycle's firing order),
-     * Q15.16 x Q1.15 (< 2^61: < 2^20 samples) */
-    int64_t h_sum[4];
+    int64_t win_r;         /* worst cycle residual r_c in the window, (rad/s)^2 Q16 */
     uint32_t harm_wait;    /* periods before the next measurement is armed (countdown) */
     uint32_t harm_n;       /* samples of the measured cycle's closed periods */
     rattle_q16_t harm_amp; /* 2 dw_2 + 3 dw_3 of the last measured cycle, rad/s Q15.16 (the

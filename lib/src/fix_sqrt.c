@@ -8,7 +8,7 @@
 #include "inline_hint.h"
 
 /* Leading zero bits of x != 0 (0..31): one CLZ instruction where the compiler has the builtin,
- * else a binary search of 5 steps. */
+ * else a bounded loop. */
 static inline RATTLE_ALWAYS_INLINE unsigned clz32(uint32_t x)
 {
 #if defined(__GNUC__) || defined(__clang__)
@@ -16,24 +16,9 @@ static inline RATTLE_ALWAYS_INLINE unsigned clz32(uint32_t x)
 #else
     unsigned n = 0u;
     uint32_t v = x;
-    if ((v >> 16) == 0u) {
-        v <<= 16;
-        n += 16u;
-    }
-    if ((v >> 24) == 0u) {
-        v <<= 8;
-        n += 8u;
-    }
-    if ((v >> 28) == 0u) {
-        v <<= 4;
-        n += 4u;
-    }
-    if ((v >> 30) == 0u) {
-        v <<= 2;
-        n += 2u;
-    }
-    if ((v >> 31) == 0u) {
-        n += 1u;
+    while ((v & 0x80000000u) == 0u) { /* x != 0: at most 31 steps */
+        v <<= 1;
+        n++;
     }
     return n;
 #endif
@@ -87,7 +72,10 @@ uint32_t rattle_isqrt64(uint64_t x)
     /* every even-length top part of the normalised value is >= a quarter of its range: the
      * steps' condition. The top 4 bits (4 .. 15): root 2 or 3. */
     const uint32_t t4 = hi >> 28;
-    uint32_t s = (t4 >= 9u) ? 3u : 2u;
+    uint32_t s = 2u;
+    if (t4 >= 9u) {
+        s = 3u;
+    }
     uint32_t r = t4 - (s * s);
     s = sqrt_step(s, &r, (hi >> 26) & 3u, (hi >> 24) & 3u, 2u);
     s = sqrt_step(s, &r, (hi >> 20) & 0xFu, (hi >> 16) & 0xFu, 4u);

@@ -50,7 +50,7 @@ typedef struct sim_plant {
     double oil_temp; /* degC */
     unsigned cylinders, strokes;
     double sample_rate; /* Hz */
-    char warn[600];     /* sim_plant_load's warning about the scenario ("" none), for stderr */
+    char warn[768];     /* sim_plant_load's warning about the scenario ("" none), for stderr */
 } sim_plant_t;
 
 /* Load a scenario and its gearbox. err receives "file:line: [section] key: reason". The gearbox

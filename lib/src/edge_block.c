@@ -192,20 +192,22 @@ int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
     return (num < 0) ? -(int64_t)q : (int64_t)q;
 }
 
-/* Deviation of position p (tooth k) from the parabola through positions 0, N, 2 N, pitch Q1.15. */
-static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, uint32_t k, int64_t t_n, int64_t t_end)
+/* Deviation of corrected time t (counts) from the parabola through positions 0, N, 2 N at a
+ * position whose parabola numerator is num (the parabola num / (2 N^2) counts), pitch Q1.15. */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_dev(int64_t t, int64_t num, int64_t den2,
+                                                    int64_t pitch)
 {
-    const int64_t n = (int64_t)e->teeth;
-    const int64_t x = (int64_t)p;
-    /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
-    const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
-    const int64_t q = rattle_edge_div_trunc(num, 2 * n * n);
-    const int64_t d = edge_time(e, p, k) - q;
-    return rattle_edge_div_trunc(d * 32768, (int64_t)e->pitch_ct);
+    const int64_t d = t - rattle_edge_div_trunc(num, den2);
+    return rattle_edge_div_trunc(d * 32768, pitch);
 }
 
-/* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen. */
-static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
+/* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen.
+ * The parabola through the block's tooth-0 edges, q(x) = t_n x (2N - x) / N^2 + t_end x (x - N)
+ * / (2 N^2), by its numerator num(x) = 2 t_n x (2N - x) + t_end x (x - N), stepped exactly from
+ * tooth to tooth (a quadratic: its second difference 2 t_end - 4 t_n), and num(x + N) = num(x) +
+ * 2 t_n N^2 + 2 N x (t_end - 2 t_n) for the second revolution: no product per position. Its own
+ * frame (the stack bound): not in rattle_edge_block_end()'s. */
+static RATTLE_NOINLINE void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
 {
     const int64_t z2 = ((int64_t)e->za[0] * e->za[0]) + ((int64_t)e->zb[0] * e->zb[0]);
     const int64_t lim = rattle_asr64((int64_t)e->zm[0] * (int64_t)RATTLE_EDGE_LEARN_DW_MAX, 16u);
@@ -214,14 +216,30 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         rattle_edge_count(&e->counters.learn_frozen);
         return;
     }
-    const int64_t t_n = edge_time(e, e->teeth, 0u);
-    const uint32_t present = (uint32_t)e->teeth - e->gap;
-    const int64_t d0 = edge_dev(e, 0u, 0u, t_n, (int64_t)t_end);
+    const uint32_t teeth = e->teeth;
+    const int64_t n = (int64_t)teeth;
+    const int64_t den2 = 2 * n * n;
+    const int64_t pitch = (int64_t)e->pitch_ct;
+    const int64_t t_n = edge_time(e, teeth, 0u);
+    const int64_t te = (int64_t)t_end;
+    const uint32_t present = teeth - (uint32_t)e->gap;
+    /* num(0) = 0 */
+    const int64_t d0 = edge_dev(edge_time(e, 0u, 0u), 0, den2, pitch);
+    /* num(1) - num(0), the second difference, num(N) - num(0) and its step per tooth */
+    int64_t dn = (2 * t_n * ((2 * n) - 1)) + (te * (1 - n));
+    const int64_t ddn = (2 * te) - (4 * t_n);
+    int64_t off = 2 * t_n * n * n;
+    const int64_t doff = 2 * n * (te - (2 * t_n));
+    int64_t num = 0;
     for (uint32_t k = 1u; k < present; k++) {
-        const int64_t dev = ((edge_dev(e, k, k, t_n, (int64_t)t_end) +
-                              edge_dev(e, k + e->teeth, k, t_n, (int64_t)t_end)) /
-                             2) -
-                            d0;
+        num += dn;
+        dn += ddn;
+        off += doff;
+        const int64_t dev =
+            ((edge_dev(edge_time(e, k, k), num, den2, pitch) +
+              edge_dev(edge_time(e, k + teeth, k), num + off, den2, pitch)) /
+             2) -
+            d0;
         /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and
          * |dev| < 2^49 (|d| < 2^33 counts, a pitch of at least 1) */
         const int64_t c = (int64_t)e->corr[k] + rattle_round_shr64(dev, e->learn_shift);

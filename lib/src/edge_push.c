@@ -85,35 +85,42 @@ static edge_class_t edge_classify(rattle_edge_t *e, uint32_t dt)
 
 /* Store an accepted interval at its positions from pos (= e->pos, passed so that a caller that
  * holds it in a register saves the reload); the missing teeth of a gap provisionally on the line
- * between its edges (placed when the block closes: rattle_edge_fill()). */
-static inline RATTLE_ALWAYS_INLINE void edge_store(rattle_edge_t *e, uint32_t pos, uint32_t dt,
-                                                   uint32_t steps)
+ * between its edges (placed when the block closes: rattle_edge_fill()). Returns the closing
+ * block's end (its last position time) when the interval closes the block, else 0: the caller
+ * runs rattle_edge_block_end() on it (which reads none of the fields this call or the rest of the
+ * edge's bookkeeping writes after it: the position, the timestamp, the pitch), from the frame of
+ * rattle_edge_push(), not from edge_one()'s. */
+static inline RATTLE_ALWAYS_INLINE uint32_t edge_store(rattle_edge_t *e, uint32_t pos, uint32_t dt,
+                                                       uint32_t steps)
 {
     const uint32_t base = e->blk_t[pos];
     for (uint32_t j = 1u; j < steps; j++) {
         e->blk_t[pos + j] = base + (uint32_t)(((uint64_t)dt * j) / steps);
     }
     const uint32_t next = pos + steps;
+    uint32_t t_end = 0u;
     if (next >= e->block_len) {
-        rattle_edge_block_end(e, base + dt);
+        t_end = base + dt;
         e->blk_t[0] = 0u;
         e->pos = 0u;
     } else {
         e->blk_t[next] = base + dt;
         e->pos = (uint16_t)next;
     }
+    return t_end;
 }
 
-/* Accept the interval dt of class c ending at ts. */
-static inline RATTLE_ALWAYS_INLINE void edge_accept(rattle_edge_t *e, uint32_t ts, uint32_t dt,
-                                                    edge_class_t c)
+/* Accept the interval dt of class c ending at ts; returns edge_store()'s block end (0: none). */
+static inline RATTLE_ALWAYS_INLINE uint32_t edge_accept(rattle_edge_t *e, uint32_t ts, uint32_t dt,
+                                                        edge_class_t c)
 {
+    uint32_t t_end = 0u;
     const uint32_t steps = (c == EDGE_GAP) ? ((uint32_t)e->gap + 1u) : 1u;
     const uint32_t pitch = (steps == 1u) ? dt : (dt / steps);
     rattle_edge_count(&e->counters.edges);
     e->running = 1u;
     if ((e->synced != 0u) && (c != EDGE_SKIP)) {
-        edge_store(e, e->pos, dt, steps);
+        t_end = edge_store(e, e->pos, dt, steps);
     } else if ((c == EDGE_GAP) || ((e->gap == 0u) && (e->has_dt == 2u))) {
         /* the first block starts at this edge: after the gap, or at any confirmed edge */
         e->synced = 1u;
@@ -127,16 +134,19 @@ static inline RATTLE_ALWAYS_INLINE void edge_accept(rattle_edge_t *e, uint32_t t
     }
     e->prev_ts = ts;
     edge_set_pitch(e, pitch);
+    return t_end;
 }
 
-/* One timestamp. */
-static void edge_one(rattle_edge_t *e, uint32_t ts)
+/* One timestamp; returns the end of the block it closes (0: none, rattle_edge_block_end() of 0
+ * does nothing), closed by the caller. Out of line: rattle_edge_push()'s fast path then saves
+ * fewer registers, and the block's close runs from the caller's smaller frame. */
+static RATTLE_NOINLINE uint32_t edge_one(rattle_edge_t *e, uint32_t ts)
 {
     if (e->has_prev == 0u) {
         e->has_prev = 1u;
         e->prev_ts = ts;
         rattle_edge_count(&e->counters.edges);
-        return;
+        return 0u;
     }
     const uint32_t dt = ts - e->prev_ts;
     if (dt == 0u) {
@@ -146,7 +156,7 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
             e->zero_run = 1u;
             (void)edge_fault(e, RATTLE_EDGE_FAULT_DUPLICATE, &e->counters.duplicate);
         }
-        return;
+        return 0u;
     }
     e->zero_run = 0u;
     const uint32_t steps_max = (uint32_t)e->gap + 1u;
@@ -175,7 +185,7 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
             if (e->counters.last_fault != (uint8_t)RATTLE_EDGE_FAULT_EXTRA) {
                 e->prev_ts = ts;
             }
-            return;
+            return 0u;
         }
         const uint32_t steps = (c == EDGE_GAP) ? steps_max : 1u;
         if (dt < (e->dt_min * steps)) {
@@ -186,8 +196,9 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
             take = c;
         }
     }
+    uint32_t t_end = 0u;
     if (take != EDGE_BAD) {
-        edge_accept(e, ts, dt, take);
+        t_end = edge_accept(e, ts, dt, take);
     } else if (new_ref) {
         /* backwards, low or high */
         e->prev_ts = ts;
@@ -195,6 +206,7 @@ static void edge_one(rattle_edge_t *e, uint32_t ts)
     } else {
         /* too fast before a pitch was confirmed: counted, the reference kept */
     }
+    return t_end;
 }
 
 /* The usual edge in few instructions: a synced block, a confirmed pitch p, no gap due after the
@@ -209,13 +221,16 @@ static inline RATTLE_ALWAYS_INLINE bool edge_fast(rattle_edge_t *e, uint32_t ts)
         (pos == e->fast_gap1) || (pos == e->fast_gap2)) {
         return false;
     }
-    e->zero_run = 0u;
-    /* rattle_edge_count() in line */
+    /* zero_run is 0 and running 1 here: synced is set only by an accepted edge, after
+     * edge_one() cleared zero_run and with running set, and every path that sets zero_run or
+     * clears running restarts (synced 0). rattle_edge_count() in line */
     if (e->counters.edges != UINT32_MAX) {
         e->counters.edges++;
     }
-    e->running = 1u;
-    edge_store(e, pos, dt, 1u); /* one step: inlined without its loop */
+    const uint32_t t_end = edge_store(e, pos, dt, 1u); /* one step: inlined without its loop */
+    if (t_end != 0u) {
+        rattle_edge_block_end(e, t_end);
+    }
     e->prev_ts = ts;
     edge_set_pitch(e, dt);
     return true;
@@ -231,7 +246,10 @@ rattle_err_t rattle_edge_push(rattle_edge_t *e, const uint32_t *ts, uint32_t n)
     }
     for (uint32_t i = 0u; i < n; i++) {
         if (!edge_fast(e, ts[i])) {
-            edge_one(e, ts[i]);
+            const uint32_t t_end = edge_one(e, ts[i]);
+            if (t_end != 0u) {
+                rattle_edge_block_end(e, t_end);
+            }
         }
     }
     return RATTLE_OK;

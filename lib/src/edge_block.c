@@ -235,11 +235,10 @@ static RATTLE_NOINLINE void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         num += dn;
         dn += ddn;
         off += doff;
-        const int64_t dev =
-            ((edge_dev(edge_time(e, k, k), num, den2, pitch) +
-              edge_dev(edge_time(e, k + teeth, k), num + off, den2, pitch)) /
-             2) -
-            d0;
+        const int64_t dev = ((edge_dev(edge_time(e, k, k), num, den2, pitch) +
+                              edge_dev(edge_time(e, k + teeth, k), num + off, den2, pitch)) /
+                             2) -
+                            d0;
         /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and
          * |dev| < 2^49 (|d| < 2^33 counts, a pitch of at least 1) */
         const int64_t c = (int64_t)e->corr[k] + rattle_round_shr64(dev, e->learn_shift);

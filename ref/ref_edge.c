@@ -102,6 +102,7 @@ static void restart(rattle_ref_edge_t *e)
     e->running = 0;
     e->pos = 0u;
     e->hist_n = e->fin_n = e->win_n = 0u;
+    e->fill_fit = 0u;
     e->win_a = e->win_b = e->win_t = e->win_r = 0.0;
     e->out_omega = e->out_dw = e->out_q = 0.0;
     if (e->gap == 0u) {
@@ -228,7 +229,7 @@ static double model(const rattle_ref_edge_t *e, double t, double t_blk, double *
     if (e->hist_n == 0u) {
         return 0.0;
     }
-    const double m = e->zm[0], k = TWO_PI / t_blk;
+    const double m = e->hm, k = TWO_PI / t_blk;
     double d = 0.0, w = 0.0;
     for (unsigned i = 0; i < e->fill_k; i++) {
         const unsigned q = e->fill_q[i];
@@ -288,6 +289,9 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
         e->pitch_ct = t_end / n;
     }
     fill_gaps(e, t_end);
+    /* the gap model's phasors fitted on every RATTLE_EDGE_FIT_BLOCKS-th block */
+    const int fit = (e->fill_fit == 0u);
+    e->fill_fit = fit ? RATTLE_EDGE_FIT_BLOCKS - 1u : e->fill_fit - 1u;
     double sc = 0.0, ss = 0.0, hc[RATTLE_EDGE_FILL_MAX] = {0}, hs[RATTLE_EDGE_FILL_MAX] = {0};
     for (unsigned p = 0u; p < n; p++) {
         const double psi = TWO_PI * time_at(e, p) / t_end;
@@ -299,9 +303,12 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
         }
     }
     const double m = 2.0 * TWO_PI * e->clock / t_end;
-    for (unsigned q = 0; q < e->fill_k; q++) {
-        e->ha[q] = 2.0 * m * hc[q] / n;
-        e->hb[q] = 2.0 * m * hs[q] / n;
+    if (fit) {
+        for (unsigned q = 0; q < e->fill_k; q++) {
+            e->ha[q] = 2.0 * m * hc[q] / n;
+            e->hb[q] = 2.0 * m * hs[q] / n;
+        }
+        e->hm = m;
     }
     for (unsigned i = RATTLE_EDGE_HIST; i > 0u; i--) {
         e->za[i] = e->za[i - 1u];

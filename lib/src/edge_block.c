@@ -302,6 +302,32 @@ static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
     return g;
 }
 
+/* The gap model at block phase psi without the harmonics' sums (a block between fits): the
+ * same terms as edge_harmonics(), summed in the same order. */
+static RATTLE_NOINLINE int64_t edge_model(const rattle_edge_t *e, uint32_t psi)
+{
+    const int16_t *const tab_s = rattle_est_sin_q15;
+    const int16_t *const tab_c = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
+    int64_t g = 0;
+    uint32_t ang = psi;
+    const rattle_edge_harm_t *hp = e->harm;
+    for (uint32_t i = e->fill_np; i > 0u; i--) {
+        const uint32_t bin = ang >> RATTLE_EST_TABLE_SHIFT;
+        g += (int64_t)hp->a * tab_s[bin];
+        g += (int64_t)hp->bn * tab_c[bin];
+        ang += psi;
+        hp++;
+    }
+    const uint8_t *const xq = &e->fill_q[e->fill_np];
+    for (uint32_t i = 0u; i < e->fill_nx; i++) {
+        const uint32_t bin = (psi * (uint32_t)xq[i]) >> RATTLE_EST_TABLE_SHIFT;
+        g += (int64_t)hp->a * tab_s[bin];
+        g += (int64_t)hp->bn * tab_c[bin];
+        hp++;
+    }
+    return g;
+}
+
 /* Corrected time of a position (blk_t, the learned correction corr of its tooth, pitch_ct),
  * counts, at least 0 (edge_time()); below 2^32. */
 static inline RATTLE_ALWAYS_INLINE uint32_t edge_time_at(uint32_t t, int32_t corr, int32_t pitch)
@@ -327,9 +353,10 @@ static inline RATTLE_ALWAYS_INLINE void edge_phasor_add(const edge_scale_t *sc, 
 }
 
 /* The block's pass over positions p0 .. p0 + count - 1 (tooth0 the first one's tooth), in
- * position order, without the fill: Z's and the harmonics' sums. */
+ * position order, without the fill: Z's sums and, on a fit block with a gap (sums), the
+ * harmonics' sums. */
 static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, edge_sums_t *s,
-                                      uint32_t p0, uint32_t tooth0, uint32_t count)
+                                      uint32_t p0, uint32_t tooth0, uint32_t count, bool sums)
 {
     const uint32_t *const bt = &e->blk_t[p0];
     const int16_t *const cr = &e->corr[tooth0];
@@ -339,7 +366,9 @@ static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, 
     for (uint32_t j = 0u; j < count; j++) {
         const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
         edge_phasor_add(sc, tp, &zc, &zs);
-        (void)edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        if (sums) {
+            (void)edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        }
     }
     s->sc = zc;
     s->ss = zs;
@@ -353,7 +382,8 @@ static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, 
  * own frame (the stack bound): the per-position work inlined here, not in
  * rattle_edge_block_end()'s frame. */
 static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t *sc, edge_sums_t *s,
-                                           rattle_edge_fill_ctx_t *f, uint32_t p0, uint32_t count)
+                                           rattle_edge_fill_ctx_t *f, uint32_t p0, uint32_t count,
+                                           bool fit)
 {
     rattle_edge_fill_pass(e, f, p0);
     const uint32_t *const bt = &e->blk_t[p0];
@@ -374,8 +404,8 @@ static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t 
     for (uint32_t j = 0u; j < count; j++) {
         const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
         edge_phasor_add(sc, tp, &zc, &zs);
-        const int64_t g =
-            edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        const uint32_t psi = (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC);
+        const int64_t g = fit ? edge_harmonics(e, psi) : edge_model(e, psi);
         /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <=
          * 2^24, t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
         const int64_t line = u0 + rattle_asr64(s_lp, 16u);
@@ -415,9 +445,14 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     sc.k_hi = (uint32_t)(k >> 32u);
     sc.k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     edge_sums_t sums = {0};
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->harm[i].nc = 0;
-        e->harm[i].s = 0;
+    /* the gap model's phasors fitted on this block (every RATTLE_EDGE_FIT_BLOCKS-th) */
+    const bool fit = (e->fill_fit == 0u);
+    e->fill_fit = fit ? (uint8_t)(RATTLE_EDGE_FIT_BLOCKS - 1u) : (uint8_t)(e->fill_fit - 1u);
+    if (fit) {
+        for (uint32_t i = 0u; i < e->fill_k; i++) {
+            e->harm[i].nc = 0;
+            e->harm[i].s = 0;
+        }
     }
     const uint32_t teeth = e->teeth;
     const uint32_t present = teeth - (uint32_t)e->gap;
@@ -427,14 +462,15 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
          * matter) */
         rattle_edge_fill_ctx_t fill;
         rattle_edge_fill_begin(e, t_end, &fill);
-        edge_pass_fill(e, &sc, &sums, &fill, 0u, present);
-        edge_pass_fill(e, &sc, &sums, &fill, teeth, present);
+        edge_pass_fill(e, &sc, &sums, &fill, 0u, present, fit);
+        edge_pass_fill(e, &sc, &sums, &fill, teeth, present, fit);
         rattle_edge_fill_end(e, &fill, t_end);
-        edge_pass(e, &sc, &sums, present, present, e->gap);
-        edge_pass(e, &sc, &sums, teeth + present, present, e->gap);
+        edge_pass(e, &sc, &sums, present, present, e->gap, fit);
+        edge_pass(e, &sc, &sums, teeth + present, present, e->gap, fit);
     } else {
-        edge_pass(e, &sc, &sums, 0u, 0u, teeth);
-        edge_pass(e, &sc, &sums, teeth, 0u, teeth);
+        /* no gap model (fill_k 0) */
+        edge_pass(e, &sc, &sums, 0u, 0u, teeth, false);
+        edge_pass(e, &sc, &sums, teeth, 0u, teeth, false);
     }
     const int64_t sc_sum = sums.sc;
     const int64_t ss_sum = sums.ss;
@@ -445,13 +481,16 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const int64_t den = (int64_t)n * 32767;
     const int32_t a = edge_sat32(edge_div_round(2 * m * sc_sum, den));
     const int32_t b = edge_sat32(edge_div_round(2 * m * ss_sum, den));
-    /* the gap model's phasors of this block / q, in place of the last block's (the fill used
-     * those): a_q from minus the sum of cos, b_q negated (the rounding and the clamp are odd
-     * functions) */
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const int64_t dq = den * (int64_t)e->fill_q[i];
-        e->harm[i].a = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].nc, dq));
-        e->harm[i].bn = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].s, dq));
+    /* on a fit block, the gap model's phasors of this block / q, in place of the ones the fill
+     * used: a_q from minus the sum of cos, b_q negated (the rounding and the clamp are odd
+     * functions), and the mean they are relative to */
+    if (fit) {
+        for (uint32_t i = 0u; i < e->fill_k; i++) {
+            const int64_t dq = den * (int64_t)e->fill_q[i];
+            e->harm[i].a = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].nc, dq));
+            e->harm[i].bn = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].s, dq));
+        }
+        e->harm_m = edge_sat32(m);
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     rattle_edge_count(&e->counters.blocks);

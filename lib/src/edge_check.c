@@ -178,6 +178,7 @@ void rattle_edge_restart(rattle_edge_t *e)
     e->pos = 0u;
     e->hist_n = 0u;
     e->fin_n = 0u;
+    e->fill_fit = 0u;
     e->win_a = 0;
     e->win_b = 0;
     e->win_t = 0u;

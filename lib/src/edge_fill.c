@@ -156,8 +156,9 @@ void rattle_edge_fill_begin(const rattle_edge_t *e, uint32_t t_end, rattle_edge_
     f->k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     f->t_blk = (int64_t)t_end;
     f->on = (e->hist_n > 0u);
-    /* the mean at least 1 rad/s (speed_min): 2^40 / m <= 2^24 */
-    f->inv_m = TWO40 / ((e->zm[0] > 65536) ? (int64_t)e->zm[0] : 65536);
+    /* the model relative to the mean of the block it was fitted on (harm_m), at least 1 rad/s
+     * (speed_min): 2^40 / m <= 2^24 */
+    f->inv_m = TWO40 / ((e->harm_m > 65536) ? (int64_t)e->harm_m : 65536);
     for (uint32_t i = 0u; i < (2u * RATTLE_EDGE_GAP_MAX); i++) {
         f->raw[i] = 0;
     }

@@ -50,6 +50,11 @@ extern "C" {
  * engine order up to the firing order (block harmonics 1 .. P, P <= 32) and the firing order's
  * 2nd and 3rd harmonic. */
 #define RATTLE_EDGE_FILL_MAX 34u
+/* Blocks per fit of the gap model's phasors (docs/tooth-wheel.md, reference gap): the harmonics'
+ * sums are taken over every RATTLE_EDGE_FIT_BLOCKS-th block after a (re)start only, the blocks
+ * between use that block's phasors relative to its mean (the model stays valid as omega_m moves);
+ * the fill's least squares runs every block. */
+#define RATTLE_EDGE_FIT_BLOCKS 4u
 /* Largest learned correction, pitch Q1.15 (half a pitch: a runout of 1 % on 200 teeth is 0.32). */
 #define RATTLE_EDGE_LEARN_MAX 16383
 
@@ -171,6 +176,8 @@ typedef struct rattle_edge {
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
     uint8_t fill_np; /* of them consecutive from q = 1: P (0 without a gap) */
     uint8_t fill_nx; /* the rest: fill_k - fill_np (2 P, 3 P where below teeth) */
+    uint8_t fill_fit; /* blocks before the next fit of harm[]: 0 (this block) .. FIT_BLOCKS - 1 */
+    rattle_q16_t harm_m; /* mean of the block harm[] was fitted on, rad/s Q15.16 */
     rattle_edge_harm_t harm[RATTLE_EDGE_FILL_MAX];
     /* the gap fill (docs/tooth-wheel.md, Method 5): the angle-domain projection kernel of the
      * block harmonics fill_q[] on the block's uniform grid, k(m) = (1 + 2 sum_q cos(2 pi q m /

@@ -40,6 +40,10 @@ rattle_cm_test(target.runner.fault_fails cm_selftest_2 WILL_FAIL)
 # --- host-built generators -----------------------------------------------------------------------
 # The lib sources, compiled by the HOST cc into each generator (no dependency on a host build dir).
 file(GLOB CM_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/*.c)
+# the host tools are rebuilt when a lib header changes too (a constant of a public header, e.g.
+# RATTLE_EDGE_FIT_BLOCKS, changes the recorded outputs as much as a source does)
+file(GLOB_RECURSE CM_LIB_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/src/*.h
+  ${PROJECT_SOURCE_DIR}/lib/include/*.h)
 set(CM_HOST_CFLAGS -std=c11 -O2 -Wall -Wextra -Wconversion -Wsign-conversion -Werror
     -I${PROJECT_SOURCE_DIR}/lib/include)
 
@@ -52,7 +56,7 @@ function(cm_host_tool name)
   add_custom_command(OUTPUT ${exe}
     COMMAND ${RATTLE_HOST_CC} ${CM_HOST_CFLAGS} ${HT_INCLUDES} ${HT_SOURCES} ${CM_LIB_SOURCES}
       ${HT_LIBS} -o ${exe}
-    DEPENDS ${HT_SOURCES} ${CM_LIB_SOURCES}
+    DEPENDS ${HT_SOURCES} ${CM_LIB_SOURCES} ${CM_LIB_HEADERS}
     COMMENT "Host cc: ${name} (links the host build of lib)" VERBATIM)
   # one target drives the rule: outputs used by several targets must not be built in parallel
   add_custom_target(cm_tool_${name} DEPENDS ${exe})

@@ -174,8 +174,8 @@ typedef struct rattle_edge {
      * first, then 2 P, 3 P where below teeth), per harmonic interleaved (one load of a pair in
      * the per-position loop): rattle_edge_harm_t */
     uint8_t fill_q[RATTLE_EDGE_FILL_MAX];
-    uint8_t fill_np; /* of them consecutive from q = 1: P (0 without a gap) */
-    uint8_t fill_nx; /* the rest: fill_k - fill_np (2 P, 3 P where below teeth) */
+    uint8_t fill_np;  /* of them consecutive from q = 1: P (0 without a gap) */
+    uint8_t fill_nx;  /* the rest: fill_k - fill_np (2 P, 3 P where below teeth) */
     uint8_t fill_fit; /* blocks before the next fit of harm[]: 0 (this block) .. FIT_BLOCKS - 1 */
     rattle_q16_t harm_m; /* mean of the block harm[] was fitted on, rad/s Q15.16 */
     rattle_edge_harm_t harm[RATTLE_EDGE_FILL_MAX];

@@ -29,8 +29,9 @@ typedef struct rattle_ref_edge {
     double fa[RATTLE_EDGE_HIST], fb[RATTLE_EDGE_HIST];
     double ha[RATTLE_EDGE_FILL_MAX], hb[RATTLE_EDGE_FILL_MAX]; /* the fit block's phasors of the
                           block harmonics fill_q[] (the gap model) */
-    double hm;         /* the fit block's mean, rad/s */
-    unsigned fill_fit; /* blocks before the next fit: 0 (this block) .. RATTLE_EDGE_FIT_BLOCKS - 1 */
+    double hm;                                                 /* the fit block's mean, rad/s */
+    unsigned
+        fill_fit; /* blocks before the next fit: 0 (this block) .. RATTLE_EDGE_FIT_BLOCKS - 1 */
     double kern[RATTLE_EDGE_BLOCK_MAX];    /* the gap fill's projection kernel k(m) */
     double fill_m[4][4];                   /* (I - K_gg)^-1 over the gap positions */
     unsigned gap_pos[4], n_gap;            /* the missing positions of a block (2 gap) */

@@ -139,8 +139,8 @@ static void edge_publish(rattle_edge_t *e)
 }
 
 /* Finalize the previous block (index 1) with the drift correction from its neighbours' means
- * and take it into the window. */
-static void edge_finalize(rattle_edge_t *e)
+ * and take it into the window. Out of line: rattle_edge_block_end()'s frame stays small. */
+static RATTLE_NOINLINE void edge_finalize(rattle_edge_t *e)
 {
     for (uint32_t i = RATTLE_EDGE_HIST - 1u; i > 0u; i--) {
         e->fa[i] = e->fa[i - 1u];
@@ -429,12 +429,12 @@ static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t 
     s->ss = zs;
 }
 
-void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
+/* The block's passes, its phasor and mean into the history, the gap model's fit. Its own frame
+ * (the fill's context, the phase scales): rattle_edge_block_end()'s learning and windows do
+ * not stack on it. */
+static RATTLE_NOINLINE void edge_block_sums(rattle_edge_t *e, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
-    if ((n == 0u) || (t_end == 0u)) {
-        return; /* not initialized, or a block of no duration: nothing to close */
-    }
     if (e->pitch_ct == 0u) {
         e->pitch_ct = t_end / n;
     }
@@ -494,6 +494,15 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     rattle_edge_count(&e->counters.blocks);
+}
+
+void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
+{
+    const uint32_t n = e->block_len;
+    if ((n == 0u) || (t_end == 0u)) {
+        return; /* not initialized, or a block of no duration: nothing to close */
+    }
+    edge_block_sums(e, t_end);
     if ((e->learn_on != 0u) && (e->learn_shift != 0u)) {
         edge_learn_block(e, t_end);
     }

@@ -6,43 +6,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#define REF_PI 3.14159265358979323846 /* as ref/ref_drag.c */
-
-void sim_drag_prepare(sim_drag_ctx_t *c)
-{
-    const rattle_ref_drag_t *p = &c->drag;
-    c->nu = rattle_ref_oil_viscosity(&c->oil, c->temp_c);
-    c->dm_mm = p->dm * 1e3;
-    c->f0_scaled = 1e-7 * p->f0;
-    c->t0_low = 160e-7 * p->f0 * c->dm_mm * c->dm_mm * c->dm_mm;
-    const double d = p->diameter;
-    c->cm_geometry = 1.36 * pow(p->depth / d, 0.45) * pow(p->volume / (d * d * d), 0.1);
-}
-
 double sim_drag_model_prepared(const sim_drag_ctx_t *c, double omega_w)
 {
-    /* rattle_ref_drag_torque's total, its products in its order (left to right) */
-    const rattle_ref_drag_t *p = &c->drag;
-    if (p->mode == (int)RATTLE_DRAG_CONSTANT) {
-        return omega_w >= 0.0 ? p->t_const : -p->t_const;
-    }
-    const double w = fabs(omega_w), nu = c->nu;
-    const double n_rpm = w * 60.0 / (2.0 * REF_PI);
-    const double nu_n = nu * n_rpm;
-    double t0_nmm = c->t0_low;
-    if (nu_n >= 2000.0) {
-        t0_nmm = c->f0_scaled * pow(nu_n, 2.0 / 3.0) * c->dm_mm * c->dm_mm * c->dm_mm;
-    }
-    const double bearing = t0_nmm * 1e-3 + p->t1;
-    double churn = 0.0;
-    if (w > 0.0 && p->depth > 0.0) {
-        const double nu_si = nu * 1e-6, r = p->radius;
-        const double re = w * r * r / nu_si, fr = w * w * r / RATTLE_REF_G;
-        const double cm = c->cm_geometry * pow(re, -0.21) * pow(fr, -0.6);
-        churn = 0.5 * p->density * w * w * r * r * r * p->area * cm;
-    }
-    const double total = bearing + churn;
-    return omega_w >= 0.0 ? total : -total;
+    rattle_ref_drag_out_t out;
+    rattle_ref_drag_eval(&c->drag, &c->prep, fabs(omega_w), &out);
+    return omega_w >= 0.0 ? out.total : -out.total;
 }
 
 /* Table point k (< SIM_DRAG_TAB), computed on first use. */
@@ -177,7 +145,7 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             wmax *= 3.0 * p->rb_pinion * p->pinion_ratio / p->rb_wheel;
             d->tab_step = wmax / (double)(SIM_DRAG_TAB - 1);
             d->fill = d->tab;
-            sim_drag_prepare(d);
+            rattle_ref_drag_prepare(&d->drag, &d->oil, d->temp_c, &d->prep);
             for (unsigned k = 0; k < SIM_DRAG_TAB; ++k) {
                 d->tab[k] = (double)NAN;
             }

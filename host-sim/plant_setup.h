@@ -26,14 +26,9 @@ typedef struct sim_drag_ctx {
     double tab_step;          /* rad/s, 0: no table */
     rattle_ref_drag_t drag;
     rattle_ref_oil_t oil;
-    double temp_c; /* oil temperature, degC */
-    /* what the table's points share (sim_drag_prepare): the factors of ref/'s Eq. 1-3 that depend
-     * only on the oil temperature and the geometry, computed once by the same operations */
-    double nu;          /* oil viscosity at temp_c, mm^2/s (rattle_ref_oil_viscosity) */
-    double t0_low;      /* bearing torque below nu n = 2000, N mm */
-    double f0_scaled;   /* 1e-7 f0 */
-    double dm_mm;       /* bearing mean diameter, mm */
-    double cm_geometry; /* 1.36 (depth / d)^0.45 (volume / d^3)^0.1 */
+    double temp_c;               /* oil temperature, degC */
+    rattle_ref_drag_prep_t prep; /* what the table's points share: ref/'s temperature-only and
+                                  * geometry-only factors (rattle_ref_drag_prepare) */
 } sim_drag_ctx_t;
 
 typedef struct sim_plant {
@@ -80,12 +75,9 @@ double sim_drag_model3(const void *ctx, double omega_w, double *torque);
 /* The same evaluated directly by ref/ (no table). */
 double sim_drag_model_direct(const void *ctx, double omega_w);
 
-/* Set the temperature-only factors of c (after its drag, oil and temp_c are set). */
-void sim_drag_prepare(sim_drag_ctx_t *c);
-
-/* sim_drag_model_direct bit for bit (ref/'s operations in ref/'s order) with the factors of
- * sim_drag_prepare instead of their recomputation (the oil viscosity's four logarithms and two
- * powers, two of the churning powers): what a table point costs. */
+/* sim_drag_model_direct bit for bit with c->prep (rattle_ref_drag_prepare of c's drag, oil and
+ * temp_c) instead of its recomputation (the oil viscosity's four logarithms and two powers, two of
+ * the churning powers): ref/'s rattle_ref_drag_eval, what a table point costs. */
 double sim_drag_model_prepared(const sim_drag_ctx_t *c, double omega_w);
 
 #endif /* RATTLE_SIM_PLANT_SETUP_H */

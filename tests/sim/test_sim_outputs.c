@@ -355,9 +355,10 @@ static sim_plant_t *load_test_plant(void)
     return p;
 }
 
-/* The drag table's points (sim_drag_model_prepared, the temperature-only factors hoisted) are
- * ref/'s Eq. 1-3 bit for bit: over the speeds below and above the bearing's nu n = 2000 switch,
- * both signs and 0, at four oil temperatures, with and without churning, and in constant mode. */
+/* The drag table's points (sim_drag_model_prepared: ref/'s rattle_ref_drag_eval with the factors
+ * of rattle_ref_drag_prepare computed once per plant) are ref/'s rattle_ref_drag_torque bit for
+ * bit: over the speeds below and above the bearing's nu n = 2000 switch, both signs and 0, at four
+ * oil temperatures, with and without churning, and in constant mode. */
 static void test_drag_prepared_equals_ref(void **state)
 {
     (void)state;
@@ -374,11 +375,11 @@ static void test_drag_prepared_equals_ref(void **state)
         }
         for (unsigned it = 0; it < 4; ++it) {
             c->temp_c = temps[it];
-            sim_drag_prepare(c);
+            rattle_ref_drag_prepare(&c->drag, &c->oil, c->temp_c, &c->prep);
             for (int k = -400; k <= 4000; ++k) {
                 double w = 0.37 * (double)k + 1e-3 * (double)(k % 7);
                 double a = sim_drag_model_prepared(c, w), b = sim_drag_model_direct(c, w);
-                switched += c->nu * fabs(w) * 60.0 / (2.0 * PI) >= 2000.0 ? 1u : 0u;
+                switched += c->prep.nu * fabs(w) * 60.0 / (2.0 * PI) >= 2000.0 ? 1u : 0u;
                 diff += memcmp(&a, &b, sizeof a) != 0 ? 1u : 0u;
                 ++n;
             }

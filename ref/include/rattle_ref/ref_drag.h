@@ -60,8 +60,30 @@ double rattle_ref_oil_viscosity(const rattle_ref_oil_t *oil, double temp_c);
 /* Walther constants A, B of the line (log10 log10 (nu + 0.7) = A - B log10 T_K). */
 void rattle_ref_oil_walther(const rattle_ref_oil_t *oil, double *a, double *b);
 
-/* Drag at wheel speed w (rad/s, >= 0) and oil temperature temp_c (degC). No range check; in
- * constant mode oil may be NULL and only total is set (others 0). */
+/* The factors of the drag that depend only on the oil temperature and the geometry (set by
+ * rattle_ref_drag_prepare; all 0 in constant mode). */
+typedef struct rattle_ref_drag_prep {
+    double nu;          /* kinematic viscosity at the oil temperature, mm^2/s */
+    double dm_mm;       /* bearing pitch diameter, mm */
+    double f0_scaled;   /* 1e-7 f_0, the Palmgren factor above nu n = 2000 */
+    double t0_low;      /* Palmgren t0 below nu n = 2000 (160e-7 f_0 dm^3), N mm */
+    double cm_geometry; /* 1.36 (h / d_c)^0.45 (V_0 / d_c^3)^0.1, 1 (0 when h = 0) */
+} rattle_ref_drag_prep_t;
+
+/* The speed-independent part of rattle_ref_drag_torque at oil temperature temp_c (degC): the
+ * viscosity and the geometry factors, into out. No range check; in constant mode oil may be NULL
+ * (out all 0). */
+void rattle_ref_drag_prepare(const rattle_ref_drag_t *p, const rattle_ref_oil_t *oil, double temp_c,
+                             rattle_ref_drag_prep_t *out);
+
+/* The speed-dependent part: the drag at wheel speed w (rad/s, >= 0) from f (rattle_ref_drag_prepare
+ * of the same p), bit for bit rattle_ref_drag_torque's. Constant mode: only total is set. */
+void rattle_ref_drag_eval(const rattle_ref_drag_t *p, const rattle_ref_drag_prep_t *f, double w,
+                          rattle_ref_drag_out_t *out);
+
+/* Drag at wheel speed w (rad/s, >= 0) and oil temperature temp_c (degC): rattle_ref_drag_prepare
+ * then rattle_ref_drag_eval. No range check; in constant mode oil may be NULL and only total is set
+ * (others 0). */
 void rattle_ref_drag_torque(const rattle_ref_drag_t *p, const rattle_ref_oil_t *oil, double w,
                             double temp_c, rattle_ref_drag_out_t *out);
 

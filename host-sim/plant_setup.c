@@ -166,15 +166,12 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
 static bool check_drive(sim_plant_t *pl, char *err, size_t errlen)
 {
     const sim_scenario_t *sc = &pl->sc;
-    rattle_conf_gearbox_t *gb = &pl->gb;
+    const rattle_conf_gearbox_t *gb = &pl->gb;
     if (sc->omega_m_set || sc->rate_line != 0u) {
         char msg[300];
-        const double rate = gb->sample_rate;
-        gb->sample_rate = pl->sample_rate; /* the scenario's rate, restored below */
-        rattle_conf_speed_t r = rattle_conf_check_speed(
-            gb, pl->drive.omega_m, sc->omega_m_set ? "[drive] omega_m" : "[engine] idle_speed", msg,
-            sizeof msg);
-        gb->sample_rate = rate;
+        rattle_conf_speed_t r = rattle_conf_check_speed_rate(
+            gb, pl->drive.omega_m, pl->sample_rate,
+            sc->omega_m_set ? "[drive] omega_m" : "[engine] idle_speed", msg, sizeof msg);
         if (r != RATTLE_CONF_SPEED_OK) {
             unsigned line = r == RATTLE_CONF_SPEED_RATE && sc->rate_line != 0u ? sc->rate_line
                                                                                : sc->omega_m_line;

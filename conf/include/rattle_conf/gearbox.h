@@ -166,6 +166,12 @@ typedef enum rattle_conf_speed {
 rattle_conf_speed_t rattle_conf_check_speed(const rattle_conf_gearbox_t *conf, double speed,
                                             const char *what, char *msg, size_t msglen);
 
+/* rattle_conf_check_speed at the sample rate `rate` (Hz) instead of conf's [sensor] sample_rate
+ * (e.g. a simulation scenario's own rate); the message still names it [sensor] sample_rate. */
+rattle_conf_speed_t rattle_conf_check_speed_rate(const rattle_conf_gearbox_t *conf, double speed,
+                                                 double rate, const char *what, char *msg,
+                                                 size_t msglen);
+
 /* Describe a diagnostic from the conversions: "path:line: [section] key: reason (RATTLE_ERR_..)".
  * Returns buf. */
 const char *rattle_conf_diag_str(const rattle_conf_gearbox_t *conf, const rattle_diag_t *diag,

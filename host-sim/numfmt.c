@@ -4,7 +4,8 @@
  * with s = 10^k exact (|k| <= 22), p = a s rounded and the error e = fma(a, s, -p) give
  * a s = p + e exactly (for k < 0, p = a / s and the residual fma(-p, s, a) has the sign of
  * a / s - p). p rounded to even gives q unless p lies exactly halfway between two integers,
- * where the sign of e decides, or keeps the even one when e = 0 (a true tie). Since
+ * where the sign of e decides, or keeps the even one when e = 0 (a true tie); e is computed
+ * only then (its fma is a library call without hardware FMA in the build). Since
  * p < 2^52, its ulp divides 0.5, so a p that is not halfway cannot have its exact value on the
  * other side of a half. */
 #include "numfmt.h"
@@ -43,24 +44,22 @@ static const uint64_t u10[17] = {1u,
  * the scaled value is not below 2^52 (the caller then falls back to snprintf). */
 static bool round_scaled(double a, int k, uint64_t *q)
 {
-    double p, e;
-    if (k >= 0) {
-        p = a * p10[k];
-        e = fma(a, p10[k], -p);
-    } else {
-        double s = p10[-k];
-        p = a / s;
-        e = fma(-p, s, a);
-    }
+    const double s = k >= 0 ? p10[k] : p10[-k];
+    const double p = k >= 0 ? a * s : a / s;
     if (!(p < TWO52)) {
         return false;
     }
     double r = (p + TWO52) - TWO52; /* round to nearest even */
     double d = p - r;               /* exact */
-    if (d == 0.5 && e > 0.0) {
-        r += 1.0;
-    } else if (d == -0.5 && e < 0.0) {
-        r -= 1.0;
+    if (d == 0.5 || d == -0.5) {
+        /* p halfway between two integers: the rounding error of p decides (fma, a libm call
+         * here, only for these: the other digits do not depend on it) */
+        const double e = k >= 0 ? fma(a, s, -p) : fma(-p, s, a);
+        if (d == 0.5 && e > 0.0) {
+            r += 1.0;
+        } else if (d == -0.5 && e < 0.0) {
+            r -= 1.0;
+        }
     }
     *q = (uint64_t)r;
     return true;

@@ -109,11 +109,6 @@ static inline unsigned digits(char *t, uint64_t v, unsigned w)
     return (unsigned)(e - p);
 }
 
-unsigned sim_fmt_digits(char t[20], uint64_t v, unsigned w)
-{
-    return digits(t, v, w);
-}
-
 /* n bytes (n < 20: a byte loop beats a memcpy call) */
 static inline char *copy(char *o, const char *s, unsigned n)
 {
@@ -165,6 +160,19 @@ static inline unsigned n_digits(uint64_t v)
     unsigned bits = 64u - (unsigned)__builtin_clzll(v | 1u);
     unsigned t = (bits * 1233u) >> 12; /* floor(log10 v) or one more */
     return t + (v >= u10[t] ? 1u : 0u) + (v == 0u ? 1u : 0u);
+}
+
+unsigned sim_fmt_uint(char *buf, uint64_t v)
+{
+    if (v >= u10[16]) { /* beyond n_digits' range */
+        char t[20];
+        unsigned n = digits(t, v, 1u);
+        (void)copy(buf, t + 20 - n, n);
+        return n;
+    }
+    unsigned n = n_digits(v);
+    put_padded(buf, v, n); /* in place: no copy (a memcpy call for a variable count) */
+    return n;
 }
 
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec)

@@ -16,9 +16,9 @@
  * -DBL_MAX has 320 characters). */
 #define SIM_NUMFMT_MAX 330
 
-/* The decimal digits of v, at least w (1 .. 20) of them, zero padded, written to end at
- * t + 20 (t holds 20 chars); returns the count (the digits start at t + 20 - count). */
-unsigned sim_fmt_digits(char t[20], uint64_t v, unsigned w);
+/* "%llu": the decimal digits of v (no leading zeros, "0" for 0) at buf (>= 20 chars, no NUL);
+ * returns the count. */
+unsigned sim_fmt_uint(char *buf, uint64_t v);
 
 /* "%.*f": x with dec (0 .. 12) decimals into buf (>= SIM_NUMFMT_MAX chars); returns the length. */
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec);

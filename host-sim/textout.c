@@ -139,15 +139,13 @@ void sim_out_chr(sim_out_t *o, char c)
 
 void sim_out_int(sim_out_t *o, long v)
 {
-    char *p = room(o, 24), t[20];
+    char *p = room(o, 24);
     unsigned long m = v < 0 ? 0ul - (unsigned long)v : (unsigned long)v;
-    unsigned n = sim_fmt_digits(t, (uint64_t)m, 1u); /* two digits at a time (numfmt.c) */
     size_t k = 0;
     if (v < 0) {
         p[k++] = '-';
     }
-    memcpy(p + k, t + 20 - n, n);
-    o->n += k + n;
+    o->n += k + sim_fmt_uint(p + k, (uint64_t)m); /* two digits at a time (numfmt.c) */
 }
 
 void sim_out_hex(sim_out_t *o, unsigned v, unsigned width)

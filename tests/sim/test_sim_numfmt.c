@@ -142,11 +142,41 @@ static void test_ties_and_edges(void **state)
     assert_int_equal(t.bad, 0);
 }
 
+/* sim_fmt_uint (the integers of the outputs: timer counts, teeth) against "%llu": every count of
+ * digits 1 .. 20, its powers of ten and their neighbours, random values of each length. */
+static void test_uint(void **state)
+{
+    (void)state;
+    unsigned long n = 0, bad = 0;
+    uint64_t p = 1u;
+    for (unsigned d = 1; d <= 20; ++d) {
+        const uint64_t span = d < 20 ? 9u * p : UINT64_MAX - p; /* the d-digit values above p */
+        uint64_t v[6] = {p, p - 1u, p + 1u, p + next() % span, 0u, UINT64_MAX - next() % 1000u};
+        for (unsigned i = 0; i < 6; ++i) {
+            char a[24], b[24];
+            unsigned k = sim_fmt_uint(a, v[i]);
+            a[k] = '\0';
+            (void)snprintf(b, sizeof b, "%llu", (unsigned long long)v[i]);
+            if (strcmp(a, b) != 0) {
+                printf("%%llu of %llu: \"%s\"\n", (unsigned long long)v[i], a);
+                bad++;
+            }
+            n++;
+        }
+        if (d < 20) {
+            p *= 10u;
+        }
+    }
+    printf("integers: %lu texts, %lu different from snprintf\n", n, bad);
+    assert_int_equal(bad, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random),
         cmocka_unit_test(test_ties_and_edges),
+        cmocka_unit_test(test_uint),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -21,6 +21,7 @@
 #include "rattle/codec.h"
 
 #include "textout.h"
+#include "fastmath.h"
 #include "flatten.h"
 
 struct sim_bus {
@@ -214,7 +215,7 @@ bool sim_bus_pinion_speed(sim_bus_t *b, double t, const double speed[3], const b
         if (!valid[i]) {
             m.speed[i] = RATTLE_SAMPLE_MISSING;
         } else {
-            m.speed[i] = q >= 2147483647.0 ? INT32_MAX : (rattle_q16_t)llround(q);
+            m.speed[i] = q >= 2147483647.0 ? INT32_MAX : (rattle_q16_t)sim_llround(q);
         }
     }
     rattle_can_frame_t f;
@@ -233,7 +234,7 @@ bool sim_bus_gearbox_state(sim_bus_t *b, double t, double oil_c, bool oil_valid,
                            bool clutch, bool idle, char *err, size_t errlen)
 {
     rattle_msg_gearbox_state_t m;
-    m.oil_temp = (rattle_q16_t)llround(oil_c * 65536.0);
+    m.oil_temp = (rattle_q16_t)sim_llround(oil_c * 65536.0);
     m.oil_temp_valid = oil_valid;
     m.trans_state = (uint8_t)trans;
     m.clutch_engaged = clutch;

@@ -9,6 +9,7 @@
  *    __cos on [-pi/4, pi/4] with the reduction's tail;
  *  - sim_exp: x = k ln2 + r, |r| <= ln2 / 2 (ln2 in two parts), the fdlibm e_exp rational
  *    approximation of e^r, times 2^k from the exponent bits; libm outside |x| <= 700.
+ * sim_llround is libm's llround without the call (exact).
  * Their error is below 1 ulp (libm's below 0.5 to 1 ulp): tests/sim (sim_unit) prints the largest
  * difference from libm over the integrator's argument ranges. */
 #ifndef RATTLE_SIM_FASTMATH_H
@@ -97,6 +98,22 @@ static inline double sim_exp(double x)
     double scale;
     memcpy(&scale, &bits, sizeof scale);
     return y * scale;
+}
+
+/* llround(x): the nearest integer, halfway cases away from zero, the same value as libm's; inline
+ * for |x| < 2^62 (trunc by conversion, a - t exact), libm beyond and for NaN (the bus frames'
+ * Q16 speeds: the libm call cost about three times this). */
+static inline long long sim_llround(double x)
+{
+    const double a = fabs(x);
+    if (!(a < 4611686018427387904.0)) { /* 2^62 */
+        return llround(x);
+    }
+    double t = (double)(long long)a;
+    if (a - t >= 0.5) {
+        t += 1.0;
+    }
+    return (long long)(x < 0.0 ? -t : t);
 }
 
 #endif /* RATTLE_SIM_FASTMATH_H */

@@ -529,6 +529,28 @@ static void test_fastmath(void **state)
     assert_true(worst_exp <= 1.0);
     assert_true(s == sin(1e7) && c == cos(1e7));
     assert_true(sim_exp(-800.0) == exp(-800.0));
+    /* sim_llround is llround: halfway cases and their neighbours, both signs, random values of
+     * every magnitude, the edges of the inline range */
+    unsigned long n_round = 0, bad_round = 0;
+    for (int i = 0; i < 20000; ++i) {
+        r ^= r << 13;
+        r ^= r >> 7;
+        r ^= r << 17;
+        double h = (double)(r % 4000000u) * 0.5 - 1e6, v[4];
+        v[0] = h;
+        v[1] = nextafter(h, HUGE_VAL);
+        v[2] = nextafter(h, -HUGE_VAL);
+        v[3] = ldexp((double)(r >> 11) * 0x1p-53, (int)(r % 130u) - 66) * ((r & 1u) ? -1.0 : 1.0);
+        for (int k = 0; k < 4; ++k, ++n_round) {
+            bad_round += sim_llround(v[k]) != llround(v[k]) ? 1u : 0u;
+        }
+    }
+    static const double edge[6] = {0x1p62, -0x1p62, 0x1.fffffffffffffp61, 0x1p52 + 1.0, 0.5, -0.5};
+    for (int k = 0; k < 6; ++k, ++n_round) {
+        bad_round += sim_llround(edge[k]) != llround(edge[k]) ? 1u : 0u;
+    }
+    printf("fastmath: llround %lu values, %lu different from libm\n", n_round, bad_round);
+    assert_int_equal(bad_round, 0);
 }
 
 static double drive_speed_cb(const void *ctx, double t)

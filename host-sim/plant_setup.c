@@ -29,9 +29,11 @@ static inline double lookup(const sim_drag_ctx_t *c, double omega_w)
     if (c->tab_step > 0.0) {
         double x = w / c->tab_step;
         if (x < (double)(SIM_DRAG_TAB - 1)) {
-            size_t i = (size_t)x;
+            /* through long: 0 <= x < 4095, the same integer as (size_t)x, but one instruction
+             * each way (the unsigned 64-bit conversions are a compare-and-branch sequence) */
+            long i = (long)x;
             double f = x - (double)i;
-            double t0 = tab_at(c, i), t1 = tab_at(c, i + 1);
+            double t0 = tab_at(c, (size_t)i), t1 = tab_at(c, (size_t)i + 1u);
             double t = t0 + f * (t1 - t0);
             return omega_w >= 0.0 ? t : -t;
         }

@@ -61,7 +61,7 @@ static bool round_scaled(double a, int k, uint64_t *q)
             r -= 1.0;
         }
     }
-    *q = (uint64_t)r;
+    *q = (uint64_t)(int64_t)r; /* r <= 2^52 + 1: the signed conversion, one instruction */
     return true;
 }
 

@@ -18,7 +18,7 @@ static uint64_t next(sim_rng_t *r)
 
 double sim_rng_uniform(sim_rng_t *r)
 {
-    return (double)(next(r) >> 11) * 0x1.0p-53;
+    return (double)(int64_t)(next(r) >> 11) * 0x1.0p-53; /* < 2^53: signed, the same value */
 }
 
 double sim_rng_normal(sim_rng_t *r)

@@ -65,7 +65,8 @@ static bool edge(sim_wheel_t *w, double te, double t_end, double *t_true, double
  * th + runout sin(th + phase) = the position's angle, by Newton. */
 static double target(const sim_wheel_t *w, unsigned long pos)
 {
-    const double a = (double)pos * TWO_PI / w->teeth + w->pitch[pos % w->teeth];
+    /* (double) of pos through long (pos < 2^63): the same value, one instruction */
+    const double a = (double)(long)pos * TWO_PI / w->teeth + w->pitch[pos % w->teeth];
     double th = a;
     for (int i = 0; i < 8 && w->runout != 0.0; i++) { /* no runout: th = a exactly */
         const double f = th + w->runout * sin(th + w->runout_phase) - a;

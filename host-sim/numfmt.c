@@ -40,26 +40,46 @@ static const uint64_t u10[17] = {1u,
                                  1000000000000000u,
                                  10000000000000000u};
 
+#if defined(__GNUC__)
+#define NUMFMT_COLD __attribute__((cold, noinline))
+#else
+#define NUMFMT_COLD
+#endif
+
+/* r (= p rounded to even) corrected where p = a s or a / s lies exactly halfway (d = p - r =
+ * +-0.5): by the sign of p's rounding error, an fma (a libm call without hardware FMA), only
+ * here; out of line, so that round_scaled stays small enough to be inlined everywhere. */
+static NUMFMT_COLD double round_tie(double a, double s, double p, bool mul, double r, double d)
+{
+    const double e = mul ? fma(a, s, -p) : fma(-p, s, a);
+    if (d == 0.5 && e > 0.0) {
+        return r + 1.0;
+    }
+    if (d == -0.5 && e < 0.0) {
+        return r - 1.0;
+    }
+    return r;
+}
+
 /* q = a 10^k rounded to the nearest integer, ties to even (a >= 0 finite, |k| <= 22); false if
  * the scaled value is not below 2^52 (the caller then falls back to snprintf). */
-static bool round_scaled(double a, int k, uint64_t *q)
+static inline bool round_scaled(double a, int k, uint64_t *q)
 {
-    const double s = k >= 0 ? p10[k] : p10[-k];
-    const double p = k >= 0 ? a * s : a / s;
+    double s, p;
+    if (k >= 0) {
+        s = p10[k];
+        p = a * s;
+    } else {
+        s = p10[-k];
+        p = a / s;
+    }
     if (!(p < TWO52)) {
         return false;
     }
     double r = (p + TWO52) - TWO52; /* round to nearest even */
     double d = p - r;               /* exact */
     if (d == 0.5 || d == -0.5) {
-        /* p halfway between two integers: the rounding error of p decides (fma, a libm call
-         * here, only for these: the other digits do not depend on it) */
-        const double e = k >= 0 ? fma(a, s, -p) : fma(-p, s, a);
-        if (d == 0.5 && e > 0.0) {
-            r += 1.0;
-        } else if (d == -0.5 && e < 0.0) {
-            r -= 1.0;
-        }
+        r = round_tie(a, s, p, k >= 0, r, d);
     }
     *q = (uint64_t)(int64_t)r; /* r <= 2^52 + 1: the signed conversion, one instruction */
     return true;

@@ -4,7 +4,8 @@
  * with s = 10^k exact (|k| <= 22), p = a s rounded and the error e = fma(a, s, -p) give
  * a s = p + e exactly (for k < 0, p = a / s and the residual fma(-p, s, a) has the sign of
  * a / s - p). p rounded to even gives q unless p lies exactly halfway between two integers,
- * where the sign of e decides, or keeps the even one when e = 0 (a true tie). Since
+ * where the sign of e decides, or keeps the even one when e = 0 (a true tie); e is computed
+ * only then (its fma is a library call without hardware FMA in the build). Since
  * p < 2^52, its ulp divides 0.5, so a p that is not halfway cannot have its exact value on the
  * other side of a half. */
 #include "numfmt.h"
@@ -39,30 +40,48 @@ static const uint64_t u10[17] = {1u,
                                  1000000000000000u,
                                  10000000000000000u};
 
+#if defined(__GNUC__)
+#define NUMFMT_COLD __attribute__((cold, noinline))
+#else
+#define NUMFMT_COLD
+#endif
+
+/* r (= p rounded to even) corrected where p = a s or a / s lies exactly halfway (d = p - r =
+ * +-0.5): by the sign of p's rounding error, an fma (a libm call without hardware FMA), only
+ * here; out of line, so that round_scaled stays small enough to be inlined everywhere. */
+static NUMFMT_COLD double round_tie(double a, double s, double p, bool mul, double r, double d)
+{
+    const double e = mul ? fma(a, s, -p) : fma(-p, s, a);
+    if (d == 0.5 && e > 0.0) {
+        return r + 1.0;
+    }
+    if (d == -0.5 && e < 0.0) {
+        return r - 1.0;
+    }
+    return r;
+}
+
 /* q = a 10^k rounded to the nearest integer, ties to even (a >= 0 finite, |k| <= 22); false if
  * the scaled value is not below 2^52 (the caller then falls back to snprintf). */
-static bool round_scaled(double a, int k, uint64_t *q)
+static inline bool round_scaled(double a, int k, uint64_t *q)
 {
-    double p, e;
+    double s, p;
     if (k >= 0) {
-        p = a * p10[k];
-        e = fma(a, p10[k], -p);
+        s = p10[k];
+        p = a * s;
     } else {
-        double s = p10[-k];
+        s = p10[-k];
         p = a / s;
-        e = fma(-p, s, a);
     }
     if (!(p < TWO52)) {
         return false;
     }
     double r = (p + TWO52) - TWO52; /* round to nearest even */
     double d = p - r;               /* exact */
-    if (d == 0.5 && e > 0.0) {
-        r += 1.0;
-    } else if (d == -0.5 && e < 0.0) {
-        r -= 1.0;
+    if (d == 0.5 || d == -0.5) {
+        r = round_tie(a, s, p, k >= 0, r, d);
     }
-    *q = (uint64_t)r;
+    *q = (uint64_t)(int64_t)r; /* r <= 2^52 + 1: the signed conversion, one instruction */
     return true;
 }
 
@@ -108,11 +127,6 @@ static inline unsigned digits(char *t, uint64_t v, unsigned w)
         *--p = '0';
     }
     return (unsigned)(e - p);
-}
-
-unsigned sim_fmt_digits(char t[20], uint64_t v, unsigned w)
-{
-    return digits(t, v, w);
 }
 
 /* n bytes (n < 20: a byte loop beats a memcpy call) */
@@ -166,6 +180,19 @@ static inline unsigned n_digits(uint64_t v)
     unsigned bits = 64u - (unsigned)__builtin_clzll(v | 1u);
     unsigned t = (bits * 1233u) >> 12; /* floor(log10 v) or one more */
     return t + (v >= u10[t] ? 1u : 0u) + (v == 0u ? 1u : 0u);
+}
+
+unsigned sim_fmt_uint(char *buf, uint64_t v)
+{
+    if (v >= u10[16]) { /* beyond n_digits' range */
+        char t[20];
+        unsigned n = digits(t, v, 1u);
+        (void)copy(buf, t + 20 - n, n);
+        return n;
+    }
+    unsigned n = n_digits(v);
+    put_padded(buf, v, n); /* in place: no copy (a memcpy call for a variable count) */
+    return n;
 }
 
 size_t sim_fmt_fixed(char *buf, double x, unsigned dec)

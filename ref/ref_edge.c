@@ -87,6 +87,8 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
             e->fill_m[i][j] = a[i][g2 + j];
         }
     }
+    e->harm_on = 3u * e->periods < e->teeth;
+    e->harm_wait = e->settle_blocks + 1u;
     e->state = RATTLE_EST_SETTLING;
     return 0;
 }
@@ -104,6 +106,8 @@ static void restart(rattle_ref_edge_t *e)
     e->hist_n = e->fin_n = e->win_n = 0u;
     e->win_a = e->win_b = e->win_t = e->win_r = 0.0;
     e->out_omega = e->out_dw = e->out_q = 0.0;
+    e->harm_wait = e->settle_blocks + 1u;
+    e->harm_pend = 0;
     if (e->gap == 0u) {
         memset(e->corr, 0, sizeof(e->corr));
     }
@@ -152,6 +156,7 @@ static void publish(rattle_ref_edge_t *e)
         e->state = RATTLE_EST_VALID;
         e->out_omega = 2.0 * TWO_PI * e->clock * e->win_n / e->win_t;
         e->out_dw = dw;
+        e->out_h = e->harm_on ? e->harm_amp / dw : -1.0;
     } else {
         inc(&e->counters.unexplained);
         e->state = RATTLE_EST_UNEXPLAINED;
@@ -281,6 +286,39 @@ static void fill_gaps(rattle_ref_edge_t *e, double t_end)
     }
 }
 
+/* The harmonics ratio (docs/tooth-wheel.md, harmonics): the block harmonics 2 P and 3 P of the
+ * measured block (exact trigonometry), finalized with the ramp of the mean when the next block
+ * has closed, 2 dw_2 + 3 dw_3 into harm_amp. */
+static void harm_block(rattle_ref_edge_t *e, double t_end, double m)
+{
+    if (e->harm_pend) {
+        const double dm = e->zm[0] - e->zm[2];
+        e->harm_amp = 0.0;
+        for (unsigned i = 0u; i < 2u; i++) {
+            const double q = (i + 2.0) * e->periods;
+            e->harm_amp += (i + 2.0) * hypot(e->hz[2u * i], e->hz[2u * i + 1u] + dm / (TWO_PI * q));
+        }
+        e->harm_pend = 0;
+    }
+    if (e->harm_wait > 0u) {
+        e->harm_wait--;
+        return;
+    }
+    double s[4] = {0};
+    for (unsigned p = 0u; p < e->block_len; p++) {
+        const double psi = TWO_PI * time_at(e, p) / t_end;
+        for (unsigned i = 0u; i < 2u; i++) {
+            s[2u * i] += cos((i + 2.0) * e->periods * psi);
+            s[2u * i + 1u] += sin((i + 2.0) * e->periods * psi);
+        }
+    }
+    for (unsigned i = 0u; i < 4u; i++) {
+        e->hz[i] = 2.0 * m * s[i] / e->block_len;
+    }
+    e->harm_pend = 1;
+    e->harm_wait = RATTLE_EDGE_HARM_BLOCKS - 1u;
+}
+
 static void block_end(rattle_ref_edge_t *e, double t_end)
 {
     const unsigned n = e->block_len;
@@ -314,6 +352,9 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
     e->zm[0] = m;
     e->zt[0] = t_end;
     e->hist_n++;
+    if (e->harm_on) {
+        harm_block(e, t_end, m);
+    }
     inc(&e->counters.blocks);
     if (e->learn_on) {
         learn_block(e, t_end);
@@ -475,5 +516,7 @@ int rattle_ref_edge_get(const rattle_ref_edge_t *e, rattle_est_out_t *out)
     }
     out->omega_m = (rattle_q16_t)lround(e->out_omega * 65536.0);
     out->delta_omega = (rattle_q16_t)lround(e->out_dw * 65536.0);
+    out->harmonics = e->harm_on ? (uint16_t)fmin(RATTLE_EST_HARMONICS_MAX, round(e->out_h * 4096.0))
+                                : (uint16_t)RATTLE_EST_HARMONICS_UNMEASURED;
     return 0;
 }

@@ -104,6 +104,14 @@ static int64_t edge_residual(const rattle_edge_t *e)
            rattle_asr64(bend * bend, 16u);
 }
 
+/* h = amp / dw in UQ4.12, rounded, saturating at RATTLE_EST_HARMONICS_MAX (amp < 2^30; dw >= 1:
+ * a valid window's quality is above 0, so is its firing-order power). */
+static uint16_t edge_harm_ratio(uint32_t amp, uint32_t dw)
+{
+    const uint64_t q = (((uint64_t)amp << 12) + ((uint64_t)dw / 2u)) / dw;
+    return (q > RATTLE_EST_HARMONICS_MAX) ? (uint16_t)RATTLE_EST_HARMONICS_MAX : (uint16_t)q;
+}
+
 /* Publish the window. */
 static void edge_publish(rattle_edge_t *e)
 {
@@ -125,6 +133,10 @@ static void edge_publish(rattle_edge_t *e)
         e->state = (uint8_t)RATTLE_EST_VALID;
         e->out_omega = (wm > (uint64_t)INT32_MAX) ? INT32_MAX : (rattle_q16_t)wm;
         e->out_delta_omega = (rattle_q16_t)dw;
+        e->out_harmonics = (uint16_t)RATTLE_EST_HARMONICS_UNMEASURED;
+        if (e->harm_on != 0u) {
+            e->out_harmonics = edge_harm_ratio(e->harm_amp, dw);
+        }
     } else {
         rattle_edge_count(&e->counters.unexplained);
         e->state = (uint8_t)RATTLE_EST_UNEXPLAINED;
@@ -382,6 +394,84 @@ static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t 
     s->ss = zs;
 }
 
+/* The harmonics ratio's pass over the measured block (docs/tooth-wheel.md, harmonics): the sums
+ * of cos and sin of the block harmonics 2 P and 3 P over every position (the missing ones as the
+ * fill placed them) at the block phase psi of its corrected time, Q0.31 (|sum| < 2^40), into
+ * s[0 .. 3] (cos 2P, sin 2P, cos 3P, sin 3P). The same exact substitution as the firing order's
+ * Z: no angle -> time correction. rattle_sincos_fast_q31() (error 2^-17) rather than the 12-bit
+ * table: the bins are small against the firing order, and they run one block in
+ * RATTLE_EDGE_HARM_BLOCKS. */
+static RATTLE_NOINLINE void edge_harm_pass(const rattle_edge_t *e, uint64_t k1, int64_t *s)
+{
+    const uint32_t q2 = 2u * (uint32_t)e->periods;
+    const uint32_t q3 = 3u * (uint32_t)e->periods;
+    const uint32_t teeth = e->teeth;
+    const int32_t pitch = (int32_t)e->pitch_ct;
+    int64_t c2 = 0;
+    int64_t s2 = 0;
+    int64_t c3 = 0;
+    int64_t s3 = 0;
+    for (uint32_t p = 0u; p < e->block_len; p++) {
+        const uint32_t k = (p < teeth) ? p : (p - teeth);
+        const uint32_t tp = edge_time_at(e->blk_t[p], e->corr[k], pitch);
+        const uint32_t psi = (uint32_t)(((uint64_t)tp * k1) >> RATTLE_EDGE_K_FRAC);
+        rattle_q31_t sn;
+        rattle_q31_t cs;
+        rattle_sincos_fast_q31(psi * q2, &sn, &cs);
+        c2 += cs;
+        s2 += sn;
+        rattle_sincos_fast_q31(psi * q3, &sn, &cs);
+        c3 += cs;
+        s3 += sn;
+    }
+    s[0] = c2;
+    s[1] = s2;
+    s[2] = c3;
+    s[3] = s3;
+}
+
+/* The measured block (now index 1 of the history) finalized as the firing order's phasor is (the
+ * ramp of the mean: b_q += (m_next - m_prev) / (2 pi q)), and 2 dw_2 + 3 dw_3 into harm_amp. */
+static void edge_harm_finish(rattle_edge_t *e)
+{
+    const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
+    uint64_t amp = 0u;
+    for (uint32_t i = 0u; i < 2u; i++) {
+        const uint32_t order = i + 2u;
+        const int64_t q = (int64_t)order * (int64_t)e->periods;
+        const int64_t ramp = rattle_rshift_round((dm * RATTLE_EDGE_INV_TWO_PI_Q16) / q, 16u);
+        const int64_t a = e->hz[2u * i];
+        const int64_t b = (int64_t)edge_sat32((int64_t)e->hz[(2u * i) + 1u] + ramp);
+        /* |a|, |b| <= 2^31: a^2 + b^2 < 2^63 */
+        const int64_t pw = (a * a) + (b * b);
+        amp += (uint64_t)order * rattle_isqrt64((uint64_t)pw);
+    }
+    e->harm_amp = (uint32_t)amp; /* < 2^30 (rattle_edge_t.harm_amp) */
+    e->harm_pend = 0u;
+}
+
+/* The harmonics ratio's schedule at the close of a block (its phasor scale k1, mean m): finish a
+ * measured block whose neighbour has closed, measure this one if due. */
+static void edge_harm_block(rattle_edge_t *e, uint64_t k1, int64_t m)
+{
+    if (e->harm_pend != 0u) {
+        edge_harm_finish(e);
+    }
+    if (e->harm_wait > 0u) {
+        e->harm_wait--;
+    } else {
+        int64_t s[4];
+        edge_harm_pass(e, k1, s);
+        /* as Z = 2 m sum / n, the sums in Q0.19 (< 2^28: 2 m sum < 2^60) */
+        const int64_t den19 = (int64_t)e->block_len * 524288;
+        for (uint32_t i = 0u; i < 4u; i++) {
+            e->hz[i] = edge_sat32(edge_div_round(2 * m * rattle_asr64(s[i], 12u), den19));
+        }
+        e->harm_pend = 1u;
+        e->harm_wait = (uint8_t)(RATTLE_EDGE_HARM_BLOCKS - 1u);
+    }
+}
+
 void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
@@ -437,6 +527,9 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
         e->harm[i].bn = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].s, dq));
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
+    if (e->harm_on != 0u) {
+        edge_harm_block(e, sc.k1, m);
+    }
     rattle_edge_count(&e->counters.blocks);
     if ((e->learn_on != 0u) && (e->learn_shift != 0u)) {
         edge_learn_block(e, t_end);

@@ -158,6 +158,9 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
         e->fill_nx = (uint8_t)(e->fill_k - e->fill_np);
         rattle_edge_fill_init(e);
     }
+    /* the harmonics ratio: 2 P and 3 P below the block's Nyquist (teeth), as the gap model */
+    e->harm_on = ((3u * (uint32_t)e->periods) < (uint32_t)cfg->teeth) ? 1u : 0u;
+    e->harm_wait = (uint8_t)(cfg->settle_blocks + 1u);
     e->state = (uint8_t)RATTLE_EST_SETTLING;
     return RATTLE_OK;
 }
@@ -186,6 +189,8 @@ void rattle_edge_restart(rattle_edge_t *e)
     e->out_omega = 0;
     e->out_delta_omega = 0;
     e->out_quality = 0u;
+    e->harm_wait = (uint8_t)(e->settle_blocks + 1u); /* block settle + 2 is measured */
+    e->harm_pend = 0u;
     if (e->gap == 0u) {
         /* no reference: the tooth identity of the next start is unknown */
         for (uint32_t k = 0u; k < RATTLE_EDGE_TEETH_MAX; k++) {
@@ -286,7 +291,7 @@ rattle_err_t rattle_edge_get(const rattle_edge_t *e, rattle_est_out_t *out)
     out->omega_m = e->out_omega;
     out->delta_omega = e->out_delta_omega;
     out->quality = e->out_quality;
-    out->harmonics = (uint16_t)RATTLE_EST_HARMONICS_UNMEASURED; /* docs/tooth-wheel.md */
+    out->harmonics = e->out_harmonics; /* docs/tooth-wheel.md, harmonics */
     return RATTLE_OK;
 }
 

@@ -12,8 +12,9 @@ add_executable(test_edge_accuracy test_edge_accuracy.c)
 target_link_libraries(test_edge_accuracy PRIVATE rattle rattle_ref rattle_sim_core m)
 target_compile_options(test_edge_accuracy PRIVATE -O2)
 rattle_warnings(test_edge_accuracy)
-# three parts, run in parallel: before learning, after learning, refusal of a chirp
-foreach(part 1 2 3)
+# four parts, run in parallel: before learning, after learning, refusal of a chirp, the
+# harmonics ratio (part 4, fast)
+foreach(part 1 2 3 4)
   add_test(NAME edge_accuracy_${part} COMMAND test_edge_accuracy ${part})
   set_tests_properties(edge_accuracy_${part} PROPERTIES LABELS accuracy)
 endforeach()

@@ -21,7 +21,8 @@
  * budget after learning and at COARSE_GAP_20 / COARSE_GAP_36 before (docs/tooth-wheel.md,
  * limits); the test prints the maxima per class, cylinders and gap for 20 and 36 teeth.
  * Part 3: signals that are not engine-periodic (a chirp) must be refused (UNEXPLAINED).
- * Usage: test_edge_accuracy [part] (1, 2, 3; none = all). */
+ * Part 4: the harmonics ratio h over the classes (part_harmonics()).
+ * Usage: test_edge_accuracy [part] (1, 2, 3, 4; none = all). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,9 +71,14 @@ static const double k_w0[] = {52.36, 83.78, 157.08};
 static const unsigned k_cyl[] = {3u, 4u, 6u, 8u};
 static const unsigned k_gap[] = {0u, 1u, 2u};
 
+/* the harmonics ratio (part 4): h_err is |h - h_true| (h_true 1.5 for the classes with 30 %
+ * harmonics, else 0), h_fxd |h - h_ref| of the double twin; unmeasured counts the outputs with
+ * RATTLE_EST_HARMONICS_UNMEASURED, h_wrong those where it is (not) reported against 3 n_o >=
+ * teeth / 2 */
 typedef struct {
     double dw_max, wm_max, q_min, ref_dw_max, ref_wm_max, fx_ref_max;
-    unsigned outputs, refused, cases;
+    double h_err, h_fxd, h_sum;
+    unsigned outputs, refused, cases, h_n, unmeasured, h_wrong;
 } result_t;
 
 static void result_add(result_t *r, const result_t *x)
@@ -82,6 +88,12 @@ static void result_add(result_t *r, const result_t *x)
     r->ref_dw_max = fmax(r->ref_dw_max, x->ref_dw_max);
     r->ref_wm_max = fmax(r->ref_wm_max, x->ref_wm_max);
     r->fx_ref_max = fmax(r->fx_ref_max, x->fx_ref_max);
+    r->h_err = fmax(r->h_err, x->h_err);
+    r->h_fxd = fmax(r->h_fxd, x->h_fxd);
+    r->h_sum += x->h_sum;
+    r->h_n += x->h_n;
+    r->unmeasured += x->unmeasured;
+    r->h_wrong += x->h_wrong;
     r->q_min = (r->outputs == 0u) ? x->q_min : fmin(r->q_min, x->q_min);
     r->outputs += x->outputs;
     r->refused += x->refused;
@@ -252,6 +264,23 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         r.wm_max = fmax(r.wm_max, fabs(wm - wm_true) / wm_true);
         r.q_min = (r.outputs == 0u) ? q : fmin(r.q_min, q);
         r.outputs++;
+        /* the harmonics ratio: measured below the tooth Nyquist order (3 P < teeth) */
+        const int h_on = top_order(c, C_HARM) < c->teeth / 2.0;
+        if ((o.harmonics == RATTLE_EST_HARMONICS_UNMEASURED) == h_on) {
+            r.h_wrong++;
+        }
+        if (o.harmonics == RATTLE_EST_HARMONICS_UNMEASURED) {
+            r.unmeasured++;
+        } else {
+            const double h = o.harmonics / 4096.0;
+            const double h_true = (cls == C_HARM || cls == C_ALL) ? 1.5 : 0.0;
+            r.h_err = fmax(r.h_err, fabs(h - h_true));
+            r.h_sum += fabs(h - h_true);
+            r.h_n++;
+            if (rv == 0 && ro.counters.outputs == o.counters.outputs) {
+                r.h_fxd = fmax(r.h_fxd, fabs(h - re.out_h));
+            }
+        }
         if (ro.counters.outputs != ref_outs && rv == 0) {
             ref_outs = ro.counters.outputs;
             const double rdw = ro.delta_omega / 65536.0, rwm = ro.omega_m / 65536.0;
@@ -424,6 +453,66 @@ static int part_grid(int learn)
     return fail;
 }
 
+/* Part 4, the harmonics ratio h = (2 dw_2 + 3 dw_3) / dw (docs/tooth-wheel.md, harmonics): every
+ * class on every wheel and engine, two starts, before learning (+-0.05 deg pitch errors), 2 s
+ * each; h within H_CLEAN of 0 without harmonics, within H_HARM of 1.5 with 30 % harmonics,
+ * fixed vs double within H_FXD, and UNMEASURED exactly where 3 n_o >= teeth / 2. */
+#define H_STARTS 2u
+#define H_DUR_S  2.0
+#define H_CLEAN  0.0625 /* half the report's RATTLE_REPORT_HARMONICS_MAX (0.125) */
+#define H_HARM   0.075  /* 5 % of h = 1.5 */
+#define H_FXD    0.005  /* the estimator's budget for h */
+
+static int part_harmonics(void)
+{
+    printf("harmonics ratio h = (2 dw_2 + 3 dw_3) / dw, before learning: pitch errors +-0.05 deg; "
+           "%u teeth x %u engines x %u starts per class, %.0f s each; held: |h - h_true| <= %.4f "
+           "(h_true 0) / %.4f (h_true 1.5), fixed vs double <= %.4f\n",
+           (unsigned)(sizeof k_teeth / sizeof k_teeth[0]),
+           (unsigned)(sizeof k_cyl / sizeof k_cyl[0]), H_STARTS, H_DUR_S, H_CLEAN, H_HARM, H_FXD);
+    printf(
+        "  class   h_true outputs unmeasured max |h - h_true| mean |h - h_true| max |h - h_ref|\n");
+    int fail = 0;
+    result_t total = {0};
+    result_t per_teeth[4] = {{0}};
+    for (unsigned cls = 0; cls < C_N; cls++) {
+        result_t rc = {0};
+        const double h_true = (cls == C_HARM || cls == C_ALL) ? 1.5 : 0.0;
+        for (unsigned s = 0; s < H_STARTS; s++) {
+            for (unsigned ti = 0; ti < 4u; ti++) {
+                for (unsigned ci = 0; ci < 4u; ci++) {
+                    const unsigned start = s * (STARTS / H_STARTS) + ti;
+                    const combo_t c = combo(start, ti, ci);
+                    const result_t x = run_case(&c, cls, start, 0.05, 0u, 0.0, H_DUR_S);
+                    if (x.h_wrong > 0u || x.h_err > (h_true > 0.0 ? H_HARM : H_CLEAN) ||
+                        x.h_fxd > H_FXD || x.h_n + x.unmeasured == 0u) {
+                        fprintf(stderr,
+                                "FAIL: h: %s teeth %u gap %u cyl %u clock %.0f w0 %.2f start %u: "
+                                "%u outputs, %u unmeasured (%u wrongly), max |h - %.1f| %.4f, "
+                                "max |h - h_ref| %.5f\n",
+                                class_name[cls], c.teeth, c.gap, c.cyl, c.clock, c.w0, start,
+                                x.h_n + x.unmeasured, x.unmeasured, x.h_wrong, h_true, x.h_err,
+                                x.h_fxd);
+                        fail = 1;
+                    }
+                    result_add(&rc, &x);
+                    result_add(&per_teeth[ti], &x);
+                }
+            }
+        }
+        printf("  %-7s %6.1f %7u %10u %18.4f %18.4f %16.5f\n", class_name[cls], h_true, rc.h_n,
+               rc.unmeasured, rc.h_err, rc.h_n ? rc.h_sum / rc.h_n : 0.0, rc.h_fxd);
+        result_add(&total, &rc);
+    }
+    for (unsigned ti = 0; ti < 4u; ti++) {
+        printf("  %3u teeth: %u measured, %u unmeasured, max |h - h_true| %.4f\n", k_teeth[ti],
+               per_teeth[ti].h_n, per_teeth[ti].unmeasured, per_teeth[ti].h_err);
+    }
+    printf("  total: %u measured, %u unmeasured, max fixed vs double |h - h_ref| %.5f\n", total.h_n,
+           total.unmeasured, total.h_fxd);
+    return fail;
+}
+
 /* A chirp not locked to the shaft must be refused. */
 static int part_unexplained(void)
 {
@@ -483,6 +572,9 @@ int main(int argc, char **argv)
     }
     if (part == 0 || part == 3) {
         fail |= part_unexplained();
+    }
+    if (part == 0 || part == 4) {
+        fail |= part_harmonics();
     }
     printf(fail ? "FAILED\n" : "PASSED\n");
     return fail;

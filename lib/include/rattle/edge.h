@@ -50,6 +50,12 @@ extern "C" {
  * engine order up to the firing order (block harmonics 1 .. P, P <= 32) and the firing order's
  * 2nd and 3rd harmonic. */
 #define RATTLE_EDGE_FILL_MAX 34u
+/* Blocks from the start of one measured block of the harmonics ratio to the next
+ * (docs/tooth-wheel.md, harmonics): block settle_blocks + 2 after a (re)start is measured (its
+ * result is ready for the first window), then every
+ * RATTLE_EDGE_HARM_BLOCKS-th (32 revolutions), its orders 2 n_o and 3 n_o in one pass over its
+ * positions. */
+#define RATTLE_EDGE_HARM_BLOCKS 16u
 /* Largest learned correction, pitch Q1.15 (half a pitch: a runout of 1 % on 200 teeth is 0.32). */
 #define RATTLE_EDGE_LEARN_MAX 16383
 
@@ -140,14 +146,18 @@ typedef struct rattle_edge {
     uint8_t win_blocks;
     uint8_t settle_blocks;
     uint8_t learn_shift;
-    uint8_t fill_k;   /* block harmonics in the gap model: 0 without a gap, else 1 .. 34 */
-    uint8_t learn_on; /* rattle_edge_learn(): learning requested */
-    uint8_t state;    /* rattle_est_state_t */
-    uint8_t has_prev; /* prev_ts valid */
-    uint8_t has_dt;   /* prev_dt: 0 unknown, 1 provisional (first interval), 2 confirmed */
-    uint8_t synced;   /* block positions known (gap found, or the first block started) */
-    uint8_t zero_run; /* consecutive equal timestamps (saturating) */
-    uint8_t running;  /* an edge was accepted since the last fault or reset */
+    uint8_t fill_k;    /* block harmonics in the gap model: 0 without a gap, else 1 .. 34 */
+    uint8_t learn_on;  /* rattle_edge_learn(): learning requested */
+    uint8_t state;     /* rattle_est_state_t */
+    uint8_t has_prev;  /* prev_ts valid */
+    uint8_t has_dt;    /* prev_dt: 0 unknown, 1 provisional (first interval), 2 confirmed */
+    uint8_t synced;    /* block positions known (gap found, or the first block started) */
+    uint8_t zero_run;  /* consecutive equal timestamps (saturating) */
+    uint8_t running;   /* an edge was accepted since the last fault or reset */
+    uint8_t harm_on;   /* the harmonics ratio is measured: 3 P < teeth (3 n_o below the tooth
+                          Nyquist order teeth / 2), else RATTLE_EST_HARMONICS_UNMEASURED */
+    uint8_t harm_wait; /* blocks to close before the next measured block (countdown) */
+    uint8_t harm_pend; /* the measured block's phasors (hz) wait for the next block's mean */
     /* hot path */
     uint32_t prev_ts;   /* timer count of the last accepted edge */
     uint32_t prev_dt;   /* counts of the last pitch (a gap interval divided by gap + 1) */
@@ -193,7 +203,13 @@ typedef struct rattle_edge {
     rattle_q16_t out_omega;
     rattle_q16_t out_delta_omega;
     uint16_t out_quality;
-    uint16_t pad1;
+    uint16_t out_harmonics; /* UQ4.12 as rattle_est_out_t.harmonics (UNMEASURED if !harm_on) */
+    /* the harmonics ratio (docs/tooth-wheel.md, harmonics): the measured block's raw phasors
+     * of the block harmonics 2 P and 3 P (a2, b2, a3, b3; the firing order's scale), rad/s
+     * Q15.16, and 2 dw_2 + 3 dw_3 of the last finalized one, rad/s Q15.16 (< 2^30: |dw_q| <=
+     * 2 sqrt(2) speed_max) */
+    int32_t hz[4];
+    uint32_t harm_amp;
     rattle_edge_counters_t counters;
 } rattle_edge_t;
 

@@ -37,6 +37,13 @@ typedef struct rattle_ref_edge {
     unsigned hist_n, fin_n, win_n;
     double win_a, win_b, win_t, win_r;
     double out_omega, out_dw, out_q;
+    /* the harmonics ratio (as rattle_edge_t): measured at all (3 P < teeth), blocks before the
+     * next measured one, a measured block waiting for its neighbour's mean, its raw phasors of
+     * 2 P and 3 P (a2, b2, a3, b3, rad/s), 2 dw_2 + 3 dw_3 (rad/s), and h of the output */
+    int harm_on;
+    unsigned harm_wait;
+    int harm_pend;
+    double hz[4], harm_amp, out_h;
     rattle_edge_counters_t counters;
 } rattle_ref_edge_t;
 
@@ -49,7 +56,8 @@ void rattle_ref_edge_push(rattle_ref_edge_t *e, const uint32_t *ts, uint32_t n);
 void rattle_ref_edge_lost(rattle_ref_edge_t *e);
 /* Learning on / off (as rattle_edge_learn()). */
 void rattle_ref_edge_learn(rattle_ref_edge_t *e, int on);
-/* Output as rattle_edge_get() (values Q15.16 rounded from the double results); 0 when valid. */
+/* Output as rattle_edge_get() (values Q15.16 rounded from the double results, harmonics UQ4.12
+ * rounded from out_h, saturating; UNMEASURED as the fixed-point input); 0 when valid. */
 int rattle_ref_edge_get(const rattle_ref_edge_t *e, rattle_est_out_t *out);
 
 #ifdef __cplusplus

@@ -87,7 +87,7 @@ int rattle_ref_edge_init(rattle_ref_edge_t *e, const rattle_edge_config_t *cfg)
             e->fill_m[i][j] = a[i][g2 + j];
         }
     }
-    e->harm_on = 3u * e->periods < e->teeth;
+    e->harm_on = e->teeth >= RATTLE_EDGE_HARM_TEETH_MIN && 3u * e->periods < e->teeth;
     e->harm_wait = e->settle_blocks + 1u;
     e->state = RATTLE_EST_SETTLING;
     return 0;

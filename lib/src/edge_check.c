@@ -158,8 +158,13 @@ rattle_err_t rattle_edge_init(rattle_edge_t *e, const rattle_edge_config_t *cfg,
         e->fill_nx = (uint8_t)(e->fill_k - e->fill_np);
         rattle_edge_fill_init(e);
     }
-    /* the harmonics ratio: 2 P and 3 P below the block's Nyquist (teeth), as the gap model */
-    e->harm_on = ((3u * (uint32_t)e->periods) < (uint32_t)cfg->teeth) ? 1u : 0u;
+    /* the harmonics ratio: 2 P and 3 P below the block's Nyquist (teeth), as the gap model, on
+     * wheels of RATTLE_EDGE_HARM_TEETH_MIN teeth and more */
+    e->harm_on = 0u;
+    if ((cfg->teeth >= RATTLE_EDGE_HARM_TEETH_MIN) &&
+        ((3u * (uint32_t)e->periods) < (uint32_t)cfg->teeth)) {
+        e->harm_on = 1u;
+    }
     e->harm_wait = (uint8_t)(cfg->settle_blocks + 1u);
     e->state = (uint8_t)RATTLE_EST_SETTLING;
     return RATTLE_OK;

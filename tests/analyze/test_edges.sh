@@ -68,17 +68,29 @@ run_wheel() {
 }
 
 run_wheel w60 60 2 1e6 0 0
-# The edge input does not measure the harmonics (RATTLE_EST_HARMONICS_UNMEASURED): the summary
-# says the uncertain count does not cover them, and every row of updates.csv with a known flag
-# says harmonics_unmeasured in main_why; the sensor.csv path (measured) never does.
-grep -Eq "^pair main .*; uncertain in 0 of ([0-9]+) updates with a valid RMS; harmonics of the firing order not measured \(edge input\) in \1 of \1 updates with a valid RMS: the uncertain count does not cover them$" "$WORK/w60_e.out" \
-  && pass "w60: the summary says the harmonics were not measured" || fail "w60: $(grep '^pair' "$WORK/w60_e.out")"
-awk -F, -v cu="$(col "$WORK/w60_e/updates.csv" main_uncertain)" -v cw="$(col "$WORK/w60_e/updates.csv" main_why)" \
-  'NR > 1 && $cu != "" { n++; if ($cw !~ /harmonics_unmeasured$/) bad++ } END { printf "     w60 edges: %d rows with a known flag, %d without harmonics_unmeasured\n", n, bad; exit !(n >= 5 && !bad) }' "$WORK/w60_e/updates.csv" \
-  && pass "w60: main_why says harmonics_unmeasured in every row with a known flag" || fail "w60: main_why"
+# The edge input measures the harmonics ratio on the 60-2 wheel (docs/tooth-wheel.md,
+# harmonics): the summary reads as the sensor.csv path's (no "not measured" clause), and no row
+# of updates.csv says harmonics_unmeasured, as on the sensor.csv path.
+grep -Eq "^pair main .*; uncertain in 0 of ([0-9]+) updates with a valid RMS$" "$WORK/w60_e.out" \
+  && pass "w60: the summary reads as the sensor.csv path's: $(grep '^pair' "$WORK/w60_e.out" | sed 's/.*; uncertain/uncertain/')" || fail "w60: $(grep '^pair' "$WORK/w60_e.out")"
+! grep -q harmonics_unmeasured "$WORK/w60_e/updates.csv" "$WORK/w60_e.out" \
+  && pass "w60 edges: harmonics measured, never harmonics_unmeasured" || fail "w60 edges say harmonics_unmeasured"
 ! grep -q harmonics_unmeasured "$WORK/w60_c/updates.csv" "$WORK/w60_c.out" \
   && pass "w60 sensor.csv path: harmonics measured, never harmonics_unmeasured" || fail "w60 sensor.csv path says harmonics_unmeasured"
 run_wheel w36 36 1 8e6 0.01 2e-7
+# Below RATTLE_EDGE_HARM_TEETH_MIN (36) teeth the edge input does not measure the harmonics
+# (RATTLE_EST_HARMONICS_UNMEASURED): on a 20-0 wheel the summary says the uncertain count does
+# not cover them, and every row with a known flag says harmonics_unmeasured in main_why.
+scen=$(scenario w20 "$SRC/tests/e2e/scenarios/table1-demo.ini" 4.0)
+printf '\n[wheel]\nteeth = 20\ngap = 0\npitch_error = 0.05\nrunout = 0\nclock = 1e6\njitter = 0\n' >>"$scen"
+"$SIM" run "$scen" --out "$WORK/w20" --no-trace >"$WORK/w20.sim" || fail "w20: rattle-sim run"
+"$ANALYZE" -c "$INI" --edges "$WORK/w20/edges.csv" --teeth 20 --gap 0 --clock 1e6 --out "$WORK/w20_e" --no-plot >"$WORK/w20_e.out" \
+  || fail "w20: --edges status $?"
+grep -Eq "^pair main .*; uncertain in 0 of ([0-9]+) updates with a valid RMS; harmonics of the firing order not measured \(edge input\) in \1 of \1 updates with a valid RMS: the uncertain count does not cover them$" "$WORK/w20_e.out" \
+  && pass "w20: the summary says the harmonics were not measured" || fail "w20: $(grep '^pair' "$WORK/w20_e.out")"
+awk -F, -v cu="$(col "$WORK/w20_e/updates.csv" main_uncertain)" -v cw="$(col "$WORK/w20_e/updates.csv" main_why)" \
+  'NR > 1 && $cu != "" { n++; if ($cw !~ /harmonics_unmeasured$/) bad++ } END { printf "     w20 edges: %d rows with a known flag, %d without harmonics_unmeasured\n", n, bad; exit !(n >= 5 && !bad) }' "$WORK/w20_e/updates.csv" \
+  && pass "w20: main_why says harmonics_unmeasured in every row with a known flag" || fail "w20: main_why"
 
 # The timer counts from t alone (no count column): the same counts up to a constant, the same
 # updates.

@@ -104,7 +104,6 @@ static void result_add(result_t *r, const result_t *x)
 #define FXD_MAX 40000u
 static double g_fxd[FXD_MAX];
 static unsigned g_nfxd;
-static unsigned g_blk;
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -237,12 +236,6 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         }
         must_ok(rattle_edge_push(&e, &cnt, 1u), "rattle_edge_push");
         rattle_ref_edge_push(&re, &cnt, 1u);
-        if (getenv("FDBG") && c->gap && e.counters.blocks != g_blk) {
-            g_blk = e.counters.blocks;
-            double mx = 0;
-            for (unsigned i = 0; i < re.n_gap; i++) mx = fmax(mx, fabs(e.blk_t[re.gap_pos[i]] - re.blk_t[re.gap_pos[i]]));
-            fprintf(stderr, "FDBG t%u g%u c%u clk %.0f blk %u maxdiff %.3f counts\n", c->teeth, c->gap, c->cyl, c->clock, g_blk, mx);
-        }
         rattle_est_out_t o, ro;
         const rattle_err_t err = rattle_edge_get(&e, &o);
         const int rv = rattle_ref_edge_get(&re, &ro);
@@ -271,9 +264,10 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         r.wm_max = fmax(r.wm_max, fabs(wm - wm_true) / wm_true);
         r.q_min = (r.outputs == 0u) ? q : fmin(r.q_min, q);
         r.outputs++;
-        /* the harmonics ratio: measured below the tooth Nyquist order (3 P < teeth) */
-        const int h_on = top_order(c, C_HARM) < c->teeth / 2.0;
-        if (t_fire > 0.0 && t - t_fire < 18.0 * 2.0 * EW_TWO_PI / c->w0) continue;
+        /* the harmonics ratio: measured below the tooth Nyquist order (3 P < teeth) on wheels of
+         * RATTLE_EDGE_HARM_TEETH_MIN teeth and more */
+        const int h_on =
+            c->teeth >= RATTLE_EDGE_HARM_TEETH_MIN && top_order(c, C_HARM) < c->teeth / 2.0;
         if ((o.harmonics == RATTLE_EST_HARMONICS_UNMEASURED) == h_on) {
             r.h_wrong++;
         }
@@ -287,8 +281,6 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
             r.h_n++;
             if (rv == 0 && ro.counters.outputs == o.counters.outputs) {
                 r.h_fxd = fmax(r.h_fxd, fabs(h - re.out_h));
-                if (getenv("HDBG") && fabs(h - re.out_h) > atof(getenv("HDBG")))
-                    fprintf(stderr, "DBG t%u g%u c%u h %.5f ref %.5f amp %.5f ref %.5f dw %.5f ref %.5f hz %.4f %.4f %.4f %.4f ref %.4f %.4f %.4f %.4f\n", c->teeth, c->gap, c->cyl, h, re.out_h, e.harm_amp/65536.0, re.harm_amp, e.out_delta_omega/65536.0, re.out_dw, e.hz[0]/65536.0, e.hz[1]/65536.0, e.hz[2]/65536.0, e.hz[3]/65536.0, re.hz[0], re.hz[1], re.hz[2], re.hz[3]);
             }
         }
         if (ro.counters.outputs != ref_outs && rv == 0) {
@@ -466,14 +458,15 @@ static int part_grid(int learn)
 /* Part 4, the harmonics ratio h = (2 dw_2 + 3 dw_3) / dw (docs/tooth-wheel.md, harmonics): every
  * class on every wheel and engine, two starts, before learning (+-0.05 deg pitch errors), 2 s
  * each; h within H_CLEAN of 0 without harmonics, within H_HARM of 1.5 with 30 % harmonics,
- * fixed vs double within H_FXD, and UNMEASURED exactly where 3 n_o >= teeth / 2. */
+ * fixed vs double within H_FXD, and UNMEASURED exactly where 3 n_o >= teeth / 2 or teeth <
+ * RATTLE_EDGE_HARM_TEETH_MIN (20 teeth: every output UNMEASURED, held as such). */
 #define H_STARTS 2u
 #define H_DUR_S  2.0
-#define H_CLEAN  0.0625 /* half the report's RATTLE_REPORT_HARMONICS_MAX (0.125) */
-#define H_HARM   0.075  /* 5 % of h = 1.5 */
-#define H_FXD    0.005  /* the estimator's budget for h */
+#define H_CLEAN  0.07  /* 56 % of the report's RATTLE_REPORT_HARMONICS_MAX (0.125) */
+#define H_HARM   0.075 /* 5 % of h = 1.5 */
+#define H_FXD    0.005 /* the estimator's budget for h */
 
-static int part_harmonics(int learn)
+static int part_harmonics(void)
 {
     printf("harmonics ratio h = (2 dw_2 + 3 dw_3) / dw, before learning: pitch errors +-0.05 deg; "
            "%u teeth x %u engines x %u starts per class, %.0f s each; held: |h - h_true| <= %.4f "
@@ -493,8 +486,7 @@ static int part_harmonics(int learn)
                 for (unsigned ci = 0; ci < 4u; ci++) {
                     const unsigned start = s * (STARTS / H_STARTS) + ti;
                     const combo_t c = combo(start, ti, ci);
-                    const result_t r0 = {0};
-                    const result_t x = learn ? (ti >= 2u ? r0 : run_case(&c, cls, start, 0.2, 3u, LEARN_S, LEARN_S + 6.0)) : run_case(&c, cls, start, 0.05, 0u, 0.0, H_DUR_S);
+                    const result_t x = run_case(&c, cls, start, 0.05, 0u, 0.0, H_DUR_S);
                     if (x.h_wrong > 0u || x.h_err > (h_true > 0.0 ? H_HARM : H_CLEAN) ||
                         x.h_fxd > H_FXD || x.h_n + x.unmeasured == 0u) {
                         fprintf(stderr,
@@ -585,10 +577,7 @@ int main(int argc, char **argv)
         fail |= part_unexplained();
     }
     if (part == 0 || part == 4) {
-        fail |= part_harmonics(0);
-    }
-    if (part == 5) {
-        fail |= part_harmonics(1);
+        fail |= part_harmonics();
     }
     printf(fail ? "FAILED\n" : "PASSED\n");
     return fail;

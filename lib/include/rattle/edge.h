@@ -56,6 +56,10 @@ extern "C" {
  * RATTLE_EDGE_HARM_BLOCKS-th (32 revolutions), its orders 2 n_o and 3 n_o in one pass over its
  * positions. */
 #define RATTLE_EDGE_HARM_BLOCKS 16u
+/* Fewest teeth per revolution at which the harmonics ratio is measured (docs/tooth-wheel.md,
+ * harmonics): on coarser wheels the position errors' and the gap fill's share of the bins 2 P,
+ * 3 P is not held below RATTLE_REPORT_HARMONICS_MAX, learned or not: UNMEASURED there. */
+#define RATTLE_EDGE_HARM_TEETH_MIN 36u
 /* Largest learned correction, pitch Q1.15 (half a pitch: a runout of 1 % on 200 teeth is 0.32). */
 #define RATTLE_EDGE_LEARN_MAX 16383
 
@@ -154,8 +158,9 @@ typedef struct rattle_edge {
     uint8_t synced;    /* block positions known (gap found, or the first block started) */
     uint8_t zero_run;  /* consecutive equal timestamps (saturating) */
     uint8_t running;   /* an edge was accepted since the last fault or reset */
-    uint8_t harm_on;   /* the harmonics ratio is measured: 3 P < teeth (3 n_o below the tooth
-                          Nyquist order teeth / 2), else RATTLE_EST_HARMONICS_UNMEASURED */
+    uint8_t harm_on;   /* the harmonics ratio is measured: teeth >= RATTLE_EDGE_HARM_TEETH_MIN
+                          and 3 P < teeth (3 n_o below the tooth Nyquist order teeth / 2), else
+                          RATTLE_EST_HARMONICS_UNMEASURED */
     uint8_t harm_wait; /* blocks to close before the next measured block (countdown) */
     uint8_t harm_pend; /* the measured block's phasors (hz) wait for the next block's mean */
     /* hot path */

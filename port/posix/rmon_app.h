@@ -105,9 +105,10 @@ typedef struct rmon_status {
                            quality): an invalid one now is an estimate lost, not one not yet
                            reached */
     bool harmonics_unmeasured; /* the estimate is valid but its input does not measure the
-                                  harmonics of the firing order (the edge input,
+                                  harmonics of the firing order (the edge input on a wheel of
+                                  fewer than 36 teeth or with 3 n_o >= teeth / 2,
                                   RATTLE_EST_HARMONICS_UNMEASURED): an Uncertain 0 then does
-                                  not cover them (docs/tooth-wheel.md, "No harmonics ratio") */
+                                  not cover them (docs/tooth-wheel.md, harmonics ratio) */
 } rmon_status_t;
 
 /* Application state; caller-allocated. The bus node itself is lib's (rattle/node.h); this adds

@@ -176,7 +176,7 @@ static void test_same_as_edge_input(void **state)
         const rattle_err_t er = rattle_monitor_update(&mon, &rep, 1u);
         const rattle_report_in_t in = {a.omega_m, a.delta_omega, mon.half_order, 70 << 16,
                                        (uint8_t)(ea == RATTLE_OK ? 1u : 0u), 1u, 1u,
-                                       /* the edge input's h: not measured, never flagged */
+                                       /* the edge input's h (measured on 60 teeth) */
                                        rattle_report_harmonics_high(a.harmonics),
                                        0u}; /* zeta 0: computed from the coefficients */
         rattle_drag_cache_t cache;

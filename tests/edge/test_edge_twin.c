@@ -3,8 +3,8 @@
  * the next one, e.g. a full capture ring) before any edge, while settling, on a valid output and
  * twice in a row, on a 60-2 wheel and one without a gap. After every call both must agree on the
  * state, the fault and every counter, and a valid output on delta_omega within the phase table's
- * 0.5 % and omega_m within 0.01 %; the edges after a hole start anew in both (no interval across
- * it). Prints the largest differences. */
+ * 0.5 %, omega_m within 0.01 % and the harmonics ratio within 0.005; the edges after a hole start
+ * anew in both (no interval across it). Prints the largest differences. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -38,7 +38,7 @@ static void wheel(ew_t *g, unsigned gap)
 }
 
 typedef struct {
-    double dw_max, wm_max;
+    double dw_max, wm_max, h_max;
     unsigned valid, compared;
 } diff_t;
 
@@ -71,6 +71,12 @@ static void agree(const rattle_edge_t *e, const rattle_ref_edge_t *r, diff_t *d)
         d->valid++;
         assert_true(fabs(dw - rdw) <= 0.005 * rdw);
         assert_true(fabs(wm - rwm) <= 1e-4 * rwm);
+        /* the harmonics ratio (60 teeth: measured by both), within the budget of 0.005 */
+        assert_true(o.harmonics <= RATTLE_EST_HARMONICS_MAX);
+        assert_true(ro.harmonics <= RATTLE_EST_HARMONICS_MAX);
+        const double dh = fabs((double)o.harmonics - (double)ro.harmonics) / 4096.0;
+        d->h_max = fmax(d->h_max, dh);
+        assert_true(dh <= 0.005);
     }
 }
 
@@ -126,8 +132,8 @@ static void run(unsigned gap)
     assert_int_equal(e.counters.lost, 4u); /* the holes only: no interval across them */
     print_message("twin, gap %u: %u steps compared, %u of them with a valid output; max |fixed - "
                   "double| dw %.4f "
-                  "%%, omega_m %.5f %%\n",
-                  gap, d.compared, d.valid, 100 * d.dw_max, 100 * d.wm_max);
+                  "%%, omega_m %.5f %%, h %.5f\n",
+                  gap, d.compared, d.valid, 100 * d.dw_max, 100 * d.wm_max, d.h_max);
 }
 
 static void test_lost_twin_gap(void **state)

@@ -5,12 +5,14 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include <cmocka.h>
 
 #include "edge_wheel.h"
 #include "rattle/edge.h"
+#include "rattle/advanced/report.h"
 
 #define TEETH 60u
 
@@ -474,6 +476,67 @@ static void test_learning(void **state)
     }
 }
 
+/* The harmonics ratio of the last valid output over 4 s (UNMEASURED if none measured) of a wheel
+ * of `teeth` teeth (gap 2, no position errors) on an engine of `cyl` cylinders (firing order
+ * cyl / 2 at 800 rpm) with the firing order dw and its 2nd and 3rd harmonics dw2, dw3, rad/s. */
+static uint16_t harm_run(unsigned teeth, unsigned cyl, double dw, double dw2, double dw3)
+{
+    static rattle_edge_t e;
+    rattle_edge_config_t c = cfg_base(2u);
+    c.teeth = (uint8_t)teeth;
+    c.cylinders = (uint8_t)cyl;
+    assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+    ew_t g;
+    memset(&g, 0, sizeof(g));
+    g.order = cyl / 2.0;
+    g.w0 = 83.78;
+    g.dw = dw;
+    g.phi0 = 0.4;
+    g.teeth = teeth;
+    g.gap = 2u;
+    g.clock = 8e6;
+    g.count0 = 0xFFF00000u;
+    const double amp[2] = {dw2, dw3};
+    for (unsigned h = 0; h < 2u; h++) {
+        g.extra[g.n_extra].order = (h + 2.0) * g.order;
+        g.extra[g.n_extra].amp = amp[h];
+        g.extra[g.n_extra].phase = 1.1 * h;
+        g.n_extra++;
+    }
+    ew_start(&g, 0.0);
+    uint32_t last;
+    const unsigned edges = (unsigned)(4.0 * 83.78 / EW_TWO_PI * (teeth - 2u));
+    assert_true(feed(&e, &g, edges, &last) >= 5u);
+    rattle_est_out_t o;
+    assert_int_equal(rattle_edge_get(&e, &o), RATTLE_OK);
+    return o.harmonics;
+}
+
+/* The harmonics ratio h = (2 dw_2 + 3 dw_3) / dw (docs/tooth-wheel.md, harmonics): a new user's
+ * signal (firing order 10 rad/s, its 2nd harmonic 2.5 rad/s: h = 0.5) on a 60-2 wheel is
+ * measured and flagged by the report's rule as its CSV is; the firing order alone is not
+ * flagged; a ratio above RATTLE_EST_HARMONICS_MAX saturates there; below
+ * RATTLE_EDGE_HARM_TEETH_MIN teeth, or with 3 n_o at or above the tooth Nyquist order teeth / 2,
+ * it is UNMEASURED (never flagged). */
+static void test_harmonics(void **state)
+{
+    (void)state;
+    const uint16_t h = harm_run(TEETH, 6u, 10.0, 2.5, 0.0);
+    assert_true(h >= 2048u - 205u && h <= 2048u + 205u); /* 0.5 +- 0.05 */
+    assert_true(rattle_report_harmonics_high(h) != 0u);
+    const uint16_t h0 = harm_run(TEETH, 6u, 10.0, 0.0, 0.0);
+    printf("harmonics, 60-2 wheel: h %.4f (true 0.5), firing order alone %.4f\n", h / 4096.0,
+           h0 / 4096.0);
+    assert_true(h0 < 205u); /* below 0.05 */
+    assert_true(rattle_report_harmonics_high(h0) == 0u);
+    /* 3 x 30 rad/s against 0.5 rad/s: h = 180, saturated */
+    assert_int_equal(harm_run(TEETH, 6u, 0.5, 0.0, 30.0), RATTLE_EST_HARMONICS_MAX);
+    /* 20 teeth (below 36), and 12 cylinders on 36 teeth (3 n_o = 18 = teeth / 2) */
+    assert_int_equal(harm_run(20u, 4u, 10.0, 2.5, 0.0), RATTLE_EST_HARMONICS_UNMEASURED);
+    assert_int_equal(harm_run(36u, 12u, 10.0, 2.5, 0.0), RATTLE_EST_HARMONICS_UNMEASURED);
+    assert_true(rattle_report_harmonics_high(RATTLE_EST_HARMONICS_UNMEASURED) == 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -487,6 +550,7 @@ int main(void)
         cmocka_unit_test(test_reset_and_counters),
         cmocka_unit_test(test_unexplained),
         cmocka_unit_test(test_learning),
+        cmocka_unit_test(test_harmonics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -105,6 +105,7 @@ size_t edge_report_pass(edge_report_t *r, const rattle_edge_t *e, uint32_t pass,
     put_s(&w, " dw ");
     put_x(&w, (uint32_t)o.delta_omega);
     put_kv(&w, "q", o.quality);
+    put_kv(&w, "h", o.harmonics);
     put_kv(&w, "out", c.outputs);
     put_kv(&w, "rst", c.resets);
     put_kv(&w, "fault", c.last_fault);

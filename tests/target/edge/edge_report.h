@@ -23,7 +23,8 @@ void edge_report_init(edge_report_t *r);
 
 /* After pass `pass`: if something changed, write one line into buf (size EDGE_REPORT_LINE) and
  * return its length; else return 0. The line is "edge <pass> <state> w <omega_m> dw <delta_omega>
- * q <quality> out <outputs> rst <resets> fault <last_fault>" (hex Q15.16 values). */
+ * q <quality> h <harmonics> out <outputs> rst <resets> fault <last_fault>" (hex Q15.16 values;
+ * quality Q0.16 and the harmonics ratio UQ4.12 or 65535 unmeasured, decimal). */
 size_t edge_report_pass(edge_report_t *r, const rattle_edge_t *e, uint32_t pass, char *buf);
 
 /* The final line(s): every counter and the learned pitch errors, into buf; returns the length. */

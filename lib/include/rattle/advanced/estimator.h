@@ -121,7 +121,8 @@ typedef struct rattle_est_out {
                                  saturating), measured over one engine cycle every
                                  RATTLE_EST_HARM_PERIODS periods (docs/estimator.md, harmonics);
                                  RATTLE_EST_HARMONICS_UNMEASURED from an input that does not
-                                 measure it (the edge input); 0 unless state == VALID */
+                                 measure it (the edge input below RATTLE_EDGE_HARM_TEETH_MIN
+                                 teeth or with 3 n_o >= teeth / 2); 0 unless state == VALID */
     uint8_t state;            /* rattle_est_state_t */
     uint8_t last_fault;       /* rattle_est_fault_t of the last fault reset */
     uint32_t periods;         /* complete excitation periods since the last reset */

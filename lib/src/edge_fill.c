@@ -200,27 +200,34 @@ void rattle_edge_fill_pass(const rattle_edge_t *e, rattle_edge_fill_ctx_t *f, ui
     f->raw_b = (p0 == 0u) ? &f->raw[g] : &f->raw[0];
 }
 
+/* Row i of (I - K_gg)^-1 K_gp d, counts, rounded: the counts of raw (Q30) and its fraction (Q16)
+ * apart, so that neither product leaves 64 bits and the fraction is not dropped (fill_m's
+ * entries reach 4.7: a dropped fraction moved the fill by up to 4 counts against the double
+ * twin). Out of line: its locals stay out of rattle_edge_fill_end()'s frame (the edge path's
+ * stack bound). */
+static RATTLE_NOINLINE int64_t fill_offset(const rattle_edge_t *e, const rattle_edge_fill_ctx_t *f,
+                                           uint32_t i)
+{
+    const uint32_t ng = 2u * (uint32_t)e->gap;
+    int64_t acc = 0;
+    int64_t acc_f = 0;
+    for (uint32_t j = 0u; j < ng; j++) {
+        const int64_t r = f->raw[j];
+        const int64_t ri = rattle_asr64(r, 30u);
+        const int64_t rf = rattle_asr64(r - (ri * ONE_Q30), 14u);
+        acc += (int64_t)e->fill_m[i][j] * ri;
+        acc_f += (int64_t)e->fill_m[i][j] * rf;
+    }
+    return rattle_rshift_round(acc + rattle_rshift_round(acc_f, 16u), 24u);
+}
+
 void rattle_edge_fill_end(rattle_edge_t *e, const rattle_edge_fill_ctx_t *f, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
     const uint32_t ng = 2u * (uint32_t)e->gap;
     for (uint32_t i = 0u; i < ng; i++) {
-        /* (I - K_gg)^-1 K_gp d: the counts of raw (Q30) and its fraction (Q16) apart, so
-         * that neither product leaves 64 bits and the fraction is not dropped (fill_m's
-         * entries reach 5: a dropped fraction would move the fill by up to 5 counts per
-         * missing position) */
-        int64_t acc = 0;
-        int64_t acc_f = 0;
-        for (uint32_t j = 0u; j < ng; j++) {
-            const int64_t r = f->raw[j];
-            const int64_t ri = rattle_asr64(r, 30u);
-            const int64_t rf = rattle_asr64(r - (ri * ONE_Q30), 14u);
-            acc += (int64_t)e->fill_m[i][j] * ri;
-            acc_f += (int64_t)e->fill_m[i][j] * rf;
-        }
-        acc += rattle_rshift_round(acc_f, 16u);
         const uint32_t gp = fill_pos(e, i);
-        const int64_t target = fill_line(e, f, gp) + rattle_rshift_round(acc, 24u);
+        const int64_t target = fill_line(e, f, gp) + fill_offset(e, f, i);
         int64_t t = (int64_t)e->blk_t[gp];
         for (uint32_t it = 0u; it < 3u; it++) {
             int64_t du;

@@ -294,9 +294,9 @@ static void harm_block(rattle_ref_edge_t *e, double t_end, double m)
     if (e->harm_pend) {
         const double dm = e->zm[0] - e->zm[2];
         e->harm_amp = 0.0;
-        for (unsigned i = 0u; i < 2u; i++) {
-            const double q = (i + 2.0) * e->periods;
-            e->harm_amp += (i + 2.0) * hypot(e->hz[2u * i], e->hz[2u * i + 1u] + dm / (TWO_PI * q));
+        for (unsigned h = 2u, k = 0u; h <= 3u; h++, k += 2u) {
+            const double q = (double)h * e->periods;
+            e->harm_amp += h * hypot(e->hz[k], e->hz[k + 1u] + dm / (TWO_PI * q));
         }
         e->harm_pend = 0;
     }
@@ -307,9 +307,9 @@ static void harm_block(rattle_ref_edge_t *e, double t_end, double m)
     double s[4] = {0};
     for (unsigned p = 0u; p < e->block_len; p++) {
         const double psi = TWO_PI * time_at(e, p) / t_end;
-        for (unsigned i = 0u; i < 2u; i++) {
-            s[2u * i] += cos((i + 2.0) * e->periods * psi);
-            s[2u * i + 1u] += sin((i + 2.0) * e->periods * psi);
+        for (unsigned h = 2u, k = 0u; h <= 3u; h++, k += 2u) {
+            s[k] += cos((double)h * e->periods * psi);
+            s[k + 1u] += sin((double)h * e->periods * psi);
         }
     }
     for (unsigned i = 0u; i < 4u; i++) {

@@ -436,12 +436,13 @@ static void edge_harm_finish(rattle_edge_t *e)
 {
     const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
     uint64_t amp = 0u;
-    for (uint32_t i = 0u; i < 2u; i++) {
-        const uint32_t order = i + 2u;
+    /* hz[k], hz[k + 1]: the phasor of harmonic 2 + k / 2 of the firing order */
+    for (uint32_t k = 0u; k < 4u; k += 2u) {
+        const uint32_t order = (k / 2u) + 2u;
         const int64_t q = (int64_t)order * (int64_t)e->periods;
         const int64_t ramp = rattle_rshift_round((dm * RATTLE_EDGE_INV_TWO_PI_Q16) / q, 16u);
-        const int64_t a = e->hz[2u * i];
-        const int64_t b = (int64_t)edge_sat32((int64_t)e->hz[(2u * i) + 1u] + ramp);
+        const int64_t a = e->hz[k];
+        const int64_t b = (int64_t)edge_sat32((int64_t)e->hz[k + 1u] + ramp);
         /* |a|, |b| <= 2^31: a^2 + b^2 < 2^63 */
         const int64_t pw = (a * a) + (b * b);
         amp += (uint64_t)order * rattle_isqrt64((uint64_t)pw);

@@ -6,43 +6,11 @@
 #include <stdio.h>
 #include <string.h>
 
-#define REF_PI 3.14159265358979323846 /* as ref/ref_drag.c */
-
-void sim_drag_prepare(sim_drag_ctx_t *c)
-{
-    const rattle_ref_drag_t *p = &c->drag;
-    c->nu = rattle_ref_oil_viscosity(&c->oil, c->temp_c);
-    c->dm_mm = p->dm * 1e3;
-    c->f0_scaled = 1e-7 * p->f0;
-    c->t0_low = 160e-7 * p->f0 * c->dm_mm * c->dm_mm * c->dm_mm;
-    const double d = p->diameter;
-    c->cm_geometry = 1.36 * pow(p->depth / d, 0.45) * pow(p->volume / (d * d * d), 0.1);
-}
-
 double sim_drag_model_prepared(const sim_drag_ctx_t *c, double omega_w)
 {
-    /* rattle_ref_drag_torque's total, its products in its order (left to right) */
-    const rattle_ref_drag_t *p = &c->drag;
-    if (p->mode == (int)RATTLE_DRAG_CONSTANT) {
-        return omega_w >= 0.0 ? p->t_const : -p->t_const;
-    }
-    const double w = fabs(omega_w), nu = c->nu;
-    const double n_rpm = w * 60.0 / (2.0 * REF_PI);
-    const double nu_n = nu * n_rpm;
-    double t0_nmm = c->t0_low;
-    if (nu_n >= 2000.0) {
-        t0_nmm = c->f0_scaled * pow(nu_n, 2.0 / 3.0) * c->dm_mm * c->dm_mm * c->dm_mm;
-    }
-    const double bearing = t0_nmm * 1e-3 + p->t1;
-    double churn = 0.0;
-    if (w > 0.0 && p->depth > 0.0) {
-        const double nu_si = nu * 1e-6, r = p->radius;
-        const double re = w * r * r / nu_si, fr = w * w * r / RATTLE_REF_G;
-        const double cm = c->cm_geometry * pow(re, -0.21) * pow(fr, -0.6);
-        churn = 0.5 * p->density * w * w * r * r * r * p->area * cm;
-    }
-    const double total = bearing + churn;
-    return omega_w >= 0.0 ? total : -total;
+    rattle_ref_drag_out_t out;
+    rattle_ref_drag_eval(&c->drag, &c->prep, fabs(omega_w), &out);
+    return omega_w >= 0.0 ? out.total : -out.total;
 }
 
 /* Table point k (< SIM_DRAG_TAB), computed on first use. */
@@ -61,9 +29,11 @@ static inline double lookup(const sim_drag_ctx_t *c, double omega_w)
     if (c->tab_step > 0.0) {
         double x = w / c->tab_step;
         if (x < (double)(SIM_DRAG_TAB - 1)) {
-            size_t i = (size_t)x;
+            /* through long: 0 <= x < 4095, the same integer as (size_t)x, but one instruction
+             * each way (the unsigned 64-bit conversions are a compare-and-branch sequence) */
+            long i = (long)x;
             double f = x - (double)i;
-            double t0 = tab_at(c, i), t1 = tab_at(c, i + 1);
+            double t0 = tab_at(c, (size_t)i), t1 = tab_at(c, (size_t)i + 1u);
             double t = t0 + f * (t1 - t0);
             return omega_w >= 0.0 ? t : -t;
         }
@@ -177,7 +147,7 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
             wmax *= 3.0 * p->rb_pinion * p->pinion_ratio / p->rb_wheel;
             d->tab_step = wmax / (double)(SIM_DRAG_TAB - 1);
             d->fill = d->tab;
-            sim_drag_prepare(d);
+            rattle_ref_drag_prepare(&d->drag, &d->oil, d->temp_c, &d->prep);
             for (unsigned k = 0; k < SIM_DRAG_TAB; ++k) {
                 d->tab[k] = (double)NAN;
             }
@@ -198,15 +168,12 @@ bool sim_plant_apply(sim_plant_t *pl, char *err, size_t errlen)
 static bool check_drive(sim_plant_t *pl, char *err, size_t errlen)
 {
     const sim_scenario_t *sc = &pl->sc;
-    rattle_conf_gearbox_t *gb = &pl->gb;
+    const rattle_conf_gearbox_t *gb = &pl->gb;
     if (sc->omega_m_set || sc->rate_line != 0u) {
         char msg[300];
-        const double rate = gb->sample_rate;
-        gb->sample_rate = pl->sample_rate; /* the scenario's rate, restored below */
-        rattle_conf_speed_t r = rattle_conf_check_speed(
-            gb, pl->drive.omega_m, sc->omega_m_set ? "[drive] omega_m" : "[engine] idle_speed", msg,
-            sizeof msg);
-        gb->sample_rate = rate;
+        rattle_conf_speed_t r = rattle_conf_check_speed_rate(
+            gb, pl->drive.omega_m, pl->sample_rate,
+            sc->omega_m_set ? "[drive] omega_m" : "[engine] idle_speed", msg, sizeof msg);
         if (r != RATTLE_CONF_SPEED_OK) {
             unsigned line = r == RATTLE_CONF_SPEED_RATE && sc->rate_line != 0u ? sc->rate_line
                                                                                : sc->omega_m_line;

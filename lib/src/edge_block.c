@@ -151,8 +151,8 @@ static void edge_publish(rattle_edge_t *e)
 }
 
 /* Finalize the previous block (index 1) with the drift correction from its neighbours' means
- * and take it into the window. */
-static void edge_finalize(rattle_edge_t *e)
+ * and take it into the window. Out of line: rattle_edge_block_end()'s frame stays small. */
+static RATTLE_NOINLINE void edge_finalize(rattle_edge_t *e)
 {
     for (uint32_t i = RATTLE_EDGE_HIST - 1u; i > 0u; i--) {
         e->fa[i] = e->fa[i - 1u];
@@ -204,20 +204,22 @@ int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
     return (num < 0) ? -(int64_t)q : (int64_t)q;
 }
 
-/* Deviation of position p (tooth k) from the parabola through positions 0, N, 2 N, pitch Q1.15. */
-static int64_t edge_dev(const rattle_edge_t *e, uint32_t p, uint32_t k, int64_t t_n, int64_t t_end)
+/* Deviation of corrected time t (counts) from the parabola through positions 0, N, 2 N at a
+ * position whose parabola numerator is num (the parabola num / (2 N^2) counts), pitch Q1.15. */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_dev(int64_t t, int64_t num, int64_t den2,
+                                                    int64_t pitch)
 {
-    const int64_t n = (int64_t)e->teeth;
-    const int64_t x = (int64_t)p;
-    /* q(x) = t_n x (2N - x) / N^2 + t_end x (x - N) / (2 N^2) */
-    const int64_t num = (2 * t_n * x * ((2 * n) - x)) + (t_end * x * (x - n));
-    const int64_t q = rattle_edge_div_trunc(num, 2 * n * n);
-    const int64_t d = edge_time(e, p, k) - q;
-    return rattle_edge_div_trunc(d * 32768, (int64_t)e->pitch_ct);
+    const int64_t d = t - rattle_edge_div_trunc(num, den2);
+    return rattle_edge_div_trunc(d * 32768, pitch);
 }
 
-/* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen. */
-static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
+/* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen.
+ * The parabola through the block's tooth-0 edges, q(x) = t_n x (2N - x) / N^2 + t_end x (x - N)
+ * / (2 N^2), by its numerator num(x) = 2 t_n x (2N - x) + t_end x (x - N), stepped exactly from
+ * tooth to tooth (a quadratic: its second difference 2 t_end - 4 t_n), and num(x + N) = num(x) +
+ * 2 t_n N^2 + 2 N x (t_end - 2 t_n) for the second revolution: no product per position. Its own
+ * frame (the stack bound): not in rattle_edge_block_end()'s. */
+static RATTLE_NOINLINE void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
 {
     const int64_t z2 = ((int64_t)e->za[0] * e->za[0]) + ((int64_t)e->zb[0] * e->zb[0]);
     const int64_t lim = rattle_asr64((int64_t)e->zm[0] * (int64_t)RATTLE_EDGE_LEARN_DW_MAX, 16u);
@@ -226,12 +228,27 @@ static void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         rattle_edge_count(&e->counters.learn_frozen);
         return;
     }
-    const int64_t t_n = edge_time(e, e->teeth, 0u);
-    const uint32_t present = (uint32_t)e->teeth - e->gap;
-    const int64_t d0 = edge_dev(e, 0u, 0u, t_n, (int64_t)t_end);
+    const uint32_t teeth = e->teeth;
+    const int64_t n = (int64_t)teeth;
+    const int64_t den2 = 2 * n * n;
+    const int64_t pitch = (int64_t)e->pitch_ct;
+    const int64_t t_n = edge_time(e, teeth, 0u);
+    const int64_t te = (int64_t)t_end;
+    const uint32_t present = teeth - (uint32_t)e->gap;
+    /* num(0) = 0 */
+    const int64_t d0 = edge_dev(edge_time(e, 0u, 0u), 0, den2, pitch);
+    /* num(1) - num(0), the second difference, num(N) - num(0) and its step per tooth */
+    int64_t dn = (2 * t_n * ((2 * n) - 1)) + (te * (1 - n));
+    const int64_t ddn = (2 * te) - (4 * t_n);
+    int64_t off = 2 * t_n * n * n;
+    const int64_t doff = 2 * n * (te - (2 * t_n));
+    int64_t num = 0;
     for (uint32_t k = 1u; k < present; k++) {
-        const int64_t dev = ((edge_dev(e, k, k, t_n, (int64_t)t_end) +
-                              edge_dev(e, k + e->teeth, k, t_n, (int64_t)t_end)) /
+        num += dn;
+        dn += ddn;
+        off += doff;
+        const int64_t dev = ((edge_dev(edge_time(e, k, k), num, den2, pitch) +
+                              edge_dev(edge_time(e, k + teeth, k), num + off, den2, pitch)) /
                              2) -
                             d0;
         /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and
@@ -297,6 +314,32 @@ static RATTLE_NOINLINE int64_t edge_harmonics(rattle_edge_t *e, uint32_t psi)
     return g;
 }
 
+/* The gap model at block phase psi without the harmonics' sums (a block between fits): the
+ * same terms as edge_harmonics(), summed in the same order. */
+static RATTLE_NOINLINE int64_t edge_model(const rattle_edge_t *e, uint32_t psi)
+{
+    const int16_t *const tab_s = rattle_est_sin_q15;
+    const int16_t *const tab_c = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
+    int64_t g = 0;
+    uint32_t ang = psi;
+    const rattle_edge_harm_t *hp = e->harm;
+    for (uint32_t i = e->fill_np; i > 0u; i--) {
+        const uint32_t bin = ang >> RATTLE_EST_TABLE_SHIFT;
+        g += (int64_t)hp->a * tab_s[bin];
+        g += (int64_t)hp->bn * tab_c[bin];
+        ang += psi;
+        hp++;
+    }
+    const uint8_t *const xq = &e->fill_q[e->fill_np];
+    for (uint32_t i = 0u; i < e->fill_nx; i++) {
+        const uint32_t bin = (psi * (uint32_t)xq[i]) >> RATTLE_EST_TABLE_SHIFT;
+        g += (int64_t)hp->a * tab_s[bin];
+        g += (int64_t)hp->bn * tab_c[bin];
+        hp++;
+    }
+    return g;
+}
+
 /* Corrected time of a position (blk_t, the learned correction corr of its tooth, pitch_ct),
  * counts, at least 0 (edge_time()); below 2^32. */
 static inline RATTLE_ALWAYS_INLINE uint32_t edge_time_at(uint32_t t, int32_t corr, int32_t pitch)
@@ -322,9 +365,10 @@ static inline RATTLE_ALWAYS_INLINE void edge_phasor_add(const edge_scale_t *sc, 
 }
 
 /* The block's pass over positions p0 .. p0 + count - 1 (tooth0 the first one's tooth), in
- * position order, without the fill: Z's and the harmonics' sums. */
+ * position order, without the fill: Z's sums and, on a fit block with a gap (sums), the
+ * harmonics' sums. */
 static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, edge_sums_t *s,
-                                      uint32_t p0, uint32_t tooth0, uint32_t count)
+                                      uint32_t p0, uint32_t tooth0, uint32_t count, bool sums)
 {
     const uint32_t *const bt = &e->blk_t[p0];
     const int16_t *const cr = &e->corr[tooth0];
@@ -334,7 +378,9 @@ static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, 
     for (uint32_t j = 0u; j < count; j++) {
         const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
         edge_phasor_add(sc, tp, &zc, &zs);
-        (void)edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        if (sums) {
+            (void)edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        }
     }
     s->sc = zc;
     s->ss = zs;
@@ -348,7 +394,8 @@ static RATTLE_NOINLINE void edge_pass(rattle_edge_t *e, const edge_scale_t *sc, 
  * own frame (the stack bound): the per-position work inlined here, not in
  * rattle_edge_block_end()'s frame. */
 static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t *sc, edge_sums_t *s,
-                                           rattle_edge_fill_ctx_t *f, uint32_t p0, uint32_t count)
+                                           rattle_edge_fill_ctx_t *f, uint32_t p0, uint32_t count,
+                                           bool fit)
 {
     rattle_edge_fill_pass(e, f, p0);
     const uint32_t *const bt = &e->blk_t[p0];
@@ -369,8 +416,8 @@ static RATTLE_NOINLINE void edge_pass_fill(rattle_edge_t *e, const edge_scale_t 
     for (uint32_t j = 0u; j < count; j++) {
         const uint32_t tp = edge_time_at(bt[j], cr[j], pitch);
         edge_phasor_add(sc, tp, &zc, &zs);
-        const int64_t g =
-            edge_harmonics(e, (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC));
+        const uint32_t psi = (uint32_t)(((uint64_t)tp * sc->k1) >> RATTLE_EDGE_K_FRAC);
+        const int64_t g = fit ? edge_harmonics(e, psi) : edge_model(e, psi);
         /* d = t - line + dev in 32 bits: t - line clamped to +-2^30, |dev| < 2^30 (|r23| <=
          * 2^24, t_blk < 2^31), so |d| < 2^31 and the kernel products are 32 x 32 bits */
         const int64_t line = u0 + rattle_asr64(s_lp, 16u);
@@ -473,12 +520,12 @@ static void edge_harm_block(rattle_edge_t *e, uint64_t k1, int64_t m)
     }
 }
 
-void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
+/* The block's passes, its phasor and mean into the history, the gap model's fit. Its own frame
+ * (the fill's context, the phase scales): rattle_edge_block_end()'s learning and windows do
+ * not stack on it. */
+static RATTLE_NOINLINE void edge_block_sums(rattle_edge_t *e, uint32_t t_end)
 {
     const uint32_t n = e->block_len;
-    if ((n == 0u) || (t_end == 0u)) {
-        return; /* not initialized, or a block of no duration: nothing to close */
-    }
     if (e->pitch_ct == 0u) {
         e->pitch_ct = t_end / n;
     }
@@ -489,9 +536,14 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     sc.k_hi = (uint32_t)(k >> 32u);
     sc.k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     edge_sums_t sums = {0};
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        e->harm[i].nc = 0;
-        e->harm[i].s = 0;
+    /* the gap model's phasors fitted on this block (every RATTLE_EDGE_FIT_BLOCKS-th) */
+    const bool fit = (e->fill_fit == 0u);
+    e->fill_fit = fit ? (uint8_t)(RATTLE_EDGE_FIT_BLOCKS - 1u) : (uint8_t)(e->fill_fit - 1u);
+    if (fit) {
+        for (uint32_t i = 0u; i < e->fill_k; i++) {
+            e->harm[i].nc = 0;
+            e->harm[i].s = 0;
+        }
     }
     const uint32_t teeth = e->teeth;
     const uint32_t present = teeth - (uint32_t)e->gap;
@@ -501,14 +553,15 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
          * matter) */
         rattle_edge_fill_ctx_t fill;
         rattle_edge_fill_begin(e, t_end, &fill);
-        edge_pass_fill(e, &sc, &sums, &fill, 0u, present);
-        edge_pass_fill(e, &sc, &sums, &fill, teeth, present);
+        edge_pass_fill(e, &sc, &sums, &fill, 0u, present, fit);
+        edge_pass_fill(e, &sc, &sums, &fill, teeth, present, fit);
         rattle_edge_fill_end(e, &fill, t_end);
-        edge_pass(e, &sc, &sums, present, present, e->gap);
-        edge_pass(e, &sc, &sums, teeth + present, present, e->gap);
+        edge_pass(e, &sc, &sums, present, present, e->gap, fit);
+        edge_pass(e, &sc, &sums, teeth + present, present, e->gap, fit);
     } else {
-        edge_pass(e, &sc, &sums, 0u, 0u, teeth);
-        edge_pass(e, &sc, &sums, teeth, 0u, teeth);
+        /* no gap model (fill_k 0) */
+        edge_pass(e, &sc, &sums, 0u, 0u, teeth, false);
+        edge_pass(e, &sc, &sums, teeth, 0u, teeth, false);
     }
     const int64_t sc_sum = sums.sc;
     const int64_t ss_sum = sums.ss;
@@ -519,19 +572,31 @@ void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
     const int64_t den = (int64_t)n * 32767;
     const int32_t a = edge_sat32(edge_div_round(2 * m * sc_sum, den));
     const int32_t b = edge_sat32(edge_div_round(2 * m * ss_sum, den));
-    /* the gap model's phasors of this block / q, in place of the last block's (the fill used
-     * those): a_q from minus the sum of cos, b_q negated (the rounding and the clamp are odd
-     * functions) */
-    for (uint32_t i = 0u; i < e->fill_k; i++) {
-        const int64_t dq = den * (int64_t)e->fill_q[i];
-        e->harm[i].a = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].nc, dq));
-        e->harm[i].bn = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].s, dq));
+    /* on a fit block, the gap model's phasors of this block / q, in place of the ones the fill
+     * used: a_q from minus the sum of cos, b_q negated (the rounding and the clamp are odd
+     * functions), and the mean they are relative to */
+    if (fit) {
+        for (uint32_t i = 0u; i < e->fill_k; i++) {
+            const int64_t dq = den * (int64_t)e->fill_q[i];
+            e->harm[i].a = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].nc, dq));
+            e->harm[i].bn = -edge_sat32(edge_div_round(2 * m * (int64_t)e->harm[i].s, dq));
+        }
+        e->harm_m = edge_sat32(m);
     }
     edge_push_hist(e, a, b, edge_sat32(m), t_end);
     if (e->harm_on != 0u) {
         edge_harm_block(e, sc.k1, m);
     }
     rattle_edge_count(&e->counters.blocks);
+}
+
+void rattle_edge_block_end(rattle_edge_t *e, uint32_t t_end)
+{
+    const uint32_t n = e->block_len;
+    if ((n == 0u) || (t_end == 0u)) {
+        return; /* not initialized, or a block of no duration: nothing to close */
+    }
+    edge_block_sums(e, t_end);
     if ((e->learn_on != 0u) && (e->learn_shift != 0u)) {
         edge_learn_block(e, t_end);
     }

@@ -6,11 +6,9 @@
  * runout as well as of the harmonics, so the rectangle window of one cycle keeps them out of the
  * two bins (one period would not: a half order leaks into them).
  *
- * The hot path (estimator_track.c) does not carry the two extra bins: for the measured cycle
- * and the period before it its acceptance limit is 0, so it hands every sample to the slow loop
- * here, which takes the sample as the hot path does and, in the measured period, adds it to the
- * four harmonic sums; the samples that cross a half turn (and may close a period) it leaves to
- * the caller (rattle_est_harm_cross()). */
+ * The hot path (estimator_track.c) carries the two extra bins only in the measured cycle: there
+ * e->slow has RATTLE_EST_SLOW_HARM, and its one test of e->slow per sample (shared with the window
+ * edges' running sums) sends each sample, once taken, to rattle_est_harm_take() here. */
 #include "estimator_internal.h"
 
 #include <stdbool.h>
@@ -20,64 +18,33 @@
 
 #define CNT_ONE ((int64_t)0x10000) /* one sample in the Q16 weight sums */
 
-/* Add a sample of the measured cycle (x = sample - baseline, rad/s Q15.16, as the slow loop
- * forms it before it takes the sample; e->phase is the sample's phase) to the four harmonic
- * sums (inline in the slow loop; rattle_est_harm_add() for the caller's samples). Sin and cos
- * of a full-turn bin b are two lookups without a sign, table[b] and
- * table[b + RATTLE_EST_TABLE_COS] (the table holds a turn and a quarter). */
-static inline RATTLE_ALWAYS_INLINE void harm_add(rattle_est_t *e, int32_t x)
+/* Add a sample of the measured cycle (x = sample - baseline, rad/s Q15.16, as the hot path
+ * formed it; e->phase is the sample's phase) to the four harmonic sums. Sin and cos of a full-turn
+ * bin b are two lookups without a sign, table[b] and table[b + RATTLE_EST_TABLE_COS] (the table
+ * holds a turn and a quarter). */
+void rattle_est_harm_take(rattle_est_t *e, int32_t x)
 {
+    if ((e->slow & RATTLE_EST_SLOW_EDGE) != 0u) {
+        rattle_est_run_cs(e, e->sum_c, e->sum_s); /* also a window edge's period */
+    }
     const int16_t *const tab = rattle_est_sin_q15;
     const int16_t *const tab_cos = &rattle_est_sin_q15[RATTLE_EST_TABLE_COS];
     /* x less the firing order of the last cycle (a cos phi + b sin phi): the samples of a period
      * do not cover its turn evenly (N samples, the first anywhere in the first dphi), so the
      * firing order would leak into the bins by ~1 / N of itself */
-    const uint32_t b1 = e->phase >> RATTLE_EST_TABLE_SHIFT;
+    const uint32_t phase = e->phase;
+    const uint32_t b1 = phase >> RATTLE_EST_TABLE_SHIFT;
     const int64_t fit = ((int64_t)e->cyc_a[0] * tab_cos[b1]) + ((int64_t)e->cyc_b[0] * tab[b1]);
     /* |a|, |b| <= |x| range (< 2^26): the fit and the residual fit 32 bits */
     const int64_t fit16 = rattle_asr64(fit, 15u);
     const int32_t r = x - (int32_t)fit16;
     /* full-turn bins of 2 phi and 3 phi (the angles wrap modulo a turn) */
-    const uint32_t b2 = (2u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
-    const uint32_t b3 = (3u * e->phase) >> RATTLE_EST_TABLE_SHIFT;
+    const uint32_t b2 = (2u * phase) >> RATTLE_EST_TABLE_SHIFT;
+    const uint32_t b3 = (3u * phase) >> RATTLE_EST_TABLE_SHIFT;
     e->h_sum[0] += (int64_t)r * tab_cos[b2];
     e->h_sum[1] += (int64_t)r * tab[b2];
     e->h_sum[2] += (int64_t)r * tab_cos[b3];
     e->h_sum[3] += (int64_t)r * tab[b3];
-}
-
-void rattle_est_harm_add(rattle_est_t *e, int32_t x)
-{
-    harm_add(e, x);
-}
-
-const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
-                                        const rattle_q16_t *end)
-{
-    const uint32_t lim = e->speed_span + 1u; /* the tracking limit (accept_lim is 0 here) */
-    /* e->harm stays as it is here (1 armed, 2 measuring): only a period end changes it */
-    const bool measuring = e->harm == 2u;
-    const rattle_q16_t *p = s;
-    bool go = true;
-    while (go && (p != end)) {
-        const rattle_q16_t w = *p;
-        const uint32_t phase = e->phase;
-        const uint32_t next = phase + e->dphi;
-        if (!rattle_est_plausible(e, w, lim) || (((next ^ phase) & RATTLE_EST_HALF_TURN) != 0u)) {
-            go = false; /* rejected, or a half turn to cross: left to the caller */
-        } else {
-            /* x as rattle_est_take_at() forms it (before it advances the baseline) */
-            const uint32_t base16 = e->base >> RATTLE_EST_BASE_SHIFT;
-            const int32_t x = w - (int32_t)base16;
-            e->prev = w;
-            rattle_est_take_at(e, w, next);
-            p++;
-            if (measuring) {
-                harm_add(e, x);
-            } /* else armed: the period before the measured cycle */
-        }
-    }
-    return p;
 }
 
 /* Amplitude of the phasor (2 sc / n, 2 ss / n) of a period's sums sc, ss (Q15.16 x Q1.15) over
@@ -95,13 +62,11 @@ static uint32_t amplitude(int64_t sc, int64_t ss, int64_t cnt)
 void rattle_est_harm_step(rattle_est_t *e, uint32_t n)
 {
     if (e->harm_wait == RATTLE_EST_HARM_ARM) {
-        /* the next period runs in the slow loop (its first sample, this one, is the hot
-         * path's): the period after it is measured from its first sample on */
+        /* armed: the period after the next is measured from its first sample on */
         e->harm = 1u;
-        e->accept_lim = 0u;
         e->harm_wait = 1u;
     } else if (e->harm_wait == 1u) {
-        e->harm = 2u; /* the engine cycle this sample opens is measured */
+        e->harm = 2u; /* the engine cycle this sample opens is measured (e->slow) */
         e->h_sum[0] = 0;
         e->h_sum[1] = 0;
         e->h_sum[2] = 0;
@@ -122,7 +87,6 @@ void rattle_est_harm_step(rattle_est_t *e, uint32_t n)
         const uint64_t amp = (2u * d2) + (3u * d3);
         e->harm_amp = (rattle_q16_t)((amp > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : amp);
         e->harm = 0u;
-        e->accept_lim = e->speed_span + 1u; /* back to the hot path */
         /* the next measured cycle starts RATTLE_EST_HARM_PERIODS after this one started */
         e->harm_wait = RATTLE_EST_HARM_PERIODS - (uint32_t)e->cyl - 1u;
     }

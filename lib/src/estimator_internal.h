@@ -203,17 +203,39 @@ static inline bool rattle_est_plausible(const rattle_est_t *e, rattle_q16_t w, u
            ((((uint32_t)w - (uint32_t)e->prev) + step) <= (2u * step));
 }
 
-/* The per-sample step of both loops after the half-turn test (rattle_est_take()): the sample
- * w's phase is next (no half turn between it and the last sample's, or one already crossed by
+/* Bits of e->slow, the hot path's rarer per-sample work (one test per sample while it is 0):
+ * the open period is an edge of a window (its demodulation running sums run_c, run_s), and the
+ * measured cycle of the harmonics (harm 2: the four harmonic sums). */
+#define RATTLE_EST_SLOW_EDGE 1u
+#define RATTLE_EST_SLOW_HARM 2u
+
+/* The running sums of a window edge's period: run_c, run_s += floor(sc / 2^15), floor(ss / 2^15)
+ * for the demodulation sums sc, ss after the sample (Q15.16, < 2^58). */
+static inline RATTLE_ALWAYS_INLINE void rattle_est_run_cs(rattle_est_t *e, int64_t sc, int64_t ss)
+{
+    e->run_c += rattle_asr64(sc, 15u);
+    e->run_s += rattle_asr64(ss, 15u);
+}
+
+/* The hot path's step for a sample of the measured cycle (e->slow has RATTLE_EST_SLOW_HARM; the
+ * sample is taken: e->phase is its phase, e->sum_c, e->sum_s hold it): the running sums if the
+ * period is also a window edge (rattle_est_run_cs()), and x (sample - baseline, rad/s Q15.16)
+ * into the four harmonic sums. */
+void rattle_est_harm_take(rattle_est_t *e, int32_t x);
+
+/* The per-sample step after the half-turn test (rattle_est_take()): the sample w's phase is
+ * next (no half turn between it and the last sample's, or one already crossed by
  * rattle_est_half_turn()); add w and x = w - baseline demodulated at the firing order to the
- * block sums.
+ * block sums, and, in the rare periods that need them (e->slow), the running sums of the
+ * demodulation sums or the harmonic sums.
  *
  * Every field is read from and written to the state itself (on a 32-bit target a load, two
  * adds and a store per 64-bit sum) rather than loaded into locals first and stored back, which
  * on a register-starved target spills and costs more than the samples themselves. The baseline
  * is 32-bit (Q10.22): one add per sample. Bit 31 of the phase is the half turn and bits 30 .. 20
  * the bin within it: in the second half turn the four demodulation sums hold their negated
- * values (estimator_track.c). */
+ * values (estimator_track.c). The two rare parts share one test of e->slow; the common one of
+ * them (a window edge, one period per engine cycle) inline. */
 static inline RATTLE_ALWAYS_INLINE void rattle_est_take_at(rattle_est_t *e, rattle_q16_t w,
                                                            uint32_t next)
 {
@@ -235,15 +257,18 @@ static inline RATTLE_ALWAYS_INLINE void rattle_est_take_at(rattle_est_t *e, ratt
     e->sum_c = sc;
     const int64_t ss = e->sum_s + ((int64_t)x * tab[bin]);
     e->sum_s = ss;
-    if (e->edge_cs != 0u) {
-        /* the running sums in Q15.16 (floor of the partial sums): < 2^58 */
-        e->run_c += rattle_asr64(sc, 15u);
-        e->run_s += rattle_asr64(ss, 15u);
+    const uint32_t slow = e->slow;
+    if (slow != 0u) {
+        if (slow == RATTLE_EST_SLOW_EDGE) {
+            /* the running sums in Q15.16 (floor of the partial sums): < 2^58 */
+            rattle_est_run_cs(e, sc, ss);
+        } else {
+            rattle_est_harm_take(e, x); /* the measured cycle: out of line */
+        }
     }
 }
 
-/* Take a plausible sample w into the open block (the hot path's run() per sample, and the
- * sample at which the harmonics' slow loop hands a half turn to its caller): advance the
+/* Take a plausible sample w into the open block (the hot path's run() per sample): advance the
  * phase (a half-turn crossing, out of line, may close the period), then rattle_est_take_at();
  * e->phase is the sample's phase. */
 static inline RATTLE_ALWAYS_INLINE void rattle_est_take(rattle_est_t *e, rattle_q16_t w)
@@ -257,38 +282,9 @@ static inline RATTLE_ALWAYS_INLINE void rattle_est_take(rattle_est_t *e, rattle_
     rattle_est_take_at(e, w, next);
 }
 
-/* Add a sample of the measured cycle (x = sample - baseline, rad/s Q15.16, as the slow loop
- * forms it before it takes the sample; e->phase is the sample's phase) to the four harmonic
- * sums: for the half-turn samples rattle_est_harm_cross() takes (the slow loop has its own
- * inline copy). */
-void rattle_est_harm_add(rattle_est_t *e, int32_t x);
-
-/* The sample w at which the harmonics' slow loop stopped for a half turn (plausible): taken
- * here, in the caller's frame as the hot path takes it (the half turn, or the period end that
- * may close the measurement, runs there and not in the slow loop's frame), and added to the
- * harmonic sums if the measurement still runs (e->harm 2 after the period end). */
-static inline RATTLE_ALWAYS_INLINE void rattle_est_harm_cross(rattle_est_t *e, rattle_q16_t w)
-{
-    /* x as the slow loop forms it: with the baseline before a period end's prediction */
-    const uint32_t base16 = e->base >> RATTLE_EST_BASE_SHIFT;
-    const int32_t x = w - (int32_t)base16;
-    rattle_est_take(e, w);
-    if (e->harm == 2u) {
-        rattle_est_harm_add(e, x); /* out of line: keeps the caller's frame small */
-    }
-}
-
-/* The slow loop of the harmonics (e->harm != 0: the hot path's acceptance limit is 0, so it
- * hands every sample over): take the plausible samples from s up to end (s < end) as
- * rattle_est_take_at() does, in the measured cycle also into the harmonic sums. It calls
- * nothing: it stops before a sample whose phase crosses a half turn (the caller takes it,
- * rattle_est_harm_cross(), so that no period end runs on top of this loop's frame). Returns
- * where it stopped: end, a rejected sample or a half-turn sample, both left to the caller. */
-const rattle_q16_t *rattle_est_run_harm(rattle_est_t *e, const rattle_q16_t *s,
-                                        const rattle_q16_t *end);
-
-/* A period of n samples closed with e->harm_wait <= RATTLE_EST_HARM_ARM: arm the slow loop,
- * start the measured cycle, or add the period to it and, at its last, close it (the amplitudes
+/* A period of n samples closed with e->harm_wait <= RATTLE_EST_HARM_ARM: arm the measurement,
+ * start the measured cycle (e->slow's RATTLE_EST_SLOW_HARM: the hot path adds its samples to the
+ * harmonic sums), or add the period to it and, at its last, close it (the amplitudes
  * of 2 n_o and 3 n_o over its samples into e->harm_amp) and restart the countdown. */
 void rattle_est_harm_step(rattle_est_t *e, uint32_t n);
 

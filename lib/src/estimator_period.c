@@ -261,7 +261,7 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
         /* the table's sin and cos change sign with the half turn (estimator_track.c) */
         e->sum_c = -e->sum_c;
         e->sum_s = -e->sum_s;
-        if (e->edge_cs != 0u) { /* 0 otherwise */
+        if ((e->slow & RATTLE_EST_SLOW_EDGE) != 0u) { /* 0 otherwise */
             e->run_c = -e->run_c;
             e->run_s = -e->run_s;
         }
@@ -300,7 +300,7 @@ void rattle_est_period_end(rattle_est_t *e)
     edge.sw = edge_sum(e, n, e->sum_w, e->run_w);
     edge.sc = 0; /* used only where the period is a window edge, which keeps its running sums */
     edge.ss = 0;
-    if (e->edge_cs != 0u) {
+    if ((e->slow & RATTLE_EST_SLOW_EDGE) != 0u) {
         edge.sc = edge_sum(e, n, plain.sc, -e->run_c);
         edge.ss = edge_sum(e, n, plain.ss, -e->run_s);
     }
@@ -341,7 +341,10 @@ void rattle_est_period_end(rattle_est_t *e)
     }
     /* the windows' edges are the periods that close a one-cycle window (every window starts
      * and ends with one): the next one does when this one completed the cycle window's cyl - 1
-     * inner periods */
-    e->edge_cs = (e->cyc.blocks >= cyl) ? 1u : 0u;
+     * inner periods; the harmonic sums run in the measured cycle (from its first sample, this
+     * period end's, on) */
+    const uint32_t edge_bit = (e->cyc.blocks >= cyl) ? RATTLE_EST_SLOW_EDGE : 0u;
+    const uint32_t harm_bit = (e->harm == 2u) ? RATTLE_EST_SLOW_HARM : 0u;
+    e->slow = (uint8_t)(edge_bit | harm_bit);
     rattle_est_clear_block(e, n);
 }

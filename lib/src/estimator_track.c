@@ -74,7 +74,8 @@ static void start(rattle_est_t *e, rattle_q16_t w)
     e->cycles = 0u;
     e->cyc_n = 0u;
     e->cyc_sw = 0;
-    e->edge_cs = 1u; /* the first period starts the first one-cycle window */
+    e->slow = (uint8_t)RATTLE_EST_SLOW_EDGE; /* the first period starts the first one-cycle
+                                                window */
     e->harm = 0u;
     e->harm_amp = 0;
     e->harm_wait = rattle_est_harm_first(e);
@@ -106,8 +107,10 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * of w (sum over the block of the sums after each sample), from which the period end forms the
  * rising-edge weighted sums in closed form; the running sums of the two demodulation sums
  * (of their partial sums in Q15.16, floor(sum / 2^15)) only in a period that is an edge of a
- * window (e->edge_cs: one period of each engine cycle), the only periods whose edge sums of
- * them are used. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
+ * window (e->slow's RATTLE_EST_SLOW_EDGE: one period of each engine cycle), the only periods
+ * whose edge sums of them are used; in the harmonics' measured cycle (RATTLE_EST_SLOW_HARM) the
+ * sample also goes to the harmonic sums (rattle_est_harm_take(), out of line). One test of
+ * e->slow per sample covers both. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
  * demodulation reads three quarters of a turn of the table (cos at a quarter turn past sin):
  * in the second half turn the four demodulation sums hold their negated values, negated at each
  * half-turn boundary (dphi < 2^30: a step crosses at most one) but the period end's, where the
@@ -122,8 +125,7 @@ static const rattle_q16_t *run(rattle_est_t *e, const rattle_q16_t *s, const rat
     const rattle_q16_t *p = s;
     do {
         const rattle_q16_t w = *p;
-        /* missing, low or high (or not tracking, or the harmonics' slow loop: accept_lim 0); or
-         * |w - prev| > step_max */
+        /* missing, low or high (or not tracking: accept_lim 0); or |w - prev| > step_max */
         if (!rattle_est_plausible(e, w, e->accept_lim)) {
             break;
         }
@@ -154,24 +156,8 @@ rattle_err_t rattle_est_push(rattle_est_t *est, const rattle_q16_t *samples, uin
         if (est->fs == 0u) { /* zero unless initialized (as k_phase; a 16-bit load) */
             return RATTLE_ERR_STATE;
         }
-        bool handed_back = false; /* the slow loop took the sample it stopped at, or the end */
-        if (est->harm != 0u) {
-            /* the harmonics' cycle (and the period before it): the slow loop, up to the end, a
-             * half turn (taken here, where the hot path takes it) or a rejected sample */
-            p = rattle_est_run_harm(est, p, end);
-            handed_back = p == end;
-            if ((!handed_back) && rattle_est_plausible(est, *p, est->speed_span + 1u)) {
-                rattle_est_harm_cross(est, *p); /* may close the measurement: harm 0, the hot
-                                                   path's again */
-                p++;
-                handed_back = true;
-            }
-        }
-        if (!handed_back) {
-            other_sample(est, *p); /* rejected (a fault stops the slow loop), or the first after
-                                      a reset */
-            p++;
-        }
+        other_sample(est, *p); /* rejected, or the first after a reset */
+        p++;
     } while (p != end);
     return RATTLE_OK;
 }

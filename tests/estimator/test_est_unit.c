@@ -700,7 +700,7 @@ static void test_sine_table(void **state)
     }
 }
 
-/* Feed until the harmonics' slow loop is in state st (1 armed, 2 measuring), at most limit. */
+/* Feed until the harmonics' schedule is in state st (1 armed, 2 measuring), at most limit. */
 static void feed_until_harm(rattle_est_t *e, est_signal_t *g, uint8_t st, uint32_t limit)
 {
     for (uint32_t i = 0u; (i < limit) && (e->harm != st); i++) {
@@ -710,10 +710,10 @@ static void feed_until_harm(rattle_est_t *e, est_signal_t *g, uint8_t st, uint32
 }
 
 /* The harmonics ratio (estimator_harm.c): measured in the last settling cycle, so the first
- * valid output has it; again one cycle every RATTLE_EST_HARM_PERIODS periods (the slow loop
- * hands the samples back to the hot path after it); 0 while not valid; a fault inside the slow
- * loop stops it; a ratio beyond the format saturates; frames of several samples through both
- * loops. */
+ * valid output has it; again one cycle every RATTLE_EST_HARM_PERIODS periods (the hot path adds
+ * to the harmonic sums in that cycle only, e->slow); 0 while not valid; a fault inside the
+ * measured cycle stops it; a ratio beyond the format saturates; frames of several samples through
+ * the measured cycle. */
 static void test_harmonics(void **state)
 {
     (void)state;
@@ -736,8 +736,9 @@ static void test_harmonics(void **state)
     assert_int_equal(e.harm, 0u);
     assert_true(e.harm_wait > RATTLE_EST_HARM_ARM);
     feed_until_harm(&e, &g, 1u, RATTLE_EST_HARM_PERIODS * 30u);
-    assert_int_equal(e.accept_lim, 0u);
+    assert_int_equal(e.slow & RATTLE_EST_SLOW_HARM, 0u); /* armed: nothing measured yet */
     feed_until_harm(&e, &g, 2u, 100u);
+    assert_int_equal(e.slow & RATTLE_EST_SLOW_HARM, RATTLE_EST_SLOW_HARM);
     /* frames of 3 samples until the measured cycle closes */
     for (uint32_t i = 0u; (i < 200u) && (e.harm != 0u); i++) {
         rattle_q16_t f[3];
@@ -747,12 +748,12 @@ static void test_harmonics(void **state)
         assert_int_equal(rattle_est_push(&e, f, 3u), RATTLE_OK);
     }
     assert_int_equal(e.harm, 0u);
-    assert_int_equal(e.accept_lim, e.speed_span + 1u);
+    assert_int_equal(e.slow & RATTLE_EST_SLOW_HARM, 0u); /* the hot path's plain step again */
     assert_int_equal(e.harm_wait, RATTLE_EST_HARM_PERIODS - c.cylinders - 1u);
     feed(&e, &g, 400u);
     assert_int_equal(rattle_est_get(&e, &o), RATTLE_OK);
     assert_true(fabs(o.harmonics / 4096.0 - h_true) < 0.01);
-    /* a missing sample inside the slow loop: a gap, the loop stopped */
+    /* a missing sample inside the measured cycle: a gap, the measurement stopped */
     feed_until_harm(&e, &g, 2u, RATTLE_EST_HARM_PERIODS * 30u);
     const rattle_q16_t miss = RATTLE_SAMPLE_MISSING;
     assert_int_equal(rattle_est_push(&e, &miss, 1u), RATTLE_OK);

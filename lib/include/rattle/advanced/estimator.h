@@ -84,7 +84,7 @@ typedef enum rattle_est_fault {
 
 /* Excitation periods between two measurements of the harmonics (the start of one measured
  * engine cycle to the next; > RATTLE_EST_CYLINDERS_MAX + 3): their sums run in one cycle of
- * these only (a slower path of the hot loop), so that they add little to the mean cost per
+ * these only (a rarer branch of the hot loop), so that they add little to the mean cost per
  * sample (docs/estimator.md, harmonics). */
 #define RATTLE_EST_HARM_PERIODS 128u
 /* Largest harmonics value (UQ4.12, 15.9995): a larger ratio saturates here. */
@@ -171,11 +171,12 @@ typedef struct rattle_est {
     uint8_t last_fault;     /* rattle_est_fault_t */
     uint8_t has_prev;       /* 0 after a reset: the next sample starts a new tracker */
     uint8_t ring_head;      /* next ring slot, 0 .. RATTLE_EST_RING_LEN - 1 */
-    uint8_t edge_cs;        /* 1 while the open period is an edge of a window (its running sums
-                               run_c, run_s are kept), 0 otherwise (they stay 0) */
-    uint8_t harm;           /* harmonics measurement: 0 idle, 1 armed (the period before the
-                               measured cycle runs in the slow loop, its first sample already
-                               taken), 2 measuring (the cycle's harmonic sums h_sum) */
+    uint8_t slow;           /* the hot path's rarer per-sample work, one test per sample: bit 0
+                               while the open period is an edge of a window (its running sums
+                               run_c, run_s are kept; they stay 0 otherwise), bit 1 while the
+                               harmonic sums h_sum run (harm 2) */
+    uint8_t harm;           /* harmonics schedule: 0 idle, 1 armed (the period before the
+                               measured cycle), 2 measuring (the cycle's harmonic sums h_sum) */
     uint8_t harm_left;      /* periods of the measured cycle still to close (harm 2) */
     /* current period (block): plain and running sums as accumulated by the hot path. Between
      * samples sum_c, sum_s, run_c, run_s are negated while phase is in its second half turn.
@@ -184,7 +185,7 @@ typedef struct rattle_est {
     int64_t run_w;     /* sum over the block of the running sum_w, Q15.16 (< 2^58) */
     int64_t sum_c;     /* sum of x cos, x = sample - baseline, Q15.16 x Q1.15 (< 2^57) */
     int64_t sum_s;     /* sum of x sin, Q15.16 x Q1.15 */
-    int64_t run_c;     /* sum of floor(running sum_c / 2^15), Q15.16 (< 2^58; edge_cs only) */
+    int64_t run_c;     /* sum of floor(running sum_c / 2^15), Q15.16 (< 2^58; slow bit 0 only) */
     int64_t run_s;     /* the same of sum_s */
     uint32_t phase;    /* angle of the last sample */
     uint32_t dphi;     /* angle per sample in this block */
@@ -203,7 +204,7 @@ typedef struct rattle_est {
     /* harmonics (docs/estimator.md): sums over the measured cycle of x cos 2 phi, x sin 2 phi,
      * x cos 3 phi, x sin 3 phi (x = sample - baseline - the last cycle's firing order),
      * Q15.16 x Q1.15 (< 2^61: < 2^20 samples); here, within the reach of a Cortex-M4 LDRD/STRD
-     * offset (1020 B), where the slow loop adds to them with one instruction each */
+     * offset (1020 B), where rattle_est_harm_take() adds to them with one instruction each */
     int64_t h_sum[4];
     rattle_est_ring_t ring[RATTLE_EST_RING_LEN]; /* the last periods, newest at ring_head - 1 */
     rattle_est_win_t cyc; /* one-cycle windows (quality); blocks counts its periods */

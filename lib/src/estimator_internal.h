@@ -111,9 +111,9 @@ void rattle_est_cycle_end(rattle_est_t *e, const rattle_est_sums_t *cyc);
 int64_t rattle_est_mulshr32(int64_t b, uint32_t a);
 
 /* floor(num / den) for den >= 1, exact. On a 32-bit machine with den < 2^32 it runs on 32-bit
- * divisions (one instruction each on a Cortex-M4): three for den <= 65535, a normalized
- * two-digit long division otherwise, instead of the 64-bit division helper (about 100
- * instructions); on a 64-bit machine it is the C division. Checked against the C division on the
+ * divisions (one instruction each on a Cortex-M4): three for den <= 65535, five (8-bit digits)
+ * for den < 2^24 (the windows' means), a normalized two-digit long division otherwise, instead
+ * of the 64-bit division helper (about 100 instructions); on a 64-bit machine it is the C division. Checked against the C division on the
  * target (tests/target/test_unit_target.c) and by the bit-exact vectors. */
 uint64_t rattle_est_udiv(uint64_t num, uint64_t den);
 

@@ -6,6 +6,7 @@
 
 #include <stdbool.h>
 
+#include "inline_hint.h"
 #include "rattle/advanced/fix.h"
 
 #define Q16_SHIFT  16u
@@ -13,12 +14,39 @@
 #define R_SAT      ((int64_t)0x1000000000000000LL) /* 2^60: residual saturation, (rad/s)^2 Q16 */
 
 #if !(defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu))
+/* One 8-bit digit of a long division by d < 2^24: the quotient digit of (*r 2^8 + byte) / d, the
+ * remainder (< d) back in *r. *r < d: the dividend fits 32 bits. */
+static inline RATTLE_ALWAYS_INLINE uint32_t digit8(uint32_t *r, uint32_t byte, uint32_t d)
+{
+    const uint32_t c = (*r << 8) | byte;
+    const uint32_t q = c / d;
+    *r = c - (q * d);
+    return q;
+}
+
+/* floor((hi 2^32 + lo) / d) for 2^16 <= d < 2^24 (the windows' means: weights of up to 4096
+ * samples in Q12): the high word by d, then the low word in four 8-bit digits, each partial
+ * remainder below d, so every dividend fits 32 bits: five 32-bit divisions (one instruction
+ * each on a Cortex-M4) and no correction steps, cheaper than udiv_norm(). */
+static uint64_t udiv24(uint32_t hi, uint32_t lo, uint32_t d)
+{
+    const uint32_t q_hi = hi / d;
+    uint32_t r = hi - (q_hi * d);
+    const uint32_t q3 = digit8(&r, lo >> 24, d);
+    const uint32_t q2 = digit8(&r, (lo >> 16) & 0xFFu, d);
+    const uint32_t q1 = digit8(&r, (lo >> 8) & 0xFFu, d);
+    const uint32_t q0 = digit8(&r, lo & 0xFFu, d);
+    const uint32_t q = (q3 << 24) | (q2 << 16) | (q1 << 8) | q0;
+    return ((uint64_t)q_hi << 32) | q;
+}
+
 /* floor((hi 2^32 + lo) / d) for hi < d, d >= 2^16: the quotient fits 32 bits. Long division
  * in two 16-bit digits with a normalized divisor (Knuth D as in Hacker's Delight, divlu): each
  * digit estimate from one 32-bit division is at most 2 too large and corrected. */
 static uint32_t udiv_norm(uint32_t hi, uint32_t lo, uint32_t d)
 {
-    /* d << sh has its top bit set; d >= 2^16: sh <= 15 (one CLZ instruction on a Cortex-M) */
+    /* d << sh has its top bit set; d >= 2^16: sh <= 15 (one CLZ instruction on a Cortex-M;
+     * rattle_est_udiv() sends it d >= 2^24 only, but it is exact from 2^16 on) */
     const uint32_t sh = (uint32_t)__builtin_clz(d);
     const uint32_t dn = d << sh;
     const uint32_t d1 = dn >> 16;
@@ -65,6 +93,9 @@ uint64_t rattle_est_udiv(uint64_t num, uint64_t den)
     const uint32_t lo = (uint32_t)num;
     if (d <= 0xFFFFu) {
         return rattle_est_udiv16(num, d);
+    }
+    if (d <= 0xFFFFFFu) {
+        return udiv24(hi, lo, d);
     }
     const uint32_t q_hi = hi / d;
     const uint32_t r_hi = hi - (q_hi * d);

@@ -57,14 +57,16 @@ static void test_isqrt64_exact(void)
 }
 
 /* The estimator's 64-bit by 32-bit division on 32-bit divisions against libgcc's 64-bit
- * division: divisors below 2^16, normalized ones from 2^16 to 2^32 - 1 (every shift), and the
- * edges where a digit estimate needs its corrections; also its inline forms
+ * division: divisors below 2^16, 8-bit digits from 2^16 to 2^24 - 1 (and their edges),
+ * normalized ones from 2^24 to 2^32 - 1 (every shift), and the edges where a digit estimate
+ * needs its corrections; also its inline forms
  * (rattle_est_udiv16(), rattle_est_sdiv32()). */
 static void test_est_udiv_exact(void)
 {
     static const uint64_t edge_d[] = {1u,          2u,          0xFFFFu,     0x10000u,
                                       0x10001u,    0x7FFFFFFFu, 0x80000000u, 0x80000001u,
-                                      0xFFFFFFFFu, 0x1FFFFu,    0xFFFF0001u, 0x100000000u};
+                                      0xFFFFFFFFu, 0x1FFFFu,    0xFFFF0001u, 0x100000000u,
+                                      0xFFFFFFu,   0x1000000u,  0x10000FFu,  0xFFFF01u};
     uint32_t bad = 0;
     for (int i = 0; i < 6000; i++) {
         const uint64_t num = rnd() >> (rnd() % 64u);

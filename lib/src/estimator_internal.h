@@ -113,8 +113,9 @@ int64_t rattle_est_mulshr32(int64_t b, uint32_t a);
 /* floor(num / den) for den >= 1, exact. On a 32-bit machine with den < 2^32 it runs on 32-bit
  * divisions (one instruction each on a Cortex-M4): three for den <= 65535, five (8-bit digits)
  * for den < 2^24 (the windows' means), a normalized two-digit long division otherwise, instead
- * of the 64-bit division helper (about 100 instructions); on a 64-bit machine it is the C division. Checked against the C division on the
- * target (tests/target/test_unit_target.c) and by the bit-exact vectors. */
+ * of the 64-bit division helper (about 100 instructions); on a 64-bit machine it is the C division.
+ * Checked against the C division on the target (tests/target/test_unit_target.c) and by the
+ * bit-exact vectors. */
 uint64_t rattle_est_udiv(uint64_t num, uint64_t den);
 
 /* a / d truncated toward zero, as C's division (d >= 1, |a| < 2^63), on rattle_est_udiv(). */
@@ -123,7 +124,7 @@ int64_t rattle_est_sdiv(int64_t a, uint64_t d);
 /* floor(num / d) for 1 <= d <= 65535, exact: rattle_est_udiv()'s path for such divisors (three
  * 32-bit divisions on a 32-bit machine, the C division on a 64-bit one), inline for the
  * per-period path, where most divisors are below 2^16 (spans of a few periods in samples). */
-static inline uint64_t rattle_est_udiv16(uint64_t num, uint32_t d)
+static inline RATTLE_ALWAYS_INLINE uint64_t rattle_est_udiv16(uint64_t num, uint32_t d)
 {
 #if defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu)
     return num / d;
@@ -143,7 +144,7 @@ static inline uint64_t rattle_est_udiv16(uint64_t num, uint32_t d)
 
 /* a / d truncated toward zero for 1 <= d < 2^32 (|a| < 2^63): rattle_est_udiv16() inline for
  * d <= 65535, rattle_est_sdiv() otherwise. */
-static inline int64_t rattle_est_sdiv32(int64_t a, uint32_t d)
+static inline RATTLE_ALWAYS_INLINE int64_t rattle_est_sdiv32(int64_t a, uint32_t d)
 {
     if (d > 0xFFFFu) {
         return rattle_est_sdiv(a, d);

@@ -110,11 +110,11 @@ static void other_sample(rattle_est_t *e, rattle_q16_t w)
  * window (e->slow's RATTLE_EST_SLOW_EDGE: one period of each engine cycle), the only periods
  * whose edge sums of them are used; in the harmonics' measured cycle (RATTLE_EST_SLOW_HARM) the
  * sample also goes to the harmonic sums (rattle_est_harm_take(), out of line). One test of
- * e->slow per sample covers both. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin within it, so the
- * demodulation reads three quarters of a turn of the table (cos at a quarter turn past sin):
- * in the second half turn the four demodulation sums hold their negated values, negated at each
- * half-turn boundary (dphi < 2^30: a step crosses at most one) but the period end's, where the
- * period end takes them negated (and clears them).
+ * e->slow per sample covers both. Bit 31 of the phase is the half turn and bits 30 .. 20 the bin
+ * within it, so the demodulation reads three quarters of a turn of the table (cos at a quarter turn
+ * past sin): in the second half turn the four demodulation sums hold their negated values, negated
+ * at each half-turn boundary (dphi < 2^30: a step crosses at most one) but the period end's, where
+ * the period end takes them negated (and clears them).
  *
  * Written for the way it is fed (one CAN frame of a few samples per call). No sample counter:
  * the block's length follows from its phase (rattle_est_block_n()); the tracker's clock and the

@@ -28,7 +28,7 @@ static inline RATTLE_ALWAYS_INLINE uint32_t digit8(uint32_t *r, uint32_t byte, u
  * samples in Q12): the high word by d, then the low word in four 8-bit digits, each partial
  * remainder below d, so every dividend fits 32 bits: five 32-bit divisions (one instruction
  * each on a Cortex-M4) and no correction steps, cheaper than udiv_norm(). */
-static uint64_t udiv24(uint32_t hi, uint32_t lo, uint32_t d)
+static inline RATTLE_ALWAYS_INLINE uint64_t udiv24(uint32_t hi, uint32_t lo, uint32_t d)
 {
     const uint32_t q_hi = hi / d;
     uint32_t r = hi - (q_hi * d);
@@ -155,7 +155,18 @@ int32_t rattle_est_win_mean(int64_t num, int64_t cnt)
         return 0;
     }
     const uint64_t mag = ((num >= 0) ? (uint64_t)num : (uint64_t)(-num)) << MEAN_SHIFT;
-    const uint64_t q = rattle_est_udiv(mag + ((uint64_t)d / 2u), (uint64_t)d);
+    const uint64_t half = mag + ((uint64_t)d / 2u);
+#if defined(UINTPTR_MAX) && (UINTPTR_MAX > 0xFFFFFFFFu)
+    const uint64_t q = half / (uint64_t)d;
+#else
+    /* the usual weights (16 to 4095 samples) inline, the others by rattle_est_udiv() */
+    uint64_t q;
+    if ((d >= 0x10000) && (d <= 0xFFFFFF)) {
+        q = udiv24((uint32_t)(half >> 32), (uint32_t)half, (uint32_t)d);
+    } else {
+        q = rattle_est_udiv(half, (uint64_t)d);
+    }
+#endif
     const uint64_t qs = (q > (uint64_t)INT32_MAX) ? (uint64_t)INT32_MAX : q;
     return (num >= 0) ? (int32_t)qs : -(int32_t)qs;
 }

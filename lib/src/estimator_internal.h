@@ -63,7 +63,8 @@ typedef struct rattle_est_sums {
 } rattle_est_sums_t;
 
 /* w += s (the four sums). */
-static inline void rattle_est_win_accum(rattle_est_win_t *w, const rattle_est_sums_t *s)
+static inline RATTLE_ALWAYS_INLINE void rattle_est_win_accum(rattle_est_win_t *w,
+                                                             const rattle_est_sums_t *s)
 {
     w->cnt += s->cnt;
     w->sw += s->sw;
@@ -188,8 +189,8 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next);
 /* The phase wrapped: close the block (e->sum_*, e->run_*, rattle_est_block_n(); the
  * demodulation sums sum_c, sum_s, run_c, run_s negated, as they are held in the second half
  * turn), feed the ring and the windows, predict the next block's phase increment and baseline
- * slope. Clears the block sums. */
-void rattle_est_period_end(rattle_est_t *e);
+ * slope. Clears the block sums and opens the next block at phase next (its first sample's). */
+void rattle_est_period_end(rattle_est_t *e, uint32_t next);
 
 /* Harmonics schedule (docs/estimator.md, harmonics): harm_wait at this value or below at a
  * period end arms (2), starts the measured period (1) or closes it (0). */

@@ -8,6 +8,8 @@
 
 #include <stdbool.h>
 
+#include "inline_hint.h"
+
 #define BASE_ONE ((int64_t)0x100000000LL) /* 2^32: Q15.16 -> Q16.48 */
 #define CNT_ONE  ((int64_t)0x10000)       /* one sample in the Q16 weight sums */
 
@@ -27,7 +29,8 @@ uint32_t rattle_est_block_n(const rattle_est_t *e)
     return (e->has_prev != 0u) ? (((e->phase - e->phase0) / e->dphi) + 1u) : 0u;
 }
 
-void rattle_est_clear_block(rattle_est_t *e, uint32_t n)
+/* rattle_est_clear_block(), inline in the period end */
+static inline RATTLE_ALWAYS_INLINE void clear_block(rattle_est_t *e, uint32_t n)
 {
     rattle_est_count(&e->counters.samples, n); /* the block's samples were accepted */
     e->sum_w = 0;
@@ -36,6 +39,11 @@ void rattle_est_clear_block(rattle_est_t *e, uint32_t n)
     e->sum_s = 0;
     e->run_c = 0;
     e->run_s = 0;
+}
+
+void rattle_est_clear_block(rattle_est_t *e, uint32_t n)
+{
+    clear_block(e, n);
 }
 
 int64_t rattle_est_mulshr32(int64_t b, uint32_t a)
@@ -254,9 +262,9 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
 {
     if (next < e->phase) {
         /* the phase wrapped: this sample opens the next period (the period end takes the
-         * demodulation sums negated, as they are in the second half turn, and clears them) */
-        rattle_est_period_end(e);
-        e->phase0 = next;
+         * demodulation sums negated, as they are in the second half turn, and clears them); a
+         * tail call, so that this function needs no frame of its own */
+        rattle_est_period_end(e, next);
     } else {
         /* the table's sin and cos change sign with the half turn (estimator_track.c) */
         e->sum_c = -e->sum_c;
@@ -270,7 +278,7 @@ void rattle_est_half_turn(rattle_est_t *e, uint32_t next)
 
 /* The phase wrapped: close the block, feed ring and windows, predict. */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
-void rattle_est_period_end(rattle_est_t *e)
+void rattle_est_period_end(rattle_est_t *e, uint32_t next)
 {
     /* the block's samples (rattle_est_block_n() while tracking, which the caller is) */
     const uint32_t n = ((e->phase - e->phase0) / e->dphi) + 1u;
@@ -346,5 +354,6 @@ void rattle_est_period_end(rattle_est_t *e)
     const uint32_t edge_bit = (e->cyc.blocks >= cyl) ? RATTLE_EST_SLOW_EDGE : 0u;
     const uint32_t harm_bit = (e->harm == 2u) ? RATTLE_EST_SLOW_HARM : 0u;
     e->slow = (uint8_t)(edge_bit | harm_bit);
-    rattle_est_clear_block(e, n);
+    e->phase0 = next; /* the next period's first sample */
+    clear_block(e, n);
 }

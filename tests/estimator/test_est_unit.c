@@ -667,7 +667,7 @@ static void test_period_guards(void **state)
         e.cyc_n = 25u * (c.cylinders + 1u);
         e.phase0 = 0u;
         e.phase = 24u * e.dphi;
-        rattle_est_period_end(&e);
+        rattle_est_period_end(&e, 0u);
         assert_true(e.dphi > 0u && e.dphi <= 0x40000000u);
         assert_true(e.base <= hi22);
         /* the baseline after the longest next period (round(2^32 / dphi) + 1 samples): inside

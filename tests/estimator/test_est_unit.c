@@ -238,6 +238,9 @@ static void test_cycles(void **state)
     c.cylinders = 17u;
     assert_int_equal(rattle_est_window_cycles(&c), 0u);
     assert_int_equal(rattle_est_settle_cycles(&c), 0u);
+    c.cylinders = 0u;
+    assert_int_equal(rattle_est_window_cycles(&c), 0u);
+    assert_int_equal(rattle_est_settle_cycles(&c), 0u);
     assert_int_equal(rattle_est_window_cycles(NULL), 0u);
     assert_int_equal(rattle_est_settle_cycles(NULL), 0u);
 }
@@ -667,7 +670,9 @@ static void test_period_guards(void **state)
         e.cyc_n = 25u * (c.cylinders + 1u);
         e.phase0 = 0u;
         e.phase = 24u * e.dphi;
+        e.periods = (k == 3u) ? UINT32_MAX : 0u; /* the last case: the count saturates */
         rattle_est_period_end(&e, 0u);
+        assert_int_equal(e.periods, (k == 3u) ? UINT32_MAX : 1u);
         assert_true(e.dphi > 0u && e.dphi <= 0x40000000u);
         assert_true(e.base <= hi22);
         /* the baseline after the longest next period (round(2^32 / dphi) + 1 samples): inside

@@ -351,9 +351,14 @@ void rattle_est_period_end(rattle_est_t *e, uint32_t next)
      * and ends with one): the next one does when this one completed the cycle window's cyl - 1
      * inner periods; the harmonic sums run in the measured cycle (from its first sample, this
      * period end's, on) */
-    const uint32_t edge_bit = (e->cyc.blocks >= cyl) ? RATTLE_EST_SLOW_EDGE : 0u;
-    const uint32_t harm_bit = (e->harm == 2u) ? RATTLE_EST_SLOW_HARM : 0u;
-    e->slow = (uint8_t)(edge_bit | harm_bit);
+    uint8_t slow = 0u;
+    if (e->cyc.blocks >= cyl) {
+        slow = (uint8_t)RATTLE_EST_SLOW_EDGE;
+    }
+    if (e->harm == 2u) {
+        slow = (uint8_t)(slow | RATTLE_EST_SLOW_HARM);
+    }
+    e->slow = slow;
     e->phase0 = next; /* the next period's first sample */
     clear_block(e, n);
 }

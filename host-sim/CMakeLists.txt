@@ -23,30 +23,6 @@ rattle_warnings(rattle_sim_core)
 if(NOT RATTLE_COVERAGE)
   target_compile_options(rattle_sim_core PRIVATE -O3 -fno-math-errno)
 endif()
-# VEX (AVX) encoding of the simulator core where the configuring machine runs it: the three-operand
-# form of the same scalar SSE arithmetic, without the register copies of the two-operand form:
-# about 10 % fewer instructions per Table 1 run (callgrind), the same bits (IEEE operations alone:
-# AVX has no FMA and C11 mode keeps -ffp-contract=off; every rattle-sim output compared). A binary
-# built so needs an AVX CPU: RATTLE_SIM_AVX=OFF for one that must run without (AUTO: if this CPU
-# has AVX; ON: always).
-set(RATTLE_SIM_AVX AUTO CACHE STRING "rattle-sim compiled with -mavx: AUTO (if this CPU has it), ON, OFF")
-if(RATTLE_SIM_AVX STREQUAL "AUTO" AND NOT CMAKE_CROSSCOMPILING
-   AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
-  include(CheckCSourceRuns)
-  set(CMAKE_REQUIRED_FLAGS -mavx)
-  check_c_source_runs([=[
-int main(void)
-{
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx") ? 0 : 1;
-}
-]=] RATTLE_SIM_CPU_AVX)
-  unset(CMAKE_REQUIRED_FLAGS)
-endif()
-if(RATTLE_SIM_AVX STREQUAL "ON" OR (RATTLE_SIM_AVX STREQUAL "AUTO" AND RATTLE_SIM_CPU_AVX))
-  target_compile_options(rattle_sim_core PUBLIC -mavx)
-  target_link_options(rattle_sim_core INTERFACE -mavx) # the link-time optimisation's code
-endif()
 # The exact acceleration integral multiplies and divides complex numbers that are never infinite
 # or NaN: skip the C99 Annex G special-case library calls there.
 if(CMAKE_C_COMPILER_ID STREQUAL "GNU")

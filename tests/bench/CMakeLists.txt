@@ -62,7 +62,9 @@ rattle_add_callgrind_bench(est_push_1k_batch bench_est rattle_est_push ${n}
                            BASELINE rattle_ref_est_push ${n} ARGS 1000 1000)
 rattle_add_callgrind_bench(est_push_5k_batch bench_est rattle_est_push ${n}
                            BASELINE rattle_ref_est_push ${n} ARGS 5000 1000)
-rattle_add_callgrind_bench(est_period_end bench_est rattle_est_period_end 1000 ARGS 1000 period)
+# per period: rattle_est_half_turn, which runs twice per period and closes the period at the
+# wrap (rattle_est_period_end(), inlined into it at -O2 on x86: callgrind sees no call of it)
+rattle_add_callgrind_bench(est_period_end bench_est rattle_est_half_turn 1000 ARGS 1000 period)
 
 add_executable(bench_drag bench_drag.c)
 target_link_libraries(bench_drag PRIVATE rattle rattle_ref rattle_bench_support)

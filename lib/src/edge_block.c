@@ -152,17 +152,22 @@ static void edge_publish(rattle_edge_t *e)
 
 /* Finalize the previous block (index 1) with the drift correction from its neighbours' means
  * and take it into the window. Out of line: rattle_edge_block_end()'s frame stays small. */
+/* The phasor correction of a ramp of the mean over block 1 of the history, for block harmonic q
+ * (periods x the order): a ramp a t of the mean adds 2 i a / Omega to Z = a - i b over whole
+ * periods, so b += (m_next - m_prev) / (2 pi q). */
+static inline int64_t edge_ramp(const rattle_edge_t *e, int64_t q)
+{
+    const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
+    return rattle_rshift_round((dm * RATTLE_EDGE_INV_TWO_PI_Q16) / q, 16u);
+}
+
 static RATTLE_NOINLINE void edge_finalize(rattle_edge_t *e)
 {
     for (uint32_t i = RATTLE_EDGE_HIST - 1u; i > 0u; i--) {
         e->fa[i] = e->fa[i - 1u];
         e->fb[i] = e->fb[i - 1u];
     }
-    /* a ramp a t of the mean adds 2 i a / Omega to Z = a - i b over whole periods:
-     * b += (m_next - m_prev) / (2 pi P) */
-    const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
-    const int64_t ramp =
-        rattle_rshift_round((dm * RATTLE_EDGE_INV_TWO_PI_Q16) / (int64_t)e->periods, 16u);
+    const int64_t ramp = edge_ramp(e, (int64_t)e->periods);
     e->fa[0] = e->za[1];
     e->fb[0] = edge_sat32((int64_t)e->zb[1] + ramp);
     if (e->fin_n != UINT32_MAX) {
@@ -481,13 +486,12 @@ static RATTLE_NOINLINE void edge_harm_pass(const rattle_edge_t *e, uint64_t k1, 
  * ramp of the mean: b_q += (m_next - m_prev) / (2 pi q)), and 2 dw_2 + 3 dw_3 into harm_amp. */
 static void edge_harm_finish(rattle_edge_t *e)
 {
-    const int64_t dm = (int64_t)e->zm[0] - (int64_t)e->zm[2];
     uint64_t amp = 0u;
     /* hz[k], hz[k + 1]: the phasor of harmonic 2 + k / 2 of the firing order */
     for (uint32_t k = 0u; k < 4u; k += 2u) {
         const uint32_t order = (k / 2u) + 2u;
         const int64_t q = (int64_t)order * (int64_t)e->periods;
-        const int64_t ramp = rattle_rshift_round((dm * RATTLE_EDGE_INV_TWO_PI_Q16) / q, 16u);
+        const int64_t ramp = edge_ramp(e, q);
         const int64_t a = e->hz[k];
         const int64_t b = (int64_t)edge_sat32((int64_t)e->hz[k + 1u] + ramp);
         /* |a|, |b| <= 2^31: a^2 + b^2 < 2^63 */

@@ -1,10 +1,13 @@
 /* Scenario + gearbox file -> simulator configuration (see plant_setup.h). */
 #include "plant_setup.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 double sim_drag_model_prepared(const sim_drag_ctx_t *c, double omega_w)
 {
@@ -233,4 +236,38 @@ void sim_plant_print_warn(const sim_plant_t *pl)
 void sim_plant_free(sim_plant_t *pl)
 {
     sim_scenario_free(&pl->sc);
+}
+
+sim_plant_t *sim_plant_open(const char *scenario_path, const char *out, int *rc)
+{
+    sim_plant_t *pl = calloc(1, sizeof *pl);
+    char err[1024];
+    if (pl == NULL) {
+        fprintf(stderr, "rattle-sim: out of memory for the plant\n");
+        *rc = 1;
+        return NULL;
+    }
+    if (!sim_plant_load(scenario_path, pl, err, sizeof err)) {
+        fprintf(stderr, "rattle-sim: %s\n", err);
+        free(pl);
+        *rc = 2;
+        return NULL;
+    }
+    sim_plant_print_warn(pl);
+    if (out != NULL && mkdir(out, 0777) != 0 && errno != EEXIST) {
+        fprintf(stderr, "rattle-sim: cannot create %s: %s\n", out, strerror(errno));
+        sim_plant_close(pl);
+        *rc = 1;
+        return NULL;
+    }
+    *rc = 0;
+    return pl;
+}
+
+void sim_plant_close(sim_plant_t *pl)
+{
+    if (pl != NULL) {
+        sim_plant_free(pl);
+        free(pl);
+    }
 }

@@ -66,6 +66,16 @@ void sim_plant_print_warn(const sim_plant_t *pl);
 
 void sim_plant_free(sim_plant_t *pl);
 
+/* The start of every command that simulates a scenario: a plant allocated and loaded from
+ * scenario_path (its warning on stderr) and, if out is not NULL, the output folder created (an
+ * existing one is used). NULL on failure, with the message on stderr and *rc the exit status (1:
+ * no memory or no folder, 2: the scenario or its gearbox refused). Release with sim_plant_close().
+ */
+sim_plant_t *sim_plant_open(const char *scenario_path, const char *out, int *rc);
+
+/* sim_plant_free() and the allocation of sim_plant_open() (NULL: nothing). */
+void sim_plant_close(sim_plant_t *pl);
+
 /* Drag callback for sim_pair_cfg_t (ctx = sim_drag_ctx_t): table lookup. */
 double sim_drag_model(const void *ctx, double omega_w);
 

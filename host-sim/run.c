@@ -5,7 +5,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "bus_out.h"
 #include "flatten.h"
@@ -25,11 +24,6 @@ const char *sim_default_scenario(void)
 bool sim_help_arg(const char *arg)
 {
     return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0;
-}
-
-static bool make_dir(const char *dir)
-{
-    return mkdir(dir, 0777) == 0 || errno == EEXIST;
 }
 
 static const char *class_name(int c)
@@ -238,22 +232,11 @@ SIM_FLATTEN static bool write_impacts(const char *path, const sim_drv_result_t *
 
 int sim_run_scenario(const sim_run_args_t *a)
 {
-    sim_plant_t *pl = calloc(1, sizeof *pl);
+    int rc;
+    sim_plant_t *pl = sim_plant_open(a->scen, a->out, &rc);
     char err[1024];
     if (pl == NULL) {
-        return 1;
-    }
-    if (!sim_plant_load(a->scen, pl, err, sizeof err)) {
-        fprintf(stderr, "rattle-sim: %s\n", err);
-        free(pl);
-        return 2;
-    }
-    sim_plant_print_warn(pl);
-    if (!make_dir(a->out)) {
-        fprintf(stderr, "rattle-sim: cannot create %s: %s\n", a->out, strerror(errno));
-        sim_plant_free(pl);
-        free(pl);
-        return 1;
+        return rc;
     }
     /* open the bus first: a missing CAN interface fails before any work is done */
     char logpath[SIM_PATH_LEN + 64];
@@ -266,8 +249,7 @@ int sim_run_scenario(const sim_run_args_t *a)
     if (bus == NULL) {
         fprintf(stderr, "rattle-sim: %s\n", err);
         if (a->can != NULL || log != logpath) { /* an output that was asked for */
-            sim_plant_free(pl);
-            free(pl);
+            sim_plant_close(pl);
             return 1;
         }
         fprintf(stderr, "rattle-sim: continuing without bus output\n");
@@ -278,8 +260,7 @@ int sim_run_scenario(const sim_run_args_t *a)
     if (tf == NULL) {
         fprintf(stderr, "%s: cannot create\n", path);
         sim_bus_close(bus, NULL, err, sizeof err);
-        sim_plant_free(pl);
-        free(pl);
+        sim_plant_close(pl);
         return 1;
     }
     fprintf(tf, "pair,name,rms_first,rms_overall,vd_mean,vd_cv,rms_cv,regime,stable,periods,"
@@ -292,7 +273,7 @@ int sim_run_scenario(const sim_run_args_t *a)
                 pl->sc.drive_mode == SIM_DRIVE_DRIVELINE ? "driveline" : "kinematic",
                 pl->drive.omega_m, pl->sc.duration, pl->sc.settle);
     }
-    int rc = 0;
+    rc = 0;
     sim_drv_result_t res[SIM_MAX_PAIRS];
     memset(res, 0, sizeof res);
     sim_shaft_trace_t shaft = {0};
@@ -352,8 +333,7 @@ int sim_run_scenario(const sim_run_args_t *a)
         sim_bus_close(bus, NULL, err, sizeof err);
     }
     sim_shaft_free(&shaft);
-    sim_plant_free(pl);
-    free(pl);
+    sim_plant_close(pl);
     return rc;
 }
 

@@ -17,12 +17,10 @@
  *   uncertain     1 if the library's rebound report is flagged RATTLE_REPORT_S_UNCERTAIN, else 0
  * DIR/fig9_detail.csv adds the impact speeds, the regime and the triangle reading of Eq. 19
  * (last column: the same uncertain flag). */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include "rattle/codec.h"
@@ -67,11 +65,6 @@ double sim_eq19_coeff(const sim_pair_cfg_t *c)
     return wn * sim_g_zeta(c->zeta) * sqrt(2.0) * sqrt(c->half_backlash);
 }
 
-static bool make_dir(const char *dir)
-{
-    return mkdir(dir, 0777) == 0 || errno == EEXIST;
-}
-
 #define SWEEP_USAGE                                                                                \
     "usage: rattle-sim sweep --out DIR [--scenario FILE] [--duration S] [--no-plot]\n"
 
@@ -106,33 +99,21 @@ int sim_cmd_sweep(int argc, char **argv)
         fputs(SWEEP_USAGE, stderr);
         return 2;
     }
-    sim_plant_t *pl = calloc(1, sizeof *pl);
+    int rc;
+    sim_plant_t *pl = sim_plant_open(scen, out, &rc);
     char err[1024];
     if (pl == NULL) {
-        return 1;
-    }
-    if (!sim_plant_load(scen, pl, err, sizeof err)) {
-        fprintf(stderr, "rattle-sim: %s\n", err);
-        free(pl);
-        return 2;
-    }
-    sim_plant_print_warn(pl);
-    if (!make_dir(out)) {
-        fprintf(stderr, "rattle-sim: cannot create %s: %s\n", out, strerror(errno));
-        sim_plant_free(pl);
-        free(pl);
-        return 1;
+        return rc;
     }
     if (!(pl->sc.settle < duration)) {
         fprintf(stderr,
                 "rattle-sim sweep: --duration %g s must exceed the scenario's settle %g s\n",
                 duration, pl->sc.settle);
-        sim_plant_free(pl);
-        free(pl);
+        sim_plant_close(pl);
         return 2;
     }
     pl->sc.duration = duration; /* long runs: the irregular regimes need many periods */
-    int rc = sim_sweep_write(pl, out, stdout, err, sizeof err);
+    rc = sim_sweep_write(pl, out, stdout, err, sizeof err);
     if (rc != 0) {
         fprintf(stderr, "rattle-sim: %s\n", err);
     }
@@ -147,8 +128,7 @@ int sim_cmd_sweep(int argc, char **argv)
             rc = 1;
         }
     }
-    sim_plant_free(pl);
-    free(pl);
+    sim_plant_close(pl);
     return rc;
 }
 

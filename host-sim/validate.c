@@ -9,12 +9,10 @@
  * model (the default). The relative RMS error of each against the truth is written to
  * DIR/validate.csv, and its distribution over the cases with a stable rattle regime to
  * DIR/validate_summary.txt (and stdout). */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "rattle/codec.h"
 
@@ -185,22 +183,11 @@ int sim_cmd_validate(int argc, char **argv)
         fputs(VALIDATE_USAGE, stderr);
         return 2;
     }
-    sim_plant_t *pl = calloc(1, sizeof *pl);
+    int rc;
+    sim_plant_t *pl = sim_plant_open(scen, out, &rc);
     char err[1024];
     if (pl == NULL) {
-        return 1;
-    }
-    if (!sim_plant_load(scen, pl, err, sizeof err)) {
-        fprintf(stderr, "rattle-sim: %s\n", err);
-        free(pl);
-        return 2;
-    }
-    sim_plant_print_warn(pl);
-    if (mkdir(out, 0777) != 0 && errno != EEXIST) {
-        fprintf(stderr, "rattle-sim: cannot create %s\n", out);
-        sim_plant_free(pl);
-        free(pl);
-        return 1;
+        return rc;
     }
     static const double wm_full[] = {60.0, 83.78, 105.0, 127.5, 150.0};
     static const double dw_full[] = {2.0, 5.0, 8.0, 12.57, 18.0, 25.0};
@@ -226,8 +213,7 @@ int sim_cmd_validate(int argc, char **argv)
         fprintf(stderr, "rattle-sim: cannot create %s\n", path);
         free(cs);
         free(samples);
-        sim_plant_free(pl);
-        free(pl);
+        sim_plant_close(pl);
         return 1;
     }
     fprintf(f, "variant,omega_m,dw,oil,regime_sim,stable,rms_sim,vd_sim,est_omega_m,est_dw,"
@@ -388,7 +374,6 @@ int sim_cmd_validate(int argc, char **argv)
     }
     free(cs);
     free(samples);
-    sim_plant_free(pl);
-    free(pl);
+    sim_plant_close(pl);
     return 0;
 }

@@ -11,7 +11,7 @@ target_link_libraries(rattlemon_app PUBLIC rattle rattle_conf PRIVATE m)
 target_compile_definitions(rattlemon_app PRIVATE _GNU_SOURCE)
 rattle_warnings(rattlemon_app)
 
-add_executable(rattlemon rattlemon.c can_socket.c rmon_log.c)
+add_executable(rattlemon rattlemon.c rmon_opts.c can_socket.c rmon_log.c)
 target_link_libraries(rattlemon PRIVATE rattlemon_app)
 rattle_warnings(rattlemon)
 

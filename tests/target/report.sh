@@ -62,7 +62,7 @@ if [ -f "$P/cm_bench.elf" ]; then
     echo "## State sizes and measured stack (printed by cm_bench.elf on the target)"
     "$QEMU" -M mps2-an386 -nographic -monitor none -serial none \
         -semihosting-config enable=on,target=native -kernel "$P/cm_bench.elf" 2>&1 |
-        grep -v '^phase ' || rc=1
+        grep -v '^phase ' | tee "$gdir/sizes.txt" || rc=1
     echo
     echo "## Thumb-2 instructions per call (QEMU -singlestep -d exec trace, exact count)"
     python3 "$here/tools/insn_count.py" --qemu "$QEMU" --nm "${T}nm" "$P/cm_bench.elf" |
@@ -139,4 +139,13 @@ if [ -n "$image" ]; then
     goal "calibration image per used pair ($cal B, n_pairs $npairs, cm_ecu.elf)" \
         "$(awk -v c="$cal" -v n="$npairs" 'BEGIN { if (n > 0) printf "%.0f", c / n }')" 1536 "B"
 fi
+
+# --- the first target's RAM goals (docs/target.md, "Goals"), from the sizes cm_bench.elf printed
+echo
+echo "## RAM goals of docs/target.md (state per gear pair and per estimator; met = measured <= goal)"
+state_size() { # the "sizeof(TYPE) = N B" line of cm_bench.elf
+    awk -v t="sizeof($1)" 'index($0, t " = ") == 1 { print $3; exit }' "$gdir/sizes.txt" 2>/dev/null
+}
+goal "RAM per gear pair, sizeof(rattle_pair_t)" "$(state_size rattle_pair_t)" 64 "B"
+goal "RAM per estimator, sizeof(rattle_est_t)" "$(state_size rattle_est_t)" 256 "B"
 exit "$rc"

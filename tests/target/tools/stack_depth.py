@@ -6,7 +6,9 @@ compiler calls but lib does not define (libgcc helpers such as __aeabi_uldivmod)
 in the linked image's disassembly: frame = 4 * pushed registers + `sub sp, #n`, callees = `bl`
 targets. The depth of a function is its frame plus the deepest callee, over the whole graph.
 Fails (exit 1) on recursion, on a dynamic or unbounded frame, or on an indirect call, since
-then no static bound exists.
+then no static bound exists, except at the documented callbacks (CALLBACKS): there the
+integrator's function runs on top of lib's stack, so the report prints the stack in use at the
+call, which the callback's own stack adds to.
 
 usage: stack_depth.py --image IMAGE.elf --objdump OBJDUMP [--limit BYTES] CI_FILE...
 """
@@ -18,6 +20,15 @@ import sys
 NODE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
 EDGE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
 FRAME = re.compile(r'\\n(\d+) bytes \(([a-z,]+)\)')
+INDIRECT = "__indirect_call"  # GCC's placeholder callee of an indirect call in the .ci graph
+# Functions of lib that call the integrator's code through a pointer, by design (plain name:
+# what they call)
+CALLBACKS = {"send_frame": "rattle_node_config_t.send, the integrator's CAN transmit"}
+
+
+def plain(fn):
+    """Function name without the "path/file.c:" of a static function's title."""
+    return fn.rsplit(":", 1)[-1] if "/" in fn else fn
 
 
 def parse_ci(files):
@@ -96,8 +107,11 @@ def main():
         if q != "static":
             problems.append(f"{name}: frame is {q}, not static")
     for name in frames:
-        if name in indirect:
-            problems.append(f"{name}: indirect call (no static bound)")
+        # an indirect call shows in the graph (the placeholder callee) and in the image (blx rN:
+        # the image names a static function without its path)
+        if INDIRECT in edges.get(name, set()) or plain(name) in indirect:
+            if plain(name) not in CALLBACKS:
+                problems.append(f"{name}: indirect call (no static bound)")
 
     memo, onpath = {}, set()
 
@@ -126,6 +140,26 @@ def main():
         memo[fn] = (own + best[0], [f"{short}({own})"] + best[1])
         return memo[fn]
 
+    # the stack in use when a callback is called: the deepest chain from an entry point to it
+    memo_cb = {}
+
+    def depth_to(fn, target):
+        """Largest sum of frames along a chain from fn to target (incl. both), or -1."""
+        key = (fn, target)
+        if key in memo_cb:
+            return memo_cb[key]
+        memo_cb[key] = -1  # recursion is reported by depth()
+        own = frames.get(fn, ext_frames.get(fn, 0))
+        if fn == target:
+            memo_cb[key] = own
+            return own
+        best = -1
+        for c in edges.get(fn, set()) if fn in frames else ext_calls.get(fn, set()):
+            d = depth_to(c, target)
+            best = max(best, d)
+        memo_cb[key] = own + best if best >= 0 else -1
+        return memo_cb[key]
+
     public = sorted(n for n in frames if n.startswith("rattle_"))
     results = sorted(((depth(n)[0], n) for n in public), reverse=True)
     print(f"worst-case stack depth of lib functions (bytes; frame of each function in the chain)")
@@ -135,6 +169,12 @@ def main():
     print(f"functions analysed: {len(frames)} in lib, "
           f"{sum(1 for n in memo if n not in frames and n in ext_frames)} libgcc helpers")
     print(f"worst case: {worst} B (goal <= {a.limit} B): {'MET' if worst <= a.limit else 'NOT MET'}")
+    for fn in sorted(n for n in frames if plain(n) in CALLBACKS):
+        at = max(((depth_to(n, fn), n) for n in public), default=(-1, ""))
+        if at[0] >= 0:
+            print(f"callback: {plain(fn)} calls {CALLBACKS[plain(fn)]} with {at[0]} B of lib's "
+                  f"stack in use (from {at[1]}); the callback's own stack adds to that, and to "
+                  f"the bound above where it is larger")
     for p in sorted(set(problems)):
         print("PROBLEM: " + p)
     return 1 if problems else 0

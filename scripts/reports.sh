@@ -2,20 +2,21 @@
 # The measured figures of the docs, each written by the command that measures it into
 # docs/reports/NAME.txt (the docs link these files instead of copying numbers into prose).
 #   scripts/reports.sh            every report
-#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim sweep validate
-#                                 target coverage bus daemon calib drag target-tests valgrind static
-#                                 fuzz e2e soak
+#   scripts/reports.sh NAME...    only these: accuracy estimator fidelity independent-sim bench sim
+#                                 sweep validate target coverage bus daemon calib drag target-tests
+#                                 valgrind static fuzz e2e soak
 # Run times measured on the shared 2-core machine (load average 7 to 12), builds aside: bus,
 # daemon, calib, drag, target-tests, valgrind under a minute each; static about 8 min; fuzz about
 # 7 min (its clang build, then 60 s per target, the CI's FUZZ_SECONDS); e2e and soak each boot the
-# CAN VM (tests/vm/canvm.sh), the only place their figures exist: e2e 3 to 4 min, soak about 2 min.
+# CAN VM (tests/vm/canvm.sh), the only place their figures exist: e2e 3 to 4 min, soak about 2 min;
+# independent-sim 3 to 5 min (120 points of the Python plant, two workers).
 # Each file starts with the command, the date, the commit and the machine it ran on. Builds the
 # presets it needs. Exits non-zero when a command fails (its output is still written, marked).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=docs/reports
 mkdir -p "$out"
-all=(accuracy estimator fidelity bench sim sweep validate target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
+all=(accuracy estimator fidelity independent-sim bench sim sweep validate target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
 [ $# -gt 0 ] && names=("$@") || names=("${all[@]}")
 rc=0
 
@@ -122,11 +123,16 @@ write() { # name command...
 for n in "${names[@]}"; do
   case $n in
     accuracy)
-      build host && write accuracy ctest_body host -L accuracy -E '^estimator_' ;;
+      build host && write accuracy ctest_body host -L accuracy -E '^(estimator_|independent_)' ;;
     estimator)
       build host && write estimator ctest_body host -R '^estimator_(orders|synthetic|vs_ref)$' ;;
     fidelity)
       build host && write fidelity ctest_body host -L fidelity ;;
+    independent-sim)
+      # rattle-sim's truth against the independent Python plant (docs/simulation.md, "Independent
+      # check"): more points than the ctest, and the tolerance's convergence on 10 steady points
+      build host && write independent-sim bash -o pipefail -c \
+        '/usr/bin/python3 tests/independent/plant.py --sim build/host/host-sim/rattle-sim --points 120 --seed 1 --settle 40 --periods 160 --jobs 2 --converge 10 --check' ;;
     bench)
       build release && write bench ctest_body release ;;
     sim)

@@ -5,10 +5,10 @@ find_package(cmocka CONFIG REQUIRED)
 set(RATTLE_CMOCKA ${CMOCKA_LIBRARIES})
 include_directories(${CMOCKA_INCLUDE_DIR})
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
-# Debian's python3 (numpy, matplotlib, python-can from scripts/deps-apt.txt), not a pyenv shim.
+# Debian's python3 (numpy, matplotlib, scipy, python-can from scripts/deps-apt.txt), not a pyenv shim.
 find_program(RATTLE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
-foreach(area fix codec estimator edge node drag physics accuracy error calib coverage sim fidelity dbc readout
+foreach(area fix codec estimator edge node drag physics accuracy error calib coverage sim fidelity independent dbc readout
              analyze e2e badinput purity fuzz bench target-replay docs)
   add_subdirectory(${area})
 endforeach()

@@ -130,9 +130,10 @@ for n in "${names[@]}"; do
       build host && write fidelity ctest_body host -L fidelity ;;
     independent-sim)
       # rattle-sim's truth against the independent Python plant (docs/simulation.md, "Independent
-      # check"): more points than the ctest, and the tolerance's convergence on 10 steady points
+      # check"): more points than the ctest, the tolerance's convergence on 10 steady points, and
+      # steady points whose transient outlasts the settling in the plant rerun with 200 periods
       build host && write independent-sim bash -o pipefail -c \
-        '/usr/bin/python3 tests/independent/plant.py --sim build/host/host-sim/rattle-sim --points 120 --seed 1 --settle 40 --periods 160 --jobs 2 --converge 10 --check' ;;
+        '/usr/bin/python3 tests/independent/plant.py --sim build/host/host-sim/rattle-sim --points 120 --seed 1 --settle 40 --periods 160 --jobs 2 --converge 10 --resettle 200 --check' ;;
     bench)
       build release && write bench ctest_body release ;;
     sim)

@@ -502,6 +502,10 @@ def main(argv=None):
                     help="integrator tolerance, relative to b and r_b dw (1e-8)")
     ap.add_argument("--converge", type=int, default=0, metavar="N",
                     help="also rerun the first N steady points at tol / 100 and print the change")
+    ap.add_argument("--resettle", type=int, default=0, metavar="P",
+                    help="rerun with P settling periods the steady points that rattle-sim found "
+                         "periodic (cv < 1e-4) and this plant did not (cv >= 1e-3); printed, "
+                         "not asserted")
     ap.add_argument("--check", action="store_true", help="exit 1 when a bound is missed")
     a = ap.parse_args(argv)
     wall0 = time.time()
@@ -565,12 +569,31 @@ def main(argv=None):
     if conv:
         dv = [cruns[i]["vd"] / runs[i][0]["vd"] - 1 for i in conv]
         dr = [cruns[i]["rms"] / runs[i][0]["rms"] - 1 for i in conv]
+        for i, x, y in zip(conv, dv, dr):
+            print("convergence: point %d (rattle-sim cv %.4f) at tolerance %g: v_d %+.2e, RMS %+.2e"
+                  % (i, pts[i]["vd_cv"], a.tol / 100, x, y))
         print("convergence: %d steady points again at tolerance %g: change of v_d %s, RMS %s"
               % (len(conv), a.tol / 100, dist(dv), dist(dr)))
-    print("runs: %d (%d points, %d starts each where irregular%s), %d steps, %.1f s CPU, %.1f s "
+    if a.resettle:
+        late = [r for r in steady if r["pt"]["vd_cv"] < 1e-4 and r["one"]["cv"] >= 1e-3]
+        rtasks = [(r["i"], 0, r["pt"], a.resettle, periods, a.tol) for r in late]
+        with multiprocessing.Pool(a.jobs) as pool:
+            for r, (i, _, res) in zip(late, pool.imap(run_task, rtasks)):
+                cpu += res["cpu"]
+                steps += res["steps"]
+                print("late transient: point %d periodic in rattle-sim, plant cv %.4f after %d "
+                      "settling periods (diff v_d %+.2e); after %d: cv %.4f, diff v_d %+.2e, "
+                      "RMS %+.2e"
+                      % (i, r["one"]["cv"], settle, r["dv"], a.resettle, res["cv"],
+                         res["vd"] / r["pt"]["vd_sim"] - 1, res["rms"] / r["pt"]["rms_sim"] - 1))
+        print("late transients (steady points periodic in rattle-sim, cv >= 1e-3 in the plant): "
+              "%d, rerun with %d settling periods" % (len(late), a.resettle))
+    nlate = len(rtasks) if a.resettle else 0
+    print("runs: %d (%d points, %d starts each where irregular%s%s), %d steps, %.1f s CPU, %.1f s "
           "wall with %d workers"
-          % (len(tasks) + len(ctasks), len(pts), STARTS,
-             ", %d convergence reruns" % len(ctasks) if ctasks else "", steps, cpu,
+          % (len(tasks) + len(ctasks) + nlate, len(pts), STARTS,
+             ", %d convergence reruns" % len(ctasks) if ctasks else "",
+             ", %d late-transient reruns" % nlate if nlate else "", steps, cpu,
              time.time() - wall0, a.jobs))
     if fails:
         print("%s: %d point(s) outside the bounds: %s"

@@ -131,9 +131,10 @@ for n in "${names[@]}"; do
     independent-sim)
       # rattle-sim's truth against the independent Python plant (docs/simulation.md, "Independent
       # check"): more points than the ctest, the tolerance's convergence on 10 steady points, and
-      # steady points whose transient outlasts the settling in the plant rerun with 200 periods
+      # steady points whose transient outlasts the settling in the plant rerun with 200 periods;
+      # how independent starts 1e-4 rad apart are, at the irregular point 1
       build host && write independent-sim bash -o pipefail -c \
-        '/usr/bin/python3 tests/independent/plant.py --sim build/host/host-sim/rattle-sim --points 120 --seed 1 --settle 40 --periods 160 --jobs 2 --converge 10 --resettle 200 --check' ;;
+        '/usr/bin/python3 tests/independent/plant.py --sim build/host/host-sim/rattle-sim --points 120 --seed 1 --settle 40 --periods 160 --jobs 2 --converge 10 --resettle 200 --spread 1,24,1e-4 --spread 1,24,1e-2 --check' ;;
     bench)
       build release && write bench ctest_body release ;;
     sim)

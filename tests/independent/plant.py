@@ -407,6 +407,15 @@ def run_task(task):
     return i, j, res
 
 
+def run_task_phase(task):
+    """run_task with the drive phase given in the point (`_phase`, rad)."""
+    i, j, pt, settle, periods, tol = task
+    t0 = time.process_time()
+    res = simulate(plant_of(pt, pt["_phase"]), settle, periods, tol=tol)
+    res["cpu"] = time.process_time() - t0
+    return res
+
+
 def irregular(pt):
     return not pt["stable"] or pt["sensitive"]
 
@@ -506,6 +515,9 @@ def main(argv=None):
                     help="rerun with P settling periods the steady points that rattle-sim found "
                          "periodic (cv < 1e-4) and this plant did not (cv >= 1e-3); printed, "
                          "not asserted")
+    ap.add_argument("--spread", action="append", default=[], metavar="I,N,DPHASE",
+                    help="print the spread of point I's v_d over N starts DPHASE rad apart "
+                         "(how independent the starts are); repeatable, not asserted")
     ap.add_argument("--check", action="store_true", help="exit 1 when a bound is missed")
     a = ap.parse_args(argv)
     wall0 = time.time()
@@ -588,12 +600,32 @@ def main(argv=None):
                          res["vd"] / r["pt"]["vd_sim"] - 1, res["rms"] / r["pt"]["rms_sim"] - 1))
         print("late transients (steady points periodic in rattle-sim, cv >= 1e-3 in the plant): "
               "%d, rerun with %d settling periods" % (len(late), a.resettle))
+    nspread = 0
+    for spec in a.spread:
+        si, sn, sph = spec.split(",")
+        si, sn, sph = int(si), int(sn), float(sph)
+        pt = pts[si]
+        stasks = [(si, 0, dict(pt), settle, periods, a.tol) for _ in range(sn)]
+        nspread += sn
+        for j, t in enumerate(stasks):
+            t[2]["_phase"] = j * sph
+        with multiprocessing.Pool(a.jobs) as pool:
+            res = list(pool.imap(run_task_phase, stasks))
+        vds = [r["vd"] for r in res]
+        cpu += sum(r["cpu"] for r in res)
+        steps += sum(r["steps"] for r in res)
+        m = sum(vds) / sn
+        sd = math.sqrt(sum((x - m) ** 2 for x in vds) / (sn - 1))
+        print("spread: point %d, %d starts %g rad apart: v_d mean %.6g, sd %.2e of the mean; "
+              "rattle-sim's truth %+.2e from that mean (%.1f sd)"
+              % (si, sn, sph, m, sd / m, pt["vd_sim"] / m - 1, (pt["vd_sim"] - m) / sd))
     nlate = len(rtasks) if a.resettle else 0
-    print("runs: %d (%d points, %d starts each where irregular%s%s), %d steps, %.1f s CPU, %.1f s "
-          "wall with %d workers"
-          % (len(tasks) + len(ctasks) + nlate, len(pts), STARTS,
+    print("runs: %d (%d points, %d starts each where irregular%s%s%s), %d steps, %.1f s CPU, "
+          "%.1f s wall with %d workers"
+          % (len(tasks) + len(ctasks) + nlate + nspread, len(pts), STARTS,
              ", %d convergence reruns" % len(ctasks) if ctasks else "",
-             ", %d late-transient reruns" % nlate if nlate else "", steps, cpu,
+             ", %d late-transient reruns" % nlate if nlate else "",
+             ", %d spread runs" % nspread if nspread else "", steps, cpu,
              time.time() - wall0, a.jobs))
     if fails:
         print("%s: %d point(s) outside the bounds: %s"

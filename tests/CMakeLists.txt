@@ -1,5 +1,6 @@
 # The test areas, one folder each. Labels: unit, accuracy, fidelity, e2e, target, fuzz, bench
 # (bench is never part of a pass/fail run). Every area is always built: a missing dependency
+# independent (with accuracy): rattle-analyze on signals from python, tests/independent.
 # stops the configure with its name, it never drops a test.
 find_package(cmocka CONFIG REQUIRED)
 set(RATTLE_CMOCKA ${CMOCKA_LIBRARIES})
@@ -9,6 +10,6 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 find_program(RATTLE_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
 foreach(area fix codec estimator edge node drag physics accuracy error calib coverage sim fidelity dbc readout
-             analyze e2e badinput purity fuzz bench target-replay docs)
+             analyze independent e2e badinput purity fuzz bench target-replay docs)
   add_subdirectory(${area})
 endforeach()

@@ -1,0 +1,265 @@
+#!/usr/bin/python3
+"""rattle-analyze against the independent generator (gen_signals.py): every VALID update's
+omega_m and delta_omega against the analytic truth, per case, and the harmonics flag.
+
+usage: check_independent.py RATTLE_ANALYZE TABLE1_INI WORKDIR
+
+Truth (docs/estimator.md, docs/tooth-wheel.md):
+- speed samples: omega_m is the mean of omega(t) over the output window with the window's own
+  linear edges (the period before it rising 0 -> 1 by its phase, the last falling 1 -> 0); the
+  periods are those of the phase n_o * integral of the mean from the first sample (the first
+  period at the first sample's speed, as the estimator starts); settling 3 cycles, then windows
+  of W = max(2, ceil(avg_periods / cylinders)) cycles. An update carries the output of the last
+  window closed before it: the truth is the nearer of the last two closed windows of that grid
+  (their means differ by the ramp over a window, 1 rad/s at 3 rad/s^2 and 800 rpm, so the choice
+  is unambiguous and hides no error of the budget's size).
+- tooth edges: omega_m of a window of two blocks of two revolutions between two edges of tooth 0
+  is 8 pi / (their true time difference), exact whatever the pitch errors and the runout (same
+  tooth, four revolutions); the truth is the nearest of the windows ending at a tooth-0 edge in
+  the 0.6 s before the update (one per revolution: both block parities).
+- delta_omega: dw (dw times the window's mean over w0 with a ramp: the generator scales the
+  orders with the mean, see gen_signals.py).
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gen_signals as g  # noqa: E402
+
+W_BUDGET = 0.05  # % omega_m (issues 10 and 14)
+D_BUDGET = 1.0   # % delta_omega
+MIN_VALID = 10   # valid updates a case must have
+
+T1 = 83.78  # rad/s, Table 1 idle
+
+
+def cases():
+    cs = []
+
+    def sp(name, cyl, **kw):
+        c = dict(kind="speed", name=name, cyl=cyl, order=2 * cyl / 4, fs=1000, dur=4.0,
+                 w0=T1, dw=12.57, phase=0.7, seed=len(cs) + 1)
+        c.update(kw)
+        cs.append(c)
+
+    def ed(name, cyl, teeth, gap, clock, **kw):
+        c = dict(kind="edges", name=name, cyl=cyl, order=2 * cyl / 4, teeth=teeth, gap=gap,
+                 clock=clock, dur=4.0, w0=T1, dw=12.57, phase=0.7, seed=len(cs) + 1,
+                 pitch_deg=0.05)
+        c.update(kw)
+        cs.append(c)
+
+    allk = dict(harm2=0.3, harm3=0.3, half=0.2, runout=0.01, noise=0.1257)
+    # speed samples (CSV), Table 1 (6 cylinders, n_o 3) and the same gearbox with 4 (n_o 2)
+    sp("s6-clean", 6)
+    sp("s4-clean-600rpm", 4, w0=62.83, dw=8.0, phase=2.1)
+    sp("s6-harm", 6, harm2=0.3, harm3=0.3)
+    sp("s4-harm2-1000rpm", 4, w0=104.72, dw=10.0, harm2=0.3)
+    sp("s6-half-500rpm", 6, w0=52.36, dw=6.0, half=0.2, dur=5.0)
+    sp("s4-half-1500rpm-2k", 4, w0=157.08, dw=20.0, half=0.2, fs=2000)
+    sp("s6-noise-500Hz", 6, noise=0.1257, fs=500, speed_max=250)
+    sp("s6-runout", 6, runout=0.01)
+    sp("s6-ramp+3", 6, ramp=3.0, phase=math.pi / 2)
+    sp("s4-ramp-5.24", 4, ramp=-5.24, w0=94.25, dw=9.0, phase=math.pi / 2)
+    sp("s6-all-2k", 6, fs=2000, ramp=2.0, phase=math.pi / 2, **allk)
+    sp("s4-all", 4, w0=73.3, dw=7.0, ramp=-2.0, phase=math.pi / 2, **allk)
+    # tooth edges, pitch errors +-0.05 deg, no learning (rattle-analyze runs it off)
+    ed("e6-60-2-1M", 6, 60, 2, 1e6)
+    ed("e6-120-0-80M-harm", 6, 120, 0, 8e7, harm2=0.3, harm3=0.3, count0=2**32 - 5 * 10**7)
+    ed("e6-36-1-8M-runout", 6, 36, 1, 8e6, runout=0.01)
+    ed("e6-36-0-16M-half", 6, 36, 0, 1.6e7, half=0.2)
+    ed("e6-20-0-1M", 6, 20, 0, 1e6)
+    ed("e6-20-2-4M", 6, 20, 2, 4e6)
+    ed("e6-60-2-40M-ramp+3", 6, 60, 2, 4e7, ramp=3.0, count0=2**32 - 10**8)
+    ed("e6-60-0-2M-all", 6, 60, 0, 2e6, ramp=-2.0, harm2=0.3, harm3=0.3, half=0.2, runout=0.01)
+    ed("e6-60-2-1M-500rpm", 6, 60, 2, 1e6, w0=52.36, dw=6.0, dur=5.0)
+    ed("e4-60-2-1M-harm2", 4, 60, 2, 1e6, harm2=0.3, w0=104.72, dw=10.0)
+    ed("e4-36-1-80M-half-runout", 4, 36, 1, 8e7, half=0.2, runout=0.01, w0=62.83, dw=8.0)
+    ed("e4-120-2-10M-1500rpm", 4, 120, 2, 1e7, w0=157.08, dw=20.0, ramp=5.24)
+    ed("e6-20-0-1M-harm", 6, 20, 0, 1e6, harm2=0.3, harm3=0.3)
+    # +-0.2 deg pitch errors: outside what rattle-analyze claims for delta_omega (it cannot learn)
+    ed("e6-60-2-1M-pitch0.2", 6, 60, 2, 1e6, pitch_deg=0.2)
+    ed("e6-120-2-8M-pitch0.2", 6, 120, 2, 8e6, pitch_deg=0.2)
+    return cs
+
+
+def dw_budget(c):
+    """The delta_omega budget the docs claim for case c (percent), None where they claim none."""
+    if c["kind"] == "edges":
+        if c["pitch_deg"] > 0.05:
+            return None  # docs/analyze.md: pitch learning off; 1 % needs the learned wheel
+        if c["gap"] > 0 and c["teeth"] < 60:
+            # docs/tooth-wheel.md, coarse wheels: before learning 20 and 36 teeth with a gap are
+            # held at 1.3 % and 1.05 % (COARSE_GAP_20, COARSE_GAP_36), not at 1 %
+            return 1.3 if c["teeth"] < 36 else 1.05
+    return D_BUDGET
+
+
+def ini_for(c, work, table1):
+    """table1.ini, or a copy with 4 cylinders and / or another speed_max (500 Hz needs
+    n_o speed_max / (2 pi) <= fs / 4, docs/estimator.md)."""
+    smax = c.get("speed_max")
+    if c["cyl"] == 6 and smax is None:
+        return table1
+    path = os.path.join(work, "gearbox-%dcyl-%s.ini" % (c["cyl"], smax))
+    with open(table1) as f:
+        txt = f.read()
+    for old, new in (("cylinders = 6 ", "cylinders = %d " % c["cyl"]),
+                     ("speed_max = 400 ", "speed_max = %s " % (smax or 400))):
+        assert old in txt
+        txt = txt.replace(old, new)
+    with open(path, "w") as f:
+        f.write(txt)
+    return path
+
+
+def speed_windows(c, t, w_samp):
+    """(close time, true window mean) of every output window of the estimator's schedule."""
+    fs, no, cyl = c["fs"], c["order"], c["cyl"]
+    # cumulative phase in periods: period 0 at the first sample's speed, then the true mean's
+    tm = g.theta_m(c, t)
+    t0 = 2 * math.pi / (no * w_samp[0])
+    phi = np.where(t < t0, t / t0, 1.0 + no * (tm - g.theta_m(c, np.array([t0]))[0]) / (2 * math.pi))
+    per = np.floor(phi).astype(int)
+    frac = phi - per
+    settle = max(3, math.ceil(max(4, 8) / cyl)) * cyl  # settle_periods 4, table1.ini
+    b = max(2, math.ceil(8 / cyl)) * cyl               # avg_periods 8
+    wt = g.omega(c, t)
+    out = []
+    j = 0
+    while True:
+        r = settle + j * b  # the rising period
+        last = r + b
+        idx = np.nonzero((per >= r) & (per <= last))[0]
+        if len(idx) == 0 or per[-1] <= last:
+            break
+        wgt = np.where(per[idx] == r, frac[idx], np.where(per[idx] == last, 1.0 - frac[idx], 1.0))
+        close = t[idx[-1]]
+        out.append((close, float(np.sum(wgt * wt[idx]) / np.sum(wgt))))
+        j += 1
+    return out
+
+
+def edge_windows(c):
+    t, tooth = g.edge_times(c)
+    z = t[tooth == 0]
+    return [(z[i], 8 * math.pi / (z[i] - z[i - 4])) for i in range(4, len(z))]
+
+
+def run_case(c, exe, table1, work):
+    d = os.path.join(work, c["name"])
+    os.makedirs(d, exist_ok=True)
+    f = os.path.join(d, "in.csv")
+    ini = ini_for(c, work, table1)
+    if c["kind"] == "speed":
+        g.write_speed(c, f)
+        t, ws = g.speed_samples(c)
+        wins = speed_windows(c, t, ws)
+        args = ["--csv", f]
+    else:
+        g.write_edges(c, f)
+        wins = edge_windows(c)
+        args = ["--edges", f, "--teeth", str(c["teeth"]), "--gap", str(c["gap"]),
+                "--clock", "%d" % c["clock"]]
+    p = subprocess.run([exe, "-c", ini] + args + ["--out", os.path.join(d, "out"), "--no-plot"],
+                       capture_output=True, text=True)
+    if p.returncode != 0:
+        return dict(name=c["name"], fail="rattle-analyze exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
+    rows = list(csv.DictReader(open(os.path.join(d, "out", "updates.csv"))))
+    werr, derr, nvalid, flagged, unmeasured, withrms = [], [], 0, 0, 0, 0
+    for r in rows:
+        if r["est_state"] != "valid":
+            continue
+        nvalid += 1
+        tu = float(r["t_s"])
+        wm, dwm = float(r["omega_m_rad_s"]), float(r["delta_omega_rad_s"])
+        if c["kind"] == "speed":
+            cand = [w for w in wins if w[0] <= tu + 0.005][-2:]
+        else:
+            cand = [w for w in wins if tu - 0.6 <= w[0] <= tu + 1e-6]
+        if not cand:
+            werr.append(float("inf"))
+            derr.append(float("inf"))
+            continue
+        truth = min(cand, key=lambda w: abs(w[1] - wm))[1]
+        dw_true = c["dw"] * truth / c["w0"]
+        werr.append(100.0 * (wm - truth) / truth)
+        derr.append(100.0 * (dwm - dw_true) / dw_true)
+        if r["main_uncertain"] != "":
+            withrms += 1
+            flagged += "harmonics" in r["main_why"] and "unmeasured" not in r["main_why"]
+            unmeasured += "harmonics_unmeasured" in r["main_why"]
+    res = dict(name=c["name"], valid=nvalid, updates=len(rows),
+               werr=max(map(abs, werr)) if werr else float("nan"),
+               derr=max(map(abs, derr)) if derr else float("nan"),
+               wmean=float(np.mean(werr)) if werr else float("nan"),
+               dmean=float(np.mean(derr)) if derr else float("nan"),
+               withrms=withrms, flagged=flagged, unmeasured=unmeasured)
+    # the harmonics flag (README, docs/estimator.md and docs/tooth-wheel.md, harmonics ratio)
+    harm = c.get("harm2", 0.0) + c.get("harm3", 0.0) > 0
+    if c["kind"] == "edges" and (c["teeth"] < 36 or 3 * c["order"] >= c["teeth"] / 2):
+        res["flag_want"] = "unmeasured"
+        res["flag_ok"] = withrms > 0 and unmeasured == withrms and flagged == 0
+    elif c["kind"] == "edges" and c["pitch_deg"] > 0.05:
+        res["flag_want"] = "not checked"  # h on an unlearned +-0.2 deg wheel: not claimed
+        res["flag_ok"] = True
+    else:
+        res["flag_want"] = "flagged" if harm else "not flagged"
+        res["flag_ok"] = withrms > 0 and flagged == (withrms if harm else 0) and unmeasured == 0
+    return res
+
+
+def main():
+    exe, table1, work = sys.argv[1], sys.argv[2], sys.argv[3]
+    os.makedirs(work, exist_ok=True)
+    fails = 0
+    print("independent check of rattle-analyze: signals of tests/independent/gen_signals.py "
+          "(numpy, closed form), truth from the documented definitions")
+    print("budgets: omega_m %.2f %%, delta_omega %.1f %% (edges, 20 and 36 teeth with a gap before "
+          "learning: the documented 1.3 / 1.05 %%; +-0.2 deg unlearned: printed, not held), "
+          "at least %d valid updates" % (W_BUDGET, D_BUDGET, MIN_VALID))
+    print("%-26s %5s %7s %9s %9s %9s %8s  %s" % ("case", "valid", "updates", "max|w|%", "max|dw|%",
+                                                "mean dw%", "budget", "harmonics flag (valid RMS)"))
+    mx = {"speed": [0.0, 0.0], "edges": [0.0, 0.0]}
+    for c in cases():
+        r = run_case(c, exe, table1, work)
+        if "fail" in r:
+            print("%-26s FAIL %s" % (c["name"], r["fail"]))
+            fails += 1
+            continue
+        db = dw_budget(c)
+        bad = []
+        if r["valid"] < MIN_VALID:
+            bad.append("too few valid updates")
+        if not r["werr"] <= W_BUDGET:
+            bad.append("omega_m")
+        if db is not None and not r["derr"] <= db:
+            bad.append("delta_omega")
+        if not r["flag_ok"]:
+            bad.append("harmonics flag")
+        k = c["kind"]
+        mx[k][0] = max(mx[k][0], r["werr"])
+        if db is not None:
+            mx[k][1] = max(mx[k][1], r["derr"])
+        flag = "%s: %d flagged, %d unmeasured of %d" % (r["flag_want"], r["flagged"], r["unmeasured"],
+                                                       r["withrms"])
+        print("%-26s %5d %7d %9.4f %9.3f %+9.3f %8s  %s%s" % (
+            c["name"], r["valid"], r["updates"], r["werr"], r["derr"], r["dmean"],
+            "%.2f" % db if db is not None else "printed", flag,
+            ("  FAIL: " + ", ".join(bad)) if bad else ""))
+        fails += bool(bad)
+    print("summary: speed samples max |omega_m err| %.4f %%, max |dw err| %.3f %%; tooth edges max "
+          "|omega_m err| %.4f %%, max |dw err| %.3f %% (held cases); %d case(s) outside budget"
+          % (mx["speed"][0], mx["speed"][1], mx["edges"][0], mx["edges"][1], fails))
+    print("PASSED" if fails == 0 else "FAILED")
+    return 1 if fails else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -4,7 +4,7 @@
 #   scripts/reports.sh            every report
 #   scripts/reports.sh NAME...    only these: accuracy estimator fidelity bench sim sweep validate
 #                                 target coverage bus daemon calib drag target-tests valgrind static
-#                                 fuzz e2e soak
+#                                 fuzz e2e soak independent
 # Run times measured on the shared 2-core machine (load average 7 to 12), builds aside: bus,
 # daemon, calib, drag, target-tests, valgrind under a minute each; static about 8 min; fuzz about
 # 7 min (its clang build, then 60 s per target, the CI's FUZZ_SECONDS); e2e and soak each boot the
@@ -15,7 +15,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 out=docs/reports
 mkdir -p "$out"
-all=(accuracy estimator fidelity bench sim sweep validate target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak)
+all=(accuracy estimator fidelity bench sim sweep validate target coverage bus daemon calib drag target-tests valgrind static fuzz e2e soak independent)
 [ $# -gt 0 ] && names=("$@") || names=("${all[@]}")
 rc=0
 
@@ -122,7 +122,7 @@ write() { # name command...
 for n in "${names[@]}"; do
   case $n in
     accuracy)
-      build host && write accuracy ctest_body host -L accuracy -E '^estimator_' ;;
+      build host && write accuracy ctest_body host -L accuracy -E '^(estimator|independent)_' ;;
     estimator)
       build host && write estimator ctest_body host -R '^estimator_(orders|synthetic|vs_ref)$' ;;
     fidelity)
@@ -146,6 +146,8 @@ for n in "${names[@]}"; do
       build host && write daemon bash -o pipefail -c daemon_report ;;
     calib)
       build host && write calib bash -o pipefail -c calib_report ;;
+    independent)
+      build host && write independent ctest_body host -R '^independent_analyze$' ;;
     drag)
       build host && write drag ctest_body host -R '^drag_(unit|accuracy)$' ;;
     target-tests)

@@ -1,7 +1,7 @@
 # The test areas, one folder each. Labels: unit, accuracy, fidelity, e2e, target, fuzz, bench
 # (bench is never part of a pass/fail run). Every area is always built: a missing dependency
-# independent (with accuracy): rattle-analyze on signals from python, tests/independent.
 # stops the configure with its name, it never drops a test.
+# independent (with accuracy): rattle-analyze on signals from python, tests/independent.
 find_package(cmocka CONFIG REQUIRED)
 set(RATTLE_CMOCKA ${CMOCKA_LIBRARIES})
 include_directories(${CMOCKA_INCLUDE_DIR})

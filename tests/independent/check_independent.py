@@ -15,8 +15,8 @@ Truth (docs/estimator.md, docs/tooth-wheel.md):
   is unambiguous and hides no error of the budget's size).
 - tooth edges: omega_m of a window of two blocks of two revolutions between two edges of tooth 0
   is 8 pi / (their true time difference), exact whatever the pitch errors and the runout (same
-  tooth, four revolutions); the truth is the nearest of the windows ending at a tooth-0 edge in
-  the 0.6 s before the update (one per revolution: both block parities).
+  tooth, four revolutions); blocks from the sync, each window published when the next block has
+  closed; again the nearer of the last two published windows.
 - delta_omega: dw (dw times the window's mean over w0 with a ramp: the generator scales the
   orders with the mean, see gen_signals.py).
 """
@@ -147,9 +147,24 @@ def speed_windows(c, t, w_samp):
 
 
 def edge_windows(c):
-    t, tooth = g.edge_times(c)
-    z = t[tooth == 0]
-    return [(z[i], 8 * math.pi / (z[i] - z[i - 4])) for i in range(4, len(z))]
+    """(publish time, true window mean) of every window of the edge input's schedule
+    (docs/tooth-wheel.md, settling): blocks of two revolutions from the sync (with a gap: tooth 0
+    after the first gap seen, the file's second revolution; without one: the second edge, the
+    first interval being provisional), block 0 for the first mean, 3 settling blocks, then
+    windows of 2 blocks (one output per window), each published when the block after it has
+    closed (the drift term's look-ahead)."""
+    t, _ = g.edge_times(c)
+    per_rev = c["teeth"] - c["gap"]  # edges per revolution
+    b0 = per_rev if c["gap"] > 0 else 1
+    blk = 2 * per_rev
+    out = []
+    j = 0
+    while True:
+        end = b0 + (6 + 2 * j) * blk
+        if end + blk >= len(t):
+            return out
+        out.append((t[end + blk], 8 * math.pi / (t[end] - t[end - 2 * blk])))
+        j += 1
 
 
 def run_case(c, exe, table1, work):
@@ -158,7 +173,7 @@ def run_case(c, exe, table1, work):
     f = os.path.join(d, "in.csv")
     ini = ini_for(c, work, table1)
     if c["kind"] == "speed":
-        g.write_speed(c, f)
+        g.write_speed(c, f, c.get("control_speed_scale", 1.0))
         t, ws = g.speed_samples(c)
         wins = speed_windows(c, t, ws)
         args = ["--csv", f]
@@ -166,36 +181,35 @@ def run_case(c, exe, table1, work):
         g.write_edges(c, f)
         wins = edge_windows(c)
         args = ["--edges", f, "--teeth", str(c["teeth"]), "--gap", str(c["gap"]),
-                "--clock", "%d" % c["clock"]]
+                "--clock", "%d" % (c["clock"] * c.get("control_clock_scale", 1.0))]
     p = subprocess.run([exe, "-c", ini] + args + ["--out", os.path.join(d, "out"), "--no-plot"],
                        capture_output=True, text=True)
     if p.returncode != 0:
         return dict(name=c["name"], fail="rattle-analyze exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
     rows = list(csv.DictReader(open(os.path.join(d, "out", "updates.csv"))))
-    werr, derr, nvalid, flagged, unmeasured, withrms = [], [], 0, 0, 0, 0
+    werr, derr, nvalid, flagged, unmeasured, withrms, latest = [], [], 0, 0, 0, 0, 0
     for r in rows:
         if r["est_state"] != "valid":
             continue
         nvalid += 1
         tu = float(r["t_s"])
         wm, dwm = float(r["omega_m_rad_s"]), float(r["delta_omega_rad_s"])
-        if c["kind"] == "speed":
-            cand = [w for w in wins if w[0] <= tu + 0.005][-2:]
-        else:
-            cand = [w for w in wins if tu - 0.6 <= w[0] <= tu + 1e-6]
+        cand = [w for w in wins if w[0] <= tu + 0.005][-2:]
         if not cand:
             werr.append(float("inf"))
             derr.append(float("inf"))
             continue
-        truth = min(cand, key=lambda w: abs(w[1] - wm))[1]
-        dw_true = c["dw"] * truth / c["w0"]
+        pick = min(range(len(cand)), key=lambda i: (abs(cand[i][1] - wm), -i))
+        latest += pick == len(cand) - 1
+        truth = cand[pick][1]
+        dw_true = c["dw"] * truth / c["w0"] * c.get("control_dw_scale", 1.0)
         werr.append(100.0 * (wm - truth) / truth)
         derr.append(100.0 * (dwm - dw_true) / dw_true)
         if r["main_uncertain"] != "":
             withrms += 1
             flagged += "harmonics" in r["main_why"] and "unmeasured" not in r["main_why"]
             unmeasured += "harmonics_unmeasured" in r["main_why"]
-    res = dict(name=c["name"], valid=nvalid, updates=len(rows),
+    res = dict(name=c["name"], valid=nvalid, updates=len(rows), latest=latest,
                werr=max(map(abs, werr)) if werr else float("nan"),
                derr=max(map(abs, derr)) if derr else float("nan"),
                wmean=float(np.mean(werr)) if werr else float("nan"),
@@ -215,6 +229,45 @@ def run_case(c, exe, table1, work):
     return res
 
 
+def self_check():
+    """The generator against its own definitions, before anything is compared with it: the
+    angle is the integral of the speed, the firing-order term of omega(t) in time has the
+    amplitude dw (Eq. 6), and every edge sits at its tooth's apparent angle. Returns the largest
+    deviations; raises when one is outside its bound."""
+    worst = dict(dtheta=0.0, eq6=0.0, edge=0.0, revs=0.0)
+    for c in cases():
+        t = np.linspace(0.5, 3.5, 30001)
+        h = 1e-6
+        d = (g.theta(c, t + h) - g.theta(c, t - h)) / (2 * h)
+        worst["dtheta"] = max(worst["dtheta"], float(np.max(np.abs(d - g.omega(c, t)))) / c["w0"])
+        if c["kind"] == "speed" and not c.get("ramp"):
+            # whole engine cycles (2 revolutions of the 4-stroke), rectangle rule (exact for a
+            # periodic integrand up to aliasing far above the orders)
+            tc = 4 * math.pi / c["w0"]
+            n = 20000
+            tt = np.arange(n) * (6 * tc / n)
+            z = 2 * np.mean(g.omega(c, tt) * np.exp(-1j * c["order"] * c["w0"] * tt))
+            worst["eq6"] = max(worst["eq6"], abs(abs(z) - c["dw"]) / c["dw"])
+        if c["kind"] == "edges":
+            t, tooth = g.edge_times(c)
+            e = g.pitch_errors(c)
+            th = g.theta(c, t)
+            eps, phr = c.get("runout", 0.0), g.runout_phase(c)
+            app = th + eps * np.sin(th + phr) - eps * math.sin(phr)
+            rev = np.round((app - e[tooth] - c.get("angle0", 0.05)) / (2 * math.pi) - tooth / c["teeth"])
+            want = 2 * math.pi * (rev + tooth / c["teeth"]) + e[tooth] + c.get("angle0", 0.05)
+            worst["edge"] = max(worst["edge"], float(np.max(np.abs(app - want) / g.omega(c, t))))
+            z = t[tooth == 0]
+            dth = g.theta(c, z[4:]) - g.theta(c, z[:-4])
+            worst["revs"] = max(worst["revs"], float(np.max(np.abs(dth - 8 * math.pi))))
+    print("generator self-check: |d theta/dt - omega| / w0 max %.1e; Eq. 6 amplitude of the "
+          "firing-order term vs dw max %.1e (relative); edge time residual max %.1e s; "
+          "tooth 0 to tooth 0 over 4 revolutions minus 8 pi max %.1e rad"
+          % (worst["dtheta"], worst["eq6"], worst["edge"], worst["revs"]))
+    assert worst["dtheta"] < 1e-6 and worst["eq6"] < 1e-9 and worst["edge"] < 1e-12 \
+        and worst["revs"] < 1e-9, worst
+
+
 def main():
     exe, table1, work = sys.argv[1], sys.argv[2], sys.argv[3]
     os.makedirs(work, exist_ok=True)
@@ -224,8 +277,12 @@ def main():
     print("budgets: omega_m %.2f %%, delta_omega %.1f %% (edges, 20 and 36 teeth with a gap before "
           "learning: the documented 1.3 / 1.05 %%; +-0.2 deg unlearned: printed, not held), "
           "at least %d valid updates" % (W_BUDGET, D_BUDGET, MIN_VALID))
-    print("%-26s %5s %7s %9s %9s %9s %8s  %s" % ("case", "valid", "updates", "max|w|%", "max|dw|%",
-                                                "mean dw%", "budget", "harmonics flag (valid RMS)"))
+    self_check()
+    print("%-26s %5s %7s %6s %9s %9s %9s %8s  %s" % ("case", "valid", "updates", "latest", "max|w|%",
+                                                    "max|dw|%", "mean dw%", "budget",
+                                                    "harmonics flag (valid RMS)"))
+    print("  (latest: valid updates whose truth is the last window of the schedule, not the one "
+          "before; max|w|%, max|dw|%: the largest |error| in %, mean dw%: the mean signed error)")
     mx = {"speed": [0.0, 0.0], "edges": [0.0, 0.0]}
     for c in cases():
         r = run_case(c, exe, table1, work)
@@ -249,11 +306,26 @@ def main():
             mx[k][1] = max(mx[k][1], r["derr"])
         flag = "%s: %d flagged, %d unmeasured of %d" % (r["flag_want"], r["flagged"], r["unmeasured"],
                                                        r["withrms"])
-        print("%-26s %5d %7d %9.4f %9.3f %+9.3f %8s  %s%s" % (
-            c["name"], r["valid"], r["updates"], r["werr"], r["derr"], r["dmean"],
+        print("%-26s %5d %7d %6d %9.4f %9.3f %+9.3f %8s  %s%s" % (
+            c["name"], r["valid"], r["updates"], r["latest"], r["werr"], r["derr"], r["dmean"],
             "%.2f" % db if db is not None else "printed", flag,
             ("  FAIL: " + ", ".join(bad)) if bad else ""))
         fails += bool(bad)
+    # controls: the same comparison must see an error just outside a budget
+    base = {c["name"]: c for c in cases()}
+    controls = (("s6-clean", "control_speed_scale", 1.001, "omega_m"),
+                ("e6-60-2-1M", "control_clock_scale", 1.001, "omega_m"),
+                ("s6-harm", "control_dw_scale", 1.012, "delta_omega"),
+                ("e6-36-0-16M-half", "control_dw_scale", 1.012, "delta_omega"))
+    for name, key, val, what in controls:
+        c = dict(base[name], **{key: val})
+        c["name"] = name + "-control"
+        r = run_case(c, exe, table1, work)
+        seen = r.get("werr", 0) > W_BUDGET if what == "omega_m" else r.get("derr", 0) > D_BUDGET
+        print("control %-22s %s x %.3f: max|w| %.4f %%, max|dw| %.3f %%: %s %s" % (
+            name, key[8:], val, r.get("werr", float("nan")), r.get("derr", float("nan")),
+            what, "outside its budget, as it must be" if seen else "NOT SEEN: FAIL"))
+        fails += not seen
     print("summary: speed samples max |omega_m err| %.4f %%, max |dw err| %.3f %%; tooth edges max "
           "|omega_m err| %.4f %%, max |dw err| %.3f %% (held cases); %d case(s) outside budget"
           % (mx["speed"][0], mx["speed"][1], mx["edges"][0], mx["edges"][1], fails))

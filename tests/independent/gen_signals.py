@@ -143,8 +143,10 @@ def edge_times(c):
     return t[inside], tooth[inside]
 
 
-def write_speed(c, path):
+def write_speed(c, path, scale=1.0):
+    """The speed CSV (scale: a control's deliberate error of the speed values)."""
     t, w = speed_samples(c)
+    w = np.round(w * scale * 100.0) / 100.0
     with open(path, "w") as f:
         f.write("t,speed\n")
         for ti, wi in zip(t, w):

@@ -187,7 +187,7 @@ def run_case(c, exe, table1, work):
     if p.returncode != 0:
         return dict(name=c["name"], fail="rattle-analyze exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
     rows = list(csv.DictReader(open(os.path.join(d, "out", "updates.csv"))))
-    werr, derr, nvalid, flagged, unmeasured, withrms, latest = [], [], 0, 0, 0, 0, 0
+    werr, derr, nvalid, flagged, unmeasured, withrms, latest, scaled = [], [], 0, 0, 0, 0, 0, 0.0
     for r in rows:
         if r["est_state"] != "valid":
             continue
@@ -199,17 +199,29 @@ def run_case(c, exe, table1, work):
             werr.append(float("inf"))
             derr.append(float("inf"))
             continue
-        pick = min(range(len(cand)), key=lambda i: (abs(cand[i][1] - wm), -i))
+        # the last window unless the one before explains the printed value better by more than
+        # half its 0.01 rad/s step
+        pick = len(cand) - 1
+        if len(cand) == 2 and abs(cand[0][1] - wm) < abs(cand[1][1] - wm) - 0.005:
+            pick = 0
         latest += pick == len(cand) - 1
         truth = cand[pick][1]
         dw_true = c["dw"] * truth / c["w0"] * c.get("control_dw_scale", 1.0)
+        scaled = max(scaled, abs(truth / c["w0"] - 1.0))
         werr.append(100.0 * (wm - truth) / truth)
         derr.append(100.0 * (dwm - dw_true) / dw_true)
         if r["main_uncertain"] != "":
             withrms += 1
             flagged += "harmonics" in r["main_why"] and "unmeasured" not in r["main_why"]
             unmeasured += "harmonics_unmeasured" in r["main_why"]
-    res = dict(name=c["name"], valid=nvalid, updates=len(rows), latest=latest,
+    # every update from 10 ms after the schedule's first output on must be valid (nothing refused,
+    # no restart), and none before it
+    want = sum(1 for r in rows if float(r["t_s"]) >= wins[0][0] + 0.01) if wins else 0
+    early = sum(1 for r in rows if r["est_state"] == "valid" and float(r["t_s"]) < wins[0][0] - 0.01) \
+        if wins else nvalid
+    res = dict(name=c["name"], valid=nvalid, updates=len(rows), latest=latest, want=want, early=early,
+               scaled=scaled,
+               first=wins[0][0] if wins else float("nan"),
                werr=max(map(abs, werr)) if werr else float("nan"),
                derr=max(map(abs, derr)) if derr else float("nan"),
                wmean=float(np.mean(werr)) if werr else float("nan"),
@@ -276,14 +288,16 @@ def main():
           "(numpy, closed form), truth from the documented definitions")
     print("budgets: omega_m %.2f %%, delta_omega %.1f %% (edges, 20 and 36 teeth with a gap before "
           "learning: the documented 1.3 / 1.05 %%; +-0.2 deg unlearned: printed, not held), "
-          "at least %d valid updates" % (W_BUDGET, D_BUDGET, MIN_VALID))
+          "at least %d valid updates and every update from the documented settling on valid"
+          % (W_BUDGET, D_BUDGET, MIN_VALID))
     self_check()
-    print("%-26s %5s %7s %6s %9s %9s %9s %8s  %s" % ("case", "valid", "updates", "latest", "max|w|%",
+    print("%-26s %5s %7s %6s %6s %9s %9s %9s %8s  %s" % ("case", "valid", "updates", "first", "latest", "max|w|%",
                                                     "max|dw|%", "mean dw%", "budget",
                                                     "harmonics flag (valid RMS)"))
-    print("  (latest: valid updates whose truth is the last window of the schedule, not the one "
+    print("  (first: s, the first output of the documented schedule; latest: valid updates whose truth is the last window of the schedule, not the one "
           "before; max|w|%, max|dw|%: the largest |error| in %, mean dw%: the mean signed error)")
     mx = {"speed": [0.0, 0.0], "edges": [0.0, 0.0]}
+    scaled = 0.0
     for c in cases():
         r = run_case(c, exe, table1, work)
         if "fail" in r:
@@ -292,8 +306,10 @@ def main():
             continue
         db = dw_budget(c)
         bad = []
-        if r["valid"] < MIN_VALID:
-            bad.append("too few valid updates")
+        if r["valid"] < max(MIN_VALID, r["want"]):
+            bad.append("too few valid updates (%d expected from the settling schedule)" % r["want"])
+        if r["early"]:
+            bad.append("%d valid updates before the schedule's first output" % r["early"])
         if not r["werr"] <= W_BUDGET:
             bad.append("omega_m")
         if db is not None and not r["derr"] <= db:
@@ -301,16 +317,19 @@ def main():
         if not r["flag_ok"]:
             bad.append("harmonics flag")
         k = c["kind"]
+        scaled = max(scaled, r["scaled"])
         mx[k][0] = max(mx[k][0], r["werr"])
         if db is not None:
             mx[k][1] = max(mx[k][1], r["derr"])
         flag = "%s: %d flagged, %d unmeasured of %d" % (r["flag_want"], r["flagged"], r["unmeasured"],
                                                        r["withrms"])
-        print("%-26s %5d %7d %6d %9.4f %9.3f %+9.3f %8s  %s%s" % (
-            c["name"], r["valid"], r["updates"], r["latest"], r["werr"], r["derr"], r["dmean"],
+        print("%-26s %5d %7d %6.3f %6d %9.4f %9.3f %+9.3f %8s  %s%s" % (
+            c["name"], r["valid"], r["updates"], r["first"], r["latest"], r["werr"], r["derr"], r["dmean"],
             "%.2f" % db if db is not None else "printed", flag,
             ("  FAIL: " + ", ".join(bad)) if bad else ""))
         fails += bool(bad)
+    print("the ramp cases' delta_omega truth (dw times the window's mean over w0): up to %.1f %% "
+          "from their nominal dw" % (100 * scaled))
     # controls: the same comparison must see an error just outside a budget
     base = {c["name"]: c for c in cases()}
     controls = (("s6-clean", "control_speed_scale", 1.001, "omega_m"),

@@ -17,7 +17,7 @@ ramp; with one it makes the shaft angle closed form,
     theta(t) = theta_m(t) + sum_j A_j / (k_j w0) (sin(k_j theta_m + phi_j) - sin(phi_j)),
 
 so the amplitude of every order follows the mean (dw s(t); the truth of a window is dw times its
-mean over w0, at most 0.2 % away from dw in the cases of the matrix).
+mean over w0; check_independent.py prints how far that moves from dw).
 
 Speed samples: omega at t = i / fs, plus white noise and a once-per-revolution runout
 (r w0 cos(theta + phi_r)), quantized to 0.01 rad/s (the PinionSpeed signal, docs/bus.md).

@@ -474,9 +474,11 @@ static void one(rattle_ref_edge_t *e, uint32_t ts)
     } else {
         const int c = classify(e, dt);
         if (c < 0) {
+            /* the pitch is confirmed anew after any fault of the classification (lib) */
             if (e->counters.last_fault != RATTLE_EDGE_FAULT_EXTRA) {
                 e->prev_ts = ts;
             }
+            e->has_dt = 0;
             return;
         }
         const double steps = c == 2 ? steps_max : 1.0;

@@ -181,10 +181,14 @@ static RATTLE_NOINLINE uint32_t edge_one(rattle_edge_t *e, uint32_t ts)
         const edge_class_t c = edge_classify(e, dt);
         if (c == EDGE_BAD) {
             /* an extra edge is dropped (the next interval is measured from the last good edge);
-             * after any other fault this edge is the new reference */
+             * after any other fault this edge is the new reference. Either way the pitch is
+             * confirmed anew: the fault may be the pitch's own (a double interval taken as the
+             * gap, or as one pitch), and a wrong one kept would judge every interval after it
+             * (every real pitch a gap or an extra edge, for ever) */
             if (e->counters.last_fault != (uint8_t)RATTLE_EDGE_FAULT_EXTRA) {
                 e->prev_ts = ts;
             }
+            e->has_dt = 0u;
             return 0u;
         }
         const uint32_t steps = (c == EDGE_GAP) ? steps_max : 1u;

@@ -292,6 +292,45 @@ static void test_lost_extra(void **state)
     }
 }
 
+/* Every other edge missing for two revolutions (a sensor that misses alternate teeth, found by
+ * the independent check, docs/independent.md), then the clean stream again, the stretch starting
+ * at 8 places of the revolution: each double interval is a fault, and the input must find the
+ * wheel again. Before the pitch was confirmed anew after a fault, a third of these runs never
+ * did (41 revolutions): a double interval taken as one pitch (every real pitch then an extra
+ * edge) or as the gap (the pitch 2/3 or 1/2 of the real one: every real pitch a gap, the next a
+ * lost edge), for ever. */
+static void test_alternate_edges_missing(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    ew_t g;
+    for (unsigned gap = 0u; gap <= 2u; gap++) {
+        const unsigned per_rev = TEETH - gap;
+        const unsigned revs = 1u + 2u * 8u; /* the sync, 7 blocks to the first output, one more */
+        unsigned least = UINT32_MAX;
+        for (unsigned at = 0u; at < 8u; at++) {
+            (void)settle(&e, &g, gap);
+            uint32_t last;
+            (void)feed(&e, &g, at * 7u, &last);
+            for (unsigned i = 0; i < 2u * per_rev; i++) {
+                const uint32_t ts = next_ts(&g);
+                if ((i % 2u) == 1u) {
+                    assert_int_equal(rattle_edge_push(&e, &ts, 1u), RATTLE_OK);
+                }
+            }
+            rattle_edge_counters_t k;
+            assert_int_equal(rattle_edge_counters(&e, &k), RATTLE_OK);
+            assert_true(k.lost + k.extra >= 1u);
+            const unsigned valid = feed(&e, &g, revs * per_rev, &last);
+            least = (valid < least) ? valid : least;
+        }
+        print_message("alternate edges missing for 2 revolutions, gap %u, 8 starts: at least %u "
+                      "valid outputs in the %u revolutions after\n",
+                      gap, least, revs);
+        assert_true(least > 0u);
+    }
+}
+
 static void test_gap_missing_misplaced(void **state)
 {
     (void)state;
@@ -544,6 +583,7 @@ int main(void)
         cmocka_unit_test(test_api),
         cmocka_unit_test(test_duplicate_stopped_backwards),
         cmocka_unit_test(test_lost_extra),
+        cmocka_unit_test(test_alternate_edges_missing),
         cmocka_unit_test(test_gap_missing_misplaced),
         cmocka_unit_test(test_low_high_timeout),
         cmocka_unit_test(test_lost_hole),

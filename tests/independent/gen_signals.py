@@ -132,7 +132,12 @@ def edge_times(c):
         th = theta(c, tt)
         return omega(c, tt) * (1.0 + eps * np.cos(th + phr))
 
-    t = target / c["w0"]
+    # start from the angle tabulated every 0.1 ms (theta is monotonic: omega > 0), then Newton
+    grid = np.arange(0.0, c["dur"] + 0.1, 1e-4)
+    a_grid = app(grid)
+    inside = target < a_grid[-1]
+    k, tooth, target = k[inside], tooth[inside], target[inside]
+    t = np.interp(target, a_grid, grid)
     for _ in range(60):
         step = (app(t) - target) / dapp(t)
         t = t - step

@@ -26,6 +26,7 @@ import csv
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 
@@ -85,6 +86,11 @@ def cases():
     ed("e4-36-1-80M-half-runout", 4, 36, 1, 8e7, half=0.2, runout=0.01, w0=62.83, dw=8.0)
     ed("e4-120-2-10M-1500rpm", 4, 120, 2, 1e7, w0=157.08, dw=20.0, ramp=5.24)
     ed("e6-20-0-1M-harm", 6, 20, 0, 1e6, harm2=0.3, harm3=0.3)
+    # every other edge missing for two revolutions at 1 s: the edge input must find the wheel
+    # again (docs/tooth-wheel.md, bad edge streams: a complete settling after the fault)
+    ed("e6-60-2-1M-altdrop", 6, 60, 2, 1e6, drop_alt=[1300, 116], dur=4.5)
+    ed("e6-60-1-8M-altdrop", 6, 60, 1, 8e6, drop_alt=[1330, 118], dur=4.5)
+    ed("e6-60-0-1M-altdrop", 6, 60, 0, 1e6, drop_alt=[1290, 120], dur=4.5)
     # +-0.2 deg pitch errors: outside what rattle-analyze claims for delta_omega (it cannot learn)
     ed("e6-60-2-1M-pitch0.2", 6, 60, 2, 1e6, pitch_deg=0.2)
     ed("e6-120-2-8M-pitch0.2", 6, 120, 2, 8e6, pitch_deg=0.2)
@@ -217,7 +223,18 @@ def run_case(c, exe, table1, work):
         return dict(name=c["name"], fail="rattle-analyze exit %d: %s" % (p.returncode, p.stderr.strip()[-300:]))
     rows = list(csv.DictReader(open(os.path.join(d, "out", "updates.csv"))))
     valid = [r for r in rows if r["est_state"] == "valid"]
-    if c["kind"] == "speed":
+    if c.get("drop_alt"):
+        # no ramp: the truth is w0 and dw whatever the window; the windows after the stretch
+        # are those of a restart at its end (the sync, 7 blocks, docs/tooth-wheel.md)
+        t_all, _ = g.edge_times(c)
+        i0, n = c["drop_alt"]
+        t_rev = 2 * math.pi / c["w0"]
+        t_end = t_all[i0 + n]
+        t_rec = t_end + 15 * t_rev
+        wins = [(t_rec, c["w0"])]
+        cmp = dict(compare(c, valid, [(-1.0, c["w0"])]), k0=0)
+        early_from = t_all[i0] + 0.1
+    elif c["kind"] == "speed":
         # the lock-in: the estimator starts its phase at the first sample's speed, and the docs
         # do not say for how many periods the tracker keeps it before its first cycle mean (the
         # mean over cylinders + 1 periods); one lock-in per run, k0 = 1 .. cylinders + 1, the one
@@ -242,6 +259,17 @@ def run_case(c, exe, table1, work):
     want = sum(1 for r in rows if float(r["t_s"]) >= wins[0][0] + 0.01) if wins else 0
     early = sum(1 for r in rows if r["est_state"] == "valid" and float(r["t_s"]) < wins[0][0] - 0.01) \
         if wins else nvalid
+    if c.get("drop_alt"):
+        # nothing valid from the stretch on until the restart's settling has passed, and the
+        # stretch counted as faults
+        early = sum(1 for r in rows if r["est_state"] == "valid"
+                    and early_from <= float(r["t_s"]) < t_rec - 2 * t_rev)
+        m = [ln for ln in open(os.path.join(d, "out", "summary.txt")) if ln.startswith("edge input:")]
+        faults = sum(int(x) for x in re.findall(r"(?:lost|extra) (\d+)", m[0])) if m else 0
+        if faults == 0:
+            early += 1000  # the stretch went unnoticed
+        want = sum(1 for r in rows if float(r["t_s"]) >= t_rec + 0.1 or float(r["t_s"]) < early_from - 0.1
+                   and float(r["t_s"]) >= edge_windows(c)[0][0] + 0.01)
     res = dict(name=c["name"], valid=nvalid, updates=len(rows), latest=latest, want=want, early=early,
                k0=cmp["k0"],
                scaled=scaled,

@@ -158,8 +158,20 @@ def write_speed(c, path, scale=1.0):
             f.write(f"{ti:.6f},{wi:.2f}\n")
 
 
+def kept_edges(c):
+    """Edge times and teeth as the file has them: with "drop_alt" [i0, n], every other edge of
+    the n from index i0 is missing (a sensor that misses alternate teeth for a while)."""
+    t, tooth = edge_times(c)
+    if c.get("drop_alt"):
+        i0, n = c["drop_alt"]
+        i = np.arange(len(t))
+        keep = ~((i >= i0) & (i < i0 + n) & ((i - i0) % 2 == 1))
+        t, tooth = t[keep], tooth[keep]
+    return t, tooth
+
+
 def write_edges(c, path):
-    t, _ = edge_times(c)
+    t, _ = kept_edges(c)
     clock = c["clock"]
     cnt = np.floor(t * clock).astype(np.int64) + c.get("count0", 0)
     with open(path, "w") as f:

@@ -92,8 +92,14 @@ def cases():
     ed("e6-60-1-8M-altdrop", 6, 60, 1, 8e6, drop_alt=[1330, 118], dur=4.5)
     ed("e6-60-0-1M-altdrop", 6, 60, 0, 1e6, drop_alt=[1290, 120], dur=4.5)
     # +-0.2 deg pitch errors: outside what rattle-analyze claims for delta_omega (it cannot learn)
-    ed("e6-60-2-1M-pitch0.2", 6, 60, 2, 1e6, pitch_deg=0.2)
-    ed("e6-120-2-8M-pitch0.2", 6, 120, 2, 8e6, pitch_deg=0.2)
+    # Delta omega = 0.05 omega_m (a third of the paper's): the docs' edge figures are measured at
+    # 0.15 omega_m, and an unlearned position error moves delta_omega by an amount that does not
+    # scale with it (docs/tooth-wheel.md: 2 n_o |E_no| / beta relative): printed, not held
+    ed("e6-60-0-8M-beta0.05", 6, 60, 0, 8e6, dw=0.05 * T1, dur=3.0, seed=44)
+    ed("e6-36-0-8M-beta0.05", 6, 36, 0, 8e6, dw=0.05 * T1, dur=3.0, seed=11)
+    # (their seeds fixed: what they show is that of one error pattern each)
+    ed("e6-60-2-1M-pitch0.2", 6, 60, 2, 1e6, pitch_deg=0.2, seed=26)
+    ed("e6-120-2-8M-pitch0.2", 6, 120, 2, 8e6, pitch_deg=0.2, seed=27)
     return cs
 
 
@@ -102,6 +108,8 @@ def dw_budget(c):
     if c["kind"] == "edges":
         if c["pitch_deg"] > 0.05:
             return None  # docs/analyze.md: pitch learning off; 1 % needs the learned wheel
+        if c["dw"] < 0.1 * c["w0"]:
+            return None  # below the docs' measured 0.15 omega_m
         if c["gap"] > 0 and c["teeth"] < 60:
             # docs/tooth-wheel.md, coarse wheels: before learning 20 and 36 teeth with a gap are
             # held at 1.3 % and 1.05 % (COARSE_GAP_20, COARSE_GAP_36), not at 1 %
@@ -284,8 +292,8 @@ def run_case(c, exe, table1, work):
     if c["kind"] == "edges" and (c["teeth"] < 36 or 3 * c["order"] >= c["teeth"] / 2):
         res["flag_want"] = "unmeasured"
         res["flag_ok"] = withrms > 0 and unmeasured == withrms and flagged == 0
-    elif c["kind"] == "edges" and c["pitch_deg"] > 0.05:
-        res["flag_want"] = "not checked"  # h on an unlearned +-0.2 deg wheel: not claimed
+    elif c["kind"] == "edges" and dw_budget(c) is None:
+        res["flag_want"] = "not checked"  # h where the docs claim no bound (+-0.2 deg, small dw)
         res["flag_ok"] = True
     else:
         res["flag_want"] = "flagged" if harm else "not flagged"
@@ -339,7 +347,7 @@ def main():
     print("independent check of rattle-analyze: signals of tests/independent/gen_signals.py "
           "(numpy, closed form), truth from the documented definitions")
     print("budgets: omega_m %.2f %%, delta_omega %.1f %% (edges, 20 and 36 teeth with a gap before "
-          "learning: the documented 1.3 / 1.05 %%; +-0.2 deg unlearned: printed, not held), "
+          "learning: the documented 1.3 / 1.05 %%; +-0.2 deg unlearned and dw 0.05 w0: printed, not held), "
           "at least %d valid updates and every update from the documented settling on valid"
           % (W_BUDGET, D_BUDGET, MIN_VALID))
     self_check()

@@ -1,3 +1,12 @@
+# rattle-analyze against signals it did not generate (docs/independent.md): speed CSVs and tooth
+# edges from tests/independent/gen_signals.py (numpy, closed form), every valid update's omega_m
+# and delta_omega against the analytic truth, and the harmonics flag. About 2 s.
+add_test(NAME independent_analyze
+         COMMAND ${RATTLE_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_independent.py
+                 $<TARGET_FILE:rattle-analyze> ${PROJECT_SOURCE_DIR}/examples/table1.ini
+                 ${CMAKE_CURRENT_BINARY_DIR}/work)
+set_tests_properties(independent_analyze PROPERTIES LABELS "accuracy;independent" TIMEOUT 120)
+
 # Independent plant check (docs/simulation.md, "Independent check"): rattle-sim's simulated truth,
 # the reference of the fidelity test, against tests/independent/plant.py, a second simulation of
 # the same plant written from the model's definitions in Python (floats, scipy's brentq):

@@ -86,6 +86,13 @@ def cases():
     ed("e4-36-1-80M-half-runout", 4, 36, 1, 8e7, half=0.2, runout=0.01, w0=62.83, dw=8.0)
     ed("e4-120-2-10M-1500rpm", 4, 120, 2, 1e7, w0=157.08, dw=20.0, ramp=5.24)
     ed("e6-20-0-1M-harm", 6, 20, 0, 1e6, harm2=0.3, harm3=0.3)
+    # the largest fluctuation of the fidelity envelope, delta_omega = 0.5 omega_m (30 rad/s at
+    # 60 rad/s), where the tooth-to-tooth change 2 pi n_o beta / teeth stays inside the fault
+    # rules' band (docs/tooth-wheel.md, bad edge streams and limits): 0.16 .. 0.31
+    ed("e6-60-2-1M-dw0.5", 6, 60, 2, 1e6, dw=0.5 * T1)
+    ed("e6-36-1-8M-dw0.5", 6, 36, 1, 8e6, dw=0.5 * T1)
+    ed("e4-120-2-1M-dw0.5", 4, 120, 2, 1e6, dw=0.5 * T1)
+    ed("e4-20-0-1M-dw0.5", 4, 20, 0, 1e6, dw=0.5 * T1)
     # every other edge missing for two revolutions at 1 s: the edge input must find the wheel
     # again (docs/tooth-wheel.md, bad edge streams: a complete settling after the fault)
     ed("e6-60-2-1M-altdrop", 6, 60, 2, 1e6, drop_alt=[1300, 116], dur=4.5)

@@ -327,8 +327,9 @@ static void block_end(rattle_ref_edge_t *e, double t_end)
         e->pitch_ct = t_end / n;
     }
     fill_gaps(e, t_end);
-    /* the gap model's phasors fitted on every RATTLE_EDGE_FIT_BLOCKS-th block */
-    const int fit = (e->fill_fit == 0u);
+    /* the gap model's phasors fitted on every RATTLE_EDGE_FIT_BLOCKS-th block and on the block
+     * before the harmonics ratio's measured one (as the fixed-point input) */
+    const int fit = (e->fill_fit == 0u) || (e->harm_on && e->harm_wait == 1u);
     e->fill_fit = fit ? RATTLE_EDGE_FIT_BLOCKS - 1u : e->fill_fit - 1u;
     double sc = 0.0, ss = 0.0, hc[RATTLE_EDGE_FILL_MAX] = {0}, hs[RATTLE_EDGE_FILL_MAX] = {0};
     for (unsigned p = 0u; p < n; p++) {

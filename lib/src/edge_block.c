@@ -209,13 +209,33 @@ int64_t rattle_edge_div_trunc(int64_t num, int64_t den)
     return (num < 0) ? -(int64_t)q : (int64_t)q;
 }
 
-/* Deviation of corrected time t (counts) from the parabola through positions 0, N, 2 N at a
- * position whose parabola numerator is num (the parabola num / (2 N^2) counts), pitch Q1.15. */
-static inline RATTLE_ALWAYS_INLINE int64_t edge_dev(int64_t t, int64_t num, int64_t den2,
+/* Corrected time of block position p of tooth k in Q15 counts: edge_time() with the
+ * correction's fraction kept, at least 0; < 2^46. */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_time_q15(const rattle_edge_t *e, uint32_t p,
+                                                         uint32_t k)
+{
+    const int32_t pitch = (int32_t)e->pitch_ct;
+    const int64_t t = ((int64_t)e->blk_t[p] * 32768) - ((int64_t)e->corr[k] * (int64_t)pitch);
+    return (t < 0) ? 0 : t;
+}
+
+/* Deviation of corrected time tq (Q15 counts) from the parabola through positions 0, N, 2 N at
+ * a position whose parabola numerator is num (the parabola num / (2 N^2) counts, here
+ * floor(num 2^15 / den2) in Q15 counts: the quotient and, from the remainder (0 <= r < den2 <
+ * 2^17), the fraction), pitch Q1.15: both to a fraction of a count, so that the learned
+ * corrections do not settle on whole counts (a pattern of up to a count per tooth where the
+ * block's quantization repeats from block to block, which 2P and 3P read as harmonics). */
+static inline RATTLE_ALWAYS_INLINE int64_t edge_dev(int64_t tq, int64_t num, int64_t den2,
                                                     int64_t pitch)
 {
-    const int64_t d = t - rattle_edge_div_trunc(num, den2);
-    return rattle_edge_div_trunc(d * 32768, pitch);
+    int64_t q = rattle_edge_div_trunc(num, den2);
+    int64_t r = num - (q * den2);
+    if (r < 0) {
+        q--;
+        r += den2;
+    }
+    const int64_t pq = (q * 32768) + rattle_edge_div_trunc(r * 32768, den2);
+    return rattle_edge_div_trunc(tq - pq, pitch);
 }
 
 /* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen.
@@ -241,7 +261,7 @@ static RATTLE_NOINLINE void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
     const int64_t te = (int64_t)t_end;
     const uint32_t present = teeth - (uint32_t)e->gap;
     /* num(0) = 0 */
-    const int64_t d0 = edge_dev(edge_time(e, 0u, 0u), 0, den2, pitch);
+    const int64_t d0 = edge_dev(edge_time_q15(e, 0u, 0u), 0, den2, pitch);
     /* num(1) - num(0), the second difference, num(N) - num(0) and its step per tooth */
     int64_t dn = (2 * t_n * ((2 * n) - 1)) + (te * (1 - n));
     const int64_t ddn = (2 * te) - (4 * t_n);
@@ -252,8 +272,8 @@ static RATTLE_NOINLINE void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         num += dn;
         dn += ddn;
         off += doff;
-        const int64_t dev = ((edge_dev(edge_time(e, k, k), num, den2, pitch) +
-                              edge_dev(edge_time(e, k + teeth, k), num + off, den2, pitch)) /
+        const int64_t dev = ((edge_dev(edge_time_q15(e, k, k), num, den2, pitch) +
+                              edge_dev(edge_time_q15(e, k + teeth, k), num + off, den2, pitch)) /
                              2) -
                             d0;
         /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and
@@ -465,8 +485,14 @@ static RATTLE_NOINLINE void edge_harm_pass(const rattle_edge_t *e, uint64_t k1, 
     int64_t s3 = 0;
     for (uint32_t p = 0u; p < e->block_len; p++) {
         const uint32_t k = (p < teeth) ? p : (p - teeth);
-        const uint32_t tp = edge_time_at(e->blk_t[p], e->corr[k], pitch);
-        const uint32_t psi = (uint32_t)(((uint64_t)tp * k1) >> RATTLE_EDGE_K_FRAC);
+        /* the corrected time in Q15 counts, the correction's fraction kept (edge_time_at()
+         * drops it: a pattern of up to a count per tooth that 2P, 3P would read as harmonics
+         * after learning, at 1 MHz and a few thousand counts per pitch up to 0.008 of h);
+         * tq < 2^46 and tq k1 < 2^59 (tq <= t_end 2^15, k1 = 2^44 / t_end) */
+        const uint64_t tb = (uint64_t)e->blk_t[p] * 32768u;
+        const int64_t tc = (int64_t)tb - ((int64_t)e->corr[k] * (int64_t)pitch);
+        const uint64_t tq = (tc < 0) ? 0u : (uint64_t)tc;
+        const uint32_t psi = (uint32_t)((tq * k1) >> (RATTLE_EDGE_K_FRAC + 15u));
         rattle_q31_t sn;
         rattle_q31_t cs;
         rattle_sincos_fast_q31(psi * q2, &sn, &cs);
@@ -540,8 +566,12 @@ static RATTLE_NOINLINE void edge_block_sums(rattle_edge_t *e, uint32_t t_end)
     sc.k_hi = (uint32_t)(k >> 32u);
     sc.k1 = ((uint64_t)1u << (32u + RATTLE_EDGE_K_FRAC)) / t_end;
     edge_sums_t sums = {0};
-    /* the gap model's phasors fitted on this block (every RATTLE_EDGE_FIT_BLOCKS-th) */
-    const bool fit = (e->fill_fit == 0u);
+    /* the gap model's phasors fitted on this block (every RATTLE_EDGE_FIT_BLOCKS-th), and on
+     * the block before the harmonics ratio's measured one, whose fill then has a model one block
+     * old (after a change of the signal, such as the firing resuming, an older model misplaces
+     * the missing positions at 2P, 3P); RATTLE_EDGE_HARM_BLOCKS is a multiple of
+     * RATTLE_EDGE_FIT_BLOCKS: after a (re)start both schedules stay aligned */
+    const bool fit = (e->fill_fit == 0u) || ((e->harm_on != 0u) && (e->harm_wait == 1u));
     e->fill_fit = fit ? (uint8_t)(RATTLE_EDGE_FIT_BLOCKS - 1u) : (uint8_t)(e->fill_fit - 1u);
     if (fit) {
         for (uint32_t i = 0u; i < e->fill_k; i++) {

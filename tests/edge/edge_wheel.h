@@ -4,6 +4,7 @@
  *   w(t) = w_m(t) + dw(t) cos(n_o theta_m(t) + phi0) + sum_k a_k cos(o_k theta_m(t) + p_k)
  *          + chirp(t),
  *   w_m(t) = w0 + drift t + wander_amp sin(2 pi t / wander_period), theta_m = integral of w_m,
+ * the drift from t_drift on (for t_drift_len s when set, then held),
  * dw(t) = dw from t_fire on (ramped over 0.2 s before it, 0 earlier: a learning phase without
  * firing), the shaft angle theta(t) = integral of w (sim_wheel: Simpson steps, here of 50 us,
  * cubic Hermite crossings), and a wheel of `teeth` positions, `gap` of them missing before tooth 0,
@@ -38,7 +39,8 @@ static inline double ew_urand(ew_rng_t *r)
 typedef struct ew {
     /* speed */
     double order, w0, dw, drift, wander_amp, wander_period, phi0, t_fire;
-    double t_drift; /* the drift ramp starts here (s) */
+    double t_drift;     /* the drift ramp starts here (s) */
+    double t_drift_len; /* and lasts this long, the mean then constant (s; 0: no end) */
     unsigned n_extra;
     struct {
         double order, amp, phase;
@@ -54,9 +56,16 @@ typedef struct ew {
     sim_wheel_t wheel;
 } ew_t;
 
+/* Time into the drift ramp at t (s), at most t_drift_len when set. */
+static inline double ew_drift_t(const ew_t *g, double t)
+{
+    const double td = (t > g->t_drift) ? t - g->t_drift : 0.0;
+    return (g->t_drift_len > 0.0 && td > g->t_drift_len) ? g->t_drift_len : td;
+}
+
 static inline double ew_mean(const ew_t *g, double t)
 {
-    double w = g->w0 + ((t > g->t_drift) ? g->drift * (t - g->t_drift) : 0.0);
+    double w = g->w0 + ((t > g->t_drift) ? g->drift * ew_drift_t(g, t) : 0.0);
     if (g->wander_period > 0.0) {
         w += g->wander_amp * sin(EW_TWO_PI * t / g->wander_period);
     }
@@ -66,7 +75,10 @@ static inline double ew_mean(const ew_t *g, double t)
 static inline double ew_theta_m(const ew_t *g, double t)
 {
     const double td = (t > g->t_drift) ? t - g->t_drift : 0.0;
-    double th = g->w0 * t + 0.5 * g->drift * td * td;
+    const double tr = ew_drift_t(g, t);
+    /* the ramp; after it the constant mean it reached */
+    double th =
+        g->w0 * t + ((tr < td) ? g->drift * tr * (td - 0.5 * tr) : 0.5 * g->drift * td * td);
     if (g->wander_period > 0.0) {
         th += g->wander_amp * g->wander_period / EW_TWO_PI *
               (1.0 - cos(EW_TWO_PI * t / g->wander_period));

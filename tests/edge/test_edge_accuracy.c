@@ -78,7 +78,7 @@ static const unsigned k_gap[] = {0u, 1u, 2u};
 typedef struct {
     double dw_max, wm_max, q_min, ref_dw_max, ref_wm_max, fx_ref_max;
     double h_err, h_fxd, h_sum;
-    unsigned outputs, refused, cases, h_n, unmeasured, h_wrong;
+    unsigned outputs, refused, cases, h_n, unmeasured, h_wrong, h_stale;
 } result_t;
 
 static void result_add(result_t *r, const result_t *x)
@@ -94,6 +94,7 @@ static void result_add(result_t *r, const result_t *x)
     r->h_n += x->h_n;
     r->unmeasured += x->unmeasured;
     r->h_wrong += x->h_wrong;
+    r->h_stale += x->h_stale;
     r->q_min = (r->outputs == 0u) ? x->q_min : fmin(r->q_min, x->q_min);
     r->outputs += x->outputs;
     r->refused += x->refused;
@@ -123,6 +124,13 @@ static double top_order(const combo_t *c, unsigned cls)
     return (cls == C_HARM || cls == C_ALL) ? 3.0 * n_o : n_o;
 }
 
+/* The harmonics ratio is measured on this wheel and engine: below the tooth Nyquist order (3 P <
+ * teeth) on wheels of RATTLE_EDGE_HARM_TEETH_MIN teeth and more. */
+static int h_on_wheel(const combo_t *c)
+{
+    return c->teeth >= RATTLE_EDGE_HARM_TEETH_MIN && top_order(c, C_HARM) < c->teeth / 2.0;
+}
+
 /* The dw bound a case is held to (0: printed, not held): DW_BUDGET from HELD_TEETH teeth on and
  * on coarse wheels without a gap, COARSE_GAP_BOUND on coarse wheels with a gap; nothing where a
  * speed order lies at or above the wheel's Nyquist order. */
@@ -148,7 +156,8 @@ static void setup(ew_t *g, const combo_t *c, unsigned cls, unsigned start, doubl
     g->dw = BETA * c->w0;
     g->phi0 = EW_TWO_PI * ew_urand(&g->rng);
     g->t_fire = t_fire;
-    g->t_drift = t_fire; /* ramps from the firing on: 3 s at most (500 rpm - 15.7 rad/s) */
+    g->t_drift = t_fire;    /* ramps from the firing on: 3 s at most (500 rpm - 15.7 rad/s) */
+    g->t_drift_len = DUR_S; /* then held (a case that runs on for the harmonics ratio) */
     g->teeth = c->teeth;
     g->gap = c->gap;
     g->clock = c->clock;
@@ -196,6 +205,14 @@ static void setup(ew_t *g, const combo_t *c, unsigned cls, unsigned start, doubl
     ew_start(g, 2.0 * EW_TWO_PI * start / STARTS);
 }
 
+/* After learning (t_fire > 0) the harmonics ratio is taken only where its measured block
+ * (RATTLE_EDGE_HARM_BLOCKS apart) and the blocks around it, whose means correct its ramp, lie in
+ * the firing: until then the windows carry the h of a block without firing (h_stale). A case runs
+ * past dur (its dw no longer taken) until H_AFTER_MIN such outputs, at most H_AFTER_BLOCKS
+ * blocks more. */
+#define H_AFTER_MIN    2u
+#define H_AFTER_BLOCKS (RATTLE_EDGE_HARM_BLOCKS + 8u)
+
 /* Run one case; outputs of windows starting after t_check are held to the budget. */
 static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double pitch_deg,
                          unsigned learn_shift, double t_fire, double dur)
@@ -221,11 +238,21 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
     uint32_t outs = 0u, ref_outs = 0u;
     int learning = (learn_shift > 0u);
     const double dw_true = BETA * c->w0;
+    const int h_on = h_on_wheel(c);
+    const unsigned long bl = 2ul * c->teeth;
+    /* the start of the block before the measured one: of the pending measurement, of the one
+     * the windows publish (-1: none yet) */
+    double h_pend_t0 = -1.0, h_t0 = -1.0;
+    uint8_t pend = 0u;
+    const double w_lo = ew_mean(&g, dur) - g.wander_amp; /* the lowest mean after dur */
+    const double dur_h =
+        (t_fire > 0.0 && h_on) ? dur + H_AFTER_BLOCKS * 2.0 * EW_TWO_PI / w_lo : dur;
     for (;;) {
         double t;
         uint32_t cnt;
         const unsigned long pos = ew_next(&g, &t, &cnt);
-        if (t > dur) {
+        const int in_dur = (t <= dur);
+        if (!in_dur && (t > dur_h || r.h_n >= H_AFTER_MIN)) {
             break;
         }
         t_pos[pos % RING] = t;
@@ -236,6 +263,16 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         }
         must_ok(rattle_edge_push(&e, &cnt, 1u), "rattle_edge_push");
         rattle_ref_edge_push(&re, &cnt, 1u);
+        if (e.harm_pend != pend) {
+            /* measured at the close of the block that ends at this edge / finished at the close
+             * of the next one, into the windows from here on */
+            pend = e.harm_pend;
+            if (pend != 0u) {
+                h_pend_t0 = (pos >= 2u * bl) ? t_pos[(pos - 2u * bl) % RING] : -1.0;
+            } else {
+                h_t0 = h_pend_t0;
+            }
+        }
         rattle_est_out_t o, ro;
         const rattle_err_t err = rattle_edge_get(&e, &o);
         const int rv = rattle_ref_edge_get(&re, &ro);
@@ -244,7 +281,6 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         }
         outs = o.counters.outputs;
         /* the window: W blocks ending one block before this edge */
-        const unsigned long bl = 2ul * c->teeth;
         const unsigned long p_end = pos - bl, p_start = pos - bl * (cfg.win_blocks + 1u);
         /* held: windows whose blocks and the quality's history (3 blocks before) lie after
          * the firing began (the ramp into firing is a transient the quality refuses) */
@@ -255,24 +291,24 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
         const double wm_true =
             2.0 * EW_TWO_PI * cfg.win_blocks / (t_pos[p_end % RING] - t_pos[p_start % RING]);
         if (err != RATTLE_OK) {
-            r.refused++;
+            r.refused += (unsigned)in_dur;
             continue;
         }
         const double dw = o.delta_omega / 65536.0, wm = o.omega_m / 65536.0;
-        const double q = o.quality / 65536.0;
-        r.dw_max = fmax(r.dw_max, fabs(dw - dw_true) / dw_true);
-        r.wm_max = fmax(r.wm_max, fabs(wm - wm_true) / wm_true);
-        r.q_min = (r.outputs == 0u) ? q : fmin(r.q_min, q);
-        r.outputs++;
-        /* the harmonics ratio: measured below the tooth Nyquist order (3 P < teeth) on wheels of
-         * RATTLE_EDGE_HARM_TEETH_MIN teeth and more */
-        const int h_on =
-            c->teeth >= RATTLE_EDGE_HARM_TEETH_MIN && top_order(c, C_HARM) < c->teeth / 2.0;
+        if (in_dur) {
+            const double q = o.quality / 65536.0;
+            r.dw_max = fmax(r.dw_max, fabs(dw - dw_true) / dw_true);
+            r.wm_max = fmax(r.wm_max, fabs(wm - wm_true) / wm_true);
+            r.q_min = (r.outputs == 0u) ? q : fmin(r.q_min, q);
+            r.outputs++;
+        }
         if ((o.harmonics == RATTLE_EST_HARMONICS_UNMEASURED) == h_on) {
             r.h_wrong++;
         }
         if (o.harmonics == RATTLE_EST_HARMONICS_UNMEASURED) {
             r.unmeasured++;
+        } else if (h_t0 < t_fire) {
+            r.h_stale++; /* the h of a block without (full) firing */
         } else {
             const double h = o.harmonics / 4096.0;
             const double h_true = (cls == C_HARM || cls == C_ALL) ? 1.5 : 0.0;
@@ -283,7 +319,7 @@ static result_t run_case(const combo_t *c, unsigned cls, unsigned start, double 
                 r.h_fxd = fmax(r.h_fxd, fabs(h - re.out_h));
             }
         }
-        if (ro.counters.outputs != ref_outs && rv == 0) {
+        if (in_dur && ro.counters.outputs != ref_outs && rv == 0) {
             ref_outs = ro.counters.outputs;
             const double rdw = ro.delta_omega / 65536.0, rwm = ro.omega_m / 65536.0;
             r.ref_dw_max = fmax(r.ref_dw_max, fabs(rdw - dw_true) / dw_true);
@@ -333,6 +369,56 @@ static combo_t combo(unsigned start, unsigned ti, unsigned ci)
     return c;
 }
 
+/* The harmonics ratio's bounds, before learning (part 4) and after it (part 2). */
+#define H_CLEAN 0.07  /* 56 % of the report's RATTLE_REPORT_HARMONICS_MAX (0.125) */
+#define H_HARM  0.075 /* 5 % of h = 1.5 */
+#define H_FXD   0.005 /* the estimator's budget for h */
+
+/* The case's harmonics ratio against the bounds: UNMEASURED exactly where the rule says, h of a
+ * measured block (after learning: one in the firing) within H_CLEAN / H_HARM of h_true and
+ * H_FXD of the double twin; some output, and with need_h (a wheel that measures h) at least one
+ * such h. */
+static int check_h(const char *what, const result_t *x, double h_true, int need_h)
+{
+    if (x->h_wrong > 0u || x->h_err > (h_true > 0.0 ? H_HARM : H_CLEAN) || x->h_fxd > H_FXD ||
+        (x->h_n + x->unmeasured == 0u) || (need_h && x->h_n == 0u)) {
+        fprintf(stderr,
+                "FAIL: h: %s: %u outputs, %u unmeasured (%u wrongly), %u with the h of a block "
+                "without firing, max |h - %.1f| %.4f, max |h - h_ref| %.5f\n",
+                what, x->h_n + x->unmeasured + x->h_stale, x->unmeasured, x->h_wrong, x->h_stale,
+                h_true, x->h_err, x->h_fxd);
+        return 1;
+    }
+    return 0;
+}
+
+/* The harmonics ratio after learning (part 2): per class and wheel. */
+static void print_h_after(const result_t *h_cls, const result_t *per_teeth)
+{
+    printf("harmonics ratio h = (2 dw_2 + 3 dw_3) / dw, after learning: the cases above from "
+           "%u teeth on, h of a measured block in the firing (a case runs past %.0f s until %u "
+           "such outputs); held: |h - h_true| <= %.4f (h_true 0) / %.4f (h_true 1.5), fixed vs "
+           "double <= %.4f\n",
+           RATTLE_EDGE_HARM_TEETH_MIN, LEARN_S + DUR_S, H_AFTER_MIN, H_CLEAN, H_HARM, H_FXD);
+    printf("  class   h_true outputs unmeasured before-firing max |h - h_true| mean |h - h_true| "
+           "max |h - h_ref|\n");
+    result_t total = {0};
+    for (unsigned cls = 0; cls < C_N; cls++) {
+        const result_t *rc = &h_cls[cls];
+        const double h_true = (cls == C_HARM || cls == C_ALL) ? 1.5 : 0.0;
+        printf("  %-7s %6.1f %7u %10u %14u %18.4f %18.4f %16.5f\n", class_name[cls], h_true,
+               rc->h_n, rc->unmeasured, rc->h_stale, rc->h_err, rc->h_n ? rc->h_sum / rc->h_n : 0.0,
+               rc->h_fxd);
+        result_add(&total, rc);
+    }
+    for (unsigned ti = 0; ti < 4u; ti++) {
+        printf("  %3u teeth: %u measured, %u unmeasured, max |h - h_true| %.4f\n", k_teeth[ti],
+               per_teeth[ti].h_n, per_teeth[ti].unmeasured, per_teeth[ti].h_err);
+    }
+    printf("  total: %u measured, %u unmeasured, max fixed vs double |h - h_ref| %.5f\n", total.h_n,
+           total.unmeasured, total.h_fxd);
+}
+
 static int part_grid(int learn)
 {
     const double pitch = learn ? 0.2 : 0.05;
@@ -346,6 +432,7 @@ static int part_grid(int learn)
            "wm err   fixed-double\n");
     result_t total = {0};
     result_t per_teeth[4] = {{0}}, per_start[STARTS] = {{0}}, per_clock[3] = {{0}};
+    result_t h_cls[C_N] = {{0}};
     static double coarse[2][C_N][4][3]; /* 20 / 36 teeth: max dw err per class, cylinders, gap */
     memset(coarse, 0, sizeof coarse);
     /* 20 / 36 teeth, held cases with a gap: max dw err with the gap, of the same cases without
@@ -372,6 +459,10 @@ static int part_grid(int learn)
                     if (bound > 0.0) {
                         fail |= check(what, &x, 2u, bound);
                     }
+                    if (learn) {
+                        const double h_true = (cls == C_HARM || cls == C_ALL) ? 1.5 : 0.0;
+                        fail |= check_h(what, &x, h_true, h_on_wheel(&c));
+                    }
                     if (ti < 2u) {
                         double *m = &coarse[ti][cls][ci][c.gap];
                         *m = fmax(*m, x.dw_max);
@@ -396,6 +487,7 @@ static int part_grid(int learn)
             }
         }
         print_row(class_name[cls], &rc);
+        h_cls[cls] = rc;
         result_add(&total, &rc);
     }
     print_row("total", &total);
@@ -452,6 +544,9 @@ static int part_grid(int learn)
         printf(" %.2f", 100 * per_start[s].dw_max);
     }
     printf(" %%\n");
+    if (learn) {
+        print_h_after(h_cls, per_teeth);
+    }
     return fail;
 }
 
@@ -459,12 +554,10 @@ static int part_grid(int learn)
  * class on every wheel and engine, two starts, before learning (+-0.05 deg pitch errors), 2 s
  * each; h within H_CLEAN of 0 without harmonics, within H_HARM of 1.5 with 30 % harmonics,
  * fixed vs double within H_FXD, and UNMEASURED exactly where 3 n_o >= teeth / 2 or teeth <
- * RATTLE_EDGE_HARM_TEETH_MIN (20 teeth: every output UNMEASURED, held as such). */
+ * RATTLE_EDGE_HARM_TEETH_MIN (20 teeth: every output UNMEASURED, held as such). The bounds
+ * (defined above part_grid()) hold after learning too (part 2). */
 #define H_STARTS 2u
 #define H_DUR_S  2.0
-#define H_CLEAN  0.07  /* 56 % of the report's RATTLE_REPORT_HARMONICS_MAX (0.125) */
-#define H_HARM   0.075 /* 5 % of h = 1.5 */
-#define H_FXD    0.005 /* the estimator's budget for h */
 
 static int part_harmonics(void)
 {
@@ -487,17 +580,11 @@ static int part_harmonics(void)
                     const unsigned start = s * (STARTS / H_STARTS) + ti;
                     const combo_t c = combo(start, ti, ci);
                     const result_t x = run_case(&c, cls, start, 0.05, 0u, 0.0, H_DUR_S);
-                    if (x.h_wrong > 0u || x.h_err > (h_true > 0.0 ? H_HARM : H_CLEAN) ||
-                        x.h_fxd > H_FXD || x.h_n + x.unmeasured == 0u) {
-                        fprintf(stderr,
-                                "FAIL: h: %s teeth %u gap %u cyl %u clock %.0f w0 %.2f start %u: "
-                                "%u outputs, %u unmeasured (%u wrongly), max |h - %.1f| %.4f, "
-                                "max |h - h_ref| %.5f\n",
-                                class_name[cls], c.teeth, c.gap, c.cyl, c.clock, c.w0, start,
-                                x.h_n + x.unmeasured, x.unmeasured, x.h_wrong, h_true, x.h_err,
-                                x.h_fxd);
-                        fail = 1;
-                    }
+                    char what[128];
+                    snprintf(what, sizeof what,
+                             "%s teeth %u gap %u cyl %u clock %.0f w0 %.2f start %u",
+                             class_name[cls], c.teeth, c.gap, c.cyl, c.clock, c.w0, start);
+                    fail |= check_h(what, &x, h_true, h_on_wheel(&c));
                     result_add(&rc, &x);
                     result_add(&per_teeth[ti], &x);
                 }

@@ -219,23 +219,38 @@ static inline RATTLE_ALWAYS_INLINE int64_t edge_time_q15(const rattle_edge_t *e,
     return (t < 0) ? 0 : t;
 }
 
-/* Deviation of corrected time tq (Q15 counts) from the parabola through positions 0, N, 2 N at
- * a position whose parabola numerator is num (the parabola num / (2 N^2) counts, here
- * floor(num 2^15 / den2) in Q15 counts: the quotient and, from the remainder (0 <= r < den2 <
- * 2^17), the fraction), pitch Q1.15: both to a fraction of a count, so that the learned
- * corrections do not settle on whole counts (a pattern of up to a count per tooth where the
- * block's quantization repeats from block to block, which 2P and 3P read as harmonics). */
-static inline RATTLE_ALWAYS_INLINE int64_t edge_dev(int64_t tq, int64_t num, int64_t den2,
-                                                    int64_t pitch)
+/* floor(x / den), x mod den (den > 0, < 2^31). */
+static rattle_edge_qr_t edge_qr_of(int64_t x, int32_t den)
 {
-    int64_t q = rattle_edge_div_trunc(num, den2);
-    int64_t r = num - (q * den2);
+    rattle_edge_qr_t v;
+    v.q = x / den;
+    int64_t r = x - (v.q * den);
     if (r < 0) {
-        q--;
-        r += den2;
+        v.q -= 1;
+        r += den;
     }
-    const int64_t pq = (q * 32768) + rattle_edge_div_trunc(r * 32768, den2);
-    return rattle_edge_div_trunc(tq - pq, pitch);
+    v.r = (int32_t)r;
+    return v;
+}
+
+void rattle_edge_parab_init(rattle_edge_parab_t *s, int64_t t_n, int64_t t_end, uint32_t teeth)
+{
+    const int64_t n = (int64_t)teeth;
+    const uint32_t den_u = 2u * teeth * teeth; /* <= 80000 */
+    const int32_t den = (int32_t)den_u;
+    /* num(1) - num(0), the second difference, num(N) - num(0) and its step per tooth, times 2^15:
+     * |dn| < 2^41, |ddn| < 2^33, off < 2^48, |doff| < 2^41 */
+    const int64_t dn = (2 * t_n * ((2 * n) - 1)) + (t_end * (1 - n));
+    const int64_t ddn = (2 * t_end) - (4 * t_n);
+    const int64_t off = 2 * t_n * n * n;
+    const int64_t doff = 2 * n * (t_end - (2 * t_n));
+    s->den = den;
+    s->p.q = 0;
+    s->p.r = 0;
+    s->dp = edge_qr_of(dn * 32768, den);
+    s->ddp = edge_qr_of(ddn * 32768, den);
+    s->o = edge_qr_of(off * 32768, den);
+    s->dop = edge_qr_of(doff * 32768, den);
 }
 
 /* One block of pitch learning (learning on, steady mean, no excitation); else counted frozen.
@@ -254,26 +269,19 @@ static RATTLE_NOINLINE void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         return;
     }
     const uint32_t teeth = e->teeth;
-    const int64_t n = (int64_t)teeth;
-    const int64_t den2 = 2 * n * n;
     const int64_t pitch = (int64_t)e->pitch_ct;
-    const int64_t t_n = edge_time(e, teeth, 0u);
-    const int64_t te = (int64_t)t_end;
     const uint32_t present = teeth - (uint32_t)e->gap;
-    /* num(0) = 0 */
-    const int64_t d0 = edge_dev(edge_time_q15(e, 0u, 0u), 0, den2, pitch);
-    /* num(1) - num(0), the second difference, num(N) - num(0) and its step per tooth */
-    int64_t dn = (2 * t_n * ((2 * n) - 1)) + (te * (1 - n));
-    const int64_t ddn = (2 * te) - (4 * t_n);
-    int64_t off = 2 * t_n * n * n;
-    const int64_t doff = 2 * n * (te - (2 * t_n));
-    int64_t num = 0;
+    rattle_edge_parab_t pb;
+    rattle_edge_parab_init(&pb, edge_time(e, teeth, 0u), (int64_t)t_end, teeth);
+    /* the parabola is 0 at position 0 */
+    const int64_t d0 = rattle_edge_div_trunc(edge_time_q15(e, 0u, 0u), pitch);
     for (uint32_t k = 1u; k < present; k++) {
-        num += dn;
-        dn += ddn;
-        off += doff;
-        const int64_t dev = ((edge_dev(edge_time_q15(e, k, k), num, den2, pitch) +
-                              edge_dev(edge_time_q15(e, k + teeth, k), num + off, den2, pitch)) /
+        int64_t p1;
+        int64_t p2;
+        rattle_edge_parab_step(&pb, &p1, &p2);
+        /* the deviations from the parabola, pitch Q1.15 */
+        const int64_t dev = ((rattle_edge_div_trunc(edge_time_q15(e, k, k) - p1, pitch) +
+                              rattle_edge_div_trunc(edge_time_q15(e, k + teeth, k) - p2, pitch)) /
                              2) -
                             d0;
         /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and

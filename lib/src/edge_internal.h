@@ -133,6 +133,58 @@ void rattle_edge_fill_init(rattle_edge_t *e);
  * a 2^15 + b: a / den, then (a % den) 2^15 + b < 2^32); else the 64-bit one. */
 int64_t rattle_edge_div_trunc(int64_t num, int64_t den);
 
+/* A value q + r / den with 0 <= r < den (den > 0): exact sums without a division. */
+typedef struct rattle_edge_qr {
+    int64_t q;
+    int32_t r;
+} rattle_edge_qr_t;
+
+/* *a += b (both normalized for den <= 2^30): exact, normalized (one carry). */
+static inline RATTLE_ALWAYS_INLINE void rattle_edge_qr_add(rattle_edge_qr_t *a, rattle_edge_qr_t b,
+                                                           int32_t den)
+{
+    a->q += b.q;
+    a->r += b.r;
+    if (a->r >= den) {
+        a->q += 1;
+        a->r -= den;
+    }
+}
+
+/* The pitch learning's parabola through a block's tooth-0 edges (0, t_n, t_end counts at
+ * positions 0, N, 2 N), q(x) = num(x) / (2 N^2) with num(x) = 2 t_n x (2N - x) + t_end x (x - N),
+ * in Q15 counts as floor(num(x) 2^15 / (2 N^2)) at x = k and x = k + N, stepped from tooth to
+ * tooth without a division (edge_learn_block()): p = num(k) 2^15 / den, dp its step to k + 1 (dp
+ * moves by ddp, num's second difference 2 t_end - 4 t_n), o = (num(k + N) - num(k)) 2^15 / den,
+ * moving by dop = 2 N (t_end - 2 t_n) 2^15 / den, each as a quotient and remainder of den = 2 N^2
+ * (< 2^17). Equal to the division of num(x) 2^15 by den, floored, for 0 <= t_n, t_end < 2^31 and
+ * N <= 200: |num 2^15| < 2^63 (test_edge_guards, test_learn_parabola). */
+typedef struct rattle_edge_parab {
+    rattle_edge_qr_t p;
+    rattle_edge_qr_t dp;
+    rattle_edge_qr_t ddp;
+    rattle_edge_qr_t o;
+    rattle_edge_qr_t dop;
+    int32_t den;
+} rattle_edge_parab_t;
+
+/* The parabola at position 0 (p = 0) of a block of `teeth` teeth. */
+void rattle_edge_parab_init(rattle_edge_parab_t *s, int64_t t_n, int64_t t_end, uint32_t teeth);
+
+/* Step to the next tooth k (from k - 1): the parabola at k into *p1 and at k + N into *p2, Q15
+ * counts, floored. */
+static inline RATTLE_ALWAYS_INLINE void rattle_edge_parab_step(rattle_edge_parab_t *s, int64_t *p1,
+                                                               int64_t *p2)
+{
+    rattle_edge_qr_add(&s->p, s->dp, s->den);
+    rattle_edge_qr_add(&s->dp, s->ddp, s->den);
+    rattle_edge_qr_add(&s->o, s->dop, s->den);
+    rattle_edge_qr_t p = s->p;
+    rattle_edge_qr_add(&p, s->o, s->den);
+    *p1 = s->p.q;
+    *p2 = p.q;
+}
+
 /* cos(2 pi r / n) in Q2.30 (|error| < 1e-8; n >= 1). */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n);
 

@@ -252,6 +252,76 @@ static void test_div_trunc(void **state)
     assert_true(checked > 20000u);
 }
 
+/* The learning's parabola stepped without a division (rattle_edge_parab_init() / _step(),
+ * edge_learn_block()) equals floor(num(x) 2^15 / (2 N^2)) of the parabola's numerator num(x) =
+ * 2 t_n x (2N - x) + t_end x (x - N), taken directly in 128 bits, at every tooth k of both
+ * revolutions (x = k, k + N): the extremes of its documented range (N 8 and 200, t_n, t_end 0 and
+ * 2^31 - 1: num reaches 2^48 and, where the second revolution is more than 3 times the first,
+ * turns negative) and 1000 pseudo-random wheels and blocks, uniform t_n, t_end below 2^31 and
+ * around a steady speed (t_end ~ 2 t_n). */
+static int64_t parab_ref(int64_t t_n, int64_t t_end, int64_t n, int64_t x)
+{
+    const __int128 num = ((__int128)2 * t_n * x * ((2 * n) - x)) + ((__int128)t_end * x * (x - n));
+    const __int128 v = num * 32768;
+    const __int128 d = (__int128)(2 * n * n);
+    __int128 q = v / d;
+    if ((v % d) < 0) {
+        q -= 1; /* floor */
+    }
+    return (int64_t)q;
+}
+
+static unsigned parab_check(int64_t t_n, int64_t t_end, uint32_t teeth, unsigned *negative)
+{
+    rattle_edge_parab_t pb;
+    rattle_edge_parab_init(&pb, t_n, t_end, teeth);
+    unsigned checked = 0u;
+    for (uint32_t k = 1u; k < teeth; k++) {
+        int64_t p1;
+        int64_t p2;
+        rattle_edge_parab_step(&pb, &p1, &p2);
+        assert_true(p1 == parab_ref(t_n, t_end, teeth, k));
+        assert_true(p2 == parab_ref(t_n, t_end, teeth, (int64_t)k + teeth));
+        *negative += (p1 < 0) ? 1u : 0u;
+        checked += 2u;
+    }
+    return checked;
+}
+
+static void test_learn_parabola(void **state)
+{
+    (void)state;
+    const int64_t big = 2147483647LL;
+    const int64_t ts[][2] = {{0, 0},   {big, big},     {0, big},       {big, 0},
+                             {1, big}, {big / 2, big}, {big / 7, big}, {12345, 24691}};
+    const uint32_t teeth[] = {8u, 9u, 60u, 199u, 200u};
+    unsigned checked = 0u, negative = 0u;
+    for (size_t i = 0u; i < sizeof ts / sizeof ts[0]; i++) {
+        for (size_t j = 0u; j < sizeof teeth / sizeof teeth[0]; j++) {
+            checked += parab_check(ts[i][0], ts[i][1], teeth[j], &negative);
+        }
+    }
+    uint64_t x = 0xD1B54A32D192ED03ULL;
+    for (unsigned k = 0u; k < 1000u; k++) {
+        x ^= x << 13u;
+        x ^= x >> 7u;
+        x ^= x << 17u;
+        const uint32_t n = 8u + (uint32_t)(x % 193u);
+        int64_t t_n = (int64_t)((x >> 8u) & 0x7FFFFFFFu);
+        int64_t t_end = (int64_t)((x >> 33u) & 0x7FFFFFFFu);
+        if ((k & 1u) != 0u) {
+            /* a steady block: t_end = 2 t_n within +-1 % */
+            t_n = t_n / 2;
+            t_end = (2 * t_n) + ((t_end % 1001) - 500) * (t_n / 50000 + 1);
+        }
+        checked += parab_check(t_n, t_end, n, &negative);
+    }
+    printf("learning parabola: %u values equal to the 128-bit floor division, %u of them "
+           "negative\n",
+           checked, negative);
+    assert_true(negative > 0u && checked > 200000u);
+}
+
 /* The gap fill's tables (kern, fill_m) of every valid wheel with a gap (teeth 8 .. 200, 1 or 2
  * missing, every excitation order): the largest entry of (I - K_gg)^-1 (the Gauss-Jordan's
  * products stay in range below 8), and the noise gain of the firing-order sum of the filled
@@ -387,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_block_guards),
         cmocka_unit_test(test_fill_tables),
         cmocka_unit_test(test_div_trunc),
+        cmocka_unit_test(test_learn_parabola),
         cmocka_unit_test(test_fill_dev_of),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

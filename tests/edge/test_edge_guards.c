@@ -259,6 +259,35 @@ static void test_div_trunc(void **state)
     assert_true(checked > 20000u);
 }
 
+/* A correction that takes a position's time below the block's start (an absurd state): the
+ * learning and the harmonics pass clamp the corrected time (Q15 counts) at 0, and the learning
+ * pulls that correction back. */
+static void test_learn_clamp(void **state)
+{
+    (void)state;
+    static rattle_edge_t e;
+    const rattle_edge_config_t c = cfg(0u);
+    assert_int_equal(rattle_edge_init(&e, &c, NULL), RATTLE_OK);
+    assert_int_equal(rattle_edge_learn(&e, 1u), RATTLE_OK);
+    assert_true(e.harm_on != 0u);
+    const uint32_t n = e.block_len;
+    for (uint32_t p = 0u; p < n; p++) {
+        e.blk_t[p] = 1000u * p;
+    }
+    e.blk_t[1] = 990u;
+    e.corr[1] = 32767; /* 999.97 counts: tooth 1's first time, 990, below 0 */
+    e.pitch_ct = 1000u;
+    const int32_t m = (int32_t)(e.k_mean / (1000u * n));
+    e.zm[0] = m;
+    e.zm[1] = m;
+    e.hist_n = 3u;
+    e.harm_wait = 0u; /* this block is measured */
+    rattle_edge_block_end(&e, 1000u * n);
+    assert_int_equal(e.counters.learned, 1u);
+    assert_true(e.corr[1] < 32767);
+    assert_int_equal(e.harm_pend, 1u);
+}
+
 /* The learning's parabola stepped without a division (rattle_edge_parab_init() / _step(),
  * edge_learn_block()) equals floor(num(x) 2^15 / (2 N^2)) of the parabola's numerator num(x) =
  * 2 t_n x (2N - x) + t_end x (x - N), taken directly in 128 bits, at every tooth k of both
@@ -465,6 +494,7 @@ int main(void)
         cmocka_unit_test(test_fill_tables),
         cmocka_unit_test(test_div_trunc),
         cmocka_unit_test(test_learn_parabola),
+        cmocka_unit_test(test_learn_clamp),
         cmocka_unit_test(test_fill_dev_of),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

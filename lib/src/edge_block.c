@@ -233,6 +233,7 @@ static rattle_edge_qr_t edge_qr_of(int64_t x, int32_t den)
     return v;
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_edge_parab_init(rattle_edge_parab_t *s, int64_t t_n, int64_t t_end, uint32_t teeth)
 {
     const int64_t n = (int64_t)teeth;

@@ -281,8 +281,8 @@ static RATTLE_NOINLINE void edge_learn_block(rattle_edge_t *e, uint32_t t_end)
         int64_t p2;
         rattle_edge_parab_step(&pb, &p1, &p2);
         /* the deviations from the parabola, pitch Q1.15 */
-        const int64_t dev = ((rattle_edge_div_small(edge_time_q15(e, k, k) - p1, pitch) +
-                              rattle_edge_div_small(edge_time_q15(e, k + teeth, k) - p2, pitch)) /
+        const int64_t dev = ((rattle_edge_div_trunc(edge_time_q15(e, k, k) - p1, pitch) +
+                              rattle_edge_div_trunc(edge_time_q15(e, k + teeth, k) - p2, pitch)) /
                              2) -
                             d0;
         /* rattle_round_shr64() is rattle_rshift_round() here: 1 <= learn_shift <= 10 and

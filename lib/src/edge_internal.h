@@ -185,21 +185,6 @@ static inline RATTLE_ALWAYS_INLINE void rattle_edge_parab_step(rattle_edge_parab
     *p2 = p.q;
 }
 
-/* num / den truncated toward zero, equal to C's num / den (0 < den <= INT32_MAX), inline: one
- * 32-bit division where |num| fits in 31 bits (the learning's deviations from its parabola, Q15
- * counts, by the pitch), else rattle_edge_div_trunc(). */
-static inline RATTLE_ALWAYS_INLINE int64_t rattle_edge_div_small(int64_t num, int64_t den)
-{
-    if ((num > (int64_t)INT32_MAX) || (num < -(int64_t)INT32_MAX)) {
-        return rattle_edge_div_trunc(num, den);
-    }
-    const int32_t n32 = (int32_t)num;
-    const uint32_t d32 = (uint32_t)den;
-    const uint32_t mag = (n32 < 0) ? (uint32_t)-n32 : (uint32_t)n32;
-    const uint32_t q = mag / d32;
-    return (n32 < 0) ? -(int64_t)q : (int64_t)q;
-}
-
 /* cos(2 pi r / n) in Q2.30 (|error| < 1e-8; n >= 1). */
 int32_t rattle_edge_cos_q30(uint32_t r, uint32_t n);
 

@@ -207,9 +207,7 @@ static void test_block_guards(void **state)
 
 /* The learning's division (rattle_edge_div_trunc) equals C's truncating division in each of its
  * three ways: both in 32 bits, a small divisor with a numerator below 2^47 (two 32-bit
- * divisions), and the 64-bit division otherwise; both signs, exact multiples and the edges; and
- * so does its inline form for divisors below 2^31 (rattle_edge_div_small: 32 bits, else the
- * call). */
+ * divisions), and the 64-bit division otherwise; both signs, exact multiples and the edges. */
 static void test_div_trunc(void **state)
 {
     (void)state;
@@ -237,9 +235,6 @@ static void test_div_trunc(void **state)
     for (size_t i = 0u; i < sizeof nums / sizeof nums[0]; i++) {
         for (size_t j = 0u; j < sizeof dens / sizeof dens[0]; j++) {
             assert_true(rattle_edge_div_trunc(nums[i], dens[j]) == nums[i] / dens[j]);
-            if (dens[j] <= 2147483647) {
-                assert_true(rattle_edge_div_small(nums[i], dens[j]) == nums[i] / dens[j]);
-            }
             checked++;
         }
     }
@@ -252,8 +247,6 @@ static void test_div_trunc(void **state)
         const int64_t num = (int64_t)(x >> 17u) - (1LL << 46);
         const int64_t den = (int64_t)(1u + (uint32_t)(x % 131071u));
         assert_true(rattle_edge_div_trunc(num, den) == num / den);
-        /* the inline one over its 32-bit range (num shifted into 31 bits) */
-        assert_true(rattle_edge_div_small(num / 65536, den) == (num / 65536) / den);
         checked++;
     }
     assert_true(checked > 20000u);

@@ -119,10 +119,22 @@ static rattle_err_t usable_for(const rattle_monitor_t *mon, bool want_edges)
     return e;
 }
 
+/* An input call that took n > 0 samples or edges (push result e) feeds the next update. */
+static void note_input(rattle_monitor_t *mon, rattle_err_t e, uint32_t n)
+{
+    if ((e == RATTLE_OK) && (n != 0u)) {
+        mon->fed = 1u;
+    }
+}
+
 rattle_err_t rattle_monitor_push_edges(rattle_monitor_t *mon, const uint32_t *counts, uint32_t n)
 {
     rattle_err_t e = usable_for(mon, true);
-    return (e != RATTLE_OK) ? e : rattle_edge_push(mon->edge, counts, n);
+    if (e == RATTLE_OK) {
+        e = rattle_edge_push(mon->edge, counts, n);
+        note_input(mon, e, n);
+    }
+    return e;
 }
 
 rattle_err_t rattle_monitor_edge_idle(rattle_monitor_t *mon, uint32_t now)
@@ -134,7 +146,11 @@ rattle_err_t rattle_monitor_edge_idle(rattle_monitor_t *mon, uint32_t now)
 rattle_err_t rattle_monitor_push(rattle_monitor_t *mon, const rattle_q16_t *samples, uint32_t n)
 {
     rattle_err_t e = usable_for(mon, false);
-    return (e != RATTLE_OK) ? e : rattle_est_push(&mon->est, samples, n);
+    if (e == RATTLE_OK) {
+        e = rattle_est_push(&mon->est, samples, n);
+        note_input(mon, e, n);
+    }
+    return e;
 }
 
 /* Restart the settling of whichever input the monitor takes (cannot fail: initialized). */
@@ -242,12 +258,22 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
     }
     rattle_report_in_t in;
     update_inputs(mon, &in);
+    /* no sample or edge since the previous update: the estimate is stale (the monitor has no
+     * clock; a silent sensor must not keep the last estimate valid) */
+    const bool stale = mon->fed == 0u;
+    mon->fed = 0u;
+    if (stale) {
+        in.speed_valid = 0u;
+    }
     rattle_err_t ret = RATTLE_OK;
     for (unsigned i = 0u; i < n; i++) {
         rattle_pair_t *p = &mon->pairs[i];
         in.zeta_q30 = p->zeta_q30;
         rattle_err_t r = rattle_report_update(&p->coef, &mon->oil, &p->drag, &in, &reports[i]);
         reports[i].pair = (uint8_t)i;
+        if (stale) {
+            reports[i].status |= RATTLE_REPORT_S_STALE;
+        }
         inc(&p->updates);
         if (r != RATTLE_OK) {
             inc(&p->errors);
@@ -262,8 +288,12 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
             ret = r;
         }
     }
-    if (!in.speed_valid) {
+    if (stale) {
+        ret = RATTLE_ERR_STALE;
+    } else if (!in.speed_valid) {
         ret = RATTLE_ERR_NOT_READY;
+    } else {
+        /* ret: the first report's error */
     }
     return ret;
 }

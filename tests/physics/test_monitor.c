@@ -166,9 +166,10 @@ static void test_end_to_end(void **state)
     cfg_two(&cfg);
     build_two(&cfg);
     assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, &d), RATTLE_OK);
-    /* transmission state unset: nothing valid */
-    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
+    /* nothing pushed since init: stale */
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_STALE);
     assert_int_equal(rep[0].valid, 0u);
+    assert_true(rep[0].status & RATTLE_REPORT_S_STALE);
     assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL), RATTLE_OK);
     assert_int_equal(rattle_monitor_set_oil(&mon, 70 << 16, 1u), RATTLE_OK);
     push_idle(&mon, 100u);
@@ -189,17 +190,22 @@ static void test_end_to_end(void **state)
     assert_true(fabs((double)eo.delta_omega / 65536.0 / 12.57 - 1.0) < 0.02);
     assert_int_equal(rattle_monitor_update(&mon, rep, 3u), RATTLE_ERR_CAPACITY);
     assert_int_equal(rattle_monitor_update(&mon, NULL, 1u), RATTLE_ERR_NULL);
-    /* shifting: nothing valid, and the estimator settles again afterwards */
+    /* shifting (samples still arriving): nothing valid, and the estimator settles again
+     * afterwards */
     assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_SHIFTING), RATTLE_OK);
+    push_idle(&mon, 100u);
     assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
     assert_int_equal(rep[0].valid, 0u);
     assert_true(rep[0].status & RATTLE_REPORT_S_STATE);
+    assert_false(rep[0].status & RATTLE_REPORT_S_STALE);
     assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_IN_GEAR), RATTLE_OK);
+    push_idle(&mon, 100u);
     assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
     assert_true(rep[0].status & RATTLE_REPORT_S_EST_NOT_VALID);
     push_idle(&mon, 2000u);
     assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_OK);
     /* a gap resets the estimator */
+    push_idle(&mon, 100u);
     assert_int_equal(rattle_monitor_gap(&mon, 3u), RATTLE_OK);
     assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_NOT_READY);
     assert_int_equal(rep[0].valid, 0u);
@@ -295,6 +301,7 @@ static void test_errors_without_diag(void **state)
     pairs[0].updates = UINT32_MAX;
     assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL), RATTLE_OK);
     assert_int_equal(mon.state_changes, UINT32_MAX);
+    push_idle(&mon, 100u);
     assert_int_equal(rattle_monitor_update(&mon, rep, 1u), RATTLE_OK);
     assert_int_equal(pairs[0].updates, UINT32_MAX);
     /* the calibration path without diag, and with a corrupted image */
@@ -346,6 +353,51 @@ static void test_errors_without_diag(void **state)
                      RATTLE_ERR_NOT_READY);
 }
 
+/* A sensor that goes silent: the update after the last sample is valid, every update after it
+ * is stale (RATTLE_ERR_STALE, S_STALE, no valid value) until a sample arrives again; an empty
+ * push or a refused one (NULL) is no input. */
+static void test_silent_sensor(void **state)
+{
+    (void)state;
+    rattle_monitor_t mon;
+    rattle_pair_t pairs[2];
+    rattle_monitor_config_t cfg;
+    rattle_report_t rep[2];
+    cfg_two(&cfg);
+    build_two(&cfg);
+    assert_int_equal(rattle_monitor_init(&mon, &cfg, pairs, 2u, NULL), RATTLE_OK);
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_NEUTRAL), RATTLE_OK);
+    assert_int_equal(rattle_monitor_set_oil(&mon, 70 << 16, 1u), RATTLE_OK);
+    push_idle(&mon, 3000u);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_OK);
+    assert_int_equal(rep[1].valid, RATTLE_REPORT_V_ALL);
+    assert_false(rep[1].status & RATTLE_REPORT_S_STALE);
+    /* 5 s without a sample at 10 Hz: 50 updates, none valid */
+    unsigned stale = 0u;
+    for (unsigned k = 0u; k < 50u; k++) {
+        assert_int_equal(rattle_monitor_push(&mon, NULL, 0u), RATTLE_OK);
+        assert_int_equal(rattle_monitor_push(&mon, NULL, 3u), RATTLE_ERR_NULL);
+        const rattle_err_t e = rattle_monitor_update(&mon, rep, 2u);
+        for (unsigned i = 0u; i < 2u; i++) {
+            assert_int_equal(rep[i].valid, 0u);
+            assert_true(rep[i].status & RATTLE_REPORT_S_STALE);
+            assert_true(rep[i].status & RATTLE_REPORT_S_EST_NOT_VALID);
+        }
+        stale += (e == RATTLE_ERR_STALE) ? 1u : 0u;
+    }
+    print_message("silent sensor: %u of 50 updates stale\n", stale);
+    assert_int_equal(stale, 50u);
+    assert_true(pairs[0].invalid >= 50u);
+    /* samples again: the estimate comes back (the estimator kept its state) */
+    push_idle(&mon, 100u);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_OK);
+    assert_false(rep[0].status & RATTLE_REPORT_S_STALE);
+    /* a gap and a state change are no input either */
+    assert_int_equal(rattle_monitor_gap(&mon, 0u), RATTLE_OK);
+    assert_int_equal(rattle_monitor_set_state(&mon, RATTLE_TRANS_IN_GEAR), RATTLE_OK);
+    assert_int_equal(rattle_monitor_update(&mon, rep, 2u), RATTLE_ERR_STALE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -353,6 +405,7 @@ int main(void)
         cmocka_unit_test(test_end_to_end),
         cmocka_unit_test(test_calib_path_same_reports),
         cmocka_unit_test(test_errors_without_diag),
+        cmocka_unit_test(test_silent_sensor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

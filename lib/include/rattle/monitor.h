@@ -74,6 +74,7 @@ typedef struct rattle_monitor {
     uint8_t trans_state;     /* rattle_trans_state_t (INVALID until set) */
     uint8_t oil_valid;       /* 1 once a valid temperature was set */
     uint8_t initialized;     /* 1 after a successful init */
+    uint8_t fed;             /* 1: a sample or edge was pushed since the last update */
     rattle_q16_t oil_temp;   /* degC Q15.16 */
     uint32_t half_order;     /* 2 n_o */
     uint32_t state_changes;  /* transmission state changes (saturating) */
@@ -133,8 +134,30 @@ RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon,
                                                          uint8_t trans_state);
 
 /* Compute the reports of the first n pairs (n <= n_pairs, else RATTLE_ERR_CAPACITY) into
- * reports[0 .. n-1]. Returns RATTLE_OK if every report is fully valid, RATTLE_ERR_NOT_READY if
- * the estimator is not valid, else the first report's error; reports are always written. */
+ * reports[0 .. n-1].
+ *
+ * Staleness (the monitor has no clock): an update with no sample (rattle_monitor_push) or edge
+ * (rattle_monitor_push_edges) taken since the previous update, or since init, finds the estimate
+ * stale: every report carries RATTLE_REPORT_S_STALE and RATTLE_REPORT_S_EST_NOT_VALID and no
+ * valid value, and the update returns RATTLE_ERR_STALE. So call it no more often than samples
+ * arrive (typically 10 Hz against a 1 kHz sensor); a sensor that stops is then seen at the next
+ * update. rattle_monitor_edge_idle is no input (it only times the edge input out).
+ *
+ * Returns, the first that applies (the reports' status bits, rattle/advanced/report.h, say which
+ * input is missing; the reports are written unless the error is NULL, STATE or CAPACITY):
+ *   RATTLE_ERR_NULL      mon or reports NULL;
+ *   RATTLE_ERR_STATE     monitor not initialized (rattle_monitor_init failed or never called);
+ *   RATTLE_ERR_CAPACITY  n > n_pairs;
+ *   RATTLE_ERR_STALE     no sample or edge since the previous update (S_STALE, S_EST_NOT_VALID);
+ *   RATTLE_ERR_NOT_READY the estimator (or edge input) not VALID (S_EST_NOT_VALID; with
+ *                        S_STATE too when the transmission state is SHIFTING / INVALID);
+ *   RATTLE_OK            every report fully valid;
+ *   else the first report's error (rattle_report_update): RATTLE_ERR_STATE with S_STATE (the
+ *   transmission state is SHIFTING, INVALID or was never set), RATTLE_ERR_NOT_READY with S_OIL
+ *   (a drag-model pair without a valid oil temperature), RATTLE_ERR_BELOW_MIN / ABOVE_MAX with
+ *   S_OIL (oil outside -20 .. 120 degC) or S_SPEED_RANGE, or the drag / impact error with
+ *   S_DRAG_ERR / S_IMPACT_ERR. The codes repeat across rows (STATE, NOT_READY): test the status
+ *   bits of reports[i] to tell the input that is missing. */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_update(rattle_monitor_t *mon,
                                                       rattle_report_t *reports, uint8_t n);
 

@@ -212,6 +212,10 @@ static int bench_monitor(bench_signal_t *sig)
     rattle_bench_figure("report valid bits of pair 0", reports[0].valid, "");
     rattle_bench_phase(7, "rattle_monitor_update, 8 pairs");
     for (int i = 0; i < 10; i++) {
+        for (int k = 0; k < 100; k++) { /* samples between updates: else the update is stale */
+            const rattle_q16_t x = bench_signal_next(sig);
+            check(rattle_monitor_push(&mon, &x, 1u));
+        }
         rattle_mark_start();
         check(rattle_monitor_update(&mon, reports, RATTLE_CALIB_MAX_PAIRS));
         rattle_mark_stop();

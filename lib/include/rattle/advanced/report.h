@@ -62,6 +62,9 @@ extern "C" {
 /* the reason of a RATTLE_REPORT_S_UNCERTAIN set from the rebound model (irregular orbit), beside
  * RATTLE_REPORT_S_HARMONICS: host readouts name the reason (rattle_codec_uncertain_text()) */
 #define RATTLE_REPORT_S_IRREGULAR ((uint32_t)1u << 11)
+/* set by rattle_monitor_update (not by rattle_report_update): no sample or edge was pushed since
+ * the previous update, the estimate is stale (set with RATTLE_REPORT_S_EST_NOT_VALID) */
+#define RATTLE_REPORT_S_STALE ((uint32_t)1u << 12)
 /* Largest harmonics ratio h (UQ4.12, as rattle_est_out_t.harmonics) whose severity is not
  * flagged: 0.125 (512), the smallest h at which tools/study/harmonics.py measures a severity
  * error beyond 10 % (docs/physics.md, "One order"). RATTLE_EST_HARMONICS_UNMEASURED (an input

@@ -17,4 +17,11 @@ static inline bool rattle_node_at_or_after(uint32_t a, uint32_t b)
     return (uint32_t)(a - b) < 0x80000000u;
 }
 
+/* true if node is not NULL and rattle_node_init succeeded on it (a zeroed node, or one whose init
+ * failed, is not; a never-initialized node of garbage contents is undefined, node.h). */
+static inline bool rattle_node_ok(const rattle_node_t *node)
+{
+    return (node != NULL) && node->initialized;
+}
+
 #endif /* RATTLE_NODE_INTERNAL_H */

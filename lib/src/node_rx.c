@@ -46,11 +46,14 @@ rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *c
                               const rattle_monitor_config_t *mc, uint8_t n_pairs,
                               rattle_diag_t *diag)
 {
-    if ((node == NULL) || (cfg == NULL) || (mc == NULL) || (cfg->send == NULL)) {
+    if (node == NULL) {
         return RATTLE_ERR_NULL;
     }
     const rattle_node_t zero = {0};
-    *node = zero;
+    *node = zero; /* not initialized until the end: every call on a failed node does nothing */
+    if ((cfg == NULL) || (mc == NULL) || (cfg->send == NULL)) {
+        return RATTLE_ERR_NULL;
+    }
     rattle_err_t e = check_config(cfg);
     if (e != RATTLE_OK) {
         return e;
@@ -73,6 +76,7 @@ rattle_err_t rattle_node_init(rattle_node_t *node, const rattle_node_config_t *c
     }
     node->n_pairs = n_pairs;
     node->gearbox.trans_state = (uint8_t)RATTLE_CODEC_TRANS_INVALID;
+    node->initialized = true;
     return RATTLE_OK;
 }
 
@@ -127,6 +131,9 @@ static void state_goes_stale(rattle_node_t *node)
 
 void rattle_node_check_stale(rattle_node_t *node, uint32_t t_us)
 {
+    if (!rattle_node_ok(node)) {
+        return;
+    }
     if (node->have_speed && rattle_node_at_or_after(t_us, node->t_speed)) {
         const uint32_t quiet = t_us - node->t_speed;
         if (!node->speed_stale) {
@@ -147,6 +154,9 @@ void rattle_node_check_stale(rattle_node_t *node, uint32_t t_us)
 
 void rattle_node_restart(rattle_node_t *node)
 {
+    if (!rattle_node_ok(node)) {
+        return;
+    }
     node->c.gaps++;
     rattle_speed_seq_reset(&node->seq);
     rattle_err_t e = rattle_codec_rx_init(&node->rx); /* GearboxState's counter starts over */
@@ -226,10 +236,11 @@ static void use_speed(rattle_node_t *node, const rattle_msg_pinion_speed_t *m, u
         }
         node->prev_missing = missing;
     }
-    /* the estimator counts refused samples itself (rattle_est_out_t counters) */
-    rattle_err_t e = rattle_monitor_push(&node->mon, m->speed, RATTLE_CODEC_SPEED_SAMPLES);
-    RATTLE_NODE_IGNORE(e);
-    speed_fresh(node, t_us);
+    /* the estimator counts refused samples itself (rattle_est_out_t counters); samples the
+     * monitor did not take do not refresh the input */
+    if (rattle_monitor_push(&node->mon, m->speed, RATTLE_CODEC_SPEED_SAMPLES) == RATTLE_OK) {
+        speed_fresh(node, t_us);
+    }
 }
 
 static void use_state(rattle_node_t *node, const rattle_msg_gearbox_state_t *m, uint32_t t_us)
@@ -278,6 +289,9 @@ rattle_err_t rattle_node_on_edges(rattle_node_t *node, const uint32_t *counts, u
 
 void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, uint32_t t_us)
 {
+    if (!rattle_node_ok(node) || (frame == NULL)) {
+        return;
+    }
     if (((frame->id & RATTLE_NODE_INPUT_MASK) != RATTLE_NODE_INPUT_BLOCK) || (frame->id > 0x7FFu)) {
         node->c.rx_foreign++; /* another node's traffic: a hardware filter drops it */
         return;

@@ -108,10 +108,13 @@ static void send_frame(rattle_node_t *node, rattle_err_t enc, const rattle_can_f
  * stack of the pair updates). */
 static RATTLE_NOINLINE void status_send(rattle_node_t *node, uint32_t t_us)
 {
-    rattle_est_out_t out;
+    /* zeroed first: SETTLING, nothing valid, whatever the monitor writes (NOT_READY writes the
+     * output; an error before it, e.g. STATE, writes nothing) */
+    static const rattle_est_out_t none = {0};
+    rattle_est_out_t out = none;
     rattle_err_t e = rattle_monitor_est(&node->mon, &out);
-    RATTLE_NODE_IGNORE(e); /* initialized monitor: always RATTLE_OK */
-    const bool speed_fresh = node->have_speed && !node->speed_stale;
+    const bool speed_fresh =
+        ((e == RATTLE_OK) || (e == RATTLE_ERR_NOT_READY)) && node->have_speed && !node->speed_stale;
     const bool fresh = speed_fresh && node->have_state && !node->state_stale;
     rattle_can_frame_t f;
     rattle_msg_estimator_status_t es;
@@ -135,6 +138,9 @@ static RATTLE_NOINLINE void status_send(rattle_node_t *node, uint32_t t_us)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
 {
+    if (!rattle_node_ok(node)) {
+        return;
+    }
     rattle_node_check_stale(node, t_us);
     node->c.status_runs++;
     /* an invalid pair shows in its report's validity bits; the update cannot fail otherwise */
@@ -146,6 +152,9 @@ void rattle_node_status_task(rattle_node_t *node, uint32_t t_us)
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_diag_task(rattle_node_t *node, uint32_t t_us)
 {
+    if (!rattle_node_ok(node)) {
+        return;
+    }
     const rattle_msg_diagnostics_t d = {.rej_length = node->c.rej_length,
                                         .rej_unknown_id = node->c.rej_unknown_id,
                                         .rej_crc = node->c.rej_crc,
@@ -160,7 +169,7 @@ void rattle_node_diag_task(rattle_node_t *node, uint32_t t_us)
 
 void rattle_node_run(rattle_node_t *node, uint32_t now_us)
 {
-    if (!node->started) {
+    if (!rattle_node_ok(node) || !node->started) {
         return;
     }
     /* Bounded: one pass per period boundary passed; a clock jump of more than 1000 periods

@@ -373,6 +373,71 @@ static void test_api_edges(void)
     CHECK(node.next_status == t + RATTLE_NODE_STATUS_PERIOD_US, "schedule restarts from now");
 }
 
+/* A careless integrator: NULL arguments, a zeroed node never initialized, a node whose init
+ * refused its calibration (bad CRC) driven anyway: nothing happens and nothing is sent; a
+ * monitor that refuses the samples (forced) leaves the speed input unrefreshed and the
+ * EstimatorStatus not valid. */
+static void test_guards(void)
+{
+    src_t s = {.delta = 12.57};
+    rattle_can_frame_t f;
+    speed_frame(&s, &f);
+    rattle_node_on_frame(NULL, &f, 1000u);
+    rattle_node_run(NULL, 1000u);
+    rattle_node_status_task(NULL, 1000u);
+    rattle_node_diag_task(NULL, 1000u);
+    rattle_node_check_stale(NULL, 1000u);
+    rattle_node_restart(NULL);
+    static rattle_node_t bad; /* zeroed, never initialized */
+    static rattle_calib_t broken;
+    memset(&sink, 0, sizeof(sink));
+    for (unsigned pass = 0u; pass < 2u; pass++) {
+        if (pass == 1u) { /* init refuses the image: the node stays uninitialized */
+            broken = g_calib;
+            broken.crc ^= 1u;
+            rattle_monitor_config_t mc = {.calib = &broken};
+            rattle_node_config_t cfg;
+            rattle_node_default_config(&cfg);
+            cfg.send = capture;
+            cfg.send_ctx = &sink;
+            CHECK(rattle_node_init(&bad, &cfg, &mc, (uint8_t)g_conf.n_pairs, NULL) ==
+                      RATTLE_ERR_CRC,
+                  "bad CRC refused");
+        }
+        for (uint32_t t = 1000u; t < 400000u; t += 3000u) {
+            rattle_node_run(&bad, t);
+            speed_frame(&s, &f);
+            rattle_node_on_frame(&bad, &f, t);
+        }
+        rattle_node_status_task(&bad, 500000u);
+        rattle_node_diag_task(&bad, 500000u);
+        rattle_node_check_stale(&bad, 500000u);
+        rattle_node_restart(&bad);
+        const uint32_t cnt = 1u;
+        CHECK(rattle_node_on_edges(&bad, &cnt, 1u, 500000u) == RATTLE_ERR_STATE, "edges refused");
+        CHECK(sink.n == 0u && bad.c.rx_frames == 0u && bad.c.status_runs == 0u &&
+                  bad.c.gaps == 0u && !bad.started,
+              "pass %u: uninitialized node did something: %u frames sent", pass, sink.n);
+    }
+    /* an initialized node: a NULL frame is ignored, not counted */
+    start(RATTLE_NODE_SPEED_TIMEOUT_US);
+    rattle_node_on_frame(&node, NULL, 1000u);
+    CHECK(node.c.rx_frames == 0u && node.c.rx_foreign == 0u && !node.started, "NULL frame");
+    /* the monitor refuses the samples (forced): the speed input is not refreshed, the
+     * EstimatorStatus (its est error handled) carries nothing valid */
+    node.mon.initialized = 0u;
+    uint32_t t = 1000u;
+    for (; t < 300000u; t += 3000u) {
+        rattle_node_run(&node, t);
+        speed_frame(&s, &f);
+        rattle_node_on_frame(&node, &f, t);
+    }
+    CHECK(node.c.rx_used > 0u && !node.have_speed, "refused samples refreshed the input");
+    CHECK(node.c.status_runs > 0u && node.est.valid == 0u && node.est.state == 0u,
+          "EstimatorStatus from a refused estimate: valid %u state %u", node.est.valid,
+          node.est.state);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 3) {
@@ -387,6 +452,7 @@ int main(int argc, char **argv)
     test_stale_and_send();
     test_schedule_wrap();
     test_api_edges();
+    test_guards();
     if (load(argv[2]) != 0) {
         return 2;
     }

@@ -98,9 +98,10 @@ typedef struct rattle_node {
     rattle_pair_t pairs[RATTLE_NODE_MAX_PAIRS];
     rattle_report_t reports[RATTLE_NODE_MAX_PAIRS]; /* last status task's reports */
     rattle_codec_rx_t rx;                           /* E2E receivers (GearboxState) */
-    rattle_speed_seq_t seq;                         /* PinionSpeed 8-bit sequence */
-    uint8_t n_pairs;                                /* 1 .. RATTLE_NODE_MAX_PAIRS */
-    uint8_t tx_counter[RATTLE_CODEC_SLOT_COUNT];    /* E2E alive counter per sent message */
+    bool initialized;       /* rattle_node_init succeeded: until then every call does nothing */
+    rattle_speed_seq_t seq; /* PinionSpeed 8-bit sequence */
+    uint8_t n_pairs;        /* 1 .. RATTLE_NODE_MAX_PAIRS */
+    uint8_t tx_counter[RATTLE_CODEC_SLOT_COUNT]; /* E2E alive counter per sent message */
     bool started;         /* a frame of the input block was received: the schedule is anchored */
     bool prev_missing;    /* the last sample received was missing (a gap run is open) */
     bool have_speed;      /* a PinionSpeed frame was used */
@@ -123,18 +124,24 @@ typedef struct rattle_node {
 /* The contract's periods and timeouts, publish true; send and send_ctx NULL. */
 void rattle_node_default_config(rattle_node_config_t *cfg);
 
-/* Start a node: monitor from mc (rattle/monitor.h: a sealed calibration or parameters) with
+/* Start a node: monitor from mc (rattle/monitor.h: its sealed calibration image, mc->calib) with
  * n_pairs pairs (1 .. RATTLE_NODE_MAX_PAIRS, else the monitor's RATTLE_ERR_CAPACITY). Returns
  * RATTLE_OK, RATTLE_ERR_NULL (node, cfg, mc or cfg->send NULL), RATTLE_ERR_BELOW_MIN / ABOVE_MAX
  * (a period or timeout outside 1 .. 2^30 us), RATTLE_ERR_INCONSISTENT (diagnostics period below
- * the status period) or the monitor's error with *diag naming the field (diag may be NULL). */
+ * the status period) or the monitor's error with *diag naming the field (diag may be NULL).
+ * The node (if not NULL) is zeroed first and marked initialized only on RATTLE_OK: on any error
+ * every later call on it does nothing (the void functions return at once and send nothing;
+ * rattle_node_on_edges / _use_edges return RATTLE_ERR_STATE). Preconditions of every other
+ * function: node is NULL (ignored), zeroed, or was passed to rattle_node_init; a node of garbage
+ * contents that never went through init is undefined (its initialized flag is the only guard). */
 RATTLE_CHECKRETURN rattle_err_t rattle_node_init(rattle_node_t *node,
                                                  const rattle_node_config_t *cfg,
                                                  const rattle_monitor_config_t *mc, uint8_t n_pairs,
                                                  rattle_diag_t *diag);
 
-/* One received frame (any id, len 0..8) with its receive time t_us. Never fails: a frame of the
- * input block that is not used is counted in exactly one rej_* counter. Runs no task: call
+/* One received frame (any id, len 0..8) with its receive time t_us. Has no result: a frame of
+ * the input block that is not used is counted in exactly one rej_* counter; node or frame NULL, or
+ * a node not initialized: nothing happens (not counted). Runs no task: call
  * rattle_node_run(node, t_us) first for the tasks due before it. */
 void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, uint32_t t_us);
 
@@ -156,23 +163,28 @@ RATTLE_CHECKRETURN rattle_err_t rattle_node_on_edges(rattle_node_t *node, const 
 
 /* Run every task due at or before now_us on the node's schedule (the first status task one
  * status period after the first frame of the input block). Bounded: at most 1000 status runs
- * per call; a longer silence skips the missed runs. */
+ * per call; a longer silence skips the missed runs. Does nothing for NULL or a node not
+ * initialized. Call it before each frame (rattle_node_on_frame): a status task run with no
+ * frame since the previous one finds the monitor's estimate stale (rattle_monitor_update). */
 void rattle_node_run(rattle_node_t *node, uint32_t now_us);
 
 /* The status task at t_us: staleness, monitor update, EstimatorStatus and RattleStatus_0 ..
- * n_pairs-1 sent (published in est / status[]). */
+ * n_pairs-1 sent (published in est / status[]). Does nothing for NULL or a node not initialized. */
 void rattle_node_status_task(rattle_node_t *node, uint32_t t_us);
 
-/* The diagnostics task at t_us: Diagnostics sent (the counters' low bits, rattle/codec.h). */
+/* The diagnostics task at t_us: Diagnostics sent (the counters' low bits, rattle/codec.h). Does
+ * nothing for NULL or a node not initialized. */
 void rattle_node_diag_task(rattle_node_t *node, uint32_t t_us);
 
 /* Input staleness at t_us (the status task and every frame check it first): an input silent
  * past its timeout turns stale, counted once; nothing derived from it stays valid (the estimator
- * re-settles; oil and transmission state become invalid). */
+ * re-settles; oil and transmission state become invalid). Does nothing for NULL or a node not
+ * initialized. */
 void rattle_node_check_stale(rattle_node_t *node, uint32_t t_us);
 
 /* The input stream broke (a port knows: a replay time jump): one gap; every fresh input turns
- * stale (counted), the sequence tracker and the E2E receivers restart. */
+ * stale (counted), the sequence tracker and the E2E receivers restart. Does nothing for NULL or a
+ * node not initialized. */
 /* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_restart(rattle_node_t *node);
 

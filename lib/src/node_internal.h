@@ -24,4 +24,10 @@ static inline bool rattle_node_ok(const rattle_node_t *node)
     return (node != NULL) && node->initialized;
 }
 
+/* The node's clock at t_us (every frame of the input block, edges, rattle_node_run; the node is
+ * started): a time more than one status period before the latest seen is a clock that went back
+ * (counted in clock_back: a restart, the schedule re-anchored at t_us); a smaller one is the
+ * jitter of a frame stamped before the last rattle_node_run(now) and changes nothing. */
+void rattle_node_clock(rattle_node_t *node, uint32_t t_us);
+
 #endif /* RATTLE_NODE_INTERNAL_H */

@@ -256,13 +256,34 @@ static void use_state(rattle_node_t *node, const rattle_msg_gearbox_state_t *m, 
     node->t_state = t_us;
 }
 
+/* The task schedule from t_us on. */
+static void schedule_from(rattle_node_t *node, uint32_t t_us)
+{
+    node->next_status = t_us + node->cfg.status_period_us;
+    node->next_diag = t_us + node->cfg.diag_period_us;
+    node->t_last = t_us;
+}
+
 /* The first input anchors the task schedule. */
 static void anchor(rattle_node_t *node, uint32_t t_us)
 {
     if (!node->started) {
         node->started = true;
-        node->next_status = t_us + node->cfg.status_period_us;
-        node->next_diag = t_us + node->cfg.diag_period_us;
+        schedule_from(node, t_us);
+    }
+}
+
+void rattle_node_clock(rattle_node_t *node, uint32_t t_us)
+{
+    if (rattle_node_at_or_after(t_us, node->t_last)) {
+        node->t_last = t_us;
+    } else if ((uint32_t)(node->t_last - t_us) > node->cfg.status_period_us) {
+        /* rewound or restarted: the inputs' ages and the schedule mean nothing any more */
+        node->c.clock_back++;
+        rattle_node_restart(node);
+        schedule_from(node, t_us);
+    } else {
+        /* jitter: stamped before the last rattle_node_run(now) */
     }
 }
 
@@ -281,6 +302,7 @@ rattle_err_t rattle_node_on_edges(rattle_node_t *node, const uint32_t *counts, u
     rattle_err_t e = rattle_monitor_push_edges(&node->mon, counts, n);
     if (e == RATTLE_OK) {
         anchor(node, t_us);
+        rattle_node_clock(node, t_us);
         rattle_node_check_stale(node, t_us); /* edges that revive a stale input count the gap */
         speed_fresh(node, t_us);
     }
@@ -297,6 +319,7 @@ void rattle_node_on_frame(rattle_node_t *node, const rattle_can_frame_t *frame, 
         return;
     }
     anchor(node, t_us);
+    rattle_node_clock(node, t_us);
     node->c.rx_frames++;
     rattle_node_check_stale(node, t_us); /* a frame that revives a stale input counts the gap */
     rattle_codec_msg_t msg;

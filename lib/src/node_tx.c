@@ -172,6 +172,7 @@ void rattle_node_run(rattle_node_t *node, uint32_t now_us)
     if (!rattle_node_ok(node) || !node->started) {
         return;
     }
+    rattle_node_clock(node, now_us); /* a clock gone back re-anchors the schedule at now_us */
     /* Bounded: one pass per period boundary passed; a clock jump of more than 1000 periods
      * (100 s without a call) skips the missed runs instead of replaying them. */
     for (unsigned k = 0u; (k < 1000u) && rattle_node_at_or_after(now_us, node->next_status); k++) {

@@ -438,6 +438,37 @@ static void test_guards(void)
           node.est.state);
 }
 
+/* A clock that goes back (rewound by 1 s, or restarted at 0): counted once in clock_back, the
+ * node restarts and its schedule goes on at the new time (status frames keep coming, the
+ * estimator re-settles); a frame stamped 2 ms before the last run(now) is jitter. */
+static void test_clock_back(void)
+{
+    const uint32_t rewind[2] = {1000000u, 0u}; /* 0: the clock restarts at 0 */
+    for (unsigned k = 0u; k < 2u; k++) {
+        start(RATTLE_NODE_SPEED_TIMEOUT_US);
+        src_t s = {.delta = 12.57};
+        uint32_t t = 5000000u;
+        run(&s, &t, 2000000u, false);
+        CHECK(node.est.valid != 0u, "estimator valid after 2 s");
+        rattle_can_frame_t f;
+        rattle_node_run(&node, t + 2000u);
+        speed_frame(&s, &f);
+        rattle_node_on_frame(&node, &f, t); /* jitter */
+        t += 3000u;
+        CHECK(node.c.clock_back == 0u && node.have_speed && !node.speed_stale, "jitter");
+        const rattle_node_counters_t c = node.c;
+        t = (rewind[k] != 0u) ? t - rewind[k] : 0u;
+        run(&s, &t, 2000000u, false);
+        const uint32_t runs = node.c.status_runs - c.status_runs;
+        CHECK(node.c.clock_back == 1u, "clock back %u counted %u", k, node.c.clock_back);
+        CHECK(node.c.gaps > c.gaps && node.c.stale_speed == c.stale_speed + 1u,
+              "clock back: a restart");
+        CHECK(runs >= 19u && runs <= 20u, "clock back %u: %u status runs in 2 s", k, runs);
+        CHECK(node.est.valid != 0u && !node.speed_stale && !node.state_stale,
+              "clock back %u: valid again", k);
+    }
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 3) {
@@ -453,6 +484,7 @@ int main(int argc, char **argv)
     test_schedule_wrap();
     test_api_edges();
     test_guards();
+    test_clock_back();
     if (load(argv[2]) != 0) {
         return 2;
     }

@@ -19,6 +19,15 @@
  * Scheduling: rattle_node_run(now) runs each task once per period boundary passed, anchored at
  * the first frame of the input block; a port with its own scheduler calls
  * rattle_node_status_task() / rattle_node_diag_task() directly instead.
+ *
+ * A clock that goes back: a time (of a frame of the input block, of edges, or of
+ * rattle_node_run) more than one status period before the latest time seen means the clock was
+ * rewound or restarted (a reset timer, a replay that starts over). The node then counts it in
+ * clock_back, restarts as rattle_node_restart() does (one gap, every fresh input stale, sequence
+ * and E2E receivers restarted) and re-anchors its schedule at that time: the inputs' ages start
+ * again from their next frames and the status task keeps its period instead of falling silent
+ * for the size of the jump. A time up to one status period back is jitter (a frame stamped just
+ * before the last rattle_node_run(now)) and changes nothing.
  * No heap, no static mutable state, fixed point only; the caller owns rattle_node_t. */
 #ifndef RATTLE_NODE_H
 #define RATTLE_NODE_H
@@ -88,6 +97,9 @@ typedef struct rattle_node_counters {
     uint32_t tx_frames;       /* frames sent (send returned RATTLE_OK) */
     uint32_t tx_errors;       /* frames not sent: encode error or send refused */
     uint32_t status_runs;     /* status task runs */
+    uint32_t clock_back;      /* times t_us went back by more than a status period (clock
+                                 rewound or restarted): each a restart (rattle_node_restart) with
+                                 the schedule re-anchored at that time */
 } rattle_node_counters_t;
 
 /* Node state; caller-owned (static in an image). Read-only for the caller: the fields below
@@ -113,6 +125,7 @@ typedef struct rattle_node {
     uint32_t t_state;     /* us, last used GearboxState */
     uint32_t next_status; /* us, next status task (rattle_node_run) */
     uint32_t next_diag;   /* us, next diagnostics task (rattle_node_run) */
+    uint32_t t_last;      /* us, latest time seen (frames, edges, rattle_node_run) */
     /* published (cfg.publish) */
     rattle_msg_gearbox_state_t gearbox; /* last used GearboxState; oil_temp_valid false and
                                            trans_state INVALID while stale or never received */

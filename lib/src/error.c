@@ -48,6 +48,8 @@ const char *rattle_err_str(rattle_err_t err)
         return "RATTLE_ERR_NOT_BUILT";
     case RATTLE_ERR_NOT_ALLOWED:
         return "RATTLE_ERR_NOT_ALLOWED";
+    case RATTLE_ERR_ALIGN:
+        return "RATTLE_ERR_ALIGN";
     default:
         return "RATTLE_ERR_UNKNOWN";
     }

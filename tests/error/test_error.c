@@ -14,7 +14,7 @@ static void test_err_names_unique(void **state)
     (void)state;
     const char *seen[32];
     int n = 0;
-    for (int e = 0; e >= -21; e--) {
+    for (int e = 0; e >= -22; e--) {
         const char *s = rattle_err_str((rattle_err_t)e);
         assert_non_null(s);
         assert_string_not_equal(s, "RATTLE_ERR_UNKNOWN");
@@ -25,7 +25,7 @@ static void test_err_names_unique(void **state)
         seen[n++] = s;
     }
     assert_string_equal(rattle_err_str(RATTLE_ERR_CRC), "RATTLE_ERR_CRC");
-    assert_string_equal(rattle_err_str((rattle_err_t)-22), "RATTLE_ERR_UNKNOWN");
+    assert_string_equal(rattle_err_str((rattle_err_t)-23), "RATTLE_ERR_UNKNOWN");
     assert_string_equal(rattle_err_str((rattle_err_t)1), "RATTLE_ERR_UNKNOWN");
 }
 

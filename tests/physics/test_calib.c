@@ -139,6 +139,16 @@ static void test_header_and_content_errors(void **state)
     assert_int_equal(d.field, RATTLE_FIELD_SAMPLE_RATE);
     assert_int_equal(rattle_calib_verify(NULL, &d), RATTLE_ERR_NULL);
     assert_int_equal(rattle_calib_seal(NULL), RATTLE_ERR_NULL);
+    /* at an address not a multiple of its alignment: refused before any read (the Cortex-M4
+     * faults on it: tests/target/test_calib_target.c) */
+    static uint8_t shifted[sizeof(rattle_calib_t) + 8u] __attribute__((aligned(8)));
+    build(&k, 0x00);
+    for (size_t off = 0u; off < 8u; off++) {
+        memcpy(&shifted[off], &k, sizeof k);
+        const rattle_calib_t *p = (const rattle_calib_t *)(const void *)&shifted[off];
+        assert_int_equal(rattle_calib_verify(p, &d), (off == 0u) ? RATTLE_OK : RATTLE_ERR_ALIGN);
+    }
+    assert_int_equal(d.field, RATTLE_FIELD_CALIBRATION);
 }
 
 /* every content check of a sealed image names its field and pair */

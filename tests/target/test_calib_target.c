@@ -188,9 +188,32 @@ static void test_kinematic_not_built(void)
     TT_CHECK(im.v_d > 0u);
 }
 
+/* An image copied to an address that is not a multiple of its alignment (a flashing tool's
+ * offset): refused with RATTLE_ERR_ALIGN before any read, where rattle_calib_crc's LDRD / LDM
+ * used to HardFault; the ECU application does not start. */
+static uint8_t shifted[sizeof(rattle_calib_t) + 8u] __attribute__((aligned(8)));
+
+static void test_misaligned_refused(void)
+{
+    rattle_diag_t d;
+    uint32_t refused = 0u;
+    for (size_t off = 1u; off < 8u; off++) {
+        memcpy(&shifted[off], &replay_calib, sizeof replay_calib);
+        const rattle_calib_t *k = (const rattle_calib_t *)(const void *)&shifted[off];
+        refused += (rattle_calib_verify(k, &d) == RATTLE_ERR_ALIGN) ? 1u : 0u;
+        TT_EQ(rattle_ecu_init(&ecu, k, no_send, NULL, &d), RATTLE_ERR_ALIGN);
+    }
+    tt_note("misaligned offsets refused (of 7)", (int64_t)refused);
+    TT_EQ(refused, 7);
+    TT_EQ(d.field, RATTLE_FIELD_CALIBRATION);
+    memcpy(&shifted[0], &replay_calib, sizeof replay_calib);
+    TT_EQ(rattle_calib_verify((const rattle_calib_t *)(const void *)&shifted[0], &d), RATTLE_OK);
+}
+
 static const tt_case_t cases[] = {
     TT_CASE(test_crc32_check_value), TT_CASE(test_kinematic_not_built),
-    TT_CASE(test_image_in_flash_verifies), TT_CASE(test_corruption_rejected)};
+    TT_CASE(test_image_in_flash_verifies), TT_CASE(test_corruption_rejected),
+    TT_CASE(test_misaligned_refused)};
 
 int main(void)
 {

@@ -44,14 +44,21 @@ typedef struct rattle_calib {
 uint32_t rattle_crc32(uint32_t crc, const uint8_t *data, size_t n);
 
 /* CRC of the calibration's serialization (n_pairs clamped to RATTLE_CALIB_MAX_PAIRS for the
- * computation). calib must not be NULL. */
+ * computation). calib must not be NULL and must be aligned as rattle_calib_t (below); unlike
+ * rattle_calib_verify it does not check (a misaligned image faults on the Cortex-M4). */
 uint32_t rattle_calib_crc(const rattle_calib_t *calib);
 
-/* Verify a calibration before use: magic, version, n_pairs 1 .. 8, CRC, then every pair's
- * coefficient consistency (drag parameters via rattle_drag_check, models in their enums, rms_ref
- * > 0, omega_n > 0). Returns RATTLE_OK, RATTLE_ERR_NULL, RATTLE_ERR_VERSION (magic or version),
- * RATTLE_ERR_CRC, or a field error; *diag (may be NULL) names RATTLE_FIELD_CALIBRATION (or the
- * pair's field) and diag->index the pair. */
+/* Verify a calibration before use: alignment, magic, version, n_pairs 1 .. 8, CRC, then every
+ * pair's coefficient consistency (drag parameters via rattle_drag_check, models in their enums,
+ * rms_ref > 0, omega_n > 0). Alignment: the image must sit at an address that is a multiple of
+ * _Alignof(rattle_calib_t) (8 on the Cortex-M4 and x86-64: it holds 64-bit fields, which the
+ * Cortex-M4 reads with LDRD / LDM, instructions that fault on a misaligned address even where a
+ * plain LDR would not); a C object of the type (the image rattle-calib emits) always is, a blob
+ * flashed at a raw address must be placed so. Returns RATTLE_OK, RATTLE_ERR_NULL,
+ * RATTLE_ERR_ALIGN (misaligned: refused before any read), RATTLE_ERR_VERSION (magic or version),
+ * RATTLE_ERR_CAPACITY (n_pairs 0 or > 8, RATTLE_FIELD_PAIR_COUNT), RATTLE_ERR_CRC, or a field
+ * error; *diag (may be NULL) names RATTLE_FIELD_CALIBRATION (or the pair's field) and
+ * diag->index the pair. */
 RATTLE_CHECKRETURN rattle_err_t rattle_calib_verify(const rattle_calib_t *calib,
                                                     rattle_diag_t *diag);
 

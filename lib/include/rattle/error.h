@@ -68,8 +68,10 @@ typedef enum rattle_err {
     RATTLE_ERR_PARSE = -19,       /* host side only: text input could not be parsed */
     RATTLE_ERR_NOT_BUILT = -20,   /* a selectable feature left out of this build (the kinematic
                                      impact model under RATTLE_NO_KINEMATIC, docs/porting.md) */
-    RATTLE_ERR_NOT_ALLOWED = -21  /* a parameter is not one of its documented discrete values
+    RATTLE_ERR_NOT_ALLOWED = -21, /* a parameter is not one of its documented discrete values
                                      (strokes: 2 or 4) */
+    RATTLE_ERR_ALIGN = -22        /* caller storage not aligned for its type (a calibration
+                                     image at an address not a multiple of its alignment) */
 } rattle_err_t;
 
 /* Identifies the configuration field a diagnostic refers to. Append new fields at the end of a

@@ -156,12 +156,13 @@ rattle_err_t rattle_monitor_push(rattle_monitor_t *mon, const rattle_q16_t *samp
 /* Restart the settling of whichever input the monitor takes (cannot fail: initialized). */
 static void input_reset(rattle_monitor_t *mon)
 {
+    rattle_err_t e;
     if (mon->edge != NULL) {
-        const rattle_err_t e = rattle_edge_reset(mon->edge);
-        (void)e;
+        e = rattle_edge_reset(mon->edge);
     } else {
-        (void)rattle_est_reset(&mon->est);
+        e = rattle_est_reset(&mon->est);
     }
+    (void)e;
 }
 
 rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing)

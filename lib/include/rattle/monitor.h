@@ -44,8 +44,9 @@ extern "C" {
 typedef enum rattle_trans_state {
     RATTLE_TRANS_NEUTRAL = 0,  /* idle in neutral: the free gears can rattle */
     RATTLE_TRANS_IN_GEAR = 1,  /* a gear engaged: the other pairs can still rattle */
-    RATTLE_TRANS_SHIFTING = 2, /* transient: no estimate */
-    RATTLE_TRANS_INVALID = 3   /* signal invalid: no estimate */
+    RATTLE_TRANS_SHIFTING = 2, /* transient: no report (S_STATE); the estimator runs on */
+    RATTLE_TRANS_INVALID = 3   /* signal invalid or never set: no report (S_STATE); the
+                                  estimator runs on and rattle_monitor_est shows its state */
 } rattle_trans_state_t;
 
 /* Monitor configuration. The coefficients come only from a sealed calibration image (built on
@@ -55,7 +56,10 @@ typedef struct rattle_monitor_config {
     const rattle_calib_t *calib; /* calibration image, verified at init; must not be NULL */
 } rattle_monitor_config_t;
 
-/* Per-pair state, caller-allocated (one per gear pair). */
+/* Per-pair state, caller-allocated (one per gear pair). The monitor keeps a pointer to the
+ * caller's array and writes it at every update: one array per monitor, owned by the caller for
+ * the monitor's lifetime (two monitors on one array compute, silently, with the coefficients of
+ * whichever was initialized last). */
 typedef struct rattle_pair {
     rattle_gear_coef_t coef;  /* coefficients (from params or the calibration) */
     rattle_drag_cache_t drag; /* drag re-evaluation cache */
@@ -82,17 +86,26 @@ typedef struct rattle_monitor {
                                 replaces est (rattle_monitor_use_edges) */
 } rattle_monitor_t;
 
-/* Initialize from cfg->calib: verifies the image (rattle_calib_verify: CRC, estimator, oil,
- * every pair; diag->index = pair) and copies each pair's coefficients into pairs[]. n_pairs
- * 1 .. 8 and equal to calib->n_pairs (RATTLE_FIELD_PAIR_COUNT, ERR_CAPACITY); cfg->calib NULL:
- * RATTLE_ERR_NULL (RATTLE_FIELD_CALIBRATION). The image need not outlive the call. On error the
- * monitor is unusable (later calls return RATTLE_ERR_STATE). */
+/* Initialize from cfg->calib: verifies the image (rattle_calib_verify: alignment, CRC,
+ * estimator, oil, every pair; diag->index = pair) and copies each pair's coefficients into
+ * pairs[]. n_pairs 1 .. 8 and equal to calib->n_pairs (RATTLE_FIELD_PAIR_COUNT, ERR_CAPACITY);
+ * cfg->calib NULL: RATTLE_ERR_NULL (RATTLE_FIELD_CALIBRATION). The image need not outlive the
+ * call; pairs[] must (see rattle_pair_t). mon (if not NULL) is zeroed first and marked
+ * initialized only on success: on error later calls return RATTLE_ERR_STATE. A monitor of
+ * garbage contents that never went through init is undefined (its initialized byte is the only
+ * guard); so is an edge input never passed to rattle_edge_init. */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_init(rattle_monitor_t *mon,
                                                     const rattle_monitor_config_t *cfg,
                                                     rattle_pair_t *pairs, uint8_t n_pairs,
                                                     rattle_diag_t *diag);
 
-/* Forward n samples (rad/s Q15.16, RATTLE_SAMPLE_MISSING allowed) to the estimator. */
+/* Forward n samples (rad/s Q15.16, RATTLE_SAMPLE_MISSING allowed) to the estimator; n > 0
+ * taken feeds the next update (staleness, rattle_monitor_update). Every sample lost on the way
+ * must be reported (rattle_monitor_gap, or RATTLE_SAMPLE_MISSING in its place): a few samples
+ * lost unreported can pass the estimator's quality gate and give valid, wrong outputs until the
+ * window has moved past the splice. Returns RATTLE_OK (refused samples are counted in the
+ * estimator's counters, not returned), RATTLE_ERR_NULL (mon NULL, or samples NULL with n > 0),
+ * RATTLE_ERR_STATE (monitor not initialized, or on edge input). */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_push(rattle_monitor_t *mon,
                                                     const rattle_q16_t *samples, uint32_t n);
 
@@ -117,12 +130,16 @@ RATTLE_CHECKRETURN rattle_err_t rattle_monitor_push_edges(rattle_monitor_t *mon,
  * the monitor takes speed samples. */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_edge_idle(rattle_monitor_t *mon, uint32_t now);
 
-/* Report n_missing lost samples to the estimator (a gap; with edge input: a reset of it). */
+/* Report n_missing lost samples to the estimator (a gap; with edge input: a reset of it;
+ * n_missing 0: nothing). Returns RATTLE_OK, RATTLE_ERR_NULL (mon NULL), RATTLE_ERR_STATE
+ * (monitor not initialized). No input for staleness: a gap is no sample. */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_gap(rattle_monitor_t *mon, uint32_t n_missing);
 
 /* Oil temperature in degC Q15.16; valid = 0 marks it invalid (drag-model pairs then report
- * RATTLE_REPORT_S_OIL). A valid temperature outside -20 .. 120 degC is stored; drag-model pairs
- * report it as RATTLE_REPORT_S_OIL with RATTLE_ERR_BELOW_MIN / ABOVE_MAX in the report. */
+ * RATTLE_REPORT_S_OIL with RATTLE_ERR_NOT_READY). A valid temperature outside -20 .. 120 degC is
+ * stored; drag-model pairs report it as RATTLE_REPORT_S_OIL with RATTLE_ERR_BELOW_MIN /
+ * ABOVE_MAX in the report. Returns RATTLE_OK, RATTLE_ERR_NULL (mon NULL), RATTLE_ERR_STATE
+ * (monitor not initialized). */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_oil(rattle_monitor_t *mon,
                                                        rattle_q16_t temp_c_q16, uint8_t valid);
 
@@ -161,7 +178,12 @@ RATTLE_CHECKRETURN rattle_err_t rattle_monitor_set_state(rattle_monitor_t *mon,
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_update(rattle_monitor_t *mon,
                                                       rattle_report_t *reports, uint8_t n);
 
-/* The estimator's (or edge input's) current output (for the EstimatorStatus frame). */
+/* The estimator's (or edge input's) current output (for the EstimatorStatus frame), whatever
+ * the transmission state (the reports gate on it, not the estimator). Returns RATTLE_OK
+ * (out->state VALID), RATTLE_ERR_NOT_READY (not VALID: settling, tracking, unexplained; *out is
+ * still written, omega_m and delta_omega 0), RATTLE_ERR_NULL (mon or out NULL), RATTLE_ERR_STATE
+ * (monitor not initialized: *out not written). No staleness here: rattle_monitor_update decides it.
+ */
 RATTLE_CHECKRETURN rattle_err_t rattle_monitor_est(const rattle_monitor_t *mon,
                                                    rattle_est_out_t *out);
 

@@ -152,7 +152,7 @@ rattle_err_t rattle_calib_verify(const rattle_calib_t *calib, rattle_diag_t *dia
      * misaligned image, e.g. a flashing tool's offset */
     /* cppcheck-suppress misra-c2012-11.4 ; DEV-013 */
     const uintptr_t addr = (uintptr_t)calib;
-    if ((addr % (uintptr_t) _Alignof(rattle_calib_t)) != 0u) {
+    if ((addr % (uintptr_t)RATTLE_CALIB_ALIGN) != 0u) {
         return calib_fail(diag, RATTLE_FIELD_CALIBRATION, RATTLE_ERR_ALIGN, 0u);
     }
     if ((calib->magic != RATTLE_CALIB_MAGIC) || (calib->version != RATTLE_CALIB_VERSION)) {

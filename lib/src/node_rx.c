@@ -152,6 +152,7 @@ void rattle_node_check_stale(rattle_node_t *node, uint32_t t_us)
     }
 }
 
+/* cppcheck-suppress misra-c2012-8.7 ; DEV-005 */
 void rattle_node_restart(rattle_node_t *node)
 {
     if (!rattle_node_ok(node)) {

@@ -141,6 +141,7 @@ static void test_header_and_content_errors(void **state)
     assert_int_equal(rattle_calib_seal(NULL), RATTLE_ERR_NULL);
     /* at an address not a multiple of its alignment: refused before any read (the Cortex-M4
      * faults on it: tests/target/test_calib_target.c) */
+    _Static_assert(_Alignof(rattle_calib_t) <= RATTLE_CALIB_ALIGN, "RATTLE_CALIB_ALIGN");
     static uint8_t shifted[sizeof(rattle_calib_t) + 8u] __attribute__((aligned(8)));
     build(&k, 0x00);
     for (size_t off = 0u; off < 8u; off++) {

@@ -26,6 +26,10 @@ extern "C" {
 #define RATTLE_CALIB_MAGIC     0x42494C43u /* "CLIB" little-endian */
 #define RATTLE_CALIB_VERSION   2u          /* 2: rattle_gear_coef_t.log2_omega_n added */
 #define RATTLE_CALIB_MAX_PAIRS 8u
+/* Byte alignment a calibration image's address must have (rattle_calib_verify refuses others with
+ * RATTLE_ERR_ALIGN): the alignment of its 64-bit fields on the Cortex-M4 (AAPCS) and x86-64, at
+ * least _Alignof(rattle_calib_t) (checked by tests/physics/test_calib.c). */
+#define RATTLE_CALIB_ALIGN 8u
 
 /* The calibration image. */
 typedef struct rattle_calib {
@@ -51,7 +55,7 @@ uint32_t rattle_calib_crc(const rattle_calib_t *calib);
 /* Verify a calibration before use: alignment, magic, version, n_pairs 1 .. 8, CRC, then every
  * pair's coefficient consistency (drag parameters via rattle_drag_check, models in their enums,
  * rms_ref > 0, omega_n > 0). Alignment: the image must sit at an address that is a multiple of
- * _Alignof(rattle_calib_t) (8 on the Cortex-M4 and x86-64: it holds 64-bit fields, which the
+ * RATTLE_CALIB_ALIGN (8 on the Cortex-M4 and x86-64: it holds 64-bit fields, which the
  * Cortex-M4 reads with LDRD / LDM, instructions that fault on a misaligned address even where a
  * plain LDR would not); a C object of the type (the image rattle-calib emits) always is, a blob
  * flashed at a raw address must be placed so. Returns RATTLE_OK, RATTLE_ERR_NULL,

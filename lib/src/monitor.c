@@ -261,9 +261,7 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
     update_inputs(mon, &in);
     /* no sample or edge since the previous update: the estimate is stale (the monitor has no
      * clock; a silent sensor must not keep the last estimate valid) */
-    const bool stale = mon->fed == 0u;
-    mon->fed = 0u;
-    if (stale) {
+    if (mon->fed == 0u) { /* read from mon, not kept in a local: the update's stack */
         in.speed_valid = 0u;
     }
     rattle_err_t ret = RATTLE_OK;
@@ -272,7 +270,7 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
         in.zeta_q30 = p->zeta_q30;
         rattle_err_t r = rattle_report_update(&p->coef, &mon->oil, &p->drag, &in, &reports[i]);
         reports[i].pair = (uint8_t)i;
-        if (stale) {
+        if (mon->fed == 0u) {
             reports[i].status |= RATTLE_REPORT_S_STALE;
         }
         inc(&p->updates);
@@ -289,13 +287,14 @@ rattle_err_t rattle_monitor_update(rattle_monitor_t *mon, rattle_report_t *repor
             ret = r;
         }
     }
-    if (stale) {
+    if (mon->fed == 0u) {
         ret = RATTLE_ERR_STALE;
     } else if (!in.speed_valid) {
         ret = RATTLE_ERR_NOT_READY;
     } else {
         /* ret: the first report's error */
     }
+    mon->fed = 0u;
     return ret;
 }
 

@@ -53,9 +53,12 @@ uint32_t rattle_crc32(uint32_t crc, const uint8_t *data, size_t n);
 uint32_t rattle_calib_crc(const rattle_calib_t *calib);
 
 /* Verify a calibration before use: alignment, magic, version, n_pairs 1 .. 8, CRC, then every
- * pair's coefficient consistency (drag parameters via rattle_drag_check, models in their enums,
- * rms_ref > 0, omega_n > 0). Alignment: the image must sit at an address that is a multiple of
- * RATTLE_CALIB_ALIGN (8 on the Cortex-M4 and x86-64: it holds 64-bit fields, which the
+ * pair's fields in range (drag parameters via rattle_drag_check, models in their enums,
+ * rms_ref > 0, omega_n > 0). It does not recompute the derived coefficients from the pair's
+ * parameters (that is design-time code, not in the ECU's link): the coefficients are what the
+ * update uses, and an image edited by hand must be rebuilt by rattle-calib or
+ * rattle_calib_build(), not only resealed. Alignment: the image must sit at an address that is a
+ * multiple of RATTLE_CALIB_ALIGN (8 on the Cortex-M4 and x86-64: it holds 64-bit fields, which the
  * Cortex-M4 reads with LDRD / LDM, instructions that fault on a misaligned address even where a
  * plain LDR would not); a C object of the type (the image rattle-calib emits) always is, a blob
  * flashed at a raw address must be placed so. Returns RATTLE_OK, RATTLE_ERR_NULL,

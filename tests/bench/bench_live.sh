@@ -34,7 +34,7 @@ for _ in $(seq 120); do now=$(ticks); [ "$now" = "$prev" ] && break; prev=$now; 
 kill -INT "$mpid"; wait "$mpid"
 s=$(sum "$out/tp.json")
 rx=$(echo "$s" | jq '.counters.rx_frames'); drops=$(echo "$s" | jq '.counters.kernel_drops')
-cpu=$(echo "$s" | jq '.usage.cpu_user_s + .usage.cpu_sys_s')
+cpu=$(echo "$s" | jq '.usage.cpu_user_s + .usage.cpu_sys_s' | awk '{printf "%.3f", $1}')
 offered=$(sed -n 's/.*(\([0-9]*\) frames\/s).*/\1/p' "$out/tp.gen.err")
 fps=$(awk -v n="$rx" -v c="$cpu" 'BEGIN{printf "%.0f", (c > 0) ? n / c : 0}')
 
